@@ -1,0 +1,99 @@
+"""The closed form of the contact forces (paper eq. 3) and its proof.
+
+.. math::
+
+    P_{i,i+1} = \\frac{g}{\\vartheta_{i,i+1}} \\sum_{k=0}^{i}
+        \\frac{m_k T_{k+1,i}}{\\eta_{k,k+1} + \\sigma_k}
+        + P_0 T_{0,i} \\frac{\\vartheta_{-1,0}}{\\vartheta_{i,i+1}},\\qquad
+    T_{i_1,i_2} = \\prod_{n=i_1}^{i_2} \\frac{\\eta_{n-1,n} - \\sigma_n}{\\eta_{n,n+1} + \\sigma_n}
+
+The proof has two independent parts: agreement with the unrolled recursion for 1 to 6 grains
+with distinct symbols for every contact (:func:`unrolled_agreement`), and the induction step
+for general ``i`` (:func:`induction_residual`), which uses only the two rules "peel the last
+term of a finite sum" and "peel the last factor of a finite product".
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from mumodel.symbolic.recursion import Q, eta, recursion_eta_form, transfer, vartheta
+from mumodel.symbolic.symbols import P0, g, i, k, m, n, sigma
+
+__all__ = [
+    "T",
+    "closed_P",
+    "closed_Q",
+    "induction_residual",
+    "peel_product",
+    "peel_sum",
+    "unrolled_agreement",
+]
+
+
+def T(lo: sp.Expr, hi: sp.Expr) -> sp.Product:
+    """The paper's product ``T_{lo,hi}`` (empty, i.e. 1, when ``hi < lo``)."""
+    return sp.Product(transfer(n), (n, lo, hi))
+
+
+def closed_Q(idx: sp.Expr = i) -> sp.Expr:
+    """``Q_i = vartheta_{i,i+1} P_{i,i+1}`` from eq. 3 (``Q_{-1} = vartheta_{-1,0} P_0``)."""
+    s = sp.Sum(m[k] * T(k + 1, idx) / (eta[k] + sigma[k]), (k, 0, idx))
+    return g * s + P0 * vartheta[-1] * T(0, idx)
+
+
+def closed_P(idx: sp.Expr = i) -> sp.Expr:
+    """The paper's eq. 3 for ``P_{i,i+1}``, with unevaluated sum and products."""
+    s = sp.Sum(m[k] * T(k + 1, idx) / (eta[k] + sigma[k]), (k, 0, idx))
+    return g / vartheta[idx] * s + P0 * T(0, idx) * vartheta[-1] / vartheta[idx]
+
+
+def peel_sum(expr: sp.Sum) -> sp.Expr:
+    """``Sum(f, (k, a, b)) -> Sum(f, (k, a, b - 1)) + f(b)`` (valid for ``b >= a``)."""
+    f, (var, lo, hi) = expr.function, expr.limits[0]
+    return sp.Sum(f, (var, lo, hi - 1)) + f.subs(var, hi)
+
+
+def peel_product(expr: sp.Product) -> sp.Expr:
+    """``Product(f, (n, a, b)) -> Product(f, (n, a, b - 1)) * f(b)`` (valid for ``b >= a``)."""
+    f, (var, lo, hi) = expr.function, expr.limits[0]
+    return sp.Product(f, (var, lo, hi - 1)) * f.subs(var, hi)
+
+
+def induction_residual() -> sp.Expr:
+    """``Q_i - (m_i g/(eta_i+sigma_i) + t_i Q_{i-1})`` with ``Q`` from eq. 3; simplifies to 0.
+
+    Valid for ``i >= 0``: the last term of the sum over ``k`` is peeled off (its product
+    ``T_{i+1,i}`` is empty) and in the remaining terms (``k <= i-1``) the last factor ``t_i``
+    of ``T_{k+1,i}`` and of ``T_{0,i}`` is peeled off.
+    """
+    qi = closed_Q(i)
+    summ = next(a for a in sp.Add.make_args(qi) if a.has(sp.Sum))
+    top = qi - summ
+    s = summ.atoms(sp.Sum).pop()
+    peeled = peel_sum(s)
+    rest, last = peeled.args if isinstance(peeled.args[0], sp.Sum) else peeled.args[::-1]
+    last = last.doit()  # empty product T_{i+1,i} = 1
+    inner = rest.function.replace(
+        lambda e: isinstance(e, sp.Product), lambda e: peel_product(e)
+    )
+    rest = sp.factor_terms(sp.Sum(inner, rest.limits[0]))
+    top = top.replace(lambda e: isinstance(e, sp.Product), lambda e: peel_product(e))
+    qi_peeled = (summ / s) * (rest + last) + top
+    q_prev = closed_Q(i - 1)
+    residual = qi_peeled - recursion_eta_form(i).subs(Q[i - 1], q_prev)
+    return sp.simplify(sp.expand(residual))
+
+
+def unrolled_agreement(grains: int) -> sp.Expr:
+    """Difference between eq. 3 and the unrolled recursion for ``grains`` grains (is 0).
+
+    Every contact has its own symbols ``eta_{n,n+1}``, ``sigma_n``, ``m_n``; the recursion
+    ``Q_i = m_i g/(eta_i+sigma_i) + t_i Q_{i-1}`` is unrolled from ``Q_{-1} = vartheta_{-1,0}
+    P_0`` and compared with the evaluated sums and products of eq. 3 for the last contact.
+    """
+    q = vartheta[-1] * P0
+    for j in range(grains):
+        q = recursion_eta_form(sp.Integer(j)).subs(Q[j - 1], q)
+    closed = closed_Q(sp.Integer(grains - 1)).doit()
+    return sp.cancel(sp.together(q - closed))
