@@ -1,0 +1,101 @@
+"""Janssen coefficient k_J and the saturation length, vectorised (generated kernels).
+
+Two variants are always reported side by side:
+
+* ``kJ_paper``: the paper's eq. (kj), from comparing its lambda (a length in the effective
+  height) with the slab Janssen length ``d/(2 mu_w k_J)``;
+* ``kJ_depth``: from comparing the decay length in real depth ``lambda_h`` instead.
+
+Both need ``0 < mu < tan(alpha)`` (so ``eta > 0``) and ``0 < mu_w < eta``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from mumodel.numeric import _kernels as kern
+from mumodel.numeric.errors import ParameterError
+
+__all__ = ["KjCurve", "check_kj_domain", "kj_curve"]
+
+Array = NDArray[np.float64]
+
+
+def check_kj_domain(mu: Array, mu_w: Array, alpha: float) -> None:
+    """Raise :class:`ParameterError` where k_J is undefined."""
+    if not 0 < alpha < math.pi / 2:
+        raise ParameterError(f"alpha must lie in (0, 90) degrees (got {math.degrees(alpha):g})")
+    for name, arr in (("mu", mu), ("mu-w", mu_w)):
+        if not np.all(np.isfinite(arr)):
+            raise ParameterError(f"{name} must be finite numbers (got NaN or infinity)")
+    tan_a = math.tan(alpha)
+    if np.any(mu < 0) or np.any(mu >= tan_a):
+        bad = float(mu[(mu < 0) | (mu >= tan_a)][0])
+        raise ParameterError(
+            f"mu must lie in [0, tan(alpha)) = [0, {tan_a:.6g}) for k_J (got {bad:g})"
+        )
+    if np.any(mu_w <= 0):
+        raise ParameterError(f"mu-w must be > 0 for k_J (got {float(mu_w[mu_w <= 0][0]):g})")
+    eta = np.asarray(kern.eta(mu, alpha))
+    for j, e in enumerate(eta):
+        if np.any(mu_w >= e):
+            raise ParameterError(
+                f"mu-w must lie in (0, eta) = (0, {e:.6g}) for mu = {mu[j]:g} (got "
+                f"{float(mu_w[mu_w >= e][0]):g}): k_J needs ln((eta+mu_w)/(eta-mu_w)) finite"
+            )
+
+
+@dataclass(frozen=True)
+class KjCurve:
+    """k_J against mu_w for several mu (rows: mu, columns: mu_w)."""
+
+    mu: Array
+    mu_w: Array
+    alpha: float
+    kJ_paper: Array
+    kJ_depth: Array
+
+    def rows(self) -> list[dict[str, float]]:
+        """Flat records ``{mu, mu_w, kJ_paper, kJ_depth}``."""
+        out = []
+        for j, u in enumerate(self.mu):
+            for q, w in enumerate(self.mu_w):
+                out.append(
+                    {
+                        "mu": float(u),
+                        "mu_w": float(w),
+                        "kJ_paper": float(self.kJ_paper[j, q]),
+                        "kJ_depth": float(self.kJ_depth[j, q]),
+                    }
+                )
+        return out
+
+
+def kj_curve(mu: Sequence[float] | ArrayLike, mu_w: ArrayLike, alpha: float = math.pi / 4) -> KjCurve:
+    """k_J for every pair of ``mu`` and ``mu_w`` (``alpha`` in radians).
+
+    Examples
+    --------
+    >>> c = kj_curve([0.65], [0.25])
+    >>> round(float(c.kJ_paper[0, 0]), 4), round(float(c.kJ_depth[0, 0]), 4)
+    (0.6297, 0.5128)
+    """
+    try:
+        mu_a = np.atleast_1d(np.asarray(mu, dtype=np.float64))
+        w_a = np.atleast_1d(np.asarray(mu_w, dtype=np.float64))
+    except (TypeError, ValueError):
+        raise ParameterError("mu and mu-w must be numbers") from None
+    check_kj_domain(mu_a, w_a, alpha)
+    u, w = mu_a[:, None], w_a[None, :]
+    return KjCurve(
+        mu_a,
+        w_a,
+        alpha,
+        np.asarray(kern.kJ_paper(u, w, alpha), dtype=np.float64),
+        np.asarray(kern.kJ_depth(u, w, alpha), dtype=np.float64),
+    )

@@ -1,0 +1,274 @@
+"""A validated description of one or many pseudo-1D packings.
+
+Conventions (README, "Conventions"): grain 0 is on top; contact ``i`` joins grains ``i`` and
+``i+1``; the top contact ``(-1, 0)`` carries the overweight ``P0`` (its normal force) and has
+its own friction coefficient ``top_mu`` and angle ``top_alpha``.  Forces are in mass units
+(force / g), so masses in grams give forces in grams-force, as on the paper's axes.
+
+All arrays are float64 of shape ``(K, N)`` (``K`` configurations of ``N`` grains), or ``(K,)``
+for the top contact and the overweight.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from mumodel.numeric.errors import ParameterError
+
+__all__ = ["Packing", "mu_profile"]
+
+Array = NDArray[np.float64]
+
+
+def mu_profile(mu0: float, b: float, c: float, grains: int) -> Array:
+    """The paper's profile ``mu_{i,i+1} = mu0 + b exp(-c i)`` for ``i = 0 .. grains-1``.
+
+    Examples
+    --------
+    >>> mu_profile(0.65, -0.1, 0.5, 3).round(4).tolist()
+    [0.55, 0.5893, 0.6132]
+    """
+    i = np.arange(grains, dtype=np.float64)
+    return np.asarray(mu0 + b * np.exp(-c * i), dtype=np.float64)
+
+
+def _finite(name: str, value: Array) -> None:
+    if not np.all(np.isfinite(value)):
+        raise ParameterError(f"{name} must be a finite number (got NaN or infinity)")
+
+
+def _as_2d(name: str, value: ArrayLike, shape: tuple[int, int]) -> Array:
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be numeric") from None
+    _finite(name, arr)
+    try:
+        return np.ascontiguousarray(np.broadcast_to(arr, shape), dtype=np.float64)
+    except ValueError:
+        raise ParameterError(
+            f"{name} has shape {arr.shape}; expected a scalar, ({shape[1]},) or {shape}"
+        ) from None
+
+
+def _as_1d(name: str, value: ArrayLike, k: int) -> Array:
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be numeric") from None
+    _finite(name, arr)
+    try:
+        return np.ascontiguousarray(np.broadcast_to(arr, (k,)), dtype=np.float64)
+    except ValueError:
+        raise ParameterError(f"{name} has shape {arr.shape}; expected a scalar or ({k},)") from None
+
+
+def _grains(grains: object) -> int:
+    if isinstance(grains, bool) or not isinstance(grains, (int, np.integer)):
+        raise ParameterError(f"grains must be a positive integer (got {grains!r})")
+    if grains < 1:
+        raise ParameterError(f"grains must be a positive integer >= 1 (got {grains})")
+    return int(grains)
+
+
+@dataclass(frozen=True)
+class Packing:
+    """Validated packing parameters (angles in radians).
+
+    Use :meth:`homogeneous` or :meth:`profile` for the common cases, or :meth:`from_arrays`.
+
+    Attributes
+    ----------
+    mu : ndarray (K, N)
+        Grain-grain friction coefficients ``mu_{i,i+1}`` of contacts 0..N-1.
+    sigma : ndarray (K, N)
+        Grain-wall friction coefficients ``sigma_i``.
+    alpha : ndarray (K, N)
+        Contact angles from the vertical ``alpha_{i,i+1}`` in radians, in (0, pi/2).
+    m : ndarray (K, N)
+        Grain masses (grams; forces come out in grams-force).
+    top_mu, top_alpha : ndarray (K,)
+        Friction coefficient and angle of the top contact ``(-1, 0)``.
+    P0 : ndarray (K,)
+        Overweight: the normal force of the top contact.
+    """
+
+    mu: Array
+    sigma: Array
+    alpha: Array
+    m: Array
+    top_mu: Array
+    top_alpha: Array
+    P0: Array
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(K, N)``: configurations and grains."""
+        return (int(self.mu.shape[0]), int(self.mu.shape[1]))
+
+    @classmethod
+    def from_arrays(
+        cls,
+        *,
+        mu: ArrayLike,
+        sigma: ArrayLike,
+        alpha: ArrayLike = math.pi / 4,
+        m: ArrayLike = 10.0,
+        P0: ArrayLike = 0.0,
+        top_mu: ArrayLike | None = None,
+        top_alpha: ArrayLike | None = None,
+        grains: int | None = None,
+        configs: int | None = None,
+        mu_max: float | None = None,
+        sigma_max: float | None = None,
+    ) -> Packing:
+        """Build and validate a packing; scalars and per-grain rows broadcast.
+
+        ``top_mu`` defaults to the bulk value ``mu`` of contact 0 and ``top_alpha`` to
+        ``alpha`` of contact 0 (README, "Conventions"). ``mu_max``/``sigma_max`` are optional
+        Coulomb bounds (the static friction coefficients ``mu_f``).
+
+        Examples
+        --------
+        >>> p = Packing.from_arrays(mu=[0.6, 0.7], sigma=0.25)
+        >>> p.shape
+        (1, 2)
+        >>> Packing.from_arrays(mu=0.6, sigma=-1, grains=3)
+        Traceback (most recent call last):
+        ...
+        mumodel.numeric.errors.ParameterError: sigma must be >= 0 (got -1)
+        """
+        shapes = [np.shape(v) for v in (mu, sigma, alpha, m) if v is not None]
+        n_guess = max((s[-1] for s in shapes if len(s) >= 1), default=None)
+        k_guess = max((s[0] for s in shapes if len(s) == 2), default=None)
+        n = _grains(grains if grains is not None else (n_guess if n_guess is not None else 1))
+        k = configs if configs is not None else (k_guess if k_guess is not None else 1)
+        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1:
+            raise ParameterError(f"configs must be a positive integer (got {k!r})")
+        shape = (int(k), n)
+        mu_a = _as_2d("mu", mu, shape)
+        sigma_a = _as_2d("sigma", sigma, shape)
+        alpha_a = _as_2d("alpha", alpha, shape)
+        m_a = _as_2d("mass", m, shape)
+        tmu = _as_1d("top_mu", mu_a[:, 0] if top_mu is None else top_mu, shape[0])
+        talpha = _as_1d("top_alpha", alpha_a[:, 0] if top_alpha is None else top_alpha, shape[0])
+        p0 = _as_1d("overweight", P0, shape[0])
+        for name, arr in (("mu", mu_a), ("sigma", sigma_a), ("top_mu", tmu)):
+            if np.any(arr < 0):
+                raise ParameterError(f"{name} must be >= 0 (got {_fmt(arr[arr < 0].flat[0])})")
+        for name, arr in (("alpha", alpha_a), ("top_alpha", talpha)):
+            bad = (arr <= 0) | (arr >= math.pi / 2)
+            if np.any(bad):
+                deg = math.degrees(float(arr[bad].flat[0]))
+                raise ParameterError(f"{name} must lie in (0, 90) degrees (got {deg:g})")
+        if np.any(m_a <= 0):
+            raise ParameterError(f"mass must be > 0 (got {_fmt(m_a[m_a <= 0].flat[0])})")
+        if np.any(p0 < 0):
+            raise ParameterError(f"overweight must be >= 0 (got {_fmt(p0[p0 < 0].flat[0])})")
+        for name, arr, bound in (("mu", mu_a, mu_max), ("sigma", sigma_a, sigma_max)):
+            if bound is not None and np.any(arr > bound):
+                raise ParameterError(
+                    f"{name} must lie in [0, {bound:g}] (Coulomb bound); got "
+                    f"{_fmt(arr[arr > bound].flat[0])}"
+                )
+        return cls(mu_a, sigma_a, alpha_a, m_a, tmu, talpha, p0)
+
+    @classmethod
+    def homogeneous(
+        cls,
+        *,
+        grains: int,
+        mu: float,
+        sigma: float,
+        alpha_deg: float = 45.0,
+        mass: float = 10.0,
+        P0: float = 0.0,
+    ) -> Packing:
+        """All contacts alike (the top contact too).
+
+        Examples
+        --------
+        >>> Packing.homogeneous(grains=4, mu=0.65, sigma=0.25).shape
+        (1, 4)
+        """
+        return cls.from_arrays(
+            mu=mu, sigma=sigma, alpha=_rad(alpha_deg), m=mass, P0=P0, grains=grains
+        )
+
+    @classmethod
+    def profile(
+        cls,
+        *,
+        grains: int = 50,
+        mu0: float = 0.65,
+        b: float = 0.0,
+        c: float = 0.0,
+        sigma: float = 0.25,
+        alpha_deg: float = 45.0,
+        mass: float = 10.0,
+        P0: float = 0.0,
+        top_mu: float | None = None,
+        top_alpha_deg: float | None = None,
+    ) -> Packing:
+        """Contacts ``mu_{i,i+1} = mu0 + b exp(-c i)``; the top contact has ``top_mu`` (default ``mu0``).
+
+        Examples
+        --------
+        >>> p = Packing.profile(grains=3, b=-0.1, c=0.5)
+        >>> float(p.top_mu[0]), round(float(p.mu[0, 0]), 2)
+        (0.65, 0.55)
+        """
+        n = _grains(grains)
+        return cls.from_arrays(
+            mu=mu_profile(mu0, b, c, n),
+            sigma=sigma,
+            alpha=_rad(alpha_deg),
+            m=mass,
+            P0=P0,
+            top_mu=mu0 if top_mu is None else top_mu,
+            top_alpha=_rad(alpha_deg if top_alpha_deg is None else top_alpha_deg, "top_alpha"),
+            grains=n,
+        )
+
+    def filled_mass(self) -> Array:
+        """Cumulative mass above and including grain ``i``, shape ``(K, N)``."""
+        return np.cumsum(self.m, axis=1)
+
+    def describe(self) -> dict[str, object]:
+        """A JSON-friendly summary of the parameters (ranges per field)."""
+
+        def rng(a: Array) -> list[float] | float:
+            lo, hi = float(a.min()), float(a.max())
+            return lo if lo == hi else [lo, hi]
+
+        return {
+            "configs": self.shape[0],
+            "grains": self.shape[1],
+            "mu": rng(self.mu),
+            "sigma": rng(self.sigma),
+            "alpha_deg": rng(np.degrees(self.alpha)),
+            "mass": rng(self.m),
+            "overweight": rng(self.P0),
+            "top_mu": rng(self.top_mu),
+            "top_alpha_deg": rng(np.degrees(self.top_alpha)),
+        }
+
+
+def _rad(deg: float, name: str = "alpha") -> float:
+    try:
+        value = float(deg)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be numeric degrees (got {deg!r})") from None
+    if not math.isfinite(value):
+        raise ParameterError(f"{name} must be a finite number (got NaN or infinity)")
+    if not 0 < value < 90:
+        raise ParameterError(f"{name} must lie in (0, 90) degrees (got {value:g})")
+    return math.radians(value)
+
+
+def _fmt(x: float) -> str:
+    return f"{float(x):g}"

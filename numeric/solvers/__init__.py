@@ -1,0 +1,61 @@
+"""Four independent solvers of the per-grain equilibrium.
+
+* ``iterative``: the first-order recursion, grain by grain (finite at ``tan alpha = mu``);
+* ``closed``: the paper's eq. 3, O(N) through cumulative log-products;
+* ``linear``: the full 2N force-balance system (eq. 2) as a banded linear solve;
+* ``mpmath``: eq. 3 at 50 significant digits (reference).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.packing import Packing
+from mumodel.numeric.result import ForceProfile
+
+__all__ = ["METHODS", "solve", "solve_P"]
+
+METHODS = ("iterative", "closed", "linear", "mpmath")
+
+
+def _solver(method: str) -> Callable[[Packing], NDArray[np.float64]]:
+    if method == "iterative":
+        from mumodel.numeric.solvers.iterative import solve_iterative
+
+        return solve_iterative
+    if method == "closed":
+        from mumodel.numeric.solvers.closed import solve_closed
+
+        return solve_closed
+    if method == "linear":
+        from mumodel.numeric.solvers.linear import solve_linear
+
+        return solve_linear
+    if method == "mpmath":
+        from mumodel.numeric.solvers.reference import solve_mpmath
+
+        return solve_mpmath
+    raise ParameterError(f"method must be one of {', '.join(METHODS)} (got {method!r})")
+
+
+def solve_P(packing: Packing, method: str = "iterative") -> NDArray[np.float64]:
+    """Normal forces ``P_{i,i+1}`` of shape ``(K, N)`` by ``method``."""
+    return _solver(method)(packing)
+
+
+def solve(packing: Packing, method: str = "iterative") -> ForceProfile:
+    """Solve ``packing`` with ``method`` (one of :data:`METHODS`).
+
+    Examples
+    --------
+    >>> from mumodel.numeric.packing import Packing
+    >>> p = Packing.homogeneous(grains=3, mu=0.65, sigma=0.25)
+    >>> a, b = solve(p, "iterative").P, solve(p, "linear").P
+    >>> bool(abs(a - b).max() < 1e-12)
+    True
+    """
+    return ForceProfile(packing, solve_P(packing, method), method)

@@ -1,0 +1,75 @@
+"""The full 2N equilibrium system (paper eq. 2) solved as one banded linear system.
+
+Unknowns per configuration, in this order: ``x = (N_0, P_{0,1}, N_1, P_{1,2}, ...)``.
+Rows ``2i`` and ``2i+1`` are the horizontal and vertical balances of grain ``i``:
+
+.. math::
+
+    N_i - \\vartheta_{i,i+1} P_{i,i+1} = \\vartheta_{i-1,i} P_{i-1,i}, \\qquad
+    \\sigma_i N_i + \\theta_{i,i+1} P_{i,i+1} - \\theta_{i-1,i} P_{i-1,i} = m_i g,
+
+with ``P_{-1,0} = P_0`` moved to the right-hand side.  The matrix has one upper and two lower
+diagonals; it is assembled from the ``vartheta``/``theta`` kernels, not from the recursion.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.linalg import solve_banded
+
+from mumodel.numeric import _kernels as kern
+from mumodel.numeric.packing import Packing
+
+__all__ = ["banded_system", "solve_linear"]
+
+Array = NDArray[np.float64]
+
+
+def banded_system(p: Packing, k: int, g: float = 1.0) -> tuple[Array, Array]:
+    """Banded matrix ``ab`` (``solve_banded((2, 1), ...)`` layout) and right-hand side."""
+    n = p.shape[1]
+    vt = np.asarray(kern.vartheta(p.mu[k], p.alpha[k]))
+    th = np.asarray(kern.theta(p.mu[k], p.alpha[k]))
+    vt_top = float(kern.vartheta(p.top_mu[k], p.top_alpha[k]))
+    th_top = float(kern.theta(p.top_mu[k], p.top_alpha[k]))
+    size = 2 * n
+    ab = np.zeros((4, size))
+    rhs = np.zeros(size)
+
+    def put(row: int, col: int, value: Array | float) -> None:
+        ab[1 + row - col, col] = value
+
+    rows_h = np.arange(0, size, 2)
+    rows_v = rows_h + 1
+    # horizontal: N_i - vt_i P_i - vt_{i-1} P_{i-1} = 0
+    put(rows_h, rows_h, 1.0)  # type: ignore[arg-type]
+    put(rows_h, rows_h + 1, -vt)  # type: ignore[arg-type]
+    put(rows_h[1:], rows_h[1:] - 1, -vt[:-1])  # type: ignore[arg-type]
+    # vertical: sigma_i N_i + th_i P_i - th_{i-1} P_{i-1} = m_i g
+    put(rows_v, rows_v - 1, p.sigma[k])  # type: ignore[arg-type]
+    put(rows_v, rows_v, th)  # type: ignore[arg-type]
+    put(rows_v[1:], rows_v[1:] - 2, -th[:-1])  # type: ignore[arg-type]
+    rhs[rows_v] = p.m[k] * g
+    rhs[0] += vt_top * p.P0[k]
+    rhs[1] += th_top * p.P0[k]
+    return ab, rhs
+
+
+def solve_linear(p: Packing, g: float = 1.0) -> Array:
+    """Normal forces ``P_{i,i+1}`` (mass units) from the full 2N system.
+
+    Examples
+    --------
+    >>> from mumodel.numeric.packing import Packing
+    >>> P = solve_linear(Packing.homogeneous(grains=2, mu=0.0, sigma=0.0, alpha_deg=60))
+    >>> P.round(6).tolist()
+    [[20.0, 40.0]]
+    """
+    kk, n = p.shape
+    out = np.empty((kk, n))
+    for k in range(kk):
+        ab, rhs = banded_system(p, k, g)
+        x = solve_banded((2, 1), ab, rhs)
+        out[k] = x[1::2]
+    return out

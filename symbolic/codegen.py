@@ -1,0 +1,194 @@
+"""Generate the numeric kernels (``numeric/_kernels.py``) from the derived expressions.
+
+The numeric side never calls SymPy: it imports the generated module.  Every kernel has an
+explicit, documented argument order (a tuple written here, never taken from a set), and
+``tests/test_kernels.py`` checks that the checked-in module is what this generator writes.
+
+Regenerate with ``python -m mumodel.symbolic.codegen numeric/_kernels.py``.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import sympy as sp
+from sympy.printing.numpy import NumPyPrinter
+
+from mumodel.symbolic import contact as c
+from mumodel.symbolic import continuum as cont
+from mumodel.symbolic import homogeneous as hom
+from mumodel.symbolic.recursion import (
+    Q,
+    recursion_eta_form,
+    recursion_p_form_named,
+    transfer,
+    wall_force,
+)
+from mumodel.symbolic.recursion import eta as eta_ib
+from mumodel.symbolic.symbols import N, P, alpha, d, g, i, m, mu, sigma
+
+__all__ = ["Kernel", "kernel_specs", "render_module"]
+
+
+@dataclass(frozen=True)
+class Kernel:
+    """A named expression and the order of its arguments."""
+
+    name: str
+    args: tuple[sp.Symbol, ...]
+    expr: sp.Expr
+    doc: str
+
+
+def _s(name: str) -> sp.Symbol:
+    return sp.Symbol(name, real=True)
+
+
+def kernel_specs() -> list[Kernel]:
+    """The kernels, in the order they are written."""
+    mu_, alpha_, sigma_, m_, g_ = _s("mu"), _s("alpha"), _s("sigma"), _s("m"), _s("g")
+    mu_p, alpha_p, p_prev = _s("mu_prev"), _s("alpha_prev"), _s("P_prev")
+    eta_, eta_p, mu_w, d_ = _s("eta"), _s("eta_prev"), _s("mu_w"), _s("d")
+    p_, n_ = _s("P"), _s("N")
+    contact = {mu[i]: mu_, alpha[i]: alpha_, mu[i - 1]: mu_p, alpha[i - 1]: alpha_p}
+    grain = {sigma[i]: sigma_, m[i]: m_, g: g_, P[i - 1]: p_prev, P[i]: p_, N[i]: n_}
+    rec = sp.expand(recursion_p_form_named(i).xreplace(contact).xreplace(grain))
+    rec = sp.collect(rec, p_prev, evaluate=False)
+    gain = sp.simplify(rec[p_prev])
+    source = sp.simplify(rec[sp.Integer(1)])
+    homog = {
+        sp.Symbol("mu", positive=True): mu_,
+        sp.Symbol("alpha", positive=True): alpha_,
+        sp.Symbol("mu_w", positive=True): mu_w,
+        sp.Symbol("m", positive=True): m_,
+        g: g_,
+        d: d_,
+    }
+    defs = {hom.eta_sym: hom.eta_h, hom.vartheta_sym: hom.vartheta_h, cont.zeta_sym: cont.zeta_paper}
+
+    def homo(e: sp.Expr) -> sp.Expr:
+        return e.xreplace(defs).xreplace(homog)
+
+    moment = (mu[i] * P[i] - mu[i - 1] * P[i - 1] - sigma[i] * N[i]).xreplace(contact).xreplace(grain)
+    return [
+        Kernel("vartheta", (mu_, alpha_), c.vartheta_of(mu_, alpha_), "sin(alpha) - mu cos(alpha)"),
+        Kernel("theta", (mu_, alpha_), c.theta_of(mu_, alpha_), "cos(alpha) + mu sin(alpha)"),
+        Kernel("eta", (mu_, alpha_), c.eta_of(mu_, alpha_), "(1 + mu tan(alpha))/(tan(alpha) - mu)"),
+        Kernel(
+            "transfer",
+            (eta_p, eta_, sigma_),
+            transfer(i).xreplace({eta_ib[i - 1]: eta_p, eta_ib[i]: eta_, sigma[i]: sigma_}),
+            "factor t_i of the paper's product T",
+        ),
+        Kernel(
+            "closed_source",
+            (m_, eta_, sigma_),
+            (recursion_eta_form(i).subs(Q[i - 1], 0) / g).xreplace(
+                {m[i]: m_, eta_ib[i]: eta_, sigma[i]: sigma_}
+            ),
+            "summand m_k/(eta_k + sigma_k) of eq. 3 (without g)",
+        ),
+        Kernel(
+            "recursion_gain",
+            (sigma_, mu_p, alpha_p, mu_, alpha_),
+            gain,
+            "coefficient of P_{i-1,i} in the recursion for P_{i,i+1}",
+        ),
+        Kernel(
+            "recursion_source",
+            (m_, g_, sigma_, mu_, alpha_),
+            source,
+            "P_{i,i+1} of the recursion when P_{i-1,i} = 0",
+        ),
+        Kernel(
+            "wall_force",
+            (p_prev, mu_p, alpha_p, p_, mu_, alpha_),
+            wall_force(i).xreplace(contact).xreplace(grain),
+            "N_i from the horizontal balance of grain i",
+        ),
+        Kernel(
+            "moment_residual",
+            (p_prev, mu_p, p_, mu_, sigma_, n_),
+            moment,
+            "torque on grain i divided by the radius (zero if the moment balance holds)",
+        ),
+        Kernel(
+            "saturation",
+            (m_, g_, mu_, mu_w, alpha_),
+            homo(hom.P_saturation()),
+            "saturated contact force of the homogeneous packing",
+        ),
+        Kernel("decay", (mu_, mu_w, alpha_), homo(hom.decay_per_grain()), "decay factor t per grain"),
+        Kernel("zeta", (alpha_,), homo(cont.zeta_paper), "(1 + sin(alpha))/cos(alpha)"),
+        Kernel("lambda_paper", (mu_, mu_w, alpha_, d_), homo(cont.lambda_paper()), "eq. (lambda)"),
+        Kernel(
+            "lambda_depth",
+            (mu_, mu_w, alpha_, d_),
+            homo(cont.lambda_depth()),
+            "decay length in real depth",
+        ),
+        Kernel("kJ_paper", (mu_, mu_w, alpha_), homo(cont.kJ_paper()), "Janssen coefficient, eq. (kj)"),
+        Kernel(
+            "kJ_depth",
+            (mu_, mu_w, alpha_),
+            homo(cont.kJ_depth()),
+            "Janssen coefficient from the decay length in real depth",
+        ),
+    ]
+
+
+
+
+def render_module() -> str:
+    """Source text of ``numeric/_kernels.py``."""
+    printer = NumPyPrinter({"fully_qualified_modules": True})
+    out = [
+        '"""Numeric kernels generated from the SymPy derivation. DO NOT EDIT.',
+        "",
+        "Generated by ``python -m mumodel.symbolic.codegen numeric/_kernels.py``; a test checks",
+        "that this file is current.  Each function broadcasts over NumPy arrays; its argument",
+        "order is the documented tuple ``ARGS[name]``.",
+        '"""',
+        "",
+        "# ruff: noqa",
+        "# mypy: ignore-errors",
+        "from __future__ import annotations",
+        "",
+        "import numpy",
+        "",
+    ]
+    specs = kernel_specs()
+    out.append("ARGS = {")
+    for k in specs:
+        out.append(f"    {k.name!r}: {tuple(a.name for a in k.args)!r},")
+    out.append("}")
+    out.append("")
+    for k in specs:
+        argnames = ", ".join(a.name for a in k.args)
+        body = printer.doprint(k.expr)
+        out += [
+            "",
+            f"def {k.name}({argnames}):",
+            f'    """{k.doc}.',
+            "",
+            f"    Arguments, in order: ({argnames}).",
+            f"    Expression: {sp.sstr(k.expr)}",
+            '    """',
+            f"    return {body}",
+            "",
+        ]
+    return "\n".join(out).rstrip() + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Write the kernel module to the path given (default ``numeric/_kernels.py``)."""
+    args = sys.argv[1:] if argv is None else argv
+    target = Path(args[0] if args else "numeric/_kernels.py")
+    target.write_text(render_module(), encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
