@@ -16,10 +16,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
-
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["KjCurve", "check_kj_domain", "kj_curve"]
 
@@ -76,7 +75,9 @@ class KjCurve:
         return out
 
 
-def kj_curve(mu: Sequence[float] | ArrayLike, mu_w: ArrayLike, alpha: float = math.pi / 4) -> KjCurve:
+def kj_curve(
+    mu: Sequence[float] | ArrayLike, mu_w: ArrayLike, alpha: float = math.pi / 4
+) -> KjCurve:
     """k_J for every pair of ``mu`` and ``mu_w`` (``alpha`` in radians).
 
     Examples

@@ -15,9 +15,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
-
 from mumodel.numeric.errors import ParameterError
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["Packing", "mu_profile"]
 
@@ -214,7 +213,9 @@ class Packing:
         top_mu: float | None = None,
         top_alpha_deg: float | None = None,
     ) -> Packing:
-        """Contacts ``mu_{i,i+1} = mu0 + b exp(-c i)``; the top contact has ``top_mu`` (default ``mu0``).
+        """Contacts ``mu_{i,i+1} = mu0 + b exp(-c i)``; the top contact has ``top_mu``.
+
+        ``top_mu`` defaults to ``mu0``, the bulk value (README, "Conventions").
 
         Examples
         --------

@@ -6,11 +6,10 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from numpy.typing import NDArray
-
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.packing import Packing
+from numpy.typing import NDArray
 
 __all__ = ["APPARENT_MASS_CONVENTIONS", "ForceProfile"]
 
@@ -59,9 +58,7 @@ class ForceProfile:
         """Wall normal force ``N_i`` from the horizontal balance of grain ``i``."""
         mu_prev, alpha_prev = self._prev_contact
         p = self.packing
-        return np.asarray(
-            kern.wall_force(self.P_prev, mu_prev, alpha_prev, self.P, p.mu, p.alpha)
-        )
+        return np.asarray(kern.wall_force(self.P_prev, mu_prev, alpha_prev, self.P, p.mu, p.alpha))
 
     @cached_property
     def vertical(self) -> Array:
@@ -92,7 +89,9 @@ class ForceProfile:
             return self.P
         if convention == "vertical":
             return self.vertical
-        raise ValueError(f"convention must be one of {APPARENT_MASS_CONVENTIONS} (got {convention!r})")
+        raise ValueError(
+            f"convention must be one of {APPARENT_MASS_CONVENTIONS} (got {convention!r})"
+        )
 
     def violations(self) -> list[str]:
         """One message per configuration that the model cannot hold (empty if admissible)."""
@@ -107,7 +106,7 @@ class ForceProfile:
             bad_n = np.flatnonzero(self.N[k] < -scale[k])
             if bad_n.size and (not bad_p.size or bad_n[0] <= bad_p[0]):
                 i = int(bad_n[0])
-                mu_prev, alpha_prev = self._prev_contact
+                mu_prev, _ = self._prev_contact
                 detail = (
                     f"mu_{{{i},{i + 1}}} = {self.packing.mu[k, i]:g} or mu_{{{i - 1},{i}}} = "
                     f"{mu_prev[k, i]:g} exceeds tan(alpha) = "

@@ -16,7 +16,6 @@ term of a finite sum" and "peel the last factor of a finite product".
 from __future__ import annotations
 
 import sympy as sp
-
 from mumodel.symbolic.recursion import Q, eta, recursion_eta_form, transfer, vartheta
 from mumodel.symbolic.symbols import P0, g, i, k, m, n, sigma
 
@@ -74,9 +73,7 @@ def induction_residual() -> sp.Expr:
     peeled = peel_sum(s)
     rest, last = peeled.args if isinstance(peeled.args[0], sp.Sum) else peeled.args[::-1]
     last = last.doit()  # empty product T_{i+1,i} = 1
-    inner = rest.function.replace(
-        lambda e: isinstance(e, sp.Product), lambda e: peel_product(e)
-    )
+    inner = rest.function.replace(lambda e: isinstance(e, sp.Product), lambda e: peel_product(e))
     rest = sp.factor_terms(sp.Sum(inner, rest.limits[0]))
     top = top.replace(lambda e: isinstance(e, sp.Product), lambda e: peel_product(e))
     qi_peeled = (summ / s) * (rest + last) + top

@@ -14,8 +14,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import sympy as sp
-from sympy.printing.numpy import NumPyPrinter
-
 from mumodel.symbolic import contact as c
 from mumodel.symbolic import continuum as cont
 from mumodel.symbolic import homogeneous as hom
@@ -28,6 +26,7 @@ from mumodel.symbolic.recursion import (
 )
 from mumodel.symbolic.recursion import eta as eta_ib
 from mumodel.symbolic.symbols import N, P, alpha, d, g, i, m, mu, sigma
+from sympy.printing.numpy import NumPyPrinter
 
 __all__ = ["Kernel", "kernel_specs", "render_module"]
 
@@ -66,16 +65,24 @@ def kernel_specs() -> list[Kernel]:
         g: g_,
         d: d_,
     }
-    defs = {hom.eta_sym: hom.eta_h, hom.vartheta_sym: hom.vartheta_h, cont.zeta_sym: cont.zeta_paper}
+    defs = {
+        hom.eta_sym: hom.eta_h,
+        hom.vartheta_sym: hom.vartheta_h,
+        cont.zeta_sym: cont.zeta_paper,
+    }
 
     def homo(e: sp.Expr) -> sp.Expr:
         return e.xreplace(defs).xreplace(homog)
 
-    moment = (mu[i] * P[i] - mu[i - 1] * P[i - 1] - sigma[i] * N[i]).xreplace(contact).xreplace(grain)
+    moment = (
+        (mu[i] * P[i] - mu[i - 1] * P[i - 1] - sigma[i] * N[i]).xreplace(contact).xreplace(grain)
+    )
     return [
         Kernel("vartheta", (mu_, alpha_), c.vartheta_of(mu_, alpha_), "sin(alpha) - mu cos(alpha)"),
         Kernel("theta", (mu_, alpha_), c.theta_of(mu_, alpha_), "cos(alpha) + mu sin(alpha)"),
-        Kernel("eta", (mu_, alpha_), c.eta_of(mu_, alpha_), "(1 + mu tan(alpha))/(tan(alpha) - mu)"),
+        Kernel(
+            "eta", (mu_, alpha_), c.eta_of(mu_, alpha_), "(1 + mu tan(alpha))/(tan(alpha) - mu)"
+        ),
         Kernel(
             "transfer",
             (eta_p, eta_, sigma_),
@@ -120,7 +127,9 @@ def kernel_specs() -> list[Kernel]:
             homo(hom.P_saturation()),
             "saturated contact force of the homogeneous packing",
         ),
-        Kernel("decay", (mu_, mu_w, alpha_), homo(hom.decay_per_grain()), "decay factor t per grain"),
+        Kernel(
+            "decay", (mu_, mu_w, alpha_), homo(hom.decay_per_grain()), "decay factor t per grain"
+        ),
         Kernel("zeta", (alpha_,), homo(cont.zeta_paper), "(1 + sin(alpha))/cos(alpha)"),
         Kernel("lambda_paper", (mu_, mu_w, alpha_, d_), homo(cont.lambda_paper()), "eq. (lambda)"),
         Kernel(
@@ -129,7 +138,9 @@ def kernel_specs() -> list[Kernel]:
             homo(cont.lambda_depth()),
             "decay length in real depth",
         ),
-        Kernel("kJ_paper", (mu_, mu_w, alpha_), homo(cont.kJ_paper()), "Janssen coefficient, eq. (kj)"),
+        Kernel(
+            "kJ_paper", (mu_, mu_w, alpha_), homo(cont.kJ_paper()), "Janssen coefficient, eq. (kj)"
+        ),
         Kernel(
             "kJ_depth",
             (mu_, mu_w, alpha_),
@@ -137,8 +148,6 @@ def kernel_specs() -> list[Kernel]:
             "Janssen coefficient from the decay length in real depth",
         ),
     ]
-
-
 
 
 def render_module() -> str:

@@ -17,7 +17,6 @@ Two readings of the continuum limit are kept, clearly named:
 from __future__ import annotations
 
 import sympy as sp
-
 from mumodel.symbolic.homogeneous import eta_sym, vartheta_sym
 from mumodel.symbolic.symbols import alpha_s, d, g, h, m_s, mu_w, rho
 
@@ -101,4 +100,3 @@ def kJ_depth(eta: sp.Expr = eta_sym, zeta: sp.Expr = zeta_sym) -> sp.Expr:
     kj = sp.Symbol("k_J", positive=True)
     (sol,) = sp.solve(sp.Eq(lambda_depth(eta, zeta), d / (2 * mu_w * kj)), kj)
     return sol
-

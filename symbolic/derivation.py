@@ -21,9 +21,8 @@ from collections.abc import Callable
 from fractions import Fraction
 
 import sympy as sp
-
-from mumodel.symbolic import continuum as cont
 from mumodel.symbolic import contact as c
+from mumodel.symbolic import continuum as cont
 from mumodel.symbolic import homogeneous as hom
 from mumodel.symbolic.checks import Check, Domain, VerificationError, verify_equal
 from mumodel.symbolic.closed_form import closed_P, induction_residual, unrolled_agreement
@@ -40,9 +39,9 @@ from mumodel.symbolic.recursion import (
 )
 from mumodel.symbolic.steps import Step
 from mumodel.symbolic.symbols import (
+    P0,
     N,
     P,
-    P0,
     alpha,
     alpha_s,
     d,
@@ -260,7 +259,8 @@ class Derivation:
         return self._step(
             "eta",
             "The ratio eta",
-            "For $\\mu<\\tan\\alpha$ the ratio of $\\theta$ to $\\vartheta$ is the paper's $\\eta$.",
+            "For $\\mu<\\tan\\alpha$ the ratio of $\\theta$ to $\\vartheta$ is the "
+            "paper's $\\eta$.",
             c.theta_of(u, a) / c.vartheta_of(u, a),
             c.eta_of(u, a),
             paper="eq3",
@@ -334,7 +334,10 @@ class Derivation:
             closed0.xreplace(defs),
             recursion0,
             angles=(alpha[0], alpha[-1]),
-            domain={mu[0]: (Fraction(1, 50), Fraction(1, 10)), mu[-1]: (Fraction(1, 50), Fraction(1, 10))},
+            domain={
+                mu[0]: (Fraction(1, 50), Fraction(1, 10)),
+                mu[-1]: (Fraction(1, 50), Fraction(1, 10)),
+            },
         )
 
     def _homogeneous(self) -> list[Step]:
@@ -451,9 +454,7 @@ class Derivation:
                 "the top equals the first contact force per grain height, "
                 "$P_{0,1}\\zeta/d=m g\\zeta/(d\\,\\vartheta(\\eta+\\mu_w))$.",
                 sp.diff(
-                    cont.P_continuum_paper(cont.htilde_consistent(), lam_p).subs(
-                        rho, m_s * z / d
-                    ),
+                    cont.P_continuum_paper(cont.htilde_consistent(), lam_p).subs(rho, m_s * z / d),
                     h,
                 ).subs(h, 0),
                 hom.P_homogeneous(sp.Integer(0)).subs(P0, 0) * z / d,

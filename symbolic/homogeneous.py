@@ -10,7 +10,6 @@ The recursion ``Q_i = a + t Q_{i-1}`` with constant ``a = m g/(eta + mu_w)`` and
 from __future__ import annotations
 
 import sympy as sp
-
 from mumodel.symbolic import contact as c
 from mumodel.symbolic.symbols import P0, alpha_s, g, i, m_s, mu_s, mu_w
 
@@ -32,7 +31,7 @@ vartheta_sym = sp.Symbol("vartheta", positive=True)
 
 
 def decay_per_grain(eta: sp.Expr = eta_sym) -> sp.Expr:
-    """Ratio ``t = (eta - mu_w)/(eta + mu_w)`` by which the distance to saturation shrinks per grain."""
+    """Ratio ``t = (eta - mu_w)/(eta + mu_w)``: per grain, the gap to saturation shrinks by it."""
     return (eta - mu_w) / (eta + mu_w)
 
 

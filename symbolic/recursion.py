@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import sympy as sp
-
 from mumodel.symbolic import contact as c
 from mumodel.symbolic.equilibrium import force_balance
 from mumodel.symbolic.symbols import N, P, alpha, g, m, mu, sigma
@@ -56,7 +55,7 @@ def recursion_p_form_named(i: sp.Expr) -> sp.Expr:
 
 
 def transfer(i: sp.Expr) -> sp.Expr:
-    """The per-grain factor of the paper's product T: ``(eta_{i-1,i} - sigma_i)/(eta_{i,i+1} + sigma_i)``."""
+    """Factor of the paper's product T: ``(eta_{i-1,i} - sigma_i)/(eta_{i,i+1} + sigma_i)``."""
     return (eta[i - 1] - sigma[i]) / (eta[i] + sigma[i])
 
 

@@ -19,9 +19,9 @@ from __future__ import annotations
 import sympy as sp
 
 __all__ = [
-    "P",
-    "N",
     "P0",
+    "N",
+    "P",
     "alpha",
     "alpha_s",
     "d",

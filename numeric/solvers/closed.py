@@ -14,11 +14,10 @@ iterative solver.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
-
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.packing import Packing
+from numpy.typing import NDArray
 
 __all__ = ["solve_closed"]
 

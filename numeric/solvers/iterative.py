@@ -8,10 +8,9 @@ solver needs no special case at ``tan alpha = mu``.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
-
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.packing import Packing
+from numpy.typing import NDArray
 
 __all__ = ["recursion_coefficients", "solve_iterative"]
 
@@ -43,10 +42,10 @@ def run_recursion(source: Array, gain: Array, start: Array) -> Array:
             row[j] = x
         out[0] = row
         return out
-    x = start.astype(np.float64, copy=True)
+    xs = start.astype(np.float64, copy=True)
     for j in range(n):
-        x = source[:, j] + gain[:, j] * x
-        out[:, j] = x
+        xs = source[:, j] + gain[:, j] * xs
+        out[:, j] = xs
     return out
 
 

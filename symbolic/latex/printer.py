@@ -38,7 +38,7 @@ def _index(expr: sp.Expr, printer: LatexPrinter) -> str:
     return str(printer._print(expr))
 
 
-class PaperLatexPrinter(LatexPrinter):
+class PaperLatexPrinter(LatexPrinter):  # type: ignore[misc]
     """LaTeX printer with the paper's conventions (``\\ln``, contact subscripts ``i,i+1``)."""
 
     printmethod = "_paper_latex"

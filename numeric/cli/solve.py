@@ -1,0 +1,106 @@
+"""``mumodel solve``: the force profile of one packing (defaults: the paper's Fig. 4)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from typing import Any
+
+from mumodel.numeric.cli.common import FORMATS, emit, finite_float, nonneg_float, positive_int
+from mumodel.numeric.defaults import FIG4
+
+__all__ = ["register"]
+
+
+def add_packing_arguments(p: argparse.ArgumentParser) -> None:
+    """Arguments that describe a packing with a mu profile (shared by solve-like commands)."""
+    p.add_argument("--grains", type=positive_int("grains", 10**8), default=FIG4.grains)
+    p.add_argument("--mass", type=finite_float("mass"), default=FIG4.mass, help="grain mass in g")
+    p.add_argument(
+        "--alpha", type=finite_float("alpha"), default=FIG4.alpha_deg, help="contact angle, degrees"
+    )
+    p.add_argument("--mu", type=finite_float("mu"), default=FIG4.mu0, help="bulk mu0")
+    p.add_argument("--mu-b", type=finite_float("mu-b"), default=0.0, help="profile amplitude b")
+    p.add_argument("--mu-c", type=finite_float("mu-c"), default=0.0, help="profile decay c")
+    p.add_argument("--sigma", type=finite_float("sigma"), default=FIG4.sigma)
+    p.add_argument(
+        "--overweight", type=finite_float("overweight"), default=0.0, help="P0 in g (normal force)"
+    )
+    p.add_argument("--top-mu", type=nonneg_float("top-mu"), default=None, help="default: --mu")
+    p.add_argument(
+        "--top-alpha", type=finite_float("top-alpha"), default=None, help="default: --alpha"
+    )
+
+
+def packing_from_args(args: argparse.Namespace) -> Any:
+    """The validated :class:`~mumodel.numeric.packing.Packing` described by ``args``."""
+    from mumodel.numeric.packing import Packing
+
+    return Packing.profile(
+        grains=args.grains,
+        mu0=args.mu,
+        b=args.mu_b,
+        c=args.mu_c,
+        sigma=args.sigma,
+        alpha_deg=args.alpha,
+        mass=args.mass,
+        P0=args.overweight,
+        top_mu=args.top_mu,
+        top_alpha_deg=args.top_alpha,
+    )
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "solve",
+        help="contact forces P, wall forces N and vertical loads of one packing",
+        description="mu_{i,i+1} = mu + mu_b exp(-mu_c i), grain 0 on top. Forces in g "
+        "(force / g). The overweight is P_0 of eq. (3): the normal force of the top contact "
+        "(-1,0), whose friction and angle --top-mu/--top-alpha set.",
+    )
+    add_packing_arguments(p)
+    p.add_argument(
+        "--method", default="iterative", choices=("iterative", "closed", "linear", "mpmath")
+    )
+    p.add_argument("--format", default="table", choices=FORMATS)
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from mumodel.numeric.solvers import solve
+
+    packing = packing_from_args(args)
+    res = solve(packing, args.method).require_admissible()
+    P, N, V, F = res.P[0], res.N[0], res.vertical[0], res.filled_mass[0]
+    mu = packing.mu[0]
+    params = {
+        "grains": args.grains,
+        "mass": args.mass,
+        "alpha_deg": args.alpha,
+        "mu": args.mu,
+        "mu_b": args.mu_b,
+        "mu_c": args.mu_c,
+        "sigma": args.sigma,
+        "overweight": args.overweight,
+        "top_mu": float(packing.top_mu[0]),
+        "top_alpha_deg": math.degrees(float(packing.top_alpha[0])),
+        "method": args.method,
+        "units": "forces in g (force / g), masses in g",
+    }
+    payload = {
+        "parameters": params,
+        "P": P.tolist(),
+        "N": N.tolist(),
+        "vertical": V.tolist(),
+        "filled_mass": F.tolist(),
+        "mu": mu.tolist(),
+    }
+    rows = [
+        [i, float(mu[i]), float(F[i]), float(P[i]), float(N[i]), float(V[i])] for i in range(len(P))
+    ]
+    header = (
+        f"# mu-model, {args.grains} grains, method {args.method}; forces in g; "
+        f"P = P_{{i,i+1}} (normal), N = wall force of grain i, vertical = theta P"
+    )
+    emit(args.format, ["i", "mu", "filled_mass", "P", "N", "vertical"], rows, payload, header)
+    return 0
