@@ -12,22 +12,22 @@ from __future__ import annotations
 import numpy
 
 ARGS = {
-    "vartheta": ("mu", "alpha"),
-    "theta": ("mu", "alpha"),
-    "eta": ("mu", "alpha"),
-    "transfer": ("eta_prev", "eta", "sigma"),
-    "closed_source": ("m", "eta", "sigma"),
-    "recursion_gain": ("sigma", "mu_prev", "alpha_prev", "mu", "alpha"),
-    "recursion_source": ("m", "g", "sigma", "mu", "alpha"),
-    "wall_force": ("P_prev", "mu_prev", "alpha_prev", "P", "mu", "alpha"),
-    "moment_residual": ("P_prev", "mu_prev", "P", "mu", "sigma", "N"),
-    "saturation": ("m", "g", "mu", "mu_w", "alpha"),
-    "decay": ("mu", "mu_w", "alpha"),
-    "zeta": ("alpha",),
-    "lambda_paper": ("mu", "mu_w", "alpha", "d"),
-    "lambda_depth": ("mu", "mu_w", "alpha", "d"),
-    "kJ_paper": ("mu", "mu_w", "alpha"),
-    "kJ_depth": ("mu", "mu_w", "alpha"),
+    'vartheta': ('mu', 'alpha'),
+    'theta': ('mu', 'alpha'),
+    'eta': ('mu', 'alpha'),
+    'transfer': ('eta_prev', 'eta', 'sigma'),
+    'closed_source': ('m', 'eta', 'sigma'),
+    'recursion_gain': ('sigma', 'mu_prev', 'alpha_prev', 'mu', 'alpha'),
+    'recursion_source': ('m', 'g', 'sigma', 'mu', 'alpha'),
+    'wall_force': ('P_prev', 'mu_prev', 'alpha_prev', 'P', 'mu', 'alpha'),
+    'moment_residual': ('P_prev', 'mu_prev', 'P', 'mu', 'sigma', 'N'),
+    'saturation': ('m', 'g', 'mu', 'mu_w', 'alpha'),
+    'decay': ('mu', 'mu_w', 'alpha'),
+    'zeta': ('alpha',),
+    'lambda_paper': ('mu', 'mu_w', 'alpha', 'd'),
+    'lambda_depth': ('mu', 'mu_w', 'alpha', 'd'),
+    'kJ_paper': ('mu', 'mu_w', 'alpha'),
+    'kJ_depth': ('mu', 'mu_w', 'alpha'),
 }
 
 
@@ -37,7 +37,7 @@ def vartheta(mu, alpha):
     Arguments, in order: (mu, alpha).
     Expression: -mu*cos(alpha) + sin(alpha)
     """
-    return -mu * numpy.cos(alpha) + numpy.sin(alpha)
+    return -mu*numpy.cos(alpha) + numpy.sin(alpha)
 
 
 def theta(mu, alpha):
@@ -46,7 +46,7 @@ def theta(mu, alpha):
     Arguments, in order: (mu, alpha).
     Expression: mu*sin(alpha) + cos(alpha)
     """
-    return mu * numpy.sin(alpha) + numpy.cos(alpha)
+    return mu*numpy.sin(alpha) + numpy.cos(alpha)
 
 
 def eta(mu, alpha):
@@ -55,7 +55,7 @@ def eta(mu, alpha):
     Arguments, in order: (mu, alpha).
     Expression: (mu*tan(alpha) + 1)/(-mu + tan(alpha))
     """
-    return (mu * numpy.tan(alpha) + 1) / (-mu + numpy.tan(alpha))
+    return (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha))
 
 
 def transfer(eta_prev, eta, sigma):
@@ -64,7 +64,7 @@ def transfer(eta_prev, eta, sigma):
     Arguments, in order: (eta_prev, eta, sigma).
     Expression: (eta_prev - sigma)/(eta + sigma)
     """
-    return (eta_prev - sigma) / (eta + sigma)
+    return (eta_prev - sigma)/(eta + sigma)
 
 
 def closed_source(m, eta, sigma):
@@ -73,7 +73,7 @@ def closed_source(m, eta, sigma):
     Arguments, in order: (m, eta, sigma).
     Expression: m/(eta + sigma)
     """
-    return m / (eta + sigma)
+    return m/(eta + sigma)
 
 
 def recursion_gain(sigma, mu_prev, alpha_prev, mu, alpha):
@@ -82,17 +82,7 @@ def recursion_gain(sigma, mu_prev, alpha_prev, mu, alpha):
     Arguments, in order: (sigma, mu_prev, alpha_prev, mu, alpha).
     Expression: (mu_prev*sigma*cos(alpha_prev) + mu_prev*sin(alpha_prev) - sigma*sin(alpha_prev) + cos(alpha_prev))/(-mu*sigma*cos(alpha) + mu*sin(alpha) + sigma*sin(alpha) + cos(alpha))
     """
-    return (
-        mu_prev * sigma * numpy.cos(alpha_prev)
-        + mu_prev * numpy.sin(alpha_prev)
-        - sigma * numpy.sin(alpha_prev)
-        + numpy.cos(alpha_prev)
-    ) / (
-        -mu * sigma * numpy.cos(alpha)
-        + mu * numpy.sin(alpha)
-        + sigma * numpy.sin(alpha)
-        + numpy.cos(alpha)
-    )
+    return (mu_prev*sigma*numpy.cos(alpha_prev) + mu_prev*numpy.sin(alpha_prev) - sigma*numpy.sin(alpha_prev) + numpy.cos(alpha_prev))/(-mu*sigma*numpy.cos(alpha) + mu*numpy.sin(alpha) + sigma*numpy.sin(alpha) + numpy.cos(alpha))
 
 
 def recursion_source(m, g, sigma, mu, alpha):
@@ -101,16 +91,7 @@ def recursion_source(m, g, sigma, mu, alpha):
     Arguments, in order: (m, g, sigma, mu, alpha).
     Expression: g*m/(-mu*sigma*cos(alpha) + mu*sin(alpha) + sigma*sin(alpha) + cos(alpha))
     """
-    return (
-        g
-        * m
-        / (
-            -mu * sigma * numpy.cos(alpha)
-            + mu * numpy.sin(alpha)
-            + sigma * numpy.sin(alpha)
-            + numpy.cos(alpha)
-        )
-    )
+    return g*m/(-mu*sigma*numpy.cos(alpha) + mu*numpy.sin(alpha) + sigma*numpy.sin(alpha) + numpy.cos(alpha))
 
 
 def wall_force(P_prev, mu_prev, alpha_prev, P, mu, alpha):
@@ -119,12 +100,7 @@ def wall_force(P_prev, mu_prev, alpha_prev, P, mu, alpha):
     Arguments, in order: (P_prev, mu_prev, alpha_prev, P, mu, alpha).
     Expression: -P*mu*cos(alpha) + P*sin(alpha) - P_prev*mu_prev*cos(alpha_prev) + P_prev*sin(alpha_prev)
     """
-    return (
-        -P * mu * numpy.cos(alpha)
-        + P * numpy.sin(alpha)
-        - P_prev * mu_prev * numpy.cos(alpha_prev)
-        + P_prev * numpy.sin(alpha_prev)
-    )
+    return -P*mu*numpy.cos(alpha) + P*numpy.sin(alpha) - P_prev*mu_prev*numpy.cos(alpha_prev) + P_prev*numpy.sin(alpha_prev)
 
 
 def moment_residual(P_prev, mu_prev, P, mu, sigma, N):
@@ -133,7 +109,7 @@ def moment_residual(P_prev, mu_prev, P, mu, sigma, N):
     Arguments, in order: (P_prev, mu_prev, P, mu, sigma, N).
     Expression: -N*sigma + P*mu - P_prev*mu_prev
     """
-    return -N * sigma + P * mu - P_prev * mu_prev
+    return -N*sigma + P*mu - P_prev*mu_prev
 
 
 def saturation(m, g, mu, mu_w, alpha):
@@ -142,7 +118,7 @@ def saturation(m, g, mu, mu_w, alpha):
     Arguments, in order: (m, g, mu, mu_w, alpha).
     Expression: g*m/(2*mu_w*(-mu*cos(alpha) + sin(alpha)))
     """
-    return (1 / 2) * g * m / (mu_w * (-mu * numpy.cos(alpha) + numpy.sin(alpha)))
+    return (1/2)*g*m/(mu_w*(-mu*numpy.cos(alpha) + numpy.sin(alpha)))
 
 
 def decay(mu, mu_w, alpha):
@@ -151,9 +127,7 @@ def decay(mu, mu_w, alpha):
     Arguments, in order: (mu, mu_w, alpha).
     Expression: (-mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))/(mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))
     """
-    return (-mu_w + (mu * numpy.tan(alpha) + 1) / (-mu + numpy.tan(alpha))) / (
-        mu_w + (mu * numpy.tan(alpha) + 1) / (-mu + numpy.tan(alpha))
-    )
+    return (-mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))/(mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))
 
 
 def zeta(alpha):
@@ -162,7 +136,7 @@ def zeta(alpha):
     Arguments, in order: (alpha).
     Expression: (sin(alpha) + 1)/cos(alpha)
     """
-    return (numpy.sin(alpha) + 1) / numpy.cos(alpha)
+    return (numpy.sin(alpha) + 1)/numpy.cos(alpha)
 
 
 def lambda_paper(mu, mu_w, alpha, d):
@@ -171,19 +145,7 @@ def lambda_paper(mu, mu_w, alpha, d):
     Arguments, in order: (mu, mu_w, alpha, d).
     Expression: d*cos(alpha)/((mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))*(-mu*cos(alpha) + sin(alpha))*(sin(alpha) + 1)*log((mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))/(-mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))))
     """
-    return (
-        d
-        * numpy.cos(alpha)
-        / (
-            (mu_w + (mu * numpy.tan(alpha) + 1) / (-mu + numpy.tan(alpha)))
-            * (-mu * numpy.cos(alpha) + numpy.sin(alpha))
-            * (numpy.sin(alpha) + 1)
-            * numpy.log(
-                (mu_w + (mu * numpy.tan(alpha) + 1) / (-mu + numpy.tan(alpha)))
-                / (-mu_w + (mu * numpy.tan(alpha) + 1) / (-mu + numpy.tan(alpha)))
-            )
-        )
-    )
+    return d*numpy.cos(alpha)/((mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))*(-mu*numpy.cos(alpha) + numpy.sin(alpha))*(numpy.sin(alpha) + 1)*numpy.log((mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))/(-mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))))
 
 
 def lambda_depth(mu, mu_w, alpha, d):
@@ -192,17 +154,7 @@ def lambda_depth(mu, mu_w, alpha, d):
     Arguments, in order: (mu, mu_w, alpha, d).
     Expression: d*cos(alpha)/((sin(alpha) + 1)*log((mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))/(-mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))))
     """
-    return (
-        d
-        * numpy.cos(alpha)
-        / (
-            (numpy.sin(alpha) + 1)
-            * numpy.log(
-                (mu_w + (mu * numpy.tan(alpha) + 1) / (-mu + numpy.tan(alpha)))
-                / (-mu_w + (mu * numpy.tan(alpha) + 1) / (-mu + numpy.tan(alpha)))
-            )
-        )
-    )
+    return d*numpy.cos(alpha)/((numpy.sin(alpha) + 1)*numpy.log((mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))/(-mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))))
 
 
 def kJ_paper(mu, mu_w, alpha):
@@ -211,17 +163,7 @@ def kJ_paper(mu, mu_w, alpha):
     Arguments, in order: (mu, mu_w, alpha).
     Expression: (mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))*(-mu*cos(alpha) + sin(alpha))*(sin(alpha) + 1)*log((mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))/(-mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha))))/(2*mu_w*cos(alpha))
     """
-    return (
-        (1 / 2)
-        * (mu_w + (mu * numpy.tan(alpha) + 1) / (-mu + numpy.tan(alpha)))
-        * (-mu * numpy.cos(alpha) + numpy.sin(alpha))
-        * (numpy.sin(alpha) + 1)
-        * numpy.log(
-            (mu_w + (mu * numpy.tan(alpha) + 1) / (-mu + numpy.tan(alpha)))
-            / (-mu_w + (mu * numpy.tan(alpha) + 1) / (-mu + numpy.tan(alpha)))
-        )
-        / (mu_w * numpy.cos(alpha))
-    )
+    return (1/2)*(mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))*(-mu*numpy.cos(alpha) + numpy.sin(alpha))*(numpy.sin(alpha) + 1)*numpy.log((mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))/(-mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha))))/(mu_w*numpy.cos(alpha))
 
 
 def kJ_depth(mu, mu_w, alpha):
@@ -230,12 +172,4 @@ def kJ_depth(mu, mu_w, alpha):
     Arguments, in order: (mu, mu_w, alpha).
     Expression: (sin(alpha) + 1)*log((mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))/(-mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha))))/(2*mu_w*cos(alpha))
     """
-    return (
-        (1 / 2)
-        * (numpy.sin(alpha) + 1)
-        * numpy.log(
-            (mu_w + (mu * numpy.tan(alpha) + 1) / (-mu + numpy.tan(alpha)))
-            / (-mu_w + (mu * numpy.tan(alpha) + 1) / (-mu + numpy.tan(alpha)))
-        )
-        / (mu_w * numpy.cos(alpha))
-    )
+    return (1/2)*(numpy.sin(alpha) + 1)*numpy.log((mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))/(-mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha))))/(mu_w*numpy.cos(alpha))

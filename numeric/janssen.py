@@ -84,7 +84,7 @@ def kj_curve(
     --------
     >>> c = kj_curve([0.65], [0.25])
     >>> round(float(c.kJ_paper[0, 0]), 4), round(float(c.kJ_depth[0, 0]), 4)
-    (0.6297, 0.5128)
+    (0.6298, 0.5126)
     """
     try:
         mu_a = np.atleast_1d(np.asarray(mu, dtype=np.float64))

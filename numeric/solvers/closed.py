@@ -37,7 +37,7 @@ def solve_closed(p: Packing, g: float = 1.0) -> Array:
     vt = np.asarray(kern.vartheta(p.mu, p.alpha))
     vt_top = np.asarray(kern.vartheta(p.top_mu, p.top_alpha))
     for arr, where in ((vt, "contact"), (vt_top[:, None], "top contact")):
-        bad = np.abs(arr) < 1e-300
+        bad = np.abs(arr) < 1e-12  # mu = tan(alpha) up to rounding
         if np.any(bad):
             k, i = np.argwhere(bad)[0]
             label = f"({i},{i + 1})" if where == "contact" else "(-1,0)"

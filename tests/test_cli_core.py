@@ -1,0 +1,184 @@
+"""End-to-end tests of ``mumodel solve`` and ``mumodel kj``, including every bad input."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from mumodel.numeric.cli import main
+
+
+def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def run_exit(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    """Like :func:`run` but also for argparse errors (which raise SystemExit)."""
+    try:
+        code = main(list(argv))
+    except SystemExit as exc:
+        code = int(exc.code or 0)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_solve_defaults_are_fig4(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "solve", "--format", "json")
+    assert code == 0
+    data = json.loads(out)
+    params = data["parameters"]
+    # Sec. 2.2 / caption of Fig. 4: 50 grains of 10 g, sigma 0.25, mu 0.65, alpha pi/4
+    assert (params["grains"], params["mass"], params["sigma"], params["mu"]) == (50, 10, 0.25, 0.65)
+    assert params["alpha_deg"] == 45
+    for key in ("P", "N", "vertical", "filled_mass"):
+        assert len(data[key]) == 50
+    assert data["filled_mass"][-1] == 500
+
+
+def test_solve_json_matches_python_api(capsys: pytest.CaptureFixture[str]) -> None:
+    from mumodel.numeric.packing import Packing
+    from mumodel.numeric.solvers import solve
+
+    code, out, _ = run(
+        capsys,
+        "solve",
+        "--grains",
+        "7",
+        "--overweight",
+        "80.8",
+        "--mu-b",
+        "-0.1",
+        "--mu-c",
+        "0.5",
+        "--method",
+        "linear",
+        "--format",
+        "json",
+    )
+    assert code == 0
+    ref = solve(Packing.profile(grains=7, b=-0.1, c=0.5, P0=80.8), "mpmath")
+    assert json.loads(out)["P"] == pytest.approx(ref.P[0].tolist(), rel=1e-12)
+
+
+@pytest.mark.parametrize("method", ["iterative", "closed", "linear", "mpmath"])
+def test_solve_methods_agree(capsys: pytest.CaptureFixture[str], method: str) -> None:
+    code, out, _ = run(capsys, "solve", "--grains", "12", "--method", method, "--format", "json")
+    assert code == 0
+    P = json.loads(out)["P"]
+    # saturation approached from below: m/(2 sigma vartheta) = 80.81 g (Sec. 2.2)
+    assert 0 < P[0] < P[-1] < 10 / (0.5 * 0.35 * math.sqrt(0.5))
+
+
+def test_solve_table_and_csv(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "solve", "--grains", "3")
+    assert code == 0
+    assert out.splitlines()[1].split() == ["i", "mu", "filled_mass", "P", "N", "vertical"]
+    code, out, _ = run(capsys, "solve", "--grains", "3", "--format", "csv")
+    lines = out.strip().splitlines()
+    assert lines[0] == "i,mu,filled_mass,P,N,vertical"
+    assert len(lines) == 4
+
+
+def test_top_contact_options(capsys: pytest.CaptureFixture[str]) -> None:
+    base = ["solve", "--grains", "2", "--overweight", "50", "--format", "json"]
+    _, a, _ = run(capsys, *base)
+    _, b, _ = run(capsys, *base, "--top-mu", "0.2", "--top-alpha", "30")
+    pa, pb = json.loads(a), json.loads(b)
+    assert pb["parameters"]["top_mu"] == 0.2
+    assert pa["P"][0] != pb["P"][0]
+
+
+def test_kj_json(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "kj", "--mu", "0.65", "--mu-w", "0.25", "--format", "json")
+    assert code == 0
+    row = json.loads(out)["rows"][0]
+    s = math.sqrt(0.5)
+    vt, eta, zeta, x = 0.35 * s, 1.65 / 0.35, (1 + s) / s, 1.65 / 0.35 / 0.25
+    # eq. (kj) by hand, and the depth-based zeta ln(...)/(2 mu_w)
+    assert row["kJ_paper"] == pytest.approx(vt * zeta / 2 * (x + 1) * math.log((x + 1) / (x - 1)))
+    assert row["kJ_depth"] == pytest.approx(
+        zeta * math.log((eta + 0.25) / (eta - 0.25)) / 0.5, rel=1e-13
+    )
+
+
+def test_kj_range_syntax(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "kj", "--mu", "0.5,0.65", "--mu-w", "0.1:0.3:5", "--format", "csv")
+    assert code == 0
+    assert len(out.strip().splitlines()) == 1 + 2 * 5
+
+
+BAD = [
+    (["solve", "--grains", "0"], "grains"),
+    (["solve", "--grains", "-3"], "grains"),
+    (["solve", "--grains", "abc"], "grains"),
+    (["solve", "--mass", "-1"], "mass must be > 0"),
+    (["solve", "--mass", "nan"], "mass must be a finite number"),
+    (["solve", "--mu", "nan"], "mu must be a finite number"),
+    (["solve", "--mu", "x"], "mu must be a number"),
+    (["solve", "--alpha", "0"], "alpha must lie in (0, 90)"),
+    (["solve", "--alpha", "90"], "alpha must lie in (0, 90)"),
+    (["solve", "--alpha", "120"], "alpha must lie in (0, 90)"),
+    (["solve", "--top-alpha", "95"], "top_alpha must lie in (0, 90)"),
+    (["solve", "--mu", "-0.2"], "mu must be >= 0"),
+    (["solve", "--sigma", "-0.1"], "sigma must be >= 0"),
+    (["solve", "--top-mu", "-1"], "top-mu must be >= 0"),
+    (["solve", "--overweight", "-5"], "overweight must be >= 0"),
+    (["solve", "--method", "magic"], "invalid choice"),
+    (["solve", "--format", "xml"], "invalid choice"),
+    (["solve", "--mu", "1.5", "--grains", "5"], "wall at grain 0 would pull"),
+    (["solve", "--sigma", "6", "--overweight", "500", "--grains", "5"], "in tension"),
+    (["solve", "--mu", "1", "--method", "closed"], "singular at mu = tan(alpha)"),
+    (["kj", "--mu", "0.65", "--mu-w", "0"], "mu-w must be > 0"),
+    (["kj", "--mu", "0.65", "--mu-w", "5"], "mu-w must lie in (0, eta)"),
+    (["kj", "--mu", "1.2", "--mu-w", "0.2"], "mu must lie in [0, tan(alpha))"),
+    (["kj", "--mu", "0.5", "--mu-w", "0.2", "--alpha", "90"], "alpha must lie in (0, 90)"),
+    (["kj", "--mu", "0.5", "--mu-w", "1:2"], "START:STOP:NUM"),
+    (["kj", "--mu", "", "--mu-w", "0.2"], "at least one number"),
+    (["kj", "--mu-w", "0.2"], "required"),
+]
+
+
+@pytest.mark.parametrize(("argv", "message"), BAD, ids=[" ".join(a) for a, _ in BAD])
+def test_bad_input_one_line_exit_2(
+    capsys: pytest.CaptureFixture[str], argv: list[str], message: str
+) -> None:
+    code, out, err = run_exit(capsys, *argv)
+    assert code == 2
+    assert out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) <= 2  # argparse may print a usage line before the error line
+    assert lines[-1].startswith("mumodel: error:")
+    assert message in lines[-1]
+    assert "Traceback" not in err
+
+
+def test_console_script_runs_in_a_subprocess() -> None:
+    proc = subprocess.run(
+        [sys.executable, "-m", "mumodel.numeric.cli", "solve", "--grains", "0"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+    assert proc.stderr.startswith("mumodel: error:")
+
+
+def test_numeric_commands_do_not_import_sympy() -> None:
+    """Start-up of numeric commands must not pay for SymPy (DESIGN.md, data flow)."""
+    code = (
+        "import sys\n"
+        "from mumodel.numeric.cli import main\n"
+        "assert main(['solve', '--grains', '3', '--format', 'csv']) == 0\n"
+        "assert main(['kj', '--mu', '0.6', '--mu-w', '0.2']) == 0\n"
+        "bad = sorted(m for m in sys.modules if m.split('.')[0] in ('sympy', 'matplotlib'))\n"
+        "assert not bad, bad[:5]\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    assert proc.returncode == 0, proc.stderr

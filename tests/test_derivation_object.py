@@ -1,0 +1,74 @@
+"""The Derivation object: order, verification records, results, form() protocol."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import sympy as sp
+
+from mumodel.symbolic.derivation import Derivation, NotFormedError
+
+
+def test_results_raise_before_form() -> None:
+    with pytest.raises(NotFormedError):
+        _ = Derivation().results
+    with pytest.raises(NotFormedError):
+        _ = Derivation().steps
+
+
+def test_every_step_records_how_it_was_verified(derivation: Derivation) -> None:
+    for step in derivation.steps:
+        assert step.check.method in {
+            "identity",
+            "rational points",
+            "numeric (50 digits)",
+            "induction + unrolled recursion",
+        }, step.key
+        assert step.check.detail
+
+
+def test_step_keys_are_unique_and_ordered(derivation: Derivation) -> None:
+    keys = [s.key for s in derivation.steps]
+    assert len(keys) == len(set(keys))
+    # the data flow of DESIGN.md: balance before elimination before closed form before limits
+    order = ["balance-horizontal", "wall-force", "recursion", "closed-form", "homogeneous"]
+    assert [keys.index(k) for k in order] == sorted(keys.index(k) for k in order)
+
+
+def _num(expr: sp.Expr, **values: float) -> float:
+    subs = {s: values[s.name] for s in expr.free_symbols}
+    return float(expr.subs(subs))
+
+
+def test_saturation_is_the_papers_overweight(derivation: Derivation) -> None:
+    """Sec. 2.2: P0 = 80.8 g 'corresponds' to the saturated pressure; m/(2 sigma vartheta)."""
+    value = _num(
+        derivation.results["saturation"], m=10.0, g=1.0, mu=0.65, mu_w=0.25, alpha=math.pi / 4
+    )
+    assert value == pytest.approx(80.8, abs=0.05)
+    # independent hand value: 10 / (2*0.25*(sin45 - 0.65 cos45))
+    assert value == pytest.approx(10 / (0.5 * 0.35 * math.sqrt(0.5)), rel=1e-14)
+
+
+def test_kj_paper_formula_value(derivation: Derivation) -> None:
+    """Eq. (kj) evaluated by hand at mu = 0.65, mu_w = 0.25, alpha = 45 deg."""
+    s = math.sqrt(0.5)
+    vt, eta, zeta = s - 0.65 * s, (1 + 0.65) / (1 - 0.65), (1 + s) / s
+    x = eta / 0.25
+    hand = vt * zeta / 2 * (x + 1) * math.log((x + 1) / (x - 1))
+    assert _num(derivation.results["kJ"], mu=0.65, mu_w=0.25, alpha=math.pi / 4) == pytest.approx(
+        hand, rel=1e-13
+    )
+
+
+def test_step_renders_latex(derivation: Derivation) -> None:
+    step = derivation.step("closed-form")
+    text = step._repr_latex_()
+    assert text.startswith("$\\displaystyle")
+    assert "P_{i,i + 1}" in text
+
+
+def test_unknown_step_key(derivation: Derivation) -> None:
+    with pytest.raises(KeyError):
+        derivation.step("no-such-step")

@@ -1,0 +1,72 @@
+"""Generated numeric kernels: current, argument order as documented, equal to SymPy.
+
+The comparison is SymPy ``expr.subs(...)`` evaluated at 30 digits against the generated
+NumPy function at seeded random points (PyDy style).
+"""
+
+from __future__ import annotations
+
+import inspect
+import random
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from mumodel.numeric import _kernels as kern
+from mumodel.symbolic.codegen import kernel_specs, render_module
+
+KERNEL_FILE = Path(__file__).resolve().parents[1] / "numeric" / "_kernels.py"
+SPECS = kernel_specs()
+
+
+def test_generated_module_is_current() -> None:
+    """Fails when the derivation changed but ``numeric/_kernels.py`` was not regenerated."""
+    assert KERNEL_FILE.read_text(encoding="utf-8") == render_module()
+
+
+@pytest.mark.parametrize("spec", SPECS, ids=[s.name for s in SPECS])
+def test_argument_order_is_the_documented_tuple(spec) -> None:  # type: ignore[no-untyped-def]
+    fn = getattr(kern, spec.name)
+    assert tuple(inspect.signature(fn).parameters) == tuple(a.name for a in spec.args)
+    assert kern.ARGS[spec.name] == tuple(a.name for a in spec.args)
+
+
+def _point(spec, rng: random.Random) -> dict[str, float]:  # type: ignore[no-untyped-def]
+    """An admissible point: 0 < mu < tan(alpha), 0 < mu_w, sigma < eta."""
+    alpha = rng.uniform(0.5, 1.2)
+    values = {
+        "alpha": alpha,
+        "alpha_prev": rng.uniform(0.5, 1.2),
+        "mu": rng.uniform(0.0, 0.9) * np.tan(alpha),
+        "mu_prev": rng.uniform(0.0, 0.4),
+        "mu_w": rng.uniform(0.01, 0.4),
+        "sigma": rng.uniform(0.0, 0.4),
+        "eta": rng.uniform(1.0, 5.0),
+        "eta_prev": rng.uniform(1.0, 5.0),
+        "m": rng.uniform(1.0, 20.0),
+        "g": rng.uniform(0.5, 10.0),
+        "d": rng.uniform(0.5, 3.0),
+        "P": rng.uniform(0.0, 100.0),
+        "P_prev": rng.uniform(0.0, 100.0),
+        "N": rng.uniform(0.0, 100.0),
+    }
+    return {a.name: values[a.name] for a in spec.args}
+
+
+@pytest.mark.parametrize("spec", SPECS, ids=[s.name for s in SPECS])
+def test_kernel_equals_sympy_at_random_points(spec) -> None:  # type: ignore[no-untyped-def]
+    rng = random.Random(20261214)
+    fn = getattr(kern, spec.name)
+    for _ in range(8):
+        point = _point(spec, rng)
+        exact = sp.N(spec.expr.subs({a: point[a.name] for a in spec.args}), 30)
+        got = fn(*[point[a.name] for a in spec.args])
+        assert float(got) == pytest.approx(float(exact), rel=1e-12, abs=1e-300)
+
+
+def test_kernels_broadcast_over_arrays() -> None:
+    mu = np.linspace(0.1, 0.6, 7)[:, None]
+    alpha = np.linspace(0.8, 1.2, 5)[None, :]
+    assert kern.eta(mu, alpha).shape == (7, 5)

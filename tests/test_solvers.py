@@ -1,0 +1,175 @@
+"""The four solvers agree; limits; values the paper states.
+
+Independent paths: ``iterative`` runs the recursion (N_i eliminated), ``closed`` evaluates
+eq. 3 (products and sums), ``linear`` solves the raw 2N balances of eq. 2 and ``mpmath``
+evaluates eq. 3 at 50 digits without NumPy.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from mumodel.numeric import _kernels as kern
+from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.packing import Packing
+from mumodel.numeric.solvers import METHODS, solve, solve_P
+
+GRID = list(
+    itertools.product(
+        [0.0, 0.3, 0.65],  # mu0
+        [0.0, 0.1, 0.27],  # sigma
+        [30.0, 45.0, 70.0],  # alpha (deg)
+        [0.0, 80.8],  # overweight
+        [(0.0, 0.0), (-0.1, 0.5), (0.15, 0.2)],  # profile (b, c)
+    )
+)
+
+
+def _admissible_grid() -> list[tuple[float, float, float, float, tuple[float, float]]]:
+    out = []
+    for mu0, sigma, alpha, p0, (b, c) in GRID:
+        mus = mu0 + b * np.exp(-c * np.arange(50))
+        if mus.min() < 0 or mus.max() >= math.tan(math.radians(alpha)):
+            continue
+        out.append((mu0, sigma, alpha, p0, (b, c)))
+    return out
+
+
+CASES = _admissible_grid()
+
+
+def _rel(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1e-300)))
+
+
+@pytest.mark.parametrize(("mu0", "sigma", "alpha", "p0", "bc"), CASES)
+def test_four_solvers_agree_on_a_grid(
+    mu0: float, sigma: float, alpha: float, p0: float, bc: tuple[float, float]
+) -> None:
+    p = Packing.profile(grains=50, mu0=mu0, b=bc[0], c=bc[1], sigma=sigma, alpha_deg=alpha, P0=p0)
+    ref = solve_P(p, "mpmath")
+    for method in ("iterative", "closed", "linear"):
+        assert _rel(solve_P(p, method), ref) < 1e-10, method
+
+
+def test_grid_is_not_trivial() -> None:
+    assert len(CASES) >= 100
+
+
+def test_long_chain_against_mpmath() -> None:
+    """10^4 grains, paper parameters: double precision to 1e-12 relative (well-conditioned:
+    the recursion contracts, |gain| < 1)."""
+    p = Packing.profile(grains=10_000, b=-0.1, c=0.5, P0=80.8)
+    ref = solve_P(p, "mpmath")
+    assert _rel(solve_P(p, "iterative"), ref) < 1e-12
+    assert _rel(solve_P(p, "linear"), ref) < 1e-12
+    assert _rel(solve_P(p, "closed"), ref) < 1e-11  # log-domain products: error ~ N eps
+
+
+def test_vectorised_equals_one_by_one() -> None:
+    rng = np.random.default_rng(7)
+    mu = rng.uniform(0.63, 0.73, (5, 40))
+    sigma = rng.uniform(0.25, 0.27, (5, 40))
+    batch = Packing.from_arrays(mu=mu, sigma=sigma, P0=[0, 10, 20, 30, 80.8])
+    for method in METHODS:
+        together = solve_P(batch, method)
+        for k in range(5):
+            single = Packing.from_arrays(mu=mu[k], sigma=sigma[k], P0=float(batch.P0[k]))
+            assert _rel(solve_P(single, method)[0], together[k]) < 1e-13, method
+
+
+def test_global_vertical_balance() -> None:
+    """Whole column 0..i: weight + vertical push of the overweight = theta P_i + sum sigma N.
+    Independent of the elimination: uses only the solved P and N of eq. 2."""
+    p = Packing.profile(grains=60, b=-0.1, c=0.5, P0=80.8)
+    r = solve(p, "closed")
+    top = kern.theta(p.top_mu, p.top_alpha) * p.P0
+    lhs = np.cumsum(p.m, axis=1) + top[:, None]
+    rhs = r.vertical + np.cumsum(p.sigma * r.N, axis=1)
+    np.testing.assert_allclose(lhs, rhs, rtol=1e-12)
+
+
+def test_per_grain_balances_hold_for_the_iterative_solution() -> None:
+    p = Packing.profile(grains=30, b=0.1, c=0.3, sigma=0.2, P0=40)
+    r = solve(p, "iterative")
+    vt, th = kern.vartheta(p.mu, p.alpha), kern.theta(p.mu, p.alpha)
+    vt_prev = np.concatenate([kern.vartheta(p.top_mu, p.top_alpha)[:, None], vt[:, :-1]], 1)
+    th_prev = np.concatenate([kern.theta(p.top_mu, p.top_alpha)[:, None], th[:, :-1]], 1)
+    horizontal = r.N - r.P_prev * vt_prev - r.P * vt  # eq. (2), first line
+    vertical = -p.m + p.sigma * r.N - r.P_prev * th_prev + r.P * th  # second line
+    assert np.abs(horizontal).max() < 1e-12
+    assert np.abs(vertical).max() < 1e-12
+
+
+def test_homogeneous_exact_discrete_solution() -> None:
+    """P_i = P_sat + (P0 - P_sat) t^(i+1) from the symbolic homogeneous step."""
+    p = Packing.homogeneous(grains=200, mu=0.5, sigma=0.2, alpha_deg=50, P0=30)
+    a = math.radians(50)
+    ps = kern.saturation(10.0, 1.0, 0.5, 0.2, a)
+    t = kern.decay(0.5, 0.2, a)
+    i = np.arange(200)
+    np.testing.assert_allclose(
+        solve_P(p, "iterative")[0], ps + (30 - ps) * t ** (i + 1), rtol=1e-12
+    )
+
+
+def test_smooth_walls_give_pascal_law() -> None:
+    """sigma = 0 (Sec. 2): vertical load = weight above + vertical push of the overweight."""
+    p = Packing.profile(grains=40, mu0=0.4, b=0.1, c=0.2, sigma=0.0, P0=12.0)
+    r = solve(p, "linear")
+    expected = np.cumsum(p.m[0]) + float(kern.theta(p.top_mu, p.top_alpha)[0]) * 12.0
+    np.testing.assert_allclose(r.vertical[0], expected, rtol=1e-12)
+
+
+def test_tan_alpha_equals_mu_iterative_gives_ph1() -> None:
+    """mu = tan alpha (eq. ph1): P = rho g h cos alpha, i.e. (i+1) m cos alpha; no wall force."""
+    alpha = 50.0
+    mu = math.tan(math.radians(alpha))
+    p = Packing.homogeneous(grains=25, mu=mu, sigma=0.25, alpha_deg=alpha)
+    r = solve(p, "iterative")
+    i = np.arange(25)
+    np.testing.assert_allclose(r.P[0], (i + 1) * 10 * math.cos(math.radians(alpha)), rtol=1e-12)
+    assert np.abs(r.N).max() < 1e-10
+
+
+def test_tan_alpha_equals_mu_closed_form_refuses() -> None:
+    p = Packing.homogeneous(grains=3, mu=1.0, sigma=0.25, alpha_deg=45.0)
+    with pytest.raises(ParameterError, match="singular at mu = tan"):
+        solve_P(p, "closed")
+
+
+def test_single_grain_by_hand() -> None:
+    """One grain: P_{0,1} = (m + P0 (theta - sigma vartheta)) / (theta + sigma vartheta)."""
+    a, mu, s, p0 = math.radians(40), 0.3, 0.2, 7.0
+    th, vt = math.cos(a) + mu * math.sin(a), math.sin(a) - mu * math.cos(a)
+    hand = (10 + p0 * (th - s * vt)) / (th + s * vt)
+    p = Packing.homogeneous(grains=1, mu=mu, sigma=s, alpha_deg=40, P0=p0)
+    for method in METHODS:
+        assert solve_P(p, method)[0, 0] == pytest.approx(hand, rel=1e-14), method
+
+
+def test_paper_overweight_keeps_constant_mu_flat() -> None:
+    """Sec. 2.2 / Fig. 4 middle curve: P0 = P_sat keeps the apparent mass flat."""
+    ps = kern.saturation(10.0, 1.0, 0.65, 0.25, math.pi / 4)
+    p = Packing.homogeneous(grains=50, mu=0.65, sigma=0.25, P0=float(ps))
+    np.testing.assert_allclose(solve_P(p, "closed")[0], ps, rtol=1e-13)
+
+
+def test_fig4_profile_values_are_independent_of_solver() -> None:
+    """Fig. 4 top curve parameters; first contact by hand from the recursion."""
+    p = Packing.profile(grains=50, b=-0.1, c=0.5, P0=80.8)
+    s = math.sqrt(0.5)
+    th_top, vt_top = s * 1.65, s * 0.35
+    th0, vt0 = s * 1.55, s * 0.45
+    hand = (10 + 80.8 * (th_top - 0.25 * vt_top)) / (th0 + 0.25 * vt0)
+    assert solve_P(p, "mpmath")[0, 0] == pytest.approx(hand, rel=1e-14)
+
+
+def test_unknown_method() -> None:
+    p = Packing.homogeneous(grains=2, mu=0.5, sigma=0.2)
+    with pytest.raises(ParameterError, match="method must be one of"):
+        solve_P(p, "magic")
