@@ -18,7 +18,7 @@ import numpy as np
 from mumodel.numeric.errors import ParameterError
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["Packing", "mu_profile"]
+__all__ = ["Packing", "compact", "mu_profile"]
 
 Array = NDArray[np.float64]
 
@@ -33,6 +33,22 @@ def mu_profile(mu0: float, b: float, c: float, grains: int) -> Array:
     """
     i = np.arange(grains, dtype=np.float64)
     return np.asarray(mu0 + b * np.exp(-c * i), dtype=np.float64)
+
+
+def compact(a: Array) -> Array | float:
+    """``a`` itself, or its single value when all entries are equal (saves kernel work).
+
+    Examples
+    --------
+    >>> compact(np.full((2, 3), 0.5))
+    0.5
+    >>> compact(np.array([[1.0, 2.0]])).shape
+    (1, 2)
+    """
+    first = float(a.flat[0])
+    if a.size and bool(np.all(a == first)):
+        return first
+    return a
 
 
 def _finite(name: str, value: Array) -> None:

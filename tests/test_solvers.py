@@ -173,3 +173,32 @@ def test_unknown_method() -> None:
     p = Packing.homogeneous(grains=2, mu=0.5, sigma=0.2)
     with pytest.raises(ParameterError, match="method must be one of"):
         solve_P(p, "magic")
+
+
+def test_tiles_and_blocks_do_not_change_results() -> None:
+    """More configurations than one tile and more contacts than one block (both solvers
+    work in tiles): iterative against closed over the whole array, and a few rows against
+    the 50-digit reference."""
+    rng = np.random.default_rng(11)
+    k, n = 1100, 300
+    p = Packing.from_arrays(
+        # eta = cot(alpha - atan mu) >= cot(0.9) = 0.79 > sigma: the closed form applies
+        mu=rng.uniform(0.0, 0.5, (k, n)),
+        sigma=rng.uniform(0.0, 0.4, (k, n)),
+        alpha=rng.uniform(0.6, 0.9, (k, n)),
+        m=rng.uniform(1.0, 20.0, (k, n)),
+        P0=rng.uniform(0.0, 100.0, k),
+    )
+    it = solve_P(p, "iterative")
+    assert _rel(it, solve_P(p, "closed")) < 1e-10
+    for row in (0, 1023, 1024, 1099):
+        single = Packing.from_arrays(
+            mu=p.mu[row],
+            sigma=p.sigma[row],
+            alpha=p.alpha[row],
+            m=p.m[row],
+            P0=float(p.P0[row]),
+            top_mu=float(p.top_mu[row]),
+            top_alpha=float(p.top_alpha[row]),
+        )
+        assert _rel(it[row], solve_P(single, "mpmath")[0]) < 1e-11

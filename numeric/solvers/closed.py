@@ -1,31 +1,70 @@
 """The paper's closed form (eq. 3) evaluated in O(N).
 
-``T_{k+1,i} = C_i / C_k`` with the prefix products ``C_i = prod_{n<=i} t_n``, so
+With the prefix products ``C_{s,i} = prod_{n=s}^{i} t_n`` eq. 3 reads
 
-.. math:: \\vartheta_{i,i+1} P_{i,i+1} = g\\, C_i \\sum_{k\\le i} \\frac{a_k}{C_k}
-          + P_0 \\vartheta_{-1,0} C_i,\\qquad a_k = \\frac{m_k}{\\eta_{k,k+1}+\\sigma_k}.
+.. math:: Q_i = \\vartheta_{i,i+1} P_{i,i+1} = C_{s,i}\\Big(Q_{s-1}
+          + g \\sum_{k=s}^{i} \\frac{a_k}{C_{s,k}}\\Big),\\qquad
+          a_k = \\frac{m_k}{\\eta_{k,k+1}+\\sigma_k},
 
-Products and the running sum are carried in logarithms (``cumsum`` and
-``logaddexp.accumulate``), so chains of millions of grains neither underflow nor overflow.
-The form needs ``t_n > 0`` (``eta_{n-1,n} > sigma_n``) and ``vartheta != 0``; elsewhere use the
-iterative solver.
+for ``s = 0`` with ``Q_{-1} = \\vartheta_{-1,0} P_0`` — and, because ``T_{k+1,i} =
+T_{k+1,s-1} T_{s,i}``, for any block start ``s`` with the contact ``s-1`` playing the part of
+the top contact (eq. 3's own overweight term).  The chain is therefore evaluated in blocks of
+:data:`BLOCK` contacts with ``cumprod``/``cumsum``, vectorised over configurations; a block
+whose products underflow or overflow is redone in logarithms (``cumsum`` of ``log t`` and
+``logaddexp.accumulate``).  The form needs ``t_n > 0`` (``eta_{n-1,n} > sigma_n``) and
+``vartheta != 0``; elsewhere use the iterative solver.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import ParameterError
-from mumodel.numeric.packing import Packing
 from numpy.typing import NDArray
 
-__all__ = ["solve_closed"]
+from mumodel.numeric import _kernels as kern
+from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.packing import Packing, compact
+
+__all__ = ["BLOCK", "solve_closed"]
 
 Array = NDArray[np.float64]
 
+BLOCK = 256
+"""Contacts per block of prefix products."""
 
-def solve_closed(p: Packing, g: float = 1.0) -> Array:
+
+def _block_log(t: Array, a: Array, q_start: Array, g: float) -> Array:
+    log_c = np.cumsum(np.log(t), axis=1)
+    log_s = np.logaddexp.accumulate(np.log(a) - log_c, axis=1)
+    with np.errstate(under="ignore"):
+        return np.asarray(g * np.exp(log_c + log_s) + q_start[:, None] * np.exp(log_c))
+
+
+def _block(t: Array, a: Array, q_start: Array, g: float) -> Array:
+    with np.errstate(under="ignore", over="ignore", divide="ignore", invalid="ignore"):
+        c = np.cumprod(t, axis=1)
+        ok = bool(np.all((c > 1e-280) & (c < 1e280)))
+        if ok:
+            return np.asarray(c * (q_start[:, None] + g * np.cumsum(a / c, axis=1)))
+    return _block_log(t, a, q_start, g)
+
+
+def _singular(where: str, k: int, i: int) -> ParameterError:
+    label = f"({i},{i + 1})" if where == "contact" else "(-1,0)"
+    return ParameterError(
+        f"method closed: eq. 3 is singular at mu = tan(alpha) ({where} {label}, "
+        f"configuration {k}); use method iterative or linear"
+    )
+
+
+def _sub(a: Array | float, r0: int, r1: int, s: int, e: int) -> Array | float:
+    return a if isinstance(a, float) else a[r0:r1, s:e]
+
+
+def solve_closed(p: Packing, g: float = 1.0, block: int = BLOCK) -> Array:
     """Normal forces ``P_{i,i+1}`` (mass units) from eq. 3.
+
+    The work is done in tiles of about ``2**16`` numbers (rows of configurations times
+    :data:`BLOCK` contacts) so that temporaries stay in cache.
 
     Examples
     --------
@@ -34,38 +73,50 @@ def solve_closed(p: Packing, g: float = 1.0) -> Array:
     >>> round(float(P[0, -1]), 4)  # saturation m/(2 sigma vartheta)
     80.8122
     """
-    vt = np.asarray(kern.vartheta(p.mu, p.alpha))
+    kk, n_total = p.shape
+    alpha, mass = compact(p.alpha), compact(p.m)
     vt_top = np.asarray(kern.vartheta(p.top_mu, p.top_alpha))
-    for arr, where in ((vt, "contact"), (vt_top[:, None], "top contact")):
-        bad = np.abs(arr) < 1e-12  # mu = tan(alpha) up to rounding
-        if np.any(bad):
-            k, i = np.argwhere(bad)[0]
-            label = f"({i},{i + 1})" if where == "contact" else "(-1,0)"
-            raise ParameterError(
-                f"method closed: eq. 3 is singular at mu = tan(alpha) ({where} {label}, "
-                f"configuration {k}); use method iterative or linear"
-            )
-    eta = np.asarray(kern.eta(p.mu, p.alpha))
+    bad_top = np.abs(vt_top) < 1e-12
+    if np.any(bad_top):
+        raise _singular("top contact", int(np.argmax(bad_top)), -1)
     eta_top = np.asarray(kern.eta(p.top_mu, p.top_alpha))
-    eta_prev = np.concatenate([eta_top[:, None], eta[:, :-1]], axis=1)
-    t = np.asarray(kern.transfer(eta_prev, eta, p.sigma))
-    if np.any(t <= 0):
-        k, n = np.argwhere(t <= 0)[0]
-        raise ParameterError(
-            f"method closed: needs eta_{{{n - 1},{n}}} > sigma_{n} (configuration {k}, grain "
-            f"{n}: eta = {eta_prev[k, n]:g}, sigma = {p.sigma[k, n]:g}); use method iterative"
-        )
-    a = np.asarray(kern.closed_source(p.m, eta, p.sigma))
-    if np.any(a <= 0):
-        k, n = np.argwhere(a <= 0)[0]
-        raise ParameterError(
-            f"method closed: needs eta_{{{n},{n + 1}}} + sigma_{n} > 0 (configuration {k}); "
-            "use method iterative"
-        )
-    log_c = np.cumsum(np.log(t), axis=1)
-    log_s = np.logaddexp.accumulate(np.log(a) - log_c, axis=1)
-    q = g * np.exp(log_c + log_s)
-    q_top = p.P0 * vt_top
-    with np.errstate(under="ignore"):
-        q += q_top[:, None] * np.exp(log_c)
-    return np.asarray(q / vt, dtype=np.float64)
+    out = np.empty(p.shape)
+    rows = max(1, 2**16 // min(block, n_total))
+    for r0 in range(0, kk, rows):
+        r1 = min(r0 + rows, kk)
+        q_start = p.P0[r0:r1] * vt_top[r0:r1]
+        eta_last = eta_top[r0:r1]
+        for s0 in range(0, n_total, block):
+            e0 = min(s0 + block, n_total)
+            mu = p.mu[r0:r1, s0:e0]
+            al = _sub(alpha, r0, r1, s0, e0)
+            vt = np.asarray(kern.vartheta(mu, al))
+            bad = np.abs(vt) < 1e-12  # mu = tan(alpha) up to rounding
+            if np.any(bad):
+                k, i = np.argwhere(bad)[0]
+                raise _singular("contact", int(r0 + k), int(s0 + i))
+            eta = np.asarray(kern.eta(mu, al))
+            eta_prev = np.concatenate([eta_last[:, None], eta[:, :-1]], axis=1)
+            sigma = p.sigma[r0:r1, s0:e0]
+            t = np.asarray(kern.transfer(eta_prev, eta, sigma))
+            if np.any(t <= 0):
+                k, n = np.argwhere(t <= 0)[0]
+                raise ParameterError(
+                    f"method closed: needs eta_{{{s0 + n - 1},{s0 + n}}} > sigma_{s0 + n} "
+                    f"(configuration {r0 + k}: eta = {eta_prev[k, n]:g}, sigma = "
+                    f"{sigma[k, n]:g}); use method iterative"
+                )
+            a = np.broadcast_to(
+                np.asarray(kern.closed_source(_sub(mass, r0, r1, s0, e0), eta, sigma)), t.shape
+            )
+            if np.any(a <= 0):
+                k, n = np.argwhere(a <= 0)[0]
+                raise ParameterError(
+                    f"method closed: needs eta_{{{s0 + n},{s0 + n + 1}}} + sigma_{s0 + n} > 0 "
+                    f"(configuration {r0 + k}); use method iterative"
+                )
+            q = _block(t, a, q_start, g)
+            out[r0:r1, s0:e0] = q / vt
+            q_start = q[:, -1]
+            eta_last = eta[:, -1]
+    return out
