@@ -16,9 +16,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError
-from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["KjCurve", "check_kj_domain", "kj_curve"]
 

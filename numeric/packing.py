@@ -15,8 +15,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from mumodel.numeric.errors import ParameterError
 from numpy.typing import ArrayLike, NDArray
+
+from mumodel.numeric.errors import ParameterError
 
 __all__ = ["Packing", "compact", "mu_profile"]
 

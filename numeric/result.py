@@ -6,10 +6,11 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from numpy.typing import NDArray
+
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.packing import Packing
-from numpy.typing import NDArray
 
 __all__ = ["APPARENT_MASS_CONVENTIONS", "ForceProfile"]
 

@@ -16,6 +16,7 @@ term of a finite sum" and "peel the last factor of a finite product".
 from __future__ import annotations
 
 import sympy as sp
+
 from mumodel.symbolic.recursion import Q, eta, recursion_eta_form, transfer, vartheta
 from mumodel.symbolic.symbols import P0, g, i, k, m, n, sigma
 

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import sympy as sp
+from sympy.printing.numpy import NumPyPrinter
+
 from mumodel.symbolic import contact as c
 from mumodel.symbolic import continuum as cont
 from mumodel.symbolic import homogeneous as hom
@@ -26,7 +28,6 @@ from mumodel.symbolic.recursion import (
 )
 from mumodel.symbolic.recursion import eta as eta_ib
 from mumodel.symbolic.symbols import N, P, alpha, d, g, i, m, mu, sigma
-from sympy.printing.numpy import NumPyPrinter
 
 __all__ = ["Kernel", "kernel_specs", "render_module"]
 

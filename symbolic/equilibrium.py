@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+
 from mumodel.symbolic import contact as c
 from mumodel.symbolic.symbols import N, P, alpha, g, m, mu, r, sigma
 

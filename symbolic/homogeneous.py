@@ -10,6 +10,7 @@ The recursion ``Q_i = a + t Q_{i-1}`` with constant ``a = m g/(eta + mu_w)`` and
 from __future__ import annotations
 
 import sympy as sp
+
 from mumodel.symbolic import contact as c
 from mumodel.symbolic.symbols import P0, alpha_s, g, i, m_s, mu_s, mu_w
 

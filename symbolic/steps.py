@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import sympy as sp
+
 from mumodel.symbolic.checks import Check
 
 __all__ = ["Step"]

@@ -11,10 +11,11 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+from numpy.typing import NDArray
+
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.result import ForceProfile
-from numpy.typing import NDArray
 
 __all__ = ["METHODS", "solve", "solve_P"]
 

@@ -15,10 +15,11 @@ diagonals; it is assembled from the ``vartheta``/``theta`` kernels, not from the
 from __future__ import annotations
 
 import numpy as np
-from mumodel.numeric import _kernels as kern
-from mumodel.numeric.packing import Packing
 from numpy.typing import NDArray
 from scipy.linalg import solve_banded
+
+from mumodel.numeric import _kernels as kern
+from mumodel.numeric.packing import Packing
 
 __all__ = ["banded_system", "solve_linear"]
 

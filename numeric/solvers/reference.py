@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import mpmath
 import numpy as np
+from numpy.typing import NDArray
+
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.packing import Packing
-from numpy.typing import NDArray
 
 __all__ = ["DPS", "solve_mpmath", "solve_mpmath_mp"]
 
