@@ -1,0 +1,75 @@
+"""``mumodel bench``: benchmarks against the issues' floors and against baselines."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from typing import Any
+
+from mumodel.numeric.cli.common import emit, positive_int
+
+__all__ = ["register"]
+
+GROUPS = ("single-chain", "many-chains", "cli", "ensemble", "documents")
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "bench",
+        help="benchmarks: time and memory against the floors of the issues and baselines",
+        description="Prints best-of-R wall times, floor ratios (time/floor, < 1 meets the "
+        "floor) and baseline ratios. Benchmarks are not tests; exit 0 unless --strict.",
+    )
+    p.add_argument("--only", choices=GROUPS, action="append", help="run only these groups")
+    p.add_argument("--repeat", type=positive_int("repeat", 100), default=3)
+    p.add_argument("--quick", action="store_true", help="10x smaller sizes (smoke run)")
+    p.add_argument("--strict", action="store_true", help="exit 1 if a floor is missed")
+    p.add_argument("--format", default="table", choices=("table", "json"))
+    p.set_defaults(handler=run)
+
+
+def _r(x: float | None, digits: int = 3) -> float | None:
+    return None if x is None or math.isnan(x) else round(x, digits)
+
+
+def run(args: argparse.Namespace) -> int:
+    from mumodel.numeric.bench import run_cases
+
+    results = run_cases(args.only, args.repeat, args.quick)
+    rows = []
+    for r in results:
+        rows.append(
+            [
+                r.name,
+                _r(r.seconds),
+                r.floor if r.floor is not None else "-",
+                _r(r.floor_ratio, 2) if r.floor_ratio is not None else "-",
+                r.baseline_name or "-",
+                _r(r.baseline_ratio, 2) if r.baseline_ratio is not None else "-",
+                _r(r.peak_mib, 1) if r.peak_mib is not None else "-",
+                ("ok" if r.ok else "MISSED") + (f" ({r.note})" if r.note else ""),
+            ]
+        )
+    payload = {
+        "results": [
+            {
+                "name": r.name,
+                "seconds": _r(r.seconds, 6),
+                "floor_seconds": r.floor,
+                "floor_ratio": _r(r.floor_ratio, 4),
+                "baseline": r.baseline_name,
+                "baseline_seconds": _r(r.baseline_seconds, 6),
+                "baseline_ratio": _r(r.baseline_ratio, 4),
+                "baseline_ratio_bound": r.baseline_floor_ratio,
+                "peak_mib": _r(r.peak_mib, 1),
+                "ok": r.ok,
+                "note": r.note,
+            }
+            for r in results
+        ]
+    }
+    cols = ["case", "seconds", "floor", "t/floor", "baseline", "t/base", "peak MiB", "status"]
+    emit(args.format, cols, rows, payload, "# mumodel bench (best of --repeat runs)")
+    if args.strict and not all(r.ok for r in results):
+        return 1
+    return 0
