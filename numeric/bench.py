@@ -172,16 +172,10 @@ def case_ensemble(repeat: int, quick: bool) -> list[BenchResult]:
     except ImportError:
         return [BenchResult("ensemble", math.nan, None, note="mumodel.numeric.ensemble missing")]
     k = 10**4 if quick else 10**5
-    args = dict(
-        configs=k,
-        grains=1000,
-        mu_range=(0.63, 0.73),
-        sigma_range=(0.25, 0.27),
-        alpha_rad=math.pi / 4,
-        mass=10.0,
-        seed=1,
+    base = _best(
+        lambda: ensemble.baseline_numpy(k, 1000, (0.63, 0.73), (0.25, 0.27), math.pi / 4, 10.0, 1),
+        1,
     )
-    base = _best(lambda: ensemble.baseline_numpy(**args), 1)
     t, peak, note = _process(
         [
             "ensemble",
