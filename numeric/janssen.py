@@ -59,6 +59,10 @@ class KjCurve:
     alpha: float
     kJ_paper: Array
     kJ_depth: Array
+    lambda_paper: Array
+    """Eq. (lambda) in units of the chute width d (a length in the effective height)."""
+    lambda_depth: Array
+    """Decay length in real depth, in units of d."""
 
     def rows(self) -> list[dict[str, float]]:
         """Flat records ``{mu, mu_w, kJ_paper, kJ_depth}``."""
@@ -71,6 +75,8 @@ class KjCurve:
                         "mu_w": float(w),
                         "kJ_paper": float(self.kJ_paper[j, q]),
                         "kJ_depth": float(self.kJ_depth[j, q]),
+                        "lambda_paper_over_d": float(self.lambda_paper[j, q]),
+                        "lambda_depth_over_d": float(self.lambda_depth[j, q]),
                     }
                 )
         return out
@@ -79,7 +85,10 @@ class KjCurve:
 def kj_curve(
     mu: Sequence[float] | ArrayLike, mu_w: ArrayLike, alpha: float = math.pi / 4
 ) -> KjCurve:
-    """k_J for every pair of ``mu`` and ``mu_w`` (``alpha`` in radians).
+    """k_J and lambda/d for every pair of ``mu`` and ``mu_w`` (``alpha`` in radians).
+
+    ``lambda_paper = d/(2 mu_w kJ_paper)`` and ``lambda_depth = d/(2 mu_w kJ_depth)`` by
+    construction.
 
     Examples
     --------
@@ -100,4 +109,6 @@ def kj_curve(
         alpha,
         np.asarray(kern.kJ_paper(u, w, alpha), dtype=np.float64),
         np.asarray(kern.kJ_depth(u, w, alpha), dtype=np.float64),
+        np.asarray(kern.lambda_paper(u, w, alpha, 1.0), dtype=np.float64),
+        np.asarray(kern.lambda_depth(u, w, alpha, 1.0), dtype=np.float64),
     )

@@ -202,3 +202,25 @@ def test_tiles_and_blocks_do_not_change_results() -> None:
             top_alpha=float(p.top_alpha[row]),
         )
         assert _rel(it[row], solve_P(single, "mpmath")[0]) < 1e-11
+
+
+def test_kj_curve_lengths_are_janssen_lengths() -> None:
+    """lambda = d/(2 mu_w k_J) (eq. myjanss) for both variants, vectorised over mu x mu_w."""
+    from mumodel.numeric.janssen import kj_curve
+
+    c = kj_curve([0.3, 0.65], np.linspace(0.05, 0.5, 7))
+    w = c.mu_w[None, :]
+    np.testing.assert_allclose(c.lambda_paper, 1 / (2 * w * c.kJ_paper), rtol=1e-13)
+    np.testing.assert_allclose(c.lambda_depth, 1 / (2 * w * c.kJ_depth), rtol=1e-13)
+    assert c.kJ_paper.shape == (2, 7)
+
+
+def test_depth_decay_length_matches_the_discrete_solution() -> None:
+    """t^(h zeta/d) = exp(-h/lambda_h): the homogeneous solution decays by 1/e over lambda_h."""
+    from mumodel.numeric.janssen import kj_curve
+
+    c = kj_curve([0.65], [0.25])
+    a = math.pi / 4
+    t = kern.decay(0.65, 0.25, a)
+    grains_per_d = float(kern.zeta(a))  # i = h zeta / d
+    assert t ** (grains_per_d * c.lambda_depth[0, 0]) == pytest.approx(math.exp(-1), rel=1e-13)
