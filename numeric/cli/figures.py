@@ -1,0 +1,96 @@
+"""``mumodel figures``: figures 2 to 7 of the paper from the model, with their data."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+__all__ = ["register"]
+
+_FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7")
+_FORMATS = ("png", "pdf", "svg")
+
+
+def _formats(text: str) -> list[str]:
+    items = [s.strip().lower() for s in text.split(",") if s.strip()]
+    if not items:
+        raise argparse.ArgumentTypeError("format must list at least one of png, pdf, svg")
+    for s in items:
+        if s not in _FORMATS:
+            raise argparse.ArgumentTypeError(f"format must be among png, pdf, svg (got {s!r})")
+    return list(dict.fromkeys(items))
+
+
+def _only(text: str) -> list[str]:
+    out = []
+    for s in (s.strip().lower() for s in text.split(",") if s.strip()):
+        name = s if s.startswith("fig") else f"fig{s}"
+        if name not in _FIGURES:
+            raise argparse.ArgumentTypeError(f"figures are 2 to 7 (got {s!r})")
+        out.append(name)
+    if not out:
+        raise argparse.ArgumentTypeError("only must list at least one figure, e.g. 4,6")
+    return list(dict.fromkeys(out))
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "figures",
+        help="figures 2-7 of the paper (PNG/PDF) with CSV data, JSON parameters and captions",
+        description="Figures 2 to 7 from the model with the paper's printed parameters. Each "
+        "figure comes with figN.csv (data), figN.json (parameters and their sources, the "
+        "comparisons with the paper) and figN.caption.txt, which says where the model does "
+        "not give what the paper describes. Files appear only when every figure succeeded.",
+    )
+    p.add_argument("--out", default="mumodel-figures", help="output folder (default %(default)s)")
+    p.add_argument(
+        "--format", type=_formats, default=["png", "pdf"], help="png,pdf,svg (default png,pdf)"
+    )
+    p.add_argument("--only", type=_only, default=None, help="e.g. 4,6 (default: all)")
+    p.add_argument(
+        "--b-sign",
+        choices=("printed", "mirrored"),
+        default="printed",
+        help="sign of b in mu = 0.65 + b e^{-0.5 i}: as printed (default) or mirrored",
+    )
+    p.add_argument(
+        "--apparent",
+        choices=("normal", "vertical"),
+        default="normal",
+        help="apparent mass as the normal force P (default) or the vertical load theta P",
+    )
+    p.add_argument(
+        "--overweight-source",
+        choices=("caption", "fig4", "saturation"),
+        default="caption",
+        help="overweight of Figs. 6/7: their captions (80.32/80.83 g, default), 80.8 g, or "
+        "the model's saturation",
+    )
+    p.add_argument("--seed", type=_seed, default=None, help="seed of the Fig. 2 ensemble")
+    p.set_defaults(handler=run)
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"seed must be an integer >= 0 (got {text!r})") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"seed must be an integer >= 0 (got {text})")
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    from mumodel.numeric.figures import make_figures
+    from mumodel.numeric.figures.data import FIG2_SEED, FigureOptions
+
+    options = FigureOptions(
+        b_sign=args.b_sign,
+        convention=args.apparent,
+        overweight_source=args.overweight_source,
+        seed=FIG2_SEED if args.seed is None else args.seed,
+    )
+    paths = make_figures(args.out, args.format, options, args.only)
+    for path in paths:
+        print(path)
+    return 0

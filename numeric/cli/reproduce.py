@@ -1,0 +1,296 @@
+"""``mumodel reproduce``: the main job, with the paper's parameters built in.
+
+Writes, into one folder (default ``mumodel-output``):
+
+* ``derivation/``: the machine-checked derivation as LaTeX, and PDF when ``pdflatex`` exists
+  (``mumodel.symbolic.latex.document.write_document``);
+* ``audit/``: the audit of the paper's printed equations and numbers as ``audit.md``,
+  ``audit.json``, ``audit.tex`` and ``audit.txt`` (``mumodel.symbolic.audit``);
+* ``figures/``: figures 2 to 7 with data, parameters and captions (:mod:`mumodel.numeric.figures`);
+* ``SUMMARY.md``: what matched the paper and what did not.
+
+The folder is built beside the target and moved into place only when every part succeeded
+(:func:`mumodel.numeric.io.staged_tree`): output is written completely or not at all.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import shutil
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+__all__ = ["PARTS", "ReproduceResult", "register", "reproduce", "summary_markdown"]
+
+PARTS = ("derivation", "audit", "figures")
+
+_NEEDS = {
+    "derivation": ("mumodel.symbolic.latex.document", "write_document", "issue 3"),
+    "audit": ("mumodel.symbolic.audit", "run_audit", "issue 4"),
+}
+
+
+@dataclass
+class ReproduceResult:
+    """What a run wrote (paths relative to the output folder) and what it found."""
+
+    out: Path
+    files: list[str] = field(default_factory=list)
+    derivation_message: str = ""
+    pdf: bool = False
+    audit: list[Any] = field(default_factory=list)
+    findings: list[Any] = field(default_factory=list)
+    captions: dict[str, str] = field(default_factory=dict)
+    skipped: list[str] = field(default_factory=list)
+
+
+def _missing(parts: Sequence[str]) -> list[str]:
+    out = []
+    for part in parts:
+        if part not in _NEEDS:
+            continue
+        module, attr, issue = _NEEDS[part]
+        try:
+            mod = importlib.import_module(module)
+        except ModuleNotFoundError as exc:
+            if exc.name is not None and module.startswith(exc.name):
+                out.append(f"{part} needs {module} ({issue}), which is not installed")
+                continue
+            raise
+        if not hasattr(mod, attr) or (part == "audit" and not hasattr(mod, "render")):
+            out.append(f"{part} needs {module}.{attr} ({issue}), which does not exist yet")
+    return out
+
+
+def _cell(value: object) -> str:
+    return " ".join(str(value).split())
+
+
+def _bullet(origin: str, e: Any, attr: str) -> str:
+    detail = _cell(getattr(e, "detail", ""))
+    detail = detail[:1].upper() + detail[1:]
+    return (
+        f"- **{_cell(e.id)}** ({_cell(e.source)}; {origin}). Paper: {_cell(e.printed)}. "
+        f"Model: {_cell(getattr(e, attr, ''))}." + (f" {detail}." if detail else "")
+    ).replace("..", ".")
+
+
+def summary_markdown(res: ReproduceResult) -> str:
+    """The Markdown of ``SUMMARY.md``: what matched the paper and what did not."""
+    from mumodel.numeric.figures.data import FigureOptions
+
+    opts = FigureOptions()
+    items = [("audit", e, "derived") for e in res.audit]
+    items += [("figures", f, "computed") for f in res.findings]
+    by = {
+        s: [t for t in items if getattr(t[1], "status", "") == s]
+        for s in ("differs", "agrees", "ambiguous")
+    }
+    lines = [
+        "# mu-model: what matched the paper and what did not",
+        "",
+        "Paper: K. S. Glavatskiy and V. L. Kulinskii, *mu-model for the statics of dry granular "
+        "medium*. Written by `mumodel reproduce` with the paper's printed parameters built in; "
+        "no parameter or convention was tuned to match the paper.",
+        "",
+        f"**{len(by['differs'])} differ, {len(by['agrees'])} agree, {len(by['ambiguous'])} "
+        "cannot be decided** ("
+        + (
+            "audit skipped"
+            if "audit" in res.skipped
+            else f"{len(res.audit)} audit entries of the printed equations and numbers"
+        )
+        + ", "
+        + (
+            "figures skipped"
+            if "figures" in res.skipped
+            else f"{len(res.findings)} numeric experiments behind the figures"
+        )
+        + ").",
+    ]
+    for status, title in (
+        ("differs", "Did not match"),
+        ("agrees", "Matched"),
+        ("ambiguous", "Cannot be decided from the paper"),
+    ):
+        lines += ["", f"## {title}", ""]
+        lines += [_bullet(*t) for t in by[status]] or ["Nothing."]
+    lines += ["", "## Outputs", ""]
+    if "derivation" in res.skipped:
+        lines.append("- `derivation/`: skipped (`--skip derivation`).")
+    else:
+        der = [f for f in res.files if f.startswith("derivation/")]
+        lines.append(
+            "- `derivation/`: "
+            + ", ".join(f"`{Path(f).name}`" for f in der)
+            + (f". {_cell(res.derivation_message)}" if res.derivation_message else "")
+            + ("" if res.pdf else ". No PDF: no TeX engine (pdflatex) was found or --no-pdf.")
+        )
+    if "audit" in res.skipped:
+        lines.append("- `audit/`: skipped (`--skip audit`).")
+    else:
+        aud = [f for f in res.files if f.startswith("audit/")]
+        lines.append(
+            "- `audit/`: the audit of the printed equations and numbers: "
+            + ", ".join(f"`{Path(f).name}`" for f in aud)
+            + "."
+        )
+    if "figures" in res.skipped:
+        lines.append("- `figures/`: skipped (`--skip figures`).")
+    else:
+        exts = sorted({f.split(".", 1)[1] for f in res.files if f.startswith("figures/fig")})
+        lines.append(
+            f"- `figures/`: {', '.join(sorted(res.captions))}, each as "
+            + ", ".join(f"`.{e}`" for e in exts)
+            + "; the captions say where the model does not give what the paper describes. "
+            f"Options: b sign {opts.b_sign}, apparent mass {opts.convention}, overweight of "
+            f"Figs. 6 and 7 from their {opts.overweight_source}s, Fig. 2 seed {opts.seed}; "
+            "`mumodel figures --b-sign mirrored` draws the mirrored sign of b (not the paper's)."
+        )
+    lines.append("- `summary.json`: every entry above, machine-readable.")
+    lines += [
+        "",
+        "## Conventions",
+        "",
+        "- Grain 0 is on top; contact i joins grains i and i+1 (P[i] = P_{i,i+1}).",
+        "- The top contact (-1,0) carries the overweight P_0 as its normal force; its friction "
+        "is the bulk mu0 and its angle alpha.",
+        "- Forces in mass units (force / g, grams). Apparent mass = the normal force P_{i,i+1} "
+        "of the bottom contact of a column of i+1 grains (evidence: the paper's 80.8 g is the "
+        "saturation of the normal force, m/(2 sigma vartheta)).",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def reproduce(
+    out: str | Path = "mumodel-output",
+    *,
+    skip: Sequence[str] = (),
+    pdf: bool | None = None,
+    formats: Sequence[str] = ("png", "pdf"),
+) -> ReproduceResult:
+    """Run the main job; returns what was written (all of it, or raises and writes nothing)."""
+    from mumodel.numeric.errors import MuModelError
+    from mumodel.numeric.experiments import findings
+    from mumodel.numeric.figures import make_figures
+    from mumodel.numeric.figures.data import FigureOptions
+    from mumodel.numeric.io import staged_tree, write_json, write_text
+
+    for s in skip:
+        if s not in PARTS:
+            raise MuModelError(f"skip must name parts among {', '.join(PARTS)} (got {s!r})")
+    parts = [p for p in PARTS if p not in skip]
+    missing = _missing(parts)
+    if missing:
+        raise MissingPartError(
+            "; ".join(missing) + " (nothing written; --skip the part to produce the rest)"
+        )
+    want_pdf = shutil.which("pdflatex") is not None if pdf is None else pdf
+    res = ReproduceResult(Path(out), skipped=list(skip))
+    with staged_tree(out) as stage:
+        if "derivation" in parts:
+            doc = importlib.import_module("mumodel.symbolic.latex.document")
+            d = doc.write_document(stage / "derivation", pdf=want_pdf)
+            res.derivation_message = str(getattr(d, "message", ""))
+            res.pdf = getattr(d, "pdf", None) is not None
+            if want_pdf and not res.pdf:
+                raise MuModelError(f"the derivation PDF was not built: {res.derivation_message}")
+        if "audit" in parts:
+            audit = importlib.import_module("mumodel.symbolic.audit")
+            entries = list(audit.run_audit())
+            res.audit = entries
+            adir = stage / "audit"
+            adir.mkdir()
+            for fmt, name in (
+                ("markdown", "audit.md"),
+                ("json", "audit.json"),
+                ("tex", "audit.tex"),
+                ("table", "audit.txt"),
+            ):
+                text = str(audit.render(entries, fmt))
+                write_text(adir / name, text if text.endswith("\n") else text + "\n")
+        if "figures" in parts:
+            opts = FigureOptions()
+            paths = make_figures(stage / "figures", formats, opts)
+            res.findings = findings()
+            for p in paths:
+                if p.name.endswith(".caption.txt"):
+                    res.captions[p.name[: -len(".caption.txt")]] = p.read_text("utf-8").strip()
+        write_json(
+            stage / "summary.json",
+            {
+                "skipped": list(skip),
+                "pdf": res.pdf,
+                "audit": [_entry_dict(e, "derived") for e in res.audit],
+                "figures": [f.as_dict() for f in res.findings],
+            },
+        )
+        found = sorted(str(p.relative_to(stage)) for p in stage.rglob("*") if p.is_file())
+        res.files = [*found, "SUMMARY.md"]
+        write_text(stage / "SUMMARY.md", summary_markdown(res))
+    return res
+
+
+def _entry_dict(e: Any, attr: str) -> dict[str, str]:
+    return {
+        k: str(getattr(e, a, ""))
+        for k, a in (
+            ("id", "id"),
+            ("source", "source"),
+            ("printed", "printed"),
+            ("derived", attr),
+            ("status", "status"),
+            ("detail", "detail"),
+        )
+    }
+
+
+class MissingPartError(Exception):
+    """A part of the job is not available (another issue's module is missing)."""
+
+
+def _skip_list(text: str) -> list[str]:
+    items = [s.strip() for s in text.split(",") if s.strip()]
+    for s in items:
+        if s not in PARTS:
+            raise argparse.ArgumentTypeError(f"skip must list parts among {', '.join(PARTS)}")
+    return items
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "reproduce",
+        help="the main job: derivation (.tex/.pdf), audit, figures 2-7 with data, SUMMARY.md",
+        description="Reproduces the paper with its printed parameters built in: writes the "
+        "machine-checked derivation (LaTeX, and PDF when pdflatex exists), the audit of the "
+        "paper's equations and numbers, figures 2 to 7 with CSV/JSON data and captions, and "
+        "SUMMARY.md (what matched the paper and what did not). The folder is built beside "
+        "--out and moved into place only when everything succeeded.",
+    )
+    p.add_argument("--out", default="mumodel-output", help="output folder (default %(default)s)")
+    p.add_argument(
+        "--skip", type=_skip_list, default=[], help="parts to leave out: derivation,audit,figures"
+    )
+    p.add_argument(
+        "--no-pdf", action="store_true", help="no derivation PDF even when pdflatex exists"
+    )
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    import sys
+
+    try:
+        res = reproduce(args.out, skip=args.skip, pdf=False if args.no_pdf else None)
+    except MissingPartError as exc:
+        print(f"mumodel: error: {exc}", file=sys.stderr)
+        return 1
+    out = res.out
+    print(f"wrote {out}/ ({len(res.files)} files); see {out}/SUMMARY.md")
+    for name in res.files:
+        print(f"  {name}")
+    return 0

@@ -1,0 +1,73 @@
+"""Figures 2 to 7 of the paper from the model, each with its data.
+
+For every figure ``figN`` :func:`make_figures` writes ``figN.png`` / ``figN.pdf`` (the formats
+asked for), ``figN.csv`` (the data), ``figN.json`` (parameters with their sources, options,
+the caption and the comparisons with the paper) and ``figN.caption.txt``.  All files of a run
+are staged and moved into the output folder only when every figure succeeded.
+
+Importing this package does not import matplotlib; :func:`make_figures` does.
+
+Examples
+--------
+>>> import pathlib, tempfile
+>>> out = pathlib.Path(tempfile.mkdtemp())
+>>> names = [p.name for p in make_figures(out, formats=(), only=["fig5"])]
+>>> names
+['fig5.csv', 'fig5.json', 'fig5.caption.txt']
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.figures.data import FigureData, FigureOptions
+
+__all__ = ["FIGURES", "FORMATS", "FigureData", "FigureOptions", "figure_data", "make_figures"]
+
+FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7")
+FORMATS = ("png", "pdf", "svg")
+
+
+def figure_data(name: str, options: FigureOptions | None = None) -> FigureData:
+    """The data of figure ``name`` (``"fig2"`` .. ``"fig7"``)."""
+    from mumodel.numeric.figures import data
+
+    if name not in FIGURES:
+        raise ParameterError(f"figure must be one of {', '.join(FIGURES)} (got {name!r})")
+    builder: Callable[[FigureOptions], FigureData] = getattr(data, name)
+    return builder(options or FigureOptions())
+
+
+def make_figures(
+    out_dir: str | os.PathLike[str],
+    formats: Sequence[str] = ("png", "pdf"),
+    options: FigureOptions | None = None,
+    only: Sequence[str] | None = None,
+) -> list[Path]:
+    """Write the figures to ``out_dir``; returns the written paths (complete or none)."""
+    from mumodel.numeric.io import staged_files, write_csv, write_json, write_text
+
+    opts = options or FigureOptions()
+    names = list(FIGURES if only is None else only)
+    for n in names:
+        if n not in FIGURES:
+            raise ParameterError(f"figure must be one of {', '.join(FIGURES)} (got {n!r})")
+    for f in formats:
+        if f not in FORMATS:
+            raise ParameterError(f"format must be one of {', '.join(FORMATS)} (got {f!r})")
+    written: list[Path] = []
+    with staged_files(out_dir) as stage:
+        for n in names:
+            d = figure_data(n, opts)
+            if formats:
+                from mumodel.numeric.figures.render import save
+
+                save(d, {f: stage.path(f"{n}.{f}") for f in formats})
+            write_csv(stage.path(f"{n}.csv"), d.columns, d.rows)
+            write_json(stage.path(f"{n}.json"), d.payload())
+            write_text(stage.path(f"{n}.caption.txt"), d.caption + "\n")
+        written = [stage.final / name for name in stage.names]
+    return written
