@@ -1,0 +1,138 @@
+"""``mumodel reproduce`` and the atomic writers it relies on."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+import mumodel.numeric.cli.reproduce as rep
+from mumodel.numeric.cli import main
+from mumodel.numeric.errors import MuModelError
+from mumodel.numeric.io import MARKER, atomic_path, staged_tree, write_csv, write_text
+
+MISSING = rep._missing(rep.PARTS)
+
+
+def _leftovers(parent: Path) -> list[str]:
+    return sorted(p.name for p in parent.iterdir() if p.name.startswith("."))
+
+
+def test_figures_only_run_writes_summary(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    assert main(["reproduce", "--out", str(out), "--skip", "derivation,audit"]) == 0
+    summary = (out / "SUMMARY.md").read_text()
+    assert summary.startswith("# mu-model: what matched the paper and what did not")
+    assert "## Did not match" in summary
+    assert "fig4-top-curve-maximum" in summary
+    assert "skipped (`--skip derivation`)" in summary
+    for n in range(2, 8):
+        assert (out / "figures" / f"fig{n}.png").is_file()
+        assert (out / "figures" / f"fig{n}.csv").is_file()
+    data = json.loads((out / "summary.json").read_text())
+    assert {f["status"] for f in data["figures"]} <= {"agrees", "differs", "ambiguous"}
+    assert (out / MARKER).is_file()
+    assert _leftovers(tmp_path) == []
+
+
+@pytest.mark.skipif(bool(MISSING), reason="; ".join(MISSING) or "all parts present")
+def test_full_reproduce(tmp_path: Path) -> None:
+    out = tmp_path / "mumodel-output"
+    assert main(["reproduce", "--out", str(out)]) == 0
+    assert any((out / "derivation").glob("*.tex"))
+    for name in ("audit.md", "audit.json", "audit.tex", "audit.txt"):
+        assert (out / "audit" / name).stat().st_size > 0
+    assert (out / "SUMMARY.md").is_file()
+
+
+def test_missing_part_writes_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setitem(rep._NEEDS, "audit", ("mumodel.symbolic.no_such_module", "x", "issue 4"))
+    out = tmp_path / "out"
+    assert main(["reproduce", "--out", str(out), "--skip", "derivation"]) == 1
+    err = capsys.readouterr().err
+    assert "mumodel.symbolic.no_such_module" in err
+    assert err.count("\n") == 1
+    assert not out.exists()
+    assert _leftovers(tmp_path) == []
+
+
+def test_failure_midway_leaves_no_output(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import mumodel.numeric.figures as figs
+
+    def boom(*a: object, **k: object) -> None:
+        raise RuntimeError("simulated failure while drawing")
+
+    monkeypatch.setattr(figs, "make_figures", boom)
+    out = tmp_path / "out"
+    with pytest.raises(RuntimeError, match="simulated"):
+        rep.reproduce(out, skip=("derivation", "audit"))
+    assert not out.exists()
+    assert _leftovers(tmp_path) == []
+
+
+def test_previous_output_is_replaced_whole(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / MARKER).write_text("x")
+    (out / "stale.txt").write_text("old run")
+    rep.reproduce(out, skip=("derivation", "audit"), formats=("png",))
+    assert not (out / "stale.txt").exists()
+    assert (out / "SUMMARY.md").is_file()
+    assert _leftovers(tmp_path) == []
+
+
+def test_foreign_folder_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "notes.txt").write_text("mine")
+    assert main(["reproduce", "--out", str(tmp_path), "--skip", "derivation,audit"]) == 2
+    assert "not empty and was not written by mumodel" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
+
+
+def test_bad_skip(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["reproduce", "--skip", "everything"])
+    assert exc.value.code == 2
+    assert "skip must list parts among derivation, audit, figures" in capsys.readouterr().err
+
+
+def test_atomic_path_keeps_the_old_file_on_failure(tmp_path: Path) -> None:
+    target = tmp_path / "a.txt"
+    target.write_text("old")
+
+    def half_write() -> None:
+        with atomic_path(target) as tmp:
+            tmp.write_text("half written")
+            raise ValueError("half")
+
+    with pytest.raises(ValueError, match="half"):
+        half_write()
+    assert target.read_text() == "old"
+    assert [p.name for p in tmp_path.iterdir()] == ["a.txt"]
+    write_text(target, "new")
+    assert target.read_text() == "new"
+    assert oct(target.stat().st_mode & 0o777) == oct(0o666 & ~_umask())
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def test_write_csv_refuses_ragged_rows(tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="row has 1 cells"):
+        write_csv(tmp_path / "t.csv", ["a", "b"], [[1]])
+    assert not (tmp_path / "t.csv").exists()
+    text = write_csv(tmp_path / "t.csv", ["a"], [[0.1 + 0.2], [float("nan")]]).read_text()
+    assert text.splitlines() == ["a", "0.30000000000000004", '""']  # NaN: an empty cell
+
+
+def test_staged_tree_refuses_a_file(tmp_path: Path) -> None:
+    f = tmp_path / "f"
+    f.write_text("x")
+    with pytest.raises(MuModelError, match="not a directory"), staged_tree(f):
+        pass
