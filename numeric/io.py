@@ -149,8 +149,12 @@ def staged_files(out_dir: str | os.PathLike[str]) -> Iterator[StagedFiles]:
     (each by one :func:`os.replace`).  On failure nothing new appears in ``out_dir``.
     """
     final = Path(out_dir)
+    if final.exists() and not final.is_dir():
+        raise MuModelError(f"--out {final} exists and is not a directory")
+    created = not final.exists()
     final.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(prefix=".mumodel-stage-", dir=final))
+    ok = False
     try:
         staged = StagedFiles(stage, final)
         yield staged
@@ -159,8 +163,12 @@ def staged_files(out_dir: str | os.PathLike[str]) -> Iterator[StagedFiles]:
             raise MuModelError(f"internal: staged file {missing[0]} was never written")
         for name in staged.names:
             os.replace(stage / name, final / name)
+        ok = True
     finally:
         shutil.rmtree(stage, ignore_errors=True)
+        if not ok and created:
+            with contextlib.suppress(OSError):
+                final.rmdir()  # only if still empty
 
 
 @contextlib.contextmanager

@@ -185,6 +185,9 @@ def test_failing_run_leaves_no_partial_files(
         make_figures(tmp_path, formats=("png",))
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fig2.csv"]
     assert keep.read_text() == "old\n"
+    with pytest.raises(RuntimeError, match="simulated"):
+        make_figures(tmp_path / "new", formats=())
+    assert not (tmp_path / "new").exists()  # a folder made for a failed run is removed
 
 
 @pytest.mark.parametrize(

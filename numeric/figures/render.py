@@ -254,6 +254,9 @@ def _fig7(data: FigureData) -> Figure:
                 ax.plot(b, p.value, "x", color=color, ms=3.5)
     ax.plot([], [], "o", color="k", ms=3.5, label="interior maximum")
     ax.plot([], [], "o", mfc="white", mec="k", ms=3.5, label="at the first contact (boundary)")
+    every = [*data.series["family"], *data.series["other"]]
+    if any(peak(cv).location == "bottom" for cv in every):
+        ax.plot([], [], "x", color="k", ms=3.5, label="at the bottom contact")
     ax.axhline(
         data.series["P0"],
         color="k",
@@ -263,7 +266,7 @@ def _fig7(data: FigureData) -> Figure:
     )
     ax.set_xlabel(r"$b$ in $\mu_{i,i+1}=0.65+b\,e^{-0.5i}$")
     ax.set_ylabel("largest " + _ylabel(data).replace("apparent mass ", "apparent mass\n"))
-    ax.legend(loc="upper center")
+    ax.legend(loc="best")
     return fig
 
 
