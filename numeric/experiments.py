@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -39,6 +39,7 @@ from mumodel.numeric.packing import Packing
 from mumodel.numeric.solvers import solve
 
 __all__ = [
+    "AUDIT_IDS",
     "B_SIGNS",
     "OVERWEIGHT_SOURCES",
     "Curve",
@@ -291,6 +292,7 @@ class Finding:
     computed: str
     status: str  # agrees | differs | ambiguous
     detail: str
+    audit_id: str = ""  # the audit entry (issue 4) that checks the same statement, if any
 
     def as_dict(self) -> dict[str, str]:
         """JSON-friendly."""
@@ -301,7 +303,22 @@ class Finding:
             "computed": self.computed,
             "status": self.status,
             "detail": self.detail,
+            "audit_id": self.audit_id,
         }
+
+
+AUDIT_IDS = {
+    "overweight-80.8": "num:overweight-80.8",
+    "fig6-saturation-80.32": "num:fig6-80.32",
+    "fig7-overweight-80.83": "num:fig7-80.83",
+    "fig4-top-curve-maximum": "claim:fig4-maximum",
+    "fig6-curve-order": "claim:fig6-family",
+    "fig7-maximum": "claim:fig6-family",
+    "no-overweight-profile": "claim:no-overweight-same",
+    "fig5-mu-range": "num:fig5-mu-range",
+    "moment-balance": "claim:moment",
+}
+"""Finding id -> id of the audit entry (``mumodel.symbolic.audit``) on the same statement."""
 
 
 def _agrees_at_printed_precision(printed: float, decimals: int, computed: float) -> bool:
@@ -427,16 +444,20 @@ def findings(params: Fig4Parameters = FIG4, fig6: Fig6Parameters = FIG6) -> list
     # Sec. 3.1: without overweight the profile hardly matters
     c0 = profile_curve(b=0.0, c=0.0, overweight=0.0, params=params)
     c1 = profile_curve(b=params.b, c=params.c, overweight=0.0, params=params)
-    rel = np.abs(c1.apparent - c0.apparent) / c0.apparent
+    d0 = np.abs(c1.apparent - c0.apparent)
+    w0 = profile_curve(b=0.0, c=0.0, overweight=params.overweight, params=params)
+    d1 = np.abs(printed.apparent - w0.apparent)
     out.append(
         Finding(
             "no-overweight-profile",
             "Sec. 3.1 ('almost the same' without overweight)",
             "constant mu and the profile give almost the same pressure without overweight",
-            f"largest relative difference {rel.max():.1%} (at i = {int(np.argmax(rel))}), "
-            f"{rel[5:].max():.1%} from i = 5 on",
-            "agrees" if rel.max() < 0.05 else "ambiguous",
-            "'almost the same' is not quantified in the paper; status 'agrees' means below 5 %",
+            f"largest difference without overweight {d0.max():.2f} g "
+            f"({(d0 / c0.apparent).max():.1%}), with {params.overweight:g} g overweight "
+            f"{d1.max():.2f} g ({(d1 / w0.apparent).max():.1%})",
+            "ambiguous",
+            "'almost the same' is not quantified in the paper: the difference is several times "
+            "smaller in grams without overweight, but comparable relative to the load",
         )
     )
     mu = printed.mu
@@ -472,7 +493,7 @@ def findings(params: Fig4Parameters = FIG4, fig6: Fig6Parameters = FIG6) -> list
             "the figure shows the model's ensemble mean and spread only",
         )
     )
-    return out
+    return [replace(f, audit_id=AUDIT_IDS.get(f.id, "")) for f in out]
 
 
 def curve_payload(curve: Curve) -> dict[str, Any]:

@@ -122,3 +122,4 @@ def test_findings_state_what_the_model_gives() -> None:
     assert f["fig7-maximum"].status == "differs"
     assert f["moment-balance"].status == "differs"
     assert f["fig5-mu-range"].status == "agrees"
+    assert f["no-overweight-profile"].status == "ambiguous"  # 'almost the same' is not quantified

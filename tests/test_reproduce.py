@@ -44,7 +44,24 @@ def test_full_reproduce(tmp_path: Path) -> None:
     assert any((out / "derivation").glob("*.tex"))
     for name in ("audit.md", "audit.json", "audit.tex", "audit.txt"):
         assert (out / "audit" / name).stat().st_size > 0
-    assert (out / "SUMMARY.md").is_file()
+    summary = (out / "SUMMARY.md").read_text()
+    # the audit (issue 4) and the figure experiments are independent computations: every
+    # statement both check must get the same status
+    assert "Figures cross-check" in summary
+    assert "disagree" not in summary
+    assert "DISAGREES" not in summary
+    assert ".building-" not in summary  # messages name the final folder, not the stage
+
+
+def test_summary_flags_disagreement() -> None:
+    from mumodel.numeric.experiments import findings
+    from mumodel.symbolic.audit import AuditEntry
+
+    fake = AuditEntry("num:overweight-80.8", "Sec. 2.2", "80.8 g", "x", "differs", "fake")
+    res = rep.ReproduceResult(Path("o"), audit=[fake], findings=findings())
+    text = rep.summary_markdown(res)
+    assert "overweight-80.8 agrees (DISAGREES)" in text
+    assert "**Warning: the audit and the figure experiments disagree on overweight-80.8" in text
 
 
 def test_missing_part_writes_nothing(
@@ -136,3 +153,23 @@ def test_staged_tree_refuses_a_file(tmp_path: Path) -> None:
     f.write_text("x")
     with pytest.raises(MuModelError, match="not a directory"), staged_tree(f):
         pass
+
+
+def test_sigterm_removes_the_half_built_tree(tmp_path: Path) -> None:
+    import signal
+
+    from mumodel.numeric.io import terminate_cleanly
+
+    out = tmp_path / "out"
+
+    def terminated_midway() -> None:
+        with terminate_cleanly(), staged_tree(out) as stage:
+            (stage / "part.txt").write_text("half")
+            os.kill(os.getpid(), signal.SIGTERM)
+
+    with pytest.raises(SystemExit) as exc:
+        terminated_midway()
+    assert exc.value.code == 128 + signal.SIGTERM
+    assert not out.exists()
+    assert _leftovers(tmp_path) == []
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL

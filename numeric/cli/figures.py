@@ -83,6 +83,7 @@ def _seed(text: str) -> int:
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.figures import make_figures
     from mumodel.numeric.figures.data import FIG2_SEED, FigureOptions
+    from mumodel.numeric.io import terminate_cleanly
 
     options = FigureOptions(
         b_sign=args.b_sign,
@@ -90,7 +91,8 @@ def run(args: argparse.Namespace) -> int:
         overweight_source=args.overweight_source,
         seed=FIG2_SEED if args.seed is None else args.seed,
     )
-    paths = make_figures(args.out, args.format, options, args.only)
+    with terminate_cleanly():
+        paths = make_figures(args.out, args.format, options, args.only)
     for path in paths:
         print(path)
     return 0

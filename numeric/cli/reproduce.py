@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import shutil
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -69,26 +70,63 @@ def _cell(value: object) -> str:
     return " ".join(str(value).split())
 
 
-def _bullet(origin: str, e: Any, attr: str) -> str:
+def _bullet(origin: str, e: Any, attr: str, cross: str = "") -> str:
     detail = _cell(getattr(e, "detail", ""))
     detail = detail[:1].upper() + detail[1:]
-    return (
+    text = (
         f"- **{_cell(e.id)}** ({_cell(e.source)}; {origin}). Paper: {_cell(e.printed)}. "
         f"Model: {_cell(getattr(e, attr, ''))}." + (f" {detail}." if detail else "")
-    ).replace("..", ".")
+    )
+    return text.replace("..", ".") + cross
+
+
+_SENTENCE_END = re.compile(r"(?<!\beq)(?<!\bSec)(?<!\bFig)(?<!\bRef)(?<!\bvs)\.\s")
+
+
+def _first_sentence(text: str, limit: int = 220) -> str:
+    text = _cell(text)
+    m = _SENTENCE_END.search(text)
+    if m is not None and m.start() < limit:
+        return text[: m.start() + 1]
+    return text if len(text) <= limit else text[: limit - 3].rstrip() + "..."
 
 
 def summary_markdown(res: ReproduceResult) -> str:
-    """The Markdown of ``SUMMARY.md``: what matched the paper and what did not."""
+    """The Markdown of ``SUMMARY.md``: what matched the paper and what did not.
+
+    Audit entries and figure findings on the same statement (``Finding.audit_id``) are
+    shown once, with the other computation's status as a cross-check.
+    """
     from mumodel.numeric.figures.data import FigureOptions
 
     opts = FigureOptions()
-    items = [("audit", e, "derived") for e in res.audit]
-    items += [("figures", f, "computed") for f in res.findings]
+    audit_ids = {str(getattr(e, "id", "")) for e in res.audit}
+    cross: dict[str, list[Any]] = {}
+    for f in res.findings:
+        if f.audit_id in audit_ids:
+            cross.setdefault(f.audit_id, []).append(f)
+    items: list[tuple[str, Any, str, str]] = []
+    for e in res.audit:
+        same = cross.get(str(e.id), [])
+        note = ""
+        if same:
+            marks = ", ".join(
+                f"{f.id} {f.status}" + ("" if f.status == e.status else " (DISAGREES)")
+                for f in same
+            )
+            note = f" Figures cross-check: {marks}."
+        items.append(("audit", e, "derived", note))
+    items += [("figures", f, "computed", "") for f in res.findings if f.audit_id not in audit_ids]
     by = {
         s: [t for t in items if getattr(t[1], "status", "") == s]
         for s in ("differs", "agrees", "ambiguous")
     }
+    disagree = [
+        f
+        for fs in cross.values()
+        for f in fs
+        if f.status != next(str(e.status) for e in res.audit if e.id == f.audit_id)
+    ]
     lines = [
         "# mu-model: what matched the paper and what did not",
         "",
@@ -107,17 +145,30 @@ def summary_markdown(res: ReproduceResult) -> str:
         + (
             "figures skipped"
             if "figures" in res.skipped
-            else f"{len(res.findings)} numeric experiments behind the figures"
+            else f"{len(res.findings)} numeric experiments behind the figures, "
+            f"{sum(len(v) for v in cross.values())} of them cross-checking audit entries"
         )
-        + ").",
+        + "). Details: `audit/audit.md` and `figures/*.json`.",
     ]
-    for status, title in (
-        ("differs", "Did not match"),
-        ("agrees", "Matched"),
-        ("ambiguous", "Cannot be decided from the paper"),
-    ):
-        lines += ["", f"## {title}", ""]
-        lines += [_bullet(*t) for t in by[status]] or ["Nothing."]
+    if disagree:
+        lines += [
+            "",
+            "**Warning: the audit and the figure experiments disagree on "
+            + ", ".join(f"{f.id} / {f.audit_id}" for f in disagree)
+            + ".**",
+        ]
+    lines += ["", "## Did not match", ""]
+    lines += [_bullet(*t) for t in by["differs"]] or ["Nothing."]
+    lines += ["", "## Matched", ""]
+    lines += [
+        f"- **{_cell(t[1].id)}** ({_cell(t[1].source)}): {_first_sentence(getattr(t[1], t[2]))}"
+        for t in by["agrees"]
+    ] or ["Nothing."]
+    lines += ["", "## Cannot be decided from the paper", ""]
+    lines += [
+        f"- **{_cell(t[1].id)}** ({_cell(t[1].source)}): {_first_sentence(getattr(t[1], t[2]))}"
+        for t in by["ambiguous"]
+    ] or ["Nothing."]
     lines += ["", "## Outputs", ""]
     if "derivation" in res.skipped:
         lines.append("- `derivation/`: skipped (`--skip derivation`).")
@@ -195,7 +246,8 @@ def reproduce(
         if "derivation" in parts:
             doc = importlib.import_module("mumodel.symbolic.latex.document")
             d = doc.write_document(stage / "derivation", pdf=want_pdf)
-            res.derivation_message = str(getattr(d, "message", ""))
+            final = Path(out).absolute()
+            res.derivation_message = str(getattr(d, "message", "")).replace(str(stage), str(final))
             res.pdf = getattr(d, "pdf", None) is not None
             if want_pdf and not res.pdf:
                 raise MuModelError(f"the derivation PDF was not built: {res.derivation_message}")
@@ -284,8 +336,11 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     import sys
 
+    from mumodel.numeric.io import terminate_cleanly
+
     try:
-        res = reproduce(args.out, skip=args.skip, pdf=False if args.no_pdf else None)
+        with terminate_cleanly():
+            res = reproduce(args.out, skip=args.skip, pdf=False if args.no_pdf else None)
     except MissingPartError as exc:
         print(f"mumodel: error: {exc}", file=sys.stderr)
         return 1
