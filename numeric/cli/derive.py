@@ -1,0 +1,58 @@
+"""``mumodel derive``: write the machine-checked LaTeX derivation (and its PDF)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+__all__ = ["register", "run"]
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "derive",
+        help="write the machine-checked LaTeX derivation of the model",
+        description="Derive the mu-model with SymPy, verify every displayed equation, and "
+        "write mu-model-derivation.tex to --out. With --pdf also compile it with pdflatex "
+        "(twice); without a TeX engine the .tex is still written, the command says how to "
+        "install one and exits with status 1.",
+    )
+    p.add_argument(
+        "--out", type=Path, default=Path("derivations"), help="output folder (default: derivations)"
+    )
+    p.add_argument("--pdf", action="store_true", help="also compile the PDF with pdflatex")
+    p.add_argument(
+        "--mul",
+        choices=("juxtaposition", "cdot"),
+        default="juxtaposition",
+        help="products as 'm g' (default) or 'm \\cdot g'",
+    )
+    p.set_defaults(handler=run)
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+def run(args: argparse.Namespace) -> int:
+    from mumodel.numeric.errors import ParameterError
+    from mumodel.symbolic.checks import VerificationError
+    from mumodel.symbolic.latex.config import LatexConfig
+    from mumodel.symbolic.latex.document import write_document
+
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise ParameterError(f"out must be a folder (got the file {out})")
+    try:
+        result = write_document(out, pdf=args.pdf, config=LatexConfig(mul_symbol=args.mul))
+    except VerificationError as exc:
+        print(f"mumodel: error: {_one_line(str(exc))}", file=sys.stderr)
+        return 1
+    except OSError as exc:
+        raise ParameterError(f"out: cannot write to {out} ({_one_line(str(exc))})") from exc
+    print(result.message)
+    if args.pdf and result.pdf is None:
+        return 1
+    return 0

@@ -1,0 +1,277 @@
+"""The derivation document: staleness, structure, verification before writing, the CLI."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+import sympy as sp
+
+from mumodel.numeric.cli import main
+from mumodel.symbolic.checks import Check, VerificationError
+from mumodel.symbolic.derivation import Derivation
+from mumodel.symbolic.latex import document as docmod
+from mumodel.symbolic.latex.document import (
+    TEX_NAME,
+    compile_pdf,
+    log_problems,
+    render_document,
+    write_document,
+)
+from mumodel.symbolic.recursion import vartheta
+from mumodel.symbolic.steps import Definition, Step, expand_definitions
+from mumodel.symbolic.symbols import N, P, i
+
+REPO = Path(__file__).resolve().parents[1]
+COMMITTED = REPO / "derivations" / TEX_NAME
+
+
+@pytest.fixture(scope="module")
+def text() -> str:
+    """The document as ``mumodel derive`` writes it (audit section included)."""
+    return render_document()
+
+
+@pytest.fixture(scope="module")
+def own_text() -> str:
+    """The document with the differences section built from the derivation alone."""
+    return render_document(use_audit=False)
+
+
+def require_pdflatex() -> None:
+    """Skip without pdflatex, except in CI (CI=true), where TeX must be installed."""
+    if shutil.which("pdflatex") is None:
+        if os.environ.get("CI") == "true":
+            pytest.fail("pdflatex is required in CI (texlive-latex-base, -recommended)")
+        pytest.skip("pdflatex not installed")
+
+
+# -- staleness and determinism --------------------------------------------------------------------
+def test_committed_derivation_is_current(text: str) -> None:
+    """derivations/ holds exactly what `mumodel derive` writes (regenerate with it if not)."""
+    assert COMMITTED.exists(), "run: mumodel derive"
+    assert COMMITTED.read_text(encoding="utf-8") == text, "stale: run `mumodel derive`"
+
+
+def test_rendering_is_deterministic(own_text: str) -> None:
+    assert render_document(use_audit=False) == own_text
+    assert not re.search(r"\\today|20\d\d-\d\d-\d\d|\d+\.\d+ ?s\b", own_text)
+
+
+# -- structure ------------------------------------------------------------------------------------
+def test_every_step_and_every_line_is_in_the_document(derivation: Derivation, text: str) -> None:
+    for step in derivation.steps:
+        assert f"\\label{{step:{step.key}}}" in text, step.key
+        for j in range(len(step.lines)):
+            label = f"eq:{step.key}" if j == 0 else f"eq:{step.key}:{j + 1}"
+            assert f"\\label{{{label}}}" in text, label
+            # ... and the document says how that line was verified
+            assert re.search(r"Verified [^\n]*\\eqref\{" + re.escape(label) + r"\}", text), label
+
+
+def test_required_sections(text: str) -> None:
+    for title in (
+        "Symbols",
+        "Conventions and assumptions",
+        "Geometry and contact forces",
+        "Force and moment balance",
+        "The closed form",
+        "Homogeneous packing",
+        "Continuum limit",
+        "The Janssen coefficient",
+        "Limits",
+        "Where the derivation and the printed paper differ",
+    ):
+        assert re.search(r"\\section\{" + re.escape(title), text), title
+    assert text.startswith("\\documentclass[11pt,a4paper]{article}")
+    for package in ("amsmath", "amssymb", "geometry", "hyperref"):
+        assert re.search(r"\\usepackage(\[[^]]*\])?\{" + package + "}", text), package
+
+
+def test_every_reference_has_a_label(text: str) -> None:
+    labels = set(re.findall(r"\\label\{([^}]+)\}", text))
+    refs = set(re.findall(r"\\(?:eq)?ref\{([^}]+)\}", text))
+    assert refs - labels == set()
+
+
+def test_paper_notation_not_sympy_defaults(text: str) -> None:
+    assert "\\ln" in text
+    assert "\\log" not in text
+    assert "\\tan" in text
+    assert "\\operatorname{tg}" not in text
+    for symbol in ("\\vartheta", "\\theta", "\\eta", "\\zeta", "T_{", "\\mu_{w}"):
+        assert symbol in text, symbol
+    # SymPy's bracket style around single symbols is gone
+    assert "\\sin{\\left(\\alpha" not in text
+
+
+def test_own_differences_section_cites_the_derivation(own_text: str) -> None:
+    section = own_text.split("Where the derivation and the printed paper differ", 1)[1]
+    for ref in ("eq:htilde-printed", "eq:saturation-ratio:2", "eq:kJ-depth", "eq:moment"):
+        assert f"\\eqref{{{ref}}}" in section, ref
+    # the numbers are computed from the results (independent values: the lead's hand values)
+    assert "k_J=0.6298" in section
+    assert "0.5126" in section
+    assert "80.812" in section
+
+
+def test_audit_section_is_used_when_available(
+    monkeypatch: pytest.MonkeyPatch, derivation: Derivation
+) -> None:
+    from mumodel.symbolic import audit
+
+    monkeypatch.setattr(audit, "run_audit", lambda: ["entry"], raising=False)
+    monkeypatch.setattr(
+        audit, "render", lambda entries, fmt: f"AUDIT {entries} {fmt}", raising=False
+    )
+    assert docmod.differences_section(derivation.results) == "AUDIT ['entry'] tex"
+    monkeypatch.delattr(audit, "render")
+    assert "\\begin{itemize}" in docmod.differences_section(derivation.results)
+
+
+# -- verification before writing ------------------------------------------------------------------
+class _WrongWallForce(Derivation):
+    """The wall force with a wrong sign: verification must stop it."""
+
+    def _wall_force(self) -> Step:
+        return self._step(
+            "wall-force",
+            "Elimination of the wall force",
+            "",
+            N[i],
+            P[i - 1] * vartheta[i - 1] - P[i] * vartheta[i],
+            where=Derivation._wall_force(self).where,
+        )
+
+
+def test_a_wrong_step_raises_naming_the_step() -> None:
+    with pytest.raises(VerificationError, match=r"step 'wall-force' \(Elimination of the wall"):
+        _WrongWallForce().form()
+
+
+def test_a_wrong_definition_is_caught() -> None:
+    x, y = sp.symbols("x y")
+    with pytest.raises(VerificationError, match="step 'k'"):
+        Derivation._step("k", "t", "", x, 2 * y, where=[Definition(x, 3 * y)])
+    # and the right one passes, recording that definitions were substituted
+    step = Derivation._step("k", "t", "", x, 2 * y, where=[Definition(x, y + y)])
+    assert step.check.method == "identity"
+    assert "definitions" in step.check.detail
+
+
+def test_a_wrong_link_of_a_chain_is_caught_with_its_line() -> None:
+    x = sp.Symbol("x")
+    with pytest.raises(VerificationError, match="line 3"):
+        Derivation._step("c", "t", "", 2 * x, x + x, extra=((None, 2 * x), (None, 3 * x)))
+
+
+def test_expand_definitions_rejects_circular_definitions() -> None:
+    x, y = sp.symbols("x y")
+    with pytest.raises(ValueError, match="terminate"):
+        expand_definitions(x, [Definition(x, y + 1), Definition(y, x + 1)])
+
+
+def test_cli_stops_on_a_failing_step(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import mumodel.symbolic.derivation as dvmod
+
+    monkeypatch.setattr(dvmod, "derive", lambda: _WrongWallForce().form())
+    status = main(["derive", "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert status == 1
+    assert err.count("\n") == 1
+    assert err.startswith("mumodel: error: step 'wall-force'")
+    assert not (tmp_path / TEX_NAME).exists()  # nothing written
+
+
+# -- the command ----------------------------------------------------------------------------------
+def test_cli_writes_the_document(
+    tmp_path: Path, text: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["derive", "--out", str(tmp_path / "out")]) == 0
+    assert (tmp_path / "out" / TEX_NAME).read_text(encoding="utf-8") == text
+    assert capsys.readouterr().out.startswith("wrote ")
+    assert not [p for p in (tmp_path / "out").iterdir() if p.name != TEX_NAME]  # no temp files
+
+
+def test_cli_cdot_option(tmp_path: Path) -> None:
+    assert main(["derive", "--out", str(tmp_path), "--mul", "cdot"]) == 0
+    assert "m_{i} \\cdot g" in (tmp_path / TEX_NAME).read_text(encoding="utf-8")
+
+
+def test_cli_pdf_without_tex_engine(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setattr(docmod.shutil, "which", lambda name: None)
+    assert main(["derive", "--out", str(tmp_path), "--pdf"]) == 1
+    out = capsys.readouterr().out
+    assert "apt-get install texlive-latex-base texlive-latex-recommended" in out
+    assert (tmp_path / TEX_NAME).exists()  # the .tex is still written
+
+
+def test_cli_out_must_be_a_folder(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    target = tmp_path / "file"
+    target.write_text("x")
+    assert main(["derive", "--out", str(target)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("mumodel: error: out must be a folder")
+    assert err.count("\n") == 1
+
+
+def test_log_problems_finds_errors_and_references() -> None:
+    log = "! Undefined control sequence.\nLaTeX Warning: Reference `eq:x' on page 3 undefined"
+    assert log_problems(log) == ["error: Undefined control sequence.", "undefined reference: eq:x"]
+
+
+# -- notebooks ------------------------------------------------------------------------------------
+def test_repr_latex(derivation: Derivation) -> None:
+    step = derivation.step("balance-horizontal")
+    text = step._repr_latex_()
+    assert text.startswith("$\\displaystyle \\begin{aligned}")
+    assert text.endswith("$")
+    assert "\\text{where }" in text
+    assert "\\vartheta_{i,i + 1}" in text
+    simple = Step("s", "t", "", sp.Symbol("x"), sp.Integer(2), Check("identity", ""))
+    assert simple._repr_latex_() == "$\\displaystyle x = 2$"
+    whole = derivation._repr_latex_()
+    assert whole.count("$\\displaystyle") == len(derivation.steps)
+    assert Derivation()._repr_latex_() == "$\\text{Derivation (not formed)}$"
+    assert derivation.latex("kJ_depth").startswith("\\frac{")
+
+
+# -- TeX ------------------------------------------------------------------------------------------
+def _compile(tmp_path: Path, content: str) -> list[str]:
+    tex = tmp_path / TEX_NAME
+    tex.write_text(content, encoding="utf-8")
+    result = compile_pdf(tex)
+    assert result.pdf is not None, result.problems
+    assert result.pdf.exists()
+    return list(result.problems)
+
+
+@pytest.mark.tex
+def test_pdflatex_own_document(tmp_path: Path, own_text: str) -> None:
+    """Compiles twice with no error, no undefined reference, no line more than 10pt too wide."""
+    require_pdflatex()
+    assert _compile(tmp_path, own_text) == []
+
+
+@pytest.mark.tex
+def test_pdflatex_full_document(tmp_path: Path, text: str) -> None:
+    """The document `mumodel derive` writes, audit section included, compiles cleanly."""
+    require_pdflatex()
+    assert _compile(tmp_path, text) == []
+
+
+@pytest.mark.tex
+def test_write_document_pdf(tmp_path: Path) -> None:
+    require_pdflatex()
+    out = write_document(tmp_path, pdf=True, use_audit=False)
+    assert out.pdf is not None
+    assert out.pdf.read_bytes().startswith(b"%PDF")
+    assert out.tex.exists()
+    assert "wrote" in out.message
