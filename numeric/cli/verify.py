@@ -1,0 +1,52 @@
+"""``mumodel verify``: the audit of the printed paper against the model."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+__all__ = ["register"]
+
+FORMATS = ("table", "json", "tex", "markdown")
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "verify",
+        help="audit the paper's equations, numbers and claims against the model",
+        description="Parse every displayed equation of the paper (strict SymPy LaTeX parser), "
+        "read its stated numbers and claims, and compare each with the verified derivation and "
+        "the numeric solvers. Each entry: id, source, printed, derived, status (agrees, "
+        "differs, ambiguous), detail. Exit 0 when the package's own computations are "
+        "consistent, whatever the paper's status; 1 if two of them disagree.",
+    )
+    p.add_argument(
+        "--paper",
+        type=Path,
+        default=None,
+        help="LaTeX source of the paper (default: the copy shipped with the package)",
+    )
+    p.add_argument("--format", default="table", choices=FORMATS)
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from mumodel.numeric.errors import ParameterError
+
+    if args.paper is not None and not args.paper.is_file():
+        raise ParameterError(f"paper must be a readable LaTeX file (got {str(args.paper)!r})")
+    from mumodel.symbolic.audit import AuditConsistencyError, render, run_audit
+    from mumodel.symbolic.checks import VerificationError
+
+    try:
+        entries = run_audit(args.paper)
+    except (AuditConsistencyError, VerificationError) as exc:
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        print(f"mumodel: internal inconsistency: {first[:300]}", file=sys.stderr)
+        return 1
+    except (OSError, UnicodeError) as exc:
+        raise ParameterError(f"paper could not be read: {exc}") from None
+    sys.stdout.write(render(entries, args.format))
+    return 0

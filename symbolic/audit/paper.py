@@ -1,0 +1,251 @@
+"""Reading the paper's LaTeX source: displayed equations by label, captions, prose.
+
+The audit reads the *printed* paper, so that a changed paper gives a changed audit.  This
+module only cuts the source into pieces (no parsing of formulas, which is
+:mod:`~mumodel.symbolic.audit.safeparse`'s job):
+
+* :attr:`Paper.equations` -- every ``equation`` environment with a ``\\label``, split into its
+  relations (rows of an ``array``, pieces separated by ``\\quad``), together with the
+  unlabelled ``\\[...\\]`` displays that follow it (the definitions printed after eq. 3 and
+  eq. lambda);
+* :attr:`Paper.captions` -- the caption of every figure, by the figure's label;
+* :attr:`Paper.sections` -- the prose of every (sub)section, by its label.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+__all__ = [
+    "VENDORED_PAPER",
+    "Equation",
+    "Paper",
+    "default_paper_path",
+    "read_paper",
+    "split_relations",
+    "squeeze",
+    "strip_comments",
+]
+
+VENDORED_PAPER = "mu-model.tex"
+"""File name of the byte-identical copy of the paper shipped inside this package."""
+
+
+def default_paper_path() -> Path:
+    """The vendored copy of the paper (``mumodel/symbolic/audit/mu-model.tex``)."""
+    return Path(str(resources.files("mumodel.symbolic.audit").joinpath(VENDORED_PAPER)))
+
+
+def strip_comments(text: str) -> str:
+    """Remove LaTeX comments (``%`` to the end of the line, unless escaped as ``\\%``).
+
+    Examples
+    --------
+    >>> strip_comments("a % note\\nb \\\\% c")
+    'a \\nb \\\\% c'
+    """
+    return re.sub(r"(?<!\\)%[^\n]*", "", text)
+
+
+def squeeze(text: str) -> str:
+    """Prose with whitespace and spacing commands removed, for robust pattern matching.
+
+    Examples
+    --------
+    >>> squeeze(r"$\\sigma_{i}~\\in~ [0.25, 0.27]$ and 100 configurations")
+    '$\\\\sigma_{i}\\\\in[0.25,0.27]$and100configurations'
+    """
+    out = re.sub(r"\\[,;:!]|~", "", text)
+    return re.sub(r"\s+", "", out)
+
+
+def _matching_brace(text: str, open_at: int) -> int:
+    depth = 0
+    for j in range(open_at, len(text)):
+        c = text[j]
+        if c == "\\":
+            continue
+        if c == "{" and (j == 0 or text[j - 1] != "\\"):
+            depth += 1
+        elif c == "}" and (j == 0 or text[j - 1] != "\\"):
+            depth -= 1
+            if depth == 0:
+                return j
+    raise ValueError(f"unbalanced braces after offset {open_at}")
+
+
+def _top_level_split(text: str, separators: tuple[str, ...]) -> list[str]:
+    parts: list[str] = []
+    depth = 0
+    start = 0
+    j = 0
+    while j < len(text):
+        c = text[j]
+        if c == "{" and (j == 0 or text[j - 1] != "\\"):
+            depth += 1
+        elif c == "}" and (j == 0 or text[j - 1] != "\\"):
+            depth -= 1
+        if depth == 0:
+            for sep in separators:
+                if text.startswith(sep, j) and not (
+                    sep[-1].isalpha() and j + len(sep) < len(text) and text[j + len(sep)].isalpha()
+                ):
+                    parts.append(text[start:j])
+                    j += len(sep)
+                    start = j
+                    break
+            else:
+                j += 1
+                continue
+            continue
+        j += 1
+    parts.append(text[start:])
+    return parts
+
+
+def split_relations(body: str) -> list[str]:
+    """Cut a display into relations: ``array`` rows and pieces separated by ``\\quad``.
+
+    Trailing punctuation (``,`` ``.`` and spacing before them) is removed.
+
+    Examples
+    --------
+    >>> split_relations(r"p = a\\,,\\quad \\lambda = b")
+    ['p = a', '\\\\lambda = b']
+    >>> split_relations(r"\\begin{array}{l} x = 0 \\\\ y = 0 \\,. \\end{array}")
+    ['x = 0', 'y = 0']
+    """
+    text = re.sub(r"\\begin\{array\}\{[^}]*\}|\\end\{array\}", " ", body)
+    out = []
+    for part in _top_level_split(text, ("\\\\", "\\qquad", "\\quad")):
+        piece = part.strip()
+        while True:
+            new = re.sub(r"(\\[,;:!]|\s)*[,.]?(\\[,;:!]|\s)*$", "", piece).strip()
+            if new == piece:
+                break
+            piece = new
+        if piece:
+            out.append(piece)
+    return out
+
+
+@dataclass(frozen=True)
+class Equation:
+    """A labelled display of the paper.
+
+    Attributes
+    ----------
+    label : str
+        The ``\\label`` (e.g. ``"eq3"``).
+    relations : list of str
+        The relations of the display (LaTeX, trailing punctuation removed).
+    following : list of str
+        Relations of the unlabelled ``\\[...\\]`` displays between this and the next
+        labelled display (the definitions that follow it).
+    line : int
+        Line number of ``\\begin{equation}`` in the source.
+    """
+
+    label: str
+    relations: list[str]
+    following: list[str]
+    line: int
+
+
+@dataclass(frozen=True)
+class Paper:
+    """The pieces of the paper the audit reads (see the module docstring)."""
+
+    path: Path
+    sha256: str
+    text: str
+    equations: dict[str, Equation] = field(default_factory=dict)
+    captions: dict[str, str] = field(default_factory=dict)
+    sections: dict[str, str] = field(default_factory=dict)
+
+    def prose_after(self, label: str) -> str:
+        """Source text between the display ``label`` and the next labelled display."""
+        m = re.search(r"\\label\{" + re.escape(label) + r"\}", self.text)
+        if m is None:
+            return ""
+        end = self.text.find("\\begin{equation}", m.end())
+        return self.text[m.end() : end if end >= 0 else len(self.text)]
+
+
+_DISPLAY = re.compile(r"\\begin\{equation\}(.*?)\\end\{equation\}|\\\[(.*?)\\\]", re.DOTALL)
+_LABEL = re.compile(r"\\label\{([^}]*)\}")
+_HEADING = re.compile(r"\\(?:sub)*section\*?\{")
+
+
+def _captions(text: str) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for m in re.finditer(r"\\begin\{figure\}(.*?)\\end\{figure\}", text, re.DOTALL):
+        fig = m.group(1)
+        c = fig.find("\\caption{")
+        if c < 0:
+            continue
+        open_at = c + len("\\caption")
+        close = _matching_brace(fig, open_at)
+        caption = fig[open_at + 1 : close]
+        label = _LABEL.search(fig)
+        if label:
+            out[label.group(1)] = _LABEL.sub("", caption).strip()
+    return out
+
+
+def _sections(text: str) -> dict[str, str]:
+    heads = list(_HEADING.finditer(text))
+    out: dict[str, str] = {}
+    for j, h in enumerate(heads):
+        close = _matching_brace(text, h.end() - 1)
+        end = heads[j + 1].start() if j + 1 < len(heads) else len(text)
+        body = text[close + 1 : end]
+        label = re.match(r"\s*\\label\{([^}]*)\}", body)
+        if label:
+            out[label.group(1)] = body[label.end() :]
+    return out
+
+
+def read_paper(path: Path | None = None) -> Paper:
+    """Read and cut the paper (default: the vendored copy).
+
+    Examples
+    --------
+    >>> p = read_paper()
+    >>> sorted(p.equations)[:4]
+    ['eq1', 'eq2', 'eq3', 'janss']
+    >>> p.equations["eq3"].following[0][:17]
+    'T_{i_{1},i_{2}} ='
+    """
+    source = Path(path) if path is not None else default_paper_path()
+    raw = source.read_bytes()
+    text = strip_comments(raw.decode("utf-8", errors="replace"))
+    text_body = text
+    equations: dict[str, Equation] = {}
+    current: str | None = None
+    for m in _DISPLAY.finditer(text_body):
+        if m.group(1) is not None:
+            content = m.group(1)
+            label = _LABEL.search(content)
+            current = None
+            if label is None:
+                continue
+            current = label.group(1)
+            line = text_body.count("\n", 0, m.start()) + 1
+            equations[current] = Equation(
+                current, split_relations(_LABEL.sub("", content)), [], line
+            )
+        elif current is not None:
+            equations[current].following.extend(split_relations(m.group(2)))
+    return Paper(
+        source,
+        hashlib.sha256(raw).hexdigest(),
+        text,
+        equations,
+        _captions(text),
+        _sections(text),
+    )

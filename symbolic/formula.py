@@ -1,0 +1,468 @@
+"""``check-formula``: is a user's LaTeX formula the model's result ``NAME``?
+
+The formula is read by :mod:`mumodel.symbolic.audit.safeparse` (screened, normalised, parsed
+with SymPy's strict LaTeX parser, rebuilt from a whitelist -- never executed) and compared with
+the model's result from :func:`mumodel.symbolic.derive` (``derive().results``):
+
+1. the paper's notation is replaced by its definitions (``eta``, ``vartheta``, ``theta``,
+   ``zeta``, ``rho = m zeta/d``, ``lambda``), so a formula may use it or primitive symbols only;
+2. ``sympy.simplify(formula - model)`` is tried under a time bound (``simplify_seconds``);
+3. otherwise (or for the closed form ``P``, which contains sums and products) both sides are
+   evaluated at seeded random points of the admissible domain -- exactly in rational
+   arithmetic where SymPy can decide, else at 50 digits -- and the verdict says which.
+
+All of the work on the untrusted formula runs in a forked child process that is killed after
+``timeout`` seconds, so neither the parser nor SymPy can hang the caller.
+
+Admissible domain of the random points: ``0 < alpha < pi/2`` (``alpha = 2 atan(t)``, ``t``
+rational in (1/20, 19/20)), ``0 < mu < tan(alpha)``, ``0 < mu_w < eta``, and positive
+``d, h, m, g, P_0``; per contact of the indexed results likewise, with ``sigma_i`` in (1/50, 1/2).
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import random
+import signal
+import warnings
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+import sympy as sp
+
+from mumodel.symbolic import contact as c
+from mumodel.symbolic.audit.safeparse import (
+    MAX_CHARS,
+    FormulaError,
+    SymbolTable,
+    parse_relation,
+    screen,
+)
+from mumodel.symbolic.audit.tables import LAMBDA, THETA_H, homogeneous_table, indexed_table
+from mumodel.symbolic.checks import exact_zero_at
+from mumodel.symbolic.continuum import htilde_sym, zeta_paper, zeta_sym
+from mumodel.symbolic.homogeneous import eta_h, eta_sym, theta_h, vartheta_h, vartheta_sym
+from mumodel.symbolic.recursion import eta, theta, vartheta
+from mumodel.symbolic.symbols import alpha, alpha_s, d, i, m_s, mu, mu_s, mu_w, rho
+
+__all__ = ["TARGETS", "FormulaError", "FormulaVerdict", "check_formula"]
+
+TARGETS: Mapping[str, str] = {
+    "P": "closed form of the contact force P_{i,i+1} (eq. 3)",
+    "recursion": "P_{i,i+1} in terms of P_{i-1,i} (N_i eliminated from eq. 2)",
+    "eta": "eta = (1 + mu tan alpha)/(tan alpha - mu)",
+    "vartheta": "vartheta = sin alpha - mu cos alpha",
+    "theta": "theta = cos alpha + mu sin alpha",
+    "zeta": "zeta = (1 + sin alpha)/cos alpha",
+    "saturation": "saturation value of P: m g/(2 mu_w vartheta)",
+    "decay": "decay of the gap to saturation per grain: (eta - mu_w)/(eta + mu_w)",
+    "htilde": "effective height consistent with the discrete solution: h/(vartheta(eta + mu_w))",
+    "lambda": "the paper's lambda (eq. lambda), a length in the effective height",
+    "lambda_depth": "decay length in real depth: d/(zeta ln((eta+mu_w)/(eta-mu_w)))",
+    "kJ": "the paper's Janssen coefficient (eq. kj)",
+    "kJ_depth": "Janssen coefficient from the decay length in depth",
+}
+"""Names accepted by ``--against`` and what they are."""
+
+_INDEXED = ("P", "recursion")
+
+
+@dataclass(frozen=True)
+class FormulaVerdict:
+    """Outcome of :func:`check_formula`.
+
+    Attributes
+    ----------
+    name : str
+        The model's result that was compared.
+    equal : bool
+        Whether the formula equals it.
+    method : str
+        How: ``"identity (simplification)"``, or evaluation at random points (exact or 50 digits).
+    detail : str
+        For a difference: the point and both values; else a short confirmation.
+    formula : str
+        The formula as understood (LaTeX, definitions substituted).
+    model : str
+        The model's result (LaTeX).
+    """
+
+    name: str
+    equal: bool
+    method: str
+    detail: str
+    formula: str
+    model: str
+
+
+# -- definitions and tables --------------------------------------------------------------------
+
+
+def _homogeneous_definitions(results: Mapping[str, sp.Expr]) -> dict[sp.Symbol, sp.Expr]:
+    return {
+        eta_sym: eta_h,
+        vartheta_sym: vartheta_h,
+        THETA_H: theta_h,
+        zeta_sym: zeta_paper,
+        rho: m_s * zeta_paper / d,
+        LAMBDA: results["lambda"],
+        htilde_sym: results["htilde"],
+    }
+
+
+def _contact_definitions(expr: sp.Expr) -> sp.Expr:
+    """Replace the abstract ``eta[j]``, ``vartheta[j]``, ``theta[j]`` by their definitions."""
+    rules: dict[sp.Expr, sp.Expr] = {}
+    for a in expr.atoms(sp.Indexed):
+        j = a.indices[0]
+        if a.base == eta:
+            rules[a] = c.eta_of(mu[j], alpha[j])
+        elif a.base == vartheta:
+            rules[a] = c.vartheta_of(mu[j], alpha[j])
+        elif a.base == theta:
+            rules[a] = c.theta_of(mu[j], alpha[j])
+    return expr.xreplace(rules)
+
+
+def _table(name: str) -> SymbolTable:
+    if name in _INDEXED:
+        return indexed_table()
+    return homogeneous_table()
+
+
+# -- random admissible points ------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Angle:
+    t: sp.Rational
+
+    @property
+    def sin(self) -> sp.Rational:
+        return 2 * self.t / (1 + self.t**2)
+
+    @property
+    def cos(self) -> sp.Rational:
+        return (1 - self.t**2) / (1 + self.t**2)
+
+    @property
+    def tan(self) -> sp.Rational:
+        return 2 * self.t / (1 - self.t**2)
+
+    @property
+    def value(self) -> sp.Expr:
+        return 2 * sp.atan(self.t)
+
+
+def _rational(rng: random.Random, lo: Fraction, hi: Fraction) -> sp.Rational:
+    q = rng.randint(7, 97)
+    value = lo + (hi - lo) * Fraction(rng.randint(1, q - 1), q)
+    return sp.Rational(value.numerator, value.denominator)
+
+
+def _point(
+    expr_atoms: set[sp.Basic], rng: random.Random
+) -> tuple[dict[Any, Any], dict[Any, _Angle]]:
+    """Values for the free symbols and Indexed atoms of an expression, in the domain."""
+    values: dict[Any, Any] = {}
+    angles: dict[Any, _Angle] = {}
+    unit = (Fraction(1, 20), Fraction(19, 20))
+
+    def angle(key: Any) -> _Angle:
+        if key not in angles:
+            angles[key] = _Angle(_rational(rng, *unit))
+        return angles[key]
+
+    # angles first, then friction below tan(alpha), then wall friction below eta
+    for a in sorted(expr_atoms, key=str):
+        if a == alpha_s or (isinstance(a, sp.Indexed) and a.base == alpha):
+            angle(a)
+    for a in sorted(expr_atoms, key=str):
+        if a == mu_s:
+            values[a] = _rational(rng, *unit) * angle(alpha_s).tan
+        elif isinstance(a, sp.Indexed) and a.base == mu:
+            values[a] = _rational(rng, *unit) * angle(alpha[a.indices[0]]).tan
+    for a in sorted(expr_atoms, key=str):
+        if a in values or a in angles:
+            continue
+        if a == mu_w:
+            u = values.get(mu_s)
+            if u is None:
+                u = _rational(rng, *unit) * angle(alpha_s).tan
+                values[mu_s] = u
+            t = angle(alpha_s).tan
+            eta_v = (1 + u * t) / (t - u)
+            values[a] = _rational(rng, *unit) * eta_v
+        elif isinstance(a, sp.Indexed) and str(a.base) == "sigma":
+            values[a] = _rational(rng, Fraction(1, 50), Fraction(1, 2))
+        else:
+            values[a] = _rational(rng, Fraction(1, 10), Fraction(3))
+    return values, angles
+
+
+def _substitute(expr: sp.Expr, values: Mapping[Any, Any], angles: Mapping[Any, _Angle]) -> sp.Expr:
+    rules: dict[Any, Any] = {}
+    for key, ang in angles.items():
+        rules[sp.sin(key)] = ang.sin
+        rules[sp.cos(key)] = ang.cos
+        rules[sp.tan(key)] = ang.tan
+    out = expr.xreplace(rules)
+    return out.xreplace({**dict(values), **{k: a.value for k, a in angles.items()}})
+
+
+def _describe_point(values: Mapping[Any, Any], angles: Mapping[Any, _Angle]) -> str:
+    from mumodel.symbolic.latex.printer import paper_latex
+
+    parts = [
+        f"{paper_latex(k)} = {v} ({float(v):.6g})" if not isinstance(v, int) else f"{k} = {v}"
+        for k, v in sorted(values.items(), key=lambda kv: str(kv[0]))
+    ]
+    parts += [
+        f"{paper_latex(k)} = 2 atan({a.t}) ({math.degrees(2 * math.atan(float(a.t))):.4g} deg)"
+        for k, a in sorted(angles.items(), key=lambda kv: str(kv[0]))
+    ]
+    return ", ".join(parts)
+
+
+# -- the comparison (runs in the child) --------------------------------------------------------
+
+
+class _TimeoutError(Exception):
+    pass
+
+
+def _simplify_bounded(expr: sp.Expr, seconds: float) -> sp.Expr | None:
+    def handler(signum: int, frame: Any) -> None:
+        raise _TimeoutError
+
+    old = signal.signal(signal.SIGALRM, handler)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        return sp.simplify(expr)
+    except _TimeoutError:
+        return None
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
+def _free_atoms(expr: sp.Expr) -> set[sp.Basic]:
+    """Indexed atoms and plain symbols to be given values (not index variables, not labels)."""
+    indexed = expr.atoms(sp.Indexed)
+    out: set[sp.Basic] = set(indexed)
+    out |= {s for s in expr.free_symbols if not isinstance(s, sp.Indexed)}
+    out -= {a for idx in indexed for a in idx.indices[0].free_symbols}
+    out -= {idx.base.label for idx in indexed}
+    return {s for s in out if not (isinstance(s, sp.Symbol) and s.is_integer)}
+
+
+def _value(expr: sp.Expr) -> complex:
+    return complex(sp.N(expr, 50))
+
+
+def _compare(
+    latex: str,
+    name: str,
+    target: sp.Expr,
+    defs: Mapping[sp.Symbol, sp.Expr],
+    simplify_seconds: float,
+    points: int,
+    seed: int,
+) -> dict[str, Any]:
+    from mumodel.symbolic.latex.printer import paper_latex
+
+    rel = parse_relation(latex, _table(name))
+    cand = rel.rhs
+    if name in _INDEXED:
+        cand = _contact_definitions(cand)
+        model = _contact_definitions(target)
+    else:
+        cand = cand.xreplace(dict(defs))
+        model = target
+    if not isinstance(cand, sp.Expr) or cand.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+        raise FormulaError("the formula is not a finite expression")
+    out: dict[str, Any] = {"formula": paper_latex(cand), "model": paper_latex(model)}
+    if name != "P":
+        simplified = _simplify_bounded(cand - model, simplify_seconds)
+        if simplified is not None and simplified == 0:
+            return {**out, "equal": True, "method": "identity (simplification)", "detail": ""}
+        method_note = (
+            f"simplification did not finish within {simplify_seconds:g} s"
+            if simplified is None
+            else "simplification did not reduce the difference to 0"
+        )
+    else:
+        method_note = "sums and products evaluated for 1 to 5 grains"
+    rng = random.Random(seed)
+    numeric = 0
+    cases = [sp.Integer(j) for j in range(5)] if name == "P" else [None]
+    total = 0
+    for case in cases:
+        c_expr = cand if case is None else cand.subs(i, case).doit()
+        m_expr = model if case is None else model.subs(i, case).doit()
+        if case is not None:
+            c_expr, m_expr = _contact_definitions(c_expr), _contact_definitions(m_expr)
+        diff = c_expr - m_expr
+        atoms = _free_atoms(c_expr) | _free_atoms(m_expr)
+        per_case = max(2, points // len(cases))
+        for _ in range(per_case):
+            values, angles = _point(atoms, rng)
+            at = _substitute(diff, values, angles)
+            dv = _value(at)
+            mv = _value(_substitute(m_expr, values, angles))
+            if not (math.isfinite(abs(dv)) and math.isfinite(abs(mv))):
+                raise FormulaError("the formula or the model is not finite at a test point")
+            verdict: bool | None = abs(dv) <= 1e-30 * max(1.0, abs(mv))
+            if verdict:
+                exact = exact_zero_at(at, {})
+                if exact is None:
+                    numeric += 1
+                else:
+                    verdict = exact
+            total += 1
+            if not verdict:
+                fv = _value(_substitute(c_expr, values, angles))
+                where = _describe_point(values, angles)
+                if case is not None:
+                    where = f"i = {case} ({int(case) + 1} grains), " + where
+                return {
+                    **out,
+                    "equal": False,
+                    "method": "evaluation at random points of the admissible domain "
+                    f"({method_note})",
+                    "detail": f"at {where}: the formula gives {_fmt(fv)}, the model {_fmt(mv)}",
+                }
+    how = (
+        "exact rational arithmetic"
+        if numeric == 0
+        else (f"exact where decidable, 50 digits at {numeric} of them")
+    )
+    return {
+        **out,
+        "equal": True,
+        "method": f"equal at {total} random points of the admissible domain ({how}); {method_note}",
+        "detail": "",
+    }
+
+
+def _fmt(z: complex) -> str:
+    if abs(z.imag) <= 1e-30 * max(1.0, abs(z.real)):
+        return f"{z.real:.15g}"
+    return f"{z.real:.12g}{z.imag:+.12g}i"
+
+
+# -- the bounded child -------------------------------------------------------------------------
+
+
+def _limit_memory(extra_bytes: int) -> None:
+    try:
+        import resource
+
+        with open("/proc/self/statm", encoding="ascii") as fh:
+            pages = int(fh.read().split()[0])
+        current = pages * resource.getpagesize()
+        limit = current + extra_bytes
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    except (OSError, ValueError, ImportError, AttributeError):
+        pass
+
+
+def _child(conn: Any, fn: Callable[..., Any], args: tuple[Any, ...]) -> None:
+    _limit_memory(2 * 1024**3)
+    try:
+        conn.send(("ok", fn(*args)))
+    except FormulaError as exc:
+        conn.send(("error", str(exc)))
+    except (RecursionError, MemoryError):
+        conn.send(("error", "the formula is too complex to evaluate"))
+    except Exception as exc:
+        conn.send(("error", f"the formula could not be evaluated ({type(exc).__name__})"))
+    finally:
+        conn.close()
+
+
+def _run_bounded(fn: Callable[..., Any], args: tuple[Any, ...], timeout: float) -> Any:
+    ctx = multiprocessing.get_context("fork")
+    receive, send = ctx.Pipe(duplex=False)
+    proc = ctx.Process(target=_child, args=(send, fn, args), daemon=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        proc.start()
+    send.close()
+    result = None
+    try:
+        if receive.poll(timeout):
+            try:
+                result = receive.recv()
+            except EOFError:
+                result = None
+    finally:
+        if proc.is_alive():
+            proc.kill()
+        proc.join(10)
+        receive.close()
+    if result is None:
+        raise FormulaError(
+            f"no verdict within {timeout:g} s: the formula is too expensive to check"
+        )
+    kind, payload = result
+    if kind == "error":
+        raise FormulaError(str(payload))
+    return payload
+
+
+def check_formula(
+    latex: str,
+    against: str,
+    *,
+    timeout: float = 60.0,
+    simplify_seconds: float = 5.0,
+    points: int = 8,
+    seed: int = 2026,
+    max_chars: int = MAX_CHARS,
+) -> FormulaVerdict:
+    """Compare the LaTeX formula ``latex`` with the model's result ``against``.
+
+    Parameters
+    ----------
+    latex : str
+        The formula, optionally as ``NAME = formula`` (the left side is ignored). Untrusted.
+    against : str
+        One of :data:`TARGETS`.
+    timeout : float
+        Hard bound (seconds) on all work on the formula (parse, simplification, evaluation).
+    simplify_seconds : float
+        Time bound of the simplification attempt.
+    points : int
+        Number of random points when simplification does not decide.
+
+    Raises
+    ------
+    FormulaError
+        Invalid input (unknown name, unparseable, disallowed construct, too large, too slow).
+
+    Examples
+    --------
+    >>> v = check_formula(r"\\frac{m g}{2 \\mu_w \\vartheta}", "saturation")
+    >>> v.equal, v.method
+    (True, 'identity (simplification)')
+    >>> check_formula(r"\\frac{m g}{\\mu_w \\vartheta}", "saturation").equal
+    False
+    """
+    if against not in TARGETS:
+        raise FormulaError(f"--against must be one of {', '.join(TARGETS)} (got {against!r})")
+    screen(latex, max_chars=max_chars)
+    from mumodel.symbolic import derive
+
+    results = derive().results
+    target = results[against]
+    defs = _homogeneous_definitions(results)
+    out = _run_bounded(
+        _compare, (latex, against, target, defs, simplify_seconds, points, seed), timeout
+    )
+    return FormulaVerdict(
+        against, bool(out["equal"]), out["method"], out["detail"], out["formula"], out["model"]
+    )
