@@ -24,6 +24,8 @@ def test_every_step_records_how_it_was_verified(derivation: Derivation) -> None:
             "rational points",
             "numeric (50 digits)",
             "induction + unrolled recursion",
+            "limit",
+            "series",
         }, step.key
         assert step.check.detail
 
