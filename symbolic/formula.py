@@ -446,11 +446,14 @@ def check_formula(
 
     Examples
     --------
-    >>> v = check_formula(r"\\frac{m g}{2 \\mu_w \\vartheta}", "saturation")
-    >>> v.equal, v.method
-    (True, 'identity (simplification)')
-    >>> check_formula(r"\\frac{m g}{\\mu_w \\vartheta}", "saturation").equal
-    False
+    Invalid input is rejected before any work (the SymPy derivation is formed on first use):
+
+    >>> check_formula(r"\\input{/etc/passwd}", "kJ")
+    Traceback (most recent call last):
+    ...
+    mumodel.symbolic.audit.safeparse.FormulaError: unknown LaTeX command \\input (allowed: ...)
+    >>> sorted(TARGETS)[:3]
+    ['P', 'decay', 'eta']
     """
     if against not in TARGETS:
         raise FormulaError(f"--against must be one of {', '.join(TARGETS)} (got {against!r})")

@@ -506,12 +506,13 @@ def _moment_claim(ctx: _Context, moment: sp.Expr) -> AuditEntry:
     res = ctx.solve(b=f.b, P0=float(f.overweight))
     r = res.moment_residual[0]
     hom = ctx.solve(P0=0.0).moment_residual[0]
+    violated = float(np.abs(r).max()) > 1e-9 or float(np.abs(hom).max()) > 1e-9
     return AuditEntry(
         "claim:moment",
         "Sec. 1 ('We omit the equation for the moment of force')",
         "the moment balance is omitted",
         f"${paper_latex(moment)}=0$ (torque about the centre over the radius)",
-        "differs",
+        "differs" if violated else "agrees",
         "Normal forces pass through the centre, so the torque comes from the three friction "
         "forces. The forces of eq. (3) do not satisfy it: for the top curve of Fig. 4 the "
         f"residual is {_g(float(r[0]))} g at grain 0 and its largest magnitude is "
@@ -1004,6 +1005,14 @@ def _eq_kj(ctx: _Context, myjanss_length: Relation | None) -> list[AuditEntry]:
             else f"Eq. (kj) does not follow from eqs. (lambda) and (myjanss): {how}.",
         )
     ]
+    return out
+
+
+def _eq_kj_length(ctx: _Context) -> AuditEntry:
+    eq = ctx.equation("kj")
+    rel = _rel(eq.relations[0], homogeneous_table())
+    if rel.head != "k_J":
+        raise _MissingError("eq. (kj) does not define k_J")
     # which length is compared
     from mumodel.numeric.janssen import kj_curve
 
@@ -1022,24 +1031,31 @@ def _eq_kj(ctx: _Context, myjanss_length: Relation | None) -> list[AuditEntry]:
         raise AuditConsistencyError(
             f"k_J (paper) symbolic {model_kp} and numeric {kp_num} disagree"
         )
-    out.append(
-        AuditEntry(
+    same, how = _equal(rel.rhs, k_depth, domain={**_HOM_DOMAIN, VT: (1, 3), zeta_sym: (1, 3)})
+    if same:
+        return AuditEntry(
             "eq:kj.length",
             "eq. (kj): which lengths are compared",
             _src(eq.relations[0]),
-            f"$k_J={paper_latex(k_depth)}$ (from the decay length in depth "
-            "$\\lambda_h=d/(2\\mu_w k_J)$)",
-            "differs",
-            "Eq. (kj) equates the paper's $\\lambda$, a length in the effective height "
-            "$\\tilde h$ (eq:lambda), with the Janssen length of eq. (myjanss), a length in the "
-            "depth $z$. The model's pressure decays as $e^{-h/\\lambda_h}$ in the depth, so the "
-            f"depth-based coefficient is {_tex(k_depth)}. At $\\mu={_g(f.mu0)}$, "
-            f"$\\mu_w={_g(f.sigma)}$, $\\alpha={_g(f.alpha_deg)}^\\circ$: printed eq. (kj) gives "
-            f"{_f(kp, 4)}, the depth-based $k_J$ {_f(kd, 4)} (numeric kernels: {_f(kp_num, 4)} "
-            f"and {_f(kd_num, 4)}).",
+            f"$k_J={paper_latex(k_depth)}$",
+            "agrees",
+            f"The printed k_J is the depth-based coefficient ({how}).",
         )
+    return AuditEntry(
+        "eq:kj.length",
+        "eq. (kj): which lengths are compared",
+        _src(eq.relations[0]),
+        f"$k_J={paper_latex(k_depth)}$ (from the decay length in depth "
+        "$\\lambda_h=d/(2\\mu_w k_J)$)",
+        "differs",
+        "Eq. (kj) equates the paper's $\\lambda$, a length in the effective height "
+        "$\\tilde h$ (eq:lambda), with the Janssen length of eq. (myjanss), a length in the "
+        "depth $z$. The model's pressure decays as $e^{-h/\\lambda_h}$ in the depth, so the "
+        f"depth-based coefficient is {_tex(k_depth)}. At $\\mu={_g(f.mu0)}$, "
+        f"$\\mu_w={_g(f.sigma)}$, $\\alpha={_g(f.alpha_deg)}^\\circ$: printed eq. (kj) gives "
+        f"{_f(kp, 4)}, the depth-based $k_J$ {_f(kd, 4)} (numeric kernels: {_f(kp_num, 4)} "
+        f"and {_f(kd_num, 4)}).",
     )
-    return out
 
 
 def _eq_mui(ctx: _Context) -> list[AuditEntry]:
@@ -1392,13 +1408,14 @@ def _claim_flat(ctx: _Context) -> AuditEntry:
     ps, p0s = sp.symbols("P_s P_0", positive=True)
     seq = ps + (p0s - ps) * t ** (i + 1)
     mono = sp.simplify((seq.subs(i, i + 1) - seq) / ((p0s - ps) * t ** (i + 1)))
+    flat = dev <= 0.5 * 10.0 ** (-_decimals(f.overweight)) and mono == t - 1
     return AuditEntry(
         "claim:flat-overweight",
         "Sec. 2.2 (middle curve of Fig. 4) and Sec. 3.1 ('no maximum ... when mu = const')",
         "with constant $\\mu$ and the saturation as overweight the curve is flat; no maximum",
         f"$P_{{i,i+1}}=P_\\infty+(P_0-P_\\infty)t^{{\\,i+1}}$, monotone: "
         f"$\\Delta P/((P_0-P_\\infty)t^{{\\,i+1}})={paper_latex(mono)}<0$",
-        "agrees",
+        "agrees" if flat else "differs",
         f"For the middle curve ($P_0={f.overweight}$ g, $\\mu={_g(f.mu0)}$) the solver's $P$ stays "
         f"within {_g(dev, 2)} g of $P_0$ over {f.grains} grains (the printed 80.8 g is the "
         "saturation rounded). For any overweight the homogeneous profile is monotone "
@@ -1564,18 +1581,23 @@ def _claim_no_overweight(ctx: _Context) -> AuditEntry:
     d_abs, d_rel = float(np.abs(a1 - a0).max()), float((np.abs(a1 - a0) / a0).max())
     j_rel = int(np.argmax(np.abs(a1 - a0) / a0))
     o_abs, o_rel = float(np.abs(w1 - w0).max()), float((np.abs(w1 - w0) / w0).max())
+    # rule: agrees if the curves differ by < 1 % without overweight; differs if the difference
+    # without overweight is at least half of the one with it; ambiguous in between
+    status = "agrees" if d_rel < 0.01 else ("differs" if d_abs >= o_abs / 2 else "ambiguous")
     return AuditEntry(
         "claim:no-overweight-same",
         "Sec. 3.1 ('When there is no overweight ... almost the same')",
         "without overweight the curves for constant and changing $\\mu$ are almost the same",
         f"without overweight: largest difference {_f(d_abs)} g ({_f(100 * d_rel, 1)} %); with "
         f"{f.overweight} g: {_f(o_abs)} g ({_f(100 * o_rel, 1)} %)",
-        "ambiguous",
+        status,
         f"Profile $\\mu_{{i,i+1}}={f.profile_latex}$ against $\\mu={_g(f.mu0)}$, {f.grains} "
         f"grains. In grams the difference without overweight is {_g(o_abs / d_abs, 2)} times "
         f"smaller than with it, which supports the statement; relative to the load it is "
         f"{_f(100 * d_rel, 1)} % at contact {j_rel} against {_f(100 * o_rel, 1)} % with "
-        "overweight -- comparable. 'Almost the same' holds in absolute, not in relative terms.",
+        "overweight -- comparable. 'Almost the same' holds in absolute, not in relative terms "
+        "(rule: agrees below 1 % without overweight, differs if the difference without "
+        "overweight is at least half of that with it, ambiguous in between).",
     )
 
 
@@ -1609,42 +1631,65 @@ def run_audit(paper: Path | None = None) -> list[AuditEntry]:
     ctx = _Context(read_paper(paper))
     out: list[AuditEntry] = []
 
-    def add(entry_id: str, source: str, build: Callable[[], Any]) -> Any:
+    def add(ids: Sequence[str], source: str, build: Callable[[], Any]) -> Any:
+        extra = None
         try:
             got = build()
         except _MissingError as exc:
-            out.append(_failed(entry_id, source, str(exc)))
+            out.extend(_failed(entry_id, source, str(exc)) for entry_id in ids)
             return None
         if isinstance(got, tuple):
-            out.append(got[0])
-            return got[1]
-        if isinstance(got, list):
-            out.extend(got)
-        else:
-            out.append(got)
-        return None
+            got, extra = got
+        produced = got if isinstance(got, list) else [got]
+        by_id = {e.id: e for e in produced}
+        for entry_id in ids:
+            out.append(
+                by_id.pop(entry_id)
+                if entry_id in by_id
+                else _failed(entry_id, source, f"the statement for {entry_id} was not found")
+            )
+        if by_id:
+            raise AuditConsistencyError(f"unexpected audit entries {sorted(by_id)}")
+        return extra
 
-    add("eq:janss", "eq. (janss)", lambda: _eq_janss(ctx))
-    add("eq:eq1", "eq. (1)", lambda: _eq1(ctx))
-    add("eq:eq2", "eq. (2)", lambda: _eq2(ctx))
-    add("eq:eq3", "eq. (3)", lambda: _eq3(ctx))
-    add("eq:ph", "eq. (ph)", lambda: _eq_ph(ctx))
-    add("eq:lambda", "eq. (lambda)", lambda: _eq_lambda(ctx))
-    add("eq:ph1", "eq. (ph1)", lambda: _eq_ph1(ctx))
-    length = add("eq:myjanss", "eq. (myjanss)", lambda: _eq_myjanss(ctx))
-    add("eq:kj", "eq. (kj)", lambda: _eq_kj(ctx, length))
-    add("eq:mui", "eqs. (mui), (mui1)", lambda: _eq_mui(ctx))
-    add("eq:mu0", "eq. (mu0)", lambda: _eq_mu0(ctx))
-    add("num:fig2-ensemble", "Sec. 2 and Fig. 2", lambda: _num_ensemble(ctx))
-    add("num:overweight-80.8", "Sec. 2.2 and Fig. 4", lambda: _num_overweight(ctx))
-    add("num:fig6-80.32", "captions of Figs. 6 and 7", lambda: _num_fig6_fig7(ctx))
-    add("num:fig5-mu-range", "Sec. 3.1", lambda: _num_fig5(ctx))
-    add("claim:pascal", "Sec. 2", lambda: _claim_pascal(ctx))
-    add("claim:tan-alpha-mu", "Sec. 2.1", lambda: _claim_tan(ctx))
-    add("claim:flat-overweight", "Sec. 2.2", lambda: _claim_flat(ctx))
-    add("claim:fig4-maximum", "Sec. 2.2", lambda: _claim_fig4_max(ctx))
-    add("claim:fig6-family", "Figs. 6 and 7", lambda: _claim_fig6(ctx))
-    add("claim:no-universal-curve", "Sec. 3.2", lambda: _claim_universal(ctx))
-    add("claim:no-overweight-same", "Sec. 3.1", lambda: _claim_no_overweight(ctx))
-    add("claim:moment", "Sec. 1", lambda: _moment_claim(ctx, moment_balance(i)))
+    add(["eq:janss"], "eq. (janss)", lambda: _eq_janss(ctx))
+    add(["eq:eq1"], "eq. (1)", lambda: _eq1(ctx))
+    add(
+        ["eq:eq2.vartheta", "eq:eq2.theta", "eq:eq2.1", "eq:eq2.2"],
+        "eq. (2)",
+        lambda: _eq2(ctx),
+    )
+    add(["eq:eq3", "eq:eq3.T", "eq:eq3.eta"], "eq. (3)", lambda: _eq3(ctx))
+    add(["eq:ph", "eq:ph.saturation"], "eq. (ph)", lambda: _eq_ph(ctx))
+    add(
+        ["eq:lambda.eta", "eq:lambda.vartheta", "eq:lambda.zeta", "eq:lambda", "eq:lambda.htilde"],
+        "eq. (lambda)",
+        lambda: _eq_lambda(ctx),
+    )
+    add(["eq:ph1"], "eq. (ph1)", lambda: _eq_ph1(ctx))
+    length = add(["eq:myjanss"], "eq. (myjanss)", lambda: _eq_myjanss(ctx))
+    add(["eq:kj"], "eq. (kj)", lambda: _eq_kj(ctx, length))
+    add(["eq:kj.length"], "eq. (kj)", lambda: _eq_kj_length(ctx))
+    add(["eq:mui", "eq:mui1"], "eqs. (mui), (mui1)", lambda: _eq_mui(ctx))
+    add(["eq:mu0"], "eq. (mu0)", lambda: _eq_mu0(ctx))
+    add(["num:fig2-ensemble"], "Sec. 2 and Fig. 2", lambda: _num_ensemble(ctx))
+    add(
+        ["num:overweight-80.8", "num:fig4-parameters"],
+        "Sec. 2.2 and Fig. 4",
+        lambda: _num_overweight(ctx),
+    )
+    add(
+        ["num:fig6-80.32", "num:fig7-80.83"],
+        "captions of Figs. 6 and 7",
+        lambda: _num_fig6_fig7(ctx),
+    )
+    add(["num:fig5-mu-range"], "Sec. 3.1", lambda: _num_fig5(ctx))
+    add(["claim:pascal"], "Sec. 2", lambda: _claim_pascal(ctx))
+    add(["claim:tan-alpha-mu"], "Sec. 2.1", lambda: _claim_tan(ctx))
+    add(["claim:flat-overweight"], "Sec. 2.2", lambda: _claim_flat(ctx))
+    add(["claim:fig4-maximum"], "Sec. 2.2", lambda: _claim_fig4_max(ctx))
+    add(["claim:fig6-family"], "Figs. 6 and 7", lambda: _claim_fig6(ctx))
+    add(["claim:no-universal-curve"], "Sec. 3.2", lambda: _claim_universal(ctx))
+    add(["claim:no-overweight-same"], "Sec. 3.1", lambda: _claim_no_overweight(ctx))
+    add(["claim:moment"], "Sec. 1", lambda: _moment_claim(ctx, moment_balance(i)))
     return out

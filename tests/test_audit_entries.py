@@ -1,0 +1,301 @@
+"""The audit of the paper: statuses on the unchanged paper, numbers from independent
+hand computations, and altered copies of the paper that must flip statuses."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from mumodel.numeric.cli import main
+from mumodel.symbolic.audit import STATUSES, AuditEntry, render, run_audit
+from mumodel.symbolic.audit.paper import default_paper_path
+
+# The statuses established for the unchanged paper (see the report of issue 4 and the README):
+EXPECTED = {
+    "eq:janss": "ambiguous",  # R called the width; Janssen's R is the radius
+    "eq:eq1": "agrees",
+    "eq:eq2.vartheta": "agrees",
+    "eq:eq2.theta": "agrees",
+    "eq:eq2.1": "agrees",
+    "eq:eq2.2": "agrees",
+    "eq:eq3": "agrees",
+    "eq:eq3.T": "agrees",
+    "eq:eq3.eta": "agrees",
+    "eq:ph": "differs",  # exponent with the printed effective height
+    "eq:ph.saturation": "ambiguous",  # rho g lambda = P_sat (1 - x + ...)
+    "eq:lambda.eta": "agrees",
+    "eq:lambda.vartheta": "agrees",
+    "eq:lambda.zeta": "agrees",
+    "eq:lambda": "agrees",
+    "eq:lambda.htilde": "differs",  # printed htilde = h vartheta (mu_w + eta) is inverted
+    "eq:ph1": "agrees",
+    "eq:myjanss": "agrees",
+    "eq:kj": "agrees",
+    "eq:kj.length": "differs",  # length in htilde compared with a length in depth
+    "eq:mui": "agrees",
+    "eq:mui1": "agrees",
+    "eq:mu0": "ambiguous",  # an ansatz
+    "num:fig2-ensemble": "agrees",
+    "num:overweight-80.8": "agrees",
+    "num:fig4-parameters": "agrees",
+    "num:fig6-80.32": "differs",
+    "num:fig7-80.83": "differs",
+    "num:fig5-mu-range": "agrees",
+    "claim:pascal": "agrees",
+    "claim:tan-alpha-mu": "agrees",
+    "claim:flat-overweight": "agrees",
+    "claim:fig4-maximum": "differs",
+    "claim:fig6-family": "differs",
+    "claim:no-universal-curve": "agrees",
+    "claim:no-overweight-same": "ambiguous",
+    "claim:moment": "differs",
+}
+
+
+@pytest.fixture(scope="module")
+def entries() -> dict[str, AuditEntry]:
+    out = run_audit()
+    ids = [e.id for e in out]
+    assert len(ids) == len(set(ids)), "audit ids must be unique"
+    return {e.id: e for e in out}
+
+
+def test_statuses_of_the_unchanged_paper(entries: dict[str, AuditEntry]) -> None:
+    assert {k: e.status for k, e in entries.items()} == EXPECTED
+
+
+def test_every_entry_has_evidence(entries: dict[str, AuditEntry]) -> None:
+    for e in entries.values():
+        assert e.status in STATUSES
+        assert e.source, e.id
+        assert e.printed, e.id
+        assert e.derived, e.id
+        assert len(e.detail) > 30, e.id
+        assert e.printed != "(not read)", e.id
+
+
+# -- numbers, each against an independent computation in this file ------------------------------
+
+
+def _fig4_consts() -> tuple[float, float, float]:
+    a = math.pi / 4  # caption of Fig. 4: alpha = pi/4
+    return a, math.sin(a) - 0.65 * math.cos(a), (1 + 0.65 * math.tan(a)) / (math.tan(a) - 0.65)
+
+
+def _hand_recursion(mu: list[float], sigma: float, P0: float, top_mu: float) -> list[float]:
+    """P_i = (m + P_{i-1}(theta_{i-1} - sigma vartheta_{i-1}))/(theta_i + sigma vartheta_i)."""
+    a = math.pi / 4
+    s, co = math.sin(a), math.cos(a)
+    prev_mu, prev, out = top_mu, P0, []
+    for u in mu:
+        th_p, vt_p = co + prev_mu * s, s - prev_mu * co
+        th, vt = co + u * s, s - u * co
+        prev = (10.0 + prev * (th_p - sigma * vt_p)) / (th + sigma * vt)
+        out.append(prev)
+        prev_mu = u
+    return out
+
+
+def test_saturation_numbers(entries: dict[str, AuditEntry]) -> None:
+    _, vt, _ = _fig4_consts()
+    sat = 10 / (2 * 0.25 * vt)  # m g/(2 sigma vartheta), Sec. 2.2 parameters
+    assert f"{sat:.3f}" in entries["num:overweight-80.8"].derived
+    assert "80.812" in entries["num:fig7-80.83"].derived
+    t = (_fig4_consts()[2] - 0.25) / (_fig4_consts()[2] + 0.25)
+    p50 = sat * (1 - t**50)  # homogeneous, no overweight, 50 grains
+    assert f"{p50:.3f}" in entries["num:fig6-80.32"].detail
+    p48 = sat * (1 - t**48)
+    assert abs(p48 - 80.32) < 0.005
+    assert "48 grains" in entries["num:fig6-80.32"].detail
+
+
+def test_kj_numbers(entries: dict[str, AuditEntry]) -> None:
+    a, vt, et = _fig4_consts()
+    zeta = (1 + math.sin(a)) / math.cos(a)
+    x = et / 0.25
+    k_paper = vt * zeta / 2 * (x + 1) * math.log((x + 1) / (x - 1))  # eq. (kj)
+    k_depth = zeta * math.log((et + 0.25) / (et - 0.25)) / (2 * 0.25)
+    d = entries["eq:kj.length"].detail
+    assert f"{k_paper:.4f}" in d
+    assert f"{k_depth:.4f}" in d
+
+
+def test_fig4_top_curve_numbers_against_a_hand_recursion(entries: dict[str, AuditEntry]) -> None:
+    prof = [0.65 - 0.1 * math.exp(-0.5 * j) for j in range(50)]
+    P = _hand_recursion(prof, 0.25, 80.8, 0.65)
+    j_min = min(range(50), key=lambda j: P[j])
+    interior = [j for j in range(1, 49) if P[j - 1] < P[j] >= P[j + 1]]
+    assert interior == []  # no interior maximum with the printed sign
+    d = entries["claim:fig4-maximum"].detail
+    assert f"{P[0]:.2f}" in d
+    assert f"{P[j_min]:.2f}" in d
+    assert f"contact {j_min}" in d
+    mirrored = _hand_recursion(
+        [0.65 + 0.1 * math.exp(-0.5 * j) for j in range(50)], 0.25, 80.8, 0.65
+    )
+    j_max = max(range(50), key=lambda j: mirrored[j])
+    assert 0 < j_max < 49
+    assert f"{mirrored[j_max]:.2f}" in d
+
+
+def test_moment_residual_against_a_hand_computation(entries: dict[str, AuditEntry]) -> None:
+    prof = [0.65 - 0.1 * math.exp(-0.5 * j) for j in range(50)]
+    P = _hand_recursion(prof, 0.25, 80.8, 0.65)
+    a = math.pi / 4
+    vt_top = math.sin(a) - 0.65 * math.cos(a)
+    vt0 = math.sin(a) - prof[0] * math.cos(a)
+    N0 = 80.8 * vt_top + P[0] * vt0
+    r0 = prof[0] * P[0] - 0.65 * 80.8 - 0.25 * N0
+    assert f"{r0:.4g}" in entries["claim:moment"].detail
+
+
+def test_no_overweight_comparison_numbers(entries: dict[str, AuditEntry]) -> None:
+    prof = [0.65 - 0.1 * math.exp(-0.5 * j) for j in range(50)]
+    a0 = _hand_recursion([0.65] * 50, 0.25, 0.0, 0.65)
+    a1 = _hand_recursion(prof, 0.25, 0.0, 0.65)
+    rel = max(abs(x - y) / x for x, y in zip(a0, a1, strict=True))
+    assert f"{100 * rel:.1f} %" in entries["claim:no-overweight-same"].derived
+
+
+# -- altered copies of the paper --------------------------------------------------------------
+
+EDITS_A = [
+    # eq. (kj): the factor 1/2 becomes 1/4
+    (r"{\frac{{\vartheta \cdot \zeta}}{{2}}}", r"{\frac{{\vartheta \cdot \zeta}}{{4}}}"),
+    # Sec. 2.2: the overweight
+    (r"$P_{0}=80.8 g$", r"$P_{0}=90.8 g$"),
+    # Fig. 6: the saturation quoted as the true one
+    (r"equals $80.32$ g", r"equals $80.81$ g"),
+    # eq. (2): a sign in the horizontal balance
+    (r"N_{i} - P_{i - 1,i} \vartheta_{i-1,i}", r"N_{i} + P_{i - 1,i} \vartheta_{i-1,i}"),
+    # T: a sign in the factor
+    (r"{{\frac{{\eta_{n - 1,n} - \sigma _{n}}}", r"{{\frac{{\eta_{n - 1,n} + \sigma _{n}}}"),
+    # Fig. 4: the mirrored sign of the profile
+    (r"0.65-0.1 e^{-\,0.5\, i}", r"0.65+0.1 e^{-\,0.5\, i}"),
+    # eq. (ph1)
+    (r"P(h) = \rho gh \cdot \cos \alpha", r"P(h) = \rho gh / \cos \alpha"),
+]
+
+EDITS_B = [
+    # the effective height corrected
+    (
+        r"$\tilde {h} = h \cdot" + "\n" + r"\vartheta \cdot (\mu _{w} + \eta )$",
+        r"$\tilde {h} = h / (\vartheta \cdot (\mu _{w} + \eta ))$",
+    ),
+    # eq. (1) altered
+    (r"F_{\tau}  = \mu \cdot F_{n}", r"F_{\tau}  = \mu^{2} \cdot F_{n}"),
+    # eq. (myjanss) made unreadable
+    (r"\f{d}{2 \mu k_J}", r"\f{d}{2 \mu k_J \foo}"),
+    # eq. (mu0) removed
+    (r"\label{mu0}", ""),
+]
+
+
+def _altered(tmp_path: Path, edits: list[tuple[str, str]]) -> Path:
+    text = default_paper_path().read_text(encoding="utf-8")
+    for old, new in edits:
+        assert text.count(old) == 1, f"edit target not unique in the paper: {old!r}"
+        text = text.replace(old, new)
+    out = tmp_path / "altered.tex"
+    out.write_text(text, encoding="utf-8")
+    return out
+
+
+def test_altered_paper_a_flips_statuses(tmp_path: Path) -> None:
+    got = {e.id: e for e in run_audit(_altered(tmp_path, EDITS_A))}
+    assert list(got) == list(EXPECTED)
+    flips = {
+        "eq:kj": "differs",
+        "num:overweight-80.8": "differs",
+        "num:fig4-parameters": "differs",
+        "num:fig6-80.32": "agrees",
+        "eq:eq2.1": "differs",
+        "eq:eq3.T": "differs",
+        "eq:eq3": "differs",
+        "claim:fig4-maximum": "agrees",
+        "num:fig5-mu-range": "differs",
+        "eq:ph1": "differs",
+    }
+    for key, status in flips.items():
+        assert got[key].status == status, (key, got[key].detail)
+    # untouched entries keep their status
+    for key in ("eq:eq2.2", "eq:lambda", "eq:lambda.htilde", "claim:moment", "claim:pascal"):
+        assert got[key].status == EXPECTED[key], key
+
+
+def test_altered_paper_b_flips_statuses(tmp_path: Path) -> None:
+    got = {e.id: e for e in run_audit(_altered(tmp_path, EDITS_B))}
+    assert got["eq:lambda.htilde"].status == "agrees"
+    assert got["eq:ph"].status == "agrees"
+    assert got["eq:eq1"].status == "differs"
+    assert got["eq:myjanss"].status == "ambiguous"
+    assert "could not be read" in got["eq:myjanss"].detail
+    assert got["eq:kj"].status == "ambiguous"
+    assert got["eq:mu0"].status == "ambiguous"
+    assert "not found" in got["eq:mu0"].detail
+    assert got["eq:kj.length"].status == "differs"  # does not need eq. (myjanss)
+    assert [e for e in got if e not in EXPECTED] == []  # ids are stable
+
+
+# -- renderers and the command line ------------------------------------------------------------
+
+
+def test_json_and_markdown(entries: dict[str, AuditEntry]) -> None:
+    items = list(entries.values())
+    payload = json.loads(render(items, "json"))
+    assert [p["id"] for p in payload] == [e.id for e in items]
+    assert all(
+        set(p) == {"id", "source", "printed", "derived", "status", "detail"} for p in payload
+    )
+    md = render(items, "markdown")
+    assert md.count("\n| `") == len(items)
+    table = render(items, "table")
+    assert all(e.id in table for e in items)
+
+
+def test_cli_verify_json(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["verify", "--format", "json"]) == 0
+    payload = json.loads(capsys.readouterr().out)
+    assert {p["id"]: p["status"] for p in payload} == EXPECTED
+
+
+def test_cli_verify_bad_paper(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    assert main(["verify", "--paper", str(tmp_path / "missing.tex")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("mumodel: error: paper")
+    assert err.count("\n") == 1
+
+
+@pytest.mark.tex
+def test_tex_section_compiles(entries: dict[str, AuditEntry], tmp_path: Path) -> None:
+    import os
+
+    if shutil.which("pdflatex") is None:
+        if os.environ.get("CI") == "true":
+            pytest.fail("pdflatex is required on CI")
+        pytest.skip("pdflatex not installed")
+    body = render(list(entries.values()), "tex")
+    assert "\\section" not in body
+    assert "\\documentclass" not in body
+    (tmp_path / "body.tex").write_text(body, encoding="utf-8")
+    (tmp_path / "doc.tex").write_text(
+        "\\documentclass{article}\n\\usepackage{amsmath}\n\\begin{document}\n"
+        "\\section{Where the derivation and the printed paper differ}\n\\input{body.tex}\n"
+        "\\end{document}\n",
+        encoding="utf-8",
+    )
+    run = subprocess.run(
+        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "doc.tex"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert run.returncode == 0, run.stdout[-2000:]
+    assert (tmp_path / "doc.pdf").stat().st_size > 1000

@@ -1,0 +1,153 @@
+"""``check-formula``: equal and different formulas, methods, the command line."""
+
+from __future__ import annotations
+
+import math
+import random
+
+import pytest
+import sympy as sp
+
+from mumodel.numeric.cli import main
+from mumodel.numeric.cli.check_formula import NAMES
+from mumodel.symbolic.formula import TARGETS, FormulaError, _point, check_formula
+from mumodel.symbolic.symbols import alpha, alpha_s, mu, mu_s, mu_w
+
+EQ3 = (
+    r"P_{i,i + 1} = {\frac{{g}}{{\vartheta_{i,i + 1}}}}{\sum\limits_{k = 0}^{i} {{\frac{{m_{k} "
+    r"T_{k+1,i}}} {{\eta _{k,k + 1} + \sigma_{k}}}}}}  + P_{0} T_{0,i} {\frac{{\vartheta_{- 1,0}}}"
+    r" {{\vartheta_{i,i + 1} }}}"
+)
+KJ = (
+    r"k_{J} = {\frac{{\vartheta \cdot \zeta}}{{2}}} \cdot (\eta / \mu _{w} + 1) \cdot \ln \left( "
+    r"{{\frac{{\eta / \mu _{w} + 1}}{{\eta / \mu _{w} - 1}}}} \right)"
+)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _formed(derivation):  # type: ignore[no-untyped-def]
+    """Form the derivation once in this process (children inherit it)."""
+    return derivation
+
+
+def test_names_of_the_cli_are_the_targets() -> None:
+    assert tuple(TARGETS) == NAMES
+
+
+@pytest.mark.parametrize(
+    ("latex", "name"),
+    [
+        (r"\frac{m g}{2 \mu_w \vartheta}", "saturation"),
+        (r"\frac{m g}{2\sigma(\sin\alpha - \mu\cos\alpha)}", "saturation"),
+        (r"\frac{\eta-\mu_w}{\eta+\mu_w}", "decay"),
+        (r"\frac{\theta}{\vartheta}", "eta"),
+        (r"\frac{1+\mu tg\alpha}{tg\alpha-\mu}", "eta"),
+        (r"η = (1 + μ \tan α)/(\tan α - μ)", "eta"),
+        (r"\sin\alpha - \mu\cos\alpha", "vartheta"),
+        (r"\eta\vartheta", "theta"),
+        (r"\tan\alpha + \frac{1}{\cos\alpha}", "zeta"),
+        (r"\frac{h}{\vartheta(\mu_w + \eta)}", "htilde"),
+        (r"\frac{d}{\vartheta(\eta+\mu_w)\zeta\ln\frac{\eta+\mu_w}{\eta-\mu_w}}", "lambda"),
+        (r"\frac{d}{\zeta\ln\frac{\eta+\mu_w}{\eta-\mu_w}}", "lambda_depth"),
+        (KJ, "kJ"),
+        (r"\frac{d}{2\mu_w\lambda}", "kJ"),
+        (r"\frac{\zeta}{2\mu_w}\ln\frac{\eta+\mu_w}{\eta-\mu_w}", "kJ_depth"),
+        (
+            r"P_{i,i+1} = \frac{m_i g + P_{i-1,i}(\theta_{i-1,i} - \sigma_i\vartheta_{i-1,i})}"
+            r"{\theta_{i,i+1}+\sigma_i\vartheta_{i,i+1}}",
+            "recursion",
+        ),
+        (EQ3, "P"),
+    ],
+)
+def test_equal(latex: str, name: str) -> None:
+    v = check_formula(latex, name)
+    assert v.equal, (name, v.method, v.detail)
+    assert v.name == name
+    assert v.model
+    assert v.formula
+
+
+@pytest.mark.parametrize(
+    ("latex", "name"),
+    [
+        (r"\frac{m g}{\mu_w \vartheta}", "saturation"),
+        (r"\rho g \lambda", "saturation"),  # eq. (ph)'s saturation: only to leading order
+        (r"h \vartheta (\mu_w + \eta)", "htilde"),  # the printed effective height
+        (KJ, "kJ_depth"),
+        (
+            r"\frac{m_i g + P_{i-1,i}(\theta_{i-1,i} + \sigma_i\vartheta_{i-1,i})}"
+            r"{\theta_{i,i+1}+\sigma_i\vartheta_{i,i+1}}",
+            "recursion",
+        ),
+        (r"\frac{g}{\vartheta_{i,i+1}}\sum_{k=0}^{i}\frac{m_k}{\eta_{k,k+1}+\sigma_k}", "P"),
+    ],
+)
+def test_different_with_a_point(latex: str, name: str) -> None:
+    v = check_formula(latex, name)
+    assert not v.equal
+    assert v.detail.startswith("at ")
+    assert "the formula gives" in v.detail
+    assert "random points" in v.method
+
+
+def test_method_says_which() -> None:
+    assert check_formula(r"\frac{m g}{2 \mu_w \vartheta}", "saturation").method == (
+        "identity (simplification)"
+    )
+    p = check_formula(EQ3, "P").method
+    assert "random points" in p
+    assert "1 to 5 grains" in p
+
+
+def test_a_counterexample_is_a_real_difference() -> None:
+    # the saturation without its factor 2 is twice the model's value at the reported point
+    v = check_formula(r"\frac{m g}{\mu_w \vartheta}", "saturation")
+    left = v.detail.split("the formula gives ")[1]
+    got, model = left.split(", the model ")
+    assert math.isclose(float(got), 2 * float(model), rel_tol=1e-12)
+
+
+def test_random_points_lie_in_the_admissible_domain() -> None:
+    rng = random.Random(5)
+    for _ in range(200):
+        values, angles = _point({mu_s, mu_w, alpha_s, mu[0], alpha[0]}, rng)
+        a = 2 * math.atan(float(angles[alpha_s].t))
+        assert 0 < a < math.pi / 2
+        assert 0 < float(values[mu_s]) < math.tan(a)
+        eta = (1 + float(values[mu_s]) * math.tan(a)) / (math.tan(a) - float(values[mu_s]))
+        assert 0 < float(values[mu_w]) < eta
+        a0 = 2 * math.atan(float(angles[alpha[0]].t))
+        assert 0 < float(values[mu[0]]) < math.tan(a0)
+        assert all(isinstance(v, sp.Rational) for v in values.values())
+
+
+def test_cli_exit_codes(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["check-formula", r"\frac{m g}{2\mu_w\vartheta}", "--against", "saturation"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("equal: the formula equals the model's saturation")
+    assert main(["check-formula", r"h\vartheta(\mu_w+\eta)", "--against", "htilde"]) == 1
+    out = capsys.readouterr().out
+    assert out.startswith("different:")
+    assert "where: at " in out
+    assert main(["check-formula", r"\frac{m}{x}", "--against", "saturation"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("mumodel: error: unknown symbol x")
+    assert err.count("\n") == 1
+
+
+def test_cli_json(capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    assert main(["check-formula", r"\eta\vartheta", "--against", "theta", "--format", "json"]) == 0
+    payload = json.loads(capsys.readouterr().out)
+    assert payload["equal"] is True
+    assert payload["against"] == "theta"
+
+
+def test_unknown_target() -> None:
+    with pytest.raises(FormulaError, match="--against must be one of"):
+        check_formula("m", "nonsense")
+    with pytest.raises(SystemExit) as exc:
+        main(["check-formula", "m", "--against", "nonsense"])
+    assert exc.value.code == 2
