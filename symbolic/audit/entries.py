@@ -487,7 +487,7 @@ def _eq2(ctx: _Context) -> list[AuditEntry]:
                 f"eq:eq2.{j + 1}",
                 f"eq. (2), {names[j]} balance",
                 _src(text),
-                f"${paper_latex(derived_rows[j])}=0$",
+                f"${paper_latex(sp.collect(derived_rows[j], [P[i], P[i - 1]]))}=0$",
                 "agrees" if ok else "differs",
                 (
                     f"Sum of the {names[j]} components of the seven forces on grain $i$ "
@@ -573,7 +573,7 @@ def _eq3(ctx: _Context) -> list[AuditEntry]:
                     "definition of eta after eq. (3)",
                     _src(text),
                     f"$\\eta_{{i,i+1}}=\\theta_{{i,i+1}}/\\vartheta_{{i,i+1}}="
-                    f"{paper_latex(sp.simplify(vert / horiz))}$",
+                    f"{paper_latex(sp.Mul(vert, sp.Pow(horiz, -1), evaluate=False))}$",
                     "agrees" if ok else "differs",
                     f"The ratio of the vertical to the horizontal force coefficient of a contact "
                     f"(for $\\mu<\\tan\\alpha$): {how}.",
@@ -676,7 +676,7 @@ def _eq_lambda(ctx: _Context) -> list[AuditEntry]:
     scal = {mu[i]: mu_s, alpha[i]: alpha_s}
     derived_defs = {
         "eta": (
-            sp.simplify((vert / horiz).xreplace(scal)),
+            sp.Mul(vert.xreplace(scal), sp.Pow(horiz.xreplace(scal), -1), evaluate=False),
             "ratio of the vertical to the horizontal force coefficient",
         ),
         "vartheta": (horiz.xreplace(scal), "horizontal force coefficient of a contact"),
@@ -851,7 +851,8 @@ def _eq_ph(ctx: _Context) -> list[AuditEntry]:
                     f"$\\alpha={_g(f.alpha_deg)}^\\circ$, "
                     f"$m={_g(f.mass)}$ g), {grains} grains deep: eq. (ph) as printed gives "
                     f"{_f(pv)} g, with the derived $\\tilde h=h/(\\vartheta(\\eta+\\mu_w))$ "
-                    f"{_f(cv)} g, the discrete model (solver) {_f(solver)} g."
+                    f"{_f(cv)} g, the discrete model (solver) {_f(solver)} g (the remaining gap is "
+                    "the saturation approximation, eq:ph.saturation)."
                 )
             ),
         )
@@ -1187,7 +1188,8 @@ def _num_ensemble(ctx: _Context) -> AuditEntry:
                 else "The caption and the text give different parameters. "
             )
             + f"Every contact has $\\mu<\\tan\\alpha={_g(math.tan(a))}$ and "
-            f"$\\sigma<\\eta\\ge{_g(eta_min)}$, so no wall pulls and no contact is in tension "
+            f"$\\sigma\\le{_g(sig[1])}<\\eta$ ($\\eta\\ge{_g(eta_min)}$), so no wall pulls and "
+            "no contact is in tension "
             f"({len(viol)} violations in the ensemble, uniform draws, seed 2026). The "
             f"saturation $m/(2\\sigma\\vartheta)$ spans {_f(lo)}-{_f(hi)} g over the ranges. "
             "The comparison with Ref. [clement/epj/2005] cannot be tested here."
@@ -1446,8 +1448,8 @@ def _claim_fig4_max(ctx: _Context) -> AuditEntry:
     variants = []
     any_interior = bool(mx)
     for name, tm in (
-        ("top contact with mu_{0,1}", f.mu0 + f.b),
-        ("top contact with mu0 + b e^{c}", f.mu0 + f.b * math.exp(f.c)),
+        ("$\\mu_{-1,0}=\\mu_{0,1}$", f.mu0 + f.b),
+        ("$\\mu_{-1,0}=\\mu_0+b e^{c}$", f.mu0 + f.b * math.exp(f.c)),
     ):
         r = ctx.solve(b=f.b, P0=ow, top_mu=tm)
         for conv in ("normal", "vertical"):
