@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -283,8 +284,10 @@ def test_tex_section_compiles(entries: dict[str, AuditEntry], tmp_path: Path) ->
     assert "\\section" not in body
     assert "\\documentclass" not in body
     (tmp_path / "body.tex").write_text(body, encoding="utf-8")
+    # the preamble of the derivation document that includes this section (11pt, A4, 2.5 cm)
     (tmp_path / "doc.tex").write_text(
-        "\\documentclass{article}\n\\usepackage{amsmath}\n\\begin{document}\n"
+        "\\documentclass[11pt,a4paper]{article}\n\\usepackage[margin=2.5cm]{geometry}\n"
+        "\\usepackage{amsmath}\n\\begin{document}\n"
         "\\section{Where the derivation and the printed paper differ}\n\\input{body.tex}\n"
         "\\end{document}\n",
         encoding="utf-8",
@@ -298,4 +301,7 @@ def test_tex_section_compiles(entries: dict[str, AuditEntry], tmp_path: Path) ->
         check=False,
     )
     assert run.returncode == 0, run.stdout[-2000:]
+    log = (tmp_path / "doc.log").read_text(encoding="latin-1")
+    wide = [float(w) for w in re.findall(r"Overfull \\hbox \(([0-9.]+)pt too wide", log)]
+    assert [w for w in wide if w > 10.0] == []
     assert (tmp_path / "doc.pdf").stat().st_size > 1000

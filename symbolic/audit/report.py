@@ -8,6 +8,7 @@ math.  The ``tex`` renderer escapes the prose and keeps the math; its output is 
 from __future__ import annotations
 
 import json
+import re
 import textwrap
 from collections import Counter
 from collections.abc import Sequence
@@ -58,8 +59,66 @@ def _split_math(text: str) -> list[tuple[bool, str]]:
     return [p for p in parts if p[1]]
 
 
-def tex_prose(text: str) -> str:
+_ID = re.compile(r"\b(?:eq|num|claim):[A-Za-z0-9.\-]+[A-Za-z0-9]")
+
+
+def _escape(piece: str) -> str:
+    out = []
+    last = 0
+    for m in _ID.finditer(piece):
+        out.append("".join(_TEX_SPECIAL.get(c, c) for c in piece[last : m.start()]))
+        ident = "".join(_TEX_SPECIAL.get(c, c) for c in m.group(0))
+        out.append(
+            "\\texttt{" + ident.replace(":", ":\\allowbreak ").replace(".", ".\\allowbreak ") + "}"
+        )
+        last = m.end()
+    out.append("".join(_TEX_SPECIAL.get(c, c) for c in piece[last:]))
+    return "".join(out)
+
+
+def _visible(tex: str) -> int:
+    """Rough printed width of math: commands count as one glyph, braces and spaces as none."""
+    return len(re.sub(r"\\(?:left|right)|[{}\s^_]", "", re.sub(r"\\[A-Za-z]+", "x", tex)))
+
+
+def _split_display(body: str, width: int = 60) -> str:
+    """A long formula as ``multline*``, broken before top-level ``+``/``-`` signs."""
+    if _visible(body) <= width or "\\begin" in body:
+        return f"\\[ {body} \\]"
+    cuts: list[int] = []
+    depth = 0
+    j = 0
+    while j < len(body):
+        if body.startswith("\\left", j):
+            depth += 1
+            j += 5
+        elif body.startswith("\\right", j):
+            depth -= 1
+            j += 6
+        elif body[j] == "{":
+            depth += 1
+        elif body[j] == "}":
+            depth -= 1
+        elif body[j] in "+-" and depth == 0 and j > 0 and body[j - 1] == " ":
+            cuts.append(j)
+        j += 1
+    lines: list[str] = []
+    start, prev = 0, 0
+    for cut in [*cuts, len(body)]:
+        if _visible(body[start:cut]) > 0.7 * width and prev > start:
+            lines.append(body[start:prev].strip())
+            start = prev
+        prev = cut
+    lines.append(body[start:].strip())
+    if len(lines) == 1:
+        return f"\\[ {body} \\]"
+    return "\\begin{multline*}\n" + " \\\\\n".join(lines) + "\n\\end{multline*}"
+
+
+def tex_prose(text: str, display_over: int = 0) -> str:
     """Prose with inline math for LaTeX: escape the prose, keep ``$...$`` as math.
+
+    Math longer than ``display_over`` characters (when > 0) becomes a display.
 
     Examples
     --------
@@ -69,9 +128,12 @@ def tex_prose(text: str) -> str:
     out = []
     for is_math, piece in _split_math(text):
         if is_math:
-            out.append(f"${piece}$")
+            if display_over and _visible(piece) > display_over:
+                out.append(_split_display(piece))
+            else:
+                out.append(f"${piece}$")
         else:
-            out.append("".join(_TEX_SPECIAL.get(c, c) for c in piece))
+            out.append(_escape(piece))
     return "".join(out)
 
 
@@ -128,11 +190,8 @@ def _markdown(entries: Sequence[AuditEntry]) -> str:
 
 
 def _tex_field(text: str) -> str:
-    """A printed/derived field: long formulas become displays so that they can break lines."""
-    pieces = _split_math(text)
-    if len(pieces) == 1 and pieces[0][0] and len(pieces[0][1]) > 70:
-        return f"\\[ {pieces[0][1]} \\]"
-    return tex_prose(text)
+    """A printed/derived field: long formulas become displays so that lines can break."""
+    return tex_prose(text, display_over=40)
 
 
 def _tex(entries: Sequence[AuditEntry]) -> str:
@@ -143,15 +202,18 @@ def _tex(entries: Sequence[AuditEntry]) -> str:
         "paper's LaTeX source; derived forms come from the verified derivation and the numeric "
         "solvers.",
         "",
+        "\\begingroup\\sloppy",
         "\\begin{description}",
     ]
     for e in entries:
-        lines.append(f"\\item[\\texttt{{{tex_prose(e.id)}}} ({e.status})] {tex_prose(e.source)}.")
+        ident = "".join(_TEX_SPECIAL.get(ch, ch) for ch in e.id)
+        lines.append(f"\\item[\\texttt{{{ident}}} ({e.status})] {tex_prose(e.source)}.")
         lines.append(f"\\par\\emph{{Printed:}} {_tex_field(e.printed)}")
         lines.append(f"\\par\\emph{{Derived:}} {_tex_field(e.derived)}")
-        lines.append(f"\\par {tex_prose(e.detail)}")
+        lines.append(f"\\par {tex_prose(e.detail, display_over=60)}")
         lines.append("")
     lines.append("\\end{description}")
+    lines.append("\\endgroup")
     return "\n".join(lines) + "\n"
 
 
