@@ -310,6 +310,9 @@ def _solve_checked(packing: Any) -> Any:
     from mumodel.numeric.solvers import solve
 
     res = solve(packing, "iterative")
+    violations = res.violations()
+    if violations:
+        raise _MissingError(f"the model cannot hold these parameters: {violations[0]}")
     if packing.shape[1] <= 400:
         other = solve(packing, "linear").P
         scale = max(1.0, float(np.abs(res.P).max()))
