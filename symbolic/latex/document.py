@@ -21,6 +21,7 @@ from pathlib import Path
 
 import sympy as sp
 
+from mumodel.symbolic.derivation import PAPER_NUMBERS
 from mumodel.symbolic.latex.builder import DisplayLine, LatexDocument, align_block, escape_text
 from mumodel.symbolic.latex.config import DEFAULT, LatexConfig
 from mumodel.symbolic.latex.printer import add_terms, paper_latex
@@ -45,20 +46,6 @@ INSTALL_HINT = (
     "then run 'mumodel derive --pdf' again"
 )
 
-_PAPER_NUMBERS = {
-    "janss": 1,
-    "eq1": 2,
-    "eq2": 3,
-    "eq3": 4,
-    "ph": 5,
-    "lambda": 6,
-    "ph1": 7,
-    "myjanss": 8,
-    "kj": 9,
-    "mui": 10,
-    "mu0": 11,
-    "mui1": 12,
-}
 
 # sections start at these step keys (steps added later fall into the section before them)
 _SECTIONS: dict[str, tuple[str, str, str]] = {
@@ -173,7 +160,7 @@ def _detail(text: str) -> str:
 
 
 def _paper(label: str) -> str:
-    number = _PAPER_NUMBERS.get(label)
+    number = PAPER_NUMBERS.get(label)
     return f"the paper's Eq.~({number})" if number else f"the paper's {escape_text(label)}"
 
 
