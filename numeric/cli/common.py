@@ -21,6 +21,7 @@ __all__ = [
     "nonneg_float",
     "positive_int",
     "render_table",
+    "seed_int",
 ]
 
 FORMATS = ("table", "csv", "json")
@@ -67,6 +68,23 @@ def positive_int(name: str, maximum: int | None = None) -> Any:
         if value < 1 or (maximum is not None and value > maximum):
             hi = f", <= {maximum}" if maximum is not None else ""
             raise argparse.ArgumentTypeError(f"{name} must be an integer >= 1{hi} (got {text})")
+        return value
+
+    return parse
+
+
+def seed_int(name: str) -> Any:
+    """argparse type: an integer >= 0 (a random seed)."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{name} must be an integer >= 0 (got {text!r})"
+            ) from None
+        if value < 0:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer >= 0 (got {text})")
         return value
 
     return parse

@@ -15,6 +15,7 @@ from mumodel.numeric.cli.common import (
     float_list,
     nonneg_float,
     positive_int,
+    seed_int,
 )
 from mumodel.numeric.defaults import FIG2
 
@@ -58,7 +59,7 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--mass", type=finite_float("mass"), default=FIG2.mass, help="grain mass, g")
     p.add_argument("--overweight", type=nonneg_float("overweight"), default=0.0, help="P0, g")
-    p.add_argument("--seed", type=_seed, default=0, help="root seed (integer >= 0)")
+    p.add_argument("--seed", type=seed_int("seed"), default=0, help="root seed (integer >= 0)")
     p.add_argument(
         "--quantiles",
         type=float_list("quantiles"),
@@ -87,16 +88,6 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--format", default="table", choices=FORMATS)
     p.set_defaults(handler=run)
-
-
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"seed must be an integer >= 0 (got {text!r})") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"seed must be an integer >= 0 (got {text})")
-    return value
 
 
 class Progress:

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from mumodel.numeric.cli.common import seed_int
+
 __all__ = ["register"]
 
 _FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7")
@@ -66,18 +68,10 @@ def register(sub: Any) -> None:
         help="overweight of Figs. 6/7: their captions (80.32/80.83 g, default), 80.8 g, or "
         "the model's saturation",
     )
-    p.add_argument("--seed", type=_seed, default=None, help="seed of the Fig. 2 ensemble")
+    p.add_argument(
+        "--seed", type=seed_int("seed"), default=None, help="seed of the Fig. 2 ensemble"
+    )
     p.set_defaults(handler=run)
-
-
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"seed must be an integer >= 0 (got {text!r})") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"seed must be an integer >= 0 (got {text})")
-    return value
 
 
 def run(args: argparse.Namespace) -> int:
