@@ -1,0 +1,50 @@
+"""The README stays true: its Python example runs and its set-up commands are the real ones."""
+
+from __future__ import annotations
+
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+
+from mumodel.numeric.cli import build_parser
+
+README = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+
+
+def _blocks(lang: str) -> list[str]:
+    return re.findall(rf"```{lang}\n(.*?)```", README, flags=re.S)
+
+
+def test_python_example_runs() -> None:
+    (code,) = _blocks("python")
+    namespace: dict[str, object] = {}
+    exec(compile(code, "README.md", "exec"), namespace)  # our own file, not user input
+    assert namespace["res"].admissible  # type: ignore[attr-defined]
+
+
+def test_setup_commands() -> None:
+    setup = _blocks("bash")[0]
+    assert "pip install -e '.[test]'" in setup
+    assert "mumodel reproduce" in setup
+    assert "python -m pytest" in setup
+    ci = (Path(__file__).resolve().parents[1] / ".ci" / "run").read_text(encoding="utf-8")
+    assert "python -m pytest" in ci  # CI runs the README's test command
+
+
+def _cli_examples() -> list[list[str]]:
+    out = []
+    for block in _blocks("bash"):
+        for line in block.splitlines():
+            line = line.split("#")[0].strip()
+            if line.startswith("mumodel ") and "[" not in line:
+                out.append(shlex.split(line)[1:])
+    return out
+
+
+@pytest.mark.parametrize("argv", _cli_examples(), ids=lambda a: " ".join(a)[:60])
+def test_cli_examples_parse(argv: list[str]) -> None:
+    """Every example command line of the README is accepted by the parser."""
+    args = build_parser().parse_args(argv)
+    assert callable(args.handler)
