@@ -1,0 +1,186 @@
+"""The context of one audit run: the paper, the parameters of Fig. 4 and checked solutions."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+import sympy as sp
+
+from mumodel.symbolic.audit.entry import AuditConsistencyError, _MissingError
+from mumodel.symbolic.audit.helpers import ETA, VT, _search
+from mumodel.symbolic.audit.paper import Paper, squeeze
+from mumodel.symbolic.audit.safeparse import FormulaError, parse_relation
+from mumodel.symbolic.audit.tables import local_table
+from mumodel.symbolic.continuum import zeta_sym
+from mumodel.symbolic.symbols import alpha_s, g, i, m_s, mu_s, mu_w
+
+
+@dataclass(frozen=True)
+class _Fig4:
+    """Parameters of Sec. 2.2 and Fig. 4 as printed."""
+
+    grains: int
+    mass: float
+    alpha_deg: float
+    sigma: float
+    mu0: float
+    overweight: str
+    b: float
+    c: float
+    profile_latex: str
+    text_sigma: float
+    text_overweight: str
+    text_mass: float
+
+
+class _Context:
+    """The paper, the formed derivation and cached numeric results of one audit run."""
+
+    def __init__(self, paper: Paper) -> None:
+        self.paper = paper
+
+    @cached_property
+    def derivation(self) -> Any:
+        from mumodel.symbolic import derive
+
+        return derive()
+
+    # sections and captions
+    def section(self, label: str) -> str:
+        if label not in self.paper.sections:
+            raise _MissingError(f"section {label!r} was not found in the paper")
+        return squeeze(self.paper.sections[label])
+
+    def caption(self, label: str) -> str:
+        if label not in self.paper.captions:
+            raise _MissingError(f"the caption of {label!r} was not found in the paper")
+        return squeeze(self.paper.captions[label])
+
+    def equation(self, label: str) -> Any:
+        if label not in self.paper.equations:
+            raise _MissingError(f"eq. ({label}) was not found in the paper")
+        return self.paper.equations[label]
+
+    @cached_property
+    def fig4(self) -> _Fig4:
+        cap = self.caption("fig4")
+        text = self.section("sec2/2")
+        ow_mid = _search(
+            r"with([0-9.]+)goverweightfor\$\\mu_\{i,i\+1\}=([0-9.]+)\$", cap, "Fig. 4 (middle)"
+        )
+        top = _search(
+            r"with([0-9.]+)goverweightfor\$\\mu_\{i,i\+1\}=([^$]*e\^[^$]*)\$", cap, "Fig. 4 (top)"
+        )
+        sig = _search(r"\$\\sigma_\{?i\}?=([0-9.]+)\$", cap, "sigma in Fig. 4")
+        alp = _search(r"\$\\alpha_\{i,i\+1\}=\\pi/(\d+)\$", cap, "alpha in Fig. 4")
+        mas = _search(r"\$m_\{?i\}?=([0-9.]+)\(?g\)?\$", cap, "the mass in Fig. 4")
+        t_sig = _search(r"\$\\sigma_\{?i\}?=([0-9.]+)\$", text, "sigma in Sec. 2.2")
+        t_ow = _search(r"\$P_\{?0\}?=([0-9.]+)g\$", text, "the overweight in Sec. 2.2")
+        t_n = _search(r"contains(\d+)grains,eachoneofmass([0-9.]+)g", text, "Sec. 2.2 sizes")
+        b, cc, mu0 = _profile_parameters(top.group(2))
+        if abs(mu0 - float(ow_mid.group(2))) > 1e-12:
+            raise _MissingError("the top and middle curves of Fig. 4 have different bulk mu")
+        return _Fig4(
+            grains=int(t_n.group(1)),
+            mass=float(mas.group(1)),
+            alpha_deg=180.0 / float(alp.group(1)),
+            sigma=float(sig.group(1)),
+            mu0=mu0,
+            overweight=ow_mid.group(1),
+            b=b,
+            c=cc,
+            profile_latex=top.group(2),
+            text_sigma=float(t_sig.group(1)),
+            text_overweight=t_ow.group(1),
+            text_mass=float(t_n.group(2)),
+        )
+
+    # numeric solutions (iterative solver, cross-checked against the full linear system)
+    def solve(
+        self,
+        *,
+        b: float = 0.0,
+        P0: float = 0.0,
+        grains: int | None = None,
+        top_mu: float | None = None,
+        sigma: float | None = None,
+        mu0: float | None = None,
+    ) -> Any:
+        from mumodel.numeric.packing import Packing
+
+        f = self.fig4
+        packing = Packing.profile(
+            grains=f.grains if grains is None else grains,
+            mu0=f.mu0 if mu0 is None else mu0,
+            b=b,
+            c=f.c,
+            sigma=f.sigma if sigma is None else sigma,
+            alpha_deg=f.alpha_deg,
+            mass=f.mass,
+            P0=P0,
+            top_mu=top_mu,
+        )
+        return _solve_checked(packing)
+
+    def tan_alpha_deviations(self, alpha_deg: float) -> tuple[float, float]:
+        """Homogeneous column of Fig. 4 at ``mu = tan(alpha)``, ``alpha`` in degrees.
+
+        Returns the largest ``|P_{i,i+1} - (i+1) m cos(alpha)|`` and the largest ``|N_i|``.
+        """
+        from mumodel.numeric.packing import Packing
+
+        f = self.fig4
+        a = math.radians(alpha_deg)
+        res = _solve_checked(
+            Packing.homogeneous(
+                grains=f.grains, mu=math.tan(a), sigma=f.sigma, alpha_deg=alpha_deg, mass=f.mass
+            )
+        )
+        expected = f.mass * math.cos(a) * np.arange(1, f.grains + 1)
+        return float(np.abs(res.P[0] - expected).max()), float(np.abs(res.N[0]).max())
+
+
+def _numbers_hom(ctx: _Context) -> dict[Any, float]:
+    """Values of the homogeneous column's symbols at the parameters of Fig. 4 (``g = 1``)."""
+    f = ctx.fig4
+    a = math.radians(f.alpha_deg)
+    u, w = f.mu0, f.sigma
+    vt = math.sin(a) - u * math.cos(a)
+    et = (1 + u * math.tan(a)) / (math.tan(a) - u)
+    ze = (1 + math.sin(a)) / math.cos(a)
+    return {mu_s: u, mu_w: w, alpha_s: a, VT: vt, ETA: et, zeta_sym: ze, m_s: f.mass, g: 1.0}
+
+
+def _solve_checked(packing: Any) -> Any:
+    from mumodel.numeric.solvers import solve
+
+    res = solve(packing, "iterative")
+    violations = res.violations()
+    if violations:
+        raise _MissingError(f"the model cannot hold these parameters: {violations[0]}")
+    if packing.shape[1] <= 400:
+        other = solve(packing, "linear").P
+        scale = max(1.0, float(np.abs(res.P).max()))
+        if not np.allclose(res.P, other, rtol=1e-9, atol=1e-9 * scale):
+            raise AuditConsistencyError("the iterative and linear solvers disagree")
+    return res
+
+
+def _profile_parameters(latex: str) -> tuple[float, float, float]:
+    """``(b, c, mu0)`` of a printed profile ``mu0 + b e^{-c i}``."""
+    try:
+        expr = parse_relation(latex, local_table({"i": i}), max_chars=500).rhs
+    except FormulaError as exc:
+        raise _MissingError(f"the printed mu profile could not be read: {exc}") from None
+    const, rest = expr.as_independent(i, as_Add=True)
+    b, e = rest.as_independent(i, as_Add=False)
+    if not isinstance(e, sp.exp) or not const.is_number or not b.is_number:
+        raise _MissingError(f"the printed mu profile {latex!r} is not of the form mu0 + b e^(-c i)")
+    rate = -sp.expand(e.args[0]).coeff(i)
+    if not rate.is_number or sp.expand(e.args[0] + rate * i) != 0:
+        raise _MissingError(f"the printed mu profile {latex!r} is not of the form mu0 + b e^(-c i)")
+    return float(b), float(rate), float(const)
