@@ -143,33 +143,33 @@ def lambda_paper(mu, mu_w, alpha, d):
     """eq. (lambda).
 
     Arguments, in order: (mu, mu_w, alpha, d).
-    Expression: d*cos(alpha)/((mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))*(-mu*cos(alpha) + sin(alpha))*(sin(alpha) + 1)*log((mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))/(-mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))))
+    Expression: d*cos(alpha)/(2*(mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))*(-mu*cos(alpha) + sin(alpha))*(sin(alpha) + 1)*atanh(mu_w*(-mu + tan(alpha))/(mu*tan(alpha) + 1)))
     """
-    return d*numpy.cos(alpha)/((mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))*(-mu*numpy.cos(alpha) + numpy.sin(alpha))*(numpy.sin(alpha) + 1)*numpy.log((mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))/(-mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))))
+    return (1/2)*d*numpy.cos(alpha)/((mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))*(-mu*numpy.cos(alpha) + numpy.sin(alpha))*(numpy.sin(alpha) + 1)*numpy.arctanh(mu_w*(-mu + numpy.tan(alpha))/(mu*numpy.tan(alpha) + 1)))
 
 
 def lambda_depth(mu, mu_w, alpha, d):
     """decay length in real depth.
 
     Arguments, in order: (mu, mu_w, alpha, d).
-    Expression: d*cos(alpha)/((sin(alpha) + 1)*log((mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))/(-mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))))
+    Expression: d*cos(alpha)/(2*(sin(alpha) + 1)*atanh(mu_w*(-mu + tan(alpha))/(mu*tan(alpha) + 1)))
     """
-    return d*numpy.cos(alpha)/((numpy.sin(alpha) + 1)*numpy.log((mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))/(-mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))))
+    return (1/2)*d*numpy.cos(alpha)/((numpy.sin(alpha) + 1)*numpy.arctanh(mu_w*(-mu + numpy.tan(alpha))/(mu*numpy.tan(alpha) + 1)))
 
 
 def kJ_paper(mu, mu_w, alpha):
     """Janssen coefficient, eq. (kj).
 
     Arguments, in order: (mu, mu_w, alpha).
-    Expression: (mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))*(-mu*cos(alpha) + sin(alpha))*(sin(alpha) + 1)*log((mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))/(-mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha))))/(2*mu_w*cos(alpha))
+    Expression: (mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))*(-mu*cos(alpha) + sin(alpha))*(sin(alpha) + 1)*atanh(mu_w*(-mu + tan(alpha))/(mu*tan(alpha) + 1))/(mu_w*cos(alpha))
     """
-    return (1/2)*(mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))*(-mu*numpy.cos(alpha) + numpy.sin(alpha))*(numpy.sin(alpha) + 1)*numpy.log((mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))/(-mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha))))/(mu_w*numpy.cos(alpha))
+    return (mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))*(-mu*numpy.cos(alpha) + numpy.sin(alpha))*(numpy.sin(alpha) + 1)*numpy.arctanh(mu_w*(-mu + numpy.tan(alpha))/(mu*numpy.tan(alpha) + 1))/(mu_w*numpy.cos(alpha))
 
 
 def kJ_depth(mu, mu_w, alpha):
     """Janssen coefficient from the decay length in real depth.
 
     Arguments, in order: (mu, mu_w, alpha).
-    Expression: (sin(alpha) + 1)*log((mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))/(-mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha))))/(2*mu_w*cos(alpha))
+    Expression: (sin(alpha) + 1)*atanh(mu_w*(-mu + tan(alpha))/(mu*tan(alpha) + 1))/(mu_w*cos(alpha))
     """
-    return (1/2)*(numpy.sin(alpha) + 1)*numpy.log((mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha)))/(-mu_w + (mu*numpy.tan(alpha) + 1)/(-mu + numpy.tan(alpha))))/(mu_w*numpy.cos(alpha))
+    return (numpy.sin(alpha) + 1)*numpy.arctanh(mu_w*(-mu + numpy.tan(alpha))/(mu*numpy.tan(alpha) + 1))/(mu_w*numpy.cos(alpha))

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import sys
 from dataclasses import dataclass
+from fractions import Fraction
 from pathlib import Path
 
 import sympy as sp
@@ -19,6 +20,7 @@ from sympy.printing.numpy import NumPyPrinter
 from mumodel.symbolic import contact as c
 from mumodel.symbolic import continuum as cont
 from mumodel.symbolic import homogeneous as hom
+from mumodel.symbolic.checks import verify_equal
 from mumodel.symbolic.recursion import (
     Q,
     recursion_eta_form,
@@ -28,6 +30,7 @@ from mumodel.symbolic.recursion import (
 )
 from mumodel.symbolic.recursion import eta as eta_ib
 from mumodel.symbolic.symbols import N, P, alpha, d, g, i, m, mu, sigma
+from mumodel.symbolic.symbols import mu_w as mu_w_pos
 
 __all__ = ["Kernel", "kernel_specs", "render_module"]
 
@@ -72,8 +75,21 @@ def kernel_specs() -> list[Kernel]:
         cont.zeta_sym: cont.zeta_paper,
     }
 
+    # ln((eta+mu_w)/(eta-mu_w)) = 2 atanh(mu_w/eta) for 0 < mu_w < eta: the same number,
+    # but accurate to rounding as mu_w -> 0, where the quotient form loses all digits
+    log_form = cont.log_ratio()
+    atanh_form = 2 * sp.atanh(mu_w_pos / hom.eta_sym)
+    verify_equal(
+        log_form,
+        atanh_form,
+        domain={
+            mu_w_pos: (Fraction(1, 50), Fraction(1, 2)),
+            hom.eta_sym: (Fraction(1), Fraction(5)),
+        },
+    )
+
     def homo(e: sp.Expr) -> sp.Expr:
-        return e.xreplace(defs).xreplace(homog)
+        return e.xreplace({log_form: atanh_form}).xreplace(defs).xreplace(homog)
 
     moment = (
         (mu[i] * P[i] - mu[i - 1] * P[i - 1] - sigma[i] * N[i]).xreplace(contact).xreplace(grain)

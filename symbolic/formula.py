@@ -294,11 +294,19 @@ def _compare(
             if simplified is None
             else "simplification did not reduce the difference to 0"
         )
-    else:
-        method_note = "sums and products evaluated for 1 to 5 grains"
     rng = random.Random(seed)
+    cases: list[sp.Integer | None] = [None]
+    if name == "P":
+        # every column of 1..5 grains and two random longer ones (a formula could agree on
+        # any finite set of sizes; the verdict names the sizes tested)
+        sizes = [*range(5), *sorted(rng.sample(range(5, 16), 2))]
+        cases = [sp.Integer(j) for j in sizes]
+        method_note = (
+            "sums and products evaluated for columns of "
+            + ", ".join(str(j + 1) for j in sizes)
+            + " grains (equality for other sizes is not proven)"
+        )
     numeric = 0
-    cases = [sp.Integer(j) for j in range(5)] if name == "P" else [None]
     total = 0
     for case in cases:
         c_expr = cand if case is None else cand.subs(i, case).doit()

@@ -28,7 +28,8 @@ EXPECTED = {
     "eq:eq3.T": "agrees",
     "eq:eq3.eta": "agrees",
     "eq:ph": "differs",  # exponent with the printed effective height
-    "eq:ph.saturation": "ambiguous",  # rho g lambda = P_sat (1 - x + ...)
+    # rho g lambda = P_sat (1 - x + ...): 76.67 g against the 80.8 g the paper uses itself
+    "eq:ph.saturation": "differs",
     "eq:lambda.eta": "agrees",
     "eq:lambda.vartheta": "agrees",
     "eq:lambda.zeta": "agrees",

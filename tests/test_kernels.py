@@ -70,3 +70,24 @@ def test_kernels_broadcast_over_arrays() -> None:
     mu = np.linspace(0.1, 0.6, 7)[:, None]
     alpha = np.linspace(0.8, 1.2, 5)[None, :]
     assert kern.eta(mu, alpha).shape == (7, 5)
+
+
+@pytest.mark.parametrize("mu_w", [1e-17, 1e-12, 1e-6, 0.25, 4.0])
+def test_kj_kernels_accurate_for_small_wall_friction(mu_w: float) -> None:
+    """Against eq. (kj) and the depth-based k_J in their printed log form at 50 digits
+    (the kernels use 2 atanh(mu_w/eta), which keeps every digit as mu_w -> 0)."""
+    import mpmath
+
+    with mpmath.workdps(50):
+        a = mpmath.pi / 4
+        mu = mpmath.mpf("0.65")
+        w = mpmath.mpf(mu_w)
+        eta = (1 + mu * mpmath.tan(a)) / (mpmath.tan(a) - mu)
+        vt = mpmath.sin(a) - mu * mpmath.cos(a)
+        zeta = (1 + mpmath.sin(a)) / mpmath.cos(a)
+        x = eta / w
+        kj_paper = vt * zeta / 2 * (x + 1) * mpmath.log((x + 1) / (x - 1))
+        kj_depth = zeta * mpmath.log((eta + w) / (eta - w)) / (2 * w)
+    a_f = np.pi / 4
+    assert float(kern.kJ_paper(0.65, mu_w, a_f)) == pytest.approx(float(kj_paper), rel=1e-12)
+    assert float(kern.kJ_depth(0.65, mu_w, a_f)) == pytest.approx(float(kj_depth), rel=1e-12)

@@ -364,14 +364,15 @@ def _eq_ph(ctx: _Context) -> list[AuditEntry]:
             "eq. (ph): the saturation value rho g lambda",
             "$\\rho g\\lambda$ (the limit of eq. (ph), $\\rho=m\\zeta/d$)",
             f"$P_\\infty={paper_latex(P_saturation())}$ (fixed point of the recursion)",
-            "agrees" if exact_amp else "ambiguous",
+            "agrees" if exact_amp else "differs",
             (
                 f"$\\rho g\\lambda/P_\\infty={paper_latex(ratio)}"
                 f"={paper_latex(series)}+O(x^2)$ with $x=\\mu_w/\\eta$: the continuum form "
                 "reproduces the saturation only to leading order in $\\mu_w/\\eta$ (an "
                 f"approximation the paper does not state). At the parameters of Fig. 4: "
                 f"$\\rho g\\lambda={_f(amp_v)}$ g against the exact $P_\\infty={_f(sat_v)}$ g, "
-                "which is the overweight 80.8 g the paper uses."
+                "which is the overweight 80.8 g the paper itself uses as the saturated "
+                "pressure (Sec. 2.2): the paper is inconsistent with itself here."
             ),
         )
     )
