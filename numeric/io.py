@@ -155,8 +155,11 @@ def staged_files(out_dir: str | os.PathLike[str]) -> Iterator[StagedFiles]:
     if final.exists() and not final.is_dir():
         raise MuModelError(f"--out {final} exists and is not a directory")
     created = not final.exists()
-    final.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=".mumodel-stage-", dir=final))
+    try:
+        final.mkdir(parents=True, exist_ok=True)
+        stage = Path(tempfile.mkdtemp(prefix=".mumodel-stage-", dir=final))
+    except OSError as exc:
+        raise MuModelError(f"--out {final} cannot be written: {exc.strerror or exc}") from None
     ok = False
     try:
         staged = StagedFiles(stage, final)
@@ -193,8 +196,11 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
                 f"--out {target} is not empty and was not written by mumodel; choose a new "
                 "or empty directory"
             )
-    target.parent.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=f".{target.name}.building-", dir=target.parent))
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        stage = Path(tempfile.mkdtemp(prefix=f".{target.name}.building-", dir=target.parent))
+    except OSError as exc:
+        raise MuModelError(f"--out {target} cannot be written: {exc.strerror or exc}") from None
     old: Path | None = None
     try:
         yield stage

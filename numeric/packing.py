@@ -33,7 +33,17 @@ def mu_profile(mu0: float, b: float, c: float, grains: int) -> Array:
     [0.55, 0.5893, 0.6132]
     """
     i = np.arange(grains, dtype=np.float64)
-    return np.asarray(mu0 + b * np.exp(-c * i), dtype=np.float64)
+    if b == 0:
+        return np.full(grains, float(mu0))
+    with np.errstate(over="ignore", invalid="ignore"):
+        values = np.asarray(mu0 + b * np.exp(-c * i), dtype=np.float64)
+    if not np.all(np.isfinite(values)):
+        bound = -709.0 / max(grains - 1, 1)
+        raise ParameterError(
+            f"mu profile mu0 + b exp(-c i) overflows: c (--mu-c) must be > {bound:.6g} for "
+            f"{grains} grains (got {c:g})"
+        )
+    return values
 
 
 def compact(a: Array) -> Array | float:

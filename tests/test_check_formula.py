@@ -97,7 +97,14 @@ def test_method_says_which() -> None:
     )
     p = check_formula(EQ3, "P").method
     assert "random points" in p
-    assert "1 to 5 grains" in p
+    assert "columns of 1, 2, 3, 4, 5," in p
+    assert "not proven" in p
+
+
+def test_p_agreeing_only_on_short_columns_is_caught() -> None:
+    """A term that vanishes for 1 to 5 grains must not pass: longer columns are tested too."""
+    v = check_formula(EQ3 + " + i (i-1) (i-2) (i-3) (i-4)", "P")
+    assert not v.equal
 
 
 def test_a_counterexample_is_a_real_difference() -> None:

@@ -6,10 +6,13 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
 from mumodel.numeric.cli import main
+
+PYPROJECT = Path(__file__).resolve().parents[1] / "pyproject.toml"  # not a paper
 
 
 def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
@@ -140,6 +143,15 @@ BAD = [
     (["kj", "--mu", "0.5", "--mu-w", "0.2", "--alpha", "90"], "alpha must lie in (0, 90)"),
     (["kj", "--mu", "0.5", "--mu-w", "1:2"], "START:STOP:NUM"),
     (["kj", "--mu", "", "--mu-w", "0.2"], "at least one number"),
+    (["kj", "--mu", "0.65,,", "--mu-w", "0.2"], "empty item"),
+    (["solve", "--mu-b", "0.1", "--mu-c", "-1000"], "c (--mu-c) must be >"),
+    (["solve", "--grains", "20000000"], "<= 10000000"),
+    (["solve", "--mu", "0.9999999999", "--method", "closed"], "inaccurate within"),
+    (["solve", "--mu", "1", "--method", "mpmath"], "singular at mu = tan(alpha)"),
+    (["solve", "--grains", "300000", "--method", "mpmath"], "at most 200000"),
+    (["ensemble", "--bins", "1"], "bins must be an integer >= 2"),
+    (["figures", "--format", "png,,"], "separated by commas"),
+    (["verify", "--paper", str(PYPROJECT)], "holds none of the mu-model paper"),
     (["kj", "--mu-w", "0.2"], "required"),
 ]
 
@@ -182,3 +194,31 @@ def test_numeric_commands_do_not_import_sympy() -> None:
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
     assert proc.returncode == 0, proc.stderr
+
+
+@pytest.mark.parametrize("command", ["figures", "reproduce", "derive"])
+def test_unwritable_out_is_one_line(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, command: str
+) -> None:
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder", encoding="utf-8")
+    code, _, err = run_exit(capsys, command, "--out", str(blocker / "sub"))
+    assert code != 0
+    assert err.strip().startswith("mumodel: error:")
+    assert len(err.strip().splitlines()) == 1
+    assert "Traceback" not in err
+
+
+def test_full_disk_on_stdout_is_one_line() -> None:
+    if not Path("/dev/full").exists():
+        pytest.skip("/dev/full is not available")
+    with open("/dev/full", "w") as full:
+        proc = subprocess.run(
+            [sys.executable, "-m", "mumodel.numeric.cli", "solve", "--format", "json"],
+            stdout=full,
+            stderr=subprocess.PIPE,
+            text=True,
+            check=False,
+        )
+    assert proc.returncode == 1
+    assert proc.stderr.strip() == "mumodel: error: cannot write output: No space left on device"

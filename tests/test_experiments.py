@@ -91,8 +91,17 @@ def test_b_family_matches_the_closed_form() -> None:
 
 
 def test_overweights_of_the_captions() -> None:
-    assert overweight_for("fig6") == FIG6.stated_saturation == 80.32  # caption of Fig. 6
-    assert overweight_for("fig7") == FIG6.stated_overweight_fig7 == 80.83  # caption of Fig. 7
+    """The built-in overweights are the numbers printed in the captions of Figs. 6 and 7,
+    read here from the paper's source (the vendored copy)."""
+    import re
+
+    from mumodel.symbolic.audit.paper import read_paper
+
+    captions = read_paper().captions
+    fig6 = float(re.search(r"equals\s+\$?([0-9.]+)\$?\s*g", captions["fig6"]).group(1))  # type: ignore[union-attr]
+    fig7 = float(re.search(r"([0-9.]+)\s*g\s+overweight", captions["fig7"]).group(1))  # type: ignore[union-attr]
+    assert overweight_for("fig6") == FIG6.stated_saturation == fig6
+    assert overweight_for("fig7") == FIG6.stated_overweight_fig7 == fig7
     assert overweight_for("fig6", "fig4") == FIG4.overweight
     assert overweight_for("fig7", "saturation") == saturation()
     with pytest.raises(ParameterError):

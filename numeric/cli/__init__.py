@@ -70,6 +70,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
+    except OSError as exc:  # e.g. a full disk or an unwritable file: one line, no traceback
+        where = f" ({exc.filename})" if exc.filename else ""
+        print(f"mumodel: error: cannot write output{where}: {exc.strerror or exc}", file=sys.stderr)
+        return 1
     return status
 
 

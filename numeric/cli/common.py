@@ -55,8 +55,8 @@ def nonneg_float(name: str) -> Any:
     return parse
 
 
-def positive_int(name: str, maximum: int | None = None) -> Any:
-    """argparse type: an integer >= 1 (and <= ``maximum``)."""
+def positive_int(name: str, maximum: int | None = None, minimum: int = 1) -> Any:
+    """argparse type: an integer >= ``minimum`` (default 1) and <= ``maximum``."""
 
     def parse(text: str) -> int:
         try:
@@ -65,9 +65,11 @@ def positive_int(name: str, maximum: int | None = None) -> Any:
             raise argparse.ArgumentTypeError(
                 f"{name} must be a positive integer (got {text!r})"
             ) from None
-        if value < 1 or (maximum is not None and value > maximum):
+        if value < minimum or (maximum is not None and value > maximum):
             hi = f", <= {maximum}" if maximum is not None else ""
-            raise argparse.ArgumentTypeError(f"{name} must be an integer >= 1{hi} (got {text})")
+            raise argparse.ArgumentTypeError(
+                f"{name} must be an integer >= {minimum}{hi} (got {text})"
+            )
         return value
 
     return parse
@@ -107,9 +109,13 @@ def float_list(name: str) -> Any:
                 return [start]
             step = (stop - start) / (num - 1)
             return [start + j * step for j in range(num)]
-        items = [s for s in text.split(",") if s.strip()]
-        if not items:
+        items = text.split(",")
+        if not text.strip():
             raise argparse.ArgumentTypeError(f"{name} must list at least one number")
+        if any(not s.strip() for s in items):
+            raise argparse.ArgumentTypeError(
+                f"{name} must be numbers separated by commas (empty item in {text!r})"
+            )
         return [float(base(s.strip())) for s in items]
 
     return parse

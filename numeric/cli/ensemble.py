@@ -70,7 +70,7 @@ def register(sub: Any) -> None:
         "--no-quantiles", action="store_true", help="skip the quantiles (mean, std, min, max)"
     )
     p.add_argument("--quantile-method", choices=("auto", "exact", "histogram"), default="auto")
-    p.add_argument("--bins", type=positive_int("bins", 10**6), default=2048)
+    p.add_argument("--bins", type=positive_int("bins", 10**6, minimum=2), default=2048)
     p.add_argument(
         "--chunk", type=positive_int("chunk", 10**9), default=None, help="configs per chunk"
     )

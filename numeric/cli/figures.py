@@ -14,9 +14,11 @@ _FORMATS = ("png", "pdf", "svg")
 
 
 def _formats(text: str) -> list[str]:
-    items = [s.strip().lower() for s in text.split(",") if s.strip()]
-    if not items:
+    items = [s.strip().lower() for s in text.split(",")]
+    if not any(items):
         raise argparse.ArgumentTypeError("format must list at least one of png, pdf, svg")
+    if not all(items):
+        raise argparse.ArgumentTypeError(f"format must be names separated by commas (got {text!r})")
     for s in items:
         if s not in _FORMATS:
             raise argparse.ArgumentTypeError(f"format must be among png, pdf, svg (got {s!r})")

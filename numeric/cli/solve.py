@@ -14,7 +14,7 @@ __all__ = ["register"]
 
 def add_packing_arguments(p: argparse.ArgumentParser) -> None:
     """Arguments that describe a packing with a mu profile (shared by solve-like commands)."""
-    p.add_argument("--grains", type=positive_int("grains", 10**8), default=FIG4.grains)
+    p.add_argument("--grains", type=positive_int("grains", 10**7), default=FIG4.grains)
     p.add_argument("--mass", type=finite_float("mass"), default=FIG4.mass, help="grain mass in g")
     p.add_argument(
         "--alpha", type=finite_float("alpha"), default=FIG4.alpha_deg, help="contact angle, degrees"

@@ -15,9 +15,11 @@ from numpy.typing import NDArray
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.packing import Packing
 
-__all__ = ["DPS", "solve_mpmath", "solve_mpmath_mp"]
+__all__ = ["DPS", "MAX_NUMBERS", "solve_mpmath", "solve_mpmath_mp"]
 
 DPS = 50
+MAX_NUMBERS = 200_000
+"""Largest ``K * N`` the reference solver accepts (about 10 s of 50-digit arithmetic)."""
 
 
 def _eta(mu: mpmath.mpf, a: mpmath.mpf) -> mpmath.mpf:
@@ -41,8 +43,12 @@ def solve_mpmath_mp(p: Packing, k: int = 0, dps: int = DPS, g: int = 1) -> list[
         p0 = mpf(float(p.P0[k]))
         eta = [_eta(u, a) for u, a in zip(mu, al, strict=True)]
         vt = [_vartheta(u, a) for u, a in zip(mu, al, strict=True)]
-        if any(v == 0 for v in vt) or _vartheta(mu_top, al_top) == 0:
-            raise ParameterError("method mpmath: eq. 3 is singular at mu = tan(alpha)")
+        # the float inputs make tan(alpha) = mu hold only to rounding: treat that as singular
+        tiny = mpmath.mpf(1e-12)
+        if any(abs(v) < tiny for v in vt) or abs(_vartheta(mu_top, al_top)) < tiny:
+            raise ParameterError(
+                "method mpmath: eq. 3 is singular at mu = tan(alpha); use method iterative"
+            )
         eta_prev = [_eta(mu_top, al_top), *eta[:-1]]
         out: list[mpmath.mpf] = []
         c = mpf(1)  # C_i = prod_{n<=i} t_n
@@ -61,6 +67,11 @@ def solve_mpmath_mp(p: Packing, k: int = 0, dps: int = DPS, g: int = 1) -> list[
 def solve_mpmath(p: Packing, dps: int = DPS) -> NDArray[np.float64]:
     """Normal forces ``P_{i,i+1}`` (mass units), rounded to double from ``dps`` digits."""
     kk, n = p.shape
+    if kk * n > MAX_NUMBERS:
+        raise ParameterError(
+            f"method mpmath: at most {MAX_NUMBERS} configurations x grains (got {kk * n}); "
+            "it is the slow 50-digit reference"
+        )
     out = np.empty((kk, n))
     for k in range(kk):
         out[k] = [float(x) for x in solve_mpmath_mp(p, k, dps)]
