@@ -173,7 +173,10 @@ def case_ensemble(repeat: int, quick: bool) -> list[BenchResult]:
         return [BenchResult("ensemble", math.nan, None, note="mumodel.numeric.ensemble missing")]
     k = 10**4 if quick else 10**5
     base = _best(
-        lambda: ensemble.baseline_numpy(k, 1000, (0.63, 0.73), (0.25, 0.27), math.pi / 4, 10.0, 1),
+        # no quantiles in the baseline (the ensemble computes them too): a conservative ratio
+        lambda: ensemble.baseline_numpy(
+            k, 1000, (0.63, 0.73), (0.25, 0.27), math.pi / 4, 10.0, 1, quantiles=()
+        ),
         1,
     )
     t, peak, note = _process(
@@ -201,7 +204,7 @@ def case_ensemble(repeat: int, quick: bool) -> list[BenchResult]:
             f"ensemble {k:.0e} x 1e3 (process)",
             t,
             None,
-            "plain NumPy loop, same draws",
+            "plain NumPy loop, same draws, no quantiles",
             base,
             baseline_floor_ratio=1.5,
             peak_mib=peak,

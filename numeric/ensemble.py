@@ -608,8 +608,9 @@ def baseline_numpy(
     """The benchmark baseline: the same draws and recursion as one plain NumPy program.
 
     All ``K x N`` draws, coefficients and forces are held at once (memory grows with
-    ``K * N``); the recursion steps along the grains over the whole ``(K, N)`` arrays, and the
-    statistics are ``numpy.mean``, ``numpy.std`` and ``numpy.quantile`` over axis 0.
+    ``K * N``); the recursion steps along the grains over ``(N, K)`` arrays with the
+    configurations contiguous, and the statistics are ``numpy.mean``, ``numpy.std`` and
+    ``numpy.quantile`` over the configurations.
 
     Examples
     --------
@@ -622,21 +623,23 @@ def baseline_numpy(
     levels = _check_levels(quantiles)
     mu, sigma = draw_packings(configs, grains, mu_r, sg_r, seed)
     mu_prev = np.concatenate([mu[:, :1], mu[:, :-1]], axis=1)
-    source = kern.recursion_source(mass, 1.0, sigma, mu, alpha_rad)
-    gain = kern.recursion_gain(sigma, mu_prev, alpha_rad, mu, alpha_rad)
-    P = np.empty_like(mu)
+    # grains along the first axis, configurations contiguous: the fair way to step a
+    # recursion over many configurations in plain NumPy
+    source = np.ascontiguousarray(kern.recursion_source(mass, 1.0, sigma, mu, alpha_rad).T)
+    gain = np.ascontiguousarray(kern.recursion_gain(sigma, mu_prev, alpha_rad, mu, alpha_rad).T)
+    P = np.empty((grains, configs))
     x = np.zeros(configs)
     for j in range(grains):
-        x = source[:, j] + gain[:, j] * x
-        P[:, j] = x
-    qs = np.asarray(np.quantile(P, levels, axis=0)).reshape(len(levels), grains)
+        x = source[j] + gain[j] * x
+        P[j] = x
+    qs = np.asarray(np.quantile(P, levels, axis=1)).reshape(len(levels), grains)
     return EnsembleStats(
         configs=configs,
         grains=grains,
-        mean=P.mean(axis=0),
-        std=P.std(axis=0),
-        minimum=P.min(axis=0),
-        maximum=P.max(axis=0),
+        mean=P.mean(axis=1),
+        std=P.std(axis=1),
+        minimum=P.min(axis=1),
+        maximum=P.max(axis=1),
         levels=levels,
         quantiles=qs,
         quantile_method="exact" if levels else "none",
