@@ -31,6 +31,7 @@ class Fig2Parameters:
     alpha_deg: float = 45.0
     mu_range: tuple[float, float] = (0.63, 0.73)
     sigma_range: tuple[float, float] = (0.25, 0.27)
+    seed: int = 2007  # our choice: the paper gives no seed
 
 
 @dataclass(frozen=True)

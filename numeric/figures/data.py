@@ -53,7 +53,7 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-FIG2_SEED = 2007
+FIG2_SEED = FIG2.seed
 """Root seed of the Fig. 2 ensemble (our choice; the paper gives none)."""
 
 

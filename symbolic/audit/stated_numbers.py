@@ -20,7 +20,6 @@ def _saturation(f: _Fig4) -> float:
 
 
 def _num_ensemble(ctx: _Context) -> AuditEntry:
-    from mumodel.numeric.packing import Packing
 
     text, cap = ctx.section("section2"), ctx.caption("fig2")
     pat_s = r"\$\\sigma_\{?i\}?\\in\[([-0-9.]+),([-0-9.]+)\]\$"
@@ -41,13 +40,11 @@ def _num_ensemble(ctx: _Context) -> AuditEntry:
     mus = (float(m_t.group(1)), float(m_t.group(2)))
     a = math.pi / float(a_t.group(1))
     configs, grains, mass = int(cfg.group(1)), int(sz.group(1)), float(sz.group(2))
-    rng = np.random.default_rng(2026)
-    packing = Packing.from_arrays(
-        mu=rng.uniform(*mus, size=(configs, grains)),
-        sigma=rng.uniform(*sig, size=(configs, grains)),
-        alpha=a,
-        m=mass,
-    )
+    from mumodel.numeric.defaults import FIG2
+    from mumodel.numeric.ensemble import ensemble_packing
+
+    # the same seeded draws as the Fig. 2 of `mumodel figures`
+    packing = ensemble_packing(configs, grains, mus, sig, a, mass, FIG2.seed)
     res = _solve_checked(packing)
     viol = res.violations()
     bottom = res.P[:, -1]
