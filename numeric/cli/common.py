@@ -15,6 +15,7 @@ from mumodel.numeric.errors import ParameterError
 
 __all__ = [
     "FORMATS",
+    "add_apparent_argument",
     "emit",
     "finite_float",
     "float_list",
@@ -25,6 +26,16 @@ __all__ = [
 ]
 
 FORMATS = ("table", "csv", "json")
+
+
+def add_apparent_argument(p: argparse.ArgumentParser) -> None:
+    """``--apparent normal|vertical`` (see ``mumodel.numeric.result.APPARENT_MASS_CONVENTIONS``)."""
+    p.add_argument(
+        "--apparent",
+        choices=("normal", "vertical"),
+        default="normal",
+        help="apparent mass as the normal force P (default) or the vertical load theta P",
+    )
 
 
 def finite_float(name: str) -> Any:

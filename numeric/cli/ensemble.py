@@ -10,6 +10,7 @@ from typing import Any, TextIO
 
 from mumodel.numeric.cli.common import (
     FORMATS,
+    add_apparent_argument,
     emit,
     finite_float,
     float_list,
@@ -74,12 +75,7 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--chunk", type=positive_int("chunk", 10**9), default=None, help="configs per chunk"
     )
-    p.add_argument(
-        "--apparent",
-        choices=("normal", "vertical"),
-        default="normal",
-        help="apparent mass as the normal force P (default) or the vertical load theta P",
-    )
+    add_apparent_argument(p)
     p.add_argument(
         "--progress",
         choices=("auto", "always", "never"),

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from mumodel.numeric.cli.common import seed_int
+from mumodel.numeric.cli.common import add_apparent_argument, seed_int
 
 __all__ = ["register"]
 
@@ -57,12 +57,7 @@ def register(sub: Any) -> None:
         default="printed",
         help="sign of b in mu = 0.65 + b e^{-0.5 i}: as printed (default) or mirrored",
     )
-    p.add_argument(
-        "--apparent",
-        choices=("normal", "vertical"),
-        default="normal",
-        help="apparent mass as the normal force P (default) or the vertical load theta P",
-    )
+    add_apparent_argument(p)
     p.add_argument(
         "--overweight-source",
         choices=("caption", "fig4", "saturation"),
