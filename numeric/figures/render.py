@@ -15,6 +15,7 @@ import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
 
+from mumodel.numeric.defaults import FIG2, FIG4
 from mumodel.numeric.figures.data import FigureData
 from mumodel.numeric.io import atomic_path
 
@@ -89,14 +90,20 @@ def _fig2(data: FigureData) -> Figure:
     ax.text(
         0.03,
         0.96,
-        r"$\mu_{i,i+1}\in[0.63,0.73]$, $\sigma_i\in[0.25,0.27]$"
+        f"$\\mu_{{i,i+1}}\\in[{FIG2.mu_range[0]:g},{FIG2.mu_range[1]:g}]$, "
+        f"$\\sigma_i\\in[{FIG2.sigma_range[0]:g},{FIG2.sigma_range[1]:g}]$"
         "\n"
-        r"$\alpha=\pi/4$, $m_i=10$ g",
+        f"{_alpha_text(FIG2.alpha_deg)}, $m_i={FIG2.mass:g}$ g",
         transform=ax.transAxes,
         va="top",
         fontsize=6.5,
     )
     return fig
+
+
+def _alpha_text(deg: float) -> str:
+    """``$\\alpha=\\pi/4$`` for 45 degrees, else the angle in degrees."""
+    return r"$\alpha=\pi/4$" if deg == 45.0 else f"$\\alpha={deg:g}^\\circ$"
 
 
 def _fig3(data: FigureData) -> Figure:
@@ -157,7 +164,7 @@ def _fig4(data: FigureData) -> Figure:
     ax.text(
         0.03,
         0.97,
-        r"$\sigma_i=0.25$, $\alpha=\pi/4$, $m_i=10$ g",
+        f"$\\sigma_i={FIG4.sigma:g}$, {_alpha_text(FIG4.alpha_deg)}, $m_i={FIG4.mass:g}$ g",
         transform=ax.transAxes,
         va="top",
         fontsize=6.5,
