@@ -57,6 +57,7 @@ from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import InadmissibleError, ParameterError
+from mumodel.numeric.packing import Packing
 
 __all__ = [
     "BLOCK",
@@ -291,8 +292,6 @@ def ensemble_packing(
     overweight: float = 0.0,
 ) -> Any:
     """The ensemble as one :class:`~mumodel.numeric.packing.Packing` (for small ensembles)."""
-    from mumodel.numeric.packing import Packing
-
     check_ensemble(configs, grains, mu_range, sigma_range, alpha_rad, mass, seed, overweight)
     mu, sigma = draw_packings(configs, grains, mu_range, sigma_range, seed)
     return Packing.from_arrays(mu=mu, sigma=sigma, alpha=alpha_rad, m=mass, P0=overweight)

@@ -1,6 +1,6 @@
 """Overweight experiments of Sec. 2.2 and 3 of the paper: Fig. 4 to 7 as data.
 
-Everything here uses the paper's printed parameters (:mod:`mumodel.numeric.defaults`) and the
+Everything here uses the paper's printed parameters (:mod:`mumodel.numeric.paper`) and the
 package conventions (grain 0 on top; the top contact carries the overweight as its normal
 force, with the bulk friction ``mu0`` and the angle ``alpha``; apparent mass = the normal force
 ``P_{i,i+1}`` of the bottom contact of a column of ``i + 1`` grains, or the vertical load
@@ -33,9 +33,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.defaults import FIG4, FIG6, Fig4Parameters, Fig6Parameters
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.packing import Packing
+from mumodel.numeric.paper import FIG4, FIG6, Fig4Parameters, Fig6Parameters
 from mumodel.numeric.solvers import solve
 
 __all__ = [

@@ -1,7 +1,7 @@
 """Symbolic side of mumodel: the mu-model derived from first principles with SymPy.
 
 The derivation is gathered in :class:`~mumodel.symbolic.derivation.Derivation`; each
-step is a verified :class:`~mumodel.symbolic.steps.Step`.  Importing this package is
+step is a verified :class:`~mumodel.symbolic.derivation.steps.Step`.  Importing this package is
 cheap: no SymPy work happens at import time.
 """
 
@@ -10,4 +10,4 @@ from __future__ import annotations
 __all__ = ["Derivation", "Step", "derive"]
 
 from mumodel.symbolic.derivation import Derivation, derive
-from mumodel.symbolic.steps import Step
+from mumodel.symbolic.derivation.steps import Step

@@ -17,18 +17,18 @@ from pathlib import Path
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
-from mumodel.symbolic import contact as c
-from mumodel.symbolic import continuum as cont
-from mumodel.symbolic import homogeneous as hom
-from mumodel.symbolic.checks import verify_equal
-from mumodel.symbolic.recursion import (
+from mumodel.symbolic.derivation.checks import verify_equal
+from mumodel.symbolic.model import contact as c
+from mumodel.symbolic.model import continuum as cont
+from mumodel.symbolic.model import homogeneous as hom
+from mumodel.symbolic.model.recursion import (
     Q,
     recursion_eta_form,
     recursion_p_form_named,
     transfer,
     wall_force,
 )
-from mumodel.symbolic.recursion import eta as eta_ib
+from mumodel.symbolic.model.recursion import eta as eta_ib
 from mumodel.symbolic.symbols import N, P, alpha, d, g, i, m, mu, sigma
 from mumodel.symbolic.symbols import mu_w as mu_w_pos
 

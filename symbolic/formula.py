@@ -1,6 +1,6 @@
 """``check-formula``: is a user's LaTeX formula the model's result ``NAME``?
 
-The formula is read by :mod:`mumodel.symbolic.audit.safeparse` (screened, normalised, parsed
+The formula is read by :mod:`mumodel.symbolic.parsing.safeparse` (screened, normalised, parsed
 with SymPy's strict LaTeX parser, rebuilt from a whitelist -- never executed) and compared with
 the model's result from :func:`mumodel.symbolic.derive` (``derive().results``):
 
@@ -33,19 +33,21 @@ from typing import Any
 
 import sympy as sp
 
-from mumodel.symbolic import contact as c
-from mumodel.symbolic.audit.safeparse import (
+from mumodel.symbolic.derivation import derive
+from mumodel.symbolic.derivation.checks import exact_zero_at
+from mumodel.symbolic.latex.printer import paper_latex
+from mumodel.symbolic.model import contact as c
+from mumodel.symbolic.model.continuum import htilde_sym, zeta_paper, zeta_sym
+from mumodel.symbolic.model.homogeneous import eta_h, eta_sym, theta_h, vartheta_h, vartheta_sym
+from mumodel.symbolic.model.recursion import eta, theta, vartheta
+from mumodel.symbolic.parsing.safeparse import (
     MAX_CHARS,
     FormulaError,
     SymbolTable,
     parse_relation,
     screen,
 )
-from mumodel.symbolic.audit.tables import LAMBDA, THETA_H, homogeneous_table, indexed_table
-from mumodel.symbolic.checks import exact_zero_at
-from mumodel.symbolic.continuum import htilde_sym, zeta_paper, zeta_sym
-from mumodel.symbolic.homogeneous import eta_h, eta_sym, theta_h, vartheta_h, vartheta_sym
-from mumodel.symbolic.recursion import eta, theta, vartheta
+from mumodel.symbolic.parsing.tables import LAMBDA, THETA_H, homogeneous_table, indexed_table
 from mumodel.symbolic.symbols import alpha, alpha_s, d, i, m_s, mu, mu_s, mu_w, rho
 
 __all__ = ["TARGETS", "FormulaError", "FormulaVerdict", "check_formula"]
@@ -214,7 +216,6 @@ def _substitute(expr: sp.Expr, values: Mapping[Any, Any], angles: Mapping[Any, _
 
 
 def _describe_point(values: Mapping[Any, Any], angles: Mapping[Any, _Angle]) -> str:
-    from mumodel.symbolic.latex.printer import paper_latex
 
     parts = [
         f"{paper_latex(k)} = {v} ({float(v):.6g})" if not isinstance(v, int) else f"{k} = {v}"
@@ -272,7 +273,6 @@ def _compare(
     points: int,
     seed: int,
 ) -> dict[str, Any]:
-    from mumodel.symbolic.latex.printer import paper_latex
 
     rel = parse_relation(latex, _table(name))
     cand = rel.rhs
@@ -459,14 +459,13 @@ def check_formula(
     >>> check_formula(r"\\input{/etc/passwd}", "kJ")
     Traceback (most recent call last):
     ...
-    mumodel.symbolic.audit.safeparse.FormulaError: unknown LaTeX command \\input (allowed: ...)
+    mumodel.symbolic.parsing.safeparse.FormulaError: unknown LaTeX command \\input (allowed: ...)
     >>> sorted(TARGETS)[:3]
     ['P', 'decay', 'eta']
     """
     if against not in TARGETS:
         raise FormulaError(f"--against must be one of {', '.join(TARGETS)} (got {against!r})")
     screen(latex, max_chars=max_chars)
-    from mumodel.symbolic import derive
 
     results = derive().results
     target = results[against]

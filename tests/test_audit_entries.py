@@ -14,7 +14,7 @@ import pytest
 
 from mumodel.numeric.cli import main
 from mumodel.symbolic.audit import STATUSES, AuditEntry, render, run_audit
-from mumodel.symbolic.audit.paper import default_paper_path
+from mumodel.symbolic.parsing.source import default_paper_path
 
 # The statuses established for the unchanged paper (see the report of issue 4 and the README):
 EXPECTED = {

@@ -8,18 +8,18 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from mumodel.symbolic.audit import normalize as nz
-from mumodel.symbolic.audit.paper import default_paper_path, read_paper, split_relations
-from mumodel.symbolic.audit.safeparse import (
+from mumodel.symbolic.model.closed_form import closed_P
+from mumodel.symbolic.model.homogeneous import eta_sym, vartheta_sym
+from mumodel.symbolic.model.recursion import eta, vartheta
+from mumodel.symbolic.parsing import normalize as nz
+from mumodel.symbolic.parsing.safeparse import (
     FormulaError,
     SymbolTable,
     parse_expression,
     parse_relation,
 )
-from mumodel.symbolic.audit.tables import homogeneous_table, indexed_table
-from mumodel.symbolic.closed_form import closed_P
-from mumodel.symbolic.homogeneous import eta_sym, vartheta_sym
-from mumodel.symbolic.recursion import eta, vartheta
+from mumodel.symbolic.parsing.source import default_paper_path, read_paper, split_relations
+from mumodel.symbolic.parsing.tables import homogeneous_table, indexed_table
 from mumodel.symbolic.symbols import P0, P, alpha, alpha_s, d, g, i, k, m, mu, mu_s, mu_w, sigma
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared" / "paper" / "mu-model.tex"

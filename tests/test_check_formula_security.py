@@ -127,6 +127,7 @@ def _calls(path: Path) -> list[tuple[str, bool, ast.Call]]:
 SOURCES = [
     ROOT / "symbolic" / "formula.py",
     *sorted((ROOT / "symbolic" / "audit").glob("*.py")),
+    *sorted((ROOT / "symbolic" / "parsing").glob("*.py")),
     ROOT / "numeric" / "cli" / "check_formula.py",
     ROOT / "numeric" / "cli" / "verify.py",
 ]
@@ -143,7 +144,7 @@ def test_no_code_execution_primitives(path: Path) -> None:
 def test_parse_latex_is_called_in_strict_mode() -> None:
     calls = [
         n
-        for name, _, n in _calls(ROOT / "symbolic" / "audit" / "safeparse.py")
+        for name, _, n in _calls(ROOT / "symbolic" / "parsing" / "safeparse.py")
         if name == "parse_latex"
     ]
     assert calls, "parse_latex must be used"

@@ -5,24 +5,28 @@ from __future__ import annotations
 import os
 import re
 import shutil
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 import sympy as sp
 
 from mumodel.numeric.cli import main
-from mumodel.symbolic.checks import Check, VerificationError
+from mumodel.symbolic import document as docmod
 from mumodel.symbolic.derivation import Derivation
-from mumodel.symbolic.latex import document as docmod
-from mumodel.symbolic.latex.document import (
+from mumodel.symbolic.derivation.checks import Check, VerificationError
+from mumodel.symbolic.derivation.sections import SECTIONS
+from mumodel.symbolic.derivation.sections import recursion as recursion_section
+from mumodel.symbolic.derivation.steps import Definition, Step, expand_definitions
+from mumodel.symbolic.derivation.verify import verified_step
+from mumodel.symbolic.document import (
     TEX_NAME,
     compile_pdf,
     log_problems,
     render_document,
     write_document,
 )
-from mumodel.symbolic.recursion import vartheta
-from mumodel.symbolic.steps import Definition, Step, expand_definitions
+from mumodel.symbolic.model.recursion import vartheta
 from mumodel.symbolic.symbols import N, P, i
 
 REPO = Path(__file__).resolve().parents[1]
@@ -128,23 +132,28 @@ def test_audit_section_is_used_when_available(
         audit, "render", lambda entries, fmt: f"AUDIT {entries} {fmt}", raising=False
     )
     assert docmod.differences_section(derivation.results) == "AUDIT ['entry'] tex"
-    monkeypatch.delattr(audit, "render")
-    assert "\\begin{itemize}" in docmod.differences_section(derivation.results)
+    assert "\\begin{itemize}" in docmod.differences_section(derivation.results, use_audit=False)
 
 
 # -- verification before writing ------------------------------------------------------------------
-class _WrongWallForce(Derivation):
+def _wrong_wall_force() -> Step:
     """The wall force with a wrong sign: verification must stop it."""
+    return verified_step(
+        "wall-force",
+        "Elimination of the wall force",
+        "",
+        N[i],
+        P[i - 1] * vartheta[i - 1] - P[i] * vartheta[i],
+        where=recursion_section.build_wall_force().where,
+    )
 
-    def _wall_force(self) -> Step:
-        return self._step(
-            "wall-force",
-            "Elimination of the wall force",
-            "",
-            N[i],
-            P[i - 1] * vartheta[i - 1] - P[i] * vartheta[i],
-            where=Derivation._wall_force(self).where,
-        )
+
+def _WrongWallForce() -> Derivation:
+    sections = [
+        replace(s, builders=(_wrong_wall_force, *s.builders[1:])) if s.key == "recursion" else s
+        for s in SECTIONS
+    ]
+    return Derivation(sections)
 
 
 def test_a_wrong_step_raises_naming_the_step() -> None:
@@ -155,9 +164,9 @@ def test_a_wrong_step_raises_naming_the_step() -> None:
 def test_a_wrong_definition_is_caught() -> None:
     x, y = sp.symbols("x y")
     with pytest.raises(VerificationError, match="step 'k'"):
-        Derivation._step("k", "t", "", x, 2 * y, where=[Definition(x, 3 * y)])
+        verified_step("k", "t", "", x, 2 * y, where=[Definition(x, 3 * y)])
     # and the right one passes, recording that definitions were substituted
-    step = Derivation._step("k", "t", "", x, 2 * y, where=[Definition(x, y + y)])
+    step = verified_step("k", "t", "", x, 2 * y, where=[Definition(x, y + y)])
     assert step.check.method == "identity"
     assert "definitions" in step.check.detail
 
@@ -165,7 +174,7 @@ def test_a_wrong_definition_is_caught() -> None:
 def test_a_wrong_link_of_a_chain_is_caught_with_its_line() -> None:
     x = sp.Symbol("x")
     with pytest.raises(VerificationError, match="line 3"):
-        Derivation._step("c", "t", "", 2 * x, x + x, extra=((None, 2 * x), (None, 3 * x)))
+        verified_step("c", "t", "", 2 * x, x + x, extra=((None, 2 * x), (None, 3 * x)))
 
 
 def test_expand_definitions_rejects_circular_definitions() -> None:
@@ -177,9 +186,7 @@ def test_expand_definitions_rejects_circular_definitions() -> None:
 def test_cli_stops_on_a_failing_step(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    import mumodel.symbolic.derivation as dvmod
-
-    monkeypatch.setattr(dvmod, "derive", lambda: _WrongWallForce().form())
+    monkeypatch.setattr(docmod, "derive", lambda: _WrongWallForce().form())
     status = main(["derive", "--out", str(tmp_path)])
     err = capsys.readouterr().err
     assert status == 1

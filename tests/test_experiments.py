@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pytest
 
-from mumodel.numeric.defaults import FIG4, FIG6
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.experiments import (
     b_family,
@@ -21,6 +20,7 @@ from mumodel.numeric.experiments import (
     signed_b,
 )
 from mumodel.numeric.packing import Packing
+from mumodel.numeric.paper import FIG4, FIG6
 from mumodel.numeric.solvers import solve
 
 
@@ -95,7 +95,7 @@ def test_overweights_of_the_captions() -> None:
     read here from the paper's source (the vendored copy)."""
     import re
 
-    from mumodel.symbolic.audit.paper import read_paper
+    from mumodel.symbolic.parsing.source import read_paper
 
     captions = read_paper().captions
     fig6 = float(re.search(r"equals\s+\$?([0-9.]+)\$?\s*g", captions["fig6"]).group(1))  # type: ignore[union-attr]

@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 
 from mumodel.numeric.cli import main
-from mumodel.numeric.defaults import FIG2
 from mumodel.numeric.ensemble import draw_packings
 from mumodel.numeric.figures import FIGURES, figure_data, make_figures
 from mumodel.numeric.figures.data import FIG2_SEED, FIG3_CHOICES, FigureOptions
 from mumodel.numeric.packing import Packing
+from mumodel.numeric.paper import FIG2
 from mumodel.numeric.solvers import solve
 
 

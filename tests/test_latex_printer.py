@@ -8,7 +8,7 @@ import sympy as sp
 from mumodel.symbolic.latex.config import LatexConfig
 from mumodel.symbolic.latex.nodes import OrderedProduct, OrderedSum, plain
 from mumodel.symbolic.latex.printer import add_terms, paper_latex
-from mumodel.symbolic.recursion import eta, theta, vartheta
+from mumodel.symbolic.model.recursion import eta, theta, vartheta
 from mumodel.symbolic.symbols import P0, N, P, alpha, g, i, k, m, mu, mu_w, sigma
 
 x, y = sp.symbols("x y", positive=True)

@@ -10,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
+from mumodel.symbolic.document import render_document
 from mumodel.symbolic.latex.builder import SAFETY
 from mumodel.symbolic.latex.config import DEFAULT
-from mumodel.symbolic.latex.document import render_document
 from mumodel.symbolic.latex.width import math_width
 
 

@@ -11,11 +11,11 @@ from fractions import Fraction
 import pytest
 import sympy as sp
 
-from mumodel.symbolic import contact as c
-from mumodel.symbolic.checks import VerificationError, verify_equal
-from mumodel.symbolic.closed_form import closed_Q, induction_residual, unrolled_agreement
-from mumodel.symbolic.equilibrium import force_balance, grain_forces, moment_balance
-from mumodel.symbolic.recursion import Q, eta, recursion_eta_form, recursion_p_form
+from mumodel.symbolic.derivation.checks import VerificationError, verify_equal
+from mumodel.symbolic.model import contact as c
+from mumodel.symbolic.model.closed_form import closed_Q, induction_residual, unrolled_agreement
+from mumodel.symbolic.model.equilibrium import force_balance, grain_forces, moment_balance
+from mumodel.symbolic.model.recursion import Q, eta, recursion_eta_form, recursion_p_form
 from mumodel.symbolic.symbols import P0, N, P, alpha, g, i, m, mu, sigma
 
 
@@ -71,7 +71,7 @@ def test_induction_step_for_general_i() -> None:
 def test_a_wrong_closed_form_is_detected() -> None:
     """Mutation check: with sigma_n added (not subtracted) in the numerator of T the unrolled
     recursion no longer agrees, so the agreement test can fail."""
-    from mumodel.symbolic.recursion import vartheta
+    from mumodel.symbolic.model.recursion import vartheta
     from mumodel.symbolic.symbols import k, n
 
     grains = 3

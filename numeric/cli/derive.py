@@ -38,9 +38,9 @@ def _one_line(text: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.errors import ParameterError
-    from mumodel.symbolic.checks import VerificationError
+    from mumodel.symbolic.derivation.checks import VerificationError
+    from mumodel.symbolic.document import write_document
     from mumodel.symbolic.latex.config import LatexConfig
-    from mumodel.symbolic.latex.document import write_document
 
     out = Path(args.out)
     if out.exists() and not out.is_dir():

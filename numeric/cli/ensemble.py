@@ -18,7 +18,7 @@ from mumodel.numeric.cli.common import (
     positive_int,
     seed_int,
 )
-from mumodel.numeric.defaults import FIG2
+from mumodel.numeric.paper import FIG2
 
 __all__ = ["Progress", "register"]
 

@@ -3,7 +3,7 @@
 Writes, into one folder (default ``mumodel-output``):
 
 * ``derivation/``: the machine-checked derivation as LaTeX, and PDF when ``pdflatex`` exists
-  (``mumodel.symbolic.latex.document.write_document``);
+  (``mumodel.symbolic.document.write_document``);
 * ``audit/``: the audit of the paper's printed equations and numbers as ``audit.md``,
   ``audit.json``, ``audit.tex`` and ``audit.txt`` (``mumodel.symbolic.audit``);
 * ``figures/``: figures 2 to 7 with data, parameters and captions (:mod:`mumodel.numeric.figures`);
@@ -29,7 +29,7 @@ __all__ = ["PARTS", "ReproduceResult", "register", "reproduce", "summary_markdow
 PARTS = ("derivation", "audit", "figures")
 
 _NEEDS = {
-    "derivation": ("mumodel.symbolic.latex.document", "write_document", "issue 3"),
+    "derivation": ("mumodel.symbolic.document", "write_document", "issue 3"),
     "audit": ("mumodel.symbolic.audit", "run_audit", "issue 4"),
 }
 
@@ -244,7 +244,7 @@ def reproduce(
     res = ReproduceResult(Path(out), skipped=list(skip))
     with staged_tree(out) as stage:
         if "derivation" in parts:
-            doc = importlib.import_module("mumodel.symbolic.latex.document")
+            doc = importlib.import_module("mumodel.symbolic.document")
             d = doc.write_document(stage / "derivation", pdf=want_pdf)
             final = Path(out).absolute()
             res.derivation_message = str(getattr(d, "message", "")).replace(str(stage), str(final))

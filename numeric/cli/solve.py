@@ -7,7 +7,7 @@ import math
 from typing import Any
 
 from mumodel.numeric.cli.common import FORMATS, emit, finite_float, nonneg_float, positive_int
-from mumodel.numeric.defaults import FIG4
+from mumodel.numeric.paper import FIG4
 
 __all__ = ["register"]
 

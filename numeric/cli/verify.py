@@ -37,20 +37,20 @@ def run(args: argparse.Namespace) -> int:
 
     if args.paper is not None and not args.paper.is_file():
         raise ParameterError(f"paper must be a readable LaTeX file (got {str(args.paper)!r})")
+    from mumodel.numeric.paper import EQUATION_NUMBERS
     from mumodel.symbolic.audit import AuditConsistencyError, render, run_audit
-    from mumodel.symbolic.audit.paper import read_paper
-    from mumodel.symbolic.checks import VerificationError
-    from mumodel.symbolic.derivation import PAPER_NUMBERS
+    from mumodel.symbolic.derivation.checks import VerificationError
+    from mumodel.symbolic.parsing.source import read_paper
 
     if args.paper is not None:
         try:
             labels = set(read_paper(args.paper).equations)
         except (OSError, UnicodeError) as exc:
             raise ParameterError(f"paper could not be read: {exc}") from None
-        if not labels & set(PAPER_NUMBERS):
+        if not labels & set(EQUATION_NUMBERS):
             raise ParameterError(
                 f"paper {str(args.paper)!r} holds none of the mu-model paper's labelled "
-                f"equations ({', '.join(PAPER_NUMBERS)})"
+                f"equations ({', '.join(EQUATION_NUMBERS)})"
             )
 
     try:

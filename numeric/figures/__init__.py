@@ -23,7 +23,10 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.figures import data
 from mumodel.numeric.figures.data import FigureData, FigureOptions
+from mumodel.numeric.figures.render import save
+from mumodel.numeric.io import staged_files, write_csv, write_json, write_text
 
 __all__ = ["FIGURES", "FORMATS", "FigureData", "FigureOptions", "figure_data", "make_figures"]
 
@@ -33,7 +36,6 @@ FORMATS = ("png", "pdf", "svg")
 
 def figure_data(name: str, options: FigureOptions | None = None) -> FigureData:
     """The data of figure ``name`` (``"fig2"`` .. ``"fig7"``)."""
-    from mumodel.numeric.figures import data
 
     if name not in FIGURES:
         raise ParameterError(f"figure must be one of {', '.join(FIGURES)} (got {name!r})")
@@ -48,7 +50,6 @@ def make_figures(
     only: Sequence[str] | None = None,
 ) -> list[Path]:
     """Write the figures to ``out_dir``; returns the written paths (complete or none)."""
-    from mumodel.numeric.io import staged_files, write_csv, write_json, write_text
 
     opts = options or FigureOptions()
     names = list(FIGURES if only is None else only)
@@ -63,8 +64,6 @@ def make_figures(
         for n in names:
             d = figure_data(n, opts)
             if formats:
-                from mumodel.numeric.figures.render import save
-
                 save(d, {f: stage.path(f"{n}.{f}") for f in formats})
             write_csv(stage.path(f"{n}.csv"), d.columns, d.rows)
             write_json(stage.path(f"{n}.json"), d.payload())

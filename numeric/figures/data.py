@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.defaults import FIG2, FIG4, FIG6, Fig4Parameters
+from mumodel.numeric.ensemble import ensemble_stats
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.experiments import (
     B_SIGNS,
@@ -37,6 +37,8 @@ from mumodel.numeric.experiments import (
     saturation,
     signed_b,
 )
+from mumodel.numeric.janssen import kj_curve
+from mumodel.numeric.paper import FIG2, FIG4, FIG6, Fig4Parameters
 
 __all__ = [
     "FIG2_SEED",
@@ -178,7 +180,6 @@ def _find(items: list[Finding], fid: str) -> Finding:
 
 def fig2(options: FigureOptions) -> FigureData:
     """Fig. 2: ensemble mean and spread of the apparent mass against the filled mass."""
-    from mumodel.numeric.ensemble import ensemble_stats
 
     alpha = math.radians(FIG2.alpha_deg)
     st = ensemble_stats(
@@ -274,7 +275,6 @@ def fig2(options: FigureOptions) -> FigureData:
 
 def fig3(options: FigureOptions) -> FigureData:
     """Fig. 3: k_J against mu_w for several mu, eq. (kj) and the depth-based variant."""
-    from mumodel.numeric.janssen import kj_curve
 
     ch = FIG3_CHOICES
     mu_w = np.linspace(ch.mu_w_min, ch.mu_w_max, ch.points)

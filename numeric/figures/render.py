@@ -15,9 +15,10 @@ import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
 
-from mumodel.numeric.defaults import FIG2, FIG4
+from mumodel.numeric.experiments import peak
 from mumodel.numeric.figures.data import FigureData
 from mumodel.numeric.io import atomic_path
+from mumodel.numeric.paper import FIG2, FIG4
 
 __all__ = ["DPI", "SIZE", "STYLE", "draw", "save"]
 
@@ -231,7 +232,6 @@ def _fig6(data: FigureData) -> Figure:
 
 
 def _fig7(data: FigureData) -> Figure:
-    from mumodel.numeric.experiments import peak
 
     fig = _fig()
     ax = fig.add_subplot()

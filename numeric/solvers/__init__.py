@@ -16,30 +16,28 @@ from numpy.typing import NDArray
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.result import ForceProfile
+from mumodel.numeric.solvers.closed import solve_closed
+from mumodel.numeric.solvers.iterative import solve_iterative
+from mumodel.numeric.solvers.linear import solve_linear
+from mumodel.numeric.solvers.reference import solve_mpmath
 
 __all__ = ["METHODS", "solve", "solve_P"]
 
 METHODS = ("iterative", "closed", "linear", "mpmath")
 
 
+_SOLVERS: dict[str, Callable[[Packing], NDArray[np.float64]]] = {
+    "iterative": solve_iterative,
+    "closed": solve_closed,
+    "linear": solve_linear,
+    "mpmath": solve_mpmath,
+}
+
+
 def _solver(method: str) -> Callable[[Packing], NDArray[np.float64]]:
-    if method == "iterative":
-        from mumodel.numeric.solvers.iterative import solve_iterative
-
-        return solve_iterative
-    if method == "closed":
-        from mumodel.numeric.solvers.closed import solve_closed
-
-        return solve_closed
-    if method == "linear":
-        from mumodel.numeric.solvers.linear import solve_linear
-
-        return solve_linear
-    if method == "mpmath":
-        from mumodel.numeric.solvers.reference import solve_mpmath
-
-        return solve_mpmath
-    raise ParameterError(f"method must be one of {', '.join(METHODS)} (got {method!r})")
+    if method not in _SOLVERS:
+        raise ParameterError(f"method must be one of {', '.join(METHODS)} (got {method!r})")
+    return _SOLVERS[method]
 
 
 def solve_P(packing: Packing, method: str = "iterative") -> NDArray[np.float64]:

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.linalg import solve_banded
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.packing import Packing
@@ -66,6 +65,10 @@ def solve_linear(p: Packing, g: float = 1.0) -> Array:
     >>> P.round(6).tolist()
     [[20.0, 40.0]]
     """
+    # scipy.linalg takes about 0.3 s to import; only this method needs it, so a numeric
+    # command that solves by another method does not pay for it at start-up
+    from scipy.linalg import solve_banded
+
     kk, n = p.shape
     out = np.empty((kk, n))
     for k in range(kk):

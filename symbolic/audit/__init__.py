@@ -20,24 +20,7 @@ every entry; :func:`render` writes the entries as ``table``, ``json``, ``tex`` o
 
 from __future__ import annotations
 
-from pathlib import Path
-
-from mumodel.symbolic.audit.entries import STATUSES, AuditConsistencyError, AuditEntry
+from mumodel.symbolic.audit.entries import STATUSES, AuditConsistencyError, AuditEntry, run_audit
+from mumodel.symbolic.audit.report import FORMATS, render
 
 __all__ = ["FORMATS", "STATUSES", "AuditConsistencyError", "AuditEntry", "render", "run_audit"]
-
-FORMATS = ("table", "json", "tex", "markdown")
-
-
-def run_audit(paper: Path | None = None) -> list[AuditEntry]:
-    """Audit ``paper`` (default: the vendored ``mu-model.tex``); see :mod:`.entries`."""
-    from mumodel.symbolic.audit.entries import run_audit as _run
-
-    return _run(paper)
-
-
-def render(entries: list[AuditEntry], fmt: str) -> str:
-    """Render audit entries as ``table``, ``json``, ``tex`` or ``markdown``; see :mod:`.report`."""
-    from mumodel.symbolic.audit.report import render as _render
-
-    return _render(entries, fmt)

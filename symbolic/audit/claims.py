@@ -8,17 +8,18 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
-from mumodel.symbolic import contact as c
+from mumodel.numeric import _kernels as kern
+from mumodel.numeric.packing import Packing
 from mumodel.symbolic.audit.context import _Context, _solve_checked
 from mumodel.symbolic.audit.entry import AuditEntry
 from mumodel.symbolic.audit.helpers import _decimals, _f, _g, _interior_maxima, _search
 from mumodel.symbolic.latex.printer import paper_latex
-from mumodel.symbolic.recursion import recursion_p_form_named
+from mumodel.symbolic.model import contact as c
+from mumodel.symbolic.model.recursion import recursion_p_form_named
 from mumodel.symbolic.symbols import P, alpha, g, i, m, mu, sigma
 
 
 def _claim_pascal(ctx: _Context) -> AuditEntry:
-    from mumodel.numeric.packing import Packing
 
     smooth = recursion_p_form_named(i).subs(sigma[i], 0)
     th_i = c.theta_of(mu[i], alpha[i])
@@ -219,7 +220,6 @@ def _claim_fig6(ctx: _Context) -> AuditEntry:
 
 
 def _claim_universal(ctx: _Context) -> AuditEntry:
-    from mumodel.numeric import _kernels as kern
 
     f = ctx.fig4
     ow = float(f.overweight)

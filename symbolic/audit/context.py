@@ -10,12 +10,15 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
+from mumodel.numeric.packing import Packing
+from mumodel.numeric.solvers import solve
 from mumodel.symbolic.audit.entry import AuditConsistencyError, _MissingError
 from mumodel.symbolic.audit.helpers import ETA, VT, _search
-from mumodel.symbolic.audit.paper import Paper, squeeze
-from mumodel.symbolic.audit.safeparse import FormulaError, parse_relation
-from mumodel.symbolic.audit.tables import local_table
-from mumodel.symbolic.continuum import zeta_sym
+from mumodel.symbolic.derivation import derive
+from mumodel.symbolic.model.continuum import zeta_sym
+from mumodel.symbolic.parsing.safeparse import FormulaError, parse_relation
+from mumodel.symbolic.parsing.source import Paper, squeeze
+from mumodel.symbolic.parsing.tables import local_table
 from mumodel.symbolic.symbols import alpha_s, g, i, m_s, mu_s, mu_w
 
 
@@ -45,7 +48,6 @@ class _Context:
 
     @cached_property
     def derivation(self) -> Any:
-        from mumodel.symbolic import derive
 
         return derive()
 
@@ -110,7 +112,6 @@ class _Context:
         sigma: float | None = None,
         mu0: float | None = None,
     ) -> Any:
-        from mumodel.numeric.packing import Packing
 
         f = self.fig4
         packing = Packing.profile(
@@ -131,7 +132,6 @@ class _Context:
 
         Returns the largest ``|P_{i,i+1} - (i+1) m cos(alpha)|`` and the largest ``|N_i|``.
         """
-        from mumodel.numeric.packing import Packing
 
         f = self.fig4
         a = math.radians(alpha_deg)
@@ -156,7 +156,6 @@ def _numbers_hom(ctx: _Context) -> dict[Any, float]:
 
 
 def _solve_checked(packing: Any) -> Any:
-    from mumodel.numeric.solvers import solve
 
     res = solve(packing, "iterative")
     violations = res.violations()

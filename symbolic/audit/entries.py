@@ -1,7 +1,7 @@
 """The audit entries: each printed equation, number and claim against what the model gives.
 
 Every entry is computed when the audit runs: the printed side is parsed from the paper's
-source (:mod:`~mumodel.symbolic.audit.paper`, :mod:`~mumodel.symbolic.audit.safeparse`), the
+source (:mod:`~mumodel.symbolic.parsing.source`, :mod:`~mumodel.symbolic.parsing.safeparse`), the
 derived side comes from the derivation (:func:`mumodel.symbolic.derive`) and from the numeric
 solvers (:func:`mumodel.numeric.solvers.solve`).  Nothing is stored.
 
@@ -49,14 +49,14 @@ from mumodel.symbolic.audit.janssen import (
     _eq_ph1,
 )
 from mumodel.symbolic.audit.janssen import ctx_text as ctx_text
-from mumodel.symbolic.audit.paper import read_paper
 from mumodel.symbolic.audit.stated_numbers import (
     _num_ensemble,
     _num_fig5,
     _num_fig6_fig7,
     _num_overweight,
 )
-from mumodel.symbolic.equilibrium import moment_balance
+from mumodel.symbolic.model.equilibrium import moment_balance
+from mumodel.symbolic.parsing.source import read_paper
 from mumodel.symbolic.symbols import i
 
 # ETA, VT and ctx_text stay importable from here, where they were defined before the split

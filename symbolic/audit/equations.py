@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-from mumodel.symbolic import contact as c
+from mumodel.numeric.packing import mu_profile
 from mumodel.symbolic.audit.context import _Context, _numbers_hom
 from mumodel.symbolic.audit.entry import AuditEntry, _MissingError
 from mumodel.symbolic.audit.helpers import (
@@ -22,13 +22,14 @@ from mumodel.symbolic.audit.helpers import (
     _src,
     _tex,
 )
-from mumodel.symbolic.audit.safeparse import INDEX_TABLE, Relation
-from mumodel.symbolic.audit.tables import indexed_table, local_table
-from mumodel.symbolic.closed_form import closed_P
-from mumodel.symbolic.equilibrium import force_balance
-from mumodel.symbolic.homogeneous import decay_per_grain
 from mumodel.symbolic.latex.printer import paper_latex
-from mumodel.symbolic.recursion import transfer
+from mumodel.symbolic.model import contact as c
+from mumodel.symbolic.model.closed_form import closed_P
+from mumodel.symbolic.model.equilibrium import force_balance
+from mumodel.symbolic.model.homogeneous import decay_per_grain
+from mumodel.symbolic.model.recursion import transfer
+from mumodel.symbolic.parsing.safeparse import INDEX_TABLE, Relation
+from mumodel.symbolic.parsing.tables import indexed_table, local_table
 from mumodel.symbolic.symbols import P, alpha, i, mu, n
 
 
@@ -228,7 +229,6 @@ def _eq3(ctx: _Context) -> list[AuditEntry]:
 
 
 def _eq_mui(ctx: _Context) -> list[AuditEntry]:
-    from mumodel.numeric.packing import mu_profile
 
     f = ctx.fig4
     mu0s, bs, cs = sp.symbols("mu_0 b c", real=True)

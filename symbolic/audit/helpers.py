@@ -15,13 +15,13 @@ from typing import Any
 
 import sympy as sp
 
-from mumodel.symbolic import contact as c
 from mumodel.symbolic.audit.entry import _MissingError
-from mumodel.symbolic.audit.safeparse import FormulaError, Relation, parse_relation
-from mumodel.symbolic.checks import VerificationError, verify_equal
-from mumodel.symbolic.continuum import zeta_sym
-from mumodel.symbolic.homogeneous import eta_sym, vartheta_sym
+from mumodel.symbolic.derivation.checks import VerificationError, verify_equal
 from mumodel.symbolic.latex.printer import paper_latex
+from mumodel.symbolic.model import contact as c
+from mumodel.symbolic.model.continuum import zeta_sym
+from mumodel.symbolic.model.homogeneous import eta_sym, vartheta_sym
+from mumodel.symbolic.parsing.safeparse import FormulaError, Relation, parse_relation
 from mumodel.symbolic.symbols import alpha, i, mu, mu_w
 
 ETA, VT = eta_sym, vartheta_sym

@@ -15,7 +15,7 @@ from typing import Any
 
 import sympy as sp
 
-from mumodel.symbolic import contact as c
+from mumodel.numeric.janssen import kj_curve
 from mumodel.symbolic.audit.context import _Context, _numbers_hom
 from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry, _MissingError
 from mumodel.symbolic.audit.helpers import (
@@ -31,13 +31,14 @@ from mumodel.symbolic.audit.helpers import (
     _src,
     _tex,
 )
-from mumodel.symbolic.audit.paper import Equation
-from mumodel.symbolic.audit.safeparse import Relation
-from mumodel.symbolic.audit.tables import LAMBDA, homogeneous_table, local_table
-from mumodel.symbolic.continuum import htilde_sym, zeta_geometry, zeta_sym
-from mumodel.symbolic.homogeneous import P_homogeneous, P_saturation, decay_per_grain
 from mumodel.symbolic.latex.printer import paper_latex
-from mumodel.symbolic.recursion import recursion_p_form_named
+from mumodel.symbolic.model import contact as c
+from mumodel.symbolic.model.continuum import htilde_sym, zeta_geometry, zeta_sym
+from mumodel.symbolic.model.homogeneous import P_homogeneous, P_saturation, decay_per_grain
+from mumodel.symbolic.model.recursion import recursion_p_form_named
+from mumodel.symbolic.parsing.safeparse import Relation
+from mumodel.symbolic.parsing.source import Equation
+from mumodel.symbolic.parsing.tables import LAMBDA, homogeneous_table, local_table
 from mumodel.symbolic.symbols import (
     P0,
     P,
@@ -488,7 +489,6 @@ def _eq_kj_length(ctx: _Context) -> AuditEntry:
     eq = ctx.equation("kj")
     rel = _printed(ctx, "kj", "k_J")
     # which length is compared
-    from mumodel.numeric.janssen import kj_curve
 
     f = ctx.fig4
     a = math.radians(f.alpha_deg)

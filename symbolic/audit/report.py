@@ -13,6 +13,7 @@ import textwrap
 from collections import Counter
 from collections.abc import Sequence
 
+from mumodel.numeric.errors import ParameterError
 from mumodel.symbolic.audit.entries import STATUSES, AuditEntry
 
 __all__ = ["FORMATS", "render", "tex_prose"]
@@ -245,6 +246,5 @@ def render(entries: Sequence[AuditEntry], fmt: str) -> str:
         return _markdown(entries)
     if fmt == "tex":
         return _tex(entries)
-    from mumodel.numeric.errors import ParameterError
 
     raise ParameterError(f"format must be one of {', '.join(FORMATS)} (got {fmt!r})")

@@ -6,6 +6,10 @@ import math
 
 import numpy as np
 
+from mumodel.numeric import _kernels as kern
+from mumodel.numeric.ensemble import ensemble_packing
+from mumodel.numeric.packing import mu_profile
+from mumodel.numeric.paper import FIG2
 from mumodel.symbolic.audit.context import _Context, _Fig4, _solve_checked
 from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry
 from mumodel.symbolic.audit.helpers import _agree_printed, _decimals, _f, _g, _search
@@ -14,7 +18,6 @@ from mumodel.symbolic.symbols import alpha_s, g, m_s, mu_s, mu_w
 
 def _saturation(f: _Fig4) -> float:
     """The saturation ``m g / (2 sigma vartheta)`` at the parameters of Fig. 4 (``g = 1``)."""
-    from mumodel.numeric import _kernels as kern
 
     return float(kern.saturation(f.mass, 1.0, f.mu0, f.sigma, math.radians(f.alpha_deg)))
 
@@ -40,15 +43,12 @@ def _num_ensemble(ctx: _Context) -> AuditEntry:
     mus = (float(m_t.group(1)), float(m_t.group(2)))
     a = math.pi / float(a_t.group(1))
     configs, grains, mass = int(cfg.group(1)), int(sz.group(1)), float(sz.group(2))
-    from mumodel.numeric.defaults import FIG2
-    from mumodel.numeric.ensemble import ensemble_packing
 
     # the same seeded draws as the Fig. 2 of `mumodel figures`
     packing = ensemble_packing(configs, grains, mus, sig, a, mass, FIG2.seed)
     res = _solve_checked(packing)
     viol = res.violations()
     bottom = res.P[:, -1]
-    from mumodel.numeric import _kernels as kern
 
     lo = float(kern.saturation(mass, 1.0, mus[0], sig[1], a))
     hi = float(kern.saturation(mass, 1.0, mus[1], sig[0], a))
@@ -84,7 +84,6 @@ def _num_ensemble(ctx: _Context) -> AuditEntry:
 
 
 def _num_overweight(ctx: _Context) -> list[AuditEntry]:
-    from mumodel.numeric import _kernels as kern
 
     f = ctx.fig4
     a = math.radians(f.alpha_deg)
@@ -197,7 +196,6 @@ def _num_fig5(ctx: _Context) -> AuditEntry:
     text = ctx.section("sec3/1")
     mm = _search(r"from\$([0-9.]+)\$to\$([0-9.]+)\$", text, "the range of mu (Fig. 5)")
     lo, hi = mm.group(1), mm.group(2)
-    from mumodel.numeric.packing import mu_profile
 
     prof = mu_profile(f.mu0, f.b, f.c, f.grains)
     first, last = float(prof[0]), float(prof[-1])

@@ -16,8 +16,9 @@ from dataclasses import dataclass, field
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
-from mumodel.symbolic.checks import Check
+from mumodel.symbolic.derivation.checks import Check
 from mumodel.symbolic.latex.nodes import plain
+from mumodel.symbolic.latex.printer import paper_latex
 
 __all__ = ["Definition", "Line", "Step", "expand_definitions"]
 
@@ -175,12 +176,11 @@ class Step:
 
         Examples
         --------
-        >>> from mumodel.symbolic.checks import Check
+        >>> from mumodel.symbolic.derivation.checks import Check
         >>> x = sp.Symbol("x")
         >>> Step("s", "t", "", x, 2 * x, Check("identity", "")).latex()
         'x = 2 x'
         """
-        from mumodel.symbolic.latex.printer import paper_latex
 
         return f"{paper_latex(self.lhs)} = {paper_latex(self.rhs)}"
 
@@ -189,7 +189,7 @@ class Step:
 
         Examples
         --------
-        >>> from mumodel.symbolic.checks import Check
+        >>> from mumodel.symbolic.derivation.checks import Check
         >>> x, y = sp.symbols("x y")
         >>> c = Check("identity", "")
         >>> print(Step("s", "t", "", x, 2 * y, c, extra=((None, y + y),),
@@ -200,7 +200,6 @@ class Step:
         &\\text{where } x = 2 y
         \\end{aligned}
         """
-        from mumodel.symbolic.latex.printer import paper_latex
 
         rows = []
         for line in self.lines:

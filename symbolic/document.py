@@ -21,11 +21,17 @@ from pathlib import Path
 
 import sympy as sp
 
-from mumodel.symbolic.derivation import PAPER_NUMBERS
+from mumodel.numeric.paper import EQUATION_NUMBERS
+from mumodel.symbolic import audit
+from mumodel.symbolic.derivation import derive
+from mumodel.symbolic.derivation import display as dv
+from mumodel.symbolic.derivation.steps import Step
 from mumodel.symbolic.latex.builder import DisplayLine, LatexDocument, align_block, escape_text
 from mumodel.symbolic.latex.config import DEFAULT, LatexConfig
 from mumodel.symbolic.latex.printer import add_terms, paper_latex
-from mumodel.symbolic.steps import Step
+from mumodel.symbolic.model.equilibrium import grain_forces
+from mumodel.symbolic.model.recursion import Q, eta, theta, vartheta
+from mumodel.symbolic.symbols import P0, N, P, alpha, d, g, h, i, m, mu, mu_w, r, rho, sigma
 
 __all__ = [
     "TEX_NAME",
@@ -48,62 +54,6 @@ INSTALL_HINT = (
 
 
 # sections start at these step keys (steps added later fall into the section before them)
-_SECTIONS: dict[str, tuple[str, str, str]] = {
-    "third-law": (
-        "Geometry and contact forces",
-        "sec:geometry",
-        "Each grain touches one wall and its two neighbours (Fig.~1 of the paper). In the local "
-        "frame of grain $i$ ($x$ horizontal, pointing away from the wall the grain touches, $y$ "
-        "up) the seven forces of Table~\\ref{tab:forces} act on it; $r$ is the grain radius. "
-        "These vectors are the only input of the derivation: everything below is computed "
-        "from them.",
-    ),
-    "balance-horizontal": (
-        "Force and moment balance",
-        "sec:balance",
-        "Summing the forces of Table~\\ref{tab:forces} gives the two force balances of the "
-        "paper's Eq.~(3); their torques give the moment balance, which the paper omits.",
-    ),
-    "wall-force": (
-        "Elimination of the wall force: a first-order recursion",
-        "sec:recursion",
-        "The horizontal balance fixes the wall force; the vertical balance then links each "
-        "contact force to the one above it.",
-    ),
-    "closed-form": (
-        "The closed form (the paper's Eq.~(4)) and its proof",
-        "sec:closed",
-        "The recursion is solved from the top. The proof has a base case "
-        "\\eqref{eq:one-grain}, an induction step \\eqref{eq:closed-form-induction} and, as an "
-        "independent check, the recursion unrolled for small columns with distinct symbols "
-        "for every contact \\eqref{eq:two-grains}.",
-    ),
-    "homogeneous": (
-        "Homogeneous packing",
-        "sec:homogeneous",
-        "Constant $\\mu$, $\\sigma_i=\\mu_w$, $\\alpha$ and $m$: the recursion has constant "
-        "coefficients and is solved exactly.",
-    ),
-    "zeta": (
-        "Continuum limit: $\\lambda$ and the effective height",
-        "sec:continuum",
-        "Grains are counted by depth. Two readings are kept side by side: the decay length "
-        "$\\lambda_h$ in the real depth $h$, which the discrete solution gives exactly, and the "
-        "paper's $\\lambda$ of its Eq.~(6), which is a length in the effective height "
-        "$\\tilde h$.",
-    ),
-    "kJ-paper": (
-        "The Janssen coefficient",
-        "sec:janssen",
-        "The paper compares its $\\lambda$ with the Janssen length of a slab, "
-        "$\\lambda=d/(2\\mu_w k_J)$ (its Eq.~(8)).",
-    ),
-    "smooth-walls": (
-        "Limits",
-        "sec:limits",
-        "Smooth walls and grains that do not lean on the wall.",
-    ),
-}
 
 _METHODS = {
     "identity": "identity",
@@ -160,7 +110,7 @@ def _detail(text: str) -> str:
 
 
 def _paper(label: str) -> str:
-    number = PAPER_NUMBERS.get(label)
+    number = EQUATION_NUMBERS.get(label)
     return f"the paper's Eq.~({number})" if number else f"the paper's {escape_text(label)}"
 
 
@@ -190,7 +140,7 @@ def render_step(step: Step, config: LatexConfig = DEFAULT) -> str:
 
     Examples
     --------
-    >>> from mumodel.symbolic.checks import Check
+    >>> from mumodel.symbolic.derivation.checks import Check
     >>> x = sp.Symbol("x")
     >>> print(render_step(Step("s", "A step", "Prose.", x, 2 * x, Check("identity", "ok"))))
     \\subsection{A step}\\label{step:s}
@@ -225,8 +175,6 @@ def render_step(step: Step, config: LatexConfig = DEFAULT) -> str:
 
 # -- fixed sections ----------------------------------------------------------------------
 def _forces_table(config: LatexConfig) -> str:
-    from mumodel.symbolic.equilibrium import grain_forces
-    from mumodel.symbolic.symbols import i
 
     rows = []
     for f in grain_forces(i):
@@ -254,9 +202,6 @@ def _forces_table(config: LatexConfig) -> str:
 
 
 def _symbols_table(config: LatexConfig) -> str:
-    from mumodel.symbolic import derivation as dv
-    from mumodel.symbolic.recursion import Q, eta, theta, vartheta
-    from mumodel.symbolic.symbols import P0, N, P, alpha, d, g, h, i, m, mu, mu_w, r, rho, sigma
 
     def s(expr: sp.Basic) -> str:
         return f"${paper_latex(expr, config)}$"
@@ -375,17 +320,12 @@ def _own_differences(results: dict[str, sp.Expr]) -> str:
 def differences_section(results: dict[str, sp.Expr], use_audit: bool = True) -> str:
     """The body of "Where the derivation and the printed paper differ".
 
-    The audit's (``mumodel.symbolic.audit.render(run_audit(), "tex")``) when ``use_audit`` and
-    the audit package provides both functions, else this derivation's own list.
+    The audit's (``mumodel.symbolic.audit.render(run_audit(), "tex")``) when ``use_audit``,
+    else this derivation's own list.
     """
     if not use_audit:
         return _own_differences(results)
-    try:
-        from mumodel.symbolic import audit
-
-        return str(audit.render(audit.run_audit(), "tex"))
-    except (ImportError, AttributeError):
-        return _own_differences(results)
+    return str(audit.render(audit.run_audit(), "tex"))
 
 
 # -- the document --------------------------------------------------------------------------
@@ -394,7 +334,6 @@ def build_document(config: LatexConfig = DEFAULT, use_audit: bool = True) -> Lat
 
     ``use_audit=False`` builds the section on the differences from this derivation alone.
     """
-    from mumodel.symbolic.derivation import derive
 
     dv = derive()
     doc = LatexDocument("article", [f"{config.font_size_pt}pt", "a4paper"])
@@ -448,14 +387,13 @@ def build_document(config: LatexConfig = DEFAULT, use_audit: bool = True) -> Lat
     for item in _CONVENTIONS:
         doc.raw(f"\\item {item}")
     doc.raw("\\end{itemize}")
-    for step in dv.steps:
-        if step.key in _SECTIONS:
-            title, label, intro = _SECTIONS[step.key]
-            doc.section(title, label)
-            doc.paragraph(intro)
-            if step.key == "third-law":
-                doc.raw(_forces_table(config))
-        doc.raw(render_step(step, config))
+    for section, steps in dv.sections:
+        doc.section(section.title, section.label)
+        doc.paragraph(section.introduction)
+        if section.key == "geometry":
+            doc.raw(_forces_table(config))
+        for step in steps:
+            doc.raw(render_step(step, config))
     doc.section("Where the derivation and the printed paper differ", "sec:differences")
     doc.paragraph(differences_section(dv.results, use_audit))
     return doc

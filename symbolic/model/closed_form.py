@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from mumodel.symbolic.recursion import Q, eta, recursion_eta_form, transfer, vartheta
+from mumodel.symbolic.model.recursion import Q, eta, recursion_eta_form, transfer, vartheta
 from mumodel.symbolic.symbols import P0, g, i, k, m, n, sigma
 
 __all__ = [

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from mumodel.symbolic import contact as c
+from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.symbols import P0, alpha_s, g, i, m_s, mu_s, mu_w
 
 __all__ = [

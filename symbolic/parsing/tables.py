@@ -2,7 +2,8 @@
 
 Each table maps the names of a printed formula onto the derivation's symbols
 (:mod:`mumodel.symbolic.symbols`, the abstract contact functions of
-:mod:`mumodel.symbolic.recursion`, and the homogeneous symbols ``eta``, ``vartheta``, ``zeta``).
+:mod:`mumodel.symbolic.model.recursion`, and the homogeneous symbols ``eta``, ``vartheta``,
+``zeta``).
 """
 
 from __future__ import annotations
@@ -11,11 +12,11 @@ from collections.abc import Callable, Mapping
 
 import sympy as sp
 
-from mumodel.symbolic import closed_form
-from mumodel.symbolic.audit.safeparse import INDEX_TABLE, SymbolTable
-from mumodel.symbolic.continuum import htilde_sym, zeta_sym
-from mumodel.symbolic.homogeneous import eta_sym, vartheta_sym
-from mumodel.symbolic.recursion import eta, theta, vartheta
+from mumodel.symbolic.model import closed_form
+from mumodel.symbolic.model.continuum import htilde_sym, zeta_sym
+from mumodel.symbolic.model.homogeneous import eta_sym, vartheta_sym
+from mumodel.symbolic.model.recursion import eta, theta, vartheta
+from mumodel.symbolic.parsing.safeparse import INDEX_TABLE, SymbolTable
 from mumodel.symbolic.symbols import P0, N, P, alpha, alpha_s, d, g, h, m, m_s, mu, mu_s, mu_w, rho
 from mumodel.symbolic.symbols import sigma as sigma_base
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from mumodel.symbolic.homogeneous import eta_sym, vartheta_sym
+from mumodel.symbolic.model.homogeneous import eta_sym, vartheta_sym
 from mumodel.symbolic.symbols import alpha_s, d, g, h, m_s, mu_w, rho
 
 __all__ = [

@@ -160,7 +160,7 @@ def verify_equal(
     >>> verify_equal(a, a + 1)
     Traceback (most recent call last):
     ...
-    mumodel.symbolic.checks.VerificationError: lhs - rhs = -1 is not zero
+    mumodel.symbolic.derivation.checks.VerificationError: lhs - rhs = -1 is not zero
     """
     diff = sp.sympify(lhs) - sp.sympify(rhs)
     if try_identity:

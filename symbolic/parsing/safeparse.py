@@ -5,7 +5,7 @@ no ``sympify``, ``eval`` or ``parse_expr``.  The path is
 
 1. :func:`screen`: size cap, no control characters, a character whitelist, a whitelist of
    LaTeX commands, bounded nesting, short number literals, no nested or huge exponents;
-2. :func:`~mumodel.symbolic.audit.normalize.normalize` (documented normalisations);
+2. :func:`~mumodel.symbolic.parsing.normalize.normalize` (documented normalisations);
 3. ``sympy.parsing.latex.parse_latex(text, strict=True)`` (ANTLR backend);
 4. :func:`convert`: rebuilds the expression node by node from a whitelist (numbers, the
    names of a :class:`SymbolTable`, ``+ * ^``, ``sin cos tan exp log``, finite sums and
@@ -23,7 +23,7 @@ import sympy as sp
 
 from mumodel.numeric.errors import MuModelError
 from mumodel.symbolic import symbols as _symbols
-from mumodel.symbolic.audit.normalize import (
+from mumodel.symbolic.parsing.normalize import (
     Normalized,
     group_end,
     normalize,
@@ -172,7 +172,7 @@ def screen(text: object, *, max_chars: int = MAX_CHARS) -> str:
     >>> screen(r"\\input{/etc/passwd}")
     Traceback (most recent call last):
     ...
-    mumodel.symbolic.audit.safeparse.FormulaError: unknown LaTeX command \\input (allowed: ...)
+    mumodel.symbolic.parsing.safeparse.FormulaError: unknown LaTeX command \\input (allowed: ...)
     """
     if not isinstance(text, str):
         raise FormulaError("the formula must be a string")
@@ -442,7 +442,7 @@ def parse_expression(text: str, table: SymbolTable, *, max_chars: int = MAX_CHAR
     >>> parse_expression(r"x", t)
     Traceback (most recent call last):
     ...
-    mumodel.symbolic.audit.safeparse.FormulaError: unknown symbol x (allowed: alpha, mu)
+    mumodel.symbolic.parsing.safeparse.FormulaError: unknown symbol x (allowed: alpha, mu)
     """
     s = screen(text, max_chars=max_chars)
     if split_relation(s) is not None:

@@ -2,7 +2,7 @@
 
 The audit reads the *printed* paper, so that a changed paper gives a changed audit.  This
 module only cuts the source into pieces (no parsing of formulas, which is
-:mod:`~mumodel.symbolic.audit.safeparse`'s job):
+:mod:`~mumodel.symbolic.parsing.safeparse`'s job):
 
 * :attr:`Paper.equations` -- every ``equation`` environment with a ``\\label``, split into its
   relations (rows of an ``array``, pieces separated by ``\\quad``), together with the
@@ -36,8 +36,8 @@ VENDORED_PAPER = "mu-model.tex"
 
 
 def default_paper_path() -> Path:
-    """The vendored copy of the paper (``mumodel/symbolic/audit/mu-model.tex``)."""
-    return Path(str(resources.files("mumodel.symbolic.audit").joinpath(VENDORED_PAPER)))
+    """The vendored copy of the paper (``mumodel/symbolic/parsing/mu-model.tex``)."""
+    return Path(str(resources.files("mumodel.symbolic.parsing").joinpath(VENDORED_PAPER)))
 
 
 def strip_comments(text: str) -> str:

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from mumodel.symbolic import contact as c
-from mumodel.symbolic.equilibrium import force_balance
+from mumodel.symbolic.model import contact as c
+from mumodel.symbolic.model.equilibrium import force_balance
 from mumodel.symbolic.symbols import N, P, alpha, g, m, mu, sigma
 
 __all__ = [

@@ -1,6 +1,6 @@
 """Per-grain equilibrium derived from the contact forces as vectors (paper eq. 2, and torque).
 
-The forces on grain ``i`` (local frame, see :mod:`mumodel.symbolic.contact`):
+The forces on grain ``i`` (local frame, see :mod:`mumodel.symbolic.model.contact`):
 
 * weight ``(0, -m_i g)`` at the centre;
 * wall: normal ``N_i (1, 0)`` and friction ``sigma_i N_i (0, 1)`` at ``(-r, 0)``;
@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from mumodel.symbolic import contact as c
+from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.symbols import N, P, alpha, g, m, mu, r, sigma
 
 __all__ = ["Force", "force_balance", "grain_forces", "moment_balance", "third_law_residual"]

@@ -1,10 +1,53 @@
-"""The paper's parameters, each with the place in the paper it comes from."""
+"""The paper's facts: its parameters, printed numbers and equation numbers, each with its source.
+
+Every default, caption, audit sentence and document paragraph that quotes the paper reads it
+from here; a test renders the generated texts with these values perturbed and finds none of
+the original values left over.
+
+>>> FIG4.overweight, FIG6.stated_saturation, EQUATION_NUMBERS["eq3"]
+(80.8, 80.32, 4)
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["FIG2", "FIG4", "FIG6", "Fig2Parameters", "Fig4Parameters", "Fig6Parameters"]
+__all__ = [
+    "EQUATION_NUMBERS",
+    "FIG2",
+    "FIG4",
+    "FIG6",
+    "Fig2Parameters",
+    "Fig4Parameters",
+    "Fig6Parameters",
+    "equation_number",
+]
+
+EQUATION_NUMBERS: dict[str, int] = {
+    "janss": 1,
+    "eq1": 2,
+    "eq2": 3,
+    "eq3": 4,
+    "ph": 5,
+    "lambda": 6,
+    "ph1": 7,
+    "myjanss": 8,
+    "kj": 9,
+    "mui": 10,
+    "mu0": 11,
+    "mui1": 12,
+}
+"""Printed equation number of each labelled equation of the paper (its LaTeX source numbers
+the labels in this order)."""
+
+
+def equation_number(label: str) -> int:
+    """The printed number of the paper's equation with LaTeX label ``label``.
+
+    >>> equation_number("kj")
+    9
+    """
+    return EQUATION_NUMBERS[label]
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,1 @@
+"""Parsing of LaTeX: the paper's source and user formulas, strictly, into SymPy."""
