@@ -33,6 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
+from mumodel.numeric.comparison import Comparison, agrees_at_printed_precision, interior_maxima
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import FIG4, FIG6, Fig4Parameters, Fig6Parameters
@@ -268,7 +269,7 @@ def peak(curve: Curve) -> Peak:
     n = p.shape[0]
     i = int(np.argmax(p))
     loc = "first contact" if i == 0 else ("bottom" if i == n - 1 else "interior")
-    interior = [j for j in range(1, n - 1) if p[j - 1] < p[j] >= p[j + 1]]
+    interior = interior_maxima(p.tolist())
     j_best = max(interior, key=lambda j: p[j]) if interior else None
     return Peak(
         value=float(p[i]),
@@ -282,29 +283,8 @@ def peak(curve: Curve) -> Peak:
     )
 
 
-@dataclass(frozen=True)
-class Finding:
-    """One comparison of the paper with the model (the vocabulary of the audit)."""
-
-    id: str
-    source: str
-    printed: str
-    computed: str
-    status: str  # agrees | differs | ambiguous
-    detail: str
-    audit_id: str = ""  # the audit entry (issue 4) that checks the same statement, if any
-
-    def as_dict(self) -> dict[str, str]:
-        """JSON-friendly."""
-        return {
-            "id": self.id,
-            "source": self.source,
-            "printed": self.printed,
-            "computed": self.computed,
-            "status": self.status,
-            "detail": self.detail,
-            "audit_id": self.audit_id,
-        }
+Finding = Comparison
+"""A figure finding is a :class:`~mumodel.numeric.comparison.Comparison`, like an audit entry."""
 
 
 AUDIT_IDS = {
@@ -319,10 +299,6 @@ AUDIT_IDS = {
     "moment-balance": "claim:moment",
 }
 """Finding id -> id of the audit entry (``mumodel.symbolic.audit``) on the same statement."""
-
-
-def _agrees_at_printed_precision(printed: float, decimals: int, computed: float) -> bool:
-    return round(computed, decimals) == round(printed, decimals)
 
 
 def findings(params: Fig4Parameters = FIG4, fig6: Fig6Parameters = FIG6) -> list[Finding]:
@@ -358,7 +334,7 @@ def findings(params: Fig4Parameters = FIG4, fig6: Fig6Parameters = FIG6) -> list
             "80.83 g overweight",
         ),
     ):
-        ok = _agrees_at_printed_precision(value, decimals, sat)
+        ok = agrees_at_printed_precision(sat, value)
         out.append(
             Finding(
                 fid,

@@ -126,7 +126,7 @@ def test_findings_state_what_the_model_gives() -> None:
     # the printed b gives no interior maximum (shown above against mpmath)
     assert f["fig4-top-curve-maximum"].status == "differs"
     assert f"{_mpmath_profile(-0.1, 80.8)[0]:.2f} g at the first contact" in (
-        f["fig4-top-curve-maximum"].computed
+        f["fig4-top-curve-maximum"].derived
     )
     assert f["fig7-maximum"].status == "differs"
     assert f["moment-balance"].status == "differs"

@@ -116,7 +116,7 @@ def summary_markdown(res: ReproduceResult) -> str:
             )
             note = f" Figures cross-check: {marks}."
         items.append(("audit", e, "derived", note))
-    items += [("figures", f, "computed", "") for f in res.findings if f.audit_id not in audit_ids]
+    items += [("figures", f, "derived", "") for f in res.findings if f.audit_id not in audit_ids]
     by = {
         s: [t for t in items if getattr(t[1], "status", "") == s]
         for s in ("differs", "agrees", "ambiguous")

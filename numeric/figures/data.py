@@ -453,7 +453,7 @@ def fig6(options: FigureOptions) -> FigureData:
         f"hold in the model: the saturation is {saturation(FIG4):.2f} g. "
         + (
             f"The paper says the bottom curve is b = 0 and the upper one b = {bs[0]:g}; in the "
-            f"model {found[-1].computed}."
+            f"model {found[-1].derived}."
             if options.b_sign == "printed"
             else "Sign of b mirrored (option b-sign mirrored): not the paper's values."
         )
@@ -522,7 +522,7 @@ def fig7(options: FigureOptions) -> FigureData:
         f"{'as printed' if options.b_sign == 'printed' else 'mirrored'}; grey dashed: the "
         f"{other_sign} sign for comparison"
         + (" (not the paper's values)." if other_sign == "mirrored" else ".")
-        + (f" In the model, {found[-1].computed}." if options.b_sign == "printed" else "")
+        + (f" In the model, {found[-1].derived}." if options.b_sign == "printed" else "")
         + f" {CONVENTION_TEXT[options.convention]}."
     )
     params = _fig4_params(options)

@@ -9,17 +9,18 @@ import numpy as np
 import sympy as sp
 
 from mumodel.numeric import _kernels as kern
+from mumodel.numeric.comparison import decimals, interior_maxima
 from mumodel.numeric.packing import Packing
-from mumodel.symbolic.audit.context import _Context, _solve_checked
+from mumodel.symbolic.audit.context import AuditContext, solve_checked
 from mumodel.symbolic.audit.entry import AuditEntry
-from mumodel.symbolic.audit.helpers import _decimals, _f, _g, _interior_maxima, _search
+from mumodel.symbolic.audit.helpers import find_statement, fixed, sig
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model.recursion import recursion_p_form_named
 from mumodel.symbolic.symbols import P, alpha, g, i, m, mu, sigma
 
 
-def _claim_pascal(ctx: _Context) -> AuditEntry:
+def claim_pascal(ctx: AuditContext) -> AuditEntry:
 
     smooth = recursion_p_form_named(i).subs(sigma[i], 0)
     th_i = c.theta_of(mu[i], alpha[i])
@@ -33,7 +34,7 @@ def _claim_pascal(ctx: _Context) -> AuditEntry:
         alpha=math.radians(f.alpha_deg),
         m=rng.uniform(5.0, 15.0, size=(5, f.grains)),
     )
-    res = _solve_checked(packing)
+    res = solve_checked(packing)
     dev = float(np.abs(res.vertical - res.filled_mass).max())
     ok = sym_ok and dev < 1e-9
     return AuditEntry(
@@ -45,12 +46,12 @@ def _claim_pascal(ctx: _Context) -> AuditEntry:
         f"Symbolically the recursion at $\\sigma_i=0$ passes the whole weight down "
         f"({'simplify: 0' if sym_ok else 'FAILS'}); numerically (5 random packings, random "
         f"$\\mu$ and masses, {f.grains} grains) the vertical load equals the filled mass to "
-        f"{_g(dev, 2)} g. The normal force $P$ itself is the load over $\\theta_{{i,i+1}}$: "
+        f"{sig(dev, 2)} g. The normal force $P$ itself is the load over $\\theta_{{i,i+1}}$: "
         "proportional to the depth only where $\\mu$ and $\\alpha$ are constant.",
     )
 
 
-def _claim_tan(ctx: _Context) -> AuditEntry:
+def claim_tan(ctx: AuditContext) -> AuditEntry:
     f = ctx.fig4
     rows = []
     worst_n, worst_p = 0.0, 0.0
@@ -58,7 +59,7 @@ def _claim_tan(ctx: _Context) -> AuditEntry:
         dev_p, dev_n = ctx.tan_alpha_deviations(deg)
         worst_p = max(worst_p, dev_p)
         worst_n = max(worst_n, dev_n)
-        rows.append(f"{_g(deg)}°")
+        rows.append(f"{sig(deg)}°")
     ok = worst_n < 1e-8 and worst_p < 1e-8
     return AuditEntry(
         "claim:tan-alpha-mu",
@@ -67,13 +68,13 @@ def _claim_tan(ctx: _Context) -> AuditEntry:
         "$N_i=0$, $P_{i,i+1}=(i+1)m g\\cos\\alpha$",
         "agrees" if ok else "differs",
         f"Solver at $\\mu=\\tan\\alpha$ for $\\alpha$ = {', '.join(rows)} ({f.grains} grains, "
-        f"$\\sigma={_g(f.sigma)}$): wall forces vanish to {_g(worst_n, 2)} g and "
-        f"$P=(i+1)m\\cos\\alpha$ to {_g(worst_p, 2)} g -- the wall friction plays no role. "
+        f"$\\sigma={sig(f.sigma)}$): wall forces vanish to {sig(worst_n, 2)} g and "
+        f"$P=(i+1)m\\cos\\alpha$ to {sig(worst_p, 2)} g -- the wall friction plays no role. "
         "Eq. (ph) reproduces this only with the derived effective height (eq:lambda.htilde).",
     )
 
 
-def _claim_flat(ctx: _Context) -> AuditEntry:
+def claim_flat(ctx: AuditContext) -> AuditEntry:
     f = ctx.fig4
     ow = float(f.overweight)
     res = ctx.solve(P0=ow)
@@ -83,7 +84,7 @@ def _claim_flat(ctx: _Context) -> AuditEntry:
     ps, p0s = sp.symbols("P_s P_0", positive=True)
     seq = ps + (p0s - ps) * t ** (i + 1)
     mono = sp.simplify((seq.subs(i, i + 1) - seq) / ((p0s - ps) * t ** (i + 1)))
-    flat = dev <= 0.5 * 10.0 ** (-_decimals(f.overweight)) and mono == t - 1
+    flat = dev <= 0.5 * 10.0 ** (-decimals(f.overweight)) and mono == t - 1
     return AuditEntry(
         "claim:flat-overweight",
         "Sec. 2.2 (middle curve of Fig. 4) and Sec. 3.1 ('no maximum ... when mu = const')",
@@ -91,33 +92,34 @@ def _claim_flat(ctx: _Context) -> AuditEntry:
         f"$P_{{i,i+1}}=P_\\infty+(P_0-P_\\infty)t^{{\\,i+1}}$, monotone: "
         f"$\\Delta P/((P_0-P_\\infty)t^{{\\,i+1}})={paper_latex(mono)}<0$",
         "agrees" if flat else "differs",
-        f"For the middle curve ($P_0={f.overweight}$ g, $\\mu={_g(f.mu0)}$) the solver's $P$ stays "
-        f"within {_g(dev, 2)} g of $P_0$ over {f.grains} grains (the printed 80.8 g is the "
+        f"For the middle curve ($P_0={f.overweight}$ g, $\\mu={sig(f.mu0)}$) the solver's "
+        "$P$ stays "
+        f"within {sig(dev, 2)} g of $P_0$ over {f.grains} grains (the printed 80.8 g is the "
         "saturation rounded). For any overweight the homogeneous profile is monotone "
         "($0<t<1$): no maximum with constant $\\mu$.",
     )
 
 
 def _shape(P_: Any) -> str:
-    mx = _interior_maxima(list(P_))
+    mx = interior_maxima(list(P_))
     j_min = int(np.argmin(P_))
-    s = f"first contact {_f(float(P_[0]))} g"
+    s = f"first contact {fixed(float(P_[0]))} g"
     if j_min > 0:
-        s += f", minimum {_f(float(P_[j_min]))} g at contact {j_min}"
+        s += f", minimum {fixed(float(P_[j_min]))} g at contact {j_min}"
     if mx:
-        s += f", interior maximum {_f(float(P_[mx[0]]))} g at contact {mx[0]}"
+        s += f", interior maximum {fixed(float(P_[mx[0]]))} g at contact {mx[0]}"
     else:
         s += ", no interior maximum"
-    return s + f", bottom {_f(float(P_[-1]))} g"
+    return s + f", bottom {fixed(float(P_[-1]))} g"
 
 
-def _claim_fig4_max(ctx: _Context) -> AuditEntry:
+def claim_fig4_max(ctx: AuditContext) -> AuditEntry:
     f = ctx.fig4
     ow = float(f.overweight)
     top = ctx.solve(b=f.b, P0=ow)
     mirror = ctx.solve(b=-f.b, P0=ow)
     P_ = top.P[0]
-    mx = _interior_maxima(list(P_))
+    mx = interior_maxima(list(P_))
     variants = []
     any_interior = bool(mx)
     for name, tm in (
@@ -127,11 +129,11 @@ def _claim_fig4_max(ctx: _Context) -> AuditEntry:
         r = ctx.solve(b=f.b, P0=ow, top_mu=tm)
         for conv in ("normal", "vertical"):
             v = r.apparent_mass(conv)[0]
-            any_interior = any_interior or bool(_interior_maxima(list(v)))
+            any_interior = any_interior or bool(interior_maxima(list(v)))
         variants.append(name)
     vert = top.apparent_mass("vertical")[0]
-    any_interior = any_interior or bool(_interior_maxima(list(vert)))
-    mm = _interior_maxima(list(mirror.P[0]))
+    any_interior = any_interior or bool(interior_maxima(list(vert)))
+    mm = interior_maxima(list(mirror.P[0]))
     status = "ambiguous" if any_interior and not mx else ("agrees" if mx else "differs")
     return AuditEntry(
         "claim:fig4-maximum",
@@ -141,16 +143,16 @@ def _claim_fig4_max(ctx: _Context) -> AuditEntry:
         f"printed profile: {_shape(P_)}",
         status,
         (
-            f"Under the model, with the printed sign ($b={_g(f.b)}$) the apparent mass jumps to "
-            f"{_f(float(P_[0]))} g at the first grain, then falls below the overweight (minimum "
-            f"{_f(float(np.min(P_)))} g at contact {int(np.argmin(P_))}, filled mass "
-            f"{_g((int(np.argmin(P_)) + 1) * f.mass)} g) and approaches "
-            f"{_f(float(P_[-1]))} g from below: no maximum inside the column, unlike the "
+            f"Under the model, with the printed sign ($b={sig(f.b)}$) the apparent mass jumps to "
+            f"{fixed(float(P_[0]))} g at the first grain, then falls below the overweight (minimum "
+            f"{fixed(float(np.min(P_)))} g at contact {int(np.argmin(P_))}, filled mass "
+            f"{sig((int(np.argmin(P_)) + 1) * f.mass)} g) and approaches "
+            f"{fixed(float(P_[-1]))} g from below: no maximum inside the column, unlike the "
             "described top curve. The same holds for the vertical load and for the top-contact "
-            f"variants ({'; '.join(variants)}). With the mirrored sign $b={_g(-f.b)}$: "
+            f"variants ({'; '.join(variants)}). With the mirrored sign $b={sig(-f.b)}$: "
             f"{_shape(mirror.P[0])}"
             + (
-                f" -- the described shape (filled mass {_g((mm[0] + 1) * f.mass)} g)."
+                f" -- the described shape (filled mass {sig((mm[0] + 1) * f.mass)} g)."
                 if mm
                 else "."
             )
@@ -159,9 +161,9 @@ def _claim_fig4_max(ctx: _Context) -> AuditEntry:
     )
 
 
-def _fig6_b_values(ctx: _Context) -> tuple[float, float, float, list[float]]:
+def _fig6_b_values(ctx: AuditContext) -> tuple[float, float, float, list[float]]:
     """``(start, stop, step, values)`` of the family of ``b`` in the caption of Fig. 6."""
-    rng_m = _search(
+    rng_m = find_statement(
         r"from\$(-?[0-9.]+)\$to\$(-?[0-9.]+)\$through\$([0-9.]+)\$",
         ctx.caption("fig6"),
         "the b range of Fig. 6",
@@ -171,10 +173,10 @@ def _fig6_b_values(ctx: _Context) -> tuple[float, float, float, list[float]]:
     return start, stop, step, [start + j * step * (1 if stop > start else -1) for j in range(count)]
 
 
-def _claim_fig6(ctx: _Context) -> AuditEntry:
+def claim_fig6(ctx: AuditContext) -> AuditEntry:
     f = ctx.fig4
     start, stop, step, bs = _fig6_b_values(ctx)
-    up = _search(
+    up = find_statement(
         r"upperonecorrespondsto\$b=(-?[0-9.]+)\$", ctx.caption("fig6"), "the upper curve of Fig. 6"
     )
     ow = float(f.overweight)
@@ -184,42 +186,43 @@ def _claim_fig6(ctx: _Context) -> AuditEntry:
     peak: list[str] = []
     for b in bs:
         P_ = ctx.solve(b=b, P0=ow).P[0]
-        mx = _interior_maxima(list(P_))
+        mx = interior_maxima(list(P_))
         if mx and abs(b) > 1e-12:
-            interior.append(f"b={_g(b)}")
+            interior.append(f"b={sig(b)}")
         firsts[b] = float(P_[0])
         at5[b] = float(P_[5])
-        peak.append(f"{_g(b)}: {_f(float(P_.max()))} g at contact {int(np.argmax(P_))}")
+        peak.append(f"{sig(b)}: {fixed(float(P_.max()))} g at contact {int(np.argmax(P_))}")
     b_up = float(up.group(1))
     highest_first = max(firsts, key=lambda k: firsts[k])
     lowest_5 = min(at5, key=lambda k: at5[k])
     mirror = [ctx.solve(b=-b, P0=ow).P[0] for b in bs if abs(b) > 1e-12]
     mirror_max = [
-        f"{_g(-b)}: {_f(float(p[_interior_maxima(list(p))[0]]))} g"
+        f"{sig(-b)}: {fixed(float(p[interior_maxima(list(p))[0]]))} g"
         for b, p in zip([b for b in bs if abs(b) > 1e-12], mirror, strict=True)
-        if _interior_maxima(list(p))
+        if interior_maxima(list(p))
     ]
     ok = bool(interior)
     return AuditEntry(
         "claim:fig6-family",
         "captions of Figs. 6 and 7, Sec. 3.2",
-        f"for $b$ from ${_g(start)}$ to ${_g(stop)}$ (step ${_g(step)}$) the apparent mass has a "
-        f"maximum depending on $b$; the upper curve is $b={_g(b_up)}$",
+        f"for $b$ from ${sig(start)}$ to ${sig(stop)}$ (step ${sig(step)}$) the apparent "
+        "mass has a "
+        f"maximum depending on $b$; the upper curve is $b={sig(b_up)}$",
         "maximum of $P$ per $b$: " + "; ".join(peak),
         "agrees" if ok else "differs",
         (
             f"For every $b<0$ of the family the largest apparent mass is at the first contact "
             f"(one grain below the overweight) and the curve then dips below the overweight; "
             f"interior maxima: {', '.join(interior) if interior else 'none'}. The curve "
-            f"$b={_g(highest_first)}$ is the highest at the first contact; at contact 5 the "
-            f"lowest is $b={_g(lowest_5)}$ -- the curves cross, so 'upper' and 'bottom' hold "
+            f"$b={sig(highest_first)}$ is the highest at the first contact; at contact 5 the "
+            f"lowest is $b={sig(lowest_5)}$ -- the curves cross, so 'upper' and 'bottom' hold "
             f"only near the top. With "
             f"the mirrored signs the interior maxima are: {'; '.join(mirror_max) or 'none'}."
         ),
     )
 
 
-def _claim_universal(ctx: _Context) -> AuditEntry:
+def claim_universal(ctx: AuditContext) -> AuditEntry:
 
     f = ctx.fig4
     ow = float(f.overweight)
@@ -238,18 +241,19 @@ def _claim_universal(ctx: _Context) -> AuditEntry:
         "claim:no-universal-curve",
         "Sec. 3.2 ('there is no universal rescaled curve for different parameters')",
         "the rescaled curves of Fig. 6 do not collapse",
-        f"largest difference between rescaled curves of the family: {_g(spread_b, 3)} "
+        f"largest difference between rescaled curves of the family: {sig(spread_b, 3)} "
         "(overweight units)",
         "agrees" if ok else "differs",
         f"Apparent over overweight against filled mass over overweight: the curves for $b$ in "
-        f"[{_g(start)}, {_g(stop)}] differ from $b=0$ by up to {_g(spread_b, 3)}, while constant-"
+        f"[{sig(start)}, {sig(stop)}] differ from $b=0$ by up to {sig(spread_b, 3)}, "
+        "while constant-"
         f"$\\mu$ curves with different wall friction ($\\sigma$ = 0.2, 0.25, 0.3, each loaded "
-        f"with its own saturation) all lie at 1 (flat) to {_g(spread_j, 2)}: the extra scale is "
+        f"with its own saturation) all lie at 1 (flat) to {sig(spread_j, 2)}: the extra scale is "
         "the $\\mu$ profile, as the paper says.",
     )
 
 
-def _claim_no_overweight(ctx: _Context) -> AuditEntry:
+def claim_no_overweight(ctx: AuditContext) -> AuditEntry:
     f = ctx.fig4
     ow = float(f.overweight)
     a0, a1 = ctx.solve(b=0.0).P[0], ctx.solve(b=f.b).P[0]
@@ -264,20 +268,21 @@ def _claim_no_overweight(ctx: _Context) -> AuditEntry:
         "claim:no-overweight-same",
         "Sec. 3.1 ('When there is no overweight ... almost the same')",
         "without overweight the curves for constant and changing $\\mu$ are almost the same",
-        f"without overweight: largest difference {_f(d_abs)} g ({_f(100 * d_rel, 1)} %); with "
-        f"{f.overweight} g: {_f(o_abs)} g ({_f(100 * o_rel, 1)} %)",
+        f"without overweight: largest difference {fixed(d_abs)} g "
+        f"({fixed(100 * d_rel, 1)} %); with "
+        f"{f.overweight} g: {fixed(o_abs)} g ({fixed(100 * o_rel, 1)} %)",
         status,
-        f"Profile $\\mu_{{i,i+1}}={f.profile_latex}$ against $\\mu={_g(f.mu0)}$, {f.grains} "
-        f"grains. In grams the difference without overweight is {_g(o_abs / d_abs, 2)} times "
+        f"Profile $\\mu_{{i,i+1}}={f.profile_latex}$ against $\\mu={sig(f.mu0)}$, {f.grains} "
+        f"grains. In grams the difference without overweight is {sig(o_abs / d_abs, 2)} times "
         f"smaller than with it, which supports the statement; relative to the load it is "
-        f"{_f(100 * d_rel, 1)} % at contact {j_rel} against {_f(100 * o_rel, 1)} % with "
+        f"{fixed(100 * d_rel, 1)} % at contact {j_rel} against {fixed(100 * o_rel, 1)} % with "
         "overweight -- comparable. 'Almost the same' holds in absolute, not in relative terms "
         "(rule: agrees below 1 % without overweight, differs if the difference without "
         "overweight is at least half of that with it, ambiguous in between).",
     )
 
 
-def _moment_claim(ctx: _Context, moment: sp.Expr) -> AuditEntry:
+def moment_claim(ctx: AuditContext, moment: sp.Expr) -> AuditEntry:
     f = ctx.fig4
     res = ctx.solve(b=f.b, P0=float(f.overweight))
     r = res.moment_residual[0]
@@ -291,8 +296,8 @@ def _moment_claim(ctx: _Context, moment: sp.Expr) -> AuditEntry:
         "differs" if violated else "agrees",
         "Normal forces pass through the centre, so the torque comes from the three friction "
         "forces. The forces of eq. (3) do not satisfy it: for the top curve of Fig. 4 the "
-        f"residual is {_g(float(r[0]))} g at grain 0 and its largest magnitude is "
-        f"{_g(float(np.abs(r).max()))} g; without overweight and with constant $\\mu$ it is "
-        f"{_g(float(hom[0]))} g at grain 0. The paper's force configuration is not a full "
+        f"residual is {sig(float(r[0]))} g at grain 0 and its largest magnitude is "
+        f"{sig(float(np.abs(r).max()))} g; without overweight and with constant $\\mu$ it is "
+        f"{sig(float(hom[0]))} g at grain 0. The paper's force configuration is not a full "
         "static equilibrium of rigid grains.",
     )

@@ -12,8 +12,8 @@ import sympy as sp
 
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.solvers import solve
-from mumodel.symbolic.audit.entry import AuditConsistencyError, _MissingError
-from mumodel.symbolic.audit.helpers import ETA, VT, _search
+from mumodel.symbolic.audit.entry import AuditConsistencyError, MissingError
+from mumodel.symbolic.audit.helpers import ETA, VT, find_statement
 from mumodel.symbolic.derivation import derive
 from mumodel.symbolic.model.continuum import zeta_sym
 from mumodel.symbolic.parsing.safeparse import FormulaError, parse_relation
@@ -23,7 +23,7 @@ from mumodel.symbolic.symbols import alpha_s, g, i, m_s, mu_s, mu_w
 
 
 @dataclass(frozen=True)
-class _Fig4:
+class Fig4Statement:
     """Parameters of Sec. 2.2 and Fig. 4 as printed."""
 
     grains: int
@@ -40,7 +40,7 @@ class _Fig4:
     text_mass: float
 
 
-class _Context:
+class AuditContext:
     """The paper, the formed derivation and cached numeric results of one audit run."""
 
     def __init__(self, paper: Paper) -> None:
@@ -54,43 +54,43 @@ class _Context:
     # sections and captions
     def section(self, label: str) -> str:
         if label not in self.paper.sections:
-            raise _MissingError(f"section {label!r} was not found in the paper")
+            raise MissingError(f"section {label!r} was not found in the paper")
         return squeeze(self.paper.sections[label])
 
     def caption(self, label: str) -> str:
         if label not in self.paper.captions:
-            raise _MissingError(f"the caption of {label!r} was not found in the paper")
+            raise MissingError(f"the caption of {label!r} was not found in the paper")
         return squeeze(self.paper.captions[label])
 
     def equation(self, label: str) -> Any:
         if label not in self.paper.equations:
-            raise _MissingError(f"eq. ({label}) was not found in the paper")
+            raise MissingError(f"eq. ({label}) was not found in the paper")
         return self.paper.equations[label]
 
     @cached_property
-    def fig4(self) -> _Fig4:
+    def fig4(self) -> Fig4Statement:
         cap = self.caption("fig4")
         text = self.section("sec2/2")
-        ow_mid = _search(
+        ow_mid = find_statement(
             r"with([0-9.]+)goverweightfor\$\\mu_\{i,i\+1\}=([0-9.]+)\$", cap, "Fig. 4 (middle)"
         )
-        top = _search(
+        top = find_statement(
             r"with([0-9.]+)goverweightfor\$\\mu_\{i,i\+1\}=([^$]*e\^[^$]*)\$", cap, "Fig. 4 (top)"
         )
-        sig = _search(r"\$\\sigma_\{?i\}?=([0-9.]+)\$", cap, "sigma in Fig. 4")
-        alp = _search(r"\$\\alpha_\{i,i\+1\}=\\pi/(\d+)\$", cap, "alpha in Fig. 4")
-        mas = _search(r"\$m_\{?i\}?=([0-9.]+)\(?g\)?\$", cap, "the mass in Fig. 4")
-        t_sig = _search(r"\$\\sigma_\{?i\}?=([0-9.]+)\$", text, "sigma in Sec. 2.2")
-        t_ow = _search(r"\$P_\{?0\}?=([0-9.]+)g\$", text, "the overweight in Sec. 2.2")
-        t_n = _search(r"contains(\d+)grains,eachoneofmass([0-9.]+)g", text, "Sec. 2.2 sizes")
+        sigma_match = find_statement(r"\$\\sigma_\{?i\}?=([0-9.]+)\$", cap, "sigma in Fig. 4")
+        alp = find_statement(r"\$\\alpha_\{i,i\+1\}=\\pi/(\d+)\$", cap, "alpha in Fig. 4")
+        mas = find_statement(r"\$m_\{?i\}?=([0-9.]+)\(?g\)?\$", cap, "the mass in Fig. 4")
+        t_sig = find_statement(r"\$\\sigma_\{?i\}?=([0-9.]+)\$", text, "sigma in Sec. 2.2")
+        t_ow = find_statement(r"\$P_\{?0\}?=([0-9.]+)g\$", text, "the overweight in Sec. 2.2")
+        t_n = find_statement(r"contains(\d+)grains,eachoneofmass([0-9.]+)g", text, "Sec. 2.2 sizes")
         b, cc, mu0 = _profile_parameters(top.group(2))
         if abs(mu0 - float(ow_mid.group(2))) > 1e-12:
-            raise _MissingError("the top and middle curves of Fig. 4 have different bulk mu")
-        return _Fig4(
+            raise MissingError("the top and middle curves of Fig. 4 have different bulk mu")
+        return Fig4Statement(
             grains=int(t_n.group(1)),
             mass=float(mas.group(1)),
             alpha_deg=180.0 / float(alp.group(1)),
-            sigma=float(sig.group(1)),
+            sigma=float(sigma_match.group(1)),
             mu0=mu0,
             overweight=ow_mid.group(1),
             b=b,
@@ -125,7 +125,7 @@ class _Context:
             P0=P0,
             top_mu=top_mu,
         )
-        return _solve_checked(packing)
+        return solve_checked(packing)
 
     def tan_alpha_deviations(self, alpha_deg: float) -> tuple[float, float]:
         """Homogeneous column of Fig. 4 at ``mu = tan(alpha)``, ``alpha`` in degrees.
@@ -135,7 +135,7 @@ class _Context:
 
         f = self.fig4
         a = math.radians(alpha_deg)
-        res = _solve_checked(
+        res = solve_checked(
             Packing.homogeneous(
                 grains=f.grains, mu=math.tan(a), sigma=f.sigma, alpha_deg=alpha_deg, mass=f.mass
             )
@@ -144,7 +144,7 @@ class _Context:
         return float(np.abs(res.P[0] - expected).max()), float(np.abs(res.N[0]).max())
 
 
-def _numbers_hom(ctx: _Context) -> dict[Any, float]:
+def homogeneous_numbers(ctx: AuditContext) -> dict[Any, float]:
     """Values of the homogeneous column's symbols at the parameters of Fig. 4 (``g = 1``)."""
     f = ctx.fig4
     a = math.radians(f.alpha_deg)
@@ -155,12 +155,12 @@ def _numbers_hom(ctx: _Context) -> dict[Any, float]:
     return {mu_s: u, mu_w: w, alpha_s: a, VT: vt, ETA: et, zeta_sym: ze, m_s: f.mass, g: 1.0}
 
 
-def _solve_checked(packing: Any) -> Any:
+def solve_checked(packing: Any) -> Any:
 
     res = solve(packing, "iterative")
     violations = res.violations()
     if violations:
-        raise _MissingError(f"the model cannot hold these parameters: {violations[0]}")
+        raise MissingError(f"the model cannot hold these parameters: {violations[0]}")
     if packing.shape[1] <= 400:
         other = solve(packing, "linear").P
         scale = max(1.0, float(np.abs(res.P).max()))
@@ -174,12 +174,12 @@ def _profile_parameters(latex: str) -> tuple[float, float, float]:
     try:
         expr = parse_relation(latex, local_table({"i": i}), max_chars=500).rhs
     except FormulaError as exc:
-        raise _MissingError(f"the printed mu profile could not be read: {exc}") from None
+        raise MissingError(f"the printed mu profile could not be read: {exc}") from None
     const, rest = expr.as_independent(i, as_Add=True)
     b, e = rest.as_independent(i, as_Add=False)
     if not isinstance(e, sp.exp) or not const.is_number or not b.is_number:
-        raise _MissingError(f"the printed mu profile {latex!r} is not of the form mu0 + b e^(-c i)")
+        raise MissingError(f"the printed mu profile {latex!r} is not of the form mu0 + b e^(-c i)")
     rate = -sp.expand(e.args[0]).coeff(i)
     if not rate.is_number or sp.expand(e.args[0] + rate * i) != 0:
-        raise _MissingError(f"the printed mu profile {latex!r} is not of the form mu0 + b e^(-c i)")
+        raise MissingError(f"the printed mu profile {latex!r} is not of the form mu0 + b e^(-c i)")
     return float(b), float(rate), float(const)

@@ -25,35 +25,35 @@ from pathlib import Path
 from typing import Any
 
 from mumodel.symbolic.audit.claims import (
-    _claim_fig4_max,
-    _claim_fig6,
-    _claim_flat,
-    _claim_no_overweight,
-    _claim_pascal,
-    _claim_tan,
-    _claim_universal,
-    _moment_claim,
+    claim_fig4_max,
+    claim_fig6,
+    claim_flat,
+    claim_no_overweight,
+    claim_pascal,
+    claim_tan,
+    claim_universal,
+    moment_claim,
 )
-from mumodel.symbolic.audit.context import _Context
-from mumodel.symbolic.audit.entry import STATUSES, AuditConsistencyError, AuditEntry, _MissingError
-from mumodel.symbolic.audit.equations import _eq1, _eq2, _eq3, _eq_mu0, _eq_mui
+from mumodel.symbolic.audit.context import AuditContext
+from mumodel.symbolic.audit.entry import STATUSES, AuditConsistencyError, AuditEntry, MissingError
+from mumodel.symbolic.audit.equations import eq1, eq2, eq3, eq_mu0, eq_mui
 from mumodel.symbolic.audit.helpers import ETA as ETA
 from mumodel.symbolic.audit.helpers import VT as VT
-from mumodel.symbolic.audit.janssen import (
-    _eq_janss,
-    _eq_kj,
-    _eq_kj_length,
-    _eq_lambda,
-    _eq_myjanss,
-    _eq_ph,
-    _eq_ph1,
-)
 from mumodel.symbolic.audit.janssen import ctx_text as ctx_text
+from mumodel.symbolic.audit.janssen import (
+    eq_janss,
+    eq_kj,
+    eq_kj_length,
+    eq_lambda,
+    eq_myjanss,
+    eq_ph,
+    eq_ph1,
+)
 from mumodel.symbolic.audit.stated_numbers import (
-    _num_ensemble,
-    _num_fig5,
-    _num_fig6_fig7,
-    _num_overweight,
+    num_ensemble,
+    num_fig5,
+    num_fig6_fig7,
+    num_overweight,
 )
 from mumodel.symbolic.model.equilibrium import moment_balance
 from mumodel.symbolic.parsing.source import read_paper
@@ -85,14 +85,14 @@ def run_audit(paper: Path | None = None) -> list[AuditEntry]:
     AuditConsistencyError
         If two of the package's own computations of the same quantity disagree.
     """
-    ctx = _Context(read_paper(paper))
+    ctx = AuditContext(read_paper(paper))
     out: list[AuditEntry] = []
 
     def add(ids: Sequence[str], source: str, build: Callable[[], Any]) -> Any:
         extra = None
         try:
             got = build()
-        except _MissingError as exc:
+        except MissingError as exc:
             out.extend(_failed(entry_id, source, str(exc)) for entry_id in ids)
             return None
         if isinstance(got, tuple):
@@ -109,44 +109,44 @@ def run_audit(paper: Path | None = None) -> list[AuditEntry]:
             raise AuditConsistencyError(f"unexpected audit entries {sorted(by_id)}")
         return extra
 
-    add(["eq:janss"], "eq. (janss)", lambda: _eq_janss(ctx))
-    add(["eq:eq1"], "eq. (1)", lambda: _eq1(ctx))
+    add(["eq:janss"], "eq. (janss)", lambda: eq_janss(ctx))
+    add(["eq:eq1"], "eq. (1)", lambda: eq1(ctx))
     add(
         ["eq:eq2.vartheta", "eq:eq2.theta", "eq:eq2.1", "eq:eq2.2"],
         "eq. (2)",
-        lambda: _eq2(ctx),
+        lambda: eq2(ctx),
     )
-    add(["eq:eq3", "eq:eq3.T", "eq:eq3.eta"], "eq. (3)", lambda: _eq3(ctx))
-    add(["eq:ph", "eq:ph.saturation"], "eq. (ph)", lambda: _eq_ph(ctx))
+    add(["eq:eq3", "eq:eq3.T", "eq:eq3.eta"], "eq. (3)", lambda: eq3(ctx))
+    add(["eq:ph", "eq:ph.saturation"], "eq. (ph)", lambda: eq_ph(ctx))
     add(
         ["eq:lambda.eta", "eq:lambda.vartheta", "eq:lambda.zeta", "eq:lambda", "eq:lambda.htilde"],
         "eq. (lambda)",
-        lambda: _eq_lambda(ctx),
+        lambda: eq_lambda(ctx),
     )
-    add(["eq:ph1"], "eq. (ph1)", lambda: _eq_ph1(ctx))
-    length = add(["eq:myjanss"], "eq. (myjanss)", lambda: _eq_myjanss(ctx))
-    add(["eq:kj"], "eq. (kj)", lambda: _eq_kj(ctx, length))
-    add(["eq:kj.length"], "eq. (kj)", lambda: _eq_kj_length(ctx))
-    add(["eq:mui", "eq:mui1"], "eqs. (mui), (mui1)", lambda: _eq_mui(ctx))
-    add(["eq:mu0"], "eq. (mu0)", lambda: _eq_mu0(ctx))
-    add(["num:fig2-ensemble"], "Sec. 2 and Fig. 2", lambda: _num_ensemble(ctx))
+    add(["eq:ph1"], "eq. (ph1)", lambda: eq_ph1(ctx))
+    length = add(["eq:myjanss"], "eq. (myjanss)", lambda: eq_myjanss(ctx))
+    add(["eq:kj"], "eq. (kj)", lambda: eq_kj(ctx, length))
+    add(["eq:kj.length"], "eq. (kj)", lambda: eq_kj_length(ctx))
+    add(["eq:mui", "eq:mui1"], "eqs. (mui), (mui1)", lambda: eq_mui(ctx))
+    add(["eq:mu0"], "eq. (mu0)", lambda: eq_mu0(ctx))
+    add(["num:fig2-ensemble"], "Sec. 2 and Fig. 2", lambda: num_ensemble(ctx))
     add(
         ["num:overweight-80.8", "num:fig4-parameters"],
         "Sec. 2.2 and Fig. 4",
-        lambda: _num_overweight(ctx),
+        lambda: num_overweight(ctx),
     )
     add(
         ["num:fig6-80.32", "num:fig7-80.83"],
         "captions of Figs. 6 and 7",
-        lambda: _num_fig6_fig7(ctx),
+        lambda: num_fig6_fig7(ctx),
     )
-    add(["num:fig5-mu-range"], "Sec. 3.1", lambda: _num_fig5(ctx))
-    add(["claim:pascal"], "Sec. 2", lambda: _claim_pascal(ctx))
-    add(["claim:tan-alpha-mu"], "Sec. 2.1", lambda: _claim_tan(ctx))
-    add(["claim:flat-overweight"], "Sec. 2.2", lambda: _claim_flat(ctx))
-    add(["claim:fig4-maximum"], "Sec. 2.2", lambda: _claim_fig4_max(ctx))
-    add(["claim:fig6-family"], "Figs. 6 and 7", lambda: _claim_fig6(ctx))
-    add(["claim:no-universal-curve"], "Sec. 3.2", lambda: _claim_universal(ctx))
-    add(["claim:no-overweight-same"], "Sec. 3.1", lambda: _claim_no_overweight(ctx))
-    add(["claim:moment"], "Sec. 1", lambda: _moment_claim(ctx, moment_balance(i)))
+    add(["num:fig5-mu-range"], "Sec. 3.1", lambda: num_fig5(ctx))
+    add(["claim:pascal"], "Sec. 2", lambda: claim_pascal(ctx))
+    add(["claim:tan-alpha-mu"], "Sec. 2.1", lambda: claim_tan(ctx))
+    add(["claim:flat-overweight"], "Sec. 2.2", lambda: claim_flat(ctx))
+    add(["claim:fig4-maximum"], "Sec. 2.2", lambda: claim_fig4_max(ctx))
+    add(["claim:fig6-family"], "Figs. 6 and 7", lambda: claim_fig6(ctx))
+    add(["claim:no-universal-curve"], "Sec. 3.2", lambda: claim_universal(ctx))
+    add(["claim:no-overweight-same"], "Sec. 3.1", lambda: claim_no_overweight(ctx))
+    add(["claim:moment"], "Sec. 1", lambda: moment_claim(ctx, moment_balance(i)))
     return out

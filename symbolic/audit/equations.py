@@ -11,16 +11,16 @@ import numpy as np
 import sympy as sp
 
 from mumodel.numeric.packing import mu_profile
-from mumodel.symbolic.audit.context import _Context, _numbers_hom
-from mumodel.symbolic.audit.entry import AuditEntry, _MissingError
+from mumodel.symbolic.audit.context import AuditContext, homogeneous_numbers
+from mumodel.symbolic.audit.entry import AuditEntry, MissingError
 from mumodel.symbolic.audit.helpers import (
-    _contact_coefficients,
-    _equal,
-    _g,
-    _rel,
-    _scalarize,
-    _src,
-    _tex,
+    contact_coefficients,
+    equal_or_reason,
+    paper_source_tex,
+    read_relation,
+    scalarize,
+    sig,
+    tex,
 )
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
@@ -33,22 +33,22 @@ from mumodel.symbolic.parsing.tables import indexed_table, local_table
 from mumodel.symbolic.symbols import P, alpha, i, mu, n
 
 
-def _eq1(ctx: _Context) -> AuditEntry:
+def eq1(ctx: AuditContext) -> AuditEntry:
     eq = ctx.equation("eq1")
     ft, fn, u = sp.symbols("F_tau F_n mu", real=True)
-    rel = _rel(eq.relations[0], local_table({"F_tau": ft, "F_n": fn, "mu": u}))
+    rel = read_relation(eq.relations[0], local_table({"F_tau": ft, "F_n": fn, "mu": u}))
     if rel.head != "F_tau":
-        raise _MissingError("eq. (1) does not define F_tau")
+        raise MissingError("eq. (1) does not define F_tau")
     a = alpha[i]
     force = P[i] * (c.lower_normal(a) + mu[i] * c.lower_tangent(a))
     normal = sp.simplify(force.dot(c.lower_normal(a)))
     tangential = sp.simplify(force.dot(c.lower_tangent(a)))
-    (pr, dv), angles, dom = _scalarize(rel.rhs.subs({fn: normal, u: mu[i]}), tangential)
-    ok, how = _equal(pr, dv, angles=angles, domain=dom)
+    (pr, dv), angles, dom = scalarize(rel.rhs.subs({fn: normal, u: mu[i]}), tangential)
+    ok, how = equal_or_reason(pr, dv, angles=angles, domain=dom)
     return AuditEntry(
         "eq:eq1",
         "eq. (1)",
-        _src(eq.relations[0]),
+        paper_source_tex(eq.relations[0]),
         f"$F_\\tau={paper_latex(tangential)}$, $F_n={paper_latex(normal)}$ (components of the "
         "contact force along the tangent and normal of the contact)",
         "agrees" if ok else "differs",
@@ -62,24 +62,24 @@ def _eq1(ctx: _Context) -> AuditEntry:
     )
 
 
-def _eq2(ctx: _Context) -> list[AuditEntry]:
+def eq2(ctx: AuditContext) -> list[AuditEntry]:
     eq = ctx.equation("eq2")
     out: list[AuditEntry] = []
-    horiz, vert = _contact_coefficients()
+    horiz, vert = contact_coefficients()
     defs: dict[str, sp.Expr] = {}
     for text in eq.following:
-        rel = _rel(text, indexed_table())
+        rel = read_relation(text, indexed_table())
         if rel.head in ("vartheta", "theta") and rel.indices == (i, i + 1):
             defs[rel.head] = rel.rhs
             derived = horiz if rel.head == "vartheta" else vert
-            (pr, dv), angles, dom = _scalarize(rel.rhs, derived)
-            ok, how = _equal(pr, dv, angles=angles, domain=dom)
+            (pr, dv), angles, dom = scalarize(rel.rhs, derived)
+            ok, how = equal_or_reason(pr, dv, angles=angles, domain=dom)
             what = "horizontal" if rel.head == "vartheta" else "vertical"
             out.append(
                 AuditEntry(
                     f"eq:eq2.{rel.head}",
                     "definition after eq. (2)",
-                    _src(text),
+                    paper_source_tex(text),
                     f"${paper_latex(sp.Symbol(rel.head))}_{{i,i+1}}={paper_latex(derived)}$",
                     "agrees" if ok else "differs",
                     f"The {what} component, per unit normal force, of the force that grain "
@@ -88,7 +88,7 @@ def _eq2(ctx: _Context) -> list[AuditEntry]:
                 )
             )
     if set(defs) != {"vartheta", "theta"}:
-        raise _MissingError("the definitions of vartheta and theta after eq. (2) were not found")
+        raise MissingError("the definitions of vartheta and theta after eq. (2) were not found")
     table = indexed_table(
         vartheta_fn=lambda a: defs["vartheta"].subs(i, a),
         theta_fn=lambda a: defs["theta"].subs(i, a),
@@ -96,21 +96,21 @@ def _eq2(ctx: _Context) -> list[AuditEntry]:
     derived_rows = force_balance(i)
     names = ("horizontal", "vertical")
     for j, text in enumerate(eq.relations[:2]):
-        rel = _rel(text, table)
+        rel = read_relation(text, table)
         row = (rel.lhs if rel.lhs is not None else sp.Integer(0)) - rel.rhs
         if rel.head is not None:
             row = sp.Symbol(rel.head) - rel.rhs
-        (pr, dv), angles, dom = _scalarize(row, derived_rows[j])
-        ok, how = _equal(pr, dv, angles=angles, domain=dom)
+        (pr, dv), angles, dom = scalarize(row, derived_rows[j])
+        ok, how = equal_or_reason(pr, dv, angles=angles, domain=dom)
         if not ok:
-            ok2, how2 = _equal(pr, -dv, angles=angles, domain=dom)
+            ok2, how2 = equal_or_reason(pr, -dv, angles=angles, domain=dom)
             if ok2:
                 ok, how = True, how2 + " (with both sides multiplied by -1)"
         out.append(
             AuditEntry(
                 f"eq:eq2.{j + 1}",
                 f"eq. (2), {names[j]} balance",
-                _src(text),
+                paper_source_tex(text),
                 f"${paper_latex(sp.collect(derived_rows[j], [P[i], P[i - 1]]))}=0$",
                 "agrees" if ok else "differs",
                 (
@@ -125,12 +125,12 @@ def _eq2(ctx: _Context) -> list[AuditEntry]:
     return out
 
 
-def _eq3(ctx: _Context) -> list[AuditEntry]:
+def eq3(ctx: AuditContext) -> list[AuditEntry]:
     eq = ctx.equation("eq3")
     out: list[AuditEntry] = []
     t_rel: Relation | None = None
     for text in eq.following:
-        rel = _rel(text, indexed_table())
+        rel = read_relation(text, indexed_table())
         if rel.head == "T":
             t_rel = rel
             body = rel.rhs
@@ -153,13 +153,13 @@ def _eq3(ctx: _Context) -> list[AuditEntry]:
                 else:
                     detail = (
                         f"The printed factor differs from the recursion's $t_n$: difference "
-                        f"{_tex(diff)}, limits {lo}..{hi}."
+                        f"{tex(diff)}, limits {lo}..{hi}."
                     )
             out.append(
                 AuditEntry(
                     "eq:eq3.T",
                     "definition of T after eq. (3)",
-                    _src(text),
+                    paper_source_tex(text),
                     "$T_{i_1,i_2}=\\prod_{n=i_1}^{i_2} t_n$, "
                     f"$t_n={paper_latex(transfer(n))}$",
                     status,
@@ -167,14 +167,14 @@ def _eq3(ctx: _Context) -> list[AuditEntry]:
                 )
             )
         elif rel.head == "eta":
-            horiz, vert = _contact_coefficients()
-            (pr, dv), angles, dom = _scalarize(rel.rhs, vert / horiz)
-            ok, how = _equal(pr, dv, angles=angles, domain=dom)
+            horiz, vert = contact_coefficients()
+            (pr, dv), angles, dom = scalarize(rel.rhs, vert / horiz)
+            ok, how = equal_or_reason(pr, dv, angles=angles, domain=dom)
             out.append(
                 AuditEntry(
                     "eq:eq3.eta",
                     "definition of eta after eq. (3)",
-                    _src(text),
+                    paper_source_tex(text),
                     f"$\\eta_{{i,i+1}}=\\theta_{{i,i+1}}/\\vartheta_{{i,i+1}}="
                     f"{paper_latex(sp.Mul(vert, sp.Pow(horiz, -1), evaluate=False))}$",
                     "agrees" if ok else "differs",
@@ -183,11 +183,11 @@ def _eq3(ctx: _Context) -> list[AuditEntry]:
                 )
             )
     if t_rel is None:
-        raise _MissingError("the definition of T after eq. (3) was not found")
+        raise MissingError("the definition of T after eq. (3) was not found")
     i1, i2 = INDEX_TABLE.scalars["i_1"], INDEX_TABLE.scalars["i_2"]
     t_body = t_rel.rhs
     table = indexed_table(T_fn=lambda a, b: t_body.xreplace({i1: a, i2: b}))
-    rel = _rel(eq.relations[0], table)
+    rel = read_relation(eq.relations[0], table)
     derived = closed_P(i)
     bad: list[int] = []
     if rel.head != "P" or rel.indices != (i, i + 1):
@@ -205,7 +205,7 @@ def _eq3(ctx: _Context) -> list[AuditEntry]:
         AuditEntry(
             "eq:eq3",
             "eq. (3)",
-            _src(eq.relations[0]),
+            paper_source_tex(eq.relations[0]),
             f"${paper_latex(P[i])}={paper_latex(derived)}$ (unrolled recursion; proof: "
             f"{chk.method})",
             "agrees" if not bad else "differs",
@@ -228,7 +228,7 @@ def _eq3(ctx: _Context) -> list[AuditEntry]:
     return out
 
 
-def _eq_mui(ctx: _Context) -> list[AuditEntry]:
+def eq_mui(ctx: AuditContext) -> list[AuditEntry]:
 
     f = ctx.fig4
     mu0s, bs, cs = sp.symbols("mu_0 b c", real=True)
@@ -240,9 +240,9 @@ def _eq_mui(ctx: _Context) -> list[AuditEntry]:
     exprs: dict[str, sp.Expr] = {}
     for label in ("mui", "mui1"):
         eq = ctx.equation(label)
-        rel = _rel(eq.relations[0], table)
+        rel = read_relation(eq.relations[0], table)
         if rel.head != "mu" or rel.indices != (i, i + 1):
-            raise _MissingError(f"eq. ({label}) does not define mu_{{i,i+1}}")
+            raise MissingError(f"eq. ({label}) does not define mu_{{i,i+1}}")
         exprs[label] = rel.rhs
         printed_vals = np.array(
             [float(rel.rhs.subs({mu0s: f.mu0, bs: f.b, cs: f.c, i: j})) for j in range(f.grains)]
@@ -263,33 +263,33 @@ def _eq_mui(ctx: _Context) -> list[AuditEntry]:
             AuditEntry(
                 f"eq:{label}",
                 f"eq. ({label})",
-                _src(eq.relations[0]),
+                paper_source_tex(eq.relations[0]),
                 "$\\mu_{i,i+1}=\\mu_0+b e^{-c i}$ (numeric mu_profile)",
                 "agrees" if ok else "differs",
-                f"The printed profile and the package's mu_profile agree to {_g(dev, 2)} at the "
-                f"{f.grains} contacts of Fig. 4 ($\\mu_0={_g(f.mu0)}$, $b={_g(f.b)}$, "
-                f"$c={_g(f.c)}$ from the caption, contact $i=0$ on top).{extra}",
+                f"The printed profile and the package's mu_profile agree to {sig(dev, 2)} at the "
+                f"{f.grains} contacts of Fig. 4 ($\\mu_0={sig(f.mu0)}$, $b={sig(f.b)}$, "
+                f"$c={sig(f.c)}$ from the caption, contact $i=0$ on top).{extra}",
             )
         )
     return out
 
 
-def _eq_mu0(ctx: _Context) -> AuditEntry:
+def eq_mu0(ctx: AuditContext) -> AuditEntry:
     eq = ctx.equation("mu0")
     f = ctx.fig4
-    vals = _numbers_hom(ctx)
+    vals = homogeneous_numbers(ctx)
     rate = float(sp.log(1 / decay_per_grain()).subs(vals))
     return AuditEntry(
         "eq:mu0",
         "eq. (mu0)",
-        _src(eq.relations[0]),
+        paper_source_tex(eq.relations[0]),
         "an ansatz (not a consequence of the model)",
         "ambiguous",
         "The expansion is an assumption, not derived. Its first-order term is said to change "
         "'in the same way as the pressure without overweight': the model's pressure approaches "
-        f"saturation as $t^{{\\,i}}=e^{{-{_g(rate)} i}}$ at the parameters of Fig. 4 (e-fold "
-        f"{_g(1 / rate, 3)} grains), while the fitted profile of Fig. 4 decays as "
-        f"$e^{{-{_g(f.c)} i}}$ (e-fold {_g(1 / f.c, 3)} grains): the same functional form, with "
+        f"saturation as $t^{{\\,i}}=e^{{-{sig(rate)} i}}$ at the parameters of Fig. 4 (e-fold "
+        f"{sig(1 / rate, 3)} grains), while the fitted profile of Fig. 4 decays as "
+        f"$e^{{-{sig(f.c)} i}}$ (e-fold {sig(1 / f.c, 3)} grains): the same functional form, with "
         "a second length scale, as Sec. 3.2 says; with $b<0$, $\\mu$ increases with depth as "
         "the pressure does.",
     )

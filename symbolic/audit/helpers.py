@@ -1,21 +1,18 @@
 """Helpers the audit entries share: display of numbers and LaTeX, reading, checking.
 
->>> _g(80.8123), _f(80.8123, 3)
+>>> sig(80.8123), fixed(80.8123, 3)
 ('80.81', '80.812')
->>> _agree_printed(80.812, "80.8"), _agree_printed(80.812, "80.83")
-(True, False)
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
 
 import sympy as sp
 
-from mumodel.symbolic.audit.entry import _MissingError
+from mumodel.symbolic.audit.entry import MissingError
 from mumodel.symbolic.derivation.checks import VerificationError, verify_equal
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
@@ -27,35 +24,26 @@ from mumodel.symbolic.symbols import alpha, i, mu, mu_w
 ETA, VT = eta_sym, vartheta_sym
 
 
-def _tex(expr: sp.Basic) -> str:
+def tex(expr: sp.Basic) -> str:
     return f"${paper_latex(expr)}$"
 
 
-def _src(latex: str) -> str:
+def paper_source_tex(latex: str) -> str:
     """The paper's LaTeX for display: ``\\f`` spelled ``\\frac``, ``tg`` as ``\\tan``."""
     s = re.sub(r"\\f(?![A-Za-z])", r"\\frac", latex)
     s = re.sub(r"(?<![A-Za-z\\])tg(?![A-Za-z])", r"\\tan ", s)
     return "$" + re.sub(r"\s+", " ", s).strip() + "$"
 
 
-def _g(x: float, digits: int = 4) -> str:
+def sig(x: float, digits: int = 4) -> str:
     return f"{x:.{digits}g}"
 
 
-def _f(x: float, decimals: int = 2) -> str:
+def fixed(x: float, decimals: int = 2) -> str:
     return f"{x:.{decimals}f}"
 
 
-def _decimals(text: str) -> int:
-    return len(text.split(".")[1]) if "." in text else 0
-
-
-def _agree_printed(value: float, printed: str) -> bool:
-    """``value`` rounds to the printed number (half a unit of its last digit)."""
-    return abs(value - float(printed)) <= 0.5 * 10.0 ** (-_decimals(printed)) + 1e-12
-
-
-def _equal(lhs: sp.Expr, rhs: sp.Expr, **kw: Any) -> tuple[bool, str]:
+def equal_or_reason(lhs: sp.Expr, rhs: sp.Expr, **kw: Any) -> tuple[bool, str]:
     try:
         chk = verify_equal(lhs, rhs, **kw)
     except VerificationError as exc:
@@ -63,7 +51,7 @@ def _equal(lhs: sp.Expr, rhs: sp.Expr, **kw: Any) -> tuple[bool, str]:
     return True, f"{chk.method}: {chk.detail}"
 
 
-def _scalarize(*exprs: sp.Expr) -> tuple[list[sp.Expr], list[sp.Symbol], dict[Any, Any]]:
+def scalarize(*exprs: sp.Expr) -> tuple[list[sp.Expr], list[sp.Symbol], dict[Any, Any]]:
     """Replace Indexed atoms by plain symbols so that :func:`verify_equal` can sample them."""
     atoms: set[sp.Indexed] = set()
     for e in exprs:
@@ -83,38 +71,29 @@ def _scalarize(*exprs: sp.Expr) -> tuple[list[sp.Expr], list[sp.Symbol], dict[An
     return out, angles, domain
 
 
-def _rel(text: str, table: Any) -> Relation:
+def read_relation(text: str, table: Any) -> Relation:
     try:
         return parse_relation(text, table, max_chars=5000)
     except FormulaError as exc:
-        raise _MissingError(f"the printed formula could not be read: {exc}") from None
+        raise MissingError(f"the printed formula could not be read: {exc}") from None
 
 
-def _search(pattern: str, text: str, what: str) -> re.Match[str]:
+def find_statement(pattern: str, text: str, what: str) -> re.Match[str]:
     m = re.search(pattern, text)
     if m is None:
-        raise _MissingError(f"the statement of {what} was not found in the paper")
+        raise MissingError(f"the statement of {what} was not found in the paper")
     return m
 
 
-_HOM_DOMAIN = {
+HOM_DOMAIN = {
     ETA: (Fraction(1), Fraction(5)),
     mu_w: (Fraction(1, 50), Fraction(1, 2)),
 }
 # for formulas in the homogeneous coefficients vartheta and zeta as well
-_LAMBDA_DOMAIN = {**_HOM_DOMAIN, VT: (1, 3), zeta_sym: (1, 3)}
+LAMBDA_DOMAIN = {**HOM_DOMAIN, VT: (1, 3), zeta_sym: (1, 3)}
 
 
-def _interior_maxima(values: Sequence[float]) -> list[int]:
-    """Indices ``j`` (not first or last) with ``v[j-1] < v[j] >= v[j+1]``."""
-    return [
-        j
-        for j in range(1, len(values) - 1)
-        if values[j] > values[j - 1] and values[j] >= values[j + 1]
-    ]
-
-
-def _contact_coefficients() -> tuple[sp.Expr, sp.Expr]:
+def contact_coefficients() -> tuple[sp.Expr, sp.Expr]:
     """Horizontal (towards the wall) and vertical components per unit normal force."""
     a = alpha[i]
     unit = c.lower_normal(a) + mu[i] * c.lower_tangent(a)

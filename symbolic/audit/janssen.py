@@ -16,20 +16,20 @@ from typing import Any
 import sympy as sp
 
 from mumodel.numeric.janssen import kj_curve
-from mumodel.symbolic.audit.context import _Context, _numbers_hom
-from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry, _MissingError
+from mumodel.symbolic.audit.context import AuditContext, homogeneous_numbers
+from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry, MissingError
 from mumodel.symbolic.audit.helpers import (
-    _HOM_DOMAIN,
-    _LAMBDA_DOMAIN,
     ETA,
+    HOM_DOMAIN,
+    LAMBDA_DOMAIN,
     VT,
-    _contact_coefficients,
-    _equal,
-    _f,
-    _g,
-    _rel,
-    _src,
-    _tex,
+    contact_coefficients,
+    equal_or_reason,
+    fixed,
+    paper_source_tex,
+    read_relation,
+    sig,
+    tex,
 )
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
@@ -61,24 +61,24 @@ from mumodel.symbolic.symbols import (
 _HTILDE = r"\$\s*(\\tilde\s*\{?\s*h\s*\}?\s*=[^$]*)\$"
 
 
-def _janssen_law(ctx: _Context, label: str, table: Any) -> tuple[Equation, Relation, Relation]:
+def _janssen_law(ctx: AuditContext, label: str, table: Any) -> tuple[Equation, Relation, Relation]:
     """Eq. (``label``) and its two relations, ``p(z) = ...`` and ``lambda = ...``."""
     eq = ctx.equation(label)
     if len(eq.relations) != 2:
-        raise _MissingError(
+        raise MissingError(
             f"eq. ({label}) does not have the two relations p(z) = ... and lambda = ..."
         )
-    return eq, _rel(eq.relations[0], table), _rel(eq.relations[1], table)
+    return eq, read_relation(eq.relations[0], table), read_relation(eq.relations[1], table)
 
 
-def _eq_janss(ctx: _Context) -> AuditEntry:
+def eq_janss(ctx: AuditContext) -> AuditEntry:
     z, p0, lam, R, muw, kJ = sp.symbols("z p_0 lambda R mu k_J", positive=True)
     table = local_table({"z": z, "p_0": p0, "lambda": lam, "R": R, "mu": muw, "k_J": kJ})
     eq, form, length = _janssen_law(ctx, "janss", table)
     at_contacts = form.rhs.subs(
         {p0: P_saturation(), lam: _homogeneous().lam_h, z: (i + 1) * d / zeta_sym}
     )
-    ok, how = _equal(at_contacts, P_homogeneous(i).subs(P0, 0), domain=_HOM_DOMAIN)
+    ok, how = equal_or_reason(at_contacts, P_homogeneous(i).subs(P0, 0), domain=HOM_DOMAIN)
     cyl_ok = sp.simplify(length.rhs - R / (2 * muw * kJ)) == 0
     derived = (
         "$P_{i,i+1}=P_\\infty(1-e^{-h/\\lambda_h})$ at the depth $h=(i+1)d/\\zeta$ of contact "
@@ -86,7 +86,7 @@ def _eq_janss(ctx: _Context) -> AuditEntry:
         "$\\lambda_h=d/(\\zeta\\ln\\frac{\\eta+\\mu_w}{\\eta-\\mu_w})$ (exact discrete solution "
         "without overweight)"
     )
-    printed = f"{_src(eq.relations[0])}, {_src(eq.relations[1])}"
+    printed = f"{paper_source_tex(eq.relations[0])}, {paper_source_tex(eq.relations[1])}"
     if not ok:
         return AuditEntry(
             "eq:janss",
@@ -109,30 +109,30 @@ def _eq_janss(ctx: _Context) -> AuditEntry:
         status = "ambiguous"
     else:
         detail += (
-            f"The printed length {_tex(length.rhs)} is not Janssen's $R/(2\\mu k_J)$ for a "
+            f"The printed length {tex(length.rhs)} is not Janssen's $R/(2\\mu k_J)$ for a "
             "cylinder of radius $R$."
         )
         status = "differs"
     return AuditEntry("eq:janss", "eq. (janss)", printed, derived, status, detail)
 
 
-def _homogeneous_defs(ctx: _Context) -> dict[str, Relation]:
+def _homogeneous_defs(ctx: AuditContext) -> dict[str, Relation]:
     eq = ctx.equation("lambda")
     out: dict[str, Relation] = {}
     table = homogeneous_table()
     for text in eq.following:
-        rel = _rel(text, table)
+        rel = read_relation(text, table)
         if rel.head in ("eta", "vartheta", "zeta"):
             out[rel.head] = rel
     htilde = _htilde_text(ctx)
     if not htilde:
-        raise _MissingError(
+        raise MissingError(
             "the definition of the effective height after eq. (lambda) was not found"
         )
-    out["htilde"] = _rel(htilde, table)
+    out["htilde"] = read_relation(htilde, table)
     missing = {"eta", "vartheta", "zeta", "htilde"} - set(out)
     if missing:
-        raise _MissingError(f"definitions after eq. (lambda) not found: {sorted(missing)}")
+        raise MissingError(f"definitions after eq. (lambda) not found: {sorted(missing)}")
     return out
 
 
@@ -162,25 +162,25 @@ def _homogeneous() -> _Homogeneous:
     return _Homogeneous(lam_h=lam_h, rho_line=rho_line, s=s, lam=sp.simplify(s * lam_h))
 
 
-def _printed(ctx: _Context, label: str, head: str | None = None) -> Relation:
+def _printed(ctx: AuditContext, label: str, head: str | None = None) -> Relation:
     """The first relation of eq. (``label``); if ``head`` is given, it must define ``head``."""
-    rel = _rel(ctx.equation(label).relations[0], homogeneous_table())
+    rel = read_relation(ctx.equation(label).relations[0], homogeneous_table())
     if head is not None and rel.head != head:
-        raise _MissingError(f"eq. ({label}) does not define {head}")
+        raise MissingError(f"eq. ({label}) does not define {head}")
     return rel
 
 
-def _htilde_text(ctx: _Context) -> str:
+def _htilde_text(ctx: AuditContext) -> str:
     """The printed definition of the effective height after eq. (lambda) ("" if absent)."""
     m_ht = re.search(_HTILDE, ctx.paper.prose_after("lambda"))
     return str(m_ht.group(1)) if m_ht else ""
 
 
-def _eq_lambda(ctx: _Context) -> list[AuditEntry]:
+def eq_lambda(ctx: AuditContext) -> list[AuditEntry]:
     out: list[AuditEntry] = []
     defs = _homogeneous_defs(ctx)
     # definitions of eta, vartheta, zeta
-    horiz, vert = _contact_coefficients()
+    horiz, vert = contact_coefficients()
     scal = {mu[i]: mu_s, alpha[i]: alpha_s}
     derived_defs = {
         "eta": (
@@ -196,7 +196,7 @@ def _eq_lambda(ctx: _Context) -> list[AuditEntry]:
     for name in ("eta", "vartheta", "zeta"):
         rel = defs[name]
         dv, why = derived_defs[name]
-        ok, how = _equal(
+        ok, how = equal_or_reason(
             rel.rhs,
             dv,
             angles=(alpha_s,),
@@ -206,7 +206,7 @@ def _eq_lambda(ctx: _Context) -> list[AuditEntry]:
             AuditEntry(
                 f"eq:lambda.{name}",
                 "definition after eq. (lambda)",
-                _src(ctx_text(ctx, name)),
+                paper_source_tex(ctx_text(ctx, name)),
                 f"${paper_latex(sp.Symbol(name))}={paper_latex(dv)}$",
                 "agrees" if ok else "differs",
                 f"{why[0].upper()}{why[1:]}: {how}.",
@@ -215,12 +215,12 @@ def _eq_lambda(ctx: _Context) -> list[AuditEntry]:
     eq = ctx.equation("lambda")
     lam_rel = _printed(ctx, "lambda", "lambda")
     H = _homogeneous()
-    ok, how = _equal(lam_rel.rhs, H.lam, domain=_LAMBDA_DOMAIN)
+    ok, how = equal_or_reason(lam_rel.rhs, H.lam, domain=LAMBDA_DOMAIN)
     out.append(
         AuditEntry(
             "eq:lambda",
             "eq. (lambda)",
-            _src(eq.relations[0]),
+            paper_source_tex(eq.relations[0]),
             f"$\\lambda=s\\lambda_h={paper_latex(H.lam)}$",
             "agrees" if ok else "differs",
             (
@@ -240,9 +240,9 @@ def _eq_lambda(ctx: _Context) -> list[AuditEntry]:
     )
     # effective height
     ht = defs["htilde"]
-    vals = _numbers_hom(ctx)
+    vals = homogeneous_numbers(ctx)
     ratio = sp.simplify(ht.rhs / (H.s * h))
-    ok_h, how_h = _equal(ht.rhs, H.s * h, domain={**_HOM_DOMAIN, VT: (1, 3)})
+    ok_h, how_h = equal_or_reason(ht.rhs, H.s * h, domain={**HOM_DOMAIN, VT: (1, 3)})
     # at tan(alpha) = mu: vartheta -> 0 with theta = eta vartheta fixed.  1/lambda -> 0, so
     # eq. (ph) tends to rho g htilde (1 - e^{-x/lambda} ~ x/lambda): the limit is rho g htilde(0).
     th, vt_ = sp.symbols("theta_0 vartheta_0", positive=True)
@@ -251,7 +251,7 @@ def _eq_lambda(ctx: _Context) -> list[AuditEntry]:
         lambda e: isinstance(e, sp.log), lambda e: sp.log(sp.cancel(e.args[0]))
     )
     if sp.simplify(sp.cancel(inv_lam).subs(vt_, 0)) != 0:
-        raise _MissingError("the printed lambda does not diverge at tan(alpha) = mu")
+        raise MissingError("the printed lambda does not diverge at tan(alpha) = mu")
     lim_pr = rho * g * sp.cancel(ht.rhs.xreplace(on_tan)).subs(vt_, 0)
     lim_co = rho * g * sp.cancel((H.s * h).xreplace(on_tan)).subs(vt_, 0)
     theta_tan = sp.simplify(c.theta_of(sp.tan(alpha_s), alpha_s))
@@ -261,15 +261,15 @@ def _eq_lambda(ctx: _Context) -> list[AuditEntry]:
     limits = (
         f"At $\\tan\\alpha=\\mu$ ($\\vartheta\\to0$ with $\\eta\\vartheta=\\theta="
         f"{paper_latex(theta_tan)}$, $\\lambda\\to\\infty$) eq. (ph) tends to "
-        f"$\\rho g\\tilde h$: with the printed $\\tilde h$ to {_tex(lim_pr_a)}, with the derived "
-        f"one to {_tex(lim_co_a)}; the printed eq. (ph1) is {_tex(ph1)} (eq:ph1)."
+        f"$\\rho g\\tilde h$: with the printed $\\tilde h$ to {tex(lim_pr_a)}, with the derived "
+        f"one to {tex(lim_co_a)}; the printed eq. (ph1) is {tex(ph1)} (eq:ph1)."
     )
     if ok_h:
         detail = f"The printed effective height is the derived one ({how_h}). {limits}"
     else:
         detail = (
             f"Derived: $\\tilde h={paper_latex(H.s * h)}$ (the factor $s$ of eq:lambda). The "
-            f"printed $\\tilde h$ is {_tex(ratio)} times it ({_g(ratio_val)} at the parameters of "
+            f"printed $\\tilde h$ is {tex(ratio)} times it ({sig(ratio_val)} at the parameters of "
             "Fig. 4), so with the printed $\\tilde h$ the exponent of eq. (ph) is that factor "
             f"times the exact $h/\\lambda_h$. {limits}"
         )
@@ -279,7 +279,7 @@ def _eq_lambda(ctx: _Context) -> list[AuditEntry]:
         AuditEntry(
             "eq:lambda.htilde",
             "effective height after eq. (lambda)",
-            _src(ctx_text(ctx, "htilde")),
+            paper_source_tex(ctx_text(ctx, "htilde")),
             f"$\\tilde h={paper_latex(H.s * h)}$",
             "agrees" if ok_h else "differs",
             detail,
@@ -288,7 +288,7 @@ def _eq_lambda(ctx: _Context) -> list[AuditEntry]:
     return out
 
 
-def ctx_text(ctx: _Context, name: str) -> str:
+def ctx_text(ctx: AuditContext, name: str) -> str:
     """The printed LaTeX of a definition after eq. (lambda)."""
     if name == "htilde":
         return _htilde_text(ctx)
@@ -298,7 +298,7 @@ def ctx_text(ctx: _Context, name: str) -> str:
     return ""
 
 
-def _eq_ph(ctx: _Context) -> list[AuditEntry]:
+def eq_ph(ctx: AuditContext) -> list[AuditEntry]:
     out: list[AuditEntry] = []
     H = _homogeneous()
     rel = _printed(ctx, "ph", "P")
@@ -313,7 +313,7 @@ def _eq_ph(ctx: _Context) -> list[AuditEntry]:
     ok_exp = exp_ratio == 1
     # numbers at Fig. 4 parameters, depth of 10 grains, and the discrete solution from the solver
     f = ctx.fig4
-    num = _numbers_hom(ctx)
+    num = homogeneous_numbers(ctx)
     grains = 10
     depth = {h: grains * d / zeta_sym}
     pv = float(printed_P.subs(depth).subs(num).subs(d, 1))
@@ -328,7 +328,7 @@ def _eq_ph(ctx: _Context) -> list[AuditEntry]:
         AuditEntry(
             "eq:ph",
             "eq. (ph) with eq. (lambda) and the printed effective height",
-            _src(ctx.equation("ph").relations[0]),
+            paper_source_tex(ctx.equation("ph").relations[0]),
             f"$P={paper_latex(sp.Symbol('P_infty'))}(1-e^{{-h/\\lambda_h}})$ at the contact "
             "depths (exact discrete solution)",
             "agrees" if ok_exp else "differs",
@@ -338,13 +338,14 @@ def _eq_ph(ctx: _Context) -> list[AuditEntry]:
                 if ok_exp
                 else (
                     "With the printed $\\tilde h$ the exponent $\\tilde h/\\lambda$ is "
-                    f"{_tex(exp_ratio)} times the exact $h/\\lambda_h$ "
+                    f"{tex(exp_ratio)} times the exact $h/\\lambda_h$ "
                     "(see eq:lambda.htilde). At the parameters of Fig. 4 "
-                    f"($\\mu={_g(f.mu0)}$, $\\mu_w={_g(f.sigma)}$, "
-                    f"$\\alpha={_g(f.alpha_deg)}^\\circ$, "
-                    f"$m={_g(f.mass)}$ g), {grains} grains deep: eq. (ph) as printed gives "
-                    f"{_f(pv)} g, with the derived $\\tilde h=h/(\\vartheta(\\eta+\\mu_w))$ "
-                    f"{_f(cv)} g, the discrete model (solver) {_f(solver)} g (the remaining gap is "
+                    f"($\\mu={sig(f.mu0)}$, $\\mu_w={sig(f.sigma)}$, "
+                    f"$\\alpha={sig(f.alpha_deg)}^\\circ$, "
+                    f"$m={sig(f.mass)}$ g), {grains} grains deep: eq. (ph) as printed gives "
+                    f"{fixed(pv)} g, with the derived $\\tilde h=h/(\\vartheta(\\eta+\\mu_w))$ "
+                    f"{fixed(cv)} g, the discrete model (solver) {fixed(solver)} g (the "
+                    "remaining gap is "
                     "the saturation approximation, eq:ph.saturation)."
                 )
             ),
@@ -371,7 +372,8 @@ def _eq_ph(ctx: _Context) -> list[AuditEntry]:
                 f"={paper_latex(series)}+O(x^2)$ with $x=\\mu_w/\\eta$: the continuum form "
                 "reproduces the saturation only to leading order in $\\mu_w/\\eta$ (an "
                 f"approximation the paper does not state). At the parameters of Fig. 4: "
-                f"$\\rho g\\lambda={_f(amp_v)}$ g against the exact $P_\\infty={_f(sat_v)}$ g, "
+                f"$\\rho g\\lambda={fixed(amp_v)}$ g against the exact "
+                f"$P_\\infty={fixed(sat_v)}$ g, "
                 "which is the overweight 80.8 g the paper itself uses as the saturated "
                 "pressure (Sec. 2.2): the paper is inconsistent with itself here."
             ),
@@ -380,7 +382,7 @@ def _eq_ph(ctx: _Context) -> list[AuditEntry]:
     return out
 
 
-def _eq_ph1(ctx: _Context) -> AuditEntry:
+def eq_ph1(ctx: AuditContext) -> AuditEntry:
     eq = ctx.equation("ph1")
     rel = _printed(ctx, "ph1")
     D = sp.Symbol("D", positive=True)
@@ -394,21 +396,21 @@ def _eq_ph1(ctx: _Context) -> AuditEntry:
     derived = (i + 1) * source
     ok_struct = gain == 1
     printed = rel.rhs.subs({rho: m_s / (D * sp.cos(alpha_s)), h: (i + 1) * D * sp.cos(alpha_s)})
-    ok, how = _equal(printed, derived, angles=(alpha_s,))
+    ok, how = equal_or_reason(printed, derived, angles=(alpha_s,))
     f = ctx.fig4
     dev, nmax = ctx.tan_alpha_deviations(f.alpha_deg)
     return AuditEntry(
         "eq:ph1",
         "eq. (ph1)",
-        _src(eq.relations[0]),
+        paper_source_tex(eq.relations[0]),
         f"$P_{{i,i+1}}={paper_latex(derived)}$ at $\\mu=\\tan\\alpha$, depth "
         "$h=(i+1)D\\cos\\alpha$, $\\rho=m/(D\\cos\\alpha)$",
         "agrees" if ok and ok_struct else "differs",
         (
             "At $\\mu=\\tan\\alpha$ the recursion has gain 1 and adds "
-            f"{_tex(source)} per grain ({how}). Solver at $\\mu=\\tan\\alpha$, "
-            f"{f.grains} grains: $N_i=0$ to {_g(nmax, 2)} g, $P$ equal to $(i+1)m\\cos\\alpha$ "
-            f"to {_g(dev, 2)} g. (Eq. (ph) reaches this limit only with the derived effective "
+            f"{tex(source)} per grain ({how}). Solver at $\\mu=\\tan\\alpha$, "
+            f"{f.grains} grains: $N_i=0$ to {sig(nmax, 2)} g, $P$ equal to $(i+1)m\\cos\\alpha$ "
+            f"to {sig(dev, 2)} g. (Eq. (ph) reaches this limit only with the derived effective "
             "height, see eq:lambda.htilde.)"
         )
         if ok and ok_struct
@@ -416,7 +418,7 @@ def _eq_ph1(ctx: _Context) -> AuditEntry:
     )
 
 
-def _eq_myjanss(ctx: _Context) -> tuple[AuditEntry, Relation]:
+def eq_myjanss(ctx: AuditContext) -> tuple[AuditEntry, Relation]:
     z, p0, lam, muw, kJ, rb = sp.symbols("z p_0 lambda mu k_J rho_b", positive=True)
     table = local_table({"z": z, "p_0": p0, "lambda": lam, "mu": muw, "k_J": kJ, "d": d})
     eq, form, length = _janssen_law(ctx, "myjanss", table)
@@ -426,14 +428,14 @@ def _eq_myjanss(ctx: _Context) -> tuple[AuditEntry, Relation]:
         sp.Eq(d * p(zz).diff(zz), rb * g * d - 2 * muw * kJ * p(zz)), p(zz), ics={p(0): 0}
     ).rhs.subs(zz, z)
     lam_d = d / (2 * muw * kJ)
-    ok_l, how_l = _equal(length.rhs, lam_d)
-    ok_f, how_f = _equal(form.rhs.subs({p0: rb * g * lam_d, lam: lam_d}), sol)
+    ok_l, how_l = equal_or_reason(length.rhs, lam_d)
+    ok_f, how_f = equal_or_reason(form.rhs.subs({p0: rb * g * lam_d, lam: lam_d}), sol)
     ok = ok_l and ok_f
     return (
         AuditEntry(
             "eq:myjanss",
             "eq. (myjanss)",
-            f"{_src(eq.relations[0])}, {_src(eq.relations[1])}",
+            f"{paper_source_tex(eq.relations[0])}, {paper_source_tex(eq.relations[1])}",
             f"$p(z)={paper_latex(sol)}$ (slice balance $d\\,p'=\\rho_b g d-2\\mu k_J p$, $p(0)=0$)",
             "agrees" if ok else "differs",
             (
@@ -450,13 +452,13 @@ def _eq_myjanss(ctx: _Context) -> tuple[AuditEntry, Relation]:
     )
 
 
-def _eq_kj(ctx: _Context, myjanss_length: Relation | None) -> list[AuditEntry]:
+def eq_kj(ctx: AuditContext, myjanss_length: Relation | None) -> list[AuditEntry]:
     eq = ctx.equation("kj")
     rel = _printed(ctx, "kj", "k_J")
     lam_rel = _printed(ctx, "lambda")
     kJ = sp.Symbol("k_J", positive=True)
     if myjanss_length is None:
-        raise _MissingError("eq. (myjanss) could not be read")
+        raise MissingError("eq. (myjanss) could not be read")
     janssen_len = myjanss_length.rhs.xreplace(
         {s: mu_w for s in myjanss_length.rhs.free_symbols if s.name == "mu"}
         | {s: kJ for s in myjanss_length.rhs.free_symbols if s.name == "k_J"}
@@ -464,12 +466,12 @@ def _eq_kj(ctx: _Context, myjanss_length: Relation | None) -> list[AuditEntry]:
     sols = sp.solve(sp.Eq(lam_rel.rhs, janssen_len), kJ)
     ok, how = (False, "eq. (lambda) = eq. (myjanss) has no unique solution for k_J")
     if len(sols) == 1:
-        ok, how = _equal(rel.rhs, sols[0], domain=_LAMBDA_DOMAIN)
+        ok, how = equal_or_reason(rel.rhs, sols[0], domain=LAMBDA_DOMAIN)
     out = [
         AuditEntry(
             "eq:kj",
             "eq. (kj)",
-            _src(eq.relations[0]),
+            paper_source_tex(eq.relations[0]),
             f"$k_J={paper_latex(sols[0])}$ (eq. (lambda) $=d/(2\\mu_w k_J)$)"
             if len(sols) == 1
             else "no unique k_J",
@@ -485,14 +487,14 @@ def _eq_kj(ctx: _Context, myjanss_length: Relation | None) -> list[AuditEntry]:
     return out
 
 
-def _eq_kj_length(ctx: _Context) -> AuditEntry:
+def eq_kj_length(ctx: AuditContext) -> AuditEntry:
     eq = ctx.equation("kj")
     rel = _printed(ctx, "kj", "k_J")
     # which length is compared
 
     f = ctx.fig4
     a = math.radians(f.alpha_deg)
-    vals = _numbers_hom(ctx)
+    vals = homogeneous_numbers(ctx)
     k_depth = sp.simplify(zeta_sym * sp.log(1 / decay_per_grain()) / (2 * mu_w))
     kp = float(rel.rhs.subs(vals))
     kd = float(k_depth.subs(vals))
@@ -505,12 +507,12 @@ def _eq_kj_length(ctx: _Context) -> AuditEntry:
         raise AuditConsistencyError(
             f"k_J (paper) symbolic {model_kp} and numeric {kp_num} disagree"
         )
-    same, how = _equal(rel.rhs, k_depth, domain=_LAMBDA_DOMAIN)
+    same, how = equal_or_reason(rel.rhs, k_depth, domain=LAMBDA_DOMAIN)
     if same:
         return AuditEntry(
             "eq:kj.length",
             "eq. (kj): which lengths are compared",
-            _src(eq.relations[0]),
+            paper_source_tex(eq.relations[0]),
             f"$k_J={paper_latex(k_depth)}$",
             "agrees",
             f"The printed k_J is the depth-based coefficient ({how}).",
@@ -518,15 +520,16 @@ def _eq_kj_length(ctx: _Context) -> AuditEntry:
     return AuditEntry(
         "eq:kj.length",
         "eq. (kj): which lengths are compared",
-        _src(eq.relations[0]),
+        paper_source_tex(eq.relations[0]),
         f"$k_J={paper_latex(k_depth)}$ (from the decay length in depth "
         "$\\lambda_h=d/(2\\mu_w k_J)$)",
         "differs",
         "Eq. (kj) equates the paper's $\\lambda$, a length in the effective height "
         "$\\tilde h$ (eq:lambda), with the Janssen length of eq. (myjanss), a length in the "
         "depth $z$. The model's pressure decays as $e^{-h/\\lambda_h}$ in the depth, so the "
-        f"depth-based coefficient is {_tex(k_depth)}. At $\\mu={_g(f.mu0)}$, "
-        f"$\\mu_w={_g(f.sigma)}$, $\\alpha={_g(f.alpha_deg)}^\\circ$: printed eq. (kj) gives "
-        f"{_f(kp, 4)}, the depth-based $k_J$ {_f(kd, 4)} (numeric kernels: {_f(kp_num, 4)} "
-        f"and {_f(kd_num, 4)}).",
+        f"depth-based coefficient is {tex(k_depth)}. At $\\mu={sig(f.mu0)}$, "
+        f"$\\mu_w={sig(f.sigma)}$, $\\alpha={sig(f.alpha_deg)}^\\circ$: printed eq. (kj) gives "
+        f"{fixed(kp, 4)}, the depth-based $k_J$ {fixed(kd, 4)} (numeric kernels: "
+        f"{fixed(kp_num, 4)} "
+        f"and {fixed(kd_num, 4)}).",
     )
