@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -10,7 +11,9 @@ import sympy as sp
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.comparison import decimals, interior_maxima
+from mumodel.numeric.experiments import b_values
 from mumodel.numeric.packing import Packing
+from mumodel.numeric.paper import FIG6
 from mumodel.symbolic.audit.context import AuditContext, solve_checked
 from mumodel.symbolic.audit.entry import AuditEntry
 from mumodel.symbolic.audit.helpers import find_statement, fixed, sig
@@ -169,8 +172,8 @@ def _fig6_b_values(ctx: AuditContext) -> tuple[float, float, float, list[float]]
         "the b range of Fig. 6",
     )
     start, stop, step = (float(x) for x in rng_m.groups())
-    count = round(abs(stop - start) / step) + 1
-    return start, stop, step, [start + j * step * (1 if stop > start else -1) for j in range(count)]
+    family = replace(FIG6, b_start=start, b_stop=stop, b_step=step)
+    return start, stop, step, [float(b) for b in b_values(family)]
 
 
 def claim_fig6(ctx: AuditContext) -> AuditEntry:

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
+from mumodel.numeric import _kernels as kern
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.solvers import solve
 from mumodel.symbolic.audit.entry import AuditConsistencyError, MissingError
@@ -149,9 +150,7 @@ def homogeneous_numbers(ctx: AuditContext) -> dict[Any, float]:
     f = ctx.fig4
     a = math.radians(f.alpha_deg)
     u, w = f.mu0, f.sigma
-    vt = math.sin(a) - u * math.cos(a)
-    et = (1 + u * math.tan(a)) / (math.tan(a) - u)
-    ze = (1 + math.sin(a)) / math.cos(a)
+    vt, et, ze = float(kern.vartheta(u, a)), float(kern.eta(u, a)), float(kern.zeta(a))
     return {mu_s: u, mu_w: w, alpha_s: a, VT: vt, ETA: et, zeta_sym: ze, m_s: f.mass, g: 1.0}
 
 
