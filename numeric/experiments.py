@@ -36,7 +36,15 @@ from mumodel.numeric import _kernels as kern
 from mumodel.numeric.comparison import Comparison, agrees_at_printed_precision, interior_maxima
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.packing import Packing
-from mumodel.numeric.paper import FIG4, FIG6, Fig4Parameters, Fig6Parameters
+from mumodel.numeric.paper import (
+    FIG4,
+    FIG5,
+    FIG6,
+    Fig4Parameters,
+    Fig6Parameters,
+    profile_text,
+    stated_number_id,
+)
 from mumodel.numeric.solvers import solve
 
 __all__ = [
@@ -288,9 +296,9 @@ Finding = Comparison
 
 
 AUDIT_IDS = {
-    "overweight-80.8": "num:overweight-80.8",
-    "fig6-saturation-80.32": "num:fig6-80.32",
-    "fig7-overweight-80.83": "num:fig7-80.83",
+    f"overweight-{FIG4.overweight:g}": stated_number_id("overweight"),
+    f"fig6-saturation-{FIG6.stated_saturation:g}": stated_number_id("fig6"),
+    f"fig7-overweight-{FIG6.stated_overweight_fig7:g}": stated_number_id("fig7"),
     "fig4-top-curve-maximum": "claim:fig4-maximum",
     "fig6-curve-order": "claim:fig6-family",
     "fig7-maximum": "claim:fig6-family",
@@ -313,25 +321,25 @@ def findings(params: Fig4Parameters = FIG4, fig6: Fig6Parameters = FIG6) -> list
     sat = saturation(params)
     for fid, src, value, decimals, said in (
         (
-            "overweight-80.8",
+            f"overweight-{params.overweight:g}",
             "Sec. 2.2, caption of Fig. 4",
             params.overweight,
             1,
-            "overweight P_0 = 80.8 g",
+            f"overweight P_0 = {params.overweight:g} g",
         ),
         (
-            "fig6-saturation-80.32",
+            f"fig6-saturation-{fig6.stated_saturation:g}",
             "caption of Fig. 6",
             fig6.stated_saturation,
             2,
-            "overweight and saturated pressure equal 80.32 g",
+            f"overweight and saturated pressure equal {fig6.stated_saturation:g} g",
         ),
         (
-            "fig7-overweight-80.83",
+            f"fig7-overweight-{fig6.stated_overweight_fig7:g}",
             "caption of Fig. 7",
             fig6.stated_overweight_fig7,
             2,
-            "80.83 g overweight",
+            f"{fig6.stated_overweight_fig7:g} g overweight",
         ),
     ):
         ok = agrees_at_printed_precision(sat, value)
@@ -355,7 +363,8 @@ def findings(params: Fig4Parameters = FIG4, fig6: Fig6Parameters = FIG6) -> list
     out.append(
         Finding(
             "fig4-top-curve-maximum",
-            "Sec. 2.2 and caption of Fig. 4 (top curve, mu = 0.65 - 0.1 e^{-0.5 i})",
+            "Sec. 2.2 and caption of Fig. 4 (top curve, mu = "
+            f"{profile_text(params.mu0, params.b, params.c)})",
             "a maximum of the apparent mass inside the silo (the top curve 'with the maximum')",
             f"largest value {pk.value:.2f} g at the {pk.location} (filled mass "
             f"{pk.filled_mass:g} g), minimum {pk.minimum:.2f} g at i = {pk.minimum_index} "
@@ -437,14 +446,17 @@ def findings(params: Fig4Parameters = FIG4, fig6: Fig6Parameters = FIG6) -> list
         )
     )
     mu = printed.mu
+    lo, hi = FIG5.stated_mu_range
     out.append(
         Finding(
             "fig5-mu-range",
             "Sec. 3.1 and Fig. 5",
-            "mu changes from 0.55 to 0.65",
+            f"mu changes from {lo:g} to {hi:g}",
             f"mu_(0,1) = {mu[0]:.4f}, mu_({len(mu) - 1},{len(mu)}) = {mu[-1]:.4f}",
-            "agrees" if round(mu[0], 2) == 0.55 and round(mu[-1], 2) == 0.65 else "differs",
-            "the profile 0.65 - 0.1 e^{-0.5 i} of Fig. 4",
+            "agrees"
+            if agrees_at_printed_precision(mu[0], lo) and agrees_at_printed_precision(mu[-1], hi)
+            else "differs",
+            f"the profile {profile_text(params.mu0, params.b, params.c)} of Fig. 4",
         )
     )
     res = printed.moment_residual

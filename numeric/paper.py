@@ -16,11 +16,16 @@ __all__ = [
     "EQUATION_NUMBERS",
     "FIG2",
     "FIG4",
+    "FIG5",
     "FIG6",
     "Fig2Parameters",
     "Fig4Parameters",
+    "Fig5Parameters",
     "Fig6Parameters",
     "equation_number",
+    "profile_latex",
+    "profile_text",
+    "stated_number_id",
 ]
 
 EQUATION_NUMBERS: dict[str, int] = {
@@ -88,6 +93,56 @@ class Fig6Parameters:
     stated_overweight_fig7: float = 80.83  # caption of Fig. 7
 
 
+@dataclass(frozen=True)
+class Fig5Parameters:
+    """Sec. 3.1 on Fig. 5."""
+
+    stated_mu_range: tuple[float, float] = (0.55, 0.65)  # "mu changes from 0.55 to 0.65"
+
+
 FIG4 = Fig4Parameters()
+FIG5 = Fig5Parameters()
 FIG2 = Fig2Parameters()
 FIG6 = Fig6Parameters()
+
+
+def profile_text(mu0: float | None = None, b: float | None = None, c: float | None = None) -> str:
+    """The profile ``mu_{i,i+1} = mu0 + b e^{-c i}`` in plain text (default: Fig. 4's).
+
+    Examples
+    --------
+    >>> profile_text(), profile_text(0.65, 0.1, 0.5)
+    ('0.65 - 0.1 e^(-0.5 i)', '0.65 + 0.1 e^(-0.5 i)')
+    """
+    mu0 = FIG4.mu0 if mu0 is None else mu0
+    b = FIG4.b if b is None else b
+    c = FIG4.c if c is None else c
+    return f"{mu0:g} {'-' if b < 0 else '+'} {abs(b):g} e^(-{c:g} i)"
+
+
+def profile_latex(b: float | None, mu0: float | None = None, c: float | None = None) -> str:
+    """The profile of Fig. 4 in LaTeX math (no dollars) with ``b``; ``b=None`` writes ``b``.
+
+    Examples
+    --------
+    >>> print(profile_latex(-0.1), profile_latex(b=None))
+    0.65-0.1\\,e^{-0.5i} 0.65+b\\,e^{-0.5i}
+    """
+    mu0 = FIG4.mu0 if mu0 is None else mu0
+    c = FIG4.c if c is None else c
+    term = "+b" if b is None else f"{b:+g}"
+    return f"{mu0:g}{term}\\,e^{{-{c:g}i}}"
+
+
+def stated_number_id(which: str) -> str:
+    """Audit id of a number the paper states: ``"overweight"``, ``"fig6"`` or ``"fig7"``.
+
+    >>> stated_number_id("fig6")
+    'num:fig6-80.32'
+    """
+    value = {
+        "overweight": FIG4.overweight,
+        "fig6": FIG6.stated_saturation,
+        "fig7": FIG6.stated_overweight_fig7,
+    }[which]
+    return f"num:{which}-{value:g}"

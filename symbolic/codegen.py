@@ -29,7 +29,7 @@ from mumodel.symbolic.model.recursion import (
     wall_force,
 )
 from mumodel.symbolic.model.recursion import eta as eta_ib
-from mumodel.symbolic.symbols import N, P, alpha, d, g, i, m, mu, sigma
+from mumodel.symbolic.symbols import N, P, alpha, alpha_s, d, g, i, m, m_s, mu, mu_s, sigma
 from mumodel.symbolic.symbols import mu_w as mu_w_pos
 
 __all__ = ["Kernel", "kernel_specs", "render_module"]
@@ -62,10 +62,10 @@ def kernel_specs() -> list[Kernel]:
     gain = sp.simplify(rec[p_prev])
     source = sp.simplify(rec[sp.Integer(1)])
     homog = {
-        sp.Symbol("mu", positive=True): mu_,
-        sp.Symbol("alpha", positive=True): alpha_,
-        sp.Symbol("mu_w", positive=True): mu_w,
-        sp.Symbol("m", positive=True): m_,
+        mu_s: mu_,
+        alpha_s: alpha_,
+        mu_w_pos: mu_w,
+        m_s: m_,
         g: g_,
         d: d_,
     }

@@ -11,6 +11,7 @@ The section "Where the derivation and the printed paper differ" is the audit's
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import shutil
@@ -21,7 +22,7 @@ from pathlib import Path
 
 import sympy as sp
 
-from mumodel.numeric.paper import EQUATION_NUMBERS
+from mumodel.numeric.paper import EQUATION_NUMBERS, FIG4
 from mumodel.symbolic import audit
 from mumodel.symbolic.derivation import derive
 from mumodel.symbolic.derivation import display as dv
@@ -31,7 +32,24 @@ from mumodel.symbolic.latex.config import DEFAULT, LatexConfig
 from mumodel.symbolic.latex.printer import add_terms, paper_latex
 from mumodel.symbolic.model.equilibrium import grain_forces
 from mumodel.symbolic.model.recursion import Q, eta, theta, vartheta
-from mumodel.symbolic.symbols import P0, N, P, alpha, d, g, h, i, m, mu, mu_w, r, rho, sigma
+from mumodel.symbolic.symbols import (
+    P0,
+    N,
+    P,
+    alpha,
+    d,
+    g,
+    h,
+    i,
+    k_J,
+    lam,
+    m,
+    mu,
+    mu_w,
+    r,
+    rho,
+    sigma,
+)
 
 __all__ = [
     "TEX_NAME",
@@ -228,12 +246,12 @@ def _symbols_table(config: LatexConfig) -> str:
          "\\eqref{eq:zeta}"),
         (f"{s(h)}, {s(rho)}", "depth, mass per unit height", "\\eqref{eq:zeta:3}"),
         (s(dv.lam_h), "decay length in the real depth", "\\eqref{eq:lambda-depth}"),
-        (s(dv.lam), "the paper's $\\lambda$ (its Eq.~(6))", "\\eqref{eq:lambda-paper}"),
+        (s(lam), "the paper's $\\lambda$ (its Eq.~(6))", "\\eqref{eq:lambda-paper}"),
         (s(dv.htilde), "effective height consistent with the model",
          "\\eqref{eq:htilde-consistent}"),
         (s(dv.htilde_pr), "effective height as printed in the paper",
          "\\eqref{eq:htilde-printed}"),
-        (f"{s(dv.k_J)}, {s(dv.k_Jh)}", "Janssen coefficient: the paper's, depth-based",
+        (f"{s(k_J)}, {s(dv.k_Jh)}", "Janssen coefficient: the paper's, depth-based",
          "\\eqref{eq:kJ-paper}, \\eqref{eq:kJ-depth}"),
         (f"{s(dv.tau_i)}, {s(dv.F_x)}, {s(dv.F_y)}", "torque and net force on grain $i$",
          "\\eqref{eq:moment}"),
@@ -283,7 +301,15 @@ def _value(expr: sp.Expr, **values: float) -> float:
 
 
 def _own_differences(results: dict[str, sp.Expr]) -> str:
-    point = {"mu": 0.65, "mu_w": 0.25, "alpha": float(sp.pi / 4), "g": 1.0, "m": 10.0}
+    f = FIG4
+    point = {
+        "mu": f.mu0,
+        "mu_w": f.sigma,
+        "alpha": math.radians(f.alpha_deg),
+        "g": 1.0,
+        "m": f.mass,
+    }
+    at = f"$\\mu={f.mu0:g}$, $\\mu_w={f.sigma:g}$, $\\alpha={f.alpha_deg:g}^\\circ$"
     kj = _value(results["kJ"], **point)
     kjd = _value(results["kJ_depth"], **point)
     sat = _value(results["saturation"], **point)
@@ -300,15 +326,15 @@ def _own_differences(results: dict[str, sp.Expr]) -> str:
         "$P_\\infty$ only to leading order in $x=\\mu_w/\\eta$ \\eqref{eq:saturation-ratio:2}.",
         "\\emph{Janssen coefficient.} The paper's Eq.~(9) follows exactly from its Eqs.~(6) and "
         "(8) \\eqref{eq:kJ-paper}, but it compares a length in $\\tilde h$ with a length in "
-        "depth; the depth-based coefficient is \\eqref{eq:kJ-depth}. At $\\mu=0.65$, "
-        f"$\\mu_w=0.25$, $\\alpha=45^\\circ$: $k_J={kj:.4f}$ (paper) against "
+        "depth; the depth-based coefficient is \\eqref{eq:kJ-depth}. "
+        f"At {at}: $k_J={kj:.4f}$ (paper) against "
         f"$k_J^{{(h)}}={kjd:.4f}$ (depth-based).",
         "\\emph{Moment balance.} The paper omits it \\eqref{eq:moment}; its solution does not "
         "satisfy it: in the saturated homogeneous column every grain is left with the torque "
         "$-m g r$ \\eqref{eq:moment-saturated:2}.",
-        "\\emph{Overweight.} The paper's $P_0=80.8$\\,g (its Sec.~2.2) is the saturation value "
-        f"$P_\\infty$ \\eqref{{eq:saturation}}: ${sat:.3f}$\\,g at $m=10$\\,g, $\\mu=0.65$, "
-        "$\\mu_w=0.25$, $\\alpha=45^\\circ$.",
+        f"\\emph{{Overweight.}} The paper's $P_0={f.overweight:g}$\\,g (its Sec.~2.2) is the "
+        f"saturation value $P_\\infty$ \\eqref{{eq:saturation}}: ${sat:.3f}$\\,g at "
+        f"$m={f.mass:g}$\\,g, {at}.",
     ]
     body = "\n".join(f"\\item {it}" for it in items)
     return (

@@ -34,7 +34,7 @@ from typing import Any
 import sympy as sp
 
 from mumodel.symbolic.derivation import derive
-from mumodel.symbolic.derivation.checks import exact_zero_at
+from mumodel.symbolic.derivation.checks import VERIFY_SEED, exact_zero_at
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model.continuum import htilde_sym, zeta_paper, zeta_sym
@@ -429,7 +429,7 @@ def check_formula(
     timeout: float = 60.0,
     simplify_seconds: float = 5.0,
     points: int = 8,
-    seed: int = 2026,
+    seed: int = VERIFY_SEED,
     max_chars: int = MAX_CHARS,
 ) -> FormulaVerdict:
     """Compare the LaTeX formula ``latex`` with the model's result ``against``.

@@ -20,6 +20,7 @@ import sympy as sp
 
 __all__ = [
     "P0",
+    "D",
     "N",
     "P",
     "alpha",
@@ -29,6 +30,8 @@ __all__ = [
     "h",
     "i",
     "k",
+    "k_J",
+    "lam",
     "m",
     "m_s",
     "mu",
@@ -38,6 +41,7 @@ __all__ = [
     "r",
     "rho",
     "sigma",
+    "theta_s",
 ]
 
 # indices (integers)
@@ -64,3 +68,7 @@ m_s = sp.Symbol("m", positive=True)
 d = sp.Symbol("d", positive=True)
 h = sp.Symbol("h", positive=True)
 rho = sp.Symbol("rho", positive=True)
+D = sp.Symbol("D", positive=True)  # grain diameter
+theta_s = sp.Symbol("theta", positive=True)  # homogeneous theta, as a name
+lam = sp.Symbol("lambda", positive=True)  # the paper's lambda, as a name
+k_J = sp.Symbol("k_J", positive=True)  # the Janssen coefficient, as a name

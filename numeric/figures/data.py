@@ -38,7 +38,7 @@ from mumodel.numeric.experiments import (
     signed_b,
 )
 from mumodel.numeric.janssen import kj_curve
-from mumodel.numeric.paper import FIG2, FIG4, FIG6, Fig4Parameters
+from mumodel.numeric.paper import FIG2, FIG4, FIG6, Fig4Parameters, profile_text
 
 __all__ = [
     "FIG2_SEED",
@@ -63,11 +63,11 @@ FIG2_SEED = FIG2.seed
 class Fig3Choices:
     """Fig. 3 values the paper does not print (our choices, recorded in fig3.json)."""
 
-    mu: tuple[float, ...] = (0.2, 0.4, 0.6, 0.65, 0.8)
+    mu: tuple[float, ...] = tuple(sorted({0.2, 0.4, 0.6, 0.8, FIG4.mu0}))
     mu_w_min: float = 0.02
     mu_w_max: float = 0.8
     points: int = 157
-    alpha_deg: float = 45.0
+    alpha_deg: float = FIG4.alpha_deg
 
 
 FIG3_CHOICES = Fig3Choices()
@@ -76,7 +76,7 @@ CONVENTION_TEXT = {
     "normal": "Apparent mass: the normal force P_{i,i+1} of the bottom contact of a column of "
     "i+1 grains",
     "vertical": "Apparent mass: the vertical load theta_{i,i+1} P_{i,i+1} of the bottom "
-    "contact (option 'vertical'; the paper's 80.8 g matches the normal force)",
+    f"contact (option 'vertical'; the paper's {FIG4.overweight:g} g matches the normal force)",
 }
 
 
@@ -143,27 +143,19 @@ class FigureData:
 
 def _fig4_params(options: FigureOptions) -> dict[str, Any]:
     return {
-        "grains": {"value": FIG4.grains, "source": "Sec. 2.2: 'Vessel contains 50 grains'"},
-        "mass": {"value": FIG4.mass, "source": "Sec. 2.2 and caption of Fig. 4: 10 g"},
+        "grains": {
+            "value": FIG4.grains,
+            "source": f"Sec. 2.2: 'Vessel contains {FIG4.grains} grains'",
+        },
+        "mass": {"value": FIG4.mass, "source": f"Sec. 2.2 and caption of Fig. 4: {FIG4.mass:g} g"},
         "sigma": {"value": FIG4.sigma, "source": "Sec. 2.2 and caption of Fig. 4"},
         "alpha_deg": {"value": FIG4.alpha_deg, "source": "caption of Fig. 4: pi/4"},
         "mu0": {"value": FIG4.mu0, "source": "caption of Fig. 4"},
-        "c": {"value": FIG4.c, "source": "caption of Fig. 4: 0.65 - 0.1 e^{-0.5 i}"},
+        "c": {"value": FIG4.c, "source": f"caption of Fig. 4: {profile_text()}"},
         "top_contact": "friction mu0 and angle alpha (package convention), normal force = P_0",
         "apparent_mass": CONVENTION_TEXT[options.convention],
         "options": options.as_dict(),
     }
-
-
-def profile_text(mu0: float, b: float, c: float) -> str:
-    """``0.65 - 0.1 e^(-0.5 i)`` in plain text.
-
-    Examples
-    --------
-    >>> profile_text(0.65, -0.1, 0.5), profile_text(0.65, 0.1, 0.5)
-    ('0.65 - 0.1 e^(-0.5 i)', '0.65 + 0.1 e^(-0.5 i)')
-    """
-    return f"{mu0:g} {'-' if b < 0 else '+'} {abs(b):g} e^(-{c:g} i)"
 
 
 def _where(location: str) -> str:
@@ -236,10 +228,10 @@ def fig2(options: FigureOptions) -> FigureData:
     params = {
         "configs": {
             "value": FIG2.configs,
-            "source": "Sec. 2: 'averaging ... over the 100 configurations'",
+            "source": f"Sec. 2: 'averaging ... over the {FIG2.configs} configurations'",
         },
-        "grains": {"value": FIG2.grains, "source": "Sec. 2: '50 grains'"},
-        "mass": {"value": FIG2.mass, "source": "Sec. 2 and caption of Fig. 2: 10 g"},
+        "grains": {"value": FIG2.grains, "source": f"Sec. 2: '{FIG2.grains} grains'"},
+        "mass": {"value": FIG2.mass, "source": f"Sec. 2 and caption of Fig. 2: {FIG2.mass:g} g"},
         "alpha_deg": {"value": FIG2.alpha_deg, "source": "Sec. 2: pi/4"},
         "mu_range": {"value": list(FIG2.mu_range), "source": "Sec. 2 and caption of Fig. 2"},
         "sigma_range": {"value": list(FIG2.sigma_range), "source": "Sec. 2 and caption of Fig. 2"},
@@ -365,7 +357,10 @@ def fig4(options: FigureOptions) -> FigureData:
     params = _fig4_params(options)
     params.update(
         {
-            "overweight": {"value": FIG4.overweight, "source": "Sec. 2.2: P_0 = 80.8 g"},
+            "overweight": {
+                "value": FIG4.overweight,
+                "source": f"Sec. 2.2: P_0 = {FIG4.overweight:g} g",
+            },
             "b": {
                 "value": b,
                 "printed": FIG4.b,
@@ -440,7 +435,7 @@ def fig6(options: FigureOptions) -> FigureData:
         for cv in fam
         for i in range(FIG4.grains)
     ]
-    found = [_find(findings(), "fig6-saturation-80.32")]
+    found = [_find(findings(), f"fig6-saturation-{FIG6.stated_saturation:g}")]
     if options.b_sign == "printed":
         found.append(_find(findings(), "fig6-curve-order"))
     bs = b_values(FIG6, options.b_sign)
@@ -449,7 +444,8 @@ def fig6(options: FigureOptions) -> FigureData:
         f"of the overweight P_0 = {p0:g} g, from the {options.overweight_source}"
         f"{' of Fig. 6' if options.overweight_source == 'caption' else ''}) for b from "
         f"{bs[0]:g} to {bs[-1]:g} through {FIG6.b_step:g}; c = {FIG4.c:g} and the rest as in "
-        f"Fig. 4. The caption's 'overweight and saturated pressure equals 80.32 g' does not "
+        "Fig. 4. The caption's 'overweight and saturated pressure equals "
+        f"{FIG6.stated_saturation:g} g' does not "
         f"hold in the model: the saturation is {saturation(FIG4):.2f} g. "
         + (
             f"The paper says the bottom curve is b = 0 and the upper one b = {bs[0]:g}; in the "
@@ -510,7 +506,7 @@ def fig7(options: FigureOptions) -> FigureData:
                     pk.interior_index,
                 ]
             )
-    found = [_find(findings(), "fig7-overweight-80.83")]
+    found = [_find(findings(), f"fig7-overweight-{FIG6.stated_overweight_fig7:g}")]
     if options.b_sign == "printed":
         found.append(_find(findings(), "fig7-maximum"))
     caption = (

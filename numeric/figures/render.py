@@ -18,7 +18,7 @@ from matplotlib.figure import Figure
 from mumodel.numeric.experiments import peak
 from mumodel.numeric.figures.data import FigureData
 from mumodel.numeric.io import atomic_path
-from mumodel.numeric.paper import FIG2, FIG4
+from mumodel.numeric.paper import FIG2, FIG4, profile_latex
 
 __all__ = ["DPI", "SIZE", "STYLE", "draw", "save"]
 
@@ -139,9 +139,14 @@ def _fig4(data: FigureData) -> Figure:
         color="C3",
         marker="o",
         ms=1.8,
-        label=rf"80.8 g, $\mu_{{i,i+1}}=0.65{b:+g}\,e^{{-0.5i}}$",
+        label=rf"{FIG4.overweight:g} g, $\mu_{{i,i+1}}={profile_latex(b=b)}$",
     )
-    ax.plot(x, curves[1].apparent, color="C0", label=r"80.8 g, $\mu_{i,i+1}=0.65$")
+    ax.plot(
+        x,
+        curves[1].apparent,
+        color="C0",
+        label=rf"{FIG4.overweight:g} g, $\mu_{{i,i+1}}={FIG4.mu0:g}$",
+    )
     ax.plot(x, curves[0].apparent, color="k", label="no overweight")
     ax.plot(
         x,
@@ -183,7 +188,7 @@ def _fig5(data: FigureData) -> Figure:
         color="C3",
         marker="o",
         ms=2,
-        label=rf"$\mu_{{i,i+1}}=0.65{data.series['b']:+g}\,e^{{-0.5i}}$",
+        label=rf"$\mu_{{i,i+1}}={profile_latex(b=data.series['b'])}$",
     )
     top_mu = float(data.parameters["mu0"]["value"])
     ax.plot(
@@ -217,7 +222,7 @@ def _fig6(data: FigureData) -> Figure:
         ax.plot(cv.filled_mass / p0, cv.apparent / p0, color=cmap(norm(cv.b)), lw=0.9)
     sm = mpl.cm.ScalarMappable(norm=norm, cmap=cmap)
     cb = fig.colorbar(sm, ax=ax, pad=0.02, fraction=0.06, ticks=np.sort(bs)[::2])
-    cb.set_label(r"$b$ in $\mu_{i,i+1}=0.65+b\,e^{-0.5i}$")
+    cb.set_label(rf"$b$ in $\mu_{{i,i+1}}={profile_latex(b=None)}$")
     cb.ax.yaxis.set_major_formatter(
         mpl.ticker.FuncFormatter(lambda v, _pos: f"{v:g}".replace("-", "\u2212"))
     )
@@ -271,7 +276,7 @@ def _fig7(data: FigureData) -> Figure:
         ls=":",
         label=rf"overweight $P_0={data.series['P0']:g}$ g",
     )
-    ax.set_xlabel(r"$b$ in $\mu_{i,i+1}=0.65+b\,e^{-0.5i}$")
+    ax.set_xlabel(rf"$b$ in $\mu_{{i,i+1}}={profile_latex(b=None)}$")
     ax.set_ylabel("largest " + _ylabel(data).replace("apparent mass ", "apparent mass\n"))
     ax.legend(loc="best")
     return fig

@@ -96,10 +96,9 @@ def claim_flat(ctx: AuditContext) -> AuditEntry:
         f"$\\Delta P/((P_0-P_\\infty)t^{{\\,i+1}})={paper_latex(mono)}<0$",
         "agrees" if flat else "differs",
         f"For the middle curve ($P_0={f.overweight}$ g, $\\mu={sig(f.mu0)}$) the solver's "
-        "$P$ stays "
-        f"within {sig(dev, 2)} g of $P_0$ over {f.grains} grains (the printed 80.8 g is the "
-        "saturation rounded). For any overweight the homogeneous profile is monotone "
-        "($0<t<1$): no maximum with constant $\\mu$.",
+        f"$P$ stays within {sig(dev, 2)} g of $P_0$ over {f.grains} grains (the printed "
+        f"{f.overweight} g is the saturation rounded). For any overweight the homogeneous "
+        "profile is monotone ($0<t<1$): no maximum with constant $\\mu$.",
     )
 
 
@@ -225,6 +224,11 @@ def claim_fig6(ctx: AuditContext) -> AuditEntry:
     )
 
 
+JANSSEN_WALL_FRICTIONS = (0.2, 0.25, 0.3)
+"""Wall frictions of the constant-mu family that claim:no-universal-curve compares with (each
+column loaded with its own saturation)."""
+
+
 def claim_universal(ctx: AuditContext) -> AuditEntry:
 
     f = ctx.fig4
@@ -235,7 +239,7 @@ def claim_universal(ctx: AuditContext) -> AuditEntry:
     spread_b = max(float(np.abs(ctx.solve(b=b, P0=ow).P[0] / ow - base).max()) for b in bs)
     # Janssen-only family: constant mu, each with its own saturation as overweight, rescaled
     curves = []
-    for sg in (0.2, 0.25, 0.3):
+    for sg in JANSSEN_WALL_FRICTIONS:
         sat = float(kern.saturation(f.mass, 1.0, f.mu0, sg, a))
         curves.append(ctx.solve(b=0.0, P0=sat, sigma=sg).P[0] / sat)
     spread_j = max(float(np.abs(cv - curves[0]).max()) for cv in curves)
@@ -250,7 +254,8 @@ def claim_universal(ctx: AuditContext) -> AuditEntry:
         f"Apparent over overweight against filled mass over overweight: the curves for $b$ in "
         f"[{sig(start)}, {sig(stop)}] differ from $b=0$ by up to {sig(spread_b, 3)}, "
         "while constant-"
-        f"$\\mu$ curves with different wall friction ($\\sigma$ = 0.2, 0.25, 0.3, each loaded "
+        f"$\\mu$ curves with different wall friction ($\\sigma$ = "
+        f"{', '.join(f'{s:g}' for s in JANSSEN_WALL_FRICTIONS)}, each loaded "
         f"with its own saturation) all lie at 1 (flat) to {sig(spread_j, 2)}: the extra scale is "
         "the $\\mu$ profile, as the paper says.",
     )

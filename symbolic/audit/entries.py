@@ -24,6 +24,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from mumodel.numeric.paper import stated_number_id
 from mumodel.symbolic.audit.claims import (
     claim_fig4_max,
     claim_fig6,
@@ -37,9 +38,6 @@ from mumodel.symbolic.audit.claims import (
 from mumodel.symbolic.audit.context import AuditContext
 from mumodel.symbolic.audit.entry import STATUSES, AuditConsistencyError, AuditEntry, MissingError
 from mumodel.symbolic.audit.equations import eq1, eq2, eq3, eq_mu0, eq_mui
-from mumodel.symbolic.audit.helpers import ETA as ETA
-from mumodel.symbolic.audit.helpers import VT as VT
-from mumodel.symbolic.audit.janssen import ctx_text as ctx_text
 from mumodel.symbolic.audit.janssen import (
     eq_janss,
     eq_kj,
@@ -59,7 +57,6 @@ from mumodel.symbolic.model.equilibrium import moment_balance
 from mumodel.symbolic.parsing.source import read_paper
 from mumodel.symbolic.symbols import i
 
-# ETA, VT and ctx_text stay importable from here, where they were defined before the split
 __all__ = ["STATUSES", "AuditConsistencyError", "AuditEntry", "run_audit"]
 
 
@@ -131,12 +128,12 @@ def run_audit(paper: Path | None = None) -> list[AuditEntry]:
     add(["eq:mu0"], "eq. (mu0)", lambda: eq_mu0(ctx))
     add(["num:fig2-ensemble"], "Sec. 2 and Fig. 2", lambda: num_ensemble(ctx))
     add(
-        ["num:overweight-80.8", "num:fig4-parameters"],
+        [stated_number_id("overweight"), "num:fig4-parameters"],
         "Sec. 2.2 and Fig. 4",
         lambda: num_overweight(ctx),
     )
     add(
-        ["num:fig6-80.32", "num:fig7-80.83"],
+        [stated_number_id("fig6"), stated_number_id("fig7")],
         "captions of Figs. 6 and 7",
         lambda: num_fig6_fig7(ctx),
     )

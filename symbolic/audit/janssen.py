@@ -374,7 +374,7 @@ def eq_ph(ctx: AuditContext) -> list[AuditEntry]:
                 f"approximation the paper does not state). At the parameters of Fig. 4: "
                 f"$\\rho g\\lambda={fixed(amp_v)}$ g against the exact "
                 f"$P_\\infty={fixed(sat_v)}$ g, "
-                "which is the overweight 80.8 g the paper itself uses as the saturated "
+                f"which is the overweight {f.overweight} g the paper itself uses as the saturated "
                 "pressure (Sec. 2.2): the paper is inconsistent with itself here."
             ),
         )

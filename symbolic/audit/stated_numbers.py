@@ -10,7 +10,7 @@ from mumodel.numeric import _kernels as kern
 from mumodel.numeric.comparison import agrees_at_printed_precision, decimals
 from mumodel.numeric.ensemble import ensemble_packing
 from mumodel.numeric.packing import mu_profile
-from mumodel.numeric.paper import FIG2
+from mumodel.numeric.paper import FIG2, stated_number_id
 from mumodel.symbolic.audit.context import AuditContext, Fig4Statement, solve_checked
 from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry
 from mumodel.symbolic.audit.helpers import find_statement, fixed, sig
@@ -78,7 +78,7 @@ def num_ensemble(ctx: AuditContext) -> AuditEntry:
             f"$\\sigma\\le{sig(sigmas[1])}<\\eta$ ($\\eta\\ge{sig(eta_min)}$), so no wall "
             "pulls and "
             "no contact is in tension "
-            f"({len(viol)} violations in the ensemble, uniform draws, seed 2026). The "
+            f"({len(viol)} violations in the ensemble, uniform draws, seed {FIG2.seed}). The "
             f"saturation $m/(2\\sigma\\vartheta)$ spans {fixed(lo)}-{fixed(hi)} g over the ranges. "
             "The comparison with Ref. [clement/epj/2005] cannot be tested here."
         ),
@@ -107,7 +107,7 @@ def num_overweight(ctx: AuditContext) -> list[AuditEntry]:
     )
     out = [
         AuditEntry(
-            "num:overweight-80.8",
+            stated_number_id("overweight"),
             "Sec. 2.2 and caption of Fig. 4",
             f"$P_0={f.text_overweight}$ g (with $\\sigma_i={sig(f.sigma)}$, $\\mu={sig(f.mu0)}$, "
             f"$\\alpha={sig(f.alpha_deg)}^\\circ$, $m={sig(f.mass)}$ g)",
@@ -156,13 +156,14 @@ def num_fig6_fig7(ctx: AuditContext) -> list[AuditEntry]:
     ok6 = agrees_at_printed_precision(sat, stated)
     out.append(
         AuditEntry(
-            "num:fig6-80.32",
+            stated_number_id("fig6"),
             "caption of Fig. 6",
             f"'Overweight and saturated pressure equals {stated} g'",
             f"$P_\\infty={fixed(sat, 3)}$ g",
             "agrees" if ok6 else "differs",
             (
-                f"The saturation of these parameters is {fixed(sat, 3)} g (Sec. 2.2 uses 80.8 g). "
+                f"The saturation of these parameters is {fixed(sat, 3)} g (Sec. 2.2 uses "
+                f"{f.text_overweight} g). "
                 f"Without overweight the contact force at the bottom of {f.grains} grains is "
                 f"{fixed(at_n, 3)} g; {stated} g is reached at about {nearest} grains "
                 f"({fixed(float(prof[nearest - 1]), 3)} g). The source of {stated} g cannot be "
@@ -178,7 +179,7 @@ def num_fig6_fig7(ctx: AuditContext) -> list[AuditEntry]:
     ok7 = agrees_at_printed_precision(sat, s7)
     out.append(
         AuditEntry(
-            "num:fig7-80.83",
+            stated_number_id("fig7"),
             "caption of Fig. 7",
             f"'{s7} g overweight'",
             f"$P_\\infty={fixed(sat, 3)}$ g",

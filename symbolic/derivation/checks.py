@@ -16,6 +16,7 @@ import mpmath
 import sympy as sp
 
 __all__ = [
+    "VERIFY_SEED",
     "Check",
     "Domain",
     "VerificationError",
@@ -23,6 +24,9 @@ __all__ = [
     "rational_points",
     "verify_equal",
 ]
+
+VERIFY_SEED = 2026
+"""Seed of the random rational points of every point check (derivation, audit, formulas)."""
 
 Domain = Mapping[sp.Symbol, tuple[Fraction, Fraction]]
 """Open intervals ``(lo, hi)`` per symbol from which rational test points are drawn."""
@@ -123,7 +127,7 @@ def verify_equal(
     domain: Domain | None = None,
     angles: Sequence[sp.Symbol] = (),
     points: int = 6,
-    seed: int = 2026,
+    seed: int = VERIFY_SEED,
     try_identity: bool = True,
 ) -> Check:
     """Verify ``lhs == rhs`` and say how.

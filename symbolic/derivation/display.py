@@ -25,6 +25,7 @@ from mumodel.symbolic.symbols import (
     mu,
     n,
     sigma,
+    theta_s,
 )
 
 # display symbols (abstract; tied to their meaning by Definitions)
@@ -34,16 +35,13 @@ t_c = sp.IndexedBase("t")
 P_inf = sp.Symbol("P_infty", positive=True)
 N_inf = sp.Symbol("N_infty", positive=True)
 t_h = sp.Symbol("t", positive=True)
-lam = sp.Symbol("lambda", positive=True)
 lam_h = sp.Symbol("lambda_h", positive=True)
-htilde = sp.Symbol("htilde", positive=True)
+htilde = cont.htilde_sym
 htilde_pr = sp.Symbol("htilde_printed", positive=True)
 zeta_s = cont.zeta_sym
-eta_s, vt_s, th_s = hom.eta_sym, hom.vartheta_sym, sp.Symbol("theta", positive=True)
-D = sp.Symbol("D", positive=True)
+eta_s, vt_s, th_s = hom.eta_sym, hom.vartheta_sym, theta_s
 x_s = sp.Symbol("x", positive=True)
 h_i = sp.Symbol("h_i", positive=True)
-k_J = sp.Symbol("k_J", positive=True)
 k_Jh = sp.Symbol("k_J_depth", positive=True)
 tau_i = sp.Symbol("tau_i", real=True)
 F_x = sp.Symbol("F_x", real=True)

@@ -19,7 +19,7 @@ from __future__ import annotations
 import sympy as sp
 
 from mumodel.symbolic.model.homogeneous import eta_sym, vartheta_sym
-from mumodel.symbolic.symbols import alpha_s, d, g, h, m_s, mu_w, rho
+from mumodel.symbolic.symbols import D, alpha_s, d, g, h, k_J, m_s, mu_w, rho
 
 __all__ = [
     "P_continuum_paper",
@@ -40,7 +40,6 @@ zeta_paper = (1 + sp.sin(alpha_s)) / sp.cos(alpha_s)
 
 def zeta_geometry() -> sp.Expr:
     """``zeta = d / (vertical spacing)`` from ``d = D(1 + sin alpha)``, spacing ``D cos alpha``."""
-    D = sp.Symbol("D", positive=True)
     return sp.simplify(D * (1 + sp.sin(alpha_s)) / (D * sp.cos(alpha_s)))
 
 
@@ -91,13 +90,11 @@ def kJ_paper(
     eta: sp.Expr = eta_sym, vartheta: sp.Expr = vartheta_sym, zeta: sp.Expr = zeta_sym
 ) -> sp.Expr:
     """k_J from ``lambda_paper = d / (2 mu_w k_J)`` (the paper's eq. kj)."""
-    kj = sp.Symbol("k_J", positive=True)
-    (sol,) = sp.solve(sp.Eq(lambda_paper(eta, vartheta, zeta), d / (2 * mu_w * kj)), kj)
+    (sol,) = sp.solve(sp.Eq(lambda_paper(eta, vartheta, zeta), d / (2 * mu_w * k_J)), k_J)
     return sol
 
 
 def kJ_depth(eta: sp.Expr = eta_sym, zeta: sp.Expr = zeta_sym) -> sp.Expr:
     """k_J from ``lambda_depth = d / (2 mu_w k_J)``: ``zeta ln((eta+mu_w)/(eta-mu_w))/(2 mu_w)``."""
-    kj = sp.Symbol("k_J", positive=True)
-    (sol,) = sp.solve(sp.Eq(lambda_depth(eta, zeta), d / (2 * mu_w * kj)), kj)
+    (sol,) = sp.solve(sp.Eq(lambda_depth(eta, zeta), d / (2 * mu_w * k_J)), k_J)
     return sol

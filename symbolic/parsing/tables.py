@@ -17,7 +17,24 @@ from mumodel.symbolic.model.continuum import htilde_sym, zeta_sym
 from mumodel.symbolic.model.homogeneous import eta_sym, vartheta_sym
 from mumodel.symbolic.model.recursion import eta, theta, vartheta
 from mumodel.symbolic.parsing.safeparse import INDEX_TABLE, SymbolTable
-from mumodel.symbolic.symbols import P0, N, P, alpha, alpha_s, d, g, h, m, m_s, mu, mu_s, mu_w, rho
+from mumodel.symbolic.symbols import (
+    P0,
+    N,
+    P,
+    alpha,
+    alpha_s,
+    d,
+    g,
+    h,
+    lam,
+    m,
+    m_s,
+    mu,
+    mu_s,
+    mu_w,
+    rho,
+    theta_s,
+)
 from mumodel.symbolic.symbols import sigma as sigma_base
 
 __all__ = [
@@ -28,9 +45,9 @@ __all__ = [
     "local_table",
 ]
 
-LAMBDA = sp.Symbol("lambda", positive=True)
+LAMBDA = lam
 """The paper's lambda as a name (eq. ph before eq. lambda is substituted)."""
-THETA_H = sp.Symbol("theta", positive=True)
+THETA_H = theta_s
 """The homogeneous theta as a name."""
 
 ContactFn = Callable[[sp.Expr], sp.Expr]

@@ -9,13 +9,11 @@ import sympy as sp
 from mumodel.symbolic.derivation.display import (
     M_,
     S_,
-    D,
     P_fun,
     P_inf,
     h_i,
     htilde,
     htilde_pr,
-    lam,
     lam_h,
     t_h,
     x_s,
@@ -27,12 +25,14 @@ from mumodel.symbolic.model import continuum as cont
 from mumodel.symbolic.model import homogeneous as hom
 from mumodel.symbolic.symbols import (
     P0,
+    D,
     P,
     alpha_s,
     d,
     g,
     h,
     i,
+    lam,
     m_s,
     mu_w,
     rho,

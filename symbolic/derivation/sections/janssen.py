@@ -8,9 +8,7 @@ import sympy as sp
 
 from mumodel.symbolic.derivation.display import (
     M_,
-    k_J,
     k_Jh,
-    lam,
     lam_h,
 )
 from mumodel.symbolic.derivation.section import Section
@@ -20,6 +18,8 @@ from mumodel.symbolic.model import continuum as cont
 from mumodel.symbolic.model import homogeneous as hom
 from mumodel.symbolic.symbols import (
     d,
+    k_J,
+    lam,
     mu_w,
 )
 

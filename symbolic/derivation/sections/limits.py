@@ -8,13 +8,11 @@ from mumodel.symbolic.derivation.checks import Check, VerificationError, verify_
 from mumodel.symbolic.derivation.display import (
     M_,
     S_,
-    D,
     P_fun,
     P_printed,
     contact_defs,
     htilde,
     htilde_pr,
-    lam,
     vt_s,
 )
 from mumodel.symbolic.derivation.section import Section
@@ -28,12 +26,14 @@ from mumodel.symbolic.model.recursion import (
     vartheta,
 )
 from mumodel.symbolic.symbols import (
+    D,
     P,
     alpha,
     alpha_s,
     g,
     h,
     i,
+    lam,
     m,
     m_s,
     mu,

@@ -1,0 +1,134 @@
+"""Every generated text reads the paper's facts from :mod:`mumodel.numeric.paper`.
+
+In a fresh interpreter the facts are perturbed (every parameter, printed number and the seed)
+before anything else is imported; then the figure captions and parameter files, the figure
+findings, the derivation document's own section on the differences and the audit's ensemble
+entry are generated.  A value typed in by hand somewhere shows up as the original number; a
+value read from the facts module shows up as the perturbed one.  The audit otherwise quotes
+the paper's own LaTeX (which is not perturbed), so of the audit only the entry that uses a
+fact the paper does not print (the ensemble seed) is checked.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+from mumodel.numeric import paper
+
+# field -> perturbed value (each changed enough to be told apart, and still admissible)
+PERTURBED = {
+    "FIG4": {
+        "grains": 47,
+        "mass": 11.0,
+        "sigma": 0.26,
+        "mu0": 0.64,
+        "overweight": 81.3,
+        "b": -0.12,
+        "c": 0.6,
+    },
+    "FIG2": {
+        "seed": 4242,
+        "configs": 90,
+        "grains": 47,
+        "mass": 11.0,
+        "mu_range": (0.62, 0.71),
+        "sigma_range": (0.24, 0.28),
+    },
+    "FIG6": {"stated_saturation": 80.37, "stated_overweight_fig7": 80.88, "b_step": 0.025},
+    "FIG5": {"stated_mu_range": (0.54, 0.66)},
+}
+
+SCRIPT = textwrap.dedent(
+    """
+    import json, sys
+    import mumodel.numeric.paper as paper
+
+    for name, fields in json.loads(sys.argv[1]).items():
+        obj = getattr(paper, name)
+        for key, value in fields.items():
+            object.__setattr__(obj, key, tuple(value) if isinstance(value, list) else value)
+
+    from mumodel.numeric.experiments import findings
+    from mumodel.numeric.figures import FIGURES, figure_data
+    from mumodel.symbolic.audit.context import AuditContext
+    from mumodel.symbolic.audit.stated_numbers import num_ensemble
+    from mumodel.symbolic.derivation import derive
+    from mumodel.symbolic.document import differences_section
+    from mumodel.symbolic.parsing.source import read_paper
+
+    texts = {}
+    for fig in FIGURES:
+        fd = figure_data(fig)
+        texts[fig] = fd.title + "\\n" + json.dumps(fd.payload())
+    texts["findings"] = json.dumps([f.as_dict() for f in findings()])
+    texts["document"] = differences_section(derive().results, use_audit=False)
+    texts["audit-ensemble"] = json.dumps(num_ensemble(AuditContext(read_paper())).as_dict())
+    print(json.dumps(texts))
+    """
+)
+
+
+def _originals() -> dict[str, str]:
+    """Each perturbed fact's original value as text would print it -> the fact's name."""
+    out = {}
+    for name, fields in PERTURBED.items():
+        obj = getattr(paper, name)
+        for key in fields:
+            value = getattr(obj, key)
+            for v in value if isinstance(value, tuple) else (value,):
+                out[f"{v:g}"] = f"{name}.{key}"
+    return out
+
+
+# numbers that coincide with an original fact but are not copies of it, per text, with reason
+ALLOWED: dict[str, dict[str, str]] = {
+    "fig3": {"0.02": "the smallest wall friction of the k_J curves (Fig3Choices), not the b step"},
+}
+
+
+@pytest.fixture(scope="module")
+def texts() -> dict[str, str]:
+    run = subprocess.run(
+        [sys.executable, "-c", SCRIPT, json.dumps(PERTURBED)],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=600,
+    )
+    assert run.returncode == 0, run.stderr[-3000:]
+    out: dict[str, str] = json.loads(run.stdout)
+    return out
+
+
+def test_the_perturbation_reaches_every_text(texts: dict[str, str]) -> None:
+    assert "81.3" in texts["fig4"]
+    assert "4242" in texts["fig2"]
+    assert "seed 4242" in texts["audit-ensemble"]
+    assert "81.3" in texts["document"]
+    assert "80.37" in texts["fig6"]
+    assert "80.88" in texts["fig7"]
+    assert "0.54" in texts["findings"]
+
+
+@pytest.mark.parametrize(
+    "name", ["fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "findings", "document"]
+)
+def test_no_original_fact_is_left(texts: dict[str, str], name: str) -> None:
+    text = texts[name]
+    numbers = set(re.findall(r"(?<![\w.])\d+(?:\.\d+)?(?![\d.]*\d)", text))
+    left = {
+        n: fact
+        for n, fact in _originals().items()
+        if n in numbers and n not in ALLOWED.get(name, {})
+    }
+    assert not left, f"{name} still prints the original {left}"
+
+
+def test_the_audit_prints_the_seed_of_the_facts_module(texts: dict[str, str]) -> None:
+    assert f"seed {paper.FIG2.seed}" not in texts["audit-ensemble"]
