@@ -28,6 +28,12 @@ ARGS = {
     'lambda_depth': ('mu', 'mu_w', 'alpha', 'd'),
     'kJ_paper': ('mu', 'mu_w', 'alpha'),
     'kJ_depth': ('mu', 'mu_w', 'alpha'),
+    'recursion_dmu': ('P_prev', 'm', 'g', 'sigma', 'mu_prev', 'alpha_prev', 'mu', 'alpha'),
+    'recursion_dmu_prev': ('P_prev', 'sigma', 'mu_prev', 'alpha_prev', 'mu', 'alpha'),
+    'recursion_dsigma': ('P_prev', 'm', 'g', 'sigma', 'mu_prev', 'alpha_prev', 'mu', 'alpha'),
+    'theta_dmu': ('alpha',),
+    'profile_db': ('c', 'i'),
+    'profile_dc': ('b', 'c', 'i'),
 }
 
 
@@ -173,3 +179,57 @@ def kJ_depth(mu, mu_w, alpha):
     Expression: (sin(alpha) + 1)*atanh(mu_w*(-mu + tan(alpha))/(mu*tan(alpha) + 1))/(mu_w*cos(alpha))
     """
     return (numpy.sin(alpha) + 1)*numpy.arctanh(mu_w*(-mu + numpy.tan(alpha))/(mu*numpy.tan(alpha) + 1))/(mu_w*numpy.cos(alpha))
+
+
+def recursion_dmu(P_prev, m, g, sigma, mu_prev, alpha_prev, mu, alpha):
+    """dP_{i,i+1}/dmu_{i,i+1} of the recursion at fixed P_{i-1,i}.
+
+    Arguments, in order: (P_prev, m, g, sigma, mu_prev, alpha_prev, mu, alpha).
+    Expression: (sigma*cos(alpha) - sin(alpha))*(P_prev*mu_prev*sigma*cos(alpha_prev) + P_prev*mu_prev*sin(alpha_prev) - P_prev*sigma*sin(alpha_prev) + P_prev*cos(alpha_prev) + g*m)/(mu*sigma*cos(alpha) - mu*sin(alpha) - sigma*sin(alpha) - cos(alpha))**2
+    """
+    return (sigma*numpy.cos(alpha) - numpy.sin(alpha))*(P_prev*mu_prev*sigma*numpy.cos(alpha_prev) + P_prev*mu_prev*numpy.sin(alpha_prev) - P_prev*sigma*numpy.sin(alpha_prev) + P_prev*numpy.cos(alpha_prev) + g*m)/(mu*sigma*numpy.cos(alpha) - mu*numpy.sin(alpha) - sigma*numpy.sin(alpha) - numpy.cos(alpha))**2
+
+
+def recursion_dmu_prev(P_prev, sigma, mu_prev, alpha_prev, mu, alpha):
+    """dP_{i,i+1}/dmu_{i-1,i} of the recursion at fixed P_{i-1,i}.
+
+    Arguments, in order: (P_prev, sigma, mu_prev, alpha_prev, mu, alpha).
+    Expression: -P_prev*(sigma*cos(alpha_prev) + sin(alpha_prev))/(mu*sigma*cos(alpha) - mu*sin(alpha) - sigma*sin(alpha) - cos(alpha))
+    """
+    return -P_prev*(sigma*numpy.cos(alpha_prev) + numpy.sin(alpha_prev))/(mu*sigma*numpy.cos(alpha) - mu*numpy.sin(alpha) - sigma*numpy.sin(alpha) - numpy.cos(alpha))
+
+
+def recursion_dsigma(P_prev, m, g, sigma, mu_prev, alpha_prev, mu, alpha):
+    """dP_{i,i+1}/dsigma_i of the recursion at fixed P_{i-1,i}.
+
+    Arguments, in order: (P_prev, m, g, sigma, mu_prev, alpha_prev, mu, alpha).
+    Expression: (P_prev*mu*mu_prev*sin(alpha)*cos(alpha_prev) + P_prev*mu*mu_prev*sin(alpha_prev)*cos(alpha) - P_prev*mu*sin(alpha)*sin(alpha_prev) + P_prev*mu*cos(alpha)*cos(alpha_prev) - P_prev*mu_prev*sin(alpha)*sin(alpha_prev) + P_prev*mu_prev*cos(alpha)*cos(alpha_prev) - P_prev*sin(alpha)*cos(alpha_prev) - P_prev*sin(alpha_prev)*cos(alpha) + g*m*mu*cos(alpha) - g*m*sin(alpha))/(mu*sigma*cos(alpha) - mu*sin(alpha) - sigma*sin(alpha) - cos(alpha))**2
+    """
+    return (P_prev*mu*mu_prev*numpy.sin(alpha)*numpy.cos(alpha_prev) + P_prev*mu*mu_prev*numpy.sin(alpha_prev)*numpy.cos(alpha) - P_prev*mu*numpy.sin(alpha)*numpy.sin(alpha_prev) + P_prev*mu*numpy.cos(alpha)*numpy.cos(alpha_prev) - P_prev*mu_prev*numpy.sin(alpha)*numpy.sin(alpha_prev) + P_prev*mu_prev*numpy.cos(alpha)*numpy.cos(alpha_prev) - P_prev*numpy.sin(alpha)*numpy.cos(alpha_prev) - P_prev*numpy.sin(alpha_prev)*numpy.cos(alpha) + g*m*mu*numpy.cos(alpha) - g*m*numpy.sin(alpha))/(mu*sigma*numpy.cos(alpha) - mu*numpy.sin(alpha) - sigma*numpy.sin(alpha) - numpy.cos(alpha))**2
+
+
+def theta_dmu(alpha):
+    """dtheta_{i,i+1}/dmu_{i,i+1}.
+
+    Arguments, in order: (alpha).
+    Expression: sin(alpha)
+    """
+    return numpy.sin(alpha)
+
+
+def profile_db(c, i):
+    """dmu_{i,i+1}/db of eq. (mui); dmu/dmu0 = 1.
+
+    Arguments, in order: (c, i).
+    Expression: exp(-c*i)
+    """
+    return numpy.exp(-c*i)
+
+
+def profile_dc(b, c, i):
+    """dmu_{i,i+1}/dc of eq. (mui).
+
+    Arguments, in order: (b, c, i).
+    Expression: -b*i*exp(-c*i)
+    """
+    return -b*i*numpy.exp(-c*i)

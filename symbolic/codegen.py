@@ -29,6 +29,13 @@ from mumodel.symbolic.recursion import (
     wall_force,
 )
 from mumodel.symbolic.recursion import eta as eta_ib
+from mumodel.symbolic.sensitivity import (
+    b_sym,
+    c_sym,
+    profile_partials,
+    recursion_partials,
+    theta_partial,
+)
 from mumodel.symbolic.symbols import N, P, alpha, d, g, i, m, mu, sigma
 from mumodel.symbolic.symbols import mu_w as mu_w_pos
 
@@ -94,7 +101,7 @@ def kernel_specs() -> list[Kernel]:
     moment = (
         (mu[i] * P[i] - mu[i - 1] * P[i - 1] - sigma[i] * N[i]).xreplace(contact).xreplace(grain)
     )
-    return [
+    base = [
         Kernel("vartheta", (mu_, alpha_), c.vartheta_of(mu_, alpha_), "sin(alpha) - mu cos(alpha)"),
         Kernel("theta", (mu_, alpha_), c.theta_of(mu_, alpha_), "cos(alpha) + mu sin(alpha)"),
         Kernel(
@@ -165,6 +172,59 @@ def kernel_specs() -> list[Kernel]:
             "Janssen coefficient from the decay length in real depth",
         ),
     ]
+    return [*base, *sensitivity_kernels()]
+
+
+def sensitivity_kernels() -> list[Kernel]:
+    """Partial derivatives of the recursion and of eq. (mui) for the fit's Jacobian.
+
+    ``dR/dP_{i-1,i}`` is the gain of the recursion: it is verified equal to the kernel
+    ``recursion_gain`` instead of being generated twice.
+    """
+    mu_, alpha_, sigma_, m_, g_ = _s("mu"), _s("alpha"), _s("sigma"), _s("m"), _s("g")
+    mu_p, alpha_p, p_prev = _s("mu_prev"), _s("alpha_prev"), _s("P_prev")
+    b_, c_, i_ = _s("b"), _s("c"), _s("i")
+    contact = {mu[i]: mu_, alpha[i]: alpha_, mu[i - 1]: mu_p, alpha[i - 1]: alpha_p}
+    grain = {sigma[i]: sigma_, m[i]: m_, g: g_, P[i - 1]: p_prev}
+    part = {k: v.xreplace(contact).xreplace(grain) for k, v in recursion_partials(i).items()}
+    gain = sp.collect(
+        sp.expand(recursion_p_form_named(i).xreplace(contact).xreplace(grain)),
+        p_prev,
+        evaluate=False,
+    )[p_prev]
+    verify_equal(part["P_prev"], gain, angles=(alpha_, alpha_p))
+    prof = {k: v.xreplace({b_sym: b_, c_sym: c_, i: i_}) for k, v in profile_partials(i).items()}
+    if prof["mu0"] != 1:
+        raise AssertionError("d mu_{i,i+1}/d mu0 of eq. (mui) is expected to be 1")
+    full = (p_prev, m_, g_, sigma_, mu_p, alpha_p, mu_, alpha_)
+    return [
+        Kernel(
+            "recursion_dmu",
+            full,
+            part["mu"],
+            "dP_{i,i+1}/dmu_{i,i+1} of the recursion at fixed P_{i-1,i}",
+        ),
+        Kernel(
+            "recursion_dmu_prev",
+            (p_prev, sigma_, mu_p, alpha_p, mu_, alpha_),
+            part["mu_prev"],
+            "dP_{i,i+1}/dmu_{i-1,i} of the recursion at fixed P_{i-1,i}",
+        ),
+        Kernel(
+            "recursion_dsigma",
+            full,
+            part["sigma"],
+            "dP_{i,i+1}/dsigma_i of the recursion at fixed P_{i-1,i}",
+        ),
+        Kernel(
+            "theta_dmu",
+            (alpha_,),
+            theta_partial(i).xreplace(contact),
+            "dtheta_{i,i+1}/dmu_{i,i+1}",
+        ),
+        Kernel("profile_db", (c_, i_), prof["b"], "dmu_{i,i+1}/db of eq. (mui); dmu/dmu0 = 1"),
+        Kernel("profile_dc", (b_, c_, i_), prof["c"], "dmu_{i,i+1}/dc of eq. (mui)"),
+    ]
 
 
 def render_module() -> str:
@@ -192,6 +252,9 @@ def render_module() -> str:
     out.append("}")
     out.append("")
     for k in specs:
+        extra = k.expr.free_symbols - set(k.args)
+        if extra:
+            raise AssertionError(f"kernel {k.name} uses {sorted(map(str, extra))} outside its args")
         argnames = ", ".join(a.name for a in k.args)
         body = printer.doprint(k.expr)
         out += [

@@ -51,6 +51,9 @@ def _point(spec, rng: random.Random) -> dict[str, float]:  # type: ignore[no-unt
         "P": rng.uniform(0.0, 100.0),
         "P_prev": rng.uniform(0.0, 100.0),
         "N": rng.uniform(0.0, 100.0),
+        "b": rng.uniform(-0.3, 0.3),
+        "c": rng.uniform(0.0, 2.0),
+        "i": float(rng.randrange(0, 60)),
     }
     return {a.name: values[a.name] for a in spec.args}
 
