@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["InadmissibleError", "MuModelError", "ParameterError"]
+__all__ = ["DataError", "InadmissibleError", "MuModelError", "ParameterError"]
 
 
 class MuModelError(ValueError):
@@ -15,3 +15,7 @@ class ParameterError(MuModelError):
 
 class InadmissibleError(MuModelError):
     """A configuration the model cannot hold: a wall or contact in tension (names the grain)."""
+
+
+class DataError(MuModelError):
+    """Input data that cannot be used (names the file, the row and the column)."""

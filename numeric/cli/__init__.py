@@ -21,6 +21,7 @@ __all__ = ["COMMANDS", "build_parser", "main"]
 COMMANDS = (
     "solve",
     "kj",
+    "fit",
     "ensemble",
     "derive",
     "verify",

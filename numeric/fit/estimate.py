@@ -1,0 +1,269 @@
+"""Fit the mu-model to a measured apparent-mass curve (``mumodel fit``).
+
+:func:`fit_curve` runs ``scipy.optimize.least_squares`` (trust-region reflective, bounded to
+the admissible box of :mod:`mumodel.numeric.fit.model`) from a few start values, with the
+Jacobian of the sensitivity recursion (:mod:`mumodel.numeric.fit.sensitivity`, from the
+generated derivative kernels), keeps the best solution, and reports the statistics of
+:mod:`mumodel.numeric.fit.statistics`, the quantities the fitted bulk implies, and the
+classical Janssen fit on the same data.
+
+Examples
+--------
+>>> import numpy as np
+>>> from mumodel.numeric.fit.data import MeasuredCurve
+>>> from mumodel.numeric.fit.model import FitSetup, make_model
+>>> truth = make_model("homogeneous", FitSetup())
+>>> x = 10.0 * np.arange(1, 31)
+>>> y, _ = truth.evaluate(np.array([0.6, 0.3]), x)
+>>> res = fit_curve(MeasuredCurve(x, y, np.full(30, 0.5)), "homogeneous", FitSetup())
+>>> [round(float(v), 6) for v in res.values]
+[0.6, 0.3]
+>>> res.stats.kind
+'given'
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import least_squares
+
+from mumodel.numeric import _kernels as kern
+from mumodel.numeric.errors import DataError
+from mumodel.numeric.fit.data import MeasuredCurve
+from mumodel.numeric.fit.janssen import JanssenFit, fit_janssen
+from mumodel.numeric.fit.model import FitModel, FitSetup, grains_for, make_model, off_grid
+from mumodel.numeric.fit.statistics import Uncertainty, summarize
+from mumodel.numeric.solvers import solve
+
+__all__ = ["FitResult", "derived_quantities", "fit_curve"]
+
+Array = NDArray[np.float64]
+
+BOUND_TOL = 1e-6
+"""A parameter within this fraction of its box width from a bound counts as at the bound."""
+
+
+@dataclass(frozen=True)
+class FitResult:
+    """A fitted mu-model with its statistics, derived quantities and the Janssen fit."""
+
+    model: FitModel
+    data: MeasuredCurve
+    values: Array
+    """Reported parameters (``model.names``)."""
+    stats: Uncertainty
+    fitted: Array
+    """Model apparent mass at the data's filled masses."""
+    curve_filled: Array
+    curve_apparent: Array
+    """The fitted curve at filled mass 0 (top contact) and at every contact."""
+    derived: dict[str, Any]
+    janssen: JanssenFit | None
+    warnings: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    evaluations: int = 0
+
+    @property
+    def residuals(self) -> Array:
+        """Data minus model (g)."""
+        return np.asarray(self.data.apparent_mass - self.fitted, dtype=np.float64)
+
+
+def _complex_grad(f: Callable[[complex, complex], Any], mu: float, sigma: float) -> Array:
+    """``(df/dmu, df/dsigma)`` by the complex step (exact to rounding for analytic ``f``)."""
+    h = 1e-30
+    return np.array(
+        [
+            float(np.imag(f(mu + 1j * h, sigma + 0j)) / h),
+            float(np.imag(f(mu + 0j, sigma + 1j * h)) / h),
+        ]
+    )
+
+
+def derived_quantities(model: FitModel, values: Array, cov: Array) -> dict[str, Any]:
+    """Homogeneous quantities of the fitted bulk (``mu`` resp. ``mu0``, and ``sigma``).
+
+    Standard errors by the delta method with the complex-step gradient of the generated
+    kernels (``saturation``, ``decay``, ``kJ_paper``, ``kJ_depth``, ``lambda_depth``).
+    """
+    s = model.setup
+    mu = float(values[0])
+    sigma = float(values[model.names.index("sigma")]) if "sigma" in model.names else s.sigma
+    assert sigma is not None
+    a, m = s.alpha, s.mass
+    idx = [0] + ([model.names.index("sigma")] if "sigma" in model.names else [])
+
+    def with_err(f: Callable[[Any, Any], Any]) -> dict[str, float | None]:
+        value = float(np.real(f(mu, sigma)))
+        grad = _complex_grad(f, mu, sigma)[: len(idx)]
+        sub = cov[np.ix_(idx, idx)]
+        var = float(grad @ sub @ grad)
+        ok = math.isfinite(var) and var >= 0 and math.isfinite(value)
+        return {"value": value, "stderr": math.sqrt(var) if ok else None}
+
+    def p_inf(u: Any, w: Any) -> Any:
+        sat = kern.saturation(m, 1.0, u, w, a)
+        return sat if s.apparent == "normal" else kern.theta(u, a) * sat
+
+    out: dict[str, Any] = {
+        "at": {"mu": mu, "sigma": sigma, "alpha_deg": s.alpha_deg, "mass": m},
+        "note": "homogeneous packing with the fitted bulk friction (mu, resp. mu0) and sigma; "
+        "standard errors by the delta method (complex-step gradients of the generated kernels)",
+    }
+    if sigma <= 0:
+        out["note"] += "; sigma = 0: no saturation (Pascal's law), k_J undefined"
+        for key in (
+            "P_inf",
+            "decay_factor",
+            "decay_length",
+            "decay_length_depth",
+            "kJ_paper",
+            "kJ_depth",
+        ):
+            out[key] = None
+        return out
+    out["P_inf"] = with_err(p_inf) | {
+        "unit": "g",
+        "meaning": "saturated apparent mass ("
+        + ("normal force m/(2 sigma vartheta)" if s.apparent == "normal" else "vertical load")
+        + ")",
+    }
+    out["decay_factor"] = with_err(lambda u, w: kern.decay(u, w, a)) | {
+        "meaning": "t = (eta - sigma)/(eta + sigma) per grain"
+    }
+    out["decay_length"] = with_err(lambda u, w: m / -np.log(kern.decay(u, w, a))) | {
+        "unit": "g of filled mass",
+        "meaning": "m / (-ln t): the 1/e length of P - P_inf in filled mass",
+    }
+    eta = float(kern.eta(mu, a))
+    if sigma < eta:
+        out["decay_length_depth"] = with_err(lambda u, w: kern.lambda_depth(u, w, a, 1.0)) | {
+            "unit": "chute widths d",
+            "meaning": "lambda_h, decay length in real depth",
+        }
+        out["kJ_paper"] = with_err(lambda u, w: kern.kJ_paper(u, w, a)) | {"source": "eq. (kj)"}
+        out["kJ_depth"] = with_err(lambda u, w: kern.kJ_depth(u, w, a)) | {
+            "source": "zeta ln((eta + mu_w)/(eta - mu_w))/(2 mu_w), mu_w = sigma"
+        }
+    return out
+
+
+def _at_bound(model: FitModel, x: Array, active: Array) -> list[str]:
+    width = model.upper - model.lower
+    out = []
+    for j, name in enumerate(model.internal):
+        near_lo = x[j] - model.lower[j] <= BOUND_TOL * width[j]
+        near_hi = model.upper[j] - x[j] <= BOUND_TOL * width[j]
+        if active[j] != 0 or near_lo or near_hi:
+            side = "lower" if (active[j] < 0 or near_lo) else "upper"
+            bound = model.lower[j] if side == "lower" else model.upper[j]
+            label = "mu_{0,1} = mu0 + b" if name == "mu_first" else name
+            out.append(
+                f"{label} is at its {side} bound {bound:.6g} of the admissible box: the fit "
+                "wants to leave the domain, so its standard error is not a valid interval"
+            )
+    return out
+
+
+def _too_wide(model: FitModel, stats: Uncertainty) -> list[str]:
+    """Parameters whose 1-sigma interval is wider than their admissible range."""
+    a = model.reported_matrix()
+    out = []
+    for j, name in enumerate(model.names):
+        # admissible range of the reported parameter (b = mu_first - mu0 spans both widths)
+        width = float(np.abs(a[j]) @ (model.upper - model.lower))
+        err = stats.stderr[j]
+        if err is not None and math.isfinite(width) and err > width:
+            out.append(
+                f"{name} is not identifiable from these data: its standard error {err:.3g} "
+                f"exceeds its admissible range {width:.3g}"
+            )
+    return out
+
+
+def fit_curve(data: MeasuredCurve, kind: str, setup: FitSetup) -> FitResult:
+    """Fit the mu-model ``kind`` (homogeneous | profile) to ``data``."""
+    model = make_model(kind, setup)
+    n, p = data.size, model.size
+    given = data.uncertainty is not None
+    if n < p:
+        raise DataError(
+            f"DATA {data.source} has {n} points; the {kind} model has {p} parameters "
+            f"({', '.join(model.names)}): at least {p} points are needed"
+        )
+    if not given and n == p:
+        raise DataError(
+            f"DATA {data.source} has {n} points for {p} parameters and no uncertainty column: "
+            f"at least {p + 1} points are needed to estimate the errors from the residuals"
+        )
+    x, y = data.filled_mass, data.apparent_mass
+    w = data.uncertainty if data.uncertainty is not None else np.ones(n)
+    grains_for(x, setup.mass)
+    a = model.reported_matrix()
+    count = [0]
+
+    def fun(z: Array) -> Array:
+        count[0] += 1
+        value, _ = model.evaluate(a @ z, x)
+        return np.asarray((value - y) / w, dtype=np.float64)
+
+    def jac(z: Array) -> Array:
+        _, j_rep = model.evaluate(a @ z, x)
+        return np.asarray((j_rep @ a) / w[:, None], dtype=np.float64)
+
+    best = None
+    for start in model.start_values():
+        res = least_squares(
+            fun,
+            start,
+            jac=jac,
+            bounds=(model.lower, model.upper),
+            method="trf",
+            x_scale="jac",
+            ftol=1e-12,
+            xtol=1e-12,
+            gtol=1e-12,
+            max_nfev=500,
+        )
+        if best is None or res.cost < best.cost:
+            best = res
+    assert best is not None
+    z = best.x
+    theta = a @ z
+    fitted, j_rep = model.evaluate(theta, x)
+    stats = summarize(model.names, theta, j_rep / w[:, None], (fitted - y) / w, given=given)
+    warnings = _at_bound(model, z, best.active_mask) + list(stats.warnings)
+    warnings += _too_wide(model, stats)
+    if not best.success:
+        warnings.append(f"the optimiser stopped without converging: {best.message}")
+    notes = list(stats.notes)
+    if not given:
+        notes.append(
+            "no uncertainty column: chi2 is the sum of squared residuals (g^2) and the "
+            "covariance is scaled by the reduced chi2 (the residual variance)"
+        )
+    k = off_grid(x, setup.mass)
+    if k:
+        notes.append(
+            f"{k} of {n} filled masses are not whole multiples of the grain mass "
+            f"{setup.mass:g} g: evaluated by linear interpolation between contacts"
+        )
+    grains = grains_for(x, setup.mass)
+    packing = model.packing(theta, grains)
+    violations = solve(packing, "iterative").violations()
+    if violations:
+        warnings.append(f"the fitted packing is inadmissible: {violations[0]}")
+    cx, cy, _ = model.contacts_curve(theta, grains)
+    derived = derived_quantities(model, theta, stats.covariance)
+    janssen = fit_janssen(x, y, data.uncertainty) if n >= 2 and not (n == 2 and not given) else None
+    if janssen is None:
+        notes.append("the classical Janssen fit needs at least 2 points (3 without uncertainties)")
+    return FitResult(
+        model, data, theta, stats, fitted, cx, cy, derived, janssen, warnings, notes, count[0]
+    )

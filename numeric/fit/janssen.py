@@ -1,0 +1,93 @@
+"""The classical two-parameter Janssen fit ``p(z) = p_inf (1 - exp(-z/lambda))``.
+
+``z`` is the filled mass (g) and ``lambda`` a decay length in the same unit, as the paper's
+eq. (janss) written against filled mass instead of depth.  The form has no overweight term:
+``p(0) = 0``.  Fitted beside the mu-model on the same data and with the same weights, so a
+user sees what the mu-model adds.  For a homogeneous packing without overweight the
+mu-model's normal force is exactly of this form at the contacts, ``P = P_inf (1 - t^{i+1})``,
+with ``lambda = m / (-ln t)``.
+
+Examples
+--------
+>>> z = np.array([10.0, 20.0, 40.0, 80.0])
+>>> fit = fit_janssen(z, 80 * (1 - np.exp(-z / 25)), None)
+>>> round(fit.p_inf, 6), round(fit.decay_length, 6)
+(80.0, 25.0)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import least_squares
+
+from mumodel.numeric.fit.statistics import Uncertainty, summarize
+
+__all__ = ["JanssenFit", "fit_janssen", "janssen_curve"]
+
+Array = NDArray[np.float64]
+
+NAMES = ("p_inf", "lambda")
+
+
+def janssen_curve(z: Array, p_inf: float, lam: float) -> tuple[Array, Array]:
+    """``p(z)`` and its Jacobian ``(n, 2)`` with respect to ``(p_inf, lambda)``."""
+    e = np.exp(-z / lam)
+    value = p_inf * (1 - e)
+    jac = np.stack([1 - e, -p_inf * e * z / lam**2], axis=1)
+    return value, jac
+
+
+@dataclass(frozen=True)
+class JanssenFit:
+    """Result of :func:`fit_janssen`."""
+
+    p_inf: float
+    decay_length: float
+    stats: Uncertainty
+    model: Array
+    """Fitted ``p`` at the data's filled masses."""
+    at_bound: list[str]
+
+
+def fit_janssen(z: Array, y: Array, u: Array | None) -> JanssenFit:
+    """Weighted least squares of the two-parameter Janssen form (bounds ``p_inf >= 0``,
+    ``lambda > 0``); several start values, the best kept."""
+    w = np.ones_like(y) if u is None else u
+    zmax = float(np.max(z)) if z.size else 1.0
+    zpos = z[z > 0]
+    scale = float(np.median(zpos)) if zpos.size else 1.0
+    lo = np.array([0.0, 1e-9 * max(zmax, 1.0)])
+    hi = np.array([np.inf, np.inf])
+
+    def fun(x: Array) -> Array:
+        return np.asarray((janssen_curve(z, x[0], x[1])[0] - y) / w, dtype=np.float64)
+
+    def jac(x: Array) -> Array:
+        return np.asarray(janssen_curve(z, x[0], x[1])[1] / w[:, None], dtype=np.float64)
+
+    best = None
+    p0 = max(float(np.max(y)), 1e-6)
+    for lam0 in (0.5 * scale, 2.0 * scale, max(zmax, 1.0)):
+        res = least_squares(
+            fun,
+            np.clip([p0, lam0], lo * 1.0001 + 1e-12, None),
+            jac=jac,
+            bounds=(lo, hi),
+            method="trf",
+            x_scale="jac",
+            ftol=1e-12,
+            xtol=1e-12,
+            gtol=1e-12,
+            max_nfev=2000,
+        )
+        if best is None or res.cost < best.cost:
+            best = res
+    assert best is not None
+    x = best.x
+    at_bound = [NAMES[j] for j in range(2) if best.active_mask[j] != 0]
+    stats = summarize(NAMES, x, best.jac, best.fun, given=u is not None)
+    model = janssen_curve(z, x[0], x[1])[0]
+    return JanssenFit(float(x[0]), float(x[1]), stats, model, at_bound)
