@@ -33,8 +33,8 @@ Examples
 >>> model.names
 ('mu', 'sigma')
 >>> y, J = model.evaluate(np.array([0.65, 0.25]), np.array([10.0, 500.0]))
->>> [round(float(v), 2) for v in y]
-[9.43, 80.41]
+>>> [round(float(v), 2) for v in y]  # m/(theta + sigma vartheta); Fig. 4 bottom
+[8.14, 80.41]
 """
 
 from __future__ import annotations
