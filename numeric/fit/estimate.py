@@ -25,7 +25,7 @@ Examples
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -187,8 +187,18 @@ def _too_wide(model: FitModel, stats: Uncertainty) -> list[str]:
     return out
 
 
-def fit_curve(data: MeasuredCurve, kind: str, setup: FitSetup) -> FitResult:
-    """Fit the mu-model ``kind`` (homogeneous | profile) to ``data``."""
+def fit_curve(
+    data: MeasuredCurve,
+    kind: str,
+    setup: FitSetup,
+    starts: Sequence[Array] | None = None,
+) -> FitResult:
+    """Fit the mu-model ``kind`` (homogeneous | profile) to ``data``.
+
+    ``starts`` are start points in the internal coordinates of the model (default
+    :meth:`~mumodel.numeric.fit.model.FitModel.start_values`); the best solution is kept.
+    ``evaluations`` of the result counts model evaluations (each gives values and Jacobian).
+    """
     model = make_model(kind, setup)
     n, p = data.size, model.size
     given = data.uncertainty is not None
@@ -207,18 +217,24 @@ def fit_curve(data: MeasuredCurve, kind: str, setup: FitSetup) -> FitResult:
     grains_for(x, setup.mass)
     a = model.reported_matrix()
     count = [0]
+    last: dict[bytes, tuple[Array, Array]] = {}
+
+    def evaluate(z: Array) -> tuple[Array, Array]:
+        key = np.asarray(z, dtype=np.float64).tobytes()
+        if key not in last:
+            count[0] += 1
+            last.clear()
+            last[key] = model.evaluate(a @ z, x)
+        return last[key]
 
     def fun(z: Array) -> Array:
-        count[0] += 1
-        value, _ = model.evaluate(a @ z, x)
-        return np.asarray((value - y) / w, dtype=np.float64)
+        return np.asarray((evaluate(z)[0] - y) / w, dtype=np.float64)
 
     def jac(z: Array) -> Array:
-        _, j_rep = model.evaluate(a @ z, x)
-        return np.asarray((j_rep @ a) / w[:, None], dtype=np.float64)
+        return np.asarray((evaluate(z)[1] @ a) / w[:, None], dtype=np.float64)
 
     best = None
-    for start in model.start_values():
+    for start in model.start_values() if starts is None else starts:
         res = least_squares(
             fun,
             start,

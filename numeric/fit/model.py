@@ -332,9 +332,7 @@ def make_model(kind: str, setup: FitSetup) -> FitModel:
     if kind not in MODELS:
         raise ParameterError(f"model must be one of {', '.join(MODELS)} (got {kind!r})")
     mu_lo, mu_hi = setup.mu_lower(), setup.tan_alpha
-    sig_hi = float(kern.eta(mu_lo, setup.alpha))
-    if setup.sigma is not None and setup.sigma >= sig_hi and setup.sigma > 0:
-        raise ParameterError(f"sigma must be < eta(mu_lo) = {sig_hi:g} (got {setup.sigma:g})")
+    sig_hi = float(kern.eta(mu_lo, setup.alpha))  # a fitted sigma: mu_lo = 0
     if kind == "homogeneous":
         if setup.fit_sigma:
             raise ParameterError(

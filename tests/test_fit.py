@@ -1,0 +1,289 @@
+"""The fit: Jacobian, closed-form homogeneous quantities, round trip, coverage, identifiability.
+
+Independent paths: the Jacobian (sensitivity recursion of the generated derivative kernels)
+is compared with central differences of the *linear* solver (the full 2N system) on packings
+built here with ``Packing.from_arrays`` and interpolated with ``numpy.interp``; the
+homogeneous fit is compared with the classical Janssen fit on the same data (a different
+model function, fitted separately) and with hand-computed closed forms.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.stats import binom
+
+from mumodel.numeric.errors import DataError, ParameterError
+from mumodel.numeric.fit import FitSetup, MeasuredCurve, fit_curve, make_model
+from mumodel.numeric.fit.janssen import fit_janssen
+from mumodel.numeric.fit.model import interpolation, off_grid
+from mumodel.numeric.fit.statistics import summarize
+from mumodel.numeric.packing import Packing, mu_profile
+from mumodel.numeric.solvers import solve
+
+# ---------------------------------------------------------------- independent forward model
+
+
+def _apparent_linear(kind: str, setup: FitSetup, theta: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Apparent mass at ``x`` from the linear solver, written without the fit module."""
+    grains = max(1, math.ceil(float(np.max(x)) / setup.mass - 1e-9))
+    if kind == "homogeneous":
+        mu = np.full(grains, theta[0])
+        bulk = theta[0]
+    else:
+        mu = mu_profile(theta[0], theta[1], theta[2], grains)
+        bulk = theta[0]
+    sigma = (
+        theta[-1] if (kind == "homogeneous" and len(theta) == 2) or setup.fit_sigma else setup.sigma
+    )
+    alpha = math.radians(setup.alpha_deg)
+    top_alpha = alpha if setup.top_alpha_deg is None else math.radians(setup.top_alpha_deg)
+    top_mu = bulk if setup.top_mu is None else setup.top_mu
+    p = Packing.from_arrays(
+        mu=mu,
+        sigma=sigma,
+        alpha=alpha,
+        m=setup.mass,
+        P0=setup.overweight,
+        top_mu=top_mu,
+        top_alpha=top_alpha,
+        grains=grains,
+    )
+    res = solve(p, "linear")
+    if setup.apparent == "normal":
+        top, at = setup.overweight, res.P[0]
+    else:
+        top = (math.cos(top_alpha) + top_mu * math.sin(top_alpha)) * setup.overweight
+        at = res.vertical[0]
+    xs = setup.mass * np.arange(grains + 1)
+    return np.interp(x, xs, np.concatenate([[top], at]))
+
+
+CASES = [
+    ("homogeneous", FitSetup(overweight=50.0), [0.6, 0.3]),
+    ("homogeneous", FitSetup(overweight=50.0, apparent="vertical"), [0.6, 0.3]),
+    ("homogeneous", FitSetup(sigma=0.2, alpha_deg=50.0), [0.7]),
+    ("profile", FitSetup(overweight=80.8, sigma=0.25), [0.65, -0.1, 0.5]),
+    (
+        "profile",
+        FitSetup(overweight=80.8, fit_sigma=True, apparent="vertical"),
+        [0.6, 0.1, 0.3, 0.27],
+    ),
+    (
+        "profile",
+        FitSetup(overweight=30.0, sigma=0.25, top_mu=0.4, top_alpha_deg=40.0),
+        [0.65, 0.1, 0.5],
+    ),
+]
+
+
+@pytest.mark.parametrize(("kind", "setup", "theta"), CASES)
+def test_jacobian_matches_central_differences_of_the_linear_solver(
+    kind: str, setup: FitSetup, theta: list[float]
+) -> None:
+    model = make_model(kind, setup)
+    th = np.array(theta)
+    x = np.array([0.0, 4.0, 10.0, 15.0, 20.0, 37.5, 100.0, 250.0, 333.3, 400.0])
+    value, jac = model.evaluate(th, x)
+    assert value == pytest.approx(_apparent_linear(kind, setup, th, x), rel=1e-10)
+    for q in range(th.size):
+        h = 1e-6 * max(1.0, abs(th[q]))
+        up, down = th.copy(), th.copy()
+        up[q] += h
+        down[q] -= h
+        fd = (_apparent_linear(kind, setup, up, x) - _apparent_linear(kind, setup, down, x)) / (
+            2 * h
+        )
+        # central differences: error O(h^2 f''') plus rounding ~1e-16 f / h ~ 1e-8
+        assert jac[:, q] == pytest.approx(fd, rel=1e-6, abs=1e-6), model.names[q]
+
+
+# ------------------------------------------------ homogeneous fit against closed form / Janssen
+
+
+def test_homogeneous_fit_equals_janssen_and_closed_form() -> None:
+    """At the contacts, without overweight, the homogeneous normal force is exactly
+    P_inf (1 - t^{i+1}) with P_inf = m/(2 sigma vartheta), t = (eta - sigma)/(eta + sigma);
+    the Janssen fit of the same data must give the same curve, P_inf, lambda = m/(-ln t)
+    and (delta method vs direct) the same standard errors."""
+    setup = FitSetup()
+    x = 10.0 * np.arange(1, 61)
+    y, _ = make_model("homogeneous", setup).evaluate(np.array([0.6, 0.3]), x)
+    rng = np.random.default_rng(11)
+    y = y + rng.normal(0.0, 0.3, x.size)
+    res = fit_curve(MeasuredCurve(x, y, np.full(x.size, 0.3)), "homogeneous", setup)
+    jan = fit_janssen(x, y, np.full(x.size, 0.3))
+    mu, sigma = res.values
+    a = math.pi / 4
+    vt = math.sin(a) - mu * math.cos(a)
+    eta = (1 + mu * math.tan(a)) / (math.tan(a) - mu)
+    t = (eta - sigma) / (eta + sigma)
+    p_inf = 10.0 / (2 * sigma * vt)
+    assert res.derived["P_inf"]["value"] == pytest.approx(p_inf, rel=1e-12)
+    assert res.derived["decay_factor"]["value"] == pytest.approx(t, rel=1e-12)
+    assert res.derived["decay_length"]["value"] == pytest.approx(10.0 / -math.log(t), rel=1e-12)
+    assert jan.p_inf == pytest.approx(p_inf, rel=1e-6)
+    assert jan.decay_length == pytest.approx(10.0 / -math.log(t), rel=1e-6)
+    assert res.stats.chi2 == pytest.approx(jan.stats.chi2, rel=1e-8)
+    assert res.derived["P_inf"]["stderr"] == pytest.approx(jan.stats.stderr[0], rel=1e-4)
+    assert res.derived["decay_length"]["stderr"] == pytest.approx(jan.stats.stderr[1], rel=1e-4)
+
+
+def test_exact_data_recover_the_paper_saturation() -> None:
+    """Noise-free Fig. 4 bottom-curve data (mu = 0.65, sigma = 0.25): the fit returns them and
+    the saturation 80.812 g of the README / Sec. 2.2 (m/(2 sigma vartheta))."""
+    setup = FitSetup()
+    x = 10.0 * np.arange(1, 51)
+    y, _ = make_model("homogeneous", setup).evaluate(np.array([0.65, 0.25]), x)
+    res = fit_curve(MeasuredCurve(x, y, None), "homogeneous", setup)
+    assert res.values == pytest.approx([0.65, 0.25], abs=1e-7)
+    assert round(res.derived["P_inf"]["value"], 3) == 80.812
+    assert res.derived["kJ_paper"]["value"] == pytest.approx(0.6298, abs=5e-5)  # README
+    assert res.derived["kJ_depth"]["value"] == pytest.approx(0.5126, abs=5e-5)
+
+
+# ---------------------------------------------------------------- round trip and coverage
+
+
+@pytest.mark.parametrize(
+    ("kind", "setup", "truth"),
+    [
+        ("homogeneous", FitSetup(overweight=40.0), [0.6, 0.3]),
+        ("profile", FitSetup(overweight=80.8, sigma=0.25), [0.65, 0.1, 0.5]),
+        ("profile", FitSetup(overweight=80.8, fit_sigma=True), [0.65, -0.1, 0.5, 0.25]),
+    ],
+)
+def test_round_trip_within_standard_errors(kind: str, setup: FitSetup, truth: list[float]) -> None:
+    """Solver data plus seeded noise come back within three standard errors (each parameter
+    alone has a 0.27 % chance to miss for a correct covariance); the 1-sigma statistics are
+    the coverage test's job."""
+    x = 10.0 * np.arange(1, 51)
+    y, _ = make_model(kind, setup).evaluate(np.array(truth), x)
+    rng = np.random.default_rng(2026)
+    u = np.full(x.size, 0.3)
+    res = fit_curve(MeasuredCurve(x, y + rng.normal(0.0, 0.3, x.size), u), kind, setup)
+    assert res.stats.kind == "given"
+    assert not res.warnings
+    for j, name in enumerate(res.model.names):
+        err = res.stats.stderr[j]
+        assert err is not None
+        assert err > 0
+        assert abs(res.values[j] - truth[j]) < 3 * err, name
+    # chi2 of a correct model with correct errors: dof +/- 4 sqrt(2 dof)
+    dof = res.stats.dof
+    assert abs(res.stats.chi2 - dof) < 4 * math.sqrt(2 * dof)
+
+
+def test_coverage_of_one_sigma_intervals() -> None:
+    """Over 250 seeded noise draws the 1-sigma intervals of mu and sigma cover the truth about
+    68.27 % of the time.  Acceptance: the central 99.9 % of Binomial(250, 0.6827) for each
+    parameter, i.e. a correct covariance fails with probability 0.1 %; a covariance whose
+    standard errors are 1.5x too small (coverage 50 %) or too large (87 %) falls outside it
+    with probability above 99 % (checked below from the same distribution)."""
+    setup = FitSetup()
+    truth = np.array([0.6, 0.3])
+    x = 10.0 * np.arange(1, 41)
+    y, _ = make_model("homogeneous", setup).evaluate(truth, x)
+    u = np.full(x.size, 0.3)
+    n = 250
+    rng = np.random.default_rng(68)
+    hits = np.zeros(2, dtype=int)
+    for _ in range(n):
+        res = fit_curve(
+            MeasuredCurve(x, y + rng.normal(0.0, 0.3, x.size), u),
+            "homogeneous",
+            setup,
+            starts=[np.array([0.65, 0.25])],
+        )
+        err = np.array(res.stats.stderr, dtype=float)
+        hits += np.abs(res.values - truth) < err
+    p = math.erf(1 / math.sqrt(2))
+    lo, hi = binom.ppf(0.0005, n, p), binom.ppf(0.9995, n, p)
+    for wrong in (math.erf(1 / 1.5 / math.sqrt(2)), math.erf(1.5 / math.sqrt(2))):
+        miss = binom.cdf(lo - 1, n, wrong) + binom.sf(hi, n, wrong)
+        assert miss > 0.99
+    assert all(lo <= h <= hi for h in hits), (hits, lo, hi)
+
+
+def test_estimated_covariance_is_the_given_one_scaled_by_reduced_chi2() -> None:
+    setup = FitSetup()
+    x = 10.0 * np.arange(1, 31)
+    y, _ = make_model("homogeneous", setup).evaluate(np.array([0.6, 0.3]), x)
+    y = y + np.random.default_rng(5).normal(0.0, 0.2, x.size)
+    est = fit_curve(MeasuredCurve(x, y, None), "homogeneous", setup)
+    unit = fit_curve(MeasuredCurve(x, y, np.ones(x.size)), "homogeneous", setup)
+    assert est.stats.kind == "estimated from residuals"
+    assert unit.stats.kind == "given"
+    assert est.values == pytest.approx(unit.values, rel=1e-8)
+    red = est.stats.chi2 / est.stats.dof
+    assert est.stats.covariance == pytest.approx(unit.stats.covariance * red, rel=1e-6)
+
+
+# ---------------------------------------------------------------- identifiability
+
+
+def test_flat_profile_makes_c_unidentifiable() -> None:
+    """With b = 0 in the data, c has no effect at b = 0 and is barely constrained near it."""
+    setup = FitSetup(overweight=80.8, sigma=0.25)
+    x = 10.0 * np.arange(1, 51)
+    y, _ = make_model("homogeneous", FitSetup(overweight=80.8, sigma=0.25)).evaluate(
+        np.array([0.65]), x
+    )
+    res = fit_curve(MeasuredCurve(x, y, np.full(x.size, 0.3)), "profile", setup)
+    text = " ".join(res.warnings)
+    assert "not identifiable" in text or "near-singular" in text or "bound" in text
+
+
+def test_pascal_data_put_sigma_at_its_bound() -> None:
+    """Smooth walls (sigma = 0) give Pascal's law; fitted, sigma sits at its lower bound."""
+    setup = FitSetup()
+    x = 10.0 * np.arange(1, 31)
+    a = math.pi / 4
+    y = x / (math.cos(a) + 0.6 * math.sin(a))  # theta P = weight: P_i = (i+1) m / theta
+    res = fit_curve(MeasuredCurve(x, y, np.full(x.size, 0.1)), "homogeneous", setup)
+    assert any("sigma is at its lower bound" in w for w in res.warnings), res.warnings
+
+
+def test_summarize_flags_a_zero_column() -> None:
+    jac = np.array([[1.0, 0.0], [2.0, 0.0], [3.0, 0.0]])
+    st = summarize(("a", "b"), np.zeros(2), jac, np.zeros(3), given=True)
+    assert any("b is not identifiable" in w for w in st.warnings)
+    assert st.stderr[1] is None
+
+
+# ---------------------------------------------------------------- setup and interpolation
+
+
+def test_interpolation_between_contacts() -> None:
+    lo, w = interpolation(np.array([0.0, 5.0, 10.0, 25.0, 30.0]), 10.0, 3)
+    assert lo.tolist() == [0, 0, 1, 2, 2]
+    assert w.tolist() == [0.0, 0.5, 0.0, 0.5, 1.0]
+    assert off_grid(np.array([0.0, 5.0, 10.0, 30.000000000001]), 10.0) == 1
+
+
+def test_profile_needs_a_sigma_choice() -> None:
+    with pytest.raises(ParameterError, match="--sigma"):
+        make_model("profile", FitSetup())
+    with pytest.raises(ParameterError, match="exclude"):
+        make_model("profile", FitSetup(sigma=0.2, fit_sigma=True))
+    with pytest.raises(ParameterError, match="model must be one of"):
+        make_model("quadratic", FitSetup())
+
+
+def test_large_fixed_sigma_raises_the_lower_mu_bound() -> None:
+    """eta(mu_lo) = sigma: mu_lo = (sigma tan a - 1)/(tan a + sigma), hand-solved."""
+    setup = FitSetup(sigma=1.5)
+    model = make_model("homogeneous", setup)
+    mu_lo = model.lower[0]
+    assert mu_lo == pytest.approx((1.5 - 1) / (1 + 1.5))
+    assert (1 + mu_lo) / (1 - mu_lo) == pytest.approx(1.5)
+
+
+def test_too_few_points() -> None:
+    x = np.array([10.0, 20.0])
+    with pytest.raises(DataError, match="at least 3 points"):
+        fit_curve(MeasuredCurve(x, x, None, "d.csv"), "profile", FitSetup(sigma=0.25))
+    with pytest.raises(DataError, match="at least 3 points are needed to estimate"):
+        fit_curve(MeasuredCurve(x, x, None, "d.csv"), "homogeneous", FitSetup())
