@@ -131,7 +131,9 @@ def read_curve(path: str | os.PathLike[str]) -> MeasuredCurve:
     missing = [c for c in COLUMNS if c not in header]
     if missing or unknown:
         got = ",".join(header)
-        problem = f"missing column {missing[0]!r}" if missing else f"unknown column {unknown[0]!r}"
+        parts = [f"missing column {missing[0]!r}"] if missing else []
+        parts += [f"unknown column {unknown[0]!r}"] if unknown else []
+        problem = " and ".join(parts)
         raise DataError(
             f"{where}: {problem} in the header (line {head_no}: {got!r}); expected the "
             f"columns {', '.join(COLUMNS)} and optionally {OPTIONAL_COLUMNS[0]}"

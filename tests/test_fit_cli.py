@@ -1,0 +1,277 @@
+"""``mumodel fit`` end to end: JSON keys, the plot, and every bad input (one line, exit 2,
+nothing written)."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mumodel.numeric.cli import main
+from mumodel.numeric.fit import FitSetup, make_model
+
+
+def run_exit(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    try:
+        code = main(list(argv))
+    except SystemExit as exc:
+        code = int(exc.code or 0)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def _write(path: Path, x: np.ndarray, y: np.ndarray, u: np.ndarray | None = None) -> Path:
+    head = "filled_mass,apparent_mass" + (",uncertainty" if u is not None else "")
+    lines = [head]
+    for k in range(x.size):
+        row = f"{float(x[k])!r},{float(y[k])!r}" + (f",{float(u[k])!r}" if u is not None else "")
+        lines.append(row)
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+@pytest.fixture
+def profile_csv(tmp_path: Path) -> Path:
+    x = 10.0 * np.arange(1, 41)
+    y, _ = make_model("profile", FitSetup(overweight=80.8, sigma=0.25)).evaluate(
+        np.array([0.65, 0.1, 0.5]), x
+    )
+    y = y + np.random.default_rng(3).normal(0.0, 0.3, x.size)
+    return _write(tmp_path / "profile.csv", x, y, np.full(x.size, 0.3))
+
+
+def test_json_has_the_documented_keys(
+    capsys: pytest.CaptureFixture[str], profile_csv: Path
+) -> None:
+    code, out, err = run_exit(
+        capsys,
+        "fit",
+        str(profile_csv),
+        "--model",
+        "profile",
+        "--overweight",
+        "80.8",
+        "--sigma",
+        "0.25",
+        "--format",
+        "json",
+    )
+    assert code == 0, err
+    doc = json.loads(out)
+    for key in (
+        "model",
+        "parameters",
+        "correlation",
+        "chi2",
+        "dof",
+        "reduced_chi2",
+        "uncertainty",
+        "curve",
+        "residuals",
+        "derived",
+        "janssen",
+        "warnings",
+    ):
+        assert key in doc, key
+    assert doc["model"] == "profile"
+    assert set(doc["parameters"]) == {"mu0", "b", "c"}
+    assert all(set(v) == {"value", "stderr"} for v in doc["parameters"].values())
+    assert doc["correlation"]["names"] == ["mu0", "b", "c"]
+    assert np.allclose(np.diag(doc["correlation"]["matrix"]), 1.0)
+    assert doc["uncertainty"] == "given"
+    assert doc["dof"] == 40 - 3
+    assert doc["parameters"]["b"]["value"] == pytest.approx(0.1, abs=0.03)
+    for key in ("P_inf", "decay_length", "kJ_paper", "kJ_depth"):
+        assert doc["derived"][key]["value"] > 0
+    assert doc["janssen"]["chi2"] > doc["chi2"]  # the overshoot is beyond Janssen
+    assert len(doc["residuals"]["residual"]) == 40
+
+
+def test_table_says_estimated_and_interpolated(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    x = 7.5 * np.arange(1, 31)
+    y, _ = make_model("homogeneous", FitSetup()).evaluate(np.array([0.6, 0.3]), x)
+    path = _write(tmp_path / "h.csv", x, y + np.random.default_rng(1).normal(0, 0.2, x.size))
+    code, out, err = run_exit(capsys, "fit", str(path), "--model", "homogeneous")
+    assert code == 0, err
+    assert "uncertainty: estimated from residuals" in out
+    assert "linear interpolation between contacts" in out
+    assert "Janssen" in out
+
+
+def test_plot_is_written(
+    capsys: pytest.CaptureFixture[str], profile_csv: Path, tmp_path: Path
+) -> None:
+    png = tmp_path / "sub" / "fit.png"
+    code, _, err = run_exit(
+        capsys,
+        "fit",
+        str(profile_csv),
+        "--model",
+        "profile",
+        "--overweight",
+        "80.8",
+        "--fit-sigma",
+        "--plot",
+        str(png),
+    )
+    assert code == 0, err
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert [p.name for p in png.parent.iterdir()] == ["fit.png"]
+
+
+def test_vertical_convention_runs(capsys: pytest.CaptureFixture[str], profile_csv: Path) -> None:
+    code, out, err = run_exit(
+        capsys,
+        "fit",
+        str(profile_csv),
+        "--model",
+        "homogeneous",
+        "--apparent",
+        "vertical",
+        "--overweight",
+        "80.8",
+        "--format",
+        "json",
+    )
+    assert code == 0, err
+    assert json.loads(out)["settings"]["apparent"] == "vertical"
+
+
+GOOD = "filled_mass,apparent_mass\n10,8.1\n20,15.0\n30,21.0\n"
+
+BAD_FILES = {
+    "missing column": ("filled_mass,uncertainty\n10,1\n", "missing column 'apparent_mass'"),
+    "misnamed column": (
+        "filled_mass,apparent mass\n10,8\n",
+        "missing column 'apparent_mass' and unknown column 'apparent mass'",
+    ),
+    "empty file": ("", "is empty"),
+    "only a header": ("filled_mass,apparent_mass\n", "no data rows"),
+    "non-numeric": (GOOD + "40,heavy\n", "row 4 (line 5): apparent_mass is not a number"),
+    "NaN cell": (GOOD + "nan,30\n", "row 4 (line 5): filled_mass is not a finite number"),
+    "empty cell": ("filled_mass,apparent_mass\n10,\n20,1\n", "row 1 (line 2): apparent_mass"),
+    "negative filled": (GOOD + "-10,3\n", "row 4 (line 5): filled_mass must be >= 0"),
+    "negative apparent": (GOOD + "40,-3\n", "row 4 (line 5): apparent_mass must be >= 0"),
+    "zero uncertainty": (
+        "filled_mass,apparent_mass,uncertainty\n10,8,0\n",
+        "uncertainty must be > 0",
+    ),
+    "ragged row": (GOOD + "40\n", "row 4 (line 5) has 1 cells"),
+    "fewer points than parameters": (
+        "filled_mass,apparent_mass,uncertainty\n10,8,1\n20,15,1\n",
+        "at least 3 points",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD_FILES))
+def test_bad_data_is_one_line_and_writes_nothing(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, case: str
+) -> None:
+    text, expected = BAD_FILES[case]
+    path = tmp_path / "data.csv"
+    path.write_text(text, encoding="utf-8")
+    plot = tmp_path / "out.png"
+    code, out, err = run_exit(
+        capsys, "fit", str(path), "--model", "profile", "--sigma", "0.25", "--plot", str(plot)
+    )
+    assert code == 2
+    assert out == ""
+    assert err.startswith("mumodel: error: ")
+    assert len(err.strip().splitlines()) == 1
+    assert expected in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["data.csv"]
+
+
+def test_binary_file(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    path = tmp_path / "data.csv"
+    path.write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR")
+    code, out, err = run_exit(capsys, "fit", str(path), "--model", "homogeneous")
+    assert (code, out) == (2, "")
+    assert "binary file" in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_latin1_file_is_not_text(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    path = tmp_path / "data.csv"
+    path.write_bytes("filled_mass,apparent_mass\n10,8\xb0\n".encode("latin-1"))
+    code, _, err = run_exit(capsys, "fit", str(path), "--model", "homogeneous")
+    assert code == 2
+    assert "not UTF-8 text" in err
+
+
+@pytest.mark.parametrize("kind", ["missing", "directory", "permission"])
+def test_unreadable_path(capsys: pytest.CaptureFixture[str], tmp_path: Path, kind: str) -> None:
+    path = tmp_path / "data.csv"
+    if kind == "directory":
+        path.mkdir()
+    elif kind == "permission":
+        if os.geteuid() == 0:
+            pytest.skip("root reads files without read permission")
+        path.write_text(GOOD, encoding="utf-8")
+        path.chmod(0)
+    code, out, err = run_exit(capsys, "fit", str(path), "--model", "homogeneous")
+    assert (code, out) == (2, "")
+    assert err.startswith(f"mumodel: error: DATA {path}")
+    assert len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    ("args", "expected"),
+    [
+        (["--model", "profile"], "--sigma"),
+        (["--model", "homogeneous", "--mass", "0"], "mass must be > 0"),
+        (["--model", "homogeneous", "--alpha", "95"], "alpha must lie in (0, 90)"),
+        (["--model", "homogeneous", "--overweight", "-1"], "overweight must be >= 0"),
+        (["--model", "homogeneous", "--sigma", "nan"], "sigma must be a finite number"),
+        (["--model", "homogeneous", "--plot", "fit.jpg"], "plot must be a file name ending"),
+        (["--model", "cubic"], "invalid choice"),
+        (["--model", "homogeneous", "--fit-sigma"], "--fit-sigma belongs to --model profile"),
+    ],
+)
+def test_bad_options(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, args: list[str], expected: str
+) -> None:
+    path = tmp_path / "data.csv"
+    path.write_text(GOOD, encoding="utf-8")
+    code, out, err = run_exit(capsys, "fit", str(path), *args)
+    assert (code, out) == (2, "")
+    assert err.startswith("mumodel: error: ")
+    assert expected in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["data.csv"]
+
+
+def test_fit_does_not_import_sympy(tmp_path: Path) -> None:
+    path = tmp_path / "data.csv"
+    path.write_text(GOOD, encoding="utf-8")
+    code = (
+        "import sys\n"
+        "from mumodel.numeric.cli import main\n"
+        f"assert main(['fit', {str(path)!r}, '--model', 'homogeneous']) == 0\n"
+        "bad = sorted(m for m in sys.modules if m.split('.')[0] in ('sympy', 'matplotlib'))\n"
+        "assert not bad, bad[:5]\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    assert proc.returncode == 0, proc.stderr
+
+
+def test_three_points_report_finite_numbers(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    path = tmp_path / "data.csv"
+    path.write_text(GOOD, encoding="utf-8")
+    code, out, err = run_exit(
+        capsys, "fit", str(path), "--model", "homogeneous", "--format", "json"
+    )
+    assert code == 0, err
+    doc = json.loads(out)
+    assert doc["dof"] == 1
+    assert all(math.isfinite(v["value"]) for v in doc["parameters"].values())
