@@ -1,4 +1,5 @@
-"""Figures 2 to 7 of the paper from the model, each with its data.
+"""Figures 2 to 7 of the paper from the model, each with its data, and ``figkj`` (k_J against
+mu beside the classical lateral-pressure ratios; not a figure of the paper).
 
 For every figure ``figN`` :func:`make_figures` writes ``figN.png`` / ``figN.pdf`` (the formats
 asked for), ``figN.csv`` (the data), ``figN.json`` (parameters with their sources, options,
@@ -27,17 +28,19 @@ from mumodel.numeric.figures.data import FigureData, FigureOptions
 
 __all__ = ["FIGURES", "FORMATS", "FigureData", "FigureOptions", "figure_data", "make_figures"]
 
-FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7")
+FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "figkj")
 FORMATS = ("png", "pdf", "svg")
 
 
 def figure_data(name: str, options: FigureOptions | None = None) -> FigureData:
-    """The data of figure ``name`` (``"fig2"`` .. ``"fig7"``)."""
-    from mumodel.numeric.figures import data
+    """The data of figure ``name`` (``"fig2"`` .. ``"fig7"``, ``"figkj"``)."""
+    from mumodel.numeric.figures import classical, data
 
     if name not in FIGURES:
         raise ParameterError(f"figure must be one of {', '.join(FIGURES)} (got {name!r})")
-    builder: Callable[[FigureOptions], FigureData] = getattr(data, name)
+    builder: Callable[[FigureOptions], FigureData] = getattr(
+        classical if name == "figkj" else data, name
+    )
     return builder(options or FigureOptions())
 
 

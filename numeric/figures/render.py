@@ -277,6 +277,34 @@ def _fig7(data: FigureData) -> Figure:
     return fig
 
 
+def _figkj(data: FigureData) -> Figure:
+    mu = data.series["mu"]
+    curve = data.series["curve"]
+    classical = data.series["classical"]
+    fig = _fig(4.4)
+    axes = fig.subplots(2, 1, sharex=True)
+    styles = (
+        ("K0_jaky", r"Jaky $K_0=1-\sin\varphi$", "-"),
+        ("K_en1991_4", r"EN 1991-4 $K=1.1(1-\sin\varphi)$", "--"),
+        ("Ka_rankine", r"Rankine $K_a$", ":"),
+    )
+    for ax, values, label in (
+        (axes[0], curve.kJ_paper, r"$k_J$, eq. (kj)"),
+        (axes[1], curve.kJ_depth, r"$k_J$, from the depth decay"),
+    ):
+        for q, w in enumerate(curve.mu_w):
+            ax.plot(mu, values[:, q], color=f"C{q}", label=rf"$\mu_w={w:g}$")
+        for key, text, ls in styles:
+            ax.plot(mu, classical[key], color="k", ls=ls, lw=0.9, label=text)
+        ax.set_ylabel(label)
+        ax.set_ylim(0, 1.05 * float(max(values.max(), classical["K_en1991_4"].max())))
+    axes[1].set_xlabel(r"grain-grain friction $\mu$ ($\varphi=\arctan\mu$)")
+    axes[1].set_xlim(0, float(mu[-1]))
+    axes[0].legend(loc="upper right", ncols=2, fontsize=5.5)
+    axes[0].set_title(r"$\alpha=\pi/4$", fontsize=7)
+    return fig
+
+
 _DRAW: dict[str, Callable[[FigureData], Figure]] = {
     "fig2": _fig2,
     "fig3": _fig3,
@@ -284,6 +312,7 @@ _DRAW: dict[str, Callable[[FigureData], Figure]] = {
     "fig5": _fig5,
     "fig6": _fig6,
     "fig7": _fig7,
+    "figkj": _figkj,
 }
 
 
