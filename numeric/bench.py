@@ -224,10 +224,57 @@ def case_documents(repeat: int, quick: bool) -> list[BenchResult]:
     return out
 
 
+def _fit_data(path: str, kind: str, points: int) -> None:
+    """A synthetic curve from the model plus seeded noise (0.3 g), with an uncertainty column."""
+    from mumodel.numeric.defaults import FIG4, FIT_BENCH_SEED
+    from mumodel.numeric.fit import FitSetup, make_model
+    from mumodel.numeric.io import write_csv
+
+    if kind == "homogeneous":
+        model, theta = make_model(kind, FitSetup()), [FIG4.mu0, FIG4.sigma]
+    else:
+        setup = FitSetup(overweight=FIG4.overweight, sigma=FIG4.sigma)
+        model, theta = make_model(kind, setup), [FIG4.mu0, -FIG4.b, FIG4.c]
+    x = FIG4.mass * np.arange(1, points + 1, dtype=np.float64)
+    y, _ = model.evaluate(np.asarray(theta), x)
+    y = y + np.random.default_rng(FIT_BENCH_SEED).normal(0.0, 0.3, points)
+    rows = [[float(a), float(b), 0.3] for a, b in zip(x, y, strict=True)]
+    write_csv(path, ["filled_mass", "apparent_mass", "uncertainty"], rows)
+
+
+def case_fit(repeat: int, quick: bool) -> list[BenchResult]:
+    """``mumodel fit``, whole process: a 60-point homogeneous and a 50-point profile fit
+    (floor: under 2 s each), against a bare Python start-up."""
+    py = _python_startup(repeat)
+    out = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for kind, points, extra in (
+            ("homogeneous", 60, []),
+            ("profile", 50, ["--overweight", "80.8", "--sigma", "0.25"]),
+        ):
+            path = os.path.join(tmp, f"{kind}.csv")
+            _fit_data(path, kind, points)
+            argv = ["fit", path, "--model", kind, *extra, "--format", "json"]
+            t, peak, note = _process(argv, repeat)
+            out.append(
+                BenchResult(
+                    f"fit {kind}, {points} points (process)",
+                    t,
+                    2.0,
+                    "python -c pass",
+                    py,
+                    peak_mib=peak,
+                    note=note,
+                )
+            )
+    return out
+
+
 CASES: dict[str, Callable[[int, bool], list[BenchResult]]] = {
     "single-chain": case_single_chain,
     "many-chains": case_many_chains,
     "cli": case_cli,
+    "fit": case_fit,
     "ensemble": case_ensemble,
     "documents": case_documents,
 }

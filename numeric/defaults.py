@@ -4,7 +4,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["FIG2", "FIG4", "FIG6", "Fig2Parameters", "Fig4Parameters", "Fig6Parameters"]
+__all__ = [
+    "FIG2",
+    "FIG4",
+    "FIG6",
+    "FIT_BENCH_SEED",
+    "Fig2Parameters",
+    "Fig4Parameters",
+    "Fig6Parameters",
+]
 
 
 @dataclass(frozen=True)
@@ -48,3 +56,6 @@ class Fig6Parameters:
 FIG4 = Fig4Parameters()
 FIG2 = Fig2Parameters()
 FIG6 = Fig6Parameters()
+
+FIT_BENCH_SEED = 60
+"""Seed of the noise on the synthetic curves of the fit benchmark (our choice)."""
