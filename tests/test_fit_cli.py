@@ -275,3 +275,29 @@ def test_three_points_report_finite_numbers(
     doc = json.loads(out)
     assert doc["dof"] == 1
     assert all(math.isfinite(v["value"]) for v in doc["parameters"].values())
+
+
+def test_inadmissible_best_fit_is_an_error(
+    capsys: pytest.CaptureFixture[str], profile_csv: Path, tmp_path: Path
+) -> None:
+    """A top contact with mu = 2 > tan(10 deg) pulls on the wall: no fit is shown."""
+    plot = tmp_path / "fit.png"
+    code, out, err = run_exit(
+        capsys,
+        "fit",
+        str(profile_csv),
+        "--model",
+        "homogeneous",
+        "--top-mu",
+        "2",
+        "--top-alpha",
+        "10",
+        "--overweight",
+        "50",
+        "--plot",
+        str(plot),
+    )
+    assert (code, out) == (2, "")
+    assert "cannot hold" in err
+    assert len(err.strip().splitlines()) == 1
+    assert not plot.exists()

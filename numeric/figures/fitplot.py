@@ -109,12 +109,15 @@ def draw_fit(res: FitResult) -> Figure:
                 mfc="white",
                 mec="C0",
                 mew=0.6,
+                zorder=4,
                 label=rf"Janssen, $\chi^2$={j.stats.chi2:.4g}",
             )
         bottom.set_xlabel("filled mass (g)")
         bottom.set_ylabel("data - model (g)")
         bottom.set_xlim(0, zmax * 1.02)
-        bottom.legend(loc="best", fontsize=5.5)
+        lo, hi = bottom.get_ylim()
+        bottom.set_ylim(lo, hi + 0.45 * (hi - lo))  # room for the legend above the points
+        bottom.legend(loc="upper center", ncols=2, fontsize=5.5)
         return fig
 
 

@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import DataError
+from mumodel.numeric.errors import DataError, InadmissibleError
 from mumodel.numeric.fit.data import MeasuredCurve
 from mumodel.numeric.fit.janssen import JanssenFit, fit_janssen
 from mumodel.numeric.fit.model import FitModel, FitSetup, grains_for, make_model, off_grid
@@ -105,7 +105,10 @@ def derived_quantities(model: FitModel, values: Array, cov: Array) -> dict[str, 
         sub = cov[np.ix_(idx, idx)]
         var = float(grad @ sub @ grad)
         ok = math.isfinite(var) and var >= 0 and math.isfinite(value)
-        return {"value": value, "stderr": math.sqrt(var) if ok else None}
+        return {
+            "value": value if math.isfinite(value) else None,
+            "stderr": math.sqrt(var) if ok else None,
+        }
 
     def p_inf(u: Any, w: Any) -> Any:
         sat = kern.saturation(m, 1.0, u, w, a)
@@ -274,7 +277,11 @@ def fit_curve(
     packing = model.packing(theta, grains)
     violations = solve(packing, "iterative").violations()
     if violations:
-        warnings.append(f"the fitted packing is inadmissible: {violations[0]}")
+        raise InadmissibleError(
+            f"the best fit is a packing the model cannot hold ({violations[0]}); the admissible "
+            "box guarantees admissibility only for a top contact like the bulk: check "
+            "--top-mu/--top-alpha and --overweight"
+        )
     cx, cy, _ = model.contacts_curve(theta, grains)
     derived = derived_quantities(model, theta, stats.covariance)
     janssen = fit_janssen(x, y, data.uncertainty) if n >= 2 and not (n == 2 and not given) else None
