@@ -208,11 +208,14 @@ def test_latin1_file_is_not_text(capsys: pytest.CaptureFixture[str], tmp_path: P
     assert "not UTF-8 text" in err
 
 
-@pytest.mark.parametrize("kind", ["missing", "directory", "permission"])
+@pytest.mark.parametrize("kind", ["missing", "directory", "under a file", "permission"])
 def test_unreadable_path(capsys: pytest.CaptureFixture[str], tmp_path: Path, kind: str) -> None:
     path = tmp_path / "data.csv"
     if kind == "directory":
         path.mkdir()
+    elif kind == "under a file":
+        path.write_text(GOOD, encoding="utf-8")
+        path = path / "data.csv"
     elif kind == "permission":
         if os.geteuid() == 0:
             pytest.skip("root reads files without read permission")

@@ -28,7 +28,7 @@ def test_figures_only_run_writes_summary(tmp_path: Path) -> None:
     assert "## Did not match" in summary
     assert "fig4-top-curve-maximum" in summary
     assert "skipped (`--skip derivation`)" in summary
-    for n in range(2, 8):
+    for n in [*range(2, 8), "kj"]:
         assert (out / "figures" / f"fig{n}.png").is_file()
         assert (out / "figures" / f"fig{n}.csv").is_file()
     data = json.loads((out / "summary.json").read_text())
