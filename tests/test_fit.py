@@ -225,15 +225,25 @@ def test_estimated_covariance_is_the_given_one_scaled_by_reduced_chi2() -> None:
 
 
 def test_flat_profile_makes_c_unidentifiable() -> None:
-    """With b = 0 in the data, c has no effect at b = 0 and is barely constrained near it."""
+    """With b = 0 in the data the fit finds b ~ 0, where c has almost no effect: its
+    standard error exceeds its admissible range [0, 50] and the output says so."""
     setup = FitSetup(overweight=80.8, sigma=0.25)
     x = 10.0 * np.arange(1, 51)
-    y, _ = make_model("homogeneous", FitSetup(overweight=80.8, sigma=0.25)).evaluate(
-        np.array([0.65]), x
-    )
+    y, _ = make_model("homogeneous", setup).evaluate(np.array([0.65]), x)
     res = fit_curve(MeasuredCurve(x, y, np.full(x.size, 0.3)), "profile", setup)
-    text = " ".join(res.warnings)
-    assert "not identifiable" in text or "near-singular" in text or "bound" in text
+    assert any(w.startswith("c is not identifiable") for w in res.warnings), res.warnings
+
+
+def test_summarize_flags_nearly_collinear_columns() -> None:
+    """Columns (1, 1, 1) and (1, 1 + e, 1 - e): scaled condition number ~ 2.4/e."""
+    e = 1e-6
+    jac = np.array([[1.0, 1.0], [1.0, 1.0 + e], [1.0, 1.0 - e]])
+    st = summarize(("a", "b"), np.zeros(2), jac, np.zeros(3), given=True)
+    assert st.condition > 1e6
+    assert any("near-singular covariance" in w and "a, b" in w for w in st.warnings)
+    ok = summarize(("a", "b"), np.zeros(2), np.eye(3)[:, :2], np.zeros(3), given=True)
+    assert ok.condition == pytest.approx(1.0)
+    assert ok.warnings == []
 
 
 def test_pascal_data_put_sigma_at_its_bound() -> None:
