@@ -19,6 +19,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mumodel.numeric.defaults import FIG4, FIT_BENCH_SEED
+from mumodel.numeric.fit import FitSetup, make_model
+from mumodel.numeric.io import write_csv
+
 __all__ = ["CASES", "BenchResult", "run_cases"]
 
 
@@ -226,10 +230,6 @@ def case_documents(repeat: int, quick: bool) -> list[BenchResult]:
 
 def _fit_data(path: str, kind: str, points: int) -> None:
     """A synthetic curve from the model plus seeded noise (0.3 g), with an uncertainty column."""
-    from mumodel.numeric.defaults import FIG4, FIT_BENCH_SEED
-    from mumodel.numeric.fit import FitSetup, make_model
-    from mumodel.numeric.io import write_csv
-
     if kind == "homogeneous":
         model, theta = make_model(kind, FitSetup()), [FIG4.mu0, FIG4.sigma]
     else:
