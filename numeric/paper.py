@@ -18,6 +18,7 @@ __all__ = [
     "FIG4",
     "FIG5",
     "FIG6",
+    "FIT_BENCH_SEED",
     "Fig2Parameters",
     "Fig4Parameters",
     "Fig5Parameters",
@@ -104,6 +105,9 @@ FIG4 = Fig4Parameters()
 FIG5 = Fig5Parameters()
 FIG2 = Fig2Parameters()
 FIG6 = Fig6Parameters()
+
+FIT_BENCH_SEED = 60
+"""Seed of the noise on the synthetic curves of the fit benchmark (our choice, not the paper's)."""
 
 
 def profile_text(mu0: float | None = None, b: float | None = None, c: float | None = None) -> str:

@@ -155,3 +155,13 @@ def test_the_layer_rules_can_fail() -> None:
     assert layer("mumodel.numeric.solvers.closed") < layer("mumodel.symbolic.model.contact")
     assert layer("mumodel.numeric.figures.data") > layer("mumodel.numeric.ensemble")
     assert layer("mumodel.numeric.cli.solve") == len(LAYERS) - 1
+
+
+def test_every_package_is_installed() -> None:
+    """pyproject.toml lists every folder with an ``__init__.py`` (a missing one is not shipped)."""
+    import tomllib
+
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
+    listed = set(config["tool"]["setuptools"]["packages"])
+    packages = {m for m, p in MODULES.items() if p.name == "__init__.py"}
+    assert packages == listed, (sorted(packages - listed), sorted(listed - packages))
