@@ -84,6 +84,22 @@ def test_every_entry_has_evidence(entries: dict[str, AuditEntry]) -> None:
 # -- numbers, each against an independent computation in this file ------------------------------
 
 
+def test_equations_are_cited_by_their_printed_numbers(entries: dict[str, AuditEntry]) -> None:
+    """The id keeps the LaTeX label; the source cites the number printed in the paper."""
+    from mumodel.numeric.paper import EQUATION_NUMBERS
+
+    checked = 0
+    for entry_id, e in entries.items():
+        if not entry_id.startswith("eq:"):
+            continue
+        label = entry_id[3:].split(".")[0]
+        assert label in EQUATION_NUMBERS, entry_id
+        assert f"({EQUATION_NUMBERS[label]})" in e.source, (entry_id, e.source)
+        assert f"({label})" not in e.source.replace(f"({EQUATION_NUMBERS[label]})", ""), e.source
+        checked += 1
+    assert checked >= 10
+
+
 def _fig4_consts() -> tuple[float, float, float]:
     a = math.pi / 4  # caption of Fig. 4: alpha = pi/4
     return a, math.sin(a) - 0.65 * math.cos(a), (1 + 0.65 * math.tan(a)) / (math.tan(a) - 0.65)

@@ -43,7 +43,7 @@ def claim_pascal(ctx: AuditContext) -> AuditEntry:
     return AuditEntry(
         "claim:pascal",
         "Sec. 2 ('reduces to the Pascal law ... if the walls are absolutely smooth')",
-        "with $\\sigma_i=0$ eq. (3) gives the Pascal law",
+        "with $\\sigma_i=0$ eq. (4) gives the Pascal law",
         "$\\theta_{i,i+1}P_{i,i+1}=m_i g+\\theta_{i-1,i}P_{i-1,i}$ at $\\sigma_i=0$",
         "agrees" if ok else "differs",
         f"Symbolically the recursion at $\\sigma_i=0$ passes the whole weight down "
@@ -67,13 +67,13 @@ def claim_tan(ctx: AuditContext) -> AuditEntry:
     return AuditEntry(
         "claim:tan-alpha-mu",
         "Sec. 2.1 ('if tan alpha = mu ... grains do not lean against the wall')",
-        "at $\\tan\\alpha=\\mu$ the pressure follows the Pascal law, eq. (ph1)",
+        "at $\\tan\\alpha=\\mu$ the pressure follows the Pascal law, eq. (7)",
         "$N_i=0$, $P_{i,i+1}=(i+1)m g\\cos\\alpha$",
         "agrees" if ok else "differs",
         f"Solver at $\\mu=\\tan\\alpha$ for $\\alpha$ = {', '.join(rows)} ({f.grains} grains, "
         f"$\\sigma={sig(f.sigma)}$): wall forces vanish to {sig(worst_n, 2)} g and "
         f"$P=(i+1)m\\cos\\alpha$ to {sig(worst_p, 2)} g -- the wall friction plays no role. "
-        "Eq. (ph) reproduces this only with the derived effective height (eq:lambda.htilde).",
+        "Eq. (5) reproduces this only with the derived effective height (eq:lambda.htilde).",
     )
 
 
@@ -303,7 +303,7 @@ def moment_claim(ctx: AuditContext, moment: sp.Expr) -> AuditEntry:
         f"${paper_latex(moment)}=0$ (torque about the centre over the radius)",
         "differs" if violated else "agrees",
         "Normal forces pass through the centre, so the torque comes from the three friction "
-        "forces. The forces of eq. (3) do not satisfy it: for the top curve of Fig. 4 the "
+        "forces. The forces of eq. (4) do not satisfy it: for the top curve of Fig. 4 the "
         f"residual is {sig(float(r[0]))} g at grain 0 and its largest magnitude is "
         f"{sig(float(np.abs(r).max()))} g; without overweight and with constant $\\mu$ it is "
         f"{sig(float(hom[0]))} g at grain 0. The paper's force configuration is not a full "

@@ -14,7 +14,7 @@ from mumodel.numeric import _kernels as kern
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.solvers import solve
 from mumodel.symbolic.audit.entry import AuditConsistencyError, MissingError
-from mumodel.symbolic.audit.helpers import ETA, VT, find_statement
+from mumodel.symbolic.audit.helpers import ETA, VT, eq_ref, find_statement
 from mumodel.symbolic.derivation import derive
 from mumodel.symbolic.model.continuum import zeta_sym
 from mumodel.symbolic.parsing.safeparse import FormulaError, parse_relation
@@ -65,7 +65,7 @@ class AuditContext:
 
     def equation(self, label: str) -> Any:
         if label not in self.paper.equations:
-            raise MissingError(f"eq. ({label}) was not found in the paper")
+            raise MissingError(eq_ref(label) + " was not found in the paper")
         return self.paper.equations[label]
 
     @cached_property

@@ -106,26 +106,26 @@ def run_audit(paper: Path | None = None) -> list[AuditEntry]:
             raise AuditConsistencyError(f"unexpected audit entries {sorted(by_id)}")
         return extra
 
-    add(["eq:janss"], "eq. (janss)", lambda: eq_janss(ctx))
-    add(["eq:eq1"], "eq. (1)", lambda: eq1(ctx))
+    add(["eq:janss"], "eq. (1)", lambda: eq_janss(ctx))
+    add(["eq:eq1"], "eq. (2)", lambda: eq1(ctx))
     add(
         ["eq:eq2.vartheta", "eq:eq2.theta", "eq:eq2.1", "eq:eq2.2"],
-        "eq. (2)",
+        "eq. (3)",
         lambda: eq2(ctx),
     )
-    add(["eq:eq3", "eq:eq3.T", "eq:eq3.eta"], "eq. (3)", lambda: eq3(ctx))
-    add(["eq:ph", "eq:ph.saturation"], "eq. (ph)", lambda: eq_ph(ctx))
+    add(["eq:eq3", "eq:eq3.T", "eq:eq3.eta"], "eq. (4)", lambda: eq3(ctx))
+    add(["eq:ph", "eq:ph.saturation"], "eq. (5)", lambda: eq_ph(ctx))
     add(
         ["eq:lambda.eta", "eq:lambda.vartheta", "eq:lambda.zeta", "eq:lambda", "eq:lambda.htilde"],
-        "eq. (lambda)",
+        "eq. (6)",
         lambda: eq_lambda(ctx),
     )
-    add(["eq:ph1"], "eq. (ph1)", lambda: eq_ph1(ctx))
-    length = add(["eq:myjanss"], "eq. (myjanss)", lambda: eq_myjanss(ctx))
-    add(["eq:kj"], "eq. (kj)", lambda: eq_kj(ctx, length))
-    add(["eq:kj.length"], "eq. (kj)", lambda: eq_kj_length(ctx))
-    add(["eq:mui", "eq:mui1"], "eqs. (mui), (mui1)", lambda: eq_mui(ctx))
-    add(["eq:mu0"], "eq. (mu0)", lambda: eq_mu0(ctx))
+    add(["eq:ph1"], "eq. (7)", lambda: eq_ph1(ctx))
+    length = add(["eq:myjanss"], "eq. (8)", lambda: eq_myjanss(ctx))
+    add(["eq:kj"], "eq. (9)", lambda: eq_kj(ctx, length))
+    add(["eq:kj.length"], "eq. (9)", lambda: eq_kj_length(ctx))
+    add(["eq:mui", "eq:mui1"], "eqs. (10), (12)", lambda: eq_mui(ctx))
+    add(["eq:mu0"], "eq. (11)", lambda: eq_mu0(ctx))
     add(["num:fig2-ensemble"], "Sec. 2 and Fig. 2", lambda: num_ensemble(ctx))
     add(
         [stated_number_id("overweight"), "num:fig4-parameters"],

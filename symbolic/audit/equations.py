@@ -1,7 +1,7 @@
 """Audit entries for the paper's displayed equations of the discrete model.
 
-Eq. (1) (the friction law), eq. (2) (the force balances), eq. (3) (the closed form) with the
-definitions that follow them, and the friction profiles eqs. (mui), (mui1) and (mu0).  The
+Eq. (2) (the friction law), eq. (3) (the force balances), eq. (4) (the closed form) with the
+definitions that follow them, and the friction profiles eqs. (10), (12) and (mu0).  The
 continuum and Janssen equations are in :mod:`~mumodel.symbolic.audit.janssen`.
 """
 
@@ -15,6 +15,7 @@ from mumodel.symbolic.audit.context import AuditContext, homogeneous_numbers
 from mumodel.symbolic.audit.entry import AuditEntry, MissingError
 from mumodel.symbolic.audit.helpers import (
     contact_coefficients,
+    eq_ref,
     equal_or_reason,
     paper_source_tex,
     read_relation,
@@ -38,7 +39,7 @@ def eq1(ctx: AuditContext) -> AuditEntry:
     ft, fn, u = sp.symbols("F_tau F_n mu", real=True)
     rel = read_relation(eq.relations[0], local_table({"F_tau": ft, "F_n": fn, "mu": u}))
     if rel.head != "F_tau":
-        raise MissingError("eq. (1) does not define F_tau")
+        raise MissingError("eq. (2) does not define F_tau")
     a = alpha[i]
     force = P[i] * (c.lower_normal(a) + mu[i] * c.lower_tangent(a))
     normal = sp.simplify(force.dot(c.lower_normal(a)))
@@ -47,7 +48,7 @@ def eq1(ctx: AuditContext) -> AuditEntry:
     ok, how = equal_or_reason(pr, dv, angles=angles, domain=dom)
     return AuditEntry(
         "eq:eq1",
-        "eq. (1)",
+        "eq. (2)",
         paper_source_tex(eq.relations[0]),
         f"$F_\\tau={paper_latex(tangential)}$, $F_n={paper_latex(normal)}$ (components of the "
         "contact force along the tangent and normal of the contact)",
@@ -55,10 +56,10 @@ def eq1(ctx: AuditContext) -> AuditEntry:
         (
             f"The contact force $P(\\mathbf n+\\mu\\mathbf t)$ of the derivation has tangential "
             f"component $\\mu$ times its normal component ({how}). The Coulomb bound "
-            "$\\mu\\le\\mu_f$ is not imposed by eq. (3); the numeric Packing accepts it as mu_max."
+            "$\\mu\\le\\mu_f$ is not imposed by eq. (4); the numeric Packing accepts it as mu_max."
         )
         if ok
-        else f"With the contact force of the derivation, eq. (1) fails: {how}.",
+        else f"With the contact force of the derivation, eq. (2) fails: {how}.",
     )
 
 
@@ -78,7 +79,7 @@ def eq2(ctx: AuditContext) -> list[AuditEntry]:
             out.append(
                 AuditEntry(
                     f"eq:eq2.{rel.head}",
-                    "definition after eq. (2)",
+                    "definition after eq. (3)",
                     paper_source_tex(text),
                     f"${paper_latex(sp.Symbol(rel.head))}_{{i,i+1}}={paper_latex(derived)}$",
                     "agrees" if ok else "differs",
@@ -88,7 +89,7 @@ def eq2(ctx: AuditContext) -> list[AuditEntry]:
                 )
             )
     if set(defs) != {"vartheta", "theta"}:
-        raise MissingError("the definitions of vartheta and theta after eq. (2) were not found")
+        raise MissingError("the definitions of vartheta and theta after eq. (3) were not found")
     table = indexed_table(
         vartheta_fn=lambda a: defs["vartheta"].subs(i, a),
         theta_fn=lambda a: defs["theta"].subs(i, a),
@@ -109,7 +110,7 @@ def eq2(ctx: AuditContext) -> list[AuditEntry]:
         out.append(
             AuditEntry(
                 f"eq:eq2.{j + 1}",
-                f"eq. (2), {names[j]} balance",
+                f"eq. (3), {names[j]} balance",
                 paper_source_tex(text),
                 f"${paper_latex(sp.collect(derived_rows[j], [P[i], P[i - 1]]))}=0$",
                 "agrees" if ok else "differs",
@@ -145,7 +146,7 @@ def eq3(ctx: AuditContext) -> list[AuditEntry]:
                 if diff == 0 and limits_ok:
                     status = "agrees"
                     detail = (
-                        "Eliminating $N_i$ from eq. (2) and writing $Q_i=\\vartheta_{i,i+1}"
+                        "Eliminating $N_i$ from eq. (3) and writing $Q_i=\\vartheta_{i,i+1}"
                         "P_{i,i+1}$, $\\theta=\\eta\\vartheta$ gives $Q_i=m_i g/(\\eta_{i,i+1}+"
                         "\\sigma_i)+t_i Q_{i-1}$ with the factor $t_n$ shown; the printed factor "
                         "equals it identically (exact cancellation) and runs from $n=i_1$ to $i_2$."
@@ -158,7 +159,7 @@ def eq3(ctx: AuditContext) -> list[AuditEntry]:
             out.append(
                 AuditEntry(
                     "eq:eq3.T",
-                    "definition of T after eq. (3)",
+                    "definition of T after eq. (4)",
                     paper_source_tex(text),
                     "$T_{i_1,i_2}=\\prod_{n=i_1}^{i_2} t_n$, "
                     f"$t_n={paper_latex(transfer(n))}$",
@@ -173,7 +174,7 @@ def eq3(ctx: AuditContext) -> list[AuditEntry]:
             out.append(
                 AuditEntry(
                     "eq:eq3.eta",
-                    "definition of eta after eq. (3)",
+                    "definition of eta after eq. (4)",
                     paper_source_tex(text),
                     f"$\\eta_{{i,i+1}}=\\theta_{{i,i+1}}/\\vartheta_{{i,i+1}}="
                     f"{paper_latex(sp.Mul(vert, sp.Pow(horiz, -1), evaluate=False))}$",
@@ -183,7 +184,7 @@ def eq3(ctx: AuditContext) -> list[AuditEntry]:
                 )
             )
     if t_rel is None:
-        raise MissingError("the definition of T after eq. (3) was not found")
+        raise MissingError("the definition of T after eq. (4) was not found")
     i1, i2 = INDEX_TABLE.scalars["i_1"], INDEX_TABLE.scalars["i_2"]
     t_body = t_rel.rhs
     table = indexed_table(T_fn=lambda a, b: t_body.xreplace({i1: a, i2: b}))
@@ -204,13 +205,13 @@ def eq3(ctx: AuditContext) -> list[AuditEntry]:
         0,
         AuditEntry(
             "eq:eq3",
-            "eq. (3)",
+            "eq. (4)",
             paper_source_tex(eq.relations[0]),
             f"${paper_latex(P[i])}={paper_latex(derived)}$ (unrolled recursion; proof: "
             f"{chk.method})",
             "agrees" if not bad else "differs",
             (
-                "With the printed $T$, the printed eq. (3) equals the derived closed form "
+                "With the printed $T$, the printed eq. (4) equals the derived closed form "
                 "exactly (rational-function identity with independent symbols for every "
                 "contact) for 1 to 5 grains; the derived form is proven for all $i$ by "
                 "induction. Conventions it fixes: grain 0 on top, $P_0$ is the normal force "
@@ -218,7 +219,7 @@ def eq3(ctx: AuditContext) -> list[AuditEntry]:
             )
             if not bad
             else (
-                "The printed eq. (3) is not the derived closed form"
+                "The printed eq. (4) is not the derived closed form"
                 + (" (its left side is not P_{i,i+1})" if bad == [-1] else "")
                 + (f"; it differs for {bad} grains" if bad and bad != [-1] else "")
                 + "."
@@ -242,7 +243,7 @@ def eq_mui(ctx: AuditContext) -> list[AuditEntry]:
         eq = ctx.equation(label)
         rel = read_relation(eq.relations[0], table)
         if rel.head != "mu" or rel.indices != (i, i + 1):
-            raise MissingError(f"eq. ({label}) does not define mu_{{i,i+1}}")
+            raise MissingError(eq_ref(label) + " does not define mu_{i,i+1}")
         exprs[label] = rel.rhs
         printed_vals = np.array(
             [float(rel.rhs.subs({mu0s: f.mu0, bs: f.b, cs: f.c, i: j})) for j in range(f.grains)]
@@ -254,15 +255,15 @@ def eq_mui(ctx: AuditContext) -> list[AuditEntry]:
         if label == "mui1":
             same = sp.simplify(exprs["mui"] - exprs["mui1"]) == 0
             extra = (
-                " It is the same expression as eq. (mui)."
+                " It is the same expression as eq. (10)."
                 if same
-                else (" It is NOT the same expression as eq. (mui).")
+                else (" It is NOT the same expression as eq. (10).")
             )
             ok = ok and same
         out.append(
             AuditEntry(
                 f"eq:{label}",
-                f"eq. ({label})",
+                eq_ref(label),
                 paper_source_tex(eq.relations[0]),
                 "$\\mu_{i,i+1}=\\mu_0+b e^{-c i}$ (numeric mu_profile)",
                 "agrees" if ok else "differs",
@@ -281,7 +282,7 @@ def eq_mu0(ctx: AuditContext) -> AuditEntry:
     rate = float(sp.log(1 / decay_per_grain()).subs(vals))
     return AuditEntry(
         "eq:mu0",
-        "eq. (mu0)",
+        "eq. (11)",
         paper_source_tex(eq.relations[0]),
         "an ansatz (not a consequence of the model)",
         "ambiguous",

@@ -12,6 +12,7 @@ from typing import Any
 
 import sympy as sp
 
+from mumodel.numeric.paper import EQUATION_NUMBERS
 from mumodel.symbolic.audit.entry import MissingError
 from mumodel.symbolic.derivation.checks import VerificationError, verify_equal
 from mumodel.symbolic.latex.printer import paper_latex
@@ -22,6 +23,11 @@ from mumodel.symbolic.parsing.safeparse import FormulaError, Relation, parse_rel
 from mumodel.symbolic.symbols import alpha, i, mu, mu_w
 
 ETA, VT = eta_sym, vartheta_sym
+
+
+def eq_ref(label: str) -> str:
+    """The paper's equation ``label`` by its printed number (``"eq3"`` -> ``"eq. (4)"``)."""
+    return f"eq. ({EQUATION_NUMBERS[label]})" if label in EQUATION_NUMBERS else f"eq. ({label})"
 
 
 def tex(expr: sp.Basic) -> str:

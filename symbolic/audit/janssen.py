@@ -1,6 +1,6 @@
 """Audit entries for the paper's continuum (Janssen) equations.
 
-Eqs. (janss), (lambda) with the definitions after it, (ph), (ph1), (myjanss) and (kj), each
+Eqs. (1), (6) with the definitions after it, (ph), (ph1), (myjanss) and (kj), each
 against the exact discrete solution of the homogeneous column.
 """
 
@@ -24,6 +24,7 @@ from mumodel.symbolic.audit.helpers import (
     LAMBDA_DOMAIN,
     VT,
     contact_coefficients,
+    eq_ref,
     equal_or_reason,
     fixed,
     paper_source_tex,
@@ -57,7 +58,7 @@ from mumodel.symbolic.symbols import (
     sigma,
 )
 
-# the printed definition of the effective height, in the prose after eq. (lambda)
+# the printed definition of the effective height, in the prose after eq. (6)
 _HTILDE = r"\$\s*(\\tilde\s*\{?\s*h\s*\}?\s*=[^$]*)\$"
 
 
@@ -66,7 +67,7 @@ def _janssen_law(ctx: AuditContext, label: str, table: Any) -> tuple[Equation, R
     eq = ctx.equation(label)
     if len(eq.relations) != 2:
         raise MissingError(
-            f"eq. ({label}) does not have the two relations p(z) = ... and lambda = ..."
+            eq_ref(label) + " does not have the two relations p(z) = ... and lambda = ..."
         )
     return eq, read_relation(eq.relations[0], table), read_relation(eq.relations[1], table)
 
@@ -90,7 +91,7 @@ def eq_janss(ctx: AuditContext) -> AuditEntry:
     if not ok:
         return AuditEntry(
             "eq:janss",
-            "eq. (janss)",
+            "eq. (1)",
             printed,
             derived,
             "differs",
@@ -113,7 +114,7 @@ def eq_janss(ctx: AuditContext) -> AuditEntry:
             "cylinder of radius $R$."
         )
         status = "differs"
-    return AuditEntry("eq:janss", "eq. (janss)", printed, derived, status, detail)
+    return AuditEntry("eq:janss", "eq. (1)", printed, derived, status, detail)
 
 
 def _homogeneous_defs(ctx: AuditContext) -> dict[str, Relation]:
@@ -126,13 +127,11 @@ def _homogeneous_defs(ctx: AuditContext) -> dict[str, Relation]:
             out[rel.head] = rel
     htilde = _htilde_text(ctx)
     if not htilde:
-        raise MissingError(
-            "the definition of the effective height after eq. (lambda) was not found"
-        )
+        raise MissingError("the definition of the effective height after eq. (6) was not found")
     out["htilde"] = read_relation(htilde, table)
     missing = {"eta", "vartheta", "zeta", "htilde"} - set(out)
     if missing:
-        raise MissingError(f"definitions after eq. (lambda) not found: {sorted(missing)}")
+        raise MissingError(f"definitions after eq. (6) not found: {sorted(missing)}")
     return out
 
 
@@ -156,7 +155,7 @@ def _homogeneous() -> _Homogeneous:
     lam_h = d / (zeta_sym * sp.log(sp.cancel(1 / decay_per_grain())))
     first = P_homogeneous(sp.Integer(0)).subs(P0, 0)  # P_{0,1} without overweight
     rho_line = m_s * zeta_sym / d
-    # effective height htilde = s h that makes eq. (ph)'s initial slope the first contact force
+    # effective height htilde = s h that makes eq. (5)'s initial slope the first contact force
     # per grain height: rho g s = P_{0,1} zeta / d
     s = sp.simplify(first * zeta_sym / (d * rho_line * g))
     return _Homogeneous(lam_h=lam_h, rho_line=rho_line, s=s, lam=sp.simplify(s * lam_h))
@@ -166,12 +165,12 @@ def _printed(ctx: AuditContext, label: str, head: str | None = None) -> Relation
     """The first relation of eq. (``label``); if ``head`` is given, it must define ``head``."""
     rel = read_relation(ctx.equation(label).relations[0], homogeneous_table())
     if head is not None and rel.head != head:
-        raise MissingError(f"eq. ({label}) does not define {head}")
+        raise MissingError(eq_ref(label) + f" does not define {head}")
     return rel
 
 
 def _htilde_text(ctx: AuditContext) -> str:
-    """The printed definition of the effective height after eq. (lambda) ("" if absent)."""
+    """The printed definition of the effective height after eq. (6) ("" if absent)."""
     m_ht = re.search(_HTILDE, ctx.paper.prose_after("lambda"))
     return str(m_ht.group(1)) if m_ht else ""
 
@@ -205,7 +204,7 @@ def eq_lambda(ctx: AuditContext) -> list[AuditEntry]:
         out.append(
             AuditEntry(
                 f"eq:lambda.{name}",
-                "definition after eq. (lambda)",
+                "definition after eq. (6)",
                 paper_source_tex(ctx_text(ctx, name)),
                 f"${paper_latex(sp.Symbol(name))}={paper_latex(dv)}$",
                 "agrees" if ok else "differs",
@@ -219,7 +218,7 @@ def eq_lambda(ctx: AuditContext) -> list[AuditEntry]:
     out.append(
         AuditEntry(
             "eq:lambda",
-            "eq. (lambda)",
+            "eq. (6)",
             paper_source_tex(eq.relations[0]),
             f"$\\lambda=s\\lambda_h={paper_latex(H.lam)}$",
             "agrees" if ok else "differs",
@@ -227,7 +226,7 @@ def eq_lambda(ctx: AuditContext) -> list[AuditEntry]:
                 "The exact discrete decay $t^{\\,i}$, $t=\\frac{\\eta-\\mu_w}{\\eta+\\mu_w}$, over "
                 "the grain height $d/\\zeta$ is $e^{-h/\\lambda_h}$ with "
                 f"${paper_latex(sp.Symbol('lambda_h'))}={paper_latex(H.lam_h)}$. Matching the "
-                "initial slope of eq. (ph) to the first contact force per grain height "
+                "initial slope of eq. (5) to the first contact force per grain height "
                 "($\\rho=m\\zeta/d$) fixes the effective height $\\tilde h=s h$ with "
                 f"$s={paper_latex(H.s)}$; then $\\lambda=s\\lambda_h$. The printed $\\lambda$ "
                 f"equals it ({how}): it is a length in the effective height, consistent with "
@@ -244,7 +243,7 @@ def eq_lambda(ctx: AuditContext) -> list[AuditEntry]:
     ratio = sp.simplify(ht.rhs / (H.s * h))
     ok_h, how_h = equal_or_reason(ht.rhs, H.s * h, domain={**HOM_DOMAIN, VT: (1, 3)})
     # at tan(alpha) = mu: vartheta -> 0 with theta = eta vartheta fixed.  1/lambda -> 0, so
-    # eq. (ph) tends to rho g htilde (1 - e^{-x/lambda} ~ x/lambda): the limit is rho g htilde(0).
+    # eq. (5) tends to rho g htilde (1 - e^{-x/lambda} ~ x/lambda): the limit is rho g htilde(0).
     th, vt_ = sp.symbols("theta_0 vartheta_0", positive=True)
     on_tan = {ETA: th / vt_, VT: vt_}
     inv_lam = (1 / lam_rel.rhs.xreplace(on_tan)).replace(
@@ -260,9 +259,9 @@ def eq_lambda(ctx: AuditContext) -> list[AuditEntry]:
     ratio_val = float(ratio.subs(vals)) if ratio.free_symbols <= set(vals) else float("nan")
     limits = (
         f"At $\\tan\\alpha=\\mu$ ($\\vartheta\\to0$ with $\\eta\\vartheta=\\theta="
-        f"{paper_latex(theta_tan)}$, $\\lambda\\to\\infty$) eq. (ph) tends to "
+        f"{paper_latex(theta_tan)}$, $\\lambda\\to\\infty$) eq. (5) tends to "
         f"$\\rho g\\tilde h$: with the printed $\\tilde h$ to {tex(lim_pr_a)}, with the derived "
-        f"one to {tex(lim_co_a)}; the printed eq. (ph1) is {tex(ph1)} (eq:ph1)."
+        f"one to {tex(lim_co_a)}; the printed eq. (7) is {tex(ph1)} (eq:ph1)."
     )
     if ok_h:
         detail = f"The printed effective height is the derived one ({how_h}). {limits}"
@@ -270,15 +269,15 @@ def eq_lambda(ctx: AuditContext) -> list[AuditEntry]:
         detail = (
             f"Derived: $\\tilde h={paper_latex(H.s * h)}$ (the factor $s$ of eq:lambda). The "
             f"printed $\\tilde h$ is {tex(ratio)} times it ({sig(ratio_val)} at the parameters of "
-            "Fig. 4), so with the printed $\\tilde h$ the exponent of eq. (ph) is that factor "
+            "Fig. 4), so with the printed $\\tilde h$ the exponent of eq. (5) is that factor "
             f"times the exact $h/\\lambda_h$. {limits}"
         )
         if sp.simplify(lim_pr_a - ph1) != 0 and sp.simplify(lim_co_a - ph1) == 0:
-            detail += " Only the derived effective height is consistent with eq. (ph1)."
+            detail += " Only the derived effective height is consistent with eq. (7)."
     out.append(
         AuditEntry(
             "eq:lambda.htilde",
-            "effective height after eq. (lambda)",
+            "effective height after eq. (6)",
             paper_source_tex(ctx_text(ctx, "htilde")),
             f"$\\tilde h={paper_latex(H.s * h)}$",
             "agrees" if ok_h else "differs",
@@ -289,7 +288,7 @@ def eq_lambda(ctx: AuditContext) -> list[AuditEntry]:
 
 
 def ctx_text(ctx: AuditContext, name: str) -> str:
-    """The printed LaTeX of a definition after eq. (lambda)."""
+    """The printed LaTeX of a definition after eq. (6)."""
     if name == "htilde":
         return _htilde_text(ctx)
     for text in ctx.equation("lambda").following:
@@ -327,7 +326,7 @@ def eq_ph(ctx: AuditContext) -> list[AuditEntry]:
     out.append(
         AuditEntry(
             "eq:ph",
-            "eq. (ph) with eq. (lambda) and the printed effective height",
+            "eq. (5) with eq. (6) and the printed effective height",
             paper_source_tex(ctx.equation("ph").relations[0]),
             f"$P={paper_latex(sp.Symbol('P_infty'))}(1-e^{{-h/\\lambda_h}})$ at the contact "
             "depths (exact discrete solution)",
@@ -342,7 +341,7 @@ def eq_ph(ctx: AuditContext) -> list[AuditEntry]:
                     "(see eq:lambda.htilde). At the parameters of Fig. 4 "
                     f"($\\mu={sig(f.mu0)}$, $\\mu_w={sig(f.sigma)}$, "
                     f"$\\alpha={sig(f.alpha_deg)}^\\circ$, "
-                    f"$m={sig(f.mass)}$ g), {grains} grains deep: eq. (ph) as printed gives "
+                    f"$m={sig(f.mass)}$ g), {grains} grains deep: eq. (5) as printed gives "
                     f"{fixed(pv)} g, with the derived $\\tilde h=h/(\\vartheta(\\eta+\\mu_w))$ "
                     f"{fixed(cv)} g, the discrete model (solver) {fixed(solver)} g (the "
                     "remaining gap is "
@@ -353,7 +352,7 @@ def eq_ph(ctx: AuditContext) -> list[AuditEntry]:
     )
     # amplitude
     x = sp.Symbol("x", positive=True)
-    # saturation: the decaying exponential of eq. (ph) dropped (its limit at great depth)
+    # saturation: the decaying exponential of eq. (5) dropped (its limit at great depth)
     amp = printed_P.replace(lambda e: isinstance(e, sp.exp), lambda e: sp.Integer(0))
     ratio = sp.simplify(amp / P_saturation())
     series = sp.series(ratio.subs(mu_w, x * ETA), x, 0, 2).removeO()
@@ -363,8 +362,8 @@ def eq_ph(ctx: AuditContext) -> list[AuditEntry]:
     out.append(
         AuditEntry(
             "eq:ph.saturation",
-            "eq. (ph): the saturation value rho g lambda",
-            "$\\rho g\\lambda$ (the limit of eq. (ph), $\\rho=m\\zeta/d$)",
+            "eq. (5): the saturation value rho g lambda",
+            "$\\rho g\\lambda$ (the limit of eq. (5), $\\rho=m\\zeta/d$)",
             f"$P_\\infty={paper_latex(P_saturation())}$ (fixed point of the recursion)",
             "agrees" if exact_amp else "differs",
             (
@@ -401,7 +400,7 @@ def eq_ph1(ctx: AuditContext) -> AuditEntry:
     dev, nmax = ctx.tan_alpha_deviations(f.alpha_deg)
     return AuditEntry(
         "eq:ph1",
-        "eq. (ph1)",
+        "eq. (7)",
         paper_source_tex(eq.relations[0]),
         f"$P_{{i,i+1}}={paper_latex(derived)}$ at $\\mu=\\tan\\alpha$, depth "
         "$h=(i+1)D\\cos\\alpha$, $\\rho=m/(D\\cos\\alpha)$",
@@ -410,11 +409,11 @@ def eq_ph1(ctx: AuditContext) -> AuditEntry:
             "At $\\mu=\\tan\\alpha$ the recursion has gain 1 and adds "
             f"{tex(source)} per grain ({how}). Solver at $\\mu=\\tan\\alpha$, "
             f"{f.grains} grains: $N_i=0$ to {sig(nmax, 2)} g, $P$ equal to $(i+1)m\\cos\\alpha$ "
-            f"to {sig(dev, 2)} g. (Eq. (ph) reaches this limit only with the derived effective "
+            f"to {sig(dev, 2)} g. (Eq. (5) reaches this limit only with the derived effective "
             "height, see eq:lambda.htilde.)"
         )
         if ok and ok_struct
-        else f"The printed eq. (ph1) is not the limit of the recursion at tan(alpha) = mu: {how}.",
+        else f"The printed eq. (7) is not the limit of the recursion at tan(alpha) = mu: {how}.",
     )
 
 
@@ -434,14 +433,14 @@ def eq_myjanss(ctx: AuditContext) -> tuple[AuditEntry, Relation]:
     return (
         AuditEntry(
             "eq:myjanss",
-            "eq. (myjanss)",
+            "eq. (8)",
             f"{paper_source_tex(eq.relations[0])}, {paper_source_tex(eq.relations[1])}",
             f"$p(z)={paper_latex(sol)}$ (slice balance $d\\,p'=\\rho_b g d-2\\mu k_J p$, $p(0)=0$)",
             "agrees" if ok else "differs",
             (
                 "Janssen's slice balance between two parallel walls a distance $d$ apart, "
                 f"solved by dsolve: length {how_l}; profile {how_f}. Here $\\mu$ is the wall "
-                "friction ($\\mu_w$ in eq. (kj)), not the grain-grain $\\mu$ of the model."
+                "friction ($\\mu_w$ in eq. (9)), not the grain-grain $\\mu$ of the model."
             )
             if ok
             else (
@@ -458,30 +457,30 @@ def eq_kj(ctx: AuditContext, myjanss_length: Relation | None) -> list[AuditEntry
     lam_rel = _printed(ctx, "lambda")
     kJ = sp.Symbol("k_J", positive=True)
     if myjanss_length is None:
-        raise MissingError("eq. (myjanss) could not be read")
+        raise MissingError("eq. (8) could not be read")
     janssen_len = myjanss_length.rhs.xreplace(
         {s: mu_w for s in myjanss_length.rhs.free_symbols if s.name == "mu"}
         | {s: kJ for s in myjanss_length.rhs.free_symbols if s.name == "k_J"}
     )
     sols = sp.solve(sp.Eq(lam_rel.rhs, janssen_len), kJ)
-    ok, how = (False, "eq. (lambda) = eq. (myjanss) has no unique solution for k_J")
+    ok, how = (False, "eq. (6) = eq. (8) has no unique solution for k_J")
     if len(sols) == 1:
         ok, how = equal_or_reason(rel.rhs, sols[0], domain=LAMBDA_DOMAIN)
     out = [
         AuditEntry(
             "eq:kj",
-            "eq. (kj)",
+            "eq. (9)",
             paper_source_tex(eq.relations[0]),
-            f"$k_J={paper_latex(sols[0])}$ (eq. (lambda) $=d/(2\\mu_w k_J)$)"
+            f"$k_J={paper_latex(sols[0])}$ (eq. (6) $=d/(2\\mu_w k_J)$)"
             if len(sols) == 1
             else "no unique k_J",
             "agrees" if ok else "differs",
             (
-                f"Solving the printed eq. (lambda) = the printed $\\lambda$ of eq. (myjanss) "
-                f"(with $\\mu\\to\\mu_w$) for $k_J$ gives the printed eq. (kj): {how}."
+                f"Solving the printed eq. (6) = the printed $\\lambda$ of eq. (8) "
+                f"(with $\\mu\\to\\mu_w$) for $k_J$ gives the printed eq. (9): {how}."
             )
             if ok
-            else f"Eq. (kj) does not follow from eqs. (lambda) and (myjanss): {how}.",
+            else f"Eq. (9) does not follow from eqs. (6) and (myjanss): {how}.",
         )
     ]
     return out
@@ -511,7 +510,7 @@ def eq_kj_length(ctx: AuditContext) -> AuditEntry:
     if same:
         return AuditEntry(
             "eq:kj.length",
-            "eq. (kj): which lengths are compared",
+            "eq. (9): which lengths are compared",
             paper_source_tex(eq.relations[0]),
             f"$k_J={paper_latex(k_depth)}$",
             "agrees",
@@ -519,16 +518,16 @@ def eq_kj_length(ctx: AuditContext) -> AuditEntry:
         )
     return AuditEntry(
         "eq:kj.length",
-        "eq. (kj): which lengths are compared",
+        "eq. (9): which lengths are compared",
         paper_source_tex(eq.relations[0]),
         f"$k_J={paper_latex(k_depth)}$ (from the decay length in depth "
         "$\\lambda_h=d/(2\\mu_w k_J)$)",
         "differs",
-        "Eq. (kj) equates the paper's $\\lambda$, a length in the effective height "
-        "$\\tilde h$ (eq:lambda), with the Janssen length of eq. (myjanss), a length in the "
+        "Eq. (9) equates the paper's $\\lambda$, a length in the effective height "
+        "$\\tilde h$ (eq:lambda), with the Janssen length of eq. (8), a length in the "
         "depth $z$. The model's pressure decays as $e^{-h/\\lambda_h}$ in the depth, so the "
         f"depth-based coefficient is {tex(k_depth)}. At $\\mu={sig(f.mu0)}$, "
-        f"$\\mu_w={sig(f.sigma)}$, $\\alpha={sig(f.alpha_deg)}^\\circ$: printed eq. (kj) gives "
+        f"$\\mu_w={sig(f.sigma)}$, $\\alpha={sig(f.alpha_deg)}^\\circ$: printed eq. (9) gives "
         f"{fixed(kp, 4)}, the depth-based $k_J$ {fixed(kd, 4)} (numeric kernels: "
         f"{fixed(kp_num, 4)} "
         f"and {fixed(kd_num, 4)}).",
