@@ -168,7 +168,7 @@ class Packing:
         ...
         mumodel.numeric.errors.ParameterError: sigma must be >= 0 (got -1)
         """
-        shapes = [np.shape(v) for v in (mu, sigma, alpha, m) if v is not None]
+        shapes = [np.shape(v) for v in (mu, sigma, alpha, m)]
         n_guess = max((s[-1] for s in shapes if len(s) >= 1), default=None)
         k_guess = max((s[0] for s in shapes if len(s) == 2), default=None)
         n = _grains(grains if grains is not None else (n_guess if n_guess is not None else 1))

@@ -213,7 +213,7 @@ def test_cli_cdot_option(tmp_path: Path) -> None:
 def test_cli_pdf_without_tex_engine(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    monkeypatch.setattr(docmod.shutil, "which", lambda name: None)
+    monkeypatch.setattr(shutil, "which", lambda name: None)
     assert main(["derive", "--out", str(tmp_path), "--pdf"]) == 1
     out = capsys.readouterr().out
     assert "apt-get install texlive-latex-base texlive-latex-recommended" in out

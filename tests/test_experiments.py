@@ -27,7 +27,8 @@ from mumodel.numeric.solvers import solve
 def _mpmath_profile(b: float, p0: float) -> np.ndarray:
     """Fig. 4 set-up solved by eq. 3 at 50 digits (independent of the recursion)."""
     p = Packing.profile(grains=FIG4.grains, b=b, c=FIG4.c, P0=p0)
-    return solve(p, "mpmath").P[0]
+    profile: np.ndarray = solve(p, "mpmath").P[0]
+    return profile
 
 
 def test_saturation_is_the_hand_formula() -> None:

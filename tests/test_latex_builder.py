@@ -66,7 +66,9 @@ def test_width_styles() -> None:
     assert math_width("x^{a+b}") < math_width("x") + 0.7 * math_width("a+b")
 
 
-def _terms(n: int, tex: str = r"\mu_{i,i + 1} P_{i,i + 1} \cos {\alpha_{i,i + 1}}") -> tuple:
+def _terms(
+    n: int, tex: str = r"\mu_{i,i + 1} P_{i,i + 1} \cos {\alpha_{i,i + 1}}"
+) -> tuple[tuple[str, str], ...]:
     return tuple(("+" if j % 2 else "-", tex) for j in range(n))
 
 
