@@ -35,9 +35,9 @@ def _apparent_linear(kind: str, setup: FitSetup, theta: np.ndarray, x: np.ndarra
     else:
         mu = mu_profile(theta[0], theta[1], theta[2], grains)
         bulk = theta[0]
-    sigma = (
-        theta[-1] if (kind == "homogeneous" and len(theta) == 2) or setup.fit_sigma else setup.sigma
-    )
+    fitted = (kind == "homogeneous" and len(theta) == 2) or setup.fit_sigma
+    assert fitted or setup.sigma is not None
+    sigma = float(theta[-1]) if fitted else float(setup.sigma or 0.0)
     alpha = math.radians(setup.alpha_deg)
     top_alpha = alpha if setup.top_alpha_deg is None else math.radians(setup.top_alpha_deg)
     top_mu = bulk if setup.top_mu is None else setup.top_mu
@@ -58,7 +58,7 @@ def _apparent_linear(kind: str, setup: FitSetup, theta: np.ndarray, x: np.ndarra
         top = (math.cos(top_alpha) + top_mu * math.sin(top_alpha)) * setup.overweight
         at = res.vertical[0]
     xs = setup.mass * np.arange(grains + 1)
-    return np.interp(x, xs, np.concatenate([[top], at]))
+    return np.asarray(np.interp(x, xs, np.concatenate([[top], at])), dtype=np.float64)
 
 
 CASES = [
@@ -109,10 +109,10 @@ def test_homogeneous_fit_equals_janssen_and_closed_form() -> None:
     the Janssen fit of the same data must give the same curve, P_inf, lambda = m/(-ln t)
     and (delta method vs direct) the same standard errors."""
     setup = FitSetup()
-    x = 10.0 * np.arange(1, 61)
+    x = np.asarray(10.0 * np.arange(1, 61), dtype=np.float64)
     y, _ = make_model("homogeneous", setup).evaluate(np.array([0.6, 0.3]), x)
     rng = np.random.default_rng(11)
-    y = y + rng.normal(0.0, 0.3, x.size)
+    y = np.asarray(y + rng.normal(0.0, 0.3, x.size), dtype=np.float64)
     res = fit_curve(MeasuredCurve(x, y, np.full(x.size, 0.3)), "homogeneous", setup)
     jan = fit_janssen(x, y, np.full(x.size, 0.3))
     mu, sigma = res.values
@@ -135,7 +135,7 @@ def test_exact_data_recover_the_paper_saturation() -> None:
     """Noise-free Fig. 4 bottom-curve data (mu = 0.65, sigma = 0.25): the fit returns them and
     the saturation 80.812 g of the README / Sec. 2.2 (m/(2 sigma vartheta))."""
     setup = FitSetup()
-    x = 10.0 * np.arange(1, 51)
+    x = np.asarray(10.0 * np.arange(1, 51), dtype=np.float64)
     y, _ = make_model("homogeneous", setup).evaluate(np.array([0.65, 0.25]), x)
     res = fit_curve(MeasuredCurve(x, y, None), "homogeneous", setup)
     assert res.values == pytest.approx([0.65, 0.25], abs=1e-7)
@@ -159,7 +159,7 @@ def test_round_trip_within_standard_errors(kind: str, setup: FitSetup, truth: li
     """Solver data plus seeded noise come back within three standard errors (each parameter
     alone has a 0.27 % chance to miss for a correct covariance); the 1-sigma statistics are
     the coverage test's job."""
-    x = 10.0 * np.arange(1, 51)
+    x = np.asarray(10.0 * np.arange(1, 51), dtype=np.float64)
     y, _ = make_model(kind, setup).evaluate(np.array(truth), x)
     rng = np.random.default_rng(2026)
     u = np.full(x.size, 0.3)
@@ -184,7 +184,7 @@ def test_coverage_of_one_sigma_intervals() -> None:
     with probability above 99 % (checked below from the same distribution)."""
     setup = FitSetup()
     truth = np.array([0.6, 0.3])
-    x = 10.0 * np.arange(1, 41)
+    x = np.asarray(10.0 * np.arange(1, 41), dtype=np.float64)
     y, _ = make_model("homogeneous", setup).evaluate(truth, x)
     u = np.full(x.size, 0.3)
     n = 250
@@ -209,7 +209,7 @@ def test_coverage_of_one_sigma_intervals() -> None:
 
 def test_estimated_covariance_is_the_given_one_scaled_by_reduced_chi2() -> None:
     setup = FitSetup()
-    x = 10.0 * np.arange(1, 31)
+    x = np.asarray(10.0 * np.arange(1, 31), dtype=np.float64)
     y, _ = make_model("homogeneous", setup).evaluate(np.array([0.6, 0.3]), x)
     y = y + np.random.default_rng(5).normal(0.0, 0.2, x.size)
     est = fit_curve(MeasuredCurve(x, y, None), "homogeneous", setup)
@@ -228,7 +228,7 @@ def test_flat_profile_makes_c_unidentifiable() -> None:
     """With b = 0 in the data the fit finds b ~ 0, where c has almost no effect: its
     standard error exceeds its admissible range [0, 50] and the output says so."""
     setup = FitSetup(overweight=80.8, sigma=0.25)
-    x = 10.0 * np.arange(1, 51)
+    x = np.asarray(10.0 * np.arange(1, 51), dtype=np.float64)
     y, _ = make_model("homogeneous", setup).evaluate(np.array([0.65]), x)
     res = fit_curve(MeasuredCurve(x, y, np.full(x.size, 0.3)), "profile", setup)
     assert any(w.startswith("c is not identifiable") for w in res.warnings), res.warnings
@@ -249,7 +249,7 @@ def test_summarize_flags_nearly_collinear_columns() -> None:
 def test_pascal_data_put_sigma_at_its_bound() -> None:
     """Smooth walls (sigma = 0) give Pascal's law; fitted, sigma sits at its lower bound."""
     setup = FitSetup()
-    x = 10.0 * np.arange(1, 31)
+    x = np.asarray(10.0 * np.arange(1, 31), dtype=np.float64)
     a = math.pi / 4
     y = x / (math.cos(a) + 0.6 * math.sin(a))  # theta P = weight: P_i = (i+1) m / theta
     res = fit_curve(MeasuredCurve(x, y, np.full(x.size, 0.1)), "homogeneous", setup)

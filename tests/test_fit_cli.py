@@ -38,7 +38,7 @@ def _write(path: Path, x: np.ndarray, y: np.ndarray, u: np.ndarray | None = None
 
 @pytest.fixture
 def profile_csv(tmp_path: Path) -> Path:
-    x = 10.0 * np.arange(1, 41)
+    x = np.asarray(10.0 * np.arange(1, 41), dtype=np.float64)
     y, _ = make_model("profile", FitSetup(overweight=80.8, sigma=0.25)).evaluate(
         np.array([0.65, 0.1, 0.5]), x
     )
@@ -96,7 +96,7 @@ def test_json_has_the_documented_keys(
 def test_table_says_estimated_and_interpolated(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
-    x = 7.5 * np.arange(1, 31)
+    x = np.asarray(7.5 * np.arange(1, 31), dtype=np.float64)
     y, _ = make_model("homogeneous", FitSetup()).evaluate(np.array([0.6, 0.3]), x)
     path = _write(tmp_path / "h.csv", x, y + np.random.default_rng(1).normal(0, 0.2, x.size))
     code, out, err = run_exit(capsys, "fit", str(path), "--model", "homogeneous")

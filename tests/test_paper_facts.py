@@ -22,7 +22,7 @@ import pytest
 from mumodel.numeric import paper
 
 # field -> perturbed value (each changed enough to be told apart, and still admissible)
-PERTURBED = {
+PERTURBED: dict[str, dict[str, object]] = {
     "FIG4": {
         "grains": 47,
         "mass": 11.0,
@@ -81,7 +81,8 @@ def _originals() -> dict[str, str]:
         obj = getattr(paper, name)
         for key in fields:
             value = getattr(obj, key)
-            for v in value if isinstance(value, tuple) else (value,):
+            values: tuple[float, ...] = value if isinstance(value, tuple) else (value,)
+            for v in values:
                 out[f"{v:g}"] = f"{name}.{key}"
     return out
 

@@ -40,7 +40,7 @@ of the best-determined one (for two parameters: a correlation beyond 1 - 2e-8), 
 data constrain it hardly at all."""
 
 CORRELATION_LIMIT = 0.99
-"""|correlation| above which a note says that two parameters are strongly correlated (their
+"""Absolute correlation above which a note says that two parameters are strongly correlated (their
 standard errors are then mostly those of one combination)."""
 
 KINDS = {True: "given", False: "estimated from residuals"}
