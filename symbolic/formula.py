@@ -2,7 +2,7 @@
 
 The formula is read by :mod:`mumodel.symbolic.parsing.safeparse` (screened, normalised, parsed
 with SymPy's strict LaTeX parser, rebuilt from a whitelist -- never executed) and compared with
-the model's result from :func:`mumodel.symbolic.derive` (``derive().results``):
+the model's result (:func:`mumodel.symbolic.derivation.results`, the results ``derive()`` verifies):
 
 1. the paper's notation is replaced by its definitions (``eta``, ``vartheta``, ``theta``,
    ``zeta``, ``rho = m zeta/d``, ``lambda``), so a formula may use it or primitive symbols only;
@@ -33,7 +33,7 @@ from typing import Any
 
 import sympy as sp
 
-from mumodel.symbolic.derivation import derive
+from mumodel.symbolic.derivation import results
 from mumodel.symbolic.derivation.checks import VERIFY_SEED, exact_zero_at
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
@@ -467,9 +467,9 @@ def check_formula(
         raise FormulaError(f"--against must be one of {', '.join(TARGETS)} (got {against!r})")
     screen(latex, max_chars=max_chars)
 
-    results = derive().results
-    target = results[against]
-    defs = _homogeneous_definitions(results)
+    model = results()
+    target = model[against]
+    defs = _homogeneous_definitions(model)
     out = _run_bounded(
         _compare, (latex, against, target, defs, simplify_seconds, points, seed), timeout
     )

@@ -74,3 +74,24 @@ def test_step_renders_latex(derivation: Derivation) -> None:
 def test_unknown_step_key(derivation: Derivation) -> None:
     with pytest.raises(KeyError):
         derivation.step("no-such-step")
+
+
+def test_results_without_forming_are_the_formed_results() -> None:
+    """check-formula reads results() without forming the steps; derive() collects the same."""
+    from mumodel.symbolic.derivation import derive, results
+
+    formed = derive().results
+    direct = results()
+    assert set(direct) == set(formed)
+    for name, expr in direct.items():
+        assert sp.simplify(expr - formed[name]) == 0, name
+
+
+def test_closed_form_step_alone_is_the_formed_step() -> None:
+    """The audit builds the closed-form step alone; it is the step derive() forms."""
+    from mumodel.symbolic.derivation import derive
+    from mumodel.symbolic.derivation.sections.closed_form import build_closed_form
+
+    alone, formed = build_closed_form(), derive().step("closed-form")
+    assert alone.check == formed.check
+    assert sp.simplify(alone.rhs - formed.rhs) == 0

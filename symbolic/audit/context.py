@@ -15,7 +15,9 @@ from mumodel.numeric.packing import Packing
 from mumodel.numeric.solvers import solve
 from mumodel.symbolic.audit.entry import AuditConsistencyError, MissingError
 from mumodel.symbolic.audit.helpers import ETA, VT, eq_ref, find_statement
-from mumodel.symbolic.derivation import derive
+from mumodel.symbolic.derivation import results
+from mumodel.symbolic.derivation.sections.closed_form import build_closed_form
+from mumodel.symbolic.derivation.steps import Step
 from mumodel.symbolic.model.continuum import zeta_sym
 from mumodel.symbolic.parsing.safeparse import FormulaError, parse_relation
 from mumodel.symbolic.parsing.source import Paper, squeeze
@@ -42,15 +44,20 @@ class Fig4Statement:
 
 
 class AuditContext:
-    """The paper, the formed derivation and cached numeric results of one audit run."""
+    """The paper, the derivation's results and cached numeric results of one audit run."""
 
     def __init__(self, paper: Paper) -> None:
         self.paper = paper
 
-    @cached_property
-    def derivation(self) -> Any:
+    @property
+    def results(self) -> dict[str, Any]:
+        """The derivation's named results (without forming every step)."""
+        return results()
 
-        return derive()
+    @cached_property
+    def closed_form_step(self) -> Step:
+        """The verified closed form (eq. 4), built alone: its proof runs, no other step."""
+        return build_closed_form()
 
     # sections and captions
     def section(self, label: str) -> str:

@@ -200,7 +200,7 @@ def eq3(ctx: AuditContext) -> list[AuditEntry]:
             rhs = derived.subs(i, j).doit()
             if sp.cancel(sp.together(lhs - rhs)) != 0:
                 bad.append(grains)
-    chk = ctx.derivation.step("closed-form").check
+    chk = ctx.closed_form_step.check
     out.insert(
         0,
         AuditEntry(

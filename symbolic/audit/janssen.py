@@ -501,7 +501,7 @@ def eq_kj_length(ctx: AuditContext) -> AuditEntry:
     kp_num, kd_num = float(curve.kJ_paper[0, 0]), float(curve.kJ_depth[0, 0])
     if not math.isclose(kd, kd_num, rel_tol=1e-9):
         raise AuditConsistencyError(f"k_J (depth) symbolic {kd} and numeric {kd_num} disagree")
-    model_kp = float(ctx.derivation.results["kJ"].subs({mu_s: f.mu0, mu_w: f.sigma, alpha_s: a}))
+    model_kp = float(ctx.results["kJ"].subs({mu_s: f.mu0, mu_w: f.sigma, alpha_s: a}))
     if not math.isclose(model_kp, kp_num, rel_tol=1e-9):
         raise AuditConsistencyError(
             f"k_J (paper) symbolic {model_kp} and numeric {kp_num} disagree"

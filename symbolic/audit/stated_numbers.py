@@ -92,9 +92,7 @@ def num_overweight(ctx: AuditContext) -> list[AuditEntry]:
     sat = _saturation(f)
     far = float(ctx.solve(P0=0.0, grains=2000).P[0, -1])
     sym = float(
-        ctx.derivation.results["saturation"].subs(
-            {m_s: f.mass, g: 1, mu_s: f.mu0, mu_w: f.sigma, alpha_s: a}
-        )
+        ctx.results["saturation"].subs({m_s: f.mass, g: 1, mu_s: f.mu0, mu_w: f.sigma, alpha_s: a})
     )
     if not (math.isclose(sat, far, rel_tol=1e-9) and math.isclose(sat, sym, rel_tol=1e-12)):
         raise AuditConsistencyError(f"saturation: kernel {sat}, solver {far}, symbolic {sym}")

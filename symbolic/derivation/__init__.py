@@ -29,6 +29,7 @@ mui, mu0, mui1 are the printed Eqs. (1) to (12).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import cache
 
 import sympy as sp
 
@@ -44,7 +45,7 @@ from mumodel.symbolic.model.equilibrium import moment_balance
 from mumodel.symbolic.model.recursion import recursion_p_form_named
 from mumodel.symbolic.symbols import i
 
-__all__ = ["Derivation", "NotFormedError", "Section", "derive"]
+__all__ = ["Derivation", "NotFormedError", "Section", "derive", "results", "section_steps"]
 
 
 class NotFormedError(RuntimeError):
@@ -132,24 +133,7 @@ class Derivation:
         return self
 
     def _collect(self) -> dict[str, sp.Expr]:
-        defs = homogeneous_defs()
-        return {
-            "vartheta": hom.vartheta_h,
-            "theta": hom.theta_h,
-            "eta": hom.eta_h,
-            "zeta": cont.zeta_paper,
-            "recursion": recursion_p_form_named(i),
-            "P": closed_P(i),
-            "saturation": hom.P_saturation().xreplace(defs),
-            "decay": hom.decay_per_grain().xreplace(defs),
-            "lambda": cont.lambda_paper().xreplace(defs),
-            "lambda_depth": cont.lambda_depth().xreplace(defs),
-            "htilde": cont.htilde_consistent().xreplace(defs),
-            "htilde_printed": cont.htilde_paper().xreplace(defs),
-            "kJ": cont.kJ_paper().xreplace(defs),
-            "kJ_depth": cont.kJ_depth().xreplace(defs),
-            "moment": moment_balance(i),
-        }
+        return results()
 
 
 _CACHE: Derivation | None = None
@@ -161,3 +145,55 @@ def derive() -> Derivation:
     if _CACHE is None:
         _CACHE = Derivation().form()
     return _CACHE
+
+
+@cache
+def _results() -> dict[str, sp.Expr]:
+    defs = homogeneous_defs()
+    return {
+        "vartheta": hom.vartheta_h,
+        "theta": hom.theta_h,
+        "eta": hom.eta_h,
+        "zeta": cont.zeta_paper,
+        "recursion": recursion_p_form_named(i),
+        "P": closed_P(i),
+        "saturation": hom.P_saturation().xreplace(defs),
+        "decay": hom.decay_per_grain().xreplace(defs),
+        "lambda": cont.lambda_paper().xreplace(defs),
+        "lambda_depth": cont.lambda_depth().xreplace(defs),
+        "htilde": cont.htilde_consistent().xreplace(defs),
+        "htilde_printed": cont.htilde_paper().xreplace(defs),
+        "kJ": cont.kJ_paper().xreplace(defs),
+        "kJ_depth": cont.kJ_depth().xreplace(defs),
+        "moment": moment_balance(i),
+    }
+
+
+def results() -> dict[str, sp.Expr]:
+    """The named results, straight from the model's functions, without forming the steps.
+
+    The steps of :func:`derive` verify these same functions; a command that only needs a
+    result (``mumodel check-formula``) reads it here in a fraction of a second, and a second
+    call in one process reuses the first.
+
+    Examples
+    --------
+    >>> results()["saturation"]
+    g*m/(2*mu_w*(-mu*cos(alpha) + sin(alpha)))
+    """
+    return dict(_results())
+
+
+@cache
+def section_steps(key: str) -> tuple[Step, ...]:
+    """The verified steps of one section (``"closed_form"``, ...), formed alone and cached.
+
+    Examples
+    --------
+    >>> [s.key for s in section_steps("closed_form")][:2]
+    ['closed-form', 'one-grain']
+    """
+    for section in SECTIONS:
+        if section.key == key:
+            return tuple(section.build())
+    raise KeyError(key)
