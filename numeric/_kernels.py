@@ -19,6 +19,8 @@ ARGS = {
     'closed_source': ('m', 'eta', 'sigma'),
     'recursion_gain': ('sigma', 'mu_prev', 'alpha_prev', 'mu', 'alpha'),
     'recursion_source': ('m', 'g', 'sigma', 'mu', 'alpha'),
+    'recursion_gain_vt': ('sigma', 'vartheta_prev', 'theta_prev', 'vartheta', 'theta'),
+    'recursion_source_vt': ('m', 'g', 'sigma', 'vartheta', 'theta'),
     'wall_force': ('P_prev', 'mu_prev', 'alpha_prev', 'P', 'mu', 'alpha'),
     'moment_residual': ('P_prev', 'mu_prev', 'P', 'mu', 'sigma', 'N'),
     'saturation': ('m', 'g', 'mu', 'mu_w', 'alpha'),
@@ -92,6 +94,24 @@ def recursion_source(m, g, sigma, mu, alpha):
     Expression: g*m/(-mu*sigma*cos(alpha) + mu*sin(alpha) + sigma*sin(alpha) + cos(alpha))
     """
     return g*m/(-mu*sigma*numpy.cos(alpha) + mu*numpy.sin(alpha) + sigma*numpy.sin(alpha) + numpy.cos(alpha))
+
+
+def recursion_gain_vt(sigma, vartheta_prev, theta_prev, vartheta, theta):
+    """recursion_gain with vartheta and theta of both contacts computed once per contact.
+
+    Arguments, in order: (sigma, vartheta_prev, theta_prev, vartheta, theta).
+    Expression: (-sigma*vartheta_prev + theta_prev)/(sigma*vartheta + theta)
+    """
+    return (-sigma*vartheta_prev + theta_prev)/(sigma*vartheta + theta)
+
+
+def recursion_source_vt(m, g, sigma, vartheta, theta):
+    """recursion_source with vartheta and theta of the contact computed once per contact.
+
+    Arguments, in order: (m, g, sigma, vartheta, theta).
+    Expression: g*m/(sigma*vartheta + theta)
+    """
+    return g*m/(sigma*vartheta + theta)
 
 
 def wall_force(P_prev, mu_prev, alpha_prev, P, mu, alpha):

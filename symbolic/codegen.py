@@ -91,6 +91,8 @@ def kernel_specs() -> list[Kernel]:
     def homo(e: sp.Expr) -> sp.Expr:
         return e.xreplace({log_form: atanh_form}).xreplace(defs).xreplace(homog)
 
+    vt_form = _vartheta_theta_form(gain, source, sigma_, (mu_p, alpha_p), (mu_, alpha_))
+
     moment = (
         (mu[i] * P[i] - mu[i - 1] * P[i - 1] - sigma[i] * N[i]).xreplace(contact).xreplace(grain)
     )
@@ -125,6 +127,18 @@ def kernel_specs() -> list[Kernel]:
             (m_, g_, sigma_, mu_, alpha_),
             source,
             "P_{i,i+1} of the recursion when P_{i-1,i} = 0",
+        ),
+        Kernel(
+            "recursion_gain_vt",
+            (sigma_, _s("vartheta_prev"), _s("theta_prev"), _s("vartheta"), _s("theta")),
+            vt_form[0],
+            "recursion_gain with vartheta and theta of both contacts computed once per contact",
+        ),
+        Kernel(
+            "recursion_source_vt",
+            (m_, g_, sigma_, _s("vartheta"), _s("theta")),
+            vt_form[1],
+            "recursion_source with vartheta and theta of the contact computed once per contact",
         ),
         Kernel(
             "wall_force",
@@ -165,6 +179,44 @@ def kernel_specs() -> list[Kernel]:
             "Janssen coefficient from the decay length in real depth",
         ),
     ]
+
+
+def _vartheta_theta_form(
+    gain: sp.Expr,
+    source: sp.Expr,
+    sigma_: sp.Symbol,
+    upper: tuple[sp.Symbol, sp.Symbol],
+    lower: tuple[sp.Symbol, sp.Symbol],
+) -> tuple[sp.Expr, sp.Expr]:
+    """The recursion's gain and source in terms of ``vartheta`` and ``theta`` of the contacts.
+
+    Numerator and denominator of the gain are affine in ``sigma``; their coefficients are
+    read off (value at ``sigma = 0`` and derivative) and identified, by identity checks, as
+    ``theta`` and ``vartheta`` of the upper contact (numerator) and of the lower contact
+    (denominator), which gives ``gain = (theta_prev - sigma vartheta_prev) / (theta + sigma
+    vartheta)`` and ``source = m g / (theta + sigma vartheta)``.  Both forms are checked
+    against the recursion after substituting the definitions back.
+    """
+    vt_p, th_p, vt_, th_ = (_s(n) for n in ("vartheta_prev", "theta_prev", "vartheta", "theta"))
+    num, den = sp.fraction(sp.together(gain))
+    found: dict[sp.Symbol, sp.Expr] = {}
+    for part, (mu_x, alpha_x), (vt_x, th_x), sign in (
+        (num, upper, (vt_p, th_p), -1),
+        (den, lower, (vt_, th_), 1),
+    ):
+        part = sp.expand(part)
+        if sp.expand(sp.diff(part, sigma_, 2)) != 0:
+            raise ValueError("the recursion gain is not affine in sigma")
+        verify_equal(part.subs(sigma_, 0), c.theta_of(mu_x, alpha_x), angles=[alpha_x])
+        verify_equal(sp.diff(part, sigma_), sign * c.vartheta_of(mu_x, alpha_x), angles=[alpha_x])
+        found[th_x] = c.theta_of(mu_x, alpha_x)
+        found[vt_x] = c.vartheta_of(mu_x, alpha_x)
+    gain_vt = (th_p - sigma_ * vt_p) / (th_ + sigma_ * vt_)
+    m_, g_ = _s("m"), _s("g")
+    source_vt = g_ * m_ / (th_ + sigma_ * vt_)
+    verify_equal(gain_vt.xreplace(found), gain, angles=[upper[1], lower[1]])
+    verify_equal(source_vt.xreplace(found), source, angles=[lower[1]])
+    return gain_vt, source_vt
 
 
 def render_module() -> str:

@@ -51,6 +51,10 @@ def _point(spec, rng: random.Random) -> dict[str, float]:  # type: ignore[no-unt
         "P": rng.uniform(0.0, 100.0),
         "P_prev": rng.uniform(0.0, 100.0),
         "N": rng.uniform(0.0, 100.0),
+        "vartheta": rng.uniform(0.01, 1.0),
+        "vartheta_prev": rng.uniform(0.01, 1.0),
+        "theta": rng.uniform(0.5, 1.5),
+        "theta_prev": rng.uniform(0.5, 1.5),
     }
     return {a.name: values[a.name] for a in spec.args}
 
