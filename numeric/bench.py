@@ -8,18 +8,30 @@ cases run the command line in a fresh interpreter, start-up included.
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CASES", "BenchResult", "run_cases"]
+from mumodel.numeric import _kernels as kern
+from mumodel.numeric.ensemble import (
+    DEFAULT_QUANTILES,
+    EnsembleSpec,
+    EnsembleStats,
+    draw_packings,
+)
+from mumodel.numeric.packing import Packing
+from mumodel.numeric.solvers import solve_P
+
+__all__ = ["CASES", "BenchResult", "baseline_numpy", "find_baseline", "run_cases"]
 
 
 @dataclass(frozen=True)
@@ -33,6 +45,7 @@ class BenchResult:
     baseline_seconds: float | None = None
     baseline_floor_ratio: float | None = None
     peak_mib: float | None = None
+    peak_bound_mib: float | None = None
     note: str = ""
 
     @property
@@ -49,10 +62,16 @@ class BenchResult:
 
     @property
     def ok(self) -> bool:
-        """Whether the floor (and the baseline ratio bound, if any) is met."""
+        """Whether the floor, the baseline ratio bound and the memory bound (if any) are met."""
         fr = self.floor_ratio
         br, bound = self.baseline_ratio, self.baseline_floor_ratio
-        return (fr is None or fr <= 1.0) and (br is None or bound is None or br <= bound)
+        pk, pb = self.peak_mib, self.peak_bound_mib
+        return (
+            (fr is None or fr <= 1.0)
+            and (br is None or bound is None or br <= bound)
+            and (pk is None or pb is None or pk <= pb)
+            and not (bound is not None and br is None)
+        )
 
 
 def _best(fn: Callable[[], object], repeat: int) -> float:
@@ -108,9 +127,6 @@ def _python_startup(repeat: int) -> float:
 
 def case_single_chain(repeat: int, quick: bool) -> list[BenchResult]:
     """One configuration of 10^6 grains (issue 2 floor: < 1 s)."""
-    from mumodel.numeric.packing import Packing
-    from mumodel.numeric.solvers import solve_P
-
     n = 10**5 if quick else 10**6
     p = Packing.profile(grains=n, b=-0.1, c=0.5, P0=80.8)
     base = _best(lambda: np.cumsum(p.mu, axis=1), repeat)
@@ -123,9 +139,6 @@ def case_single_chain(repeat: int, quick: bool) -> list[BenchResult]:
 
 def case_many_chains(repeat: int, quick: bool) -> list[BenchResult]:
     """10^4 configurations x 10^3 grains (issue 2 floor: < 1 s)."""
-    from mumodel.numeric.packing import Packing
-    from mumodel.numeric.solvers import solve_P
-
     k = 10**3 if quick else 10**4
     rng = np.random.default_rng(1)
     p = Packing.from_arrays(
@@ -164,53 +177,190 @@ def case_cli(repeat: int, quick: bool) -> list[BenchResult]:
     ]
 
 
-def case_ensemble(repeat: int, quick: bool) -> list[BenchResult]:
-    """``mumodel ensemble`` 10^5 x 10^3, whole process, against the plain NumPy baseline
-    (issue 5 floor: no slower than 1.5x the baseline; memory bounded)."""
+ENSEMBLE_ARGS = ("--mu-range", "0.63", "0.73", "--sigma-range", "0.25", "0.27")
+"""The ranges of the ensemble floor (the paper's Fig. 2), as the baseline script uses them."""
+
+ENSEMBLE_FLOOR_RATIO = 0.75
+"""The ensemble floor: ``mumodel ensemble`` within 0.75 x the time of the baseline script."""
+
+ENSEMBLE_PEAK_MIB = 256.0
+"""The ensemble's memory bound at 10^5 x 10^3 (peak resident memory of the process)."""
+
+BASELINE_SCRIPT = Path("shared") / "bench" / "ensemble_baseline.py"
+"""The named baseline of the ensemble floor, looked for beside the repository (``../shared``)."""
+
+
+def find_baseline(start: Path | None = None) -> Path | None:
+    """``shared/bench/ensemble_baseline.py`` in the nearest folder above ``start`` that has it
+    (default: this source file), or None."""
+    here = (start or Path(__file__)).resolve()
+    for folder in here.parents:
+        candidate = folder / BASELINE_SCRIPT
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+_SCRIPT_WRAPPER = (
+    "import runpy, sys\n"
+    "path = sys.argv[1]\n"
+    "sys.argv = sys.argv[1:]\n"
+    "runpy.run_path(path, run_name='__main__')\n"
+    "hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM')][0].split()[1]\n"
+    "sys.stderr.write('\\nPEAK_KIB=%s\\n' % hwm)\n"
+)
+"""Runs a script and reports its peak resident memory, as :data:`_WRAPPER` does for the CLI."""
+
+
+def _timed(cmd: list[str]) -> tuple[float, float | None, str, str]:
+    """Wall time, peak RSS (MiB), stdout and a note (non-zero exit) of one process."""
+    env = dict(os.environ, MPLBACKEND="Agg")
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True, check=False, env=env)
+    seconds = time.perf_counter() - t0
+    peak = None
+    for line in proc.stderr.splitlines():
+        if line.startswith("PEAK_KIB="):
+            peak = int(line.split("=")[1]) / 1024
+    note = ""
+    if proc.returncode != 0:
+        lines = proc.stderr.strip().splitlines() or [""]
+        note = f"exit {proc.returncode}: {lines[0][:80]}"
+    return seconds, peak, proc.stdout, note
+
+
+def _agreement(ours: str, base: str, configs: int) -> str:
+    """How far the two means are apart, in standard errors of their difference (the two
+    programs draw different random packings, so they agree only statistically)."""
     try:
-        from mumodel.numeric import ensemble
-    except ImportError:
-        return [BenchResult("ensemble", math.nan, None, note="mumodel.numeric.ensemble missing")]
+        a, b = json.loads(ours), json.loads(base)
+        mean_a, mean_b = np.asarray(a["mean"]), np.asarray(b["mean"])
+        std = np.maximum(np.asarray(a["std"]), np.asarray(b["std"]))
+    except (ValueError, KeyError, TypeError):
+        return "outputs not comparable"
+    se = std * math.sqrt(2.0 / configs)
+    z = float(np.max(np.abs(mean_a - mean_b) / np.where(se > 0, se, np.inf)))
+    return f"means within {z:.1f} standard errors of the baseline's"
+
+
+def case_ensemble(repeat: int, quick: bool) -> list[BenchResult]:
+    """``mumodel ensemble`` 10^5 x 10^3 (default output: quantiles, min, max) and the named
+    baseline script, both as whole processes, run alternately ``repeat`` times (best of
+    each).  Floor: at most 0.75 x the baseline's time; peak memory at most 256 MiB."""
     k = 10**4 if quick else 10**5
-    base = _best(
-        # no quantiles in the baseline (the ensemble computes them too): a conservative ratio
-        lambda: ensemble.baseline_numpy(
-            k, 1000, (0.63, 0.73), (0.25, 0.27), math.pi / 4, 10.0, 1, quantiles=()
-        ),
-        1,
-    )
-    t, peak, note = _process(
-        [
-            "ensemble",
-            "--configs",
-            str(k),
-            "--grains",
-            "1000",
-            "--mu-range",
-            "0.63",
-            "0.73",
-            "--sigma-range",
-            "0.25",
-            "0.27",
-            "--seed",
-            "1",
-            "--format",
-            "json",
-        ],
-        1,
-    )
-    return [
+    name = f"ensemble {k:.0e} x 1e3 (process)"
+    ours_cmd = [
+        sys.executable,
+        "-c",
+        _WRAPPER,
+        "ensemble",
+        "--configs",
+        str(k),
+        "--grains",
+        "1000",
+        *ENSEMBLE_ARGS,
+        "--format",
+        "json",
+    ]
+    script = find_baseline()
+    best, peak, note, out = math.inf, None, "", ""
+    base_best, base_peak, base_out = math.inf, None, ""
+    for _ in range(repeat):
+        if script is not None:
+            cmd = [sys.executable, "-c", _SCRIPT_WRAPPER, str(script), str(k), "1000"]
+            t, p, base_run, base_note = _timed(cmd)
+            if base_note:
+                note = f"baseline {base_note}"
+            elif t < base_best:
+                base_best, base_peak, base_out = t, p, base_run
+        t, p, run, run_note = _timed(ours_cmd)
+        note = run_note or note
+        if t < best:
+            best, peak, out = t, p, run
+    if script is None:
+        note = note or f"baseline {BASELINE_SCRIPT} not found above {Path(__file__).parent}"
+    elif not note:
+        note = _agreement(out, base_out, k)
+    rows = [
         BenchResult(
-            f"ensemble {k:.0e} x 1e3 (process)",
-            t,
+            name,
+            best,
             None,
-            "plain NumPy loop, same draws, no quantiles",
-            base,
-            baseline_floor_ratio=1.5,
+            "shared/bench/ensemble_baseline.py (process)",
+            base_best if script is not None else None,
+            baseline_floor_ratio=ENSEMBLE_FLOOR_RATIO,
             peak_mib=peak,
+            peak_bound_mib=ENSEMBLE_PEAK_MIB,
             note=note,
         )
     ]
+    if script is not None:
+        rows.append(
+            BenchResult(
+                "  the baseline script itself",
+                base_best,
+                None,
+                peak_mib=base_peak,
+                note="plain NumPy loop over depth, mean and std only",
+            )
+        )
+    return rows
+
+
+def baseline_numpy(
+    configs: int,
+    grains: int,
+    mu_range: tuple[float, float],
+    sigma_range: tuple[float, float],
+    alpha_rad: float,
+    mass: float,
+    seed: int,
+    *,
+    quantiles: Sequence[float] = DEFAULT_QUANTILES,
+) -> EnsembleStats:
+    """The ensemble's statistics as one plain NumPy program holding everything in memory.
+
+    The same draws (:func:`~mumodel.numeric.ensemble.draw_packings`) with the recursion's
+    ``mu``-form kernels, all ``K x N`` coefficients and forces at once (memory grows with
+    ``K * N``), stepped along the grains over ``(N, K)`` arrays, and ``numpy.mean``,
+    ``numpy.std``, ``numpy.quantile``.  An independent path for checking the streamed
+    statistics on small ensembles; it is not the ensemble floor's baseline (that is the
+    script :data:`BASELINE_SCRIPT`, timed as a process).
+
+    Examples
+    --------
+    >>> from mumodel.numeric.ensemble import ensemble_stats
+    >>> b = baseline_numpy(50, 10, (0.63, 0.73), (0.25, 0.27), math.pi / 4, 10.0, seed=2)
+    >>> s = ensemble_stats(50, 10, (0.63, 0.73), (0.25, 0.27), math.pi / 4, 10.0, seed=2)
+    >>> bool(np.allclose(b.mean, s.mean, rtol=1e-13, atol=0))
+    True
+    """
+    spec = EnsembleSpec(configs, grains, mu_range, sigma_range, alpha_rad, mass, seed)
+    levels = tuple(float(q) for q in quantiles)
+    mu, sigma = draw_packings(spec)
+    mu_prev = np.concatenate([mu[:, :1], mu[:, :-1]], axis=1)
+    source = np.ascontiguousarray(kern.recursion_source(mass, 1.0, sigma, mu, alpha_rad).T)
+    gain = np.ascontiguousarray(kern.recursion_gain(sigma, mu_prev, alpha_rad, mu, alpha_rad).T)
+    P = np.empty((grains, configs))
+    x = np.zeros(configs)
+    for j in range(grains):
+        x = source[j] + gain[j] * x
+        P[j] = x
+    qs = np.asarray(np.quantile(P, levels, axis=1)).reshape(len(levels), grains)
+    return EnsembleStats(
+        configs=configs,
+        grains=grains,
+        mean=P.mean(axis=1),
+        std=P.std(axis=1),
+        minimum=P.min(axis=1),
+        maximum=P.max(axis=1),
+        levels=levels,
+        quantiles=qs,
+        quantile_method="exact" if levels else "none",
+        quantile_resolution=np.zeros(grains),
+        filled_mass=mass * np.arange(1, grains + 1, dtype=np.float64),
+        parameters={"baseline": True, "seed": seed},
+    )
 
 
 def case_documents(repeat: int, quick: bool) -> list[BenchResult]:

@@ -8,9 +8,9 @@ import tracemalloc
 import numpy as np
 import pytest
 
+from mumodel.numeric.bench import baseline_numpy
 from mumodel.numeric.ensemble import (
     BLOCK,
-    baseline_numpy,
     draw_packings,
     ensemble_packing,
     ensemble_stats,

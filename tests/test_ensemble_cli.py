@@ -61,7 +61,10 @@ def test_progress_goes_to_stderr_only(capsys: pytest.CaptureFixture[str]) -> Non
     assert main([*BASE, "--progress", "always", "--format", "json"]) == 0
     cap = capsys.readouterr()
     json.loads(cap.out)  # stdout is pure JSON
-    assert "mumodel ensemble: 40/40 configurations" in cap.err
+    assert cap.err.startswith("\rmumodel ensemble:")  # a tqdm bar
+    assert "| 40/40 [" in cap.err
+    assert main([*BASE, "--quiet", "--format", "json"]) == 0
+    assert capsys.readouterr().err == ""
 
 
 def test_progress_auto_is_silent_off_a_terminal() -> None:

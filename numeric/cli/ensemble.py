@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-import time
 from typing import Any, TextIO
 
 from mumodel.numeric.cli.common import (
@@ -20,9 +19,16 @@ from mumodel.numeric.cli.common import (
 )
 from mumodel.numeric.defaults import FIG2
 
-__all__ = ["Progress", "register"]
+__all__ = ["MAX_CLI_CONFIGS", "MAX_CLI_GRAINS", "Progress", "register"]
 
 _DEFAULT_LEVELS = "0.05,0.25,0.5,0.75,0.95"
+
+MAX_CLI_GRAINS = 100_000
+"""Grains on the command line: the per-depth output (every format) is built in memory, about
+1 KiB per depth, so this keeps the whole run well under 1 GiB."""
+
+MAX_CLI_CONFIGS = 10**9
+"""Configurations on the command line (a bound on the run time; memory does not grow)."""
 
 
 def register(sub: Any) -> None:
@@ -31,21 +37,37 @@ def register(sub: Any) -> None:
         help="mean, std and quantiles of P per depth over random packings (Fig. 2 defaults)",
         description="Draws mu_{i,i+1} and sigma_i independently and uniformly per contact in "
         "the given ranges (defaults: the paper's Fig. 2, 100 configurations of 50 grains of "
-        "10 g at alpha = 45 deg) and reports, per contact i (grain 0 on top), the mean, "
-        "standard deviation (ddof = 0), min, max and quantiles of the apparent mass P_{i,i+1} "
-        "in g. Configurations are streamed in chunks: memory does not grow with K*N. "
-        "Quantiles are exact while the K*N values fit 64 MiB, else from a fixed-bin histogram "
-        "per depth (its bin width, the resolution, is reported).",
+        "10 g at alpha = 45 deg, seed from numeric/defaults.py) and reports, per contact i "
+        "(grain 0 on top), the mean, standard deviation (ddof = 0), min, max and quantiles of "
+        "the apparent mass P_{i,i+1} in g. Configurations are streamed in chunks on worker "
+        "threads: memory does not grow with the number of configurations, and no result "
+        "depends on the chunk size or the number of threads. Quantiles are exact while the "
+        "K*N values fit 64 MiB, else from a fixed-bin histogram per depth (its bin width, the "
+        "resolution, is reported). Caps: --grains <= 100000, --configs <= 10^9, bins x grains "
+        "<= 4194304 counters (fewer bins are used beyond), mass and overweight such that no "
+        "apparent mass can exceed 1e300 g (the error states the bound). Progress goes to "
+        "stderr when it is a terminal; --quiet silences it.",
     )
-    p.add_argument("--configs", type=positive_int("configs", 10**9), default=FIG2.configs)
-    p.add_argument("--grains", type=positive_int("grains", 10**7), default=FIG2.grains)
+    p.add_argument(
+        "--configs",
+        type=positive_int("configs", MAX_CLI_CONFIGS),
+        default=FIG2.configs,
+        help=f"configurations K, 1 .. 10^9 (default {FIG2.configs})",
+    )
+    p.add_argument(
+        "--grains",
+        type=positive_int("grains", MAX_CLI_GRAINS),
+        default=FIG2.grains,
+        help=f"grains N per packing, 1 .. {MAX_CLI_GRAINS} (default {FIG2.grains})",
+    )
     p.add_argument(
         "--mu-range",
         nargs=2,
         type=finite_float("mu-range"),
         metavar=("LO", "HI"),
         default=list(FIG2.mu_range),
-        help="uniform range of mu_{i,i+1} (default 0.63 0.73)",
+        help="uniform range of mu_{i,i+1}, 0 <= LO <= HI < tan(alpha) "
+        f"(default {FIG2.mu_range[0]:g} {FIG2.mu_range[1]:g})",
     )
     p.add_argument(
         "--sigma-range",
@@ -53,90 +75,150 @@ def register(sub: Any) -> None:
         type=finite_float("sigma-range"),
         metavar=("LO", "HI"),
         default=list(FIG2.sigma_range),
-        help="uniform range of sigma_i (default 0.25 0.27)",
+        help="uniform range of sigma_i, 0 <= LO <= HI < eta(mu LO) "
+        f"(default {FIG2.sigma_range[0]:g} {FIG2.sigma_range[1]:g})",
     )
     p.add_argument(
-        "--alpha", type=finite_float("alpha"), default=FIG2.alpha_deg, help="contact angle, deg"
+        "--alpha",
+        type=finite_float("alpha"),
+        default=FIG2.alpha_deg,
+        help=f"contact angle, deg, in (0, 90) (default {FIG2.alpha_deg:g})",
     )
-    p.add_argument("--mass", type=finite_float("mass"), default=FIG2.mass, help="grain mass, g")
+    p.add_argument(
+        "--mass",
+        type=finite_float("mass"),
+        default=FIG2.mass,
+        help=f"grain mass, g, > 0 (default {FIG2.mass:g})",
+    )
     p.add_argument("--overweight", type=nonneg_float("overweight"), default=0.0, help="P0, g")
-    p.add_argument("--seed", type=seed_int("seed"), default=0, help="root seed (integer >= 0)")
     p.add_argument(
+        "--seed",
+        type=seed_int("seed"),
+        default=FIG2.seed,
+        help=f"root seed, integer >= 0 (default {FIG2.seed}, the Fig. 2 seed of the defaults)",
+    )
+    q = p.add_mutually_exclusive_group()
+    q.add_argument(
         "--quantiles",
         type=float_list("quantiles"),
         default=None,
         help=f"levels in [0, 1] (default {_DEFAULT_LEVELS})",
     )
-    p.add_argument(
+    q.add_argument(
         "--no-quantiles", action="store_true", help="skip the quantiles (mean, std, min, max)"
     )
     p.add_argument("--quantile-method", choices=("auto", "exact", "histogram"), default="auto")
-    p.add_argument("--bins", type=positive_int("bins", 10**6, minimum=2), default=2048)
     p.add_argument(
-        "--chunk", type=positive_int("chunk", 10**9), default=None, help="configs per chunk"
+        "--bins",
+        type=positive_int("bins", 10**6, minimum=2),
+        default=2048,
+        help="histogram bins per depth, 2 .. 10^6 (default 2048; fewer when bins x grains "
+        "would exceed 4194304; the bins used are reported)",
+    )
+    p.add_argument(
+        "--chunk",
+        type=positive_int("chunk", 10**9),
+        default=None,
+        help="configurations per chunk (rounded to whole summation units; results do not "
+        "depend on it)",
+    )
+    p.add_argument(
+        "--threads",
+        type=positive_int("threads", 8),
+        default=None,
+        help="worker threads, 1 .. 8 (default: the usable cores; results do not depend on it)",
     )
     add_apparent_argument(p)
-    p.add_argument(
+    g = p.add_mutually_exclusive_group()
+    g.add_argument(
         "--progress",
         choices=("auto", "always", "never"),
         default="auto",
-        help="progress on stderr: auto = when stderr is a terminal and the run takes > 2 s",
+        help="progress bar on stderr: auto = when stderr is a terminal and the run takes > 2 s",
     )
+    g.add_argument("--quiet", action="store_true", help="no progress bar (as --progress never)")
     p.add_argument("--format", default="table", choices=FORMATS)
     p.set_defaults(handler=run)
 
 
 class Progress:
-    """Progress on ``stream`` (stderr), never on stdout; silent for runs under ``delay`` s."""
+    """A tqdm progress bar on ``stream`` (stderr), never on stdout.
+
+    ``mode`` ``auto`` shows it only when the stream is a terminal and after ``delay`` seconds,
+    ``always`` shows it at once on any stream, ``never`` not at all.  Call it as
+    ``progress(done, total)``; :meth:`close` ends the bar.
+    """
 
     def __init__(self, mode: str, stream: TextIO | None = None, delay: float = 2.0) -> None:
+        from tqdm import tqdm
+
         self.stream = stream if stream is not None else sys.stderr
         tty = bool(getattr(self.stream, "isatty", lambda: False)())
         self.enabled = mode == "always" or (mode == "auto" and tty)
-        self.tty = tty
+        self._tqdm = tqdm
+        self._bar: Any = None
         self.delay = 0.0 if mode == "always" else delay
-        self.t0 = time.monotonic()
-        self.shown = False
 
     def __call__(self, done: int, total: int) -> None:
         if not self.enabled:
             return
-        elapsed = time.monotonic() - self.t0
-        if elapsed < self.delay:
-            return
-        eta = elapsed / done * (total - done) if done else float("nan")
-        msg = f"mumodel ensemble: {done}/{total} configurations, {elapsed:.1f} s, ~{eta:.0f} s left"
-        if self.tty:
-            self.stream.write("\r" + msg + ("\n" if done >= total else ""))
-        else:
-            self.stream.write(msg + "\n")
-        self.stream.flush()
-        self.shown = True
+        if self._bar is None:
+            self._bar = self._tqdm(
+                total=total,
+                desc="mumodel ensemble",
+                unit=" configurations",
+                file=self.stream,
+                delay=self.delay,
+                leave=True,
+                dynamic_ncols=True,
+            )
+        self._bar.update(done - self._bar.n)
+        if done >= total:
+            self.close()
+
+    def close(self) -> None:
+        """End the bar (once)."""
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
 
 
 def run(args: argparse.Namespace) -> int:
-    from mumodel.numeric.ensemble import DEFAULT_QUANTILES, ensemble_stats
+    from mumodel.numeric.ensemble import DEFAULT_QUANTILES, EnsembleSpec, run_ensemble
+    from mumodel.numeric.errors import MuModelError
 
     levels: tuple[float, ...] = (
         () if args.no_quantiles else tuple(args.quantiles or DEFAULT_QUANTILES)
     )
-    progress = Progress(args.progress)
-    st = ensemble_stats(
-        args.configs,
-        args.grains,
-        tuple(args.mu_range),
-        tuple(args.sigma_range),
-        math.radians(args.alpha) if 0 < args.alpha < 90 else _bad_alpha(args.alpha),
-        args.mass,
-        args.seed,
-        chunk=args.chunk,
-        progress=progress,
-        quantiles=levels,
+    spec = EnsembleSpec(
+        configs=args.configs,
+        grains=args.grains,
+        mu_range=tuple(args.mu_range),
+        sigma_range=tuple(args.sigma_range),
+        alpha=math.radians(args.alpha),
+        mass=args.mass,
+        seed=args.seed,
         overweight=args.overweight,
-        convention=args.apparent,
-        quantile_method=args.quantile_method,
-        bins=args.bins,
     )
+    progress = Progress("never" if args.quiet else args.progress)
+    try:
+        st = run_ensemble(
+            spec,
+            chunk=args.chunk,
+            threads=args.threads,
+            progress=progress,
+            quantiles=levels,
+            convention=args.apparent,
+            quantile_method=args.quantile_method,
+            bins=args.bins,
+        )
+    finally:
+        progress.close()
+    arrays = [st.mean, st.std, st.minimum, st.maximum, st.quantiles, st.quantile_resolution]
+    if not all(bool(math.isfinite(float(a.max(initial=0.0)))) for a in arrays) or not all(
+        bool(math.isfinite(float(a.min(initial=0.0)))) for a in arrays
+    ):  # the spec's bounds keep every value finite: this would be a bug, never quiet NaN
+        raise MuModelError("internal error: a statistic is not finite (please report)")
     qcols = [f"q{q:g}" for q in st.levels]
     columns = ["i", "filled_mass", "mean", "std", "min", "max", *qcols]
     rows = [
@@ -156,21 +238,16 @@ def run(args: argparse.Namespace) -> int:
     res = (
         "exact"
         if st.quantile_method == "exact"
-        else f"histogram, resolution <= {float(st.quantile_resolution.max()):.3g} g"
+        else f"histogram of {st.quantile_bins} bins, resolution <= "
+        f"{float(st.quantile_resolution.max()):.3g} g"
         if st.quantile_method == "histogram"
         else "none"
     )
     header = (
         f"# {st.configs} random packings of {st.grains} grains; mu in "
-        f"[{args.mu_range[0]:g}, {args.mu_range[1]:g}], sigma in [{args.sigma_range[0]:g}, "
-        f"{args.sigma_range[1]:g}], alpha = {args.alpha:g} deg, m = {args.mass:g} g, seed "
-        f"{args.seed}; apparent mass ({args.apparent}) in g; std with ddof 0; quantiles: {res}"
+        f"[{spec.mu_range[0]:g}, {spec.mu_range[1]:g}], sigma in [{spec.sigma_range[0]:g}, "
+        f"{spec.sigma_range[1]:g}], alpha = {args.alpha:g} deg, m = {spec.mass:g} g, seed "
+        f"{spec.seed}; apparent mass ({args.apparent}) in g; std with ddof 0; quantiles: {res}"
     )
     emit(args.format, columns, rows, payload, header)
     return 0
-
-
-def _bad_alpha(alpha: float) -> float:
-    from mumodel.numeric.errors import ParameterError
-
-    raise ParameterError(f"alpha must lie in (0, 90) degrees (got {alpha:g})")

@@ -1,0 +1,214 @@
+"""The validated description of an ensemble of random packings (defaults: the paper's Fig. 2).
+
+Examples
+--------
+>>> spec = EnsembleSpec()  # the paper's Fig. 2: 100 packings of 50 grains of 10 g
+>>> spec.configs, spec.grains, spec.mu_range, spec.sigma_range, spec.seed
+(100, 50, (0.63, 0.73), (0.25, 0.27), 2007)
+>>> spec.replace(configs=10).configs
+10
+>>> EnsembleSpec(mu_range=(0.6, 1.2))
+Traceback (most recent call last):
+...
+mumodel.numeric.errors.ParameterError: mu range HI must be < tan(alpha) = 1 (got 1.2)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from mumodel.numeric import _kernels as kern
+from mumodel.numeric.defaults import FIG2
+from mumodel.numeric.ensemble.bounds import gain_ratio_bound, histogram_bounds
+from mumodel.numeric.errors import ParameterError
+
+__all__ = [
+    "FORCE_LIMIT",
+    "MAX_CONFIGS",
+    "MAX_GRAINS",
+    "EnsembleSpec",
+    "check_int",
+    "check_levels",
+    "check_range",
+]
+
+MAX_GRAINS = 10**6
+"""Grains per packing: the per-depth statistics and one configuration's draws stay within
+a few hundred MiB."""
+
+MAX_CONFIGS = 2**31 - 1
+"""Configurations (histogram counters are 32-bit)."""
+
+FORCE_LIMIT = 1e300
+"""Largest apparent mass an ensemble may reach: every bound, sum and square of the statistics
+stays a finite double (the largest is about 1.8e308)."""
+
+
+def check_int(name: str, value: object, minimum: int, maximum: int | None = None) -> int:
+    hi = f" and <= {maximum}" if maximum is not None else ""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise ParameterError(f"{name} must be an integer >= {minimum}{hi} (got {value!r})")
+    if value < minimum or (maximum is not None and value > maximum):
+        raise ParameterError(f"{name} must be an integer >= {minimum}{hi} (got {value})")
+    return int(value)
+
+
+def check_range(name: str, rng: Sequence[float]) -> tuple[float, float]:
+    try:
+        lo, hi = (float(x) for x in rng)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} range must be two numbers LO HI (got {rng!r})") from None
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise ParameterError(f"{name} range must be finite numbers (got {lo:g} {hi:g})")
+    if lo < 0:
+        raise ParameterError(f"{name} range LO must be >= 0 (got {lo:g})")
+    if lo > hi:
+        raise ParameterError(f"{name} range needs LO <= HI (got {lo:g} > {hi:g})")
+    return lo, hi
+
+
+def _number(name: str, value: object) -> float:
+    try:
+        return float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a number (got {value!r})") from None
+
+
+def check_levels(quantiles: Sequence[float]) -> tuple[float, ...]:
+    """Quantile levels as a tuple of floats in ``[0, 1]`` (one-line error otherwise).
+
+    Examples
+    --------
+    >>> check_levels([0.5, 0.95])
+    (0.5, 0.95)
+    """
+    try:
+        levels = tuple(float(q) for q in quantiles)
+    except (TypeError, ValueError):
+        raise ParameterError("quantiles must be numbers in [0, 1]") from None
+    for q in levels:
+        if not (math.isfinite(q) and 0 <= q <= 1):
+            raise ParameterError(f"quantiles must lie in [0, 1] (got {q:g})")
+    return levels
+
+
+@dataclass(frozen=True)
+class EnsembleSpec:
+    """``configs`` random packings of ``grains`` grains: validated when built, then frozen.
+
+    Each configuration draws ``mu_{i,i+1}`` and ``sigma_i`` independently and uniformly per
+    contact; all grains share the angle ``alpha`` and the mass; the top contact ``(-1, 0)``
+    has the friction of contact 0 and carries the overweight.  The defaults are the paper's
+    Fig. 2 (``numeric/defaults.py``).
+
+    Attributes
+    ----------
+    configs, grains : int
+        ``K`` configurations (``1 .. MAX_CONFIGS``) of ``N`` grains (``1 .. MAX_GRAINS``).
+    mu_range, sigma_range : (float, float)
+        Uniform ranges: ``0 <= mu_lo <= mu_hi < tan(alpha)`` (every wall pushes) and
+        ``0 <= sigma_lo <= sigma_hi < eta(mu_lo)`` (every transfer factor of eq. 3 is positive,
+        so every drawn packing is admissible).
+    alpha : float
+        Contact angle, radians, in ``(0, pi/2)``.
+    mass : float
+        Grain mass (g), ``> 0``.
+    seed : int
+        Root seed, ``>= 0`` (how draws map to configurations: :mod:`.draws`).
+    overweight : float
+        ``P0`` on the top contact (g), ``>= 0``.
+
+    Mass and overweight are further bounded so that no apparent mass can exceed
+    :data:`FORCE_LIMIT` (the bound is checked on :func:`.bounds.histogram_bounds`, which holds for
+    every packing in the box); the error states the largest admissible value.
+    """
+
+    configs: int = FIG2.configs
+    grains: int = FIG2.grains
+    mu_range: tuple[float, float] = FIG2.mu_range
+    sigma_range: tuple[float, float] = FIG2.sigma_range
+    alpha: float = math.radians(FIG2.alpha_deg)
+    mass: float = FIG2.mass
+    seed: int = FIG2.seed
+    overweight: float = 0.0
+
+    def __post_init__(self) -> None:
+        put = object.__setattr__
+        put(self, "configs", check_int("configs", self.configs, 1, MAX_CONFIGS))
+        put(self, "grains", check_int("grains", self.grains, 1, MAX_GRAINS))
+        put(self, "seed", check_int("seed", self.seed, 0))
+        a, m, p0 = (
+            _number(n, v)
+            for n, v in (
+                ("alpha", self.alpha),
+                ("mass", self.mass),
+                ("overweight", self.overweight),
+            )
+        )
+        if not (math.isfinite(a) and 0 < a < math.pi / 2):
+            raise ParameterError(f"alpha must lie in (0, 90) degrees (got {math.degrees(a):g})")
+        if not (math.isfinite(m) and m > 0):
+            raise ParameterError(f"mass must be a finite number > 0 (got {m:g})")
+        if not (math.isfinite(p0) and p0 >= 0):
+            raise ParameterError(f"overweight must be a finite number >= 0 (got {p0:g})")
+        mu = check_range("mu", self.mu_range)
+        sg = check_range("sigma", self.sigma_range)
+        tan_a = math.tan(a)
+        if mu[1] >= tan_a:
+            raise ParameterError(f"mu range HI must be < tan(alpha) = {tan_a:.6g} (got {mu[1]:g})")
+        eta_lo = float(kern.eta(mu[0], a))
+        if sg[1] >= eta_lo:
+            raise ParameterError(
+                f"sigma range HI must be < eta(mu LO) = {eta_lo:.6g} so that every transfer "
+                f"factor of eq. 3 is positive (got {sg[1]:g})"
+            )
+        put(self, "alpha", a)
+        put(self, "mass", m)
+        put(self, "overweight", p0)
+        put(self, "mu_range", mu)
+        put(self, "sigma_range", sg)
+        self._check_finite()
+
+    def _check_finite(self) -> None:
+        """Refuse a mass or overweight for which some packing could exceed FORCE_LIMIT.
+
+        ``P_i <= m Hi_i(m = 1, P0 = 0) + R P0`` (:mod:`.bounds`); each term gets half the limit.
+        """
+        n, mu, sg, a = self.grains, self.mu_range, self.sigma_range, self.alpha
+        half = FORCE_LIMIT / 2
+        unit_hi = float(np.max(histogram_bounds(n, mu, sg, a, 1.0, 0.0)[1]))
+        if not (math.isfinite(unit_hi) and self.mass * unit_hi <= half):
+            top = half / unit_hi if math.isfinite(unit_hi) else 0.0
+            raise ParameterError(
+                f"mass must be <= {top:.6g} g for {n} grains in these ranges, so that every "
+                f"apparent mass stays below {FORCE_LIMIT:g} g (got {self.mass:g})"
+            )
+        ratio = gain_ratio_bound(mu, a)
+        if self.overweight * ratio > half:
+            raise ParameterError(
+                f"overweight must be <= {half / ratio:.6g} g in these ranges, so that every "
+                f"apparent mass stays below {FORCE_LIMIT:g} g (got {self.overweight:g})"
+            )
+
+    def replace(self, **changes: Any) -> EnsembleSpec:
+        """A copy with ``changes`` applied, validated again."""
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The parameters, JSON-friendly (angle in degrees)."""
+        return {
+            "configs": self.configs,
+            "grains": self.grains,
+            "mu_range": list(self.mu_range),
+            "sigma_range": list(self.sigma_range),
+            "alpha_deg": math.degrees(self.alpha),
+            "mass": self.mass,
+            "overweight": self.overweight,
+            "seed": self.seed,
+        }

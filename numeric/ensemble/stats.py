@@ -1,0 +1,345 @@
+"""Per-depth statistics of an ensemble, computed chunk by chunk on worker threads.
+
+Mean and standard deviation (population, ``ddof = 0``) come from the unit sums of
+:mod:`.sweep`: ``mean = c (1 + S1/K)`` and ``std = c sqrt(S2/K - (S1/K)^2)`` with ``c`` the
+apparent mass of configuration 0 per depth; the unit sums are added in configuration order
+whatever the chunk size or the number of threads, so every statistic is *exactly* the same
+for every chunk size and thread count.  Minimum and maximum are exact.  Quantiles by one of
+two methods:
+
+* ``exact``: when the ``N x K`` values fit :data:`QUANTILE_BUDGET` bytes they are kept and
+  ``numpy.quantile`` (linear interpolation) is applied;
+* ``histogram``: otherwise a fixed-bin histogram per depth (:mod:`.histogram`); each quantile
+  lies within one bin width of the exact order statistic, and the bin width per depth is
+  reported as ``quantile_resolution``.
+
+Chunks run on ``threads`` worker threads (NumPy releases the GIL in its loops); each worker
+has its own scratch arrays and histogram counters, merged at the end.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import queue
+from collections import deque
+from collections.abc import Callable, Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from mumodel.numeric.ensemble.bounds import histogram_bounds
+from mumodel.numeric.ensemble.histogram import DEFAULT_BINS, Histogram, histogram_bins
+from mumodel.numeric.ensemble.spec import EnsembleSpec, check_int, check_levels
+from mumodel.numeric.ensemble.sweep import (
+    ChunkPart,
+    Shift,
+    Workspace,
+    chunk_configs,
+    unit_configs,
+)
+from mumodel.numeric.errors import ParameterError
+
+__all__ = [
+    "CONVENTIONS",
+    "DEFAULT_QUANTILES",
+    "MAX_THREADS",
+    "QUANTILE_BUDGET",
+    "EnsembleStats",
+    "default_threads",
+    "run_ensemble",
+]
+
+Array = NDArray[np.float64]
+
+DEFAULT_QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
+"""Quantile levels reported by default."""
+
+QUANTILE_BUDGET = 64 * 2**20
+"""Bytes of stored values up to which quantiles are exact (else the histogram method)."""
+
+CONVENTIONS = ("normal", "vertical")
+
+SCALE_ABOVE = 1e100
+"""Above this bound on the apparent mass the shifted values are also scaled (their squares,
+summed over up to 2^31 configurations, must stay finite)."""
+
+MAX_THREADS = 8
+"""Most worker threads (each holds its own scratch arrays and counters)."""
+
+
+def default_threads() -> int:
+    """The cores this process may use, at most :data:`MAX_THREADS`."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # pragma: no cover - platforms without affinity
+        cores = os.cpu_count() or 1
+    return max(1, min(MAX_THREADS, cores))
+
+
+@dataclass(frozen=True)
+class EnsembleStats:
+    """Per-depth statistics of the apparent mass over ``configs`` random packings.
+
+    Attributes
+    ----------
+    mean, std : ndarray (N,)
+        Mean and population standard deviation (``ddof = 0``) per contact ``i``.
+    minimum, maximum : ndarray (N,)
+        Exact extremes per contact.
+    levels : tuple of float
+        Quantile levels, in ``[0, 1]``.
+    quantiles : ndarray (len(levels), N)
+        Quantiles per level and contact.
+    quantile_method : {"exact", "histogram", "none"}
+        How the quantiles were computed (module docstring).
+    quantile_resolution : ndarray (N,)
+        0 for exact quantiles, else the bin width (g): the histogram quantiles lie within one
+        bin width of the exact order statistics.
+    quantile_bins : int
+        Histogram bins per depth (0 unless the histogram method was used).
+    filled_mass : ndarray (N,)
+        Mass of grains ``0..i`` (g).
+    parameters : dict
+        The inputs, JSON-friendly.
+    """
+
+    configs: int
+    grains: int
+    mean: Array
+    std: Array
+    minimum: Array
+    maximum: Array
+    levels: tuple[float, ...]
+    quantiles: Array
+    quantile_method: str
+    quantile_resolution: Array
+    filled_mass: Array
+    parameters: dict[str, Any] = field(default_factory=dict)
+    quantile_bins: int = 0
+
+    def quantile(self, level: float) -> Array:
+        """The quantile row of ``level`` (one of :attr:`levels`)."""
+        for j, q in enumerate(self.levels):
+            if math.isclose(q, level, rel_tol=0, abs_tol=1e-12):
+                return np.asarray(self.quantiles[j])
+        raise KeyError(f"level {level} not computed (levels: {self.levels})")
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON payload: ``mean``, ``std``, ... as lists of length N."""
+        out: dict[str, Any] = {
+            "parameters": self.parameters,
+            "configs": self.configs,
+            "grains": self.grains,
+            "filled_mass": self.filled_mass.tolist(),
+            "mean": self.mean.tolist(),
+            "std": self.std.tolist(),
+            "std_ddof": 0,
+            "min": self.minimum.tolist(),
+            "max": self.maximum.tolist(),
+            "quantiles": {
+                _level_key(q): self.quantiles[j].tolist() for j, q in enumerate(self.levels)
+            },
+            "quantile_method": self.quantile_method,
+            "quantile_resolution": self.quantile_resolution.tolist(),
+            "units": "forces in g (force / g), masses in g",
+        }
+        if self.quantile_method == "histogram":
+            out["quantile_bins"] = self.quantile_bins
+        return out
+
+
+def _level_key(q: float) -> str:
+    return f"{q:g}"
+
+
+def run_ensemble(
+    spec: EnsembleSpec,
+    *,
+    chunk: int | None = None,
+    threads: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    quantiles: Sequence[float] = DEFAULT_QUANTILES,
+    convention: str = "normal",
+    quantile_method: str = "auto",
+    bins: int = DEFAULT_BINS,
+) -> EnsembleStats:
+    """Mean, std, extremes and quantiles per depth of the ensemble ``spec``.
+
+    Parameters
+    ----------
+    spec : EnsembleSpec
+        The ensemble (validated when it was built).
+    chunk : int, optional
+        Configurations per chunk (rounded up to a multiple of the summation unit, and capped
+        so a chunk's draws stay within 64 MiB); the results do not depend on it.
+    threads : int, optional
+        Worker threads, 1 .. :data:`MAX_THREADS` (default: the usable cores); the results do
+        not depend on it.
+    progress : callable, optional
+        Called as ``progress(done, configs)`` after every chunk, in order.
+    quantiles : sequence of float
+        Levels in ``[0, 1]``; empty for none.
+    convention : {"normal", "vertical"}
+        Apparent mass as the normal force ``P`` or the vertical load ``theta P``.
+    quantile_method : {"auto", "exact", "histogram"}
+        ``auto`` is exact within :data:`QUANTILE_BUDGET`, else histogram.
+    bins : int
+        Histogram bins per depth asked for (reduced to the counter budget of
+        :mod:`.histogram`; the bins used are reported).
+
+    Examples
+    --------
+    >>> st = run_ensemble(EnsembleSpec(configs=300, grains=20, seed=3),
+    ...                   quantile_method="histogram")
+    >>> st.quantile_method, bool((st.quantile(0.05) <= st.quantile(0.95)).all())
+    ('histogram', True)
+    """
+    if convention not in CONVENTIONS:
+        raise ParameterError(
+            f"convention must be one of {', '.join(CONVENTIONS)} (got {convention!r})"
+        )
+    levels = check_levels(quantiles)
+    bins = check_int("bins", bins, 2)
+    if quantile_method not in ("auto", "exact", "histogram"):
+        raise ParameterError(
+            f"quantile method must be one of auto, exact, histogram (got {quantile_method!r})"
+        )
+    if chunk is not None:
+        chunk = check_int("chunk", chunk, 1)
+    workers = default_threads() if threads is None else check_int("threads", threads, 1)
+    workers = min(workers, MAX_THREADS)
+    k_total, n = spec.configs, spec.grains
+    method = quantile_method
+    if method == "auto":
+        method = "exact" if k_total * n * 8 <= QUANTILE_BUDGET else "histogram"
+    if not levels:
+        method = "none"
+    if method == "exact" and k_total * n * 8 > 4 * QUANTILE_BUDGET:
+        raise ParameterError(
+            f"exact quantiles keep every value: configs x grains must be <= "
+            f"{4 * QUANTILE_BUDGET // 8} (got {k_total * n}); use the histogram method"
+        )
+    store = np.empty((n, k_total)) if method == "exact" else None
+    hist = None
+    if method == "histogram":
+        lo, hi = histogram_bounds(
+            n, spec.mu_range, spec.sigma_range, spec.alpha, spec.mass, spec.overweight, convention
+        )
+        hist = Histogram(lo, hi, histogram_bins(bins, n))
+
+    unit = unit_configs(n)
+    width = chunk_configs(n, k_total, chunk)
+    starts = list(range(0, k_total, width))
+    workers = max(1, min(workers, len(starts)))
+
+    first = np.empty((n, 1))
+    Workspace(spec, 1, None).sweep(0, 1, convention, None, 1, store=first)
+    center = first[:, 0].copy()
+    big = float(
+        np.max(
+            histogram_bounds(
+                n,
+                spec.mu_range,
+                spec.sigma_range,
+                spec.alpha,
+                spec.mass,
+                spec.overweight,
+                convention,
+            )[1]
+        )
+    )
+    shift = Shift(center, 1.0 / center if big > SCALE_ABOVE else None)
+
+    pool: queue.SimpleQueue[Workspace] = queue.SimpleQueue()
+    spaces = [Workspace(spec, width, hist) for _ in range(workers)]
+    for ws in spaces:
+        pool.put(ws)
+
+    def work(start: int) -> ChunkPart:
+        ws = pool.get()
+        try:
+            stop = min(start + width, k_total)
+            return ws.sweep(start, stop, convention, shift, unit, store)
+        finally:
+            pool.put(ws)
+
+    s1 = np.zeros(n)
+    s2 = np.zeros(n)
+    vmin = np.full(n, np.inf)
+    vmax = np.full(n, -np.inf)
+
+    def fold(part: ChunkPart) -> None:
+        for col in range(part.s1.shape[1]):  # unit after unit, in configuration order
+            np.add(s1, part.s1[:, col], out=s1)
+            np.add(s2, part.s2[:, col], out=s2)
+        np.minimum(vmin, part.vmin, out=vmin)
+        np.maximum(vmax, part.vmax, out=vmax)
+        if progress is not None:
+            progress(part.stop, k_total)
+
+    if workers == 1:
+        for start in starts:
+            fold(work(start))
+    else:
+        with ThreadPoolExecutor(max_workers=workers) as ex:
+            pending: deque[Future[ChunkPart]] = deque()
+            it = iter(starts)
+            try:
+                for start in it:
+                    pending.append(ex.submit(work, start))
+                    if len(pending) >= 2 * workers:
+                        fold(pending.popleft().result())
+                while pending:
+                    fold(pending.popleft().result())
+            finally:
+                for fut in pending:
+                    fut.cancel()
+
+    mean_z = s1 / k_total
+    var_z = np.maximum(s2 / k_total - mean_z * mean_z, 0.0)
+    if shift.inv is None:
+        mean = center + mean_z
+        std = np.sqrt(var_z)
+    else:
+        mean = center + center * mean_z
+        std = center * np.sqrt(var_z)
+    if method == "exact":
+        assert store is not None
+        qs = np.asarray(np.quantile(store, levels, axis=1)).reshape(len(levels), n)
+        res = np.zeros(n)
+    elif method == "histogram":
+        assert hist is not None
+        counts = np.zeros(n * hist.bins, dtype=np.int64)
+        for ws in spaces:
+            assert ws.counts is not None
+            counts += ws.counts
+        qs = hist.quantiles(counts, levels, k_total, vmin, vmax)
+        res = hist.width.copy()
+    else:
+        qs = np.empty((0, n))
+        res = np.zeros(n)
+    params = {
+        **spec.to_dict(),
+        "top_contact": "friction and angle of contact 0",
+        "convention": convention,
+        "draws": "blocks of 256 configurations, SeedSequence(seed, spawn_key=(block,))",
+    }
+    return EnsembleStats(
+        configs=k_total,
+        grains=n,
+        mean=mean,
+        std=std,
+        minimum=vmin,
+        maximum=vmax,
+        levels=levels,
+        quantiles=qs,
+        quantile_method=method,
+        quantile_resolution=res,
+        filled_mass=spec.mass * np.arange(1, n + 1, dtype=np.float64),
+        parameters=params,
+        quantile_bins=hist.bins if hist is not None else 0,
+    )
