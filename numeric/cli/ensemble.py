@@ -90,7 +90,13 @@ def register(sub: Any) -> None:
         default=FIG2.mass,
         help=f"grain mass, g, > 0 (default {FIG2.mass:g})",
     )
-    p.add_argument("--overweight", type=nonneg_float("overweight"), default=0.0, help="P0, g")
+    p.add_argument(
+        "--overweight",
+        type=nonneg_float("overweight"),
+        default=0.0,
+        help="P0 on the top contact, g, >= 0 (default 0; bounded so that no apparent mass "
+        "exceeds 1e300 g)",
+    )
     p.add_argument(
         "--seed",
         type=seed_int("seed"),
