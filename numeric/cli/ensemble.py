@@ -156,12 +156,9 @@ class Progress:
     """
 
     def __init__(self, mode: str, stream: TextIO | None = None, delay: float = 2.0) -> None:
-        from tqdm import tqdm
-
         self.stream = stream if stream is not None else sys.stderr
         tty = bool(getattr(self.stream, "isatty", lambda: False)())
         self.enabled = mode == "always" or (mode == "auto" and tty)
-        self._tqdm = tqdm
         self._bar: Any = None
         self.delay = 0.0 if mode == "always" else delay
 
@@ -169,7 +166,9 @@ class Progress:
         if not self.enabled:
             return
         if self._bar is None:
-            self._bar = self._tqdm(
+            from tqdm import tqdm  # only when a bar is shown: it costs start-up time
+
+            self._bar = tqdm(
                 total=total,
                 desc="mumodel ensemble",
                 unit=" configurations",
