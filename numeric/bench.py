@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -212,12 +213,20 @@ _SCRIPT_WRAPPER = (
 """Runs a script and reports its peak resident memory, as :data:`_WRAPPER` does for the CLI."""
 
 
-def _timed(cmd: list[str]) -> tuple[float, float | None, str, str]:
-    """Wall time, peak RSS (MiB), stdout and a note (non-zero exit) of one process."""
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _timed(cmd: list[str]) -> tuple[float, float, float | None, str, str]:
+    """Wall time, CPU time (user + system, all threads), peak RSS (MiB), stdout and a note
+    (non-zero exit) of one process."""
     env = dict(os.environ, MPLBACKEND="Agg")
+    c0 = _children_cpu()
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, capture_output=True, text=True, check=False, env=env)
     seconds = time.perf_counter() - t0
+    cpu = _children_cpu() - c0
     peak = None
     for line in proc.stderr.splitlines():
         if line.startswith("PEAK_KIB="):
@@ -226,7 +235,7 @@ def _timed(cmd: list[str]) -> tuple[float, float | None, str, str]:
     if proc.returncode != 0:
         lines = proc.stderr.strip().splitlines() or [""]
         note = f"exit {proc.returncode}: {lines[0][:80]}"
-    return seconds, peak, proc.stdout, note
+    return seconds, cpu, peak, proc.stdout, note
 
 
 def _agreement(ours: str, base: str, configs: int) -> str:
@@ -263,24 +272,27 @@ def case_ensemble(repeat: int, quick: bool) -> list[BenchResult]:
         "json",
     ]
     script = find_baseline()
-    best, peak, note, out = math.inf, None, "", ""
-    base_best, base_peak, base_out = math.inf, None, ""
+    best, cpu, peak, note, out = math.inf, math.nan, None, "", ""
+    base_best, base_cpu, base_peak, base_out = math.inf, math.nan, None, ""
     for _ in range(repeat):
         if script is not None:
             cmd = [sys.executable, "-c", _SCRIPT_WRAPPER, str(script), str(k), "1000"]
-            t, p, base_run, base_note = _timed(cmd)
+            t, c, p, base_run, base_note = _timed(cmd)
             if base_note:
                 note = f"baseline {base_note}"
             elif t < base_best:
-                base_best, base_peak, base_out = t, p, base_run
-        t, p, run, run_note = _timed(ours_cmd)
+                base_best, base_cpu, base_peak, base_out = t, c, p, base_run
+        t, c, p, run, run_note = _timed(ours_cmd)
         note = run_note or note
         if t < best:
-            best, peak, out = t, p, run
+            best, cpu, peak, out = t, c, p, run
     if script is None:
         note = note or f"baseline {BASELINE_SCRIPT} not found above {Path(__file__).parent}"
     elif not note:
-        note = _agreement(out, base_out, k)
+        note = (
+            f"{_agreement(out, base_out, k)}; CPU {cpu:.2f} s (all threads) against "
+            f"{base_cpu:.2f} s"
+        )
     rows = [
         BenchResult(
             name,
