@@ -40,8 +40,9 @@ class Histogram:
     """Bin edges per depth over ``[lo_i, hi_i]`` and the read-out of quantiles from counts.
 
     Value ``y`` at depth ``i`` falls in bin ``floor(y * inv_i - shift_i)`` with
-    ``inv_i = 1 / width_i`` and ``shift_i = lo_i * inv_i`` (per depth, so the assignment does
-    not depend on how depths are grouped).
+    ``inv_i = 1 / width_i`` and ``shift_i = lo_i * inv_i``; the sweep adds the row offset of
+    the flat counters in floating point inside tiles that always start at multiples of
+    ``TILE_ROWS`` contacts, so the assignment never depends on the chunk size.
     """
 
     def __init__(self, lo: Array, hi: Array, bins: int) -> None:
