@@ -243,13 +243,14 @@ class Workspace:
         assert self.shifts is not None
         x = self.z[:g, :c]
         np.multiply(y, hist.inv[j0:j1, None], out=x)
-        x -= self.shifts[j0 // TILE_ROWS]
-        if not (bool(np.all(low >= hist.lo[j0:j1])) and bool(np.all(high < hist.hi[j0:j1]))):
-            # never for values inside the proven bounds; kept so a bin index stays in its row
+        idx = self.idx[:g, :c]
+        if bool(np.all(low >= hist.lo[j0:j1])) and bool(np.all(high < hist.hi[j0:j1])):
+            np.subtract(x, self.shifts[j0 // TILE_ROWS], out=idx, casting="unsafe")
+        else:  # never for values inside the proven bounds; kept so a bin stays in its row
+            x -= self.shifts[j0 // TILE_ROWS]
             top = np.arange(g, dtype=np.float64)[:, None] * hist.bins
             np.clip(x, top, top + (hist.bins - 1), out=x)
-        idx = self.idx[:g, :c]
-        np.copyto(idx, x, casting="unsafe")
+            np.copyto(idx, x, casting="unsafe")
         np.add.at(counts[j0 * hist.bins : j1 * hist.bins], idx.ravel(), _ONE)
 
 
