@@ -18,9 +18,9 @@ cache.  Per tile:
    per *unit* of :func:`unit_configs` configurations; histogram counts; or the values.
 
 Every value is computed by the same elementwise operations whatever the chunk or tile, and a
-unit's sums by NumPy's pairwise summation over the unit's contiguous values, so the results
-do not depend on the chunk size or the number of threads (the caller adds unit sums in
-configuration order).
+unit's sums by the same NumPy reductions (``sum``, ``einsum``) over the unit's contiguous
+values, so the results do not depend on the chunk size or the number of threads (the caller
+adds unit sums in configuration order; ``tests/test_ensemble_sweep.py`` checks equality).
 """
 
 from __future__ import annotations
