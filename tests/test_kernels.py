@@ -54,6 +54,10 @@ def _point(spec, rng: random.Random) -> dict[str, float]:  # type: ignore[no-unt
         "b": rng.uniform(-0.3, 0.3),
         "c": rng.uniform(0.0, 2.0),
         "i": float(rng.randrange(0, 60)),
+        "vartheta": rng.uniform(0.01, 1.0),
+        "vartheta_prev": rng.uniform(0.01, 1.0),
+        "theta": rng.uniform(0.5, 1.5),
+        "theta_prev": rng.uniform(0.5, 1.5),
     }
     return {a.name: values[a.name] for a in spec.args}
 
