@@ -54,7 +54,7 @@ from mumodel.symbolic.audit.stated_numbers import (
     num_overweight,
 )
 from mumodel.symbolic.model.equilibrium import moment_balance
-from mumodel.symbolic.parsing.source import read_paper
+from mumodel.symbolic.parsing.source import Paper, read_paper
 from mumodel.symbolic.symbols import i
 
 __all__ = ["STATUSES", "AuditConsistencyError", "AuditEntry", "run_audit"]
@@ -81,8 +81,24 @@ def run_audit(paper: Path | None = None) -> list[AuditEntry]:
     ------
     AuditConsistencyError
         If two of the package's own computations of the same quantity disagree.
+
+    Notes
+    -----
+    The entries of a paper are computed once per process and reused for the same source text
+    (keyed by its SHA-256): ``mumodel reproduce`` writes the audit and the derivation
+    document's section on the differences from one run.
     """
-    ctx = AuditContext(read_paper(paper))
+    source = read_paper(paper)
+    if source.sha256 not in _RUNS:
+        _RUNS[source.sha256] = tuple(_audit(source))
+    return list(_RUNS[source.sha256])
+
+
+_RUNS: dict[str, tuple[AuditEntry, ...]] = {}
+
+
+def _audit(source: Paper) -> list[AuditEntry]:
+    ctx = AuditContext(source)
     out: list[AuditEntry] = []
 
     def add(ids: Sequence[str], source: str, build: Callable[[], Any]) -> Any:
