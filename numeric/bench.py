@@ -103,8 +103,11 @@ _WRAPPER = (
 ``ru_maxrss`` which a forked child inherits from a large parent)."""
 
 
-def _process(argv: list[str], repeat: int) -> tuple[float, float | None, str]:
-    """Best wall time of ``mumodel ARGV`` in a fresh interpreter, its peak RSS (MiB), note."""
+def _process(argv: list[str], repeat: int, expect: int = 0) -> tuple[float, float | None, str]:
+    """Best wall time of ``mumodel ARGV`` in a fresh interpreter, its peak RSS (MiB), note.
+
+    The note reports an exit status other than ``expect``.
+    """
     best, peak, note = math.inf, None, ""
     env = dict(os.environ, MPLBACKEND="Agg")
     for _ in range(repeat):
@@ -120,8 +123,9 @@ def _process(argv: list[str], repeat: int) -> tuple[float, float | None, str]:
         for line in proc.stderr.splitlines():
             if line.startswith("PEAK_KIB="):
                 peak = int(line.split("=")[1]) / 1024
-        if proc.returncode != 0:
-            note = f"exit {proc.returncode}: {proc.stderr.strip().splitlines()[0][:80]}"
+        if proc.returncode != expect:
+            first = (proc.stderr.strip().splitlines() or [""])[0]
+            note = f"exit {proc.returncode}: {first[:80]}"
     return best, peak, note
 
 
@@ -379,13 +383,27 @@ def baseline_numpy(
 
 
 def case_documents(repeat: int, quick: bool) -> list[BenchResult]:
-    """``mumodel figures`` (floor 20 s) and ``mumodel derive`` without PDF (floor 30 s)."""
+    """Whole processes: figures (floor 20 s), derive without PDF (30 s), check-formula equal and
+    different (1.5 s each), verify --format json (5 s) and reproduce (15 s; skipped by --quick)."""
     out = []
+    saturation = r"\frac{m g}{2 \mu_w \vartheta}"
     with tempfile.TemporaryDirectory() as tmp:
         t, peak, note = _process(["figures", "--out", os.path.join(tmp, "fig")], 1)
-        out.append(BenchResult("figures, all six (process)", t, 20.0, peak_mib=peak, note=note))
+        out.append(BenchResult("figures, all (process)", t, 20.0, peak_mib=peak, note=note))
         t, peak, note = _process(["derive", "--out", os.path.join(tmp, "der")], 1)
         out.append(BenchResult("derive, no pdf (process, cold)", t, 30.0, peak_mib=peak, note=note))
+        for label, formula, status in (
+            ("equal", saturation, 0),
+            ("different", saturation.replace("2", "3"), 1),
+        ):
+            argv = ["check-formula", formula, "--against", "saturation"]
+            t, peak, note = _process(argv, repeat, expect=status)
+            out.append(BenchResult(f"check-formula, {label}", t, 1.5, peak_mib=peak, note=note))
+        t, peak, note = _process(["verify", "--format", "json"], 1)
+        out.append(BenchResult("verify --format json", t, 5.0, peak_mib=peak, note=note))
+        if not quick:
+            t, peak, note = _process(["reproduce", "--out", os.path.join(tmp, "rep")], 1)
+            out.append(BenchResult("reproduce (with PDF)", t, 15.0, peak_mib=peak, note=note))
     return out
 
 

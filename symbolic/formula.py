@@ -33,7 +33,7 @@ from typing import Any
 
 import sympy as sp
 
-from mumodel.symbolic.derivation import results
+from mumodel.symbolic.derivation import result
 from mumodel.symbolic.derivation.checks import VERIFY_SEED, exact_zero_at
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
@@ -103,15 +103,15 @@ class FormulaVerdict:
 # -- definitions and tables --------------------------------------------------------------------
 
 
-def _homogeneous_definitions(results: Mapping[str, sp.Expr]) -> dict[sp.Symbol, sp.Expr]:
+def _homogeneous_definitions() -> dict[sp.Symbol, sp.Expr]:
     return {
         eta_sym: eta_h,
         vartheta_sym: vartheta_h,
         THETA_H: theta_h,
         zeta_sym: zeta_paper,
         rho: m_s * zeta_paper / d,
-        LAMBDA: results["lambda"],
-        htilde_sym: results["htilde"],
+        LAMBDA: result("lambda"),
+        htilde_sym: result("htilde"),
     }
 
 
@@ -467,9 +467,8 @@ def check_formula(
         raise FormulaError(f"--against must be one of {', '.join(TARGETS)} (got {against!r})")
     screen(latex, max_chars=max_chars)
 
-    model = results()
-    target = model[against]
-    defs = _homogeneous_definitions(model)
+    target = result(against)
+    defs = _homogeneous_definitions()
     out = _run_bounded(
         _compare, (latex, against, target, defs, simplify_seconds, points, seed), timeout
     )

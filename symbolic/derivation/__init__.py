@@ -28,7 +28,7 @@ mui, mu0, mui1 are the printed Eqs. (1) to (12).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from functools import cache
 
 import sympy as sp
@@ -45,7 +45,15 @@ from mumodel.symbolic.model.equilibrium import moment_balance
 from mumodel.symbolic.model.recursion import recursion_p_form_named
 from mumodel.symbolic.symbols import i
 
-__all__ = ["Derivation", "NotFormedError", "Section", "derive", "results", "section_steps"]
+__all__ = [
+    "Derivation",
+    "NotFormedError",
+    "Section",
+    "derive",
+    "result",
+    "results",
+    "section_steps",
+]
 
 
 class NotFormedError(RuntimeError):
@@ -147,26 +155,40 @@ def derive() -> Derivation:
     return _CACHE
 
 
+def _homogeneous(expr: Callable[[], sp.Expr]) -> Callable[[], sp.Expr]:
+    return lambda: expr().xreplace(homogeneous_defs())
+
+
+_RESULTS: dict[str, Callable[[], sp.Expr]] = {
+    "vartheta": lambda: hom.vartheta_h,
+    "theta": lambda: hom.theta_h,
+    "eta": lambda: hom.eta_h,
+    "zeta": lambda: cont.zeta_paper,
+    "recursion": lambda: recursion_p_form_named(i),
+    "P": lambda: closed_P(i),
+    "saturation": _homogeneous(hom.P_saturation),
+    "decay": _homogeneous(hom.decay_per_grain),
+    "lambda": _homogeneous(cont.lambda_paper),
+    "lambda_depth": _homogeneous(cont.lambda_depth),
+    "htilde": _homogeneous(cont.htilde_consistent),
+    "htilde_printed": _homogeneous(cont.htilde_paper),
+    "kJ": _homogeneous(cont.kJ_paper),
+    "kJ_depth": _homogeneous(cont.kJ_depth),
+    "moment": lambda: moment_balance(i),
+}
+"""How each named result is computed from the model (the order is that of ``results``)."""
+
+
 @cache
-def _results() -> dict[str, sp.Expr]:
-    defs = homogeneous_defs()
-    return {
-        "vartheta": hom.vartheta_h,
-        "theta": hom.theta_h,
-        "eta": hom.eta_h,
-        "zeta": cont.zeta_paper,
-        "recursion": recursion_p_form_named(i),
-        "P": closed_P(i),
-        "saturation": hom.P_saturation().xreplace(defs),
-        "decay": hom.decay_per_grain().xreplace(defs),
-        "lambda": cont.lambda_paper().xreplace(defs),
-        "lambda_depth": cont.lambda_depth().xreplace(defs),
-        "htilde": cont.htilde_consistent().xreplace(defs),
-        "htilde_printed": cont.htilde_paper().xreplace(defs),
-        "kJ": cont.kJ_paper().xreplace(defs),
-        "kJ_depth": cont.kJ_depth().xreplace(defs),
-        "moment": moment_balance(i),
-    }
+def result(name: str) -> sp.Expr:
+    """One named result, computed alone (and cached); see :func:`results`.
+
+    Examples
+    --------
+    >>> result("decay")
+    (-mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))/(mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))
+    """
+    return _RESULTS[name]()
 
 
 def results() -> dict[str, sp.Expr]:
@@ -181,7 +203,7 @@ def results() -> dict[str, sp.Expr]:
     >>> results()["saturation"]
     g*m/(2*mu_w*(-mu*cos(alpha) + sin(alpha)))
     """
-    return dict(_results())
+    return {name: result(name) for name in _RESULTS}
 
 
 @cache
