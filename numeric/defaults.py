@@ -4,7 +4,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["FIG2", "FIG4", "FIG6", "Fig2Parameters", "Fig4Parameters", "Fig6Parameters"]
+__all__ = [
+    "ENVELOPE",
+    "FIG2",
+    "FIG4",
+    "FIG6",
+    "EnvelopeParameters",
+    "Fig2Parameters",
+    "Fig4Parameters",
+    "Fig6Parameters",
+]
 
 
 @dataclass(frozen=True)
@@ -45,6 +54,22 @@ class Fig6Parameters:
     stated_overweight_fig7: float = 80.83  # caption of Fig. 7
 
 
+@dataclass(frozen=True)
+class EnvelopeParameters:
+    """Bounds of the full static problem (``mumodel envelope`` and its figure).
+
+    The paper states only that each mu lies in [0, mu_f] (Sec. 1, after its eq. 2); it gives no
+    mu_f.  The defaults take the largest values of Fig. 4's printed profile: mu_max = 0.65
+    (the bulk mu, which the profile 0.65 - 0.1 e^{-0.5 i} never exceeds) and sigma_max = 0.25.
+    """
+
+    mu_max: float = 0.65
+    sigma_max: float = 0.25
+    rolling: tuple[float, float] = (0.02, 0.05)  # our choice: below and near the paper's R*
+    tolerance: float = 1e-9  # relative balance residual accepted of every optimum
+
+
 FIG4 = Fig4Parameters()
+ENVELOPE = EnvelopeParameters()
 FIG2 = Fig2Parameters()
 FIG6 = Fig6Parameters()

@@ -62,17 +62,36 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--method", default="iterative", choices=("iterative", "closed", "linear", "mpmath")
     )
+    p.add_argument(
+        "--torque",
+        action="store_true",
+        help="torque-consistent configuration: sigma given, the moment balance fixes the contact "
+        "friction (--mu and its profile are not used; the top contact's friction is --top-mu)",
+    )
+    p.add_argument(
+        "--mu-max",
+        type=nonneg_float("mu-max"),
+        default=None,
+        help="with --torque: report the first grain where |F| > mu_max P (the depth limit)",
+    )
     p.add_argument("--format", default="table", choices=FORMATS)
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    from mumodel.numeric.errors import ParameterError
     from mumodel.numeric.solvers import solve
 
+    if args.mu_max is not None and not args.torque:
+        raise ParameterError("--mu-max needs --torque (the mu-model's mu is given, not implied)")
     packing = packing_from_args(args)
+    if args.torque:
+        return _run_torque(args, packing)
     res = solve(packing, args.method).require_admissible()
     P, N, V, F = res.P[0], res.N[0], res.vertical[0], res.filled_mass[0]
     mu = packing.mu[0]
+    Ft, W = mu * P, packing.sigma[0] * N
+    M = res.moment_residual[0]
     params = {
         "grains": args.grains,
         "mass": args.mass,
@@ -94,13 +113,75 @@ def run(args: argparse.Namespace) -> int:
         "vertical": V.tolist(),
         "filled_mass": F.tolist(),
         "mu": mu.tolist(),
+        "F": Ft.tolist(),
+        "W": W.tolist(),
+        "moment_residual": M.tolist(),
     }
     rows = [
-        [i, float(mu[i]), float(F[i]), float(P[i]), float(N[i]), float(V[i])] for i in range(len(P))
-    ]
+        [i, float(mu[i]), float(F[i]), float(P[i]), float(Ft[i]), float(N[i]), float(W[i]),
+         float(V[i]), float(M[i])]
+        for i in range(len(P))
+    ]  # fmt: skip
     header = (
         f"# mu-model, {args.grains} grains, method {args.method}; forces in g; "
-        f"P = P_{{i,i+1}} (normal), N = wall force of grain i, vertical = theta P"
+        f"P = P_{{i,i+1}} (normal), F = mu P (contact friction), N = wall force of grain i, "
+        f"W = sigma N (wall friction), vertical = theta P, moment_residual = torque on grain i "
+        f"over its radius (the paper omits the moment balance)"
     )
-    emit(args.format, ["i", "mu", "filled_mass", "P", "N", "vertical"], rows, payload, header)
+    columns = ["i", "mu", "filled_mass", "P", "F", "N", "W", "vertical", "moment_residual"]
+    emit(args.format, columns, rows, payload, header)
+    return 0
+
+
+def _run_torque(args: argparse.Namespace, packing: Any) -> int:
+    from mumodel.numeric.torque import solve_torque
+
+    res = solve_torque(packing).require_admissible()
+    P, Ft, N, W, mu = res.P[0], res.F[0], res.N[0], res.W[0], res.implied_mu[0]
+    fm = packing.filled_mass()[0]
+    moment = res.residuals[2][0]
+    limit = None if args.mu_max is None else res.depth_limit(args.mu_max)
+    params = {
+        "grains": args.grains,
+        "mass": args.mass,
+        "alpha_deg": args.alpha,
+        "sigma": args.sigma,
+        "overweight": args.overweight,
+        "top_mu": float(packing.top_mu[0]),
+        "top_alpha_deg": math.degrees(float(packing.top_alpha[0])),
+        "mu_max": args.mu_max,
+        "method": "torque-consistent recursion",
+        "units": "forces in g (force / g), masses in g",
+    }
+    payload: dict[str, Any] = {
+        "parameters": params,
+        "P": P.tolist(),
+        "F": Ft.tolist(),
+        "N": N.tolist(),
+        "W": W.tolist(),
+        "implied_mu": mu.tolist(),
+        "moment_residual": moment.tolist(),
+        "filled_mass": fm.tolist(),
+    }
+    if args.mu_max is not None:
+        payload["depth_limit"] = limit
+    rows = [
+        [i, float(fm[i]), float(P[i]), float(Ft[i]), float(N[i]), float(W[i]), float(mu[i]),
+         float(moment[i])]
+        for i in range(len(P))
+    ]  # fmt: skip
+    header = (
+        f"# torque-consistent mu-model, {args.grains} grains; sigma given, the moment balance "
+        f"fixes F; implied mu = F/P; forces in g"
+    )
+    if args.mu_max is not None:
+        header += (
+            f"\n# Coulomb's bound |F| <= {args.mu_max:g} P holds through the whole column"
+            if limit is None
+            else f"\n# depth limit: Coulomb's bound |F| <= {args.mu_max:g} P first fails at "
+            f"contact ({limit},{limit + 1}) (implied mu = {mu[limit]:.6g}, filled mass "
+            f"{fm[limit]:g} g)"
+        )
+    columns = ["i", "filled_mass", "P", "F", "N", "W", "implied_mu", "moment_residual"]
+    emit(args.format, columns, rows, payload, header)
     return 0

@@ -1,0 +1,123 @@
+"""``mumodel envelope``: the range of every contact force over all admissible configurations."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from mumodel.numeric.cli.common import FORMATS, emit, finite_float, nonneg_float, positive_int
+from mumodel.numeric.defaults import ENVELOPE, FIG4
+
+__all__ = ["register"]
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "envelope",
+        help="min and max of every contact force over all admissible force configurations",
+        description="For every contact the minimum and the maximum of the normal force "
+        "P_{i,i+1} over every force configuration the balances and the friction cones admit "
+        "(linear programmes, scipy.optimize.linprog with HiGHS). --cones paper: 0 <= F <= "
+        "mu_max P, 0 <= W <= sigma_max N (exactly the mu-model's solutions over all profiles "
+        "in the bounds); --cones coulomb: |F| <= mu_max P, |W| <= sigma_max N. --torque adds "
+        "the moment balance of every grain, --rolling R rolling resistance (couples up to R r "
+        "times the normal force). Forces in g.",
+    )
+    p.add_argument("--grains", type=positive_int("grains", 2000), default=FIG4.grains)
+    p.add_argument("--mass", type=finite_float("mass"), default=FIG4.mass, help="grain mass, g")
+    p.add_argument("--alpha", type=finite_float("alpha"), default=FIG4.alpha_deg, help="degrees")
+    p.add_argument("--mu-max", type=nonneg_float("mu-max"), default=ENVELOPE.mu_max)
+    p.add_argument("--sigma-max", type=nonneg_float("sigma-max"), default=ENVELOPE.sigma_max)
+    p.add_argument(
+        "--overweight", type=nonneg_float("overweight"), default=FIG4.overweight, help="P0 in g"
+    )
+    p.add_argument(
+        "--top-mu-max", type=nonneg_float("top-mu-max"), default=None, help="default: --mu-max"
+    )
+    p.add_argument("--cones", choices=("paper", "coulomb"), default="paper")
+    p.add_argument("--torque", action="store_true", help="impose the moment balance")
+    p.add_argument(
+        "--rolling", type=nonneg_float("rolling"), default=None, help="rolling resistance R >= 0"
+    )
+    p.add_argument(
+        "--witness",
+        type=positive_int("witness", minimum=0),
+        default=None,
+        metavar="I",
+        help="print the configuration attaining the minimum at contact I instead",
+    )
+    p.add_argument("--format", default="table", choices=FORMATS)
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from mumodel.numeric.envelope import StaticProblem, envelope, witness
+    from mumodel.numeric.errors import ParameterError
+
+    prob = StaticProblem.build(
+        grains=args.grains,
+        mu_max=args.mu_max,
+        sigma_max=args.sigma_max,
+        mass=args.mass,
+        alpha_deg=args.alpha,
+        P0=args.overweight,
+        top_mu_max=args.top_mu_max,
+        cones=args.cones,
+        torque=args.torque,
+        rolling=args.rolling,
+    )
+    if args.witness is not None:
+        if args.witness >= args.grains:
+            raise ParameterError(
+                f"witness must be a contact in [0, {args.grains - 1}] (got {args.witness})"
+            )
+        w = witness(prob, args.witness)
+        payload = {
+            "parameters": prob.describe(),
+            "contact": args.witness,
+            "sense": "min",
+            **w.as_dict(),
+        }
+        if args.format == "json":
+            sys.stdout.write(json.dumps(payload, indent=2, allow_nan=False) + "\n")
+            return 0
+        rows = [
+            [i, float(w.P[i]), float(w.F[i]), float(w.N[i]), float(w.W[i]), float(w.C[i]),
+             float(w.Cw[i])]
+            for i in range(args.grains)
+        ]  # fmt: skip
+        header = (
+            f"# configuration attaining min P at contact {args.witness}: "
+            f"{w.P[args.witness]:.10g} g; top contact F = {w.F_top:.6g} g, C = {w.C_top:.6g} g; "
+            f"relative balance residual {w.residual:.2g}"
+        )
+        emit(args.format, ["i", "P", "F", "N", "W", "C", "Cw"], rows, payload, header)
+        return 0
+    env = envelope(prob)
+    fm = prob.filled_mass()
+    rows = [
+        [i, float(fm[i]), _cell(env.lower[i]), _cell(env.upper[i]), env.status_min[i],
+         env.status_max[i]]
+        for i in range(args.grains)
+    ]  # fmt: skip
+    what = f"{args.cones} cones" + (", moment balance" if args.torque else "")
+    what += f", rolling R = {args.rolling:g}" if args.rolling is not None else ""
+    header = (
+        f"# envelope of P_{{i,i+1}} over all admissible configurations ({what}); "
+        f"mu_max = {args.mu_max:g}, sigma_max = {args.sigma_max:g}, P0 = {args.overweight:g} g; "
+        f"forces in g; largest balance residual {env.residual:.2g}"
+    )
+    emit(
+        args.format,
+        ["i", "filled_mass", "min", "max", "status_min", "status_max"],
+        rows,
+        env.as_dict(),
+        header,
+    )
+    return 0
+
+
+def _cell(x: float) -> float | str:
+    return float(x) if x == x else "none"
