@@ -60,6 +60,7 @@ from mumodel.symbolic.recursion import (
     vartheta,
     wall_force,
 )
+from mumodel.symbolic.statics_steps import statics_section
 from mumodel.symbolic.steps import Definition, Step, expand_definitions
 from mumodel.symbolic.symbols import (
     P0,
@@ -291,6 +292,7 @@ class Derivation:
             self._continuum,
             self._janssen,
             self._limits,
+            lambda: statics_section(self._step).steps,
         ]
 
     def form(self) -> Derivation:

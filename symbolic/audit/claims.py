@@ -8,13 +8,15 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
+from mumodel.numeric.envelope import StaticProblem, envelope
 from mumodel.symbolic import contact as c
+from mumodel.symbolic import statics
 from mumodel.symbolic.audit.context import _Context, _solve_checked
-from mumodel.symbolic.audit.entry import AuditEntry
+from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry
 from mumodel.symbolic.audit.helpers import _decimals, _f, _g, _interior_maxima, _search
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.recursion import recursion_p_form_named
-from mumodel.symbolic.symbols import P, alpha, g, i, m, mu, sigma
+from mumodel.symbolic.symbols import P0, P, alpha, g, i, m, mu, sigma
 
 
 def _claim_pascal(ctx: _Context) -> AuditEntry:
@@ -283,6 +285,29 @@ def _moment_claim(ctx: _Context, moment: sp.Expr) -> AuditEntry:
     r = res.moment_residual[0]
     hom = ctx.solve(P0=0.0).moment_residual[0]
     violated = float(np.abs(r).max()) > 1e-9 or float(np.abs(hom).max()) > 1e-9
+    # the column result: the moment balance of the grains above a contact with Coulomb's bound
+    a = math.radians(f.alpha_deg)
+    p0 = float(f.overweight)
+    values = {
+        statics.Mtot: f.grains * f.mass, g: 1, P0: p0, statics.mu_max: f.mu0,
+        alpha[i]: a, alpha[-1]: a,
+    }  # fmt: skip
+    bound = float(statics.column_bound(i, sp.Integer(0)).xreplace(values))
+    slope = 1.0 / (math.cos(a) + f.mu0 * (1 + math.sin(a)))
+    lp = envelope(
+        StaticProblem.build(
+            grains=f.grains, mu_max=f.mu0, sigma_max=f.sigma, mass=f.mass,
+            alpha_deg=f.alpha_deg, P0=p0, torque=True,
+        )
+    )  # fmt: skip
+    lp_min = float(lp.lower[-1])
+    if abs(lp_min - bound) > 1e-6 * bound:
+        raise AuditConsistencyError(
+            f"claim:moment: the column bound {bound} and the LP minimum {lp_min} differ"
+        )
+    vt = math.sin(a) - f.mu0 * math.cos(a)
+    sat = f.mass / (2 * f.sigma * vt)
+    r_star = f.sigma * vt / (1 + vt)
     return AuditEntry(
         "claim:moment",
         "Sec. 1 ('We omit the equation for the moment of force')",
@@ -294,5 +319,16 @@ def _moment_claim(ctx: _Context, moment: sp.Expr) -> AuditEntry:
         f"residual is {_g(float(r[0]))} g at grain 0 and its largest magnitude is "
         f"{_g(float(np.abs(r).max()))} g; without overweight and with constant $\\mu$ it is "
         f"{_g(float(hom[0]))} g at grain 0. The paper's force configuration is not a full "
-        "static equilibrium of rigid grains.",
+        "static equilibrium of rigid grains. With the moment balance imposed the column "
+        "cannot saturate: summing the moment and vertical balances of the grains above "
+        "contact $i$ gives $P_{i,i+1}\\cos\\alpha+F_{i,i+1}(1+\\sin\\alpha)=M_ig+P_0\\cos\\alpha"
+        "+F_{-1,0}(1+\\sin\\alpha)$ whatever the walls carry, so with $F\\le\\mu_{\\max}P$ "
+        "and the paper's friction senses $P_{i,i+1}\\ge(M_ig+P_0\\cos\\alpha)/(\\cos\\alpha+"
+        "\\mu_{\\max}(1+\\sin\\alpha))$, linear in the filled mass $M_i$ "
+        f"({_g(slope, 4)} g per g at $\\mu_{{\\max}}={_g(f.mu0)}$). For the {f.grains}-grain "
+        f"column of Fig. 4 with {_g(p0)} g overweight the bottom contact carries at least "
+        f"{_g(bound, 5)} g (the linear programme of every admissible configuration attains "
+        f"{_g(lp_min, 5)} g), against the $\\mu$-model's saturation {_g(sat, 4)} g. A saturated "
+        "column needs rolling resistance $R\\ge mg/(2P_\\infty+N_\\infty)$: "
+        f"$R^*=\\sigma\\vartheta/(1+\\vartheta)={_g(r_star, 3)}$ for the paper's saturation.",
     )

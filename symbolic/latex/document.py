@@ -25,6 +25,10 @@ from mumodel.symbolic.derivation import PAPER_NUMBERS
 from mumodel.symbolic.latex.builder import DisplayLine, LatexDocument, align_block, escape_text
 from mumodel.symbolic.latex.config import DEFAULT, LatexConfig
 from mumodel.symbolic.latex.printer import add_terms, paper_latex
+from mumodel.symbolic.statics_steps import FIRST_STEP as STATICS_FIRST_STEP
+from mumodel.symbolic.statics_steps import INTRO as STATICS_INTRO
+from mumodel.symbolic.statics_steps import LABEL as STATICS_LABEL
+from mumodel.symbolic.statics_steps import TITLE as STATICS_TITLE
 from mumodel.symbolic.steps import Step
 
 __all__ = [
@@ -104,6 +108,8 @@ _SECTIONS: dict[str, tuple[str, str, str]] = {
         "Smooth walls and grains that do not lean on the wall.",
     ),
 }
+
+_SECTIONS[STATICS_FIRST_STEP] = (STATICS_TITLE, STATICS_LABEL, STATICS_INTRO)
 
 _METHODS = {
     "identity": "identity",

@@ -26,7 +26,7 @@ from mumodel.symbolic.latex.nodes import OrderedProduct, OrderedSum
 
 __all__ = ["NAMES", "SUBSCRIPTED_FUNCTIONS", "PaperLatexPrinter", "add_terms", "paper_latex"]
 
-_CONTACT = {"P", "mu", "alpha", "vartheta", "theta", "eta"}
+_CONTACT = {"P", "mu", "alpha", "vartheta", "theta", "eta", "F", "C"}
 
 NAMES: dict[str, str] = {
     "mu": r"\mu",
@@ -53,6 +53,17 @@ NAMES: dict[str, str] = {
     "h_i": r"h_{i}",
     "F_x": r"F_{x}",
     "F_y": r"F_{y}",
+    "Cw": r"C^{w}",
+    "tau_upper": r"\tau^{\mathrm{upper}}",
+    "tau_lower": r"\tau^{\mathrm{lower}}",
+    "n_u": r"n_{u}",
+    "n_e": r"n_{e}",
+    "n_e^mu": r"n_{e}^{\mu}",
+    "mu_max": r"\mu_{\max}",
+    "M_i": r"M_{i}",
+    "R^*": r"R^{*}",
+    "C_infty": r"C_{\infty}",
+    "F_y_k": r"F_{y,k}",
 }
 """LaTeX of named symbols (and of the heads of indexed quantities and functions)."""
 

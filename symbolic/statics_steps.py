@@ -1,0 +1,586 @@
+"""Verified derivation steps of the full static problem (a section of the derivation document).
+
+:func:`statics_section` returns the section's title, label, introduction and steps.  The steps
+are built with the derivation's step maker (``Derivation._step``: every displayed line is
+verified after substituting the step's definitions), passed in so that this module does not
+import the derivation.
+
+>>> from mumodel.symbolic.derivation import derive
+>>> derive().step("column-bound").check.method
+'identity'
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import sympy as sp
+
+from mumodel.numeric.defaults import ENVELOPE, FIG4
+from mumodel.symbolic import statics as st
+from mumodel.symbolic.checks import Check, VerificationError
+from mumodel.symbolic.closed_form import peel_product, peel_sum
+from mumodel.symbolic.latex.nodes import OrderedProduct, OrderedSum, plain
+from mumodel.symbolic.recursion import theta, vartheta
+from mumodel.symbolic.steps import Definition, Step
+from mumodel.symbolic.symbols import P0, N, P, alpha, alpha_s, g, i, k, m, m_s, mu, n, r, sigma
+
+__all__ = ["FIRST_STEP", "INTRO", "LABEL", "TITLE", "StaticsSection", "statics_section"]
+
+TITLE = "The full static problem: moment balance, Coulomb's bound and rolling resistance"
+LABEL = "sec:statics"
+FIRST_STEP = "statics-balance"
+"""Key of the section's first step (the document starts the section there)."""
+INTRO = (
+    "The paper fixes the friction forces ($F=\\mu P$ at the contacts, $W=\\sigma N$ at the "
+    "walls) and omits the moment balance. Here every contact carries a normal force and an "
+    "independent tangential force $F_{i,i+1}$ (positive up the contact plane on the upper "
+    "grain), every wall contact a normal force $N_i$ and a tangential force $W_i$ (positive "
+    "up), and the three balances of every grain are imposed. Coulomb's bound is "
+    "$|F_{i,i+1}|\\le\\mu_{\\max}P_{i,i+1}$, $|W_i|\\le\\sigma_{\\max}N_i$ (the paper's friction "
+    "senses restrict to $F,W\\ge0$). The admissible forces form a polytope; "
+    "\\texttt{mumodel envelope} computes the range of every contact force over it."
+)
+
+StepMaker = Callable[..., Step]
+
+F_x = sp.Symbol("F_x", real=True)
+F_y = sp.Symbol("F_y", real=True)
+tau_i = sp.Symbol("tau_i", real=True)
+tau_up = sp.Symbol("tau_upper", real=True)
+tau_lo = sp.Symbol("tau_lower", real=True)
+q_s, e_s = sp.symbols("q e", positive=True)
+n_u = sp.Symbol("n_u", positive=True)
+n_e = sp.Symbol("n_e", positive=True)
+n_mu = sp.Symbol("n_e^mu", positive=True)
+B = sp.IndexedBase("B")
+D = sp.IndexedBase("D", positive=True)
+J = sp.IndexedBase("J", real=True)
+t_r = sp.IndexedBase("tau", real=True)
+u_r = sp.IndexedBase("u", real=True)
+P_inf = sp.Symbol("P_infty", positive=True)
+N_inf = sp.Symbol("N_infty", positive=True)
+C_inf = sp.Symbol("C_infty", real=True)
+R_star = sp.Symbol("R^*", positive=True)
+zeta_s = sp.Symbol("zeta", positive=True)
+vt_s = sp.Symbol("vartheta", positive=True)
+sigma_s = sp.Symbol("sigma", positive=True)
+
+S_ = OrderedSum
+M_ = OrderedProduct
+UNROLLED = 5
+"""Column sums and closed forms are also checked written out for 1..UNROLLED grains."""
+
+
+@dataclass(frozen=True)
+class StaticsSection:
+    """A section of the derivation document: title, label, introduction and verified steps."""
+
+    title: str
+    label: str
+    intro: str
+    steps: list[Step]
+
+
+def _sin(j: sp.Expr) -> sp.Expr:
+    return sp.sin(alpha[j])
+
+
+def _cos(j: sp.Expr) -> sp.Expr:
+    return sp.cos(alpha[j])
+
+
+def _peel(expr: sp.Basic) -> sp.Basic:
+    """Peel the last term/factor of every sum and product whose upper limit depends on ``i``."""
+    expr = expr.replace(
+        lambda e: isinstance(e, sp.Sum) and e.limits[0][2].has(i), lambda e: peel_sum(e)
+    )
+    return expr.replace(
+        lambda e: isinstance(e, sp.Product) and e.limits[0][2].has(i), lambda e: peel_product(e)
+    )
+
+
+def _plain(expr: sp.Basic) -> sp.Basic:
+    return plain(expr)
+
+
+def _column_check(closed: sp.Expr, term: sp.Expr, what: str) -> Check:
+    """``closed(i) = sum_{k=0}^{i} term(k)``: base case, induction step and written out."""
+    closed, term = _plain(closed), _plain(term)
+    base = sp.simplify(closed.xreplace({i: 0}).doit() - term.xreplace({k: 0}))
+    step = sp.simplify(
+        sp.expand(_peel(closed) - closed.xreplace({i: i - 1}) - term.xreplace({k: i}))
+    )
+    if base != 0 or step != 0:
+        raise VerificationError(f"{what}: induction fails (base {base}, step {step})")
+    for top in range(UNROLLED):
+        total = sum((term.xreplace({k: j}) for j in range(top + 1)), sp.Integer(0))
+        if sp.simplify(sp.expand(closed.xreplace({i: top}).doit() - total)) != 0:
+            raise VerificationError(f"{what}: written out for {top + 1} grains it differs")
+    return Check(
+        "induction + unrolled recursion",
+        "base case $i=0$ and induction step (last term of each sum peeled off) reduce to 0; "
+        f"equal to the sum written out for 1 to {UNROLLED} grains",
+    )
+
+
+def _comps(vectors: list[sp.Expr]) -> list[sp.Expr]:
+    return [sp.expand(v) for v in vectors if v != 0]
+
+
+def _balance(make: StepMaker) -> Step:
+    forces = st.general_forces(i)
+    h, v, t = st.balance_of_grain(i)
+    torques = []
+    for f in forces:
+        tz = sp.simplify(f.point[0] * f.vector[1] - f.point[1] * f.vector[0])
+        if tz != 0:
+            torques.append(sp.simplify(tz / r))
+    return make(
+        "statics-balance",
+        "Balances with independent tangential forces",
+        "The forces of Table~\\ref{tab:forces} with the friction magnitudes $\\mu P$, "
+        "$\\sigma N$ replaced by unknowns $F$, $W$ (same directions). Horizontal and vertical "
+        "force and the torque about the centre over the radius; all three vanish in "
+        "equilibrium.",
+        F_x,
+        S_(*_comps([f.vector[0] for f in forces])),
+        extra=(
+            (F_y, S_(*_comps([f.vector[1] for f in forces]))),
+            (tau_i / r, S_(*torques)),
+        ),
+        where=[
+            Definition(F_x, h, shown=False),
+            Definition(F_y, v, shown=False),
+            Definition(tau_i, r * t, shown=False),
+        ],
+    )
+
+
+def _mu_model(make: StepMaker) -> Step:
+    vt = [Definition(vartheta[j], S_(_sin(j), -mu[j] * _cos(j))) for j in (i, i - 1)]
+    th = [Definition(theta[j], S_(_cos(j), mu[j] * _sin(j))) for j in (i, i - 1)]
+    h, v, t = st.balance_of_grain(i)
+    return make(
+        "statics-mu-model",
+        "The $\\mu$-model as a special case",
+        "At $F_{i,i+1}=\\mu_{i,i+1}P_{i,i+1}$ and $W_i=\\sigma_iN_i$ the force balances are the "
+        "paper's Eq.~(3) (first two lines); the torque (third line) is the one the paper "
+        "omits, Eq.~\\eqref{eq:moment}, and it does not vanish in general.",
+        F_x,
+        S_(N[i], -P[i - 1] * vartheta[i - 1], -P[i] * vartheta[i]),
+        extra=(
+            (F_y, S_(-m[i] * g, sigma[i] * N[i], -P[i - 1] * theta[i - 1], P[i] * theta[i])),
+            (tau_i / r, S_(mu[i] * P[i], -mu[i - 1] * P[i - 1], -sigma[i] * N[i])),
+        ),
+        where=[
+            Definition(st.F[i], mu[i] * P[i]),
+            Definition(st.F[i - 1], mu[i - 1] * P[i - 1]),
+            Definition(st.W[i], sigma[i] * N[i]),
+            Definition(F_x, h, shown=False),
+            Definition(F_y, v, shown=False),
+            Definition(tau_i, r * t, shown=False),
+            *[d for pair in zip(vt, th, strict=True) for d in pair],
+        ],
+    )
+
+
+def _rank_check(grains: int) -> None:
+    """The 3n balances are independent (full row rank) at seeded rational angles."""
+    unknowns = [x for j in range(grains) for x in st.unknowns_of_grain(sp.Integer(j))]
+    unknowns.append(st.F[-1])
+    eqs = [e for j in range(grains) for e in st.balance_of_grain(sp.Integer(j))]
+    angles = {alpha[j]: 2 * sp.atan(sp.Rational(3 + j, 11 + 2 * j)) for j in range(-1, grains)}
+    mat = sp.Matrix(
+        [[sp.expand_trig(sp.diff(e, x).xreplace(angles)) for x in unknowns] for e in eqs]
+    )
+    if mat.rank() != 3 * grains:
+        raise VerificationError(
+            f"step 'statics-count': the balances of {grains} grains are dependent"
+        )
+
+
+def _count(make: StepMaker) -> Step:
+    for grains in range(1, 5):
+        _rank_check(grains)
+    return make(
+        "statics-count",
+        "Static indeterminacy",
+        "A column of $n$ grains with the top normal force $P_0$ given has $n_u=4n+1$ "
+        "unknowns ($P,F,N,W$ per grain and the top tangential force $F_{-1,0}$) and "
+        "$n_e=3n$ balances, independent (the coefficient matrix has full rank $3n$ for "
+        "$n=1,\\dots,4$ at rational angles): it is indeterminate of degree $n+1$ (first "
+        "line). The $\\mu$-model drops the $n$ moment balances and adds $F=\\mu P$ at $n+1$ "
+        "contacts and $W=\\sigma N$ at $n$ walls: as many equations as unknowns (second line).",
+        n_u - n_e,
+        n + 1,
+        extra=((n_u - n_mu, sp.Integer(0)),),
+        where=[
+            Definition(n_u, 4 * n + 1),
+            Definition(n_e, 3 * n),
+            Definition(n_mu, S_(2 * n, n + 1, n)),
+        ],
+    )
+
+
+def _couple(make: StepMaker) -> Step:
+    up, lo = st.contact_couple_torques()
+    return make(
+        "couple-third-law",
+        "A contact couple in the two grains' frames",
+        "A rolling couple at contact $i$, represented by forces $\\pm q$ at distances $\\pm e$ "
+        "from the contact point, acts on grain $i$ and, reversed, on grain $i+1$; mapped into "
+        "the mirrored frame of grain $i+1$ its torque there (second line) equals its torque "
+        "on grain $i$ (first line). So a couple $rC_{i,i+1}$ enters both grains' moment "
+        "balances with the same sign, while a tangential force enters them with opposite "
+        "signs.",
+        tau_up,
+        2 * e_s * q_s,
+        extra=((tau_lo, 2 * e_s * q_s),),
+        where=[Definition(tau_up, up, shown=False), Definition(tau_lo, lo, shown=False)],
+    )
+
+
+def _rolling(make: StepMaker) -> Step:
+    t = st.moment_of_grain(i)
+    return make(
+        "rolling-moment",
+        "Moment balance with rolling resistance",
+        "Rolling resistance: a couple $rC_{i,i+1}$ at every contact and $rC^{w}_{i}$ at every "
+        "wall contact, bounded by $|C_{i,i+1}|\\le RP_{i,i+1}$ and $|C^{w}_{i}|\\le RN_i$ with "
+        "$R\\ge0$ dimensionless. $R=0$ is the rigid, non-rolling grain; as $R$ grows the moment "
+        "balance stops constraining the forces.",
+        tau_i / r,
+        S_(st.F[i], -st.F[i - 1], -st.W[i], st.C[i], st.C[i - 1], st.Cw[i]),
+        where=[Definition(tau_i, r * t, shown=False)],
+    )
+
+
+def _column_moment(make: StepMaker) -> Step:
+    term = st.F[k] - st.F[k - 1] - st.W[k]
+    closed = S_(st.F[i], -st.F[-1], -sp.Sum(st.W[k], (k, 0, i)))
+    chk = _column_check(closed, term, "column-moment")
+    term_r = st.F[k] - st.F[k - 1] - st.W[k] + st.C[k] + st.C[k - 1] + st.Cw[k]
+    closed_r = S_(
+        st.F[i], -st.F[-1], -sp.Sum(st.W[k], (k, 0, i)), st.C[-1], st.C[i],
+        2 * sp.Sum(st.C[k], (k, 0, i - 1)), sp.Sum(st.Cw[k], (k, 0, i)),
+    )  # fmt: skip
+    chk_r = _column_check(closed_r, term_r, "column-moment (rolling)")
+    return make(
+        "column-moment",
+        "Moment balance of the column above a contact",
+        "Summing the moment balances of grains $0..i$: without rolling resistance the "
+        "tangential forces telescope and the wall friction of all grains above contact $i$ "
+        "must be carried by the tangential force of that contact (first line). Rolling "
+        "couples do not telescope: each couple between two grains above contact $i$ counts "
+        "twice (second line).",
+        sp.Sum(term, (k, 0, i)),
+        closed,
+        check=chk,
+        extra=((sp.Sum(term_r, (k, 0, i)), closed_r),),
+        extra_checks=(chk_r,),
+    )
+
+
+def _column_vertical(make: StepMaker) -> Step:
+    _, v, _ = st.balance_of_grain(k)
+    term = sp.expand(v)
+    closed = S_(
+        P[i] * _cos(i), st.F[i] * _sin(i), -P[-1] * _cos(-1), -st.F[-1] * _sin(-1),
+        -g * sp.Sum(m[k], (k, 0, i)), sp.Sum(st.W[k], (k, 0, i)),
+    )  # fmt: skip
+    chk = _column_check(closed, term, "column-vertical")
+    return make(
+        "column-vertical",
+        "Vertical balance of the column above a contact",
+        "Summing the vertical balances of grains $0..i$ ($P_{-1,0}=P_0$ is the overweight, "
+        "$F_{-1,0}$ the tangential force of the top contact):",
+        sp.Sum(sp.Symbol("F_y_k"), (k, 0, i)),
+        closed,
+        check=chk,
+        where=[Definition(sp.Symbol("F_y_k"), term, shown=False)],
+    )
+
+
+def _invariant_value() -> sp.Expr:
+    return S_(st.Mtot * g, P0 * _cos(-1), st.F[-1] * (1 + _sin(-1)))
+
+
+def _invariant(make: StepMaker) -> Step:
+    sum_w = sp.Sum(st.W[k], (k, 0, i))
+    sum_m = sp.Sum(m[k], (k, 0, i))
+    f_i = st.F[-1] + sum_w
+    p_i = (g * sum_m - sum_w + P0 * _cos(-1) + st.F[-1] * _sin(-1) - st.F[i] * _sin(i)) / _cos(i)
+    return make(
+        "column-invariant",
+        "A first integral of the column",
+        "Adding the two column sums, both zero in equilibrium (the first solved for "
+        "$F_{i,i+1}$, the second for $P_{i,i+1}$, both substituted), eliminates every wall "
+        "force: the combination on the left grows by exactly the weight of each grain, "
+        "whatever the walls carry. $M_i$ is the filled mass.",
+        S_(P[i] * _cos(i), st.F[i] * (1 + _sin(i))),
+        _invariant_value(),
+        where=[
+            Definition(st.Mtot, sum_m),
+            Definition(P[i], p_i, shown=False),
+            Definition(st.F[i], f_i, shown=False),
+            Definition(P[-1], P0, shown=False),
+        ],
+    )
+
+
+def _paper_bound() -> tuple[float, float, float]:
+    """The bound at the bottom of Fig. 4's column (paper cones, ``F_{-1,0} = 0``) and the slope."""
+    a = sp.pi * sp.Rational(int(FIG4.alpha_deg), 180)
+    vals = {
+        st.Mtot: sp.Rational(FIG4.grains) * sp.nsimplify(FIG4.mass),
+        g: 1, P0: sp.nsimplify(FIG4.overweight), st.mu_max: sp.nsimplify(ENVELOPE.mu_max),
+        alpha[i]: a, alpha[-1]: a,
+    }  # fmt: skip
+    bound = st.column_bound(i, sp.Integer(0)).xreplace(vals)
+    slope = (1 / (sp.cos(a) + st.mu_max * (1 + sp.sin(a)))).xreplace(vals)
+    sat = FIG4.mass / (2 * FIG4.sigma * (sp.sin(a) - sp.nsimplify(FIG4.mu0) * sp.cos(a)))
+    return float(bound), float(slope), float(sat)
+
+
+def _bound(make: StepMaker) -> Step:
+    f_i = (_invariant_value() - P[i] * _cos(i)) / (1 + _sin(i))
+    den = S_(_cos(i), st.mu_max * (1 + _sin(i)))
+    bval, slope, sat = _paper_bound()
+    return make(
+        "column-bound",
+        "Coulomb's bound: no saturation",
+        "With the first integral, $P_{i,i+1}$ exceeds the bound $B_i$ by a multiple of "
+        "$\\mu_{\\max}P_{i,i+1}-F_{i,i+1}\\ge0$ (first line), so $P_{i,i+1}\\ge B_i$ for every "
+        "admissible configuration; $F_{-1,0}\\ge0$ with the paper's friction senses, "
+        "$F_{-1,0}\\ge-\\mu_{\\max}P_0$ with full cones. $B_i$ grows linearly with the filled "
+        "mass (second line): \\textbf{with the moment balance of rigid grains the contact "
+        "force cannot saturate}. For Fig.~4's column ($\\alpha=45^\\circ$, "
+        f"$\\mu_{{\\max}}={ENVELOPE.mu_max:g}$, $P_0={FIG4.overweight:g}$\\,g, "
+        f"{FIG4.grains} grains of {FIG4.mass:g}\\,g) the bound at the bottom contact is "
+        f"{bval:.2f}\\,g, growing by {slope:.4f}\\,g per gram filled, against the "
+        f"$\\mu$-model's saturation {sat:.2f}\\,g. The linear programmes of "
+        "\\texttt{mumodel envelope --torque} attain $B_i$ from the eighth contact down.",
+        P[i] - B[i],
+        M_(1 + _sin(i), S_(st.mu_max * P[i], -st.F[i])) / den,
+        extra=((sp.Limit(B[i] / st.Mtot, st.Mtot, sp.oo), g / den),),
+        where=[
+            Definition(B[i], _invariant_value() / den),
+            Definition(st.F[i], f_i, shown=False),
+        ],
+    )
+
+
+def _rolling_saturation(make: StepMaker) -> Step:
+    uniform = {
+        P[i - 1]: P[i], st.F[i - 1]: st.F[i], alpha[i - 1]: alpha[i], st.C[i - 1]: st.C[i],
+    }  # fmt: skip
+    _, v, t = st.balance_of_grain(i, rolling=True)
+    w_i = sp.solve(v.xreplace(uniform), st.W[i])[0]
+    cw = sp.solve(t.xreplace(uniform), st.Cw[i])[0]
+    return make(
+        "rolling-saturation",
+        "Saturation needs rolling resistance",
+        "In a saturated column every grain is alike ($P_{i-1,i}=P_{i,i+1}$, "
+        "$F_{i-1,i}=F_{i,i+1}$, $C_{i-1,i}=C_{i,i+1}$, equal angles): the vertical balance "
+        "gives $W_i=m_ig$ (first line) and the moment balance then needs the couples to carry "
+        "the weight's torque (second line). With $|C|\\le RP_\\infty$, $|C^{w}|\\le RN_\\infty$ "
+        "this requires $R\\ge m g/(2P_\\infty+N_\\infty)$; for the $\\mu$-model's saturation "
+        "($P_\\infty=mg/(2\\sigma\\vartheta)$, $N_\\infty=mg/\\sigma$) the threshold is "
+        "$R^*$ of the third line, 0.0496 for Fig.~4's packing ($\\sigma=0.25$, $\\mu=0.65$, "
+        "$\\alpha=45^\\circ$).",
+        st.W[i],
+        m[i] * g,
+        extra=(
+            (S_(2 * st.C[i], st.Cw[i]), m[i] * g),
+            (R_star, sigma_s * vt_s / S_(1, vt_s)),
+        ),
+        where=[
+            Definition(st.W[i], w_i, shown=False),
+            Definition(st.Cw[i], cw, shown=False),
+            Definition(R_star, m_s * g / S_(2 * P_inf, N_inf)),
+            Definition(P_inf, m_s * g / (2 * sigma_s * vt_s)),
+            Definition(N_inf, m_s * g / sigma_s),
+        ],
+    )
+
+
+def _torque_recursion(make: StepMaker) -> Step:
+    sol = st.torque_step(i)
+    a, ap = alpha[i], alpha[i - 1]
+    return make(
+        "torque-recursion",
+        "The torque-consistent $\\mu$-model",
+        "Given the wall mobilisation $W_i=\\sigma_iN_i$ and the top contact ($P_0$ and "
+        "$F_{-1,0}$), the three balances of grain $i$ are linear in $N_i$, $F_{i,i+1}$, "
+        "$P_{i,i+1}$ with determinant $D_i\\cos\\alpha_{i,i+1}>0$: the moment balance fixes "
+        "the contact friction. The third line is the first integral "
+        "\\eqref{eq:column-invariant} grain by grain. The implied friction coefficient is "
+        "$\\mu_{i,i+1}=F_{i,i+1}/P_{i,i+1}$ (\\texttt{mumodel solve --torque}).",
+        N[i],
+        S_(m[i] * g * sp.sin(a), P[i - 1] * sp.sin(ap + a), -st.F[i - 1] * S_(1, sp.cos(ap + a)))
+        / D[i],
+        extra=(
+            (st.F[i], S_(st.F[i - 1], sigma[i] * N[i])),
+            (
+                P[i],
+                S_(
+                    m[i] * g,
+                    P[i - 1] * _cos(i - 1),
+                    st.F[i - 1] * S_(1, _sin(i - 1)),
+                    -st.F[i] * S_(1, _sin(i)),
+                )
+                / _cos(i),
+            ),
+        ),
+        where=[
+            Definition(D[i], S_(_cos(i), sigma[i] * S_(1, _sin(i)))),
+            Definition(N[i], sol[N[i]], shown=False),
+            Definition(st.F[i], sol[st.F[i]], shown=False),
+            Definition(P[i], sol[P[i]], shown=False),
+        ],
+    )
+
+
+def _tau_i(j: sp.Expr) -> sp.Expr:
+    return M_(S_(1, _sin(j)), S_(_cos(j - 1), -sigma[j] * S_(1, _sin(j - 1)))) / M_(
+        S_(1, _sin(j - 1)), S_(_cos(j), sigma[j] * S_(1, _sin(j)))
+    )
+
+
+def _scalar_closed(idx: sp.Expr) -> sp.Expr:
+    return sp.Sum(u_r[k] * sp.Product(t_r[n], (n, k + 1, idx)), (k, 0, idx)) + P0 * sp.Product(
+        t_r[n], (n, 0, idx)
+    )
+
+
+def _scalar_induction() -> sp.Expr:
+    """``closed(i) - (tau_i closed(i-1) + u_i)`` after peeling (as for the paper's Eq. 4)."""
+    s = _scalar_closed(i).atoms(sp.Sum).pop()
+    peeled = peel_sum(s)
+    rest, last = peeled.args if isinstance(peeled.args[0], sp.Sum) else peeled.args[::-1]
+    last = last.doit()  # empty product
+    inner = rest.function.replace(lambda e: isinstance(e, sp.Product), lambda e: peel_product(e))
+    rest = sp.factor_terms(sp.Sum(inner, rest.limits[0]))
+    top = (P0 * sp.Product(t_r[n], (n, 0, i))).replace(
+        lambda e: isinstance(e, sp.Product), lambda e: peel_product(e)
+    )
+    residual = rest + last + top - (t_r[i] * _scalar_closed(i - 1) + u_r[i])
+    return sp.simplify(sp.expand(residual))
+
+
+def _scalar(make: StepMaker) -> Step:
+    sol = st.torque_step(i)
+    f_prev = (J[i - 1] - P[i - 1] * _cos(i - 1)) / (1 + _sin(i - 1))
+    p_i = sp.simplify(sol[P[i]].xreplace({st.F[i - 1]: f_prev}))
+    u_i = sp.simplify(p_i.xreplace({P[i - 1]: 0}))
+    closed = S_(
+        sp.Sum(u_r[k] * sp.Product(t_r[n], (n, k + 1, i)), (k, 0, i)),
+        P0 * sp.Product(t_r[n], (n, 0, i)),
+    )
+    residual = _scalar_induction()
+    if residual != 0:
+        raise VerificationError(f"step 'torque-scalar': induction residual {residual}")
+    c_plain = _plain(closed)
+    for top in range(UNROLLED):
+        x = P0
+        for j in range(top + 1):
+            x = t_r[j] * x + u_r[j]
+        if sp.expand(c_plain.xreplace({i: top}).doit() - x) != 0:
+            raise VerificationError(f"step 'torque-scalar': written out for {top + 1} grains")
+    chk = Check(
+        "induction + unrolled recursion",
+        "induction step (last term of the sum and last factor of the products peeled off) "
+        "reduces to 0; equal to the recursion written out with distinct symbols for 1 to "
+        f"{UNROLLED} grains",
+    )
+    return make(
+        "torque-scalar",
+        "Closed form of the torque-consistent forces",
+        "Eliminating $F_{i-1,i}$ with the first integral $J_{i-1}$ (the right side of "
+        "\\eqref{eq:column-invariant} for contact $i-1$, with $J_{-1}=P_0\\cos\\alpha_{-1,0}+"
+        "F_{-1,0}(1+\\sin\\alpha_{-1,0})$) leaves a scalar first-order linear recursion (first "
+        "line; $u_i$ collects the terms without $P_{i-1,i}$, linear in $m_i$ and $J_{i-1}$); "
+        "its solution has the structure of the paper's Eq.~(4) with the factors "
+        "$\\tau_n$ (second line). For a general profile nothing simpler exists: the ordered "
+        "products of $\\tau_n$ are the general solution of a first-order linear recursion "
+        "with variable coefficients.",
+        P[i],
+        S_(M_(t_r[i], P[i - 1]), u_r[i]),
+        extra=((P[i], closed),),
+        extra_checks=(chk,),
+        where=[
+            Definition(t_r[i], _tau_i(i)),
+            Definition(u_r[i], u_i, shown=False),
+            Definition(P[i], p_i, shown=False),
+        ],
+    )
+
+
+def _homogeneous(make: StepMaker) -> Step:
+    a, s = alpha_s, sigma_s
+    amat, _ = st.torque_transfer(i)
+    hom = amat.xreplace({alpha[i]: a, alpha[i - 1]: a, sigma[i]: s})
+    lhs = sp.MatMul(
+        sp.MatAdd(sp.MatrixSymbol("A", 2, 2), -sp.Identity(2), evaluate=False),
+        sp.ImmutableMatrix([1, sp.tan(a)]),
+        evaluate=False,
+    )
+    return make(
+        "torque-homogeneous",
+        "Homogeneous column: the implied friction tends to $\\tan\\alpha$",
+        "For constant $\\alpha$ and $\\sigma_i=\\sigma$ the transfer matrix $A$ of "
+        "$(P_{i,i+1},F_{i,i+1})$ has the eigenvalue 1 with eigenvector $(1,\\tan\\alpha)$ "
+        "(first line; the first integral is its left eigenvector) and the eigenvalue "
+        "$\\tau$ of the second line, $|\\tau|<1$. Deep in the column the forces grow along "
+        "that eigenvector, linearly with the filled mass, and the implied friction "
+        "$F/P\\to\\tan\\alpha$: every Coulomb bound $\\mu_{\\max}<\\tan\\alpha$ fails at a "
+        "finite depth (\\texttt{mumodel solve --torque --mu-max}). With the paper's "
+        "$\\zeta=(1+\\sin\\alpha)/\\cos\\alpha$ the decay factor is $(1-\\sigma\\zeta)/"
+        "(1+\\sigma\\zeta)$.",
+        lhs,
+        sp.ImmutableMatrix([0, 0]),
+        extra=((t_r[i], S_(1, -s * zeta_s) / S_(1, s * zeta_s)),),
+        where=[
+            Definition(sp.MatrixSymbol("A", 2, 2), sp.ImmutableMatrix(hom), shown=False),
+            Definition(
+                t_r[i], _tau_i(i).xreplace({alpha[i]: a, alpha[i - 1]: a, sigma[i]: s}), shown=False
+            ),
+            Definition(zeta_s, S_(1, sp.sin(a)) / sp.cos(a)),
+        ],
+        angles=(a,),
+    )
+
+
+def statics_section(make: StepMaker) -> StaticsSection:
+    """The verified steps of the full static problem, with the section's title and intro.
+
+    ``make`` is the derivation's step maker (``Derivation._step``).
+    """
+    builders: list[Callable[[StepMaker], Step]] = [
+        _balance,
+        _mu_model,
+        _count,
+        _column_moment,
+        _column_vertical,
+        _invariant,
+        _bound,
+        _couple,
+        _rolling,
+        _rolling_saturation,
+        _torque_recursion,
+        _scalar,
+        _homogeneous,
+    ]
+    return StaticsSection(TITLE, LABEL, INTRO, [b(make) for b in builders])
+
+
+def results() -> dict[str, Any]:
+    """Named results of the section (SymPy expressions)."""
+    return {
+        "column_invariant": st.column_invariant(i),
+        "column_bound_paper": st.column_bound(i, sp.Integer(0)),
+        "torque_mu_limit": sp.tan(alpha_s),
+    }
