@@ -65,7 +65,7 @@ class EnvelopeParameters:
 
     mu_max: float = 0.65
     sigma_max: float = 0.25
-    rolling: tuple[float, float] = (0.02, 0.05)  # our choice: below and near the paper's R*
+    rolling: tuple[float, float] = (0.01, 0.05)  # our choice: well below and near the paper's R*
     tolerance: float = 1e-9  # relative balance residual accepted of every optimum
 
 

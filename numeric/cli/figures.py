@@ -9,7 +9,7 @@ from mumodel.numeric.cli.common import add_apparent_argument, seed_int
 
 __all__ = ["register"]
 
-_FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7")
+_FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "envelope")
 _FORMATS = ("png", "pdf", "svg")
 
 
@@ -28,9 +28,9 @@ def _formats(text: str) -> list[str]:
 def _only(text: str) -> list[str]:
     out = []
     for s in (s.strip().lower() for s in text.split(",") if s.strip()):
-        name = s if s.startswith("fig") else f"fig{s}"
+        name = s if s.startswith("fig") or s == "envelope" else f"fig{s}"
         if name not in _FIGURES:
-            raise argparse.ArgumentTypeError(f"figures are 2 to 7 (got {s!r})")
+            raise argparse.ArgumentTypeError(f"figures are 2 to 7 and envelope (got {s!r})")
         out.append(name)
     if not out:
         raise argparse.ArgumentTypeError("only must list at least one figure, e.g. 4,6")
@@ -40,7 +40,8 @@ def _only(text: str) -> list[str]:
 def register(sub: Any) -> None:
     p = sub.add_parser(
         "figures",
-        help="figures 2-7 of the paper (PNG/PDF) with CSV data, JSON parameters and captions",
+        help="figures 2-7 of the paper and the envelope figure (PNG/PDF) with CSV data, JSON "
+        "parameters and captions",
         description="Figures 2 to 7 from the model with the paper's printed parameters. Each "
         "figure comes with figN.csv (data), figN.json (parameters and their sources, the "
         "comparisons with the paper) and figN.caption.txt, which says where the model does "
@@ -50,7 +51,7 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--format", type=_formats, default=["png", "pdf"], help="png,pdf,svg (default png,pdf)"
     )
-    p.add_argument("--only", type=_only, default=None, help="e.g. 4,6 (default: all)")
+    p.add_argument("--only", type=_only, default=None, help="e.g. 4,6,envelope (default: all)")
     p.add_argument(
         "--b-sign",
         choices=("printed", "mirrored"),

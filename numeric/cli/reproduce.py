@@ -6,7 +6,7 @@ Writes, into one folder (default ``mumodel-output``):
   (``mumodel.symbolic.latex.document.write_document``);
 * ``audit/``: the audit of the paper's printed equations and numbers as ``audit.md``,
   ``audit.json``, ``audit.tex`` and ``audit.txt`` (``mumodel.symbolic.audit``);
-* ``figures/``: figures 2 to 7 with data, parameters and captions (:mod:`mumodel.numeric.figures`);
+* ``figures/``: figures 2 to 7 and the envelope figure with data, parameters and captions (:mod:`mumodel.numeric.figures`);
 * ``SUMMARY.md``: what matched the paper and what did not.
 
 The folder is built beside the target and moved into place only when every part succeeded
@@ -169,6 +169,17 @@ def summary_markdown(res: ReproduceResult) -> str:
         f"- **{_cell(t[1].id)}** ({_cell(t[1].source)}): {_first_sentence(getattr(t[1], t[2]))}"
         for t in by["ambiguous"]
     ] or ["Nothing."]
+    lines += ["", "## The full static problem (moment balance)", ""]
+    lines += [
+        "With an independent tangential force at every contact and the moment balance of every "
+        "grain imposed (the paper omits it), summing the balances of the grains above a contact "
+        "gives P cos(alpha) + F (1 + sin(alpha)) = (filled mass) g + P_0 cos(alpha) + F_top "
+        "(1 + sin(alpha)) whatever the walls carry, so Coulomb's bound F <= mu_max P forces "
+        "P >= B_i, linear in the filled mass: **rigid, non-rolling grains cannot saturate** "
+        "(derivation, section on the full static problem; audit entry claim:moment).",
+    ]
+    if "envelope" in res.captions:
+        lines += ["", "Envelope figure (`figures/envelope.*`): " + res.captions["envelope"]]
     lines += ["", "## Outputs", ""]
     if "derivation" in res.skipped:
         lines.append("- `derivation/`: skipped (`--skip derivation`).")
@@ -316,10 +327,10 @@ def _skip_list(text: str) -> list[str]:
 def register(sub: Any) -> None:
     p = sub.add_parser(
         "reproduce",
-        help="the main job: derivation (.tex/.pdf), audit, figures 2-7 with data, SUMMARY.md",
+        help="the main job: derivation (.tex/.pdf), audit, figures 2-7 + envelope with data, SUMMARY.md",
         description="Reproduces the paper with its printed parameters built in: writes the "
         "machine-checked derivation (LaTeX, and PDF when pdflatex exists), the audit of the "
-        "paper's equations and numbers, figures 2 to 7 with CSV/JSON data and captions, and "
+        "paper's equations and numbers, figures 2 to 7 and the envelope figure with CSV/JSON data and captions, and "
         "SUMMARY.md (what matched the paper and what did not). The folder is built beside "
         "--out and moved into place only when everything succeeded.",
     )

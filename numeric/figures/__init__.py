@@ -1,4 +1,4 @@
-"""Figures 2 to 7 of the paper from the model, each with its data.
+"""Figures 2 to 7 of the paper from the model, and the envelope figure, each with its data.
 
 For every figure ``figN`` :func:`make_figures` writes ``figN.png`` / ``figN.pdf`` (the formats
 asked for), ``figN.csv`` (the data), ``figN.json`` (parameters with their sources, options,
@@ -27,16 +27,20 @@ from mumodel.numeric.figures.data import FigureData, FigureOptions
 
 __all__ = ["FIGURES", "FORMATS", "FigureData", "FigureOptions", "figure_data", "make_figures"]
 
-FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7")
+FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "envelope")
 FORMATS = ("png", "pdf", "svg")
 
 
 def figure_data(name: str, options: FigureOptions | None = None) -> FigureData:
-    """The data of figure ``name`` (``"fig2"`` .. ``"fig7"``)."""
+    """The data of figure ``name`` (``"fig2"`` .. ``"fig7"``, ``"envelope"``)."""
     from mumodel.numeric.figures import data
 
     if name not in FIGURES:
         raise ParameterError(f"figure must be one of {', '.join(FIGURES)} (got {name!r})")
+    if name == "envelope":
+        from mumodel.numeric.figures.envelope_data import envelope_figure
+
+        return envelope_figure(options or FigureOptions())
     builder: Callable[[FigureOptions], FigureData] = getattr(data, name)
     return builder(options or FigureOptions())
 

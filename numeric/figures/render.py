@@ -17,6 +17,7 @@ from matplotlib.figure import Figure
 
 from mumodel.numeric.defaults import FIG2, FIG4
 from mumodel.numeric.figures.data import FigureData
+from mumodel.numeric.figures.envelope_render import draw_envelope
 from mumodel.numeric.io import atomic_path
 
 __all__ = ["DPI", "SIZE", "STYLE", "draw", "save"]
@@ -284,6 +285,7 @@ _DRAW: dict[str, Callable[[FigureData], Figure]] = {
     "fig5": _fig5,
     "fig6": _fig6,
     "fig7": _fig7,
+    "envelope": lambda data: draw_envelope(data, SIZE),
 }
 
 
