@@ -218,9 +218,39 @@ def case_documents(repeat: int, quick: bool) -> list[BenchResult]:
     out = []
     with tempfile.TemporaryDirectory() as tmp:
         t, peak, note = _process(["figures", "--out", os.path.join(tmp, "fig")], 1)
-        out.append(BenchResult("figures, all six (process)", t, 20.0, peak_mib=peak, note=note))
+        out.append(BenchResult("figures, all seven (process)", t, 20.0, peak_mib=peak, note=note))
         t, peak, note = _process(["derive", "--out", os.path.join(tmp, "der")], 1)
         out.append(BenchResult("derive, no pdf (process, cold)", t, 30.0, peak_mib=peak, note=note))
+    return out
+
+
+def case_envelope(repeat: int, quick: bool) -> list[BenchResult]:
+    """``mumodel envelope``, every contact min and max, as a whole process (floors: 50 grains
+    under 3 s, 200 grains under 15 s)."""
+    variants = [
+        ("paper cones", []),
+        ("paper cones + moment", ["--torque"]),
+        ("Coulomb cones + moment + rolling 0.05", ["--torque", "--cones", "coulomb", "--rolling",
+                                                   "0.05"]),
+    ]  # fmt: skip
+    sizes = [(50, 3.0)] if quick else [(50, 3.0), (200, 15.0)]
+    py = _python_startup(repeat)
+    out = []
+    for grains, floor in sizes:
+        for label, extra in variants:
+            argv = ["envelope", "--grains", str(grains), "--format", "csv", *extra]
+            t, peak, note = _process(argv, 1 if grains > 50 else repeat)
+            out.append(
+                BenchResult(
+                    f"envelope {grains} grains, {label} (process)",
+                    t,
+                    floor,
+                    "python -c pass",
+                    py,
+                    peak_mib=peak,
+                    note=note,
+                )
+            )
     return out
 
 
@@ -230,6 +260,7 @@ CASES: dict[str, Callable[[int, bool], list[BenchResult]]] = {
     "cli": case_cli,
     "ensemble": case_ensemble,
     "documents": case_documents,
+    "envelope": case_envelope,
 }
 """Benchmark groups in the order they run."""
 

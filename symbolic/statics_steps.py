@@ -362,7 +362,7 @@ def _bound(make: StepMaker) -> Step:
         f"{FIG4.grains} grains of {FIG4.mass:g}\\,g) the bound at the bottom contact is "
         f"{bval:.2f}\\,g, growing by {slope:.4f}\\,g per gram filled, against the "
         f"$\\mu$-model's saturation {sat:.2f}\\,g. The linear programmes of "
-        "\\texttt{mumodel envelope --torque} attain $B_i$ from the eighth contact down.",
+        "\\texttt{mumodel envelope --torque} attain $B_i$ from the contact $(2,3)$ down.",
         P[i] - B[i],
         M_(1 + _sin(i), S_(st.mu_max * P[i], -st.F[i])) / den,
         extra=((sp.Limit(B[i] / st.Mtot, st.Mtot, sp.oo), g / den),),

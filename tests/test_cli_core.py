@@ -81,10 +81,11 @@ def test_solve_methods_agree(capsys: pytest.CaptureFixture[str], method: str) ->
 def test_solve_table_and_csv(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "solve", "--grains", "3")
     assert code == 0
-    assert out.splitlines()[1].split() == ["i", "mu", "filled_mass", "P", "N", "vertical"]
+    cols = ["i", "mu", "filled_mass", "P", "F", "N", "W", "vertical", "moment_residual"]
+    assert out.splitlines()[1].split() == cols
     code, out, _ = run(capsys, "solve", "--grains", "3", "--format", "csv")
     lines = out.strip().splitlines()
-    assert lines[0] == "i,mu,filled_mass,P,N,vertical"
+    assert lines[0] == ",".join(cols)
     assert len(lines) == 4
 
 

@@ -10,7 +10,7 @@ from mumodel.numeric.cli.common import emit, positive_int
 
 __all__ = ["register"]
 
-GROUPS = ("single-chain", "many-chains", "cli", "ensemble", "documents")
+GROUPS = ("single-chain", "many-chains", "cli", "ensemble", "documents", "envelope")
 
 
 def register(sub: Any) -> None:

@@ -7,7 +7,7 @@ curves of Fig. 4 inside:
 
 * paper cones, no moment balance (exactly what the mu-model can predict at all);
 * paper cones with the moment balance (rigid, non-rolling grains), whose minimum is the
-  derivation's column bound ``B_i`` from the eighth contact down;
+  derivation's column bound ``B_i`` from contact (2,3) down;
 * Coulomb cones with the moment balance;
 * paper cones with the moment balance and two rolling resistances.
 """
