@@ -57,6 +57,7 @@ n_e = sp.Symbol("n_e", positive=True)
 n_mu = sp.Symbol("n_e^mu", positive=True)
 B = sp.IndexedBase("B")
 D = sp.IndexedBase("D", positive=True)
+beta = sp.IndexedBase("beta", positive=True)
 J = sp.IndexedBase("J", real=True)
 t_r = sp.IndexedBase("tau", real=True)
 u_r = sp.IndexedBase("u", real=True)
@@ -409,7 +410,7 @@ def _rolling_saturation(make: StepMaker) -> Step:
 
 def _torque_recursion(make: StepMaker) -> Step:
     sol = st.torque_step(i)
-    a, ap = alpha[i], alpha[i - 1]
+    a = alpha[i]
     return make(
         "torque-recursion",
         "The torque-consistent $\\mu$-model",
@@ -420,7 +421,11 @@ def _torque_recursion(make: StepMaker) -> Step:
         "\\eqref{eq:column-invariant} grain by grain. The implied friction coefficient is "
         "$\\mu_{i,i+1}=F_{i,i+1}/P_{i,i+1}$ (\\texttt{mumodel solve --torque}).",
         N[i],
-        S_(m[i] * g * sp.sin(a), P[i - 1] * sp.sin(ap + a), -st.F[i - 1] * S_(1, sp.cos(ap + a)))
+        S_(
+            m[i] * g * sp.sin(a),
+            P[i - 1] * sp.sin(beta[i]),
+            -M_(st.F[i - 1], S_(1, sp.cos(beta[i]))),
+        )
         / D[i],
         extra=(
             (st.F[i], S_(st.F[i - 1], sigma[i] * N[i])),
@@ -437,6 +442,7 @@ def _torque_recursion(make: StepMaker) -> Step:
         ),
         where=[
             Definition(D[i], S_(_cos(i), sigma[i] * S_(1, _sin(i)))),
+            Definition(beta[i], S_(alpha[i - 1], alpha[i])),
             Definition(N[i], sol[N[i]], shown=False),
             Definition(st.F[i], sol[st.F[i]], shown=False),
             Definition(P[i], sol[P[i]], shown=False),

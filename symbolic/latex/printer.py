@@ -54,6 +54,7 @@ NAMES: dict[str, str] = {
     "F_x": r"F_{x}",
     "F_y": r"F_{y}",
     "Cw": r"C^{w}",
+    "beta": r"\beta",
     "tau_upper": r"\tau^{\mathrm{upper}}",
     "tau_lower": r"\tau^{\mathrm{lower}}",
     "n_u": r"n_{u}",
