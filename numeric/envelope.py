@@ -538,7 +538,7 @@ def _polisher(prob: StaticProblem, lay: Layout) -> _Polisher:
                 elif col[key] != -2:
                     coef[r, other_cols.index(col[key])] += val
         deps.append(tuple(col[k] for k in dep_names))
-        invs.append(np.linalg.inv(mat))
+        invs.append(np.asarray(np.linalg.inv(mat), dtype=np.float64))
         knowns.append((tuple(other_cols), coef))
         rhss.append(rhs)
     return _Polisher(tuple(deps), tuple(invs), tuple(knowns), tuple(rhss))

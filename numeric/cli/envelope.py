@@ -83,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
         if args.format == "json":
             sys.stdout.write(json.dumps(payload, indent=2, allow_nan=False) + "\n")
             return 0
-        rows = [
+        wrows: list[list[Any]] = [
             [i, float(w.P[i]), float(w.F[i]), float(w.N[i]), float(w.W[i]), float(w.C[i]),
              float(w.Cw[i])]
             for i in range(args.grains)
@@ -93,11 +93,11 @@ def run(args: argparse.Namespace) -> int:
             f"{w.P[args.witness]:.10g} g; top contact F = {w.F_top:.6g} g, C = {w.C_top:.6g} g; "
             f"relative balance residual {w.residual:.2g}"
         )
-        emit(args.format, ["i", "P", "F", "N", "W", "C", "Cw"], rows, payload, header)
+        emit(args.format, ["i", "P", "F", "N", "W", "C", "Cw"], wrows, payload, header)
         return 0
     env = envelope(prob)
     fm = prob.filled_mass()
-    rows = [
+    rows: list[list[Any]] = [
         [i, float(fm[i]), _cell(env.lower[i]), _cell(env.upper[i]), env.status_min[i],
          env.status_max[i]]
         for i in range(args.grains)

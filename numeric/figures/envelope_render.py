@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib.figure import Figure
+from numpy.typing import NDArray
 
 from mumodel.numeric.defaults import ENVELOPE
+from mumodel.numeric.envelope import Envelope
 from mumodel.numeric.figures.data import FigureData
 
 __all__ = ["draw_envelope"]
@@ -21,8 +23,8 @@ def draw_envelope(data: FigureData, size: tuple[float, float]) -> Figure:
     paper = envs["paper"]
     top = float(np.nanmax(paper.upper)) * 1.08
 
-    def upper(env: object) -> np.ndarray:
-        u = np.asarray(env.upper, dtype=float)  # type: ignore[attr-defined]
+    def upper(env: Envelope) -> NDArray[np.float64]:
+        u = np.asarray(env.upper, dtype=np.float64)
         return np.where(np.isfinite(u), np.minimum(u, top * 2), top * 2)
 
     ax.fill_between(x, paper.lower, paper.upper, color="0.82", lw=0, label="paper senses")
