@@ -39,6 +39,7 @@ __all__ = [
     "balance_of_grain",
     "column_bound",
     "column_invariant",
+    "column_invariant_value",
     "column_upper_bound",
     "contact_couple_torques",
     "counts",

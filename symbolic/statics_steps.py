@@ -14,7 +14,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 import sympy as sp
 
@@ -581,12 +580,3 @@ def statics_section(make: StepMaker) -> StaticsSection:
         _homogeneous,
     ]
     return StaticsSection(TITLE, LABEL, INTRO, [b(make) for b in builders])
-
-
-def results() -> dict[str, Any]:
-    """Named results of the section (SymPy expressions)."""
-    return {
-        "column_invariant": st.column_invariant(i),
-        "column_bound_paper": st.column_bound(i, sp.Integer(0)),
-        "torque_mu_limit": sp.tan(alpha_s),
-    }

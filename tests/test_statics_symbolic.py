@@ -164,3 +164,26 @@ def test_torque_consistent_configuration_is_inside_the_torque_envelope() -> None
     assert np.all(tp.P[0] <= env.upper * (1 + 1e-9))
     # and it is the minimum: sigma at its bound carries the most
     np.testing.assert_allclose(env.lower, tp.P[0], rtol=1e-9)
+
+
+def test_column_sums_written_out() -> None:
+    w = sum((st.W[k] for k in range(4)), sp.Integer(0))
+    assert sp.expand(st.summed_moment(0, 3) - (st.F[3] - st.F[-1] - w)) == 0
+    inv = st.summed_vertical(0, 3) + st.summed_moment(0, 3)
+    mass = sum((m[k] for k in range(4)), sp.Integer(0))
+    expected = st.column_invariant(sp.Integer(3)) - st.column_invariant_value().xreplace(
+        {st.Mtot: mass}
+    )
+    assert sp.simplify(inv.xreplace({P[-1]: P0}) - expected) == 0
+
+
+def test_column_upper_bound_is_the_lp_maximum() -> None:
+    """Paper senses with the moment balance, equal angles: F_i >= F_top, so P_i cos a <=
+    M_i g + P0 cos a, and the LP attains it at every contact of Fig. 4's column."""
+    env = envelope(StaticProblem.build(grains=50, mu_max=0.65, sigma_max=0.25, P0=80.8,
+                                       torque=True))  # fmt: skip
+    a = math.pi / 4
+    ub = st.column_upper_bound(i)
+    for j in (0, 1, 10, 49):
+        vals = {st.Mtot: 10.0 * (j + 1), g: 1, P0: 80.8, alpha[i]: a, alpha[-1]: a}
+        assert env.upper[j] == pytest.approx(float(ub.xreplace(vals)), rel=1e-9)
