@@ -53,7 +53,8 @@ def packing_from_args(args: argparse.Namespace) -> Any:
 def register(sub: Any) -> None:
     p = sub.add_parser(
         "solve",
-        help="contact forces P, wall forces N and vertical loads of one packing",
+        help="the force state of one packing: P, F = mu P, N, W = sigma N, moment residual "
+        "(--torque: the torque-consistent configuration)",
         description="mu_{i,i+1} = mu + mu_b exp(-mu_c i), grain 0 on top. Forces in g "
         "(force / g). The overweight is P_0 of eq. (3): the normal force of the top contact "
         "(-1,0), whose friction and angle --top-mu/--top-alpha set.",
