@@ -37,6 +37,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -281,6 +282,17 @@ class LinearSystem:
     bounds: list[tuple[float | None, float | None]]
     layout: Layout
 
+    @cached_property
+    def bounds_array(self) -> Array:
+        """``bounds`` as an ``(n, 2)`` array, infinite where unbounded."""
+        return np.array(
+            [
+                (-np.inf if lo is None else lo, np.inf if hi is None else hi)
+                for lo, hi in self.bounds
+            ],
+            dtype=np.float64,
+        )
+
 
 class _Rows:
     def __init__(self) -> None:
@@ -407,8 +419,7 @@ def _state(sys_: LinearSystem, x: Array) -> ForceState:
     scale = max(float(np.abs(x).max(initial=0.0)), float(np.abs(sys_.b_eq).max(initial=0.0)), 1.0)
     res_eq = float(np.abs(sys_.a_eq @ x - sys_.b_eq).max(initial=0.0))
     res_ub = float(np.maximum(sys_.a_ub @ x - sys_.b_ub, 0.0).max(initial=0.0))
-    lo = np.array([-np.inf if b[0] is None else b[0] for b in sys_.bounds])
-    hi = np.array([np.inf if b[1] is None else b[1] for b in sys_.bounds])
+    lo, hi = sys_.bounds_array[:, 0], sys_.bounds_array[:, 1]
     res_b = float(
         max(np.maximum(lo - x, 0).max(initial=0.0), np.maximum(x - hi, 0).max(initial=0.0))
     )
@@ -434,7 +445,7 @@ def _solve(sys_: LinearSystem, cost: Array, options: dict[str, Any] | None = Non
         b_ub=sys_.b_ub,
         A_eq=sys_.a_eq,
         b_eq=sys_.b_eq,
-        bounds=sys_.bounds,
+        bounds=sys_.bounds_array,
         method="highs",
         options=_ATTEMPTS[0] if options is None else options,
     )
