@@ -23,6 +23,8 @@ first integral :func:`column_invariant`, and Coulomb's bound then gives :func:`c
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import sympy as sp
 
 from mumodel.symbolic import contact as c
@@ -233,17 +235,20 @@ def column_upper_bound(i: sp.Expr) -> sp.Expr:
 
 
 # -- the torque-consistent mu-model -------------------------------------------------------------
+@lru_cache(maxsize=8)
 def torque_step(i: sp.Expr) -> dict[sp.Expr, sp.Expr]:
     """``P_{i,i+1}, F_{i,i+1}, N_i`` from the state of the contact above, at ``W_i = sigma_i N_i``.
 
     The three balances of grain ``i`` are linear in the three unknowns; the solution is unique
     because the determinant ``(1 + sigma cos a)cos a + sigma sin a (1 + sin a)`` is positive.
+    Cached per index (the solve takes seconds); do not mutate the returned dict.
     """
     h, v, t = (e.xreplace({W[i]: sigma[i] * N[i]}) for e in balance_of_grain(i))
     sol = sp.solve([h, v, t], [P[i], F[i], N[i]], dict=True)[0]
     return {k: sp.simplify(val) for k, val in sol.items()}
 
 
+@lru_cache(maxsize=8)
 def torque_transfer(i: sp.Expr) -> tuple[sp.Matrix, sp.Matrix]:
     """``(A_i, b_i)`` of the linear recursion ``(P_i, F_i) = A_i (P_{i-1}, F_{i-1}) + b_i``."""
     sol = torque_step(i)
