@@ -449,6 +449,36 @@ def case_fit(repeat: int, quick: bool) -> list[BenchResult]:
     return out
 
 
+def case_envelope(repeat: int, quick: bool) -> list[BenchResult]:
+    """``mumodel envelope``, every contact min and max, as a whole process (floors: 50 grains
+    under 3 s, 200 grains under 15 s)."""
+    variants = [
+        ("paper cones", []),
+        ("paper cones + moment", ["--torque"]),
+        ("Coulomb cones + moment + rolling 0.05", ["--torque", "--cones", "coulomb", "--rolling",
+                                                   "0.05"]),
+    ]  # fmt: skip
+    sizes = [(50, 3.0)] if quick else [(50, 3.0), (200, 15.0)]
+    py = _python_startup(repeat)
+    out = []
+    for grains, floor in sizes:
+        for label, extra in variants:
+            argv = ["envelope", "--grains", str(grains), "--format", "csv", *extra]
+            t, peak, note = _process(argv, 1 if grains > 50 else repeat)
+            out.append(
+                BenchResult(
+                    f"envelope {grains} grains, {label} (process)",
+                    t,
+                    floor,
+                    "python -c pass",
+                    py,
+                    peak_mib=peak,
+                    note=note,
+                )
+            )
+    return out
+
+
 CASES: dict[str, Callable[[int, bool], list[BenchResult]]] = {
     "single-chain": case_single_chain,
     "many-chains": case_many_chains,
@@ -456,6 +486,7 @@ CASES: dict[str, Callable[[int, bool], list[BenchResult]]] = {
     "fit": case_fit,
     "ensemble": case_ensemble,
     "documents": case_documents,
+    "envelope": case_envelope,
 }
 """Benchmark groups in the order they run."""
 

@@ -13,12 +13,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 __all__ = [
+    "ENVELOPE",
     "EQUATION_NUMBERS",
     "FIG2",
     "FIG4",
     "FIG5",
     "FIG6",
     "FIT_BENCH_SEED",
+    "EnvelopeParameters",
     "Fig2Parameters",
     "Fig4Parameters",
     "Fig5Parameters",
@@ -102,6 +104,24 @@ class Fig5Parameters:
 
 
 FIG4 = Fig4Parameters()
+
+
+@dataclass(frozen=True)
+class EnvelopeParameters:
+    """Bounds of the full static problem (``mumodel envelope`` and its figure).
+
+    The paper states only that each mu lies in [0, mu_f] (Sec. 1, after its eq. 2); it gives no
+    mu_f.  The defaults take the largest values of Fig. 4's printed profile: mu_max = the bulk
+    mu0 (which the profile mu0 + b e^{-c i} with b < 0 never exceeds) and sigma_max = its sigma.
+    """
+
+    mu_max: float = FIG4.mu0
+    sigma_max: float = FIG4.sigma
+    rolling: tuple[float, float] = (0.01, 0.05)  # our choice: well below and near the paper's R*
+    tolerance: float = 1e-9  # relative balance residual accepted of every optimum
+
+
+ENVELOPE = EnvelopeParameters()
 FIG5 = Fig5Parameters()
 FIG2 = Fig2Parameters()
 FIG6 = Fig6Parameters()

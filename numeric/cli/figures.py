@@ -9,28 +9,32 @@ from mumodel.numeric.cli.common import add_apparent_argument, seed_int
 
 __all__ = ["register"]
 
-_FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "figkj")
-_FORMATS = ("png", "pdf", "svg")
-
 
 def _formats(text: str) -> list[str]:
+    # the figures package imports matplotlib; parsing the options of another command must not
+    from mumodel.numeric.figures import FORMATS
+
     items = [s.strip().lower() for s in text.split(",")]
     if not any(items):
-        raise argparse.ArgumentTypeError("format must list at least one of png, pdf, svg")
+        raise argparse.ArgumentTypeError(f"format must list at least one of {', '.join(FORMATS)}")
     if not all(items):
         raise argparse.ArgumentTypeError(f"format must be names separated by commas (got {text!r})")
     for s in items:
-        if s not in _FORMATS:
-            raise argparse.ArgumentTypeError(f"format must be among png, pdf, svg (got {s!r})")
+        if s not in FORMATS:
+            raise argparse.ArgumentTypeError(
+                f"format must be among {', '.join(FORMATS)} (got {s!r})"
+            )
     return list(dict.fromkeys(items))
 
 
 def _only(text: str) -> list[str]:
+    from mumodel.numeric.figures import FIGURES
+
     out = []
     for s in (s.strip().lower() for s in text.split(",") if s.strip()):
-        name = s if s.startswith("fig") else f"fig{s}"
-        if name not in _FIGURES:
-            raise argparse.ArgumentTypeError(f"figures are 2 to 7 and kj (got {s!r})")
+        name = s if s.startswith("fig") or s == "envelope" else f"fig{s}"
+        if name not in FIGURES:
+            raise argparse.ArgumentTypeError(f"figures are 2 to 7, kj and envelope (got {s!r})")
         out.append(name)
     if not out:
         raise argparse.ArgumentTypeError("only must list at least one figure, e.g. 4,6")
@@ -40,10 +44,11 @@ def _only(text: str) -> list[str]:
 def register(sub: Any) -> None:
     p = sub.add_parser(
         "figures",
-        help="figures 2-7 of the paper and k_J vs the classical ratios (PNG/PDF) with CSV data, "
-        "JSON parameters and captions",
-        description="Figures 2 to 7 from the model with the paper's printed parameters, and "
-        "figkj: k_J against mu beside Jaky's K0, Rankine's Ka and EN 1991-4. Each "
+        help="figures 2-7 of the paper, k_J vs the classical ratios and the envelope of the full "
+        "static problem (PNG/PDF) with CSV data, JSON parameters and captions",
+        description="Figures 2 to 7 from the model with the paper's printed parameters; "
+        "figkj: k_J against mu beside Jaky's K0, Rankine's Ka and EN 1991-4; envelope: the "
+        "admissible contact forces of the full static problem. Each "
         "figure comes with figN.csv (data), figN.json (parameters and their sources, the "
         "comparisons with the paper) and figN.caption.txt, which says where the model does "
         "not give what the paper describes. Files appear only when every figure succeeded.",
@@ -52,7 +57,7 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--format", type=_formats, default=["png", "pdf"], help="png,pdf,svg (default png,pdf)"
     )
-    p.add_argument("--only", type=_only, default=None, help="e.g. 4,6 or kj (default: all)")
+    p.add_argument("--only", type=_only, default=None, help="e.g. 4,6,kj,envelope (default: all)")
     p.add_argument(
         "--b-sign",
         choices=("printed", "mirrored"),

@@ -17,6 +17,7 @@ from matplotlib.figure import Figure
 
 from mumodel.numeric.experiments import peak
 from mumodel.numeric.figures.data import FigureData
+from mumodel.numeric.figures.envelope_render import draw_envelope
 from mumodel.numeric.io import atomic_path
 from mumodel.numeric.paper import FIG2, FIG4, profile_latex
 
@@ -318,6 +319,7 @@ _DRAW: dict[str, Callable[[FigureData], Figure]] = {
     "fig6": _fig6,
     "fig7": _fig7,
     "figkj": _figkj,
+    "envelope": lambda data: draw_envelope(data, SIZE),
 }
 
 

@@ -12,6 +12,7 @@ from mumodel.symbolic.derivation.sections import (
     janssen,
     limits,
     recursion,
+    statics,
 )
 
 __all__ = ["SECTIONS"]
@@ -25,4 +26,5 @@ SECTIONS: tuple[Section, ...] = (
     continuum.SECTION,
     janssen.SECTION,
     limits.SECTION,
+    statics.SECTION,
 )
