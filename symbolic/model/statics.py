@@ -245,7 +245,7 @@ def torque_step(i: sp.Expr) -> dict[sp.Expr, sp.Expr]:
     """
     h, v, t = (e.xreplace({W[i]: sigma[i] * N[i]}) for e in balance_of_grain(i))
     sol = sp.solve([h, v, t], [P[i], F[i], N[i]], dict=True)[0]
-    return {k: sp.simplify(val) for k, val in sol.items()}
+    return {k: sp.factor(sp.cancel(val)) for k, val in sol.items()}
 
 
 @lru_cache(maxsize=8)

@@ -481,8 +481,8 @@ def _scalar_induction() -> sp.Expr:
 def _scalar(make: StepMaker) -> Step:
     sol = st.torque_step(i)
     f_prev = (J[i - 1] - P[i - 1] * _cos(i - 1)) / (1 + _sin(i - 1))
-    p_i = sp.simplify(sol[P[i]].xreplace({st.F[i - 1]: f_prev}))
-    u_i = sp.simplify(p_i.xreplace({P[i - 1]: 0}))
+    p_i = sp.factor(sp.cancel(sol[P[i]].xreplace({st.F[i - 1]: f_prev})))
+    u_i = sp.factor(sp.cancel(p_i.xreplace({P[i - 1]: 0})))
     closed = S_(
         sp.Sum(u_r[k] * sp.Product(t_r[n], (n, k + 1, i)), (k, 0, i)),
         P0 * sp.Product(t_r[n], (n, 0, i)),
