@@ -134,7 +134,7 @@ def _python_startup(repeat: int) -> float:
 
 
 def case_single_chain(repeat: int, quick: bool) -> list[BenchResult]:
-    """One configuration of 10^6 grains (issue 2 floor: < 1 s)."""
+    """One configuration of 10^6 grains (floor: < 1 s)."""
     n = 10**5 if quick else 10**6
     p = Packing.profile(grains=n, b=-0.1, c=0.5, P0=80.8)
     base = _best(lambda: np.cumsum(p.mu, axis=1), repeat)
@@ -146,7 +146,7 @@ def case_single_chain(repeat: int, quick: bool) -> list[BenchResult]:
 
 
 def case_many_chains(repeat: int, quick: bool) -> list[BenchResult]:
-    """10^4 configurations x 10^3 grains (issue 2 floor: < 1 s)."""
+    """10^4 configurations x 10^3 grains (floor: < 1 s)."""
     k = 10**3 if quick else 10**4
     rng = np.random.default_rng(1)
     p = Packing.from_arrays(

@@ -16,7 +16,7 @@ from mumodel.numeric.cli import main
 from mumodel.symbolic.audit import STATUSES, AuditEntry, render, run_audit
 from mumodel.symbolic.parsing.source import default_paper_path
 
-# The statuses established for the unchanged paper (see the report of issue 4 and the README):
+# The statuses established for the unchanged paper (see the README):
 EXPECTED = {
     "eq:janss": "ambiguous",  # R called the width; Janssen's R is the radius
     "eq:eq1": "agrees",

@@ -45,7 +45,7 @@ def test_full_reproduce(tmp_path: Path) -> None:
     for name in ("audit.md", "audit.json", "audit.tex", "audit.txt"):
         assert (out / "audit" / name).stat().st_size > 0
     summary = (out / "SUMMARY.md").read_text()
-    # the audit (issue 4) and the figure experiments are independent computations: every
+    # the audit and the figure experiments are independent computations: every
     # statement both check must get the same status
     assert "Figures cross-check" in summary
     assert "disagree" not in summary
