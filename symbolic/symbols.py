@@ -23,6 +23,7 @@ __all__ = [
     "D",
     "N",
     "P",
+    "W",
     "alpha",
     "alpha_s",
     "d",
@@ -54,6 +55,10 @@ mu = sp.IndexedBase("mu", nonnegative=True)
 sigma = sp.IndexedBase("sigma", nonnegative=True)
 alpha = sp.IndexedBase("alpha", positive=True)
 m = sp.IndexedBase("m", positive=True)
+F = sp.IndexedBase(
+    "F", real=True
+)  # tangential force of contact i (on the upper grain, up the plane > 0)
+W = sp.IndexedBase("W", real=True)  # tangential force of the wall on grain i (up when > 0)
 
 # scalars
 g = sp.Symbol("g", positive=True)

@@ -19,9 +19,16 @@ from dataclasses import dataclass
 import sympy as sp
 
 from mumodel.symbolic.model import contact as c
-from mumodel.symbolic.symbols import N, P, alpha, g, m, mu, r, sigma
+from mumodel.symbolic.symbols import F, N, P, W, alpha, g, m, mu, r, sigma
 
-__all__ = ["Force", "force_balance", "grain_forces", "moment_balance", "third_law_residual"]
+__all__ = [
+    "Force",
+    "force_balance",
+    "general_forces",
+    "grain_forces",
+    "moment_balance",
+    "third_law_residual",
+]
 
 
 @dataclass(frozen=True)
@@ -31,6 +38,26 @@ class Force:
     name: str
     vector: sp.Matrix
     point: sp.Matrix
+
+
+def general_forces(i: sp.Expr) -> list[Force]:
+    """Forces on grain ``i`` with independent tangential forces (local frame).
+
+    The order of :func:`grain_forces`, which is this with ``F = mu P`` and ``W = sigma N``; the
+    tangential magnitudes ``F[i]``, ``F[i-1]``, ``W[i]`` are free.
+    """
+    lo, up = alpha[i], alpha[i - 1]
+    zero = sp.Matrix([0, 0])
+    wall = sp.Matrix([-r, 0])
+    return [
+        Force("weight", sp.Matrix([0, -m[i] * g]), zero),
+        Force("wall normal", sp.Matrix([N[i], 0]), wall),
+        Force("wall tangential", sp.Matrix([0, W[i]]), wall),
+        Force("lower normal", P[i] * c.lower_normal(lo), c.lower_point(lo, r)),
+        Force("lower tangential", F[i] * c.lower_tangent(lo), c.lower_point(lo, r)),
+        Force("upper normal", P[i - 1] * c.upper_normal(up), c.upper_point(up, r)),
+        Force("upper tangential", F[i - 1] * c.upper_tangent(up), c.upper_point(up, r)),
+    ]
 
 
 def grain_forces(i: sp.Expr) -> list[Force]:
@@ -44,17 +71,10 @@ def grain_forces(i: sp.Expr) -> list[Force]:
     >>> [f.name for f in grain_forces(sp.Symbol("i"))][:3]
     ['weight', 'wall normal', 'wall friction']
     """
-    lo, up = alpha[i], alpha[i - 1]
-    zero = sp.Matrix([0, 0])
-    wall = sp.Matrix([-r, 0])
+    tangential = {F[i]: mu[i] * P[i], F[i - 1]: mu[i - 1] * P[i - 1], W[i]: sigma[i] * N[i]}
     return [
-        Force("weight", sp.Matrix([0, -m[i] * g]), zero),
-        Force("wall normal", sp.Matrix([N[i], 0]), wall),
-        Force("wall friction", sp.Matrix([0, sigma[i] * N[i]]), wall),
-        Force("lower normal", P[i] * c.lower_normal(lo), c.lower_point(lo, r)),
-        Force("lower friction", mu[i] * P[i] * c.lower_tangent(lo), c.lower_point(lo, r)),
-        Force("upper normal", P[i - 1] * c.upper_normal(up), c.upper_point(up, r)),
-        Force("upper friction", mu[i - 1] * P[i - 1] * c.upper_tangent(up), c.upper_point(up, r)),
+        Force(f.name.replace("tangential", "friction"), f.vector.xreplace(tangential), f.point)
+        for f in general_forces(i)
     ]
 
 

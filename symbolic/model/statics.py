@@ -28,8 +28,8 @@ from functools import lru_cache
 import sympy as sp
 
 from mumodel.symbolic.model import contact as c
-from mumodel.symbolic.model.equilibrium import Force, force_balance, moment_balance
-from mumodel.symbolic.symbols import P0, N, P, alpha, g, m, mu, r, sigma
+from mumodel.symbolic.model.equilibrium import Force, force_balance, general_forces, moment_balance
+from mumodel.symbolic.symbols import P0, F, N, P, W, alpha, g, mu, r, sigma
 
 __all__ = [
     "C",
@@ -57,10 +57,6 @@ __all__ = [
     "unknowns_of_grain",
 ]
 
-F = sp.IndexedBase("F", real=True)
-"""Tangential force of contact ``i`` (on the upper grain, up the contact plane when > 0)."""
-W = sp.IndexedBase("W", real=True)
-"""Tangential force of the wall on grain ``i`` (up when > 0)."""
 C = sp.IndexedBase("C", real=True)
 """Rolling couple of contact ``i`` over the radius, as it acts in either grain's local frame."""
 Cw = sp.IndexedBase("Cw", real=True)
@@ -71,26 +67,6 @@ mu_max = sp.Symbol("mu_max", positive=True)
 """Coulomb's bound of the contact friction, ``|F| <= mu_max P``."""
 Mtot = sp.Symbol("M_i", positive=True)
 """Filled mass: the mass of grains ``0..i``."""
-
-
-def general_forces(i: sp.Expr) -> list[Force]:
-    """Forces on grain ``i`` with independent tangential forces (local frame).
-
-    Same order and the same unit vectors as :func:`mumodel.symbolic.model.equilibrium.grain_forces`;
-    only the tangential magnitudes are free (``F[i]``, ``F[i-1]``, ``W[i]``).
-    """
-    lo, up = alpha[i], alpha[i - 1]
-    zero = sp.Matrix([0, 0])
-    wall = sp.Matrix([-r, 0])
-    return [
-        Force("weight", sp.Matrix([0, -m[i] * g]), zero),
-        Force("wall normal", sp.Matrix([N[i], 0]), wall),
-        Force("wall tangential", sp.Matrix([0, W[i]]), wall),
-        Force("lower normal", P[i] * c.lower_normal(lo), c.lower_point(lo, r)),
-        Force("lower tangential", F[i] * c.lower_tangent(lo), c.lower_point(lo, r)),
-        Force("upper normal", P[i - 1] * c.upper_normal(up), c.upper_point(up, r)),
-        Force("upper tangential", F[i - 1] * c.upper_tangent(up), c.upper_point(up, r)),
-    ]
 
 
 def _torque(f: Force) -> sp.Expr:
