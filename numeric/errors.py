@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
-__all__ = ["InadmissibleError", "MuModelError", "ParameterError"]
+__all__ = [
+    "InadmissibleError",
+    "InternalError",
+    "MuModelError",
+    "OutputError",
+    "ParameterError",
+]
 
 
 class MuModelError(ValueError):
@@ -15,3 +21,11 @@ class ParameterError(MuModelError):
 
 class InadmissibleError(MuModelError):
     """A configuration the model cannot hold: a wall or contact in tension (names the grain)."""
+
+
+class OutputError(MuModelError):
+    """Writing the output failed or would lose a file (exit status 74, ``EX_IOERR``)."""
+
+
+class InternalError(MuModelError):
+    """A result the package cannot print, e.g. a non-finite number (exit status 70)."""

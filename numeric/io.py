@@ -26,14 +26,13 @@ import json
 import math
 import os
 import shutil
-import signal
 import tempfile
-import threading
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from mumodel.numeric.errors import MuModelError
+from mumodel.numeric.errors import MuModelError, OutputError
+from mumodel.numeric.interrupt import raise_if_interrupted
 
 __all__ = [
     "MARKER",
@@ -41,7 +40,7 @@ __all__ = [
     "format_cell",
     "staged_files",
     "staged_tree",
-    "terminate_cleanly",
+    "stale_entries",
     "write_bytes",
     "write_csv",
     "write_json",
@@ -62,18 +61,24 @@ def _umask() -> int:
 def atomic_path(target: str | os.PathLike[str], suffix: str = "") -> Iterator[Path]:
     """Yield a temporary path next to ``target``; on success move it onto ``target``.
 
-    If the body raises, the temporary file is removed and ``target`` is untouched.
-    ``suffix`` keeps the extension for writers that infer a format from it (matplotlib).
+    If the body raises (or a stopping signal arrived), the temporary file is removed and
+    ``target`` is untouched.  ``suffix`` keeps the extension for writers that infer a format
+    from it (matplotlib).  A ``target`` that is a symbolic link is refused
+    (:class:`~mumodel.numeric.errors.OutputError`): output files are replaced, never written
+    through links.  Temporary files of killed runs (:func:`stale_entries`) are removed.
     """
     target = Path(target)
+    _refuse_link(target)
     target.parent.mkdir(parents=True, exist_ok=True)
-    fd, name = tempfile.mkstemp(
-        prefix=f".{target.name}.", suffix=suffix or target.suffix, dir=target.parent
-    )
+    prefix = f".{target.name}.{os.getpid()}-"
+    for stale in stale_entries(target.parent, f".{target.name}."):
+        _remove_entry(stale)
+    fd, name = tempfile.mkstemp(prefix=prefix, suffix=suffix or target.suffix, dir=target.parent)
     os.close(fd)
     tmp = Path(name)
     try:
         yield tmp
+        raise_if_interrupted()
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, target)
     except BaseException:
@@ -127,6 +132,60 @@ def write_csv(
     return write_text(target, buf.getvalue())
 
 
+def _pid_of(name: str, prefix: str) -> int | None:
+    """The process id recorded in a staging folder's name ``prefix<pid>-<random>``."""
+    head = name[len(prefix) :].split("-", 1)[0]
+    return int(head) if head.isdigit() else None
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def stale_entries(folder: Path, prefix: str) -> list[Path]:
+    """Entries ``prefix<pid>-...`` of ``folder`` whose process no longer runs (a killed run).
+
+    A run names its staging folders and temporary files after its process id; the next run
+    on the same target recognises those of dead processes (``kill(pid, 0)`` fails) and removes
+    them.  Entries of a running process, or without a process id, are left alone.
+    """
+    out = []
+    try:
+        names = os.listdir(folder)
+    except OSError:
+        return []
+    for name in names:
+        if name.startswith(prefix):
+            pid = _pid_of(name, prefix)
+            if pid is not None and not _alive(pid):
+                out.append(folder / name)
+    return out
+
+
+def _remove_entry(path: Path) -> None:
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path, ignore_errors=True)
+    else:
+        with contextlib.suppress(OSError):
+            path.unlink()
+
+
+def _refuse_link(path: Path, option: str = "--out") -> None:
+    if path.is_symlink():
+        raise OutputError(
+            f"{option}: {path} is a symbolic link; mumodel replaces output files and does not "
+            "write through links to files: remove the link or choose another folder"
+        )
+
+
 class StagedFiles:
     """Files staged in a hidden folder; see :func:`staged_files`."""
 
@@ -139,9 +198,14 @@ class StagedFiles:
         """Where to write ``name`` now (inside the stage); it moves to ``final/name`` later."""
         if Path(name).name != name or name in (".", ".."):
             raise ValueError(f"a staged file name must be a plain file name (got {name!r})")
+        _refuse_link(self.final / name)
         if name not in self.names:
             self.names.append(name)
         return self.stage / name
+
+
+STAGE_PREFIX = ".mumodel-stage-"
+"""Prefix of the staging folder :func:`staged_files` makes inside the output folder."""
 
 
 @contextlib.contextmanager
@@ -149,7 +213,10 @@ def staged_files(out_dir: str | os.PathLike[str]) -> Iterator[StagedFiles]:
     """Stage files for ``out_dir``; move them all in only if the body succeeds.
 
     Other files already in ``out_dir`` are left alone; files of the same names are replaced
-    (each by one :func:`os.replace`).  On failure nothing new appears in ``out_dir``.
+    (each by one :func:`os.replace`); an existing output *file* that is a symbolic link is
+    refused.  ``out_dir`` itself may be a link to a folder: files are written through it.
+    Staging folders of killed runs (:func:`stale_entries`) are removed first.  On failure,
+    or when a stopping signal arrived, nothing new appears in ``out_dir``.
     """
     final = Path(out_dir)
     if final.exists() and not final.is_dir():
@@ -157,7 +224,9 @@ def staged_files(out_dir: str | os.PathLike[str]) -> Iterator[StagedFiles]:
     created = not final.exists()
     try:
         final.mkdir(parents=True, exist_ok=True)
-        stage = Path(tempfile.mkdtemp(prefix=".mumodel-stage-", dir=final))
+        for old in stale_entries(final, STAGE_PREFIX):
+            _remove_entry(old)
+        stage = Path(tempfile.mkdtemp(prefix=f"{STAGE_PREFIX}{os.getpid()}-", dir=final))
     except OSError as exc:
         raise MuModelError(f"--out {final} cannot be written: {exc.strerror or exc}") from None
     ok = False
@@ -167,7 +236,9 @@ def staged_files(out_dir: str | os.PathLike[str]) -> Iterator[StagedFiles]:
         missing = [n for n in staged.names if not (stage / n).is_file()]
         if missing:
             raise MuModelError(f"internal: staged file {missing[0]} was never written")
+        raise_if_interrupted()
         for name in staged.names:
+            _refuse_link(final / name)
             os.replace(stage / name, final / name)
         ok = True
     finally:
@@ -177,68 +248,184 @@ def staged_files(out_dir: str | os.PathLike[str]) -> Iterator[StagedFiles]:
                 final.rmdir()  # only if still empty
 
 
+_MANIFEST_HEAD = "written by mumodel; the next run may replace the files listed below\nfiles:\n"
+_CLAIM_HEAD = "claimed by a running mumodel (pid {pid}); it lists no files yet\nfiles:\n"
+
+
+def _manifest(folder: Path) -> set[str] | None:
+    """The files listed in ``folder``'s :data:`MARKER` (``None`` without a marker)."""
+    try:
+        text = (folder / MARKER).read_text("utf-8", errors="replace")
+    except OSError:
+        return None
+    if "\nfiles:\n" not in text:
+        return set()
+    return {line for line in text.split("\nfiles:\n", 1)[1].splitlines() if line}
+
+
+def _foreign(folder: Path) -> list[str]:
+    """Entries of ``folder`` that its marker does not list: files mumodel did not write."""
+    listed = _manifest(folder) or set()
+    dirs = {str(Path(f).parent) for f in listed} | {str(p) for f in listed for p in Path(f).parents}
+    out = []
+    for root, dnames, fnames in os.walk(folder):
+        rel_root = Path(root).relative_to(folder)
+        for d in dnames:
+            rel = str(rel_root / d)
+            if rel not in dirs or (Path(root) / d).is_symlink():
+                out.append(rel + "/")
+        dnames[:] = [d for d in dnames if str(rel_root / d) in dirs]
+        for f in fnames:
+            rel = str(rel_root / f)
+            if rel != MARKER and rel not in listed:
+                out.append(rel)
+    return sorted(out)
+
+
+def _remove_listed(folder: Path) -> None:
+    """Delete the files ``folder``'s marker lists, then the emptied folders (nothing else)."""
+    for rel in sorted(_manifest(folder) or set()):
+        with contextlib.suppress(FileNotFoundError, IsADirectoryError, NotADirectoryError):
+            (folder / rel).unlink()
+    with contextlib.suppress(FileNotFoundError):
+        (folder / MARKER).unlink()
+    for root, _dirs, _files in sorted(os.walk(folder, topdown=False), key=lambda t: -len(t[0])):
+        with contextlib.suppress(OSError):
+            os.rmdir(root)
+
+
+def _write_manifest(stage: Path) -> None:
+    files = sorted(
+        str(p.relative_to(stage)) for p in stage.rglob("*") if p.is_file() and p.name != MARKER
+    )
+    (stage / MARKER).write_text(_MANIFEST_HEAD + "".join(f + "\n" for f in files), "utf-8")
+
+
+def _describe(names: list[str]) -> str:
+    more = f" and {len(names) - 1} more" if len(names) > 1 else ""
+    return f"{names[0]}{more}"
+
+
 @contextlib.contextmanager
 def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
     """Build a whole output tree in a temporary folder beside ``target``, then move it in.
 
-    The body writes into the yielded folder.  On success the folder replaces ``target``: if
-    ``target`` does not exist, by one rename; if it exists it must be empty or a previous
-    output (it holds the :data:`MARKER` file), and is swapped out by two renames and then
-    deleted.  On failure the temporary folder is removed and ``target`` is untouched.  A
-    ``target`` that holds other files is refused before any work is done.
+    The rules (README, "Output folders"):
+
+    * ``target`` must not exist, be empty, or be a previous output: it holds the
+      :data:`MARKER` file, which lists every file that run wrote.  A ``target`` that holds
+      any other file, or is a symbolic link, is refused before any work is done.
+    * A missing ``target`` is claimed at once by creating it (an atomic ``mkdir``) with a
+      marker that lists nothing.
+    * On success the claimed or previous ``target`` is renamed aside; if it gained a file
+      during the run that its marker does not list, it is renamed back, the new output is
+      dropped and :class:`~mumodel.numeric.errors.OutputError` says which file was kept.
+      Otherwise the new tree is renamed into place and only the listed files of the previous
+      output are deleted.  No other file is ever deleted.
+    * On failure or a stopping signal the temporary folder and the claim are removed and
+      ``target`` is as before.  Staging folders of killed runs on the same target
+      (:func:`stale_entries`) are removed first; a previous output that a killed run had
+      renamed aside is put back.
     """
     target = Path(target).absolute()
+    if target.is_symlink():
+        raise MuModelError(
+            f"--out {target} is a symbolic link; reproduce replaces the folder as a whole and "
+            "refuses links: give the folder's real path"
+        )
+    building, aside = f".{target.name}.building-", f".{target.name}.old-"
+    with contextlib.suppress(OSError):
+        for stale in stale_entries(target.parent, building):
+            _remove_entry(stale)
+        for stale in stale_entries(target.parent, aside):
+            previous = stale / "previous"
+            if previous.is_dir() and not target.exists():
+                os.rename(previous, target)
+            elif previous.is_dir() and not _foreign(previous):
+                _remove_listed(previous)
+            with contextlib.suppress(OSError):
+                os.rmdir(stale)
+    claimed = False
     if target.exists():
         if not target.is_dir():
             raise MuModelError(f"--out {target} exists and is not a directory")
-        if any(target.iterdir()) and not (target / MARKER).is_file():
-            raise MuModelError(
-                f"--out {target} is not empty and was not written by mumodel; choose a new "
-                "or empty directory"
-            )
+        if any(target.iterdir()):
+            if _manifest(target) is None:
+                raise MuModelError(
+                    f"--out {target} is not empty and was not written by mumodel; choose a new "
+                    "or empty directory"
+                )
+            foreign = _foreign(target)
+            if foreign:
+                raise MuModelError(
+                    f"--out {target} holds files mumodel did not write ({_describe(foreign)}); "
+                    "they are never deleted: move them away or choose another directory"
+                )
+    else:
+        try:
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.mkdir()
+            (target / MARKER).write_text(_CLAIM_HEAD.format(pid=os.getpid()), "utf-8")
+            claimed = True
+        except FileExistsError:
+            raise MuModelError(f"--out {target} appeared while starting; run again") from None
+        except OSError as exc:
+            raise MuModelError(f"--out {target} cannot be written: {exc.strerror or exc}") from None
     try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        stage = Path(tempfile.mkdtemp(prefix=f".{target.name}.building-", dir=target.parent))
+        stage = Path(tempfile.mkdtemp(prefix=f"{building}{os.getpid()}-", dir=target.parent))
     except OSError as exc:
+        _drop_claim(target, claimed)
         raise MuModelError(f"--out {target} cannot be written: {exc.strerror or exc}") from None
-    old: Path | None = None
     try:
         yield stage
-        (stage / MARKER).write_text(
-            "written by mumodel; the next run may replace this directory as a whole\n",
-            encoding="utf-8",
-        )
+        raise_if_interrupted()
+        _write_manifest(stage)
         os.chmod(stage, 0o777 & ~_umask())
-        if target.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=target.parent))
-            os.replace(target, old / "previous")
-        os.replace(stage, target)
+        _swap(stage, target, aside)
     except BaseException:
-        if old is not None and (old / "previous").exists() and not target.exists():
-            os.replace(old / "previous", target)
+        _drop_claim(target, claimed)
         raise
     finally:
         shutil.rmtree(stage, ignore_errors=True)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
 
 
-@contextlib.contextmanager
-def terminate_cleanly() -> Iterator[None]:
-    """Turn SIGTERM into ``SystemExit(143)`` inside the block, so staged output is removed.
-
-    Without it a terminated process skips the ``finally`` clauses that delete half-built
-    output.  Only the main thread can set signal handlers; elsewhere this does nothing.
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield
+def _drop_claim(target: Path, claimed: bool) -> None:
+    """Remove the empty claim of ``target`` (only if it still holds nothing but the marker)."""
+    if not claimed:
         return
+    with contextlib.suppress(OSError):
+        if os.listdir(target) == [MARKER] and "claimed by" in (target / MARKER).read_text():
+            (target / MARKER).unlink()
+            target.rmdir()
 
-    def handler(signum: int, frame: object) -> None:
-        raise SystemExit(128 + signum)
 
-    previous = signal.signal(signal.SIGTERM, handler)
+def _swap(stage: Path, target: Path, aside_prefix: str) -> None:
+    old = Path(tempfile.mkdtemp(prefix=f"{aside_prefix}{os.getpid()}-", dir=target.parent))
+    previous = old / "previous"
     try:
-        yield
+        with contextlib.suppress(FileNotFoundError):  # a removed claim: the target is free
+            os.rename(target, previous)
+        if previous.exists():
+            foreign = _foreign(previous)
+            if foreign:
+                os.rename(previous, target)
+                raise OutputError(
+                    f"--out {target} gained files during the run ({_describe(foreign)}); they "
+                    "are kept and the new output was not moved in"
+                )
+        try:
+            os.rename(stage, target)
+        except OSError as exc:
+            if previous.exists() and not target.exists():
+                os.rename(previous, target)
+            raise OutputError(
+                f"--out {target} was created by someone else during the run "
+                f"({exc.strerror or exc}); the new output was not moved in"
+            ) from None
+        if previous.exists():
+            _remove_listed(previous)
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        with contextlib.suppress(OSError):
+            os.rmdir(previous)
+        with contextlib.suppress(OSError):
+            os.rmdir(old)

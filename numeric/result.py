@@ -56,10 +56,33 @@ class ForceProfile:
 
     @cached_property
     def N(self) -> Array:
-        """Wall normal force ``N_i`` from the horizontal balance of grain ``i``."""
+        """Wall normal force ``N_i`` from the horizontal balance of grain ``i``.
+
+        ``N_i = vartheta_{i-1,i} P_{i-1,i} + vartheta_{i,i+1} P_{i,i+1}``; each ``vartheta =
+        sin(alpha) - mu cos(alpha)`` carries a rounding error of about ``eps (sin(alpha) +
+        mu cos(alpha))``.  A value within four times that bound of zero is zero to the
+        accuracy of the evaluation (at ``mu = tan(alpha)`` the derivation gives exactly 0)
+        and is reported as ``0.0``, never as a tiny negative wall force.
+
+        Examples
+        --------
+        >>> from mumodel.numeric.packing import Packing
+        >>> from mumodel.numeric.solvers import solve
+        >>> solve(Packing.homogeneous(grains=3, mu=1.0, sigma=0.25)).N.tolist()
+        [[0.0, 0.0, 0.0]]
+        """
         mu_prev, alpha_prev = self._prev_contact
         p = self.packing
-        return np.asarray(kern.wall_force(self.P_prev, mu_prev, alpha_prev, self.P, p.mu, p.alpha))
+        raw = np.asarray(kern.wall_force(self.P_prev, mu_prev, alpha_prev, self.P, p.mu, p.alpha))
+        err = (
+            4.0
+            * np.finfo(np.float64).eps
+            * (
+                np.abs(self.P_prev) * (np.sin(alpha_prev) + np.abs(mu_prev) * np.cos(alpha_prev))
+                + np.abs(self.P) * (np.sin(p.alpha) + np.abs(p.mu) * np.cos(p.alpha))
+            )
+        )
+        return np.where(np.abs(raw) <= err, 0.0, raw)
 
     @cached_property
     def vertical(self) -> Array:

@@ -207,10 +207,16 @@ def test_cli_pdf_without_tex_engine(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     monkeypatch.setattr(docmod.shutil, "which", lambda name: None)
+    stale = tmp_path / (Path(TEX_NAME).stem + ".pdf")
+    stale.write_bytes(b"%PDF- from an earlier .tex")
     assert main(["derive", "--out", str(tmp_path), "--pdf"]) == 1
-    out = capsys.readouterr().out
-    assert "apt-get install texlive-latex-base texlive-latex-recommended" in out
+    captured = capsys.readouterr()
+    assert captured.out == ""  # the message is an error: standard error only
+    assert "apt-get install texlive-latex-base texlive-latex-recommended" in captured.err
+    assert captured.err.startswith("mumodel: error:")
+    assert captured.err.count("\n") == 1
     assert (tmp_path / TEX_NAME).exists()  # the .tex is still written
+    assert not stale.exists()  # no PDF that does not belong to the new .tex
 
 
 def test_cli_out_must_be_a_folder(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -218,7 +224,7 @@ def test_cli_out_must_be_a_folder(tmp_path: Path, capsys: pytest.CaptureFixture[
     target.write_text("x")
     assert main(["derive", "--out", str(target)]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("mumodel: error: out must be a folder")
+    assert err.startswith("mumodel: error: --out must be a folder")
     assert err.count("\n") == 1
 
 

@@ -13,8 +13,6 @@ from mumodel.numeric.cli import main
 from mumodel.numeric.errors import MuModelError
 from mumodel.numeric.io import MARKER, atomic_path, staged_tree, write_csv, write_text
 
-MISSING = rep._missing(rep.PARTS)
-
 
 def _leftovers(parent: Path) -> list[str]:
     return sorted(p.name for p in parent.iterdir() if p.name.startswith("."))
@@ -37,7 +35,6 @@ def test_figures_only_run_writes_summary(tmp_path: Path) -> None:
     assert _leftovers(tmp_path) == []
 
 
-@pytest.mark.skipif(bool(MISSING), reason="; ".join(MISSING) or "all parts present")
 def test_full_reproduce(tmp_path: Path) -> None:
     out = tmp_path / "mumodel-output"
     assert main(["reproduce", "--out", str(out)]) == 0
@@ -45,7 +42,7 @@ def test_full_reproduce(tmp_path: Path) -> None:
     for name in ("audit.md", "audit.json", "audit.tex", "audit.txt"):
         assert (out / "audit" / name).stat().st_size > 0
     summary = (out / "SUMMARY.md").read_text()
-    # the audit (issue 4) and the figure experiments are independent computations: every
+    # the audit and the figure experiments are independent computations: every
     # statement both check must get the same status
     assert "Figures cross-check" in summary
     assert "disagree" not in summary
@@ -64,19 +61,6 @@ def test_summary_flags_disagreement() -> None:
     assert "**Warning: the audit and the figure experiments disagree on overweight-80.8" in text
 
 
-def test_missing_part_writes_nothing(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
-) -> None:
-    monkeypatch.setitem(rep._NEEDS, "audit", ("mumodel.symbolic.no_such_module", "x", "issue 4"))
-    out = tmp_path / "out"
-    assert main(["reproduce", "--out", str(out), "--skip", "derivation"]) == 1
-    err = capsys.readouterr().err
-    assert "mumodel.symbolic.no_such_module" in err
-    assert err.count("\n") == 1
-    assert not out.exists()
-    assert _leftovers(tmp_path) == []
-
-
 def test_failure_midway_leaves_no_output(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     import mumodel.numeric.figures as figs
 
@@ -93,13 +77,37 @@ def test_failure_midway_leaves_no_output(tmp_path: Path, monkeypatch: pytest.Mon
 
 def test_previous_output_is_replaced_whole(tmp_path: Path) -> None:
     out = tmp_path / "out"
+    rep.reproduce(out, skip=("derivation", "audit"), formats=())
+    listed = (out / MARKER).read_text().split("files:\n", 1)[1].split()
+    assert "SUMMARY.md" in listed
+    assert "figures/fig4.csv" in listed
+    (out / "figures" / "fig4.csv").write_text("edited by hand, but a file mumodel wrote")
+    rep.reproduce(out, skip=("derivation", "audit"), formats=("png",))
+    assert (out / "figures" / "fig4.png").is_file()
+    assert "edited by hand" not in (out / "figures" / "fig4.csv").read_text()
+    assert _leftovers(tmp_path) == []
+
+
+def test_user_file_in_a_previous_output_is_never_deleted(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "out"
+    rep.reproduce(out, skip=("derivation", "audit"), formats=())
+    (out / "figures" / "notes.txt").write_text("mine")
+    assert main(["reproduce", "--out", str(out), "--skip", "derivation,audit"]) == 2
+    err = capsys.readouterr().err
+    assert "holds files mumodel did not write (figures/notes.txt)" in err
+    assert (out / "figures" / "notes.txt").read_text() == "mine"
+
+
+def test_old_marker_without_a_list_is_not_trusted(tmp_path: Path) -> None:
+    out = tmp_path / "out"
     out.mkdir()
     (out / MARKER).write_text("x")
     (out / "stale.txt").write_text("old run")
-    rep.reproduce(out, skip=("derivation", "audit"), formats=("png",))
-    assert not (out / "stale.txt").exists()
-    assert (out / "SUMMARY.md").is_file()
-    assert _leftovers(tmp_path) == []
+    with pytest.raises(MuModelError, match=r"stale\.txt"):
+        rep.reproduce(out, skip=("derivation", "audit"), formats=())
+    assert (out / "stale.txt").read_text() == "old run"
 
 
 def test_foreign_folder_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -158,18 +166,18 @@ def test_staged_tree_refuses_a_file(tmp_path: Path) -> None:
 def test_sigterm_removes_the_half_built_tree(tmp_path: Path) -> None:
     import signal
 
-    from mumodel.numeric.io import terminate_cleanly
+    from mumodel.numeric.interrupt import Interrupted, stop_on_signals
 
     out = tmp_path / "out"
 
     def terminated_midway() -> None:
-        with terminate_cleanly(), staged_tree(out) as stage:
+        with stop_on_signals(), staged_tree(out) as stage:
             (stage / "part.txt").write_text("half")
             os.kill(os.getpid(), signal.SIGTERM)
 
-    with pytest.raises(SystemExit) as exc:
+    with pytest.raises(Interrupted) as exc:
         terminated_midway()
-    assert exc.value.code == 128 + signal.SIGTERM
+    assert exc.value.status == 128 + signal.SIGTERM
     assert not out.exists()
     assert _leftovers(tmp_path) == []
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL

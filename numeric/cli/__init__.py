@@ -2,78 +2,147 @@
 
 Each subcommand lives in its own module exposing ``register(subparsers)``; modules import
 only what their parser needs, and their handlers import the heavy parts (SymPy,
-matplotlib) lazily, so ``mumodel solve`` never pays for SymPy.
+matplotlib) lazily, so ``mumodel solve`` never pays for SymPy.  Every subcommand module is
+part of the package: a missing one is an installation error that fails loudly.
 
-Errors of the user's making print one line, ``mumodel: error: ...``, and exit with status 2.
+Exit statuses (README, "Exit statuses"):
+
+* 0 success; 1 a negative answer (``check-formula``: different; ``derive``: a step failed
+  verification or no PDF; ``verify``: the package's own computations disagree);
+* 2 bad input: one line ``mumodel: error: ...`` naming the option and its range;
+* 70 internal error (``EX_SOFTWARE``), e.g. a result that is not finite: nothing is printed;
+* 74 input/output error (``EX_IOERR``): standard output closed or full, an output file that
+  cannot be written, or an output folder that changed during the run;
+* 128 + n: stopped by signal n (SIGINT 130, SIGTERM 143, SIGHUP 129), after removing staged
+  output and child processes (:mod:`mumodel.numeric.interrupt`).
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib
+import contextlib
+import os
+import re
 import sys
 from collections.abc import Sequence
 
-from mumodel.numeric.errors import MuModelError
-
-__all__ = ["COMMANDS", "build_parser", "main"]
-
-COMMANDS = (
-    "solve",
-    "kj",
-    "ensemble",
-    "derive",
-    "verify",
-    "check_formula",
-    "figures",
-    "reproduce",
-    "bench",
+from mumodel.numeric.cli import (
+    bench,
+    check_formula,
+    derive,
+    ensemble,
+    figures,
+    kj,
+    reproduce,
+    solve,
+    verify,
 )
-"""Subcommand modules in ``mumodel.numeric.cli``, in the order ``--help`` lists them."""
+from mumodel.numeric.errors import InternalError, MuModelError, OutputError
+from mumodel.numeric.interrupt import Interrupted, raise_if_interrupted, stop_on_signals
+
+__all__ = [
+    "COMMANDS",
+    "EXIT_INTERNAL",
+    "EXIT_IO",
+    "EXIT_USAGE",
+    "build_parser",
+    "main",
+]
+
+COMMANDS = (solve, kj, ensemble, derive, verify, check_formula, figures, reproduce, bench)
+"""Subcommand modules, in the order ``--help`` lists them."""
+
+EXIT_USAGE = 2
+EXIT_INTERNAL = 70
+EXIT_IO = 74
+
+# argparse takes "-inf" or "-1e-5" for an option name; every token that starts with "-" and a
+# digit, a point or inf/nan is a (negative) number here, so it reaches the option's range check
+_NEGATIVE_NUMBER = re.compile(r"^-(?:[0-9]|\.[0-9]|inf|nan)", re.IGNORECASE)
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+        self._negative_number_matcher = _NEGATIVE_NUMBER
+
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(2, f"mumodel: error: {message}\n")
+        # "argument --mass: --mass must ..." says the name twice: keep the type's sentence
+        message = re.sub(r"^argument (\S+): (?=\1 )", "", message)
+        self.exit(EXIT_USAGE, f"mumodel: error: {message}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every available subcommand."""
+    """The argument parser with every subcommand."""
     parser = _Parser(
         prog="mumodel",
-        description="The mu-model of dry granular statics: derive, verify, compute.",
+        description="The mu-model of dry granular statics: derive, verify, compute. Exit "
+        "status: 0 ok, 1 negative answer, 2 bad input, 70 internal error, 74 I/O error, "
+        "128+n stopped by signal n.",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"mumodel.numeric.cli.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"mumodel.numeric.cli.{name}":
-                continue
-            raise
+    for module in COMMANDS:
         module.register(sub)
     return parser
 
 
+def _say(text: str) -> None:
+    if sys.stderr is not None:
+        with contextlib.suppress(OSError, ValueError):
+            sys.stderr.write(text + "\n")
+            sys.stderr.flush()
+
+
+def _silence_stdout() -> None:
+    """Point file descriptor 1 at /dev/null so that the interpreter's final flush is quiet."""
+    with contextlib.suppress(OSError, ValueError, AttributeError):
+        fd = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(fd, sys.stdout.fileno())
+        os.close(fd)
+
+
+def _io_error(exc: OSError) -> int:
+    if isinstance(exc, BrokenPipeError):
+        _silence_stdout()
+        _say("mumodel: error: cannot write output: standard output was closed")
+    elif exc.filename is None:  # standard output (a full disk): the final flush would fail too
+        _silence_stdout()
+        _say(f"mumodel: error: cannot write output: {exc.strerror or exc}")
+    else:
+        _say(f"mumodel: error: cannot write output ({exc.filename}): {exc.strerror or exc}")
+    return EXIT_IO
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit status."""
+    """Run the command line; returns the exit status (see the module docstring)."""
+    if sys.stdout is None:
+        _say("mumodel: error: cannot write output: standard output is closed")
+        return EXIT_IO
     parser = build_parser()
-    args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
-    try:
-        status = int(args.handler(args))
-    except MuModelError as exc:
-        print(f"mumodel: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("mumodel: interrupted", file=sys.stderr)
-        return 130
-    except BrokenPipeError:
-        return 0
-    except OSError as exc:  # e.g. a full disk or an unwritable file: one line, no traceback
-        where = f" ({exc.filename})" if exc.filename else ""
-        print(f"mumodel: error: cannot write output{where}: {exc.strerror or exc}", file=sys.stderr)
-        return 1
+    with stop_on_signals():
+        try:
+            args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
+            status = int(args.handler(args))
+            sys.stdout.flush()
+            raise_if_interrupted()
+        except Interrupted as exc:
+            _say(f"mumodel: interrupted by {exc.name}; nothing was written")
+            return exc.status
+        except KeyboardInterrupt:  # raised outside the policy's handler (e.g. by a test)
+            _say("mumodel: interrupted by SIGINT; nothing was written")
+            return 130
+        except OutputError as exc:
+            _say(f"mumodel: error: {exc}")
+            return EXIT_IO
+        except InternalError as exc:
+            _say(f"mumodel: {exc}")
+            return EXIT_INTERNAL
+        except MuModelError as exc:
+            _say(f"mumodel: error: {exc}")
+            return EXIT_USAGE
+        except OSError as exc:  # a full disk, an unwritable file, a closed pipe: one line
+            return _io_error(exc)
     return status
 
 

@@ -1,31 +1,94 @@
-"""Shared argument types and output writers of the command line."""
+"""Shared argument types and output writers of the command line.
+
+Numbers on the command line follow one rule (README, "Command line"): they are ASCII decimal
+literals, ``[+-]digits[.digits][e[+-]digits]``, at most 100 characters.  Full-width or other
+non-ASCII digits, the Unicode minus U+2212, digit-group underscores and hexadecimal are
+refused with a one-line error that says so; ``inf`` and ``nan`` are recognised only to be
+refused as not finite.  A value that starts with ``-`` is a (negative) number, never an
+option name, so ``--overweight -inf`` reaches the range check.
+
+Standard output is written by :func:`emit`: tables, CSV and JSON are streamed row by row
+(never built as one string), and every float is checked to be finite *before* the first byte
+is written; a non-finite number is an :class:`~mumodel.numeric.errors.InternalError`, so no
+command prints ``inf`` or ``NaN``.
+"""
 
 from __future__ import annotations
 
 import argparse
 import csv
-import io
 import json
 import math
+import re
 import sys
-from collections.abc import Mapping, Sequence
-from typing import Any
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from typing import Any, TextIO
 
-from mumodel.numeric.errors import ParameterError
+import numpy as np
+
+from mumodel.numeric.errors import InternalError, ParameterError
+from mumodel.numeric.formats import TABLE_FORMATS
 
 __all__ = [
     "FORMATS",
+    "Records",
     "add_apparent_argument",
+    "add_quiet_argument",
+    "bounded_float",
     "emit",
+    "emit_columns",
     "finite_float",
     "float_list",
     "nonneg_float",
+    "parse_number",
     "positive_int",
     "render_table",
     "seed_int",
 ]
 
-FORMATS = ("table", "csv", "json")
+FORMATS = TABLE_FORMATS
+
+_MAX_CHARS = 100
+_FLOAT = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+_INT = re.compile(r"[+-]?[0-9]+")
+_NONFINITE = re.compile(r"[+-]?(?:inf|infinity|nan)", re.IGNORECASE)
+_RULE = "ASCII digits with '-' (hyphen-minus) as the sign, '.' and 'e'"
+
+
+def parse_number(name: str, text: str, integer: bool = False) -> float | int:
+    """Parse ``text`` by the command line's number rule (see the module docstring).
+
+    Examples
+    --------
+    >>> parse_number("--mass", "-1.5e3")
+    -1500.0
+    >>> parse_number("--grains", "\\uff15", integer=True)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: --grains must be written with ASCII digits with '-' ...
+    """
+    s = text.strip()
+    kind = "an integer" if integer else "a number"
+    if len(s) > _MAX_CHARS:
+        raise argparse.ArgumentTypeError(
+            f"{name} must be {kind} of at most {_MAX_CHARS} characters"
+        )
+    if not s.isascii():
+        raise argparse.ArgumentTypeError(f"{name} must be written with {_RULE} (got {text!r})")
+    if _NONFINITE.fullmatch(s):
+        raise argparse.ArgumentTypeError(f"{name} must be a finite number (got {text!r})")
+    if integer:
+        if not _INT.fullmatch(s):
+            raise argparse.ArgumentTypeError(f"{name} must be an integer (got {text!r})")
+        return int(s)
+    if not _FLOAT.fullmatch(s):
+        raise argparse.ArgumentTypeError(f"{name} must be a number (got {text!r})")
+    value = float(s)
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(
+            f"{name} must be a finite number (got {text!r}, beyond the largest double)"
+        )
+    return value
 
 
 def add_apparent_argument(p: argparse.ArgumentParser) -> None:
@@ -38,16 +101,53 @@ def add_apparent_argument(p: argparse.ArgumentParser) -> None:
     )
 
 
+def add_quiet_argument(p: argparse.ArgumentParser) -> None:
+    """``--quiet``: no progress bar (progress goes to standard error, only on a terminal)."""
+    p.add_argument(
+        "--quiet",
+        action="store_true",
+        help="no progress bar (shown on stderr only when it is a terminal; never on stdout)",
+    )
+
+
 def finite_float(name: str) -> Any:
     """argparse type: a finite float; the error names ``name``."""
 
     def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number (got {text!r})") from None
-        if not math.isfinite(value):
-            raise argparse.ArgumentTypeError(f"{name} must be a finite number (got {text!r})")
+        return float(parse_number(name, text))
+
+    return parse
+
+
+def _g(x: float) -> str:
+    return f"{x:.6g}"
+
+
+def bounded_float(
+    name: str, lo: float, hi: float, *, lo_open: bool = False, hi_open: bool = False
+) -> Any:
+    """argparse type: a float in the interval from ``lo`` to ``hi`` (open ends on request).
+
+    Examples
+    --------
+    >>> bounded_float("--mu", 0.0, 1e6)("0.5")
+    0.5
+    >>> bounded_float("--mu", 0.0, 1e6)("-1")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: --mu must lie in [0, 1e+06] (got -1)
+    """
+    interval = f"{'(' if lo_open else '['}{_g(lo)}, {_g(hi)}{')' if hi_open else ']'}"
+
+    def parse(text: str) -> float:
+        s = text.strip()
+        if _NONFINITE.fullmatch(s) and not s.lower().endswith("nan"):
+            raise argparse.ArgumentTypeError(f"{name} must lie in {interval} (got {s})")
+        value = float(parse_number(name, text))
+        low_bad = value <= lo if lo_open else value < lo
+        high_bad = value >= hi if hi_open else value > hi
+        if low_bad or high_bad:
+            raise argparse.ArgumentTypeError(f"{name} must lie in {interval} (got {text.strip()})")
         return value
 
     return parse
@@ -55,12 +155,11 @@ def finite_float(name: str) -> Any:
 
 def nonneg_float(name: str) -> Any:
     """argparse type: a finite float >= 0."""
-    base = finite_float(name)
 
     def parse(text: str) -> float:
-        value = float(base(text))
+        value = float(parse_number(name, text))
         if value < 0:
-            raise argparse.ArgumentTypeError(f"{name} must be >= 0 (got {text})")
+            raise argparse.ArgumentTypeError(f"{name} must be >= 0 (got {text.strip()})")
         return value
 
     return parse
@@ -68,42 +167,40 @@ def nonneg_float(name: str) -> Any:
 
 def positive_int(name: str, maximum: int | None = None, minimum: int = 1) -> Any:
     """argparse type: an integer >= ``minimum`` (default 1) and <= ``maximum``."""
+    hi = f", <= {maximum}" if maximum is not None else ""
 
     def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
+        s = text.strip()
+        if not s.isascii() or len(s) > _MAX_CHARS:
+            parse_number(name, s, integer=True)  # raises the rule's message
+        if not _INT.fullmatch(s):
             raise argparse.ArgumentTypeError(
-                f"{name} must be a positive integer (got {text!r})"
-            ) from None
+                f"{name} must be an integer >= {minimum}{hi} (got {text!r})"
+            )
+        value = int(s)
         if value < minimum or (maximum is not None and value > maximum):
-            hi = f", <= {maximum}" if maximum is not None else ""
             raise argparse.ArgumentTypeError(
-                f"{name} must be an integer >= {minimum}{hi} (got {text})"
+                f"{name} must be an integer >= {minimum}{hi} (got {text.strip()})"
             )
         return value
 
     return parse
 
 
+SEED_MAX = 2**128 - 1
+"""Largest seed (NumPy's ``SeedSequence`` takes any integer; 128 bits is its entropy pool)."""
+
+
 def seed_int(name: str) -> Any:
-    """argparse type: an integer >= 0 (a random seed)."""
-
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"{name} must be an integer >= 0 (got {text!r})"
-            ) from None
-        if value < 0:
-            raise argparse.ArgumentTypeError(f"{name} must be an integer >= 0 (got {text})")
-        return value
-
-    return parse
+    """argparse type: an integer in [0, 2**128 - 1] (a random seed)."""
+    return positive_int(name, SEED_MAX, minimum=0)
 
 
-def float_list(name: str) -> Any:
+LIST_MAX = 1_000_000
+"""Most values one list option (``a,b,c`` or ``START:STOP:NUM``) may hold."""
+
+
+def float_list(name: str, maximum: int = LIST_MAX) -> Any:
     """argparse type: ``a,b,c`` or ``START:STOP:NUM`` (NUM points, both ends included)."""
     base = finite_float(name)
 
@@ -115,26 +212,36 @@ def float_list(name: str) -> Any:
                     f"{name} range must be START:STOP:NUM (got {text!r})"
                 )
             start, stop = float(base(parts[0])), float(base(parts[1]))
-            num = positive_int(f"{name} NUM", 10_000_000)(parts[2])
+            num = positive_int(f"{name} NUM", maximum)(parts[2])
             if num == 1:
                 return [start]
-            step = (stop - start) / (num - 1)
-            return [start + j * step for j in range(num)]
+            values = np.linspace(start, stop, num)
+            if not np.all(np.isfinite(values)):
+                raise argparse.ArgumentTypeError(
+                    f"{name} range START:STOP must span less than the largest double"
+                )
+            return [float(v) for v in values]
         items = text.split(",")
         if not text.strip():
             raise argparse.ArgumentTypeError(f"{name} must list at least one number")
+        if len(items) > maximum:
+            raise argparse.ArgumentTypeError(f"{name} must list at most {maximum} numbers")
         if any(not s.strip() for s in items):
             raise argparse.ArgumentTypeError(
                 f"{name} must be numbers separated by commas (empty item in {text!r})"
             )
-        return [float(base(s.strip())) for s in items]
+        return [float(base(s)) for s in items]
 
     return parse
 
 
+# ---------------------------------------------------------------------------- output
+
+
 def _fmt(value: Any, digits: int = 10) -> str:
     if isinstance(value, float):
-        return f"{value:.{digits}g}"
+        text = f"{value:.{digits}g}"
+        return "0" if text == "-0" else text
     return str(value)
 
 
@@ -154,24 +261,220 @@ def render_table(columns: Sequence[str], rows: Sequence[Sequence[Any]], digits: 
     return "\n".join(lines)
 
 
+_CHUNK = 8192
+
+
+def _as_column(values: Any) -> Any:
+    if isinstance(values, np.ndarray):
+        return values
+    return list(values)
+
+
+def _column_chunks(columns: Sequence[Any], n: int) -> Iterator[list[list[Any]]]:
+    """Rows in chunks of :data:`_CHUNK`, as Python scalars (floats stay floats)."""
+    for start in range(0, n, _CHUNK):
+        stop = min(start + _CHUNK, n)
+        parts = []
+        for col in columns:
+            part = col[start:stop]
+            parts.append(part.tolist() if isinstance(part, np.ndarray) else list(part))
+        yield [list(r) for r in zip(*parts, strict=True)]
+
+
+class Records:
+    """A JSON list of records ``{name: value}`` built one at a time from equal-length columns.
+
+    Examples
+    --------
+    >>> list(Records({"a": np.array([1.0, 2.0])}))
+    [{'a': 1.0}, {'a': 2.0}]
+    """
+
+    def __init__(self, columns: Mapping[str, Any]) -> None:
+        self.columns = {k: np.asarray(v) for k, v in columns.items()}
+        self.n = len(next(iter(self.columns.values()))) if self.columns else 0
+
+    def __len__(self) -> int:
+        return self.n
+
+    def __iter__(self) -> Iterator[dict[str, Any]]:
+        names = list(self.columns)
+        for start in range(0, self.n, _CHUNK):
+            parts = [self.columns[k][start : start + _CHUNK].tolist() for k in names]
+            for row in zip(*parts, strict=True):
+                yield dict(zip(names, row, strict=True))
+
+
+def _nonfinite_where(obj: Any, path: str) -> str | None:
+    """The path of the first non-finite float in ``obj``, or ``None``."""
+    if isinstance(obj, Records):
+        for k, col in obj.columns.items():
+            if col.dtype.kind in "fc" and not bool(np.all(np.isfinite(col))):
+                j = int(np.argmax(~np.isfinite(col)))
+                return f"{path}[{j}].{k}"
+        return None
+    if isinstance(obj, (float, np.floating)):
+        return None if math.isfinite(float(obj)) else path
+    if isinstance(obj, np.ndarray):
+        if obj.dtype.kind in "fc" and not bool(np.all(np.isfinite(obj))):
+            return path
+        if obj.dtype.kind == "O":
+            return _nonfinite_where(obj.tolist(), path)
+        return None
+    if isinstance(obj, Mapping):
+        for k, v in obj.items():
+            where = _nonfinite_where(v, f"{path}.{k}" if path else str(k))
+            if where is not None:
+                return where
+        return None
+    if isinstance(obj, (list, tuple)):
+        for j, v in enumerate(obj):
+            where = _nonfinite_where(v, f"{path}[{j}]")
+            if where is not None:
+                return where
+    return None
+
+
+def _refuse_nonfinite(obj: Any, what: str) -> None:
+    where = _nonfinite_where(obj, "")
+    if where is not None:
+        raise InternalError(
+            f"internal error: {what} {where or 'value'} is not finite (inf or NaN); nothing "
+            "was printed"
+        )
+
+
+def _json_scalar(value: Any) -> str:
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        return float.__repr__(float(value))
+    return json.dumps(value, allow_nan=False)
+
+
+def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
+    """Write ``obj`` as JSON laid out like ``json.dumps(obj, indent=2)``, piece by piece.
+
+    NumPy arrays are written in chunks, so a large payload is never one string.  Call
+    :func:`_refuse_nonfinite` first: this writer assumes finite floats.
+
+    Examples
+    --------
+    >>> import io
+    >>> buf = io.StringIO()
+    >>> write_json_stream({"a": np.array([1.5, 2.0]), "b": "x"}, buf)
+    >>> json.loads(buf.getvalue())
+    {'a': [1.5, 2.0], 'b': 'x'}
+    """
+    pad = " " * (indent + 2)
+    if isinstance(obj, Mapping):
+        if not obj:
+            out.write("{}")
+            return
+        out.write("{")
+        for j, (k, v) in enumerate(obj.items()):
+            out.write(("," if j else "") + "\n" + pad + json.dumps(str(k)) + ": ")
+            write_json_stream(v, out, indent + 2)
+        out.write("\n" + " " * indent + "}")
+        return
+    if isinstance(obj, np.ndarray) and obj.ndim == 1 and obj.dtype.kind in "fiub":
+        if obj.size == 0:
+            out.write("[]")
+            return
+        out.write("[")
+        for start in range(0, obj.size, _CHUNK):
+            part = obj[start : start + _CHUNK].tolist()
+            sep = ",\n" + pad
+            out.write(("," if start else "") + "\n" + pad + sep.join(map(_json_scalar, part)))
+        out.write("\n" + " " * indent + "]")
+        return
+    if isinstance(obj, (list, tuple, np.ndarray, Records)):
+        items = obj.tolist() if isinstance(obj, np.ndarray) else obj
+        if not len(items):
+            out.write("[]")
+            return
+        out.write("[")
+        for j, v in enumerate(items):
+            out.write(("," if j else "") + "\n" + pad)
+            write_json_stream(v, out, indent + 2)
+        out.write("\n" + " " * indent + "]")
+        return
+    out.write(_json_scalar(obj))
+
+
+def emit_columns(
+    fmt: str,
+    names: Sequence[str],
+    columns: Sequence[Any],
+    payload: Mapping[str, Any],
+    header: str = "",
+    out: TextIO | None = None,
+) -> None:
+    """Stream a table or CSV of ``columns`` (equal-length 1-D arrays), or ``payload`` as JSON.
+
+    Every float is checked to be finite before anything is written (see the module
+    docstring); the table is right-aligned from a first pass over the cells' widths.
+    """
+    stream = sys.stdout if out is None else out
+    if fmt not in FORMATS:
+        raise ParameterError(f"format must be one of {', '.join(FORMATS)} (got {fmt!r})")
+    if fmt == "json":
+        _refuse_nonfinite(payload, "the JSON field")
+        write_json_stream(payload, stream)
+        stream.write("\n")
+        return
+    cols = [_as_column(c) for c in columns]
+    n = len(cols[0]) if cols else 0
+    if any(len(c) != n for c in cols):
+        raise InternalError("internal error: output columns of different lengths")
+    for name, col in zip(names, cols, strict=True):
+        _refuse_nonfinite(col, f"the column {name} at row")
+    if fmt == "csv":
+        w = csv.writer(stream, lineterminator="\n")
+        w.writerow(names)
+        for chunk in _column_chunks(cols, n):
+            w.writerows([[_fmt(v, 17) for v in r] for r in chunk])
+        return
+    widths = [len(c) for c in names]
+    for chunk in _column_chunks(cols, n):
+        for r in chunk:
+            for j, v in enumerate(r):
+                widths[j] = max(widths[j], len(_fmt(v)))
+    if header:
+        stream.write(header + "\n")
+    stream.write("  ".join(c.rjust(w) for c, w in zip(names, widths, strict=True)).rstrip() + "\n")
+    for chunk in _column_chunks(cols, n):
+        stream.write(
+            "".join(
+                "  ".join(_fmt(v).rjust(w) for v, w in zip(r, widths, strict=True)) + "\n"
+                for r in chunk
+            )
+        )
+
+
 def emit(
     fmt: str,
     columns: Sequence[str],
-    rows: Sequence[Sequence[Any]],
+    rows: Iterable[Sequence[Any]],
     payload: Mapping[str, Any],
     header: str = "",
 ) -> None:
-    """Write ``rows`` as a table or CSV, or ``payload`` as JSON, to standard output."""
+    """Write ``rows`` as a table or CSV, or ``payload`` as JSON, to standard output.
+
+    The rows are transposed into columns and written by :func:`emit_columns` (finite numbers
+    only, streamed).
+
+    Examples
+    --------
+    >>> emit("csv", ["a", "b"], [[1, 0.5]], {})
+    a,b
+    1,0.5
+    """
     if fmt == "json":
-        text = json.dumps(payload, indent=2, allow_nan=False)
-    elif fmt == "csv":
-        buf = io.StringIO()
-        w = csv.writer(buf, lineterminator="\n")
-        w.writerow(columns)
-        w.writerows([[_fmt(v, 17) for v in r] for r in rows])
-        text = buf.getvalue().rstrip("\n")
-    elif fmt == "table":
-        text = (header + "\n" if header else "") + render_table(columns, rows)
-    else:
-        raise ParameterError(f"format must be one of {', '.join(FORMATS)} (got {fmt!r})")
-    sys.stdout.write(text + "\n")
+        emit_columns(fmt, columns, [], payload, header)
+        return
+    rows = list(rows)
+    cols: list[list[Any]] = [[r[j] for r in rows] for j in range(len(columns))]
+    emit_columns(fmt, columns, cols, payload, header)

@@ -7,6 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from mumodel.numeric.cli.common import add_quiet_argument
+
 __all__ = ["register", "run"]
 
 
@@ -17,7 +19,8 @@ def register(sub: Any) -> None:
         description="Derive the mu-model with SymPy, verify every displayed equation, and "
         "write mu-model-derivation.tex to --out. With --pdf also compile it with pdflatex "
         "(twice); without a TeX engine the .tex is still written, the command says how to "
-        "install one and exits with status 1.",
+        "install one on standard error and exits with status 1. A PDF left from an earlier .tex is "
+        "removed when no new PDF replaces it. An unwritable --out fails before any work.",
     )
     p.add_argument(
         "--out", type=Path, default=Path("derivations"), help="output folder (default: derivations)"
@@ -29,6 +32,7 @@ def register(sub: Any) -> None:
         default="juxtaposition",
         help="products as 'm g' (default) or 'm \\cdot g'",
     )
+    add_quiet_argument(p)
     p.set_defaults(handler=run)
 
 
@@ -37,22 +41,37 @@ def _one_line(text: str) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    import os
+    import tempfile
+
     from mumodel.numeric.errors import ParameterError
+
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise ParameterError(f"--out must be a folder (got the file {out})")
+    try:  # before the seconds of derivation: can files be created there at all?
+        out.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".mumodel-probe-", dir=out)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise ParameterError(f"--out: cannot write to {out} ({_one_line(str(exc))})") from None
+
     from mumodel.symbolic.checks import VerificationError
     from mumodel.symbolic.latex.config import LatexConfig
     from mumodel.symbolic.latex.document import write_document
 
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise ParameterError(f"out must be a folder (got the file {out})")
     try:
-        result = write_document(out, pdf=args.pdf, config=LatexConfig(mul_symbol=args.mul))
+        result = write_document(
+            out, pdf=args.pdf, config=LatexConfig(mul_symbol=args.mul), quiet=args.quiet
+        )
     except VerificationError as exc:
         print(f"mumodel: error: {_one_line(str(exc))}", file=sys.stderr)
         return 1
     except OSError as exc:
-        raise ParameterError(f"out: cannot write to {out} ({_one_line(str(exc))})") from exc
-    print(result.message)
+        raise ParameterError(f"--out: cannot write to {out} ({_one_line(str(exc))})") from exc
     if args.pdf and result.pdf is None:
+        print(f"mumodel: error: {_one_line(result.message)}", file=sys.stderr)
         return 1
+    print(result.message)
     return 0

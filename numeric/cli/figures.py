@@ -5,23 +5,24 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from mumodel.numeric.cli.common import add_apparent_argument, seed_int
+from mumodel.numeric.cli.common import add_apparent_argument, add_quiet_argument, seed_int
+from mumodel.numeric.formats import FIGURE_FORMATS
 
 __all__ = ["register"]
 
 _FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7")
-_FORMATS = ("png", "pdf", "svg")
+_NAMES = ", ".join(FIGURE_FORMATS)
 
 
 def _formats(text: str) -> list[str]:
     items = [s.strip().lower() for s in text.split(",")]
     if not any(items):
-        raise argparse.ArgumentTypeError("format must list at least one of png, pdf, svg")
+        raise argparse.ArgumentTypeError(f"format must list at least one of {_NAMES}")
     if not all(items):
         raise argparse.ArgumentTypeError(f"format must be names separated by commas (got {text!r})")
     for s in items:
-        if s not in _FORMATS:
-            raise argparse.ArgumentTypeError(f"format must be among png, pdf, svg (got {s!r})")
+        if s not in FIGURE_FORMATS:
+            raise argparse.ArgumentTypeError(f"format must be among {_NAMES} (got {s!r})")
     return list(dict.fromkeys(items))
 
 
@@ -48,7 +49,10 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--out", default="mumodel-figures", help="output folder (default %(default)s)")
     p.add_argument(
-        "--format", type=_formats, default=["png", "pdf"], help="png,pdf,svg (default png,pdf)"
+        "--format",
+        type=_formats,
+        default=["png", "pdf"],
+        help=f"comma-separated, among {_NAMES} (default png,pdf)",
     )
     p.add_argument("--only", type=_only, default=None, help="e.g. 4,6 (default: all)")
     p.add_argument(
@@ -68,13 +72,13 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--seed", type=seed_int("seed"), default=None, help="seed of the Fig. 2 ensemble"
     )
+    add_quiet_argument(p)
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.figures import make_figures
     from mumodel.numeric.figures.data import FIG2_SEED, FigureOptions
-    from mumodel.numeric.io import terminate_cleanly
 
     options = FigureOptions(
         b_sign=args.b_sign,
@@ -82,8 +86,7 @@ def run(args: argparse.Namespace) -> int:
         overweight_source=args.overweight_source,
         seed=FIG2_SEED if args.seed is None else args.seed,
     )
-    with terminate_cleanly():
-        paths = make_figures(args.out, args.format, options, args.only)
+    paths = make_figures(args.out, args.format, options, args.only, quiet=args.quiet)
     for path in paths:
         print(path)
     return 0

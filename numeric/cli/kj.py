@@ -6,7 +6,16 @@ import argparse
 import math
 from typing import Any
 
-from mumodel.numeric.cli.common import FORMATS, emit, finite_float, float_list
+import numpy as np
+
+from mumodel.numeric.cli.common import (
+    FORMATS,
+    Records,
+    bounded_float,
+    emit_columns,
+    float_list,
+)
+from mumodel.numeric.limits import FORCE_MAX, KJ_POINTS_MAX
 
 __all__ = ["register"]
 
@@ -17,32 +26,57 @@ def register(sub: Any) -> None:
         help="Janssen coefficient k_J(mu, mu_w): paper's eq. (kj) and the depth-based variant",
         description="kJ_paper is eq. (kj) of the paper (its lambda, a length in the effective "
         "height, compared with d/(2 mu_w k_J)); kJ_depth compares the decay length in real "
-        "depth instead. Both need 0 <= mu < tan(alpha) and 0 < mu_w < eta.",
+        "depth instead. Both need 0 <= mu < tan(alpha) and 0 < mu_w < eta; mu_w must also keep "
+        f"both Janssen lengths d/(2 mu_w k_J) below {FORCE_MAX:g} d (the message gives the "
+        f"bound). At most {KJ_POINTS_MAX} (mu, mu_w) pairs (memory cap, about 1 GiB).",
     )
     p.add_argument("--mu", type=float_list("mu"), required=True, help="LIST, e.g. 0.5,0.65")
     p.add_argument("--mu-w", type=float_list("mu-w"), required=True, help="LIST or START:STOP:NUM")
-    p.add_argument("--alpha", type=finite_float("alpha"), default=45.0, help="degrees")
+    p.add_argument(
+        "--alpha",
+        type=bounded_float("--alpha", 0.0, 90.0, lo_open=True, hi_open=True),
+        default=45.0,
+        help="degrees in (0, 90)",
+    )
     p.add_argument("--format", default="table", choices=FORMATS)
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.errors import ParameterError
-    from mumodel.numeric.janssen import kj_curve
+    from mumodel.numeric.janssen import check_kj_domain, kj_curve
+    from mumodel.numeric.limits import check_kj_range
 
     if not 0 < args.alpha < 90:
         raise ParameterError(f"alpha must lie in (0, 90) degrees (got {args.alpha:g})")
-    curve = kj_curve(args.mu, args.mu_w, math.radians(args.alpha))
-    records = curve.rows()
-    rows = [[r["mu"], r["mu_w"], r["kJ_paper"], r["kJ_depth"]] for r in records]
+    points = len(args.mu) * len(args.mu_w)
+    if points > KJ_POINTS_MAX:
+        raise ParameterError(
+            f"--mu and --mu-w give {points} pairs; at most {KJ_POINTS_MAX} (memory cap)"
+        )
+    alpha = math.radians(args.alpha)
+    mu, mu_w = np.asarray(args.mu, dtype=np.float64), np.asarray(args.mu_w, dtype=np.float64)
+    check_kj_domain(mu, mu_w, alpha)
+    check_kj_range(mu, mu_w, alpha)
+    curve = kj_curve(mu, mu_w, alpha)
+    shape = curve.kJ_paper.shape
+    cols = {
+        "mu": np.broadcast_to(curve.mu[:, None], shape).ravel(),
+        "mu_w": np.broadcast_to(curve.mu_w[None, :], shape).ravel(),
+        "kJ_paper": curve.kJ_paper.ravel(),
+        "kJ_depth": curve.kJ_depth.ravel(),
+        "lambda_paper_over_d": curve.lambda_paper.ravel(),
+        "lambda_depth_over_d": curve.lambda_depth.ravel(),
+    }
     payload = {
         "parameters": {"alpha_deg": args.alpha},
         "columns": {
             "kJ_paper": "eq. (kj) of the paper",
             "kJ_depth": "from the decay length in real depth",
         },
-        "rows": records,
+        "rows": Records(cols),
     }
     header = f"# k_J at alpha = {args.alpha:g} deg; kJ_paper = eq. (kj), kJ_depth = depth-based"
-    emit(args.format, ["mu", "mu_w", "kJ_paper", "kJ_depth"], rows, payload, header)
+    names = ["mu", "mu_w", "kJ_paper", "kJ_depth"]
+    emit_columns(args.format, names, [cols[n] for n in names], payload, header)
     return 0

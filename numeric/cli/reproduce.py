@@ -16,7 +16,6 @@ The folder is built beside the target and moved into place only when every part 
 from __future__ import annotations
 
 import argparse
-import importlib
 import re
 import shutil
 from collections.abc import Sequence
@@ -24,14 +23,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from mumodel.numeric.cli.common import add_quiet_argument
+
 __all__ = ["PARTS", "ReproduceResult", "register", "reproduce", "summary_markdown"]
 
 PARTS = ("derivation", "audit", "figures")
-
-_NEEDS = {
-    "derivation": ("mumodel.symbolic.latex.document", "write_document", "issue 3"),
-    "audit": ("mumodel.symbolic.audit", "run_audit", "issue 4"),
-}
 
 
 @dataclass
@@ -46,24 +42,6 @@ class ReproduceResult:
     findings: list[Any] = field(default_factory=list)
     captions: dict[str, str] = field(default_factory=dict)
     skipped: list[str] = field(default_factory=list)
-
-
-def _missing(parts: Sequence[str]) -> list[str]:
-    out = []
-    for part in parts:
-        if part not in _NEEDS:
-            continue
-        module, attr, issue = _NEEDS[part]
-        try:
-            mod = importlib.import_module(module)
-        except ModuleNotFoundError as exc:
-            if exc.name is not None and module.startswith(exc.name):
-                out.append(f"{part} needs {module} ({issue}), which is not installed")
-                continue
-            raise
-        if not hasattr(mod, attr) or (part == "audit" and not hasattr(mod, "render")):
-            out.append(f"{part} needs {module}.{attr} ({issue}), which does not exist yet")
-    return out
 
 
 def _cell(value: object) -> str:
@@ -223,55 +201,59 @@ def reproduce(
     skip: Sequence[str] = (),
     pdf: bool | None = None,
     formats: Sequence[str] = ("png", "pdf"),
+    quiet: bool = True,
 ) -> ReproduceResult:
-    """Run the main job; returns what was written (all of it, or raises and writes nothing)."""
+    """Run the main job; returns what was written (all of it, or raises and writes nothing).
+
+    ``quiet=False`` shows a progress bar on standard error when it is a terminal.
+    """
     from mumodel.numeric.errors import MuModelError
     from mumodel.numeric.experiments import findings
     from mumodel.numeric.figures import make_figures
     from mumodel.numeric.figures.data import FigureOptions
+    from mumodel.numeric.formats import AUDIT_FILES
     from mumodel.numeric.io import staged_tree, write_json, write_text
+    from mumodel.numeric.progress import progress_bar
 
     for s in skip:
         if s not in PARTS:
             raise MuModelError(f"skip must name parts among {', '.join(PARTS)} (got {s!r})")
     parts = [p for p in PARTS if p not in skip]
-    missing = _missing(parts)
-    if missing:
-        raise MissingPartError(
-            "; ".join(missing) + " (nothing written; --skip the part to produce the rest)"
-        )
     want_pdf = shutil.which("pdflatex") is not None if pdf is None else pdf
     res = ReproduceResult(Path(out), skipped=list(skip))
-    with staged_tree(out) as stage:
+    with staged_tree(out) as stage, progress_bar(len(parts), "reproduce", quiet) as progress:
         if "derivation" in parts:
-            doc = importlib.import_module("mumodel.symbolic.latex.document")
-            d = doc.write_document(stage / "derivation", pdf=want_pdf)
+            from mumodel.symbolic.latex.document import write_document
+
+            progress.set_description("derivation")
+            d = write_document(stage / "derivation", pdf=want_pdf)
             final = Path(out).absolute()
-            res.derivation_message = str(getattr(d, "message", "")).replace(str(stage), str(final))
-            res.pdf = getattr(d, "pdf", None) is not None
+            res.derivation_message = d.message.replace(str(stage), str(final))
+            res.pdf = d.pdf is not None
+            progress.update()
             if want_pdf and not res.pdf:
                 raise MuModelError(f"the derivation PDF was not built: {res.derivation_message}")
         if "audit" in parts:
-            audit = importlib.import_module("mumodel.symbolic.audit")
-            entries = list(audit.run_audit())
+            from mumodel.symbolic.audit import render, run_audit
+
+            progress.set_description("audit")
+            entries = list(run_audit())
             res.audit = entries
             adir = stage / "audit"
             adir.mkdir()
-            for fmt, name in (
-                ("markdown", "audit.md"),
-                ("json", "audit.json"),
-                ("tex", "audit.tex"),
-                ("table", "audit.txt"),
-            ):
-                text = str(audit.render(entries, fmt))
+            for fmt, name in AUDIT_FILES.items():
+                text = str(render(entries, fmt))
                 write_text(adir / name, text if text.endswith("\n") else text + "\n")
+            progress.update()
         if "figures" in parts:
             opts = FigureOptions()
-            paths = make_figures(stage / "figures", formats, opts)
+            progress.set_description("figures")
+            paths = make_figures(stage / "figures", formats, opts, quiet=quiet)
             res.findings = findings()
             for p in paths:
                 if p.name.endswith(".caption.txt"):
                     res.captions[p.name[: -len(".caption.txt")]] = p.read_text("utf-8").strip()
+            progress.update()
         write_json(
             stage / "summary.json",
             {
@@ -301,10 +283,6 @@ def _entry_dict(e: Any, attr: str) -> dict[str, str]:
     }
 
 
-class MissingPartError(Exception):
-    """A part of the job is not available (another issue's module is missing)."""
-
-
 def _skip_list(text: str) -> list[str]:
     items = [s.strip() for s in text.split(",") if s.strip()]
     for s in items:
@@ -330,20 +308,12 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--no-pdf", action="store_true", help="no derivation PDF even when pdflatex exists"
     )
+    add_quiet_argument(p)
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    import sys
-
-    from mumodel.numeric.io import terminate_cleanly
-
-    try:
-        with terminate_cleanly():
-            res = reproduce(args.out, skip=args.skip, pdf=False if args.no_pdf else None)
-    except MissingPartError as exc:
-        print(f"mumodel: error: {exc}", file=sys.stderr)
-        return 1
+    res = reproduce(args.out, skip=args.skip, pdf=False if args.no_pdf else None, quiet=args.quiet)
     out = res.out
     print(f"wrote {out}/ ({len(res.files)} files); see {out}/SUMMARY.md")
     for name in res.files:

@@ -6,37 +6,109 @@ import argparse
 import math
 from typing import Any
 
-from mumodel.numeric.cli.common import FORMATS, emit, finite_float, nonneg_float, positive_int
+import numpy as np
+
+from mumodel.numeric.cli.common import (
+    FORMATS,
+    bounded_float,
+    emit_columns,
+    positive_int,
+)
 from mumodel.numeric.defaults import FIG4
+from mumodel.numeric.limits import COEFF_MAX, FORCE_MAX, SOLVE_GRAINS_MAX
 
 __all__ = ["register"]
+
+_RANGE_NOTE = (
+    f"Ranges: every force must stay below {FORCE_MAX:g} g, which bounds --overweight and "
+    "--mass for the given chain (checked before solving, the message gives the bound); "
+    f"friction coefficients lie in [0, {COEFF_MAX:g}]."
+)
+
+NAMES = {
+    "b": "--mu-b",
+    "c": "--mu-c",
+    "mu": "--mu",
+    "overweight": "--overweight",
+    "mass": "--mass",
+    "grains": "--grains",
+}
 
 
 def add_packing_arguments(p: argparse.ArgumentParser) -> None:
     """Arguments that describe a packing with a mu profile (shared by solve-like commands)."""
-    p.add_argument("--grains", type=positive_int("grains", 10**7), default=FIG4.grains)
-    p.add_argument("--mass", type=finite_float("mass"), default=FIG4.mass, help="grain mass in g")
     p.add_argument(
-        "--alpha", type=finite_float("alpha"), default=FIG4.alpha_deg, help="contact angle, degrees"
+        "--grains",
+        type=positive_int("--grains", SOLVE_GRAINS_MAX),
+        default=FIG4.grains,
+        help=f"number of grains, 1 to {SOLVE_GRAINS_MAX} (memory cap, about 1 GiB)",
     )
-    p.add_argument("--mu", type=finite_float("mu"), default=FIG4.mu0, help="bulk mu0")
-    p.add_argument("--mu-b", type=finite_float("mu-b"), default=0.0, help="profile amplitude b")
-    p.add_argument("--mu-c", type=finite_float("mu-c"), default=0.0, help="profile decay c")
-    p.add_argument("--sigma", type=finite_float("sigma"), default=FIG4.sigma)
     p.add_argument(
-        "--overweight", type=finite_float("overweight"), default=0.0, help="P0 in g (normal force)"
+        "--mass",
+        type=bounded_float("--mass", 0.0, 1e300, lo_open=True),
+        default=FIG4.mass,
+        help="grain mass in g, > 0 (upper bound: see Ranges)",
     )
-    p.add_argument("--top-mu", type=nonneg_float("top-mu"), default=None, help="default: --mu")
     p.add_argument(
-        "--top-alpha", type=finite_float("top-alpha"), default=None, help="default: --alpha"
+        "--alpha",
+        type=bounded_float("--alpha", 0.0, 90.0, lo_open=True, hi_open=True),
+        default=FIG4.alpha_deg,
+        help="contact angle, degrees in (0, 90)",
+    )
+    p.add_argument(
+        "--mu",
+        type=bounded_float("--mu", 0.0, COEFF_MAX),
+        default=FIG4.mu0,
+        help=f"bulk mu0 in [0, {COEFF_MAX:g}]",
+    )
+    p.add_argument(
+        "--mu-b",
+        type=bounded_float("--mu-b", -COEFF_MAX, COEFF_MAX),
+        default=0.0,
+        help="profile amplitude b; mu + b exp(-c i) must lie in [0, 1e6] at every contact",
+    )
+    p.add_argument(
+        "--mu-c",
+        type=bounded_float("--mu-c", -1e6, 1e6),
+        default=0.0,
+        help="profile decay c in [-1e6, 1e6] (negative: exp(-c i) must not overflow)",
+    )
+    p.add_argument(
+        "--sigma",
+        type=bounded_float("--sigma", 0.0, COEFF_MAX),
+        default=FIG4.sigma,
+        help=f"wall friction in [0, {COEFF_MAX:g}]",
+    )
+    p.add_argument(
+        "--overweight",
+        type=bounded_float("--overweight", 0.0, 1e300),
+        default=0.0,
+        help="P0 in g (normal force), >= 0 (upper bound: see Ranges)",
+    )
+    p.add_argument(
+        "--top-mu",
+        type=bounded_float("--top-mu", 0.0, COEFF_MAX),
+        default=None,
+        help="default: --mu",
+    )
+    p.add_argument(
+        "--top-alpha",
+        type=bounded_float("--top-alpha", 0.0, 90.0, lo_open=True, hi_open=True),
+        default=None,
+        help="default: --alpha",
     )
 
 
 def packing_from_args(args: argparse.Namespace) -> Any:
-    """The validated :class:`~mumodel.numeric.packing.Packing` described by ``args``."""
+    """The validated :class:`~mumodel.numeric.packing.Packing` described by ``args``.
+
+    The profile and the force range are checked first, with messages naming the options.
+    """
+    from mumodel.numeric.limits import ChainRangeError, check_force_range, check_profile
     from mumodel.numeric.packing import Packing
 
-    return Packing.profile(
+    check_profile(args.mu, args.mu_b, args.mu_c, args.grains, NAMES)
+    packing = Packing.profile(
         grains=args.grains,
         mu0=args.mu,
         b=args.mu_b,
@@ -48,6 +120,21 @@ def packing_from_args(args: argparse.Namespace) -> Any:
         top_mu=args.top_mu,
         top_alpha_deg=args.top_alpha,
     )
+    try:
+        check_force_range(packing, NAMES)
+    except ChainRangeError as exc:
+        # a chain that amplifies without bound usually holds a wall in tension: say that
+        from mumodel.numeric.solvers import solve
+
+        n = exc.grains
+        head = Packing(*(a[:, :n] if a.ndim == 2 else a for a in _fields(packing)))
+        solve(head, "iterative").require_admissible()
+        raise
+    return packing
+
+
+def _fields(packing: Any) -> list[Any]:
+    return [getattr(packing, f) for f in ("mu", "sigma", "alpha", "m", "top_mu", "top_alpha", "P0")]
 
 
 def register(sub: Any) -> None:
@@ -56,7 +143,7 @@ def register(sub: Any) -> None:
         help="contact forces P, wall forces N and vertical loads of one packing",
         description="mu_{i,i+1} = mu + mu_b exp(-mu_c i), grain 0 on top. Forces in g "
         "(force / g). The overweight is P_0 of eq. (3): the normal force of the top contact "
-        "(-1,0), whose friction and angle --top-mu/--top-alpha set.",
+        "(-1,0), whose friction and angle --top-mu/--top-alpha set. " + _RANGE_NOTE,
     )
     add_packing_arguments(p)
     p.add_argument(
@@ -89,18 +176,22 @@ def run(args: argparse.Namespace) -> int:
     }
     payload = {
         "parameters": params,
-        "P": P.tolist(),
-        "N": N.tolist(),
-        "vertical": V.tolist(),
-        "filled_mass": F.tolist(),
-        "mu": mu.tolist(),
+        "P": P,
+        "N": N,
+        "vertical": V,
+        "filled_mass": F,
+        "mu": mu,
     }
-    rows = [
-        [i, float(mu[i]), float(F[i]), float(P[i]), float(N[i]), float(V[i])] for i in range(len(P))
-    ]
     header = (
         f"# mu-model, {args.grains} grains, method {args.method}; forces in g; "
         f"P = P_{{i,i+1}} (normal), N = wall force of grain i, vertical = theta P"
     )
-    emit(args.format, ["i", "mu", "filled_mass", "P", "N", "vertical"], rows, payload, header)
+    index = np.arange(len(P))
+    emit_columns(
+        args.format,
+        ["i", "mu", "filled_mass", "P", "N", "vertical"],
+        [index, mu, F, P, N, V],
+        payload,
+        header,
+    )
     return 0

@@ -7,9 +7,12 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from mumodel.numeric.formats import AUDIT_FORMATS
+
 __all__ = ["register"]
 
-FORMATS = ("table", "json", "tex", "markdown")
+# the reader's cap, repeated here so that --help does not import the audit (a test checks it)
+PAPER_MAX_BYTES = 1 << 20
 
 
 def register(sub: Any) -> None:
@@ -26,9 +29,10 @@ def register(sub: Any) -> None:
         "--paper",
         type=Path,
         default=None,
-        help="LaTeX source of the paper (default: the copy shipped with the package)",
+        help="LaTeX source of the paper (default: the copy shipped with the package); at "
+        f"most {PAPER_MAX_BYTES} bytes",
     )
-    p.add_argument("--format", default="table", choices=FORMATS)
+    p.add_argument("--format", default="table", choices=AUDIT_FORMATS)
     p.set_defaults(handler=run)
 
 
@@ -37,6 +41,11 @@ def run(args: argparse.Namespace) -> int:
 
     if args.paper is not None and not args.paper.is_file():
         raise ParameterError(f"paper must be a readable LaTeX file (got {str(args.paper)!r})")
+    if args.paper is not None and args.paper.stat().st_size > PAPER_MAX_BYTES:
+        raise ParameterError(
+            f"--paper must be at most {PAPER_MAX_BYTES} bytes (got "
+            f"{args.paper.stat().st_size} bytes in {str(args.paper)!r})"
+        )
     from mumodel.symbolic.audit import AuditConsistencyError, render, run_audit
     from mumodel.symbolic.audit.paper import read_paper
     from mumodel.symbolic.checks import VerificationError
@@ -45,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
     if args.paper is not None:
         try:
             labels = set(read_paper(args.paper).equations)
-        except (OSError, UnicodeError) as exc:
+        except (OSError, ValueError) as exc:
             raise ParameterError(f"paper could not be read: {exc}") from None
         if not labels & set(PAPER_NUMBERS):
             raise ParameterError(

@@ -24,11 +24,12 @@ from pathlib import Path
 
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.figures.data import FigureData, FigureOptions
+from mumodel.numeric.formats import FIGURE_FORMATS
 
 __all__ = ["FIGURES", "FORMATS", "FigureData", "FigureOptions", "figure_data", "make_figures"]
 
 FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7")
-FORMATS = ("png", "pdf", "svg")
+FORMATS = FIGURE_FORMATS
 
 
 def figure_data(name: str, options: FigureOptions | None = None) -> FigureData:
@@ -46,9 +47,14 @@ def make_figures(
     formats: Sequence[str] = ("png", "pdf"),
     options: FigureOptions | None = None,
     only: Sequence[str] | None = None,
+    quiet: bool = True,
 ) -> list[Path]:
-    """Write the figures to ``out_dir``; returns the written paths (complete or none)."""
+    """Write the figures to ``out_dir``; returns the written paths (complete or none).
+
+    ``quiet=False`` shows a progress bar on standard error when it is a terminal.
+    """
     from mumodel.numeric.io import staged_files, write_csv, write_json, write_text
+    from mumodel.numeric.progress import progress_bar
 
     opts = options or FigureOptions()
     names = list(FIGURES if only is None else only)
@@ -59,8 +65,9 @@ def make_figures(
         if f not in FORMATS:
             raise ParameterError(f"format must be one of {', '.join(FORMATS)} (got {f!r})")
     written: list[Path] = []
-    with staged_files(out_dir) as stage:
+    with staged_files(out_dir) as stage, progress_bar(len(names), "figures", quiet) as bar:
         for n in names:
+            bar.set_description(n)
             d = figure_data(n, opts)
             if formats:
                 from mumodel.numeric.figures.render import save
@@ -69,5 +76,6 @@ def make_figures(
             write_csv(stage.path(f"{n}.csv"), d.columns, d.rows)
             write_json(stage.path(f"{n}.json"), d.payload())
             write_text(stage.path(f"{n}.caption.txt"), d.caption + "\n")
+            bar.update()
         written = [stage.final / name for name in stage.names]
     return written

@@ -293,13 +293,19 @@ def draw(data: FigureData) -> Figure:
         return _DRAW[data.name](data)
 
 
+_METADATA: dict[str, dict[str, Any]] = {
+    # each backend has its own metadata keys; no dates, so files are reproducible
+    "png": {"Software": "mumodel"},
+    "pdf": {"Creator": "mumodel", "CreationDate": None},
+    "svg": {"Creator": "mumodel", "Date": None},
+}
+
+
 def save(data: FigureData, paths: dict[str, Path]) -> None:
     """Draw ``data`` once and save it to each ``{format: path}`` atomically."""
     with mpl.rc_context(STYLE):
         fig = _DRAW[data.name](data)
         for fmt, path in paths.items():
-            meta: dict[str, Any] = (
-                {"CreationDate": None} if fmt == "pdf" else {"Software": "mumodel"}
-            )
+            meta: dict[str, Any] = _METADATA[fmt]
             with atomic_path(path, suffix=f".{fmt}") as tmp:
                 fig.savefig(tmp, format=fmt, dpi=DPI, metadata=meta)

@@ -22,11 +22,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from mumodel.numeric.formats import AUDIT_FORMATS
 from mumodel.symbolic.audit.entries import STATUSES, AuditConsistencyError, AuditEntry
 
 __all__ = ["FORMATS", "STATUSES", "AuditConsistencyError", "AuditEntry", "render", "run_audit"]
 
-FORMATS = ("table", "json", "tex", "markdown")
+FORMATS = AUDIT_FORMATS
 
 
 def run_audit(paper: Path | None = None) -> list[AuditEntry]:

@@ -21,6 +21,8 @@ from importlib import resources
 from pathlib import Path
 
 __all__ = [
+    "BRACE_SPAN_MAX",
+    "PAPER_MAX_BYTES",
     "VENDORED_PAPER",
     "Equation",
     "Paper",
@@ -63,9 +65,16 @@ def squeeze(text: str) -> str:
     return re.sub(r"\s+", "", out)
 
 
+BRACE_SPAN_MAX = 20_000
+"""Longest braced group (a caption, a heading) the reader follows, in characters."""
+
+PAPER_MAX_BYTES = 1 << 20
+"""Largest ``--paper`` file read (1 MiB; the paper's source is about 30 kB)."""
+
+
 def _matching_brace(text: str, open_at: int) -> int:
     depth = 0
-    for j in range(open_at, len(text)):
+    for j in range(open_at, min(len(text), open_at + BRACE_SPAN_MAX)):
         c = text[j]
         if c == "\\":
             continue
@@ -75,7 +84,10 @@ def _matching_brace(text: str, open_at: int) -> int:
             depth -= 1
             if depth == 0:
                 return j
-    raise ValueError(f"unbalanced braces after offset {open_at}")
+    raise ValueError(
+        f"unbalanced braces (or a group longer than {BRACE_SPAN_MAX} characters) after "
+        f"offset {open_at}"
+    )
 
 
 def _top_level_split(text: str, separators: tuple[str, ...]) -> list[str]:
@@ -176,15 +188,46 @@ class Paper:
         return self.text[m.end() : end if end >= 0 else len(self.text)]
 
 
-_DISPLAY = re.compile(r"\\begin\{equation\}(.*?)\\end\{equation\}|\\\[(.*?)\\\]", re.DOTALL)
+_TOKENS = re.compile(r"\\begin\{(equation|figure)\}|\\end\{(equation|figure)\}|\\\[|\\\]")
+
+
+def _blocks(text: str, figures: bool = False) -> list[tuple[str, int, int, int]]:
+    """``(kind, start, body_start, body_end)`` of every display, or every figure, in one pass.
+
+    ``kind`` is ``"equation"`` or ``"display"`` (``\\[...\\]``); with ``figures`` only
+    ``"figure"`` environments are returned.  Linear in the text: every token is seen once,
+    so an unclosed environment costs nothing extra (the non-greedy regular expressions this
+    replaces rescanned the rest of the text for each one).
+    """
+    out: list[tuple[str, int, int, int]] = []
+    open_kind: str | None = None
+    open_at = body = 0
+    for m in _TOKENS.finditer(text):
+        tok = m.group(0)
+        is_fig = "figure" in (m.group(1), m.group(2))
+        if is_fig != figures:
+            continue
+        if open_kind is None:
+            if m.group(1):
+                open_kind, open_at, body = m.group(1), m.start(), m.end()
+            elif tok == "\\[":
+                open_kind, open_at, body = "display", m.start(), m.end()
+        elif (open_kind == "display" and tok == "\\]") or m.group(2) == open_kind:
+            out.append((open_kind, open_at, body, m.start()))
+            open_kind = None
+    return out
+
+
 _LABEL = re.compile(r"\\label\{([^}]*)\}")
 _HEADING = re.compile(r"\\(?:sub)*section\*?\{")
 
 
-def _captions(text: str) -> dict[str, str]:
+def _captions(text: str, blocks: list[tuple[str, int, int, int]]) -> dict[str, str]:
     out: dict[str, str] = {}
-    for m in re.finditer(r"\\begin\{figure\}(.*?)\\end\{figure\}", text, re.DOTALL):
-        fig = m.group(1)
+    for kind, _start, body, end in blocks:
+        if kind != "figure":
+            continue
+        fig = text[body:end]
         c = fig.find("\\caption{")
         if c < 0:
             continue
@@ -222,30 +265,35 @@ def read_paper(path: Path | None = None) -> Paper:
     'T_{i_{1},i_{2}} ='
     """
     source = Path(path) if path is not None else default_paper_path()
-    raw = source.read_bytes()
+    with source.open("rb") as fh:
+        raw = fh.read(PAPER_MAX_BYTES + 1)
+    if len(raw) > PAPER_MAX_BYTES:
+        raise ValueError(f"the paper is larger than {PAPER_MAX_BYTES} bytes (the limit)")
     text = strip_comments(raw.decode("utf-8", errors="replace"))
-    text_body = text
+    blocks = _blocks(text)
     equations: dict[str, Equation] = {}
     current: str | None = None
-    for m in _DISPLAY.finditer(text_body):
-        if m.group(1) is not None:
-            content = m.group(1)
+    line, counted = 1, 0
+    for kind, start, body, end in blocks:
+        if kind == "equation":
+            content = text[body:end]
             label = _LABEL.search(content)
             current = None
             if label is None:
                 continue
             current = label.group(1)
-            line = text_body.count("\n", 0, m.start()) + 1
+            line += text.count("\n", counted, start)
+            counted = start
             equations[current] = Equation(
                 current, split_relations(_LABEL.sub("", content)), [], line
             )
-        elif current is not None:
-            equations[current].following.extend(split_relations(m.group(2)))
+        elif kind == "display" and current is not None:
+            equations[current].following.extend(split_relations(text[body:end]))
     return Paper(
         source,
         hashlib.sha256(raw).hexdigest(),
         text,
         equations,
-        _captions(text),
+        _captions(text, _blocks(text, figures=True)),
         _sections(text),
     )

@@ -13,11 +13,12 @@ import textwrap
 from collections import Counter
 from collections.abc import Sequence
 
+from mumodel.numeric.formats import AUDIT_FORMATS
 from mumodel.symbolic.audit.entries import STATUSES, AuditEntry
 
 __all__ = ["FORMATS", "render", "tex_prose"]
 
-FORMATS = ("table", "json", "tex", "markdown")
+FORMATS = AUDIT_FORMATS
 
 _TEX_SPECIAL = {
     "\\": r"\textbackslash{}",

@@ -389,23 +389,34 @@ class _Converter:
         raise FormulaError(f"unsupported construct {name} in the formula")
 
     def sum_or_product(self, node: sp.Basic, d: int) -> sp.Expr:
-        (var, lo, hi) = node.limits[0]
-        v = self(var, d)
-        if v not in (I_SYM, K_SYM, N_SYM, I1, I2):
-            raise FormulaError(f"the summation/product variable must be i, k or n (got {var})")
-        bounds = []
-        for b in (lo, hi):
-            e = self(b, d)
-            free = e.free_symbols
-            if not free <= {I_SYM, K_SYM, N_SYM, I1, I2} or not e.is_integer:
-                raise FormulaError(f"the limit {b} of a sum/product is not an integer index")
-            const = e.subs({s: 0 for s in free})
-            if abs(int(const)) > 1000:
-                raise FormulaError(f"the limit {b} of a sum/product is too large")
-            bounds.append(e)
+        """A sum or product with every one of its limits.
+
+        SymPy's parser merges ``\\prod_{k}\\prod_{n} f`` into one ``Product`` with two
+        limits (innermost first); each limit is checked and kept, none dropped.
+        """
+        limits = []
+        for var, lo, hi in node.limits:
+            v = self(var, d)
+            if v not in (I_SYM, K_SYM, N_SYM, I1, I2):
+                raise FormulaError(
+                    f"the summation/product variable must be i, k or n (got {var})"
+                )
+            bounds = []
+            for b in (lo, hi):
+                e = self(b, d)
+                free = e.free_symbols
+                if not free <= {I_SYM, K_SYM, N_SYM, I1, I2} or not e.is_integer:
+                    raise FormulaError(f"the limit {b} of a sum/product is not an integer index")
+                const = e.subs({s: 0 for s in free})
+                if abs(int(const)) > 1000:
+                    raise FormulaError(f"the limit {b} of a sum/product is too large")
+                bounds.append(e)
+            limits.append((v, bounds[0], bounds[1]))
         body = self(node.function, d)
         cls = sp.Sum if isinstance(node, sp.Sum) else sp.Product
-        return cls(body, (v, bounds[0], bounds[1]))
+        for lim in limits:  # innermost first, as in node.limits
+            body = cls(body, lim)
+        return body
 
 
 def _parse(normalized: Normalized, original: str) -> sp.Basic:

@@ -14,13 +14,15 @@ from __future__ import annotations
 import os
 import re
 import shutil
-import subprocess
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import sympy as sp
 
+from mumodel.numeric.interrupt import run_child
+from mumodel.numeric.io import stale_entries, write_bytes
+from mumodel.numeric.progress import Progress, progress_bar
 from mumodel.symbolic.derivation import PAPER_NUMBERS
 from mumodel.symbolic.latex.builder import DisplayLine, LatexDocument, align_block, escape_text
 from mumodel.symbolic.latex.config import DEFAULT, LatexConfig
@@ -28,9 +30,11 @@ from mumodel.symbolic.latex.printer import add_terms, paper_latex
 from mumodel.symbolic.steps import Step
 
 __all__ = [
+    "SCRATCH_PREFIX",
     "TEX_NAME",
     "CompileResult",
     "DeriveOutput",
+    "check_writable",
     "compile_pdf",
     "log_problems",
     "render_document",
@@ -475,28 +479,6 @@ def render_document(config: LatexConfig = DEFAULT, use_audit: bool = True) -> st
     return build_document(config, use_audit).render()
 
 
-def _file_mode(path: Path) -> int:
-    """The mode of the existing file, or what the umask gives a new one."""
-    if path.exists():
-        return path.stat().st_mode & 0o777
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o666 & ~umask
-
-
-def _atomic_write(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` completely or not at all (temporary file + ``os.replace``)."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.chmod(tmp, _file_mode(path))
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 _RERUN = re.compile(r"Rerun to get|Label\(s\) may have changed")
 _OVERFULL = re.compile(r"Overfull \\hbox \(([\d.]+)pt too wide\)[^\n]*lines? (\d+)")
 
@@ -527,10 +509,19 @@ def log_problems(log: str, overfull_pt: float = 10.0) -> list[str]:
     return problems
 
 
-def compile_pdf(tex: Path, out_dir: Path | None = None, engine: str = "pdflatex") -> CompileResult:
-    """Compile ``tex`` in a scratch directory and move the PDF next to it (atomically).
+def compile_pdf(
+    tex: Path,
+    out_dir: Path | None = None,
+    engine: str = "pdflatex",
+    progress: Progress | None = None,
+) -> CompileResult:
+    """Compile ``tex`` in a scratch folder beside it and move the PDF next to it (atomically).
 
-    ``pdflatex`` runs twice, and up to twice more while the log asks for a rerun.
+    ``pdflatex`` runs twice, and up to twice more while the log asks for a rerun.  Each run
+    is a child process in its own process group (:func:`mumodel.numeric.interrupt.run_child`):
+    a stopping signal kills it and the scratch folder is removed.  The scratch folder is
+    named after this process (``.mumodel-tex-<pid>-...``), so a run killed with SIGKILL leaves
+    one that the next run in the same folder removes.
 
     Raises
     ------
@@ -541,20 +532,23 @@ def compile_pdf(tex: Path, out_dir: Path | None = None, engine: str = "pdflatex"
     if exe is None:
         raise FileNotFoundError(INSTALL_HINT)
     out_dir = tex.parent if out_dir is None else out_dir
-    with tempfile.TemporaryDirectory(prefix="mumodel-tex-") as work:
+    for stale in stale_entries(tex.parent, SCRATCH_PREFIX):
+        shutil.rmtree(stale, ignore_errors=True)
+    with tempfile.TemporaryDirectory(
+        prefix=f"{SCRATCH_PREFIX}{os.getpid()}-", dir=tex.parent
+    ) as work:
         shutil.copy(tex, Path(work) / tex.name)
         log = ""
         for attempt in range(4):
             if attempt >= 2 and not _RERUN.search(log):
                 break
-            run = subprocess.run(
-                [exe, "-interaction=nonstopmode", "-halt-on-error", tex.name],
-                cwd=work,
-                capture_output=True,
-                text=True,
-                timeout=300,
-                check=False,
+            if progress is not None:
+                progress.set_description(f"pdflatex run {attempt + 1}")
+            run = run_child(
+                [exe, "-interaction=nonstopmode", "-halt-on-error", tex.name], work, 300
             )
+            if progress is not None:
+                progress.update()
             log_file = Path(work) / (tex.stem + ".log")
             log = log_file.read_text(errors="replace") if log_file.exists() else run.stdout
             if run.returncode != 0:
@@ -564,32 +558,78 @@ def compile_pdf(tex: Path, out_dir: Path | None = None, engine: str = "pdflatex"
         if run.returncode != 0 or not built.exists():
             return CompileResult(None, log, problems or ("pdflatex failed",))
         target = out_dir / built.name
-        _atomic_write(target, built.read_bytes())
+        write_bytes(target, built.read_bytes())
     return CompileResult(target, log, problems)
 
 
+SCRATCH_PREFIX = ".mumodel-tex-"
+"""Prefix of pdflatex's scratch folder, made inside the output folder."""
+
+
+def check_writable(out_dir: Path) -> None:
+    """Fail at once (``OSError``) unless files can be created in ``out_dir`` (made if missing).
+
+    Derivation takes seconds; a read-only target is found before that work, by creating and
+    removing a probe file.
+    """
+    out_dir.mkdir(parents=True, exist_ok=True)
+    fd, probe = tempfile.mkstemp(prefix=f".mumodel-probe-{os.getpid()}-", dir=out_dir)
+    os.close(fd)
+    os.unlink(probe)
+
+
+def _stale_pdf(out_dir: Path, text: str) -> Path | None:
+    """The PDF beside the ``.tex`` if it was not built from ``text`` (so must not stay)."""
+    pdf = out_dir / (Path(TEX_NAME).stem + ".pdf")
+    tex = out_dir / TEX_NAME
+    if not pdf.is_file() or pdf.is_symlink():
+        return None
+    try:
+        same = tex.read_text("utf-8") == text and pdf.stat().st_mtime >= tex.stat().st_mtime
+    except (OSError, UnicodeError):
+        same = False
+    return None if same else pdf
+
+
 def write_document(
-    out_dir: Path, *, pdf: bool = False, config: LatexConfig = DEFAULT, use_audit: bool = True
+    out_dir: Path,
+    *,
+    pdf: bool = False,
+    config: LatexConfig = DEFAULT,
+    use_audit: bool = True,
+    quiet: bool = True,
 ) -> DeriveOutput:
     """Write ``mu-model-derivation.tex`` to ``out_dir`` (and compile it when ``pdf``).
 
     The ``.tex`` is written completely or not at all.  Without ``pdflatex`` (or when it fails)
-    ``pdf`` is ``None`` and ``message`` says why.
+    ``pdf`` is ``None`` and ``message`` says why.  A PDF of that name left from another
+    ``.tex`` is removed whenever no new PDF replaces it, so the folder never holds a PDF that
+    does not match its ``.tex``.  ``quiet=False`` shows progress on standard error when it
+    is a terminal.
     """
     out_dir = Path(out_dir)
-    text = render_document(config, use_audit)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    tex = out_dir / TEX_NAME
-    _atomic_write(tex, text.encode("utf-8"))
-    if not pdf:
-        return DeriveOutput(tex, None, f"wrote {tex}")
-    try:
-        result = compile_pdf(tex)
-    except FileNotFoundError as exc:
-        return DeriveOutput(tex, None, f"wrote {tex}; {exc}")
+    check_writable(out_dir)
+    steps = 1 + (4 if pdf else 0)
+    with progress_bar(steps, "derivation", quiet) as bar:
+        bar.set_description("derive and verify")
+        text = render_document(config, use_audit)
+        bar.update()
+        stale = _stale_pdf(out_dir, text)
+        tex = out_dir / TEX_NAME
+        write_bytes(tex, text.encode("utf-8"))
+        removed = ""
+        if stale is not None:
+            stale.unlink()
+            removed = f"; removed {stale.name}, which was built from an earlier .tex"
+        if not pdf:
+            return DeriveOutput(tex, None, f"wrote {tex}{removed}")
+        try:
+            result = compile_pdf(tex, progress=bar)
+        except FileNotFoundError as exc:
+            return DeriveOutput(tex, None, f"wrote {tex}{removed}; {exc}")
     if result.pdf is None:
         return DeriveOutput(
-            tex, None, f"wrote {tex}; pdflatex failed: {'; '.join(result.problems)}"
+            tex, None, f"wrote {tex}{removed}; pdflatex failed: {'; '.join(result.problems)}"
         )
     note = (
         f" ({len(result.problems)} warnings: {'; '.join(result.problems)})"

@@ -1,0 +1,144 @@
+"""One signal policy for every command: SIGINT, SIGTERM and SIGHUP stop the work cleanly.
+
+Inside :func:`stop_on_signals` the first of these signals raises :class:`Interrupted` (a
+``BaseException``, like ``KeyboardInterrupt``), so every ``finally`` clause runs: staging
+folders are removed (:mod:`mumodel.numeric.io`) and child processes started by
+:func:`run_child` (pdflatex) are killed with their whole process group.  Signals that arrive
+while that clean-up runs are recorded, not raised, so the clean-up finishes.  The command line
+then exits with status ``128 + signal``.
+
+A signal that lands inside a finaliser (where Python can only print "Exception ignored") is
+not lost: it is recorded, and :func:`raise_if_interrupted`, which the writers call before
+they move output into place, raises it again, so an interrupted run never publishes output
+and never exits 0.
+
+Examples
+--------
+>>> import os, signal
+>>> try:
+...     with stop_on_signals():
+...         os.kill(os.getpid(), signal.SIGHUP)
+... except Interrupted as exc:
+...     exc.status
+129
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+import subprocess
+import threading
+from collections.abc import Iterator, Sequence
+from pathlib import Path
+
+__all__ = [
+    "SIGNALS",
+    "Interrupted",
+    "raise_if_interrupted",
+    "received",
+    "run_child",
+    "stop_on_signals",
+]
+
+SIGNALS = tuple(
+    s for s in (getattr(signal, n, None) for n in ("SIGINT", "SIGTERM", "SIGHUP")) if s is not None
+)
+"""The signals that stop a command."""
+
+_received: list[int] = []
+_depth: list[int] = []
+
+
+class Interrupted(BaseException):
+    """The run was stopped by ``signum``; :attr:`status` is the exit status ``128 + signum``."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = int(signum)
+
+    @property
+    def status(self) -> int:
+        """``128 + signum``, the shell's convention."""
+        return 128 + self.signum
+
+    @property
+    def name(self) -> str:
+        """The signal's name, e.g. ``SIGTERM``."""
+        try:
+            return signal.Signals(self.signum).name
+        except ValueError:
+            return f"signal {self.signum}"
+
+
+def received() -> int | None:
+    """The first stopping signal received inside the current :func:`stop_on_signals`."""
+    return _received[0] if _received else None
+
+
+def raise_if_interrupted() -> None:
+    """Raise :class:`Interrupted` if a stopping signal arrived (even one Python swallowed)."""
+    if _received:
+        raise Interrupted(_received[0])
+
+
+def _handler(signum: int, frame: object) -> None:
+    first = not _received
+    _received.append(signum)
+    if first:
+        raise Interrupted(signum)
+
+
+@contextlib.contextmanager
+def stop_on_signals() -> Iterator[None]:
+    """Install the policy of the module docstring for the duration of the block.
+
+    Only the main thread can set signal handlers; elsewhere this does nothing.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    if _depth:  # nested: the outer block's policy is in force already
+        yield
+        return
+    _received.clear()
+    previous = {s: signal.signal(s, _handler) for s in SIGNALS}
+    _depth.append(1)
+    try:
+        yield
+    finally:
+        _depth.clear()
+        for s, old in previous.items():
+            signal.signal(s, old)
+        _received.clear()  # outside the block a signal means the default again
+
+
+def run_child(
+    argv: Sequence[str], cwd: str | os.PathLike[str], timeout: float
+) -> subprocess.CompletedProcess[str]:
+    """Run ``argv`` in its own process group; kill the group if the caller is stopped.
+
+    Output is captured as text.  On a timeout, a signal or any other exception the whole
+    group (the child and whatever it started) is killed with SIGKILL and reaped before the
+    exception propagates, so no child outlives the command.
+    """
+    proc = subprocess.Popen(
+        list(argv),
+        cwd=Path(cwd),
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        errors="replace",
+        start_new_session=True,
+    )
+    try:
+        out, _ = proc.communicate(timeout=timeout)
+    except BaseException:
+        with contextlib.suppress(ProcessLookupError, PermissionError):
+            os.killpg(proc.pid, signal.SIGKILL)
+        with contextlib.suppress(BaseException):
+            proc.communicate(timeout=10)
+        raise
+    return subprocess.CompletedProcess(list(argv), proc.returncode, out, "")

@@ -1,0 +1,62 @@
+"""Progress bars on standard error (tqdm), only when standard error is a terminal.
+
+Standard output carries results only: progress never goes there.  ``quiet`` (the commands'
+``--quiet``) silences it, and so does a standard error that is a file or a pipe.
+
+Examples
+--------
+>>> with progress_bar(2, "work", quiet=True) as bar:
+...     bar.update()
+...     bar.set_description("more")
+...     bar.update()
+"""
+
+from __future__ import annotations
+
+import contextlib
+import sys
+from collections.abc import Iterator
+from typing import Any, Protocol
+
+__all__ = ["Progress", "progress_bar", "wanted"]
+
+
+class Progress(Protocol):
+    """What the writers call on a bar."""
+
+    def update(self, n: int = 1) -> Any: ...
+
+    def set_description(self, desc: str | None = None, refresh: bool = True) -> Any: ...
+
+
+class _Silent:
+    def update(self, n: int = 1) -> None:
+        return None
+
+    def set_description(self, desc: str | None = None, refresh: bool = True) -> None:
+        return None
+
+
+def wanted(quiet: bool) -> bool:
+    """Whether to show progress: not ``quiet`` and standard error is a terminal."""
+    if quiet or sys.stderr is None:
+        return False
+    try:
+        return bool(sys.stderr.isatty())
+    except (AttributeError, ValueError):
+        return False
+
+
+@contextlib.contextmanager
+def progress_bar(total: int, desc: str, quiet: bool = False) -> Iterator[Progress]:
+    """A tqdm bar of ``total`` steps on standard error, or a silent stand-in."""
+    if not wanted(quiet):
+        yield _Silent()
+        return
+    from tqdm import tqdm
+
+    bar = tqdm(total=total, desc=desc, file=sys.stderr, leave=False, unit="part")
+    try:
+        yield bar
+    finally:
+        bar.close()
