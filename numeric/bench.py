@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["CASES", "BenchResult", "run_cases"]
+__all__ = ["BASELINE_CHUNK", "CASES", "BenchResult", "run_cases"]
 
 
 @dataclass(frozen=True)
@@ -164,21 +164,31 @@ def case_cli(repeat: int, quick: bool) -> list[BenchResult]:
     ]
 
 
+BASELINE_CHUNK = 10**4
+"""Configurations per call of the in-memory ensemble baseline (about 0.6 GiB at 10^3 grains;
+all 10^5 at once took 5.4 GB).  Its time is linear in K, so the chunks' sum is its time."""
+
+
 def case_ensemble(repeat: int, quick: bool) -> list[BenchResult]:
     """``mumodel ensemble`` 10^5 x 10^3, whole process, against the plain NumPy baseline
-    (issue 5 floor: no slower than 1.5x the baseline; memory bounded)."""
+    (floor: no slower than 1.5x the baseline; memory bounded).  The bench process itself
+    stays below about 1 GiB: the baseline runs in chunks of :data:`BASELINE_CHUNK`."""
     try:
         from mumodel.numeric import ensemble
     except ImportError:
         return [BenchResult("ensemble", math.nan, None, note="mumodel.numeric.ensemble missing")]
     k = 10**4 if quick else 10**5
-    base = _best(
-        # no quantiles in the baseline (the ensemble computes them too): a conservative ratio
-        lambda: ensemble.baseline_numpy(
-            k, 1000, (0.63, 0.73), (0.25, 0.27), math.pi / 4, 10.0, 1, quantiles=()
-        ),
-        1,
-    )
+    chunk = min(k, BASELINE_CHUNK)
+
+    def baseline() -> None:
+        # no quantiles in the baseline (the ensemble computes them too): a conservative ratio;
+        # the baseline holds all K x N numbers at once, so it runs on chunks of configurations
+        for _ in range(k // chunk):
+            ensemble.baseline_numpy(
+                chunk, 1000, (0.63, 0.73), (0.25, 0.27), math.pi / 4, 10.0, 1, quantiles=()
+            )
+
+    base = _best(baseline, 1)
     t, peak, note = _process(
         [
             "ensemble",

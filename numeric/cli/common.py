@@ -141,7 +141,8 @@ def bounded_float(
 
     def parse(text: str) -> float:
         s = text.strip()
-        if _NONFINITE.fullmatch(s) and not s.lower().endswith("nan"):
+        infinite = _NONFINITE.fullmatch(s) and not s.lower().endswith("nan")
+        if infinite or (_FLOAT.fullmatch(s) and math.isinf(float(s))):
             raise argparse.ArgumentTypeError(f"{name} must lie in {interval} (got {s})")
         value = float(parse_number(name, text))
         low_bad = value <= lo if lo_open else value < lo
@@ -390,7 +391,29 @@ def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
             out.write(("," if start else "") + "\n" + pad + sep.join(map(_json_scalar, part)))
         out.write("\n" + " " * indent + "]")
         return
-    if isinstance(obj, (list, tuple, np.ndarray, Records)):
+    if isinstance(obj, Records):
+        if not len(obj):
+            out.write("[]")
+            return
+        inner = " " * (indent + 4)
+        keys = [json.dumps(str(k)) for k in obj.columns]
+        out.write("[")
+        first = True
+        for start in range(0, obj.n, _CHUNK):
+            parts = [c[start : start + _CHUNK].tolist() for c in obj.columns.values()]
+            pieces = []
+            for row in zip(*parts, strict=True):
+                fields = ",\n".join(
+                    f"{inner}{k}: {_json_scalar(v)}" for k, v in zip(keys, row, strict=True)
+                )
+                pieces.append(
+                    ("" if first else ",") + "\n" + pad + "{\n" + fields + "\n" + pad + "}"
+                )
+                first = False
+            out.write("".join(pieces))
+        out.write("\n" + " " * indent + "]")
+        return
+    if isinstance(obj, (list, tuple, np.ndarray)):
         items = obj.tolist() if isinstance(obj, np.ndarray) else obj
         if not len(items):
             out.write("[]")

@@ -398,9 +398,7 @@ class _Converter:
         for var, lo, hi in node.limits:
             v = self(var, d)
             if v not in (I_SYM, K_SYM, N_SYM, I1, I2):
-                raise FormulaError(
-                    f"the summation/product variable must be i, k or n (got {var})"
-                )
+                raise FormulaError(f"the summation/product variable must be i, k or n (got {var})")
             bounds = []
             for b in (lo, hi):
                 e = self(b, d)
