@@ -201,6 +201,8 @@ class StagedFiles:
         _refuse_link(self.final / name)
         if name not in self.names:
             self.names.append(name)
+            for stale in stale_entries(self.final, f".{name}."):  # a killed direct write
+                _remove_entry(stale)
         return self.stage / name
 
 

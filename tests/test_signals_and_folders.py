@@ -1,0 +1,266 @@
+"""One signal policy, claimed output folders, stale staging folders, symbolic links.
+
+Rows of the hostile-user report: 9 (SIGTERM during pdflatex), 10 (SIGHUP to reproduce and
+figures), 11 (a SIGINT Python swallows), 12 (a file created during the run), and the
+folder rules of README, "Output folders".
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+from mumodel.numeric.cli import EXIT_IO, main
+from mumodel.numeric.errors import MuModelError, OutputError
+from mumodel.numeric.interrupt import Interrupted, stop_on_signals
+from mumodel.numeric.io import MARKER, STAGE_PREFIX, atomic_path, staged_tree, write_text
+
+CLI = [sys.executable, "-m", "mumodel.numeric.cli"]
+ENV = dict(os.environ, MPLBACKEND="Agg")
+
+
+def _start(*argv: str) -> subprocess.Popen[str]:
+    return subprocess.Popen(
+        [*CLI, *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV
+    )
+
+
+def _wait_for(cond: Callable[[], bool], proc: subprocess.Popen[str], seconds: float = 120) -> None:
+    end = time.monotonic() + seconds
+    while not cond():
+        if proc.poll() is not None:
+            _, err = proc.communicate()
+            pytest.fail(f"finished before the signal (exit {proc.returncode}): {err}")
+        if time.monotonic() > end:
+            proc.kill()
+            pytest.fail("the run never reached the state to signal")
+        time.sleep(0.02)
+
+
+def _hidden(folder: Path) -> list[str]:
+    return sorted(p.name for p in folder.iterdir() if p.name.startswith("."))
+
+
+def _dead_pid() -> int:
+    proc = subprocess.Popen([sys.executable, "-c", "pass"])
+    proc.wait()
+    return proc.pid
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                stat = (entry / "stat").read_text()
+            except OSError:
+                continue
+            if int(stat.rsplit(")", 1)[1].split()[1]) == pid:
+                out.append(int(entry.name))
+    return out
+
+
+@pytest.mark.parametrize("sig", [signal.SIGHUP, signal.SIGTERM, signal.SIGINT])
+def test_row10_signal_to_reproduce_removes_staging(tmp_path: Path, sig: int) -> None:
+    out = tmp_path / "out"
+    proc = _start("reproduce", "--out", str(out), "--skip", "derivation,audit")
+    _wait_for(lambda: any(".out.building-" in n for n in _hidden(tmp_path)), proc)
+    time.sleep(0.5)  # inside the figures
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 128 + sig
+    assert err.strip().splitlines()[-1].startswith("mumodel: interrupted by SIG")
+    assert "Traceback" not in err
+    assert _hidden(tmp_path) == []  # no .building-, no .old-
+    assert not out.exists()  # the claim is given back
+
+
+def test_row10_sighup_to_figures_removes_staging(tmp_path: Path) -> None:
+    out = tmp_path / "figs"
+    proc = _start("figures", "--out", str(out))
+    _wait_for(lambda: out.is_dir() and any(STAGE_PREFIX in n for n in _hidden(out)), proc)
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGHUP)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 128 + signal.SIGHUP
+    assert "Traceback" not in err
+    assert not out.exists()  # made by the run, empty again, removed
+
+
+@pytest.mark.tex
+def test_row9_sigterm_during_pdflatex(tmp_path: Path) -> None:
+    out = tmp_path / "d"
+    proc = _start("derive", "--pdf", "--out", str(out))
+    seen: list[int] = []
+
+    def pdflatex_running() -> bool:
+        kids = [
+            k
+            for k in _children(proc.pid)
+            if "pdflatex" in Path(f"/proc/{k}/cmdline").read_bytes().decode(errors="replace")
+        ]
+        seen.extend(kids)
+        return bool(kids)
+
+    _wait_for(pdflatex_running, proc, 300)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 128 + signal.SIGTERM
+    assert "Traceback" not in err
+    for pid in seen:  # killed and reaped with its process group
+        assert not Path(f"/proc/{pid}").exists()
+    assert [p.name for p in out.iterdir() if p.name.startswith(".mumodel-tex-")] == []
+    assert not (out / "mu-model-derivation.pdf").exists()
+
+
+def test_row11_a_swallowed_sigint_still_stops_the_run(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    swallowed: list[object] = []
+    monkeypatch.setattr(sys, "unraisablehook", swallowed.append)
+
+    class Finaliser:
+        def __del__(self) -> None:
+            os.kill(os.getpid(), signal.SIGINT)  # the handler raises inside __del__
+
+    out = tmp_path / "out"
+
+    def run() -> None:
+        with stop_on_signals(), staged_tree(out) as stage:
+            (stage / "part.txt").write_text("half")
+            f = Finaliser()
+            del f  # Python prints "Exception ignored" and goes on ...
+            (stage / "more.txt").write_text("after the signal")
+
+    with pytest.raises(Interrupted) as exc:
+        run()
+    assert swallowed  # ... the exception was swallowed by the finaliser,
+    assert exc.value.status == 130  # but the run stops at the swap with 128 + SIGINT
+    assert not out.exists()
+    assert _hidden(tmp_path) == []
+
+
+def test_row12_a_file_created_during_the_run_is_kept(tmp_path: Path) -> None:
+    out = tmp_path / "X"
+    proc = _start("reproduce", "--out", str(out), "--skip", "derivation,audit")
+    _wait_for(out.is_dir, proc)  # the target is claimed at once
+    (out / "important.txt").write_text("data\n")
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == EXIT_IO
+    line = err.strip()
+    assert line.startswith("mumodel: error: --out ")
+    assert "gained files during the run (important.txt)" in line
+    assert "\n" not in line
+    assert (out / "important.txt").read_text() == "data\n"
+    assert _hidden(tmp_path) == []
+
+
+def test_stale_staging_folders_of_a_killed_run_are_removed(tmp_path: Path) -> None:
+    dead = _dead_pid()
+    out = tmp_path / "out"
+    building = tmp_path / f".out.building-{dead}-abc"
+    building.mkdir()
+    (building / "half.png").write_text("partial")
+    alive = tmp_path / f".out.building-{os.getppid()}-xyz"  # a running process: kept
+    alive.mkdir()
+    figs = tmp_path / "figs"
+    figs.mkdir()
+    stale_stage = figs / f"{STAGE_PREFIX}{dead}-q"
+    stale_stage.mkdir()
+    stale_tmp = figs / f".fig5.csv.{dead}-r.csv"
+    stale_tmp.write_text("partial")
+    assert main(["figures", "--out", str(figs), "--only", "5", "--format", "png"]) == 0
+    assert not stale_stage.exists()
+    assert not stale_tmp.exists()
+    with staged_tree(out) as stage:
+        (stage / "a.txt").write_text("x")
+    assert not building.exists()
+    assert alive.is_dir()
+
+
+def test_previous_output_moved_aside_by_a_killed_run_is_restored(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    with staged_tree(out) as stage:
+        (stage / "a.txt").write_text("first")
+    aside = tmp_path / f".out.old-{_dead_pid()}-k"
+    aside.mkdir()
+    os.rename(out, aside / "previous")  # killed between the two renames of the swap
+    with pytest.raises(RuntimeError, match="fail"), staged_tree(out):
+        raise RuntimeError("fail")
+    assert (out / "a.txt").read_text() == "first"
+    assert not aside.exists()
+
+
+def test_reproduce_refuses_a_symlinked_out(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    real = tmp_path / "real"
+    real.mkdir()
+    (tmp_path / "link").symlink_to(real)
+    code = main(["reproduce", "--out", str(tmp_path / "link"), "--skip", "derivation,audit"])
+    assert code == 2
+    assert "is a symbolic link" in capsys.readouterr().err
+    assert list(real.iterdir()) == []
+
+
+def test_figures_write_through_a_linked_folder_but_refuse_linked_files(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    real = tmp_path / "real"
+    real.mkdir()
+    (tmp_path / "link").symlink_to(real)
+    assert main(["figures", "--out", str(tmp_path / "link"), "--only", "5"]) == 0
+    assert (real / "fig5.png").is_file()
+    user = tmp_path / "user.csv"
+    user.write_text("mine")
+    (real / "fig5.csv").unlink()
+    (real / "fig5.csv").symlink_to(user)
+    capsys.readouterr()
+    assert main(["figures", "--out", str(real), "--only", "5"]) == EXIT_IO
+    assert "is a symbolic link" in capsys.readouterr().err
+    assert user.read_text() == "mine"
+    with pytest.raises(OutputError, match="symbolic link"), atomic_path(real / "fig5.csv"):
+        pass
+
+
+def test_concurrent_reproduce_runs_on_one_target(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    procs = [_start("reproduce", "--out", str(out), "--skip", "derivation,audit")]
+    _wait_for(out.is_dir, procs[0])
+    procs.append(_start("reproduce", "--out", str(out), "--skip", "derivation,audit"))
+    for p in procs:
+        _, err = p.communicate(timeout=300)
+        assert p.returncode == 0, err
+    assert (out / "SUMMARY.md").is_file()
+    assert (out / MARKER).read_text().startswith("written by mumodel")
+    assert _hidden(tmp_path) == []
+
+
+def test_an_empty_claim_is_given_back_on_failure(tmp_path: Path) -> None:
+    out = tmp_path / "new"
+    seen: list[bool] = []
+
+    def run() -> None:
+        with staged_tree(out):
+            seen.append((out / MARKER).is_file())  # claimed while the run works
+            raise MuModelError("boom")
+
+    with pytest.raises(MuModelError, match="boom"):
+        run()
+    assert seen == [True]
+    assert not out.exists()
+
+
+def test_write_text_is_atomic_and_replaces(tmp_path: Path) -> None:
+    target = tmp_path / "a.txt"
+    write_text(target, "one")
+    write_text(target, "two")
+    assert target.read_text() == "two"
+    assert _hidden(tmp_path) == []
