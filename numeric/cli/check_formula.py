@@ -7,6 +7,8 @@ import json
 import sys
 from typing import Any
 
+from mumodel.numeric.cli.common import bounded_float
+
 __all__ = ["register"]
 
 # keep in sync with mumodel.symbolic.formula.TARGETS (a test checks it); listed here so that
@@ -50,9 +52,9 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--timeout",
-        type=float,
+        type=bounded_float("--timeout", 1.0, 3600.0),
         default=60.0,
-        help="hard bound in seconds on all work on the formula (default 60)",
+        help="hard bound in seconds on all work on the formula, in [1, 3600] (default 60)",
     )
     p.add_argument("--format", default="text", choices=("text", "json"))
     p.set_defaults(handler=run)

@@ -216,7 +216,8 @@ def float_list(name: str, maximum: int = LIST_MAX) -> Any:
             num = positive_int(f"{name} NUM", maximum)(parts[2])
             if num == 1:
                 return [start]
-            values = np.linspace(start, stop, num)
+            with np.errstate(all="ignore"):
+                values = np.linspace(start, stop, num)
             if not np.all(np.isfinite(values)):
                 raise argparse.ArgumentTypeError(
                     f"{name} range START:STOP must span less than the largest double"

@@ -1,0 +1,154 @@
+"""Property: every numeric option, fed extreme floats, gives exit 0 with finite output or exit 2
+with one line (``mumodel: error: ...``) -- never a traceback, never inf or NaN printed.
+
+Floats include infinities, NaN, subnormals, signed zeros and the largest doubles; they reach
+the command line as ``repr`` text and in exponent notation, as a user would type them.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from mumodel.numeric.cli import main
+
+EXTREME = st.floats(allow_nan=True, allow_infinity=True, allow_subnormal=True, width=64)
+NEAR_EDGES = st.sampled_from(
+    [0.0, -0.0, 5e-324, -5e-324, 2.2250738585072014e-308, 1e-300, 1e300, 1.7976931348623157e308,
+     -1.7976931348623157e308, 89.99999999999999, 90.0, 1e-15, 1.0, 0.9999999999999999,
+     1.0000000000000002, 709.0, -709.0, 1e6, -1e6, 1000001.0]
+)  # fmt: skip
+NUMBER = st.one_of(EXTREME, NEAR_EDGES)
+
+
+def _text(x: float, style: int) -> str:
+    return repr(x) if style == 0 else f"{x:.17e}" if style == 1 else f"{x:g}"
+
+
+TEXT = st.builds(_text, NUMBER, st.integers(0, 2))
+INT_TEXT = st.one_of(st.integers(-(10**30), 10**30).map(str), TEXT)
+
+SOLVE_FLOATS = (
+    "--mass",
+    "--alpha",
+    "--mu",
+    "--mu-b",
+    "--mu-c",
+    "--sigma",
+    "--overweight",
+    "--top-mu",
+    "--top-alpha",
+)
+_NUMBER_WORD = re.compile(r"(?i)\b-?(inf|infinity|nan)\b")
+
+
+def _run(capsys: pytest.CaptureFixture[str], argv: list[str]) -> tuple[int, str, str]:
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        code = int(exc.code or 0)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def _check(code: int, out: str, err: str, argv: list[str]) -> None:
+    assert "Traceback" not in err, argv
+    if code == 0:
+        assert not _NUMBER_WORD.search(out), (argv, out[:300])
+        assert err == "", (argv, err)
+        return
+    assert code == 2, (argv, code, err)
+    assert out == "", argv
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, (argv, lines)
+    assert lines[0].startswith("mumodel: error: "), (argv, lines)
+
+
+SETTINGS = settings(
+    max_examples=400,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+    derandomize=True,
+)
+
+
+@SETTINGS
+@given(
+    values=st.dictionaries(st.sampled_from(SOLVE_FLOATS), TEXT, min_size=1, max_size=4),
+    grains=st.one_of(st.just("4"), INT_TEXT.filter(lambda s: len(s) < 40)),
+    method=st.sampled_from(["iterative", "closed", "linear", "mpmath"]),
+    fmt=st.sampled_from(["table", "csv", "json"]),
+)
+def test_solve_options(
+    capsys: pytest.CaptureFixture[str], values: dict[str, str], grains: str, method: str, fmt: str
+) -> None:
+    try:
+        small = int(grains) <= 5000
+    except ValueError:
+        small = True
+    argv = ["solve", "--grains", grains if small else "4", "--method", method, "--format", fmt]
+    for option, text in values.items():
+        argv.append(f"{option}={text}")
+    _check(*_run(capsys, argv), argv)
+
+
+@SETTINGS
+@given(
+    mu=st.lists(TEXT, min_size=1, max_size=3),
+    mu_w=st.lists(TEXT, min_size=1, max_size=3),
+    alpha=st.one_of(st.just("45"), TEXT),
+    fmt=st.sampled_from(["table", "csv", "json"]),
+)
+def test_kj_options(
+    capsys: pytest.CaptureFixture[str], mu: list[str], mu_w: list[str], alpha: str, fmt: str
+) -> None:
+    argv = [
+        "kj",
+        f"--mu={','.join(mu)}",
+        f"--mu-w={','.join(mu_w)}",
+        f"--alpha={alpha}",
+        "--format",
+        fmt,
+    ]
+    _check(*_run(capsys, argv), argv)
+
+
+@SETTINGS
+@given(start=TEXT, stop=TEXT, num=st.integers(1, 50))
+def test_kj_range_syntax(capsys: pytest.CaptureFixture[str], start: str, stop: str, num: int) -> None:
+    argv = ["kj", "--mu", "0.5", f"--mu-w={start}:{stop}:{num}", "--format", "json"]
+    _check(*_run(capsys, argv), argv)
+
+
+@settings(max_examples=60, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])  # fmt: skip
+@given(timeout=TEXT)
+def test_check_formula_timeout(capsys: pytest.CaptureFixture[str], timeout: str) -> None:
+    value = float(timeout) if re.fullmatch(r"[-+0-9.e]+", timeout) else math.nan
+    if 1.0 <= value <= 3600.0:
+        timeout = "0.5"  # a valid bound would run the check: keep the example about ranges
+    argv = ["check-formula", "x", "--against", "eta", f"--timeout={timeout}"]
+    _check(*_run(capsys, argv), argv)
+
+
+@settings(max_examples=100, deadline=None, derandomize=True)
+@given(text=INT_TEXT)
+def test_integer_option_types(text: str) -> None:
+    """``--seed``, ``--repeat``: the argparse types accept exactly the documented integers."""
+    import argparse
+
+    from mumodel.numeric.cli.common import SEED_MAX, positive_int, seed_int
+
+    for parse, lo, hi in ((seed_int("--seed"), 0, SEED_MAX), (positive_int("--repeat", 100), 1, 100)):
+        try:
+            value = parse(text)
+        except argparse.ArgumentTypeError as exc:
+            assert "\n" not in str(exc)
+            assert str(exc).startswith("--")
+            continue
+        assert lo <= value <= hi
+        assert value == int(text)

@@ -1,0 +1,76 @@
+"""Sizes at their caps run within 1 GiB of address space (``resource.setrlimit``).
+
+The caps of README, "Ranges and caps" are chosen so that peak memory stays below about
+1 GiB; here each command runs at its cap in a child whose address space (RLIMIT_AS, which
+counts more than the resident memory) is limited to 1 GiB.  A MemoryError or a kill would
+fail the test.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import resource
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from mumodel.numeric.cli.common import LIST_MAX
+from mumodel.numeric.limits import KJ_POINTS_MAX, SOLVE_GRAINS_MAX
+
+LIMIT = 2**30
+
+
+def _limited() -> None:
+    resource.setrlimit(resource.RLIMIT_AS, (LIMIT, LIMIT))
+
+
+def _run(*argv: str, keep: bool = False) -> subprocess.CompletedProcess[bytes]:
+    return subprocess.run(
+        [sys.executable, "-m", "mumodel.numeric.cli", *argv],
+        stdout=subprocess.PIPE if keep else subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        preexec_fn=_limited,
+        env=dict(os.environ, MPLBACKEND="Agg", OPENBLAS_NUM_THREADS="1"),
+        check=False,
+    )
+
+
+@pytest.mark.slow
+def test_solve_at_the_grain_cap_fits_1_gib() -> None:
+    # linear is the method with the largest peak (the banded 2N system)
+    proc = _run("solve", "--grains", str(SOLVE_GRAINS_MAX), "--method", "linear", "--format", "json")
+    assert proc.returncode == 0, proc.stderr.decode()[-500:]
+
+
+@pytest.mark.slow
+def test_kj_at_the_pair_cap_fits_1_gib() -> None:
+    mus = ",".join(str(0.4 + 0.1 * j) for j in range(KJ_POINTS_MAX // LIST_MAX))
+    proc = _run("kj", "--mu", mus, "--mu-w", f"0.01:0.2:{LIST_MAX}", "--format", "csv")
+    assert proc.returncode == 0, proc.stderr.decode()[-500:]
+
+
+def test_bench_ensemble_baseline_chunk_fits_1_gib() -> None:
+    """``--quick`` runs one baseline chunk of the full run's size (BASELINE_CHUNK configs)."""
+    from mumodel.numeric.bench import BASELINE_CHUNK
+
+    assert BASELINE_CHUNK == 10**4  # the quick run's K: the same chunk as the full run
+    proc = _run(
+        "bench", "--only", "ensemble", "--quick", "--repeat", "1", "--format", "json", keep=True
+    )
+    assert proc.returncode == 0, proc.stderr.decode()[-500:]
+    (row,) = json.loads(proc.stdout)["results"]
+    assert row["note"] == ""  # the ensemble process it starts ran within the limit too
+    assert row["baseline_seconds"] > 0
+
+
+def test_paper_at_the_size_cap_fits_1_gib(tmp_path: Path) -> None:
+    from mumodel.symbolic.audit.paper import PAPER_MAX_BYTES
+
+    paper = tmp_path / "p.tex"
+    paper.write_text("\\[" + "{" * (PAPER_MAX_BYTES - 4) + "\\]")
+    proc = _run("verify", "--paper", str(paper))
+    assert proc.returncode == 2  # none of the paper's labels: one line, within the limit
+    assert proc.stderr.decode().count("\n") == 1
