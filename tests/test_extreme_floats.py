@@ -119,7 +119,9 @@ def test_kj_options(
 
 @SETTINGS
 @given(start=TEXT, stop=TEXT, num=st.integers(1, 50))
-def test_kj_range_syntax(capsys: pytest.CaptureFixture[str], start: str, stop: str, num: int) -> None:
+def test_kj_range_syntax(
+    capsys: pytest.CaptureFixture[str], start: str, stop: str, num: int
+) -> None:
     argv = ["kj", "--mu", "0.5", f"--mu-w={start}:{stop}:{num}", "--format", "json"]
     _check(*_run(capsys, argv), argv)
 
@@ -143,12 +145,15 @@ def test_integer_option_types(text: str) -> None:
 
     from mumodel.numeric.cli.common import SEED_MAX, positive_int, seed_int
 
-    for parse, lo, hi in ((seed_int("--seed"), 0, SEED_MAX), (positive_int("--repeat", 100), 1, 100)):
+    cases = ((seed_int("--seed"), 0, SEED_MAX), (positive_int("--repeat", 100), 1, 100))
+    for parse, lo, hi in cases:
         try:
             value = parse(text)
         except argparse.ArgumentTypeError as exc:
-            assert "\n" not in str(exc)
-            assert str(exc).startswith("--")
+            message = str(exc)
+        else:
+            assert lo <= value <= hi
+            assert value == int(text)
             continue
-        assert lo <= value <= hi
-        assert value == int(text)
+        assert "\n" not in message
+        assert message.startswith("--")

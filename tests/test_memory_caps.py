@@ -41,7 +41,8 @@ def _run(*argv: str, keep: bool = False) -> subprocess.CompletedProcess[bytes]:
 @pytest.mark.slow
 def test_solve_at_the_grain_cap_fits_1_gib() -> None:
     # linear is the method with the largest peak (the banded 2N system)
-    proc = _run("solve", "--grains", str(SOLVE_GRAINS_MAX), "--method", "linear", "--format", "json")
+    grains = str(SOLVE_GRAINS_MAX)
+    proc = _run("solve", "--grains", grains, "--method", "linear", "--format", "json")
     assert proc.returncode == 0, proc.stderr.decode()[-500:]
 
 
