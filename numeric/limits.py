@@ -14,9 +14,10 @@ sources:
   amplifies beyond the double range, ``--grains``.  Friction coefficients are capped at
   :data:`COEFF_MAX`, so that products of two coefficients with a force stay finite.
 * **Memory.** Sizes are capped so that the peak resident memory stays below about 1 GiB
-  (measured with ``resource.setrlimit`` in the tests): :data:`SOLVE_GRAINS_MAX` grains for
-  ``solve`` (about 120 bytes per grain for the packing, the forces and the streamed output),
-  :data:`KJ_POINTS_MAX` (mu, mu_w) pairs for ``kj``.
+  (checked under ``resource.setrlimit`` in the tests): :data:`SOLVE_GRAINS_MAX` grains for
+  ``solve`` (measured peak 0.37 GiB with the recursion, 0.6 GiB with the linear system, for
+  the packing, the forces and the streamed output), :data:`KJ_POINTS_MAX` (mu, mu_w) pairs
+  for ``kj`` (0.18 GiB).
 
 Examples
 --------
@@ -64,10 +65,10 @@ COEFF_MAX = 1e6
 """Largest friction coefficient (mu, sigma, top mu, and every mu of a profile)."""
 
 SOLVE_GRAINS_MAX = 2_000_000
-"""Most grains of ``mumodel solve`` (peak memory about 0.5 GiB at the cap, table format)."""
+"""Most grains of ``mumodel solve`` (peak memory 0.6 GiB at the cap, linear method)."""
 
 KJ_POINTS_MAX = 2_000_000
-"""Most (mu, mu_w) pairs of ``mumodel kj`` (peak memory about 0.6 GiB at the cap)."""
+"""Most (mu, mu_w) pairs of ``mumodel kj`` (peak memory 0.18 GiB at the cap)."""
 
 CHAIN_LOG_MAX = 345.0
 """Largest log of the chain's gain product (about 1e150): beyond it ``--grains`` is named."""

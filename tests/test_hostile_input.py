@@ -330,3 +330,39 @@ def test_one_atomic_writer() -> None:
     assert "os.replace" not in doc
     assert "mkstemp(dir=" not in doc
     assert "from mumodel.numeric.io import" in doc
+
+
+def test_derive_checks_a_read_only_out_before_any_work(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from mumodel.symbolic.latex import document
+
+    def never(*a: object, **k: object) -> str:
+        raise AssertionError("the derivation ran before the target was checked")
+
+    monkeypatch.setattr(document, "render_document", never)
+    if os.geteuid() == 0:  # root writes anywhere a mode allows: use a read-only file system
+        target = Path("/sys/kernel/mumodel-derive-test")
+        if not Path("/sys/kernel").is_dir():
+            pytest.skip("no read-only file system to write to as root")
+    else:
+        ro = tmp_path / "ro"
+        ro.mkdir()
+        ro.chmod(0o555)
+        target = ro / "d"
+    code, out, err = run(capsys, "derive", "--out", str(target))
+    assert (code, out) == (2, "")
+    assert one_error_line(err).startswith(f"mumodel: error: --out: cannot write to {target}")
+
+
+def test_readme_documents_the_exit_statuses_and_caps() -> None:
+    from mumodel.numeric import limits
+    from mumodel.numeric.cli import EXIT_USAGE
+
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+    for status in (0, 1, EXIT_USAGE, EXIT_INTERNAL, EXIT_IO):
+        assert f"\n| {status} | " in readme
+    assert "| 128 + n | stopped by signal n" in readme
+    assert f"1 to {limits.SOLVE_GRAINS_MAX:,}".replace(",", " ") in readme
+    assert f"{limits.KJ_POINTS_MAX:,}".replace(",", " ") + " pairs" in readme
+    assert "`.mumodel-output`, which lists every file" in readme
