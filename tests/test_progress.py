@@ -1,0 +1,70 @@
+"""Progress goes to standard error as a tqdm bar, only on a terminal; ``--quiet`` silences it;
+standard output carries results only."""
+
+from __future__ import annotations
+
+import fcntl
+import os
+import pty
+import struct
+import subprocess
+import sys
+import termios
+from pathlib import Path
+
+import pytest
+
+CLI = [sys.executable, "-m", "mumodel.numeric.cli"]
+ENV = dict(os.environ, MPLBACKEND="Agg")
+
+
+def _run_with_tty_stderr(argv: list[str]) -> tuple[int, str, str]:
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 30, 100, 0, 0))
+    proc = subprocess.Popen([*CLI, *argv], stdout=subprocess.PIPE, stderr=slave, env=ENV)
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            chunk = os.read(master, 65536)
+        except OSError:  # the child closed the terminal
+            break
+        if not chunk:
+            break
+        chunks.append(chunk)
+    out, _ = proc.communicate(timeout=300)
+    os.close(master)
+    return proc.returncode, out.decode(), b"".join(chunks).decode(errors="replace")
+
+
+@pytest.mark.parametrize("command", ["figures", "reproduce"])
+def test_progress_on_a_terminal_only(tmp_path: Path, command: str) -> None:
+    extra = (
+        ["--only", "5", "--format", "png"]
+        if command == "figures"
+        else ["--skip", "audit,derivation"]
+    )
+    code, out, err = _run_with_tty_stderr([command, "--out", str(tmp_path / "a"), *extra])
+    assert code == 0
+    assert "%|" in err  # tqdm's bar
+    assert "%|" not in out
+    assert "\r" not in out
+    code, out, err = _run_with_tty_stderr(
+        [command, "--out", str(tmp_path / "b"), "--quiet", *extra]
+    )
+    assert code == 0
+    assert err == ""
+    proc = subprocess.run(
+        [*CLI, command, "--out", str(tmp_path / "c"), *extra],
+        capture_output=True, text=True, env=ENV, check=False,
+    )  # fmt: skip
+    assert proc.returncode == 0
+    assert proc.stderr == ""  # not a terminal: no bar
+
+
+@pytest.mark.tex
+def test_derive_pdf_progress(tmp_path: Path) -> None:
+    code, out, err = _run_with_tty_stderr(["derive", "--pdf", "--out", str(tmp_path)])
+    assert code == 0, err
+    assert "pdflatex run 1" in err
+    assert out.startswith("wrote ")
