@@ -7,10 +7,13 @@ folders are removed (:mod:`mumodel.numeric.io`) and child processes started by
 while that clean-up runs are recorded, not raised, so the clean-up finishes.  The command line
 then exits with status ``128 + signal``.
 
-A signal that lands inside a finaliser (where Python can only print "Exception ignored") is
-not lost: it is recorded, and :func:`raise_if_interrupted`, which the writers call before
-they move output into place, raises it again, so an interrupted run never publishes output
-and never exits 0.
+The few renames that move finished output into place run inside :func:`deferred`: a signal
+then waits until they are done, so output is either still staged or completely in place.
+
+A signal that lands inside a finaliser or a weakref callback (where Python can only print
+"Exception ignored") is not printed and not lost: it is recorded, and
+:func:`raise_if_interrupted`, which the writers call before they move output into place,
+raises it again, so an interrupted run never publishes output and never exits 0.
 
 Examples
 --------
@@ -29,13 +32,16 @@ import contextlib
 import os
 import signal
 import subprocess
+import sys
 import threading
 from collections.abc import Iterator, Sequence
 from pathlib import Path
+from typing import Any
 
 __all__ = [
     "SIGNALS",
     "Interrupted",
+    "deferred",
     "raise_if_interrupted",
     "received",
     "run_child",
@@ -86,8 +92,28 @@ def raise_if_interrupted() -> None:
 def _handler(signum: int, frame: object) -> None:
     first = not _received
     _received.append(signum)
-    if first:
+    if first and not _deferring:
         raise Interrupted(signum)
+
+
+_deferring: list[int] = []
+
+
+@contextlib.contextmanager
+def deferred() -> Iterator[None]:
+    """Hold stopping signals back while the block runs (moving finished output into place).
+
+    A few renames must happen all or none; a signal that arrives meanwhile is recorded and
+    raised as :class:`Interrupted` when the block ends, so the output is either still staged
+    or completely in place, never half moved.
+    """
+    _deferring.append(1)
+    try:
+        yield
+    finally:
+        _deferring.pop()
+    if not _deferring:
+        raise_if_interrupted()
 
 
 @contextlib.contextmanager
@@ -104,11 +130,21 @@ def stop_on_signals() -> Iterator[None]:
         return
     _received.clear()
     previous = {s: signal.signal(s, _handler) for s in SIGNALS}
+    unraisable = sys.unraisablehook
+
+    def quiet_hook(info: Any) -> None:
+        # the stop is recorded in _received and honoured at the next check: no
+        # "Exception ignored ... Traceback" noise for it
+        if not isinstance(info.exc_value, Interrupted):
+            unraisable(info)
+
+    sys.unraisablehook = quiet_hook
     _depth.append(1)
     try:
         yield
     finally:
         _depth.clear()
+        sys.unraisablehook = unraisable
         for s, old in previous.items():
             signal.signal(s, old)
         _received.clear()  # outside the block a signal means the default again

@@ -32,7 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from mumodel.numeric.errors import MuModelError, OutputError
-from mumodel.numeric.interrupt import raise_if_interrupted
+from mumodel.numeric.interrupt import deferred, raise_if_interrupted
 
 __all__ = [
     "MARKER",
@@ -241,8 +241,10 @@ def staged_files(out_dir: str | os.PathLike[str]) -> Iterator[StagedFiles]:
         raise_if_interrupted()
         for name in staged.names:
             _refuse_link(final / name)
-            os.replace(stage / name, final / name)
-        ok = True
+        with deferred():  # all files move in, or (before the first) none
+            for name in staged.names:
+                os.replace(stage / name, final / name)
+            ok = True
     finally:
         shutil.rmtree(stage, ignore_errors=True)
         if not ok and created:
@@ -383,7 +385,8 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
         raise_if_interrupted()
         _write_manifest(stage)
         os.chmod(stage, 0o777 & ~_umask())
-        _swap(stage, target, aside)
+        with deferred():
+            _swap(stage, target, aside)
     except BaseException:
         _drop_claim(target, claimed)
         raise

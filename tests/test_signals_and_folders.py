@@ -40,6 +40,7 @@ def _wait_for(cond: Callable[[], bool], proc: subprocess.Popen[str], seconds: fl
             pytest.fail(f"finished before the signal (exit {proc.returncode}): {err}")
         if time.monotonic() > end:
             proc.kill()
+            proc.communicate()
             pytest.fail("the run never reached the state to signal")
         time.sleep(0.02)
 
@@ -123,12 +124,14 @@ def test_row9_sigterm_during_pdflatex(tmp_path: Path) -> None:
 def test_row11_a_swallowed_sigint_still_stops_the_run(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    swallowed: list[object] = []
-    monkeypatch.setattr(sys, "unraisablehook", swallowed.append)
+    printed: list[object] = []
+    monkeypatch.setattr(sys, "unraisablehook", printed.append)  # "Exception ignored ..."
+    finished: list[bool] = []
 
     class Finaliser:
         def __del__(self) -> None:
-            os.kill(os.getpid(), signal.SIGINT)  # the handler raises inside __del__
+            os.kill(os.getpid(), signal.SIGINT)  # the handler raises inside __del__ ...
+            finished.append(True)
 
     out = tmp_path / "out"
 
@@ -136,13 +139,14 @@ def test_row11_a_swallowed_sigint_still_stops_the_run(
         with stop_on_signals(), staged_tree(out) as stage:
             (stage / "part.txt").write_text("half")
             f = Finaliser()
-            del f  # Python prints "Exception ignored" and goes on ...
+            del f  # ... where Python can only swallow the exception, and goes on
             (stage / "more.txt").write_text("after the signal")
 
     with pytest.raises(Interrupted) as exc:
         run()
-    assert swallowed  # ... the exception was swallowed by the finaliser,
-    assert exc.value.status == 130  # but the run stops at the swap with 128 + SIGINT
+    assert finished == []  # the exception did fire inside the finaliser
+    assert printed == []  # and was not printed as "Exception ignored ... Traceback"
+    assert exc.value.status == 130  # the run stops at the swap with 128 + SIGINT
     assert not out.exists()
     assert _hidden(tmp_path) == []
 
@@ -264,3 +268,30 @@ def test_write_text_is_atomic_and_replaces(tmp_path: Path) -> None:
     write_text(target, "two")
     assert target.read_text() == "two"
     assert _hidden(tmp_path) == []
+
+
+@pytest.mark.slow
+def test_row11_sigint_late_in_the_run_never_exits_0_half_done(tmp_path: Path) -> None:
+    """SIGINT at points spread over the last part of a run: the run stops with 130 (output
+    absent, or complete when the signal came during the final renames) or had finished."""
+    t0 = time.monotonic()
+    first = _start("reproduce", "--out", str(tmp_path / "timing"), "--skip", "derivation,audit")
+    first.communicate(timeout=300)
+    assert first.returncode == 0
+    duration = time.monotonic() - t0
+    for j, fraction in enumerate((0.7, 0.85, 0.95, 0.99)):
+        out = tmp_path / f"run{j}"
+        proc = _start("reproduce", "--out", str(out), "--skip", "derivation,audit")
+        time.sleep(duration * fraction)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=300)
+        assert "Exception ignored" not in err
+        assert "Traceback" not in err
+        complete = (out / "SUMMARY.md").is_file() and (out / MARKER).is_file()
+        if proc.returncode == 0:
+            assert complete
+            assert err == ""
+        else:
+            assert proc.returncode == 130, err
+            assert complete or not out.exists()
+        assert _hidden(tmp_path) == []

@@ -127,10 +127,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             sys.stdout.flush()
             raise_if_interrupted()
         except Interrupted as exc:
-            _say(f"mumodel: interrupted by {exc.name}; nothing was written")
+            _say(f"mumodel: interrupted by {exc.name}")
             return exc.status
         except KeyboardInterrupt:  # raised outside the policy's handler (e.g. by a test)
-            _say("mumodel: interrupted by SIGINT; nothing was written")
+            _say("mumodel: interrupted by SIGINT")
             return 130
         except OutputError as exc:
             _say(f"mumodel: error: {exc}")
