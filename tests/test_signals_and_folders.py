@@ -295,3 +295,21 @@ def test_row11_sigint_late_in_the_run_never_exits_0_half_done(tmp_path: Path) ->
             assert proc.returncode == 130, err
             assert complete or not out.exists()
         assert _hidden(tmp_path) == []
+
+
+def test_a_library_failing_while_the_stop_unwinds_it_is_reported_as_the_stop(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """matplotlib's PDF writer raised AttributeError from its own clean-up after a SIGINT."""
+    import mumodel.numeric.cli.solve as solve_cli
+
+    def handler(args: object) -> int:
+        try:
+            os.kill(os.getpid(), signal.SIGTERM)
+        except Interrupted:
+            raise AttributeError("'NoneType' object has no attribute 'pos'") from None
+        return 0
+
+    monkeypatch.setattr(solve_cli, "run", handler)
+    assert main(["solve"]) == 128 + signal.SIGTERM
+    assert capsys.readouterr().err == "mumodel: interrupted by SIGTERM\n"

@@ -23,6 +23,7 @@ import argparse
 import contextlib
 import os
 import re
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -38,7 +39,13 @@ from mumodel.numeric.cli import (
     verify,
 )
 from mumodel.numeric.errors import InternalError, MuModelError, OutputError
-from mumodel.numeric.interrupt import Interrupted, raise_if_interrupted, stop_on_signals
+from mumodel.numeric.interrupt import (
+    SIGNALS,
+    Interrupted,
+    raise_if_interrupted,
+    received,
+    stop_on_signals,
+)
 
 __all__ = [
     "COMMANDS",
@@ -120,6 +127,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         _say("mumodel: error: cannot write output: standard output is closed")
         return EXIT_IO
     parser = build_parser()
+    status = _run(parser, argv)
+    if argv is None:  # the process ends now: a stop that comes after the work changes nothing
+        for sig in SIGNALS:
+            signal.signal(sig, signal.SIG_IGN)
+    return status
+
+
+def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> int:
     with stop_on_signals():
         try:
             args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
@@ -127,8 +142,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             sys.stdout.flush()
             raise_if_interrupted()
         except Interrupted as exc:
-            _say(f"mumodel: interrupted by {exc.name}")
-            return exc.status
+            return _interrupted(exc)
         except KeyboardInterrupt:  # raised outside the policy's handler (e.g. by a test)
             _say("mumodel: interrupted by SIGINT")
             return 130
@@ -142,8 +156,22 @@ def main(argv: Sequence[str] | None = None) -> int:
             _say(f"mumodel: error: {exc}")
             return EXIT_USAGE
         except OSError as exc:  # a full disk, an unwritable file, a closed pipe: one line
-            return _io_error(exc)
+            if received() is None:
+                return _io_error(exc)
+            return _interrupted(Interrupted(received() or 0))
+        except Exception:
+            # a library's clean-up may fail in its own way while the stop unwinds it (e.g.
+            # matplotlib finishing a half-written PDF): the stop is the cause, report it
+            signum = received()
+            if signum is None:
+                raise
+            return _interrupted(Interrupted(signum))
     return status
+
+
+def _interrupted(exc: Interrupted) -> int:
+    _say(f"mumodel: interrupted by {exc.name}")
+    return exc.status
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@ import numpy as np
 
 from mumodel.numeric.cli.common import (
     FORMATS,
+    LIST_MAX,
     Records,
     bounded_float,
     emit_columns,
@@ -30,8 +31,18 @@ def register(sub: Any) -> None:
         f"both Janssen lengths d/(2 mu_w k_J) below {FORCE_MAX:g} d (the message gives the "
         f"bound). At most {KJ_POINTS_MAX} (mu, mu_w) pairs (memory cap, about 1 GiB).",
     )
-    p.add_argument("--mu", type=float_list("mu"), required=True, help="LIST, e.g. 0.5,0.65")
-    p.add_argument("--mu-w", type=float_list("mu-w"), required=True, help="LIST or START:STOP:NUM")
+    p.add_argument(
+        "--mu",
+        type=float_list("--mu"),
+        required=True,
+        help=f"LIST, e.g. 0.5,0.65 (at most {LIST_MAX} values)",
+    )
+    p.add_argument(
+        "--mu-w",
+        type=float_list("--mu-w"),
+        required=True,
+        help=f"LIST or START:STOP:NUM (at most {LIST_MAX} values)",
+    )
     p.add_argument(
         "--alpha",
         type=bounded_float("--alpha", 0.0, 90.0, lo_open=True, hi_open=True),
