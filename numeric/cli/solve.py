@@ -47,7 +47,7 @@ def add_packing_arguments(p: argparse.ArgumentParser) -> None:
         "--mass",
         type=bounded_float("--mass", 0.0, 1e300, lo_open=True),
         default=FIG4.mass,
-        help="grain mass in g, > 0 (upper bound: see Ranges)",
+        help="grain mass in g, in (0, 1e300] and within the force bound (see Ranges)",
     )
     p.add_argument(
         "--alpha",
@@ -65,7 +65,8 @@ def add_packing_arguments(p: argparse.ArgumentParser) -> None:
         "--mu-b",
         type=bounded_float("--mu-b", -COEFF_MAX, COEFF_MAX),
         default=0.0,
-        help="profile amplitude b; mu + b exp(-c i) must lie in [0, 1e6] at every contact",
+        help="profile amplitude b in [-1e6, 1e6]; mu + b exp(-c i) must lie in [0, 1e6] at "
+        "every contact",
     )
     p.add_argument(
         "--mu-c",
@@ -83,19 +84,19 @@ def add_packing_arguments(p: argparse.ArgumentParser) -> None:
         "--overweight",
         type=bounded_float("--overweight", 0.0, 1e300),
         default=0.0,
-        help="P0 in g (normal force), >= 0 (upper bound: see Ranges)",
+        help="P0 in g (normal force), in [0, 1e300] and within the force bound (see Ranges)",
     )
     p.add_argument(
         "--top-mu",
         type=bounded_float("--top-mu", 0.0, COEFF_MAX),
         default=None,
-        help="default: --mu",
+        help=f"top-contact friction in [0, {COEFF_MAX:g}] (default: --mu)",
     )
     p.add_argument(
         "--top-alpha",
         type=bounded_float("--top-alpha", 0.0, 90.0, lo_open=True, hi_open=True),
         default=None,
-        help="default: --alpha",
+        help="top-contact angle, degrees in (0, 90) (default: --alpha)",
     )
 
 
