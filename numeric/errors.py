@@ -2,7 +2,14 @@
 
 from __future__ import annotations
 
-__all__ = ["DataError", "InadmissibleError", "MuModelError", "ParameterError"]
+__all__ = [
+    "DataError",
+    "InadmissibleError",
+    "InternalError",
+    "MuModelError",
+    "OutputError",
+    "ParameterError",
+]
 
 
 class MuModelError(ValueError):
@@ -19,3 +26,11 @@ class InadmissibleError(MuModelError):
 
 class DataError(MuModelError):
     """Input data that cannot be used (names the file, the row and the column)."""
+
+
+class OutputError(MuModelError):
+    """Writing the output failed or would lose a file (exit status 74, ``EX_IOERR``)."""
+
+
+class InternalError(MuModelError):
+    """A result the package cannot print, e.g. a non-finite number (exit status 70)."""

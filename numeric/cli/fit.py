@@ -8,16 +8,15 @@ import sys
 from typing import Any
 
 from mumodel.numeric.cli.common import add_apparent_argument, finite_float, nonneg_float
+from mumodel.numeric.formats import FIGURE_FORMATS
 from mumodel.numeric.paper import FIG4
 
 __all__ = ["register"]
 
-_PLOT_FORMATS = ("png", "pdf", "svg")
-
 
 def _plot_path(text: str) -> str:
     suffix = text.rsplit(".", 1)[-1].lower() if "." in text else ""
-    if suffix not in _PLOT_FORMATS:
+    if suffix not in FIGURE_FORMATS:
         raise argparse.ArgumentTypeError(
             f"plot must be a file name ending in .png, .pdf or .svg (got {text!r})"
         )

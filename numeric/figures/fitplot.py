@@ -19,11 +19,12 @@ from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.figures.render import DPI, STYLE
 from mumodel.numeric.fit.estimate import FitResult
 from mumodel.numeric.fit.janssen import janssen_curve
+from mumodel.numeric.formats import FIGURE_FORMATS
 from mumodel.numeric.io import atomic_path
 
 __all__ = ["PLOT_FORMATS", "draw_fit", "save_fit_plot"]
 
-PLOT_FORMATS = ("png", "pdf", "svg")
+PLOT_FORMATS = FIGURE_FORMATS
 
 _TEX = {"mu": r"$\mu$", "mu0": r"$\mu_0$", "sigma": r"$\sigma$", "b": "$b$", "c": "$c$"}
 

@@ -14,11 +14,12 @@ from collections import Counter
 from collections.abc import Sequence
 
 from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.formats import AUDIT_FORMATS
 from mumodel.symbolic.audit.entries import STATUSES, AuditEntry
 
 __all__ = ["FORMATS", "render", "tex_prose"]
 
-FORMATS = ("table", "json", "tex", "markdown")
+FORMATS = AUDIT_FORMATS
 
 _TEX_SPECIAL = {
     "\\": r"\textbackslash{}",
