@@ -76,7 +76,10 @@ def test_linear_in_masses_and_overweight(p: Packing, factor: float) -> None:
         top_mu=p.top_mu,
         top_alpha=p.top_alpha,
     )
-    assert _rel(solve_P(scaled) / factor, solve_P(p)) < 1e-12
+    # normwise: a force that is a near-cancellation of larger terms (a contact close to
+    # tension) has no small elementwise relative error, linear or not
+    a, b = solve_P(scaled) / factor, solve_P(p)
+    assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()
 
 
 @given(packings())
