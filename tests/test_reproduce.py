@@ -10,7 +10,7 @@ import pytest
 
 import mumodel.numeric.cli.reproduce as rep
 from mumodel.numeric.cli import main
-from mumodel.numeric.errors import MuModelError
+from mumodel.numeric.errors import InternalError, MuModelError
 from mumodel.numeric.io import MARKER, atomic_path, staged_tree, write_csv, write_text
 
 
@@ -69,7 +69,8 @@ def test_failure_midway_leaves_no_output(tmp_path: Path, monkeypatch: pytest.Mon
 
     monkeypatch.setattr(figs, "make_figures", boom)
     out = tmp_path / "out"
-    with pytest.raises(RuntimeError, match="simulated"):
+    # the figures are drawn in a child process; its failure is the run's (an internal error)
+    with pytest.raises(InternalError, match="simulated"):
         rep.reproduce(out, skip=("derivation", "audit"))
     assert not out.exists()
     assert _leftovers(tmp_path) == []

@@ -17,9 +17,13 @@ The folder is built beside the target and moved into place only when every part 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import multiprocessing
+import os
 import re
 import shutil
-from collections.abc import Sequence
+import signal
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -220,9 +224,6 @@ def reproduce(
     ``quiet=False`` shows a progress bar on standard error when it is a terminal.
     """
     from mumodel.numeric.errors import MuModelError
-    from mumodel.numeric.experiments import findings
-    from mumodel.numeric.figures import make_figures
-    from mumodel.numeric.figures.data import FigureOptions
     from mumodel.numeric.formats import AUDIT_FILES
     from mumodel.numeric.io import staged_tree, write_json, write_text
     from mumodel.numeric.progress import progress_bar
@@ -233,7 +234,11 @@ def reproduce(
     parts = [p for p in PARTS if p not in skip]
     want_pdf = shutil.which("pdflatex") is not None if pdf is None else pdf
     res = ReproduceResult(Path(out), skipped=list(skip))
-    with staged_tree(out) as stage, progress_bar(len(parts), "reproduce", quiet) as progress:
+    with (
+        staged_tree(out) as stage,
+        progress_bar(len(parts), "reproduce", quiet) as progress,
+        _Figures.start(stage / "figures", formats, "figures" in parts) as figures,
+    ):
         if "derivation" in parts:
             from mumodel.symbolic.document import write_document
 
@@ -257,14 +262,9 @@ def reproduce(
                 text = str(render(entries, fmt))
                 write_text(adir / name, text if text.endswith("\n") else text + "\n")
             progress.update()
-        if "figures" in parts:
-            opts = FigureOptions()
+        if figures is not None:
             progress.set_description("figures")
-            paths = make_figures(stage / "figures", formats, opts, quiet=quiet)
-            res.findings = findings()
-            for p in paths:
-                if p.name.endswith(".caption.txt"):
-                    res.captions[p.name[: -len(".caption.txt")]] = p.read_text("utf-8").strip()
+            res.findings, res.captions = figures.result()
             progress.update()
         write_json(
             stage / "summary.json",
@@ -279,6 +279,82 @@ def reproduce(
         res.files = [*found, "SUMMARY.md"]
         write_text(stage / "SUMMARY.md", summary_markdown(res))
     return res
+
+
+class _Figures:
+    """The figures, made in a forked process while this one derives and audits (two cores).
+
+    The child draws into ``out`` (inside the staging tree), sends back the figure findings and
+    captions, and exits; it takes the default signal actions, so a stop that reaches the
+    process group ends it, and leaving the ``with`` block kills it if it still runs, before
+    the staging tree is removed.
+    """
+
+    def __init__(self, proc: Any, conn: Any) -> None:
+        self._proc, self._conn = proc, conn
+
+    @classmethod
+    @contextlib.contextmanager
+    def start(cls, out: Path, formats: Sequence[str], wanted: bool) -> Iterator[_Figures | None]:
+        if not wanted:
+            yield None
+            return
+        ctx = multiprocessing.get_context("fork")
+        recv, send = ctx.Pipe(duplex=False)
+        proc = ctx.Process(target=_figures_child, args=(send, out, tuple(formats)), daemon=True)
+        proc.start()
+        send.close()
+        try:
+            yield cls(proc, recv)
+        finally:
+            if proc.is_alive():
+                proc.kill()
+            proc.join()
+            recv.close()
+
+    def result(self) -> tuple[list[Any], dict[str, str]]:
+        """The figure findings and captions (raises the child's error as one line)."""
+        from mumodel.numeric.errors import InternalError, MuModelError
+
+        try:
+            kind, payload = self._conn.recv()
+        except EOFError:
+            self._proc.join()
+            raise MuModelError(
+                f"the figures process ended without a result (exit {self._proc.exitcode})"
+            ) from None
+        self._proc.join()
+        if kind == "error":
+            raise MuModelError(str(payload))
+        if kind == "internal":
+            raise InternalError(str(payload))
+        findings_, captions = payload
+        return list(findings_), dict(captions)
+
+
+def _figures_child(conn: Any, out: Path, formats: tuple[str, ...]) -> None:
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, signal.SIG_DFL)
+    try:
+        from mumodel.numeric.experiments import findings
+        from mumodel.numeric.figures import make_figures
+        from mumodel.numeric.figures.data import FigureOptions
+
+        paths = make_figures(out, formats, FigureOptions(), quiet=True)
+        captions = {
+            p.name[: -len(".caption.txt")]: p.read_text("utf-8").strip()
+            for p in paths
+            if p.name.endswith(".caption.txt")
+        }
+        conn.send(("ok", (findings(), captions)))
+    except BaseException as exc:  # reported to the parent, which owns the error policy
+        from mumodel.numeric.errors import MuModelError
+
+        kind = "error" if isinstance(exc, MuModelError) else "internal"
+        conn.send((kind, f"figures: {' '.join(str(exc).split()) or type(exc).__name__}"))
+    finally:
+        conn.close()
+        os._exit(0)
 
 
 def _entry_dict(e: Any, attr: str) -> dict[str, str]:
