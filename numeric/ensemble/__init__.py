@@ -9,7 +9,7 @@ given).
 The parts, one module each:
 
 * :mod:`.spec` -- :class:`EnsembleSpec`, the validated, frozen description (defaults: Fig. 2);
-* :mod:`.draws` -- how random draws map to configurations (blocks of 256, one generator each);
+* :mod:`.draws` -- how random draws map to configurations (blocks, two streams each);
 * :mod:`.bounds` -- bounds on the apparent mass over the parameter box;
 * :mod:`.sweep` -- one chunk: draws, the recursion over wide rows, partial statistics;
 * :mod:`.histogram` -- bins within a memory budget and quantiles from counts;

@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
 
-__all__ = ["coefficient_extremes", "gain_ratio_bound", "histogram_bounds"]
+__all__ = ["box_center", "coefficient_extremes", "gain_ratio_bound", "histogram_bounds"]
 
 Array = NDArray[np.float64]
 
@@ -70,6 +70,37 @@ def _affine_orbit(s: float, g: float, p0: float, n: int) -> Array:
         # sum_{j<k} g^j = (g^k - 1)/(g - 1), accurate for g near 1
         geometric = np.expm1(k * lg) / math.expm1(lg)
         return np.asarray(s * geometric + power * p0, dtype=np.float64)
+
+
+def box_center(
+    grains: int,
+    mu_range: tuple[float, float],
+    sigma_range: tuple[float, float],
+    alpha: float,
+    mass: float,
+    overweight: float = 0.0,
+    convention: str = "normal",
+) -> Array:
+    """The apparent mass of the homogeneous packing at the middle of the box, per contact.
+
+    A packing of the box, so it lies within :func:`histogram_bounds`; the ensemble's sums
+    are taken of values shifted by it (known before any draw).  ``convention="vertical"``
+    gives ``theta P``.
+
+    Examples
+    --------
+    >>> c = box_center(3, (0.65, 0.65), (0.25, 0.25), math.pi / 4, 10.0)
+    >>> lo, hi = histogram_bounds(3, (0.65, 0.65), (0.25, 0.25), math.pi / 4, 10.0)
+    >>> bool(np.allclose(c, lo) and np.allclose(c, hi))
+    True
+    """
+    mu = 0.5 * (mu_range[0] + mu_range[1])
+    sg = 0.5 * (sigma_range[0] + sigma_range[1])
+    vt, th = float(kern.vartheta(mu, alpha)), float(kern.theta(mu, alpha))
+    s = float(kern.recursion_source_vt(mass, 1.0, sg, vt, th))
+    g = float(kern.recursion_gain_vt(sg, vt, th, vt, th))
+    p = _affine_orbit(s, g, overweight, int(grains))
+    return p * th if convention == "vertical" else p
 
 
 def histogram_bounds(

@@ -1,15 +1,19 @@
-"""How random draws map to configurations: fixed blocks of 256, one generator per block.
+"""How random draws map to configurations: blocks of configurations, two streams per block.
 
-Configurations are grouped in fixed blocks of :data:`BLOCK` = 256: block ``b`` holds
-configurations ``256 b .. 256 b + 255`` and has its own generator
-``numpy.random.default_rng(numpy.random.SeedSequence(seed, spawn_key=(b,)))`` (PCG64).  The
-block's stream gives, configuration after configuration, ``N`` uniforms for ``mu`` and then
-``N`` for ``sigma``, so configuration ``r`` of the block uses the stream's values
-``2 N r .. 2 N (r + 1) - 1``: ``mu = lo + (hi - lo) u[r, 0]``, ``sigma = lo + (hi - lo) u[r, 1]``.
-Configuration ``k`` thus depends only on ``seed``, ``k``, ``N`` and the ranges: not on the
-chunk size, the number of threads or the number of configurations.  A piece of a block that
-starts at configuration ``r`` advances a fresh copy of the block's generator by ``2 N r`` values
-(``PCG64.advance``), so any piece can be drawn on its own.
+Configurations are grouped in fixed blocks of ``B = block_configs(N)`` (:data:`BLOCK` = 4096
+for packings of up to 16384 grains, fewer for longer ones so that a block holds at most
+:data:`BLOCK_VALUES` draws per parameter): block ``b`` holds configurations
+``B b .. B b + B - 1``.  It has two generators,
+
+    numpy.random.Generator(numpy.random.SFC64(numpy.random.SeedSequence(seed, spawn_key=(b, t))))
+
+with ``t = 0`` for ``mu`` and ``t = 1`` for ``sigma``.  Each stream gives, contact after
+contact, the ``B`` uniforms ``u`` of the block's configurations: contact ``i`` of
+configuration ``B b + r`` uses value ``i B + r`` of the stream, and ``mu = lo + (hi - lo) u``
+(the same for ``sigma``).  So the uniforms come out already laid out as the sweep uses them
+(one row per contact, the configurations along the row), and configuration ``k`` depends only
+on ``seed``, ``k``, ``N`` and the ranges: not on the chunk size, the number of threads or the
+number of configurations.
 
 Examples
 --------
@@ -18,6 +22,8 @@ Examples
 ((3, 4), True)
 >>> bool((draw_packings(2, 4, (0.63, 0.73), (0.25, 0.27), seed=7)[0] == mu[:2]).all())
 True
+>>> block_configs(1000), block_configs(100_000)
+(4096, 512)
 """
 
 from __future__ import annotations
@@ -29,33 +35,68 @@ from numpy.typing import NDArray
 
 from mumodel.numeric.ensemble.spec import EnsembleSpec, check_int, check_range
 
-__all__ = ["BLOCK", "draw_packings", "draw_uniform"]
+__all__ = [
+    "BLOCK",
+    "BLOCK_VALUES",
+    "block_configs",
+    "block_streams",
+    "draw_packings",
+    "draw_uniform",
+]
 
 Array = NDArray[np.float64]
 
-BLOCK = 256
-"""Configurations per random-number block (part of the draw mapping; never changes)."""
+BLOCK = 4096
+"""Configurations per random-number block for packings of up to 16384 grains (part of the
+draw mapping; never changes)."""
+
+BLOCK_VALUES = 2**26
+"""Most draws of one parameter in one block (``B * N``); part of the draw mapping."""
+
+_ROWS = 1024
+"""Contacts drawn at once by :func:`draw_uniform` (bounds its scratch memory)."""
+
+
+def block_configs(grains: int) -> int:
+    """Configurations per block: :data:`BLOCK`, halved while ``B * N`` exceeds
+    :data:`BLOCK_VALUES` (a function of ``N`` only, at least 1)."""
+    b = BLOCK
+    while b > 1 and b * int(grains) > BLOCK_VALUES:
+        b //= 2
+    return b
+
+
+def block_streams(seed: int, block: int) -> tuple[np.random.Generator, np.random.Generator]:
+    """The generators of block ``block``: ``(mu stream, sigma stream)``."""
+    return tuple(  # type: ignore[return-value]
+        np.random.Generator(np.random.SFC64(np.random.SeedSequence(seed, spawn_key=(block, t))))
+        for t in (0, 1)
+    )
 
 
 def draw_uniform(seed: int, start: int, stop: int, grains: int, out: Array | None = None) -> Array:
     """Raw uniforms ``u`` of configurations ``start .. stop - 1``, shape ``(stop - start, 2, N)``.
 
-    ``u[r, 0]`` gives ``mu`` and ``u[r, 1]`` gives ``sigma`` of configuration ``start + r``.
+    ``u[r, 0]`` gives ``mu`` and ``u[r, 1]`` gives ``sigma`` of configuration ``start + r``
+    (one configuration per row: the layout of a :class:`~mumodel.numeric.packing.Packing`,
+    not the one the sweep draws in).
     """
     shape = (stop - start, 2, grains)
     buf = np.empty(shape) if out is None else out
     if buf.shape != shape:
         raise ValueError(f"out must have shape {shape}")
+    width = block_configs(grains)
     k = start
     while k < stop:
-        block = k // BLOCK
-        end = min(stop, (block + 1) * BLOCK)
-        bits = np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(block,)))
-        offset = k - block * BLOCK
-        if offset:
-            bits.advance(offset * 2 * grains)
-        np.random.Generator(bits).random(out=buf[k - start : end - start])
-        k = end
+        block = k // width
+        c0 = k - block * width
+        c1 = min(stop, (block + 1) * width) - block * width
+        for t, gen in enumerate(block_streams(seed, block)):
+            for i0 in range(0, grains, _ROWS):
+                i1 = min(grains, i0 + _ROWS)
+                rows = gen.random((i1 - i0, width))
+                buf[k - start : k - start + c1 - c0, t, i0:i1] = rows[:, c0:c1].T
+        k += c1 - c0
     return buf
 
 

@@ -2,7 +2,8 @@
 
 Mean and standard deviation (population, ``ddof = 0``) come from the unit sums of
 :mod:`.sweep`: ``mean = c (1 + S1/K)`` and ``std = c sqrt(S2/K - (S1/K)^2)`` with ``c`` the
-apparent mass of configuration 0 per depth; the unit sums are added in configuration order
+apparent mass of the homogeneous packing at the middle of the box per depth
+(:func:`.bounds.box_center`, known before any draw); the unit sums are added in configuration order
 whatever the chunk size or the number of threads, so every statistic is *exactly* the same
 for every chunk size and thread count.  Minimum and maximum are exact.  Quantiles by one of
 two methods:
@@ -31,7 +32,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.ensemble.bounds import histogram_bounds
+from mumodel.numeric.ensemble.bounds import box_center, histogram_bounds
+from mumodel.numeric.ensemble.draws import block_configs
 from mumodel.numeric.ensemble.histogram import DEFAULT_BINS, Histogram, histogram_bins
 from mumodel.numeric.ensemble.spec import EnsembleSpec, check_int, check_levels
 from mumodel.numeric.ensemble.sweep import (
@@ -224,35 +226,18 @@ def run_ensemble(
             f"{4 * QUANTILE_BUDGET // 8} (got {k_total * n}); use the histogram method"
         )
     store = np.empty((n, k_total)) if method == "exact" else None
+    box = (n, spec.mu_range, spec.sigma_range, spec.alpha, spec.mass, spec.overweight, convention)
+    lo, hi = histogram_bounds(*box)
+    center = box_center(*box)
+    shift = Shift(center, 1.0 / center if float(np.max(hi)) > SCALE_ABOVE else None)
     hist = None
     if method == "histogram":
-        lo, hi = histogram_bounds(
-            n, spec.mu_range, spec.sigma_range, spec.alpha, spec.mass, spec.overweight, convention
-        )
-        hist = Histogram(lo, hi, histogram_bins(bins, n))
+        hist = Histogram(lo, hi, histogram_bins(bins, n), center, shift.inv)
 
     unit = unit_configs(n)
     width = chunk_configs(n, k_total, chunk)
     starts = list(range(0, k_total, width))
     workers = max(1, min(workers, len(starts)))
-
-    first = np.empty((n, 1))
-    Workspace(spec, 1, None).sweep(0, 1, convention, None, 1, store=first)
-    center = first[:, 0].copy()
-    big = float(
-        np.max(
-            histogram_bounds(
-                n,
-                spec.mu_range,
-                spec.sigma_range,
-                spec.alpha,
-                spec.mass,
-                spec.overweight,
-                convention,
-            )[1]
-        )
-    )
-    shift = Shift(center, 1.0 / center if big > SCALE_ABOVE else None)
 
     pool: queue.SimpleQueue[Workspace] = queue.SimpleQueue()
     spaces = [Workspace(spec, width, hist) for _ in range(workers)]
@@ -326,7 +311,10 @@ def run_ensemble(
         **spec.to_dict(),
         "top_contact": "friction and angle of contact 0",
         "convention": convention,
-        "draws": "blocks of 256 configurations, SeedSequence(seed, spawn_key=(block,))",
+        "draws": (
+            f"blocks of {block_configs(n)} configurations, SFC64 streams "
+            "SeedSequence(seed, spawn_key=(block, 0 for mu | 1 for sigma)), contact-major"
+        ),
     }
     return EnsembleStats(
         configs=k_total,

@@ -1,26 +1,30 @@
 """One chunk of an ensemble: draw, step the recursion over wide rows, partial statistics.
 
-A chunk holds configurations ``k0 .. k1 - 1``.  Its uniforms are drawn at once (``c x 2 x N``,
-:func:`.draws.draw_uniform`); then the depths are swept in tiles of ``G`` contacts.  A tile is
-laid out ``(G, c)``: one row per contact, the chunk's configurations along the row, so every
-operation runs over wide contiguous rows and a tile's arrays (a few hundred KiB each) stay in
-cache.  Per tile:
+A chunk holds whole blocks of configurations (:mod:`.draws`; only the ensemble's last block
+may be cut short).  Each block is swept through the depths in tiles of :data:`TILE_ROWS`
+contacts laid out ``(contacts, configurations)``: one row per contact, the block's
+configurations along the row, so every operation runs over wide contiguous rows and a tile's
+arrays (a few hundred KiB) stay in cache.  The block's two generators fill a tile's rows of
+uniforms directly (their streams are contact-major), so nothing is transposed.  Per tile:
 
 1. ``mu`` and ``sigma`` from the uniforms (the draw mapping), ``vartheta`` and ``theta`` once
    per contact (generated kernels ``vartheta``, ``theta``);
 2. the recursion's coefficients from them (``recursion_gain_vt``, ``recursion_source_vt``;
    the upper contact of a tile's first row is the previous tile's last row, and the top
    contact of the ensemble has the friction and angle of contact 0);
-3. the recursion ``P_i = g_i P_{i-1} + s_i`` row by row (the only per-row operations);
-4. the partial statistics: extremes per depth; sums of ``z`` and ``z^2``, with
-   ``z = y - c_i`` and ``c_i`` the apparent mass of configuration 0 (a shift known before any
-   chunk, so the sums keep the spread; divided by ``c_i`` too when squares could overflow),
-   per *unit* of :func:`unit_configs` configurations; histogram counts; or the values.
+3. the recursion ``P_i = g_i P_{i-1} + s_i`` row by row;
+4. the partial statistics while the tile is in cache: extremes per depth; sums of ``z`` and
+   ``z^2`` per *unit* of configurations (a block, or a given divisor of it), with
+   ``z = y - c_i`` and ``c_i`` a centre per depth known before any chunk (divided by
+   ``c_i`` too when squares could overflow), so the sums keep the spread; histogram counts
+   (bins of ``z``, :mod:`.histogram`); or the values.
 
 Every value is computed by the same elementwise operations whatever the chunk or tile, and a
 unit's sums by the same NumPy reductions (``sum``, ``einsum``) over the unit's contiguous
-values, so the results do not depend on the chunk size or the number of threads (the caller
-adds unit sums in configuration order; ``tests/test_ensemble_sweep.py`` checks equality).
+values, so the results do not depend on the chunk size, the tile or the number of threads
+(the caller adds unit sums in configuration order; ``tests/test_ensemble_sweep.py`` checks
+equality).  NumPy releases the GIL inside each of these operations, so worker threads run
+them concurrently; per row and per tile only a few dozen calls run in Python.
 """
 
 from __future__ import annotations
@@ -30,55 +34,45 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.ensemble.draws import BLOCK, draw_uniform
-from mumodel.numeric.ensemble.histogram import Histogram
+from mumodel.numeric.ensemble.draws import block_configs, block_streams
+from mumodel.numeric.ensemble.histogram import MAGIC_BITS, Histogram
 from mumodel.numeric.ensemble.spec import EnsembleSpec
 from mumodel.numeric.errors import InadmissibleError
 
-__all__ = ["DRAW_BUDGET", "ChunkPart", "Shift", "Workspace", "chunk_configs", "unit_configs"]
+__all__ = ["TILE_ROWS", "ChunkPart", "Shift", "Workspace", "chunk_configs", "unit_configs"]
 
 Array = NDArray[np.float64]
-
-DRAW_BUDGET = 16 * 2**20
-"""Bytes of uniforms drawn at once by one worker (``c * 2 * N * 8``)."""
 
 _ONE = np.int32(1)
 """The histogram increment, of the counters' type (NumPy's fast path of ``add.at``)."""
 
-TILE_ROWS = 64
-"""Contacts per tile (fixed, so a value's histogram bin never depends on the chunk size); at
-the default chunk of 1024 configurations a tile array is 512 KiB and a few fit in cache."""
+TILE_ROWS = 8
+"""Contacts per tile: at 4096 configurations per row a tile array is 256 KiB, and the six a
+tile uses fit the 2 MiB second-level cache of one core.  No result depends on it."""
+
+PART_VALUES = 2**20
+"""Most unit sums one chunk holds per statistic (``N * units``), so a chunk's partial
+statistics stay small for long packings."""
 
 
 def unit_configs(grains: int) -> int:
-    """Configurations per summation unit: :data:`~.draws.BLOCK`, or for long packings the
-    largest power of two whose draws fit :data:`DRAW_BUDGET` (a function of ``N`` only)."""
-    fit = max(1, DRAW_BUDGET // (16 * int(grains)))
-    unit = BLOCK
-    while unit > fit:
-        unit //= 2
-    return unit
-
-
-ROW_CONFIGS = 1024
-"""Configurations per chunk by default: rows of 8 KiB, wide enough that the per-row overhead
-of the recursion is small, narrow enough that the tiles stay in cache."""
+    """Configurations per summation unit: one block (:func:`.draws.block_configs`)."""
+    return block_configs(grains)
 
 
 def chunk_configs(grains: int, configs: int, chunk: int | None) -> int:
-    """Configurations per chunk: :data:`ROW_CONFIGS` or ``chunk``, as a multiple of the unit,
-    with the chunk's draws within :data:`DRAW_BUDGET` (4 x for an explicit ``chunk``)."""
-    unit = unit_configs(grains)
-    fit = max(1, DRAW_BUDGET // (16 * grains))
-    want = min(ROW_CONFIGS, fit) if chunk is None else min(int(chunk), 4 * fit)
-    want = min(want, configs)
-    return max(unit, -(-want // unit) * unit)
+    """Configurations per chunk: one block, or ``chunk`` rounded up to whole blocks (at most
+    the ensemble, and at most :data:`PART_VALUES` unit sums)."""
+    block = block_configs(grains)
+    blocks = 1 if chunk is None else -(-int(chunk) // block)
+    blocks = min(blocks, -(-int(configs) // block), max(1, PART_VALUES // int(grains)))
+    return max(1, blocks) * block
 
 
 @dataclass(frozen=True)
 class Shift:
-    """``z = y - center`` per depth (``center``: configuration 0), times ``inv = 1/center``
-    when the values may be so large that their squares would overflow (``inv`` None else)."""
+    """``z = y - center`` per depth, times ``inv = 1/center`` when the values may be so
+    large that their squares would overflow (``inv`` None else)."""
 
     center: Array
     inv: Array | None
@@ -96,37 +90,75 @@ class ChunkPart:
     vmax: Array
 
 
+class _Rows:
+    """Row views of a flat buffer as ``(rows, width)``, kept per shape (they are reused
+    tile after tile, so Python does not rebuild them)."""
+
+    def __init__(self, flat: Array) -> None:
+        self.flat = flat
+        self._views: dict[tuple[int, int], tuple[Array, list[Array]]] = {}
+
+    def get(self, rows: int, width: int) -> tuple[Array, list[Array]]:
+        key = (rows, width)
+        hit = self._views.get(key)
+        if hit is None:
+            arr = self.flat[: rows * width].reshape(rows, width)
+            hit = (arr, list(arr))
+            self._views[key] = hit
+        return hit
+
+
 class Workspace:
-    """Scratch arrays of one worker, reused chunk after chunk (never shared by two threads)."""
+    """Scratch arrays of one worker, reused chunk after chunk (never shared by two threads).
+
+    ``width`` is kept for the callers' sake: a workspace sweeps any range of
+    configurations, one block at a time.
+    """
 
     def __init__(self, spec: EnsembleSpec, width: int, hist: Histogram | None) -> None:
         n = spec.grains
         self.spec = spec
         self.width = width
+        self.block = b = block_configs(n)
         self.rows = g = min(n, TILE_ROWS)
-        self.u = np.empty((width, 2, n))
-        self.mu = np.empty((g, width))
-        self.sigma = np.empty((g, width))
-        self.vt = np.empty((g + 1, width))  # row 0: the upper contact of the tile's first row
-        self.th = np.empty((g + 1, width))
-        self.gain = np.empty((g, width))
-        self.source = np.empty((g, width))
-        self.P = np.empty((g, width))
-        self.z = np.empty((g, width))
-        self.idx = np.empty((g, width), dtype=np.intp)
-        self.prev = np.empty(width)
+        self.draw_mu = _Rows(np.empty(g * b))  # the streams' rows; in place, mu, then z
+        self.draw_sigma = _Rows(np.empty(g * b))  # sigma, then the histogram's integers
+        self.cut_mu = _Rows(np.empty(g * b))  # mu and sigma of a block cut short
+        self.cut_sigma = _Rows(np.empty(g * b))
+        self.vt = _Rows(np.empty((g + 1) * b))  # row 0: the upper contact of row 1
+        self.th = _Rows(np.empty((g + 1) * b))
+        self.gain = _Rows(np.empty(g * b))  # the gains, then P (in place), then y
+        self.source = _Rows(np.empty(g * b))
+        self.prev = np.empty(b)
+        self.low = np.empty(g)
+        self.high = np.empty(g)
+        self.margin = np.empty(2 * g)
         self.hist = hist
         self.counts = hist.new_counts() if hist is not None else None
-        # bin index of the flat counters of a tile: floor(y inv_i - shift_i + (i - j0) bins),
-        # with j0 a multiple of TILE_ROWS, so the same for every chunk size
-        self.shifts = (
-            None
-            if hist is None
-            else [
-                (hist.shift[j0 : j0 + g] - np.arange(min(g, n - j0)) * float(hist.bins))[:, None]
-                for j0 in range(0, n, g)
-            ]
-        )
+        # constants as 0-d arrays: NumPy takes them faster than Python floats
+        (mlo, mhi), (slo, shi) = spec.mu_range, spec.sigma_range
+        a = spec.alpha
+        self.const = [
+            np.array(x) for x in (mhi - mlo, mlo, shi - slo, slo, np.cos(a), np.sin(a), spec.mass)
+        ]
+        # per tile: values within [lo, hi] are admissible and inside the histogram's range
+        tiny, huge = np.nextafter(0.0, 1.0), np.finfo(np.float64).max
+        lo = np.full(n, tiny) if hist is None else np.maximum(hist.lo, tiny)
+        hi = np.full(n, huge) if hist is None else np.minimum(hist.hi, huge)
+        self.bounds = [(lo[j0 : j0 + g].copy(), hi[j0 : j0 + g].copy()) for j0 in range(0, n, g)]
+        if hist is not None:  # row i's histogram constants h_i and M - q_i + (i - j0) bins
+            self.h_rows = [np.array(x) for x in hist.h_rows]
+            self.k_rows = [np.array(k + (i % g) * hist.bins) for i, k in enumerate(hist.k_rows)]
+        self._shift: Shift | None = None
+        self._center: list[NDArray[np.float64]] = []
+        self._scale: list[NDArray[np.float64]] | None = None
+
+    def _use(self, shift: Shift) -> None:
+        """The centre (and scale) of ``shift`` per depth as 0-d arrays."""
+        if shift is not self._shift:
+            self._shift = shift
+            self._center = [np.array(x) for x in shift.center.tolist()]
+            self._scale = None if shift.inv is None else [np.array(x) for x in shift.inv.tolist()]
 
     def sweep(
         self,
@@ -134,124 +166,193 @@ class Workspace:
         stop: int,
         convention: str,
         shift: Shift | None,
-        unit: int,
+        unit: int | None = None,
         store: Array | None = None,
     ) -> ChunkPart:
-        """Sweep configurations ``start .. stop - 1``; ``shift`` None only when ``store`` is
-        given (the values alone, as for configuration 0)."""
-        spec = self.spec
-        n, c = spec.grains, stop - start
-        u = draw_uniform(spec.seed, start, stop, n, out=self.u[:c])
-        full, rest = divmod(c, unit)
-        units = full + (1 if rest else 0)
+        """Sweep configurations ``start .. stop - 1``.
+
+        ``unit`` (default: the block) divides the block, and with ``shift`` given ``start``
+        is a multiple of it; ``shift`` is None only when ``store`` is given (the values
+        alone) and there is no histogram.
+        """
+        n, b = self.spec.grains, self.block
+        unit = b if unit is None else int(unit)
+        if shift is None and (store is None or self.hist is not None):
+            raise ValueError("a sweep without a shift needs store and no histogram")
+        if shift is not None:
+            if b % unit or start % unit:
+                raise ValueError(f"unit {unit} must divide the block {b} and start {start}")
+            self._use(shift)
+        units = 0
+        pieces = []
+        k = start
+        while k < stop:
+            block = k // b
+            end = min(stop, (block + 1) * b)
+            pieces.append((block, k - block * b, end - block * b, units))
+            units += -(-(end - k) // unit)
+            k = end
         part = ChunkPart(
-            start, stop, np.empty((n, units)), np.empty((n, units)), np.empty(n), np.empty(n)
+            start,
+            stop,
+            np.empty((n, units)),
+            np.empty((n, units)),
+            np.full(n, np.inf),
+            np.full(n, -np.inf),
         )
-        self.prev[:c].fill(spec.overweight)
-        for j0 in range(0, n, self.rows):
-            j1 = min(n, j0 + self.rows)
-            y = self._tile(u, j0, j1, convention)
-            low, high = part.vmin[j0:j1], part.vmax[j0:j1]
-            y.min(axis=1, out=low)
-            y.max(axis=1, out=high)
-            if not (bool(np.all(low > 0)) and bool(np.all(np.isfinite(high)))):
-                _inadmissible(y, low, high, start, j0)
-            if store is not None:
-                store[j0:j1, start:stop] = y
-            if shift is not None:
-                self._sums(y, shift, j0, j1, unit, full, rest, part)
-            if self.hist is not None:
-                self._count(y, j0, j1, low, high)
+        for block, c0, c1, col in pieces:
+            self._block(block, c0, c1, col, convention, shift, unit, store, part, len(pieces))
         return part
 
-    def _tile(self, u: Array, j0: int, j1: int, convention: str) -> Array:
-        """Apparent mass of contacts ``j0 .. j1 - 1``, laid out ``(contacts, configurations)``.
-
-        The generated kernels ``vartheta``, ``theta``, ``recursion_gain_vt`` and
-        ``recursion_source_vt`` evaluated in place, in their own order of operations (so
-        bit for bit the kernels' values; ``tests/test_ensemble_sweep.py`` checks it).
-        """
-        spec = self.spec
-        a, m = spec.alpha, spec.mass
-        cos_a, sin_a = float(np.cos(a)), float(np.sin(a))
-        (mlo, mhi), (slo, shi) = spec.mu_range, spec.sigma_range
-        g, c = j1 - j0, u.shape[0]
-        mu, sigma = self.mu[:g, :c], self.sigma[:g, :c]
-        np.multiply(u[:, 0, j0:j1].T, mhi - mlo, out=mu)  # the draw mapping lo + (hi - lo) u
-        mu += mlo
-        np.multiply(u[:, 1, j0:j1].T, shi - slo, out=sigma)
-        sigma += slo
-        vt_all, th_all = self.vt[: g + 1, :c], self.th[: g + 1, :c]
-        vt, th = vt_all[1:], th_all[1:]
-        np.multiply(mu, cos_a, out=vt)  # vartheta = sin(alpha) - mu cos(alpha)
-        np.subtract(sin_a, vt, out=vt)
-        np.multiply(mu, sin_a, out=th)  # theta = cos(alpha) + mu sin(alpha)
-        th += cos_a
-        if j0 == 0:  # the top contact: friction and angle of contact 0
-            vt_all[0] = vt[0]
-            th_all[0] = th[0]
-        gain, source = self.gain[:g, :c], self.source[:g, :c]
-        np.multiply(sigma, vt, out=source)  # theta + sigma vartheta, the common denominator
-        source += th
-        np.multiply(sigma, vt_all[:-1], out=gain)  # theta_prev - sigma vartheta_prev
-        np.subtract(th_all[:-1], gain, out=gain)
-        gain /= source
-        np.divide(m, source, out=source)
-        P = self.P[:g, :c]
-        row = self.prev[:c]
-        for r in range(g):
-            np.multiply(gain[r], row, out=P[r])
-            P[r] += source[r]
-            row = P[r]
-        self.prev[:c] = P[g - 1]
-        vt_all[0] = vt[g - 1]
-        th_all[0] = th[g - 1]
-        if convention == "vertical":
-            P *= th
-        return P
-
-    def _sums(
+    def _block(
         self,
-        y: Array,
-        shift: Shift,
-        j0: int,
-        j1: int,
+        block: int,
+        c0: int,
+        c1: int,
+        col: int,
+        convention: str,
+        shift: Shift | None,
         unit: int,
-        full: int,
-        rest: int,
+        store: Array | None,
         part: ChunkPart,
+        pieces: int,
     ) -> None:
-        g, c = y.shape
-        z = self.z[:g, :c]
-        np.subtract(y, shift.center[j0:j1, None], out=z)
-        if shift.inv is not None:
-            z *= shift.inv[j0:j1, None]
+        """Configurations ``c0 .. c1 - 1`` of block ``block``, through every depth."""
+        spec = self.spec
+        n, b, rows = spec.grains, self.block, self.rows
+        wmu, mlo, wsg, slo, cos_a, sin_a, m = self.const
+        w = c1 - c0
+        whole = w == b
+        gen_mu, gen_sigma = block_streams(spec.seed, block)
+        prev = self.prev[:w]
+        prev.fill(spec.overweight)
+        k0 = block * b + c0
+        mul, add, sub, div, copyto = np.multiply, np.add, np.subtract, np.divide, np.copyto
+        hist, counts = self.hist, self.counts
+        vertical = convention == "vertical"
+        full, rest = divmod(w, unit)
+        center, scale = self._center, self._scale
+        for tile, j0 in enumerate(range(0, n, rows)):
+            j1 = min(n, j0 + rows)
+            g = j1 - j0
+            # 1. the streams' rows, mapped to mu and sigma
+            raw_mu, raw_sigma = self.draw_mu.get(g, b)[0], self.draw_sigma.get(g, b)[0]
+            gen_mu.random(out=raw_mu)
+            gen_sigma.random(out=raw_sigma)
+            if whole:
+                mu, sigma = raw_mu, raw_sigma
+            else:
+                mu, sigma = self.cut_mu.get(g, w)[0], self.cut_sigma.get(g, w)[0]
+                raw_mu, raw_sigma = raw_mu[:, c0:c1], raw_sigma[:, c0:c1]
+            mul(raw_mu, wmu, mu)  # the draw mapping lo + (hi - lo) u
+            add(mu, mlo, mu)
+            mul(raw_sigma, wsg, sigma)
+            add(sigma, slo, sigma)
+            vt_all, vt_rows = self.vt.get(g + 1, w)
+            th_all, th_rows = self.th.get(g + 1, w)
+            vt, th = vt_all[1:], th_all[1:]
+            mul(mu, cos_a, vt)  # vartheta = sin(alpha) - mu cos(alpha)
+            sub(sin_a, vt, vt)
+            mul(mu, sin_a, th)  # theta = cos(alpha) + mu sin(alpha)
+            add(th, cos_a, th)
+            if j0 == 0:  # the top contact: friction and angle of contact 0
+                copyto(vt_rows[0], vt_rows[1])
+                copyto(th_rows[0], th_rows[1])
+            # 2. the coefficients
+            gain, p_rows = self.gain.get(g, w)
+            source, s_rows = self.source.get(g, w)
+            mul(sigma, vt, source)  # theta + sigma vartheta, the common denominator
+            add(source, th, source)
+            mul(sigma, vt_all[:-1], gain)  # theta_prev - sigma vartheta_prev
+            sub(th_all[:-1], gain, gain)
+            div(gain, source, gain)
+            div(m, source, source)
+            # 3. the recursion, in place of the gains
+            row = prev
+            for pr, sr in zip(p_rows, s_rows, strict=True):
+                mul(pr, row, pr)
+                add(pr, sr, pr)
+                row = pr
+            copyto(prev, row)
+            copyto(vt_rows[0], vt_rows[g])
+            copyto(th_rows[0], th_rows[g])
+            y = gain
+            if vertical:
+                mul(y, th, y)
+            # 4. statistics: extremes, checked against the proven bounds
+            if pieces == 1:
+                low, high = part.vmin[j0:j1], part.vmax[j0:j1]
+            else:
+                low, high = self.low[:g], self.high[:g]
+            y.min(axis=1, out=low)
+            y.max(axis=1, out=high)
+            lo_c, hi_c = self.bounds[tile]
+            margin = self.margin[: 2 * g]
+            sub(low, lo_c, margin[:g])
+            sub(hi_c, high, margin[g:])
+            inside = float(margin.min()) >= 0  # False for NaN too
+            if not inside and not (float(low.min()) > 0 and float(high.max()) < np.inf):
+                _inadmissible(y, low, high, k0, j0)
+            if pieces > 1:
+                np.minimum(part.vmin[j0:j1], low, out=part.vmin[j0:j1])
+                np.maximum(part.vmax[j0:j1], high, out=part.vmax[j0:j1])
+            if store is not None:
+                store[j0:j1, k0 : k0 + w] = y
+            if shift is None:
+                continue
+            z, z_rows = (self.draw_mu if whole else self.cut_mu).get(g, w)
+            t, t_rows = (self.draw_sigma if whole else self.cut_sigma).get(g, w)
+            if hist is not None and inside:
+                h, kk = self.h_rows, self.k_rows
+                for r in range(g):
+                    i = j0 + r
+                    zr, tr = z_rows[r], t_rows[r]
+                    sub(p_rows[r], center[i], zr)
+                    if scale is not None:
+                        mul(zr, scale[i], zr)
+                    mul(zr, h[i], tr)
+                    add(tr, kk[i], tr)
+            else:
+                for r in range(g):
+                    i = j0 + r
+                    zr = z_rows[r]
+                    sub(p_rows[r], center[i], zr)
+                    if scale is not None:
+                        mul(zr, scale[i], zr)
+            self._sums(z, j0, j1, unit, full, rest, col, part)
+            if hist is not None and counts is not None:
+                if not inside:  # never for values inside the proven bounds
+                    self._clipped(hist, z_rows, t_rows, j0, j1)
+                idx = t.view(np.int64)
+                sub(idx, MAGIC_BITS, idx)
+                np.add.at(counts[j0 * hist.bins : j1 * hist.bins], idx.ravel(), _ONE)
+
+    @staticmethod
+    def _sums(
+        z: Array, j0: int, j1: int, unit: int, full: int, rest: int, col: int, part: ChunkPart
+    ) -> None:
+        g = z.shape[0]
         if full:
             zz = z[:, : full * unit].reshape(g, full, unit)
-            zz.sum(axis=2, out=part.s1[j0:j1, :full])
-            np.einsum("gku,gku->gk", zz, zz, out=part.s2[j0:j1, :full])
+            zz.sum(axis=2, out=part.s1[j0:j1, col : col + full])
+            np.einsum("gku,gku->gk", zz, zz, out=part.s2[j0:j1, col : col + full])
         if rest:
             zr = z[:, full * unit :]
-            zr.sum(axis=1, out=part.s1[j0:j1, full])
-            np.einsum("gu,gu->g", zr, zr, out=part.s2[j0:j1, full])
+            zr.sum(axis=1, out=part.s1[j0:j1, col + full])
+            np.einsum("gu,gu->g", zr, zr, out=part.s2[j0:j1, col + full])
 
-    def _count(self, y: Array, j0: int, j1: int, low: Array, high: Array) -> None:
-        hist, counts = self.hist, self.counts
-        if hist is None or counts is None:
-            return
-        g, c = y.shape
-        assert self.shifts is not None
-        x = self.z[:g, :c]
-        np.multiply(y, hist.inv[j0:j1, None], out=x)
-        idx = self.idx[:g, :c]
-        if bool(np.all(low >= hist.lo[j0:j1])) and bool(np.all(high < hist.hi[j0:j1])):
-            np.subtract(x, self.shifts[j0 // TILE_ROWS], out=idx, casting="unsafe")
-        else:  # never for values inside the proven bounds; kept so a bin stays in its row
-            x -= self.shifts[j0 // TILE_ROWS]
-            top = np.arange(g, dtype=np.float64)[:, None] * hist.bins
-            np.clip(x, top, top + (hist.bins - 1), out=x)
-            np.copyto(idx, x, casting="unsafe")
-        np.add.at(counts[j0 * hist.bins : j1 * hist.bins], idx.ravel(), _ONE)
+    @staticmethod
+    def _clipped(
+        hist: Histogram, z_rows: list[Array], t_rows: list[Array], j0: int, j1: int
+    ) -> None:
+        """The histogram's doubles of a tile with values outside the proven bounds, clipped
+        to them so a value's bin stays in its row."""
+        for r in range(j1 - j0):
+            i = j0 + r
+            tr = t_rows[r]
+            np.clip(z_rows[r], hist.zlo[i], hist.zhi[i], out=tr)
+            tr *= hist.h_rows[i]
+            tr += hist.k_rows[i] + r * hist.bins
 
 
 def _inadmissible(y: Array, low: Array, high: Array, start: int, j0: int) -> None:
