@@ -1,7 +1,7 @@
 """How random draws map to configurations: blocks of configurations, two streams per block.
 
-Configurations are grouped in fixed blocks of ``B = block_configs(N)`` (:data:`BLOCK` = 4096
-for packings of up to 16384 grains, fewer for longer ones so that a block holds at most
+Configurations are grouped in fixed blocks of ``B = block_configs(N)`` (:data:`BLOCK` = 8192
+for packings of up to 8192 grains, fewer for longer ones so that a block holds at most
 :data:`BLOCK_VALUES` draws per parameter): block ``b`` holds configurations
 ``B b .. B b + B - 1``.  It has two generators,
 
@@ -23,7 +23,7 @@ Examples
 >>> bool((draw_packings(2, 4, (0.63, 0.73), (0.25, 0.27), seed=7)[0] == mu[:2]).all())
 True
 >>> block_configs(1000), block_configs(100_000)
-(4096, 512)
+(8192, 512)
 """
 
 from __future__ import annotations
@@ -46,8 +46,8 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-BLOCK = 4096
-"""Configurations per random-number block for packings of up to 16384 grains (part of the
+BLOCK = 8192
+"""Configurations per random-number block for packings of up to 8192 grains (part of the
 draw mapping; never changes)."""
 
 BLOCK_VALUES = 2**26

@@ -46,8 +46,8 @@ Array = NDArray[np.float64]
 _ONE = np.int32(1)
 """The histogram increment, of the counters' type (NumPy's fast path of ``add.at``)."""
 
-TILE_ROWS = 8
-"""Contacts per tile: at 4096 configurations per row a tile array is 256 KiB, and the six a
+TILE_ROWS = 4
+"""Contacts per tile: at 8192 configurations per row a tile array is 256 KiB, and the six a
 tile uses fit the 2 MiB second-level cache of one core.  No result depends on it."""
 
 PART_VALUES = 2**20
