@@ -8,12 +8,16 @@ eq. 3 directly; it shares no code with the double-precision solvers.
 
 from __future__ import annotations
 
-import mpmath
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.packing import Packing
+
+if TYPE_CHECKING:
+    import mpmath
 
 __all__ = ["DPS", "MAX_NUMBERS", "solve_mpmath", "solve_mpmath_mp"]
 
@@ -23,16 +27,22 @@ MAX_NUMBERS = 200_000
 
 
 def _eta(mu: mpmath.mpf, a: mpmath.mpf) -> mpmath.mpf:
+    import mpmath  # here, not at the top: numeric commands start without it
+
     ta = mpmath.tan(a)
     return (1 + mu * ta) / (ta - mu)
 
 
 def _vartheta(mu: mpmath.mpf, a: mpmath.mpf) -> mpmath.mpf:
+    import mpmath
+
     return mpmath.sin(a) - mu * mpmath.cos(a)
 
 
 def solve_mpmath_mp(p: Packing, k: int = 0, dps: int = DPS, g: int = 1) -> list[mpmath.mpf]:
     """``P_{i,i+1}`` of configuration ``k`` as mpmath numbers at ``dps`` digits."""
+    import mpmath
+
     with mpmath.workdps(dps):
         mpf = mpmath.mpf
         mu = [mpf(float(x)) for x in p.mu[k]]
