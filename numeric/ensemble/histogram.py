@@ -111,21 +111,26 @@ class Histogram:
 
     def quantiles(
         self,
-        counts: NDArray[np.int64],
+        counts: NDArray[np.integer],
         levels: Sequence[float],
         total: int,
         vmin: Array,
         vmax: Array,
     ) -> Array:
-        """Quantiles per level and depth (linear interpolation of the rank inside a bin)."""
+        """Quantiles per level and depth (linear interpolation of the rank inside a bin).
+
+        ``counts`` may be 32-bit: a bin never holds more than ``total`` values, and
+        ``total`` is at most ``2**31 - 1`` configurations.
+        """
         n = self.grains
         c2 = counts.reshape(n, self.bins)
-        cum = np.cumsum(c2, axis=1)
+        wide = total >= 2**31
+        cum: NDArray[np.integer] = np.cumsum(c2, axis=1, dtype=np.int64 if wide else np.int32)
         out = np.empty((len(levels), n))
         rows = np.arange(n)
         for j, q in enumerate(levels):
             r = q * (total - 1) + 0.5  # rank of the (fractional) order statistic
-            b = np.minimum(np.sum(cum <= r, axis=1), self.bins - 1)
+            b = np.minimum(np.count_nonzero(cum <= r, axis=1), self.bins - 1)
             c = c2[rows, b]
             before = cum[rows, b] - c
             frac = np.where(c > 0, (r - before) / np.maximum(c, 1), 0.5)

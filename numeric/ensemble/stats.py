@@ -298,8 +298,9 @@ def run_ensemble(
         res = np.zeros(n)
     elif method == "histogram":
         assert hist is not None
-        counts = np.zeros(n * hist.bins, dtype=np.int64)
-        for ws in spaces:
+        counts = spaces[0].counts  # 32-bit: no bin holds more than configs <= 2^31 - 1
+        assert counts is not None
+        for ws in spaces[1:]:
             assert ws.counts is not None
             counts += ws.counts
         qs = hist.quantiles(counts, levels, k_total, vmin, vmax)
