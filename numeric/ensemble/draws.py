@@ -1,19 +1,17 @@
-"""How random draws map to configurations: blocks of configurations, two streams per block.
+"""How random draws map to configurations: blocks of configurations, one stream per block.
 
 Configurations are grouped in fixed blocks of ``B = block_configs(N)`` (:data:`BLOCK` = 8192
 for packings of up to 8192 grains, fewer for longer ones so that a block holds at most
-:data:`BLOCK_VALUES` draws per parameter): block ``b`` holds configurations
-``B b .. B b + B - 1``.  It has two generators,
-
-    numpy.random.Generator(numpy.random.SFC64(numpy.random.SeedSequence(seed, spawn_key=(b, t))))
-
-with ``t = 0`` for ``mu`` and ``t = 1`` for ``sigma``.  Each stream gives, contact after
-contact, the ``B`` uniforms ``u`` of the block's configurations: contact ``i`` of
-configuration ``B b + r`` uses value ``i B + r`` of the stream, and ``mu = lo + (hi - lo) u``
-(the same for ``sigma``).  So the uniforms come out already laid out as the sweep uses them
-(one row per contact, the configurations along the row), and configuration ``k`` depends only
-on ``seed``, ``k``, ``N`` and the ranges: not on the chunk size, the number of threads or the
-number of configurations.
+:data:`BLOCK_VALUES` draws): block ``b`` holds configurations ``B b .. B b + B - 1`` and has
+its own bit generator ``numpy.random.SFC64(numpy.random.SeedSequence(seed, spawn_key=(b,)))``.
+Its 64-bit outputs (``random_raw``) come contact after contact, ``B`` per contact: contact
+``i`` of configuration ``B b + r`` uses output ``x`` number ``i B + r``, whose high 32 bits
+give ``u = (x >> 32) / 2**32`` for ``mu`` and whose low 32 bits give
+``u = (x & (2**32 - 1)) / 2**32`` for ``sigma``; then ``mu = lo + (hi - lo) u`` (the same for
+``sigma``).  The uniforms are thus multiples of ``2**-32`` in ``[0, 1)``, and they come out
+already laid out as the sweep uses them (one row per contact, the configurations along the
+row).  Configuration ``k`` depends only on ``seed``, ``k``, ``N`` and the ranges: not on the
+chunk size, the number of threads or the number of configurations.
 
 Examples
 --------
@@ -28,6 +26,7 @@ True
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Sequence
 
 import numpy as np
@@ -38,10 +37,12 @@ from mumodel.numeric.ensemble.spec import EnsembleSpec, check_int, check_range
 __all__ = [
     "BLOCK",
     "BLOCK_VALUES",
+    "SCALE",
     "block_configs",
-    "block_streams",
+    "block_stream",
     "draw_packings",
     "draw_uniform",
+    "halves",
 ]
 
 Array = NDArray[np.float64]
@@ -51,7 +52,7 @@ BLOCK = 8192
 draw mapping; never changes)."""
 
 BLOCK_VALUES = 2**26
-"""Most draws of one parameter in one block (``B * N``); part of the draw mapping."""
+"""Most outputs of one block (``B * N``); part of the draw mapping."""
 
 _ROWS = 1024
 """Contacts drawn at once by :func:`draw_uniform` (bounds its scratch memory)."""
@@ -66,12 +67,22 @@ def block_configs(grains: int) -> int:
     return b
 
 
-def block_streams(seed: int, block: int) -> tuple[np.random.Generator, np.random.Generator]:
-    """The generators of block ``block``: ``(mu stream, sigma stream)``."""
-    return tuple(  # type: ignore[return-value]
-        np.random.Generator(np.random.SFC64(np.random.SeedSequence(seed, spawn_key=(block, t))))
-        for t in (0, 1)
-    )
+def block_stream(seed: int, block: int) -> np.random.SFC64:
+    """The bit generator of block ``block``."""
+    return np.random.SFC64(np.random.SeedSequence(seed, spawn_key=(block,)))
+
+
+HIGH = 1 if sys.byteorder == "little" else 0
+"""Index of the high 32-bit half of a 64-bit output viewed as two ``uint32``."""
+
+SCALE = 2.0**-32
+"""``u = k * SCALE`` for the 32-bit integer ``k`` of a half."""
+
+
+def halves(raw: NDArray[np.uint64]) -> tuple[NDArray[np.uint32], NDArray[np.uint32]]:
+    """``(high, low)`` 32-bit halves of 64-bit outputs (views along the last axis)."""
+    v = raw.view(np.uint32)
+    return v[..., HIGH::2], v[..., 1 - HIGH :: 2]
 
 
 def draw_uniform(seed: int, start: int, stop: int, grains: int, out: Array | None = None) -> Array:
@@ -91,11 +102,12 @@ def draw_uniform(seed: int, start: int, stop: int, grains: int, out: Array | Non
         block = k // width
         c0 = k - block * width
         c1 = min(stop, (block + 1) * width) - block * width
-        for t, gen in enumerate(block_streams(seed, block)):
-            for i0 in range(0, grains, _ROWS):
-                i1 = min(grains, i0 + _ROWS)
-                rows = gen.random((i1 - i0, width))
-                buf[k - start : k - start + c1 - c0, t, i0:i1] = rows[:, c0:c1].T
+        bits = block_stream(seed, block)
+        for i0 in range(0, grains, _ROWS):
+            i1 = min(grains, i0 + _ROWS)
+            raw = bits.random_raw((i1 - i0, width))
+            for t, half in enumerate(halves(raw)):
+                buf[k - start : k - start + c1 - c0, t, i0:i1] = half[:, c0:c1].T * SCALE
         k += c1 - c0
     return buf
 

@@ -4,11 +4,11 @@ A chunk holds whole blocks of configurations (:mod:`.draws`; only the ensemble's
 may be cut short).  Each block is swept through the depths in tiles of :data:`TILE_ROWS`
 contacts laid out ``(contacts, configurations)``: one row per contact, the block's
 configurations along the row, so every operation runs over wide contiguous rows and a tile's
-arrays (a few hundred KiB) stay in cache.  The block's two generators fill a tile's rows of
-uniforms directly (their streams are contact-major), so nothing is transposed.  Per tile:
+arrays (a few hundred KiB) stay in cache.  The block's stream gives a tile's rows of draws
+directly (it is contact-major), so nothing is transposed.  Per tile:
 
-1. ``mu`` and ``sigma`` from the uniforms (the draw mapping), ``vartheta`` and ``theta`` once
-   per contact (generated kernels ``vartheta``, ``theta``);
+1. ``mu`` and ``sigma`` from the two 32-bit halves of the draws (the draw mapping),
+   ``vartheta`` and ``theta`` once per contact (generated kernels ``vartheta``, ``theta``);
 2. the recursion's coefficients from them (``recursion_gain_vt``, ``recursion_source_vt``;
    the upper contact of a tile's first row is the previous tile's last row, and the top
    contact of the ensemble has the friction and angle of contact 0);
@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.ensemble.draws import block_configs, block_streams
+from mumodel.numeric.ensemble.draws import SCALE, block_configs, block_stream, halves
 from mumodel.numeric.ensemble.histogram import MAGIC_BITS, Histogram
 from mumodel.numeric.ensemble.spec import EnsembleSpec
 from mumodel.numeric.errors import InadmissibleError
@@ -121,10 +121,8 @@ class Workspace:
         self.width = width
         self.block = b = block_configs(n)
         self.rows = g = min(n, TILE_ROWS)
-        self.draw_mu = _Rows(np.empty(g * b))  # the streams' rows; in place, mu, then z
-        self.draw_sigma = _Rows(np.empty(g * b))  # sigma, then the histogram's integers
-        self.cut_mu = _Rows(np.empty(g * b))  # mu and sigma of a block cut short
-        self.cut_sigma = _Rows(np.empty(g * b))
+        self.mu = _Rows(np.empty(g * b))  # mu, then z
+        self.sigma = _Rows(np.empty(g * b))  # sigma, then the histogram's integers
         self.vt = _Rows(np.empty((g + 1) * b))  # row 0: the upper contact of row 1
         self.th = _Rows(np.empty((g + 1) * b))
         self.gain = _Rows(np.empty(g * b))  # the gains, then P (in place), then y
@@ -139,7 +137,16 @@ class Workspace:
         (mlo, mhi), (slo, shi) = spec.mu_range, spec.sigma_range
         a = spec.alpha
         self.const = [
-            np.array(x) for x in (mhi - mlo, mlo, shi - slo, slo, np.cos(a), np.sin(a), spec.mass)
+            np.array(x)
+            for x in (
+                (mhi - mlo) * SCALE,  # u = k 2^-32 exactly, so (hi - lo) u = ((hi - lo) 2^-32) k
+                mlo,
+                (shi - slo) * SCALE,
+                slo,
+                np.cos(a),
+                np.sin(a),
+                spec.mass,
+            )
         ]
         # per tile: values within [lo, hi] are admissible and inside the histogram's range
         tiny, huge = np.nextafter(0.0, 1.0), np.finfo(np.float64).max
@@ -222,8 +229,7 @@ class Workspace:
         n, b, rows = spec.grains, self.block, self.rows
         wmu, mlo, wsg, slo, cos_a, sin_a, m = self.const
         w = c1 - c0
-        whole = w == b
-        gen_mu, gen_sigma = block_streams(spec.seed, block)
+        bits = block_stream(spec.seed, block)
         prev = self.prev[:w]
         prev.fill(spec.overweight)
         k0 = block * b + c0
@@ -235,18 +241,15 @@ class Workspace:
         for tile, j0 in enumerate(range(0, n, rows)):
             j1 = min(n, j0 + rows)
             g = j1 - j0
-            # 1. the streams' rows, mapped to mu and sigma
-            raw_mu, raw_sigma = self.draw_mu.get(g, b)[0], self.draw_sigma.get(g, b)[0]
-            gen_mu.random(out=raw_mu)
-            gen_sigma.random(out=raw_sigma)
-            if whole:
-                mu, sigma = raw_mu, raw_sigma
-            else:
-                mu, sigma = self.cut_mu.get(g, w)[0], self.cut_sigma.get(g, w)[0]
-                raw_mu, raw_sigma = raw_mu[:, c0:c1], raw_sigma[:, c0:c1]
-            mul(raw_mu, wmu, mu)  # the draw mapping lo + (hi - lo) u
+            # 1. the stream's rows, mapped to mu and sigma
+            hi32, lo32 = halves(bits.random_raw((g, b)))
+            mu, z_rows = self.mu.get(g, w)
+            sigma, t_rows = self.sigma.get(g, w)
+            copyto(mu, hi32[:, c0:c1], casting="unsafe")  # k, exactly
+            copyto(sigma, lo32[:, c0:c1], casting="unsafe")
+            mul(mu, wmu, mu)  # the draw mapping lo + (hi - lo) u
             add(mu, mlo, mu)
-            mul(raw_sigma, wsg, sigma)
+            mul(sigma, wsg, sigma)
             add(sigma, slo, sigma)
             vt_all, vt_rows = self.vt.get(g + 1, w)
             th_all, th_rows = self.th.get(g + 1, w)
@@ -300,8 +303,7 @@ class Workspace:
                 store[j0:j1, k0 : k0 + w] = y
             if shift is None:
                 continue
-            z, z_rows = (self.draw_mu if whole else self.cut_mu).get(g, w)
-            t, t_rows = (self.draw_sigma if whole else self.cut_sigma).get(g, w)
+            z, t = mu, sigma  # mu and sigma are no longer needed
             if hist is not None and inside:
                 h, kk = self.h_rows, self.k_rows
                 for r in range(g):
