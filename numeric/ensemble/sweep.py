@@ -108,6 +108,24 @@ class _Rows:
         return hit
 
 
+class _Tile:
+    """The views one tile uses, for ``rows`` contacts and ``width`` configurations (built once
+    per shape, so the tile loop does not rebuild them)."""
+
+    def __init__(self, ws: Workspace, rows: int, width: int) -> None:
+        self.mu, self.z_rows = ws.mu.get(rows, width)  # mu, then z
+        self.sigma, self.t_rows = ws.sigma.get(rows, width)  # sigma, then the bins
+        self.vt_all, self.vt_rows = ws.vt.get(rows + 1, width)
+        self.th_all, self.th_rows = ws.th.get(rows + 1, width)
+        self.vt, self.th = self.vt_all[1:], self.th_all[1:]
+        self.vt_up, self.th_up = self.vt_all[:-1], self.th_all[:-1]
+        self.gain, self.p_rows = ws.gain.get(rows, width)
+        self.source, self.s_rows = ws.source.get(rows, width)
+        self.idx = self.sigma.view(np.int64)
+        self.flat_idx = self.idx.reshape(-1)
+        self.sums = self.mu.reshape(rows, 1, width)
+
+
 class Workspace:
     """Scratch arrays of one worker, reused chunk after chunk (never shared by two threads).
 
@@ -156,9 +174,23 @@ class Workspace:
         if hist is not None:  # row i's histogram constants h_i and M - q_i + (i - j0) bins
             self.h_rows = [np.array(x) for x in hist.h_rows]
             self.k_rows = [np.array(k + (i % g) * hist.bins) for i, k in enumerate(hist.k_rows)]
+        self.tiles = [(j0, min(n, j0 + g)) for j0 in range(0, n, g)]
+        self.tile_counts = (
+            []
+            if hist is None or self.counts is None
+            else [self.counts[j0 * hist.bins : j1 * hist.bins] for j0, j1 in self.tiles]
+        )
+        self._views: dict[tuple[int, int], _Tile] = {}
         self._shift: Shift | None = None
         self._center: list[NDArray[np.float64]] = []
         self._scale: list[NDArray[np.float64]] | None = None
+        self._rows: list[list[tuple[NDArray[np.float64], ...]]] = []
+
+    def _tile(self, rows: int, width: int) -> _Tile:
+        tile = self._views.get((rows, width))
+        if tile is None:
+            tile = self._views[(rows, width)] = _Tile(self, rows, width)
+        return tile
 
     def _use(self, shift: Shift) -> None:
         """The centre (and scale) of ``shift`` per depth as 0-d arrays."""
@@ -166,6 +198,12 @@ class Workspace:
             self._shift = shift
             self._center = [np.array(x) for x in shift.center.tolist()]
             self._scale = None if shift.inv is None else [np.array(x) for x in shift.inv.tolist()]
+            # per tile, per row: (centre, histogram h, histogram offset), all 0-d arrays
+            h = self.h_rows if self.hist is not None else self._center
+            k = self.k_rows if self.hist is not None else self._center
+            self._rows = [
+                [(self._center[i], h[i], k[i]) for i in range(j0, j1)] for j0, j1 in self.tiles
+            ]
 
     def sweep(
         self,
@@ -226,7 +264,7 @@ class Workspace:
     ) -> None:
         """Configurations ``c0 .. c1 - 1`` of block ``block``, through every depth."""
         spec = self.spec
-        n, b, rows = spec.grains, self.block, self.rows
+        b = self.block
         wmu, mlo, wsg, slo, cos_a, sin_a, m = self.const
         w = c1 - c0
         bits = block_stream(spec.seed, block)
@@ -237,23 +275,23 @@ class Workspace:
         hist, counts = self.hist, self.counts
         vertical = convention == "vertical"
         full, rest = divmod(w, unit)
-        center, scale = self._center, self._scale
-        for tile, j0 in enumerate(range(0, n, rows)):
-            j1 = min(n, j0 + rows)
+        scale = self._scale
+        reduce_min, reduce_max = np.minimum.reduce, np.maximum.reduce
+        sum_rows, dot_rows = np.add.reduce, np.einsum
+        one_unit = unit == w
+        for tile, (j0, j1) in enumerate(self.tiles):
             g = j1 - j0
+            v = self._tile(g, w)
+            mu, sigma, vt, th, gain, source = v.mu, v.sigma, v.vt, v.th, v.gain, v.source
+            vt_rows, th_rows, p_rows = v.vt_rows, v.th_rows, v.p_rows
             # 1. the stream's rows, mapped to mu and sigma
             hi32, lo32 = halves(bits.random_raw((g, b)))
-            mu, z_rows = self.mu.get(g, w)
-            sigma, t_rows = self.sigma.get(g, w)
             copyto(mu, hi32[:, c0:c1], casting="unsafe")  # k, exactly
             copyto(sigma, lo32[:, c0:c1], casting="unsafe")
             mul(mu, wmu, mu)  # the draw mapping lo + (hi - lo) u
             add(mu, mlo, mu)
             mul(sigma, wsg, sigma)
             add(sigma, slo, sigma)
-            vt_all, vt_rows = self.vt.get(g + 1, w)
-            th_all, th_rows = self.th.get(g + 1, w)
-            vt, th = vt_all[1:], th_all[1:]
             mul(mu, cos_a, vt)  # vartheta = sin(alpha) - mu cos(alpha)
             sub(sin_a, vt, vt)
             mul(mu, sin_a, th)  # theta = cos(alpha) + mu sin(alpha)
@@ -262,17 +300,15 @@ class Workspace:
                 copyto(vt_rows[0], vt_rows[1])
                 copyto(th_rows[0], th_rows[1])
             # 2. the coefficients
-            gain, p_rows = self.gain.get(g, w)
-            source, s_rows = self.source.get(g, w)
             mul(sigma, vt, source)  # theta + sigma vartheta, the common denominator
             add(source, th, source)
-            mul(sigma, vt_all[:-1], gain)  # theta_prev - sigma vartheta_prev
-            sub(th_all[:-1], gain, gain)
+            mul(sigma, v.vt_up, gain)  # theta_prev - sigma vartheta_prev
+            sub(v.th_up, gain, gain)
             div(gain, source, gain)
             div(m, source, source)
             # 3. the recursion, in place of the gains
             row = prev
-            for pr, sr in zip(p_rows, s_rows, strict=True):
+            for pr, sr in zip(p_rows, v.s_rows, strict=True):
                 mul(pr, row, pr)
                 add(pr, sr, pr)
                 row = pr
@@ -287,13 +323,13 @@ class Workspace:
                 low, high = part.vmin[j0:j1], part.vmax[j0:j1]
             else:
                 low, high = self.low[:g], self.high[:g]
-            y.min(axis=1, out=low)
-            y.max(axis=1, out=high)
+            reduce_min(y, axis=1, out=low)
+            reduce_max(y, axis=1, out=high)
             lo_c, hi_c = self.bounds[tile]
             margin = self.margin[: 2 * g]
             sub(low, lo_c, margin[:g])
             sub(hi_c, high, margin[g:])
-            inside = float(margin.min()) >= 0  # False for NaN too
+            inside = float(reduce_min(margin)) >= 0  # False for NaN too
             if not inside and not (float(low.min()) > 0 and float(high.max()) < np.inf):
                 _inadmissible(y, low, high, k0, j0)
             if pieces > 1:
@@ -303,31 +339,32 @@ class Workspace:
                 store[j0:j1, k0 : k0 + w] = y
             if shift is None:
                 continue
-            z, t = mu, sigma  # mu and sigma are no longer needed
-            if hist is not None and inside:
-                h, kk = self.h_rows, self.k_rows
-                for r in range(g):
-                    i = j0 + r
-                    zr, tr = z_rows[r], t_rows[r]
-                    sub(p_rows[r], center[i], zr)
-                    if scale is not None:
-                        mul(zr, scale[i], zr)
-                    mul(zr, h[i], tr)
-                    add(tr, kk[i], tr)
+            z = mu  # mu and sigma are no longer needed: z and the bins take their place
+            z_rows, t_rows = v.z_rows, v.t_rows
+            consts = self._rows[tile]
+            if hist is not None and inside and scale is None:
+                for zr, tr, yr, (ci, hi_, ki) in zip(z_rows, t_rows, p_rows, consts, strict=True):
+                    sub(yr, ci, zr)
+                    mul(zr, hi_, tr)
+                    add(tr, ki, tr)
             else:
-                for r in range(g):
-                    i = j0 + r
-                    zr = z_rows[r]
-                    sub(p_rows[r], center[i], zr)
+                for r, (zr, yr) in enumerate(zip(z_rows, p_rows, strict=True)):
+                    sub(yr, consts[r][0], zr)
                     if scale is not None:
-                        mul(zr, scale[i], zr)
-            self._sums(z, j0, j1, unit, full, rest, col, part)
+                        mul(zr, scale[j0 + r], zr)
+                    if hist is not None and inside:
+                        mul(zr, consts[r][1], t_rows[r])
+                        add(t_rows[r], consts[r][2], t_rows[r])
+            if one_unit:
+                sum_rows(z, axis=1, out=part.s1[j0:j1, col])
+                dot_rows("gu,gu->g", z, z, out=part.s2[j0:j1, col])
+            else:
+                self._sums(z, j0, j1, unit, full, rest, col, part)
             if hist is not None and counts is not None:
                 if not inside:  # never for values inside the proven bounds
                     self._clipped(hist, z_rows, t_rows, j0, j1)
-                idx = t.view(np.int64)
-                sub(idx, MAGIC_BITS, idx)
-                np.add.at(counts[j0 * hist.bins : j1 * hist.bins], idx.ravel(), _ONE)
+                sub(v.idx, MAGIC_BITS, v.idx)
+                np.add.at(self.tile_counts[tile], v.flat_idx, _ONE)
 
     @staticmethod
     def _sums(
