@@ -313,8 +313,9 @@ def run_ensemble(
         "top_contact": "friction and angle of contact 0",
         "convention": convention,
         "draws": (
-            f"blocks of {block_configs(n)} configurations, SFC64 streams "
-            "SeedSequence(seed, spawn_key=(block, 0 for mu | 1 for sigma)), contact-major"
+            f"blocks of {block_configs(n)} configurations, one SFC64 stream each, "
+            "SeedSequence(seed, spawn_key=(block,)), contact-major; high 32 bits of an output "
+            "for mu, low 32 bits for sigma"
         ),
     }
     return EnsembleStats(
