@@ -1,15 +1,17 @@
-"""How random draws map to configurations: fixed blocks of 256, one generator per block.
+"""How random draws map to configurations: blocks of configurations, one stream per block.
 
-Configurations are grouped in fixed blocks of :data:`BLOCK` = 256: block ``b`` holds
-configurations ``256 b .. 256 b + 255`` and has its own generator
-``numpy.random.default_rng(numpy.random.SeedSequence(seed, spawn_key=(b,)))`` (PCG64).  The
-block's stream gives, configuration after configuration, ``N`` uniforms for ``mu`` and then
-``N`` for ``sigma``, so configuration ``r`` of the block uses the stream's values
-``2 N r .. 2 N (r + 1) - 1``: ``mu = lo + (hi - lo) u[r, 0]``, ``sigma = lo + (hi - lo) u[r, 1]``.
-Configuration ``k`` thus depends only on ``seed``, ``k``, ``N`` and the ranges: not on the
-chunk size, the number of threads or the number of configurations.  A piece of a block that
-starts at configuration ``r`` advances a fresh copy of the block's generator by ``2 N r`` values
-(``PCG64.advance``), so any piece can be drawn on its own.
+Configurations are grouped in fixed blocks of ``B = block_configs(N)`` (:data:`BLOCK` = 8192
+for packings of up to 8192 grains, fewer for longer ones so that a block holds at most
+:data:`BLOCK_VALUES` draws): block ``b`` holds configurations ``B b .. B b + B - 1`` and has
+its own bit generator ``numpy.random.SFC64(numpy.random.SeedSequence(seed, spawn_key=(b,)))``.
+Its 64-bit outputs (``random_raw``) come contact after contact, ``B`` per contact: contact
+``i`` of configuration ``B b + r`` uses output ``x`` number ``i B + r``, whose high 32 bits
+give ``u = (x >> 32) / 2**32`` for ``mu`` and whose low 32 bits give
+``u = (x & (2**32 - 1)) / 2**32`` for ``sigma``; then ``mu = lo + (hi - lo) u`` (the same for
+``sigma``).  The uniforms are thus multiples of ``2**-32`` in ``[0, 1)``, and they come out
+already laid out as the sweep uses them (one row per contact, the configurations along the
+row).  Configuration ``k`` depends only on ``seed``, ``k``, ``N`` and the ranges: not on the
+chunk size, the number of threads or the number of configurations.
 
 Examples
 --------
@@ -18,10 +20,13 @@ Examples
 ((3, 4), True)
 >>> bool((draw_packings(2, 4, (0.63, 0.73), (0.25, 0.27), seed=7)[0] == mu[:2]).all())
 True
+>>> block_configs(1000), block_configs(100_000)
+(8192, 512)
 """
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Sequence
 
 import numpy as np
@@ -29,33 +34,81 @@ from numpy.typing import NDArray
 
 from mumodel.numeric.ensemble.spec import EnsembleSpec, check_int, check_range
 
-__all__ = ["BLOCK", "draw_packings", "draw_uniform"]
+__all__ = [
+    "BLOCK",
+    "BLOCK_VALUES",
+    "SCALE",
+    "block_configs",
+    "block_stream",
+    "draw_packings",
+    "draw_uniform",
+    "halves",
+]
 
 Array = NDArray[np.float64]
 
-BLOCK = 256
-"""Configurations per random-number block (part of the draw mapping; never changes)."""
+BLOCK = 8192
+"""Configurations per random-number block for packings of up to 8192 grains (part of the
+draw mapping; never changes)."""
+
+BLOCK_VALUES = 2**26
+"""Most outputs of one block (``B * N``); part of the draw mapping."""
+
+_ROWS = 1024
+"""Contacts drawn at once by :func:`draw_uniform` (bounds its scratch memory)."""
+
+
+def block_configs(grains: int) -> int:
+    """Configurations per block: :data:`BLOCK`, halved while ``B * N`` exceeds
+    :data:`BLOCK_VALUES` (a function of ``N`` only, at least 1)."""
+    b = BLOCK
+    while b > 1 and b * int(grains) > BLOCK_VALUES:
+        b //= 2
+    return b
+
+
+def block_stream(seed: int, block: int) -> np.random.SFC64:
+    """The bit generator of block ``block``."""
+    return np.random.SFC64(np.random.SeedSequence(seed, spawn_key=(block,)))
+
+
+HIGH = 1 if sys.byteorder == "little" else 0
+"""Index of the high 32-bit half of a 64-bit output viewed as two ``uint32``."""
+
+SCALE = 2.0**-32
+"""``u = k * SCALE`` for the 32-bit integer ``k`` of a half."""
+
+
+def halves(raw: NDArray[np.uint64]) -> tuple[NDArray[np.uint32], NDArray[np.uint32]]:
+    """``(high, low)`` 32-bit halves of 64-bit outputs (views along the last axis)."""
+    v = raw.view(np.uint32)
+    return v[..., HIGH::2], v[..., 1 - HIGH :: 2]
 
 
 def draw_uniform(seed: int, start: int, stop: int, grains: int, out: Array | None = None) -> Array:
     """Raw uniforms ``u`` of configurations ``start .. stop - 1``, shape ``(stop - start, 2, N)``.
 
-    ``u[r, 0]`` gives ``mu`` and ``u[r, 1]`` gives ``sigma`` of configuration ``start + r``.
+    ``u[r, 0]`` gives ``mu`` and ``u[r, 1]`` gives ``sigma`` of configuration ``start + r``
+    (one configuration per row: the layout of a :class:`~mumodel.numeric.packing.Packing`,
+    not the one the sweep draws in).
     """
     shape = (stop - start, 2, grains)
     buf = np.empty(shape) if out is None else out
     if buf.shape != shape:
         raise ValueError(f"out must have shape {shape}")
+    width = block_configs(grains)
     k = start
     while k < stop:
-        block = k // BLOCK
-        end = min(stop, (block + 1) * BLOCK)
-        bits = np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(block,)))
-        offset = k - block * BLOCK
-        if offset:
-            bits.advance(offset * 2 * grains)
-        np.random.Generator(bits).random(out=buf[k - start : end - start])
-        k = end
+        block = k // width
+        c0 = k - block * width
+        c1 = min(stop, (block + 1) * width) - block * width
+        bits = block_stream(seed, block)
+        for i0 in range(0, grains, _ROWS):
+            i1 = min(grains, i0 + _ROWS)
+            raw = bits.random_raw((i1 - i0, width))
+            for t, half in enumerate(halves(raw)):
+                buf[k - start : k - start + c1 - c0, t, i0:i1] = half[:, c0:c1].T * SCALE
+        k += c1 - c0
     return buf
 
 
