@@ -88,6 +88,12 @@ def test_progress_auto_is_silent_off_a_terminal() -> None:
         (["--mass", "-2"], "mass must be a finite number > 0"),
         (["--seed", "-1"], "seed must be an integer >= 0"),
         (["--quantiles", "2"], "quantiles must lie in [0, 1]"),
+        (["--quantiles", "0.5", "--no-quantiles"], "not allowed with argument"),
+        (["--quiet", "--progress", "always"], "not allowed with argument"),
+        (["--grains", "100001"], "grains must be an integer >= 1, <= 100000"),
+        (["--mass", "1e308"], "mass must be <= "),
+        (["--overweight", "1e305"], "overweight must be <= "),
+        (["--threads", "0"], "threads must be an integer >= 1"),
     ],
 )
 def test_bad_input_one_line_exit_2(

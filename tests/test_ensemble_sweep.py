@@ -140,31 +140,6 @@ def test_the_largest_admissible_overweight_keeps_every_force_finite() -> None:
     assert np.all(np.isfinite(st.std))
 
 
-@pytest.mark.parametrize(
-    ("argv", "needle"),
-    [
-        (["--quantiles", "0.5", "--no-quantiles"], "not allowed with argument"),
-        (["--quiet", "--progress", "always"], "not allowed with argument"),
-        (["--grains", "100001"], "grains must be an integer >= 1, <= 100000"),
-        (["--mass", "1e308"], "mass must be <= "),
-        (["--overweight", "1e305"], "overweight must be <= "),
-        (["--threads", "0"], "threads must be an integer >= 1"),
-    ],
-)
-def test_cli_refuses_in_one_line(
-    argv: list[str], needle: str, capsys: pytest.CaptureFixture[str]
-) -> None:
-    try:
-        code = main(["ensemble", *argv])
-    except SystemExit as exc:
-        code = int(exc.code or 0)
-    assert code == 2
-    err = capsys.readouterr().err
-    assert err.startswith("mumodel: error:")
-    assert needle in err
-    assert err.count("\n") == 1
-
-
 def test_histogram_bins_follow_the_counter_budget() -> None:
     assert histogram_bins(2048, 1000) == 2048
     assert histogram_bins(10**6, 5000) == COUNTER_BUDGET // 5000

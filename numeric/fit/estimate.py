@@ -38,7 +38,7 @@ from mumodel.numeric.errors import DataError, InadmissibleError
 from mumodel.numeric.fit.data import MeasuredCurve
 from mumodel.numeric.fit.janssen import JanssenFit, fit_janssen
 from mumodel.numeric.fit.model import FitModel, FitSetup, grains_for, make_model, off_grid
-from mumodel.numeric.fit.statistics import Uncertainty, summarize
+from mumodel.numeric.fit.statistics import LSQ_OPTIONS, Uncertainty, summarize
 from mumodel.numeric.solvers import solve
 
 __all__ = ["FitResult", "derived_quantities", "fit_curve"]
@@ -243,11 +243,7 @@ def fit_curve(
             start,
             jac=jac,
             bounds=(model.lower, model.upper),
-            method="trf",
-            x_scale="jac",
-            ftol=1e-12,
-            xtol=1e-12,
-            gtol=1e-12,
+            **LSQ_OPTIONS,
             max_nfev=500,
         )
         if best is None or res.cost < best.cost:

@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
-from mumodel.numeric.fit.statistics import Uncertainty, summarize
+from mumodel.numeric.fit.statistics import LSQ_OPTIONS, Uncertainty, summarize
 
 __all__ = ["JanssenFit", "fit_janssen", "janssen_curve"]
 
@@ -76,11 +76,7 @@ def fit_janssen(z: Array, y: Array, u: Array | None) -> JanssenFit:
             np.clip([p0, lam0], lo * 1.0001 + 1e-12, None),
             jac=jac,
             bounds=(lo, hi),
-            method="trf",
-            x_scale="jac",
-            ftol=1e-12,
-            xtol=1e-12,
-            gtol=1e-12,
+            **LSQ_OPTIONS,
             max_nfev=2000,
         )
         if best is None or res.cost < best.cost:

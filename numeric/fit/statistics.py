@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["CONDITION_LIMIT", "CORRELATION_LIMIT", "Uncertainty", "summarize"]
+__all__ = ["CONDITION_LIMIT", "CORRELATION_LIMIT", "LSQ_OPTIONS", "Uncertainty", "summarize"]
 
 Array = NDArray[np.float64]
 
@@ -38,6 +38,16 @@ CONDITION_LIMIT = 1e4
 near-singular: some unit combination of the parameters then has a variance 10^8 times that
 of the best-determined one (for two parameters: a correlation beyond 1 - 2e-8), i.e. the
 data constrain it hardly at all."""
+
+LSQ_OPTIONS: dict[str, object] = {
+    "method": "trf",
+    "x_scale": "jac",
+    "ftol": 1e-12,
+    "xtol": 1e-12,
+    "gtol": 1e-12,
+}
+"""Settings of every ``scipy.optimize.least_squares`` call (the mu-model and the Janssen fit):
+bounded trust-region reflective, scaled by the Jacobian, tight tolerances."""
 
 CORRELATION_LIMIT = 0.99
 """Absolute correlation above which a note says that two parameters are strongly correlated (their
