@@ -128,7 +128,8 @@ class CompileResult:
 # -- text helpers ------------------------------------------------------------------------
 def _detail(text: str) -> str:
     text = text.replace("simplify(lhs - rhs) = 0", "\\texttt{simplify(lhs\\,-\\,rhs)\\,=\\,0}")
-    return text
+    text = text.replace("lhs - rhs = 0 over", "$\\mathrm{lhs}-\\mathrm{rhs}=0$ over")
+    return text.replace("sin^2 + cos^2 = 1", "$\\sin^2+\\cos^2=1$")
 
 
 def _paper(label: str) -> str:

@@ -11,7 +11,11 @@ from fractions import Fraction
 import pytest
 import sympy as sp
 
-from mumodel.symbolic.derivation.checks import VerificationError, verify_equal
+from mumodel.symbolic.derivation.checks import (
+    VerificationError,
+    rational_identity,
+    verify_equal,
+)
 from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model.closed_form import closed_Q, induction_residual, unrolled_agreement
 from mumodel.symbolic.model.equilibrium import force_balance, grain_forces, moment_balance
@@ -109,6 +113,40 @@ def test_verify_equal_rejects_a_false_identity() -> None:
     x = sp.Symbol("x", positive=True)
     with pytest.raises(VerificationError):
         verify_equal(sp.log(x**2), 3 * sp.log(x))
+
+
+@pytest.mark.parametrize(
+    "expr",
+    [
+        sp.sin(sp.Symbol("a")) ** 2 + sp.cos(sp.Symbol("a")) ** 2 - 1,
+        sp.tan(sp.Symbol("a")) - sp.sin(sp.Symbol("a")) / sp.cos(sp.Symbol("a")),
+        sp.sin(2 * sp.Symbol("a")) - 2 * sp.sin(sp.Symbol("a")) * sp.cos(sp.Symbol("a")),
+        sp.sec(alpha[i]) ** 2 - 1 - sp.tan(alpha[i]) ** 2,
+        (sp.Symbol("x") ** 2 - 1) / (sp.Symbol("x") - 1) - sp.Symbol("x") - 1,
+        sp.exp(sp.Symbol("x")) * sp.exp(sp.Symbol("y")) - sp.exp(sp.Symbol("x") + sp.Symbol("y")),
+    ],
+)
+def test_rational_identity_proves_identities(expr: sp.Expr) -> None:
+    """Identities of rational functions of sin, cos (and opaque parts) are proven."""
+    assert rational_identity(expr) is not None
+    assert verify_equal(expr, sp.Integer(0)).method == "identity"
+
+
+@pytest.mark.parametrize(
+    "expr",
+    [
+        sp.sin(sp.Symbol("a")) - sp.cos(sp.Symbol("a")),
+        sp.sin(sp.Symbol("a")) ** 2 + sp.cos(sp.Symbol("a")) ** 2 - 1 + sp.Rational(1, 10**12),
+        sp.sqrt(sp.Symbol("x") ** 2) - sp.Symbol("x"),
+        sp.log(sp.Symbol("x") * sp.Symbol("y")) - sp.log(sp.Symbol("x")) - sp.log(sp.Symbol("y")),
+        sp.sin(sp.Symbol("a") + sp.Symbol("b")) - sp.sin(sp.Symbol("a")) - sp.sin(sp.Symbol("b")),
+    ],
+)
+def test_rational_identity_never_claims_a_non_identity(expr: sp.Expr) -> None:
+    """A difference that is not zero for every value (or not as a rational function of
+    independent parts: sqrt(x^2) = |x|, log of a product) is not claimed; None only means
+    not shown, and verify_equal then decides by other means."""
+    assert rational_identity(expr) is None
 
 
 def test_verify_equal_rational_points_fallback_catches_error() -> None:

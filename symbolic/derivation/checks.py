@@ -21,6 +21,7 @@ __all__ = [
     "Domain",
     "VerificationError",
     "exact_zero_at",
+    "rational_identity",
     "rational_points",
     "verify_equal",
 ]
@@ -36,6 +37,83 @@ RATIONAL = "rational points"
 NUMERIC = "numeric (50 digits)"
 
 
+_TRIG = (sp.sin, sp.cos, sp.tan, sp.cot, sp.sec, sp.csc)
+
+COMMON_DENOMINATOR = "lhs - rhs = 0 over a common denominator"
+"""How :func:`rational_identity` proves an identity (the detail of its :class:`Check`)."""
+
+
+def _angle(arg: sp.Basic) -> bool:
+    """An angle variable: a symbol or an indexed symbol (``alpha[i]``)."""
+    return bool(arg.is_Symbol) or isinstance(arg, sp.Indexed)
+
+
+def rational_identity(diff: sp.Expr) -> str | None:
+    """Prove ``diff == 0`` as an identity of rational functions, or return None.
+
+    Every sine, cosine, tangent, ... of an angle ``x`` (a symbol or ``alpha[i]``) becomes
+    ``s_x`` or ``c_x`` (or their quotients; other arguments are expanded first with
+    ``expand_trig``); every other
+    non-rational part (a power with a symbolic exponent, an exponential, a sum, ...) is kept
+    as an independent variable.  ``diff`` is put over a common denominator and its numerator
+    expanded; it is an identity when the numerator is 0 after dividing out
+    ``s_x^2 + c_x^2 - 1`` (polynomial remainder in ``s_x``).  Treating the other parts as
+    independent only makes the test stricter, so a True answer is a proof (wherever the
+    denominators do not vanish, as for ``simplify``); None means "not shown", never "false".
+
+    Returns
+    -------
+    str or None
+        The proof's description, or None.
+
+    Examples
+    --------
+    >>> a, m = sp.symbols("alpha m", positive=True)
+    >>> rational_identity(m * sp.tan(a) * sp.cos(a) - m * sp.sin(a)) is not None
+    True
+    >>> rational_identity(sp.sin(a)**2 + sp.cos(a)**2 - 1)
+    'lhs - rhs = 0 over a common denominator, with sin^2 + cos^2 = 1'
+    >>> rational_identity(m - 1) is None
+    True
+    """
+    expr = sp.sympify(diff)
+    trig = expr.atoms(*_TRIG)
+    if not all(_angle(f.args[0]) for f in trig):
+        expr = sp.expand_trig(expr)
+        trig = expr.atoms(*_TRIG)
+        if not all(_angle(f.args[0]) for f in trig):
+            return None
+    pairs: list[tuple[sp.Dummy, sp.Dummy]] = []
+    reps: dict[sp.Expr, sp.Expr] = {}
+    for x in sorted({f.args[0] for f in trig}, key=str):
+        s, c = sp.Dummy(f"s_{x}"), sp.Dummy(f"c_{x}")
+        pairs.append((s, c))
+        reps.update(
+            {
+                sp.sin(x): s,
+                sp.cos(x): c,
+                sp.tan(x): s / c,
+                sp.cot(x): c / s,
+                sp.sec(x): 1 / c,
+                sp.csc(x): 1 / s,
+            }
+        )
+    num = sp.expand(sp.fraction(sp.together(expr.xreplace(reps)))[0])
+    if num == 0:
+        return COMMON_DENOMINATOR
+    if not pairs or not any(num.has(s) for s, _ in pairs):
+        return None
+    try:
+        for s, c in pairs:
+            if num.has(s):
+                num = sp.rem(num, s**2 + c**2 - 1, s)
+    except sp.PolynomialError:
+        return None
+    if sp.expand(num) == 0:
+        return f"{COMMON_DENOMINATOR}, with sin^2 + cos^2 = 1"
+    return None
+
+
 class VerificationError(AssertionError):
     """A derivation step failed its verification; the message names the step."""
 
@@ -47,7 +125,8 @@ class Check:
     Attributes
     ----------
     method : str
-        ``"identity"`` (``simplify(lhs - rhs) == 0``), ``"rational points"`` (exact zero
+        ``"identity"`` (:func:`rational_identity`, or ``simplify(lhs - rhs) == 0``),
+        ``"rational points"`` (exact zero
         at seeded random rational points) or ``"numeric (50 digits)"``.
     detail : str
         Human-readable description, e.g. the number of points used.
@@ -132,10 +211,12 @@ def verify_equal(
 ) -> Check:
     """Verify ``lhs == rhs`` and say how.
 
-    First ``simplify(lhs - rhs) == 0`` is tried; if that does not give zero, the difference is
-    evaluated exactly at ``points`` seeded random rational points (angles through
-    ``alpha = 2 atan(t)`` with rational ``t`` in (0, 1)); if SymPy cannot decide exact zero, at
-    50 digits with mpmath.  A nonzero value at any point raises :class:`VerificationError`.
+    First the difference is shown to vanish as a rational function
+    (:func:`rational_identity`), else ``simplify(lhs - rhs) == 0`` is tried; if that does not
+    give zero, the difference is evaluated exactly at ``points`` seeded random rational
+    points (angles through ``alpha = 2 atan(t)`` with rational ``t`` in (0, 1)); if SymPy
+    cannot decide exact zero, at 50 digits with mpmath.  A nonzero value at any point raises
+    :class:`VerificationError`.
 
     Parameters
     ----------
@@ -168,6 +249,9 @@ def verify_equal(
     """
     diff = sp.sympify(lhs) - sp.sympify(rhs)
     if try_identity:
+        proof = rational_identity(diff)
+        if proof is not None:
+            return Check(IDENTITY, proof)
         simplified = sp.simplify(diff)
         if simplified == 0:
             return Check(IDENTITY, "simplify(lhs - rhs) = 0")

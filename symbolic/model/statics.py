@@ -101,11 +101,13 @@ def contact_couple_torques() -> tuple[sp.Expr, sp.Expr]:
     )
 
 
+@lru_cache(maxsize=64)
 def balance_of_grain(i: sp.Expr, rolling: bool = False) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     """Horizontal force, vertical force and torque over the radius on grain ``i`` (all vanish).
 
     With ``rolling`` the couples ``C[i]``, ``C[i-1]`` (same sign in both grains' frames, see
-    :func:`contact_couple_torques`) and ``Cw[i]`` are added to the moment.
+    :func:`contact_couple_torques`) and ``Cw[i]`` are added to the moment.  Cached per
+    grain (the column checks ask for the same grains again and again).
     """
     total = sp.Matrix([0, 0])
     tau = sp.Integer(0)
