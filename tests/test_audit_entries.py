@@ -322,3 +322,35 @@ def test_tex_section_compiles(entries: dict[str, AuditEntry], tmp_path: Path) ->
     wide = [float(w) for w in re.findall(r"Overfull \\hbox \(([0-9.]+)pt too wide", log)]
     assert [w for w in wide if w > 10.0] == []
     assert (tmp_path / "doc.pdf").stat().st_size > 1000
+
+
+# -- the audit in two processes --------------------------------------------------------------------
+def test_audit_in_two_processes_gives_the_same_entries(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Half of the entries computed in a forked process: the same entries, in the same order,
+    as all of them computed here (the process cache is emptied so both really run)."""
+    from mumodel.numeric.forked import can_fork
+    from mumodel.symbolic.audit import entries as audit_entries
+
+    assert can_fork()
+    monkeypatch.setattr(audit_entries, "_RUNS", {})
+    here = run_audit()
+    monkeypatch.setattr(audit_entries, "_RUNS", {})
+    split = run_audit(workers=2)
+    assert split == here
+    assert [e.id for e in split] == list(EXPECTED)
+
+
+def test_an_inconsistency_in_the_other_process_is_raised_here(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """eq. (1) is computed in the forked half: its inconsistency keeps its class here."""
+    from mumodel.symbolic.audit import entries as audit_entries
+    from mumodel.symbolic.audit.entry import AuditConsistencyError
+
+    def broken(ctx: object) -> None:
+        raise AuditConsistencyError("two computations of the Janssen length disagree")
+
+    monkeypatch.setattr(audit_entries, "_RUNS", {})
+    monkeypatch.setattr(audit_entries, "eq_janss", broken)
+    with pytest.raises(AuditConsistencyError, match="Janssen length disagree"):
+        run_audit(workers=2)

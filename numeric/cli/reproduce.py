@@ -18,14 +18,12 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import multiprocessing
-import os
 import re
 import shutil
-import signal
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 from mumodel.numeric.cli.common import add_quiet_argument
@@ -237,8 +235,15 @@ def reproduce(
     with (
         staged_tree(out) as stage,
         progress_bar(len(parts), "reproduce", quiet) as progress,
-        _Figures.start(stage / "figures", formats, "figures" in parts) as figures,
+        _figures(stage / "figures", formats, "figures" in parts) as figures,
     ):
+        entries: list[Any] = []
+        if "audit" in parts or "derivation" in parts:  # the document's differences need it
+            from mumodel.numeric.forked import usable_cores
+            from mumodel.symbolic.audit import render, run_audit
+
+            progress.set_description("audit")
+            entries = list(run_audit(workers=usable_cores()))
         if "derivation" in parts:
             from mumodel.symbolic.document import write_document
 
@@ -251,10 +256,6 @@ def reproduce(
             if want_pdf and not res.pdf:
                 raise MuModelError(f"the derivation PDF was not built: {res.derivation_message}")
         if "audit" in parts:
-            from mumodel.symbolic.audit import render, run_audit
-
-            progress.set_description("audit")
-            entries = list(run_audit())
             res.audit = entries
             adir = stage / "audit"
             adir.mkdir()
@@ -264,7 +265,8 @@ def reproduce(
             progress.update()
         if figures is not None:
             progress.set_description("figures")
-            res.findings, res.captions = figures.result()
+            found_, captions_ = figures.result()
+            res.findings, res.captions = list(found_), dict(captions_)
             progress.update()
         write_json(
             stage / "summary.json",
@@ -281,80 +283,39 @@ def reproduce(
     return res
 
 
-class _Figures:
-    """The figures, made in a forked process while this one derives and audits (two cores).
+@contextlib.contextmanager
+def _figures(out: Path, formats: Sequence[str], wanted: bool) -> Iterator[Any]:
+    """The figures, drawn in a forked process while this one derives and audits (two cores);
+    None when they are not wanted, or drawn here first when this process cannot fork.
 
-    The child draws into ``out`` (inside the staging tree), sends back the figure findings and
-    captions, and exits; it takes the default signal actions, so a stop that reaches the
-    process group ends it, and leaving the ``with`` block kills it if it still runs, before
-    the staging tree is removed.
+    The child draws into ``out`` (inside the staging tree) and sends back the figure findings
+    and captions; leaving the ``with`` block kills it if it still runs, before the staging
+    tree is removed.
     """
+    from mumodel.numeric.forked import can_fork, forked
 
-    def __init__(self, proc: Any, conn: Any) -> None:
-        self._proc, self._conn = proc, conn
-
-    @classmethod
-    @contextlib.contextmanager
-    def start(cls, out: Path, formats: Sequence[str], wanted: bool) -> Iterator[_Figures | None]:
-        if not wanted:
-            yield None
-            return
-        ctx = multiprocessing.get_context("fork")
-        recv, send = ctx.Pipe(duplex=False)
-        proc = ctx.Process(target=_figures_child, args=(send, out, tuple(formats)), daemon=True)
-        proc.start()
-        send.close()
-        try:
-            yield cls(proc, recv)
-        finally:
-            if proc.is_alive():
-                proc.kill()
-            proc.join()
-            recv.close()
-
-    def result(self) -> tuple[list[Any], dict[str, str]]:
-        """The figure findings and captions (raises the child's error as one line)."""
-        from mumodel.numeric.errors import InternalError, MuModelError
-
-        try:
-            kind, payload = self._conn.recv()
-        except EOFError:
-            self._proc.join()
-            raise MuModelError(
-                f"the figures process ended without a result (exit {self._proc.exitcode})"
-            ) from None
-        self._proc.join()
-        if kind == "error":
-            raise MuModelError(str(payload))
-        if kind == "internal":
-            raise InternalError(str(payload))
-        findings_, captions = payload
-        return list(findings_), dict(captions)
+    if not wanted:
+        yield None
+    elif can_fork():
+        with forked(_draw_figures, out, tuple(formats), name="figures") as child:
+            yield child
+    else:
+        done = _draw_figures(out, tuple(formats))
+        yield SimpleNamespace(result=lambda: done)
 
 
-def _figures_child(conn: Any, out: Path, formats: tuple[str, ...]) -> None:
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
-        signal.signal(sig, signal.SIG_DFL)
-    try:
-        from mumodel.numeric.experiments import findings
-        from mumodel.numeric.figures import make_figures
-        from mumodel.numeric.figures.data import FigureOptions
+def _draw_figures(out: Path, formats: tuple[str, ...]) -> tuple[list[Any], dict[str, str]]:
+    from mumodel.numeric.experiments import findings
+    from mumodel.numeric.figures import make_figures
+    from mumodel.numeric.figures.data import FigureOptions
 
-        paths = make_figures(out, formats, FigureOptions(), quiet=True)
-        captions = {
-            p.name[: -len(".caption.txt")]: p.read_text("utf-8").strip()
-            for p in paths
-            if p.name.endswith(".caption.txt")
-        }
-        conn.send(("ok", (findings(), captions)))
-    except BaseException as exc:  # reported to the parent, which owns the error policy
-        from mumodel.numeric.errors import MuModelError
-
-        kind = "error" if isinstance(exc, MuModelError) else "internal"
-        conn.send((kind, f"figures: {' '.join(str(exc).split()) or type(exc).__name__}"))
-    finally:
-        conn.close()
-        os._exit(0)
+    paths = make_figures(out, formats, FigureOptions(), quiet=True)
+    captions = {
+        p.name[: -len(".caption.txt")]: p.read_text("utf-8").strip()
+        for p in paths
+        if p.name.endswith(".caption.txt")
+    }
+    return findings(), captions
 
 
 def _entry_dict(e: Any, attr: str) -> dict[str, str]:

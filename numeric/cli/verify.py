@@ -44,6 +44,7 @@ def run(args: argparse.Namespace) -> int:
             f"--paper must be at most {PAPER_MAX_BYTES} bytes (got "
             f"{args.paper.stat().st_size} bytes in {str(args.paper)!r})"
         )
+    from mumodel.numeric.forked import usable_cores
     from mumodel.numeric.paper import EQUATION_NUMBERS
     from mumodel.symbolic.audit import AuditConsistencyError, render, run_audit
     from mumodel.symbolic.derivation.checks import VerificationError
@@ -61,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
             )
 
     try:
-        entries = run_audit(args.paper)
+        entries = run_audit(args.paper, workers=usable_cores())
     except (AuditConsistencyError, VerificationError) as exc:
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         print(f"mumodel: internal inconsistency: {first[:300]}", file=sys.stderr)

@@ -56,7 +56,8 @@ class AuditContext:
 
     @cached_property
     def closed_form_step(self) -> Step:
-        """The verified closed form (eq. 4), built alone: its proof runs, no other step."""
+        """The verified closed form (eq. 4), built alone (its proof runs, no other step), or
+        the derivation's step when it was formed already in this process."""
         return build_closed_form()
 
     # sections and captions

@@ -20,10 +20,12 @@ disagreement raises :class:`AuditConsistencyError` (``mumodel verify`` then exit
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from mumodel.numeric.forked import can_fork, forked
 from mumodel.numeric.paper import stated_number_id
 from mumodel.symbolic.audit.claims import (
     claim_fig4_max,
@@ -53,6 +55,7 @@ from mumodel.symbolic.audit.stated_numbers import (
     num_fig6_fig7,
     num_overweight,
 )
+from mumodel.symbolic.derivation.checks import VerificationError
 from mumodel.symbolic.model.equilibrium import moment_balance
 from mumodel.symbolic.parsing.source import Paper, read_paper
 from mumodel.symbolic.symbols import i
@@ -64,13 +67,17 @@ def _failed(entry_id: str, source: str, why: str) -> AuditEntry:
     return AuditEntry(entry_id, source, "(not read)", "(not computed)", "ambiguous", why)
 
 
-def run_audit(paper: Path | None = None) -> list[AuditEntry]:
+def run_audit(paper: Path | None = None, *, workers: int = 1) -> list[AuditEntry]:
     """Audit the paper (default: the vendored copy) against the model.
 
     Parameters
     ----------
     paper : pathlib.Path, optional
         A LaTeX source of the paper; the vendored copy of ``mu-model.tex`` by default.
+    workers : int
+        1 (default) computes every entry here; 2 or more computes about half of them in a
+        forked process at the same time (when :func:`~mumodel.numeric.forked.can_fork`;
+        in-process otherwise).  The entries are the same either way.
 
     Returns
     -------
@@ -90,39 +97,72 @@ def run_audit(paper: Path | None = None) -> list[AuditEntry]:
     """
     source = read_paper(paper)
     if source.sha256 not in _RUNS:
-        _RUNS[source.sha256] = tuple(_audit(source))
+        if workers > 1 and can_fork():
+            with forked(_audit_part, source, _OTHER, name="audit") as child:
+                mine = _audit(source, _HERE)
+                kind, theirs = child.result()
+            if kind == "inconsistent":
+                raise AuditConsistencyError(str(theirs))
+            if kind == "unverified":
+                raise VerificationError(str(theirs))
+            assert isinstance(theirs, list)
+            parts = sorted(mine + theirs, key=lambda part: part[0])
+        else:
+            parts = _audit(source)
+        _RUNS[source.sha256] = tuple(e for _, entries in parts for e in entries)
     return list(_RUNS[source.sha256])
 
 
 _RUNS: dict[str, tuple[AuditEntry, ...]] = {}
 
+_HERE, _OTHER = 0, 1
+"""The two halves of the entries when the audit runs in two processes (the calling process
+keeps the closed form, which the derivation reuses)."""
 
-def _audit(source: Paper) -> list[AuditEntry]:
+
+def _audit_part(source: Paper, part: int) -> tuple[str, Any]:
+    """The entries of one half, or the message of an inconsistency (raised by the parent
+    with its class: these are not one-line user errors)."""
+    try:
+        return "entries", _audit(source, part)
+    except AuditConsistencyError as exc:
+        return "inconsistent", str(exc)
+    except VerificationError as exc:
+        return "unverified", str(exc)
+
+
+def _audit(source: Paper, part: int | None = None) -> list[tuple[int, list[AuditEntry]]]:
+    """The entries, numbered by their place in the audit, of one half (all by default)."""
     ctx = AuditContext(source)
-    out: list[AuditEntry] = []
+    out: list[tuple[int, list[AuditEntry]]] = []
+    places = itertools.count()
 
-    def add(ids: Sequence[str], source: str, build: Callable[[], Any]) -> Any:
+    def add(ids: Sequence[str], source: str, build: Callable[[], Any], half: int = _HERE) -> Any:
+        place = next(places)
+        if part is not None and half != part:
+            return None
         extra = None
         try:
             got = build()
         except MissingError as exc:
-            out.extend(_failed(entry_id, source, str(exc)) for entry_id in ids)
+            out.append((place, [_failed(entry_id, source, str(exc)) for entry_id in ids]))
             return None
         if isinstance(got, tuple):
             got, extra = got
         produced = got if isinstance(got, list) else [got]
         by_id = {e.id: e for e in produced}
-        for entry_id in ids:
-            out.append(
-                by_id.pop(entry_id)
-                if entry_id in by_id
-                else _failed(entry_id, source, f"the statement for {entry_id} was not found")
-            )
+        entries = [
+            by_id.pop(entry_id)
+            if entry_id in by_id
+            else _failed(entry_id, source, f"the statement for {entry_id} was not found")
+            for entry_id in ids
+        ]
         if by_id:
             raise AuditConsistencyError(f"unexpected audit entries {sorted(by_id)}")
+        out.append((place, entries))
         return extra
 
-    add(["eq:janss"], "eq. (1)", lambda: eq_janss(ctx))
+    add(["eq:janss"], "eq. (1)", lambda: eq_janss(ctx), _OTHER)
     add(["eq:eq1"], "eq. (2)", lambda: eq1(ctx))
     add(
         ["eq:eq2.vartheta", "eq:eq2.theta", "eq:eq2.1", "eq:eq2.2"],
@@ -130,16 +170,17 @@ def _audit(source: Paper) -> list[AuditEntry]:
         lambda: eq2(ctx),
     )
     add(["eq:eq3", "eq:eq3.T", "eq:eq3.eta"], "eq. (4)", lambda: eq3(ctx))
-    add(["eq:ph", "eq:ph.saturation"], "eq. (5)", lambda: eq_ph(ctx))
+    add(["eq:ph", "eq:ph.saturation"], "eq. (5)", lambda: eq_ph(ctx), _OTHER)
     add(
         ["eq:lambda.eta", "eq:lambda.vartheta", "eq:lambda.zeta", "eq:lambda", "eq:lambda.htilde"],
         "eq. (6)",
         lambda: eq_lambda(ctx),
+        _OTHER,
     )
-    add(["eq:ph1"], "eq. (7)", lambda: eq_ph1(ctx))
+    add(["eq:ph1"], "eq. (7)", lambda: eq_ph1(ctx), _OTHER)
     length = add(["eq:myjanss"], "eq. (8)", lambda: eq_myjanss(ctx))
     add(["eq:kj"], "eq. (9)", lambda: eq_kj(ctx, length))
-    add(["eq:kj.length"], "eq. (9)", lambda: eq_kj_length(ctx))
+    add(["eq:kj.length"], "eq. (9)", lambda: eq_kj_length(ctx), _OTHER)
     add(["eq:mui", "eq:mui1"], "eqs. (10), (12)", lambda: eq_mui(ctx))
     add(["eq:mu0"], "eq. (11)", lambda: eq_mu0(ctx))
     add(["num:fig2-ensemble"], "Sec. 2 and Fig. 2", lambda: num_ensemble(ctx))
@@ -161,5 +202,5 @@ def _audit(source: Paper) -> list[AuditEntry]:
     add(["claim:fig6-family"], "Figs. 6 and 7", lambda: claim_fig6(ctx))
     add(["claim:no-universal-curve"], "Sec. 3.2", lambda: claim_universal(ctx))
     add(["claim:no-overweight-same"], "Sec. 3.1", lambda: claim_no_overweight(ctx))
-    add(["claim:moment"], "Sec. 1", lambda: moment_claim(ctx, moment_balance(i)))
+    add(["claim:moment"], "Sec. 1", lambda: moment_claim(ctx, moment_balance(i)), _OTHER)
     return out

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from functools import cache
+
 import sympy as sp
 
 from mumodel.symbolic.derivation.checks import Check, VerificationError
@@ -49,7 +51,9 @@ UNROLLED_GRAINS = 6
 """The closed form is compared with the recursion unrolled for 1..UNROLLED_GRAINS grains."""
 
 
+@cache
 def build_closed_form() -> Step:
+    """The closed form with its proof (formed once per process: the audit reuses it)."""
     residual = induction_residual()
     if residual != 0:
         raise VerificationError(f"step 'closed-form' failed: induction residual {residual}")
