@@ -55,6 +55,8 @@ def progress_bar(total: int, desc: str, quiet: bool = False) -> Iterator[Progres
         return
     from tqdm import tqdm
 
+    # no monitor thread: commands fork workers, and a fork must not copy a running thread
+    tqdm.monitor_interval = 0
     bar = tqdm(total=total, desc=desc, file=sys.stderr, leave=False, unit="part")
     try:
         yield bar

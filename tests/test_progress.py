@@ -14,6 +14,9 @@ from pathlib import Path
 
 import pytest
 
+from mumodel.numeric import progress as progress_module
+from mumodel.numeric.progress import progress_bar
+
 CLI = [sys.executable, "-m", "mumodel.numeric.cli"]
 ENV = dict(os.environ, MPLBACKEND="Agg")
 
@@ -68,3 +71,15 @@ def test_derive_pdf_progress(tmp_path: Path) -> None:
     assert code == 0, err
     assert "pdflatex run 1" in err
     assert out.startswith("wrote ")
+
+
+def test_a_bar_starts_no_thread(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Commands fork workers after showing progress: a bar must leave no thread behind."""
+    import threading
+
+    monkeypatch.setattr(progress_module, "wanted", lambda quiet: True)
+    before = threading.active_count()
+    with progress_bar(3, "work") as bar:
+        bar.update()
+        assert threading.active_count() == before
+    assert threading.active_count() == before
