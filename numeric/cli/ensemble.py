@@ -169,6 +169,7 @@ class Progress:
         if self._bar is None:
             from tqdm import tqdm  # only when a bar is shown: it costs start-up time
 
+            tqdm.monitor_interval = 0  # no monitor thread (workers are forked)
             self._bar = tqdm(
                 total=total,
                 desc="mumodel ensemble",
