@@ -42,6 +42,8 @@ def _one_line(text: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.errors import ParameterError
+    from mumodel.numeric.forked import usable_cores
+    from mumodel.symbolic.audit import run_audit
     from mumodel.symbolic.derivation.checks import VerificationError
     from mumodel.symbolic.document import check_writable, write_document
     from mumodel.symbolic.latex.config import LatexConfig
@@ -55,6 +57,8 @@ def run(args: argparse.Namespace) -> int:
         raise ParameterError(f"--out: cannot write to {out} ({_one_line(str(exc))})") from None
 
     try:
+        # the document's section on the differences is the audit's: half of it on a second core
+        run_audit(workers=usable_cores())
         result = write_document(
             out, pdf=args.pdf, config=LatexConfig(mul_symbol=args.mul), quiet=args.quiet
         )
