@@ -18,7 +18,7 @@ import sys
 from collections.abc import Iterator
 from typing import Any, Protocol
 
-__all__ = ["Progress", "progress_bar", "wanted"]
+__all__ = ["Progress", "progress_bar", "tqdm_bar", "wanted"]
 
 
 class Progress(Protocol):
@@ -47,15 +47,27 @@ def wanted(quiet: bool) -> bool:
         return False
 
 
+def tqdm_bar(**options: Any) -> Any:
+    """A ``tqdm`` bar made with ``options``, without tqdm's monitor thread.
+
+    tqdm starts a thread that watches its bars unless ``tqdm.monitor_interval`` is 0; a
+    running thread makes forking unsafe (:mod:`mumodel.numeric.forked`), and the ensemble
+    and ``reproduce`` fork while a bar is shown.  (tqdm is imported here, when a bar is
+    shown: it costs start-up time.)
+    """
+    from tqdm import tqdm
+
+    tqdm.monitor_interval = 0
+    return tqdm(**options)
+
+
 @contextlib.contextmanager
 def progress_bar(total: int, desc: str, quiet: bool = False) -> Iterator[Progress]:
     """A tqdm bar of ``total`` steps on standard error, or a silent stand-in."""
     if not wanted(quiet):
         yield _Silent()
         return
-    from tqdm import tqdm
-
-    bar = tqdm(total=total, desc=desc, file=sys.stderr, leave=False, unit="part")
+    bar = tqdm_bar(total=total, desc=desc, file=sys.stderr, leave=False, unit="part")
     try:
         yield bar
     finally:

@@ -93,7 +93,8 @@ def test_progress_auto_is_silent_off_a_terminal() -> None:
         (["--grains", "100001"], "grains must be an integer >= 1, <= 100000"),
         (["--mass", "1e308"], "mass must be <= "),
         (["--overweight", "1e305"], "overweight must be <= "),
-        (["--threads", "0"], "threads must be an integer >= 1"),
+        (["--workers", "0"], "argument --workers: workers must be an integer >= 1, <= 8"),
+        (["--workers", "9"], "argument --workers: workers must be an integer >= 1, <= 8"),
     ],
 )
 def test_bad_input_one_line_exit_2(

@@ -1,5 +1,5 @@
-"""The chunked, threaded ensemble: exact independence of chunk size and threads, the tile's
-arithmetic against the generated kernels, stable std for huge forces, bounds up front."""
+"""The chunked ensemble on worker processes: exact independence of chunk size and workers,
+the tile's arithmetic against the generated kernels, stable std for huge forces, bounds up front."""
 
 from __future__ import annotations
 
@@ -40,13 +40,13 @@ def _fields(st: object) -> list[np.ndarray]:
 
 
 @pytest.mark.parametrize("method", ["exact", "histogram"])
-def test_results_are_exactly_the_same_for_every_chunk_size_and_thread_count(method: str) -> None:
+def test_results_are_exactly_the_same_for_every_chunk_size_and_worker_count(method: str) -> None:
     """Tolerance: none. Every statistic is bit for bit the same (the unit sums are added in
     configuration order, and every value is computed by the same elementwise operations)."""
     spec = EnsembleSpec(configs=5 * BLOCK + 37, grains=150, seed=11)
     runs = [
-        run_ensemble(spec, chunk=chunk, threads=threads, quantile_method=method)
-        for chunk, threads in [(None, 1), (1, 1), (BLOCK, 2), (3 * BLOCK, 3), (10**6, 2)]
+        run_ensemble(spec, chunk=chunk, workers=workers, quantile_method=method)
+        for chunk, workers in [(None, 1), (1, 1), (BLOCK, 2), (3 * BLOCK, 3), (10**6, 2), (1, 8)]
     ]
     for other in runs[1:]:
         for a, b in zip(_fields(runs[0]), _fields(other), strict=True):
@@ -55,8 +55,8 @@ def test_results_are_exactly_the_same_for_every_chunk_size_and_thread_count(meth
 
 def test_the_vertical_load_is_as_independent_of_chunks() -> None:
     spec = EnsembleSpec(configs=2 * BLOCK + 3, grains=70, seed=4, overweight=80.8)
-    a = run_ensemble(spec, chunk=BLOCK, threads=1, convention="vertical")
-    b = run_ensemble(spec, threads=2, convention="vertical")
+    a = run_ensemble(spec, chunk=BLOCK, workers=1, convention="vertical")
+    b = run_ensemble(spec, workers=2, convention="vertical")
     for x, y in zip(_fields(a), _fields(b), strict=True):
         np.testing.assert_array_equal(x, y)
 
@@ -159,7 +159,7 @@ def test_long_packings_stay_under_the_memory_cap() -> None:
         "resource.setrlimit(resource.RLIMIT_AS, (2**30, 2**30))\n"
         "from mumodel.numeric.cli import main\n"
         "sys.exit(main(['ensemble', '--configs', '90', '--grains', '100000', '--format', "
-        "'csv', '--threads', '2']))\n"
+        "'csv', '--workers', '2']))\n"
     )
     proc = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=False, timeout=600

@@ -18,6 +18,7 @@ from mumodel.numeric.cli.common import (
     seed_int,
 )
 from mumodel.numeric.paper import FIG2
+from mumodel.numeric.progress import tqdm_bar
 
 __all__ = ["MAX_CLI_CONFIGS", "MAX_CLI_GRAINS", "Progress", "register"]
 
@@ -40,9 +41,10 @@ def register(sub: Any) -> None:
         f"{FIG2.grains} grains of {FIG2.mass:g} g at alpha = {FIG2.alpha_deg:g} deg, seed "
         f"{FIG2.seed}) and reports, per contact i "
         "(grain 0 on top), the mean, standard deviation (ddof = 0), min, max and quantiles of "
-        "the apparent mass P_{i,i+1} in g. Configurations are streamed in chunks on worker "
-        "threads: memory does not grow with the number of configurations, and no result "
-        "depends on the chunk size or the number of threads. Quantiles are exact while the "
+        "the apparent mass P_{i,i+1} in g. Configurations are streamed in chunks by worker "
+        "processes (this one and forked children; one chunk runs without a fork): memory "
+        "does not grow with the number of configurations, and no result depends on the "
+        "chunk size or the number of workers. Quantiles are exact while the "
         "K*N values fit 64 MiB, else from a fixed-bin histogram per depth (its bin width, the "
         "resolution, is reported). Caps: --grains <= 100000, --configs <= 10^9, bins x grains "
         "<= 4194304 counters (fewer bins are used beyond), mass and overweight such that no "
@@ -130,10 +132,10 @@ def register(sub: Any) -> None:
         "depend on it)",
     )
     p.add_argument(
-        "--threads",
-        type=positive_int("threads", 8),
+        "--workers",
+        type=positive_int("workers", 8),
         default=None,
-        help="worker threads, 1 .. 8 (default: the usable cores; results do not depend on it)",
+        help="worker processes, 1 .. 8 (default: the usable cores; results do not depend on it)",
     )
     add_apparent_argument(p)
     g = p.add_mutually_exclusive_group()
@@ -167,9 +169,7 @@ class Progress:
         if not self.enabled:
             return
         if self._bar is None:
-            from tqdm import tqdm  # only when a bar is shown: it costs start-up time
-
-            self._bar = tqdm(
+            self._bar = tqdm_bar(
                 total=total,
                 desc="mumodel ensemble",
                 unit=" configurations",
@@ -211,7 +211,7 @@ def run(args: argparse.Namespace) -> int:
         st = run_ensemble(
             spec,
             chunk=args.chunk,
-            threads=args.threads,
+            workers=args.workers,
             progress=progress,
             quantiles=levels,
             convention=args.apparent,

@@ -1,11 +1,11 @@
-"""Per-depth statistics of an ensemble, computed chunk by chunk on worker threads.
+"""Per-depth statistics of an ensemble, computed chunk by chunk by worker processes.
 
 Mean and standard deviation (population, ``ddof = 0``) come from the unit sums of
 :mod:`.sweep`: ``mean = c (1 + S1/K)`` and ``std = c sqrt(S2/K - (S1/K)^2)`` with ``c`` the
 apparent mass of the homogeneous packing at the middle of the box per depth
 (:func:`.bounds.box_center`, known before any draw); the unit sums are added in configuration order
-whatever the chunk size or the number of threads, so every statistic is *exactly* the same
-for every chunk size and thread count.  Minimum and maximum are exact.  Quantiles by one of
+whatever the chunk size or the number of workers, so every statistic is *exactly* the same
+for every chunk size and worker count.  Minimum and maximum are exact.  Quantiles by one of
 two methods:
 
 * ``exact``: when the ``N x K`` values fit :data:`QUANTILE_BUDGET` bytes they are kept and
@@ -14,18 +14,15 @@ two methods:
   lies within one bin width of the exact order statistic, and the bin width per depth is
   reported as ``quantile_resolution``.
 
-Chunks run on ``threads`` worker threads (NumPy releases the GIL in its loops); each worker
-has its own scratch arrays and histogram counters, merged at the end.
+Chunks are swept by ``workers`` processes, this one and forked children (:mod:`.parallel`:
+NumPy's reductions and scatter-adds hold the GIL, so threads would not run them side by
+side); each worker has its own scratch arrays and histogram counters, summed at the end.
 """
 
 from __future__ import annotations
 
 import math
-import os
-import queue
-from collections import deque
 from collections.abc import Callable, Sequence
-from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -35,23 +32,24 @@ from numpy.typing import NDArray
 from mumodel.numeric.ensemble.bounds import box_center, histogram_bounds
 from mumodel.numeric.ensemble.draws import block_configs
 from mumodel.numeric.ensemble.histogram import DEFAULT_BINS, Histogram, histogram_bins
-from mumodel.numeric.ensemble.spec import EnsembleSpec, check_int, check_levels
-from mumodel.numeric.ensemble.sweep import (
-    ChunkPart,
-    Shift,
-    Workspace,
-    chunk_configs,
-    unit_configs,
+from mumodel.numeric.ensemble.parallel import (
+    MAX_WORKERS,
+    default_workers,
+    plan_workers,
+    sweep_chunks,
+    value_store,
 )
+from mumodel.numeric.ensemble.spec import EnsembleSpec, check_int, check_levels
+from mumodel.numeric.ensemble.sweep import ChunkPart, Shift, chunk_configs, unit_configs
 from mumodel.numeric.errors import ParameterError
 
 __all__ = [
     "CONVENTIONS",
     "DEFAULT_QUANTILES",
-    "MAX_THREADS",
+    "MAX_WORKERS",
     "QUANTILE_BUDGET",
     "EnsembleStats",
-    "default_threads",
+    "default_workers",
     "run_ensemble",
 ]
 
@@ -68,18 +66,6 @@ CONVENTIONS = ("normal", "vertical")
 SCALE_ABOVE = 1e100
 """Above this bound on the apparent mass the shifted values are also scaled (their squares,
 summed over up to 2^31 configurations, must stay finite)."""
-
-MAX_THREADS = 8
-"""Most worker threads (each holds its own scratch arrays and counters)."""
-
-
-def default_threads() -> int:
-    """The cores this process may use, at most :data:`MAX_THREADS`."""
-    try:
-        cores = len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):  # pragma: no cover - platforms without affinity
-        cores = os.cpu_count() or 1
-    return max(1, min(MAX_THREADS, cores))
 
 
 @dataclass(frozen=True)
@@ -162,7 +148,7 @@ def run_ensemble(
     spec: EnsembleSpec,
     *,
     chunk: int | None = None,
-    threads: int | None = None,
+    workers: int | None = None,
     progress: Callable[[int, int], None] | None = None,
     quantiles: Sequence[float] = DEFAULT_QUANTILES,
     convention: str = "normal",
@@ -178,9 +164,9 @@ def run_ensemble(
     chunk : int, optional
         Configurations per chunk (rounded up to a multiple of the summation unit, and capped
         so a chunk's draws stay within 64 MiB); the results do not depend on it.
-    threads : int, optional
-        Worker threads, 1 .. :data:`MAX_THREADS` (default: the usable cores); the results do
-        not depend on it.
+    workers : int, optional
+        Worker processes, 1 .. :data:`MAX_WORKERS` (default: the usable cores); the results
+        do not depend on it.  Small ensembles (one chunk) run in process, without a fork.
     progress : callable, optional
         Called as ``progress(done, configs)`` after every chunk, in order.
     quantiles : sequence of float
@@ -212,8 +198,9 @@ def run_ensemble(
         )
     if chunk is not None:
         chunk = check_int("chunk", chunk, 1)
-    workers = default_threads() if threads is None else check_int("threads", threads, 1)
-    workers = min(workers, MAX_THREADS)
+    workers = (
+        default_workers() if workers is None else check_int("workers", workers, 1, MAX_WORKERS)
+    )
     k_total, n = spec.configs, spec.grains
     method = quantile_method
     if method == "auto":
@@ -225,7 +212,7 @@ def run_ensemble(
             f"exact quantiles keep every value: configs x grains must be <= "
             f"{4 * QUANTILE_BUDGET // 8} (got {k_total * n}); use the histogram method"
         )
-    store = np.empty((n, k_total)) if method == "exact" else None
+    store: Array | None = None
     box = (n, spec.mu_range, spec.sigma_range, spec.alpha, spec.mass, spec.overweight, convention)
     lo, hi = histogram_bounds(*box)
     center = box_center(*box)
@@ -237,20 +224,9 @@ def run_ensemble(
     unit = unit_configs(n)
     width = chunk_configs(n, k_total, chunk)
     starts = list(range(0, k_total, width))
-    workers = max(1, min(workers, len(starts)))
-
-    pool: queue.SimpleQueue[Workspace] = queue.SimpleQueue()
-    spaces = [Workspace(spec, width, hist) for _ in range(workers)]
-    for ws in spaces:
-        pool.put(ws)
-
-    def work(start: int) -> ChunkPart:
-        ws = pool.get()
-        try:
-            stop = min(start + width, k_total)
-            return ws.sweep(start, stop, convention, shift, unit, store)
-        finally:
-            pool.put(ws)
+    workers = plan_workers(workers, len(starts))
+    if method == "exact":
+        store = value_store(n, k_total, shared=workers > 1)
 
     s1 = np.zeros(n)
     s2 = np.zeros(n)
@@ -266,23 +242,7 @@ def run_ensemble(
         if progress is not None:
             progress(part.stop, k_total)
 
-    if workers == 1:
-        for start in starts:
-            fold(work(start))
-    else:
-        with ThreadPoolExecutor(max_workers=workers) as ex:
-            pending: deque[Future[ChunkPart]] = deque()
-            it = iter(starts)
-            try:
-                for start in it:
-                    pending.append(ex.submit(work, start))
-                    if len(pending) >= 2 * workers:
-                        fold(pending.popleft().result())
-                while pending:
-                    fold(pending.popleft().result())
-            finally:
-                for fut in pending:
-                    fut.cancel()
+    counts = sweep_chunks(spec, width, unit, convention, shift, hist, store, workers, fold)
 
     mean_z = s1 / k_total
     var_z = np.maximum(s2 / k_total - mean_z * mean_z, 0.0)
@@ -298,11 +258,7 @@ def run_ensemble(
         res = np.zeros(n)
     elif method == "histogram":
         assert hist is not None
-        counts = spaces[0].counts  # 32-bit: no bin holds more than configs <= 2^31 - 1
-        assert counts is not None
-        for ws in spaces[1:]:
-            assert ws.counts is not None
-            counts += ws.counts
+        assert counts is not None  # 32-bit: no bin holds more than configs <= 2^31 - 1
         qs = hist.quantiles(counts, levels, k_total, vmin, vmax)
         res = hist.width.copy()
     else:
