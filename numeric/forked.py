@@ -121,6 +121,18 @@ def _frame(obj: object) -> bytes:
     return _HEADER.pack(len(data)) + data
 
 
+def _error_frame(cls: type[MuModelError], text: str) -> bytes:
+    try:
+        return _frame(("error", cls, text))
+    except Exception:  # a class pickle cannot name (a local one): the base class
+        return _frame(("error", MuModelError, text))
+
+
+def _internal_frame(exc: BaseException) -> bytes:
+    text = _one_line(exc)
+    return _frame(("internal", type(exc).__name__ + (f": {text}" if text else "")))
+
+
 def _write_all(fd: int, data: bytes) -> None:
     view = memoryview(data)
     while view:
@@ -271,12 +283,16 @@ def _run_child(
         _started.clear()
         _channel[:] = [fd]
         try:
-            frame = _frame(("result", target(*args)))
+            value = target(*args)
         except MuModelError as exc:
-            frame = _frame(("error", type(exc), _one_line(exc)))
+            frame = _error_frame(type(exc), _one_line(exc))
         except BaseException as exc:  # reported to the parent, which owns the error policy
-            text = _one_line(exc)
-            frame = _frame(("internal", type(exc).__name__ + (f": {text}" if text else "")))
+            frame = _internal_frame(exc)
+        else:
+            try:
+                frame = _frame(("result", value))
+            except Exception as exc:  # a result that cannot be pickled
+                frame = _internal_frame(exc)
         _write_all(fd, frame)
         code = 0
     except BaseException:

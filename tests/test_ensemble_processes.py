@@ -1,0 +1,235 @@
+"""The ensemble on forked worker processes: when it forks, errors and signals in workers,
+progress in order, exact quantiles through shared memory, no child left behind."""
+
+from __future__ import annotations
+
+import io
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mumodel.numeric.cli import main
+from mumodel.numeric.cli.ensemble import Progress
+from mumodel.numeric.ensemble import BLOCK, EnsembleSpec, run_ensemble
+from mumodel.numeric.ensemble import sweep as sweep_module
+from mumodel.numeric.ensemble.parallel import plan_workers, value_store
+from mumodel.numeric.errors import InadmissibleError, ParameterError
+from mumodel.numeric.forked import children_started, forked
+
+SPEC = EnsembleSpec(configs=4 * BLOCK + 11, grains=40, seed=21)
+"""Five chunks of one block: enough for every worker to sweep some."""
+
+FIELDS = ("mean", "std", "minimum", "maximum", "quantiles")
+
+
+def _children(pid: int) -> list[int]:
+    """Processes whose parent is ``pid`` (zombies included: they were not reaped)."""
+    out = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                stat = (entry / "stat").read_text()
+            except OSError:
+                continue
+            if int(stat.rsplit(")", 1)[1].split()[1]) == pid:
+                out.append(int(entry.name))
+    return out
+
+
+@pytest.fixture
+def parent_pid() -> Iterator[int]:
+    """This process, with no child before the test; the test must leave none either."""
+    pid = os.getpid()
+    before = set(_children(pid))
+    yield pid
+    assert set(_children(pid)) <= before, "a worker outlived the run"
+
+
+def _same(a: object, b: object) -> None:
+    for f in FIELDS:
+        np.testing.assert_array_equal(getattr(a, f), getattr(b, f))
+
+
+@pytest.mark.parametrize("method", ["exact", "histogram", "auto"])
+def test_workers_fork_and_give_the_same_bits(method: str, parent_pid: int) -> None:
+    ref = run_ensemble(SPEC, workers=1, quantile_method=method)
+    before = children_started()
+    for workers in (2, 3):
+        st = run_ensemble(SPEC, workers=workers, quantile_method=method)
+        _same(ref, st)
+    assert children_started() == before + 1 + 2  # W - 1 children per run: the parent works too
+
+
+def test_one_chunk_or_one_worker_runs_without_a_fork(parent_pid: int) -> None:
+    before = children_started()
+    small = run_ensemble(EnsembleSpec(configs=BLOCK, grains=40, seed=21), workers=8)
+    one = run_ensemble(SPEC, workers=1)
+    big_chunk = run_ensemble(SPEC, workers=4, chunk=10 * BLOCK)
+    assert children_started() == before
+    _same(one, big_chunk)
+    assert small.configs == BLOCK
+    assert plan_workers(8, 1) == 1
+    assert plan_workers(8, 3) == 3
+
+
+def test_progress_comes_in_configuration_order(parent_pid: int) -> None:
+    calls: list[tuple[int, int]] = []
+    run_ensemble(SPEC, workers=3, progress=lambda d, t: calls.append((d, t)))
+    k = SPEC.configs
+    assert calls == [(min(j * BLOCK, k), k) for j in range(1, 6)]
+
+
+def test_a_progress_bar_starts_no_thread_so_the_next_run_still_forks(parent_pid: int) -> None:
+    bar = Progress("always", stream=io.StringIO())
+    run_ensemble(SPEC, workers=2, progress=bar)
+    bar.close()
+    assert threading.active_count() == 1  # tqdm's monitor thread was not started
+    before = children_started()
+    run_ensemble(SPEC, workers=2)
+    assert children_started() == before + 1
+
+
+def test_no_fork_while_another_thread_runs(parent_pid: int) -> None:
+    stop = threading.Event()
+    t = threading.Thread(target=stop.wait)
+    t.start()
+    try:
+        before = children_started()
+        st = run_ensemble(SPEC, workers=2)
+        assert children_started() == before
+    finally:
+        stop.set()
+        t.join()
+    _same(st, run_ensemble(SPEC, workers=2))
+
+
+def test_shared_values_are_written_by_a_child_in_place() -> None:
+    store = value_store(3, 4, shared=True)
+    store[:] = 0.0
+
+    def fill() -> None:
+        store[1, 2:] = 7.5
+
+    with forked(fill) as child:
+        child.result()
+    np.testing.assert_array_equal(store, [[0, 0, 0, 0], [0, 0, 7.5, 7.5], [0, 0, 0, 0]])
+    private = value_store(3, 4, shared=False)
+
+    def fill_private() -> None:
+        private[:] = 1.0
+
+    private[:] = 0.0
+    with forked(fill_private) as child:
+        child.result()
+    assert not private.any()  # the control: without shared memory the parent sees nothing
+
+
+def _fail_in_children(monkeypatch: pytest.MonkeyPatch, how: str) -> None:
+    """Make every chunk a child sweeps fail as ``how`` says (the parent's own chunks run)."""
+    parent = os.getpid()
+    original = sweep_module.Workspace.sweep
+
+    def sweep(self: sweep_module.Workspace, start: int, *args: object, **kw: object) -> object:
+        if os.getpid() != parent:
+            if how == "inadmissible":
+                raise InadmissibleError(
+                    f"inadmissible: configuration {start}: contact (3,4) is not compressive"
+                )
+            if how == "bug":
+                raise ZeroDivisionError("float division by zero")
+            os.kill(os.getpid(), signal.SIGKILL)
+        return original(self, start, *args, **kw)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(sweep_module.Workspace, "sweep", sweep)
+
+
+def test_an_inadmissible_configuration_in_a_worker_is_raised_in_the_parent(
+    monkeypatch: pytest.MonkeyPatch, parent_pid: int
+) -> None:
+    _fail_in_children(monkeypatch, "inadmissible")
+    with pytest.raises(InadmissibleError) as exc:
+        run_ensemble(SPEC, workers=2)
+    assert str(exc.value).startswith("inadmissible: configuration ")
+    assert str(exc.value).endswith(": contact (3,4) is not compressive")
+
+
+@pytest.mark.parametrize(
+    ("how", "status", "message"),
+    [
+        ("inadmissible", 2, "mumodel: error: inadmissible: configuration "),
+        ("bug", 70, "mumodel: internal error: ensemble worker 1: ZeroDivisionError: float "),
+        ("kill", 70, "ended without a result: signal 9 (SIGKILL)"),
+    ],
+)
+def test_worker_failures_are_one_line_on_the_command_line(
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+    parent_pid: int,
+    how: str,
+    status: int,
+    message: str,
+) -> None:
+    _fail_in_children(monkeypatch, how)
+    argv = ["ensemble", "--configs", str(SPEC.configs), "--grains", "40", "--workers", "2"]
+    assert main(argv) == status
+    cap = capsys.readouterr()
+    assert cap.out == ""
+    assert message in cap.err
+    assert cap.err.count("\n") == 1
+    assert "Traceback" not in cap.err
+
+
+def test_bad_worker_counts_are_refused() -> None:
+    for bad in (0, 9, 2.0):
+        with pytest.raises(ParameterError, match=r"workers must be an integer >= 1 and <= 8"):
+            run_ensemble(SPEC, workers=bad)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    ("sig", "group"),
+    [(signal.SIGINT, False), (signal.SIGTERM, False), (signal.SIGINT, True)],
+)
+def test_a_stopped_run_leaves_no_worker_behind(sig: int, group: bool) -> None:
+    """The signal to the command alone (its workers are killed by it) or to its whole process
+    group, as Ctrl-C does (the workers take the default action and die with it)."""
+    argv = [sys.executable, "-m", "mumodel.numeric.cli", "ensemble", "--configs", "10000000"]
+    argv += ["--grains", "1000", "--workers", "2", "--no-quantiles", "--format", "json"]
+    proc = subprocess.Popen(
+        argv,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+        env=dict(os.environ, MPLBACKEND="Agg"),
+    )
+    try:
+        end = time.monotonic() + 120
+        workers: list[int] = []
+        while not workers:
+            assert proc.poll() is None, proc.communicate()
+            assert time.monotonic() < end, "the run never forked a worker"
+            workers = _children(proc.pid)
+            time.sleep(0.05)
+        time.sleep(0.3)  # inside the sweep
+        if group:
+            os.killpg(proc.pid, sig)
+        else:
+            proc.send_signal(sig)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
+    assert proc.returncode == 128 + sig, err
+    assert out == ""
+    assert err.strip().splitlines() == [f"mumodel: interrupted by {signal.Signals(sig).name}"]
+    for pid in workers:
+        assert not Path(f"/proc/{pid}").exists(), f"worker {pid} outlived the run"
