@@ -88,19 +88,45 @@ def _best(fn: Callable[[], object], repeat: int) -> float:
 
 
 _WRAPPER = (
-    "import sys\n"
+    "import resource, sys\n"
     "from mumodel.numeric.cli import main\n"
+    "from mumodel.numeric.forked import children_started\n"
     "rc = main(sys.argv[1:])\n"
     "try:\n"
     "    hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM')][0].split()[1]\n"
     "except OSError:\n"
-    "    import resource\n"
     "    hwm = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
-    "sys.stderr.write('\\nPEAK_KIB=%s\\n' % hwm)\n"
+    "kids = children_started()\n"
+    "child = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss if kids else 0\n"
+    "sys.stderr.write('\\nPEAK_KIB=%d\\nCHILDREN=%d\\nCHILD_PEAK_KIB=%d\\n'\n"
+    "                 % (int(hwm) + kids * child, kids, child))\n"
     "raise SystemExit(rc)\n"
 )
-"""Runs the CLI and reports its peak resident memory (VmHWM, reset by exec, unlike
-``ru_maxrss`` which a forked child inherits from a large parent)."""
+"""Runs the CLI and reports its peak resident memory: its own (VmHWM, reset by exec, unlike
+``ru_maxrss`` which a forked child inherits from a large parent) plus, when it forked
+children (:func:`~mumodel.numeric.forked.children_started`), that many times the largest
+child's (``RUSAGE_CHILDREN``'s ``ru_maxrss``: the children are reaped by then).  A child's
+peak counts the pages it shares with the parent too, so the sum is an upper bound."""
+
+
+def _peak(stderr: str) -> tuple[float | None, str]:
+    """The peak (MiB) a wrapper reported, and how it is made up when children ran."""
+    found = {}
+    for line in stderr.splitlines():
+        key, sep, value = line.partition("=")
+        if sep and key in ("PEAK_KIB", "CHILDREN", "CHILD_PEAK_KIB"):
+            found[key] = int(value)
+    if "PEAK_KIB" not in found:
+        return None, ""
+    total, kids, child = found["PEAK_KIB"], found.get("CHILDREN", 0), found.get("CHILD_PEAK_KIB", 0)
+    how = ""
+    if kids:
+        how = (
+            f"peak = this process {(total - kids * child) / 1024:.1f} MiB + {kids} forked "
+            f"{'child' if kids == 1 else 'children'} x {child / 1024:.1f} MiB (the largest, "
+            "RUSAGE_CHILDREN; pages shared with the parent counted in each)"
+        )
+    return total / 1024, how
 
 
 def _process(argv: list[str], repeat: int, expect: int = 0) -> tuple[float, float | None, str]:
@@ -120,9 +146,7 @@ def _process(argv: list[str], repeat: int, expect: int = 0) -> tuple[float, floa
             env=env,
         )
         best = min(best, time.perf_counter() - t0)
-        for line in proc.stderr.splitlines():
-            if line.startswith("PEAK_KIB="):
-                peak = int(line.split("=")[1]) / 1024
+        peak = _peak(proc.stderr)[0]
         if proc.returncode != expect:
             first = (proc.stderr.strip().splitlines() or [""])[0]
             note = f"exit {proc.returncode}: {first[:80]}"
@@ -192,7 +216,8 @@ ENSEMBLE_FLOOR_RATIO = 0.75
 """The ensemble floor: ``mumodel ensemble`` within 0.75 x the time of the baseline script."""
 
 ENSEMBLE_PEAK_MIB = 256.0
-"""The ensemble's memory bound at 10^5 x 10^3 (peak resident memory of the process)."""
+"""The ensemble's memory bound at 10^5 x 10^3 (peak resident memory of the process plus its
+forked workers')."""
 
 BASELINE_SCRIPT = Path("shared") / "bench" / "ensemble_baseline.py"
 """The named baseline of the ensemble floor, looked for beside the repository (``../shared``)."""
@@ -225,24 +250,21 @@ def _children_cpu() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def _timed(cmd: list[str]) -> tuple[float, float, float | None, str, str]:
-    """Wall time, CPU time (user + system, all threads), peak RSS (MiB), stdout and a note
-    (non-zero exit) of one process."""
+def _timed(cmd: list[str]) -> tuple[float, float, float | None, str, str, str]:
+    """Wall time, CPU time (user + system, all threads and children), peak RSS (MiB), stdout,
+    a note (non-zero exit) and how the peak is made up, of one process."""
     env = dict(os.environ, MPLBACKEND="Agg")
     c0 = _children_cpu()
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, capture_output=True, text=True, check=False, env=env)
     seconds = time.perf_counter() - t0
     cpu = _children_cpu() - c0
-    peak = None
-    for line in proc.stderr.splitlines():
-        if line.startswith("PEAK_KIB="):
-            peak = int(line.split("=")[1]) / 1024
+    peak, how = _peak(proc.stderr)
     note = ""
     if proc.returncode != 0:
         lines = proc.stderr.strip().splitlines() or [""]
         note = f"exit {proc.returncode}: {lines[0][:80]}"
-    return seconds, cpu, peak, proc.stdout, note
+    return seconds, cpu, peak, proc.stdout, note, how
 
 
 def _agreement(ours: str, base: str, configs: int) -> str:
@@ -261,8 +283,9 @@ def _agreement(ours: str, base: str, configs: int) -> str:
 
 def case_ensemble(repeat: int, quick: bool) -> list[BenchResult]:
     """``mumodel ensemble`` 10^5 x 10^3 (default output: quantiles, min, max) and the named
-    baseline script, both as whole processes, run alternately ``repeat`` times (best of
-    each).  Floor: at most 0.75 x the baseline's time; peak memory at most 256 MiB."""
+    baseline script, both as whole processes, run alternately ``repeat`` times (best time of
+    each).  Floor: at most 0.75 x the baseline's time; peak memory (the largest of the runs,
+    forked workers included, :data:`_WRAPPER`) at most 256 MiB."""
     k = 10**4 if quick else 10**5
     name = f"ensemble {k:.0e} x 1e3 (process)"
     ours_cmd = [
@@ -279,27 +302,31 @@ def case_ensemble(repeat: int, quick: bool) -> list[BenchResult]:
         "json",
     ]
     script = find_baseline()
-    best, cpu, peak, note, out = math.inf, math.nan, None, "", ""
+    best, cpu, peak, note, out, how = math.inf, math.nan, None, "", "", ""
     base_best, base_cpu, base_peak, base_out = math.inf, math.nan, None, ""
     for _ in range(repeat):
         if script is not None:
             cmd = [sys.executable, "-c", _SCRIPT_WRAPPER, str(script), str(k), "1000"]
-            t, c, p, base_run, base_note = _timed(cmd)
+            t, c, p, base_run, base_note, _ = _timed(cmd)
             if base_note:
                 note = f"baseline {base_note}"
             elif t < base_best:
                 base_best, base_cpu, base_peak, base_out = t, c, p, base_run
-        t, c, p, run, run_note = _timed(ours_cmd)
+        t, c, p, run, run_note, run_how = _timed(ours_cmd)
         note = run_note or note
         if t < best:
-            best, cpu, peak, out = t, c, p, run
+            best, cpu, out = t, c, run
+        if p is not None and (peak is None or p > peak):  # memory: the largest of the runs
+            peak, how = p, run_how
     if script is None:
         note = note or f"baseline {BASELINE_SCRIPT} not found above {Path(__file__).parent}"
     elif not note:
         note = (
-            f"{_agreement(out, base_out, k)}; CPU {cpu:.2f} s (all threads) against "
+            f"{_agreement(out, base_out, k)}; CPU {cpu:.2f} s (all processes) against "
             f"{base_cpu:.2f} s"
         )
+    if how:
+        note = f"{note}; {how}"
     rows = [
         BenchResult(
             name,

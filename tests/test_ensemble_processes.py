@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from mumodel.numeric.bench import _WRAPPER, _peak
 from mumodel.numeric.cli import main
 from mumodel.numeric.cli.ensemble import Progress
 from mumodel.numeric.ensemble import BLOCK, EnsembleSpec, run_ensemble
@@ -233,3 +234,35 @@ def test_a_stopped_run_leaves_no_worker_behind(sig: int, group: bool) -> None:
     assert err.strip().splitlines() == [f"mumodel: interrupted by {signal.Signals(sig).name}"]
     for pid in workers:
         assert not Path(f"/proc/{pid}").exists(), f"worker {pid} outlived the run"
+
+
+def test_the_benchmark_peak_counts_the_forked_workers() -> None:
+    """The wrapper the benchmarks run adds (children) x (the largest child's peak) to the
+    process's own peak; both parts are reported and parsed back."""
+    argv = ["ensemble", "--configs", str(3 * BLOCK), "--grains", "300", "--workers", "3"]
+    proc = subprocess.run(
+        [sys.executable, "-c", _WRAPPER, *argv, "--format", "json"],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    values = dict(line.split("=") for line in proc.stderr.splitlines() if "=" in line)
+    total, kids, child = (int(values[k]) for k in ("PEAK_KIB", "CHILDREN", "CHILD_PEAK_KIB"))
+    assert kids == 2
+    assert child > 10 * 1024  # a child holds at least NumPy (and its scratch arrays)
+    own = total - kids * child
+    assert own > 10 * 1024
+    peak, how = _peak(proc.stderr)
+    assert peak == total / 1024
+    assert "+ 2 forked children x" in how
+    one = subprocess.run(
+        [sys.executable, "-c", _WRAPPER, "ensemble", "--configs", "10", "--grains", "5"],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=300,
+    )
+    assert "CHILDREN=0" in one.stderr  # one chunk: no fork, nothing added
+    assert _peak(one.stderr)[1] == ""
