@@ -11,7 +11,7 @@ give ``u = (x >> 32) / 2**32`` for ``mu`` and whose low 32 bits give
 ``sigma``).  The uniforms are thus multiples of ``2**-32`` in ``[0, 1)``, and they come out
 already laid out as the sweep uses them (one row per contact, the configurations along the
 row).  Configuration ``k`` depends only on ``seed``, ``k``, ``N`` and the ranges: not on the
-chunk size, the number of threads or the number of configurations.
+chunk size, the number of workers or the number of configurations.
 
 Examples
 --------

@@ -16,7 +16,7 @@ rounding to an integer is one addition: ``z h_i + (M - q_i + r bins)`` with
 ``M = 1.5 * 2**52`` is a double in ``[2**52, 2**53)``, where doubles are the integers and
 their bit patterns are consecutive, so the bits minus those of ``M`` are the flat counter
 index ``k + r bins`` of row ``r``.  Only elementwise operations on one value decide its bin,
-so the assignment never depends on the chunk, the tile or the thread.
+so the assignment never depends on the chunk, the tile or the worker.
 
 Examples
 --------

@@ -21,10 +21,11 @@ directly (it is contact-major), so nothing is transposed.  Per tile:
 
 Every value is computed by the same elementwise operations whatever the chunk or tile, and a
 unit's sums by the same NumPy reductions (``sum``, ``einsum``) over the unit's contiguous
-values, so the results do not depend on the chunk size, the tile or the number of threads
+values, so the results do not depend on the chunk size, the tile or the number of workers
 (the caller adds unit sums in configuration order; ``tests/test_ensemble_sweep.py`` checks
-equality).  NumPy releases the GIL inside each of these operations, so worker threads run
-them concurrently; per row and per tile only a few dozen calls run in Python.
+equality).  Per row and per tile only a few dozen calls run in Python.  Workers are
+processes (:mod:`.parallel`): several of these NumPy calls (``add.at``, ``einsum``, the
+reductions along rows) hold the GIL, so threads would not run them side by side.
 """
 
 from __future__ import annotations
@@ -127,7 +128,7 @@ class _Tile:
 
 
 class Workspace:
-    """Scratch arrays of one worker, reused chunk after chunk (never shared by two threads).
+    """Scratch arrays of one worker, reused chunk after chunk (never shared by two workers).
 
     ``width`` is kept for the callers' sake: a workspace sweeps any range of
     configurations, one block at a time.
