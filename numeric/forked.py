@@ -121,6 +121,22 @@ def _frame(obj: object) -> bytes:
     return _HEADER.pack(len(data)) + data
 
 
+PIPE_BYTES = 1 << 20
+"""The capacity asked for the pipes (Linux: ``F_SETPIPE_SZ``, 1 MiB, the default cap for
+unprivileged processes): fewer switches between child and parent for large results."""
+
+
+def _widen(fd: int) -> None:
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX: no fork either
+        return
+    setsize = getattr(fcntl, "F_SETPIPE_SZ", None)  # Linux only
+    if setsize is not None:
+        with contextlib.suppress(OSError):  # a lower system cap keeps the default size
+            fcntl.fcntl(fd, setsize, PIPE_BYTES)
+
+
 def _error_frame(cls: type[MuModelError], text: str) -> bytes:
     try:
         return _frame(("error", cls, text))
@@ -139,16 +155,20 @@ def _write_all(fd: int, data: bytes) -> None:
         view = view[os.write(fd, view) :]
 
 
-def _read_exact(fd: int, size: int) -> bytes | None:
-    """``size`` bytes, or None at an end of file (a frame cut short counts as one)."""
-    chunks = []
-    while size:
-        got = os.read(fd, min(size, 1 << 24))
+def _read_exact(fd: int, size: int) -> bytearray | None:
+    """``size`` bytes, or None at an end of file (a frame cut short counts as one).
+
+    Read into one buffer: a pipe gives at most its capacity per read.
+    """
+    buf = bytearray(size)
+    view = memoryview(buf)
+    done = 0
+    while done < size:
+        got = os.readv(fd, [view[done:]])
         if not got:
             return None
-        chunks.append(got)
-        size -= len(got)
-    return b"".join(chunks)
+        done += got
+    return buf
 
 
 class Child(Generic[T]):
@@ -320,6 +340,7 @@ def forked(
     held: list[Child[T]] = []
     try:
         rfd, wfd = os.pipe()
+        _widen(wfd)
         mask = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
         try:
             pid = os.fork()

@@ -6,9 +6,10 @@ one pipe of chunk numbers that every worker reads: whoever is free takes the nex
 the cores share the work whatever else runs on the machine.  The parent writes at most
 ``3 W`` numbers beyond the first chunk not yet folded, so the partial results it holds stay
 bounded whatever the number of configurations.  A child sends each chunk's partial
-statistics (unit sums and extremes, :class:`~.sweep.ChunkPart`) back as it finishes it and
-its histogram counters when the numbers run out; exact quantiles keep every value in shared
-memory mapped before the fork (:func:`value_store`), which the children write in place.
+statistics (unit sums and extremes, :class:`~.sweep.ChunkPart`) back as it finishes it.
+What is large stays in memory mapped (shared) before the fork, which the children write in
+place: each child's histogram counters, and for exact quantiles every value
+(:func:`value_store`).
 
 The parent folds the parts in configuration order (``fold``, which adds the unit sums unit
 after unit and reports progress), sums the integer counters and takes the extremes, so no
@@ -152,16 +153,24 @@ class _Pool:
         self.issued = 0  # chunk numbers written to the pipe
         self.folded = 0  # chunks folded, in order
         self.waiting: dict[int, ChunkPart] = {}
-        self.counts: list[Counts] = []
+        self.shared: NDArray[np.int32] | None = None
+        if hist is not None:  # zeroed counters of every child, mapped before the fork
+            size = (workers - 1) * hist.grains * hist.bins
+            buf = mmap.mmap(-1, size * 4)
+            self.shared = np.frombuffer(buf, dtype=np.int32).reshape(workers - 1, -1)
         self.read_fd = -1
         self.write_fd = -1
 
-    def _serve(self) -> Counts | None:
-        """A child: take chunk numbers until they run out, report each chunk's part."""
-        ws = Workspace(self.spec, self.width, self.hist)
+    def _counters(self, child: int) -> Counts | None:
+        """Child ``child``'s (1, 2, ...) histogram counters, in the shared block."""
+        return None if self.shared is None else self.shared[child - 1]
+
+    def _serve(self, child: int) -> None:
+        """A child: take chunk numbers until they run out, report each chunk's part; its
+        histogram counters are in shared memory, so nothing else goes back."""
+        ws = Workspace(self.spec, self.width, self.hist, self._counters(child))
         while (j := _take(self.read_fd, wait=True)) is not None:
             report((j, self.sweep(ws, j)))
-        return ws.counts
 
     def _top_up(self) -> None:
         limit = min(self.chunks, self.folded + self.window)
@@ -180,24 +189,23 @@ class _Pool:
             self.fold(self.waiting.pop(self.folded))
             self.folded += 1
 
-    def _receive(self, child: Child[Counts | None], live: list[Child[Counts | None]]) -> None:
+    def _receive(self, child: Child[None], live: list[Child[None]]) -> None:
         kind, value = child.receive()
         if kind == "report":
             self._absorb(*value)
         else:
             live.remove(child)
-            if value is not None:
-                self.counts.append(value)
 
     def run(self) -> Counts | None:
         self.read_fd, self.write_fd = os.pipe()
         os.set_blocking(self.read_fd, False)
         try:
             with contextlib.ExitStack() as stack:
-                live: list[Child[Counts | None]] = [
+                live: list[Child[None]] = [
                     stack.enter_context(
                         forked(
                             self._serve,
+                            i,
                             name=f"ensemble worker {i}",
                             close_in_child=(self.write_fd,),
                         )
@@ -225,9 +233,9 @@ class _Pool:
                 if fd >= 0:
                     os.close(fd)
             self.read_fd = self.write_fd = -1
-        if ws.counts is None:
+        if ws.counts is None or self.shared is None:
             return None
         total = ws.counts
-        for c in self.counts:
-            total += c
+        for counts in self.shared:  # integers: the order of the sum does not matter
+            total += counts
         return total
