@@ -343,7 +343,12 @@ def forked(
         _widen(wfd)
         mask = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
         try:
-            pid = os.fork()
+            try:
+                pid = os.fork()
+            except BaseException:
+                os.close(rfd)
+                os.close(wfd)
+                raise
             if pid == 0:
                 os.close(rfd)
                 _run_child(wfd, target, args, close_in_child, mask)

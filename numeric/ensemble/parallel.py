@@ -226,8 +226,8 @@ class _Pool:
                         raise InternalError("internal error: ensemble chunks left unswept")
                     for child in ready(live):
                         self._receive(child, live)
-                while live:  # every chunk is folded: the children send their counters
-                    self._receive(live[0], live)
+                while live:  # every chunk is folded: wait for the children's ends (their
+                    self._receive(live[0], live)  # counters are complete only then)
         finally:
             for fd in (self.read_fd, self.write_fd):
                 if fd >= 0:
