@@ -98,6 +98,29 @@ def test_a_progress_bar_starts_no_thread_so_the_next_run_still_forks(parent_pid:
     assert children_started() == before + 1
 
 
+def test_the_shared_tqdm_bar_starts_no_monitor_thread() -> None:
+    """``reproduce`` forks its figures while its own bar is shown (numeric/progress.py).  In
+    fresh interpreters: a plain tqdm bar starts its monitor thread (the control), ours not."""
+    code = (
+        "import io, threading, tqdm\n"
+        "from mumodel.numeric.progress import tqdm_bar\n"
+        "bar = {}(total=2, file=io.StringIO())\n"
+        "bar.update()\n"
+        "print(threading.active_count())\n"
+    )
+    counts = [
+        subprocess.run(
+            [sys.executable, "-c", code.format(make)],
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=60,
+        ).stdout.strip()
+        for make in ("tqdm.tqdm", "tqdm_bar")
+    ]
+    assert counts == ["2", "1"]
+
+
 def test_no_fork_while_another_thread_runs(parent_pid: int) -> None:
     stop = threading.Event()
     t = threading.Thread(target=stop.wait)
