@@ -21,10 +21,11 @@ directly (it is contact-major), so nothing is transposed.  Per tile:
 
 Every value is computed by the same elementwise operations whatever the chunk or tile, and a
 unit's sums by the same NumPy reductions (``sum``, ``einsum``) over the unit's contiguous
-values, so the results do not depend on the chunk size, the tile or the number of threads
+values, so the results do not depend on the chunk size, the tile or the number of workers
 (the caller adds unit sums in configuration order; ``tests/test_ensemble_sweep.py`` checks
-equality).  NumPy releases the GIL inside each of these operations, so worker threads run
-them concurrently; per row and per tile only a few dozen calls run in Python.
+equality).  Per row and per tile only a few dozen calls run in Python.  Workers are
+processes (:mod:`.parallel`): several of these NumPy calls (``add.at``, ``einsum``, the
+reductions along rows) hold the GIL, so threads would not run them side by side.
 """
 
 from __future__ import annotations
@@ -127,13 +128,20 @@ class _Tile:
 
 
 class Workspace:
-    """Scratch arrays of one worker, reused chunk after chunk (never shared by two threads).
+    """Scratch arrays of one worker, reused chunk after chunk (never shared by two workers).
 
     ``width`` is kept for the callers' sake: a workspace sweeps any range of
-    configurations, one block at a time.
+    configurations, one block at a time.  ``counts``, if given, are the zeroed histogram
+    counters to add to (flat, :meth:`.Histogram.new_counts`'s shape).
     """
 
-    def __init__(self, spec: EnsembleSpec, width: int, hist: Histogram | None) -> None:
+    def __init__(
+        self,
+        spec: EnsembleSpec,
+        width: int,
+        hist: Histogram | None,
+        counts: NDArray[np.int32] | None = None,
+    ) -> None:
         n = spec.grains
         self.spec = spec
         self.width = width
@@ -150,7 +158,8 @@ class Workspace:
         self.high = np.empty(g)
         self.margin = np.empty(2 * g)
         self.hist = hist
-        self.counts = hist.new_counts() if hist is not None else None
+        # the histogram's counters: zeroed ones given (shared memory, say) or new ones
+        self.counts = None if hist is None else hist.new_counts() if counts is None else counts
         # constants as 0-d arrays: NumPy takes them faster than Python floats
         (mlo, mhi), (slo, shi) = spec.mu_range, spec.sigma_range
         a = spec.alpha
