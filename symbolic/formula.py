@@ -6,7 +6,9 @@ the model's result (:func:`mumodel.symbolic.derivation.results`, the results ``d
 
 1. the paper's notation is replaced by its definitions (``eta``, ``vartheta``, ``theta``,
    ``zeta``, ``rho = m zeta/d``, ``lambda``), so a formula may use it or primitive symbols only;
-2. ``sympy.simplify(formula - model)`` is tried under a time bound (``simplify_seconds``);
+2. ``formula - model`` is shown to vanish as a rational function
+   (:func:`~mumodel.symbolic.derivation.checks.rational_identity`), else
+   ``sympy.simplify(formula - model)`` is tried; each under a time bound (``simplify_seconds``);
 3. otherwise (or for the closed form ``P``, which contains sums and products) both sides are
    evaluated at seeded random points of the admissible domain -- exactly in rational
    arithmetic where SymPy can decide, else at 50 digits -- and the verdict says which.
@@ -34,7 +36,7 @@ from typing import Any
 import sympy as sp
 
 from mumodel.symbolic.derivation import result
-from mumodel.symbolic.derivation.checks import VERIFY_SEED, exact_zero_at
+from mumodel.symbolic.derivation.checks import VERIFY_SEED, exact_zero_at, rational_identity
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model.continuum import htilde_sym, zeta_paper, zeta_sym
@@ -235,14 +237,16 @@ class _TimeoutError(Exception):
     pass
 
 
-def _simplify_bounded(expr: sp.Expr, seconds: float) -> sp.Expr | None:
+def _within(seconds: float, fn: Callable[[sp.Expr], Any], expr: sp.Expr) -> Any:
+    """``fn(expr)``, or None when it takes more than ``seconds``."""
+
     def handler(signum: int, frame: Any) -> None:
         raise _TimeoutError
 
     old = signal.signal(signal.SIGALRM, handler)
     signal.setitimer(signal.ITIMER_REAL, seconds)
     try:
-        return sp.simplify(expr)
+        return fn(expr)
     except _TimeoutError:
         return None
     finally:
@@ -286,7 +290,16 @@ def _compare(
         raise FormulaError("the formula is not a finite expression")
     out: dict[str, Any] = {"formula": paper_latex(cand), "model": paper_latex(model)}
     if name != "P":
-        simplified = _simplify_bounded(cand - model, simplify_seconds)
+        proof = _within(simplify_seconds, rational_identity, cand - model)
+        if proof is not None:
+            detail = proof.replace("lhs - rhs", "formula - model")
+            return {
+                **out,
+                "equal": True,
+                "method": "identity (rational function)",
+                "detail": detail,
+            }
+        simplified = _within(simplify_seconds, sp.simplify, cand - model)
         if simplified is not None and simplified == 0:
             return {**out, "equal": True, "method": "identity (simplification)", "detail": ""}
         method_note = (

@@ -92,9 +92,9 @@ def test_different_with_a_point(latex: str, name: str) -> None:
 
 
 def test_method_says_which() -> None:
-    assert check_formula(r"\frac{m g}{2 \mu_w \vartheta}", "saturation").method == (
-        "identity (simplification)"
-    )
+    v = check_formula(r"\frac{m g}{2 \mu_w \vartheta}", "saturation")
+    assert v.method == "identity (rational function)"
+    assert v.detail == "formula - model = 0 over a common denominator"
     p = check_formula(EQ3, "P").method
     assert "random points" in p
     assert "columns of 1, 2, 3, 4, 5," in p
