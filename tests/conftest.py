@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
+from pathlib import Path
 
 import matplotlib
 import pytest
@@ -23,3 +25,22 @@ def derivation():  # type: ignore[no-untyped-def]
     from mumodel.symbolic import derive
 
     return derive()
+
+
+def _children_of(pid: int) -> list[int]:
+    out = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                stat = (entry / "stat").read_text()
+            except OSError:
+                continue
+            if int(stat.rsplit(")", 1)[1].split()[1]) == pid:
+                out.append(int(entry.name))
+    return out
+
+
+@pytest.fixture
+def children_of() -> Callable[[int], list[int]]:
+    """Processes whose parent is the given pid, from /proc (zombies included: not reaped)."""
+    return _children_of

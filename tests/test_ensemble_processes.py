@@ -10,7 +10,7 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -31,27 +31,13 @@ SPEC = EnsembleSpec(configs=4 * BLOCK + 11, grains=40, seed=21)
 FIELDS = ("mean", "std", "minimum", "maximum", "quantiles")
 
 
-def _children(pid: int) -> list[int]:
-    """Processes whose parent is ``pid`` (zombies included: they were not reaped)."""
-    out = []
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                stat = (entry / "stat").read_text()
-            except OSError:
-                continue
-            if int(stat.rsplit(")", 1)[1].split()[1]) == pid:
-                out.append(int(entry.name))
-    return out
-
-
 @pytest.fixture
-def parent_pid() -> Iterator[int]:
+def parent_pid(children_of: Callable[[int], list[int]]) -> Iterator[int]:
     """This process, with no child before the test; the test must leave none either."""
     pid = os.getpid()
-    before = set(_children(pid))
+    before = set(children_of(pid))
     yield pid
-    assert set(_children(pid)) <= before, "a worker outlived the run"
+    assert set(children_of(pid)) <= before, "a worker outlived the run"
 
 
 def _same(a: object, b: object) -> None:
@@ -221,7 +207,9 @@ def test_bad_worker_counts_are_refused() -> None:
     ("sig", "group"),
     [(signal.SIGINT, False), (signal.SIGTERM, False), (signal.SIGINT, True)],
 )
-def test_a_stopped_run_leaves_no_worker_behind(sig: int, group: bool) -> None:
+def test_a_stopped_run_leaves_no_worker_behind(
+    sig: int, group: bool, children_of: Callable[[int], list[int]]
+) -> None:
     """The signal to the command alone (its workers are killed by it) or to its whole process
     group, as Ctrl-C does (the workers take the default action and die with it)."""
     argv = [sys.executable, "-m", "mumodel.numeric.cli", "ensemble", "--configs", "10000000"]
@@ -240,7 +228,7 @@ def test_a_stopped_run_leaves_no_worker_behind(sig: int, group: bool) -> None:
         while not workers:
             assert proc.poll() is None, proc.communicate()
             assert time.monotonic() < end, "the run never forked a worker"
-            workers = _children(proc.pid)
+            workers = children_of(proc.pid)
             time.sleep(0.05)
         time.sleep(0.3)  # inside the sweep
         if group:

@@ -55,19 +55,6 @@ def _dead_pid() -> int:
     return proc.pid
 
 
-def _children(pid: int) -> list[int]:
-    out = []
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                stat = (entry / "stat").read_text()
-            except OSError:
-                continue
-            if int(stat.rsplit(")", 1)[1].split()[1]) == pid:
-                out.append(int(entry.name))
-    return out
-
-
 @pytest.mark.parametrize("sig", [signal.SIGHUP, signal.SIGTERM, signal.SIGINT])
 def test_row10_signal_to_reproduce_removes_staging(tmp_path: Path, sig: int) -> None:
     out = tmp_path / "out"
@@ -95,7 +82,6 @@ def test_row10_sighup_to_figures_removes_staging(tmp_path: Path) -> None:
     assert not out.exists()  # made by the run, empty again, removed
 
 
-@pytest.mark.tex
 def _alive(pid: int) -> bool:
     """The process exists and is not a zombie waiting to be reaped."""
     try:
@@ -105,7 +91,10 @@ def _alive(pid: int) -> bool:
     return stat.rsplit(")", 1)[1].split()[0] != "Z"
 
 
-def test_row9_sigterm_during_pdflatex(tmp_path: Path) -> None:
+@pytest.mark.tex
+def test_row9_sigterm_during_pdflatex(
+    tmp_path: Path, children_of: Callable[[int], list[int]]
+) -> None:
     out = tmp_path / "d"
     proc = _start("derive", "--pdf", "--out", str(out))
     seen: list[int] = []
@@ -113,7 +102,7 @@ def test_row9_sigterm_during_pdflatex(tmp_path: Path) -> None:
     def pdflatex_running() -> bool:
         kids = [
             k
-            for k in _children(proc.pid)
+            for k in children_of(proc.pid)
             if "pdflatex" in Path(f"/proc/{k}/cmdline").read_bytes().decode(errors="replace")
         ]
         seen.extend(kids)
