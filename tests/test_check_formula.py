@@ -158,3 +158,16 @@ def test_unknown_target() -> None:
     with pytest.raises(SystemExit) as exc:
         main(["check-formula", "m", "--against", "nonsense"])
     assert exc.value.code == 2
+
+
+@pytest.mark.parametrize(
+    "latex",
+    [
+        r"\frac{m^2-1-(m-1)(m+1)}{(m+1)^2-m^2-2m-1}",
+        r"\frac{\sin^2\alpha+\cos^2\alpha-1}{1-\sin^2\alpha-\cos^2\alpha}",
+    ],
+)
+def test_a_formula_that_is_0_over_0_is_never_equal(latex: str) -> None:
+    """Numerator and denominator vanish identically: undefined, so no identity and no value."""
+    with pytest.raises(FormulaError, match="not finite"):
+        check_formula(latex, "saturation")

@@ -140,6 +140,13 @@ def test_rational_identity_proves_identities(expr: sp.Expr) -> None:
         sp.sqrt(sp.Symbol("x") ** 2) - sp.Symbol("x"),
         sp.log(sp.Symbol("x") * sp.Symbol("y")) - sp.log(sp.Symbol("x")) - sp.log(sp.Symbol("y")),
         sp.sin(sp.Symbol("a") + sp.Symbol("b")) - sp.sin(sp.Symbol("a")) - sp.sin(sp.Symbol("b")),
+        # 0/0: numerator and denominator both vanish identically (a reviewer's counterexamples)
+        (sp.sin(sp.Symbol("a")) ** 2 + sp.cos(sp.Symbol("a")) ** 2 - 1)
+        / (1 - sp.sin(sp.Symbol("a")) ** 2 - sp.cos(sp.Symbol("a")) ** 2)
+        - 5,
+        (sp.Symbol("x") ** 2 - 1 - (sp.Symbol("x") - 1) * (sp.Symbol("x") + 1))
+        / ((sp.Symbol("x") + 1) ** 2 - sp.Symbol("x") ** 2 - 2 * sp.Symbol("x") - 1)
+        - 5,
     ],
 )
 def test_rational_identity_never_claims_a_non_identity(expr: sp.Expr) -> None:

@@ -57,9 +57,11 @@ def rational_identity(diff: sp.Expr) -> str | None:
     non-rational part (a power with a symbolic exponent, an exponential, a sum, ...) is kept
     as an independent variable.  ``diff`` is put over a common denominator and its numerator
     expanded; it is an identity when the numerator is 0 after dividing out
-    ``s_x^2 + c_x^2 - 1`` (polynomial remainder in ``s_x``).  Treating the other parts as
-    independent only makes the test stricter, so a True answer is a proof (wherever the
-    denominators do not vanish, as for ``simplify``); None means "not shown", never "false".
+    ``s_x^2 + c_x^2 - 1`` (polynomial remainder in ``s_x``) and the denominator is not
+    (``0/0`` is no identity).  Treating the other parts as
+    independent only makes the test stricter, so a returned description is a proof (wherever
+    the denominator does not vanish, as for ``simplify``); None means "not shown", never
+    "false".
 
     Returns
     -------
@@ -98,20 +100,30 @@ def rational_identity(diff: sp.Expr) -> str | None:
                 sp.csc(x): 1 / s,
             }
         )
-    num = sp.expand(sp.fraction(sp.together(expr.xreplace(reps)))[0])
-    if num == 0:
-        return COMMON_DENOMINATOR
-    if not pairs or not any(num.has(s) for s, _ in pairs):
+    num, den = sp.fraction(sp.together(expr.xreplace(reps)))
+    num, den = _reduced(num, pairs), _reduced(den, pairs)
+    if num is None or den is None or den[0] == 0:  # 0/0 is no identity: nothing is shown
         return None
+    if num[0] != 0:
+        return None
+    return COMMON_DENOMINATOR + (", with sin^2 + cos^2 = 1" if num[1] else "")
+
+
+def _reduced(
+    expr: sp.Expr, pairs: Sequence[tuple[sp.Dummy, sp.Dummy]]
+) -> tuple[sp.Expr, bool] | None:
+    """``expr`` expanded and reduced modulo every ``s^2 + c^2 - 1``, and whether that
+    reduction was needed; None when ``expr`` is not a polynomial in the ``s``."""
+    out = sp.expand(expr)
+    if out == 0 or not any(out.has(s) for s, _ in pairs):
+        return out, False
     try:
         for s, c in pairs:
-            if num.has(s):
-                num = sp.rem(num, s**2 + c**2 - 1, s)
+            if out.has(s):
+                out = sp.rem(out, s**2 + c**2 - 1, s)
     except sp.PolynomialError:
         return None
-    if sp.expand(num) == 0:
-        return f"{COMMON_DENOMINATOR}, with sin^2 + cos^2 = 1"
-    return None
+    return sp.expand(out), True
 
 
 class VerificationError(AssertionError):
