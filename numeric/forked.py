@@ -312,7 +312,9 @@ def _run_child(
         for sig in SIGNALS:
             signal.signal(sig, signal.SIG_DFL)
         signal.pthread_sigmask(signal.SIG_SETMASK, mask)
-        for other in [*_open, *close]:
+        # the parent's pipes to its other children, the given descriptors, and (in a child
+        # of a child) the parent's own channel to its parent: none may stay open here
+        for other in [*_open, *close, *_channel]:
             with contextlib.suppress(OSError):
                 os.close(other)
         _open.clear()
@@ -355,11 +357,11 @@ def forked(
         raise RuntimeError("forked() needs os.fork and no other thread running")
     held: list[Child[T]] = []
     try:
-        rfd, wfd = os.pipe()
-        _widen(wfd)
-        mask = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
+        mask = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)  # before the pipe exists
         try:
+            rfd, wfd = os.pipe()
             try:
+                _widen(wfd)
                 pid = os.fork()
             except BaseException:
                 os.close(rfd)

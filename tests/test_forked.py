@@ -214,3 +214,31 @@ def test_usable_cores_counts_the_affinity() -> None:
     assert usable_cores() >= 1
     if expected is not None:
         assert usable_cores() == expected
+
+
+def _open_files() -> set[str]:
+    """What this process's descriptors point to (``pipe:[inode]`` for a pipe)."""
+    out = set()
+    for n in os.listdir("/proc/self/fd"):
+        with contextlib.suppress(OSError):  # the listing's own descriptor is gone by now
+            out.add(os.readlink(f"/proc/self/fd/{n}"))
+    return out
+
+
+def _middle() -> tuple[str, set[str]]:
+    """A child that forks a grandchild: its own channel, and the grandchild's open files."""
+    from mumodel.numeric import forked as forked_module
+
+    channel = os.readlink(f"/proc/self/fd/{forked_module._channel[0]}")
+    with forked(_open_files, name="grandchild") as grand:
+        return channel, grand.result()
+
+
+@pytest.mark.skipif(not Path("/proc/self/fd").is_dir(), reason="needs /proc")
+def test_a_grandchild_does_not_hold_its_parents_channel() -> None:
+    """Else the top process would not see the end of a middle child that died while its own
+    child still ran."""
+    with forked(_middle, name="middle") as child:
+        channel, grand_files = child.result()
+    assert channel.startswith("pipe:")
+    assert channel not in grand_files
