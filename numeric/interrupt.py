@@ -45,6 +45,7 @@ __all__ = [
     "raise_if_interrupted",
     "received",
     "run_child",
+    "settle",
     "stop_on_signals",
 ]
 
@@ -90,6 +91,8 @@ def raise_if_interrupted() -> None:
 
 
 def _handler(signum: int, frame: object) -> None:
+    if _settled:  # the outcome is fixed: a stop now changes nothing
+        return
     first = not _received
     _received.append(signum)
     if first and not _deferring:
@@ -97,6 +100,17 @@ def _handler(signum: int, frame: object) -> None:
 
 
 _deferring: list[int] = []
+_settled: list[int] = []
+
+
+def settle() -> None:
+    """The outcome of the block is fixed (its status is known): from now until the block of
+    :func:`stop_on_signals` ends, a stopping signal is ignored instead of raised.
+
+    Without it a stop arriving while the status is being returned would escape every
+    handler of the caller and end the process with a traceback.
+    """
+    _settled.append(1)
 
 
 @contextlib.contextmanager
@@ -117,10 +131,13 @@ def deferred() -> Iterator[None]:
 
 
 @contextlib.contextmanager
-def stop_on_signals() -> Iterator[None]:
+def stop_on_signals(final: bool = False) -> Iterator[None]:
     """Install the policy of the module docstring for the duration of the block.
 
-    Only the main thread can set signal handlers; elsewhere this does nothing.
+    Only the main thread can set signal handlers; elsewhere this does nothing.  With
+    ``final`` (the process ends after the block) the stopping signals are ignored when the
+    block ends, instead of getting their earlier handlers back, so no stop can land
+    between the block and the exit.
     """
     if threading.current_thread() is not threading.main_thread():
         yield
@@ -129,6 +146,7 @@ def stop_on_signals() -> Iterator[None]:
         yield
         return
     _received.clear()
+    _settled.clear()
     previous = {s: signal.signal(s, _handler) for s in SIGNALS}
     unraisable = sys.unraisablehook
 
@@ -146,8 +164,9 @@ def stop_on_signals() -> Iterator[None]:
         _depth.clear()
         sys.unraisablehook = unraisable
         for s, old in previous.items():
-            signal.signal(s, old)
+            signal.signal(s, signal.SIG_IGN if final else old)
         _received.clear()  # outside the block a signal means the default again
+        _settled.clear()
 
 
 def run_child(

@@ -286,16 +286,17 @@ def test_row11_sigint_late_in_the_run_never_exits_0_half_done(tmp_path: Path) ->
         time.sleep(duration * fraction)
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=300)
-        assert "Exception ignored" not in err
-        assert "Traceback" not in err
+        seen = f"SIGINT at {fraction} of the run: exit {proc.returncode}, stderr {err!r}"
+        assert "Exception ignored" not in err, seen
+        assert "Traceback" not in err, seen
         complete = (out / "SUMMARY.md").is_file() and (out / MARKER).is_file()
         if proc.returncode == 0:
-            assert complete
-            assert err == ""
+            assert complete, seen
+            assert err == "", seen
         else:
-            assert proc.returncode == 130, err
-            assert complete or not out.exists()
-        assert _hidden(tmp_path) == []
+            assert proc.returncode == 130, seen
+            assert complete or not out.exists(), seen
+        assert _hidden(tmp_path) == [], seen
 
 
 def test_a_library_failing_while_the_stop_unwinds_it_is_reported_as_the_stop(
@@ -314,3 +315,38 @@ def test_a_library_failing_while_the_stop_unwinds_it_is_reported_as_the_stop(
     monkeypatch.setattr(solve_cli, "run", handler)
     assert main(["solve"]) == 128 + signal.SIGTERM
     assert capsys.readouterr().err == "mumodel: interrupted by SIGTERM\n"
+
+
+def test_a_stop_after_the_outcome_is_settled_changes_nothing(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """SIGINT right after the status is known (the last bytecodes before the process exits)
+    is ignored: the status stands and nothing is printed, no traceback."""
+    import mumodel.numeric.cli as cli
+    from mumodel.numeric import interrupt
+
+    def settle_then_stop() -> None:
+        interrupt.settle()
+        os.kill(os.getpid(), signal.SIGINT)
+
+    monkeypatch.setattr(cli, "settle", settle_then_stop)
+    assert main(["solve", "--grains", "3"]) == 0
+    cap = capsys.readouterr()
+    assert "interrupted" not in cap.err
+    assert cap.out
+
+
+def test_a_final_block_leaves_the_stops_ignored() -> None:
+    """With final=True the process is about to exit: no stop may land between the block and
+    the exit, so the stopping signals are ignored after it (instead of restored)."""
+    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+    try:
+        with stop_on_signals(final=True):
+            pass
+        assert all(signal.getsignal(s) == signal.SIG_IGN for s in before)
+        with stop_on_signals():
+            pass
+        assert signal.getsignal(signal.SIGINT) == signal.SIG_IGN  # what it found, restored
+    finally:
+        for s, handler in before.items():
+            signal.signal(s, handler)

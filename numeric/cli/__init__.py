@@ -23,7 +23,6 @@ import argparse
 import contextlib
 import os
 import re
-import signal
 import sys
 from collections.abc import Sequence
 
@@ -42,10 +41,10 @@ from mumodel.numeric.cli import (
 )
 from mumodel.numeric.errors import InternalError, MuModelError, OutputError
 from mumodel.numeric.interrupt import (
-    SIGNALS,
     Interrupted,
     raise_if_interrupted,
     received,
+    settle,
     stop_on_signals,
 )
 
@@ -141,46 +140,60 @@ def main(argv: Sequence[str] | None = None) -> int:
         _say("mumodel: error: cannot write output: standard output is closed")
         return EXIT_IO
     parser = build_parser()
-    status = _run(parser, argv)
-    if argv is None:  # the process ends now: a stop that comes after the work changes nothing
-        for sig in SIGNALS:
-            signal.signal(sig, signal.SIG_IGN)
-    return status
+    return _run(parser, argv)
 
 
 def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> int:
-    with stop_on_signals():
+    # argv None: the process ends after this, so stops are ignored from the block's end on
+    with stop_on_signals(final=argv is None):
         try:
-            args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
-            status = int(args.handler(args))
-            sys.stdout.flush()
-            raise_if_interrupted()
-        except Interrupted as exc:
+            return _attempt(parser, argv)
+        except Interrupted as exc:  # the first stop, while an error was being reported
+            settle()
             return _interrupted(exc)
-        except KeyboardInterrupt:  # raised outside the policy's handler (e.g. by a test)
-            _say("mumodel: interrupted by SIGINT")
-            return 130
-        except OutputError as exc:
-            _say(f"mumodel: error: {exc}")
-            return EXIT_IO
-        except InternalError as exc:
-            _say(f"mumodel: {exc}")
-            return EXIT_INTERNAL
-        except MuModelError as exc:
-            _say(f"mumodel: error: {exc}")
-            return EXIT_USAGE
-        except OSError as exc:  # a full disk, an unwritable file, a closed pipe: one line
-            if received() is None:
-                return _io_error(exc)
-            return _interrupted(Interrupted(received() or 0))
-        except Exception:
-            # a library's clean-up may fail in its own way while the stop unwinds it (e.g.
-            # matplotlib finishing a half-written PDF): the stop is the cause, report it
-            signum = received()
-            if signum is None:
-                raise
-            return _interrupted(Interrupted(signum))
-    return status
+
+
+def _attempt(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> int:
+    """The command's status; every way out settles it first (:func:`settle`)."""
+    try:
+        args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
+        status = int(args.handler(args))
+        sys.stdout.flush()
+        raise_if_interrupted()
+        settle()
+        return status
+    except Interrupted as exc:
+        settle()
+        return _interrupted(exc)
+    except KeyboardInterrupt:  # raised outside the policy's handler (e.g. by a test)
+        settle()
+        _say("mumodel: interrupted by SIGINT")
+        return 130
+    except OutputError as exc:
+        settle()
+        _say(f"mumodel: error: {exc}")
+        return EXIT_IO
+    except InternalError as exc:
+        settle()
+        _say(f"mumodel: {exc}")
+        return EXIT_INTERNAL
+    except MuModelError as exc:
+        settle()
+        _say(f"mumodel: error: {exc}")
+        return EXIT_USAGE
+    except OSError as exc:  # a full disk, an unwritable file, a closed pipe: one line
+        settle()
+        if received() is None:
+            return _io_error(exc)
+        return _interrupted(Interrupted(received() or 0))
+    except Exception:
+        # a library's clean-up may fail in its own way while the stop unwinds it (e.g.
+        # matplotlib finishing a half-written PDF): the stop is the cause, report it
+        signum = received()
+        if signum is None:
+            raise
+        settle()
+        return _interrupted(Interrupted(signum))
 
 
 def _interrupted(exc: Interrupted) -> int:
