@@ -82,6 +82,7 @@ __all__ = [
     "forked",
     "ready",
     "report",
+    "run_here",
     "usable_cores",
 ]
 
@@ -98,6 +99,43 @@ _channel: list[int] = []
 
 _started: list[int] = []
 """Pids of the children this process forked (for :func:`children_started`)."""
+
+
+def run_here(target: Callable[..., T], *args: Any, name: str = "child process") -> T:
+    """``target(*args)`` in this process, with the error policy of a forked child.
+
+    For the callers' in-process fallback (where :func:`can_fork` is false): a
+    :class:`~mumodel.numeric.errors.MuModelError` keeps its class with its message on one
+    line, and any other exception becomes the same
+    :class:`~mumodel.numeric.errors.InternalError` a child's would.
+
+    Examples
+    --------
+    >>> run_here(sum, [1, 2, 3], name="sum")
+    6
+    >>> try:
+    ...     run_here(int, "x", name="parse")
+    ... except InternalError as exc:
+    ...     print(exc)
+    internal error: parse: ValueError: invalid literal for int() with base 10: 'x'
+    """
+    try:
+        return target(*args)
+    except MuModelError as exc:
+        raise _rebuilt(type(exc), _one_line(exc)) from exc
+    except Exception as exc:
+        text = _one_line(exc)
+        kind = type(exc).__name__ + (f": {text}" if text else "")
+        raise InternalError(f"internal error: {name}: {kind}") from exc
+
+
+def _rebuilt(cls: type[MuModelError], text: str) -> MuModelError:
+    """An error of class ``cls`` with the message ``text`` (the base class if ``cls`` cannot
+    be built from a message alone)."""
+    try:
+        return cls(text)
+    except Exception:
+        return MuModelError(text)
 
 
 def usable_cores() -> int:
@@ -230,7 +268,7 @@ class Child(Generic[T]):
         if kind == "error":
             cls, text = msg[1], msg[2]
             if isinstance(cls, type) and issubclass(cls, MuModelError):
-                raise cls(text)
+                raise _rebuilt(cls, text)
             raise MuModelError(text)
         raise InternalError(f"internal error: {self.name}: {msg[1]}")
 

@@ -8,7 +8,9 @@ import math
 import re
 import shutil
 import subprocess
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -328,16 +330,69 @@ def test_tex_section_compiles(entries: dict[str, AuditEntry], tmp_path: Path) ->
 def test_audit_in_two_processes_gives_the_same_entries(monkeypatch: pytest.MonkeyPatch) -> None:
     """Half of the entries computed in a forked process: the same entries, in the same order,
     as all of them computed here (the process cache is emptied so both really run)."""
-    from mumodel.numeric.forked import can_fork
+    from mumodel.numeric.forked import can_fork, children_started
     from mumodel.symbolic.audit import entries as audit_entries
 
     assert can_fork()
     monkeypatch.setattr(audit_entries, "_RUNS", {})
     here = run_audit()
     monkeypatch.setattr(audit_entries, "_RUNS", {})
+    forks = children_started()
     split = run_audit(workers=2)
+    assert children_started() == forks + 1  # the other half did run in a child
     assert split == here
     assert [e.id for e in split] == list(EXPECTED)
+
+
+def _with_a_thread_running(work: Callable[[], Any]) -> Any:
+    """``work()`` while another thread runs (so nothing may fork)."""
+    import threading
+
+    from mumodel.numeric.forked import can_fork
+
+    stop = threading.Event()
+    t = threading.Thread(target=stop.wait)
+    t.start()
+    try:
+        assert not can_fork()
+        return work()
+    finally:
+        stop.set()
+        t.join()
+
+
+def test_audit_without_fork_gives_the_same_entries(monkeypatch: pytest.MonkeyPatch) -> None:
+    from mumodel.symbolic.audit import entries as audit_entries
+
+    monkeypatch.setattr(audit_entries, "_RUNS", {})
+    here = run_audit()
+    monkeypatch.setattr(audit_entries, "_RUNS", {})
+    assert _with_a_thread_running(lambda: run_audit(workers=2)) == here
+
+
+def _without_fork() -> Any:
+    return _with_a_thread_running(lambda: run_audit(workers=2))
+
+
+@pytest.mark.parametrize("fork", [True, False])
+def test_a_bug_in_either_half_is_the_same_internal_error(
+    monkeypatch: pytest.MonkeyPatch, fork: bool
+) -> None:
+    """eq. (1) (the forked half) and eq. (2) (this process's half) failing with an unexpected
+    error give the same InternalError, forked or not."""
+    from mumodel.numeric.errors import InternalError
+    from mumodel.symbolic.audit import entries as audit_entries
+
+    def broken(ctx: object) -> None:
+        raise KeyError("a bug")
+
+    for name in ("eq_janss", "eq1"):
+        monkeypatch.setattr(audit_entries, "_RUNS", {})
+        with monkeypatch.context() as m:
+            m.setattr(audit_entries, name, broken)
+            audit = (lambda: run_audit(workers=2)) if fork else _without_fork
+            with pytest.raises(InternalError, match="internal error: audit: KeyError: 'a bug'"):
+                audit()
 
 
 def test_an_inconsistency_in_the_other_process_is_raised_here(

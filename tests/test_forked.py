@@ -242,3 +242,23 @@ def test_a_grandchild_does_not_hold_its_parents_channel() -> None:
         channel, grand_files = child.result()
     assert channel.startswith("pipe:")
     assert channel not in grand_files
+
+
+def _fails_with(kind: str) -> None:
+    if kind == "model":
+        raise InadmissibleError("contact (2,3)\nis not compressive")
+    raise KeyError("a bug")
+
+
+@pytest.mark.parametrize("kind", ["model", "bug"])
+def test_in_process_fallback_reports_like_a_child(kind: str) -> None:
+    """run_here (no fork) and forked (a child) turn the same failure into the same error."""
+    from mumodel.numeric.forked import run_here
+
+    with pytest.raises(MuModelError) as here:
+        run_here(_fails_with, kind, name="work")
+    with forked(_fails_with, kind, name="work") as child, pytest.raises(MuModelError) as there:
+        child.result()
+    assert type(here.value) is type(there.value)
+    assert str(here.value) == str(there.value)
+    assert type(here.value) is (InadmissibleError if kind == "model" else InternalError)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import threading
 from pathlib import Path
 
 import pytest
@@ -72,6 +73,18 @@ def test_failure_midway_leaves_no_output(tmp_path: Path, monkeypatch: pytest.Mon
     # the figures are drawn in a child process; its failure is the run's (an internal error)
     with pytest.raises(InternalError, match="simulated"):
         rep.reproduce(out, skip=("derivation", "audit"))
+    assert not out.exists()
+    assert _leftovers(tmp_path) == []
+    # where nothing may fork (another thread runs) they are drawn here: the same error
+    stop = threading.Event()
+    t = threading.Thread(target=stop.wait)
+    t.start()
+    try:
+        with pytest.raises(InternalError, match="simulated"):
+            rep.reproduce(out, skip=("derivation", "audit"))
+    finally:
+        stop.set()
+        t.join()
     assert not out.exists()
     assert _leftovers(tmp_path) == []
 

@@ -292,15 +292,15 @@ def _figures(out: Path, formats: Sequence[str], wanted: bool) -> Iterator[Any]:
     and captions; leaving the ``with`` block kills it if it still runs, before the staging
     tree is removed.
     """
-    from mumodel.numeric.forked import can_fork, forked
+    from mumodel.numeric.forked import can_fork, forked, run_here
 
     if not wanted:
         yield None
     elif can_fork():
         with forked(_draw_figures, out, tuple(formats), name="figures") as child:
             yield child
-    else:
-        done = _draw_figures(out, tuple(formats))
+    else:  # the same error policy as the child's
+        done = run_here(_draw_figures, out, tuple(formats), name="figures")
         yield SimpleNamespace(result=lambda: done)
 
 

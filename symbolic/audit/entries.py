@@ -25,7 +25,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from mumodel.numeric.forked import can_fork, forked
+from mumodel.numeric.forked import can_fork, forked, run_here
 from mumodel.numeric.paper import stated_number_id
 from mumodel.symbolic.audit.claims import (
     claim_fig4_max,
@@ -77,7 +77,9 @@ def run_audit(paper: Path | None = None, *, workers: int = 1) -> list[AuditEntry
     workers : int
         1 (default) computes every entry here; 2 or more computes about half of them in a
         forked process at the same time (when :func:`~mumodel.numeric.forked.can_fork`;
-        in-process otherwise).  The entries are the same either way.
+        in-process otherwise).  The entries are the same either way; with 2 or more, an
+        unexpected error is an :class:`~mumodel.numeric.errors.InternalError` whichever
+        process meets it.
 
     Returns
     -------
@@ -97,18 +99,23 @@ def run_audit(paper: Path | None = None, *, workers: int = 1) -> list[AuditEntry
     """
     source = read_paper(paper)
     if source.sha256 not in _RUNS:
-        if workers > 1 and can_fork():
-            with forked(_audit_part, source, _OTHER, name="audit") as child:
-                mine = _audit(source, _HERE)
-                kind, theirs = child.result()
-            if kind == "inconsistent":
-                raise AuditConsistencyError(str(theirs))
-            if kind == "unverified":
-                raise VerificationError(str(theirs))
-            assert isinstance(theirs, list)
-            parts = sorted(mine + theirs, key=lambda part: part[0])
-        else:
+        if workers <= 1:
             parts = _audit(source)
+        else:  # both halves under one error policy, forked or not (the same entries)
+            if can_fork():
+                with forked(_audit_part, source, _OTHER, name="audit") as child:
+                    halves = [run_here(_audit_part, source, _HERE, name="audit")]
+                    halves.append(child.result())
+            else:
+                halves = [run_here(_audit_part, source, None, name="audit")]
+            parts = []
+            for kind, got in halves:
+                if kind == "inconsistent":
+                    raise AuditConsistencyError(str(got))
+                if kind == "unverified":
+                    raise VerificationError(str(got))
+                parts.extend(got)
+            parts.sort(key=lambda part: part[0])
         _RUNS[source.sha256] = tuple(e for _, entries in parts for e in entries)
     return list(_RUNS[source.sha256])
 
@@ -120,7 +127,7 @@ _HERE, _OTHER = 0, 1
 keeps the closed form, which the derivation reuses)."""
 
 
-def _audit_part(source: Paper, part: int) -> tuple[str, Any]:
+def _audit_part(source: Paper, part: int | None) -> tuple[str, Any]:
     """The entries of one half, or the message of an inconsistency (raised by the parent
     with its class: these are not one-line user errors)."""
     try:
