@@ -18,6 +18,7 @@ import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
+from functools import lru_cache
 
 import sympy as sp
 
@@ -418,11 +419,10 @@ class _Converter:
 
 
 def _parse(normalized: Normalized, original: str) -> sp.Basic:
-    from sympy.parsing.latex import parse_latex
     from sympy.parsing.latex.errors import LaTeXParsingError
 
     try:
-        return parse_latex(normalized.text, strict=True)
+        return _parsed(normalized.text)
     except LaTeXParsingError as exc:
         first = str(exc).splitlines()[0] if str(exc) else "invalid LaTeX"
         raise FormulaError(f"cannot parse {original.strip()[:80]!r}: {first}") from None
@@ -430,6 +430,16 @@ def _parse(normalized: Normalized, original: str) -> sp.Basic:
         raise FormulaError("the formula is nested too deeply to parse") from None
     except (TypeError, ValueError, AttributeError, IndexError) as exc:
         raise FormulaError(f"cannot parse {original.strip()[:80]!r}: {exc}") from None
+
+
+@lru_cache(maxsize=256)
+def _parsed(text: str) -> sp.Basic:
+    """SymPy's strict LaTeX parse of normalised ``text`` (a pure function of the text, kept
+    per process: the audit reads the same printed equations several times, and the parser
+    takes about 10 ms an expression)."""
+    from sympy.parsing.latex import parse_latex
+
+    return parse_latex(text, strict=True)
 
 
 def convert(node: sp.Basic, table: SymbolTable, slots: Mapping[str, tuple[str, str]]) -> sp.Expr:
