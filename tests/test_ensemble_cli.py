@@ -85,7 +85,7 @@ def test_progress_auto_is_silent_off_a_terminal() -> None:
         (["--configs", "0"], "configs must be an integer >= 1"),
         (["--grains", "0"], "grains must be an integer >= 1"),
         (["--alpha", "90"], "alpha must lie in (0, 90) degrees"),
-        (["--mass", "-2"], "mass must be a finite number > 0"),
+        (["--mass", "-2"], "argument --mass: mass must be a finite number > 0"),
         (["--seed", "-1"], "seed must be an integer >= 0"),
         (["--quantiles", "2"], "quantiles must lie in [0, 1]"),
         (["--quantiles", "0.5", "--no-quantiles"], "not allowed with argument"),

@@ -166,6 +166,30 @@ def nonneg_float(name: str) -> Any:
     return parse
 
 
+def positive_float(name: str) -> Any:
+    """argparse type: a finite float > 0.
+
+    Examples
+    --------
+    >>> positive_float("mass")("10")
+    10.0
+    >>> positive_float("mass")("-2")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: mass must be a finite number > 0 (got -2)
+    """
+
+    def parse(text: str) -> float:
+        value = float(parse_number(name, text))
+        if value <= 0:
+            raise argparse.ArgumentTypeError(
+                f"{name} must be a finite number > 0 (got {text.strip()})"
+            )
+        return value
+
+    return parse
+
+
 def positive_int(name: str, maximum: int | None = None, minimum: int = 1) -> Any:
     """argparse type: an integer >= ``minimum`` (default 1) and <= ``maximum``."""
     hi = f", <= {maximum}" if maximum is not None else ""

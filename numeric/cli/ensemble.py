@@ -14,6 +14,7 @@ from mumodel.numeric.cli.common import (
     finite_float,
     float_list,
     nonneg_float,
+    positive_float,
     positive_int,
     seed_int,
 )
@@ -89,7 +90,7 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--mass",
-        type=finite_float("mass"),
+        type=positive_float("mass"),
         default=FIG2.mass,
         help=f"grain mass, g, > 0 (default {FIG2.mass:g})",
     )
