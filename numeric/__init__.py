@@ -20,8 +20,38 @@ __all__ = [
     "solve",
 ]
 
-from mumodel.numeric.errors import InadmissibleError, MuModelError
-from mumodel.numeric.janssen import kj_curve
-from mumodel.numeric.packing import Packing
-from mumodel.numeric.result import ForceProfile
-from mumodel.numeric.solvers import solve
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from mumodel.numeric.errors import InadmissibleError, MuModelError
+    from mumodel.numeric.janssen import kj_curve
+    from mumodel.numeric.packing import Packing
+    from mumodel.numeric.result import ForceProfile
+    from mumodel.numeric.solvers import solve
+
+
+def __getattr__(name: str) -> Any:
+    """The package's names, imported on first use: ``import mumodel.numeric`` (which every
+    submodule import, the command line's included, runs first) stays light, so a stop while
+    the command starts is handled by :mod:`mumodel.numeric.launch`."""
+    if name in ("InadmissibleError", "MuModelError"):
+        from mumodel.numeric import errors
+
+        return getattr(errors, name)
+    if name == "kj_curve":
+        from mumodel.numeric import janssen
+
+        return janssen.kj_curve
+    if name == "Packing":
+        from mumodel.numeric import packing
+
+        return packing.Packing
+    if name == "ForceProfile":
+        from mumodel.numeric import result
+
+        return result.ForceProfile
+    if name == "solve":
+        from mumodel.numeric import solvers
+
+        return solvers.solve
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -40,9 +40,11 @@ LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("audit and formulas", ("mumodel.symbolic.audit", "mumodel.symbolic.formula")),
     ("document", ("mumodel.symbolic.document",)),
     ("package front", ("mumodel.symbolic",)),
-    ("command line", ("mumodel.numeric.cli", "mumodel.numeric.bench")),
+    ("command line", ("mumodel.numeric.cli", "mumodel.numeric.bench", "mumodel.numeric.launch")),
 ]
-LAZY_ALLOWED = ("mumodel.numeric.cli", "mumodel.numeric.bench")
+LAZY_ALLOWED = ("mumodel.numeric.cli", "mumodel.numeric.bench", "mumodel.numeric.launch")
+LAZY_ALLOWED_EXACT = ("mumodel.numeric",)
+"""The numeric package front loads its names on first use (start-up: numeric/launch.py)."""
 
 
 def _modules() -> dict[str, Path]:
@@ -122,7 +124,7 @@ def test_imports_follow_the_layers(module: str) -> None:
 
 @pytest.mark.parametrize("module", sorted(MODULES))
 def test_no_lazy_imports_outside_the_command_line(module: str) -> None:
-    if module.startswith(LAZY_ALLOWED):
+    if module.startswith(LAZY_ALLOWED) or module in LAZY_ALLOWED_EXACT:
         return
     for target, line, at_top in _imports(module):
         assert at_top, f"{module}:{line} imports {target} inside a function"

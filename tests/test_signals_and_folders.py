@@ -350,3 +350,41 @@ def test_a_final_block_leaves_the_stops_ignored() -> None:
     finally:
         for s, handler in before.items():
             signal.signal(s, handler)
+
+
+_STOP_DURING_START_UP = """\
+import builtins, os, signal, sys
+real = builtins.__import__
+def imp(name, *args, **kwargs):
+    if name == "mumodel.numeric.cli":  # the start-up's heavy import: the stop lands in it
+        os.kill(os.getpid(), signal.{sig})
+    return real(name, *args, **kwargs)
+from mumodel.numeric.launch import main
+builtins.__import__ = imp
+sys.argv = ["mumodel", "solve"]
+raise SystemExit(main())
+"""
+
+
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_a_stop_while_the_command_starts_is_one_line(sig: str) -> None:
+    """The console script's launcher: a stop during the imports, before the command's own
+    policy is in force, ends the run with 128 + n and one line (no KeyboardInterrupt
+    traceback), having written nothing."""
+    proc = subprocess.run(
+        [sys.executable, "-c", _STOP_DURING_START_UP.format(sig=sig)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=dict(os.environ, MPLBACKEND="Agg"),
+    )
+    assert proc.returncode == 128 + getattr(signal, sig)
+    assert proc.stderr == f"mumodel: interrupted by {sig}\n"
+    assert proc.stdout == ""
+
+
+def test_the_console_script_is_the_launcher() -> None:
+    import tomllib
+
+    project = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text("utf-8"))
+    assert project["project"]["scripts"]["mumodel"] == "mumodel.numeric.launch:main"

@@ -1,0 +1,45 @@
+"""The ``mumodel`` console script: a stop that arrives while the command starts up ends it
+quietly.
+
+Importing the command line takes a few tenths of a second (NumPy, the subcommands).  Python's
+own SIGINT handler would turn a Ctrl-C in that time into a ``KeyboardInterrupt`` traceback;
+:func:`main` first installs a handler that leaves at once with ``mumodel: interrupted by
+SIGINT`` and status ``128 + n`` (nothing has been written yet), then imports the command line,
+whose own policy (:mod:`mumodel.numeric.interrupt`) takes over when the work starts.
+
+The import of :mod:`mumodel.numeric.cli` is deferred on purpose: it is the start-up this
+module guards.  ``import mumodel.numeric`` itself imports nothing heavy (its names are loaded
+on first use).
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+from types import FrameType
+
+__all__ = ["main"]
+
+_STOPS = ("SIGINT", "SIGTERM", "SIGHUP")
+
+
+def _stopped(signum: int, frame: FrameType | None) -> None:
+    try:
+        name = signal.Signals(signum).name
+    except ValueError:  # pragma: no cover - only the stops above are handled
+        name = f"signal {signum}"
+    os.write(2, f"mumodel: interrupted by {name}\n".encode())
+    os._exit(128 + signum)
+
+
+def main() -> int:
+    """Run the command line with the arguments of the process (the console script)."""
+    for name in _STOPS:
+        sig = getattr(signal, name, None)
+        if sig is not None:
+            signal.signal(sig, _stopped)
+    from mumodel.numeric.cli import main as run_command_line
+
+    sys.stdout.flush()
+    return run_command_line()
