@@ -38,12 +38,13 @@ import dataclasses
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import linprog
-from scipy.sparse import coo_matrix, csr_matrix
+
+if TYPE_CHECKING:
+    from scipy.sparse import csr_matrix
 
 from mumodel.numeric.errors import InadmissibleError, MuModelError, ParameterError
 
@@ -311,6 +312,8 @@ class _Rows:
 
     def matrix(self, ncols: int) -> tuple[csr_matrix, Array]:
         shape = (len(self.rhs), ncols)
+        from scipy.sparse import coo_matrix  # deferred: SciPy costs 0.3 s of start-up
+
         mat = coo_matrix((self.v, (self.r, self.c)), shape=shape).tocsr()
         return mat, np.asarray(self.rhs, dtype=np.float64)
 
@@ -439,6 +442,8 @@ def _state(sys_: LinearSystem, x: Array) -> ForceState:
 
 
 def _solve(sys_: LinearSystem, cost: Array, options: dict[str, Any] | None = None) -> Any:
+    from scipy.optimize import linprog  # deferred: SciPy costs 0.3 s of start-up
+
     return linprog(
         cost,
         A_ub=sys_.a_ub,
