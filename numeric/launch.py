@@ -16,30 +16,22 @@ from __future__ import annotations
 
 import os
 import signal
-import sys
 from types import FrameType
+
+from mumodel.numeric.interrupt import SIGNALS, Interrupted
 
 __all__ = ["main"]
 
-_STOPS = ("SIGINT", "SIGTERM", "SIGHUP")
-
 
 def _stopped(signum: int, frame: FrameType | None) -> None:
-    try:
-        name = signal.Signals(signum).name
-    except ValueError:  # pragma: no cover - only the stops above are handled
-        name = f"signal {signum}"
-    os.write(2, f"mumodel: interrupted by {name}\n".encode())
-    os._exit(128 + signum)
+    os.write(2, f"mumodel: interrupted by {Interrupted(signum).name}\n".encode())
+    os._exit(Interrupted(signum).status)
 
 
 def main() -> int:
     """Run the command line with the arguments of the process (the console script)."""
-    for name in _STOPS:
-        sig = getattr(signal, name, None)
-        if sig is not None:
-            signal.signal(sig, _stopped)
+    for sig in SIGNALS:
+        signal.signal(sig, _stopped)
     from mumodel.numeric.cli import main as run_command_line
 
-    sys.stdout.flush()
     return run_command_line()

@@ -265,8 +265,7 @@ def reproduce(
             progress.update()
         if figures is not None:
             progress.set_description("figures")
-            found_, captions_ = figures.result()
-            res.findings, res.captions = list(found_), dict(captions_)
+            res.findings, res.captions = figures.result()
             progress.update()
         write_json(
             stage / "summary.json",
