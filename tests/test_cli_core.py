@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from cli_run import run_exit
 
 from mumodel.numeric.cli import main
 
@@ -17,16 +18,6 @@ PYPROJECT = Path(__file__).resolve().parents[1] / "pyproject.toml"  # not a pape
 
 def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
     code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def run_exit(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    """Like :func:`run` but also for argparse errors (which raise SystemExit)."""
-    try:
-        code = main(list(argv))
-    except SystemExit as exc:
-        code = int(exc.code or 0)
     out, err = capsys.readouterr()
     return code, out, err
 

@@ -8,17 +8,7 @@ import sys
 
 import numpy as np
 import pytest
-
-from mumodel.numeric.cli import main
-
-
-def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    try:
-        code = main(list(argv))
-    except SystemExit as exc:
-        code = int(exc.code or 0)
-    out, err = capsys.readouterr()
-    return code, out, err
+from cli_run import run_exit as run
 
 
 def test_envelope_json_keys(capsys: pytest.CaptureFixture[str]) -> None:

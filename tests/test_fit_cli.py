@@ -12,18 +12,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_run import run_exit
 
-from mumodel.numeric.cli import main
 from mumodel.numeric.fit import FitSetup, make_model
-
-
-def run_exit(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    try:
-        code = main(list(argv))
-    except SystemExit as exc:
-        code = int(exc.code or 0)
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def _write(path: Path, x: np.ndarray, y: np.ndarray, u: np.ndarray | None = None) -> Path:
