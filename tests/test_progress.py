@@ -45,7 +45,7 @@ def test_progress_on_a_terminal_only(tmp_path: Path, command: str) -> None:
     extra = (
         ["--only", "5", "--format", "png"]
         if command == "figures"
-        else ["--skip", "audit,derivation"]
+        else ["--skip", "audit,derivation", "--figures", "5", "--format", "png"]
     )
     code, out, err = _run_with_tty_stderr([command, "--out", str(tmp_path / "a"), *extra])
     assert code == 0

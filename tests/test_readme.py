@@ -28,9 +28,10 @@ def test_setup_commands() -> None:
     setup = _blocks("bash")[0]
     assert "pip install -e '.[test]'" in setup
     assert "mumodel reproduce" in setup
-    assert "python -m pytest" in setup
+    (command,) = (line.split("#")[0].strip() for line in setup.splitlines() if "pytest" in line)
+    assert command.startswith("python -m pytest")
     ci = (Path(__file__).resolve().parents[1] / ".ci" / "run").read_text(encoding="utf-8")
-    assert "python -m pytest" in ci  # CI runs the README's test command
+    assert command in ci.splitlines()  # CI runs the README's test command
 
 
 def _cli_examples() -> list[list[str]]:

@@ -91,13 +91,14 @@ def test_failure_midway_leaves_no_output(tmp_path: Path, monkeypatch: pytest.Mon
 
 def test_previous_output_is_replaced_whole(tmp_path: Path) -> None:
     out = tmp_path / "out"
-    rep.reproduce(out, skip=("derivation", "audit"), formats=())
+    rep.reproduce(out, skip=("derivation", "audit"), formats=(), only=("fig4",))
     listed = (out / MARKER).read_text().split("files:\n", 1)[1].split()
     assert "SUMMARY.md" in listed
     assert "figures/fig4.csv" in listed
     (out / "figures" / "fig4.csv").write_text("edited by hand, but a file mumodel wrote")
-    rep.reproduce(out, skip=("derivation", "audit"), formats=("png",))
+    rep.reproduce(out, skip=("derivation", "audit"), formats=("png",), only=("fig4", "fig5"))
     assert (out / "figures" / "fig4.png").is_file()
+    assert (out / "figures" / "fig5.png").is_file()
     assert "edited by hand" not in (out / "figures" / "fig4.csv").read_text()
     assert _leftovers(tmp_path) == []
 
@@ -106,7 +107,7 @@ def test_user_file_in_a_previous_output_is_never_deleted(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "out"
-    rep.reproduce(out, skip=("derivation", "audit"), formats=())
+    rep.reproduce(out, skip=("derivation", "audit"), formats=(), only=("fig5",))
     (out / "figures" / "notes.txt").write_text("mine")
     assert main(["reproduce", "--out", str(out), "--skip", "derivation,audit"]) == 2
     err = capsys.readouterr().err
@@ -122,6 +123,17 @@ def test_old_marker_without_a_list_is_not_trusted(tmp_path: Path) -> None:
     with pytest.raises(MuModelError, match=r"stale\.txt"):
         rep.reproduce(out, skip=("derivation", "audit"), formats=())
     assert (out / "stale.txt").read_text() == "old run"
+
+
+def test_a_subset_of_figures_in_one_format(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    argv = ["reproduce", "--out", str(out), "--skip", "derivation,audit", "--figures", "kj,5"]
+    assert main([*argv, "--format", "svg"]) == 0
+    drawn = sorted(p.name for p in (out / "figures").iterdir())
+    assert drawn == [
+        f"fig{n}.{ext}" for n in ("5", "kj") for ext in ("caption.txt", "csv", "json", "svg")
+    ]
+    assert "`.svg`" in (out / "SUMMARY.md").read_text()
 
 
 def test_foreign_folder_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -1,8 +1,7 @@
 """One signal policy, claimed output folders, stale staging folders, symbolic links.
 
-Rows of the hostile-user report: 9 (SIGTERM during pdflatex), 10 (SIGHUP to reproduce and
-figures), 11 (a SIGINT Python swallows), 12 (a file created during the run), and the
-folder rules of README, "Output folders".
+SIGTERM during pdflatex, stop signals to reproduce and figures, a SIGINT Python swallows, a
+file created during the run, and the folder rules of README, "Output folders".
 """
 
 from __future__ import annotations
@@ -24,6 +23,9 @@ from mumodel.numeric.io import MARKER, STAGE_PREFIX, atomic_path, staged_tree, w
 
 CLI = [sys.executable, "-m", "mumodel.numeric.cli"]
 ENV = dict(os.environ, MPLBACKEND="Agg")
+# A reproduce run of one figure: the same staging, claims and renames as the full job, in a
+# second instead of half a minute.
+SMALL = ("--figures", "5", "--format", "png")
 
 
 def _start(*argv: str) -> subprocess.Popen[str]:
@@ -56,7 +58,7 @@ def _dead_pid() -> int:
 
 
 @pytest.mark.parametrize("sig", [signal.SIGHUP, signal.SIGTERM, signal.SIGINT])
-def test_row10_signal_to_reproduce_removes_staging(tmp_path: Path, sig: int) -> None:
+def test_a_stop_signal_to_reproduce_removes_its_staging(tmp_path: Path, sig: int) -> None:
     out = tmp_path / "out"
     proc = _start("reproduce", "--out", str(out), "--skip", "derivation,audit")
     _wait_for(lambda: any(".out.building-" in n for n in _hidden(tmp_path)), proc)
@@ -70,7 +72,7 @@ def test_row10_signal_to_reproduce_removes_staging(tmp_path: Path, sig: int) -> 
     assert not out.exists()  # the claim is given back
 
 
-def test_row10_sighup_to_figures_removes_staging(tmp_path: Path) -> None:
+def test_sighup_to_figures_removes_its_staging(tmp_path: Path) -> None:
     out = tmp_path / "figs"
     proc = _start("figures", "--out", str(out))
     _wait_for(lambda: out.is_dir() and any(STAGE_PREFIX in n for n in _hidden(out)), proc)
@@ -92,7 +94,7 @@ def _alive(pid: int) -> bool:
 
 
 @pytest.mark.tex
-def test_row9_sigterm_during_pdflatex(
+def test_sigterm_during_pdflatex_stops_it_and_leaves_nothing(
     tmp_path: Path, children_of: Callable[[int], list[int]]
 ) -> None:
     out = tmp_path / "d"
@@ -122,7 +124,7 @@ def test_row9_sigterm_during_pdflatex(
     assert not (out / "mu-model-derivation.pdf").exists()
 
 
-def test_row11_a_swallowed_sigint_still_stops_the_run(
+def test_a_swallowed_sigint_still_stops_the_run(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     printed: list[object] = []
@@ -152,9 +154,9 @@ def test_row11_a_swallowed_sigint_still_stops_the_run(
     assert _hidden(tmp_path) == []
 
 
-def test_row12_a_file_created_during_the_run_is_kept(tmp_path: Path) -> None:
+def test_a_file_created_during_the_run_is_kept(tmp_path: Path) -> None:
     out = tmp_path / "X"
-    proc = _start("reproduce", "--out", str(out), "--skip", "derivation,audit")
+    proc = _start("reproduce", "--out", str(out), "--skip", "derivation,audit", *SMALL)
     _wait_for(out.is_dir, proc)  # the target is claimed at once
     (out / "important.txt").write_text("data\n")
     _, err = proc.communicate(timeout=300)
@@ -237,9 +239,9 @@ def test_figures_write_through_a_linked_folder_but_refuse_linked_files(
 
 def test_concurrent_reproduce_runs_on_one_target(tmp_path: Path) -> None:
     out = tmp_path / "out"
-    procs = [_start("reproduce", "--out", str(out), "--skip", "derivation,audit")]
+    procs = [_start("reproduce", "--out", str(out), "--skip", "derivation,audit", *SMALL)]
     _wait_for(out.is_dir, procs[0])
-    procs.append(_start("reproduce", "--out", str(out), "--skip", "derivation,audit"))
+    procs.append(_start("reproduce", "--out", str(out), "--skip", "derivation,audit", *SMALL))
     for p in procs:
         _, err = p.communicate(timeout=300)
         assert p.returncode == 0, err
@@ -272,17 +274,19 @@ def test_write_text_is_atomic_and_replaces(tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
-def test_row11_sigint_late_in_the_run_never_exits_0_half_done(tmp_path: Path) -> None:
+def test_sigint_late_in_the_run_never_exits_0_half_done(tmp_path: Path) -> None:
     """SIGINT at points spread over the last part of a run: the run stops with 130 (output
     absent, or complete when the signal came during the final renames) or had finished."""
     t0 = time.monotonic()
-    first = _start("reproduce", "--out", str(tmp_path / "timing"), "--skip", "derivation,audit")
+    first = _start(
+        "reproduce", "--out", str(tmp_path / "timing"), "--skip", "derivation,audit", *SMALL
+    )
     first.communicate(timeout=300)
     assert first.returncode == 0
     duration = time.monotonic() - t0
     for j, fraction in enumerate((0.7, 0.85, 0.95, 0.99)):
         out = tmp_path / f"run{j}"
-        proc = _start("reproduce", "--out", str(out), "--skip", "derivation,audit")
+        proc = _start("reproduce", "--out", str(out), "--skip", "derivation,audit", *SMALL)
         time.sleep(duration * fraction)
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=300)

@@ -8,12 +8,13 @@ from typing import Any
 from mumodel.numeric.cli.common import add_apparent_argument, add_quiet_argument, seed_int
 from mumodel.numeric.formats import FIGURE_FORMATS
 
-__all__ = ["register"]
+__all__ = ["figure_list", "format_list", "register"]
 
 _NAMES = ", ".join(FIGURE_FORMATS)
 
 
-def _formats(text: str) -> list[str]:
+def format_list(text: str) -> list[str]:
+    """The ``--format`` option: figure formats, comma-separated, each once."""
     items = [s.strip().lower() for s in text.split(",")]
     if not any(items):
         raise argparse.ArgumentTypeError(f"format must list at least one of {_NAMES}")
@@ -25,7 +26,8 @@ def _formats(text: str) -> list[str]:
     return list(dict.fromkeys(items))
 
 
-def _only(text: str) -> list[str]:
+def figure_list(text: str) -> list[str]:
+    """The ``--only`` option: figure names (``4`` or ``fig4``, ``kj``, ``envelope``), each once."""
     from mumodel.numeric.figures import FIGURES
 
     out = []
@@ -54,11 +56,13 @@ def register(sub: Any) -> None:
     p.add_argument("--out", default="mumodel-figures", help="output folder (default %(default)s)")
     p.add_argument(
         "--format",
-        type=_formats,
+        type=format_list,
         default=["png", "pdf"],
         help=f"comma-separated, among {_NAMES} (default png,pdf)",
     )
-    p.add_argument("--only", type=_only, default=None, help="e.g. 4,6,kj,envelope (default: all)")
+    p.add_argument(
+        "--only", type=figure_list, default=None, help="e.g. 4,6,kj,envelope (default: all)"
+    )
     p.add_argument(
         "--b-sign",
         choices=("printed", "mirrored"),

@@ -27,6 +27,8 @@ from types import SimpleNamespace
 from typing import Any
 
 from mumodel.numeric.cli.common import add_quiet_argument
+from mumodel.numeric.cli.figures import figure_list, format_list
+from mumodel.numeric.formats import FIGURE_FORMATS
 
 __all__ = ["PARTS", "ReproduceResult", "register", "reproduce", "summary_markdown"]
 
@@ -215,11 +217,14 @@ def reproduce(
     skip: Sequence[str] = (),
     pdf: bool | None = None,
     formats: Sequence[str] = ("png", "pdf"),
+    only: Sequence[str] | None = None,
     quiet: bool = True,
 ) -> ReproduceResult:
     """Run the main job; returns what was written (all of it, or raises and writes nothing).
 
-    ``quiet=False`` shows a progress bar on standard error when it is a terminal.
+    ``formats`` are the figures' image formats, ``only`` the figures to draw (names of
+    :data:`mumodel.numeric.figures.FIGURES`; all by default). ``quiet=False`` shows a progress
+    bar on standard error when it is a terminal.
     """
     from mumodel.numeric.errors import MuModelError
     from mumodel.numeric.formats import AUDIT_FILES
@@ -235,7 +240,7 @@ def reproduce(
     with (
         staged_tree(out) as stage,
         progress_bar(len(parts), "reproduce", quiet) as progress,
-        _figures(stage / "figures", formats, "figures" in parts) as figures,
+        _figures(stage / "figures", formats, only, "figures" in parts) as figures,
     ):
         entries: list[Any] = []
         if "audit" in parts or "derivation" in parts:  # the document's differences need it
@@ -283,7 +288,9 @@ def reproduce(
 
 
 @contextlib.contextmanager
-def _figures(out: Path, formats: Sequence[str], wanted: bool) -> Iterator[Any]:
+def _figures(
+    out: Path, formats: Sequence[str], only: Sequence[str] | None, wanted: bool
+) -> Iterator[Any]:
     """The figures, drawn in a forked process while this one derives and audits (two cores);
     None when they are not wanted, or drawn here first when this process cannot fork.
 
@@ -293,22 +300,25 @@ def _figures(out: Path, formats: Sequence[str], wanted: bool) -> Iterator[Any]:
     """
     from mumodel.numeric.forked import can_fork, forked, run_here
 
+    names = None if only is None else tuple(only)
     if not wanted:
         yield None
     elif can_fork():
-        with forked(_draw_figures, out, tuple(formats), name="figures") as child:
+        with forked(_draw_figures, out, tuple(formats), names, name="figures") as child:
             yield child
     else:  # the same error policy as the child's
-        done = run_here(_draw_figures, out, tuple(formats), name="figures")
+        done = run_here(_draw_figures, out, tuple(formats), names, name="figures")
         yield SimpleNamespace(result=lambda: done)
 
 
-def _draw_figures(out: Path, formats: tuple[str, ...]) -> tuple[list[Any], dict[str, str]]:
+def _draw_figures(
+    out: Path, formats: tuple[str, ...], only: tuple[str, ...] | None
+) -> tuple[list[Any], dict[str, str]]:
     from mumodel.numeric.experiments import findings
     from mumodel.numeric.figures import make_figures
     from mumodel.numeric.figures.data import FigureOptions
 
-    paths = make_figures(out, formats, FigureOptions(), quiet=True)
+    paths = make_figures(out, formats, FigureOptions(), only, quiet=True)
     captions = {
         p.name[: -len(".caption.txt")]: p.read_text("utf-8").strip()
         for p in paths
@@ -358,12 +368,32 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--no-pdf", action="store_true", help="no derivation PDF even when pdflatex exists"
     )
+    p.add_argument(
+        "--figures",
+        type=figure_list,
+        default=None,
+        help="figures to draw, e.g. 4,kj (default: all; as mumodel figures --only)",
+    )
+    p.add_argument(
+        "--format",
+        type=format_list,
+        default=["png", "pdf"],
+        help=f"figure formats, comma-separated, among {', '.join(FIGURE_FORMATS)} "
+        "(default png,pdf)",
+    )
     add_quiet_argument(p)
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    res = reproduce(args.out, skip=args.skip, pdf=False if args.no_pdf else None, quiet=args.quiet)
+    res = reproduce(
+        args.out,
+        skip=args.skip,
+        pdf=False if args.no_pdf else None,
+        formats=args.format,
+        only=args.figures,
+        quiet=args.quiet,
+    )
     out = res.out
     print(f"wrote {out}/ ({len(res.files)} files); see {out}/SUMMARY.md")
     for name in res.files:
