@@ -1,47 +1,36 @@
-"""The import layers of the package, enforced by walking the sources' syntax trees.
+"""The import layers of the package: import-linter's contracts in ``pyproject.toml``.
 
-Layers, lowest first (a module may import its own layer and the layers below it):
-
-0. numeric base: errors, io, the paper's facts, packing, kernels, solvers, results, janssen,
-   ensembles, experiments and every other SymPy-free computation;
-1. numeric figures (data and rendering of the paper's figures);
-2. symbolic core: symbols, the model's equations, the LaTeX notation (printer, builder),
-   the verified derivation steps and the kernel generator;
-3. parsing of LaTeX (the paper's source and user formulas);
-4. the audit and the formula checker;
-5. the derivation document;
-6. the command line and the benchmarks, the only layer that imports both sides.
-
-Inside the core the order is symbols < model < latex < derivation < codegen.  Imports of
-mumodel modules sit at module level everywhere except in the command line, which imports
-SymPy-heavy modules lazily so numeric commands start fast; and the module graph has no cycle.
+Layers, lowest first (a module may import its own layer and the layers below it): the numeric
+base (SymPy-free computation), the numeric figures, the symbolic side (symbols < model < latex <
+derivation < codegen < parsing < audit and formulas < document), and the command line with the
+benchmarks, the only layer that imports both sides. The contracts also forbid import cycles
+between the modules of a package. What import-linter does not check is checked here: imports of
+mumodel modules sit at module level except in the command line (which imports SymPy-heavy
+modules lazily so numeric commands start fast), and every package is installed.
 """
 
 from __future__ import annotations
 
 import ast
+import copy
 from pathlib import Path
+from typing import Any
 
+import grimp
 import pytest
+from importlinter.api import read_configuration
+from importlinter.contracts.acyclic_siblings import AcyclicSiblingsContract
+from importlinter.contracts.forbidden import ForbiddenContract
+from importlinter.contracts.layers import LayersContract
 
 ROOT = Path(__file__).resolve().parents[1]
 FOLDERS = {"symbolic": "mumodel.symbolic", "numeric": "mumodel.numeric"}
-
-# (layer name, module prefixes), lowest first; the first matching prefix wins, longest first
-LAYERS: list[tuple[str, tuple[str, ...]]] = [
-    ("numeric base", ("mumodel.numeric",)),
-    ("numeric figures", ("mumodel.numeric.figures",)),
-    ("symbols", ("mumodel.symbolic.symbols",)),
-    ("model", ("mumodel.symbolic.model",)),
-    ("latex notation", ("mumodel.symbolic.latex",)),
-    ("derivation", ("mumodel.symbolic.derivation",)),
-    ("codegen", ("mumodel.symbolic.codegen",)),
-    ("parsing", ("mumodel.symbolic.parsing",)),
-    ("audit and formulas", ("mumodel.symbolic.audit", "mumodel.symbolic.formula")),
-    ("document", ("mumodel.symbolic.document",)),
-    ("package front", ("mumodel.symbolic",)),
-    ("command line", ("mumodel.numeric.cli", "mumodel.numeric.bench", "mumodel.numeric.launch")),
-]
+CONFIG = read_configuration(str(ROOT / "pyproject.toml"))
+CONTRACT_TYPES: dict[str, Any] = {
+    "layers": LayersContract,
+    "forbidden": ForbiddenContract,
+    "acyclic_siblings": AcyclicSiblingsContract,
+}
 LAZY_ALLOWED = ("mumodel.numeric.cli", "mumodel.numeric.bench", "mumodel.numeric.launch")
 LAZY_ALLOWED_EXACT = ("mumodel.numeric",)
 """The numeric package front loads its names on first use (start-up: numeric/launch.py)."""
@@ -60,66 +49,89 @@ def _modules() -> dict[str, Path]:
 MODULES = _modules()
 
 
-def layer(module: str) -> int:
-    """Index of the layer of ``module`` (longest matching prefix)."""
-    best, best_len = -1, -1
-    for rank, (_, prefixes) in enumerate(LAYERS):
-        for prefix in prefixes:
-            if (module == prefix or module.startswith(prefix + ".")) and len(prefix) > best_len:
-                best, best_len = rank, len(prefix)
-    if best < 0:
-        raise AssertionError(f"{module} belongs to no layer")
-    return best
+@pytest.fixture(scope="module")
+def graph() -> grimp.ImportGraph:
+    """The import graph of the package, as import-linter builds it."""
+    return grimp.build_graph(*CONFIG["session_options"]["root_packages"], cache_dir=None)
 
 
-def _resolve(module: str, node: ast.ImportFrom | ast.Import) -> list[str]:
-    """The mumodel modules an import statement names (a submodule where it names one)."""
-    if isinstance(node, ast.Import):
-        return [a.name for a in node.names if a.name.startswith("mumodel")]
-    base = node.module or ""
-    if node.level:
-        pkg = module.split(".")
-        if MODULES[module].name != "__init__.py":
-            pkg = pkg[:-1]
-        pkg = pkg[: len(pkg) - node.level + 1]
-        base = ".".join([*pkg, base]) if base else ".".join(pkg)
-    if not base.startswith("mumodel"):
-        return []
-    return [f"{base}.{a.name}" if f"{base}.{a.name}" in MODULES else base for a in node.names]
+def _broken(graph: grimp.ImportGraph) -> list[str]:
+    """Names of the contracts of ``pyproject.toml`` that ``graph`` breaks."""
+    broken = []
+    for options in CONFIG["contracts_options"]:
+        cls = CONTRACT_TYPES[options["type"]]
+        contract = cls(
+            name=options["name"],
+            session_options=CONFIG["session_options"],
+            contract_options={k: v for k, v in options.items() if k not in ("name", "type")},
+        )
+        if not contract.check(copy.deepcopy(graph), verbose=False).kept:
+            broken.append(options["name"])
+    return broken
+
+
+def _contract(word: str) -> str:
+    (name,) = (o["name"] for o in CONFIG["contracts_options"] if o["name"].startswith(word))
+    return str(name)
+
+
+def test_every_contract_is_kept(graph: grimp.ImportGraph) -> None:
+    assert _broken(graph) == []
+
+
+def test_every_contract_type_is_known() -> None:
+    assert {o["type"] for o in CONFIG["contracts_options"]} <= set(CONTRACT_TYPES)
+
+
+@pytest.mark.parametrize(
+    ("importer", "imported", "contract"),
+    [
+        ("mumodel.numeric.packing", "mumodel.numeric.cli.common", "numeric"),
+        ("mumodel.numeric.solvers.closed", "mumodel.numeric.figures.data", "numeric"),
+        ("mumodel.numeric.io", "mumodel.symbolic.model.contact", "the numeric side"),
+        ("mumodel.numeric.figures.data", "mumodel.symbolic.symbols", "the numeric side"),
+        ("mumodel.symbolic.model.contact", "mumodel.symbolic.audit.claims", "symbolic"),
+        ("mumodel.symbolic.latex.printer", "mumodel.symbolic.parsing.safeparse", "symbolic"),
+        ("mumodel.symbolic.audit.claims", "mumodel.numeric.cli.common", "the symbolic side"),
+    ],
+)
+def test_an_upward_import_breaks_its_contract(
+    graph: grimp.ImportGraph, importer: str, imported: str, contract: str
+) -> None:
+    changed = copy.deepcopy(graph)
+    changed.add_import(importer=importer, imported=imported)
+    # (the same edge may break others too: a cycle, or a chain the symbolic side imports)
+    assert _contract(contract) in _broken(changed)
+
+
+def test_a_cycle_between_modules_breaks_a_contract(graph: grimp.ImportGraph) -> None:
+    changed = copy.deepcopy(graph)
+    changed.add_import(importer="mumodel.numeric.paper", imported="mumodel.numeric.packing")
+    changed.add_import(importer="mumodel.numeric.packing", imported="mumodel.numeric.paper")
+    assert _contract("no import cycles") in _broken(changed)
+
+
+def test_a_module_in_no_layer_breaks_its_contract(graph: grimp.ImportGraph) -> None:
+    changed = copy.deepcopy(graph)
+    changed.add_module("mumodel.numeric.unplaced")
+    assert _broken(changed) == [_contract("numeric")]
 
 
 def _imports(module: str) -> list[tuple[str, int, bool]]:
-    """(imported module, line, at module level) for every mumodel import of ``module``."""
+    """(imported mumodel module, line, at module level) for every mumodel import of ``module``."""
     tree = ast.parse(MODULES[module].read_text(encoding="utf-8"))
     top = {id(n) for n in tree.body}
-    top |= {
-        id(n)
-        for stmt in tree.body
-        if isinstance(stmt, ast.If)  # `if TYPE_CHECKING:` blocks
-        for n in stmt.body
-    }
+    top |= {id(n) for stmt in tree.body if isinstance(stmt, ast.If) for n in stmt.body}
     out = []
     for node in ast.walk(tree):
-        if isinstance(node, ast.Import | ast.ImportFrom):
-            for target in _resolve(module, node):
-                out.append((target, node.lineno, id(node) in top))
+        if isinstance(node, ast.ImportFrom) and not node.level and node.module:
+            names = [node.module]
+        elif isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        else:
+            continue
+        out += [(n, node.lineno, id(node) in top) for n in names if n.startswith("mumodel")]
     return out
-
-
-def test_every_module_has_a_layer() -> None:
-    assert MODULES
-    for module in MODULES:
-        layer(module)
-
-
-@pytest.mark.parametrize("module", sorted(MODULES))
-def test_imports_follow_the_layers(module: str) -> None:
-    own = layer(module)
-    for target, line, _ in _imports(module):
-        assert layer(target) <= own, (
-            f"{module}:{line} imports {target}: layer {LAYERS[layer(target)][0]!r} is above "
-            f"{LAYERS[own][0]!r}"
-        )
 
 
 @pytest.mark.parametrize("module", sorted(MODULES))
@@ -130,38 +142,19 @@ def test_no_lazy_imports_outside_the_command_line(module: str) -> None:
         assert at_top, f"{module}:{line} imports {target} inside a function"
 
 
-def test_the_module_graph_has_no_cycle() -> None:
-    graph = {m: sorted({t for t, _, top in _imports(m) if top and t in MODULES}) for m in MODULES}
-    state: dict[str, int] = {}
-
-    def visit(node: str, path: list[str]) -> None:
-        state[node] = 1
-        for nxt in graph[node]:
-            if nxt == node:
-                continue
-            if state.get(nxt) == 1:
-                cycle = [*path[path.index(nxt) :], nxt] if nxt in path else [node, nxt]
-                raise AssertionError("import cycle: " + " -> ".join(cycle))
-            if nxt not in state:
-                visit(nxt, [*path, nxt])
-        state[node] = 2
-
-    for m in sorted(graph):
-        if m not in state:
-            visit(m, [m])
-
-
-def test_the_layer_rules_can_fail() -> None:
-    """The checker itself: an upward edge and a lazy import are found."""
-    assert layer("mumodel.symbolic.audit.claims") > layer("mumodel.symbolic.parsing.safeparse")
-    assert layer("mumodel.numeric.solvers.closed") < layer("mumodel.symbolic.model.contact")
-    assert layer("mumodel.numeric.figures.data") > layer("mumodel.numeric.ensemble")
-    assert layer("mumodel.numeric.cli.solve") == len(LAYERS) - 1
+def test_the_lazy_import_check_sees_an_import_inside_a_function(tmp_path: Path) -> None:
+    path = tmp_path / "lazy.py"
+    path.write_text("def f():\n    from mumodel.numeric import io\n", encoding="utf-8")
+    MODULES["mumodel.numeric.lazy_example"] = path
+    try:
+        assert _imports("mumodel.numeric.lazy_example") == [("mumodel.numeric", 2, False)]
+    finally:
+        del MODULES["mumodel.numeric.lazy_example"]
 
 
 def test_every_package_is_installed() -> None:
     """pyproject.toml lists every folder with an ``__init__.py`` (a missing one is not shipped)."""
-    import tomllib
+    import tomllib  # Python 3.11 on; the tests' interpreter
 
     config = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
     listed = set(config["tool"]["setuptools"]["packages"])
