@@ -152,8 +152,10 @@ def stop_on_signals(final: bool = False) -> Iterator[None]:
 
     def quiet_hook(info: Any) -> None:
         # the stop is recorded in _received and honoured at the next check: no
-        # "Exception ignored ... Traceback" noise for it
-        if not isinstance(info.exc_value, Interrupted):
+        # "Exception ignored ... Traceback" noise for it, nor for a library's finaliser that
+        # fails on an object the stop left half-built (pyparsing's Forward.__del__ when a
+        # stop lands while matplotlib imports it)
+        if not isinstance(info.exc_value, Interrupted) and not _received:
             unraisable(info)
 
     sys.unraisablehook = quiet_hook

@@ -124,6 +124,40 @@ def test_sigterm_during_pdflatex_stops_it_and_leaves_nothing(
     assert not (out / "mu-model-derivation.pdf").exists()
 
 
+def test_a_finaliser_failing_after_a_stop_prints_nothing(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A stop that lands while a library builds an object can leave it half-built; its
+    finaliser then fails (pyparsing's ``Forward.__del__``): that is the stop's doing, not news."""
+    printed: list[object] = []
+    monkeypatch.setattr(sys, "unraisablehook", printed.append)
+
+    class HalfBuilt:
+        def __init__(self) -> None:
+            os.kill(os.getpid(), signal.SIGHUP)
+            self.expr = None  # never reached
+
+        def __del__(self) -> None:
+            assert self.expr is None  # AttributeError: the stop came before the attribute
+
+    stops: list[int] = []
+    with stop_on_signals():
+        try:
+            HalfBuilt()
+        except Interrupted as exc:  # the half-built object goes with the traceback, here
+            stops.append(exc.signum)
+    assert stops == [signal.SIGHUP]
+    assert printed == []
+
+    class Failing:
+        def __del__(self) -> None:
+            raise AttributeError("no stop: reported as usual")
+
+    with stop_on_signals():
+        Failing()
+    assert len(printed) == 1
+
+
 def test_a_swallowed_sigint_still_stops_the_run(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
