@@ -76,7 +76,7 @@ def transfer(eta_prev, eta, sigma):
 
 
 def closed_source(m, eta, sigma):
-    """summand m_k/(eta_k + sigma_k) of eq. 3 (without g).
+    """summand m_k/(eta_k + sigma_k) of eq. (4) (without g).
 
     Arguments, in order: (m, eta, sigma).
     Expression: m/(eta + sigma)
@@ -166,7 +166,7 @@ def zeta(alpha):
 
 
 def lambda_paper(mu, mu_w, alpha, d):
-    """eq. (lambda).
+    """eq. (6).
 
     Arguments, in order: (mu, mu_w, alpha, d).
     Expression: d*cos(alpha)/(2*(mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))*(-mu*cos(alpha) + sin(alpha))*(sin(alpha) + 1)*atanh(mu_w*(-mu + tan(alpha))/(mu*tan(alpha) + 1)))
@@ -184,7 +184,7 @@ def lambda_depth(mu, mu_w, alpha, d):
 
 
 def kJ_paper(mu, mu_w, alpha):
-    """Janssen coefficient, eq. (kj).
+    """Janssen coefficient, eq. (9).
 
     Arguments, in order: (mu, mu_w, alpha).
     Expression: (mu_w + (mu*tan(alpha) + 1)/(-mu + tan(alpha)))*(-mu*cos(alpha) + sin(alpha))*(sin(alpha) + 1)*atanh(mu_w*(-mu + tan(alpha))/(mu*tan(alpha) + 1))/(mu_w*cos(alpha))
@@ -238,7 +238,7 @@ def theta_dmu(alpha):
 
 
 def profile_db(c, i):
-    """dmu_{i,i+1}/db of eq. (mui); dmu/dmu0 = 1.
+    """dmu_{i,i+1}/db of eq. (10); dmu/dmu0 = 1.
 
     Arguments, in order: (c, i).
     Expression: exp(-c*i)
@@ -247,7 +247,7 @@ def profile_db(c, i):
 
 
 def profile_dc(b, c, i):
-    """dmu_{i,i+1}/dc of eq. (mui).
+    """dmu_{i,i+1}/dc of eq. (10).
 
     Arguments, in order: (b, c, i).
     Expression: -b*i*exp(-c*i)

@@ -2,7 +2,7 @@
 
 Two variants are always reported side by side:
 
-* ``kJ_paper``: the paper's eq. (kj), from comparing its lambda (a length in the effective
+* ``kJ_paper``: the paper's eq. (9), from comparing its lambda (a length in the effective
   height) with the slab Janssen length ``d/(2 mu_w k_J)``;
 * ``kJ_depth``: from comparing the decay length in real depth ``lambda_h`` instead.
 
@@ -60,7 +60,7 @@ class KjCurve:
     kJ_paper: Array
     kJ_depth: Array
     lambda_paper: Array
-    """Eq. (lambda) in units of the chute width d (a length in the effective height)."""
+    """Eq. (6) in units of the chute width d (a length in the effective height)."""
     lambda_depth: Array
     """Decay length in real depth, in units of d."""
 

@@ -6,7 +6,7 @@ sources:
 
 * **Finite arithmetic.** Every force a command reports (P, N = vartheta P + ..., the vertical
   load theta P, the friction mu P, the moment residual) must stay below :data:`FORCE_MAX`.
-  Eq. (2) is linear in the overweight and the masses,
+  Eq. (3) is linear in the overweight and the masses,
   ``P_i = P_0 G_i + sum_k s_k G_i/G_k`` with the gains ``g_k`` and sources ``s_k`` of the
   recursion and ``G_i = prod_{k<=i} g_k``, so :func:`check_force_range` bounds the largest
   force from the gains in logarithms (no overflow is possible while it does so) and names the

@@ -10,7 +10,10 @@ the original values left over.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
 
 __all__ = [
     "ENVELOPE",
@@ -20,33 +23,55 @@ __all__ = [
     "FIG5",
     "FIG6",
     "FIT_BENCH_SEED",
+    "VENDORED_PAPER",
     "EnvelopeParameters",
     "Fig2Parameters",
     "Fig4Parameters",
     "Fig5Parameters",
     "Fig6Parameters",
     "equation_number",
+    "equation_numbers",
     "profile_latex",
     "profile_text",
     "stated_number_id",
+    "vendored_paper_path",
 ]
 
-EQUATION_NUMBERS: dict[str, int] = {
-    "janss": 1,
-    "eq1": 2,
-    "eq2": 3,
-    "eq3": 4,
-    "ph": 5,
-    "lambda": 6,
-    "ph1": 7,
-    "myjanss": 8,
-    "kj": 9,
-    "mui": 10,
-    "mu0": 11,
-    "mui1": 12,
-}
-"""Printed equation number of each labelled equation of the paper (its LaTeX source numbers
-the labels in this order)."""
+VENDORED_PAPER = "mu-model.tex"
+"""File name of the byte-identical copy of the paper's LaTeX source shipped in this package."""
+
+
+def vendored_paper_path() -> Path:
+    """The vendored copy of the paper (``mumodel/numeric/mu-model.tex``)."""
+    return Path(str(resources.files("mumodel.numeric").joinpath(VENDORED_PAPER)))
+
+
+_NUMBERED = re.compile(r"\\begin\{equation\}(.*?)\\end\{equation\}", re.S)
+_LABEL = re.compile(r"\\label\{([^{}]+)\}")
+
+
+def equation_numbers(source: str) -> dict[str, int]:
+    """Printed number of each labelled equation of a LaTeX source, by label.
+
+    LaTeX numbers every ``equation`` environment (``equation*`` and ``\\[...\\]`` are not
+    numbered) in the order of the source, labelled or not; comments are left out.
+
+    Examples
+    --------
+    >>> equation_numbers(r"\\begin{equation}a\\end{equation} \\[c\\] "
+    ...                  r"\\begin{equation}\\label{b} b\\end{equation}")
+    {'b': 2}
+    """
+    text = re.sub(r"(?<!\\)%[^\n]*", "", source)
+    out: dict[str, int] = {}
+    for number, body in enumerate(_NUMBERED.findall(text), start=1):
+        for label in _LABEL.findall(body):
+            out[label] = number
+    return out
+
+
+EQUATION_NUMBERS: dict[str, int] = equation_numbers(vendored_paper_path().read_text("utf-8"))
+"""Printed equation number of each labelled equation of the paper, read from its source."""
 
 
 def equation_number(label: str) -> int:
@@ -110,7 +135,7 @@ FIG4 = Fig4Parameters()
 class EnvelopeParameters:
     """Bounds of the full static problem (``mumodel envelope`` and its figure).
 
-    The paper states only that each mu lies in [0, mu_f] (Sec. 1, after its eq. 2); it gives no
+    The paper states only that each mu lies in [0, mu_f] (Sec. 1, after its eq. (2)); it gives no
     mu_f.  The defaults take the largest values of Fig. 4's printed profile: mu_max = the bulk
     mu0 (which the profile mu0 + b e^{-c i} with b < 0 never exceeds) and sigma_max = its sigma.
     """

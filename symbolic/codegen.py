@@ -121,7 +121,7 @@ def kernel_specs() -> list[Kernel]:
             (recursion_eta_form(i).subs(Q[i - 1], 0) / g).xreplace(
                 {m[i]: m_, eta_ib[i]: eta_, sigma[i]: sigma_}
             ),
-            "summand m_k/(eta_k + sigma_k) of eq. 3 (without g)",
+            "summand m_k/(eta_k + sigma_k) of eq. (4) (without g)",
         ),
         Kernel(
             "recursion_gain",
@@ -169,7 +169,7 @@ def kernel_specs() -> list[Kernel]:
             "decay", (mu_, mu_w, alpha_), homo(hom.decay_per_grain()), "decay factor t per grain"
         ),
         Kernel("zeta", (alpha_,), homo(cont.zeta_paper), "(1 + sin(alpha))/cos(alpha)"),
-        Kernel("lambda_paper", (mu_, mu_w, alpha_, d_), homo(cont.lambda_paper()), "eq. (lambda)"),
+        Kernel("lambda_paper", (mu_, mu_w, alpha_, d_), homo(cont.lambda_paper()), "eq. (6)"),
         Kernel(
             "lambda_depth",
             (mu_, mu_w, alpha_, d_),
@@ -177,7 +177,7 @@ def kernel_specs() -> list[Kernel]:
             "decay length in real depth",
         ),
         Kernel(
-            "kJ_paper", (mu_, mu_w, alpha_), homo(cont.kJ_paper()), "Janssen coefficient, eq. (kj)"
+            "kJ_paper", (mu_, mu_w, alpha_), homo(cont.kJ_paper()), "Janssen coefficient, eq. (9)"
         ),
         Kernel(
             "kJ_depth",
@@ -190,7 +190,7 @@ def kernel_specs() -> list[Kernel]:
 
 
 def sensitivity_kernels() -> list[Kernel]:
-    """Partial derivatives of the recursion and of eq. (mui) for the fit's Jacobian.
+    """Partial derivatives of the recursion and of eq. (10) for the fit's Jacobian.
 
     ``dR/dP_{i-1,i}`` is the gain of the recursion: it is verified equal to the kernel
     ``recursion_gain`` instead of being generated twice.
@@ -209,7 +209,7 @@ def sensitivity_kernels() -> list[Kernel]:
     verify_equal(part["P_prev"], gain, angles=(alpha_, alpha_p))
     prof = {k: v.xreplace({b_sym: b_, c_sym: c_, i: i_}) for k, v in profile_partials(i).items()}
     if prof["mu0"] != 1:
-        raise AssertionError("d mu_{i,i+1}/d mu0 of eq. (mui) is expected to be 1")
+        raise AssertionError("d mu_{i,i+1}/d mu0 of eq. (10) is expected to be 1")
     full = (p_prev, m_, g_, sigma_, mu_p, alpha_p, mu_, alpha_)
     return [
         Kernel(
@@ -236,8 +236,8 @@ def sensitivity_kernels() -> list[Kernel]:
             theta_partial(i).xreplace(contact),
             "dtheta_{i,i+1}/dmu_{i,i+1}",
         ),
-        Kernel("profile_db", (c_, i_), prof["b"], "dmu_{i,i+1}/db of eq. (mui); dmu/dmu0 = 1"),
-        Kernel("profile_dc", (b_, c_, i_), prof["c"], "dmu_{i,i+1}/dc of eq. (mui)"),
+        Kernel("profile_db", (c_, i_), prof["b"], "dmu_{i,i+1}/db of eq. (10); dmu/dmu0 = 1"),
+        Kernel("profile_dc", (b_, c_, i_), prof["c"], "dmu_{i,i+1}/dc of eq. (10)"),
     ]
 
 

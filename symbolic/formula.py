@@ -55,8 +55,8 @@ from mumodel.symbolic.symbols import alpha, alpha_s, d, i, m_s, mu, mu_s, mu_w, 
 __all__ = ["TARGETS", "FormulaError", "FormulaVerdict", "check_formula"]
 
 TARGETS: Mapping[str, str] = {
-    "P": "closed form of the contact force P_{i,i+1} (eq. 3)",
-    "recursion": "P_{i,i+1} in terms of P_{i-1,i} (N_i eliminated from eq. 2)",
+    "P": "closed form of the contact force P_{i,i+1} (eq. (4))",
+    "recursion": "P_{i,i+1} in terms of P_{i-1,i} (N_i eliminated from eq. (3))",
     "eta": "eta = (1 + mu tan alpha)/(tan alpha - mu)",
     "vartheta": "vartheta = sin alpha - mu cos alpha",
     "theta": "theta = cos alpha + mu sin alpha",
@@ -64,9 +64,9 @@ TARGETS: Mapping[str, str] = {
     "saturation": "saturation value of P: m g/(2 mu_w vartheta)",
     "decay": "decay of the gap to saturation per grain: (eta - mu_w)/(eta + mu_w)",
     "htilde": "effective height consistent with the discrete solution: h/(vartheta(eta + mu_w))",
-    "lambda": "the paper's lambda (eq. lambda), a length in the effective height",
+    "lambda": "the paper's lambda (eq. (6)), a length in the effective height",
     "lambda_depth": "decay length in real depth: d/(zeta ln((eta+mu_w)/(eta-mu_w)))",
-    "kJ": "the paper's Janssen coefficient (eq. kj)",
+    "kJ": "the paper's Janssen coefficient (eq. (9))",
     "kJ_depth": "Janssen coefficient from the decay length in depth",
 }
 """Names accepted by ``--against`` and what they are."""

@@ -133,3 +133,34 @@ def test_no_original_fact_is_left(texts: dict[str, str], name: str) -> None:
 
 def test_the_audit_prints_the_seed_of_the_facts_module(texts: dict[str, str]) -> None:
     assert f"seed {paper.FIG2.seed}" not in texts["audit-ensemble"]
+
+
+def test_equation_numbers_are_read_from_the_paper_source() -> None:
+    """The printed numbers of the paper, counted by hand in its PDF: the friction law is (2),
+    the force balances (3), the closed form (4), lambda (6) and k_J (9)."""
+    from mumodel.numeric.paper import EQUATION_NUMBERS, equation_numbers, vendored_paper_path
+
+    assert (EQUATION_NUMBERS["eq1"], EQUATION_NUMBERS["eq2"], EQUATION_NUMBERS["eq3"]) == (2, 3, 4)
+    assert (EQUATION_NUMBERS["lambda"], EQUATION_NUMBERS["kj"]) == (6, 9)
+    source = vendored_paper_path().read_text("utf-8")
+    shifted = source.replace(
+        r"\begin{equation}", r"\begin{equation}x\end{equation}" "\n" r"\begin{equation}", 1
+    )
+    assert equation_numbers(shifted)["kj"] == 10
+    assert equation_numbers(source.replace("{equation}", "{equation*}")) == {}
+
+
+def test_help_texts_cite_printed_equation_numbers() -> None:
+    """No command's help names an equation by its LaTeX label (eq. (kj), eq. 3 for eq3)."""
+    import re
+
+    from mumodel.numeric.cli import build_parser
+
+    parser = build_parser()
+    texts = [parser.format_help()]
+    for action in parser._subparsers._group_actions:  # type: ignore[union-attr]
+        texts += [p.format_help() for p in action.choices.values()]  # type: ignore[union-attr]
+    labels = "|".join(["kj", "lambda", "ph1?", "mui1?", "mu0", "janss", "myjanss", "eq[0-9]"])
+    for text in texts:
+        assert not re.search(rf"\b[Ee]qs?\. \(?({labels})\b", text), text[:200]
+        assert not re.search(r"\b[Ee]q\. [0-9]", text), text[:200]  # printed numbers in parentheses

@@ -12,6 +12,7 @@ import pytest
 import mumodel.numeric.cli.reproduce as rep
 from mumodel.numeric.cli import main
 from mumodel.numeric.errors import InternalError, MuModelError
+from mumodel.numeric.figures import FIGURES
 from mumodel.numeric.io import MARKER, atomic_path, staged_tree, write_csv, write_text
 
 
@@ -21,13 +22,14 @@ def _leftovers(parent: Path) -> list[str]:
 
 def test_figures_only_run_writes_summary(tmp_path: Path) -> None:
     out = tmp_path / "out"
-    assert main(["reproduce", "--out", str(out), "--skip", "derivation,audit"]) == 0
+    argv = ["reproduce", "--out", str(out), "--skip", "derivation,audit", "--figures", "4,kj"]
+    assert main(argv) == 0
     summary = (out / "SUMMARY.md").read_text()
     assert summary.startswith("# mu-model: what matched the paper and what did not")
     assert "## Did not match" in summary
     assert "fig4-top-curve-maximum" in summary
     assert "skipped (`--skip derivation`)" in summary
-    for n in [*range(2, 8), "kj"]:
+    for n in (4, "kj"):
         assert (out / "figures" / f"fig{n}.png").is_file()
         assert (out / "figures" / f"fig{n}.csv").is_file()
     data = json.loads((out / "summary.json").read_text())
@@ -42,6 +44,9 @@ def test_full_reproduce(tmp_path: Path) -> None:
     assert any((out / "derivation").glob("*.tex"))
     for name in ("audit.md", "audit.json", "audit.tex", "audit.txt"):
         assert (out / "audit" / name).stat().st_size > 0
+    for name in FIGURES:  # every figure by default, in both formats
+        for ext in ("png", "pdf", "csv", "json", "caption.txt"):
+            assert (out / "figures" / f"{name}.{ext}").is_file()
     summary = (out / "SUMMARY.md").read_text()
     # the audit and the figure experiments are independent computations: every
     # statement both check must get the same status

@@ -1,4 +1,4 @@
-"""``mumodel kj``: the Janssen coefficient, eq. (kj) and the depth-based variant."""
+"""``mumodel kj``: the Janssen coefficient, eq. (9) and the depth-based variant."""
 
 from __future__ import annotations
 
@@ -24,8 +24,8 @@ __all__ = ["register"]
 def register(sub: Any) -> None:
     p = sub.add_parser(
         "kj",
-        help="Janssen coefficient k_J(mu, mu_w): paper's eq. (kj) and the depth-based variant",
-        description="kJ_paper is eq. (kj) of the paper (its lambda, a length in the effective "
+        help="Janssen coefficient k_J(mu, mu_w): paper's eq. (9) and the depth-based variant",
+        description="kJ_paper is eq. (9) of the paper (its lambda, a length in the effective "
         "height, compared with d/(2 mu_w k_J)); kJ_depth compares the decay length in real "
         "depth instead. Both need 0 <= mu < tan(alpha) and 0 < mu_w < eta; mu_w must also keep "
         f"both Janssen lengths d/(2 mu_w k_J) below {FORCE_MAX:g} d (the message gives the "
@@ -86,10 +86,10 @@ def run(args: argparse.Namespace) -> int:
         "lambda_depth_over_d": curve.lambda_depth.ravel(),
     }
     sources = {
-        "kJ_paper": "eq. (kj) of the paper",
+        "kJ_paper": "eq. (9) of the paper",
         "kJ_depth": "from the decay length in real depth",
     }
-    header = f"# k_J at alpha = {args.alpha:g} deg; kJ_paper = eq. (kj), kJ_depth = depth-based"
+    header = f"# k_J at alpha = {args.alpha:g} deg; kJ_paper = eq. (9), kJ_depth = depth-based"
     names = ["mu", "mu_w", "kJ_paper", "kJ_depth"]
     if args.compare:
         from mumodel.numeric import lateral

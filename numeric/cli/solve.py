@@ -144,7 +144,7 @@ def register(sub: Any) -> None:
         help="the force state of one packing: P, F = mu P, N, W = sigma N, moment residual "
         "(--torque: the torque-consistent configuration)",
         description="mu_{i,i+1} = mu + mu_b exp(-mu_c i), grain 0 on top. Forces in g "
-        "(force / g). The overweight is P_0 of eq. (3): the normal force of the top contact "
+        "(force / g). The overweight is P_0 of eq. (4): the normal force of the top contact "
         "(-1,0), whose friction and angle --top-mu/--top-alpha set. " + _RANGE_NOTE,
     )
     add_packing_arguments(p)

@@ -113,7 +113,7 @@ class EnsembleSpec:
         ``K`` configurations (``1 .. MAX_CONFIGS``) of ``N`` grains (``1 .. MAX_GRAINS``).
     mu_range, sigma_range : (float, float)
         Uniform ranges: ``0 <= mu_lo <= mu_hi < tan(alpha)`` (every wall pushes) and
-        ``0 <= sigma_lo <= sigma_hi < eta(mu_lo)`` (every transfer factor of eq. 3 is positive,
+        ``0 <= sigma_lo <= sigma_hi < eta(mu_lo)`` (every transfer factor of eq. (4) is positive,
         so every drawn packing is admissible).
     alpha : float
         Contact angle, radians, in ``(0, pi/2)``.
@@ -166,7 +166,7 @@ class EnsembleSpec:
         if sg[1] >= eta_lo:
             raise ParameterError(
                 f"sigma range HI must be < eta(mu LO) = {eta_lo:.6g} so that every transfer "
-                f"factor of eq. 3 is positive (got {sg[1]:g})"
+                f"factor of eq. (4) is positive (got {sg[1]:g})"
             )
         put(self, "alpha", a)
         put(self, "mass", m)

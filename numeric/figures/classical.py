@@ -1,6 +1,6 @@
 """Data of the k_J-against-mu figure with the classical lateral-pressure ratios (``figkj``).
 
-Not a figure of the paper: it sets the mu-model's k_J (eq. (kj) and the depth-based variant)
+Not a figure of the paper: it sets the mu-model's k_J (eq. (9) and the depth-based variant)
 beside Jaky's K0, Rankine's Ka and the EN 1991-4 estimate (:mod:`mumodel.numeric.lateral`),
 all against the grain-grain friction ``mu`` (``phi = arctan mu`` for the classical ones).
 
@@ -71,7 +71,7 @@ def figkj(options: FigureOptions) -> FigureData:
         + ", beside the classical lateral-pressure ratios at the friction angle phi = "
         "arctan(mu): Jaky's at-rest K0 = 1 - sin(phi) (1944), Rankine's active Ka = "
         "(1 - sin(phi))/(1 + sin(phi)) (1857) and the EN 1991-4 silo estimate "
-        "K = 1.1 (1 - sin(phi)). Top: eq. (kj) of the paper; bottom: the depth-based k_J. "
+        "K = 1.1 (1 - sin(phi)). Top: eq. (9) of the paper; bottom: the depth-based k_J. "
         "The classical ratios depend on mu only, the mu-model's k_J also on mu_w and alpha; "
         "both k_J vanish as mu -> tan(alpha), where the grains stop leaning on the wall. At "
         f"mu = {mu[j65]:.3g}, mu_w = 0.25: kJ_paper = "
@@ -88,7 +88,7 @@ def figkj(options: FigureOptions) -> FigureData:
         },
         "mu_w": {"value": list(ch.mu_w), "source": "our choice; 0.25 is sigma of Sec. 2.2"},
         "alpha_deg": {"value": ch.alpha_deg, "source": "alpha = pi/4 as in Figs. 2 and 4"},
-        "kJ_paper": "eq. (kj)",
+        "kJ_paper": "eq. (9)",
         "kJ_depth": "zeta ln((eta + mu_w)/(eta - mu_w)) / (2 mu_w)",
         "phi_deg": "arctan(mu): mu taken as the internal (grain-grain) friction",
         **lateral.SOURCES,

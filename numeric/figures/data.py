@@ -266,7 +266,7 @@ def fig2(options: FigureOptions) -> FigureData:
 
 
 def fig3(options: FigureOptions) -> FigureData:
-    """Fig. 3: k_J against mu_w for several mu, eq. (kj) and the depth-based variant."""
+    """Fig. 3: k_J against mu_w for several mu, eq. (9) and the depth-based variant."""
 
     ch = FIG3_CHOICES
     mu_w = np.linspace(ch.mu_w_min, ch.mu_w_max, ch.points)
@@ -274,7 +274,7 @@ def fig3(options: FigureOptions) -> FigureData:
     rows = [[r["mu"], r["mu_w"], r["kJ_paper"], r["kJ_depth"]] for r in curve.rows()]
     caption = (
         "Fig. 3 (model). Janssen coefficient k_J against the wall friction mu_w for several "
-        f"mu (alpha = {ch.alpha_deg:g} deg). Top panel: eq. (kj) of the paper, "
+        f"mu (alpha = {ch.alpha_deg:g} deg). Top panel: eq. (9) of the paper, "
         "k_J = (vartheta zeta / 2)(eta/mu_w + 1) ln((eta/mu_w + 1)/(eta/mu_w - 1)), which "
         "compares the paper's lambda (a length in the effective height h~) with d/(2 mu_w k_J). "
         "Bottom panel: the depth-based k_J = zeta ln((eta + mu_w)/(eta - mu_w))/(2 mu_w), from "
@@ -288,7 +288,7 @@ def fig3(options: FigureOptions) -> FigureData:
             "source": "our choice: [min, max, points]",
         },
         "alpha_deg": {"value": ch.alpha_deg, "source": "alpha = pi/4 as in Figs. 2 and 4"},
-        "kJ_paper": "eq. (kj)",
+        "kJ_paper": "eq. (9)",
         "kJ_depth": "zeta ln((eta + mu_w)/(eta - mu_w)) / (2 mu_w)",
         "options": options.as_dict(),
     }

@@ -113,7 +113,7 @@ def _fig3(data: FigureData) -> Figure:
     fig = _fig(4.4)
     axes = fig.subplots(2, 1, sharex=True)
     for ax, values, label in (
-        (axes[0], curve.kJ_paper, r"$k_J$, eq. (kj)"),
+        (axes[0], curve.kJ_paper, r"$k_J$, eq. (9)"),
         (axes[1], curve.kJ_depth, r"$k_J$, from the depth decay"),
     ):
         for j, mu in enumerate(curve.mu):
@@ -295,7 +295,7 @@ def _figkj(data: FigureData) -> Figure:
         ("Ka_rankine", r"Rankine $K_a$", ":"),
     )
     for ax, values, label in (
-        (axes[0], curve.kJ_paper, r"$k_J$, eq. (kj)"),
+        (axes[0], curve.kJ_paper, r"$k_J$, eq. (9)"),
         (axes[1], curve.kJ_depth, r"$k_J$, from the depth decay"),
     ):
         for q, w in enumerate(curve.mu_w):

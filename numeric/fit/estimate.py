@@ -150,7 +150,7 @@ def derived_quantities(model: FitModel, values: Array, cov: Array) -> dict[str, 
             "unit": "chute widths d",
             "meaning": "lambda_h, decay length in real depth",
         }
-        out["kJ_paper"] = with_err(lambda u, w: kern.kJ_paper(u, w, a)) | {"source": "eq. (kj)"}
+        out["kJ_paper"] = with_err(lambda u, w: kern.kJ_paper(u, w, a)) | {"source": "eq. (9)"}
         out["kJ_depth"] = with_err(lambda u, w: kern.kJ_depth(u, w, a)) | {
             "source": "zeta ln((eta + mu_w)/(eta - mu_w))/(2 mu_w), mu_w = sigma"
         }

@@ -1,7 +1,7 @@
 """The classical two-parameter Janssen fit ``p(z) = p_inf (1 - exp(-z/lambda))``.
 
 ``z`` is the filled mass (g) and ``lambda`` a decay length in the same unit, as the paper's
-eq. (janss) written against filled mass instead of depth.  The form has no overweight term:
+eq. (1) written against filled mass instead of depth.  The form has no overweight term:
 ``p(0) = 0``.  Fitted beside the mu-model on the same data and with the same weights, so a
 user sees what the mu-model adds.  For a homogeneous packing without overweight the
 mu-model's normal force is exactly of this form at the contacts, ``P = P_inf (1 - t^{i+1})``,

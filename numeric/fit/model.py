@@ -4,7 +4,7 @@ Two models (``--model`` of ``mumodel fit``):
 
 * ``homogeneous``: every contact has ``mu``, every grain ``sigma``; parameters ``(mu,
   sigma)``, or ``(mu,)`` with ``sigma`` fixed;
-* ``profile``: eq. (mui), ``mu_{i,i+1} = mu0 + b e^{-c i}``, with ``sigma`` fixed;
+* ``profile``: eq. (10), ``mu_{i,i+1} = mu0 + b e^{-c i}``, with ``sigma`` fixed;
   parameters ``(mu0, b, c)``, or ``(mu0, b, c, sigma)``.
 
 The settings that are not fitted (grain mass, angle, overweight, top contact, apparent-mass
@@ -192,7 +192,7 @@ class FitModel:
         else:
             mu0, b, c = (float(v) for v in theta[:3])
             mu = mu0 + b * np.exp(-c * i)
-            dmu[0] = 1.0  # d mu_{i,i+1}/d mu0 of eq. (mui)
+            dmu[0] = 1.0  # d mu_{i,i+1}/d mu0 of eq. (10)
             dmu[1] = kern.profile_db(c, i)
             dmu[2] = kern.profile_dc(b, c, i)
             dtop[0] = 1.0

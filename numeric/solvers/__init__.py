@@ -1,9 +1,9 @@
 """Four independent solvers of the per-grain equilibrium.
 
 * ``iterative``: the first-order recursion, grain by grain (finite at ``tan alpha = mu``);
-* ``closed``: the paper's eq. 3, O(N) through cumulative log-products;
-* ``linear``: the full 2N force-balance system (eq. 2) as a banded linear solve;
-* ``mpmath``: eq. 3 at 50 significant digits (reference).
+* ``closed``: the paper's eq. (4), O(N) through cumulative log-products;
+* ``linear``: the full 2N force-balance system (eq. (3)) as a banded linear solve;
+* ``mpmath``: eq. (4) at 50 significant digits (reference).
 """
 
 from __future__ import annotations

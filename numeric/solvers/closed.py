@@ -1,6 +1,6 @@
-"""The paper's closed form (eq. 3) evaluated in O(N).
+"""The paper's closed form (eq. (4)) evaluated in O(N).
 
-With the prefix products ``C_{s,i} = prod_{n=s}^{i} t_n`` eq. 3 reads
+With the prefix products ``C_{s,i} = prod_{n=s}^{i} t_n`` eq. (4) reads
 
 .. math:: Q_i = \\vartheta_{i,i+1} P_{i,i+1} = C_{s,i}\\Big(Q_{s-1}
           + g \\sum_{k=s}^{i} \\frac{a_k}{C_{s,k}}\\Big),\\qquad
@@ -8,7 +8,7 @@ With the prefix products ``C_{s,i} = prod_{n=s}^{i} t_n`` eq. 3 reads
 
 for ``s = 0`` with ``Q_{-1} = \\vartheta_{-1,0} P_0`` — and, because ``T_{k+1,i} =
 T_{k+1,s-1} T_{s,i}``, for any block start ``s`` with the contact ``s-1`` playing the part of
-the top contact (eq. 3's own overweight term).  The chain is therefore evaluated in blocks of
+the top contact (eq. (4)'s own overweight term).  The chain is therefore evaluated in blocks of
 :data:`BLOCK` contacts with ``cumprod``/``cumsum``, vectorised over configurations; a block
 whose products underflow or overflow is redone in logarithms (``cumsum`` of ``log t`` and
 ``logaddexp.accumulate``).  The form needs ``t_n > 0`` (``eta_{n-1,n} > sigma_n``) and
@@ -49,14 +49,14 @@ def _block(t: Array, a: Array, q_start: Array, g: float) -> Array:
 
 
 NEAR_SINGULAR = 1e-6
-"""Below this ``|vartheta|`` eq. 3 divides rounding errors by almost nothing (relative error
+"""Below this ``|vartheta|`` eq. (4) divides rounding errors by almost nothing (relative error
 about 1e-16/|vartheta|), so the closed method refuses; the recursion has no such division."""
 
 
 def _singular(where: str, k: int, i: int) -> ParameterError:
     label = f"({i},{i + 1})" if where == "contact" else "(-1,0)"
     return ParameterError(
-        f"method closed: eq. 3 is singular at mu = tan(alpha) and inaccurate within "
+        f"method closed: eq. (4) is singular at mu = tan(alpha) and inaccurate within "
         f"|vartheta| < {NEAR_SINGULAR:g} of it ({where} {label}, configuration {k}); use "
         "method iterative or linear"
     )
@@ -67,7 +67,7 @@ def _sub(a: Array | float, r0: int, r1: int, s: int, e: int) -> Array | float:
 
 
 def solve_closed(p: Packing, g: float = 1.0, block: int = BLOCK) -> Array:
-    """Normal forces ``P_{i,i+1}`` (mass units) from eq. 3.
+    """Normal forces ``P_{i,i+1}`` (mass units) from eq. (4).
 
     The work is done in tiles of about ``2**16`` numbers (rows of configurations times
     :data:`BLOCK` contacts) so that temporaries stay in cache.

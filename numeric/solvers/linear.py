@@ -1,4 +1,4 @@
-"""The full 2N equilibrium system (paper eq. 2) solved as one banded linear system.
+"""The full 2N equilibrium system (paper eq. (3)) solved as one banded linear system.
 
 Unknowns per configuration, in this order: ``x = (N_0, P_{0,1}, N_1, P_{1,2}, ...)``.
 Rows ``2i`` and ``2i+1`` are the horizontal and vertical balances of grain ``i``:

@@ -1,9 +1,9 @@
-"""Eq. 3 evaluated at 50 significant digits with mpmath (the reference solver).
+"""Eq. (4) evaluated at 50 significant digits with mpmath (the reference solver).
 
 The inputs are the packing's double-precision numbers, taken exactly; every elementary
 function, product and sum is then carried at ``dps`` digits.  Prefix products make it O(N)
 (mpmath's exponent range is unbounded, so no logarithms are needed).  The arithmetic follows
-eq. 3 directly; it shares no code with the double-precision solvers.
+eq. (4) directly; it shares no code with the double-precision solvers.
 """
 
 from __future__ import annotations
@@ -57,7 +57,7 @@ def solve_mpmath_mp(p: Packing, k: int = 0, dps: int = DPS, g: int = 1) -> list[
         tiny = mpmath.mpf(1e-12)
         if any(abs(v) < tiny for v in vt) or abs(_vartheta(mu_top, al_top)) < tiny:
             raise ParameterError(
-                "method mpmath: eq. 3 is singular at mu = tan(alpha); use method iterative"
+                "method mpmath: eq. (4) is singular at mu = tan(alpha); use method iterative"
             )
         eta_prev = [_eta(mu_top, al_top), *eta[:-1]]
         out: list[mpmath.mpf] = []

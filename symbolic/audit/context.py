@@ -56,7 +56,7 @@ class AuditContext:
 
     @cached_property
     def closed_form_step(self) -> Step:
-        """The verified closed form (eq. 4), built alone (its proof runs, no other step), or
+        """The verified closed form (eq. (4)), built alone (its proof runs, no other step), or
         the derivation's step when it was formed already in this process."""
         return build_closed_form()
 

@@ -1,6 +1,6 @@
 """Audit entries for the paper's continuum (Janssen) equations.
 
-Eqs. (1), (6) with the definitions after it, (ph), (ph1), (myjanss) and (kj), each
+Eqs. (1), (6) with the definitions after it, (5), (7), (8) and (9), each
 against the exact discrete solution of the homogeneous column.
 """
 

@@ -1,4 +1,4 @@
-"""The closed form of the contact forces (paper eq. 3) and its proof.
+"""The closed form of the contact forces (paper eq. (4)) and its proof.
 
 .. math::
 
@@ -37,13 +37,13 @@ def T(lo: sp.Expr, hi: sp.Expr) -> sp.Product:
 
 
 def closed_Q(idx: sp.Expr = i) -> sp.Expr:
-    """``Q_i = vartheta_{i,i+1} P_{i,i+1}`` from eq. 3 (``Q_{-1} = vartheta_{-1,0} P_0``)."""
+    """``Q_i = vartheta_{i,i+1} P_{i,i+1}`` from eq. (4) (``Q_{-1} = vartheta_{-1,0} P_0``)."""
     s = sp.Sum(m[k] * T(k + 1, idx) / (eta[k] + sigma[k]), (k, 0, idx))
     return g * s + P0 * vartheta[-1] * T(0, idx)
 
 
 def closed_P(idx: sp.Expr = i) -> sp.Expr:
-    """The paper's eq. 3 for ``P_{i,i+1}``, with unevaluated sum and products."""
+    """The paper's eq. (4) for ``P_{i,i+1}``, with unevaluated sum and products."""
     s = sp.Sum(m[k] * T(k + 1, idx) / (eta[k] + sigma[k]), (k, 0, idx))
     return g / vartheta[idx] * s + P0 * T(0, idx) * vartheta[-1] / vartheta[idx]
 
@@ -61,7 +61,7 @@ def peel_product(expr: sp.Product) -> sp.Expr:
 
 
 def induction_residual() -> sp.Expr:
-    """``Q_i - (m_i g/(eta_i+sigma_i) + t_i Q_{i-1})`` with ``Q`` from eq. 3; simplifies to 0.
+    """``Q_i - (m_i g/(eta_i+sigma_i) + t_i Q_{i-1})`` with ``Q`` from eq. (4); simplifies to 0.
 
     Valid for ``i >= 0``: the last term of the sum over ``k`` is peeled off (its product
     ``T_{i+1,i}`` is empty) and in the remaining terms (``k <= i-1``) the last factor ``t_i``
@@ -84,11 +84,11 @@ def induction_residual() -> sp.Expr:
 
 
 def unrolled_agreement(grains: int) -> sp.Expr:
-    """Difference between eq. 3 and the unrolled recursion for ``grains`` grains (is 0).
+    """Difference between eq. (4) and the unrolled recursion for ``grains`` grains (is 0).
 
     Every contact has its own symbols ``eta_{n,n+1}``, ``sigma_n``, ``m_n``; the recursion
     ``Q_i = m_i g/(eta_i+sigma_i) + t_i Q_{i-1}`` is unrolled from ``Q_{-1} = vartheta_{-1,0}
-    P_0`` and compared with the evaluated sums and products of eq. 3 for the last contact.
+    P_0`` and compared with the evaluated sums and products of eq. (4) for the last contact.
     """
     q = vartheta[-1] * P0
     for j in range(grains):

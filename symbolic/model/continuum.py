@@ -10,7 +10,7 @@ Two readings of the continuum limit are kept, clearly named:
 
 * **depth-based** (``*_depth``): the exact discrete decay ``t**i`` written as
   ``exp(-h/lambda_depth)`` in the real depth ``h``;
-* **paper** (``*_paper``): the paper's eq. (lambda) and eq. (kj), where lambda is measured in
+* **paper** (``*_paper``): the paper's eq. (6) and eq. (9), where lambda is measured in
   the effective height ``htilde`` rather than in ``h``.
 """
 
@@ -63,7 +63,7 @@ def lambda_depth(eta: sp.Expr = eta_sym, zeta: sp.Expr = zeta_sym) -> sp.Expr:
 def lambda_paper(
     eta: sp.Expr = eta_sym, vartheta: sp.Expr = vartheta_sym, zeta: sp.Expr = zeta_sym
 ) -> sp.Expr:
-    """The paper's eq. (lambda): ``d / (vartheta (eta + mu_w) zeta ln((eta+mu_w)/(eta-mu_w)))``."""
+    """The paper's eq. (6): ``d / (vartheta (eta + mu_w) zeta ln((eta+mu_w)/(eta-mu_w)))``."""
     return d / (vartheta * (eta + mu_w) * zeta * log_ratio(eta))
 
 
@@ -81,7 +81,7 @@ def htilde_consistent(eta: sp.Expr = eta_sym, vartheta: sp.Expr = vartheta_sym) 
 
 
 def P_continuum_paper(htilde: sp.Expr = htilde_sym, lam: sp.Expr | None = None) -> sp.Expr:
-    """The paper's eq. (ph): ``rho g lambda (1 - exp(-htilde/lambda))``."""
+    """The paper's eq. (5): ``rho g lambda (1 - exp(-htilde/lambda))``."""
     lam = lambda_paper() if lam is None else lam
     return rho * g * lam * (1 - sp.exp(-htilde / lam))
 
@@ -89,7 +89,7 @@ def P_continuum_paper(htilde: sp.Expr = htilde_sym, lam: sp.Expr | None = None) 
 def kJ_paper(
     eta: sp.Expr = eta_sym, vartheta: sp.Expr = vartheta_sym, zeta: sp.Expr = zeta_sym
 ) -> sp.Expr:
-    """k_J from ``lambda_paper = d / (2 mu_w k_J)`` (the paper's eq. kj)."""
+    """k_J from ``lambda_paper = d / (2 mu_w k_J)`` (the paper's eq. (9))."""
     (sol,) = sp.solve(sp.Eq(lambda_paper(eta, vartheta, zeta), d / (2 * mu_w * k_J)), k_J)
     return sol
 

@@ -1,4 +1,4 @@
-"""Per-grain equilibrium derived from the contact forces as vectors (paper eq. 2, and torque).
+"""Per-grain equilibrium derived from the contact forces as vectors (paper eq. (3), and torque).
 
 The forces on grain ``i`` (local frame, see :mod:`mumodel.symbolic.model.contact`):
 
@@ -7,7 +7,7 @@ The forces on grain ``i`` (local frame, see :mod:`mumodel.symbolic.model.contact
 * contact ``i`` (grain below): ``P_{i,i+1} (n + mu_{i,i+1} t)`` with the lower normal and tangent;
 * contact ``i-1`` (grain above): ``P_{i-1,i} (n + mu_{i-1,i} t)`` with the upper ones.
 
-Friction is mobilised in the sense the paper's eq. 2 implies: on the upper grain of a contact
+Friction is mobilised in the sense the paper's eq. (3) implies: on the upper grain of a contact
 it points up the contact plane (it holds the grain up), on the lower grain down, and the wall
 friction holds every grain up.
 """
@@ -81,7 +81,7 @@ def grain_forces(i: sp.Expr) -> list[Force]:
 def force_balance(i: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
     """Horizontal and vertical components of the net force on grain ``i`` (both vanish).
 
-    Derived by summing :func:`grain_forces`; compare with the paper's eq. 2.
+    Derived by summing :func:`grain_forces`; compare with the paper's eq. (3).
     """
     total = sp.Matrix([0, 0])
     for f in grain_forces(i):

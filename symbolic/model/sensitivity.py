@@ -14,7 +14,7 @@ differentiated along the chain gives the forward-mode sensitivity recursion
           \\frac{dP_{i-1,i}}{dq},
 
 whose coefficients are the partial derivatives derived here (``dR/dP_{i-1,i}`` is the gain of
-the recursion).  The profile of eq. (mui), ``mu_{i,i+1} = mu0 + b e^{-c i}``, supplies
+the recursion).  The profile of eq. (10), ``mu_{i,i+1} = mu0 + b e^{-c i}``, supplies
 ``d mu_{i,i+1}/dq`` for ``q`` in ``(mu0, b, c)``.
 
 Examples
@@ -49,7 +49,7 @@ b_sym = sp.Symbol("b", real=True)
 c_sym = sp.Symbol("c", real=True)
 
 PROFILE_PARAMETERS = ("mu0", "b", "c")
-"""Parameters of eq. (mui), in the order of :func:`profile_partials`."""
+"""Parameters of eq. (10), in the order of :func:`profile_partials`."""
 
 RECURSION_VARIABLES = ("mu", "mu_prev", "sigma", "P_prev")
 """Variables of the recursion that :func:`recursion_partials` differentiates by, in order:
@@ -57,7 +57,7 @@ RECURSION_VARIABLES = ("mu", "mu_prev", "sigma", "P_prev")
 
 
 def profile(index: sp.Expr = i) -> sp.Expr:
-    """Eq. (mui): ``mu0 + b exp(-c i)``."""
+    """Eq. (10): ``mu0 + b exp(-c i)``."""
     return mu0_sym + b_sym * sp.exp(-c_sym * index)
 
 

@@ -6,8 +6,8 @@ module only cuts the source into pieces (no parsing of formulas, which is
 
 * :attr:`Paper.equations` -- every ``equation`` environment with a ``\\label``, split into its
   relations (rows of an ``array``, pieces separated by ``\\quad``), together with the
-  unlabelled ``\\[...\\]`` displays that follow it (the definitions printed after eq. 3 and
-  eq. lambda);
+  unlabelled ``\\[...\\]`` displays that follow it (the definitions printed after eq. (4) and
+  eq. (6));
 * :attr:`Paper.captions` -- the caption of every figure, by the figure's label;
 * :attr:`Paper.sections` -- the prose of every (sub)section, by its label.
 """
@@ -17,10 +17,10 @@ from __future__ import annotations
 import hashlib
 import re
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 
 from mumodel.numeric.limits import PAPER_MAX_BYTES
+from mumodel.numeric.paper import VENDORED_PAPER, vendored_paper_path
 
 __all__ = [
     "BRACE_SPAN_MAX",
@@ -35,13 +35,10 @@ __all__ = [
     "strip_comments",
 ]
 
-VENDORED_PAPER = "mu-model.tex"
-"""File name of the byte-identical copy of the paper shipped inside this package."""
-
 
 def default_paper_path() -> Path:
-    """The vendored copy of the paper (``mumodel/symbolic/parsing/mu-model.tex``)."""
-    return Path(str(resources.files("mumodel.symbolic.parsing").joinpath(VENDORED_PAPER)))
+    """The vendored copy of the paper (``mumodel/numeric/mu-model.tex``)."""
+    return vendored_paper_path()
 
 
 def strip_comments(text: str) -> str:

@@ -46,7 +46,7 @@ __all__ = [
 ]
 
 LAMBDA = lam
-"""The paper's lambda as a name (eq. ph before eq. lambda is substituted)."""
+"""The paper's lambda as a name (eq. (5) before eq. (6) is substituted)."""
 THETA_H = theta_s
 """The homogeneous theta as a name."""
 
@@ -110,5 +110,5 @@ def homogeneous_table(extra: Mapping[str, sp.Expr] | None = None) -> SymbolTable
 
 
 def local_table(names: Mapping[str, sp.Expr]) -> SymbolTable:
-    """A table of plain names (for eq. janss, eq. 1, the mu profile ...)."""
+    """A table of plain names (for eqs. (1) and (2), the mu profile ...)."""
     return SymbolTable(dict(names))
