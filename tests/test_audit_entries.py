@@ -327,15 +327,30 @@ def test_tex_section_compiles(entries: dict[str, AuditEntry], tmp_path: Path) ->
 
 
 # -- the audit in two processes --------------------------------------------------------------------
-def test_audit_in_two_processes_gives_the_same_entries(monkeypatch: pytest.MonkeyPatch) -> None:
+@pytest.fixture(scope="module")
+def serial() -> list[AuditEntry]:
+    """Every entry computed in this process, in one run (with an empty process cache, so that
+    it is not a run some other test made in two processes)."""
+    from mumodel.symbolic.audit import entries as audit_entries
+
+    saved = audit_entries._RUNS
+    audit_entries._RUNS = {}
+    try:
+        return list(run_audit())
+    finally:
+        audit_entries._RUNS = saved
+
+
+def test_audit_in_two_processes_gives_the_same_entries(
+    monkeypatch: pytest.MonkeyPatch, serial: list[AuditEntry]
+) -> None:
     """Half of the entries computed in a forked process: the same entries, in the same order,
     as all of them computed here (the process cache is emptied so both really run)."""
     from mumodel.numeric.forked import can_fork, children_started
     from mumodel.symbolic.audit import entries as audit_entries
 
     assert can_fork()
-    monkeypatch.setattr(audit_entries, "_RUNS", {})
-    here = run_audit()
+    here = serial
     monkeypatch.setattr(audit_entries, "_RUNS", {})
     forks = children_started()
     split = run_audit(workers=2)
@@ -361,13 +376,13 @@ def _with_a_thread_running(work: Callable[[], Any]) -> Any:
         t.join()
 
 
-def test_audit_without_fork_gives_the_same_entries(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_audit_without_fork_gives_the_same_entries(
+    monkeypatch: pytest.MonkeyPatch, serial: list[AuditEntry]
+) -> None:
     from mumodel.symbolic.audit import entries as audit_entries
 
     monkeypatch.setattr(audit_entries, "_RUNS", {})
-    here = run_audit()
-    monkeypatch.setattr(audit_entries, "_RUNS", {})
-    assert _with_a_thread_running(lambda: run_audit(workers=2)) == here
+    assert _with_a_thread_running(lambda: run_audit(workers=2)) == serial
 
 
 def _without_fork() -> Any:
