@@ -44,9 +44,9 @@ def docs(session: nox.Session) -> None:
 
 @nox.session(default=False)
 def bench(session: nox.Session) -> None:
-    """``mumodel bench --quick``; arguments after ``--`` replace ``--quick``."""
+    """``python benchmarks/run.py --quick``; arguments after ``--`` replace ``--quick``."""
     session.install("-e", ".")
-    session.run("mumodel", "bench", *(session.posargs or ["--quick"]))
+    session.run("python", "benchmarks/run.py", *(session.posargs or ["--quick"]))
 
 
 if __name__ == "__main__":

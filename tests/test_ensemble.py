@@ -7,8 +7,8 @@ import tracemalloc
 
 import numpy as np
 import pytest
+from bench_cases import baseline_numpy
 
-from mumodel.numeric.bench import baseline_numpy
 from mumodel.numeric.ensemble import (
     BLOCK,
     draw_packings,

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from bench_cases import _WRAPPER, _peak
 
-from mumodel.numeric.bench import _WRAPPER, _peak
 from mumodel.numeric.cli import main
 from mumodel.numeric.cli.ensemble import Progress
 from mumodel.numeric.ensemble import BLOCK, EnsembleSpec, run_ensemble

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from bench_cases import find_baseline
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.bench import find_baseline
 from mumodel.numeric.cli import main
 from mumodel.numeric.ensemble import (
     BLOCK,

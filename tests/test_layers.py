@@ -2,8 +2,8 @@
 
 Layers, lowest first (a module may import its own layer and the layers below it): the numeric
 base (SymPy-free computation), the numeric figures, the symbolic side (symbols < model < latex <
-derivation < codegen < parsing < audit and formulas < document), and the command line with the
-benchmarks, the only layer that imports both sides. The contracts also forbid import cycles
+derivation < codegen < parsing < audit and formulas < document), and the command line, the only
+layer that imports both sides. The contracts also forbid import cycles
 between the modules of a package. What import-linter does not check is checked here: imports of
 mumodel modules sit at module level except in the command line (which imports SymPy-heavy
 modules lazily so numeric commands start fast), and every package is installed.
@@ -31,7 +31,7 @@ CONTRACT_TYPES: dict[str, Any] = {
     "forbidden": ForbiddenContract,
     "acyclic_siblings": AcyclicSiblingsContract,
 }
-LAZY_ALLOWED = ("mumodel.numeric.cli", "mumodel.numeric.bench", "mumodel.numeric.launch")
+LAZY_ALLOWED = ("mumodel.numeric.cli", "mumodel.numeric.launch")
 LAZY_ALLOWED_EXACT = ("mumodel.numeric",)
 """The numeric package front loads its names on first use (start-up: numeric/launch.py)."""
 

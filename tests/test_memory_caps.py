@@ -27,9 +27,15 @@ def _limited() -> None:
     resource.setrlimit(resource.RLIMIT_AS, (LIMIT, LIMIT))
 
 
+BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks" / "run.py"
+
+
 def _run(*argv: str, keep: bool = False) -> subprocess.CompletedProcess[bytes]:
+    command = (
+        [str(BENCHMARKS), *argv[1:]] if argv[0] == "bench" else ["-m", "mumodel.numeric.cli", *argv]
+    )
     return subprocess.run(
-        [sys.executable, "-m", "mumodel.numeric.cli", *argv],
+        [sys.executable, *command],
         stdout=subprocess.PIPE if keep else subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         preexec_fn=_limited,
@@ -55,7 +61,7 @@ def test_kj_at_the_pair_cap_fits_1_gib() -> None:
 
 def test_bench_ensemble_fits_1_gib() -> None:
     """``--quick`` runs ``mumodel ensemble`` and the baseline script as processes (10^4 x 10^3)."""
-    from mumodel.numeric.bench import find_baseline
+    from bench_cases import find_baseline
 
     if find_baseline() is None:
         pytest.skip("../shared/bench/ensemble_baseline.py is not present")

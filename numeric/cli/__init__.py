@@ -27,7 +27,6 @@ import sys
 from collections.abc import Sequence
 
 from mumodel.numeric.cli import (
-    bench,
     check_formula,
     derive,
     ensemble,
@@ -68,7 +67,6 @@ COMMANDS = (
     check_formula,
     figures,
     reproduce,
-    bench,
 )
 """Subcommand modules, in the order ``--help`` lists them."""
 

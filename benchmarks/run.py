@@ -1,22 +1,29 @@
-"""``mumodel bench``: benchmarks against the issues' floors and against baselines."""
+#!/usr/bin/env python
+"""The benchmarks: ``python benchmarks/run.py [--only GROUP] [--quick] [--strict]``.
+
+Benchmarks are not tests and are not part of the installed package: this script prints, for
+every case of :mod:`bench_cases`, the best wall time over ``--repeat`` runs, the floor, the ratio
+time/floor (below 1 meets it), the ratio against the case's baseline (a plain NumPy loop, a
+bare Python start-up, or ``../shared/bench/ensemble_baseline.py``) and the peak memory.
+Whole-process cases run the command line in a fresh interpreter, start-up included.
+"""
 
 from __future__ import annotations
 
 import argparse
 import math
-from typing import Any
+import sys
+from collections.abc import Sequence
 
 from mumodel.numeric.cli.common import emit, positive_int
-
-__all__ = ["register"]
 
 GROUPS = ("single-chain", "many-chains", "cli", "fit", "ensemble", "documents", "envelope")
 
 
-def register(sub: Any) -> None:
-    p = sub.add_parser(
-        "bench",
-        help="benchmarks: time and memory against the floors of the issues and baselines",
+def build_parser() -> argparse.ArgumentParser:
+    """The options of the benchmark runner."""
+    p = argparse.ArgumentParser(
+        prog="benchmarks/run.py",
         description="Prints best-of-R wall times, floor ratios (time/floor, < 1 meets the "
         "floor) and baseline ratios. Benchmarks are not tests; exit 0 unless --strict.",
     )
@@ -25,7 +32,7 @@ def register(sub: Any) -> None:
     p.add_argument("--quick", action="store_true", help="10x smaller sizes (smoke run)")
     p.add_argument("--strict", action="store_true", help="exit 1 if a floor is missed")
     p.add_argument("--format", default="table", choices=("table", "json"))
-    p.set_defaults(handler=run)
+    return p
 
 
 def _r(x: float | None, digits: int = 3) -> float | None:
@@ -33,7 +40,7 @@ def _r(x: float | None, digits: int = 3) -> float | None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mumodel.numeric.bench import run_cases
+    from bench_cases import run_cases
 
     results = run_cases(args.only, args.repeat, args.quick)
     rows = []
@@ -69,7 +76,16 @@ def run(args: argparse.Namespace) -> int:
         ]
     }
     cols = ["case", "seconds", "floor", "t/floor", "baseline", "t/base", "peak MiB", "status"]
-    emit(args.format, cols, rows, payload, "# mumodel bench (best of --repeat runs)")
+    emit(args.format, cols, rows, payload, "# mumodel benchmarks (best of --repeat runs)")
     if args.strict and not all(r.ok for r in results):
         return 1
     return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the benchmarks named by ``argv``; the exit status."""
+    return run(build_parser().parse_args(argv))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

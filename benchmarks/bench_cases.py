@@ -1,6 +1,6 @@
 """Benchmarks: wall time and peak memory against the issues' floors and against baselines.
 
-Benchmarks are not tests: ``mumodel bench`` prints, for every case, the best time over
+Benchmarks are not tests: ``python benchmarks/run.py`` prints, for every case, the best time over
 ``repeat`` runs, the floor the issues set, the ratio time/floor, and where a case has a
 baseline (a plain NumPy loop, or a bare Python start-up) the ratio against it.  Whole-process
 cases run the command line in a fresh interpreter, start-up included.
