@@ -65,14 +65,6 @@ def test_progress_on_a_terminal_only(tmp_path: Path, command: str) -> None:
     assert proc.stderr == ""  # not a terminal: no bar
 
 
-@pytest.mark.tex
-def test_derive_pdf_progress(tmp_path: Path) -> None:
-    code, out, err = _run_with_tty_stderr(["derive", "--pdf", "--out", str(tmp_path)])
-    assert code == 0, err
-    assert "pdflatex run 1" in err
-    assert out.startswith("wrote ")
-
-
 def test_a_bar_starts_no_thread(monkeypatch: pytest.MonkeyPatch) -> None:
     """Commands fork workers after showing progress: a bar must leave no thread behind."""
     import threading

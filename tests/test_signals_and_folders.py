@@ -6,10 +6,15 @@ file created during the run, and the folder rules of README, "Output folders".
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import os
+import pty
 import signal
+import struct
 import subprocess
 import sys
+import termios
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -97,24 +102,43 @@ def _alive(pid: int) -> bool:
 def test_sigterm_during_pdflatex_stops_it_and_leaves_nothing(
     tmp_path: Path, children_of: Callable[[int], list[int]]
 ) -> None:
+    """On a terminal ``derive --pdf`` shows pdflatex's runs as progress; a SIGTERM while
+    pdflatex runs kills it with its process group and leaves nothing behind."""
     out = tmp_path / "d"
-    proc = _start("derive", "--pdf", "--out", str(out))
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 30, 100, 0, 0))
+    proc = subprocess.Popen(
+        [*CLI, "derive", "--pdf", "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=slave, text=True, env=ENV,
+    )  # fmt: skip
+    os.close(slave)
+    os.set_blocking(master, False)
+    shown = bytearray()
     seen: list[int] = []
 
-    def pdflatex_running() -> bool:
+    def pdflatex_running_and_shown() -> bool:
+        with contextlib.suppress(BlockingIOError):
+            shown.extend(os.read(master, 65536))
         kids = [
             k
             for k in children_of(proc.pid)
             if "pdflatex" in Path(f"/proc/{k}/cmdline").read_bytes().decode(errors="replace")
         ]
         seen.extend(kids)
-        return bool(kids)
+        return bool(kids) and b"pdflatex run 1" in shown
 
-    _wait_for(pdflatex_running, proc, 300)
-    proc.send_signal(signal.SIGTERM)
-    _, err = proc.communicate(timeout=60)
+    try:
+        _wait_for(pdflatex_running_and_shown, proc, 300)
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=60)
+        with contextlib.suppress(OSError):
+            shown.extend(os.read(master, 65536))
+    finally:
+        os.close(master)
     assert proc.returncode == 128 + signal.SIGTERM
-    assert "Traceback" not in err
+    assert "%|" in shown.decode(errors="replace")  # tqdm's bar, on the terminal only
+    assert "Traceback" not in shown.decode(errors="replace")
+    assert err is None
     for pid in seen:  # killed with its process group (its entry goes once init reaps it)
         deadline = time.monotonic() + 10
         while _alive(pid) and time.monotonic() < deadline:
