@@ -130,7 +130,7 @@ def test_sigterm_during_pdflatex_stops_it_and_leaves_nothing(
     try:
         _wait_for(pdflatex_running_and_shown, proc, 300)
         proc.send_signal(signal.SIGTERM)
-        _, err = proc.communicate(timeout=60)
+        proc.communicate(timeout=60)
         with contextlib.suppress(OSError):
             shown.extend(os.read(master, 65536))
     finally:
@@ -138,7 +138,6 @@ def test_sigterm_during_pdflatex_stops_it_and_leaves_nothing(
     assert proc.returncode == 128 + signal.SIGTERM
     assert "%|" in shown.decode(errors="replace")  # tqdm's bar, on the terminal only
     assert "Traceback" not in shown.decode(errors="replace")
-    assert err is None
     for pid in seen:  # killed with its process group (its entry goes once init reaps it)
         deadline = time.monotonic() + 10
         while _alive(pid) and time.monotonic() < deadline:
