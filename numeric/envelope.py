@@ -15,11 +15,19 @@ with ``a = alpha_i``, ``a' = alpha_{i-1}`` (the top contact's angle for grain 0)
 exactly the set of mu-model solutions over all profiles in the bounds) or ``coulomb``
 (``|F| <= mu_max P``, ``|W| <= sigma_max N``).  Rolling: ``|C| <= R P``, ``|Cw| <= R N``.
 
-For every contact the minimum and the maximum of ``P[i]`` is a linear programme solved by
-``scipy.optimize.linprog(method="highs")``, in units of the column's load; optima are
-polished (the balances re-solved grain by grain) and their residuals checked.  A maximum is
-``unbounded`` when HiGHS finds a ray (a self-stress the walls can wedge without limit) or when
-it needs a force at the cap of :data:`UNBOUNDED_FACTOR` times the load.
+For every contact the minimum and the maximum of ``P[i]`` is a linear programme, solved by
+HiGHS in units of the mean grain mass, warm-started from the previous contact's optimum
+(:mod:`mumodel.numeric.envelope_lp`, which checks every optimum against every constraint).
+
+* A maximum is ``unbounded`` exactly when a self-stress ray exists: a configuration of the
+  unloaded column that can be added in any amount (:func:`self_stress`, a linear programme
+  on the recession cone, decided before any maximum is solved).  A minimum never is
+  (``P >= 0``).
+* Every contact force is capped at :data:`CAP_FACTOR` times the load, so that HiGHS works
+  with numbers it resolves.  An optimum with every force below the cap is the optimum
+  without it.  A finite maximum that needs a force at the cap (wedged configurations can
+  grow by a constant factor per grain) is reported as ``at_least`` with the value of a
+  checked configuration below the cap: a lower bound, never a claim of unboundedness.
 
 Variable order (documented, fixed): ``P_0..P_{N-1}, F_0..F_{N-1}, N_0..N_{N-1},
 W_0..W_{N-1}, F_{-1}``, then with rolling ``C_{-1}, C_0..C_{N-1}, Cw_0..Cw_{N-1}``.
@@ -36,6 +44,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING, Any
@@ -46,21 +55,28 @@ from numpy.typing import NDArray
 if TYPE_CHECKING:
     from scipy.sparse import csr_matrix
 
-from mumodel.numeric.errors import InadmissibleError, MuModelError, ParameterError
+from mumodel.numeric.envelope_lp import TOLERANCE, Programmes, SolverFailureError, violation
+from mumodel.numeric.errors import InadmissibleError, ParameterError
+from mumodel.numeric.forked import Child, can_fork, forked, ready, report, usable_cores
 
 __all__ = [
+    "CAP_FACTOR",
     "CONES",
     "MAX_GRAINS",
+    "RAY_THRESHOLD",
     "RESIDUAL_TOLERANCE",
-    "UNBOUNDED_FACTOR",
+    "STATUSES_MAX",
+    "STATUSES_MIN",
     "Envelope",
     "ForceState",
     "Layout",
     "LinearSystem",
+    "SolverFailureError",
     "StaticProblem",
     "envelope",
     "grain_rows",
     "linear_system",
+    "self_stress",
     "witness",
 ]
 
@@ -69,17 +85,14 @@ Array = NDArray[np.float64]
 CONES = ("paper", "coulomb")
 MAX_GRAINS = 2000
 """Largest column the envelope accepts (2N programmes of about 4N variables each)."""
-RESIDUAL_TOLERANCE = 1e-9
-"""Relative balance residual above which an optimum is rejected."""
-UNBOUNDED_FACTOR = 1e6
-"""Cap of every contact force, in units of the column's load (overweight + weight).  A maximum
-that needs a force at the cap is reported as unbounded: wedged self-stresses can grow by a
-constant factor per grain, and bounds beyond a million times the load mean nothing physically
-(and are beyond what HiGHS resolves in double precision)."""
-
-
-class SolverFailureError(MuModelError):
-    """HiGHS returned a point that does not satisfy the balances to the tolerance."""
+RESIDUAL_TOLERANCE = TOLERANCE
+"""Largest constraint violation accepted of every configuration, relative to the size of the
+balances of the grains it concerns (:func:`mumodel.numeric.envelope_lp.violation`)."""
+CAP_FACTOR = 1e6
+"""Cap of every contact force, in units of the column's load (overweight + weight): beyond a
+million times the load HiGHS no longer resolves the balances in double precision.  A maximum
+that needs a force at the cap is reported as ``at_least`` (finite, at least the value shown);
+only a self-stress ray makes it ``unbounded``."""
 
 
 def _finite(name: str, value: float) -> float:
@@ -321,7 +334,7 @@ class _Rows:
 def linear_system(prob: StaticProblem) -> LinearSystem:
     """The balances and cones of ``prob`` as a linear system.
 
-    Every contact force is capped at :data:`UNBOUNDED_FACTOR` times the load ``P0 + sum(m)``.
+    Every contact force is capped at :data:`CAP_FACTOR` times the load ``P0 + sum(m)``.
     """
     n = prob.grains
     lay = Layout(n, prob.rolling is not None)
@@ -353,7 +366,7 @@ def linear_system(prob: StaticProblem) -> LinearSystem:
             eq.add(coeffs, rhs)
     bounds: list[tuple[float | None, float | None]] = [(None, None)] * lay.size
     paper = prob.cones == "paper"
-    cap = UNBOUNDED_FACTOR * (prob.P0 + float(prob.mass.sum()))
+    cap = CAP_FACTOR * (prob.P0 + float(prob.mass.sum()))
     for i in range(n):
         bounds[lay.P(i)] = (0.0, cap)
         bounds[lay.N(i)] = (0.0, None)
@@ -395,7 +408,8 @@ class ForceState:
     C_top : float
         Couple of the top contact.
     residual : float
-        Largest balance residual relative to the largest force or weight.
+        Largest violation of a balance, a cone or a bound, relative to the size of the
+        balances of the grains it concerns (:func:`mumodel.numeric.envelope_lp.violation`).
     """
 
     P: Array
@@ -417,54 +431,34 @@ class ForceState:
         }  # fmt: skip
 
 
-def _state(sys_: LinearSystem, x: Array) -> ForceState:
+def _state(sys_: LinearSystem, x: Array, unit: float = 1.0) -> ForceState:
+    """``x`` (in the system's units) as a configuration in units of ``unit`` g, with its
+    largest relative violation (:func:`mumodel.numeric.envelope_lp.violation`)."""
     lay, n = sys_.layout, sys_.layout.grains
-    scale = max(float(np.abs(x).max(initial=0.0)), float(np.abs(sys_.b_eq).max(initial=0.0)), 1.0)
-    res_eq = float(np.abs(sys_.a_eq @ x - sys_.b_eq).max(initial=0.0))
-    res_ub = float(np.maximum(sys_.a_ub @ x - sys_.b_ub, 0.0).max(initial=0.0))
     lo, hi = sys_.bounds_array[:, 0], sys_.bounds_array[:, 1]
-    res_b = float(
-        max(np.maximum(lo - x, 0).max(initial=0.0), np.maximum(x - hi, 0).max(initial=0.0))
-    )
+    worst = violation(sys_.a_eq, sys_.b_eq, sys_.a_ub, sys_.b_ub, lo, hi, x)
+    y = x * unit
     zeros = np.zeros(n)
-    sl = slice(0, n)
     return ForceState(
-        P=x[sl].copy(),
-        F=x[n : 2 * n].copy(),
-        N=x[2 * n : 3 * n].copy(),
-        W=x[3 * n : 4 * n].copy(),
-        F_top=float(x[lay.F(-1)]),
-        C=x[lay.C(0) : lay.C(0) + n].copy() if lay.rolling else zeros,
-        Cw=x[lay.Cw(0) : lay.Cw(0) + n].copy() if lay.rolling else zeros.copy(),
-        C_top=float(x[lay.C(-1)]) if lay.rolling else 0.0,
-        residual=max(res_eq, res_ub, res_b) / scale,
+        P=y[:n].copy(),
+        F=y[n : 2 * n].copy(),
+        N=y[2 * n : 3 * n].copy(),
+        W=y[3 * n : 4 * n].copy(),
+        F_top=float(y[lay.F(-1)]),
+        C=y[lay.C(0) : lay.C(0) + n].copy() if lay.rolling else zeros,
+        Cw=y[lay.Cw(0) : lay.Cw(0) + n].copy() if lay.rolling else zeros.copy(),
+        C_top=float(y[lay.C(-1)]) if lay.rolling else 0.0,
+        residual=worst,
     )
 
 
-def _solve(sys_: LinearSystem, cost: Array, options: dict[str, Any] | None = None) -> Any:
-    from scipy.optimize import linprog  # deferred: SciPy costs 0.3 s of start-up
-
-    return linprog(
-        cost,
-        A_ub=sys_.a_ub,
-        b_ub=sys_.b_ub,
-        A_eq=sys_.a_eq,
-        b_eq=sys_.b_eq,
-        bounds=sys_.bounds_array,
-        method="highs",
-        options=_ATTEMPTS[0] if options is None else options,
-    )
-
-
-# HiGHS's dual simplex with devex pricing first (about 1.5x faster here than its default
-# pricing, same optima); on a solve error or a residual above the tolerance the programme is
-# solved again without presolve (slower, but its residuals stay near rounding)
-_ATTEMPTS: tuple[dict[str, Any], ...] = (
-    {"simplex_dual_edge_weight_strategy": "devex"},
-    {"presolve": False},
-)
-
-_STATUS = {0: "optimal", 2: "infeasible", 3: "unbounded"}
+STATUSES_MIN = ("optimal", "at_most")
+"""``optimal``; ``at_most``: every optimum found needs a contact force at the cap, so the
+minimum is at most the value shown (not met by any column the tests know)."""
+STATUSES_MAX = ("optimal", "at_least", "unbounded")
+"""``optimal``; ``at_least``: finite (no self-stress ray) but beyond the cap of
+:data:`CAP_FACTOR` times the load, at least the value shown (a checked configuration
+attains it); ``unbounded``: a self-stress ray raises the contact force without limit."""
 
 
 @dataclass(frozen=True)
@@ -475,12 +469,12 @@ class Envelope:
     ----------
     problem : StaticProblem
     lower, upper : ndarray (N,)
-        The extremes (``nan`` where the programme has no optimum, see the statuses).
+        The extremes (``nan`` where the maximum is unbounded); read with the statuses.
     status_min, status_max : tuple of str
-        ``optimal``, ``unbounded`` or ``infeasible`` per contact.
+        Per contact, one of :data:`STATUSES_MIN` and :data:`STATUSES_MAX`.
     residual : float
-        Largest relative balance residual of the optima (each checked against
-        :data:`RESIDUAL_TOLERANCE`).
+        Largest relative constraint violation of the configurations attaining the values
+        (each checked against :data:`RESIDUAL_TOLERANCE`).
     """
 
     problem: StaticProblem
@@ -507,104 +501,22 @@ class Envelope:
         }
 
 
+def _programmes(sys_: LinearSystem) -> Programmes:
+    b = sys_.bounds_array
+    return Programmes(sys_.a_eq, sys_.b_eq, sys_.a_ub, sys_.b_ub, b[:, 0], b[:, 1])
+
+
 def _first_infeasible(prob: StaticProblem) -> int:
     """Smallest ``k`` such that grains ``0..k`` admit no configuration (bisection)."""
     lo, hi = 0, prob.grains - 1  # column of hi+1 grains is infeasible
     while lo < hi:
         mid = (lo + hi) // 2
-        sub = linear_system(prob.truncated(mid + 1))
-        if _solve(sub, np.zeros(sub.layout.size)).status == 2:
+        sub = _programmes(linear_system(_scaled(prob.truncated(mid + 1))[0]))
+        if sub.solve_cost(np.zeros(sub.size), "a configuration").status == "infeasible":
             hi = mid
         else:
             lo = mid + 1
     return lo
-
-
-@dataclass(frozen=True)
-class _Polisher:
-    """Per grain: the columns of the unknowns its balances determine, the inverse of their
-    coefficient matrix, and the coefficients of the other unknowns (built once per system)."""
-
-    dep: tuple[tuple[int, ...], ...]
-    inverse: tuple[Array, ...]
-    known: tuple[tuple[tuple[int, ...], Array], ...]
-    rhs: tuple[Array, ...]
-
-
-def _polisher(prob: StaticProblem, lay: Layout) -> _Polisher:
-    dep_names = ["F", "N", "W"] if prob.torque else ["N", "W"]
-    names = ["horizontal", "vertical"] + (["moment"] if prob.torque else [])
-    deps, invs, knowns, rhss = [], [], [], []
-    for i in range(prob.grains):
-        a_prev = prob.top_alpha if i == 0 else float(prob.alpha[i - 1])
-        rows = grain_rows(a_prev, float(prob.alpha[i]))
-        col = {
-            "F_prev": lay.F(i - 1), "P": lay.P(i), "F": lay.F(i), "N": lay.N(i), "W": lay.W(i),
-            "P_prev": lay.P(i - 1) if i > 0 else -1,
-            "C": lay.C(i) if lay.rolling else -2, "C_prev": lay.C(i - 1) if lay.rolling else -2,
-            "Cw": lay.Cw(i) if lay.rolling else -2,
-        }  # fmt: skip
-        mat = np.zeros((len(names), len(dep_names)))
-        rhs = np.zeros(len(names))
-        other_cols = sorted({col[k] for r in rows.values() for k in r if k not in dep_names} - {-2})
-        coef = np.zeros((len(names), len(other_cols)))
-        for r, name in enumerate(names):
-            rhs[r] = float(prob.mass[i]) if name == "vertical" else 0.0
-            for key, val in rows[name].items():
-                if key in dep_names:
-                    mat[r, dep_names.index(key)] = val
-                elif col[key] == -1:  # the overweight
-                    rhs[r] -= val * prob.P0
-                elif col[key] != -2:
-                    coef[r, other_cols.index(col[key])] += val
-        deps.append(tuple(col[k] for k in dep_names))
-        invs.append(np.asarray(np.linalg.inv(mat), dtype=np.float64))
-        knowns.append((tuple(other_cols), coef))
-        rhss.append(rhs)
-    return _Polisher(tuple(deps), tuple(invs), tuple(knowns), tuple(rhss))
-
-
-def _polish(pol: _Polisher, x: Array) -> Array:
-    """Recompute the unknowns the balances determine, grain by grain from the top.
-
-    HiGHS satisfies the balances to its feasibility tolerance (about 1e-8 on long columns).
-    The balances of grain ``i`` fix ``N_i, W_i`` (and ``F_i`` with the moment balance) given
-    the rest; solving them exactly leaves the optimised ``P`` unchanged and moves the others by
-    that tolerance, after which every balance holds to rounding.
-    """
-    y = x.copy()
-    for dep, inv, (cols, coef), rhs in zip(pol.dep, pol.inverse, pol.known, pol.rhs, strict=True):
-        y[list(dep)] = inv @ (rhs - coef @ y[list(cols)])
-    return y
-
-
-def _optimum(pol: _Polisher, sys_: LinearSystem, cost: Array, what: str) -> tuple[str, Array]:
-    """``(status, polished optimum)`` of one programme; retries without presolve if needed."""
-    message = ""
-    for options in _ATTEMPTS:
-        res = _solve(sys_, cost, options)
-        if res.status == 2:
-            return "infeasible", np.zeros(0)
-        if res.status == 3 or (res.status == 0 and _at_cap(sys_, res.x)):
-            return "unbounded", np.zeros(0)
-        message = str(res.message)
-        if res.status == 0:
-            x = _polish(pol, res.x)
-            residual = _state(sys_, x).residual
-            if residual <= RESIDUAL_TOLERANCE:
-                return "optimal", x
-            message = f"the optimum violates the balances by {residual:.3g} (relative)"
-    raise SolverFailureError(f"{what}: {message}; tolerance {RESIDUAL_TOLERANCE:g}")
-
-
-def _check(sys_: LinearSystem, x: Array, what: str) -> float:
-    state = _state(sys_, x)
-    if state.residual > RESIDUAL_TOLERANCE:
-        raise SolverFailureError(
-            f"the optimum of {what} violates the balances by {state.residual:.3g} (relative); "
-            f"tolerance {RESIDUAL_TOLERANCE:g}"
-        )
-    return state.residual
 
 
 def _infeasible_error(prob: StaticProblem) -> InadmissibleError:
@@ -618,54 +530,335 @@ def _infeasible_error(prob: StaticProblem) -> InadmissibleError:
 
 
 def _scaled(prob: StaticProblem) -> tuple[StaticProblem, float]:
-    """``prob`` in units of its load ``P0 + sum(m)`` (HiGHS is most accurate at forces ~ 1)."""
-    load = prob.P0 + float(prob.mass.sum())
-    return dataclasses.replace(prob, mass=prob.mass / load, P0=prob.P0 / load), load
+    """``prob`` in units of its mean grain mass (forces near the top of order 1, so that
+    HiGHS's absolute tolerances are small against every grain's balances)."""
+    unit = float(prob.mass.mean())
+    return dataclasses.replace(prob, mass=prob.mass / unit, P0=prob.P0 / unit), unit
+
+
+def _cap(sys_: LinearSystem) -> float:
+    return float(sys_.bounds_array[0, 1])
 
 
 def _at_cap(sys_: LinearSystem, x: Array) -> bool:
     n = sys_.layout.grains
-    cap = sys_.bounds[0][1]
-    return cap is not None and bool(np.any(x[:n] >= cap * (1 - 1e-9)))
+    return bool(np.any(x[:n] >= _cap(sys_) * (1 - _NEAR_CAP)))
 
 
-def envelope(prob: StaticProblem) -> Envelope:
-    """Minimum and maximum of every ``P_{i,i+1}`` (``2N`` linear programmes).
+_NEAR_CAP = 1e-6
+"""A contact force within this fraction of the cap counts as at the cap."""
+_SETTLE = 1e-9
+"""Relative slack of an optimum kept while the second stage moves the other forces away
+from the cap."""
 
-    A maximum is ``unbounded`` when HiGHS finds a ray or when the optimum needs a contact force
-    at the cap of :data:`UNBOUNDED_FACTOR` times the load (no finite bound below the cap; by
-    convexity an optimum with every cap inactive is the optimum without caps).
+
+def _extreme(
+    lp: Programmes, sys_: LinearSystem, contact: int, sense: float
+) -> tuple[str, Array, float]:
+    """``(status, checked configuration, its relative violation)`` of one extreme (statuses
+    as in :class:`Envelope`).
+
+    An optimum with every contact force below the cap is the optimum without caps (a local
+    optimum of a convex problem).  When HiGHS returns one with a force at the cap, a second
+    programme keeps ``P[contact]`` within :data:`_SETTLE` of it and minimises the sum of all
+    contact forces: if that moves every force off the cap, the optimum is the uncapped one.
+    """
+    col = sys_.layout.P(contact)
+    what = f"{'min' if sense > 0 else 'max'} P at contact {contact}"
+    sol = lp.solve(col, sense)
+    if sol.status == "infeasible":
+        return "infeasible", sol.x, 0.0
+    x = sol.x
+    if not _at_cap(sys_, x):
+        return "optimal", x, sol.violation
+    value = float(x[col])
+    beyond = "at_most" if sense > 0 else "at_least"
+    if value >= _cap(sys_) * (1 - _NEAR_CAP):
+        return beyond, x, sol.violation
+    slack = _SETTLE * max(abs(value), 1.0)
+    lo, hi = float(lp.lower[col]), float(lp.upper[col])
+    if sense > 0:
+        lp.set_bounds(col, lo, min(value + slack, hi))
+    else:
+        lp.set_bounds(col, max(value - slack, lo), hi)
+    cost = np.zeros(lp.size)
+    cost[: sys_.layout.grains] = 1.0
+    try:
+        settled = lp.solve_cost(cost, f"{what}, away from the cap")
+    finally:
+        lp.set_bounds(col, lo, hi)
+    if settled.status == "optimal" and not _at_cap(sys_, settled.x):
+        return "optimal", x, sol.violation
+    return beyond, x, sol.violation
+
+
+RAY_WINDOW = 3
+"""A self-stress ray through contact ``i`` is looked for among the contacts ``i - 3 .. i + 3``
+(the rays of these columns load one to three neighbouring contacts)."""
+RAY_THRESHOLD = 1e-6
+"""A ray counts when its normal force at the contact is at least this (its largest is 1)."""
+
+
+def _can_start(prob: StaticProblem, k: int) -> bool:
+    """Whether grain ``k`` can be the top of a self-stress: loaded only through contact
+    ``k`` and its wall, with no weight (a necessary condition for any ray whose first loaded
+    contact is ``k``).
+
+    Per unit ``P_k`` with ``f = F_k / P_k`` (``s, c`` the sine and cosine of contact ``k``):
+    the wall carries ``N = s - c f >= 0`` and ``W = -(c + s f)``, so the wall's cone needs
+    ``|c + s f| <= sigma N`` (with the paper's senses ``W >= 0``, impossible for ``f >= 0``);
+    the moment balance needs ``|f (1 + s) + c| <= R (1 + N)`` (the couples of contact ``k``
+    and of the wall; ``R = 0`` without rolling).  Each is linear in ``f``: the condition is
+    an intersection of intervals.
+    """
+    s, c = math.sin(float(prob.alpha[k])), math.cos(float(prob.alpha[k]))
+    mu, sg = float(prob.mu_max[k]), float(prob.sigma_max[k])
+    # rows (a, b): a f <= b
+    rows = [(1.0, mu), (-1.0, 0.0 if prob.cones == "paper" else mu), (c, s)]
+    if prob.cones == "paper":
+        rows.append((s, -c))  # W >= 0
+    rows += [(s + sg * c, sg * s - c), (-s + sg * c, sg * s + c)]
+    if prob.torque:
+        r = float(prob.rolling or 0.0)
+        rows += [(1 + s + r * c, r * (1 + s) - c), (-(1 + s) + r * c, r * (1 + s) + c)]
+    lo, hi, eps = -math.inf, math.inf, 1e-12
+    for a_, b_ in rows:
+        if a_ > eps:
+            hi = min(hi, b_ / a_)
+        elif a_ < -eps:
+            lo = max(lo, b_ / a_)
+        elif b_ < -eps:
+            return False
+    return lo <= hi + eps
+
+
+def _window_ray(prob: StaticProblem, i: int) -> tuple[bool, float]:
+    """A checked self-stress with ``P[i] > 0`` among the contacts near ``i``:
+    ``(found, its relative violation)``."""
+    n = prob.grains
+    lo, hi = max(0, i - RAY_WINDOW), min(n - 1, i + RAY_WINDOW)
+    last = min(hi + 1, n - 1)  # the grain below contact hi carries it, if there is one
+    k = slice(lo, last + 1)
+    top_alpha = prob.top_alpha if lo == 0 else float(prob.alpha[lo - 1])
+    sub = StaticProblem(
+        prob.alpha[k], np.ones(last + 1 - lo), prob.mu_max[k], prob.sigma_max[k], top_alpha,
+        0.0, 0.0, prob.cones, prob.torque, prob.rolling,
+    )  # fmt: skip
+    sys_ = linear_system(sub)
+    b = sys_.bounds_array
+    lower = np.where(np.isfinite(b[:, 0]), 0.0, -np.inf)
+    upper = np.where(np.isfinite(b[:, 1]), 0.0, np.inf)
+    m = sub.grains
+    upper[:m] = 1.0  # no cap in the cone: the box only normalises the ray
+    if last > hi:
+        upper[m - 1] = 0.0  # the window's last contact carries nothing
+    cone = Programmes(
+        sys_.a_eq, np.zeros(sys_.a_eq.shape[0]), sys_.a_ub, np.zeros(sys_.a_ub.shape[0]),
+        lower, upper,
+    )  # fmt: skip
+    try:
+        sol = cone.solve(i - lo, -1.0)
+    except SolverFailureError:
+        return False, 0.0
+    if sol.status != "optimal":
+        return False, 0.0
+    return bool(sol.x[i - lo] >= RAY_THRESHOLD), sol.violation
+
+
+def self_stress(prob: StaticProblem) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """Which maxima are unbounded, and which are proven finite, on the recession cone.
+
+    The maximum of ``P[i]`` is unbounded exactly when the unloaded column (no weight, no
+    overweight, every bound that scales with a load zero) admits a self-stress with
+    ``P[i] > 0``: a configuration that can be added to any other in any amount.  The cone
+    has no loads and no cap in it: its coefficients are the balances' sines and cosines and
+    the friction bounds.
+
+    * Proven finite: no grain at or above contact ``i`` can be the top of a self-stress
+      (:func:`_can_start`, closed form).  With the paper's senses no grain can (its wall
+      would pull it down), so every maximum is finite; with the moment balance and no
+      rolling, grain ``k`` can only if ``tan(45 deg - alpha/2) <= min(mu_max, sigma_max)``.
+    * Unbounded: a self-stress with ``P[i] >= RAY_THRESHOLD`` is found among the contacts
+      ``i - RAY_WINDOW .. i + RAY_WINDOW`` (a linear programme on that piece of the cone, its
+      optimum checked against every constraint to the tolerance).
+    * Neither: a self-stress could start above ``i`` but none near ``i`` loads it.
+
+    Returns
+    -------
+    unbounded, finite : ndarray of bool (N,)
+
+    Examples
+    --------
+    >>> prob = StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25, cones="coulomb")
+    >>> [m.tolist() for m in self_stress(prob)]  # atan 0.65 + atan 0.25 > 90 - 45 degrees
+    [[True, True, True], [False, False, False]]
+    >>> [m.tolist() for m in self_stress(dataclasses.replace(prob, torque=True))]
+    [[False, False, False], [True, True, True]]
+    """
+    n = prob.grains
+    starts = np.array([_can_start(prob, k) for k in range(n)])
+    finite = ~np.logical_or.accumulate(starts)
+    unbounded = np.zeros(n, dtype=bool)
+    cache: dict[bytes, bool] = {}
+    for i in np.flatnonzero(~finite):
+        lo, hi = max(0, i - RAY_WINDOW), min(n - 1, i + RAY_WINDOW + 1)
+        key = (
+            b"".join(
+                np.asarray(a[lo : hi + 1]).tobytes()
+                for a in (prob.alpha, prob.mu_max, prob.sigma_max)
+            )
+            + repr((int(i - lo), lo == 0, hi == n - 1, prob.top_alpha if lo == 0 else 0)).encode()
+        )
+        if key not in cache:
+            cache[key] = _window_ray(prob, int(i))[0]
+        unbounded[i] = cache[key]
+    return unbounded, finite
+
+
+def envelope(
+    prob: StaticProblem,
+    *,
+    progress: Callable[[int], object] | None = None,
+    workers: int | None = None,
+) -> Envelope:
+    """Minimum and maximum of every ``P_{i,i+1}`` (up to ``2N`` linear programmes).
+
+    The unbounded maxima are decided first (:func:`self_stress`); the other ``2N`` extremes
+    are solved in two sweeps from the bottom contact up, each warm-started from the previous
+    optimum (:class:`~mumodel.numeric.envelope_lp.Programmes`).  Statuses: see
+    :class:`Envelope`.
+
+    Parameters
+    ----------
+    progress : callable, optional
+        Called with the number of programmes finished since its last call.
+    workers : int, optional
+        Processes for the two sweeps: 2 runs the maxima in a forked child while this process
+        solves the minima (the default when two cores are usable and a fork is safe), 1 runs
+        both here.
 
     Raises
     ------
     InadmissibleError
         No configuration exists; names the first contact where none does.
     """
-    scaled, load = _scaled(prob)
-    sys_ = linear_system(scaled)
-    pol = _polisher(scaled, sys_.layout)
-    n, size = prob.grains, sys_.layout.size
+    n = prob.grains
+    unbounded, _ = self_stress(prob)
+    jobs_min = [(i, 1.0) for i in reversed(range(n))]
+    jobs_max = [(i, -1.0) for i in reversed(range(n)) if not unbounded[i]]
+    tick = progress or (lambda k: None)
+    tick(n - len(jobs_max))
+    if workers is None:
+        workers = 2 if usable_cores() >= 2 and can_fork() and n >= _FORK_GRAINS else 1
+    if workers >= 2 and jobs_max and can_fork():
+        with forked(_child_sweep, prob, jobs_max, name="envelope maxima") as child:
+            listener = _Listener(child, tick)
+
+            def both(k: int) -> None:
+                tick(k)
+                listener.poll()
+
+            mins = _sweep(prob, jobs_min, both)
+            maxs = listener.wait()
+    else:
+        mins = _sweep(prob, jobs_min, tick)
+        maxs = _sweep(prob, jobs_max, tick)
+    if any(st == "infeasible" for st, _, _ in (*mins.values(), *maxs.values())):
+        raise _infeasible_error(prob)
     lower, upper = np.full(n, np.nan), np.full(n, np.nan)
-    smin: list[str] = []
-    smax: list[str] = []
+    smin, smax = [], []
     worst = 0.0
     for i in range(n):
-        cost = np.zeros(size)
-        cost[sys_.layout.P(i)] = 1.0
-        for sense, target, status in ((1.0, lower, smin), (-1.0, upper, smax)):
-            what = f"{'min' if sense > 0 else 'max'} P at contact {i}"
-            st, x = _optimum(pol, sys_, sense * cost, what)
-            if st == "infeasible":
-                raise _infeasible_error(prob)
-            status.append(st)
-            if st == "optimal":
-                worst = max(worst, _check(sys_, x, what))
-                target[i] = x[sys_.layout.P(i)] * load
+        st, value, residual = mins[i]
+        smin.append(st)
+        lower[i] = value
+        worst = max(worst, residual)
+        if unbounded[i]:
+            smax.append("unbounded")
+            continue
+        st, value, residual = maxs[i]
+        smax.append(st)
+        upper[i] = value
+        worst = max(worst, residual)
     return Envelope(prob, lower, upper, tuple(smin), tuple(smax), worst)
+
+
+_FORK_GRAINS = 100
+"""Columns from this length on sweep their maxima in a forked child (below, a fork costs
+more than it saves)."""
+_REPORT_EVERY = 10
+"""A child reports its progress after every this many programmes."""
+
+
+def _sweep(
+    prob: StaticProblem, jobs: list[tuple[int, float]], tick: Callable[[int], object]
+) -> dict[int, tuple[str, float, float]]:
+    """``{contact: (status, value in g, violation)}`` of the extremes ``jobs``, in order, on
+    one warm-started HiGHS model; ``tick(1)`` after each."""
+    scaled, unit = _scaled(prob)
+    sys_ = linear_system(scaled)
+    lp = _programmes(sys_)
+    out: dict[int, tuple[str, float, float]] = {}
+    for contact, sense in jobs:
+        st, x, worst = _extreme(lp, sys_, contact, sense)
+        if st == "infeasible":
+            out[contact] = (st, math.nan, 0.0)
+            break
+        out[contact] = (st, float(x[sys_.layout.P(contact)]) * unit, worst)
+        tick(1)
+    return out
+
+
+def _child_sweep(
+    prob: StaticProblem, jobs: list[tuple[int, float]]
+) -> dict[int, tuple[str, float, float]]:
+    """:func:`_sweep` in a forked child: progress goes to the parent in batches."""
+    done = [0]
+
+    def tick(k: int) -> None:
+        done[0] += k
+        if done[0] >= _REPORT_EVERY:
+            report(done[0])
+            done[0] = 0
+
+    out = _sweep(prob, jobs, tick)
+    if done[0]:
+        report(done[0])
+    return out
+
+
+class _Listener:
+    """The parent's end of the child that sweeps the maxima: passes its progress on and
+    keeps its result."""
+
+    def __init__(self, child: Child[Any], tick: Callable[[int], object]) -> None:
+        self.child, self.tick = child, tick
+        self.result: dict[int, tuple[str, float, float]] | None = None
+
+    def _take(self) -> None:
+        kind, value = self.child.receive()
+        if kind == "result":
+            self.result = dict(value)
+        else:
+            self.tick(int(value))
+
+    def poll(self) -> None:
+        """Read what the child has sent so far, without waiting."""
+        while self.result is None and ready([self.child], timeout=0):
+            self._take()
+
+    def wait(self) -> dict[int, tuple[str, float, float]]:
+        """The child's result (progress passed on while waiting)."""
+        while self.result is None:
+            self._take()
+        return self.result
 
 
 def witness(prob: StaticProblem, contact: int, sense: str = "min") -> ForceState:
     """The force configuration that attains the minimum (or maximum) of ``P`` at ``contact``.
+
+    For a maximum beyond the cap (status ``at_least``) it is the configuration that attains
+    the lower bound.
 
     Examples
     --------
@@ -681,14 +874,14 @@ def witness(prob: StaticProblem, contact: int, sense: str = "min") -> ForceState
         raise ParameterError(f"witness contact must be an integer in [0, {n - 1}] (got {contact})")
     if sense not in ("min", "max"):
         raise ParameterError(f"sense must be min or max (got {sense!r})")
-    scaled, load = _scaled(prob)
+    if sense == "max" and self_stress(prob)[0][contact]:
+        raise InadmissibleError(
+            f"the maximum of P at contact {contact} is unbounded (a self-stress ray exists)"
+        )
+    scaled, unit = _scaled(prob)
     sys_ = linear_system(scaled)
-    cost = np.zeros(sys_.layout.size)
-    cost[sys_.layout.P(contact)] = 1.0 if sense == "min" else -1.0
-    st, x = _optimum(_polisher(scaled, sys_.layout), sys_, cost, f"{sense} P at contact {contact}")
+    lp = _programmes(sys_)
+    st, x, _ = _extreme(lp, sys_, int(contact), 1.0 if sense == "min" else -1.0)
     if st == "infeasible":
         raise _infeasible_error(prob)
-    if st == "unbounded":
-        raise InadmissibleError(f"the {sense}imum of P at contact {contact} is unbounded")
-    state = _state(sys_, x * load)
-    return dataclasses.replace(state, residual=_state(sys_, x).residual)
+    return _state(sys_, x, unit)

@@ -118,7 +118,7 @@ class EnvelopeParameters:
     mu_max: float = FIG4.mu0
     sigma_max: float = FIG4.sigma
     rolling: tuple[float, float] = (0.01, 0.05)  # our choice: well below and near the paper's R*
-    tolerance: float = 1e-9  # relative balance residual accepted of every optimum
+    tolerance: float = 1e-9  # violation accepted, relative to the size of the grain's balances
 
 
 ENVELOPE = EnvelopeParameters()

@@ -7,7 +7,14 @@ import json
 import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import FORMATS, emit, finite_float, nonneg_float, positive_int
+from mumodel.numeric.cli.common import (
+    FORMATS,
+    add_quiet_argument,
+    emit,
+    finite_float,
+    nonneg_float,
+    positive_int,
+)
 from mumodel.numeric.paper import ENVELOPE, FIG4
 
 __all__ = ["register"]
@@ -23,7 +30,9 @@ def register(sub: Any) -> None:
         "mu_max P, 0 <= W <= sigma_max N (exactly the mu-model's solutions over all profiles "
         "in the bounds); --cones coulomb: |F| <= mu_max P, |W| <= sigma_max N. --torque adds "
         "the moment balance of every grain, --rolling R rolling resistance (couples up to R r "
-        "times the normal force). Forces in g.",
+        "times the normal force). Forces in g. status_max: optimal; at_least (finite, beyond "
+        "the cap of 1e6 times the load: at least the value shown); unbounded (a self-stress "
+        "ray exists). A progress bar goes to stderr when it is a terminal.",
     )
     p.add_argument("--grains", type=positive_int("grains", 2000), default=FIG4.grains)
     p.add_argument("--mass", type=finite_float("mass"), default=FIG4.mass, help="grain mass, g")
@@ -49,12 +58,14 @@ def register(sub: Any) -> None:
         help="print the configuration attaining the minimum at contact I instead",
     )
     p.add_argument("--format", default="table", choices=FORMATS)
+    add_quiet_argument(p)
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.envelope import StaticProblem, envelope, witness
     from mumodel.numeric.errors import ParameterError
+    from mumodel.numeric.progress import progress_bar
 
     prob = StaticProblem.build(
         grains=args.grains,
@@ -91,11 +102,12 @@ def run(args: argparse.Namespace) -> int:
         header = (
             f"# configuration attaining min P at contact {args.witness}: "
             f"{w.P[args.witness]:.10g} g; top contact F = {w.F_top:.6g} g, C = {w.C_top:.6g} g; "
-            f"relative balance residual {w.residual:.2g}"
+            f"largest relative constraint violation {w.residual:.2g}"
         )
         emit(args.format, ["i", "P", "F", "N", "W", "C", "Cw"], wrows, payload, header)
         return 0
-    env = envelope(prob)
+    with progress_bar(2 * args.grains, "envelope", quiet=args.quiet) as bar:
+        env = envelope(prob, progress=bar.update)
     fm = prob.filled_mass()
     rows: list[list[Any]] = [
         [i, float(fm[i]), _cell(env.lower[i]), _cell(env.upper[i]), env.status_min[i],
@@ -107,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
     header = (
         f"# envelope of P_{{i,i+1}} over all admissible configurations ({what}); "
         f"mu_max = {args.mu_max:g}, sigma_max = {args.sigma_max:g}, P0 = {args.overweight:g} g; "
-        f"forces in g; largest balance residual {env.residual:.2g}"
+        f"forces in g; largest relative constraint violation {env.residual:.2g}"
     )
     emit(
         args.format,

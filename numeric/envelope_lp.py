@@ -1,0 +1,331 @@
+"""Many linear programmes over one polyhedron: HiGHS warm-started, every optimum checked.
+
+The envelope of a column asks for the minimum and the maximum of each contact force over
+the same set of admissible configurations: ``2N`` programmes that differ only in their
+objective.  :class:`Programmes` passes the polyhedron to HiGHS (:mod:`highspy`) once and
+changes only the objective between solves, so each solve starts from the previous optimal
+basis (a neighbouring contact's optimum is a few pivots away).  The primal simplex is used
+after an objective change: the previous basis stays primal feasible.
+
+Every optimum HiGHS returns is checked here, not taken on trust (:func:`violation`):
+each equality row, inequality row and bound must hold to :data:`TOLERANCE` times the
+*size* of the rows it shares unknowns with.  The size of an equality row is the sum of the
+magnitudes of its terms (``sum_k |a_jk x_k| + |b_j|``); an unknown's size is the largest
+size of the equality rows it appears in; an inequality row's or a bound's size is the
+largest size of its unknowns.  For the column this is the size of the balances of the
+grain (or the two grains) a force acts on, so a force of 1000 g at the bottom of a deep
+column and one of 10 g at the top are held to the same relative accuracy.  A point that
+fails is refined to the exact vertex of HiGHS's basis (the active constraints solved as
+one sparse square system); a solve that still fails is repeated from scratch with the dual
+simplex and HiGHS's tightest tolerances, and then raises :class:`SolverFailureError` (an
+internal error, exit status 70).
+
+Examples
+--------
+>>> import numpy as np
+>>> from scipy.sparse import csr_matrix
+>>> lp = Programmes(
+...     csr_matrix(np.array([[1.0, 1.0]])), np.array([1.0]),
+...     csr_matrix((0, 2)), np.zeros(0), np.zeros(2), np.full(2, np.inf),
+... )
+>>> sol = lp.solve(0, -1.0)  # maximise x0 on x0 + x1 = 1, x >= 0
+>>> sol.status, float(sol.x[0])
+('optimal', 1.0)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from mumodel.numeric.errors import InternalError
+from mumodel.numeric.paper import ENVELOPE
+
+if TYPE_CHECKING:
+    from scipy.sparse import csr_matrix
+
+__all__ = ["TOLERANCE", "Checker", "Programmes", "Solution", "SolverFailureError", "violation"]
+
+Array = NDArray[np.float64]
+
+TOLERANCE = ENVELOPE.tolerance
+"""Largest violation of any constraint accepted of a returned point, relative to the size of
+the balances it belongs to (see the module docstring)."""
+
+_HIGHS_TOLERANCE = 1e-10
+"""HiGHS's primal and dual feasibility tolerances (its smallest accepted values)."""
+
+_REFINE = 1e-2
+"""A point whose violation exceeds this fraction of the tolerance is refined to its vertex."""
+
+_FAST = {
+    "presolve": "off",  # presolve would discard the basis between solves
+    "threads": 1,  # one solve at a time; the envelope runs its sweeps in processes
+    "simplex_strategy": 4,  # primal simplex: the previous basis stays primal feasible
+    "simplex_primal_edge_weight_strategy": 0,  # Dantzig pricing: fastest here, few pivots
+    "primal_feasibility_tolerance": _HIGHS_TOLERANCE,
+    "dual_feasibility_tolerance": _HIGHS_TOLERANCE,
+}
+_CAREFUL = {
+    "simplex_strategy": 1,  # dual simplex with steepest-edge pricing, from scratch
+    "simplex_primal_edge_weight_strategy": -1,
+}
+
+
+class SolverFailureError(InternalError):
+    """HiGHS gave no point that satisfies the constraints to the tolerance (status 70)."""
+
+
+@dataclass(frozen=True)
+class Solution:
+    """The outcome of one programme.
+
+    Attributes
+    ----------
+    status : {"optimal", "infeasible"}
+        ``infeasible``: the polyhedron is empty.
+    x : ndarray
+        The checked optimum (empty when infeasible).
+    violation : float
+        Its largest relative violation (:func:`violation`).
+    """
+
+    status: str
+    x: Array
+    violation: float
+
+
+def _segment_max(indptr: NDArray[np.int32], values: Array, size: int) -> Array:
+    """Largest of ``values[indptr[j]:indptr[j+1]]`` for each ``j`` (0 where empty)."""
+    out = np.zeros(size)
+    starts = indptr[:-1]
+    nonempty = np.flatnonzero(indptr[1:] > starts)
+    if nonempty.size:
+        out[nonempty] = np.maximum.reduceat(values, starts[nonempty])
+    return out
+
+
+class Checker:
+    """:func:`violation` for one system, with its sparsity structure prepared once."""
+
+    def __init__(
+        self,
+        a_eq: csr_matrix,
+        b_eq: Array,
+        a_ub: csr_matrix,
+        b_ub: Array,
+        lower: Array,
+        upper: Array,
+    ) -> None:
+        self.a_eq, self.b_eq, self.a_ub, self.b_ub = a_eq.tocsr(), b_eq, a_ub.tocsr(), b_ub
+        self.lower, self.upper = lower, upper
+        self._eq = abs(self.a_eq).tocsr()
+        self._eq_cols = self._eq.tocsc()
+        self._ub = abs(self.a_ub).tocsr()
+        self.size = int(a_eq.shape[1])
+
+    def __call__(self, x: Array) -> float:
+        ax = np.abs(x)
+        eq, cols = self._eq, self._eq_cols
+        row_size = eq @ ax + np.abs(self.b_eq)
+        # an unknown's size: the largest size of the equality rows it appears in
+        var_size = _segment_max(cols.indptr, cols.data * row_size[cols.indices], self.size)
+        var_size = np.maximum(var_size, ax)
+        positive = var_size[var_size > 0]
+        floor = float(positive.min()) if positive.size else 1.0
+        var_size = np.maximum(var_size, floor)
+        worst = 0.0
+        if eq.shape[0]:
+            eq_size = _segment_max(eq.indptr, eq.data * var_size[eq.indices], eq.shape[0])
+            worst = max(worst, float(np.max(np.abs(self.a_eq @ x - self.b_eq) / eq_size)))
+        ub = self._ub
+        if ub.shape[0]:
+            ub_size = _segment_max(ub.indptr, ub.data * var_size[ub.indices], ub.shape[0])
+            ub_size = np.maximum(ub_size, floor)
+            excess = np.maximum(self.a_ub @ x - self.b_ub, 0.0)
+            worst = max(worst, float(np.max(excess / ub_size)))
+        lo, hi = self.lower, self.upper
+        below = np.where(np.isfinite(lo), lo - x, 0.0)
+        above = np.where(np.isfinite(hi), x - hi, 0.0)
+        worst = max(worst, float(np.max(np.maximum(np.maximum(below, above), 0.0) / var_size)))
+        return worst
+
+
+def violation(
+    a_eq: csr_matrix,
+    b_eq: Array,
+    a_ub: csr_matrix,
+    b_ub: Array,
+    lower: Array,
+    upper: Array,
+    x: Array,
+) -> float:
+    """The largest violation of any constraint at ``x``, relative to its size.
+
+    Sizes as in the module docstring; an unknown in no equality row has the size of its own
+    magnitude (at least the smallest positive size of the system, so that a zero unknown
+    that must stay zero is still held to the tolerance of its neighbours).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from scipy.sparse import csr_matrix
+    >>> a = csr_matrix(np.array([[1.0, -1.0]]))
+    >>> no = csr_matrix((0, 2))
+    >>> violation(a, np.array([0.0]), no, np.zeros(0), np.zeros(2), np.full(2, 9.0),
+    ...           np.array([1000.0, 1000.001]))
+    5e-07
+    """
+    return Checker(a_eq, b_eq, a_ub, b_ub, lower, upper)(x)
+
+
+class Programmes:
+    """One polyhedron ``a_eq x = b_eq, a_ub x <= b_ub, lower <= x <= upper`` held by HiGHS.
+
+    :meth:`solve` minimises ``sense * x[column]``; :meth:`solve_cost` any linear objective.
+    Bounds may be changed between solves (:meth:`set_bounds`); the basis is kept.
+    """
+
+    def __init__(
+        self,
+        a_eq: csr_matrix,
+        b_eq: Array,
+        a_ub: csr_matrix,
+        b_ub: Array,
+        lower: Array,
+        upper: Array,
+    ) -> None:
+        import highspy  # deferred: only a solve needs HiGHS
+        from scipy.sparse import vstack
+
+        self._hs = highspy
+        self.a_eq, self.b_eq, self.a_ub, self.b_ub = a_eq, b_eq, a_ub, b_ub
+        self.lower = np.asarray(lower, dtype=np.float64).copy()
+        self.upper = np.asarray(upper, dtype=np.float64).copy()
+        self.size = int(a_eq.shape[1])
+        mat = vstack([a_eq, a_ub]).tocsc()
+        self._rows = mat.tocsr()
+        inf = highspy.kHighsInf
+        lp = highspy.HighsLp()
+        lp.num_col_ = self.size
+        lp.num_row_ = int(mat.shape[0])
+        lp.row_lower_ = np.r_[b_eq, np.full(a_ub.shape[0], -inf)]
+        lp.row_upper_ = np.r_[b_eq, b_ub]
+        lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
+        lp.a_matrix_.start_ = mat.indptr
+        lp.a_matrix_.index_ = mat.indices
+        lp.a_matrix_.value_ = mat.data
+        self._lp = lp
+        self._checker = Checker(a_eq, b_eq, a_ub, b_ub, self.lower, self.upper)
+        self._cost = np.zeros(self.size)
+        self._highs = self._new()
+        self.iterations = 0
+
+    def _new(self, extra: dict[str, Any] | None = None) -> Any:
+        """A HiGHS instance holding the model with the current bounds and objective."""
+        h = self._hs.Highs()
+        h.setOptionValue("output_flag", False)
+        for key, value in {**_FAST, **(extra or {})}.items():
+            h.setOptionValue(key, value)
+        inf = self._hs.kHighsInf
+        self._lp.col_lower_ = np.where(np.isfinite(self.lower), self.lower, -inf)
+        self._lp.col_upper_ = np.where(np.isfinite(self.upper), self.upper, inf)
+        self._lp.col_cost_ = self._cost
+        h.passModel(self._lp)
+        return h
+
+    def set_bounds(self, column: int, lower: float, upper: float) -> None:
+        """Change the bounds of one unknown (kept for the following solves)."""
+        self.lower[column], self.upper[column] = lower, upper
+        inf = self._hs.kHighsInf
+        self._highs.changeColBounds(
+            column,
+            lower if math.isfinite(lower) else -inf,
+            upper if math.isfinite(upper) else inf,
+        )
+
+    def violation(self, x: Array) -> float:
+        """:func:`violation` of ``x`` in this polyhedron (with its current bounds)."""
+        return self._checker(x)
+
+    def solve(self, column: int, sense: float) -> Solution:
+        """Minimise ``sense * x[column]`` (``sense`` 1 for the minimum, -1 for the maximum)."""
+        cost = np.zeros(self.size)
+        cost[column] = sense
+        return self.solve_cost(cost, f"{'min' if sense > 0 else 'max'} of unknown {column}")
+
+    def solve_cost(self, cost: Array, what: str) -> Solution:
+        """Minimise ``cost @ x``; ``what`` names the programme in an error."""
+        changed = np.flatnonzero(cost != self._cost)
+        if changed.size:
+            self._highs.changeColsCost(
+                int(changed.size), changed.astype(np.int32), cost[changed].astype(np.float64)
+            )
+            self._cost = cost.copy()
+        message = ""
+        for careful in (False, True):
+            if careful:
+                self._highs = self._new(_CAREFUL)  # from scratch, dual simplex
+            status = self._run()
+            if status == "infeasible" and careful:
+                return Solution("infeasible", np.zeros(0), 0.0)
+            if status != "optimal":
+                message = f"HiGHS returned {status}"
+                continue
+            x = np.asarray(self._highs.getSolution().col_value, dtype=np.float64)
+            worst = self.violation(x)
+            if worst > TOLERANCE * _REFINE:
+                y = self._vertex(x)
+                refined = self.violation(y)
+                if refined < worst:
+                    x, worst = y, refined
+            if worst <= TOLERANCE:
+                if careful:
+                    for key, value in _FAST.items():  # the basis stays for the next solve
+                        self._highs.setOptionValue(key, value)
+                return Solution("optimal", x, worst)
+            message = f"the optimum violates a constraint by {worst:.3g} (relative)"
+        self._highs = self._new()  # the next programme starts afresh
+        raise SolverFailureError(f"{what}: {message}; tolerance {TOLERANCE:g}")
+
+    def _run(self) -> str:
+        h = self._highs
+        h.run()
+        info = h.getInfo()
+        self.iterations += max(int(info.simplex_iteration_count), 0)
+        st = h.getModelStatus()
+        statuses = self._hs.HighsModelStatus
+        if st == statuses.kOptimal:
+            return "optimal"
+        if st == statuses.kInfeasible:
+            return "infeasible"
+        return str(h.modelStatusToString(st)).lower()
+
+    def _vertex(self, x: Array) -> Array:
+        """The exact vertex of HiGHS's final basis: nonbasic unknowns at their bounds and
+        nonbasic rows at theirs, solved as one square sparse system (``x`` if singular)."""
+        from scipy.sparse import identity, vstack
+        from scipy.sparse.linalg import splu
+
+        basis = self._highs.getBasis()
+        basic = int(self._hs.HighsBasisStatus.kBasic)
+        col = np.array([int(s) for s in basis.col_status])
+        row = np.array([int(s) for s in basis.row_status])
+        upper_status = int(self._hs.HighsBasisStatus.kUpper)
+        rows = np.flatnonzero(row != basic)
+        row_rhs = np.r_[self.b_eq, self.b_ub][rows]  # equalities, and <= rows at their bound
+        cols = np.flatnonzero(col != basic)
+        col_rhs = np.where(col[cols] == upper_status, self.upper[cols], self.lower[cols])
+        col_rhs = np.where(np.isfinite(col_rhs), col_rhs, x[cols])
+        mat = vstack([self._rows[rows], identity(self.size, format="csr")[cols]]).tocsc()
+        if mat.shape[0] != self.size:
+            return x
+        try:
+            y = splu(mat).solve(np.r_[row_rhs, col_rhs])
+        except RuntimeError:  # singular: keep HiGHS's point
+            return x
+        return np.asarray(y, dtype=np.float64)

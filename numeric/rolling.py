@@ -1,0 +1,119 @@
+"""Rolling resistance and saturation: what a depth-independent column needs, with the
+envelope's machinery.
+
+A column *saturated* at ``P_inf`` carries the same force state at every depth: every contact
+``P = P_inf`` with the same tangential force ``F`` and couple ``C``, every wall the same
+``N, W, Cw``.  Such a state is one grain's balances with the contact above equal to the
+contact below (:func:`flat_state`): a linear programme of eight unknowns, built from the
+envelope's own system (:func:`mumodel.numeric.envelope.linear_system`) with those equalities
+added.  Admissibility grows with the rolling resistance ``R`` (larger couples are allowed),
+so the smallest admissible ``R`` is found by bisection (:func:`saturation_threshold`).
+
+``R* = sigma vartheta / (1 + vartheta)`` (:func:`r_star`) is something else: the rolling
+resistance that balances the torque of the mu-model's *own* saturated state (``F = mu P``,
+``W = sigma N``, every couple at its bound).  A flat column at the mu-model's ``P_inf`` is
+admissible from a smaller ``R`` (the envelope lets ``F`` and ``W`` move inside their cones).
+
+Examples
+--------
+>>> round(r_star(mu=0.65, sigma=0.25, alpha_deg=45.0), 4)
+0.0496
+>>> thr = saturation_threshold(80.81, mass=10.0, alpha_deg=45.0, mu_max=0.65, sigma_max=0.25)
+>>> round(thr, 3)
+0.036
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.sparse import csr_matrix, vstack
+
+from mumodel.numeric.envelope import StaticProblem, linear_system
+from mumodel.numeric.envelope_lp import Programmes
+
+__all__ = ["flat_state", "r_star", "saturation_threshold"]
+
+THRESHOLD_STEP = 1e-7
+"""Resolution of the bisection in ``R``."""
+
+
+def r_star(*, mu: float, sigma: float, alpha_deg: float) -> float:
+    """``sigma vartheta / (1 + vartheta)`` with ``vartheta = sin a - mu cos a``: the rolling
+    resistance that balances the torque of the mu-model's saturated state (derivation,
+    step ``rolling-saturation``)."""
+    a = math.radians(alpha_deg)
+    vt = math.sin(a) - mu * math.cos(a)
+    return sigma * vt / (1 + vt)
+
+
+def flat_state(
+    P_inf: float,
+    rolling: float,
+    *,
+    mass: float,
+    alpha_deg: float,
+    mu_max: float,
+    sigma_max: float,
+    cones: str = "paper",
+) -> bool:
+    """Whether a column saturated at ``P_inf`` (every grain alike) is admissible.
+
+    One grain of the envelope's system with the moment balance and rolling resistance
+    ``rolling``, its upper contact carrying ``P_inf`` (the overweight of a one-grain column,
+    whose top friction and couple are bounded by the cones of ``P_inf``) and its lower
+    contact held equal: ``P_0 = P_inf``, ``F_0 = F_{-1}``, ``C_0 = C_{-1}``.
+    """
+    prob = StaticProblem.build(
+        grains=1, mu_max=mu_max, sigma_max=sigma_max, mass=mass, alpha_deg=alpha_deg,
+        P0=P_inf, cones=cones, torque=True, rolling=rolling,
+    )  # fmt: skip
+    sys_ = linear_system(prob)
+    lay = sys_.layout
+    size = lay.size
+    same = csr_matrix(
+        (
+            [1.0, -1.0, 1.0, -1.0],
+            ([0, 0, 1, 1], [lay.F(0), lay.F(-1), lay.C(0), lay.C(-1)]),
+        ),
+        shape=(2, size),
+    )
+    b = sys_.bounds_array.copy()
+    b[lay.P(0)] = (P_inf, P_inf)
+    lp = Programmes(
+        vstack([sys_.a_eq, same]).tocsr(), np.r_[sys_.b_eq, 0.0, 0.0], sys_.a_ub, sys_.b_ub,
+        b[:, 0], b[:, 1],
+    )  # fmt: skip
+    return lp.solve_cost(np.zeros(size), "a saturated grain").status == "optimal"
+
+
+def saturation_threshold(
+    P_inf: float,
+    *,
+    mass: float,
+    alpha_deg: float,
+    mu_max: float,
+    sigma_max: float,
+    cones: str = "paper",
+    r_max: float = 1.0,
+) -> float:
+    """The smallest rolling resistance at which a column saturated at ``P_inf`` is
+    admissible (:func:`flat_state`), to :data:`THRESHOLD_STEP`; ``inf`` if none up to
+    ``r_max`` is."""
+
+    def ok(r: float) -> bool:
+        return flat_state(
+            P_inf, r, mass=mass, alpha_deg=alpha_deg, mu_max=mu_max, sigma_max=sigma_max,
+            cones=cones,
+        )  # fmt: skip
+
+    if ok(0.0):
+        return 0.0
+    if not ok(r_max):
+        return math.inf
+    lo, hi = 0.0, r_max
+    while hi - lo > THRESHOLD_STEP:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if ok(mid) else (mid, hi)
+    return hi
