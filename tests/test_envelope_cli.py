@@ -109,3 +109,49 @@ def test_envelope_does_not_import_sympy() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip().splitlines()[-1] == "[]"
+
+
+def test_envelope_finite_maxima_beyond_the_cap_are_lower_bounds(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    code, out, _ = run(capsys, "envelope", "--grains", "20", "--cones", "coulomb", "--torque",
+                       "--format", "json")  # fmt: skip
+    assert code == 0
+    data = json.loads(out)
+    assert "unbounded" not in data["status_max"]
+    assert "at_least" in data["status_max"]
+    assert None not in data["max"]
+    assert set(data["status_min"]) == {"optimal"}
+
+
+def test_envelope_rolling_02_default_column(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run(capsys, "envelope", "--torque", "--rolling", "0.2", "--format", "json")
+    assert code == 0, err
+    data = json.loads(out)
+    assert data["min"][-1] == pytest.approx(20.3484, abs=5e-5)
+    assert data["residual"] <= 1e-9
+
+
+def test_envelope_internal_failure_is_status_70(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import mumodel.numeric.envelope as env_module
+
+    def fail(*args: object, **kwargs: object) -> None:
+        raise env_module.SolverFailureError("min P at contact 0: HiGHS returned solve error")
+
+    monkeypatch.setattr(env_module, "envelope", fail)
+    code, out, err = run(capsys, "envelope", "--grains", "3")
+    assert code == 70
+    assert out == ""
+    assert err.strip().splitlines() == ["mumodel: min P at contact 0: HiGHS returned solve error"]
+
+
+def test_envelope_witness_of_a_minimum_is_always_there(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    code, out, _ = run(capsys, "envelope", "--grains", "12", "--mu-max", "0.73", "--sigma-max",
+                       "0.5", "--overweight", "0", "--torque", "--cones", "coulomb",
+                       "--witness", "0", "--format", "json")  # fmt: skip
+    assert code == 0
+    assert json.loads(out)["P"][0] == pytest.approx(8.673, abs=5e-4)
