@@ -156,8 +156,13 @@ def summary_markdown(res: ReproduceResult) -> str:
         "grain imposed (the paper omits it), summing the balances of the grains above a contact "
         "gives P cos(alpha) + F (1 + sin(alpha)) = (filled mass) g + P_0 cos(alpha) + F_top "
         "(1 + sin(alpha)) whatever the walls carry, so Coulomb's bound F <= mu_max P forces "
-        "P >= B_i, linear in the filled mass: **rigid, non-rolling grains cannot saturate** "
-        "(derivation, section on the full static problem; audit entry claim:moment).",
+        "P >= B_i, linear in the filled mass: **within this model, rigid grains without "
+        "rolling resistance cannot saturate**. What does the work is the model's contact law "
+        "and geometry: point contacts between circular grains, no rolling resistance, exactly "
+        "one wall contact and two neighbour contacts per grain, and no friction from front and "
+        "back plates (which real quasi-2D cells have); any rolling resistance R > 0 levels the "
+        "minimum off (derivation, section on the full static problem; audit entry "
+        "claim:moment).",
     ]
     if "envelope" in res.captions:
         lines += ["", "Envelope figure (`figures/envelope.*`): " + res.captions["envelope"]]

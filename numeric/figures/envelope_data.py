@@ -6,8 +6,8 @@ Envelopes (minimum and maximum of every contact force over all admissible config
 curves of Fig. 4 inside:
 
 * paper cones, no moment balance (exactly what the mu-model can predict at all);
-* paper cones with the moment balance (rigid, non-rolling grains), whose minimum is the
-  derivation's column bound ``B_i`` from contact (2,3) down;
+* paper cones with the moment balance (rigid grains without rolling resistance), whose
+  minimum is the derivation's column bound ``B_i`` from contact (2,3) down;
 * Coulomb cones with the moment balance;
 * paper cones with the moment balance and two rolling resistances.
 """
@@ -23,6 +23,7 @@ from mumodel.numeric.envelope import Envelope, StaticProblem, envelope
 from mumodel.numeric.experiments import fig4_curves, saturation
 from mumodel.numeric.figures.data import FigureData, FigureOptions
 from mumodel.numeric.paper import ENVELOPE, FIG4
+from mumodel.numeric.rolling import r_star, saturation_threshold
 
 __all__ = ["ENVELOPE_CASES", "column_bound", "envelope_figure"]
 
@@ -95,9 +96,12 @@ def envelope_figure(options: FigureOptions) -> FigureData:
     pt, tc = envs["paper_torque"], envs["coulomb_torque"]
     r1, r2 = (envs[f"rolling_{r:g}"] for r in ENVELOPE.rolling)
     sat = saturation(FIG4)
-    a = math.radians(FIG4.alpha_deg)
-    vt = math.sin(a) - FIG4.mu0 * math.cos(a)
-    r_star = FIG4.sigma * vt / (1 + vt)
+    r_st = r_star(mu=FIG4.mu0, sigma=FIG4.sigma, alpha_deg=FIG4.alpha_deg)
+    threshold = saturation_threshold(
+        sat, mass=FIG4.mass, alpha_deg=FIG4.alpha_deg, mu_max=ENVELOPE.mu_max,
+        sigma_max=ENVELOPE.sigma_max,
+    )  # fmt: skip
+    beyond = tc.status_max.count("at_least")
     unb = tc.status_max.count("unbounded")
     caption = (
         f"Envelopes of the contact force P_{{i,i+1}} over every admissible force configuration "
@@ -110,16 +114,22 @@ def envelope_figure(options: FigureOptions) -> FigureData:
         f"{envs['paper'].upper[-1]:.2f} g); the paper's two Fig. 4 curves with overweight "
         f"(green; mu = {FIG4.mu0:g} and the printed profile) lie inside "
         f"({'checked' if inside else 'NOT all inside'}). Red band: the same senses with the "
-        "moment balance of rigid, non-rolling grains: its minimum is the derivation's column "
-        f"bound B_i (dashed; {bound[-1]:.2f} g at the bottom, attained by the linear programme "
-        f"there: {pt.lower[-1]:.2f} g) and grows linearly with filled mass: no saturation, "
+        "moment balance of rigid grains without rolling resistance: its minimum is the "
+        f"derivation's column bound B_i (dashed; {bound[-1]:.2f} g at the bottom, attained by "
+        f"the linear programme there: {pt.lower[-1]:.2f} g) and grows linearly with filled "
+        f"mass: no saturation within this model (point contacts of circular grains, one wall "
+        f"contact and two neighbours per grain, no friction from front and back plates), "
         f"while the mu-model saturates at {sat:.2f} g. Dark red: the minimum with full "
         f"Coulomb cones and the moment balance ({tc.lower[-1]:.2f} g at the bottom; its "
-        f"maximum is unbounded at {unb} of {FIG4.grains} contacts, wedged self-stress). Blue: "
+        f"maximum is finite at every contact, no self-stress ray, but beyond the cap of 1e6 "
+        f"times the load at {beyond} of {FIG4.grains} contacts"
+        f"{f', unbounded at {unb}' if unb else ''}). Blue: "
         f"minimum with the paper's senses, the moment balance and rolling resistance R = "
         f"{ENVELOPE.rolling[0]:g} ({r1.lower[-1]:.2f} g at the bottom) and R = "
-        f"{ENVELOPE.rolling[1]:g} ({r2.lower[-1]:.2f} g); a column saturated at the "
-        f"mu-model's value needs R >= R* = sigma vartheta/(1 + vartheta) = {r_star:.4f}."
+        f"{ENVELOPE.rolling[1]:g} ({r2.lower[-1]:.2f} g): any R > 0 levels the minimum off "
+        f"in deep columns; a column flat at the mu-model's saturation is admissible from R = "
+        f"{threshold:.4f} (R* = sigma vartheta/(1 + vartheta) = {r_st:.4f} balances the torque "
+        "of the mu-model's own saturated state)."
     )
     params = {
         "grains": FIG4.grains,
@@ -135,7 +145,8 @@ def envelope_figure(options: FigureOptions) -> FigureData:
         "status_max": {n: list(e.status_max) for n, e in envs.items()},
         "mu_model_inside_paper_envelope": inside,
         "saturation": sat,
-        "rolling_threshold_R_star": r_star,
+        "rolling_R_star": r_st,
+        "rolling_threshold_flat_column": threshold,
         "options": options.as_dict(),
     }
     return FigureData(

@@ -11,10 +11,11 @@ import sympy as sp
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.comparison import decimals, interior_maxima
-from mumodel.numeric.envelope import StaticProblem, envelope
+from mumodel.numeric.envelope import StaticProblem, witness
 from mumodel.numeric.experiments import b_values
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import FIG6
+from mumodel.numeric.rolling import r_star, saturation_threshold
 from mumodel.symbolic.audit.context import AuditContext, solve_checked
 from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry
 from mumodel.symbolic.audit.helpers import find_statement, fixed, sig
@@ -307,20 +308,24 @@ def moment_claim(ctx: AuditContext, moment: sp.Expr) -> AuditEntry:
     }  # fmt: skip
     bound = float(statics.column_bound(i, sp.Integer(0)).xreplace(values))
     slope = 1.0 / (math.cos(a) + f.mu0 * (1 + math.sin(a)))
-    lp = envelope(
+    lp = witness(
         StaticProblem.build(
             grains=f.grains, mu_max=f.mu0, sigma_max=f.sigma, mass=f.mass,
             alpha_deg=f.alpha_deg, P0=p0, torque=True,
-        )
+        ),
+        f.grains - 1,
     )  # fmt: skip
-    lp_min = float(lp.lower[-1])
+    lp_min = float(lp.P[-1])
     if abs(lp_min - bound) > 1e-6 * bound:
         raise AuditConsistencyError(
             f"claim:moment: the column bound {bound} and the LP minimum {lp_min} differ"
         )
     vt = math.sin(a) - f.mu0 * math.cos(a)
     sat = f.mass / (2 * f.sigma * vt)
-    r_star = f.sigma * vt / (1 + vt)
+    r_st = r_star(mu=f.mu0, sigma=f.sigma, alpha_deg=f.alpha_deg)
+    flat = saturation_threshold(
+        sat, mass=f.mass, alpha_deg=f.alpha_deg, mu_max=f.mu0, sigma_max=f.sigma
+    )
     return AuditEntry(
         "claim:moment",
         "Sec. 1 ('We omit the equation for the moment of force')",
@@ -333,7 +338,10 @@ def moment_claim(ctx: AuditContext, moment: sp.Expr) -> AuditEntry:
         f"{sig(float(np.abs(r).max()))} g; without overweight and with constant $\\mu$ it is "
         f"{sig(float(hom[0]))} g at grain 0. The paper's force configuration is not a full "
         "static equilibrium of rigid grains. With the moment balance imposed the column "
-        "cannot saturate: summing the moment and vertical balances of the grains above "
+        "cannot saturate within this model (point contacts between circular grains, no "
+        "rolling resistance, exactly one wall contact and two neighbour contacts per grain, no "
+        "friction from front and back plates): summing the moment and vertical balances of the "
+        "grains above "
         "contact $i$ gives $P_{i,i+1}\\cos\\alpha+F_{i,i+1}(1+\\sin\\alpha)=M_ig+P_0\\cos\\alpha"
         "+F_{-1,0}(1+\\sin\\alpha)$ whatever the walls carry, so with $F\\le\\mu_{\\max}P$ "
         "and the paper's friction senses $P_{i,i+1}\\ge(M_ig+P_0\\cos\\alpha)/(\\cos\\alpha+"
@@ -341,7 +349,9 @@ def moment_claim(ctx: AuditContext, moment: sp.Expr) -> AuditEntry:
         f"({sig(slope, 4)} g per g at $\\mu_{{\\max}}={sig(f.mu0)}$). For the {f.grains}-grain "
         f"column of Fig. 4 with {sig(p0)} g overweight the bottom contact carries at least "
         f"{sig(bound, 5)} g (the linear programme of every admissible configuration attains "
-        f"{sig(lp_min, 5)} g), against the $\\mu$-model's saturation {sig(sat, 4)} g. A saturated "
-        "column needs rolling resistance $R\\ge mg/(2P_\\infty+N_\\infty)$: "
-        f"$R^*=\\sigma\\vartheta/(1+\\vartheta)={sig(r_star, 3)}$ for the paper's saturation.",
+        f"{sig(lp_min, 5)} g), against the $\\mu$-model's saturation {sig(sat, 4)} g. Rolling "
+        "resistance $R>0$ lifts this: a column flat at that saturation is admissible from "
+        f"$R={sig(flat, 3)}$ (paper senses; a linear programme), while "
+        f"$R^*=\\sigma\\vartheta/(1+\\vartheta)={sig(r_st, 3)}$ is what the $\\mu$-model's own "
+        "saturated state ($F=\\mu P$, $W=\\sigma N$) needs.",
     )

@@ -17,7 +17,9 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from mumodel.numeric.experiments import saturation
 from mumodel.numeric.paper import ENVELOPE, FIG4
+from mumodel.numeric.rolling import saturation_threshold
 from mumodel.symbolic.derivation.checks import Check, VerificationError
 from mumodel.symbolic.derivation.section import Section
 from mumodel.symbolic.derivation.steps import Definition, Step
@@ -252,8 +254,11 @@ def _rolling(make: StepMaker) -> Step:
         "Moment balance with rolling resistance",
         "Rolling resistance: a couple $rC_{i,i+1}$ at every contact and $rC^{w}_{i}$ at every "
         "wall contact, bounded by $|C_{i,i+1}|\\le RP_{i,i+1}$ and $|C^{w}_{i}|\\le RN_i$ with "
-        "$R\\ge0$ dimensionless. $R=0$ is the rigid, non-rolling grain; as $R$ grows the moment "
-        "balance stops constraining the forces.",
+        "$R\\ge0$ dimensionless. $R=0$ is the rigid grain without rolling resistance. The "
+        "admissible set grows with $R$; \\texttt{mumodel envelope} finds that "
+        "$R\\ge\\max(\\mu_{\\max},\\sigma_{\\max})$ gives back the envelope without moment "
+        "balance on every column tried (checked numerically, not proven here), while "
+        "$R\\ge\\mu_{\\max}$ alone does not.",
         tau_i / r,
         S_(st.F[i], -st.F[i - 1], -st.W[i], st.C[i], st.C[i - 1], st.Cw[i]),
         where=[Definition(tau_i, r * t, shown=False)],
@@ -358,8 +363,12 @@ def _bound(make: StepMaker) -> Step:
         "$\\mu_{\\max}P_{i,i+1}-F_{i,i+1}\\ge0$ (first line), so $P_{i,i+1}\\ge B_i$ for every "
         "admissible configuration; $F_{-1,0}\\ge0$ with the paper's friction senses, "
         "$F_{-1,0}\\ge-\\mu_{\\max}P_0$ with full cones. $B_i$ grows linearly with the filled "
-        "mass (second line): \\textbf{with the moment balance of rigid grains the contact "
-        "force cannot saturate}. For Fig.~4's column ($\\alpha=45^\\circ$, "
+        "mass (second line): \\textbf{within this model, with the moment balance of rigid "
+        "grains without rolling resistance, the contact force cannot saturate}. What does the "
+        "work is the model's contact law and geometry: point contacts between circular grains, "
+        "no rolling resistance, exactly one wall contact and two neighbour contacts per grain, "
+        "and no friction from front and back plates (which real quasi-2D cells have). For "
+        "Fig.~4's column ($\\alpha=45^\\circ$, "
         f"$\\mu_{{\\max}}={ENVELOPE.mu_max:g}$, $P_0={FIG4.overweight:g}$\\,g, "
         f"{FIG4.grains} grains of {FIG4.mass:g}\\,g) the bound at the bottom contact is "
         f"{bval:.2f}\\,g, growing by {slope:.4f}\\,g per gram filled, against the "
@@ -375,7 +384,24 @@ def _bound(make: StepMaker) -> Step:
     )
 
 
+def _flat_thresholds() -> dict[str, float]:
+    """The smallest R admitting a column flat at the mu-model's saturation, per cone type."""
+    sat = saturation(FIG4)
+    return {
+        cones: saturation_threshold(
+            sat,
+            mass=FIG4.mass,
+            alpha_deg=FIG4.alpha_deg,
+            mu_max=ENVELOPE.mu_max,
+            sigma_max=ENVELOPE.sigma_max,
+            cones=cones,
+        )
+        for cones in ("paper", "coulomb")
+    }
+
+
 def _rolling_saturation(make: StepMaker) -> Step:
+    flat = _flat_thresholds()
     uniform = {
         P[i - 1]: P[i], st.F[i - 1]: st.F[i], alpha[i - 1]: alpha[i], st.C[i - 1]: st.C[i],
     }  # fmt: skip
@@ -388,11 +414,17 @@ def _rolling_saturation(make: StepMaker) -> Step:
         "In a saturated column every grain is alike ($P_{i-1,i}=P_{i,i+1}$, "
         "$F_{i-1,i}=F_{i,i+1}$, $C_{i-1,i}=C_{i,i+1}$, equal angles): the vertical balance "
         "gives $W_i=m_ig$ (first line) and the moment balance then needs the couples to carry "
-        "the weight's torque (second line). With $|C|\\le RP_\\infty$, $|C^{w}|\\le RN_\\infty$ "
-        "this requires $R\\ge m g/(2P_\\infty+N_\\infty)$; for the $\\mu$-model's saturation "
-        "($P_\\infty=mg/(2\\sigma\\vartheta)$, $N_\\infty=mg/\\sigma$) the threshold is "
-        "$R^*$ of the third line, 0.0496 for Fig.~4's packing ($\\sigma=0.25$, $\\mu=0.65$, "
-        "$\\alpha=45^\\circ$).",
+        "the weight's torque (second line), so no saturated state exists at $R=0$. With "
+        "$|C|\\le RP_\\infty$, $|C^{w}|\\le RN_\\infty$ the couples of a given state suffice "
+        "when $R\\ge m g/(2P_\\infty+N_\\infty)$. For the $\\mu$-model's own saturated state "
+        "($F=\\mu P$, $W=\\sigma N$: $P_\\infty=mg/(2\\sigma\\vartheta)$, $N_\\infty=mg/\\sigma$) "
+        "this is $R^*$ of the third line, 0.0496 for Fig.~4's packing ($\\sigma=0.25$, "
+        "$\\mu=0.65$, $\\alpha=45^\\circ$). $R^*$ is what that particular state needs, not what "
+        "saturation needs: with $F$ and $W$ free in their cones a column flat at the same "
+        f"$P_\\infty$ is admissible from a smaller $R$ ({flat['paper']:.4f} with the paper's "
+        f"senses, {flat['coulomb']:.4f} with full cones; "
+        "\\texttt{mumodel.numeric.rolling.saturation\\_threshold}, a linear programme), and "
+        "any $R>0$ levels the minimum off in deep columns.",
         st.W[i],
         m[i] * g,
         extra=(
