@@ -478,7 +478,8 @@ def case_fit(repeat: int, quick: bool) -> list[BenchResult]:
 
 def case_envelope(repeat: int, quick: bool) -> list[BenchResult]:
     """``mumodel envelope``, every contact min and max, as a whole process (floors: 50 grains
-    under 3 s, 200 grains under 15 s)."""
+    under 3 s, 200 grains under 15 s; the caps, 2000 grains with the moment balance and 1000
+    with rolling resistance, under 60 s)."""
     variants = [
         ("paper cones", []),
         ("paper cones + moment", ["--torque"]),
@@ -503,6 +504,24 @@ def case_envelope(repeat: int, quick: bool) -> list[BenchResult]:
                     note=note,
                 )
             )
+    caps = [] if quick else [
+        ("paper cones + moment, the cap", ["--grains", "2000", "--torque"]),
+        ("paper cones + moment + rolling 0.2, the rolling cap",
+         ["--grains", "1000", "--torque", "--rolling", "0.2"]),
+    ]  # fmt: skip
+    for label, extra in caps:
+        t, peak, note = _process(["envelope", "--format", "csv", *extra], 1)
+        out.append(
+            BenchResult(
+                f"envelope {label} (process)",
+                t,
+                60.0,
+                "python -c pass",
+                py,
+                peak_mib=peak,
+                note=note,
+            )
+        )
     return out
 
 

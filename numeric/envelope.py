@@ -63,6 +63,7 @@ __all__ = [
     "CAP_FACTOR",
     "CONES",
     "MAX_GRAINS",
+    "MAX_GRAINS_ROLLING",
     "RAY_THRESHOLD",
     "RESIDUAL_TOLERANCE",
     "STATUSES_MAX",
@@ -84,7 +85,11 @@ Array = NDArray[np.float64]
 
 CONES = ("paper", "coulomb")
 MAX_GRAINS = 2000
-"""Largest column the envelope accepts (2N programmes of about 4N variables each)."""
+"""Largest column the envelope accepts (2N programmes of about 4N variables each); measured
+with ``--torque``: about 20 s of one core per sweep of 2000 programmes."""
+MAX_GRAINS_ROLLING = 1000
+"""Largest column with rolling resistance (6N variables, and each programme needs more
+pivots): about 19 s of one core per sweep at 1000 grains, 136 s at 2000."""
 RESIDUAL_TOLERANCE = TOLERANCE
 """Largest constraint violation accepted of every configuration, relative to the size of the
 balances of the grains it concerns (:func:`mumodel.numeric.envelope_lp.violation`)."""
@@ -193,6 +198,11 @@ class StaticProblem:
             r = _nonneg("rolling", rolling)
             if not torque:
                 raise ParameterError("rolling needs the moment balance (--torque)")
+            if grains > MAX_GRAINS_ROLLING:
+                raise ParameterError(
+                    f"grains must be an integer in [1, {MAX_GRAINS_ROLLING}] with rolling "
+                    f"resistance (got {grains})"
+                )
         n = int(grains)
         full = np.full
         return cls(
@@ -700,17 +710,17 @@ def self_stress(prob: StaticProblem) -> tuple[NDArray[np.bool_], NDArray[np.bool
     finite = ~np.logical_or.accumulate(starts)
     unbounded = np.zeros(n, dtype=bool)
     cache: dict[bytes, bool] = {}
-    for i in np.flatnonzero(~finite):
+    for i in (int(k) for k in np.flatnonzero(~finite)):
         lo, hi = max(0, i - RAY_WINDOW), min(n - 1, i + RAY_WINDOW + 1)
         key = (
             b"".join(
                 np.asarray(a[lo : hi + 1]).tobytes()
                 for a in (prob.alpha, prob.mu_max, prob.sigma_max)
             )
-            + repr((int(i - lo), lo == 0, hi == n - 1, prob.top_alpha if lo == 0 else 0)).encode()
+            + repr((i - lo, lo == 0, hi == n - 1, prob.top_alpha if lo == 0 else 0)).encode()
         )
         if key not in cache:
-            cache[key] = _window_ray(prob, int(i))[0]
+            cache[key] = _window_ray(prob, i)[0]
         unbounded[i] = cache[key]
     return unbounded, finite
 

@@ -54,6 +54,7 @@ def test_witness(capsys: pytest.CaptureFixture[str]) -> None:
         ["envelope", "--rolling", "0.1"],
         ["envelope", "--grains", "0"],
         ["envelope", "--grains", "2001"],
+        ["envelope", "--grains", "1001", "--torque", "--rolling", "0.1"],
         ["envelope", "--alpha", "90"],
         ["envelope", "--mass", "0"],
         ["envelope", "--grains", "3", "--witness", "3"],

@@ -55,7 +55,8 @@ def _balances(
     h = w.N - s * Pp + c * Fp - s * w.P + c * w.F
     v = w.W - c * Pp - s * Fp + c * w.P + s * w.F - mass
     m = w.F - Fp - w.W + w.C + Cp + w.Cw if torque else np.zeros(0)
-    return np.r_[h, v, m] / max(float(np.max(np.abs(w.P))), mass)
+    out: np.ndarray = np.r_[h, v, m] / max(float(np.max(np.abs(w.P))), mass)
+    return out
 
 
 # --- self-stress rays --------------------------------------------------------------------

@@ -22,7 +22,7 @@ from mumodel.numeric.paper import FIG4
 from mumodel.numeric.rolling import flat_state, r_star, saturation_threshold
 
 SAT = saturation(FIG4)
-BOUNDS = dict(mass=10.0, alpha_deg=45.0, mu_max=0.65, sigma_max=0.25)
+BOUNDS: dict[str, float] = dict(mass=10.0, alpha_deg=45.0, mu_max=0.65, sigma_max=0.25)
 
 
 def _flat_column(grains: int, rolling: float, cones: str) -> bool:
@@ -40,17 +40,17 @@ def _flat_column(grains: int, rolling: float, cones: str) -> bool:
 
 @pytest.mark.parametrize(("cones", "value"), [("paper", 0.0362), ("coulomb", 0.0286)])
 def test_saturated_column_threshold_against_a_direct_search(cones: str, value: float) -> None:
-    thr = saturation_threshold(SAT, cones=cones, **BOUNDS)  # type: ignore[arg-type]
+    thr = saturation_threshold(SAT, cones=cones, **BOUNDS)
     assert thr == pytest.approx(value, abs=1e-4)
-    assert flat_state(SAT, thr * (1 + 1e-4), cones=cones, **BOUNDS)  # type: ignore[arg-type]
-    assert not flat_state(SAT, thr * (1 - 1e-4), cones=cones, **BOUNDS)  # type: ignore[arg-type]
+    assert flat_state(SAT, thr * (1 + 1e-4), cones=cones, **BOUNDS)
+    assert not flat_state(SAT, thr * (1 - 1e-4), cones=cones, **BOUNDS)
     # a long column held flat: admissible above the threshold, not 1 % below it
     assert _flat_column(200, thr * (1 + 1e-4), cones)
     assert not _flat_column(200, thr * (1 - 1e-2), cones)
 
 
 def test_paper_threshold_is_the_issues_and_below_r_star() -> None:
-    thr = saturation_threshold(SAT, **BOUNDS)  # type: ignore[arg-type]
+    thr = saturation_threshold(SAT, cones="paper", **BOUNDS)
     assert thr == pytest.approx(0.036, abs=5e-4)  # the issue's independent estimate
     rs = r_star(mu=0.65, sigma=0.25, alpha_deg=45.0)
     assert rs == pytest.approx(0.0496, abs=5e-5)
