@@ -176,8 +176,9 @@ def violation(
     >>> from scipy.sparse import csr_matrix
     >>> a = csr_matrix(np.array([[1.0, -1.0]]))
     >>> no = csr_matrix((0, 2))
-    >>> violation(a, np.array([0.0]), no, np.zeros(0), np.zeros(2), np.full(2, 9.0),
-    ...           np.array([1000.0, 1000.001]))
+    >>> v = violation(a, np.array([0.0]), no, np.zeros(0), np.zeros(2), np.full(2, 1e4),
+    ...               np.array([1000.0, 1000.001]))
+    >>> round(v, 9)  # 0.001 against a balance of size 2000.001
     5e-07
     """
     return Checker(a_eq, b_eq, a_ub, b_ub, lower, upper)(x)
