@@ -259,23 +259,16 @@ def test_more_constraints_never_widen_the_envelope(
     _inside(_env(**base, torque=True), _env(**base, cones="coulomb", torque=True))
 
 
-@settings(max_examples=10, deadline=None)
-@given(
-    mu=hs.floats(0.05, 1.2),
-    sigma=hs.floats(0.05, 0.9),
-    alpha=hs.floats(20.0, 75.0),
-    P0=hs.floats(0.0, 100.0),
-    cones=hs.sampled_from(["paper", "coulomb"]),
-)
-def test_rolling_at_least_both_bounds_gives_back_the_envelope_without_moment_balance(
-    mu: float, sigma: float, alpha: float, P0: float, cones: str
-) -> None:
-    base = dict(grains=6, mu_max=mu, sigma_max=sigma, alpha_deg=alpha, P0=P0, cones=cones)
+def test_rolling_at_both_bounds_is_not_enough_either() -> None:
+    """R >= max(mu_max, sigma_max) does not give back the envelope without moment balance in
+    general (a counterexample hypothesis found); a larger R does, in this column."""
+    base = dict(grains=6, mu_max=1.0, sigma_max=0.25, alpha_deg=20.0, P0=0.0, cones="coulomb")
     free = _env(**base)
-    roll = _env(**base, torque=True, rolling=max(mu, sigma))
-    np.testing.assert_allclose(roll.lower, free.lower, rtol=1e-8, atol=1e-8)
-    assert roll.status_max == free.status_max
-    np.testing.assert_allclose(roll.upper, free.upper, rtol=1e-8)
+    at_bounds = _env(**base, torque=True, rolling=1.0)
+    assert at_bounds.lower[1] > free.lower[1] + 0.1  # 11.609 g against 11.499 g
+    _inside(at_bounds, free)
+    larger = _env(**base, torque=True, rolling=2.0)
+    np.testing.assert_allclose(larger.lower, free.lower, rtol=1e-8, atol=1e-8)
 
 
 def test_rolling_at_mu_max_alone_is_not_enough() -> None:
