@@ -1,0 +1,93 @@
+"""Convergence diagnostics and Monte Carlo standard errors of chains' draws (arviz-stats).
+
+For draws of shape ``(quantities, chains, draws)``: the rank-normalised split R-hat, the bulk
+and tail effective sample sizes (Vehtari, Gelman, Simpson, Carpenter & Buerkner 2021, as
+computed by :mod:`arviz_stats`, NumPy and SciPy only), and the mean, the standard deviation
+and the quantiles :data:`LEVELS` of every quantity, each with its Monte Carlo standard error.
+A run is converged when every quantity has R-hat <= :data:`RHAT_MAX` and bulk and tail ESS
+>= :data:`ESS_MIN`.
+
+Examples
+--------
+>>> import numpy as np
+>>> x = np.random.default_rng(0).normal(size=(1, 4, 1000))
+>>> s = summarise(x)
+>>> bool(abs(s.mean[0]) < 4 * s.mean_mcse[0]), bool(s.rhat[0] < 1.01), s.converged
+(True, True, True)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from arviz_stats.base import array_stats
+from numpy.typing import NDArray
+
+__all__ = ["ESS_MIN", "LEVELS", "RHAT_MAX", "Summary", "summarise"]
+
+Array = NDArray[np.float64]
+
+RHAT_MAX = 1.01
+"""Largest rank-normalised split R-hat of a converged run."""
+ESS_MIN = 400
+"""Smallest bulk and tail ESS of a converged run."""
+LEVELS = (0.05, 0.5, 0.95)
+"""Quantile levels reported."""
+
+
+@dataclass(frozen=True)
+class Summary:
+    """Statistics of every quantity (arrays over the quantities; quantiles ``(levels, q)``)."""
+
+    mean: Array
+    mean_mcse: Array
+    std: Array
+    std_mcse: Array
+    quantiles: Array
+    quantiles_mcse: Array
+    rhat: Array
+    ess_bulk: Array
+    ess_tail: Array
+
+    @property
+    def converged(self) -> bool:
+        """R-hat and both ESS within the limits for every quantity."""
+        return bool(
+            np.all(self.rhat <= RHAT_MAX)
+            and np.all(self.ess_bulk >= ESS_MIN)
+            and np.all(self.ess_tail >= ESS_MIN)
+        )
+
+    def worst(self) -> dict[str, Any]:
+        """The largest R-hat and the smallest ESS, with the quantity (index) of each."""
+        return {
+            "rhat_max": float(self.rhat.max()),
+            "rhat_at": int(np.argmax(self.rhat)),
+            "ess_bulk_min": float(self.ess_bulk.min()),
+            "ess_bulk_at": int(np.argmin(self.ess_bulk)),
+            "ess_tail_min": float(self.ess_tail.min()),
+            "ess_tail_at": int(np.argmin(self.ess_tail)),
+        }
+
+
+def _arr(x: Any) -> Array:
+    return np.asarray(x, dtype=np.float64)
+
+
+def summarise(draws: Array) -> Summary:
+    """The :class:`Summary` of ``draws`` of shape ``(quantities, chains, draws)``."""
+    st = array_stats
+    pooled = draws.reshape(draws.shape[0], -1)
+    return Summary(
+        mean=pooled.mean(axis=1),
+        mean_mcse=_arr(st.mcse(draws, method="mean")),
+        std=pooled.std(axis=1, ddof=1),
+        std_mcse=_arr(st.mcse(draws, method="sd")),
+        quantiles=np.quantile(pooled, LEVELS, axis=1),
+        quantiles_mcse=np.stack([_arr(st.mcse(draws, method="quantile", prob=q)) for q in LEVELS]),
+        rhat=_arr(st.rhat(draws, method="rank")),
+        ess_bulk=_arr(st.ess(draws, method="bulk")),
+        ess_tail=_arr(st.ess(draws, method="tail", prob=(0.05, 0.95))),
+    )

@@ -1,0 +1,242 @@
+"""The force network ensemble of the column: the flat measure on its admissible forces.
+
+Every admissible force configuration of a :class:`~mumodel.numeric.envelope.StaticProblem`
+is equally likely: the measure is uniform (Lebesgue) on the polytope of the unknowns of
+:func:`~mumodel.numeric.envelope.linear_system` -- ``P_i, F_i, N_i, W_i`` of every grain,
+``F_{-1,0}`` of the top contact (fixed at 0 without overweight) and, with rolling resistance,
+the couples -- restricted to its affine hull (the balances, the fixed coordinates and the
+inequalities that hold with equality everywhere).  Its dimension is the number of unknowns
+minus the rank of those equalities.  The envelope's cap of every contact force at
+:data:`~mumodel.numeric.envelope.UNBOUNDED_FACTOR` times the load is not part of the measure:
+boundedness is decided without it (:func:`~.polytope.chart`), and an unbounded polytope
+(full Coulomb cones admit self-stress) is sampled only under a stated cap ``force_cap``
+(every coordinate at most that many g in magnitude).
+
+The polytope is built in units of the column's load ``P0 + sum(m)`` (a scale factor: the
+flat measure stays flat) and the draws are reported in g.
+
+Examples
+--------
+>>> from mumodel.numeric.envelope import StaticProblem
+>>> fp = force_polytope(StaticProblem.build(grains=2, mu_max=0.65, sigma_max=0.25, P0=10.0))
+>>> fp.chart.dimension, fp.unknowns, fp.chart.rank, fp.names[:3]
+(5, 9, 4, ('P_0', 'P_1', 'F_0'))
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from mumodel.numeric.envelope import Layout, StaticProblem, linear_system
+from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.sampling.chains import extend_chains, start_chains
+from mumodel.numeric.sampling.diagnostics import ESS_MIN, RHAT_MAX, Summary, summarise
+from mumodel.numeric.sampling.hitandrun import ChainState
+from mumodel.numeric.sampling.polytope import Chart, Polytope, UnboundedError, chart
+
+__all__ = [
+    "MEASURE",
+    "ForcePolytope",
+    "Run",
+    "RunSpec",
+    "coordinate_names",
+    "force_polytope",
+    "sample",
+]
+
+Array = NDArray[np.float64]
+
+MEASURE = (
+    "uniform (flat, Lebesgue) on the polytope of admissible force configurations in the "
+    "force coordinates P_i, F_i, N_i, W_i of every grain, F_{-1,0} of the top contact when "
+    "P0 > 0, and the rolling couples C_i, Cw_i (C_{-1,0} when P0 > 0) with rolling "
+    "resistance; restricted to the affine hull of the balances"
+)
+"""The measure, as the help, the README and the JSON state it."""
+
+
+def coordinate_names(lay: Layout) -> tuple[str, ...]:
+    """Names of the unknowns in the order of :class:`~mumodel.numeric.envelope.Layout`."""
+    n = lay.grains
+    names = [f"{k}_{i}" for k in "PFNW" for i in range(n)] + ["F_top"]
+    if lay.rolling:
+        names += ["C_top"] + [f"C_{i}" for i in range(n)] + [f"Cw_{i}" for i in range(n)]
+    return tuple(names)
+
+
+@dataclass(frozen=True)
+class ForcePolytope:
+    """The admissible set of a problem, in units of its ``load``, and its chart."""
+
+    problem: StaticProblem
+    polytope: Polytope
+    chart: Chart
+    load: float
+    names: tuple[str, ...]
+    force_cap: float | None
+    bounded: bool
+
+    @property
+    def unknowns(self) -> int:
+        """Number of force coordinates."""
+        return self.polytope.size
+
+
+def _polytope(prob: StaticProblem, cap: float | None) -> tuple[Polytope, float, Layout]:
+    load = prob.P0 + float(prob.mass.sum())
+    scaled = dataclasses.replace(prob, mass=prob.mass / load, P0=prob.P0 / load)
+    sys_ = linear_system(scaled)
+    lo = sys_.bounds_array[:, 0].copy()
+    hi = sys_.bounds_array[:, 1].copy()
+    n = sys_.layout.grains
+    hi[[sys_.layout.P(i) for i in range(n)]] = np.inf  # the envelope's numerical cap
+    if cap is not None:
+        c = cap / load
+        lo, hi = np.maximum(lo, -c), np.minimum(hi, c)
+    poly = Polytope(
+        np.asarray(sys_.a_eq.toarray(), dtype=np.float64), sys_.b_eq,
+        np.asarray(sys_.a_ub.toarray(), dtype=np.float64), sys_.b_ub, lo, hi,
+    )  # fmt: skip
+    return poly, load, sys_.layout
+
+
+def force_polytope(prob: StaticProblem, force_cap: float | None = None) -> ForcePolytope:
+    """The admissible set of ``prob`` (see the module docstring).
+
+    Raises
+    ------
+    ParameterError
+        The polytope is unbounded and no ``force_cap`` is given, or the cap is not > 0.
+    """
+    if force_cap is not None and not (math.isfinite(force_cap) and force_cap > 0):
+        raise ParameterError(f"force-cap must be a finite number > 0 (got {force_cap!r})")
+    poly, load, lay = _polytope(prob, None)
+    names = coordinate_names(lay)
+    try:
+        ch = chart(poly)
+        bounded = True
+    except UnboundedError:
+        if force_cap is None:
+            raise ParameterError(
+                "the admissible forces are unbounded (self-stresses the cones admit grow "
+                "without limit), so the flat measure has no normalisation: give --force-cap X "
+                "(every force at most X g)"
+            ) from None
+        bounded = False
+    if force_cap is not None:
+        poly, load, lay = _polytope(prob, force_cap)
+        ch = chart(poly)
+    return ForcePolytope(prob, poly, ch, load, names, force_cap, bounded)
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """How to sample: ``chains`` chains of ``samples`` recorded draws each, or (``samples``
+    None) until every contact's P has bulk and tail ESS >= ``ess`` and R-hat <= 1.01, at most
+    ``max_steps`` steps per chain after the warm-up.  ``thin`` and ``warm_up`` None: the
+    dimension d gives them (``max(1, d // 2)`` and ``100 d^2``, at least 5000)."""
+
+    chains: int = 4
+    samples: int | None = None
+    ess: int = ESS_MIN
+    max_steps: int = 2_000_000
+    seed: int = 0
+    workers: int = 1
+    thin: int | None = None
+    warm_up: int | None = None
+
+    def __post_init__(self) -> None:
+        if self.chains < 2:
+            raise ParameterError(f"chains must be an integer >= 2 (got {self.chains}): R-hat "
+                                 "compares chains")  # fmt: skip
+        if self.samples is not None and self.samples < 4:
+            raise ParameterError(f"samples must be an integer >= 4 (got {self.samples})")
+        if self.ess < 1:
+            raise ParameterError(f"ess must be an integer >= 1 (got {self.ess})")
+
+    def steps(self, d: int) -> tuple[int, int]:
+        """``(thin, warm-up steps)`` for a polytope of dimension ``d``."""
+        thin = self.thin if self.thin is not None else max(1, d // 2)
+        warm = self.warm_up if self.warm_up is not None else max(5000, 100 * d * d)
+        return thin, warm
+
+
+@dataclass(frozen=True)
+class Run:
+    """Draws of the force network ensemble and their diagnostics.
+
+    Attributes
+    ----------
+    polytope : ForcePolytope
+    draws : ndarray (chains, draws, unknowns)
+        Every recorded configuration, in g.
+    summary : Summary
+        Statistics of every contact's ``P`` (quantities in contact order).
+    thin, warm_up, steps : int
+        Steps between recorded draws, warm-up steps and steps after it, per chain.
+    target_met : bool
+        Whether ``--ess`` mode reached its target (always True with a fixed ``samples``).
+    """
+
+    polytope: ForcePolytope
+    spec: RunSpec
+    draws: Array
+    summary: Summary
+    thin: int
+    warm_up: int
+    steps: int
+    target_met: bool
+
+    @property
+    def P(self) -> Array:
+        """The contact forces ``(grains, chains, draws)``, g."""
+        n = self.polytope.problem.grains
+        return np.moveaxis(self.draws[..., :n], -1, 0)
+
+    @property
+    def converged(self) -> bool:
+        """R-hat <= 1.01 and bulk and tail ESS >= 400 for every contact's ``P``."""
+        return self.summary.converged
+
+
+def _forces(fp: ForcePolytope, ys: Array) -> Array:
+    return np.asarray(fp.chart.point(ys) * fp.load, dtype=np.float64)
+
+
+def _met(s: Summary, target: int) -> bool:
+    return bool(
+        np.all(s.rhat <= RHAT_MAX) and s.ess_bulk.min() >= target and s.ess_tail.min() >= target
+    )
+
+
+def sample(fp: ForcePolytope, spec: RunSpec) -> Run:
+    """Sample the flat measure on ``fp`` (hit-and-run chains, :mod:`.chains`)."""
+    d = fp.chart.dimension
+    n = fp.problem.grains
+    thin, warm = spec.steps(d)
+    states: list[ChainState] = start_chains(fp.chart, spec.seed, spec.chains, warm, spec.workers)
+    first = spec.samples if spec.samples is not None else max(100, -(-4 * spec.ess // spec.chains))
+    first = min(first, max(4, spec.max_steps // thin)) if spec.samples is None else first
+    states, ys = extend_chains(fp.chart, states, first, thin, spec.workers)
+    parts = [_forces(fp, ys)]
+    while True:
+        draws = np.concatenate(parts, axis=1)
+        summary = summarise(np.moveaxis(draws[..., :n], -1, 0))
+        total = draws.shape[1]
+        if spec.samples is not None:
+            return Run(fp, spec, draws, summary, thin, warm, total * thin, True)
+        if _met(summary, spec.ess):
+            return Run(fp, spec, draws, summary, thin, warm, total * thin, True)
+        left = spec.max_steps // thin - total
+        if left <= 0:
+            return Run(fp, spec, draws, summary, thin, warm, total * thin, False)
+        worst = min(float(summary.ess_bulk.min()), float(summary.ess_tail.min()))
+        want = total * (1.25 * spec.ess / max(worst, 1.0) - 1.0)
+        more = int(min(left, max(total // 2, min(3 * total, want))))
+        states, ys = extend_chains(fp.chart, states, max(more, 1), thin, spec.workers)
+        parts.append(_forces(fp, ys))
