@@ -36,6 +36,7 @@ from mumodel.numeric.cli import (
     fit,
     kj,
     reproduce,
+    sample,
     solve,
     verify,
 )
@@ -60,6 +61,7 @@ __all__ = [
 COMMANDS = (
     solve,
     envelope,
+    sample,
     kj,
     fit,
     ensemble,

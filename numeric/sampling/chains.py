@@ -2,10 +2,10 @@
 
 With ``W`` workers the process forks ``W - 1`` children (:mod:`mumodel.numeric.forked`, the
 ensemble's machinery) and runs chains itself too: worker ``k`` runs chains ``k, k + W, ...``
-and sends each chain's new state and draws back.  A chain depends only on the seed, its
-number and the polytope (:mod:`.hitandrun`; BLAS runs on one thread in every worker, so
-its sums are the same everywhere and the workers do not compete for the cores through its
-threads), and the parent files every result under its
+(stepped together, :func:`~.hitandrun.advance`) and sends their new states and draws back.
+A chain depends only on the seed, its number and the polytope (:mod:`.hitandrun`; BLAS runs
+on one thread in every worker, so its sums are the same everywhere and the workers do not
+compete for the cores through its threads), and the parent files every result under its
 chain's number, so the draws are the same, bit for bit, for any number of workers.  One
 worker, or a process where forking is unsafe, runs every chain in process.
 
@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 from threadpoolctl import threadpool_limits
 
-from mumodel.numeric.forked import Child, can_fork, forked, ready, run_here
+from mumodel.numeric.forked import can_fork, forked, ready, run_here
 from mumodel.numeric.sampling.hitandrun import ChainState, advance, start, warm_up
 from mumodel.numeric.sampling.polytope import Chart
 
@@ -39,26 +39,30 @@ __all__ = ["extend_chains", "start_chains"]
 Array = NDArray[np.float64]
 
 
-def _spread(jobs: Sequence[int], work: Callable[[int], object], workers: int) -> dict[int, object]:
-    """``{j: work(j)}`` for every job, computed by ``workers`` workers (see the module
-    docstring); the result does not depend on ``workers``."""
+def _spread(
+    jobs: Sequence[int], work: Callable[[Sequence[int]], list[object]], workers: int
+) -> dict[int, object]:
+    """``{j: result}`` for every job; ``work(group)`` returns the results of a group of jobs,
+    and worker ``k`` runs the group ``jobs[k::W]`` (see the module docstring).  The result
+    does not depend on ``workers``."""
     w = max(1, min(int(workers), len(jobs)))
     if w == 1 or not can_fork():
-        return {j: run_here(work, j, name=f"chain {j}") for j in jobs}
+        return dict(zip(jobs, run_here(work, jobs, name="sampling chains"), strict=True))
 
-    def serve(k: int) -> dict[int, object]:
-        return {j: work(j) for j in jobs[k::w]}
+    def serve(k: int) -> list[object]:
+        return work(jobs[k::w])
 
     out: dict[int, object] = {}
     with contextlib.ExitStack() as stack:
-        live: list[Child[dict[int, object]]] = [
-            stack.enter_context(forked(serve, k, name=f"sampling worker {k}")) for k in range(1, w)
-        ]
-        out.update(run_here(serve, 0, name="sampling worker 0"))
+        live = {
+            stack.enter_context(forked(serve, k, name=f"sampling worker {k}")): k
+            for k in range(1, w)
+        }
+        out.update(zip(jobs[0::w], run_here(serve, 0, name="sampling worker 0"), strict=True))
         while live:
-            for child in ready(live):
-                out.update(child.result())
-                live.remove(child)
+            for child in ready(list(live)):
+                k = live.pop(child)
+                out.update(zip(jobs[k::w], child.result(), strict=True))
     return out
 
 
@@ -67,9 +71,9 @@ def start_chains(
 ) -> list[ChainState]:
     """Every chain's start and warm-up (:func:`~.hitandrun.warm_up`)."""
 
-    def work(j: int) -> ChainState:
+    def work(group: Sequence[int]) -> list[object]:
         with threadpool_limits(1, user_api="blas"):
-            return warm_up(ch, start(ch, seed, j), warm_up_steps)
+            return list(warm_up(ch, [start(ch, seed, j) for j in group], warm_up_steps))
 
     done = _spread(range(chains), work, workers)
     return [done[j] for j in range(chains)]  # type: ignore[misc]
@@ -80,9 +84,10 @@ def extend_chains(
 ) -> tuple[list[ChainState], Array]:
     """``draws`` more recorded states of every chain: ``(new states, (chains, draws, d))``."""
 
-    def work(j: int) -> tuple[ChainState, Array]:
+    def work(group: Sequence[int]) -> list[object]:
         with threadpool_limits(1, user_api="blas"):
-            return advance(ch, states[j], draws, thin)
+            new, ys = advance(ch, [states[j] for j in group], draws, thin)
+        return list(zip(new, ys, strict=True))
 
     done = _spread(range(len(states)), work, workers)
     pairs: list[tuple[ChainState, Array]] = [done[j] for j in range(len(states))]  # type: ignore[misc]

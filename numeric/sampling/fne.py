@@ -37,6 +37,7 @@ from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.sampling.chains import extend_chains, start_chains
 from mumodel.numeric.sampling.diagnostics import ESS_MIN, RHAT_MAX, Summary, summarise
 from mumodel.numeric.sampling.hitandrun import ChainState
+from mumodel.numeric.sampling.measure import MEASURE
 from mumodel.numeric.sampling.polytope import Chart, Polytope, UnboundedError, chart
 
 __all__ = [
@@ -50,14 +51,6 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-
-MEASURE = (
-    "uniform (flat, Lebesgue) on the polytope of admissible force configurations in the "
-    "force coordinates P_i, F_i, N_i, W_i of every grain, F_{-1,0} of the top contact when "
-    "P0 > 0, and the rolling couples C_i, Cw_i (C_{-1,0} when P0 > 0) with rolling "
-    "resistance; restricted to the affine hull of the balances"
-)
-"""The measure, as the help, the README and the JSON state it."""
 
 
 def coordinate_names(lay: Layout) -> tuple[str, ...]:

@@ -26,14 +26,15 @@ Examples
 >>> from mumodel.numeric.sampling.polytope import Polytope, chart
 >>> box = chart(Polytope(np.zeros((0, 2)), np.zeros(0), np.zeros((0, 2)), np.zeros(0),
 ...                      np.zeros(2), np.array([1.0, 2.0])))
->>> state = start(box, seed=1, chain=0)
->>> state, ys = advance(box, warm_up(box, state, 2000), draws=500, thin=2)
+>>> states = warm_up(box, [start(box, seed=1, chain=j) for j in range(3)], 2000)
+>>> states, ys = advance(box, states, draws=500, thin=2)
 >>> ys.shape, bool(np.all((ys >= 0) & (ys <= [1.0, 2.0])))
-((500, 2), True)
+((3, 500, 2), True)
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -95,82 +96,105 @@ def start(ch: Chart, seed: int, chain: int) -> ChainState:
     return ChainState(y0, ch.h - ch.g @ y0, rounding, rng.bit_generator.state, 0, y0.copy())
 
 
-def _run(ch: Chart, state: ChainState, steps: int, thin: int) -> tuple[ChainState, Array]:
-    """``steps`` steps from ``state``; the states at step counts divisible by ``thin``."""
-    d = ch.dimension
-    n0 = state.steps
+def _run(
+    ch: Chart, states: Sequence[ChainState], steps: int, thin: int
+) -> tuple[list[ChainState], Array]:
+    """``steps`` steps of every chain of ``states`` (in lockstep: their step counts must be
+    equal); the states at step counts divisible by ``thin``, ``(chains, recorded, d)``.
+
+    The chains are stepped together (one NumPy operation per step for all of them), but each
+    chain's arithmetic is its own: products per chain, elementwise updates and exact minima,
+    so a chain gives the same numbers, bit for bit, alone or in any group.
+    """
+    d, c = ch.dimension, len(states)
+    n0 = states[0].steps
+    if any(st.steps != n0 for st in states):
+        raise InternalError("internal error: chains stepped together must be in lockstep")
     first = -(-n0 // thin) * thin if n0 % thin else n0 + thin
     recorded = max(0, (n0 + steps - first) // thin + 1) if steps else 0
-    out = np.empty((recorded, d))
-    if d == 0:
-        return replace(state, steps=n0 + steps), out
-    rng = np.random.Generator(np.random.SFC64())
-    rng.bit_generator.state = state.rng
-    lo_round = state.rounding
-    b = ch.g @ lo_round
-    y = state.y.copy()
-    s = state.slack.copy()
-    k = 0
-    n = n0
-    inf = np.inf
+    out = np.empty((c, recorded, d))
+    if d == 0 or c == 0:
+        return [replace(st, steps=n0 + steps) for st in states], out
+    rngs = []
+    for st in states:
+        rng = np.random.Generator(np.random.SFC64())
+        rng.bit_generator.state = st.rng
+        rngs.append(rng)
+    rounds = [st.rounding for st in states]
+    bs = [ch.g @ r for r in rounds]
+    y = np.stack([st.y for st in states])
+    s = np.stack([st.slack for st in states])
+    k, n, inf = 0, n0, np.inf
     while n < n0 + steps:
         if n % BLOCK == 0:
-            s = ch.h - ch.g @ y
+            s = np.stack([ch.h - ch.g @ y[i] for i in range(c)])
         m = min(BLOCK - n % BLOCK, n0 + steps - n)
-        z = rng.standard_normal((m, d + 1))
-        w = z[:, :d]
-        u = ndtr(z[:, d])
-        gu = w @ b.T
-        lw = w @ lo_round.T
+        gu = np.empty((m, c, ch.g.shape[0]))
+        lw = np.empty((m, c, d))
+        u = np.empty((m, c))
+        for i in range(c):
+            z = rngs[i].standard_normal((m, d + 1))
+            gu[:, i] = z[:, :d] @ bs[i].T
+            lw[:, i] = z[:, :d] @ rounds[i].T
+            u[:, i] = ndtr(z[:, d])
         inv = 1.0 / gu
         pos = gu > 0
         for j in range(m):
             r = s * inv[j]
             pj = pos[j]
-            t_hi = np.where(pj, r, inf).min()
-            t_lo = np.where(pj, -inf, r).max()
-            if not t_lo <= 0.0 <= t_hi:
+            t_hi = np.where(pj, r, inf).min(axis=1)
+            t_lo = np.where(pj, -inf, r).max(axis=1)
+            if not (np.all(t_lo <= 0.0) and np.all(t_hi >= 0.0)):
                 raise InternalError("internal error: hit-and-run left the polytope")
-            t = t_lo + (t_hi - t_lo) * u[j]
+            t = (t_lo + (t_hi - t_lo) * u[j])[:, None]
             y += t * lw[j]
             s -= t * gu[j]
             if (n + j + 1) % thin == 0:
-                out[k] = y
+                out[:, k] = y
                 k += 1
         n += m
     if k != recorded:  # pragma: no cover - the count above is exact
         raise InternalError("internal error: hit-and-run recorded a wrong number of states")
-    new = replace(state, y=y, slack=s, rng=rng.bit_generator.state, steps=n)
+    new = [
+        replace(st, y=y[i].copy(), slack=s[i].copy(), rng=rngs[i].bit_generator.state, steps=n)
+        for i, st in enumerate(states)
+    ]
     return new, out
 
 
-def warm_up(ch: Chart, state: ChainState, steps: int) -> ChainState:
-    """Run ``steps`` steps in :data:`WARM_UP_PHASES` phases, each twice as long as the one
-    before; after each, the rounding ``L`` becomes the Cholesky factor of the covariance of
-    the second half of the phase's states plus the covariance of the polytope's largest
-    inscribed ball (every direction keeps at least that width, so a phase that explored a
-    direction too little does not freeze it).  Better rounding mixes faster, so each phase
-    estimates the next one's better."""
+def warm_up(ch: Chart, states: Sequence[ChainState], steps: int) -> list[ChainState]:
+    """Run ``steps`` steps of every chain in :data:`WARM_UP_PHASES` phases, each twice as long
+    as the one before; after each, a chain's rounding ``L`` becomes the Cholesky factor of
+    the covariance of the second half of its phase's states plus the covariance of the
+    polytope's largest inscribed ball (every direction keeps at least that width, so a phase
+    that explored a direction too little does not freeze it).  Better rounding mixes faster,
+    so each phase estimates the next one's better."""
     d = ch.dimension
     unit = steps / (2**WARM_UP_PHASES - 1)
     floor = np.eye(d) * ch.radius**2 / (d + 2)  # the variance of the inscribed ball
+    out = list(states)
     for k in range(WARM_UP_PHASES):
         per = round(unit * 2 ** (k + 1)) - round(unit * 2**k)
-        state, ys = _run(ch, state, max(per, 0), 1)
-        ys = ys[ys.shape[0] // 2 :]
-        if d == 0 or ys.shape[0] <= 2 * d:
+        out, ys = _run(ch, out, max(per, 0), 1)
+        ys = ys[:, ys.shape[1] // 2 :]
+        if d == 0 or ys.shape[1] <= 2 * d:
             continue
-        cov = np.atleast_2d(np.cov(ys, rowvar=False)) + floor
-        try:
-            rounding = np.linalg.cholesky(cov)
-        except np.linalg.LinAlgError:
-            continue
-        if np.all(np.isfinite(rounding)):
-            state = replace(state, rounding=rounding)
-    return state
+        for i in range(len(out)):
+            cov = np.atleast_2d(np.cov(ys[i], rowvar=False)) + floor
+            try:
+                rounding = np.linalg.cholesky(cov)
+            except np.linalg.LinAlgError:
+                continue
+            if np.all(np.isfinite(rounding)):
+                out[i] = replace(out[i], rounding=rounding)
+    return out
 
 
-def advance(ch: Chart, state: ChainState, draws: int, thin: int) -> tuple[ChainState, Array]:
-    """The next ``draws`` recorded states (``draws * thin`` steps) and the state after them."""
-    steps = draws * thin - state.steps % thin if state.steps % thin else draws * thin
-    return _run(ch, state, steps, thin)
+def advance(
+    ch: Chart, states: Sequence[ChainState], draws: int, thin: int
+) -> tuple[list[ChainState], Array]:
+    """The next ``draws`` recorded states of every chain (``draws * thin`` steps, in lockstep)
+    and the states after them: ``(states, (chains, draws, d))``."""
+    n0 = states[0].steps if states else 0
+    steps = draws * thin - n0 % thin if n0 % thin else draws * thin
+    return _run(ch, states, steps, thin)
