@@ -1,0 +1,125 @@
+"""The force network ensemble of the column: exact one-grain law, admissibility of every draw,
+agreement across seeds, chains and workers, boundedness and caps."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy import stats
+
+from mumodel.numeric.envelope import StaticProblem, envelope, grain_rows
+from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.sampling.fne import RunSpec, force_polytope, sample
+from mumodel.symbolic.model.fne import one_grain_density
+
+
+def _problem(grains: int = 4, **kw: object) -> StaticProblem:
+    base: dict[str, object] = {"mu_max": 0.65, "sigma_max": 0.25, "P0": 20.0}
+    base.update(kw)
+    return StaticProblem.build(grains=grains, **base)  # type: ignore[arg-type]
+
+
+def test_one_grain_contact_force_follows_the_exact_polygon_law() -> None:
+    # SymPy integrates the section length of the (P, F) polygon of the grain's own balances
+    exact = one_grain_density(sp.Rational(13, 20), sp.Rational(1, 4), 45, 10)
+    cdf = sp.lambdify(exact.P, exact.cdf, "numpy")
+    run = sample(force_polytope(_problem(1, P0=0.0)), RunSpec(samples=3000, seed=7, thin=2))
+    assert run.polytope.chart.dimension == 2
+    P = run.P[0].ravel()
+    lo, hi = (float(x) for x in exact.support)
+    assert lo - 1e-9 <= P.min() and P.max() <= hi + 1e-9
+    sub = P[::6]  # 2000 nearly independent draws
+    assert stats.kstest(sub, lambda x: np.asarray(cdf(x), dtype=float)).pvalue > 1e-3
+    # and the law is not the uniform one on the same support (the test has power)
+    assert stats.kstest(sub, stats.uniform(lo, hi - lo).cdf).pvalue < 1e-6
+
+
+@pytest.mark.parametrize(
+    "options",
+    [{}, {"torque": True}, {"cones": "coulomb", "torque": True, "rolling": 0.05}],
+    ids=["paper", "paper-torque", "coulomb-torque-rolling"],
+)
+def test_every_draw_is_admissible_and_inside_the_envelope(options: dict[str, object]) -> None:
+    prob = _problem(3, **options)
+    run = sample(force_polytope(prob), RunSpec(samples=300, seed=3))
+    n = prob.grains
+    x = run.draws.reshape(-1, run.draws.shape[-1])
+    P, F, N, W, F_top = (
+        x[:, :n],
+        x[:, n : 2 * n],
+        x[:, 2 * n : 3 * n],
+        x[:, 3 * n : 4 * n],
+        x[:, 4 * n],
+    )
+    load = prob.P0 + float(prob.mass.sum())
+    a = float(prob.alpha[0])
+    for i in range(n):  # the balances of every grain, written from grain_rows directly
+        rows = grain_rows(a, a)
+        p_prev = np.full(len(x), prob.P0) if i == 0 else P[:, i - 1]
+        f_prev = F_top if i == 0 else F[:, i - 1]
+        val = {"P_prev": p_prev, "F_prev": f_prev, "P": P[:, i], "F": F[:, i], "N": N[:, i],
+               "W": W[:, i]}  # fmt: skip
+        hor = sum(c * val[k] for k, c in rows["horizontal"].items())
+        ver = sum(c * val[k] for k, c in rows["vertical"].items()) - prob.mass[i]
+        assert np.abs(hor).max() <= 1e-9 * load
+        assert np.abs(ver).max() <= 1e-9 * load
+    tol = 1e-9 * load
+    mu, sg = 0.65, 0.25
+    assert np.all(P >= -tol) and np.all(N >= -tol)
+    assert np.all(np.abs(F) <= mu * P + tol) and np.all(np.abs(W) <= sg * N + tol)
+    if options.get("cones", "paper") == "paper":
+        assert np.all(F >= -tol) and np.all(W >= -tol)
+    env = envelope(prob)
+    assert np.all(P >= env.lower - tol)
+    assert np.all((P <= env.upper + tol) | np.isnan(env.upper))
+
+
+def test_means_agree_across_seeds_chains_and_workers_within_four_mcse() -> None:
+    fp = force_polytope(_problem(4))
+    a = sample(fp, RunSpec(chains=4, samples=1500, seed=1, workers=1))
+    b = sample(fp, RunSpec(chains=3, samples=2000, seed=2, workers=2))
+    sa, sb = a.summary, b.summary
+    bound = 4 * np.sqrt(sa.mean_mcse**2 + sb.mean_mcse**2)
+    assert np.all(np.abs(sa.mean - sb.mean) <= bound)
+    bound = 4 * np.sqrt(sa.quantiles_mcse**2 + sb.quantiles_mcse**2)
+    assert np.all(np.abs(sa.quantiles - sb.quantiles) <= bound)
+
+
+def test_draws_are_bit_identical_for_any_number_of_workers() -> None:
+    fp = force_polytope(_problem(3, torque=True))
+    runs = [sample(fp, RunSpec(chains=3, samples=200, seed=4, workers=w)) for w in (1, 2, 3)]
+    assert np.array_equal(runs[0].draws, runs[1].draws)
+    assert np.array_equal(runs[0].draws, runs[2].draws)
+
+
+def test_a_short_run_is_not_converged_and_a_longer_one_is() -> None:
+    fp = force_polytope(_problem(3))
+    short = sample(fp, RunSpec(samples=20, seed=5))
+    assert not short.converged
+    assert short.summary.ess_bulk.min() < 400
+    full = sample(fp, RunSpec(ess=400, seed=5))
+    assert full.converged and full.target_met
+
+
+def test_unbounded_cones_need_a_cap_and_the_cap_holds() -> None:
+    prob = _problem(3, cones="coulomb")  # walls may pull: wedged self-stress, no upper bound
+    with pytest.raises(ParameterError, match="force-cap"):
+        force_polytope(prob)
+    fp = force_polytope(prob, force_cap=500.0)
+    assert not fp.bounded and fp.force_cap == 500.0
+    run = sample(fp, RunSpec(samples=200, seed=6))
+    assert np.abs(run.draws).max() <= 500.0 * (1 + 1e-9)
+    assert math.isfinite(float(run.summary.mean.max()))
+
+
+def test_dimension_is_unknowns_minus_the_rank_of_the_balances() -> None:
+    # 4N + 1 unknowns, 2N balances (3N with the moment balance); F_top is fixed at 0 without
+    # overweight, and the paper cones with mu_max = 0 fix every F (an implicit equality)
+    assert force_polytope(_problem(5)).chart.dimension == 4 * 5 + 1 - 2 * 5
+    assert force_polytope(_problem(5, torque=True)).chart.dimension == 4 * 5 + 1 - 3 * 5
+    assert force_polytope(_problem(5, P0=0.0)).chart.dimension == 4 * 5 - 2 * 5
+    fp = force_polytope(_problem(5, mu_max=0.0))
+    assert fp.chart.dimension == 4 * 5 + 1 - 2 * 5 - 5 - 1
