@@ -1,0 +1,113 @@
+"""``mumodel sample`` end to end: JSON keys, exit statuses, bad input, saved draws."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from cli_run import run_exit as run
+
+
+def test_json_echoes_the_inputs_and_states_the_measure(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run(capsys, "sample", "--grains", "3", "--ess", "400", "--seed", "1",
+                         "--format", "json")  # fmt: skip
+    assert code == 0, err
+    data = json.loads(out)
+    assert {"parameters", "measure", "sampler", "convergence", "contacts",
+            "force_distribution", "neighbour_correlation"} <= set(data)  # fmt: skip
+    assert data["parameters"]["grains"] == 3 and data["parameters"]["seed"] == 1
+    m = data["measure"]
+    assert m["description"].startswith("uniform")
+    assert m["dimension"] == m["unknowns"] - m["rank_of_equalities"] == 7
+    assert data["convergence"]["converged"] is True
+    c = data["contacts"]
+    assert [r["contact"] for r in c] == [0, 1, 2]
+    for r in c:
+        assert r["envelope_min"] <= r["q05"] <= r["q50"] <= r["q95"] <= r["envelope_max"]
+        assert r["rhat"] <= 1.01 and min(r["ess_bulk"], r["ess_tail"]) >= 400
+    assert len(data["neighbour_correlation"]) == 2
+    band = data["force_distribution"]["bands"][0]
+    assert sum(band["counts"]) == band["draws"]
+
+
+def test_a_short_run_is_flagged_not_converged_with_exit_1(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    code, out, err = run(capsys, "sample", "--grains", "3", "--samples", "20", "--format",
+                         "json")  # fmt: skip
+    assert code == 1
+    assert json.loads(out)["convergence"]["converged"] is False
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("mumodel: not converged:")
+    assert "ESS" in lines[0]
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["--chains", "1"], "chains must be an integer >= 2"),
+        (["--ess", "0"], "ess must be an integer >= 1"),
+        (["--samples", "2"], "samples must be an integer >= 4"),
+        (["--cones", "coulomb"], "force-cap"),
+        (["--force-cap", "0"], "force-cap must be a finite number > 0"),
+        (["--grains", "201"], "grains must be an integer >= 1, <= 200"),
+        (["--workers", "0"], "workers must be an integer >= 1"),
+        (["--alpha", "90"], "alpha must lie in (0, 90)"),
+        (["--samples", "10", "--ess", "10"], "not allowed with argument"),
+        (["--save-samples", "out.txt"], "save-samples must name a .npz file"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(
+    capsys: pytest.CaptureFixture[str], argv: list[str], needle: str
+) -> None:
+    code, out, err = run(capsys, "sample", "--grains", "2", *argv)
+    assert code == 2
+    assert out == ""
+    lines = err.strip().splitlines()
+    assert lines[-1].startswith("mumodel: error:") and needle in lines[-1]
+    assert "Traceback" not in err
+
+
+def test_chains_one_names_r_hat(capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run(capsys, "sample", "--chains", "1")
+    assert code == 2 and "R-hat" in err
+
+
+def test_saved_draws_hold_every_coordinate(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    target = tmp_path / "draws.npz"
+    code, out, _ = run(capsys, "sample", "--grains", "2", "--samples", "30", "--save-samples",
+                       str(target), "--format", "csv")  # fmt: skip
+    assert code == 1  # 30 draws per chain: not converged, and the draws are still saved
+    with np.load(target) as z:
+        forces, names = z["forces"], list(z["coordinates"])
+        meta = json.loads(str(z["metadata"]))
+    assert forces.shape == (4, 30, 9) and names[:2] == ["P_0", "P_1"]
+    assert meta["measure"]["dimension"] == 5
+    assert out.splitlines()[0].startswith("i,filled_mass,envelope_min,mean,mean_mcse")
+
+
+def test_a_capped_unbounded_run_reports_the_doubled_cap(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    code, out, _ = run(capsys, "sample", "--grains", "2", "--cones", "coulomb", "--force-cap",
+                       "400", "--samples", "200", "--format", "json")  # fmt: skip
+    data = json.loads(out)
+    assert code in (0, 1)
+    assert data["measure"]["bounded"] is False and data["measure"]["force_cap"] == 400.0
+    cap = data["cap_doubled"]
+    assert cap["force_cap"] == 800.0 and len(cap["relative_change_of_mean"]) == 2
+    assert data["contacts"][0]["envelope_max"] is None
+
+
+def test_compare_ensemble_adds_the_mu_model_statistics(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    code, out, _ = run(capsys, "sample", "--grains", "2", "--samples", "100",
+                       "--compare-ensemble")  # fmt: skip
+    assert code == 1
+    header = out.splitlines()[1].split()
+    assert header[-5:] == ["ens_mean", "ens_std", "ens_q05", "ens_q50", "ens_q95"]
