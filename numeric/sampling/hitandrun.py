@@ -34,7 +34,7 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -73,7 +73,7 @@ class ChainState:
     y: Array
     slack: Array
     rounding: Array
-    rng: dict[str, Any]
+    rng: Mapping[str, Any]
     steps: int
     start: Array
 
@@ -182,7 +182,7 @@ def warm_up(ch: Chart, states: Sequence[ChainState], steps: int) -> list[ChainSt
         for i in range(len(out)):
             cov = np.atleast_2d(np.cov(ys[i], rowvar=False)) + floor
             try:
-                rounding = np.linalg.cholesky(cov)
+                rounding = np.asarray(np.linalg.cholesky(cov), dtype=np.float64)
             except np.linalg.LinAlgError:
                 continue
             if np.all(np.isfinite(rounding)):

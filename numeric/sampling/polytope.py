@@ -139,7 +139,9 @@ def _affine(a_eq: Array, b_eq: Array, n: int) -> tuple[Array, Array, int]:
     return np.asarray(origin, dtype=np.float64), np.asarray(basis, dtype=np.float64), rank
 
 
-def _reduce(a: Array, b: Array, origin: Array, basis: Array) -> tuple[Array, Array, Array]:
+def _reduce(
+    a: Array, b: Array, origin: Array, basis: Array
+) -> tuple[Array, Array, NDArray[np.intp]]:
     """Inequalities in ``y`` as unit rows, without rows that do not depend on ``y``; returns
     ``(g, h, kept)`` with ``kept`` the indices of the rows kept."""
     g = a @ basis
