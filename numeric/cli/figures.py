@@ -27,14 +27,17 @@ def format_list(text: str) -> list[str]:
 
 
 def figure_list(text: str) -> list[str]:
-    """The ``--only`` option: figure names (``4`` or ``fig4``, ``kj``, ``envelope``), each once."""
+    """The ``--only`` option: figure names (``4`` or ``fig4``, ``kj``, ``envelope``, ``fne``),
+    each once."""
     from mumodel.numeric.figures import FIGURES
 
     out = []
     for s in (s.strip().lower() for s in text.split(",") if s.strip()):
-        name = s if s.startswith("fig") or s == "envelope" else f"fig{s}"
+        name = s if s.startswith("fig") or s in ("envelope", "fne") else f"fig{s}"
         if name not in FIGURES:
-            raise argparse.ArgumentTypeError(f"figures are 2 to 7, kj and envelope (got {s!r})")
+            raise argparse.ArgumentTypeError(
+                f"figures are 2 to 7, kj, envelope and fne (got {s!r})"
+            )
         out.append(name)
     if not out:
         raise argparse.ArgumentTypeError("only must list at least one figure, e.g. 4,6")

@@ -16,12 +16,10 @@ from mumodel.numeric.cli.common import (
     seed_int,
 )
 from mumodel.numeric.paper import ENVELOPE, FIG4
-from mumodel.numeric.sampling.measure import MEASURE
+from mumodel.numeric.sampling.measure import DEFAULT_GRAINS, DEFAULT_SEED, ENSEMBLE_CONFIGS, MEASURE
 
-__all__ = ["DEFAULT_GRAINS", "DEFAULT_SEED", "MAX_CHAINS", "MAX_GRAINS", "register"]
+__all__ = ["MAX_CHAINS", "MAX_GRAINS", "register"]
 
-DEFAULT_GRAINS = 10
-"""Grains by default: the top of Fig. 4's column (every contact converges in seconds)."""
 MAX_GRAINS = 200
 """Longest column sampled (the dense null space and the chains' steps grow as N^2 and N)."""
 MAX_CHAINS = 64
@@ -29,11 +27,7 @@ MAX_SAMPLES = 1_000_000
 """Recorded draws per chain (memory: chains x draws x unknowns doubles)."""
 MAX_STEPS = 10**9
 MAX_WORKERS = 8
-DEFAULT_SEED = 2004
-"""Default root seed (our choice; the year of the force network ensemble's paper)."""
 DEFAULT_MAX_STEPS = 5_000_000
-COMPARE_CONFIGS = 20_000
-"""Packings of the mu-model ensemble beside the sample (``--compare-ensemble``)."""
 
 
 def _chains(text: str) -> int:
@@ -130,7 +124,7 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--compare-ensemble",
         action="store_true",
-        help=f"add the mu-model ensemble ({COMPARE_CONFIGS} packings, mu_i ~ U[0, mu_max], "
+        help=f"add the mu-model ensemble ({ENSEMBLE_CONFIGS} packings, mu_i ~ U[0, mu_max], "
         "sigma_i ~ U[0, sigma_max]) side by side",
     )
     p.add_argument(
@@ -173,7 +167,7 @@ def run(args: argparse.Namespace) -> int:
     doubled = None
     if args.force_cap is not None:
         doubled = sample(force_polytope(prob, 2 * args.force_cap), spec)
-    payload = sample_payload(result, doubled, args.compare_ensemble, COMPARE_CONFIGS)
+    payload = sample_payload(result, doubled, args.compare_ensemble, ENSEMBLE_CONFIGS)
     if args.save_samples is not None:
         save_samples(args.save_samples, result, payload)
     columns, rows, header = table_rows(result, payload)

@@ -1,6 +1,7 @@
 """Figures 2 to 7 of the paper from the model, each with its data, ``figkj`` (k_J against
-mu beside the classical lateral-pressure ratios) and ``envelope`` (the full static problem);
-the last two are not figures of the paper.
+mu beside the classical lateral-pressure ratios), ``envelope`` (the full static problem) and
+``fne`` (the force network ensemble beside the mu-model ensemble); the last three are not
+figures of the paper.
 
 For every figure ``figN`` :func:`make_figures` writes ``figN.png`` / ``figN.pdf`` (the formats
 asked for), ``figN.csv`` (the data), ``figN.json`` (parameters with their sources, options,
@@ -28,6 +29,7 @@ from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.figures import classical, data
 from mumodel.numeric.figures.data import FigureData, FigureOptions
 from mumodel.numeric.figures.envelope_data import envelope_figure
+from mumodel.numeric.figures.fne_data import fne_figure
 from mumodel.numeric.figures.render import save
 from mumodel.numeric.formats import FIGURE_FORMATS
 from mumodel.numeric.io import staged_files, write_csv, write_json, write_text
@@ -35,7 +37,7 @@ from mumodel.numeric.progress import progress_bar
 
 __all__ = ["FIGURES", "FORMATS", "FigureData", "FigureOptions", "figure_data", "make_figures"]
 
-FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "figkj", "envelope")
+FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "figkj", "envelope", "fne")
 FORMATS = FIGURE_FORMATS
 
 
@@ -46,6 +48,7 @@ def figure_data(name: str, options: FigureOptions | None = None) -> FigureData:
     builders: dict[str, Callable[[FigureOptions], FigureData]] = {
         "figkj": classical.figkj,
         "envelope": envelope_figure,
+        "fne": fne_figure,
     }
     builder = builders.get(name) or getattr(data, name)
     return builder(options or FigureOptions())

@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 from mumodel.numeric.experiments import peak
 from mumodel.numeric.figures.data import FigureData
 from mumodel.numeric.figures.envelope_render import draw_envelope
+from mumodel.numeric.figures.fne_render import draw_fne
 from mumodel.numeric.io import atomic_path
 from mumodel.numeric.paper import FIG2, FIG4, profile_latex
 
@@ -320,6 +321,7 @@ _DRAW: dict[str, Callable[[FigureData], Figure]] = {
     "fig7": _fig7,
     "figkj": _figkj,
     "envelope": lambda data: draw_envelope(data, SIZE),
+    "fne": lambda data: draw_fne(data, SIZE),
 }
 
 

@@ -14,7 +14,8 @@ standard normals: ``d + 1`` per step (``w``, and ``Phi(z)`` as the uniform of th
 :data:`BLOCK` steps at a time.  NumPy fills normals in sequence, so a chain depends only on the
 seed, its number and the polytope: not on the process or the worker that runs it, nor on how
 its steps are split into calls of :func:`advance`.  The slacks ``h - g y`` are updated step by
-step and recomputed from ``y`` whenever the step count is a multiple of :data:`BLOCK`.
+step and recomputed from ``y`` whenever the step count is a multiple of :data:`BLOCK` (and
+checked: a point outside the polytope beyond rounding is an internal error).
 
 A chain starts at ``centre + START_PULL (v - centre)``, ``v`` the vertex that minimises a
 random linear cost (HiGHS), ``centre`` the Chebyshev centre: interior points spread over the
@@ -55,6 +56,9 @@ BLOCK = 512
 
 START_PULL = 0.9
 """A chain starts this fraction of the way from the Chebyshev centre to a random vertex."""
+
+_OUTSIDE = 1e-9
+"""Largest slack below zero (relative to the largest right side) that counts as rounding."""
 
 WARM_UP_PHASES = 5
 """Phases of the warm-up (doubling lengths); ``L`` is re-estimated at the end of each."""
@@ -125,9 +129,13 @@ def _run(
     y = np.stack([st.y for st in states])
     s = np.stack([st.slack for st in states])
     k, n, inf = 0, n0, np.inf
+    scale = max(1.0, float(np.abs(ch.h).max(initial=0.0)))
     while n < n0 + steps:
         if n % BLOCK == 0:
             s = np.stack([ch.h - ch.g @ y[i] for i in range(c)])
+            if not bool(np.isfinite(s).all()) or float(s.min()) < -_OUTSIDE * scale:
+                raise InternalError("internal error: hit-and-run left the polytope")
+            np.maximum(s, 0.0, out=s)  # rounding: a point on a face stays on it, never past
         m = min(BLOCK - n % BLOCK, n0 + steps - n)
         gu = np.empty((m, c, ch.g.shape[0]))
         lw = np.empty((m, c, d))
@@ -144,8 +152,6 @@ def _run(
             pj = pos[j]
             t_hi = np.where(pj, r, inf).min(axis=1)
             t_lo = np.where(pj, -inf, r).max(axis=1)
-            if not (np.all(t_lo <= 0.0) and np.all(t_hi >= 0.0)):
-                raise InternalError("internal error: hit-and-run left the polytope")
             t = (t_lo + (t_hi - t_lo) * u[j])[:, None]
             y += t * lw[j]
             s -= t * gu[j]

@@ -1,8 +1,16 @@
-"""The measure the force network ensemble samples, stated once (help, README, JSON)."""
+"""The facts of the force network ensemble, stated once: the measure (help, README, JSON), the
+default column and seed, and the short chains of its figure."""
 
 from __future__ import annotations
 
-__all__ = ["MEASURE"]
+__all__ = [
+    "DEFAULT_GRAINS",
+    "DEFAULT_SEED",
+    "ENSEMBLE_CONFIGS",
+    "FIGURE_CHAINS",
+    "FIGURE_SAMPLES",
+    "MEASURE",
+]
 
 MEASURE = (
     "uniform (flat, Lebesgue) on the polytope of admissible force configurations in the "
@@ -10,3 +18,17 @@ MEASURE = (
     "P0 > 0, and the rolling couples C_i, Cw_i (C_{-1,0} when P0 > 0) with rolling "
     "resistance; restricted to the affine hull of the balances"
 )
+
+DEFAULT_GRAINS = 10
+"""Grains by default: the top of Fig. 4's column (every contact converges in seconds)."""
+
+DEFAULT_SEED = 2004
+"""Default root seed (our choice; the year of the force network ensemble's paper)."""
+
+FIGURE_CHAINS = 4
+FIGURE_SAMPLES = 600
+"""Chains and recorded draws per chain of the ``fne`` figure: short, so that ``reproduce``
+stays fast; the caption states them and the diagnostics they reach."""
+
+ENSEMBLE_CONFIGS = 20_000
+"""Packings of the mu-model ensemble in the figure and beside ``sample --compare-ensemble``."""
