@@ -47,11 +47,13 @@ def figure_list(text: str) -> list[str]:
 def register(sub: Any) -> None:
     p = sub.add_parser(
         "figures",
-        help="figures 2-7 of the paper, k_J vs the classical ratios and the envelope of the full "
-        "static problem (PNG/PDF) with CSV data, JSON parameters and captions",
+        help="figures 2-7 of the paper, k_J vs the classical ratios, the envelope of the full "
+        "static problem and the force network ensemble (PNG/PDF) with CSV data, JSON "
+        "parameters and captions",
         description="Figures 2 to 7 from the model with the paper's printed parameters; "
         "figkj: k_J against mu beside Jaky's K0, Rankine's Ka and EN 1991-4; envelope: the "
-        "admissible contact forces of the full static problem. Each "
+        "admissible contact forces of the full static problem; fne: the force network ensemble "
+        "beside the mu-model ensemble (short chains, stated in its caption). Each "
         "figure comes with figN.csv (data), figN.json (parameters and their sources, the "
         "comparisons with the paper) and figN.caption.txt, which says where the model does "
         "not give what the paper describes. Files appear only when every figure succeeded.",
@@ -64,7 +66,7 @@ def register(sub: Any) -> None:
         help=f"comma-separated, among {_NAMES} (default png,pdf)",
     )
     p.add_argument(
-        "--only", type=figure_list, default=None, help="e.g. 4,6,kj,envelope (default: all)"
+        "--only", type=figure_list, default=None, help="e.g. 4,6,kj,envelope,fne (default: all)"
     )
     p.add_argument(
         "--b-sign",

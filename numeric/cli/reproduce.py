@@ -6,7 +6,7 @@ Writes, into one folder (default ``mumodel-output``):
   (``mumodel.symbolic.document.write_document``);
 * ``audit/``: the audit of the paper's printed equations and numbers as ``audit.md``,
   ``audit.json``, ``audit.tex`` and ``audit.txt`` (``mumodel.symbolic.audit``);
-* ``figures/``: figures 2 to 7 and the envelope figure with data, parameters and captions
+* ``figures/``: figures 2 to 7, the envelope and fne figures with data, parameters and captions
   (:mod:`mumodel.numeric.figures`);
 * ``SUMMARY.md``: what matched the paper and what did not.
 
@@ -163,6 +163,8 @@ def summary_markdown(res: ReproduceResult) -> str:
     ]
     if "envelope" in res.captions:
         lines += ["", "Envelope figure (`figures/envelope.*`): " + res.captions["envelope"]]
+    if "fne" in res.captions:
+        lines += ["", "Force network ensemble (`figures/fne.*`): " + res.captions["fne"]]
     lines += ["", "## Outputs", ""]
     if "derivation" in res.skipped:
         lines.append("- `derivation/`: skipped (`--skip derivation`).")
@@ -356,7 +358,7 @@ def register(sub: Any) -> None:
         "SUMMARY.md",
         description="Reproduces the paper with its printed parameters built in: writes the "
         "machine-checked derivation (LaTeX, and PDF when pdflatex exists), the audit of the "
-        "paper's equations and numbers, figures 2 to 7 and the envelope figure with CSV/JSON "
+        "paper's equations and numbers, figures 2 to 7, the envelope and fne figures with CSV/JSON "
         "data and captions, and "
         "SUMMARY.md (what matched the paper and what did not). The folder is built beside "
         "--out and moved into place only when everything succeeded.",
