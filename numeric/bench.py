@@ -506,6 +506,20 @@ def case_envelope(repeat: int, quick: bool) -> list[BenchResult]:
     return out
 
 
+def case_sample(repeat: int, quick: bool) -> list[BenchResult]:
+    """``mumodel sample``, paper cones, 4 chains until every contact's P has bulk and tail ESS
+    >= 400 and R-hat <= 1.01, as a whole process (floors: 10 grains under 20 s, 50 grains
+    under 3 min)."""
+    sizes = [(10, 20.0)] if quick else [(10, 20.0), (50, 180.0)]
+    out = []
+    for grains, floor in sizes:
+        argv = ["sample", "--grains", str(grains), "--format", "csv"]
+        t, peak, note = _process(argv, 1 if grains > 10 else repeat)
+        name = f"sample {grains} grains, ESS >= 400 (process)"
+        out.append(BenchResult(name, t, floor, peak_mib=peak, note=note))
+    return out
+
+
 CASES: dict[str, Callable[[int, bool], list[BenchResult]]] = {
     "single-chain": case_single_chain,
     "many-chains": case_many_chains,
@@ -514,6 +528,7 @@ CASES: dict[str, Callable[[int, bool], list[BenchResult]]] = {
     "ensemble": case_ensemble,
     "documents": case_documents,
     "envelope": case_envelope,
+    "sample": case_sample,
 }
 """Benchmark groups in the order they run."""
 

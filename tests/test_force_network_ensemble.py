@@ -35,6 +35,8 @@ def test_one_grain_contact_force_follows_the_exact_polygon_law() -> None:
     assert stats.kstest(sub, lambda x: np.asarray(cdf(x), dtype=float)).pvalue > 1e-3
     # and the law is not the uniform one on the same support (the test has power)
     assert stats.kstest(sub, stats.uniform(lo, hi - lo).cdf).pvalue < 1e-6
+    mean = float(sp.integrate(exact.P * exact.density, (exact.P, *exact.support)))
+    assert abs(float(run.summary.mean[0]) - mean) <= 4 * float(run.summary.mean_mcse[0])
 
 
 @pytest.mark.parametrize(

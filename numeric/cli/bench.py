@@ -10,7 +10,16 @@ from mumodel.numeric.cli.common import emit, positive_int
 
 __all__ = ["register"]
 
-GROUPS = ("single-chain", "many-chains", "cli", "fit", "ensemble", "documents", "envelope")
+GROUPS = (
+    "single-chain",
+    "many-chains",
+    "cli",
+    "fit",
+    "ensemble",
+    "documents",
+    "envelope",
+    "sample",
+)
 
 
 def register(sub: Any) -> None:

@@ -23,7 +23,7 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass
-from itertools import combinations
+from itertools import combinations, pairwise
 
 import sympy as sp
 
@@ -98,7 +98,7 @@ def one_grain_density(
     pieces, cdf_pieces = [], []
     area = sp.Integer(0)
     lengths = []
-    for x0, x1 in zip(pts[:-1], pts[1:], strict=True):
+    for x0, x1 in pairwise(pts):
         mid = (x0 + x1) / 2
         lo = max(lower, key=lambda e: float(e.subs(p, mid)))
         up = min(upper, key=lambda e: float(e.subs(p, mid)))

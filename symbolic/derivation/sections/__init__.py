@@ -7,6 +7,7 @@ from mumodel.symbolic.derivation.sections import (
     balance,
     closed_form,
     continuum,
+    fne,
     geometry,
     homogeneous,
     janssen,
@@ -27,4 +28,5 @@ SECTIONS: tuple[Section, ...] = (
     janssen.SECTION,
     limits.SECTION,
     statics.SECTION,
+    fne.SECTION,
 )
