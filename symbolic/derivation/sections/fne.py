@@ -36,7 +36,6 @@ INTRO = (
     "section length over its area."
 )
 
-p_ = sp.Function("p")
 mean_P = sp.Symbol(r"\langle P_{0,1}\rangle")
 ROOT2 = sp.Symbol(r"\sqrt{2}", positive=True)
 """sqrt(2) as the document shows it (the printer writes powers ``2^{1/2}``)."""
@@ -83,17 +82,29 @@ def _density() -> tuple[Step, Step]:
         raise VerificationError(f"fne-density: the distribution function ends at {cdf_end}")
     mean = sp.radsimp(sp.integrate(d.P * d.density, (d.P, *d.support)))
     pv = sp.Symbol("P", positive=True)
+    pieces = [e.subs(d.P, pv) for e, _ in d.density.args[:-1]]
+    bounds = ", ".join(
+        f"$[{sp.latex(_shown(x0))},{sp.latex(_shown(x1))}]$"
+        for x0, x1 in zip(d.breaks[:-1], d.breaks[1:], strict=True)
+    )
+    names = [sp.Function(f"p_{k + 1}") for k in range(len(pieces))]
+    check = Check(
+        "identity", "SymPy computes the pieces from the polygon; together they integrate to 1"
+    )
     dens_step = Step(
         "fne-density",
         "One grain: the exact density of its contact force",
         f"With Fig.~4's grain ($m={FIG4.mass:g}$\\,g, $\\alpha=\\pi/4$) and the envelope's "
         f"bounds $\\mu_{{\\max}}={ENVELOPE.mu_max:g}$, $\\sigma_{{\\max}}={ENVELOPE.sigma_max:g}$ "
         "(forces in g): the section length of the polygon over its area "
-        f"${sp.latex(d.area)}$, piecewise linear between the points where two bounding lines "
-        "cross; its support runs from the envelope's minimum to $m/\\cos\\alpha$.",
-        p_(pv),
-        _shown(d.density.subs(d.P, pv)),
-        Check("identity", "SymPy integrates it exactly to 1 over its support"),
+        f"${sp.latex(d.area)}$, linear between the points where two bounding lines cross: "
+        f"$p=p_k$ on the $k$-th of the intervals {bounds}, 0 elsewhere; the support runs from "
+        "the envelope's minimum to $m/\\cos\\alpha$.",
+        names[0](pv),
+        _shown(pieces[0]),
+        check,
+        extra=tuple((f(pv), _shown(e)) for f, e in zip(names[1:], pieces[1:], strict=True)),
+        extra_checks=(check,) * (len(pieces) - 1),
     )
     mean_step = Step(
         "fne-mean",
