@@ -46,7 +46,7 @@ def register(sub: Any) -> None:
         "warm-up, started at interior points spread over the polytope found with HiGHS), "
         "several independent chains; each chain depends only on --seed and its number, so "
         "the draws are the same for any --workers. Reports per contact the mean, std and "
-        "5/50/95 %% quantiles of P (each with its Monte Carlo standard error), the "
+        "5/50/95 % quantiles of P (each with its Monte Carlo standard error), the "
         "rank-normalised split R-hat, bulk and tail ESS (arviz-stats) and the envelope's "
         "min and max; the distribution of f = P/<P> over depth bands with its tail against "
         "exp(-f) and the Gaussian; the correlation of neighbouring contacts. A run with "
