@@ -30,7 +30,8 @@ def test_one_grain_contact_force_follows_the_exact_polygon_law() -> None:
     assert run.polytope.chart.dimension == 2
     P = run.P[0].ravel()
     lo, hi = (float(x) for x in exact.support)
-    assert lo - 1e-9 <= P.min() and P.max() <= hi + 1e-9
+    assert lo - 1e-9 <= P.min()
+    assert P.max() <= hi + 1e-9
     sub = P[::6]  # 2000 nearly independent draws
     assert stats.kstest(sub, lambda x: np.asarray(cdf(x), dtype=float)).pvalue > 1e-3
     # and the law is not the uniform one on the same support (the test has power)
@@ -70,13 +71,16 @@ def test_every_draw_is_admissible_and_inside_the_envelope(options: dict[str, obj
         assert np.abs(ver).max() <= 1e-9 * load
     tol = 1e-9 * load
     mu, sg = 0.65, 0.25
-    assert np.all(P >= -tol) and np.all(N >= -tol)
-    assert np.all(np.abs(F) <= mu * P + tol) and np.all(np.abs(W) <= sg * N + tol)
+    assert np.all(-tol <= P)
+    assert np.all(-tol <= N)
+    assert np.all(np.abs(F) <= mu * P + tol)
+    assert np.all(np.abs(W) <= sg * N + tol)
     if options.get("cones", "paper") == "paper":
-        assert np.all(F >= -tol) and np.all(W >= -tol)
+        assert np.all(-tol <= F)
+        assert np.all(-tol <= W)
     env = envelope(prob)
-    assert np.all(P >= env.lower - tol)
-    assert np.all((P <= env.upper + tol) | np.isnan(env.upper))
+    assert np.all(env.lower - tol <= P)
+    assert np.all((env.upper + tol >= P) | np.isnan(env.upper))
 
 
 def test_means_agree_across_seeds_chains_and_workers_within_four_mcse() -> None:
@@ -103,7 +107,8 @@ def test_a_short_run_is_not_converged_and_a_longer_one_is() -> None:
     assert not short.converged
     assert short.summary.ess_bulk.min() < 400
     full = sample(fp, RunSpec(ess=400, seed=5))
-    assert full.converged and full.target_met
+    assert full.converged
+    assert full.target_met
 
 
 def test_unbounded_cones_need_a_cap_and_the_cap_holds() -> None:
@@ -111,7 +116,8 @@ def test_unbounded_cones_need_a_cap_and_the_cap_holds() -> None:
     with pytest.raises(ParameterError, match="force-cap"):
         force_polytope(prob)
     fp = force_polytope(prob, force_cap=500.0)
-    assert not fp.bounded and fp.force_cap == 500.0
+    assert not fp.bounded
+    assert fp.force_cap == 500.0
     run = sample(fp, RunSpec(samples=200, seed=6))
     assert np.abs(run.draws).max() <= 500.0 * (1 + 1e-9)
     assert math.isfinite(float(run.summary.mean.max()))

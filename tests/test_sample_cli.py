@@ -17,7 +17,8 @@ def test_json_echoes_the_inputs_and_states_the_measure(capsys: pytest.CaptureFix
     data = json.loads(out)
     assert {"parameters", "measure", "sampler", "convergence", "contacts",
             "force_distribution", "neighbour_correlation"} <= set(data)  # fmt: skip
-    assert data["parameters"]["grains"] == 3 and data["parameters"]["seed"] == 1
+    assert data["parameters"]["grains"] == 3
+    assert data["parameters"]["seed"] == 1
     m = data["measure"]
     assert m["description"].startswith("uniform")
     assert m["dimension"] == m["unknowns"] - m["rank_of_equalities"] == 7
@@ -26,7 +27,8 @@ def test_json_echoes_the_inputs_and_states_the_measure(capsys: pytest.CaptureFix
     assert [r["contact"] for r in c] == [0, 1, 2]
     for r in c:
         assert r["envelope_min"] <= r["q05"] <= r["q50"] <= r["q95"] <= r["envelope_max"]
-        assert r["rhat"] <= 1.01 and min(r["ess_bulk"], r["ess_tail"]) >= 400
+        assert r["rhat"] <= 1.01
+        assert min(r["ess_bulk"], r["ess_tail"]) >= 400
     assert len(data["neighbour_correlation"]) == 2
     band = data["force_distribution"]["bands"][0]
     assert sum(band["counts"]) == band["draws"]
@@ -40,7 +42,8 @@ def test_a_short_run_is_flagged_not_converged_with_exit_1(
     assert code == 1
     assert json.loads(out)["convergence"]["converged"] is False
     lines = err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("mumodel: not converged:")
+    assert len(lines) == 1
+    assert lines[0].startswith("mumodel: not converged:")
     assert "ESS" in lines[0]
 
 
@@ -66,13 +69,15 @@ def test_bad_input_is_one_line_and_exit_2(
     assert code == 2
     assert out == ""
     lines = err.strip().splitlines()
-    assert lines[-1].startswith("mumodel: error:") and needle in lines[-1]
+    assert lines[-1].startswith("mumodel: error:")
+    assert needle in lines[-1]
     assert "Traceback" not in err
 
 
 def test_chains_one_names_r_hat(capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run(capsys, "sample", "--chains", "1")
-    assert code == 2 and "R-hat" in err
+    assert code == 2
+    assert "R-hat" in err
 
 
 def test_saved_draws_hold_every_coordinate(
@@ -85,7 +90,8 @@ def test_saved_draws_hold_every_coordinate(
     with np.load(target) as z:
         forces, names = z["forces"], list(z["coordinates"])
         meta = json.loads(str(z["metadata"]))
-    assert forces.shape == (4, 30, 9) and names[:2] == ["P_0", "P_1"]
+    assert forces.shape == (4, 30, 9)
+    assert names[:2] == ["P_0", "P_1"]
     assert meta["measure"]["dimension"] == 5
     assert out.splitlines()[0].startswith("i,filled_mass,envelope_min,mean,mean_mcse")
 
@@ -97,9 +103,11 @@ def test_a_capped_unbounded_run_reports_the_doubled_cap(
                        "400", "--samples", "200", "--format", "json")  # fmt: skip
     data = json.loads(out)
     assert code in (0, 1)
-    assert data["measure"]["bounded"] is False and data["measure"]["force_cap"] == 400.0
+    assert data["measure"]["bounded"] is False
+    assert data["measure"]["force_cap"] == 400.0
     cap = data["cap_doubled"]
-    assert cap["force_cap"] == 800.0 and len(cap["relative_change_of_mean"]) == 2
+    assert cap["force_cap"] == 800.0
+    assert len(cap["relative_change_of_mean"]) == 2
     assert data["contacts"][0]["envelope_max"] is None
 
 
