@@ -128,7 +128,8 @@ def _run(
     bs = [ch.g @ r for r in rounds]
     y = np.stack([st.y for st in states])
     s = np.stack([st.slack for st in states])
-    k, n, inf = 0, n0, np.inf
+    k, n, nan = 0, n0, np.nan
+    fmin, fmax = np.fmin.reduce, np.fmax.reduce
     scale = max(1.0, float(np.abs(ch.h).max(initial=0.0)))
     while n < n0 + steps:
         if n % BLOCK == 0:
@@ -147,11 +148,14 @@ def _run(
             u[:, i] = ndtr(z[:, d])
         inv = 1.0 / gu
         pos = gu > 0
+        # the chord's ends: the smallest s/gu over the rows the direction approaches (gu > 0)
+        # and the largest over the others; NaN marks the rows left out, which fmin and fmax
+        # skip (the same minima as masking, with fewer operations per step)
+        inv_hi = np.where(pos, inv, nan)
+        inv_lo = np.where(pos, nan, inv)
         for j in range(m):
-            r = s * inv[j]
-            pj = pos[j]
-            t_hi = np.where(pj, r, inf).min(axis=1)
-            t_lo = np.where(pj, -inf, r).max(axis=1)
+            t_hi = fmin(s * inv_hi[j], axis=1)
+            t_lo = fmax(s * inv_lo[j], axis=1)
             t = (t_lo + (t_hi - t_lo) * u[j])[:, None]
             y += t * lw[j]
             s -= t * gu[j]
