@@ -17,7 +17,16 @@ from collections.abc import Sequence
 
 from mumodel.numeric.cli.common import emit, positive_int
 
-GROUPS = ("single-chain", "many-chains", "cli", "fit", "ensemble", "documents", "envelope")
+GROUPS = (
+    "single-chain",
+    "many-chains",
+    "cli",
+    "fit",
+    "ensemble",
+    "documents",
+    "envelope",
+    "sample",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -35,6 +35,7 @@ from mumodel.numeric.cli import (
     fit,
     kj,
     reproduce,
+    sample,
     solve,
     verify,
 )
@@ -59,6 +60,7 @@ __all__ = [
 COMMANDS = (
     solve,
     envelope,
+    sample,
     kj,
     fit,
     ensemble,

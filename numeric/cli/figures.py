@@ -27,14 +27,17 @@ def format_list(text: str) -> list[str]:
 
 
 def figure_list(text: str) -> list[str]:
-    """The ``--only`` option: figure names (``4`` or ``fig4``, ``kj``, ``envelope``), each once."""
+    """The ``--only`` option: figure names (``4`` or ``fig4``, ``kj``, ``envelope``, ``fne``),
+    each once."""
     from mumodel.numeric.figures import FIGURES
 
     out = []
     for s in (s.strip().lower() for s in text.split(",") if s.strip()):
-        name = s if s.startswith("fig") or s == "envelope" else f"fig{s}"
+        name = s if s.startswith("fig") or s in ("envelope", "fne") else f"fig{s}"
         if name not in FIGURES:
-            raise argparse.ArgumentTypeError(f"figures are 2 to 7, kj and envelope (got {s!r})")
+            raise argparse.ArgumentTypeError(
+                f"figures are 2 to 7, kj, envelope and fne (got {s!r})"
+            )
         out.append(name)
     if not out:
         raise argparse.ArgumentTypeError("only must list at least one figure, e.g. 4,6")
@@ -44,11 +47,13 @@ def figure_list(text: str) -> list[str]:
 def register(sub: Any) -> None:
     p = sub.add_parser(
         "figures",
-        help="figures 2-7 of the paper, k_J vs the classical ratios and the envelope of the full "
-        "static problem (PNG/PDF) with CSV data, JSON parameters and captions",
+        help="figures 2-7 of the paper, k_J vs the classical ratios, the envelope of the full "
+        "static problem and the force network ensemble (PNG/PDF) with CSV data, JSON "
+        "parameters and captions",
         description="Figures 2 to 7 from the model with the paper's printed parameters; "
         "figkj: k_J against mu beside Jaky's K0, Rankine's Ka and EN 1991-4; envelope: the "
-        "admissible contact forces of the full static problem. Each "
+        "admissible contact forces of the full static problem; fne: the force network ensemble "
+        "beside the mu-model ensemble (short chains, stated in its caption). Each "
         "figure comes with figN.csv (data), figN.json (parameters and their sources, the "
         "comparisons with the paper) and figN.caption.txt, which says where the model does "
         "not give what the paper describes. Files appear only when every figure succeeded.",
@@ -61,7 +66,7 @@ def register(sub: Any) -> None:
         help=f"comma-separated, among {_NAMES} (default png,pdf)",
     )
     p.add_argument(
-        "--only", type=figure_list, default=None, help="e.g. 4,6,kj,envelope (default: all)"
+        "--only", type=figure_list, default=None, help="e.g. 4,6,kj,envelope,fne (default: all)"
     )
     p.add_argument(
         "--b-sign",
