@@ -2,7 +2,7 @@
 
 The numeric side never calls SymPy: it imports the generated module.  Every kernel has an
 explicit, documented argument order (a tuple written here, never taken from a set), and
-``tests/test_kernels.py`` checks that the checked-in module is what this generator writes.
+``tests/model/test_kernels.py`` checks that the checked-in module is what this generator writes.
 
 Regenerate with ``python -m mumodel.symbolic.codegen numeric/_kernels.py``.
 """

@@ -22,7 +22,7 @@ directly (it is contact-major), so nothing is transposed.  Per tile:
 Every value is computed by the same elementwise operations whatever the chunk or tile, and a
 unit's sums by the same NumPy reductions (``sum``, ``einsum``) over the unit's contiguous
 values, so the results do not depend on the chunk size, the tile or the number of workers
-(the caller adds unit sums in configuration order; ``tests/test_ensemble_sweep.py`` checks
+(the caller adds unit sums in configuration order; ``tests/numeric/test_ensemble_sweep.py`` checks
 equality).  Per row and per tile only a few dozen calls run in Python.  Workers are
 processes (:mod:`.parallel`): several of these NumPy calls (``add.at``, ``einsum``, the
 reductions along rows) hold the GIL, so threads would not run them side by side.

@@ -13,7 +13,7 @@ from cli_run import run_exit
 
 from mumodel.numeric.cli import main
 
-PYPROJECT = Path(__file__).resolve().parents[1] / "pyproject.toml"  # not a paper
+PYPROJECT = Path(__file__).resolve().parents[2] / "pyproject.toml"  # not a paper
 
 
 def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:

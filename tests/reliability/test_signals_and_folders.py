@@ -447,5 +447,5 @@ def test_a_stop_while_the_command_starts_is_one_line(sig: str) -> None:
 def test_the_console_script_is_the_launcher() -> None:
     import tomllib
 
-    project = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text("utf-8"))
+    project = tomllib.loads((Path(__file__).parents[2] / "pyproject.toml").read_text("utf-8"))
     assert project["project"]["scripts"]["mumodel"] == "mumodel.numeric.launch:main"

@@ -29,7 +29,7 @@ from mumodel.symbolic.document import (
 from mumodel.symbolic.model.recursion import vartheta
 from mumodel.symbolic.symbols import N, P, i
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 COMMITTED = REPO / "derivations" / TEX_NAME
 
 

@@ -22,7 +22,7 @@ from mumodel.symbolic.parsing.source import default_paper_path, read_paper, spli
 from mumodel.symbolic.parsing.tables import homogeneous_table, indexed_table
 from mumodel.symbolic.symbols import P0, P, alpha, alpha_s, d, g, i, k, m, mu, mu_s, mu_w, sigma
 
-SHARED = Path(__file__).resolve().parents[1].parent / "shared" / "paper" / "mu-model.tex"
+SHARED = Path(__file__).resolve().parents[2].parent / "shared" / "paper" / "mu-model.tex"
 
 
 def test_vendored_paper_is_byte_identical_to_the_shared_source() -> None:

@@ -10,7 +10,7 @@ import pytest
 
 from mumodel.numeric.cli import build_parser
 
-README = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+README = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
 
 
 def _blocks(lang: str) -> list[str]:
@@ -30,7 +30,7 @@ def test_setup_commands() -> None:
     assert "mumodel reproduce" in setup
     (command,) = (line.split("#")[0].strip() for line in setup.splitlines() if "pytest" in line)
     assert command.startswith("python -m pytest")
-    ci = (Path(__file__).resolve().parents[1] / ".ci" / "run").read_text(encoding="utf-8")
+    ci = (Path(__file__).resolve().parents[2] / ".ci" / "run").read_text(encoding="utf-8")
     assert command in ci.splitlines()  # CI runs the README's test command
 
 

@@ -17,7 +17,7 @@ import sympy as sp
 from mumodel.numeric import _kernels as kern
 from mumodel.symbolic.codegen import kernel_specs, render_module
 
-KERNEL_FILE = Path(__file__).resolve().parents[1] / "numeric" / "_kernels.py"
+KERNEL_FILE = Path(__file__).resolve().parents[2] / "numeric" / "_kernels.py"
 SPECS = kernel_specs()
 
 

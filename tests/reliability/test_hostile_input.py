@@ -328,7 +328,7 @@ def test_formats_are_listed_once() -> None:
 
 
 def test_one_atomic_writer() -> None:
-    root = Path(__file__).resolve().parents[1]
+    root = Path(__file__).resolve().parents[2]
     doc = (root / "symbolic" / "document.py").read_text()
     assert "os.replace" not in doc
     assert "mkstemp(dir=" not in doc
@@ -362,7 +362,7 @@ def test_readme_documents_the_exit_statuses_and_caps() -> None:
     from mumodel.numeric import limits
     from mumodel.numeric.cli import EXIT_USAGE
 
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
     for status in (0, 1, EXIT_USAGE, EXIT_INTERNAL, EXIT_IO):
         assert f"\n| {status} | " in readme
     assert "| 128 + n | stopped by signal n" in readme

@@ -10,7 +10,7 @@ import pytest
 from mumodel.numeric.cli import main
 from mumodel.symbolic.formula import FormulaError, check_formula
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module", autouse=True)

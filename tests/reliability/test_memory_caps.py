@@ -27,7 +27,7 @@ def _limited() -> None:
     resource.setrlimit(resource.RLIMIT_AS, (LIMIT, LIMIT))
 
 
-BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks" / "run.py"
+BENCHMARKS = Path(__file__).resolve().parents[2] / "benchmarks" / "run.py"
 
 
 def _run(*argv: str, keep: bool = False) -> subprocess.CompletedProcess[bytes]:

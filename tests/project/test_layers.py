@@ -23,7 +23,7 @@ from importlinter.contracts.acyclic_siblings import AcyclicSiblingsContract
 from importlinter.contracts.forbidden import ForbiddenContract
 from importlinter.contracts.layers import LayersContract
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 FOLDERS = {"symbolic": "mumodel.symbolic", "numeric": "mumodel.numeric"}
 CONFIG = read_configuration(str(ROOT / "pyproject.toml"))
 CONTRACT_TYPES: dict[str, Any] = {
