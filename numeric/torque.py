@@ -38,6 +38,9 @@ __all__ = ["TorqueProfile", "solve_torque"]
 Array = NDArray[np.float64]
 
 _TOL = 1e-12
+"""Relative tolerance of the bounds, in units of the column's largest force: the balances are
+linear and homogeneous in the masses, the overweight and the forces, so a verdict must not
+change when every mass is scaled (an absolute tolerance in g did, below 1e-12 g)."""
 
 
 @dataclass(frozen=True)
@@ -88,14 +91,19 @@ class TorqueProfile:
 
         ``None`` when Coulomb's bound holds through the whole column.
         """
-        bad = np.flatnonzero(np.abs(self.F[0]) > mu_max * self.P[0] * (1 + _TOL) + _TOL)
+        slack = _TOL * self._scale(0)
+        bad = np.flatnonzero(np.abs(self.F[0]) - mu_max * self.P[0] > slack)
         return int(bad[0]) if bad.size else None
+
+    def _scale(self, k: int) -> float:
+        """The largest force of configuration ``k`` (P, F, N): the unit of the tolerances."""
+        return max(float(np.max(np.abs(a[k]))) for a in (self.P, self.F, self.N))
 
     def violations(self) -> list[str]:
         """A wall that would pull or a contact in tension, first per configuration."""
         out = []
         for k in range(self.P.shape[0]):
-            scale = max(float(np.abs(self.P[k]).max()), 1.0) * _TOL
+            scale = self._scale(k) * _TOL
             bad_n = np.flatnonzero(self.N[k] < -scale)
             bad_p = np.flatnonzero(self.P[k] < -scale)
             if bad_n.size and (not bad_p.size or bad_n[0] <= bad_p[0]):
