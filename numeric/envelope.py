@@ -47,6 +47,7 @@ if TYPE_CHECKING:
     from scipy.sparse import csr_matrix
 
 from mumodel.numeric.errors import InadmissibleError, MuModelError, ParameterError
+from mumodel.numeric.limits import ENVELOPE_GRAINS_MAX, check_static_problem
 
 __all__ = [
     "CONES",
@@ -67,7 +68,7 @@ __all__ = [
 Array = NDArray[np.float64]
 
 CONES = ("paper", "coulomb")
-MAX_GRAINS = 2000
+MAX_GRAINS = ENVELOPE_GRAINS_MAX
 """Largest column the envelope accepts (2N programmes of about 4N variables each)."""
 RESIDUAL_TOLERANCE = 1e-9
 """Relative balance residual above which an optimum is rejected."""
@@ -134,6 +135,9 @@ class StaticProblem:
     cones: str = "paper"
     torque: bool = False
     rolling: float | None = None
+
+    def __post_init__(self) -> None:
+        check_static_problem(self, CONES)
 
     @classmethod
     def build(

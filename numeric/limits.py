@@ -1,8 +1,10 @@
 """Where the computations stay finite, and the size caps that keep memory bounded.
 
-Every numeric command-line option has a documented range (README, "Ranges and caps") built
-from these constants, and the ranges are checked before any work.  They come from two
-sources:
+Every numeric parameter has a range, and :data:`RANGES` is the one table of them: the command
+line builds its option types and its ``--help`` from it, the library's API (``FitSetup``,
+``MeasuredCurve``, ``StaticProblem``) checks the same intervals with
+:class:`~mumodel.numeric.errors.ParameterError` naming the parameter, and README, "Ranges and
+caps" states them.  Ranges are checked before any work.  They come from two sources:
 
 * **Finite arithmetic.** Every force a command reports (P, N = vartheta P + ..., the vertical
   load theta P, the friction mu P, the moment residual) must stay below :data:`FORCE_MAX`.
@@ -34,7 +36,9 @@ mumodel.numeric.errors.ParameterError: --overweight must lie in [0, 1.11e+299] f
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -47,14 +51,25 @@ from mumodel.numeric.solvers.iterative import recursion_coefficients
 __all__ = [
     "CHAIN_LOG_MAX",
     "COEFF_MAX",
+    "DATA_MASS_MAX",
+    "DATA_MAX_BYTES",
+    "DATA_MAX_ROWS",
+    "ENVELOPE_COEFF_MAX",
+    "ENVELOPE_GRAINS_MAX",
+    "ENVELOPE_LOAD_MAX",
+    "FIT_GRAINS_MAX",
     "FORCE_MAX",
     "KJ_POINTS_MAX",
     "PAPER_MAX_BYTES",
+    "RANGES",
     "SOLVE_GRAINS_MAX",
     "ChainRangeError",
+    "Interval",
+    "check_envelope_load",
     "check_force_range",
     "check_kj_range",
     "check_profile",
+    "check_static_problem",
 ]
 
 Array = NDArray[np.float64]
@@ -76,6 +91,213 @@ PAPER_MAX_BYTES = 1 << 20
 
 CHAIN_LOG_MAX = 345.0
 """Largest log of the chain's gain product (about 1e150): beyond it ``--grains`` is named."""
+
+ENVELOPE_GRAINS_MAX = 2000
+"""Largest column of ``mumodel envelope`` (2N linear programmes of about 4N variables each)."""
+
+ENVELOPE_COEFF_MAX = 100.0
+"""Largest friction bound and rolling resistance of ``mumodel envelope``.  The linear
+programmes hold products of two bounds with a force; beyond 10^2 each, HiGHS in double
+precision stops meeting the balance tolerance (measured: mu_max = sigma_max = 10^3 fails at
+200 grains, 10^4 alone at 50), and physical friction coefficients are below 10."""
+
+ENVELOPE_LOAD_MAX = 1e294
+"""Largest load of an envelope's column, overweight plus the grains' masses (g): the linear
+programmes are solved in units of the load and bound every force by 10^6 times it, so forces
+stay below :data:`FORCE_MAX`."""
+
+FIT_GRAINS_MAX = 10**6
+"""Largest column ``mumodel fit`` builds (filled mass / grain mass)."""
+
+DATA_MASS_MAX = 1e30
+"""Largest mass (g) ``mumodel fit`` takes: grain mass, overweight, and every filled mass,
+apparent mass and uncertainty of the data; the smallest uncertainty is its inverse.  Weighted
+residuals then stay below 10^60 and their squares, summed over :data:`DATA_MAX_ROWS` rows,
+below 10^126: chi-square, the Jacobian's normal equations and the covariance are finite."""
+
+DATA_MAX_BYTES = 64 * 2**20
+"""Largest data file of ``mumodel fit`` (64 MiB), counted in the bytes actually read, so
+pipes and devices are capped like files."""
+
+DATA_MAX_ROWS = 10**6
+"""Most data rows of ``mumodel fit``: memory (the model's Jacobian holds a few doubles per row
+and parameter) and time stay linear and bounded."""
+
+
+@dataclass(frozen=True)
+class Interval:
+    """The range of one parameter: bounds, which ends are open, unit, integer or not.
+
+    Examples
+    --------
+    >>> alpha = RANGES["solve"]["alpha"]
+    >>> str(alpha), 45.0 in alpha, 90.0 in alpha
+    ('(0, 90) degrees', True, False)
+    >>> alpha.check("alpha_deg", 95)
+    Traceback (most recent call last):
+    ...
+    mumodel.numeric.errors.ParameterError: alpha_deg must lie in (0, 90) degrees (got 95)
+    """
+
+    lo: float
+    hi: float
+    lo_open: bool = False
+    hi_open: bool = False
+    unit: str = ""
+    integer: bool = False
+
+    def __str__(self) -> str:
+        if self.integer:
+            return f"{int(self.lo)} to {int(self.hi)}"
+        left, right = "(" if self.lo_open else "[", ")" if self.hi_open else "]"
+        text = f"{left}{self.lo:g}, {self.hi:g}{right}"
+        return f"{text} {self.unit}" if self.unit else text
+
+    def __contains__(self, value: object) -> bool:
+        try:
+            x = float(value)  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            return False
+        low = x > self.lo if self.lo_open else x >= self.lo
+        high = x < self.hi if self.hi_open else x <= self.hi
+        return low and high  # False for NaN
+
+    def first_outside(self, values: NDArray[np.float64]) -> int | None:
+        """Index of the first of ``values`` outside the interval (NaN included), or ``None``."""
+        low = values > self.lo if self.lo_open else values >= self.lo
+        high = values < self.hi if self.hi_open else values <= self.hi
+        bad = np.flatnonzero(~(low & high))
+        return int(bad[0]) if bad.size else None
+
+    def check(self, name: str, value: object, where: str = "") -> float:
+        """``value`` as a float if it lies in the interval, else a :class:`ParameterError`
+        naming ``name`` (and ``where``, e.g. the grain)."""
+        if isinstance(value, bool) or value not in self:
+            raise ParameterError(f"{name} must lie in {self} (got {_show(value)}{where})")
+        return float(value)  # type: ignore[arg-type]
+
+
+def _show(value: object) -> str:
+    try:
+        return f"{float(value):g}"  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return repr(value)
+
+
+_ALPHA = Interval(0.0, 90.0, lo_open=True, hi_open=True, unit="degrees")
+_COEFF = Interval(0.0, COEFF_MAX)
+_ENVELOPE_COEFF = Interval(0.0, ENVELOPE_COEFF_MAX)
+_MASS = Interval(0.0, FORCE_MAX, lo_open=True, unit="g")
+_OVERWEIGHT = Interval(0.0, FORCE_MAX, unit="g")
+
+RANGES: dict[str, dict[str, Interval]] = {
+    "solve": {
+        "grains": Interval(1, SOLVE_GRAINS_MAX, integer=True),
+        "mass": _MASS,
+        "alpha": _ALPHA,
+        "mu": _COEFF,
+        "mu-b": Interval(-COEFF_MAX, COEFF_MAX),
+        "mu-c": Interval(-1e6, 1e6),
+        "sigma": _COEFF,
+        "overweight": _OVERWEIGHT,
+        "top-mu": _COEFF,
+        "top-alpha": _ALPHA,
+        "mu-max": _COEFF,
+    },
+    "envelope": {
+        "grains": Interval(1, ENVELOPE_GRAINS_MAX, integer=True),
+        "mass": _MASS,
+        "alpha": _ALPHA,
+        "mu-max": _ENVELOPE_COEFF,
+        "sigma-max": _ENVELOPE_COEFF,
+        "overweight": _OVERWEIGHT,
+        "top-mu-max": _ENVELOPE_COEFF,
+        "rolling": _ENVELOPE_COEFF,
+    },
+    "fit": {
+        "mass": Interval(0.0, DATA_MASS_MAX, lo_open=True, unit="g"),
+        "alpha": _ALPHA,
+        "overweight": Interval(0.0, DATA_MASS_MAX, unit="g"),
+        "top-mu": _COEFF,
+        "top-alpha": _ALPHA,
+        "sigma": _COEFF,
+    },
+    "data": {
+        "filled_mass": Interval(0.0, DATA_MASS_MAX, unit="g"),
+        "apparent_mass": Interval(0.0, DATA_MASS_MAX, unit="g"),
+        "uncertainty": Interval(1.0 / DATA_MASS_MAX, DATA_MASS_MAX, unit="g"),
+    },
+    "kj": {"alpha": _ALPHA},
+}
+"""Command (``data``: the columns of ``mumodel fit``'s file) -> option -> its range."""
+
+
+def check_envelope_load(grains: int, mass: float, p0: float, names: Mapping[str, str]) -> None:
+    """Refuse a column whose load ``p0 + grains * mass`` exceeds :data:`ENVELOPE_LOAD_MAX`.
+
+    The message names the overweight when it alone is too large, else the grain mass
+    (``names["overweight"]``, ``names["mass"]``) with its bound for this column.
+
+    Examples
+    --------
+    >>> names = {"mass": "--mass", "overweight": "--overweight"}
+    >>> check_envelope_load(1000, 1e299, 0.0, names)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    mumodel.numeric.errors.ParameterError: --mass must be at most 1e+291 g for 1000 grains ...
+    """
+    if p0 + grains * mass <= ENVELOPE_LOAD_MAX:
+        return
+    rule = f"{names['overweight']} + the grains' masses must be at most {ENVELOPE_LOAD_MAX:g} g"
+    if p0 > ENVELOPE_LOAD_MAX / 2:
+        raise ParameterError(f"{names['overweight']} is {p0:g} g: {rule}")
+    bound = (ENVELOPE_LOAD_MAX - p0) / grains
+    raise ParameterError(
+        f"{names['mass']} must be at most {bound:.3g} g for {grains} grains with "
+        f"{names['overweight']} {p0:g} (got {mass:g}): {rule}"
+    )
+
+
+def check_static_problem(problem: Any, cones: Sequence[str]) -> None:
+    """Refuse a :class:`~mumodel.numeric.envelope.StaticProblem` outside the envelope's ranges.
+
+    The same intervals as ``mumodel envelope`` (:data:`RANGES`), per grain for the arrays
+    (``alpha`` in radians, checked in degrees), with the field's name in the message.
+    """
+    table = RANGES["envelope"]
+    if problem.cones not in cones:
+        raise ParameterError(f"cones must be one of {', '.join(cones)} (got {problem.cones!r})")
+    arrays = {
+        "alpha": (table["alpha"], np.degrees),
+        "mass": (table["mass"], None),
+        "mu_max": (table["mu-max"], None),
+        "sigma_max": (table["sigma-max"], None),
+    }
+    size = None
+    for name, (interval, convert) in arrays.items():
+        values = np.asarray(getattr(problem, name), dtype=np.float64)
+        if values.ndim != 1:
+            raise ParameterError(f"{name} must be one-dimensional, one value per grain")
+        if size is None:
+            size = values.size
+            table["grains"].check("grains (the length of alpha)", size)
+        elif values.size != size:
+            raise ParameterError(f"{name} has {values.size} values; alpha has {size}")
+        shown = convert(values) if convert is not None else values
+        k = interval.first_outside(shown)
+        if k is not None:
+            unit = " degrees" if convert is not None else ""
+            interval.check(name, float(shown[k]), f"{unit} at grain {k}")
+    table["alpha"].check("top_alpha", math.degrees(float(problem.top_alpha)), " degrees")
+    table["top-mu-max"].check("top_mu_max", problem.top_mu_max)
+    table["overweight"].check("P0", problem.P0)
+    if problem.rolling is not None:
+        table["rolling"].check("rolling", problem.rolling)
+        if not problem.torque:
+            raise ParameterError("rolling needs the moment balance (torque=True)")
+    mass = np.asarray(problem.mass, dtype=np.float64)
+    check_envelope_load(mass.size, float(np.mean(mass)), float(problem.P0),
+                        {"mass": "mass", "overweight": "P0"})  # fmt: skip
 
 
 class ChainRangeError(ParameterError):

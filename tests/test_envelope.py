@@ -158,8 +158,12 @@ def test_frictionless_configuration_is_always_admissible() -> None:
     np.testing.assert_allclose(env.lower, P, rtol=1e-9)
 
 
-def test_infeasible_problem_names_the_first_contact() -> None:
-    """A (hand-built, invalid) negative wall bound forces N = W = 0; grain 0 cannot stand."""
+def test_infeasible_problem_names_the_first_contact(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A (hand-built, invalid) negative wall bound forces N = W = 0; grain 0 cannot stand.
+    Validation refuses such a problem, so it is switched off to reach the solver's report."""
+    import mumodel.numeric.envelope as module
+
+    monkeypatch.setattr(module, "check_static_problem", lambda problem, cones: None)
     good = StaticProblem.build(grains=3, mu_max=0.3, sigma_max=0.2)
     bad = StaticProblem(
         good.alpha, good.mass, good.mu_max, np.array([-0.1, 0.2, 0.2]), good.top_alpha,
@@ -179,6 +183,38 @@ def test_bad_parameters(kw: dict[str, object]) -> None:
     base.update(kw)
     with pytest.raises(ParameterError):
         StaticProblem.build(**base)  # type: ignore[arg-type]
+
+
+def _fields(**change: object) -> dict[str, object]:
+    good = StaticProblem.build(grains=3, mu_max=0.3, sigma_max=0.2, torque=True)
+    fields = {f: getattr(good, f) for f in StaticProblem.__dataclass_fields__}
+    fields.update(change)
+    return fields
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"cones": "x"}, "cones must be one of paper, coulomb (got 'x')"),
+        ({"rolling": 0.1, "torque": False}, "rolling needs the moment balance (torque=True)"),
+        ({"rolling": -0.1}, "rolling must lie in [0, 100] (got -0.1)"),
+        ({"sigma_max": np.array([-0.1, 0.2, 0.2])}, "sigma_max must lie in [0, 100] (got -0.1 "
+                                                    "at grain 0)"),
+        ({"mu_max": np.array([0.3, 0.3])}, "mu_max has 2 values; alpha has 3"),
+        ({"mass": np.array([10.0, math.nan, 10.0])}, "mass must lie in (0, 1e+300] g"),
+        ({"alpha": np.full(3, math.pi / 2)}, "alpha must lie in (0, 90) degrees"),
+        ({"top_alpha": 0.0}, "top_alpha must lie in (0, 90) degrees"),
+        ({"top_mu_max": 1e15}, "top_mu_max must lie in [0, 100] (got 1e+15)"),
+        ({"P0": -1.0}, "P0 must lie in [0, 1e+300] g (got -1)"),
+        ({"P0": 1e299}, "P0 + the grains' masses must be at most 1e+294 g"),
+        ({"alpha": np.zeros((3, 1))}, "alpha must be one-dimensional"),
+    ],
+)  # fmt: skip
+def test_a_problem_built_directly_is_validated(change: dict[str, object], message: str) -> None:
+    """The dataclass itself validates (not only ``build``): the API refuses what the CLI does."""
+    with pytest.raises(ParameterError) as exc:
+        StaticProblem(**_fields(**change))  # type: ignore[arg-type]
+    assert message in str(exc.value)
 
 
 def test_system_layout_counts() -> None:

@@ -109,3 +109,102 @@ def test_envelope_does_not_import_sympy() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip().splitlines()[-1] == "[]"
+
+
+@pytest.mark.parametrize("mass", ["1e-300", "1e-13", "1e-12", "1e-6", "1e100"])
+def test_solve_torque_depth_limit_does_not_depend_on_the_mass(
+    capsys: pytest.CaptureFixture[str], mass: str
+) -> None:
+    """Without overweight every force is proportional to the grain mass (the three balances
+    are linear and homogeneous in m and the forces), so the first contact beyond Coulomb's
+    bound is the same at every mass: (6,7) for the defaults, as at 10 g."""
+    code, out, _ = run(capsys, "solve", "--torque", "--mu-max", "0.65", "--mass", mass,
+                       "--format", "json")  # fmt: skip
+    assert code == 0
+    assert json.loads(out)["depth_limit"] == 6
+
+
+def test_torque_admissibility_does_not_depend_on_the_mass() -> None:
+    """A wall that pulls by a part in 10^13 of the column's forces is the same verdict at
+    10 g and at 10^-13 g (scale-free tolerance)."""
+    from mumodel.numeric.packing import Packing
+    from mumodel.numeric.torque import solve_torque
+
+    verdicts = []
+    for m in (10.0, 1e-13, 1e-200):
+        p = Packing.profile(grains=50, mu0=0.65, b=0.0, c=0.0, sigma=2.0, alpha_deg=45.0,
+                            mass=m, P0=500 * m, top_mu=0.9)  # fmt: skip
+        verdicts.append([v.split(":")[1].split("(")[0] for v in solve_torque(p).violations()])
+    assert verdicts[0], "the case must hold a violation"
+    assert verdicts[1] == verdicts[0] == verdicts[2]
+
+
+ENVELOPE_RANGES = [
+    (["--mu-max", "1e15"], "--mu-max must lie in [0, 100] (got 1e15)"),
+    (["--sigma-max", "1e300"], "--sigma-max must lie in [0, 100] (got 1e300)"),
+    (["--top-mu-max", "101"], "--top-mu-max must lie in [0, 100] (got 101)"),
+    (["--torque", "--rolling", "1e3"], "--rolling must lie in [0, 100] (got 1e3)"),
+    (["--mass", "1e301"], "--mass must lie in (0, 1e+300] g (got 1e301)"),
+    (["--overweight", "1e301"], "--overweight must lie in [0, 1e+300] g (got 1e301)"),
+    (["--alpha", "0"], "--alpha must lie in (0, 90) degrees (got 0)"),
+    (["--grains", "2001"], "--grains must be an integer >= 1, <= 2000 (got 2001)"),
+]
+
+
+@pytest.mark.parametrize(("argv", "message"), ENVELOPE_RANGES)
+def test_envelope_options_outside_the_range_table(
+    capsys: pytest.CaptureFixture[str], argv: list[str], message: str
+) -> None:
+    code, out, err = run(capsys, "envelope", "--grains", "3", *argv)
+    assert (code, out) == (2, "")
+    assert err.strip() == f"mumodel: error: {message}"
+
+
+def test_envelope_load_bound_names_mass_and_overweight(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """``--mass 1e306 --grains 1000``: the column's load overflows; bad input, not status 70."""
+    from mumodel.numeric.limits import ENVELOPE_LOAD_MAX
+
+    code, out, err = run(capsys, "envelope", "--mass", "1e299", "--grains", "1000")
+    assert (code, out) == (2, "")
+    line = err.strip()
+    assert line.startswith("mumodel: error: --mass")
+    assert f"{ENVELOPE_LOAD_MAX:g}" in line
+    code, out, err = run(capsys, "envelope", "--overweight", "1e300", "--grains", "3")
+    assert (code, out) == (2, "")
+    assert err.strip().startswith("mumodel: error: --overweight")
+
+
+def test_envelope_help_states_every_range_of_the_table(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from mumodel.numeric.limits import RANGES
+
+    code, out, _ = run(capsys, "envelope", "--help")
+    assert code == 0
+    text = " ".join(out.split())
+    for option, interval in RANGES["envelope"].items():
+        assert f"--{option}" in text
+        assert str(interval) in text, (option, str(interval))
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["--mu-max", "100", "--sigma-max", "100"],
+        ["--mu-max", "100", "--sigma-max", "100", "--cones", "coulomb"],
+        ["--mu-max", "0", "--sigma-max", "0"],
+        ["--mass", "1e-300", "--overweight", "0"],
+        ["--mass", "1e290"],
+    ],
+)
+def test_envelope_at_the_edges_of_the_ranges_answers(
+    capsys: pytest.CaptureFixture[str], argv: list[str]
+) -> None:
+    """Valid input is never infeasible: at the ends of the ranges the envelope is computed."""
+    code, out, err = run(capsys, "envelope", "--grains", "20", *argv, "--format", "json")
+    assert code == 0, err
+    doc = json.loads(out)
+    assert len(doc["min"]) == 20
+    assert "infeasible" not in doc["status_min"] + doc["status_max"]

@@ -226,8 +226,8 @@ def test_profile_error_names_mu_b_and_the_contact(capsys: pytest.CaptureFixture[
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["solve", "--overweight", "-inf"], "--overweight must lie in [0, 1e+300] (got -inf)"),
-        (["solve", "--overweight", "-1e-5"], "--overweight must lie in [0, 1e+300] (got -1e-5)"),
+        (["solve", "--overweight", "-inf"], "--overweight must lie in [0, 1e+300] g (got -inf)"),
+        (["solve", "--overweight", "-1e-5"], "--overweight must lie in [0, 1e+300] g (got -1e-5)"),
         (["solve", "--mu-b", "-1e400"], "--mu-b must lie in [-1e+06, 1e+06] (got -1e400)"),
         (["ensemble", "--mu-range", "-0.1", "0.5"], "-0.1"),
         (["kj", "--mu", "-.5", "--mu-w", "0.1"], "mu must lie in [0, tan(alpha))"),

@@ -1,11 +1,8 @@
 """Shared argument types and output writers of the command line.
 
-Numbers on the command line follow one rule (README, "Command line"): they are ASCII decimal
-literals, ``[+-]digits[.digits][e[+-]digits]``, at most 100 characters.  Full-width or other
-non-ASCII digits, the Unicode minus U+2212, digit-group underscores and hexadecimal are
-refused with a one-line error that says so; ``inf`` and ``nan`` are recognised only to be
-refused as not finite.  A value that starts with ``-`` is a (negative) number, never an
-option name, so ``--overweight -inf`` reaches the range check.
+Numbers on the command line follow the one rule of :mod:`mumodel.numeric.number_rule` (README,
+"Numbers"), which data files follow too.  A value that starts with ``-`` is a (negative)
+number, never an option name, so ``--overweight -inf`` reaches the range check.
 
 Standard output is written by :func:`emit`: tables, CSV and JSON are streamed row by row
 (never built as one string), and every float is checked to be finite *before* the first byte
@@ -19,7 +16,6 @@ import argparse
 import csv
 import json
 import math
-import re
 import sys
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from typing import Any, TextIO
@@ -28,6 +24,15 @@ import numpy as np
 
 from mumodel.numeric.errors import InternalError, ParameterError
 from mumodel.numeric.formats import TABLE_FORMATS
+from mumodel.numeric.limits import RANGES, Interval
+from mumodel.numeric.number_rule import (
+    FLOAT,
+    INT,
+    MAX_CHARS,
+    NONFINITE,
+    NumberRuleError,
+    read_number,
+)
 
 __all__ = [
     "FORMATS",
@@ -39,24 +44,20 @@ __all__ = [
     "emit_columns",
     "finite_float",
     "float_list",
+    "interval_float",
     "nonneg_float",
     "parse_number",
     "positive_int",
+    "ranged",
     "render_table",
     "seed_int",
 ]
 
 FORMATS = TABLE_FORMATS
 
-_MAX_CHARS = 100
-_FLOAT = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
-_INT = re.compile(r"[+-]?[0-9]+")
-_NONFINITE = re.compile(r"[+-]?(?:inf|infinity|nan)", re.IGNORECASE)
-_RULE = "ASCII digits with '-' (hyphen-minus) as the sign, '.' and 'e'"
-
 
 def parse_number(name: str, text: str, integer: bool = False) -> float | int:
-    """Parse ``text`` by the command line's number rule (see the module docstring).
+    """Parse ``text`` by the number rule (:mod:`mumodel.numeric.number_rule`); errors name ``name``.
 
     Examples
     --------
@@ -67,28 +68,10 @@ def parse_number(name: str, text: str, integer: bool = False) -> float | int:
     ...
     argparse.ArgumentTypeError: --grains must be written with ASCII digits with '-' ...
     """
-    s = text.strip()
-    kind = "an integer" if integer else "a number"
-    if len(s) > _MAX_CHARS:
-        raise argparse.ArgumentTypeError(
-            f"{name} must be {kind} of at most {_MAX_CHARS} characters"
-        )
-    if not s.isascii():
-        raise argparse.ArgumentTypeError(f"{name} must be written with {_RULE} (got {text!r})")
-    if _NONFINITE.fullmatch(s):
-        raise argparse.ArgumentTypeError(f"{name} must be a finite number (got {text!r})")
-    if integer:
-        if not _INT.fullmatch(s):
-            raise argparse.ArgumentTypeError(f"{name} must be an integer (got {text!r})")
-        return int(s)
-    if not _FLOAT.fullmatch(s):
-        raise argparse.ArgumentTypeError(f"{name} must be a number (got {text!r})")
-    value = float(s)
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(
-            f"{name} must be a finite number (got {text!r}, beyond the largest double)"
-        )
-    return value
+    try:
+        return read_number(text, integer)
+    except NumberRuleError as exc:
+        raise argparse.ArgumentTypeError(f"{name} must {exc}") from None
 
 
 def add_apparent_argument(p: argparse.ArgumentParser) -> None:
@@ -119,10 +102,6 @@ def finite_float(name: str) -> Any:
     return parse
 
 
-def _g(x: float) -> str:
-    return f"{x:.6g}"
-
-
 def bounded_float(
     name: str, lo: float, hi: float, *, lo_open: bool = False, hi_open: bool = False
 ) -> Any:
@@ -137,21 +116,40 @@ def bounded_float(
     ...
     argparse.ArgumentTypeError: --mu must lie in [0, 1e+06] (got -1)
     """
-    interval = f"{'(' if lo_open else '['}{_g(lo)}, {_g(hi)}{')' if hi_open else ']'}"
+    return interval_float(name, Interval(lo, hi, lo_open=lo_open, hi_open=hi_open))
+
+
+def interval_float(name: str, interval: Interval) -> Any:
+    """argparse type: a float in ``interval``; the error names ``name`` and the interval."""
 
     def parse(text: str) -> float:
         s = text.strip()
-        infinite = _NONFINITE.fullmatch(s) and not s.lower().endswith("nan")
-        if infinite or (_FLOAT.fullmatch(s) and math.isinf(float(s))):
+        infinite = NONFINITE.fullmatch(s) and not s.lower().endswith("nan")
+        if infinite or (FLOAT.fullmatch(s) and math.isinf(float(s))):
             raise argparse.ArgumentTypeError(f"{name} must lie in {interval} (got {s})")
         value = float(parse_number(name, text))
-        low_bad = value <= lo if lo_open else value < lo
-        high_bad = value >= hi if hi_open else value > hi
-        if low_bad or high_bad:
-            raise argparse.ArgumentTypeError(f"{name} must lie in {interval} (got {text.strip()})")
+        if value not in interval:
+            raise argparse.ArgumentTypeError(f"{name} must lie in {interval} (got {s})")
         return value
 
     return parse
+
+
+def ranged(command: str, option: str) -> Any:
+    """argparse type of ``--option`` of ``command``, from the range table
+    (:data:`mumodel.numeric.limits.RANGES`).
+
+    Examples
+    --------
+    >>> ranged("envelope", "mu-max")("1e15")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: --mu-max must lie in [0, 100] (got 1e15)
+    """
+    interval = RANGES[command][option]
+    if interval.integer:
+        return positive_int(f"--{option}", int(interval.hi), minimum=int(interval.lo))
+    return interval_float(f"--{option}", interval)
 
 
 def nonneg_float(name: str) -> Any:
@@ -196,9 +194,9 @@ def positive_int(name: str, maximum: int | None = None, minimum: int = 1) -> Any
 
     def parse(text: str) -> int:
         s = text.strip()
-        if not s.isascii() or len(s) > _MAX_CHARS:
+        if not s.isascii() or len(s) > MAX_CHARS:
             parse_number(name, s, integer=True)  # raises the rule's message
-        if not _INT.fullmatch(s):
+        if not INT.fullmatch(s):
             raise argparse.ArgumentTypeError(
                 f"{name} must be an integer >= {minimum}{hi} (got {text!r})"
             )

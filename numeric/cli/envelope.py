@@ -7,10 +7,18 @@ import json
 import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import FORMATS, emit, finite_float, nonneg_float, positive_int
+from mumodel.numeric.cli.common import FORMATS, emit, positive_int, ranged
+from mumodel.numeric.limits import ENVELOPE_COEFF_MAX, ENVELOPE_LOAD_MAX, RANGES
 from mumodel.numeric.paper import ENVELOPE, FIG4
 
 __all__ = ["register"]
+
+_R = RANGES["envelope"]
+_COEFF_NOTE = (
+    f"Friction bounds and R are at most {ENVELOPE_COEFF_MAX:g}: beyond, the linear programmes "
+    "lose the balance tolerance in double precision."
+)
+NAMES = {"mass": "--mass", "overweight": "--overweight"}
 
 
 def register(sub: Any) -> None:
@@ -23,24 +31,47 @@ def register(sub: Any) -> None:
         "mu_max P, 0 <= W <= sigma_max N (exactly the mu-model's solutions over all profiles "
         "in the bounds); --cones coulomb: |F| <= mu_max P, |W| <= sigma_max N. --torque adds "
         "the moment balance of every grain, --rolling R rolling resistance (couples up to R r "
-        "times the normal force). Forces in g.",
-    )
-    p.add_argument("--grains", type=positive_int("grains", 2000), default=FIG4.grains)
-    p.add_argument("--mass", type=finite_float("mass"), default=FIG4.mass, help="grain mass, g")
-    p.add_argument("--alpha", type=finite_float("alpha"), default=FIG4.alpha_deg, help="degrees")
-    p.add_argument("--mu-max", type=nonneg_float("mu-max"), default=ENVELOPE.mu_max)
-    p.add_argument("--sigma-max", type=nonneg_float("sigma-max"), default=ENVELOPE.sigma_max)
-    p.add_argument(
-        "--overweight", type=nonneg_float("overweight"), default=FIG4.overweight, help="P0 in g"
+        "times the normal force). Forces in g. Ranges: as stated per option; the column's "
+        f"load, --overweight + grains x --mass, is at most {ENVELOPE_LOAD_MAX:g} g (the "
+        "programmes bound every force by 10^6 times the load). "
+        f"{_COEFF_NOTE}",
     )
     p.add_argument(
-        "--top-mu-max", type=nonneg_float("top-mu-max"), default=None, help="default: --mu-max"
+        "--grains",
+        type=ranged("envelope", "grains"),
+        default=FIG4.grains,
+        help=f"number of grains, {_R['grains']} (2N linear programmes)",
     )
+    p.add_argument(
+        "--mass", type=ranged("envelope", "mass"), default=FIG4.mass,
+        help=f"grain mass, in {_R['mass']} (see the load bound)",
+    )  # fmt: skip
+    p.add_argument(
+        "--alpha", type=ranged("envelope", "alpha"), default=FIG4.alpha_deg,
+        help=f"contact angle, in {_R['alpha']}",
+    )  # fmt: skip
+    p.add_argument(
+        "--mu-max", type=ranged("envelope", "mu-max"), default=ENVELOPE.mu_max,
+        help=f"Coulomb bound of the contacts, in {_R['mu-max']}",
+    )  # fmt: skip
+    p.add_argument(
+        "--sigma-max", type=ranged("envelope", "sigma-max"), default=ENVELOPE.sigma_max,
+        help=f"Coulomb bound of the walls, in {_R['sigma-max']}",
+    )  # fmt: skip
+    p.add_argument(
+        "--overweight", type=ranged("envelope", "overweight"), default=FIG4.overweight,
+        help=f"P0 (normal force of the top contact), in {_R['overweight']} (see the load bound)",
+    )  # fmt: skip
+    p.add_argument(
+        "--top-mu-max", type=ranged("envelope", "top-mu-max"), default=None,
+        help=f"friction bound of the top contact, in {_R['top-mu-max']} (default: --mu-max)",
+    )  # fmt: skip
     p.add_argument("--cones", choices=("paper", "coulomb"), default="paper")
     p.add_argument("--torque", action="store_true", help="impose the moment balance")
     p.add_argument(
-        "--rolling", type=nonneg_float("rolling"), default=None, help="rolling resistance R >= 0"
-    )
+        "--rolling", type=ranged("envelope", "rolling"), default=None,
+        help=f"rolling resistance R, in {_R['rolling']} (needs --torque)",
+    )  # fmt: skip
     p.add_argument(
         "--witness",
         type=positive_int("witness", minimum=0),
@@ -55,7 +86,9 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.envelope import StaticProblem, envelope, witness
     from mumodel.numeric.errors import ParameterError
+    from mumodel.numeric.limits import check_envelope_load
 
+    check_envelope_load(args.grains, args.mass, args.overweight, NAMES)
     prob = StaticProblem.build(
         grains=args.grains,
         mu_max=args.mu_max,

@@ -8,13 +8,8 @@ from typing import Any
 
 import numpy as np
 
-from mumodel.numeric.cli.common import (
-    FORMATS,
-    bounded_float,
-    emit_columns,
-    positive_int,
-)
-from mumodel.numeric.limits import COEFF_MAX, FORCE_MAX, SOLVE_GRAINS_MAX
+from mumodel.numeric.cli.common import FORMATS, emit_columns, ranged
+from mumodel.numeric.limits import COEFF_MAX, FORCE_MAX, RANGES
 from mumodel.numeric.paper import FIG4
 
 __all__ = ["register"]
@@ -24,6 +19,8 @@ _RANGE_NOTE = (
     "--mass for the given chain (checked before solving, the message gives the bound); "
     f"friction coefficients lie in [0, {COEFF_MAX:g}]."
 )
+
+_R = RANGES["solve"]
 
 NAMES = {
     "b": "--mu-b",
@@ -39,64 +36,64 @@ def add_packing_arguments(p: argparse.ArgumentParser) -> None:
     """Arguments that describe a packing with a mu profile (shared by solve-like commands)."""
     p.add_argument(
         "--grains",
-        type=positive_int("--grains", SOLVE_GRAINS_MAX),
+        type=ranged("solve", "grains"),
         default=FIG4.grains,
-        help=f"number of grains, 1 to {SOLVE_GRAINS_MAX} (memory cap, about 1 GiB)",
+        help=f"number of grains, {_R['grains']} (memory cap, about 1 GiB)",
     )
     p.add_argument(
         "--mass",
-        type=bounded_float("--mass", 0.0, 1e300, lo_open=True),
+        type=ranged("solve", "mass"),
         default=FIG4.mass,
-        help="grain mass in g, in (0, 1e300] and within the force bound (see Ranges)",
+        help=f"grain mass, in {_R['mass']} and within the force bound (see Ranges)",
     )
     p.add_argument(
         "--alpha",
-        type=bounded_float("--alpha", 0.0, 90.0, lo_open=True, hi_open=True),
+        type=ranged("solve", "alpha"),
         default=FIG4.alpha_deg,
-        help="contact angle, degrees in (0, 90)",
+        help=f"contact angle, in {_R['alpha']}",
     )
     p.add_argument(
         "--mu",
-        type=bounded_float("--mu", 0.0, COEFF_MAX),
+        type=ranged("solve", "mu"),
         default=FIG4.mu0,
-        help=f"bulk mu0 in [0, {COEFF_MAX:g}]",
+        help=f"bulk mu0 in {_R['mu']}",
     )
     p.add_argument(
         "--mu-b",
-        type=bounded_float("--mu-b", -COEFF_MAX, COEFF_MAX),
+        type=ranged("solve", "mu-b"),
         default=0.0,
-        help="profile amplitude b in [-1e6, 1e6]; mu + b exp(-c i) must lie in [0, 1e6] at "
+        help=f"profile amplitude b in {_R['mu-b']}; mu + b exp(-c i) must lie in {_R['mu']} at "
         "every contact",
     )
     p.add_argument(
         "--mu-c",
-        type=bounded_float("--mu-c", -1e6, 1e6),
+        type=ranged("solve", "mu-c"),
         default=0.0,
-        help="profile decay c in [-1e6, 1e6] (negative: exp(-c i) must not overflow)",
+        help=f"profile decay c in {_R['mu-c']} (negative: exp(-c i) must not overflow)",
     )
     p.add_argument(
         "--sigma",
-        type=bounded_float("--sigma", 0.0, COEFF_MAX),
+        type=ranged("solve", "sigma"),
         default=FIG4.sigma,
-        help=f"wall friction in [0, {COEFF_MAX:g}]",
+        help=f"wall friction in {_R['sigma']}",
     )
     p.add_argument(
         "--overweight",
-        type=bounded_float("--overweight", 0.0, 1e300),
+        type=ranged("solve", "overweight"),
         default=0.0,
-        help="P0 in g (normal force), in [0, 1e300] and within the force bound (see Ranges)",
+        help=f"P0 (normal force), in {_R['overweight']} and within the force bound (see Ranges)",
     )
     p.add_argument(
         "--top-mu",
-        type=bounded_float("--top-mu", 0.0, COEFF_MAX),
+        type=ranged("solve", "top-mu"),
         default=None,
-        help=f"top-contact friction in [0, {COEFF_MAX:g}] (default: --mu)",
+        help=f"top-contact friction in {_R['top-mu']} (default: --mu)",
     )
     p.add_argument(
         "--top-alpha",
-        type=bounded_float("--top-alpha", 0.0, 90.0, lo_open=True, hi_open=True),
+        type=ranged("solve", "top-alpha"),
         default=None,
-        help="top-contact angle, degrees in (0, 90) (default: --alpha)",
+        help=f"top-contact angle, in {_R['top-alpha']} (default: --alpha)",
     )
 
 
@@ -159,10 +156,10 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--mu-max",
-        type=bounded_float("--mu-max", 0.0, COEFF_MAX),
+        type=ranged("solve", "mu-max"),
         default=None,
         help="with --torque: report the first grain where |F| > mu_max P (the depth limit); "
-        f"in [0, {COEFF_MAX:g}]",
+        f"in {_R['mu-max']}",
     )
     p.add_argument("--format", default="table", choices=FORMATS)
     p.set_defaults(handler=run)
