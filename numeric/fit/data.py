@@ -2,9 +2,16 @@
 
 The file has a header line naming the columns ``filled_mass`` and ``apparent_mass`` (g) and
 optionally ``uncertainty`` (g, one standard deviation per row), in any order.  Lines that
-start with ``#`` before the header are comments (the package's own CSV files carry such
-lines); blank lines are skipped.  Every problem is a :class:`~mumodel.numeric.errors.DataError`
-with a one-line message naming the row (data rows count from 1, lines from 1).
+start with ``#`` are comments (the package's own CSV files carry such lines); blank lines are
+skipped.  Cells follow the command line's number rule (:mod:`mumodel.numeric.number_rule`:
+``1_5`` or Arabic-Indic digits are refused) and the ranges of
+``mumodel.numeric.limits.RANGES["data"]``; a quoted cell may span lines.  Every problem is a
+:class:`~mumodel.numeric.errors.DataError` with a one-line message naming the row (data rows
+count from 1, lines from 1).
+
+Input is capped in the bytes actually read (:data:`MAX_BYTES`), so a pipe, ``/dev/stdin`` or
+a device is capped like a file, and in rows (:data:`MAX_ROWS`); reading is one pass, linear in
+the input.
 
 Examples
 --------
@@ -18,24 +25,33 @@ Examples
 >>> read_curve(path)
 Traceback (most recent call last):
 ...
-mumodel.numeric.errors.DataError: ... row 1 (line 2): apparent_mass is not a finite number ...
+mumodel.numeric.errors.DataError: ... row 1 (line 2): apparent_mass must be a finite number ...
 """
 
 from __future__ import annotations
 
 import csv
 import io
-import math
 import os
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import DataError
+from mumodel.numeric.errors import DataError, ParameterError
+from mumodel.numeric.limits import DATA_MAX_BYTES, DATA_MAX_ROWS, RANGES
+from mumodel.numeric.number_rule import NumberRuleError, read_number
 
-__all__ = ["COLUMNS", "MAX_BYTES", "OPTIONAL_COLUMNS", "MeasuredCurve", "read_curve"]
+__all__ = [
+    "COLUMNS",
+    "MAX_BYTES",
+    "MAX_ROWS",
+    "OPTIONAL_COLUMNS",
+    "MeasuredCurve",
+    "read_curve",
+]
 
 Array = NDArray[np.float64]
 
@@ -45,13 +61,20 @@ COLUMNS = ("filled_mass", "apparent_mass")
 OPTIONAL_COLUMNS = ("uncertainty",)
 """Optional column: one standard deviation of ``apparent_mass`` per row (g)."""
 
-MAX_BYTES = 64 * 2**20
-"""Largest data file read (64 MiB)."""
+MAX_BYTES = DATA_MAX_BYTES
+"""Largest data file read (64 MiB, counted in bytes read)."""
+
+MAX_ROWS = DATA_MAX_ROWS
+"""Most data rows."""
 
 
 @dataclass(frozen=True)
 class MeasuredCurve:
     """Apparent mass against filled mass as measured.
+
+    Validated on construction like a file's rows (:class:`ParameterError` naming the field
+    and the point): one-dimensional arrays of equal length, values in the ranges of
+    ``RANGES["data"]``.
 
     Attributes
     ----------
@@ -68,27 +91,51 @@ class MeasuredCurve:
     uncertainty: Array | None
     source: str = ""
 
+    def __post_init__(self) -> None:
+        n = None
+        for name in (*COLUMNS, *OPTIONAL_COLUMNS):
+            raw = getattr(self, name)
+            if raw is None:
+                continue
+            values = np.asarray(raw, dtype=np.float64)
+            if values.ndim != 1:
+                raise ParameterError(f"{name} must be one-dimensional, one value per point")
+            if n is None:
+                n = values.size
+            elif values.size != n:
+                raise ParameterError(f"{name} has {values.size} values; filled_mass has {n}")
+            interval = RANGES["data"][name]
+            k = interval.first_outside(values)
+            if k is not None:
+                interval.check(name, float(values[k]), f" at point {k}")
+            object.__setattr__(self, name, values)
+
     @property
     def size(self) -> int:
         """Number of data points."""
         return int(self.filled_mass.shape[0])
 
 
-def _text(path: Path) -> str:
-    where = f"DATA {path}"
+def _bytes(path: Path, where: str) -> bytes:
+    """At most :data:`MAX_BYTES` bytes of ``path``, read once (a pipe or device too)."""
     try:
-        if path.is_dir():
-            raise DataError(f"{where} is a directory, not a CSV file")
-        size = path.stat().st_size
-        if size > MAX_BYTES:
-            raise DataError(f"{where} is larger than {MAX_BYTES // 2**20} MiB")
-        raw = path.read_bytes()
+        with path.open("rb") as stream:
+            raw = stream.read(MAX_BYTES + 1)
     except FileNotFoundError:
         raise DataError(f"{where} does not exist") from None
+    except IsADirectoryError:
+        raise DataError(f"{where} is a directory, not a CSV file") from None
     except PermissionError:
         raise DataError(f"{where} cannot be read (permission denied)") from None
     except OSError as exc:
         raise DataError(f"{where} cannot be read: {exc.strerror or exc}") from None
+    if len(raw) > MAX_BYTES:
+        raise DataError(f"{where} is larger than {MAX_BYTES // 2**20} MiB")
+    return raw
+
+
+def _text(path: Path, where: str) -> str:
+    raw = _bytes(path, where)
     if b"\x00" in raw:
         raise DataError(f"{where} is a binary file, not a CSV text file")
     try:
@@ -97,35 +144,59 @@ def _text(path: Path) -> str:
         raise DataError(f"{where} is not UTF-8 text (a binary file?), not a CSV file") from None
 
 
-def _number(where: str, name: str, cell: str) -> float:
-    text = cell.strip()
+class _Lines:
+    """The file's lines without comments and blank lines, remembering where a record began."""
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+        self.first = 0
+        self.fresh = True
+
+    def __iter__(self) -> Iterator[str]:
+        for no, line in enumerate(io.StringIO(self.text, newline=""), start=1):
+            if not line.strip() or line.lstrip().startswith("#"):
+                continue
+            if self.fresh:
+                self.first, self.fresh = no, False
+            yield line
+
+
+def _records(text: str, where: str) -> Iterator[tuple[int, list[str]]]:
+    """``(line, cells)`` of every CSV record; a broken record is a one-line error."""
+    lines = _Lines(text)
+    reader = csv.reader(lines, strict=True)
+    count = 0
+    while True:
+        try:
+            cells = next(reader)
+        except StopIteration:
+            return
+        except csv.Error as exc:
+            at = f"row {count} (line {lines.first})" if count else f"line {lines.first}"
+            reason = str(exc)
+            if "field larger than field limit" in reason:
+                reason = (
+                    f"a cell is longer than {csv.field_size_limit()} characters (a number has "
+                    "at most 100)"
+                )
+            raise DataError(f"{where} {at}: not valid CSV: {reason}") from None
+        yield lines.first, cells
+        lines.fresh = True
+        count += 1
+
+
+def _number(at: str, name: str, cell: str) -> float:
     try:
-        value = float(text)
-    except ValueError:
-        raise DataError(f"{where}: {name} is not a number (got {text!r})") from None
-    if not math.isfinite(value):
-        raise DataError(f"{where}: {name} is not a finite number (got {text!r})")
+        value = float(read_number(cell))
+    except NumberRuleError as exc:
+        raise DataError(f"{at}: {name} must {exc}") from None
+    interval = RANGES["data"][name]
+    if value not in interval:
+        raise DataError(f"{at}: {name} must lie in {interval} (got {cell.strip()})")
     return value
 
 
-def read_curve(path: str | os.PathLike[str]) -> MeasuredCurve:
-    """Read and validate a measured curve (see the module docstring for the format)."""
-    p = Path(path)
-    text = _text(p)
-    where = f"DATA {p}"
-    lines = [
-        (no, line)
-        for no, line in enumerate(text.splitlines(), start=1)
-        if line.strip() and not line.lstrip().startswith("#")
-    ]
-    if not lines:
-        raise DataError(
-            f"{where} is empty: expected a header line {','.join(COLUMNS)}[,uncertainty] "
-            "and data rows"
-        )
-    rows = list(csv.reader(io.StringIO("\n".join(line for _, line in lines))))
-    header = [h.strip() for h in rows[0]]
-    head_no = lines[0][0]
+def _header(where: str, line: int, header: list[str]) -> dict[str, int]:
     allowed = (*COLUMNS, *OPTIONAL_COLUMNS)
     unknown = [h for h in header if h not in allowed]
     missing = [c for c in COLUMNS if c not in header]
@@ -135,37 +206,41 @@ def read_curve(path: str | os.PathLike[str]) -> MeasuredCurve:
         parts += [f"unknown column {unknown[0]!r}"] if unknown else []
         problem = " and ".join(parts)
         raise DataError(
-            f"{where}: {problem} in the header (line {head_no}: {got!r}); expected the "
+            f"{where}: {problem} in the header (line {line}: {got!r}); expected the "
             f"columns {', '.join(COLUMNS)} and optionally {OPTIONAL_COLUMNS[0]}"
         )
     dup = [h for h in header if header.count(h) > 1]
     if dup:
         raise DataError(f"{where}: column {dup[0]!r} appears twice in the header")
-    if len(rows) == 1:
-        raise DataError(f"{where} has a header but no data rows")
-    idx = {name: header.index(name) for name in header}
-    has_u = "uncertainty" in idx
-    x, y, u = [], [], []
-    for k, (row, (no, _)) in enumerate(zip(rows[1:], lines[1:], strict=True), start=1):
+    return {name: header.index(name) for name in header}
+
+
+def read_curve(path: str | os.PathLike[str]) -> MeasuredCurve:
+    """Read and validate a measured curve (see the module docstring for the format)."""
+    p = Path(path)
+    where = f"DATA {p}"
+    records = _records(_text(p, where), where)
+    first = next(records, None)
+    if first is None:
+        raise DataError(
+            f"{where} is empty: expected a header line {','.join(COLUMNS)}[,uncertainty] "
+            "and data rows"
+        )
+    header = [h.strip() for h in first[1]]
+    idx = _header(where, first[0], header)
+    names = [n for n in (*COLUMNS, *OPTIONAL_COLUMNS) if n in idx]
+    columns: dict[str, list[float]] = {n: [] for n in names}
+    for k, (no, row) in enumerate(records, start=1):
         at = f"{where} row {k} (line {no})"
+        if k > MAX_ROWS:
+            raise DataError(f"{where} has more than {MAX_ROWS} data rows (the cap of fit)")
         if len(row) != len(header):
             raise DataError(f"{at} has {len(row)} cells; the header has {len(header)}")
-        xv = _number(at, "filled_mass", row[idx["filled_mass"]])
-        yv = _number(at, "apparent_mass", row[idx["apparent_mass"]])
-        if xv < 0:
-            raise DataError(f"{at}: filled_mass must be >= 0 g (got {xv:g})")
-        if yv < 0:
-            raise DataError(f"{at}: apparent_mass must be >= 0 g (got {yv:g})")
-        x.append(xv)
-        y.append(yv)
-        if has_u:
-            uv = _number(at, "uncertainty", row[idx["uncertainty"]])
-            if uv <= 0:
-                raise DataError(f"{at}: uncertainty must be > 0 g (got {uv:g})")
-            u.append(uv)
+        for name in names:
+            columns[name].append(_number(at, name, row[idx[name]]))
+    if not columns["filled_mass"]:
+        raise DataError(f"{where} has a header but no data rows")
+    arrays = {n: np.asarray(v, dtype=np.float64) for n, v in columns.items()}
     return MeasuredCurve(
-        np.asarray(x, dtype=np.float64),
-        np.asarray(y, dtype=np.float64),
-        np.asarray(u, dtype=np.float64) if has_u else None,
-        str(p),
+        arrays["filled_mass"], arrays["apparent_mass"], arrays.get("uncertainty"), str(p)
     )
