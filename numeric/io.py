@@ -1,10 +1,11 @@
 """Output files written completely or not at all.
 
-Every writer stages its output in a temporary file in the *same directory* as the target and
-moves it into place with :func:`os.replace` (atomic on POSIX and Windows for files on one
-file system), so a reader never sees half a file and a failing run leaves the old file (or
-nothing) behind.  :func:`staged_files` and :func:`staged_tree` do the same for a set of files
-and for a whole output tree.
+Every writer stages its output in a scratch folder (:mod:`mumodel.numeric.scratch`) in the
+*same directory* as the target and moves it into place with :func:`os.replace` (atomic on
+POSIX and Windows for files on one file system), so a reader never sees half a file and a
+failing run leaves the old file (or nothing) behind.  :func:`staged_files` and
+:func:`staged_tree` do the same for a set of files and for a whole output tree.  Nothing but
+this program's own scratch folders (recognised by their marker) is ever removed.
 
 Examples
 --------
@@ -25,12 +26,11 @@ import io
 import json
 import math
 import os
-import shutil
-import tempfile
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from mumodel.numeric import scratch
 from mumodel.numeric.errors import MuModelError, OutputError
 from mumodel.numeric.interrupt import deferred, raise_if_interrupted
 
@@ -40,7 +40,6 @@ __all__ = [
     "format_cell",
     "staged_files",
     "staged_tree",
-    "stale_entries",
     "write_bytes",
     "write_csv",
     "write_json",
@@ -58,33 +57,41 @@ def _umask() -> int:
 
 
 @contextlib.contextmanager
-def atomic_path(target: str | os.PathLike[str], suffix: str = "") -> Iterator[Path]:
-    """Yield a temporary path next to ``target``; on success move it onto ``target``.
+def atomic_path(
+    target: str | os.PathLike[str], suffix: str = "", option: str = "--out"
+) -> Iterator[Path]:
+    """Yield a temporary path for ``target``; on success move it onto ``target``.
 
-    If the body raises (or a stopping signal arrived), the temporary file is removed and
-    ``target`` is untouched.  ``suffix`` keeps the extension for writers that infer a format
-    from it (matplotlib).  A ``target`` that is a symbolic link is refused
-    (:class:`~mumodel.numeric.errors.OutputError`): output files are replaced, never written
-    through links.  Temporary files of killed runs (:func:`stale_entries`) are removed.
+    The path lies in a scratch folder beside ``target``.  If the body raises (or a stopping
+    signal arrived), the scratch folder is removed and ``target`` is untouched.  ``suffix``
+    (default: the target's) keeps the extension for writers that infer a format from it
+    (matplotlib).  A ``target`` that is a symbolic link or a folder is refused
+    (:class:`~mumodel.numeric.errors.OutputError`, naming ``option``): output files are
+    replaced, never written through links.  Scratch folders of killed runs are removed.
     """
     target = Path(target)
-    _refuse_link(target)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    prefix = f".{target.name}.{os.getpid()}-"
-    for stale in stale_entries(target.parent, f".{target.name}."):
-        _remove_entry(stale)
-    fd, name = tempfile.mkstemp(prefix=prefix, suffix=suffix or target.suffix, dir=target.parent)
-    os.close(fd)
-    tmp = Path(name)
+    _refuse_link(target, option)
+    if target.is_dir():
+        raise OutputError(f"{option}: {target} is a folder; give the name of a file to write")
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        scratch.sweep(target.parent)
+        folder = scratch.make(target.parent, "file", target.name)
+    except OSError as exc:
+        raise OutputError(f"{option}: {target} cannot be written: {exc.strerror or exc}") from None
+    tmp = folder / f"output{suffix or target.suffix}"
     try:
         yield tmp
         raise_if_interrupted()
         os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            tmp.unlink()
-        raise
+        try:
+            os.replace(tmp, target)
+        except OSError as exc:
+            raise OutputError(
+                f"{option}: {target} cannot be written: {exc.strerror or exc}"
+            ) from None
+    finally:
+        scratch.discard(folder)
 
 
 def write_bytes(target: str | os.PathLike[str], data: bytes) -> Path:
@@ -132,52 +139,6 @@ def write_csv(
     return write_text(target, buf.getvalue())
 
 
-def _pid_of(name: str, prefix: str) -> int | None:
-    """The process id recorded in a staging folder's name ``prefix<pid>-<random>``."""
-    head = name[len(prefix) :].split("-", 1)[0]
-    return int(head) if head.isdigit() else None
-
-
-def _alive(pid: int) -> bool:
-    if pid == os.getpid():
-        return True
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
-def stale_entries(folder: Path, prefix: str) -> list[Path]:
-    """Entries ``prefix<pid>-...`` of ``folder`` whose process no longer runs (a killed run).
-
-    A run names its staging folders and temporary files after its process id; the next run
-    on the same target recognises those of dead processes (``kill(pid, 0)`` fails) and removes
-    them.  Entries of a running process, or without a process id, are left alone.
-    """
-    out = []
-    try:
-        names = os.listdir(folder)
-    except OSError:
-        return []
-    for name in names:
-        if name.startswith(prefix):
-            pid = _pid_of(name, prefix)
-            if pid is not None and not _alive(pid):
-                out.append(folder / name)
-    return out
-
-
-def _remove_entry(path: Path) -> None:
-    if path.is_dir() and not path.is_symlink():
-        shutil.rmtree(path, ignore_errors=True)
-    else:
-        with contextlib.suppress(OSError):
-            path.unlink()
-
-
 def _refuse_link(path: Path, option: str = "--out") -> None:
     if path.is_symlink():
         raise OutputError(
@@ -201,13 +162,7 @@ class StagedFiles:
         _refuse_link(self.final / name)
         if name not in self.names:
             self.names.append(name)
-            for stale in stale_entries(self.final, f".{name}."):  # a killed direct write
-                _remove_entry(stale)
         return self.stage / name
-
-
-STAGE_PREFIX = ".mumodel-stage-"
-"""Prefix of the staging folder :func:`staged_files` makes inside the output folder."""
 
 
 @contextlib.contextmanager
@@ -217,8 +172,9 @@ def staged_files(out_dir: str | os.PathLike[str]) -> Iterator[StagedFiles]:
     Other files already in ``out_dir`` are left alone; files of the same names are replaced
     (each by one :func:`os.replace`); an existing output *file* that is a symbolic link is
     refused.  ``out_dir`` itself may be a link to a folder: files are written through it.
-    Staging folders of killed runs (:func:`stale_entries`) are removed first.  On failure,
-    or when a stopping signal arrived, nothing new appears in ``out_dir``.
+    The files are staged in a scratch folder inside ``out_dir``; scratch folders of killed
+    runs are removed first.  On failure, or when a stopping signal arrived, nothing new
+    appears in ``out_dir``.
     """
     final = Path(out_dir)
     if final.exists() and not final.is_dir():
@@ -226,9 +182,10 @@ def staged_files(out_dir: str | os.PathLike[str]) -> Iterator[StagedFiles]:
     created = not final.exists()
     try:
         final.mkdir(parents=True, exist_ok=True)
-        for old in stale_entries(final, STAGE_PREFIX):
-            _remove_entry(old)
-        stage = Path(tempfile.mkdtemp(prefix=f"{STAGE_PREFIX}{os.getpid()}-", dir=final))
+        scratch.sweep(final)
+        holder = scratch.make(final, "stage")
+        stage = holder / "files"
+        stage.mkdir()
     except OSError as exc:
         raise MuModelError(f"--out {final} cannot be written: {exc.strerror or exc}") from None
     ok = False
@@ -246,7 +203,7 @@ def staged_files(out_dir: str | os.PathLike[str]) -> Iterator[StagedFiles]:
                 os.replace(stage / name, final / name)
             ok = True
     finally:
-        shutil.rmtree(stage, ignore_errors=True)
+        scratch.discard(holder)
         if not ok and created:
             with contextlib.suppress(OSError):
                 final.rmdir()  # only if still empty
@@ -327,9 +284,8 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
       Otherwise the new tree is renamed into place and only the listed files of the previous
       output are deleted.  No other file is ever deleted.
     * On failure or a stopping signal the temporary folder and the claim are removed and
-      ``target`` is as before.  Staging folders of killed runs on the same target
-      (:func:`stale_entries`) are removed first; a previous output that a killed run had
-      renamed aside is put back.
+      ``target`` is as before.  Scratch folders of killed runs beside the target are
+      removed first; a previous output that a killed run had renamed aside is put back.
     """
     target = Path(target).absolute()
     if target.is_symlink():
@@ -337,18 +293,16 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
             f"--out {target} is a symbolic link; reproduce replaces the folder as a whole and "
             "refuses links: give the folder's real path"
         )
-    building, aside = f".{target.name}.building-", f".{target.name}.old-"
     with contextlib.suppress(OSError):
-        for stale in stale_entries(target.parent, building):
-            _remove_entry(stale)
-        for stale in stale_entries(target.parent, aside):
+        scratch.sweep(target.parent)
+        for stale in scratch.stale(target.parent, "aside", target.name):
             previous = stale / "previous"
             if previous.is_dir() and not target.exists():
                 os.rename(previous, target)
             elif previous.is_dir() and not _foreign(previous):
                 _remove_listed(previous)
-            with contextlib.suppress(OSError):
-                os.rmdir(stale)
+            if not previous.exists():
+                scratch.discard(stale)
     claimed = False
     if target.exists():
         if not target.is_dir():
@@ -376,7 +330,9 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
         except OSError as exc:
             raise MuModelError(f"--out {target} cannot be written: {exc.strerror or exc}") from None
     try:
-        stage = Path(tempfile.mkdtemp(prefix=f"{building}{os.getpid()}-", dir=target.parent))
+        build = scratch.make(target.parent, "build", target.name)
+        stage = build / "tree"
+        stage.mkdir()
     except OSError as exc:
         _drop_claim(target, claimed)
         raise MuModelError(f"--out {target} cannot be written: {exc.strerror or exc}") from None
@@ -386,12 +342,12 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
         _write_manifest(stage)
         os.chmod(stage, 0o777 & ~_umask())
         with deferred():
-            _swap(stage, target, aside)
+            _swap(stage, target)
     except BaseException:
         _drop_claim(target, claimed)
         raise
     finally:
-        shutil.rmtree(stage, ignore_errors=True)
+        scratch.discard(build)
 
 
 def _drop_claim(target: Path, claimed: bool) -> None:
@@ -404,8 +360,8 @@ def _drop_claim(target: Path, claimed: bool) -> None:
             target.rmdir()
 
 
-def _swap(stage: Path, target: Path, aside_prefix: str) -> None:
-    old = Path(tempfile.mkdtemp(prefix=f"{aside_prefix}{os.getpid()}-", dir=target.parent))
+def _swap(stage: Path, target: Path) -> None:
+    old = scratch.make(target.parent, "aside", target.name)
     previous = old / "previous"
     try:
         with contextlib.suppress(FileNotFoundError):  # a removed claim: the target is free
@@ -432,5 +388,5 @@ def _swap(stage: Path, target: Path, aside_prefix: str) -> None:
     finally:
         with contextlib.suppress(OSError):
             os.rmdir(previous)
-        with contextlib.suppress(OSError):
-            os.rmdir(old)
+        if not previous.exists():  # else it holds a previous output: the next run puts it back
+            scratch.discard(old)

@@ -21,8 +21,9 @@ from pathlib import Path
 
 import sympy as sp
 
+from mumodel.numeric import scratch
 from mumodel.numeric.interrupt import run_child
-from mumodel.numeric.io import stale_entries, write_bytes
+from mumodel.numeric.io import write_bytes
 from mumodel.numeric.paper import EQUATION_NUMBERS, FIG4
 from mumodel.numeric.progress import Progress, progress_bar
 from mumodel.symbolic import audit
@@ -54,7 +55,6 @@ from mumodel.symbolic.symbols import (
 )
 
 __all__ = [
-    "SCRATCH_PREFIX",
     "TEX_NAME",
     "CompileResult",
     "DeriveOutput",
@@ -484,9 +484,9 @@ def compile_pdf(
 
     ``pdflatex`` runs twice, and up to twice more while the log asks for a rerun.  Each run
     is a child process in its own process group (:func:`mumodel.numeric.interrupt.run_child`):
-    a stopping signal kills it and the scratch folder is removed.  The scratch folder is
-    named after this process (``.mumodel-tex-<pid>-...``), so a run killed with SIGKILL leaves
-    one that the next run in the same folder removes.
+    a stopping signal kills it and the scratch folder is removed.  The scratch folder
+    (:mod:`mumodel.numeric.scratch`) records this process, so one that a run killed with
+    SIGKILL leaves is removed by the next run in the same folder.
 
     Raises
     ------
@@ -497,11 +497,9 @@ def compile_pdf(
     if exe is None:
         raise FileNotFoundError(INSTALL_HINT)
     out_dir = tex.parent if out_dir is None else out_dir
-    for stale in stale_entries(tex.parent, SCRATCH_PREFIX):
-        shutil.rmtree(stale, ignore_errors=True)
-    with tempfile.TemporaryDirectory(
-        prefix=f"{SCRATCH_PREFIX}{os.getpid()}-", dir=tex.parent
-    ) as work:
+    scratch.sweep(tex.parent)
+    work = scratch.make(tex.parent, "tex", tex.name)
+    try:
         shutil.copy(tex, Path(work) / tex.name)
         log = ""
         for attempt in range(4):
@@ -524,11 +522,9 @@ def compile_pdf(
             return CompileResult(None, log, problems or ("pdflatex failed",))
         target = out_dir / built.name
         write_bytes(target, built.read_bytes())
+    finally:
+        scratch.discard(work)
     return CompileResult(target, log, problems)
-
-
-SCRATCH_PREFIX = ".mumodel-tex-"
-"""Prefix of pdflatex's scratch folder, made inside the output folder."""
 
 
 def check_writable(out_dir: Path) -> None:

@@ -17,10 +17,11 @@ from pathlib import Path
 
 import pytest
 
+from mumodel.numeric import scratch
 from mumodel.numeric.cli import EXIT_IO, main
 from mumodel.numeric.errors import MuModelError, OutputError
 from mumodel.numeric.interrupt import Interrupted, stop_on_signals
-from mumodel.numeric.io import MARKER, STAGE_PREFIX, atomic_path, staged_tree, write_text
+from mumodel.numeric.io import MARKER, atomic_path, staged_tree, write_text
 
 CLI = [sys.executable, "-m", "mumodel.numeric.cli"]
 ENV = dict(os.environ, MPLBACKEND="Agg")
@@ -49,6 +50,15 @@ def _hidden(folder: Path) -> list[str]:
     return sorted(p.name for p in folder.iterdir() if p.name.startswith("."))
 
 
+def _scratch(folder: Path, role: str) -> bool:
+    """``folder`` holds a scratch folder of this program for ``role``."""
+    for p in folder.iterdir():
+        record = scratch.owner(p)
+        if record is not None and record["role"] == role:
+            return True
+    return False
+
+
 def _dead_pid() -> int:
     proc = subprocess.Popen([sys.executable, "-c", "pass"])
     proc.wait()
@@ -59,7 +69,7 @@ def _dead_pid() -> int:
 def test_row10_signal_to_reproduce_removes_staging(tmp_path: Path, sig: int) -> None:
     out = tmp_path / "out"
     proc = _start("reproduce", "--out", str(out), "--skip", "derivation,audit")
-    _wait_for(lambda: any(".out.building-" in n for n in _hidden(tmp_path)), proc)
+    _wait_for(lambda: _scratch(tmp_path, "build"), proc)
     time.sleep(0.5)  # inside the figures
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
@@ -73,7 +83,7 @@ def test_row10_signal_to_reproduce_removes_staging(tmp_path: Path, sig: int) -> 
 def test_row10_sighup_to_figures_removes_staging(tmp_path: Path) -> None:
     out = tmp_path / "figs"
     proc = _start("figures", "--out", str(out))
-    _wait_for(lambda: out.is_dir() and any(STAGE_PREFIX in n for n in _hidden(out)), proc)
+    _wait_for(lambda: out.is_dir() and _scratch(out, "stage"), proc)
     time.sleep(0.5)
     proc.send_signal(signal.SIGHUP)
     _, err = proc.communicate(timeout=60)
@@ -118,7 +128,7 @@ def test_row9_sigterm_during_pdflatex(
         while _alive(pid) and time.monotonic() < deadline:
             time.sleep(0.05)
         assert not _alive(pid)
-    assert [p.name for p in out.iterdir() if p.name.startswith(".mumodel-tex-")] == []
+    assert not _scratch(out, "tex")
     assert not (out / "mu-model-derivation.pdf").exists()
 
 
@@ -165,42 +175,6 @@ def test_row12_a_file_created_during_the_run_is_kept(tmp_path: Path) -> None:
     assert "\n" not in line
     assert (out / "important.txt").read_text() == "data\n"
     assert _hidden(tmp_path) == []
-
-
-def test_stale_staging_folders_of_a_killed_run_are_removed(tmp_path: Path) -> None:
-    dead = _dead_pid()
-    out = tmp_path / "out"
-    building = tmp_path / f".out.building-{dead}-abc"
-    building.mkdir()
-    (building / "half.png").write_text("partial")
-    alive = tmp_path / f".out.building-{os.getppid()}-xyz"  # a running process: kept
-    alive.mkdir()
-    figs = tmp_path / "figs"
-    figs.mkdir()
-    stale_stage = figs / f"{STAGE_PREFIX}{dead}-q"
-    stale_stage.mkdir()
-    stale_tmp = figs / f".fig5.csv.{dead}-r.csv"
-    stale_tmp.write_text("partial")
-    assert main(["figures", "--out", str(figs), "--only", "5", "--format", "png"]) == 0
-    assert not stale_stage.exists()
-    assert not stale_tmp.exists()
-    with staged_tree(out) as stage:
-        (stage / "a.txt").write_text("x")
-    assert not building.exists()
-    assert alive.is_dir()
-
-
-def test_previous_output_moved_aside_by_a_killed_run_is_restored(tmp_path: Path) -> None:
-    out = tmp_path / "out"
-    with staged_tree(out) as stage:
-        (stage / "a.txt").write_text("first")
-    aside = tmp_path / f".out.old-{_dead_pid()}-k"
-    aside.mkdir()
-    os.rename(out, aside / "previous")  # killed between the two renames of the swap
-    with pytest.raises(RuntimeError, match="fail"), staged_tree(out):
-        raise RuntimeError("fail")
-    assert (out / "a.txt").read_text() == "first"
-    assert not aside.exists()
 
 
 def test_reproduce_refuses_a_symlinked_out(
@@ -388,3 +362,126 @@ def test_the_console_script_is_the_launcher() -> None:
 
     project = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text("utf-8"))
     assert project["project"]["scripts"]["mumodel"] == "mumodel.numeric.launch:main"
+
+
+def _plant(folder: Path, name: str, dead: int) -> list[Path]:
+    """Files and folders a user keeps beside the output ``name``, named the way a run of this
+    program once named its temporaries (``.NAME.<digits>-...``), with a dead process's id."""
+    folder.mkdir(parents=True, exist_ok=True)
+    planted = [folder / f".{name}.2024-01-05.bak", folder / f".{name}.{dead}-notes.txt"]
+    for path in planted:
+        path.write_text("mine")
+    tree = folder / f".{name}.{dead}-archive" / "sub"
+    tree.mkdir(parents=True)
+    (tree / "keep.txt").write_text("mine")
+    planted.append(tree / "keep.txt")
+    for look in (f".mumodel-stage-{dead}-{name}", f".mumodel-scratch-{dead}-{name}"):
+        (folder / look).mkdir()
+        (folder / look / "keep.txt").write_text("mine")
+        planted.append(folder / look / "keep.txt")
+    return planted
+
+
+def test_user_files_named_like_temporaries_survive_every_writer(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    dead = _dead_pid()
+    data = tmp_path / "d.csv"
+    data.write_text("filled_mass,apparent_mass\n10,8\n20,14\n30,19\n40,23\n")
+    kept = _plant(tmp_path, "fit.png", dead)
+    code = main(["fit", str(data), "--model", "homogeneous", "--plot", str(tmp_path / "fit.png")])
+    assert code == 0, capsys.readouterr().err
+    figs = tmp_path / "figs"
+    kept += _plant(figs, "envelope.caption.txt", dead) + _plant(figs, "fig5.csv", dead)
+    assert main(["figures", "--out", str(figs), "--only", "5,envelope"]) == 0
+    kept += _plant(tmp_path, "out", dead)
+    aside = tmp_path / f".out.old-{dead}-mine" / "previous"
+    aside.mkdir(parents=True)
+    (aside / "thesis.tex").write_text("mine")
+    kept.append(aside / "thesis.tex")
+    building = tmp_path / f".out.building-{dead}-mine"
+    building.mkdir()
+    (building / "draft.txt").write_text("mine")
+    kept.append(building / "draft.txt")
+    with staged_tree(tmp_path / "out") as stage:
+        (stage / "a.txt").write_text("x")
+    with staged_tree(tmp_path / "out") as stage:  # a second run replaces the first
+        (stage / "a.txt").write_text("y")
+    for path in kept:
+        assert path.read_text() == "mine", path
+    assert (tmp_path / "out" / "a.txt").read_text() == "y"
+    assert not (tmp_path / "out" / "thesis.tex").exists()  # a user's folder is never moved in
+
+
+_KILLED_INSIDE = """\
+import os, sys
+from pathlib import Path
+from mumodel.numeric.io import atomic_path, staged_files, staged_tree
+where, what = Path(sys.argv[1]), sys.argv[2]
+if what == "file":
+    with atomic_path(where / "fit.png") as tmp:
+        tmp.write_text("half")
+        os._exit(9)
+if what == "files":
+    with staged_files(where) as stage:
+        stage.path("fig5.csv").write_text("half")
+        os._exit(9)
+if what == "tree":
+    with staged_tree(where / "out") as stage:
+        (stage / "a.txt").write_text("half")
+        os._exit(9)
+if what == "swap":  # killed between the swap's two renames: the previous output is aside
+    real = os.rename
+    calls = []
+    def rename(a, b):
+        calls.append(a)
+        if len(calls) == 2:
+            os._exit(9)
+        real(a, b)
+    os.rename = rename
+    with staged_tree(where / "out") as stage:
+        (stage / "a.txt").write_text("second")
+"""
+
+
+def _killed_inside(where: Path, what: str) -> None:
+    proc = subprocess.run([sys.executable, "-c", _KILLED_INSIDE, str(where), what], check=False)
+    assert proc.returncode == 9
+
+
+@pytest.mark.parametrize("what", ["file", "files", "tree"])
+def test_the_temporaries_of_a_killed_run_are_removed_by_the_next(tmp_path: Path, what: str) -> None:
+    before = set(_hidden(tmp_path))
+    _killed_inside(tmp_path, what)
+    left = set(_hidden(tmp_path)) - before
+    assert left, "the killed run left nothing behind"
+    if what == "file":
+        write_text(tmp_path / "fit.png", "whole")
+    elif what == "files":
+        assert main(["figures", "--out", str(tmp_path), "--only", "5", "--format", "png"]) == 0
+    else:
+        with staged_tree(tmp_path / "out") as stage:
+            (stage / "a.txt").write_text("whole")
+    assert set(_hidden(tmp_path)) == before
+    if what == "tree":
+        assert (tmp_path / "out" / "a.txt").read_text() == "whole"
+
+
+def test_a_running_process_keeps_its_temporaries(tmp_path: Path) -> None:
+    with atomic_path(tmp_path / "a.txt") as tmp:
+        tmp.write_text("half")
+        write_text(tmp_path / "b.txt", "another writer in the same folder meanwhile")
+        assert tmp.read_text() == "half"
+    assert (tmp_path / "a.txt").read_text() == "half"
+    assert _hidden(tmp_path) == []
+
+
+def test_a_previous_output_a_killed_run_moved_aside_is_put_back(tmp_path: Path) -> None:
+    with staged_tree(tmp_path / "out") as stage:
+        (stage / "a.txt").write_text("first")
+    _killed_inside(tmp_path, "swap")
+    assert not (tmp_path / "out").exists()  # killed with the previous output aside
+    with pytest.raises(RuntimeError, match="fail"), staged_tree(tmp_path / "out"):
+        raise RuntimeError("fail")
+    assert (tmp_path / "out" / "a.txt").read_text() == "first"
+    assert _hidden(tmp_path) == []

@@ -16,7 +16,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from mumodel.numeric.errors import ParameterError
-from mumodel.numeric.figures.render import DPI, STYLE
+from mumodel.numeric.figures.render import DPI, METADATA, STYLE
 from mumodel.numeric.fit.estimate import FitResult
 from mumodel.numeric.fit.janssen import janssen_curve
 from mumodel.numeric.formats import FIGURE_FORMATS
@@ -130,6 +130,5 @@ def save_fit_plot(res: FitResult, path: str | os.PathLike[str]) -> None:
             f"plot must end in .{', .'.join(PLOT_FORMATS)} (got {os.fspath(path)!r})"
         )
     fig = draw_fit(res)
-    meta: dict[str, Any] = {"CreationDate": None} if fmt == "pdf" else {"Software": "mumodel"}
-    with atomic_path(path, suffix=f".{fmt}") as tmp:
-        fig.savefig(tmp, format=fmt, dpi=DPI, metadata=meta)
+    with atomic_path(path, suffix=f".{fmt}", option="--plot") as tmp:
+        fig.savefig(tmp, format=fmt, dpi=DPI, metadata=METADATA[fmt])

@@ -21,7 +21,7 @@ from mumodel.numeric.figures.envelope_render import draw_envelope
 from mumodel.numeric.io import atomic_path
 from mumodel.numeric.paper import FIG2, FIG4, profile_latex
 
-__all__ = ["DPI", "SIZE", "STYLE", "draw", "save"]
+__all__ = ["DPI", "METADATA", "SIZE", "STYLE", "draw", "save"]
 
 SIZE = (3.4, 2.6)
 """Width and height in inches (one column)."""
@@ -329,7 +329,7 @@ def draw(data: FigureData) -> Figure:
         return _DRAW[data.name](data)
 
 
-_METADATA: dict[str, dict[str, Any]] = {
+METADATA: dict[str, dict[str, Any]] = {
     # each backend has its own metadata keys; no dates, so files are reproducible
     "png": {"Software": "mumodel"},
     "pdf": {"Creator": "mumodel", "CreationDate": None},
@@ -342,6 +342,6 @@ def save(data: FigureData, paths: dict[str, Path]) -> None:
     with mpl.rc_context(STYLE):
         fig = _DRAW[data.name](data)
         for fmt, path in paths.items():
-            meta: dict[str, Any] = _METADATA[fmt]
+            meta: dict[str, Any] = METADATA[fmt]
             with atomic_path(path, suffix=f".{fmt}") as tmp:
                 fig.savefig(tmp, format=fmt, dpi=DPI, metadata=meta)
