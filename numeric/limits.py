@@ -106,8 +106,10 @@ ENVELOPE_LOAD_MAX = 1e294
 programmes are solved in units of the load and bound every force by 10^6 times it, so forces
 stay below :data:`FORCE_MAX`."""
 
-FIT_GRAINS_MAX = 10**6
-"""Largest column ``mumodel fit`` builds (filled mass / grain mass)."""
+FIT_GRAINS_MAX = 10**5
+"""Largest column ``mumodel fit`` builds (filled mass / grain mass).  Time: every step of the
+optimiser solves the column and its sensitivities (measured: about 0.3 s per step at 10^5
+grains on a shared core, a few hundred steps over the start values)."""
 
 DATA_MASS_MAX = 1e30
 """Largest mass (g) ``mumodel fit`` takes: grain mass, overweight, and every filled mass,

@@ -297,3 +297,197 @@ def test_too_few_points() -> None:
         fit_curve(MeasuredCurve(x, x, None, "d.csv"), "profile", FitSetup(sigma=0.25))
     with pytest.raises(DataError, match="at least 3 points are needed to estimate"):
         fit_curve(MeasuredCurve(x, x, None, "d.csv"), "homogeneous", FitSetup())
+
+
+# ---------------------------------------------------------------- edges of the box and data
+
+
+@pytest.mark.parametrize(
+    ("kind", "setup", "x", "y"),
+    [
+        ("profile", FitSetup(sigma=0.25), [10.0, 20.0, 30.0, 40.0], [8.0, 15.0, 21.0, 25.0]),
+        ("homogeneous", FitSetup(sigma=0.1), [10.0, 20.0, 30.0, 40.0, 50.0],
+         [7.0, 14.0, 21.0, 28.0, 35.0]),
+    ],
+)  # fmt: skip
+def test_a_fit_that_reaches_mu_equal_tan_alpha_ends_with_the_bound_warning(
+    kind: str, setup: FitSetup, x: list[float], y: list[float]
+) -> None:
+    """Data that rise faster than any saturating column drive mu to tan(alpha), where
+    vartheta = sin(alpha) - mu cos(alpha) = 0: no saturation, so P_inf and the decay length do
+    not exist; the fit says so instead of dividing by zero."""
+    res = fit_curve(MeasuredCurve(np.array(x), np.array(y), None), kind, setup)
+    assert any("upper bound" in w for w in res.warnings), res.warnings
+    for key in ("P_inf", "decay_length", "kJ_paper", "kJ_depth"):
+        entry = res.derived.get(key)
+        assert entry is None or entry["value"] is None or math.isfinite(entry["value"])
+
+
+def _exact(kind: str, setup: FitSetup, theta: list[float], x: np.ndarray) -> np.ndarray:
+    return make_model(kind, setup).evaluate(np.array(theta), x)[0]
+
+
+def test_exact_data_give_zero_errors_everywhere() -> None:
+    """Data exactly on the model without an uncertainty column: the residual variance is 0,
+    so every residual-scaled error is 0 -- the parameters' and the derived quantities' alike
+    -- the correlations stay those of the Jacobian, and a note says why."""
+    setup = FitSetup()
+    x = np.asarray(10.0 * np.arange(1, 51), dtype=np.float64)
+    y = _exact("homogeneous", setup, [0.6, 0.3], x)
+    res = fit_curve(MeasuredCurve(x, y, None), "homogeneous", setup)
+    assert res.stats.chi2 == 0.0  # the same kernels: the fit lands on the data exactly
+    assert res.stats.stderr == [0.0, 0.0]
+    assert np.all(np.isfinite(res.stats.correlation))
+    assert abs(res.stats.correlation[0, 1]) < 1
+    for key in ("P_inf", "decay_length", "kJ_paper", "kJ_depth"):
+        assert res.derived[key]["stderr"] == 0.0, key
+    assert any("chi2 = 0" in n for n in res.notes), res.notes
+
+
+def test_errors_of_derived_quantities_are_undefined_with_the_parameters() -> None:
+    """One informative point (contact 0) for two parameters: the covariance is singular, the
+    parameters' errors are undefined, and so are those of P_inf, the decay length and k_J."""
+    setup = FitSetup()
+    x, y, u = np.array([0.0, 0.0, 10.0]), np.array([0.0, 0.0, 8.0]), np.ones(3)
+    res = fit_curve(MeasuredCurve(x, y, u), "homogeneous", setup)
+    assert res.stats.stderr == [None, None]
+    for key in ("P_inf", "decay_length", "kJ_paper", "kJ_depth"):
+        entry = res.derived.get(key)
+        assert entry is None or entry["stderr"] is None, key
+    assert any("not identifiable" in w for w in res.warnings), res.warnings
+
+
+def test_data_only_at_filled_mass_zero_are_refused() -> None:
+    """At filled mass 0 the apparent mass is the overweight whatever the friction."""
+    x = np.zeros(3)
+    with pytest.raises(DataError, match="filled mass 0"):
+        fit_curve(MeasuredCurve(x, x, None, "d.csv"), "homogeneous", FitSetup())
+
+
+def test_the_residuals_are_computed_once() -> None:
+    """The report reads them per row: a property that recomputes them made it quadratic."""
+    x = np.asarray(10.0 * np.arange(1, 21), dtype=np.float64)
+    y = _exact("homogeneous", FitSetup(), [0.6, 0.3], x) + 0.1 * np.cos(x)
+    res = fit_curve(MeasuredCurve(x, y, None), "homogeneous", FitSetup())
+    assert res.residuals is res.residuals
+    assert res.residuals == pytest.approx(y - res.fitted, abs=0)
+
+
+@pytest.mark.parametrize(
+    ("starts", "message"),
+    [
+        ([], "starts must hold at least one start point"),
+        ([np.array([0.5])], "starts: each start point must have 2 values (mu, sigma)"),
+        ([np.array([0.5, 5.0])], "starts: the start point [0.5, 5] lies outside the admissible"),
+        ([np.array([0.5, np.nan])], "starts: the start point [0.5, nan] lies outside"),
+    ],
+)
+def test_fit_curve_validates_its_start_points(starts: list[np.ndarray], message: str) -> None:
+    x = np.asarray(10.0 * np.arange(1, 11), dtype=np.float64)
+    data = MeasuredCurve(x, _exact("homogeneous", FitSetup(), [0.6, 0.3], x), None)
+    with pytest.raises(ParameterError) as exc:
+        fit_curve(data, "homogeneous", FitSetup(), starts=starts)
+    assert message in str(exc.value)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"mass": 1e31}, "mass must lie in (0, 1e+30] g"),
+        ({"mass": -1.0}, "mass must lie in (0, 1e+30] g"),
+        ({"overweight": 1e160}, "overweight must lie in [0, 1e+30] g"),
+        ({"alpha_deg": 90.0}, "alpha_deg must lie in (0, 90) degrees"),
+        ({"top_alpha_deg": 0.0}, "top_alpha_deg must lie in (0, 90) degrees"),
+        ({"sigma": 1e15}, "sigma must lie in [0, 1e+06]"),
+        ({"top_mu": float("inf")}, "top_mu must lie in [0, 1e+06]"),
+        ({"apparent": "sideways"}, "apparent must be one of normal, vertical"),
+    ],
+)
+def test_fit_setup_checks_the_range_table(kwargs: dict[str, object], message: str) -> None:
+    with pytest.raises(ParameterError) as exc:
+        FitSetup(**kwargs)  # type: ignore[arg-type]
+    assert message in str(exc.value)
+
+
+@pytest.mark.parametrize(
+    ("setup", "x", "y", "u"),
+    [
+        (FitSetup(alpha_deg=1e-200), [10.0, 20.0, 30.0], [8.0, 15.0, 21.0], None),
+        (FitSetup(alpha_deg=89.9999999), [10.0, 20.0, 30.0], [8.0, 15.0, 21.0], None),
+        (FitSetup(sigma=1e6), [10.0, 20.0, 30.0], [8.0, 15.0, 21.0], None),
+        (FitSetup(overweight=1e30), [10.0, 20.0, 30.0], [1e30, 1e30, 1e30], None),
+        (FitSetup(), [10.0, 20.0, 30.0], [1e30, 15.0, 21.0], [1e-30, 1e-30, 1e-30]),
+    ],
+)
+def test_fits_at_the_edges_of_the_ranges_are_finite(
+    setup: FitSetup, x: list[float], y: list[float], u: list[float] | None
+) -> None:
+    """Inside the table's ranges every reported number is finite or says it is undefined."""
+    from mumodel.numeric.fit.report import payload
+
+    data = MeasuredCurve(np.array(x), np.array(y), None if u is None else np.array(u), "e.csv")
+    doc = payload(fit_curve(data, "homogeneous", setup))
+
+    def floats(obj: object) -> list[float]:
+        if isinstance(obj, dict):
+            return [v for item in obj.values() for v in floats(item)]
+        if isinstance(obj, (list, tuple, np.ndarray)):
+            return [v for item in obj for v in floats(item)]
+        return [float(obj)] if isinstance(obj, (float, np.floating)) else []
+
+    values = floats(doc)
+    assert values
+    assert all(math.isfinite(v) for v in values)
+
+
+# ---------------------------------------------------------------- many points, few contacts
+
+
+def test_the_reduced_problem_has_the_chi2_of_the_full_one() -> None:
+    """chi2 = |U y - z|^2 + const against the direct sum over the points, at random contact
+    values, with points on contacts (w = 0), between them and contacts no point touches."""
+    from mumodel.numeric.fit.compress import reduce_points
+
+    rng = np.random.default_rng(4)
+    lo = rng.choice(np.array([0, 1, 2, 5, 6]), size=200)
+    w = np.where(rng.random(200) < 0.3, 0.0, rng.random(200))
+    inv_u, d = 1.0 / rng.uniform(0.1, 2.0, 200), rng.normal(10.0, 3.0, 200)
+    red = reduce_points(lo, w, inv_u, d, 8)
+    assert red is not None
+    assert red.index.tolist() == [0, 1, 2, 3, 5, 6, 7]  # contact 4: no point touches it
+    for _ in range(5):
+        y = rng.normal(10.0, 3.0, 8)
+        r = ((1 - w) * y[lo] + w * y[lo + 1] - d) * inv_u
+        assert red.chi2(y) == pytest.approx(float(r @ r), rel=1e-10)
+    # one point between two contacts: a difference of the two is invisible -> no reduction
+    assert reduce_points(np.array([0]), np.array([0.5]), np.ones(1), np.ones(1), 2) is None
+
+
+def test_many_points_on_few_contacts_fit_like_the_full_problem(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """600 noisy points on 30 grains: the starts run on the reduced problem; the result equals
+    the fit on the full residuals (the reduction switched off), a different path."""
+    import mumodel.numeric.fit.estimate as est
+
+    setup = FitSetup(overweight=30.0)
+    rng = np.random.default_rng(7)
+    x = rng.uniform(0.0, 300.0, 600)
+    y = _exact("homogeneous", setup, [0.6, 0.3], x) + rng.normal(0.0, 0.3, x.size)
+    data = MeasuredCurve(x, y, np.full(x.size, 0.3))
+    seen: list[object] = []
+    real = est.reduce_points  # type: ignore[attr-defined]
+
+    def spy(*args: object) -> object:
+        seen.append(real(*args))  # type: ignore[arg-type]
+        return seen[-1]
+
+    monkeypatch.setattr(est, "reduce_points", spy)
+    reduced = fit_curve(data, "homogeneous", setup)
+    assert seen
+    assert seen[0] is not None
+    monkeypatch.setattr(est, "reduce_points", lambda *args: None)
+    full = fit_curve(data, "homogeneous", setup)
+    assert reduced.values == pytest.approx(full.values, rel=1e-7)
+    assert reduced.stats.chi2 == pytest.approx(full.stats.chi2, rel=1e-10)
+    assert reduced.stats.stderr == pytest.approx(full.stats.stderr, rel=1e-5)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -146,14 +147,17 @@ BAD_FILES = {
     ),
     "empty file": ("", "is empty"),
     "only a header": ("filled_mass,apparent_mass\n", "no data rows"),
-    "non-numeric": (GOOD + "40,heavy\n", "row 4 (line 5): apparent_mass is not a number"),
-    "NaN cell": (GOOD + "nan,30\n", "row 4 (line 5): filled_mass is not a finite number"),
+    "non-numeric": (GOOD + "40,heavy\n", "row 4 (line 5): apparent_mass must be a number"),
+    "NaN cell": (GOOD + "nan,30\n", "row 4 (line 5): filled_mass must be a finite number"),
     "empty cell": ("filled_mass,apparent_mass\n10,\n20,1\n", "row 1 (line 2): apparent_mass"),
-    "negative filled": (GOOD + "-10,3\n", "row 4 (line 5): filled_mass must be >= 0"),
-    "negative apparent": (GOOD + "40,-3\n", "row 4 (line 5): apparent_mass must be >= 0"),
+    "negative filled": (GOOD + "-10,3\n", "row 4 (line 5): filled_mass must lie in [0, 1e+30] g"),
+    "negative apparent": (
+        GOOD + "40,-3\n",
+        "row 4 (line 5): apparent_mass must lie in [0, 1e+30] g",
+    ),
     "zero uncertainty": (
         "filled_mass,apparent_mass,uncertainty\n10,8,0\n",
-        "uncertainty must be > 0",
+        "uncertainty must lie in [1e-30, 1e+30] g (got 0)",
     ),
     "ragged row": (GOOD + "40\n", "row 4 (line 5) has 1 cells"),
     "fewer points than parameters": (
@@ -222,9 +226,9 @@ def test_unreadable_path(capsys: pytest.CaptureFixture[str], tmp_path: Path, kin
     ("args", "expected"),
     [
         (["--model", "profile"], "--sigma"),
-        (["--model", "homogeneous", "--mass", "0"], "mass must be > 0"),
+        (["--model", "homogeneous", "--mass", "0"], "--mass must lie in (0, 1e+30] g"),
         (["--model", "homogeneous", "--alpha", "95"], "alpha must lie in (0, 90)"),
-        (["--model", "homogeneous", "--overweight", "-1"], "overweight must be >= 0"),
+        (["--model", "homogeneous", "--overweight", "-1"], "--overweight must lie in [0, 1e+30] g"),
         (["--model", "homogeneous", "--sigma", "nan"], "sigma must be a finite number"),
         (["--model", "homogeneous", "--plot", "fit.jpg"], "plot must be a file name ending"),
         (["--model", "cubic"], "invalid choice"),
@@ -295,3 +299,153 @@ def test_inadmissible_best_fit_is_an_error(
     assert "cannot hold" in err
     assert len(err.strip().splitlines()) == 1
     assert not plot.exists()
+
+
+def test_svg_plot_is_written(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    path = tmp_path / "data.csv"
+    path.write_text(GOOD, encoding="utf-8")
+    svg = tmp_path / "x.svg"
+    code, _, err = run_exit(capsys, "fit", str(path), "--model", "homogeneous", "--plot", str(svg))
+    assert code == 0, err
+    assert b"<svg" in svg.read_bytes()[:2000]
+
+
+@pytest.mark.parametrize("kind", ["link", "folder"])
+def test_a_plot_path_that_cannot_be_replaced_names_plot(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, kind: str
+) -> None:
+    path = tmp_path / "data.csv"
+    path.write_text(GOOD, encoding="utf-8")
+    plot = tmp_path / "fit.png"
+    if kind == "link":
+        (tmp_path / "real.png").write_text("mine")
+        plot.symlink_to(tmp_path / "real.png")
+    else:
+        plot.mkdir()
+    code, out, err = run_exit(capsys, "fit", str(path), "--model", "homogeneous", "--plot",
+                              str(plot))  # fmt: skip
+    assert (code, out) == (74, "")
+    line = err.strip()
+    assert "\n" not in line
+    assert line.startswith(f"mumodel: error: --plot: {plot} ")
+    assert "--out" not in line
+    assert ".fit.png." not in line
+    assert "mumodel-" not in line
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        ["data.csv", "fit.png"] + (["real.png"] if kind == "link" else [])
+    )
+
+
+def test_a_tiny_grain_mass_states_the_bound_not_a_huge_count(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    path = tmp_path / "data.csv"
+    path.write_text(GOOD, encoding="utf-8")
+    code, out, err = run_exit(capsys, "fit", str(path), "--model", "homogeneous", "--mass",
+                              "1e-300")  # fmt: skip
+    assert (code, out) == (2, "")
+    line = err.strip()
+    assert "--mass" in line
+    assert len(line) < 300
+    assert re.search(r"[0-9]{20}", line) is None, line
+
+
+def test_fit_help_states_every_range_of_the_table(capsys: pytest.CaptureFixture[str]) -> None:
+    from mumodel.numeric.limits import RANGES
+
+    code, out, _ = run_exit(capsys, "fit", "--help")
+    assert code == 0
+    text = " ".join(out.split())
+    for option, interval in RANGES["fit"].items():
+        assert f"--{option}" in text
+        assert str(interval) in text, (option, str(interval))
+    for column, interval in RANGES["data"].items():
+        assert f"{column} in {interval}" in text, column
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--overweight", "1e160"], "--overweight must lie in [0, 1e+30] g (got 1e160)"),
+        (["--sigma", "1e15"], "--sigma must lie in [0, 1e+06] (got 1e15)"),
+        (["--mass", "1e31"], "--mass must lie in (0, 1e+30] g (got 1e31)"),
+        (["--top-mu", "1e7"], "--top-mu must lie in [0, 1e+06] (got 1e7)"),
+        (["--top-alpha", "90"], "--top-alpha must lie in (0, 90) degrees (got 90)"),
+        (["--alpha", "-1e-200"], "--alpha must lie in (0, 90) degrees (got -1e-200)"),
+    ],
+)
+def test_options_outside_the_range_table(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, args: list[str], message: str
+) -> None:
+    path = tmp_path / "data.csv"
+    path.write_text(GOOD, encoding="utf-8")
+    code, out, err = run_exit(capsys, "fit", str(path), "--model", "homogeneous", *args)
+    assert (code, out) == (2, "")
+    assert err.strip() == f"mumodel: error: {message}"
+
+
+@pytest.mark.parametrize(
+    ("text", "args"),
+    [
+        (GOOD, ["--alpha", "1e-200"]),
+        (GOOD, ["--overweight", "1e30"]),
+        ("filled_mass,apparent_mass\n10,1e30\n20,1e30\n30,1e30\n", []),
+        ("filled_mass,apparent_mass,uncertainty\n10,8,1e-30\n20,15,1e-30\n30,21,1e-30\n", []),
+        ("filled_mass,apparent_mass\n10,8\n20,15\n30,21\n40,25\n", ["--model", "profile",
+                                                                    "--sigma", "0.25"]),
+        ("filled_mass,apparent_mass\n10,7\n20,14\n30,21\n40,28\n50,35\n", ["--sigma", "0.1"]),
+    ],
+)  # fmt: skip
+def test_fits_at_the_edges_print_no_traceback_and_no_nan(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, text: str, args: list[str]
+) -> None:
+    path = tmp_path / "data.csv"
+    path.write_text(text, encoding="utf-8")
+    model = [] if "--model" in args else ["--model", "homogeneous"]
+    for fmt in ("table", "json"):
+        code, out, err = run_exit(capsys, "fit", str(path), *model, *args, "--format", fmt)
+        assert code in (0, 2), err
+        assert "Traceback" not in err
+        if code == 0:
+            assert re.search(r"(?i)\b(nan|inf)\b", out) is None, out[:2000]
+        else:
+            assert out == ""
+            assert len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    ("row", "message"),
+    [
+        ("40,1e160", "apparent_mass must lie in [0, 1e+30] g (got 1e160)"),
+        ("40,25,1e-320", "uncertainty must lie in [1e-30, 1e+30] g (got 1e-320)"),
+    ],
+)
+def test_data_outside_the_range_table(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, row: str, message: str
+) -> None:
+    path = tmp_path / "data.csv"
+    head = "filled_mass,apparent_mass" + (",uncertainty" if row.count(",") == 2 else "")
+    rest = "".join(f"{line},1\n" if row.count(",") == 2 else f"{line}\n"
+                   for line in ("10,8", "20,15", "30,21"))  # fmt: skip
+    path.write_text(f"{head}\n{rest}{row}\n", encoding="utf-8")
+    code, out, err = run_exit(capsys, "fit", str(path), "--model", "homogeneous")
+    assert (code, out) == (2, "")
+    assert err.strip().endswith(f"row 4 (line 5): {message}")
+
+
+def test_exact_data_report_zero_errors_without_nan(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """Data written by ``mumodel solve --mu 0.6 --sigma 0.3`` (17 digits: exact)."""
+    code, out, _ = run_exit(capsys, "solve", "--mu", "0.6", "--sigma", "0.3", "--format", "csv")
+    assert code == 0
+    rows = [line.split(",") for line in out.strip().splitlines()]
+    head = rows[0]
+    fm, p = head.index("filled_mass"), head.index("P")
+    path = tmp_path / "exact.csv"
+    path.write_text("filled_mass,apparent_mass\n" + "".join(f"{r[fm]},{r[p]}\n" for r in rows[1:]))
+    code, out, err = run_exit(capsys, "fit", str(path), "--model", "homogeneous")
+    assert code == 0, err
+    assert re.search(r"(?i)\bnan\b", out) is None, out
+    assert "undefined" not in out
+    assert "chi2 = 0" in out

@@ -50,6 +50,7 @@ __all__ = [
     "positive_int",
     "ranged",
     "render_table",
+    "require_finite",
     "seed_int",
 ]
 
@@ -359,6 +360,12 @@ def _nonfinite_where(obj: Any, path: str) -> str | None:
     return None
 
 
+def require_finite(obj: Any, what: str) -> None:
+    """Raise :class:`InternalError` at the first non-finite float of ``obj`` (a payload, a
+    column), so that a command can check its output before it writes any file."""
+    _refuse_nonfinite(obj, what)
+
+
 def _refuse_nonfinite(obj: Any, what: str) -> None:
     where = _nonfinite_where(obj, "")
     if where is not None:
@@ -457,11 +464,13 @@ def emit_columns(
     payload: Mapping[str, Any],
     header: str = "",
     out: TextIO | None = None,
+    digits: int = 10,
 ) -> None:
     """Stream a table or CSV of ``columns`` (equal-length 1-D arrays), or ``payload`` as JSON.
 
     Every float is checked to be finite before anything is written (see the module
-    docstring); the table is right-aligned from a first pass over the cells' widths.
+    docstring); the table is right-aligned from a first pass over the cells' widths, its
+    floats shown with ``digits`` significant digits (CSV: 17, exact).
     """
     stream = sys.stdout if out is None else out
     if fmt not in FORMATS:
@@ -487,14 +496,14 @@ def emit_columns(
     for chunk in _column_chunks(cols, n):
         for r in chunk:
             for j, v in enumerate(r):
-                widths[j] = max(widths[j], len(_fmt(v)))
+                widths[j] = max(widths[j], len(_fmt(v, digits)))
     if header:
         stream.write(header + "\n")
     stream.write("  ".join(c.rjust(w) for c, w in zip(names, widths, strict=True)).rstrip() + "\n")
     for chunk in _column_chunks(cols, n):
         stream.write(
             "".join(
-                "  ".join(_fmt(v).rjust(w) for v, w in zip(r, widths, strict=True)) + "\n"
+                "  ".join(_fmt(v, digits).rjust(w) for v, w in zip(r, widths, strict=True)) + "\n"
                 for r in chunk
             )
         )

@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import add_apparent_argument, finite_float, nonneg_float
+from mumodel.numeric.cli.common import add_apparent_argument, ranged
 from mumodel.numeric.formats import FIGURE_FORMATS
+from mumodel.numeric.limits import DATA_MAX_BYTES, DATA_MAX_ROWS, FIT_GRAINS_MAX, RANGES
 from mumodel.numeric.paper import FIG4
 
 __all__ = ["register"]
+
+_R = RANGES["fit"]
 
 
 def _plot_path(text: str) -> str:
@@ -32,28 +34,41 @@ def register(sub: Any) -> None:
         "(scipy.optimize.least_squares) inside the admissible domain, Jacobian from the "
         "derived sensitivity recursion; covariance absolute with an uncertainty column, else "
         "scaled by the reduced chi2. The classical Janssen fit p = p_inf (1 - exp(-z/lambda)) "
-        "is reported beside it. Settings as in `mumodel solve`.",
+        "is reported beside it. Settings as in `mumodel solve`. Ranges of the data: "
+        + "; ".join(f"{c} in {i}" for c, i in RANGES["data"].items())
+        + f"; at most {DATA_MAX_ROWS} rows and {DATA_MAX_BYTES // 2**20} MiB (counted in bytes "
+        "read, pipes too). Time and memory are linear in the rows (about 1 GiB at the cap).",
     )
     p.add_argument("data", metavar="DATA.csv", help="measured curve (CSV with a header)")
     p.add_argument("--model", required=True, choices=("homogeneous", "profile"))
-    p.add_argument("--mass", type=finite_float("mass"), default=FIG4.mass, help="grain mass in g")
     p.add_argument(
-        "--alpha", type=finite_float("alpha"), default=FIG4.alpha_deg, help="contact angle, degrees"
-    )
+        "--mass", type=ranged("fit", "mass"), default=FIG4.mass,
+        help=f"grain mass, in {_R['mass']}; the largest filled mass may need at most "
+        f"{FIT_GRAINS_MAX} grains",
+    )  # fmt: skip
     p.add_argument(
-        "--overweight", type=finite_float("overweight"), default=0.0, help="P0 in g (normal force)"
-    )
-    p.add_argument("--top-mu", type=nonneg_float("top-mu"), default=None, help="default: bulk mu")
+        "--alpha", type=ranged("fit", "alpha"), default=FIG4.alpha_deg,
+        help=f"contact angle, in {_R['alpha']}",
+    )  # fmt: skip
     p.add_argument(
-        "--top-alpha", type=finite_float("top-alpha"), default=None, help="default: --alpha"
-    )
+        "--overweight", type=ranged("fit", "overweight"), default=0.0,
+        help=f"P0 (normal force of the top contact), in {_R['overweight']}",
+    )  # fmt: skip
+    p.add_argument(
+        "--top-mu", type=ranged("fit", "top-mu"), default=None,
+        help=f"friction of the top contact, in {_R['top-mu']} (default: the bulk mu)",
+    )  # fmt: skip
+    p.add_argument(
+        "--top-alpha", type=ranged("fit", "top-alpha"), default=None,
+        help=f"angle of the top contact, in {_R['top-alpha']} (default: --alpha)",
+    )  # fmt: skip
     add_apparent_argument(p)
     p.add_argument(
         "--sigma",
-        type=nonneg_float("sigma"),
+        type=ranged("fit", "sigma"),
         default=None,
-        help="fix the wall friction (homogeneous: instead of fitting it; profile: required "
-        "unless --fit-sigma)",
+        help=f"fix the wall friction, in {_R['sigma']} (homogeneous: instead of fitting it; "
+        "profile: required unless --fit-sigma)",
     )
     p.add_argument("--fit-sigma", action="store_true", help="profile: fit sigma as well")
     p.add_argument("--format", default="table", choices=("table", "json"))
@@ -62,7 +77,7 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mumodel.numeric.cli.common import render_table
+    from mumodel.numeric.cli.common import emit_columns, render_table, require_finite
     from mumodel.numeric.fit import FitSetup, fit_curve, read_curve
     from mumodel.numeric.fit.report import payload, text_report
 
@@ -78,13 +93,19 @@ def run(args: argparse.Namespace) -> int:
     )
     data = read_curve(args.data)
     res = fit_curve(data, args.model, setup)
-    if args.format == "json":
-        text = json.dumps(payload(res), indent=2, allow_nan=False)
-    else:
-        text = text_report(res, lambda cols, rows: render_table(cols, rows, digits=6))
+    doc = payload(res)
+    require_finite(doc, "the JSON field")  # before the plot: all or nothing
     if args.plot is not None:
         from mumodel.numeric.figures.fitplot import save_fit_plot
 
         save_fit_plot(res, args.plot)
-    sys.stdout.write(text + "\n")
+    if args.format == "json":
+        emit_columns("json", [], [], doc)
+        return 0
+    before, names, columns, after = text_report(
+        res, lambda cols, rows: render_table(cols, rows, digits=6)
+    )
+    sys.stdout.write(before)
+    emit_columns("table", names, columns, {}, digits=6)  # streamed, one row per point
+    sys.stdout.write(after)
     return 0

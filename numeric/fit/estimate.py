@@ -27,6 +27,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -34,10 +35,18 @@ from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import DataError, InadmissibleError
+from mumodel.numeric.errors import DataError, InadmissibleError, ParameterError
+from mumodel.numeric.fit.compress import reduce_points
 from mumodel.numeric.fit.data import MeasuredCurve
 from mumodel.numeric.fit.janssen import JanssenFit, fit_janssen
-from mumodel.numeric.fit.model import FitModel, FitSetup, grains_for, make_model, off_grid
+from mumodel.numeric.fit.model import (
+    FitModel,
+    FitSetup,
+    grains_for,
+    interpolation,
+    make_model,
+    off_grid,
+)
 from mumodel.numeric.fit.statistics import LSQ_OPTIONS, Uncertainty, summarize
 from mumodel.numeric.solvers import solve
 
@@ -69,9 +78,9 @@ class FitResult:
     notes: list[str] = field(default_factory=list)
     evaluations: int = 0
 
-    @property
+    @cached_property
     def residuals(self) -> Array:
-        """Data minus model (g)."""
+        """Data minus model (g), computed once (the report reads it per row)."""
         return np.asarray(self.data.apparent_mass - self.fitted, dtype=np.float64)
 
 
@@ -86,11 +95,16 @@ def _complex_grad(f: Callable[[complex, complex], Any], mu: float, sigma: float)
     )
 
 
-def derived_quantities(model: FitModel, values: Array, cov: Array) -> dict[str, Any]:
+def derived_quantities(
+    model: FitModel, values: Array, cov: Array, defined: bool = True
+) -> dict[str, Any]:
     """Homogeneous quantities of the fitted bulk (``mu`` resp. ``mu0``, and ``sigma``).
 
     Standard errors by the delta method with the complex-step gradient of the generated
-    kernels (``saturation``, ``decay``, ``kJ_paper``, ``kJ_depth``, ``lambda_depth``).
+    kernels (``saturation``, ``decay``, ``kJ_paper``, ``kJ_depth``, ``lambda_depth``);
+    ``defined=False`` (the parameters' own errors are undefined: a singular covariance) leaves
+    them undefined too.  At ``mu = tan(alpha)`` (``vartheta = 0``) the column does not
+    saturate: there is no P_inf, decay length or k_J.
     """
     s = model.setup
     mu = float(values[0])
@@ -100,11 +114,12 @@ def derived_quantities(model: FitModel, values: Array, cov: Array) -> dict[str, 
     idx = [0] + ([model.names.index("sigma")] if "sigma" in model.names else [])
 
     def with_err(f: Callable[[Any, Any], Any]) -> dict[str, float | None]:
-        value = float(np.real(f(mu, sigma)))
-        grad = _complex_grad(f, mu, sigma)[: len(idx)]
-        sub = cov[np.ix_(idx, idx)]
-        var = float(grad @ sub @ grad)
-        ok = math.isfinite(var) and var >= 0 and math.isfinite(value)
+        with np.errstate(all="ignore"):
+            value = float(np.real(f(mu, sigma)))
+            grad = _complex_grad(f, mu, sigma)[: len(idx)]
+            sub = cov[np.ix_(idx, idx)]
+            var = float(grad @ sub @ grad)
+        ok = defined and math.isfinite(var) and var >= 0 and math.isfinite(value)
         return {
             "value": value if math.isfinite(value) else None,
             "stderr": math.sqrt(var) if ok else None,
@@ -119,8 +134,15 @@ def derived_quantities(model: FitModel, values: Array, cov: Array) -> dict[str, 
         "note": "homogeneous packing with the fitted bulk friction (mu, resp. mu0) and sigma; "
         "standard errors by the delta method (complex-step gradients of the generated kernels)",
     }
-    if sigma <= 0:
-        out["note"] += "; sigma = 0: no saturation (Pascal's law), k_J undefined"
+    flat = float(kern.vartheta(mu, a)) <= 0
+    if sigma <= 0 or flat:
+        out["note"] += (
+            "; sigma = 0: no saturation (Pascal's law), k_J undefined"
+            if sigma <= 0
+            else "; mu = tan(alpha): vartheta = sin(alpha) - mu cos(alpha) = 0, the column "
+            "does not saturate (P grows without bound), so P_inf, the decay length and k_J do "
+            "not exist"
+        )
         for key in (
             "P_inf",
             "decay_factor",
@@ -190,6 +212,100 @@ def _too_wide(model: FitModel, stats: Uncertainty) -> list[str]:
     return out
 
 
+Evaluator = Callable[[Array], tuple[Array, Array]]
+
+
+def _optimise(
+    model: FitModel, x: Array, y: Array, inv_w: Array, starts: Sequence[Array]
+) -> tuple[Any, int]:
+    """The best least-squares solution over ``starts`` (internal coordinates) and the number
+    of model evaluations.
+
+    With many more points than contacts the starts run on the reduced problem of
+    :mod:`~mumodel.numeric.fit.compress` (the same steps at a cost per contact; checked
+    against the full chi-square at the first start), and the best is polished on the full
+    residuals, whose solution is the one reported.
+    """
+    a = model.reported_matrix()
+    grains = grains_for(x, model.setup.mass)
+    count = [0]
+
+    def cached(f: Evaluator) -> Evaluator:
+        last: dict[bytes, tuple[Array, Array]] = {}
+
+        def g(z: Array) -> tuple[Array, Array]:
+            key = np.asarray(z, dtype=np.float64).tobytes()
+            if key not in last:
+                count[0] += 1
+                last.clear()
+                last[key] = f(a @ z)
+            return last[key]
+
+        return g
+
+    at_points = cached(model.at(x))
+    # einsum, not a BLAS product: (n, Q) @ (Q, Q) is slow in threaded BLAS for tall n
+    full = (
+        lambda z: np.asarray((at_points(z)[0] - y) * inv_w, dtype=np.float64),
+        lambda z: np.einsum("nq,qr,n->nr", at_points(z)[1], a, inv_w),
+    )
+    problem = full
+    lo, wt = interpolation(x, model.setup.mass, grains)
+    reduced = reduce_points(lo, wt, inv_w, y, grains + 1) if x.size > 2 * (grains + 1) else None
+    if reduced is not None:
+        red = reduced
+        at_contacts = cached(lambda theta: model.contacts_curve(theta, grains)[1:])
+        short = (
+            lambda z: red.residual(at_contacts(z)[0]),
+            lambda z: red.apply(np.einsum("qc,qr->cr", at_contacts(z)[1], a)),
+        )
+        r0, scale = full[0](starts[0]), float((y * inv_w) @ (y * inv_w))
+        if abs(red.chi2(at_contacts(starts[0])[0]) - float(r0 @ r0)) <= 1e-8 * scale:
+            problem = short
+        else:
+            reduced = None
+
+    def run(fun: Callable[[Array], Array], jac: Callable[[Array], Array], z0: Array) -> Any:
+        bounds = (model.lower, model.upper)
+        return least_squares(fun, z0, jac=jac, bounds=bounds, **LSQ_OPTIONS, max_nfev=500)
+
+    best = None
+    for start in starts:
+        res = run(*problem, start)
+        if best is None or res.cost < best.cost:
+            best = res
+    assert best is not None
+    if reduced is not None:
+        best = run(*full, best.x)
+    return best, count[0]
+
+
+def _check_starts(model: FitModel, starts: Sequence[Array]) -> list[Array]:
+    """The start points as arrays, each inside the admissible box (:class:`ParameterError`)."""
+    points = [np.asarray(s, dtype=np.float64) for s in starts]
+    if not points:
+        raise ParameterError(
+            "starts must hold at least one start point (or be None for the model's own)"
+        )
+    names = ", ".join(model.internal)
+    for z in points:
+        if z.shape != (model.size,):
+            raise ParameterError(
+                f"starts: each start point must have {model.size} values ({names}) "
+                f"(got shape {z.shape})"
+            )
+        if not (np.all(z >= model.lower) and np.all(z <= model.upper)):  # NaN fails too
+            shown = "[" + ", ".join(f"{v:g}" for v in z) + "]"
+            box = ", ".join(
+                f"{name} in [{lo:g}, {hi:g}]"
+                for name, lo, hi in zip(model.internal, model.lower, model.upper, strict=True)
+            )
+            raise ParameterError(
+                f"starts: the start point {shown} lies outside the admissible box ({box})"
+            )
+    return points
+
+
 def fit_curve(
     data: MeasuredCurve,
     kind: str,
@@ -205,6 +321,13 @@ def fit_curve(
     model = make_model(kind, setup)
     n, p = data.size, model.size
     given = data.uncertainty is not None
+    if starts is not None:
+        starts = _check_starts(model, starts)
+    if n and not np.any(data.filled_mass > 0):
+        raise DataError(
+            f"DATA {data.source}: every point is at filled mass 0, where the apparent mass is "
+            "the overweight whatever the friction: the data cannot determine the model"
+        )
     if n < p:
         raise DataError(
             f"DATA {data.source} has {n} points; the {kind} model has {p} parameters "
@@ -217,40 +340,10 @@ def fit_curve(
         )
     x, y = data.filled_mass, data.apparent_mass
     w = data.uncertainty if data.uncertainty is not None else np.ones(n)
-    grains_for(x, setup.mass)
-    a = model.reported_matrix()
-    count = [0]
-    last: dict[bytes, tuple[Array, Array]] = {}
-
-    def evaluate(z: Array) -> tuple[Array, Array]:
-        key = np.asarray(z, dtype=np.float64).tobytes()
-        if key not in last:
-            count[0] += 1
-            last.clear()
-            last[key] = model.evaluate(a @ z, x)
-        return last[key]
-
-    def fun(z: Array) -> Array:
-        return np.asarray((evaluate(z)[0] - y) / w, dtype=np.float64)
-
-    def jac(z: Array) -> Array:
-        return np.asarray((evaluate(z)[1] @ a) / w[:, None], dtype=np.float64)
-
-    best = None
-    for start in model.start_values() if starts is None else starts:
-        res = least_squares(
-            fun,
-            start,
-            jac=jac,
-            bounds=(model.lower, model.upper),
-            **LSQ_OPTIONS,
-            max_nfev=500,
-        )
-        if best is None or res.cost < best.cost:
-            best = res
-    assert best is not None
+    inv_w = 1.0 / w
+    best, evaluations = _optimise(model, x, y, inv_w, starts or model.start_values())
     z = best.x
-    theta = a @ z
+    theta = model.reported_matrix() @ z
     fitted, j_rep = model.evaluate(theta, x)
     stats = summarize(model.names, theta, j_rep / w[:, None], (fitted - y) / w, given=given)
     warnings = _at_bound(model, z, best.active_mask) + list(stats.warnings)
@@ -279,10 +372,11 @@ def fit_curve(
             "--top-mu/--top-alpha and --overweight"
         )
     cx, cy, _ = model.contacts_curve(theta, grains)
-    derived = derived_quantities(model, theta, stats.covariance)
+    defined = all(e is not None for e in stats.stderr)
+    derived = derived_quantities(model, theta, stats.covariance, defined)
     janssen = fit_janssen(x, y, data.uncertainty) if n >= 2 and not (n == 2 and not given) else None
     if janssen is None:
         notes.append("the classical Janssen fit needs at least 2 points (3 without uncertainties)")
     return FitResult(
-        model, data, theta, stats, fitted, cx, cy, derived, janssen, warnings, notes, count[0]
+        model, data, theta, stats, fitted, cx, cy, derived, janssen, warnings, notes, evaluations
     )

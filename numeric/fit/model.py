@@ -13,7 +13,8 @@ convention) follow ``mumodel solve``: the top contact has the bulk friction (``m
 
 **Admissible box.**  The fit runs inside a box in which every packing is admissible (no wall
 and no contact in tension, for any overweight): every ``mu_{i,i+1}`` in ``[mu_lo, tan alpha]``
-and ``sigma`` in ``[0, eta(mu_lo)]`` -- the ensemble's rule (README) with ``mu_lo = 0``, or,
+and ``sigma`` in ``[0, eta(mu_lo)]`` (both capped at ``COEFF_MAX``, the range of every
+friction coefficient) -- the ensemble's rule (README) with ``mu_lo = 0``, or,
 for a fixed ``sigma`` above ``eta(0) = cot alpha``, the ``mu_lo`` with ``eta(mu_lo) = sigma``.
 Inside it both the gain and the source of the recursion are positive.  For the profile the
 box is a box in ``(mu0, mu_{0,1} = mu0 + b, c)`` with ``c`` in ``[0, C_MAX]``: for ``c >= 0``
@@ -40,6 +41,7 @@ Examples
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,6 +50,7 @@ from numpy.typing import NDArray
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.fit.sensitivity import apparent_sensitivities, sensitivities
+from mumodel.numeric.limits import COEFF_MAX, FIT_GRAINS_MAX, RANGES
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import FIG4
 from mumodel.numeric.result import APPARENT_MASS_CONVENTIONS
@@ -63,7 +66,7 @@ C_MAX = 50.0
 """Upper bound of the profile's decay rate ``c``: beyond it ``e^{-c}`` < 2e-22 and only the
 first contact differs from the bulk, so larger values change nothing in double precision."""
 
-MAX_GRAINS = 10**6
+MAX_GRAINS = FIT_GRAINS_MAX
 """Largest column the fit builds (filled mass / grain mass)."""
 
 _WHOLE = 1e-9
@@ -86,22 +89,21 @@ class FitSetup:
     fit_sigma: bool = False
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.mass) and self.mass > 0):
-            raise ParameterError(f"mass must be > 0 g (got {self.mass:g})")
-        for name, deg in (("alpha", self.alpha_deg), ("top-alpha", self.top_alpha_deg)):
-            if deg is not None and not 0 < deg < 90:
-                raise ParameterError(f"{name} must lie in (0, 90) degrees (got {deg:g})")
-        if not (math.isfinite(self.overweight) and self.overweight >= 0):
-            raise ParameterError(f"overweight must be >= 0 g (got {self.overweight:g})")
-        if self.top_mu is not None and not (math.isfinite(self.top_mu) and self.top_mu >= 0):
-            raise ParameterError(f"top-mu must be >= 0 (got {self.top_mu:g})")
+        table = RANGES["fit"]
+        table["mass"].check("mass", self.mass)
+        table["alpha"].check("alpha_deg", self.alpha_deg)
+        table["overweight"].check("overweight", self.overweight)
+        if self.top_alpha_deg is not None:
+            table["top-alpha"].check("top_alpha_deg", self.top_alpha_deg)
+        if self.top_mu is not None:
+            table["top-mu"].check("top_mu", self.top_mu)
+        if self.sigma is not None:
+            table["sigma"].check("sigma", self.sigma)
         if self.apparent not in APPARENT_MASS_CONVENTIONS:
             raise ParameterError(
                 f"apparent must be one of {', '.join(APPARENT_MASS_CONVENTIONS)} "
                 f"(got {self.apparent!r})"
             )
-        if self.sigma is not None and not (math.isfinite(self.sigma) and self.sigma >= 0):
-            raise ParameterError(f"sigma must be >= 0 (got {self.sigma:g})")
 
     @property
     def alpha(self) -> float:
@@ -110,14 +112,14 @@ class FitSetup:
 
     @property
     def tan_alpha(self) -> float:
-        """``tan(alpha)``: the largest admissible ``mu``."""
-        return math.tan(self.alpha)
+        """``tan(alpha)``: the largest admissible ``mu`` (at most ``COEFF_MAX``)."""
+        return min(math.tan(self.alpha), COEFF_MAX)
 
     def mu_lower(self) -> float:
         """``mu_lo``: 0, or the ``mu`` with ``eta(mu) = sigma`` for a fixed large ``sigma``."""
         if self.sigma is None:
             return 0.0
-        t, s = self.tan_alpha, self.sigma
+        t, s = math.tan(self.alpha), self.sigma
         return max(0.0, (s * t - 1.0) / (t + s))
 
     def describe(self) -> dict[str, object]:
@@ -255,12 +257,22 @@ class FitModel:
     def evaluate(self, theta: Array, filled_mass: Array) -> tuple[Array, Array]:
         """Apparent mass at ``filled_mass`` (interpolated between contacts) and its Jacobian
         ``(n, Q)`` with respect to the reported parameters."""
+        return self.at(filled_mass)(theta)
+
+    def at(self, filled_mass: Array) -> Callable[[Array], tuple[Array, Array]]:
+        """:meth:`evaluate` at fixed filled masses, with the column's length and the
+        interpolation worked out once (a fit evaluates the same points many times)."""
         grains = grains_for(filled_mass, self.setup.mass)
-        _, y, J = self.contacts_curve(theta, grains)
         lo, w = interpolation(filled_mass, self.setup.mass, grains)
-        value = (1 - w) * y[lo] + w * y[lo + 1]
-        jac = (1 - w)[:, None] * J[:, lo].T + w[:, None] * J[:, lo + 1].T
-        return value, jac
+        hi, v = lo + 1, (1 - w)[:, None]
+
+        def evaluate(theta: Array) -> tuple[Array, Array]:
+            _, y, J = self.contacts_curve(theta, grains)
+            jt = np.ascontiguousarray(J.T)  # (grains + 1, Q): gather whole rows
+            value = (1 - w) * y[lo] + w * y[hi]
+            return value, v * jt[lo] + w[:, None] * jt[hi]
+
+        return evaluate
 
     def start_values(self) -> list[Array]:
         """Internal start points inside the box (the paper's values and a few others)."""
@@ -294,14 +306,15 @@ class FitModel:
 
 def grains_for(filled_mass: Array, mass: float) -> int:
     """Grains needed to reach the largest filled mass (at least one)."""
-    top = float(np.max(filled_mass)) / mass if filled_mass.size else 0.0
-    n = max(1, math.ceil(top - _WHOLE * max(1.0, top)))
-    if n > MAX_GRAINS:
+    largest = float(np.max(filled_mass)) if filled_mass.size else 0.0
+    top = largest / mass
+    if top - _WHOLE * max(1.0, top) > MAX_GRAINS:
         raise ParameterError(
-            f"filled mass {float(np.max(filled_mass)):g} g needs {n} grains of {mass:g} g; the "
-            f"fit builds at most {MAX_GRAINS} (check --mass)"
+            f"the grain mass (--mass) must be at least {largest / MAX_GRAINS:.3g} g for these "
+            f"data (got {mass:g} g): the largest filled mass {largest:g} g needs {top:.3g} "
+            f"grains, and the fit builds at most {MAX_GRAINS}"
         )
-    return n
+    return max(1, math.ceil(top - _WHOLE * max(1.0, top)))
 
 
 def interpolation(filled_mass: Array, mass: float, grains: int) -> tuple[NDArray[np.intp], Array]:
@@ -332,7 +345,7 @@ def make_model(kind: str, setup: FitSetup) -> FitModel:
     if kind not in MODELS:
         raise ParameterError(f"model must be one of {', '.join(MODELS)} (got {kind!r})")
     mu_lo, mu_hi = setup.mu_lower(), setup.tan_alpha
-    sig_hi = float(kern.eta(mu_lo, setup.alpha))  # a fitted sigma: mu_lo = 0
+    sig_hi = min(float(kern.eta(mu_lo, setup.alpha)), COEFF_MAX)  # a fitted sigma: mu_lo = 0
     if kind == "homogeneous":
         if setup.fit_sigma:
             raise ParameterError(

@@ -56,14 +56,17 @@ def _janssen(j: JanssenFit, res: FitResult) -> dict[str, Any]:
     return {
         "form": "p(z) = p_inf (1 - exp(-z/lambda)), z = filled mass (g), lambda in g",
         **_stats(j.stats),
-        "model": j.model.tolist(),
-        "residuals": (res.data.apparent_mass - j.model).tolist(),
+        "model": j.model,
+        "residuals": res.data.apparent_mass - j.model,
         "at_bound": j.at_bound,
     }
 
 
 def payload(res: FitResult) -> dict[str, Any]:
-    """The JSON document of a fit (keys as documented in the README, "Fitting")."""
+    """The JSON document of a fit (keys as documented in the README, "Fitting").
+
+    The per-point and per-contact vectors are NumPy arrays, for a streaming JSON writer
+    (``mumodel.numeric.cli.common.emit``) to write in chunks."""
     m = res.model
     d = res.data
     out: dict[str, Any] = {
@@ -84,16 +87,16 @@ def payload(res: FitResult) -> dict[str, Any]:
         "mu_{0,1}); every packing in it is admissible",
         "data": {"source": d.source, "points": d.size},
         "curve": {
-            "filled_mass": res.curve_filled.tolist(),
-            "apparent_mass": res.curve_apparent.tolist(),
+            "filled_mass": res.curve_filled,
+            "apparent_mass": res.curve_apparent,
             "meaning": "fitted apparent mass at filled mass 0 (top contact) and at every contact",
         },
         "residuals": {
-            "filled_mass": d.filled_mass.tolist(),
-            "apparent_mass": d.apparent_mass.tolist(),
-            "uncertainty": None if d.uncertainty is None else d.uncertainty.tolist(),
-            "model": res.fitted.tolist(),
-            "residual": res.residuals.tolist(),
+            "filled_mass": d.filled_mass,
+            "apparent_mass": d.apparent_mass,
+            "uncertainty": d.uncertainty,
+            "model": res.fitted,
+            "residual": res.residuals,
             "meaning": "residual = data - model (g)",
         },
         "derived": res.derived,
@@ -113,8 +116,11 @@ def _pm(value: float | None, err: float | None, digits: int = 6) -> str:
     return f"{value:.{digits}g} +/- {err:.2g}"
 
 
-def text_report(res: FitResult, table: Any) -> str:
-    """The plain-text report; ``table(columns, rows)`` renders a table."""
+def text_report(res: FitResult, table: Any) -> tuple[str, list[str], list[Any], str]:
+    """The plain-text report as ``(text before, names, columns, text after)`` its residual
+    table, one row per data point, whose columns (arrays, or ``"-"`` for a missing
+    uncertainty) a streaming writer renders; ``table(columns, rows)`` renders the small
+    tables of the text."""
     st, m = res.stats, res.model
     lines = [
         f"# mumodel fit: {m.kind} model, {res.data.size} points from {res.data.source}; "
@@ -133,7 +139,7 @@ def text_report(res: FitResult, table: Any) -> str:
         table(
             ["", *st.names],
             [
-                [n, *[("nan" if not math.isfinite(v) else round(float(v), 4)) for v in row]]
+                [n, *[("undefined" if not math.isfinite(v) else round(float(v), 4)) for v in row]]
                 for n, row in zip(st.names, st.correlation, strict=True)
             ],
         ),
@@ -183,25 +189,17 @@ def text_report(res: FitResult, table: Any) -> str:
             "k_J of the fitted bulk: "
             + "; ".join(f"{k} = {_pm(v['value'], v['stderr'])}" for k, v in kj if v)
         )
-    lines.append("")
-    resid_rows = []
-    for k in range(res.data.size):
-        row: list[Any] = [
-            float(res.data.filled_mass[k]),
-            float(res.data.apparent_mass[k]),
-            float(res.data.uncertainty[k]) if res.data.uncertainty is not None else "-",
-            float(res.fitted[k]),
-            float(res.residuals[k]),
-        ]
-        if j is not None:
-            row += [float(j.model[k]), float(res.data.apparent_mass[k] - j.model[k])]
-        resid_rows.append(row)
-    cols = ["filled_mass", "apparent_mass", "uncertainty", "mu_model", "residual"]
+    d = res.data
+    columns: list[Any] = [
+        d.filled_mass,
+        d.apparent_mass,
+        d.uncertainty if d.uncertainty is not None else ["-"] * d.size,
+        res.fitted,
+        res.residuals,
+    ]
+    names = ["filled_mass", "apparent_mass", "uncertainty", "mu_model", "residual"]
     if j is not None:
-        cols += ["janssen", "janssen_residual"]
-    lines.append(table(cols, resid_rows))
-    for w in res.warnings:
-        lines.append(f"WARNING: {w}")
-    for n in res.notes:
-        lines.append(f"note: {n}")
-    return "\n".join(lines)
+        columns += [j.model, d.apparent_mass - j.model]
+        names += ["janssen", "janssen_residual"]
+    after = [f"WARNING: {w}" for w in res.warnings] + [f"note: {n}" for n in res.notes]
+    return "\n".join(lines) + "\n\n", names, columns, "".join(line + "\n" for line in after)

@@ -125,9 +125,15 @@ def summarize(
     rank = int(np.count_nonzero(s > cutoff))
     condition = math.inf if rank < p or smax == 0 else smax / float(s.min())
     inv = np.where(s > cutoff, 1.0 / np.where(s > cutoff, s, 1.0) ** 2, 0.0)
-    cov = (vt.T * inv) @ vt / np.outer(scale, scale)
-    if not given:
-        cov = cov * (chi2 / dof if dof > 0 else math.nan)
+    unscaled = (vt.T * inv) @ vt / np.outer(scale, scale)
+    cov = unscaled if given else unscaled * (chi2 / dof if dof > 0 else math.nan)
+    notes: list[str] = []
+    if not given and dof > 0 and chi2 == 0:
+        notes.append(
+            "the residuals are all zero (chi2 = 0): the data lie exactly on the model, so the "
+            "errors scaled by the residual variance are 0 -- give an uncertainty column for "
+            "errors from the measurement"
+        )
     zero = [names[j] for j in range(p) if norms[j] == 0]
     for name in zero:
         warnings.append(
@@ -146,14 +152,17 @@ def summarize(
         )
     diag = np.diag(cov)
     stderr: list[float | None] = [
-        float(math.sqrt(v)) if math.isfinite(v) and v > 0 and rank == p else None for v in diag
+        float(math.sqrt(v)) if math.isfinite(v) and v >= 0 and rank == p else None for v in diag
     ]
+    # correlations do not depend on the scale of the covariance: from the unscaled one, so
+    # they stay defined when the residual variance is 0
+    base = np.diag(unscaled)
     with np.errstate(invalid="ignore", divide="ignore"):
-        sd = np.sqrt(np.where(diag > 0, diag, np.nan))
-        corr = cov / np.outer(sd, sd)
-    corr = np.where(np.isfinite(corr), corr, np.nan)
+        sd = np.sqrt(np.where(base > 0, base, np.nan))
+        corr = unscaled / np.outer(sd, sd)
+    corr = np.where(np.isfinite(corr), np.clip(corr, -1.0, 1.0), np.nan)
     np.fill_diagonal(corr, 1.0)
-    notes = [
+    notes += [
         f"{names[a]} and {names[b]} are strongly correlated ({corr[a, b]:+.4f})"
         for a in range(p)
         for b in range(a + 1, p)

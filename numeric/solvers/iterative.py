@@ -63,6 +63,11 @@ def recursion_coefficients(p: Packing, g: float = 1.0) -> tuple[Array, Array]:
     )
 
 
+_FEW_CHAINS = 4
+"""Up to this many chains the recursion runs chain by chain in Python floats (measured: at
+10^5 grains one chain takes about 20 ms, the per-step NumPy loop 230 ms for two chains)."""
+
+
 def run_recursion(source: Array, gain: Array, start: Array) -> Array:
     """Run ``x_i = source_i + gain_i x_{i-1}`` from ``x_{-1} = start`` along axis 1.
 
@@ -72,15 +77,19 @@ def run_recursion(source: Array, gain: Array, start: Array) -> Array:
     [[1.0, 1.5, 1.75]]
     """
     k, n = source.shape
-    if k == 1:
-        # one long chain: a plain Python loop over floats beats per-step NumPy calls
-        s, gn = source[0].tolist(), gain[0].tolist()
-        x = float(start[0])
-        row = [0.0] * n
-        for j in range(n):
-            x = s[j] + gn[j] * x
-            row[j] = x
-        return np.asarray([row], dtype=np.float64)
+    if k <= _FEW_CHAINS:
+        # few long chains (one packing, or its sensitivities): a plain Python loop over floats
+        # per chain beats three NumPy calls per step
+        rows = []
+        for c in range(k):
+            s, gn = source[c].tolist(), gain[c].tolist()
+            x = float(start[c])
+            row = [0.0] * n
+            for j in range(n):
+                x = s[j] + gn[j] * x
+                row[j] = x
+            rows.append(row)
+        return np.asarray(rows, dtype=np.float64).reshape(k, n)
     # walk along the grains with configurations contiguous in memory
     src_t = np.ascontiguousarray(source.T)
     gain_t = np.ascontiguousarray(gain.T)
