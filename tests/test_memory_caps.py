@@ -76,3 +76,31 @@ def test_paper_at_the_size_cap_fits_1_gib(tmp_path: Path) -> None:
     proc = _run("verify", "--paper", str(paper))
     assert proc.returncode == 2  # none of the paper's labels: one line, within the limit
     assert proc.stderr.decode().count("\n") == 1
+
+
+def test_kj_compare_adds_no_column_per_pair() -> None:
+    """The classical ratios depend on mu alone, so ``--compare`` must not store one value per
+    (mu, mu_w) pair: four such columns of doubles put ``kj --compare`` at the pair cap at
+    269 MB, beyond the README's 0.2 GiB.  Measured with tracemalloc (NumPy reports its
+    buffers to it) as the growth of the peak while the command's columns are built, here
+    under 4 bytes per pair -- one column of doubles is 8."""
+    import tracemalloc
+
+    import numpy as np
+
+    from mumodel.numeric.cli.kj import columns
+
+    pairs = 10**6
+    mu, mu_w = np.array([0.5, 0.6]), np.linspace(0.01, 0.2, pairs // 2)
+
+    def peak(compare: bool) -> int:
+        tracemalloc.start()
+        try:
+            cols = columns(mu, mu_w, np.pi / 4, compare=compare)
+            assert len(cols["mu"]) == pairs
+            return tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+
+    plain, compared = peak(False), peak(True)
+    assert compared - plain < 4 * pairs, (plain, compared)

@@ -36,6 +36,7 @@ from mumodel.numeric.number_rule import (
 
 __all__ = [
     "FORMATS",
+    "Broadcast",
     "Records",
     "add_apparent_argument",
     "add_quiet_argument",
@@ -289,8 +290,41 @@ def render_table(columns: Sequence[str], rows: Sequence[Sequence[Any]], digits: 
 _CHUNK = 8192
 
 
+class Broadcast:
+    """A column of one value per grid row or per grid column, laid out over a grid of
+    ``shape`` row after row without being stored: ``axis=0`` repeats each of ``values`` for a
+    whole row, ``axis=1`` repeats ``values`` in every row.  Slices are NumPy arrays.
+
+    Examples
+    --------
+    >>> col = Broadcast(np.array([1.0, 2.0]), (2, 3), axis=0)
+    >>> len(col), col[1:5].tolist()
+    (6, [1.0, 1.0, 2.0, 2.0])
+    """
+
+    def __init__(self, values: Any, shape: tuple[int, int], axis: int) -> None:
+        self.values = np.asarray(values)
+        self.axis = axis
+        view = self.values[:, None] if axis == 0 else self.values[None, :]
+        self.grid = np.broadcast_to(view, shape)
+        self.dtype = self.values.dtype
+
+    def __len__(self) -> int:
+        return int(self.grid.size)
+
+    def __getitem__(self, rows: slice) -> Any:
+        return self.grid.flat[rows]  # a copy of those rows only
+
+    def first_nonfinite(self) -> int | None:
+        """The first row whose value is not finite, or ``None``."""
+        if self.dtype.kind not in "fc" or bool(np.all(np.isfinite(self.values))):
+            return None
+        j = int(np.argmax(~np.isfinite(self.values)))
+        return j * self.grid.shape[1] if self.axis == 0 else j
+
+
 def _as_column(values: Any) -> Any:
-    if isinstance(values, np.ndarray):
+    if isinstance(values, (np.ndarray, Broadcast)):
         return values
     return list(values)
 
@@ -316,7 +350,9 @@ class Records:
     """
 
     def __init__(self, columns: Mapping[str, Any]) -> None:
-        self.columns = {k: np.asarray(v) for k, v in columns.items()}
+        self.columns = {
+            k: v if isinstance(v, Broadcast) else np.asarray(v) for k, v in columns.items()
+        }
         self.n = len(next(iter(self.columns.values()))) if self.columns else 0
 
     def __len__(self) -> int:
@@ -332,9 +368,16 @@ class Records:
 
 def _nonfinite_where(obj: Any, path: str) -> str | None:
     """The path of the first non-finite float in ``obj``, or ``None``."""
+    if isinstance(obj, Broadcast):
+        j = obj.first_nonfinite()
+        return None if j is None else f"{path}[{j}]"
     if isinstance(obj, Records):
         for k, col in obj.columns.items():
-            if col.dtype.kind in "fc" and not bool(np.all(np.isfinite(col))):
+            if isinstance(col, Broadcast):
+                j = col.first_nonfinite()
+                if j is not None:
+                    return f"{path}[{j}].{k}"
+            elif col.dtype.kind in "fc" and not bool(np.all(np.isfinite(col))):
                 j = int(np.argmax(~np.isfinite(col)))
                 return f"{path}[{j}].{k}"
         return None

@@ -11,6 +11,7 @@ import numpy as np
 from mumodel.numeric.cli.common import (
     FORMATS,
     LIST_MAX,
+    Broadcast,
     Records,
     bounded_float,
     emit_columns,
@@ -59,9 +60,43 @@ def register(sub: Any) -> None:
     p.set_defaults(handler=run)
 
 
+_CLASSICAL = ("phi_deg", "K0_jaky", "Ka_rankine", "K_en1991_4")
+
+
+def columns(mu: Any, mu_w: Any, alpha: float, compare: bool = False) -> dict[str, Any]:
+    """The output columns, one row per (mu, mu_w) pair, mu_w varying fastest; with
+    ``compare`` the classical ratios of :mod:`mumodel.numeric.lateral`.  Columns of one
+    value per mu or per mu_w are :class:`~mumodel.numeric.cli.common.Broadcast` views, not
+    stored per pair."""
+    from mumodel.numeric.janssen import kj_curve
+
+    curve = kj_curve(mu, mu_w, alpha)
+    shape = curve.kJ_paper.shape
+    cols: dict[str, Any] = {
+        "mu": Broadcast(curve.mu, shape, axis=0),
+        "mu_w": Broadcast(curve.mu_w, shape, axis=1),
+        "kJ_paper": curve.kJ_paper.ravel(),
+        "kJ_depth": curve.kJ_depth.ravel(),
+        "lambda_paper_over_d": curve.lambda_paper.ravel(),
+        "lambda_depth_over_d": curve.lambda_depth.ravel(),
+    }
+    if compare:
+        from mumodel.numeric import lateral
+
+        fns = (
+            lateral.friction_angle_deg,
+            lateral.jaky_k0,
+            lateral.rankine_ka,
+            lateral.en1991_4_k,
+        )
+        for name, fn in zip(_CLASSICAL, fns, strict=True):  # one value per mu, not per pair
+            cols[name] = Broadcast(np.asarray(fn(curve.mu), dtype=np.float64), shape, axis=0)
+    return cols
+
+
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.errors import ParameterError
-    from mumodel.numeric.janssen import check_kj_domain, kj_curve
+    from mumodel.numeric.janssen import check_kj_domain
     from mumodel.numeric.limits import check_kj_range
 
     if not 0 < args.alpha < 90:
@@ -75,16 +110,7 @@ def run(args: argparse.Namespace) -> int:
     mu, mu_w = np.asarray(args.mu, dtype=np.float64), np.asarray(args.mu_w, dtype=np.float64)
     check_kj_domain(mu, mu_w, alpha)
     check_kj_range(mu, mu_w, alpha)
-    curve = kj_curve(mu, mu_w, alpha)
-    shape = curve.kJ_paper.shape
-    cols = {
-        "mu": np.broadcast_to(curve.mu[:, None], shape).ravel(),
-        "mu_w": np.broadcast_to(curve.mu_w[None, :], shape).ravel(),
-        "kJ_paper": curve.kJ_paper.ravel(),
-        "kJ_depth": curve.kJ_depth.ravel(),
-        "lambda_paper_over_d": curve.lambda_paper.ravel(),
-        "lambda_depth_over_d": curve.lambda_depth.ravel(),
-    }
+    cols = columns(mu, mu_w, alpha, compare=args.compare)
     sources = {
         "kJ_paper": "eq. (kj) of the paper",
         "kJ_depth": "from the decay length in real depth",
@@ -94,15 +120,7 @@ def run(args: argparse.Namespace) -> int:
     if args.compare:
         from mumodel.numeric import lateral
 
-        extra = {
-            "phi_deg": lateral.friction_angle_deg,
-            "K0_jaky": lateral.jaky_k0,
-            "Ka_rankine": lateral.rankine_ka,
-            "K_en1991_4": lateral.en1991_4_k,
-        }
-        for name, fn in extra.items():
-            cols[name] = np.asarray(fn(cols["mu"]), dtype=np.float64)
-        names += list(extra)
+        names += list(_CLASSICAL)
         sources["phi_deg"] = "phi = arctan(mu), mu the grain-grain (internal) friction"
         sources.update(lateral.SOURCES)
         header += (
