@@ -13,11 +13,11 @@ from mumodel.numeric.cli.common import (
     LIST_MAX,
     Broadcast,
     Records,
-    bounded_float,
     emit_columns,
     float_list,
+    ranged,
 )
-from mumodel.numeric.limits import FORCE_MAX, KJ_POINTS_MAX
+from mumodel.numeric.limits import FORCE_MAX, KJ_POINTS_MAX, RANGES
 
 __all__ = ["register"]
 
@@ -46,9 +46,9 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--alpha",
-        type=bounded_float("--alpha", 0.0, 90.0, lo_open=True, hi_open=True),
+        type=ranged("kj", "alpha"),
         default=45.0,
-        help="degrees in (0, 90)",
+        help=f"contact angle, in {RANGES['kj']['alpha']}",
     )
     p.add_argument(
         "--compare",
