@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import re
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -157,3 +158,62 @@ def test_integer_option_types(text: str) -> None:
             continue
         assert "\n" not in message
         assert message.startswith("--")
+
+
+FIT_FLOATS = ("--mass", "--alpha", "--overweight", "--top-mu", "--top-alpha", "--sigma")
+FIT_DATA = "filled_mass,apparent_mass,uncertainty\n10,8,1\n20,15,1\n30,21,1\n"
+
+
+@settings(max_examples=120, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])  # fmt: skip
+@given(
+    values=st.dictionaries(st.sampled_from(FIT_FLOATS), TEXT, min_size=1, max_size=3),
+    fmt=st.sampled_from(["table", "json"]),
+)
+def test_fit_options(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, values: dict[str, str], fmt: str
+) -> None:
+    data = tmp_path / "d.csv"
+    data.write_text(FIT_DATA, encoding="utf-8")
+    argv = ["fit", str(data), "--model", "homogeneous", "--format", fmt]
+    for option, text in values.items():
+        argv.append(f"{option}={text}")
+    _check(*_run(capsys, argv), argv)
+
+
+@settings(max_examples=120, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])  # fmt: skip
+@given(cells=st.lists(TEXT, min_size=3, max_size=3))
+def test_fit_data_cells(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, cells: list[str]
+) -> None:
+    data = tmp_path / "d.csv"
+    data.write_text(FIT_DATA + ",".join(cells) + "\n", encoding="utf-8")
+    argv = ["fit", str(data), "--model", "homogeneous", "--format", "json"]
+    _check(*_run(capsys, argv), argv)
+
+
+ENVELOPE_FLOATS = (
+    "--mass",
+    "--alpha",
+    "--mu-max",
+    "--sigma-max",
+    "--overweight",
+    "--top-mu-max",
+    "--rolling",
+)
+
+
+@settings(max_examples=80, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])  # fmt: skip
+@given(
+    values=st.dictionaries(st.sampled_from(ENVELOPE_FLOATS), TEXT, min_size=1, max_size=3),
+    cones=st.sampled_from(["paper", "coulomb"]),
+)
+def test_envelope_options(
+    capsys: pytest.CaptureFixture[str], values: dict[str, str], cones: str
+) -> None:
+    argv = ["envelope", "--grains", "3", "--torque", "--cones", cones, "--format", "json"]
+    for option, text in values.items():
+        argv.append(f"{option}={text}")
+    _check(*_run(capsys, argv), argv)
