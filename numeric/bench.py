@@ -434,14 +434,18 @@ def case_documents(repeat: int, quick: bool) -> list[BenchResult]:
     return out
 
 
-def _fit_data(path: str, kind: str, points: int) -> None:
-    """A synthetic curve from the model plus seeded noise (0.3 g), with an uncertainty column."""
+def _fit_data(path: str, kind: str, points: int, grains: int | None = None) -> None:
+    """A synthetic curve from the model plus seeded noise (0.3 g), with an uncertainty column:
+    one point per contact, or ``points`` evenly over ``grains`` grains (between contacts)."""
     if kind == "homogeneous":
         model, theta = make_model(kind, FitSetup()), [FIG4.mu0, FIG4.sigma]
     else:
         setup = FitSetup(overweight=FIG4.overweight, sigma=FIG4.sigma)
         model, theta = make_model(kind, setup), [FIG4.mu0, -FIG4.b, FIG4.c]
-    x = FIG4.mass * np.arange(1, points + 1, dtype=np.float64)
+    if grains is None:
+        x = FIG4.mass * np.arange(1, points + 1, dtype=np.float64)
+    else:
+        x = np.linspace(FIG4.mass / 3, FIG4.mass * grains, points)
     y, _ = model.evaluate(np.asarray(theta), x)
     y = y + np.random.default_rng(FIT_BENCH_SEED).normal(0.0, 0.3, points)
     rows = [[float(a), float(b), 0.3] for a, b in zip(x, y, strict=True)]
@@ -450,7 +454,9 @@ def _fit_data(path: str, kind: str, points: int) -> None:
 
 def case_fit(repeat: int, quick: bool) -> list[BenchResult]:
     """``mumodel fit``, whole process: a 60-point homogeneous and a 50-point profile fit
-    (floor: under 2 s each), against a bare Python start-up."""
+    (floor: under 2 s each), against a bare Python start-up; and the row cap, 10^6 points on
+    2000 grains with the table report (10^5 with ``--quick``; floor 60 s, resp. 10 s, and a
+    peak under 1 GiB): time linear in the rows."""
     py = _python_startup(repeat)
     out = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -473,6 +479,20 @@ def case_fit(repeat: int, quick: bool) -> list[BenchResult]:
                     note=note,
                 )
             )
+        points, floor = (10**5, 10.0) if quick else (10**6, 60.0)
+        path = os.path.join(tmp, "many.csv")
+        _fit_data(path, "homogeneous", points, grains=2000)
+        t, peak, note = _process(["fit", path, "--model", "homogeneous"], 1)
+        out.append(
+            BenchResult(
+                f"fit homogeneous, {points} points on 2000 grains, table (process)",
+                t,
+                floor,
+                peak_mib=peak,
+                peak_bound_mib=1024.0,
+                note=note,
+            )
+        )
     return out
 
 
