@@ -40,7 +40,7 @@ Array = NDArray[np.float64]
 _TOL = 1e-12
 """Relative tolerance of the bounds, in units of the column's largest force: the balances are
 linear and homogeneous in the masses, the overweight and the forces, so a verdict must not
-change when every mass is scaled (an absolute tolerance in g did, below 1e-12 g)."""
+change when every mass is scaled (an absolute tolerance in g would, below 1e-12 g)."""
 
 
 @dataclass(frozen=True)

@@ -365,7 +365,7 @@ def test_data_only_at_filled_mass_zero_are_refused() -> None:
 
 
 def test_the_residuals_are_computed_once() -> None:
-    """The report reads them per row: a property that recomputes them made it quadratic."""
+    """The report reads them per row: recomputing them there would make it quadratic."""
     x = np.asarray(10.0 * np.arange(1, 21), dtype=np.float64)
     y = _exact("homogeneous", FitSetup(), [0.6, 0.3], x) + 0.1 * np.cos(x)
     res = fit_curve(MeasuredCurve(x, y, None), "homogeneous", FitSetup())

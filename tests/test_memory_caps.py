@@ -80,8 +80,8 @@ def test_paper_at_the_size_cap_fits_1_gib(tmp_path: Path) -> None:
 
 def test_kj_compare_adds_no_column_per_pair() -> None:
     """The classical ratios depend on mu alone, so ``--compare`` must not store one value per
-    (mu, mu_w) pair: four such columns of doubles put ``kj --compare`` at the pair cap at
-    269 MB, beyond the README's 0.2 GiB.  Measured with tracemalloc (NumPy reports its
+    (mu, mu_w) pair: four such columns of doubles add 64 MB at the pair cap, enough to take
+    ``kj --compare`` beyond the README's 0.2 GiB.  Measured with tracemalloc (NumPy reports its
     buffers to it) as the growth of the peak while the command's columns are built, here
     under 4 bytes per pair -- one column of doubles is 8."""
     import tracemalloc

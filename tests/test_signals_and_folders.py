@@ -365,8 +365,9 @@ def test_the_console_script_is_the_launcher() -> None:
 
 
 def _plant(folder: Path, name: str, dead: int) -> list[Path]:
-    """Files and folders a user keeps beside the output ``name``, named the way a run of this
-    program once named its temporaries (``.NAME.<digits>-...``), with a dead process's id."""
+    """Files and folders a user keeps beside the output ``name`` whose names a clean-up by
+    pattern would take for a dead run's temporaries (``.NAME.<digits>-...``, a dead process's
+    id, this program's prefixes)."""
     folder.mkdir(parents=True, exist_ok=True)
     planted = [folder / f".{name}.2024-01-05.bak", folder / f".{name}.{dead}-notes.txt"]
     for path in planted:
