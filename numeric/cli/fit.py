@@ -37,7 +37,8 @@ def register(sub: Any) -> None:
         "is reported beside it. Settings as in `mumodel solve`. Ranges of the data: "
         + "; ".join(f"{c} in {i}" for c, i in RANGES["data"].items())
         + f"; at most {DATA_MAX_ROWS} rows and {DATA_MAX_BYTES // 2**20} MiB (counted in bytes "
-        "read, pipes too). Time and memory are linear in the rows (about 1 GiB at the cap).",
+        "read, pipes too). Time and memory are linear in the rows (peak about 0.4 GiB at the "
+        "row cap).",
     )
     p.add_argument("data", metavar="DATA.csv", help="measured curve (CSV with a header)")
     p.add_argument("--model", required=True, choices=("homogeneous", "profile"))
