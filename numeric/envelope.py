@@ -58,6 +58,11 @@ if TYPE_CHECKING:
 from mumodel.numeric.envelope_lp import TOLERANCE, Programmes, SolverFailureError, violation
 from mumodel.numeric.errors import InadmissibleError, ParameterError
 from mumodel.numeric.forked import Child, can_fork, forked, ready, report, usable_cores
+from mumodel.numeric.limits import (
+    ENVELOPE_GRAINS_MAX,
+    ENVELOPE_ROLLING_GRAINS_MAX,
+    check_static_problem,
+)
 
 __all__ = [
     "CAP_FACTOR",
@@ -84,12 +89,11 @@ __all__ = [
 Array = NDArray[np.float64]
 
 CONES = ("paper", "coulomb")
-MAX_GRAINS = 2000
-"""Largest column the envelope accepts (2N programmes of about 4N variables each); measured
-with ``--torque``: about 20 s of one core per sweep of 2000 programmes."""
-MAX_GRAINS_ROLLING = 1000
-"""Largest column with rolling resistance (6N variables, and each programme needs more
-pivots): about 19 s of one core per sweep at 1000 grains, 136 s at 2000."""
+MAX_GRAINS = ENVELOPE_GRAINS_MAX
+"""Largest column the envelope accepts (:data:`mumodel.numeric.limits.ENVELOPE_GRAINS_MAX`)."""
+MAX_GRAINS_ROLLING = ENVELOPE_ROLLING_GRAINS_MAX
+"""Largest column with rolling resistance
+(:data:`mumodel.numeric.limits.ENVELOPE_ROLLING_GRAINS_MAX`)."""
 RESIDUAL_TOLERANCE = TOLERANCE
 """Largest constraint violation accepted of every configuration, relative to the size of the
 balances of the grains it concerns (:func:`mumodel.numeric.envelope_lp.violation`)."""
@@ -152,6 +156,9 @@ class StaticProblem:
     cones: str = "paper"
     torque: bool = False
     rolling: float | None = None
+
+    def __post_init__(self) -> None:
+        check_static_problem(self, CONES)
 
     @classmethod
     def build(

@@ -7,17 +7,23 @@ import json
 import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import (
-    FORMATS,
-    add_quiet_argument,
-    emit,
-    finite_float,
-    nonneg_float,
-    positive_int,
+from mumodel.numeric.cli.common import FORMATS, add_quiet_argument, emit, positive_int, ranged
+from mumodel.numeric.limits import (
+    ENVELOPE_COEFF_MAX,
+    ENVELOPE_LOAD_MAX,
+    ENVELOPE_ROLLING_GRAINS_MAX,
+    RANGES,
 )
 from mumodel.numeric.paper import ENVELOPE, FIG4
 
 __all__ = ["register"]
+
+_R = RANGES["envelope"]
+_COEFF_NOTE = (
+    f"Friction bounds and R are at most {ENVELOPE_COEFF_MAX:g}: beyond, the linear programmes "
+    "lose the balance tolerance in double precision."
+)
+NAMES = {"mass": "--mass", "overweight": "--overweight"}
 
 
 def register(sub: Any) -> None:
@@ -32,24 +38,49 @@ def register(sub: Any) -> None:
         "the moment balance of every grain, --rolling R rolling resistance (couples up to R r "
         "times the normal force). Forces in g. status_max: optimal; at_least (finite, beyond "
         "the cap of 1e6 times the load: at least the value shown); unbounded (a self-stress "
-        "ray exists). A progress bar goes to stderr when it is a terminal.",
-    )
-    p.add_argument("--grains", type=positive_int("grains", 2000), default=FIG4.grains)
-    p.add_argument("--mass", type=finite_float("mass"), default=FIG4.mass, help="grain mass, g")
-    p.add_argument("--alpha", type=finite_float("alpha"), default=FIG4.alpha_deg, help="degrees")
-    p.add_argument("--mu-max", type=nonneg_float("mu-max"), default=ENVELOPE.mu_max)
-    p.add_argument("--sigma-max", type=nonneg_float("sigma-max"), default=ENVELOPE.sigma_max)
-    p.add_argument(
-        "--overweight", type=nonneg_float("overweight"), default=FIG4.overweight, help="P0 in g"
+        "ray exists). A progress bar goes to stderr when it is a terminal. Ranges: as stated "
+        "per option; the column's "
+        f"load, --overweight + grains x --mass, is at most {ENVELOPE_LOAD_MAX:g} g (the "
+        "programmes bound every force by 10^6 times the load). "
+        f"{_COEFF_NOTE}",
     )
     p.add_argument(
-        "--top-mu-max", type=nonneg_float("top-mu-max"), default=None, help="default: --mu-max"
+        "--grains",
+        type=ranged("envelope", "grains"),
+        default=FIG4.grains,
+        help=f"number of grains, {_R['grains']} (2N linear programmes)",
     )
+    p.add_argument(
+        "--mass", type=ranged("envelope", "mass"), default=FIG4.mass,
+        help=f"grain mass, in {_R['mass']} (see the load bound)",
+    )  # fmt: skip
+    p.add_argument(
+        "--alpha", type=ranged("envelope", "alpha"), default=FIG4.alpha_deg,
+        help=f"contact angle, in {_R['alpha']}",
+    )  # fmt: skip
+    p.add_argument(
+        "--mu-max", type=ranged("envelope", "mu-max"), default=ENVELOPE.mu_max,
+        help=f"Coulomb bound of the contacts, in {_R['mu-max']}",
+    )  # fmt: skip
+    p.add_argument(
+        "--sigma-max", type=ranged("envelope", "sigma-max"), default=ENVELOPE.sigma_max,
+        help=f"Coulomb bound of the walls, in {_R['sigma-max']}",
+    )  # fmt: skip
+    p.add_argument(
+        "--overweight", type=ranged("envelope", "overweight"), default=FIG4.overweight,
+        help=f"P0 (normal force of the top contact), in {_R['overweight']} (see the load bound)",
+    )  # fmt: skip
+    p.add_argument(
+        "--top-mu-max", type=ranged("envelope", "top-mu-max"), default=None,
+        help=f"friction bound of the top contact, in {_R['top-mu-max']} (default: --mu-max)",
+    )  # fmt: skip
     p.add_argument("--cones", choices=("paper", "coulomb"), default="paper")
     p.add_argument("--torque", action="store_true", help="impose the moment balance")
     p.add_argument(
-        "--rolling", type=nonneg_float("rolling"), default=None, help="rolling resistance R >= 0"
-    )
+        "--rolling", type=ranged("envelope", "rolling"), default=None,
+        help=f"rolling resistance R, in {_R['rolling']} (needs --torque; at most "
+        f"{ENVELOPE_ROLLING_GRAINS_MAX} grains)",
+    )  # fmt: skip
     p.add_argument(
         "--witness",
         type=positive_int("witness", minimum=0),
@@ -65,8 +96,10 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.envelope import StaticProblem, envelope, witness
     from mumodel.numeric.errors import ParameterError
+    from mumodel.numeric.limits import check_envelope_load
     from mumodel.numeric.progress import progress_bar
 
+    check_envelope_load(args.grains, args.mass, args.overweight, NAMES)
     prob = StaticProblem.build(
         grains=args.grains,
         mu_max=args.mu_max,
