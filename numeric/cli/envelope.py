@@ -100,6 +100,13 @@ def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.progress import progress_bar
 
     check_envelope_load(args.grains, args.mass, args.overweight, NAMES)
+    if args.rolling is not None and args.grains > ENVELOPE_ROLLING_GRAINS_MAX:
+        raise ParameterError(
+            f"--grains must be an integer in [1, {ENVELOPE_ROLLING_GRAINS_MAX}] with --rolling "
+            f"(got {args.grains})"
+        )
+    if args.rolling is not None and not args.torque:
+        raise ParameterError("--rolling needs the moment balance (--torque)")
     prob = StaticProblem.build(
         grains=args.grains,
         mu_max=args.mu_max,

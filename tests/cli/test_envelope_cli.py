@@ -255,3 +255,22 @@ def test_envelope_at_the_edges_of_the_ranges_answers(
     doc = json.loads(out)
     assert len(doc["min"]) == 20
     assert "infeasible" not in doc["status_min"] + doc["status_max"]
+
+
+@pytest.mark.parametrize(
+    ("argv", "says"),
+    [
+        (
+            ["--grains", "1500", "--torque", "--rolling", "0.2"],
+            "--grains must be an integer in [1, 1000] with --rolling (got 1500)",
+        ),
+        (["--rolling", "0.2"], "--rolling needs the moment balance (--torque)"),
+    ],
+)
+def test_rolling_options_are_checked_naming_the_option(
+    capsys: pytest.CaptureFixture[str], argv: list[str], says: str
+) -> None:
+    code, out, err = run(capsys, "envelope", *argv)
+    assert code == 2
+    assert out == ""
+    assert err == f"mumodel: error: {says}\n"
