@@ -57,6 +57,7 @@ __all__ = [
     "ENVELOPE_COEFF_MAX",
     "ENVELOPE_GRAINS_MAX",
     "ENVELOPE_LOAD_MAX",
+    "ENVELOPE_LOAD_RATIO_MIN",
     "ENVELOPE_ROLLING_GRAINS_MAX",
     "FIT_GRAINS_MAX",
     "FORCE_MAX",
@@ -100,6 +101,11 @@ measured with ``--torque``: about 20 s of one core per sweep of 2000 programmes.
 ENVELOPE_ROLLING_GRAINS_MAX = 1000
 """Largest column with rolling resistance (6N variables, and each programme needs more
 pivots): about 19 s of one core per sweep at 1000 grains, 136 s at 2000."""
+
+ENVELOPE_LOAD_RATIO_MIN = 1e-12
+"""Smallest weight of the grains, as a fraction of the overweight, the envelope accepts: HiGHS
+fails to resolve columns whose grains weigh 1e-22 of the overweight (80.8 g on grains of
+1e-20 g; measured), and the programmes keep forces to 1e-9 of the column's load."""
 
 ENVELOPE_COEFF_MAX = 100.0
 """Largest friction bound and rolling resistance of ``mumodel envelope``.  The linear
@@ -193,6 +199,10 @@ def _show(value: object) -> str:
 
 
 _ALPHA = Interval(0.0, 90.0, lo_open=True, hi_open=True, unit="degrees")
+_ALPHA_PROGRAMMES = Interval(1e-6, 90.0, hi_open=True, unit="degrees")
+"""Contact angles of the envelope's programmes and of the fit's optimiser: within a millionth of
+a degree of 0 the balances are singular in double precision (HiGHS's optimum broke a
+cone by 66 % at 3e-278 degrees; the fit divided by zero at 5e-324; 1e-9 degrees still ran)."""
 _COEFF = Interval(0.0, COEFF_MAX)
 _ENVELOPE_COEFF = Interval(0.0, ENVELOPE_COEFF_MAX)
 _MASS = Interval(0.0, FORCE_MAX, lo_open=True, unit="g")
@@ -215,7 +225,7 @@ RANGES: dict[str, dict[str, Interval]] = {
     "envelope": {
         "grains": Interval(1, ENVELOPE_GRAINS_MAX, integer=True),
         "mass": _MASS,
-        "alpha": _ALPHA,
+        "alpha": _ALPHA_PROGRAMMES,
         "mu-max": _ENVELOPE_COEFF,
         "sigma-max": _ENVELOPE_COEFF,
         "overweight": _OVERWEIGHT,
@@ -224,10 +234,10 @@ RANGES: dict[str, dict[str, Interval]] = {
     },
     "fit": {
         "mass": Interval(0.0, DATA_MASS_MAX, lo_open=True, unit="g"),
-        "alpha": _ALPHA,
+        "alpha": _ALPHA_PROGRAMMES,
         "overweight": Interval(0.0, DATA_MASS_MAX, unit="g"),
         "top-mu": _COEFF,
-        "top-alpha": _ALPHA,
+        "top-alpha": _ALPHA_PROGRAMMES,
         "sigma": _COEFF,
     },
     "data": {
@@ -241,7 +251,8 @@ RANGES: dict[str, dict[str, Interval]] = {
 
 
 def check_envelope_load(grains: int, mass: float, p0: float, names: Mapping[str, str]) -> None:
-    """Refuse a column whose load ``p0 + grains * mass`` exceeds :data:`ENVELOPE_LOAD_MAX`.
+    """Refuse a column whose load ``p0 + grains * mass`` exceeds :data:`ENVELOPE_LOAD_MAX`, or
+    whose grains weigh less than :data:`ENVELOPE_LOAD_RATIO_MIN` of the overweight.
 
     The message names the overweight when it alone is too large, else the grain mass
     (``names["overweight"]``, ``names["mass"]``) with its bound for this column.
@@ -255,6 +266,13 @@ def check_envelope_load(grains: int, mass: float, p0: float, names: Mapping[str,
     mumodel.numeric.errors.ParameterError: --mass must be at most 1e+291 g for 1000 grains ...
     """
     if p0 + grains * mass <= ENVELOPE_LOAD_MAX:
+        if p0 > 0 and grains * mass < ENVELOPE_LOAD_RATIO_MIN * p0:
+            least = ENVELOPE_LOAD_RATIO_MIN * p0 / grains
+            raise ParameterError(
+                f"{names['mass']} must be at least {least:.3g} g for "
+                f"{grains} grains with {names['overweight']} {p0:g} (got {mass:g}): the grains' "
+                f"weight must be at least {ENVELOPE_LOAD_RATIO_MIN:g} of the overweight"
+            )
         return
     rule = f"{names['overweight']} + the grains' masses must be at most {ENVELOPE_LOAD_MAX:g} g"
     if p0 > ENVELOPE_LOAD_MAX / 2:

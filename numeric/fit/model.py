@@ -307,14 +307,16 @@ class FitModel:
 def grains_for(filled_mass: Array, mass: float) -> int:
     """Grains needed to reach the largest filled mass (at least one)."""
     largest = float(np.max(filled_mass)) if filled_mass.size else 0.0
-    top = largest / mass
-    if top - _WHOLE * max(1.0, top) > MAX_GRAINS:
+    top = largest / mass  # inf for a subnormal mass: then the difference below is NaN
+    needed = top - _WHOLE * max(1.0, top)
+    if not needed <= MAX_GRAINS:
+        count = f"{top:.3g}" if math.isfinite(top) else f"more than {MAX_GRAINS}"
         raise ParameterError(
             f"the grain mass (--mass) must be at least {largest / MAX_GRAINS:.3g} g for these "
-            f"data (got {mass:g} g): the largest filled mass {largest:g} g needs {top:.3g} "
+            f"data (got {mass:g} g): the largest filled mass {largest:g} g needs {count} "
             f"grains, and the fit builds at most {MAX_GRAINS}"
         )
-    return max(1, math.ceil(top - _WHOLE * max(1.0, top)))
+    return max(1, math.ceil(needed))
 
 
 def interpolation(filled_mass: Array, mass: float, grains: int) -> tuple[NDArray[np.intp], Array]:

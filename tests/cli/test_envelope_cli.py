@@ -193,7 +193,7 @@ ENVELOPE_RANGES = [
     (["--torque", "--rolling", "1e3"], "--rolling must lie in [0, 100] (got 1e3)"),
     (["--mass", "1e301"], "--mass must lie in (0, 1e+300] g (got 1e301)"),
     (["--overweight", "1e301"], "--overweight must lie in [0, 1e+300] g (got 1e301)"),
-    (["--alpha", "0"], "--alpha must lie in (0, 90) degrees (got 0)"),
+    (["--alpha", "0"], "--alpha must lie in [1e-06, 90) degrees (got 0)"),
     (["--grains", "2001"], "--grains must be an integer >= 1, <= 2000 (got 2001)"),
 ]
 
@@ -274,3 +274,17 @@ def test_rolling_options_are_checked_naming_the_option(
     assert code == 2
     assert out == ""
     assert err == f"mumodel: error: {says}\n"
+
+
+def test_grains_negligible_against_the_overweight_are_refused(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """HiGHS cannot resolve grains of 1e-20 g under 80.8 g (it returned no point, exit 70)."""
+    code, out, err = run(capsys, "envelope", "--grains", "3", "--torque", "--mass", "1e-20")
+    assert code == 2
+    assert out == ""
+    assert err.startswith("mumodel: error: --mass must be at least 2.69e-11 g for 3 grains")
+    code, out, err = run(
+        capsys, "envelope", "--grains", "3", "--mass", "1e-20", "--overweight", "0"
+    )
+    assert code == 0, err  # without overweight every force scales with the mass

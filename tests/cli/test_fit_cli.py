@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 from cli_run import run_exit
 
+from mumodel.numeric.cli import main
 from mumodel.numeric.fit import FitSetup, make_model
 
 
@@ -227,7 +228,7 @@ def test_unreadable_path(capsys: pytest.CaptureFixture[str], tmp_path: Path, kin
     [
         (["--model", "profile"], "--sigma"),
         (["--model", "homogeneous", "--mass", "0"], "--mass must lie in (0, 1e+30] g"),
-        (["--model", "homogeneous", "--alpha", "95"], "alpha must lie in (0, 90)"),
+        (["--model", "homogeneous", "--alpha", "95"], "alpha must lie in [1e-06, 90)"),
         (["--model", "homogeneous", "--overweight", "-1"], "--overweight must lie in [0, 1e+30] g"),
         (["--model", "homogeneous", "--sigma", "nan"], "sigma must be a finite number"),
         (["--model", "homogeneous", "--plot", "fit.jpg"], "plot must be a file name ending"),
@@ -370,8 +371,8 @@ def test_fit_help_states_every_range_of_the_table(capsys: pytest.CaptureFixture[
         (["--sigma", "1e15"], "--sigma must lie in [0, 1e+06] (got 1e15)"),
         (["--mass", "1e31"], "--mass must lie in (0, 1e+30] g (got 1e31)"),
         (["--top-mu", "1e7"], "--top-mu must lie in [0, 1e+06] (got 1e7)"),
-        (["--top-alpha", "90"], "--top-alpha must lie in (0, 90) degrees (got 90)"),
-        (["--alpha", "-1e-200"], "--alpha must lie in (0, 90) degrees (got -1e-200)"),
+        (["--top-alpha", "90"], "--top-alpha must lie in [1e-06, 90) degrees (got 90)"),
+        (["--alpha", "-1e-200"], "--alpha must lie in [1e-06, 90) degrees (got -1e-200)"),
     ],
 )
 def test_options_outside_the_range_table(
@@ -449,3 +450,16 @@ def test_exact_data_report_zero_errors_without_nan(
     assert re.search(r"(?i)\bnan\b", out) is None, out
     assert "undefined" not in out
     assert "chi2 = 0" in out
+
+
+def test_a_subnormal_grain_mass_is_refused_in_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """40 g / 5e-324 g is inf grains; the count was NaN and raised a ValueError traceback."""
+    data = tmp_path / "d.csv"
+    data.write_text("filled_mass,apparent_mass\n10,8\n20,15\n30,21\n40,25\n")
+    code = main(["fit", str(data), "--model", "homogeneous", "--mass", "5e-324"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.count("\n") == 1
+    assert "needs more than 100000 grains" in err

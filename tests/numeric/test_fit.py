@@ -396,8 +396,8 @@ def test_fit_curve_validates_its_start_points(starts: list[np.ndarray], message:
         ({"mass": 1e31}, "mass must lie in (0, 1e+30] g"),
         ({"mass": -1.0}, "mass must lie in (0, 1e+30] g"),
         ({"overweight": 1e160}, "overweight must lie in [0, 1e+30] g"),
-        ({"alpha_deg": 90.0}, "alpha_deg must lie in (0, 90) degrees"),
-        ({"top_alpha_deg": 0.0}, "top_alpha_deg must lie in (0, 90) degrees"),
+        ({"alpha_deg": 90.0}, "alpha_deg must lie in [1e-06, 90) degrees"),
+        ({"top_alpha_deg": 0.0}, "top_alpha_deg must lie in [1e-06, 90) degrees"),
         ({"sigma": 1e15}, "sigma must lie in [0, 1e+06]"),
         ({"top_mu": float("inf")}, "top_mu must lie in [0, 1e+06]"),
         ({"apparent": "sideways"}, "apparent must be one of normal, vertical"),
@@ -412,7 +412,7 @@ def test_fit_setup_checks_the_range_table(kwargs: dict[str, object], message: st
 @pytest.mark.parametrize(
     ("setup", "x", "y", "u"),
     [
-        (FitSetup(alpha_deg=1e-200), [10.0, 20.0, 30.0], [8.0, 15.0, 21.0], None),
+        (FitSetup(alpha_deg=1e-6), [10.0, 20.0, 30.0], [8.0, 15.0, 21.0], None),
         (FitSetup(alpha_deg=89.9999999), [10.0, 20.0, 30.0], [8.0, 15.0, 21.0], None),
         (FitSetup(sigma=1e6), [10.0, 20.0, 30.0], [8.0, 15.0, 21.0], None),
         (FitSetup(overweight=1e30), [10.0, 20.0, 30.0], [1e30, 1e30, 1e30], None),
