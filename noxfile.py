@@ -21,7 +21,17 @@ nox.options.default_venv_backend = "venv"
 def tests(session: nox.Session) -> None:
     """The test suite (arguments after ``--`` go to pytest)."""
     session.install("-e", ".[test]")
-    session.run("python", "-m", "pytest", "-n", "auto", *session.posargs, env={"MPLBACKEND": "Agg"})
+    session.run(
+        "python",
+        "-m",
+        "pytest",
+        "-n",
+        "auto",
+        "--dist",
+        "worksteal",
+        *session.posargs,
+        env={"MPLBACKEND": "Agg"},
+    )
 
 
 @nox.session
