@@ -1,5 +1,5 @@
 """Hostile but fair input: ranges named before any work, nothing non-finite printed, one rule
-for numbers, exit statuses.  Each test names the row of the report it reproduces."""
+for numbers, exit statuses."""
 
 from __future__ import annotations
 
@@ -42,7 +42,7 @@ def finite_text(text: str) -> bool:
     return not words & {"inf", "-inf", "nan", "infinity", "-infinity"}
 
 
-def test_row1_svg_figures(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_figures_are_written_as_svg(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run(capsys, "figures", "--out", str(tmp_path), "--only", "4", "--format", "svg")
     assert code == 0, err
     root = ET.parse(tmp_path / "fig4.svg").getroot()
@@ -51,7 +51,9 @@ def test_row1_svg_figures(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
 
 
 @pytest.mark.parametrize("fmt", ["json", "table", "csv"])
-def test_row2_kj_subnormal_wall_friction(capsys: pytest.CaptureFixture[str], fmt: str) -> None:
+def test_kj_refuses_a_subnormal_wall_friction_and_stays_finite_above(
+    capsys: pytest.CaptureFixture[str], fmt: str
+) -> None:
     code, out, err = run(capsys, "kj", "--mu", "0.5", "--mu-w", "1e-310", "--format", fmt)
     assert code == 2
     assert out == ""
@@ -65,7 +67,9 @@ def test_row2_kj_subnormal_wall_friction(capsys: pytest.CaptureFixture[str], fmt
 
 @pytest.mark.parametrize("method", ["iterative", "closed", "linear", "mpmath"])
 @pytest.mark.parametrize("fmt", ["table", "csv", "json"])
-def test_row3_huge_overweight(capsys: pytest.CaptureFixture[str], method: str, fmt: str) -> None:
+def test_a_huge_overweight_is_refused_naming_its_bound(
+    capsys: pytest.CaptureFixture[str], method: str, fmt: str
+) -> None:
     base = ["solve", "--grains", "5", "--method", method, "--format", fmt]
     code, out, err = run(capsys, *base, "--overweight", "1.79e308")
     assert (code, out) == (2, "")
@@ -77,7 +81,7 @@ def test_row3_huge_overweight(capsys: pytest.CaptureFixture[str], method: str, f
     assert "for these parameters" in err
 
 
-def test_row5_huge_mass(capsys: pytest.CaptureFixture[str]) -> None:
+def test_a_huge_mass_is_refused_before_work(capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run(capsys, "solve", "--mass", "1e308")
     assert code == 2
     assert "--mass must lie in (0, 1e+300]" in one_error_line(err)
@@ -88,7 +92,7 @@ def test_row5_huge_mass(capsys: pytest.CaptureFixture[str]) -> None:
     assert "inadmissible" not in line
 
 
-def test_row6_size_caps_up_front(capsys: pytest.CaptureFixture[str]) -> None:
+def test_size_caps_are_checked_up_front(capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run(capsys, "solve", "--grains", "10000000", "--format", "csv")
     assert code == 2
     assert "<= 2000000" in one_error_line(err)
@@ -100,7 +104,7 @@ def test_row6_size_caps_up_front(capsys: pytest.CaptureFixture[str]) -> None:
     assert "at most 2000000" in one_error_line(err)
 
 
-def test_row8_paper_size_cap_and_linear_reading(
+def test_the_paper_size_cap_and_linear_reading(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     from mumodel.numeric.limits import PAPER_MAX_BYTES
@@ -132,7 +136,7 @@ def test_row8_paper_size_cap_and_linear_reading(
     assert "holds none of the mu-model paper's labelled equations" in one_error_line(err)
 
 
-def test_row13_closed_stdout() -> None:
+def test_a_closed_stdout_is_the_io_status() -> None:
     proc = subprocess.run(
         [*CLI, "solve"],
         stdout=subprocess.DEVNULL,
@@ -145,7 +149,7 @@ def test_row13_closed_stdout() -> None:
     assert proc.stderr == "mumodel: error: cannot write output: standard output is closed\n"
 
 
-def test_row13_stdout_closed_by_the_reader() -> None:
+def test_stdout_closed_by_the_reader_is_the_io_status() -> None:
     proc = subprocess.Popen(
         [*CLI, "solve", "--grains", "200000", "--format", "csv"],
         stdout=subprocess.PIPE,
@@ -177,7 +181,7 @@ def test_check_formula_write_error_is_the_io_status() -> None:
     )
 
 
-def test_row14_nested_products_keep_every_limit(capsys: pytest.CaptureFixture[str]) -> None:
+def test_nested_products_keep_every_limit(capsys: pytest.CaptureFixture[str]) -> None:
     from mumodel.symbolic.formula import _table
     from mumodel.symbolic.parsing.safeparse import parse_relation
 
