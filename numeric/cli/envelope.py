@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from mumodel.numeric.cli.common import FORMATS, add_quiet_argument, emit, positive_int, ranged
 from mumodel.numeric.limits import (
@@ -16,7 +16,10 @@ from mumodel.numeric.limits import (
 )
 from mumodel.numeric.paper import ENVELOPE, FIG4
 
-__all__ = ["register"]
+if TYPE_CHECKING:
+    from mumodel.numeric.envelope import StaticProblem
+
+__all__ = ["problem_from_args", "register"]
 
 _R = RANGES["envelope"]
 _COEFF_NOTE = (
@@ -94,31 +97,13 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mumodel.numeric.envelope import StaticProblem, envelope, witness
+    from mumodel.numeric.envelope import envelope, witness
     from mumodel.numeric.errors import ParameterError
     from mumodel.numeric.limits import check_envelope_load
     from mumodel.numeric.progress import progress_bar
 
     check_envelope_load(args.grains, args.mass, args.overweight, NAMES)
-    if args.rolling is not None and args.grains > ENVELOPE_ROLLING_GRAINS_MAX:
-        raise ParameterError(
-            f"--grains must be an integer in [1, {ENVELOPE_ROLLING_GRAINS_MAX}] with --rolling "
-            f"(got {args.grains})"
-        )
-    if args.rolling is not None and not args.torque:
-        raise ParameterError("--rolling needs the moment balance (--torque)")
-    prob = StaticProblem.build(
-        grains=args.grains,
-        mu_max=args.mu_max,
-        sigma_max=args.sigma_max,
-        mass=args.mass,
-        alpha_deg=args.alpha,
-        P0=args.overweight,
-        top_mu_max=args.top_mu_max,
-        cones=args.cones,
-        torque=args.torque,
-        rolling=args.rolling,
-    )
+    prob = problem_from_args(args)
     if args.witness is not None:
         if args.witness >= args.grains:
             raise ParameterError(
@@ -173,3 +158,30 @@ def run(args: argparse.Namespace) -> int:
 
 def _cell(x: float) -> float | str:
     return float(x) if x == x else "none"
+
+
+def problem_from_args(args: argparse.Namespace) -> StaticProblem:
+    """The column the envelope's options describe (``mumodel envelope`` and ``mumodel sample``),
+    with the rolling options checked by their names."""
+    from mumodel.numeric.envelope import StaticProblem
+    from mumodel.numeric.errors import ParameterError
+
+    if args.rolling is not None and args.grains > ENVELOPE_ROLLING_GRAINS_MAX:
+        raise ParameterError(
+            f"--grains must be an integer in [1, {ENVELOPE_ROLLING_GRAINS_MAX}] with --rolling "
+            f"(got {args.grains})"
+        )
+    if args.rolling is not None and not args.torque:
+        raise ParameterError("--rolling needs the moment balance (--torque)")
+    return StaticProblem.build(
+        grains=args.grains,
+        mu_max=args.mu_max,
+        sigma_max=args.sigma_max,
+        mass=args.mass,
+        alpha_deg=args.alpha,
+        P0=args.overweight,
+        top_mu_max=args.top_mu_max,
+        cones=args.cones,
+        torque=args.torque,
+        rolling=args.rolling,
+    )

@@ -135,25 +135,14 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mumodel.numeric.envelope import StaticProblem
+    from mumodel.numeric.cli.envelope import problem_from_args
     from mumodel.numeric.errors import ParameterError
     from mumodel.numeric.sampling.fne import RunSpec, force_polytope, sample
     from mumodel.numeric.sampling.output import sample_payload, save_samples, table_rows
 
     if args.save_samples is not None and not str(args.save_samples).endswith(".npz"):
         raise ParameterError(f"save-samples must name a .npz file (got {args.save_samples!r})")
-    prob = StaticProblem.build(
-        grains=args.grains,
-        mu_max=args.mu_max,
-        sigma_max=args.sigma_max,
-        mass=args.mass,
-        alpha_deg=args.alpha,
-        P0=args.overweight,
-        top_mu_max=args.top_mu_max,
-        cones=args.cones,
-        torque=args.torque,
-        rolling=args.rolling,
-    )
+    prob = problem_from_args(args)
     spec = RunSpec(
         chains=args.chains,
         samples=args.samples,
