@@ -132,7 +132,8 @@ class RunSpec:
     """How to sample: ``chains`` chains of ``samples`` recorded draws each, or (``samples``
     None) until every contact's P has bulk and tail ESS >= ``ess`` and R-hat <= 1.01, at most
     ``max_steps`` steps per chain after the warm-up.  ``thin`` and ``warm_up`` None: the
-    dimension d gives them (``max(1, d // 2)`` and ``100 d^2``, at least 5000)."""
+    dimension d gives them (``d``: one step per coordinate on average, and ``20 d^2``, at
+    least 5000)."""
 
     chains: int = 4
     samples: int | None = None
@@ -154,8 +155,8 @@ class RunSpec:
 
     def steps(self, d: int) -> tuple[int, int]:
         """``(thin, warm-up steps)`` for a polytope of dimension ``d``."""
-        thin = self.thin if self.thin is not None else max(1, d // 2)
-        warm = self.warm_up if self.warm_up is not None else max(5000, 100 * d * d)
+        thin = self.thin if self.thin is not None else max(1, d)
+        warm = self.warm_up if self.warm_up is not None else max(5000, 20 * d * d)
         return thin, warm
 
 

@@ -14,7 +14,8 @@ maximise ``-sum(g y)`` over ``-1 <= g y <= 0``.  Its optimum is 0 when the cone 
 (bounded; ``g`` has full column rank after the reduction) and at least 1 otherwise (a ray
 scaled so that its most negative row is -1), so the decision has a margin of 1/2 whatever the
 solver's tolerances.  The Chebyshev centre (the centre of the largest ball inside) is another
-programme.  Both use ``scipy.optimize.linprog(method="highs")``.
+programme.  Both use ``scipy.optimize.linprog(method="highs")``.  The chart carries its
+rounding (:mod:`.rounding`), which the chains step in.
 
 Examples
 --------
@@ -36,6 +37,7 @@ from scipy.linalg import null_space, svd
 from scipy.optimize import linprog
 
 from mumodel.numeric.errors import InadmissibleError, InternalError, ParameterError
+from mumodel.numeric.sampling.rounding import Frame, round_polytope
 
 __all__ = ["Chart", "Polytope", "UnboundedError", "chart", "recession_ray"]
 
@@ -93,6 +95,9 @@ class Chart:
         The Chebyshev centre; ``radius`` the radius of its ball.
     rank : int
         Rank of the equalities (balances, fixed coordinates and implicit equalities).
+    frame : Frame
+        The rounding: ``y = frame.shift + frame.transform @ z`` maps the unit ball onto the
+        polytope's maximum-volume inscribed ellipsoid (:mod:`.rounding`).
     """
 
     origin: Array
@@ -102,6 +107,7 @@ class Chart:
     centre: Array
     radius: float
     rank: int
+    frame: Frame
 
     @property
     def dimension(self) -> int:
@@ -230,10 +236,12 @@ def chart(p: Polytope) -> Chart:
             j = int(np.argmax(np.abs(x)))
             raise UnboundedError(f"the polytope is unbounded (coordinate {j} grows along a ray)")
         if basis.shape[1] == 0:
-            return Chart(origin, basis, g, h, np.zeros(0), 0.0, rank)
+            z = np.zeros(0)
+            frame = Frame(np.zeros((0, 0)), z, np.zeros((g.shape[0], 0)), h.copy())
+            return Chart(origin, basis, g, h, z, 0.0, rank, frame)
         centre, radius = _chebyshev(g, h)
         if radius > _TOL * max(1.0, float(np.abs(h).max(initial=0.0))):
-            return Chart(origin, basis, g, h, centre, radius, rank)
+            return Chart(origin, basis, g, h, centre, radius, rank, round_polytope(g, h))
         tight = kept[_implicit(g, h)]
         if tight.size == 0:
             raise InternalError("internal error: a polytope without interior and no tight row")

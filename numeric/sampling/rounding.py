@@ -1,0 +1,91 @@
+"""The rounding of a polytope ``{y : g y <= h}``: an affine frame ``y = shift + transform @ z``
+in which the polytope's maximum-volume inscribed ellipsoid is the unit ball.
+
+Hit-and-run mixes in a number of steps that grows with the square of the polytope's aspect
+ratio; in the frame of its maximum-volume inscribed ellipsoid (John's ellipsoid) the ratio is at
+most the dimension ``d`` (the polytope lies inside the ellipsoid scaled by ``d``), whatever the
+column's forces do with depth.  The ellipsoid is computed by PolyRound (Theorell et al.,
+Bioinformatics 38, 566 (2022); the iterated maximum-volume-ellipsoid rounding it shares with
+hopsy), a maintained implementation, not a home-made one.  Any fixed frame leaves the flat
+measure stationary (the chains only change where they look), so the rounding decides how fast
+the chains mix, never what they sample.
+
+Examples
+--------
+>>> import numpy as np
+>>> g = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
+>>> fr = round_polytope(g, np.array([100.0, 0.0, 1.0, 0.0]))
+>>> z = np.array([[1.0, 0.0], [0.0, 1.0]])           # two points of the unit ball
+>>> bool(np.all(g @ fr.point(z).T <= np.array([[100.0], [0.0], [1.0], [0.0]]) + 1e-9))
+True
+>>> bool(np.all(fr.h > 0))                           # the frame's origin is interior
+True
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+from PolyRound.api import PolyRoundApi
+from PolyRound.mutable_classes.polytope import Polytope as _PRPolytope
+from PolyRound.settings import PolyRoundSettings
+
+from mumodel.numeric.errors import InternalError
+
+__all__ = ["Frame", "round_polytope"]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Frame:
+    """``y = shift + transform @ z``; the polytope is ``{z : g z <= h}`` in the frame.
+
+    Attributes
+    ----------
+    transform, shift : ndarray (d, d), (d,)
+        The frame (``transform`` invertible).
+    g, h : ndarray (r, d), (r,)
+        The chart's inequalities in ``z``: ``g_chart @ transform`` and ``h_chart - g_chart @
+        shift``, row for row (``h > 0``: ``z = 0`` is interior).
+    """
+
+    transform: Array
+    shift: Array
+    g: Array
+    h: Array
+
+    def point(self, z: Array) -> Array:
+        """``y`` of the frame coordinates ``z`` (one point, or one per row)."""
+        return np.asarray(self.shift + z @ self.transform.T, dtype=np.float64)
+
+
+def round_polytope(g: Array, h: Array) -> Frame:
+    """The maximum-volume-ellipsoid frame of the bounded, full-dimensional ``{y : g y <= h}``.
+
+    Raises
+    ------
+    InternalError
+        PolyRound fails, or its frame does not have the polytope's interior at ``z = 0``.
+    """
+    d = g.shape[1]
+    poly = _PRPolytope(pd.DataFrame(g), pd.Series(h))
+    try:
+        with warnings.catch_warnings():
+            # PolyRound's LPs (optlang/GLPK) warn about their own tolerances; the frame is
+            # checked below, which is what matters here
+            warnings.simplefilter("ignore")
+            out = PolyRoundApi.round_polytope(poly, PolyRoundSettings())
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        raise InternalError(f"internal error: rounding the polytope: {exc}") from None
+    transform = np.asarray(out.transformation.to_numpy(), dtype=np.float64).reshape(d, d)
+    shift = np.asarray(out.shift.to_numpy(), dtype=np.float64).reshape(d)
+    gz = g @ transform
+    hz = h - g @ shift
+    if not (np.all(np.isfinite(gz)) and np.all(np.isfinite(hz)) and float(hz.min()) > 0):
+        raise InternalError("internal error: the rounded frame's origin is not interior")
+    return Frame(transform, shift, gz, hz)
