@@ -53,7 +53,7 @@ def register(sub: Any) -> None:
         description="Figures 2 to 7 from the model with the paper's printed parameters; "
         "figkj: k_J against mu beside Jaky's K0, Rankine's Ka and EN 1991-4; envelope: the "
         "admissible contact forces of the full static problem; fne: the force network ensemble "
-        "beside the mu-model ensemble (short chains, stated in its caption). Each "
+        "beside the mu-model ensemble (chains run to convergence, stated in its caption). Each "
         "figure comes with figN.csv (data), figN.json (parameters and their sources, the "
         "comparisons with the paper) and figN.caption.txt, which says where the model does "
         "not give what the paper describes. Files appear only when every figure succeeded.",

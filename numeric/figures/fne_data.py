@@ -5,10 +5,10 @@ column (overweight 80.8 g, bounds of :data:`mumodel.numeric.paper.ENVELOPE`): th
 the 5-95 % band of every contact force under the flat measure on the admissible forces with
 the paper's cones, with the paper's cones and the moment balance, and under the mu-model
 ensemble (mu_i, sigma_i uniform in the same bounds), inside the envelope of the paper's
-cones; and the distribution of ``f = P/<P>`` pooled over the contacts.  The chains are short
-(:data:`~mumodel.numeric.sampling.measure.FIGURE_SAMPLES` draws of
-:data:`~mumodel.numeric.sampling.measure.FIGURE_CHAINS` chains) so that ``reproduce`` stays
-fast; the caption states them with the R-hat and ESS they reach.
+cones; and the distribution of ``f = P/<P>`` pooled over the contacts.  The
+:data:`~mumodel.numeric.sampling.measure.FIGURE_CHAINS` chains run until every contact's P
+has R-hat <= 1.01 and bulk and tail ESS >= 400, like ``sample``; the caption states the draws
+and the diagnostics they reach.
 """
 
 from __future__ import annotations
@@ -20,14 +20,13 @@ import numpy as np
 from mumodel.numeric.envelope import StaticProblem, envelope
 from mumodel.numeric.figures.data import FigureData, FigureOptions
 from mumodel.numeric.paper import ENVELOPE, FIG4
-from mumodel.numeric.sampling.diagnostics import LEVELS
+from mumodel.numeric.sampling.diagnostics import ESS_MIN, LEVELS, RHAT_MAX
 from mumodel.numeric.sampling.fne import Run, RunSpec, force_polytope, sample
 from mumodel.numeric.sampling.measure import (
     DEFAULT_GRAINS,
     DEFAULT_SEED,
     ENSEMBLE_CONFIGS,
     FIGURE_CHAINS,
-    FIGURE_SAMPLES,
     MEASURE,
 )
 from mumodel.numeric.sampling.report import mu_model_ensemble
@@ -56,9 +55,15 @@ def _f_density(P: np.ndarray) -> np.ndarray:
     return np.asarray(counts / (f.size * np.diff(F_BINS)), dtype=np.float64)
 
 
+def _verdict(*diags: dict[str, Any]) -> str:
+    if all(d["converged"] for d in diags):
+        return f"converged at every contact (R-hat <= {RHAT_MAX:g}, ESS >= {ESS_MIN})"
+    return f"NOT converged at every contact (wanted R-hat <= {RHAT_MAX:g}, ESS >= {ESS_MIN})"
+
+
 def fne_figure(options: FigureOptions) -> FigureData:
     """The ``fne`` figure's data (two short runs of the sampler and one mu-model ensemble)."""
-    spec = RunSpec(chains=FIGURE_CHAINS, samples=FIGURE_SAMPLES, seed=DEFAULT_SEED)
+    spec = RunSpec(chains=FIGURE_CHAINS, seed=DEFAULT_SEED)
     runs: dict[str, Run] = {
         "fne_paper": sample(force_polytope(_problem(False)), spec),
         "fne_paper_torque": sample(force_polytope(_problem(True)), spec),
@@ -90,6 +95,7 @@ def fne_figure(options: FigureOptions) -> FigureData:
             "ess_tail_min": float(r.summary.ess_tail.min()),
             "converged": r.converged,
             "dimension": r.polytope.chart.dimension,
+            "draws_per_chain": int(r.draws.shape[1]),
         }
         for k, r in runs.items()
     }
@@ -108,11 +114,11 @@ def fne_figure(options: FigureOptions) -> FigureData:
         f"the bottom contact the means are {stats['fne_paper'][0][bottom]:.1f} g, "
         f"{stats['fne_paper_torque'][0][bottom]:.1f} g and {stats['mu_model'][0][bottom]:.1f} "
         f"g: the same support, different measures. Right: the density of f = P/<P> pooled "
-        f"over the contacts, beside exp(-f). Short chains, to keep reproduce fast: "
-        f"{FIGURE_CHAINS} chains x {FIGURE_SAMPLES} draws each (R-hat at most "
-        f"{fp['rhat_max']:.3f} and {ft['rhat_max']:.3f}, bulk ESS at least "
-        f"{fp['ess_bulk_min']:.0f} and {ft['ess_bulk_min']:.0f}); `mumodel sample` runs "
-        f"until every contact has R-hat <= 1.01 and ESS >= 400."
+        f"over the contacts, beside exp(-f). {FIGURE_CHAINS} chains of "
+        f"{fp['draws_per_chain']} and {ft['draws_per_chain']} draws each, "
+        f"{_verdict(fp, ft)} (R-hat at most {fp['rhat_max']:.3f} and {ft['rhat_max']:.3f}, "
+        f"bulk ESS at least {fp['ess_bulk_min']:.0f} and {ft['ess_bulk_min']:.0f}, tail ESS "
+        f"at least {fp['ess_tail_min']:.0f} and {ft['ess_tail_min']:.0f})."
     )
     params = {
         "grains": prob.grains,
@@ -123,7 +129,6 @@ def fne_figure(options: FigureOptions) -> FigureData:
         "sigma_max": ENVELOPE.sigma_max,
         "measure": MEASURE,
         "chains": FIGURE_CHAINS,
-        "draws_per_chain": FIGURE_SAMPLES,
         "seed": DEFAULT_SEED,
         "mu_model_configs": ENSEMBLE_CONFIGS,
         "diagnostics": diag,

@@ -37,9 +37,11 @@ def draw_fne(data: FigureData, size: tuple[float, float]) -> Figure:
     for key, dens in data.series["f_density"].items():
         color, label = _STYLE[key]
         bx.step(mid, dens, where="mid", color=color, lw=0.9, label=label)
-    bx.plot(mid, np.exp(-mid), color="k", ls="--", lw=0.8, label=r"$e^{-f}$")
+    (ref,) = bx.plot(mid, np.exp(-mid), color="k", ls="--", lw=0.8, label=r"$e^{-f}$")
     bx.set_xlabel(r"$f = P/\langle P\rangle$")
     bx.set_ylabel("density")
     bx.set_xlim(0, float(F_BINS[-1]))
-    bx.legend(loc="upper right", fontsize=5.0)
+    # the colours are the left panel's; only the reference curve needs a key here, and a key
+    # of all four would cover the peak
+    bx.legend(handles=[ref], loc="upper right", fontsize=5.5)
     return fig

@@ -1,5 +1,5 @@
 """The facts of the force network ensemble, stated once: the measure (help, README, JSON), the
-default column and seed, and the short chains of its figure."""
+default column and seed, and the chains of its figure."""
 
 from __future__ import annotations
 
@@ -8,7 +8,6 @@ __all__ = [
     "DEFAULT_SEED",
     "ENSEMBLE_CONFIGS",
     "FIGURE_CHAINS",
-    "FIGURE_SAMPLES",
     "MEASURE",
 ]
 
@@ -26,9 +25,8 @@ DEFAULT_SEED = 2004
 """Default root seed (our choice; the year of the force network ensemble's paper)."""
 
 FIGURE_CHAINS = 4
-FIGURE_SAMPLES = 600
-"""Chains and recorded draws per chain of the ``fne`` figure: short, so that ``reproduce``
-stays fast; the caption states them and the diagnostics they reach."""
+"""Chains of the ``fne`` figure; they run until every contact converges, as ``sample`` does
+by default, and the caption states the draws and the diagnostics they reach."""
 
 ENSEMBLE_CONFIGS = 20_000
 """Packings of the mu-model ensemble in the figure and beside ``sample --compare-ensemble``."""

@@ -124,6 +124,32 @@ def test_fig7_maxima_match_direct_runs(figdir: Path) -> None:
     assert {r[4] for r in mirrored} == {"interior"}
 
 
+def test_fne_bands_lie_inside_the_envelope_and_the_caption_states_convergence(
+    figdir: Path,
+) -> None:
+    header, rows = _csv(figdir / "fne.csv")
+    lo, hi = _col(header, rows, "envelope_min"), _col(header, rows, "envelope_max")
+    tol = 1e-9 * hi.max()
+    # the moment balance only narrows the paper-cones polytope, and the mu-model ensemble's
+    # packings are points of it: every band lies inside its envelope (an LP, not the sampler)
+    for key in ("fne_paper", "fne_paper_torque", "mu_model"):
+        q05, mean, q95 = (_col(header, rows, f"{key}_{s}") for s in ("q05", "mean", "q95"))
+        assert np.all(lo - tol <= q05), key
+        assert np.all(q05 <= mean), key
+        assert np.all(mean <= q95), key
+        assert np.all(q95 <= hi + tol), key
+    meta = json.loads((figdir / "fne.json").read_text(encoding="utf-8"))
+    diag = meta["parameters"]["diagnostics"]
+    caption = (figdir / "fne.caption.txt").read_text(encoding="utf-8")
+    for d in diag.values():
+        assert d["converged"] == (
+            d["rhat_max"] <= 1.01 and min(d["ess_bulk_min"], d["ess_tail_min"]) >= 400
+        )
+    said = "converged at every contact" in caption and "NOT converged" not in caption
+    assert said == all(d["converged"] for d in diag.values())
+    assert said  # the figure's chains run to convergence, as `sample` does by default
+
+
 def test_captions_say_where_the_model_differs(figdir: Path) -> None:
     cap4 = (figdir / "fig4.caption.txt").read_text()
     assert "does NOT give the paper's described shape" in cap4
