@@ -118,6 +118,17 @@ ENVELOPE_LOAD_MAX = 1e294
 programmes are solved in units of the load and bound every force by 10^6 times it, so forces
 stay below :data:`FORCE_MAX`."""
 
+WORKERS_MAX = 8
+"""Most worker processes a command takes (``--workers``)."""
+
+SAMPLE_GRAINS_MAX = 200
+"""Longest column ``mumodel sample`` takes: the chart's dense null space and rounding grow as
+N^2 to N^3, and the steps the chains need as N^2 (measured: 45 s at 50 grains to ESS 400)."""
+
+SAMPLE_DRAWS_MAX = 1_000_000
+"""Recorded draws per chain, and the largest ESS target (memory: chains x draws x unknowns
+doubles)."""
+
 FIT_GRAINS_MAX = 10**5
 """Largest column ``mumodel fit`` builds (filled mass / grain mass).  Time: every step of the
 optimiser solves the column and its sensitivities (measured: about 0.3 s per step at 10^5
@@ -246,6 +257,16 @@ RANGES: dict[str, dict[str, Interval]] = {
         "uncertainty": Interval(1.0 / DATA_MASS_MAX, DATA_MASS_MAX, unit="g"),
     },
     "kj": {"alpha": _ALPHA},
+}
+RANGES["sample"] = {
+    **RANGES["envelope"],
+    "grains": Interval(1, SAMPLE_GRAINS_MAX, integer=True),
+    "force-cap": Interval(0.0, FORCE_MAX, lo_open=True, unit="g"),
+    "chains": Interval(2, 64, integer=True),
+    "samples": Interval(4, SAMPLE_DRAWS_MAX, integer=True),
+    "ess": Interval(1, SAMPLE_DRAWS_MAX, integer=True),
+    "max-steps": Interval(1, 10**9, integer=True),
+    "workers": Interval(1, WORKERS_MAX, integer=True),
 }
 """Command (``data``: the columns of ``mumodel fit``'s file) -> option -> its range."""
 

@@ -6,33 +6,20 @@ import argparse
 import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import (
-    FORMATS,
-    emit,
-    finite_float,
-    nonneg_float,
-    positive_float,
-    positive_int,
-    seed_int,
-)
+from mumodel.numeric.cli.common import FORMATS, add_quiet_argument, emit, ranged, seed_int
+from mumodel.numeric.limits import RANGES
 from mumodel.numeric.paper import ENVELOPE, FIG4
 from mumodel.numeric.sampling.measure import DEFAULT_GRAINS, DEFAULT_SEED, ENSEMBLE_CONFIGS, MEASURE
 
-__all__ = ["MAX_CHAINS", "MAX_GRAINS", "register"]
+__all__ = ["register"]
 
-MAX_GRAINS = 200
-"""Longest column sampled (the dense null space and the chains' steps grow as N^2 and N)."""
-MAX_CHAINS = 64
-MAX_SAMPLES = 1_000_000
-"""Recorded draws per chain (memory: chains x draws x unknowns doubles)."""
-MAX_STEPS = 10**9
-MAX_WORKERS = 8
+_R = RANGES["sample"]
 DEFAULT_MAX_STEPS = 5_000_000
 
 
 def _chains(text: str) -> int:
     try:
-        return int(positive_int("chains", MAX_CHAINS, minimum=2)(text))
+        return int(ranged("sample", "chains")(text))
     except argparse.ArgumentTypeError as exc:
         raise argparse.ArgumentTypeError(f"{exc} (R-hat compares at least 2 chains)") from None
 
@@ -42,9 +29,10 @@ def register(sub: Any) -> None:
         "sample",
         help="the force network ensemble: every admissible force configuration equally likely",
         description="Samples the force network ensemble of the column: the measure is "
-        f"{MEASURE}. Hit-and-run chains in the null space of the balances (rounded during a "
-        "warm-up, started at interior points spread over the polytope found with HiGHS), "
-        "several independent chains; each chain depends only on --seed and its number, so "
+        f"{MEASURE}. Coordinate hit-and-run in the null space of the balances, in the frame "
+        "of the polytope's maximum-volume inscribed ellipsoid (PolyRound), started at interior "
+        "points spread over the polytope found with HiGHS; several independent chains; each "
+        "chain depends only on --seed and its number, so "
         "the draws are the same for any --workers. Reports per contact the mean, std and "
         "5/50/95 % quantiles of P (each with its Monte Carlo standard error), the "
         "rank-normalised split R-hat, bulk and tail ESS (arviz-stats) and the envelope's "
@@ -52,73 +40,84 @@ def register(sub: Any) -> None:
         "exp(-f) and the Gaussian; the correlation of neighbouring contacts. A run with "
         "R-hat > 1.01 or ESS < 400 for any contact says so on stderr and exits 1. An "
         "unbounded polytope (full Coulomb cones admit self-stress) needs --force-cap. "
+        "A progress bar (steps per chain, at most) goes to stderr when it is a terminal. "
         "Forces in g.",
     )
     p.add_argument(
         "--grains",
-        type=positive_int("grains", MAX_GRAINS),
+        type=ranged("sample", "grains"),
         default=DEFAULT_GRAINS,
-        help=f"grains N, 1 .. {MAX_GRAINS} (default {DEFAULT_GRAINS})",
+        help=f"grains N, {_R['grains']} (default {DEFAULT_GRAINS})",
     )
-    p.add_argument("--mass", type=positive_float("mass"), default=FIG4.mass, help="grain mass, g")
-    p.add_argument("--alpha", type=finite_float("alpha"), default=FIG4.alpha_deg, help="degrees")
-    p.add_argument("--mu-max", type=nonneg_float("mu-max"), default=ENVELOPE.mu_max)
-    p.add_argument("--sigma-max", type=nonneg_float("sigma-max"), default=ENVELOPE.sigma_max)
+    for name, default, text in (
+        ("mass", FIG4.mass, "grain mass"),
+        ("alpha", FIG4.alpha_deg, "contact angle"),
+        ("mu-max", ENVELOPE.mu_max, "Coulomb bound of the contacts"),
+        ("sigma-max", ENVELOPE.sigma_max, "Coulomb bound of the walls"),
+        ("overweight", FIG4.overweight, "P0 (normal force of the top contact)"),
+    ):
+        p.add_argument(
+            f"--{name}", type=ranged("sample", name), default=default,
+            help=f"{text}, in {_R[name]} (default {default:g})",
+        )  # fmt: skip
     p.add_argument(
-        "--overweight", type=nonneg_float("overweight"), default=FIG4.overweight, help="P0 in g"
-    )
-    p.add_argument(
-        "--top-mu-max", type=nonneg_float("top-mu-max"), default=None, help="default: --mu-max"
-    )
+        "--top-mu-max", type=ranged("sample", "top-mu-max"), default=None,
+        help=f"friction bound of the top contact, in {_R['top-mu-max']} (default: --mu-max)",
+    )  # fmt: skip
     p.add_argument("--cones", choices=("paper", "coulomb"), default="paper")
     p.add_argument("--torque", action="store_true", help="impose the moment balance")
     p.add_argument(
-        "--rolling", type=nonneg_float("rolling"), default=None, help="rolling resistance R >= 0"
+        "--rolling",
+        type=ranged("sample", "rolling"),
+        default=None,
+        help=f"rolling resistance R, in {_R['rolling']} (needs --torque)",
     )
     p.add_argument(
         "--force-cap",
-        type=positive_float("force-cap"),
+        type=ranged("sample", "force-cap"),
         default=None,
         metavar="X",
-        help="every force coordinate at most X g in magnitude (needed when the polytope is "
+        help=f"every force coordinate at most X g in magnitude, X in {_R['force-cap']} "
+        "(needed when the polytope is "
         "unbounded; the run is repeated with 2X and the change of the means reported)",
     )
     p.add_argument(
         "--chains",
         type=_chains,
         default=4,
-        help=f"independent chains, 2 .. {MAX_CHAINS} (default 4)",
+        help=f"independent chains, {_R['chains']} (default 4)",
     )
     q = p.add_mutually_exclusive_group()
     q.add_argument(
         "--samples",
-        type=positive_int("samples", MAX_SAMPLES, minimum=4),
+        type=ranged("sample", "samples"),
         default=None,
         metavar="K",
-        help=f"recorded draws per chain, 4 .. {MAX_SAMPLES}",
+        help=f"recorded draws per chain, {_R['samples']}",
     )
     q.add_argument(
         "--ess",
-        type=positive_int("ess", MAX_SAMPLES),
+        type=ranged("sample", "ess"),
         default=None,
         metavar="E",
-        help="run until every contact's P has bulk and tail ESS >= E and R-hat <= 1.01 "
-        "(default mode, E = 400), within --max-steps",
+        help=f"run until every contact's P has bulk and tail ESS >= E and R-hat <= 1.01, E in "
+        f"{_R['ess']} (default mode, E = 400), within --max-steps",
     )
     p.add_argument(
         "--max-steps",
-        type=positive_int("max-steps", MAX_STEPS),
+        type=ranged("sample", "max-steps"),
         default=DEFAULT_MAX_STEPS,
-        help=f"steps per chain after the warm-up, at most (default {DEFAULT_MAX_STEPS})",
+        help=f"steps per chain after the warm-up, at most; {_R['max-steps']} (default "
+        f"{DEFAULT_MAX_STEPS})",
     )
     p.add_argument(
         "--seed", type=seed_int("seed"), default=DEFAULT_SEED, help=f"default {DEFAULT_SEED}"
     )
     p.add_argument(
         "--workers",
-        type=positive_int("workers", MAX_WORKERS),
+        type=ranged("sample", "workers"),
         default=1,
-        help=f"worker processes, 1 .. {MAX_WORKERS} (default 1: one process steps all its "
+        help=f"worker processes, {_R['workers']} (default 1: one process steps all its "
         "chains together, which is faster than forking for short columns)",
     )
     p.add_argument(
@@ -131,12 +130,14 @@ def register(sub: Any) -> None:
         "--save-samples", default=None, metavar="FILE.npz", help="every recorded draw (NumPy .npz)"
     )
     p.add_argument("--format", default="table", choices=FORMATS)
+    add_quiet_argument(p)
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.cli.envelope import problem_from_args
     from mumodel.numeric.errors import ParameterError
+    from mumodel.numeric.progress import progress_bar
     from mumodel.numeric.sampling.fne import RunSpec, force_polytope, sample
     from mumodel.numeric.sampling.output import sample_payload, save_samples, table_rows
 
@@ -152,10 +153,12 @@ def run(args: argparse.Namespace) -> int:
         workers=args.workers,
     )
     fp = force_polytope(prob, args.force_cap)
-    result = sample(fp, spec)
-    doubled = None
-    if args.force_cap is not None:
-        doubled = sample(force_polytope(prob, 2 * args.force_cap), spec)
+    runs = 1 if args.force_cap is None else 2
+    with progress_bar(runs * spec.budget(fp.chart.dimension), "sample", args.quiet) as bar:
+        result = sample(fp, spec, progress=bar.update)
+        doubled = None
+        if args.force_cap is not None:
+            doubled = sample(force_polytope(prob, 2 * args.force_cap), spec, progress=bar.update)
     payload = sample_payload(result, doubled, args.compare_ensemble, ENSEMBLE_CONFIGS)
     if args.save_samples is not None:
         save_samples(args.save_samples, result, payload)

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,6 +35,7 @@ from numpy.typing import NDArray
 
 from mumodel.numeric.envelope import Layout, StaticProblem, linear_system
 from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.limits import RANGES
 from mumodel.numeric.sampling.chains import extend_chains, start_chains
 from mumodel.numeric.sampling.diagnostics import ESS_MIN, RHAT_MAX, Summary, summarise
 from mumodel.numeric.sampling.hitandrun import ChainState
@@ -145,13 +147,24 @@ class RunSpec:
     warm_up: int | None = None
 
     def __post_init__(self) -> None:
-        if self.chains < 2:
-            raise ParameterError(f"chains must be an integer >= 2 (got {self.chains}): R-hat "
-                                 "compares chains")  # fmt: skip
-        if self.samples is not None and self.samples < 4:
-            raise ParameterError(f"samples must be an integer >= 4 (got {self.samples})")
-        if self.ess < 1:
-            raise ParameterError(f"ess must be an integer >= 1 (got {self.ess})")
+        table = RANGES["sample"]
+        for field in ("chains", "samples", "ess", "max_steps", "workers"):
+            value = getattr(self, field)
+            if value is None and field == "samples":
+                continue
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+                raise ParameterError(f"{field} must be an integer (got {value!r})")
+            interval = table[field.replace("_", "-")]
+            if value not in interval:
+                why = ": R-hat compares chains" if field == "chains" else ""
+                raise ParameterError(f"{field} must lie in {interval} (got {value}){why}")
+
+    def budget(self, d: int) -> int:
+        """Most steps per chain, warm-up included, for a polytope of dimension ``d``."""
+        thin, warm = self.steps(d)
+        if self.samples is not None:
+            return warm + self.samples * thin
+        return warm + max(4 * thin, self.max_steps // thin * thin)
 
     def steps(self, d: int) -> tuple[int, int]:
         """``(thin, warm-up steps)`` for a polytope of dimension ``d``."""
@@ -208,15 +221,23 @@ def _met(s: Summary, target: int) -> bool:
     )
 
 
-def sample(fp: ForcePolytope, spec: RunSpec) -> Run:
-    """Sample the flat measure on ``fp`` (hit-and-run chains, :mod:`.chains`)."""
+def sample(
+    fp: ForcePolytope, spec: RunSpec, progress: Callable[[int], object] | None = None
+) -> Run:
+    """Sample the flat measure on ``fp`` (hit-and-run chains, :mod:`.chains`).
+
+    ``progress(k)`` is called with the steps per chain done since its last call (warm-up
+    included); :meth:`RunSpec.budget` is their most."""
     d = fp.chart.dimension
     n = fp.problem.grains
     thin, warm = spec.steps(d)
+    tick = progress if progress is not None else (lambda k: None)
     states: list[ChainState] = start_chains(fp.chart, spec.seed, spec.chains, warm, spec.workers)
+    tick(warm)
     first = spec.samples if spec.samples is not None else max(100, -(-4 * spec.ess // spec.chains))
     first = min(first, max(4, spec.max_steps // thin)) if spec.samples is None else first
     states, ys = extend_chains(fp.chart, states, first, thin, spec.workers)
+    tick(first * thin)
     parts = [_forces(fp, ys)]
     while True:
         draws = np.concatenate(parts, axis=1)
@@ -233,4 +254,5 @@ def sample(fp: ForcePolytope, spec: RunSpec) -> Run:
         want = total * (1.25 * spec.ess / max(worst, 1.0) - 1.0)
         more = int(min(left, max(total // 2, min(3 * total, want))))
         states, ys = extend_chains(fp.chart, states, max(more, 1), thin, spec.workers)
+        tick(max(more, 1) * thin)
         parts.append(_forces(fp, ys))

@@ -4,6 +4,7 @@ agreement across seeds, chains and workers, boundedness and caps."""
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -131,3 +132,27 @@ def test_dimension_is_unknowns_minus_the_rank_of_the_balances() -> None:
     assert force_polytope(_problem(5, P0=0.0)).chart.dimension == 4 * 5 - 2 * 5
     fp = force_polytope(_problem(5, mu_max=0.0))
     assert fp.chart.dimension == 4 * 5 + 1 - 2 * 5 - 5 - 1
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "needle"),
+    [
+        ("chains", 1, "chains must lie in 2 to 64 (got 1): R-hat compares chains"),
+        ("max_steps", 0, "max_steps must lie in 1 to 1000000000"),
+        ("workers", 9, "workers must lie in 1 to 8"),
+        ("ess", 2.5, "ess must be an integer"),
+    ],
+)
+def test_the_library_names_the_parameter_out_of_its_range(
+    field: str, value: object, needle: str
+) -> None:
+    with pytest.raises(ParameterError, match=re.escape(needle)):
+        RunSpec(**{field: value})  # type: ignore[arg-type]
+
+
+def test_progress_counts_every_step_per_chain_within_the_budget() -> None:
+    fp = force_polytope(_problem(2))
+    spec = RunSpec(samples=50, seed=3)
+    ticks: list[int] = []
+    run = sample(fp, spec, progress=ticks.append)
+    assert sum(ticks) == run.warm_up + run.steps == spec.budget(fp.chart.dimension)
