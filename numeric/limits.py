@@ -125,6 +125,11 @@ SAMPLE_GRAINS_MAX = 200
 """Longest column ``mumodel sample`` takes: the chart's dense null space and rounding grow as
 N^2 to N^3, and the steps the chains need as N^2 (measured: 45 s at 50 grains to ESS 400)."""
 
+SAMPLE_DRAWS_BYTES_MAX = 256 * 2**20
+"""Most bytes of recorded draws ``mumodel sample`` keeps (chains x draws x coordinates
+doubles): with the diagnostics' copies of the contact forces a run stays within 1 GiB.  A
+``--samples`` beyond it is refused; ``--ess`` mode stops there and says so."""
+
 SAMPLE_DRAWS_MAX = 1_000_000
 """Recorded draws per chain, and the largest ESS target (memory: chains x draws x unknowns
 doubles)."""

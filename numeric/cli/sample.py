@@ -9,7 +9,13 @@ from typing import Any
 from mumodel.numeric.cli.common import FORMATS, add_quiet_argument, emit, ranged, seed_int
 from mumodel.numeric.limits import RANGES
 from mumodel.numeric.paper import ENVELOPE, FIG4
-from mumodel.numeric.sampling.measure import DEFAULT_GRAINS, DEFAULT_SEED, ENSEMBLE_CONFIGS, MEASURE
+from mumodel.numeric.sampling.measure import (
+    ALGORITHM,
+    DEFAULT_GRAINS,
+    DEFAULT_SEED,
+    ENSEMBLE_CONFIGS,
+    MEASURE,
+)
 
 __all__ = ["register"]
 
@@ -29,10 +35,8 @@ def register(sub: Any) -> None:
         "sample",
         help="the force network ensemble: every admissible force configuration equally likely",
         description="Samples the force network ensemble of the column: the measure is "
-        f"{MEASURE}. Coordinate hit-and-run in the null space of the balances, in the frame "
-        "of the polytope's maximum-volume inscribed ellipsoid (PolyRound), started at interior "
-        "points spread over the polytope found with HiGHS; several independent chains; each "
-        "chain depends only on --seed and its number, so "
+        f"{MEASURE}. Sampler: {ALGORITHM}; several independent chains; each chain depends "
+        "only on --seed and its number, so "
         "the draws are the same for any --workers. Reports per contact the mean, std and "
         "5/50/95 % quantiles of P (each with its Monte Carlo standard error), the "
         "rank-normalised split R-hat, bulk and tail ESS (arviz-stats) and the envelope's "

@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 
 from mumodel.numeric.envelope import Layout, StaticProblem, linear_system
 from mumodel.numeric.errors import ParameterError
-from mumodel.numeric.limits import RANGES
+from mumodel.numeric.limits import RANGES, SAMPLE_DRAWS_BYTES_MAX
 from mumodel.numeric.sampling.chains import extend_chains, start_chains
 from mumodel.numeric.sampling.diagnostics import ESS_MIN, RHAT_MAX, Summary, summarise
 from mumodel.numeric.sampling.hitandrun import ChainState
@@ -188,6 +188,9 @@ class Run:
         Steps between recorded draws, warm-up steps and steps after it, per chain.
     target_met : bool
         Whether ``--ess`` mode reached its target (always True with a fixed ``samples``).
+    memory_capped : bool
+        Whether ``--ess`` mode stopped at the cap of recorded draws (:func:`most_draws`)
+        rather than at ``max_steps``.
     """
 
     polytope: ForcePolytope
@@ -198,6 +201,7 @@ class Run:
     warm_up: int
     steps: int
     target_met: bool
+    memory_capped: bool = False
 
     @property
     def P(self) -> Array:
@@ -209,6 +213,12 @@ class Run:
     def converged(self) -> bool:
         """R-hat <= 1.01 and bulk and tail ESS >= 400 for every contact's ``P``."""
         return self.summary.converged
+
+
+def most_draws(fp: ForcePolytope, chains: int) -> int:
+    """Most recorded draws per chain within :data:`~mumodel.numeric.limits.SAMPLE_DRAWS_BYTES_MAX`
+    (at least 4)."""
+    return max(4, SAMPLE_DRAWS_BYTES_MAX // (chains * max(fp.polytope.size, 1) * 8))
 
 
 def _forces(fp: ForcePolytope, ys: Array) -> Array:
@@ -231,11 +241,18 @@ def sample(
     d = fp.chart.dimension
     n = fp.problem.grains
     thin, warm = spec.steps(d)
+    most = most_draws(fp, spec.chains)
+    if spec.samples is not None and spec.samples > most:
+        raise ParameterError(
+            f"samples must be at most {most} with {spec.chains} chains of this column "
+            f"({fp.polytope.size} coordinates; the recorded draws are capped at "
+            f"{SAMPLE_DRAWS_BYTES_MAX >> 20} MiB)"
+        )
     tick = progress if progress is not None else (lambda k: None)
     states: list[ChainState] = start_chains(fp.chart, spec.seed, spec.chains, warm, spec.workers)
     tick(warm)
     first = spec.samples if spec.samples is not None else max(100, -(-4 * spec.ess // spec.chains))
-    first = min(first, max(4, spec.max_steps // thin)) if spec.samples is None else first
+    first = min(first, max(4, spec.max_steps // thin), most) if spec.samples is None else first
     states, ys = extend_chains(fp.chart, states, first, thin, spec.workers)
     tick(first * thin)
     parts = [_forces(fp, ys)]
@@ -247,9 +264,10 @@ def sample(
             return Run(fp, spec, draws, summary, thin, warm, total * thin, True)
         if _met(summary, spec.ess):
             return Run(fp, spec, draws, summary, thin, warm, total * thin, True)
-        left = spec.max_steps // thin - total
+        left = min(spec.max_steps // thin, most) - total
         if left <= 0:
-            return Run(fp, spec, draws, summary, thin, warm, total * thin, False)
+            capped = most < spec.max_steps // thin
+            return Run(fp, spec, draws, summary, thin, warm, total * thin, False, capped)
         worst = min(float(summary.ess_bulk.min()), float(summary.ess_tail.min()))
         want = total * (1.25 * spec.ess / max(worst, 1.0) - 1.0)
         more = int(min(left, max(total // 2, min(3 * total, want))))

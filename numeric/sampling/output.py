@@ -19,7 +19,7 @@ from mumodel.numeric.errors import InternalError
 from mumodel.numeric.io import atomic_path
 from mumodel.numeric.sampling.diagnostics import ESS_MIN, LEVELS, RHAT_MAX, Summary
 from mumodel.numeric.sampling.fne import Run
-from mumodel.numeric.sampling.measure import MEASURE
+from mumodel.numeric.sampling.measure import ALGORITHM, MEASURE
 from mumodel.numeric.sampling.report import (
     force_distribution,
     mu_model_ensemble,
@@ -29,12 +29,6 @@ from mumodel.numeric.sampling.report import (
 __all__ = ["check_draws", "sample_payload", "save_samples", "table_footer", "table_rows"]
 
 Array = NDArray[np.float64]
-
-ALGORITHM = (
-    "hit-and-run in the null space of the balances (directions L w, w standard normal, L "
-    "the Cholesky factor of the covariance estimated during the warm-up), chains started at "
-    "interior points between the Chebyshev centre and random LP vertices (HiGHS)"
-)
 
 
 def check_draws(run: Run) -> tuple[float, float]:
@@ -56,7 +50,7 @@ def _key(q: float) -> str:
     return f"q{round(100 * q):02d}"
 
 
-def _verdict(s: Summary) -> dict[str, Any]:
+def _verdict(s: Summary, memory_capped: bool = False) -> dict[str, Any]:
     w = s.worst()
     bad = []
     if w["rhat_max"] > RHAT_MAX:
@@ -69,7 +63,12 @@ def _verdict(s: Summary) -> dict[str, Any]:
         bad.append(
             f"tail ESS {w['ess_tail_min']:.4g} at contact {w['ess_tail_at']} (limit {ESS_MIN})"
         )
-    msg = "; ".join(bad) + "; draw more (--samples, --ess, --max-steps)" if bad else "converged"
+    more = (
+        "the recorded draws reached their memory cap (fewer chains or a shorter column)"
+        if memory_capped
+        else "draw more (--samples, --ess, --max-steps)"
+    )
+    msg = "; ".join(bad) + f"; {more}" if bad else "converged"
     return {
         "converged": not bad,
         "criteria": {"rhat_max": RHAT_MAX, "ess_bulk_min": ESS_MIN, "ess_tail_min": ESS_MIN},
@@ -166,7 +165,7 @@ def sample_payload(
             "largest_balance_residual": residual,
             "largest_inequality_excess": excess,
         },
-        "convergence": _verdict(run.summary),
+        "convergence": _verdict(run.summary, run.memory_capped),
         "contacts": _contacts(run),
         "force_distribution": force_distribution(pooled),
         "neighbour_correlation": neighbour_correlation(pooled),
