@@ -15,6 +15,7 @@ from mumodel.numeric.sampling.measure import (
     DEFAULT_SEED,
     ENSEMBLE_CONFIGS,
     MEASURE,
+    SAMPLERS,
 )
 
 __all__ = ["register"]
@@ -125,6 +126,14 @@ def register(sub: Any) -> None:
         "chains together, which is faster than forking for short columns)",
     )
     p.add_argument(
+        "--sampler",
+        choices=SAMPLERS,
+        default=SAMPLERS[0],
+        help="mumodel (default; bit-identical for any --workers) or hopsy (the optional extra "
+        "mumodel[hopsy]: the same walk in the same frame with hopsy's C++ chains and its own "
+        "random streams, one process)",
+    )
+    p.add_argument(
         "--compare-ensemble",
         action="store_true",
         help=f"add the mu-model ensemble ({ENSEMBLE_CONFIGS} packings, mu_i ~ U[0, mu_max], "
@@ -155,6 +164,7 @@ def run(args: argparse.Namespace) -> int:
         max_steps=args.max_steps,
         seed=args.seed,
         workers=args.workers,
+        sampler=args.sampler,
     )
     fp = force_polytope(prob, args.force_cap)
     runs = 1 if args.force_cap is None else 2

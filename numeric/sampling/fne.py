@@ -39,11 +39,13 @@ from mumodel.numeric.limits import RANGES, SAMPLE_DRAWS_BYTES_MAX
 from mumodel.numeric.sampling.chains import extend_chains, start_chains
 from mumodel.numeric.sampling.diagnostics import ESS_MIN, RHAT_MAX, Summary, summarise
 from mumodel.numeric.sampling.hitandrun import ChainState
-from mumodel.numeric.sampling.measure import MEASURE
+from mumodel.numeric.sampling.hopsy_chains import HopsyChains
+from mumodel.numeric.sampling.measure import MEASURE, SAMPLERS
 from mumodel.numeric.sampling.polytope import Chart, Polytope, UnboundedError, chart
 
 __all__ = [
     "MEASURE",
+    "SAMPLERS",
     "ForcePolytope",
     "Run",
     "RunSpec",
@@ -135,7 +137,7 @@ class RunSpec:
     None) until every contact's P has bulk and tail ESS >= ``ess`` and R-hat <= 1.01, at most
     ``max_steps`` steps per chain after the warm-up.  ``thin`` and ``warm_up`` None: the
     dimension d gives them (``d``: one step per coordinate on average, and ``20 d^2``, at
-    least 5000)."""
+    least 5000).  ``sampler``: one of :data:`SAMPLERS`."""
 
     chains: int = 4
     samples: int | None = None
@@ -145,8 +147,18 @@ class RunSpec:
     workers: int = 1
     thin: int | None = None
     warm_up: int | None = None
+    sampler: str = "mumodel"
 
     def __post_init__(self) -> None:
+        if self.sampler not in SAMPLERS:
+            raise ParameterError(
+                f"sampler must be one of {', '.join(SAMPLERS)} (got {self.sampler!r})"
+            )
+        if self.sampler == "hopsy" and self.workers != 1:
+            raise ParameterError(
+                f"workers must be 1 with the hopsy sampler (got {self.workers}): hopsy steps "
+                "its chains in one process"
+            )
         table = RANGES["sample"]
         for field in ("chains", "samples", "ess", "max_steps", "workers"):
             value = getattr(self, field)
@@ -231,6 +243,22 @@ def _met(s: Summary, target: int) -> bool:
     )
 
 
+def _chains(ch: Chart, spec: RunSpec, warm: int, thin: int) -> Callable[[int], Array]:
+    """Start and warm up ``spec``'s chains; returns ``extend(k)``, the next ``k`` recorded
+    states of every chain ``(chains, k, d)``, by :mod:`.hitandrun` or by hopsy."""
+    if spec.sampler == "hopsy":
+        hop = HopsyChains(ch, spec.seed, spec.chains, warm)
+        return lambda k: hop.advance(k, thin)
+    states: list[ChainState] = start_chains(ch, spec.seed, spec.chains, warm, spec.workers)
+
+    def extend(k: int) -> Array:
+        nonlocal states
+        states, ys = extend_chains(ch, states, k, thin, spec.workers)
+        return ys
+
+    return extend
+
+
 def sample(
     fp: ForcePolytope, spec: RunSpec, progress: Callable[[int], object] | None = None
 ) -> Run:
@@ -249,13 +277,12 @@ def sample(
             f"{SAMPLE_DRAWS_BYTES_MAX >> 20} MiB)"
         )
     tick = progress if progress is not None else (lambda k: None)
-    states: list[ChainState] = start_chains(fp.chart, spec.seed, spec.chains, warm, spec.workers)
+    extend = _chains(fp.chart, spec, warm, thin)
     tick(warm)
     first = spec.samples if spec.samples is not None else max(100, -(-4 * spec.ess // spec.chains))
     first = min(first, max(4, spec.max_steps // thin), most) if spec.samples is None else first
-    states, ys = extend_chains(fp.chart, states, first, thin, spec.workers)
+    parts = [_forces(fp, extend(first))]
     tick(first * thin)
-    parts = [_forces(fp, ys)]
     while True:
         draws = np.concatenate(parts, axis=1)
         summary = summarise(np.moveaxis(draws[..., :n], -1, 0))
@@ -271,6 +298,5 @@ def sample(
         worst = min(float(summary.ess_bulk.min()), float(summary.ess_tail.min()))
         want = total * (1.25 * spec.ess / max(worst, 1.0) - 1.0)
         more = int(min(left, max(total // 2, min(3 * total, want))))
-        states, ys = extend_chains(fp.chart, states, max(more, 1), thin, spec.workers)
+        parts.append(_forces(fp, extend(max(more, 1))))
         tick(max(more, 1) * thin)
-        parts.append(_forces(fp, ys))

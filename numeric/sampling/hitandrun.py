@@ -47,6 +47,7 @@ from numpy.typing import NDArray
 from scipy.optimize import linprog
 
 from mumodel.numeric.errors import InternalError
+from mumodel.numeric.sampling.measure import START_PULL
 from mumodel.numeric.sampling.polytope import Chart
 
 __all__ = ["BLOCK", "START_PULL", "ChainState", "advance", "generator", "start", "warm_up"]
@@ -56,8 +57,6 @@ Array = NDArray[np.float64]
 BLOCK = 512
 """Steps whose random numbers are drawn at once (fixed: part of a chain's definition)."""
 
-START_PULL = 0.9
-"""A chain starts this fraction of the way from the frame's centre to a random vertex."""
 
 _OUTSIDE = 1e-9
 """Largest slack below zero (relative to the largest right side) that counts as rounding."""

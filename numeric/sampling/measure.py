@@ -1,9 +1,8 @@
 """The facts of the force network ensemble, stated once: the measure (help, README, JSON), the
-default column and seed, and the chains of its figure."""
+default column and seed, the sampler, and the chains of its figure.  It imports nothing, so
+the command line reads it without loading the sampler."""
 
 from __future__ import annotations
-
-from mumodel.numeric.sampling.hitandrun import START_PULL
 
 __all__ = [
     "ALGORITHM",
@@ -12,6 +11,8 @@ __all__ = [
     "ENSEMBLE_CONFIGS",
     "FIGURE_CHAINS",
     "MEASURE",
+    "SAMPLERS",
+    "START_PULL",
 ]
 
 MEASURE = (
@@ -20,6 +21,16 @@ MEASURE = (
     "P0 > 0, and the rolling couples C_i, Cw_i (C_{-1,0} when P0 > 0) with rolling "
     "resistance; restricted to the affine hull of the balances"
 )
+
+START_PULL = 0.9
+"""A chain starts this fraction of the way from the rounded frame's centre to a random vertex
+(:mod:`mumodel.numeric.sampling.hitandrun`)."""
+
+SAMPLERS = ("mumodel", "hopsy")
+"""The chains' engines: :mod:`~mumodel.numeric.sampling.hitandrun` (bit-identical for any
+number of workers), or hopsy (the optional extra,
+:mod:`~mumodel.numeric.sampling.hopsy_chains`: the same walk in the same frame, its own
+streams, in one process)."""
 
 ALGORITHM = (
     "coordinate hit-and-run in the null space of the balances, in the frame of the "

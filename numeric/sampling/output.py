@@ -156,6 +156,7 @@ def sample_payload(
         },
         "sampler": {
             "algorithm": ALGORITHM,
+            "engine": spec.sampler,
             "chains": spec.chains,
             "warm_up_steps_per_chain": run.warm_up,
             "steps_per_chain": run.steps,

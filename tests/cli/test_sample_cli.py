@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -119,3 +121,24 @@ def test_compare_ensemble_adds_the_mu_model_statistics(
     assert code == 1
     header = out.splitlines()[1].split()
     assert header[-5:] == ["ens_mean", "ens_std", "ens_q05", "ens_q50", "ens_q95"]
+
+
+def test_the_hopsy_engine_is_named_in_the_json(capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("hopsy")  # the optional extra; CI installs it
+    code, out, err = run(
+        capsys, "sample", "--grains", "3", "--sampler", "hopsy", "--format", "json"
+    )
+    assert code == 0, err
+    data = json.loads(out)
+    assert data["sampler"]["engine"] == "hopsy"
+    assert data["convergence"]["converged"] is True
+
+
+def test_the_command_line_starts_without_loading_the_sampler() -> None:
+    # the rounding's PolyRound and pandas cost a second of start-up: only `sample` loads them
+    code = (
+        "import sys, mumodel.numeric.cli as c; c.build_parser(); "
+        "print(sorted(m for m in ('pandas', 'PolyRound', 'hopsy') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

@@ -174,3 +174,35 @@ def test_recorded_draws_are_capped_in_bytes(monkeypatch: pytest.MonkeyPatch) -> 
     assert not run.target_met
     message = sample_payload(run, None, False, 0)["convergence"]["message"]
     assert "memory cap" in message
+
+
+def test_hopsy_and_our_chains_agree_in_law_within_four_mcse() -> None:
+    pytest.importorskip("hopsy")  # the optional extra; CI installs it
+    fp = force_polytope(_problem(4, torque=True))
+    ours = sample(fp, RunSpec(chains=4, samples=1500, seed=1))
+    theirs = sample(fp, RunSpec(chains=4, samples=1500, seed=1, sampler="hopsy"))
+    assert not np.array_equal(ours.draws, theirs.draws)  # two engines, two streams
+    assert theirs.converged
+    a, b = ours.summary, theirs.summary
+    assert np.all(np.abs(a.mean - b.mean) <= 4 * np.sqrt(a.mean_mcse**2 + b.mean_mcse**2))
+    bound = 4 * np.sqrt(a.quantiles_mcse**2 + b.quantiles_mcse**2)
+    assert np.all(np.abs(a.quantiles - b.quantiles) <= bound)
+    excess = fp.polytope.violation(theirs.draws.reshape(-1, fp.polytope.size) / fp.load)[1]
+    assert float(excess.max()) <= 1e-9  # hopsy's draws are admissible too
+
+
+def test_without_the_extra_hopsy_is_one_line_naming_it(monkeypatch: pytest.MonkeyPatch) -> None:
+    import mumodel.numeric.sampling.hopsy_chains as hc
+
+    def missing(name: str) -> object:
+        raise ImportError(name)
+
+    monkeypatch.setattr(hc.importlib, "import_module", missing)
+    assert not hc.available()
+    with pytest.raises(ParameterError, match=re.escape("pip install 'mumodel[hopsy]'")):
+        sample(force_polytope(_problem(2)), RunSpec(samples=10, sampler="hopsy"))
+
+
+def test_hopsy_runs_in_one_process_and_says_so() -> None:
+    with pytest.raises(ParameterError, match="workers must be 1 with the hopsy sampler"):
+        RunSpec(sampler="hopsy", workers=2)

@@ -26,12 +26,14 @@ def test_python_example_runs() -> None:
 
 def test_setup_commands() -> None:
     setup = _blocks("bash")[0]
-    assert "pip install -e '.[test]'" in setup
+    (extras,) = re.findall(r"pip install -e ('\.\[[a-z,]+\]')", setup)
     assert "mumodel reproduce" in setup
     (command,) = (line.split("#")[0].strip() for line in setup.splitlines() if "pytest" in line)
     assert command.startswith("python -m pytest")
     ci = (Path(__file__).resolve().parents[2] / ".ci" / "run").read_text(encoding="utf-8")
     assert command in ci.splitlines()  # CI runs the README's test command
+    installs = [line for line in ci.splitlines() if "pip install" in line]
+    assert any(f"-e {extras}" in line for line in installs)  # with the README's extras
 
 
 def _cli_examples() -> list[list[str]]:
