@@ -3,6 +3,7 @@ agreement across seeds, chains and workers, boundedness and caps."""
 
 from __future__ import annotations
 
+import importlib
 import math
 import re
 
@@ -197,7 +198,7 @@ def test_without_the_extra_hopsy_is_one_line_naming_it(monkeypatch: pytest.Monke
     def missing(name: str) -> object:
         raise ImportError(name)
 
-    monkeypatch.setattr(hc.importlib, "import_module", missing)
+    monkeypatch.setattr(importlib, "import_module", missing)
     assert not hc.available()
     with pytest.raises(ParameterError, match=re.escape("pip install 'mumodel[hopsy]'")):
         sample(force_polytope(_problem(2)), RunSpec(samples=10, sampler="hopsy"))
