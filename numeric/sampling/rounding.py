@@ -33,6 +33,7 @@ from numpy.typing import NDArray
 from PolyRound.api import PolyRoundApi
 from PolyRound.mutable_classes.polytope import Polytope as _PRPolytope
 from PolyRound.settings import PolyRoundSettings
+from threadpoolctl import threadpool_limits
 
 from mumodel.numeric.errors import InternalError
 
@@ -75,7 +76,9 @@ def round_polytope(g: Array, h: Array) -> Frame:
     d = g.shape[1]
     poly = _PRPolytope(pd.DataFrame(g), pd.Series(h))
     try:
-        with warnings.catch_warnings():
+        # BLAS on one thread: the matrices are small (d of a few hundred at most), and
+        # threads spinning for a busy core made the 10-grain rounding 10x slower (measured)
+        with warnings.catch_warnings(), threadpool_limits(1, user_api="blas"):
             # PolyRound's LPs (optlang/GLPK) warn about their own tolerances; the frame is
             # checked below, which is what matters here
             warnings.simplefilter("ignore")
