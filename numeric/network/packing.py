@@ -1,0 +1,164 @@
+"""A 2D packing of disks between fixed boundaries, and its contact network.
+
+Grains are disks (centre, radius, mass); boundaries are fixed straight lines (a point on the
+line, the unit normal pointing *into* the packing, a friction coefficient) or pistons that
+press with a given total normal force (``load``, g).  A contact joins grain ``i`` to grain
+``j`` or to boundary ``b`` (stored as ``-1 - b``: boundaries are negative, as in the plain
+format).  Each contact has a unit normal ``n`` pointing from grain ``i`` towards the other
+body, a friction coefficient, and an optional friction sense (``+1``: the tangential force
+``T`` along ``t = (-n_y, n_x)`` is >= 0, ``-1``: <= 0, ``0``: either).
+
+Examples
+--------
+>>> net = Network.build(
+...     grains=[(0.0, 1.0, 1.0, 2.0)],
+...     boundaries=[Boundary((0.0, 0.0), (0.0, 1.0), 0.5)],
+...     contacts=[(0, -1)],
+... )
+>>> net.normals()[0, 1], net.grains, net.contacts
+(np.float64(-1.0), 1, 1)
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from mumodel.numeric.errors import DataError
+
+__all__ = ["Boundary", "Network"]
+
+Array = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+
+
+@dataclass(frozen=True)
+class Boundary:
+    """A fixed straight boundary (wall or floor), or a piston when ``load`` is given.
+
+    Attributes
+    ----------
+    point : (float, float)
+        A point of the line.
+    normal : (float, float)
+        Unit normal pointing into the packing (normalised on construction).
+    mu : float
+        Friction coefficient of its contacts.
+    load : float or None
+        A piston's total normal force on the packing, g; None for a fixed boundary.
+    name : str
+        A label for reports (``floor``, ``left``, ...).
+    """
+
+    point: tuple[float, float]
+    normal: tuple[float, float]
+    mu: float
+    load: float | None = None
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        nx, ny = (float(v) for v in self.normal)
+        norm = math.hypot(nx, ny)
+        if not (math.isfinite(norm) and norm > 0):
+            raise DataError(f"boundary {self.name or '?'}: the normal must be a nonzero vector")
+        object.__setattr__(self, "normal", (nx / norm, ny / norm))
+        object.__setattr__(self, "point", tuple(float(v) for v in self.point))
+        if not (math.isfinite(self.mu) and self.mu >= 0):
+            raise DataError(f"boundary {self.name or '?'}: mu must be a finite number >= 0")
+        if self.load is not None and not (math.isfinite(self.load) and self.load >= 0):
+            raise DataError(f"boundary {self.name or '?'}: load must be a finite number >= 0")
+
+    def distance(self, xy: Array) -> Array:
+        """Signed distance of points (rows of ``xy``) from the line, positive inside."""
+        return np.asarray((xy - np.asarray(self.point)) @ np.asarray(self.normal))
+
+
+@dataclass(frozen=True)
+class Network:
+    """Grains, boundaries and the contacts between them (see the module docstring).
+
+    Attributes
+    ----------
+    xy : ndarray (G, 2)
+        Centres.
+    radius, mass : ndarray (G,)
+        Radii and masses (g).
+    boundaries : tuple of Boundary
+    pair : ndarray (C, 2) of int
+        ``(i, j)`` per contact; ``j < 0`` is boundary ``-1 - j``.
+    mu : ndarray (C,)
+        Friction coefficient of every contact.
+    sense : ndarray (C,) of int
+        Friction sense of every contact (``+1``, ``-1`` or ``0``).
+    ids : ndarray (G,) of int
+        The grains' ids in the input (reports name grains by them).
+    """
+
+    xy: Array
+    radius: Array
+    mass: Array
+    boundaries: tuple[Boundary, ...]
+    pair: IntArray
+    mu: Array
+    sense: IntArray
+    ids: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
+
+    def __post_init__(self) -> None:
+        if self.ids.shape[0] != self.grains:
+            object.__setattr__(self, "ids", np.arange(self.grains, dtype=np.intp))
+
+    @classmethod
+    def build(
+        cls,
+        grains: Sequence[tuple[float, float, float, float]],
+        boundaries: Sequence[Boundary],
+        contacts: Sequence[tuple[int, int]],
+        mu: float | Sequence[float] = 0.5,
+        sense: Sequence[int] | None = None,
+    ) -> Network:
+        """A network from ``(x, y, r, mass)`` rows and ``(i, j)`` contacts (``j < 0``:
+        boundary ``-1 - j``).  A boundary contact takes its boundary's friction coefficient;
+        a grain contact ``mu`` (one value, or one per contact)."""
+        g = np.asarray(grains, dtype=np.float64).reshape(-1, 4)
+        pair = np.asarray(contacts, dtype=np.intp).reshape(-1, 2)
+        per = np.broadcast_to(np.asarray(mu, dtype=np.float64), (pair.shape[0],)).copy()
+        bounds = tuple(boundaries)
+        for k, (_, j) in enumerate(pair):
+            if j < 0:
+                per[k] = bounds[-1 - j].mu
+        sn = np.zeros(pair.shape[0], dtype=np.intp) if sense is None else np.asarray(sense)
+        return cls(g[:, :2].copy(), g[:, 2].copy(), g[:, 3].copy(), bounds, pair, per, sn)
+
+    @property
+    def grains(self) -> int:
+        """Number of grains."""
+        return int(self.xy.shape[0])
+
+    @property
+    def contacts(self) -> int:
+        """Number of contacts."""
+        return int(self.pair.shape[0])
+
+    def normals(self) -> Array:
+        """Unit normal of every contact, from grain ``i`` towards the other body ``(C, 2)``."""
+        i, j = self.pair[:, 0], self.pair[:, 1]
+        out = np.empty((self.contacts, 2))
+        grain = j >= 0
+        d = self.xy[j[grain]] - self.xy[i[grain]]
+        out[grain] = d / np.linalg.norm(d, axis=1, keepdims=True)
+        for k in np.flatnonzero(~grain):
+            out[k] = -np.asarray(self.boundaries[-1 - int(j[k])].normal)
+        return out
+
+    def boundary_contacts(self, b: int) -> IntArray:
+        """The contacts with boundary ``b``."""
+        return np.flatnonzero(self.pair[:, 1] == -1 - b)
+
+    def load(self) -> float:
+        """The packing's load: the grains' weight plus the pistons' loads, g."""
+        pistons = sum(b.load or 0.0 for b in self.boundaries)
+        return float(self.mass.sum()) + float(pistons)

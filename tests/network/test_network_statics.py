@@ -1,0 +1,108 @@
+"""The statics of a contact network against the zigzag's own envelope and hand-solved packings."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from mumodel.numeric.envelope import StaticProblem, envelope
+from mumodel.numeric.errors import InadmissibleError
+from mumodel.numeric.network.envelope import (
+    boundary_load,
+    contact_normal,
+    floor_boundary,
+    network_envelope,
+)
+from mumodel.numeric.network.packing import Boundary, Network
+from mumodel.numeric.network.statics import network_system
+from mumodel.numeric.network.zigzag import zigzag_network
+
+
+@pytest.mark.parametrize("cones", ["paper", "coulomb"])
+@pytest.mark.parametrize("torque", [False, True])
+def test_the_zigzag_as_a_network_gives_the_columns_envelope(cones: str, torque: bool) -> None:
+    # an independent path: the column's envelope is built from its own per-grain rows in the
+    # mirrored local frames, the network's from contact normals in one global frame
+    prob = StaticProblem.build(grains=12, mu_max=0.65, sigma_max=0.25, P0=80.8, cones=cones,
+                               torque=torque)  # fmt: skip
+    col = envelope(prob)
+    net = zigzag_network(prob)
+    got = network_envelope(network_system(net, torque), [contact_normal(net, k) for k in range(12)])
+    assert got.status_min == col.status_min
+    assert got.status_max == col.status_max
+    # to 1e-9 of the load, or of the value where a wedged maximum is far above it
+    tol = 1e-9 * np.maximum(net.load(), np.abs(col.lower))
+    assert np.all(np.abs(got.lower - col.lower) <= tol)
+    optimal = np.array([s == "optimal" for s in col.status_max])
+    tol = 1e-9 * np.maximum(net.load(), np.abs(col.upper))
+    assert np.all(np.abs(got.upper - col.upper)[optimal] <= tol[optimal])
+
+
+def _disk_between_walls(mu_wall: float) -> Network:
+    floor = Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name="floor")
+    left = Boundary((-1.0, 0.0), (1.0, 0.0), mu_wall, name="left")
+    right = Boundary((1.0, 0.0), (-1.0, 0.0), mu_wall, name="right")
+    return Network.build([(0.0, 1.0, 1.0, 3.0)], [floor, left, right], [(0, -1), (0, -2), (0, -3)])
+
+
+@pytest.mark.parametrize("torque", [False, True])
+def test_a_disk_on_a_floor_between_frictionless_walls_loads_the_floor_with_its_weight(
+    torque: bool,
+) -> None:
+    net = _disk_between_walls(0.0)
+    env = network_envelope(network_system(net, torque), [boundary_load(net, floor_boundary(net))])
+    assert env.lower[0] == pytest.approx(3.0, abs=1e-12)
+    assert env.upper[0] == pytest.approx(3.0, abs=1e-12)
+
+
+@pytest.mark.parametrize("torque", [False, True])
+def test_walls_with_friction_can_carry_the_disk_or_press_it_down_without_limit(
+    torque: bool,
+) -> None:
+    # by hand: N_left = N_right = s for any s >= 0, wall friction up to 0.4 s each, so the
+    # floor load is 3 - 0.8 s at least (0 from s = 3.75 on) and 3 + 0.8 s at most (a ray)
+    net = _disk_between_walls(0.4)
+    env = network_envelope(network_system(net, torque), [boundary_load(net, 0)])
+    assert env.lower[0] == pytest.approx(0.0, abs=1e-12)
+    assert env.status_min == ("optimal",)
+    assert env.status_max == ("unbounded",)
+    assert math.isnan(env.upper[0])
+
+
+def _pyramid(mu: float) -> Network:
+    # two disks on the floor with a gap, one on top; sin = 0.6, cos = 0.8 at the top contacts
+    h = math.sqrt(4.0 - 1.2**2)
+    floor = Boundary((0.0, 0.0), (0.0, 1.0), mu, name="floor")
+    left = Boundary((-2.2, 0.0), (1.0, 0.0), 0.0, name="left")
+    right = Boundary((2.2, 0.0), (-1.0, 0.0), 0.0, name="right")
+    grains = [(-1.2, 1.0, 1.0, 1.0), (1.2, 1.0, 1.0, 1.0), (0.0, 1.0 + h, 1.0, 1.0)]
+    contacts = [(2, 0), (2, 1), (0, -1), (1, -1), (0, -2), (1, -3)]
+    return Network.build(grains, [floor, left, right], contacts, mu=mu)
+
+
+def test_a_frictionless_pyramid_is_isostatic_with_the_forces_by_hand() -> None:
+    # top disk: 2 N cos = 1, N = 0.625; each bottom disk: floor 1 + 0.625 * 0.8 = 1.5, wall
+    # 0.625 * 0.6 = 0.375: unique forces, an envelope of zero width
+    net = _pyramid(0.0)
+    sys_ = network_system(net, torque=True)
+    env = network_envelope(sys_, [contact_normal(net, k) for k in range(net.contacts)])
+    hand = [0.625, 0.625, 1.5, 1.5, 0.375, 0.375]
+    assert env.lower == pytest.approx(hand, abs=1e-12)
+    assert env.upper == pytest.approx(hand, abs=1e-12)
+    assert sys_.size - sys_.rank() == 3  # 12 unknowns, 9 independent balances: the cones fix T = 0
+
+
+def test_with_frictionless_walls_the_floor_carries_the_whole_weight_whatever_the_friction() -> None:
+    net = _pyramid(0.5)
+    env = network_envelope(network_system(net, torque=True), [boundary_load(net, 0)])
+    assert env.lower[0] == pytest.approx(3.0, abs=1e-9)
+    assert env.upper[0] == pytest.approx(3.0, abs=1e-9)
+
+
+def test_a_disk_held_by_one_wall_only_is_refused_naming_the_grain() -> None:
+    wall = Boundary((-1.0, 0.0), (1.0, 0.0), 0.5, name="left")
+    net = Network.build([(0.0, 5.0, 1.0, 1.0)], [wall], [(0, -1)])
+    with pytest.raises(InadmissibleError, match="grain 0 cannot be held by its contacts"):
+        network_envelope(network_system(net), [contact_normal(net, 0)])
