@@ -106,3 +106,26 @@ def test_a_disk_held_by_one_wall_only_is_refused_naming_the_grain() -> None:
     net = Network.build([(0.0, 5.0, 1.0, 1.0)], [wall], [(0, -1)])
     with pytest.raises(InadmissibleError, match="grain 0 cannot be held by its contacts"):
         network_envelope(network_system(net), [contact_normal(net, 0)])
+
+
+def test_the_sparse_rows_are_the_symbolic_disk_balance_at_random_normals() -> None:
+    import sympy as sp
+
+    from mumodel.symbolic.model.disk import contact_force, contact_torque
+
+    rng = np.random.default_rng(11)
+    angles = rng.uniform(0, 2 * math.pi, 4)
+    bounds = [Boundary((math.cos(a), 1 + math.sin(a)), (-math.cos(a), -math.sin(a)), 0.3)
+              for a in angles]  # fmt: skip
+    net = Network.build([(0.0, 1.0, 1.0, 1.0)], bounds, [(0, -1 - b) for b in range(4)])
+    a = network_system(net, torque=True).a_eq.toarray()
+    for k, ang in enumerate(angles):
+        n = sp.Matrix([sp.cos(ang), sp.sin(ang)])
+        for col, (nn, tt) in ((k, (1, 0)), (4 + k, (0, 1))):
+            f = contact_force(n, sp.Integer(nn), sp.Integer(tt))
+            want = [
+                float(f[0]),
+                float(f[1]),
+                float(contact_torque(n, sp.Integer(nn), sp.Integer(tt))),
+            ]
+            assert a[:, col] == pytest.approx(want, abs=1e-12)

@@ -12,6 +12,7 @@ from mumodel.symbolic.derivation.sections import (
     homogeneous,
     janssen,
     limits,
+    network,
     recursion,
     statics,
 )
@@ -29,4 +30,5 @@ SECTIONS: tuple[Section, ...] = (
     limits.SECTION,
     statics.SECTION,
     fne.SECTION,
+    network.SECTION,
 )
