@@ -121,6 +121,10 @@ stay below :data:`FORCE_MAX`."""
 WORKERS_MAX = 8
 """Most worker processes a command takes (``--workers``)."""
 
+NETWORK_RANK_UNKNOWNS_MAX = 6000
+"""Largest network (unknowns, two per contact) whose rank ``mumodel network info`` computes:
+a dense SVD, about 10 s and 0.3 GiB at the cap; beyond, the rank is not reported."""
+
 SAMPLE_GRAINS_MAX = 200
 """Longest column ``mumodel sample`` takes: the chart's dense null space and rounding grow as
 N^2 to N^3, and the steps the chains need as N^2 (measured: 45 s at 50 grains to ESS 400)."""
@@ -262,6 +266,11 @@ RANGES: dict[str, dict[str, Interval]] = {
         "uncertainty": Interval(1.0 / DATA_MASS_MAX, DATA_MASS_MAX, unit="g"),
     },
     "kj": {"alpha": _ALPHA},
+}
+RANGES["network"] = {
+    "mu": _ENVELOPE_COEFF,
+    "density": Interval(0.0, FORCE_MAX, lo_open=True, unit="g per unit area"),
+    "gap": Interval(0.0, 1.0, unit="mean radii"),
 }
 RANGES["sample"] = {
     **RANGES["envelope"],

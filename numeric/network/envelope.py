@@ -67,7 +67,7 @@ def contact_normal(net: Network, k: int) -> Quantity:
     """The normal force of contact ``k``."""
     cost = np.zeros(2 * net.contacts)
     cost[k] = 1.0
-    return Quantity(f"N[{k}]", cost)
+    return Quantity(f"N {net.contact_name(k)}", cost)
 
 
 def boundary_load(net: Network, b: int) -> Quantity:

@@ -154,6 +154,12 @@ class Network:
             out[k] = -np.asarray(self.boundaries[-1 - int(j[k])].normal)
         return out
 
+    def contact_name(self, k: int) -> str:
+        """Contact ``k`` named by its bodies: grain ids, or a boundary's name (``3-floor``)."""
+        i, j = (int(v) for v in self.pair[k])
+        other = str(int(self.ids[j])) if j >= 0 else (self.boundaries[-1 - j].name or str(j))
+        return f"{int(self.ids[i])}-{other}"
+
     def boundary_contacts(self, b: int) -> IntArray:
         """The contacts with boundary ``b``."""
         return np.flatnonzero(self.pair[:, 1] == -1 - b)

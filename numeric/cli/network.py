@@ -1,0 +1,157 @@
+"""``mumodel network``: the statics of any 2D packing (``info``, ``envelope``)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from mumodel.numeric.cli.common import FORMATS, add_quiet_argument, emit, ranged
+from mumodel.numeric.limits import RANGES
+from mumodel.numeric.paper import ENVELOPE
+
+__all__ = ["register"]
+
+_R = RANGES["network"]
+QUANTITIES = ("floor", "boundaries", "contacts")
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "packing",
+        metavar="PACKING",
+        help="a folder in the plain format: grains.csv (id,x,y,r[,mass]), boundaries.csv "
+        "(id<0,x,y,nx,ny,mu[,load][,name]) and optionally contacts.csv (i,j[,mu][,sense]); "
+        "see the README",
+    )
+    p.add_argument(
+        "--mu", type=ranged("network", "mu"), default=ENVELOPE.mu_max,
+        help=f"friction coefficient of grain contacts without their own, in {_R['mu']} "
+        f"(default {ENVELOPE.mu_max:g}, the paper's bound)",
+    )  # fmt: skip
+    p.add_argument(
+        "--density", type=ranged("network", "density"), default=1.0,
+        help=f"mass per unit area for grains without a mass, in {_R['density']} (default 1)",
+    )  # fmt: skip
+    p.add_argument(
+        "--gap", type=ranged("network", "gap"), default=None,
+        help=f"contacts found from the geometry when contacts.csv is absent: gaps up to this, "
+        f"in {_R['gap']} (default 1e-3)",
+    )  # fmt: skip
+    p.add_argument("--torque", action="store_true", help="impose every grain's moment balance")
+    p.add_argument("--format", default="table", choices=FORMATS)
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "network",
+        help="the statics of any 2D packing of disks: its contact network and force envelopes",
+        description="Reads a 2D packing of disks between straight boundaries (walls, floor, "
+        "pistons with a given load), finds its contacts from the geometry when they are not "
+        "given, sets rattlers (grains with fewer than two contacts) aside, and builds the "
+        "balances of every grain (force, and moment with --torque) with Coulomb cones "
+        "|T| <= mu N at every contact. Forces in g.",
+    )
+    cmds = p.add_subparsers(dest="network_command", metavar="{info,envelope}", required=True)
+    info = cmds.add_parser(
+        "info",
+        help="grains, contacts, rattlers, unknowns, rank and degree of indeterminacy",
+        description="What the packing is: grains, contacts (between grains and with each "
+        "boundary), rattlers set aside, unknowns (two per contact), the rank of the balances "
+        "and the degree of indeterminacy (unknowns minus rank).",
+    )
+    _common(info)
+    info.set_defaults(handler=run_info)
+    env = cmds.add_parser(
+        "envelope",
+        help="min and max of the floor load, every boundary's load or every contact force",
+        description="The minimum and maximum over every admissible force configuration "
+        "(linear programmes, HiGHS) of the floor load (the apparent mass: the normal forces on "
+        "the fixed boundary whose normal points most nearly up), of every boundary's load, or "
+        "of every contact's normal force. status_max: optimal; at_least (finite, beyond the "
+        "cap of 1e6 times the load); unbounded (a ray of self-stress exists, decided on the "
+        "recession cone).",
+    )
+    _common(env)
+    env.add_argument("--quantity", choices=QUANTITIES, default="floor")
+    add_quiet_argument(env)
+    env.set_defaults(handler=run_envelope)
+
+
+def _read(args: argparse.Namespace) -> Any:
+    from mumodel.numeric.network.plain import GAP_DEFAULT, read_plain
+
+    gap = GAP_DEFAULT if args.gap is None else args.gap
+    return read_plain(args.packing, mu=args.mu, density=args.density, gap=gap)
+
+
+def _summary(pk: Any, torque: bool) -> dict[str, Any]:
+    from mumodel.numeric.limits import NETWORK_RANK_UNKNOWNS_MAX
+    from mumodel.numeric.network.statics import network_system
+
+    net = pk.network
+    sys_ = network_system(net, torque)
+    per_boundary = {
+        (bd.name or str(b)): int(net.boundary_contacts(b).size)
+        for b, bd in enumerate(net.boundaries)
+    }
+    rank = sys_.rank() if sys_.size <= NETWORK_RANK_UNKNOWNS_MAX else None
+    return {
+        "grains": net.grains,
+        "contacts": net.contacts,
+        "grain_contacts": int((net.pair[:, 1] >= 0).sum()),
+        "boundary_contacts": per_boundary,
+        "rattlers": list(pk.rattlers),
+        "contacts_found_from_geometry": pk.found_contacts,
+        "moment_balance": torque,
+        "unknowns": sys_.size,
+        "balances": int(sys_.a_eq.shape[0]),
+        "rank": rank,
+        "indeterminacy": None if rank is None else sys_.size - rank,
+        "load": net.load(),
+        "units": "forces and masses in g",
+    }
+
+
+def run_info(args: argparse.Namespace) -> int:
+    pk = _read(args)
+    s = _summary(pk, args.torque)
+    rows = [[k, v if not isinstance(v, (dict, list)) else str(v)] for k, v in s.items()]
+    emit(args.format, ["property", "value"], rows, s)
+    return 0
+
+
+def run_envelope(args: argparse.Namespace) -> int:
+    from mumodel.numeric.network.envelope import (
+        boundary_load,
+        contact_normal,
+        floor_boundary,
+        network_envelope,
+    )
+    from mumodel.numeric.network.statics import network_system
+    from mumodel.numeric.progress import progress_bar
+
+    pk = _read(args)
+    net = pk.network
+    if args.quantity == "floor":
+        qs = [boundary_load(net, floor_boundary(net))]
+    elif args.quantity == "boundaries":
+        qs = [boundary_load(net, b) for b in range(len(net.boundaries))]
+    else:
+        qs = [contact_normal(net, k) for k in range(net.contacts)]
+    sys_ = network_system(net, args.torque)
+    with progress_bar(len(qs), "envelope", quiet=args.quiet) as bar:
+        env = network_envelope(sys_, qs, progress=bar.update)
+    out = env.as_rows()
+    payload = {"packing": _summary(pk, args.torque), "envelope": out,
+               "largest_relative_violation": env.residual}  # fmt: skip
+    cols = ["quantity", "min", "max", "status_min", "status_max"]
+    rows = [[r["quantity"], r["min"], r["max"], r["status_min"], r["status_max"]] for r in out]
+    header = (
+        f"# {net.grains} grains, {net.contacts} contacts, rattlers set aside: "
+        f"{len(pk.rattlers)}; {'with' if args.torque else 'without'} the moment balance; "
+        "forces in g"
+    )
+    emit(args.format, cols, rows, payload, header)
+    sys.stdout.flush()
+    return 0

@@ -1,0 +1,301 @@
+"""The plain format of a packing (read and written), contacts from the geometry, rattlers.
+
+The plain format is a folder of UTF-8 CSV files with a header row each:
+
+``grains.csv``
+    ``id,x,y,r[,mass]``: integer ids >= 0, centre, radius > 0, mass in g (default: the
+    disk's area times ``density``).
+``boundaries.csv``
+    ``id,x,y,nx,ny,mu[,load][,name]``: negative integer ids, a point of the straight line,
+    its normal pointing into the packing, the friction coefficient, and for a piston its total
+    normal load in g (empty for a fixed wall or floor).
+``contacts.csv`` (optional)
+    ``i,j[,mu][,sense]``: a grain id and a grain or boundary id; ``mu`` defaults to the
+    command's ``--mu`` for grain pairs and to the boundary's for boundary contacts; ``sense``
+    (``1``, ``-1``, or empty) fixes the sign of the tangential force.  Without the file the
+    contacts are found from the geometry: grains whose gap is at most ``gap`` times the mean
+    radius, and grains within that gap of a boundary line.
+
+Grains with fewer than two contacts (rattlers, found again after each removal) are set aside,
+as the literature does, and reported.  Bad input is one line naming the file and the row: an
+unknown id, a duplicate or self contact, a non-finite number, a radius <= 0, two grains that
+overlap by more than :data:`OVERLAP_MAX` of the smaller radius.
+
+Examples
+--------
+>>> import pathlib, tempfile
+>>> d = pathlib.Path(tempfile.mkdtemp())
+>>> _ = (d / "grains.csv").write_text("id,x,y,r\\n0,0,1,1\\n1,2,1,1\\n")
+>>> _ = (d / "boundaries.csv").write_text("id,x,y,nx,ny,mu\\n-1,0,0,0,1,0.5\\n")
+>>> p = read_plain(d)
+>>> p.network.grains, p.network.pair.tolist(), p.rattlers
+(2, [[0, 1], [0, -1], [1, -1]], ())
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from mumodel.numeric.errors import DataError
+from mumodel.numeric.io import write_csv
+from mumodel.numeric.network.packing import Boundary, Network
+
+__all__ = ["GAP_DEFAULT", "OVERLAP_MAX", "Packing2D", "find_contacts", "read_plain"]
+
+Array = NDArray[np.float64]
+
+GAP_DEFAULT = 1e-3
+"""Default contact gap, in mean radii: geometry written to a few digits leaves such gaps."""
+
+OVERLAP_MAX = 0.1
+"""Largest overlap of two grains (or a grain and a boundary), in units of the smaller radius:
+soft-sphere DEM overlaps are a few per cent; more means the geometry is wrong."""
+
+
+@dataclass(frozen=True)
+class Packing2D:
+    """A packing read from files: its network (rattlers set aside) and what was set aside."""
+
+    network: Network
+    rattlers: tuple[int, ...]
+    found_contacts: bool
+
+
+def _rows(path: Path, required: tuple[str, ...]) -> list[dict[str, str]]:
+    try:
+        with path.open(encoding="utf-8", newline="") as fh:
+            reader = csv.DictReader(fh)
+            fields = [f.strip() for f in reader.fieldnames or []]
+            missing = [c for c in required if c not in fields]
+            if missing:
+                raise DataError(f"{path.name}: missing column(s) {', '.join(missing)}")
+            return [
+                {k.strip(): (v or "").strip() for k, v in row.items() if k is not None}
+                for row in reader
+            ]
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DataError(f"{path}: cannot be read ({exc.__class__.__name__})") from None
+
+
+def _num(path: Path, row: int, name: str, text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise DataError(f"{path.name} row {row}: {name} is not a number (got {text!r})") from None
+    if not math.isfinite(value):
+        raise DataError(f"{path.name} row {row}: {name} must be finite (got {text!r})")
+    return value
+
+
+def _int(path: Path, row: int, name: str, text: str) -> int:
+    value = _num(path, row, name, text)
+    if value != int(value):
+        raise DataError(f"{path.name} row {row}: {name} must be an integer (got {text!r})")
+    return int(value)
+
+
+def find_contacts(
+    xy: Array, radius: Array, boundaries: tuple[Boundary, ...], gap: float
+) -> list[tuple[int, int]]:
+    """Grain pairs within ``gap`` mean radii of touching, then grains within it of a
+    boundary line (``(i, -1 - b)``), in a fixed order (by ``i``, then the other body)."""
+    tol = gap * float(radius.mean()) if radius.size else 0.0
+    tree = cKDTree(xy)
+    reach = 2 * float(radius.max(initial=0.0)) + tol
+    pairs = sorted(
+        (int(a), int(b))
+        for a, b in tree.query_pairs(reach)
+        if math.dist(xy[a], xy[b]) <= radius[a] + radius[b] + tol
+    )
+    walls = [
+        (int(g), -1 - b)
+        for b, bd in enumerate(boundaries)
+        for g in np.flatnonzero(bd.distance(xy) <= radius + tol)
+    ]
+    return sorted(pairs + walls, key=lambda p: (p[0], p[1] < 0, abs(p[1])))
+
+
+def _check_overlaps(net: Network, names: tuple[str, str]) -> None:
+    i, j = net.pair[:, 0], net.pair[:, 1]
+    for k in range(net.contacts):
+        a, b = int(i[k]), int(j[k])
+        if b >= 0:
+            overlap = net.radius[a] + net.radius[b] - math.dist(net.xy[a], net.xy[b])
+            small = min(net.radius[a], net.radius[b])
+            other = f"grain {int(net.ids[b])}"
+        else:
+            bd = net.boundaries[-1 - b]
+            overlap = net.radius[a] - float(bd.distance(net.xy[[a]])[0])
+            small = net.radius[a]
+            other = f"boundary {bd.name}"
+        if overlap > OVERLAP_MAX * small:
+            raise DataError(
+                f"{names[0]}: grain {int(net.ids[a])} and {other} overlap by {overlap:.3g} "
+                f"(more than {OVERLAP_MAX:g} of the smaller radius, {small:.3g}): check the "
+                f"geometry in {names[1]}"
+            )
+
+
+def _without_rattlers(net: Network) -> tuple[Network, tuple[int, ...]]:
+    """``net`` without grains of fewer than two contacts (repeatedly), and their ids."""
+    keep = np.ones(net.grains, dtype=bool)
+    live = np.ones(net.contacts, dtype=bool)
+    while True:
+        count = np.zeros(net.grains, dtype=np.intp)
+        np.add.at(count, net.pair[live, 0], 1)
+        grain_j = net.pair[live, 1]
+        np.add.at(count, grain_j[grain_j >= 0], 1)
+        drop = keep & (count < 2)
+        if not drop.any():
+            break
+        keep &= ~drop
+        i, j = net.pair[:, 0], net.pair[:, 1]
+        live &= keep[i] & ((j < 0) | keep[np.maximum(j, 0)])
+    rattlers = tuple(int(g) for g in net.ids[~keep])
+    new = -np.ones(net.grains, dtype=np.intp)
+    new[keep] = np.arange(int(keep.sum()))
+    pair = net.pair[live].copy()
+    pair[:, 0] = new[pair[:, 0]]
+    grain = pair[:, 1] >= 0
+    pair[grain, 1] = new[pair[grain, 1]]
+    out = Network(net.xy[keep], net.radius[keep], net.mass[keep], net.boundaries, pair,
+                  net.mu[live], net.sense[live], net.ids[keep])  # fmt: skip
+    return out, rattlers
+
+
+def read_plain(
+    folder: str | os.PathLike[str],
+    mu: float = 0.5,
+    density: float = 1.0,
+    gap: float = GAP_DEFAULT,
+) -> Packing2D:
+    """The packing in ``folder`` (see the module docstring).
+
+    Raises
+    ------
+    DataError
+        A file is missing or unreadable, or a row is bad (the message names it).
+    """
+    root = Path(folder)
+    if not root.is_dir():
+        raise DataError(f"{root}: not a folder of grains.csv, boundaries.csv[, contacts.csv]")
+    gp, bp, cp = root / "grains.csv", root / "boundaries.csv", root / "contacts.csv"
+    for p in (gp, bp):
+        if not p.is_file():
+            raise DataError(f"{root}: {p.name} is missing")
+    ids: dict[int, int] = {}
+    grains: list[tuple[float, float, float, float]] = []
+    for row, r in enumerate(_rows(gp, ("id", "x", "y", "r")), start=2):
+        gid = _int(gp, row, "id", r["id"])
+        if gid < 0 or gid in ids:
+            raise DataError(f"{gp.name} row {row}: id must be a new integer >= 0 (got {gid})")
+        x, y, rad = (_num(gp, row, c, r[c]) for c in ("x", "y", "r"))
+        if rad <= 0:
+            raise DataError(f"{gp.name} row {row}: r must be > 0 (got {rad:g})")
+        m = _num(gp, row, "mass", r["mass"]) if r.get("mass") else density * math.pi * rad**2
+        if m <= 0:
+            raise DataError(f"{gp.name} row {row}: mass must be > 0 (got {m:g})")
+        ids[gid] = len(grains)
+        grains.append((x, y, rad, m))
+    if not grains:
+        raise DataError(f"{gp.name}: no grains")
+    bids: dict[int, int] = {}
+    bounds: list[Boundary] = []
+    for row, r in enumerate(_rows(bp, ("id", "x", "y", "nx", "ny", "mu")), start=2):
+        bid = _int(bp, row, "id", r["id"])
+        if bid >= 0 or bid in bids:
+            raise DataError(f"{bp.name} row {row}: id must be a new negative integer (got {bid})")
+        vals = [_num(bp, row, c, r[c]) for c in ("x", "y", "nx", "ny", "mu")]
+        load = _num(bp, row, "load", r["load"]) if r.get("load") else None
+        try:
+            bd = Boundary((vals[0], vals[1]), (vals[2], vals[3]), vals[4], load,
+                          r.get("name") or str(bid))  # fmt: skip
+        except DataError as exc:
+            raise DataError(f"{bp.name} row {row}: {exc}") from None
+        bids[bid] = len(bounds)
+        bounds.append(bd)
+    g = np.asarray(grains)
+    btuple = tuple(bounds)
+    pair: list[tuple[int, int]] = []
+    per_mu: list[float] = []
+    sense: list[int] = []
+    found = not cp.is_file()
+    if found:
+        pair = find_contacts(g[:, :2], g[:, 2], btuple, gap)
+        per_mu = [mu if j >= 0 else btuple[-1 - j].mu for _, j in pair]
+        sense = [0] * len(pair)
+    else:
+        seen: set[tuple[int, int]] = set()
+        for row, r in enumerate(_rows(cp, ("i", "j")), start=2):
+            a, b = _int(cp, row, "i", r["i"]), _int(cp, row, "j", r["j"])
+            if a not in ids:
+                raise DataError(f"{cp.name} row {row}: i = {a} is not a grain id")
+            if (b >= 0 and b not in ids) or (b < 0 and b not in bids):
+                raise DataError(f"{cp.name} row {row}: j = {b} is not a grain or boundary id")
+            if a == b:
+                raise DataError(f"{cp.name} row {row}: a grain cannot touch itself ({a})")
+            key = (min(a, b), max(a, b)) if b >= 0 else (a, b)
+            if key in seen:
+                raise DataError(f"{cp.name} row {row}: contact {a},{b} is given twice")
+            seen.add(key)
+            j = ids[b] if b >= 0 else -1 - bids[b]
+            pair.append((ids[a], j))
+            default = mu if b >= 0 else btuple[bids[b]].mu
+            m_ = _num(cp, row, "mu", r["mu"]) if r.get("mu") else default
+            if m_ < 0:
+                raise DataError(f"{cp.name} row {row}: mu must be >= 0 (got {m_:g})")
+            per_mu.append(m_)
+            s = _int(cp, row, "sense", r["sense"]) if r.get("sense") else 0
+            if s not in (-1, 0, 1):
+                raise DataError(f"{cp.name} row {row}: sense must be 1, -1 or empty (got {s})")
+            sense.append(s)
+    net = Network(
+        g[:, :2].copy(), g[:, 2].copy(), g[:, 3].copy(), btuple,
+        np.asarray(pair, dtype=np.intp).reshape(-1, 2), np.asarray(per_mu, dtype=np.float64),
+        np.asarray(sense, dtype=np.intp), np.asarray(list(ids), dtype=np.intp),
+    )  # fmt: skip
+    _check_overlaps(net, (cp.name if not found else "the geometry", gp.name))
+    kept, rattlers = _without_rattlers(net)
+    if kept.grains == 0:
+        raise DataError(f"{root}: every grain is a rattler (fewer than two contacts)")
+    return Packing2D(kept, rattlers, found)
+
+
+def write_plain(net: Network, folder: str | os.PathLike[str]) -> Path:
+    """Write ``net`` in the plain format (every file atomically; floats exact), contacts
+    included; returns the folder."""
+    root = Path(folder)
+    root.mkdir(parents=True, exist_ok=True)
+    grains = [[int(net.ids[g]), float(net.xy[g, 0]), float(net.xy[g, 1]), float(net.radius[g]),
+               float(net.mass[g])] for g in range(net.grains)]  # fmt: skip
+    bounds = [
+        [
+            -1 - b,
+            bd.point[0],
+            bd.point[1],
+            bd.normal[0],
+            bd.normal[1],
+            bd.mu,
+            bd.load,
+            bd.name,
+        ]
+        for b, bd in enumerate(net.boundaries)
+    ]
+    contacts = []
+    for k in range(net.contacts):
+        i, j = (int(v) for v in net.pair[k])
+        other = int(net.ids[j]) if j >= 0 else j
+        sense = int(net.sense[k]) or None
+        contacts.append([int(net.ids[i]), other, float(net.mu[k]), sense])
+    write_csv(root / "grains.csv", ["id", "x", "y", "r", "mass"], grains)
+    write_csv(root / "boundaries.csv", ["id", "x", "y", "nx", "ny", "mu", "load", "name"], bounds)
+    write_csv(root / "contacts.csv", ["i", "j", "mu", "sense"], contacts)
+    return root

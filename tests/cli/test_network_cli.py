@@ -1,0 +1,88 @@
+"""``mumodel network`` end to end: the summary, envelopes, JSON and bad input."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+from cli_run import run_exit as run
+
+
+@pytest.fixture
+def pyramid(tmp_path: Path) -> Path:
+    h = math.sqrt(4 - 1.2**2)
+    d = tmp_path / "pyramid"
+    d.mkdir()
+    (d / "grains.csv").write_text(
+        f"id,x,y,r,mass\n10,-1.2,1,1,1\n11,1.2,1,1,1\n12,0,{1 + h!r},1,1\n", encoding="utf-8"
+    )
+    (d / "boundaries.csv").write_text(
+        "id,x,y,nx,ny,mu,load,name\n-1,0,0,0,1,0,,floor\n-2,-2.2,0,1,0,0,,left\n"
+        "-3,2.2,0,-1,0,0,,right\n",
+        encoding="utf-8",
+    )
+    return d
+
+
+def test_info_counts_unknowns_rank_and_indeterminacy(
+    capsys: pytest.CaptureFixture[str], pyramid: Path
+) -> None:
+    code, out, err = run(capsys, "network", "info", str(pyramid), "--torque", "--format", "json")
+    assert code == 0, err
+    s = json.loads(out)
+    assert (s["grains"], s["contacts"], s["unknowns"], s["balances"]) == (3, 6, 12, 9)
+    assert s["rank"] == 9
+    assert s["indeterminacy"] == 3
+    assert s["boundary_contacts"] == {"floor": 2, "left": 1, "right": 1}
+
+
+def test_a_frictionless_pyramid_has_its_hand_forces_as_a_zero_width_envelope(
+    capsys: pytest.CaptureFixture[str], pyramid: Path
+) -> None:
+    code, out, err = run(capsys, "network", "envelope", str(pyramid), "--mu", "0",
+                         "--quantity", "contacts", "--format", "json")  # fmt: skip
+    assert code == 0, err
+    rows = {r["quantity"]: r for r in json.loads(out)["envelope"]}
+    hand = {"N 10-12": 0.625, "N 10-floor": 1.5, "N 10-left": 0.375}  # 2 N cos = 1, sin 0.6
+    for name, value in hand.items():
+        assert rows[name]["min"] == pytest.approx(value, abs=1e-12)
+        assert rows[name]["max"] == pytest.approx(value, abs=1e-12)
+
+
+def test_the_floor_load_is_the_default_quantity(
+    capsys: pytest.CaptureFixture[str], pyramid: Path
+) -> None:
+    code, out, _ = run(capsys, "network", "envelope", str(pyramid), "--format", "csv")
+    assert code == 0
+    name, lo, hi, *_ = out.splitlines()[1].split(",")
+    assert name == "load on floor"  # frictionless walls: the floor carries the whole weight
+    assert float(lo) == pytest.approx(3.0, abs=1e-12)
+    assert float(hi) == pytest.approx(3.0, abs=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["--mu", "-1"], "--mu must lie in [0, 100]"),
+        (["--gap", "2"], "--gap must lie in [0, 1] mean radii"),
+        (["--density", "0"], "--density must lie in (0,"),
+    ],
+)
+def test_bad_options_are_one_line_and_exit_2(
+    capsys: pytest.CaptureFixture[str], pyramid: Path, argv: list[str], needle: str
+) -> None:
+    code, out, err = run(capsys, "network", "envelope", str(pyramid), *argv)
+    assert code == 2
+    assert out == ""
+    assert needle in err.strip().splitlines()[-1]
+
+
+def test_a_missing_folder_is_one_line_and_exit_2(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    code, _, err = run(capsys, "network", "info", str(tmp_path / "nowhere"))
+    assert code == 2
+    assert "not a folder of grains.csv" in err
+    assert "Traceback" not in err

@@ -1,0 +1,81 @@
+"""The plain format: round trips, contacts from the geometry, rattlers and bad rows."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mumodel.numeric.envelope import StaticProblem
+from mumodel.numeric.errors import DataError
+from mumodel.numeric.network.plain import read_plain, write_plain
+from mumodel.numeric.network.zigzag import zigzag_network
+
+_BOUNDS = "id,x,y,nx,ny,mu,load,name\n-1,0,0,0,1,0.5,,floor\n-2,-2.2,0,1,0,0,,left\n" \
+          "-3,2.2,0,-1,0,0,,right\n"  # fmt: skip
+
+
+def _write(d: Path, grains: str, bounds: str = _BOUNDS, contacts: str | None = None) -> Path:
+    d.mkdir(exist_ok=True)
+    (d / "grains.csv").write_text(grains, encoding="utf-8")
+    (d / "boundaries.csv").write_text(bounds, encoding="utf-8")
+    if contacts is not None:
+        (d / "contacts.csv").write_text(contacts, encoding="utf-8")
+    return d
+
+
+def test_the_zigzag_network_survives_a_round_trip_bit_for_bit(tmp_path: Path) -> None:
+    prob = StaticProblem.build(grains=5, mu_max=0.65, sigma_max=0.25, P0=80.8)
+    net = zigzag_network(prob)
+    back = read_plain(write_plain(net, tmp_path / "z")).network
+    assert np.array_equal(back.xy, net.xy)
+    assert np.array_equal(back.mass, net.mass)
+    assert np.array_equal(back.pair, net.pair)
+    assert np.array_equal(back.mu, net.mu)
+    assert np.array_equal(back.sense, net.sense)
+    assert [b.load for b in back.boundaries] == [b.load for b in net.boundaries]
+
+
+def test_contacts_come_from_the_geometry_and_rattlers_are_set_aside(tmp_path: Path) -> None:
+    # a pyramid of three touching disks and a fourth disk floating above it
+    h = math.sqrt(4 - 1.2**2)
+    grains = f"id,x,y,r\n10,-1.2,1,1\n11,1.2,1,1\n12,0,{1 + h!r},1\n13,0,9,0.5\n"
+    pk = read_plain(_write(tmp_path / "p", grains), mu=0.3)
+    assert pk.rattlers == (13,)
+    assert pk.found_contacts
+    names = [pk.network.contact_name(k) for k in range(pk.network.contacts)]
+    assert names == ["10-12", "10-floor", "10-left", "11-12", "11-floor", "11-right"]
+    assert pk.network.mu.tolist() == [0.3, 0.5, 0.0, 0.3, 0.5, 0.0]
+    assert pk.network.mass == pytest.approx([math.pi] * 3)  # density 1 times the area
+
+
+def test_a_grain_on_a_rattler_is_a_rattler_too(tmp_path: Path) -> None:
+    # 1 rests on 0 only, 0 on the floor only: neither has two contacts
+    grains = "id,x,y,r\n0,0,1,1\n1,0,3,1\n"
+    with pytest.raises(DataError, match="every grain is a rattler"):
+        read_plain(_write(tmp_path / "r", grains))
+
+
+@pytest.mark.parametrize(
+    ("grains", "contacts", "needle"),
+    [
+        ("id,x,y,r\n0,0,1,1\n0,2,1,1\n", None, "grains.csv row 3: id must be a new integer"),
+        ("id,x,y,r\n0,0,1,nan\n", None, "grains.csv row 2: r must be finite"),
+        ("id,x,y,r\n0,0,1,-1\n", None, "grains.csv row 2: r must be > 0"),
+        ("id,x,y,r\n0,0,1,1\n1,0.5,1,1\n", None, "grain 0 and grain 1 overlap by 1.5"),
+        ("id,x,y,r\n0,0,1,1\n1,2,1,1\n", "i,j\n0,7\n", "contacts.csv row 2: j = 7 is not"),
+        ("id,x,y,r\n0,0,1,1\n1,2,1,1\n", "i,j\n0,1\n1,0\n", "row 3: contact 1,0 is given twice"),
+        ("id,x,y,r\n0,0,1,1\n1,2,1,1\n", "i,j\n0,0\n", "row 2: a grain cannot touch itself"),
+        ("id,x,y\n0,0,1\n", None, "grains.csv: missing column(s) r"),
+        ("id,x,y,r\n0,0,1e999,1\n", None, "grains.csv row 2: y must be finite"),
+    ],
+)
+def test_a_bad_row_is_one_line_naming_it(
+    tmp_path: Path, grains: str, contacts: str | None, needle: str
+) -> None:
+    with pytest.raises(DataError) as info:
+        read_plain(_write(tmp_path / "b", grains, contacts=contacts))
+    assert needle in str(info.value)
+    assert "\n" not in str(info.value)
