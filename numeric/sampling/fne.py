@@ -35,13 +35,11 @@ from numpy.typing import NDArray
 
 from mumodel.numeric.envelope import Layout, StaticProblem, linear_system
 from mumodel.numeric.errors import ParameterError
-from mumodel.numeric.limits import RANGES, SAMPLE_DRAWS_BYTES_MAX
-from mumodel.numeric.sampling.chains import extend_chains, start_chains
-from mumodel.numeric.sampling.diagnostics import ESS_MIN, RHAT_MAX, Summary, summarise
-from mumodel.numeric.sampling.hitandrun import ChainState
-from mumodel.numeric.sampling.hopsy_chains import HopsyChains
+from mumodel.numeric.sampling.diagnostics import Summary
 from mumodel.numeric.sampling.measure import MEASURE, SAMPLERS
 from mumodel.numeric.sampling.polytope import Chart, Polytope, UnboundedError, chart
+from mumodel.numeric.sampling.run import RunSpec, run_chains
+from mumodel.numeric.sampling.run import most_draws as run_most_draws
 
 __all__ = [
     "MEASURE",
@@ -132,60 +130,6 @@ def force_polytope(prob: StaticProblem, force_cap: float | None = None) -> Force
 
 
 @dataclass(frozen=True)
-class RunSpec:
-    """How to sample: ``chains`` chains of ``samples`` recorded draws each, or (``samples``
-    None) until every contact's P has bulk and tail ESS >= ``ess`` and R-hat <= 1.01, at most
-    ``max_steps`` steps per chain after the warm-up.  ``thin`` and ``warm_up`` None: the
-    dimension d gives them (``d``: one step per coordinate on average, and ``20 d^2``, at
-    least 5000).  ``sampler``: one of :data:`SAMPLERS`."""
-
-    chains: int = 4
-    samples: int | None = None
-    ess: int = ESS_MIN
-    max_steps: int = 2_000_000
-    seed: int = 0
-    workers: int = 1
-    thin: int | None = None
-    warm_up: int | None = None
-    sampler: str = "mumodel"
-
-    def __post_init__(self) -> None:
-        if self.sampler not in SAMPLERS:
-            raise ParameterError(
-                f"sampler must be one of {', '.join(SAMPLERS)} (got {self.sampler!r})"
-            )
-        if self.sampler == "hopsy" and self.workers != 1:
-            raise ParameterError(
-                f"workers must be 1 with the hopsy sampler (got {self.workers}): hopsy steps "
-                "its chains in one process"
-            )
-        table = RANGES["sample"]
-        for field in ("chains", "samples", "ess", "max_steps", "workers"):
-            value = getattr(self, field)
-            if value is None and field == "samples":
-                continue
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-                raise ParameterError(f"{field} must be an integer (got {value!r})")
-            interval = table[field.replace("_", "-")]
-            if value not in interval:
-                why = ": R-hat compares chains" if field == "chains" else ""
-                raise ParameterError(f"{field} must lie in {interval} (got {value}){why}")
-
-    def budget(self, d: int) -> int:
-        """Most steps per chain, warm-up included, for a polytope of dimension ``d``."""
-        thin, warm = self.steps(d)
-        if self.samples is not None:
-            return warm + self.samples * thin
-        return warm + max(4 * thin, self.max_steps // thin * thin)
-
-    def steps(self, d: int) -> tuple[int, int]:
-        """``(thin, warm-up steps)`` for a polytope of dimension ``d``."""
-        thin = self.thin if self.thin is not None else max(1, d)
-        warm = self.warm_up if self.warm_up is not None else max(5000, 20 * d * d)
-        return thin, warm
-
-
-@dataclass(frozen=True)
 class Run:
     """Draws of the force network ensemble and their diagnostics.
 
@@ -228,75 +172,19 @@ class Run:
 
 
 def most_draws(fp: ForcePolytope, chains: int) -> int:
-    """Most recorded draws per chain within :data:`~mumodel.numeric.limits.SAMPLE_DRAWS_BYTES_MAX`
-    (at least 4)."""
-    return max(4, SAMPLE_DRAWS_BYTES_MAX // (chains * max(fp.polytope.size, 1) * 8))
-
-
-def _forces(fp: ForcePolytope, ys: Array) -> Array:
-    return np.asarray(fp.chart.point(ys) * fp.load, dtype=np.float64)
-
-
-def _met(s: Summary, target: int) -> bool:
-    return bool(
-        np.all(s.rhat <= RHAT_MAX) and s.ess_bulk.min() >= target and s.ess_tail.min() >= target
-    )
-
-
-def _chains(ch: Chart, spec: RunSpec, warm: int, thin: int) -> Callable[[int], Array]:
-    """Start and warm up ``spec``'s chains; returns ``extend(k)``, the next ``k`` recorded
-    states of every chain ``(chains, k, d)``, by :mod:`.hitandrun` or by hopsy."""
-    if spec.sampler == "hopsy":
-        hop = HopsyChains(ch, spec.seed, spec.chains, warm)
-        return lambda k: hop.advance(k, thin)
-    states: list[ChainState] = start_chains(ch, spec.seed, spec.chains, warm, spec.workers)
-
-    def extend(k: int) -> Array:
-        nonlocal states
-        states, ys = extend_chains(ch, states, k, thin, spec.workers)
-        return ys
-
-    return extend
+    """Most recorded draws per chain of ``fp`` (:func:`.run.most_draws`)."""
+    return run_most_draws(fp.polytope.size, chains)
 
 
 def sample(
     fp: ForcePolytope, spec: RunSpec, progress: Callable[[int], object] | None = None
 ) -> Run:
-    """Sample the flat measure on ``fp`` (hit-and-run chains, :mod:`.chains`).
-
-    ``progress(k)`` is called with the steps per chain done since its last call (warm-up
-    included); :meth:`RunSpec.budget` is their most."""
-    d = fp.chart.dimension
+    """Sample the flat measure on ``fp`` until every contact's ``P`` converges
+    (:func:`.run.run_chains`; ``progress`` as there)."""
     n = fp.problem.grains
-    thin, warm = spec.steps(d)
-    most = most_draws(fp, spec.chains)
-    if spec.samples is not None and spec.samples > most:
-        raise ParameterError(
-            f"samples must be at most {most} with {spec.chains} chains of this column "
-            f"({fp.polytope.size} coordinates; the recorded draws are capped at "
-            f"{SAMPLE_DRAWS_BYTES_MAX >> 20} MiB)"
-        )
-    tick = progress if progress is not None else (lambda k: None)
-    extend = _chains(fp.chart, spec, warm, thin)
-    tick(warm)
-    first = spec.samples if spec.samples is not None else max(100, -(-4 * spec.ess // spec.chains))
-    first = min(first, max(4, spec.max_steps // thin), most) if spec.samples is None else first
-    parts = [_forces(fp, extend(first))]
-    tick(first * thin)
-    while True:
-        draws = np.concatenate(parts, axis=1)
-        summary = summarise(np.moveaxis(draws[..., :n], -1, 0))
-        total = draws.shape[1]
-        if spec.samples is not None:
-            return Run(fp, spec, draws, summary, thin, warm, total * thin, True)
-        if _met(summary, spec.ess):
-            return Run(fp, spec, draws, summary, thin, warm, total * thin, True)
-        left = min(spec.max_steps // thin, most) - total
-        if left <= 0:
-            capped = most < spec.max_steps // thin
-            return Run(fp, spec, draws, summary, thin, warm, total * thin, False, capped)
-        worst = min(float(summary.ess_bulk.min()), float(summary.ess_tail.min()))
-        want = total * (1.25 * spec.ess / max(worst, 1.0) - 1.0)
-        more = int(min(left, max(total // 2, min(3 * total, want))))
-        parts.append(_forces(fp, extend(max(more, 1))))
-        tick(max(more, 1) * thin)
+    out = run_chains(
+        fp.chart, fp.load, spec, lambda x: np.moveaxis(x[..., :n], -1, 0), "this column",
+        progress,
+    )  # fmt: skip
+    return Run(fp, spec, out.draws, out.summary, out.thin, out.warm_up, out.steps,
+               out.target_met, out.memory_capped)  # fmt: skip
