@@ -7,8 +7,10 @@ import sys
 from typing import Any
 
 from mumodel.numeric.cli.common import FORMATS, add_quiet_argument, emit, ranged
+from mumodel.numeric.cli.sample import add_chain_arguments, spec_from_args
 from mumodel.numeric.limits import RANGES
 from mumodel.numeric.paper import ENVELOPE
+from mumodel.numeric.sampling.measure import ALGORITHM, NETWORK_MEASURE
 
 __all__ = ["register"]
 
@@ -52,7 +54,7 @@ def register(sub: Any) -> None:
         "balances of every grain (force, and moment with --torque) with Coulomb cones "
         "|T| <= mu N at every contact. Forces in g.",
     )
-    cmds = p.add_subparsers(dest="network_command", metavar="{info,envelope}", required=True)
+    cmds = p.add_subparsers(dest="network_command", metavar="{info,envelope,sample}", required=True)
     info = cmds.add_parser(
         "info",
         help="grains, contacts, rattlers, unknowns, rank and degree of indeterminacy",
@@ -76,6 +78,26 @@ def register(sub: Any) -> None:
     env.add_argument("--quantity", choices=QUANTITIES, default="floor")
     add_quiet_argument(env)
     env.set_defaults(handler=run_envelope)
+    smp = cmds.add_parser(
+        "sample",
+        help="the force network ensemble of the packing, with its diagnostics",
+        description=f"Samples the force network ensemble of the packing: {NETWORK_MEASURE}; "
+        f"with the sampler of `mumodel sample` ({ALGORITHM}), until the floor load "
+        "and the distribution of f = N/<N> over the grain contacts (fractions in the bins "
+        "[0, 0.5), [0.5, 1), [1, 1.5), [1.5, inf)) have R-hat <= 1.01 and bulk and tail ESS "
+        ">= 400; every contact's normal force is summarised too (JSON). Quantities the "
+        "polytope pins are reported as fixed. A run that does not converge says so on stderr "
+        "and exits 1. An unbounded polytope needs --force-cap.",
+    )
+    _common(smp)
+    smp.add_argument(
+        "--force-cap", type=ranged("sample", "force-cap"), default=None, metavar="X",
+        help=f"every force at most X g, X in {RANGES['sample']['force-cap']} (needed when the "
+        "polytope is unbounded)",
+    )  # fmt: skip
+    add_chain_arguments(smp, "the floor load and every f-bin fraction")
+    add_quiet_argument(smp)
+    smp.set_defaults(handler=run_sample)
 
 
 def _read(args: argparse.Namespace) -> Any:
@@ -155,3 +177,89 @@ def run_envelope(args: argparse.Namespace) -> int:
     emit(args.format, cols, rows, payload, header)
     sys.stdout.flush()
     return 0
+
+
+def _stats(s: Any, k: int) -> dict[str, float]:
+    from mumodel.numeric.sampling.diagnostics import LEVELS
+
+    out = {"mean": float(s.mean[k]), "mean_mcse": float(s.mean_mcse[k]),
+           "std": float(s.std[k])}  # fmt: skip
+    for j, q in enumerate(LEVELS):
+        out[f"q{round(100 * q):02d}"] = float(s.quantiles[j, k])
+    out.update(rhat=float(s.rhat[k]), ess_bulk=float(s.ess_bulk[k]),
+               ess_tail=float(s.ess_tail[k]))  # fmt: skip
+    return out
+
+
+def run_sample(args: argparse.Namespace) -> int:
+    from mumodel.numeric.network.ensemble import network_polytope, sample_network
+    from mumodel.numeric.network.statics import network_system
+    from mumodel.numeric.progress import progress_bar
+    from mumodel.numeric.sampling.diagnostics import ESS_MIN, RHAT_MAX
+    from mumodel.numeric.sampling.measure import NETWORK_MEASURE
+
+    pk = _read(args)
+    spec = spec_from_args(args)
+    net = pk.network
+    npol = network_polytope(network_system(net, args.torque), args.force_cap)
+    budget = spec.budget(npol.chart.dimension)
+    with progress_bar(budget, "network sample", args.quiet) as bar:
+        run = sample_network(npol, spec, progress=bar.update)
+    stats = [_stats(run.summary, k) for k in range(len(run.names))]
+    bad = [
+        name
+        for name, st in zip(run.names, stats, strict=True)
+        if st["rhat"] > RHAT_MAX or min(st["ess_bulk"], st["ess_tail"]) < ESS_MIN
+    ]
+    waited: list[dict[str, Any]] = [
+        {"quantity": name, **st} for name, st in zip(run.names, stats, strict=True)
+    ]
+    contacts = []
+    if run.contacts is not None:
+        for j, k in enumerate(run.contact_index):
+            contacts.append({"contact": net.contact_name(int(k)), **_stats(run.contacts, j)})
+    verdict = {
+        "converged": not bad,
+        "criteria": {"rhat_max": RHAT_MAX, "ess_bulk_min": ESS_MIN, "ess_tail_min": ESS_MIN},
+        "not_converged": bad,
+    }
+    payload = {
+        "packing": _summary(pk, args.torque),
+        "measure": {
+            "description": NETWORK_MEASURE,
+            "dimension": npol.chart.dimension,
+            "bounded": npol.bounded,
+            "force_cap": npol.force_cap,
+        },
+        "sampler": {
+            "algorithm": ALGORITHM,
+            "engine": spec.sampler,
+            "chains": spec.chains,
+            "draws_per_chain": int(run.draws.shape[1]),
+            "thin": run.thin,
+            "warm_up_steps_per_chain": run.warm_up,
+            "steps_per_chain": run.steps,
+            "seed": spec.seed,
+        },
+        "convergence": verdict,
+        "quantities": waited,
+        "fixed": [{"quantity": n, "value": v} for n, v in run.fixed],
+        "contacts": contacts,
+    }
+    cols = ["quantity", "mean", "mean_mcse", "std", "q05", "q50", "q95", "rhat", "ess_bulk",
+            "ess_tail"]  # fmt: skip
+    rows = [[r[c] for c in cols] for r in waited]
+    fixed = "".join(f"; fixed: {n} = {v:.10g}" for n, v in run.fixed)
+    header = (
+        f"# force network ensemble of {net.grains} grains, {net.contacts} contacts: flat "
+        f"measure on a polytope of dimension {npol.chart.dimension}; {spec.chains} chains x "
+        f"{run.draws.shape[1]} draws; {'converged' if not bad else 'NOT converged'}; "
+        f"forces in g{fixed}"
+    )
+    emit(args.format, cols, rows, payload, header)
+    if not bad:
+        return 0
+    sys.stdout.flush()
+    sys.stderr.write(f"mumodel: not converged: {', '.join(bad)}; draw more (--samples, --ess, "
+                     "--max-steps)\n")  # fmt: skip
+    return 1

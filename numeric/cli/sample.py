@@ -18,7 +18,7 @@ from mumodel.numeric.sampling.measure import (
     SAMPLERS,
 )
 
-__all__ = ["register"]
+__all__ = ["add_chain_arguments", "register", "spec_from_args"]
 
 _R = RANGES["sample"]
 DEFAULT_MAX_STEPS = 5_000_000
@@ -29,6 +29,73 @@ def _chains(text: str) -> int:
         return int(ranged("sample", "chains")(text))
     except argparse.ArgumentTypeError as exc:
         raise argparse.ArgumentTypeError(f"{exc} (R-hat compares at least 2 chains)") from None
+
+
+def add_chain_arguments(p: argparse.ArgumentParser, what: str) -> None:
+    """The chains' options (shared by ``sample`` and ``network sample``); ``what`` names the
+    quantities ``--ess`` waits for."""
+    p.add_argument(
+        "--chains",
+        type=_chains,
+        default=4,
+        help=f"independent chains, {_R['chains']} (default 4)",
+    )
+    q = p.add_mutually_exclusive_group()
+    q.add_argument(
+        "--samples",
+        type=ranged("sample", "samples"),
+        default=None,
+        metavar="K",
+        help=f"recorded draws per chain, {_R['samples']}",
+    )
+    q.add_argument(
+        "--ess",
+        type=ranged("sample", "ess"),
+        default=None,
+        metavar="E",
+        help=f"run until {what} has bulk and tail ESS >= E and R-hat <= 1.01, E in "
+        f"{_R['ess']} (default mode, E = 400), within --max-steps",
+    )
+    p.add_argument(
+        "--max-steps",
+        type=ranged("sample", "max-steps"),
+        default=DEFAULT_MAX_STEPS,
+        help=f"steps per chain after the warm-up, at most; {_R['max-steps']} (default "
+        f"{DEFAULT_MAX_STEPS})",
+    )
+    p.add_argument(
+        "--seed", type=seed_int("seed"), default=DEFAULT_SEED, help=f"default {DEFAULT_SEED}"
+    )
+    p.add_argument(
+        "--workers",
+        type=ranged("sample", "workers"),
+        default=1,
+        help=f"worker processes, {_R['workers']} (default 1: one process steps all its "
+        "chains together, which is faster than forking for short columns)",
+    )
+    p.add_argument(
+        "--sampler",
+        choices=SAMPLERS,
+        default=SAMPLERS[0],
+        help="mumodel (default; bit-identical for any --workers) or hopsy (the optional extra "
+        "mumodel[hopsy]: the same walk in the same frame with hopsy's C++ chains and its own "
+        "random streams, one process)",
+    )
+
+
+def spec_from_args(args: argparse.Namespace) -> Any:
+    """The :class:`~mumodel.numeric.sampling.run.RunSpec` of the chains' options."""
+    from mumodel.numeric.sampling.run import RunSpec
+
+    return RunSpec(
+        chains=args.chains,
+        samples=args.samples,
+        ess=400 if args.ess is None else args.ess,
+        max_steps=args.max_steps,
+        seed=args.seed,
+        workers=args.workers,
+        sampler=args.sampler,
+    )
 
 
 def register(sub: Any) -> None:
@@ -86,53 +153,7 @@ def register(sub: Any) -> None:
         "(needed when the polytope is "
         "unbounded; the run is repeated with 2X and the change of the means reported)",
     )
-    p.add_argument(
-        "--chains",
-        type=_chains,
-        default=4,
-        help=f"independent chains, {_R['chains']} (default 4)",
-    )
-    q = p.add_mutually_exclusive_group()
-    q.add_argument(
-        "--samples",
-        type=ranged("sample", "samples"),
-        default=None,
-        metavar="K",
-        help=f"recorded draws per chain, {_R['samples']}",
-    )
-    q.add_argument(
-        "--ess",
-        type=ranged("sample", "ess"),
-        default=None,
-        metavar="E",
-        help=f"run until every contact's P has bulk and tail ESS >= E and R-hat <= 1.01, E in "
-        f"{_R['ess']} (default mode, E = 400), within --max-steps",
-    )
-    p.add_argument(
-        "--max-steps",
-        type=ranged("sample", "max-steps"),
-        default=DEFAULT_MAX_STEPS,
-        help=f"steps per chain after the warm-up, at most; {_R['max-steps']} (default "
-        f"{DEFAULT_MAX_STEPS})",
-    )
-    p.add_argument(
-        "--seed", type=seed_int("seed"), default=DEFAULT_SEED, help=f"default {DEFAULT_SEED}"
-    )
-    p.add_argument(
-        "--workers",
-        type=ranged("sample", "workers"),
-        default=1,
-        help=f"worker processes, {_R['workers']} (default 1: one process steps all its "
-        "chains together, which is faster than forking for short columns)",
-    )
-    p.add_argument(
-        "--sampler",
-        choices=SAMPLERS,
-        default=SAMPLERS[0],
-        help="mumodel (default; bit-identical for any --workers) or hopsy (the optional extra "
-        "mumodel[hopsy]: the same walk in the same frame with hopsy's C++ chains and its own "
-        "random streams, one process)",
-    )
+    add_chain_arguments(p, "every contact's P")
     p.add_argument(
         "--compare-ensemble",
         action="store_true",
@@ -151,21 +172,13 @@ def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.cli.envelope import problem_from_args
     from mumodel.numeric.errors import ParameterError
     from mumodel.numeric.progress import progress_bar
-    from mumodel.numeric.sampling.fne import RunSpec, force_polytope, sample
+    from mumodel.numeric.sampling.fne import force_polytope, sample
     from mumodel.numeric.sampling.output import sample_payload, save_samples, table_rows
 
     if args.save_samples is not None and not str(args.save_samples).endswith(".npz"):
         raise ParameterError(f"save-samples must name a .npz file (got {args.save_samples!r})")
     prob = problem_from_args(args)
-    spec = RunSpec(
-        chains=args.chains,
-        samples=args.samples,
-        ess=400 if args.ess is None else args.ess,
-        max_steps=args.max_steps,
-        seed=args.seed,
-        workers=args.workers,
-        sampler=args.sampler,
-    )
+    spec = spec_from_args(args)
     fp = force_polytope(prob, args.force_cap)
     runs = 1 if args.force_cap is None else 2
     with progress_bar(runs * spec.budget(fp.chart.dimension), "sample", args.quiet) as bar:

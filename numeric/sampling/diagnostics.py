@@ -80,6 +80,10 @@ def summarise(draws: Array) -> Summary:
     """The :class:`Summary` of ``draws`` of shape ``(quantities, chains, draws)``."""
     st = array_stats
     pooled = draws.reshape(draws.shape[0], -1)
+    if draws.shape[0] == 0:
+        none = np.zeros(0)
+        return Summary(none, none, none, none, np.zeros((len(LEVELS), 0)),
+                       np.zeros((len(LEVELS), 0)), none, none, none)  # fmt: skip
     return Summary(
         mean=pooled.mean(axis=1),
         mean_mcse=_arr(st.mcse(draws, method="mean")),

@@ -11,6 +11,7 @@ __all__ = [
     "ENSEMBLE_CONFIGS",
     "FIGURE_CHAINS",
     "MEASURE",
+    "NETWORK_MEASURE",
     "SAMPLERS",
     "START_PULL",
 ]
@@ -20,6 +21,12 @@ MEASURE = (
     "force coordinates P_i, F_i, N_i, W_i of every grain, F_{-1,0} of the top contact when "
     "P0 > 0, and the rolling couples C_i, Cw_i (C_{-1,0} when P0 > 0) with rolling "
     "resistance; restricted to the affine hull of the balances"
+)
+
+NETWORK_MEASURE = (
+    "uniform (flat, Lebesgue) on the polytope of admissible force configurations of a "
+    "packing in the coordinates N, T (normal and tangential force) of every contact; "
+    "restricted to the affine hull of the balances"
 )
 
 START_PULL = 0.9

@@ -106,6 +106,8 @@ def most_draws(size: int, chains: int) -> int:
 
 
 def _met(s: Summary, target: int) -> bool:
+    if s.rhat.size == 0:  # nothing reported varies: nothing to wait for
+        return True
     return bool(
         np.all(s.rhat <= RHAT_MAX) and s.ess_bulk.min() >= target and s.ess_tail.min() >= target
     )

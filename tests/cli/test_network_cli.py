@@ -86,3 +86,25 @@ def test_a_missing_folder_is_one_line_and_exit_2(
     assert code == 2
     assert "not a folder of grains.csv" in err
     assert "Traceback" not in err
+
+
+def test_sample_converges_on_the_floor_load_and_names_what_is_fixed(
+    capsys: pytest.CaptureFixture[str], pyramid: Path
+) -> None:
+    code, out, err = run(capsys, "network", "sample", str(pyramid), "--seed", "1",
+                         "--format", "json")  # fmt: skip
+    assert code == 0, err
+    data = json.loads(out)
+    assert data["convergence"]["converged"] is True
+    # frictionless walls pin the floor load at the weight (the envelope says so too)
+    assert {"quantity": "floor load", "value": pytest.approx(3.0)} in data["fixed"]
+    assert all(q["rhat"] <= 1.01 for q in data["quantities"])
+    assert data["measure"]["dimension"] > 0
+
+
+def test_sample_with_one_chain_is_one_line_and_exit_2(
+    capsys: pytest.CaptureFixture[str], pyramid: Path
+) -> None:
+    code, _, err = run(capsys, "network", "sample", str(pyramid), "--chains", "1")
+    assert code == 2
+    assert "R-hat" in err

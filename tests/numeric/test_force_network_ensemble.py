@@ -168,7 +168,7 @@ def test_recorded_draws_are_capped_in_bytes(monkeypatch: pytest.MonkeyPatch) -> 
     per_draw = 2 * fp.polytope.size * 8  # two chains of float64 coordinates
     monkeypatch.setattr(run_module, "SAMPLE_DRAWS_BYTES_MAX", 300 * per_draw)
     assert fne.most_draws(fp, 2) == 300
-    with pytest.raises(ParameterError, match="samples must be at most 300 with 2 chains of this column"):
+    with pytest.raises(ParameterError, match="at most 300 with 2 chains of this column"):
         sample(fp, RunSpec(chains=2, samples=301, seed=1))
     run = sample(fp, RunSpec(chains=2, ess=10**6, seed=1))  # an ESS no cap lets it reach
     assert run.draws.shape[1] == 300

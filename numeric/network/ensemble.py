@@ -1,0 +1,197 @@
+"""The force network ensemble of a packing: the flat measure on its admissible forces.
+
+The admissible set of :mod:`.statics` (balances, cones, pistons) is a polytope in the contact
+forces ``x = (N, T)``; the ensemble makes every point of it equally likely (uniform in ``x``,
+restricted to the affine hull of the balances), as for the column
+(:mod:`mumodel.numeric.sampling.fne`), and samples it with the same rounded chains and the same
+loop (:func:`mumodel.numeric.sampling.run.run_chains`).  The run waits for the floor load and
+the distribution of ``f = N / <N>`` (``<N>`` the mean normal force of the grain contacts of
+the same configuration; the fractions of contacts in the bins of :data:`F_BINS`) to converge;
+every contact's normal force is summarised too.  Quantities that do not vary over the
+polytope (a floor load pinned by frictionless walls, say) are reported as fixed, without
+diagnostics (when all of them are pinned, there is nothing to wait for: the draws stand as
+drawn).  An unbounded polytope needs a cap on every force (``force_cap``).
+
+Examples
+--------
+>>> from mumodel.numeric.network.packing import Boundary, Network
+>>> from mumodel.numeric.network.statics import network_system
+>>> from mumodel.numeric.sampling.run import RunSpec
+>>> floor = Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name="floor")
+>>> walls = [Boundary((-1.0, 0.0), (1.0, 0.0), 0.2, name="left"),
+...          Boundary((3.0, 0.0), (-1.0, 0.0), 0.2, name="right")]
+>>> net = Network.build([(0.0, 1.0, 1.0, 1.0), (2.0, 1.0, 1.0, 1.0)], [floor, *walls],
+...                     [(0, 1), (0, -1), (1, -1), (0, -2), (1, -3)])
+>>> run = sample_network(network_polytope(network_system(net), force_cap=100.0),
+...                      RunSpec(samples=200, seed=1))
+>>> run.draws.shape[:2], run.names   # one grain contact: f = 1 always, its bins are fixed
+((4, 200), ('floor load',))
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.network.envelope import floor_boundary
+from mumodel.numeric.network.statics import NetworkSystem
+from mumodel.numeric.sampling.diagnostics import Summary, summarise
+from mumodel.numeric.sampling.polytope import Chart, Polytope, UnboundedError, chart
+from mumodel.numeric.sampling.run import RunSpec, run_chains
+
+__all__ = ["F_BINS", "NetworkPolytope", "NetworkRun", "network_polytope", "sample_network"]
+
+Array = NDArray[np.float64]
+
+F_BINS = np.array([0.0, 0.5, 1.0, 1.5, np.inf])
+"""Bins of ``f = N / <N>`` whose fractions the run waits for (wide, so every one is filled)."""
+
+
+@dataclass(frozen=True)
+class NetworkPolytope:
+    """The admissible forces of a network in units of its load, and their chart."""
+
+    system: NetworkSystem
+    polytope: Polytope
+    chart: Chart
+    load: float
+    force_cap: float | None
+    bounded: bool
+
+
+def _polytope(sys_: NetworkSystem, cap: float | None) -> tuple[Polytope, float]:
+    load = max(sys_.network.load(), 1e-300)
+    lo, hi = sys_.lower.copy(), sys_.upper.copy()
+    if cap is not None:
+        c = cap / load
+        lo, hi = np.maximum(lo, -c), np.minimum(hi, c)
+    poly = Polytope(sys_.a_eq.toarray(), sys_.b_eq / load, sys_.a_ub.toarray(), sys_.b_ub, lo, hi)
+    return poly, load
+
+
+def network_polytope(sys_: NetworkSystem, force_cap: float | None = None) -> NetworkPolytope:
+    """The admissible set of ``sys_`` (bounded, or capped by ``force_cap`` g).
+
+    Raises
+    ------
+    ParameterError
+        Unbounded without a cap, or a cap that is not a finite number > 0.
+    """
+    if force_cap is not None and not (np.isfinite(force_cap) and force_cap > 0):
+        raise ParameterError(f"force-cap must be a finite number > 0 (got {force_cap!r})")
+    poly, load = _polytope(sys_, None)
+    try:
+        ch = chart(poly)
+        bounded = True
+    except UnboundedError:
+        if force_cap is None:
+            raise ParameterError(
+                "the admissible forces are unbounded (self-stresses the cones admit grow "
+                "without limit), so the flat measure has no normalisation: give --force-cap X "
+                "(every force at most X g)"
+            ) from None
+        bounded = False
+    if force_cap is not None:
+        poly, load = _polytope(sys_, force_cap)
+        ch = chart(poly)
+    return NetworkPolytope(sys_, poly, ch, load, force_cap, bounded)
+
+
+def _observables(sys_: NetworkSystem) -> Callable[[Array], tuple[Array, list[str]]]:
+    """``draws -> ((q, chains, draws), names)``: the floor load and the fractions of grain
+    contacts in each bin of :data:`F_BINS`."""
+    net = sys_.network
+    floor = net.boundary_contacts(floor_boundary(net))
+    grain = np.flatnonzero(net.pair[:, 1] >= 0)
+    names = ["floor load"] + [
+        f"fraction of f in [{a:g}, {b:g})" for a, b in itertools.pairwise(F_BINS)
+    ]
+
+    def observe(x: Array) -> tuple[Array, list[str]]:
+        N = x[..., : net.contacts]
+        out = [N[..., floor].sum(axis=-1)]
+        if grain.size:
+            mean = N[..., grain].mean(axis=-1, keepdims=True)
+            f = np.divide(N[..., grain], mean, out=np.ones_like(N[..., grain]), where=mean > 0)
+            which = np.digitize(f, F_BINS[1:-1])
+            out += [(which == b).mean(axis=-1) for b in range(F_BINS.size - 1)]
+        return np.stack(out), names[: len(out)]
+
+    return observe
+
+
+def _varying(q: Array) -> NDArray[np.bool_]:
+    """Quantities that take more than one value over the draws (the others have no R-hat)."""
+    flat = q.reshape(q.shape[0], -1)
+    return np.asarray(np.ptp(flat, axis=1) > 1e-12 * np.maximum(1.0, np.abs(flat).max(axis=1)))
+
+
+@dataclass(frozen=True)
+class NetworkRun:
+    """Draws of a network's force ensemble and their diagnostics.
+
+    Attributes
+    ----------
+    draws : ndarray (chains, draws, unknowns)
+        Every recorded configuration ``(N, T)``, in g.
+    names : tuple of str
+        The quantities the run waited for that vary (floor load, f-bin fractions).
+    summary : Summary
+        Their statistics, in the order of ``names``.
+    fixed : tuple of (str, float)
+        The quantities that do not vary over the polytope, with their value.
+    contacts : Summary or None
+        Every varying contact's normal force (``contact_index`` says which).
+    contact_index : ndarray of int
+    thin, warm_up, steps, target_met, memory_capped
+        As for the column's run.
+    """
+
+    polytope: NetworkPolytope
+    spec: RunSpec
+    draws: Array
+    names: tuple[str, ...]
+    summary: Summary
+    fixed: tuple[tuple[str, float], ...]
+    contacts: Summary | None
+    contact_index: NDArray[np.intp]
+    thin: int
+    warm_up: int
+    steps: int
+    target_met: bool
+    memory_capped: bool
+
+    @property
+    def converged(self) -> bool:
+        """R-hat <= 1.01 and both ESS >= 400 for every varying quantity waited for."""
+        return self.summary.converged
+
+
+def sample_network(
+    npol: NetworkPolytope, spec: RunSpec, progress: Callable[[int], object] | None = None
+) -> NetworkRun:
+    """Sample the flat measure on ``npol`` until its floor load and its f-distribution
+    converge (``progress`` as in :func:`~mumodel.numeric.sampling.run.run_chains`)."""
+    observe = _observables(npol.system)
+
+    def reported(x: Array) -> Array:
+        q, _ = observe(x)
+        return q[_varying(q)]
+
+    out = run_chains(npol.chart, npol.load, spec, reported, "this packing", progress)
+    q, names = observe(out.draws)
+    keep = _varying(q)
+    summary = out.summary
+    fixed = tuple((names[k], float(q[k].flat[0])) for k in np.flatnonzero(~keep))
+    N = np.moveaxis(out.draws[..., : npol.system.network.contacts], -1, 0)
+    vary = np.flatnonzero(_varying(N))
+    contacts = summarise(N[vary]) if vary.size else None
+    return NetworkRun(
+        npol, spec, out.draws, tuple(names[k] for k in np.flatnonzero(keep)), summary, fixed,
+        contacts, vary, out.thin, out.warm_up, out.steps, out.target_met, out.memory_capped,
+    )  # fmt: skip

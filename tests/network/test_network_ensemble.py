@@ -1,0 +1,51 @@
+"""The force network ensemble of a packing: admissible draws, the column as a special case."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mumodel.numeric.envelope import StaticProblem
+from mumodel.numeric.network.ensemble import network_polytope, sample_network
+from mumodel.numeric.network.envelope import boundary_load, floor_boundary, network_envelope
+from mumodel.numeric.network.packing import Boundary, Network
+from mumodel.numeric.network.statics import network_system
+from mumodel.numeric.network.zigzag import zigzag_network
+from mumodel.numeric.sampling.fne import force_polytope, sample
+from mumodel.numeric.sampling.run import RunSpec
+
+
+def test_the_zigzag_networks_ensemble_is_the_columns_in_law() -> None:
+    # the network's (N, T) are a signed permutation of the column's (P, F, N, W, F_top): the
+    # same flat measure built by an independent path (global frame, generic assembly)
+    prob = StaticProblem.build(grains=4, mu_max=0.65, sigma_max=0.25, P0=20.0)
+    col = sample(force_polytope(prob), RunSpec(chains=4, samples=1500, seed=1))
+    net = zigzag_network(prob)
+    run = sample_network(network_polytope(network_system(net)), RunSpec(chains=4, samples=1500,
+                                                                         seed=2))  # fmt: skip
+    assert run.contacts is not None
+    got = {int(k): j for j, k in enumerate(run.contact_index)}
+    for i in range(4):
+        a_mean, a_se = col.summary.mean[i], col.summary.mean_mcse[i]
+        b_mean, b_se = run.contacts.mean[got[i]], run.contacts.mean_mcse[got[i]]
+        assert abs(a_mean - b_mean) <= 4 * np.hypot(a_se, b_se)
+
+
+def test_every_draw_is_admissible_and_the_floor_load_inside_its_envelope() -> None:
+    floor = Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name="floor")
+    walls = [Boundary((-1.0, 0.0), (1.0, 0.0), 0.3, name="left"),
+             Boundary((3.0, 0.0), (-1.0, 0.0), 0.3, name="right")]  # fmt: skip
+    net = Network.build([(0.0, 1.0, 1.0, 1.0), (2.0, 1.0, 1.0, 2.0), (1.0, 2.7, 1.0, 1.0)],
+                        [floor, *walls], [(0, 1), (0, -1), (1, -1), (0, -2), (1, -3), (2, 0),
+                                          (2, 1)], mu=0.4)  # fmt: skip
+    sys_ = network_system(net, torque=True)
+    npol = network_polytope(sys_, force_cap=50.0)
+    run = sample_network(npol, RunSpec(chains=4, samples=400, seed=3))
+    x = run.draws.reshape(-1, sys_.size)
+    eq, excess = npol.polytope.violation(x / npol.load)
+    assert float(eq.max()) <= 1e-9
+    assert float(excess.max()) <= 1e-9
+    env = network_envelope(sys_, [boundary_load(net, floor_boundary(net))])
+    floor_load = x[:, net.boundary_contacts(0)].sum(axis=1)
+    assert env.status_max == ("optimal",)  # the moment balances bound it here
+    assert np.all(floor_load >= env.lower[0] - 1e-9)
+    assert np.all(floor_load <= env.upper[0] + 1e-9)
