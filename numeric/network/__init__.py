@@ -1,6 +1,6 @@
 """Any 2D packing: disks between fixed boundaries, their contact network and its statics.
 
-:mod:`.packing` (grains, boundaries, contacts), :mod:`.statics` (the sparse balances and
-cones), :mod:`.envelope` (min and max of linear quantities of the forces), :mod:`.zigzag` (the
+:mod:`mumodel.numeric.network.packing` (grains, boundaries, contacts), :mod:`mumodel.numeric.network.statics` (the sparse balances and
+cones), :mod:`mumodel.numeric.network.envelope` (min and max of linear quantities of the forces), :mod:`mumodel.numeric.network.zigzag` (the
 paper's column as a network).
 """

@@ -1,6 +1,6 @@
 """The force network ensemble of a packing: the flat measure on its admissible forces.
 
-The admissible set of :mod:`.statics` (balances, cones, pistons) is a polytope in the contact
+The admissible set of :mod:`mumodel.numeric.network.statics` (balances, cones, pistons) is a polytope in the contact
 forces ``x = (N, T)``; the ensemble makes every point of it equally likely (uniform in ``x``,
 restricted to the affine hull of the balances), as for the column
 (:mod:`mumodel.numeric.sampling.fne`), and samples it with the same rounded chains and the same

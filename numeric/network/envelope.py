@@ -1,7 +1,7 @@
 """Envelopes on a contact network: the minimum and maximum of linear quantities of the forces.
 
 A quantity is a linear function ``q @ x`` of the unknowns ``x = (N, T)``
-(:mod:`.statics`): a contact's normal force, a boundary's load (the sum of its contacts'
+(:mod:`mumodel.numeric.network.statics`): a contact's normal force, a boundary's load (the sum of its contacts'
 normal forces; the floor's is the apparent mass), or any user vector.  Each extreme is a
 linear programme over the same polyhedron, solved by :class:`~mumodel.numeric.envelope_lp
 .Programmes` (HiGHS, warm-started between quantities, every optimum checked against every
