@@ -1,8 +1,8 @@
 """The force network ensemble of a packing: the flat measure on its admissible forces.
 
-The admissible set of :mod:`mumodel.numeric.network.statics` (balances, cones, pistons) is a polytope in the contact
-forces ``x = (N, T)``; the ensemble makes every point of it equally likely (uniform in ``x``,
-restricted to the affine hull of the balances), as for the column
+The admissible set of :mod:`mumodel.numeric.network.statics` (balances, cones, pistons) is a
+polytope in the contact forces ``x = (N, T)``; the ensemble makes every point of it equally
+likely (uniform in ``x``, restricted to the affine hull of the balances), as for the column
 (:mod:`mumodel.numeric.sampling.fne`), and samples it with the same rounded chains and the same
 loop (:func:`mumodel.numeric.sampling.run.run_chains`).  The run waits for the floor load and
 the distribution of ``f = N / <N>`` (``<N>`` the mean normal force of the grain contacts of

@@ -1,12 +1,13 @@
 """Envelopes on a contact network: the minimum and maximum of linear quantities of the forces.
 
 A quantity is a linear function ``q @ x`` of the unknowns ``x = (N, T)``
-(:mod:`mumodel.numeric.network.statics`): a contact's normal force, a boundary's load (the sum of its contacts'
-normal forces; the floor's is the apparent mass), or any user vector.  Each extreme is a
-linear programme over the same polyhedron, solved by :class:`~mumodel.numeric.envelope_lp
-.Programmes` (HiGHS, warm-started between quantities, every optimum checked against every
-constraint), in units of the packing's load, with every normal force capped at
-:data:`~mumodel.numeric.envelope.CAP_FACTOR` times the load, as for the column:
+(:mod:`mumodel.numeric.network.statics`): a contact's normal force, a boundary's load (the sum
+of its contacts' normal forces; the floor's is the apparent mass), or any user vector.  Each
+extreme is a linear programme over the same polyhedron, solved by
+:class:`~mumodel.numeric.envelope_lp.Programmes` (HiGHS, warm-started between quantities,
+every optimum checked against every constraint), in units of the packing's load, with every
+normal force capped at :data:`~mumodel.numeric.envelope.CAP_FACTOR` times the load, as for the
+column:
 
 * a maximum is ``unbounded`` exactly when a ray exists: a configuration of the unloaded
   packing (no weight, pistons at zero) in the cones with ``q @ x > 0`` (a linear programme on

@@ -41,7 +41,8 @@ def _sense(direction: np.ndarray, n: np.ndarray) -> int:
 
 
 def zigzag_network(prob: StaticProblem, radius: float = 1.0) -> Network:
-    """The column ``prob`` as a :class:`~mumodel.numeric.network.packing.Network` (see the module docstring)."""
+    """The column ``prob`` as a :class:`~mumodel.numeric.network.packing.Network` (see the
+    module docstring)."""
     N = prob.grains
     paper = prob.cones == "paper"
     xy = np.zeros((N, 2))
