@@ -22,9 +22,10 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "packing",
         metavar="PACKING",
-        help="a folder in the plain format: grains.csv (id,x,y,r[,mass]), boundaries.csv "
-        "(id<0,x,y,nx,ny,mu[,load][,name]) and optionally contacts.csv (i,j[,mu][,sense]); "
-        "see the README",
+        help="a folder: the plain format (grains.csv id,x,y,r[,mass]; boundaries.csv "
+        "id<0,x,y,nx,ny,mu[,load][,name]; optionally contacts.csv i,j[,mu][,sense]), a "
+        "LAMMPS/LIGGGHTS 2D run (atoms.dump [+ pairs.dump] + boundaries.csv) or PeGS2 output "
+        "(particle_positions.txt + Adjacency_list.txt + boundaries.csv); see the README",
     )
     p.add_argument(
         "--mu", type=ranged("network", "mu"), default=ENVELOPE.mu_max,
@@ -101,10 +102,18 @@ def register(sub: Any) -> None:
 
 
 def _read(args: argparse.Namespace) -> Any:
+    from pathlib import Path
+
+    from mumodel.numeric.network.foreign import read_lammps, read_pegs2
     from mumodel.numeric.network.plain import GAP_DEFAULT, read_plain
 
     gap = GAP_DEFAULT if args.gap is None else args.gap
-    return read_plain(args.packing, mu=args.mu, density=args.density, gap=gap)
+    root = Path(args.packing)
+    if (root / "atoms.dump").is_file():
+        return read_lammps(root, mu=args.mu, density=args.density, gap=gap)
+    if (root / "particle_positions.txt").is_file():
+        return read_pegs2(root, mu=args.mu, density=args.density)
+    return read_plain(root, mu=args.mu, density=args.density, gap=gap)
 
 
 def _summary(pk: Any, torque: bool) -> dict[str, Any]:

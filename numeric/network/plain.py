@@ -171,6 +171,55 @@ def _without_rattlers(net: Network) -> tuple[Network, tuple[int, ...]]:
     return out, rattlers
 
 
+def read_boundaries(bp: Path) -> tuple[dict[int, int], tuple[Boundary, ...]]:
+    """``boundaries.csv``: ``(id -> index, boundaries)``; ids are negative."""
+    if not bp.is_file():
+        raise DataError(f"{bp.parent}: {bp.name} is missing")
+    bids: dict[int, int] = {}
+    bounds: list[Boundary] = []
+    for row, r in enumerate(_rows(bp, ("id", "x", "y", "nx", "ny", "mu")), start=2):
+        bid = _int(bp, row, "id", r["id"])
+        if bid >= 0 or bid in bids:
+            raise DataError(f"{bp.name} row {row}: id must be a new negative integer (got {bid})")
+        vals = [_num(bp, row, c, r[c]) for c in ("x", "y", "nx", "ny", "mu")]
+        load = _num(bp, row, "load", r["load"]) if r.get("load") else None
+        try:
+            bd = Boundary((vals[0], vals[1]), (vals[2], vals[3]), vals[4], load,
+                          r.get("name") or str(bid))  # fmt: skip
+        except DataError as exc:
+            raise DataError(f"{bp.name} row {row}: {exc}") from None
+        bids[bid] = len(bounds)
+        bounds.append(bd)
+    if not bounds:
+        raise DataError(f"{bp.name}: no boundaries")
+    return bids, tuple(bounds)
+
+
+def assemble(
+    grains: Array,
+    ids: list[int],
+    bounds: tuple[Boundary, ...],
+    pair: list[tuple[int, int]],
+    mu: list[float],
+    sense: list[int],
+    found: bool,
+    names: tuple[str, str],
+) -> Packing2D:
+    """The packing from rows ``(x, y, r, mass)``, their ids and the contacts (indices; a
+    boundary ``b`` as ``-1 - b``): overlaps checked (``names``: where the contacts and the
+    geometry come from, for the message), rattlers set aside."""
+    net = Network(
+        grains[:, :2].copy(), grains[:, 2].copy(), grains[:, 3].copy(), bounds,
+        np.asarray(pair, dtype=np.intp).reshape(-1, 2), np.asarray(mu, dtype=np.float64),
+        np.asarray(sense, dtype=np.intp), np.asarray(ids, dtype=np.intp),
+    )  # fmt: skip
+    _check_overlaps(net, names)
+    kept, rattlers = _without_rattlers(net)
+    if kept.grains == 0:
+        raise DataError(f"{names[1]}: every grain is a rattler (fewer than two contacts)")
+    return Packing2D(kept, rattlers, found)
+
+
 def read_plain(
     folder: str | os.PathLike[str],
     mu: float = 0.5,
@@ -188,9 +237,8 @@ def read_plain(
     if not root.is_dir():
         raise DataError(f"{root}: not a folder of grains.csv, boundaries.csv[, contacts.csv]")
     gp, bp, cp = root / "grains.csv", root / "boundaries.csv", root / "contacts.csv"
-    for p in (gp, bp):
-        if not p.is_file():
-            raise DataError(f"{root}: {p.name} is missing")
+    if not gp.is_file():
+        raise DataError(f"{root}: {gp.name} is missing")
     ids: dict[int, int] = {}
     grains: list[tuple[float, float, float, float]] = []
     for row, r in enumerate(_rows(gp, ("id", "x", "y", "r")), start=2):
@@ -207,23 +255,8 @@ def read_plain(
         grains.append((x, y, rad, m))
     if not grains:
         raise DataError(f"{gp.name}: no grains")
-    bids: dict[int, int] = {}
-    bounds: list[Boundary] = []
-    for row, r in enumerate(_rows(bp, ("id", "x", "y", "nx", "ny", "mu")), start=2):
-        bid = _int(bp, row, "id", r["id"])
-        if bid >= 0 or bid in bids:
-            raise DataError(f"{bp.name} row {row}: id must be a new negative integer (got {bid})")
-        vals = [_num(bp, row, c, r[c]) for c in ("x", "y", "nx", "ny", "mu")]
-        load = _num(bp, row, "load", r["load"]) if r.get("load") else None
-        try:
-            bd = Boundary((vals[0], vals[1]), (vals[2], vals[3]), vals[4], load,
-                          r.get("name") or str(bid))  # fmt: skip
-        except DataError as exc:
-            raise DataError(f"{bp.name} row {row}: {exc}") from None
-        bids[bid] = len(bounds)
-        bounds.append(bd)
+    bids, btuple = read_boundaries(bp)
     g = np.asarray(grains)
-    btuple = tuple(bounds)
     pair: list[tuple[int, int]] = []
     per_mu: list[float] = []
     sense: list[int] = []
@@ -257,16 +290,8 @@ def read_plain(
             if s not in (-1, 0, 1):
                 raise DataError(f"{cp.name} row {row}: sense must be 1, -1 or empty (got {s})")
             sense.append(s)
-    net = Network(
-        g[:, :2].copy(), g[:, 2].copy(), g[:, 3].copy(), btuple,
-        np.asarray(pair, dtype=np.intp).reshape(-1, 2), np.asarray(per_mu, dtype=np.float64),
-        np.asarray(sense, dtype=np.intp), np.asarray(list(ids), dtype=np.intp),
-    )  # fmt: skip
-    _check_overlaps(net, (cp.name if not found else "the geometry", gp.name))
-    kept, rattlers = _without_rattlers(net)
-    if kept.grains == 0:
-        raise DataError(f"{root}: every grain is a rattler (fewer than two contacts)")
-    return Packing2D(kept, rattlers, found)
+    return assemble(g, list(ids), btuple, pair, per_mu, sense, found,
+                    (cp.name if not found else "the geometry", gp.name))  # fmt: skip
 
 
 def write_plain(net: Network, folder: str | os.PathLike[str]) -> Path:

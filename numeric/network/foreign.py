@@ -1,0 +1,213 @@
+"""Packings from other programs: LAMMPS/LIGGGHTS dumps of a 2D run, and PeGS2 output.
+
+Both need the experiment's or the simulation's straight boundaries, which neither file holds:
+a ``boundaries.csv`` of the plain format (:mod:`mumodel.numeric.network.plain`) beside them.
+
+**LAMMPS / LIGGGHTS** (a folder with ``atoms.dump``, optionally ``pairs.dump``):
+
+* ``atoms.dump``: a ``dump custom`` file with at least ``id x y radius`` (``z`` and ``mass``
+  optional; without ``mass`` it is ``density`` times the disk's area).  The last snapshot is
+  read.  A packing whose ``z`` spreads by more than 10⁻⁹ of its size is not planar: refused.
+* ``pairs.dump``: a ``dump local`` of ``compute pair/gran/local`` whose first two columns are
+  the ids of the two atoms (its ``id`` keyword; the forces that follow are not read).  Without
+  it the grain contacts are found from the geometry; contacts with the boundaries always are
+  (LAMMPS keeps wall contacts in its wall fixes, not in the dump).
+
+**PeGS2** (a folder with ``particle_positions.txt`` and ``Adjacency_list.txt``):
+
+* ``particle_positions.txt``: rows ``frame, id, x, y, r, edge`` in pixels, image coordinates
+  (``y`` down; read with ``y`` up);
+* ``Adjacency_list.txt``: rows ``frame, id1, id2, tangential, normal``; ``id2 = -1`` is a
+  wall, taken to be the boundary nearest to the grain (a grain's second wall row, the next
+  nearest: PeGS2 does not say which wall).  One frame is read (the first unless
+  ``frame`` is given); the forces are data, not read into the statics.
+
+Examples
+--------
+>>> import pathlib, tempfile
+>>> d = pathlib.Path(tempfile.mkdtemp())
+>>> _ = (d / "atoms.dump").write_text(
+...     "ITEM: TIMESTEP\\n0\\nITEM: NUMBER OF ATOMS\\n2\\nITEM: BOX BOUNDS pp pp pp\\n"
+...     "0 4\\n0 4\\n0 1\\nITEM: ATOMS id type x y z radius\\n1 1 1 1 0 1\\n2 1 3 1 0 1\\n")
+>>> _ = (d / "boundaries.csv").write_text("id,x,y,nx,ny,mu\\n-1,0,0,0,1,0.5\\n")
+>>> read_lammps(d).network.pair.tolist()
+[[0, 1], [0, -1], [1, -1]]
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from mumodel.numeric.errors import DataError
+from mumodel.numeric.network.plain import (
+    GAP_DEFAULT,
+    Packing2D,
+    assemble,
+    find_contacts,
+    read_boundaries,
+)
+
+__all__ = ["read_lammps", "read_pegs2"]
+
+PLANAR = 1e-9
+"""Largest spread of ``z``, relative to the packing's size, of a planar LAMMPS packing."""
+
+
+def _text(path: Path) -> list[str]:
+    try:
+        return path.read_text(encoding="utf-8").splitlines()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DataError(f"{path}: cannot be read ({exc.__class__.__name__})") from None
+
+
+def _float(path: Path, line: int, text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise DataError(f"{path.name} line {line}: {text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise DataError(f"{path.name} line {line}: {text!r} is not finite")
+    return value
+
+
+def _last_section(path: Path, item: str) -> tuple[list[str], list[tuple[int, list[str]]]]:
+    """The columns and rows (with their line numbers) of the last ``ITEM: <item>`` block."""
+    lines = _text(path)
+    starts = [k for k, ln in enumerate(lines) if ln.startswith(f"ITEM: {item}")]
+    if not starts:
+        raise DataError(f"{path.name}: no 'ITEM: {item}' section (not a LAMMPS dump)")
+    k = starts[-1]
+    cols = lines[k].split()[2:]
+    rows = []
+    for j in range(k + 1, len(lines)):
+        if lines[j].startswith("ITEM:"):
+            break
+        if lines[j].strip():
+            rows.append((j + 1, lines[j].split()))
+    return cols, rows
+
+
+def read_lammps(
+    folder: str | os.PathLike[str], mu: float = 0.5, density: float = 1.0,
+    gap: float = GAP_DEFAULT,
+) -> Packing2D:  # fmt: skip
+    """The packing of a LAMMPS/LIGGGHTS 2D run (see the module docstring)."""
+    root = Path(folder)
+    ap, pp = root / "atoms.dump", root / "pairs.dump"
+    if not ap.is_file():
+        raise DataError(f"{root}: atoms.dump is missing")
+    _, bounds = read_boundaries(root / "boundaries.csv")
+    cols, rows = _last_section(ap, "ATOMS")
+    need = [c for c in ("id", "x", "y", "radius") if c not in cols]
+    if need:
+        raise DataError(f"{ap.name}: the ATOMS columns lack {', '.join(need)}")
+    at = {c: cols.index(c) for c in cols}
+    ids: dict[int, int] = {}
+    grains: list[tuple[float, float, float, float]] = []
+    zs = []
+    for line, cells in rows:
+        if len(cells) != len(cols):
+            raise DataError(f"{ap.name} line {line}: {len(cells)} values for {len(cols)} columns")
+        aid = _float(ap, line, cells[at["id"]])
+        if aid != int(aid) or int(aid) in ids:
+            raise DataError(f"{ap.name} line {line}: id {cells[at['id']]} is not a new integer")
+        x, y, r = (_float(ap, line, cells[at[c]]) for c in ("x", "y", "radius"))
+        if r <= 0:
+            raise DataError(f"{ap.name} line {line}: radius must be > 0 (got {r:g})")
+        m = _float(ap, line, cells[at["mass"]]) if "mass" in at else density * math.pi * r * r
+        if "z" in at:
+            zs.append(_float(ap, line, cells[at["z"]]))
+        ids[int(aid)] = len(grains)
+        grains.append((x, y, r, m))
+    if not grains:
+        raise DataError(f"{ap.name}: no atoms in the last snapshot")
+    g = np.asarray(grains)
+    size = float(np.ptp(g[:, :2], axis=0).max() + 2 * g[:, 2].max())
+    if zs and float(np.ptp(zs)) > PLANAR * size:
+        raise DataError(f"{ap.name}: the packing is not planar (z spreads by {np.ptp(zs):.3g})")
+    walls = [p for p in find_contacts(g[:, :2], g[:, 2], bounds, gap) if p[1] < 0]
+    if pp.is_file():
+        _, prow = _last_section(pp, "ENTRIES")
+        seen: set[tuple[int, int]] = set()
+        pairs = []
+        for line, cells in prow:
+            a, b = (_float(pp, line, c) for c in cells[:2])
+            if int(a) not in ids or int(b) not in ids:
+                raise DataError(f"{pp.name} line {line}: atom {int(a)} or {int(b)} is unknown")
+            key = (min(ids[int(a)], ids[int(b)]), max(ids[int(a)], ids[int(b)]))
+            if key[0] == key[1] or key in seen:
+                raise DataError(f"{pp.name} line {line}: a self or repeated pair")
+            seen.add(key)
+            pairs.append(key)
+        found = False
+    else:
+        pairs = [p for p in find_contacts(g[:, :2], g[:, 2], bounds, gap) if p[1] >= 0]
+        found = True
+    pair = sorted(pairs) + walls
+    per_mu = [mu if j >= 0 else bounds[-1 - j].mu for _, j in pair]
+    return assemble(g, list(ids), bounds, pair, per_mu, [0] * len(pair), found,
+                    (pp.name if not found else "the geometry", ap.name))  # fmt: skip
+
+
+def read_pegs2(
+    folder: str | os.PathLike[str], mu: float = 0.5, density: float = 1.0,
+    frame: int | None = None,
+) -> Packing2D:  # fmt: skip
+    """One frame of PeGS2 output (see the module docstring)."""
+    root = Path(folder)
+    pos, adj = root / "particle_positions.txt", root / "Adjacency_list.txt"
+    for p in (pos, adj):
+        if not p.is_file():
+            raise DataError(f"{root}: {p.name} is missing")
+    _, bounds = read_boundaries(root / "boundaries.csv")
+    rows = [(k + 1, ln.replace(",", " ").split()) for k, ln in enumerate(_text(pos)) if ln.strip()]
+    if not rows:
+        raise DataError(f"{pos.name}: no particles")
+    want = frame if frame is not None else int(_float(pos, rows[0][0], rows[0][1][0]))
+    ids: dict[int, int] = {}
+    grains: list[tuple[float, float, float, float]] = []
+    for line, cells in rows:
+        if len(cells) < 5:
+            raise DataError(f"{pos.name} line {line}: expected frame, id, x, y, r[, edge]")
+        f, pid, x, y, r = (_float(pos, line, c) for c in cells[:5])
+        if int(f) != want:
+            continue
+        if int(pid) in ids or r <= 0:
+            raise DataError(f"{pos.name} line {line}: id {int(pid)} repeated or radius <= 0")
+        ids[int(pid)] = len(grains)
+        grains.append((x, -y, r, density * math.pi * r * r))  # image y points down
+    if not grains:
+        raise DataError(f"{pos.name}: no particles in frame {want}")
+    g = np.asarray(grains)
+    seen: set[tuple[int, int]] = set()
+    pair: list[tuple[int, int]] = []
+    for k, ln in enumerate(_text(adj)):
+        if not ln.strip():
+            continue
+        cells = ln.replace(",", " ").split()
+        if len(cells) < 3:
+            raise DataError(f"{adj.name} line {k + 1}: expected frame, id1, id2, ...")
+        f, a, b = (int(_float(adj, k + 1, c)) for c in cells[:3])
+        if f != want:
+            continue
+        if a not in ids or (b >= 0 and b not in ids):
+            raise DataError(f"{adj.name} line {k + 1}: particle {a} or {b} is not in frame {want}")
+        if b >= 0:
+            key = (min(ids[a], ids[b]), max(ids[a], ids[b]))
+        else:  # a wall: the nearest boundary the grain's earlier wall rows have not taken
+            away = [abs(float(bd.distance(g[[ids[a]], :2])[0]) - g[ids[a], 2]) for bd in bounds]
+            free = [b for b in np.argsort(away, kind="stable") if (ids[a], -1 - int(b)) not in seen]
+            if not free:
+                raise DataError(f"{adj.name} line {k + 1}: particle {a} has more wall contacts "
+                                "than there are boundaries")  # fmt: skip
+            key = (ids[a], -1 - int(free[0]))
+        if key not in seen and key[0] != key[1]:  # PeGS2 lists a contact from both grains
+            seen.add(key)
+            pair.append(key)
+    per_mu = [mu if j >= 0 else bounds[-1 - j].mu for _, j in pair]
+    return assemble(g, list(ids), bounds, pair, per_mu, [0] * len(pair), False,
+                    (adj.name, pos.name))  # fmt: skip

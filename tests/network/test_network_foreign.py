@@ -1,0 +1,93 @@
+"""Packings from LAMMPS dumps and PeGS2 output, written here: the same network as the plain
+format gives, and bad files in one line."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mumodel.numeric.errors import DataError
+from mumodel.numeric.network.foreign import read_lammps, read_pegs2
+from mumodel.numeric.network.plain import read_plain
+
+H = math.sqrt(4 - 1.2**2)
+PYRAMID = [(10, -1.2, 1.0, 1.0), (11, 1.2, 1.0, 1.0), (12, 0.0, 1.0 + H, 1.0)]
+BOUNDS = "id,x,y,nx,ny,mu,load,name\n-1,0,0,0,1,0.5,,floor\n-2,-2.2,0,1,0,0.2,,left\n" \
+         "-3,2.2,0,-1,0,0.2,,right\n"  # fmt: skip
+
+
+def _plain(d: Path) -> Path:
+    d.mkdir()
+    rows = "".join(f"{i},{x!r},{y!r},{r!r}\n" for i, x, y, r in PYRAMID)
+    (d / "grains.csv").write_text("id,x,y,r\n" + rows, encoding="utf-8")
+    (d / "boundaries.csv").write_text(BOUNDS, encoding="utf-8")
+    return d
+
+
+def _lammps(d: Path, pairs: bool, z: float = 0.0) -> Path:
+    d.mkdir()
+    atoms = "".join(
+        f"{i} 1 {x!r} {y!r} {z if i == 12 else 0.0!r} {r!r}\n" for i, x, y, r in PYRAMID
+    )
+    text = ("ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n3\nITEM: BOX BOUNDS pp pp pp\n"
+            "-3 3\n0 5\n-1 1\nITEM: ATOMS id type x y z radius\n")  # fmt: skip
+    early = "".join(f"{i} 1 {x + 10!r} {y!r} 0.0 {r!r}\n" for i, x, y, r in PYRAMID)
+    (d / "atoms.dump").write_text(text.replace("100", "0") + early + text + atoms)  # two steps
+    if pairs:
+        (d / "pairs.dump").write_text(
+            "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n2\nITEM: BOX BOUNDS pp pp pp\n"
+            "-3 3\n0 5\n-1 1\nITEM: ENTRIES c_p[1] c_p[2] c_p[3] c_p[4]\n12 10 0 0.3\n"
+            "11 12 0 0.3\n"
+        )
+    (d / "boundaries.csv").write_text(BOUNDS, encoding="utf-8")
+    return d
+
+
+def _pegs2(d: Path) -> Path:
+    d.mkdir()
+    # image coordinates: y down; two frames, the second shifted (it must not be read)
+    pos = "".join(f"1,{i},{x!r},{-y!r},{r!r},0\n" for i, x, y, r in PYRAMID)
+    pos += "".join(f"2,{i},{x + 50!r},{-y!r},{r!r},0\n" for i, x, y, r in PYRAMID)
+    (d / "particle_positions.txt").write_text(pos, encoding="utf-8")
+    adj = ("1,10,12,0.1,0.6\n1,12,10,-0.1,0.6\n1,11,12,0.1,0.6\n1,10,-1,0,1.5\n"
+           "1,11,-1,0,1.5\n1,10,-1,0,0.4\n1,11,-1,0,0.4\n2,10,11,0,1\n")  # fmt: skip
+    (d / "Adjacency_list.txt").write_text(adj, encoding="utf-8")
+    (d / "boundaries.csv").write_text(BOUNDS, encoding="utf-8")
+    return d
+
+
+def _contacts(pk: object) -> set[str]:
+    net = pk.network  # type: ignore[attr-defined]
+    return {net.contact_name(k) for k in range(net.contacts)}
+
+
+@pytest.mark.parametrize("pairs", [False, True])
+def test_a_lammps_run_gives_the_plain_formats_network(tmp_path: Path, pairs: bool) -> None:
+    want = read_plain(_plain(tmp_path / "plain"))
+    got = read_lammps(_lammps(tmp_path / "lmp", pairs))
+    assert np.array_equal(got.network.xy, want.network.xy)  # the last snapshot
+    assert _contacts(got) == _contacts(want)
+    assert got.found_contacts is not pairs
+
+
+def test_pegs2_gives_the_plain_formats_network_with_walls_by_proximity(tmp_path: Path) -> None:
+    want = read_plain(_plain(tmp_path / "plain"))
+    got = read_pegs2(_pegs2(tmp_path / "pegs"))
+    assert np.allclose(got.network.xy, want.network.xy)  # frame 1, y flipped back up
+    # 10-12 listed from both grains; each grain's two -1 rows: its two nearest boundaries
+    assert _contacts(got) == {"10-12", "11-12", "10-floor", "11-floor", "10-left", "11-right"}
+
+
+def test_a_packing_that_is_not_planar_is_refused(tmp_path: Path) -> None:
+    with pytest.raises(DataError, match=r"atoms\.dump: the packing is not planar"):
+        read_lammps(_lammps(tmp_path / "lmp", False, z=0.5))
+
+
+def test_an_unknown_atom_in_the_pairs_names_the_line(tmp_path: Path) -> None:
+    d = _lammps(tmp_path / "lmp", True)
+    (d / "pairs.dump").write_text("ITEM: ENTRIES c_p[1] c_p[2]\n12 99\n", encoding="utf-8")
+    with pytest.raises(DataError, match=r"pairs\.dump line 2: atom 12 or 99 is unknown"):
+        read_lammps(d)
