@@ -4,7 +4,8 @@ Every contact ``i`` carries a normal force ``P[i] >= 0`` and an independent tang
 ``F[i]``; every wall contact a normal force ``N[i] >= 0`` and a tangential force ``W[i]``; with
 rolling resistance a couple ``r C[i]`` per contact and ``r Cw[i]`` per wall contact.  The
 balances of grain ``i`` (local frame, forces in mass units; derived in
-:mod:`mumodel.symbolic.model.statics`, whose coefficients a test compares with :func:`grain_rows`)::
+:mod:`mumodel.symbolic.model.statics`, whose coefficients are generated into
+:func:`mumodel.numeric._kernels.grain_rows`)::
 
     horizontal  N_i - sin a' P_{i-1} + cos a' F_{i-1} - sin a P_i + cos a F_i = 0
     vertical    W_i - cos a' P_{i-1} - sin a' F_{i-1} + cos a P_i + sin a F_i = m_i
@@ -55,6 +56,7 @@ from numpy.typing import NDArray
 if TYPE_CHECKING:
     from scipy.sparse import csr_matrix
 
+from mumodel.numeric import _kernels as kern
 from mumodel.numeric.envelope_lp import TOLERANCE, Programmes, SolverFailureError, violation
 from mumodel.numeric.errors import InadmissibleError, ParameterError
 from mumodel.numeric.forked import Child, can_fork, forked, ready, report, usable_cores
@@ -287,19 +289,17 @@ class Layout:
 def grain_rows(a_prev: float, a: float) -> dict[str, dict[str, float]]:
     """Coefficients of grain ``i``'s balances in its unknowns (right sides: 0, ``m_i``, 0).
 
-    Keys of the inner dicts: ``P_prev, F_prev, P, F, N, W, C_prev, C, Cw``.
+    Keys of the inner dicts, in this order where the coefficient is not zero: ``P_prev,
+    F_prev, P, F, N, W, C_prev, C, Cw``.  Generated from the SymPy balances
+    (:func:`mumodel.symbolic.codegen.grain_row_specs`).
 
     Examples
     --------
     >>> grain_rows(0.5, 0.5)["moment"]
-    {'F': 1.0, 'F_prev': -1.0, 'W': -1.0, 'C': 1.0, 'C_prev': 1.0, 'Cw': 1.0}
+    {'F_prev': -1.0, 'F': 1.0, 'W': -1.0, 'C_prev': 1.0, 'C': 1.0, 'Cw': 1.0}
     """
-    sp_, cp_, s, c = math.sin(a_prev), math.cos(a_prev), math.sin(a), math.cos(a)
-    return {
-        "horizontal": {"N": 1.0, "P_prev": -sp_, "F_prev": cp_, "P": -s, "F": c},
-        "vertical": {"W": 1.0, "P_prev": -cp_, "F_prev": -sp_, "P": c, "F": s},
-        "moment": {"F": 1.0, "F_prev": -1.0, "W": -1.0, "C": 1.0, "C_prev": 1.0, "Cw": 1.0},
-    }
+    rows: dict[str, dict[str, float]] = kern.grain_rows(a_prev, a)
+    return rows
 
 
 @dataclass(frozen=True)
