@@ -2,8 +2,8 @@
 
 A :class:`Comparison` records a statement of the paper (``printed``), what the model gives
 (``derived``), a status and the evidence.  The audit (:mod:`mumodel.symbolic.audit`) and the
-figure experiments (:mod:`mumodel.numeric.experiments`) produce the same type and judge printed
-numbers by the same rule, :func:`agrees_at_printed_precision`.
+figures read the verdicts of :mod:`mumodel.numeric.verdicts`, which the audit also reports; printed
+numbers are judged by one rule, :func:`agrees_at_printed_precision`.
 
 Examples
 --------
@@ -24,6 +24,7 @@ from dataclasses import asdict, dataclass
 __all__ = [
     "STATUSES",
     "Comparison",
+    "ConsistencyError",
     "agrees_at_printed_precision",
     "decimals",
     "interior_maxima",
@@ -53,8 +54,6 @@ class Comparison:
     detail : str
         The evidence: the check that was made, the corrected form, a counterexample, or the
         numbers on both sides.
-    audit_id : str
-        For a figure finding, the id of the audit entry on the same statement (or ``""``).
     """
 
     id: str
@@ -63,7 +62,6 @@ class Comparison:
     derived: str
     status: str
     detail: str
-    audit_id: str = ""
 
     def __post_init__(self) -> None:
         if self.status not in STATUSES:
@@ -72,6 +70,10 @@ class Comparison:
     def as_dict(self) -> dict[str, str]:
         """JSON-friendly, in field order."""
         return asdict(self)
+
+
+class ConsistencyError(RuntimeError):
+    """Two of the package's own computations of the same quantity disagree (a package bug)."""
 
 
 def decimals(printed: str | float) -> int:

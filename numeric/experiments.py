@@ -10,7 +10,7 @@ The sign of ``b`` is a named option: ``"printed"`` uses the paper's values (``b 
 Fig. 4, ``b`` from ``-0.2`` to ``0`` in Fig. 6); ``"mirrored"`` uses ``-b``.  The mirrored sign
 is never substituted silently: under the model the printed sign gives a peak at the first
 contact followed by a dip below the overweight, not the interior maximum the paper describes
-(:func:`findings` computes and states this).
+(:func:`mumodel.numeric.verdicts.fig4_maximum` judges this).
 
 Examples
 --------
@@ -24,40 +24,33 @@ Examples
 
 from __future__ import annotations
 
-import itertools
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.comparison import Comparison, agrees_at_printed_precision, interior_maxima
+from mumodel.numeric.comparison import interior_maxima
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import (
     FIG4,
-    FIG5,
     FIG6,
     Fig4Parameters,
     Fig6Parameters,
-    profile_text,
-    stated_number_id,
 )
 from mumodel.numeric.solvers import solve
 
 __all__ = [
-    "AUDIT_IDS",
     "B_SIGNS",
     "OVERWEIGHT_SOURCES",
     "Curve",
-    "Finding",
     "Peak",
     "b_family",
     "b_values",
     "fig4_curves",
-    "findings",
     "overweight_for",
     "peak",
     "profile_curve",
@@ -289,199 +282,6 @@ def peak(curve: Curve) -> Peak:
         minimum=float(p.min()),
         minimum_index=int(np.argmin(p)),
     )
-
-
-Finding = Comparison
-"""A figure finding is a :class:`~mumodel.numeric.comparison.Comparison`, like an audit entry."""
-
-
-AUDIT_IDS = {
-    f"overweight-{FIG4.overweight:g}": stated_number_id("overweight"),
-    f"fig6-saturation-{FIG6.stated_saturation:g}": stated_number_id("fig6"),
-    f"fig7-overweight-{FIG6.stated_overweight_fig7:g}": stated_number_id("fig7"),
-    "fig4-top-curve-maximum": "claim:fig4-maximum",
-    "fig6-curve-order": "claim:fig6-family",
-    "fig7-maximum": "claim:fig6-family",
-    "no-overweight-profile": "claim:no-overweight-same",
-    "fig5-mu-range": "num:fig5-mu-range",
-    "moment-balance": "claim:moment",
-}
-"""Finding id -> id of the audit entry (``mumodel.symbolic.audit``) on the same statement."""
-
-
-def findings(params: Fig4Parameters = FIG4, fig6: Fig6Parameters = FIG6) -> list[Finding]:
-    """The numeric comparisons behind the figure captions and SUMMARY.md, all computed here.
-
-    Examples
-    --------
-    >>> {f.id: f.status for f in findings()}["overweight-80.8"]
-    'agrees'
-    """
-    out: list[Finding] = []
-    sat = saturation(params)
-    for fid, src, value, decimals, said in (
-        (
-            f"overweight-{params.overweight:g}",
-            "Sec. 2.2, caption of Fig. 4",
-            params.overweight,
-            1,
-            f"overweight P_0 = {params.overweight:g} g",
-        ),
-        (
-            f"fig6-saturation-{fig6.stated_saturation:g}",
-            "caption of Fig. 6",
-            fig6.stated_saturation,
-            2,
-            f"overweight and saturated pressure equal {fig6.stated_saturation:g} g",
-        ),
-        (
-            f"fig7-overweight-{fig6.stated_overweight_fig7:g}",
-            "caption of Fig. 7",
-            fig6.stated_overweight_fig7,
-            2,
-            f"{fig6.stated_overweight_fig7:g} g overweight",
-        ),
-    ):
-        ok = agrees_at_printed_precision(sat, value)
-        out.append(
-            Finding(
-                fid,
-                src,
-                said,
-                f"saturation m/(2 sigma vartheta) = {sat:.4f} g at mu = {params.mu0:g}, sigma = "
-                f"{params.sigma:g}, alpha = {params.alpha_deg:g} deg, m = {params.mass:g} g",
-                "agrees" if ok else "differs",
-                f"{value:g} g is {'' if ok else 'not '}the saturation at the printed precision "
-                f"({round(sat, decimals):.{decimals}f} g)",
-            )
-        )
-    # Fig. 4 top curve
-    printed = profile_curve(b=params.b, c=params.c, overweight=params.overweight, params=params)
-    mirrored = profile_curve(b=-params.b, c=params.c, overweight=params.overweight, params=params)
-    pk, mk = peak(printed), peak(mirrored)
-    shape_ok = pk.location == "interior"
-    out.append(
-        Finding(
-            "fig4-top-curve-maximum",
-            "Sec. 2.2 and caption of Fig. 4 (top curve, mu = "
-            f"{profile_text(params.mu0, params.b, params.c)})",
-            "a maximum of the apparent mass inside the silo (the top curve 'with the maximum')",
-            f"largest value {pk.value:.2f} g at the {pk.location} (filled mass "
-            f"{pk.filled_mass:g} g), minimum {pk.minimum:.2f} g at i = {pk.minimum_index} "
-            f"(filled mass {printed.filled_mass[pk.minimum_index]:g} g); interior maximum: "
-            + ("none" if pk.interior_value is None else f"{pk.interior_value:.2f} g"),
-            "agrees" if shape_ok else "differs",
-            f"with the printed b = {params.b:g} the curve peaks at the first contact and dips "
-            f"below the overweight {params.overweight:g} g; with the sign mirrored (b = "
-            f"{-params.b:+g}, not printed) the model gives an interior maximum "
-            + (
-                f"{mk.interior_value:.2f} g at i = {mk.interior_index} (filled mass "
-                f"{mirrored.filled_mass[mk.interior_index]:g} g)"
-                if mk.interior_value is not None and mk.interior_index is not None
-                else "(none either)"
-            ),
-        )
-    )
-    # Fig. 6: bottom curve b = 0, upper b = -0.2
-    p0 = overweight_for("fig6", "caption", params, fig6)
-    fam = b_family(p0, params=params, fig6=fig6)
-    b0 = next(cv for cv in fam if cv.b == 0.0)
-    bmin = fam[0]
-    below = np.flatnonzero(bmin.apparent < b0.apparent)
-    ordered = below.size == 0
-    out.append(
-        Finding(
-            "fig6-curve-order",
-            "caption of Fig. 6",
-            f"the bottom curve is b = 0, the upper one b = {bmin.b:g}",
-            (
-                f"the b = {bmin.b:g} curve lies above the b = 0 curve everywhere"
-                if ordered
-                else f"the b = {bmin.b:g} curve is above the b = 0 curve only down to filled "
-                f"mass {bmin.filled_mass[below[0] - 1]:g} g and below it from "
-                f"{bmin.filled_mass[below[0]]:g} g on (minimum {bmin.apparent.min():.2f} g vs "
-                f"{b0.apparent[int(np.argmin(bmin.apparent))]:.2f} g)"
-            ),
-            "agrees" if ordered else "differs",
-            f"overweight {p0:g} g (caption of Fig. 6), other parameters of Fig. 4",
-        )
-    )
-    fam7 = b_family(overweight_for("fig7"), params=params, fig6=fig6)
-    peaks = [(cv.b, peak(cv)) for cv in fam7 if cv.b != 0.0]
-    inner = [pp for _, pp in peaks if pp.interior_value is not None]
-    at_top = [pp for _, pp in peaks if pp.location == "first contact"]
-    by_abs = [pp.value for _, pp in sorted(peaks, key=lambda t: abs(t[0]))]
-    rising = all(a < b for a, b in itertools.pairwise(by_abs))
-    out.append(
-        Finding(
-            "fig7-maximum",
-            "Sec. 3.2 and caption of Fig. 7",
-            "the apparent mass has a maximum whose value depends on b",
-            f"for the {len(peaks)} curves with b != 0 the largest apparent mass sits at the first "
-            f"contact in {len(at_top)}; interior maxima: {len(inner)}; the largest value "
-            f"{'rises' if rising else 'does not rise monotonically'} with |b| "
-            f"({by_abs[0]:.2f} to {by_abs[-1]:.2f} g)",
-            "agrees" if len(inner) == len(peaks) else "differs",
-            f"overweight {overweight_for('fig7'):g} g (caption of Fig. 7); Fig. 7 plots the "
-            "largest value wherever it sits and marks boundary maxima",
-        )
-    )
-    # Sec. 3.1: without overweight the profile hardly matters
-    c0 = profile_curve(b=0.0, c=0.0, overweight=0.0, params=params)
-    c1 = profile_curve(b=params.b, c=params.c, overweight=0.0, params=params)
-    d0 = np.abs(c1.apparent - c0.apparent)
-    w0 = profile_curve(b=0.0, c=0.0, overweight=params.overweight, params=params)
-    d1 = np.abs(printed.apparent - w0.apparent)
-    out.append(
-        Finding(
-            "no-overweight-profile",
-            "Sec. 3.1 ('almost the same' without overweight)",
-            "constant mu and the profile give almost the same pressure without overweight",
-            f"largest difference without overweight {d0.max():.2f} g "
-            f"({(d0 / c0.apparent).max():.1%}), with {params.overweight:g} g overweight "
-            f"{d1.max():.2f} g ({(d1 / w0.apparent).max():.1%})",
-            "ambiguous",
-            "'almost the same' is not quantified in the paper: the difference is several times "
-            "smaller in grams without overweight, but comparable relative to the load",
-        )
-    )
-    mu = printed.mu
-    lo, hi = FIG5.stated_mu_range
-    out.append(
-        Finding(
-            "fig5-mu-range",
-            "Sec. 3.1 and Fig. 5",
-            f"mu changes from {lo:g} to {hi:g}",
-            f"mu_(0,1) = {mu[0]:.4f}, mu_({len(mu) - 1},{len(mu)}) = {mu[-1]:.4f}",
-            "agrees"
-            if agrees_at_printed_precision(mu[0], lo) and agrees_at_printed_precision(mu[-1], hi)
-            else "differs",
-            f"the profile {profile_text(params.mu0, params.b, params.c)} of Fig. 4",
-        )
-    )
-    res = printed.moment_residual
-    out.append(
-        Finding(
-            "moment-balance",
-            "Sec. 1 ('we omit the equation for the moment of force')",
-            "the moment balance is omitted",
-            f"torque residual mu_(i,i+1) P_(i,i+1) - mu_(i-1,i) P_(i-1,i) - sigma_i N_i of the "
-            f"Fig. 4 top curve: {res[0]:.2f} g at grain 0, max |.| = {np.abs(res).max():.2f} g",
-            "differs" if np.abs(res).max() > 1e-9 else "agrees",
-            "the paper's solution does not satisfy the moment balance of the grains",
-        )
-    )
-    out.append(
-        Finding(
-            "fig2-comparison",
-            "caption of Fig. 2",
-            "data comparable with Ref. [clement/epj/2005]",
-            "not checked: the reference data are not part of the paper",
-            "ambiguous",
-            "the figure shows the model's ensemble mean and spread only",
-        )
-    )
-    return [replace(f, audit_id=AUDIT_IDS.get(f.id, "")) for f in out]
 
 
 def curve_payload(curve: Curve) -> dict[str, Any]:

@@ -53,14 +53,14 @@ def _cell(value: object) -> str:
     return " ".join(str(value).split())
 
 
-def _bullet(origin: str, e: Any, attr: str, cross: str = "") -> str:
+def _bullet(origin: str, e: Any, attr: str) -> str:
     detail = _cell(getattr(e, "detail", ""))
     detail = detail[:1].upper() + detail[1:]
     text = (
         f"- **{_cell(e.id)}** ({_cell(e.source)}; {origin}). Paper: {_cell(e.printed)}. "
         f"Model: {_cell(getattr(e, attr, ''))}." + (f" {detail}." if detail else "")
     )
-    return text.replace("..", ".") + cross
+    return text.replace("..", ".")
 
 
 _SENTENCE_END = re.compile(r"(?<!\beq)(?<!\bSec)(?<!\bFig)(?<!\bRef)(?<!\bvs)\.\s")
@@ -77,39 +77,19 @@ def _first_sentence(text: str, limit: int = 220) -> str:
 def summary_markdown(res: ReproduceResult) -> str:
     """The Markdown of ``SUMMARY.md``: what matched the paper and what did not.
 
-    Audit entries and figure findings on the same statement (``Finding.audit_id``) are
-    shown once, with the other computation's status as a cross-check.
+    The verdicts the figures show are audit entries (:mod:`mumodel.numeric.verdicts`): each
+    statement is listed once, from the audit when it ran, else from the figures.
     """
     from mumodel.numeric.figures.data import FigureOptions
 
     opts = FigureOptions()
     audit_ids = {str(getattr(e, "id", "")) for e in res.audit}
-    cross: dict[str, list[Any]] = {}
-    for f in res.findings:
-        if f.audit_id in audit_ids:
-            cross.setdefault(f.audit_id, []).append(f)
-    items: list[tuple[str, Any, str, str]] = []
-    for e in res.audit:
-        same = cross.get(str(e.id), [])
-        note = ""
-        if same:
-            marks = ", ".join(
-                f"{f.id} {f.status}" + ("" if f.status == e.status else " (DISAGREES)")
-                for f in same
-            )
-            note = f" Figures cross-check: {marks}."
-        items.append(("audit", e, "derived", note))
-    items += [("figures", f, "derived", "") for f in res.findings if f.audit_id not in audit_ids]
+    items: list[tuple[str, Any, str]] = [("audit", e, "derived") for e in res.audit]
+    items += [("figures", f, "derived") for f in res.findings if f.id not in audit_ids]
     by = {
         s: [t for t in items if getattr(t[1], "status", "") == s]
         for s in ("differs", "agrees", "ambiguous")
     }
-    disagree = [
-        f
-        for fs in cross.values()
-        for f in fs
-        if f.status != next(str(e.status) for e in res.audit if e.id == f.audit_id)
-    ]
     lines = [
         "# mu-model: what matched the paper and what did not",
         "",
@@ -128,18 +108,10 @@ def summary_markdown(res: ReproduceResult) -> str:
         + (
             "figures skipped"
             if "figures" in res.skipped
-            else f"{len(res.findings)} numeric experiments behind the figures, "
-            f"{sum(len(v) for v in cross.values())} of them cross-checking audit entries"
+            else f"the figures show {len(res.findings)} of the verdicts"
         )
         + "). Details: `audit/audit.md` and `figures/*.json`.",
     ]
-    if disagree:
-        lines += [
-            "",
-            "**Warning: the audit and the figure experiments disagree on "
-            + ", ".join(f"{f.id} / {f.audit_id}" for f in disagree)
-            + ".**",
-        ]
     lines += ["", "## Did not match", ""]
     lines += [_bullet(*t) for t in by["differs"]] or ["Nothing."]
     lines += ["", "## Matched", ""]
@@ -321,7 +293,6 @@ def _figures(
 def _draw_figures(
     out: Path, formats: tuple[str, ...], only: tuple[str, ...] | None
 ) -> tuple[list[Any], dict[str, str]]:
-    from mumodel.numeric.experiments import findings
     from mumodel.numeric.figures import make_figures
     from mumodel.numeric.figures.data import FigureOptions
 
@@ -331,7 +302,9 @@ def _draw_figures(
         for p in paths
         if p.name.endswith(".caption.txt")
     }
-    return findings(), captions
+    from mumodel.numeric.verdicts import findings
+
+    return list(findings()), captions
 
 
 def _entry_dict(e: Any, attr: str) -> dict[str, str]:

@@ -13,6 +13,7 @@ Examples
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -20,17 +21,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from mumodel.numeric.comparison import Comparison
 from mumodel.numeric.ensemble import ensemble_stats
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.experiments import (
     B_SIGNS,
     OVERWEIGHT_SOURCES,
     Curve,
-    Finding,
     b_family,
     b_values,
     fig4_curves,
-    findings,
     overweight_for,
     peak,
     profile_curve,
@@ -38,7 +38,8 @@ from mumodel.numeric.experiments import (
     signed_b,
 )
 from mumodel.numeric.janssen import kj_curve
-from mumodel.numeric.paper import FIG2, FIG4, FIG6, Fig4Parameters, profile_text
+from mumodel.numeric.paper import FIG2, FIG4, FIG6, Fig4Parameters, profile_text, stated_number_id
+from mumodel.numeric.verdicts import verdict
 
 __all__ = [
     "FIG2_SEED",
@@ -124,7 +125,7 @@ class FigureData:
     rows: list[list[Any]]
     parameters: dict[str, Any]
     caption: str
-    findings: list[Finding] = field(default_factory=list)
+    findings: list[Comparison] = field(default_factory=list)
     series: dict[str, Any] = field(default_factory=dict)
 
     def payload(self) -> dict[str, Any]:
@@ -164,10 +165,6 @@ def _where(location: str) -> str:
         "first contact": "at the first contact",
         "bottom": "at the bottom",
     }[location]
-
-
-def _find(items: list[Finding], fid: str) -> Finding:
-    return next(f for f in items if f.id == fid)
 
 
 def fig2(options: FigureOptions) -> FigureData:
@@ -310,7 +307,7 @@ def fig4(options: FigureOptions) -> FigureData:
     other_sign = "mirrored" if options.b_sign == "printed" else "printed"
     other = fig4_curves(FIG4, other_sign, options.convention)[2]
     b = signed_b(FIG4.b, options.b_sign)
-    fnd = _find(findings(), "fig4-top-curve-maximum")
+    fnd = verdict("claim:fig4-maximum")
     pk, po = peak(curves[2]), peak(other)
     rows = [
         [
@@ -396,7 +393,7 @@ def fig5(options: FigureOptions) -> FigureData:
     b = signed_b(FIG4.b, options.b_sign)
     cv: Curve = profile_curve(b=b, c=FIG4.c, overweight=FIG4.overweight, params=FIG4)
     rows = [[i, float(cv.filled_mass[i]), float(cv.mu[i])] for i in range(FIG4.grains)]
-    fnd = _find(findings(), "fig5-mu-range")
+    fnd = verdict("num:fig5-mu-range")
     caption = (
         f"Fig. 5 (model). The friction coefficients mu_{{i,i+1}} = "
         f"{profile_text(FIG4.mu0, b, FIG4.c)} of the top curve of Fig. 4 against the depth of "
@@ -419,6 +416,37 @@ def fig5(options: FigureOptions) -> FigureData:
     )
 
 
+def _curve_order(fam: list[Curve]) -> str:
+    """Where the curve of the most negative ``b`` lies against ``b = 0`` (the caption's
+    'bottom' and 'upper' curves)."""
+    b0 = next(cv for cv in fam if cv.b == 0.0)
+    bmin = fam[0]
+    below = np.flatnonzero(bmin.apparent < b0.apparent)
+    if below.size == 0:
+        return f"the b = {bmin.b:g} curve lies above the b = 0 curve everywhere"
+    return (
+        f"the b = {bmin.b:g} curve is above the b = 0 curve only down to filled mass "
+        f"{bmin.filled_mass[below[0] - 1]:g} g and below it from {bmin.filled_mass[below[0]]:g} g "
+        f"on (minimum {bmin.apparent.min():.2f} g vs "
+        f"{b0.apparent[int(np.argmin(bmin.apparent))]:.2f} g)"
+    )
+
+
+def _maxima(fam: list[Curve]) -> str:
+    """Where the largest apparent mass of each curve with ``b != 0`` sits."""
+    peaks = [(cv.b, peak(cv)) for cv in fam if cv.b != 0.0]
+    inner = [pp for _, pp in peaks if pp.interior_value is not None]
+    at_top = [pp for _, pp in peaks if pp.location == "first contact"]
+    by_abs = [pp.value for _, pp in sorted(peaks, key=lambda t: abs(t[0]))]
+    rising = all(a < b for a, b in itertools.pairwise(by_abs))
+    return (
+        f"for the {len(peaks)} curves with b != 0 the largest apparent mass sits at the first "
+        f"contact in {len(at_top)}; interior maxima: {len(inner)}; the largest value "
+        f"{'rises' if rising else 'does not rise monotonically'} with |b| "
+        f"({by_abs[0]:.2f} to {by_abs[-1]:.2f} g)"
+    )
+
+
 def fig6(options: FigureOptions) -> FigureData:
     """Fig. 6: the rescaled b family (apparent and filled mass in overweight units)."""
     p0 = overweight_for("fig6", options.overweight_source)
@@ -435,9 +463,9 @@ def fig6(options: FigureOptions) -> FigureData:
         for cv in fam
         for i in range(FIG4.grains)
     ]
-    found = [_find(findings(), f"fig6-saturation-{FIG6.stated_saturation:g}")]
+    found = [verdict(stated_number_id("fig6"))]
     if options.b_sign == "printed":
-        found.append(_find(findings(), "fig6-curve-order"))
+        found.append(verdict("claim:fig6-family"))
     bs = b_values(FIG6, options.b_sign)
     caption = (
         f"Fig. 6 (model). Rescaled apparent mass against rescaled filled mass (both in units "
@@ -449,7 +477,7 @@ def fig6(options: FigureOptions) -> FigureData:
         f"hold in the model: the saturation is {saturation(FIG4):.2f} g. "
         + (
             f"The paper says the bottom curve is b = 0 and the upper one b = {bs[0]:g}; in the "
-            f"model {found[-1].derived}."
+            f"model {_curve_order(fam)}."
             if options.b_sign == "printed"
             else "Sign of b mirrored (option b-sign mirrored): not the paper's values."
         )
@@ -506,9 +534,9 @@ def fig7(options: FigureOptions) -> FigureData:
                     pk.interior_index,
                 ]
             )
-    found = [_find(findings(), f"fig7-overweight-{FIG6.stated_overweight_fig7:g}")]
+    found = [verdict(stated_number_id("fig7"))]
     if options.b_sign == "printed":
-        found.append(_find(findings(), "fig7-maximum"))
+        found.append(verdict("claim:fig6-family"))
     caption = (
         f"Fig. 7 (model). The largest apparent mass of each curve of the b family of Fig. 6 "
         f"against b, here with {p0:g} g overweight (from the {options.overweight_source}"
@@ -518,7 +546,7 @@ def fig7(options: FigureOptions) -> FigureData:
         f"{'as printed' if options.b_sign == 'printed' else 'mirrored'}; grey dashed: the "
         f"{other_sign} sign for comparison"
         + (" (not the paper's values)." if other_sign == "mirrored" else ".")
-        + (f" In the model, {found[-1].derived}." if options.b_sign == "printed" else "")
+        + (f" In the model, {_maxima(fam)}." if options.b_sign == "printed" else "")
         + f" {CONVENTION_TEXT[options.convention]}."
     )
     params = _fig4_params(options)

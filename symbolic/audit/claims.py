@@ -4,21 +4,27 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from typing import Any
 
 import numpy as np
 import sympy as sp
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.comparison import decimals, interior_maxima
+from mumodel.numeric.comparison import decimals
 from mumodel.numeric.envelope import StaticProblem, witness
 from mumodel.numeric.experiments import b_values
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import FIG6
 from mumodel.numeric.rolling import r_star, saturation_threshold
+from mumodel.numeric.verdicts import (
+    fig4_maximum,
+    fig6_family,
+    moment_omitted,
+    no_overweight_same,
+    with_text,
+)
 from mumodel.symbolic.audit.context import AuditContext, solve_checked
 from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry
-from mumodel.symbolic.audit.helpers import find_statement, fixed, sig
+from mumodel.symbolic.audit.helpers import find_statement, sig
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model import statics
@@ -105,65 +111,9 @@ def claim_flat(ctx: AuditContext) -> AuditEntry:
     )
 
 
-def _shape(P_: Any) -> str:
-    mx = interior_maxima(list(P_))
-    j_min = int(np.argmin(P_))
-    s = f"first contact {fixed(float(P_[0]))} g"
-    if j_min > 0:
-        s += f", minimum {fixed(float(P_[j_min]))} g at contact {j_min}"
-    if mx:
-        s += f", interior maximum {fixed(float(P_[mx[0]]))} g at contact {mx[0]}"
-    else:
-        s += ", no interior maximum"
-    return s + f", bottom {fixed(float(P_[-1]))} g"
-
-
 def claim_fig4_max(ctx: AuditContext) -> AuditEntry:
-    f = ctx.fig4
-    ow = float(f.overweight)
-    top = ctx.solve(b=f.b, P0=ow)
-    mirror = ctx.solve(b=-f.b, P0=ow)
-    P_ = top.P[0]
-    mx = interior_maxima(list(P_))
-    variants = []
-    any_interior = bool(mx)
-    for name, tm in (
-        ("$\\mu_{-1,0}=\\mu_{0,1}$", f.mu0 + f.b),
-        ("$\\mu_{-1,0}=\\mu_0+b e^{c}$", f.mu0 + f.b * math.exp(f.c)),
-    ):
-        r = ctx.solve(b=f.b, P0=ow, top_mu=tm)
-        for conv in ("normal", "vertical"):
-            v = r.apparent_mass(conv)[0]
-            any_interior = any_interior or bool(interior_maxima(list(v)))
-        variants.append(name)
-    vert = top.apparent_mass("vertical")[0]
-    any_interior = any_interior or bool(interior_maxima(list(vert)))
-    mm = interior_maxima(list(mirror.P[0]))
-    status = "ambiguous" if any_interior and not mx else ("agrees" if mx else "differs")
-    return AuditEntry(
-        "claim:fig4-maximum",
-        "Sec. 2.2 and caption of Fig. 4 (top curve)",
-        f"with $\\mu_{{i,i+1}}={f.profile_latex}$ and {f.overweight} g overweight the apparent "
-        "mass has a maximum (the top curve)",
-        f"printed profile: {_shape(P_)}",
-        status,
-        (
-            f"Under the model, with the printed sign ($b={sig(f.b)}$) the apparent mass jumps to "
-            f"{fixed(float(P_[0]))} g at the first grain, then falls below the overweight (minimum "
-            f"{fixed(float(np.min(P_)))} g at contact {int(np.argmin(P_))}, filled mass "
-            f"{sig((int(np.argmin(P_)) + 1) * f.mass)} g) and approaches "
-            f"{fixed(float(P_[-1]))} g from below: no maximum inside the column, unlike the "
-            "described top curve. The same holds for the vertical load and for the top-contact "
-            f"variants ({'; '.join(variants)}). With the mirrored sign $b={sig(-f.b)}$: "
-            f"{_shape(mirror.P[0])}"
-            + (
-                f" -- the described shape (filled mass {sig((mm[0] + 1) * f.mass)} g)."
-                if mm
-                else "."
-            )
-            + " The figures show the printed parameters; the mirrored sign is a named option."
-        ),
-    )
+    """The maximum of the top curve of Fig. 4 (:func:`mumodel.numeric.verdicts.fig4_maximum`)."""
+    return fig4_maximum(ctx.fig4)
 
 
 def _fig6_b_values(ctx: AuditContext) -> tuple[float, float, float, list[float]]:
@@ -179,52 +129,13 @@ def _fig6_b_values(ctx: AuditContext) -> tuple[float, float, float, list[float]]
 
 
 def claim_fig6(ctx: AuditContext) -> AuditEntry:
-    f = ctx.fig4
-    start, stop, step, bs = _fig6_b_values(ctx)
+    """The b family of Figs. 6 and 7 as its caption prints it
+    (:func:`mumodel.numeric.verdicts.fig6_family`)."""
+    start, stop, step, _ = _fig6_b_values(ctx)
     up = find_statement(
         r"upperonecorrespondsto\$b=(-?[0-9.]+)\$", ctx.caption("fig6"), "the upper curve of Fig. 6"
     )
-    ow = float(f.overweight)
-    interior: list[str] = []
-    firsts: dict[float, float] = {}
-    at5: dict[float, float] = {}
-    peak: list[str] = []
-    for b in bs:
-        P_ = ctx.solve(b=b, P0=ow).P[0]
-        mx = interior_maxima(list(P_))
-        if mx and abs(b) > 1e-12:
-            interior.append(f"b={sig(b)}")
-        firsts[b] = float(P_[0])
-        at5[b] = float(P_[5])
-        peak.append(f"{sig(b)}: {fixed(float(P_.max()))} g at contact {int(np.argmax(P_))}")
-    b_up = float(up.group(1))
-    highest_first = max(firsts, key=lambda k: firsts[k])
-    lowest_5 = min(at5, key=lambda k: at5[k])
-    mirror = [ctx.solve(b=-b, P0=ow).P[0] for b in bs if abs(b) > 1e-12]
-    mirror_max = [
-        f"{sig(-b)}: {fixed(float(p[interior_maxima(list(p))[0]]))} g"
-        for b, p in zip([b for b in bs if abs(b) > 1e-12], mirror, strict=True)
-        if interior_maxima(list(p))
-    ]
-    ok = bool(interior)
-    return AuditEntry(
-        "claim:fig6-family",
-        "captions of Figs. 6 and 7, Sec. 3.2",
-        f"for $b$ from ${sig(start)}$ to ${sig(stop)}$ (step ${sig(step)}$) the apparent "
-        "mass has a "
-        f"maximum depending on $b$; the upper curve is $b={sig(b_up)}$",
-        "maximum of $P$ per $b$: " + "; ".join(peak),
-        "agrees" if ok else "differs",
-        (
-            f"For every $b<0$ of the family the largest apparent mass is at the first contact "
-            f"(one grain below the overweight) and the curve then dips below the overweight; "
-            f"interior maxima: {', '.join(interior) if interior else 'none'}. The curve "
-            f"$b={sig(highest_first)}$ is the highest at the first contact; at contact 5 the "
-            f"lowest is $b={sig(lowest_5)}$ -- the curves cross, so 'upper' and 'bottom' hold "
-            f"only near the top. With "
-            f"the mirrored signs the interior maxima are: {'; '.join(mirror_max) or 'none'}."
-        ),
-    )
+    return fig6_family(ctx.fig4, start, stop, step, float(up.group(1)))
 
 
 JANSSEN_WALL_FRICTIONS = (0.2, 0.25, 0.3)
@@ -265,40 +176,13 @@ def claim_universal(ctx: AuditContext) -> AuditEntry:
 
 
 def claim_no_overweight(ctx: AuditContext) -> AuditEntry:
-    f = ctx.fig4
-    ow = float(f.overweight)
-    a0, a1 = ctx.solve(b=0.0).P[0], ctx.solve(b=f.b).P[0]
-    w0, w1 = ctx.solve(b=0.0, P0=ow).P[0], ctx.solve(b=f.b, P0=ow).P[0]
-    d_abs, d_rel = float(np.abs(a1 - a0).max()), float((np.abs(a1 - a0) / a0).max())
-    j_rel = int(np.argmax(np.abs(a1 - a0) / a0))
-    o_abs, o_rel = float(np.abs(w1 - w0).max()), float((np.abs(w1 - w0) / w0).max())
-    # rule: agrees if the curves differ by < 1 % without overweight; differs if the difference
-    # without overweight is at least half of the one with it; ambiguous in between
-    status = "agrees" if d_rel < 0.01 else ("differs" if d_abs >= o_abs / 2 else "ambiguous")
-    return AuditEntry(
-        "claim:no-overweight-same",
-        "Sec. 3.1 ('When there is no overweight ... almost the same')",
-        "without overweight the curves for constant and changing $\\mu$ are almost the same",
-        f"without overweight: largest difference {fixed(d_abs)} g "
-        f"({fixed(100 * d_rel, 1)} %); with "
-        f"{f.overweight} g: {fixed(o_abs)} g ({fixed(100 * o_rel, 1)} %)",
-        status,
-        f"Profile $\\mu_{{i,i+1}}={f.profile_latex}$ against $\\mu={sig(f.mu0)}$, {f.grains} "
-        f"grains. In grams the difference without overweight is {sig(o_abs / d_abs, 2)} times "
-        f"smaller than with it, which supports the statement; relative to the load it is "
-        f"{fixed(100 * d_rel, 1)} % at contact {j_rel} against {fixed(100 * o_rel, 1)} % with "
-        "overweight -- comparable. 'Almost the same' holds in absolute, not in relative terms "
-        "(rule: agrees below 1 % without overweight, differs if the difference without "
-        "overweight is at least half of that with it, ambiguous in between).",
-    )
+    """Sec. 3.1 without overweight (:func:`mumodel.numeric.verdicts.no_overweight_same`)."""
+    return no_overweight_same(ctx.fig4)
 
 
 def moment_claim(ctx: AuditContext, moment: sp.Expr) -> AuditEntry:
     f = ctx.fig4
-    res = ctx.solve(b=f.b, P0=float(f.overweight))
-    r = res.moment_residual[0]
-    hom = ctx.solve(P0=0.0).moment_residual[0]
-    violated = float(np.abs(r).max()) > 1e-9 or float(np.abs(hom).max()) > 1e-9
+    verdict = moment_omitted(f)
     # the column result: the moment balance of the grains above a contact with Coulomb's bound
     a = math.radians(f.alpha_deg)
     p0 = float(f.overweight)
@@ -326,18 +210,10 @@ def moment_claim(ctx: AuditContext, moment: sp.Expr) -> AuditEntry:
     flat = saturation_threshold(
         sat, mass=f.mass, alpha_deg=f.alpha_deg, mu_max=f.mu0, sigma_max=f.sigma
     )
-    return AuditEntry(
-        "claim:moment",
-        "Sec. 1 ('We omit the equation for the moment of force')",
-        "the moment balance is omitted",
-        f"${paper_latex(moment)}=0$ (torque about the centre over the radius)",
-        "differs" if violated else "agrees",
-        "Normal forces pass through the centre, so the torque comes from the three friction "
-        "forces. The forces of eq. (4) do not satisfy it: for the top curve of Fig. 4 the "
-        f"residual is {sig(float(r[0]))} g at grain 0 and its largest magnitude is "
-        f"{sig(float(np.abs(r).max()))} g; without overweight and with constant $\\mu$ it is "
-        f"{sig(float(hom[0]))} g at grain 0. The paper's force configuration is not a full "
-        "static equilibrium of rigid grains. With the moment balance imposed the column "
+    return with_text(
+        verdict,
+        derived=f"${paper_latex(moment)}=0$ (torque about the centre over the radius)",
+        detail=verdict.detail + " With the moment balance imposed the column "
         "cannot saturate within this model (point contacts between circular grains, no "
         "rolling resistance, exactly one wall contact and two neighbour contacts per grain, no "
         "friction from front and back plates): summing the moment and vertical balances of the "

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
 
@@ -11,9 +10,11 @@ import numpy as np
 import sympy as sp
 
 from mumodel.numeric import _kernels as kern
+from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.packing import Packing
-from mumodel.numeric.solvers import solve
-from mumodel.symbolic.audit.entry import AuditConsistencyError, MissingError
+from mumodel.numeric.verdicts import Fig4Statement, solve_statement
+from mumodel.numeric.verdicts import solve_checked as checked
+from mumodel.symbolic.audit.entry import MissingError
 from mumodel.symbolic.audit.helpers import ETA, VT, eq_ref, find_statement
 from mumodel.symbolic.derivation import results
 from mumodel.symbolic.derivation.sections.closed_form import build_closed_form
@@ -23,24 +24,6 @@ from mumodel.symbolic.parsing.safeparse import FormulaError, parse_relation
 from mumodel.symbolic.parsing.source import Paper, squeeze
 from mumodel.symbolic.parsing.tables import local_table
 from mumodel.symbolic.symbols import alpha_s, g, i, m_s, mu_s, mu_w
-
-
-@dataclass(frozen=True)
-class Fig4Statement:
-    """Parameters of Sec. 2.2 and Fig. 4 as printed."""
-
-    grains: int
-    mass: float
-    alpha_deg: float
-    sigma: float
-    mu0: float
-    overweight: str
-    b: float
-    c: float
-    profile_latex: str
-    text_sigma: float
-    text_overweight: str
-    text_mass: float
 
 
 class AuditContext:
@@ -119,22 +102,8 @@ class AuditContext:
         grains: int | None = None,
         top_mu: float | None = None,
         sigma: float | None = None,
-        mu0: float | None = None,
     ) -> Any:
-
-        f = self.fig4
-        packing = Packing.profile(
-            grains=f.grains if grains is None else grains,
-            mu0=f.mu0 if mu0 is None else mu0,
-            b=b,
-            c=f.c,
-            sigma=f.sigma if sigma is None else sigma,
-            alpha_deg=f.alpha_deg,
-            mass=f.mass,
-            P0=P0,
-            top_mu=top_mu,
-        )
-        return solve_checked(packing)
+        return solve_statement(self.fig4, b=b, P0=P0, grains=grains, top_mu=top_mu, sigma=sigma)
 
     def tan_alpha_deviations(self, alpha_deg: float) -> tuple[float, float]:
         """Homogeneous column of Fig. 4 at ``mu = tan(alpha)``, ``alpha`` in degrees.
@@ -163,17 +132,12 @@ def homogeneous_numbers(ctx: AuditContext) -> dict[Any, float]:
 
 
 def solve_checked(packing: Any) -> Any:
-
-    res = solve(packing, "iterative")
-    violations = res.violations()
-    if violations:
-        raise MissingError(f"the model cannot hold these parameters: {violations[0]}")
-    if packing.shape[1] <= 400:
-        other = solve(packing, "linear").P
-        scale = max(1.0, float(np.abs(res.P).max()))
-        if not np.allclose(res.P, other, rtol=1e-9, atol=1e-9 * scale):
-            raise AuditConsistencyError("the iterative and linear solvers disagree")
-    return res
+    """:func:`mumodel.numeric.verdicts.solve_checked`; a configuration the model cannot hold is
+    a statement the audit cannot compute."""
+    try:
+        return checked(packing)
+    except InadmissibleError as exc:
+        raise MissingError(f"the model cannot hold these parameters: {exc}") from None
 
 
 def _profile_parameters(latex: str) -> tuple[float, float, float]:

@@ -25,6 +25,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.forked import can_fork, forked, run_here
 from mumodel.numeric.paper import stated_number_id
 from mumodel.symbolic.audit.claims import (
@@ -151,7 +152,7 @@ def _audit(source: Paper, part: int | None = None) -> list[tuple[int, list[Audit
         extra = None
         try:
             got = build()
-        except MissingError as exc:
+        except (MissingError, InadmissibleError) as exc:
             out.append((place, [_failed(entry_id, source, str(exc)) for entry_id in ids]))
             return None
         if isinstance(got, tuple):

@@ -6,18 +6,16 @@
 
 from __future__ import annotations
 
-from mumodel.numeric.comparison import STATUSES, Comparison
+from mumodel.numeric.comparison import STATUSES, Comparison, ConsistencyError
 
 __all__ = ["STATUSES", "AuditConsistencyError", "AuditEntry"]
 
-
-class AuditConsistencyError(RuntimeError):
-    """Two of the package's own computations of the same quantity disagree (a package bug)."""
-
+AuditConsistencyError = ConsistencyError
+"""Two of the package's own computations of the same quantity disagree (a package bug)."""
 
 AuditEntry = Comparison
-"""An audit entry is a :class:`~mumodel.numeric.comparison.Comparison` (the figures' findings
-are the same type)."""
+"""An audit entry is a :class:`~mumodel.numeric.comparison.Comparison` (the verdicts the
+figures show, :mod:`mumodel.numeric.verdicts`, are audit entries)."""
 
 
 class MissingError(Exception):

@@ -1,8 +1,8 @@
 """Every generated text reads the paper's facts from :mod:`mumodel.numeric.paper`.
 
 In a fresh interpreter the facts are perturbed (every parameter, printed number and the seed)
-before anything else is imported; then the figure captions and parameter files, the figure
-findings, the derivation document's own section on the differences and the audit's ensemble
+before anything else is imported; then the figure captions and parameter files, the verdicts
+the figures show, the derivation document's own section on the differences and the audit's ensemble
 entry are generated.  A value typed in by hand somewhere shows up as the original number; a
 value read from the facts module shows up as the perturbed one.  The audit otherwise quotes
 the paper's own LaTeX (which is not perturbed), so of the audit only the entry that uses a
@@ -54,7 +54,7 @@ SCRIPT = textwrap.dedent(
         for key, value in fields.items():
             object.__setattr__(obj, key, tuple(value) if isinstance(value, list) else value)
 
-    from mumodel.numeric.experiments import findings
+    from mumodel.numeric.verdicts import findings
     from mumodel.numeric.figures import FIGURES, figure_data
     from mumodel.symbolic.audit.context import AuditContext
     from mumodel.symbolic.audit.stated_numbers import num_ensemble

@@ -27,7 +27,7 @@ def test_figures_only_run_writes_summary(tmp_path: Path) -> None:
     summary = (out / "SUMMARY.md").read_text()
     assert summary.startswith("# mu-model: what matched the paper and what did not")
     assert "## Did not match" in summary
-    assert "fig4-top-curve-maximum" in summary
+    assert "claim:fig4-maximum" in summary  # the figures' verdict, the audit skipped
     assert "skipped (`--skip derivation`)" in summary
     for n in (4, "kj"):
         assert (out / "figures" / f"fig{n}.png").is_file()
@@ -48,23 +48,21 @@ def test_full_reproduce(tmp_path: Path) -> None:
         for ext in ("png", "pdf", "csv", "json", "caption.txt"):
             assert (out / "figures" / f"{name}.{ext}").is_file()
     summary = (out / "SUMMARY.md").read_text()
-    # the audit and the figure experiments are independent computations: every
-    # statement both check must get the same status
-    assert "Figures cross-check" in summary
-    assert "disagree" not in summary
-    assert "DISAGREES" not in summary
+    # a statement the figures illustrate is the audit's entry, listed once
+    assert summary.count("**claim:fig4-maximum**") == 1
     assert ".building-" not in summary  # messages name the final folder, not the stage
 
 
-def test_summary_flags_disagreement() -> None:
-    from mumodel.numeric.experiments import findings
+def test_summary_lists_a_statement_once_from_the_audit() -> None:
+    from mumodel.numeric.verdicts import findings
     from mumodel.symbolic.audit import AuditEntry
 
     fake = AuditEntry("num:overweight-80.8", "Sec. 2.2", "80.8 g", "x", "differs", "fake")
-    res = rep.ReproduceResult(Path("o"), audit=[fake], findings=findings())
+    res = rep.ReproduceResult(Path("o"), audit=[fake], findings=list(findings()))
     text = rep.summary_markdown(res)
-    assert "overweight-80.8 agrees (DISAGREES)" in text
-    assert "**Warning: the audit and the figure experiments disagree on overweight-80.8" in text
+    assert text.count("**num:overweight-80.8**") == 1
+    assert "Model: x. Fake." in text  # the audit's entry, not the figures' copy
+    assert "**claim:fig4-maximum**" in text  # a verdict the audit did not report
 
 
 def test_failure_midway_leaves_no_output(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

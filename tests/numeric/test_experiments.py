@@ -12,7 +12,6 @@ from mumodel.numeric.experiments import (
     b_family,
     b_values,
     fig4_curves,
-    findings,
     overweight_for,
     peak,
     profile_curve,
@@ -22,6 +21,7 @@ from mumodel.numeric.experiments import (
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import FIG4, FIG6
 from mumodel.numeric.solvers import solve
+from mumodel.numeric.verdicts import findings
 
 
 def _mpmath_profile(b: float, p0: float) -> np.ndarray:
@@ -121,15 +121,17 @@ def test_findings_state_what_the_model_gives() -> None:
     f = {x.id: x for x in findings()}
     assert {x.status for x in f.values()} <= {"agrees", "differs", "ambiguous"}
     # 80.8 g (Sec. 2.2) is the saturation 80.812 g at one decimal; 80.32 and 80.83 are not
-    assert f["overweight-80.8"].status == "agrees"
-    assert f["fig6-saturation-80.32"].status == "differs"
-    assert f["fig7-overweight-80.83"].status == "differs"
+    assert f["num:overweight-80.8"].status == "agrees"
+    assert f["num:fig6-80.32"].status == "differs"
+    assert f["num:fig7-80.83"].status == "differs"
     # the printed b gives no interior maximum (shown above against mpmath)
-    assert f["fig4-top-curve-maximum"].status == "differs"
-    assert f"{_mpmath_profile(-0.1, 80.8)[0]:.2f} g at the first contact" in (
-        f["fig4-top-curve-maximum"].derived
+    assert f["claim:fig4-maximum"].status == "differs"
+    assert f"first contact {_mpmath_profile(-0.1, 80.8)[0]:.2f} g" in (
+        f["claim:fig4-maximum"].derived
     )
-    assert f["fig7-maximum"].status == "differs"
-    assert f["moment-balance"].status == "differs"
-    assert f["fig5-mu-range"].status == "agrees"
-    assert f["no-overweight-profile"].status == "ambiguous"  # 'almost the same' is not quantified
+    assert f["claim:fig6-family"].status == "differs"  # no interior maximum for any b < 0
+    assert f["claim:moment"].status == "differs"
+    assert f["num:fig5-mu-range"].status == "agrees"
+    # 'almost the same' without overweight: 1 % or more apart, yet less than half the
+    # difference with overweight
+    assert f["claim:no-overweight-same"].status == "ambiguous"

@@ -1,0 +1,446 @@
+"""The verdicts on the paper's statements about Figs. 4 to 7: one judgement, read by two readers.
+
+Each function here judges one statement of the paper (a number it prints, a shape it
+describes) against the model and returns a :class:`~mumodel.numeric.comparison.Comparison`
+whose id is the audit's (``claim:fig4-maximum``, ``num:fig5-mu-range``, ...).  The audit
+(:mod:`mumodel.symbolic.audit`) reads the printed values from the paper's source and calls
+these functions; the figures (:mod:`mumodel.numeric.figures`) call them with the values of
+:mod:`mumodel.numeric.paper` (which a test checks against the source) and show the verdict of
+the statement a figure illustrates.  Nothing else decides these statuses.
+
+Examples
+--------
+>>> v = fig4_maximum(fig4_statement())
+>>> v.id, v.status
+('claim:fig4-maximum', 'differs')
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from functools import cache
+from typing import Any
+
+import numpy as np
+
+from mumodel.numeric import _kernels as kern
+from mumodel.numeric.comparison import (
+    Comparison,
+    ConsistencyError,
+    agrees_at_printed_precision,
+    decimals,
+    interior_maxima,
+)
+from mumodel.numeric.experiments import b_values
+from mumodel.numeric.packing import Packing, mu_profile
+from mumodel.numeric.paper import FIG4, FIG5, FIG6, profile_latex, stated_number_id
+from mumodel.numeric.result import ForceProfile
+from mumodel.numeric.solvers import solve
+
+__all__ = [
+    "Fig4Statement",
+    "fig4_maximum",
+    "fig4_statement",
+    "fig5_mu_range",
+    "fig6_family",
+    "findings",
+    "moment_omitted",
+    "no_overweight_same",
+    "saturation_of",
+    "solve_checked",
+    "solve_statement",
+    "stated_fig6",
+    "stated_fig7",
+    "stated_overweight",
+    "verdict",
+    "with_text",
+]
+
+
+@dataclass(frozen=True)
+class Fig4Statement:
+    """Parameters of Sec. 2.2 and Fig. 4 as printed (the overweights as printed text)."""
+
+    grains: int
+    mass: float
+    alpha_deg: float
+    sigma: float
+    mu0: float
+    overweight: str
+    b: float
+    c: float
+    profile_latex: str
+    text_sigma: float
+    text_overweight: str
+    text_mass: float
+
+
+def fig4_statement() -> Fig4Statement:
+    """The statement of Fig. 4 with the values of :data:`mumodel.numeric.paper.FIG4`."""
+    ow = f"{FIG4.overweight:g}"
+    return Fig4Statement(
+        FIG4.grains, FIG4.mass, FIG4.alpha_deg, FIG4.sigma, FIG4.mu0, ow, FIG4.b, FIG4.c,
+        profile_latex(FIG4.b), FIG4.sigma, ow, FIG4.mass,
+    )  # fmt: skip
+
+
+def _sig(x: float, digits: int = 4) -> str:
+    return f"{x:.{digits}g}"
+
+
+def _fixed(x: float, places: int = 2) -> str:
+    return f"{x:.{places}f}"
+
+
+def solve_checked(packing: Packing) -> ForceProfile:
+    """The iterative solution, admissible, and equal to the full linear system (<= 400 grains).
+
+    Raises :class:`~mumodel.numeric.errors.InadmissibleError` for a configuration the model
+    cannot hold and :class:`~mumodel.numeric.comparison.ConsistencyError` when the two
+    solvers disagree.
+    """
+    res = solve(packing, "iterative").require_admissible()
+    if packing.shape[1] <= 400:
+        other = solve(packing, "linear").P
+        scale = max(1.0, float(np.abs(res.P).max()))
+        if not np.allclose(res.P, other, rtol=1e-9, atol=1e-9 * scale):
+            raise ConsistencyError("the iterative and linear solvers disagree")
+    return res
+
+
+def solve_statement(
+    f: Fig4Statement,
+    *,
+    b: float = 0.0,
+    P0: float = 0.0,
+    grains: int | None = None,
+    top_mu: float | None = None,
+    sigma: float | None = None,
+) -> ForceProfile:
+    """The column of Fig. 4 with the profile's ``b``, an overweight and optional changes."""
+    packing = Packing.profile(
+        grains=f.grains if grains is None else grains,
+        mu0=f.mu0,
+        b=b,
+        c=f.c,
+        sigma=f.sigma if sigma is None else sigma,
+        alpha_deg=f.alpha_deg,
+        mass=f.mass,
+        P0=P0,
+        top_mu=top_mu,
+    )
+    return solve_checked(packing)
+
+
+def saturation_of(f: Fig4Statement) -> float:
+    """The saturation ``m g / (2 sigma vartheta)`` at the parameters of Fig. 4 (``g = 1``)."""
+    return float(kern.saturation(f.mass, 1.0, f.mu0, f.sigma, math.radians(f.alpha_deg)))
+
+
+def stated_overweight(f: Fig4Statement) -> Comparison:
+    """Sec. 2.2 and Fig. 4: the overweight is the saturation (at the printed precision)."""
+    sat = saturation_of(f)
+    vert = sat * float(kern.theta(f.mu0, math.radians(f.alpha_deg)))
+    ok = agrees_at_printed_precision(sat, f.text_overweight) and agrees_at_printed_precision(
+        sat, f.overweight
+    )
+    return Comparison(
+        stated_number_id("overweight"),
+        "Sec. 2.2 and caption of Fig. 4",
+        f"$P_0={f.text_overweight}$ g (with $\\sigma_i={_sig(f.sigma)}$, $\\mu={_sig(f.mu0)}$, "
+        f"$\\alpha={_sig(f.alpha_deg)}^\\circ$, $m={_sig(f.mass)}$ g)",
+        f"$P_\\infty=m g/(2\\sigma\\vartheta)={_fixed(sat, 3)}$ g",
+        "agrees" if ok else "differs",
+        (
+            f"The overweight is the saturation value of the normal contact force "
+            f"({_fixed(sat, 3)} g: kernel, solver at 2000 grains and the symbolic "
+            "result agree), "
+            "as Sec. 3.1 requires ('another silo ... in which the pressure has reached its "
+            "saturated value'). This fixes the apparent-mass convention: the vertical load "
+            f"$\\theta P$ saturates at {_fixed(vert, 1)} g instead."
+        )
+        if ok
+        else (
+            f"The printed overweight {f.text_overweight} g is not the saturation value "
+            f"{_fixed(sat, 3)} g of these parameters."
+        ),
+    )
+
+
+def stated_fig6(f: Fig4Statement, stated: str) -> Comparison:
+    """Caption of Fig. 6: 'overweight and saturated pressure equals ``stated`` g'."""
+    sat = saturation_of(f)
+    prof = solve_statement(f, grains=200).P[0]
+    at_n = float(prof[f.grains - 1])
+    nearest = int(np.argmin(np.abs(prof - float(stated)))) + 1
+    ok = agrees_at_printed_precision(sat, stated)
+    return Comparison(
+        stated_number_id("fig6"),
+        "caption of Fig. 6",
+        f"'Overweight and saturated pressure equals {stated} g'",
+        f"$P_\\infty={_fixed(sat, 3)}$ g",
+        "agrees" if ok else "differs",
+        (
+            f"The saturation of these parameters is {_fixed(sat, 3)} g (Sec. 2.2 uses "
+            f"{f.text_overweight} g). "
+            f"Without overweight the contact force at the bottom of {f.grains} grains is "
+            f"{_fixed(at_n, 3)} g; {stated} g is reached at about {nearest} grains "
+            f"({_fixed(float(prof[nearest - 1]), 3)} g). The source of {stated} g cannot be "
+            "identified."
+        )
+        if not ok
+        else f"{stated} g is the saturation {_fixed(sat, 3)} g.",
+    )
+
+
+def stated_fig7(f: Fig4Statement, stated: str, fig6_stated: str) -> Comparison:
+    """Caption of Fig. 7: '``stated`` g overweight' (``fig6_stated``: Fig. 6's value)."""
+    sat = saturation_of(f)
+    ok = agrees_at_printed_precision(sat, stated)
+    return Comparison(
+        stated_number_id("fig7"),
+        "caption of Fig. 7",
+        f"'{stated} g overweight'",
+        f"$P_\\infty={_fixed(sat, 3)}$ g",
+        "agrees" if ok else "differs",
+        (
+            f"{stated} g differs from the saturation {_fixed(sat, 3)} g by "
+            f"{_fixed(abs(float(stated) - sat), 3)} g, more than the printed precision "
+            f"({0.5 * 10 ** -decimals(stated):g} g); the same overweight is quoted as "
+            f"{f.text_overweight} g (Sec. 2.2) and {fig6_stated} g (Fig. 6)."
+        )
+        if not ok
+        else f"{stated} g is the saturation {_fixed(sat, 3)} g to the printed precision.",
+    )
+
+
+def fig5_mu_range(f: Fig4Statement, lo: str, hi: str) -> Comparison:
+    """Sec. 3.1 on Fig. 5: 'mu changes from ``lo`` to ``hi``'."""
+    prof = mu_profile(f.mu0, f.b, f.c, f.grains)
+    first, last = float(prof[0]), float(prof[-1])
+    ok = agrees_at_printed_precision(first, lo) and agrees_at_printed_precision(last, hi)
+    within = int(np.argmax(np.abs(prof - f.mu0) < 1e-3))
+    return Comparison(
+        "num:fig5-mu-range",
+        "Sec. 3.1 (Fig. 5)",
+        f"'$\\mu$ changes from ${lo}$ to ${hi}$'",
+        f"$\\mu_{{0,1}}={_sig(first)}$, $\\mu_{{{f.grains - 1},{f.grains}}}={_sig(last)}$",
+        "agrees" if ok else "differs",
+        f"With the printed profile of Fig. 4 ($b={_sig(f.b)}$, $c={_sig(f.c)}$), $\\mu$ rises "
+        f"from $\\mu_0+b$ to $\\mu_0$; it is within 0.001 of $\\mu_0$ from contact {within} on "
+        f"(filled mass {_sig((within + 1) * f.mass)} g): a thin layer, as stated. With the "
+        f"mirrored sign $b={_sig(-f.b)}$ (the sign that gives a maximum, claim:fig4-maximum) "
+        f"$\\mu$ would fall from {_sig(f.mu0 - f.b)} to {_sig(f.mu0)}.",
+    )
+
+
+def _shape(P_: Any) -> str:
+    mx = interior_maxima(list(P_))
+    j_min = int(np.argmin(P_))
+    s = f"first contact {_fixed(float(P_[0]))} g"
+    if j_min > 0:
+        s += f", minimum {_fixed(float(P_[j_min]))} g at contact {j_min}"
+    if mx:
+        s += f", interior maximum {_fixed(float(P_[mx[0]]))} g at contact {mx[0]}"
+    else:
+        s += ", no interior maximum"
+    return s + f", bottom {_fixed(float(P_[-1]))} g"
+
+
+def fig4_maximum(f: Fig4Statement) -> Comparison:
+    """Sec. 2.2 and Fig. 4: the top curve has a maximum inside the silo.
+
+    ``agrees`` if the printed profile gives an interior maximum of the normal force;
+    ``ambiguous`` if only the vertical load or a top-contact variant gives one; else
+    ``differs``.
+    """
+    ow = float(f.overweight)
+    top = solve_statement(f, b=f.b, P0=ow)
+    mirror = solve_statement(f, b=-f.b, P0=ow)
+    P_ = top.P[0]
+    mx = interior_maxima(list(P_))
+    variants = []
+    any_interior = bool(mx)
+    for name, tm in (
+        ("$\\mu_{-1,0}=\\mu_{0,1}$", f.mu0 + f.b),
+        ("$\\mu_{-1,0}=\\mu_0+b e^{c}$", f.mu0 + f.b * math.exp(f.c)),
+    ):
+        r = solve_statement(f, b=f.b, P0=ow, top_mu=tm)
+        for conv in ("normal", "vertical"):
+            v = r.apparent_mass(conv)[0]
+            any_interior = any_interior or bool(interior_maxima(list(v)))
+        variants.append(name)
+    vert = top.apparent_mass("vertical")[0]
+    any_interior = any_interior or bool(interior_maxima(list(vert)))
+    mm = interior_maxima(list(mirror.P[0]))
+    status = "ambiguous" if any_interior and not mx else ("agrees" if mx else "differs")
+    return Comparison(
+        "claim:fig4-maximum",
+        "Sec. 2.2 and caption of Fig. 4 (top curve)",
+        f"with $\\mu_{{i,i+1}}={f.profile_latex}$ and {f.overweight} g overweight the apparent "
+        "mass has a maximum (the top curve)",
+        f"printed profile: {_shape(P_)}",
+        status,
+        (
+            f"Under the model, with the printed sign ($b={_sig(f.b)}$) the apparent mass jumps "
+            f"to {_fixed(float(P_[0]))} g at the first grain, then falls below the overweight "
+            f"(minimum {_fixed(float(np.min(P_)))} g at contact {int(np.argmin(P_))}, filled "
+            f"mass {_sig((int(np.argmin(P_)) + 1) * f.mass)} g) and approaches "
+            f"{_fixed(float(P_[-1]))} g from below: no maximum inside the column, unlike the "
+            "described top curve. The same holds for the vertical load and for the top-contact "
+            f"variants ({'; '.join(variants)}). With the mirrored sign $b={_sig(-f.b)}$: "
+            f"{_shape(mirror.P[0])}"
+            + (
+                f" -- the described shape (filled mass {_sig((mm[0] + 1) * f.mass)} g)."
+                if mm
+                else "."
+            )
+            + " The figures show the printed parameters; the mirrored sign is a named option."
+        ),
+    )
+
+
+def fig6_family(
+    f: Fig4Statement, start: float, stop: float, step: float, upper_b: float
+) -> Comparison:
+    """Captions of Figs. 6 and 7: for ``b`` from ``start`` to ``stop`` the apparent mass has a
+    maximum depending on ``b``, and the upper curve is ``b = upper_b``.
+
+    ``agrees`` if some ``b != 0`` of the family gives an interior maximum, else ``differs``;
+    the detail says where the curves cross (the upper/bottom order holds only near the top).
+    """
+    bs = [float(b) for b in b_values(replace(FIG6, b_start=start, b_stop=stop, b_step=step))]
+    ow = float(f.overweight)
+    interior: list[str] = []
+    firsts: dict[float, float] = {}
+    at5: dict[float, float] = {}
+    peak: list[str] = []
+    for b in bs:
+        P_ = solve_statement(f, b=b, P0=ow).P[0]
+        mx = interior_maxima(list(P_))
+        if mx and abs(b) > 1e-12:
+            interior.append(f"b={_sig(b)}")
+        firsts[b] = float(P_[0])
+        at5[b] = float(P_[5])
+        peak.append(f"{_sig(b)}: {_fixed(float(P_.max()))} g at contact {int(np.argmax(P_))}")
+    highest_first = max(firsts, key=lambda k: firsts[k])
+    lowest_5 = min(at5, key=lambda k: at5[k])
+    nonzero = [b for b in bs if abs(b) > 1e-12]
+    mirror = [solve_statement(f, b=-b, P0=ow).P[0] for b in nonzero]
+    mirror_max = [
+        f"{_sig(-b)}: {_fixed(float(p[interior_maxima(list(p))[0]]))} g"
+        for b, p in zip(nonzero, mirror, strict=True)
+        if interior_maxima(list(p))
+    ]
+    ok = bool(interior)
+    return Comparison(
+        "claim:fig6-family",
+        "captions of Figs. 6 and 7, Sec. 3.2",
+        f"for $b$ from ${_sig(start)}$ to ${_sig(stop)}$ (step ${_sig(step)}$) the apparent "
+        "mass has a "
+        f"maximum depending on $b$; the upper curve is $b={_sig(upper_b)}$",
+        "maximum of $P$ per $b$: " + "; ".join(peak),
+        "agrees" if ok else "differs",
+        (
+            f"For every $b<0$ of the family the largest apparent mass is at the first contact "
+            f"(one grain below the overweight) and the curve then dips below the overweight; "
+            f"interior maxima: {', '.join(interior) if interior else 'none'}. The curve "
+            f"$b={_sig(highest_first)}$ is the highest at the first contact; at contact 5 the "
+            f"lowest is $b={_sig(lowest_5)}$ -- the curves cross, so 'upper' and 'bottom' hold "
+            f"only near the top. With "
+            f"the mirrored signs the interior maxima are: {'; '.join(mirror_max) or 'none'}."
+        ),
+    )
+
+
+def no_overweight_same(f: Fig4Statement) -> Comparison:
+    """Sec. 3.1: without overweight constant and changing mu give almost the same curves.
+
+    Rule: ``agrees`` below 1 % without overweight; ``differs`` if the difference without
+    overweight is at least half of that with it; ``ambiguous`` in between.
+    """
+    ow = float(f.overweight)
+    a0, a1 = solve_statement(f).P[0], solve_statement(f, b=f.b).P[0]
+    w0, w1 = solve_statement(f, P0=ow).P[0], solve_statement(f, b=f.b, P0=ow).P[0]
+    d_abs, d_rel = float(np.abs(a1 - a0).max()), float((np.abs(a1 - a0) / a0).max())
+    j_rel = int(np.argmax(np.abs(a1 - a0) / a0))
+    o_abs, o_rel = float(np.abs(w1 - w0).max()), float((np.abs(w1 - w0) / w0).max())
+    status = "agrees" if d_rel < 0.01 else ("differs" if d_abs >= o_abs / 2 else "ambiguous")
+    return Comparison(
+        "claim:no-overweight-same",
+        "Sec. 3.1 ('When there is no overweight ... almost the same')",
+        "without overweight the curves for constant and changing $\\mu$ are almost the same",
+        f"without overweight: largest difference {_fixed(d_abs)} g "
+        f"({_fixed(100 * d_rel, 1)} %); with "
+        f"{f.overweight} g: {_fixed(o_abs)} g ({_fixed(100 * o_rel, 1)} %)",
+        status,
+        f"Profile $\\mu_{{i,i+1}}={f.profile_latex}$ against $\\mu={_sig(f.mu0)}$, {f.grains} "
+        f"grains. In grams the difference without overweight is {_sig(o_abs / d_abs, 2)} times "
+        f"smaller than with it, which supports the statement; relative to the load it is "
+        f"{_fixed(100 * d_rel, 1)} % at contact {j_rel} against {_fixed(100 * o_rel, 1)} % with "
+        "overweight -- comparable. 'Almost the same' holds in absolute, not in relative terms "
+        "(rule: agrees below 1 % without overweight, differs if the difference without "
+        "overweight is at least half of that with it, ambiguous in between).",
+    )
+
+
+def moment_omitted(f: Fig4Statement) -> Comparison:
+    """Sec. 1: the paper omits the moment balance; ``differs`` if its forces violate it.
+
+    The audit adds the balance in LaTeX and the column bound of the full static problem.
+    """
+    res = solve_statement(f, b=f.b, P0=float(f.overweight))
+    r = res.moment_residual[0]
+    hom = solve_statement(f).moment_residual[0]
+    violated = float(np.abs(r).max()) > 1e-9 or float(np.abs(hom).max()) > 1e-9
+    return Comparison(
+        "claim:moment",
+        "Sec. 1 ('We omit the equation for the moment of force')",
+        "the moment balance is omitted",
+        "mu_(i,i+1) P_(i,i+1) - mu_(i-1,i) P_(i-1,i) - sigma_i N_i = 0 (torque about the "
+        "centre over the radius)",
+        "differs" if violated else "agrees",
+        "Normal forces pass through the centre, so the torque comes from the three friction "
+        "forces. The forces of eq. (4) do not satisfy it: for the top curve of Fig. 4 the "
+        f"residual is {_sig(float(r[0]))} g at grain 0 and its largest magnitude is "
+        f"{_sig(float(np.abs(r).max()))} g; without overweight and with constant $\\mu$ it is "
+        f"{_sig(float(hom[0]))} g at grain 0. The paper's force configuration is not a full "
+        "static equilibrium of rigid grains.",
+    )
+
+
+@cache
+def findings() -> tuple[Comparison, ...]:
+    """The verdicts at the values of :mod:`mumodel.numeric.paper` (what the figures show).
+
+    Examples
+    --------
+    >>> {v.id: v.status for v in findings()}["num:overweight-80.8"]
+    'agrees'
+    """
+    f = fig4_statement()
+    fig6, fig7 = f"{FIG6.stated_saturation:g}", f"{FIG6.stated_overweight_fig7:g}"
+    lo, hi = (f"{x:g}" for x in FIG5.stated_mu_range)
+    return (
+        stated_overweight(f),
+        stated_fig6(f, fig6),
+        stated_fig7(f, fig7, fig6),
+        fig5_mu_range(f, lo, hi),
+        fig4_maximum(f),
+        fig6_family(f, FIG6.b_start, FIG6.b_stop, FIG6.b_step, FIG6.b_start),
+        no_overweight_same(f),
+        moment_omitted(f),
+    )
+
+
+def verdict(vid: str) -> Comparison:
+    """The verdict with audit id ``vid`` at the values of :mod:`mumodel.numeric.paper`."""
+    return next(v for v in findings() if v.id == vid)
+
+
+def with_text(v: Comparison, **texts: str) -> Comparison:
+    """``v`` with other wording (``printed``, ``derived``, ``detail``); the status is kept."""
+    if "status" in texts:
+        raise ValueError("a verdict's status is decided here only")
+    return replace(v, **texts)
