@@ -1,11 +1,11 @@
-"""Output files written completely or not at all.
+"""Output files written completely or not at all (README, "Output folders").
 
-Every writer stages its output in a scratch folder (:mod:`mumodel.numeric.scratch`) in the
-*same directory* as the target and moves it into place with :func:`os.replace` (atomic on
-POSIX and Windows for files on one file system), so a reader never sees half a file and a
-failing run leaves the old file (or nothing) behind.  :func:`staged_files` and
-:func:`staged_tree` do the same for a set of files and for a whole output tree.  Nothing but
-this program's own scratch folders (recognised by their marker) is ever removed.
+Every writer stages its output in a scratch folder beside the target
+(:mod:`mumodel.numeric.scratch`: :func:`tempfile.mkdtemp` with this program's marker) and moves
+it into place with :func:`os.replace`, so a reader never sees half a file and a failing or
+stopped run leaves the old file (or nothing).  :func:`staged_files` does the same for a set
+of files, :func:`staged_tree` for a whole output folder.  Nothing but this program's scratch
+folders and the files a previous output lists in its :data:`MARKER` is ever removed.
 
 Examples
 --------
@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import contextlib
 import csv
-import io
 import json
 import math
 import os
@@ -31,13 +30,12 @@ from pathlib import Path
 from typing import Any
 
 from mumodel.numeric import scratch
-from mumodel.numeric.errors import MuModelError, OutputError
+from mumodel.numeric.errors import InternalError, MuModelError, OutputError
 from mumodel.numeric.interrupt import deferred, raise_if_interrupted
 
 __all__ = [
     "MARKER",
     "atomic_path",
-    "format_cell",
     "staged_files",
     "staged_tree",
     "write_bytes",
@@ -47,13 +45,99 @@ __all__ = [
 ]
 
 MARKER = ".mumodel-output"
-"""File that marks a directory written by :func:`staged_tree` (safe to replace as a whole)."""
+"""File that marks a folder written by :func:`staged_tree` and lists the files it wrote."""
+_LISTED = "written by mumodel; the next run may replace the files listed below\nfiles:\n"
+_CLAIMED = "claimed by a running mumodel (pid {pid}); it lists no files yet\nfiles:\n"
 
 
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
+@contextlib.contextmanager
+def _reported(error: type[MuModelError], what: str) -> Iterator[None]:
+    """An :class:`OSError` in the block becomes one line: ``what cannot be written: why``."""
+    try:
+        yield
+    except OSError as exc:
+        raise error(f"{what} cannot be written: {exc.strerror or exc}") from None
+
+
+def _refuse_link(path: Path, option: str = "--out") -> None:
+    if path.is_symlink():
+        raise OutputError(
+            f"{option}: {path} is a symbolic link; mumodel replaces output files and does not "
+            "write through links to files: remove the link or choose another folder"
+        )
+
+
+class StagedFiles:
+    """Files staged in a scratch folder; see :func:`staged_files`."""
+
+    def __init__(self, stage: Path, final: Path, option: str) -> None:
+        self.stage, self.final, self.option = stage, final, option
+        self.staged: dict[str, Path] = {}
+
+    @property
+    def names(self) -> list[str]:
+        """The names staged so far, in order."""
+        return list(self.staged)
+
+    def path(self, name: str, suffix: str = "") -> Path:
+        """Where to write ``name`` now (inside the stage, with ``suffix`` if given); it moves
+        to ``final/name`` when the block ends."""
+        if Path(name).name != name or name in (".", ".."):
+            raise ValueError(f"a staged file name must be a plain file name (got {name!r})")
+        target = self.final / name
+        _refuse_link(target, self.option)
+        if target.is_dir():
+            raise OutputError(
+                f"{self.option}: {target} is a folder; give the name of a file to write"
+            )
+        tmp = name if name.endswith(suffix) else name + suffix
+        return self.staged.setdefault(name, self.stage / tmp)
+
+
+@contextlib.contextmanager
+def _staged(
+    final: Path, role: str, option: str, error: type[MuModelError], target: str = ""
+) -> Iterator[StagedFiles]:
+    """Stage files in a scratch folder in ``final`` (made if missing, dead runs' scratch
+    swept first); move them in by :func:`os.replace` only if the block succeeds and no stop
+    arrived.  Else nothing new appears (a folder made here is removed again)."""
+    if final.exists() and not final.is_dir():
+        raise error(f"{option} {final} exists and is not a directory")
+    created, ok = not final.exists(), False
+    try:
+        with _reported(error, f"{option} {final}"):
+            final.mkdir(parents=True, exist_ok=True)
+            scratch.sweep(final)
+            holder = scratch.make(final, role, target)
+        try:
+            staged = StagedFiles(holder / "files", final, option)
+            staged.stage.mkdir()
+            yield staged
+            raise_if_interrupted()
+            for name, tmp in staged.staged.items():
+                _refuse_link(final / name, option)
+                if not tmp.is_file():
+                    raise InternalError(f"internal error: {name} was staged but never written")
+            with deferred(), _reported(OutputError, f"{option} {final}"):
+                for name, tmp in staged.staged.items():  # all move in, or (before the first) none
+                    os.replace(tmp, final / name)
+                ok = True
+        finally:
+            scratch.discard(holder)
+    finally:
+        if created and not ok:
+            with contextlib.suppress(OSError):
+                final.rmdir()  # only if still empty
+
+
+def staged_files(out_dir: str | os.PathLike[str]) -> contextlib.AbstractContextManager[StagedFiles]:
+    """Stage files for ``out_dir``; move them all in only if the body succeeds.
+
+    Other files in ``out_dir`` are left alone and files of the same names replaced; an
+    output *file* that is a symbolic link is refused, while ``out_dir`` itself may be a link
+    to a folder (files are written through it).
+    """
+    return _staged(Path(out_dir), "stage", "--out", MuModelError)
 
 
 @contextlib.contextmanager
@@ -62,36 +146,15 @@ def atomic_path(
 ) -> Iterator[Path]:
     """Yield a temporary path for ``target``; on success move it onto ``target``.
 
-    The path lies in a scratch folder beside ``target``.  If the body raises (or a stopping
-    signal arrived), the scratch folder is removed and ``target`` is untouched.  ``suffix``
-    (default: the target's) keeps the extension for writers that infer a format from it
-    (matplotlib).  A ``target`` that is a symbolic link or a folder is refused
-    (:class:`~mumodel.numeric.errors.OutputError`, naming ``option``): output files are
-    replaced, never written through links.  Scratch folders of killed runs are removed.
+    ``suffix`` (default: the target's) keeps the extension for writers that infer a format
+    from it (matplotlib).  A ``target`` that is a symbolic link or a folder is refused
+    (:class:`~mumodel.numeric.errors.OutputError`, naming ``option``); on failure or a stop
+    ``target`` is untouched.
     """
     target = Path(target)
     _refuse_link(target, option)
-    if target.is_dir():
-        raise OutputError(f"{option}: {target} is a folder; give the name of a file to write")
-    try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        scratch.sweep(target.parent)
-        folder = scratch.make(target.parent, "file", target.name)
-    except OSError as exc:
-        raise OutputError(f"{option}: {target} cannot be written: {exc.strerror or exc}") from None
-    tmp = folder / f"output{suffix or target.suffix}"
-    try:
-        yield tmp
-        raise_if_interrupted()
-        os.chmod(tmp, 0o666 & ~_umask())
-        try:
-            os.replace(tmp, target)
-        except OSError as exc:
-            raise OutputError(
-                f"{option}: {target} cannot be written: {exc.strerror or exc}"
-            ) from None
-    finally:
-        scratch.discard(folder)
+    with _staged(target.parent, "file", option, OutputError, target.name) as stage:
+        yield stage.path(target.name, suffix or target.suffix)
 
 
 def write_bytes(target: str | os.PathLike[str], data: bytes) -> Path:
@@ -107,17 +170,15 @@ def write_text(target: str | os.PathLike[str], text: str) -> Path:
 
 
 def write_json(target: str | os.PathLike[str], payload: Mapping[str, Any]) -> Path:
-    """Write ``payload`` as indented JSON (NaN and infinity refused: strict JSON)."""
-    return write_text(target, json.dumps(payload, indent=2, allow_nan=False) + "\n")
-
-
-def format_cell(value: Any) -> str:
-    """A CSV cell: floats in their shortest round-trip form (exact), NaN as empty."""
-    if isinstance(value, float):
-        return "" if math.isnan(value) else repr(float(value))
-    if value is None:
-        return ""
-    return str(value)
+    """Write ``payload`` as indented JSON; a number that is not finite is an internal error
+    (:class:`~mumodel.numeric.errors.InternalError`) and nothing is written."""
+    with atomic_path(target) as tmp, tmp.open("w", encoding="utf-8") as fh:
+        try:
+            json.dump(payload, fh, indent=2, allow_nan=False)
+        except ValueError as exc:
+            raise InternalError(f"internal error: {Path(target).name}: {exc}") from None
+        fh.write("\n")
+    return Path(target)
 
 
 def write_csv(
@@ -126,166 +187,74 @@ def write_csv(
     rows: Sequence[Sequence[Any]],
     comments: Sequence[str] = (),
 ) -> Path:
-    """Write a CSV table atomically; ``comments`` become leading ``# ...`` lines."""
-    buf = io.StringIO()
-    for line in comments:
-        buf.write(f"# {line}\n")
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(columns)
-    for row in rows:
-        if len(row) != len(columns):
-            raise ValueError(f"row has {len(row)} cells, expected {len(columns)}")
-        w.writerow([format_cell(v) for v in row])
-    return write_text(target, buf.getvalue())
+    """Write a CSV table atomically (``csv``: floats in their shortest exact form, NaN and
+    ``None`` as empty cells); ``comments`` become leading ``# ...`` lines."""
+    with atomic_path(target) as tmp, tmp.open("w", encoding="utf-8", newline="") as fh:
+        fh.writelines(f"# {line}\n" for line in comments)
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(columns)
+        for row in rows:
+            if len(row) != len(columns):
+                raise ValueError(f"row has {len(row)} cells, expected {len(columns)}")
+            w.writerow(["" if isinstance(v, float) and math.isnan(v) else v for v in row])
+    return Path(target)
 
 
-def _refuse_link(path: Path, option: str = "--out") -> None:
-    if path.is_symlink():
-        raise OutputError(
-            f"{option}: {path} is a symbolic link; mumodel replaces output files and does not "
-            "write through links to files: remove the link or choose another folder"
-        )
-
-
-class StagedFiles:
-    """Files staged in a hidden folder; see :func:`staged_files`."""
-
-    def __init__(self, stage: Path, final: Path) -> None:
-        self.stage = stage
-        self.final = final
-        self.names: list[str] = []
-
-    def path(self, name: str) -> Path:
-        """Where to write ``name`` now (inside the stage); it moves to ``final/name`` later."""
-        if Path(name).name != name or name in (".", ".."):
-            raise ValueError(f"a staged file name must be a plain file name (got {name!r})")
-        _refuse_link(self.final / name)
-        if name not in self.names:
-            self.names.append(name)
-        return self.stage / name
-
-
-@contextlib.contextmanager
-def staged_files(out_dir: str | os.PathLike[str]) -> Iterator[StagedFiles]:
-    """Stage files for ``out_dir``; move them all in only if the body succeeds.
-
-    Other files already in ``out_dir`` are left alone; files of the same names are replaced
-    (each by one :func:`os.replace`); an existing output *file* that is a symbolic link is
-    refused.  ``out_dir`` itself may be a link to a folder: files are written through it.
-    The files are staged in a scratch folder inside ``out_dir``; scratch folders of killed
-    runs are removed first.  On failure, or when a stopping signal arrived, nothing new
-    appears in ``out_dir``.
-    """
-    final = Path(out_dir)
-    if final.exists() and not final.is_dir():
-        raise MuModelError(f"--out {final} exists and is not a directory")
-    created = not final.exists()
-    try:
-        final.mkdir(parents=True, exist_ok=True)
-        scratch.sweep(final)
-        holder = scratch.make(final, "stage")
-        stage = holder / "files"
-        stage.mkdir()
-    except OSError as exc:
-        raise MuModelError(f"--out {final} cannot be written: {exc.strerror or exc}") from None
-    ok = False
-    try:
-        staged = StagedFiles(stage, final)
-        yield staged
-        missing = [n for n in staged.names if not (stage / n).is_file()]
-        if missing:
-            raise MuModelError(f"internal: staged file {missing[0]} was never written")
-        raise_if_interrupted()
-        for name in staged.names:
-            _refuse_link(final / name)
-        with deferred():  # all files move in, or (before the first) none
-            for name in staged.names:
-                os.replace(stage / name, final / name)
-            ok = True
-    finally:
-        scratch.discard(holder)
-        if not ok and created:
-            with contextlib.suppress(OSError):
-                final.rmdir()  # only if still empty
-
-
-_MANIFEST_HEAD = "written by mumodel; the next run may replace the files listed below\nfiles:\n"
-_CLAIM_HEAD = "claimed by a running mumodel (pid {pid}); it lists no files yet\nfiles:\n"
-
-
-def _manifest(folder: Path) -> set[str] | None:
-    """The files listed in ``folder``'s :data:`MARKER` (``None`` without a marker)."""
+def _listed(folder: Path) -> set[str] | None:
+    """The files ``folder``'s :data:`MARKER` lists (``None`` without a marker)."""
     try:
         text = (folder / MARKER).read_text("utf-8", errors="replace")
     except OSError:
         return None
-    if "\nfiles:\n" not in text:
-        return set()
-    return {line for line in text.split("\nfiles:\n", 1)[1].splitlines() if line}
+    _, found, files = text.partition("\nfiles:\n")
+    return set(files.splitlines()) - {""} if found else set()
 
 
 def _foreign(folder: Path) -> list[str]:
-    """Entries of ``folder`` that its marker does not list: files mumodel did not write."""
-    listed = _manifest(folder) or set()
-    dirs = {str(Path(f).parent) for f in listed} | {str(p) for f in listed for p in Path(f).parents}
+    """Entries of ``folder`` its marker does not list: files (and folders) mumodel did not
+    write, a linked folder included."""
+    listed = (_listed(folder) or set()) | {MARKER}
+    dirs = {str(p) for f in listed for p in Path(f).parents}
     out = []
     for root, dnames, fnames in os.walk(folder):
-        rel_root = Path(root).relative_to(folder)
-        for d in dnames:
-            rel = str(rel_root / d)
-            if rel not in dirs or (Path(root) / d).is_symlink():
-                out.append(rel + "/")
-        dnames[:] = [d for d in dnames if str(rel_root / d) in dirs]
-        for f in fnames:
-            rel = str(rel_root / f)
-            if rel != MARKER and rel not in listed:
-                out.append(rel)
+        rel = Path(root).relative_to(folder)
+        for d in list(dnames):
+            if str(rel / d) not in dirs or Path(root, d).is_symlink():
+                out.append(f"{rel / d}/")
+                dnames.remove(d)
+        out += [str(rel / f) for f in fnames if str(rel / f) not in listed]
     return sorted(out)
 
 
 def _remove_listed(folder: Path) -> None:
-    """Delete the files ``folder``'s marker lists, then the emptied folders (nothing else)."""
-    for rel in sorted(_manifest(folder) or set()):
+    """Delete the files ``folder``'s marker lists, the marker, then the emptied folders."""
+    for rel in [*sorted(_listed(folder) or ()), MARKER]:
         with contextlib.suppress(FileNotFoundError, IsADirectoryError, NotADirectoryError):
             (folder / rel).unlink()
-    with contextlib.suppress(FileNotFoundError):
-        (folder / MARKER).unlink()
-    for root, _dirs, _files in sorted(os.walk(folder, topdown=False), key=lambda t: -len(t[0])):
+    for root, _, _ in os.walk(folder, topdown=False):
         with contextlib.suppress(OSError):
             os.rmdir(root)
 
 
-def _write_manifest(stage: Path) -> None:
-    files = sorted(
-        str(p.relative_to(stage)) for p in stage.rglob("*") if p.is_file() and p.name != MARKER
-    )
-    (stage / MARKER).write_text(_MANIFEST_HEAD + "".join(f + "\n" for f in files), "utf-8")
-
-
 def _describe(names: list[str]) -> str:
-    more = f" and {len(names) - 1} more" if len(names) > 1 else ""
-    return f"{names[0]}{more}"
+    return names[0] + (f" and {len(names) - 1} more" if len(names) > 1 else "")
 
 
 @contextlib.contextmanager
 def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
-    """Build a whole output tree in a temporary folder beside ``target``, then move it in.
+    """Build a whole output folder beside ``target``, then move it in (README, "Output
+    folders").
 
-    The rules (README, "Output folders"):
-
-    * ``target`` must not exist, be empty, or be a previous output: it holds the
-      :data:`MARKER` file, which lists every file that run wrote.  A ``target`` that holds
-      any other file, or is a symbolic link, is refused before any work is done.
-    * A missing ``target`` is claimed at once by creating it (an atomic ``mkdir``) with a
-      marker that lists nothing.
-    * On success the claimed or previous ``target`` is renamed aside; if it gained a file
-      during the run that its marker does not list, it is renamed back, the new output is
-      dropped and :class:`~mumodel.numeric.errors.OutputError` says which file was kept.
-      Otherwise the new tree is renamed into place and only the listed files of the previous
-      output are deleted.  No other file is ever deleted.
-    * On failure or a stopping signal the temporary folder and the claim are removed and
-      ``target`` is as before.  Scratch folders of killed runs beside the target are
-      removed first; a previous output that a killed run had renamed aside is put back.
+    * ``target`` must be missing, empty, or a previous output, whose :data:`MARKER` lists
+      every file it holds; any other file, or a link as ``target``, is refused before work.
+    * A missing ``target`` is claimed at once (an atomic ``mkdir`` with a marker listing
+      nothing), and given back if the run fails.
+    * On success the previous ``target`` is renamed aside; if it gained a file its marker
+      does not list, it is renamed back, the new output dropped, and
+      :class:`~mumodel.numeric.errors.OutputError` names the kept file.  Else the new folder
+      is renamed in and only the listed files of the previous output are deleted.
+    * Scratch folders of killed runs beside ``target`` are removed first, and a previous
+      output a killed run had renamed aside is put back.
     """
     target = Path(target).absolute()
     if target.is_symlink():
@@ -307,73 +276,62 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
     if target.exists():
         if not target.is_dir():
             raise MuModelError(f"--out {target} exists and is not a directory")
-        if any(target.iterdir()):
-            if _manifest(target) is None:
-                raise MuModelError(
-                    f"--out {target} is not empty and was not written by mumodel; choose a new "
-                    "or empty directory"
-                )
-            foreign = _foreign(target)
-            if foreign:
-                raise MuModelError(
-                    f"--out {target} holds files mumodel did not write ({_describe(foreign)}); "
-                    "they are never deleted: move them away or choose another directory"
-                )
+        if any(target.iterdir()) and _listed(target) is None:
+            raise MuModelError(
+                f"--out {target} is not empty and was not written by mumodel; choose a new "
+                "or empty directory"
+            )
+        if foreign := _foreign(target):
+            raise MuModelError(
+                f"--out {target} holds files mumodel did not write ({_describe(foreign)}); "
+                "they are never deleted: move them away or choose another directory"
+            )
     else:
-        try:
-            target.parent.mkdir(parents=True, exist_ok=True)
-            target.mkdir()
-            (target / MARKER).write_text(_CLAIM_HEAD.format(pid=os.getpid()), "utf-8")
+        with _reported(MuModelError, f"--out {target}"):
+            try:
+                target.parent.mkdir(parents=True, exist_ok=True)
+                target.mkdir()
+            except FileExistsError:
+                raise MuModelError(f"--out {target} appeared while starting; run again") from None
+            (target / MARKER).write_text(_CLAIMED.format(pid=os.getpid()), "utf-8")
             claimed = True
-        except FileExistsError:
-            raise MuModelError(f"--out {target} appeared while starting; run again") from None
-        except OSError as exc:
-            raise MuModelError(f"--out {target} cannot be written: {exc.strerror or exc}") from None
     try:
-        build = scratch.make(target.parent, "build", target.name)
-        stage = build / "tree"
-        stage.mkdir()
-    except OSError as exc:
-        _drop_claim(target, claimed)
-        raise MuModelError(f"--out {target} cannot be written: {exc.strerror or exc}") from None
-    try:
-        yield stage
-        raise_if_interrupted()
-        _write_manifest(stage)
-        os.chmod(stage, 0o777 & ~_umask())
-        with deferred():
-            _swap(stage, target)
+        with _reported(MuModelError, f"--out {target}"):
+            build = scratch.make(target.parent, "build", target.name)
+            (stage := build / "tree").mkdir()
+        try:
+            yield stage
+            raise_if_interrupted()
+            files = sorted(str(p.relative_to(stage)) for p in stage.rglob("*") if p.is_file())
+            (stage / MARKER).write_text(_LISTED + "".join(f + "\n" for f in files), "utf-8")
+            with deferred():
+                _swap(stage, target)
+        finally:
+            scratch.discard(build)
     except BaseException:
-        _drop_claim(target, claimed)
+        if claimed:  # give the claim back, only while it holds nothing but the marker
+            with contextlib.suppress(OSError):
+                if os.listdir(target) == [MARKER] and "claimed by" in (target / MARKER).read_text():
+                    (target / MARKER).unlink()
+                    target.rmdir()
         raise
-    finally:
-        scratch.discard(build)
-
-
-def _drop_claim(target: Path, claimed: bool) -> None:
-    """Remove the empty claim of ``target`` (only if it still holds nothing but the marker)."""
-    if not claimed:
-        return
-    with contextlib.suppress(OSError):
-        if os.listdir(target) == [MARKER] and "claimed by" in (target / MARKER).read_text():
-            (target / MARKER).unlink()
-            target.rmdir()
 
 
 def _swap(stage: Path, target: Path) -> None:
+    """Rename the previous ``target`` aside, ``stage`` in, and delete what the previous
+    output listed (see :func:`staged_tree`)."""
     old = scratch.make(target.parent, "aside", target.name)
     previous = old / "previous"
     try:
         with contextlib.suppress(FileNotFoundError):  # a removed claim: the target is free
             os.rename(target, previous)
-        if previous.exists():
-            foreign = _foreign(previous)
-            if foreign:
-                os.rename(previous, target)
-                raise OutputError(
-                    f"--out {target} gained files during the run ({_describe(foreign)}); they "
-                    "are kept and the new output was not moved in"
-                )
+        foreign = _foreign(previous) if previous.exists() else []
+        if foreign:
+            os.rename(previous, target)
+            raise OutputError(
+                f"--out {target} gained files during the run ({_describe(foreign)}); they are "
+                "kept and the new output was not moved in"
+            )
         try:
             os.rename(stage, target)
         except OSError as exc:
