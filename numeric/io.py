@@ -242,19 +242,16 @@ def _describe(names: list[str]) -> str:
 
 @contextlib.contextmanager
 def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
-    """Build a whole output folder beside ``target``, then move it in (README, "Output
+    """Build a whole output folder beside ``target``, then rename it in (README, "Output
     folders").
 
-    * ``target`` must be missing, empty, or a previous output, whose :data:`MARKER` lists
-      every file it holds; any other file, or a link as ``target``, is refused before work.
-    * A missing ``target`` is claimed at once (an atomic ``mkdir`` with a marker listing
-      nothing), and given back if the run fails.
-    * On success the previous ``target`` is renamed aside; if it gained a file its marker
-      does not list, it is renamed back, the new output dropped, and
-      :class:`~mumodel.numeric.errors.OutputError` names the kept file.  Else the new folder
-      is renamed in and only the listed files of the previous output are deleted.
-    * Scratch folders of killed runs beside ``target`` are removed first, and a previous
-      output a killed run had renamed aside is put back.
+    ``target`` must be missing (then it is claimed at once: an atomic ``mkdir`` with a
+    :data:`MARKER` that lists nothing, given back if the run fails), empty, or a previous
+    output whose marker lists every file it holds; anything else, or a link, is refused
+    before any work.  On success the previous output is renamed aside: if it gained a file
+    meanwhile it is renamed back and :class:`~mumodel.numeric.errors.OutputError` names the
+    kept file, else the new folder is renamed in and only the listed files are deleted.  A
+    previous output that a killed run left aside is put back first.
     """
     target = Path(target).absolute()
     if target.is_symlink():
@@ -272,29 +269,27 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
                 _remove_listed(previous)
             if not previous.exists():
                 scratch.discard(stale)
-    claimed = False
-    if target.exists():
-        if not target.is_dir():
-            raise MuModelError(f"--out {target} exists and is not a directory")
-        if any(target.iterdir()) and _listed(target) is None:
-            raise MuModelError(
-                f"--out {target} is not empty and was not written by mumodel; choose a new "
-                "or empty directory"
-            )
-        if foreign := _foreign(target):
-            raise MuModelError(
-                f"--out {target} holds files mumodel did not write ({_describe(foreign)}); "
-                "they are never deleted: move them away or choose another directory"
-            )
-    else:
+    if target.exists() and not target.is_dir():
+        raise MuModelError(f"--out {target} exists and is not a directory")
+    if target.exists() and any(target.iterdir()) and _listed(target) is None:
+        raise MuModelError(
+            f"--out {target} is not empty and was not written by mumodel; choose a new or "
+            "empty directory"
+        )
+    if target.exists() and (foreign := _foreign(target)):
+        raise MuModelError(
+            f"--out {target} holds files mumodel did not write ({_describe(foreign)}); they "
+            "are never deleted: move them away or choose another directory"
+        )
+    claimed = not target.exists()
+    if claimed:
         with _reported(MuModelError, f"--out {target}"):
+            target.parent.mkdir(parents=True, exist_ok=True)
             try:
-                target.parent.mkdir(parents=True, exist_ok=True)
                 target.mkdir()
             except FileExistsError:
                 raise MuModelError(f"--out {target} appeared while starting; run again") from None
             (target / MARKER).write_text(_CLAIMED.format(pid=os.getpid()), "utf-8")
-            claimed = True
     try:
         with _reported(MuModelError, f"--out {target}"):
             build = scratch.make(target.parent, "build", target.name)
@@ -309,24 +304,21 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
         finally:
             scratch.discard(build)
     except BaseException:
-        if claimed:  # give the claim back, only while it holds nothing but the marker
-            with contextlib.suppress(OSError):
-                if os.listdir(target) == [MARKER] and "claimed by" in (target / MARKER).read_text():
-                    (target / MARKER).unlink()
-                    target.rmdir()
+        # give the claim back while it holds nothing but its marker (not another run's output)
+        if claimed and _listed(target) == set() and not _foreign(target):
+            _remove_listed(target)
         raise
 
 
 def _swap(stage: Path, target: Path) -> None:
-    """Rename the previous ``target`` aside, ``stage`` in, and delete what the previous
-    output listed (see :func:`staged_tree`)."""
+    """Rename the previous ``target`` aside and ``stage`` in; then delete what the previous
+    output listed (a previous output left aside after a kill is put back by the next run)."""
     old = scratch.make(target.parent, "aside", target.name)
     previous = old / "previous"
     try:
         with contextlib.suppress(FileNotFoundError):  # a removed claim: the target is free
             os.rename(target, previous)
-        foreign = _foreign(previous) if previous.exists() else []
-        if foreign:
+        if previous.exists() and (foreign := _foreign(previous)):
             os.rename(previous, target)
             raise OutputError(
                 f"--out {target} gained files during the run ({_describe(foreign)}); they are "
@@ -346,5 +338,5 @@ def _swap(stage: Path, target: Path) -> None:
     finally:
         with contextlib.suppress(OSError):
             os.rmdir(previous)
-        if not previous.exists():  # else it holds a previous output: the next run puts it back
+        if not previous.exists():
             scratch.discard(old)
