@@ -16,10 +16,8 @@ from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import FIG6
 from mumodel.numeric.rolling import r_star, saturation_threshold
 from mumodel.numeric.verdicts import (
-    fig4_maximum,
     fig6_family,
     moment_omitted,
-    no_overweight_same,
     with_text,
 )
 from mumodel.symbolic.audit.context import AuditContext, solve_checked
@@ -111,11 +109,6 @@ def claim_flat(ctx: AuditContext) -> AuditEntry:
     )
 
 
-def claim_fig4_max(ctx: AuditContext) -> AuditEntry:
-    """The maximum of the top curve of Fig. 4 (:func:`mumodel.numeric.verdicts.fig4_maximum`)."""
-    return fig4_maximum(ctx.fig4)
-
-
 def _fig6_b_values(ctx: AuditContext) -> tuple[float, float, float, list[float]]:
     """``(start, stop, step, values)`` of the family of ``b`` in the caption of Fig. 6."""
     rng_m = find_statement(
@@ -173,11 +166,6 @@ def claim_universal(ctx: AuditContext) -> AuditEntry:
         f"with its own saturation) all lie at 1 (flat) to {sig(spread_j, 2)}: the extra scale is "
         "the $\\mu$ profile, as the paper says.",
     )
-
-
-def claim_no_overweight(ctx: AuditContext) -> AuditEntry:
-    """Sec. 3.1 without overweight (:func:`mumodel.numeric.verdicts.no_overweight_same`)."""
-    return no_overweight_same(ctx.fig4)
 
 
 def moment_claim(ctx: AuditContext, moment: sp.Expr) -> AuditEntry:

@@ -28,11 +28,10 @@ from typing import Any
 from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.forked import can_fork, forked, run_here
 from mumodel.numeric.paper import stated_number_id
+from mumodel.numeric.verdicts import fig4_maximum, no_overweight_same
 from mumodel.symbolic.audit.claims import (
-    claim_fig4_max,
     claim_fig6,
     claim_flat,
-    claim_no_overweight,
     claim_pascal,
     claim_tan,
     claim_universal,
@@ -206,9 +205,9 @@ def _audit(source: Paper, part: int | None = None) -> list[tuple[int, list[Audit
     add(["claim:pascal"], "Sec. 2", lambda: claim_pascal(ctx))
     add(["claim:tan-alpha-mu"], "Sec. 2.1", lambda: claim_tan(ctx))
     add(["claim:flat-overweight"], "Sec. 2.2", lambda: claim_flat(ctx))
-    add(["claim:fig4-maximum"], "Sec. 2.2", lambda: claim_fig4_max(ctx))
+    add(["claim:fig4-maximum"], "Sec. 2.2", lambda: fig4_maximum(ctx.fig4))
     add(["claim:fig6-family"], "Figs. 6 and 7", lambda: claim_fig6(ctx))
     add(["claim:no-universal-curve"], "Sec. 3.2", lambda: claim_universal(ctx))
-    add(["claim:no-overweight-same"], "Sec. 3.1", lambda: claim_no_overweight(ctx))
+    add(["claim:no-overweight-same"], "Sec. 3.1", lambda: no_overweight_same(ctx.fig4))
     add(["claim:moment"], "Sec. 1", lambda: moment_claim(ctx, moment_balance(i)), _OTHER)
     return out

@@ -83,6 +83,23 @@ def test_every_entry_has_evidence(entries: dict[str, AuditEntry]) -> None:
         assert e.printed != "(not read)", e.id
 
 
+def test_the_figures_show_the_audits_verdicts(entries: dict[str, AuditEntry]) -> None:
+    """One judgement (:mod:`mumodel.numeric.verdicts`), fed with the facts of
+    ``numeric/paper.py`` (the figures) or with the values the audit reads from the paper's
+    source, gives the same verdicts: the facts module and the source agree."""
+    from mumodel.numeric.verdicts import findings
+
+    shown = findings()
+    assert len(shown) >= 8
+    for v in shown:
+        e = entries[v.id]
+        assert e.status == v.status, v.id
+        if v.id == "claim:moment":  # the audit adds the balance in LaTeX and the column bound
+            assert e.detail.startswith(v.detail)
+        else:
+            assert e.derived == v.derived, v.id
+
+
 # -- numbers, each against an independent computation in this file ------------------------------
 
 
