@@ -27,7 +27,9 @@ __all__ = [
     "ConsistencyError",
     "agrees_at_printed_precision",
     "decimals",
+    "fixed",
     "interior_maxima",
+    "sig",
 ]
 
 STATUSES = ("agrees", "differs", "ambiguous")
@@ -74,6 +76,20 @@ class Comparison:
 
 class ConsistencyError(RuntimeError):
     """Two of the package's own computations of the same quantity disagree (a package bug)."""
+
+
+def sig(x: float, digits: int = 4) -> str:
+    """``x`` to ``digits`` significant digits, as the comparisons print numbers.
+
+    >>> sig(80.8123), fixed(80.8123, 3)
+    ('80.81', '80.812')
+    """
+    return f"{x:.{digits}g}"
+
+
+def fixed(x: float, places: int = 2) -> str:
+    """``x`` with ``places`` decimals."""
+    return f"{x:.{places}f}"
 
 
 def decimals(printed: str | float) -> int:

@@ -30,7 +30,9 @@ from mumodel.numeric.comparison import (
     ConsistencyError,
     agrees_at_printed_precision,
     decimals,
+    fixed,
     interior_maxima,
+    sig,
 )
 from mumodel.numeric.experiments import b_values
 from mumodel.numeric.packing import Packing, mu_profile
@@ -83,14 +85,6 @@ def fig4_statement() -> Fig4Statement:
         FIG4.grains, FIG4.mass, FIG4.alpha_deg, FIG4.sigma, FIG4.mu0, ow, FIG4.b, FIG4.c,
         profile_latex(FIG4.b), FIG4.sigma, ow, FIG4.mass,
     )  # fmt: skip
-
-
-def _sig(x: float, digits: int = 4) -> str:
-    return f"{x:.{digits}g}"
-
-
-def _fixed(x: float, places: int = 2) -> str:
-    return f"{x:.{places}f}"
 
 
 def solve_checked(packing: Packing) -> ForceProfile:
@@ -148,22 +142,22 @@ def stated_overweight(f: Fig4Statement) -> Comparison:
     return Comparison(
         stated_number_id("overweight"),
         "Sec. 2.2 and caption of Fig. 4",
-        f"$P_0={f.text_overweight}$ g (with $\\sigma_i={_sig(f.sigma)}$, $\\mu={_sig(f.mu0)}$, "
-        f"$\\alpha={_sig(f.alpha_deg)}^\\circ$, $m={_sig(f.mass)}$ g)",
-        f"$P_\\infty=m g/(2\\sigma\\vartheta)={_fixed(sat, 3)}$ g",
+        f"$P_0={f.text_overweight}$ g (with $\\sigma_i={sig(f.sigma)}$, $\\mu={sig(f.mu0)}$, "
+        f"$\\alpha={sig(f.alpha_deg)}^\\circ$, $m={sig(f.mass)}$ g)",
+        f"$P_\\infty=m g/(2\\sigma\\vartheta)={fixed(sat, 3)}$ g",
         "agrees" if ok else "differs",
         (
             f"The overweight is the saturation value of the normal contact force "
-            f"({_fixed(sat, 3)} g: kernel, solver at 2000 grains and the symbolic "
+            f"({fixed(sat, 3)} g: kernel, solver at 2000 grains and the symbolic "
             "result agree), "
             "as Sec. 3.1 requires ('another silo ... in which the pressure has reached its "
             "saturated value'). This fixes the apparent-mass convention: the vertical load "
-            f"$\\theta P$ saturates at {_fixed(vert, 1)} g instead."
+            f"$\\theta P$ saturates at {fixed(vert, 1)} g instead."
         )
         if ok
         else (
             f"The printed overweight {f.text_overweight} g is not the saturation value "
-            f"{_fixed(sat, 3)} g of these parameters."
+            f"{fixed(sat, 3)} g of these parameters."
         ),
     )
 
@@ -179,18 +173,18 @@ def stated_fig6(f: Fig4Statement, stated: str) -> Comparison:
         stated_number_id("fig6"),
         "caption of Fig. 6",
         f"'Overweight and saturated pressure equals {stated} g'",
-        f"$P_\\infty={_fixed(sat, 3)}$ g",
+        f"$P_\\infty={fixed(sat, 3)}$ g",
         "agrees" if ok else "differs",
         (
-            f"The saturation of these parameters is {_fixed(sat, 3)} g (Sec. 2.2 uses "
+            f"The saturation of these parameters is {fixed(sat, 3)} g (Sec. 2.2 uses "
             f"{f.text_overweight} g). "
             f"Without overweight the contact force at the bottom of {f.grains} grains is "
-            f"{_fixed(at_n, 3)} g; {stated} g is reached at about {nearest} grains "
-            f"({_fixed(float(prof[nearest - 1]), 3)} g). The source of {stated} g cannot be "
+            f"{fixed(at_n, 3)} g; {stated} g is reached at about {nearest} grains "
+            f"({fixed(float(prof[nearest - 1]), 3)} g). The source of {stated} g cannot be "
             "identified."
         )
         if not ok
-        else f"{stated} g is the saturation {_fixed(sat, 3)} g.",
+        else f"{stated} g is the saturation {fixed(sat, 3)} g.",
     )
 
 
@@ -202,16 +196,16 @@ def stated_fig7(f: Fig4Statement, stated: str, fig6_stated: str) -> Comparison:
         stated_number_id("fig7"),
         "caption of Fig. 7",
         f"'{stated} g overweight'",
-        f"$P_\\infty={_fixed(sat, 3)}$ g",
+        f"$P_\\infty={fixed(sat, 3)}$ g",
         "agrees" if ok else "differs",
         (
-            f"{stated} g differs from the saturation {_fixed(sat, 3)} g by "
-            f"{_fixed(abs(float(stated) - sat), 3)} g, more than the printed precision "
+            f"{stated} g differs from the saturation {fixed(sat, 3)} g by "
+            f"{fixed(abs(float(stated) - sat), 3)} g, more than the printed precision "
             f"({0.5 * 10 ** -decimals(stated):g} g); the same overweight is quoted as "
             f"{f.text_overweight} g (Sec. 2.2) and {fig6_stated} g (Fig. 6)."
         )
         if not ok
-        else f"{stated} g is the saturation {_fixed(sat, 3)} g to the printed precision.",
+        else f"{stated} g is the saturation {fixed(sat, 3)} g to the printed precision.",
     )
 
 
@@ -225,27 +219,27 @@ def fig5_mu_range(f: Fig4Statement, lo: str, hi: str) -> Comparison:
         "num:fig5-mu-range",
         "Sec. 3.1 (Fig. 5)",
         f"'$\\mu$ changes from ${lo}$ to ${hi}$'",
-        f"$\\mu_{{0,1}}={_sig(first)}$, $\\mu_{{{f.grains - 1},{f.grains}}}={_sig(last)}$",
+        f"$\\mu_{{0,1}}={sig(first)}$, $\\mu_{{{f.grains - 1},{f.grains}}}={sig(last)}$",
         "agrees" if ok else "differs",
-        f"With the printed profile of Fig. 4 ($b={_sig(f.b)}$, $c={_sig(f.c)}$), $\\mu$ rises "
+        f"With the printed profile of Fig. 4 ($b={sig(f.b)}$, $c={sig(f.c)}$), $\\mu$ rises "
         f"from $\\mu_0+b$ to $\\mu_0$; it is within 0.001 of $\\mu_0$ from contact {within} on "
-        f"(filled mass {_sig((within + 1) * f.mass)} g): a thin layer, as stated. With the "
-        f"mirrored sign $b={_sig(-f.b)}$ (the sign that gives a maximum, claim:fig4-maximum) "
-        f"$\\mu$ would fall from {_sig(f.mu0 - f.b)} to {_sig(f.mu0)}.",
+        f"(filled mass {sig((within + 1) * f.mass)} g): a thin layer, as stated. With the "
+        f"mirrored sign $b={sig(-f.b)}$ (the sign that gives a maximum, claim:fig4-maximum) "
+        f"$\\mu$ would fall from {sig(f.mu0 - f.b)} to {sig(f.mu0)}.",
     )
 
 
 def _shape(P_: Any) -> str:
     mx = interior_maxima(list(P_))
     j_min = int(np.argmin(P_))
-    s = f"first contact {_fixed(float(P_[0]))} g"
+    s = f"first contact {fixed(float(P_[0]))} g"
     if j_min > 0:
-        s += f", minimum {_fixed(float(P_[j_min]))} g at contact {j_min}"
+        s += f", minimum {fixed(float(P_[j_min]))} g at contact {j_min}"
     if mx:
-        s += f", interior maximum {_fixed(float(P_[mx[0]]))} g at contact {mx[0]}"
+        s += f", interior maximum {fixed(float(P_[mx[0]]))} g at contact {mx[0]}"
     else:
         s += ", no interior maximum"
-    return s + f", bottom {_fixed(float(P_[-1]))} g"
+    return s + f", bottom {fixed(float(P_[-1]))} g"
 
 
 def fig4_maximum(f: Fig4Statement) -> Comparison:
@@ -283,16 +277,16 @@ def fig4_maximum(f: Fig4Statement) -> Comparison:
         f"printed profile: {_shape(P_)}",
         status,
         (
-            f"Under the model, with the printed sign ($b={_sig(f.b)}$) the apparent mass jumps "
-            f"to {_fixed(float(P_[0]))} g at the first grain, then falls below the overweight "
-            f"(minimum {_fixed(float(np.min(P_)))} g at contact {int(np.argmin(P_))}, filled "
-            f"mass {_sig((int(np.argmin(P_)) + 1) * f.mass)} g) and approaches "
-            f"{_fixed(float(P_[-1]))} g from below: no maximum inside the column, unlike the "
+            f"Under the model, with the printed sign ($b={sig(f.b)}$) the apparent mass jumps "
+            f"to {fixed(float(P_[0]))} g at the first grain, then falls below the overweight "
+            f"(minimum {fixed(float(np.min(P_)))} g at contact {int(np.argmin(P_))}, filled "
+            f"mass {sig((int(np.argmin(P_)) + 1) * f.mass)} g) and approaches "
+            f"{fixed(float(P_[-1]))} g from below: no maximum inside the column, unlike the "
             "described top curve. The same holds for the vertical load and for the top-contact "
-            f"variants ({'; '.join(variants)}). With the mirrored sign $b={_sig(-f.b)}$: "
+            f"variants ({'; '.join(variants)}). With the mirrored sign $b={sig(-f.b)}$: "
             f"{_shape(mirror.P[0])}"
             + (
-                f" -- the described shape (filled mass {_sig((mm[0] + 1) * f.mass)} g)."
+                f" -- the described shape (filled mass {sig((mm[0] + 1) * f.mass)} g)."
                 if mm
                 else "."
             )
@@ -320,16 +314,16 @@ def fig6_family(
         P_ = solve_statement(f, b=b, P0=ow).P[0]
         mx = interior_maxima(list(P_))
         if mx and abs(b) > 1e-12:
-            interior.append(f"b={_sig(b)}")
+            interior.append(f"b={sig(b)}")
         firsts[b] = float(P_[0])
         at5[b] = float(P_[5])
-        peak.append(f"{_sig(b)}: {_fixed(float(P_.max()))} g at contact {int(np.argmax(P_))}")
+        peak.append(f"{sig(b)}: {fixed(float(P_.max()))} g at contact {int(np.argmax(P_))}")
     highest_first = max(firsts, key=lambda k: firsts[k])
     lowest_5 = min(at5, key=lambda k: at5[k])
     nonzero = [b for b in bs if abs(b) > 1e-12]
     mirror = [solve_statement(f, b=-b, P0=ow).P[0] for b in nonzero]
     mirror_max = [
-        f"{_sig(-b)}: {_fixed(float(p[interior_maxima(list(p))[0]]))} g"
+        f"{sig(-b)}: {fixed(float(p[interior_maxima(list(p))[0]]))} g"
         for b, p in zip(nonzero, mirror, strict=True)
         if interior_maxima(list(p))
     ]
@@ -337,17 +331,17 @@ def fig6_family(
     return Comparison(
         "claim:fig6-family",
         "captions of Figs. 6 and 7, Sec. 3.2",
-        f"for $b$ from ${_sig(start)}$ to ${_sig(stop)}$ (step ${_sig(step)}$) the apparent "
+        f"for $b$ from ${sig(start)}$ to ${sig(stop)}$ (step ${sig(step)}$) the apparent "
         "mass has a "
-        f"maximum depending on $b$; the upper curve is $b={_sig(upper_b)}$",
+        f"maximum depending on $b$; the upper curve is $b={sig(upper_b)}$",
         "maximum of $P$ per $b$: " + "; ".join(peak),
         "agrees" if ok else "differs",
         (
             f"For every $b<0$ of the family the largest apparent mass is at the first contact "
             f"(one grain below the overweight) and the curve then dips below the overweight; "
             f"interior maxima: {', '.join(interior) if interior else 'none'}. The curve "
-            f"$b={_sig(highest_first)}$ is the highest at the first contact; at contact 5 the "
-            f"lowest is $b={_sig(lowest_5)}$ -- the curves cross, so 'upper' and 'bottom' hold "
+            f"$b={sig(highest_first)}$ is the highest at the first contact; at contact 5 the "
+            f"lowest is $b={sig(lowest_5)}$ -- the curves cross, so 'upper' and 'bottom' hold "
             f"only near the top. With "
             f"the mirrored signs the interior maxima are: {'; '.join(mirror_max) or 'none'}."
         ),
@@ -371,14 +365,14 @@ def no_overweight_same(f: Fig4Statement) -> Comparison:
         "claim:no-overweight-same",
         "Sec. 3.1 ('When there is no overweight ... almost the same')",
         "without overweight the curves for constant and changing $\\mu$ are almost the same",
-        f"without overweight: largest difference {_fixed(d_abs)} g "
-        f"({_fixed(100 * d_rel, 1)} %); with "
-        f"{f.overweight} g: {_fixed(o_abs)} g ({_fixed(100 * o_rel, 1)} %)",
+        f"without overweight: largest difference {fixed(d_abs)} g "
+        f"({fixed(100 * d_rel, 1)} %); with "
+        f"{f.overweight} g: {fixed(o_abs)} g ({fixed(100 * o_rel, 1)} %)",
         status,
-        f"Profile $\\mu_{{i,i+1}}={f.profile_latex}$ against $\\mu={_sig(f.mu0)}$, {f.grains} "
-        f"grains. In grams the difference without overweight is {_sig(o_abs / d_abs, 2)} times "
+        f"Profile $\\mu_{{i,i+1}}={f.profile_latex}$ against $\\mu={sig(f.mu0)}$, {f.grains} "
+        f"grains. In grams the difference without overweight is {sig(o_abs / d_abs, 2)} times "
         f"smaller than with it, which supports the statement; relative to the load it is "
-        f"{_fixed(100 * d_rel, 1)} % at contact {j_rel} against {_fixed(100 * o_rel, 1)} % with "
+        f"{fixed(100 * d_rel, 1)} % at contact {j_rel} against {fixed(100 * o_rel, 1)} % with "
         "overweight -- comparable. 'Almost the same' holds in absolute, not in relative terms "
         "(rule: agrees below 1 % without overweight, differs if the difference without "
         "overweight is at least half of that with it, ambiguous in between).",
@@ -403,9 +397,9 @@ def moment_omitted(f: Fig4Statement) -> Comparison:
         "differs" if violated else "agrees",
         "Normal forces pass through the centre, so the torque comes from the three friction "
         "forces. The forces of eq. (4) do not satisfy it: for the top curve of Fig. 4 the "
-        f"residual is {_sig(float(r[0]))} g at grain 0 and its largest magnitude is "
-        f"{_sig(float(np.abs(r).max()))} g; without overweight and with constant $\\mu$ it is "
-        f"{_sig(float(hom[0]))} g at grain 0. The paper's force configuration is not a full "
+        f"residual is {sig(float(r[0]))} g at grain 0 and its largest magnitude is "
+        f"{sig(float(np.abs(r).max()))} g; without overweight and with constant $\\mu$ it is "
+        f"{sig(float(hom[0]))} g at grain 0. The paper's force configuration is not a full "
         "static equilibrium of rigid grains.",
     )
 

@@ -9,7 +9,7 @@ import numpy as np
 import sympy as sp
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.comparison import decimals
+from mumodel.numeric.comparison import decimals, sig
 from mumodel.numeric.envelope import StaticProblem, witness
 from mumodel.numeric.experiments import b_values
 from mumodel.numeric.packing import Packing
@@ -22,7 +22,7 @@ from mumodel.numeric.verdicts import (
 )
 from mumodel.symbolic.audit.context import AuditContext, solve_checked
 from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry
-from mumodel.symbolic.audit.helpers import find_statement, sig
+from mumodel.symbolic.audit.helpers import find_statement
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model import statics

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
+from mumodel.numeric.comparison import sig
 from mumodel.numeric.packing import mu_profile
 from mumodel.symbolic.audit.context import AuditContext, homogeneous_numbers
 from mumodel.symbolic.audit.entry import AuditEntry, MissingError
@@ -20,7 +21,6 @@ from mumodel.symbolic.audit.helpers import (
     paper_source_tex,
     read_relation,
     scalarize,
-    sig,
     tex,
 )
 from mumodel.symbolic.latex.printer import paper_latex

@@ -1,8 +1,5 @@
-"""Helpers the audit entries share: display of numbers and LaTeX, reading, checking.
-
->>> sig(80.8123), fixed(80.8123, 3)
-('80.81', '80.812')
-"""
+"""Helpers the audit entries share: display of LaTeX, reading, checking (numbers are shown by
+:func:`mumodel.numeric.comparison.sig` and :func:`~mumodel.numeric.comparison.fixed`)."""
 
 from __future__ import annotations
 
@@ -39,14 +36,6 @@ def paper_source_tex(latex: str) -> str:
     s = re.sub(r"\\f(?![A-Za-z])", r"\\frac", latex)
     s = re.sub(r"(?<![A-Za-z\\])tg(?![A-Za-z])", r"\\tan ", s)
     return "$" + re.sub(r"\s+", " ", s).strip() + "$"
-
-
-def sig(x: float, digits: int = 4) -> str:
-    return f"{x:.{digits}g}"
-
-
-def fixed(x: float, decimals: int = 2) -> str:
-    return f"{x:.{decimals}f}"
 
 
 def equal_or_reason(lhs: sp.Expr, rhs: sp.Expr, **kw: Any) -> tuple[bool, str]:

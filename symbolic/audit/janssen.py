@@ -15,6 +15,7 @@ from typing import Any
 
 import sympy as sp
 
+from mumodel.numeric.comparison import fixed, sig
 from mumodel.numeric.janssen import kj_curve
 from mumodel.symbolic.audit.context import AuditContext, homogeneous_numbers
 from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry, MissingError
@@ -26,10 +27,8 @@ from mumodel.symbolic.audit.helpers import (
     contact_coefficients,
     eq_ref,
     equal_or_reason,
-    fixed,
     paper_source_tex,
     read_relation,
-    sig,
     tex,
 )
 from mumodel.symbolic.latex.printer import paper_latex

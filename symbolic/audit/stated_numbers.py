@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 from mumodel.numeric import _kernels as kern
+from mumodel.numeric.comparison import fixed, sig
 from mumodel.numeric.ensemble import ensemble_packing
 from mumodel.numeric.paper import FIG2
 from mumodel.numeric.verdicts import (
@@ -16,7 +17,7 @@ from mumodel.numeric.verdicts import (
 )
 from mumodel.symbolic.audit.context import AuditContext, solve_checked
 from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry
-from mumodel.symbolic.audit.helpers import find_statement, fixed, sig
+from mumodel.symbolic.audit.helpers import find_statement
 from mumodel.symbolic.symbols import alpha_s, g, m_s, mu_s, mu_w
 
 
