@@ -13,7 +13,14 @@ import mumodel.numeric.cli.reproduce as rep
 from mumodel.numeric.cli import main
 from mumodel.numeric.errors import InternalError, MuModelError
 from mumodel.numeric.figures import FIGURES
-from mumodel.numeric.io import MARKER, atomic_path, staged_tree, write_csv, write_text
+from mumodel.numeric.io import (
+    MARKER,
+    atomic_path,
+    staged_tree,
+    write_csv,
+    write_json,
+    write_text,
+)
 
 
 def _leftovers(parent: Path) -> list[str]:
@@ -183,6 +190,15 @@ def test_write_csv_refuses_ragged_rows(tmp_path: Path) -> None:
     assert not (tmp_path / "t.csv").exists()
     text = write_csv(tmp_path / "t.csv", ["a"], [[0.1 + 0.2], [float("nan")]]).read_text()
     assert text.splitlines() == ["a", "0.30000000000000004", '""']  # NaN: an empty cell
+
+
+def test_write_json_refuses_a_number_that_is_not_finite(tmp_path: Path) -> None:
+    target = tmp_path / "p.json"
+    target.write_text("old")
+    with pytest.raises(InternalError, match=r"p\.json: Out of range float"):
+        write_json(target, {"ok": 1.0, "bad": [float("inf")]})
+    assert target.read_text() == "old"  # nothing written: the file is replaced whole or not
+    assert [p.name for p in tmp_path.iterdir()] == ["p.json"]
 
 
 def test_staged_tree_refuses_a_file(tmp_path: Path) -> None:
