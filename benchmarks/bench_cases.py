@@ -90,7 +90,7 @@ def _best(fn: Callable[[], object], repeat: int) -> float:
 _WRAPPER = (
     "import resource, sys\n"
     "from mumodel.numeric.cli import main\n"
-    "from mumodel.numeric.forked import children_started\n"
+    "from mumodel.numeric.pool import children_started\n"
     "rc = main(sys.argv[1:])\n"
     "try:\n"
     "    hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM')][0].split()[1]\n"
@@ -104,7 +104,7 @@ _WRAPPER = (
 )
 """Runs the CLI and reports its peak resident memory: its own (VmHWM, reset by exec, unlike
 ``ru_maxrss`` which a forked child inherits from a large parent) plus, when it forked
-children (:func:`~mumodel.numeric.forked.children_started`), that many times the largest
+children (:func:`~mumodel.numeric.pool.children_started`), that many times the largest
 child's (``RUSAGE_CHILDREN``'s ``ru_maxrss``: the children are reaped by then).  A child's
 peak counts the pages it shares with the parent too, so the sum is an upper bound."""
 

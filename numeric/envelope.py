@@ -45,6 +45,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable
+from concurrent.futures import Executor
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING, Any
@@ -57,12 +58,12 @@ if TYPE_CHECKING:
 
 from mumodel.numeric.envelope_lp import TOLERANCE, Programmes, SolverFailureError, violation
 from mumodel.numeric.errors import InadmissibleError, ParameterError
-from mumodel.numeric.forked import Child, can_fork, forked, ready, report, usable_cores
 from mumodel.numeric.limits import (
     ENVELOPE_GRAINS_MAX,
     ENVELOPE_ROLLING_GRAINS_MAX,
     check_static_problem,
 )
+from mumodel.numeric.pool import result, run
 
 __all__ = [
     "CAP_FACTOR",
@@ -736,7 +737,7 @@ def envelope(
     prob: StaticProblem,
     *,
     progress: Callable[[int], object] | None = None,
-    workers: int | None = None,
+    executor: Executor | None = None,
 ) -> Envelope:
     """Minimum and maximum of every ``P_{i,i+1}`` (up to ``2N`` linear programmes).
 
@@ -748,11 +749,11 @@ def envelope(
     Parameters
     ----------
     progress : callable, optional
-        Called with the number of programmes finished since its last call.
-    workers : int, optional
-        Processes for the two sweeps: 2 runs the maxima in a forked child while this process
-        solves the minima (the default when two cores are usable and a fork is safe), 1 runs
-        both here.
+        Called with the number of programmes finished since its last call (the maxima swept
+        by a worker count when they are done).
+    executor : concurrent.futures.Executor, optional
+        Where the maxima are swept while this process solves the minima
+        (:func:`mumodel.numeric.pool.process_pool`, say); without one both sweeps run here.
 
     Raises
     ------
@@ -765,18 +766,11 @@ def envelope(
     jobs_max = [(i, -1.0) for i in reversed(range(n)) if not unbounded[i]]
     tick = progress or (lambda k: None)
     tick(n - len(jobs_max))
-    if workers is None:
-        workers = 2 if usable_cores() >= 2 and can_fork() and n >= _FORK_GRAINS else 1
-    if workers >= 2 and jobs_max and can_fork():
-        with forked(_child_sweep, prob, jobs_max, name="envelope maxima") as child:
-            listener = _Listener(child, tick)
-
-            def both(k: int) -> None:
-                tick(k)
-                listener.poll()
-
-            mins = _sweep(prob, jobs_min, both)
-            maxs = listener.wait()
+    if executor is not None and jobs_max:
+        task = run(executor, "envelope maxima", _sweep, prob, jobs_max, None)
+        mins = _sweep(prob, jobs_min, tick)
+        maxs = result(task, "envelope maxima")
+        tick(len(maxs))
     else:
         mins = _sweep(prob, jobs_min, tick)
         maxs = _sweep(prob, jobs_max, tick)
@@ -800,15 +794,15 @@ def envelope(
     return Envelope(prob, lower, upper, tuple(smin), tuple(smax), worst)
 
 
-_FORK_GRAINS = 100
-"""Columns from this length on sweep their maxima in a forked child (below, a fork costs
-more than it saves)."""
-_REPORT_EVERY = 10
-"""A child reports its progress after every this many programmes."""
+PARALLEL_GRAINS = 100
+"""Columns from this length on are worth sweeping their maxima in a worker process (below,
+starting one costs more than it saves)."""
 
 
 def _sweep(
-    prob: StaticProblem, jobs: list[tuple[int, float]], tick: Callable[[int], object]
+    prob: StaticProblem,
+    jobs: list[tuple[int, float]],
+    tick: Callable[[int], object] | None,
 ) -> dict[int, tuple[str, float, float]]:
     """``{contact: (status, value in g, violation)}`` of the extremes ``jobs``, in order, on
     one warm-started HiGHS model; ``tick(1)`` after each."""
@@ -822,53 +816,9 @@ def _sweep(
             out[contact] = (st, math.nan, 0.0)
             break
         out[contact] = (st, float(x[sys_.layout.P(contact)]) * unit, worst)
-        tick(1)
+        if tick is not None:
+            tick(1)
     return out
-
-
-def _child_sweep(
-    prob: StaticProblem, jobs: list[tuple[int, float]]
-) -> dict[int, tuple[str, float, float]]:
-    """:func:`_sweep` in a forked child: progress goes to the parent in batches."""
-    done = [0]
-
-    def tick(k: int) -> None:
-        done[0] += k
-        if done[0] >= _REPORT_EVERY:
-            report(done[0])
-            done[0] = 0
-
-    out = _sweep(prob, jobs, tick)
-    if done[0]:
-        report(done[0])
-    return out
-
-
-class _Listener:
-    """The parent's end of the child that sweeps the maxima: passes its progress on and
-    keeps its result."""
-
-    def __init__(self, child: Child[Any], tick: Callable[[int], object]) -> None:
-        self.child, self.tick = child, tick
-        self.result: dict[int, tuple[str, float, float]] | None = None
-
-    def _take(self) -> None:
-        kind, value = self.child.receive()
-        if kind == "result":
-            self.result = dict(value)
-        else:
-            self.tick(int(value))
-
-    def poll(self) -> None:
-        """Read what the child has sent so far, without waiting."""
-        while self.result is None and ready([self.child], timeout=0):
-            self._take()
-
-    def wait(self) -> dict[int, tuple[str, float, float]]:
-        """The child's result (progress passed on while waiting)."""
-        while self.result is None:
-            self._take()
-        return self.result
 
 
 def witness(prob: StaticProblem, contact: int, sense: str = "min") -> ForceState:

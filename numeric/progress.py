@@ -51,7 +51,7 @@ def tqdm_bar(**options: Any) -> Any:
     """A ``tqdm`` bar made with ``options``, without tqdm's monitor thread.
 
     tqdm starts a thread that watches its bars unless ``tqdm.monitor_interval`` is 0; a
-    running thread makes forking unsafe (:mod:`mumodel.numeric.forked`), and the ensemble
+    running thread makes forking unsafe (:mod:`mumodel.numeric.pool`), and the ensemble
     and ``reproduce`` fork while a bar is shown.  (tqdm is imported here, when a bar is
     shown: it costs start-up time.)
     """

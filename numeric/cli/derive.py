@@ -42,7 +42,7 @@ def _one_line(text: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.errors import ParameterError
-    from mumodel.numeric.forked import usable_cores
+    from mumodel.numeric.pool import process_pool, usable_cores
     from mumodel.symbolic.audit import run_audit
     from mumodel.symbolic.derivation.checks import VerificationError
     from mumodel.symbolic.document import check_writable, write_document
@@ -58,7 +58,8 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         # the document's section on the differences is the audit's: half of it on a second core
-        run_audit(workers=usable_cores())
+        with process_pool(1 if usable_cores() >= 2 else 0) as pool:
+            run_audit(executor=pool)
         result = write_document(
             out, pdf=args.pdf, config=LatexConfig(mul_symbol=args.mul), quiet=args.quiet
         )

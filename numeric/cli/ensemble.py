@@ -19,6 +19,7 @@ from mumodel.numeric.cli.common import (
     seed_int,
 )
 from mumodel.numeric.paper import FIG2
+from mumodel.numeric.pool import MAX_WORKERS
 from mumodel.numeric.progress import tqdm_bar
 
 __all__ = ["MAX_CLI_CONFIGS", "MAX_CLI_GRAINS", "Progress", "register"]
@@ -42,8 +43,8 @@ def register(sub: Any) -> None:
         f"{FIG2.grains} grains of {FIG2.mass:g} g at alpha = {FIG2.alpha_deg:g} deg, seed "
         f"{FIG2.seed}) and reports, per contact i "
         "(grain 0 on top), the mean, standard deviation (ddof = 0), min, max and quantiles of "
-        "the apparent mass P_{i,i+1} in g. Configurations are streamed in chunks by worker "
-        "processes (this one and forked children; one chunk runs without a fork): memory "
+        "the apparent mass P_{i,i+1} in g. Configurations are streamed in chunks by a pool "
+        "of worker processes (one chunk or one worker runs in this process): memory "
         "does not grow with the number of configurations, and no result depends on the "
         "chunk size or the number of workers. Quantiles are exact while the "
         "K*N values fit 64 MiB, else from a fixed-bin histogram per depth (its bin width, the "
@@ -134,9 +135,10 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--workers",
-        type=positive_int("workers", 8),
+        type=positive_int("workers", MAX_WORKERS),
         default=None,
-        help="worker processes, 1 .. 8 (default: the usable cores; results do not depend on it)",
+        help=f"worker processes, 1 .. {MAX_WORKERS} (default: the usable cores; results do "
+        "not depend on it)",
     )
     add_apparent_argument(p)
     g = p.add_mutually_exclusive_group()
@@ -193,6 +195,7 @@ class Progress:
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.ensemble import DEFAULT_QUANTILES, EnsembleSpec, run_ensemble
     from mumodel.numeric.errors import MuModelError
+    from mumodel.numeric.pool import default_workers, process_pool
 
     levels: tuple[float, ...] = (
         () if args.no_quantiles else tuple(args.quantiles or DEFAULT_QUANTILES)
@@ -208,17 +211,19 @@ def run(args: argparse.Namespace) -> int:
         overweight=args.overweight,
     )
     progress = Progress("never" if args.quiet else args.progress)
+    workers = default_workers() if args.workers is None else args.workers
     try:
-        st = run_ensemble(
-            spec,
-            chunk=args.chunk,
-            workers=args.workers,
-            progress=progress,
-            quantiles=levels,
-            convention=args.apparent,
-            quantile_method=args.quantile_method,
-            bins=args.bins,
-        )
+        with process_pool(workers if workers > 1 else 0) as executor:
+            st = run_ensemble(
+                spec,
+                chunk=args.chunk,
+                executor=executor,
+                progress=progress,
+                quantiles=levels,
+                convention=args.apparent,
+                quantile_method=args.quantile_method,
+                bins=args.bins,
+            )
     finally:
         progress.close()
     arrays = [st.mean, st.std, st.minimum, st.maximum, st.quantiles, st.quantile_resolution]

@@ -97,9 +97,10 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mumodel.numeric.envelope import envelope, witness
+    from mumodel.numeric.envelope import PARALLEL_GRAINS, envelope, witness
     from mumodel.numeric.errors import ParameterError
     from mumodel.numeric.limits import check_envelope_load
+    from mumodel.numeric.pool import process_pool, usable_cores
     from mumodel.numeric.progress import progress_bar
 
     check_envelope_load(args.grains, args.mass, args.overweight, NAMES)
@@ -131,8 +132,13 @@ def run(args: argparse.Namespace) -> int:
         )
         emit(args.format, ["i", "P", "F", "N", "W", "C", "Cw"], wrows, payload, header)
         return 0
-    with progress_bar(2 * args.grains, "envelope", quiet=args.quiet) as bar:
-        env = envelope(prob, progress=bar.update)
+    # the maxima in a worker while this process solves the minima, on two usable cores
+    helper = 1 if usable_cores() >= 2 and args.grains >= PARALLEL_GRAINS else 0
+    with (
+        progress_bar(2 * args.grains, "envelope", quiet=args.quiet) as bar,
+        process_pool(helper) as executor,
+    ):
+        env = envelope(prob, progress=bar.update, executor=executor)
     fm = prob.filled_mass()
     rows: list[list[Any]] = [
         [i, float(fm[i]), _cell(env.lower[i]), _cell(env.upper[i]), env.status_min[i],

@@ -17,13 +17,11 @@ The folder is built beside the target and moved into place only when every part 
 from __future__ import annotations
 
 import argparse
-import contextlib
 import re
 import shutil
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from types import SimpleNamespace
 from typing import Any
 
 from mumodel.numeric.cli.common import add_quiet_argument
@@ -236,6 +234,7 @@ def reproduce(
     from mumodel.numeric.errors import MuModelError
     from mumodel.numeric.formats import AUDIT_FILES
     from mumodel.numeric.io import staged_tree, write_json, write_text
+    from mumodel.numeric.pool import process_pool, result, run, usable_cores
     from mumodel.numeric.progress import progress_bar
 
     for s in skip:
@@ -244,18 +243,26 @@ def reproduce(
     parts = [p for p in PARTS if p not in skip]
     want_pdf = shutil.which("pdflatex") is not None if pdf is None else pdf
     res = ReproduceResult(Path(out), skipped=list(skip))
+    audit = "audit" in parts or "derivation" in parts  # the document's differences need it
+    # workers: one draws the figures while this process audits and derives, and with two
+    # usable cores another computes half of the audit
+    split = audit and usable_cores() >= 2
     with (
         staged_tree(out) as stage,
         progress_bar(len(parts), "reproduce", quiet) as progress,
-        _figures(stage / "figures", formats, only, "figures" in parts) as figures,
+        process_pool(("figures" in parts) + split) as pool,
     ):
+        figures = None
+        if "figures" in parts:  # drawn here at once when there is no pool
+            names = None if only is None else tuple(only)
+            args = (stage / "figures", tuple(formats), names)
+            figures = run(pool, "figures", _draw_figures, *args)
         entries: list[Any] = []
-        if "audit" in parts or "derivation" in parts:  # the document's differences need it
-            from mumodel.numeric.forked import usable_cores
+        if audit:
             from mumodel.symbolic.audit import render, run_audit
 
             progress.set_description("audit")
-            entries = list(run_audit(workers=usable_cores()))
+            entries = list(run_audit(executor=pool if split else None))
         if "derivation" in parts:
             from mumodel.symbolic.document import write_document
 
@@ -277,7 +284,7 @@ def reproduce(
             progress.update()
         if figures is not None:
             progress.set_description("figures")
-            res.findings, res.captions = figures.result()
+            res.findings, res.captions = result(figures, "figures")
             progress.update()
         write_json(
             stage / "summary.json",
@@ -292,30 +299,6 @@ def reproduce(
         res.files = [*found, "SUMMARY.md"]
         write_text(stage / "SUMMARY.md", summary_markdown(res))
     return res
-
-
-@contextlib.contextmanager
-def _figures(
-    out: Path, formats: Sequence[str], only: Sequence[str] | None, wanted: bool
-) -> Iterator[Any]:
-    """The figures, drawn in a forked process while this one derives and audits (two cores);
-    None when they are not wanted, or drawn here first when this process cannot fork.
-
-    The child draws into ``out`` (inside the staging tree) and sends back the figure findings
-    and captions; leaving the ``with`` block kills it if it still runs, before the staging
-    tree is removed.
-    """
-    from mumodel.numeric.forked import can_fork, forked, run_here
-
-    names = None if only is None else tuple(only)
-    if not wanted:
-        yield None
-    elif can_fork():
-        with forked(_draw_figures, out, tuple(formats), names, name="figures") as child:
-            yield child
-    else:  # the same error policy as the child's
-        done = run_here(_draw_figures, out, tuple(formats), names, name="figures")
-        yield SimpleNamespace(result=lambda: done)
 
 
 def _draw_figures(

@@ -16,6 +16,7 @@ from mumodel.numeric.cli.common import (
     seed_int,
 )
 from mumodel.numeric.paper import ENVELOPE, FIG4
+from mumodel.numeric.pool import MAX_WORKERS
 from mumodel.numeric.sampling.measure import DEFAULT_GRAINS, DEFAULT_SEED, ENSEMBLE_CONFIGS, MEASURE
 
 __all__ = ["MAX_CHAINS", "MAX_GRAINS", "register"]
@@ -26,7 +27,6 @@ MAX_CHAINS = 64
 MAX_SAMPLES = 1_000_000
 """Recorded draws per chain (memory: chains x draws x unknowns doubles)."""
 MAX_STEPS = 10**9
-MAX_WORKERS = 8
 DEFAULT_MAX_STEPS = 5_000_000
 
 
@@ -119,7 +119,7 @@ def register(sub: Any) -> None:
         type=positive_int("workers", MAX_WORKERS),
         default=1,
         help=f"worker processes, 1 .. {MAX_WORKERS} (default 1: one process steps all its "
-        "chains together, which is faster than forking for short columns)",
+        "chains together, which is faster than a process pool for short columns)",
     )
     p.add_argument(
         "--compare-ensemble",

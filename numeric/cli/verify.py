@@ -44,8 +44,8 @@ def run(args: argparse.Namespace) -> int:
             f"--paper must be at most {PAPER_MAX_BYTES} bytes (got "
             f"{args.paper.stat().st_size} bytes in {str(args.paper)!r})"
         )
-    from mumodel.numeric.forked import usable_cores
     from mumodel.numeric.paper import EQUATION_NUMBERS
+    from mumodel.numeric.pool import process_pool, usable_cores
     from mumodel.symbolic.audit import AuditConsistencyError, render, run_audit
     from mumodel.symbolic.derivation.checks import VerificationError
     from mumodel.symbolic.parsing.source import read_paper
@@ -62,7 +62,8 @@ def run(args: argparse.Namespace) -> int:
             )
 
     try:
-        entries = run_audit(args.paper, workers=usable_cores())
+        with process_pool(1 if usable_cores() >= 2 else 0) as pool:
+            entries = run_audit(args.paper, executor=pool)
     except (AuditConsistencyError, VerificationError) as exc:
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         print(f"mumodel: internal inconsistency: {first[:300]}", file=sys.stderr)

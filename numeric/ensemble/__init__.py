@@ -13,7 +13,7 @@ The parts, one module each:
 * :mod:`.bounds` -- bounds on the apparent mass over the parameter box;
 * :mod:`.sweep` -- one chunk: draws, the recursion over wide rows, partial statistics;
 * :mod:`.histogram` -- bins within a memory budget and quantiles from counts;
-* :mod:`.parallel` -- chunks swept by forked worker processes, folded in order;
+* :mod:`.parallel` -- chunks swept by an executor's workers, folded in order;
 * :mod:`.stats` -- :func:`run_ensemble`: the statistics, combined exactly.
 
 Examples
@@ -76,7 +76,7 @@ def ensemble_stats(
 
     They build (and so are validated by) an :class:`EnsembleSpec`; ``options`` are those of
     :func:`run_ensemble` (``quantiles``, ``convention``, ``quantile_method``, ``bins``,
-    ``workers``).
+    ``executor``).
 
     Examples
     --------

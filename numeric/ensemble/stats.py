@@ -14,15 +14,16 @@ two methods:
   lies within one bin width of the exact order statistic, and the bin width per depth is
   reported as ``quantile_resolution``.
 
-Chunks are swept by ``workers`` processes, this one and forked children (:mod:`.parallel`:
+Chunks are swept here or by the workers of an executor (:mod:`.parallel`; processes, since
 NumPy's reductions and scatter-adds hold the GIL, so threads would not run them side by
-side); each worker has its own scratch arrays and histogram counters, summed at the end.
+side); each task has its own scratch arrays and histogram counters, summed at the end.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from concurrent.futures import Executor
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -32,13 +33,7 @@ from numpy.typing import NDArray
 from mumodel.numeric.ensemble.bounds import box_center, histogram_bounds
 from mumodel.numeric.ensemble.draws import block_configs
 from mumodel.numeric.ensemble.histogram import DEFAULT_BINS, Histogram, histogram_bins
-from mumodel.numeric.ensemble.parallel import (
-    MAX_WORKERS,
-    default_workers,
-    plan_workers,
-    sweep_chunks,
-    value_store,
-)
+from mumodel.numeric.ensemble.parallel import sweep_chunks
 from mumodel.numeric.ensemble.spec import EnsembleSpec, check_int, check_levels
 from mumodel.numeric.ensemble.sweep import ChunkPart, Shift, chunk_configs, unit_configs
 from mumodel.numeric.errors import ParameterError
@@ -46,10 +41,8 @@ from mumodel.numeric.errors import ParameterError
 __all__ = [
     "CONVENTIONS",
     "DEFAULT_QUANTILES",
-    "MAX_WORKERS",
     "QUANTILE_BUDGET",
     "EnsembleStats",
-    "default_workers",
     "run_ensemble",
 ]
 
@@ -148,7 +141,7 @@ def run_ensemble(
     spec: EnsembleSpec,
     *,
     chunk: int | None = None,
-    workers: int | None = None,
+    executor: Executor | None = None,
     progress: Callable[[int, int], None] | None = None,
     quantiles: Sequence[float] = DEFAULT_QUANTILES,
     convention: str = "normal",
@@ -164,9 +157,10 @@ def run_ensemble(
     chunk : int, optional
         Configurations per chunk (rounded up to a multiple of the summation unit, and capped
         so a chunk's draws stay within 64 MiB); the results do not depend on it.
-    workers : int, optional
-        Worker processes, 1 .. :data:`MAX_WORKERS` (default: the usable cores); the results
-        do not depend on it.  Small ensembles (one chunk) run in process, without a fork.
+    executor : concurrent.futures.Executor, optional
+        Where the chunks are swept (:func:`mumodel.numeric.pool.process_pool`, say); in this
+        process without one, and for an ensemble of one chunk.  The results do not depend on
+        it.
     progress : callable, optional
         Called as ``progress(done, configs)`` after every chunk, in order.
     quantiles : sequence of float
@@ -198,9 +192,6 @@ def run_ensemble(
         )
     if chunk is not None:
         chunk = check_int("chunk", chunk, 1)
-    workers = (
-        default_workers() if workers is None else check_int("workers", workers, 1, MAX_WORKERS)
-    )
     k_total, n = spec.configs, spec.grains
     method = quantile_method
     if method == "auto":
@@ -223,10 +214,8 @@ def run_ensemble(
 
     unit = unit_configs(n)
     width = chunk_configs(n, k_total, chunk)
-    starts = list(range(0, k_total, width))
-    workers = plan_workers(workers, len(starts))
     if method == "exact":
-        store = value_store(n, k_total, shared=workers > 1)
+        store = np.empty((n, k_total))
 
     s1 = np.zeros(n)
     s2 = np.zeros(n)
@@ -242,7 +231,7 @@ def run_ensemble(
         if progress is not None:
             progress(part.stop, k_total)
 
-    counts = sweep_chunks(spec, width, unit, convention, shift, hist, store, workers, fold)
+    counts = sweep_chunks(spec, width, unit, convention, shift, hist, store, executor, fold)
 
     mean_z = s1 / k_total
     var_z = np.maximum(s2 / k_total - mean_z * mean_z, 0.0)

@@ -222,12 +222,14 @@ class Workspace:
         shift: Shift | None,
         unit: int | None = None,
         store: Array | None = None,
+        origin: int = 0,
     ) -> ChunkPart:
         """Sweep configurations ``start .. stop - 1``.
 
         ``unit`` (default: the block) divides the block, and with ``shift`` given ``start``
         is a multiple of it; ``shift`` is None only when ``store`` is given (the values
-        alone) and there is no histogram.
+        alone) and there is no histogram.  Column ``k - origin`` of ``store`` receives the
+        values of configuration ``k``.
         """
         n, b = self.spec.grains, self.block
         unit = b if unit is None else int(unit)
@@ -255,7 +257,9 @@ class Workspace:
             np.full(n, -np.inf),
         )
         for block, c0, c1, col in pieces:
-            self._block(block, c0, c1, col, convention, shift, unit, store, part, len(pieces))
+            self._block(
+                block, c0, c1, col, convention, shift, unit, store, origin, part, len(pieces)
+            )
         return part
 
     def _block(
@@ -268,6 +272,7 @@ class Workspace:
         shift: Shift | None,
         unit: int,
         store: Array | None,
+        origin: int,
         part: ChunkPart,
         pieces: int,
     ) -> None:
@@ -345,7 +350,7 @@ class Workspace:
                 np.minimum(part.vmin[j0:j1], low, out=part.vmin[j0:j1])
                 np.maximum(part.vmax[j0:j1], high, out=part.vmax[j0:j1])
             if store is not None:
-                store[j0:j1, k0 : k0 + w] = y
+                store[j0:j1, k0 - origin : k0 - origin + w] = y
             if shift is None:
                 continue
             z = mu  # mu and sigma are no longer needed: z and the bins take their place

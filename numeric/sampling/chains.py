@@ -1,13 +1,14 @@
-"""Independent hit-and-run chains run by worker processes.
+"""Independent hit-and-run chains, run here or by an executor's workers.
 
-With ``W`` workers the process forks ``W - 1`` children (:mod:`mumodel.numeric.forked`, the
-ensemble's machinery) and runs chains itself too: worker ``k`` runs chains ``k, k + W, ...``
-(stepped together, :func:`~.hitandrun.advance`) and sends their new states and draws back.
-A chain depends only on the seed, its number and the polytope (:mod:`.hitandrun`; BLAS runs
-on one thread in every worker, so its sums are the same everywhere and the workers do not
-compete for the cores through its threads), and the parent files every result under its
-chain's number, so the draws are the same, bit for bit, for any number of workers.  One
-worker, or a process where forking is unsafe, runs every chain in process.
+The chains are dealt to ``W`` groups (``workers``): group ``k`` holds chains ``k, k + W,
+...``, stepped together (:func:`~.hitandrun.advance`), and each group is one task of the
+executor (:mod:`mumodel.numeric.pool`; without one the groups run here, one after the
+other).  A chain depends only on the seed, its number and the polytope (:mod:`.hitandrun`;
+BLAS runs on one thread in every task, so its sums are the same everywhere and the workers
+do not compete for the cores through its threads), and every result is filed under its
+chain's number, so the draws are the same, bit for bit, for any number of groups and any
+executor.  Without an executor, ``workers > 1`` starts a process pool of that many workers
+for the call (:func:`~mumodel.numeric.pool.process_pool`).
 
 Examples
 --------
@@ -25,12 +26,14 @@ from __future__ import annotations
 
 import contextlib
 from collections.abc import Callable, Sequence
+from concurrent.futures import Executor
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 from threadpoolctl import threadpool_limits
 
-from mumodel.numeric.forked import can_fork, forked, ready, run_here
+from mumodel.numeric.pool import process_pool, result, run
 from mumodel.numeric.sampling.hitandrun import ChainState, advance, start, warm_up
 from mumodel.numeric.sampling.polytope import Chart
 
@@ -40,55 +43,72 @@ Array = NDArray[np.float64]
 
 
 def _spread(
-    jobs: Sequence[int], work: Callable[[Sequence[int]], list[object]], workers: int
-) -> dict[int, object]:
-    """``{j: result}`` for every job; ``work(group)`` returns the results of a group of jobs,
-    and worker ``k`` runs the group ``jobs[k::W]`` (see the module docstring).  The result
-    does not depend on ``workers``."""
+    jobs: Sequence[int],
+    work: Callable[..., list[Any]],
+    args: Callable[[Sequence[int]], tuple[Any, ...]],
+    workers: int,
+    executor: Executor | None,
+) -> dict[int, Any]:
+    """``{j: result}`` for every job; ``work(*args(group))`` returns the results of a group
+    of jobs, and group ``k`` is ``jobs[k::W]`` (see the module docstring).  The result does
+    not depend on ``workers`` or ``executor``."""
     w = max(1, min(int(workers), len(jobs)))
-    if w == 1 or not can_fork():
-        return dict(zip(jobs, run_here(work, jobs, name="sampling chains"), strict=True))
-
-    def serve(k: int) -> list[object]:
-        return work(jobs[k::w])
-
-    out: dict[int, object] = {}
+    groups = [jobs[k::w] for k in range(w)]
     with contextlib.ExitStack() as stack:
-        live = {
-            stack.enter_context(forked(serve, k, name=f"sampling worker {k}")): k
-            for k in range(1, w)
-        }
-        out.update(zip(jobs[0::w], run_here(serve, 0, name="sampling worker 0"), strict=True))
-        while live:
-            for child in ready(list(live)):
-                k = live.pop(child)
-                out.update(zip(jobs[k::w], child.result(), strict=True))
+        if executor is None and w > 1:
+            executor = stack.enter_context(process_pool(w))
+        tasks = [run(executor, "sampling chains", work, *args(g)) for g in groups]
+        out: dict[int, Any] = {}
+        for group, task in zip(groups, tasks, strict=True):
+            done: list[Any] = result(task, "sampling chains")
+            out.update(zip(group, done, strict=True))
     return out
 
 
+def _warm_up(ch: Chart, seed: int, group: Sequence[int], steps: int) -> list[ChainState]:
+    with threadpool_limits(1, user_api="blas"):
+        return list(warm_up(ch, [start(ch, seed, j) for j in group], steps))
+
+
+def _advance(
+    ch: Chart, states: Sequence[ChainState], draws: int, thin: int
+) -> list[tuple[ChainState, Array]]:
+    with threadpool_limits(1, user_api="blas"):
+        new, ys = advance(ch, list(states), draws, thin)
+    return list(zip(new, ys, strict=True))
+
+
 def start_chains(
-    ch: Chart, seed: int, chains: int, warm_up_steps: int, workers: int
+    ch: Chart,
+    seed: int,
+    chains: int,
+    warm_up_steps: int,
+    workers: int,
+    executor: Executor | None = None,
 ) -> list[ChainState]:
-    """Every chain's start and warm-up (:func:`~.hitandrun.warm_up`)."""
-
-    def work(group: Sequence[int]) -> list[object]:
-        with threadpool_limits(1, user_api="blas"):
-            return list(warm_up(ch, [start(ch, seed, j) for j in group], warm_up_steps))
-
-    done = _spread(range(chains), work, workers)
-    return [done[j] for j in range(chains)]  # type: ignore[misc]
+    """Every chain's start and warm-up (:func:`~.hitandrun.warm_up`), in ``workers`` groups
+    (on ``executor`` when given)."""
+    done = _spread(
+        range(chains), _warm_up, lambda g: (ch, seed, list(g), warm_up_steps), workers, executor
+    )
+    return [done[j] for j in range(chains)]
 
 
 def extend_chains(
-    ch: Chart, states: Sequence[ChainState], draws: int, thin: int, workers: int
+    ch: Chart,
+    states: Sequence[ChainState],
+    draws: int,
+    thin: int,
+    workers: int,
+    executor: Executor | None = None,
 ) -> tuple[list[ChainState], Array]:
     """``draws`` more recorded states of every chain: ``(new states, (chains, draws, d))``."""
-
-    def work(group: Sequence[int]) -> list[object]:
-        with threadpool_limits(1, user_api="blas"):
-            new, ys = advance(ch, [states[j] for j in group], draws, thin)
-        return list(zip(new, ys, strict=True))
-
-    done = _spread(range(len(states)), work, workers)
-    pairs: list[tuple[ChainState, Array]] = [done[j] for j in range(len(states))]  # type: ignore[misc]
+    done = _spread(
+        range(len(states)),
+        _advance,
+        lambda g: (ch, [states[j] for j in g], draws, thin),
+        workers,
+        executor,
+    )
+    pairs: list[tuple[ChainState, Array]] = [done[j] for j in range(len(states))]
     return [p[0] for p in pairs], np.stack([p[1] for p in pairs])

@@ -22,11 +22,12 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Callable, Sequence
+from concurrent.futures import Executor
 from pathlib import Path
 from typing import Any
 
-from mumodel.numeric.forked import can_fork, forked, run_here
 from mumodel.numeric.paper import stated_number_id
+from mumodel.numeric.pool import call, result, run
 from mumodel.symbolic.audit.claims import (
     claim_fig4_max,
     claim_fig6,
@@ -67,19 +68,18 @@ def _failed(entry_id: str, source: str, why: str) -> AuditEntry:
     return AuditEntry(entry_id, source, "(not read)", "(not computed)", "ambiguous", why)
 
 
-def run_audit(paper: Path | None = None, *, workers: int = 1) -> list[AuditEntry]:
+def run_audit(paper: Path | None = None, *, executor: Executor | None = None) -> list[AuditEntry]:
     """Audit the paper (default: the vendored copy) against the model.
 
     Parameters
     ----------
     paper : pathlib.Path, optional
         A LaTeX source of the paper; the vendored copy of ``mu-model.tex`` by default.
-    workers : int
-        1 (default) computes every entry here; 2 or more computes about half of them in a
-        forked process at the same time (when :func:`~mumodel.numeric.forked.can_fork`;
-        in-process otherwise).  The entries are the same either way; with 2 or more, an
-        unexpected error is an :class:`~mumodel.numeric.errors.InternalError` whichever
-        process meets it.
+    executor : concurrent.futures.Executor, optional
+        Without one (default) every entry is computed here; with one, about half of them are
+        computed by a worker of it at the same time (:mod:`mumodel.numeric.pool`).  The
+        entries are the same either way, and an unexpected error is the same
+        :class:`~mumodel.numeric.errors.InternalError` whichever process meets it.
 
     Returns
     -------
@@ -99,23 +99,19 @@ def run_audit(paper: Path | None = None, *, workers: int = 1) -> list[AuditEntry
     """
     source = read_paper(paper)
     if source.sha256 not in _RUNS:
-        if workers <= 1:
-            parts = _audit(source)
-        else:  # both halves under one error policy, forked or not (the same entries)
-            if can_fork():
-                with forked(_audit_part, source, _OTHER, name="audit") as child:
-                    halves = [run_here(_audit_part, source, _HERE, name="audit")]
-                    halves.append(child.result())
-            else:
-                halves = [run_here(_audit_part, source, None, name="audit")]
-            parts = []
-            for kind, got in halves:
-                if kind == "inconsistent":
-                    raise AuditConsistencyError(str(got))
-                if kind == "unverified":
-                    raise VerificationError(str(got))
-                parts.extend(got)
-            parts.sort(key=lambda part: part[0])
+        if executor is None:  # the error policy of a worker's half (numeric/pool.py)
+            halves = [call("audit", _audit_part, source, None)]
+        else:  # the same entries, in two halves
+            other = run(executor, "audit", _audit_part, source, _OTHER)
+            halves = [call("audit", _audit_part, source, _HERE), result(other, "audit")]
+        parts = []
+        for kind, got in halves:
+            if kind == "inconsistent":
+                raise AuditConsistencyError(str(got))
+            if kind == "unverified":
+                raise VerificationError(str(got))
+            parts.extend(got)
+        parts.sort(key=lambda part: part[0])
         _RUNS[source.sha256] = tuple(e for _, entries in parts for e in entries)
     return list(_RUNS[source.sha256])
 

@@ -344,17 +344,18 @@ def serial() -> list[AuditEntry]:
 def test_audit_in_two_processes_gives_the_same_entries(
     monkeypatch: pytest.MonkeyPatch, serial: list[AuditEntry]
 ) -> None:
-    """Half of the entries computed in a forked process: the same entries, in the same order,
+    """Half of the entries computed by a pool's worker: the same entries, in the same order,
     as all of them computed here (the process cache is emptied so both really run)."""
-    from mumodel.numeric.forked import can_fork, children_started
+    from mumodel.numeric.pool import children_started, process_pool
     from mumodel.symbolic.audit import entries as audit_entries
 
-    assert can_fork()
     here = serial
     monkeypatch.setattr(audit_entries, "_RUNS", {})
     forks = children_started()
-    split = run_audit(workers=2)
-    assert children_started() == forks + 1  # the other half did run in a child
+    with process_pool(1) as pool:
+        assert pool is not None
+        split = run_audit(executor=pool)
+    assert children_started() == forks + 1  # the other half did run in a worker
     assert split == here
     assert [e.id for e in split] == list(EXPECTED)
 
@@ -363,13 +364,10 @@ def _with_a_thread_running(work: Callable[[], Any]) -> Any:
     """``work()`` while another thread runs (so nothing may fork)."""
     import threading
 
-    from mumodel.numeric.forked import can_fork
-
     stop = threading.Event()
     t = threading.Thread(target=stop.wait)
     t.start()
     try:
-        assert not can_fork()
         return work()
     finally:
         stop.set()
@@ -382,11 +380,19 @@ def test_audit_without_fork_gives_the_same_entries(
     from mumodel.symbolic.audit import entries as audit_entries
 
     monkeypatch.setattr(audit_entries, "_RUNS", {})
-    assert _with_a_thread_running(lambda: run_audit(workers=2)) == serial
+    assert _with_a_thread_running(_in_a_pool) == serial
+
+
+def _in_a_pool() -> Any:
+    """The audit with a pool of one worker: in process when one cannot be made."""
+    from mumodel.numeric.pool import process_pool
+
+    with process_pool(1) as pool:
+        return run_audit(executor=pool)
 
 
 def _without_fork() -> Any:
-    return _with_a_thread_running(lambda: run_audit(workers=2))
+    return _with_a_thread_running(_in_a_pool)
 
 
 @pytest.mark.parametrize("fork", [True, False])
@@ -405,7 +411,7 @@ def test_a_bug_in_either_half_is_the_same_internal_error(
         monkeypatch.setattr(audit_entries, "_RUNS", {})
         with monkeypatch.context() as m:
             m.setattr(audit_entries, name, broken)
-            audit = (lambda: run_audit(workers=2)) if fork else _without_fork
+            audit = _in_a_pool if fork else _without_fork
             with pytest.raises(InternalError, match="internal error: audit: KeyError: 'a bug'"):
                 audit()
 
@@ -423,4 +429,4 @@ def test_an_inconsistency_in_the_other_process_is_raised_here(
     monkeypatch.setattr(audit_entries, "_RUNS", {})
     monkeypatch.setattr(audit_entries, "eq_janss", broken)
     with pytest.raises(AuditConsistencyError, match="Janssen length disagree"):
-        run_audit(workers=2)
+        _in_a_pool()

@@ -1,5 +1,5 @@
-"""The ensemble on forked worker processes: when it forks, errors and signals in workers,
-progress in order, exact quantiles through shared memory, no child left behind."""
+"""The ensemble on a process pool: when it forks, errors and signals in workers, progress in
+order, exact quantiles from the workers' values, no child left behind."""
 
 from __future__ import annotations
 
@@ -21,9 +21,8 @@ from mumodel.numeric.cli import main
 from mumodel.numeric.cli.ensemble import Progress
 from mumodel.numeric.ensemble import BLOCK, EnsembleSpec, run_ensemble
 from mumodel.numeric.ensemble import sweep as sweep_module
-from mumodel.numeric.ensemble.parallel import plan_workers, value_store
-from mumodel.numeric.errors import InadmissibleError, ParameterError
-from mumodel.numeric.forked import children_started, forked
+from mumodel.numeric.errors import InadmissibleError
+from mumodel.numeric.pool import children_started, process_pool
 
 SPEC = EnsembleSpec(configs=4 * BLOCK + 11, grains=40, seed=21)
 """Five chunks of one block: enough for every worker to sweep some."""
@@ -47,41 +46,43 @@ def _same(a: object, b: object) -> None:
 
 @pytest.mark.parametrize("method", ["exact", "histogram", "auto"])
 def test_workers_fork_and_give_the_same_bits(method: str, parent_pid: int) -> None:
-    ref = run_ensemble(SPEC, workers=1, quantile_method=method)
+    ref = run_ensemble(SPEC, quantile_method=method)
     before = children_started()
-    for workers in (2, 3):
-        st = run_ensemble(SPEC, workers=workers, quantile_method=method)
+    for workers in (1, 2, 3):
+        with process_pool(workers) as pool:
+            st = run_ensemble(SPEC, executor=pool, quantile_method=method)
         _same(ref, st)
-    assert children_started() == before + 1 + 2  # W - 1 children per run: the parent works too
+    assert children_started() == before + 1 + 2 + 3  # the pools' workers, none beyond
 
 
-def test_one_chunk_or_one_worker_runs_without_a_fork(parent_pid: int) -> None:
+def test_one_chunk_runs_without_a_fork(parent_pid: int) -> None:
     before = children_started()
-    small = run_ensemble(EnsembleSpec(configs=BLOCK, grains=40, seed=21), workers=8)
-    one = run_ensemble(SPEC, workers=1)
-    big_chunk = run_ensemble(SPEC, workers=4, chunk=10 * BLOCK)
-    assert children_started() == before
-    _same(one, big_chunk)
+    with process_pool(8) as pool:
+        small = run_ensemble(EnsembleSpec(configs=BLOCK, grains=40, seed=21), executor=pool)
+        big_chunk = run_ensemble(SPEC, executor=pool, chunk=10 * BLOCK)
+    assert children_started() == before  # a pool forks at its first task
+    _same(run_ensemble(SPEC), big_chunk)
     assert small.configs == BLOCK
-    assert plan_workers(8, 1) == 1
-    assert plan_workers(8, 3) == 3
 
 
 def test_progress_comes_in_configuration_order(parent_pid: int) -> None:
     calls: list[tuple[int, int]] = []
-    run_ensemble(SPEC, workers=3, progress=lambda d, t: calls.append((d, t)))
+    with process_pool(3) as pool:
+        run_ensemble(SPEC, executor=pool, progress=lambda d, t: calls.append((d, t)))
     k = SPEC.configs
     assert calls == [(min(j * BLOCK, k), k) for j in range(1, 6)]
 
 
 def test_a_progress_bar_starts_no_thread_so_the_next_run_still_forks(parent_pid: int) -> None:
     bar = Progress("always", stream=io.StringIO())
-    run_ensemble(SPEC, workers=2, progress=bar)
+    with process_pool(2) as pool:
+        run_ensemble(SPEC, executor=pool, progress=bar)
     bar.close()
     assert threading.active_count() == 1  # tqdm's monitor thread was not started
     before = children_started()
-    run_ensemble(SPEC, workers=2)
-    assert children_started() == before + 1
+    with process_pool(2) as pool:
+        run_ensemble(SPEC, executor=pool)
+    assert children_started() == before + 2
 
 
 def test_the_shared_tqdm_bar_starts_no_monitor_thread() -> None:
@@ -113,37 +114,20 @@ def test_no_fork_while_another_thread_runs(parent_pid: int) -> None:
     t.start()
     try:
         before = children_started()
-        st = run_ensemble(SPEC, workers=2)
+        with process_pool(2) as pool:
+            assert pool is None  # in process
+            st = run_ensemble(SPEC, executor=pool)
         assert children_started() == before
     finally:
         stop.set()
         t.join()
-    _same(st, run_ensemble(SPEC, workers=2))
-
-
-def test_shared_values_are_written_by_a_child_in_place() -> None:
-    store = value_store(3, 4, shared=True)
-    store[:] = 0.0
-
-    def fill() -> None:
-        store[1, 2:] = 7.5
-
-    with forked(fill) as child:
-        child.result()
-    np.testing.assert_array_equal(store, [[0, 0, 0, 0], [0, 0, 7.5, 7.5], [0, 0, 0, 0]])
-    private = value_store(3, 4, shared=False)
-
-    def fill_private() -> None:
-        private[:] = 1.0
-
-    private[:] = 0.0
-    with forked(fill_private) as child:
-        child.result()
-    assert not private.any()  # the control: without shared memory the parent sees nothing
+    with process_pool(2) as pool:
+        _same(st, run_ensemble(SPEC, executor=pool))
 
 
 def _fail_in_children(monkeypatch: pytest.MonkeyPatch, how: str) -> None:
-    """Make every chunk a child sweeps fail as ``how`` says (the parent's own chunks run)."""
+    """Make every chunk a child sweeps fail as ``how`` says (the control: in the parent they
+    run)."""
     parent = os.getpid()
     original = sweep_module.Workspace.sweep
 
@@ -165,8 +149,9 @@ def test_an_inadmissible_configuration_in_a_worker_is_raised_in_the_parent(
     monkeypatch: pytest.MonkeyPatch, parent_pid: int
 ) -> None:
     _fail_in_children(monkeypatch, "inadmissible")
-    with pytest.raises(InadmissibleError) as exc:
-        run_ensemble(SPEC, workers=2)
+    run_ensemble(SPEC)  # here, the chunks sweep
+    with pytest.raises(InadmissibleError) as exc, process_pool(2) as pool:
+        run_ensemble(SPEC, executor=pool)
     assert str(exc.value).startswith("inadmissible: configuration ")
     assert str(exc.value).endswith(": contact (3,4) is not compressive")
 
@@ -175,7 +160,7 @@ def test_an_inadmissible_configuration_in_a_worker_is_raised_in_the_parent(
     ("how", "status", "message"),
     [
         ("inadmissible", 2, "mumodel: error: inadmissible: configuration "),
-        ("bug", 70, "mumodel: internal error: ensemble worker 1: ZeroDivisionError: float "),
+        ("bug", 70, "mumodel: internal error: ensemble worker: ZeroDivisionError: float "),
         ("kill", 70, "ended without a result: signal 9 (SIGKILL)"),
     ],
 )
@@ -195,12 +180,6 @@ def test_worker_failures_are_one_line_on_the_command_line(
     assert message in cap.err
     assert cap.err.count("\n") == 1
     assert "Traceback" not in cap.err
-
-
-def test_bad_worker_counts_are_refused() -> None:
-    for bad in (0, 9, 2.0):
-        with pytest.raises(ParameterError, match=r"workers must be an integer >= 1 and <= 8"):
-            run_ensemble(SPEC, workers=bad)  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize(
@@ -247,7 +226,7 @@ def test_a_stopped_run_leaves_no_worker_behind(
         assert not Path(f"/proc/{pid}").exists(), f"worker {pid} outlived the run"
 
 
-def test_the_benchmark_peak_counts_the_forked_workers() -> None:
+def test_the_benchmark_peak_counts_the_pool_workers() -> None:
     """The wrapper the benchmarks run adds (children) x (the largest child's peak) to the
     process's own peak; both parts are reported and parsed back."""
     argv = ["ensemble", "--configs", str(3 * BLOCK), "--grains", "300", "--workers", "3"]
@@ -261,13 +240,13 @@ def test_the_benchmark_peak_counts_the_forked_workers() -> None:
     assert proc.returncode == 0, proc.stderr
     values = dict(line.split("=") for line in proc.stderr.splitlines() if "=" in line)
     total, kids, child = (int(values[k]) for k in ("PEAK_KIB", "CHILDREN", "CHILD_PEAK_KIB"))
-    assert kids == 2
+    assert kids == 3  # the pool's workers (this process folds)
     assert child > 10 * 1024  # a child holds at least NumPy (and its scratch arrays)
     own = total - kids * child
     assert own > 10 * 1024
     peak, how = _peak(proc.stderr)
     assert peak == total / 1024
-    assert "+ 2 forked children x" in how
+    assert "+ 3 forked children x" in how
     one = subprocess.run(
         [sys.executable, "-c", _WRAPPER, "ensemble", "--configs", "10", "--grains", "5"],
         capture_output=True,

@@ -29,6 +29,7 @@ from mumodel.numeric.ensemble.sweep import Workspace
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import FIG2
+from mumodel.numeric.pool import process_pool
 from mumodel.numeric.solvers import solve
 
 MU = (0.63, 0.73)  # Sec. 2 of the paper (Fig. 2)
@@ -44,10 +45,10 @@ def test_results_are_exactly_the_same_for_every_chunk_size_and_worker_count(meth
     """Tolerance: none. Every statistic is bit for bit the same (the unit sums are added in
     configuration order, and every value is computed by the same elementwise operations)."""
     spec = EnsembleSpec(configs=5 * BLOCK + 37, grains=150, seed=11)
-    runs = [
-        run_ensemble(spec, chunk=chunk, workers=workers, quantile_method=method)
-        for chunk, workers in [(None, 1), (1, 1), (BLOCK, 2), (3 * BLOCK, 3), (10**6, 2), (1, 8)]
-    ]
+    runs = []
+    for chunk, workers in [(None, 1), (1, 1), (BLOCK, 2), (3 * BLOCK, 3), (10**6, 2), (1, 8)]:
+        with process_pool(workers if workers > 1 else 0) as pool:
+            runs.append(run_ensemble(spec, chunk=chunk, executor=pool, quantile_method=method))
     for other in runs[1:]:
         for a, b in zip(_fields(runs[0]), _fields(other), strict=True):
             np.testing.assert_array_equal(a, b)
@@ -55,8 +56,9 @@ def test_results_are_exactly_the_same_for_every_chunk_size_and_worker_count(meth
 
 def test_the_vertical_load_is_as_independent_of_chunks() -> None:
     spec = EnsembleSpec(configs=2 * BLOCK + 3, grains=70, seed=4, overweight=80.8)
-    a = run_ensemble(spec, chunk=BLOCK, workers=1, convention="vertical")
-    b = run_ensemble(spec, workers=2, convention="vertical")
+    a = run_ensemble(spec, chunk=BLOCK, convention="vertical")
+    with process_pool(2) as pool:
+        b = run_ensemble(spec, executor=pool, convention="vertical")
     for x, y in zip(_fields(a), _fields(b), strict=True):
         np.testing.assert_array_equal(x, y)
 

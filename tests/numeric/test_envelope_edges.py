@@ -33,6 +33,7 @@ from mumodel.numeric.envelope import (
     self_stress,
     witness,
 )
+from mumodel.numeric.pool import process_pool
 
 
 def _build(**kw: object) -> StaticProblem:
@@ -42,7 +43,7 @@ def _build(**kw: object) -> StaticProblem:
 
 
 def _env(**kw: object) -> Envelope:
-    return envelope(_build(**kw), workers=1)
+    return envelope(_build(**kw))
 
 
 def _balances(
@@ -76,7 +77,7 @@ def test_torque_ray_exists_exactly_when_both_bounds_reach_tan_half_complement(
     unbounded, finite = self_stress(prob)
     assert unbounded.all() == (shift > 0)
     assert finite.all() == (shift < 0)  # proven finite by the first grain's condition
-    env = envelope(prob, workers=1)
+    env = envelope(prob)
     assert ("unbounded" in env.status_max) == (shift > 0)
 
 
@@ -150,7 +151,7 @@ def test_minima_are_always_attained(kw: dict[str, object]) -> None:
 def test_finite_minimum_of_the_issue() -> None:
     """The issue's independent linear programme: 8.673 g at contact 0."""
     prob = _build(grains=12, mu_max=0.73, sigma_max=0.5, P0=0.0, torque=True, cones="coulomb")
-    env = envelope(prob, workers=1)
+    env = envelope(prob)
     assert env.lower[0] == pytest.approx(8.673, abs=5e-4)
     w = witness(prob, 0)
     assert w.P[0] == pytest.approx(env.lower[0], rel=1e-9)
@@ -289,11 +290,13 @@ def test_rolling_02_is_not_enough_without_overweight() -> None:
 # --- the two sweeps in two processes, progress ------------------------------------------
 
 
-def test_forked_sweeps_give_the_same_envelope_and_progress() -> None:
+def test_sweeps_in_two_processes_give_the_same_envelope_and_progress() -> None:
     prob = _build(grains=40, torque=True, cones="coulomb")
     seen: list[int] = []
-    a = envelope(prob, workers=2, progress=seen.append)
-    b = envelope(prob, workers=1)
+    with process_pool(1) as pool:
+        assert pool is not None
+        a = envelope(prob, executor=pool, progress=seen.append)
+    b = envelope(prob)
     assert sum(seen) == 2 * prob.grains
     np.testing.assert_array_equal(a.lower, b.lower)
     np.testing.assert_array_equal(a.upper, b.upper)

@@ -1,0 +1,225 @@
+"""Worker processes: a standard process pool, and one error policy for what runs in it.
+
+Every parallel computation of the package (the ensemble's chunks, the sampling chains, the
+envelope's maxima, the audit's halves, the figures of ``reproduce``) takes an optional
+:class:`concurrent.futures.Executor` and runs in this process without one.  Any executor
+does: :func:`process_pool` makes the one the command line uses (``--workers``), a
+:class:`concurrent.futures.ProcessPoolExecutor` with the ``fork`` start method, and a
+``distributed`` client's ``get_executor()`` works as well.  What is submitted is a
+module-level function with picklable arguments, wrapped in :func:`call`.
+
+The error policy is the same in a worker as in this process:
+
+* a :class:`~mumodel.numeric.errors.MuModelError` keeps its class and its message, on one
+  line (exit status 2, 70, ... on the command line, as in process);
+* any other exception becomes an :class:`~mumodel.numeric.errors.InternalError` naming the
+  task, the exception's type and its message, on one line (:func:`call`);
+* a worker that dies gives an ``InternalError`` naming its exit code or its signal
+  (:func:`result`) -- unless this process was itself stopped by a signal
+  (:mod:`.interrupt`), which is then raised instead.
+
+The pool's workers take the default action for SIGINT, SIGTERM and SIGHUP (a stop sent to
+the process group ends them at once), and leaving the ``with`` block of :func:`process_pool`
+through an exception (a stop, an error) kills the workers that still run, so none outlives
+the command.
+
+Examples
+--------
+>>> from mumodel.numeric.errors import ParameterError
+>>> with process_pool(1) as ex:
+...     result(ex.submit(call, "square", pow, 7, 2), "square")
+49
+>>> def refuse():
+...     raise ParameterError("grains must be an integer >= 1 (got 0)")
+>>> try:
+...     call("column", refuse)
+... except ParameterError as exc:
+...     print(type(exc).__name__, exc)
+ParameterError grains must be an integer >= 1 (got 0)
+>>> try:
+...     call("parse", int, "x")
+... except InternalError as exc:
+...     print(exc)
+internal error: parse: ValueError: invalid literal for int() with base 10: 'x'
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING, Any, TypeVar
+
+from mumodel.numeric.errors import InternalError, MuModelError
+from mumodel.numeric.interrupt import SIGNALS, raise_if_interrupted
+
+if TYPE_CHECKING:  # concurrent.futures and multiprocessing load when a computation runs
+    from concurrent.futures import Executor, Future
+
+__all__ = [
+    "MAX_WORKERS",
+    "call",
+    "children_started",
+    "default_workers",
+    "process_pool",
+    "result",
+    "run",
+    "usable_cores",
+]
+
+T = TypeVar("T")
+
+MAX_WORKERS = 8
+"""Most worker processes a command starts (``--workers``)."""
+
+_started: set[int] = set()
+"""Pids of the workers the pools of this process started (for :func:`children_started`)."""
+
+
+def usable_cores() -> int:
+    """The cores this process may run on (its CPU affinity), at least 1."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # pragma: no cover - platforms without affinity
+        return max(1, os.cpu_count() or 1)
+
+
+def default_workers() -> int:
+    """The cores this process may use, at most :data:`MAX_WORKERS`."""
+    return min(MAX_WORKERS, usable_cores())
+
+
+def children_started() -> int:
+    """How many worker processes the pools of this process have started so far (the
+    benchmarks count their memory)."""
+    return len(_started)
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split())
+
+
+def _rebuilt(cls: type[MuModelError], text: str) -> MuModelError:
+    try:
+        return cls(text)
+    except Exception:  # a class that cannot be built from a message alone
+        return MuModelError(text)
+
+
+def call(name: str, target: Callable[..., T], *args: Any) -> T:
+    """``target(*args)`` under the error policy of the module docstring (``name`` names the
+    task in an internal error).  Submit this, not ``target``: it runs in the worker."""
+    try:
+        return target(*args)
+    except MuModelError as exc:
+        raise _rebuilt(type(exc), _one_line(exc)) from None
+    except Exception as exc:
+        text = _one_line(exc)
+        kind = type(exc).__name__ + (f": {text}" if text else "")
+        raise InternalError(f"internal error: {name}: {kind}") from None
+
+
+def run(executor: Executor | None, name: str, target: Callable[..., T], *args: Any) -> Future[T]:
+    """``target(*args)`` submitted to ``executor`` through :func:`call`, or run here at once
+    when there is none (a finished future holds its result or its error)."""
+    from concurrent.futures import Future
+
+    if executor is not None:
+        future = executor.submit(call, name, target, *args)
+        # a process pool's own table of its workers (pid -> Process), for a dead one's end
+        future.workers = getattr(executor, "_processes", None)  # type: ignore[attr-defined]
+        return future
+    done: Future[T] = Future()
+    try:
+        done.set_result(call(name, target, *args))
+    except MuModelError as exc:
+        done.set_exception(exc)
+    return done
+
+
+def result(future: Future[T], name: str) -> T:
+    """What ``future`` holds, under the error policy (module docstring)."""
+    from concurrent.futures import BrokenExecutor
+
+    try:
+        return future.result()
+    except MuModelError as exc:
+        raise _rebuilt(type(exc), _one_line(exc)) from None
+    except BrokenExecutor:
+        raise_if_interrupted()  # a stop that ended the workers too is the stop, not an error
+        how = _how(getattr(future, "workers", None) or {})
+        raise InternalError(f"internal error: {name} ended without a result: {how}") from None
+    except Exception as exc:  # the executor's own failure (an argument it cannot send, ...)
+        text = _one_line(exc)
+        kind = type(exc).__name__ + (f": {text}" if text else "")
+        raise InternalError(f"internal error: {name}: {kind}") from None
+
+
+def _start_worker() -> None:
+    """In every worker of :func:`process_pool`: the default action for the stop signals."""
+    for sig in SIGNALS:
+        signal.signal(sig, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, SIGNALS)
+
+
+def _how(workers: dict[int, Any]) -> str:
+    """The exit code or signal of a worker that died (the one not stopped by the pool)."""
+    for p in list(workers.values()):  # a broken pool stops them all: wait for their ends
+        with contextlib.suppress(Exception):
+            p.join(timeout=1.0)
+    codes = [p.exitcode for p in list(workers.values()) if p.exitcode not in (None, 0)]
+    own = [c for c in codes if c != -signal.SIGTERM] or codes
+    if not own:
+        return "a worker process ended abruptly"
+    code = own[0]
+    if code < 0:
+        try:
+            name = signal.Signals(-code).name
+        except ValueError:
+            name = "unknown"
+        return f"signal {-code} ({name})"
+    return f"exit code {code}"
+
+
+def _kill(pool: Any) -> None:
+    """Kill the workers of a process pool that still run (SIGKILL) and wait for them."""
+    for p in list((pool._processes or {}).values()):
+        with contextlib.suppress(Exception):
+            p.kill()
+    pool.shutdown(wait=True, cancel_futures=True)
+
+
+@contextlib.contextmanager
+def process_pool(workers: int) -> Iterator[Executor | None]:
+    """A pool of ``workers`` processes for the block, or None (run in process) for none or
+    where forking is unsafe (no ``fork``, or another thread runs).
+
+    The workers are forked when the first task is submitted (all of them at once, before the
+    pool starts its own thread), so a block that submits nothing forks nothing.
+    """
+    import multiprocessing
+    import threading
+    from concurrent.futures import ProcessPoolExecutor
+
+    if (
+        workers < 1
+        or "fork" not in multiprocessing.get_all_start_methods()
+        or threading.active_count() > 1
+    ):
+        yield None
+        return
+    pool = ProcessPoolExecutor(
+        max_workers=workers,
+        mp_context=multiprocessing.get_context("fork"),
+        initializer=_start_worker,
+    )
+    try:
+        yield pool
+    except BaseException:
+        _started.update(pool._processes or ())  # the pool's workers, pid -> Process
+        _kill(pool)
+        raise
+    finally:
+        _started.update(pool._processes or ())
+        pool.shutdown(wait=True, cancel_futures=True)
