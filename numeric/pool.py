@@ -126,7 +126,11 @@ def run(executor: Executor | None, name: str, target: Callable[..., T], *args: A
     from concurrent.futures import Future
 
     if executor is not None:
-        future = executor.submit(call, name, target, *args)
+        try:
+            future = executor.submit(call, name, target, *args)
+        except Exception as exc:  # a broken pool refuses tasks: the future holds why
+            future = Future()
+            future.set_exception(exc)
         # a process pool's own table of its workers (pid -> Process), for a dead one's end
         future.workers = getattr(executor, "_processes", None)  # type: ignore[attr-defined]
         return future

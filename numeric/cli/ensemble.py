@@ -43,8 +43,8 @@ def register(sub: Any) -> None:
         f"{FIG2.grains} grains of {FIG2.mass:g} g at alpha = {FIG2.alpha_deg:g} deg, seed "
         f"{FIG2.seed}) and reports, per contact i "
         "(grain 0 on top), the mean, standard deviation (ddof = 0), min, max and quantiles of "
-        "the apparent mass P_{i,i+1} in g. Configurations are streamed in chunks by a pool "
-        "of worker processes (one chunk or one worker runs in this process): memory "
+        "the apparent mass P_{i,i+1} in g. Configurations are streamed in chunks by this "
+        "process and a pool of --workers - 1 more (one chunk runs here alone): memory "
         "does not grow with the number of configurations, and no result depends on the "
         "chunk size or the number of workers. Quantiles are exact while the "
         "K*N values fit 64 MiB, else from a fixed-bin histogram per depth (its bin width, the "
@@ -213,7 +213,7 @@ def run(args: argparse.Namespace) -> int:
     progress = Progress("never" if args.quiet else args.progress)
     workers = default_workers() if args.workers is None else args.workers
     try:
-        with process_pool(workers if workers > 1 else 0) as executor:
+        with process_pool(workers - 1) as executor:  # this process sweeps too
             st = run_ensemble(
                 spec,
                 chunk=args.chunk,

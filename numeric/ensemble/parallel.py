@@ -1,12 +1,17 @@
-"""The chunks of an ensemble swept by an executor's workers and folded in configuration order.
+"""The chunks of an ensemble swept here and by an executor's workers, folded in configuration
+order.
 
 Without an executor every chunk (whole blocks, :mod:`.sweep`) is swept here, one after the
 other, on one :class:`~.sweep.Workspace`.  With one (:mod:`mumodel.numeric.pool`), runs of
 consecutive chunks are tasks: a task sweeps its chunks on a workspace of its own and returns
 each chunk's partial statistics (unit sums and extremes, :class:`~.sweep.ChunkPart`), the
-histogram counters of the whole task and, for exact quantiles, the chunk's values.  At most
-:data:`WINDOW` tasks are submitted beyond the first not yet folded, so the partial results
-held here stay bounded whatever the number of configurations.
+histogram counters of the whole task and, for exact quantiles, the task's values.  The
+executor is given the tasks from the first on, one more whenever all of its tasks have
+started (so it holds about one waiting task beyond its busy workers) and at most
+:data:`WINDOW` beyond the first not yet folded, so the partial results held here stay
+bounded.  While the first is not done, this process sweeps the last task nobody has taken, on
+its own workspace, whose counters are the total and whose values go straight into the store:
+this process works too, and what it sweeps is never sent anywhere.
 
 The parts are folded in configuration order (``fold``, which adds the unit sums unit after
 unit and reports progress), the integer counters are summed and the extremes taken, so no
@@ -21,7 +26,6 @@ Examples
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Callable
 from concurrent.futures import Executor, Future
 from dataclasses import dataclass
@@ -38,6 +42,8 @@ __all__ = ["TASKS", "WINDOW", "sweep_chunks", "tasks_of"]
 
 Array = NDArray[np.float64]
 Counts = NDArray[np.int32]
+_Result = tuple[list[ChunkPart], Counts | None, Array | None]
+"""What a task returns: its chunks' parts, its counters, its values."""
 
 TASKS = 32
 """Chunks are grouped into at most this many tasks (one counter array comes back per task)."""
@@ -69,7 +75,7 @@ class _Job:
         return ws.sweep(start, stop, self.convention, self.shift, self.unit, store, origin)
 
 
-def _task(job: _Job, first: int, last: int) -> tuple[list[ChunkPart], Counts | None, Array | None]:
+def _task(job: _Job, first: int, last: int) -> _Result:
     """Chunks ``first .. last - 1`` on a workspace of their own (in a worker)."""
     ws = Workspace(job.spec, job.width, job.hist)
     origin = first * job.width
@@ -90,40 +96,48 @@ def sweep_chunks(
     executor: Executor | None,
     fold: Callable[[ChunkPart], None],
 ) -> Counts | None:
-    """Sweep every chunk of ``width`` configurations (on ``executor`` if given), calling
-    ``fold(part)`` in configuration order and writing the values into ``store`` when given;
-    returns the histogram counters (None without a histogram)."""
+    """Sweep every chunk of ``width`` configurations (here, and on ``executor`` if given),
+    calling ``fold(part)`` in configuration order and writing the values into ``store`` when
+    given; returns the histogram counters (None without a histogram)."""
     chunks = -(-spec.configs // width)
     job = _Job(spec, width, unit, convention, shift, hist, store is not None)
+    ws = Workspace(spec, width, hist)  # this process's: its counters are the total
     if executor is None or chunks == 1:
-        ws = Workspace(spec, width, hist)
         for j in range(chunks):
             fold(job.chunk(ws, j, store, 0))
         return ws.counts
+
     per = tasks_of(chunks)
-    bounds = [(j, min(j + per, chunks)) for j in range(0, chunks, per)]
-    total = None if hist is None else hist.new_counts()
-    pending: deque[tuple[int, Future[tuple[list[ChunkPart], Counts | None, Array | None]]]]
-    pending = deque()
-    ahead = iter(bounds)
-    try:
-        for first, last in ahead:
-            pending.append((first, run(executor, "ensemble worker", _task, job, first, last)))
-            if len(pending) > WINDOW:
-                break
-        while pending:
-            first, future = pending.popleft()
-            parts, counts, values = result(future, "ensemble worker")
-            if store is not None and values is not None:
-                store[:, first * width : first * width + values.shape[1]] = values
-            if total is not None and counts is not None:
-                total += counts  # integers: the order of the sum does not matter
-            for part in parts:
-                fold(part)
-            for nxt in ahead:
-                pending.append((nxt[0], run(executor, "ensemble worker", _task, job, *nxt)))
-                break
-    finally:
-        for _, future in pending:
-            future.cancel()
-    return total
+    tasks = [(j, min(j + per, chunks)) for j in range(0, chunks, per)]
+    lo, hi = 0, len(tasks)  # tasks[lo:hi] are not taken yet: the executor's from lo on,
+    got: dict[int, Future[_Result]] = {}  # this process's from hi - 1 down
+    remote: set[int] = set()
+    folded = 0
+    while folded < len(tasks):
+        # one more task for the executor whenever all of its own have started (a worker is
+        # free, or its queue is short), within the window
+        while (
+            lo < hi
+            and lo - folded < WINDOW
+            and all(got[k].running() or got[k].done() for k in remote)
+        ):
+            got[lo] = run(executor, "ensemble worker", _task, job, *tasks[lo])
+            remote.add(lo)
+            lo += 1
+        if lo < hi and not got[folded].done():  # sweep the last task here meanwhile
+            hi -= 1
+            parts = [job.chunk(ws, j, store, 0) for j in range(*tasks[hi])]
+            got[hi] = Future()
+            got[hi].set_result((parts, None, None))
+            continue
+        remote.discard(folded)
+        parts, counts, values = result(got.pop(folded), "ensemble worker")
+        first = tasks[folded][0] * width
+        if store is not None and values is not None:
+            store[:, first : first + values.shape[1]] = values
+        if ws.counts is not None and counts is not None:
+            ws.counts += counts  # integers: the order of the sum does not matter
+        for part in parts:
+            fold(part)
+        folded += 1
+    return ws.counts

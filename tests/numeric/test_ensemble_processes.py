@@ -240,13 +240,13 @@ def test_the_benchmark_peak_counts_the_pool_workers() -> None:
     assert proc.returncode == 0, proc.stderr
     values = dict(line.split("=") for line in proc.stderr.splitlines() if "=" in line)
     total, kids, child = (int(values[k]) for k in ("PEAK_KIB", "CHILDREN", "CHILD_PEAK_KIB"))
-    assert kids == 3  # the pool's workers (this process folds)
+    assert kids == 2  # the pool's workers (this process sweeps too)
     assert child > 10 * 1024  # a child holds at least NumPy (and its scratch arrays)
     own = total - kids * child
     assert own > 10 * 1024
     peak, how = _peak(proc.stderr)
     assert peak == total / 1024
-    assert "+ 3 forked children x" in how
+    assert "+ 2 forked children x" in how
     one = subprocess.run(
         [sys.executable, "-c", _WRAPPER, "ensemble", "--configs", "10", "--grains", "5"],
         capture_output=True,
