@@ -61,6 +61,7 @@ __all__ = [
     "MAX_WORKERS",
     "call",
     "children_started",
+    "default_stop_signals",
     "default_workers",
     "process_pool",
     "result",
@@ -160,8 +161,9 @@ def result(future: Future[T], name: str) -> T:
         raise InternalError(f"internal error: {name}: {kind}") from None
 
 
-def _start_worker() -> None:
-    """In every worker of :func:`process_pool`: the default action for the stop signals."""
+def default_stop_signals() -> None:
+    """In a worker process: the default action for the stop signals (a stop sent to the
+    process group ends it at once, without the parent's handlers)."""
     for sig in SIGNALS:
         signal.signal(sig, signal.SIG_DFL)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, SIGNALS)
@@ -216,7 +218,7 @@ def process_pool(workers: int) -> Iterator[Executor | None]:
     pool = ProcessPoolExecutor(
         max_workers=workers,
         mp_context=multiprocessing.get_context("fork"),
-        initializer=_start_worker,
+        initializer=default_stop_signals,
     )
     try:
         yield pool

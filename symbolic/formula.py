@@ -13,8 +13,10 @@ the model's result (:func:`mumodel.symbolic.derivation.results`, the results ``d
    evaluated at seeded random points of the admissible domain -- exactly in rational
    arithmetic where SymPy can decide, else at 50 digits -- and the verdict says which.
 
-All of the work on the untrusted formula runs in a forked child process that is killed after
-``timeout`` seconds, so neither the parser nor SymPy can hang the caller.
+All of the work on the untrusted formula runs in a child process (``multiprocessing``, forked)
+with its address space capped, killed after ``timeout`` seconds, so neither the parser nor
+SymPy can hang the caller or exhaust its memory.  It is its own process, never a pool's
+worker: the bound must hold even where a pool would run its tasks in process.
 
 Admissible domain of the random points: ``0 < alpha < pi/2`` (``alpha = 2 atan(t)``, ``t``
 rational in (1/20, 19/20)), ``0 < mu < tan(alpha)``, ``0 < mu_w < eta``, and positive
@@ -35,6 +37,7 @@ from typing import Any
 
 import sympy as sp
 
+from mumodel.numeric.pool import default_stop_signals
 from mumodel.symbolic.derivation import result
 from mumodel.symbolic.derivation.checks import VERIFY_SEED, exact_zero_at, rational_identity
 from mumodel.symbolic.latex.printer import paper_latex
@@ -392,6 +395,7 @@ def _limit_memory(extra_bytes: int) -> None:
 
 
 def _child(conn: Any, fn: Callable[..., Any], args: tuple[Any, ...]) -> None:
+    default_stop_signals()
     _limit_memory(2 * 1024**3)
     try:
         conn.send(("ok", fn(*args)))
