@@ -5,7 +5,8 @@ Without an executor every chunk (whole blocks, :mod:`.sweep`) is swept here, one
 other, on one :class:`~.sweep.Workspace`.  With one (:mod:`mumodel.numeric.pool`), runs of
 consecutive chunks are tasks: a task sweeps its chunks on a workspace of its own and returns
 each chunk's partial statistics (unit sums and extremes, :class:`~.sweep.ChunkPart`), the
-histogram counters of the whole task and, for exact quantiles, the task's values.  The
+histogram counters of the whole task (as :class:`Spans`) and, for exact quantiles, the task's
+values.  The
 executor is given the tasks from the first on, one more whenever all of its tasks have
 started (so it holds about one waiting task beyond its busy workers) and at most
 :data:`WINDOW` beyond the first not yet folded, so the partial results held here stay
@@ -29,6 +30,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from concurrent.futures import Executor, Future
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -38,11 +40,62 @@ from mumodel.numeric.ensemble.spec import EnsembleSpec
 from mumodel.numeric.ensemble.sweep import ChunkPart, Shift, Workspace
 from mumodel.numeric.pool import result, run
 
-__all__ = ["TASKS", "WINDOW", "sweep_chunks", "tasks_of"]
+__all__ = ["TASKS", "WINDOW", "Spans", "sweep_chunks", "tasks_of"]
 
 Array = NDArray[np.float64]
 Counts = NDArray[np.int32]
-_Result = tuple[list[ChunkPart], Counts | None, Array | None]
+
+
+@dataclass(frozen=True)
+class Spans:
+    """Histogram counters in little room: per depth, the bins from the first to the last that
+    count anything (``first``, ``stop``), their counts one depth after the other
+    (``values``, 16 bits when they fit).  A chunk's values fill a few of the bins of each
+    depth (about a tenth for the paper's Fig. 2 ensemble), so a task's counters are sent back
+    as these rather than as the whole array.
+
+    Examples
+    --------
+    >>> counts = np.array([0, 2, 0, 1, 0, 0, 0, 5], dtype=np.int32)  # two depths of 4 bins
+    >>> sp = Spans.of(counts, 4)
+    >>> sp.first.tolist(), sp.stop.tolist(), sp.values.tolist()
+    ([1, 3], [4, 4], [2, 0, 1, 5])
+    >>> total = np.ones(8, dtype=np.int32)
+    >>> sp.add_to(total, 4)
+    >>> total.tolist()
+    [1, 3, 1, 2, 1, 1, 1, 6]
+    """
+
+    first: NDArray[np.int64]
+    stop: NDArray[np.int64]
+    values: NDArray[np.integer[Any]]
+
+    @classmethod
+    def of(cls, counts: Counts, bins: int) -> Spans:
+        """The spans of ``counts`` (flat, depth-major, ``bins`` per depth)."""
+        rows = counts.reshape(-1, bins)
+        hit = rows != 0
+        first = np.where(hit.any(axis=1), hit.argmax(axis=1), 0)
+        stop = np.maximum(first, bins - hit[:, ::-1].argmax(axis=1))
+        wide = int(rows.max(initial=0)) > np.iinfo(np.uint16).max
+        values = np.concatenate(
+            [
+                rows[i, a:b]
+                for i, (a, b) in enumerate(zip(first.tolist(), stop.tolist(), strict=True))
+            ]
+        )
+        return cls(first, stop, values if wide else values.astype(np.uint16))
+
+    def add_to(self, counts: Counts, bins: int) -> None:
+        """Add these counters to ``counts`` (integers: exact in any order)."""
+        rows = counts.reshape(-1, bins)
+        k = 0
+        for i, (a, b) in enumerate(zip(self.first.tolist(), self.stop.tolist(), strict=True)):
+            rows[i, a:b] += self.values[k : k + b - a]
+            k += b - a
+
+
+_Result = tuple[list[ChunkPart], Spans | None, Array | None]
 """What a task returns: its chunks' parts, its counters, its values."""
 
 TASKS = 32
@@ -82,7 +135,8 @@ def _task(job: _Job, first: int, last: int) -> _Result:
     stop = min(last * job.width, job.spec.configs)
     store = np.empty((job.spec.grains, stop - origin)) if job.values else None
     parts = [job.chunk(ws, j, store, origin) for j in range(first, last)]
-    return parts, ws.counts, store
+    spans = None if ws.counts is None or job.hist is None else Spans.of(ws.counts, job.hist.bins)
+    return parts, spans, store
 
 
 def sweep_chunks(
@@ -135,8 +189,8 @@ def sweep_chunks(
         first = tasks[folded][0] * width
         if store is not None and values is not None:
             store[:, first : first + values.shape[1]] = values
-        if ws.counts is not None and counts is not None:
-            ws.counts += counts  # integers: the order of the sum does not matter
+        if ws.counts is not None and counts is not None and hist is not None:
+            counts.add_to(ws.counts, hist.bins)  # integers: the order does not matter
         for part in parts:
             fold(part)
         folded += 1

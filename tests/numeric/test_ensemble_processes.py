@@ -21,6 +21,7 @@ from mumodel.numeric.cli import main
 from mumodel.numeric.cli.ensemble import Progress
 from mumodel.numeric.ensemble import BLOCK, EnsembleSpec, run_ensemble
 from mumodel.numeric.ensemble import sweep as sweep_module
+from mumodel.numeric.ensemble.parallel import Spans
 from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.pool import children_started, process_pool
 
@@ -256,3 +257,22 @@ def test_the_benchmark_peak_counts_the_pool_workers() -> None:
     )
     assert "CHILDREN=0" in one.stderr  # one chunk: no fork, nothing added
     assert _peak(one.stderr)[1] == ""
+
+
+def test_counters_sent_as_spans_add_up_to_the_same_integers() -> None:
+    """A task's counters travel as spans of bins (16 bits when they fit): added to a total
+    they give exactly the sum of the whole arrays, for empty depths and counts beyond 2^16
+    too (the control: the plain array sum)."""
+    rng = np.random.default_rng(5)
+    bins = 16
+    for high in (3, 70_000):
+        counts = np.zeros(6 * bins, dtype=np.int32)
+        counts[rng.integers(0, counts.size, 20)] = rng.integers(1, high, 20)
+        counts[2 * bins : 3 * bins] = 0  # a depth that counted nothing
+        spans = Spans.of(counts, bins)
+        assert spans.values.dtype == (np.uint16 if high < 2**16 else np.int32)
+        assert spans.values.size <= counts.size
+        total = rng.integers(0, 100, counts.size).astype(np.int32)
+        expected = total + counts
+        spans.add_to(total, bins)
+        np.testing.assert_array_equal(total, expected)
