@@ -1,14 +1,13 @@
 """Independent hit-and-run chains, run here or by an executor's workers.
 
 The chains are dealt to ``W`` groups (``workers``): group ``k`` holds chains ``k, k + W,
-...``, stepped together (:func:`~.hitandrun.advance`), and each group is one task of the
-executor (:mod:`mumodel.numeric.pool`; without one the groups run here, one after the
-other).  A chain depends only on the seed, its number and the polytope (:mod:`.hitandrun`;
-BLAS runs on one thread in every task, so its sums are the same everywhere and the workers
-do not compete for the cores through its threads), and every result is filed under its
-chain's number, so the draws are the same, bit for bit, for any number of groups and any
-executor.  Without an executor, ``workers > 1`` starts a process pool of that many workers
-for the call (:func:`~mumodel.numeric.pool.process_pool`).
+...``, stepped together (:func:`~.hitandrun.advance`).  Group 0 runs here and every other
+group is one task of ``executor`` (:mod:`mumodel.numeric.pool`); without one, ``workers > 1``
+starts a process pool of ``workers - 1`` for the call, as ``mumodel sample --workers`` does.
+A chain depends only on the seed, its number and the polytope (:mod:`.hitandrun`; BLAS runs
+on one thread in every task, so its sums are the same everywhere and the workers do not
+compete for the cores through its threads), and every result is filed under its chain's
+number, so the draws are the same, bit for bit, for any number of groups and any executor.
 
 Examples
 --------
@@ -56,8 +55,9 @@ def _spread(
     groups = [jobs[k::w] for k in range(w)]
     with contextlib.ExitStack() as stack:
         if executor is None and w > 1:
-            executor = stack.enter_context(process_pool(w))
-        tasks = [run(executor, "sampling chains", work, *args(g)) for g in groups]
+            executor = stack.enter_context(process_pool(w - 1))
+        tasks = [run(executor, "sampling chains", work, *args(g)) for g in groups[1:]]
+        tasks.insert(0, run(None, "sampling chains", work, *args(groups[0])))  # here
         out: dict[int, Any] = {}
         for group, task in zip(groups, tasks, strict=True):
             done: list[Any] = result(task, "sampling chains")
