@@ -6,13 +6,13 @@ other, on one :class:`~.sweep.Workspace`.  With one (:mod:`mumodel.numeric.pool`
 consecutive chunks are tasks: a task sweeps its chunks on a workspace of its own and returns
 each chunk's partial statistics (unit sums and extremes, :class:`~.sweep.ChunkPart`), the
 histogram counters of the whole task (as :class:`Spans`) and, for exact quantiles, the task's
-values.  The
-executor is given the tasks from the first on, one more whenever all of its tasks have
-started (so it holds about one waiting task beyond its busy workers) and at most
-:data:`WINDOW` beyond the first not yet folded, so the partial results held here stay
-bounded.  While the first is not done, this process sweeps the last task nobody has taken, on
-its own workspace, whose counters are the total and whose values go straight into the store:
-this process works too, and what it sweeps is never sent anywhere.
+values.  The executor is given the tasks from the first on, one per worker (its
+``_max_workers`` where it has one, as ``ProcessPoolExecutor`` does; else one), the next as
+soon as one of them is done, and at most :data:`WINDOW` beyond the first not yet folded, so
+the partial results held here stay bounded.  While the first is not done, this process sweeps
+the last task nobody has taken, on its own workspace, whose counters are the total and whose
+values go straight into the store: this process works too, and what it sweeps is never sent
+anywhere.
 
 The parts are folded in configuration order (``fold``, which adds the unit sums unit after
 unit and reports progress), the integer counters are summed and the extremes taken, so no
@@ -27,6 +27,7 @@ Examples
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 from concurrent.futures import Executor, Future
 from dataclasses import dataclass
@@ -161,37 +162,93 @@ def sweep_chunks(
             fold(job.chunk(ws, j, store, 0))
         return ws.counts
 
-    per = tasks_of(chunks)
-    tasks = [(j, min(j + per, chunks)) for j in range(0, chunks, per)]
-    lo, hi = 0, len(tasks)  # tasks[lo:hi] are not taken yet: the executor's from lo on,
-    got: dict[int, Future[_Result]] = {}  # this process's from hi - 1 down
-    remote: set[int] = set()
-    folded = 0
-    while folded < len(tasks):
-        # one more task for the executor whenever all of its own have started (a worker is
-        # free, or its queue is short), within the window
-        while (
-            lo < hi
-            and lo - folded < WINDOW
-            and all(got[k].running() or got[k].done() for k in remote)
-        ):
-            got[lo] = run(executor, "ensemble worker", _task, job, *tasks[lo])
-            remote.add(lo)
-            lo += 1
-        if lo < hi and not got[folded].done():  # sweep the last task here meanwhile
-            hi -= 1
-            parts = [job.chunk(ws, j, store, 0) for j in range(*tasks[hi])]
-            got[hi] = Future()
-            got[hi].set_result((parts, None, None))
-            continue
-        remote.discard(folded)
-        parts, counts, values = result(got.pop(folded), "ensemble worker")
-        first = tasks[folded][0] * width
+    feed = _Feed(
+        [(j, min(j + tasks_of(chunks), chunks)) for j in range(0, chunks, tasks_of(chunks))],
+        executor,
+        job,
+    )
+    feed.start(getattr(executor, "_max_workers", 1))
+    while feed.folded < len(feed.tasks):
+        head = feed.head()
+        if head is None or not head.done():
+            k = feed.back()
+            if k is not None:  # sweep the last task nobody has taken, meanwhile
+                parts = [job.chunk(ws, j, store, 0) for j in range(*feed.tasks[k])]
+                feed.put(k, (parts, None, None))
+                continue
+        assert head is not None  # every task is taken: the first is someone's
+        parts, counts, values = result(head, "ensemble worker")
+        first = feed.tasks[feed.folded][0] * width
         if store is not None and values is not None:
             store[:, first : first + values.shape[1]] = values
         if ws.counts is not None and counts is not None and hist is not None:
             counts.add_to(ws.counts, hist.bins)  # integers: the order does not matter
         for part in parts:
             fold(part)
-        folded += 1
+        feed.next_folded()
     return ws.counts
+
+
+class _Feed:
+    """Hands the tasks out: to the executor from the first on, the next one as soon as one of
+    its own is done (from the future's callback, so no worker waits for this process), to this
+    process from the last on; and keeps their futures until they are folded."""
+
+    def __init__(self, tasks: list[tuple[int, int]], executor: Executor, job: _Job) -> None:
+        self.tasks, self.executor, self.job = tasks, executor, job
+        self.lock = threading.Lock()
+        self.lo, self.hi = 0, len(tasks)  # tasks[lo:hi] are not taken yet
+        self.folded = 0
+        self.got: dict[int, Future[_Result]] = {}
+        self.inflight = 0
+        self.width = 1
+
+    def start(self, workers: object) -> None:
+        """Keep ``workers`` tasks on the executor (its ``_max_workers`` when it says, else 1)."""
+        self.width = workers if isinstance(workers, int) and workers > 0 else 1
+        self._top_up()
+
+    def _top_up(self) -> None:
+        while True:
+            with self.lock:
+                if (
+                    self.inflight >= self.width
+                    or self.lo >= self.hi
+                    or self.lo - self.folded >= WINDOW
+                ):
+                    return
+                k = self.lo
+                self.lo += 1
+                self.inflight += 1
+                future = run(self.executor, "ensemble worker", _task, self.job, *self.tasks[k])
+                self.got[k] = future
+            future.add_done_callback(self._done)
+
+    def _done(self, future: Future[_Result]) -> None:
+        with self.lock:
+            self.inflight -= 1
+        self._top_up()
+
+    def head(self) -> Future[_Result] | None:
+        with self.lock:
+            return self.got.get(self.folded)
+
+    def back(self) -> int | None:
+        """The last task nobody has taken, now this process's (None when there is none)."""
+        with self.lock:
+            if self.lo >= self.hi:
+                return None
+            self.hi -= 1
+            return self.hi
+
+    def put(self, k: int, value: _Result) -> None:
+        done: Future[_Result] = Future()
+        done.set_result(value)
+        with self.lock:
+            self.got[k] = done
+
+    def next_folded(self) -> None:
+        with self.lock:
+            del self.got[self.folded]
+            self.folded += 1
+        self._top_up()
