@@ -131,8 +131,8 @@ class Workspace:
     """Scratch arrays of one worker, reused chunk after chunk (never shared by two workers).
 
     ``width`` is kept for the callers' sake: a workspace sweeps any range of
-    configurations, one block at a time.  ``counts``, if given, are the zeroed histogram
-    counters to add to (flat, :meth:`.Histogram.new_counts`'s shape).
+    configurations, one block at a time.  ``counts`` are its histogram counters (flat,
+    :meth:`.Histogram.new_counts`'s shape; None without a histogram).
     """
 
     def __init__(
@@ -140,7 +140,6 @@ class Workspace:
         spec: EnsembleSpec,
         width: int,
         hist: Histogram | None,
-        counts: NDArray[np.int32] | None = None,
     ) -> None:
         n = spec.grains
         self.spec = spec
@@ -158,8 +157,7 @@ class Workspace:
         self.high = np.empty(g)
         self.margin = np.empty(2 * g)
         self.hist = hist
-        # the histogram's counters: zeroed ones given (shared memory, say) or new ones
-        self.counts = None if hist is None else hist.new_counts() if counts is None else counts
+        self.counts = None if hist is None else hist.new_counts()
         # constants as 0-d arrays: NumPy takes them faster than Python floats
         (mlo, mhi), (slo, shi) = spec.mu_range, spec.sigma_range
         a = spec.alpha
