@@ -71,7 +71,7 @@ def add_chain_arguments(p: argparse.ArgumentParser, what: str) -> None:
         type=ranged("sample", "workers"),
         default=1,
         help=f"worker processes, {_R['workers']} (default 1: one process steps all its "
-        "chains together, which is faster than forking for short columns)",
+        "chains together, which is faster than a process pool for short columns)",
     )
     p.add_argument(
         "--sampler",

@@ -1,38 +1,37 @@
-"""The chunks of an ensemble swept by worker processes and folded in configuration order.
+"""The chunks of an ensemble swept here and by an executor's workers, folded in configuration
+order.
 
-With ``W`` workers the process forks ``W - 1`` children (:mod:`mumodel.numeric.forked`)
-and sweeps chunks itself too.  Chunks (whole blocks, :mod:`.sweep`) are handed out through
-one pipe of chunk numbers that every worker reads: whoever is free takes the next one, so
-the cores share the work whatever else runs on the machine.  The parent writes at most
-``3 W`` numbers beyond the first chunk not yet folded, so the partial results it holds stay
-bounded whatever the number of configurations.  A child sends each chunk's partial
-statistics (unit sums and extremes, :class:`~.sweep.ChunkPart`) back as it finishes it.
-What is large stays in memory mapped (shared) before the fork, which the children write in
-place: each child's histogram counters, and for exact quantiles every value
-(:func:`value_store`).
+Without an executor every chunk (whole blocks, :mod:`.sweep`) is swept here, one after the
+other, on one :class:`~.sweep.Workspace`.  With one (:mod:`mumodel.numeric.pool`), runs of
+consecutive chunks are tasks: a task sweeps its chunks on a workspace of its own and returns
+each chunk's partial statistics (unit sums and extremes, :class:`~.sweep.ChunkPart`), the
+histogram counters of the whole task (as :class:`Spans`) and, for exact quantiles, the task's
+values.  The executor is given the tasks from the first on, one per worker (its
+``_max_workers`` where it has one, as ``ProcessPoolExecutor`` does; else one), the next as
+soon as one of them is done, and at most :data:`WINDOW` beyond the first not yet folded, so
+the partial results held here stay bounded.  While the first is not done, this process sweeps
+the last task nobody has taken, on its own workspace, whose counters are the total and whose
+values go straight into the store: this process works too, and what it sweeps is never sent
+anywhere.
 
-The parent folds the parts in configuration order (``fold``, which adds the unit sums unit
-after unit and reports progress), sums the integer counters and takes the extremes, so no
-result depends on the number of workers or on which worker swept which chunk.  One chunk,
-one worker, or a process where forking is unsafe (another thread runs,
-:func:`~mumodel.numeric.forked.can_fork`) sweeps in process, without a fork.
+The parts are folded in configuration order (``fold``, which adds the unit sums unit after
+unit and reports progress), the integer counters are summed and the extremes taken, so no
+result depends on the executor, its number of workers, the task size or which worker swept
+which chunk.  One chunk is swept here even with an executor.
 
 Examples
 --------
->>> plan_workers(2, 1), plan_workers(1, 10)
-(1, 1)
->>> value_store(2, 3, shared=True).shape
-(2, 3)
+>>> tasks_of(13), tasks_of(1000)
+(1, 32)
 """
 
 from __future__ import annotations
 
-import contextlib
-import mmap
-import os
-import select
-import struct
+import threading
 from collections.abc import Callable
+from concurrent.futures import Executor, Future
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -40,43 +39,105 @@ from numpy.typing import NDArray
 from mumodel.numeric.ensemble.histogram import Histogram
 from mumodel.numeric.ensemble.spec import EnsembleSpec
 from mumodel.numeric.ensemble.sweep import ChunkPart, Shift, Workspace
-from mumodel.numeric.errors import InternalError
-from mumodel.numeric.forked import Child, can_fork, forked, ready, report, usable_cores
+from mumodel.numeric.pool import result, run
 
-__all__ = ["MAX_WORKERS", "default_workers", "plan_workers", "sweep_chunks", "value_store"]
+__all__ = ["TASKS", "WINDOW", "Spans", "sweep_chunks", "tasks_of"]
 
 Array = NDArray[np.float64]
 Counts = NDArray[np.int32]
 
-MAX_WORKERS = 8
-"""Most worker processes (each holds its own scratch arrays and counters)."""
 
-_TOKEN = struct.Struct("<q")
-"""A chunk number in the pipe (8 bytes: reads and writes of whole numbers are atomic)."""
+@dataclass(frozen=True)
+class Spans:
+    """Histogram counters in little room: per depth, the bins from the first to the last that
+    count anything (``first``, ``stop``), their counts one depth after the other
+    (``values``, 16 bits when they fit).  A chunk's values fill a few of the bins of each
+    depth (about a tenth for the paper's Fig. 2 ensemble), so a task's counters are sent back
+    as these rather than as the whole array.
 
-_PER_WRITE = 512
-"""Chunk numbers written at once (4096 bytes, ``PIPE_BUF``: one atomic write)."""
+    Examples
+    --------
+    >>> counts = np.array([0, 2, 0, 1, 0, 0, 0, 5], dtype=np.int32)  # two depths of 4 bins
+    >>> sp = Spans.of(counts, 4)
+    >>> sp.first.tolist(), sp.stop.tolist(), sp.values.tolist()
+    ([1, 3], [4, 4], [2, 0, 1, 5])
+    >>> total = np.ones(8, dtype=np.int32)
+    >>> sp.add_to(total, 4)
+    >>> total.tolist()
+    [1, 3, 1, 2, 1, 1, 1, 6]
+    """
+
+    first: NDArray[np.int64]
+    stop: NDArray[np.int64]
+    values: NDArray[np.integer[Any]]
+
+    @classmethod
+    def of(cls, counts: Counts, bins: int) -> Spans:
+        """The spans of ``counts`` (flat, depth-major, ``bins`` per depth)."""
+        rows = counts.reshape(-1, bins)
+        hit = rows != 0
+        first = np.where(hit.any(axis=1), hit.argmax(axis=1), 0)
+        stop = np.maximum(first, bins - hit[:, ::-1].argmax(axis=1))
+        wide = int(rows.max(initial=0)) > np.iinfo(np.uint16).max
+        values = np.concatenate(
+            [
+                rows[i, a:b]
+                for i, (a, b) in enumerate(zip(first.tolist(), stop.tolist(), strict=True))
+            ]
+        )
+        return cls(first, stop, values if wide else values.astype(np.uint16))
+
+    def add_to(self, counts: Counts, bins: int) -> None:
+        """Add these counters to ``counts`` (integers: exact in any order)."""
+        rows = counts.reshape(-1, bins)
+        k = 0
+        for i, (a, b) in enumerate(zip(self.first.tolist(), self.stop.tolist(), strict=True)):
+            rows[i, a:b] += self.values[k : k + b - a]
+            k += b - a
 
 
-def default_workers() -> int:
-    """The cores this process may use, at most :data:`MAX_WORKERS`."""
-    return min(MAX_WORKERS, usable_cores())
+_Result = tuple[list[ChunkPart], Spans | None, Array | None]
+"""What a task returns: its chunks' parts, its counters, its values."""
+
+TASKS = 32
+"""Chunks are grouped into at most this many tasks (one counter array comes back per task)."""
+
+WINDOW = 16
+"""Tasks submitted beyond the first one not yet folded."""
 
 
-def plan_workers(workers: int, chunks: int) -> int:
-    """The workers that will run: at most one per chunk, and 1 (in process) where forking is
-    unsafe."""
-    w = max(1, min(int(workers), int(chunks)))
-    return w if w > 1 and can_fork() else 1
+def tasks_of(chunks: int) -> int:
+    """Chunks per task: one, or as many as keep the tasks within :data:`TASKS`."""
+    return max(1, -(-int(chunks) // TASKS))
 
 
-def value_store(grains: int, configs: int, shared: bool) -> Array:
-    """``(grains, configs)`` doubles for the values, in memory the children share when
-    ``shared`` (an anonymous shared mapping: their writes are seen by the parent)."""
-    if not shared:
-        return np.empty((grains, configs))
-    buf = mmap.mmap(-1, grains * configs * 8)
-    return np.frombuffer(buf, dtype=np.float64).reshape(grains, configs)
+@dataclass(frozen=True)
+class _Job:
+    """What every task needs (sent to the workers once per task)."""
+
+    spec: EnsembleSpec
+    width: int
+    unit: int
+    convention: str
+    shift: Shift
+    hist: Histogram | None
+    values: bool
+
+    def chunk(self, ws: Workspace, j: int, store: Array | None, origin: int) -> ChunkPart:
+        start = j * self.width
+        stop = min(start + self.width, self.spec.configs)
+        return ws.sweep(start, stop, self.convention, self.shift, self.unit, store, origin)
+
+
+def _task(job: _Job, first: int, last: int) -> _Result:
+    """Chunks ``first .. last - 1`` on a workspace of their own (in a worker)."""
+    ws = Workspace(job.spec, job.width, job.hist)
+    origin = first * job.width
+    stop = min(last * job.width, job.spec.configs)
+    store = np.empty((job.spec.grains, stop - origin)) if job.values else None
+    parts = [job.chunk(ws, j, store, origin) for j in range(first, last)]
+    spans = None if ws.counts is None or job.hist is None else Spans.of(ws.counts, job.hist.bins)
+    return parts, spans, store
 
 
 def sweep_chunks(
@@ -87,151 +148,107 @@ def sweep_chunks(
     shift: Shift,
     hist: Histogram | None,
     store: Array | None,
-    workers: int,
+    executor: Executor | None,
     fold: Callable[[ChunkPart], None],
 ) -> Counts | None:
-    """Sweep every chunk of ``width`` configurations with ``workers`` workers (from
-    :func:`plan_workers`), calling ``fold(part)`` in configuration order; returns the
-    histogram counters summed over the workers (None without a histogram).
-
-    ``store``, when given, must come from :func:`value_store` with ``shared`` set if
-    ``workers > 1``.
-    """
-    k_total = spec.configs
-    chunks = -(-k_total // width)
-
-    def sweep(ws: Workspace, j: int) -> ChunkPart:
-        start = j * width
-        return ws.sweep(start, min(start + width, k_total), convention, shift, unit, store)
-
-    if workers <= 1:
-        ws = Workspace(spec, width, hist)
+    """Sweep every chunk of ``width`` configurations (here, and on ``executor`` if given),
+    calling ``fold(part)`` in configuration order and writing the values into ``store`` when
+    given; returns the histogram counters (None without a histogram)."""
+    chunks = -(-spec.configs // width)
+    job = _Job(spec, width, unit, convention, shift, hist, store is not None)
+    ws = Workspace(spec, width, hist)  # this process's: its counters are the total
+    if executor is None or chunks == 1:
         for j in range(chunks):
-            fold(sweep(ws, j))
+            fold(job.chunk(ws, j, store, 0))
         return ws.counts
-    return _Pool(spec, width, hist, sweep, chunks, workers, fold).run()
+
+    feed = _Feed(
+        [(j, min(j + tasks_of(chunks), chunks)) for j in range(0, chunks, tasks_of(chunks))],
+        executor,
+        job,
+    )
+    feed.start(getattr(executor, "_max_workers", 1))
+    while feed.folded < len(feed.tasks):
+        head = feed.head()
+        if head is None or not head.done():
+            k = feed.back()
+            if k is not None:  # sweep the last task nobody has taken, meanwhile
+                parts = [job.chunk(ws, j, store, 0) for j in range(*feed.tasks[k])]
+                feed.put(k, (parts, None, None))
+                continue
+        assert head is not None  # every task is taken: the first is someone's
+        parts, counts, values = result(head, "ensemble worker")
+        first = feed.tasks[feed.folded][0] * width
+        if store is not None and values is not None:
+            store[:, first : first + values.shape[1]] = values
+        if ws.counts is not None and counts is not None and hist is not None:
+            counts.add_to(ws.counts, hist.bins)  # integers: the order does not matter
+        for part in parts:
+            fold(part)
+        feed.next_folded()
+    return ws.counts
 
 
-def _take(fd: int, wait: bool) -> int | None:
-    """The next chunk number from the pipe; -1 when there is none now (``wait`` False), None
-    when the numbers have run out (the pipe is closed and empty)."""
-    while True:
-        try:
-            raw = os.read(fd, _TOKEN.size)
-        except BlockingIOError:
-            if not wait:
-                return -1
-            select.select([fd], [], [])
-            continue
-        if not raw:
-            return None
-        if len(raw) != _TOKEN.size:  # pragma: no cover - whole numbers are read atomically
-            raise InternalError("internal error: a chunk number was read in part")
-        return int(_TOKEN.unpack(raw)[0])
+class _Feed:
+    """Hands the tasks out: to the executor from the first on, the next one as soon as one of
+    its own is done (from the future's callback, so no worker waits for this process), to this
+    process from the last on; and keeps their futures until they are folded."""
 
+    def __init__(self, tasks: list[tuple[int, int]], executor: Executor, job: _Job) -> None:
+        self.tasks, self.executor, self.job = tasks, executor, job
+        self.lock = threading.Lock()
+        self.lo, self.hi = 0, len(tasks)  # tasks[lo:hi] are not taken yet
+        self.folded = 0
+        self.got: dict[int, Future[_Result]] = {}
+        self.inflight = 0
+        self.width = 1
 
-class _Pool:
-    """The parent's side: children, the pipe of chunk numbers, parts waiting to be folded."""
-
-    def __init__(
-        self,
-        spec: EnsembleSpec,
-        width: int,
-        hist: Histogram | None,
-        sweep: Callable[[Workspace, int], ChunkPart],
-        chunks: int,
-        workers: int,
-        fold: Callable[[ChunkPart], None],
-    ) -> None:
-        self.spec, self.width, self.hist, self.sweep = spec, width, hist, sweep
-        self.chunks, self.workers, self.fold = chunks, workers, fold
-        self.window = 3 * workers
-        self.issued = 0  # chunk numbers written to the pipe
-        self.folded = 0  # chunks folded, in order
-        self.waiting: dict[int, ChunkPart] = {}
-        self.shared: NDArray[np.int32] | None = None
-        if hist is not None:  # zeroed counters of every child, mapped before the fork
-            size = (workers - 1) * hist.grains * hist.bins
-            buf = mmap.mmap(-1, size * 4)
-            self.shared = np.frombuffer(buf, dtype=np.int32).reshape(workers - 1, -1)
-        self.read_fd = -1
-        self.write_fd = -1
-
-    def _counters(self, child: int) -> Counts | None:
-        """Child ``child``'s (1, 2, ...) histogram counters, in the shared block."""
-        return None if self.shared is None else self.shared[child - 1]
-
-    def _serve(self, child: int) -> None:
-        """A child: take chunk numbers until they run out, report each chunk's part; its
-        histogram counters are in shared memory, so nothing else goes back."""
-        ws = Workspace(self.spec, self.width, self.hist, self._counters(child))
-        while (j := _take(self.read_fd, wait=True)) is not None:
-            report((j, self.sweep(ws, j)))
+    def start(self, workers: object) -> None:
+        """Keep ``workers`` tasks on the executor (its ``_max_workers`` when it says, else 1)."""
+        self.width = workers if isinstance(workers, int) and workers > 0 else 1
+        self._top_up()
 
     def _top_up(self) -> None:
-        limit = min(self.chunks, self.folded + self.window)
-        while self.issued < limit:
-            stop = min(limit, self.issued + _PER_WRITE)
-            data = b"".join(_TOKEN.pack(j) for j in range(self.issued, stop))
-            os.write(self.write_fd, data)  # <= PIPE_BUF bytes: whole, never blocks here
-            self.issued = stop
-        if self.issued == self.chunks and self.write_fd >= 0:
-            os.close(self.write_fd)  # the numbers have run out: the readers see the end
-            self.write_fd = -1
+        while True:
+            with self.lock:
+                if (
+                    self.inflight >= self.width
+                    or self.lo >= self.hi
+                    or self.lo - self.folded >= WINDOW
+                ):
+                    return
+                k = self.lo
+                self.lo += 1
+                self.inflight += 1
+                future = run(self.executor, "ensemble worker", _task, self.job, *self.tasks[k])
+                self.got[k] = future
+            future.add_done_callback(self._done)
 
-    def _absorb(self, j: int, part: ChunkPart) -> None:
-        self.waiting[j] = part
-        while self.folded in self.waiting:
-            self.fold(self.waiting.pop(self.folded))
+    def _done(self, future: Future[_Result]) -> None:
+        with self.lock:
+            self.inflight -= 1
+        self._top_up()
+
+    def head(self) -> Future[_Result] | None:
+        with self.lock:
+            return self.got.get(self.folded)
+
+    def back(self) -> int | None:
+        """The last task nobody has taken, now this process's (None when there is none)."""
+        with self.lock:
+            if self.lo >= self.hi:
+                return None
+            self.hi -= 1
+            return self.hi
+
+    def put(self, k: int, value: _Result) -> None:
+        done: Future[_Result] = Future()
+        done.set_result(value)
+        with self.lock:
+            self.got[k] = done
+
+    def next_folded(self) -> None:
+        with self.lock:
+            del self.got[self.folded]
             self.folded += 1
-
-    def _receive(self, child: Child[None], live: list[Child[None]]) -> None:
-        kind, value = child.receive()
-        if kind == "report":
-            self._absorb(*value)
-        else:
-            live.remove(child)
-
-    def run(self) -> Counts | None:
-        self.read_fd, self.write_fd = os.pipe()
-        os.set_blocking(self.read_fd, False)
-        try:
-            with contextlib.ExitStack() as stack:
-                live: list[Child[None]] = [
-                    stack.enter_context(
-                        forked(
-                            self._serve,
-                            i,
-                            name=f"ensemble worker {i}",
-                            close_in_child=(self.write_fd,),
-                        )
-                    )
-                    for i in range(1, self.workers)
-                ]
-                self._top_up()
-                ws = Workspace(self.spec, self.width, self.hist)
-                while self.folded < self.chunks:
-                    for child in ready(live, 0):
-                        self._receive(child, live)
-                    self._top_up()
-                    j = _take(self.read_fd, wait=False)
-                    if j is not None and j >= 0:
-                        self._absorb(j, self.sweep(ws, j))
-                        continue
-                    if not live:
-                        raise InternalError("internal error: ensemble chunks left unswept")
-                    for child in ready(live):
-                        self._receive(child, live)
-                while live:  # every chunk is folded: wait for the children's ends (their
-                    self._receive(live[0], live)  # counters are complete only then)
-        finally:
-            for fd in (self.read_fd, self.write_fd):
-                if fd >= 0:
-                    os.close(fd)
-            self.read_fd = self.write_fd = -1
-        if ws.counts is None or self.shared is None:
-            return None
-        total = ws.counts
-        for counts in self.shared:  # integers: the order of the sum does not matter
-            total += counts
-        return total
+        self._top_up()

@@ -131,8 +131,8 @@ class Workspace:
     """Scratch arrays of one worker, reused chunk after chunk (never shared by two workers).
 
     ``width`` is kept for the callers' sake: a workspace sweeps any range of
-    configurations, one block at a time.  ``counts``, if given, are the zeroed histogram
-    counters to add to (flat, :meth:`.Histogram.new_counts`'s shape).
+    configurations, one block at a time.  ``counts`` are its histogram counters (flat,
+    :meth:`.Histogram.new_counts`'s shape; None without a histogram).
     """
 
     def __init__(
@@ -140,7 +140,6 @@ class Workspace:
         spec: EnsembleSpec,
         width: int,
         hist: Histogram | None,
-        counts: NDArray[np.int32] | None = None,
     ) -> None:
         n = spec.grains
         self.spec = spec
@@ -158,8 +157,7 @@ class Workspace:
         self.high = np.empty(g)
         self.margin = np.empty(2 * g)
         self.hist = hist
-        # the histogram's counters: zeroed ones given (shared memory, say) or new ones
-        self.counts = None if hist is None else hist.new_counts() if counts is None else counts
+        self.counts = None if hist is None else hist.new_counts()
         # constants as 0-d arrays: NumPy takes them faster than Python floats
         (mlo, mhi), (slo, shi) = spec.mu_range, spec.sigma_range
         a = spec.alpha
@@ -222,12 +220,14 @@ class Workspace:
         shift: Shift | None,
         unit: int | None = None,
         store: Array | None = None,
+        origin: int = 0,
     ) -> ChunkPart:
         """Sweep configurations ``start .. stop - 1``.
 
         ``unit`` (default: the block) divides the block, and with ``shift`` given ``start``
         is a multiple of it; ``shift`` is None only when ``store`` is given (the values
-        alone) and there is no histogram.
+        alone) and there is no histogram.  Column ``k - origin`` of ``store`` receives the
+        values of configuration ``k``.
         """
         n, b = self.spec.grains, self.block
         unit = b if unit is None else int(unit)
@@ -255,7 +255,9 @@ class Workspace:
             np.full(n, -np.inf),
         )
         for block, c0, c1, col in pieces:
-            self._block(block, c0, c1, col, convention, shift, unit, store, part, len(pieces))
+            self._block(
+                block, c0, c1, col, convention, shift, unit, store, origin, part, len(pieces)
+            )
         return part
 
     def _block(
@@ -268,6 +270,7 @@ class Workspace:
         shift: Shift | None,
         unit: int,
         store: Array | None,
+        origin: int,
         part: ChunkPart,
         pieces: int,
     ) -> None:
@@ -345,7 +348,7 @@ class Workspace:
                 np.minimum(part.vmin[j0:j1], low, out=part.vmin[j0:j1])
                 np.maximum(part.vmax[j0:j1], high, out=part.vmax[j0:j1])
             if store is not None:
-                store[j0:j1, k0 : k0 + w] = y
+                store[j0:j1, k0 - origin : k0 - origin + w] = y
             if shift is None:
                 continue
             z = mu  # mu and sigma are no longer needed: z and the bins take their place
