@@ -1,6 +1,7 @@
-"""The worked examples run as plain scripts.
+"""The gallery's examples run as plain scripts, and the docs build runs every one of them.
 
-Each script in ``examples/`` as a user runs it, ``python SCRIPT``, in a fresh
+The docs build executes the examples through sphinx-gallery (``docs/conf.py``); this is the
+other path: each script in ``examples/`` as a user runs it, ``python SCRIPT``, in a fresh
 process and an empty working folder, with warnings as errors.
 """
 
@@ -8,9 +9,11 @@ from __future__ import annotations
 
 import os
 import re
+import runpy
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -18,8 +21,28 @@ ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = sorted((ROOT / "examples").glob("*.py"))
 
 
+def _gallery_conf() -> dict[str, Any]:
+    conf = runpy.run_path(str(ROOT / "docs" / "conf.py"))
+    return dict(conf["sphinx_gallery_conf"])
+
+
 def test_examples_found() -> None:
     assert len(EXAMPLES) >= 6
+
+
+def test_docs_build_executes_every_example_and_fails_on_an_error() -> None:
+    conf = _gallery_conf()
+    assert (ROOT / "docs" / conf["examples_dirs"]).resolve() == ROOT / "examples"
+    pattern = re.compile(conf["filename_pattern"])
+    # sphinx-gallery matches the pattern against the script's path
+    assert [p.name for p in EXAMPLES if not pattern.search(str(p))] == []
+    assert conf["abort_on_example_error"] is True
+
+
+def test_generated_gallery_is_git_ignored() -> None:
+    ignored = (ROOT / ".gitignore").read_text(encoding="utf-8").splitlines()
+    assert f"/docs/{_gallery_conf()['gallery_dirs']}/" in ignored
+    assert "/docs/sg_execution_times.rst" in ignored
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
