@@ -6,10 +6,13 @@
 
 Each session installs the package with the extra it needs into its own virtual environment.
 ``nox`` (or ``./noxfile.py``) alone runs tests, lint and docs; the benchmarks run only when
-asked for.  The built pages are in ``docs/_build/html``.
+asked for.  The built pages are in ``docs/_build/html`` (the worked examples in
+``docs/_build/html/auto_examples/index.html``).
 """
 
 from __future__ import annotations
+
+import shutil
 
 import nox
 
@@ -45,8 +48,13 @@ def lint(session: nox.Session) -> None:
 
 @nox.session
 def docs(session: nox.Session) -> None:
-    """The documentation as CI builds it: HTML and the pages' doctests, warnings as errors."""
+    """The documentation as CI builds it: HTML and the pages' doctests, warnings as errors.
+
+    The gallery's pages are removed first, so that every example in ``examples/`` runs (the
+    build would otherwise run again only the scripts that changed).
+    """
     session.install("-e", ".[docs]")
+    shutil.rmtree("docs/auto_examples", ignore_errors=True)
     for builder in ("html", "doctest"):
         out = f"docs/_build/{builder}"
         session.run("python", "-m", "sphinx", "-W", "--keep-going", "-b", builder, "docs", out)
