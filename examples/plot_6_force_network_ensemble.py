@@ -13,6 +13,8 @@ Beside it, the μ-model ensemble on the same bounds: random friction coefficient
 packing solved exactly. The two are different measures, and the plot shows how different.
 """
 
+import textwrap
+
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -34,7 +36,7 @@ GRAINS = 6
 # and the moment balance when ``torque=True``). With ``RunSpec()`` the chains run until every
 # contact has R-hat and bulk and tail ESS within the limits.
 
-print("measure:", MEASURE)
+print(textwrap.fill(f"measure: {MEASURE}", 88))
 print(f"balances: the paper's force balances, eq. ({EQUATION_NUMBERS['eq2']}) (and moments)")
 runs = {}
 for torque in (False, True):
