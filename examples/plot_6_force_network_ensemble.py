@@ -87,8 +87,8 @@ for i in range(GRAINS):
 # --------
 # Mean (line) and 5-95 % band of every contact force against filled mass, inside the envelope
 # (dashed). The measures differ: under the flat measure the mean contact force is about
-# 100 g, well above the overweight, while the μ-model ensemble's mean stays near the
-# saturation of its packings, close to the overweight. The moment balance shrinks the
+# 100 g, well above the overweight, while the μ-model ensemble's mean stays close to the
+# overweight, as the solutions of Fig. 4 do. The moment balance shrinks the
 # admissible set (a polytope of lower dimension) and, in these top grains, moves the flat
 # measure's mean down towards the μ-model's; deeper in the column its lower bound grows with
 # the filled mass (the previous example).
