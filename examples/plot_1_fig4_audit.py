@@ -86,8 +86,8 @@ zoom.tick_params(labelsize="x-small")
 # %%
 # What the figure's finding says
 # ------------------------------
-# The data carry their findings: each compares a statement of the paper with the model and
-# names the audit entry on the same statement.
+# The data carry their verdicts: each compares a statement of the paper with the model, and
+# it is the audit's own judgement of that statement (one judgement, under the audit's id).
 
 (finding,) = data.findings
 top_peak = peak(top)
@@ -95,7 +95,7 @@ print(f"{finding.id}: {finding.status}")
 print(textwrap.fill(f"paper: {finding.printed}", 88))
 print(textwrap.fill(f"model: {finding.derived}", 88))
 print(f"largest value at contact {top_peak.index}, interior maximum: {top_peak.interior_value}")
-print(f"audit entry: {finding.audit_id}")
+print(f"audit entry: {finding.id}")
 
 # %%
 # The audit entry
@@ -106,7 +106,7 @@ print(f"audit entry: {finding.audit_id}")
 # the detail says where and by how much.
 
 entries = {entry.id: entry for entry in run_audit()}
-entry = entries[finding.audit_id]
+entry = entries[finding.id]
 print(f"{entry.id} ({entry.source}): {entry.status}")
 print(textwrap.fill(f"printed: {entry.printed}", 88))
 print(textwrap.fill(f"derived: {entry.derived}", 88))

@@ -53,6 +53,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 from mumodel.numeric.errors import InternalError, MuModelError
 from mumodel.numeric.interrupt import SIGNALS, raise_if_interrupted
+from mumodel.numeric.limits import WORKERS_MAX
 
 if TYPE_CHECKING:  # concurrent.futures and multiprocessing load when a computation runs
     from concurrent.futures import Executor, Future
@@ -71,7 +72,7 @@ __all__ = [
 
 T = TypeVar("T")
 
-MAX_WORKERS = 8
+MAX_WORKERS = WORKERS_MAX
 """Most worker processes a command starts (``--workers``)."""
 
 _started: set[int] = set()

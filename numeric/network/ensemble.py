@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Callable
+from concurrent.futures import Executor
 from dataclasses import dataclass
 
 import numpy as np
@@ -173,17 +174,21 @@ class NetworkRun:
 
 
 def sample_network(
-    npol: NetworkPolytope, spec: RunSpec, progress: Callable[[int], object] | None = None
+    npol: NetworkPolytope,
+    spec: RunSpec,
+    progress: Callable[[int], object] | None = None,
+    executor: Executor | None = None,
 ) -> NetworkRun:
     """Sample the flat measure on ``npol`` until its floor load and its f-distribution
-    converge (``progress`` as in :func:`~mumodel.numeric.sampling.run.run_chains`)."""
+    converge (``progress`` and ``executor`` as in
+    :func:`~mumodel.numeric.sampling.run.run_chains`)."""
     observe = _observables(npol.system)
 
     def reported(x: Array) -> Array:
         q, _ = observe(x)
         return q[_varying(q)]
 
-    out = run_chains(npol.chart, npol.load, spec, reported, "this packing", progress)
+    out = run_chains(npol.chart, npol.load, spec, reported, "this packing", progress, executor)
     q, names = observe(out.draws)
     keep = _varying(q)
     summary = out.summary

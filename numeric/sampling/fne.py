@@ -28,6 +28,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable
+from concurrent.futures import Executor
 from dataclasses import dataclass
 
 import numpy as np
@@ -177,14 +178,17 @@ def most_draws(fp: ForcePolytope, chains: int) -> int:
 
 
 def sample(
-    fp: ForcePolytope, spec: RunSpec, progress: Callable[[int], object] | None = None
+    fp: ForcePolytope,
+    spec: RunSpec,
+    progress: Callable[[int], object] | None = None,
+    executor: Executor | None = None,
 ) -> Run:
     """Sample the flat measure on ``fp`` until every contact's ``P`` converges
-    (:func:`.run.run_chains`; ``progress`` as there)."""
+    (:func:`.run.run_chains`; ``progress`` and ``executor`` as there)."""
     n = fp.problem.grains
     out = run_chains(
         fp.chart, fp.load, spec, lambda x: np.moveaxis(x[..., :n], -1, 0), "this column",
-        progress,
+        progress, executor,
     )  # fmt: skip
     return Run(fp, spec, out.draws, out.summary, out.thin, out.warm_up, out.steps,
                out.target_met, out.memory_capped)  # fmt: skip

@@ -12,6 +12,7 @@ histogram), so the same loop serves the column and any packing.
 from __future__ import annotations
 
 from collections.abc import Callable
+from concurrent.futures import Executor
 from dataclasses import dataclass
 
 import numpy as np
@@ -113,17 +114,21 @@ def _met(s: Summary, target: int) -> bool:
     )
 
 
-def _chains(ch: Chart, spec: RunSpec, warm: int, thin: int) -> Callable[[int], Array]:
+def _chains(
+    ch: Chart, spec: RunSpec, warm: int, thin: int, executor: Executor | None
+) -> Callable[[int], Array]:
     """Start and warm up ``spec``'s chains; returns ``extend(k)``, the next ``k`` recorded
     states of every chain ``(chains, k, d)``, by :mod:`.hitandrun` or by hopsy."""
     if spec.sampler == "hopsy":
         hop = HopsyChains(ch, spec.seed, spec.chains, warm)
         return lambda k: hop.advance(k, thin)
-    states: list[ChainState] = start_chains(ch, spec.seed, spec.chains, warm, spec.workers)
+    states: list[ChainState] = start_chains(
+        ch, spec.seed, spec.chains, warm, spec.workers, executor
+    )
 
     def extend(k: int) -> Array:
         nonlocal states
-        states, ys = extend_chains(ch, states, k, thin, spec.workers)
+        states, ys = extend_chains(ch, states, k, thin, spec.workers, executor)
         return ys
 
     return extend
@@ -136,13 +141,16 @@ def run_chains(
     reported: Callable[[Array], Array],
     what: str,
     progress: Callable[[int], object] | None = None,
+    executor: Executor | None = None,
 ) -> ChainRun:
     """Sample the flat measure on the chart ``ch`` (draws ``ch.point(y) * scale``).
 
     ``reported(draws)`` gives the quantities whose convergence the run waits for, ``(q,
     chains, draws)``; ``what`` names the polytope in the memory cap's message.
     ``progress(k)`` is called with the steps per chain done since its last call (warm-up
-    included); :meth:`RunSpec.budget` is their most.
+    included); :meth:`RunSpec.budget` is their most.  The chains run in ``spec.workers``
+    groups, on ``executor`` when one is given (a process pool, a dask client's executor):
+    the draws are the same for any.
     """
     d = ch.dimension
     size = int(ch.origin.shape[0])
@@ -155,7 +163,7 @@ def run_chains(
             f"{SAMPLE_DRAWS_BYTES_MAX >> 20} MiB)"
         )
     tick = progress if progress is not None else (lambda k: None)
-    extend = _chains(ch, spec, warm, thin)
+    extend = _chains(ch, spec, warm, thin, executor)
     tick(warm)
 
     def forces(ys: Array) -> Array:
