@@ -23,7 +23,7 @@ nox.options.default_venv_backend = "venv"
 @nox.session
 def tests(session: nox.Session) -> None:
     """The test suite (arguments after ``--`` go to pytest)."""
-    session.install("-e", ".[test,hopsy]")
+    session.install("-e", ".[test,hopsy,distributed]")
     session.run(
         "python",
         "-m",
