@@ -62,6 +62,11 @@ __all__ = [
     "FIT_GRAINS_MAX",
     "FORCE_MAX",
     "KJ_POINTS_MAX",
+    "PACK_GRAINS_MAX",
+    "PACK_LOAD_MAX",
+    "PACK_MU_MAX",
+    "PACK_STEPS_MAX",
+    "PACK_WIDTH_MAX",
     "PAPER_MAX_BYTES",
     "RANGES",
     "SOLVE_GRAINS_MAX",
@@ -124,6 +129,24 @@ WORKERS_MAX = 8
 NETWORK_RANK_UNKNOWNS_MAX = 6000
 """Largest network (unknowns, two per contact) whose rank ``mumodel network info`` computes:
 a dense SVD, about 10 s and 0.3 GiB at the cap; beyond, the rank is not reported."""
+
+PACK_GRAINS_MAX = 5000
+"""Most grains ``mumodel pack`` pours (time grows faster than the grains: 1000 grains settle in
+about 13 s of one core, measured; the benchmark states the time)."""
+
+PACK_WIDTH_MAX = 1000.0
+"""Widest box of ``mumodel pack``, in mean diameters."""
+
+PACK_MU_MAX = 10.0
+"""Largest friction coefficient of ``mumodel pack`` (physical ones are below 2)."""
+
+PACK_LOAD_MAX = 250.0
+"""Heaviest piston of ``mumodel pack``, g, about 300 mean grain masses: the engine's impulse
+solver settles a piston of 300 g on 40 grains (residual forces 4e-5 of its load) and does not
+settle one of 1000 g (measured)."""
+
+PACK_STEPS_MAX = 10**7
+"""Largest step cap of ``mumodel pack``."""
 
 SAMPLE_GRAINS_MAX = 200
 """Longest column ``mumodel sample`` takes: the chart's dense null space and rounding grow as
@@ -271,6 +294,14 @@ RANGES["network"] = {
     "mu": _ENVELOPE_COEFF,
     "density": Interval(0.0, FORCE_MAX, lo_open=True, unit="g per unit area"),
     "gap": Interval(0.0, 1.0, unit="mean radii"),
+}
+RANGES["pack"] = {
+    "grains": Interval(1, PACK_GRAINS_MAX, integer=True),
+    "width": Interval(2.0, PACK_WIDTH_MAX, unit="mean diameters"),
+    "polydispersity": Interval(0.0, 0.5),
+    "mu": Interval(0.0, PACK_MU_MAX),
+    "load": Interval(0.0, PACK_LOAD_MAX, lo_open=True, unit="g"),
+    "max-steps": Interval(1, PACK_STEPS_MAX, integer=True),
 }
 RANGES["sample"] = {
     **RANGES["envelope"],

@@ -48,9 +48,20 @@ from mumodel.numeric.errors import DataError
 from mumodel.numeric.io import write_csv
 from mumodel.numeric.network.packing import Boundary, Network
 
-__all__ = ["GAP_DEFAULT", "OVERLAP_MAX", "Packing2D", "find_contacts", "read_plain"]
+__all__ = [
+    "GAP_DEFAULT",
+    "OVERLAP_MAX",
+    "PLAIN_FILES",
+    "Packing2D",
+    "find_contacts",
+    "read_plain",
+    "write_plain",
+]
 
 Array = NDArray[np.float64]
+
+PLAIN_FILES = ("grains.csv", "boundaries.csv", "contacts.csv")
+"""The files :func:`write_plain` writes."""
 
 GAP_DEFAULT = 1e-3
 """Default contact gap, in mean radii: geometry written to a few digits leaves such gaps."""
@@ -295,7 +306,8 @@ def write_plain(net: Network, folder: str | os.PathLike[str]) -> Path:
         other = int(net.ids[j]) if j >= 0 else j
         sense = int(net.sense[k]) or None
         contacts.append([int(net.ids[i]), other, float(net.mu[k]), sense])
-    write_csv(root / "grains.csv", ["id", "x", "y", "r", "mass"], grains)
-    write_csv(root / "boundaries.csv", ["id", "x", "y", "nx", "ny", "mu", "load", "name"], bounds)
-    write_csv(root / "contacts.csv", ["i", "j", "mu", "sense"], contacts)
+    gfile, bfile, cfile = (root / name for name in PLAIN_FILES)
+    write_csv(gfile, ["id", "x", "y", "r", "mass"], grains)
+    write_csv(bfile, ["id", "x", "y", "nx", "ny", "mu", "load", "name"], bounds)
+    write_csv(cfile, ["i", "j", "mu", "sense"], contacts)
     return root

@@ -1,0 +1,90 @@
+"""The engine's contact forces beside a packing in the plain format: ``engine_forces.csv``.
+
+Columns ``i,j,N,T``: a contact by its bodies (a grain id and a grain or boundary id, as in
+``contacts.csv``), its normal and tangential force in g with the signs of :mod:`.statics`
+(``N >= 0`` compressive along ``-n``, ``T`` along ``t = (-n_y, n_x)``, ``n`` from grain ``i``
+to the other body).  :func:`engine_forces` reads them back in a network's contact order as
+the unknowns ``x = (N, T)`` of :func:`~.statics.network_system`.
+
+Examples
+--------
+>>> import pathlib, tempfile
+>>> from mumodel.numeric.network.packing import Boundary, Network
+>>> floor = Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name="floor")
+>>> net = Network.build([(0.0, 1.0, 1.0, 2.0)], [floor], [(0, -1)])
+>>> d = pathlib.Path(tempfile.mkdtemp())
+>>> _ = write_engine_forces(net, [2.0], [0.0], d / ENGINE_FORCES)
+>>> engine_forces(d, net).tolist()
+[2.0, 0.0]
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from mumodel.numeric.errors import DataError
+from mumodel.numeric.io import write_csv
+from mumodel.numeric.network.packing import Network
+
+__all__ = ["ENGINE_FORCES", "engine_forces", "write_engine_forces"]
+
+ENGINE_FORCES = "engine_forces.csv"
+"""The file's name inside a packing's folder."""
+
+
+def _key(net: Network, k: int) -> tuple[int, int]:
+    i, j = (int(v) for v in net.pair[k])
+    return int(net.ids[i]), (int(net.ids[j]) if j >= 0 else j)
+
+
+def write_engine_forces(
+    net: Network,
+    normal: Sequence[float] | NDArray[np.float64],
+    tangential: Sequence[float] | NDArray[np.float64],
+    path: str | os.PathLike[str],
+) -> Path:
+    """Write one row per contact of ``net`` (atomically; floats exact)."""
+    rows = [[*_key(net, k), float(normal[k]), float(tangential[k])] for k in range(net.contacts)]
+    return write_csv(path, ["i", "j", "N", "T"], rows)
+
+
+def engine_forces(folder: str | os.PathLike[str], net: Network) -> NDArray[np.float64] | None:
+    """``x = (N, T)`` of ``net``'s contacts from ``folder``'s :data:`ENGINE_FORCES`, or None
+    when the folder has none.
+
+    Raises
+    ------
+    DataError
+        A row is not a number, or a contact of ``net`` has no row.
+    """
+    path = Path(folder) / ENGINE_FORCES
+    if not path.is_file():
+        return None
+    found: dict[tuple[int, int], tuple[float, float]] = {}
+    try:
+        with path.open(encoding="utf-8", newline="") as fh:
+            for row, r in enumerate(csv.DictReader(fh), start=2):
+                try:
+                    key = (int(r["i"]), int(r["j"]))
+                    value = (float(r["N"]), float(r["T"]))
+                except (KeyError, TypeError, ValueError):
+                    raise DataError(f"{path.name} row {row}: i, j, N, T must be numbers") from None
+                if not all(math.isfinite(v) for v in value):
+                    raise DataError(f"{path.name} row {row}: N and T must be finite")
+                found[key] = value
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DataError(f"{path}: cannot be read ({exc.__class__.__name__})") from None
+    x = np.zeros(2 * net.contacts)
+    for k in range(net.contacts):
+        key = _key(net, k)
+        if key not in found:
+            raise DataError(f"{path.name}: no row for contact {key[0]},{key[1]}")
+        x[k], x[net.contacts + k] = found[key]
+    return x
