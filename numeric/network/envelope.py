@@ -24,6 +24,8 @@ Examples
 >>> env = network_envelope(network_system(net), [boundary_load(net, 0)])
 >>> env.lower.tolist(), env.upper.tolist(), env.status_max
 ([2.0], [2.0], ('optimal',))
+>>> env.witness_min.tolist()  # N and T of the one contact at the minimum
+[[2.0, 0.0]]
 """
 
 from __future__ import annotations
@@ -89,7 +91,12 @@ def floor_boundary(net: Network) -> int:
 
 @dataclass(frozen=True)
 class NetworkEnvelope:
-    """Minimum and maximum of every quantity (g; NaN where unbounded) and their statuses."""
+    """Minimum and maximum of every quantity (g; NaN where unbounded) and their statuses.
+
+    ``witness_min[q]`` and ``witness_max[q]`` are force configurations ``x = (N, T)`` (g)
+    attaining quantity ``q``'s minimum and maximum (each checked against every constraint);
+    a row of NaN where the maximum is unbounded.
+    """
 
     quantities: tuple[Quantity, ...]
     lower: Array
@@ -97,6 +104,8 @@ class NetworkEnvelope:
     status_min: tuple[str, ...]
     status_max: tuple[str, ...]
     residual: float
+    witness_min: Array
+    witness_max: Array
 
     def as_rows(self) -> list[dict[str, Any]]:
         """One JSON-friendly row per quantity."""
@@ -252,6 +261,8 @@ def network_envelope(
     scale = max(net.load(), 1e-300)
     lp, cols = _columns(sys_, quantities)
     lo, hi, smin, smax = [], [], [], []
+    wmin: list[Array] = []
+    wmax: list[Array] = []
     worst = 0.0
     for q, col in zip(quantities, cols, strict=True):
         for sense in (1.0, -1.0):
@@ -267,17 +278,24 @@ def network_envelope(
                 )
             worst = max(worst, viol)
             value = float(x[col]) * scale
+            forces = np.asarray(x[: sys_.size], dtype=np.float64) * scale
             if sense > 0:
                 lo.append(value)
                 smin.append("at_most" if status == "beyond" else "optimal")
+                wmin.append(forces)
             elif status == "beyond" and _has_ray(sys_, q.cost):
                 hi.append(float("nan"))
                 smax.append("unbounded")
+                wmax.append(np.full(sys_.size, np.nan))
             else:
                 hi.append(value)
                 smax.append("at_least" if status == "beyond" else "optimal")
+                wmax.append(forces)
         if progress is not None:
             progress(1)
+    shape = (len(quantities), sys_.size)
     return NetworkEnvelope(
-        tuple(quantities), np.array(lo), np.array(hi), tuple(smin), tuple(smax), worst
-    )
+        tuple(quantities), np.array(lo), np.array(hi), tuple(smin), tuple(smax), worst,
+        np.asarray(wmin, dtype=np.float64).reshape(shape),
+        np.asarray(wmax, dtype=np.float64).reshape(shape),
+    )  # fmt: skip

@@ -129,3 +129,28 @@ def test_the_sparse_rows_are_the_symbolic_disk_balance_at_random_normals() -> No
                 float(contact_torque(n, sp.Integer(nn), sp.Integer(tt))),
             ]
             assert a[:, col] == pytest.approx(want, abs=1e-12)
+
+
+@pytest.mark.parametrize("torque", [False, True])
+def test_the_envelopes_witnesses_are_admissible_and_attain_the_extremes(torque: bool) -> None:
+    # checked against the constraints themselves, not against the solver's own report
+    prob = StaticProblem.build(grains=8, mu_max=0.65, sigma_max=0.25, P0=80.8, cones="coulomb",
+                               torque=torque)  # fmt: skip
+    net = zigzag_network(prob)
+    sys_ = network_system(net, torque)
+    qs = [contact_normal(net, k) for k in range(8)]
+    env = network_envelope(sys_, qs)
+    rows = zip(qs, env.lower, env.upper, env.witness_min, env.witness_max, env.status_max,
+               strict=True)  # fmt: skip
+    for q, lo, hi, w_lo, w_hi, smax in rows:
+        if smax == "unbounded":
+            assert np.all(np.isnan(w_hi))
+        for w, value in ((w_lo, lo), (w_hi, hi)):
+            if np.isnan(value):
+                continue
+            # to 1e-9 of the load, or of the largest force where a wedged maximum is far above it
+            tol = 1e-9 * max(net.load(), float(np.max(np.abs(w))))
+            assert np.max(np.abs(sys_.a_eq @ w - sys_.b_eq)) <= tol
+            assert np.all(sys_.a_ub @ w <= sys_.b_ub + tol)
+            assert np.all(w >= sys_.lower - tol)
+            assert float(q.cost @ w) == pytest.approx(value, abs=tol)
