@@ -1,4 +1,4 @@
-"""``mumodel network``: the statics of any 2D packing (``info``, ``envelope``)."""
+"""``mumodel network``: the statics of any 2D packing (``info``, ``envelope``, ``draw``)."""
 
 from __future__ import annotations
 
@@ -14,9 +14,15 @@ __all__ = ["register"]
 
 _R = RANGES["network"]
 QUANTITIES = ("floor", "boundaries", "contacts")
+DRAWN_FORCES = ("engine", "witness-min-floor", "witness-max-floor")
 
 
 def _common(p: argparse.ArgumentParser) -> None:
+    _reading(p)
+    p.add_argument("--format", default="table", choices=FORMATS)
+
+
+def _reading(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "packing",
         metavar="PACKING",
@@ -39,7 +45,6 @@ def _common(p: argparse.ArgumentParser) -> None:
         f"in {_R['gap']} (default 1e-3)",
     )  # fmt: skip
     p.add_argument("--torque", action="store_true", help="impose every grain's moment balance")
-    p.add_argument("--format", default="table", choices=FORMATS)
 
 
 def register(sub: Any) -> None:
@@ -52,7 +57,7 @@ def register(sub: Any) -> None:
         "balances of every grain (force, and moment with --torque) with Coulomb cones "
         "|T| <= mu N at every contact. Forces in g.",
     )
-    cmds = p.add_subparsers(dest="network_command", metavar="{info,envelope}", required=True)
+    cmds = p.add_subparsers(dest="network_command", metavar="{info,envelope,draw}", required=True)
     info = cmds.add_parser(
         "info",
         help="grains, contacts, rattlers, unknowns, rank and degree of indeterminacy",
@@ -76,6 +81,21 @@ def register(sub: Any) -> None:
     env.add_argument("--quantity", choices=QUANTITIES, default="floor")
     add_quiet_argument(env)
     env.set_defaults(handler=run_envelope)
+    draw = cmds.add_parser(
+        "draw",
+        help="a picture of the packing with its force chains (PNG, PDF or SVG)",
+        description="Draws the grains (thin outlines), the boundaries (a piston dashed) and "
+        "the force chains: one segment per contact, between the centres or from the centre to "
+        "the boundary, of width proportional to its normal force, with a legend of widths in "
+        "g. --forces engine: the engine's forces of engine_forces.csv (written by mumodel "
+        "pack; the default when the file exists); witness-min-floor, witness-max-floor: the "
+        "admissible configuration found at the minimum or maximum of the floor load (one of "
+        "many that attain it; a maximum that is unbounded has none: try --torque).",
+    )
+    _reading(draw)
+    draw.add_argument("--forces", choices=DRAWN_FORCES, default=None)
+    draw.add_argument("--out", required=True, help="the picture: FILE.png, FILE.pdf or FILE.svg")
+    draw.set_defaults(handler=run_draw)
 
 
 def _read(args: argparse.Namespace) -> Any:
@@ -154,4 +174,41 @@ def run_envelope(args: argparse.Namespace) -> int:
     )
     emit(args.format, cols, rows, payload, header)
     sys.stdout.flush()
+    return 0
+
+
+def run_draw(args: argparse.Namespace) -> int:
+    from mumodel.numeric.errors import DataError, InadmissibleError
+    from mumodel.numeric.figures.network_draw import figure_format, save_network_drawing
+    from mumodel.numeric.network.engine_forces import ENGINE_FORCES, engine_forces
+    from mumodel.numeric.network.envelope import boundary_load, floor_boundary, network_envelope
+    from mumodel.numeric.network.statics import network_system
+
+    figure_format(args.out)
+    pk = _read(args)
+    net = pk.network
+    engine = engine_forces(args.packing, net)
+    forces = args.forces or ("engine" if engine is not None else "witness-min-floor")
+    if forces == "engine":
+        if engine is None:
+            raise DataError(f"--forces engine: {args.packing} has no {ENGINE_FORCES}")
+        x, title = engine, "forces of the engine (pymunk)"
+    else:
+        q = boundary_load(net, floor_boundary(net))
+        env = network_envelope(network_system(net, args.torque), [q])
+        low = forces == "witness-min-floor"
+        if not low and env.status_max[0] == "unbounded":
+            raise InadmissibleError(
+                "--forces witness-max-floor: the floor load has no maximum (a ray of "
+                "self-stress exists); try --torque or witness-min-floor"
+            )
+        value = float(env.lower[0] if low else env.upper[0])
+        x = env.witness_min[0] if low else env.witness_max[0]
+        title = (
+            f"a configuration at the {'minimum' if low else 'maximum'} floor load, {value:.4g} g"
+        )
+        title += " (with the moment balance)" if args.torque else ""
+    summary = f"{net.grains} grains, {net.contacts} contacts"
+    save_network_drawing(net, x, f"{title}\n{summary}", args.out)
+    print(args.out)
     return 0

@@ -1,0 +1,145 @@
+"""A picture of a 2D packing: disks, boundaries and its force chains.
+
+Each contact with a normal force ``N > 0`` is a segment between the two centres (or from the
+centre to the contact point on a boundary) whose width is proportional to ``N``; a legend
+gives the widths of a few forces in g.  Disks are thin outlines, boundaries solid lines (a
+piston dashed), the aspect equal, as in the force-chain figures of the granular literature.
+
+Examples
+--------
+>>> import numpy as np
+>>> from mumodel.numeric.network.packing import Boundary, Network
+>>> floor = Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name="floor")
+>>> net = Network.build([(0.0, 1.0, 1.0, 2.0)], [floor], [(0, -1)])
+>>> fig = draw_network(net, np.array([2.0, 0.0]), "one grain")
+>>> len(fig.axes)
+1
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from typing import Any
+
+import matplotlib as mpl
+import numpy as np
+from matplotlib.collections import LineCollection, PatchCollection
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle
+from numpy.typing import NDArray
+
+from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.figures.render import DPI, METADATA, STYLE
+from mumodel.numeric.formats import FIGURE_FORMATS
+from mumodel.numeric.io import atomic_path
+from mumodel.numeric.network.packing import Network
+
+__all__ = ["FORCE_COLOUR", "WIDTH_MAX", "draw_network", "figure_format", "save_network_drawing"]
+
+Array = NDArray[np.float64]
+
+FORCE_COLOUR = "#5a0f0f"
+"""The force segments' colour (a dark red, distinct from the black outlines)."""
+
+WIDTH_MAX = 3.0
+"""Line width (points) of the largest normal force."""
+
+
+def figure_format(path: str | os.PathLike[str], option: str = "--out") -> str:
+    """The format of ``path`` from its suffix (one of ``FIGURE_FORMATS``), else an error."""
+    text = os.fspath(path)
+    fmt = text.rsplit(".", 1)[-1].lower() if "." in os.path.basename(text) else ""
+    if fmt not in FIGURE_FORMATS:
+        raise ParameterError(f"{option} must end in .{', .'.join(FIGURE_FORMATS)} (got {text!r})")
+    return fmt
+
+
+def _nice(value: float) -> float:
+    """The largest of 1, 2, 5 times a power of ten not above ``value``."""
+    exp = math.floor(math.log10(value))
+    for m in (5.0, 2.0, 1.0):
+        if m * 10.0**exp <= value:
+            return m * 10.0**exp
+    return 10.0**exp
+
+
+def _box(net: Network) -> tuple[float, float, float, float]:
+    lo = (net.xy - net.radius[:, None]).min(axis=0)
+    hi = (net.xy + net.radius[:, None]).max(axis=0)
+    return float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1])
+
+
+def _boundary_segments(net: Network, box: tuple[float, float, float, float]) -> list[Any]:
+    """Each boundary line as a segment across the packing's extent (plus a margin)."""
+    x0, x1, y0, y1 = box
+    pad = 0.05 * max(x1 - x0, y1 - y0)
+    out = []
+    for bd in net.boundaries:
+        (px, py), (nx, ny) = bd.point, bd.normal
+        tx, ty = -ny, nx
+        # the extent of the packing along the line's direction, around the foot of the centre
+        proj = (net.xy - np.array([px, py])) @ np.array([tx, ty])
+        a, b = float(proj.min()) - pad, float(proj.max()) + pad
+        out.append(((px + a * tx, py + a * ty), (px + b * tx, py + b * ty)))
+    return out
+
+
+def draw_network(net: Network, x: Array, title: str) -> Figure:
+    """The packing ``net`` with the normal forces ``x[:C]`` (g) as force chains."""
+    n_forces = np.asarray(x[: net.contacts], dtype=np.float64)
+    box = _box(net)
+    width = box[1] - box[0]
+    height = box[3] - box[2]
+    fig_w = 3.4
+    # the axes take about 70 % of the width (the legend beside them), the title 0.3 in
+    fig_h = min(max(0.7 * fig_w * height / max(width, 1e-9) + 0.3, 1.6), 9.0)
+    with mpl.rc_context(STYLE):
+        fig = Figure(figsize=(fig_w, fig_h), layout="constrained")
+        ax = fig.add_subplot()
+        disks = PatchCollection(
+            [Circle((float(cx), float(cy)), float(r)) for (cx, cy), r in zip(net.xy, net.radius,
+                                                                            strict=True)],
+            facecolor="0.93", edgecolor="0.25", linewidth=0.3, zorder=1,
+        )  # fmt: skip
+        ax.add_collection(disks)
+        for (a, b), bd in zip(_boundary_segments(net, box), net.boundaries, strict=True):
+            ax.plot([a[0], b[0]], [a[1], b[1]], color="0.1", lw=1.0, zorder=3,
+                    ls="--" if bd.load is not None else "-", solid_capstyle="butt")  # fmt: skip
+        largest = float(np.max(n_forces, initial=0.0))
+        if largest > 0:
+            n = net.normals()
+            i, j = net.pair[:, 0], net.pair[:, 1]
+            start = net.xy[i]
+            end = np.where(
+                (j >= 0)[:, None], net.xy[np.maximum(j, 0)], start + net.radius[i, None] * n
+            )
+            show = n_forces > 0
+            segs = np.stack([start[show], end[show]], axis=1)
+            lines = LineCollection(list(segs), linewidths=WIDTH_MAX * n_forces[show] / largest,
+                                   colors=FORCE_COLOUR, capstyle="round", zorder=2)  # fmt: skip
+            ax.add_collection(lines)
+            ref = _nice(largest)
+            refs = [ref, ref / 2, ref / 5] if ref / 5 > 0.02 * largest else [ref, ref / 2]
+            handles = [Line2D([], [], color=FORCE_COLOUR, lw=WIDTH_MAX * v / largest,
+                              label=f"N = {v:g} g") for v in refs]  # fmt: skip
+            ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=6,
+                      title="normal force", title_fontsize=6, handlelength=2.2)  # fmt: skip
+        pad = 0.03 * max(width, height)
+        ax.set_xlim(box[0] - pad, box[1] + pad)
+        ax.set_ylim(box[2] - pad, box[3] + pad)
+        ax.set_aspect("equal")
+        ax.set_axis_off()
+        ax.set_title(title, fontsize=7)
+        return fig
+
+
+def save_network_drawing(
+    net: Network, x: Array, title: str, path: str | os.PathLike[str], option: str = "--out"
+) -> None:
+    """Draw and save atomically; the format comes from the suffix (png, pdf or svg)."""
+    fmt = figure_format(path, option)
+    fig = draw_network(net, x, title)
+    with atomic_path(path, suffix=f".{fmt}", option=option) as tmp:
+        fig.savefig(tmp, format=fmt, dpi=DPI, metadata=METADATA[fmt])

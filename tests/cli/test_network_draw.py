@@ -1,0 +1,120 @@
+"""``mumodel network draw``: the picture of a packing and its force chains."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import pytest
+from cli_run import run_exit as run
+from matplotlib.collections import LineCollection
+
+from mumodel.numeric.figures.network_draw import WIDTH_MAX, draw_network
+from mumodel.numeric.network.engine_forces import write_engine_forces
+from mumodel.numeric.network.plain import read_plain, write_plain
+from mumodel.numeric.network.pour import PourSpec, pour
+
+MAGIC = {"png": b"\x89PNG", "pdf": b"%PDF", "svg": b"<?xml"}
+
+
+@pytest.fixture(scope="module")
+def packing(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    folder = tmp_path_factory.mktemp("poured")
+    p = pour(PourSpec(grains=30, width=5.0, seed=2))
+    write_plain(p.network, folder)
+    write_engine_forces(p.network, p.normal, p.tangential, folder / "engine_forces.csv")
+    return folder
+
+
+@pytest.mark.parametrize("fmt", ["png", "pdf", "svg"])
+def test_draw_writes_the_picture_in_the_suffixs_format(
+    capsys: pytest.CaptureFixture[str], packing: Path, tmp_path: Path, fmt: str
+) -> None:
+    out = tmp_path / f"chains.{fmt}"
+    code, stdout, err = run(capsys, "network", "draw", str(packing), "--out", str(out))
+    assert code == 0, err
+    assert stdout.strip() == str(out)
+    assert out.read_bytes().startswith(MAGIC[fmt])
+
+
+def test_the_segments_widths_are_the_engines_normal_forces(packing: Path) -> None:
+    net = read_plain(packing).network
+    with (packing / "engine_forces.csv").open(encoding="utf-8") as fh:
+        rows = {(int(r["i"]), int(r["j"])): float(r["N"]) for r in csv.DictReader(fh)}
+    n = np.array([rows[(int(net.ids[i]), int(net.ids[j]) if j >= 0 else int(j))]
+                  for i, j in net.pair])  # fmt: skip
+    fig = draw_network(net, np.r_[n, np.zeros(net.contacts)], "test")
+    (chains,) = [c for c in fig.axes[0].collections if isinstance(c, LineCollection)]
+    widths = np.asarray(chains.get_linewidth())
+    assert widths.size == int((n > 0).sum())
+    assert np.allclose(widths, WIDTH_MAX * n[n > 0] / n.max(), rtol=1e-12)
+    # a grain-grain segment runs between the two centres
+    k = int(np.flatnonzero((n > 0) & (net.pair[:, 1] >= 0))[0])
+    seg = chains.get_segments()[int(np.flatnonzero(n > 0).tolist().index(k))]
+    assert np.allclose(seg, net.xy[net.pair[k]])
+
+
+@pytest.mark.parametrize("which", ["witness-min-floor", "witness-max-floor"])
+def test_draw_shows_an_envelope_witness_with_the_moment_balance(
+    capsys: pytest.CaptureFixture[str], packing: Path, tmp_path: Path, which: str
+) -> None:
+    out = tmp_path / "w.png"
+    argv = ["network", "draw", str(packing), "--torque", "--forces", which, "--out", str(out)]
+    code, _, err = run(capsys, *argv)
+    assert code == 0, err
+    assert out.read_bytes().startswith(MAGIC["png"])
+
+
+@pytest.fixture
+def wedged(tmp_path: Path) -> Path:
+    """One grain touching the floor and both walls: the walls' friction can wedge it with any
+    force, so the floor load has no maximum (a ray of self-stress, with the moment balance too:
+    the two walls' frictional torques cancel)."""
+    d = tmp_path / "wedged"
+    d.mkdir()
+    (d / "grains.csv").write_text("id,x,y,r\n0,1,1,1\n", encoding="utf-8")
+    (d / "boundaries.csv").write_text(
+        "id,x,y,nx,ny,mu,load,name\n-1,0,0,0,1,0.5,,floor\n-2,0,0,1,0,0.5,,left\n"
+        "-3,2,0,-1,0,0.5,,right\n",
+        encoding="utf-8",
+    )
+    return d
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["--out", "x.jpg"], "--out must end in .png, .pdf, .svg"),
+        (["--forces", "witness-max-floor", "--out", "x.png"], "the floor load has no maximum"),
+        (["--torque", "--forces", "witness-max-floor", "--out", "x.png"], "has no maximum"),
+    ],
+)
+def test_draw_refuses_what_it_cannot_draw_in_one_line(
+    capsys: pytest.CaptureFixture[str], wedged: Path, tmp_path: Path, argv: list[str],
+    needle: str,
+) -> None:  # fmt: skip
+    out_dir = tmp_path / "pictures"
+    out_dir.mkdir()
+    argv = [a if not a.startswith("x.") else str(out_dir / a) for a in argv]
+    code, out, err = run(capsys, "network", "draw", str(wedged), *argv)
+    assert code == 2
+    assert out == ""
+    assert err.count("\n") == 1
+    assert needle in err
+    assert list(out_dir.iterdir()) == []
+
+
+def test_draw_without_engine_forces_needs_a_witness(
+    capsys: pytest.CaptureFixture[str], packing: Path, tmp_path: Path
+) -> None:
+    bare = tmp_path / "bare"
+    bare.mkdir()
+    for name in ("grains.csv", "boundaries.csv", "contacts.csv"):
+        (bare / name).write_bytes((packing / name).read_bytes())
+    code, _, err = run(capsys, "network", "draw", str(bare), "--forces", "engine",
+                       "--out", str(tmp_path / "e.png"))  # fmt: skip
+    assert code == 2
+    assert "has no engine_forces.csv" in err
+    code, _, err = run(capsys, "network", "draw", str(bare), "--out", str(tmp_path / "m.png"))
+    assert code == 0, err  # the default without the file: the floor load's minimum
