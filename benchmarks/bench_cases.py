@@ -559,6 +559,27 @@ def case_sample(repeat: int, quick: bool) -> list[BenchResult]:
     return out
 
 
+def case_pack(repeat: int, quick: bool) -> list[BenchResult]:
+    """``mumodel pack``, 1000 grains in a box 30 mean diameters wide until settled, as a whole
+    process (floor: under 60 s, peak memory under 1 GiB)."""
+    grains = 100 if quick else 1000
+    out = []
+    with tempfile.TemporaryDirectory() as tmp:
+        argv = ["pack", "--grains", str(grains), "--width", "30", "--out", f"{tmp}/p"]
+        t, peak, note = _process(argv, 1 if grains > 100 else repeat)
+        out.append(
+            BenchResult(
+                f"pack {grains} grains, width 30 (process)",
+                t,
+                60.0,
+                peak_mib=peak,
+                peak_bound_mib=1024.0,
+                note=note,
+            )
+        )
+    return out
+
+
 CASES: dict[str, Callable[[int, bool], list[BenchResult]]] = {
     "single-chain": case_single_chain,
     "many-chains": case_many_chains,
@@ -568,6 +589,7 @@ CASES: dict[str, Callable[[int, bool], list[BenchResult]]] = {
     "documents": case_documents,
     "envelope": case_envelope,
     "sample": case_sample,
+    "pack": case_pack,
 }
 """Benchmark groups in the order they run."""
 

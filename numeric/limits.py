@@ -130,9 +130,11 @@ NETWORK_RANK_UNKNOWNS_MAX = 6000
 """Largest network (unknowns, two per contact) whose rank ``mumodel network info`` computes:
 a dense SVD, about 10 s and 0.3 GiB at the cap; beyond, the rank is not reported."""
 
-PACK_GRAINS_MAX = 5000
-"""Most grains ``mumodel pack`` pours (time grows faster than the grains: 1000 grains settle in
-about 13 s of one core, measured; the benchmark states the time)."""
+PACK_GRAINS_MAX = 2000
+"""Most grains ``mumodel pack`` pours.  Time grows faster than the grains (each step costs
+about N, and deeper piles need more steps): measured as whole processes on a shared core,
+1000 grains in 8 s, 2000 grains (width 45) in 27 s and 80 MiB; 5000 had not settled after
+170 s."""
 
 PACK_WIDTH_MAX = 1000.0
 """Widest box of ``mumodel pack``, in mean diameters."""

@@ -71,17 +71,17 @@ def _box(net: Network) -> tuple[float, float, float, float]:
     return float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1])
 
 
-def _boundary_segments(net: Network, box: tuple[float, float, float, float]) -> list[Any]:
-    """Each boundary line as a segment across the packing's extent (plus a margin)."""
-    x0, x1, y0, y1 = box
-    pad = 0.05 * max(x1 - x0, y1 - y0)
+def _boundary_segments(net: Network) -> list[Any]:
+    """Each boundary line as a segment across the packing's extent along it (so that a floor
+    ends at the walls the grains touch)."""
     out = []
     for bd in net.boundaries:
         (px, py), (nx, ny) = bd.point, bd.normal
         tx, ty = -ny, nx
         # the extent of the packing along the line's direction, around the foot of the centre
-        proj = (net.xy - np.array([px, py])) @ np.array([tx, ty])
-        a, b = float(proj.min()) - pad, float(proj.max()) + pad
+        ends = np.r_[net.xy - net.radius[:, None], net.xy + net.radius[:, None]]
+        proj = (ends - np.array([px, py])) @ np.array([tx, ty])
+        a, b = float(proj.min()), float(proj.max())
         out.append(((px + a * tx, py + a * ty), (px + b * tx, py + b * ty)))
     return out
 
@@ -104,7 +104,7 @@ def draw_network(net: Network, x: Array, title: str) -> Figure:
             facecolor="0.93", edgecolor="0.25", linewidth=0.3, zorder=1,
         )  # fmt: skip
         ax.add_collection(disks)
-        for (a, b), bd in zip(_boundary_segments(net, box), net.boundaries, strict=True):
+        for (a, b), bd in zip(_boundary_segments(net), net.boundaries, strict=True):
             ax.plot([a[0], b[0]], [a[1], b[1]], color="0.1", lw=1.0, zorder=3,
                     ls="--" if bd.load is not None else "-", solid_capstyle="butt")  # fmt: skip
         largest = float(np.max(n_forces, initial=0.0))
