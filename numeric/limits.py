@@ -64,6 +64,7 @@ __all__ = [
     "KJ_POINTS_MAX",
     "PACK_GRAINS_MAX",
     "PACK_LOAD_MAX",
+    "PACK_LOAD_MIN",
     "PACK_MU_MAX",
     "PACK_STEPS_MAX",
     "PACK_WIDTH_MAX",
@@ -133,7 +134,7 @@ a dense SVD, about 10 s and 0.3 GiB at the cap; beyond, the rank is not reported
 PACK_GRAINS_MAX = 2000
 """Most grains ``mumodel pack`` pours.  Time grows faster than the grains (each step costs
 about N, and deeper piles need more steps): measured as whole processes on a shared core,
-1000 grains in 8 s, 2000 grains (width 45) in 27 s and 80 MiB; 5000 had not settled after
+1000 grains in 5 s, 2000 grains (width 45) in 27 s and 80 MiB; 5000 had not settled after
 170 s."""
 
 PACK_WIDTH_MAX = 1000.0
@@ -146,6 +147,10 @@ PACK_LOAD_MAX = 250.0
 """Heaviest piston of ``mumodel pack``, g, about 300 mean grain masses: the engine's impulse
 solver settles a piston of 300 g on 40 grains (residual forces 4e-5 of its load) and does not
 settle one of 1000 g (measured)."""
+
+PACK_LOAD_MIN = 1e-2
+"""Lightest piston of ``mumodel pack``, g (about 1/80 of a mean grain): the engine divides by
+the piston's mass, and a subnormal one (5e-324 g) made its position NaN."""
 
 PACK_STEPS_MAX = 10**7
 """Largest step cap of ``mumodel pack``."""
@@ -302,7 +307,7 @@ RANGES["pack"] = {
     "width": Interval(2.0, PACK_WIDTH_MAX, unit="mean diameters"),
     "polydispersity": Interval(0.0, 0.5),
     "mu": Interval(0.0, PACK_MU_MAX),
-    "load": Interval(0.0, PACK_LOAD_MAX, lo_open=True, unit="g"),
+    "load": Interval(PACK_LOAD_MIN, PACK_LOAD_MAX, unit="g"),
     "max-steps": Interval(1, PACK_STEPS_MAX, integer=True),
 }
 RANGES["sample"] = {

@@ -15,7 +15,7 @@ _R = RANGES["pack"]
 
 
 def register(sub: Any) -> None:
-    from mumodel.numeric.network.settling import CHECK_EVERY, DT, ITERATIONS, KE_MAX
+    from mumodel.numeric.network.settling import CHECK_EVERY, DT, ITERATIONS, KE_MAX, RESIDUAL_MAX
 
     p = sub.add_parser(
         "pack",
@@ -26,8 +26,10 @@ def register(sub: Any) -> None:
         "walls), with an optional piston on top weighing --load g, under gravity g, with "
         "pymunk (Chipmunk2D: rigid disks, impulses, Coulomb friction, no rolling resistance). "
         f"The engine steps by dt = {DT:g} sqrt(d/g) ({ITERATIONS} solver iterations) until "
-        f"the kinetic energy per grain is below {KE_MAX:g} m g d (m the mean grain mass), "
-        f"checked every {CHECK_EVERY} steps once the grains have had time to fall; at the "
+        f"the kinetic energy per grain is below {KE_MAX:g} m g d (m the mean grain mass) and "
+        f"no body's residual force (its change of momentum over a step, over dt) exceeds "
+        f"{RESIDUAL_MAX:g} of its weight, checked every {CHECK_EVERY} steps once the grains "
+        "have had time to fall; at the "
         "step cap the packing is not settled: nothing is written and the exit status is 1. "
         "--out gets grains.csv, boundaries.csv (floor, left, right[, piston]), contacts.csv "
         "(the engine's contacts), engine_forces.csv (i,j,N,T per contact, g: the engine's "
@@ -109,6 +111,7 @@ def run(args: argparse.Namespace) -> int:
     record["options"]["seed"] = str(spec.seed)  # JSON integers beyond 2^53 lose digits elsewhere
     require_finite(record, "the pour's")
     require_finite([result.normal, result.tangential], "the engine's force")
+    require_finite([net.xy, [b.point for b in net.boundaries]], "the engine's position")
     with staged_files(args.out) as stage:
         for name in PLAIN_FILES:
             stage.path(name)

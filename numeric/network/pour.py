@@ -11,16 +11,20 @@ and dropped.  An optional piston, a box free to move vertically only, lies on to
 ``load`` g, so that it presses on the packing with its load.  The engine steps by
 :data:`DT` with the settings below until the kinetic energy per grain falls below
 :data:`KE_MAX` (in ``m g d``, ``m`` the mean grain mass), checked every :data:`CHECK_EVERY`
-steps once the grains have had the time to fall to the floor, or until the step cap.
+steps once the grains have had the time to fall to the floor, and every body's residual force
+(below) is at most :data:`~.settling.RESIDUAL_MAX` of its weight (a body in flight at the top
+of a bounce has no kinetic energy, but its whole weight as residual), or until the step cap.
 
 The engine's forces are read from its arbiters after the last step: each contact's
 accumulated impulse over ``DT`` (in g), split along the normal ``n`` from grain ``i`` to the
 other body and ``t = (-n_y, n_x)``, with the signs of :mod:`.statics` (``N >= 0``
-compressive, the force on grain ``i`` is ``-n N + t T``).  Chipmunk updates a body's velocity
-by gravity and the contact impulses only (damping 1, no sleeping; position corrections go
-through separate bias velocities), so every grain's balance is off by exactly its change of
-momentum over the last step, ``m dv / dt`` and ``I dw / dt``: :attr:`Pour.residual` holds it
-per grain, in the rows of :func:`~.statics.network_system` (x, y, moment over the radius).
+compressive, the force on grain ``i`` is ``-n N + t T``).  Between checks the engine damps
+velocities (:data:`~.settling.DAMPING`, to settle sooner); the checked steps are undamped, and
+then Chipmunk changes a body's velocity by gravity and the contact impulses only (no sleeping;
+position corrections go through separate bias velocities), so every grain's balance is off
+by exactly its change of momentum over the last step, ``m dv / dt`` and ``I dw / dt``:
+:attr:`Pour.residual` holds it per grain, in the rows of :func:`~.statics.network_system`
+(x, y, moment over the radius).
 
 Examples
 --------
@@ -52,6 +56,7 @@ from mumodel.numeric.network.settling import (
     ITERATIONS,
     KE_MAX,
     PISTON_GAP,
+    RESIDUAL_MAX,
     WALL,
 )
 
@@ -237,38 +242,40 @@ def pour(spec: PourSpec) -> Pour:
         boundary_of[next(iter(piston.shapes))] = 3
     fall = math.sqrt(2 * top / GRAVITY) / DT  # steps a grain needs to fall to the floor
     unit = float(mass.mean()) * GRAVITY * 1.0  # m g d
-    steps, ke, settled = 0, math.inf, False
-    before = _state(bodies)
-    piston_before = 0.0
-    while steps < spec.max_steps:
-        check = steps >= fall and steps % CHECK_EVERY == 0
-        if check:
-            space.damping = 1.0  # the checked step is undamped: its residuals are exact
-            before = _state(bodies)
-            piston_before = _piston_velocity(piston)
+    moment = np.array([b.moment for b in bodies])
+    moving = [*bodies, *([piston] if piston is not None else [])]
+
+    def measured() -> tuple[float, Array, float]:
+        """One undamped step: the kinetic energy per grain after it and the residuals."""
+        space.damping = 1.0
+        before, piston_before = _state(bodies), _piston_velocity(piston)
         space.step(DT)
-        steps += 1
-        if check or steps == spec.max_steps:
-            ke = _kinetic(bodies) / spec.grains / unit
-            if check and ke < KE_MAX:
+        delta = (_state(bodies) - before) / (DT * GRAVITY)
+        residual = np.c_[mass[:, None] * delta[:, :2], moment * delta[:, 2] / radius]
+        piston_residual = (
+            0.0 if piston is None
+            else float(piston.mass) * (_piston_velocity(piston) - piston_before) / (DT * GRAVITY)
+        )  # fmt: skip
+        space.damping = DAMPING
+        return _kinetic(moving) / spec.grains / unit, residual, piston_residual
+
+    steps, settled = 0, False
+    while steps < spec.max_steps:
+        if steps >= fall and steps % CHECK_EVERY == 0:
+            ke, residual, piston_residual = measured()
+            steps += 1
+            held = float(np.max(np.abs(residual) / mass[:, None])) <= RESIDUAL_MAX and (
+                piston is None or abs(piston_residual) <= RESIDUAL_MAX * float(piston.mass)
+            )
+            if ke < KE_MAX and held:
                 settled = True
                 break
-            space.damping = DAMPING
+        else:
+            space.step(DT)
+            steps += 1
     if not settled:
-        space.damping = 1.0
-        before = _state(bodies)  # one measured step for the reported residuals
-        piston_before = _piston_velocity(piston)
-        space.step(DT)
+        ke, residual, piston_residual = measured()  # for the report
         steps += 1
-        ke = _kinetic(bodies) / spec.grains / unit
-    after = _state(bodies)
-    moment = np.array([b.moment for b in bodies])
-    delta = (after - before) / (DT * GRAVITY)
-    residual = np.c_[mass[:, None] * delta[:, :2], moment * delta[:, 2] / radius]
-    piston_residual = (
-        0.0 if piston is None
-        else float(piston.mass) * (_piston_velocity(piston) - piston_before) / (DT * GRAVITY)
-    )  # fmt: skip
     return _read_out(spec, bodies, radius, mass, shapes, boundary_of, piston,
                      (residual, piston_residual), settled, steps, ke)  # fmt: skip
 

@@ -25,6 +25,7 @@ __all__ = [
     "ITERATIONS",
     "KE_MAX",
     "PISTON_GAP",
+    "RESIDUAL_MAX",
     "WALL",
     "engine_settings",
 ]
@@ -41,7 +42,13 @@ COLLISION_SLOP = 1e-4
 """Overlap the engine allows, in d (pymunk's default, 0.1, is a tenth of a grain)."""
 
 KE_MAX = 1e-12
-"""Settling threshold: kinetic energy (translation and rotation) per grain, in ``m g d``."""
+"""Settling threshold: kinetic energy (translation and rotation, of the grains and the piston)
+per grain, in ``m g d``."""
+
+RESIDUAL_MAX = 1e-2
+"""Second settling condition: every body's residual force (its change of momentum over the
+checked step over ``dt``) is at most this fraction of its own weight.  A grain or piston in
+flight has 1; settled packings have 1e-7 (40 grains) to 1e-4 (1000 grains), measured."""
 
 CHECK_EVERY = 50
 """Steps between two checks of the kinetic energy."""
@@ -70,6 +77,7 @@ def engine_settings() -> dict[str, Any]:
         "damping_between_checks": DAMPING,
         "gravity": GRAVITY,
         "kinetic_energy_per_grain_max": KE_MAX,
+        "residual_force_max_per_weight": RESIDUAL_MAX,
         "check_every": CHECK_EVERY,
         "units": "d (mean diameter), g, time sqrt(d/g), energy m g d",
     }

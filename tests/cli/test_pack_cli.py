@@ -79,7 +79,7 @@ def test_an_unsettled_pour_exits_1_and_writes_nothing(
         (["--width", "1"], "--width must lie in [2, 1000] mean diameters"),
         (["--polydispersity", "0.7"], "--polydispersity must lie in [0, 0.5]"),
         (["--mu", "-1"], "--mu must lie in [0, 10]"),
-        (["--load", "0"], "--load must lie in (0, 250] g"),
+        (["--load", "0"], "--load must lie in [0.01, 250] g"),
         (["--load", "nan"], "--load must"),
         (["--max-steps", "0"], "--max-steps must be an integer >= 1"),
         (["--seed", "-1"], "--seed must be an integer >= 0"),
@@ -105,3 +105,23 @@ def test_pack_help_states_every_range_and_the_settling_threshold(
         assert f"--{option}" in text
         assert str(interval) in text, (option, str(interval))
     assert f"below {KE_MAX:g} m g d" in text
+
+
+def test_two_processes_write_the_same_bytes(tmp_path: Path) -> None:
+    # separate interpreters with different hash seeds: nothing of the pour may depend on the
+    # order of sets or dicts keyed by objects, or on addresses
+    import os
+    import subprocess
+    import sys
+
+    for name, hash_seed in (("a", "1"), ("b", "2")):
+        env = dict(os.environ, PYTHONHASHSEED=hash_seed)
+        code = "from mumodel.numeric.cli import main; raise SystemExit(main())"
+        proc = subprocess.run(
+            [sys.executable, "-c", code, "pack", *SMALL, "--seed", "4", "--out",
+             str(tmp_path / name)],
+            capture_output=True, text=True, env=env, check=False,
+        )  # fmt: skip
+        assert proc.returncode == 0, proc.stderr
+    for f in FILES:
+        assert (tmp_path / "a" / f).read_bytes() == (tmp_path / "b" / f).read_bytes(), f

@@ -133,6 +133,21 @@ def test_a_piston_presses_with_its_load(pressed: Pour, tmp_path: Path) -> None:
     assert np.max(np.abs(gap[:-1])) <= SETTLED_RESIDUAL * 20.0
 
 
+def test_a_heavy_piston_on_few_grains_is_settled_only_once_it_rests_on_them() -> None:
+    # a 250 g piston bounces off 3 grains at rest: without the residual condition the grains'
+    # zero kinetic energy ended the pour with the piston in the air
+    p = pour(PourSpec(grains=3, width=10.0, mu=10.0, seed=0, load=250.0))
+    assert p.settled
+    net = p.network
+    assert net.boundary_contacts(3).size > 0
+    assert net.boundary_contacts(1).size == net.boundary_contacts(2).size == 0  # no wall
+    floor = float(p.normal[net.boundary_contacts(0)].sum())
+    # the floor carries the piston and the grains, but for what the bodies' residuals leave
+    off = abs(p.piston_residual) + float(np.abs(p.residual[:, 1]).sum()) + 1e-9 * 250.0
+    assert abs(floor - (250.0 + float(net.mass.sum()))) <= off
+    assert off <= 1e-5 * 250.0
+
+
 def test_the_step_cap_leaves_the_packing_unsettled() -> None:
     p = pour(PourSpec(grains=20, width=4.0, max_steps=100))
     assert not p.settled
@@ -147,7 +162,7 @@ def test_the_step_cap_leaves_the_packing_unsettled() -> None:
         ("width", 1.0, "width must lie in [2, 1000] mean diameters"),
         ("polydispersity", 0.6, "polydispersity must lie in [0, 0.5]"),
         ("mu", -0.1, "mu must lie in [0, 10]"),
-        ("load", 0.0, "load must lie in (0, 250] g"),
+        ("load", 0.0, "load must lie in [0.01, 250] g"),
     ],
 )
 def test_a_spec_outside_its_ranges_is_refused(field: str, value: float, needle: str) -> None:

@@ -217,3 +217,27 @@ def test_envelope_options(
     for option, text in values.items():
         argv.append(f"{option}={text}")
     _check(*_run(capsys, argv), argv)
+
+
+PACK_FLOATS = ("--width", "--polydispersity", "--mu", "--load")
+
+
+@settings(max_examples=60, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])  # fmt: skip
+@given(values=st.dictionaries(st.sampled_from(PACK_FLOATS), TEXT, min_size=1, max_size=4))
+def test_pack_options(
+    capsys: pytest.CaptureFixture[str], tmp_path_factory: pytest.TempPathFactory,
+    values: dict[str, str],
+) -> None:  # fmt: skip
+    out = tmp_path_factory.mktemp("pack") / "p"
+    argv = ["pack", "--grains", "3", "--max-steps", "3000", "--out", str(out), "--format", "json"]
+    for option, text in values.items():
+        argv.append(f"{option}={text}")
+    code, stdout, err = _run(capsys, argv)
+    if code == 1:  # a pour the cap stops: said in one line, nothing written
+        assert err.startswith("mumodel: not settled: "), (argv, err)
+        assert err.count("\n") == 1
+        assert stdout == ""
+        assert not out.exists()
+        return
+    _check(code, stdout, err, argv)
