@@ -134,7 +134,7 @@ a dense SVD, about 10 s and 0.3 GiB at the cap; beyond, the rank is not reported
 PACK_GRAINS_MAX = 2000
 """Most grains ``mumodel pack`` pours.  Time grows faster than the grains (each step costs
 about N, and deeper piles need more steps): measured as whole processes on a shared core,
-1000 grains in 5 s, 2000 grains (width 45) in 27 s and 80 MiB; 5000 had not settled after
+1000 grains in 5 s, 2000 grains (width 45) in 20 s and 80 MiB; 5000 had not settled after
 170 s."""
 
 PACK_WIDTH_MAX = 1000.0
