@@ -1,4 +1,4 @@
-"""``mumodel network``: the statics of any 2D packing (``info``, ``envelope``, ``sample``, ``draw``)."""
+"""``mumodel network``: the statics of any 2D packing (info, envelope, sample, draw)."""
 
 from __future__ import annotations
 
@@ -294,6 +294,8 @@ def run_sample(args: argparse.Namespace) -> int:
     sys.stderr.write(f"mumodel: not converged: {', '.join(bad)}; draw more (--samples, --ess, "
                      "--max-steps)\n")  # fmt: skip
     return 1
+
+
 def run_draw(args: argparse.Namespace) -> int:
     from mumodel.numeric.errors import DataError, InadmissibleError
     from mumodel.numeric.figures.network_draw import figure_format, save_network_drawing
