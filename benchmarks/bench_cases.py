@@ -580,6 +580,28 @@ def case_pack(repeat: int, quick: bool) -> list[BenchResult]:
     return out
 
 
+def case_caps(repeat: int, quick: bool) -> list[BenchResult]:
+    """Commands at their size caps, as whole processes: peak RSS under 1 GiB each (the caps of
+    the README's "Ranges and caps" are chosen for it).  ``solve`` with the linear method (the
+    largest peak: the banded 2N system) at the grain cap, ``kj`` at the pair cap."""
+    from mumodel.numeric.cli.common import LIST_MAX
+    from mumodel.numeric.limits import KJ_POINTS_MAX, SOLVE_GRAINS_MAX
+
+    grains = SOLVE_GRAINS_MAX // 10 if quick else SOLVE_GRAINS_MAX
+    mus = ",".join(str(0.4 + 0.1 * j) for j in range(KJ_POINTS_MAX // LIST_MAX))
+    cases = [
+        (f"solve --grains {grains} --method linear (process)",
+         ["solve", "--grains", str(grains), "--method", "linear", "--format", "json"]),
+        (f"kj at the pair cap, {KJ_POINTS_MAX} pairs (process)",
+         ["kj", "--mu", mus, "--mu-w", f"0.01:0.2:{LIST_MAX}", "--format", "csv"]),
+    ]  # fmt: skip
+    out = []
+    for name, argv in cases:
+        t, peak, note = _process(argv, 1)
+        out.append(BenchResult(name, t, None, peak_mib=peak, peak_bound_mib=1024.0, note=note))
+    return out
+
+
 CASES: dict[str, Callable[[int, bool], list[BenchResult]]] = {
     "single-chain": case_single_chain,
     "many-chains": case_many_chains,
@@ -590,6 +612,7 @@ CASES: dict[str, Callable[[int, bool], list[BenchResult]]] = {
     "envelope": case_envelope,
     "sample": case_sample,
     "pack": case_pack,
+    "caps": case_caps,
 }
 """Benchmark groups in the order they run."""
 

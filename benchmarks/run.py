@@ -26,6 +26,7 @@ GROUPS = (
     "documents",
     "envelope",
     "sample",
+    "caps",
     "pack",
 )
 

@@ -40,27 +40,29 @@ def _run_with_tty_stderr(argv: list[str]) -> tuple[int, str, str]:
     return proc.returncode, out.decode(), b"".join(chunks).decode(errors="replace")
 
 
-@pytest.mark.parametrize("command", ["figures", "reproduce"])
-def test_progress_on_a_terminal_only(tmp_path: Path, command: str) -> None:
-    extra = (
-        ["--only", "5", "--format", "png"]
-        if command == "figures"
-        else ["--skip", "audit,derivation", "--figures", "5", "--format", "png"]
-    )
-    code, out, err = _run_with_tty_stderr([command, "--out", str(tmp_path / "a"), *extra])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["envelope", "--grains", "30"],
+        ["reproduce", "--skip", "audit,derivation", "--figures", "5", "--format", "png"],
+    ],
+    ids=["envelope", "reproduce"],
+)
+def test_progress_on_a_terminal_only(tmp_path: Path, argv: list[str]) -> None:
+    # reproduce, the composite command, once on a terminal; the quiet and the piped runs on
+    # a quick command (the rule is the one progress_bar for every command)
+    out_dir = ["--out", str(tmp_path / "a")] if argv[0] == "reproduce" else []
+    code, out, err = _run_with_tty_stderr([*argv, *out_dir])
     assert code == 0
     assert "%|" in err  # tqdm's bar
     assert "%|" not in out
     assert "\r" not in out
-    code, out, err = _run_with_tty_stderr(
-        [command, "--out", str(tmp_path / "b"), "--quiet", *extra]
-    )
+    if argv[0] == "reproduce":
+        return
+    code, out, err = _run_with_tty_stderr([*argv, "--quiet"])
     assert code == 0
     assert err == ""
-    proc = subprocess.run(
-        [*CLI, command, "--out", str(tmp_path / "c"), *extra],
-        capture_output=True, text=True, env=ENV, check=False,
-    )  # fmt: skip
+    proc = subprocess.run([*CLI, *argv], capture_output=True, text=True, env=ENV, check=False)
     assert proc.returncode == 0
     assert proc.stderr == ""  # not a terminal: no bar
 

@@ -1,17 +1,15 @@
-"""The gallery's examples run as plain scripts, and the docs build runs every one of them.
+"""The gallery: the docs build runs every example and fails on an error, and the examples cite
+the paper's numbers from its table.
 
-The docs build executes the examples through sphinx-gallery (``docs/conf.py``); this is the
-other path: each script in ``examples/`` as a user runs it, ``python SCRIPT``, in a fresh
-process and an empty working folder, with warnings as errors.
+The docs build executes the examples through sphinx-gallery (``docs/conf.py``); ``.ci/run``
+also runs each as a user does, ``python -W error SCRIPT`` in a fresh process and an empty
+folder (outside this suite, whose time budget the examples' 30 s of CPU would break).
 """
 
 from __future__ import annotations
 
-import os
 import re
 import runpy
-import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -52,21 +50,3 @@ def test_equation_numbers_come_from_the_paper_table(path: Path) -> None:
     source = path.read_text(encoding="utf-8")
     assert "EQUATION_NUMBERS[" in source
     assert re.findall(r"eqs?\. ?\(\d", source, flags=re.IGNORECASE) == []
-
-
-@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
-def test_example_runs_as_a_script(path: Path, tmp_path: Path) -> None:
-    env = {**os.environ, "MPLBACKEND": "Agg"}
-    proc = subprocess.run(
-        [sys.executable, "-W", "error", str(path)],
-        cwd=tmp_path,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=600,
-        check=False,
-    )
-    assert proc.returncode == 0, proc.stderr
-    assert proc.stderr == ""
-    assert proc.stdout.strip()  # the numbers a user reads
-    assert list(tmp_path.iterdir()) == []  # nothing left in the working folder

@@ -1,10 +1,6 @@
-"""Sizes at their caps run within 1 GiB of address space (``resource.setrlimit``).
-
-The caps of README, "Ranges and caps" are chosen so that peak memory stays below about
-1 GiB; here each command runs at its cap in a child whose address space (RLIMIT_AS, which
-counts more than the resident memory) is limited to 1 GiB.  A MemoryError or a kill would
-fail the test.
-"""
+"""Inputs at their caps are refused or run within 1 GiB of address space
+(``resource.setrlimit``): a MemoryError or a kill would fail the test.  The peaks of the
+commands at their size caps (solve, kj) are measured by ``benchmarks/run.py --only caps``."""
 
 from __future__ import annotations
 
@@ -16,9 +12,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
-from mumodel.numeric.cli.common import LIST_MAX
-from mumodel.numeric.limits import KJ_POINTS_MAX, SOLVE_GRAINS_MAX
 
 LIMIT = 2**30
 
@@ -42,21 +35,6 @@ def _run(*argv: str, keep: bool = False) -> subprocess.CompletedProcess[bytes]:
         env=dict(os.environ, MPLBACKEND="Agg", OPENBLAS_NUM_THREADS="1"),
         check=False,
     )
-
-
-@pytest.mark.slow
-def test_solve_at_the_grain_cap_fits_1_gib() -> None:
-    # linear is the method with the largest peak (the banded 2N system)
-    grains = str(SOLVE_GRAINS_MAX)
-    proc = _run("solve", "--grains", grains, "--method", "linear", "--format", "json")
-    assert proc.returncode == 0, proc.stderr.decode()[-500:]
-
-
-@pytest.mark.slow
-def test_kj_at_the_pair_cap_fits_1_gib() -> None:
-    mus = ",".join(str(0.4 + 0.1 * j) for j in range(KJ_POINTS_MAX // LIST_MAX))
-    proc = _run("kj", "--mu", mus, "--mu-w", f"0.01:0.2:{LIST_MAX}", "--format", "csv")
-    assert proc.returncode == 0, proc.stderr.decode()[-500:]
 
 
 def test_bench_ensemble_fits_1_gib() -> None:
