@@ -84,6 +84,11 @@ def register(sub: Any) -> None:
     )
     _common(env)
     env.add_argument("--quantity", choices=QUANTITIES, default="floor")
+    env.add_argument(
+        "--workers", type=ranged("sample", "workers"), default=1,
+        help=f"processes sweeping parts of the quantities, {RANGES['sample']['workers']} "
+        "(default 1; 2 halves the time of --quantity contacts on two cores)",
+    )  # fmt: skip
     add_quiet_argument(env)
     env.set_defaults(handler=run_envelope)
     smp = cmds.add_parser(
@@ -194,7 +199,7 @@ def run_envelope(args: argparse.Namespace) -> int:
         qs = [contact_normal(net, k) for k in range(net.contacts)]
     sys_ = network_system(net, args.torque)
     with progress_bar(len(qs), "envelope", quiet=args.quiet) as bar:
-        env = network_envelope(sys_, qs, progress=bar.update)
+        env = network_envelope(sys_, qs, progress=bar.update, workers=args.workers)
     out = env.as_rows()
     payload = {"packing": _summary(pk, args.torque), "envelope": out,
                "largest_relative_violation": env.residual}  # fmt: skip

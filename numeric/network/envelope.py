@@ -31,7 +31,10 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
+import itertools
 from collections.abc import Callable, Sequence
+from concurrent.futures import Executor
 from dataclasses import dataclass
 from typing import Any
 
@@ -45,6 +48,7 @@ from mumodel.numeric.envelope_lp import Programmes
 from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.statics import NetworkSystem, network_system
+from mumodel.numeric.pool import process_pool, result, run
 
 __all__ = [
     "NetworkEnvelope",
@@ -250,14 +254,52 @@ def network_envelope(
     sys_: NetworkSystem,
     quantities: Sequence[Quantity],
     progress: Callable[[int], object] | None = None,
+    workers: int = 1,
+    executor: Executor | None = None,
 ) -> NetworkEnvelope:
     """The envelope of every quantity over the admissible forces of ``sys_``.
+
+    With ``workers > 1`` the quantities are split into that many contiguous parts, each swept
+    by its own warm-started model: the first here, the others on ``executor`` (a process pool
+    of ``workers - 1`` when none is given, :mod:`mumodel.numeric.pool`).  Each optimum is
+    checked wherever it is found, so the result does not depend on the split but for which
+    optimal configuration a witness is.
 
     Raises
     ------
     InadmissibleError
         No force configuration holds the packing under its load.
     """
+    qs = list(quantities)
+    w = max(1, min(int(workers), len(qs)))
+    if w == 1:
+        return _sweep(sys_, qs, progress)
+    bounds = np.linspace(0, len(qs), w + 1).round().astype(int)
+    parts = [qs[a:b] for a, b in itertools.pairwise(bounds)]
+    with contextlib.ExitStack() as stack:
+        if executor is None:
+            executor = stack.enter_context(process_pool(w - 1))
+        tasks = [run(executor, "network envelope", _sweep, sys_, part) for part in parts[1:]]
+        done = [_sweep(sys_, parts[0], progress)]
+        for task, part in zip(tasks, parts[1:], strict=True):
+            done.append(result(task, "network envelope"))
+            if progress is not None:
+                progress(len(part))
+    return NetworkEnvelope(
+        tuple(qs), np.concatenate([e.lower for e in done]),
+        np.concatenate([e.upper for e in done]),
+        tuple(s for e in done for s in e.status_min), tuple(s for e in done for s in e.status_max),
+        max(e.residual for e in done), np.concatenate([e.witness_min for e in done]),
+        np.concatenate([e.witness_max for e in done]),
+    )  # fmt: skip
+
+
+def _sweep(
+    sys_: NetworkSystem,
+    quantities: Sequence[Quantity],
+    progress: Callable[[int], object] | None = None,
+) -> NetworkEnvelope:
+    """The envelope of ``quantities`` by one model, warm-started from one to the next."""
     net = sys_.network
     scale = max(net.load(), 1e-300)
     lp, cols = _columns(sys_, quantities)

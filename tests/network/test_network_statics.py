@@ -154,3 +154,19 @@ def test_the_envelopes_witnesses_are_admissible_and_attain_the_extremes(torque: 
             assert np.all(sys_.a_ub @ w <= sys_.b_ub + tol)
             assert np.all(w >= sys_.lower - tol)
             assert float(q.cost @ w) == pytest.approx(value, abs=tol)
+
+
+def test_two_workers_give_the_envelope_of_one() -> None:
+    prob = StaticProblem.build(grains=8, mu_max=0.65, sigma_max=0.25, P0=80.8, torque=True,
+                               cones="coulomb")  # fmt: skip
+    net = zigzag_network(prob)
+    sys_ = network_system(net, torque=True)
+    qs = [contact_normal(net, k) for k in range(net.contacts)]
+    one = network_envelope(sys_, qs)
+    two = network_envelope(sys_, qs, workers=2)
+    assert two.status_min == one.status_min
+    assert two.status_max == one.status_max
+    tol = 1e-9 * np.maximum(net.load(), np.abs(one.upper))
+    assert np.all(np.abs(two.lower - one.lower) <= 1e-9 * net.load())
+    finite = np.isfinite(one.upper)
+    assert np.all(np.abs(two.upper - one.upper)[finite] <= tol[finite])
