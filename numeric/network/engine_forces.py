@@ -1,10 +1,11 @@
 """The engine's contact forces beside a packing in the plain format: ``engine_forces.csv``.
 
 Columns ``i,j,N,T``: a contact by its bodies (a grain id and a grain or boundary id, as in
-``contacts.csv``), its normal and tangential force in g with the signs of :mod:`.statics`
-(``N >= 0`` compressive along ``-n``, ``T`` along ``t = (-n_y, n_x)``, ``n`` from grain ``i``
-to the other body).  :func:`engine_forces` reads them back in a network's contact order as
-the unknowns ``x = (N, T)`` of :func:`~.statics.network_system`.
+``contacts.csv``), its normal and tangential force in g with the signs of
+:mod:`mumodel.numeric.network.statics` (``N >= 0`` compressive along ``-n``, ``T`` along
+``t = (-n_y, n_x)``, ``n`` from grain ``i`` to the other body).  :func:`engine_forces` reads
+them back in a network's contact order as the unknowns ``x = (N, T)`` of
+:func:`~mumodel.numeric.network.statics.network_system`.
 
 Examples
 --------

@@ -17,9 +17,9 @@ of a bounce has no kinetic energy, but its whole weight as residual), or until t
 
 The engine's forces are read from its arbiters after the last step: each contact's
 accumulated impulse over ``DT`` (in g), split along the normal ``n`` from grain ``i`` to the
-other body and ``t = (-n_y, n_x)``, with the signs of :mod:`.statics` (``N >= 0``
-compressive, the force on grain ``i`` is ``-n N + t T``).  Between checks the engine damps
-velocities (:data:`~.settling.DAMPING`, to settle sooner); the checked steps are undamped, and
+other body and ``t = (-n_y, n_x)``, with the signs of :mod:`mumodel.numeric.network.statics`
+(``N >= 0`` compressive, the force on grain ``i`` is ``-n N + t T``).  Between checks the engine
+damps velocities (:data:`~.settling.DAMPING`, to settle sooner); the checked steps are undamped, and
 then Chipmunk changes a body's velocity by gravity and the contact impulses only (no sleeping;
 position corrections go through separate bias velocities), so every grain's balance is off
 by exactly its change of momentum over the last step, ``m dv / dt`` and ``I dw / dt``:

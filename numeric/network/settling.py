@@ -1,4 +1,5 @@
-"""The rigid-body engine's settings for pouring a packing (:mod:`.pour`), and its settling rule.
+"""The rigid-body engine's settings for pouring a packing (:mod:`mumodel.numeric.network.pour`),
+and its settling rule.
 
 Units: lengths in mean grain diameters ``d``, gravity ``g``, time in ``sqrt(d/g)``, energies
 in ``m g d`` with ``m`` the mean grain mass.  The values were chosen on poured packings of 40
