@@ -133,8 +133,10 @@ def run(executor: Executor | None, name: str, target: Callable[..., T], *args: A
         except Exception as exc:  # a broken pool refuses tasks: the future holds why
             future = Future()
             future.set_exception(exc)
-        # a process pool's own table of its workers (pid -> Process), for a dead one's end
-        future.workers = getattr(executor, "_processes", None)  # type: ignore[attr-defined]
+        # a copy of the process pool's table of its workers (pid -> Process), for a dead
+        # one's end: the pool clears its own table when it breaks, maybe before it is read
+        table = getattr(executor, "_processes", None)
+        future.workers = dict(table) if table else None  # type: ignore[attr-defined]
         return future
     done: Future[T] = Future()
     try:
@@ -174,7 +176,7 @@ def _how(workers: dict[int, Any]) -> str:
     """The exit code or signal of a worker that died (the one not stopped by the pool)."""
     for p in list(workers.values()):  # a broken pool stops them all: wait for their ends
         with contextlib.suppress(Exception):
-            p.join(timeout=1.0)
+            p.join(timeout=10.0)  # a loaded machine may take a while to reap them
     codes = [p.exitcode for p in list(workers.values()) if p.exitcode not in (None, 0)]
     own = [c for c in codes if c != -signal.SIGTERM] or codes
     if not own:
