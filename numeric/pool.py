@@ -48,6 +48,7 @@ from __future__ import annotations
 import contextlib
 import os
 import signal
+import time
 from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -174,10 +175,17 @@ def default_stop_signals() -> None:
 
 def _how(workers: dict[int, Any]) -> str:
     """The exit code or signal of a worker that died (the one not stopped by the pool)."""
-    for p in list(workers.values()):  # a broken pool stops them all: wait for their ends
+    procs = list(workers.values())
+    for p in procs:  # a broken pool stops them all: wait for their ends
         with contextlib.suppress(Exception):
             p.join(timeout=10.0)  # a loaded machine may take a while to reap them
-    codes = [p.exitcode for p in list(workers.values()) if p.exitcode not in (None, 0)]
+    for _ in range(100):
+        # the pool's own thread joins them too: while it holds a reaped status it has not
+        # yet stored, our read finds none; it appears within moments
+        if all(p.exitcode is not None for p in procs):
+            break
+        time.sleep(0.01)
+    codes = [p.exitcode for p in procs if p.exitcode not in (None, 0)]
     own = [c for c in codes if c != -signal.SIGTERM] or codes
     if not own:
         return "a worker process ended abruptly"
