@@ -38,11 +38,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.network.envelope import floor_boundary
 from mumodel.numeric.network.statics import NetworkSystem
 from mumodel.numeric.sampling.diagnostics import Summary, summarise
-from mumodel.numeric.sampling.polytope import Chart, Polytope, UnboundedError, chart
+from mumodel.numeric.sampling.polytope import Chart, Polytope, capped_chart
 from mumodel.numeric.sampling.run import RunSpec, run_chains
 
 __all__ = ["F_BINS", "NetworkPolytope", "NetworkRun", "network_polytope", "sample_network"]
@@ -65,8 +64,13 @@ class NetworkPolytope:
     bounded: bool
 
 
+def _load(sys_: NetworkSystem) -> float:
+    """The unit of the polytope: the packing's load (g)."""
+    return max(sys_.network.load(), 1e-300)
+
+
 def _polytope(sys_: NetworkSystem, cap: float | None) -> tuple[Polytope, float]:
-    load = max(sys_.network.load(), 1e-300)
+    load = _load(sys_)
     lo, hi = sys_.lower.copy(), sys_.upper.copy()
     if cap is not None:
         c = cap / load
@@ -83,23 +87,8 @@ def network_polytope(sys_: NetworkSystem, force_cap: float | None = None) -> Net
     ParameterError
         Unbounded without a cap, or a cap that is not a finite number > 0.
     """
-    if force_cap is not None and not (np.isfinite(force_cap) and force_cap > 0):
-        raise ParameterError(f"force-cap must be a finite number > 0 (got {force_cap!r})")
-    poly, load = _polytope(sys_, None)
-    try:
-        ch = chart(poly)
-        bounded = True
-    except UnboundedError:
-        if force_cap is None:
-            raise ParameterError(
-                "the admissible forces are unbounded (self-stresses the cones admit grow "
-                "without limit), so the flat measure has no normalisation: give --force-cap X "
-                "(every force at most X g)"
-            ) from None
-        bounded = False
-    if force_cap is not None:
-        poly, load = _polytope(sys_, force_cap)
-        ch = chart(poly)
+    poly, ch, bounded = capped_chart(lambda cap: _polytope(sys_, cap)[0], force_cap)
+    load = _load(sys_)
     return NetworkPolytope(sys_, poly, ch, load, force_cap, bounded)
 
 

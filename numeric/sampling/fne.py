@@ -26,7 +26,6 @@ Examples
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Callable
 from concurrent.futures import Executor
 from dataclasses import dataclass
@@ -35,10 +34,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.envelope import Layout, StaticProblem, linear_system
-from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.sampling.diagnostics import Summary
 from mumodel.numeric.sampling.measure import MEASURE, SAMPLERS
-from mumodel.numeric.sampling.polytope import Chart, Polytope, UnboundedError, chart
+from mumodel.numeric.sampling.polytope import Chart, Polytope, capped_chart
 from mumodel.numeric.sampling.run import RunSpec, run_chains
 from mumodel.numeric.sampling.run import most_draws as run_most_draws
 
@@ -109,24 +107,9 @@ def force_polytope(prob: StaticProblem, force_cap: float | None = None) -> Force
     ParameterError
         The polytope is unbounded and no ``force_cap`` is given, or the cap is not > 0.
     """
-    if force_cap is not None and not (math.isfinite(force_cap) and force_cap > 0):
-        raise ParameterError(f"force-cap must be a finite number > 0 (got {force_cap!r})")
-    poly, load, lay = _polytope(prob, None)
+    poly, ch, bounded = capped_chart(lambda cap: _polytope(prob, cap)[0], force_cap)
+    _, load, lay = _polytope(prob, None)
     names = coordinate_names(lay)
-    try:
-        ch = chart(poly)
-        bounded = True
-    except UnboundedError:
-        if force_cap is None:
-            raise ParameterError(
-                "the admissible forces are unbounded (self-stresses the cones admit grow "
-                "without limit), so the flat measure has no normalisation: give --force-cap X "
-                "(every force at most X g)"
-            ) from None
-        bounded = False
-    if force_cap is not None:
-        poly, load, lay = _polytope(prob, force_cap)
-        ch = chart(poly)
     return ForcePolytope(prob, poly, ch, load, names, force_cap, bounded)
 
 

@@ -29,6 +29,8 @@ Examples
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,7 +41,7 @@ from scipy.optimize import linprog
 from mumodel.numeric.errors import InadmissibleError, InternalError, ParameterError
 from mumodel.numeric.sampling.rounding import Frame, round_polytope
 
-__all__ = ["Chart", "Polytope", "UnboundedError", "chart", "recession_ray"]
+__all__ = ["Chart", "Polytope", "UnboundedError", "capped_chart", "chart", "recession_ray"]
 
 Array = NDArray[np.float64]
 
@@ -249,3 +251,35 @@ def chart(p: Polytope) -> Chart:
         b_eq = np.concatenate([b_eq, b[tight]])
         a, b = np.delete(a, tight, axis=0), np.delete(b, tight)
     raise InternalError("internal error: the reduction of the polytope did not end")
+
+
+def capped_chart(
+    make: Callable[[float | None], Polytope], force_cap: float | None
+) -> tuple[Polytope, Chart, bool]:
+    """``(polytope, chart, bounded)`` of the admissible forces: ``make(None)`` when it is
+    bounded and no cap is given, else ``make(force_cap)`` (every force at most the cap, g).
+
+    Raises
+    ------
+    ParameterError
+        Unbounded without a cap (the flat measure has no normalisation), or a cap that is
+        not a finite number > 0.
+    """
+    if force_cap is not None and not (math.isfinite(force_cap) and force_cap > 0):
+        raise ParameterError(f"force-cap must be a finite number > 0 (got {force_cap!r})")
+    poly = make(None)
+    try:
+        ch = chart(poly)
+        bounded = True
+    except UnboundedError:
+        if force_cap is None:
+            raise ParameterError(
+                "the admissible forces are unbounded (self-stresses the cones admit grow "
+                "without limit), so the flat measure has no normalisation: give --force-cap X "
+                "(every force at most X g)"
+            ) from None
+        bounded = False
+    if force_cap is not None:
+        poly = make(force_cap)
+        ch = chart(poly)
+    return poly, ch, bounded
