@@ -236,9 +236,10 @@ def _extreme(
         return "beyond", x, sol.violation
     slack = _SETTLE * max(abs(value), 1.0)
     lo, hi = float(lp.lower[col]), float(lp.upper[col])
-    lp.set_bounds(col, lo, min(value + slack, hi)) if sense > 0 else lp.set_bounds(
-        col, max(value - slack, lo), hi
-    )
+    if sense > 0:
+        lp.set_bounds(col, lo, min(value + slack, hi))
+    else:
+        lp.set_bounds(col, max(value - slack, lo), hi)
     cost = np.zeros(lp.size)
     cost[:contacts] = 1.0
     try:
