@@ -58,7 +58,13 @@ if TYPE_CHECKING:
     from scipy.sparse import csr_matrix
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.envelope_lp import TOLERANCE, Programmes, SolverFailureError, violation
+from mumodel.numeric.envelope_lp import (
+    TOLERANCE,
+    Programmes,
+    SolverFailureError,
+    extreme,
+    violation,
+)
 from mumodel.numeric.errors import InadmissibleError, ParameterError
 from mumodel.numeric.limits import (
     ENVELOPE_GRAINS_MAX,
@@ -554,60 +560,20 @@ def _scaled(prob: StaticProblem) -> tuple[StaticProblem, float]:
     return dataclasses.replace(prob, mass=prob.mass / unit, P0=prob.P0 / unit), unit
 
 
-def _cap(sys_: LinearSystem) -> float:
-    return float(sys_.bounds_array[0, 1])
-
-
-def _at_cap(sys_: LinearSystem, x: Array) -> bool:
-    n = sys_.layout.grains
-    return bool(np.any(x[:n] >= _cap(sys_) * (1 - _NEAR_CAP)))
-
-
-_NEAR_CAP = 1e-6
-"""A contact force within this fraction of the cap counts as at the cap."""
-_SETTLE = 1e-9
-"""Relative slack of an optimum kept while the second stage moves the other forces away
-from the cap."""
-
-
 def _extreme(
     lp: Programmes, sys_: LinearSystem, contact: int, sense: float
 ) -> tuple[str, Array, float]:
     """``(status, checked configuration, its relative violation)`` of one extreme (statuses
-    as in :class:`Envelope`).
-
-    An optimum with every contact force below the cap is the optimum without caps (a local
-    optimum of a convex problem).  When HiGHS returns one with a force at the cap, a second
-    programme keeps ``P[contact]`` within :data:`_SETTLE` of it and minimises the sum of all
-    contact forces: if that moves every force off the cap, the optimum is the uncapped one.
-    """
-    col = sys_.layout.P(contact)
+    as in :class:`Envelope`), by :func:`~mumodel.numeric.envelope_lp.extreme` with every
+    contact force capped and the sum of the contact forces as the second stage's cost."""
+    n = sys_.layout.grains
+    settle = np.zeros(lp.size)
+    settle[:n] = 1.0
     what = f"{'min' if sense > 0 else 'max'} P at contact {contact}"
-    sol = lp.solve(col, sense)
-    if sol.status == "infeasible":
-        return "infeasible", sol.x, 0.0
-    x = sol.x
-    if not _at_cap(sys_, x):
-        return "optimal", x, sol.violation
-    value = float(x[col])
-    beyond = "at_most" if sense > 0 else "at_least"
-    if value >= _cap(sys_) * (1 - _NEAR_CAP):
-        return beyond, x, sol.violation
-    slack = _SETTLE * max(abs(value), 1.0)
-    lo, hi = float(lp.lower[col]), float(lp.upper[col])
-    if sense > 0:
-        lp.set_bounds(col, lo, min(value + slack, hi))
-    else:
-        lp.set_bounds(col, max(value - slack, lo), hi)
-    cost = np.zeros(lp.size)
-    cost[: sys_.layout.grains] = 1.0
-    try:
-        settled = lp.solve_cost(cost, f"{what}, away from the cap")
-    finally:
-        lp.set_bounds(col, lo, hi)
-    if settled.status == "optimal" and not _at_cap(sys_, settled.x):
-        return "optimal", x, sol.violation
-    return beyond, x, sol.violation
+    st, x, worst = extreme(lp, sys_.layout.P(contact), sense, np.arange(n), settle, what)
+    if st == "beyond":
+        st = "at_most" if sense > 0 else "at_least"
+    return st, x, worst
 
 
 RAY_WINDOW = 3

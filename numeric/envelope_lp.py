@@ -48,7 +48,15 @@ from mumodel.numeric.paper import ENVELOPE
 if TYPE_CHECKING:
     from scipy.sparse import csr_matrix
 
-__all__ = ["TOLERANCE", "Checker", "Programmes", "Solution", "SolverFailureError", "violation"]
+__all__ = [
+    "TOLERANCE",
+    "Checker",
+    "Programmes",
+    "Solution",
+    "SolverFailureError",
+    "extreme",
+    "violation",
+]
 
 Array = NDArray[np.float64]
 
@@ -70,6 +78,11 @@ _FAST = {
     "primal_feasibility_tolerance": _HIGHS_TOLERANCE,
     "dual_feasibility_tolerance": _HIGHS_TOLERANCE,
 }
+_PRICING = {"dantzig": 0, "devex": 1}
+"""HiGHS's primal pricing rules by name: Dantzig's is fastest on the column's envelope (a
+neighbouring contact's optimum a few pivots away), devex on a contact network's (measured:
+half the time of Dantzig's over 150 contacts of a 500-grain packing)."""
+
 _CAREFUL = {
     "simplex_strategy": 1,  # dual simplex with steepest-edge pricing, from scratch
     "simplex_primal_edge_weight_strategy": -1,
@@ -141,6 +154,7 @@ class Checker:
         worst = 0.0
         if eq.shape[0]:
             eq_size = _segment_max(eq.indptr, eq.data * var_size[eq.indices], eq.shape[0])
+            eq_size = np.maximum(eq_size, floor)  # a row of zeros (a frictionless moment)
             worst = max(worst, float(np.max(np.abs(self.a_eq @ x - self.b_eq) / eq_size)))
         ub = self._ub
         if ub.shape[0]:
@@ -189,6 +203,12 @@ class Programmes:
 
     :meth:`solve` minimises ``sense * x[column]``; :meth:`solve_cost` any linear objective.
     Bounds may be changed between solves (:meth:`set_bounds`); the basis is kept.
+
+    With ``cold="ipm"`` the first solve (which has no basis to start from) is HiGHS's
+    interior-point method with crossover to a vertex, whose basis the following solves start
+    from.  On a large degenerate polyhedron (a contact network of thousands of grains) the
+    simplex from the slack basis pivots tens of thousands of times where the interior point
+    converges in some forty iterations (measured: 1 s against 5 to 10 s at 2000 grains).
     """
 
     def __init__(
@@ -199,6 +219,8 @@ class Programmes:
         b_ub: Array,
         lower: Array,
         upper: Array,
+        cold: str = "simplex",
+        pricing: str = "dantzig",
     ) -> None:
         import highspy  # deferred: only a solve needs HiGHS
         from scipy.sparse import vstack
@@ -223,14 +245,16 @@ class Programmes:
         self._lp = lp
         self._checker = Checker(a_eq, b_eq, a_ub, b_ub, self.lower, self.upper)
         self._cost = np.zeros(self.size)
+        self._options = {**_FAST, "simplex_primal_edge_weight_strategy": _PRICING[pricing]}
         self._highs = self._new()
+        self._cold = cold == "ipm"
         self.iterations = 0
 
     def _new(self, extra: dict[str, Any] | None = None) -> Any:
         """A HiGHS instance holding the model with the current bounds and objective."""
         h = self._hs.Highs()
         h.setOptionValue("output_flag", False)
-        for key, value in {**_FAST, **(extra or {})}.items():
+        for key, value in {**self._options, **(extra or {})}.items():
             h.setOptionValue(key, value)
         inf = self._hs.kHighsInf
         self._lp.col_lower_ = np.where(np.isfinite(self.lower), self.lower, -inf)
@@ -286,7 +310,7 @@ class Programmes:
                     x, worst = y, refined
             if worst <= TOLERANCE:
                 if careful:
-                    for key, value in _FAST.items():  # the basis stays for the next solve
+                    for key, value in self._options.items():  # the basis stays for the next
                         self._highs.setOptionValue(key, value)
                 return Solution("optimal", x, worst)
             message = f"the optimum violates a constraint by {worst:.3g} (relative)"
@@ -295,7 +319,13 @@ class Programmes:
 
     def _run(self) -> str:
         h = self._highs
-        h.run()
+        if self._cold:
+            h.setOptionValue("solver", "ipm")
+            h.run()
+            h.setOptionValue("solver", "simplex")
+            self._cold = False
+        else:
+            h.run()
         info = h.getInfo()
         self.iterations += max(int(info.simplex_iteration_count), 0)
         st = h.getModelStatus()
@@ -330,3 +360,58 @@ class Programmes:
         except RuntimeError:  # singular: keep HiGHS's point
             return x
         return np.asarray(y, dtype=np.float64)
+
+
+NEAR_CAP = 1e-6
+"""A capped unknown within this fraction of its cap counts as at the cap."""
+SETTLE = 1e-9
+"""Relative slack of an optimum kept while the second stage moves the other unknowns away
+from their caps."""
+
+
+def extreme(
+    lp: Programmes,
+    column: int,
+    sense: float,
+    capped: NDArray[np.intp],
+    settle: Array,
+    what: str,
+) -> tuple[str, Array, float]:
+    """``(status, checked optimum, its violation)`` of ``sense * x[column]`` minimised, where
+    the unknowns ``capped`` have artificial upper bounds (caps) that keep every maximum
+    finite.  Statuses: ``optimal``, ``beyond`` (the optimum needs an unknown at its cap) or
+    ``infeasible``.
+
+    An optimum with every capped unknown below its cap is the optimum without caps (a local
+    optimum of a convex problem).  When HiGHS returns one with an unknown at its cap, a
+    second programme keeps ``x[column]`` within :data:`SETTLE` of it and minimises
+    ``settle @ x``: if that moves every capped unknown off its cap, the optimum is the
+    uncapped one.
+    """
+    sol = lp.solve(column, sense)
+    if sol.status == "infeasible":
+        return "infeasible", sol.x, 0.0
+    x = sol.x
+    caps = lp.upper[capped]
+
+    def at_cap(y: Array) -> bool:
+        return bool(np.any(y[capped] >= caps * (1 - NEAR_CAP)))
+
+    if not at_cap(x):
+        return "optimal", x, sol.violation
+    value = float(x[column])
+    lo, hi = float(lp.lower[column]), float(lp.upper[column])
+    if column in capped and value >= hi * (1 - NEAR_CAP):
+        return "beyond", x, sol.violation
+    slack = SETTLE * max(abs(value), 1.0)
+    if sense > 0:
+        lp.set_bounds(column, lo, min(value + slack, hi))
+    else:
+        lp.set_bounds(column, max(value - slack, lo), hi)
+    try:
+        settled = lp.solve_cost(settle, f"{what}, away from the cap")
+    finally:
+        lp.set_bounds(column, lo, hi)
+    if settled.status == "optimal" and not at_cap(settled.x):
+        return "optimal", x, sol.violation
+    return "beyond", x, sol.violation

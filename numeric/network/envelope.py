@@ -41,10 +41,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import linprog
-from scipy.sparse import csr_matrix, hstack, identity, vstack
+from scipy.sparse import bmat, csr_matrix, diags, identity, vstack
 
 from mumodel.numeric.envelope import CAP_FACTOR
-from mumodel.numeric.envelope_lp import Programmes
+from mumodel.numeric.envelope_lp import Checker, Programmes, extreme
 from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.statics import NetworkSystem, network_system
@@ -176,79 +176,61 @@ def _first_unheld(net: Network, torque: bool) -> int | None:
     return None
 
 
-_NEAR_CAP = 1e-6
-"""A normal force within this fraction of the cap counts as at the cap."""
-_SETTLE = 1e-9
-"""Relative slack of an optimum kept while a second programme moves the forces off the cap."""
+def _cone_coordinates(net: Network) -> tuple[csr_matrix, Array]:
+    """``x = M y`` over ``y = (a, b) >= 0`` with ``N = a + b`` per contact and ``T = mu (a -
+    b)``, ``T = mu a`` where ``T >= 0`` is imposed, ``T = -mu b`` where ``T <= 0`` is: each
+    cone (``|T| <= mu N``, or its half) is exactly the image of ``y >= 0``.  Where ``mu =
+    0``, ``b = 0`` (``N = a``, ``T = 0``).  Returns ``(M, caps)``: the caps ``a, b <= CAP``
+    (:data:`~mumodel.numeric.envelope.CAP_FACTOR` times the load) hold every configuration
+    with ``N <= CAP`` (there ``a, b <= N``) and keep every normal force below ``2 CAP``; a
+    point with no ``a`` or ``b`` at its cap is an optimum without caps.
+
+    In these coordinates the programme has equality rows only: HiGHS's simplex and interior
+    point need no slack rows for the ``2C`` cone inequalities (measured at 2000 grains: the
+    interior point twice as fast, the simplex three times)."""
+    C = net.contacts
+    eye = identity(C, format="csr")
+    t_a = diags(np.where(net.sense >= 0, net.mu, 0.0))
+    t_b = diags(np.where(net.sense <= 0, -net.mu, 0.0))
+    m = bmat([[eye, eye], [t_a, t_b]], format="csr")
+    m.eliminate_zeros()
+    cap_b = np.where(net.mu == 0, 0.0, CAP_FACTOR)
+    return m, np.r_[np.full(C, CAP_FACTOR), cap_b]
 
 
-def _columns(sys_: NetworkSystem, quantities: Sequence[Quantity]) -> tuple[Programmes, list[int]]:
-    """One HiGHS model over ``(N, T, q)``: a quantity that is one unknown is read from its
-    column; any other gets a column ``q_j`` with the row ``q_j - cost_j @ x = 0``, so that
-    every objective, and every bound the second stage puts on it, is one column's."""
+@dataclass(frozen=True)
+class _Model:
+    """The programme over ``(y, q)``: ``y`` the cone coordinates, ``q`` one column per
+    quantity with the row ``q_j - cost_j @ M y = 0``, so that every objective, and every
+    bound the second stage puts on it, is one column's."""
+
+    lp: Programmes
+    m: csr_matrix
+    first: int
+    check: Checker
+
+    def forces(self, y: Array) -> Array:
+        """``x = (N, T)`` of the programme's point ``y`` (in units of the load)."""
+        return np.asarray(self.m @ y[: self.first], dtype=np.float64)
+
+
+def _model(sys_: NetworkSystem, quantities: Sequence[Quantity]) -> _Model:
     net = sys_.network
-    n = sys_.size
-    cols: list[int] = []
-    extra: list[Array] = []
-    for q in quantities:
-        nz = np.flatnonzero(q.cost)
-        if nz.size == 1 and q.cost[nz[0]] == 1.0:
-            cols.append(int(nz[0]))
-        else:
-            cols.append(n + len(extra))
-            extra.append(q.cost)
-    m = len(extra)
+    m, caps = _cone_coordinates(net)
+    n = m.shape[1]
+    k = len(quantities)
     scale = max(net.load(), 1e-300)
-    a_eq = sys_.a_eq
-    b_eq = sys_.b_eq / scale
-    a_ub = sys_.a_ub
-    if m:
-        link = hstack([csr_matrix(-np.asarray(extra)), identity(m, format="csr")])
-        a_eq = vstack([hstack([a_eq, csr_matrix((a_eq.shape[0], m))]), link]).tocsr()
-        b_eq = np.r_[b_eq, np.zeros(m)]
-        a_ub = hstack([a_ub, csr_matrix((a_ub.shape[0], m))]).tocsr()
-    upper = np.r_[sys_.upper, np.full(m, np.inf)]
-    upper[: net.contacts] = np.minimum(upper[: net.contacts], CAP_FACTOR)
-    lower = np.r_[sys_.lower, np.full(m, -np.inf)]
-    lp = Programmes(a_eq, b_eq, a_ub, np.zeros(a_ub.shape[0]), lower, upper)
-    return lp, cols
-
-
-def _at_cap(x: Array, contacts: int) -> bool:
-    return bool(np.any(x[:contacts] >= CAP_FACTOR * (1 - _NEAR_CAP)))
-
-
-def _extreme(
-    lp: Programmes, col: int, sense: float, contacts: int, what: str
-) -> tuple[str, Array, float]:
-    """``(status, checked optimum, its violation)``: ``optimal``, ``beyond`` (a force stays at
-    the cap) or ``infeasible``.  An optimum with a force at the cap is re-examined: a second
-    programme keeps the quantity within :data:`_SETTLE` of it and minimises the sum of the
-    normal forces; if that moves every force off the cap, the optimum is the uncapped one."""
-    sol = lp.solve(col, sense)
-    if sol.status == "infeasible":
-        return "infeasible", sol.x, 0.0
-    x = sol.x
-    if not _at_cap(x, contacts):
-        return "optimal", x, sol.violation
-    value = float(x[col])
-    if col < contacts and value >= CAP_FACTOR * (1 - _NEAR_CAP):
-        return "beyond", x, sol.violation
-    slack = _SETTLE * max(abs(value), 1.0)
-    lo, hi = float(lp.lower[col]), float(lp.upper[col])
-    if sense > 0:
-        lp.set_bounds(col, lo, min(value + slack, hi))
-    else:
-        lp.set_bounds(col, max(value - slack, lo), hi)
-    cost = np.zeros(lp.size)
-    cost[:contacts] = 1.0
-    try:
-        settled = lp.solve_cost(cost, f"{what}, away from the cap")
-    finally:
-        lp.set_bounds(col, lo, hi)
-    if settled.status == "optimal" and not _at_cap(settled.x, contacts):
-        return "optimal", x, sol.violation
-    return "beyond", x, sol.violation
+    costs = csr_matrix(np.asarray([q.cost for q in quantities]).reshape(k, -1)) @ m
+    a_eq = bmat([[sys_.a_eq @ m, None], [-costs, identity(k)]], format="csr")
+    b_eq = np.r_[sys_.b_eq / scale, np.zeros(k)]
+    lower = np.r_[np.zeros(n), np.full(k, -np.inf)]
+    upper = np.r_[caps, np.full(k, np.inf)]
+    lp = Programmes(a_eq, b_eq, csr_matrix((0, n + k)), np.zeros(0), lower, upper, cold="ipm",
+                    pricing="devex")  # fmt: skip
+    capped_n = sys_.upper.copy()
+    capped_n[: net.contacts] = np.minimum(capped_n[: net.contacts], 2 * CAP_FACTOR)
+    check = Checker(sys_.a_eq, sys_.b_eq / scale, sys_.a_ub, sys_.b_ub, sys_.lower, capped_n)
+    return _Model(lp, m, n, check)
 
 
 def network_envelope(
@@ -303,15 +285,19 @@ def _sweep(
     """The envelope of ``quantities`` by one model, warm-started from one to the next."""
     net = sys_.network
     scale = max(net.load(), 1e-300)
-    lp, cols = _columns(sys_, quantities)
+    model = _model(sys_, quantities)
+    lp = model.lp
+    capped = np.flatnonzero(lp.upper[: model.first] > 0)  # a side fixed at 0 has no cap
+    settle = np.r_[np.ones(model.first), np.zeros(len(quantities))]  # the sum of the N
     lo, hi, smin, smax = [], [], [], []
     wmin: list[Array] = []
     wmax: list[Array] = []
     worst = 0.0
-    for q, col in zip(quantities, cols, strict=True):
+    for j, q in enumerate(quantities):
+        col = model.first + j
         for sense in (1.0, -1.0):
             what = f"{'min' if sense > 0 else 'max'} of {q.name}"
-            status, x, viol = _extreme(lp, col, sense, net.contacts, what)
+            status, y, _ = extreme(lp, col, sense, capped, settle, what)
             if status == "infeasible":
                 g = _first_unheld(net, sys_.torque)
                 where = (
@@ -320,9 +306,10 @@ def _sweep(
                 raise InadmissibleError(
                     f"no admissible force configuration holds the packing under its load{where}"
                 )
-            worst = max(worst, viol)
-            value = float(x[col]) * scale
-            forces = np.asarray(x[: sys_.size], dtype=np.float64) * scale
+            x = model.forces(y)
+            worst = max(worst, model.check(x))
+            value = float(y[col]) * scale
+            forces = x * scale
             if sense > 0:
                 lo.append(value)
                 smin.append("at_most" if status == "beyond" else "optimal")
