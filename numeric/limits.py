@@ -301,6 +301,7 @@ RANGES["network"] = {
     "mu": _ENVELOPE_COEFF,
     "density": Interval(0.0, FORCE_MAX, lo_open=True, unit="g per unit area"),
     "gap": Interval(0.0, 1.0, unit="mean radii"),
+    "rolling": _ENVELOPE_COEFF,
 }
 RANGES["pack"] = {
     "grains": Interval(1, PACK_GRAINS_MAX, integer=True),

@@ -48,6 +48,12 @@ def _reading(p: argparse.ArgumentParser) -> None:
         f"in {_R['gap']} (default 1e-3)",
     )  # fmt: skip
     p.add_argument("--torque", action="store_true", help="impose every grain's moment balance")
+    p.add_argument(
+        "--rolling", type=ranged("network", "rolling"), default=None, metavar="R",
+        help=f"rolling resistance: every contact carries a couple of at most R r* N (r* the "
+        f"reduced radius r_i r_j/(r_i + r_j), r_i at a boundary), R in {_R['rolling']}; needs "
+        f"--torque (default: no couples)",
+    )  # fmt: skip
 
 
 def register(sub: Any) -> None:
@@ -143,12 +149,12 @@ def _read(args: argparse.Namespace) -> Any:
     return read_plain(root, mu=args.mu, density=args.density, gap=gap)
 
 
-def _summary(pk: Any, torque: bool) -> dict[str, Any]:
+def _summary(pk: Any, torque: bool, rolling: float | None) -> dict[str, Any]:
     from mumodel.numeric.limits import NETWORK_RANK_UNKNOWNS_MAX
     from mumodel.numeric.network.statics import network_system
 
     net = pk.network
-    sys_ = network_system(net, torque)
+    sys_ = network_system(net, torque, rolling)
     per_boundary = {
         (bd.name or str(b)): int(net.boundary_contacts(b).size)
         for b, bd in enumerate(net.boundaries)
@@ -162,6 +168,7 @@ def _summary(pk: Any, torque: bool) -> dict[str, Any]:
         "rattlers": list(pk.rattlers),
         "contacts_found_from_geometry": pk.found_contacts,
         "moment_balance": torque,
+        "rolling_resistance": rolling,
         "unknowns": sys_.size,
         "balances": int(sys_.a_eq.shape[0]),
         "rank": rank,
@@ -173,7 +180,7 @@ def _summary(pk: Any, torque: bool) -> dict[str, Any]:
 
 def run_info(args: argparse.Namespace) -> int:
     pk = _read(args)
-    s = _summary(pk, args.torque)
+    s = _summary(pk, args.torque, args.rolling)
     rows = [[k, v if not isinstance(v, (dict, list)) else str(v)] for k, v in s.items()]
     emit(args.format, ["property", "value"], rows, s)
     return 0
@@ -197,18 +204,19 @@ def run_envelope(args: argparse.Namespace) -> int:
         qs = [boundary_load(net, b) for b in range(len(net.boundaries))]
     else:
         qs = [contact_normal(net, k) for k in range(net.contacts)]
-    sys_ = network_system(net, args.torque)
+    sys_ = network_system(net, args.torque, args.rolling)
     with progress_bar(len(qs), "envelope", quiet=args.quiet) as bar:
         env = network_envelope(sys_, qs, progress=bar.update, workers=args.workers)
     out = env.as_rows()
-    payload = {"packing": _summary(pk, args.torque), "envelope": out,
+    payload = {"packing": _summary(pk, args.torque, args.rolling), "envelope": out,
                "largest_relative_violation": env.residual}  # fmt: skip
     cols = ["quantity", "min", "max", "status_min", "status_max"]
     rows = [[r["quantity"], r["min"], r["max"], r["status_min"], r["status_max"]] for r in out]
     header = (
         f"# {net.grains} grains, {net.contacts} contacts, rattlers set aside: "
         f"{len(pk.rattlers)}; {'with' if args.torque else 'without'} the moment balance; "
-        "forces in g"
+        + ("" if args.rolling is None else f"rolling resistance {args.rolling:g}; ")
+        + "forces in g"
     )
     emit(args.format, cols, rows, payload, header)
     sys.stdout.flush()
@@ -237,7 +245,7 @@ def run_sample(args: argparse.Namespace) -> int:
     pk = _read(args)
     spec = spec_from_args(args)
     net = pk.network
-    npol = network_polytope(network_system(net, args.torque), args.force_cap)
+    npol = network_polytope(network_system(net, args.torque, args.rolling), args.force_cap)
     budget = spec.budget(npol.chart.dimension)
     with progress_bar(budget, "network sample", args.quiet) as bar:
         run = sample_network(npol, spec, progress=bar.update)
@@ -260,7 +268,7 @@ def run_sample(args: argparse.Namespace) -> int:
         "not_converged": bad,
     }
     payload = {
-        "packing": _summary(pk, args.torque),
+        "packing": _summary(pk, args.torque, args.rolling),
         "measure": {
             "description": NETWORK_MEASURE,
             "dimension": npol.chart.dimension,
@@ -319,7 +327,7 @@ def run_draw(args: argparse.Namespace) -> int:
         x, title = engine, "forces of the engine (pymunk)"
     else:
         q = boundary_load(net, floor_boundary(net))
-        env = network_envelope(network_system(net, args.torque), [q])
+        env = network_envelope(network_system(net, args.torque, args.rolling), [q])
         low = forces == "witness-min-floor"
         if not low and env.status_max[0] == "unbounded":
             raise InadmissibleError(

@@ -41,10 +41,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import linprog
-from scipy.sparse import bmat, csr_matrix, diags, identity, vstack
+from scipy.sparse import bmat, csr_matrix, diags, hstack, identity, vstack
 
 from mumodel.numeric.envelope import CAP_FACTOR
-from mumodel.numeric.envelope_lp import Checker, Programmes, extreme
+from mumodel.numeric.envelope_lp import TOLERANCE, Checker, Programmes, extreme
 from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.statics import NetworkSystem, network_system
@@ -137,20 +137,37 @@ class NetworkEnvelope:
         ]
 
 
+def _padded(cost: Array, sys_: NetworkSystem) -> Array:
+    """A quantity's cost over ``(N, T)`` extended by zeros to the couples, if any."""
+    return np.asarray(np.r_[cost, np.zeros(sys_.size - cost.size)], dtype=np.float64)
+
+
 def _has_ray(sys_: NetworkSystem, cost: Array) -> bool:
-    """Whether the recession cone holds a direction with ``cost @ x > 0`` (see above)."""
+    """Whether the recession cone holds a direction with ``cost @ x > 0`` (see above).
+
+    The direction HiGHS returns is checked against every constraint of the cone to the
+    envelope's relative tolerance: a wedge whose forces grow by a constant factor per grain
+    passes HiGHS's absolute tolerance as a "ray" whose far end is below it, and is not one.
+    """
+    cost = _padded(cost, sys_)
     a_ub = vstack([sys_.a_ub, csr_matrix(cost[None, :])]).tocsr()
     b_ub = np.r_[np.zeros(sys_.a_ub.shape[0]), 1.0]
+    lower = np.where(np.isfinite(sys_.lower), 0.0, -np.inf)
+    upper = np.where(np.isfinite(sys_.upper), 0.0, np.inf)
     bounds = [
         (0.0 if np.isfinite(lo) else None, 0.0 if np.isfinite(hi) else None)
-        for lo, hi in zip(sys_.lower, sys_.upper, strict=True)
+        for lo, hi in zip(lower, upper, strict=True)
     ]
-    res = linprog(-cost, A_ub=a_ub, b_ub=b_ub, A_eq=sys_.a_eq,
-                  b_eq=np.zeros(sys_.a_eq.shape[0]), bounds=bounds, method="highs")  # fmt: skip
-    return bool(res.status == 0 and -float(res.fun) > 0.5)
+    zero = np.zeros(sys_.a_eq.shape[0])
+    res = linprog(-cost, A_ub=a_ub, b_ub=b_ub, A_eq=sys_.a_eq, b_eq=zero, bounds=bounds,
+                  method="highs", options={"primal_feasibility_tolerance": 1e-10})  # fmt: skip
+    if not (res.status == 0 and -float(res.fun) > 0.5):
+        return False
+    check = Checker(sys_.a_eq, zero, sys_.a_ub, sys_.b_ub, lower, upper)
+    return check(np.asarray(res.x, dtype=np.float64)) <= TOLERANCE
 
 
-def _first_unheld(net: Network, torque: bool) -> int | None:
+def _first_unheld(net: Network, torque: bool, rolling: Array | None) -> int | None:
     """The first grain, from the top, whose own contacts cannot balance it (forces on its
     contacts free in their cones, the other bodies ignored), or None."""
     for g in np.argsort(-net.xy[:, 1], kind="stable"):
@@ -168,7 +185,7 @@ def _first_unheld(net: Network, torque: bool) -> int | None:
         one = Network(net.xy[[g]], net.radius[[g]], net.mass[[g]], tuple(bounds),
                       np.c_[np.zeros(ks.size, dtype=np.intp), -1 - np.arange(ks.size)],
                       net.mu[ks], sense)  # fmt: skip
-        s = network_system(one, torque)
+        s = network_system(one, torque, None if rolling is None else rolling[ks])
         res = linprog(np.zeros(s.size), A_ub=s.a_ub, b_ub=s.b_ub, A_eq=s.a_eq, b_eq=s.b_eq,
                       bounds=list(zip(s.lower, s.upper, strict=True)), method="highs")  # fmt: skip
         if res.status == 2:
@@ -176,26 +193,42 @@ def _first_unheld(net: Network, torque: bool) -> int | None:
     return None
 
 
-def _cone_coordinates(net: Network) -> tuple[csr_matrix, Array]:
-    """``x = M y`` over ``y = (a, b) >= 0`` with ``N = a + b`` per contact and ``T = mu (a -
-    b)``, ``T = mu a`` where ``T >= 0`` is imposed, ``T = -mu b`` where ``T <= 0`` is: each
-    cone (``|T| <= mu N``, or its half) is exactly the image of ``y >= 0``.  Where ``mu =
-    0``, ``b = 0`` (``N = a``, ``T = 0``).  Returns ``(M, caps)``: the caps ``a, b <= CAP``
-    (:data:`~mumodel.numeric.envelope.CAP_FACTOR` times the load) hold every configuration
-    with ``N <= CAP`` (there ``a, b <= N``) and keep every normal force below ``2 CAP``; a
-    point with no ``a`` or ``b`` at its cap is an optimum without caps.
+def _cone_coordinates(sys_: NetworkSystem) -> tuple[csr_matrix, Array]:
+    """``x = M y`` over ``y >= 0``: each contact's cone as the cone over its corners.
+
+    A contact's admissible ``(N, T)`` (``(N, T, K)`` with rolling) form the cone ``N >= 0``,
+    ``t_lo N <= T <= t_hi N`` (``t = -mu, mu``, or ``0, mu`` where ``T >= 0`` is imposed,
+    ``-mu, 0`` where ``T <= 0`` is), and ``|K| <= R N``: the cone over the corners ``(1, t,
+    k)`` of its cross-section, ``t`` in ``{t_hi, t_lo}`` and ``k`` in ``{-R, R}``.  Block ``c``
+    of ``y`` holds every contact's weight on corner ``c``: ``N = sum_c y_c``, ``T = sum_c t_c
+    y_c``, ``K = sum_c k_c y_c``, and each cone is exactly the image of ``y >= 0``.  A corner
+    that repeats an earlier one (``mu = 0``, ``R = 0``) is fixed at 0.  Returns ``(M,
+    caps)``: the caps ``y_c <= CAP`` (:data:`~mumodel.numeric.envelope.CAP_FACTOR` times the
+    load) hold every configuration with ``N <= CAP`` and keep every normal force below the
+    number of corners times ``CAP``; a point with no ``y`` at its cap is an optimum without
+    caps.
 
     In these coordinates the programme has equality rows only: HiGHS's simplex and interior
-    point need no slack rows for the ``2C`` cone inequalities (measured at 2000 grains: the
+    point need no slack rows for the cone inequalities (measured at 2000 grains: the
     interior point twice as fast, the simplex three times)."""
+    net = sys_.network
     C = net.contacts
+    t_hi = np.where(net.sense >= 0, net.mu, 0.0)
+    t_lo = np.where(net.sense <= 0, -net.mu, 0.0)
+    rolling = sys_.rolling is not None
+    r = sys_.rolling if sys_.rolling is not None else np.zeros(C)
+    corners = [(t_hi, r), (t_lo, r)] + ([(t_hi, -r), (t_lo, -r)] if rolling else [])
     eye = identity(C, format="csr")
-    t_a = diags(np.where(net.sense >= 0, net.mu, 0.0))
-    t_b = diags(np.where(net.sense <= 0, -net.mu, 0.0))
-    m = bmat([[eye, eye], [t_a, t_b]], format="csr")
+    blocks, caps = [], []
+    for c, (t, k) in enumerate(corners):
+        blocks.append(vstack([eye, diags(t)] + ([diags(k)] if rolling else [])))
+        repeat = np.zeros(C, dtype=bool)
+        for t0, k0 in corners[:c]:
+            repeat |= (t == t0) & (k == k0)
+        caps.append(np.where(repeat, 0.0, CAP_FACTOR))
+    m = hstack(blocks, format="csr")
     m.eliminate_zeros()
-    cap_b = np.where(net.mu == 0, 0.0, CAP_FACTOR)
-    return m, np.r_[np.full(C, CAP_FACTOR), cap_b]
+    return m, np.concatenate(caps)
 
 
 @dataclass(frozen=True)
@@ -216,11 +249,11 @@ class _Model:
 
 def _model(sys_: NetworkSystem, quantities: Sequence[Quantity]) -> _Model:
     net = sys_.network
-    m, caps = _cone_coordinates(net)
+    m, caps = _cone_coordinates(sys_)
     n = m.shape[1]
     k = len(quantities)
     scale = max(net.load(), 1e-300)
-    costs = csr_matrix(np.asarray([q.cost for q in quantities]).reshape(k, -1)) @ m
+    costs = csr_matrix(np.asarray([_padded(q.cost, sys_) for q in quantities]).reshape(k, -1)) @ m
     a_eq = bmat([[sys_.a_eq @ m, None], [-costs, identity(k)]], format="csr")
     b_eq = np.r_[sys_.b_eq / scale, np.zeros(k)]
     lower = np.r_[np.zeros(n), np.full(k, -np.inf)]
@@ -228,7 +261,8 @@ def _model(sys_: NetworkSystem, quantities: Sequence[Quantity]) -> _Model:
     lp = Programmes(a_eq, b_eq, csr_matrix((0, n + k)), np.zeros(0), lower, upper, cold="ipm",
                     pricing="devex")  # fmt: skip
     capped_n = sys_.upper.copy()
-    capped_n[: net.contacts] = np.minimum(capped_n[: net.contacts], 2 * CAP_FACTOR)
+    corners = m.shape[1] // net.contacts if net.contacts else 1
+    capped_n[: net.contacts] = np.minimum(capped_n[: net.contacts], corners * CAP_FACTOR)
     check = Checker(sys_.a_eq, sys_.b_eq / scale, sys_.a_ub, sys_.b_ub, sys_.lower, capped_n)
     return _Model(lp, m, n, check)
 
@@ -299,7 +333,7 @@ def _sweep(
             what = f"{'min' if sense > 0 else 'max'} of {q.name}"
             status, y, _ = extreme(lp, col, sense, capped, settle, what)
             if status == "infeasible":
-                g = _first_unheld(net, sys_.torque)
+                g = _first_unheld(net, sys_.torque, sys_.rolling)
                 where = (
                     "" if g is None else f": grain {int(net.ids[g])} cannot be held by its contacts"
                 )

@@ -2,20 +2,27 @@
 
 Every contact ``k`` carries a normal force ``N_k >= 0`` (compressive) and a tangential force
 ``T_k`` along ``t_k = (-n_y, n_x)``, ``n_k`` its unit normal from grain ``i`` to the other
-body.  The force on grain ``i`` is ``-n N + t T``; on grain ``j`` (Newton's third law) ``n N
-- t T``; both feel the torque ``+T`` times their radius (derived in
-:mod:`mumodel.symbolic.model.disk`, which also shows the zigzag's balances to be the special
-case of three contacts).  Each grain has three balances::
+body; with rolling resistance also a couple ``r*_k K_k`` (on grain ``i``; ``-r*_k K_k`` on
+grain ``j``), ``r*`` the reduced radius ``r_i r_j / (r_i + r_j)`` (``r_i`` at a boundary).
+The coefficients of ``(N, T, K)`` in a disk's balances are derived in
+:mod:`mumodel.symbolic.model.disk` (which also shows the zigzag's balances to be the special
+case of three contacts) and generated into
+:func:`mumodel.numeric._kernels.contact_coefficients`; grain ``j`` takes them at ``-n``.
+Each grain has three balances::
 
-    sum_k (force on the grain)_x = 0,   sum_k (force on the grain)_y = m,   sum_k T_k = 0
+    sum_k (force on the grain)_x = 0,   sum_k (force on the grain)_y = m,
+    sum_k (T_k + s_k (r*_k / r) K_k) = 0
 
-(the last over the radius, with ``torque``; forces in g).  A piston's contacts carry its
-load: ``sum N_k = load``.  Cones: ``|T| <= mu N`` (exact linear constraints in 2D), and
-``T >= 0`` or ``T <= 0`` where a contact's friction sense is given.
+(the last, the moment over the radius ``r``, with ``torque``; ``s_k = +1`` on grain ``i``,
+``-1`` on grain ``j``; forces in g).  A piston's contacts carry its load: ``sum N_k =
+load``.  Cones: ``|T| <= mu N`` (exact linear constraints in 2D), ``T >= 0`` or ``T <= 0``
+where a contact's friction sense is given, and ``|K| <= R N`` with rolling resistance ``R``
+(so the couple is at most ``R r* N``, the rolling-resistance law of DEM codes with their
+coefficient ``R``).
 
-Unknown order (documented, fixed): ``N_0 .. N_{C-1}, T_0 .. T_{C-1}``.  Equality rows: the
-x balances of grains ``0 .. G-1``, their y balances, their moments (with ``torque``), then
-one row per piston.
+Unknown order (documented, fixed): ``N_0 .. N_{C-1}, T_0 .. T_{C-1}``, then with rolling
+``K_0 .. K_{C-1}``.  Equality rows: the x balances of grains ``0 .. G-1``, their y balances,
+their moments (with ``torque``), then one row per piston.
 
 Examples
 --------
@@ -29,12 +36,16 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.sparse import coo_matrix, csr_matrix
 
+from mumodel.numeric import _kernels as kern
+from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.limits import RANGES
 from mumodel.numeric.network.packing import Network
 
 __all__ = ["NetworkSystem", "network_system"]
@@ -44,7 +55,8 @@ Array = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class NetworkSystem:
-    """``a_eq x = b_eq``, ``a_ub x <= b_ub``, ``lower <= x <= upper`` over ``x = (N, T)``."""
+    """``a_eq x = b_eq``, ``a_ub x <= b_ub``, ``lower <= x <= upper`` over ``x = (N, T)``
+    (``(N, T, K)`` with rolling)."""
 
     network: Network
     torque: bool
@@ -54,10 +66,12 @@ class NetworkSystem:
     b_ub: Array
     lower: Array
     upper: Array
+    rolling: Array | None = None
+    """Every contact's rolling resistance ``R``; None: no couples."""
 
     @property
     def size(self) -> int:
-        """Number of unknowns (two per contact)."""
+        """Number of unknowns (two per contact, three with rolling)."""
         return int(self.a_eq.shape[1])
 
     def rank(self) -> int:
@@ -65,52 +79,59 @@ class NetworkSystem:
         return int(np.linalg.matrix_rank(self.a_eq.toarray())) if self.a_eq.shape[0] else 0
 
 
-def _balances(net: Network, torque: bool) -> tuple[csr_matrix, Array]:
+def _levers(net: Network) -> Array:
+    """Every contact's couple lever ``r*``: the reduced radius, ``r_i`` at a boundary."""
+    i, j = net.pair[:, 0], net.pair[:, 1]
+    ri, rj = net.radius[i], net.radius[np.maximum(j, 0)]
+    return np.asarray(np.where(j >= 0, ri * rj / (ri + rj), ri), dtype=np.float64)
+
+
+def _balances(net: Network, torque: bool, rolling: bool) -> tuple[csr_matrix, Array]:
     C, G = net.contacts, net.grains
     n = net.normals()
-    nx, ny = n[:, 0], n[:, 1]
     i, j = net.pair[:, 0], net.pair[:, 1]
     k = np.arange(C)
+    g = j >= 0
+    lever = _levers(net)
+    column = {"N": k, "T": C + k, "K": 2 * C + k}
+    offset = {"x": 0, "y": G, "moment": 2 * G}
     rows: list[NDArray[np.intp]] = []
     cols: list[NDArray[np.intp]] = []
     vals: list[Array] = []
-
-    def put(r: NDArray[np.intp], c: NDArray[np.intp], v: Array) -> None:
-        rows.append(r)
-        cols.append(c)
-        vals.append(v)
-
-    # grain i: force -n N + t T, t = (-n_y, n_x)
-    put(i, k, -nx)
-    put(i, C + k, -ny)
-    put(G + i, k, -ny)
-    put(G + i, C + k, nx)
-    g = j >= 0
-    jg, kg = j[g], k[g]
-    # grain j: the opposite force
-    put(jg, kg, nx[g])
-    put(jg, C + kg, ny[g])
-    put(G + jg, kg, ny[g])
-    put(G + jg, C + kg, -nx[g])
-    nrows = 2 * G
-    if torque:
-        put(2 * G + i, C + k, np.ones(C))
-        put(2 * G + jg, C + kg, np.ones(kg.size))
-        nrows = 3 * G
+    # grain i at n, s = +1; grain j at -n, s = -1 (the generated coefficients of one contact)
+    sides = (
+        (i, k, n, lever / net.radius[i], 1.0),
+        (j[g], k[g], -n[g], lever[g] / net.radius[j[g]], -1.0),
+    )
+    for grain, ks, nk, rho, sign in sides:
+        coeffs = kern.contact_coefficients(nk[:, 0], nk[:, 1], rho, sign)
+        for balance, row in coeffs.items():
+            if balance == "moment" and not torque:
+                continue
+            for unknown, value in row.items():
+                if unknown == "K" and not rolling:
+                    continue
+                rows.append(offset[balance] + grain)
+                cols.append(column[unknown][ks])
+                vals.append(np.broadcast_to(np.asarray(value, dtype=np.float64), ks.shape))
+    nrows = 3 * G if torque else 2 * G
     pistons = [b for b, bd in enumerate(net.boundaries) if bd.load is not None]
     b_eq = np.zeros(nrows + len(pistons))
     b_eq[G : 2 * G] = net.mass
     for r, b in enumerate(pistons):
         ks = net.boundary_contacts(b)
-        put(np.full(ks.size, nrows + r), ks, np.ones(ks.size))
+        rows.append(np.full(ks.size, nrows + r))
+        cols.append(ks)
+        vals.append(np.ones(ks.size))
         b_eq[nrows + r] = float(net.boundaries[b].load or 0.0)
-    shape = (nrows + len(pistons), 2 * C)
+    shape = (nrows + len(pistons), (3 if rolling else 2) * C)
     a = coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape)
     return a.tocsr(), b_eq
 
 
-def _cones(net: Network) -> tuple[csr_matrix, Array, Array, Array]:
-    """``|T| <= mu N`` as rows (the side a sense fixes becomes a bound instead)."""
+def _cones(net: Network, rolling: Array | None) -> tuple[csr_matrix, Array, Array, Array]:
+    """``|T| <= mu N`` (and ``|K| <= R N``) as rows (the side a sense fixes becomes a bound
+    instead)."""
     C = net.contacts
     k = np.arange(C)
     up = net.sense >= 0  # T - mu N <= 0 needed unless T <= 0 is imposed
@@ -118,17 +139,46 @@ def _cones(net: Network) -> tuple[csr_matrix, Array, Array, Array]:
     ku, kd = k[up], k[dn]
     r_up = np.arange(ku.size)
     r_dn = ku.size + np.arange(kd.size)
-    rows = np.concatenate([r_up, r_up, r_dn, r_dn])
-    cols = np.concatenate([C + ku, ku, C + kd, kd])
-    vals = np.concatenate([np.ones(ku.size), -net.mu[ku], -np.ones(kd.size), -net.mu[kd]])
-    a = coo_matrix((vals, (rows, cols)), (ku.size + kd.size, 2 * C)).tocsr()
+    rows = [r_up, r_up, r_dn, r_dn]
+    cols = [C + ku, ku, C + kd, kd]
+    vals = [np.ones(ku.size), -net.mu[ku], -np.ones(kd.size), -net.mu[kd]]
+    nrows = ku.size + kd.size
     lower = np.r_[np.zeros(C), np.where(net.sense > 0, 0.0, -np.inf)]
     upper = np.r_[np.full(C, np.inf), np.where(net.sense < 0, 0.0, np.inf)]
+    if rolling is not None:
+        for sign in (1.0, -1.0):  # sign K - R N <= 0
+            rows += [nrows + k, nrows + k]
+            cols += [2 * C + k, k]
+            vals += [np.full(C, sign), -rolling]
+            nrows += C
+        lower = np.r_[lower, np.full(C, -np.inf)]
+        upper = np.r_[upper, np.full(C, np.inf)]
+    a = coo_matrix(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), (nrows, lower.size)
+    ).tocsr()
     return a, np.zeros(a.shape[0]), lower, upper
 
 
-def network_system(net: Network, torque: bool = False) -> NetworkSystem:
-    """The balances (with the moment balance when ``torque``) and cones of ``net``."""
-    a_eq, b_eq = _balances(net, torque)
-    a_ub, b_ub, lower, upper = _cones(net)
-    return NetworkSystem(net, torque, a_eq, b_eq, a_ub, b_ub, lower, upper)
+def network_system(
+    net: Network, torque: bool = False, rolling: float | Sequence[float] | Array | None = None
+) -> NetworkSystem:
+    """The balances (with the moment balance when ``torque``) and cones of ``net``.
+
+    ``rolling``: the rolling resistance ``R`` of every contact (one value, or one per
+    contact), which needs the moment balance; None: no couples.
+
+    Raises
+    ------
+    ParameterError
+        ``rolling`` without ``torque``, or outside ``[0, COEFF_MAX]``.
+    """
+    r: Array | None = None
+    if rolling is not None:
+        if not torque:
+            raise ParameterError("rolling needs the moment balance (--torque)")
+        r = np.broadcast_to(np.asarray(rolling, dtype=np.float64), (net.contacts,)).copy()
+        for value in np.unique(r):
+            RANGES["network"]["rolling"].check("rolling", float(value))
+    a_eq, b_eq = _balances(net, torque, r is not None)
+    a_ub, b_ub, lower, upper = _cones(net, r)
+    return NetworkSystem(net, torque, a_eq, b_eq, a_ub, b_ub, lower, upper, r)

@@ -23,11 +23,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import NDArray
 
 from mumodel.numeric.envelope import StaticProblem
 from mumodel.numeric.network.packing import Boundary, Network
 
-__all__ = ["zigzag_network"]
+__all__ = ["zigzag_network", "zigzag_rolling"]
+
+Array = NDArray[np.float64]
 
 
 def _global(v: tuple[float, float], grain: int) -> np.ndarray:
@@ -89,3 +92,17 @@ def zigzag_network(prob: StaticProblem, radius: float = 1.0) -> Network:
         mu=[mu[k] for k in order], sense=[sense[k] for k in order],
     )  # fmt: skip
     return net
+
+
+def zigzag_rolling(prob: StaticProblem, net: Network) -> Array | None:
+    """The network's rolling resistance of every contact equivalent to the column's ``R``
+    (None without rolling).
+
+    The column's couple is ``r C`` with ``|C| <= R P`` (``r`` the grain radius); the
+    network's is ``r* K`` with ``|K| <= R' N``, ``r*`` the reduced radius: ``r / 2`` between
+    two grains (so ``R' = 2 R``) and ``r`` at a wall, the support or the piston (``R' = R``).
+    """
+    if prob.rolling is None:
+        return None
+    grain = net.pair[:, 1] >= 0
+    return np.where(grain, 2.0, 1.0) * float(prob.rolling)

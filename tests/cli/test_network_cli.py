@@ -38,6 +38,16 @@ def test_info_counts_unknowns_rank_and_indeterminacy(
     assert s["boundary_contacts"] == {"floor": 2, "left": 1, "right": 1}
 
 
+def test_rolling_adds_a_couple_per_contact_to_the_unknowns(
+    capsys: pytest.CaptureFixture[str], pyramid: Path
+) -> None:
+    code, out, err = run(capsys, "network", "info", str(pyramid), "--torque", "--rolling",
+                         "0.1", "--format", "json")  # fmt: skip
+    assert code == 0, err
+    s = json.loads(out)
+    assert (s["unknowns"], s["balances"], s["rank"], s["rolling_resistance"]) == (18, 9, 9, 0.1)
+
+
 def test_a_frictionless_pyramid_has_its_hand_forces_as_a_zero_width_envelope(
     capsys: pytest.CaptureFixture[str], pyramid: Path
 ) -> None:
@@ -68,6 +78,8 @@ def test_the_floor_load_is_the_default_quantity(
         (["--mu", "-1"], "--mu must lie in [0, 100]"),
         (["--gap", "2"], "--gap must lie in [0, 1] mean radii"),
         (["--density", "0"], "--density must lie in (0,"),
+        (["--torque", "--rolling", "-1"], "--rolling must lie in [0, 100]"),
+        (["--rolling", "0.1"], "rolling needs the moment balance (--torque)"),
     ],
 )
 def test_bad_options_are_one_line_and_exit_2(

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from mumodel.numeric.envelope import StaticProblem, envelope
-from mumodel.numeric.errors import InadmissibleError
+from mumodel.numeric.envelope import StaticProblem, envelope, self_stress
+from mumodel.numeric.errors import InadmissibleError, ParameterError
 from mumodel.numeric.network.envelope import (
     boundary_load,
     contact_normal,
@@ -17,7 +17,54 @@ from mumodel.numeric.network.envelope import (
 )
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.statics import network_system
-from mumodel.numeric.network.zigzag import zigzag_network
+from mumodel.numeric.network.zigzag import zigzag_network, zigzag_rolling
+
+
+@pytest.mark.parametrize("cones", ["paper", "coulomb"])
+@pytest.mark.parametrize("rolling", [0.0, 0.02, 0.1])
+def test_the_zigzag_with_rolling_as_a_network_gives_the_columns_envelope(
+    cones: str, rolling: float
+) -> None:
+    # independent paths: the column's couples C_i (lever r, one per contact and wall) in its
+    # mirrored frames; the network's K_k (lever the reduced radius) from the generated
+    # coefficients of one contact in the global frame
+    # eight grains: the wedged maxima stay below the caps (the column caps N, the network
+    # the weights of its cones' corners, so near the cap their statuses may differ)
+    prob = StaticProblem.build(grains=8, mu_max=0.65, sigma_max=0.25, P0=80.8, cones=cones,
+                               torque=True, rolling=rolling)  # fmt: skip
+    col = envelope(prob)
+    net = zigzag_network(prob)
+    sys_ = network_system(net, True, zigzag_rolling(prob, net))
+    assert sys_.size == 3 * net.contacts
+    got = network_envelope(sys_, [contact_normal(net, k) for k in range(8)])
+    assert got.status_min == col.status_min
+    assert got.status_max == col.status_max
+    tol = 1e-9 * np.maximum(net.load(), np.abs(col.lower))
+    assert np.all(np.abs(got.lower - col.lower) <= tol)
+    optimal = np.array([s == "optimal" for s in col.status_max])
+    tol = 1e-9 * np.maximum(net.load(), np.abs(col.upper))
+    assert np.all(np.abs(got.upper - col.upper)[optimal] <= tol[optimal])
+
+
+def test_rolling_widens_the_floor_load_envelope_of_a_network() -> None:
+    prob = StaticProblem.build(grains=8, mu_max=0.4, sigma_max=0.2, cones="coulomb",
+                               torque=True)  # fmt: skip
+    net = zigzag_network(prob)
+    widths = []
+    for r in (None, 0.05, 0.2):
+        env = network_envelope(network_system(net, True, r), [contact_normal(net, 7)])
+        widths.append((float(env.lower[0]), float(env.upper[0])))
+    assert widths[0][0] >= widths[1][0] >= widths[2][0]
+    assert widths[0][1] <= widths[1][1] <= widths[2][1]
+    assert widths[2][1] - widths[2][0] > widths[0][1] - widths[0][0]
+
+
+def test_rolling_without_the_moment_balance_is_refused() -> None:
+    net = zigzag_network(StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25))
+    with pytest.raises(ParameterError, match="rolling needs the moment balance"):
+        network_system(net, False, 0.1)
+    with pytest.raises(ParameterError, match="rolling must lie in"):
+        network_system(net, True, -0.1)
 
 
 @pytest.mark.parametrize("cones", ["paper", "coulomb"])
@@ -170,3 +217,17 @@ def test_two_workers_give_the_envelope_of_one() -> None:
     assert np.all(np.abs(two.lower - one.lower) <= 1e-9 * net.load())
     finite = np.isfinite(one.upper)
     assert np.all(np.abs(two.upper - one.upper)[finite] <= tol[finite])
+
+
+def test_a_wedge_below_the_solvers_tolerance_is_not_taken_for_a_ray() -> None:
+    # the forces of this wedge grow by about five per grain: HiGHS accepts a "ray" whose top
+    # end is below its absolute tolerance; the column's own ray search (an independent path,
+    # its recession cone in its frames) finds none
+    prob = StaticProblem.build(grains=10, mu_max=0.65, sigma_max=0.25, P0=80.8,
+                               cones="coulomb", torque=True, rolling=0.02)  # fmt: skip
+    assert not self_stress(prob)[0].any()
+    net = zigzag_network(prob)
+    env = network_envelope(network_system(net, True, zigzag_rolling(prob, net)),
+                           [contact_normal(net, 9)])  # fmt: skip
+    assert env.status_max == ("at_least",)
+    assert np.isfinite(env.upper[0])
