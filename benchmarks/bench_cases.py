@@ -580,6 +580,73 @@ def case_pack(repeat: int, quick: bool) -> list[BenchResult]:
     return out
 
 
+def _triangular_packing(folder: str, width: int, rows: int) -> int:
+    """A perfect triangular packing of equal disks (diameter 1) between a floor and two
+    walls, ``width`` disks in the even rows and ``width - 1`` in the odd ones, friction 0.5
+    everywhere, written in the plain format with its contacts found from the geometry; the
+    number of grains.  The lattice is the most degenerate network there is (every grain
+    with six contacts, walls and floor in a line of contacts): a hard case for the
+    programmes."""
+    from mumodel.numeric.network.packing import Boundary, Network
+    from mumodel.numeric.network.plain import find_contacts, write_plain
+
+    xy = [
+        (0.5 + (r % 2) * 0.5 + c, 0.5 + r * math.sqrt(3) / 2)
+        for r in range(rows)
+        for c in range(width - r % 2)
+    ]
+    centres = np.array(xy)
+    radius = np.full(len(xy), 0.5)
+    bounds = (
+        Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name="floor"),
+        Boundary((0.0, 0.0), (1.0, 0.0), 0.5, name="left"),
+        Boundary((float(width), 0.0), (-1.0, 0.0), 0.5, name="right"),
+    )
+    pairs = find_contacts(centres, radius, bounds, 1e-6)
+    grains = np.c_[centres, radius, math.pi * radius**2]
+    write_plain(Network.build([tuple(g) for g in grains], bounds, pairs, mu=0.5), folder)
+    return len(xy)
+
+
+def case_network(repeat: int, quick: bool) -> list[BenchResult]:
+    """The network commands as whole processes, on packings ``mumodel pack`` pours (seed 0)
+    and on a triangular lattice, with the moment balance; peak memory under 1 GiB each.
+    Floors: every contact's envelope of a 500-grain packing under 60 s on two workers; the
+    force network ensemble of a 100-grain packing to ESS 400 under 5 min.  The lattice of
+    390 grains is the degenerate case, without a floor (its maximum is beyond the cap, and
+    a ray is looked for on a recession cone as degenerate): 25 s, where a poured packing of
+    2000 grains takes 4 s."""
+    big = (20, 20)
+    poured = 100 if quick else 500
+    out = []
+    with tempfile.TemporaryDirectory() as tmp:
+        n = _triangular_packing(f"{tmp}/lattice", *big)
+        argv = ["network", "envelope", f"{tmp}/lattice", "--torque", "--quiet", "--format", "json"]
+        t, peak, note = _process(argv, 1)
+        out.append(BenchResult(f"network envelope, floor load, {n}-grain triangular lattice "
+                               "(process)", t, None, peak_mib=peak, peak_bound_mib=1024.0,
+                               note=note))  # fmt: skip
+        for grains, width in ((poured, 20), (100, 8), (2000, 45)):
+            _process(["pack", "--grains", str(grains), "--width", str(width), "--out",
+                      f"{tmp}/p{grains}"], 1)  # fmt: skip
+        argv = ["network", "envelope", f"{tmp}/p{poured}", "--torque", "--quantity", "contacts",
+                "--workers", "2", "--quiet", "--format", "json"]  # fmt: skip
+        t, peak, note = _process(argv, 1)
+        out.append(BenchResult(f"network envelope, every contact, {poured} poured grains, "
+                               "2 workers (process)", t, 60.0, peak_mib=peak,
+                               peak_bound_mib=1024.0, note=note))  # fmt: skip
+        argv = ["network", "envelope", f"{tmp}/p2000", "--torque", "--quiet", "--format", "json"]
+        t, peak, note = _process(argv, 1)
+        out.append(BenchResult("network envelope, floor load, 2000 poured grains (process)", t,
+                               None, peak_mib=peak, peak_bound_mib=1024.0, note=note))  # fmt: skip
+        argv = ["network", "sample", f"{tmp}/p100", "--torque", "--ess", "400", "--quiet",
+                "--format", "json"]  # fmt: skip
+        t, peak, note = _process(argv, 1)
+        out.append(BenchResult("network sample, 100 poured grains, ESS >= 400 (process)", t,
+                               300.0, peak_mib=peak, peak_bound_mib=1024.0, note=note))  # fmt: skip
+    return out
+
+
 def case_caps(repeat: int, quick: bool) -> list[BenchResult]:
     """Commands at their size caps, as whole processes: peak RSS under 1 GiB each (the caps of
     the README's "Ranges and caps" are chosen for it).  ``solve`` with the linear method (the
@@ -612,6 +679,7 @@ CASES: dict[str, Callable[[int, bool], list[BenchResult]]] = {
     "envelope": case_envelope,
     "sample": case_sample,
     "pack": case_pack,
+    "network": case_network,
     "caps": case_caps,
 }
 """Benchmark groups in the order they run."""

@@ -15,20 +15,12 @@ import math
 import sys
 from collections.abc import Sequence
 
+from bench_cases import CASES, run_cases
+
 from mumodel.numeric.cli.common import emit, positive_int
 
-GROUPS = (
-    "single-chain",
-    "many-chains",
-    "cli",
-    "fit",
-    "ensemble",
-    "documents",
-    "envelope",
-    "sample",
-    "caps",
-    "pack",
-)
+GROUPS = tuple(CASES)
+"""The benchmark groups, in the order they run (:data:`bench_cases.CASES`)."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -51,7 +43,6 @@ def _r(x: float | None, digits: int = 3) -> float | None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from bench_cases import run_cases
 
     results = run_cases(args.only, args.repeat, args.quick)
     rows = []
