@@ -1,7 +1,9 @@
 """Figures 2 to 7 of the paper from the model, each with its data, ``figkj`` (k_J against
 mu beside the classical lateral-pressure ratios), ``envelope`` (the full static problem) and
-``fne`` (the force network ensemble beside the mu-model ensemble); the last three are not
-figures of the paper.
+``fne`` (the force network ensemble beside the mu-model ensemble) and ``janssen2d`` (the
+floor load of poured 2D packings with Janssen fits); the last four are not figures of the
+paper.  :data:`REPRODUCED` are the figures ``mumodel reproduce`` and ``mumodel figures`` draw
+by default; ``janssen2d`` pours and samples packings and is drawn when asked for.
 
 For every figure ``figN`` :func:`make_figures` writes ``figN.png`` / ``figN.pdf`` (the formats
 asked for), ``figN.csv`` (the data), ``figN.json`` (parameters with their sources, options,
@@ -30,14 +32,28 @@ from mumodel.numeric.figures import classical, data
 from mumodel.numeric.figures.data import FigureData, FigureOptions
 from mumodel.numeric.figures.envelope_data import envelope_figure
 from mumodel.numeric.figures.fne_data import fne_figure
+from mumodel.numeric.figures.janssen2d_data import janssen2d_figure
 from mumodel.numeric.figures.render import save
 from mumodel.numeric.formats import FIGURE_FORMATS
 from mumodel.numeric.io import staged_files, write_csv, write_json, write_text
 from mumodel.numeric.progress import progress_bar
 
-__all__ = ["FIGURES", "FORMATS", "FigureData", "FigureOptions", "figure_data", "make_figures"]
+__all__ = [
+    "FIGURES",
+    "FORMATS",
+    "REPRODUCED",
+    "FigureData",
+    "FigureOptions",
+    "figure_data",
+    "make_figures",
+]
 
-FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "figkj", "envelope", "fne")
+FIGURES = (
+    "fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "figkj", "envelope", "fne", "janssen2d",
+)  # fmt: skip
+REPRODUCED = tuple(n for n in FIGURES if n != "janssen2d")
+"""The figures drawn when none are named: all but ``janssen2d``, whose pours, envelopes and
+ensemble runs would take ``reproduce`` beyond its time."""
 FORMATS = FIGURE_FORMATS
 
 
@@ -49,6 +65,7 @@ def figure_data(name: str, options: FigureOptions | None = None) -> FigureData:
         "figkj": classical.figkj,
         "envelope": envelope_figure,
         "fne": fne_figure,
+        "janssen2d": janssen2d_figure,
     }
     builder = builders.get(name) or getattr(data, name)
     return builder(options or FigureOptions())
@@ -61,13 +78,14 @@ def make_figures(
     only: Sequence[str] | None = None,
     quiet: bool = True,
 ) -> list[Path]:
-    """Write the figures to ``out_dir``; returns the written paths (complete or none).
+    """Write the figures ``only`` (default :data:`REPRODUCED`) to ``out_dir``; returns the
+    written paths (complete or none).
 
     ``quiet=False`` shows a progress bar on standard error when it is a terminal.
     """
 
     opts = options or FigureOptions()
-    names = list(FIGURES if only is None else only)
+    names = list(REPRODUCED if only is None else only)
     for n in names:
         if n not in FIGURES:
             raise ParameterError(f"figure must be one of {', '.join(FIGURES)} (got {n!r})")

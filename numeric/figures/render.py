@@ -19,6 +19,7 @@ from mumodel.numeric.experiments import peak
 from mumodel.numeric.figures.data import FigureData
 from mumodel.numeric.figures.envelope_render import draw_envelope
 from mumodel.numeric.figures.fne_render import draw_fne
+from mumodel.numeric.figures.janssen2d_render import draw_janssen2d
 from mumodel.numeric.io import atomic_path
 from mumodel.numeric.paper import FIG2, FIG4, profile_latex
 
@@ -322,6 +323,7 @@ _DRAW: dict[str, Callable[[FigureData], Figure]] = {
     "figkj": _figkj,
     "envelope": lambda data: draw_envelope(data, SIZE),
     "fne": lambda data: draw_fne(data, SIZE),
+    "janssen2d": lambda data: draw_janssen2d(data, SIZE),
 }
 
 

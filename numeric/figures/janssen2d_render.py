@@ -1,0 +1,82 @@
+"""Matplotlib drawing of the ``janssen2d`` figure (imported by
+:mod:`mumodel.numeric.figures.render`)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from mumodel.numeric.figures.data import FigureData
+from mumodel.numeric.fit.janssen import janssen_curve
+
+__all__ = ["draw_janssen2d"]
+
+_STYLE = {
+    "envelope_min": ("0.35", "envelope min"),
+    "envelope_max": ("0.6", "envelope max"),
+    "engine": ("k", "engine (pymunk)"),
+    "fne_mean": ("C0", "FNE mean, 5-95 %"),
+}
+
+
+def draw_janssen2d(data: FigureData, size: tuple[float, float]) -> Figure:
+    """One panel per width: the envelope band, the engine's floor load, the FNE mean with its
+    band, and each curve's Janssen fit (dashed)."""
+    widths = data.series["widths"]
+    n = len(widths)
+    ncols = min(n, 3)
+    nrows = math.ceil(n / ncols)
+    fig = Figure(
+        figsize=(size[0] * (0.85 + 0.55 * (ncols - 1)), size[1] * (0.2 + 0.8 * nrows)),
+        layout="constrained",
+    )
+    axes = np.atleast_1d(fig.subplots(nrows, ncols, squeeze=False)).ravel()
+    for ax, (w, s) in zip(axes, widths.items(), strict=False):
+        z = s["filled_mass"]
+        cv = s["curves"]
+        hi = cv["envelope_max"]
+        finite = np.isfinite(hi)
+        top = float(np.nanmax(np.r_[cv["envelope_min"], cv["engine"], s["fne_band"][:, 1]]))
+        top = max(top, float(np.max(hi[finite])) if finite.any() else 0.0) * 1.1
+        ax.fill_between(
+            z, cv["envelope_min"], np.where(finite, hi, np.nan), color="0.85", lw=0,
+            label="admissible floor load",
+        )  # fmt: skip
+        for x, status in zip(z, s["status_max"], strict=True):
+            if status in ("unbounded", "at_least"):
+                ax.annotate(
+                    "max\nunbounded" if status == "unbounded" else "max\nbeyond cap",
+                    (x, top), xytext=(0, -2), textcoords="offset points", ha="center",
+                    va="top", fontsize=5, color="0.4",
+                )  # fmt: skip
+                ax.plot([x], [top], marker="^", color="0.4", ms=3, clip_on=False)
+        ax.plot(z, cv["envelope_min"], color=_STYLE["envelope_min"][0], lw=0.8, marker=".",
+                ms=3, label=_STYLE["envelope_min"][1])  # fmt: skip
+        ax.plot(z, cv["engine"], color="k", lw=0.9, marker="o", ms=2.5, label=_STYLE["engine"][1])
+        fne = cv["fne_mean"]
+        ok = np.isfinite(fne)
+        if ok.any():
+            band = s["fne_band"]
+            ax.errorbar(
+                z[ok], fne[ok], yerr=np.abs(np.c_[fne[ok] - band[ok, 0], band[ok, 1] - fne[ok]].T),
+                color="C0", lw=0.8, marker="s", ms=2.5, capsize=1.5, label=_STYLE["fne_mean"][1],
+            )  # fmt: skip
+        zz = np.linspace(0.0, float(z[-1]), 100)
+        ax.plot(zz, zz, color="0.5", ls=":", lw=0.6)
+        for key, fit in s["fits"].items():
+            if fit is not None:
+                ax.plot(zz, janssen_curve(zz, fit.p_inf, fit.decay_length)[0],
+                        color=_STYLE[key][0], ls="--", lw=0.6)  # fmt: skip
+        ax.set_xlim(0.0, float(z[-1]) * 1.04)
+        ax.set_ylim(0.0, top)
+        ax.set_title(f"width {w:g} d", fontsize=7)
+        ax.set_xlabel("filled mass (g)")
+        ax.set_ylabel("floor load (g)")
+    for ax in axes[n:]:
+        ax.set_visible(False)
+    axes[0].plot([], [], color="0.3", ls="--", lw=0.6, label="Janssen fits")
+    axes[0].plot([], [], color="0.5", ls=":", lw=0.6, label="weight of the grains")
+    axes[0].legend(loc="upper left", fontsize=5)
+    return fig
