@@ -430,7 +430,9 @@ def _caption(
         "Grey band: the minimum and maximum over every admissible force configuration (force "
         "and moment balance of every grain, Coulomb cones); black: the engine's floor load; "
         f"blue: the mean and {LEVELS[0]:.0%}-{LEVELS[-1]:.0%} band of the force network "
-        f"ensemble (packings up to {spec.fne_max_grains} grains); dashed: the Janssen fits "
+        f"ensemble ("
+        + (f"packings up to {spec.fne_max_grains} grains" if diag else "no packing sampled")
+        + "); dashed: the Janssen fits "
         "p = p_inf (1 - exp(-z/lambda)) that are not rejected, z the filled mass; dotted: the "
         "weight of the grains."
     ]
@@ -462,7 +464,10 @@ def _caption(
         )
     if diag:
         varying = [d for d in diag if d["rhat_max"] is not None]
-        runs = f"{len(diag)} ensemble runs of {spec.chains} chains to ESS {spec.ess}"
+        runs = (
+            f"{len(diag)} ensemble run{'s' if len(diag) > 1 else ''} of {spec.chains} chains "
+            f"to ESS {spec.ess}"
+        )
         if varying:
             met = all(d["target_met"] for d in diag)
             parts.append(

@@ -38,20 +38,24 @@ def draw_janssen2d(data: FigureData, size: tuple[float, float]) -> Figure:
         cv = s["curves"]
         hi = cv["envelope_max"]
         finite = np.isfinite(hi)
-        top = float(np.nanmax(np.r_[cv["envelope_min"], cv["engine"], s["fne_band"][:, 1]]))
-        top = max(top, float(np.max(hi[finite])) if finite.any() else 0.0) * 1.1
+        # the axis shows the grains' weight and every curve but the maximum, with room; a
+        # maximum beyond it is drawn to the top and its value written there
+        shown = np.r_[z, cv["envelope_min"], cv["engine"], s["fne_band"][:, 1]]
+        top = 1.6 * float(np.nanmax(shown))
         ax.fill_between(
-            z, cv["envelope_min"], np.where(finite, hi, np.nan), color="0.85", lw=0,
-            label="admissible floor load",
+            z, cv["envelope_min"], np.where(finite, np.minimum(hi, top), top), color="0.85",
+            lw=0, label="admissible floor load",
         )  # fmt: skip
-        for x, status in zip(z, s["status_max"], strict=True):
+        for x, v, status in zip(z, hi, s["status_max"], strict=True):
             if status in ("unbounded", "at_least"):
-                ax.annotate(
-                    "max\nunbounded" if status == "unbounded" else "max\nbeyond cap",
-                    (x, top), xytext=(0, -2), textcoords="offset points", ha="center",
-                    va="top", fontsize=5, color="0.4",
-                )  # fmt: skip
-                ax.plot([x], [top], marker="^", color="0.4", ms=3, clip_on=False)
+                text = "max\nunbounded" if status == "unbounded" else "max\nbeyond cap"
+            elif status == "optimal" and v > top:
+                text = f"max\n{v:.0f} g"
+            else:
+                continue
+            ax.annotate(text, (x, top), xytext=(0, -4), textcoords="offset points",
+                        ha="center", va="top", fontsize=4.5, color="0.35")  # fmt: skip
+            ax.plot([x], [top], marker="^", color="0.35", ms=3, clip_on=False)
         ax.plot(z, cv["envelope_min"], color=_STYLE["envelope_min"][0], lw=0.8, marker=".",
                 ms=3, label=_STYLE["envelope_min"][1])  # fmt: skip
         ax.plot(z, cv["engine"], color="k", lw=0.9, marker="o", ms=2.5, label=_STYLE["engine"][1])
@@ -78,5 +82,6 @@ def draw_janssen2d(data: FigureData, size: tuple[float, float]) -> Figure:
         ax.set_visible(False)
     axes[0].plot([], [], color="0.3", ls="--", lw=0.6, label="Janssen fits")
     axes[0].plot([], [], color="0.5", ls=":", lw=0.6, label="weight of the grains")
-    axes[0].legend(loc="upper left", fontsize=5)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=5.5)
     return fig

@@ -14,7 +14,7 @@ import pytest
 
 from mumodel.numeric.cli import main
 from mumodel.numeric.ensemble import draw_packings
-from mumodel.numeric.figures import FIGURES, figure_data, make_figures
+from mumodel.numeric.figures import REPRODUCED, figure_data, make_figures
 from mumodel.numeric.figures.data import FIG2_SEED, FIG3_CHOICES, FigureOptions
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import FIG2
@@ -39,9 +39,10 @@ def figdir(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def test_all_files_written(figdir: Path) -> None:
-    for name in FIGURES:
+    for name in REPRODUCED:
         for ext in ("png", "pdf", "csv", "json", "caption.txt"):
             assert (figdir / f"{name}.{ext}").stat().st_size > 0, f"{name}.{ext}"
+    assert not list(figdir.glob("janssen2d.*"))  # drawn only when asked for
     assert sorted(p.name for p in figdir.iterdir() if p.name.startswith(".")) == []
 
 

@@ -12,7 +12,7 @@ import pytest
 import mumodel.numeric.cli.reproduce as rep
 from mumodel.numeric.cli import main
 from mumodel.numeric.errors import InternalError, MuModelError
-from mumodel.numeric.figures import FIGURES
+from mumodel.numeric.figures import REPRODUCED
 from mumodel.numeric.io import (
     MARKER,
     atomic_path,
@@ -51,9 +51,10 @@ def test_full_reproduce(tmp_path: Path) -> None:
     assert any((out / "derivation").glob("*.tex"))
     for name in ("audit.md", "audit.json", "audit.tex", "audit.txt"):
         assert (out / "audit" / name).stat().st_size > 0
-    for name in FIGURES:  # every figure by default, in both formats
+    for name in REPRODUCED:  # every figure but janssen2d by default, in both formats
         for ext in ("png", "pdf", "csv", "json", "caption.txt"):
             assert (out / "figures" / f"{name}.{ext}").is_file()
+    assert not list((out / "figures").glob("janssen2d.*"))
     summary = (out / "SUMMARY.md").read_text()
     # a statement the figures illustrate is the audit's entry, listed once
     assert summary.count("**claim:fig4-maximum**") == 1
