@@ -69,6 +69,11 @@ MIN_POINTS = 3
 """Fewest points of a curve that a two-parameter fit is tried on (one degree of freedom)."""
 
 
+def _integer(name: str, value: object, least: int) -> None:
+    if isinstance(value, bool) or not isinstance(value, int) or value < least:
+        raise ParameterError(f"{name} must be an integer >= {least} (got {value!r})")
+
+
 @dataclass(frozen=True)
 class Janssen2dSpec:
     """The instance the figure computes (the default is small, a few seconds).
@@ -107,26 +112,14 @@ class Janssen2dSpec:
             raise ParameterError("widths must list at least one width")
         for w in self.widths:
             pack["width"].check("width", w)
-        if isinstance(self.levels, bool) or not isinstance(self.levels, int):
-            raise ParameterError(f"levels must be an integer >= {MIN_POINTS} (got {self.levels!r})")
-        if self.levels < MIN_POINTS:
-            raise ParameterError(f"levels must be an integer >= {MIN_POINTS} (got {self.levels})")
-        if isinstance(self.layers, bool) or not isinstance(self.layers, int) or self.layers < 1:
-            raise ParameterError(f"layers must be an integer >= 1 (got {self.layers!r})")
+        _integer("levels", self.levels, MIN_POINTS)
+        _integer("layers", self.layers, 1)
         for w in self.widths:
             pack["grains"].check("grains", self.fill_levels(w)[-1])
             pack["grains"].check("grains", self.fill_levels(w)[0])
-        if isinstance(self.fne_max_grains, bool) or not isinstance(self.fne_max_grains, int):
-            raise ParameterError(
-                f"fne_max_grains must be an integer >= 0 (got {self.fne_max_grains!r})"
-            )
-        if self.fne_max_grains < 0:
-            raise ParameterError(
-                f"fne_max_grains must be an integer >= 0 (got {self.fne_max_grains})"
-            )
+        _integer("fne_max_grains", self.fne_max_grains, 0)
+        _integer("seed", self.seed, 0)
         RunSpec(chains=self.chains, ess=self.ess, seed=self.seed)  # checks chains and ess
-        if self.seed < 0:
-            raise ParameterError(f"seed must be an integer >= 0 (got {self.seed!r})")
 
     def fill_levels(self, width: float) -> tuple[int, ...]:
         """Grains of each fill level of ``width``: ``layers * width * k / levels``, k = 1 to
