@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import InadmissibleError, ParameterError
+from mumodel.numeric.errors import InadmissibleError, InternalError, ParameterError
 from mumodel.numeric.figures.data import FigureData, FigureOptions
 from mumodel.numeric.fit.janssen import JanssenFit, fit_janssen
 from mumodel.numeric.limits import RANGES
@@ -162,8 +162,9 @@ class _Level:
 def _level(spec: Janssen2dSpec, width: float, grains: int) -> _Level:
     p = pour(PourSpec(grains=grains, width=width, seed=spec.seed))
     if not p.settled:
-        raise ParameterError(
-            f"the pour of {grains} grains in a box {width:g} d wide did not settle within "
+        raise InternalError(
+            f"internal error: the pour of {grains} grains in a box {width:g} d wide did not "
+            "settle within "
             f"{p.steps} steps"
         )
     net = p.network

@@ -207,3 +207,46 @@ def test_packings_beyond_the_ensemble_limit_have_no_ensemble_point() -> None:
     assert data.parameters["fne"]["diagnostics"] == []
     assert data.parameters["fits"]["4"]["fne_mean"]["verdict"] == "fit rejected"
     assert "ensemble runs" not in data.caption
+
+
+def test_an_infeasible_or_unbounded_level_is_said_so_not_plotted(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The envelope's two answers that are not numbers reach the table and the caption: a
+    packing no exact configuration holds (the engine balances only to its residuals) and an
+    unbounded maximum (here stood in for by replacing the real envelope's answers)."""
+    import dataclasses
+
+    import mumodel.numeric.figures.janssen2d_data as mod
+    from mumodel.numeric.errors import InadmissibleError
+
+    real = mod.network_envelope
+
+    def fake(sys_: Any, quantities: Any) -> Any:
+        grains = sys_.network.grains
+        if grains == 3:
+            raise InadmissibleError("no admissible force configuration holds the packing")
+        env = real(sys_, quantities)
+        if grains == 6:
+            return dataclasses.replace(env, upper=np.array([math.nan]), status_max=("unbounded",))
+        return env
+
+    monkeypatch.setattr(mod, "network_envelope", fake)
+    spec = Janssen2dSpec(widths=(4.0,), layers=3, levels=4, fne_max_grains=12)
+    assert spec.fill_levels(4.0) == (3, 6, 9, 12)
+    data = janssen2d_figure(FigureOptions(), spec)
+    col = {name: [r[j] for r in data.rows] for j, name in enumerate(data.columns)}
+    assert col["status_max"][:2] == ["infeasible", "unbounded"]
+    assert col["envelope_min"][0] is None
+    assert col["envelope_max"][:2] == [None, None]
+    assert col["fne_mean"][:2] == [None, None]  # neither is sampled
+    assert all(v is not None for v in col["engine"])
+    assert "unbounded at 6 grains (width 4 d)" in data.caption
+    assert "at 3 grains (width 4 d): no envelope there" in data.caption
+    rec = data.parameters["fits"]["4"]["envelope_max"]
+    assert rec["verdict"] == "does not saturate (maximum unbounded)"
+    assert "maximum: does not saturate (maximum unbounded)" in data.caption
+    from mumodel.numeric.figures.render import draw
+
+    texts = [t.get_text() for t in draw(data).axes[0].texts]
+    assert texts == ["max\nunbounded"]  # marked at the top, not drawn as a value
