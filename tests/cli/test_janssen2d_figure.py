@@ -220,7 +220,7 @@ def test_an_infeasible_or_unbounded_level_is_said_so_not_plotted(
     import mumodel.numeric.figures.janssen2d_data as mod
     from mumodel.numeric.errors import InadmissibleError
 
-    real = mod.network_envelope
+    real = network_envelope
 
     def fake(sys_: Any, quantities: Any) -> Any:
         grains = sys_.network.grains
