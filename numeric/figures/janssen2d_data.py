@@ -114,6 +114,12 @@ class Janssen2dSpec:
             pack["width"].check("width", w)
         _integer("levels", self.levels, MIN_POINTS)
         _integer("layers", self.layers, 1)
+        most = self.layers * min(self.widths)
+        if self.levels > most:
+            raise ParameterError(
+                f"levels must be at most layers * width = {most:g} (got {self.levels}): each "
+                "level needs more grains than the one below"
+            )
         for w in self.widths:
             pack["grains"].check("grains", self.fill_levels(w)[-1])
             pack["grains"].check("grains", self.fill_levels(w)[0])
@@ -181,7 +187,7 @@ def _level(spec: Janssen2dSpec, width: float, grains: int) -> _Level:
     on_floor = net.boundary_contacts(floor)
     engine = float(p.normal[on_floor].sum())
     run: NetworkRun | None = None
-    note = ""
+    note = "sampled"
     stats = None
     if grains > spec.fne_max_grains:
         note = f"not sampled (more than {spec.fne_max_grains} grains)"
@@ -300,6 +306,7 @@ def janssen2d_figure(options: FigureOptions, spec: Janssen2dSpec | None = None) 
     columns = [
         "width", "grains", "contacts", "contacts_per_grain", "filled_mass", "height",
         "envelope_min", "envelope_max", "status_max", "engine", "fne_mean", "fne_q05", "fne_q95",
+        "fne",
     ]  # fmt: skip
     rows: list[list[Any]] = []
     series: dict[str, Any] = {"widths": {}}
@@ -339,7 +346,7 @@ def janssen2d_figure(options: FigureOptions, spec: Janssen2dSpec | None = None) 
             rows.append([
                 w, x.grains, x.poured.network.contacts, _per_grain(x), x.filled_mass, x.height,
                 x.env_min, x.env_max, x.status_max, x.engine,
-                *(fne if fne is not None else (None,) * 3),
+                *(fne if fne is not None else (None,) * 3), x.fne_note,
             ])  # fmt: skip
             if x.fne is not None:
                 diag.append(_diagnostics(x))

@@ -197,6 +197,8 @@ def test_a_bad_spec_is_one_error_naming_the_parameter() -> None:
         Janssen2dSpec(widths=(20.0,), layers=200)
     with pytest.raises(ParameterError, match=r"fne_max_grains must be an integer >= 0"):
         Janssen2dSpec(fne_max_grains=-1)
+    with pytest.raises(ParameterError, match=r"levels must be at most layers \* width = 4 "):
+        Janssen2dSpec(widths=(4.0,), layers=1, levels=5)
 
 
 def test_packings_beyond_the_ensemble_limit_have_no_ensemble_point() -> None:
@@ -204,6 +206,8 @@ def test_packings_beyond_the_ensemble_limit_have_no_ensemble_point() -> None:
     data: FigureData = janssen2d_figure(FigureOptions(), spec)
     j = data.columns.index("fne_mean")
     assert [r[j] for r in data.rows] == [None, None, None]
+    why = data.columns.index("fne")
+    assert {r[why] for r in data.rows} == {"not sampled (more than 0 grains)"}
     assert data.parameters["fne"]["diagnostics"] == []
     assert data.parameters["fits"]["4"]["fne_mean"]["verdict"] == "fit rejected"
     assert "ensemble runs" not in data.caption
@@ -240,6 +244,12 @@ def test_an_infeasible_or_unbounded_level_is_said_so_not_plotted(
     assert col["envelope_min"][0] is None
     assert col["envelope_max"][:2] == [None, None]
     assert col["fne_mean"][:2] == [None, None]  # neither is sampled
+    assert col["fne"] == [
+        "not sampled (infeasible)",
+        "not sampled (unbounded)",
+        "sampled",
+        "sampled",
+    ]
     assert all(v is not None for v in col["engine"])
     assert "unbounded at 6 grains (width 4 d)" in data.caption
     assert "at 3 grains (width 4 d): no envelope there" in data.caption
