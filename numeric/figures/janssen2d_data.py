@@ -76,7 +76,11 @@ def _integer(name: str, value: object, least: int) -> None:
 
 @dataclass(frozen=True)
 class Janssen2dSpec:
-    """The instance the figure computes (the default is small, a few seconds).
+    """The instance the figure computes.
+
+    The default, widths 4 to 20 mean diameters filled up to 60 grains per diameter of width
+    (up to 1200 grains), is deep enough for the narrow boxes to saturate (about a minute on
+    one core, most of it in the pours and the ensemble).
 
     Attributes
     ----------
@@ -98,10 +102,10 @@ class Janssen2dSpec:
         Seed of every pour (the same for all fill levels) and of the ensemble's chains.
     """
 
-    widths: tuple[float, ...] = (4.0, 8.0)
-    layers: int = 8
-    levels: int = 4
-    fne_max_grains: int = 24
+    widths: tuple[float, ...] = (4.0, 8.0, 12.0, 16.0, 20.0)
+    layers: int = 60
+    levels: int = 6
+    fne_max_grains: int = 100
     ess: int = 100
     chains: int = 4
     seed: int = 1

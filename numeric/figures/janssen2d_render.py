@@ -50,7 +50,7 @@ def draw_janssen2d(data: FigureData, size: tuple[float, float]) -> Figure:
             if status in ("unbounded", "at_least"):
                 text = "max\nunbounded" if status == "unbounded" else "max\nbeyond cap"
             elif status == "optimal" and v > top:
-                text = f"max\n{v:.0f} g"
+                text = f"max\n{v:.3g} g"  # three digits: neighbouring labels stay apart
             else:
                 continue
             ax.annotate(text, (x, top), xytext=(0, -4), textcoords="offset points",
