@@ -284,5 +284,5 @@ def contact_coefficients(n_x, n_y, rho, s):
     return {
         'x': {'N': -n_x, 'T': -n_y},
         'y': {'N': -n_y, 'T': n_x},
-        'moment': {'T': 1, 'K': rho*s},
+        'moment': {'T': 1.0, 'K': rho*s},
     }

@@ -325,20 +325,16 @@ def grain_row_specs() -> dict[str, dict[str, sp.Expr]]:
     return rows
 
 
-def _render_grain_rows() -> list[str]:
-    printer = PythonCodePrinter({"fully_qualified_modules": True})
-    out = [
-        "",
-        "def grain_rows(alpha_prev, alpha):",
-        '    """Coefficients of grain i\'s horizontal, vertical and moment balances.',
-        "",
-        "    Angles in radians: alpha_prev of contact (i-1, i), alpha of contact (i, i+1).",
-        "    Keys, in this order where nonzero: " + ", ".join(GRAIN_UNKNOWNS) + ".",
-        "    Right sides in mass units: 0, m_i, 0.  Python floats (math), one grain at a time.",
-        '    """',
-        "    return {",
-    ]
-    for name, row in grain_row_specs().items():
+def _render_table(
+    signature: str,
+    doc: list[str],
+    rows: dict[str, dict[str, sp.Expr]],
+    printer: PythonCodePrinter,
+) -> list[str]:
+    """A function ``signature`` returning the coefficient table ``rows`` (balance -> unknown ->
+    expression), numbers as Python floats, with the docstring lines ``doc``."""
+    out = ["", "", f"def {signature}:", f'    """{doc[0]}', *doc[1:], '    """', "    return {"]
+    for name, row in rows.items():
         cells = ", ".join(
             f"{k!r}: {float(cf)!r}" if cf.is_Number else f"{k!r}: {printer.doprint(cf)}"
             for k, cf in row.items()
@@ -348,26 +344,30 @@ def _render_grain_rows() -> list[str]:
     return out
 
 
+def _render_grain_rows() -> list[str]:
+    doc = [
+        "Coefficients of grain i's horizontal, vertical and moment balances.",
+        "",
+        "    Angles in radians: alpha_prev of contact (i-1, i), alpha of contact (i, i+1).",
+        "    Keys, in this order where nonzero: " + ", ".join(GRAIN_UNKNOWNS) + ".",
+        "    Right sides in mass units: 0, m_i, 0.  Python floats (math), one grain at a time.",
+    ]
+    printer = PythonCodePrinter({"fully_qualified_modules": True})
+    return _render_table("grain_rows(alpha_prev, alpha)", doc, grain_row_specs(), printer)[1:]
+
+
 def _render_contact_coefficients() -> list[str]:
-    printer = NumPyPrinter({"fully_qualified_modules": True})
-    out = [
-        "",
-        "",
-        "def contact_coefficients(n_x, n_y, rho, s):",
-        '    """Coefficients of one contact\'s unknowns in a disk\'s x, y and moment balances.',
+    doc = [
+        "Coefficients of one contact's unknowns in a disk's x, y and moment balances.",
         "",
         "    n = (n_x, n_y): unit normal from the disk to the other body; rho: the couple's lever",
         "    over the disk's radius; s: +1 for grain i of the contact, -1 for grain j (which",
         "    passes -n).  Keys, in this order where nonzero: " + ", ".join(CONTACT_UNKNOWNS) + ".",
         "    Arrays broadcast (one entry per contact); right sides 0, m, 0 in mass units.",
-        '    """',
-        "    return {",
     ]
-    for name, row in contact_coefficients().items():
-        cells = ", ".join(f"{k!r}: {printer.doprint(cf)}" for k, cf in row.items())
-        out.append(f"        {name!r}: {{{cells}}},")
-    out.append("    }")
-    return out
+    printer = NumPyPrinter({"fully_qualified_modules": True})
+    return _render_table("contact_coefficients(n_x, n_y, rho, s)", doc,
+                         contact_coefficients(), printer)  # fmt: skip
 
 
 def render_module() -> str:

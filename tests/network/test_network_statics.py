@@ -7,9 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from mumodel.numeric.envelope import StaticProblem, envelope, self_stress
+from mumodel.numeric.envelope import Envelope, StaticProblem, envelope, self_stress
 from mumodel.numeric.errors import InadmissibleError, ParameterError
 from mumodel.numeric.network.envelope import (
+    NetworkEnvelope,
     boundary_load,
     contact_normal,
     floor_boundary,
@@ -18,6 +19,18 @@ from mumodel.numeric.network.envelope import (
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.statics import network_system
 from mumodel.numeric.network.zigzag import zigzag_network, zigzag_rolling
+
+
+def _assert_same_envelope(got: NetworkEnvelope, col: Envelope, load: float) -> None:
+    """Same statuses; values to 1e-9 of the load, or of the value where a wedged maximum is
+    far above it (the maxima where the column's is optimal)."""
+    assert got.status_min == col.status_min
+    assert got.status_max == col.status_max
+    tol = 1e-9 * np.maximum(load, np.abs(col.lower))
+    assert np.all(np.abs(got.lower - col.lower) <= tol)
+    optimal = np.array([s == "optimal" for s in col.status_max])
+    tol = 1e-9 * np.maximum(load, np.abs(col.upper))
+    assert np.all(np.abs(got.upper - col.upper)[optimal] <= tol[optimal])
 
 
 @pytest.mark.parametrize("cones", ["paper", "coulomb"])
@@ -37,13 +50,7 @@ def test_the_zigzag_with_rolling_as_a_network_gives_the_columns_envelope(
     sys_ = network_system(net, True, zigzag_rolling(prob, net))
     assert sys_.size == 3 * net.contacts
     got = network_envelope(sys_, [contact_normal(net, k) for k in range(8)])
-    assert got.status_min == col.status_min
-    assert got.status_max == col.status_max
-    tol = 1e-9 * np.maximum(net.load(), np.abs(col.lower))
-    assert np.all(np.abs(got.lower - col.lower) <= tol)
-    optimal = np.array([s == "optimal" for s in col.status_max])
-    tol = 1e-9 * np.maximum(net.load(), np.abs(col.upper))
-    assert np.all(np.abs(got.upper - col.upper)[optimal] <= tol[optimal])
+    _assert_same_envelope(got, col, net.load())
 
 
 def test_rolling_widens_the_floor_load_envelope_of_a_network() -> None:
@@ -77,14 +84,7 @@ def test_the_zigzag_as_a_network_gives_the_columns_envelope(cones: str, torque: 
     col = envelope(prob)
     net = zigzag_network(prob)
     got = network_envelope(network_system(net, torque), [contact_normal(net, k) for k in range(12)])
-    assert got.status_min == col.status_min
-    assert got.status_max == col.status_max
-    # to 1e-9 of the load, or of the value where a wedged maximum is far above it
-    tol = 1e-9 * np.maximum(net.load(), np.abs(col.lower))
-    assert np.all(np.abs(got.lower - col.lower) <= tol)
-    optimal = np.array([s == "optimal" for s in col.status_max])
-    tol = 1e-9 * np.maximum(net.load(), np.abs(col.upper))
-    assert np.all(np.abs(got.upper - col.upper)[optimal] <= tol[optimal])
+    _assert_same_envelope(got, col, net.load())
 
 
 def _disk_between_walls(mu_wall: float) -> Network:
