@@ -9,13 +9,13 @@ from typing import Any
 from mumodel.numeric.cli.common import FORMATS, add_quiet_argument, emit, ranged
 from mumodel.numeric.cli.sample import add_chain_arguments, spec_from_args
 from mumodel.numeric.limits import RANGES
+from mumodel.numeric.network import QUANTITIES
 from mumodel.numeric.paper import ENVELOPE
 from mumodel.numeric.sampling.measure import ALGORITHM, NETWORK_MEASURE
 
 __all__ = ["register"]
 
 _R = RANGES["network"]
-QUANTITIES = ("floor", "boundaries", "contacts")
 DRAWN_FORCES = ("engine", "witness-min-floor", "witness-max-floor")
 
 
@@ -135,18 +135,9 @@ def register(sub: Any) -> None:
 
 
 def _read(args: argparse.Namespace) -> Any:
-    from pathlib import Path
+    from mumodel.numeric.network.study import read_packing
 
-    from mumodel.numeric.network.foreign import read_lammps, read_pegs2
-    from mumodel.numeric.network.plain import GAP_DEFAULT, read_plain
-
-    gap = GAP_DEFAULT if args.gap is None else args.gap
-    root = Path(args.packing)
-    if (root / "atoms.dump").is_file():
-        return read_lammps(root, mu=args.mu, density=args.density, gap=gap)
-    if (root / "particle_positions.txt").is_file():
-        return read_pegs2(root, mu=args.mu, density=args.density)
-    return read_plain(root, mu=args.mu, density=args.density, gap=gap)
+    return read_packing(args.packing, mu=args.mu, density=args.density, gap=args.gap)
 
 
 def _summary(pk: Any, torque: bool, rolling: float | None) -> dict[str, Any]:
@@ -187,23 +178,14 @@ def run_info(args: argparse.Namespace) -> int:
 
 
 def run_envelope(args: argparse.Namespace) -> int:
-    from mumodel.numeric.network.envelope import (
-        boundary_load,
-        contact_normal,
-        floor_boundary,
-        network_envelope,
-    )
+    from mumodel.numeric.network.envelope import network_envelope
     from mumodel.numeric.network.statics import network_system
+    from mumodel.numeric.network.study import quantities
     from mumodel.numeric.progress import progress_bar
 
     pk = _read(args)
     net = pk.network
-    if args.quantity == "floor":
-        qs = [boundary_load(net, floor_boundary(net))]
-    elif args.quantity == "boundaries":
-        qs = [boundary_load(net, b) for b in range(len(net.boundaries))]
-    else:
-        qs = [contact_normal(net, k) for k in range(net.contacts)]
+    qs = quantities(net, args.quantity)
     sys_ = network_system(net, args.torque, args.rolling)
     with progress_bar(len(qs), "envelope", quiet=args.quiet) as bar:
         env = network_envelope(sys_, qs, progress=bar.update, workers=args.workers)

@@ -4,6 +4,11 @@
 :mod:`mumodel.numeric.network.plain` (the plain CSV format, contacts from the geometry,
 rattlers), :mod:`mumodel.numeric.network.statics` (the sparse balances and cones),
 :mod:`mumodel.numeric.network.envelope` (min and max of linear quantities of the forces),
-:mod:`mumodel.numeric.network.ensemble` (the force network ensemble) and
+:mod:`mumodel.numeric.network.ensemble` (the force network ensemble),
+:mod:`mumodel.numeric.network.study` (all of it for a script or a notebook) and
 :mod:`mumodel.numeric.network.zigzag` (the paper's column as a network).
 """
+
+QUANTITIES = ("floor", "boundaries", "contacts")
+"""The named sets of quantities of an envelope: the floor load, every boundary's load, every
+contact's normal force (here, without imports, for the command line's parser)."""

@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.network.envelope import floor_boundary
 from mumodel.numeric.network.statics import NetworkSystem
 from mumodel.numeric.sampling.diagnostics import Summary, summarise
@@ -130,7 +131,8 @@ class NetworkRun:
     draws : ndarray (chains, draws, unknowns)
         Every recorded configuration ``(N, T)``, in g.
     names : tuple of str
-        The quantities the run waited for that vary (floor load, f-bin fractions).
+        The quantities the run waited for that vary (floor load, f-bin fractions; where
+        all of them are fixed by the balances, the forces that vary, ``N i-j``, ``T i-j``).
     summary : Summary
         Their statistics, in the order of ``names``.
     fixed : tuple of (str, float)
@@ -171,17 +173,35 @@ def sample_network(
     """Sample the flat measure on ``npol`` until its floor load and its f-distribution
     converge (``progress`` and ``executor`` as in
     :func:`~mumodel.numeric.sampling.run.run_chains`)."""
+    if npol.chart.dimension == 0:
+        raise InadmissibleError(
+            "the balances and cones admit exactly one force configuration (the packing is "
+            "isostatic under them): nothing to sample; the envelope of every contact gives it"
+        )
     observe = _observables(npol.system)
+    net = npol.system.network
+    unknowns = [f"{part} {net.contact_name(k)}" for part in ("N", "T", "K")
+                for k in range(net.contacts)][: npol.system.size]  # fmt: skip
 
     def reported(x: Array) -> Array:
         q, _ = observe(x)
-        return q[_varying(q)]
+        keep = _varying(q)
+        if keep.any():
+            return q[keep]
+        # the floor load and the f-distribution are fixed by the balances (frictionless
+        # walls, say): the run waits for the forces that vary instead
+        y = np.moveaxis(x, -1, 0)
+        return y[_varying(y)]
 
     out = run_chains(npol.chart, npol.load, spec, reported, "this packing", progress, executor)
     q, names = observe(out.draws)
     keep = _varying(q)
     summary = out.summary
     fixed = tuple((names[k], float(q[k].flat[0])) for k in np.flatnonzero(~keep))
+    if not keep.any():
+        y = np.moveaxis(out.draws, -1, 0)
+        names = [unknowns[k] for k in np.flatnonzero(_varying(y))]
+        keep = np.ones(len(names), dtype=bool)
     N = np.moveaxis(out.draws[..., : npol.system.network.contacts], -1, 0)
     vary = np.flatnonzero(_varying(N))
     contacts = summarise(N[vary]) if vary.size else None

@@ -1,0 +1,85 @@
+"""The script and notebook interface to a packing: the same answers as worked out by hand."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mumodel.numeric.errors import InadmissibleError, ParameterError
+from mumodel.numeric.network.study import PackingStudy
+from mumodel.numeric.sampling.run import RunSpec
+
+
+@pytest.fixture
+def pyramid(tmp_path: Path) -> Path:
+    h = math.sqrt(4 - 1.2**2)
+    d = tmp_path / "pyramid"
+    d.mkdir()
+    (d / "grains.csv").write_text(
+        f"id,x,y,r,mass\n10,-1.2,1,1,1\n11,1.2,1,1,1\n12,0,{1 + h!r},1,1\n", encoding="utf-8"
+    )
+    (d / "boundaries.csv").write_text(
+        "id,x,y,nx,ny,mu,load,name\n-1,0,0,0,1,0,,floor\n-2,-2.2,0,1,0,0,,left\n"
+        "-3,2.2,0,-1,0,0,,right\n",
+        encoding="utf-8",
+    )
+    return d
+
+
+def test_a_frictionless_pyramid_gives_its_hand_forces_from_a_folder(pyramid: Path) -> None:
+    study = PackingStudy.from_folder(pyramid, mu=0.0)
+    env = study.envelope("contacts")
+    got = {q.name: (lo, hi) for q, lo, hi in zip(env.quantities, env.lower, env.upper, strict=True)}
+    # 2 N cos = 1 for the top grain's contacts (sin = 0.6), the rest by the lower grains' balances
+    for name, value in {"N 10-12": 0.625, "N 10-floor": 1.5, "N 10-left": 0.375}.items():
+        assert got[name] == pytest.approx((value, value), abs=1e-12)
+    floor = study.envelope("floor")
+    assert floor.lower.tolist() == pytest.approx([3.0], abs=1e-12)
+
+
+def test_rolling_and_friction_widen_the_floor_load_of_the_pyramid(pyramid: Path) -> None:
+    study = PackingStudy.from_folder(pyramid, mu=0.5)
+    rigid = study.envelope("floor", torque=True)
+    rolling = study.envelope("floor", torque=True, rolling=0.2)
+    assert rolling.lower[0] <= rigid.lower[0] + 1e-12
+    assert rolling.upper[0] >= rigid.upper[0] - 1e-12
+
+
+def test_an_isostatic_packing_has_nothing_to_sample(pyramid: Path) -> None:
+    # frictionless walls and floor: each lower grain's moment balance leaves its contact with
+    # the top grain without friction, and the three grains are isostatic
+    study = PackingStudy.from_folder(pyramid, mu=0.3)
+    with pytest.raises(InadmissibleError, match="exactly one force configuration"):
+        study.sample(torque=True, force_cap=30.0)
+
+
+def test_every_sample_of_the_ensemble_holds_every_balance(pyramid: Path) -> None:
+    # rough walls: the floor load varies; without the moment balance the forces do too
+    walls = (pyramid / "boundaries.csv").read_text(encoding="utf-8").replace(",0,,", ",0.3,,")
+    (pyramid / "boundaries.csv").write_text(walls, encoding="utf-8")
+    study = PackingStudy.from_folder(pyramid, mu=0.3)
+    run = study.sample(torque=True, force_cap=30.0, spec=RunSpec(ess=50, seed=3))
+    assert run.names[0] == "floor load"
+    sys_ = study.system(torque=True)
+    x = run.draws.reshape(-1, sys_.size)
+    assert np.abs(x @ sys_.a_eq.T.toarray() - sys_.b_eq).max() < 1e-9 * sys_.network.load()
+    assert (x @ sys_.a_ub.T.toarray()).max() < 1e-9 * sys_.network.load()
+
+
+def test_an_unknown_quantity_is_refused_by_name(pyramid: Path) -> None:
+    with pytest.raises(ParameterError, match="quantity must be one of floor, boundaries"):
+        PackingStudy.from_folder(pyramid).envelope("walls")
+
+
+def test_when_the_floor_load_and_f_are_fixed_the_run_waits_for_the_forces(pyramid: Path) -> None:
+    # frictionless walls and floor: the floor carries the whole weight (3 g) whatever the
+    # forces; without the moment balance the grain contacts' friction lets the forces vary
+    study = PackingStudy.from_folder(pyramid, mu=0.3)
+    run = study.sample(force_cap=30.0, spec=RunSpec(ess=50, seed=3))
+    fixed = dict(run.fixed)
+    assert fixed["floor load"] == pytest.approx(3.0, abs=1e-9)
+    assert run.names
+    assert all(n.startswith(("N ", "T ")) for n in run.names)
