@@ -647,6 +647,21 @@ def case_network(repeat: int, quick: bool) -> list[BenchResult]:
     return out
 
 
+def case_network_large(repeat: int, quick: bool) -> list[BenchResult]:
+    """The floor-load envelope of 10 000 grains poured by ``mumodel pack`` (width 250 mean
+    diameters, seed 0; the pour itself takes about five minutes and is not timed), as a
+    whole process with the moment balance: under 60 s, peak memory under 1 GiB."""
+    grains, width = (2000, 50) if quick else (10_000, 250)
+    with tempfile.TemporaryDirectory() as tmp:
+        _, _, note = _process(["pack", "--grains", str(grains), "--width", str(width),
+                               "--out", f"{tmp}/p"], 1)  # fmt: skip
+        argv = ["network", "envelope", f"{tmp}/p", "--torque", "--quiet", "--format", "json"]
+        t, peak, run_note = _process(argv, 1)
+    name = f"network envelope, floor load, {grains} poured grains, width {width} (process)"
+    return [BenchResult(name, t, 60.0, peak_mib=peak, peak_bound_mib=1024.0,
+                        note=note or run_note)]  # fmt: skip
+
+
 def case_caps(repeat: int, quick: bool) -> list[BenchResult]:
     """Commands at their size caps, as whole processes: peak RSS under 1 GiB each (the caps of
     the README's "Ranges and caps" are chosen for it).  ``solve`` with the linear method (the
@@ -680,6 +695,7 @@ CASES: dict[str, Callable[[int, bool], list[BenchResult]]] = {
     "sample": case_sample,
     "pack": case_pack,
     "network": case_network,
+    "network-large": case_network_large,
     "caps": case_caps,
 }
 """Benchmark groups in the order they run."""

@@ -209,6 +209,10 @@ class Programmes:
     from.  On a large degenerate polyhedron (a contact network of thousands of grains) the
     simplex from the slack basis pivots tens of thousands of times where the interior point
     converges in some forty iterations (measured: 1 s against 5 to 10 s at 2000 grains).
+    With ``cold="interior"`` every solve is the interior point without crossover (no basis
+    is kept): on the largest polyhedra the crossover costs far more than the interior point
+    (measured at 10 000 grains: 20 s for the interior point, 270 s for its crossover), and
+    the interior point's optimum is checked like any other.
     """
 
     def __init__(
@@ -248,6 +252,7 @@ class Programmes:
         self._options = {**_FAST, "simplex_primal_edge_weight_strategy": _PRICING[pricing]}
         self._highs = self._new()
         self._cold = cold == "ipm"
+        self._interior = cold == "interior"
         self.iterations = 0
 
     def _new(self, extra: dict[str, Any] | None = None) -> Any:
@@ -295,7 +300,7 @@ class Programmes:
         for careful in (False, True):
             if careful:
                 self._highs = self._new(_CAREFUL)  # from scratch, dual simplex
-            status = self._run()
+            status = self._run(careful)
             if status == "infeasible" and careful:
                 return Solution("infeasible", np.zeros(0), 0.0)
             if status != "optimal":
@@ -317,9 +322,15 @@ class Programmes:
         self._highs = self._new()  # the next programme starts afresh
         raise SolverFailureError(f"{what}: {message}; tolerance {TOLERANCE:g}")
 
-    def _run(self) -> str:
+    def _run(self, careful: bool = False) -> str:
+        """Run HiGHS on the current model (``careful``: the dual simplex of ``_CAREFUL``,
+        even where the interior point is the rule)."""
         h = self._highs
-        if self._cold:
+        if self._interior and not careful:
+            h.setOptionValue("solver", "ipm")
+            h.setOptionValue("run_crossover", "off")
+            h.run()
+        elif self._cold:
             h.setOptionValue("solver", "ipm")
             h.run()
             h.setOptionValue("solver", "simplex")

@@ -131,11 +131,12 @@ NETWORK_RANK_UNKNOWNS_MAX = 6000
 """Largest network (unknowns, two per contact) whose rank ``mumodel network info`` computes:
 a dense SVD, about 10 s and 0.3 GiB at the cap; beyond, the rank is not reported."""
 
-PACK_GRAINS_MAX = 2000
+PACK_GRAINS_MAX = 10_000
 """Most grains ``mumodel pack`` pours.  Time grows faster than the grains (each step costs
 about N, and deeper piles need more steps): measured as whole processes on a shared core,
-1000 grains in 5 s, 2000 grains (width 45) in 20 s and 80 MiB; 5000 had not settled after
-170 s."""
+1000 grains in 5 s, 2000 grains (width 45) in 20 s and 80 MiB, 10 000 grains in a shallow
+box (width 250) in 330 s; 5000 grains in a narrower box had not settled after 170 s (a pile
+that does not settle within the step cap is reported and nothing is written)."""
 
 PACK_WIDTH_MAX = 1000.0
 """Widest box of ``mumodel pack``, in mean diameters."""

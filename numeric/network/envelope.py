@@ -193,6 +193,13 @@ def _first_unheld(net: Network, torque: bool, rolling: Array | None) -> int | No
     return None
 
 
+INTERIOR_CONTACTS = 8000
+"""Networks from this many contacts solve every programme by the interior point without
+crossover (:class:`~mumodel.numeric.envelope_lp.Programmes`): measured on poured packings,
+the crossover to a vertex took 1 s at 3357 contacts and 270 s at 16 747, where the interior
+point alone takes 20 s; below, the crossover's basis warm-starts the next programmes."""
+
+
 def _cone_coordinates(sys_: NetworkSystem) -> tuple[csr_matrix, Array]:
     """``x = M y`` over ``y >= 0``: each contact's cone as the cone over its corners.
 
@@ -258,7 +265,8 @@ def _model(sys_: NetworkSystem, quantities: Sequence[Quantity]) -> _Model:
     b_eq = np.r_[sys_.b_eq / scale, np.zeros(k)]
     lower = np.r_[np.zeros(n), np.full(k, -np.inf)]
     upper = np.r_[caps, np.full(k, np.inf)]
-    lp = Programmes(a_eq, b_eq, csr_matrix((0, n + k)), np.zeros(0), lower, upper, cold="ipm",
+    cold = "interior" if net.contacts >= INTERIOR_CONTACTS else "ipm"
+    lp = Programmes(a_eq, b_eq, csr_matrix((0, n + k)), np.zeros(0), lower, upper, cold=cold,
                     pricing="devex")  # fmt: skip
     capped_n = sys_.upper.copy()
     corners = m.shape[1] // net.contacts if net.contacts else 1

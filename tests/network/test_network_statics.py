@@ -231,3 +231,21 @@ def test_a_wedge_below_the_solvers_tolerance_is_not_taken_for_a_ray() -> None:
                            [contact_normal(net, 9)])  # fmt: skip
     assert env.status_max == ("at_least",)
     assert np.isfinite(env.upper[0])
+
+
+@pytest.mark.parametrize("cones", ["paper", "coulomb"])
+def test_the_interior_point_of_large_networks_gives_the_columns_envelope(
+    cones: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # large networks solve every programme by the interior point without crossover; forced
+    # here on a small one, it must still give the column's envelope (its own rows, simplex)
+    import mumodel.numeric.network.envelope as network_envelope_module
+
+    monkeypatch.setattr(network_envelope_module, "INTERIOR_CONTACTS", 0)
+    prob = StaticProblem.build(grains=8, mu_max=0.65, sigma_max=0.25, P0=80.8, cones=cones,
+                               torque=True, rolling=0.02)  # fmt: skip
+    col = envelope(prob)
+    net = zigzag_network(prob)
+    sys_ = network_system(net, True, zigzag_rolling(prob, net))
+    got = network_envelope(sys_, [contact_normal(net, k) for k in range(8)])
+    _assert_same_envelope(got, col, net.load())
