@@ -16,7 +16,7 @@ from mumodel.numeric.sampling.measure import ALGORITHM, NETWORK_MEASURE
 __all__ = ["register"]
 
 _R = RANGES["network"]
-DRAWN_FORCES = ("engine", "witness-min-floor", "witness-max-floor")
+DRAWN_FORCES = ("engine", "witness-min-floor", "witness-max-floor", "fne-sample")
 
 
 def _common(p: argparse.ArgumentParser) -> None:
@@ -53,6 +53,18 @@ def _reading(p: argparse.ArgumentParser) -> None:
         help=f"rolling resistance: every contact carries a couple of at most R r* N (r* the "
         f"reduced radius r_i r_j/(r_i + r_j), r_i at a boundary), R in {_R['rolling']}; needs "
         f"--torque (default: no couples)",
+    )  # fmt: skip
+
+
+FNE_SAMPLE_ESS = 100
+"""The ESS the ensemble's chains run to before ``draw --forces fne-sample`` draws one."""
+
+
+def _force_cap(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--force-cap", type=ranged("sample", "force-cap"), default=None, metavar="X",
+        help=f"every force at most X g, X in {RANGES['sample']['force-cap']} (needed when the "
+        "polytope is unbounded)",
     )  # fmt: skip
 
 
@@ -109,11 +121,7 @@ def register(sub: Any) -> None:
         "and exits 1. An unbounded polytope needs --force-cap.",
     )
     _common(smp)
-    smp.add_argument(
-        "--force-cap", type=ranged("sample", "force-cap"), default=None, metavar="X",
-        help=f"every force at most X g, X in {RANGES['sample']['force-cap']} (needed when the "
-        "polytope is unbounded)",
-    )  # fmt: skip
+    _force_cap(smp)
     add_chain_arguments(smp, "the floor load and every f-bin fraction")
     add_quiet_argument(smp)
     smp.set_defaults(handler=run_sample)
@@ -126,10 +134,14 @@ def register(sub: Any) -> None:
         "g. --forces engine: the engine's forces of engine_forces.csv (written by mumodel "
         "pack; the default when the file exists); witness-min-floor, witness-max-floor: the "
         "admissible configuration found at the minimum or maximum of the floor load (one of "
-        "many that attain it; a maximum that is unbounded has none: try --torque).",
+        "many that attain it; a maximum that is unbounded has none: try --torque); "
+        "fne-sample: one configuration of the force network ensemble (the last draw of the "
+        f"first of four chains, seed 0, run to ESS {FNE_SAMPLE_ESS} of the floor load and the "
+        "f-bins).",
     )
     _reading(draw)
     draw.add_argument("--forces", choices=DRAWN_FORCES, default=None)
+    _force_cap(draw)
     draw.add_argument("--out", required=True, help="the picture: FILE.png, FILE.pdf or FILE.svg")
     draw.set_defaults(handler=run_draw)
 
@@ -307,6 +319,15 @@ def run_draw(args: argparse.Namespace) -> int:
         if engine is None:
             raise DataError(f"--forces engine: {args.packing} has no {ENGINE_FORCES}")
         x, title = engine, "forces of the engine (pymunk)"
+    elif forces == "fne-sample":
+        from mumodel.numeric.network.study import PackingStudy
+        from mumodel.numeric.sampling.run import RunSpec
+
+        run = PackingStudy(pk).sample(args.torque, args.rolling, args.force_cap,
+                                      RunSpec(ess=FNE_SAMPLE_ESS))  # fmt: skip
+        x = run.draws[0, -1]
+        title = "one draw of the force network ensemble"
+        title += "\n(with the moment balance)" if args.torque else ""
     else:
         q = boundary_load(net, floor_boundary(net))
         env = network_envelope(network_system(net, args.torque, args.rolling), [q])

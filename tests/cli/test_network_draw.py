@@ -66,6 +66,18 @@ def test_draw_shows_an_envelope_witness_with_the_moment_balance(
     assert out.read_bytes().startswith(MAGIC["png"])
 
 
+def test_draw_shows_a_draw_of_the_force_network_ensemble(
+    capsys: pytest.CaptureFixture[str], packing: Path, tmp_path: Path
+) -> None:
+    out = tmp_path / "fne.png"
+    argv = ["network", "draw", str(packing), "--torque", "--forces", "fne-sample", "--out",
+            str(out)]  # fmt: skip
+    code, stdout, err = run(capsys, *argv)
+    assert code == 0, err
+    assert stdout.strip() == str(out)
+    assert out.read_bytes().startswith(MAGIC["png"])
+
+
 @pytest.fixture
 def wedged(tmp_path: Path) -> Path:
     """One grain touching the floor and both walls: the walls' friction can wedge it with any
