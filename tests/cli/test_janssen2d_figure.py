@@ -28,6 +28,7 @@ from mumodel.numeric.figures.janssen2d_data import (
     Janssen2dSpec,
     janssen2d_figure,
 )
+from mumodel.numeric.limits import PACK_GRAINS_MAX
 from mumodel.numeric.network.envelope import boundary_load, floor_boundary, network_envelope
 from mumodel.numeric.network.pour import PourSpec, pour
 from mumodel.numeric.network.statics import network_system
@@ -194,7 +195,7 @@ def test_a_bad_spec_is_one_error_naming_the_parameter() -> None:
     with pytest.raises(ParameterError, match=r"levels must be an integer >= 3"):
         Janssen2dSpec(levels=2)
     with pytest.raises(ParameterError, match=r"grains must lie in"):
-        Janssen2dSpec(widths=(20.0,), layers=200)
+        Janssen2dSpec(widths=(20.0,), layers=PACK_GRAINS_MAX // 20 + 1)  # one grain too many
     with pytest.raises(ParameterError, match=r"fne_max_grains must be an integer >= 0"):
         Janssen2dSpec(fne_max_grains=-1)
     with pytest.raises(ParameterError, match=r"levels must be at most layers \* width = 4 "):
