@@ -3,27 +3,16 @@
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 import pytest
 from cli_run import run_exit as run
+from hand_packings import write_pyramid
 
 
 @pytest.fixture
 def pyramid(tmp_path: Path) -> Path:
-    h = math.sqrt(4 - 1.2**2)
-    d = tmp_path / "pyramid"
-    d.mkdir()
-    (d / "grains.csv").write_text(
-        f"id,x,y,r,mass\n10,-1.2,1,1,1\n11,1.2,1,1,1\n12,0,{1 + h!r},1,1\n", encoding="utf-8"
-    )
-    (d / "boundaries.csv").write_text(
-        "id,x,y,nx,ny,mu,load,name\n-1,0,0,0,1,0,,floor\n-2,-2.2,0,1,0,0,,left\n"
-        "-3,2.2,0,-1,0,0,,right\n",
-        encoding="utf-8",
-    )
-    return d
+    return write_pyramid(tmp_path)
 
 
 def test_info_counts_unknowns_rank_and_indeterminacy(

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
 import pytest
+from hand_packings import write_pyramid
 
 from mumodel.numeric.errors import InadmissibleError, ParameterError
 from mumodel.numeric.network.study import PackingStudy
@@ -15,18 +15,7 @@ from mumodel.numeric.sampling.run import RunSpec
 
 @pytest.fixture
 def pyramid(tmp_path: Path) -> Path:
-    h = math.sqrt(4 - 1.2**2)
-    d = tmp_path / "pyramid"
-    d.mkdir()
-    (d / "grains.csv").write_text(
-        f"id,x,y,r,mass\n10,-1.2,1,1,1\n11,1.2,1,1,1\n12,0,{1 + h!r},1,1\n", encoding="utf-8"
-    )
-    (d / "boundaries.csv").write_text(
-        "id,x,y,nx,ny,mu,load,name\n-1,0,0,0,1,0,,floor\n-2,-2.2,0,1,0,0,,left\n"
-        "-3,2.2,0,-1,0,0,,right\n",
-        encoding="utf-8",
-    )
-    return d
+    return write_pyramid(tmp_path)
 
 
 def test_a_frictionless_pyramid_gives_its_hand_forces_from_a_folder(pyramid: Path) -> None:
