@@ -92,11 +92,14 @@ def register(sub: Any) -> None:
     info.set_defaults(handler=run_info)
     env = cmds.add_parser(
         "envelope",
-        help="min and max of the floor load, every boundary's load or every contact force",
+        help="min and max of the floor load, every boundary's load, every contact force or "
+        "every grain's total contact force",
         description="The minimum and maximum over every admissible force configuration "
         "(linear programmes, HiGHS) of the floor load (the apparent mass: the normal forces on "
-        "the fixed boundary whose normal points most nearly up), of every boundary's load, or "
-        "of every contact's normal force. status_max: optimal; at_least (finite, beyond the "
+        "the fixed boundary whose normal points most nearly up), of every boundary's load, "
+        "of every contact's normal force, or of every grain's total contact force (the sum of "
+        "its contacts' normal forces: radius/area times it is the trace of the grain's "
+        "stress). status_max: optimal; at_least (finite, beyond the "
         "cap of 1e6 times the load); unbounded (a ray of self-stress exists, decided on the "
         "recession cone).",
     )

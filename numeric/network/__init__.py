@@ -9,6 +9,7 @@ rattlers), :mod:`mumodel.numeric.network.statics` (the sparse balances and cones
 :mod:`mumodel.numeric.network.zigzag` (the paper's column as a network).
 """
 
-QUANTITIES = ("floor", "boundaries", "contacts")
+QUANTITIES = ("floor", "boundaries", "contacts", "grains")
 """The named sets of quantities of an envelope: the floor load, every boundary's load, every
-contact's normal force (here, without imports, for the command line's parser)."""
+contact's normal force, every grain's total contact force (the sum of its contacts' normal
+forces); here, without imports, for the command line's parser."""

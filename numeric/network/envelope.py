@@ -2,7 +2,8 @@
 
 A quantity is a linear function ``q @ x`` of the unknowns ``x = (N, T)``
 (:mod:`mumodel.numeric.network.statics`): a contact's normal force, a boundary's load (the sum
-of its contacts' normal forces; the floor's is the apparent mass), or any user vector.  Each
+of its contacts' normal forces; the floor's is the apparent mass), a grain's total contact
+force (the sum of its contacts' normal forces), or any user vector.  Each
 extreme is a linear programme over the same polyhedron, solved by
 :class:`~mumodel.numeric.envelope_lp.Programmes` (HiGHS, warm-started between quantities,
 every optimum checked against every constraint), in units of the packing's load, with every
@@ -56,6 +57,7 @@ __all__ = [
     "boundary_load",
     "contact_normal",
     "floor_boundary",
+    "grain_total",
     "network_envelope",
 ]
 
@@ -84,6 +86,16 @@ def boundary_load(net: Network, b: int) -> Quantity:
     cost[net.boundary_contacts(b)] = 1.0
     name = net.boundaries[b].name or f"boundary {b}"
     return Quantity(f"load on {name}", cost)
+
+
+def grain_total(net: Network, g: int) -> Quantity:
+    """The total contact force on grain ``g`` (an index): the sum of its contacts' normal
+    forces.  It is linear in the forces, unlike the magnitudes of the contact forces, and
+    ``radius / area`` times it is the trace of the grain's mean (Love-Weber) stress, because a
+    disk's tangential forces are perpendicular to its branch vectors."""
+    cost = np.zeros(2 * net.contacts)
+    cost[net.grain_contacts(g)] = 1.0
+    return Quantity(f"total N on grain {int(net.ids[g])}", cost)
 
 
 def floor_boundary(net: Network) -> int:

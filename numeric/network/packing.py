@@ -164,6 +164,10 @@ class Network:
         """The contacts with boundary ``b``."""
         return np.flatnonzero(self.pair[:, 1] == -1 - b)
 
+    def grain_contacts(self, g: int) -> IntArray:
+        """The contacts of grain ``g`` (an index, not an id), with grains and boundaries."""
+        return np.flatnonzero((self.pair[:, 0] == g) | (self.pair[:, 1] == g))
+
     def load(self) -> float:
         """The packing's load: the grains' weight plus the pistons' loads, g."""
         pistons = sum(b.load or 0.0 for b in self.boundaries)

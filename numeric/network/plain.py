@@ -54,6 +54,7 @@ __all__ = [
     "PLAIN_FILES",
     "Packing2D",
     "find_contacts",
+    "read_csv_files",
     "read_plain",
     "write_plain",
 ]
@@ -247,9 +248,32 @@ def read_plain(
     root = Path(folder)
     if not root.is_dir():
         raise DataError(f"{root}: not a folder of grains.csv, boundaries.csv[, contacts.csv]")
-    gp, bp, cp = root / "grains.csv", root / "boundaries.csv", root / "contacts.csv"
+    cp = root / "contacts.csv"
+    return read_csv_files(root / "grains.csv", root / "boundaries.csv",
+                          cp if cp.is_file() else None, mu, density, gap)  # fmt: skip
+
+
+def read_csv_files(
+    grains_csv: str | os.PathLike[str],
+    boundaries_csv: str | os.PathLike[str],
+    contacts_csv: str | os.PathLike[str] | None = None,
+    mu: float = 0.5,
+    density: float = 1.0,
+    gap: float = GAP_DEFAULT,
+) -> Packing2D:
+    """The packing in the plain format's files, wherever they are and however they are named
+    (``contacts_csv`` None: the contacts from the geometry); :func:`read_plain` reads a folder.
+
+    Raises
+    ------
+    DataError
+        A file is missing or unreadable, or a row is bad (the message names it).
+    """
+    gp, bp = Path(grains_csv), Path(boundaries_csv)
     if not gp.is_file():
-        raise DataError(f"{root}: {gp.name} is missing")
+        raise DataError(f"{gp.parent}: {gp.name} is missing")
+    if contacts_csv is not None and not Path(contacts_csv).is_file():
+        raise DataError(f"{Path(contacts_csv).parent}: {Path(contacts_csv).name} is missing")
     ids: dict[int, int] = {}
     grains: list[tuple[float, float, float, float]] = []
     for row, r in enumerate(_rows(gp, ("id", "x", "y", "r")), start=2):
@@ -271,12 +295,13 @@ def read_plain(
     pair: list[tuple[int, int]] = []
     per_mu: list[float] = []
     sense: list[int] = []
-    found = not cp.is_file()
-    if found:
+    found = contacts_csv is None
+    if contacts_csv is None:
         pair = find_contacts(g[:, :2], g[:, 2], btuple, gap)
         per_mu = [mu if j >= 0 else btuple[-1 - j].mu for _, j in pair]
         sense = [0] * len(pair)
     else:
+        cp = Path(contacts_csv)
         seen: set[tuple[int, int]] = set()
         for row, r in enumerate(_rows(cp, ("i", "j")), start=2):
             a, b = _int(cp, row, "i", r["i"]), _int(cp, row, "j", r["j"])
@@ -301,8 +326,8 @@ def read_plain(
             if s not in (-1, 0, 1):
                 raise DataError(f"{cp.name} row {row}: sense must be 1, -1 or empty (got {s})")
             sense.append(s)
-    return assemble(g, list(ids), btuple, pair, per_mu, sense, found,
-                    (cp.name if not found else "the geometry", gp.name))  # fmt: skip
+    source = "the geometry" if contacts_csv is None else Path(contacts_csv).name
+    return assemble(g, list(ids), btuple, pair, per_mu, sense, found, (source, gp.name))
 
 
 def write_plain(net: Network, folder: str | os.PathLike[str]) -> Path:

@@ -3,10 +3,11 @@
 The same steps as ``mumodel network`` (which calls these functions): :func:`read_packing`
 reads a folder in any of the formats the command reads (the plain format, a LAMMPS/LIGGGHTS
 2D run, PeGS2 output; contacts found from the geometry where none are given, rattlers set
-aside); :class:`PackingStudy` holds it and answers :meth:`~PackingStudy.envelope` (the
-minimum and maximum of the floor load, of every boundary's load or of every contact's normal
-force) and :meth:`~PackingStudy.sample` (the force network ensemble), with or without the
-moment balance and rolling resistance.
+aside), :meth:`PackingStudy.from_csv` the plain format's files under any names;
+:class:`PackingStudy` holds it and answers :meth:`~PackingStudy.envelope` (the
+minimum and maximum of the floor load, of every boundary's load, of every contact's normal
+force or of every grain's total contact force) and :meth:`~PackingStudy.sample` (the force
+network ensemble), with or without the moment balance and rolling resistance.
 
 Examples
 --------
@@ -42,11 +43,12 @@ from mumodel.numeric.network.envelope import (
     boundary_load,
     contact_normal,
     floor_boundary,
+    grain_total,
     network_envelope,
 )
 from mumodel.numeric.network.foreign import read_lammps, read_pegs2
 from mumodel.numeric.network.packing import Network
-from mumodel.numeric.network.plain import GAP_DEFAULT, Packing2D, read_plain
+from mumodel.numeric.network.plain import GAP_DEFAULT, Packing2D, read_csv_files, read_plain
 from mumodel.numeric.network.statics import NetworkSystem, network_system
 from mumodel.numeric.sampling.run import RunSpec
 
@@ -80,6 +82,8 @@ def quantities(net: Network, which: str) -> list[Quantity]:
         return [boundary_load(net, b) for b in range(len(net.boundaries))]
     if which == "contacts":
         return [contact_normal(net, k) for k in range(net.contacts)]
+    if which == "grains":
+        return [grain_total(net, g) for g in range(net.grains)]
     raise ParameterError(f"quantity must be one of {', '.join(QUANTITIES)} (got {which!r})")
 
 
@@ -99,6 +103,21 @@ class PackingStudy:
     ) -> PackingStudy:
         """Read ``folder`` (:func:`read_packing`)."""
         return cls(read_packing(folder, mu, density, gap))
+
+    @classmethod
+    def from_csv(
+        cls,
+        grains: str | os.PathLike[str],
+        boundaries: str | os.PathLike[str],
+        contacts: str | os.PathLike[str] | None = None,
+        mu: float = 0.5,
+        density: float = 1.0,
+        gap: float | None = None,
+    ) -> PackingStudy:
+        """Read the plain format's CSV files, under any names
+        (:func:`~.plain.read_csv_files`; ``contacts`` None: found from the geometry)."""
+        g = GAP_DEFAULT if gap is None else gap
+        return cls(read_csv_files(grains, boundaries, contacts, mu, density, g))
 
     @property
     def network(self) -> Network:

@@ -50,6 +50,18 @@ def test_a_frictionless_pyramid_has_its_hand_forces_as_a_zero_width_envelope(
         assert rows[name]["max"] == pytest.approx(value, abs=1e-12)
 
 
+def test_every_grains_total_contact_force_is_a_named_quantity(
+    capsys: pytest.CaptureFixture[str], pyramid: Path
+) -> None:
+    code, out, err = run(capsys, "network", "envelope", str(pyramid), "--mu", "0",
+                         "--quantity", "grains", "--format", "json")  # fmt: skip
+    assert code == 0, err
+    rows = {r["quantity"]: (r["min"], r["max"]) for r in json.loads(out)["envelope"]}
+    # sums of the hand forces: 0.625 + 1.5 + 0.375 under a lower grain, 2 * 0.625 on top
+    hand = {"total N on grain 10": 2.5, "total N on grain 11": 2.5, "total N on grain 12": 1.25}
+    assert rows == pytest.approx({k: (v, v) for k, v in hand.items()}, abs=1e-12)
+
+
 def test_the_floor_load_is_the_default_quantity(
     capsys: pytest.CaptureFixture[str], pyramid: Path
 ) -> None:

@@ -29,6 +29,46 @@ def test_a_frictionless_pyramid_gives_its_hand_forces_from_a_folder(pyramid: Pat
     assert floor.lower.tolist() == pytest.approx([3.0], abs=1e-12)
 
 
+def test_a_frictionless_pyramids_grain_totals_are_the_sums_of_its_hand_forces(
+    pyramid: Path,
+) -> None:
+    env = PackingStudy.from_folder(pyramid, mu=0.0).envelope("grains")
+    got = {q.name: (lo, hi) for q, lo, hi in zip(env.quantities, env.lower, env.upper, strict=True)}
+    # a lower grain: 0.625 (top) + 1.5 (floor) + 0.375 (wall); the top grain: 2 * 0.625
+    expected = {"total N on grain 10": 2.5, "total N on grain 11": 2.5, "total N on grain 12": 1.25}
+    assert got == pytest.approx({k: (v, v) for k, v in expected.items()}, abs=1e-12)
+
+
+def test_friction_lowers_the_top_grains_total_only_without_the_moment_balance(
+    pyramid: Path,
+) -> None:
+    study = PackingStudy.from_folder(pyramid, mu=0.5)
+    free = study.envelope("grains")
+    top = [q.name for q in free.quantities].index("total N on grain 12")
+    # by hand: equal N on both contacts and opposite T (horizontal balance); vertically
+    # 2 (0.8 N + 0.6 T) = 1 with |T| <= mu N, so the total 2 N is at least 1 / (0.8 + 0.6 mu)
+    assert free.lower[top] == pytest.approx(1 / (0.8 + 0.6 * 0.5), abs=1e-9)
+    # with it, a lower grain's only frictional contact is the top one (frictionless floor and
+    # walls), so its couple pins T = 0 and the frictionless 2 * 0.625 is the only value
+    held = study.envelope("grains", torque=True)
+    assert (held.lower[top], held.upper[top]) == pytest.approx((1.25, 1.25), abs=1e-9)
+
+
+def test_the_plain_files_read_under_any_names_give_the_folders_packing(
+    pyramid: Path, tmp_path: Path
+) -> None:
+    grains, bounds = tmp_path / "disks.txt", tmp_path / "walls.txt"
+    grains.write_bytes((pyramid / "grains.csv").read_bytes())
+    bounds.write_bytes((pyramid / "boundaries.csv").read_bytes())
+    contacts = tmp_path / "links.txt"
+    contacts.write_text("i,j\n10,12\n11,12\n10,-1\n11,-1\n10,-2\n11,-3\n", encoding="utf-8")
+    by_folder = PackingStudy.from_folder(pyramid).network
+    for given in (None, contacts):
+        net = PackingStudy.from_csv(grains, bounds, given).network
+        assert sorted(map(tuple, net.pair.tolist())) == sorted(map(tuple, by_folder.pair.tolist()))
+        assert net.xy.tolist() == by_folder.xy.tolist()
+
+
 def test_rolling_and_friction_widen_the_floor_load_of_the_pyramid(pyramid: Path) -> None:
     study = PackingStudy.from_folder(pyramid, mu=0.5)
     rigid = study.envelope("floor", torque=True)
