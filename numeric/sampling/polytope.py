@@ -201,7 +201,7 @@ def recession_ray(g: Array) -> Array | None:
     return None if -float(res.fun) < 0.5 else np.asarray(res.x, dtype=np.float64)
 
 
-def _implicit(g: Array, h: Array) -> Array:
+def _implicit(g: Array, h: Array) -> NDArray[np.intp]:
     """Rows of ``g y <= h`` that hold with equality on the whole (bounded) polytope."""
     d = g.shape[1]
     tight = []
