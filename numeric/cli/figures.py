@@ -28,15 +28,15 @@ def format_list(text: str) -> list[str]:
 
 def figure_list(text: str) -> list[str]:
     """The ``--only`` option: figure names (``4`` or ``fig4``, ``kj``, ``envelope``, ``fne``,
-    ``janssen2d``), each once."""
+    ``janssen2d-small``, ``janssen2d``), each once."""
     from mumodel.numeric.figures import FIGURES
 
     out = []
     for s in (s.strip().lower() for s in text.split(",") if s.strip()):
-        name = s if s.startswith("fig") or s in ("envelope", "fne", "janssen2d") else f"fig{s}"
+        name = s if s.startswith("fig") or s in FIGURES else f"fig{s}"
         if name not in FIGURES:
             raise argparse.ArgumentTypeError(
-                f"figures are 2 to 7, kj, envelope, fne and janssen2d (got {s!r})"
+                f"figures are 2 to 7, kj, envelope, fne, janssen2d-small and janssen2d (got {s!r})"
             )
         out.append(name)
     if not out:
@@ -54,10 +54,11 @@ def register(sub: Any) -> None:
         "figkj: k_J against mu beside Jaky's K0, Rankine's Ka and EN 1991-4; envelope: the "
         "admissible contact forces of the full static problem; fne: the force network ensemble "
         "beside the mu-model ensemble (chains run to convergence, stated in its caption); "
-        "janssen2d (only with --only janssen2d; it pours, bounds and samples packings): the "
-        "floor load of 2D packings poured by pymunk against filled mass, its envelope with the "
-        "moment balance and Coulomb cones, the engine's and the ensemble's, with Janssen fits. "
-        "Each "
+        "janssen2d (only with --only janssen2d; it pours, bounds and samples packings, about a "
+        "minute): the floor load of 2D packings poured by pymunk into boxes 4 to 20 grains "
+        "wide against filled mass, its envelope with the moment balance and Coulomb cones, the "
+        "engine's and the ensemble's, with Janssen fits; janssen2d-small: the same for one box "
+        "4 grains wide (about 4 s). Each "
         "figure comes with figN.csv (data), figN.json (parameters and their sources, the "
         "comparisons with the paper) and figN.caption.txt, which says where the model does "
         "not give what the paper describes. Files appear only when every figure succeeded.",
@@ -73,7 +74,7 @@ def register(sub: Any) -> None:
         "--only",
         type=figure_list,
         default=None,
-        help="e.g. 4,6,kj,envelope,fne,janssen2d (default: all but janssen2d)",
+        help="e.g. 4,6,kj,envelope,fne,janssen2d-small,janssen2d (default: all but janssen2d)",
     )
     p.add_argument(
         "--b-sign",

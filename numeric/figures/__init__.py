@@ -1,9 +1,10 @@
 """Figures 2 to 7 of the paper from the model, each with its data, ``figkj`` (k_J against
 mu beside the classical lateral-pressure ratios), ``envelope`` (the full static problem) and
 ``fne`` (the force network ensemble beside the mu-model ensemble) and ``janssen2d`` (the
-floor load of poured 2D packings with Janssen fits); the last four are not figures of the
-paper.  :data:`REPRODUCED` are the figures ``mumodel reproduce`` and ``mumodel figures`` draw
-by default; ``janssen2d`` pours and samples packings and is drawn when asked for.
+floor load of poured 2D packings with Janssen fits) with its small instance
+``janssen2d-small``; the last five are not figures of the paper.  :data:`REPRODUCED` are the
+figures ``mumodel reproduce`` and ``mumodel figures`` draw by default; ``janssen2d`` pours and
+samples packings for about a minute and is drawn when asked for.
 
 For every figure ``figN`` :func:`make_figures` writes ``figN.png`` / ``figN.pdf`` (the formats
 asked for), ``figN.csv`` (the data), ``figN.json`` (parameters with their sources, options,
@@ -32,7 +33,7 @@ from mumodel.numeric.figures import classical, data
 from mumodel.numeric.figures.data import FigureData, FigureOptions
 from mumodel.numeric.figures.envelope_data import envelope_figure
 from mumodel.numeric.figures.fne_data import fne_figure
-from mumodel.numeric.figures.janssen2d_data import janssen2d_figure
+from mumodel.numeric.figures.janssen2d_data import janssen2d_figure, janssen2d_small_figure
 from mumodel.numeric.figures.render import save
 from mumodel.numeric.formats import FIGURE_FORMATS
 from mumodel.numeric.io import staged_files, write_csv, write_json, write_text
@@ -41,6 +42,7 @@ from mumodel.numeric.progress import progress_bar
 __all__ = [
     "FIGURES",
     "FORMATS",
+    "PAPER_FIGURES",
     "REPRODUCED",
     "FigureData",
     "FigureOptions",
@@ -49,11 +51,15 @@ __all__ = [
 ]
 
 FIGURES = (
-    "fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "figkj", "envelope", "fne", "janssen2d",
+    "fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "figkj", "envelope", "fne",
+    "janssen2d-small", "janssen2d",
 )  # fmt: skip
 REPRODUCED = tuple(n for n in FIGURES if n != "janssen2d")
 """The figures drawn when none are named: all but ``janssen2d``, whose pours, envelopes and
-ensemble runs would take ``reproduce`` beyond its time."""
+ensemble runs (about a minute) would take ``reproduce`` far beyond its time;
+``janssen2d-small`` is its small instance (:data:`~.janssen2d_data.SMALL`)."""
+PAPER_FIGURES = tuple(n for n in REPRODUCED if not n.startswith("janssen2d"))
+"""The figures that show something of the paper (the poured packings' figures do not)."""
 FORMATS = FIGURE_FORMATS
 
 
@@ -66,6 +72,7 @@ def figure_data(name: str, options: FigureOptions | None = None) -> FigureData:
         "envelope": envelope_figure,
         "fne": fne_figure,
         "janssen2d": janssen2d_figure,
+        "janssen2d-small": janssen2d_small_figure,
     }
     builder = builders.get(name) or getattr(data, name)
     return builder(options or FigureOptions())

@@ -51,8 +51,10 @@ from mumodel.numeric.sampling.run import RunSpec
 __all__ = [
     "CURVES",
     "SATURATION_SPAN",
+    "SMALL",
     "Janssen2dSpec",
     "janssen2d_figure",
+    "janssen2d_small_figure",
     "saturation_verdict",
 ]
 
@@ -149,6 +151,12 @@ class Janssen2dSpec:
             "chains": self.chains,
             "seed": self.seed,
         }
+
+
+SMALL = Janssen2dSpec(widths=(4.0,), layers=40, levels=5, fne_max_grains=40)
+"""The small instance of the ``janssen2d-small`` figure, which ``reproduce`` draws: one box 4 d
+wide filled with 32 to 160 grains, deep enough for its minimum to saturate (about 4 s); the
+ensemble only for the smallest fill."""
 
 
 @dataclass(frozen=True)
@@ -302,9 +310,17 @@ _LABELS = {
 }
 
 
-def janssen2d_figure(options: FigureOptions, spec: Janssen2dSpec | None = None) -> FigureData:
+def janssen2d_small_figure(options: FigureOptions) -> FigureData:
+    """The ``janssen2d-small`` figure's data: :data:`SMALL` poured, bounded, sampled and
+    fitted."""
+    return janssen2d_figure(options, SMALL, name="janssen2d-small")
+
+
+def janssen2d_figure(
+    options: FigureOptions, spec: Janssen2dSpec | None = None, name: str = "janssen2d"
+) -> FigureData:
     """The ``janssen2d`` figure's data: ``spec`` (default :class:`Janssen2dSpec`) poured,
-    bounded, sampled and fitted."""
+    bounded, sampled and fitted (``name``: the figure's, for its files)."""
     spec = spec or Janssen2dSpec()
     levels = {w: [_level(spec, w, n) for n in spec.fill_levels(w)] for w in spec.widths}
     columns = [
@@ -372,7 +388,7 @@ def janssen2d_figure(options: FigureOptions, spec: Janssen2dSpec | None = None) 
     }
     caption = _caption(spec, levels, fits, diag)
     return FigureData(
-        "janssen2d",
+        name,
         "Floor load of poured 2D packings against filled mass, with Janssen fits",
         columns,
         rows,

@@ -46,15 +46,18 @@ def draw_janssen2d(data: FigureData, size: tuple[float, float]) -> Figure:
             z, cv["envelope_min"], np.where(finite, np.minimum(hi, top), top), color="0.85",
             lw=0, label="admissible floor load",
         )  # fmt: skip
-        for x, v, status in zip(z, hi, s["status_max"], strict=True):
+        for k, (x, v, status) in enumerate(zip(z, hi, s["status_max"], strict=True)):
             if status in ("unbounded", "at_least"):
                 text = "max\nunbounded" if status == "unbounded" else "max\nbeyond cap"
             elif status == "optimal" and v > top:
-                text = f"max\n{v:.3g} g"  # three digits: neighbouring labels stay apart
+                # three digits, no exponent: neighbouring labels stay apart
+                text = f"max\n{float(f'{v:.3g}'):.0f} g" if v >= 100 else f"max\n{v:.3g} g"
             else:
                 continue
-            ax.annotate(text, (x, top), xytext=(0, -4), textcoords="offset points",
-                        ha="center", va="top", fontsize=4.5, color="0.35")  # fmt: skip
+            last = k == len(z) - 1  # the last label ends at its point, inside the axes
+            ax.annotate(text, (x, top), xytext=(2 if last else 0, -4), textcoords="offset points",
+                        ha="right" if last else "center", va="top", fontsize=4.5,
+                        color="0.35")  # fmt: skip
             ax.plot([x], [top], marker="^", color="0.35", ms=3, clip_on=False)
         ax.plot(z, cv["envelope_min"], color=_STYLE["envelope_min"][0], lw=0.8, marker=".",
                 ms=3, label=_STYLE["envelope_min"][1])  # fmt: skip
@@ -83,5 +86,7 @@ def draw_janssen2d(data: FigureData, size: tuple[float, float]) -> Figure:
     axes[0].plot([], [], color="0.3", ls="--", lw=0.6, label="Janssen fits")
     axes[0].plot([], [], color="0.5", ls=":", lw=0.6, label="weight of the grains")
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=5.5)
+    # one panel is narrower than three legend columns
+    fig.legend(handles, labels, loc="outside lower center", ncols=2 if ncols == 1 else 3,
+               fontsize=5.5)  # fmt: skip
     return fig

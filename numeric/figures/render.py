@@ -324,6 +324,7 @@ _DRAW: dict[str, Callable[[FigureData], Figure]] = {
     "envelope": lambda data: draw_envelope(data, SIZE),
     "fne": lambda data: draw_fne(data, SIZE),
     "janssen2d": lambda data: draw_janssen2d(data, SIZE),
+    "janssen2d-small": lambda data: draw_janssen2d(data, SIZE),
 }
 
 

@@ -55,7 +55,7 @@ SCRIPT = textwrap.dedent(
             object.__setattr__(obj, key, tuple(value) if isinstance(value, list) else value)
 
     from mumodel.numeric.verdicts import findings
-    from mumodel.numeric.figures import REPRODUCED, figure_data
+    from mumodel.numeric.figures import PAPER_FIGURES, figure_data
     from mumodel.symbolic.audit.context import AuditContext
     from mumodel.symbolic.audit.stated_numbers import num_ensemble
     from mumodel.symbolic.derivation import derive
@@ -63,7 +63,7 @@ SCRIPT = textwrap.dedent(
     from mumodel.symbolic.parsing.source import read_paper
 
     texts = {}
-    for fig in REPRODUCED:  # janssen2d (pours, no fact of the paper) is a minute's work
+    for fig in PAPER_FIGURES:  # the poured packings show no fact of the paper
         fd = figure_data(fig)
         texts[fig] = fd.title + "\\n" + json.dumps(fd.payload())
     texts["findings"] = json.dumps([f.as_dict() for f in findings()])

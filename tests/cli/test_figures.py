@@ -16,6 +16,7 @@ from mumodel.numeric.cli import main
 from mumodel.numeric.ensemble import draw_packings
 from mumodel.numeric.figures import REPRODUCED, figure_data, make_figures
 from mumodel.numeric.figures.data import FIG2_SEED, FIG3_CHOICES, FigureOptions
+from mumodel.numeric.figures.janssen2d_data import SATURATION_SPAN
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import FIG2
 from mumodel.numeric.solvers import solve
@@ -43,6 +44,14 @@ def test_all_files_written(figdir: Path) -> None:
         for ext in ("png", "pdf", "csv", "json", "caption.txt"):
             assert (figdir / f"{name}.{ext}").stat().st_size > 0, f"{name}.{ext}"
     assert not list(figdir.glob("janssen2d.*"))  # drawn only when asked for
+
+
+def test_the_small_janssen2d_instance_saturates_as_its_docstring_says(figdir: Path) -> None:
+    meta = json.loads((figdir / "janssen2d-small.json").read_text(encoding="utf-8"))
+    assert meta["parameters"]["spec"]["widths"] == [4.0]
+    rec = meta["parameters"]["fits"]["4"]["envelope_min"]
+    assert rec["verdict"] == "saturates"
+    assert rec["z_max"] >= SATURATION_SPAN * rec["decay_length"]
     assert sorted(p.name for p in figdir.iterdir() if p.name.startswith(".")) == []
 
 

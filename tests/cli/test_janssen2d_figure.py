@@ -177,16 +177,18 @@ def test_the_caption_prints_the_numbers_of_the_data(tiny: tuple[Path, Any]) -> N
     assert ("does not saturate within the data at any width" in caption) == (not saturating)
 
 
-def test_registry_and_command_line_list_it_but_reproduce_leaves_it_out(
+def test_registry_and_command_line_list_it_and_reproduce_draws_only_the_small_one(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     assert "janssen2d" in FIGURES
     assert "janssen2d" not in REPRODUCED
+    assert "janssen2d-small" in REPRODUCED
     assert set(REPRODUCED) | {"janssen2d"} == set(FIGURES)
-    assert figure_list("janssen2d,4") == ["janssen2d", "fig4"]
+    assert figure_list("janssen2d,4,janssen2d-small") == ["janssen2d", "fig4", "janssen2d-small"]
     with pytest.raises(SystemExit):
         main(["figures", "--help"])
-    assert "janssen2d" in capsys.readouterr().out
+    assert "janssen2d-small" in capsys.readouterr().out
+
 
 
 def test_a_bad_spec_is_one_error_naming_the_parameter() -> None:
