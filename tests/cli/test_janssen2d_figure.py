@@ -190,7 +190,6 @@ def test_registry_and_command_line_list_it_and_reproduce_draws_only_the_small_on
     assert "janssen2d-small" in capsys.readouterr().out
 
 
-
 def test_a_bad_spec_is_one_error_naming_the_parameter() -> None:
     with pytest.raises(ParameterError, match=r"width must lie in"):
         Janssen2dSpec(widths=(1.0,))
