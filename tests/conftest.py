@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import fcntl
 import os
 from collections.abc import Callable
 from pathlib import Path
@@ -25,6 +26,24 @@ def derivation():  # type: ignore[no-untyped-def]
     from mumodel.symbolic import derive
 
     return derive()
+
+
+@pytest.fixture(scope="session")
+def reproduced(tmp_path_factory: pytest.TempPathFactory, worker_id: str) -> Path:
+    """The main job's output with its built-in defaults (``mumodel reproduce --out ...``),
+    written once per test run: the first worker to ask writes it under a lock in the run's
+    shared temporary folder, the others read it (tests only read it)."""
+    from mumodel.numeric.cli import main
+
+    base = tmp_path_factory.getbasetemp()
+    root = base if worker_id == "master" else base.parent
+    out = root / "reproduced" / "mumodel-output"
+    with (root / "reproduced.lock").open("w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
+        if not (out / "SUMMARY.md").is_file():
+            out.parent.mkdir(exist_ok=True)
+            assert main(["reproduce", "--out", str(out)]) == 0
+    return out
 
 
 def _children_of(pid: int) -> list[int]:

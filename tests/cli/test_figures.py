@@ -33,10 +33,10 @@ def _col(header: list[str], rows: list[list[str]], name: str) -> np.ndarray:
 
 
 @pytest.fixture(scope="module")
-def figdir(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    out = tmp_path_factory.mktemp("figs")
-    assert main(["figures", "--out", str(out)]) == 0
-    return out
+def figdir(reproduced: Path) -> Path:
+    """The default figures, in both formats, as the main job writes them (conftest.py: one
+    run for the whole suite); ``figures`` with options and subsets is tested below."""
+    return reproduced / "figures"
 
 
 def test_all_files_written(figdir: Path) -> None:

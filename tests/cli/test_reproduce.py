@@ -45,9 +45,8 @@ def test_figures_only_run_writes_summary(tmp_path: Path) -> None:
     assert _leftovers(tmp_path) == []
 
 
-def test_full_reproduce(tmp_path: Path) -> None:
-    out = tmp_path / "mumodel-output"
-    assert main(["reproduce", "--out", str(out)]) == 0
+def test_full_reproduce(reproduced: Path) -> None:
+    out = reproduced  # written by the command with its defaults (conftest.py)
     assert any((out / "derivation").glob("*.tex"))
     for name in ("audit.md", "audit.json", "audit.tex", "audit.txt"):
         assert (out / "audit" / name).stat().st_size > 0
