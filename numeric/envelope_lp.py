@@ -87,6 +87,10 @@ _CAREFUL = {
     "simplex_strategy": 1,  # dual simplex with steepest-edge pricing, from scratch
     "simplex_primal_edge_weight_strategy": -1,
 }
+_LAST_RESORT = {"solver": "ipm", "run_crossover": "on"}
+"""The interior point with crossover, from scratch: where both simplex runs end without an
+answer (a warm primal simplex called a capped, so bounded, column programme unbounded and
+the dual one ended ``unknown``; HiGHS 1.16, mu 0.18, sigma 0.55, alpha 48.5 deg, rolling 0.5)."""
 
 
 class SolverFailureError(InternalError):
@@ -297,11 +301,11 @@ class Programmes:
             )
             self._cost = cost.copy()
         message = ""
-        for careful in (False, True):
-            if careful:
-                self._highs = self._new(_CAREFUL)  # from scratch, dual simplex
-            status = self._run(careful)
-            if status == "infeasible" and careful:
+        for stage in ("fast", "careful", "last resort"):
+            if stage != "fast":  # from scratch: the dual simplex, then the interior point
+                self._highs = self._new(_CAREFUL if stage == "careful" else _LAST_RESORT)
+            status = self._run(stage)
+            if status == "infeasible" and stage == "careful":
                 return Solution("infeasible", np.zeros(0), 0.0)
             if status != "optimal":
                 message = f"HiGHS returned {status}"
@@ -314,23 +318,24 @@ class Programmes:
                 if refined < worst:
                     x, worst = y, refined
             if worst <= TOLERANCE:
-                if careful:
+                if stage != "fast":
                     for key, value in self._options.items():  # the basis stays for the next
                         self._highs.setOptionValue(key, value)
+                    self._highs.setOptionValue("solver", "simplex")
                 return Solution("optimal", x, worst)
             message = f"the optimum violates a constraint by {worst:.3g} (relative)"
         self._highs = self._new()  # the next programme starts afresh
         raise SolverFailureError(f"{what}: {message}; tolerance {TOLERANCE:g}")
 
-    def _run(self, careful: bool = False) -> str:
-        """Run HiGHS on the current model (``careful``: the dual simplex of ``_CAREFUL``,
-        even where the interior point is the rule)."""
+    def _run(self, stage: str = "fast") -> str:
+        """Run HiGHS on the current model (``stage`` "fast": the rule of this programme;
+        otherwise the options the instance was made with, ``_CAREFUL`` or ``_LAST_RESORT``)."""
         h = self._highs
-        if self._interior and not careful:
+        if self._interior and stage == "fast":
             h.setOptionValue("solver", "ipm")
             h.setOptionValue("run_crossover", "off")
             h.run()
-        elif self._cold:
+        elif self._cold and stage == "fast":
             h.setOptionValue("solver", "ipm")
             h.run()
             h.setOptionValue("solver", "simplex")

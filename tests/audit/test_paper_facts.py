@@ -58,7 +58,7 @@ SCRIPT = textwrap.dedent(
     from mumodel.numeric.figures import PAPER_FIGURES, figure_data
     from mumodel.symbolic.audit.context import AuditContext
     from mumodel.symbolic.audit.stated_numbers import num_ensemble
-    from mumodel.symbolic.derivation import derive
+    from mumodel.symbolic.derivation import results
     from mumodel.symbolic.document import differences_section
     from mumodel.symbolic.parsing.source import read_paper
 
@@ -67,7 +67,8 @@ SCRIPT = textwrap.dedent(
         fd = figure_data(fig)
         texts[fig] = fd.title + "\\n" + json.dumps(fd.payload())
     texts["findings"] = json.dumps([f.as_dict() for f in findings()])
-    texts["document"] = differences_section(derive().results, use_audit=False)
+    # the results the steps verify, without forming the steps (the numbers are the facts)
+    texts["document"] = differences_section(results(), use_audit=False)
     texts["audit-ensemble"] = json.dumps(num_ensemble(AuditContext(read_paper())).as_dict())
     print(json.dumps(texts))
     """

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as hs
 
 from mumodel.numeric.envelope import (
@@ -246,6 +246,9 @@ def _inside(inner: Envelope, outer: Envelope) -> None:
     P0=hs.floats(0.0, 100.0),
     rolling=hs.floats(0.001, 0.5),
 )
+# hypothesis found it: both simplex runs of one programme (Coulomb cones, rolling) ended without
+# an answer under HiGHS 1.16, and the envelope raised; the interior point answers it
+@example(mu=0.18359375, sigma=0.546875, alpha=48.5, P0=0.0, rolling=0.5)
 def test_more_constraints_never_widen_the_envelope(
     mu: float, sigma: float, alpha: float, P0: float, rolling: float
 ) -> None:
