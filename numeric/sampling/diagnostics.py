@@ -22,7 +22,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from arviz_stats.base import array_stats  # type: ignore[attr-defined]
 from numpy.typing import NDArray
 
 __all__ = ["ESS_MIN", "LEVELS", "RHAT_MAX", "Summary", "summarise"]
@@ -78,6 +77,10 @@ def _arr(x: Any) -> Array:
 
 def summarise(draws: Array) -> Summary:
     """The :class:`Summary` of ``draws`` of shape ``(quantities, chains, draws)``."""
+    # imported here for start-up time: arviz-stats (with xarray) takes about 1.8 s, which
+    # every command that never summarises chains (``figures --only 4``, ``solve``) would pay
+    from arviz_stats.base import array_stats  # type: ignore[attr-defined]
+
     st = array_stats
     pooled = draws.reshape(draws.shape[0], -1)
     if draws.shape[0] == 0:

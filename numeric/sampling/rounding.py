@@ -28,11 +28,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 from numpy.typing import NDArray
-from PolyRound.api import PolyRoundApi
-from PolyRound.mutable_classes.polytope import Polytope as _PRPolytope
-from PolyRound.settings import PolyRoundSettings
 from threadpoolctl import threadpool_limits
 
 from mumodel.numeric.errors import InternalError
@@ -73,6 +69,13 @@ def round_polytope(g: Array, h: Array) -> Frame:
     InternalError
         PolyRound fails, or its frame does not have the polytope's interior at ``z = 0``.
     """
+    # imported here for start-up time: PolyRound (with optlang, sympy and pandas) takes about
+    # 0.7 s, which every command that never rounds a polytope would pay
+    import pandas as pd
+    from PolyRound.api import PolyRoundApi
+    from PolyRound.mutable_classes.polytope import Polytope as _PRPolytope
+    from PolyRound.settings import PolyRoundSettings
+
     d = g.shape[1]
     poly = _PRPolytope(pd.DataFrame(g), pd.Series(h))
     try:
