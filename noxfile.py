@@ -31,7 +31,7 @@ def tests(session: nox.Session) -> None:
         "-n",
         "auto",
         "--dist",
-        "worksteal",
+        "loadgroup",
         *session.posargs,
         env={"MPLBACKEND": "Agg"},
     )

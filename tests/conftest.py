@@ -20,6 +20,29 @@ settings.register_profile("ci", deadline=None, max_examples=120, derandomize=Tru
 settings.load_profile("ci" if os.environ.get("CI") == "true" else "default")
 
 
+SYMBOLIC = "symbolic"
+"""The group of tests that form the derivation or run the audit in their own process (each
+takes 10 to 15 s, cached for the rest of the process): with ``--dist loadgroup`` they share one
+worker, which forms them once, instead of every worker forming them again."""
+_SYMBOLIC_FIXTURES = {"derivation", "reproduced"}
+_SYMBOLIC_TESTS = (
+    "tests/audit/test_audit_entries.py::",
+    "tests/model/test_derivation_object.py::",
+    "tests/model/test_derive_document.py::",
+    "tests/model/test_latex_width.py::test_estimate_is_close_and_errs_wide",
+    "tests/project/test_docstrings.py::test_docstring_examples[mumodel.symbolic.derivation]",
+    "tests/project/test_readme.py::test_python_example_runs",
+)
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Put the tests that form the derivation or the audit in one group (:data:`SYMBOLIC`)."""
+    for item in items:
+        uses = _SYMBOLIC_FIXTURES & set(getattr(item, "fixturenames", ()))
+        if uses or item.nodeid.startswith(_SYMBOLIC_TESTS):
+            item.add_marker(pytest.mark.xdist_group(SYMBOLIC))
+
+
 @pytest.fixture(scope="session")
 def derivation():  # type: ignore[no-untyped-def]
     """The formed derivation (formed once per test session)."""

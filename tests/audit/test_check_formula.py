@@ -24,12 +24,6 @@ KJ = (
 )
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _formed(derivation):  # type: ignore[no-untyped-def]
-    """Form the derivation once in this process (children inherit it)."""
-    return derivation
-
-
 def test_names_of_the_cli_are_the_targets() -> None:
     assert tuple(TARGETS) == NAMES
 

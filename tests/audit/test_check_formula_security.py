@@ -13,11 +13,6 @@ from mumodel.symbolic.formula import FormulaError, check_formula
 ROOT = Path(__file__).resolve().parents[2]
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _formed(derivation):  # type: ignore[no-untyped-def]
-    return derivation
-
-
 def _attempts(sentinel: Path) -> list[str]:
     s = str(sentinel)
     return [

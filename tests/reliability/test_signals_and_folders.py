@@ -108,6 +108,24 @@ def _alive(pid: int) -> bool:
     return stat.rsplit(")", 1)[1].split()[0] != "Z"
 
 
+# A document whose pdflatex run lasts about 2 s (a TeX loop): the command line with the
+# derivation's text replaced by it, and no audit, reaches pdflatex at once instead of after
+# the audit and the derivation
+SLOW_TEX = (
+    "\\documentclass{article}\\begin{document}\\count255=0 \\loop\\advance\\count255 by 1 "
+    "\\ifnum\\count255<4000000 \\repeat x\\end{document}\n"
+)
+SLOW_DERIVE = (
+    "import sys\n"
+    "import mumodel.symbolic.audit as audit\n"
+    "import mumodel.symbolic.document as document\n"
+    "audit.run_audit = lambda *args, **kwargs: []\n"
+    f"document.render_document = lambda *args, **kwargs: {SLOW_TEX!r}\n"
+    "from mumodel.numeric.cli import main\n"
+    "raise SystemExit(main(sys.argv[1:]))\n"
+)
+
+
 @pytest.mark.tex
 def test_sigterm_during_pdflatex_stops_it_and_leaves_nothing(
     tmp_path: Path, children_of: Callable[[int], list[int]]
@@ -118,7 +136,7 @@ def test_sigterm_during_pdflatex_stops_it_and_leaves_nothing(
     master, slave = pty.openpty()
     fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 30, 100, 0, 0))
     proc = subprocess.Popen(
-        [*CLI, "derive", "--pdf", "--out", str(out)],
+        [sys.executable, "-c", SLOW_DERIVE, "derive", "--pdf", "--out", str(out)],
         stdout=subprocess.PIPE, stderr=slave, text=True, env=ENV,
     )  # fmt: skip
     os.close(slave)
