@@ -33,16 +33,7 @@ from mumodel.numeric.paper import ENVELOPE, EQUATION_NUMBERS, FIG4
 
 def column(torque: bool) -> StaticProblem:
     """Fig. 4's column with the paper's cones, with or without the moment balance."""
-    return StaticProblem.build(
-        grains=FIG4.grains,
-        mu_max=ENVELOPE.mu_max,
-        sigma_max=ENVELOPE.sigma_max,
-        mass=FIG4.mass,
-        alpha_deg=FIG4.alpha_deg,
-        P0=FIG4.overweight,
-        cones="paper",
-        torque=torque,
-    )
+    return StaticProblem.fig4(cones="paper", torque=torque)
 
 
 forces_only = envelope(column(torque=False))

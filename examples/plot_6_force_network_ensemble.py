@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from mumodel.numeric.envelope import StaticProblem, envelope
-from mumodel.numeric.paper import ENVELOPE, EQUATION_NUMBERS, FIG4
+from mumodel.numeric.paper import EQUATION_NUMBERS, FIG4
 from mumodel.numeric.sampling.diagnostics import ESS_MIN, LEVELS, RHAT_MAX
 from mumodel.numeric.sampling.fne import RunSpec, force_polytope, sample
 from mumodel.numeric.sampling.measure import DEFAULT_SEED, ENSEMBLE_CONFIGS, MEASURE
@@ -40,15 +40,7 @@ print(textwrap.fill(f"measure: {MEASURE}", 88))
 print(f"balances: the paper's force balances, eq. ({EQUATION_NUMBERS['eq2']}) (and moments)")
 runs = {}
 for torque in (False, True):
-    problem = StaticProblem.build(
-        grains=GRAINS,
-        mu_max=ENVELOPE.mu_max,
-        sigma_max=ENVELOPE.sigma_max,
-        mass=FIG4.mass,
-        alpha_deg=FIG4.alpha_deg,
-        P0=FIG4.overweight,
-        torque=torque,
-    )
+    problem = StaticProblem.fig4(grains=GRAINS, torque=torque)
     run = sample(force_polytope(problem), RunSpec(seed=DEFAULT_SEED))
     runs[torque] = run
     s = run.summary

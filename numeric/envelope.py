@@ -71,6 +71,7 @@ from mumodel.numeric.limits import (
     ENVELOPE_ROLLING_GRAINS_MAX,
     check_static_problem,
 )
+from mumodel.numeric.paper import ENVELOPE, FIG4
 from mumodel.numeric.pool import result, run
 
 __all__ = [
@@ -168,6 +169,30 @@ class StaticProblem:
 
     def __post_init__(self) -> None:
         check_static_problem(self, CONES)
+
+    @classmethod
+    def fig4(
+        cls,
+        grains: int | None = None,
+        cones: str = "paper",
+        torque: bool = False,
+        rolling: float | None = None,
+    ) -> StaticProblem:
+        """Fig. 4's column (its mass, angle and overweight; its top ``grains``, all of them by
+        default), with the friction bounded by the largest coefficients of its printed profile
+        (``ENVELOPE``).
+
+        Examples
+        --------
+        >>> p = StaticProblem.fig4(grains=6, torque=True)
+        >>> p.grains, p.P0 == FIG4.overweight, float(p.mu_max[0]) == ENVELOPE.mu_max
+        (6, True, True)
+        """
+        return cls.build(
+            grains=FIG4.grains if grains is None else grains, mu_max=ENVELOPE.mu_max,
+            sigma_max=ENVELOPE.sigma_max, mass=FIG4.mass, alpha_deg=FIG4.alpha_deg,
+            P0=FIG4.overweight, cones=cones, torque=torque, rolling=rolling,
+        )  # fmt: skip
 
     @classmethod
     def build(

@@ -23,7 +23,8 @@ settings.load_profile("ci" if os.environ.get("CI") == "true" else "default")
 SYMBOLIC = "symbolic"
 """The group of tests that form the derivation or run the audit in their own process (each
 takes 10 to 15 s, cached for the rest of the process): with ``--dist loadgroup`` they share one
-worker, which forms them once, instead of every worker forming them again."""
+worker, which forms them once, instead of every worker forming them again.  The docstrings
+listed are those whose examples call ``derive()``, ``render_document`` or ``run_audit``."""
 _SYMBOLIC_FIXTURES = {"derivation", "reproduced"}
 _SYMBOLIC_TESTS = (
     "tests/audit/test_audit_entries.py::",
@@ -31,6 +32,8 @@ _SYMBOLIC_TESTS = (
     "tests/model/test_derive_document.py::",
     "tests/model/test_latex_width.py::test_estimate_is_close_and_errs_wide",
     "tests/project/test_docstrings.py::test_docstring_examples[mumodel.symbolic.derivation]",
+    "tests/project/test_docstrings.py::test_docstring_examples[mumodel.symbolic.derivation.sections.statics]",
+    "tests/project/test_docstrings.py::test_docstring_examples[mumodel.symbolic.document]",
     "tests/project/test_readme.py::test_python_example_runs",
 )
 

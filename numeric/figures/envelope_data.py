@@ -38,17 +38,7 @@ ENVELOPE_CASES: tuple[tuple[str, str, bool, float | None], ...] = (
 
 
 def _problem(cones: str, torque: bool, rolling: float | None) -> StaticProblem:
-    return StaticProblem.build(
-        grains=FIG4.grains,
-        mu_max=ENVELOPE.mu_max,
-        sigma_max=ENVELOPE.sigma_max,
-        mass=FIG4.mass,
-        alpha_deg=FIG4.alpha_deg,
-        P0=FIG4.overweight,
-        cones=cones,
-        torque=torque,
-        rolling=rolling,
-    )
+    return StaticProblem.fig4(cones=cones, torque=torque, rolling=rolling)
 
 
 def column_bound(filled_mass: np.ndarray, P0: float, alpha_deg: float, mu_max: float) -> Any:

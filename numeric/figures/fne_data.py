@@ -38,15 +38,7 @@ F_BINS = np.linspace(0.0, 2.5, 26)
 
 
 def _problem(torque: bool) -> StaticProblem:
-    return StaticProblem.build(
-        grains=DEFAULT_GRAINS,
-        mu_max=ENVELOPE.mu_max,
-        sigma_max=ENVELOPE.sigma_max,
-        mass=FIG4.mass,
-        alpha_deg=FIG4.alpha_deg,
-        P0=FIG4.overweight,
-        torque=torque,
-    )
+    return StaticProblem.fig4(grains=DEFAULT_GRAINS, torque=torque)
 
 
 def _f_density(P: np.ndarray) -> np.ndarray:
