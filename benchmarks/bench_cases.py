@@ -411,26 +411,45 @@ def baseline_numpy(
 
 def case_documents(repeat: int, quick: bool) -> list[BenchResult]:
     """Whole processes: figures (floor 20 s), derive without PDF (30 s), check-formula equal and
-    different (1.5 s each), verify --format json (5 s) and reproduce (15 s; skipped by --quick)."""
+    different (1.5 s each), verify --format json with the audit computed and read from the
+    cache (5 s each) and reproduce (15 s; skipped by --quick).  The cache folder is a
+    temporary one (never the user's); every run but the warm verify computes the audit."""
+    with tempfile.TemporaryDirectory() as tmp:
+        before = os.environ.get("MUMODEL_CACHE_DIR")
+        os.environ["MUMODEL_CACHE_DIR"] = os.path.join(tmp, "cache")  # the child processes'
+        try:
+            out = _documents(tmp, repeat, quick)
+        finally:
+            if before is None:
+                del os.environ["MUMODEL_CACHE_DIR"]
+            else:
+                os.environ["MUMODEL_CACHE_DIR"] = before
+    return out
+
+
+def _documents(tmp: str, repeat: int, quick: bool) -> list[BenchResult]:
     out = []
     saturation = r"\frac{m g}{2 \mu_w \vartheta}"
-    with tempfile.TemporaryDirectory() as tmp:
-        t, peak, note = _process(["figures", "--out", os.path.join(tmp, "fig")], 1)
-        out.append(BenchResult("figures, all (process)", t, 20.0, peak_mib=peak, note=note))
-        t, peak, note = _process(["derive", "--out", os.path.join(tmp, "der")], 1)
-        out.append(BenchResult("derive, no pdf (process, cold)", t, 30.0, peak_mib=peak, note=note))
-        for label, formula, status in (
-            ("equal", saturation, 0),
-            ("different", saturation.replace("2", "3"), 1),
-        ):
-            argv = ["check-formula", formula, "--against", "saturation"]
-            t, peak, note = _process(argv, repeat, expect=status)
-            out.append(BenchResult(f"check-formula, {label}", t, 1.5, peak_mib=peak, note=note))
-        t, peak, note = _process(["verify", "--format", "json"], 1)
-        out.append(BenchResult("verify --format json", t, 5.0, peak_mib=peak, note=note))
-        if not quick:
-            t, peak, note = _process(["reproduce", "--out", os.path.join(tmp, "rep")], 1)
-            out.append(BenchResult("reproduce (with PDF)", t, 15.0, peak_mib=peak, note=note))
+    t, peak, note = _process(["figures", "--out", os.path.join(tmp, "fig")], 1)
+    out.append(BenchResult("figures, all (process)", t, 20.0, peak_mib=peak, note=note))
+    t, peak, note = _process(["derive", "--out", os.path.join(tmp, "der"), "--no-cache"], 1)
+    out.append(BenchResult("derive, no pdf (process, cold)", t, 30.0, peak_mib=peak, note=note))
+    for label, formula, status in (
+        ("equal", saturation, 0),
+        ("different", saturation.replace("2", "3"), 1),
+    ):
+        argv = ["check-formula", formula, "--against", "saturation"]
+        t, peak, note = _process(argv, repeat, expect=status)
+        out.append(BenchResult(f"check-formula, {label}", t, 1.5, peak_mib=peak, note=note))
+    t, peak, note = _process(["verify", "--format", "json", "--no-cache"], 1)
+    out.append(BenchResult("verify --format json (computed)", t, 5.0, peak_mib=peak, note=note))
+    _process(["verify", "--format", "json"], 1)  # leaves the entries in the cache
+    t, peak, note = _process(["verify", "--format", "json"], repeat)
+    out.append(BenchResult("verify --format json (cached)", t, 5.0, peak_mib=peak, note=note))
+    if not quick:
+        argv = ["reproduce", "--out", os.path.join(tmp, "rep"), "--no-cache"]
+        t, peak, note = _process(argv, 1)
+        out.append(BenchResult("reproduce (with PDF)", t, 15.0, peak_mib=peak, note=note))
     return out
 
 

@@ -13,6 +13,10 @@ from hypothesis import HealthCheck, settings
 
 matplotlib.use("Agg")
 
+# the commands keep the audit in the user's cache folder; the tests (and the commands they
+# start) compute it and leave no cache behind, but for the cache's own tests
+os.environ["MUMODEL_NO_CACHE"] = "1"
+
 settings.register_profile(
     "default", deadline=None, max_examples=60, suppress_health_check=[HealthCheck.too_slow]
 )
@@ -27,6 +31,7 @@ worker, which forms them once, instead of every worker forming them again.  The 
 listed are those whose examples call ``derive()``, ``render_document`` or ``run_audit``."""
 _SYMBOLIC_FIXTURES = {"derivation", "reproduced"}
 _SYMBOLIC_TESTS = (
+    "tests/audit/test_audit_cache.py::",
     "tests/audit/test_audit_entries.py::",
     "tests/model/test_derivation_object.py::",
     "tests/model/test_derive_document.py::",

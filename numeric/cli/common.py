@@ -95,6 +95,17 @@ def add_quiet_argument(p: argparse.ArgumentParser) -> None:
     )
 
 
+def add_cache_argument(p: argparse.ArgumentParser) -> None:
+    """``--no-cache``: compute the audit even where the cache folder holds it."""
+    p.add_argument(
+        "--no-cache",
+        action="store_true",
+        help="compute the audit even when an earlier run of this version on the same paper "
+        "left its entries in the cache folder (MUMODEL_CACHE_DIR, default the user's cache "
+        "folder for mumodel; MUMODEL_NO_CACHE=1 turns it off)",
+    )
+
+
 def finite_float(name: str) -> Any:
     """argparse type: a finite float; the error names ``name``."""
 

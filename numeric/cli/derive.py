@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from mumodel.numeric.cli.common import add_quiet_argument
+from mumodel.numeric.cli.common import add_cache_argument, add_quiet_argument
 
 __all__ = ["register", "run"]
 
@@ -33,6 +33,7 @@ def register(sub: Any) -> None:
         help="products as 'm g' (default) or 'm \\cdot g'",
     )
     add_quiet_argument(p)
+    add_cache_argument(p)
     p.set_defaults(handler=run)
 
 
@@ -59,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         # the document's section on the differences is the audit's: half of it on a second core
         with process_pool(1 if usable_cores() >= 2 else 0) as pool:
-            run_audit(executor=pool)
+            run_audit(executor=pool, cache=not args.no_cache)
         result = write_document(
             out, pdf=args.pdf, config=LatexConfig(mul_symbol=args.mul), quiet=args.quiet
         )

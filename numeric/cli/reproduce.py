@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from mumodel.numeric.cli.common import add_quiet_argument
+from mumodel.numeric.cli.common import add_cache_argument, add_quiet_argument
 from mumodel.numeric.cli.figures import figure_list, format_list
 from mumodel.numeric.formats import FIGURE_FORMATS
 
@@ -196,12 +196,14 @@ def reproduce(
     formats: Sequence[str] = ("png", "pdf"),
     only: Sequence[str] | None = None,
     quiet: bool = True,
+    cache: bool = True,
 ) -> ReproduceResult:
     """Run the main job; returns what was written (all of it, or raises and writes nothing).
 
     ``formats`` are the figures' image formats, ``only`` the figures to draw (names of
     :data:`mumodel.numeric.figures.FIGURES`; all by default). ``quiet=False`` shows a progress
-    bar on standard error when it is a terminal.
+    bar on standard error when it is a terminal; ``cache=False`` computes the audit even when
+    the cache folder holds it (:mod:`mumodel.symbolic.audit.cache`).
     """
     from mumodel.numeric.errors import MuModelError
     from mumodel.numeric.formats import AUDIT_FILES
@@ -234,7 +236,7 @@ def reproduce(
             from mumodel.symbolic.audit import render, run_audit
 
             progress.set_description("audit")
-            entries = list(run_audit(executor=pool if split else None))
+            entries = list(run_audit(executor=pool if split else None, cache=cache))
         if "derivation" in parts:
             from mumodel.symbolic.document import write_document
 
@@ -345,6 +347,7 @@ def register(sub: Any) -> None:
         "(default png,pdf)",
     )
     add_quiet_argument(p)
+    add_cache_argument(p)
     p.set_defaults(handler=run)
 
 
@@ -356,6 +359,7 @@ def run(args: argparse.Namespace) -> int:
         formats=args.format,
         only=args.figures,
         quiet=args.quiet,
+        cache=not args.no_cache,
     )
     out = res.out
     print(f"wrote {out}/ ({len(res.files)} files); see {out}/SUMMARY.md")

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from mumodel.numeric.cli.common import add_cache_argument
 from mumodel.numeric.formats import AUDIT_FORMATS
 from mumodel.numeric.limits import PAPER_MAX_BYTES
 
@@ -31,6 +32,7 @@ def register(sub: Any) -> None:
         f"most {PAPER_MAX_BYTES} bytes",
     )
     p.add_argument("--format", default="table", choices=AUDIT_FORMATS)
+    add_cache_argument(p)
     p.set_defaults(handler=run)
 
 
@@ -63,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         with process_pool(1 if usable_cores() >= 2 else 0) as pool:
-            entries = run_audit(args.paper, executor=pool)
+            entries = run_audit(args.paper, executor=pool, cache=not args.no_cache)
     except (AuditConsistencyError, VerificationError) as exc:
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         print(f"mumodel: internal inconsistency: {first[:300]}", file=sys.stderr)

@@ -3,7 +3,9 @@
 Every entry is computed when the audit runs: the printed side is parsed from the paper's
 source (:mod:`~mumodel.symbolic.parsing.source`, :mod:`~mumodel.symbolic.parsing.safeparse`), the
 derived side comes from the derivation (:func:`mumodel.symbolic.derive`) and from the numeric
-solvers (:func:`mumodel.numeric.solvers.solve`).  Nothing is stored.
+solvers (:func:`mumodel.numeric.solvers.solve`).  The entries are kept for the rest of the
+process and, when asked (``cache=True``, as the commands do), on disk for the next run
+(:mod:`~mumodel.symbolic.audit.cache`).
 
 Statuses: ``agrees``; ``differs`` (the printed paper is inconsistent with the model or with
 itself -- the detail shows why); ``ambiguous`` (the paper leaves a convention open, states an
@@ -30,6 +32,7 @@ from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.paper import stated_number_id
 from mumodel.numeric.pool import call, result, run
 from mumodel.numeric.verdicts import fig4_maximum, no_overweight_same
+from mumodel.symbolic.audit import cache as disk
 from mumodel.symbolic.audit.claims import (
     claim_fig6,
     claim_flat,
@@ -68,7 +71,9 @@ def _failed(entry_id: str, source: str, why: str) -> AuditEntry:
     return AuditEntry(entry_id, source, "(not read)", "(not computed)", "ambiguous", why)
 
 
-def run_audit(paper: Path | None = None, *, executor: Executor | None = None) -> list[AuditEntry]:
+def run_audit(
+    paper: Path | None = None, *, executor: Executor | None = None, cache: bool = False
+) -> list[AuditEntry]:
     """Audit the paper (default: the vendored copy) against the model.
 
     Parameters
@@ -80,6 +85,10 @@ def run_audit(paper: Path | None = None, *, executor: Executor | None = None) ->
         computed by a worker of it at the same time (:mod:`mumodel.numeric.pool`).  The
         entries are the same either way, and an unexpected error is the same
         :class:`~mumodel.numeric.errors.InternalError` whichever process meets it.
+    cache : bool, optional
+        Read the entries from the cache folder when an earlier run of the same code on the same
+        paper left them there, and leave them there after computing them
+        (:mod:`~mumodel.symbolic.audit.cache`); off by default.
 
     Returns
     -------
@@ -98,6 +107,10 @@ def run_audit(paper: Path | None = None, *, executor: Executor | None = None) ->
     document's section on the differences from one run.
     """
     source = read_paper(paper)
+    if source.sha256 not in _RUNS and cache:
+        kept = disk.load(source.sha256)
+        if kept is not None:
+            _RUNS[source.sha256] = tuple(kept)
     if source.sha256 not in _RUNS:
         if executor is None:  # the error policy of a worker's half (numeric/pool.py)
             halves = [call("audit", _audit_part, source, None)]
@@ -113,6 +126,8 @@ def run_audit(paper: Path | None = None, *, executor: Executor | None = None) ->
             parts.extend(got)
         parts.sort(key=lambda part: part[0])
         _RUNS[source.sha256] = tuple(e for _, entries in parts for e in entries)
+        if cache:
+            disk.store(source.sha256, _RUNS[source.sha256])
     return list(_RUNS[source.sha256])
 
 
