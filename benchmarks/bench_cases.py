@@ -415,15 +415,18 @@ def case_documents(repeat: int, quick: bool) -> list[BenchResult]:
     cache (5 s each) and reproduce (15 s; skipped by --quick).  The cache folder is a
     temporary one (never the user's); every run but the warm verify computes the audit."""
     with tempfile.TemporaryDirectory() as tmp:
-        before = os.environ.get("MUMODEL_CACHE_DIR")
-        os.environ["MUMODEL_CACHE_DIR"] = os.path.join(tmp, "cache")  # the child processes'
+        # the child processes' cache: a folder of this run's, and on
+        changed = {"MUMODEL_CACHE_DIR": os.path.join(tmp, "cache"), "MUMODEL_NO_CACHE": "0"}
+        before = {k: os.environ.get(k) for k in changed}
+        os.environ.update(changed)
         try:
             out = _documents(tmp, repeat, quick)
         finally:
-            if before is None:
-                del os.environ["MUMODEL_CACHE_DIR"]
-            else:
-                os.environ["MUMODEL_CACHE_DIR"] = before
+            for k, v in before.items():
+                if v is None:
+                    del os.environ[k]
+                else:
+                    os.environ[k] = v
     return out
 
 

@@ -60,14 +60,14 @@ def derivation():  # type: ignore[no-untyped-def]
 
 
 @pytest.fixture(scope="session")
-def reproduced(tmp_path_factory: pytest.TempPathFactory, worker_id: str) -> Path:
+def reproduced(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The main job's output with its built-in defaults (``mumodel reproduce --out ...``),
     written once per test run: the first worker to ask writes it under a lock in the run's
     shared temporary folder, the others read it (tests only read it)."""
     from mumodel.numeric.cli import main
 
     base = tmp_path_factory.getbasetemp()
-    root = base if worker_id == "master" else base.parent
+    root = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base  # shared by workers
     out = root / "reproduced" / "mumodel-output"
     with (root / "reproduced.lock").open("w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes

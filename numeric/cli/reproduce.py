@@ -6,8 +6,8 @@ Writes, into one folder (default ``mumodel-output``):
   (``mumodel.symbolic.document.write_document``);
 * ``audit/``: the audit of the paper's printed equations and numbers as ``audit.md``,
   ``audit.json``, ``audit.tex`` and ``audit.txt`` (``mumodel.symbolic.audit``);
-* ``figures/``: figures 2 to 7, the envelope and fne figures with data, parameters and captions
-  (:mod:`mumodel.numeric.figures`);
+* ``figures/``: figures 2 to 7, figkj, the envelope, fne and janssen2d-small figures with
+  data, parameters and captions (:data:`mumodel.numeric.figures.REPRODUCED`);
 * ``SUMMARY.md``: what matched the paper and what did not.
 
 The folder is built beside the target and moved into place only when every part succeeded
@@ -317,12 +317,12 @@ def _skip_list(text: str) -> list[str]:
 def register(sub: Any) -> None:
     p = sub.add_parser(
         "reproduce",
-        help="the main job: derivation (.tex/.pdf), audit, figures 2-7 and envelope with data, "
-        "SUMMARY.md",
+        help="the main job: derivation (.tex/.pdf), audit, figures 2-7, kj, envelope, fne and "
+        "janssen2d-small with data, SUMMARY.md",
         description="Reproduces the paper with its printed parameters built in: writes the "
         "machine-checked derivation (LaTeX, and PDF when pdflatex exists), the audit of the "
-        "paper's equations and numbers, figures 2 to 7, the envelope and fne figures with CSV/JSON "
-        "data and captions, and "
+        "paper's equations and numbers, figures 2 to 7, figkj, the envelope, fne and "
+        "janssen2d-small figures with CSV/JSON data and captions, and "
         "SUMMARY.md (what matched the paper and what did not). The folder is built beside "
         "--out and moved into place only when everything succeeded.",
     )
@@ -337,7 +337,7 @@ def register(sub: Any) -> None:
         "--figures",
         type=figure_list,
         default=None,
-        help="figures to draw, e.g. 4,kj (default: all; as mumodel figures --only)",
+        help="figures to draw, e.g. 4,kj (default: all but janssen2d; as mumodel figures --only)",
     )
     p.add_argument(
         "--format",

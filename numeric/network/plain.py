@@ -270,10 +270,10 @@ def read_csv_files(
         A file is missing or unreadable, or a row is bad (the message names it).
     """
     gp, bp = Path(grains_csv), Path(boundaries_csv)
-    if not gp.is_file():
-        raise DataError(f"{gp.parent}: {gp.name} is missing")
-    if contacts_csv is not None and not Path(contacts_csv).is_file():
-        raise DataError(f"{Path(contacts_csv).parent}: {Path(contacts_csv).name} is missing")
+    for given in (gp, bp, None if contacts_csv is None else Path(contacts_csv)):
+        if given is not None and not given.is_file():
+            what = "is not a file" if given.exists() else "is missing"
+            raise DataError(f"{given.parent}: {given.name} {what}")
     ids: dict[int, int] = {}
     grains: list[tuple[float, float, float, float]] = []
     for row, r in enumerate(_rows(gp, ("id", "x", "y", "r")), start=2):

@@ -23,7 +23,7 @@ def folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     monkeypatch.delenv("MUMODEL_NO_CACHE", raising=False)
     monkeypatch.setenv("MUMODEL_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setattr(entries_mod, "_RUNS", {})
-    return tmp_path / "cache"
+    return tmp_path / "cache" / "audit"
 
 
 def _computed_by(monkeypatch: pytest.MonkeyPatch, entry: AuditEntry | None) -> list[int]:
@@ -73,6 +73,9 @@ def test_other_code_or_another_paper_is_another_key(
     assert cache.store(sha, [FAKE])
     assert cache.load(sha) == [FAKE]
     assert cache.load("0" * 64) is None  # another paper
+    with monkeypatch.context() as m:
+        m.setattr(cache, "_versions", lambda: "sympy 0.1")  # another library under the code
+        assert cache.load(sha) is None
     monkeypatch.setattr(cache, "code_digest", lambda: "another version of the package")
     assert cache.load(sha) is None
 
@@ -113,12 +116,68 @@ def test_a_folder_that_cannot_be_written_is_passed_over(
     assert blocker.read_text(encoding="utf-8") == "not a folder"
 
 
-def test_only_the_most_recent_audits_are_kept(folder: Path) -> None:
+def test_only_the_most_recent_audits_are_kept_and_no_other_file_is_touched(folder: Path) -> None:
+    folder.mkdir(parents=True)
+    theirs = folder / "audit-my-report.json"
+    theirs.write_text("a user's file", encoding="utf-8")
     for k in range(cache.KEEP + 3):
         assert cache.store(f"{k:064x}", [FAKE])
-    assert len(list(folder.glob("audit-*.json"))) == cache.KEEP
+    assert len([p for p in folder.glob("audit-*.json") if p != theirs]) == cache.KEEP
     assert cache.load(f"{cache.KEEP + 2:064x}") == [FAKE]
     assert cache.load(f"{0:064x}") is None
+    assert theirs.read_text(encoding="utf-8") == "a user's file"
+    assert sorted(p.name for p in folder.iterdir() if p.name.startswith(".")) == []
+
+
+def test_a_target_that_cannot_be_replaced_is_passed_over(
+    folder: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    sha = read_paper(None).sha256
+    assert cache.store(sha, [FAKE])
+    (path,) = folder.glob("audit-*.json")
+    path.unlink()
+    path.mkdir()  # a folder where the file goes: the rename fails
+    calls = _computed_by(monkeypatch, FAKE)
+    assert run_audit(cache=True) == [FAKE]
+    assert calls == [1]
+    assert path.is_dir()
+    assert sorted(p.name for p in folder.iterdir() if p.name.startswith(".")) == []
+
+
+def test_a_hostile_file_is_a_miss_not_a_crash(folder: Path) -> None:
+    sha = read_paper(None).sha256
+    cache.store(sha, [FAKE])
+    (path,) = folder.glob("audit-*.json")
+    good = json.loads(path.read_text(encoding="utf-8"))
+    for text in ("[" * 200_000, json.dumps({**good, "entries": []})):
+        path.write_text(text, encoding="utf-8")
+        assert cache.load(sha) is None
+    path.unlink()
+    path.symlink_to(folder.parent / "elsewhere.json")
+    (folder.parent / "elsewhere.json").write_text(json.dumps(good), encoding="utf-8")
+    assert cache.load(sha) is None  # a link is not the cache's own file
+
+
+def test_the_digest_changes_with_any_byte_or_file_of_either_package(tmp_path: Path) -> None:
+    roots = {"numeric": tmp_path / "n", "symbolic": tmp_path / "s"}
+    for root in roots.values():
+        (root / "sub").mkdir(parents=True)
+        (root / "a.py").write_text("x = 1\n", encoding="utf-8")
+        (root / "sub" / "b.tex").write_text("\\relax\n", encoding="utf-8")
+    first = cache.source_digest(roots)
+    (roots["symbolic"] / "sub" / "b.tex").write_text("\\relax \n", encoding="utf-8")
+    second = cache.source_digest(roots)
+    (roots["numeric"] / "c.py").write_text("", encoding="utf-8")
+    third = cache.source_digest(roots)
+    (roots["numeric"] / "notes.txt").write_text("not source", encoding="utf-8")
+    assert len({first, second, third}) == 3
+    assert cache.source_digest(roots) == third
+    assert cache.source_digest({"numeric": tmp_path / "empty"}) == ""
+    # the package's own digest covers both of its packages
+    import mumodel.numeric.io as nio
+
+    both = {"numeric": Path(nio.__file__).parent, "symbolic": Path(cache.__file__).parents[1]}
+    assert cache.code_digest() == cache.source_digest(both) != ""
 
 
 def test_the_real_entries_come_back_equal_through_the_file(

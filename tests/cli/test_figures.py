@@ -44,6 +44,7 @@ def test_all_files_written(figdir: Path) -> None:
         for ext in ("png", "pdf", "csv", "json", "caption.txt"):
             assert (figdir / f"{name}.{ext}").stat().st_size > 0, f"{name}.{ext}"
     assert not list(figdir.glob("janssen2d.*"))  # drawn only when asked for
+    assert sorted(p.name for p in figdir.iterdir() if p.name.startswith(".")) == []
 
 
 def test_the_small_janssen2d_instance_saturates_as_its_docstring_says(figdir: Path) -> None:
@@ -52,7 +53,6 @@ def test_the_small_janssen2d_instance_saturates_as_its_docstring_says(figdir: Pa
     rec = meta["parameters"]["fits"]["4"]["envelope_min"]
     assert rec["verdict"] == "saturates"
     assert rec["z_max"] >= SATURATION_SPAN * rec["decay_length"]
-    assert sorted(p.name for p in figdir.iterdir() if p.name.startswith(".")) == []
 
 
 def test_png_size_fits_a_paper_column(figdir: Path) -> None:

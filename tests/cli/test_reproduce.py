@@ -58,6 +58,7 @@ def test_full_reproduce(reproduced: Path) -> None:
     # a statement the figures illustrate is the audit's entry, listed once
     assert summary.count("**claim:fig4-maximum**") == 1
     assert ".building-" not in summary  # messages name the final folder, not the stage
+    assert _leftovers(out.parent) == []
 
 
 def test_summary_lists_a_statement_once_from_the_audit() -> None:
