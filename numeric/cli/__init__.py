@@ -25,6 +25,7 @@ import os
 import re
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 from mumodel.numeric.cli import (
     check_formula,
@@ -56,6 +57,7 @@ __all__ = [
     "EXIT_IO",
     "EXIT_USAGE",
     "build_parser",
+    "command_name",
     "main",
 ]
 
@@ -96,8 +98,19 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_USAGE, f"mumodel: error: {message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every subcommand."""
+def command_name(module: Any) -> str:
+    """The subcommand a module of :data:`COMMANDS` registers (``check_formula``:
+    ``check-formula``)."""
+    return str(module.__name__).rsplit(".", 1)[-1].replace("_", "-")
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser with every subcommand, or with ``command``'s alone.
+
+    :func:`main` parses a command line that names a subcommand with that one alone: the
+    other twelve's arguments are not built (argparse takes about 20 ms for all of them, most of
+    an in-process call of a quick command); the parse is the same.
+    """
     parser = _Parser(
         prog="mumodel",
         description="The mu-model of dry granular statics: derive, verify, compute. Exit "
@@ -107,7 +120,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for module in COMMANDS:
-        module.register(sub)
+        if command is None or command_name(module) == command:
+            module.register(sub)
     return parser
 
 
@@ -143,7 +157,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     if sys.stdout is None:
         _say("mumodel: error: cannot write output: standard output is closed")
         return EXIT_IO
-    parser = build_parser()
+    given = list(sys.argv[1:] if argv is None else argv)
+    names = [command_name(m) for m in COMMANDS]
+    parser = build_parser(given[0] if given and given[0] in names else None)
     return _run(parser, argv)
 
 

@@ -51,3 +51,18 @@ def test_cli_examples_parse(argv: list[str]) -> None:
     """Every example command line of the README is accepted by the parser."""
     args = build_parser().parse_args(argv)
     assert callable(args.handler)
+    # main() builds the named subcommand alone: the same parse
+    assert vars(build_parser(argv[0]).parse_args(argv)) == vars(args)
+
+
+def test_every_subcommand_is_registered_under_its_modules_name() -> None:
+    import argparse
+
+    from mumodel.numeric.cli import COMMANDS, command_name
+
+    (sub,) = (a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    assert list(sub.choices) == [command_name(m) for m in COMMANDS]
+    for module in COMMANDS:
+        alone = build_parser(command_name(module))
+        (one,) = (a for a in alone._actions if isinstance(a, argparse._SubParsersAction))
+        assert list(one.choices) == [command_name(module)]
