@@ -54,6 +54,32 @@ def test_friction_lowers_the_top_grains_total_only_without_the_moment_balance(
     assert (held.lower[top], held.upper[top]) == pytest.approx((1.25, 1.25), abs=1e-9)
 
 
+def test_a_grains_total_times_radius_over_area_is_the_trace_of_its_love_weber_stress(
+    pyramid: Path,
+) -> None:
+    """The README's statement, from the contact vectors: sigma = -(1/A) sum r_c (x) f_c with
+    r_c the contact point from the centre and f_c the force on the grain (compression
+    positive), at a configuration with friction (T != 0)."""
+    study = PackingStudy.from_folder(pyramid, mu=0.5)
+    net = study.network
+    env = study.envelope("grains")
+    c = net.contacts
+    n = net.normals()
+    t = np.c_[-n[:, 1], n[:, 0]]
+    for g, x in enumerate(env.witness_min):
+        normal, tangential = x[:c], x[c : 2 * c]
+        assert np.abs(tangential).max() > 1e-6  # friction carries part of the load
+        sigma = np.zeros((2, 2))
+        for k in net.grain_contacts(g):
+            side = 1.0 if net.pair[k, 0] == g else -1.0  # n points away from the first grain
+            r = side * net.radius[g] * n[k]
+            f = -side * (normal[k] * n[k] + tangential[k] * t[k])
+            sigma -= np.outer(r, f)
+        area = np.pi * net.radius[g] ** 2
+        total = float(env.quantities[g].cost @ x[: 2 * c])
+        assert np.trace(sigma) / area == pytest.approx(net.radius[g] / area * total, abs=1e-12)
+
+
 def test_the_plain_files_read_under_any_names_give_the_folders_packing(
     pyramid: Path, tmp_path: Path
 ) -> None:
