@@ -165,3 +165,20 @@ def test_a_formula_that_is_0_over_0_is_never_equal(latex: str) -> None:
     """Numerator and denominator vanish identically: undefined, so no identity and no value."""
     with pytest.raises(FormulaError, match="not finite"):
         check_formula(latex, "saturation")
+
+
+@pytest.mark.parametrize("cls", [sp.Sum, sp.Product])
+def test_sums_and_products_written_out_equal_sympys_doit(cls: type) -> None:
+    """The terms written out for a given column size are what SymPy's ``doit`` gives, for
+    every order of the limits (Karr's convention for reversed ranges) and nested limits."""
+    from mumodel.symbolic.formula import _unrolled
+    from mumodel.symbolic.symbols import k, n
+
+    x = sp.IndexedBase("x")
+    for lo in range(-3, 4):
+        for hi in range(-3, 4):
+            expr = cls(x[k] + cls(x[n], (n, k, hi + 1)), (k, lo, hi))
+            written, done = _unrolled(expr), expr.doit()
+            assert not written.has(sp.Sum, sp.Product), (lo, hi)
+            point = {x[j]: sp.Rational(j + 11, 3) for j in range(-6, 6)}  # distinct, nonzero
+            assert written.xreplace(point) == done.xreplace(point), (lo, hi, written, done)
