@@ -122,9 +122,10 @@ def test_the_paper_size_cap_and_linear_reading(
     unit = "\\begin{equation}x = 1\\label{e%d}\\end{equation}\n"
     labels = tmp_path / "labels.tex"
     text: list[str] = []
-    n = 0
-    while sum(map(len, text)) < PAPER_MAX_BYTES - 100:
+    n = size = 0
+    while size < PAPER_MAX_BYTES - 100:
         text.append(unit % n)
+        size += len(text[-1])
         n += 1
     labels.write_text("".join(text))
     assert len(source.read_paper(labels).equations) == n > 15_000
