@@ -44,7 +44,10 @@ def test_pack_with_a_piston_writes_its_load(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
     out = tmp_path / "p"
-    code, _, err = run(capsys, "pack", *SMALL, "--load", "12.5", "--out", str(out))
+    # a piston on 30 grains takes 65 000 steps to come to rest, on 16 grains 900
+    code, _, err = run(
+        capsys, "pack", "--grains", "16", "--width", "4", "--load", "12.5", "--out", str(out)
+    )
     assert code == 0, err
     last = (out / "boundaries.csv").read_text(encoding="utf-8").splitlines()[-1].split(",")
     assert (last[0], last[4], last[6], last[7]) == ("-4", "-1.0", "12.5", "piston")

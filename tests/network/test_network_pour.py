@@ -39,7 +39,7 @@ def poured() -> Pour:
 
 @pytest.fixture(scope="module")
 def pressed() -> Pour:
-    return pour(PourSpec(grains=30, width=5.0, mu=0.4, seed=5, load=20.0))
+    return pour(PourSpec(grains=16, width=4.0, mu=0.4, seed=5, load=20.0))
 
 
 def _through_files(p: Pour, folder: Path) -> tuple[Network, np.ndarray]:
