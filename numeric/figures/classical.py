@@ -22,6 +22,7 @@ import numpy as np
 from mumodel.numeric import lateral
 from mumodel.numeric.figures.data import FigureData, FigureOptions
 from mumodel.numeric.janssen import kj_curve
+from mumodel.numeric.paper import FIG4
 
 __all__ = ["FIGKJ_CHOICES", "FigKjChoices", "figkj"]
 
@@ -30,11 +31,11 @@ __all__ = ["FIGKJ_CHOICES", "FigKjChoices", "figkj"]
 class FigKjChoices:
     """Our choices for the figure (the paper has no such figure), recorded in figkj.json."""
 
-    mu_w: tuple[float, ...] = (0.1, 0.25, 0.5)  # 0.25: the paper's sigma (Sec. 2.2)
+    mu_w: tuple[float, ...] = (0.1, FIG4.sigma, 0.5)  # with the paper's sigma (Sec. 2.2)
     mu_min: float = 0.0
     mu_max_over_tan_alpha: float = 0.98
     points: int = 99
-    alpha_deg: float = 45.0
+    alpha_deg: float = FIG4.alpha_deg
 
 
 FIGKJ_CHOICES = FigKjChoices()
@@ -63,7 +64,9 @@ def figkj(options: FigureOptions) -> FigureData:
         for q, w in enumerate(ch.mu_w)
         for j in range(mu.size)
     ]
-    j65 = int(np.argmin(np.abs(mu - 0.65)))
+    # the caption quotes the curves at the paper's bulk friction and wall friction
+    j65 = int(np.argmin(np.abs(mu - FIG4.mu0)))
+    q25 = list(ch.mu_w).index(FIG4.sigma)
     caption = (
         "k_J against the grain-grain friction mu (alpha = "
         f"{ch.alpha_deg:g} deg) for wall friction mu_w = "
@@ -74,9 +77,9 @@ def figkj(options: FigureOptions) -> FigureData:
         "K = 1.1 (1 - sin(phi)). Top: eq. (9) of the paper; bottom: the depth-based k_J. "
         "The classical ratios depend on mu only, the mu-model's k_J also on mu_w and alpha; "
         "both k_J vanish as mu -> tan(alpha), where the grains stop leaning on the wall. At "
-        f"mu = {mu[j65]:.3g}, mu_w = 0.25: kJ_paper = "
-        f"{curve.kJ_paper[j65, list(ch.mu_w).index(0.25)]:.3f}, kJ_depth = "
-        f"{curve.kJ_depth[j65, list(ch.mu_w).index(0.25)]:.3f}, K0 = "
+        f"mu = {mu[j65]:.3g}, mu_w = {FIG4.sigma:g}: kJ_paper = "
+        f"{curve.kJ_paper[j65, q25]:.3f}, kJ_depth = "
+        f"{curve.kJ_depth[j65, q25]:.3f}, K0 = "
         f"{classical['K0_jaky'][j65]:.3f}, Ka = {classical['Ka_rankine'][j65]:.3f}, "
         f"K(EN 1991-4) = {classical['K_en1991_4'][j65]:.3f}. Not a figure of the paper."
     )
@@ -86,7 +89,10 @@ def figkj(options: FigureOptions) -> FigureData:
             "source": "our choice: [min, max, points], max = "
             f"{ch.mu_max_over_tan_alpha:g} tan(alpha)",
         },
-        "mu_w": {"value": list(ch.mu_w), "source": "our choice; 0.25 is sigma of Sec. 2.2"},
+        "mu_w": {
+            "value": list(ch.mu_w),
+            "source": f"our choice; {FIG4.sigma:g} is sigma of Sec. 2.2",
+        },
         "alpha_deg": {"value": ch.alpha_deg, "source": "alpha = pi/4 as in Figs. 2 and 4"},
         "kJ_paper": "eq. (9)",
         "kJ_depth": "zeta ln((eta + mu_w)/(eta - mu_w)) / (2 mu_w)",

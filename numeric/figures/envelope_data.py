@@ -127,7 +127,7 @@ def envelope_figure(options: FigureOptions) -> FigureData:
         "alpha_deg": FIG4.alpha_deg,
         "overweight": FIG4.overweight,
         "mu_max": {"value": ENVELOPE.mu_max, "source": "largest mu of Fig. 4's printed profile"},
-        "sigma_max": {"value": ENVELOPE.sigma_max, "source": "sigma_i = 0.25 of Fig. 4"},
+        "sigma_max": {"value": ENVELOPE.sigma_max, "source": "sigma_i of Fig. 4"},
         "rolling": list(ENVELOPE.rolling),
         "cases": [
             {"name": n, "cones": c, "torque": t, "rolling": r} for n, c, t, r in ENVELOPE_CASES

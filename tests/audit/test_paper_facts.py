@@ -42,6 +42,9 @@ PERTURBED: dict[str, dict[str, object]] = {
     },
     "FIG6": {"stated_saturation": 80.37, "stated_overweight_fig7": 80.88, "b_step": 0.025},
     "FIG5": {"stated_mu_range": (0.54, 0.66)},
+    # derived from FIG4 when the facts module is imported (its largest mu and its sigma), so
+    # perturbed along with FIG4's mu0 and sigma
+    "ENVELOPE": {"mu_max": 0.64, "sigma_max": 0.26},
 }
 
 SCRIPT = textwrap.dedent(
@@ -54,8 +57,13 @@ SCRIPT = textwrap.dedent(
         for key, value in fields.items():
             object.__setattr__(obj, key, tuple(value) if isinstance(value, list) else value)
 
+    import functools
+    import mumodel.numeric.figures.fne_data as fne_data
     from mumodel.numeric.verdicts import findings
     from mumodel.numeric.figures import PAPER_FIGURES, figure_data
+
+    # short chains: the facts the texts print do not depend on the chains' length
+    fne_data.RunSpec = functools.partial(fne_data.RunSpec, samples=120)
     from mumodel.symbolic.audit.context import AuditContext
     from mumodel.symbolic.audit.stated_numbers import num_ensemble
     from mumodel.symbolic.derivation import results
@@ -91,6 +99,11 @@ def _originals() -> dict[str, str]:
 # numbers that coincide with an original fact but are not copies of it, per text, with reason
 ALLOWED: dict[str, dict[str, str]] = {
     "fig3": {"0.02": "the smallest wall friction of the k_J curves (Fig3Choices), not the b step"},
+    "figkj": {"0.5": "the largest wall friction of the k_J curves (FigKjChoices), not c"},
+    "fne": {
+        "10": "the top grains the ensemble samples (sampling.measure), not the mass",
+        "0.5": "an edge of the histogram of f, not c",
+    },
 }
 
 
@@ -119,7 +132,20 @@ def test_the_perturbation_reaches_every_text(texts: dict[str, str]) -> None:
 
 
 @pytest.mark.parametrize(
-    "name", ["fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "findings", "document"]
+    "name",
+    [
+        "fig2",
+        "fig3",
+        "fig4",
+        "fig5",
+        "fig6",
+        "fig7",
+        "figkj",
+        "envelope",
+        "fne",
+        "findings",
+        "document",
+    ],
 )
 def test_no_original_fact_is_left(texts: dict[str, str], name: str) -> None:
     text = texts[name]
