@@ -73,6 +73,7 @@ from mumodel.numeric.limits import (
 )
 from mumodel.numeric.paper import ENVELOPE, FIG4
 from mumodel.numeric.pool import result, run
+from mumodel.numeric.result import ForceProfile
 
 __all__ = [
     "CAP_FACTOR",
@@ -84,7 +85,6 @@ __all__ = [
     "STATUSES_MAX",
     "STATUSES_MIN",
     "Envelope",
-    "ForceState",
     "Layout",
     "LinearSystem",
     "SolverFailureError",
@@ -442,53 +442,16 @@ def linear_system(prob: StaticProblem) -> LinearSystem:
     return LinearSystem(a_eq, b_eq, a_ub, b_ub, bounds, lay)
 
 
-@dataclass(frozen=True)
-class ForceState:
-    """One admissible force configuration (mass units).
-
-    Attributes
-    ----------
-    P, F, N, W : ndarray (N,)
-        Normal and tangential forces of contact ``i`` and of the wall on grain ``i``.
-    F_top : float
-        Tangential force of the top contact.
-    C, Cw : ndarray (N,)
-        Rolling couples over the radius (zeros without rolling).
-    C_top : float
-        Couple of the top contact.
-    residual : float
-        Largest violation of a balance, a cone or a bound, relative to the size of the
-        balances of the grains it concerns (:func:`mumodel.numeric.envelope_lp.violation`).
-    """
-
-    P: Array
-    F: Array
-    N: Array
-    W: Array
-    F_top: float
-    C: Array
-    Cw: Array
-    C_top: float
-    residual: float
-
-    def as_dict(self) -> dict[str, Any]:
-        """JSON-friendly form."""
-        return {
-            "P": self.P.tolist(), "F": self.F.tolist(), "N": self.N.tolist(),
-            "W": self.W.tolist(), "F_top": self.F_top, "C": self.C.tolist(),
-            "Cw": self.Cw.tolist(), "C_top": self.C_top, "residual": self.residual,
-        }  # fmt: skip
-
-
-def _state(sys_: LinearSystem, x: Array, unit: float = 1.0) -> ForceState:
-    """``x`` (in the system's units) as a configuration in units of ``unit`` g, with its
-    largest relative violation (:func:`mumodel.numeric.envelope_lp.violation`)."""
+def _state(sys_: LinearSystem, x: Array, unit: float = 1.0) -> ForceProfile:
+    """``x`` (in the system's units) as a witness in units of ``unit`` g, with its largest
+    relative violation (:func:`mumodel.numeric.envelope_lp.violation`); its couples are zeros
+    without rolling."""
     lay, n = sys_.layout, sys_.layout.grains
     lo, hi = sys_.bounds_array[:, 0], sys_.bounds_array[:, 1]
     worst = violation(sys_.a_eq, sys_.b_eq, sys_.a_ub, sys_.b_ub, lo, hi, x)
     y = x * unit
     zeros = np.zeros(n)
-    return ForceState(
+    return ForceProfile(
         P=y[:n].copy(),
         F=y[n : 2 * n].copy(),
         N=y[2 * n : 3 * n].copy(),
@@ -812,7 +775,7 @@ def _sweep(
     return out
 
 
-def witness(prob: StaticProblem, contact: int, sense: str = "min") -> ForceState:
+def witness(prob: StaticProblem, contact: int, sense: str = "min") -> ForceProfile:
     """The force configuration that attains the minimum (or maximum) of ``P`` at ``contact``.
 
     For a maximum beyond the cap (status ``at_least``) it is the configuration that attains

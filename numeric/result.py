@@ -1,9 +1,19 @@
-"""The result of a solve: contact and wall forces, loads, and admissibility."""
+"""The force state of a column: contact and wall forces, loads, balances and admissibility.
+
+One type for the three models that give a column's forces: the mu-model
+(:func:`mumodel.numeric.solvers.solve`: ``P`` solved, ``F = mu P``, ``N`` from the horizontal
+balance, ``W = sigma N``), the torque-consistent model
+(:func:`mumodel.numeric.torque.solve_torque`: the moment balance fixes ``F``) and an
+envelope's witness (:func:`mumodel.numeric.envelope.witness`: every force an unknown of a
+linear programme, with rolling couples).
+"""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -12,7 +22,7 @@ from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.packing import Packing
 
-__all__ = ["APPARENT_MASS_CONVENTIONS", "ForceProfile"]
+__all__ = ["APPARENT_MASS_CONVENTIONS", "TORQUE", "WITNESS", "ForceProfile"]
 
 Array = NDArray[np.float64]
 
@@ -20,8 +30,25 @@ APPARENT_MASS_CONVENTIONS = ("normal", "vertical")
 """``normal``: the normal force ``P_{i,i+1}`` (reproduces the paper's 80.8 g saturation);
 ``vertical``: the vertical load ``theta_{i,i+1} P_{i,i+1}`` passed through contact ``i``."""
 
-# relative tolerance below which a negative force counts as rounding, not tension
+TORQUE = "torque"
+"""``method`` of the torque-consistent model's forces."""
+WITNESS = "witness"
+"""``method`` of an envelope's witness."""
+
 _TOL = 1e-12
+"""Relative tolerance below which a negative force counts as rounding, not tension.  The
+torque-consistent model's is in units of the column's largest force: its balances are linear
+and homogeneous in the masses, the overweight and the forces, so a verdict must not change
+when every mass is scaled (an absolute tolerance in g would, below 1e-12 g)."""
+
+
+_GIVEN = ("P", "F", "N", "W", "F_top", "C", "Cw", "C_top", "residual")
+"""The fields of :class:`ForceProfile` that hold forces (and a witness's residual)."""
+
+
+def _above(top: Array, a: Array) -> Array:
+    """``a`` of the contact above each grain: ``top`` for grain 0, ``a[:, i-1]`` below."""
+    return np.concatenate([top[:, None], a[:, :-1]], axis=1)
 
 
 @dataclass(frozen=True)
@@ -30,35 +57,58 @@ class ForceProfile:
 
     Attributes
     ----------
-    packing : Packing
-        The input.
-    P : ndarray (K, N)
-        Normal force ``P_{i,i+1}`` of contact ``i`` (below grain ``i``).
+    P, F : ndarray (K, N)
+        Normal and tangential force of contact ``i`` (below grain ``i``).
+    N, W : ndarray (K, N)
+        Normal and tangential force of the wall on grain ``i``.
+    F_top : ndarray (K,)
+        Tangential force of the top contact.
+    C, Cw : ndarray (K, N)
+        Rolling couples over the radius of contact ``i`` and of the wall on grain ``i``
+        (zeros without rolling resistance: always for the two models).
+    C_top : ndarray (K,) or float
+        Couple of the top contact.
+    residual : float
+        A witness's largest violation of a balance, a cone or a bound, relative to the size of
+        the balances of the grains it concerns (:func:`mumodel.numeric.envelope_lp.violation`);
+        ``nan`` for a model's forces, which are not checked against a programme.
     method : str
-        The solver that produced ``P``.
+        What produced the forces: a solver of the mu-model
+        (:data:`mumodel.numeric.solvers.METHODS`), :data:`TORQUE` or :data:`WITNESS`.
+    packing : Packing or None
+        The input of a model (the torque-consistent model uses its ``sigma``, angles, masses
+        and top, not its ``mu``); ``None`` for a witness, whose forces are those of one column
+        (every array of shape ``(N,)``, ``F_top`` a float).
     """
 
-    packing: Packing
     P: Array
-    method: str
+    F: Array
+    N: Array
+    W: Array
+    F_top: Array | float
+    C: Array
+    Cw: Array
+    C_top: Array | float
+    residual: float
+    method: str = WITNESS
+    packing: Packing | None = None
 
-    @cached_property
-    def P_prev(self) -> Array:
-        """``P_{i-1,i}``: the normal force of the contact above grain ``i`` (``P0`` for grain 0)."""
-        return np.concatenate([self.packing.P0[:, None], self.P[:, :-1]], axis=1)
+    @classmethod
+    def of_model(
+        cls, packing: Packing, P: Array, F: Array, N: Array, W: Array, method: str
+    ) -> ForceProfile:
+        """A model's forces: the top contact's tangential force ``top_mu P0``, no couples."""
+        top = packing.top_mu * packing.P0
+        zero = np.float64(0.0)
+        C, C_top = np.broadcast_to(zero, P.shape), np.broadcast_to(zero, top.shape)
+        return cls(P, F, N, W, top, C, C, C_top, math.nan, method, packing)
 
-    @cached_property
-    def _prev_contact(self) -> tuple[Array, Array]:
-        p = self.packing
-        mu_prev = np.concatenate([p.top_mu[:, None], p.mu[:, :-1]], axis=1)
-        alpha_prev = np.concatenate([p.top_alpha[:, None], p.alpha[:, :-1]], axis=1)
-        return mu_prev, alpha_prev
+    @classmethod
+    def mu_model(cls, packing: Packing, P: Array, method: str) -> ForceProfile:
+        """The mu-model's forces given its normal forces ``P``: ``F = mu P``, ``W = sigma N``.
 
-    @cached_property
-    def N(self) -> Array:
-        """Wall normal force ``N_i`` from the horizontal balance of grain ``i``.
-
-        ``N_i = vartheta_{i-1,i} P_{i-1,i} + vartheta_{i,i+1} P_{i,i+1}``; each ``vartheta =
+        The wall force follows from the horizontal balance of grain ``i``: ``N_i =
+        vartheta_{i-1,i} P_{i-1,i} + vartheta_{i,i+1} P_{i,i+1}``; each ``vartheta =
         sin(alpha) - mu cos(alpha)`` carries a rounding error of about ``eps (sin(alpha) +
         mu cos(alpha))``.  A value within four times that bound of zero is zero to the
         accuracy of the evaluation (at ``mu = tan(alpha)`` the derivation gives exactly 0)
@@ -66,40 +116,80 @@ class ForceProfile:
 
         Examples
         --------
-        >>> from mumodel.numeric.packing import Packing
         >>> from mumodel.numeric.solvers import solve
         >>> solve(Packing.homogeneous(grains=3, mu=1.0, sigma=0.25)).N.tolist()
         [[0.0, 0.0, 0.0]]
         """
-        mu_prev, alpha_prev = self._prev_contact
-        p = self.packing
-        raw = np.asarray(kern.wall_force(self.P_prev, mu_prev, alpha_prev, self.P, p.mu, p.alpha))
-        err = (
-            4.0
-            * np.finfo(np.float64).eps
-            * (
-                np.abs(self.P_prev) * (np.sin(alpha_prev) + np.abs(mu_prev) * np.cos(alpha_prev))
-                + np.abs(self.P) * (np.sin(p.alpha) + np.abs(p.mu) * np.cos(p.alpha))
+        p = packing
+        P_prev = _above(p.P0, P)
+        mu_prev, alpha_prev = _above(p.top_mu, p.mu), _above(p.top_alpha, p.alpha)
+        # a force that is not finite is refused by violations() before any N is read
+        with np.errstate(invalid="ignore", over="ignore"):
+            raw = np.asarray(kern.wall_force(P_prev, mu_prev, alpha_prev, P, p.mu, p.alpha))
+            err = (
+                4.0
+                * np.finfo(np.float64).eps
+                * (
+                    np.abs(P_prev) * (np.sin(alpha_prev) + np.abs(mu_prev) * np.cos(alpha_prev))
+                    + np.abs(P) * (np.sin(p.alpha) + np.abs(p.mu) * np.cos(p.alpha))
+                )
             )
-        )
-        return np.where(np.abs(raw) <= err, 0.0, raw)
+            N = np.where(np.abs(raw) <= err, 0.0, raw)
+            return cls.of_model(p, P, p.mu * P, N, p.sigma * N, method)
+
+    @property
+    def _input(self) -> Packing:
+        if self.packing is None:
+            raise ValueError("a witness's forces have no packing (they are one column's)")
+        return self.packing
+
+    @cached_property
+    def P_prev(self) -> Array:
+        """``P_{i-1,i}``: the normal force of the contact above grain ``i`` (``P0`` for grain 0)."""
+        return _above(self._input.P0, self.P)
+
+    @cached_property
+    def F_prev(self) -> Array:
+        """The tangential force of the contact above grain ``i`` (``F_top`` for grain 0)."""
+        return _above(np.asarray(self.F_top), self.F)
 
     @cached_property
     def vertical(self) -> Array:
         """Vertical load ``theta_{i,i+1} P_{i,i+1}`` that contact ``i`` passes downwards."""
-        return np.asarray(kern.theta(self.packing.mu, self.packing.alpha) * self.P)
+        return np.asarray(kern.theta(self._input.mu, self._input.alpha) * self.P)
 
     @cached_property
     def filled_mass(self) -> Array:
         """Mass of grains ``0..i`` (the filled mass when contact ``i`` is the bottom)."""
-        return self.packing.filled_mass()
+        return self._input.filled_mass()
+
+    @cached_property
+    def implied_mu(self) -> Array:
+        """``mu_i = F_i / P_i`` (``nan`` where ``P_i = 0``)."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(self.P > 0, self.F / np.where(self.P > 0, self.P, 1.0), np.nan)
+
+    @cached_property
+    def residuals(self) -> tuple[Array, Array, Array]:
+        """Horizontal, vertical and moment residuals of every grain (independent check)."""
+        p = self._input
+        Pp, Fp, ap = self.P_prev, self.F_prev, _above(p.top_alpha, p.alpha)
+        a = p.alpha
+        h = self.N - np.sin(ap) * Pp + np.cos(ap) * Fp - np.sin(a) * self.P + np.cos(a) * self.F
+        v = self.W - np.cos(ap) * Pp - np.sin(ap) * Fp + np.cos(a) * self.P + np.sin(a) * self.F
+        m = self.F - Fp - self.W
+        return h, np.asarray(v - p.m), m
 
     @cached_property
     def moment_residual(self) -> Array:
-        """Torque on grain ``i`` over its radius; the paper's solution ignores this balance."""
-        mu_prev, _ = self._prev_contact
-        p = self.packing
-        return np.asarray(kern.moment_residual(self.P_prev, mu_prev, self.P, p.mu, p.sigma, self.N))
+        """Torque on grain ``i`` over its radius; the paper's solution ignores this balance
+        (the torque-consistent model imposes it: its residual is rounding)."""
+        if self.method == TORQUE:
+            return self.residuals[2]
+        p = self._input
+        return np.asarray(
+            kern.moment_residual(self.P_prev, _above(p.top_mu, p.mu), self.P, p.mu, p.sigma, self.N)
+        )
 
     def apparent_mass(self, convention: str = "normal") -> Array:
         """Apparent mass at the bottom of a column of ``i+1`` grains.
@@ -117,37 +207,61 @@ class ForceProfile:
             f"convention must be one of {APPARENT_MASS_CONVENTIONS} (got {convention!r})"
         )
 
+    def depth_limit(self, mu_max: float) -> int | None:
+        """First grain ``i`` whose contact below violates ``|F_i| <= mu_max P_i`` (config 0).
+
+        ``None`` when Coulomb's bound holds through the whole column.
+        """
+        slack = _TOL * self._scale(0)
+        bad = np.flatnonzero(np.abs(self.F[0]) - mu_max * self.P[0] > slack)
+        return int(bad[0]) if bad.size else None
+
+    def _scale(self, k: int) -> float:
+        """The largest force of configuration ``k`` (P, F, N): the unit of the tolerances."""
+        return max(float(np.max(np.abs(a[k]))) for a in (self.P, self.F, self.N))
+
     def violations(self) -> list[str]:
-        """One message per configuration that the model cannot hold (empty if admissible)."""
+        """One message per configuration that the model cannot hold (empty if admissible):
+        a wall that would pull or a contact in tension, the first of either."""
+        torque = self.method == TORQUE
         out = []
-        scale = np.maximum(np.abs(self.P).max(axis=1), 1.0) * _TOL
-        if not np.all(np.isfinite(self.P)):
+        if not torque and not np.all(np.isfinite(self.P)):
             k, i = np.argwhere(~np.isfinite(self.P))[0]
             out.append(f"configuration {k}: the force of contact ({i},{i + 1}) is not finite")
             return out
         for k in range(self.P.shape[0]):
-            bad_p = np.flatnonzero(self.P[k] < -scale[k])
-            bad_n = np.flatnonzero(self.N[k] < -scale[k])
+            if torque:
+                scale = self._scale(k) * _TOL
+            else:
+                scale = max(float(np.abs(self.P[k]).max()), 1.0) * _TOL
+            bad_n = np.flatnonzero(self.N[k] < -scale)
+            bad_p = np.flatnonzero(self.P[k] < -scale)
             if bad_n.size and (not bad_p.size or bad_n[0] <= bad_p[0]):
                 i = int(bad_n[0])
-                mu_prev, _ = self._prev_contact
-                detail = (
-                    f"mu_{{{i},{i + 1}}} = {self.packing.mu[k, i]:g} or mu_{{{i - 1},{i}}} = "
-                    f"{mu_prev[k, i]:g} exceeds tan(alpha) = "
-                    f"{np.tan(self.packing.alpha[k, i]):g}"
-                )
                 out.append(
-                    f"configuration {k}: the wall at grain {i} would pull (N_{i} = "
-                    f"{self.N[k, i]:.6g} < 0; {detail})"
+                    f"configuration {k}: the wall at grain {i} would pull "
+                    f"(N_{i} = {self.N[k, i]:.6g} < 0{self._why(k, i, 'wall')})"
                 )
             elif bad_p.size:
                 i = int(bad_p[0])
                 out.append(
-                    f"configuration {k}: contact ({i},{i + 1}) would be in tension (P = "
-                    f"{self.P[k, i]:.6g} < 0; sigma_{i} = {self.packing.sigma[k, i]:g} is too "
-                    f"large for eta of the contact above)"
+                    f"configuration {k}: contact ({i},{i + 1}) would be in tension "
+                    f"(P = {self.P[k, i]:.6g} < 0{self._why(k, i, 'contact')})"
                 )
         return out
+
+    def _why(self, k: int, i: int, what: str) -> str:
+        """The end of a violation's message: the coefficient that causes it (mu-model)."""
+        if self.method == TORQUE:
+            return " in the torque-consistent configuration"
+        p = self._input
+        if what == "contact":
+            return f"; sigma_{i} = {p.sigma[k, i]:g} is too large for eta of the contact above"
+        mu_prev = p.top_mu[k] if i == 0 else p.mu[k, i - 1]
+        return (
+            f"; mu_{{{i},{i + 1}}} = {p.mu[k, i]:g} or mu_{{{i - 1},{i}}} = {mu_prev:g} exceeds "
+            f"tan(alpha) = {np.tan(p.alpha[k, i]):g}"
+        )
 
     @property
     def admissible(self) -> bool:
@@ -161,3 +275,11 @@ class ForceProfile:
             more = f" (and {len(v) - 1} more configurations)" if len(v) > 1 else ""
             raise InadmissibleError(f"inadmissible: {v[0]}{more}")
         return self
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-friendly form: the forces and the residual, not the input."""
+        out: dict[str, Any] = {}
+        for name in _GIVEN:
+            value = getattr(self, name)
+            out[name] = value.tolist() if isinstance(value, np.ndarray) else value
+        return out

@@ -176,8 +176,7 @@ def run(args: argparse.Namespace) -> int:
         return _run_torque(args, packing)
     res = solve(packing, args.method).require_admissible()
     P, N, V, F = res.P[0], res.N[0], res.vertical[0], res.filled_mass[0]
-    mu = packing.mu[0]
-    Ft, W = mu * P, packing.sigma[0] * N
+    mu, Ft, W = packing.mu[0], res.F[0], res.W[0]
     M = res.moment_residual[0]
     params = {
         "grains": args.grains,
@@ -227,7 +226,7 @@ def _run_torque(args: argparse.Namespace, packing: Any) -> int:
     res = solve_torque(packing).require_admissible()
     P, Ft, N, W, mu = res.P[0], res.F[0], res.N[0], res.W[0], res.implied_mu[0]
     fm = packing.filled_mass()[0]
-    moment = res.residuals[2][0]
+    moment = res.moment_residual[0]
     limit = None if args.mu_max is None else res.depth_limit(args.mu_max)
     params = {
         "grains": args.grains,

@@ -56,4 +56,4 @@ def solve(packing: Packing, method: str = "iterative") -> ForceProfile:
     >>> bool(abs(a - b).max() < 1e-12)
     True
     """
-    return ForceProfile(packing, solve_P(packing, method), method)
+    return ForceProfile.mu_model(packing, solve_P(packing, method), method)

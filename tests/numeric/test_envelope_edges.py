@@ -27,13 +27,13 @@ from hypothesis import strategies as hs
 from mumodel.numeric.envelope import (
     RESIDUAL_TOLERANCE,
     Envelope,
-    ForceState,
     StaticProblem,
     envelope,
     self_stress,
     witness,
 )
 from mumodel.numeric.pool import process_pool
+from mumodel.numeric.result import ForceProfile
 
 
 def _build(**kw: object) -> StaticProblem:
@@ -47,7 +47,7 @@ def _env(**kw: object) -> Envelope:
 
 
 def _balances(
-    w: ForceState, alpha: float, mass: float, P0: float, torque: bool = True
+    w: ForceProfile, alpha: float, mass: float, P0: float, torque: bool = True
 ) -> np.ndarray:
     """Every balance of every grain, written from the statics (equal angles), over the
     largest force: horizontal, vertical and (``torque``) the moment with couples."""
@@ -93,7 +93,7 @@ def test_hand_built_torque_ray_balances() -> None:
     W = np.zeros(n)
     N[i] = N[i + 1] = 1.0  # sin a + t cos a = 1
     W[i], W[i + 1] = -t, t
-    ray = ForceState(P, F, N, W, 0.0, np.zeros(n), np.zeros(n), 0.0, 0.0)
+    ray = ForceProfile(P, F, N, W, 0.0, np.zeros(n), np.zeros(n), 0.0, 0.0)
     np.testing.assert_allclose(_balances(ray, a, 0.0, 0.0), 0.0, atol=1e-15)
     assert np.all(np.abs(W) <= 0.45 * N + 1e-15)
     assert np.all(np.abs(F) <= 0.45 * P + 1e-15)
