@@ -48,7 +48,6 @@ import math
 from collections.abc import Callable
 from concurrent.futures import Executor
 from dataclasses import dataclass
-from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -90,6 +89,7 @@ __all__ = [
     "SolverFailureError",
     "StaticProblem",
     "envelope",
+    "finite_or_none",
     "grain_rows",
     "linear_system",
     "self_stress",
@@ -112,6 +112,18 @@ CAP_FACTOR = 1e6
 million times the load HiGHS no longer resolves the balances in double precision.  A maximum
 that needs a force at the cap is reported as ``at_least`` (finite, at least the value shown);
 only a self-stress ray makes it ``unbounded``."""
+
+
+def finite_or_none(x: float) -> float | None:
+    """``x`` as a float, or ``None`` (JSON's ``null``) where it is not finite (an unbounded
+    maximum).
+
+    Examples
+    --------
+    >>> finite_or_none(np.float64(2.5)), finite_or_none(math.nan)
+    (2.5, None)
+    """
+    return float(x) if math.isfinite(x) else None
 
 
 def _finite(name: str, value: float) -> float:
@@ -336,25 +348,21 @@ def grain_rows(a_prev: float, a: float) -> dict[str, dict[str, float]]:
 
 @dataclass(frozen=True)
 class LinearSystem:
-    """``a_eq x = b_eq``, ``a_ub x <= b_ub``, ``bounds`` (one pair per unknown)."""
+    """``a_eq x = b_eq``, ``a_ub x <= b_ub``, ``lower <= x <= upper`` (infinite where
+    unbounded)."""
 
     a_eq: csr_matrix
     b_eq: Array
     a_ub: csr_matrix
     b_ub: Array
-    bounds: list[tuple[float | None, float | None]]
+    lower: Array
+    upper: Array
     layout: Layout
 
-    @cached_property
+    @property
     def bounds_array(self) -> Array:
-        """``bounds`` as an ``(n, 2)`` array, infinite where unbounded."""
-        return np.array(
-            [
-                (-np.inf if lo is None else lo, np.inf if hi is None else hi)
-                for lo, hi in self.bounds
-            ],
-            dtype=np.float64,
-        )
+        """``(lower, upper)`` as an ``(n, 2)`` array."""
+        return np.column_stack([self.lower, self.upper])
 
 
 class _Rows:
@@ -413,33 +421,32 @@ def linear_system(prob: StaticProblem) -> LinearSystem:
                     }[key]  # fmt: skip
                 coeffs[col] = coeffs.get(col, 0.0) + val
             eq.add(coeffs, rhs)
-    bounds: list[tuple[float | None, float | None]] = [(None, None)] * lay.size
+    lower, upper = np.full(lay.size, -np.inf), np.full(lay.size, np.inf)
     paper = prob.cones == "paper"
     cap = CAP_FACTOR * (prob.P0 + float(prob.mass.sum()))
     for i in range(n):
-        bounds[lay.P(i)] = (0.0, cap)
-        bounds[lay.N(i)] = (0.0, None)
+        lower[lay.P(i)], upper[lay.P(i)] = 0.0, cap
+        lower[lay.N(i)] = 0.0
         mu, sg = float(prob.mu_max[i]), float(prob.sigma_max[i])
         ub.add({lay.F(i): 1.0, lay.P(i): -mu}, 0.0)
         ub.add({lay.W(i): 1.0, lay.N(i): -sg}, 0.0)
         if paper:
-            bounds[lay.F(i)] = (0.0, None)
-            bounds[lay.W(i)] = (0.0, None)
+            lower[lay.F(i)] = lower[lay.W(i)] = 0.0
         else:
             ub.add({lay.F(i): -1.0, lay.P(i): -mu}, 0.0)
             ub.add({lay.W(i): -1.0, lay.N(i): -sg}, 0.0)
     top = prob.top_mu_max * p0
-    bounds[lay.F(-1)] = (0.0, top) if paper else (-top, top)
+    lower[lay.F(-1)], upper[lay.F(-1)] = (0.0, top) if paper else (-top, top)
     if lay.rolling:
         rr = float(prob.rolling or 0.0)
-        bounds[lay.C(-1)] = (-rr * p0, rr * p0)
+        lower[lay.C(-1)], upper[lay.C(-1)] = -rr * p0, rr * p0
         for i in range(n):
             for sign in (1.0, -1.0):
                 ub.add({lay.C(i): sign, lay.P(i): -rr}, 0.0)
                 ub.add({lay.Cw(i): sign, lay.N(i): -rr}, 0.0)
     a_eq, b_eq = eq.matrix(lay.size)
     a_ub, b_ub = ub.matrix(lay.size)
-    return LinearSystem(a_eq, b_eq, a_ub, b_ub, bounds, lay)
+    return LinearSystem(a_eq, b_eq, a_ub, b_ub, lower, upper, lay)
 
 
 def _state(sys_: LinearSystem, x: Array, unit: float = 1.0) -> ForceProfile:
@@ -447,8 +454,7 @@ def _state(sys_: LinearSystem, x: Array, unit: float = 1.0) -> ForceProfile:
     relative violation (:func:`mumodel.numeric.envelope_lp.violation`); its couples are zeros
     without rolling."""
     lay, n = sys_.layout, sys_.layout.grains
-    lo, hi = sys_.bounds_array[:, 0], sys_.bounds_array[:, 1]
-    worst = violation(sys_.a_eq, sys_.b_eq, sys_.a_ub, sys_.b_ub, lo, hi, x)
+    worst = violation(sys_.a_eq, sys_.b_eq, sys_.a_ub, sys_.b_ub, sys_.lower, sys_.upper, x)
     y = x * unit
     zeros = np.zeros(n)
     return ForceProfile(
@@ -499,23 +505,15 @@ class Envelope:
     def as_dict(self) -> dict[str, Any]:
         """The JSON payload of ``mumodel envelope``."""
 
-        def opt(a: Array) -> list[float | None]:
-            return [None if not math.isfinite(v) else float(v) for v in a]
-
         return {
             "parameters": self.problem.describe(),
             "filled_mass": self.problem.filled_mass().tolist(),
-            "min": opt(self.lower),
-            "max": opt(self.upper),
+            "min": [finite_or_none(v) for v in self.lower],
+            "max": [finite_or_none(v) for v in self.upper],
             "status_min": list(self.status_min),
             "status_max": list(self.status_max),
             "residual": self.residual,
         }
-
-
-def _programmes(sys_: LinearSystem) -> Programmes:
-    b = sys_.bounds_array
-    return Programmes(sys_.a_eq, sys_.b_eq, sys_.a_ub, sys_.b_ub, b[:, 0], b[:, 1])
 
 
 def _first_infeasible(prob: StaticProblem) -> int:
@@ -523,7 +521,7 @@ def _first_infeasible(prob: StaticProblem) -> int:
     lo, hi = 0, prob.grains - 1  # column of hi+1 grains is infeasible
     while lo < hi:
         mid = (lo + hi) // 2
-        sub = _programmes(linear_system(_scaled(prob.truncated(mid + 1))[0]))
+        _, sub, _ = _scaled(prob.truncated(mid + 1))
         if sub.solve_cost(np.zeros(sub.size), "a configuration").status == "infeasible":
             hi = mid
         else:
@@ -541,11 +539,14 @@ def _infeasible_error(prob: StaticProblem) -> InadmissibleError:
     )
 
 
-def _scaled(prob: StaticProblem) -> tuple[StaticProblem, float]:
-    """``prob`` in units of its mean grain mass (forces near the top of order 1, so that
-    HiGHS's absolute tolerances are small against every grain's balances)."""
+def _scaled(prob: StaticProblem) -> tuple[LinearSystem, Programmes, float]:
+    """The system and the programmes of ``prob`` in units of its mean grain mass (forces near
+    the top of order 1, so that HiGHS's absolute tolerances are small against every grain's
+    balances), and that unit."""
     unit = float(prob.mass.mean())
-    return dataclasses.replace(prob, mass=prob.mass / unit, P0=prob.P0 / unit), unit
+    sys_ = linear_system(dataclasses.replace(prob, mass=prob.mass / unit, P0=prob.P0 / unit))
+    lp = Programmes(sys_.a_eq, sys_.b_eq, sys_.a_ub, sys_.b_ub, sys_.lower, sys_.upper)
+    return sys_, lp, unit
 
 
 def _extreme(
@@ -558,10 +559,7 @@ def _extreme(
     settle = np.zeros(lp.size)
     settle[:n] = 1.0
     what = f"{'min' if sense > 0 else 'max'} P at contact {contact}"
-    st, x, worst = extreme(lp, sys_.layout.P(contact), sense, np.arange(n), settle, what)
-    if st == "beyond":
-        st = "at_most" if sense > 0 else "at_least"
-    return st, x, worst
+    return extreme(lp, sys_.layout.P(contact), sense, np.arange(n), settle, what)
 
 
 RAY_WINDOW = 3
@@ -617,9 +615,8 @@ def _window_ray(prob: StaticProblem, i: int) -> tuple[bool, float]:
         0.0, 0.0, prob.cones, prob.torque, prob.rolling,
     )  # fmt: skip
     sys_ = linear_system(sub)
-    b = sys_.bounds_array
-    lower = np.where(np.isfinite(b[:, 0]), 0.0, -np.inf)
-    upper = np.where(np.isfinite(b[:, 1]), 0.0, np.inf)
+    lower = np.where(np.isfinite(sys_.lower), 0.0, -np.inf)
+    upper = np.where(np.isfinite(sys_.upper), 0.0, np.inf)
     m = sub.grains
     upper[:m] = 1.0  # no cap in the cone: the box only normalises the ray
     if last > hi:
@@ -760,9 +757,7 @@ def _sweep(
 ) -> dict[int, tuple[str, float, float]]:
     """``{contact: (status, value in g, violation)}`` of the extremes ``jobs``, in order, on
     one warm-started HiGHS model; ``tick(1)`` after each."""
-    scaled, unit = _scaled(prob)
-    sys_ = linear_system(scaled)
-    lp = _programmes(sys_)
+    sys_, lp, unit = _scaled(prob)
     out: dict[int, tuple[str, float, float]] = {}
     for contact, sense in jobs:
         st, x, worst = _extreme(lp, sys_, contact, sense)
@@ -799,9 +794,7 @@ def witness(prob: StaticProblem, contact: int, sense: str = "min") -> ForceProfi
         raise InadmissibleError(
             f"the maximum of P at contact {contact} is unbounded (a self-stress ray exists)"
         )
-    scaled, unit = _scaled(prob)
-    sys_ = linear_system(scaled)
-    lp = _programmes(sys_)
+    sys_, lp, unit = _scaled(prob)
     st, x, _ = _extreme(lp, sys_, int(contact), 1.0 if sense == "min" else -1.0)
     if st == "infeasible":
         raise _infeasible_error(prob)

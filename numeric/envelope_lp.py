@@ -202,11 +202,12 @@ def violation(
     return Checker(a_eq, b_eq, a_ub, b_ub, lower, upper)(x)
 
 
-class Programmes:
+class Programmes(Checker):
     """One polyhedron ``a_eq x = b_eq, a_ub x <= b_ub, lower <= x <= upper`` held by HiGHS.
 
     :meth:`solve` minimises ``sense * x[column]``; :meth:`solve_cost` any linear objective.
-    Bounds may be changed between solves (:meth:`set_bounds`); the basis is kept.
+    Bounds may be changed between solves (:meth:`set_bounds`); the basis is kept, and every
+    optimum is checked (:class:`Checker`) with the current bounds.
 
     With ``cold="ipm"`` the first solve (which has no basis to start from) is HiGHS's
     interior-point method with crossover to a vertex, whose basis the following solves start
@@ -234,11 +235,9 @@ class Programmes:
         from scipy.sparse import vstack
 
         self._hs = highspy
-        self.a_eq, self.b_eq, self.a_ub, self.b_ub = a_eq, b_eq, a_ub, b_ub
-        self.lower = np.asarray(lower, dtype=np.float64).copy()
-        self.upper = np.asarray(upper, dtype=np.float64).copy()
-        self.size = int(a_eq.shape[1])
-        mat = vstack([a_eq, a_ub]).tocsc()
+        lower, upper = np.array(lower, dtype=np.float64), np.array(upper, dtype=np.float64)
+        super().__init__(a_eq, b_eq, a_ub, b_ub, lower, upper)  # copies: set_bounds changes them
+        mat = vstack([self.a_eq, self.a_ub]).tocsc()
         self._rows = mat.tocsr()
         inf = highspy.kHighsInf
         lp = highspy.HighsLp()
@@ -251,7 +250,6 @@ class Programmes:
         lp.a_matrix_.index_ = mat.indices
         lp.a_matrix_.value_ = mat.data
         self._lp = lp
-        self._checker = Checker(a_eq, b_eq, a_ub, b_ub, self.lower, self.upper)
         self._cost = np.zeros(self.size)
         self._options = {**_FAST, "simplex_primal_edge_weight_strategy": _PRICING[pricing]}
         self._highs = self._new()
@@ -282,10 +280,6 @@ class Programmes:
             upper if math.isfinite(upper) else inf,
         )
 
-    def violation(self, x: Array) -> float:
-        """:func:`violation` of ``x`` in this polyhedron (with its current bounds)."""
-        return self._checker(x)
-
     def solve(self, column: int, sense: float) -> Solution:
         """Minimise ``sense * x[column]`` (``sense`` 1 for the minimum, -1 for the maximum)."""
         cost = np.zeros(self.size)
@@ -311,10 +305,10 @@ class Programmes:
                 message = f"HiGHS returned {status}"
                 continue
             x = np.asarray(self._highs.getSolution().col_value, dtype=np.float64)
-            worst = self.violation(x)
+            worst = self(x)
             if worst > TOLERANCE * _REFINE:
                 y = self._vertex(x)
-                refined = self.violation(y)
+                refined = self(y)
                 if refined < worst:
                     x, worst = y, refined
             if worst <= TOLERANCE:
@@ -395,7 +389,8 @@ def extreme(
 ) -> tuple[str, Array, float]:
     """``(status, checked optimum, its violation)`` of ``sense * x[column]`` minimised, where
     the unknowns ``capped`` have artificial upper bounds (caps) that keep every maximum
-    finite.  Statuses: ``optimal``, ``beyond`` (the optimum needs an unknown at its cap) or
+    finite.  Statuses: ``optimal``; ``at_most`` for a minimum and ``at_least`` for a maximum
+    that needs an unknown at its cap (``x`` attains a bound on the extreme, not the extreme);
     ``infeasible``.
 
     An optimum with every capped unknown below its cap is the optimum without caps (a local
@@ -405,6 +400,7 @@ def extreme(
     uncapped one.
     """
     sol = lp.solve(column, sense)
+    beyond = "at_most" if sense > 0 else "at_least"
     if sol.status == "infeasible":
         return "infeasible", sol.x, 0.0
     x = sol.x
@@ -418,7 +414,7 @@ def extreme(
     value = float(x[column])
     lo, hi = float(lp.lower[column]), float(lp.upper[column])
     if column in capped and value >= hi * (1 - NEAR_CAP):
-        return "beyond", x, sol.violation
+        return beyond, x, sol.violation
     slack = SETTLE * max(abs(value), 1.0)
     if sense > 0:
         lp.set_bounds(column, lo, min(value + slack, hi))
@@ -430,4 +426,4 @@ def extreme(
         lp.set_bounds(column, lo, hi)
     if settled.status == "optimal" and not at_cap(settled.x):
         return "optimal", x, sol.violation
-    return "beyond", x, sol.violation
+    return beyond, x, sol.violation

@@ -67,7 +67,9 @@ def _finite(name: str, value: Array) -> None:
         raise ParameterError(f"{name} must be a finite number (got NaN or infinity)")
 
 
-def _as_2d(name: str, value: ArrayLike, shape: tuple[int, int]) -> Array:
+def _broadcast(name: str, value: ArrayLike, shape: tuple[int, ...]) -> Array:
+    """``value`` as a finite float64 array of ``shape``: ``(K, N)`` (from a scalar, a row of
+    ``N`` or the full array) or ``(K,)`` (from a scalar or ``K`` values)."""
     try:
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
@@ -76,21 +78,8 @@ def _as_2d(name: str, value: ArrayLike, shape: tuple[int, int]) -> Array:
     try:
         return np.ascontiguousarray(np.broadcast_to(arr, shape), dtype=np.float64)
     except ValueError:
-        raise ParameterError(
-            f"{name} has shape {arr.shape}; expected a scalar, ({shape[1]},) or {shape}"
-        ) from None
-
-
-def _as_1d(name: str, value: ArrayLike, k: int) -> Array:
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be numeric") from None
-    _finite(name, arr)
-    try:
-        return np.ascontiguousarray(np.broadcast_to(arr, (k,)), dtype=np.float64)
-    except ValueError:
-        raise ParameterError(f"{name} has shape {arr.shape}; expected a scalar or ({k},)") from None
+        row = f", ({shape[1]},) or {shape}" if len(shape) == 2 else f" or {shape}"
+        raise ParameterError(f"{name} has shape {arr.shape}; expected a scalar{row}") from None
 
 
 def _grains(grains: object) -> int:
@@ -176,13 +165,15 @@ class Packing:
         if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1:
             raise ParameterError(f"configs must be a positive integer (got {k!r})")
         shape = (int(k), n)
-        mu_a = _as_2d("mu", mu, shape)
-        sigma_a = _as_2d("sigma", sigma, shape)
-        alpha_a = _as_2d("alpha", alpha, shape)
-        m_a = _as_2d("mass", m, shape)
-        tmu = _as_1d("top_mu", mu_a[:, 0] if top_mu is None else top_mu, shape[0])
-        talpha = _as_1d("top_alpha", alpha_a[:, 0] if top_alpha is None else top_alpha, shape[0])
-        p0 = _as_1d("overweight", P0, shape[0])
+        mu_a = _broadcast("mu", mu, shape)
+        sigma_a = _broadcast("sigma", sigma, shape)
+        alpha_a = _broadcast("alpha", alpha, shape)
+        m_a = _broadcast("mass", m, shape)
+        tmu = _broadcast("top_mu", mu_a[:, 0] if top_mu is None else top_mu, shape[:1])
+        talpha = _broadcast(
+            "top_alpha", alpha_a[:, 0] if top_alpha is None else top_alpha, shape[:1]
+        )
+        p0 = _broadcast("overweight", P0, shape[:1])
         for name, arr in (("mu", mu_a), ("sigma", sigma_a), ("top_mu", tmu)):
             if np.any(arr < 0):
                 raise ParameterError(f"{name} must be >= 0 (got {_fmt(arr[arr < 0].flat[0])})")

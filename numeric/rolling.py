@@ -25,6 +25,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -101,13 +102,10 @@ def saturation_threshold(
     """The smallest rolling resistance at which a column saturated at ``P_inf`` is
     admissible (:func:`flat_state`), to :data:`THRESHOLD_STEP`; ``inf`` if none up to
     ``r_max`` is."""
-
-    def ok(r: float) -> bool:
-        return flat_state(
-            P_inf, r, mass=mass, alpha_deg=alpha_deg, mu_max=mu_max, sigma_max=sigma_max,
-            cones=cones,
-        )  # fmt: skip
-
+    ok = functools.partial(
+        flat_state, P_inf, mass=mass, alpha_deg=alpha_deg, mu_max=mu_max, sigma_max=sigma_max,
+        cones=cones,
+    )  # fmt: skip
     if ok(0.0):
         return 0.0
     if not ok(r_max):

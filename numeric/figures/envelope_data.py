@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from mumodel.numeric.envelope import Envelope, StaticProblem, envelope
+from mumodel.numeric.envelope import Envelope, StaticProblem, envelope, finite_or_none
 from mumodel.numeric.experiments import fig4_curves, saturation
 from mumodel.numeric.figures.data import FigureData, FigureOptions
 from mumodel.numeric.paper import ENVELOPE, FIG4
@@ -53,10 +53,6 @@ def column_bound(filled_mass: np.ndarray, P0: float, alpha_deg: float, mu_max: f
     return (filled_mass + P0 * math.cos(a)) / (math.cos(a) + mu_max * (1 + math.sin(a)))
 
 
-def _opt(x: float) -> float | None:
-    return None if not math.isfinite(x) else float(x)
-
-
 def envelope_figure(options: FigureOptions) -> FigureData:
     """The envelope figure's data (five envelope programmes of 50 grains)."""
     envs: dict[str, Envelope] = {
@@ -75,7 +71,7 @@ def envelope_figure(options: FigureOptions) -> FigureData:
     for i in range(FIG4.grains):
         row: list[Any] = [i, float(fm[i])]
         for env in envs.values():
-            row += [_opt(env.lower[i]), _opt(env.upper[i])]
+            row += [finite_or_none(env.lower[i]), finite_or_none(env.upper[i])]
         row += [float(bound[i])] + [float(c.apparent[i]) for c in curves]
         rows.append(row)
     inside = all(

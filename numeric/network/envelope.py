@@ -44,7 +44,7 @@ from numpy.typing import NDArray
 from scipy.optimize import linprog
 from scipy.sparse import bmat, csr_matrix, diags, hstack, identity, vstack
 
-from mumodel.numeric.envelope import CAP_FACTOR
+from mumodel.numeric.envelope import CAP_FACTOR, finite_or_none
 from mumodel.numeric.envelope_lp import TOLERANCE, Checker, Programmes, extreme
 from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.network.packing import Boundary, Network
@@ -127,14 +127,11 @@ class NetworkEnvelope:
     def as_rows(self) -> list[dict[str, Any]]:
         """One JSON-friendly row per quantity."""
 
-        def val(v: float) -> float | None:
-            return float(v) if np.isfinite(v) else None
-
         return [
             {
                 "quantity": q.name,
-                "min": val(lo),
-                "max": val(hi),
+                "min": finite_or_none(lo),
+                "max": finite_or_none(hi),
                 "status_min": smin,
                 "status_max": smax,
             }
@@ -166,10 +163,7 @@ def _has_ray(sys_: NetworkSystem, cost: Array) -> bool:
     b_ub = np.r_[np.zeros(sys_.a_ub.shape[0]), 1.0]
     lower = np.where(np.isfinite(sys_.lower), 0.0, -np.inf)
     upper = np.where(np.isfinite(sys_.upper), 0.0, np.inf)
-    bounds = [
-        (0.0 if np.isfinite(lo) else None, 0.0 if np.isfinite(hi) else None)
-        for lo, hi in zip(lower, upper, strict=True)
-    ]
+    bounds = list(zip(lower, upper, strict=True))
     zero = np.zeros(sys_.a_eq.shape[0])
     res = linprog(-cost, A_ub=a_ub, b_ub=b_ub, A_eq=sys_.a_eq, b_eq=zero, bounds=bounds,
                   method="highs", options={"primal_feasibility_tolerance": 1e-10})  # fmt: skip
@@ -366,15 +360,15 @@ def _sweep(
             forces = x * scale
             if sense > 0:
                 lo.append(value)
-                smin.append("at_most" if status == "beyond" else "optimal")
+                smin.append(status)
                 wmin.append(forces)
-            elif status == "beyond" and _has_ray(sys_, q.cost):
+            elif status == "at_least" and _has_ray(sys_, q.cost):
                 hi.append(float("nan"))
                 smax.append("unbounded")
                 wmax.append(np.full(sys_.size, np.nan))
             else:
                 hi.append(value)
-                smax.append("at_least" if status == "beyond" else "optimal")
+                smax.append(status)
                 wmax.append(forces)
         if progress is not None:
             progress(1)
