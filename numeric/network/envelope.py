@@ -72,20 +72,23 @@ class Quantity:
     cost: Array
 
 
+def _normals(net: Network, contacts: int | NDArray[np.intp], name: str) -> Quantity:
+    """The sum of the normal forces of ``contacts``."""
+    cost = np.zeros(2 * net.contacts)
+    cost[contacts] = 1.0
+    return Quantity(name, cost)
+
+
 def contact_normal(net: Network, k: int) -> Quantity:
     """The normal force of contact ``k``."""
-    cost = np.zeros(2 * net.contacts)
-    cost[k] = 1.0
-    return Quantity(f"N {net.contact_name(k)}", cost)
+    return _normals(net, k, f"N {net.contact_name(k)}")
 
 
 def boundary_load(net: Network, b: int) -> Quantity:
     """The load on boundary ``b``: the sum of its contacts' normal forces (for a floor, the
     apparent mass)."""
-    cost = np.zeros(2 * net.contacts)
-    cost[net.boundary_contacts(b)] = 1.0
     name = net.boundaries[b].name or f"boundary {b}"
-    return Quantity(f"load on {name}", cost)
+    return _normals(net, net.boundary_contacts(b), f"load on {name}")
 
 
 def grain_total(net: Network, g: int) -> Quantity:
@@ -93,9 +96,7 @@ def grain_total(net: Network, g: int) -> Quantity:
     forces.  It is linear in the forces, unlike the magnitudes of the contact forces, and
     ``radius / area`` times it is the trace of the grain's mean (Love-Weber) stress, because a
     disk's tangential forces are perpendicular to its branch vectors."""
-    cost = np.zeros(2 * net.contacts)
-    cost[net.grain_contacts(g)] = 1.0
-    return Quantity(f"total N on grain {int(net.ids[g])}", cost)
+    return _normals(net, net.grain_contacts(g), f"total N on grain {int(net.ids[g])}")
 
 
 def floor_boundary(net: Network) -> int:
