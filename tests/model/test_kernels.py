@@ -9,6 +9,7 @@ from __future__ import annotations
 import inspect
 import random
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -18,16 +19,27 @@ from mumodel.numeric import _kernels as kern
 from mumodel.symbolic.codegen import kernel_specs, render_module
 
 KERNEL_FILE = Path(__file__).resolve().parents[2] / "numeric" / "_kernels.py"
-SPECS = kernel_specs()
+NAMES = tuple(kern.ARGS)  # the generated module's kernels, in its order
+# one worker derives the kernels for all of this module's tests (about 2.5 s of SymPy), and
+# none derives them while collecting
+pytestmark = pytest.mark.xdist_group("kernels")
 
 
-def test_generated_module_is_current() -> None:
+@pytest.fixture(scope="module")
+def specs() -> dict[str, Any]:
+    """The kernels as SymPy derives them, by name, in the order they are written."""
+    return {spec.name: spec for spec in kernel_specs()}
+
+
+def test_generated_module_is_current(specs: dict[str, Any]) -> None:
     """Fails when the derivation changed but ``numeric/_kernels.py`` was not regenerated."""
+    assert tuple(specs) == NAMES
     assert KERNEL_FILE.read_text(encoding="utf-8") == render_module()
 
 
-@pytest.mark.parametrize("spec", SPECS, ids=[s.name for s in SPECS])
-def test_argument_order_is_the_documented_tuple(spec) -> None:  # type: ignore[no-untyped-def]
+@pytest.mark.parametrize("name", NAMES)
+def test_argument_order_is_the_documented_tuple(name: str, specs: dict[str, Any]) -> None:
+    spec = specs[name]
     fn = getattr(kern, spec.name)
     assert tuple(inspect.signature(fn).parameters) == tuple(a.name for a in spec.args)
     assert kern.ARGS[spec.name] == tuple(a.name for a in spec.args)
@@ -62,8 +74,9 @@ def _point(spec, rng: random.Random) -> dict[str, float]:  # type: ignore[no-unt
     return {a.name: values[a.name] for a in spec.args}
 
 
-@pytest.mark.parametrize("spec", SPECS, ids=[s.name for s in SPECS])
-def test_kernel_equals_sympy_at_random_points(spec) -> None:  # type: ignore[no-untyped-def]
+@pytest.mark.parametrize("name", NAMES)
+def test_kernel_equals_sympy_at_random_points(name: str, specs: dict[str, Any]) -> None:
+    spec = specs[name]
     rng = random.Random(20261214)
     fn = getattr(kern, spec.name)
     for _ in range(8):

@@ -8,6 +8,7 @@ Skipped only where ``distributed`` (the ``distributed`` extra) is not installed.
 
 from __future__ import annotations
 
+import importlib.util
 import subprocess
 import sys
 import textwrap
@@ -15,7 +16,11 @@ from pathlib import Path
 
 import pytest
 
-pytest.importorskip("distributed")
+# found, not imported: the tests run the cluster in a child, and importing dask here would cost
+# every worker that collects this module a second
+pytestmark = pytest.mark.skipif(
+    importlib.util.find_spec("distributed") is None, reason="the distributed extra is not installed"
+)
 
 SCRIPT = textwrap.dedent(
     """
