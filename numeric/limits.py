@@ -54,6 +54,8 @@ __all__ = [
     "DATA_MASS_MAX",
     "DATA_MAX_BYTES",
     "DATA_MAX_ROWS",
+    "ENSEMBLE_CONFIGS_MAX",
+    "ENSEMBLE_GRAINS_MAX",
     "ENVELOPE_COEFF_MAX",
     "ENVELOPE_GRAINS_MAX",
     "ENVELOPE_LOAD_MAX",
@@ -180,6 +182,13 @@ apparent mass and uncertainty of the data; the smallest uncertainty is its inver
 residuals then stay below 10^60 and their squares, summed over :data:`DATA_MAX_ROWS` rows,
 below 10^126: chi-square, the Jacobian's normal equations and the covariance are finite."""
 
+ENSEMBLE_GRAINS_MAX = 100_000
+"""Grains of ``mumodel ensemble``: the per-depth output (every format) is built in memory,
+about 1 KiB per depth, so this keeps the whole run well under 1 GiB."""
+
+ENSEMBLE_CONFIGS_MAX = 10**9
+"""Configurations of ``mumodel ensemble`` (a bound on the run time; memory does not grow)."""
+
 DATA_MAX_BYTES = 64 * 2**20
 """Largest data file of ``mumodel fit`` (64 MiB), counted in the bytes actually read, so
 pipes and devices are capped like files."""
@@ -297,6 +306,14 @@ RANGES: dict[str, dict[str, Interval]] = {
         "uncertainty": Interval(1.0 / DATA_MASS_MAX, DATA_MASS_MAX, unit="g"),
     },
     "kj": {"alpha": _ALPHA},
+    "ensemble": {
+        "configs": Interval(1, ENSEMBLE_CONFIGS_MAX, integer=True),
+        "grains": Interval(1, ENSEMBLE_GRAINS_MAX, integer=True),
+        "alpha": _ALPHA,
+        "bins": Interval(2, 10**6, integer=True),
+        "chunk": Interval(1, 10**9, integer=True),
+    },
+    "check-formula": {"timeout": Interval(1.0, 3600.0)},
 }
 RANGES["network"] = {
     "mu": _ENVELOPE_COEFF,

@@ -7,7 +7,7 @@ import json
 import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import bounded_float
+from mumodel.numeric.cli.common import add_options
 
 __all__ = ["register"]
 
@@ -50,21 +50,12 @@ def register(sub: Any) -> None:
         metavar="NAME",
         help=f"one of: {', '.join(NAMES)}",
     )
-    p.add_argument(
-        "--timeout",
-        type=bounded_float("--timeout", 1.0, 3600.0),
-        default=60.0,
-        help="hard bound in seconds on all work on the formula, in [1, 3600] (default 60)",
-    )
+    add_options(p, "check-formula", {"timeout": 60.0})
     p.add_argument("--format", default="text", choices=("text", "json"))
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from mumodel.numeric.errors import ParameterError
-
-    if not 1.0 <= args.timeout <= 3600.0:
-        raise ParameterError(f"timeout must lie in [1, 3600] seconds (got {args.timeout:g})")
     from mumodel.symbolic.formula import check_formula
 
     v = check_formula(

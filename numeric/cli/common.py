@@ -36,18 +36,20 @@ from mumodel.numeric.number_rule import (
 
 __all__ = [
     "FORMATS",
+    "OPTIONS",
     "Broadcast",
     "Records",
     "add_apparent_argument",
+    "add_cache_argument",
+    "add_options",
     "add_quiet_argument",
-    "bounded_float",
     "emit",
     "emit_columns",
     "finite_float",
     "float_list",
     "interval_float",
-    "nonneg_float",
     "parse_number",
+    "positive_float",
     "positive_int",
     "ranged",
     "render_table",
@@ -86,7 +88,7 @@ def add_apparent_argument(p: argparse.ArgumentParser) -> None:
     )
 
 
-def add_quiet_argument(p: argparse.ArgumentParser) -> None:
+def add_quiet_argument(p: Any) -> None:
     """``--quiet``: no progress bar (progress goes to standard error, only on a terminal)."""
     p.add_argument(
         "--quiet",
@@ -115,25 +117,40 @@ def finite_float(name: str) -> Any:
     return parse
 
 
-def bounded_float(
-    name: str, lo: float, hi: float, *, lo_open: bool = False, hi_open: bool = False
-) -> Any:
-    """argparse type: a float in the interval from ``lo`` to ``hi`` (open ends on request).
+def positive_float(name: str, zero: bool = False) -> Any:
+    """argparse type: a finite float > 0 (``zero``: >= 0).
 
     Examples
     --------
-    >>> bounded_float("--mu", 0.0, 1e6)("0.5")
-    0.5
-    >>> bounded_float("--mu", 0.0, 1e6)("-1")
+    >>> positive_float("mass")("10")
+    10.0
+    >>> positive_float("mass")("-2")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: mass must be a finite number > 0 (got -2)
+    """
+
+    def parse(text: str) -> float:
+        value = float(parse_number(name, text))
+        if value < 0 or (value == 0 and not zero):
+            raise argparse.ArgumentTypeError(
+                f"{name} must be a finite number {'>=' if zero else '>'} 0 (got {text.strip()})"
+            )
+        return value
+
+    return parse
+
+
+def interval_float(name: str, interval: Interval) -> Any:
+    """argparse type: a float in ``interval``; the error names ``name`` and the interval.
+
+    Examples
+    --------
+    >>> interval_float("--mu", Interval(0.0, 1e6))("-1")
     Traceback (most recent call last):
     ...
     argparse.ArgumentTypeError: --mu must lie in [0, 1e+06] (got -1)
     """
-    return interval_float(name, Interval(lo, hi, lo_open=lo_open, hi_open=hi_open))
-
-
-def interval_float(name: str, interval: Interval) -> Any:
-    """argparse type: a float in ``interval``; the error names ``name`` and the interval."""
 
     def parse(text: str) -> float:
         s = text.strip()
@@ -165,40 +182,90 @@ def ranged(command: str, option: str) -> Any:
     return interval_float(f"--{option}", interval)
 
 
-def nonneg_float(name: str) -> Any:
-    """argparse type: a finite float >= 0."""
+OPTIONS: dict[str, str] = {
+    "grains": "number of grains",
+    "mass": "grain mass",
+    "alpha": "contact angle",
+    "mu": "friction coefficient",
+    "mu-b": "profile amplitude b",
+    "mu-c": "profile decay c",
+    "sigma": "wall friction",
+    "overweight": "P0 (normal force of the top contact)",
+    "top-mu": "friction of the top contact",
+    "top-alpha": "angle of the top contact",
+    "mu-max": "Coulomb bound of the contacts",
+    "sigma-max": "Coulomb bound of the walls",
+    "top-mu-max": "friction bound of the top contact",
+    "rolling": "rolling resistance R",
+    "force-cap": "the largest magnitude X of every force coordinate",
+    "chains": "independent chains",
+    "samples": "recorded draws per chain",
+    "ess": "target E of bulk and tail ESS (with R-hat <= 1.01)",
+    "max-steps": "step cap",
+    "workers": "worker processes",
+    "width": "inner width of the box",
+    "polydispersity": "relative spread p of the radii (uniform in r(1-p) to r(1+p))",
+    "load": "a piston on top pressing with this load",
+    "density": "mass per unit area for grains without a mass",
+    "gap": "contacts found from the geometry when contacts.csv is absent: gaps up to this",
+    "configs": "configurations K",
+    "bins": "histogram bins per depth",
+    "chunk": "configurations per chunk",
+    "timeout": "hard bound in seconds on all work on the formula",
+}
+"""The words of every ranged option's help, the same for every command that takes it;
+:func:`add_options` adds its range (:data:`~mumodel.numeric.limits.RANGES`), the command's
+note and the default."""
 
-    def parse(text: str) -> float:
-        value = float(parse_number(name, text))
-        if value < 0:
-            raise argparse.ArgumentTypeError(f"{name} must be >= 0 (got {text.strip()})")
-        return value
+UNSET = {
+    "top-mu": "the bulk mu",
+    "top-alpha": "--alpha",
+    "top-mu-max": "--mu-max",
+    "load": "no piston",
+    "gap": "1e-3",
+    "rolling": "no rolling resistance",
+}
+"""What an option that defaults to ``None`` stands for, where it stands for something."""
 
-    return parse
+METAVARS = {"force-cap": "X", "samples": "K", "ess": "E", "rolling": "R"}
 
 
-def positive_float(name: str) -> Any:
-    """argparse type: a finite float > 0.
+def _shown(value: Any) -> str:
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def add_options(
+    p: Any, command: str, defaults: Mapping[str, Any], notes: Mapping[str, str] | None = None
+) -> None:
+    """Add ``--NAME`` for each NAME of ``defaults`` (NAME -> its default) to ``p``.
+
+    The type and the range are those of ``RANGES[command][NAME]``; the help is the words of
+    :data:`OPTIONS`, the range, ``notes[NAME]`` and the default.  A command's options are
+    declared here once, however many commands take them.
 
     Examples
     --------
-    >>> positive_float("mass")("10")
-    10.0
-    >>> positive_float("mass")("-2")
-    Traceback (most recent call last):
-    ...
-    argparse.ArgumentTypeError: mass must be a finite number > 0 (got -2)
+    >>> p = argparse.ArgumentParser()
+    >>> add_options(p, "kj", {"alpha": 45.0})
+    >>> p.parse_args(["--alpha", "30"]).alpha, p._actions[-1].help
+    (30.0, 'contact angle, in (0, 90) degrees (default 45)')
     """
-
-    def parse(text: str) -> float:
-        value = float(parse_number(name, text))
-        if value <= 0:
-            raise argparse.ArgumentTypeError(
-                f"{name} must be a finite number > 0 (got {text.strip()})"
-            )
-        return value
-
-    return parse
+    for name, default in defaults.items():
+        interval = RANGES[command][name]
+        text = f"{OPTIONS[name]}, {'' if interval.integer else 'in '}{interval}"
+        if notes and name in notes:
+            text += f"; {notes[name]}"
+        if default is not None:
+            text += f" (default {_shown(default)})"
+        elif name in UNSET:
+            text += f" (default: {UNSET[name]})"
+        p.add_argument(
+            f"--{name}",
+            type=ranged(command, name),
+            default=default,
+            metavar=METAVARS.get(name),
+            help=text,
+        )
 
 
 def positive_int(name: str, maximum: int | None = None, minimum: int = 1) -> Any:

@@ -10,10 +10,10 @@ from typing import Any, TextIO
 from mumodel.numeric.cli.common import (
     FORMATS,
     add_apparent_argument,
+    add_options,
     emit,
     finite_float,
     float_list,
-    nonneg_float,
     positive_float,
     positive_int,
     seed_int,
@@ -22,16 +22,9 @@ from mumodel.numeric.paper import FIG2
 from mumodel.numeric.pool import MAX_WORKERS
 from mumodel.numeric.progress import tqdm_bar
 
-__all__ = ["MAX_CLI_CONFIGS", "MAX_CLI_GRAINS", "Progress", "register"]
+__all__ = ["Progress", "register"]
 
 _DEFAULT_LEVELS = "0.05,0.25,0.5,0.75,0.95"
-
-MAX_CLI_GRAINS = 100_000
-"""Grains on the command line: the per-depth output (every format) is built in memory, about
-1 KiB per depth, so this keeps the whole run well under 1 GiB."""
-
-MAX_CLI_CONFIGS = 10**9
-"""Configurations on the command line (a bound on the run time; memory does not grow)."""
 
 
 def register(sub: Any) -> None:
@@ -53,18 +46,7 @@ def register(sub: Any) -> None:
         "apparent mass can exceed 1e300 g (the error states the bound). Progress goes to "
         "stderr when it is a terminal; --quiet silences it.",
     )
-    p.add_argument(
-        "--configs",
-        type=positive_int("configs", MAX_CLI_CONFIGS),
-        default=FIG2.configs,
-        help=f"configurations K, 1 .. 10^9 (default {FIG2.configs})",
-    )
-    p.add_argument(
-        "--grains",
-        type=positive_int("grains", MAX_CLI_GRAINS),
-        default=FIG2.grains,
-        help=f"grains N per packing, 1 .. {MAX_CLI_GRAINS} (default {FIG2.grains})",
-    )
+    add_options(p, "ensemble", {"configs": FIG2.configs, "grains": FIG2.grains})
     p.add_argument(
         "--mu-range",
         nargs=2,
@@ -83,12 +65,7 @@ def register(sub: Any) -> None:
         help="uniform range of sigma_i, 0 <= LO <= HI < eta(mu LO) "
         f"(default {FIG2.sigma_range[0]:g} {FIG2.sigma_range[1]:g})",
     )
-    p.add_argument(
-        "--alpha",
-        type=finite_float("alpha"),
-        default=FIG2.alpha_deg,
-        help=f"contact angle, deg, in (0, 90) (default {FIG2.alpha_deg:g})",
-    )
+    add_options(p, "ensemble", {"alpha": FIG2.alpha_deg})
     p.add_argument(
         "--mass",
         type=positive_float("mass"),
@@ -97,7 +74,7 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--overweight",
-        type=nonneg_float("overweight"),
+        type=positive_float("overweight", zero=True),
         default=0.0,
         help="P0 on the top contact, g, >= 0 (default 0; bounded so that no apparent mass "
         "exceeds 1e300 g)",
@@ -119,20 +96,10 @@ def register(sub: Any) -> None:
         "--no-quantiles", action="store_true", help="skip the quantiles (mean, std, min, max)"
     )
     p.add_argument("--quantile-method", choices=("auto", "exact", "histogram"), default="auto")
-    p.add_argument(
-        "--bins",
-        type=positive_int("bins", 10**6, minimum=2),
-        default=2048,
-        help="histogram bins per depth, 2 .. 10^6 (default 2048; fewer when bins x grains "
-        "would exceed 4194304; the bins used are reported)",
-    )
-    p.add_argument(
-        "--chunk",
-        type=positive_int("chunk", 10**9),
-        default=None,
-        help="configurations per chunk (rounded to whole summation units; results do not "
-        "depend on it)",
-    )
+    add_options(p, "ensemble", {"bins": 2048, "chunk": None}, {
+        "bins": "fewer when bins x grains would exceed 4194304; the bins used are reported",
+        "chunk": "rounded to whole summation units; results do not depend on it",
+    })  # fmt: skip
     p.add_argument(
         "--workers",
         type=positive_int("workers", MAX_WORKERS),

@@ -7,21 +7,19 @@ import json
 import sys
 from typing import TYPE_CHECKING, Any
 
-from mumodel.numeric.cli.common import FORMATS, add_quiet_argument, emit, positive_int, ranged
+from mumodel.numeric.cli.common import FORMATS, add_options, add_quiet_argument, emit, positive_int
 from mumodel.numeric.limits import (
     ENVELOPE_COEFF_MAX,
     ENVELOPE_LOAD_MAX,
     ENVELOPE_ROLLING_GRAINS_MAX,
-    RANGES,
 )
 from mumodel.numeric.paper import ENVELOPE, FIG4
 
 if TYPE_CHECKING:
     from mumodel.numeric.envelope import StaticProblem
 
-__all__ = ["problem_from_args", "register"]
+__all__ = ["add_column_arguments", "problem_from_args", "register"]
 
-_R = RANGES["envelope"]
 _COEFF_NOTE = (
     f"Friction bounds and R are at most {ENVELOPE_COEFF_MAX:g}: beyond, the linear programmes "
     "lose the balance tolerance in double precision."
@@ -47,43 +45,7 @@ def register(sub: Any) -> None:
         "programmes bound every force by 10^6 times the load). "
         f"{_COEFF_NOTE}",
     )
-    p.add_argument(
-        "--grains",
-        type=ranged("envelope", "grains"),
-        default=FIG4.grains,
-        help=f"number of grains, {_R['grains']} (2N linear programmes)",
-    )
-    p.add_argument(
-        "--mass", type=ranged("envelope", "mass"), default=FIG4.mass,
-        help=f"grain mass, in {_R['mass']} (see the load bound)",
-    )  # fmt: skip
-    p.add_argument(
-        "--alpha", type=ranged("envelope", "alpha"), default=FIG4.alpha_deg,
-        help=f"contact angle, in {_R['alpha']}",
-    )  # fmt: skip
-    p.add_argument(
-        "--mu-max", type=ranged("envelope", "mu-max"), default=ENVELOPE.mu_max,
-        help=f"Coulomb bound of the contacts, in {_R['mu-max']}",
-    )  # fmt: skip
-    p.add_argument(
-        "--sigma-max", type=ranged("envelope", "sigma-max"), default=ENVELOPE.sigma_max,
-        help=f"Coulomb bound of the walls, in {_R['sigma-max']}",
-    )  # fmt: skip
-    p.add_argument(
-        "--overweight", type=ranged("envelope", "overweight"), default=FIG4.overweight,
-        help=f"P0 (normal force of the top contact), in {_R['overweight']} (see the load bound)",
-    )  # fmt: skip
-    p.add_argument(
-        "--top-mu-max", type=ranged("envelope", "top-mu-max"), default=None,
-        help=f"friction bound of the top contact, in {_R['top-mu-max']} (default: --mu-max)",
-    )  # fmt: skip
-    p.add_argument("--cones", choices=("paper", "coulomb"), default="paper")
-    p.add_argument("--torque", action="store_true", help="impose the moment balance")
-    p.add_argument(
-        "--rolling", type=ranged("envelope", "rolling"), default=None,
-        help=f"rolling resistance R, in {_R['rolling']} (needs --torque; at most "
-        f"{ENVELOPE_ROLLING_GRAINS_MAX} grains)",
-    )  # fmt: skip
+    add_column_arguments(p, "envelope", FIG4.grains)
     p.add_argument(
         "--witness",
         type=positive_int("witness", minimum=0),
@@ -96,14 +58,31 @@ def register(sub: Any) -> None:
     p.set_defaults(handler=run)
 
 
+def add_column_arguments(p: argparse.ArgumentParser, command: str, grains: int) -> None:
+    """The column's options (``mumodel envelope`` and ``mumodel sample``), ``grains`` grains by
+    default; :func:`problem_from_args` builds the column they describe."""
+    add_options(p, command, {
+        "grains": grains,
+        "mass": FIG4.mass,
+        "alpha": FIG4.alpha_deg,
+        "mu-max": ENVELOPE.mu_max,
+        "sigma-max": ENVELOPE.sigma_max,
+        "overweight": FIG4.overweight,
+        "top-mu-max": None,
+    })  # fmt: skip
+    p.add_argument("--cones", choices=("paper", "coulomb"), default="paper")
+    p.add_argument("--torque", action="store_true", help="impose the moment balance")
+    add_options(p, command, {"rolling": None}, {
+        "rolling": f"needs --torque; at most {ENVELOPE_ROLLING_GRAINS_MAX} grains"
+    })  # fmt: skip
+
+
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.envelope import PARALLEL_GRAINS, envelope, witness
     from mumodel.numeric.errors import ParameterError
-    from mumodel.numeric.limits import check_envelope_load
     from mumodel.numeric.pool import process_pool, usable_cores
     from mumodel.numeric.progress import progress_bar
 
-    check_envelope_load(args.grains, args.mass, args.overweight, NAMES)
     prob = problem_from_args(args)
     if args.witness is not None:
         if args.witness >= args.grains:
@@ -167,11 +146,13 @@ def _cell(x: float) -> float | str:
 
 
 def problem_from_args(args: argparse.Namespace) -> StaticProblem:
-    """The column the envelope's options describe (``mumodel envelope`` and ``mumodel sample``),
-    with the rolling options checked by their names."""
+    """The column of :func:`add_column_arguments`, with its load and the rolling options
+    checked by the options' names."""
     from mumodel.numeric.envelope import StaticProblem
     from mumodel.numeric.errors import ParameterError
+    from mumodel.numeric.limits import check_envelope_load
 
+    check_envelope_load(args.grains, args.mass, args.overweight, NAMES)
     if args.rolling is not None and args.grains > ENVELOPE_ROLLING_GRAINS_MAX:
         raise ParameterError(
             f"--grains must be an integer in [1, {ENVELOPE_ROLLING_GRAINS_MAX}] with --rolling "

@@ -6,14 +6,12 @@ import argparse
 import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import add_apparent_argument, ranged
+from mumodel.numeric.cli.common import add_apparent_argument, add_options
 from mumodel.numeric.formats import FIGURE_FORMATS
 from mumodel.numeric.limits import DATA_MAX_BYTES, DATA_MAX_ROWS, FIT_GRAINS_MAX, RANGES
 from mumodel.numeric.paper import FIG4
 
 __all__ = ["register"]
-
-_R = RANGES["fit"]
 
 
 def _plot_path(text: str) -> str:
@@ -42,35 +40,17 @@ def register(sub: Any) -> None:
     )
     p.add_argument("data", metavar="DATA.csv", help="measured curve (CSV with a header)")
     p.add_argument("--model", required=True, choices=("homogeneous", "profile"))
-    p.add_argument(
-        "--mass", type=ranged("fit", "mass"), default=FIG4.mass,
-        help=f"grain mass, in {_R['mass']}; the largest filled mass may need at most "
-        f"{FIT_GRAINS_MAX} grains",
-    )  # fmt: skip
-    p.add_argument(
-        "--alpha", type=ranged("fit", "alpha"), default=FIG4.alpha_deg,
-        help=f"contact angle, in {_R['alpha']}",
-    )  # fmt: skip
-    p.add_argument(
-        "--overweight", type=ranged("fit", "overweight"), default=0.0,
-        help=f"P0 (normal force of the top contact), in {_R['overweight']}",
-    )  # fmt: skip
-    p.add_argument(
-        "--top-mu", type=ranged("fit", "top-mu"), default=None,
-        help=f"friction of the top contact, in {_R['top-mu']} (default: the bulk mu)",
-    )  # fmt: skip
-    p.add_argument(
-        "--top-alpha", type=ranged("fit", "top-alpha"), default=None,
-        help=f"angle of the top contact, in {_R['top-alpha']} (default: --alpha)",
-    )  # fmt: skip
+    add_options(p, "fit", {
+        "mass": FIG4.mass,
+        "alpha": FIG4.alpha_deg,
+        "overweight": 0.0,
+        "top-mu": None,
+        "top-alpha": None,
+    }, {"mass": f"the largest filled mass may need at most {FIT_GRAINS_MAX} grains"})  # fmt: skip
     add_apparent_argument(p)
-    p.add_argument(
-        "--sigma",
-        type=ranged("fit", "sigma"),
-        default=None,
-        help=f"fix the wall friction, in {_R['sigma']} (homogeneous: instead of fitting it; "
-        "profile: required unless --fit-sigma)",
-    )
+    add_options(p, "fit", {"sigma": None}, {
+        "sigma": "fixed (homogeneous: instead of fitting it; profile: required unless --fit-sigma)"
+    })  # fmt: skip
     p.add_argument("--fit-sigma", action="store_true", help="profile: fit sigma as well")
     p.add_argument("--format", default="table", choices=("table", "json"))
     p.add_argument("--plot", type=_plot_path, default=None, metavar="PATH", help="PNG/PDF/SVG")

@@ -13,11 +13,11 @@ from mumodel.numeric.cli.common import (
     LIST_MAX,
     Broadcast,
     Records,
+    add_options,
     emit_columns,
     float_list,
-    ranged,
 )
-from mumodel.numeric.limits import FORCE_MAX, KJ_POINTS_MAX, RANGES
+from mumodel.numeric.limits import FORCE_MAX, KJ_POINTS_MAX
 
 __all__ = ["register"]
 
@@ -44,12 +44,7 @@ def register(sub: Any) -> None:
         required=True,
         help=f"LIST or START:STOP:NUM (at most {LIST_MAX} values)",
     )
-    p.add_argument(
-        "--alpha",
-        type=ranged("kj", "alpha"),
-        default=45.0,
-        help=f"contact angle, in {RANGES['kj']['alpha']}",
-    )
+    add_options(p, "kj", {"alpha": 45.0})
     p.add_argument(
         "--compare",
         action="store_true",
@@ -99,8 +94,6 @@ def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.janssen import check_kj_domain
     from mumodel.numeric.limits import check_kj_range
 
-    if not 0 < args.alpha < 90:
-        raise ParameterError(f"alpha must lie in (0, 90) degrees (got {args.alpha:g})")
     points = len(args.mu) * len(args.mu_w)
     if points > KJ_POINTS_MAX:
         raise ParameterError(

@@ -6,16 +6,14 @@ import argparse
 import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import FORMATS, add_quiet_argument, emit, ranged
+from mumodel.numeric.cli.common import FORMATS, add_options, add_quiet_argument, emit
 from mumodel.numeric.cli.sample import add_chain_arguments, spec_from_args
-from mumodel.numeric.limits import RANGES
 from mumodel.numeric.network import QUANTITIES
 from mumodel.numeric.paper import ENVELOPE
 from mumodel.numeric.sampling.measure import ALGORITHM, NETWORK_MEASURE
 
 __all__ = ["register"]
 
-_R = RANGES["network"]
 DRAWN_FORCES = ("engine", "witness-min-floor", "witness-max-floor", "fne-sample")
 
 
@@ -33,27 +31,14 @@ def _reading(p: argparse.ArgumentParser) -> None:
         "LAMMPS/LIGGGHTS 2D run (atoms.dump [+ pairs.dump] + boundaries.csv) or PeGS2 output "
         "(particle_positions.txt + Adjacency_list.txt + boundaries.csv); see the README",
     )
-    p.add_argument(
-        "--mu", type=ranged("network", "mu"), default=ENVELOPE.mu_max,
-        help=f"friction coefficient of grain contacts without their own, in {_R['mu']} "
-        f"(default {ENVELOPE.mu_max:g}, the paper's bound)",
-    )  # fmt: skip
-    p.add_argument(
-        "--density", type=ranged("network", "density"), default=1.0,
-        help=f"mass per unit area for grains without a mass, in {_R['density']} (default 1)",
-    )  # fmt: skip
-    p.add_argument(
-        "--gap", type=ranged("network", "gap"), default=None,
-        help=f"contacts found from the geometry when contacts.csv is absent: gaps up to this, "
-        f"in {_R['gap']} (default 1e-3)",
-    )  # fmt: skip
+    add_options(p, "network", {"mu": ENVELOPE.mu_max, "density": 1.0, "gap": None}, {
+        "mu": "for grain contacts without their own (the default is the paper's bound)"
+    })  # fmt: skip
     p.add_argument("--torque", action="store_true", help="impose every grain's moment balance")
-    p.add_argument(
-        "--rolling", type=ranged("network", "rolling"), default=None, metavar="R",
-        help=f"rolling resistance: every contact carries a couple of at most R r* N (r* the "
-        f"reduced radius r_i r_j/(r_i + r_j), r_i at a boundary), R in {_R['rolling']}; needs "
-        f"--torque (default: no couples)",
-    )  # fmt: skip
+    add_options(p, "network", {"rolling": None}, {
+        "rolling": "every contact carries a couple of at most R r* N (r* the reduced radius "
+        "r_i r_j/(r_i + r_j), r_i at a boundary); needs --torque"
+    })  # fmt: skip
 
 
 FNE_SAMPLE_ESS = 100
@@ -61,11 +46,8 @@ FNE_SAMPLE_ESS = 100
 
 
 def _force_cap(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--force-cap", type=ranged("sample", "force-cap"), default=None, metavar="X",
-        help=f"every force at most X g, X in {RANGES['sample']['force-cap']} (needed when the "
-        "polytope is unbounded)",
-    )  # fmt: skip
+    add_options(p, "sample", {"force-cap": None}, {"force-cap": "needed when the polytope is "
+                "unbounded"})  # fmt: skip
 
 
 def register(sub: Any) -> None:
@@ -105,11 +87,10 @@ def register(sub: Any) -> None:
     )
     _common(env)
     env.add_argument("--quantity", choices=QUANTITIES, default="floor")
-    env.add_argument(
-        "--workers", type=ranged("sample", "workers"), default=1,
-        help=f"processes sweeping parts of the quantities, {RANGES['sample']['workers']} "
-        "(default 1; 2 halves the time of --quantity contacts on two cores)",
-    )  # fmt: skip
+    add_options(env, "sample", {"workers": 1}, {
+        "workers": "each sweeps a part of the quantities; 2 halves the time of --quantity "
+        "contacts on two cores"
+    })  # fmt: skip
     add_quiet_argument(env)
     env.set_defaults(handler=run_envelope)
     smp = cmds.add_parser(

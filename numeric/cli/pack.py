@@ -6,12 +6,9 @@ import argparse
 import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import FORMATS, emit, ranged, seed_int
-from mumodel.numeric.limits import RANGES
+from mumodel.numeric.cli.common import FORMATS, add_options, emit, seed_int
 
 __all__ = ["register"]
-
-_R = RANGES["pack"]
 
 
 def register(sub: Any) -> None:
@@ -37,32 +34,14 @@ def register(sub: Any) -> None:
         "other body) and pour.json (options, engine settings, settling); all or nothing. "
         "The same options give the same packing (the engine is deterministic).",
     )
-    p.add_argument(
-        "--grains", type=ranged("pack", "grains"), default=100,
-        help=f"number of grains, {_R['grains']} (default 100)",
-    )  # fmt: skip
-    p.add_argument(
-        "--width", type=ranged("pack", "width"), default=10.0,
-        help=f"inner width of the box, in {_R['width']} (default 10)",
-    )  # fmt: skip
-    p.add_argument(
-        "--polydispersity", type=ranged("pack", "polydispersity"), default=0.2,
-        help=f"relative spread p of the radii (uniform in r(1-p) to r(1+p)), in "
-        f"{_R['polydispersity']} (default 0.2)",
-    )  # fmt: skip
-    p.add_argument(
-        "--mu", type=ranged("pack", "mu"), default=0.5,
-        help=f"friction coefficient of every contact (grains, floor, walls, piston), in "
-        f"{_R['mu']} (default 0.5)",
-    )  # fmt: skip
-    p.add_argument(
-        "--load", type=ranged("pack", "load"), default=None,
-        help=f"a piston on top pressing with this load, in {_R['load']} (default: no piston)",
-    )  # fmt: skip
-    p.add_argument(
-        "--max-steps", type=ranged("pack", "max-steps"), default=200_000,
-        help=f"step cap, {_R['max-steps']} (default 200000)",
-    )  # fmt: skip
+    add_options(p, "pack", {
+        "grains": 100,
+        "width": 10.0,
+        "polydispersity": 0.2,
+        "mu": 0.5,
+        "load": None,
+        "max-steps": 200_000,
+    }, {"mu": "of every contact (grains, floor, walls, piston)"})  # fmt: skip
     p.add_argument(
         "--seed",
         type=seed_int("--seed"),

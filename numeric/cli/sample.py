@@ -6,9 +6,17 @@ import argparse
 import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import FORMATS, add_quiet_argument, emit, ranged, seed_int
+from mumodel.numeric.cli.common import (
+    FORMATS,
+    OPTIONS,
+    add_options,
+    add_quiet_argument,
+    emit,
+    ranged,
+    seed_int,
+)
+from mumodel.numeric.cli.envelope import add_column_arguments, problem_from_args
 from mumodel.numeric.limits import RANGES
-from mumodel.numeric.paper import ENVELOPE, FIG4
 from mumodel.numeric.sampling.measure import (
     ALGORITHM,
     DEFAULT_GRAINS,
@@ -20,7 +28,6 @@ from mumodel.numeric.sampling.measure import (
 
 __all__ = ["add_chain_arguments", "register", "spec_from_args"]
 
-_R = RANGES["sample"]
 DEFAULT_MAX_STEPS = 5_000_000
 
 
@@ -34,45 +41,23 @@ def _chains(text: str) -> int:
 def add_chain_arguments(p: argparse.ArgumentParser, what: str) -> None:
     """The chains' options (shared by ``sample`` and ``network sample``); ``what`` names the
     quantities ``--ess`` waits for."""
-    p.add_argument(
-        "--chains",
-        type=_chains,
-        default=4,
-        help=f"independent chains, {_R['chains']} (default 4)",
-    )
+    chains = RANGES["sample"]["chains"]
+    p.add_argument("--chains", type=_chains, default=4,
+                   help=f"{OPTIONS['chains']}, {chains} (default 4)")  # fmt: skip
     q = p.add_mutually_exclusive_group()
-    q.add_argument(
-        "--samples",
-        type=ranged("sample", "samples"),
-        default=None,
-        metavar="K",
-        help=f"recorded draws per chain, {_R['samples']}",
+    add_options(
+        q,
+        "sample",
+        {"samples": None, "ess": None},
+        {"ess": f"run until {what} reaches it (the default mode, E = 400), within --max-steps"},
     )
-    q.add_argument(
-        "--ess",
-        type=ranged("sample", "ess"),
-        default=None,
-        metavar="E",
-        help=f"run until {what} has bulk and tail ESS >= E and R-hat <= 1.01, E in "
-        f"{_R['ess']} (default mode, E = 400), within --max-steps",
-    )
-    p.add_argument(
-        "--max-steps",
-        type=ranged("sample", "max-steps"),
-        default=DEFAULT_MAX_STEPS,
-        help=f"steps per chain after the warm-up, at most; {_R['max-steps']} (default "
-        f"{DEFAULT_MAX_STEPS})",
-    )
-    p.add_argument(
-        "--seed", type=seed_int("seed"), default=DEFAULT_SEED, help=f"default {DEFAULT_SEED}"
-    )
-    p.add_argument(
-        "--workers",
-        type=ranged("sample", "workers"),
-        default=1,
-        help=f"worker processes, {_R['workers']} (default 1: one process steps all its "
-        "chains together, which is faster than a process pool for short columns)",
-    )
+    add_options(p, "sample", {"max-steps": DEFAULT_MAX_STEPS, "workers": 1}, {
+        "max-steps": "steps per chain after the warm-up",
+        "workers": "1: one process steps all its chains together, which is faster than a "
+        "process pool for short columns",
+    })  # fmt: skip
+    p.add_argument("--seed", type=seed_int("--seed"), default=DEFAULT_SEED,
+                   help=f"seed, 0 to 2^128 - 1 (default {DEFAULT_SEED})")  # fmt: skip
     p.add_argument(
         "--sampler",
         choices=SAMPLERS,
@@ -115,43 +100,15 @@ def register(sub: Any) -> None:
         "A progress bar (steps per chain, at most) goes to stderr when it is a terminal. "
         "Forces in g.",
     )
-    p.add_argument(
-        "--grains",
-        type=ranged("sample", "grains"),
-        default=DEFAULT_GRAINS,
-        help=f"grains N, {_R['grains']} (default {DEFAULT_GRAINS})",
-    )
-    for name, default, text in (
-        ("mass", FIG4.mass, "grain mass"),
-        ("alpha", FIG4.alpha_deg, "contact angle"),
-        ("mu-max", ENVELOPE.mu_max, "Coulomb bound of the contacts"),
-        ("sigma-max", ENVELOPE.sigma_max, "Coulomb bound of the walls"),
-        ("overweight", FIG4.overweight, "P0 (normal force of the top contact)"),
-    ):
-        p.add_argument(
-            f"--{name}", type=ranged("sample", name), default=default,
-            help=f"{text}, in {_R[name]} (default {default:g})",
-        )  # fmt: skip
-    p.add_argument(
-        "--top-mu-max", type=ranged("sample", "top-mu-max"), default=None,
-        help=f"friction bound of the top contact, in {_R['top-mu-max']} (default: --mu-max)",
-    )  # fmt: skip
-    p.add_argument("--cones", choices=("paper", "coulomb"), default="paper")
-    p.add_argument("--torque", action="store_true", help="impose the moment balance")
-    p.add_argument(
-        "--rolling",
-        type=ranged("sample", "rolling"),
-        default=None,
-        help=f"rolling resistance R, in {_R['rolling']} (needs --torque)",
-    )
-    p.add_argument(
-        "--force-cap",
-        type=ranged("sample", "force-cap"),
-        default=None,
-        metavar="X",
-        help=f"every force coordinate at most X g in magnitude, X in {_R['force-cap']} "
-        "(needed when the polytope is "
-        "unbounded; the run is repeated with 2X and the change of the means reported)",
+    add_column_arguments(p, "sample", DEFAULT_GRAINS)
+    add_options(
+        p,
+        "sample",
+        {"force-cap": None},
+        {
+            "force-cap": "needed when the polytope is "
+            "unbounded; the run is repeated with 2X and the change of the means reported"
+        },
     )
     add_chain_arguments(p, "every contact's P")
     p.add_argument(
@@ -169,7 +126,6 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mumodel.numeric.cli.envelope import problem_from_args
     from mumodel.numeric.errors import ParameterError
     from mumodel.numeric.progress import progress_bar
     from mumodel.numeric.sampling.fne import force_polytope, sample

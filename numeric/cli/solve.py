@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from mumodel.numeric.cli.common import FORMATS, emit_columns, ranged
+from mumodel.numeric.cli.common import FORMATS, add_options, emit_columns
 from mumodel.numeric.limits import COEFF_MAX, FORCE_MAX, RANGES
 from mumodel.numeric.paper import FIG4
 
@@ -19,8 +19,6 @@ _RANGE_NOTE = (
     "--mass for the given chain (checked before solving, the message gives the bound); "
     f"friction coefficients lie in [0, {COEFF_MAX:g}]."
 )
-
-_R = RANGES["solve"]
 
 NAMES = {
     "b": "--mu-b",
@@ -33,68 +31,28 @@ NAMES = {
 
 
 def add_packing_arguments(p: argparse.ArgumentParser) -> None:
-    """Arguments that describe a packing with a mu profile (shared by solve-like commands)."""
-    p.add_argument(
-        "--grains",
-        type=ranged("solve", "grains"),
-        default=FIG4.grains,
-        help=f"number of grains, {_R['grains']} (memory cap, about 1 GiB)",
-    )
-    p.add_argument(
-        "--mass",
-        type=ranged("solve", "mass"),
-        default=FIG4.mass,
-        help=f"grain mass, in {_R['mass']} and within the force bound (see Ranges)",
-    )
-    p.add_argument(
-        "--alpha",
-        type=ranged("solve", "alpha"),
-        default=FIG4.alpha_deg,
-        help=f"contact angle, in {_R['alpha']}",
-    )
-    p.add_argument(
-        "--mu",
-        type=ranged("solve", "mu"),
-        default=FIG4.mu0,
-        help=f"bulk mu0 in {_R['mu']}",
-    )
-    p.add_argument(
-        "--mu-b",
-        type=ranged("solve", "mu-b"),
-        default=0.0,
-        help=f"profile amplitude b in {_R['mu-b']}; mu + b exp(-c i) must lie in {_R['mu']} at "
-        "every contact",
-    )
-    p.add_argument(
-        "--mu-c",
-        type=ranged("solve", "mu-c"),
-        default=0.0,
-        help=f"profile decay c in {_R['mu-c']} (negative: exp(-c i) must not overflow)",
-    )
-    p.add_argument(
-        "--sigma",
-        type=ranged("solve", "sigma"),
-        default=FIG4.sigma,
-        help=f"wall friction in {_R['sigma']}",
-    )
-    p.add_argument(
-        "--overweight",
-        type=ranged("solve", "overweight"),
-        default=0.0,
-        help=f"P0 (normal force), in {_R['overweight']} and within the force bound (see Ranges)",
-    )
-    p.add_argument(
-        "--top-mu",
-        type=ranged("solve", "top-mu"),
-        default=None,
-        help=f"top-contact friction in {_R['top-mu']} (default: --mu)",
-    )
-    p.add_argument(
-        "--top-alpha",
-        type=ranged("solve", "top-alpha"),
-        default=None,
-        help=f"top-contact angle, in {_R['top-alpha']} (default: --alpha)",
-    )
+    """Arguments that describe a packing with a mu profile."""
+    defaults = {
+        "grains": FIG4.grains,
+        "mass": FIG4.mass,
+        "alpha": FIG4.alpha_deg,
+        "mu": FIG4.mu0,
+        "mu-b": 0.0,
+        "mu-c": 0.0,
+        "sigma": FIG4.sigma,
+        "overweight": 0.0,
+        "top-mu": None,
+        "top-alpha": None,
+    }
+    bound = "within the force bound (see Ranges)"
+    add_options(p, "solve", defaults, {
+        "grains": "memory cap, about 1 GiB",
+        "mass": bound,
+        "mu": "bulk mu0 of the profile",
+        "mu-b": f"mu + b exp(-c i) must lie in {RANGES['solve']['mu']} at every contact",
+        "mu-c": "negative: exp(-c i) must not overflow",
+        "overweight": bound,
+    })  # fmt: skip
 
 
 def packing_from_args(args: argparse.Namespace) -> Any:
@@ -154,13 +112,9 @@ def register(sub: Any) -> None:
         help="torque-consistent configuration: sigma given, the moment balance fixes the contact "
         "friction (--mu and its profile are not used; the top contact's friction is --top-mu)",
     )
-    p.add_argument(
-        "--mu-max",
-        type=ranged("solve", "mu-max"),
-        default=None,
-        help="with --torque: report the first grain where |F| > mu_max P (the depth limit); "
-        f"in {_R['mu-max']}",
-    )
+    add_options(p, "solve", {"mu-max": None}, {
+        "mu-max": "with --torque: report the first grain where |F| > mu_max P (the depth limit)"
+    })  # fmt: skip
     p.add_argument("--format", default="table", choices=FORMATS)
     p.set_defaults(handler=run)
 
