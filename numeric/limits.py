@@ -30,7 +30,7 @@ Examples
 ... )
 Traceback (most recent call last):
 ...
-mumodel.numeric.errors.ParameterError: --overweight must lie in [0, 1.11e+299] for these ...
+mumodel.numeric.errors.ParameterError: P0 must lie in [0, 1.11e+299] for these ...
 """
 
 from __future__ import annotations
@@ -71,6 +71,7 @@ __all__ = [
     "PACK_STEPS_MAX",
     "PACK_WIDTH_MAX",
     "PAPER_MAX_BYTES",
+    "PARAMETERS",
     "RANGES",
     "SOLVE_GRAINS_MAX",
     "ChainRangeError",
@@ -342,6 +343,11 @@ RANGES["sample"] = {
 """Command (``data``: the columns of ``mumodel fit``'s file) -> option -> its range."""
 
 
+PARAMETERS = {k: k for k in ("grains", "mass", "mu", "sigma", "b", "c")} | {"overweight": "P0"}
+"""The name of each parameter the checks below report, as the library spells it (the command
+line passes its options instead)."""
+
+
 def check_envelope_load(grains: int, mass: float, p0: float, names: Mapping[str, str]) -> None:
     """Refuse a column whose load ``p0 + grains * mass`` exceeds :data:`ENVELOPE_LOAD_MAX`, or
     whose grains weigh less than :data:`ENVELOPE_LOAD_RATIO_MIN` of the overweight.
@@ -414,8 +420,7 @@ def check_static_problem(problem: Any, cones: Sequence[str]) -> None:
         if not problem.torque:
             raise ParameterError("rolling needs the moment balance (torque=True)")
     mass = np.asarray(problem.mass, dtype=np.float64)
-    check_envelope_load(mass.size, float(np.mean(mass)), float(problem.P0),
-                        {"mass": "mass", "overweight": "P0"})  # fmt: skip
+    check_envelope_load(mass.size, float(np.mean(mass)), float(problem.P0), PARAMETERS)
 
 
 class ChainRangeError(ParameterError):
@@ -424,9 +429,6 @@ class ChainRangeError(ParameterError):
     def __init__(self, message: str, grains: int) -> None:
         super().__init__(message)
         self.grains = grains
-
-
-_NAMES = {"overweight": "--overweight", "mass": "--mass", "grains": "--grains"}
 
 
 def check_profile(mu0: float, b: float, c: float, grains: int, names: Mapping[str, str]) -> None:
@@ -478,20 +480,21 @@ def _log_abs(x: Array, floor: float = 1e-300) -> Array:
     return np.log(np.maximum(np.abs(x), floor))
 
 
-def check_force_range(p: Packing, names: Mapping[str, str] | None = None) -> None:
+def check_force_range(p: Packing, names: Mapping[str, str] = PARAMETERS) -> None:
     """Refuse parameters whose largest force would exceed :data:`FORCE_MAX` (module docstring).
 
-    Works on the recursion's gains and sources in logarithms, before any solve.  Only the
-    first configuration is checked when all share their parameters; otherwise every row.
+    The messages name ``names[key]`` for ``grains``, ``mass``, ``overweight``, ``mu`` and
+    ``sigma``: the parameters by default, the options on the command line.  Works on the
+    recursion's gains and sources in logarithms, before any solve.  Only the first
+    configuration is checked when all share their parameters; otherwise every row.
     """
-    nm = {**_NAMES, **(names or {})}
     source, gain = recursion_coefficients(p)
     bad = ~(np.isfinite(source) & np.isfinite(gain))
     if np.any(bad):
         k, i = (int(v) for v in np.argwhere(bad)[0])
         raise ParameterError(
             f"the vertical balance of grain {i} is singular (theta + sigma vartheta = 0 at "
-            f"contact ({i},{i + 1}), configuration {k}): change --sigma or --mu"
+            f"contact ({i},{i + 1}), configuration {k}): change {names['sigma']} or {names['mu']}"
         )
     # scale of every reported force relative to P: N, theta P, mu P, sigma N, moments
     coeff = max(float(np.max(p.mu)), float(np.max(p.top_mu)), 1.0)
@@ -512,20 +515,20 @@ def check_force_range(p: Packing, names: Mapping[str, str] | None = None) -> Non
         row = np.max(cg, axis=0)
         n_ok = int(np.argmax(row > CHAIN_LOG_MAX))
         raise ChainRangeError(
-            f"{nm['grains']} must be <= {max(n_ok, 1)} for these friction and angle values "
+            f"{names['grains']} must be <= {max(n_ok, 1)} for these friction and angle values "
             f"(got {p.shape[1]}): the chain multiplies forces by more than e^{CHAIN_LOG_MAX:g}",
             max(n_ok, 1),
         )
     if over_part > half:
         bound = math.exp(half - chain)
         raise ParameterError(
-            f"{nm['overweight']} must lie in [0, {bound:.3g}] for these parameters (got "
+            f"{names['overweight']} must lie in [0, {bound:.3g}] for these parameters (got "
             f"{p0:g}): every force must stay below {FORCE_MAX:g} g"
         )
     m = float(np.max(p.m))
     bound = m * math.exp(half - mass_part)
     raise ParameterError(
-        f"{nm['mass']} must lie in (0, {bound:.3g}] for these parameters (got {m:g}): every "
+        f"{names['mass']} must lie in (0, {bound:.3g}] for these parameters (got {m:g}): every "
         f"force must stay below {FORCE_MAX:g} g"
     )
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import io
 import json
 import math
 import sys
@@ -35,6 +36,7 @@ from mumodel.numeric.number_rule import (
 )
 
 __all__ = [
+    "FLAGS",
     "FORMATS",
     "OPTIONS",
     "Broadcast",
@@ -230,6 +232,19 @@ UNSET = {
 METAVARS = {"force-cap": "X", "samples": "K", "ess": "E", "rolling": "R"}
 
 
+FLAGS = {
+    "grains": "--grains",
+    "mass": "--mass",
+    "overweight": "--overweight",
+    "mu": "--mu",
+    "sigma": "--sigma",
+    "b": "--mu-b",
+    "c": "--mu-c",
+}
+"""The option of each parameter the checks of :mod:`mumodel.numeric.limits` name
+(:data:`~mumodel.numeric.limits.PARAMETERS`)."""
+
+
 def _shown(value: Any) -> str:
     return f"{value:g}" if isinstance(value, float) else str(value)
 
@@ -350,7 +365,7 @@ def _fmt(value: Any, digits: int = 10) -> str:
 
 
 def render_table(columns: Sequence[str], rows: Sequence[Sequence[Any]], digits: int = 10) -> str:
-    """Right-aligned plain-text table.
+    """The right-aligned plain-text table :func:`emit` writes, as one string.
 
     Examples
     --------
@@ -358,11 +373,9 @@ def render_table(columns: Sequence[str], rows: Sequence[Sequence[Any]], digits: 
     a    b
     1  2.5
     """
-    cells = [[_fmt(v, digits) for v in row] for row in rows]
-    widths = [max(len(c), *(len(r[j]) for r in cells)) for j, c in enumerate(columns)]
-    lines = ["  ".join(c.rjust(w) for c, w in zip(columns, widths, strict=True)).rstrip()]
-    lines += ["  ".join(v.rjust(w) for v, w in zip(r, widths, strict=True)) for r in cells]
-    return "\n".join(lines)
+    buf = io.StringIO()
+    emit("table", columns, rows, {}, out=buf, digits=digits)
+    return buf.getvalue().removesuffix("\n")
 
 
 _CHUNK = 8192
@@ -419,12 +432,13 @@ def _column_chunks(columns: Sequence[Any], n: int) -> Iterator[list[list[Any]]]:
 
 
 class Records:
-    """A JSON list of records ``{name: value}`` built one at a time from equal-length columns.
+    """A JSON list of records ``{name: value}`` from equal-length columns, written one record
+    at a time by :func:`write_json_stream`.
 
     Examples
     --------
-    >>> list(Records({"a": np.array([1.0, 2.0])}))
-    [{'a': 1.0}, {'a': 2.0}]
+    >>> len(Records({"a": np.array([1.0, 2.0])}))
+    2
     """
 
     def __init__(self, columns: Mapping[str, Any]) -> None:
@@ -435,13 +449,6 @@ class Records:
 
     def __len__(self) -> int:
         return self.n
-
-    def __iter__(self) -> Iterator[dict[str, Any]]:
-        names = list(self.columns)
-        for start in range(0, self.n, _CHUNK):
-            parts = [self.columns[k][start : start + _CHUNK].tolist() for k in names]
-            for row in zip(*parts, strict=True):
-                yield dict(zip(names, row, strict=True))
 
 
 def _nonfinite_where(obj: Any, path: str) -> str | None:
@@ -484,10 +491,6 @@ def _nonfinite_where(obj: Any, path: str) -> str | None:
 def require_finite(obj: Any, what: str) -> None:
     """Raise :class:`InternalError` at the first non-finite float of ``obj`` (a payload, a
     column), so that a command can check its output before it writes any file."""
-    _refuse_nonfinite(obj, what)
-
-
-def _refuse_nonfinite(obj: Any, what: str) -> None:
     where = _nonfinite_where(obj, "")
     if where is not None:
         raise InternalError(
@@ -510,7 +513,7 @@ def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
     """Write ``obj`` as JSON laid out like ``json.dumps(obj, indent=2)``, piece by piece.
 
     NumPy arrays are written in chunks, so a large payload is never one string.  Call
-    :func:`_refuse_nonfinite` first: this writer assumes finite floats.
+    :func:`require_finite` first: this writer assumes finite floats.
 
     Examples
     --------
@@ -597,7 +600,7 @@ def emit_columns(
     if fmt not in FORMATS:
         raise ParameterError(f"format must be one of {', '.join(FORMATS)} (got {fmt!r})")
     if fmt == "json":
-        _refuse_nonfinite(payload, "the JSON field")
+        require_finite(payload, "the JSON field")
         write_json_stream(payload, stream)
         stream.write("\n")
         return
@@ -606,7 +609,7 @@ def emit_columns(
     if any(len(c) != n for c in cols):
         raise InternalError("internal error: output columns of different lengths")
     for name, col in zip(names, cols, strict=True):
-        _refuse_nonfinite(col, f"the column {name} at row")
+        require_finite(col, f"the column {name} at row")
     if fmt == "csv":
         w = csv.writer(stream, lineterminator="\n")
         w.writerow(names)
@@ -636,8 +639,10 @@ def emit(
     rows: Iterable[Sequence[Any]],
     payload: Mapping[str, Any],
     header: str = "",
+    out: TextIO | None = None,
+    digits: int = 10,
 ) -> None:
-    """Write ``rows`` as a table or CSV, or ``payload`` as JSON, to standard output.
+    """Write ``rows`` as a table or CSV, or ``payload`` as JSON, to ``out`` (standard output).
 
     The rows are transposed into columns and written by :func:`emit_columns` (finite numbers
     only, streamed).
@@ -649,8 +654,8 @@ def emit(
     1,0.5
     """
     if fmt == "json":
-        emit_columns(fmt, columns, [], payload, header)
+        emit_columns(fmt, columns, [], payload, header, out)
         return
     rows = list(rows)
     cols: list[list[Any]] = [[r[j] for r in rows] for j in range(len(columns))]
-    emit_columns(fmt, columns, cols, payload, header)
+    emit_columns(fmt, columns, cols, payload, header, out, digits)

@@ -7,11 +7,13 @@ import math
 import sys
 from typing import Any, TextIO
 
+import numpy as np
+
 from mumodel.numeric.cli.common import (
     FORMATS,
     add_apparent_argument,
     add_options,
-    emit,
+    emit_columns,
     finite_float,
     float_list,
     positive_float,
@@ -161,7 +163,6 @@ class Progress:
 
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.ensemble import DEFAULT_QUANTILES, EnsembleSpec, run_ensemble
-    from mumodel.numeric.errors import MuModelError
     from mumodel.numeric.pool import default_workers, process_pool
 
     levels: tuple[float, ...] = (
@@ -193,25 +194,9 @@ def run(args: argparse.Namespace) -> int:
             )
     finally:
         progress.close()
-    arrays = [st.mean, st.std, st.minimum, st.maximum, st.quantiles, st.quantile_resolution]
-    if not all(bool(math.isfinite(float(a.max(initial=0.0)))) for a in arrays) or not all(
-        bool(math.isfinite(float(a.min(initial=0.0)))) for a in arrays
-    ):  # the spec's bounds keep every value finite: this would be a bug, never quiet NaN
-        raise MuModelError("internal error: a statistic is not finite (please report)")
-    qcols = [f"q{q:g}" for q in st.levels]
-    columns = ["i", "filled_mass", "mean", "std", "min", "max", *qcols]
-    rows = [
-        [
-            i,
-            float(st.filled_mass[i]),
-            float(st.mean[i]),
-            float(st.std[i]),
-            float(st.minimum[i]),
-            float(st.maximum[i]),
-            *(float(st.quantiles[j, i]) for j in range(len(st.levels))),
-        ]
-        for i in range(st.grains)
-    ]
+    names = ["i", "filled_mass", "mean", "std", "min", "max", *(f"q{q:g}" for q in st.levels)]
+    columns = [np.arange(st.grains), st.filled_mass, st.mean, st.std, st.minimum, st.maximum]
+    columns += list(st.quantiles)
     payload = st.to_dict()
     payload["parameters"]["alpha_deg"] = args.alpha
     res = (
@@ -228,5 +213,5 @@ def run(args: argparse.Namespace) -> int:
         f"{spec.sigma_range[1]:g}], alpha = {args.alpha:g} deg, m = {spec.mass:g} g, seed "
         f"{spec.seed}; apparent mass ({args.apparent}) in g; std with ddof 0; quantiles: {res}"
     )
-    emit(args.format, columns, rows, payload, header)
+    emit_columns(args.format, names, columns, payload, header)  # finite numbers only
     return 0

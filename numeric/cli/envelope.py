@@ -3,11 +3,16 @@
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 from typing import TYPE_CHECKING, Any
 
-from mumodel.numeric.cli.common import FORMATS, add_options, add_quiet_argument, emit, positive_int
+from mumodel.numeric.cli.common import (
+    FLAGS,
+    FORMATS,
+    add_options,
+    add_quiet_argument,
+    emit,
+    positive_int,
+)
 from mumodel.numeric.limits import (
     ENVELOPE_COEFF_MAX,
     ENVELOPE_LOAD_MAX,
@@ -24,7 +29,6 @@ _COEFF_NOTE = (
     f"Friction bounds and R are at most {ENVELOPE_COEFF_MAX:g}: beyond, the linear programmes "
     "lose the balance tolerance in double precision."
 )
-NAMES = {"mass": "--mass", "overweight": "--overweight"}
 
 
 def register(sub: Any) -> None:
@@ -96,9 +100,6 @@ def run(args: argparse.Namespace) -> int:
             "sense": "min",
             **w.as_dict(),
         }
-        if args.format == "json":
-            sys.stdout.write(json.dumps(payload, indent=2, allow_nan=False) + "\n")
-            return 0
         wrows: list[list[Any]] = [
             [i, float(w.P[i]), float(w.F[i]), float(w.N[i]), float(w.W[i]), float(w.C[i]),
              float(w.Cw[i])]
@@ -152,7 +153,7 @@ def problem_from_args(args: argparse.Namespace) -> StaticProblem:
     from mumodel.numeric.errors import ParameterError
     from mumodel.numeric.limits import check_envelope_load
 
-    check_envelope_load(args.grains, args.mass, args.overweight, NAMES)
+    check_envelope_load(args.grains, args.mass, args.overweight, FLAGS)
     if args.rolling is not None and args.grains > ENVELOPE_ROLLING_GRAINS_MAX:
         raise ParameterError(
             f"--grains must be an integer in [1, {ENVELOPE_ROLLING_GRAINS_MAX}] with --rolling "

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from mumodel.numeric.cli.common import FORMATS, add_options, emit_columns
+from mumodel.numeric.cli.common import FLAGS, FORMATS, add_options, emit_columns
 from mumodel.numeric.limits import COEFF_MAX, FORCE_MAX, RANGES
 from mumodel.numeric.paper import FIG4
 
@@ -19,15 +19,6 @@ _RANGE_NOTE = (
     "--mass for the given chain (checked before solving, the message gives the bound); "
     f"friction coefficients lie in [0, {COEFF_MAX:g}]."
 )
-
-NAMES = {
-    "b": "--mu-b",
-    "c": "--mu-c",
-    "mu": "--mu",
-    "overweight": "--overweight",
-    "mass": "--mass",
-    "grains": "--grains",
-}
 
 
 def add_packing_arguments(p: argparse.ArgumentParser) -> None:
@@ -63,7 +54,7 @@ def packing_from_args(args: argparse.Namespace) -> Any:
     from mumodel.numeric.limits import ChainRangeError, check_force_range, check_profile
     from mumodel.numeric.packing import Packing
 
-    check_profile(args.mu, args.mu_b, args.mu_c, args.grains, NAMES)
+    check_profile(args.mu, args.mu_b, args.mu_c, args.grains, FLAGS)
     packing = Packing.profile(
         grains=args.grains,
         mu0=args.mu,
@@ -77,7 +68,7 @@ def packing_from_args(args: argparse.Namespace) -> Any:
         top_alpha_deg=args.top_alpha,
     )
     try:
-        check_force_range(packing, NAMES)
+        check_force_range(packing, FLAGS)
     except ChainRangeError as exc:
         # a chain that amplifies without bound usually holds a wall in tension: say that
         from mumodel.numeric.solvers import solve
@@ -133,22 +124,8 @@ def run(args: argparse.Namespace) -> int:
     mu = packing.mu[0]
     Ft, W = mu * P, packing.sigma[0] * N
     M = res.moment_residual[0]
-    params = {
-        "grains": args.grains,
-        "mass": args.mass,
-        "alpha_deg": args.alpha,
-        "mu": args.mu,
-        "mu_b": args.mu_b,
-        "mu_c": args.mu_c,
-        "sigma": args.sigma,
-        "overweight": args.overweight,
-        "top_mu": float(packing.top_mu[0]),
-        "top_alpha_deg": math.degrees(float(packing.top_alpha[0])),
-        "method": args.method,
-        "units": "forces in g (force / g), masses in g",
-    }
     payload = {
-        "parameters": params,
+        "parameters": _parameters(args, packing, args.method),
         "P": P,
         "N": N,
         "vertical": V,
@@ -175,6 +152,22 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parameters(args: argparse.Namespace, packing: Any, method: str) -> dict[str, Any]:
+    """The parameters of the JSON output; the mu profile's without --torque, else mu_max."""
+    params = {"grains": args.grains, "mass": args.mass, "alpha_deg": args.alpha}
+    if not args.torque:
+        params |= {"mu": args.mu, "mu_b": args.mu_b, "mu_c": args.mu_c}
+    params |= {
+        "sigma": args.sigma,
+        "overweight": args.overweight,
+        "top_mu": float(packing.top_mu[0]),
+        "top_alpha_deg": math.degrees(float(packing.top_alpha[0])),
+    }
+    if args.torque:
+        params["mu_max"] = args.mu_max
+    return params | {"method": method, "units": "forces in g (force / g), masses in g"}
+
+
 def _run_torque(args: argparse.Namespace, packing: Any) -> int:
     from mumodel.numeric.torque import solve_torque
 
@@ -183,20 +176,8 @@ def _run_torque(args: argparse.Namespace, packing: Any) -> int:
     fm = packing.filled_mass()[0]
     moment = res.residuals[2][0]
     limit = None if args.mu_max is None else res.depth_limit(args.mu_max)
-    params = {
-        "grains": args.grains,
-        "mass": args.mass,
-        "alpha_deg": args.alpha,
-        "sigma": args.sigma,
-        "overweight": args.overweight,
-        "top_mu": float(packing.top_mu[0]),
-        "top_alpha_deg": math.degrees(float(packing.top_alpha[0])),
-        "mu_max": args.mu_max,
-        "method": "torque-consistent recursion",
-        "units": "forces in g (force / g), masses in g",
-    }
     payload: dict[str, Any] = {
-        "parameters": params,
+        "parameters": _parameters(args, packing, "torque-consistent recursion"),
         "P": P,
         "F": Ft,
         "N": N,
