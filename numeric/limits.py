@@ -233,9 +233,7 @@ class Interval:
             x = float(value)  # type: ignore[arg-type]
         except (TypeError, ValueError):
             return False
-        low = x > self.lo if self.lo_open else x >= self.lo
-        high = x < self.hi if self.hi_open else x <= self.hi
-        return low and high  # False for NaN
+        return self.first_outside(np.array([x])) is None  # NaN lies outside
 
     def first_outside(self, values: NDArray[np.float64]) -> int | None:
         """Index of the first of ``values`` outside the interval (NaN included), or ``None``."""

@@ -189,18 +189,13 @@ def _attempt(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> int
         settle()
         _say("mumodel: interrupted by SIGINT")
         return 130
-    except OutputError as exc:
-        settle()
-        _say(f"mumodel: error: {exc}")
-        return EXIT_IO
-    except InternalError as exc:
-        settle()
-        _say(f"mumodel: {exc}")
-        return EXIT_INTERNAL
     except MuModelError as exc:
         settle()
-        _say(f"mumodel: error: {exc}")
-        return EXIT_USAGE
+        internal = isinstance(exc, InternalError)
+        _say(f"mumodel: {exc}" if internal else f"mumodel: error: {exc}")
+        if internal:
+            return EXIT_INTERNAL
+        return EXIT_IO if isinstance(exc, OutputError) else EXIT_USAGE
     except OSError as exc:  # a full disk, an unwritable file, a closed pipe: one line
         settle()
         if received() is None:

@@ -47,9 +47,11 @@ __all__ = [
     "add_quiet_argument",
     "emit",
     "emit_columns",
+    "emit_properties",
     "finite_float",
     "float_list",
     "interval_float",
+    "one_line",
     "parse_number",
     "positive_float",
     "positive_int",
@@ -108,6 +110,11 @@ def add_cache_argument(p: argparse.ArgumentParser) -> None:
         "left its entries in the cache folder (MUMODEL_CACHE_DIR, default the user's cache "
         "folder for mumodel; MUMODEL_NO_CACHE=1 turns it off)",
     )
+
+
+def one_line(text: object) -> str:
+    """``text`` on one line, its runs of white space as single spaces."""
+    return " ".join(str(text).split())
 
 
 def finite_float(name: str) -> Any:
@@ -232,15 +239,8 @@ UNSET = {
 METAVARS = {"force-cap": "X", "samples": "K", "ess": "E", "rolling": "R"}
 
 
-FLAGS = {
-    "grains": "--grains",
-    "mass": "--mass",
-    "overweight": "--overweight",
-    "mu": "--mu",
-    "sigma": "--sigma",
-    "b": "--mu-b",
-    "c": "--mu-c",
-}
+FLAGS = {k: f"--{k}" for k in ("grains", "mass", "overweight", "mu", "sigma")}
+FLAGS |= {"b": "--mu-b", "c": "--mu-c"}
 """The option of each parameter the checks of :mod:`mumodel.numeric.limits` name
 (:data:`~mumodel.numeric.limits.PARAMETERS`)."""
 
@@ -659,3 +659,10 @@ def emit(
     rows = list(rows)
     cols: list[list[Any]] = [[r[j] for r in rows] for j in range(len(columns))]
     emit_columns(fmt, columns, cols, payload, header, out, digits)
+
+
+def emit_properties(fmt: str, properties: Mapping[str, Any]) -> None:
+    """``properties`` as a table or CSV of ``property,value`` rows (lists and mappings as
+    text), or as JSON."""
+    rows = [[k, str(v) if isinstance(v, (dict, list)) else v] for k, v in properties.items()]
+    emit(fmt, ["property", "value"], rows, properties)

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from mumodel.numeric.cli.common import add_cache_argument, add_quiet_argument
+from mumodel.numeric.cli.common import add_cache_argument, add_quiet_argument, one_line
 
 __all__ = ["register", "run"]
 
@@ -37,10 +37,6 @@ def register(sub: Any) -> None:
     p.set_defaults(handler=run)
 
 
-def _one_line(text: str) -> str:
-    return " ".join(str(text).split())
-
-
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.errors import ParameterError
     from mumodel.numeric.pool import process_pool, usable_cores
@@ -55,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     try:  # before the seconds of derivation: can files be created there at all?
         check_writable(out)
     except OSError as exc:
-        raise ParameterError(f"--out: cannot write to {out} ({_one_line(str(exc))})") from None
+        raise ParameterError(f"--out: cannot write to {out} ({one_line(str(exc))})") from None
 
     try:
         # the document's section on the differences is the audit's: half of it on a second core
@@ -65,12 +61,12 @@ def run(args: argparse.Namespace) -> int:
             out, pdf=args.pdf, config=LatexConfig(mul_symbol=args.mul), quiet=args.quiet
         )
     except VerificationError as exc:
-        print(f"mumodel: error: {_one_line(str(exc))}", file=sys.stderr)
+        print(f"mumodel: error: {one_line(str(exc))}", file=sys.stderr)
         return 1
     except OSError as exc:
-        raise ParameterError(f"--out: cannot write to {out} ({_one_line(str(exc))})") from exc
+        raise ParameterError(f"--out: cannot write to {out} ({one_line(str(exc))})") from exc
     if args.pdf and result.pdf is None:
-        print(f"mumodel: error: {_one_line(result.message)}", file=sys.stderr)
+        print(f"mumodel: error: {one_line(result.message)}", file=sys.stderr)
         return 1
     print(result.message)
     return 0

@@ -49,24 +49,18 @@ def register(sub: Any) -> None:
         "stderr when it is a terminal; --quiet silences it.",
     )
     add_options(p, "ensemble", {"configs": FIG2.configs, "grains": FIG2.grains})
-    p.add_argument(
-        "--mu-range",
-        nargs=2,
-        type=finite_float("mu-range"),
-        metavar=("LO", "HI"),
-        default=list(FIG2.mu_range),
-        help="uniform range of mu_{i,i+1}, 0 <= LO <= HI < tan(alpha) "
-        f"(default {FIG2.mu_range[0]:g} {FIG2.mu_range[1]:g})",
-    )
-    p.add_argument(
-        "--sigma-range",
-        nargs=2,
-        type=finite_float("sigma-range"),
-        metavar=("LO", "HI"),
-        default=list(FIG2.sigma_range),
-        help="uniform range of sigma_i, 0 <= LO <= HI < eta(mu LO) "
-        f"(default {FIG2.sigma_range[0]:g} {FIG2.sigma_range[1]:g})",
-    )
+    for name, coefficient, (lo, hi), rule in (
+        ("mu", "mu_{i,i+1}", FIG2.mu_range, "0 <= LO <= HI < tan(alpha)"),
+        ("sigma", "sigma_i", FIG2.sigma_range, "0 <= LO <= HI < eta(mu LO)"),
+    ):
+        p.add_argument(
+            f"--{name}-range",
+            nargs=2,
+            type=finite_float(f"{name}-range"),
+            metavar=("LO", "HI"),
+            default=[lo, hi],
+            help=f"uniform range of {coefficient}, {rule} (default {lo:g} {hi:g})",
+        )
     add_options(p, "ensemble", {"alpha": FIG2.alpha_deg})
     p.add_argument(
         "--mass",

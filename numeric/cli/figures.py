@@ -8,7 +8,7 @@ from typing import Any
 from mumodel.numeric.cli.common import add_apparent_argument, add_quiet_argument, seed_int
 from mumodel.numeric.formats import FIGURE_FORMATS
 
-__all__ = ["figure_list", "format_list", "register"]
+__all__ = ["add_format_argument", "figure_list", "format_list", "register"]
 
 _NAMES = ", ".join(FIGURE_FORMATS)
 
@@ -24,6 +24,16 @@ def format_list(text: str) -> list[str]:
         if s not in FIGURE_FORMATS:
             raise argparse.ArgumentTypeError(f"format must be among {_NAMES} (got {s!r})")
     return list(dict.fromkeys(items))
+
+
+def add_format_argument(p: argparse.ArgumentParser) -> None:
+    """``--format``: the figures' image formats (``figures`` and ``reproduce``)."""
+    p.add_argument(
+        "--format",
+        type=format_list,
+        default=["png", "pdf"],
+        help=f"figure formats, comma-separated, among {_NAMES} (default png,pdf)",
+    )
 
 
 def figure_list(text: str) -> list[str]:
@@ -64,12 +74,7 @@ def register(sub: Any) -> None:
         "not give what the paper describes. Files appear only when every figure succeeded.",
     )
     p.add_argument("--out", default="mumodel-figures", help="output folder (default %(default)s)")
-    p.add_argument(
-        "--format",
-        type=format_list,
-        default=["png", "pdf"],
-        help=f"comma-separated, among {_NAMES} (default png,pdf)",
-    )
+    add_format_argument(p)
     p.add_argument(
         "--only",
         type=figure_list,

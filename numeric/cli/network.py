@@ -3,11 +3,16 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import FORMATS, add_options, add_quiet_argument, emit
-from mumodel.numeric.cli.sample import add_chain_arguments, spec_from_args
+from mumodel.numeric.cli.common import (
+    FORMATS,
+    add_options,
+    add_quiet_argument,
+    emit,
+    emit_properties,
+)
+from mumodel.numeric.cli.sample import add_chain_arguments, convergence_status, spec_from_args
 from mumodel.numeric.network import QUANTITIES
 from mumodel.numeric.paper import ENVELOPE
 from mumodel.numeric.sampling.measure import ALGORITHM, NETWORK_MEASURE
@@ -168,8 +173,7 @@ def _summary(pk: Any, torque: bool, rolling: float | None) -> dict[str, Any]:
 def run_info(args: argparse.Namespace) -> int:
     pk = _read(args)
     s = _summary(pk, args.torque, args.rolling)
-    rows = [[k, v if not isinstance(v, (dict, list)) else str(v)] for k, v in s.items()]
-    emit(args.format, ["property", "value"], rows, s)
+    emit_properties(args.format, s)
     return 0
 
 
@@ -197,7 +201,6 @@ def run_envelope(args: argparse.Namespace) -> int:
         + "forces in g"
     )
     emit(args.format, cols, rows, payload, header)
-    sys.stdout.flush()
     return 0
 
 
@@ -279,12 +282,9 @@ def run_sample(args: argparse.Namespace) -> int:
         f"forces in g{fixed}"
     )
     emit(args.format, cols, rows, payload, header)
-    if not bad:
-        return 0
-    sys.stdout.flush()
-    sys.stderr.write(f"mumodel: not converged: {', '.join(bad)}; draw more (--samples, --ess, "
-                     "--max-steps)\n")  # fmt: skip
-    return 1
+    return convergence_status(
+        not bad, f"{', '.join(bad)}; draw more (--samples, --ess, --max-steps)"
+    )
 
 
 def run_draw(args: argparse.Namespace) -> int:

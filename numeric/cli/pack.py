@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import FORMATS, add_options, emit, seed_int
+from mumodel.numeric.cli.common import FORMATS, add_options, emit_properties, seed_int
 
 __all__ = ["register"]
 
@@ -97,6 +97,5 @@ def run(args: argparse.Namespace) -> int:
         write_plain(net, stage.stage)
         write_engine_forces(net, result.normal, result.tangential, stage.path(ENGINE_FORCES))
         write_json(stage.path("pour.json"), record)
-    rows = [[k, v] for k, v in summary.items()]
-    emit(args.format, ["property", "value"], rows, summary)
+    emit_properties(args.format, summary)
     return 0

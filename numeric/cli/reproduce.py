@@ -24,13 +24,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from mumodel.numeric.cli.common import add_cache_argument, add_quiet_argument
-from mumodel.numeric.cli.figures import figure_list, format_list
-from mumodel.numeric.formats import FIGURE_FORMATS
+from mumodel.numeric.cli.common import add_cache_argument, add_quiet_argument, one_line
+from mumodel.numeric.cli.figures import add_format_argument, figure_list
 
 __all__ = ["PARTS", "ReproduceResult", "register", "reproduce", "summary_markdown"]
 
 PARTS = ("derivation", "audit", "figures")
+
+ENTRY_FIELDS = ("id", "source", "printed", "derived", "status", "detail")
+"""The fields of an audit entry in ``summary.json``."""
 
 
 @dataclass
@@ -47,16 +49,12 @@ class ReproduceResult:
     skipped: list[str] = field(default_factory=list)
 
 
-def _cell(value: object) -> str:
-    return " ".join(str(value).split())
-
-
-def _bullet(origin: str, e: Any, attr: str) -> str:
-    detail = _cell(getattr(e, "detail", ""))
+def _bullet(origin: str, e: Any) -> str:
+    detail = one_line(getattr(e, "detail", ""))
     detail = detail[:1].upper() + detail[1:]
     text = (
-        f"- **{_cell(e.id)}** ({_cell(e.source)}; {origin}). Paper: {_cell(e.printed)}. "
-        f"Model: {_cell(getattr(e, attr, ''))}." + (f" {detail}." if detail else "")
+        f"- **{one_line(e.id)}** ({one_line(e.source)}; {origin}). Paper: {one_line(e.printed)}. "
+        f"Model: {one_line(getattr(e, 'derived', ''))}." + (f" {detail}." if detail else "")
     )
     return text.replace("..", ".")
 
@@ -65,7 +63,7 @@ _SENTENCE_END = re.compile(r"(?<!\beq)(?<!\bSec)(?<!\bFig)(?<!\bRef)(?<!\bvs)\.\
 
 
 def _first_sentence(text: str, limit: int = 220) -> str:
-    text = _cell(text)
+    text = one_line(text)
     m = _SENTENCE_END.search(text)
     if m is not None and m.start() < limit:
         return text[: m.start() + 1]
@@ -82,8 +80,8 @@ def summary_markdown(res: ReproduceResult) -> str:
 
     opts = FigureOptions()
     audit_ids = {str(getattr(e, "id", "")) for e in res.audit}
-    items: list[tuple[str, Any, str]] = [("audit", e, "derived") for e in res.audit]
-    items += [("figures", f, "derived") for f in res.findings if f.id not in audit_ids]
+    items: list[tuple[str, Any]] = [("audit", e) for e in res.audit]
+    items += [("figures", f) for f in res.findings if f.id not in audit_ids]
     by = {
         s: [t for t in items if getattr(t[1], "status", "") == s]
         for s in ("differs", "agrees", "ambiguous")
@@ -112,16 +110,12 @@ def summary_markdown(res: ReproduceResult) -> str:
     ]
     lines += ["", "## Did not match", ""]
     lines += [_bullet(*t) for t in by["differs"]] or ["Nothing."]
-    lines += ["", "## Matched", ""]
-    lines += [
-        f"- **{_cell(t[1].id)}** ({_cell(t[1].source)}): {_first_sentence(getattr(t[1], t[2]))}"
-        for t in by["agrees"]
-    ] or ["Nothing."]
-    lines += ["", "## Cannot be decided from the paper", ""]
-    lines += [
-        f"- **{_cell(t[1].id)}** ({_cell(t[1].source)}): {_first_sentence(getattr(t[1], t[2]))}"
-        for t in by["ambiguous"]
-    ] or ["Nothing."]
+    for status, title in (("agrees", "Matched"), ("ambiguous", "Cannot be decided from the paper")):
+        lines += ["", f"## {title}", ""]
+        lines += [
+            f"- **{one_line(e.id)}** ({one_line(e.source)}): {_first_sentence(e.derived)}"
+            for _, e in by[status]
+        ] or ["Nothing."]
     lines += ["", "## The full static problem (moment balance)", ""]
     lines += [
         "With an independent tangential force at every contact and the moment balance of every "
@@ -148,7 +142,7 @@ def summary_markdown(res: ReproduceResult) -> str:
         lines.append(
             "- `derivation/`: "
             + ", ".join(f"`{Path(f).name}`" for f in der)
-            + (f". {_cell(res.derivation_message)}" if res.derivation_message else "")
+            + (f". {one_line(res.derivation_message)}" if res.derivation_message else "")
             + ("" if res.pdf else ". No PDF: no TeX engine (pdflatex) was found or --no-pdf.")
         )
     if "audit" in res.skipped:
@@ -265,7 +259,7 @@ def reproduce(
             {
                 "skipped": list(skip),
                 "pdf": res.pdf,
-                "audit": [_entry_dict(e, "derived") for e in res.audit],
+                "audit": [_entry_dict(e) for e in res.audit],
                 "figures": [f.as_dict() for f in res.findings],
             },
         )
@@ -292,18 +286,8 @@ def _draw_figures(
     return list(findings()), captions
 
 
-def _entry_dict(e: Any, attr: str) -> dict[str, str]:
-    return {
-        k: str(getattr(e, a, ""))
-        for k, a in (
-            ("id", "id"),
-            ("source", "source"),
-            ("printed", "printed"),
-            ("derived", attr),
-            ("status", "status"),
-            ("detail", "detail"),
-        )
-    }
+def _entry_dict(e: Any) -> dict[str, str]:
+    return {k: str(getattr(e, k, "")) for k in ENTRY_FIELDS}
 
 
 def _skip_list(text: str) -> list[str]:
@@ -339,13 +323,7 @@ def register(sub: Any) -> None:
         default=None,
         help="figures to draw, e.g. 4,kj (default: all but janssen2d; as mumodel figures --only)",
     )
-    p.add_argument(
-        "--format",
-        type=format_list,
-        default=["png", "pdf"],
-        help=f"figure formats, comma-separated, among {', '.join(FIGURE_FORMATS)} "
-        "(default png,pdf)",
-    )
+    add_format_argument(p)
     add_quiet_argument(p)
     add_cache_argument(p)
     p.set_defaults(handler=run)

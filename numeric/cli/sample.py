@@ -26,7 +26,7 @@ from mumodel.numeric.sampling.measure import (
     SAMPLERS,
 )
 
-__all__ = ["add_chain_arguments", "register", "spec_from_args"]
+__all__ = ["add_chain_arguments", "convergence_status", "register", "spec_from_args"]
 
 DEFAULT_MAX_STEPS = 5_000_000
 
@@ -152,8 +152,14 @@ def run(args: argparse.Namespace) -> int:
 
         sys.stdout.write(table_footer(payload))
     verdict = payload["convergence"]
-    if not verdict["converged"]:
-        sys.stdout.flush()
-        sys.stderr.write(f"mumodel: not converged: {verdict['message']}\n")
-        return 1
-    return 0
+    return convergence_status(verdict["converged"], verdict["message"])
+
+
+def convergence_status(converged: bool, message: str) -> int:
+    """0 for a converged run, else 1 after saying ``message`` on standard error (the results
+    written so far come first)."""
+    if converged:
+        return 0
+    sys.stdout.flush()
+    sys.stderr.write(f"mumodel: not converged: {message}\n")
+    return 1
