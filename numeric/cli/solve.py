@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from dataclasses import fields
 from typing import Any
 
 import numpy as np
@@ -74,14 +75,11 @@ def packing_from_args(args: argparse.Namespace) -> Any:
         from mumodel.numeric.solvers import solve
 
         n = exc.grains
-        head = Packing(*(a[:, :n] if a.ndim == 2 else a for a in _fields(packing)))
+        arrays = (getattr(packing, f.name) for f in fields(packing))
+        head = Packing(*(a[:, :n] if a.ndim == 2 else a for a in arrays))
         solve(head, "iterative").require_admissible()
         raise
     return packing
-
-
-def _fields(packing: Any) -> list[Any]:
-    return [getattr(packing, f) for f in ("mu", "sigma", "alpha", "m", "top_mu", "top_alpha", "P0")]
 
 
 def register(sub: Any) -> None:
