@@ -341,12 +341,15 @@ RANGES["sample"] = {
 """Command (``data``: the columns of ``mumodel fit``'s file) -> option -> its range."""
 
 
-PARAMETERS = {k: k for k in ("grains", "mass", "mu", "sigma", "b", "c")} | {"overweight": "P0"}
+PARAMETERS = {k: k for k in ("grains", "mass", "mu", "mu_w", "sigma", "b", "c")}
+PARAMETERS["overweight"] = "P0"
 """The name of each parameter the checks below report, as the library spells it (the command
 line passes its options instead)."""
 
 
-def check_envelope_load(grains: int, mass: float, p0: float, names: Mapping[str, str]) -> None:
+def check_envelope_load(
+    grains: int, mass: float, p0: float, names: Mapping[str, str] = PARAMETERS
+) -> None:
     """Refuse a column whose load ``p0 + grains * mass`` exceeds :data:`ENVELOPE_LOAD_MAX`, or
     whose grains weigh less than :data:`ENVELOPE_LOAD_RATIO_MIN` of the overweight.
 
@@ -418,7 +421,7 @@ def check_static_problem(problem: Any, cones: Sequence[str]) -> None:
         if not problem.torque:
             raise ParameterError("rolling needs the moment balance (torque=True)")
     mass = np.asarray(problem.mass, dtype=np.float64)
-    check_envelope_load(mass.size, float(np.mean(mass)), float(problem.P0), PARAMETERS)
+    check_envelope_load(mass.size, float(np.mean(mass)), float(problem.P0))
 
 
 class ChainRangeError(ParameterError):
@@ -429,7 +432,9 @@ class ChainRangeError(ParameterError):
         self.grains = grains
 
 
-def check_profile(mu0: float, b: float, c: float, grains: int, names: Mapping[str, str]) -> None:
+def check_profile(
+    mu0: float, b: float, c: float, grains: int, names: Mapping[str, str] = PARAMETERS
+) -> None:
     """Refuse a profile ``mu0 + b exp(-c i)`` that leaves ``[0, COEFF_MAX]`` at some contact.
 
     The message names the option (``names["b"]``, ``names["c"]``) and the contact.
@@ -531,8 +536,11 @@ def check_force_range(p: Packing, names: Mapping[str, str] = PARAMETERS) -> None
     )
 
 
-def check_kj_range(mu: Array, mu_w: Array, alpha: float) -> None:
-    """Refuse (mu, mu_w) where k_J or a Janssen length leaves the double range.
+def check_kj_range(
+    mu: Array, mu_w: Array, alpha: float, names: Mapping[str, str] = PARAMETERS
+) -> None:
+    """Refuse (mu, mu_w) where k_J or a Janssen length leaves the double range; the messages
+    name ``names["mu"]`` and ``names["mu_w"]``.
 
     Needs ``0 <= mu < tan(alpha)`` with ``vartheta = sin(alpha) - mu cos(alpha) > 0`` after
     rounding, and ``mu_w >= max(eta/zeta, 1/(vartheta zeta))/(2 FORCE_MAX)`` (and
@@ -546,7 +554,7 @@ def check_kj_range(mu: Array, mu_w: Array, alpha: float) -> None:
     if not np.all(ok):
         bad = float(mu[~ok][0])
         raise ParameterError(
-            f"--mu = {bad!r} is tan(alpha) = {math.tan(alpha)!r} to rounding: vartheta = "
+            f"{names['mu']} = {bad!r} is tan(alpha) = {math.tan(alpha)!r} to rounding: vartheta = "
             "sin(alpha) - mu cos(alpha) must be > 0"
         )
     zeta = float(kern.zeta(alpha))
@@ -555,7 +563,7 @@ def check_kj_range(mu: Array, mu_w: Array, alpha: float) -> None:
         small = mu_w < low[j]
         if np.any(small):
             raise ParameterError(
-                f"--mu-w must be >= {low[j]:.3g} at mu = {mu[j]:g} (got "
+                f"{names['mu_w']} must be >= {low[j]:.3g} at mu = {mu[j]:g} (got "
                 f"{float(mu_w[small][0]):g}): the Janssen lengths d/(2 mu_w k_J) must stay "
                 f"below {FORCE_MAX:g} d"
             )

@@ -240,7 +240,7 @@ METAVARS = {"force-cap": "X", "samples": "K", "ess": "E", "rolling": "R"}
 
 
 FLAGS = {k: f"--{k}" for k in ("grains", "mass", "overweight", "mu", "sigma")}
-FLAGS |= {"b": "--mu-b", "c": "--mu-c"}
+FLAGS |= {"b": "--mu-b", "c": "--mu-c", "mu_w": "--mu-w"}
 """The option of each parameter the checks of :mod:`mumodel.numeric.limits` name
 (:data:`~mumodel.numeric.limits.PARAMETERS`)."""
 

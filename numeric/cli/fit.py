@@ -49,7 +49,8 @@ def register(sub: Any) -> None:
     }, {"mass": f"the largest filled mass may need at most {FIT_GRAINS_MAX} grains"})  # fmt: skip
     add_apparent_argument(p)
     add_options(p, "fit", {"sigma": None}, {
-        "sigma": "fixed (homogeneous: instead of fitting it; profile: required unless --fit-sigma)"
+        "sigma": "held fixed when given (homogeneous: instead of fitting it; profile: "
+        "required unless --fit-sigma)"
     })  # fmt: skip
     p.add_argument("--fit-sigma", action="store_true", help="profile: fit sigma as well")
     p.add_argument("--format", default="table", choices=("table", "json"))

@@ -41,7 +41,7 @@ def register(sub: Any) -> None:
         "mu": 0.5,
         "load": None,
         "max-steps": 200_000,
-    }, {"mu": "of every contact (grains, floor, walls, piston)"})  # fmt: skip
+    }, {"mu": "the same at every contact (grains, floor, walls, piston)"})  # fmt: skip
     p.add_argument(
         "--seed",
         type=seed_int("--seed"),
