@@ -43,8 +43,8 @@ def register(sub: Any) -> None:
         "does not grow with the number of configurations, and no result depends on the "
         "chunk size or the number of workers. Quantiles are exact while the "
         "K*N values fit 64 MiB, else from a fixed-bin histogram per depth (its bin width, the "
-        "resolution, is reported). Caps: --grains <= 100000, --configs <= 10^9, bins x grains "
-        "<= 4194304 counters (fewer bins are used beyond), mass and overweight such that no "
+        "resolution, is reported). Caps: as stated per option, bins x grains <= 4194304 "
+        "counters (fewer bins are used beyond), mass and overweight such that no "
         "apparent mass can exceed 1e300 g (the error states the bound). Progress goes to "
         "stderr when it is a terminal; --quiet silences it.",
     )
