@@ -30,7 +30,7 @@ Examples
 ... )
 Traceback (most recent call last):
 ...
-mumodel.numeric.errors.ParameterError: --overweight must lie in [0, 1.11e+299] for these ...
+mumodel.numeric.errors.ParameterError: P0 must lie in [0, 1.11e+299] for these ...
 """
 
 from __future__ import annotations
@@ -54,6 +54,8 @@ __all__ = [
     "DATA_MASS_MAX",
     "DATA_MAX_BYTES",
     "DATA_MAX_ROWS",
+    "ENSEMBLE_CONFIGS_MAX",
+    "ENSEMBLE_GRAINS_MAX",
     "ENVELOPE_COEFF_MAX",
     "ENVELOPE_GRAINS_MAX",
     "ENVELOPE_LOAD_MAX",
@@ -69,6 +71,7 @@ __all__ = [
     "PACK_STEPS_MAX",
     "PACK_WIDTH_MAX",
     "PAPER_MAX_BYTES",
+    "PARAMETERS",
     "RANGES",
     "SOLVE_GRAINS_MAX",
     "ChainRangeError",
@@ -180,6 +183,13 @@ apparent mass and uncertainty of the data; the smallest uncertainty is its inver
 residuals then stay below 10^60 and their squares, summed over :data:`DATA_MAX_ROWS` rows,
 below 10^126: chi-square, the Jacobian's normal equations and the covariance are finite."""
 
+ENSEMBLE_GRAINS_MAX = 100_000
+"""Grains of ``mumodel ensemble``: the per-depth output (every format) is built in memory,
+about 1 KiB per depth, so this keeps the whole run well under 1 GiB."""
+
+ENSEMBLE_CONFIGS_MAX = 10**9
+"""Configurations of ``mumodel ensemble`` (a bound on the run time; memory does not grow)."""
+
 DATA_MAX_BYTES = 64 * 2**20
 """Largest data file of ``mumodel fit`` (64 MiB), counted in the bytes actually read, so
 pipes and devices are capped like files."""
@@ -223,9 +233,7 @@ class Interval:
             x = float(value)  # type: ignore[arg-type]
         except (TypeError, ValueError):
             return False
-        low = x > self.lo if self.lo_open else x >= self.lo
-        high = x < self.hi if self.hi_open else x <= self.hi
-        return low and high  # False for NaN
+        return self.first_outside(np.array([x])) is None  # NaN lies outside
 
     def first_outside(self, values: NDArray[np.float64]) -> int | None:
         """Index of the first of ``values`` outside the interval (NaN included), or ``None``."""
@@ -297,6 +305,14 @@ RANGES: dict[str, dict[str, Interval]] = {
         "uncertainty": Interval(1.0 / DATA_MASS_MAX, DATA_MASS_MAX, unit="g"),
     },
     "kj": {"alpha": _ALPHA},
+    "ensemble": {
+        "configs": Interval(1, ENSEMBLE_CONFIGS_MAX, integer=True),
+        "grains": Interval(1, ENSEMBLE_GRAINS_MAX, integer=True),
+        "alpha": _ALPHA,
+        "bins": Interval(2, 10**6, integer=True),
+        "chunk": Interval(1, 10**9, integer=True),
+    },
+    "check-formula": {"timeout": Interval(1.0, 3600.0)},
 }
 RANGES["network"] = {
     "mu": _ENVELOPE_COEFF,
@@ -325,7 +341,15 @@ RANGES["sample"] = {
 """Command (``data``: the columns of ``mumodel fit``'s file) -> option -> its range."""
 
 
-def check_envelope_load(grains: int, mass: float, p0: float, names: Mapping[str, str]) -> None:
+PARAMETERS = {k: k for k in ("grains", "mass", "mu", "mu_w", "sigma", "b", "c")}
+PARAMETERS["overweight"] = "P0"
+"""The name of each parameter the checks below report, as the library spells it (the command
+line passes its options instead)."""
+
+
+def check_envelope_load(
+    grains: int, mass: float, p0: float, names: Mapping[str, str] = PARAMETERS
+) -> None:
     """Refuse a column whose load ``p0 + grains * mass`` exceeds :data:`ENVELOPE_LOAD_MAX`, or
     whose grains weigh less than :data:`ENVELOPE_LOAD_RATIO_MIN` of the overweight.
 
@@ -397,8 +421,7 @@ def check_static_problem(problem: Any, cones: Sequence[str]) -> None:
         if not problem.torque:
             raise ParameterError("rolling needs the moment balance (torque=True)")
     mass = np.asarray(problem.mass, dtype=np.float64)
-    check_envelope_load(mass.size, float(np.mean(mass)), float(problem.P0),
-                        {"mass": "mass", "overweight": "P0"})  # fmt: skip
+    check_envelope_load(mass.size, float(np.mean(mass)), float(problem.P0))
 
 
 class ChainRangeError(ParameterError):
@@ -409,10 +432,9 @@ class ChainRangeError(ParameterError):
         self.grains = grains
 
 
-_NAMES = {"overweight": "--overweight", "mass": "--mass", "grains": "--grains"}
-
-
-def check_profile(mu0: float, b: float, c: float, grains: int, names: Mapping[str, str]) -> None:
+def check_profile(
+    mu0: float, b: float, c: float, grains: int, names: Mapping[str, str] = PARAMETERS
+) -> None:
     """Refuse a profile ``mu0 + b exp(-c i)`` that leaves ``[0, COEFF_MAX]`` at some contact.
 
     The message names the option (``names["b"]``, ``names["c"]``) and the contact.
@@ -461,20 +483,21 @@ def _log_abs(x: Array, floor: float = 1e-300) -> Array:
     return np.log(np.maximum(np.abs(x), floor))
 
 
-def check_force_range(p: Packing, names: Mapping[str, str] | None = None) -> None:
+def check_force_range(p: Packing, names: Mapping[str, str] = PARAMETERS) -> None:
     """Refuse parameters whose largest force would exceed :data:`FORCE_MAX` (module docstring).
 
-    Works on the recursion's gains and sources in logarithms, before any solve.  Only the
-    first configuration is checked when all share their parameters; otherwise every row.
+    The messages name ``names[key]`` for ``grains``, ``mass``, ``overweight``, ``mu`` and
+    ``sigma``: the parameters by default, the options on the command line.  Works on the
+    recursion's gains and sources in logarithms, before any solve.  Only the first
+    configuration is checked when all share their parameters; otherwise every row.
     """
-    nm = {**_NAMES, **(names or {})}
     source, gain = recursion_coefficients(p)
     bad = ~(np.isfinite(source) & np.isfinite(gain))
     if np.any(bad):
         k, i = (int(v) for v in np.argwhere(bad)[0])
         raise ParameterError(
             f"the vertical balance of grain {i} is singular (theta + sigma vartheta = 0 at "
-            f"contact ({i},{i + 1}), configuration {k}): change --sigma or --mu"
+            f"contact ({i},{i + 1}), configuration {k}): change {names['sigma']} or {names['mu']}"
         )
     # scale of every reported force relative to P: N, theta P, mu P, sigma N, moments
     coeff = max(float(np.max(p.mu)), float(np.max(p.top_mu)), 1.0)
@@ -495,26 +518,29 @@ def check_force_range(p: Packing, names: Mapping[str, str] | None = None) -> Non
         row = np.max(cg, axis=0)
         n_ok = int(np.argmax(row > CHAIN_LOG_MAX))
         raise ChainRangeError(
-            f"{nm['grains']} must be <= {max(n_ok, 1)} for these friction and angle values "
+            f"{names['grains']} must be <= {max(n_ok, 1)} for these friction and angle values "
             f"(got {p.shape[1]}): the chain multiplies forces by more than e^{CHAIN_LOG_MAX:g}",
             max(n_ok, 1),
         )
     if over_part > half:
         bound = math.exp(half - chain)
         raise ParameterError(
-            f"{nm['overweight']} must lie in [0, {bound:.3g}] for these parameters (got "
+            f"{names['overweight']} must lie in [0, {bound:.3g}] for these parameters (got "
             f"{p0:g}): every force must stay below {FORCE_MAX:g} g"
         )
     m = float(np.max(p.m))
     bound = m * math.exp(half - mass_part)
     raise ParameterError(
-        f"{nm['mass']} must lie in (0, {bound:.3g}] for these parameters (got {m:g}): every "
+        f"{names['mass']} must lie in (0, {bound:.3g}] for these parameters (got {m:g}): every "
         f"force must stay below {FORCE_MAX:g} g"
     )
 
 
-def check_kj_range(mu: Array, mu_w: Array, alpha: float) -> None:
-    """Refuse (mu, mu_w) where k_J or a Janssen length leaves the double range.
+def check_kj_range(
+    mu: Array, mu_w: Array, alpha: float, names: Mapping[str, str] = PARAMETERS
+) -> None:
+    """Refuse (mu, mu_w) where k_J or a Janssen length leaves the double range; the messages
+    name ``names["mu"]`` and ``names["mu_w"]``.
 
     Needs ``0 <= mu < tan(alpha)`` with ``vartheta = sin(alpha) - mu cos(alpha) > 0`` after
     rounding, and ``mu_w >= max(eta/zeta, 1/(vartheta zeta))/(2 FORCE_MAX)`` (and
@@ -528,7 +554,7 @@ def check_kj_range(mu: Array, mu_w: Array, alpha: float) -> None:
     if not np.all(ok):
         bad = float(mu[~ok][0])
         raise ParameterError(
-            f"--mu = {bad!r} is tan(alpha) = {math.tan(alpha)!r} to rounding: vartheta = "
+            f"{names['mu']} = {bad!r} is tan(alpha) = {math.tan(alpha)!r} to rounding: vartheta = "
             "sin(alpha) - mu cos(alpha) must be > 0"
         )
     zeta = float(kern.zeta(alpha))
@@ -537,7 +563,7 @@ def check_kj_range(mu: Array, mu_w: Array, alpha: float) -> None:
         small = mu_w < low[j]
         if np.any(small):
             raise ParameterError(
-                f"--mu-w must be >= {low[j]:.3g} at mu = {mu[j]:g} (got "
+                f"{names['mu_w']} must be >= {low[j]:.3g} at mu = {mu[j]:g} (got "
                 f"{float(mu_w[small][0]):g}): the Janssen lengths d/(2 mu_w k_J) must stay "
                 f"below {FORCE_MAX:g} d"
             )

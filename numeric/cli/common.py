@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import io
 import json
 import math
 import sys
@@ -35,19 +36,24 @@ from mumodel.numeric.number_rule import (
 )
 
 __all__ = [
+    "FLAGS",
     "FORMATS",
+    "OPTIONS",
     "Broadcast",
     "Records",
     "add_apparent_argument",
+    "add_cache_argument",
+    "add_options",
     "add_quiet_argument",
-    "bounded_float",
     "emit",
     "emit_columns",
+    "emit_properties",
     "finite_float",
     "float_list",
     "interval_float",
-    "nonneg_float",
+    "one_line",
     "parse_number",
+    "positive_float",
     "positive_int",
     "ranged",
     "render_table",
@@ -86,7 +92,7 @@ def add_apparent_argument(p: argparse.ArgumentParser) -> None:
     )
 
 
-def add_quiet_argument(p: argparse.ArgumentParser) -> None:
+def add_quiet_argument(p: Any) -> None:
     """``--quiet``: no progress bar (progress goes to standard error, only on a terminal)."""
     p.add_argument(
         "--quiet",
@@ -106,6 +112,11 @@ def add_cache_argument(p: argparse.ArgumentParser) -> None:
     )
 
 
+def one_line(text: object) -> str:
+    """``text`` on one line, its runs of white space as single spaces."""
+    return " ".join(str(text).split())
+
+
 def finite_float(name: str) -> Any:
     """argparse type: a finite float; the error names ``name``."""
 
@@ -115,25 +126,40 @@ def finite_float(name: str) -> Any:
     return parse
 
 
-def bounded_float(
-    name: str, lo: float, hi: float, *, lo_open: bool = False, hi_open: bool = False
-) -> Any:
-    """argparse type: a float in the interval from ``lo`` to ``hi`` (open ends on request).
+def positive_float(name: str, zero: bool = False) -> Any:
+    """argparse type: a finite float > 0 (``zero``: >= 0).
 
     Examples
     --------
-    >>> bounded_float("--mu", 0.0, 1e6)("0.5")
-    0.5
-    >>> bounded_float("--mu", 0.0, 1e6)("-1")
+    >>> positive_float("mass")("10")
+    10.0
+    >>> positive_float("mass")("-2")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: mass must be a finite number > 0 (got -2)
+    """
+
+    def parse(text: str) -> float:
+        value = float(parse_number(name, text))
+        if value < 0 or (value == 0 and not zero):
+            raise argparse.ArgumentTypeError(
+                f"{name} must be a finite number {'>=' if zero else '>'} 0 (got {text.strip()})"
+            )
+        return value
+
+    return parse
+
+
+def interval_float(name: str, interval: Interval) -> Any:
+    """argparse type: a float in ``interval``; the error names ``name`` and the interval.
+
+    Examples
+    --------
+    >>> interval_float("--mu", Interval(0.0, 1e6))("-1")
     Traceback (most recent call last):
     ...
     argparse.ArgumentTypeError: --mu must lie in [0, 1e+06] (got -1)
     """
-    return interval_float(name, Interval(lo, hi, lo_open=lo_open, hi_open=hi_open))
-
-
-def interval_float(name: str, interval: Interval) -> Any:
-    """argparse type: a float in ``interval``; the error names ``name`` and the interval."""
 
     def parse(text: str) -> float:
         s = text.strip()
@@ -165,40 +191,96 @@ def ranged(command: str, option: str) -> Any:
     return interval_float(f"--{option}", interval)
 
 
-def nonneg_float(name: str) -> Any:
-    """argparse type: a finite float >= 0."""
+OPTIONS: dict[str, str] = {
+    "grains": "number of grains",
+    "mass": "grain mass",
+    "alpha": "contact angle",
+    "mu": "friction coefficient",
+    "mu-b": "profile amplitude b",
+    "mu-c": "profile decay c",
+    "sigma": "wall friction",
+    "overweight": "P0 (normal force of the top contact)",
+    "top-mu": "friction of the top contact",
+    "top-alpha": "angle of the top contact",
+    "mu-max": "Coulomb bound of the contacts",
+    "sigma-max": "Coulomb bound of the walls",
+    "top-mu-max": "friction bound of the top contact",
+    "rolling": "rolling resistance R",
+    "force-cap": "the largest magnitude X of every force coordinate",
+    "chains": "independent chains",
+    "samples": "recorded draws per chain",
+    "ess": "target E of bulk and tail ESS (with R-hat <= 1.01)",
+    "max-steps": "step cap",
+    "workers": "worker processes",
+    "width": "inner width of the box",
+    "polydispersity": "relative spread p of the radii (uniform in r(1-p) to r(1+p))",
+    "load": "a piston on top pressing with this load",
+    "density": "mass per unit area for grains without a mass",
+    "gap": "contacts found from the geometry when contacts.csv is absent: gaps up to this",
+    "configs": "configurations K",
+    "bins": "histogram bins per depth",
+    "chunk": "configurations per chunk",
+    "timeout": "hard bound in seconds on all work on the formula",
+}
+"""The words of every ranged option's help, the same for every command that takes it;
+:func:`add_options` adds its range (:data:`~mumodel.numeric.limits.RANGES`), the command's
+note and the default."""
 
-    def parse(text: str) -> float:
-        value = float(parse_number(name, text))
-        if value < 0:
-            raise argparse.ArgumentTypeError(f"{name} must be >= 0 (got {text.strip()})")
-        return value
+UNSET = {
+    "top-mu": "the bulk mu",
+    "top-alpha": "--alpha",
+    "top-mu-max": "--mu-max",
+    "load": "no piston",
+    "gap": "1e-3",
+    "rolling": "no rolling resistance",
+}
+"""What an option that defaults to ``None`` stands for, where it stands for something."""
 
-    return parse
+METAVARS = {"force-cap": "X", "samples": "K", "ess": "E", "rolling": "R"}
 
 
-def positive_float(name: str) -> Any:
-    """argparse type: a finite float > 0.
+FLAGS = {k: f"--{k}" for k in ("grains", "mass", "overweight", "mu", "sigma")}
+FLAGS |= {"b": "--mu-b", "c": "--mu-c", "mu_w": "--mu-w"}
+"""The option of each parameter the checks of :mod:`mumodel.numeric.limits` name
+(:data:`~mumodel.numeric.limits.PARAMETERS`)."""
+
+
+def _shown(value: Any) -> str:
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def add_options(
+    p: Any, command: str, defaults: Mapping[str, Any], notes: Mapping[str, str] | None = None
+) -> None:
+    """Add ``--NAME`` for each NAME of ``defaults`` (NAME -> its default) to ``p``.
+
+    The type and the range are those of ``RANGES[command][NAME]``; the help is the words of
+    :data:`OPTIONS`, the range, ``notes[NAME]`` and the default.  A command's options are
+    declared here once, however many commands take them.
 
     Examples
     --------
-    >>> positive_float("mass")("10")
-    10.0
-    >>> positive_float("mass")("-2")
-    Traceback (most recent call last):
-    ...
-    argparse.ArgumentTypeError: mass must be a finite number > 0 (got -2)
+    >>> p = argparse.ArgumentParser()
+    >>> add_options(p, "kj", {"alpha": 45.0})
+    >>> p.parse_args(["--alpha", "30"]).alpha, p._actions[-1].help
+    (30.0, 'contact angle, in (0, 90) degrees (default 45)')
     """
-
-    def parse(text: str) -> float:
-        value = float(parse_number(name, text))
-        if value <= 0:
-            raise argparse.ArgumentTypeError(
-                f"{name} must be a finite number > 0 (got {text.strip()})"
-            )
-        return value
-
-    return parse
+    for name, default in defaults.items():
+        interval = RANGES[command][name]
+        text = f"{OPTIONS[name]}, {'' if interval.integer else 'in '}{interval}"
+        if notes and name in notes:
+            text += f"; {notes[name]}"
+        if default is not None:
+            text += f" (default {_shown(default)})"
+        elif name in UNSET:
+            text += f" (default: {UNSET[name]})"
+        p.add_argument(
+            f"--{name}",
+            type=ranged(command, name),
+            default=default,
+            metavar=METAVARS.get(name),
+            help=text,
+        )
 
 
 def positive_int(name: str, maximum: int | None = None, minimum: int = 1) -> Any:
@@ -283,7 +365,7 @@ def _fmt(value: Any, digits: int = 10) -> str:
 
 
 def render_table(columns: Sequence[str], rows: Sequence[Sequence[Any]], digits: int = 10) -> str:
-    """Right-aligned plain-text table.
+    """The right-aligned plain-text table :func:`emit` writes, as one string.
 
     Examples
     --------
@@ -291,11 +373,9 @@ def render_table(columns: Sequence[str], rows: Sequence[Sequence[Any]], digits: 
     a    b
     1  2.5
     """
-    cells = [[_fmt(v, digits) for v in row] for row in rows]
-    widths = [max(len(c), *(len(r[j]) for r in cells)) for j, c in enumerate(columns)]
-    lines = ["  ".join(c.rjust(w) for c, w in zip(columns, widths, strict=True)).rstrip()]
-    lines += ["  ".join(v.rjust(w) for v, w in zip(r, widths, strict=True)) for r in cells]
-    return "\n".join(lines)
+    buf = io.StringIO()
+    emit("table", columns, rows, {}, out=buf, digits=digits)
+    return buf.getvalue().removesuffix("\n")
 
 
 _CHUNK = 8192
@@ -352,12 +432,13 @@ def _column_chunks(columns: Sequence[Any], n: int) -> Iterator[list[list[Any]]]:
 
 
 class Records:
-    """A JSON list of records ``{name: value}`` built one at a time from equal-length columns.
+    """A JSON list of records ``{name: value}`` from equal-length columns, written one record
+    at a time by :func:`write_json_stream`.
 
     Examples
     --------
-    >>> list(Records({"a": np.array([1.0, 2.0])}))
-    [{'a': 1.0}, {'a': 2.0}]
+    >>> len(Records({"a": np.array([1.0, 2.0])}))
+    2
     """
 
     def __init__(self, columns: Mapping[str, Any]) -> None:
@@ -368,13 +449,6 @@ class Records:
 
     def __len__(self) -> int:
         return self.n
-
-    def __iter__(self) -> Iterator[dict[str, Any]]:
-        names = list(self.columns)
-        for start in range(0, self.n, _CHUNK):
-            parts = [self.columns[k][start : start + _CHUNK].tolist() for k in names]
-            for row in zip(*parts, strict=True):
-                yield dict(zip(names, row, strict=True))
 
 
 def _nonfinite_where(obj: Any, path: str) -> str | None:
@@ -417,10 +491,6 @@ def _nonfinite_where(obj: Any, path: str) -> str | None:
 def require_finite(obj: Any, what: str) -> None:
     """Raise :class:`InternalError` at the first non-finite float of ``obj`` (a payload, a
     column), so that a command can check its output before it writes any file."""
-    _refuse_nonfinite(obj, what)
-
-
-def _refuse_nonfinite(obj: Any, what: str) -> None:
     where = _nonfinite_where(obj, "")
     if where is not None:
         raise InternalError(
@@ -443,7 +513,7 @@ def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
     """Write ``obj`` as JSON laid out like ``json.dumps(obj, indent=2)``, piece by piece.
 
     NumPy arrays are written in chunks, so a large payload is never one string.  Call
-    :func:`_refuse_nonfinite` first: this writer assumes finite floats.
+    :func:`require_finite` first: this writer assumes finite floats.
 
     Examples
     --------
@@ -530,7 +600,7 @@ def emit_columns(
     if fmt not in FORMATS:
         raise ParameterError(f"format must be one of {', '.join(FORMATS)} (got {fmt!r})")
     if fmt == "json":
-        _refuse_nonfinite(payload, "the JSON field")
+        require_finite(payload, "the JSON field")
         write_json_stream(payload, stream)
         stream.write("\n")
         return
@@ -539,7 +609,7 @@ def emit_columns(
     if any(len(c) != n for c in cols):
         raise InternalError("internal error: output columns of different lengths")
     for name, col in zip(names, cols, strict=True):
-        _refuse_nonfinite(col, f"the column {name} at row")
+        require_finite(col, f"the column {name} at row")
     if fmt == "csv":
         w = csv.writer(stream, lineterminator="\n")
         w.writerow(names)
@@ -569,8 +639,10 @@ def emit(
     rows: Iterable[Sequence[Any]],
     payload: Mapping[str, Any],
     header: str = "",
+    out: TextIO | None = None,
+    digits: int = 10,
 ) -> None:
-    """Write ``rows`` as a table or CSV, or ``payload`` as JSON, to standard output.
+    """Write ``rows`` as a table or CSV, or ``payload`` as JSON, to ``out`` (standard output).
 
     The rows are transposed into columns and written by :func:`emit_columns` (finite numbers
     only, streamed).
@@ -582,8 +654,15 @@ def emit(
     1,0.5
     """
     if fmt == "json":
-        emit_columns(fmt, columns, [], payload, header)
+        emit_columns(fmt, columns, [], payload, header, out)
         return
     rows = list(rows)
     cols: list[list[Any]] = [[r[j] for r in rows] for j in range(len(columns))]
-    emit_columns(fmt, columns, cols, payload, header)
+    emit_columns(fmt, columns, cols, payload, header, out, digits)
+
+
+def emit_properties(fmt: str, properties: Mapping[str, Any]) -> None:
+    """``properties`` as a table or CSV of ``property,value`` rows (lists and mappings as
+    text), or as JSON."""
+    rows = [[k, str(v) if isinstance(v, (dict, list)) else v] for k, v in properties.items()]
+    emit(fmt, ["property", "value"], rows, properties)

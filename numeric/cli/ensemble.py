@@ -7,13 +7,15 @@ import math
 import sys
 from typing import Any, TextIO
 
+import numpy as np
+
 from mumodel.numeric.cli.common import (
     FORMATS,
     add_apparent_argument,
-    emit,
+    add_options,
+    emit_columns,
     finite_float,
     float_list,
-    nonneg_float,
     positive_float,
     positive_int,
     seed_int,
@@ -22,16 +24,9 @@ from mumodel.numeric.paper import FIG2
 from mumodel.numeric.pool import MAX_WORKERS
 from mumodel.numeric.progress import tqdm_bar
 
-__all__ = ["MAX_CLI_CONFIGS", "MAX_CLI_GRAINS", "Progress", "register"]
+__all__ = ["Progress", "register"]
 
 _DEFAULT_LEVELS = "0.05,0.25,0.5,0.75,0.95"
-
-MAX_CLI_GRAINS = 100_000
-"""Grains on the command line: the per-depth output (every format) is built in memory, about
-1 KiB per depth, so this keeps the whole run well under 1 GiB."""
-
-MAX_CLI_CONFIGS = 10**9
-"""Configurations on the command line (a bound on the run time; memory does not grow)."""
 
 
 def register(sub: Any) -> None:
@@ -48,47 +43,25 @@ def register(sub: Any) -> None:
         "does not grow with the number of configurations, and no result depends on the "
         "chunk size or the number of workers. Quantiles are exact while the "
         "K*N values fit 64 MiB, else from a fixed-bin histogram per depth (its bin width, the "
-        "resolution, is reported). Caps: --grains <= 100000, --configs <= 10^9, bins x grains "
-        "<= 4194304 counters (fewer bins are used beyond), mass and overweight such that no "
+        "resolution, is reported). Caps: as stated per option, bins x grains <= 4194304 "
+        "counters (fewer bins are used beyond), mass and overweight such that no "
         "apparent mass can exceed 1e300 g (the error states the bound). Progress goes to "
         "stderr when it is a terminal; --quiet silences it.",
     )
-    p.add_argument(
-        "--configs",
-        type=positive_int("configs", MAX_CLI_CONFIGS),
-        default=FIG2.configs,
-        help=f"configurations K, 1 .. 10^9 (default {FIG2.configs})",
-    )
-    p.add_argument(
-        "--grains",
-        type=positive_int("grains", MAX_CLI_GRAINS),
-        default=FIG2.grains,
-        help=f"grains N per packing, 1 .. {MAX_CLI_GRAINS} (default {FIG2.grains})",
-    )
-    p.add_argument(
-        "--mu-range",
-        nargs=2,
-        type=finite_float("mu-range"),
-        metavar=("LO", "HI"),
-        default=list(FIG2.mu_range),
-        help="uniform range of mu_{i,i+1}, 0 <= LO <= HI < tan(alpha) "
-        f"(default {FIG2.mu_range[0]:g} {FIG2.mu_range[1]:g})",
-    )
-    p.add_argument(
-        "--sigma-range",
-        nargs=2,
-        type=finite_float("sigma-range"),
-        metavar=("LO", "HI"),
-        default=list(FIG2.sigma_range),
-        help="uniform range of sigma_i, 0 <= LO <= HI < eta(mu LO) "
-        f"(default {FIG2.sigma_range[0]:g} {FIG2.sigma_range[1]:g})",
-    )
-    p.add_argument(
-        "--alpha",
-        type=finite_float("alpha"),
-        default=FIG2.alpha_deg,
-        help=f"contact angle, deg, in (0, 90) (default {FIG2.alpha_deg:g})",
-    )
+    add_options(p, "ensemble", {"configs": FIG2.configs, "grains": FIG2.grains})
+    for name, coefficient, (lo, hi), rule in (
+        ("mu", "mu_{i,i+1}", FIG2.mu_range, "0 <= LO <= HI < tan(alpha)"),
+        ("sigma", "sigma_i", FIG2.sigma_range, "0 <= LO <= HI < eta(mu LO)"),
+    ):
+        p.add_argument(
+            f"--{name}-range",
+            nargs=2,
+            type=finite_float(f"{name}-range"),
+            metavar=("LO", "HI"),
+            default=[lo, hi],
+            help=f"uniform range of {coefficient}, {rule} (default {lo:g} {hi:g})",
+        )
+    add_options(p, "ensemble", {"alpha": FIG2.alpha_deg})
     p.add_argument(
         "--mass",
         type=positive_float("mass"),
@@ -97,7 +70,7 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--overweight",
-        type=nonneg_float("overweight"),
+        type=positive_float("overweight", zero=True),
         default=0.0,
         help="P0 on the top contact, g, >= 0 (default 0; bounded so that no apparent mass "
         "exceeds 1e300 g)",
@@ -119,20 +92,10 @@ def register(sub: Any) -> None:
         "--no-quantiles", action="store_true", help="skip the quantiles (mean, std, min, max)"
     )
     p.add_argument("--quantile-method", choices=("auto", "exact", "histogram"), default="auto")
-    p.add_argument(
-        "--bins",
-        type=positive_int("bins", 10**6, minimum=2),
-        default=2048,
-        help="histogram bins per depth, 2 .. 10^6 (default 2048; fewer when bins x grains "
-        "would exceed 4194304; the bins used are reported)",
-    )
-    p.add_argument(
-        "--chunk",
-        type=positive_int("chunk", 10**9),
-        default=None,
-        help="configurations per chunk (rounded to whole summation units; results do not "
-        "depend on it)",
-    )
+    add_options(p, "ensemble", {"bins": 2048, "chunk": None}, {
+        "bins": "fewer when bins x grains would exceed 4194304; the bins used are reported",
+        "chunk": "rounded to whole summation units; results do not depend on it",
+    })  # fmt: skip
     p.add_argument(
         "--workers",
         type=positive_int("workers", MAX_WORKERS),
@@ -194,7 +157,6 @@ class Progress:
 
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.ensemble import DEFAULT_QUANTILES, EnsembleSpec, run_ensemble
-    from mumodel.numeric.errors import MuModelError
     from mumodel.numeric.pool import default_workers, process_pool
 
     levels: tuple[float, ...] = (
@@ -226,25 +188,9 @@ def run(args: argparse.Namespace) -> int:
             )
     finally:
         progress.close()
-    arrays = [st.mean, st.std, st.minimum, st.maximum, st.quantiles, st.quantile_resolution]
-    if not all(bool(math.isfinite(float(a.max(initial=0.0)))) for a in arrays) or not all(
-        bool(math.isfinite(float(a.min(initial=0.0)))) for a in arrays
-    ):  # the spec's bounds keep every value finite: this would be a bug, never quiet NaN
-        raise MuModelError("internal error: a statistic is not finite (please report)")
-    qcols = [f"q{q:g}" for q in st.levels]
-    columns = ["i", "filled_mass", "mean", "std", "min", "max", *qcols]
-    rows = [
-        [
-            i,
-            float(st.filled_mass[i]),
-            float(st.mean[i]),
-            float(st.std[i]),
-            float(st.minimum[i]),
-            float(st.maximum[i]),
-            *(float(st.quantiles[j, i]) for j in range(len(st.levels))),
-        ]
-        for i in range(st.grains)
-    ]
+    names = ["i", "filled_mass", "mean", "std", "min", "max", *(f"q{q:g}" for q in st.levels)]
+    columns = [np.arange(st.grains), st.filled_mass, st.mean, st.std, st.minimum, st.maximum]
+    columns += list(st.quantiles)
     payload = st.to_dict()
     payload["parameters"]["alpha_deg"] = args.alpha
     res = (
@@ -261,5 +207,5 @@ def run(args: argparse.Namespace) -> int:
         f"{spec.sigma_range[1]:g}], alpha = {args.alpha:g} deg, m = {spec.mass:g} g, seed "
         f"{spec.seed}; apparent mass ({args.apparent}) in g; std with ddof 0; quantiles: {res}"
     )
-    emit(args.format, columns, rows, payload, header)
+    emit_columns(args.format, names, columns, payload, header)  # finite numbers only
     return 0

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import argparse
 import math
+from dataclasses import fields
 from typing import Any
 
 import numpy as np
 
-from mumodel.numeric.cli.common import FORMATS, emit_columns, ranged
+from mumodel.numeric.cli.common import FLAGS, FORMATS, add_options, emit_columns
 from mumodel.numeric.limits import COEFF_MAX, FORCE_MAX, RANGES
 from mumodel.numeric.paper import FIG4
 
@@ -20,81 +21,30 @@ _RANGE_NOTE = (
     f"friction coefficients lie in [0, {COEFF_MAX:g}]."
 )
 
-_R = RANGES["solve"]
-
-NAMES = {
-    "b": "--mu-b",
-    "c": "--mu-c",
-    "mu": "--mu",
-    "overweight": "--overweight",
-    "mass": "--mass",
-    "grains": "--grains",
-}
-
 
 def add_packing_arguments(p: argparse.ArgumentParser) -> None:
-    """Arguments that describe a packing with a mu profile (shared by solve-like commands)."""
-    p.add_argument(
-        "--grains",
-        type=ranged("solve", "grains"),
-        default=FIG4.grains,
-        help=f"number of grains, {_R['grains']} (memory cap, about 1 GiB)",
-    )
-    p.add_argument(
-        "--mass",
-        type=ranged("solve", "mass"),
-        default=FIG4.mass,
-        help=f"grain mass, in {_R['mass']} and within the force bound (see Ranges)",
-    )
-    p.add_argument(
-        "--alpha",
-        type=ranged("solve", "alpha"),
-        default=FIG4.alpha_deg,
-        help=f"contact angle, in {_R['alpha']}",
-    )
-    p.add_argument(
-        "--mu",
-        type=ranged("solve", "mu"),
-        default=FIG4.mu0,
-        help=f"bulk mu0 in {_R['mu']}",
-    )
-    p.add_argument(
-        "--mu-b",
-        type=ranged("solve", "mu-b"),
-        default=0.0,
-        help=f"profile amplitude b in {_R['mu-b']}; mu + b exp(-c i) must lie in {_R['mu']} at "
-        "every contact",
-    )
-    p.add_argument(
-        "--mu-c",
-        type=ranged("solve", "mu-c"),
-        default=0.0,
-        help=f"profile decay c in {_R['mu-c']} (negative: exp(-c i) must not overflow)",
-    )
-    p.add_argument(
-        "--sigma",
-        type=ranged("solve", "sigma"),
-        default=FIG4.sigma,
-        help=f"wall friction in {_R['sigma']}",
-    )
-    p.add_argument(
-        "--overweight",
-        type=ranged("solve", "overweight"),
-        default=0.0,
-        help=f"P0 (normal force), in {_R['overweight']} and within the force bound (see Ranges)",
-    )
-    p.add_argument(
-        "--top-mu",
-        type=ranged("solve", "top-mu"),
-        default=None,
-        help=f"top-contact friction in {_R['top-mu']} (default: --mu)",
-    )
-    p.add_argument(
-        "--top-alpha",
-        type=ranged("solve", "top-alpha"),
-        default=None,
-        help=f"top-contact angle, in {_R['top-alpha']} (default: --alpha)",
-    )
+    """Arguments that describe a packing with a mu profile."""
+    defaults = {
+        "grains": FIG4.grains,
+        "mass": FIG4.mass,
+        "alpha": FIG4.alpha_deg,
+        "mu": FIG4.mu0,
+        "mu-b": 0.0,
+        "mu-c": 0.0,
+        "sigma": FIG4.sigma,
+        "overweight": 0.0,
+        "top-mu": None,
+        "top-alpha": None,
+    }
+    bound = "within the force bound (see Ranges)"
+    add_options(p, "solve", defaults, {
+        "grains": "memory cap, about 1 GiB",
+        "mass": bound,
+        "mu": "bulk mu0 of the profile",
+        "mu-b": f"mu + b exp(-c i) must lie in {RANGES['solve']['mu']} at every contact",
+        "mu-c": "negative: exp(-c i) must not overflow",
+        "overweight": bound,
+    })  # fmt: skip
 
 
 def packing_from_args(args: argparse.Namespace) -> Any:
@@ -105,7 +55,7 @@ def packing_from_args(args: argparse.Namespace) -> Any:
     from mumodel.numeric.limits import ChainRangeError, check_force_range, check_profile
     from mumodel.numeric.packing import Packing
 
-    check_profile(args.mu, args.mu_b, args.mu_c, args.grains, NAMES)
+    check_profile(args.mu, args.mu_b, args.mu_c, args.grains, FLAGS)
     packing = Packing.profile(
         grains=args.grains,
         mu0=args.mu,
@@ -119,20 +69,17 @@ def packing_from_args(args: argparse.Namespace) -> Any:
         top_alpha_deg=args.top_alpha,
     )
     try:
-        check_force_range(packing, NAMES)
+        check_force_range(packing, FLAGS)
     except ChainRangeError as exc:
         # a chain that amplifies without bound usually holds a wall in tension: say that
         from mumodel.numeric.solvers import solve
 
         n = exc.grains
-        head = Packing(*(a[:, :n] if a.ndim == 2 else a for a in _fields(packing)))
+        arrays = (getattr(packing, f.name) for f in fields(packing))
+        head = Packing(*(a[:, :n] if a.ndim == 2 else a for a in arrays))
         solve(head, "iterative").require_admissible()
         raise
     return packing
-
-
-def _fields(packing: Any) -> list[Any]:
-    return [getattr(packing, f) for f in ("mu", "sigma", "alpha", "m", "top_mu", "top_alpha", "P0")]
 
 
 def register(sub: Any) -> None:
@@ -154,13 +101,9 @@ def register(sub: Any) -> None:
         help="torque-consistent configuration: sigma given, the moment balance fixes the contact "
         "friction (--mu and its profile are not used; the top contact's friction is --top-mu)",
     )
-    p.add_argument(
-        "--mu-max",
-        type=ranged("solve", "mu-max"),
-        default=None,
-        help="with --torque: report the first grain where |F| > mu_max P (the depth limit); "
-        f"in {_R['mu-max']}",
-    )
+    add_options(p, "solve", {"mu-max": None}, {
+        "mu-max": "with --torque: report the first grain where |F| > mu_max P (the depth limit)"
+    })  # fmt: skip
     p.add_argument("--format", default="table", choices=FORMATS)
     p.set_defaults(handler=run)
 
@@ -178,22 +121,8 @@ def run(args: argparse.Namespace) -> int:
     P, N, V, F = res.P[0], res.N[0], res.vertical[0], res.filled_mass[0]
     mu, Ft, W = packing.mu[0], res.F[0], res.W[0]
     M = res.moment_residual[0]
-    params = {
-        "grains": args.grains,
-        "mass": args.mass,
-        "alpha_deg": args.alpha,
-        "mu": args.mu,
-        "mu_b": args.mu_b,
-        "mu_c": args.mu_c,
-        "sigma": args.sigma,
-        "overweight": args.overweight,
-        "top_mu": float(packing.top_mu[0]),
-        "top_alpha_deg": math.degrees(float(packing.top_alpha[0])),
-        "method": args.method,
-        "units": "forces in g (force / g), masses in g",
-    }
     payload = {
-        "parameters": params,
+        "parameters": _parameters(args, packing, args.method),
         "P": P,
         "N": N,
         "vertical": V,
@@ -220,6 +149,22 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parameters(args: argparse.Namespace, packing: Any, method: str) -> dict[str, Any]:
+    """The parameters of the JSON output; the mu profile's without --torque, else mu_max."""
+    params = {"grains": args.grains, "mass": args.mass, "alpha_deg": args.alpha}
+    if not args.torque:
+        params |= {"mu": args.mu, "mu_b": args.mu_b, "mu_c": args.mu_c}
+    params |= {
+        "sigma": args.sigma,
+        "overweight": args.overweight,
+        "top_mu": float(packing.top_mu[0]),
+        "top_alpha_deg": math.degrees(float(packing.top_alpha[0])),
+    }
+    if args.torque:
+        params["mu_max"] = args.mu_max
+    return params | {"method": method, "units": "forces in g (force / g), masses in g"}
+
+
 def _run_torque(args: argparse.Namespace, packing: Any) -> int:
     from mumodel.numeric.torque import solve_torque
 
@@ -228,20 +173,8 @@ def _run_torque(args: argparse.Namespace, packing: Any) -> int:
     fm = packing.filled_mass()[0]
     moment = res.moment_residual[0]
     limit = None if args.mu_max is None else res.depth_limit(args.mu_max)
-    params = {
-        "grains": args.grains,
-        "mass": args.mass,
-        "alpha_deg": args.alpha,
-        "sigma": args.sigma,
-        "overweight": args.overweight,
-        "top_mu": float(packing.top_mu[0]),
-        "top_alpha_deg": math.degrees(float(packing.top_alpha[0])),
-        "mu_max": args.mu_max,
-        "method": "torque-consistent recursion",
-        "units": "forces in g (force / g), masses in g",
-    }
     payload: dict[str, Any] = {
-        "parameters": params,
+        "parameters": _parameters(args, packing, "torque-consistent recursion"),
         "P": P,
         "F": Ft,
         "N": N,
