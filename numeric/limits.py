@@ -199,6 +199,17 @@ DATA_MAX_ROWS = 10**6
 and parameter) and time stay linear and bounded."""
 
 
+def _as_float(value: object) -> float:
+    """``float(value)``, with an integer too large for a float taken as the infinity of its sign
+    (so that it lies outside every finite interval instead of raising OverflowError)."""
+    try:
+        return float(value)  # type: ignore[arg-type]
+    except OverflowError:
+        if isinstance(value, (int, np.integer)):
+            return math.inf if int(value) > 0 else -math.inf
+        raise
+
+
 @dataclass(frozen=True)
 class Interval:
     """The range of one parameter: bounds, which ends are open, unit, integer or not.
@@ -230,7 +241,7 @@ class Interval:
 
     def __contains__(self, value: object) -> bool:
         try:
-            x = float(value)  # type: ignore[arg-type]
+            x = _as_float(value)
         except (TypeError, ValueError):
             return False
         return self.first_outside(np.array([x])) is None  # NaN lies outside
@@ -247,7 +258,7 @@ class Interval:
         naming ``name`` (and ``where``, e.g. the grain)."""
         if isinstance(value, bool) or value not in self:
             raise ParameterError(f"{name} must lie in {self} (got {_show(value)}{where})")
-        return float(value)  # type: ignore[arg-type]
+        return _as_float(value)
 
 
 def _show(value: object) -> str:

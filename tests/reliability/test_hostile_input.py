@@ -374,3 +374,18 @@ def test_readme_documents_the_exit_statuses_and_caps() -> None:
     assert f"1 to {limits.SOLVE_GRAINS_MAX:,}".replace(",", " ") in readme
     assert f"{limits.KJ_POINTS_MAX:,}".replace(",", " ") + " pairs" in readme
     assert "`.mumodel-output`, which lists every file" in readme
+
+
+def test_an_integer_too_large_for_a_float_is_out_of_range_not_an_overflow() -> None:
+    """``float(10**400)`` raises OverflowError; a range check says the value is outside."""
+    import math
+
+    from mumodel.numeric.errors import ParameterError
+    from mumodel.numeric.limits import Interval
+    from mumodel.numeric.sampling.run import RunSpec
+
+    assert 10**400 not in Interval(0.0, 5.0)
+    assert -(10**400) not in Interval(0.0, math.inf)
+    assert 10**400 in Interval(0.0, math.inf)
+    with pytest.raises(ParameterError, match="chains must lie in 2 to 64"):
+        RunSpec(chains=10**400)
