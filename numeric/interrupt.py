@@ -55,7 +55,6 @@ SIGNALS = tuple(
 """The signals that stop a command."""
 
 _received: list[int] = []
-_depth: list[int] = []
 
 
 class Interrupted(BaseException):
@@ -142,7 +141,7 @@ def stop_on_signals(final: bool = False) -> Iterator[None]:
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    if _depth:  # nested: the outer block's policy is in force already
+    if signal.getsignal(SIGNALS[0]) is _handler:  # nested: the outer block's policy holds
         yield
         return
     _received.clear()
@@ -159,11 +158,9 @@ def stop_on_signals(final: bool = False) -> Iterator[None]:
             unraisable(info)
 
     sys.unraisablehook = quiet_hook
-    _depth.append(1)
     try:
         yield
     finally:
-        _depth.clear()
         sys.unraisablehook = unraisable
         for s, old in previous.items():
             signal.signal(s, signal.SIG_IGN if final else old)
@@ -180,7 +177,7 @@ def run_child(
     group (the child and whatever it started) is killed with SIGKILL and reaped before the
     exception propagates, so no child outlives the command.
     """
-    proc = subprocess.Popen(
+    with subprocess.Popen(
         list(argv),
         cwd=Path(cwd),
         stdin=subprocess.DEVNULL,
@@ -189,13 +186,11 @@ def run_child(
         text=True,
         errors="replace",
         start_new_session=True,
-    )
-    try:
-        out, _ = proc.communicate(timeout=timeout)
-    except BaseException:
-        with contextlib.suppress(ProcessLookupError, PermissionError):
-            os.killpg(proc.pid, signal.SIGKILL)
-        with contextlib.suppress(BaseException):
-            proc.communicate(timeout=10)
-        raise
+    ) as proc:  # leaving the block closes the pipe and reaps the child
+        try:
+            out, _ = proc.communicate(timeout=timeout)
+        except BaseException:
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.killpg(proc.pid, signal.SIGKILL)
+            raise
     return subprocess.CompletedProcess(list(argv), proc.returncode, out, "")

@@ -105,11 +105,10 @@ def _staged(
         raise error(f"{option} {final} exists and is not a directory")
     created, ok = not final.exists(), False
     try:
-        with _reported(error, f"{option} {final}"):
-            final.mkdir(parents=True, exist_ok=True)
-            scratch.sweep(final)
-            holder = scratch.make(final, role, target)
-        try:
+        with contextlib.ExitStack() as holding:
+            with _reported(error, f"{option} {final}"):
+                final.mkdir(parents=True, exist_ok=True)
+                holder = holding.enter_context(scratch.held(final, role, target))
             staged = StagedFiles(holder / "files", final, option)
             staged.stage.mkdir()
             yield staged
@@ -122,8 +121,6 @@ def _staged(
                 for name, tmp in staged.staged.items():  # all move in, or (before the first) none
                     os.replace(tmp, final / name)
                 ok = True
-        finally:
-            scratch.discard(holder)
     finally:
         if created and not ok:
             with contextlib.suppress(OSError):
@@ -152,7 +149,6 @@ def atomic_path(
     ``target`` is untouched.
     """
     target = Path(target)
-    _refuse_link(target, option)
     with _staged(target.parent, "file", option, OutputError, target.name) as stage:
         yield stage.path(target.name, suffix or target.suffix)
 
@@ -260,8 +256,9 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
             "refuses links: give the folder's real path"
         )
     with contextlib.suppress(OSError):
-        scratch.sweep(target.parent)
-        for stale in scratch.stale(target.parent, "aside", target.name):
+        for stale, record in scratch.stale(target.parent):
+            if (record["role"], record["target"]) != ("aside", target.name):
+                continue
             previous = stale / "previous"
             if previous.is_dir() and not target.exists():
                 os.rename(previous, target)
@@ -291,18 +288,16 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
                 raise MuModelError(f"--out {target} appeared while starting; run again") from None
             (target / MARKER).write_text(_CLAIMED.format(pid=os.getpid()), "utf-8")
     try:
-        with _reported(MuModelError, f"--out {target}"):
-            build = scratch.make(target.parent, "build", target.name)
-            (stage := build / "tree").mkdir()
-        try:
+        with contextlib.ExitStack() as holding:
+            with _reported(MuModelError, f"--out {target}"):
+                build = holding.enter_context(scratch.held(target.parent, "build", target.name))
+                (stage := build / "tree").mkdir()
             yield stage
             raise_if_interrupted()
             files = sorted(str(p.relative_to(stage)) for p in stage.rglob("*") if p.is_file())
             (stage / MARKER).write_text(_LISTED + "".join(f + "\n" for f in files), "utf-8")
             with deferred():
                 _swap(stage, target)
-        finally:
-            scratch.discard(build)
     except BaseException:
         # give the claim back while it holds nothing but its marker (not another run's output)
         if claimed and _listed(target) == set() and not _foreign(target):

@@ -110,6 +110,12 @@ def _rebuilt(cls: type[MuModelError], text: str) -> MuModelError:
         return MuModelError(text)
 
 
+def _internal(name: str, exc: Exception) -> InternalError:
+    text = _one_line(exc)
+    kind = type(exc).__name__ + (f": {text}" if text else "")
+    return InternalError(f"internal error: {name}: {kind}")
+
+
 def call(name: str, target: Callable[..., T], *args: Any) -> T:
     """``target(*args)`` under the error policy of the module docstring (``name`` names the
     task in an internal error).  Submit this, not ``target``: it runs in the worker."""
@@ -118,9 +124,7 @@ def call(name: str, target: Callable[..., T], *args: Any) -> T:
     except MuModelError as exc:
         raise _rebuilt(type(exc), _one_line(exc)) from None
     except Exception as exc:
-        text = _one_line(exc)
-        kind = type(exc).__name__ + (f": {text}" if text else "")
-        raise InternalError(f"internal error: {name}: {kind}") from None
+        raise _internal(name, exc) from None
 
 
 def run(executor: Executor | None, name: str, target: Callable[..., T], *args: Any) -> Future[T]:
@@ -160,9 +164,7 @@ def result(future: Future[T], name: str) -> T:
         how = _how(getattr(future, "workers", None) or {})
         raise InternalError(f"internal error: {name} ended without a result: {how}") from None
     except Exception as exc:  # the executor's own failure (an argument it cannot send, ...)
-        text = _one_line(exc)
-        kind = type(exc).__name__ + (f": {text}" if text else "")
-        raise InternalError(f"internal error: {name}: {kind}") from None
+        raise _internal(name, exc) from None
 
 
 def default_stop_signals() -> None:
@@ -199,14 +201,6 @@ def _how(workers: dict[int, Any]) -> str:
     return f"exit code {code}"
 
 
-def _kill(pool: Any) -> None:
-    """Kill the workers of a process pool that still run (SIGKILL) and wait for them."""
-    for p in list((pool._processes or {}).values()):
-        with contextlib.suppress(Exception):
-            p.kill()
-    pool.shutdown(wait=True, cancel_futures=True)
-
-
 @contextlib.contextmanager
 def process_pool(workers: int) -> Iterator[Executor | None]:
     """A pool of ``workers`` processes for the block, or None (run in process) for none or
@@ -233,10 +227,11 @@ def process_pool(workers: int) -> Iterator[Executor | None]:
     )
     try:
         yield pool
-    except BaseException:
-        _started.update(pool._processes or ())  # the pool's workers, pid -> Process
-        _kill(pool)
+    except BaseException:  # kill the workers that still run (SIGKILL); shutdown reaps them
+        for p in list((pool._processes or {}).values()):
+            with contextlib.suppress(Exception):
+                p.kill()
         raise
     finally:
-        _started.update(pool._processes or ())
+        _started.update(pool._processes or ())  # the pool's workers, pid -> Process
         pool.shutdown(wait=True, cancel_futures=True)

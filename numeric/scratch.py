@@ -14,10 +14,9 @@ Examples
 --------
 >>> import pathlib, tempfile
 >>> parent = pathlib.Path(tempfile.mkdtemp())
->>> folder = make(parent, "file", "fit.png")
->>> owner(folder)["role"], owner(parent) is None
+>>> with held(parent, "file", "fit.png") as folder:
+...     owner(folder)["role"], owner(parent) is None
 ('file', True)
->>> discard(folder)
 >>> list(parent.iterdir())
 []
 """
@@ -29,12 +28,13 @@ import json
 import os
 import shutil
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 from mumodel.numeric.interrupt import deferred
 
-__all__ = ["MARKER", "PREFIX", "ROLES", "discard", "make", "owner", "stale", "sweep"]
+__all__ = ["MARKER", "PREFIX", "ROLES", "discard", "held", "make", "owner", "stale", "sweep"]
 
 PREFIX = ".mumodel-scratch-"
 """Start of every scratch folder's name (the name alone identifies nothing: the marker does)."""
@@ -70,6 +70,18 @@ def make(parent: Path, role: str, target: str = "") -> Path:
     return folder
 
 
+@contextlib.contextmanager
+def held(parent: Path, role: str, target: str = "") -> Iterator[Path]:
+    """A scratch folder (:func:`make`) for the block, removed when it ends; the scratch
+    folders that dead processes left in ``parent`` are swept first."""
+    sweep(parent)
+    folder = make(parent, role, target)
+    try:
+        yield folder
+    finally:
+        discard(folder)
+
+
 def owner(folder: Path) -> dict[str, Any] | None:
     """The marker's record when ``folder`` is a scratch folder of this program (a real folder,
     not a link, with a marker file this program wrote), else ``None``."""
@@ -89,61 +101,41 @@ def owner(folder: Path) -> dict[str, Any] | None:
 
 
 def _alive(pid: int) -> bool:
-    if pid == os.getpid():
-        return True
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    except (PermissionError, OverflowError, ValueError):
+    except (PermissionError, OverflowError, ValueError):  # another user's, or no process id
         return True
     return True
 
 
-def stale(parent: Path, role: str | None = None, target: str | None = None) -> list[Path]:
-    """Scratch folders in ``parent`` of processes that no longer run, of ``role`` and for
-    ``target`` when given.  A folder without this program's marker is never one."""
+def stale(parent: Path) -> list[tuple[Path, dict[str, Any]]]:
+    """The scratch folders in ``parent`` of processes that no longer run, with their markers'
+    records.  A folder without this program's marker is never one."""
     try:
-        names = sorted(os.listdir(parent))
+        names = sorted(n for n in os.listdir(parent) if n.startswith(PREFIX))
     except OSError:
         return []
-    out = []
-    for name in names:
-        if not name.startswith(PREFIX):
-            continue
-        record = owner(parent / name)
-        if record is None or _alive(record["pid"]):
-            continue
-        if (role is None or record["role"] == role) and (target in (None, record["target"])):
-            out.append(parent / name)
-    return out
+    found = [(parent / name, owner(parent / name)) for name in names]
+    return [(folder, rec) for folder, rec in found if rec is not None and not _alive(rec["pid"])]
 
 
 def sweep(parent: Path) -> None:
     """Remove the scratch folders of dead processes in ``parent`` (a previous output put
     aside is left for :func:`~mumodel.numeric.io.staged_tree` to put back)."""
-    for folder in stale(parent):
-        record = owner(folder)
-        if record is not None and record["role"] != "aside":
+    for folder, record in stale(parent):
+        if record["role"] != "aside":
             discard(folder)
 
 
 def discard(folder: Path) -> None:
     """Remove a scratch folder and what it holds.  The marker goes last, so a folder that a
     stop leaves half removed is still recognised (and removed) by the next run."""
-    try:
-        entries = list(os.scandir(folder))
-    except OSError:
-        return
-    for entry in entries:
-        if entry.name == MARKER:
-            continue
-        if entry.is_dir(follow_symlinks=False):
-            shutil.rmtree(entry.path, ignore_errors=True)
-        else:
-            with contextlib.suppress(OSError):
+    with contextlib.suppress(OSError):
+        for entry in list(os.scandir(folder)):
+            if entry.is_dir(follow_symlinks=False):
+                shutil.rmtree(entry.path)
+            elif entry.name != MARKER:
                 os.unlink(entry.path)
-    with contextlib.suppress(OSError):
-        os.unlink(folder / MARKER)
-    with contextlib.suppress(OSError):
-        os.rmdir(folder)
+        shutil.rmtree(folder)

@@ -497,9 +497,7 @@ def compile_pdf(
     if exe is None:
         raise FileNotFoundError(INSTALL_HINT)
     out_dir = tex.parent if out_dir is None else out_dir
-    scratch.sweep(tex.parent)
-    work = scratch.make(tex.parent, "tex", tex.name)
-    try:
+    with scratch.held(tex.parent, "tex", tex.name) as work:
         shutil.copy(tex, Path(work) / tex.name)
         log = ""
         for attempt in range(4):
@@ -522,8 +520,6 @@ def compile_pdf(
             return CompileResult(None, log, problems or ("pdflatex failed",))
         target = out_dir / built.name
         write_bytes(target, built.read_bytes())
-    finally:
-        scratch.discard(work)
     return CompileResult(target, log, problems)
 
 
