@@ -430,20 +430,28 @@ def _refuse_nonfinite(obj: Any, what: str) -> None:
 
 
 def _json_scalar(value: Any) -> str:
-    if isinstance(value, (bool, np.bool_)):
+    """What :func:`json.dumps` writes for a Python value from ``tolist()``, sooner."""
+    if isinstance(value, bool):
         return "true" if value else "false"
-    if isinstance(value, (int, np.integer)):
-        return str(int(value))
-    if isinstance(value, (float, np.floating)):
-        return float.__repr__(float(value))
+    if isinstance(value, (int, float)):
+        return repr(value)
     return json.dumps(value, allow_nan=False)
 
 
-def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
-    """Write ``obj`` as JSON laid out like ``json.dumps(obj, indent=2)``, piece by piece.
+def _plain(value: Any) -> Any:
+    """NumPy values as the Python ones :mod:`json` writes (``default`` of :func:`json.dumps`)."""
+    if isinstance(value, (np.ndarray, np.generic)):
+        return value.tolist()
+    raise TypeError(f"Object of type {type(value).__name__} is not JSON serializable")
 
-    NumPy arrays are written in chunks, so a large payload is never one string.  Call
-    :func:`_refuse_nonfinite` first: this writer assumes finite floats.
+
+def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
+    """Write ``obj`` as JSON laid out like ``json.dumps(obj, indent=2)``.
+
+    :class:`Records` (``kj``'s rows, up to :data:`~mumodel.numeric.limits.KJ_POINTS_MAX`)
+    are written in chunks, so they are never one string; everything else goes through
+    :func:`json.dumps`.  Call :func:`_refuse_nonfinite` first, for the path of a non-finite
+    number.
 
     Examples
     --------
@@ -454,31 +462,14 @@ def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
     {'a': [1.5, 2.0], 'b': 'x'}
     """
     pad = " " * (indent + 2)
-    if isinstance(obj, Mapping):
-        if not obj:
-            out.write("{}")
-            return
+    if isinstance(obj, Mapping) and obj:  # its values may hold Records
         out.write("{")
         for j, (k, v) in enumerate(obj.items()):
             out.write(("," if j else "") + "\n" + pad + json.dumps(str(k)) + ": ")
             write_json_stream(v, out, indent + 2)
         out.write("\n" + " " * indent + "}")
         return
-    if isinstance(obj, np.ndarray) and obj.ndim == 1 and obj.dtype.kind in "fiub":
-        if obj.size == 0:
-            out.write("[]")
-            return
-        out.write("[")
-        for start in range(0, obj.size, _CHUNK):
-            part = obj[start : start + _CHUNK].tolist()
-            sep = ",\n" + pad
-            out.write(("," if start else "") + "\n" + pad + sep.join(map(_json_scalar, part)))
-        out.write("\n" + " " * indent + "]")
-        return
-    if isinstance(obj, Records):
-        if not len(obj):
-            out.write("[]")
-            return
+    if isinstance(obj, Records) and len(obj):
         inner = " " * (indent + 4)
         keys = [json.dumps(str(k)) for k in obj.columns]
         out.write("[")
@@ -497,18 +488,10 @@ def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
             out.write("".join(pieces))
         out.write("\n" + " " * indent + "]")
         return
-    if isinstance(obj, (list, tuple, np.ndarray)):
-        items = obj.tolist() if isinstance(obj, np.ndarray) else obj
-        if not len(items):
-            out.write("[]")
-            return
-        out.write("[")
-        for j, v in enumerate(items):
-            out.write(("," if j else "") + "\n" + pad)
-            write_json_stream(v, out, indent + 2)
-        out.write("\n" + " " * indent + "]")
-        return
-    out.write(_json_scalar(obj))
+    text = json.dumps(
+        [] if isinstance(obj, Records) else obj, indent=2, allow_nan=False, default=_plain
+    )
+    out.write(text.replace("\n", "\n" + " " * indent))  # JSON strings hold no raw newline
 
 
 def emit_columns(
