@@ -48,7 +48,6 @@ from __future__ import annotations
 import contextlib
 import os
 import signal
-import time
 from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -138,10 +137,11 @@ def run(executor: Executor | None, name: str, target: Callable[..., T], *args: A
         except Exception as exc:  # a broken pool refuses tasks: the future holds why
             future = Future()
             future.set_exception(exc)
-        # a copy of the process pool's table of its workers (pid -> Process), for a dead
-        # one's end: the pool clears its own table when it breaks, maybe before it is read
+        # for a dead worker's end: a copy of the process pool's table of its workers (pid ->
+        # Process; the pool empties its own as it shuts down) and the pool's thread
         table = getattr(executor, "_processes", None)
         future.workers = dict(table) if table else None  # type: ignore[attr-defined]
+        future.manager = getattr(executor, "_executor_manager_thread", None)  # type: ignore[attr-defined]
         return future
     done: Future[T] = Future()
     try:
@@ -161,7 +161,7 @@ def result(future: Future[T], name: str) -> T:
         raise _rebuilt(type(exc), _one_line(exc)) from None
     except BrokenExecutor:
         raise_if_interrupted()  # a stop that ended the workers too is the stop, not an error
-        how = _how(getattr(future, "workers", None) or {})
+        how = _how(future)
         raise InternalError(f"internal error: {name} ended without a result: {how}") from None
     except Exception as exc:  # the executor's own failure (an argument it cannot send, ...)
         raise _internal(name, exc) from None
@@ -175,18 +175,12 @@ def default_stop_signals() -> None:
     signal.pthread_sigmask(signal.SIG_UNBLOCK, SIGNALS)
 
 
-def _how(workers: dict[int, Any]) -> str:
+def _how(future: Any) -> str:
     """The exit code or signal of a worker that died (the one not stopped by the pool)."""
-    procs = list(workers.values())
-    for p in procs:  # a broken pool stops them all: wait for their ends
-        with contextlib.suppress(Exception):
-            p.join(timeout=10.0)  # a loaded machine may take a while to reap them
-    for _ in range(100):
-        # the pool's own thread joins them too: while it holds a reaped status it has not
-        # yet stored, our read finds none; it appears within moments
-        if all(p.exitcode is not None for p in procs):
-            break
-        time.sleep(0.01)
+    manager = getattr(future, "manager", None)
+    if manager is not None:  # a broken pool's thread stops and reaps every worker, then ends
+        manager.join(timeout=10.0)  # a loaded machine may take a while
+    procs = (getattr(future, "workers", None) or {}).values()
     codes = [p.exitcode for p in procs if p.exitcode not in (None, 0)]
     own = [c for c in codes if c != -signal.SIGTERM] or codes
     if not own:
