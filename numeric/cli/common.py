@@ -4,10 +4,10 @@ Numbers on the command line follow the one rule of :mod:`mumodel.numeric.number_
 "Numbers"), which data files follow too.  A value that starts with ``-`` is a (negative)
 number, never an option name, so ``--overweight -inf`` reaches the range check.
 
-Standard output is written by :func:`emit`: tables, CSV and JSON are streamed row by row
-(never built as one string), and every float is checked to be finite *before* the first byte
-is written; a non-finite number is an :class:`~mumodel.numeric.errors.InternalError`, so no
-command prints ``inf`` or ``NaN``.
+Standard output is written by :func:`emit`: tables, CSV and the large parts of JSON are
+streamed row by row (never built as one string), and every float is checked to be finite
+*before* the first byte is written; a non-finite number is an
+:class:`~mumodel.numeric.errors.InternalError`, so no command prints ``inf`` or ``NaN``.
 """
 
 from __future__ import annotations
@@ -448,10 +448,10 @@ def _plain(value: Any) -> Any:
 def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
     """Write ``obj`` as JSON laid out like ``json.dumps(obj, indent=2)``.
 
-    :class:`Records` (``kj``'s rows, up to :data:`~mumodel.numeric.limits.KJ_POINTS_MAX`)
-    are written in chunks, so they are never one string; everything else goes through
-    :func:`json.dumps`.  Call :func:`_refuse_nonfinite` first, for the path of a non-finite
-    number.
+    Numeric 1-D arrays (``solve``'s columns, up to 2 000 000 grains; ``fit``'s points) and
+    :class:`Records` (``kj``'s rows) are written in chunks, so a large payload is never one
+    string; everything else goes through :func:`json.dumps`.  Call :func:`_refuse_nonfinite`
+    first, for the path of a non-finite number.
 
     Examples
     --------
@@ -468,6 +468,14 @@ def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
             out.write(("," if j else "") + "\n" + pad + json.dumps(str(k)) + ": ")
             write_json_stream(v, out, indent + 2)
         out.write("\n" + " " * indent + "}")
+        return
+    if isinstance(obj, np.ndarray) and obj.ndim == 1 and obj.dtype.kind in "fiub" and obj.size:
+        out.write("[")
+        for start in range(0, obj.size, _CHUNK):
+            part = obj[start : start + _CHUNK].tolist()
+            sep = ",\n" + pad
+            out.write(("," if start else "") + "\n" + pad + sep.join(map(_json_scalar, part)))
+        out.write("\n" + " " * indent + "]")
         return
     if isinstance(obj, Records) and len(obj):
         inner = " " * (indent + 4)
