@@ -417,10 +417,6 @@ def _nonfinite_where(obj: Any, path: str) -> str | None:
 def require_finite(obj: Any, what: str) -> None:
     """Raise :class:`InternalError` at the first non-finite float of ``obj`` (a payload, a
     column), so that a command can check its output before it writes any file."""
-    _refuse_nonfinite(obj, what)
-
-
-def _refuse_nonfinite(obj: Any, what: str) -> None:
     where = _nonfinite_where(obj, "")
     if where is not None:
         raise InternalError(
@@ -450,7 +446,7 @@ def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
 
     Numeric 1-D arrays (``solve``'s columns, up to 2 000 000 grains; ``fit``'s points) and
     :class:`Records` (``kj``'s rows) are written in chunks, so a large payload is never one
-    string; everything else goes through :func:`json.dumps`.  Call :func:`_refuse_nonfinite`
+    string; everything else goes through :func:`json.dumps`.  Call :func:`require_finite`
     first, for the path of a non-finite number.
 
     Examples
@@ -521,7 +517,7 @@ def emit_columns(
     if fmt not in FORMATS:
         raise ParameterError(f"format must be one of {', '.join(FORMATS)} (got {fmt!r})")
     if fmt == "json":
-        _refuse_nonfinite(payload, "the JSON field")
+        require_finite(payload, "the JSON field")
         write_json_stream(payload, stream)
         stream.write("\n")
         return
@@ -530,7 +526,7 @@ def emit_columns(
     if any(len(c) != n for c in cols):
         raise InternalError("internal error: output columns of different lengths")
     for name, col in zip(names, cols, strict=True):
-        _refuse_nonfinite(col, f"the column {name} at row")
+        require_finite(col, f"the column {name} at row")
     if fmt == "csv":
         w = csv.writer(stream, lineterminator="\n")
         w.writerow(names)
