@@ -4,10 +4,10 @@ Numbers on the command line follow the one rule of :mod:`mumodel.numeric.number_
 "Numbers"), which data files follow too.  A value that starts with ``-`` is a (negative)
 number, never an option name, so ``--overweight -inf`` reaches the range check.
 
-Standard output is written by :func:`emit`: tables, CSV and JSON are streamed row by row
-(never built as one string), and every float is checked to be finite *before* the first byte
-is written; a non-finite number is an :class:`~mumodel.numeric.errors.InternalError`, so no
-command prints ``inf`` or ``NaN``.
+Standard output is written by :func:`emit`: tables, CSV and the large parts of JSON are
+streamed row by row (never built as one string), and every float is checked to be finite
+*before* the first byte is written; a non-finite number is an
+:class:`~mumodel.numeric.errors.InternalError`, so no command prints ``inf`` or ``NaN``.
 """
 
 from __future__ import annotations
@@ -500,20 +500,28 @@ def require_finite(obj: Any, what: str) -> None:
 
 
 def _json_scalar(value: Any) -> str:
-    if isinstance(value, (bool, np.bool_)):
+    """What :func:`json.dumps` writes for a Python value from ``tolist()``, sooner."""
+    if isinstance(value, bool):
         return "true" if value else "false"
-    if isinstance(value, (int, np.integer)):
-        return str(int(value))
-    if isinstance(value, (float, np.floating)):
-        return float.__repr__(float(value))
+    if isinstance(value, (int, float)):
+        return repr(value)
     return json.dumps(value, allow_nan=False)
 
 
-def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
-    """Write ``obj`` as JSON laid out like ``json.dumps(obj, indent=2)``, piece by piece.
+def _plain(value: Any) -> Any:
+    """NumPy values as the Python ones :mod:`json` writes (``default`` of :func:`json.dumps`)."""
+    if isinstance(value, (np.ndarray, np.generic)):
+        return value.tolist()
+    raise TypeError(f"Object of type {type(value).__name__} is not JSON serializable")
 
-    NumPy arrays are written in chunks, so a large payload is never one string.  Call
-    :func:`require_finite` first: this writer assumes finite floats.
+
+def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
+    """Write ``obj`` as JSON laid out like ``json.dumps(obj, indent=2)``.
+
+    Numeric 1-D arrays (``solve``'s columns, up to 2 000 000 grains; ``fit``'s points) and
+    :class:`Records` (``kj``'s rows) are written in chunks, so a large payload is never one
+    string; everything else goes through :func:`json.dumps`.  Call :func:`require_finite`
+    first, for the path of a non-finite number.
 
     Examples
     --------
@@ -524,20 +532,14 @@ def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
     {'a': [1.5, 2.0], 'b': 'x'}
     """
     pad = " " * (indent + 2)
-    if isinstance(obj, Mapping):
-        if not obj:
-            out.write("{}")
-            return
+    if isinstance(obj, Mapping) and obj:  # its values may hold Records
         out.write("{")
         for j, (k, v) in enumerate(obj.items()):
             out.write(("," if j else "") + "\n" + pad + json.dumps(str(k)) + ": ")
             write_json_stream(v, out, indent + 2)
         out.write("\n" + " " * indent + "}")
         return
-    if isinstance(obj, np.ndarray) and obj.ndim == 1 and obj.dtype.kind in "fiub":
-        if obj.size == 0:
-            out.write("[]")
-            return
+    if isinstance(obj, np.ndarray) and obj.ndim == 1 and obj.dtype.kind in "fiub" and obj.size:
         out.write("[")
         for start in range(0, obj.size, _CHUNK):
             part = obj[start : start + _CHUNK].tolist()
@@ -545,10 +547,7 @@ def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
             out.write(("," if start else "") + "\n" + pad + sep.join(map(_json_scalar, part)))
         out.write("\n" + " " * indent + "]")
         return
-    if isinstance(obj, Records):
-        if not len(obj):
-            out.write("[]")
-            return
+    if isinstance(obj, Records) and len(obj):
         inner = " " * (indent + 4)
         keys = [json.dumps(str(k)) for k in obj.columns]
         out.write("[")
@@ -567,18 +566,10 @@ def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
             out.write("".join(pieces))
         out.write("\n" + " " * indent + "]")
         return
-    if isinstance(obj, (list, tuple, np.ndarray)):
-        items = obj.tolist() if isinstance(obj, np.ndarray) else obj
-        if not len(items):
-            out.write("[]")
-            return
-        out.write("[")
-        for j, v in enumerate(items):
-            out.write(("," if j else "") + "\n" + pad)
-            write_json_stream(v, out, indent + 2)
-        out.write("\n" + " " * indent + "]")
-        return
-    out.write(_json_scalar(obj))
+    text = json.dumps(
+        [] if isinstance(obj, Records) else obj, indent=2, allow_nan=False, default=_plain
+    )
+    out.write(text.replace("\n", "\n" + " " * indent))  # JSON strings hold no raw newline
 
 
 def emit_columns(
