@@ -15,6 +15,8 @@ from fractions import Fraction
 import mpmath
 import sympy as sp
 
+from mumodel.symbolic.model.contact import pythagorean_remainder
+
 __all__ = [
     "VERIFY_SEED",
     "Check",
@@ -101,29 +103,12 @@ def rational_identity(diff: sp.Expr) -> str | None:
             }
         )
     num, den = sp.fraction(sp.together(expr.xreplace(reps)))
-    num, den = _reduced(num, pairs), _reduced(den, pairs)
+    num, den = pythagorean_remainder(num, pairs), pythagorean_remainder(den, pairs)
     if num is None or den is None or den[0] == 0:  # 0/0 is no identity: nothing is shown
         return None
     if num[0] != 0:
         return None
     return COMMON_DENOMINATOR + (", with sin^2 + cos^2 = 1" if num[1] else "")
-
-
-def _reduced(
-    expr: sp.Expr, pairs: Sequence[tuple[sp.Dummy, sp.Dummy]]
-) -> tuple[sp.Expr, bool] | None:
-    """``expr`` expanded and reduced modulo every ``s^2 + c^2 - 1``, and whether that
-    reduction was needed; None when ``expr`` is not a polynomial in the ``s``."""
-    out = sp.expand(expr)
-    if out == 0 or not any(out.has(s) for s, _ in pairs):
-        return out, False
-    try:
-        for s, c in pairs:
-            if out.has(s):
-                out = sp.rem(out, s**2 + c**2 - 1, s)
-    except sp.PolynomialError:
-        return None
-    return sp.expand(out), True
 
 
 class VerificationError(AssertionError):

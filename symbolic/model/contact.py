@@ -9,6 +9,8 @@ grain ``i+1`` is the mirror image (``x -> -x``) of that of grain ``i``.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import sympy as sp
 
 __all__ = [
@@ -16,6 +18,8 @@ __all__ = [
     "lower_normal",
     "lower_point",
     "lower_tangent",
+    "pythagorean",
+    "pythagorean_remainder",
     "theta_of",
     "upper_normal",
     "upper_point",
@@ -79,3 +83,56 @@ def eta_of(mu: sp.Expr, a: sp.Expr) -> sp.Expr:
     1
     """
     return (1 + mu * sp.tan(a)) / (sp.tan(a) - mu)
+
+
+def pythagorean_remainder(
+    expr: sp.Expr, pairs: Sequence[tuple[sp.Symbol, sp.Symbol]]
+) -> tuple[sp.Expr, bool] | None:
+    """``expr`` expanded and reduced modulo every ``s^2 + c^2 - 1``, and whether that
+    reduction was needed; None when ``expr`` is not a polynomial in the ``s``.
+
+    ``pairs`` are the ``(s, c)`` that stand for the sine and cosine of one angle; the
+    remainder is taken in ``s``, so the result has degree below 2 in every ``s``, a normal
+    form: two polynomials are equal on the unit circles exactly when their remainders are.
+
+    Examples
+    --------
+    >>> s, c, u = sp.symbols("s c u")
+    >>> pythagorean_remainder(u * s**2 + u * c**2, [(s, c)])
+    (u, True)
+    """
+    out = sp.expand(expr)
+    if out == 0 or not any(out.has(s) for s, _ in pairs):
+        return out, False
+    try:
+        for s, c in pairs:
+            if out.has(s):
+                out = sp.rem(out, s**2 + c**2 - 1, s)
+    except sp.PolynomialError:
+        return None
+    return sp.expand(out), True
+
+
+def pythagorean(expr: sp.Expr) -> sp.Expr:
+    """``expr``, a polynomial in the sines and cosines of angles, with ``sin^2 + cos^2 = 1``.
+
+    The exact and fast counterpart of ``expand(trigsimp(expand(expr)))`` for the balances
+    and torques of a grain (:func:`pythagorean_remainder` with the sine of each angle as
+    the variable): the result is expanded and has no ``sin(x)**2``.
+
+    Examples
+    --------
+    >>> a, u = sp.symbols("alpha u")
+    >>> pythagorean(u * sp.sin(a) ** 2 + u * sp.cos(a) ** 2 - sp.sin(a))
+    u - sin(alpha)
+    """
+    angles = sorted({f.args[0] for f in expr.atoms(sp.sin, sp.cos)}, key=str)
+    dummies = [(sp.Dummy("s"), sp.Dummy("c")) for _ in angles]
+    forward = {}
+    for x, (s, c) in zip(angles, dummies, strict=True):
+        forward.update({sp.sin(x): s, sp.cos(x): c})
+    reduced = pythagorean_remainder(expr.xreplace(forward), dummies)
+    if reduced is None:
+        raise ValueError(f"not a polynomial in sines and cosines: {expr}")
+    back = {v: k for k, v in forward.items()}
+    return sp.expand(reduced[0].xreplace(back))

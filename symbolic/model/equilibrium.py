@@ -28,6 +28,7 @@ __all__ = [
     "grain_forces",
     "moment_balance",
     "third_law_residual",
+    "torques_over_radius",
 ]
 
 
@@ -99,7 +100,25 @@ def moment_balance(i: sp.Expr) -> sp.Expr:
     tau = sp.Integer(0)
     for f in grain_forces(i):
         tau += f.point[0] * f.vector[1] - f.point[1] * f.vector[0]
-    return sp.simplify(sp.expand(tau) / r)
+    return c.pythagorean(tau / r)
+
+
+def torques_over_radius(forces: list[Force]) -> list[sp.Expr]:
+    """The nonzero torques of ``forces`` about the grain's centre, over the radius ``r``.
+
+    In the order of ``forces``, each with ``sin^2 + cos^2 = 1`` applied
+    (:func:`~mumodel.symbolic.model.contact.pythagorean`); the normal forces and the weight,
+    which pass through the centre, are left out.
+
+    Examples
+    --------
+    >>> torques_over_radius(general_forces(sp.Symbol("i")))
+    [-W[i], F[i], -F[i - 1]]
+    """
+    torques = (
+        c.pythagorean((f.point[0] * f.vector[1] - f.point[1] * f.vector[0]) / r) for f in forces
+    )
+    return [t for t in torques if t != 0]
 
 
 def third_law_residual(i: sp.Expr) -> tuple[sp.Matrix, sp.Matrix]:

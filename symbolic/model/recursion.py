@@ -11,6 +11,7 @@ from mumodel.symbolic.symbols import N, P, alpha, g, m, mu, sigma
 __all__ = [
     "Q",
     "eta",
+    "linear_root",
     "recursion_eta_form",
     "recursion_p_form",
     "theta",
@@ -27,11 +28,22 @@ Q = sp.IndexedBase("Q", real=True)
 """``Q[i] = vartheta_{i,i+1} P_{i,i+1}``: the horizontal push of contact ``i`` (up to friction)."""
 
 
+def linear_root(eq: sp.Expr, x: sp.Expr) -> sp.Expr:
+    """The root of ``eq = 0`` in ``x`` for an ``eq`` linear in ``x``: ``-b/a`` for ``a x + b``.
+
+    Examples
+    --------
+    >>> linear_root(2 * N[0] - P[0], N[0])
+    P[0]/2
+    """
+    matrix, rhs = sp.linear_eq_to_matrix([eq], [x])
+    return rhs[0] / matrix[0]
+
+
 def wall_force(i: sp.Expr) -> sp.Expr:
     """``N_i`` solved from the horizontal balance of grain ``i``."""
     horizontal, _ = force_balance(i)
-    (sol,) = sp.solve(horizontal, N[i])
-    return sp.expand(sol)
+    return sp.expand(linear_root(horizontal, N[i]))
 
 
 def recursion_p_form(i: sp.Expr) -> sp.Expr:
@@ -44,8 +56,7 @@ def recursion_p_form(i: sp.Expr) -> sp.Expr:
     """
     _, vertical = force_balance(i)
     eq = vertical.subs(N[i], wall_force(i))
-    (sol,) = sp.solve(eq, P[i])
-    return sp.simplify(sol)
+    return sp.cancel(linear_root(eq, P[i]))
 
 
 def recursion_p_form_named(i: sp.Expr) -> sp.Expr:

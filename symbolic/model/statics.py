@@ -114,7 +114,7 @@ def balance_of_grain(i: sp.Expr, rolling: bool = False) -> tuple[sp.Expr, sp.Exp
     for f in general_forces(i):
         total += f.vector
         tau += _torque(f)
-    moment = sp.expand(sp.trigsimp(sp.expand(tau / r)))
+    moment = c.pythagorean(tau / r)
     if rolling:
         moment = moment + C[i] + C[i - 1] + Cw[i]
     return sp.expand(total[0]), sp.expand(total[1]), moment
@@ -219,11 +219,13 @@ def torque_step(i: sp.Expr) -> dict[sp.Expr, sp.Expr]:
 
     The three balances of grain ``i`` are linear in the three unknowns; the solution is unique
     because the determinant ``(1 + sigma cos a)cos a + sigma sin a (1 + sin a)`` is positive.
-    Cached per index (the solve takes seconds); do not mutate the returned dict.
+    Cached per index; do not mutate the returned dict.
     """
-    h, v, t = (e.xreplace({W[i]: sigma[i] * N[i]}) for e in balance_of_grain(i))
-    sol = sp.solve([h, v, t], [P[i], F[i], N[i]], dict=True)[0]
-    return {k: sp.factor(sp.cancel(val)) for k, val in sol.items()}
+    balances = [e.xreplace({W[i]: sigma[i] * N[i]}) for e in balance_of_grain(i)]
+    unknowns = [P[i], F[i], N[i]]
+    matrix, rhs = sp.linear_eq_to_matrix(balances, unknowns)
+    sol = matrix.LUsolve(rhs)
+    return {k: sp.factor(sp.cancel(val)) for k, val in zip(unknowns, sol, strict=True)}
 
 
 @lru_cache(maxsize=8)
@@ -232,9 +234,15 @@ def torque_transfer(i: sp.Expr) -> tuple[sp.Matrix, sp.Matrix]:
     sol = torque_step(i)
     x = [P[i - 1], F[i - 1]]
     rows = [sol[P[i]], sol[F[i]]]
-    a = sp.Matrix([[sp.simplify(sp.diff(e, v)) for v in x] for e in rows])
-    b = sp.Matrix([sp.simplify(e.xreplace({v: 0 for v in x})) for e in rows])
+    a = sp.Matrix([[_circle_ratio(sp.diff(e, v)) for v in x] for e in rows])
+    b = sp.Matrix([_circle_ratio(e.xreplace({v: 0 for v in x})) for e in rows])
     return a, b
+
+
+def _circle_ratio(expr: sp.Expr) -> sp.Expr:
+    """A ratio of polynomials in sines and cosines, both reduced by ``sin^2 + cos^2 = 1``."""
+    num, den = sp.fraction(sp.cancel(expr))
+    return sp.factor(c.pythagorean(num) / c.pythagorean(den))
 
 
 def implied_mu_limit(a: sp.Expr, s: sp.Expr) -> sp.Expr:

@@ -18,6 +18,7 @@ from mumodel.symbolic.model.equilibrium import (
     force_balance,
     grain_forces,
     moment_balance,
+    torques_over_radius,
 )
 from mumodel.symbolic.model.recursion import (
     theta,
@@ -73,11 +74,7 @@ def build_balance() -> list[Step]:
 
 
 def build_moment() -> Step:
-    torques = []
-    for f in grain_forces(i):
-        tz = sp.simplify(f.point[0] * f.vector[1] - f.point[1] * f.vector[0])
-        if tz != 0:
-            torques.append(sp.simplify(tz / r))
+    torques = torques_over_radius(grain_forces(i))
     tau = moment_balance(i) * r
     return verified_step(
         "moment",

@@ -27,7 +27,8 @@ from mumodel.symbolic.derivation.verify import verified_step
 from mumodel.symbolic.latex.nodes import OrderedProduct, OrderedSum, plain
 from mumodel.symbolic.model import statics as st
 from mumodel.symbolic.model.closed_form import peel_product, peel_sum
-from mumodel.symbolic.model.recursion import theta, vartheta
+from mumodel.symbolic.model.equilibrium import torques_over_radius
+from mumodel.symbolic.model.recursion import linear_root, theta, vartheta
 from mumodel.symbolic.symbols import P0, N, P, alpha, alpha_s, g, i, k, m, m_s, mu, n, r, sigma
 
 __all__ = ["FIRST_STEP", "INTRO", "LABEL", "TITLE", "StaticsSection", "statics_section"]
@@ -137,11 +138,7 @@ def _comps(vectors: list[sp.Expr]) -> list[sp.Expr]:
 def _balance(make: StepMaker) -> Step:
     forces = st.general_forces(i)
     h, v, t = st.balance_of_grain(i)
-    torques = []
-    for f in forces:
-        tz = sp.simplify(f.point[0] * f.vector[1] - f.point[1] * f.vector[0])
-        if tz != 0:
-            torques.append(sp.simplify(tz / r))
+    torques = torques_over_radius(forces)
     return make(
         "statics-balance",
         "Balances with independent tangential forces",
@@ -406,8 +403,8 @@ def _rolling_saturation(make: StepMaker) -> Step:
         P[i - 1]: P[i], st.F[i - 1]: st.F[i], alpha[i - 1]: alpha[i], st.C[i - 1]: st.C[i],
     }  # fmt: skip
     _, v, t = st.balance_of_grain(i, rolling=True)
-    w_i = sp.solve(v.xreplace(uniform), st.W[i])[0]
-    cw = sp.solve(t.xreplace(uniform), st.Cw[i])[0]
+    w_i = linear_root(v.xreplace(uniform), st.W[i])
+    cw = linear_root(t.xreplace(uniform), st.Cw[i])
     return make(
         "rolling-saturation",
         "Saturation needs rolling resistance",
