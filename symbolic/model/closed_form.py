@@ -89,9 +89,13 @@ def unrolled_agreement(grains: int) -> sp.Expr:
     Every contact has its own symbols ``eta_{n,n+1}``, ``sigma_n``, ``m_n``; the recursion
     ``Q_i = m_i g/(eta_i+sigma_i) + t_i Q_{i-1}`` is unrolled from ``Q_{-1} = vartheta_{-1,0}
     P_0`` and compared with the evaluated sums and products of eq. (4) for the last contact.
+    The difference is returned over its common denominator (a product of the
+    ``eta + sigma``) with the numerator expanded: 0 exactly when the two agree as rational
+    functions (``cancel`` would find the same, at twice the cost).
     """
     q = vartheta[-1] * P0
     for j in range(grains):
         q = recursion_eta_form(sp.Integer(j)).subs(Q[j - 1], q)
     closed = closed_Q(sp.Integer(grains - 1)).doit()
-    return sp.cancel(sp.together(q - closed))
+    num, den = sp.fraction(sp.together(q - closed))
+    return sp.expand(num) / den

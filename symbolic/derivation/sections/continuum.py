@@ -82,6 +82,9 @@ def build_continuum() -> list[Step]:
             sp.exp(-h / lam_h),
             where=[Definition(lam_h, lam_d), hidden[0]],
             domain=dom,
+            # a power with a symbolic exponent against an exponential: neither a rational
+            # identity nor simplification decides it, so exact rational points at once
+            try_identity=False,
         ),
         verified_step(
             "P-depth",
@@ -97,6 +100,9 @@ def build_continuum() -> list[Step]:
                 *hidden,
             ],
             domain=dom,
+            # a power with a symbolic exponent against an exponential: neither a rational
+            # identity nor simplification decides it, so exact rational points at once
+            try_identity=False,
         ),
         verified_step(
             "lambda-paper",

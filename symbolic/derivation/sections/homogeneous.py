@@ -46,7 +46,9 @@ def build_homogeneous() -> list[Step]:
     hidden = [Definition(dd.symbol, dd.value, shown=False) for dd in defs]
     display = P_inf + (P0 - P_inf) * t_h ** (i + 1)
     require_identity("homogeneous", display, p_h, defs)
-    sol_check = verify_equal(vt * p_h, q_rec)
+    # t**(i + 1) and t**i are independent to a rational identity and simplification does not
+    # decide them either: the recursion is checked at exact rational points at once
+    sol_check = verify_equal(vt * p_h, q_rec, try_identity=False)
     sol_check = Check(
         sol_check.method,
         f"{sol_check.detail}: the right side satisfies the homogeneous recursion "

@@ -193,10 +193,13 @@ def _rank_check(grains: int) -> None:
     unknowns = [x for j in range(grains) for x in st.unknowns_of_grain(sp.Integer(j))]
     unknowns.append(st.F[-1])
     eqs = [e for j in range(grains) for e in st.balance_of_grain(sp.Integer(j))]
-    angles = {alpha[j]: 2 * sp.atan(sp.Rational(3 + j, 11 + 2 * j)) for j in range(-1, grains)}
-    mat = sp.Matrix(
-        [[sp.expand_trig(sp.diff(e, x).xreplace(angles)) for x in unknowns] for e in eqs]
-    )
+    # the angles 2 atan(t) with rational t: their sines and cosines are rational
+    circle = {}
+    for j in range(-1, grains):
+        t = sp.Rational(3 + j, 11 + 2 * j)
+        circle[sp.sin(alpha[j])] = 2 * t / (1 + t**2)
+        circle[sp.cos(alpha[j])] = (1 - t**2) / (1 + t**2)
+    mat = sp.Matrix([[sp.diff(e, x).xreplace(circle) for x in unknowns] for e in eqs])
     if mat.rank() != 3 * grains:
         raise VerificationError(
             f"step 'statics-count': the balances of {grains} grains are dependent"
