@@ -104,13 +104,16 @@ def pythagorean_remainder(
     out = sp.expand(expr)
     if out == 0 or not any(out.has(s) for s, _ in pairs):
         return out, False
-    try:
-        for s, c in pairs:
-            if out.has(s):
-                out = sp.rem(out, s**2 + c**2 - 1, s)
-    except sp.PolynomialError:
+    sines = {s: c for s, c in pairs if out.has(s)}
+    if not out.is_polynomial(*sines):
         return None
-    return sp.expand(out), True
+    # s^k = s^(k mod 2) (1 - c^2)^(k div 2) modulo s^2 + c^2 - 1: the remainder in every s
+    powers = {
+        p: p.base ** (p.exp % 2) * (1 - sines[p.base] ** 2) ** (p.exp // 2)
+        for p in out.atoms(sp.Pow)
+        if p.base in sines and p.exp >= 2
+    }
+    return sp.expand(out.xreplace(powers)), True
 
 
 def pythagorean(expr: sp.Expr) -> sp.Expr:
