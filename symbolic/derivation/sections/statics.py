@@ -27,7 +27,8 @@ from mumodel.symbolic.derivation.verify import verified_step
 from mumodel.symbolic.latex.nodes import OrderedProduct, OrderedSum, plain
 from mumodel.symbolic.model import statics as st
 from mumodel.symbolic.model.closed_form import peel_product, peel_sum
-from mumodel.symbolic.model.recursion import theta, vartheta
+from mumodel.symbolic.model.equilibrium import torques_over_radius
+from mumodel.symbolic.model.recursion import linear_root, theta, vartheta
 from mumodel.symbolic.symbols import P0, N, P, alpha, alpha_s, g, i, k, m, m_s, mu, n, r, sigma
 
 __all__ = ["FIRST_STEP", "INTRO", "LABEL", "TITLE", "StaticsSection", "statics_section"]
@@ -137,11 +138,7 @@ def _comps(vectors: list[sp.Expr]) -> list[sp.Expr]:
 def _balance(make: StepMaker) -> Step:
     forces = st.general_forces(i)
     h, v, t = st.balance_of_grain(i)
-    torques = []
-    for f in forces:
-        tz = sp.simplify(f.point[0] * f.vector[1] - f.point[1] * f.vector[0])
-        if tz != 0:
-            torques.append(sp.simplify(tz / r))
+    torques = torques_over_radius(forces)
     return make(
         "statics-balance",
         "Balances with independent tangential forces",
@@ -196,10 +193,13 @@ def _rank_check(grains: int) -> None:
     unknowns = [x for j in range(grains) for x in st.unknowns_of_grain(sp.Integer(j))]
     unknowns.append(st.F[-1])
     eqs = [e for j in range(grains) for e in st.balance_of_grain(sp.Integer(j))]
-    angles = {alpha[j]: 2 * sp.atan(sp.Rational(3 + j, 11 + 2 * j)) for j in range(-1, grains)}
-    mat = sp.Matrix(
-        [[sp.expand_trig(sp.diff(e, x).xreplace(angles)) for x in unknowns] for e in eqs]
-    )
+    # the angles 2 atan(t) with rational t: their sines and cosines are rational
+    circle = {}
+    for j in range(-1, grains):
+        t = sp.Rational(3 + j, 11 + 2 * j)
+        circle[sp.sin(alpha[j])] = 2 * t / (1 + t**2)
+        circle[sp.cos(alpha[j])] = (1 - t**2) / (1 + t**2)
+    mat = sp.Matrix([[sp.diff(e, x).xreplace(circle) for x in unknowns] for e in eqs])
     if mat.rank() != 3 * grains:
         raise VerificationError(
             f"step 'statics-count': the balances of {grains} grains are dependent"
@@ -406,8 +406,8 @@ def _rolling_saturation(make: StepMaker) -> Step:
         P[i - 1]: P[i], st.F[i - 1]: st.F[i], alpha[i - 1]: alpha[i], st.C[i - 1]: st.C[i],
     }  # fmt: skip
     _, v, t = st.balance_of_grain(i, rolling=True)
-    w_i = sp.solve(v.xreplace(uniform), st.W[i])[0]
-    cw = sp.solve(t.xreplace(uniform), st.Cw[i])[0]
+    w_i = linear_root(v.xreplace(uniform), st.W[i])
+    cw = linear_root(t.xreplace(uniform), st.Cw[i])
     return make(
         "rolling-saturation",
         "Saturation needs rolling resistance",
