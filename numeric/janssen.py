@@ -41,7 +41,8 @@ def check_kj_domain(mu: Array, mu_w: Array, alpha: float) -> None:
         )
     if np.any(mu_w <= 0):
         raise ParameterError(f"mu-w must be > 0 for k_J (got {float(mu_w[mu_w <= 0][0]):g})")
-    eta = np.asarray(kern.eta(mu, alpha))
+    with np.errstate(over="ignore", divide="ignore"):  # eta = inf for alpha ~ 1e-322 rad:
+        eta = np.asarray(kern.eta(mu, alpha))  # check_kj_range names that case
     for j, e in enumerate(eta):
         if np.any(mu_w >= e):
             raise ParameterError(

@@ -559,8 +559,9 @@ def check_kj_range(
     ``FORCE_MAX d``: ``k_J,depth >= zeta/eta`` and ``k_J,paper >= vartheta zeta``, because
     ``atanh(x) >= x``.
     """
-    vt = np.asarray(kern.vartheta(mu, alpha))
-    eta = np.asarray(kern.eta(mu, alpha))
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):  # refused just below
+        vt = np.asarray(kern.vartheta(mu, alpha))
+        eta = np.asarray(kern.eta(mu, alpha))
     ok = (vt > 0) & np.isfinite(eta) & (eta > 0)
     if not np.all(ok):
         bad = float(mu[~ok][0])

@@ -389,3 +389,14 @@ def test_an_integer_too_large_for_a_float_is_out_of_range_not_an_overflow() -> N
     assert 10**400 in Interval(0.0, math.inf)
     with pytest.raises(ParameterError, match="chains must lie in 2 to 64"):
         RunSpec(chains=10**400)
+
+
+@pytest.mark.parametrize("alpha", ["5e-322", "1e-310"])
+def test_kj_at_an_angle_whose_tangent_is_subnormal_is_one_error_without_warnings(
+    capsys: pytest.CaptureFixture[str], alpha: str
+) -> None:
+    """eta = 1/tan(alpha) overflows there: numpy's RuntimeWarning printed a line before the
+    error (the suite turns warnings into errors, so the check runs with them on)."""
+    code, out, err = run(capsys, "kj", "--mu", "0", "--mu-w", "0.5", "--alpha", alpha)
+    assert (code, out) == (2, "")
+    assert "tan(alpha)" in one_error_line(err)
