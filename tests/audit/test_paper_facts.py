@@ -20,6 +20,7 @@ import textwrap
 import pytest
 
 from mumodel.numeric import paper
+from mumodel.numeric.figures import PAPER_FIGURES
 
 # field -> perturbed value (each changed enough to be told apart, and still admissible)
 PERTURBED: dict[str, dict[str, object]] = {
@@ -131,22 +132,7 @@ def test_the_perturbation_reaches_every_text(texts: dict[str, str]) -> None:
     assert "0.54" in texts["findings"]
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        "fig2",
-        "fig3",
-        "fig4",
-        "fig5",
-        "fig6",
-        "fig7",
-        "figkj",
-        "envelope",
-        "fne",
-        "findings",
-        "document",
-    ],
-)
+@pytest.mark.parametrize("name", [*PAPER_FIGURES, "findings", "document"])
 def test_no_original_fact_is_left(texts: dict[str, str], name: str) -> None:
     text = texts[name]
     numbers = set(re.findall(r"(?<![\w.])\d+(?:\.\d+)?(?![\d.]*\d)", text))
