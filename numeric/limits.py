@@ -244,7 +244,11 @@ class Interval:
             x = _as_float(value)
         except (TypeError, ValueError):
             return False
-        return self.first_outside(np.array([x])) is None  # NaN lies outside
+        # plain comparisons: a data file checks a million values one by one, and an array of
+        # one for each (first_outside) took five times as long
+        low = x > self.lo if self.lo_open else x >= self.lo
+        high = x < self.hi if self.hi_open else x <= self.hi
+        return low and high  # False for NaN
 
     def first_outside(self, values: NDArray[np.float64]) -> int | None:
         """Index of the first of ``values`` outside the interval (NaN included), or ``None``."""
