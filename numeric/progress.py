@@ -1,7 +1,8 @@
 """Progress bars on standard error (tqdm), only when standard error is a terminal.
 
 Standard output carries results only: progress never goes there.  ``quiet`` (the commands'
-``--quiet``) silences it, and so does a standard error that is a file or a pipe.
+``--quiet``) silences it, and so does a standard error that is a file or a pipe, unless the
+bar is asked for ``always`` (the ensemble's ``--progress always``).
 
 Examples
 --------
@@ -22,7 +23,9 @@ __all__ = ["Progress", "progress_bar", "tqdm_bar", "wanted"]
 
 
 class Progress(Protocol):
-    """What the writers call on a bar."""
+    """What the writers call on a bar; ``n`` is the count so far (0 on the silent one)."""
+
+    n: int
 
     def update(self, n: int = 1) -> Any: ...
 
@@ -30,6 +33,8 @@ class Progress(Protocol):
 
 
 class _Silent:
+    n = 0
+
     def update(self, n: int = 1) -> None:
         return None
 
@@ -62,12 +67,20 @@ def tqdm_bar(**options: Any) -> Any:
 
 
 @contextlib.contextmanager
-def progress_bar(total: int, desc: str, quiet: bool = False) -> Iterator[Progress]:
-    """A tqdm bar of ``total`` steps on standard error, or a silent stand-in."""
-    if not wanted(quiet):
+def progress_bar(
+    total: int, desc: str, quiet: bool = False, *, always: bool = False, **options: Any
+) -> Iterator[Progress]:
+    """A tqdm bar of ``total`` steps on standard error, or a silent stand-in.
+
+    Shown when :func:`wanted`, or with ``always`` on any standard error (unless ``quiet``).
+    ``options`` go to tqdm: by default the bar counts parts and is removed when it ends; the
+    ensemble keeps its bar and shows it only after ``delay`` seconds.
+    """
+    if quiet or not (always or wanted(quiet)):
         yield _Silent()
         return
-    bar = tqdm_bar(total=total, desc=desc, file=sys.stderr, leave=False, unit="part")
+    options = {"leave": False, "unit": "part", **options}
+    bar = tqdm_bar(total=total, desc=desc, file=sys.stderr, **options)
     try:
         yield bar
     finally:

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
-from typing import Any, TextIO
+from typing import Any
 
 import numpy as np
 
@@ -22,9 +21,9 @@ from mumodel.numeric.cli.common import (
 )
 from mumodel.numeric.paper import FIG2
 from mumodel.numeric.pool import MAX_WORKERS
-from mumodel.numeric.progress import tqdm_bar
+from mumodel.numeric.progress import progress_bar
 
-__all__ = ["Progress", "register"]
+__all__ = ["register"]
 
 _DEFAULT_LEVELS = "0.05,0.25,0.5,0.75,0.95"
 
@@ -116,45 +115,6 @@ def register(sub: Any) -> None:
     p.set_defaults(handler=run)
 
 
-class Progress:
-    """A tqdm progress bar on ``stream`` (stderr), never on stdout.
-
-    ``mode`` ``auto`` shows it only when the stream is a terminal and after ``delay`` seconds,
-    ``always`` shows it at once on any stream, ``never`` not at all.  Call it as
-    ``progress(done, total)``; :meth:`close` ends the bar.
-    """
-
-    def __init__(self, mode: str, stream: TextIO | None = None, delay: float = 2.0) -> None:
-        self.stream = stream if stream is not None else sys.stderr
-        tty = bool(getattr(self.stream, "isatty", lambda: False)())
-        self.enabled = mode == "always" or (mode == "auto" and tty)
-        self._bar: Any = None
-        self.delay = 0.0 if mode == "always" else delay
-
-    def __call__(self, done: int, total: int) -> None:
-        if not self.enabled:
-            return
-        if self._bar is None:
-            self._bar = tqdm_bar(
-                total=total,
-                desc="mumodel ensemble",
-                unit=" configurations",
-                file=self.stream,
-                delay=self.delay,
-                leave=True,
-                dynamic_ncols=True,
-            )
-        self._bar.update(done - self._bar.n)
-        if done >= total:
-            self.close()
-
-    def close(self) -> None:
-        """End the bar (once)."""
-        if self._bar is not None:
-            self._bar.close()
-            self._bar = None
-
-
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.ensemble import DEFAULT_QUANTILES, EnsembleSpec, run_ensemble
     from mumodel.numeric.pool import default_workers, process_pool
@@ -172,22 +132,31 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         overweight=args.overweight,
     )
-    progress = Progress("never" if args.quiet else args.progress)
+    mode = "never" if args.quiet else args.progress
     workers = default_workers() if args.workers is None else args.workers
-    try:
-        with process_pool(workers - 1) as executor:  # this process sweeps too
-            st = run_ensemble(
-                spec,
-                chunk=args.chunk,
-                executor=executor,
-                progress=progress,
-                quantiles=levels,
-                convention=args.apparent,
-                quantile_method=args.quantile_method,
-                bins=args.bins,
-            )
-    finally:
-        progress.close()
+    with (
+        process_pool(workers - 1) as executor,  # this process sweeps too
+        progress_bar(
+            spec.configs,
+            "mumodel ensemble",
+            quiet=mode == "never",
+            always=mode == "always",
+            delay=2.0 if mode == "auto" else 0.0,  # auto: only a run that takes > 2 s
+            unit=" configurations",
+            leave=True,
+            dynamic_ncols=True,
+        ) as bar,
+    ):
+        st = run_ensemble(
+            spec,
+            chunk=args.chunk,
+            executor=executor,
+            progress=lambda done, total: bar.update(done - bar.n),
+            quantiles=levels,
+            convention=args.apparent,
+            quantile_method=args.quantile_method,
+            bins=args.bins,
+        )
     names = ["i", "filled_mass", "mean", "std", "min", "max", *(f"q{q:g}" for q in st.levels)]
     columns = [np.arange(st.grains), st.filled_mass, st.mean, st.std, st.minimum, st.maximum]
     columns += list(st.quantiles)

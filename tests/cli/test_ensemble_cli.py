@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from mumodel.numeric.cli import main
-from mumodel.numeric.cli.ensemble import Progress
 from mumodel.numeric.ensemble import draw_packings
 from mumodel.numeric.packing import Packing
+from mumodel.numeric.progress import progress_bar
 from mumodel.numeric.solvers import solve
 
 BASE = ["ensemble", "--configs", "40", "--grains", "8", "--seed", "3"]
@@ -67,12 +67,11 @@ def test_progress_goes_to_stderr_only(capsys: pytest.CaptureFixture[str]) -> Non
     assert capsys.readouterr().err == ""
 
 
-def test_progress_auto_is_silent_off_a_terminal() -> None:
-    buf = io.StringIO()
-    p = Progress("auto", stream=buf, delay=0.0)
-    p(1, 2)
-    p(2, 2)
-    assert buf.getvalue() == ""
+def test_progress_auto_is_silent_off_a_terminal(capsys: pytest.CaptureFixture[str]) -> None:
+    with progress_bar(2, "mumodel ensemble", delay=0.0) as bar:
+        bar.update(1)
+        bar.update(1)
+    assert capsys.readouterr().err == ""
 
 
 @pytest.mark.parametrize(

@@ -3,7 +3,6 @@ order, exact quantiles from the workers' values, no child left behind."""
 
 from __future__ import annotations
 
-import io
 import os
 import signal
 import subprocess
@@ -18,12 +17,12 @@ import pytest
 from bench_cases import _WRAPPER, _peak
 
 from mumodel.numeric.cli import main
-from mumodel.numeric.cli.ensemble import Progress
 from mumodel.numeric.ensemble import BLOCK, EnsembleSpec, run_ensemble
 from mumodel.numeric.ensemble import sweep as sweep_module
 from mumodel.numeric.ensemble.parallel import Spans
 from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.pool import children_started, process_pool
+from mumodel.numeric.progress import progress_bar
 
 SPEC = EnsembleSpec(configs=4 * BLOCK + 11, grains=40, seed=21)
 """Five chunks of one block: enough for every worker to sweep some."""
@@ -75,10 +74,8 @@ def test_progress_comes_in_configuration_order(parent_pid: int) -> None:
 
 
 def test_a_progress_bar_starts_no_thread_so_the_next_run_still_forks(parent_pid: int) -> None:
-    bar = Progress("always", stream=io.StringIO())
-    with process_pool(2) as pool:
-        run_ensemble(SPEC, executor=pool, progress=bar)
-    bar.close()
+    with process_pool(2) as pool, progress_bar(SPEC.configs, "ensemble", always=True) as bar:
+        run_ensemble(SPEC, executor=pool, progress=lambda done, total: bar.update(done - bar.n))
     assert threading.active_count() == 1  # tqdm's monitor thread was not started
     before = children_started()
     with process_pool(2) as pool:
