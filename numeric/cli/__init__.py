@@ -23,9 +23,10 @@ import argparse
 import contextlib
 import os
 import re
+import signal
 import sys
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, NamedTuple
 
 from mumodel.numeric.cli import (
     check_formula,
@@ -140,16 +141,24 @@ def _silence_stdout() -> None:
         os.close(fd)
 
 
-def _io_error(exc: OSError) -> int:
+class _Outcome(NamedTuple):
+    """How the command ends: its exit status and at most one line on standard error."""
+
+    status: int
+    line: str | None = None
+    silence_stdout: bool = False  # standard output failed: its final flush would fail again
+
+
+def _io_error(exc: OSError) -> _Outcome:
     if isinstance(exc, BrokenPipeError):
-        _silence_stdout()
-        _say("mumodel: error: cannot write output: standard output was closed")
+        reason = "standard output was closed"
     elif exc.filename is None:  # standard output (a full disk): the final flush would fail too
-        _silence_stdout()
-        _say(f"mumodel: error: cannot write output: {exc.strerror or exc}")
+        reason = f"{exc.strerror or exc}"
     else:
-        _say(f"mumodel: error: cannot write output ({exc.filename}): {exc.strerror or exc}")
-    return EXIT_IO
+        return _Outcome(
+            EXIT_IO, f"mumodel: error: cannot write output ({exc.filename}): {exc.strerror or exc}"
+        )
+    return _Outcome(EXIT_IO, f"mumodel: error: cannot write output: {reason}", silence_stdout=True)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -164,56 +173,67 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> int:
+    """The command's outcome, decided (:func:`_attempt`), settled once and then reported.
+
+    Once settled (:func:`settle`) a stop changes nothing, so a signal that arrives while the
+    line is printed leaves the status as it is.  The first stop before that is the outcome,
+    and no stop is raised after the first one, so none can interrupt its report.
+    """
     # argv None: the process ends after this, so stops are ignored from the block's end on
     with stop_on_signals(final=argv is None):
         try:
-            return _attempt(parser, argv)
-        except Interrupted as exc:  # the first stop, while an error was being reported
+            outcome = _attempt(parser, argv)
             settle()
-            return _interrupted(exc)
+        except Interrupted as exc:  # the first stop, before the outcome settled
+            outcome = _stopped(exc)
+        if outcome.silence_stdout:
+            _silence_stdout()
+        if outcome.line is not None:
+            _say(outcome.line)
+        return outcome.status
 
 
-def _attempt(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> int:
-    """The command's status; every way out settles it first (:func:`settle`)."""
+def _attempt(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> _Outcome:
+    """Run the command; the outcome of whatever ended it (:func:`_failure`)."""
     try:
         args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
         status = int(args.handler(args))
         sys.stdout.flush()
         raise_if_interrupted()
-        settle()
-        return status
-    except Interrupted as exc:
-        settle()
-        return _interrupted(exc)
-    except KeyboardInterrupt:  # raised outside the policy's handler (e.g. by a test)
-        settle()
-        _say("mumodel: interrupted by SIGINT")
-        return 130
-    except MuModelError as exc:
-        settle()
-        internal = isinstance(exc, InternalError)
-        _say(f"mumodel: {exc}" if internal else f"mumodel: error: {exc}")
-        if internal:
-            return EXIT_INTERNAL
-        return EXIT_IO if isinstance(exc, OutputError) else EXIT_USAGE
-    except OSError as exc:  # a full disk, an unwritable file, a closed pipe: one line
-        settle()
-        if received() is None:
-            return _io_error(exc)
-        return _interrupted(Interrupted(received() or 0))
-    except Exception:
+        return _Outcome(status)
+    except BaseException as exc:
+        outcome = _failure(exc)
+        if outcome is None:  # argparse's exit, or a failure no stop explains: as it is
+            raise
+        return outcome
+
+
+def _failure(exc: BaseException) -> _Outcome | None:
+    """The outcome of a command that ``exc`` ended, or None when it is not the command's to
+    report."""
+    if isinstance(exc, Interrupted):
+        return _stopped(exc)
+    if isinstance(exc, KeyboardInterrupt):  # raised outside the policy's handler (e.g. by a test)
+        return _stopped(Interrupted(signal.SIGINT))
+    if isinstance(exc, InternalError):
+        return _Outcome(EXIT_INTERNAL, f"mumodel: {exc}")
+    if isinstance(exc, MuModelError):
+        status = EXIT_IO if isinstance(exc, OutputError) else EXIT_USAGE
+        return _Outcome(status, f"mumodel: error: {exc}")
+    if not isinstance(exc, Exception):  # argparse's exit (SystemExit) and the like
+        return None
+    signum = received()
+    if signum is not None:
         # a library's clean-up may fail in its own way while the stop unwinds it (e.g.
         # matplotlib finishing a half-written PDF): the stop is the cause, report it
-        signum = received()
-        if signum is None:
-            raise
-        settle()
-        return _interrupted(Interrupted(signum))
+        return _stopped(Interrupted(signum))
+    if isinstance(exc, OSError):  # a full disk, an unwritable file, a closed pipe: one line
+        return _io_error(exc)
+    return None
 
 
-def _interrupted(exc: Interrupted) -> int:
-    _say(f"mumodel: interrupted by {exc.name}")
-    return exc.status
+def _stopped(exc: Interrupted) -> _Outcome:
+    return _Outcome(exc.status, f"mumodel: interrupted by {exc.name}")
 
 
 if __name__ == "__main__":
