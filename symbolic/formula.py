@@ -292,10 +292,13 @@ def _unrolled(expr: sp.Basic) -> sp.Basic:
             reversed_range = last < first - 1
             if reversed_range:
                 first, last = last + 1, first - 1
-            terms = [
-                _unrolled(expr.function.xreplace({var: sp.Integer(j)}))
-                for j in range(first, last + 1)
-            ]
+            body = expr.function
+            rebinds = any(
+                var in {v for v, *_ in inner.limits} for inner in body.atoms(sp.Sum, sp.Product)
+            )
+            # subs leaves an inner sum's own index alone; xreplace, much faster, would not
+            put = (lambda j: body.subs(var, j)) if rebinds else (lambda j: body.xreplace({var: j}))
+            terms = [_unrolled(put(sp.Integer(j))) for j in range(first, last + 1)]
             if isinstance(expr, sp.Sum):
                 total = sp.Add(*terms)
                 return -total if reversed_range else total

@@ -182,3 +182,7 @@ def test_sums_and_products_written_out_equal_sympys_doit(cls: type) -> None:
             assert not written.has(sp.Sum, sp.Product), (lo, hi)
             point = {x[j]: sp.Rational(j + 11, 3) for j in range(-6, 6)}  # distinct, nonzero
             assert written.xreplace(point) == done.xreplace(point), (lo, hi, written, done)
+    # an inner sum or product that binds the outer index again
+    expr = cls(k * cls(x[k], (k, 0, k)), (k, 1, 2))
+    point = {x[j]: sp.Rational(j + 11, 3) for j in range(3)}
+    assert _unrolled(expr).xreplace(point) == expr.doit().xreplace(point)
