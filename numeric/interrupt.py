@@ -177,7 +177,7 @@ def run_child(
     group (the child and whatever it started) is killed with SIGKILL and reaped before the
     exception propagates, so no child outlives the command.
     """
-    with subprocess.Popen(
+    proc = subprocess.Popen(
         list(argv),
         cwd=Path(cwd),
         stdin=subprocess.DEVNULL,
@@ -186,11 +186,13 @@ def run_child(
         text=True,
         errors="replace",
         start_new_session=True,
-    ) as proc:  # leaving the block closes the pipe and reaps the child
-        try:
-            out, _ = proc.communicate(timeout=timeout)
-        except BaseException:
-            with contextlib.suppress(ProcessLookupError, PermissionError):
-                os.killpg(proc.pid, signal.SIGKILL)
-            raise
+    )
+    try:
+        out, _ = proc.communicate(timeout=timeout)
+    except BaseException:
+        with contextlib.suppress(ProcessLookupError, PermissionError):
+            os.killpg(proc.pid, signal.SIGKILL)
+        with contextlib.suppress(BaseException):
+            proc.communicate(timeout=10)
+        raise
     return subprocess.CompletedProcess(list(argv), proc.returncode, out, "")

@@ -132,10 +132,14 @@ def sweep(parent: Path) -> None:
 def discard(folder: Path) -> None:
     """Remove a scratch folder and what it holds.  The marker goes last, so a folder that a
     stop leaves half removed is still recognised (and removed) by the next run."""
-    with contextlib.suppress(OSError):
-        for entry in list(os.scandir(folder)):
-            if entry.is_dir(follow_symlinks=False):
-                shutil.rmtree(entry.path)
-            elif entry.name != MARKER:
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return
+    for entry in entries:  # each on its own: one that cannot go leaves the others to go
+        if entry.is_dir(follow_symlinks=False):
+            shutil.rmtree(entry.path, ignore_errors=True)
+        elif entry.name != MARKER:
+            with contextlib.suppress(OSError):
                 os.unlink(entry.path)
-        shutil.rmtree(folder)
+    shutil.rmtree(folder, ignore_errors=True)

@@ -49,7 +49,12 @@ def register(sub: Any) -> None:
         "programmes bound every force by 10^6 times the load). "
         f"{_COEFF_NOTE}",
     )
-    add_column_arguments(p, "envelope", FIG4.grains)
+    add_column_arguments(p, "envelope", FIG4.grains, {
+        "grains": "2N linear programmes",
+        "mass": "see the load bound",
+        "overweight": "see the load bound",
+        "rolling": f"needs --torque; at most {ENVELOPE_ROLLING_GRAINS_MAX} grains",
+    })  # fmt: skip
     p.add_argument(
         "--witness",
         type=positive_int("witness", minimum=0),
@@ -62,9 +67,12 @@ def register(sub: Any) -> None:
     p.set_defaults(handler=run)
 
 
-def add_column_arguments(p: argparse.ArgumentParser, command: str, grains: int) -> None:
+def add_column_arguments(
+    p: argparse.ArgumentParser, command: str, grains: int, notes: dict[str, str]
+) -> None:
     """The column's options (``mumodel envelope`` and ``mumodel sample``), ``grains`` grains by
-    default; :func:`problem_from_args` builds the column they describe."""
+    default, with the command's ``notes`` on them; :func:`problem_from_args` builds the column
+    they describe."""
     add_options(p, command, {
         "grains": grains,
         "mass": FIG4.mass,
@@ -73,12 +81,10 @@ def add_column_arguments(p: argparse.ArgumentParser, command: str, grains: int) 
         "sigma-max": ENVELOPE.sigma_max,
         "overweight": FIG4.overweight,
         "top-mu-max": None,
-    })  # fmt: skip
+    }, notes)  # fmt: skip
     p.add_argument("--cones", choices=("paper", "coulomb"), default="paper")
     p.add_argument("--torque", action="store_true", help="impose the moment balance")
-    add_options(p, command, {"rolling": None}, {
-        "rolling": f"needs --torque; at most {ENVELOPE_ROLLING_GRAINS_MAX} grains"
-    })  # fmt: skip
+    add_options(p, command, {"rolling": None}, notes)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -37,7 +37,7 @@ def _reading(p: argparse.ArgumentParser) -> None:
         "(particle_positions.txt + Adjacency_list.txt + boundaries.csv); see the README",
     )
     add_options(p, "network", {"mu": ENVELOPE.mu_max, "density": 1.0, "gap": None}, {
-        "mu": "for grain contacts without their own (the default is the paper's bound)"
+        "mu": "for grain contacts without their own (the paper's bound)"
     })  # fmt: skip
     p.add_argument("--torque", action="store_true", help="impose every grain's moment balance")
     add_options(p, "network", {"rolling": None}, {

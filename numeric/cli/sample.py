@@ -100,7 +100,7 @@ def register(sub: Any) -> None:
         "A progress bar (steps per chain, at most) goes to stderr when it is a terminal. "
         "Forces in g.",
     )
-    add_column_arguments(p, "sample", DEFAULT_GRAINS)
+    add_column_arguments(p, "sample", DEFAULT_GRAINS, {"rolling": "needs --torque"})
     add_options(
         p,
         "sample",
