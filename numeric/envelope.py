@@ -70,6 +70,7 @@ from mumodel.numeric.limits import (
     ENVELOPE_ROLLING_GRAINS_MAX,
     check_static_problem,
 )
+from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import ENVELOPE, FIG4
 from mumodel.numeric.pool import result, run
 from mumodel.numeric.result import ForceProfile
@@ -126,6 +127,12 @@ def finite_or_none(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
+def _row(a: Array) -> Array:
+    """The first configuration of a packing's ``(K, N)`` array."""
+    row: Array = a[0]
+    return row
+
+
 def _finite(name: str, value: float) -> float:
     try:
         x = float(value)
@@ -143,23 +150,19 @@ def _nonneg(name: str, value: float) -> float:
     return x
 
 
-def _angle(name: str, deg: float) -> float:
-    x = _finite(name, deg)
-    if not 0 < x < 90:
-        raise ParameterError(f"{name} must lie in (0, 90) degrees (got {x:g})")
-    return math.radians(x)
-
-
 @dataclass(frozen=True)
 class StaticProblem:
     """A column of ``N`` grains with bounds on friction instead of fixed coefficients.
 
+    The column is one :class:`~mumodel.numeric.packing.Packing` (one configuration) whose
+    friction coefficients are the bounds: ``column.mu``, ``column.sigma`` and
+    ``column.top_mu`` are the Coulomb bounds ``mu_max``, ``sigma_max`` and ``top_mu_max``.
+    The same column solved by the mu-model gives the lower envelope of the paper's cones.
+
     Attributes
     ----------
-    alpha, mass, mu_max, sigma_max : ndarray (N,)
-        Contact angles (rad), grain masses (g), Coulomb bounds of contacts and walls.
-    top_alpha, top_mu_max, P0 : float
-        Angle and friction bound of the top contact ``(-1, 0)``, and its normal force.
+    column : Packing
+        Angles, masses, overweight and the friction bounds, of shape ``(1, N)`` and ``(1,)``.
     cones : {"paper", "coulomb"}
         Friction senses of the paper, or full Coulomb cones.
     torque : bool
@@ -168,19 +171,48 @@ class StaticProblem:
         Rolling resistance ``R`` (needs ``torque``); ``None`` for none.
     """
 
-    alpha: Array
-    mass: Array
-    mu_max: Array
-    sigma_max: Array
-    top_alpha: float
-    top_mu_max: float
-    P0: float
+    column: Packing
     cones: str = "paper"
     torque: bool = False
     rolling: float | None = None
 
     def __post_init__(self) -> None:
         check_static_problem(self, CONES)
+
+    @property
+    def alpha(self) -> Array:
+        """Contact angles (rad), one per grain."""
+        return _row(self.column.alpha)
+
+    @property
+    def mass(self) -> Array:
+        """Grain masses (g)."""
+        return _row(self.column.m)
+
+    @property
+    def mu_max(self) -> Array:
+        """Coulomb bounds of the contacts ``(i, i+1)``."""
+        return _row(self.column.mu)
+
+    @property
+    def sigma_max(self) -> Array:
+        """Coulomb bounds of the wall contacts."""
+        return _row(self.column.sigma)
+
+    @property
+    def top_alpha(self) -> float:
+        """Angle of the top contact ``(-1, 0)`` (rad)."""
+        return float(self.column.top_alpha[0])
+
+    @property
+    def top_mu_max(self) -> float:
+        """Coulomb bound of the top contact."""
+        return float(self.column.top_mu[0])
+
+    @property
+    def P0(self) -> float:
+        """Overweight: the normal force of the top contact."""
+        return float(self.column.P0[0])
 
     @classmethod
     def fig4(
@@ -222,7 +254,10 @@ class StaticProblem:
         torque: bool = False,
         rolling: float | None = None,
     ) -> StaticProblem:
-        """Validate scalar parameters of a homogeneous column.
+        """Validate scalar parameters of a homogeneous column: the friction bounds and the
+        rolling resistance here, the column itself by :meth:`Packing.profile
+        <mumodel.numeric.packing.Packing.profile>` (``mu0 = mu_max``, ``sigma = sigma_max``,
+        ``top_mu = top_mu_max``).
 
         Examples
         --------
@@ -239,13 +274,7 @@ class StaticProblem:
             raise ParameterError(f"cones must be one of {', '.join(CONES)} (got {cones!r})")
         mu = _nonneg("mu-max", mu_max)
         sg = _nonneg("sigma-max", sigma_max)
-        m = _finite("mass", mass)
-        if m <= 0:
-            raise ParameterError(f"mass must be > 0 (got {m:g})")
-        a = _angle("alpha", alpha_deg)
-        ta = a if top_alpha_deg is None else _angle("top-alpha", top_alpha_deg)
         tmu = mu if top_mu_max is None else _nonneg("top-mu-max", top_mu_max)
-        p0 = _nonneg("overweight", P0)
         r = None
         if rolling is not None:
             r = _nonneg("rolling", rolling)
@@ -256,16 +285,16 @@ class StaticProblem:
                     f"grains must be an integer in [1, {MAX_GRAINS_ROLLING}] with rolling "
                     f"resistance (got {grains})"
                 )
-        n = int(grains)
-        full = np.full
-        return cls(
-            full(n, a), full(n, m), full(n, mu), full(n, sg), ta, tmu, p0, cones, bool(torque), r
-        )
+        column = Packing.profile(
+            grains=int(grains), mu0=mu, sigma=sg, alpha_deg=alpha_deg, mass=mass, P0=P0,
+            top_mu=tmu, top_alpha_deg=top_alpha_deg,
+        )  # fmt: skip
+        return cls(column, cones, bool(torque), r)
 
     @property
     def grains(self) -> int:
         """Number of grains ``N``."""
-        return int(self.alpha.shape[0])
+        return self.column.shape[1]
 
     def filled_mass(self) -> Array:
         """Mass of grains ``0..i``."""
@@ -290,11 +319,7 @@ class StaticProblem:
 
     def truncated(self, grains: int) -> StaticProblem:
         """The top ``grains`` grains of this column."""
-        k = slice(0, grains)
-        return StaticProblem(
-            self.alpha[k], self.mass[k], self.mu_max[k], self.sigma_max[k], self.top_alpha,
-            self.top_mu_max, self.P0, self.cones, self.torque, self.rolling,
-        )  # fmt: skip
+        return dataclasses.replace(self, column=self.column.top(grains))
 
 
 @dataclass(frozen=True)
@@ -544,7 +569,7 @@ def _scaled(prob: StaticProblem) -> tuple[LinearSystem, Programmes, float]:
     the top of order 1, so that HiGHS's absolute tolerances are small against every grain's
     balances), and that unit."""
     unit = float(prob.mass.mean())
-    sys_ = linear_system(dataclasses.replace(prob, mass=prob.mass / unit, P0=prob.P0 / unit))
+    sys_ = linear_system(dataclasses.replace(prob, column=prob.column.scaled(unit)))
     lp = Programmes(sys_.a_eq, sys_.b_eq, sys_.a_ub, sys_.b_ub, sys_.lower, sys_.upper)
     return sys_, lp, unit
 
@@ -609,11 +634,13 @@ def _window_ray(prob: StaticProblem, i: int) -> tuple[bool, float]:
     lo, hi = max(0, i - RAY_WINDOW), min(n - 1, i + RAY_WINDOW)
     last = min(hi + 1, n - 1)  # the grain below contact hi carries it, if there is one
     k = slice(lo, last + 1)
-    top_alpha = prob.top_alpha if lo == 0 else float(prob.alpha[lo - 1])
-    sub = StaticProblem(
-        prob.alpha[k], np.ones(last + 1 - lo), prob.mu_max[k], prob.sigma_max[k], top_alpha,
-        0.0, 0.0, prob.cones, prob.torque, prob.rolling,
+    c = prob.column
+    top_alpha = c.top_alpha if lo == 0 else c.alpha[:, lo - 1]
+    unloaded = Packing(
+        c.mu[:, k], c.sigma[:, k], c.alpha[:, k], np.ones((1, last + 1 - lo)), np.zeros(1),
+        top_alpha, np.zeros(1),
     )  # fmt: skip
+    sub = dataclasses.replace(prob, column=unloaded)
     sys_ = linear_system(sub)
     lower = np.where(np.isfinite(sys_.lower), 0.0, -np.inf)
     upper = np.where(np.isfinite(sys_.upper), 0.0, np.inf)

@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -398,9 +398,13 @@ def check_static_problem(problem: Any, cones: Sequence[str]) -> None:
     """Refuse a :class:`~mumodel.numeric.envelope.StaticProblem` outside the envelope's ranges.
 
     The same intervals as ``mumodel envelope`` (:data:`RANGES`), per grain for the arrays
-    (``alpha`` in radians, checked in degrees), with the field's name in the message.
+    (``alpha`` in radians, checked in degrees), with the name of the problem's property in the
+    message (``mu_max`` for ``column.mu``, ``P0`` for ``column.P0``, ...).
     """
     table = RANGES["envelope"]
+    configs = {np.shape(getattr(problem.column, f.name))[:1] for f in fields(problem.column)}
+    if configs != {(1,)}:
+        raise ParameterError("column must hold one configuration (arrays of shape (1, N))")
     if problem.cones not in cones:
         raise ParameterError(f"cones must be one of {', '.join(cones)} (got {problem.cones!r})")
     arrays = {

@@ -12,7 +12,7 @@ for the top contact and the overweight.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -252,6 +252,30 @@ class Packing:
             top_alpha=_rad(alpha_deg if top_alpha_deg is None else top_alpha_deg, "top_alpha"),
             grains=n,
         )
+
+    def top(self, grains: int) -> Packing:
+        """The top ``grains`` grains of every configuration (the top contact unchanged).
+
+        Examples
+        --------
+        >>> Packing.profile(grains=5).top(2).shape
+        (1, 2)
+        """
+        k = slice(0, grains)
+        return replace(
+            self, mu=self.mu[:, k], sigma=self.sigma[:, k], alpha=self.alpha[:, k], m=self.m[:, k]
+        )
+
+    def scaled(self, unit: float) -> Packing:
+        """The same packing with masses and overweight in units of ``unit`` (its forces are
+        those of this packing divided by ``unit``).
+
+        Examples
+        --------
+        >>> Packing.homogeneous(grains=2, mu=0.5, sigma=0.2, P0=5.0).scaled(10.0).m.tolist()
+        [[1.0, 1.0]]
+        """
+        return replace(self, m=self.m / unit, P0=self.P0 / unit)
 
     def filled_mass(self) -> Array:
         """Cumulative mass above and including grain ``i``, shape ``(K, N)``."""

@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 
@@ -165,10 +166,9 @@ def test_infeasible_problem_names_the_first_contact(monkeypatch: pytest.MonkeyPa
 
     monkeypatch.setattr(module, "check_static_problem", lambda problem, cones: None)
     good = StaticProblem.build(grains=3, mu_max=0.3, sigma_max=0.2)
-    bad = StaticProblem(
-        good.alpha, good.mass, good.mu_max, np.array([-0.1, 0.2, 0.2]), good.top_alpha,
-        good.top_mu_max, 0.0,
-    )  # fmt: skip
+    bad = dataclasses.replace(
+        good, column=dataclasses.replace(good.column, sigma=np.array([[-0.1, 0.2, 0.2]]))
+    )
     with pytest.raises(InadmissibleError, match=r"contact \(0,1\)"):
         envelope(bad)
 
@@ -185,10 +185,18 @@ def test_bad_parameters(kw: dict[str, object]) -> None:
         StaticProblem.build(**base)  # type: ignore[arg-type]
 
 
+_COLUMN = {"alpha": "alpha", "mass": "m", "mu_max": "mu", "sigma_max": "sigma",
+           "top_alpha": "top_alpha", "top_mu_max": "top_mu", "P0": "P0"}  # fmt: skip
+
+
 def _fields(**change: object) -> dict[str, object]:
+    """The fields of a good problem with ``change``; the column's arrays by the names of the
+    problem's properties, one configuration."""
     good = StaticProblem.build(grains=3, mu_max=0.3, sigma_max=0.2, torque=True)
     fields = {f: getattr(good, f) for f in StaticProblem.__dataclass_fields__}
-    fields.update(change)
+    fields.update((k, v) for k, v in change.items() if k not in _COLUMN)
+    column = {_COLUMN[k]: np.asarray(v)[None] for k, v in change.items() if k in _COLUMN}
+    fields["column"] = dataclasses.replace(good.column, **column)
     return fields
 
 
