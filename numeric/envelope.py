@@ -68,6 +68,7 @@ from mumodel.numeric.errors import InadmissibleError, ParameterError
 from mumodel.numeric.limits import (
     ENVELOPE_GRAINS_MAX,
     ENVELOPE_ROLLING_GRAINS_MAX,
+    RANGES,
     check_static_problem,
 )
 from mumodel.numeric.packing import Packing
@@ -131,23 +132,6 @@ def _row(a: Array) -> Array:
     """The first configuration of a packing's ``(K, N)`` array."""
     row: Array = a[0]
     return row
-
-
-def _finite(name: str, value: float) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a number (got {value!r})") from None
-    if not math.isfinite(x):
-        raise ParameterError(f"{name} must be a finite number (got {value!r})")
-    return x
-
-
-def _nonneg(name: str, value: float) -> float:
-    x = _finite(name, value)
-    if x < 0:
-        raise ParameterError(f"{name} must be >= 0 (got {x:g})")
-    return x
 
 
 @dataclass(frozen=True)
@@ -255,7 +239,8 @@ class StaticProblem:
         rolling: float | None = None,
     ) -> StaticProblem:
         """Validate scalar parameters of a homogeneous column: the friction bounds and the
-        rolling resistance here, the column itself by :meth:`Packing.profile
+        rolling resistance by the envelope's :data:`~mumodel.numeric.limits.RANGES`, the
+        column itself by :meth:`Packing.profile
         <mumodel.numeric.packing.Packing.profile>` (``mu0 = mu_max``, ``sigma = sigma_max``,
         ``top_mu = top_mu_max``).
 
@@ -270,14 +255,13 @@ class StaticProblem:
             raise ParameterError(f"grains must be an integer in [1, {MAX_GRAINS}] (got {grains!r})")
         if not 1 <= grains <= MAX_GRAINS:
             raise ParameterError(f"grains must be an integer in [1, {MAX_GRAINS}] (got {grains})")
-        if cones not in CONES:
-            raise ParameterError(f"cones must be one of {', '.join(CONES)} (got {cones!r})")
-        mu = _nonneg("mu-max", mu_max)
-        sg = _nonneg("sigma-max", sigma_max)
-        tmu = mu if top_mu_max is None else _nonneg("top-mu-max", top_mu_max)
+        table = RANGES["envelope"]
+        mu = table["mu-max"].check("mu-max", mu_max)
+        sg = table["sigma-max"].check("sigma-max", sigma_max)
+        tmu = mu if top_mu_max is None else table["top-mu-max"].check("top-mu-max", top_mu_max)
         r = None
         if rolling is not None:
-            r = _nonneg("rolling", rolling)
+            r = table["rolling"].check("rolling", rolling)
             if not torque:
                 raise ParameterError("rolling needs the moment balance (--torque)")
             if grains > MAX_GRAINS_ROLLING:
