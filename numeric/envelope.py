@@ -141,7 +141,8 @@ class StaticProblem:
     The column is one :class:`~mumodel.numeric.packing.Packing` (one configuration) whose
     friction coefficients are the bounds: ``column.mu``, ``column.sigma`` and
     ``column.top_mu`` are the Coulomb bounds ``mu_max``, ``sigma_max`` and ``top_mu_max``.
-    The same column solved by the mu-model gives the lower envelope of the paper's cones.
+    With the paper's cones and no moment balance, the same column solved by the mu-model
+    (every coefficient at its bound) is one of the admissible configurations.
 
     Attributes
     ----------
@@ -153,6 +154,14 @@ class StaticProblem:
         Impose the moment balance of every grain.
     rolling : float or None
         Rolling resistance ``R`` (needs ``torque``); ``None`` for none.
+
+    Examples
+    --------
+    >>> from mumodel.numeric import solve
+    >>> prob = StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25)
+    >>> env, P = envelope(prob), solve(prob.column).P[0]
+    >>> bool(np.all((env.lower <= P) & (P <= env.upper)))
+    True
     """
 
     column: Packing
