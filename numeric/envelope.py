@@ -68,8 +68,10 @@ from mumodel.numeric.errors import InadmissibleError, ParameterError
 from mumodel.numeric.limits import (
     ENVELOPE_GRAINS_MAX,
     ENVELOPE_ROLLING_GRAINS_MAX,
+    RANGES,
     check_static_problem,
 )
+from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import ENVELOPE, FIG4
 from mumodel.numeric.pool import result, run
 from mumodel.numeric.result import ForceProfile
@@ -126,61 +128,84 @@ def finite_or_none(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
-def _finite(name: str, value: float) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a number (got {value!r})") from None
-    if not math.isfinite(x):
-        raise ParameterError(f"{name} must be a finite number (got {value!r})")
-    return x
-
-
-def _nonneg(name: str, value: float) -> float:
-    x = _finite(name, value)
-    if x < 0:
-        raise ParameterError(f"{name} must be >= 0 (got {x:g})")
-    return x
-
-
-def _angle(name: str, deg: float) -> float:
-    x = _finite(name, deg)
-    if not 0 < x < 90:
-        raise ParameterError(f"{name} must lie in (0, 90) degrees (got {x:g})")
-    return math.radians(x)
+def _row(a: Array) -> Array:
+    """The first configuration of a packing's ``(K, N)`` array."""
+    row: Array = a[0]
+    return row
 
 
 @dataclass(frozen=True)
 class StaticProblem:
     """A column of ``N`` grains with bounds on friction instead of fixed coefficients.
 
+    The column is one :class:`~mumodel.numeric.packing.Packing` (one configuration) whose
+    friction coefficients are the bounds: ``column.mu``, ``column.sigma`` and
+    ``column.top_mu`` are the Coulomb bounds ``mu_max``, ``sigma_max`` and ``top_mu_max``.
+    With the paper's cones and no moment balance, the same column solved by the mu-model
+    (every coefficient at its bound) is one of the admissible configurations.
+
     Attributes
     ----------
-    alpha, mass, mu_max, sigma_max : ndarray (N,)
-        Contact angles (rad), grain masses (g), Coulomb bounds of contacts and walls.
-    top_alpha, top_mu_max, P0 : float
-        Angle and friction bound of the top contact ``(-1, 0)``, and its normal force.
+    column : Packing
+        Angles, masses, overweight and the friction bounds, of shape ``(1, N)`` and ``(1,)``.
     cones : {"paper", "coulomb"}
         Friction senses of the paper, or full Coulomb cones.
     torque : bool
         Impose the moment balance of every grain.
     rolling : float or None
         Rolling resistance ``R`` (needs ``torque``); ``None`` for none.
+
+    Examples
+    --------
+    >>> from mumodel.numeric import solve
+    >>> prob = StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25)
+    >>> env, P = envelope(prob), solve(prob.column).P[0]
+    >>> bool(np.all((env.lower <= P) & (P <= env.upper)))
+    True
     """
 
-    alpha: Array
-    mass: Array
-    mu_max: Array
-    sigma_max: Array
-    top_alpha: float
-    top_mu_max: float
-    P0: float
+    column: Packing
     cones: str = "paper"
     torque: bool = False
     rolling: float | None = None
 
     def __post_init__(self) -> None:
         check_static_problem(self, CONES)
+
+    @property
+    def alpha(self) -> Array:
+        """Contact angles (rad), one per grain."""
+        return _row(self.column.alpha)
+
+    @property
+    def mass(self) -> Array:
+        """Grain masses (g)."""
+        return _row(self.column.m)
+
+    @property
+    def mu_max(self) -> Array:
+        """Coulomb bounds of the contacts ``(i, i+1)``."""
+        return _row(self.column.mu)
+
+    @property
+    def sigma_max(self) -> Array:
+        """Coulomb bounds of the wall contacts."""
+        return _row(self.column.sigma)
+
+    @property
+    def top_alpha(self) -> float:
+        """Angle of the top contact ``(-1, 0)`` (rad)."""
+        return float(self.column.top_alpha[0])
+
+    @property
+    def top_mu_max(self) -> float:
+        """Coulomb bound of the top contact."""
+        return float(self.column.top_mu[0])
+
+    @property
+    def P0(self) -> float:
+        """Overweight: the normal force of the top contact."""
+        return float(self.column.P0[0])
 
     @classmethod
     def fig4(
@@ -222,7 +247,11 @@ class StaticProblem:
         torque: bool = False,
         rolling: float | None = None,
     ) -> StaticProblem:
-        """Validate scalar parameters of a homogeneous column.
+        """Validate scalar parameters of a homogeneous column: the friction bounds and the
+        rolling resistance by the envelope's :data:`~mumodel.numeric.limits.RANGES`, the
+        column itself by :meth:`Packing.profile
+        <mumodel.numeric.packing.Packing.profile>` (``mu0 = mu_max``, ``sigma = sigma_max``,
+        ``top_mu = top_mu_max``).
 
         Examples
         --------
@@ -235,20 +264,13 @@ class StaticProblem:
             raise ParameterError(f"grains must be an integer in [1, {MAX_GRAINS}] (got {grains!r})")
         if not 1 <= grains <= MAX_GRAINS:
             raise ParameterError(f"grains must be an integer in [1, {MAX_GRAINS}] (got {grains})")
-        if cones not in CONES:
-            raise ParameterError(f"cones must be one of {', '.join(CONES)} (got {cones!r})")
-        mu = _nonneg("mu-max", mu_max)
-        sg = _nonneg("sigma-max", sigma_max)
-        m = _finite("mass", mass)
-        if m <= 0:
-            raise ParameterError(f"mass must be > 0 (got {m:g})")
-        a = _angle("alpha", alpha_deg)
-        ta = a if top_alpha_deg is None else _angle("top-alpha", top_alpha_deg)
-        tmu = mu if top_mu_max is None else _nonneg("top-mu-max", top_mu_max)
-        p0 = _nonneg("overweight", P0)
+        table = RANGES["envelope"]
+        mu = table["mu-max"].check("mu-max", mu_max)
+        sg = table["sigma-max"].check("sigma-max", sigma_max)
+        tmu = mu if top_mu_max is None else table["top-mu-max"].check("top-mu-max", top_mu_max)
         r = None
         if rolling is not None:
-            r = _nonneg("rolling", rolling)
+            r = table["rolling"].check("rolling", rolling)
             if not torque:
                 raise ParameterError("rolling needs the moment balance (--torque)")
             if grains > MAX_GRAINS_ROLLING:
@@ -256,16 +278,16 @@ class StaticProblem:
                     f"grains must be an integer in [1, {MAX_GRAINS_ROLLING}] with rolling "
                     f"resistance (got {grains})"
                 )
-        n = int(grains)
-        full = np.full
-        return cls(
-            full(n, a), full(n, m), full(n, mu), full(n, sg), ta, tmu, p0, cones, bool(torque), r
-        )
+        column = Packing.profile(
+            grains=int(grains), mu0=mu, sigma=sg, alpha_deg=alpha_deg, mass=mass, P0=P0,
+            top_mu=tmu, top_alpha_deg=top_alpha_deg,
+        )  # fmt: skip
+        return cls(column, cones, bool(torque), r)
 
     @property
     def grains(self) -> int:
         """Number of grains ``N``."""
-        return int(self.alpha.shape[0])
+        return self.column.shape[1]
 
     def filled_mass(self) -> Array:
         """Mass of grains ``0..i``."""
@@ -290,11 +312,7 @@ class StaticProblem:
 
     def truncated(self, grains: int) -> StaticProblem:
         """The top ``grains`` grains of this column."""
-        k = slice(0, grains)
-        return StaticProblem(
-            self.alpha[k], self.mass[k], self.mu_max[k], self.sigma_max[k], self.top_alpha,
-            self.top_mu_max, self.P0, self.cones, self.torque, self.rolling,
-        )  # fmt: skip
+        return dataclasses.replace(self, column=self.column.top(grains))
 
 
 @dataclass(frozen=True)
@@ -544,7 +562,7 @@ def _scaled(prob: StaticProblem) -> tuple[LinearSystem, Programmes, float]:
     the top of order 1, so that HiGHS's absolute tolerances are small against every grain's
     balances), and that unit."""
     unit = float(prob.mass.mean())
-    sys_ = linear_system(dataclasses.replace(prob, mass=prob.mass / unit, P0=prob.P0 / unit))
+    sys_ = linear_system(dataclasses.replace(prob, column=prob.column.scaled(unit)))
     lp = Programmes(sys_.a_eq, sys_.b_eq, sys_.a_ub, sys_.b_ub, sys_.lower, sys_.upper)
     return sys_, lp, unit
 
@@ -609,11 +627,13 @@ def _window_ray(prob: StaticProblem, i: int) -> tuple[bool, float]:
     lo, hi = max(0, i - RAY_WINDOW), min(n - 1, i + RAY_WINDOW)
     last = min(hi + 1, n - 1)  # the grain below contact hi carries it, if there is one
     k = slice(lo, last + 1)
-    top_alpha = prob.top_alpha if lo == 0 else float(prob.alpha[lo - 1])
-    sub = StaticProblem(
-        prob.alpha[k], np.ones(last + 1 - lo), prob.mu_max[k], prob.sigma_max[k], top_alpha,
-        0.0, 0.0, prob.cones, prob.torque, prob.rolling,
+    c = prob.column
+    top_alpha = c.top_alpha if lo == 0 else c.alpha[:, lo - 1]
+    unloaded = Packing(
+        c.mu[:, k], c.sigma[:, k], c.alpha[:, k], np.ones((1, last + 1 - lo)), np.zeros(1),
+        top_alpha, np.zeros(1),
     )  # fmt: skip
+    sub = dataclasses.replace(prob, column=unloaded)
     sys_ = linear_system(sub)
     lower = np.where(np.isfinite(sys_.lower), 0.0, -np.inf)
     upper = np.where(np.isfinite(sys_.upper), 0.0, np.inf)
