@@ -320,57 +320,18 @@ def _value(expr: sp.Expr) -> complex:
     return complex(sp.N(expr, 50))
 
 
-def _compare(
-    latex: str,
-    name: str,
-    target: sp.Expr,
-    defs: Mapping[sp.Symbol, sp.Expr],
-    simplify_seconds: float,
+def _first_difference(
+    cand: sp.Expr,
+    model: sp.Expr,
+    cases: list[sp.Integer | None],
     points: int,
-    seed: int,
-) -> dict[str, Any]:
-
-    rel = parse_relation(latex, _table(name))
-    cand = rel.rhs
-    if name in _INDEXED:
-        cand = _contact_definitions(cand)
-        model = _contact_definitions(target)
-    else:
-        cand = cand.xreplace(dict(defs))
-        model = target
-    if not isinstance(cand, sp.Expr) or cand.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
-        raise FormulaError("the formula is not a finite expression")
-    out: dict[str, Any] = {"formula": paper_latex(cand), "model": paper_latex(model)}
-    if name != "P":
-        proof = _within(simplify_seconds, rational_identity, cand - model)
-        if proof is not None:
-            detail = proof.replace("lhs - rhs", "formula - model")
-            return {
-                **out,
-                "equal": True,
-                "method": "identity (rational function)",
-                "detail": detail,
-            }
-        simplified = _within(simplify_seconds, sp.simplify, cand - model)
-        if simplified is not None and simplified == 0:
-            return {**out, "equal": True, "method": "identity (simplification)", "detail": ""}
-        method_note = (
-            f"simplification did not finish within {simplify_seconds:g} s"
-            if simplified is None
-            else "simplification did not reduce the difference to 0"
-        )
-    rng = random.Random(seed)
-    cases: list[sp.Integer | None] = [None]
-    if name == "P":
-        # every column of 1..5 grains and two random longer ones (a formula could agree on
-        # any finite set of sizes; the verdict names the sizes tested)
-        sizes = [*range(5), *sorted(rng.sample(range(5, 16), 2))]
-        cases = [sp.Integer(j) for j in sizes]
-        method_note = (
-            "sums and products evaluated for columns of "
-            + ", ".join(str(j + 1) for j in sizes)
-            + " grains (equality for other sizes is not proven)"
-        )
+    rng: random.Random,
+    method_note: str,
+) -> tuple[dict[str, Any] | None, int, int]:
+    """Evaluate ``cand - model`` at random admissible points (``points`` in all, at least two a
+    case; a case is a column size ``i``, or None); the verdict at the first point where they
+    differ (None if there is none), the number of points decided in 50 digits rather than
+    exactly, and the number of points evaluated."""
     numeric = 0
     total = 0
     for case in cases:
@@ -401,13 +362,80 @@ def _compare(
                 where = _describe_point(values, angles)
                 if case is not None:
                     where = f"i = {case} ({int(case) + 1} grains), " + where
-                return {
-                    **out,
-                    "equal": False,
-                    "method": "evaluation at random points of the admissible domain "
-                    f"({method_note})",
-                    "detail": f"at {where}: the formula gives {_fmt(fv)}, the model {_fmt(mv)}",
-                }
+                return (
+                    {
+                        "equal": False,
+                        "method": "evaluation at random points of the admissible domain "
+                        f"({method_note})",
+                        "detail": f"at {where}: the formula gives {_fmt(fv)}, the model {_fmt(mv)}",
+                    },
+                    numeric,
+                    total,
+                )
+    return None, numeric, total
+
+
+def _compare(
+    latex: str,
+    name: str,
+    target: sp.Expr,
+    defs: Mapping[sp.Symbol, sp.Expr],
+    simplify_seconds: float,
+    points: int,
+    seed: int,
+) -> dict[str, Any]:
+
+    rel = parse_relation(latex, _table(name))
+    cand = rel.rhs
+    if name in _INDEXED:
+        cand = _contact_definitions(cand)
+        model = _contact_definitions(target)
+    else:
+        cand = cand.xreplace(dict(defs))
+        model = target
+    if not isinstance(cand, sp.Expr) or cand.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+        raise FormulaError("the formula is not a finite expression")
+    out: dict[str, Any] = {"formula": paper_latex(cand), "model": paper_latex(model)}
+    if name != "P":
+        # a formula that differs shows it at the first point, in a small part of the time a
+        # simplification takes to give up on it
+        probe, _, _ = _first_difference(
+            cand, model, [None], 1, random.Random(seed), "a difference found before simplifying"
+        )
+        if probe is not None:
+            return {**out, **probe}
+        proof = _within(simplify_seconds, rational_identity, cand - model)
+        if proof is not None:
+            detail = proof.replace("lhs - rhs", "formula - model")
+            return {
+                **out,
+                "equal": True,
+                "method": "identity (rational function)",
+                "detail": detail,
+            }
+        simplified = _within(simplify_seconds, sp.simplify, cand - model)
+        if simplified is not None and simplified == 0:
+            return {**out, "equal": True, "method": "identity (simplification)", "detail": ""}
+        method_note = (
+            f"simplification did not finish within {simplify_seconds:g} s"
+            if simplified is None
+            else "simplification did not reduce the difference to 0"
+        )
+    rng = random.Random(seed)
+    cases: list[sp.Integer | None] = [None]
+    if name == "P":
+        # every column of 1..5 grains and two random longer ones (a formula could agree on
+        # any finite set of sizes; the verdict names the sizes tested)
+        sizes = [*range(5), *sorted(rng.sample(range(5, 16), 2))]
+        cases = [sp.Integer(j) for j in sizes]
+        method_note = (
+            "sums and products evaluated for columns of "
+            + ", ".join(str(j + 1) for j in sizes)
+            + " grains (equality for other sizes is not proven)"
+        )
+    difference, numeric, total = _first_difference(cand, model, cases, points, rng, method_note)
+    if difference is not None:
+        return {**out, **difference}
     how = (
         "exact rational arithmetic"
         if numeric == 0
