@@ -111,15 +111,23 @@ def test_a_pipe_below_the_cap_is_read(tmp_path: Path) -> None:
     assert proc.stdout.decode().strip() == "3"
 
 
-def test_the_row_cap_is_checked_before_the_fit(tmp_path: Path) -> None:
-    from mumodel.numeric.fit.data import MAX_ROWS
+def test_the_row_cap_is_checked_before_the_fit(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import mumodel.numeric.fit.data as data
+    from mumodel.numeric.limits import DATA_MAX_BYTES
 
+    row = "1,1\n"
+    # the shortest rows past the cap fit under the byte cap, so the row cap is what refuses
+    assert len(HEAD) + len(row) * (data.MAX_ROWS + 1) < DATA_MAX_BYTES
+    # the reading is the same for any cap; a small one keeps the file small
+    monkeypatch.setattr(data, "MAX_ROWS", 2000)
     path = tmp_path / "d.csv"
-    with path.open("w", encoding="utf-8") as f:
-        f.write(HEAD)
-        f.write("1,1\n" * (MAX_ROWS + 1))
-    with pytest.raises(DataError, match=f"more than {MAX_ROWS} data rows"):
+    path.write_text(HEAD + row * 2001, encoding="utf-8")
+    with pytest.raises(DataError, match="more than 2000 data rows"):
         read_curve(path)
+    path.write_text(HEAD + row * 2000, encoding="utf-8")
+    assert read_curve(path).filled_mass.size == 2000
 
 
 @pytest.mark.parametrize(
