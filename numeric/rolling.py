@@ -29,7 +29,6 @@ import functools
 import math
 
 import numpy as np
-from scipy.sparse import csr_matrix, vstack
 
 from mumodel.numeric.envelope import StaticProblem, linear_system
 from mumodel.numeric.envelope_lp import Programmes
@@ -70,6 +69,10 @@ def flat_state(
         grains=1, mu_max=mu_max, sigma_max=sigma_max, mass=mass, alpha_deg=alpha_deg,
         P0=P_inf, cones=cones, torque=True, rolling=rolling,
     )  # fmt: skip
+    # deferred: SciPy costs 0.2 s of start-up, and verify and check-formula, which import
+    # the derivation (and so this module), never solve a programme
+    from scipy.sparse import csr_matrix, vstack
+
     sys_ = linear_system(prob)
     lay = sys_.layout
     size = lay.size

@@ -61,6 +61,7 @@ from mumodel.symbolic.audit.stated_numbers import (
 )
 from mumodel.symbolic.derivation.checks import VerificationError
 from mumodel.symbolic.model.equilibrium import moment_balance
+from mumodel.symbolic.parsing.safeparse import load_parser
 from mumodel.symbolic.parsing.source import Paper, read_paper
 from mumodel.symbolic.symbols import i
 
@@ -114,7 +115,8 @@ def run_audit(
     if source.sha256 not in _RUNS:
         if executor is None:  # the error policy of a worker's half (numeric/pool.py)
             halves = [call("audit", _audit_part, source, None)]
-        else:  # the same entries, in two halves
+        else:  # the same entries, in two halves, both with the parser loaded here
+            load_parser()
             other = run(executor, "audit", _audit_part, source, _OTHER)
             halves = [call("audit", _audit_part, source, _HERE), result(other, "audit")]
         parts = []

@@ -42,6 +42,7 @@ __all__ = [
     "Relation",
     "SymbolTable",
     "convert",
+    "load_parser",
     "parse_expression",
     "parse_relation",
     "screen",
@@ -430,6 +431,15 @@ def _parse(normalized: Normalized, original: str) -> sp.Basic:
         raise FormulaError("the formula is nested too deeply to parse") from None
     except (TypeError, ValueError, AttributeError, IndexError) as exc:
         raise FormulaError(f"cannot parse {original.strip()[:80]!r}: {exc}") from None
+
+
+def load_parser() -> None:
+    """Load SymPy's LaTeX parser now (ANTLR and its generated tables take about 0.6 s).
+
+    A process that forks workers which parse calls it first: they share the loaded parser
+    instead of each loading it again.
+    """
+    _parsed("0")
 
 
 @lru_cache(maxsize=256)
