@@ -31,9 +31,6 @@ from pathlib import Path
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.figures import classical, data
 from mumodel.numeric.figures.data import FigureData, FigureOptions
-from mumodel.numeric.figures.envelope_data import envelope_figure
-from mumodel.numeric.figures.fne_data import fne_figure
-from mumodel.numeric.figures.janssen2d_data import janssen2d_figure, janssen2d_small_figure
 from mumodel.numeric.figures.render import save
 from mumodel.numeric.formats import FIGURE_FORMATS
 from mumodel.numeric.io import staged_files, write_csv, write_json, write_text
@@ -67,15 +64,36 @@ def figure_data(name: str, options: FigureOptions | None = None) -> FigureData:
     """The data of figure ``name`` (one of :data:`FIGURES`)."""
     if name not in FIGURES:
         raise ParameterError(f"figure must be one of {', '.join(FIGURES)} (got {name!r})")
-    builders: dict[str, Callable[[FigureOptions], FigureData]] = {
-        "figkj": classical.figkj,
-        "envelope": envelope_figure,
-        "fne": fne_figure,
-        "janssen2d": janssen2d_figure,
-        "janssen2d-small": janssen2d_small_figure,
-    }
-    builder = builders.get(name) or getattr(data, name)
-    return builder(options or FigureOptions())
+    return _builder(name)(options or FigureOptions())
+
+
+def _builder(name: str) -> Callable[[FigureOptions], FigureData]:
+    """The function that computes the data of figure ``name``.
+
+    The figures beyond the paper's are imported here, when drawn: their envelopes, samplers,
+    pours and fits bring SciPy's optimisers and linear algebra, about 0.7 s of start-up that
+    drawing the paper's figures does not need.
+    """
+    if name == "envelope":
+        from mumodel.numeric.figures.envelope_data import envelope_figure
+
+        return envelope_figure
+    if name == "fne":
+        from mumodel.numeric.figures.fne_data import fne_figure
+
+        return fne_figure
+    if name == "janssen2d":
+        from mumodel.numeric.figures.janssen2d_data import janssen2d_figure
+
+        return janssen2d_figure
+    if name == "janssen2d-small":
+        from mumodel.numeric.figures.janssen2d_data import janssen2d_small_figure
+
+        return janssen2d_small_figure
+    if name == "figkj":
+        return classical.figkj
+    builder: Callable[[FigureOptions], FigureData] = getattr(data, name)
+    return builder
 
 
 def make_figures(

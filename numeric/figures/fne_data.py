@@ -128,7 +128,9 @@ def fne_figure(options: FigureOptions) -> FigureData:
         "f_density": {k: v.tolist() for k, v in dens.items()},
         "options": options.as_dict(),
     }
-    series = {"filled_mass": fm, "envelope": env, "stats": stats, "f_density": dens}
+    series = {
+        "filled_mass": fm, "envelope": env, "stats": stats, "f_bins": F_BINS, "f_density": dens,
+    }  # fmt: skip
     return FigureData(
         "fne",
         "The force network ensemble beside the mu-model ensemble",

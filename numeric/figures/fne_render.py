@@ -6,7 +6,6 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from mumodel.numeric.figures.data import FigureData
-from mumodel.numeric.figures.fne_data import F_BINS
 
 __all__ = ["draw_fne"]
 
@@ -33,14 +32,15 @@ def draw_fne(data: FigureData, size: tuple[float, float]) -> Figure:
     ax.set_xlabel("filled mass (g)")
     ax.set_ylabel(r"contact force $P_{i,i+1}$ (g)")
     ax.legend(loc="upper left", fontsize=5.5)
-    mid = 0.5 * (F_BINS[1:] + F_BINS[:-1])
+    bins = data.series["f_bins"]
+    mid = 0.5 * (bins[1:] + bins[:-1])
     for key, dens in data.series["f_density"].items():
         color, label = _STYLE[key]
         bx.step(mid, dens, where="mid", color=color, lw=0.9, label=label)
     (ref,) = bx.plot(mid, np.exp(-mid), color="k", ls="--", lw=0.8, label=r"$e^{-f}$")
     bx.set_xlabel(r"$f = P/\langle P\rangle$")
     bx.set_ylabel("density")
-    bx.set_xlim(0, float(F_BINS[-1]))
+    bx.set_xlim(0, float(bins[-1]))
     # the colours are the left panel's; only the reference curve needs a key here, and a key
     # of all four would cover the peak
     bx.legend(handles=[ref], loc="upper right", fontsize=5.5)

@@ -9,7 +9,6 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from mumodel.numeric.figures.data import FigureData
-from mumodel.numeric.fit.janssen import janssen_curve
 
 __all__ = ["draw_janssen2d"]
 
@@ -74,8 +73,7 @@ def draw_janssen2d(data: FigureData, size: tuple[float, float]) -> Figure:
         ax.plot(zz, zz, color="0.5", ls=":", lw=0.6)
         for key, fit in s["fits"].items():
             if fit is not None:
-                ax.plot(zz, janssen_curve(zz, fit.p_inf, fit.decay_length)[0],
-                        color=_STYLE[key][0], ls="--", lw=0.6)  # fmt: skip
+                ax.plot(zz, fit.at(zz), color=_STYLE[key][0], ls="--", lw=0.6)
         ax.set_xlim(0.0, float(z[-1]) * 1.04)
         ax.set_ylim(0.0, top)
         ax.set_title(f"width {w:g} d", fontsize=7)

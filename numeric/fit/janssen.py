@@ -51,6 +51,10 @@ class JanssenFit:
     """Fitted ``p`` at the data's filled masses."""
     at_bound: list[str]
 
+    def at(self, z: Array) -> Array:
+        """The fitted law ``p(z) = p_inf (1 - exp(-z/lambda))`` at the filled masses ``z``."""
+        return janssen_curve(z, self.p_inf, self.decay_length)[0]
+
 
 def fit_janssen(z: Array, y: Array, u: Array | None) -> JanssenFit:
     """Weighted least squares of the two-parameter Janssen form (bounds ``p_inf >= 0``,

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from scipy.optimize import curve_fit
 
-import mumodel.numeric.figures as figures
+import mumodel.numeric.figures.janssen2d_data as janssen2d_data
 from mumodel.numeric.cli import main
 from mumodel.numeric.cli.figures import figure_list
 from mumodel.numeric.errors import ParameterError
@@ -42,7 +42,7 @@ def tiny(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, Any]
     """The tiny instance through the command line (the default one takes longer)."""
     out = tmp_path_factory.mktemp("j2d")
     mp = pytest.MonkeyPatch()
-    mp.setattr(figures, "janssen2d_figure", lambda options: janssen2d_figure(options, TINY))
+    mp.setattr(janssen2d_data, "janssen2d_figure", lambda options: janssen2d_figure(options, TINY))
     try:
         assert main(["figures", "--only", "janssen2d", "--out", str(out), "--format", "png"]) == 0
     finally:

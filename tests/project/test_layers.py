@@ -32,8 +32,9 @@ CONTRACT_TYPES: dict[str, Any] = {
     "acyclic_siblings": AcyclicSiblingsContract,
 }
 LAZY_ALLOWED = ("mumodel.numeric.cli", "mumodel.numeric.launch")
-LAZY_ALLOWED_EXACT = ("mumodel.numeric",)
-"""The numeric package front loads its names on first use (start-up: numeric/launch.py)."""
+LAZY_ALLOWED_EXACT = ("mumodel.numeric", "mumodel.numeric.figures")
+"""The numeric package front loads its names on first use (start-up: numeric/launch.py), and
+the figures' registry the figures beyond the paper's when they are drawn (their SciPy)."""
 
 
 def _modules() -> dict[str, Path]:
