@@ -29,7 +29,7 @@ SYMBOLIC = "symbolic"
 takes 10 to 15 s, cached for the rest of the process): with ``--dist loadgroup`` they share one
 worker, which forms them once, instead of every worker forming them again.  The docstrings
 listed are those whose examples call ``derive()``, ``render_document`` or ``run_audit``."""
-_SYMBOLIC_FIXTURES = {"derivation", "reproduced"}
+_SYMBOLIC_FIXTURES = {"derivation", "reproduced", "audit_serial"}
 _SYMBOLIC_TESTS = (
     "tests/audit/test_audit_cache.py::",
     "tests/audit/test_audit_entries.py::",
@@ -44,7 +44,10 @@ _SYMBOLIC_TESTS = (
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """Put the tests that form the derivation or the audit in one group (:data:`SYMBOLIC`)."""
+    """Put the tests that form the derivation or the audit in one group (:data:`SYMBOLIC`),
+    and the tests marked ``slow`` first (pytest-xdist hands out the rest in this order: a long
+    test at the end would leave one worker idle while the other finishes it)."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)  # stable
     for item in items:
         uses = _SYMBOLIC_FIXTURES & set(getattr(item, "fixturenames", ()))
         if uses or item.nodeid.startswith(_SYMBOLIC_TESTS):
@@ -57,6 +60,18 @@ def derivation():  # type: ignore[no-untyped-def]
     from mumodel.symbolic import derive
 
     return derive()
+
+
+@pytest.fixture(scope="session")
+def audit_serial():  # type: ignore[no-untyped-def]
+    """The vendored paper's audit, every entry computed in this process in one run (formed once
+    per test session, after dropping any run of it some other test made in two processes); it
+    stays in the process cache for the tests after it."""
+    from mumodel.symbolic.audit import entries, run_audit
+    from mumodel.symbolic.parsing.source import read_paper
+
+    entries._RUNS.pop(read_paper(None).sha256, None)
+    return tuple(run_audit())
 
 
 @pytest.fixture(scope="session")

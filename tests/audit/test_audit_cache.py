@@ -181,9 +181,9 @@ def test_the_digest_changes_with_any_byte_or_file_of_either_package(tmp_path: Pa
 
 
 def test_the_real_entries_come_back_equal_through_the_file(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, audit_serial: tuple[AuditEntry, ...]
 ) -> None:
-    real = run_audit()  # computed by the audit (once per process: the tests' group shares it)
+    real = list(audit_serial)
     sha = read_paper(None).sha256
     assert cache.store(sha, real, tmp_path)
     assert cache.load(sha, tmp_path) == real

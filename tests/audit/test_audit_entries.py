@@ -62,8 +62,8 @@ EXPECTED = {
 
 
 @pytest.fixture(scope="module")
-def entries() -> dict[str, AuditEntry]:
-    out = run_audit()
+def entries(audit_serial: tuple[AuditEntry, ...]) -> dict[str, AuditEntry]:
+    out = list(audit_serial)
     ids = [e.id for e in out]
     assert len(ids) == len(set(ids)), "audit ids must be unique"
     return {e.id: e for e in out}
@@ -345,17 +345,9 @@ def test_tex_section_compiles(entries: dict[str, AuditEntry], tmp_path: Path) ->
 
 # -- the audit in two processes --------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def serial() -> list[AuditEntry]:
-    """Every entry computed in this process, in one run (with an empty process cache, so that
-    it is not a run some other test made in two processes)."""
-    from mumodel.symbolic.audit import entries as audit_entries
-
-    saved = audit_entries._RUNS
-    audit_entries._RUNS = {}
-    try:
-        return list(run_audit())
-    finally:
-        audit_entries._RUNS = saved
+def serial(audit_serial: tuple[AuditEntry, ...]) -> list[AuditEntry]:
+    """Every entry computed in this process, in one run (:func:`audit_serial` of conftest)."""
+    return list(audit_serial)
 
 
 def test_audit_in_two_processes_gives_the_same_entries(

@@ -91,6 +91,7 @@ def test_cli_gives_exit_2_and_one_line(text: str, capsys: pytest.CaptureFixture[
     assert captured.err.count("\n") == 1
 
 
+@pytest.mark.slow
 def test_time_is_bounded() -> None:
     import time
 

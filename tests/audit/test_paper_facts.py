@@ -22,6 +22,9 @@ import pytest
 from mumodel.numeric import paper
 from mumodel.numeric.figures import PAPER_FIGURES
 
+# one worker forms the texts (a fresh interpreter, about 6 s) for every test of the module
+pytestmark = pytest.mark.xdist_group("paper-facts")
+
 # field -> perturbed value (each changed enough to be told apart, and still admissible)
 PERTURBED: dict[str, dict[str, object]] = {
     "FIG4": {

@@ -33,6 +33,9 @@ from mumodel.numeric.network.envelope import boundary_load, floor_boundary, netw
 from mumodel.numeric.network.pour import PourSpec, pour
 from mumodel.numeric.network.statics import network_system
 
+# one worker draws the tiny instance (about 3 s) for every test of the module that reads it
+pytestmark = pytest.mark.xdist_group("janssen2d-tiny")
+
 TINY = Janssen2dSpec(widths=(4.0,), layers=4, levels=3, fne_max_grains=16)
 """Three pours of 5, 11 and 16 grains, each sampled: about 2 s."""
 

@@ -66,6 +66,7 @@ def test_draw_shows_an_envelope_witness_with_the_moment_balance(
     assert out.read_bytes().startswith(MAGIC["png"])
 
 
+@pytest.mark.slow
 def test_draw_shows_a_draw_of_the_force_network_ensemble(
     capsys: pytest.CaptureFixture[str], packing: Path, tmp_path: Path
 ) -> None:

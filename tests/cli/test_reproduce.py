@@ -27,6 +27,7 @@ def _leftovers(parent: Path) -> list[str]:
     return sorted(p.name for p in parent.iterdir() if p.name.startswith("."))
 
 
+@pytest.mark.slow
 def test_figures_only_run_writes_summary(tmp_path: Path) -> None:
     out = tmp_path / "out"
     argv = ["reproduce", "--out", str(out), "--skip", "derivation,audit", "--figures", "4,kj"]

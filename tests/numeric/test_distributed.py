@@ -76,6 +76,7 @@ SCRIPT = textwrap.dedent(
 )
 
 
+@pytest.mark.slow
 def test_the_ensemble_and_the_chains_on_a_dask_cluster_give_the_same_bits(tmp_path: Path) -> None:
     """Two worker processes of one thread each; the ensemble's six chunks, both quantile
     methods, three chains in three groups, and a ParameterError raised on a worker."""

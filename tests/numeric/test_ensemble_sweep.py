@@ -153,6 +153,7 @@ def test_histogram_bins_follow_the_counter_budget() -> None:
     assert st.to_dict()["quantile_bins"] == st.quantile_bins
 
 
+@pytest.mark.slow
 def test_long_packings_stay_under_the_memory_cap() -> None:
     """The issue's case (10 x 10^6 wanted 15 GiB): 90 configurations of 10^5 grains, the
     histogram method, under an address-space limit of 1 GiB."""

@@ -176,6 +176,7 @@ def test_round_trip_within_standard_errors(kind: str, setup: FitSetup, truth: li
     assert abs(res.stats.chi2 - dof) < 4 * math.sqrt(2 * dof)
 
 
+@pytest.mark.slow
 def test_coverage_of_one_sigma_intervals() -> None:
     """Over 250 seeded noise draws the 1-sigma intervals of mu and sigma cover the truth about
     68.27 % of the time.  Acceptance: the central 99.9 % of Binomial(250, 0.6827) for each

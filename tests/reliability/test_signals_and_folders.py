@@ -286,6 +286,7 @@ def test_figures_write_through_a_linked_folder_but_refuse_linked_files(
         pass
 
 
+@pytest.mark.slow
 def test_concurrent_reproduce_runs_on_one_target(tmp_path: Path) -> None:
     out = tmp_path / "out"
     procs = [_start("reproduce", "--out", str(out), "--skip", "derivation,audit", *SMALL)]
@@ -462,6 +463,7 @@ def _plant(folder: Path, name: str, dead: int) -> list[Path]:
     return planted
 
 
+@pytest.mark.slow
 def test_user_files_named_like_temporaries_survive_every_writer(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
