@@ -353,6 +353,7 @@ RANGES["sample"] = {
     "max-steps": Interval(1, 10**9, integer=True),
     "workers": Interval(1, WORKERS_MAX, integer=True),
 }
+RANGES["figures"] = {"workers": RANGES["sample"]["workers"]}
 """Command (``data``: the columns of ``mumodel fit``'s file) -> option -> its range."""
 
 

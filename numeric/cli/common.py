@@ -233,6 +233,7 @@ UNSET = {
     "load": "no piston",
     "gap": "1e-3",
     "rolling": "no rolling resistance",
+    "workers": "the usable cores",
 }
 """What an option that defaults to ``None`` stands for, where it stands for something."""
 

@@ -5,7 +5,12 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from mumodel.numeric.cli.common import add_apparent_argument, add_quiet_argument, seed_int
+from mumodel.numeric.cli.common import (
+    add_apparent_argument,
+    add_options,
+    add_quiet_argument,
+    seed_int,
+)
 from mumodel.numeric.formats import FIGURE_FORMATS
 
 __all__ = ["add_format_argument", "figure_list", "format_list", "register"]
@@ -98,6 +103,9 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--seed", type=seed_int("seed"), default=None, help="seed of the Fig. 2 ensemble"
     )
+    add_options(p, "figures", {"workers": None}, {
+        "workers": "each draws whole figures; the files do not depend on it",
+    })  # fmt: skip
     add_quiet_argument(p)
     p.set_defaults(handler=run)
 
@@ -105,6 +113,7 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.figures import make_figures
     from mumodel.numeric.figures.data import FIG2_SEED, FigureOptions
+    from mumodel.numeric.pool import default_workers, process_pool
 
     options = FigureOptions(
         b_sign=args.b_sign,
@@ -112,7 +121,9 @@ def run(args: argparse.Namespace) -> int:
         overweight_source=args.overweight_source,
         seed=FIG2_SEED if args.seed is None else args.seed,
     )
-    paths = make_figures(args.out, args.format, options, args.only, quiet=args.quiet)
+    workers = default_workers() if args.workers is None else args.workers
+    with process_pool(workers if workers > 1 else 0) as pool:  # one: drawn here
+        paths = make_figures(args.out, args.format, options, args.only, args.quiet, pool)
     for path in paths:
         print(path)
     return 0

@@ -202,8 +202,9 @@ def reproduce(
     from mumodel.numeric.errors import MuModelError
     from mumodel.numeric.formats import AUDIT_FILES
     from mumodel.numeric.io import staged_tree, write_json, write_text
-    from mumodel.numeric.pool import process_pool, result, run, usable_cores
+    from mumodel.numeric.pool import call, default_workers, process_pool, usable_cores
     from mumodel.numeric.progress import progress_bar
+    from mumodel.numeric.verdicts import findings
 
     for s in skip:
         if s not in PARTS:
@@ -212,25 +213,31 @@ def reproduce(
     want_pdf = shutil.which("pdflatex") is not None if pdf is None else pdf
     res = ReproduceResult(Path(out), skipped=list(skip))
     audit = "audit" in parts or "derivation" in parts  # the document's differences need it
-    # workers: one draws the figures while this process audits and derives, and with two
-    # usable cores another computes half of the audit
+    # the workers compute half of the audit (with two usable cores) and then draw the figures
+    # while this process audits and derives
+    drawn = "figures" in parts
     split = audit and usable_cores() >= 2
     with (
         staged_tree(out) as stage,
         progress_bar(len(parts), "reproduce", quiet) as progress,
-        process_pool(("figures" in parts) + split) as pool,
+        process_pool(default_workers() if drawn else int(split)) as pool,
     ):
-        figures = None
-        if "figures" in parts:  # drawn here at once when there is no pool
-            names = None if only is None else tuple(only)
-            args = (stage / "figures", tuple(formats), names)
-            figures = run(pool, "figures", _draw_figures, *args)
-        entries: list[Any] = []
-        if audit:
-            from mumodel.symbolic.audit import render, run_audit
+        finish_audit = None
+        if audit:  # its worker's half first, not behind the figures
+            from mumodel.symbolic.audit import render, start_audit
 
+            finish_audit = start_audit(executor=pool if split else None, cache=cache)
+        figures = None
+        if drawn:  # (matplotlib only when drawing)
+            from mumodel.numeric.figures import REPRODUCED, figure_tasks, write_figures
+            from mumodel.numeric.figures.data import FigureOptions
+
+            names = list(REPRODUCED if only is None else only)
+            figures = figure_tasks(pool, names, FigureOptions(), formats)
+        entries: list[Any] = []
+        if finish_audit is not None:
             progress.set_description("audit")
-            entries = list(run_audit(executor=pool if split else None, cache=cache))
+            entries = finish_audit()
         if "derivation" in parts:
             from mumodel.symbolic.document import write_document
 
@@ -250,9 +257,16 @@ def reproduce(
                 text = str(render(entries, fmt))
                 write_text(adir / name, text if text.endswith("\n") else text + "\n")
             progress.update()
-        if figures is not None:
+        if figures is not None:  # computed here now when there is no pool
             progress.set_description("figures")
-            res.findings, res.captions = result(figures, "figures")
+            # (the error policy of the workers also where the figures are drawn here)
+            paths = call("figures", write_figures, stage / "figures", names, figures)
+            res.captions = {
+                p.name[: -len(".caption.txt")]: p.read_text("utf-8").strip()
+                for p in paths
+                if p.name.endswith(".caption.txt")
+            }
+            res.findings = list(findings())
             progress.update()
         write_json(
             stage / "summary.json",
@@ -267,23 +281,6 @@ def reproduce(
         res.files = [*found, "SUMMARY.md"]
         write_text(stage / "SUMMARY.md", summary_markdown(res))
     return res
-
-
-def _draw_figures(
-    out: Path, formats: tuple[str, ...], only: tuple[str, ...] | None
-) -> tuple[list[Any], dict[str, str]]:
-    from mumodel.numeric.figures import make_figures
-    from mumodel.numeric.figures.data import FigureOptions
-
-    paths = make_figures(out, formats, FigureOptions(), only, quiet=True)
-    captions = {
-        p.name[: -len(".caption.txt")]: p.read_text("utf-8").strip()
-        for p in paths
-        if p.name.endswith(".caption.txt")
-    }
-    from mumodel.numeric.verdicts import findings
-
-    return list(findings()), captions
 
 
 def _entry_dict(e: Any) -> dict[str, str]:

@@ -9,7 +9,9 @@ samples packings for about a minute and is drawn when asked for.
 For every figure ``figN`` :func:`make_figures` writes ``figN.png`` / ``figN.pdf`` (the formats
 asked for), ``figN.csv`` (the data), ``figN.json`` (parameters with their sources, options,
 the caption and the comparisons with the paper) and ``figN.caption.txt``.  All files of a run
-are staged and moved into the output folder only when every figure succeeded.
+are staged and moved into the output folder only when every figure succeeded.  Given an
+executor (``mumodel figures --workers``), its workers compute and draw the figures, one task
+each, and this process writes them: the files are the same bytes either way.
 
 Importing this package imports matplotlib (the figures are drawn by :mod:`.render`).
 
@@ -24,17 +26,23 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.figures import classical, data
 from mumodel.numeric.figures.data import FigureData, FigureOptions
-from mumodel.numeric.figures.render import save
+from mumodel.numeric.figures.render import images
 from mumodel.numeric.formats import FIGURE_FORMATS
-from mumodel.numeric.io import staged_files, write_csv, write_json, write_text
+from mumodel.numeric.io import staged_files, write_bytes, write_csv, write_json, write_text
+from mumodel.numeric.pool import result, run
 from mumodel.numeric.progress import progress_bar
+
+if TYPE_CHECKING:
+    from concurrent.futures import Executor
 
 __all__ = [
     "FIGURES",
@@ -43,8 +51,11 @@ __all__ = [
     "REPRODUCED",
     "FigureData",
     "FigureOptions",
+    "draw_figure",
     "figure_data",
+    "figure_tasks",
     "make_figures",
+    "write_figures",
 ]
 
 FIGURES = (
@@ -58,6 +69,9 @@ ensemble runs (about a minute) would take ``reproduce`` far beyond its time;
 PAPER_FIGURES = tuple(n for n in REPRODUCED if not n.startswith("janssen2d"))
 """The figures that show something of the paper (the poured packings' figures do not)."""
 FORMATS = FIGURE_FORMATS
+SLOW = ("envelope", "fne", "janssen2d-small", "janssen2d")
+"""The figures that solve programmes, sample or pour (seconds each; the others take a
+fraction of a second): an executor is given them first, so that they do not finish last."""
 
 
 def figure_data(name: str, options: FigureOptions | None = None) -> FigureData:
@@ -96,37 +110,76 @@ def _builder(name: str) -> Callable[[FigureOptions], FigureData]:
     return builder
 
 
-def make_figures(
-    out_dir: str | os.PathLike[str],
-    formats: Sequence[str] = ("png", "pdf"),
-    options: FigureOptions | None = None,
-    only: Sequence[str] | None = None,
-    quiet: bool = True,
-) -> list[Path]:
-    """Write the figures ``only`` (default :data:`REPRODUCED`) to ``out_dir``; returns the
-    written paths (complete or none).
+Drawn = tuple[FigureData, dict[str, bytes]]
+"""A figure's data and its image in each format asked for (format -> the file's bytes)."""
 
-    ``quiet=False`` shows a progress bar on standard error when it is a terminal.
+
+def draw_figure(name: str, options: FigureOptions, formats: tuple[str, ...]) -> Drawn:
+    """Compute figure ``name`` and draw it in ``formats`` (one task of :func:`figure_tasks`)."""
+    data = figure_data(name, options)
+    return data, images(data, formats) if formats else {}
+
+
+def figure_tasks(
+    executor: Executor | None, names: Sequence[str], options: FigureOptions, formats: Sequence[str]
+) -> list[Callable[[], Drawn]]:
+    """One call per figure that returns it drawn (:func:`draw_figure`).
+
+    With an executor every figure is submitted now and a call waits for its result (an error
+    is what the error policy of :mod:`mumodel.numeric.pool` makes of it); without one a call
+    computes its figure when it is made.
     """
-
-    opts = options or FigureOptions()
-    names = list(REPRODUCED if only is None else only)
     for n in names:
         if n not in FIGURES:
             raise ParameterError(f"figure must be one of {', '.join(FIGURES)} (got {n!r})")
     for f in formats:
         if f not in FORMATS:
             raise ParameterError(f"format must be one of {', '.join(FORMATS)} (got {f!r})")
+    fmts = tuple(formats)
+    if executor is None:
+        return [functools.partial(draw_figure, n, options, fmts) for n in names]
+    first = sorted(names, key=lambda n: n not in SLOW)  # stable: the slow ones first
+    futures = {n: run(executor, n, draw_figure, n, options, fmts) for n in first}
+    return [functools.partial(result, futures[n], n) for n in names]
+
+
+def write_figures(
+    out_dir: str | os.PathLike[str],
+    names: Sequence[str],
+    tasks: Sequence[Callable[[], Drawn]],
+    quiet: bool = True,
+) -> list[Path]:
+    """Write the figures ``names`` that ``tasks`` return (:func:`figure_tasks`) to ``out_dir``;
+    returns the written paths (complete or none)."""
     written: list[Path] = []
     with staged_files(out_dir) as stage, progress_bar(len(names), "figures", quiet) as bar:
-        for n in names:
+        for n, task in zip(names, tasks, strict=True):
             bar.set_description(n)
-            d = figure_data(n, opts)
-            if formats:
-                save(d, {f: stage.path(f"{n}.{f}") for f in formats})
+            d, drawn = task()
+            for fmt, blob in drawn.items():
+                write_bytes(stage.path(f"{n}.{fmt}"), blob)
             write_csv(stage.path(f"{n}.csv"), d.columns, d.rows)
             write_json(stage.path(f"{n}.json"), d.payload())
             write_text(stage.path(f"{n}.caption.txt"), d.caption + "\n")
             bar.update()
         written = [stage.final / name for name in stage.names]
     return written
+
+
+def make_figures(
+    out_dir: str | os.PathLike[str],
+    formats: Sequence[str] = ("png", "pdf"),
+    options: FigureOptions | None = None,
+    only: Sequence[str] | None = None,
+    quiet: bool = True,
+    executor: Executor | None = None,
+) -> list[Path]:
+    """Write the figures ``only`` (default :data:`REPRODUCED`) to ``out_dir``; returns the
+    written paths (complete or none).
+
+    ``quiet=False`` shows a progress bar on standard error when it is a terminal; with an
+    ``executor`` its workers compute and draw the figures.
+    """
+    opts = options or FigureOptions()
+    names = list(REPRODUCED if only is None else only)
+    return write_figures(out_dir, names, figure_tasks(executor, names, opts, formats), quiet)

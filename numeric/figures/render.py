@@ -7,8 +7,8 @@ canvas (PNG) or the PDF backend.  Sizes fit one column of a paper (3.4 in wide),
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from pathlib import Path
+import io
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import matplotlib as mpl
@@ -20,10 +20,9 @@ from mumodel.numeric.figures.data import FigureData
 from mumodel.numeric.figures.envelope_render import draw_envelope
 from mumodel.numeric.figures.fne_render import draw_fne
 from mumodel.numeric.figures.janssen2d_render import draw_janssen2d
-from mumodel.numeric.io import atomic_path
 from mumodel.numeric.paper import FIG2, FIG4, profile_latex
 
-__all__ = ["DPI", "METADATA", "SIZE", "STYLE", "draw", "save"]
+__all__ = ["DPI", "METADATA", "SIZE", "STYLE", "draw", "images"]
 
 SIZE = (3.4, 2.6)
 """Width and height in inches (one column)."""
@@ -43,6 +42,7 @@ STYLE: Any = {
     "mathtext.fontset": "dejavusans",
     "pdf.fonttype": 42,
     "savefig.dpi": DPI,
+    "svg.hashsalt": "mumodel",  # the ids in an SVG: the same in every process, not random
 }
 
 _APPARENT = {
@@ -342,11 +342,14 @@ METADATA: dict[str, dict[str, Any]] = {
 }
 
 
-def save(data: FigureData, paths: dict[str, Path]) -> None:
-    """Draw ``data`` once and save it to each ``{format: path}`` atomically."""
+def images(data: FigureData, formats: Sequence[str]) -> dict[str, bytes]:
+    """Draw ``data`` once and return its image in each of ``formats`` (format -> the bytes
+    of the file)."""
+    out = {}
     with mpl.rc_context(STYLE):
         fig = _DRAW[data.name](data)
-        for fmt, path in paths.items():
-            meta: dict[str, Any] = METADATA[fmt]
-            with atomic_path(path, suffix=f".{fmt}") as tmp:
-                fig.savefig(tmp, format=fmt, dpi=DPI, metadata=meta)
+        for fmt in formats:
+            buffer = io.BytesIO()
+            fig.savefig(buffer, format=fmt, dpi=DPI, metadata=METADATA[fmt])
+            out[fmt] = buffer.getvalue()
+    return out

@@ -20,7 +20,21 @@ every entry; :func:`render` writes the entries as ``table``, ``json``, ``tex`` o
 
 from __future__ import annotations
 
-from mumodel.symbolic.audit.entries import STATUSES, AuditConsistencyError, AuditEntry, run_audit
+from mumodel.symbolic.audit.entries import (
+    STATUSES,
+    AuditConsistencyError,
+    AuditEntry,
+    run_audit,
+    start_audit,
+)
 from mumodel.symbolic.audit.report import FORMATS, render
 
-__all__ = ["FORMATS", "STATUSES", "AuditConsistencyError", "AuditEntry", "render", "run_audit"]
+__all__ = [
+    "FORMATS",
+    "STATUSES",
+    "AuditConsistencyError",
+    "AuditEntry",
+    "render",
+    "run_audit",
+    "start_audit",
+]

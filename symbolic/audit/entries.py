@@ -22,9 +22,10 @@ disagreement raises :class:`AuditConsistencyError` (``mumodel verify`` then exit
 
 from __future__ import annotations
 
+import functools
 import itertools
 from collections.abc import Callable, Sequence
-from concurrent.futures import Executor
+from concurrent.futures import Executor, Future
 from pathlib import Path
 from typing import Any
 
@@ -65,7 +66,7 @@ from mumodel.symbolic.parsing.safeparse import load_parser
 from mumodel.symbolic.parsing.source import Paper, read_paper
 from mumodel.symbolic.symbols import i
 
-__all__ = ["STATUSES", "AuditConsistencyError", "AuditEntry", "run_audit"]
+__all__ = ["STATUSES", "AuditConsistencyError", "AuditEntry", "run_audit", "start_audit"]
 
 
 def _failed(entry_id: str, source: str, why: str) -> AuditEntry:
@@ -107,17 +108,36 @@ def run_audit(
     (keyed by its SHA-256): ``mumodel reproduce`` writes the audit and the derivation
     document's section on the differences from one run.
     """
+    return start_audit(paper, executor=executor, cache=cache)()
+
+
+def start_audit(
+    paper: Path | None = None, *, executor: Executor | None = None, cache: bool = False
+) -> Callable[[], list[AuditEntry]]:
+    """:func:`run_audit` in two steps: with an executor its worker's half is submitted now,
+    and the call returned computes the rest here and returns the entries.
+
+    A caller that gives the same executor more work submits it after this, so that the
+    audit's half does not wait behind it.
+    """
     source = read_paper(paper)
     if source.sha256 not in _RUNS and cache:
         kept = disk.load(source.sha256)
         if kept is not None:
             _RUNS[source.sha256] = tuple(kept)
+    other = None
+    if source.sha256 not in _RUNS and executor is not None:
+        load_parser()  # both halves with the parser loaded here
+        other = run(executor, "audit", _audit_part, source, _OTHER)
+    return functools.partial(_finish, source, other, cache)
+
+
+def _finish(source: Paper, other: Future[Any] | None, cache: bool) -> list[AuditEntry]:
+    """The entries: this process's half (all without ``other``) and the other's."""
     if source.sha256 not in _RUNS:
-        if executor is None:  # the error policy of a worker's half (numeric/pool.py)
+        if other is None:  # the error policy of a worker's half (numeric/pool.py)
             halves = [call("audit", _audit_part, source, None)]
-        else:  # the same entries, in two halves, both with the parser loaded here
-            load_parser()
-            other = run(executor, "audit", _audit_part, source, _OTHER)
+        else:
             halves = [call("audit", _audit_part, source, _HERE), result(other, "audit")]
         parts = []
         for kind, got in halves:

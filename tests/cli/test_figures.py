@@ -232,6 +232,7 @@ def test_failing_run_leaves_no_partial_files(
         (["--format", "gif"], "format must be among png, pdf, svg"),
         (["--only", "9"], "figures are 2 to 7"),
         (["--b-sign", "flipped"], "invalid choice"),
+        (["--workers", "0"], "--workers must be an integer >= 1, <= 8 (got 0)"),
     ],
 )
 def test_bad_input(
@@ -244,3 +245,33 @@ def test_bad_input(
     assert err.startswith("mumodel: error:")
     assert needle in err
     assert not (tmp_path / "x").exists()
+
+
+def test_workers_draw_the_same_bytes_as_this_process(tmp_path: Path) -> None:
+    """Two worker processes (figures submitted slow ones first, written in order) against
+    this process alone: every file the same, byte for byte, in both image formats."""
+    only = ["--only", "envelope,5,kj", "--format", "png,svg"]
+    assert main(["figures", "--out", str(tmp_path / "one"), "--workers", "1", *only]) == 0
+    assert main(["figures", "--out", str(tmp_path / "two"), "--workers", "2", *only]) == 0
+    one = sorted(p.name for p in (tmp_path / "one").iterdir())
+    assert one == sorted(p.name for p in (tmp_path / "two").iterdir())
+    assert len(one) == 3 * 5  # png, svg, csv, json and caption of each
+    for name in one:
+        assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes()
+
+
+def test_a_figure_failing_in_a_worker_names_the_figure_and_writes_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import mumodel.numeric.figures.data as data
+
+    def boom(options: FigureOptions) -> None:
+        raise RuntimeError("simulated failure in fig5")
+
+    monkeypatch.setattr(data, "fig5", boom)  # the forked workers see it too
+    out = tmp_path / "out"
+    assert main(["figures", "--out", str(out), "--workers", "2", "--only", "4,5"]) == 70
+    assert capsys.readouterr().err == (
+        "mumodel: internal error: fig5: RuntimeError: simulated failure in fig5\n"
+    )
+    assert not out.exists()

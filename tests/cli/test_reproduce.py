@@ -80,7 +80,7 @@ def test_failure_midway_leaves_no_output(tmp_path: Path, monkeypatch: pytest.Mon
     def boom(*a: object, **k: object) -> None:
         raise RuntimeError("simulated failure while drawing")
 
-    monkeypatch.setattr(figs, "make_figures", boom)
+    monkeypatch.setattr(figs, "figure_data", boom)
     out = tmp_path / "out"
     # the figures are drawn in a child process; its failure is the run's (an internal error)
     with pytest.raises(InternalError, match="simulated"):
