@@ -12,6 +12,7 @@ from mumodel.numeric.cli.common import (
     seed_int,
 )
 from mumodel.numeric.formats import FIGURE_FORMATS
+from mumodel.numeric.paper import FIG4, FIG6
 
 __all__ = ["add_format_argument", "figure_list", "format_list", "register"]
 
@@ -90,14 +91,16 @@ def register(sub: Any) -> None:
         "--b-sign",
         choices=("printed", "mirrored"),
         default="printed",
-        help="sign of b in mu = 0.65 + b e^{-0.5 i}: as printed (default) or mirrored",
+        help=f"sign of b in mu = {FIG4.mu0:g} + b e^(-{FIG4.c:g} i): as printed "
+        "(default) or mirrored",
     )
     add_apparent_argument(p)
     p.add_argument(
         "--overweight-source",
         choices=("caption", "fig4", "saturation"),
         default="caption",
-        help="overweight of Figs. 6/7: their captions (80.32/80.83 g, default), 80.8 g, or "
+        help=f"overweight of Figs. 6/7: their captions ({FIG6.stated_saturation:g}/"
+        f"{FIG6.stated_overweight_fig7:g} g, default), {FIG4.overweight:g} g, or "
         "the model's saturation",
     )
     p.add_argument(

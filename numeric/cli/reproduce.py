@@ -26,6 +26,7 @@ from typing import Any
 
 from mumodel.numeric.cli.common import add_cache_argument, add_quiet_argument, one_line
 from mumodel.numeric.cli.figures import add_format_argument, figure_list
+from mumodel.numeric.paper import FIG4
 
 __all__ = ["PARTS", "ReproduceResult", "register", "reproduce", "summary_markdown"]
 
@@ -175,8 +176,8 @@ def summary_markdown(res: ReproduceResult) -> str:
         "- The top contact (-1,0) carries the overweight P_0 as its normal force; its friction "
         "is the bulk mu0 and its angle alpha.",
         "- Forces in mass units (force / g, grams). Apparent mass = the normal force P_{i,i+1} "
-        "of the bottom contact of a column of i+1 grains (evidence: the paper's 80.8 g is the "
-        "saturation of the normal force, m/(2 sigma vartheta)).",
+        "of the bottom contact of a column of i+1 grains (evidence: the paper's "
+        f"{FIG4.overweight:g} g is the saturation of the normal force, m/(2 sigma vartheta)).",
         "",
     ]
     return "\n".join(lines)

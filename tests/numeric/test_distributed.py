@@ -1,5 +1,6 @@
 """The parallel computations on a dask cluster (``client.get_executor()``): the ensemble and
-the sampling chains give the same bits as in process, and a worker's error is this process's.
+the sampling chains give the same bits as in process, the figures the same files, and a
+worker's error is this process's.
 
 The cluster runs in a fresh interpreter: its threads outlive the client, and a process with
 other threads must not fork (``numeric/pool.py``), so they must not stay in the test process.
@@ -24,11 +25,14 @@ pytestmark = pytest.mark.skipif(
 
 SCRIPT = textwrap.dedent(
     """
+    import tempfile
+
     import numpy as np
     import distributed
 
     from mumodel.numeric.ensemble import BLOCK, EnsembleSpec, run_ensemble
     from mumodel.numeric.errors import ParameterError
+    from mumodel.numeric.figures import make_figures
     from mumodel.numeric.pool import result, run
     from mumodel.numeric.sampling.chains import extend_chains, start_chains
     from mumodel.numeric.sampling.polytope import Polytope, chart
@@ -60,6 +64,12 @@ SCRIPT = textwrap.dedent(
             _, a = extend_chains(CHART, a0, 200, 2, workers=1)
             _, b = extend_chains(CHART, b0, 200, 2, workers=2, executor=ex)
             assert np.array_equal(a, b), "chains"
+            with tempfile.TemporaryDirectory() as here, tempfile.TemporaryDirectory() as there:
+                mine = make_figures(here, ("png",), only=["fig5", "envelope"])
+                theirs = make_figures(there, ("png",), only=["fig5", "envelope"], executor=ex)
+                assert [p.name for p in mine] == [p.name for p in theirs], "figure files"
+                for p, q in zip(mine, theirs):
+                    assert p.read_bytes() == q.read_bytes(), p.name
             messages = []
             for executor in (None, ex):
                 try:
@@ -79,7 +89,8 @@ SCRIPT = textwrap.dedent(
 @pytest.mark.slow
 def test_the_ensemble_and_the_chains_on_a_dask_cluster_give_the_same_bits(tmp_path: Path) -> None:
     """Two worker processes of one thread each; the ensemble's six chunks, both quantile
-    methods, three chains in three groups, and a ParameterError raised on a worker."""
+    methods, three chains in three groups, two figures' files, and a ParameterError raised on
+    a worker."""
     script = tmp_path / "on_a_cluster.py"
     script.write_text(SCRIPT, encoding="utf-8")
     proc = subprocess.run(
