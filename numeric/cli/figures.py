@@ -114,7 +114,7 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mumodel.numeric.figures import make_figures
+    from mumodel.numeric.figures import REPRODUCED, make_figures
     from mumodel.numeric.figures.data import FIG2_SEED, FigureOptions
     from mumodel.numeric.pool import default_workers, process_pool
 
@@ -125,6 +125,7 @@ def run(args: argparse.Namespace) -> int:
         seed=FIG2_SEED if args.seed is None else args.seed,
     )
     workers = default_workers() if args.workers is None else args.workers
+    workers = min(workers, len(REPRODUCED if args.only is None else args.only))
     with process_pool(workers if workers > 1 else 0) as pool:  # one: drawn here
         paths = make_figures(args.out, args.format, options, args.only, args.quiet, pool)
     for path in paths:

@@ -203,7 +203,7 @@ def reproduce(
     from mumodel.numeric.errors import MuModelError
     from mumodel.numeric.formats import AUDIT_FILES
     from mumodel.numeric.io import staged_tree, write_json, write_text
-    from mumodel.numeric.pool import call, default_workers, process_pool, usable_cores
+    from mumodel.numeric.pool import call, process_pool, usable_cores
     from mumodel.numeric.progress import progress_bar
     from mumodel.numeric.verdicts import findings
 
@@ -221,7 +221,7 @@ def reproduce(
     with (
         staged_tree(out) as stage,
         progress_bar(len(parts), "reproduce", quiet) as progress,
-        process_pool(default_workers() if drawn else int(split)) as pool,
+        process_pool(_workers(drawn, split, only)) as pool,
     ):
         finish_audit = None
         if audit:  # its worker's half first, not behind the figures
@@ -282,6 +282,17 @@ def reproduce(
         res.files = [*found, "SUMMARY.md"]
         write_text(stage / "SUMMARY.md", summary_markdown(res))
     return res
+
+
+def _workers(drawn: bool, split: bool, only: Sequence[str] | None) -> int:
+    """The pool's workers: the usable cores, but no more than the figures (and the audit's
+    half) can keep busy."""
+    if not drawn:
+        return int(split)
+    from mumodel.numeric.figures import REPRODUCED
+    from mumodel.numeric.pool import default_workers
+
+    return min(default_workers(), len(REPRODUCED if only is None else only) + split)
 
 
 def _entry_dict(e: Any) -> dict[str, str]:

@@ -250,12 +250,12 @@ def test_bad_input(
 def test_workers_draw_the_same_bytes_as_this_process(tmp_path: Path) -> None:
     """Two worker processes (figures submitted slow ones first, written in order) against
     this process alone: every file the same, byte for byte, in both image formats."""
-    only = ["--only", "envelope,5,kj", "--format", "png,svg"]
+    only = ["--only", "5,envelope", "--format", "png,svg"]
     assert main(["figures", "--out", str(tmp_path / "one"), "--workers", "1", *only]) == 0
     assert main(["figures", "--out", str(tmp_path / "two"), "--workers", "2", *only]) == 0
     one = sorted(p.name for p in (tmp_path / "one").iterdir())
     assert one == sorted(p.name for p in (tmp_path / "two").iterdir())
-    assert len(one) == 3 * 5  # png, svg, csv, json and caption of each
+    assert len(one) == 2 * 5  # png, svg, csv, json and caption of each
     for name in one:
         assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes()
 

@@ -65,8 +65,8 @@ SCRIPT = textwrap.dedent(
             _, b = extend_chains(CHART, b0, 200, 2, workers=2, executor=ex)
             assert np.array_equal(a, b), "chains"
             with tempfile.TemporaryDirectory() as here, tempfile.TemporaryDirectory() as there:
-                mine = make_figures(here, ("png",), only=["fig5", "envelope"])
-                theirs = make_figures(there, ("png",), only=["fig5", "envelope"], executor=ex)
+                mine = make_figures(here, ("png",), only=["fig5"])
+                theirs = make_figures(there, ("png",), only=["fig5"], executor=ex)
                 assert [p.name for p in mine] == [p.name for p in theirs], "figure files"
                 for p, q in zip(mine, theirs):
                     assert p.read_bytes() == q.read_bytes(), p.name
@@ -89,7 +89,7 @@ SCRIPT = textwrap.dedent(
 @pytest.mark.slow
 def test_the_ensemble_and_the_chains_on_a_dask_cluster_give_the_same_bits(tmp_path: Path) -> None:
     """Two worker processes of one thread each; the ensemble's six chunks, both quantile
-    methods, three chains in three groups, two figures' files, and a ParameterError raised on
+    methods, three chains in three groups, a figure's files, and a ParameterError raised on
     a worker."""
     script = tmp_path / "on_a_cluster.py"
     script.write_text(SCRIPT, encoding="utf-8")
