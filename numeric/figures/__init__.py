@@ -22,6 +22,14 @@ Examples
 >>> names = [p.name for p in make_figures(out, formats=(), only=["fig5"])]
 >>> names
 ['fig5.csv', 'fig5.json', 'fig5.caption.txt']
+
+Two worker processes, one figure each, write the same files:
+
+>>> from mumodel.numeric.pool import process_pool
+>>> with process_pool(2) as pool:
+...     both = make_figures(out / "both", formats=(), only=["fig4", "fig5"], executor=pool)
+>>> (out / "both" / "fig5.csv").read_bytes() == (out / "fig5.csv").read_bytes()
+True
 """
 
 from __future__ import annotations
