@@ -280,6 +280,7 @@ cone by 66 % at 3e-278 degrees; the fit divided by zero at 5e-324; 1e-9 degrees 
 _COEFF = Interval(0.0, COEFF_MAX)
 _ENVELOPE_COEFF = Interval(0.0, ENVELOPE_COEFF_MAX)
 _MASS = Interval(0.0, FORCE_MAX, lo_open=True, unit="g")
+_WORKERS = Interval(1, WORKERS_MAX, integer=True)
 _OVERWEIGHT = Interval(0.0, FORCE_MAX, unit="g")
 
 RANGES: dict[str, dict[str, Interval]] = {
@@ -351,9 +352,9 @@ RANGES["sample"] = {
     "samples": Interval(4, SAMPLE_DRAWS_MAX, integer=True),
     "ess": Interval(1, SAMPLE_DRAWS_MAX, integer=True),
     "max-steps": Interval(1, 10**9, integer=True),
-    "workers": Interval(1, WORKERS_MAX, integer=True),
+    "workers": _WORKERS,
 }
-RANGES["figures"] = {"workers": RANGES["sample"]["workers"]}
+RANGES["figures"] = {"workers": _WORKERS}
 """Command (``data``: the columns of ``mumodel fit``'s file) -> option -> its range."""
 
 
