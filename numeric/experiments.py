@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -282,14 +281,3 @@ def peak(curve: Curve) -> Peak:
         minimum=float(p.min()),
         minimum_index=int(np.argmin(p)),
     )
-
-
-def curve_payload(curve: Curve) -> dict[str, Any]:
-    """JSON-friendly description of a curve's parameters."""
-    return {
-        "label": curve.label,
-        "overweight": curve.overweight,
-        "b": curve.b,
-        "c": curve.c,
-        "convention": curve.convention,
-    }

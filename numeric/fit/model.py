@@ -164,14 +164,6 @@ class FitModel:
         """Number of fitted parameters."""
         return len(self.names)
 
-    def to_reported(self, x: Array) -> Array:
-        """Internal coordinates to reported parameters."""
-        return self.reported_matrix() @ x
-
-    def to_internal(self, theta: Array) -> Array:
-        """Reported parameters to internal coordinates."""
-        return np.asarray(np.linalg.solve(self.reported_matrix(), theta), dtype=np.float64)
-
     def reported_matrix(self) -> Array:
         """``A = d(reported)/d(internal)`` (the identity, except ``b = mu_first - mu0``)."""
         a = np.eye(self.size)

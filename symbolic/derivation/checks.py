@@ -132,16 +132,6 @@ class Check:
     method: str
     detail: str
 
-    def sentence(self) -> str:
-        """One sentence describing the check, for the LaTeX margin.
-
-        Examples
-        --------
-        >>> Check("identity", "simplify(lhs - rhs) = 0").sentence()
-        'Verified: identity, simplify(lhs - rhs) = 0.'
-        """
-        return f"Verified: {self.method}, {self.detail}."
-
 
 def rational_points(
     symbols: Sequence[sp.Symbol], domain: Domain, count: int, seed: int

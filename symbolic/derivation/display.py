@@ -6,13 +6,11 @@ import sympy as sp
 
 from mumodel.symbolic.derivation.steps import Definition
 from mumodel.symbolic.latex.nodes import OrderedProduct, OrderedSum
-from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model import continuum as cont
 from mumodel.symbolic.model import homogeneous as hom
 from mumodel.symbolic.model.recursion import (
     eta,
     theta,
-    transfer,
     vartheta,
 )
 from mumodel.symbolic.symbols import (
@@ -23,7 +21,6 @@ from mumodel.symbolic.symbols import (
     k,
     m,
     mu,
-    n,
     sigma,
     theta_s,
 )
@@ -49,14 +46,6 @@ F_y = sp.Symbol("F_y", real=True)
 P_fun = sp.Function("P")
 P_printed = sp.Function("P_printed")
 i1, i2 = sp.symbols("i_1 i_2", integer=True)
-
-
-def vt_of(j: sp.Expr) -> sp.Expr:
-    return c.vartheta_of(mu[j], alpha[j])
-
-
-def th_of(j: sp.Expr) -> sp.Expr:
-    return c.theta_of(mu[j], alpha[j])
 
 
 def homogeneous_defs() -> dict[sp.Symbol, sp.Expr]:
@@ -107,15 +96,6 @@ def closed_display(idx: sp.Expr) -> sp.Expr:
     """The paper's Eq. (4) as printed: with the abstract product ``T`` and its term order."""
     s = sp.Sum(m[k] * T(k + 1, idx) / (eta[k] + sigma[k]), (k, 0, idx))
     return S_(g / vartheta[idx] * s, M_(P0, T(0, idx), vartheta[-1] / vartheta[idx]))
-
-
-def written_out(idx: sp.Integer) -> list[sp.Expr]:
-    """The terms of ``vartheta_{idx,idx+1}`` times Eq. (4) at a fixed ``idx``, written out."""
-    terms = [
-        (g * m[j] * sp.Product(transfer(n), (n, j + 1, idx)) / (eta[j] + sigma[j])).doit()
-        for j in range(int(idx) + 1)
-    ]
-    return [*terms, (P0 * vartheta[-1] * sp.Product(transfer(n), (n, 0, idx))).doit()]
 
 
 def by_mass(expr: sp.Expr) -> list[sp.Expr]:

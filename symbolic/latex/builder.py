@@ -10,8 +10,7 @@ sides are too wide for a two-column ``align``, every row is set in one left-alig
 from __future__ import annotations
 
 import re
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from mumodel.symbolic.latex.config import DEFAULT, LatexConfig
@@ -120,13 +119,6 @@ class LatexDocument:
         """``\\section`` (or ``level``) with an optional label."""
         lab = f"\\label{{{label}}}" if label else ""
         self.body.append(f"\n\\{level}{{{pdf_safe_title(title)}}}{lab}")
-
-    @contextmanager
-    def environment(self, name: str, args: str = "") -> Iterator[None]:
-        """``\\begin{name}args`` ... ``\\end{name}`` around what is added inside."""
-        self.body.append(f"\\begin{{{name}}}{args}")
-        yield
-        self.body.append(f"\\end{{{name}}}")
 
     def render(self) -> str:
         """The whole document."""

@@ -127,7 +127,10 @@ def test_the_fits_are_recomputed_from_the_plotted_data(tiny: tuple[Path, Any]) -
         if rec["verdict"] == "fit rejected":
             continue
         (p_inf, lam), _ = curve_fit(
-            _law, z[ok], y[ok], p0=[rec["p_inf"] * 1.1, rec["decay_length"] * 0.9],
+            _law,
+            z[ok],
+            y[ok],
+            p0=[rec["p_inf"] * 1.1, rec["decay_length"] * 0.9],
             maxfev=20000,
             # curve_fit's default tolerances (1.5e-8 on the cost) leave a loosely determined
             # decay length off by ~1e-5; converged as tightly as the package's fit, the two
