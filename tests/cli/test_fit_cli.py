@@ -3,6 +3,7 @@ nothing written)."""
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
@@ -10,6 +11,7 @@ import re
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -205,7 +207,12 @@ def test_latin1_file_is_not_text(capsys: pytest.CaptureFixture[str], tmp_path: P
 
 
 @pytest.mark.parametrize("kind", ["missing", "directory", "under a file", "permission"])
-def test_unreadable_path(capsys: pytest.CaptureFixture[str], tmp_path: Path, kind: str) -> None:
+def test_unreadable_path(
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+    tmp_path: Path,
+    kind: str,
+) -> None:
     path = tmp_path / "data.csv"
     if kind == "directory":
         path.mkdir()
@@ -213,13 +220,22 @@ def test_unreadable_path(capsys: pytest.CaptureFixture[str], tmp_path: Path, kin
         path.write_text(GOOD, encoding="utf-8")
         path = path / "data.csv"
     elif kind == "permission":
-        if os.geteuid() == 0:
-            pytest.skip("root reads files without read permission")
         path.write_text(GOOD, encoding="utf-8")
         path.chmod(0)
+        if os.access(path, os.R_OK):  # root reads it all the same: open refuses as it would
+            opened = Path.open
+
+            def refuse(self: Path, *args: Any, **kwargs: Any) -> Any:
+                if self == path:
+                    raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), str(self))
+                return opened(self, *args, **kwargs)
+
+            monkeypatch.setattr(Path, "open", refuse)
     code, out, err = run_exit(capsys, "fit", str(path), "--model", "homogeneous")
     assert (code, out) == (2, "")
     assert err.startswith(f"mumodel: error: DATA {path}")
+    if kind == "permission":
+        assert "cannot be read (permission denied)" in err
     assert len(err.strip().splitlines()) == 1
 
 
