@@ -2,8 +2,8 @@
 
 Inside :func:`stop_on_signals` the first of these signals raises :class:`Interrupted` (a
 ``BaseException``, like ``KeyboardInterrupt``), so every ``finally`` clause runs: staging
-folders are removed (:mod:`mumodel.numeric.io`) and child processes started by
-:func:`run_child` (pdflatex) are killed with their whole process group.  Signals that arrive
+folders are removed (:mod:`mumodel.numeric.io`) and child processes (pdflatex, through
+:func:`subprocess.run`) are killed.  Signals that arrive
 while that clean-up runs are recorded, not raised, so the clean-up finishes.  The command line
 then exits with status ``128 + signal``.
 
@@ -29,13 +29,10 @@ Examples
 from __future__ import annotations
 
 import contextlib
-import os
 import signal
-import subprocess
 import sys
 import threading
-from collections.abc import Iterator, Sequence
-from pathlib import Path
+from collections.abc import Iterator
 from typing import Any
 
 __all__ = [
@@ -44,7 +41,6 @@ __all__ = [
     "deferred",
     "raise_if_interrupted",
     "received",
-    "run_child",
     "settle",
     "stop_on_signals",
 ]
@@ -166,33 +162,3 @@ def stop_on_signals(final: bool = False) -> Iterator[None]:
             signal.signal(s, signal.SIG_IGN if final else old)
         _received.clear()  # outside the block a signal means the default again
         _settled.clear()
-
-
-def run_child(
-    argv: Sequence[str], cwd: str | os.PathLike[str], timeout: float
-) -> subprocess.CompletedProcess[str]:
-    """Run ``argv`` in its own process group; kill the group if the caller is stopped.
-
-    Output is captured as text.  On a timeout, a signal or any other exception the whole
-    group (the child and whatever it started) is killed with SIGKILL and reaped before the
-    exception propagates, so no child outlives the command.
-    """
-    proc = subprocess.Popen(
-        list(argv),
-        cwd=Path(cwd),
-        stdin=subprocess.DEVNULL,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-        errors="replace",
-        start_new_session=True,
-    )
-    try:
-        out, _ = proc.communicate(timeout=timeout)
-    except BaseException:
-        with contextlib.suppress(ProcessLookupError, PermissionError):
-            os.killpg(proc.pid, signal.SIGKILL)
-        with contextlib.suppress(BaseException):
-            proc.communicate(timeout=10)
-        raise
-    return subprocess.CompletedProcess(list(argv), proc.returncode, out, "")

@@ -15,6 +15,7 @@ import math
 import os
 import re
 import shutil
+import subprocess
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,7 +23,6 @@ from pathlib import Path
 import sympy as sp
 
 from mumodel.numeric import scratch
-from mumodel.numeric.interrupt import run_child
 from mumodel.numeric.io import write_bytes
 from mumodel.numeric.paper import EQUATION_NUMBERS, FIG4
 from mumodel.numeric.progress import Progress, progress_bar
@@ -483,8 +483,8 @@ def compile_pdf(
     """Compile ``tex`` in a scratch folder beside it and move the PDF next to it (atomically).
 
     ``pdflatex`` runs twice, and up to twice more while the log asks for a rerun.  Each run
-    is a child process in its own process group (:func:`mumodel.numeric.interrupt.run_child`):
-    a stopping signal kills it and the scratch folder is removed.  The scratch folder
+    is a child process (:func:`subprocess.run`): a stopping signal kills it and the scratch
+    folder is removed.  The scratch folder
     (:mod:`mumodel.numeric.scratch`) records this process, so one that a run killed with
     SIGKILL leaves is removed by the next run in the same folder.
 
@@ -505,8 +505,18 @@ def compile_pdf(
                 break
             if progress is not None:
                 progress.set_description(f"pdflatex run {attempt + 1}")
-            run = run_child(
-                [exe, "-interaction=nonstopmode", "-halt-on-error", tex.name], work, 300
+            # subprocess.run kills the child on a timeout, a stop (Interrupted) or any other
+            # exception, and reaps it before the exception goes on
+            run = subprocess.run(
+                [exe, "-interaction=nonstopmode", "-halt-on-error", tex.name],
+                cwd=work,
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.STDOUT,
+                text=True,
+                errors="replace",
+                timeout=300,
+                check=False,
             )
             if progress is not None:
                 progress.update()

@@ -131,7 +131,7 @@ def test_sigterm_during_pdflatex_stops_it_and_leaves_nothing(
     tmp_path: Path, children_of: Callable[[int], list[int]]
 ) -> None:
     """On a terminal ``derive --pdf`` shows pdflatex's runs as progress; a SIGTERM while
-    pdflatex runs kills it with its process group and leaves nothing behind."""
+    pdflatex runs kills it and leaves nothing behind."""
     out = tmp_path / "d"
     master, slave = pty.openpty()
     fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 30, 100, 0, 0))
@@ -166,7 +166,7 @@ def test_sigterm_during_pdflatex_stops_it_and_leaves_nothing(
     assert proc.returncode == 128 + signal.SIGTERM
     assert "%|" in shown.decode(errors="replace")  # tqdm's bar, on the terminal only
     assert "Traceback" not in shown.decode(errors="replace")
-    for pid in seen:  # killed with its process group (its entry goes once init reaps it)
+    for pid in seen:  # killed and reaped
         deadline = time.monotonic() + 10
         while _alive(pid) and time.monotonic() < deadline:
             time.sleep(0.05)
