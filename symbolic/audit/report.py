@@ -16,23 +16,12 @@ from collections.abc import Sequence
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.formats import AUDIT_FORMATS
 from mumodel.symbolic.audit.entries import STATUSES, AuditEntry
+from mumodel.symbolic.latex.builder import escape_text
 
 __all__ = ["FORMATS", "render", "tex_prose"]
 
 FORMATS = AUDIT_FORMATS
 
-_TEX_SPECIAL = {
-    "\\": r"\textbackslash{}",
-    "&": r"\&",
-    "%": r"\%",
-    "#": r"\#",
-    "_": r"\_",
-    "{": r"\{",
-    "}": r"\}",
-    "~": r"\textasciitilde{}",
-    "^": r"\textasciicircum{}",
-    "°": r"$^\circ$",
-}
 
 
 def _split_math(text: str) -> list[tuple[bool, str]]:
@@ -44,7 +33,7 @@ def _split_math(text: str) -> list[tuple[bool, str]]:
     while j < len(text):
         ch = text[j]
         if ch == "\\" and j + 1 < len(text) and text[j + 1] == "$":
-            buf.append("\\$")
+            buf.append("$")  # a dollar in the prose, escaped with the rest of it
             j += 2
             continue
         if ch == "$":
@@ -68,13 +57,13 @@ def _escape(piece: str) -> str:
     out = []
     last = 0
     for m in _ID.finditer(piece):
-        out.append("".join(_TEX_SPECIAL.get(c, c) for c in piece[last : m.start()]))
-        ident = "".join(_TEX_SPECIAL.get(c, c) for c in m.group(0))
+        out.append(escape_text(piece[last : m.start()]))
+        ident = escape_text(m.group(0))
         out.append(
             "\\texttt{" + ident.replace(":", ":\\allowbreak ").replace(".", ".\\allowbreak ") + "}"
         )
         last = m.end()
-    out.append("".join(_TEX_SPECIAL.get(c, c) for c in piece[last:]))
+    out.append(escape_text(piece[last:]))
     return "".join(out)
 
 
@@ -208,7 +197,7 @@ def tex(entries: Sequence[AuditEntry]) -> str:
         "\\begin{description}",
     ]
     for e in entries:
-        ident = "".join(_TEX_SPECIAL.get(ch, ch) for ch in e.id)
+        ident = escape_text(e.id)
         lines.append(f"\\item[\\texttt{{{ident}}} ({e.status})] {tex_prose(e.source)}.")
         lines.append(f"\\par\\emph{{Printed:}} {_tex_field(e.printed)}")
         lines.append(f"\\par\\emph{{Derived:}} {_tex_field(e.derived)}")

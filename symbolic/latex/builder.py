@@ -35,6 +35,7 @@ _SPECIALS = {
     "}": r"\}",
     "~": r"\textasciitilde{}",
     "^": r"\textasciicircum{}",
+    "°": r"$^\circ$",
 }
 # a row's estimate is multiplied by this before it is compared with the width (estimator error)
 SAFETY = 1.06
