@@ -130,6 +130,10 @@ stay below :data:`FORCE_MAX`."""
 WORKERS_MAX = 8
 """Most worker processes a command takes (``--workers``)."""
 
+NETWORK_LENGTH_MAX = 1e100
+"""Largest absolute coordinate or radius of a 2D packing's grains and boundaries (any length
+unit): squared distances stay far inside the double range (they overflow from about 1.3e154)."""
+
 NETWORK_RANK_UNKNOWNS_MAX = 6000
 """Largest network (unknowns, two per contact) whose rank ``mumodel network info`` computes:
 a dense SVD, about 10 s and 0.3 GiB at the cap; beyond, the rank is not reported."""

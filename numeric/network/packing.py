@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.errors import DataError
+from mumodel.numeric.limits import NETWORK_LENGTH_MAX, RANGES
 
 __all__ = ["Boundary", "Network"]
 
@@ -67,6 +68,11 @@ class Boundary:
             raise DataError(f"boundary {self.name or '?'}: the normal must be a nonzero vector")
         object.__setattr__(self, "normal", (nx / norm, ny / norm))
         object.__setattr__(self, "point", tuple(float(v) for v in self.point))
+        if max(abs(v) for v in self.point) > NETWORK_LENGTH_MAX:
+            raise DataError(
+                f"boundary {self.name or '?'}: the point must lie within {NETWORK_LENGTH_MAX:g} "
+                "of the origin in each coordinate"
+            )
         if not (math.isfinite(self.mu) and self.mu >= 0):
             raise DataError(f"boundary {self.name or '?'}: mu must be a finite number >= 0")
         if self.load is not None and not (math.isfinite(self.load) and self.load >= 0):
@@ -110,6 +116,24 @@ class Network:
     def __post_init__(self) -> None:
         if self.ids.shape[0] != self.grains:
             object.__setattr__(self, "ids", np.arange(self.grains, dtype=np.intp))
+        size = np.maximum(np.abs(self.xy).max(axis=1, initial=0.0), np.abs(self.radius))
+        far = np.flatnonzero(~(size <= NETWORK_LENGTH_MAX))
+        if far.size:
+            g = int(far[0])
+            raise DataError(
+                f"grain {int(self.ids[g])}: x, y and r must be finite and at most "
+                f"{NETWORK_LENGTH_MAX:g} in absolute value (got x = {self.xy[g, 0]:g}, "
+                f"y = {self.xy[g, 1]:g}, r = {self.radius[g]:g})"
+            )
+        mu = RANGES["network"]["mu"]  # the range of --mu
+        k = mu.first_outside(self.mu)
+        if k is not None:
+            i, j = (int(v) for v in self.pair[k])
+            other = f"boundary {-1 - j}" if j < 0 else f"grain {int(self.ids[j])}"
+            raise DataError(
+                f"the contact of grain {int(self.ids[i])} and {other}: mu must lie in {mu} "
+                f"(got {float(self.mu[k]):g})"
+            )
 
     @classmethod
     def build(

@@ -70,6 +70,13 @@ def test_a_grain_on_a_rattler_is_a_rattler_too(tmp_path: Path) -> None:
         ("id,x,y,r\n0,0,1,1\n1,2,1,1\n", "i,j\n0,0\n", "row 2: a grain cannot touch itself"),
         ("id,x,y\n0,0,1\n", None, "grains.csv: missing column(s) r"),
         ("id,x,y,r\n0,0,1e999,1\n", None, "grains.csv row 2: y must be finite"),
+        # squared distances would overflow (a traceback from the contact search)
+        ("id,x,y,r\n0,1e300,1,1\n", None, "grain 0: x, y and r must be finite and at most 1e+100"),
+        (
+            "id,x,y,r\n0,0,1,1\n1,2,1,1\n",
+            "i,j,mu\n0,1,1e300\n0,-1,0.5\n1,-1,0.5\n",
+            "the contact of grain 0 and grain 1: mu must lie in [0, 100] (got 1e+300)",
+        ),
     ],
 )
 def test_a_bad_row_is_one_line_naming_it(
