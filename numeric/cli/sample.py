@@ -132,7 +132,7 @@ def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.sampling.output import sample_payload, save_samples, table_rows
 
     if args.save_samples is not None and not str(args.save_samples).endswith(".npz"):
-        raise ParameterError(f"save-samples must name a .npz file (got {args.save_samples!r})")
+        raise ParameterError(f"--save-samples must name a .npz file (got {args.save_samples!r})")
     prob = problem_from_args(args)
     spec = spec_from_args(args)
     fp = force_polytope(prob, args.force_cap)
@@ -144,7 +144,7 @@ def run(args: argparse.Namespace) -> int:
             doubled = sample(force_polytope(prob, 2 * args.force_cap), spec, progress=bar.update)
     payload = sample_payload(result, doubled, args.compare_ensemble, ENSEMBLE_CONFIGS)
     if args.save_samples is not None:
-        save_samples(args.save_samples, result, payload)
+        save_samples(args.save_samples, result, payload, "--save-samples")
     columns, rows, header = table_rows(result, payload)
     emit(args.format, columns, rows, payload, header)
     if args.format == "table":

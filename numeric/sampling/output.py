@@ -246,11 +246,11 @@ def table_footer(payload: dict[str, Any]) -> str:
     return "".join(line + "\n" for line in lines)
 
 
-def save_samples(path: str, run: Run, payload: dict[str, Any]) -> None:
+def save_samples(path: str, run: Run, payload: dict[str, Any], option: str = "path") -> None:
     """Every recorded draw, ``(chains, draws, coordinates)`` in g, with the coordinates' names
-    and the parameters, in one ``.npz`` written atomically."""
+    and the parameters, in one ``.npz`` written atomically (an error names ``option``)."""
     meta = {k: payload[k] for k in ("parameters", "measure", "sampler", "convergence")}
-    with atomic_path(path, suffix=".npz") as tmp, open(tmp, "wb") as fh:
+    with atomic_path(path, suffix=".npz", option=option) as tmp, open(tmp, "wb") as fh:
         np.savez_compressed(
             fh,
             forces=run.draws,

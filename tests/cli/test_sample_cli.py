@@ -61,7 +61,7 @@ def test_a_short_run_is_flagged_not_converged_with_exit_1(
         (["--workers", "0"], "workers must be an integer >= 1"),
         (["--alpha", "90"], "--alpha must lie in [1e-06, 90) degrees"),
         (["--samples", "10", "--ess", "10"], "not allowed with argument"),
-        (["--save-samples", "out.txt"], "save-samples must name a .npz file"),
+        (["--save-samples", "out.txt"], "--save-samples must name a .npz file"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(
@@ -142,3 +142,16 @@ def test_the_command_line_starts_without_loading_the_sampler() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_a_samples_file_that_cannot_be_written_is_named_by_its_option(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    link = tmp_path / "draws.npz"
+    link.symlink_to(tmp_path / "elsewhere.npz")
+    code, out, err = run(capsys, "sample", "--grains", "2", "--samples", "20", "--quiet",
+                         "--save-samples", str(link))  # fmt: skip
+    assert (code, out) == (74, "")
+    assert err.startswith(f"mumodel: error: --save-samples: {link} is a symbolic link")
+    assert len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "elsewhere.npz").exists()
