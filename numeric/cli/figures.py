@@ -47,8 +47,11 @@ def figure_list(text: str) -> list[str]:
     ``janssen2d-small``, ``janssen2d``), each once."""
     from mumodel.numeric.figures import FIGURES
 
+    items = [s.strip().lower() for s in text.split(",")]
+    if any(items) and not all(items):
+        raise argparse.ArgumentTypeError(f"only must be names separated by commas (got {text!r})")
     out = []
-    for s in (s.strip().lower() for s in text.split(",") if s.strip()):
+    for s in (s for s in items if s):
         name = s if s.startswith("fig") or s in FIGURES else f"fig{s}"
         if name not in FIGURES:
             raise argparse.ArgumentTypeError(

@@ -300,7 +300,11 @@ def _entry_dict(e: Any) -> dict[str, str]:
 
 
 def _skip_list(text: str) -> list[str]:
-    items = [s.strip() for s in text.split(",") if s.strip()]
+    items = [s.strip() for s in text.split(",")]
+    if not any(items):
+        raise argparse.ArgumentTypeError(f"skip must list at least one of {', '.join(PARTS)}")
+    if not all(items):
+        raise argparse.ArgumentTypeError(f"skip must be names separated by commas (got {text!r})")
     for s in items:
         if s not in PARTS:
             raise argparse.ArgumentTypeError(f"skip must list parts among {', '.join(PARTS)}")
@@ -339,6 +343,12 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.figures is not None and "figures" in args.skip:
+        from mumodel.numeric.errors import ParameterError
+
+        raise ParameterError(
+            "--figures names figures to draw and --skip figures draws none: give one"
+        )
     res = reproduce(
         args.out,
         skip=args.skip,

@@ -155,11 +155,35 @@ def test_foreign_folder_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture
     assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
 
 
-def test_bad_skip(capsys: pytest.CaptureFixture[str]) -> None:
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--skip", "everything"], "skip must list parts among derivation, audit, figures"),
+        (["--skip", "derivation,,audit"], "skip must be names separated by commas"),
+        (["--skip", ""], "skip must list at least one of derivation, audit, figures"),
+        (["--figures", "4,,6"], "only must be names separated by commas"),
+    ],
+)
+def test_bad_skip_or_figures(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, args: list[str], needle: str
+) -> None:
     with pytest.raises(SystemExit) as exc:
-        main(["reproduce", "--skip", "everything"])
+        main(["reproduce", "--out", str(tmp_path / "out"), *args])
     assert exc.value.code == 2
-    assert "skip must list parts among derivation, audit, figures" in capsys.readouterr().err
+    assert needle in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_figures_to_draw_and_no_figures_are_refused_together(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    out = tmp_path / "out"
+    assert main(["reproduce", "--out", str(out), "--skip", "figures", "--figures", "4"]) == 2
+    err = capsys.readouterr().err
+    assert err == (
+        "mumodel: error: --figures names figures to draw and --skip figures draws none: give one\n"
+    )
+    assert not out.exists()
 
 
 def test_atomic_path_keeps_the_old_file_on_failure(tmp_path: Path) -> None:
