@@ -52,6 +52,7 @@ __all__ = [
     "float_list",
     "interval_float",
     "one_line",
+    "out_path",
     "parse_number",
     "positive_float",
     "positive_int",
@@ -115,6 +116,14 @@ def add_cache_argument(p: argparse.ArgumentParser) -> None:
 def one_line(text: object) -> str:
     """``text`` on one line, its runs of white space as single spaces."""
     return " ".join(str(text).split())
+
+
+def out_path(text: str) -> str:
+    """argparse type of ``--out``: any path but the empty string, which the file system would
+    take for the current folder."""
+    if not text:
+        raise argparse.ArgumentTypeError("out must name a file or folder (got an empty string)")
+    return text
 
 
 def finite_float(name: str) -> Any:

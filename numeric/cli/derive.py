@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from mumodel.numeric.cli.common import add_cache_argument, add_quiet_argument, one_line
+from mumodel.numeric.cli.common import add_cache_argument, add_quiet_argument, one_line, out_path
 
 __all__ = ["register", "run"]
 
@@ -23,7 +23,7 @@ def register(sub: Any) -> None:
         "removed when no new PDF replaces it. An unwritable --out fails before any work.",
     )
     p.add_argument(
-        "--out", type=Path, default=Path("derivations"), help="output folder (default: derivations)"
+        "--out", type=out_path, default="derivations", help="output folder (default: derivations)"
     )
     p.add_argument("--pdf", action="store_true", help="also compile the PDF with pdflatex")
     p.add_argument(

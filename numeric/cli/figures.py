@@ -9,6 +9,7 @@ from mumodel.numeric.cli.common import (
     add_apparent_argument,
     add_options,
     add_quiet_argument,
+    out_path,
     seed_int,
 )
 from mumodel.numeric.formats import FIGURE_FORMATS
@@ -82,7 +83,12 @@ def register(sub: Any) -> None:
         "comparisons with the paper) and figN.caption.txt, which says where the model does "
         "not give what the paper describes. Files appear only when every figure succeeded.",
     )
-    p.add_argument("--out", default="mumodel-figures", help="output folder (default %(default)s)")
+    p.add_argument(
+        "--out",
+        type=out_path,
+        default="mumodel-figures",
+        help="output folder (default %(default)s)",
+    )
     add_format_argument(p)
     p.add_argument(
         "--only",

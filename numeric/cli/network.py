@@ -11,6 +11,7 @@ from mumodel.numeric.cli.common import (
     add_quiet_argument,
     emit,
     emit_properties,
+    out_path,
 )
 from mumodel.numeric.cli.sample import add_chain_arguments, convergence_status, spec_from_args
 from mumodel.numeric.network import QUANTITIES
@@ -131,7 +132,9 @@ def register(sub: Any) -> None:
     _reading(draw)
     draw.add_argument("--forces", choices=DRAWN_FORCES, default=None)
     _force_cap(draw)
-    draw.add_argument("--out", required=True, help="the picture: FILE.png, FILE.pdf or FILE.svg")
+    draw.add_argument(
+        "--out", type=out_path, required=True, help="the picture: FILE.png, FILE.pdf or FILE.svg"
+    )
     draw.set_defaults(handler=run_draw)
 
 

@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import FORMATS, add_options, emit_properties, seed_int
+from mumodel.numeric.cli.common import FORMATS, add_options, emit_properties, out_path, seed_int
 
 __all__ = ["register"]
 
@@ -48,7 +48,9 @@ def register(sub: Any) -> None:
         default=0,
         help="seed of the radii and starting positions, 0 to 2^128 - 1 (default 0)",
     )
-    p.add_argument("--out", required=True, help="output folder (files replaced all at once)")
+    p.add_argument(
+        "--out", type=out_path, required=True, help="output folder (files replaced all at once)"
+    )
     p.add_argument("--format", default="table", choices=FORMATS, help="summary on stdout")
     p.set_defaults(handler=run)
 

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from mumodel.numeric.cli.common import add_cache_argument, add_quiet_argument, one_line
+from mumodel.numeric.cli.common import add_cache_argument, add_quiet_argument, one_line, out_path
 from mumodel.numeric.cli.figures import add_format_argument, figure_list
 from mumodel.numeric.paper import FIG4
 
@@ -323,7 +323,9 @@ def register(sub: Any) -> None:
         "SUMMARY.md (what matched the paper and what did not). The folder is built beside "
         "--out and moved into place only when everything succeeded.",
     )
-    p.add_argument("--out", default="mumodel-output", help="output folder (default %(default)s)")
+    p.add_argument(
+        "--out", type=out_path, default="mumodel-output", help="output folder (default %(default)s)"
+    )
     p.add_argument(
         "--skip", type=_skip_list, default=[], help="parts to leave out: derivation,audit,figures"
     )

@@ -214,3 +214,23 @@ def test_full_disk_on_stdout_is_one_line() -> None:
         )
     assert proc.returncode == 74  # the I/O status (README, "Exit statuses")
     assert proc.stderr.strip() == "mumodel: error: cannot write output: No space left on device"
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [["pack", "--grains", "5"], ["derive"], ["figures"], ["reproduce"], ["network", "draw", "p"]],
+)
+def test_an_empty_out_is_refused_not_taken_for_the_current_folder(
+    argv: list[str],
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+    tmp_path: Path,
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as exc:
+        main([*argv, "--out", ""])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert err.endswith("argument --out: out must name a file or folder (got an empty string)\n")
+    assert err.count("\n") == 1
+    assert list(tmp_path.iterdir()) == []
