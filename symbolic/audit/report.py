@@ -23,7 +23,6 @@ __all__ = ["FORMATS", "render", "tex_prose"]
 FORMATS = AUDIT_FORMATS
 
 
-
 def _split_math(text: str) -> list[tuple[bool, str]]:
     """``[(is_math, piece), ...]`` for prose with inline ``$...$`` (``\\$`` is not a delimiter)."""
     parts: list[tuple[bool, str]] = []
