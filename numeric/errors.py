@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 __all__ = [
     "DataError",
     "InadmissibleError",
@@ -9,6 +11,7 @@ __all__ = [
     "MuModelError",
     "OutputError",
     "ParameterError",
+    "shown",
 ]
 
 
@@ -34,3 +37,20 @@ class OutputError(MuModelError):
 
 class InternalError(MuModelError):
     """A result the package cannot print, e.g. a non-finite number (exit status 70)."""
+
+
+def shown(value: object) -> str:
+    """``value`` as ``%g``, or in full where ``%g`` would round it (0.9999999999999999 is not
+    shown as the bound 1 it falls short of).
+
+    Examples
+    --------
+    >>> shown(0.5), shown(0.9999999999999999), shown(1e300), shown("x")
+    ('0.5', '0.9999999999999999', '1e+300', "'x'")
+    """
+    try:
+        number = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return repr(value)
+    text = f"{number:g}"
+    return text if math.isnan(number) or float(text) == number else repr(number)

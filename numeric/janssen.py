@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.errors import ParameterError, shown
 
 __all__ = ["KjCurve", "check_kj_domain", "kj_curve"]
 
@@ -29,7 +29,9 @@ Array = NDArray[np.float64]
 def check_kj_domain(mu: Array, mu_w: Array, alpha: float) -> None:
     """Raise :class:`ParameterError` where k_J is undefined."""
     if not 0 < alpha < math.pi / 2:
-        raise ParameterError(f"alpha must lie in (0, 90) degrees (got {math.degrees(alpha):g})")
+        raise ParameterError(
+            f"alpha must lie in (0, 90) degrees (got {shown(math.degrees(alpha))})"
+        )
     for name, arr in (("mu", mu), ("mu-w", mu_w)):
         if not np.all(np.isfinite(arr)):
             raise ParameterError(f"{name} must be finite numbers (got NaN or infinity)")
@@ -37,10 +39,10 @@ def check_kj_domain(mu: Array, mu_w: Array, alpha: float) -> None:
     if np.any(mu < 0) or np.any(mu >= tan_a):
         bad = float(mu[(mu < 0) | (mu >= tan_a)][0])
         raise ParameterError(
-            f"mu must lie in [0, tan(alpha)) = [0, {tan_a:.6g}) for k_J (got {bad:g})"
+            f"mu must lie in [0, tan(alpha)) = [0, {tan_a:.6g}) for k_J (got {shown(bad)})"
         )
     if np.any(mu_w <= 0):
-        raise ParameterError(f"mu-w must be > 0 for k_J (got {float(mu_w[mu_w <= 0][0]):g})")
+        raise ParameterError(f"mu-w must be > 0 for k_J (got {shown(float(mu_w[mu_w <= 0][0]))})")
     with np.errstate(over="ignore", divide="ignore"):  # eta = inf for alpha ~ 1e-322 rad:
         eta = np.asarray(kern.eta(mu, alpha))  # check_kj_range names that case
     for j, e in enumerate(eta):

@@ -44,7 +44,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.errors import ParameterError, shown
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.solvers.iterative import recursion_coefficients
 
@@ -265,15 +265,8 @@ class Interval:
         """``value`` as a float if it lies in the interval, else a :class:`ParameterError`
         naming ``name`` (and ``where``, e.g. the grain)."""
         if isinstance(value, bool) or value not in self:
-            raise ParameterError(f"{name} must lie in {self} (got {_show(value)}{where})")
+            raise ParameterError(f"{name} must lie in {self} (got {shown(value)}{where})")
         return _as_float(value)
-
-
-def _show(value: object) -> str:
-    try:
-        return f"{float(value):g}"  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        return repr(value)
 
 
 _ALPHA = Interval(0.0, 90.0, lo_open=True, hi_open=True, unit="degrees")
@@ -390,8 +383,8 @@ def check_envelope_load(
             least = ENVELOPE_LOAD_RATIO_MIN * p0 / grains
             raise ParameterError(
                 f"{names['mass']} must be at least {least:.3g} g for "
-                f"{grains} grains with {names['overweight']} {p0:g} (got {mass:g}): the grains' "
-                f"weight must be at least {ENVELOPE_LOAD_RATIO_MIN:g} of the overweight"
+                f"{grains} grains with {names['overweight']} {p0:g} (got {shown(mass)}): the "
+                f"grains' weight must be at least {ENVELOPE_LOAD_RATIO_MIN:g} of the overweight"
             )
         return
     rule = f"{names['overweight']} + the grains' masses must be at most {ENVELOPE_LOAD_MAX:g} g"
@@ -400,7 +393,7 @@ def check_envelope_load(
     bound = (ENVELOPE_LOAD_MAX - p0) / grains
     raise ParameterError(
         f"{names['mass']} must be at most {bound:.3g} g for {grains} grains with "
-        f"{names['overweight']} {p0:g} (got {mass:g}): {rule}"
+        f"{names['overweight']} {p0:g} (got {shown(mass)}): {rule}"
     )
 
 
@@ -482,7 +475,7 @@ def check_profile(
         # only c < 0 gets here (|b| <= COEFF_MAX): bound c so |b| exp(-c last) <= 2 COEFF_MAX
         bound = (math.log(abs(b)) - math.log(2 * COEFF_MAX)) / max(last, 1)
         raise ParameterError(
-            f"{nc} must be >= {bound:.6g} for {grains} grains with {nb} = {b:g} (got {c:g}): "
+            f"{nc} must be >= {bound:.6g} for {grains} grains with {nb} = {b:g} (got {shown(c)}): "
             f"mu = {nm} + {nb} exp(-({nc}) i) must stay below {COEFF_MAX:g}"
         )
     i = np.arange(grains, dtype=np.float64)
@@ -556,8 +549,8 @@ def check_force_range(p: Packing, names: Mapping[str, str] = PARAMETERS) -> None
     m = float(np.max(p.m))
     bound = m * math.exp(half - mass_part)
     raise ParameterError(
-        f"{names['mass']} must lie in (0, {bound:.3g}] for these parameters (got {m:g}): every "
-        f"force must stay below {FORCE_MAX:g} g"
+        f"{names['mass']} must lie in (0, {bound:.3g}] for these parameters (got {shown(m)}): "
+        f"every force must stay below {FORCE_MAX:g} g"
     )
 
 

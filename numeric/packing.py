@@ -17,7 +17,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.errors import ParameterError, shown
 
 __all__ = ["Packing", "compact", "mu_profile"]
 
@@ -41,7 +41,7 @@ def mu_profile(mu0: float, b: float, c: float, grains: int) -> Array:
         bound = -709.0 / max(grains - 1, 1)
         raise ParameterError(
             f"mu profile mu0 + b exp(-c i) overflows: c (--mu-c) must be > {bound:.6g} for "
-            f"{grains} grains (got {c:g})"
+            f"{grains} grains (got {shown(c)})"
         )
     return values
 
@@ -181,7 +181,7 @@ class Packing:
             bad = (arr <= 0) | (arr >= math.pi / 2)
             if np.any(bad):
                 deg = math.degrees(float(arr[bad].flat[0]))
-                raise ParameterError(f"{name} must lie in (0, 90) degrees (got {deg:g})")
+                raise ParameterError(f"{name} must lie in (0, 90) degrees (got {shown(deg)})")
         if np.any(m_a <= 0):
             raise ParameterError(f"mass must be > 0 (got {_fmt(m_a[m_a <= 0].flat[0])})")
         if np.any(p0 < 0):
@@ -309,7 +309,7 @@ def _rad(deg: float, name: str = "alpha") -> float:
     if not math.isfinite(value):
         raise ParameterError(f"{name} must be a finite number (got NaN or infinity)")
     if not 0 < value < 90:
-        raise ParameterError(f"{name} must lie in (0, 90) degrees (got {value:g})")
+        raise ParameterError(f"{name} must lie in (0, 90) degrees (got {shown(value)})")
     return math.radians(value)
 
 

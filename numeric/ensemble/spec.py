@@ -25,7 +25,7 @@ import numpy as np
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.ensemble.bounds import gain_ratio_bound, histogram_bounds
-from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.errors import ParameterError, shown
 from mumodel.numeric.paper import FIG2
 
 __all__ = [
@@ -67,7 +67,7 @@ def check_range(name: str, rng: Sequence[float]) -> tuple[float, float]:
     if not (math.isfinite(lo) and math.isfinite(hi)):
         raise ParameterError(f"{name} range must be finite numbers (got {lo:g} {hi:g})")
     if lo < 0:
-        raise ParameterError(f"{name} range LO must be >= 0 (got {lo:g})")
+        raise ParameterError(f"{name} range LO must be >= 0 (got {shown(lo)})")
     if lo > hi:
         raise ParameterError(f"{name} range needs LO <= HI (got {lo:g} > {hi:g})")
     return lo, hi
@@ -94,7 +94,7 @@ def check_levels(quantiles: Sequence[float]) -> tuple[float, ...]:
         raise ParameterError("quantiles must be numbers in [0, 1]") from None
     for q in levels:
         if not (math.isfinite(q) and 0 <= q <= 1):
-            raise ParameterError(f"quantiles must lie in [0, 1] (got {q:g})")
+            raise ParameterError(f"quantiles must lie in [0, 1] (got {shown(q)})")
     return levels
 
 
@@ -152,21 +152,25 @@ class EnsembleSpec:
             )
         )
         if not (math.isfinite(a) and 0 < a < math.pi / 2):
-            raise ParameterError(f"alpha must lie in (0, 90) degrees (got {math.degrees(a):g})")
+            raise ParameterError(
+                f"alpha must lie in (0, 90) degrees (got {shown(math.degrees(a))})"
+            )
         if not (math.isfinite(m) and m > 0):
-            raise ParameterError(f"mass must be a finite number > 0 (got {m:g})")
+            raise ParameterError(f"mass must be a finite number > 0 (got {shown(m)})")
         if not (math.isfinite(p0) and p0 >= 0):
-            raise ParameterError(f"overweight must be a finite number >= 0 (got {p0:g})")
+            raise ParameterError(f"overweight must be a finite number >= 0 (got {shown(p0)})")
         mu = check_range("mu", self.mu_range)
         sg = check_range("sigma", self.sigma_range)
         tan_a = math.tan(a)
         if mu[1] >= tan_a:
-            raise ParameterError(f"mu range HI must be < tan(alpha) = {tan_a:.6g} (got {mu[1]:g})")
+            raise ParameterError(
+                f"mu range HI must be < tan(alpha) = {tan_a:.6g} (got {shown(mu[1])})"
+            )
         eta_lo = float(kern.eta(mu[0], a))
         if sg[1] >= eta_lo:
             raise ParameterError(
                 f"sigma range HI must be < eta(mu LO) = {eta_lo:.6g} so that every transfer "
-                f"factor of eq. (4) is positive (got {sg[1]:g})"
+                f"factor of eq. (4) is positive (got {shown(sg[1])})"
             )
         put(self, "alpha", a)
         put(self, "mass", m)
@@ -187,13 +191,13 @@ class EnsembleSpec:
             top = half / unit_hi if math.isfinite(unit_hi) else 0.0
             raise ParameterError(
                 f"mass must be <= {top:.6g} g for {n} grains in these ranges, so that every "
-                f"apparent mass stays below {FORCE_LIMIT:g} g (got {self.mass:g})"
+                f"apparent mass stays below {FORCE_LIMIT:g} g (got {shown(self.mass)})"
             )
         ratio = gain_ratio_bound(mu, a)
         if self.overweight * ratio > half:
             raise ParameterError(
                 f"overweight must be <= {half / ratio:.6g} g in these ranges, so that every "
-                f"apparent mass stays below {FORCE_LIMIT:g} g (got {self.overweight:g})"
+                f"apparent mass stays below {FORCE_LIMIT:g} g (got {shown(self.overweight)})"
             )
 
     def replace(self, **changes: Any) -> EnsembleSpec:

@@ -42,7 +42,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mumodel.numeric.errors import DataError
+from mumodel.numeric.errors import DataError, shown
 from mumodel.numeric.network.plain import (
     GAP_DEFAULT,
     Packing2D,
@@ -117,7 +117,7 @@ def read_lammps(
             raise DataError(f"{ap.name} line {line}: id {cells[at['id']]} is not a new integer")
         x, y, r = (_float(ap, line, cells[at[c]]) for c in ("x", "y", "radius"))
         if r <= 0:
-            raise DataError(f"{ap.name} line {line}: radius must be > 0 (got {r:g})")
+            raise DataError(f"{ap.name} line {line}: radius must be > 0 (got {shown(r)})")
         m = _float(ap, line, cells[at["mass"]]) if "mass" in at else density * math.pi * r * r
         if "z" in at:
             zs.append(_float(ap, line, cells[at["z"]]))

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import DataError
+from mumodel.numeric.errors import DataError, shown
 from mumodel.numeric.limits import NETWORK_LENGTH_MAX, RANGES
 
 __all__ = ["Boundary", "Network"]
@@ -132,7 +132,7 @@ class Network:
             other = f"boundary {-1 - j}" if j < 0 else f"grain {int(self.ids[j])}"
             raise DataError(
                 f"the contact of grain {int(self.ids[i])} and {other}: mu must lie in {mu} "
-                f"(got {float(self.mu[k]):g})"
+                f"(got {shown(float(self.mu[k]))})"
             )
 
     @classmethod

@@ -44,7 +44,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from mumodel.numeric.errors import DataError
+from mumodel.numeric.errors import DataError, shown
 from mumodel.numeric.io import write_csv
 from mumodel.numeric.network.packing import Boundary, Network
 
@@ -282,10 +282,10 @@ def read_csv_files(
             raise DataError(f"{gp.name} row {row}: id must be a new integer >= 0 (got {gid})")
         x, y, rad = (_num(gp, row, c, r[c]) for c in ("x", "y", "r"))
         if rad <= 0:
-            raise DataError(f"{gp.name} row {row}: r must be > 0 (got {rad:g})")
+            raise DataError(f"{gp.name} row {row}: r must be > 0 (got {shown(rad)})")
         m = _num(gp, row, "mass", r["mass"]) if r.get("mass") else density * math.pi * rad**2
         if m <= 0:
-            raise DataError(f"{gp.name} row {row}: mass must be > 0 (got {m:g})")
+            raise DataError(f"{gp.name} row {row}: mass must be > 0 (got {shown(m)})")
         ids[gid] = len(grains)
         grains.append((x, y, rad, m))
     if not grains:
@@ -320,7 +320,7 @@ def read_csv_files(
             default = mu if b >= 0 else btuple[bids[b]].mu
             m_ = _num(cp, row, "mu", r["mu"]) if r.get("mu") else default
             if m_ < 0:
-                raise DataError(f"{cp.name} row {row}: mu must be >= 0 (got {m_:g})")
+                raise DataError(f"{cp.name} row {row}: mu must be >= 0 (got {shown(m_)})")
             per_mu.append(m_)
             s = _int(cp, row, "sense", r["sense"]) if r.get("sense") else 0
             if s not in (-1, 0, 1):

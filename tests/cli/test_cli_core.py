@@ -234,3 +234,19 @@ def test_an_empty_out_is_refused_not_taken_for_the_current_folder(
     assert err.endswith("argument --out: out must name a file or folder (got an empty string)\n")
     assert err.count("\n") == 1
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["kj", "--mu", "0.9999999999999999", "--mu-w", "0.3"], "(got 0.9999999999999999)"),
+        (["ensemble", "--quantiles", "1.0000001"], "(got 1.0000001)"),
+    ],
+)
+def test_a_value_just_outside_a_bound_is_not_shown_rounded_onto_it(
+    argv: list[str], needle: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code, out, err = run_exit(capsys, *argv)
+    assert (code, out) == (2, "")
+    assert needle in err
+    assert err.count("\n") == 1
