@@ -57,7 +57,10 @@ class AuditContext:
     def equation(self, label: str) -> Any:
         if label not in self.paper.equations:
             raise MissingError(eq_ref(label) + " was not found in the paper")
-        return self.paper.equations[label]
+        found = self.paper.equations[label]
+        if not found.relations:
+            raise MissingError(eq_ref(label) + " holds no relation to read")
+        return found
 
     @cached_property
     def fig4(self) -> Fig4Statement:

@@ -19,6 +19,7 @@ from mumodel.symbolic.audit.helpers import (
     eq_ref,
     equal_or_reason,
     paper_source_tex,
+    printed_value,
     read_relation,
     scalarize,
     tex,
@@ -246,7 +247,10 @@ def eq_mui(ctx: AuditContext) -> list[AuditEntry]:
             raise MissingError(eq_ref(label) + " does not define mu_{i,i+1}")
         exprs[label] = rel.rhs
         printed_vals = np.array(
-            [float(rel.rhs.subs({mu0s: f.mu0, bs: f.b, cs: f.c, i: j})) for j in range(f.grains)]
+            [
+                printed_value(rel.rhs.subs({mu0s: f.mu0, bs: f.b, cs: f.c, i: j}), eq_ref("mui"))
+                for j in range(f.grains)
+            ]
         )
         model = mu_profile(f.mu0, f.b, f.c, f.grains)
         dev = float(np.abs(printed_vals - model).max())

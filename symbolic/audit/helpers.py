@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import math
 import re
 from fractions import Fraction
 from typing import Any
@@ -71,6 +72,28 @@ def read_relation(text: str, table: Any) -> Relation:
         return parse_relation(text, table, max_chars=5000)
     except FormulaError as exc:
         raise MissingError(f"the printed formula could not be read: {exc}") from None
+
+
+def printed_value(expr: sp.Expr, what: str) -> float:
+    """``float(expr)`` of a printed formula at numbers, or :class:`MissingError` when it has
+    no finite real value there (a paper whose formula divides by zero, say).
+
+    Examples
+    --------
+    >>> printed_value(sp.Rational(3, 2), "x")
+    1.5
+    >>> printed_value(sp.sqrt(-1), "eq. (6)")
+    Traceback (most recent call last):
+    ...
+    mumodel.symbolic.audit.entry.MissingError: eq. (6) as printed has no finite real value here
+    """
+    try:
+        value = complex(expr)
+    except (TypeError, ValueError):
+        value = complex("nan")
+    if value.imag != 0 or not math.isfinite(value.real):
+        raise MissingError(f"{what} as printed has no finite real value here")
+    return value.real
 
 
 def find_statement(pattern: str, text: str, what: str) -> re.Match[str]:

@@ -28,6 +28,7 @@ from mumodel.symbolic.audit.helpers import (
     eq_ref,
     equal_or_reason,
     paper_source_tex,
+    printed_value,
     read_relation,
     tex,
 )
@@ -314,8 +315,12 @@ def eq_ph(ctx: AuditContext) -> list[AuditEntry]:
     num = homogeneous_numbers(ctx)
     grains = 10
     depth = {h: grains * d / zeta_sym}
-    pv = float(printed_P.subs(depth).subs(num).subs(d, 1))
-    cv = float(consistent_P.subs(depth).subs(num).subs(d, 1))
+    pv = printed_value(
+        printed_P.subs(depth).subs(num).subs(d, 1), f"{eq_ref('ph')} with {eq_ref('lambda')}"
+    )
+    cv = printed_value(
+        consistent_P.subs(depth).subs(num).subs(d, 1), f"{eq_ref('ph')} with {eq_ref('lambda')}"
+    )
     ev = float(exact.subs(depth).subs(num).subs(d, 1))
     solver = float(ctx.solve(P0=0.0).P[0, grains - 1])
     if abs(solver - ev) > 1e-9 * max(1.0, abs(ev)):
@@ -355,7 +360,7 @@ def eq_ph(ctx: AuditContext) -> list[AuditEntry]:
     amp = printed_P.replace(lambda e: isinstance(e, sp.exp), lambda e: sp.Integer(0))
     ratio = sp.simplify(amp / P_saturation())
     series = sp.series(ratio.subs(mu_w, x * ETA), x, 0, 2).removeO()
-    amp_v = float(amp.subs(num).subs(d, 1))
+    amp_v = printed_value(amp.subs(num).subs(d, 1), f"the saturation of {eq_ref('ph')}")
     sat_v = float(P_saturation().subs(num))
     exact_amp = sp.simplify(ratio - 1) == 0
     out.append(
@@ -494,7 +499,7 @@ def eq_kj_length(ctx: AuditContext) -> AuditEntry:
     a = math.radians(f.alpha_deg)
     vals = homogeneous_numbers(ctx)
     k_depth = sp.simplify(zeta_sym * sp.log(1 / decay_per_grain()) / (2 * mu_w))
-    kp = float(rel.rhs.subs(vals))
+    kp = printed_value(rel.rhs.subs(vals), eq_ref("kj"))
     kd = float(k_depth.subs(vals))
     curve = kj_curve([f.mu0], [f.sigma], a)
     kp_num, kd_num = float(curve.kJ_paper[0, 0]), float(curve.kJ_depth[0, 0])
