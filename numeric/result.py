@@ -236,7 +236,18 @@ class ForceProfile:
                 scale = max(float(np.abs(self.P[k]).max()), 1.0) * _TOL
             bad_n = np.flatnonzero(self.N[k] < -scale)
             bad_p = np.flatnonzero(self.P[k] < -scale)
-            if bad_n.size and (not bad_p.size or bad_n[0] <= bad_p[0]):
+            # the moment balance fixes F: a contact without normal force that must carry it
+            # needs unbounded friction (its implied mu is not a number)
+            free = np.flatnonzero((self.P[k] <= scale) & (np.abs(self.F[k]) > scale))
+            free = free if torque else free[:0]
+            if free.size and all(free[0] < b[0] for b in (bad_n, bad_p) if b.size):
+                i = int(free[0])
+                out.append(
+                    f"configuration {k}: contact ({i},{i + 1}) would carry F = "
+                    f"{self.F[k, i]:.6g} with P = {self.P[k, i]:.3g}, zero to rounding, in the "
+                    "torque-consistent configuration: it needs unbounded friction"
+                )
+            elif bad_n.size and (not bad_p.size or bad_n[0] <= bad_p[0]):
                 i = int(bad_n[0])
                 out.append(
                     f"configuration {k}: the wall at grain {i} would pull "

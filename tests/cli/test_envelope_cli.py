@@ -186,6 +186,20 @@ def test_torque_admissibility_does_not_depend_on_the_mass() -> None:
     assert verdicts[1] == verdicts[0] == verdicts[2]
 
 
+def test_a_contact_without_normal_force_that_must_carry_friction_is_inadmissible(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """A tenth of a millionth of a degree from vertical, the moment balance leaves contact
+    (1,2) with P = 0 to rounding and F = 10 g: unbounded friction, a configuration the model
+    cannot hold (its implied mu F/P is not a number, so it cannot be printed either)."""
+    code, out, err = run(capsys, "solve", "--torque", "--alpha", "89.9999999", "--grains", "3",
+                         "--format", "csv")  # fmt: skip
+    assert (code, out) == (2, "")
+    assert "contact (1,2) would carry F = 10" in err
+    assert err.rstrip().endswith("it needs unbounded friction")
+    assert err.count("\n") == 1
+
+
 ENVELOPE_RANGES = [
     (["--mu-max", "1e15"], "--mu-max must lie in [0, 100] (got 1e15)"),
     (["--sigma-max", "1e300"], "--sigma-max must lie in [0, 100] (got 1e300)"),
