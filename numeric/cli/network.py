@@ -13,7 +13,12 @@ from mumodel.numeric.cli.common import (
     emit_properties,
     out_path,
 )
-from mumodel.numeric.cli.sample import add_chain_arguments, convergence_status, spec_from_args
+from mumodel.numeric.cli.sample import (
+    add_chain_arguments,
+    convergence_status,
+    spec_from_args,
+    unmixed_status,
+)
 from mumodel.numeric.network import QUANTITIES
 from mumodel.numeric.paper import ENVELOPE
 from mumodel.numeric.sampling.measure import ALGORITHM, NETWORK_MEASURE
@@ -233,6 +238,13 @@ def run_sample(args: argparse.Namespace) -> int:
     budget = spec.budget(npol.chart.dimension)
     with progress_bar(budget, "network sample", args.quiet) as bar:
         run = sample_network(npol, spec, progress=bar.update)
+    status = unmixed_status(run.summary.rhat, run.names)
+    if status is None and run.contacts is not None:
+        status = unmixed_status(
+            run.contacts.rhat, [net.contact_name(int(k)) for k in run.contact_index]
+        )
+    if status is not None:
+        return status
     stats = [_stats(run.summary, k) for k in range(len(run.names))]
     bad = [
         name

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Sequence
 from typing import Any
 
 from mumodel.numeric.cli.common import (
@@ -142,6 +143,12 @@ def run(args: argparse.Namespace) -> int:
         doubled = None
         if args.force_cap is not None:
             doubled = sample(force_polytope(prob, 2 * args.force_cap), spec, progress=bar.update)
+    for run_ in (result, doubled):
+        if run_ is not None:
+            names = [f"contact {i}" for i in range(run_.summary.rhat.size)]
+            status = unmixed_status(run_.summary.rhat, names)
+            if status is not None:
+                return status
     payload = sample_payload(result, doubled, args.compare_ensemble, ENSEMBLE_CONFIGS)
     if args.save_samples is not None:
         save_samples(args.save_samples, result, payload, "--save-samples")
@@ -153,6 +160,22 @@ def run(args: argparse.Namespace) -> int:
         sys.stdout.write(table_footer(payload))
     verdict = payload["convergence"]
     return convergence_status(verdict["converged"], verdict["message"])
+
+
+def unmixed_status(rhat: Any, names: Sequence[str]) -> int | None:
+    """1, after saying why on standard error, when a quantity's R-hat is infinite: every chain
+    stays at one value of it and the chains disagree, so there is no finite result to print
+    (nothing is); else None."""
+    import numpy as np
+
+    bad = np.flatnonzero(~np.isfinite(np.asarray(rhat, dtype=np.float64)))
+    if not bad.size:
+        return None
+    return convergence_status(
+        False,
+        f"{names[int(bad[0])]} stays at one value in each chain and the chains disagree "
+        "(R-hat infinite), so nothing is printed; draw more (--samples, --ess, --max-steps)",
+    )
 
 
 def convergence_status(converged: bool, message: str) -> int:

@@ -72,11 +72,23 @@ class Summary:
 
 
 def _arr(x: Any) -> Array:
-    return np.asarray(x, dtype=np.float64)
+    return np.array(x, dtype=np.float64)  # a copy: constant quantities are set in place
 
 
 def summarise(draws: Array) -> Summary:
-    """The :class:`Summary` of ``draws`` of shape ``(quantities, chains, draws)``."""
+    """The :class:`Summary` of ``draws`` of shape ``(quantities, chains, draws)``.
+
+    A quantity that takes one value in every draw (a fraction of contacts whose bin no draw
+    reaches, say) is known exactly: its standard errors are 0, its R-hat 1 and its ESS the
+    number of draws (arviz-stats divides 0 by 0 there).
+
+    Examples
+    --------
+    >>> rng = np.random.default_rng(1)
+    >>> s = summarise(np.stack([rng.normal(size=(4, 200)), np.zeros((4, 200))]))
+    >>> bool(s.rhat[0] < 1.05), float(s.rhat[1]), float(s.ess_bulk[1]), float(s.mean_mcse[1])
+    (True, 1.0, 800.0, 0.0)
+    """
     # imported here for start-up time: arviz-stats (with xarray) takes about 1.8 s, which
     # every command that never summarises chains (``figures --only 4``, ``solve``) would pay
     from arviz_stats.base import array_stats  # type: ignore[attr-defined]
@@ -87,14 +99,24 @@ def summarise(draws: Array) -> Summary:
         none = np.zeros(0)
         return Summary(none, none, none, none, np.zeros((len(LEVELS), 0)),
                        np.zeros((len(LEVELS), 0)), none, none, none)  # fmt: skip
-    return Summary(
-        mean=pooled.mean(axis=1),
-        mean_mcse=_arr(st.mcse(draws, method="mean")),
-        std=pooled.std(axis=1, ddof=1),
-        std_mcse=_arr(st.mcse(draws, method="sd")),
-        quantiles=np.quantile(pooled, LEVELS, axis=1),
-        quantiles_mcse=np.stack([_arr(st.mcse(draws, method="quantile", prob=q)) for q in LEVELS]),
-        rhat=_arr(st.rhat(draws, method="rank")),
-        ess_bulk=_arr(st.ess(draws, method="bulk")),
-        ess_tail=_arr(st.ess(draws, method="tail", prob=(0.05, 0.95))),
-    )
+    with np.errstate(divide="ignore", invalid="ignore"):  # constant quantities: set below
+        s = Summary(
+            mean=pooled.mean(axis=1),
+            mean_mcse=_arr(st.mcse(draws, method="mean")),
+            std=pooled.std(axis=1, ddof=1),
+            std_mcse=_arr(st.mcse(draws, method="sd")),
+            quantiles=np.quantile(pooled, LEVELS, axis=1),
+            quantiles_mcse=np.stack(
+                [_arr(st.mcse(draws, method="quantile", prob=q)) for q in LEVELS]
+            ),
+            rhat=_arr(st.rhat(draws, method="rank")),
+            ess_bulk=_arr(st.ess(draws, method="bulk")),
+            ess_tail=_arr(st.ess(draws, method="tail", prob=(0.05, 0.95))),
+        )
+    fixed = np.ptp(pooled, axis=1) == 0
+    if np.any(fixed):
+        s.mean_mcse[fixed] = s.std_mcse[fixed] = 0.0
+        s.quantiles_mcse[:, fixed] = 0.0
+        s.rhat[fixed] = 1.0
+        s.ess_bulk[fixed] = s.ess_tail[fixed] = float(pooled.shape[1])
+    return s

@@ -155,3 +155,31 @@ def test_a_samples_file_that_cannot_be_written_is_named_by_its_option(
     assert err.startswith(f"mumodel: error: --save-samples: {link} is a symbolic link")
     assert len(err.strip().splitlines()) == 1
     assert not (tmp_path / "elsewhere.npz").exists()
+
+
+def test_a_column_fixed_to_one_point_is_summarised_exactly_not_as_an_internal_error(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """Without friction the admissible set is one point: every draw is the same, so the
+    standard errors are 0 and R-hat 1 (arviz-stats alone divides 0 by 0 there)."""
+    code, out, err = run(capsys, "sample", "--grains", "2", "--samples", "4", "--mu-max", "0",
+                         "--sigma-max", "0", "--quiet", "--format", "json")  # fmt: skip
+    assert code == 1  # 16 draws are fewer than the ESS the criterion asks for
+    rows = json.loads(out)["contacts"]
+    assert [r["rhat"] for r in rows] == [1.0, 1.0]
+    assert [r["mean_mcse"] for r in rows] == [0.0, 0.0]
+    assert err.startswith("mumodel: not converged: bulk ESS 16")
+    assert err.count("\n") == 1
+
+
+def test_an_infinite_r_hat_is_said_in_one_line_and_nothing_is_printed(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from mumodel.numeric.cli.sample import unmixed_status
+
+    assert unmixed_status(np.array([1.0, 1.2]), ["a", "b"]) is None
+    assert unmixed_status(np.array([1.0, np.inf]), ["a", "b"]) == 1
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert captured.err.startswith("mumodel: not converged: b stays at one value in each chain")
+    assert captured.err.count("\n") == 1
