@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -77,17 +78,32 @@ def round_polytope(g: Array, h: Array) -> Frame:
     from PolyRound.settings import PolyRoundSettings
 
     d = g.shape[1]
-    poly = _PRPolytope(pd.DataFrame(g), pd.Series(h))
-    try:
+
+    def rounded(rows: Array, bounds: Array) -> Any:
+        poly = _PRPolytope(pd.DataFrame(rows), pd.Series(bounds))
         # BLAS on one thread: the matrices are small (d of a few hundred at most), and
         # threads spinning for a busy core made the 10-grain rounding 10x slower (measured)
         with warnings.catch_warnings(), threadpool_limits(1, user_api="blas"):
             # PolyRound's LPs (optlang/GLPK) warn about their own tolerances; the frame is
             # checked below, which is what matters here
             warnings.simplefilter("ignore")
-            out = PolyRoundApi.round_polytope(poly, PolyRoundSettings())
-    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-        raise InternalError(f"internal error: rounding the polytope: {exc}") from None
+            return PolyRoundApi.round_polytope(poly, PolyRoundSettings())
+
+    try:
+        out = rounded(g, h)
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+        # near-copies of a row (rounding noise below 1e-12 of a unit row: frictionless
+        # columns) made PolyRound fail: it tries again on the rows with that noise cleared
+        # and the rows that then coincide merged into the tightest.  Its frame only
+        # preconditions the sampler; the frame's inequalities below are the exact ones.
+        clean = np.where(np.abs(g) < 1e-12, 0.0, g)
+        rows, which = np.unique(clean, axis=0, return_inverse=True)
+        tightest = np.full(rows.shape[0], np.inf)
+        np.minimum.at(tightest, which.ravel(), h)
+        try:
+            out = rounded(rows, tightest)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            raise InternalError(f"internal error: rounding the polytope: {exc}") from None
     transform = np.asarray(out.transformation.to_numpy(), dtype=np.float64).reshape(d, d)
     shift = np.asarray(out.shift.to_numpy(), dtype=np.float64).reshape(d)
     gz = g @ transform

@@ -42,6 +42,21 @@ def test_one_grain_contact_force_follows_the_exact_polygon_law() -> None:
     assert abs(float(run.summary.mean[0]) - mean) <= 4 * float(run.summary.mean_mcse[0])
 
 
+def test_a_frictionless_column_is_sampled_with_no_contact_friction() -> None:
+    """mu_max = 0 leaves rows that differ only by rounding noise, on which PolyRound failed;
+    every draw has F = 0 and lies inside the envelope."""
+    prob = _problem(2, mu_max=0.0, P0=0.0)
+    run = sample(force_polytope(prob), RunSpec(samples=200, seed=5))
+    n = prob.grains
+    x = run.draws.reshape(-1, run.draws.shape[-1])
+    assert float(np.abs(x[:, n : 2 * n]).max()) <= 1e-9 * float(x[:, :n].max())
+    env = envelope(prob)
+    P = x[:, :n]
+    assert np.all(env.lower - 1e-9 * env.lower <= P)
+    assert np.all(env.upper + 1e-9 * env.upper >= P)
+    assert float(np.ptp(P[:, -1])) > 0  # the wall friction still lets the forces vary
+
+
 @pytest.mark.parametrize(
     "options",
     [{}, {"torque": True}, {"cones": "coulomb", "torque": True, "rolling": 0.05}],
