@@ -274,6 +274,10 @@ _ALPHA_PROGRAMMES = Interval(1e-6, 90.0, hi_open=True, unit="degrees")
 """Contact angles of the envelope's programmes and of the fit's optimiser: within a millionth of
 a degree of 0 the balances are singular in double precision (HiGHS's optimum broke a
 cone by 66 % at 3e-278 degrees; the fit divided by zero at 5e-324; 1e-9 degrees still ran)."""
+_ALPHA_SAMPLING = Interval(1e-3, 90.0, hi_open=True, unit="degrees")
+"""Contact angles the force network ensemble is sampled at: below about 1e-4 degrees the
+admissible set is so elongated that PolyRound's rounding does not converge (measured with 2
+to 50 grains; 1e-3 degrees rounds)."""
 _COEFF = Interval(0.0, COEFF_MAX)
 _ENVELOPE_COEFF = Interval(0.0, ENVELOPE_COEFF_MAX)
 _MASS = Interval(0.0, FORCE_MAX, lo_open=True, unit="g")
@@ -343,6 +347,7 @@ RANGES["pack"] = {
 }
 RANGES["sample"] = {
     **RANGES["envelope"],
+    "alpha": _ALPHA_SAMPLING,
     "grains": Interval(1, SAMPLE_GRAINS_MAX, integer=True),
     "force-cap": Interval(0.0, FORCE_MAX, lo_open=True, unit="g"),
     "chains": Interval(2, 64, integer=True),

@@ -34,6 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.envelope import Layout, StaticProblem, linear_system
+from mumodel.numeric.limits import RANGES
 from mumodel.numeric.sampling.diagnostics import Summary
 from mumodel.numeric.sampling.measure import MEASURE, SAMPLERS
 from mumodel.numeric.sampling.polytope import Chart, Polytope, capped_chart
@@ -107,6 +108,13 @@ def force_polytope(prob: StaticProblem, force_cap: float | None = None) -> Force
     ParameterError
         The polytope is unbounded and no ``force_cap`` is given, or the cap is not > 0.
     """
+    angles = RANGES["sample"]["alpha"]
+    for name, values in (("alpha", prob.alpha), ("top_alpha", np.array([prob.top_alpha]))):
+        degrees = np.degrees(np.asarray(values, dtype=np.float64))
+        k = angles.first_outside(degrees)
+        if k is not None:
+            where = f" degrees at grain {k}" if name == "alpha" else " degrees"
+            angles.check(name, float(degrees[k]), where)
     poly, ch, bounded = capped_chart(lambda cap: _polytope(prob, cap)[0], force_cap)
     _, load, lay = _polytope(prob, None)
     names = coordinate_names(lay)
