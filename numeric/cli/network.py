@@ -273,6 +273,7 @@ def run_sample(args: argparse.Namespace) -> int:
         },
         "sampler": {
             "algorithm": ALGORITHM,
+            "rounded": npol.chart.frame.rounded,
             "engine": spec.sampler,
             "chains": spec.chains,
             "draws_per_chain": int(run.draws.shape[1]),
@@ -293,8 +294,9 @@ def run_sample(args: argparse.Namespace) -> int:
     header = (
         f"# force network ensemble of {net.grains} grains, {net.contacts} contacts: flat "
         f"measure on a polytope of dimension {npol.chart.dimension}; {spec.chains} chains x "
-        f"{run.draws.shape[1]} draws; {'converged' if not bad else 'NOT converged'}; "
-        f"forces in g{fixed}"
+        f"{run.draws.shape[1]} draws"
+        f"{'' if npol.chart.frame.rounded else ' (unrounded: PolyRound did not converge)'}; "
+        f"{'converged' if not bad else 'NOT converged'}; forces in g{fixed}"
     )
     emit(args.format, cols, rows, payload, header)
     return convergence_status(

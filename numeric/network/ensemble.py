@@ -88,8 +88,8 @@ def network_polytope(sys_: NetworkSystem, force_cap: float | None = None) -> Net
     ParameterError
         Unbounded without a cap, or a cap that is not a finite number > 0.
     """
-    poly, ch, bounded = capped_chart(lambda cap: _polytope(sys_, cap)[0], force_cap)
     load = _load(sys_)
+    poly, ch, bounded = capped_chart(lambda cap: _polytope(sys_, cap)[0], force_cap, load)
     return NetworkPolytope(sys_, poly, ch, load, force_cap, bounded)
 
 

@@ -115,8 +115,8 @@ def force_polytope(prob: StaticProblem, force_cap: float | None = None) -> Force
         if k is not None:
             where = f" degrees at grain {k}" if name == "alpha" else " degrees"
             angles.check(name, float(degrees[k]), where)
-    poly, ch, bounded = capped_chart(lambda cap: _polytope(prob, cap)[0], force_cap)
     _, load, lay = _polytope(prob, None)
+    poly, ch, bounded = capped_chart(lambda cap: _polytope(prob, cap)[0], force_cap, load)
     names = coordinate_names(lay)
     return ForcePolytope(prob, poly, ch, load, names, force_cap, bounded)
 

@@ -41,9 +41,10 @@ streams, in one process)."""
 
 ALGORITHM = (
     "coordinate hit-and-run in the null space of the balances, in the frame of the "
-    "polytope's maximum-volume inscribed ellipsoid (PolyRound), chains started at interior "
-    f"points spread over the polytope ({START_PULL:.0%} of the way from the ellipsoid's centre "
-    "to random LP vertices, HiGHS)"
+    "polytope's maximum-volume inscribed ellipsoid (PolyRound; where it does not converge, "
+    "the polytope's own axes at its Chebyshev centre: sampler.rounded false), chains started "
+    f"at interior points spread over the polytope ({START_PULL:.0%} of the way from the "
+    "frame's centre to random LP vertices, HiGHS)"
 )
 """The sampler, as the help and the JSON state it (:mod:`mumodel.numeric.sampling.hitandrun`)."""
 

@@ -156,6 +156,7 @@ def sample_payload(
         },
         "sampler": {
             "algorithm": ALGORITHM,
+            "rounded": fp.chart.frame.rounded,
             "engine": spec.sampler,
             "chains": spec.chains,
             "warm_up_steps_per_chain": run.warm_up,
@@ -215,8 +216,9 @@ def table_rows(run: Run, payload: dict[str, Any]) -> tuple[list[str], list[list[
         f"{m['dimension']} ({m['unknowns']} force coordinates, rank of the balances "
         f"{m['rank_of_equalities']}); {smp['chains']} chains x {smp['draws_per_chain']} draws "
         f"(thin {smp['thin']}, {smp['steps_per_chain']} steps after "
-        f"{smp['warm_up_steps_per_chain']} of warm-up); {payload['convergence']['message']}; "
-        "forces in g"
+        f"{smp['warm_up_steps_per_chain']} of warm-up"
+        f"{'' if smp['rounded'] else '; unrounded: PolyRound did not converge'}); "
+        f"{payload['convergence']['message']}; forces in g"
     )
     return names, rows, header
 

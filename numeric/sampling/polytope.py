@@ -38,8 +38,9 @@ from numpy.typing import NDArray
 from scipy.linalg import null_space, svd
 from scipy.optimize import linprog
 
-from mumodel.numeric.errors import InadmissibleError, InternalError, ParameterError
-from mumodel.numeric.sampling.rounding import Frame, round_polytope
+from mumodel.numeric.envelope import CAP_FACTOR
+from mumodel.numeric.errors import InadmissibleError, InternalError, ParameterError, shown
+from mumodel.numeric.sampling.rounding import Frame, RoundingError, centred_frame, round_polytope
 
 __all__ = ["Chart", "Polytope", "UnboundedError", "capped_chart", "chart", "recession_ray"]
 
@@ -243,7 +244,11 @@ def chart(p: Polytope) -> Chart:
             return Chart(origin, basis, g, h, z, 0.0, rank, frame)
         centre, radius = _chebyshev(g, h)
         if radius > _TOL * max(1.0, float(np.abs(h).max(initial=0.0))):
-            return Chart(origin, basis, g, h, centre, radius, rank, round_polytope(g, h))
+            try:
+                frame = round_polytope(g, h)
+            except RoundingError:  # too elongated for PolyRound: sample unrounded
+                frame = centred_frame(g, h, centre)
+            return Chart(origin, basis, g, h, centre, radius, rank, frame)
         tight = kept[_implicit(g, h)]
         if tight.size == 0:
             raise InternalError("internal error: a polytope without interior and no tight row")
@@ -254,7 +259,7 @@ def chart(p: Polytope) -> Chart:
 
 
 def capped_chart(
-    make: Callable[[float | None], Polytope], force_cap: float | None
+    make: Callable[[float | None], Polytope], force_cap: float | None, load: float
 ) -> tuple[Polytope, Chart, bool]:
     """``(polytope, chart, bounded)`` of the admissible forces: ``make(None)`` when it is
     bounded and no cap is given, else ``make(force_cap)`` (every force at most the cap, g).
@@ -263,10 +268,18 @@ def capped_chart(
     ------
     ParameterError
         Unbounded without a cap (the flat measure has no normalisation), or a cap that is
-        not a finite number > 0.
+        not a finite number > 0 or is more than :data:`~mumodel.numeric.envelope.CAP_FACTOR`
+        times the ``load`` (g; beyond, HiGHS no longer resolves the balances, as for the
+        envelope).
     """
     if force_cap is not None and not (math.isfinite(force_cap) and force_cap > 0):
         raise ParameterError(f"force-cap must be a finite number > 0 (got {force_cap!r})")
+    if force_cap is not None and force_cap > CAP_FACTOR * load:
+        raise ParameterError(
+            f"force-cap must be at most {CAP_FACTOR:g} times the load of {load:.6g} g, "
+            f"{CAP_FACTOR * load:.6g} g (got {shown(force_cap)}): beyond, HiGHS no longer "
+            "resolves the balances"
+        )
     poly = make(None)
     try:
         ch = chart(poly)

@@ -34,7 +34,7 @@ from threadpoolctl import threadpool_limits
 
 from mumodel.numeric.errors import InternalError
 
-__all__ = ["Frame", "round_polytope"]
+__all__ = ["Frame", "RoundingError", "centred_frame", "round_polytope"]
 
 Array = NDArray[np.float64]
 
@@ -50,16 +50,40 @@ class Frame:
     g, h : ndarray (r, d), (r,)
         The chart's inequalities in ``z``: ``g_chart @ transform`` and ``h_chart - g_chart @
         shift``, row for row (``h > 0``: ``z = 0`` is interior).
+    rounded : bool
+        Whether the frame is PolyRound's (else the chart's own axes at an interior point,
+        :func:`centred_frame`).
     """
 
     transform: Array
     shift: Array
     g: Array
     h: Array
+    rounded: bool = True
 
     def point(self, z: Array) -> Array:
         """``y`` of the frame coordinates ``z`` (one point, or one per row)."""
         return np.asarray(self.shift + z @ self.transform.T, dtype=np.float64)
+
+
+class RoundingError(InternalError):
+    """PolyRound found no maximum-volume-ellipsoid frame (it did not converge)."""
+
+
+def centred_frame(g: Array, h: Array, centre: Array) -> Frame:
+    """The chart's own axes with the origin moved to ``centre``, an interior point: the frame
+    of a polytope PolyRound does not round (hit-and-run in it is as exact, and mixes
+    slower where the polytope is elongated, which the diagnostics then show).
+
+    Examples
+    --------
+    >>> g = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
+    >>> fr = centred_frame(g, np.array([100.0, 0.0, 1.0, 0.0]), np.array([50.0, 0.5]))
+    >>> fr.h.tolist(), fr.rounded
+    ([50.0, 50.0, 0.5, 0.5], False)
+    """
+    d = g.shape[1]
+    return Frame(np.eye(d), np.asarray(centre, dtype=np.float64), g.copy(), h - g @ centre, False)
 
 
 def round_polytope(g: Array, h: Array) -> Frame:
@@ -67,8 +91,10 @@ def round_polytope(g: Array, h: Array) -> Frame:
 
     Raises
     ------
+    RoundingError
+        PolyRound fails.
     InternalError
-        PolyRound fails, or its frame does not have the polytope's interior at ``z = 0``.
+        Its frame does not have the polytope's interior at ``z = 0``.
     """
     # imported here for start-up time: PolyRound (with optlang, sympy and pandas) takes about
     # 0.7 s, which every command that never rounds a polytope would pay
@@ -103,7 +129,7 @@ def round_polytope(g: Array, h: Array) -> Frame:
         try:
             out = rounded(rows, tightest)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-            raise InternalError(f"internal error: rounding the polytope: {exc}") from None
+            raise RoundingError(f"internal error: rounding the polytope: {exc}") from None
     transform = np.asarray(out.transformation.to_numpy(), dtype=np.float64).reshape(d, d)
     shift = np.asarray(out.shift.to_numpy(), dtype=np.float64).reshape(d)
     gz = g @ transform

@@ -42,6 +42,32 @@ def test_one_grain_contact_force_follows_the_exact_polygon_law() -> None:
     assert abs(float(run.summary.mean[0]) - mean) <= 4 * float(run.summary.mean_mcse[0])
 
 
+def test_where_polyround_does_not_converge_the_chains_run_unrounded_and_say_so(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The fallback frame (the chart's axes at the Chebyshev centre) samples the same set:
+    every draw admissible, means within 4 MCSE of the rounded run's."""
+    import mumodel.numeric.sampling.polytope as polytope_module
+    from mumodel.numeric.sampling.rounding import RoundingError
+
+    prob = _problem(2, P0=0.0)
+    rounded = sample(force_polytope(prob), RunSpec(samples=2000, seed=4))
+
+    def refuse(g: np.ndarray, h: np.ndarray) -> None:
+        raise RoundingError("internal error: rounding the polytope: did not converge")
+
+    monkeypatch.setattr(polytope_module, "round_polytope", refuse)
+    fp = force_polytope(prob)
+    assert fp.chart.frame.rounded is False
+    plain = sample(fp, RunSpec(samples=2000, seed=4))
+    a, b = rounded.summary, plain.summary
+    assert np.all(np.abs(a.mean - b.mean) <= 4 * np.hypot(a.mean_mcse, b.mean_mcse))
+    env = envelope(prob)
+    P = plain.P.reshape(prob.grains, -1)
+    assert np.all(P.min(axis=1) >= env.lower - 1e-9 * env.lower)
+    assert np.all(P.max(axis=1) <= env.upper + 1e-9 * env.upper)
+
+
 def test_a_frictionless_column_is_sampled_with_no_contact_friction() -> None:
     """mu_max = 0 leaves rows that differ only by rounding noise, on which PolyRound failed;
     every draw has F = 0 and lies inside the envelope."""
