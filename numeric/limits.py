@@ -134,6 +134,10 @@ NETWORK_LENGTH_MAX = 1e100
 """Largest absolute coordinate or radius of a 2D packing's grains and boundaries (any length
 unit): squared distances stay far inside the double range (they overflow from about 1.3e154)."""
 
+NETWORK_MASS_MIN = 1e-300
+"""Lightest grain of a 2D packing (g): lighter masses are subnormal or nearly so, too few
+digits for the programmes (an optimum broke a constraint by 40 % at masses of 1e-320 g)."""
+
 NETWORK_RANK_UNKNOWNS_MAX = 6000
 """Largest network (unknowns, two per contact) whose rank ``mumodel network info`` computes:
 a dense SVD, about 10 s and 0.3 GiB at the cap; beyond, the rank is not reported."""

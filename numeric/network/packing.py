@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.errors import DataError, shown
-from mumodel.numeric.limits import NETWORK_LENGTH_MAX, RANGES
+from mumodel.numeric.limits import FORCE_MAX, NETWORK_LENGTH_MAX, NETWORK_MASS_MIN, RANGES
 
 __all__ = ["Boundary", "Network"]
 
@@ -124,6 +124,13 @@ class Network:
                 f"grain {int(self.ids[g])}: x, y and r must be finite and at most "
                 f"{NETWORK_LENGTH_MAX:g} in absolute value (got x = {self.xy[g, 0]:g}, "
                 f"y = {self.xy[g, 1]:g}, r = {self.radius[g]:g})"
+            )
+        light = np.flatnonzero(~((self.mass >= NETWORK_MASS_MIN) & (self.mass <= FORCE_MAX)))
+        if light.size:
+            g = int(light[0])
+            raise DataError(
+                f"grain {int(self.ids[g])}: mass must lie in [{NETWORK_MASS_MIN:g}, "
+                f"{FORCE_MAX:g}] g (got {shown(self.mass[g])})"
             )
         mu = RANGES["network"]["mu"]  # the range of --mu
         k = mu.first_outside(self.mu)

@@ -44,8 +44,8 @@ from numpy.typing import NDArray
 from scipy.sparse import coo_matrix, csr_matrix
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import ParameterError
-from mumodel.numeric.limits import RANGES
+from mumodel.numeric.errors import DataError, ParameterError
+from mumodel.numeric.limits import ENVELOPE_LOAD_MAX, ENVELOPE_LOAD_RATIO_MIN, RANGES
 from mumodel.numeric.network.packing import Network
 
 __all__ = ["NetworkSystem", "network_system"]
@@ -172,6 +172,19 @@ def network_system(
     ParameterError
         ``rolling`` without ``torque``, or outside ``[0, COEFF_MAX]``.
     """
+    weight = float(net.mass.sum())
+    pistons = net.load() - weight
+    if not weight + pistons <= ENVELOPE_LOAD_MAX:
+        raise DataError(
+            f"the grains' weight and the pistons' loads must add up to at most "
+            f"{ENVELOPE_LOAD_MAX:g} g (got {weight + pistons:.3g} g)"
+        )
+    if weight < ENVELOPE_LOAD_RATIO_MIN * pistons:
+        raise DataError(
+            f"the grains' weight ({weight:.3g} g) must be at least {ENVELOPE_LOAD_RATIO_MIN:g} "
+            f"of the pistons' loads ({pistons:.3g} g): the programmes do not resolve a lighter "
+            "packing under them"
+        )
     r: Array | None = None
     if rolling is not None:
         if not torque:

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from mumodel.numeric.envelope import Envelope, StaticProblem, envelope, self_stress
-from mumodel.numeric.errors import InadmissibleError, ParameterError
+from mumodel.numeric.errors import DataError, InadmissibleError, ParameterError
 from mumodel.numeric.network.envelope import (
     NetworkEnvelope,
     boundary_load,
@@ -249,3 +249,25 @@ def test_the_interior_point_of_large_networks_gives_the_columns_envelope(
     sys_ = network_system(net, True, zigzag_rolling(prob, net))
     got = network_envelope(sys_, [contact_normal(net, k) for k in range(8)])
     _assert_same_envelope(got, col, net.load())
+
+
+def _disk_under_a_piston(mass: float, load: float) -> Network:
+    """One disk of radius 1 on a floor, under a loaded piston resting on it."""
+    floor = Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name="floor")
+    lid = Boundary((0.0, 2.0), (0.0, -1.0), 0.5, load=load, name="lid")
+    return Network.build([(0.0, 1.0, 1.0, mass)], [floor, lid], [(0, -1), (0, -2)])
+
+
+def test_a_packing_too_light_for_its_pistons_is_refused_in_one_line() -> None:
+    """The programmes do not resolve a weight below 1e-12 of the loads (as for the column's
+    overweight), nor loads beyond the envelope's range."""
+    network_system(_disk_under_a_piston(1.0, 1e11))  # a weight of 1e-11 of the load is held
+    with pytest.raises(DataError, match=r"must be at least 1e-12 of the pistons' loads"):
+        network_system(_disk_under_a_piston(1.0, 1e13))
+    with pytest.raises(DataError, match=r"must add up to at most 1e\+294 g"):
+        network_system(_disk_under_a_piston(1e290, 1e295))
+
+
+def test_a_grain_lighter_than_the_programmes_resolve_is_refused() -> None:
+    with pytest.raises(DataError, match=r"grain 0: mass must lie in \[1e-300, 1e\+300\] g"):
+        _disk_under_a_piston(1e-320, 0.0)
