@@ -45,11 +45,15 @@ def check_kj_domain(mu: Array, mu_w: Array, alpha: float) -> None:
         raise ParameterError(f"mu-w must be > 0 for k_J (got {shown(float(mu_w[mu_w <= 0][0]))})")
     with np.errstate(over="ignore", divide="ignore"):  # eta = inf for alpha ~ 1e-322 rad:
         eta = np.asarray(kern.eta(mu, alpha))  # check_kj_range names that case
+    # eta carries rounding error (tan 45 degrees is 0.9999999999999999): a mu_w within a few
+    # units in the last place of it may be eta itself, where k_J is infinite
+    reach = 1 - 8 * np.finfo(np.float64).eps
     for j, e in enumerate(eta):
-        if np.any(mu_w >= e):
+        if np.any(mu_w >= e * reach):
             raise ParameterError(
-                f"mu-w must lie in (0, eta) = (0, {e:.6g}) for mu = {mu[j]:g} (got "
-                f"{float(mu_w[mu_w >= e][0]):g}): k_J needs ln((eta+mu_w)/(eta-mu_w)) finite"
+                f"mu-w must lie in (0, eta) = (0, {e:.6g}) for mu = {mu[j]:g}, below eta by more "
+                f"than its rounding (got {shown(float(mu_w[mu_w >= e * reach][0]))}): k_J needs "
+                "ln((eta+mu_w)/(eta-mu_w)) finite"
             )
 
 

@@ -131,6 +131,8 @@ BAD = [
     (["solve", "--mu", "1", "--method", "closed"], "singular at mu = tan(alpha)"),
     (["kj", "--mu", "0.65", "--mu-w", "0"], "mu-w must be > 0"),
     (["kj", "--mu", "0.65", "--mu-w", "5"], "mu-w must lie in (0, eta)"),
+    # eta(0.5, 45 degrees) is 3 exactly and 3.0000000000000004 in doubles: k_J is infinite there
+    (["kj", "--mu", "0.5", "--mu-w", "3"], "below eta by more than its rounding (got 3)"),
     (["kj", "--mu", "1.2", "--mu-w", "0.2"], "mu must lie in [0, tan(alpha))"),
     (["kj", "--mu", "0.5", "--mu-w", "0.2", "--alpha", "90"], "alpha must lie in (0, 90)"),
     (["kj", "--mu", "0.5", "--mu-w", "1:2"], "START:STOP:NUM"),
