@@ -191,6 +191,11 @@ apparent mass and uncertainty of the data; the smallest uncertainty is its inver
 residuals then stay below 10^60 and their squares, summed over :data:`DATA_MAX_ROWS` rows,
 below 10^126: chi-square, the Jacobian's normal equations and the covariance are finite."""
 
+DATA_MASS_MIN = 1 / DATA_MASS_MAX
+"""Smallest grain mass (g) ``mumodel fit`` takes, and the smallest nonzero filled or apparent
+mass of its data: the squares of masses near 1e-300 g underflow (the covariance divided by
+zero)."""
+
 ENSEMBLE_GRAINS_MAX = 100_000
 """Grains of ``mumodel ensemble``: the per-depth output (every format) is built in memory,
 about 1 KiB per depth, so this keeps the whole run well under 1 GiB."""
@@ -313,7 +318,7 @@ RANGES: dict[str, dict[str, Interval]] = {
         "rolling": _ENVELOPE_COEFF,
     },
     "fit": {
-        "mass": Interval(0.0, DATA_MASS_MAX, lo_open=True, unit="g"),
+        "mass": Interval(DATA_MASS_MIN, DATA_MASS_MAX, unit="g"),
         "alpha": _ALPHA_PROGRAMMES,
         "overweight": Interval(0.0, DATA_MASS_MAX, unit="g"),
         "top-mu": _COEFF,

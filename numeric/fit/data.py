@@ -40,8 +40,8 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import DataError, ParameterError
-from mumodel.numeric.limits import DATA_MAX_BYTES, DATA_MAX_ROWS, RANGES
+from mumodel.numeric.errors import DataError, ParameterError, shown
+from mumodel.numeric.limits import DATA_MASS_MIN, DATA_MAX_BYTES, DATA_MAX_ROWS, RANGES
 from mumodel.numeric.number_rule import NumberRuleError, read_number
 
 __all__ = [
@@ -108,6 +108,13 @@ class MeasuredCurve:
             k = interval.first_outside(values)
             if k is not None:
                 interval.check(name, float(values[k]), f" at point {k}")
+            tiny = np.flatnonzero((values != 0) & (np.abs(values) < DATA_MASS_MIN))
+            if tiny.size:
+                k = int(tiny[0])
+                raise ParameterError(
+                    f"{name} must be 0 or at least {DATA_MASS_MIN:g} g (got "
+                    f"{shown(float(values[k]))} at point {k})"
+                )
             object.__setattr__(self, name, values)
 
     @property

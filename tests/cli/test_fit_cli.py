@@ -243,7 +243,7 @@ def test_unreadable_path(
     ("args", "expected"),
     [
         (["--model", "profile"], "--sigma"),
-        (["--model", "homogeneous", "--mass", "0"], "--mass must lie in (0, 1e+30] g"),
+        (["--model", "homogeneous", "--mass", "0"], "--mass must lie in [1e-30, 1e+30] g"),
         (["--model", "homogeneous", "--alpha", "95"], "alpha must lie in [1e-06, 90)"),
         (["--model", "homogeneous", "--overweight", "-1"], "--overweight must lie in [0, 1e+30] g"),
         (["--model", "homogeneous", "--sigma", "nan"], "sigma must be a finite number"),
@@ -385,7 +385,7 @@ def test_fit_help_states_every_range_of_the_table(capsys: pytest.CaptureFixture[
     [
         (["--overweight", "1e160"], "--overweight must lie in [0, 1e+30] g (got 1e160)"),
         (["--sigma", "1e15"], "--sigma must lie in [0, 1e+06] (got 1e15)"),
-        (["--mass", "1e31"], "--mass must lie in (0, 1e+30] g (got 1e31)"),
+        (["--mass", "1e31"], "--mass must lie in [1e-30, 1e+30] g (got 1e31)"),
         (["--top-mu", "1e7"], "--top-mu must lie in [0, 1e+06] (got 1e7)"),
         (["--top-alpha", "90"], "--top-alpha must lie in [1e-06, 90) degrees (got 90)"),
         (["--alpha", "-1e-200"], "--alpha must lie in [1e-06, 90) degrees (got -1e-200)"),
@@ -471,11 +471,25 @@ def test_exact_data_report_zero_errors_without_nan(
 def test_a_subnormal_grain_mass_is_refused_in_one_line(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """40 g / 5e-324 g is inf grains; the count was NaN and raised a ValueError traceback."""
+    """5e-324 g is below the lightest grain the fit takes (squares of such masses underflow);
+    40 g / 5e-324 g once gave a NaN grain count and a ValueError traceback."""
     data = tmp_path / "d.csv"
     data.write_text("filled_mass,apparent_mass\n10,8\n20,15\n30,21\n40,25\n")
-    code = main(["fit", str(data), "--model", "homogeneous", "--mass", "5e-324"])
+    code, _, err = run_exit(capsys, "fit", str(data), "--model", "homogeneous", "--mass", "5e-324")
+    assert code == 2
+    assert err.count("\n") == 1
+    assert "--mass must lie in [1e-30, 1e+30] g (got 5e-324)" in err
+
+
+def test_data_lighter_than_the_fit_resolves_is_refused_in_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Masses of 1e-300 g have squares that underflow: the covariance divided by zero, with
+    NumPy's warnings on stderr."""
+    data = tmp_path / "d.csv"
+    data.write_text("filled_mass,apparent_mass\n0,0\n1e-300,1e-300\n2e-300,1.9e-300\n")
+    code = main(["fit", str(data), "--model", "homogeneous", "--mass", "1e-30"])
     err = capsys.readouterr().err
     assert code == 2
     assert err.count("\n") == 1
-    assert "needs more than 100000 grains" in err
+    assert "filled_mass must be 0 or at least 1e-30 g (got 1e-300 at point 1)" in err

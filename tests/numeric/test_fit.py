@@ -394,8 +394,8 @@ def test_fit_curve_validates_its_start_points(starts: list[np.ndarray], message:
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"mass": 1e31}, "mass must lie in (0, 1e+30] g"),
-        ({"mass": -1.0}, "mass must lie in (0, 1e+30] g"),
+        ({"mass": 1e31}, "mass must lie in [1e-30, 1e+30] g"),
+        ({"mass": -1.0}, "mass must lie in [1e-30, 1e+30] g"),
         ({"overweight": 1e160}, "overweight must lie in [0, 1e+30] g"),
         ({"alpha_deg": 90.0}, "alpha_deg must lie in [1e-06, 90) degrees"),
         ({"top_alpha_deg": 0.0}, "top_alpha_deg must lie in [1e-06, 90) degrees"),
