@@ -289,7 +289,9 @@ admissible set is so elongated that PolyRound's rounding does not converge (meas
 to 50 grains; 1e-3 degrees rounds)."""
 _COEFF = Interval(0.0, COEFF_MAX)
 _ENVELOPE_COEFF = Interval(0.0, ENVELOPE_COEFF_MAX)
-_MASS = Interval(0.0, FORCE_MAX, lo_open=True, unit="g")
+_MASS = Interval(1 / FORCE_MAX, FORCE_MAX, unit="g")
+"""Grain masses of the column: lighter ones are subnormal or nearly so (at 5e-324 g the
+friction force F = mu P came out equal to P)."""
 _WORKERS = Interval(1, WORKERS_MAX, integer=True)
 _OVERWEIGHT = Interval(0.0, FORCE_MAX, unit="g")
 
@@ -335,6 +337,7 @@ RANGES: dict[str, dict[str, Interval]] = {
         "configs": Interval(1, ENSEMBLE_CONFIGS_MAX, integer=True),
         "grains": Interval(1, ENSEMBLE_GRAINS_MAX, integer=True),
         "alpha": _ALPHA,
+        "mass": _MASS,
         "bins": Interval(2, 10**6, integer=True),
         "chunk": Interval(1, 10**9, integer=True),
     },

@@ -60,13 +60,7 @@ def register(sub: Any) -> None:
             default=[lo, hi],
             help=f"uniform range of {coefficient}, {rule} (default {lo:g} {hi:g})",
         )
-    add_options(p, "ensemble", {"alpha": FIG2.alpha_deg})
-    p.add_argument(
-        "--mass",
-        type=positive_float("mass"),
-        default=FIG2.mass,
-        help=f"grain mass, g, > 0 (default {FIG2.mass:g})",
-    )
+    add_options(p, "ensemble", {"alpha": FIG2.alpha_deg, "mass": FIG2.mass})
     p.add_argument(
         "--overweight",
         type=positive_float("overweight", zero=True),

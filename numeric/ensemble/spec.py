@@ -26,6 +26,7 @@ import numpy as np
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.ensemble.bounds import gain_ratio_bound, histogram_bounds
 from mumodel.numeric.errors import ParameterError, shown
+from mumodel.numeric.limits import RANGES
 from mumodel.numeric.paper import FIG2
 
 __all__ = [
@@ -155,8 +156,7 @@ class EnsembleSpec:
             raise ParameterError(
                 f"alpha must lie in (0, 90) degrees (got {shown(math.degrees(a))})"
             )
-        if not (math.isfinite(m) and m > 0):
-            raise ParameterError(f"mass must be a finite number > 0 (got {shown(m)})")
+        RANGES["ensemble"]["mass"].check("mass", m)
         if not (math.isfinite(p0) and p0 >= 0):
             raise ParameterError(f"overweight must be a finite number >= 0 (got {shown(p0)})")
         mu = check_range("mu", self.mu_range)

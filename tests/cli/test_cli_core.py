@@ -112,7 +112,7 @@ BAD = [
     (["solve", "--grains", "0"], "grains"),
     (["solve", "--grains", "-3"], "grains"),
     (["solve", "--grains", "abc"], "grains"),
-    (["solve", "--mass", "-1"], "--mass must lie in (0, 1e+300]"),
+    (["solve", "--mass", "-1"], "--mass must lie in [1e-300, 1e+300]"),
     (["solve", "--mass", "nan"], "mass must be a finite number"),
     (["solve", "--mu", "nan"], "mu must be a finite number"),
     (["solve", "--mu", "x"], "mu must be a number"),

@@ -205,7 +205,7 @@ ENVELOPE_RANGES = [
     (["--sigma-max", "1e300"], "--sigma-max must lie in [0, 100] (got 1e300)"),
     (["--top-mu-max", "101"], "--top-mu-max must lie in [0, 100] (got 101)"),
     (["--torque", "--rolling", "1e3"], "--rolling must lie in [0, 100] (got 1e3)"),
-    (["--mass", "1e301"], "--mass must lie in (0, 1e+300] g (got 1e301)"),
+    (["--mass", "1e301"], "--mass must lie in [1e-300, 1e+300] g (got 1e301)"),
     (["--overweight", "1e301"], "--overweight must lie in [0, 1e+300] g (got 1e301)"),
     (["--alpha", "0"], "--alpha must lie in [1e-06, 90) degrees (got 0)"),
     (["--grains", "2001"], "--grains must be an integer >= 1, <= 2000 (got 2001)"),

@@ -180,7 +180,7 @@ def test_degenerate_ranges_give_the_homogeneous_packing() -> None:
         ({"mu_range": (0.5, 1.0)}, "mu range HI must be < tan(alpha)"),
         ({"sigma_range": (0.2, 5.0)}, "sigma range HI must be < eta(mu LO)"),
         ({"alpha_rad": math.pi / 2}, "alpha must lie in (0, 90) degrees"),
-        ({"mass": 0.0}, "mass must be a finite number > 0"),
+        ({"mass": 0.0}, "mass must lie in [1e-300, 1e+300] g (got 0)"),
         ({"quantiles": (1.5,)}, "quantiles must lie in [0, 1]"),
         ({"convention": "x"}, "convention must be one of"),
         ({"quantile_method": "x"}, "quantile method must be one of"),

@@ -120,7 +120,7 @@ def test_cli_json_for_a_huge_overweight(capsys: pytest.CaptureFixture[str]) -> N
     ("change", "needle"),
     [
         ({"overweight": 1e300}, "overweight must be <= "),
-        ({"mass": 1e308}, "mass must be <= "),
+        ({"mass": 1e300}, "mass must be <= "),
         ({"grains": 10**6 + 1}, "grains must be an integer >= 1 and <= 1000000"),
         ({"configs": 2**31}, "configs must be an integer >= 1 and <= 2147483647"),
     ],

@@ -209,7 +209,7 @@ def _fields(**change: object) -> dict[str, object]:
         ({"sigma_max": np.array([-0.1, 0.2, 0.2])}, "sigma_max must lie in [0, 100] (got -0.1 "
                                                     "at grain 0)"),
         ({"mu_max": np.array([0.3, 0.3])}, "mu_max has 2 values; alpha has 3"),
-        ({"mass": np.array([10.0, math.nan, 10.0])}, "mass must lie in (0, 1e+300] g"),
+        ({"mass": np.array([10.0, math.nan, 10.0])}, "mass must lie in [1e-300, 1e+300] g"),
         ({"alpha": np.full(3, math.pi / 2)}, "alpha must lie in [1e-06, 90) degrees"),
         ({"top_alpha": 0.0}, "top_alpha must lie in [1e-06, 90) degrees"),
         ({"top_mu_max": 1e15}, "top_mu_max must lie in [0, 100] (got 1e+15)"),

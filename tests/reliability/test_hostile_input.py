@@ -84,7 +84,7 @@ def test_a_huge_overweight_is_refused_naming_its_bound(
 def test_a_huge_mass_is_refused_before_work(capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run(capsys, "solve", "--mass", "1e308")
     assert code == 2
-    assert "--mass must lie in (0, 1e+300]" in one_error_line(err)
+    assert "--mass must lie in [1e-300, 1e+300]" in one_error_line(err)
     code, _, err = run(capsys, "solve", "--mass", "1e299")
     assert code == 2
     line = one_error_line(err)
