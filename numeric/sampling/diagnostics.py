@@ -99,19 +99,27 @@ def summarise(draws: Array) -> Summary:
         none = np.zeros(0)
         return Summary(none, none, none, none, np.zeros((len(LEVELS), 0)),
                        np.zeros((len(LEVELS), 0)), none, none, none)  # fmt: skip
+    # every quantity in units of a power of two near its largest draw: exact (the results
+    # are the same bits), and squares of forces near 1e300 or 1e-300 g neither overflow nor
+    # underflow
+    big = np.max(np.abs(pooled), axis=1)
+    power = np.frexp(np.where(np.isfinite(big) & (big > 0), big, 1.0))[1]
+    unit = np.ldexp(draws, -power[:, None, None])
+    flat = unit.reshape(unit.shape[0], -1)
     with np.errstate(divide="ignore", invalid="ignore"):  # constant quantities: set below
         s = Summary(
-            mean=pooled.mean(axis=1),
-            mean_mcse=_arr(st.mcse(draws, method="mean")),
-            std=pooled.std(axis=1, ddof=1),
-            std_mcse=_arr(st.mcse(draws, method="sd")),
-            quantiles=np.quantile(pooled, LEVELS, axis=1),
-            quantiles_mcse=np.stack(
-                [_arr(st.mcse(draws, method="quantile", prob=q)) for q in LEVELS]
+            mean=np.ldexp(flat.mean(axis=1), power),
+            mean_mcse=np.ldexp(_arr(st.mcse(unit, method="mean")), power),
+            std=np.ldexp(flat.std(axis=1, ddof=1), power),
+            std_mcse=np.ldexp(_arr(st.mcse(unit, method="sd")), power),
+            quantiles=np.ldexp(np.quantile(flat, LEVELS, axis=1), power),
+            quantiles_mcse=np.ldexp(
+                np.stack([_arr(st.mcse(unit, method="quantile", prob=q)) for q in LEVELS]),
+                power,
             ),
-            rhat=_arr(st.rhat(draws, method="rank")),
-            ess_bulk=_arr(st.ess(draws, method="bulk")),
-            ess_tail=_arr(st.ess(draws, method="tail", prob=(0.05, 0.95))),
+            rhat=_arr(st.rhat(unit, method="rank")),
+            ess_bulk=_arr(st.ess(unit, method="bulk")),
+            ess_tail=_arr(st.ess(unit, method="tail", prob=(0.05, 0.95))),
         )
     fixed = np.ptp(pooled, axis=1) == 0
     if np.any(fixed):

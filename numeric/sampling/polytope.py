@@ -243,13 +243,14 @@ def chart(p: Polytope) -> Chart:
             frame = Frame(np.zeros((0, 0)), z, np.zeros((g.shape[0], 0)), h.copy())
             return Chart(origin, basis, g, h, z, 0.0, rank, frame)
         centre, radius = _chebyshev(g, h)
-        if radius > _TOL * max(1.0, float(np.abs(h).max(initial=0.0))):
+        thick = radius > _TOL * max(1.0, float(np.abs(h).max(initial=0.0)))
+        tight = np.zeros(0, dtype=np.intp) if thick else kept[_implicit(g, h)]
+        if tight.size == 0 and radius > 0:  # thin perhaps, but no row holds with equality
             try:
                 frame = round_polytope(g, h)
             except RoundingError:  # too elongated for PolyRound: sample unrounded
                 frame = centred_frame(g, h, centre)
             return Chart(origin, basis, g, h, centre, radius, rank, frame)
-        tight = kept[_implicit(g, h)]
         if tight.size == 0:
             raise InternalError("internal error: a polytope without interior and no tight row")
         a_eq = np.vstack([a_eq, a[tight]])

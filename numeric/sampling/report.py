@@ -97,8 +97,12 @@ def neighbour_correlation(P: Array) -> list[float]:
     """Pearson correlation of ``P_i`` and ``P_{i+1}`` for ``i = 0..N-2`` (``(contacts,
     draws)``; 0 where a contact does not vary)."""
     out = []
+    # in units of a power of two near each contact's largest force (exact: the same bits),
+    # so that squares of forces near 1e300 g do not overflow
+    top = np.max(np.abs(P), axis=1) if P.size else np.ones(P.shape[0])
+    unit = np.ldexp(P, -np.frexp(np.where(top > 0, top, 1.0))[1][:, None])
     for i in range(P.shape[0] - 1):
-        a, b = P[i], P[i + 1]
+        a, b = unit[i], unit[i + 1]
         sa, sb = float(a.std()), float(b.std())
         out.append(
             0.0

@@ -71,3 +71,16 @@ def test_a_chain_does_not_depend_on_how_its_steps_are_split() -> None:
     two, a = extend_chains(ch, two, 100, 3, workers=1)
     _, b = extend_chains(ch, two, 200, 3, workers=2)
     assert np.array_equal(np.concatenate([a, b], axis=1), whole)
+
+
+def test_a_thin_box_with_no_row_held_with_equality_is_sampled_in_full_dimension() -> None:
+    """[0, 1000] x [0, 1e-7]: the Chebyshev radius is below the thinness threshold (relative
+    to the largest bound) while no row is tight within its own tolerance; the chart keeps
+    both dimensions, its frame's origin interior, and draws stay in the box."""
+    box = Polytope(np.zeros((0, 2)), np.zeros(0), np.zeros((0, 2)), np.zeros(0),
+                   np.zeros(2), np.array([1000.0, 1e-7]))  # fmt: skip
+    ch = chart(box)
+    assert ch.dimension == 2
+    assert np.all(ch.frame.h > 0)
+    x = _draws(box, seed=2, chains=2, draws=200)
+    assert np.all((x >= 0) & (x <= np.array([1000.0, 1e-7]) * (1 + 1e-12)))
