@@ -12,7 +12,7 @@ Both need ``0 < mu < tan(alpha)`` (so ``eta > 0``) and ``0 < mu_w < eta``.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,29 +20,34 @@ from numpy.typing import ArrayLike, NDArray
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError, shown
+from mumodel.numeric.limits import PARAMETERS
 
 __all__ = ["KjCurve", "check_kj_domain", "kj_curve"]
 
 Array = NDArray[np.float64]
 
 
-def check_kj_domain(mu: Array, mu_w: Array, alpha: float) -> None:
-    """Raise :class:`ParameterError` where k_J is undefined."""
+def check_kj_domain(
+    mu: Array, mu_w: Array, alpha: float, names: Mapping[str, str] = PARAMETERS
+) -> None:
+    """Raise :class:`ParameterError` where k_J is undefined; the messages name ``names["mu"]``
+    and ``names["mu_w"]`` (the parameters by default, the options on the command line)."""
+    nm, nw = names["mu"], names["mu_w"]
     if not 0 < alpha < math.pi / 2:
         raise ParameterError(
             f"alpha must lie in (0, 90) degrees (got {shown(math.degrees(alpha))})"
         )
-    for name, arr in (("mu", mu), ("mu-w", mu_w)):
+    for name, arr in ((nm, mu), (nw, mu_w)):
         if not np.all(np.isfinite(arr)):
             raise ParameterError(f"{name} must be finite numbers (got NaN or infinity)")
     tan_a = math.tan(alpha)
     if np.any(mu < 0) or np.any(mu >= tan_a):
         bad = float(mu[(mu < 0) | (mu >= tan_a)][0])
         raise ParameterError(
-            f"mu must lie in [0, tan(alpha)) = [0, {tan_a:.6g}) for k_J (got {shown(bad)})"
+            f"{nm} must lie in [0, tan(alpha)) = [0, {tan_a:.6g}) for k_J (got {shown(bad)})"
         )
     if np.any(mu_w <= 0):
-        raise ParameterError(f"mu-w must be > 0 for k_J (got {shown(float(mu_w[mu_w <= 0][0]))})")
+        raise ParameterError(f"{nw} must be > 0 for k_J (got {shown(float(mu_w[mu_w <= 0][0]))})")
     with np.errstate(over="ignore", divide="ignore"):  # eta = inf for alpha ~ 1e-322 rad:
         eta = np.asarray(kern.eta(mu, alpha))  # check_kj_range names that case
     # eta carries rounding error (tan 45 degrees is 0.9999999999999999): a mu_w within a few
@@ -51,7 +56,7 @@ def check_kj_domain(mu: Array, mu_w: Array, alpha: float) -> None:
     for j, e in enumerate(eta):
         if np.any(mu_w >= e * reach):
             raise ParameterError(
-                f"mu-w must lie in (0, eta) = (0, {e:.6g}) for mu = {mu[j]:g}, below eta by more "
+                f"{nw} must lie in (0, eta) = (0, {e:.6g}) for mu = {mu[j]:g}, below eta by more "
                 f"than its rounding (got {shown(float(mu_w[mu_w >= e * reach][0]))}): k_J needs "
                 "ln((eta+mu_w)/(eta-mu_w)) finite"
             )

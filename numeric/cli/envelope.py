@@ -97,7 +97,7 @@ def run(args: argparse.Namespace) -> int:
     if args.witness is not None:
         if args.witness >= args.grains:
             raise ParameterError(
-                f"witness must be a contact in [0, {args.grains - 1}] (got {args.witness})"
+                f"--witness must be a contact in [0, {args.grains - 1}] (got {args.witness})"
             )
         w = witness(prob, args.witness)
         payload = {

@@ -102,7 +102,7 @@ def run(args: argparse.Namespace) -> int:
         )
     alpha = math.radians(args.alpha)
     mu, mu_w = np.asarray(args.mu, dtype=np.float64), np.asarray(args.mu_w, dtype=np.float64)
-    check_kj_domain(mu, mu_w, alpha)
+    check_kj_domain(mu, mu_w, alpha, FLAGS)
     check_kj_range(mu, mu_w, alpha, FLAGS)
     cols = columns(mu, mu_w, alpha, compare=args.compare)
     sources = {

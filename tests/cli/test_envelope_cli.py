@@ -209,6 +209,7 @@ ENVELOPE_RANGES = [
     (["--overweight", "1e301"], "--overweight must lie in [0, 1e+300] g (got 1e301)"),
     (["--alpha", "0"], "--alpha must lie in [1e-06, 90) degrees (got 0)"),
     (["--grains", "2001"], "--grains must be an integer >= 1, <= 2000 (got 2001)"),
+    (["--witness", "5"], "--witness must be a contact in [0, 2] (got 5)"),
 ]
 
 
