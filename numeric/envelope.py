@@ -784,7 +784,10 @@ def _sweep(
         if st == "infeasible":
             out[contact] = (st, math.nan, 0.0)
             break
-        out[contact] = (st, float(x[sys_.layout.P(contact)]) * unit, worst)
+        # P >= 0 is a constraint: an optimum a hair below 0 (the solver's tolerance, checked
+        # by the violation) is the bound 0, not a contact in tension
+        value = float(x[sys_.layout.P(contact)]) * unit
+        out[contact] = (st, value if value > 0 else 0.0, worst)
         if tick is not None:
             tick(1)
     return out

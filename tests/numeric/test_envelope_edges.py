@@ -312,3 +312,14 @@ def test_witness_of_an_unbounded_maximum_is_refused() -> None:
     prob = dataclasses.replace(_build(grains=4, cones="coulomb"))
     with pytest.raises(InadmissibleError, match="unbounded"):
         witness(prob, 2, "max")
+
+
+def test_a_minimum_a_hair_below_zero_is_the_bound_zero_not_tension() -> None:
+    """Near 90 degrees with Coulomb cones and rolling, HiGHS's minima were -3e-12 g and -2e-13
+    g: within its tolerance of the constraint P >= 0, reported as 0 (not -0)."""
+    prob = StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25, P0=80.8,
+                               alpha_deg=89.9999999999999, torque=True, cones="coulomb",
+                               rolling=100.0)  # fmt: skip
+    lower = envelope(prob).lower
+    assert lower.tolist() == [0.0, 0.0, 0.0]
+    assert not np.any(np.signbit(lower))
