@@ -35,8 +35,9 @@ NAMES = ("p_inf", "lambda")
 def janssen_curve(z: Array, p_inf: float, lam: float) -> tuple[Array, Array]:
     """``p(z)`` and its Jacobian ``(n, 2)`` with respect to ``(p_inf, lambda)``."""
     e = np.exp(-z / lam)
-    value = p_inf * (1 - e)
-    jac = np.stack([1 - e, -p_inf * e * z / lam**2], axis=1)
+    rise = -np.expm1(-z / lam)  # 1 - e without losing everything where z << lambda
+    value = p_inf * rise
+    jac = np.stack([rise, -p_inf * e * z / lam**2], axis=1)
     return value, jac
 
 
@@ -58,22 +59,30 @@ class JanssenFit:
 
 def fit_janssen(z: Array, y: Array, u: Array | None) -> JanssenFit:
     """Weighted least squares of the two-parameter Janssen form (bounds ``p_inf >= 0``,
-    ``lambda > 0``); several start values, the best kept."""
-    w = np.ones_like(y) if u is None else u
-    zmax = float(np.max(z)) if z.size else 1.0
-    zpos = z[z > 0]
+    ``lambda > 0``); several start values, the best kept.
+
+    The optimiser works in units of powers of two near the largest filled and apparent mass
+    (exact scalings): its tolerances are absolute, so data near 1e-30 g would otherwise stop
+    it at its start.
+    """
+    zs = _power_of_two(float(np.max(np.abs(z))) if z.size else 1.0)
+    ys = _power_of_two(float(np.max(np.abs(y))) if y.size else 1.0)
+    Z, Y = z / zs, y / ys
+    W = np.ones_like(y) if u is None else u / ys
+    zpos = Z[Z > 0]
     scale = float(np.median(zpos)) if zpos.size else 1.0
+    zmax = float(np.max(Z)) if Z.size else 1.0
     lo = np.array([0.0, 1e-9 * max(zmax, 1.0)])
     hi = np.array([np.inf, np.inf])
 
     def fun(x: Array) -> Array:
-        return np.asarray((janssen_curve(z, x[0], x[1])[0] - y) / w, dtype=np.float64)
+        return np.asarray((janssen_curve(Z, x[0], x[1])[0] - Y) / W, dtype=np.float64)
 
     def jac(x: Array) -> Array:
-        return np.asarray(janssen_curve(z, x[0], x[1])[1] / w[:, None], dtype=np.float64)
+        return np.asarray(janssen_curve(Z, x[0], x[1])[1] / W[:, None], dtype=np.float64)
 
     best = None
-    p0 = max(float(np.max(y)), 1e-6)
+    p0 = max(float(np.max(Y)), 1e-6)
     for lam0 in (0.5 * scale, 2.0 * scale, max(zmax, 1.0)):
         res = least_squares(
             fun,
@@ -86,8 +95,15 @@ def fit_janssen(z: Array, y: Array, u: Array | None) -> JanssenFit:
         if best is None or res.cost < best.cost:
             best = res
     assert best is not None
-    x = best.x
+    x = best.x * [ys, zs]
     at_bound = [NAMES[j] for j in range(2) if best.active_mask[j] != 0]
-    stats = summarize(NAMES, x, best.jac, best.fun, given=u is not None)
+    # residuals and Jacobian in the data's units: weighted ones are the same, plain ones in g
+    unit = ys if u is None else 1.0
+    stats = summarize(NAMES, x, best.jac * unit / [ys, zs], best.fun * unit, given=u is not None)
     model = janssen_curve(z, x[0], x[1])[0]
     return JanssenFit(float(x[0]), float(x[1]), stats, model, at_bound)
+
+
+def _power_of_two(size: float) -> float:
+    """The power of two at or just above ``size`` (1 for 0)."""
+    return float(np.ldexp(1.0, int(np.frexp(size)[1]))) if size > 0 else 1.0

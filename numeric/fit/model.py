@@ -70,7 +70,14 @@ MAX_GRAINS = FIT_GRAINS_MAX
 """Largest column the fit builds (filled mass / grain mass)."""
 
 _WHOLE = 1e-9
-"""Relative tolerance under which a filled mass counts as a whole multiple of the grain mass."""
+"""Relative tolerance under which a filled mass counts as a whole multiple of the grain mass
+(of one grain or more: near 0 only 0 itself is, as a tolerance there would be absolute)."""
+
+
+def _whole(e: Array) -> NDArray[np.bool_]:
+    """Which filled masses ``e``, in grains, are whole multiples of the grain mass."""
+    near = np.rint(e)
+    return np.asarray(np.abs(e - near) <= _WHOLE * np.where(near > 0, np.maximum(1.0, e), 0.0))
 
 
 @dataclass(frozen=True)
@@ -315,9 +322,7 @@ def interpolation(filled_mass: Array, mass: float, grains: int) -> tuple[NDArray
     """Index ``lo`` into ``(top, contact 0, ..., contact grains-1)`` and weight ``w`` so that
     ``value = (1-w) y[lo] + w y[lo+1]`` (whole multiples get ``w = 0`` or ``1`` exactly)."""
     e = filled_mass / mass
-    near = np.rint(e)
-    whole = np.abs(e - near) <= _WHOLE * np.maximum(1.0, e)
-    e = np.where(whole, near, e)
+    e = np.where(_whole(e), np.rint(e), e)
     lo = np.clip(np.floor(e), 0, max(grains - 1, 0)).astype(np.intp)
     return lo, e - lo
 
@@ -330,8 +335,7 @@ def off_grid(filled_mass: Array, mass: float) -> int:
     >>> off_grid(np.array([10.0, 15.0, 20.0]), 10.0)
     1
     """
-    e = filled_mass / mass
-    return int(np.count_nonzero(np.abs(e - np.rint(e)) > _WHOLE * np.maximum(1.0, e)))
+    return int(np.count_nonzero(~_whole(filled_mass / mass)))
 
 
 def make_model(kind: str, setup: FitSetup) -> FitModel:

@@ -492,3 +492,26 @@ def test_many_points_on_few_contacts_fit_like_the_full_problem(
     assert reduced.values == pytest.approx(full.values, rel=1e-7)
     assert reduced.stats.chi2 == pytest.approx(full.stats.chi2, rel=1e-10)
     assert reduced.stats.stderr == pytest.approx(full.stats.stderr, rel=1e-5)
+
+
+def test_a_filled_mass_near_zero_is_interpolated_not_rounded_onto_the_top() -> None:
+    """The whole-multiple tolerance is relative to the multiple: near 0 it would be absolute,
+    and 1e-10 g of a 10 g grain counted as 0 (the model value there came out 0)."""
+    lo, w = interpolation(np.array([1e-10, 10.0 * (1 + 1e-12), 0.0]), 10.0, 3)
+    assert lo.tolist() == [0, 1, 0]
+    # between the top (0) and contact 0 (1 grain), not snapped
+    assert w[0] == pytest.approx(1e-11, rel=1e-12)
+    assert w[1] == 0.0  # a whole multiple up to rounding
+    assert w[2] == 0.0  # and 0 itself
+    assert off_grid(np.array([1e-10, 10.0, 0.0]), 10.0) == 1
+
+
+def test_the_janssen_fit_of_data_near_1e_minus_30_g_reproduces_them() -> None:
+    """Bounds and starts relative to the data, and 1 - exp(-z/lambda) as -expm1: at z/lambda
+    ~ 1e-30 the law lost every digit and the fit stayed at its start."""
+    z = np.array([1e-30, 2e-30, 3e-30, 4e-30])
+    y = 5e-30 * -np.expm1(-z / 2e-30)
+    fit = fit_janssen(z, y, None)
+    assert fit.p_inf == pytest.approx(5e-30, rel=1e-6)
+    assert fit.decay_length == pytest.approx(2e-30, rel=1e-6)
+    assert fit.at(z) == pytest.approx(y, rel=1e-9)
