@@ -71,7 +71,8 @@ def run(args: argparse.Namespace) -> int:
     if not result.settled:
         sys.stderr.write(
             f"mumodel: not settled: the kinetic energy per grain is "
-            f"{result.kinetic_energy:.3g} m g d after {result.steps} steps (threshold "
+            f"{result.kinetic_energy:.3g} m g d after {result.steps} "
+            f"step{'s' if result.steps != 1 else ''} (threshold "
             f"{KE_MAX:g}); nothing was written: raise --max-steps\n"
         )
         return 1

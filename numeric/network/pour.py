@@ -261,7 +261,8 @@ def pour(spec: PourSpec) -> Pour:
 
     steps, settled = 0, False
     while steps < spec.max_steps:
-        if steps >= fall and steps % CHECK_EVERY == 0:
+        last = steps == spec.max_steps - 1  # measured, for the report when not settled
+        if last or (steps >= fall and steps % CHECK_EVERY == 0):
             ke, residual, piston_residual = measured()
             steps += 1
             held = float(np.max(np.abs(residual) / mass[:, None])) <= RESIDUAL_MAX and (
@@ -273,9 +274,6 @@ def pour(spec: PourSpec) -> Pour:
         else:
             space.step(DT)
             steps += 1
-    if not settled:
-        ke, residual, piston_residual = measured()  # for the report
-        steps += 1
     return _read_out(spec, bodies, radius, mass, shapes, boundary_of, piston,
                      (residual, piston_residual), settled, steps, ke)  # fmt: skip
 

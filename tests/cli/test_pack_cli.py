@@ -71,6 +71,7 @@ def test_an_unsettled_pour_exits_1_and_writes_nothing(
     assert code == 1
     assert stdout == ""
     assert err.startswith("mumodel: not settled: the kinetic energy per grain is ")
+    assert " after 50 steps " in err  # the cap, not one step more
     assert "nothing was written" in err
     assert not out.exists()
 

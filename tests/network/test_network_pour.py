@@ -151,7 +151,7 @@ def test_a_heavy_piston_on_few_grains_is_settled_only_once_it_rests_on_them() ->
 def test_the_step_cap_leaves_the_packing_unsettled() -> None:
     p = pour(PourSpec(grains=20, width=4.0, max_steps=100))
     assert not p.settled
-    assert p.steps == 101  # the cap, and one measured step for the residuals
+    assert p.steps == 100  # the cap, its last step measured for the residuals
     assert np.max(np.abs(p.residual)) > SETTLED_RESIDUAL  # still falling
 
 
