@@ -269,6 +269,10 @@ class ForceProfile:
         if what == "contact":
             return f"; sigma_{i} = {p.sigma[k, i]:g} is too large for eta of the contact above"
         mu_prev = p.top_mu[k] if i == 0 else p.mu[k, i - 1]
+        a_prev = p.top_alpha[k] if i == 0 else p.alpha[k, i - 1]
+        if i == 0 and p.top_mu[k] > np.tan(a_prev) and not p.mu[k, 0] > np.tan(p.alpha[k, 0]):
+            # the top contact's own friction and angle (--top-mu, --top-alpha)
+            return f"; mu_{{-1,0}} = {mu_prev:g} exceeds tan(top_alpha) = {np.tan(a_prev):g}"
         return (
             f"; mu_{{{i},{i + 1}}} = {p.mu[k, i]:g} or mu_{{{i - 1},{i}}} = {mu_prev:g} exceeds "
             f"tan(alpha) = {np.tan(p.alpha[k, i]):g}"

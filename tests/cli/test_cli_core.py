@@ -127,6 +127,10 @@ BAD = [
     (["solve", "--method", "magic"], "invalid choice"),
     (["solve", "--format", "xml"], "invalid choice"),
     (["solve", "--mu", "1.5", "--grains", "5"], "wall at grain 0 would pull"),
+    (
+        ["solve", "--grains", "5", "--top-alpha", "1e-300", "--overweight", "80.8"],
+        "mu_{-1,0} = 0.65 exceeds tan(top_alpha) = 1.74533e-302",  # the top angle, not alpha
+    ),
     (["solve", "--sigma", "6", "--overweight", "500", "--grains", "5"], "in tension"),
     (["solve", "--mu", "1", "--method", "closed"], "singular at mu = tan(alpha)"),
     (["kj", "--mu", "0.65", "--mu-w", "0"], "error: --mu-w must be > 0"),
