@@ -334,9 +334,10 @@ def run_draw(args: argparse.Namespace) -> int:
         env = network_envelope(network_system(net, args.torque, args.rolling), [q])
         low = forces == "witness-min-floor"
         if not low and env.status_max[0] == "unbounded":
+            hint = "witness-min-floor" if args.torque else "--torque or witness-min-floor"
             raise InadmissibleError(
                 "--forces witness-max-floor: the floor load has no maximum (a ray of "
-                "self-stress exists); try --torque or witness-min-floor"
+                f"self-stress exists); try {hint}"
             )
         value = float(env.lower[0] if low else env.upper[0])
         x = env.witness_min[0] if low else env.witness_max[0]
