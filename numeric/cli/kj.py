@@ -91,7 +91,7 @@ def columns(mu: Any, mu_w: Any, alpha: float, compare: bool = False) -> dict[str
 
 
 def run(args: argparse.Namespace) -> int:
-    from mumodel.numeric.errors import ParameterError
+    from mumodel.numeric.errors import ParameterError, shown
     from mumodel.numeric.janssen import check_kj_domain
     from mumodel.numeric.limits import check_kj_range
 
@@ -109,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
         "kJ_paper": "eq. (9) of the paper",
         "kJ_depth": "from the decay length in real depth",
     }
-    header = f"# k_J at alpha = {args.alpha:g} deg; kJ_paper = eq. (9), kJ_depth = depth-based"
+    header = f"# k_J at alpha = {shown(args.alpha)} deg; kJ_paper = eq. (9), kJ_depth = depth-based"
     names = ["mu", "mu_w", "kJ_paper", "kJ_depth"]
     if args.compare:
         from mumodel.numeric import lateral
