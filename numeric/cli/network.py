@@ -110,7 +110,7 @@ def register(sub: Any) -> None:
         description=f"Samples the force network ensemble of the packing: {NETWORK_MEASURE}; "
         f"with the sampler of `mumodel sample` ({ALGORITHM}), until the floor load "
         "and the distribution of f = N/<N> over the grain contacts (fractions in the bins "
-        "[0, 0.5), [0.5, 1), [1, 1.5), [1.5, inf)) have R-hat <= 1.01 and bulk and tail ESS "
+        "[0, 0.5), [0.5, 1), [1, 1.5) and f >= 1.5) have R-hat <= 1.01 and bulk and tail ESS "
         ">= 400; every contact's normal force is summarised too (JSON). Quantities the "
         "polytope pins are reported as fixed. A run that does not converge says so on stderr "
         "and exits 1. An unbounded polytope needs --force-cap.",

@@ -31,6 +31,7 @@ Examples
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Callable
 from concurrent.futures import Executor
 from dataclasses import dataclass
@@ -100,7 +101,8 @@ def _observables(sys_: NetworkSystem) -> Callable[[Array], tuple[Array, list[str
     floor = net.boundary_contacts(floor_boundary(net))
     grain = np.flatnonzero(net.pair[:, 1] >= 0)
     names = ["floor load"] + [
-        f"fraction of f in [{a:g}, {b:g})" for a, b in itertools.pairwise(F_BINS)
+        f"fraction of f in [{a:g}, {b:g})" if math.isfinite(b) else f"fraction of f >= {a:g}"
+        for a, b in itertools.pairwise(F_BINS)
     ]
 
     def observe(x: Array) -> tuple[Array, list[str]]:

@@ -49,3 +49,11 @@ def test_every_draw_is_admissible_and_the_floor_load_inside_its_envelope() -> No
     assert env.status_max == ("optimal",)  # the moment balances bound it here
     assert np.all(floor_load >= env.lower[0] - 1e-9)
     assert np.all(floor_load <= env.upper[0] + 1e-9)
+    # the quantities the run waits for, by name (no "inf" printed as if it were a value)
+    assert list(run.names) == [
+        "floor load",
+        "fraction of f in [0, 0.5)",
+        "fraction of f in [0.5, 1)",
+        "fraction of f in [1, 1.5)",
+        "fraction of f >= 1.5",
+    ]
