@@ -25,6 +25,7 @@ import csv
 import json
 import math
 import os
+import tempfile
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -36,6 +37,7 @@ from mumodel.numeric.interrupt import deferred, raise_if_interrupted
 __all__ = [
     "MARKER",
     "atomic_path",
+    "check_writable",
     "staged_files",
     "staged_tree",
     "write_bytes",
@@ -151,6 +153,18 @@ def atomic_path(
     target = Path(target)
     with _staged(target.parent, "file", option, OutputError, target.name) as stage:
         yield stage.path(target.name, suffix or target.suffix)
+
+
+def check_writable(out_dir: Path) -> None:
+    """Fail at once (``OSError``) unless files can be created in ``out_dir`` (made if missing).
+
+    Derivation takes seconds; a read-only target is found before that work, by creating and
+    removing a probe file.
+    """
+    out_dir.mkdir(parents=True, exist_ok=True)
+    fd, probe = tempfile.mkstemp(prefix=f".mumodel-probe-{os.getpid()}-", dir=out_dir)
+    os.close(fd)
+    os.unlink(probe)
 
 
 def write_bytes(target: str | os.PathLike[str], data: bytes) -> Path:

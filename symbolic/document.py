@@ -12,18 +12,16 @@ The section "Where the derivation and the printed paper differ" is the audit's
 from __future__ import annotations
 
 import math
-import os
 import re
 import shutil
 import subprocess
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import sympy as sp
 
 from mumodel.numeric import scratch
-from mumodel.numeric.io import write_bytes
+from mumodel.numeric.io import check_writable, write_bytes
 from mumodel.numeric.paper import EQUATION_NUMBERS, FIG4
 from mumodel.numeric.progress import Progress, progress_bar
 from mumodel.symbolic import audit
@@ -58,7 +56,6 @@ __all__ = [
     "TEX_NAME",
     "CompileResult",
     "DeriveOutput",
-    "check_writable",
     "compile_pdf",
     "log_problems",
     "render_document",
@@ -531,18 +528,6 @@ def compile_pdf(
         target = out_dir / built.name
         write_bytes(target, built.read_bytes())
     return CompileResult(target, log, problems)
-
-
-def check_writable(out_dir: Path) -> None:
-    """Fail at once (``OSError``) unless files can be created in ``out_dir`` (made if missing).
-
-    Derivation takes seconds; a read-only target is found before that work, by creating and
-    removing a probe file.
-    """
-    out_dir.mkdir(parents=True, exist_ok=True)
-    fd, probe = tempfile.mkstemp(prefix=f".mumodel-probe-{os.getpid()}-", dir=out_dir)
-    os.close(fd)
-    os.unlink(probe)
 
 
 def _stale_pdf(out_dir: Path, text: str) -> Path | None:

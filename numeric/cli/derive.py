@@ -39,10 +39,11 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.errors import ParameterError
+    from mumodel.numeric.io import check_writable
     from mumodel.numeric.pool import process_pool, usable_cores
     from mumodel.symbolic.audit import run_audit
     from mumodel.symbolic.derivation.checks import VerificationError
-    from mumodel.symbolic.document import check_writable, write_document
+    from mumodel.symbolic.document import write_document
     from mumodel.symbolic.latex.config import LatexConfig
 
     out = Path(args.out)
