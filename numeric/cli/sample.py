@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 from mumodel.numeric.cli.common import (
@@ -134,6 +135,18 @@ def run(args: argparse.Namespace) -> int:
 
     if args.save_samples is not None and not str(args.save_samples).endswith(".npz"):
         raise ParameterError(f"--save-samples must name a .npz file (got {args.save_samples!r})")
+    if args.save_samples is not None and Path(args.save_samples).parent.is_dir():
+        from mumodel.numeric.errors import OutputError
+        from mumodel.numeric.io import check_writable
+
+        folder = Path(args.save_samples).parent
+        try:  # before the sampling: can a file be created there at all?
+            check_writable(folder)
+        except OSError as exc:
+            raise OutputError(
+                f"--save-samples {args.save_samples}: cannot write to {folder} "
+                f"({exc.strerror or exc})"
+            ) from None
     prob = problem_from_args(args)
     spec = spec_from_args(args)
     fp = force_polytope(prob, args.force_cap)

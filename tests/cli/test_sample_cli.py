@@ -188,3 +188,15 @@ def test_an_infinite_r_hat_is_said_in_one_line_and_nothing_is_printed(
     assert captured.out == ""
     assert captured.err.startswith("mumodel: not converged: b stays at one value in each chain")
     assert captured.err.count("\n") == 1
+
+
+def test_a_samples_file_in_a_folder_that_takes_no_files_is_refused_before_sampling(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """/proc takes no new files, even from root: refused at once (exit 74), nothing printed,
+    instead of after the chains have run."""
+    code, out, err = run(capsys, "sample", "--grains", "3", "--quiet",
+                         "--save-samples", "/proc/mumodel-draws.npz")  # fmt: skip
+    assert (code, out) == (74, "")
+    assert err.startswith("mumodel: error: --save-samples /proc/mumodel-draws.npz: cannot write")
+    assert err.count("\n") == 1
