@@ -94,7 +94,8 @@ def register(sub: Any) -> None:
         "its contacts' normal forces: radius/area times it is the trace of the grain's "
         "stress). status_max: optimal; at_least (finite, beyond the "
         "cap of 1e6 times the load); unbounded (a ray of self-stress exists, decided on the "
-        "recession cone).",
+        "recession cone). status_min: optimal; at_most (its optimum needs a force at that "
+        "cap: the true minimum is at most the value).",
     )
     _common(env)
     env.add_argument("--quantity", choices=QUANTITIES, default="floor")
