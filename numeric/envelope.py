@@ -183,6 +183,12 @@ class StaticProblem:
         return _row(self.column.m)
 
     @property
+    def load(self) -> float:
+        """The column's load (g): the overweight and the grains' weight, the unit of its
+        programmes and of the cap :data:`CAP_FACTOR` times it."""
+        return self.P0 + float(self.mass.sum())
+
+    @property
     def mu_max(self) -> Array:
         """Coulomb bounds of the contacts ``(i, i+1)``."""
         return _row(self.column.mu)
@@ -441,7 +447,7 @@ def linear_system(prob: StaticProblem) -> LinearSystem:
             eq.add(coeffs, rhs)
     lower, upper = np.full(lay.size, -np.inf), np.full(lay.size, np.inf)
     paper = prob.cones == "paper"
-    cap = CAP_FACTOR * (prob.P0 + float(prob.mass.sum()))
+    cap = CAP_FACTOR * prob.load
     for i in range(n):
         lower[lay.P(i)], upper[lay.P(i)] = 0.0, cap
         lower[lay.N(i)] = 0.0

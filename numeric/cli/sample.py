@@ -128,7 +128,8 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mumodel.numeric.errors import ParameterError
+    from mumodel.numeric.envelope import CAP_FACTOR
+    from mumodel.numeric.errors import ParameterError, shown
     from mumodel.numeric.progress import progress_bar
     from mumodel.numeric.sampling.fne import force_polytope, sample
     from mumodel.numeric.sampling.output import sample_payload, save_samples, table_rows
@@ -149,6 +150,14 @@ def run(args: argparse.Namespace) -> int:
             ) from None
     prob = problem_from_args(args)
     spec = spec_from_args(args)
+    if args.force_cap is not None and 2 * args.force_cap > CAP_FACTOR * prob.load:
+        # the run is repeated at twice the cap, which must stay within the programmes' reach
+        raise ParameterError(
+            f"--force-cap must be at most {CAP_FACTOR / 2:g} times the load of {prob.load:.6g} "
+            f"g, {CAP_FACTOR / 2 * prob.load:.6g} g (got {shown(args.force_cap)}): the run is "
+            f"repeated at twice the cap, and beyond {CAP_FACTOR:g} times the load HiGHS no "
+            "longer resolves the balances"
+        )
     fp = force_polytope(prob, args.force_cap)
     runs = 1 if args.force_cap is None else 2
     with progress_bar(runs * spec.budget(fp.chart.dimension), "sample", args.quiet) as bar:

@@ -83,7 +83,7 @@ class ForcePolytope:
 
 
 def _polytope(prob: StaticProblem, cap: float | None) -> tuple[Polytope, float, Layout]:
-    load = prob.P0 + float(prob.mass.sum())
+    load = prob.load
     scaled = dataclasses.replace(prob, column=prob.column.scaled(load))
     sys_ = linear_system(scaled)
     lo = sys_.bounds_array[:, 0].copy()

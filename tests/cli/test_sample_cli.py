@@ -61,9 +61,13 @@ def test_a_short_run_is_flagged_not_converged_with_exit_1(
         (["--workers", "0"], "workers must be an integer >= 1"),
         (["--alpha", "90"], "--alpha must lie in [0.001, 90) degrees"),
         (["--alpha", "1e-4"], "--alpha must lie in [0.001, 90) degrees (got 1e-4)"),
+        (  # 6e7 g is within the programmes' reach, its double for the repeated run is not
+            ["--cones", "coulomb", "--force-cap", "6e7"],
+            "--force-cap must be at most 500000 times the load of 100.8 g, 5.04e+07 g (got 6e+07)",
+        ),
         (
             ["--cones", "coulomb", "--force-cap", "1e10"],
-            "force-cap must be at most 1e+06 times the load of 100.8 g, 1.008e+08 g (got 1e+10)",
+            "--force-cap must be at most 500000 times the load of 100.8 g, 5.04e+07 g (got 1e+10)",
         ),
         (["--samples", "10", "--ess", "10"], "not allowed with argument"),
         (["--save-samples", "out.txt"], "--save-samples must name a .npz file"),

@@ -229,3 +229,8 @@ def test_system_layout_counts() -> None:
     s = linear_system(StaticProblem.build(grains=5, mu_max=0.5, sigma_max=0.2, torque=True,
                                           rolling=0.1))  # fmt: skip
     assert s.a_eq.shape == (15, 4 * 5 + 1 + 2 * 5 + 1)
+
+
+def test_the_load_is_the_overweight_and_the_grains_weight() -> None:
+    prob = StaticProblem.build(grains=7, mu_max=0.65, sigma_max=0.25, P0=80.8, mass=10.0)
+    assert prob.load == pytest.approx(80.8 + 7 * 10.0, rel=1e-15)
