@@ -238,8 +238,7 @@ class ForceProfile:
             bad_p = np.flatnonzero(self.P[k] < -scale)
             # the moment balance fixes F: a contact without normal force that must carry it
             # needs unbounded friction (its implied mu is not a number)
-            free = np.flatnonzero((self.P[k] <= scale) & (np.abs(self.F[k]) > scale))
-            free = free if torque else free[:0]
+            free = np.flatnonzero(torque & (self.P[k] <= scale) & (np.abs(self.F[k]) > scale))
             if free.size and all(free[0] < b[0] for b in (bad_n, bad_p) if b.size):
                 i = int(free[0])
                 out.append(

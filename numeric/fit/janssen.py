@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
+from mumodel.numeric.binary_scale import exponent
 from mumodel.numeric.fit.statistics import LSQ_OPTIONS, Uncertainty, summarize
 
 __all__ = ["JanssenFit", "fit_janssen", "janssen_curve"]
@@ -65,8 +66,8 @@ def fit_janssen(z: Array, y: Array, u: Array | None) -> JanssenFit:
     (exact scalings): its tolerances are absolute, so data near 1e-30 g would otherwise stop
     it at its start.
     """
-    zs = _power_of_two(float(np.max(np.abs(z))) if z.size else 1.0)
-    ys = _power_of_two(float(np.max(np.abs(y))) if y.size else 1.0)
+    zs = float(np.ldexp(1.0, exponent(np.max(np.abs(z), initial=0.0))))
+    ys = float(np.ldexp(1.0, exponent(np.max(np.abs(y), initial=0.0))))
     Z, Y = z / zs, y / ys
     W = np.ones_like(y) if u is None else u / ys
     zpos = Z[Z > 0]
@@ -102,8 +103,3 @@ def fit_janssen(z: Array, y: Array, u: Array | None) -> JanssenFit:
     stats = summarize(NAMES, x, best.jac * unit / [ys, zs], best.fun * unit, given=u is not None)
     model = janssen_curve(z, x[0], x[1])[0]
     return JanssenFit(float(x[0]), float(x[1]), stats, model, at_bound)
-
-
-def _power_of_two(size: float) -> float:
-    """The power of two at or just above ``size`` (1 for 0)."""
-    return float(np.ldexp(1.0, int(np.frexp(size)[1]))) if size > 0 else 1.0

@@ -24,6 +24,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from mumodel.numeric.binary_scale import exponent
+
 __all__ = ["ESS_MIN", "LEVELS", "RHAT_MAX", "Summary", "summarise"]
 
 Array = NDArray[np.float64]
@@ -102,8 +104,7 @@ def summarise(draws: Array) -> Summary:
     # every quantity in units of a power of two near its largest draw: exact (the results
     # are the same bits), and squares of forces near 1e300 or 1e-300 g neither overflow nor
     # underflow
-    big = np.max(np.abs(pooled), axis=1)
-    power = np.frexp(np.where(np.isfinite(big) & (big > 0), big, 1.0))[1]
+    power = exponent(np.max(np.abs(pooled), axis=1))
     unit = np.ldexp(draws, -power[:, None, None])
     flat = unit.reshape(unit.shape[0], -1)
     with np.errstate(divide="ignore", invalid="ignore"):  # constant quantities: set below

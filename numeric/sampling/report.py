@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.special import ndtr
 
+from mumodel.numeric.binary_scale import exponent
 from mumodel.numeric.ensemble import EnsembleSpec, ensemble_packing
 from mumodel.numeric.envelope import StaticProblem
 from mumodel.numeric.sampling.diagnostics import LEVELS
@@ -100,7 +101,7 @@ def neighbour_correlation(P: Array) -> list[float]:
     # in units of a power of two near each contact's largest force (exact: the same bits),
     # so that squares of forces near 1e300 g do not overflow
     top = np.max(np.abs(P), axis=1) if P.size else np.ones(P.shape[0])
-    unit = np.ldexp(P, -np.frexp(np.where(top > 0, top, 1.0))[1][:, None])
+    unit = np.ldexp(P, -exponent(top)[:, None])
     for i in range(P.shape[0] - 1):
         a, b = unit[i], unit[i + 1]
         sa, sb = float(a.std()), float(b.std())
