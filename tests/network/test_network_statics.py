@@ -10,6 +10,7 @@ import pytest
 from mumodel.numeric.envelope import Envelope, StaticProblem, envelope, self_stress
 from mumodel.numeric.errors import DataError, InadmissibleError, ParameterError
 from mumodel.numeric.network.envelope import (
+    BLOCKS,
     NetworkEnvelope,
     boundary_load,
     contact_normal,
@@ -203,20 +204,23 @@ def test_the_envelopes_witnesses_are_admissible_and_attain_the_extremes(torque: 
             assert float(q.cost @ w) == pytest.approx(value, abs=tol)
 
 
-def test_two_workers_give_the_envelope_of_one() -> None:
-    prob = StaticProblem.build(grains=8, mu_max=0.65, sigma_max=0.25, P0=80.8, torque=True,
+def test_the_envelope_is_the_same_bits_for_any_number_of_workers() -> None:
+    # the quantities are swept in fixed blocks, each from a cold start, whatever the split
+    # among workers: a warm start from another block's optimum ends on another vertex, whose
+    # value differs in the last digits (and whose status may read at_most where it was optimal)
+    prob = StaticProblem.build(grains=24, mu_max=0.65, sigma_max=0.25, P0=80.8, torque=True,
                                cones="coulomb")  # fmt: skip
     net = zigzag_network(prob)
     sys_ = network_system(net, torque=True)
     qs = [contact_normal(net, k) for k in range(net.contacts)]
+    assert len(qs) >= 2 * BLOCKS  # every block holds several quantities
     one = network_envelope(sys_, qs)
-    two = network_envelope(sys_, qs, workers=2)
-    assert two.status_min == one.status_min
-    assert two.status_max == one.status_max
-    tol = 1e-9 * np.maximum(net.load(), np.abs(one.upper))
-    assert np.all(np.abs(two.lower - one.lower) <= 1e-9 * net.load())
-    finite = np.isfinite(one.upper)
-    assert np.all(np.abs(two.upper - one.upper)[finite] <= tol[finite])
+    for workers in (2, 3):
+        other = network_envelope(sys_, qs, workers=workers)
+        assert other.status_min == one.status_min
+        assert other.status_max == one.status_max
+        for f in ("lower", "upper", "witness_min", "witness_max"):
+            assert np.array_equal(getattr(other, f), getattr(one, f), equal_nan=True), f
 
 
 def test_a_wedge_below_the_solvers_tolerance_is_not_taken_for_a_ray() -> None:

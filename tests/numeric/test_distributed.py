@@ -31,8 +31,12 @@ SCRIPT = textwrap.dedent(
     import distributed
 
     from mumodel.numeric.ensemble import BLOCK, EnsembleSpec, run_ensemble
+    from mumodel.numeric.envelope import StaticProblem
     from mumodel.numeric.errors import ParameterError
     from mumodel.numeric.figures import make_figures
+    from mumodel.numeric.network.envelope import contact_normal, network_envelope
+    from mumodel.numeric.network.statics import network_system
+    from mumodel.numeric.network.zigzag import zigzag_network
     from mumodel.numeric.pool import result, run
     from mumodel.numeric.sampling.chains import extend_chains, start_chains
     from mumodel.numeric.sampling.polytope import Polytope, chart
@@ -64,6 +68,14 @@ SCRIPT = textwrap.dedent(
             _, a = extend_chains(CHART, a0, 200, 2, workers=1)
             _, b = extend_chains(CHART, b0, 200, 2, workers=2, executor=ex)
             assert np.array_equal(a, b), "chains"
+            net = zigzag_network(StaticProblem.build(grains=8, mu_max=0.65, sigma_max=0.25,
+                                                     torque=True, cones="coulomb"))
+            sys_ = network_system(net, torque=True)
+            qs = [contact_normal(net, k) for k in range(net.contacts)]
+            one = network_envelope(sys_, qs)
+            three = network_envelope(sys_, qs, workers=3, executor=ex)
+            for f in ("lower", "upper", "witness_min", "witness_max"):
+                assert np.array_equal(getattr(one, f), getattr(three, f), equal_nan=True), f
             with tempfile.TemporaryDirectory() as here, tempfile.TemporaryDirectory() as there:
                 mine = make_figures(here, ("png",), only=["fig5"])
                 theirs = make_figures(there, ("png",), only=["fig5"], executor=ex)
@@ -89,8 +101,8 @@ SCRIPT = textwrap.dedent(
 @pytest.mark.slow
 def test_the_ensemble_and_the_chains_on_a_dask_cluster_give_the_same_bits(tmp_path: Path) -> None:
     """Two worker processes of one thread each; the ensemble's six chunks, both quantile
-    methods, three chains in three groups, a figure's files, and a ParameterError raised on
-    a worker."""
+    methods, three chains in three groups, a network's envelope in three groups, a figure's
+    files, and a ParameterError raised on a worker."""
     script = tmp_path / "on_a_cluster.py"
     script.write_text(SCRIPT, encoding="utf-8")
     proc = subprocess.run(
