@@ -264,21 +264,21 @@ class StaticProblem:
         >>> StaticProblem.build(grains=2, mu_max=0.5, sigma_max=0.2, rolling=0.1)
         Traceback (most recent call last):
         ...
-        mumodel.numeric.errors.ParameterError: rolling needs the moment balance (--torque)
+        mumodel.numeric.errors.ParameterError: rolling needs the moment balance (torque=True)
         """
         if isinstance(grains, bool) or not isinstance(grains, (int, np.integer)):
             raise ParameterError(f"grains must be an integer in [1, {MAX_GRAINS}] (got {grains!r})")
         if not 1 <= grains <= MAX_GRAINS:
             raise ParameterError(f"grains must be an integer in [1, {MAX_GRAINS}] (got {grains})")
         table = RANGES["envelope"]
-        mu = table["mu-max"].check("mu-max", mu_max)
-        sg = table["sigma-max"].check("sigma-max", sigma_max)
-        tmu = mu if top_mu_max is None else table["top-mu-max"].check("top-mu-max", top_mu_max)
+        mu = table["mu-max"].check("mu_max", mu_max)
+        sg = table["sigma-max"].check("sigma_max", sigma_max)
+        tmu = mu if top_mu_max is None else table["top-mu-max"].check("top_mu_max", top_mu_max)
         r = None
         if rolling is not None:
             r = table["rolling"].check("rolling", rolling)
             if not torque:
-                raise ParameterError("rolling needs the moment balance (--torque)")
+                raise ParameterError("rolling needs the moment balance (torque=True)")
             if grains > MAX_GRAINS_ROLLING:
                 raise ParameterError(
                     f"grains must be an integer in [1, {MAX_GRAINS_ROLLING}] with rolling "

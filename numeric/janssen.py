@@ -112,7 +112,7 @@ def kj_curve(
         mu_a = np.atleast_1d(np.asarray(mu, dtype=np.float64))
         w_a = np.atleast_1d(np.asarray(mu_w, dtype=np.float64))
     except (TypeError, ValueError):
-        raise ParameterError("mu and mu-w must be numbers") from None
+        raise ParameterError("mu and mu_w must be numbers") from None
     check_kj_domain(mu_a, w_a, alpha)
     u, w = mu_a[:, None], w_a[None, :]
     return KjCurve(

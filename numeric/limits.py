@@ -372,7 +372,7 @@ RANGES["figures"] = {"workers": _WORKERS}
 """Command (``data``: the columns of ``mumodel fit``'s file) -> option -> its range."""
 
 
-PARAMETERS = {k: k for k in ("grains", "mass", "mu", "mu_w", "sigma", "b", "c")}
+PARAMETERS = {k: k for k in ("grains", "mass", "mu", "mu_w", "sigma", "b", "c", "force_cap")}
 PARAMETERS["overweight"] = "P0"
 """The name of each parameter the checks below report, as the library spells it (the command
 line passes its options instead)."""

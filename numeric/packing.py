@@ -40,7 +40,7 @@ def mu_profile(mu0: float, b: float, c: float, grains: int) -> Array:
     if not np.all(np.isfinite(values)):
         bound = -709.0 / max(grains - 1, 1)
         raise ParameterError(
-            f"mu profile mu0 + b exp(-c i) overflows: c (--mu-c) must be > {bound:.6g} for "
+            f"mu profile mu0 + b exp(-c i) overflows: c must be > {bound:.6g} for "
             f"{grains} grains (got {shown(c)})"
         )
     return values

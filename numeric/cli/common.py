@@ -250,9 +250,12 @@ METAVARS = {"force-cap": "X", "samples": "K", "ess": "E", "rolling": "R"}
 
 
 FLAGS = {k: f"--{k}" for k in ("grains", "mass", "overweight", "mu", "sigma")}
-FLAGS |= {"b": "--mu-b", "c": "--mu-c", "mu_w": "--mu-w"}
-"""The option of each parameter the checks of :mod:`mumodel.numeric.limits` name
-(:data:`~mumodel.numeric.limits.PARAMETERS`)."""
+FLAGS |= {"b": "--mu-b", "c": "--mu-c", "mu_w": "--mu-w", "force_cap": "--force-cap"}
+FLAGS |= {"top_mu": "--top-mu", "top_alpha_deg": "--top-alpha", "fit_sigma": "--fit-sigma"}
+FLAGS |= {"model": "--model"}
+"""The option of each parameter the library's checks name
+(:data:`~mumodel.numeric.limits.PARAMETERS`, :data:`~mumodel.numeric.fit.model.FIT_PARAMETERS`):
+the command line passes it for them."""
 
 
 def _shown(value: Any) -> str:

@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import add_apparent_argument, add_options
+from mumodel.numeric.cli.common import FLAGS, add_apparent_argument, add_options
 from mumodel.numeric.formats import FIGURE_FORMATS
 from mumodel.numeric.limits import DATA_MAX_BYTES, DATA_MAX_ROWS, FIT_GRAINS_MAX, RANGES
 from mumodel.numeric.paper import FIG4
@@ -74,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
         fit_sigma=args.fit_sigma,
     )
     data = read_curve(args.data)
-    res = fit_curve(data, args.model, setup)
+    res = fit_curve(data, args.model, setup, names=FLAGS)
     doc = payload(res)
     require_finite(doc, "the JSON field")  # before the plot: all or nothing
     if args.plot is not None:

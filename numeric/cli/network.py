@@ -6,6 +6,7 @@ import argparse
 from typing import Any
 
 from mumodel.numeric.cli.common import (
+    FLAGS,
     FORMATS,
     add_options,
     add_quiet_argument,
@@ -19,6 +20,7 @@ from mumodel.numeric.cli.sample import (
     spec_from_args,
     unmixed_status,
 )
+from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.network import QUANTITIES
 from mumodel.numeric.paper import ENVELOPE
 from mumodel.numeric.sampling.measure import ALGORITHM, NETWORK_MEASURE
@@ -147,6 +149,8 @@ def register(sub: Any) -> None:
 def _read(args: argparse.Namespace) -> Any:
     from mumodel.numeric.network.study import read_packing
 
+    if args.rolling is not None and not args.torque:
+        raise ParameterError("--rolling needs the moment balance (--torque)")
     return read_packing(args.packing, mu=args.mu, density=args.density, gap=args.gap)
 
 
@@ -235,7 +239,7 @@ def run_sample(args: argparse.Namespace) -> int:
     pk = _read(args)
     spec = spec_from_args(args)
     net = pk.network
-    npol = network_polytope(network_system(net, args.torque, args.rolling), args.force_cap)
+    npol = network_polytope(network_system(net, args.torque, args.rolling), args.force_cap, FLAGS)
     budget = spec.budget(npol.chart.dimension)
     with progress_bar(budget, "network sample", args.quiet) as bar:
         run = sample_network(npol, spec, progress=bar.update)
@@ -322,11 +326,12 @@ def run_draw(args: argparse.Namespace) -> int:
             raise DataError(f"--forces engine: {args.packing} has no {ENGINE_FORCES}")
         x, title = engine, "forces of the engine (pymunk)"
     elif forces == "fne-sample":
-        from mumodel.numeric.network.study import PackingStudy
+        from mumodel.numeric.network.ensemble import network_polytope, sample_network
         from mumodel.numeric.sampling.run import RunSpec
 
-        run = PackingStudy(pk).sample(args.torque, args.rolling, args.force_cap,
-                                      RunSpec(ess=FNE_SAMPLE_ESS))  # fmt: skip
+        sys_ = network_system(net, args.torque, args.rolling)
+        npol = network_polytope(sys_, args.force_cap, FLAGS)
+        run = sample_network(npol, RunSpec(ess=FNE_SAMPLE_ESS))
         x = run.draws[0, -1]
         title = "one draw of the force network ensemble"
         title += "\n(with the moment balance)" if args.torque else ""

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from mumodel.numeric.cli.common import (
+    FLAGS,
     FORMATS,
     OPTIONS,
     add_options,
@@ -158,7 +159,7 @@ def run(args: argparse.Namespace) -> int:
             f"repeated at twice the cap, and beyond {CAP_FACTOR:g} times the load HiGHS no "
             "longer resolves the balances"
         )
-    fp = force_polytope(prob, args.force_cap)
+    fp = force_polytope(prob, args.force_cap, FLAGS)
     runs = 1 if args.force_cap is None else 2
     with progress_bar(runs * spec.budget(fp.chart.dimension), "sample", args.quiet) as bar:
         result = sample(fp, spec, progress=bar.update)

@@ -25,7 +25,7 @@ Examples
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -40,6 +40,7 @@ from mumodel.numeric.fit.compress import reduce_points
 from mumodel.numeric.fit.data import MeasuredCurve
 from mumodel.numeric.fit.janssen import JanssenFit, fit_janssen
 from mumodel.numeric.fit.model import (
+    FIT_PARAMETERS,
     FitModel,
     FitSetup,
     grains_for,
@@ -311,14 +312,17 @@ def fit_curve(
     kind: str,
     setup: FitSetup,
     starts: Sequence[Array] | None = None,
+    names: Mapping[str, str] = FIT_PARAMETERS,
 ) -> FitResult:
     """Fit the mu-model ``kind`` (homogeneous | profile) to ``data``.
 
     ``starts`` are start points in the internal coordinates of the model (default
     :meth:`~mumodel.numeric.fit.model.FitModel.start_values`); the best solution is kept.
     ``evaluations`` of the result counts model evaluations (each gives values and Jacobian).
+    The messages call the settings ``names[field]`` (default the library's,
+    :data:`~mumodel.numeric.fit.model.FIT_PARAMETERS`; the command line passes its options).
     """
-    model = make_model(kind, setup)
+    model = make_model(kind, setup, names)
     n, p = data.size, model.size
     given = data.uncertainty is not None
     if starts is not None:
@@ -341,6 +345,7 @@ def fit_curve(
     x, y = data.filled_mass, data.apparent_mass
     w = data.uncertainty if data.uncertainty is not None else np.ones(n)
     inv_w = 1.0 / w
+    grains_for(x, setup.mass, names)  # a grain mass too light for the data, named here
     best, evaluations = _optimise(model, x, y, inv_w, starts or model.start_values())
     z = best.x
     theta = model.reported_matrix() @ z
@@ -369,7 +374,7 @@ def fit_curve(
         raise InadmissibleError(
             f"the best fit is a packing the model cannot hold ({violations[0]}); the admissible "
             "box guarantees admissibility only for a top contact like the bulk: check "
-            "--top-mu/--top-alpha and --overweight"
+            f"{names['top_mu']}/{names['top_alpha_deg']} and {names['overweight']}"
         )
     cx, cy, _ = model.contacts_curve(theta, grains)
     defined = all(e is not None for e in stats.stderr)

@@ -41,7 +41,7 @@ Examples
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -56,11 +56,17 @@ from mumodel.numeric.paper import FIG4
 from mumodel.numeric.result import APPARENT_MASS_CONVENTIONS
 from mumodel.numeric.solvers import solve_P
 
-__all__ = ["C_MAX", "MAX_GRAINS", "MODELS", "FitModel", "FitSetup", "make_model"]
+__all__ = ["C_MAX", "FIT_PARAMETERS", "MAX_GRAINS", "MODELS", "FitModel", "FitSetup", "make_model"]
 
 Array = NDArray[np.float64]
 
 MODELS = ("homogeneous", "profile")
+
+FIT_PARAMETERS = {
+    k: k for k in ("mass", "overweight", "top_mu", "top_alpha_deg", "sigma", "fit_sigma", "model")
+}
+"""The name of each setting the fit's messages report, as the library spells it (the fields of
+:class:`FitSetup`, and ``model`` for the model's kind); the command line passes its options."""
 
 C_MAX = 50.0
 """Upper bound of the profile's decay rate ``c``: beyond it ``e^{-c}`` < 2e-22 and only the
@@ -303,16 +309,17 @@ class FitModel:
         return [np.asarray(r, dtype=np.float64) for r in sorted(unique)]
 
 
-def grains_for(filled_mass: Array, mass: float) -> int:
-    """Grains needed to reach the largest filled mass (at least one)."""
+def grains_for(filled_mass: Array, mass: float, names: Mapping[str, str] = FIT_PARAMETERS) -> int:
+    """Grains needed to reach the largest filled mass (at least one); the message of a mass
+    too small calls it ``names["mass"]``."""
     largest = float(np.max(filled_mass)) if filled_mass.size else 0.0
     top = largest / mass  # inf for a subnormal mass: then the difference below is NaN
     needed = top - _WHOLE * max(1.0, top)
     if not needed <= MAX_GRAINS:
         count = f"{top:.3g}" if math.isfinite(top) else f"more than {MAX_GRAINS}"
         raise ParameterError(
-            f"the grain mass (--mass) must be at least {largest / MAX_GRAINS:.3g} g for these "
-            f"data (got {mass:g} g): the largest filled mass {largest:g} g needs {count} "
+            f"the grain mass ({names['mass']}) must be at least {largest / MAX_GRAINS:.3g} g "
+            f"for these data (got {mass:g} g): the largest filled mass {largest:g} g needs {count} "
             f"grains, and the fit builds at most {MAX_GRAINS}"
         )
     return max(1, math.ceil(needed))
@@ -338,35 +345,37 @@ def off_grid(filled_mass: Array, mass: float) -> int:
     return int(np.count_nonzero(~_whole(filled_mass / mass)))
 
 
-def make_model(kind: str, setup: FitSetup) -> FitModel:
-    """The model ``kind`` (one of :data:`MODELS`) with its admissible box."""
+def make_model(kind: str, setup: FitSetup, names: Mapping[str, str] = FIT_PARAMETERS) -> FitModel:
+    """The model ``kind`` (one of :data:`MODELS`) with its admissible box; the messages call
+    the settings ``names[field]`` (:data:`FIT_PARAMETERS`)."""
+    model, sigma, fit_sigma = names["model"], names["sigma"], names["fit_sigma"]
     if kind not in MODELS:
-        raise ParameterError(f"model must be one of {', '.join(MODELS)} (got {kind!r})")
+        raise ParameterError(f"{model} must be one of {', '.join(MODELS)} (got {kind!r})")
     mu_lo, mu_hi = setup.mu_lower(), setup.tan_alpha
     sig_hi = min(float(kern.eta(mu_lo, setup.alpha)), COEFF_MAX)  # a fitted sigma: mu_lo = 0
     if kind == "homogeneous":
         if setup.fit_sigma:
             raise ParameterError(
-                "--fit-sigma belongs to --model profile (homogeneous fits sigma "
-                "unless --sigma fixes it)"
+                f"{fit_sigma} belongs to {model} profile (homogeneous fits sigma "
+                f"unless {sigma} fixes it)"
             )
-        names: tuple[str, ...] = ("mu",) if setup.sigma is not None else ("mu", "sigma")
-        internal = names
+        reported: tuple[str, ...] = ("mu",) if setup.sigma is not None else ("mu", "sigma")
+        internal = reported
         lo = [mu_lo] + ([] if setup.sigma is not None else [0.0])
         hi = [mu_hi] + ([] if setup.sigma is not None else [sig_hi])
     else:
         if setup.sigma is None and not setup.fit_sigma:
-            raise ParameterError("--model profile needs --sigma (fixed) or --fit-sigma")
+            raise ParameterError(f"{model} profile needs {sigma} (fixed) or {fit_sigma}")
         if setup.sigma is not None and setup.fit_sigma:
-            raise ParameterError("--sigma and --fit-sigma exclude each other")
-        names = ("mu0", "b", "c") + (("sigma",) if setup.fit_sigma else ())
+            raise ParameterError(f"{sigma} and {fit_sigma} exclude each other")
+        reported = ("mu0", "b", "c") + (("sigma",) if setup.fit_sigma else ())
         internal = ("mu0", "mu_first", "c") + (("sigma",) if setup.fit_sigma else ())
         lo = [mu_lo, mu_lo, 0.0] + ([0.0] if setup.fit_sigma else [])
         hi = [mu_hi, mu_hi, C_MAX] + ([sig_hi] if setup.fit_sigma else [])
     return FitModel(
         kind,
         setup,
-        names,
+        reported,
         internal,
         np.asarray(lo, dtype=np.float64),
         np.asarray(hi, dtype=np.float64),

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from concurrent.futures import Executor
 from dataclasses import dataclass
 
@@ -40,6 +40,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.errors import InadmissibleError
+from mumodel.numeric.limits import PARAMETERS
 from mumodel.numeric.network.envelope import floor_boundary
 from mumodel.numeric.network.statics import NetworkSystem
 from mumodel.numeric.sampling.diagnostics import Summary, summarise
@@ -81,8 +82,11 @@ def _polytope(sys_: NetworkSystem, cap: float | None) -> tuple[Polytope, float]:
     return poly, load
 
 
-def network_polytope(sys_: NetworkSystem, force_cap: float | None = None) -> NetworkPolytope:
-    """The admissible set of ``sys_`` (bounded, or capped by ``force_cap`` g).
+def network_polytope(
+    sys_: NetworkSystem, force_cap: float | None = None, names: Mapping[str, str] = PARAMETERS
+) -> NetworkPolytope:
+    """The admissible set of ``sys_`` (bounded, or capped by ``force_cap`` g); the messages
+    call the cap ``names["force_cap"]``.
 
     Raises
     ------
@@ -90,7 +94,7 @@ def network_polytope(sys_: NetworkSystem, force_cap: float | None = None) -> Net
         Unbounded without a cap, or a cap that is not a finite number > 0.
     """
     load = _load(sys_)
-    poly, ch, bounded = capped_chart(lambda cap: _polytope(sys_, cap)[0], force_cap, load)
+    poly, ch, bounded = capped_chart(lambda cap: _polytope(sys_, cap)[0], force_cap, load, names)
     return NetworkPolytope(sys_, poly, ch, load, force_cap, bounded)
 
 

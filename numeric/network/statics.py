@@ -188,7 +188,7 @@ def network_system(
     r: Array | None = None
     if rolling is not None:
         if not torque:
-            raise ParameterError("rolling needs the moment balance (--torque)")
+            raise ParameterError("rolling needs the moment balance (torque=True)")
         r = np.broadcast_to(np.asarray(rolling, dtype=np.float64), (net.contacts,)).copy()
         for value in np.unique(r):
             RANGES["network"]["rolling"].check("rolling", float(value))

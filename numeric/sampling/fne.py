@@ -26,7 +26,7 @@ Examples
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from concurrent.futures import Executor
 from dataclasses import dataclass
 
@@ -34,7 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.envelope import Layout, StaticProblem, linear_system
-from mumodel.numeric.limits import RANGES
+from mumodel.numeric.limits import PARAMETERS, RANGES
 from mumodel.numeric.sampling.diagnostics import Summary
 from mumodel.numeric.sampling.measure import MEASURE, SAMPLERS
 from mumodel.numeric.sampling.polytope import Chart, Polytope, capped_chart
@@ -100,8 +100,11 @@ def _polytope(prob: StaticProblem, cap: float | None) -> tuple[Polytope, float, 
     return poly, load, sys_.layout
 
 
-def force_polytope(prob: StaticProblem, force_cap: float | None = None) -> ForcePolytope:
-    """The admissible set of ``prob`` (see the module docstring).
+def force_polytope(
+    prob: StaticProblem, force_cap: float | None = None, names: Mapping[str, str] = PARAMETERS
+) -> ForcePolytope:
+    """The admissible set of ``prob`` (see the module docstring); the messages call the cap
+    ``names["force_cap"]``.
 
     Raises
     ------
@@ -116,9 +119,8 @@ def force_polytope(prob: StaticProblem, force_cap: float | None = None) -> Force
             where = f" degrees at grain {k}" if name == "alpha" else " degrees"
             angles.check(name, float(degrees[k]), where)
     _, load, lay = _polytope(prob, None)
-    poly, ch, bounded = capped_chart(lambda cap: _polytope(prob, cap)[0], force_cap, load)
-    names = coordinate_names(lay)
-    return ForcePolytope(prob, poly, ch, load, names, force_cap, bounded)
+    poly, ch, bounded = capped_chart(lambda cap: _polytope(prob, cap)[0], force_cap, load, names)
+    return ForcePolytope(prob, poly, ch, load, coordinate_names(lay), force_cap, bounded)
 
 
 @dataclass(frozen=True)

@@ -30,7 +30,7 @@ Examples
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,6 +40,7 @@ from scipy.optimize import linprog
 
 from mumodel.numeric.envelope import CAP_FACTOR
 from mumodel.numeric.errors import InadmissibleError, InternalError, ParameterError, shown
+from mumodel.numeric.limits import PARAMETERS
 from mumodel.numeric.sampling.rounding import Frame, RoundingError, centred_frame, round_polytope
 
 __all__ = ["Chart", "Polytope", "UnboundedError", "capped_chart", "chart", "recession_ray"]
@@ -260,10 +261,14 @@ def chart(p: Polytope) -> Chart:
 
 
 def capped_chart(
-    make: Callable[[float | None], Polytope], force_cap: float | None, load: float
+    make: Callable[[float | None], Polytope],
+    force_cap: float | None,
+    load: float,
+    names: Mapping[str, str] = PARAMETERS,
 ) -> tuple[Polytope, Chart, bool]:
     """``(polytope, chart, bounded)`` of the admissible forces: ``make(None)`` when it is
     bounded and no cap is given, else ``make(force_cap)`` (every force at most the cap, g).
+    The messages call the cap ``names["force_cap"]``.
 
     Raises
     ------
@@ -273,11 +278,12 @@ def capped_chart(
         times the ``load`` (g; beyond, HiGHS no longer resolves the balances, as for the
         envelope).
     """
+    cap = names["force_cap"]
     if force_cap is not None and not (math.isfinite(force_cap) and force_cap > 0):
-        raise ParameterError(f"force-cap must be a finite number > 0 (got {force_cap!r})")
+        raise ParameterError(f"{cap} must be a finite number > 0 (got {force_cap!r})")
     if force_cap is not None and force_cap > CAP_FACTOR * load:
         raise ParameterError(
-            f"force-cap must be at most {CAP_FACTOR:g} times the load of {load:.6g} g, "
+            f"{cap} must be at most {CAP_FACTOR:g} times the load of {load:.6g} g, "
             f"{CAP_FACTOR * load:.6g} g (got {shown(force_cap)}): beyond, HiGHS no longer "
             "resolves the balances"
         )
@@ -289,7 +295,7 @@ def capped_chart(
         if force_cap is None:
             raise ParameterError(
                 "the admissible forces are unbounded (self-stresses the cones admit grow "
-                "without limit), so the flat measure has no normalisation: give --force-cap X "
+                f"without limit), so the flat measure has no normalisation: give {cap} X "
                 "(every force at most X g)"
             ) from None
         bounded = False

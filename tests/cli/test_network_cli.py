@@ -80,7 +80,7 @@ def test_the_floor_load_is_the_default_quantity(
         (["--gap", "2"], "--gap must lie in [0, 1] mean radii"),
         (["--density", "0"], "--density must lie in (0,"),
         (["--torque", "--rolling", "-1"], "--rolling must lie in [0, 100]"),
-        (["--rolling", "0.1"], "rolling needs the moment balance (--torque)"),
+        (["--rolling", "0.1"], "--rolling needs the moment balance (--torque)"),
     ],
 )
 def test_bad_options_are_one_line_and_exit_2(
@@ -113,6 +113,23 @@ def test_sample_converges_on_the_floor_load_and_names_what_is_fixed(
     assert {"quantity": "floor load", "value": pytest.approx(3.0)} in data["fixed"]
     assert all(q["rhat"] <= 1.01 for q in data["quantities"])
     assert data["measure"]["dimension"] > 0
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["sample", "--force-cap", "1e20"], "--force-cap must be at most 1e+06 times the load"),
+        (["draw", "--forces", "fne-sample", "--rolling", "0.1"], "--rolling needs the moment"),
+        (["info", "--rolling", "0.1"], "--rolling needs the moment balance (--torque)"),
+    ],
+)
+def test_the_library_checks_name_the_options_on_the_command_line(
+    capsys: pytest.CaptureFixture[str], pyramid: Path, tmp_path: Path, argv: list[str], needle: str
+) -> None:
+    out = ["--out", str(tmp_path / "x.png")] if argv[0] == "draw" else []
+    code, _, err = run(capsys, "network", argv[0], str(pyramid), *argv[1:], *out)
+    assert code == 2
+    assert err.strip().splitlines()[-1].startswith("mumodel: error: " + needle)
 
 
 def test_sample_with_one_chain_is_one_line_and_exit_2(

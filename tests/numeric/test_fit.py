@@ -274,8 +274,8 @@ def test_interpolation_between_contacts() -> None:
     assert off_grid(np.array([0.0, 5.0, 10.0, 30.000000000001]), 10.0) == 1
 
 
-def test_profile_needs_a_sigma_choice() -> None:
-    with pytest.raises(ParameterError, match="--sigma"):
+def test_profile_needs_a_sigma_choice_named_as_the_library_spells_it() -> None:
+    with pytest.raises(ParameterError, match=r"^model profile needs sigma \(fixed\) or fit_sigma$"):
         make_model("profile", FitSetup())
     with pytest.raises(ParameterError, match="exclude"):
         make_model("profile", FitSetup(sigma=0.2, fit_sigma=True))

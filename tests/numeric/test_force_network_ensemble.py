@@ -156,7 +156,7 @@ def test_a_short_run_is_not_converged_and_a_longer_one_is() -> None:
 
 def test_unbounded_cones_need_a_cap_and_the_cap_holds() -> None:
     prob = _problem(3, cones="coulomb")  # walls may pull: wedged self-stress, no upper bound
-    with pytest.raises(ParameterError, match="force-cap"):
+    with pytest.raises(ParameterError, match="give force_cap X"):
         force_polytope(prob)
     fp = force_polytope(prob, force_cap=500.0)
     assert not fp.bounded
