@@ -229,7 +229,10 @@ def screen(text: object, *, max_chars: int = MAX_CHARS) -> str:
         end = group_end(tokens, j + 1)
         exponent = tokens[j + 1 : end]
         if "^" in exponent:
-            raise FormulaError("nested superscripts (a^{b^{c}}) are not supported")
+            raise FormulaError(
+                "a superscript (an exponent or an upper limit) must not hold a power: "
+                "a^{b^{c}} and \\sum_{k=1}^{10^{9}} are not supported"
+            )
         inner = [t for t in exponent if t not in "{}"]
         if inner and inner[-1].isdigit() and int(inner[-1]) > MAX_EXPONENT:
             raise FormulaError(

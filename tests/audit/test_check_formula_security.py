@@ -91,6 +91,12 @@ def test_cli_gives_exit_2_and_one_line(text: str, capsys: pytest.CaptureFixture[
     assert captured.err.count("\n") == 1
 
 
+@pytest.mark.parametrize("text", ["2^{2^{2}}", r"\sum_{k=1}^{10^{9}} k"])
+def test_a_power_in_a_superscript_is_refused_as_exponent_or_upper_limit(text: str) -> None:
+    with pytest.raises(FormulaError, match=r"^a superscript \(an exponent or an upper limit\)"):
+        check_formula(text, "kJ")
+
+
 @pytest.mark.slow
 def test_time_is_bounded() -> None:
     import time
