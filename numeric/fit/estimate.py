@@ -35,6 +35,7 @@ from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
 from mumodel.numeric import _kernels as kern
+from mumodel.numeric.binary_scale import exponent
 from mumodel.numeric.errors import DataError, InadmissibleError, ParameterError
 from mumodel.numeric.fit.compress import reduce_points
 from mumodel.numeric.fit.data import MeasuredCurve
@@ -346,7 +347,10 @@ def fit_curve(
     w = data.uncertainty if data.uncertainty is not None else np.ones(n)
     inv_w = 1.0 / w
     grains_for(x, setup.mass, names)  # a grain mass too light for the data, named here
-    best, evaluations = _optimise(model, x, y, inv_w, starts or model.start_values())
+    # the optimiser's tolerances are absolute: without uncertainties it works in a power of two
+    # near the largest apparent mass (an exact scaling), or data in ng would stop it at its start
+    unit = 1.0 if given else float(np.ldexp(1.0, exponent(np.max(np.abs(y), initial=0.0))))
+    best, evaluations = _optimise(model, x, y, inv_w / unit, starts or model.start_values())
     z = best.x
     theta = model.reported_matrix() @ z
     fitted, j_rep = model.evaluate(theta, x)

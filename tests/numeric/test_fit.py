@@ -515,3 +515,17 @@ def test_the_janssen_fit_of_data_near_1e_minus_30_g_reproduces_them() -> None:
     assert fit.p_inf == pytest.approx(5e-30, rel=1e-6)
     assert fit.decay_length == pytest.approx(2e-30, rel=1e-6)
     assert fit.at(z) == pytest.approx(y, rel=1e-9)
+
+
+@pytest.mark.parametrize("kind", ["homogeneous", "profile"])
+def test_a_fit_without_uncertainties_does_not_depend_on_the_unit_of_mass(kind: str) -> None:
+    """The optimiser's tolerances are absolute: data in ng (here 2^-30 g, an exact scaling)
+    stopped it at its start, reported as the answer without a warning."""
+    setup = FitSetup(mass=10.0, sigma=None if kind == "homogeneous" else 0.25)
+    x = 10.0 * np.arange(1, 11)
+    y = np.array([8.6, 15.1, 22.5, 27.4, 33.9, 37.6, 42.9, 45.8, 50.3, 52.4])
+    grams = fit_curve(MeasuredCurve(x, y, None), kind, setup)
+    small = FitSetup(mass=math.ldexp(10.0, -30), sigma=setup.sigma)
+    tiny = fit_curve(MeasuredCurve(np.ldexp(x, -30), np.ldexp(y, -30), None), kind, small)
+    assert tiny.stats.chi2 == pytest.approx(math.ldexp(grams.stats.chi2, -60), rel=1e-9)
+    assert tiny.values == pytest.approx(grams.values, rel=1e-7)
