@@ -386,6 +386,11 @@ def _compare(
 ) -> dict[str, Any]:
 
     rel = parse_relation(latex, _table(name))
+    if rel.lhs is not None:
+        raise FormulaError(
+            "the left side of '=' must be a name ('k_J = formula'), not an expression; "
+            "give the formula alone or as NAME = formula"
+        )
     cand = rel.rhs
     if name in _INDEXED:
         cand = _contact_definitions(cand)

@@ -91,6 +91,15 @@ def test_cli_gives_exit_2_and_one_line(text: str, capsys: pytest.CaptureFixture[
     assert captured.err.count("\n") == 1
 
 
+@pytest.mark.parametrize(
+    "text", [r"0 = \frac{m g}{2 \sigma \vartheta}", r"m g = \frac{m g}{2 \sigma \vartheta}"]
+)
+def test_a_left_side_that_is_not_a_name_is_refused_not_dropped(text: str) -> None:
+    # the left side was thrown away: "0 = (the saturation)" was "equal"
+    with pytest.raises(FormulaError, match=r"^the left side of '=' must be a name"):
+        check_formula(text, "saturation")
+
+
 @pytest.mark.parametrize("text", ["2^{2^{2}}", r"\sum_{k=1}^{10^{9}} k"])
 def test_a_power_in_a_superscript_is_refused_as_exponent_or_upper_limit(text: str) -> None:
     with pytest.raises(FormulaError, match=r"^a superscript \(an exponent or an upper limit\)"):
