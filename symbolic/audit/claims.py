@@ -22,7 +22,7 @@ from mumodel.numeric.verdicts import (
 )
 from mumodel.symbolic.audit.context import AuditContext, solve_checked
 from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry
-from mumodel.symbolic.audit.helpers import find_statement
+from mumodel.symbolic.audit.helpers import find_statement, printed_number
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model import statics
@@ -116,7 +116,8 @@ def _fig6_b_values(ctx: AuditContext) -> tuple[float, float, float, list[float]]
         ctx.caption("fig6"),
         "the b range of Fig. 6",
     )
-    start, stop, step = (float(x) for x in rng_m.groups())
+    start, stop = (printed_number(x, "a b bound of Fig. 6", "b") for x in rng_m.groups()[:2])
+    step = printed_number(rng_m.group(3), "the b step of Fig. 6", "step")
     family = replace(FIG6, b_start=start, b_stop=stop, b_step=step)
     return start, stop, step, [float(b) for b in b_values(family)]
 
@@ -128,7 +129,8 @@ def claim_fig6(ctx: AuditContext) -> AuditEntry:
     up = find_statement(
         r"upperonecorrespondsto\$b=(-?[0-9.]+)\$", ctx.caption("fig6"), "the upper curve of Fig. 6"
     )
-    return fig6_family(ctx.fig4, start, stop, step, float(up.group(1)))
+    upper = printed_number(up.group(1), "the b of the upper curve of Fig. 6", "b")
+    return fig6_family(ctx.fig4, start, stop, step, upper)
 
 
 JANSSEN_WALL_FRICTIONS = (0.2, 0.25, 0.3)

@@ -10,12 +10,14 @@ import numpy as np
 import sympy as sp
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import InadmissibleError
+from mumodel.numeric.errors import InadmissibleError, ParameterError
+from mumodel.numeric.janssen import check_kj_domain
+from mumodel.numeric.limits import check_profile
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.verdicts import Fig4Statement, solve_statement
 from mumodel.numeric.verdicts import solve_checked as checked
 from mumodel.symbolic.audit.entry import MissingError
-from mumodel.symbolic.audit.helpers import ETA, VT, eq_ref, find_statement
+from mumodel.symbolic.audit.helpers import ETA, VT, eq_ref, find_statement, printed_number
 from mumodel.symbolic.derivation import results
 from mumodel.symbolic.derivation.sections.closed_form import build_closed_form
 from mumodel.symbolic.derivation.steps import Step
@@ -79,22 +81,26 @@ class AuditContext:
         t_ow = find_statement(r"\$P_\{?0\}?=([0-9.]+)g\$", text, "the overweight in Sec. 2.2")
         t_n = find_statement(r"contains(\d+)grains,eachoneofmass([0-9.]+)g", text, "Sec. 2.2 sizes")
         b, cc, mu0 = _profile_parameters(top.group(2))
-        if abs(mu0 - float(ow_mid.group(2))) > 1e-12:
+        if abs(mu0 - printed_number(ow_mid.group(2), "mu of Fig. 4", "coefficient")) > 1e-12:
             raise MissingError("the top and middle curves of Fig. 4 have different bulk mu")
-        return Fig4Statement(
-            grains=int(t_n.group(1)),
-            mass=float(mas.group(1)),
-            alpha_deg=180.0 / float(alp.group(1)),
-            sigma=float(sigma_match.group(1)),
+        for text, what in ((ow_mid.group(1), "Fig. 4"), (t_ow.group(1), "Sec. 2.2")):
+            printed_number(text, f"the overweight of {what}", "overweight")
+        statement = Fig4Statement(
+            grains=int(printed_number(t_n.group(1), "the grains of Sec. 2.2", "grains")),
+            mass=printed_number(mas.group(1), "the mass of Fig. 4", "mass"),
+            alpha_deg=180.0 / printed_number(alp.group(1), "alpha = pi/n of Fig. 4", "pi over"),
+            sigma=printed_number(sigma_match.group(1), "sigma of Fig. 4", "coefficient"),
             mu0=mu0,
             overweight=ow_mid.group(1),
             b=b,
             c=cc,
             profile_latex=top.group(2),
-            text_sigma=float(t_sig.group(1)),
+            text_sigma=printed_number(t_sig.group(1), "sigma of Sec. 2.2", "coefficient"),
             text_overweight=t_ow.group(1),
-            text_mass=float(t_n.group(2)),
+            text_mass=printed_number(t_n.group(2), "the mass of Sec. 2.2", "mass"),
         )
+        _check_computable(statement)
+        return statement
 
     # numeric solutions (iterative solver, cross-checked against the full linear system)
     def solve(
@@ -141,6 +147,20 @@ def solve_checked(packing: Any) -> Any:
         return checked(packing)
     except InadmissibleError as exc:
         raise MissingError(f"the model cannot hold these parameters: {exc}") from None
+
+
+def _check_computable(f: Fig4Statement) -> None:
+    """Refuse (:class:`MissingError`: the entries that need them are not read) a profile or
+    a wall friction outside the model's domain (``sigma`` in ``(0, eta)``, where the
+    saturation is finite)."""
+    try:
+        check_profile(f.mu0, f.b, f.c, f.grains)
+        sigmas = np.array([f.sigma, f.text_sigma])
+        check_kj_domain(np.array([f.mu0]), sigmas, math.radians(f.alpha_deg))
+    except ParameterError as exc:
+        raise MissingError(
+            f"the parameters of Fig. 4 lie outside the model's domain: {exc}"
+        ) from None
 
 
 def _profile_parameters(latex: str) -> tuple[float, float, float]:

@@ -10,6 +10,7 @@ from typing import Any
 
 import sympy as sp
 
+from mumodel.numeric.limits import COEFF_MAX, RANGES, Interval
 from mumodel.numeric.paper import EQUATION_NUMBERS
 from mumodel.symbolic.audit.entry import MissingError
 from mumodel.symbolic.derivation.checks import VerificationError, verify_equal
@@ -94,6 +95,48 @@ def printed_value(expr: sp.Expr, what: str) -> float:
     if value.imag != 0 or not math.isfinite(value.real):
         raise MissingError(f"{what} as printed has no finite real value here")
     return value.real
+
+
+AUDIT_GRAINS_MAX = 200
+"""Most grains a column the paper describes may have for the audit: Fig. 6's statement is
+judged on a column of 200 grains (the paper prints 50)."""
+
+PRINTED = {
+    "grains": Interval(1, AUDIT_GRAINS_MAX, integer=True),
+    "configurations": Interval(1, 10_000, integer=True),  # the paper averages over 100
+    "pi over": Interval(3, 10**6, integer=True),  # alpha = pi/n below 90 degrees
+    "mass": RANGES["solve"]["mass"],
+    "overweight": Interval(0.0, RANGES["solve"]["overweight"].hi, lo_open=True, unit="g"),
+    "coefficient": Interval(0.0, COEFF_MAX),
+    "b": Interval(-COEFF_MAX, COEFF_MAX),
+    "step": Interval(1e-3, COEFF_MAX),  # at most a few thousand members of a family
+}
+"""The range of each kind of number the audit reads from the paper and computes with: a
+paper whose values lie outside gets its entries "not read" (with the reason) instead of an
+error, a NaN or a run without end."""
+
+
+def printed_number(text: str, what: str, kind: str) -> float:
+    """The number ``text`` the paper prints for ``what``, in the range :data:`PRINTED` gives
+    for ``kind``, or :class:`MissingError` saying why not (the patterns take digits and
+    dots: ``80.8.8`` is no number).
+
+    Examples
+    --------
+    >>> printed_number("50", "the grains of Sec. 2.2", "grains")
+    50.0
+    >>> printed_number("0", "the overweight of Fig. 4", "overweight")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    mumodel.symbolic.audit.entry.MissingError: the overweight of Fig. 4 must lie in (0, ...
+    """
+    try:
+        value = float(text)
+    except ValueError:
+        raise MissingError(f"{what} {text!r} is not a number") from None
+    if value not in PRINTED[kind]:
+        raise MissingError(f"{what} must lie in {PRINTED[kind]} for the audit (got {text})")
+    return value
 
 
 def find_statement(pattern: str, text: str, what: str) -> re.Match[str]:

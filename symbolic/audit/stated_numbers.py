@@ -17,7 +17,7 @@ from mumodel.numeric.verdicts import (
 )
 from mumodel.symbolic.audit.context import AuditContext, solve_checked
 from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry
-from mumodel.symbolic.audit.helpers import find_statement
+from mumodel.symbolic.audit.helpers import find_statement, printed_number
 from mumodel.symbolic.symbols import alpha_s, g, m_s, mu_s, mu_w
 
 
@@ -32,16 +32,22 @@ def num_ensemble(ctx: AuditContext) -> AuditEntry:
     mass_c = find_statement(r"\$m_\{?i\}?=([0-9.]+)\(?g\)?\$", cap, "the mass in Fig. 2")
     cfg = find_statement(r"(\d+)configurations", text, "the number of configurations")
     sz = find_statement(r"for(\d+)grains,eachoneofmass([0-9.]+)g", text, "the Sec. 2 sizes")
+    sigmas = tuple(
+        printed_number(t, "a sigma bound of Sec. 2", "coefficient") for t in s_t.groups()
+    )
+    mus = tuple(printed_number(t, "a mu bound of Sec. 2", "coefficient") for t in m_t.groups())
+    a = math.pi / printed_number(a_t.group(1), "alpha = pi/n of Sec. 2", "pi over")
+    configs = int(printed_number(cfg.group(1), "the configurations of Sec. 2", "configurations"))
+    grains = int(printed_number(sz.group(1), "the grains of Sec. 2", "grains"))
+    mass = printed_number(sz.group(2), "the mass of Sec. 2", "mass")
+    caption_mass = printed_number(mass_c.group(1), "the mass of Fig. 2", "mass")
+
     same = (
         s_t.groups() == s_c.groups()
         and m_t.groups() == m_c.groups()
         and a_t.groups() == a_c.groups()
-        and float(mass_c.group(1)) == float(sz.group(2))
+        and caption_mass == mass
     )
-    sigmas = (float(s_t.group(1)), float(s_t.group(2)))
-    mus = (float(m_t.group(1)), float(m_t.group(2)))
-    a = math.pi / float(a_t.group(1))
-    configs, grains, mass = int(cfg.group(1)), int(sz.group(1)), float(sz.group(2))
 
     # the same seeded draws as the Fig. 2 of `mumodel figures`
     packing = ensemble_packing(configs, grains, mus, sigmas, a, mass, FIG2.seed)
@@ -122,6 +128,8 @@ def num_fig6_fig7(ctx: AuditContext) -> list[AuditEntry]:
         r"equals\$([0-9.]+)\$g", ctx.caption("fig6"), "the saturation value in Fig. 6"
     )
     m7 = find_statement(r"([0-9.]+)goverweight", ctx.caption("fig7"), "the overweight in Fig. 7")
+    printed_number(m6.group(1), "the saturation of Fig. 6", "overweight")
+    printed_number(m7.group(1), "the overweight of Fig. 7", "overweight")
     return [
         stated_fig6(ctx.fig4, m6.group(1)),
         stated_fig7(ctx.fig4, m7.group(1), m6.group(1)),
@@ -132,4 +140,6 @@ def num_fig5(ctx: AuditContext) -> AuditEntry:
     """The range of mu that Sec. 3.1 states for Fig. 5, as printed."""
     text = ctx.section("sec3/1")
     mm = find_statement(r"from\$([0-9.]+)\$to\$([0-9.]+)\$", text, "the range of mu (Fig. 5)")
+    for bound in mm.groups():
+        printed_number(bound, "a bound of the range of mu of Fig. 5", "coefficient")
     return fig5_mu_range(ctx.fig4, mm.group(1), mm.group(2))

@@ -16,7 +16,10 @@ import pytest
 
 from mumodel.numeric.cli import main
 from mumodel.symbolic.audit import STATUSES, AuditEntry, render, run_audit
-from mumodel.symbolic.parsing.source import default_paper_path
+from mumodel.symbolic.audit.context import AuditContext
+from mumodel.symbolic.audit.entry import MissingError
+from mumodel.symbolic.audit.stated_numbers import num_ensemble
+from mumodel.symbolic.parsing.source import default_paper_path, read_paper
 
 # The statuses established for the unchanged paper (see the README):
 EXPECTED = {
@@ -277,6 +280,62 @@ def test_altered_paper_b_flips_statuses(tmp_path: Path) -> None:
     assert "not found" in got["eq:mu0"].detail
     assert got["eq:kj.length"].status == "differs"  # does not need eq. (myjanss)
     assert [e for e in got if e not in EXPECTED] == []  # ids are stable
+
+
+@pytest.mark.parametrize(
+    ("edit", "reason"),
+    [
+        (
+            ("$P_{0}=80.8 g$", "$P_{0}=80.8.8 g$"),
+            "the overweight of Sec. 2.2 '80.8.8' is not a number",
+        ),
+        (
+            ("contains 50 grains", "contains 0 grains"),
+            "the grains of Sec. 2.2 must lie in 1 to 200",
+        ),
+        (("contains 50 grains", "contains 20000000 grains"), "the grains of Sec. 2.2 must lie in"),
+        (
+            ("curves $\\sigma_{i} = 0.25$", "curves $\\sigma_{i} = 5$"),
+            "lie outside the model's domain",
+        ),
+        (
+            (
+                "curves $\\sigma_{i} = 0.25$, \\,$\\alpha _{i,i + 1} = \\pi / 4$",
+                "curves $\\sigma_{i} = 0.25$, \\,$\\alpha _{i,i + 1} = \\pi / 0$",
+            ),
+            "alpha = pi/n of Fig. 4",
+        ),
+    ],
+)
+def test_printed_parameters_the_audit_cannot_compute_with_are_not_read(
+    tmp_path: Path, edit: tuple[str, str], reason: str
+) -> None:
+    # each was an internal error (a ValueError, ZeroDivisionError, complex saturation or an
+    # index past Fig. 6's column) or, for 2e7 grains, a run without end
+    ctx = AuditContext(read_paper(_altered(tmp_path, [edit])))
+    with pytest.raises(MissingError, match=re.escape(reason)):
+        _ = ctx.fig4
+
+
+@pytest.mark.parametrize(
+    ("edit", "reason"),
+    [
+        (
+            ("$\\alpha _{i,i + 1} = \\pi / 4$.", "$\\alpha _{i,i + 1} = \\pi / 0$."),
+            "alpha = pi/n of Sec. 2",
+        ),
+        (
+            ("over the 100 configurations", "over the 0 configurations"),
+            "the configurations of Sec. 2",
+        ),
+    ],
+)
+def test_printed_ensemble_parameters_outside_their_range_are_not_read(
+    tmp_path: Path, edit: tuple[str, str], reason: str
+) -> None:
+    ctx = AuditContext(read_paper(_altered(tmp_path, [edit])))
+    with pytest.raises(MissingError, match=re.escape(reason)):
+        num_ensemble(ctx)
 
 
 # -- renderers and the command line ------------------------------------------------------------
