@@ -522,7 +522,7 @@ def test_a_fit_without_uncertainties_does_not_depend_on_the_unit_of_mass(kind: s
     """The optimiser's tolerances are absolute: data in ng (here 2^-30 g, an exact scaling)
     stopped it at its start, reported as the answer without a warning."""
     setup = FitSetup(mass=10.0, sigma=None if kind == "homogeneous" else 0.25)
-    x = 10.0 * np.arange(1, 11)
+    x = 10.0 * np.arange(1, 11, dtype=np.float64)
     y = np.array([8.6, 15.1, 22.5, 27.4, 33.9, 37.6, 42.9, 45.8, 50.3, 52.4])
     grams = fit_curve(MeasuredCurve(x, y, None), kind, setup)
     small = FitSetup(mass=math.ldexp(10.0, -30), sigma=setup.sigma)
