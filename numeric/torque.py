@@ -11,8 +11,17 @@ contact above.  With ``a = alpha_i``, ``a' = alpha_{i-1}``, ``s = sigma_i`` and
     P_i = (m_i + P' cos a' + F' (1 + sin a') - F_i (1 + sin a)) / cos a
 
 The last line is the column's first integral ``P cos a + F (1 + sin a)`` gaining ``m_i`` per
-grain.  The implied friction is ``mu_i = F_i / P_i``; in a homogeneous column it tends to
-``tan alpha`` with depth, so any Coulomb bound ``mu_max < tan alpha`` fails at a finite depth.
+grain.  As written it subtracts nearly equal terms and divides by ``cos a``: at 89.9999
+degrees P lost four digits.  With ``N_i`` put in, its numerator is ``cos a`` times a sum
+without that cancellation (checked against SymPy's solution in the tests)::
+
+    P_i = (m_i (1 + s cos a) + P' (cos a' + s (cos a' cos a - sin a' (1 + sin a)))
+           + F' (sin a' - sin a + s (cos a (1 + sin a') + cos a' (1 + sin a)))) / D
+
+with ``sin a' - sin a = 2 cos((a'+a)/2) sin((a'-a)/2)`` and ``1 + cos(a'+a) = 2
+cos^2((a'+a)/2)``, which is how the recursion computes it.  The implied friction is ``mu_i =
+F_i / P_i``; in a homogeneous column it tends to ``tan alpha`` with depth, so any Coulomb bound
+``mu_max < tan alpha`` fails at a finite depth.
 
 Examples
 --------
@@ -48,11 +57,16 @@ def solve_torque(packing: Packing) -> ForceProfile:
     Pp, Fp, ap = p.P0.copy(), p.top_mu * p.P0, p.top_alpha.copy()
     for i in range(n):
         a, s, m = p.alpha[:, i], p.sigma[:, i], p.m[:, i]
-        d = np.cos(a) + s * (1 + np.sin(a))
-        N[:, i] = (m * np.sin(a) + Pp * np.sin(ap + a) - Fp * (1 + np.cos(ap + a))) / d
+        c, sn, cp, sp = np.cos(a), np.sin(a), np.cos(ap), np.sin(ap)
+        d = c + s * (1 + sn)
+        half = np.cos((ap + a) / 2)
+        N[:, i] = (m * sn + Pp * np.sin(ap + a) - Fp * 2 * half**2) / d
         F[:, i] = Fp + s * N[:, i]
+        dsin = 2 * half * np.sin((ap - a) / 2)  # sin a' - sin a
         P[:, i] = (
-            m + Pp * np.cos(ap) + Fp * (1 + np.sin(ap)) - F[:, i] * (1 + np.sin(a))
-        ) / np.cos(a)
+            m * (1 + s * c)
+            + Pp * (cp + s * (cp * c - sp * (1 + sn)))
+            + Fp * (dsin + s * (c * (1 + sp) + cp * (1 + sn)))
+        ) / d
         Pp, Fp, ap = P[:, i], F[:, i], a
     return ForceProfile.of_model(p, P, F, N, p.sigma * N, TORQUE)

@@ -93,7 +93,10 @@ def register(sub: Any) -> None:
     )
     add_packing_arguments(p)
     p.add_argument(
-        "--method", default="iterative", choices=("iterative", "closed", "linear", "mpmath")
+        "--method",
+        default=None,
+        choices=("iterative", "closed", "linear", "mpmath"),
+        help="the mu-model's solver (default iterative; --torque has its own recursion)",
     )
     p.add_argument(
         "--torque",
@@ -114,15 +117,18 @@ def run(args: argparse.Namespace) -> int:
 
     if args.mu_max is not None and not args.torque:
         raise ParameterError("--mu-max needs --torque (the mu-model's mu is given, not implied)")
+    if args.method is not None and args.torque:
+        raise ParameterError("--method solves the mu-model; --torque has its own recursion")
+    method = args.method or "iterative"
     packing = packing_from_args(args)
     if args.torque:
         return _run_torque(args, packing)
-    res = solve(packing, args.method).require_admissible()
+    res = solve(packing, method).require_admissible()
     P, N, V, F = res.P[0], res.N[0], res.vertical[0], res.filled_mass[0]
     mu, Ft, W = packing.mu[0], res.F[0], res.W[0]
     M = res.moment_residual[0]
     payload = {
-        "parameters": _parameters(args, packing, args.method),
+        "parameters": _parameters(args, packing, method),
         "P": P,
         "N": N,
         "vertical": V,
@@ -133,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
         "moment_residual": M,
     }
     header = (
-        f"# mu-model, {args.grains} grains, method {args.method}; forces in g; "
+        f"# mu-model, {args.grains} grains, method {method}; forces in g; "
         f"P = P_{{i,i+1}} (normal), F = mu P (contact friction), N = wall force of grain i, "
         f"W = sigma N (wall friction), vertical = theta P, moment_residual = torque on grain i "
         f"over its radius (the paper omits the moment balance)"

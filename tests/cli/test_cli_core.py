@@ -125,6 +125,7 @@ BAD = [
     (["solve", "--top-mu", "-1"], "--top-mu must lie in [0, 1e+06]"),
     (["solve", "--overweight", "-5"], "--overweight must lie in [0, 1e+300]"),
     (["solve", "--method", "magic"], "invalid choice"),
+    (["solve", "--torque", "--method", "mpmath"], "--method solves the mu-model; --torque has"),
     (["solve", "--format", "xml"], "invalid choice"),
     (["solve", "--mu", "1.5", "--grains", "5"], "wall at grain 0 would pull"),
     (

@@ -189,11 +189,12 @@ def test_torque_admissibility_does_not_depend_on_the_mass() -> None:
 def test_a_contact_without_normal_force_that_must_carry_friction_is_inadmissible(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
-    """A tenth of a millionth of a degree from vertical, the moment balance leaves contact
-    (1,2) with P = 0 to rounding and F = 10 g: unbounded friction, a configuration the model
-    cannot hold (its implied mu F/P is not a number, so it cannot be printed either)."""
-    code, out, err = run(capsys, "solve", "--torque", "--alpha", "89.9999999", "--grains", "3",
-                         "--format", "csv")  # fmt: skip
+    """1e-11 degrees from vertical, the moment balance leaves contact (1,2) with P = 1.6e-11
+    g, below the tolerance of 1e-12 times the column's largest force, and F = 10 g: unbounded
+    friction to rounding, a configuration the model cannot hold.  (At 1e-7 degrees P is
+    1.6e-7 g, which the recursion resolves: see the statics tests.)"""
+    code, out, err = run(capsys, "solve", "--torque", "--alpha", "89.99999999999", "--grains",
+                         "3", "--format", "csv")  # fmt: skip
     assert (code, out) == (2, "")
     assert "contact (1,2) would carry F = 10" in err
     assert err.rstrip().endswith("it needs unbounded friction")

@@ -116,6 +116,32 @@ def test_torque_recursion_equals_sympy_solution() -> None:
         assert float(sol[sym].xreplace(vals)) == pytest.approx(float(arr[0, 0]), rel=1e-12)
 
 
+@pytest.mark.parametrize(("deg", "wall"), [(45.0, 0.25), (89.9999, 1.0), (89.9999999, 0.25)])
+def test_the_torque_recursion_keeps_its_digits_near_vertical_contacts(
+    deg: float, wall: float
+) -> None:
+    """SymPy's solution of the balances, evaluated grain by grain at 50 digits from the same
+    float inputs, is the reference.  P written as the first integral over cos(alpha)
+    subtracted nearly equal terms: at 89.9999 degrees it lost four digits, and at 89.9999999
+    degrees it gave contact (1,2) P = 0 where P is 1.6e-7 g."""
+    import mpmath
+
+    sol = st.torque_step(i)
+    args = (P[i - 1], st.F[i - 1], alpha[i - 1], alpha[i], sigma[i], m[i], g)
+    step = sp.lambdify(args, (sol[P[i]], sol[st.F[i]]), "mpmath")  # our own expressions
+    pk = Packing.homogeneous(grains=60, mu=0.5, sigma=wall, alpha_deg=deg)
+    tp = solve_torque(pk)
+    a, s_, mass = (mpmath.mpf(float(v)) for v in (pk.alpha[0, 0], wall, pk.m[0, 0]))
+    with mpmath.workdps(50):
+        above = (mpmath.mpf(0), mpmath.mpf(0))  # no overweight: P0 = 0, F_{-1,0} = 0
+        for k in range(60):
+            got = step(above[0], above[1], a, a, s_, mass, 1)
+            # to 1e-14 of the filled mass: P is a small difference of forces of that size
+            tol = 1e-14 * float(mass) * (k + 1)
+            assert float(tp.P[0, k]) == pytest.approx(float(got[0]), rel=1e-9, abs=tol), k
+            above = got
+
+
 def test_column_bound_is_the_lp_minimum() -> None:
     """The derivation's B_i is a lower bound everywhere and the LP attains it from contact
     (2,3) on (Fig. 4's column, paper senses, moment balance): the derivation states this."""
