@@ -111,6 +111,12 @@ def _path(root: Path, key: str) -> Path:
     return root / f"audit-{key[:32]}.json"
 
 
+def _digest(rows: object) -> str:
+    """SHA-256 of the entries as JSON: a file whose entries are not all that was stored (cut
+    short to a valid list, say) is not taken for the audit."""
+    return hashlib.sha256(json.dumps(rows, sort_keys=True).encode()).hexdigest()
+
+
 def load(paper_sha256: str, root: Path | None = None) -> list[AuditEntry] | None:
     """The cached entries of the paper with this SHA-256 (None: a miss; ``root``: the cache
     folder, default :func:`folder`)."""
@@ -129,8 +135,8 @@ def load(paper_sha256: str, root: Path | None = None) -> list[AuditEntry] | None
         if data["kind"] != _KIND or data["key"] != key:
             return None
         rows = data["entries"]
-        if not isinstance(rows, list) or not rows:
-            return None
+        if not isinstance(rows, list) or not rows or data["digest"] != _digest(rows):
+            return None  # a file cut short or edited, even to valid JSON
         if not all(isinstance(r, dict) and set(r) == set(_FIELDS) for r in rows):
             return None
         if not all(isinstance(r[f], str) for r in rows for f in _FIELDS):
@@ -148,7 +154,8 @@ def store(paper_sha256: str, entries: Sequence[AuditEntry], root: Path | None = 
         return False
     key = _key(paper_sha256)
     rows = [{f: getattr(e, f) for f in _FIELDS} for e in entries]
-    text = json.dumps({"kind": _KIND, "key": key, "entries": rows}, indent=1) + "\n"
+    doc = {"kind": _KIND, "key": key, "digest": _digest(rows), "entries": rows}
+    text = json.dumps(doc, indent=1) + "\n"
     tmp = None
     try:
         root.mkdir(mode=0o700, parents=True, exist_ok=True)

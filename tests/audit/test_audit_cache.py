@@ -103,6 +103,17 @@ def test_a_damaged_or_foreign_file_is_a_miss_and_is_computed_again(
     assert cache.load(sha) == [FAKE]  # and the file is whole again
 
 
+def test_a_file_cut_short_to_valid_json_is_a_miss(folder: Path) -> None:
+    sha = read_paper(None).sha256
+    other = AuditEntry("eq:y", "eq. (y)", "$b$", "$b$", "differs", "a second entry")
+    cache.store(sha, [FAKE, other])
+    (path,) = folder.glob("audit-*.json")
+    good = json.loads(path.read_text(encoding="utf-8"))
+    assert cache.load(sha) == [FAKE, other]
+    path.write_text(json.dumps({**good, "entries": good["entries"][:1]}), encoding="utf-8")
+    assert cache.load(sha) is None  # was served as a one-entry audit
+
+
 def test_a_folder_that_cannot_be_written_is_passed_over(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
