@@ -4,7 +4,8 @@ A number is an ASCII decimal literal, ``[+-]digits[.digits][e[+-]digits]``, of a
 :data:`MAX_CHARS` characters (surrounding white space is ignored).  Full-width or other
 non-ASCII digits (``５``, ``٥``), the Unicode minus U+2212, digit-group underscores (``1_5``,
 which Python's ``float`` accepts) and hexadecimal are refused, each with a sentence that says
-so; ``inf`` and ``nan`` are recognised only to be refused as not finite.
+so; ``inf`` and ``nan`` are recognised only to be refused as not finite, and a literal that
+is not 0 but reads as 0 (``1e-400``, below the smallest double) is refused too.
 
 :func:`read_number` raises :class:`NumberRuleError`, whose message completes the sentence
 ``"NAME must ..."``, so that every caller names what it reads: the command line the option,
@@ -67,4 +68,9 @@ def read_number(text: str, integer: bool = False) -> float | int:
     value = float(s)
     if not math.isfinite(value):
         raise NumberRuleError(f"be a finite number (got {text!r}, beyond the largest double)")
+    mantissa = re.split("[eE]", s)[0]
+    if value == 0 and mantissa.strip("+-.0"):
+        raise NumberRuleError(
+            f"be a number a double holds (got {s}: below the smallest double, it would read as 0)"
+        )
     return value

@@ -111,10 +111,7 @@ class MeasuredCurve:
             tiny = np.flatnonzero((values != 0) & (np.abs(values) < DATA_MASS_MIN))
             if tiny.size:
                 k = int(tiny[0])
-                raise ParameterError(
-                    f"{name} must be 0 or at least {DATA_MASS_MIN:g} g (got "
-                    f"{shown(float(values[k]))} at point {k})"
-                )
+                raise ParameterError(_too_small(name, float(values[k]), f" at point {k}"))
             object.__setattr__(self, name, values)
 
     @property
@@ -200,7 +197,14 @@ def _number(at: str, name: str, cell: str) -> float:
     interval = RANGES["data"][name]
     if value not in interval:
         raise DataError(f"{at}: {name} must lie in {interval} (got {cell.strip()})")
+    if value != 0 and abs(value) < DATA_MASS_MIN:
+        raise DataError(f"{at}: {_too_small(name, value)}")
     return value
+
+
+def _too_small(name: str, value: float, where: str = "") -> str:
+    """The rule for a data mass near zero (its square would underflow in the fit)."""
+    return f"{name} must be 0 or at least {DATA_MASS_MIN:g} g (got {shown(value)}{where})"
 
 
 def _header(where: str, line: int, header: list[str]) -> dict[str, int]:

@@ -138,6 +138,10 @@ def test_the_row_cap_is_checked_before_the_fit(
         ("10,8,1e-320", "uncertainty must lie in [1e-30, 1e+30] g"),
         ("10,8,0", "uncertainty must lie in [1e-30, 1e+30] g"),
         ("10,-8,1", "apparent_mass must lie in [0, 1e+30] g"),
+        # the smallest nonzero data mass: the message names the file's row like the others
+        ("10,1e-31,1", "apparent_mass must be 0 or at least 1e-30 g (got 1e-31)"),
+        # below the smallest double the literal reads as 0, which was accepted
+        ("1e-400,8,1", "filled_mass must be a number a double holds (got 1e-400: below"),
     ],
 )
 def test_data_ranges_come_from_the_range_table(tmp_path: Path, row: str, message: str) -> None:
