@@ -62,6 +62,7 @@ __all__ = [
     "ENVELOPE_LOAD_RATIO_MIN",
     "ENVELOPE_ROLLING_GRAINS_MAX",
     "FIT_GRAINS_MAX",
+    "FIT_PLOT_POINTS",
     "FORCE_MAX",
     "KJ_POINTS_MAX",
     "PACK_GRAINS_MAX",
@@ -184,6 +185,10 @@ FIT_GRAINS_MAX = 10**5
 """Largest column ``mumodel fit`` builds (filled mass / grain mass).  Time: every step of the
 optimiser solves the column and its sensitivities (measured: about 0.3 s per step at 10^5
 grains on a shared core, a few hundred steps over the start values)."""
+
+FIT_PLOT_POINTS = 5000
+"""Most data points ``mumodel fit --plot`` draws in each panel (evenly spaced, the legend says
+how many of how many): a million markers at 3.4 inches took 1 GiB to draw, 0.47 GiB this way."""
 
 DATA_MASS_MAX = 1e30
 """Largest mass (g) ``mumodel fit`` takes: grain mass, overweight, and every filled mass,

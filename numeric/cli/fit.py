@@ -8,7 +8,13 @@ from typing import Any
 
 from mumodel.numeric.cli.common import FLAGS, add_apparent_argument, add_options
 from mumodel.numeric.formats import FIGURE_FORMATS
-from mumodel.numeric.limits import DATA_MAX_BYTES, DATA_MAX_ROWS, FIT_GRAINS_MAX, RANGES
+from mumodel.numeric.limits import (
+    DATA_MAX_BYTES,
+    DATA_MAX_ROWS,
+    FIT_GRAINS_MAX,
+    FIT_PLOT_POINTS,
+    RANGES,
+)
 from mumodel.numeric.paper import FIG4
 
 __all__ = ["register"]
@@ -36,7 +42,8 @@ def register(sub: Any) -> None:
         + "; ".join(f"{c} in {i}" for c, i in RANGES["data"].items())
         + f"; at most {DATA_MAX_ROWS} rows and {DATA_MAX_BYTES // 2**20} MiB (counted in bytes "
         "read, pipes too). Time and memory are linear in the rows (peak about 0.4 GiB at the "
-        "row cap).",
+        f"row cap, 0.47 GiB with --plot, which draws at most {FIT_PLOT_POINTS} evenly spaced "
+        "points and says so).",
     )
     p.add_argument("data", metavar="DATA.csv", help="measured curve (CSV with a header)")
     p.add_argument("--model", required=True, choices=("homogeneous", "profile"))

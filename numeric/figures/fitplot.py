@@ -2,7 +2,10 @@
 
 Matplotlib is imported only by this module (``mumodel fit --plot`` imports it lazily).
 Without an uncertainty column the error bars are the residual standard deviation
-``sqrt(chi2/dof)`` estimated by the fit, and the legend says so.
+``sqrt(chi2/dof)`` estimated by the fit, and the legend says so.  Of more than
+:data:`PLOT_POINTS` data points, that many evenly spaced ones are drawn (the legend says how
+many of how many): the fit uses them all, and a million markers at 3.4 inches took 1 GiB to
+draw.
 """
 
 from __future__ import annotations
@@ -21,8 +24,9 @@ from mumodel.numeric.fit.estimate import FitResult
 from mumodel.numeric.fit.janssen import janssen_curve
 from mumodel.numeric.formats import FIGURE_FORMATS
 from mumodel.numeric.io import atomic_path
+from mumodel.numeric.limits import FIT_PLOT_POINTS as PLOT_POINTS
 
-__all__ = ["PLOT_FORMATS", "draw_fit", "save_fit_plot"]
+__all__ = ["PLOT_FORMATS", "PLOT_POINTS", "draw_fit", "save_fit_plot"]
 
 PLOT_FORMATS = FIGURE_FORMATS
 
@@ -48,9 +52,14 @@ def draw_fit(res: FitResult) -> Figure:
         top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=(2.2, 1.0))
         d = res.data
         err, label = _errors(res)
+        shown = np.unique(np.linspace(0, d.size - 1, min(d.size, PLOT_POINTS)).round().astype(int))
+        if shown.size < d.size:
+            label += f"; {shown.size} of {d.size} points drawn"
+        err = None if err is None else err[shown]
+        x = d.filled_mass[shown]
         top.errorbar(
-            d.filled_mass,
-            d.apparent_mass,
+            x,
+            d.apparent_mass[shown],
             yerr=err,
             fmt="o",
             ms=2.2,
@@ -90,8 +99,8 @@ def draw_fit(res: FitResult) -> Figure:
         top.legend(loc="lower right", fontsize=5.5)
         bottom.axhline(0.0, color="0.5", lw=0.6)
         bottom.errorbar(
-            d.filled_mass,
-            res.residuals,
+            x,
+            res.residuals[shown],
             yerr=err,
             fmt="o",
             ms=2.2,
@@ -103,8 +112,8 @@ def draw_fit(res: FitResult) -> Figure:
         )
         if j is not None:
             bottom.plot(
-                d.filled_mass,
-                d.apparent_mass - j.model,
+                x,
+                (d.apparent_mass - j.model)[shown],
                 "s",
                 ms=2.0,
                 mfc="white",

@@ -492,4 +492,23 @@ def test_data_lighter_than_the_fit_resolves_is_refused_in_one_line(
     err = capsys.readouterr().err
     assert code == 2
     assert err.count("\n") == 1
-    assert "filled_mass must be 0 or at least 1e-30 g (got 1e-300 at point 1)" in err
+    assert "row 2 (line 3): filled_mass must be 0 or at least 1e-30 g (got 1e-300)" in err
+
+
+def test_a_plot_of_many_points_draws_a_thinned_subset_and_says_so() -> None:
+    from mumodel.numeric.figures.fitplot import PLOT_POINTS, draw_fit
+    from mumodel.numeric.fit import MeasuredCurve, fit_curve
+
+    n = PLOT_POINTS + 3
+    x = np.linspace(10.0, 500.0, n)
+    y = 80.0 * -np.expm1(-x / 150.0)
+    res = fit_curve(MeasuredCurve(x, y, None), "homogeneous", FitSetup())
+    fig = draw_fit(res)
+    top = fig.axes[0]
+    drawn = [np.asarray(ln.get_xdata()) for ln in top.get_lines() if ln.get_marker() == "o"]
+    assert [d.size for d in drawn] == [PLOT_POINTS]
+    assert (drawn[0][0], drawn[0][-1]) == (x[0], x[-1])  # evenly spaced, both ends
+    legend = top.get_legend()
+    assert legend is not None
+    labels = [t.get_text() for t in legend.get_texts()]
+    assert any(f"{PLOT_POINTS} of {n} points drawn" in t for t in labels)
