@@ -43,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.pool import process_pool, usable_cores
     from mumodel.symbolic.audit import run_audit
     from mumodel.symbolic.derivation.checks import VerificationError
-    from mumodel.symbolic.document import write_document
+    from mumodel.symbolic.document import TEX_NAME, write_document
     from mumodel.symbolic.latex.config import LatexConfig
 
     out = Path(args.out)
@@ -53,6 +53,9 @@ def run(args: argparse.Namespace) -> int:
         check_writable(out)
     except OSError as exc:
         raise ParameterError(f"--out: cannot write to {out} ({one_line(str(exc))})") from None
+    for name in (TEX_NAME, Path(TEX_NAME).stem + ".pdf"):
+        if (out / name).is_dir():
+            raise ParameterError(f"--out: {out / name} is a folder, where derive writes a file")
 
     try:
         # the document's section on the differences is the audit's: half of it on a second core

@@ -213,6 +213,8 @@ def _header(where: str, line: int, header: list[str]) -> dict[str, int]:
     missing = [c for c in COLUMNS if c not in header]
     if missing or unknown:
         got = ",".join(header)
+        if len(got) > 200:  # one line, also for a header of 100 000 columns
+            got = got[:200] + f"... ({len(header)} columns)"
         parts = [f"missing column {missing[0]!r}"] if missing else []
         parts += [f"unknown column {unknown[0]!r}"] if unknown else []
         problem = " and ".join(parts)

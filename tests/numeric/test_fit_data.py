@@ -178,3 +178,13 @@ def test_measured_curve_validates_like_the_reader(kwargs: dict[str, object], mes
             np.asarray(args["uncertainty"], dtype=float),
         )
     assert message in str(exc.value)
+
+
+def test_a_header_of_many_unknown_columns_is_quoted_short(tmp_path: Path) -> None:
+    path = tmp_path / "d.csv"
+    header = ",".join(f"c{k}" for k in range(100_000))
+    path.write_text(header + "\n1\n", encoding="utf-8")
+    with pytest.raises(DataError, match="missing column 'filled_mass'") as exc:
+        read_curve(path)
+    assert len(str(exc.value)) < 500  # was the whole header, 600 kB
+    assert "(100000 columns)" in str(exc.value)

@@ -363,6 +363,26 @@ def test_derive_checks_a_read_only_out_before_any_work(
     assert one_error_line(err).startswith(f"mumodel: error: --out: cannot write to {target}")
 
 
+def test_derive_refuses_a_folder_where_its_file_goes_before_any_work(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import mumodel.symbolic.audit as audit
+    from mumodel.symbolic import document
+
+    def never(*a: object, **k: object) -> str:
+        raise AssertionError("the audit or the derivation ran before the target was checked")
+
+    monkeypatch.setattr(document, "render_document", never)
+    monkeypatch.setattr(audit, "run_audit", never)
+    (tmp_path / document.TEX_NAME).mkdir()  # it failed with 74 after the whole derivation
+    code, out, err = run(capsys, "derive", "--out", str(tmp_path))
+    assert (code, out) == (2, "")
+    assert one_error_line(err) == (
+        f"mumodel: error: --out: {tmp_path / document.TEX_NAME} is a folder, where derive "
+        "writes a file"
+    )
+
+
 def test_readme_documents_the_exit_statuses_and_caps() -> None:
     from mumodel.numeric import limits
     from mumodel.numeric.cli import EXIT_USAGE
