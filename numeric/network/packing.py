@@ -180,7 +180,7 @@ class Network:
         out = np.empty((self.contacts, 2))
         grain = j >= 0
         d = self.xy[j[grain]] - self.xy[i[grain]]
-        out[grain] = d / np.linalg.norm(d, axis=1, keepdims=True)
+        out[grain] = d / np.hypot(d[:, :1], d[:, 1:])  # no square: no underflow at 1e-165
         for k in np.flatnonzero(~grain):
             out[k] = -np.asarray(self.boundaries[-1 - int(j[k])].normal)
         return out

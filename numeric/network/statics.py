@@ -80,10 +80,13 @@ class NetworkSystem:
 
 
 def _levers(net: Network) -> Array:
-    """Every contact's couple lever ``r*``: the reduced radius, ``r_i`` at a boundary."""
+    """Every contact's couple lever ``r*``: the reduced radius, ``r_i`` at a boundary.
+
+    Written ``r_i (r_j / (r_i + r_j))``: the product ``r_i r_j`` underflows at radii of
+    1e-160 and lost digits there."""
     i, j = net.pair[:, 0], net.pair[:, 1]
     ri, rj = net.radius[i], net.radius[np.maximum(j, 0)]
-    return np.asarray(np.where(j >= 0, ri * rj / (ri + rj), ri), dtype=np.float64)
+    return np.asarray(np.where(j >= 0, ri * (rj / (ri + rj)), ri), dtype=np.float64)
 
 
 def _balances(net: Network, torque: bool, rolling: bool) -> tuple[csr_matrix, Array]:

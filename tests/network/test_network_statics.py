@@ -142,6 +142,39 @@ def test_a_frictionless_pyramid_is_isostatic_with_the_forces_by_hand() -> None:
     assert sys_.size - sys_.rank() == 3  # 12 unknowns, 9 independent balances: the cones fix T = 0
 
 
+def _scaled(net: Network, s: float) -> Network:
+    """The same packing with every length times ``s``."""
+    walls = tuple(
+        Boundary((b.point[0] * s, b.point[1] * s), b.normal, b.mu, b.load, b.name)
+        for b in net.boundaries
+    )
+    return Network(net.xy * s, net.radius * s, net.mass, walls, net.pair, net.mu, net.sense)
+
+
+@pytest.mark.parametrize("scale", [1e-200, 1e-300, 1e90])
+def test_the_pyramids_forces_by_hand_hold_at_any_length_scale(scale: float) -> None:
+    # statics is free of a length unit; a contact normal from squared distances underflowed
+    # at 1e-165 (the programme came back empty)
+    net = _scaled(_pyramid(0.0), scale)
+    env = network_envelope(network_system(net, torque=True), [contact_normal(net, 0)])
+    assert env.lower[0] == pytest.approx(0.625, abs=1e-12)
+    assert env.upper[0] == pytest.approx(0.625, abs=1e-12)
+
+
+def test_the_rolling_envelope_does_not_depend_on_the_length_unit() -> None:
+    # the couple lever r_i r_j / (r_i + r_j) lost digits to underflow at radii of 1e-160
+    prob = StaticProblem.build(grains=8, mu_max=0.4, sigma_max=0.2, cones="coulomb",
+                               torque=True)  # fmt: skip
+    net = zigzag_network(prob)
+    got = []
+    for s in (1.0, 1e-160, 1e-300):
+        small = _scaled(net, s)
+        env = network_envelope(network_system(small, True, 0.05), [contact_normal(small, 7)])
+        got.append((float(env.lower[0]), float(env.upper[0])))
+    assert got[1] == pytest.approx(got[0], rel=1e-9)
+    assert got[2] == pytest.approx(got[0], rel=1e-9)
+
+
 def test_with_frictionless_walls_the_floor_carries_the_whole_weight_whatever_the_friction() -> None:
     net = _pyramid(0.5)
     env = network_envelope(network_system(net, torque=True), [boundary_load(net, 0)])
