@@ -49,6 +49,8 @@ from mumodel.numeric.network.plain import (
     assemble,
     find_contacts,
     read_boundaries,
+    read_cell,
+    read_id,
 )
 
 __all__ = ["read_lammps", "read_pegs2"]
@@ -64,18 +66,10 @@ def _text(path: Path) -> list[str]:
         raise DataError(f"{path}: cannot be read ({exc.__class__.__name__})") from None
 
 
-def _float(path: Path, line: int, text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise DataError(f"{path.name} line {line}: {text!r} is not a number") from None
-    if not math.isfinite(value):
-        raise DataError(f"{path.name} line {line}: {text!r} is not finite")
-    return value
-
-
 def _last_section(path: Path, item: str) -> tuple[list[str], list[tuple[int, list[str]]]]:
-    """The columns and rows (with their line numbers) of the last ``ITEM: <item>`` block."""
+    """The columns and rows (with their line numbers) of the last ``ITEM: <item>`` block;
+    its count (``ITEM: NUMBER OF <item>`` before it) must match the rows: a dump cut short
+    by a run that stopped while writing is refused, not read as a smaller packing."""
     lines = _text(path)
     starts = [k for k, ln in enumerate(lines) if ln.startswith(f"ITEM: {item}")]
     if not starts:
@@ -88,6 +82,13 @@ def _last_section(path: Path, item: str) -> tuple[list[str], list[tuple[int, lis
             break
         if lines[j].strip():
             rows.append((j + 1, lines[j].split()))
+    counts = [c for c in range(k) if lines[c].startswith(f"ITEM: NUMBER OF {item}")]
+    if counts and counts[-1] + 1 < k:
+        c = counts[-1] + 1
+        n = read_id(f"{path.name} line {c + 1}", f"the number of {item.lower()}", lines[c])
+        if n != len(rows):
+            raise DataError(f"{path.name}: the last snapshot has {len(rows)} {item.lower()} "
+                            f"rows where its header says {n} (cut short?)")  # fmt: skip
     return cols, rows
 
 
@@ -112,16 +113,21 @@ def read_lammps(
     for line, cells in rows:
         if len(cells) != len(cols):
             raise DataError(f"{ap.name} line {line}: {len(cells)} values for {len(cols)} columns")
-        aid = _float(ap, line, cells[at["id"]])
-        if aid != int(aid) or int(aid) in ids:
-            raise DataError(f"{ap.name} line {line}: id {cells[at['id']]} is not a new integer")
-        x, y, r = (_float(ap, line, cells[at[c]]) for c in ("x", "y", "radius"))
+        where = f"{ap.name} line {line}"
+        aid = read_id(where, "id", cells[at["id"]])
+        if aid in ids:
+            raise DataError(f"{where}: id {aid} is given twice")
+        x, y, r = (read_cell(where, c, cells[at[c]]) for c in ("x", "y", "radius"))
         if r <= 0:
-            raise DataError(f"{ap.name} line {line}: radius must be > 0 (got {shown(r)})")
-        m = _float(ap, line, cells[at["mass"]]) if "mass" in at else density * math.pi * r * r
+            raise DataError(f"{where}: radius must be > 0 (got {shown(r)})")
+        m = (
+            read_cell(where, "mass", cells[at["mass"]])
+            if "mass" in at
+            else density * math.pi * r**2
+        )
         if "z" in at:
-            zs.append(_float(ap, line, cells[at["z"]]))
-        ids[int(aid)] = len(grains)
+            zs.append(read_cell(where, "z", cells[at["z"]]))
+        ids[aid] = len(grains)
         grains.append((x, y, r, m))
     if not grains:
         raise DataError(f"{ap.name}: no atoms in the last snapshot")
@@ -135,12 +141,15 @@ def read_lammps(
         seen: set[tuple[int, int]] = set()
         pairs = []
         for line, cells in prow:
-            a, b = (_float(pp, line, c) for c in cells[:2])
-            if int(a) not in ids or int(b) not in ids:
-                raise DataError(f"{pp.name} line {line}: atom {int(a)} or {int(b)} is unknown")
-            key = (min(ids[int(a)], ids[int(b)]), max(ids[int(a)], ids[int(b)]))
+            where = f"{pp.name} line {line}"
+            if len(cells) < 2:
+                raise DataError(f"{where}: expected the ids of two atoms")
+            a, b = (read_id(where, "an atom id", c) for c in cells[:2])
+            if a not in ids or b not in ids:
+                raise DataError(f"{where}: atom {a} or {b} is unknown")
+            key = (min(ids[a], ids[b]), max(ids[a], ids[b]))
             if key[0] == key[1] or key in seen:
-                raise DataError(f"{pp.name} line {line}: a self or repeated pair")
+                raise DataError(f"{where}: a self or repeated pair")
             seen.add(key)
             pairs.append(key)
         found = False
@@ -167,18 +176,21 @@ def read_pegs2(
     rows = [(k + 1, ln.replace(",", " ").split()) for k, ln in enumerate(_text(pos)) if ln.strip()]
     if not rows:
         raise DataError(f"{pos.name}: no particles")
-    want = frame if frame is not None else int(_float(pos, rows[0][0], rows[0][1][0]))
+    want = frame if frame is not None else read_id(f"{pos.name} line {rows[0][0]}", "frame",
+                                                   rows[0][1][0])  # fmt: skip
     ids: dict[int, int] = {}
     grains: list[tuple[float, float, float, float]] = []
     for line, cells in rows:
         if len(cells) < 5:
             raise DataError(f"{pos.name} line {line}: expected frame, id, x, y, r[, edge]")
-        f, pid, x, y, r = (_float(pos, line, c) for c in cells[:5])
-        if int(f) != want:
+        where = f"{pos.name} line {line}"
+        f, pid = read_id(where, "frame", cells[0]), read_id(where, "id", cells[1])
+        x, y, r = (read_cell(where, c, t) for c, t in zip("xyr", cells[2:5], strict=True))
+        if f != want:
             continue
-        if int(pid) in ids or r <= 0:
-            raise DataError(f"{pos.name} line {line}: id {int(pid)} repeated or radius <= 0")
-        ids[int(pid)] = len(grains)
+        if pid in ids or r <= 0:
+            raise DataError(f"{where}: id {pid} repeated or radius <= 0")
+        ids[pid] = len(grains)
         grains.append((x, -y, r, density * math.pi * r * r))  # image y points down
     if not grains:
         raise DataError(f"{pos.name}: no particles in frame {want}")
@@ -191,21 +203,26 @@ def read_pegs2(
         cells = ln.replace(",", " ").split()
         if len(cells) < 3:
             raise DataError(f"{adj.name} line {k + 1}: expected frame, id1, id2, ...")
-        f, a, b = (int(_float(adj, k + 1, c)) for c in cells[:3])
+        where = f"{adj.name} line {k + 1}"
+        f, a, b = (
+            read_id(where, c, t) for c, t in zip(("frame", "id1", "id2"), cells[:3], strict=True)
+        )
         if f != want:
             continue
         if a not in ids or (b >= 0 and b not in ids):
-            raise DataError(f"{adj.name} line {k + 1}: particle {a} or {b} is not in frame {want}")
+            raise DataError(f"{where}: particle {a} or {b} is not in frame {want}")
+        if a == b:
+            raise DataError(f"{where}: particle {a} cannot touch itself")
         if b >= 0:
             key = (min(ids[a], ids[b]), max(ids[a], ids[b]))
         else:  # a wall: the nearest boundary the grain's earlier wall rows have not taken
             away = [abs(float(bd.distance(g[[ids[a]], :2])[0]) - g[ids[a], 2]) for bd in bounds]
             free = [b for b in np.argsort(away, kind="stable") if (ids[a], -1 - int(b)) not in seen]
             if not free:
-                raise DataError(f"{adj.name} line {k + 1}: particle {a} has more wall contacts "
+                raise DataError(f"{where}: particle {a} has more wall contacts "
                                 "than there are boundaries")  # fmt: skip
             key = (ids[a], -1 - int(free[0]))
-        if key not in seen and key[0] != key[1]:  # PeGS2 lists a contact from both grains
+        if key not in seen:  # PeGS2 lists a contact from both grains
             seen.add(key)
             pair.append(key)
     per_mu = [mu if j >= 0 else bounds[-1 - j].mu for _, j in pair]

@@ -19,7 +19,11 @@ The plain format is a folder of UTF-8 CSV files with a header row each:
 Grains with fewer than two contacts (rattlers, found again after each removal) are set aside,
 as the literature does, and reported.  Bad input is one line naming the file and the row: an
 unknown id, a duplicate or self contact, a non-finite number, a radius <= 0, two grains that
-overlap by more than :data:`OVERLAP_MAX` of the smaller radius.
+overlap by more than :data:`OVERLAP_MAX` of the smaller radius, or that ``contacts.csv``
+lists in contact but stand that far apart.  Rows are numbered by the file's lines (the header
+is row 1); a row of more or fewer cells than the header is refused, numbers follow the one
+number rule of the command line (:mod:`mumodel.numeric.number_rule`), and an id may be written
+as a decimal with no fractional part (``3.0``).
 
 Examples
 --------
@@ -47,6 +51,7 @@ from scipy.spatial import cKDTree
 from mumodel.numeric.errors import DataError, shown
 from mumodel.numeric.io import write_csv
 from mumodel.numeric.network.packing import Boundary, Network
+from mumodel.numeric.number_rule import NumberRuleError, read_number
 
 __all__ = [
     "GAP_DEFAULT",
@@ -54,12 +59,17 @@ __all__ = [
     "PLAIN_FILES",
     "Packing2D",
     "find_contacts",
+    "read_cell",
     "read_csv_files",
+    "read_id",
     "read_plain",
     "write_plain",
 ]
 
 Array = NDArray[np.float64]
+
+ID_MAX = 2**63 - 1
+"""Largest absolute value of a grain or boundary id (ids are stored as 64-bit integers)."""
 
 PLAIN_FILES = ("grains.csv", "boundaries.csv", "contacts.csv")
 """The files :func:`write_plain` writes."""
@@ -69,7 +79,8 @@ GAP_DEFAULT = 1e-3
 
 OVERLAP_MAX = 0.1
 """Largest overlap of two grains (or a grain and a boundary), in units of the smaller radius:
-soft-sphere DEM overlaps are a few per cent; more means the geometry is wrong."""
+soft-sphere DEM overlaps are a few per cent; more means the geometry is wrong.  The largest
+gap of a contact a file lists, too: bodies that far apart do not touch."""
 
 
 @dataclass(frozen=True)
@@ -81,37 +92,59 @@ class Packing2D:
     found_contacts: bool
 
 
-def _rows(path: Path, required: tuple[str, ...]) -> list[dict[str, str]]:
+def _rows(path: Path, required: tuple[str, ...]) -> list[tuple[int, dict[str, str]]]:
+    """The rows of a CSV file as ``(line, {column: cell})``; a row of more or fewer cells
+    than the header, a repeated column and a cell beyond :mod:`csv`'s field limit are
+    refused naming the line."""
+    out = []
     try:
-        with path.open(encoding="utf-8", newline="") as fh:
-            reader = csv.DictReader(fh)
-            fields = [f.strip() for f in reader.fieldnames or []]
-            missing = [c for c in required if c not in fields]
+        with path.open(encoding="utf-8-sig", newline="") as fh:  # -sig: a leading BOM is not a cell
+            reader = csv.reader(fh)
+            header = [f.strip() for f in next(reader, [])]
+            twice = sorted({f for f in header if header.count(f) > 1})
+            if twice:
+                raise DataError(f"{path.name}: column {twice[0]} is given twice")
+            missing = [c for c in required if c not in header]
             if missing:
                 raise DataError(f"{path.name}: missing column(s) {', '.join(missing)}")
-            return [
-                {k.strip(): (v or "").strip() for k, v in row.items() if k is not None}
-                for row in reader
-            ]
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DataError(f"{path}: cannot be read ({exc.__class__.__name__})") from None
+            for cells in reader:
+                if not cells:
+                    continue
+                if len(cells) != len(header):
+                    raise DataError(f"{path.name} row {reader.line_num}: {len(cells)} cells "
+                                    f"for {len(header)} columns")  # fmt: skip
+                out.append(
+                    (reader.line_num, dict(zip(header, (c.strip() for c in cells), strict=True)))
+                )
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise DataError(f"{path}: cannot be read ({exc.__class__.__name__}: {exc})") from None
+    return out
 
 
-def _num(path: Path, row: int, name: str, text: str) -> float:
+def read_cell(where: str, name: str, text: str) -> float:
+    """The number a data cell writes, by the one number rule; ``where`` names the file and
+    its row for the message (``grains.csv row 3``)."""
     try:
-        value = float(text)
-    except ValueError:
-        raise DataError(f"{path.name} row {row}: {name} is not a number (got {text!r})") from None
-    if not math.isfinite(value):
-        raise DataError(f"{path.name} row {row}: {name} must be finite (got {text!r})")
+        return float(read_number(text))
+    except NumberRuleError as exc:
+        raise DataError(f"{where}: {name} must {exc}") from None
+
+
+def read_id(where: str, name: str, text: str) -> int:
+    """An integer id: an integer literal within :data:`ID_MAX`, or a number with no
+    fractional part written as a decimal (software that writes every column as a float)
+    within 2**53, where a double holds every integer."""
+    try:
+        value = int(read_number(text, integer=True))
+    except NumberRuleError:
+        f = read_cell(where, name, text)
+        if f != math.floor(f) or abs(f) > 2**53:
+            raise DataError(f"{where}: {name} must be an integer (got {text.strip()!r})") from None
+        value = int(f)
+    if abs(value) > ID_MAX:
+        raise DataError(f"{where}: {name} must be an integer of at most {ID_MAX} in absolute "
+                        f"value (got {text.strip()!r})")  # fmt: skip
     return value
-
-
-def _int(path: Path, row: int, name: str, text: str) -> int:
-    value = _num(path, row, name, text)
-    if value != int(value):
-        raise DataError(f"{path.name} row {row}: {name} must be an integer (got {text!r})")
-    return int(value)
 
 
 def find_contacts(
@@ -135,7 +168,9 @@ def find_contacts(
     return sorted(pairs + walls, key=lambda p: (p[0], p[1] < 0, abs(p[1])))
 
 
-def _check_overlaps(net: Network, names: tuple[str, str]) -> None:
+def _check_overlaps(net: Network, names: tuple[str, str], listed: bool) -> None:
+    """Refuse a contact whose bodies overlap by more than :data:`OVERLAP_MAX` of the smaller
+    radius, or, for contacts a file lists (``listed``), stand that far apart."""
     i, j = net.pair[:, 0], net.pair[:, 1]
     for k in range(net.contacts):
         a, b = int(i[k]), int(j[k])
@@ -148,6 +183,12 @@ def _check_overlaps(net: Network, names: tuple[str, str]) -> None:
             overlap = net.radius[a] - float(bd.distance(net.xy[[a]])[0])
             small = net.radius[a]
             other = f"boundary {bd.name}"
+        if listed and -overlap > OVERLAP_MAX * small:
+            raise DataError(
+                f"{names[0]}: grain {int(net.ids[a])} and {other} are listed in contact but "
+                f"stand {-overlap:.3g} apart (more than {OVERLAP_MAX:g} of the smaller radius, "
+                f"{small:.3g}): check the geometry in {names[1]}"
+            )
         if overlap > OVERLAP_MAX * small:
             raise DataError(
                 f"{names[0]}: grain {int(net.ids[a])} and {other} overlap by {overlap:.3g} "
@@ -189,17 +230,18 @@ def read_boundaries(bp: Path) -> tuple[dict[int, int], tuple[Boundary, ...]]:
         raise DataError(f"{bp.parent}: {bp.name} is missing")
     bids: dict[int, int] = {}
     bounds: list[Boundary] = []
-    for row, r in enumerate(_rows(bp, ("id", "x", "y", "nx", "ny", "mu")), start=2):
-        bid = _int(bp, row, "id", r["id"])
+    for row, r in _rows(bp, ("id", "x", "y", "nx", "ny", "mu")):
+        at = f"{bp.name} row {row}"
+        bid = read_id(at, "id", r["id"])
         if bid >= 0 or bid in bids:
-            raise DataError(f"{bp.name} row {row}: id must be a new negative integer (got {bid})")
-        vals = [_num(bp, row, c, r[c]) for c in ("x", "y", "nx", "ny", "mu")]
-        load = _num(bp, row, "load", r["load"]) if r.get("load") else None
+            raise DataError(f"{at}: id must be a new negative integer (got {bid})")
+        vals = [read_cell(at, c, r[c]) for c in ("x", "y", "nx", "ny", "mu")]
+        load = read_cell(at, "load", r["load"]) if r.get("load") else None
         try:
             bd = Boundary((vals[0], vals[1]), (vals[2], vals[3]), vals[4], load,
                           r.get("name") or str(bid))  # fmt: skip
         except DataError as exc:
-            raise DataError(f"{bp.name} row {row}: {exc}") from None
+            raise DataError(f"{at}: {exc}") from None
         bids[bid] = len(bounds)
         bounds.append(bd)
     if not bounds:
@@ -225,7 +267,7 @@ def assemble(
         np.asarray(pair, dtype=np.intp).reshape(-1, 2), np.asarray(mu, dtype=np.float64),
         np.asarray(sense, dtype=np.intp), np.asarray(ids, dtype=np.intp),
     )  # fmt: skip
-    _check_overlaps(net, names)
+    _check_overlaps(net, names, not found)
     kept, rattlers = _without_rattlers(net)
     if kept.grains == 0:
         raise DataError(f"{names[1]}: every grain is a rattler (fewer than two contacts)")
@@ -276,16 +318,17 @@ def read_csv_files(
             raise DataError(f"{given.parent}: {given.name} {what}")
     ids: dict[int, int] = {}
     grains: list[tuple[float, float, float, float]] = []
-    for row, r in enumerate(_rows(gp, ("id", "x", "y", "r")), start=2):
-        gid = _int(gp, row, "id", r["id"])
+    for row, r in _rows(gp, ("id", "x", "y", "r")):
+        at = f"{gp.name} row {row}"
+        gid = read_id(at, "id", r["id"])
         if gid < 0 or gid in ids:
-            raise DataError(f"{gp.name} row {row}: id must be a new integer >= 0 (got {gid})")
-        x, y, rad = (_num(gp, row, c, r[c]) for c in ("x", "y", "r"))
+            raise DataError(f"{at}: id must be a new integer >= 0 (got {gid})")
+        x, y, rad = (read_cell(at, c, r[c]) for c in ("x", "y", "r"))
         if rad <= 0:
-            raise DataError(f"{gp.name} row {row}: r must be > 0 (got {shown(rad)})")
-        m = _num(gp, row, "mass", r["mass"]) if r.get("mass") else density * math.pi * rad**2
+            raise DataError(f"{at}: r must be > 0 (got {shown(rad)})")
+        m = read_cell(at, "mass", r["mass"]) if r.get("mass") else density * math.pi * rad**2
         if m <= 0:
-            raise DataError(f"{gp.name} row {row}: mass must be > 0 (got {shown(m)})")
+            raise DataError(f"{at}: mass must be > 0 (got {shown(m)})")
         ids[gid] = len(grains)
         grains.append((x, y, rad, m))
     if not grains:
@@ -303,28 +346,29 @@ def read_csv_files(
     else:
         cp = Path(contacts_csv)
         seen: set[tuple[int, int]] = set()
-        for row, r in enumerate(_rows(cp, ("i", "j")), start=2):
-            a, b = _int(cp, row, "i", r["i"]), _int(cp, row, "j", r["j"])
+        for row, r in _rows(cp, ("i", "j")):
+            at = f"{cp.name} row {row}"
+            a, b = read_id(at, "i", r["i"]), read_id(at, "j", r["j"])
             if a not in ids:
-                raise DataError(f"{cp.name} row {row}: i = {a} is not a grain id")
+                raise DataError(f"{at}: i = {a} is not a grain id")
             if (b >= 0 and b not in ids) or (b < 0 and b not in bids):
-                raise DataError(f"{cp.name} row {row}: j = {b} is not a grain or boundary id")
+                raise DataError(f"{at}: j = {b} is not a grain or boundary id")
             if a == b:
-                raise DataError(f"{cp.name} row {row}: a grain cannot touch itself ({a})")
+                raise DataError(f"{at}: a grain cannot touch itself ({a})")
             key = (min(a, b), max(a, b)) if b >= 0 else (a, b)
             if key in seen:
-                raise DataError(f"{cp.name} row {row}: contact {a},{b} is given twice")
+                raise DataError(f"{at}: contact {a},{b} is given twice")
             seen.add(key)
             j = ids[b] if b >= 0 else -1 - bids[b]
             pair.append((ids[a], j))
             default = mu if b >= 0 else btuple[bids[b]].mu
-            m_ = _num(cp, row, "mu", r["mu"]) if r.get("mu") else default
+            m_ = read_cell(at, "mu", r["mu"]) if r.get("mu") else default
             if m_ < 0:
-                raise DataError(f"{cp.name} row {row}: mu must be >= 0 (got {shown(m_)})")
+                raise DataError(f"{at}: mu must be >= 0 (got {shown(m_)})")
             per_mu.append(m_)
-            s = _int(cp, row, "sense", r["sense"]) if r.get("sense") else 0
+            s = read_id(at, "sense", r["sense"]) if r.get("sense") else 0
             if s not in (-1, 0, 1):
-                raise DataError(f"{cp.name} row {row}: sense must be 1, -1 or empty (got {s})")
+                raise DataError(f"{at}: sense must be 1, -1 or empty (got {s})")
             sense.append(s)
     source = "the geometry" if contacts_csv is None else Path(contacts_csv).name
     return assemble(g, list(ids), btuple, pair, per_mu, sense, found, (source, gp.name))

@@ -91,3 +91,42 @@ def test_an_unknown_atom_in_the_pairs_names_the_line(tmp_path: Path) -> None:
     (d / "pairs.dump").write_text("ITEM: ENTRIES c_p[1] c_p[2]\n12 99\n", encoding="utf-8")
     with pytest.raises(DataError, match=r"pairs\.dump line 2: atom 12 or 99 is unknown"):
         read_lammps(d)
+
+
+def test_a_dump_cut_short_is_refused_not_read_as_a_smaller_packing(tmp_path: Path) -> None:
+    d = _lammps(tmp_path / "lmp", False)
+    text = (d / "atoms.dump").read_text(encoding="utf-8")
+    (d / "atoms.dump").write_text(text[: text.rindex("\n12 ")], encoding="utf-8")
+    with pytest.raises(DataError, match=r"2 atoms rows where its header says 3 \(cut short\?\)"):
+        read_lammps(d)
+
+
+@pytest.mark.parametrize(
+    ("entries", "needle"),
+    [
+        ("12\n", "pairs.dump line 2: expected the ids of two atoms"),
+        ("12.5 10\n", "pairs.dump line 2: an atom id must be an integer (got '12.5')"),
+    ],
+)
+def test_a_bad_pairs_row_names_its_line(tmp_path: Path, entries: str, needle: str) -> None:
+    d = _lammps(tmp_path / "lmp", True)
+    (d / "pairs.dump").write_text("ITEM: ENTRIES c_p[1] c_p[2]\n" + entries, encoding="utf-8")
+    with pytest.raises(DataError) as info:
+        read_lammps(d)
+    assert needle in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("row", "needle"),
+    [
+        ("1,12,12,0,1\n", "Adjacency_list.txt line 9: particle 12 cannot touch itself"),
+        ("1,10.5,12,0,1\n", "Adjacency_list.txt line 9: id1 must be an integer (got '10.5')"),
+    ],
+)
+def test_a_bad_pegs2_contact_names_its_line(tmp_path: Path, row: str, needle: str) -> None:
+    d = _pegs2(tmp_path / "pegs")
+    with (d / "Adjacency_list.txt").open("a", encoding="utf-8") as fh:
+        fh.write(row)
+    with pytest.raises(DataError) as info:
+        read_pegs2(d)
+    assert needle in str(info.value)

@@ -58,18 +58,51 @@ def test_a_grain_on_a_rattler_is_a_rattler_too(tmp_path: Path) -> None:
         read_plain(_write(tmp_path / "r", grains))
 
 
+def test_a_spreadsheets_byte_order_mark_and_ids_written_as_decimals_are_read(
+    tmp_path: Path,
+) -> None:
+    grains = "\ufeffid,x,y,r\n0.0,-1.2,1,1\n1,1.2,1,1\n"  # Excel's UTF-8 with a BOM, a float id
+    p = read_plain(_write(tmp_path / "bom", grains))
+    assert p.network.ids.tolist() == [0, 1]
+    assert p.network.contacts == 4  # each on the floor and at its wall
+
+
 @pytest.mark.parametrize(
     ("grains", "contacts", "needle"),
     [
         ("id,x,y,r\n0,0,1,1\n0,2,1,1\n", None, "grains.csv row 3: id must be a new integer"),
-        ("id,x,y,r\n0,0,1,nan\n", None, "grains.csv row 2: r must be finite"),
+        ("id,x,y,r\n0,0,1,nan\n", None, "grains.csv row 2: r must be a finite number"),
         ("id,x,y,r\n0,0,1,-1\n", None, "grains.csv row 2: r must be > 0"),
         ("id,x,y,r\n0,0,1,1\n1,0.5,1,1\n", None, "grain 0 and grain 1 overlap by 1.5"),
         ("id,x,y,r\n0,0,1,1\n1,2,1,1\n", "i,j\n0,7\n", "contacts.csv row 2: j = 7 is not"),
         ("id,x,y,r\n0,0,1,1\n1,2,1,1\n", "i,j\n0,1\n1,0\n", "row 3: contact 1,0 is given twice"),
         ("id,x,y,r\n0,0,1,1\n1,2,1,1\n", "i,j\n0,0\n", "row 2: a grain cannot touch itself"),
+        # a listed contact between grains 1 apart (0.2 of the smaller radius)
+        (
+            "id,x,y,r\n0,-1.1,1,1\n1,1.1,1,1\n",
+            "i,j\n0,1\n0,-1\n1,-1\n",
+            "grain 0 and grain 1 are listed in contact but stand 0.2 apart",
+        ),
+        ("id,x,y,r\n0,0,1.5,1\n1,2,1,1\n", "i,j\n0,1\n0,-1\n1,-1\n", "grain 0 and boundary floor"),
         ("id,x,y\n0,0,1\n", None, "grains.csv: missing column(s) r"),
-        ("id,x,y,r\n0,0,1e999,1\n", None, "grains.csv row 2: y must be finite"),
+        ("id,x,y,r\n0,0,1e999,1\n", None, "grains.csv row 2: y must be a finite number"),
+        # the one number rule of the command line, in data cells too
+        ("id,x,y,r\n0,1_0,1,1\n", None, "grains.csv row 2: x must be a number (got '1_0')"),
+        ("id,x,y,r\n0,\uff15,1,1\n", None, "grains.csv row 2: x must be written with ASCII"),
+        ("id,x,y,r\n1.5,0,1,1\n", None, "grains.csv row 2: id must be an integer (got '1.5')"),
+        ("id,x,y,r\n9223372036854775808,0,1,1\n", None, "id must be an integer of at most"),
+        # a cell beyond the header is data the reader would drop: refused, as is a short row
+        ("id,x,y,r\n0,0,1,1,7\n", None, "grains.csv row 2: 5 cells for 4 columns"),
+        ("id,x,y,r\n0,0,1\n", None, "grains.csv row 2: 3 cells for 4 columns"),
+        ("id,x,x,r\n0,0,1,1\n", None, "grains.csv: column x is given twice"),
+        # rows are numbered by the file's lines, blank lines counted
+        ("id,x,y,r\n\n0,0,1,1\n0,2,1,1\n", None, "grains.csv row 4: id must be a new integer"),
+        pytest.param(
+            "id,x,y,r\n0," + "1" * 200_000 + ",1,1\n",
+            None,
+            "field larger than field limit",
+            id="a cell beyond the csv field limit",
+        ),
         # squared distances would overflow (a traceback from the contact search)
         ("id,x,y,r\n0,1e300,1,1\n", None, "grain 0: x, y and r must be finite and at most 1e+100"),
         (
