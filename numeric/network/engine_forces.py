@@ -21,8 +21,6 @@ Examples
 
 from __future__ import annotations
 
-import csv
-import math
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -30,9 +28,11 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import DataError
+from mumodel.numeric.errors import DataError, shown
 from mumodel.numeric.io import write_csv
+from mumodel.numeric.limits import FORCE_MAX
 from mumodel.numeric.network.packing import Network
+from mumodel.numeric.network.plain import read_cell, read_id, read_rows
 
 __all__ = ["ENGINE_FORCES", "engine_forces", "write_engine_forces"]
 
@@ -63,25 +63,28 @@ def engine_forces(folder: str | os.PathLike[str], net: Network) -> NDArray[np.fl
     Raises
     ------
     DataError
-        A row is not a number, or a contact of ``net`` has no row.
+        A row is bad (the message names it: a number against the number rule, a normal
+        force in tension or beyond :data:`~mumodel.numeric.limits.FORCE_MAX`), or a contact
+        of ``net`` has no row.
     """
     path = Path(folder) / ENGINE_FORCES
     if not path.is_file():
         return None
     found: dict[tuple[int, int], tuple[float, float]] = {}
-    try:
-        with path.open(encoding="utf-8", newline="") as fh:
-            for row, r in enumerate(csv.DictReader(fh), start=2):
-                try:
-                    key = (int(r["i"]), int(r["j"]))
-                    value = (float(r["N"]), float(r["T"]))
-                except (KeyError, TypeError, ValueError):
-                    raise DataError(f"{path.name} row {row}: i, j, N, T must be numbers") from None
-                if not all(math.isfinite(v) for v in value):
-                    raise DataError(f"{path.name} row {row}: N and T must be finite")
-                found[key] = value
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DataError(f"{path}: cannot be read ({exc.__class__.__name__})") from None
+    for row, r in read_rows(path, ("i", "j", "N", "T")):
+        at = f"{path.name} row {row}"
+        key = (read_id(at, "i", r["i"]), read_id(at, "j", r["j"]))
+        normal, tangential = read_cell(at, "N", r["N"]), read_cell(at, "T", r["T"])
+        if not 0 <= normal <= FORCE_MAX:
+            what = "a contact in tension" if normal < 0 else "beyond the largest force"
+            raise DataError(
+                f"{at}: N must lie in [0, {FORCE_MAX:g}] g (got {shown(normal)}: {what})"
+            )
+        if not abs(tangential) <= FORCE_MAX:
+            raise DataError(f"{at}: |T| must be at most {FORCE_MAX:g} g (got {shown(tangential)})")
+        if key in found:
+            raise DataError(f"{at}: contact {key[0]},{key[1]} is given twice")
+        found[key] = (normal, tangential)
     x = np.zeros(2 * net.contacts)
     for k in range(net.contacts):
         key = _key(net, k)

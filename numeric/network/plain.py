@@ -63,6 +63,7 @@ __all__ = [
     "read_csv_files",
     "read_id",
     "read_plain",
+    "read_rows",
     "write_plain",
 ]
 
@@ -92,7 +93,7 @@ class Packing2D:
     found_contacts: bool
 
 
-def _rows(path: Path, required: tuple[str, ...]) -> list[tuple[int, dict[str, str]]]:
+def read_rows(path: Path, required: tuple[str, ...]) -> list[tuple[int, dict[str, str]]]:
     """The rows of a CSV file as ``(line, {column: cell})``; a row of more or fewer cells
     than the header, a repeated column and a cell beyond :mod:`csv`'s field limit are
     refused naming the line."""
@@ -230,7 +231,7 @@ def read_boundaries(bp: Path) -> tuple[dict[int, int], tuple[Boundary, ...]]:
         raise DataError(f"{bp.parent}: {bp.name} is missing")
     bids: dict[int, int] = {}
     bounds: list[Boundary] = []
-    for row, r in _rows(bp, ("id", "x", "y", "nx", "ny", "mu")):
+    for row, r in read_rows(bp, ("id", "x", "y", "nx", "ny", "mu")):
         at = f"{bp.name} row {row}"
         bid = read_id(at, "id", r["id"])
         if bid >= 0 or bid in bids:
@@ -318,7 +319,7 @@ def read_csv_files(
             raise DataError(f"{given.parent}: {given.name} {what}")
     ids: dict[int, int] = {}
     grains: list[tuple[float, float, float, float]] = []
-    for row, r in _rows(gp, ("id", "x", "y", "r")):
+    for row, r in read_rows(gp, ("id", "x", "y", "r")):
         at = f"{gp.name} row {row}"
         gid = read_id(at, "id", r["id"])
         if gid < 0 or gid in ids:
@@ -346,7 +347,7 @@ def read_csv_files(
     else:
         cp = Path(contacts_csv)
         seen: set[tuple[int, int]] = set()
-        for row, r in _rows(cp, ("i", "j")):
+        for row, r in read_rows(cp, ("i", "j")):
             at = f"{cp.name} row {row}"
             a, b = read_id(at, "i", r["i"]), read_id(at, "j", r["j"])
             if a not in ids:

@@ -131,3 +131,34 @@ def test_draw_without_engine_forces_needs_a_witness(
     assert "has no engine_forces.csv" in err
     code, _, err = run(capsys, "network", "draw", str(bare), "--out", str(tmp_path / "m.png"))
     assert code == 0, err  # the default without the file: the floor load's minimum
+
+
+@pytest.mark.parametrize(
+    ("cell", "needle"),
+    [
+        (
+            "-1",
+            "engine_forces.csv row 2: N must lie in [0, 1e+300] g (got -1: a contact in tension)",
+        ),
+        ("1e301", "N must lie in [0, 1e+300] g (got 1e+301: beyond the largest force)"),
+        ("1_0", "engine_forces.csv row 2: N must be a number (got '1_0')"),
+    ],
+)
+def test_a_bad_engine_force_is_refused_naming_its_row(
+    capsys: pytest.CaptureFixture[str], packing: Path, tmp_path: Path, cell: str, needle: str
+) -> None:
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    for name in ("grains.csv", "boundaries.csv", "contacts.csv", "engine_forces.csv"):
+        (bad / name).write_bytes((packing / name).read_bytes())
+    with (bad / "engine_forces.csv").open(encoding="utf-8", newline="") as fh:
+        rows = list(csv.reader(fh))
+    rows[1][rows[0].index("N")] = cell
+    with (bad / "engine_forces.csv").open("w", encoding="utf-8", newline="") as fh:
+        csv.writer(fh).writerows(rows)
+    code, out, err = run(capsys, "network", "draw", str(bad), "--out", str(tmp_path / "b.png"))
+    assert out == ""
+    assert code == 2
+    assert needle in err
+    assert err.count("\n") == 1
+    assert not (tmp_path / "b.png").exists()
