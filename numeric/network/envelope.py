@@ -396,6 +396,8 @@ def _sweep(
                 hi.append(value)
                 smax.append(status)
                 wmax.append(forces)
+        if hi[-1] < lo[-1]:  # a fixed quantity, its two programmes apart by rounding
+            lo[-1], hi[-1], wmin[-1], wmax[-1] = hi[-1], lo[-1], wmax[-1], wmin[-1]
         if progress is not None:
             progress(1)
     shape = (len(quantities), sys_.size)

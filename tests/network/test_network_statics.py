@@ -18,6 +18,7 @@ from mumodel.numeric.network.envelope import (
     network_envelope,
 )
 from mumodel.numeric.network.packing import Boundary, Network
+from mumodel.numeric.network.pour import PourSpec, pour
 from mumodel.numeric.network.statics import network_system
 from mumodel.numeric.network.zigzag import zigzag_network, zigzag_rolling
 
@@ -308,3 +309,17 @@ def test_a_packing_too_light_for_its_pistons_is_refused_in_one_line() -> None:
 def test_a_grain_lighter_than_the_programmes_resolve_is_refused() -> None:
     with pytest.raises(DataError, match=r"grain 0: mass must lie in \[1e-300, 1e\+300\] g"):
         _disk_under_a_piston(1e-320, 0.0)
+
+
+def test_a_fixed_quantitys_minimum_is_not_above_its_maximum() -> None:
+    # frictionless grains fix every force; the two programmes of a quantity then agree to
+    # rounding, and several of this pour's came back with the minimum an ulp above the maximum
+    net = pour(PourSpec(grains=20, width=4.0, mu=0.0, load=0.01, seed=3)).network
+    qs = [contact_normal(net, k) for k in range(net.contacts)]
+    env = network_envelope(network_system(net), qs)
+    assert np.all(env.lower <= env.upper)
+    assert np.all(env.upper - env.lower <= 1e-12 * net.load())
+    for q, lo, hi, w_lo, w_hi in zip(qs, env.lower, env.upper, env.witness_min,
+                                     env.witness_max, strict=True):  # fmt: skip
+        assert q.cost @ w_lo[: q.cost.size] == pytest.approx(lo, rel=1e-12)
+        assert q.cost @ w_hi[: q.cost.size] == pytest.approx(hi, rel=1e-12)
