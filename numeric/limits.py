@@ -258,10 +258,14 @@ class Interval:
         return f"{text} {self.unit}" if self.unit else text
 
     def __contains__(self, value: object) -> bool:
+        if isinstance(value, bool):
+            return False
         try:
             x = _as_float(value)
         except (TypeError, ValueError):
             return False
+        if self.integer and not (math.isfinite(x) and x == math.floor(x)):
+            return False  # 2.5 workers
         # plain comparisons: a data file checks a million values one by one, and an array of
         # one for each (first_outside) took five times as long
         low = x > self.lo if self.lo_open else x >= self.lo
@@ -278,8 +282,9 @@ class Interval:
     def check(self, name: str, value: object, where: str = "") -> float:
         """``value`` as a float if it lies in the interval, else a :class:`ParameterError`
         naming ``name`` (and ``where``, e.g. the grain)."""
-        if isinstance(value, bool) or value not in self:
-            raise ParameterError(f"{name} must lie in {self} (got {shown(value)}{where})")
+        if value not in self:
+            got = repr(value) if isinstance(value, bool) else shown(value)
+            raise ParameterError(f"{name} must lie in {self} (got {got}{where})")
         return _as_float(value)
 
 

@@ -47,6 +47,7 @@ from scipy.sparse import bmat, csr_matrix, diags, hstack, identity, vstack
 from mumodel.numeric.envelope import CAP_FACTOR, finite_or_none
 from mumodel.numeric.envelope_lp import TOLERANCE, Checker, Programmes, extreme
 from mumodel.numeric.errors import InadmissibleError
+from mumodel.numeric.limits import RANGES
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.statics import NetworkSystem, network_system
 from mumodel.numeric.pool import MAX_WORKERS, process_pool, result, run
@@ -312,12 +313,15 @@ def network_envelope(
     ------
     InadmissibleError
         No force configuration holds the packing under its load.
+    ParameterError
+        ``workers`` is not an integer from 1 to :data:`~mumodel.numeric.limits.WORKERS_MAX`.
     """
+    workers = int(RANGES["sample"]["workers"].check("workers", workers))
     qs = list(quantities)
     blocks = _split(qs, BLOCKS)
     if len(blocks) <= 1:
         return _sweep(sys_, qs, progress)
-    groups = _split(blocks, max(1, int(workers)))
+    groups = _split(blocks, workers)
     with contextlib.ExitStack() as stack:
         if len(groups) > 1 and executor is None:
             executor = stack.enter_context(process_pool(len(groups) - 1))

@@ -36,7 +36,6 @@ Examples
 
 from __future__ import annotations
 
-import math
 import os
 from pathlib import Path
 
@@ -47,6 +46,8 @@ from mumodel.numeric.network.plain import (
     GAP_DEFAULT,
     Packing2D,
     assemble,
+    check_options,
+    disk_mass,
     find_contacts,
     read_boundaries,
     read_cell,
@@ -97,6 +98,7 @@ def read_lammps(
     gap: float = GAP_DEFAULT,
 ) -> Packing2D:  # fmt: skip
     """The packing of a LAMMPS/LIGGGHTS 2D run (see the module docstring)."""
+    check_options(mu, density, gap)
     root = Path(folder)
     ap, pp = root / "atoms.dump", root / "pairs.dump"
     if not ap.is_file():
@@ -123,7 +125,7 @@ def read_lammps(
         m = (
             read_cell(where, "mass", cells[at["mass"]])
             if "mass" in at
-            else density * math.pi * r**2
+            else disk_mass(where, density, r)
         )
         if "z" in at:
             zs.append(read_cell(where, "z", cells[at["z"]]))
@@ -167,6 +169,7 @@ def read_pegs2(
     frame: int | None = None,
 ) -> Packing2D:  # fmt: skip
     """One frame of PeGS2 output (see the module docstring)."""
+    check_options(mu, density, GAP_DEFAULT)
     root = Path(folder)
     pos, adj = root / "particle_positions.txt", root / "Adjacency_list.txt"
     for p in (pos, adj):
@@ -191,7 +194,7 @@ def read_pegs2(
         if pid in ids or r <= 0:
             raise DataError(f"{where}: id {pid} repeated or radius <= 0")
         ids[pid] = len(grains)
-        grains.append((x, -y, r, density * math.pi * r * r))  # image y points down
+        grains.append((x, -y, r, disk_mass(where, density, r)))  # image y points down
     if not grains:
         raise DataError(f"{pos.name}: no particles in frame {want}")
     g = np.asarray(grains)

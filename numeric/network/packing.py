@@ -73,8 +73,11 @@ class Boundary:
                 f"boundary {self.name or '?'}: the point must lie within {NETWORK_LENGTH_MAX:g} "
                 "of the origin in each coordinate"
             )
-        if not (math.isfinite(self.mu) and self.mu >= 0):
-            raise DataError(f"boundary {self.name or '?'}: mu must be a finite number >= 0")
+        mu = RANGES["network"]["mu"]  # the range of --mu
+        if mu.first_outside(np.array([self.mu], dtype=np.float64)) is not None:
+            raise DataError(
+                f"boundary {self.name or '?'}: mu must lie in {mu} (got {shown(self.mu)})"
+            )
         if self.load is not None and not (math.isfinite(self.load) and self.load >= 0):
             raise DataError(f"boundary {self.name or '?'}: load must be a finite number >= 0")
 
@@ -136,7 +139,11 @@ class Network:
         k = mu.first_outside(self.mu)
         if k is not None:
             i, j = (int(v) for v in self.pair[k])
-            other = f"boundary {-1 - j}" if j < 0 else f"grain {int(self.ids[j])}"
+            other = (
+                f"boundary {self.boundaries[-1 - j].name or j}"
+                if j < 0
+                else f"grain {int(self.ids[j])}"
+            )
             raise DataError(
                 f"the contact of grain {int(self.ids[i])} and {other}: mu must lie in {mu} "
                 f"(got {shown(float(self.mu[k]))})"

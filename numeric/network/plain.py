@@ -50,6 +50,7 @@ from scipy.spatial import cKDTree
 
 from mumodel.numeric.errors import DataError, shown
 from mumodel.numeric.io import write_csv
+from mumodel.numeric.limits import FORCE_MAX, NETWORK_MASS_MIN, RANGES
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.number_rule import NumberRuleError, read_number
 
@@ -58,6 +59,8 @@ __all__ = [
     "OVERLAP_MAX",
     "PLAIN_FILES",
     "Packing2D",
+    "check_options",
+    "disk_mass",
     "find_contacts",
     "read_cell",
     "read_csv_files",
@@ -146,6 +149,26 @@ def read_id(where: str, name: str, text: str) -> int:
         raise DataError(f"{where}: {name} must be an integer of at most {ID_MAX} in absolute "
                         f"value (got {text.strip()!r})")  # fmt: skip
     return value
+
+
+def check_options(mu: float, density: float, gap: float) -> None:
+    """Refuse a reader's ``mu``, ``density`` or ``gap`` outside the ranges of the network
+    commands' options (:data:`~mumodel.numeric.limits.RANGES`), naming it."""
+    table = RANGES["network"]
+    for name, value in (("mu", mu), ("density", density), ("gap", gap)):
+        table[name].check(name, value)
+
+
+def disk_mass(where: str, density: float, r: float) -> float:
+    """``density`` times the area of a disk of radius ``r``: a grain's mass where the file
+    gives none, refused naming ``density`` outside the masses a packing takes."""
+    m = density * math.pi * r**2
+    if not NETWORK_MASS_MIN <= m <= FORCE_MAX:
+        raise DataError(
+            f"{where}: density times the disk's area, {shown(m)} g, lies outside "
+            f"[{NETWORK_MASS_MIN:g}, {FORCE_MAX:g}] g: give a mass or change density"
+        )
+    return m
 
 
 def find_contacts(
@@ -312,6 +335,7 @@ def read_csv_files(
     DataError
         A file is missing or unreadable, or a row is bad (the message names it).
     """
+    check_options(mu, density, gap)
     gp, bp = Path(grains_csv), Path(boundaries_csv)
     for given in (gp, bp, None if contacts_csv is None else Path(contacts_csv)):
         if given is not None and not given.is_file():
@@ -327,7 +351,7 @@ def read_csv_files(
         x, y, rad = (read_cell(at, c, r[c]) for c in ("x", "y", "r"))
         if rad <= 0:
             raise DataError(f"{at}: r must be > 0 (got {shown(rad)})")
-        m = read_cell(at, "mass", r["mass"]) if r.get("mass") else density * math.pi * rad**2
+        m = read_cell(at, "mass", r["mass"]) if r.get("mass") else disk_mass(at, density, rad)
         if m <= 0:
             raise DataError(f"{at}: mass must be > 0 (got {shown(m)})")
         ids[gid] = len(grains)

@@ -272,6 +272,8 @@ def capped_chart(
 
     Raises
     ------
+    InadmissibleError
+        No admissible configuration, or none with every force at most the cap.
     ParameterError
         Unbounded without a cap (the flat measure has no normalisation), or a cap that is
         not a finite number > 0 or is more than :data:`~mumodel.numeric.envelope.CAP_FACTOR`
@@ -301,5 +303,11 @@ def capped_chart(
         bounded = False
     if force_cap is not None:
         poly = make(force_cap)
-        ch = chart(poly)
+        try:
+            ch = chart(poly)
+        except InadmissibleError:  # admissible forces exist (above), none below the cap
+            raise InadmissibleError(
+                f"no admissible configuration has every force at most {cap} = "
+                f"{shown(force_cap)} g (the load is {load:.6g} g): raise {cap}"
+            ) from None
     return poly, ch, bounded

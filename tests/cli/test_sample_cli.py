@@ -204,3 +204,17 @@ def test_a_samples_file_in_a_folder_that_takes_no_files_is_refused_before_sampli
     assert (code, out) == (74, "")
     assert err.startswith("mumodel: error: --save-samples /proc/mumodel-draws.npz: cannot write")
     assert err.count("\n") == 1
+
+
+def test_a_force_cap_below_every_admissible_configuration_names_the_cap(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # two grains of 1 g under 100 g: the bottom contact carries more than 1e-3 g whatever
+    # the friction
+    code, out, err = run(capsys, "sample", "--grains", "2", "--force-cap", "1e-3")
+    assert code == 2
+    assert out == ""
+    assert err.strip() == (
+        "mumodel: error: no admissible configuration has every force at most --force-cap = 0.001 g "
+        "(the load is 100.8 g): raise --force-cap"
+    )

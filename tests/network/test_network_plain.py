@@ -119,3 +119,19 @@ def test_a_bad_row_is_one_line_naming_it(
         read_plain(_write(tmp_path / "b", grains, contacts=contacts))
     assert needle in str(info.value)
     assert "\n" not in str(info.value)
+
+
+def test_a_boundarys_friction_beyond_the_range_of_mu_names_its_row(tmp_path: Path) -> None:
+    bounds = _BOUNDS.replace("-1,0,0,0,1,0.5,,floor", "-1,0,0,0,1,500,,floor")
+    with pytest.raises(DataError) as info:
+        read_plain(_write(tmp_path / "b", "id,x,y,r\n0,-1.2,1,1\n1,1.2,1,1\n", bounds))
+    assert (
+        str(info.value) == "boundaries.csv row 2: boundary floor: mu must lie in [0, 100] (got 500)"
+    )
+
+
+@pytest.mark.parametrize("density", [1e300, 1e-320])
+def test_a_density_that_gives_a_mass_out_of_range_is_named(tmp_path: Path, density: float) -> None:
+    with pytest.raises(DataError, match=r"grains.csv row 2: density times the disk's area") as info:
+        read_plain(_write(tmp_path / "d", "id,x,y,r\n0,-1.2,1,1\n1,1.2,1,1\n"), density=density)
+    assert str(info.value).endswith("give a mass or change density")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -138,3 +139,29 @@ def test_when_the_floor_load_and_f_are_fixed_the_run_waits_for_the_forces(pyrami
     assert fixed["floor load"] == pytest.approx(3.0, abs=1e-9)
     assert run.names
     assert all(n.startswith(("N ", "T ")) for n in run.names)
+
+
+@pytest.mark.parametrize(
+    ("options", "needle"),
+    [
+        ({"gap": math.nan}, "gap must lie in [0, 1] mean radii (got nan)"),
+        ({"gap": -1.0}, "gap must lie in [0, 1] mean radii (got -1)"),
+        ({"mu": -1.0}, "mu must lie in [0, 100] (got -1)"),
+        ({"density": 0.0}, "density must lie in (0, 1e+300] g per unit area (got 0)"),
+    ],
+)
+def test_a_study_refuses_reading_options_outside_the_commands_ranges(
+    tmp_path: Path, options: dict[str, float], needle: str
+) -> None:
+    with pytest.raises(ParameterError) as info:
+        PackingStudy.from_folder(write_pyramid(tmp_path), **options)
+    assert str(info.value) == needle
+
+
+@pytest.mark.parametrize("workers", [0, 100, 2.5, True])
+def test_a_study_refuses_a_number_of_workers_outside_one_to_eight(
+    tmp_path: Path, workers: object
+) -> None:
+    study = PackingStudy.from_folder(write_pyramid(tmp_path))
+    with pytest.raises(ParameterError, match=r"workers must lie in 1 to 8 \(got "):
+        study.envelope(which="floor", workers=workers)  # type: ignore[arg-type]
