@@ -171,6 +171,7 @@ def _summary(pk: Any, torque: bool, rolling: float | None) -> dict[str, Any]:
         "grain_contacts": int((net.pair[:, 1] >= 0).sum()),
         "boundary_contacts": per_boundary,
         "rattlers": list(pk.rattlers),
+        "rattler_weight": pk.rattler_weight,
         "contacts_found_from_geometry": pk.found_contacts,
         "moment_balance": torque,
         "rolling_resistance": rolling,
@@ -181,6 +182,11 @@ def _summary(pk: Any, torque: bool, rolling: float | None) -> dict[str, Any]:
         "load": net.load(),
         "units": "forces and masses in g",
     }
+
+
+def _aside(pk: Any) -> str:
+    """The rattlers' weight, for a header: it is in none of the loads below."""
+    return f" (their {pk.rattler_weight:.6g} g not in the loads)" if pk.rattlers else ""
 
 
 def run_info(args: argparse.Namespace) -> int:
@@ -209,7 +215,8 @@ def run_envelope(args: argparse.Namespace) -> int:
     rows = [[r["quantity"], r["min"], r["max"], r["status_min"], r["status_max"]] for r in out]
     header = (
         f"# {net.grains} grains, {net.contacts} contacts, rattlers set aside: "
-        f"{len(pk.rattlers)}; {'with' if args.torque else 'without'} the moment balance; "
+        f"{len(pk.rattlers)}{_aside(pk)}; "
+        f"{'with' if args.torque else 'without'} the moment balance; "
         + ("" if args.rolling is None else f"rolling resistance {args.rolling:g}; ")
         + "forces in g"
     )
@@ -297,7 +304,8 @@ def run_sample(args: argparse.Namespace) -> int:
     rows = [[r[c] for c in cols] for r in waited]
     fixed = "".join(f"; fixed: {n} = {v:.10g}" for n, v in run.fixed)
     header = (
-        f"# force network ensemble of {net.grains} grains, {net.contacts} contacts: flat "
+        f"# force network ensemble of {net.grains} grains, {net.contacts} contacts"
+        f"{f', rattlers set aside: {len(pk.rattlers)}' if pk.rattlers else ''}{_aside(pk)}: flat "
         f"measure on a polytope of dimension {npol.chart.dimension}; {spec.chains} chains x "
         f"{run.draws.shape[1]} draws"
         f"{'' if npol.chart.frame.rounded else ' (unrounded: PolyRound did not converge)'}; "

@@ -89,11 +89,16 @@ gap of a contact a file lists, too: bodies that far apart do not touch."""
 
 @dataclass(frozen=True)
 class Packing2D:
-    """A packing read from files: its network (rattlers set aside) and what was set aside."""
+    """A packing read from files: its network (rattlers set aside) and what was set aside.
+
+    ``rattler_weight`` is the set-aside grains' weight (g): it is in no load the statics of
+    ``network`` computes (a floor load falls short of the file's total weight by it).
+    """
 
     network: Network
     rattlers: tuple[int, ...]
     found_contacts: bool
+    rattler_weight: float = 0.0
 
 
 def read_rows(path: Path, required: tuple[str, ...]) -> list[tuple[int, dict[str, str]]]:
@@ -295,7 +300,8 @@ def assemble(
     kept, rattlers = _without_rattlers(net)
     if kept.grains == 0:
         raise DataError(f"{names[1]}: every grain is a rattler (fewer than two contacts)")
-    return Packing2D(kept, rattlers, found)
+    aside = float(net.mass[np.isin(net.ids, rattlers)].sum())
+    return Packing2D(kept, rattlers, found, aside)
 
 
 def read_plain(

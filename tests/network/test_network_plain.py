@@ -49,6 +49,7 @@ def test_contacts_come_from_the_geometry_and_rattlers_are_set_aside(tmp_path: Pa
     assert names == ["10-12", "10-floor", "10-left", "11-12", "11-floor", "11-right"]
     assert pk.network.mu.tolist() == [0.3, 0.5, 0.0, 0.3, 0.5, 0.0]
     assert pk.network.mass == pytest.approx([math.pi] * 3)  # density 1 times the area
+    assert pk.rattler_weight == pytest.approx(math.pi * 0.5**2)  # the floating disk's area
 
 
 def test_a_grain_on_a_rattler_is_a_rattler_too(tmp_path: Path) -> None:
