@@ -122,10 +122,22 @@ def _observables(sys_: NetworkSystem) -> Callable[[Array], tuple[Array, list[str
     return observe
 
 
+FLAT = 1e-9
+"""A linear quantity whose gradient along the polytope's affine hull is below this fraction of
+its norm is fixed by the balances (what is left is rounding in the chart's basis)."""
+
+
+def _moving(chart: Chart, c: Array) -> NDArray[np.bool_]:
+    """Which of the linear quantities ``c @ x`` (rows of ``c``) vary over the polytope: decided
+    by the chart, so the scale of the forces and the draws at hand do not enter."""
+    along = np.linalg.norm(c @ chart.basis, axis=1)
+    return np.asarray(along > FLAT * np.linalg.norm(c, axis=1))
+
+
 def _varying(q: Array) -> NDArray[np.bool_]:
-    """Quantities that take more than one value over the draws (the others have no R-hat)."""
+    """Quantities that take more than one value over the draws."""
     flat = q.reshape(q.shape[0], -1)
-    return np.asarray(np.ptp(flat, axis=1) > 1e-12 * np.maximum(1.0, np.abs(flat).max(axis=1)))
+    return np.asarray(np.ptp(flat, axis=1) > 0)
 
 
 @dataclass(frozen=True)
@@ -142,7 +154,9 @@ class NetworkRun:
     summary : Summary
         Their statistics, in the order of ``names``.
     fixed : tuple of (str, float)
-        The quantities that do not vary over the polytope, with their value.
+        The quantities that take one value, with it: fixed by the balances (decided by the
+        chart for the linear ones), or an f-bin fraction marked ``(in every draw)`` that no
+        draw changed.
     contacts : Summary or None
         Every varying contact's normal force (``contact_index`` says which).
     contact_index : ndarray of int
@@ -189,29 +203,47 @@ def sample_network(
     unknowns = [f"{part} {net.contact_name(k)}" for part in ("N", "T", "K")
                 for k in range(net.contacts)][: npol.system.size]  # fmt: skip
 
+    size, contacts = npol.system.size, net.contacts
+    forces = _moving(npol.chart, np.eye(size))
+    floor = np.zeros((1, size))
+    floor[0, net.boundary_contacts(floor_boundary(net))] = 1.0
+    floor_moves = bool(_moving(npol.chart, floor)[0])
+    grain = np.flatnonzero(net.pair[:, 1] >= 0)
+    # f = N / <N> over the grain contacts: one value when there is at most one of them or
+    # none of their normal forces varies; else the bins a run sees vary, or stay as drawn
+    f_fixed = grain.size <= 1 or not forces[grain].any()
+
+    def waited(q: Array) -> NDArray[np.bool_]:
+        keep = np.zeros(q.shape[0], dtype=bool)
+        keep[0] = floor_moves
+        if not f_fixed:
+            keep[1:] = _varying(q[1:])
+        return keep
+
     def reported(x: Array) -> Array:
         q, _ = observe(x)
-        keep = _varying(q)
+        keep = waited(q)
         if keep.any():
             return q[keep]
         # the floor load and the f-distribution are fixed by the balances (frictionless
         # walls, say): the run waits for the forces that vary instead
-        y = np.moveaxis(x, -1, 0)
-        return y[_varying(y)]
+        return np.moveaxis(x, -1, 0)[forces]
 
     out = run_chains(npol.chart, npol.load, spec, reported, "this packing", progress, executor)
     q, names = observe(out.draws)
-    keep = _varying(q)
+    keep = waited(q)
     summary = out.summary
-    fixed = tuple((names[k], float(q[k].flat[0])) for k in np.flatnonzero(~keep))
+    fixed = tuple(
+        (names[k] + ("" if k == 0 or f_fixed else " (in every draw)"), float(q[k].flat[0]))
+        for k in np.flatnonzero(~keep)
+    )
     if not keep.any():
-        y = np.moveaxis(out.draws, -1, 0)
-        names = [unknowns[k] for k in np.flatnonzero(_varying(y))]
+        names = [unknowns[k] for k in np.flatnonzero(forces)]
         keep = np.ones(len(names), dtype=bool)
-    N = np.moveaxis(out.draws[..., : npol.system.network.contacts], -1, 0)
-    vary = np.flatnonzero(_varying(N))
-    contacts = summarise(N[vary]) if vary.size else None
+    N = np.moveaxis(out.draws[..., :contacts], -1, 0)
+    vary = np.flatnonzero(forces[:contacts])
+    contacts_summary = summarise(N[vary]) if vary.size else None
     return NetworkRun(
         npol, spec, out.draws, tuple(names[k] for k in np.flatnonzero(keep)), summary, fixed,
-        contacts, vary, out.thin, out.warm_up, out.steps, out.target_met, out.memory_capped,
+        contacts_summary, vary, out.thin, out.warm_up, out.steps, out.target_met, out.memory_capped,
     )  # fmt: skip

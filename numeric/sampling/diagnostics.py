@@ -96,11 +96,11 @@ def summarise(draws: Array) -> Summary:
     from arviz_stats.base import array_stats  # type: ignore[attr-defined]
 
     st = array_stats
-    pooled = draws.reshape(draws.shape[0], -1)
     if draws.shape[0] == 0:
         none = np.zeros(0)
         return Summary(none, none, none, none, np.zeros((len(LEVELS), 0)),
                        np.zeros((len(LEVELS), 0)), none, none, none)  # fmt: skip
+    pooled = draws.reshape(draws.shape[0], -1)
     # every quantity in units of a power of two near its largest draw: exact (the results
     # are the same bits), and squares of forces near 1e300 or 1e-300 g neither overflow nor
     # underflow

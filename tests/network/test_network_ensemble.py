@@ -57,3 +57,20 @@ def test_every_draw_is_admissible_and_the_floor_load_inside_its_envelope() -> No
         "fraction of f in [1, 1.5)",
         "fraction of f >= 1.5",
     ]
+
+
+def test_the_ensemble_does_not_depend_on_the_unit_of_mass() -> None:
+    # a disk in a corner, with friction at both: its floor load varies over the polytope
+    # (from 0.8 to 4/3 of its weight) whatever the weight is in g
+    floor = Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name="floor")
+    wall = Boundary((0.0, 0.0), (1.0, 0.0), 0.5, name="left")
+    runs = []
+    for mass in (1.0, 1e-15, 1e-250):
+        net = Network.build([(1.0, 1.0, 1.0, mass)], [floor, wall], [(0, -1), (0, -2)])
+        npol = network_polytope(network_system(net))
+        runs.append((mass, sample_network(npol, RunSpec(chains=4, samples=100, seed=5))))
+    one = runs[0][1]
+    for mass, run in runs:
+        assert run.names == ("floor load",)
+        assert run.fixed == ()
+        np.testing.assert_allclose(run.draws / mass, one.draws, rtol=1e-9, atol=1e-12)

@@ -8,7 +8,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from mumodel.numeric.sampling.diagnostics import summarise
+from mumodel.numeric.sampling.diagnostics import LEVELS, summarise
 from mumodel.numeric.sampling.report import neighbour_correlation
 
 
@@ -31,3 +31,10 @@ def test_the_summary_of_scaled_draws_is_the_scaled_summary_bit_for_bit(power: in
 def test_neighbour_correlation_does_not_overflow_at_forces_near_1e300() -> None:
     pooled = _draws().reshape(2, -1)
     assert neighbour_correlation(pooled * 2.0**990) == neighbour_correlation(pooled)
+
+
+def test_no_quantities_give_an_empty_summary_that_counts_as_met() -> None:
+    s = summarise(np.zeros((0, 4, 10)))
+    assert s.rhat.shape == (0,)
+    assert s.quantiles.shape == (len(LEVELS), 0)
+    assert s.converged
