@@ -32,7 +32,7 @@ from mumodel.numeric.errors import DataError, shown
 from mumodel.numeric.io import write_csv
 from mumodel.numeric.limits import FORCE_MAX
 from mumodel.numeric.network.packing import Network
-from mumodel.numeric.network.plain import read_cell, read_id, read_rows
+from mumodel.numeric.network.plain import read_boundaries, read_cell, read_id, read_rows
 
 __all__ = ["ENGINE_FORCES", "engine_forces", "write_engine_forces"]
 
@@ -40,9 +40,13 @@ ENGINE_FORCES = "engine_forces.csv"
 """The file's name inside a packing's folder."""
 
 
-def _key(net: Network, k: int) -> tuple[int, int]:
+def _key(net: Network, k: int, bounds: Sequence[int] = ()) -> tuple[int, int]:
+    """Contact ``k`` by its bodies' ids: grains by ``net.ids``, boundary ``b`` by
+    ``bounds[b]`` (default ``-1 - b``, the ids :func:`~.plain.write_plain` gives)."""
     i, j = (int(v) for v in net.pair[k])
-    return int(net.ids[i]), (int(net.ids[j]) if j >= 0 else j)
+    if j >= 0:
+        return int(net.ids[i]), int(net.ids[j])
+    return int(net.ids[i]), (int(bounds[-1 - j]) if bounds else j)
 
 
 def write_engine_forces(
@@ -85,9 +89,12 @@ def engine_forces(folder: str | os.PathLike[str], net: Network) -> NDArray[np.fl
         if key in found:
             raise DataError(f"{at}: contact {key[0]},{key[1]} is given twice")
         found[key] = (normal, tangential)
+    bp = Path(folder) / "boundaries.csv"  # the boundaries by the ids the files give them
+    index = read_boundaries(bp)[0] if bp.is_file() else {}
+    bounds = sorted(index, key=index.__getitem__)  # the id of boundary 0, 1, ...
     x = np.zeros(2 * net.contacts)
     for k in range(net.contacts):
-        key = _key(net, k)
+        key = _key(net, k, bounds)
         if key not in found:
             raise DataError(f"{path.name}: no row for contact {key[0]},{key[1]}")
         x[k], x[net.contacts + k] = found[key]

@@ -10,6 +10,7 @@ import pytest
 
 from mumodel.numeric.envelope import StaticProblem
 from mumodel.numeric.errors import DataError
+from mumodel.numeric.network.engine_forces import engine_forces
 from mumodel.numeric.network.plain import read_plain, write_plain
 from mumodel.numeric.network.zigzag import zigzag_network
 
@@ -136,3 +137,16 @@ def test_a_density_that_gives_a_mass_out_of_range_is_named(tmp_path: Path, densi
     with pytest.raises(DataError, match=r"grains.csv row 2: density times the disk's area") as info:
         read_plain(_write(tmp_path / "d", "id,x,y,r\n0,-1.2,1,1\n1,1.2,1,1\n"), density=density)
     assert str(info.value).endswith("give a mass or change density")
+
+
+def test_engine_forces_are_matched_to_boundaries_by_their_ids(tmp_path: Path) -> None:
+    # boundaries listed in the reverse order of their ids: the floor (id -1) is the third row
+    bounds = "id,x,y,nx,ny,mu,load,name\n-3,2,0,-1,0,0,,right\n-2,0,0,1,0,0,,left\n" \
+             "-1,0,0,0,1,0,,floor\n"  # fmt: skip
+    d = _write(tmp_path / "e", "id,x,y,r,mass\n0,1,1,1,1\n", bounds)
+    (d / "engine_forces.csv").write_text("i,j,N,T\n0,-1,1,0\n0,-2,0,0\n0,-3,0,0\n", "utf-8")
+    net = read_plain(d).network
+    x = engine_forces(d, net)
+    assert x is not None
+    on = {net.contact_name(k): float(x[k]) for k in range(net.contacts)}
+    assert on == {"0-floor": 1.0, "0-left": 0.0, "0-right": 0.0}
