@@ -67,15 +67,24 @@ def _text(path: Path) -> list[str]:
         raise DataError(f"{path}: cannot be read ({exc.__class__.__name__})") from None
 
 
-def _last_section(path: Path, item: str) -> tuple[list[str], list[tuple[int, list[str]]]]:
-    """The columns and rows (with their line numbers) of the last ``ITEM: <item>`` block;
-    its count (``ITEM: NUMBER OF <item>`` before it) must match the rows: a dump cut short
-    by a run that stopped while writing is refused, not read as a smaller packing."""
+def _last_section(
+    path: Path, item: str
+) -> tuple[list[str], list[tuple[int, list[str]]], str | None]:
+    """The columns and rows (with their line numbers) of the last ``ITEM: <item>`` block,
+    and its timestep (None in a dump without ``ITEM: TIMESTEP``).  The last snapshot must be
+    whole: its count (``ITEM: NUMBER OF <item>``) must match the rows and a snapshot begun
+    after the block must have one, so a dump cut short by a run that stopped while writing
+    is refused, not read as a smaller or an earlier packing."""
     lines = _text(path)
     starts = [k for k, ln in enumerate(lines) if ln.startswith(f"ITEM: {item}")]
     if not starts:
         raise DataError(f"{path.name}: no 'ITEM: {item}' section (not a LAMMPS dump)")
     k = starts[-1]
+    steps = [c for c, ln in enumerate(lines) if ln.startswith("ITEM: TIMESTEP")]
+    if steps and steps[-1] > k:
+        raise DataError(f"{path.name}: the snapshot begun at line {steps[-1] + 1} has no "
+                        f"'ITEM: {item}' rows (cut short?)")  # fmt: skip
+    step = lines[steps[-1] + 1].strip() if steps and steps[-1] + 1 < k else None
     cols = lines[k].split()[2:]
     rows = []
     for j in range(k + 1, len(lines)):
@@ -90,7 +99,7 @@ def _last_section(path: Path, item: str) -> tuple[list[str], list[tuple[int, lis
         if n != len(rows):
             raise DataError(f"{path.name}: the last snapshot has {len(rows)} {item.lower()} "
                             f"rows where its header says {n} (cut short?)")  # fmt: skip
-    return cols, rows
+    return cols, rows, step
 
 
 def read_lammps(
@@ -104,7 +113,7 @@ def read_lammps(
     if not ap.is_file():
         raise DataError(f"{root}: atoms.dump is missing")
     _, bounds = read_boundaries(root / "boundaries.csv")
-    cols, rows = _last_section(ap, "ATOMS")
+    cols, rows, step = _last_section(ap, "ATOMS")
     need = [c for c in ("id", "x", "y", "radius") if c not in cols]
     if need:
         raise DataError(f"{ap.name}: the ATOMS columns lack {', '.join(need)}")
@@ -139,7 +148,10 @@ def read_lammps(
         raise DataError(f"{ap.name}: the packing is not planar (z spreads by {np.ptp(zs):.3g})")
     walls = [p for p in find_contacts(g[:, :2], g[:, 2], bounds, gap) if p[1] < 0]
     if pp.is_file():
-        _, prow = _last_section(pp, "ENTRIES")
+        _, prow, pair_step = _last_section(pp, "ENTRIES")
+        if None not in (step, pair_step) and step != pair_step:
+            raise DataError(f"{pp.name}: its last snapshot is timestep {pair_step}, "
+                            f"{ap.name}'s is {step}: they must be the same")  # fmt: skip
         seen: set[tuple[int, int]] = set()
         pairs = []
         for line, cells in prow:

@@ -101,6 +101,24 @@ def test_a_dump_cut_short_is_refused_not_read_as_a_smaller_packing(tmp_path: Pat
         read_lammps(d)
 
 
+def test_a_dump_cut_after_a_snapshots_header_is_refused_not_read_as_the_one_before(
+    tmp_path: Path,
+) -> None:
+    d = _lammps(tmp_path / "lmp", False)
+    with (d / "atoms.dump").open("a", encoding="utf-8") as fh:
+        fh.write("ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n3\n")
+    with pytest.raises(DataError, match=r"the snapshot begun at line \d+ has no 'ITEM: ATOMS'"):
+        read_lammps(d)
+
+
+def test_pairs_of_another_timestep_than_the_atoms_are_refused(tmp_path: Path) -> None:
+    d = _lammps(tmp_path / "lmp", True)
+    text = (d / "pairs.dump").read_text(encoding="utf-8")
+    (d / "pairs.dump").write_text(text.replace("TIMESTEP\n100", "TIMESTEP\n90"), "utf-8")
+    with pytest.raises(DataError, match=r"pairs\.dump: its last snapshot is timestep 90, atoms"):
+        read_lammps(d)
+
+
 @pytest.mark.parametrize(
     ("entries", "needle"),
     [
