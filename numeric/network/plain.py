@@ -197,32 +197,44 @@ def find_contacts(
     return sorted(pairs + walls, key=lambda p: (p[0], p[1] < 0, abs(p[1])))
 
 
+def _overlap(net: Network, a: int, b: int) -> tuple[float, float, str]:
+    """How far grain ``a`` and body ``b`` (a grain, or a boundary ``-1 - b``) overlap, the
+    smaller radius, and the other body's name."""
+    if b >= 0:
+        overlap = net.radius[a] + net.radius[b] - math.dist(net.xy[a], net.xy[b])
+        return float(overlap), float(min(net.radius[a], net.radius[b])), f"grain {net.ids[b]}"
+    bd = net.boundaries[-1 - b]
+    overlap = net.radius[a] - float(bd.distance(net.xy[[a]])[0])
+    return float(overlap), float(net.radius[a]), f"boundary {bd.name}"
+
+
 def _check_overlaps(net: Network, names: tuple[str, str], listed: bool) -> None:
-    """Refuse a contact whose bodies overlap by more than :data:`OVERLAP_MAX` of the smaller
-    radius, or, for contacts a file lists (``listed``), stand that far apart."""
-    i, j = net.pair[:, 0], net.pair[:, 1]
-    for k in range(net.contacts):
-        a, b = int(i[k]), int(j[k])
-        if b >= 0:
-            overlap = net.radius[a] + net.radius[b] - math.dist(net.xy[a], net.xy[b])
-            small = min(net.radius[a], net.radius[b])
-            other = f"grain {int(net.ids[b])}"
-        else:
-            bd = net.boundaries[-1 - b]
-            overlap = net.radius[a] - float(bd.distance(net.xy[[a]])[0])
-            small = net.radius[a]
-            other = f"boundary {bd.name}"
+    """Refuse bodies that overlap by more than :data:`OVERLAP_MAX` of the smaller radius,
+    and, for contacts a file lists (``listed``), listed bodies that stand that far apart."""
+    contacts = [(int(a), int(b)) for a, b in net.pair]
+    # with listed contacts, every pair the geometry makes is checked too: grains that
+    # overlap without being listed (two rows for one grain, say) are as wrong as listed ones
+    have = set(contacts) | {(b, a) for a, b in contacts}
+    extra = [] if not listed else [
+        p for p in find_contacts(net.xy, net.radius, net.boundaries, 0.0) if p not in have
+    ]  # fmt: skip
+    for a, b in contacts + extra:
+        overlap, small, other = _overlap(net, a, b)
         if listed and -overlap > OVERLAP_MAX * small:
             raise DataError(
-                f"{names[0]}: grain {int(net.ids[a])} and {other} are listed in contact but "
+                f"{names[0]}: grain {net.ids[a]} and {other} are listed in contact but "
                 f"stand {-overlap:.3g} apart (more than {OVERLAP_MAX:g} of the smaller radius, "
                 f"{small:.3g}): check the geometry in {names[1]}"
             )
         if overlap > OVERLAP_MAX * small:
+            where, why = (
+                (names[0], f"check the geometry in {names[1]}")
+                if (a, b) in have
+                else (names[1], f"{names[0]} does not list them in contact")
+            )
             raise DataError(
-                f"{names[0]}: grain {int(net.ids[a])} and {other} overlap by {overlap:.3g} "
-                f"(more than {OVERLAP_MAX:g} of the smaller radius, {small:.3g}): check the "
-                f"geometry in {names[1]}"
+                f"{where}: grain {net.ids[a]} and {other} overlap by {overlap:.3g} (more than "
+                f"{OVERLAP_MAX:g} of the smaller radius, {small:.3g}): {why}"
             )
 
 

@@ -86,6 +86,20 @@ def test_a_spreadsheets_byte_order_mark_and_ids_written_as_decimals_are_read(
             "grain 0 and grain 1 are listed in contact but stand 0.2 apart",
         ),
         ("id,x,y,r\n0,0,1.5,1\n1,2,1,1\n", "i,j\n0,1\n0,-1\n1,-1\n", "grain 0 and boundary floor"),
+        # with listed contacts the geometry is checked too: two grains on one spot, and a
+        # grain beyond a wall, neither listed in that contact
+        (
+            "id,x,y,r\n0,-1.2,1,1\n1,-1.2,1,1\n",
+            "i,j\n0,-1\n0,-2\n1,-1\n1,-2\n",
+            "grain 0 and grain 1 overlap by 2 (more than 0.1 of the smaller radius, 1): "
+            "contacts.csv does not list them in contact",
+        ),
+        (
+            "id,x,y,r\n0,-1.2,1,1\n1,0.8,1,1\n2,2.8,1,1\n",
+            "i,j\n0,-1\n0,-2\n1,-1\n1,0\n2,-1\n2,1\n",
+            "grain 2 and boundary right overlap by 1.6 (more than 0.1 of the smaller radius, 1): "
+            "contacts.csv does not list them in contact",
+        ),
         ("id,x,y\n0,0,1\n", None, "grains.csv: missing column(s) r"),
         ("id,x,y,r\n0,0,1e999,1\n", None, "grains.csv row 2: y must be a finite number"),
         # the one number rule of the command line, in data cells too
