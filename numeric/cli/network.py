@@ -161,8 +161,7 @@ def _summary(pk: Any, torque: bool, rolling: float | None) -> dict[str, Any]:
     net = pk.network
     sys_ = network_system(net, torque, rolling)
     per_boundary = {
-        (bd.name or str(b)): int(net.boundary_contacts(b).size)
-        for b, bd in enumerate(net.boundaries)
+        net.boundary_name(b): int(net.boundary_contacts(b).size) for b in range(len(net.boundaries))
     }
     rank = sys_.rank() if sys_.size <= NETWORK_RANK_UNKNOWNS_MAX else None
     return {

@@ -89,8 +89,7 @@ def contact_normal(net: Network, k: int) -> Quantity:
 def boundary_load(net: Network, b: int) -> Quantity:
     """The load on boundary ``b``: the sum of its contacts' normal forces (for a floor, the
     apparent mass)."""
-    name = net.boundaries[b].name or f"boundary {b}"
-    return _normals(net, net.boundary_contacts(b), f"load on {name}")
+    return _normals(net, net.boundary_contacts(b), f"load on {net.boundary_name(b)}")
 
 
 def grain_total(net: Network, g: int) -> Quantity:

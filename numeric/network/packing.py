@@ -135,15 +135,18 @@ class Network:
                 f"grain {int(self.ids[g])}: mass must lie in [{NETWORK_MASS_MIN:g}, "
                 f"{FORCE_MAX:g}] g (got {shown(self.mass[g])})"
             )
+        names = [self.boundary_name(b) for b in range(len(self.boundaries))]
+        twice = next((n for b, n in enumerate(names) if n in names[:b]), None)
+        if twice is not None:
+            raise DataError(
+                f"two boundaries are named {twice!r}: a name labels a boundary's contacts and "
+                "its load, so each must have its own"
+            )
         mu = RANGES["network"]["mu"]  # the range of --mu
         k = mu.first_outside(self.mu)
         if k is not None:
             i, j = (int(v) for v in self.pair[k])
-            other = (
-                f"boundary {self.boundaries[-1 - j].name or j}"
-                if j < 0
-                else f"grain {int(self.ids[j])}"
-            )
+            other = f"boundary {self.boundary_name(-1 - j)}" if j < 0 else f"grain {self.ids[j]}"
             raise DataError(
                 f"the contact of grain {int(self.ids[i])} and {other}: mu must lie in {mu} "
                 f"(got {shown(float(self.mu[k]))})"
@@ -192,10 +195,14 @@ class Network:
             out[k] = -np.asarray(self.boundaries[-1 - int(j[k])].normal)
         return out
 
+    def boundary_name(self, b: int) -> str:
+        """Boundary ``b``'s name, or ``-1 - b`` (its id in the plain format) when it has none."""
+        return self.boundaries[b].name or str(-1 - b)
+
     def contact_name(self, k: int) -> str:
         """Contact ``k`` named by its bodies: grain ids, or a boundary's name (``3-floor``)."""
         i, j = (int(v) for v in self.pair[k])
-        other = str(int(self.ids[j])) if j >= 0 else (self.boundaries[-1 - j].name or str(j))
+        other = str(int(self.ids[j])) if j >= 0 else self.boundary_name(-1 - j)
         return f"{int(self.ids[i])}-{other}"
 
     def boundary_contacts(self, b: int) -> IntArray:

@@ -164,3 +164,10 @@ def test_engine_forces_are_matched_to_boundaries_by_their_ids(tmp_path: Path) ->
     assert x is not None
     on = {net.contact_name(k): float(x[k]) for k in range(net.contacts)}
     assert on == {"0-floor": 1.0, "0-left": 0.0, "0-right": 0.0}
+
+
+def test_two_boundaries_of_one_name_are_refused(tmp_path: Path) -> None:
+    # a name labels the boundary's contacts and its load: two walls named alike would merge
+    bounds = _BOUNDS.replace(",left", ",wall").replace(",right", ",wall")
+    with pytest.raises(DataError, match="two boundaries are named 'wall'"):
+        read_plain(_write(tmp_path / "w", "id,x,y,r\n0,-1.2,1,1\n", bounds))
