@@ -66,6 +66,7 @@ from mumodel.numeric.envelope_lp import (
 )
 from mumodel.numeric.errors import InadmissibleError, ParameterError
 from mumodel.numeric.limits import (
+    CAP_FACTOR,
     ENVELOPE_GRAINS_MAX,
     ENVELOPE_ROLLING_GRAINS_MAX,
     RANGES,
@@ -109,11 +110,6 @@ MAX_GRAINS_ROLLING = ENVELOPE_ROLLING_GRAINS_MAX
 RESIDUAL_TOLERANCE = TOLERANCE
 """Largest constraint violation accepted of every configuration, relative to the size of the
 balances of the grains it concerns (:func:`mumodel.numeric.envelope_lp.violation`)."""
-CAP_FACTOR = 1e6
-"""Cap of every contact force, in units of the column's load (overweight + weight): beyond a
-million times the load HiGHS no longer resolves the balances in double precision.  A maximum
-that needs a force at the cap is reported as ``at_least`` (finite, at least the value shown);
-only a self-stress ray makes it ``unbounded``."""
 
 
 def finite_or_none(x: float) -> float | None:

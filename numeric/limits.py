@@ -88,6 +88,13 @@ Array = NDArray[np.float64]
 
 FORCE_MAX = 1e300
 """Largest force (g) any command computes: 1e8 below the largest double, room for sums."""
+CAP_FACTOR = 1e6
+"""Cap of every contact force, in units of the load (the column's overweight + weight, a
+packing's weight + piston loads): beyond a million times the load HiGHS no longer resolves the
+balances in double precision.  A maximum that needs a force at the cap is reported as
+``at_least`` (finite, at least the value shown); only a self-stress ray makes it
+``unbounded``."""
+
 
 COEFF_MAX = 1e6
 """Largest friction coefficient (mu, sigma, top mu, and every mu of a profile)."""

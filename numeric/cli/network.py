@@ -21,6 +21,7 @@ from mumodel.numeric.cli.sample import (
     unmixed_status,
 )
 from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.limits import CAP_FACTOR
 from mumodel.numeric.network import QUANTITIES
 from mumodel.numeric.paper import ENVELOPE
 from mumodel.numeric.sampling.measure import ALGORITHM, NETWORK_MEASURE
@@ -59,8 +60,8 @@ FNE_SAMPLE_ESS = 100
 
 
 def _force_cap(p: argparse.ArgumentParser) -> None:
-    add_options(p, "sample", {"force-cap": None}, {"force-cap": "needed when the polytope is "
-                "unbounded"})  # fmt: skip
+    add_options(p, "sample", {"force-cap": None}, {"force-cap": f"at most {CAP_FACTOR:g} times "
+                "the packing's load; needed when the polytope is unbounded"})  # fmt: skip
 
 
 def register(sub: Any) -> None:

@@ -19,7 +19,7 @@ from mumodel.numeric.cli.common import (
     seed_int,
 )
 from mumodel.numeric.cli.envelope import add_column_arguments, problem_from_args
-from mumodel.numeric.limits import RANGES
+from mumodel.numeric.limits import CAP_FACTOR, RANGES
 from mumodel.numeric.sampling.measure import (
     ALGORITHM,
     DEFAULT_GRAINS,
@@ -109,8 +109,9 @@ def register(sub: Any) -> None:
         "sample",
         {"force-cap": None},
         {
-            "force-cap": "needed when the polytope is "
-            "unbounded; the run is repeated with 2X and the change of the means reported"
+            "force-cap": f"at most {CAP_FACTOR / 2:g} times the load; needed when the "
+            "polytope is unbounded; the run is repeated with 2X and the change of the means "
+            "reported"
         },
     )
     add_chain_arguments(p, "every contact's P")
@@ -129,7 +130,6 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mumodel.numeric.envelope import CAP_FACTOR
     from mumodel.numeric.errors import ParameterError, shown
     from mumodel.numeric.progress import progress_bar
     from mumodel.numeric.sampling.fne import force_polytope, sample

@@ -7,7 +7,7 @@ force (the sum of its contacts' normal forces), or any user vector.  Each
 extreme is a linear programme over the same polyhedron, solved by
 :class:`~mumodel.numeric.envelope_lp.Programmes` (HiGHS, warm-started between quantities,
 every optimum checked against every constraint), in units of the packing's load, with every
-normal force capped at :data:`~mumodel.numeric.envelope.CAP_FACTOR` times the load, as for the
+normal force capped at :data:`~mumodel.numeric.limits.CAP_FACTOR` times the load, as for the
 column:
 
 * a maximum is ``unbounded`` exactly when a ray exists: a configuration of the unloaded
@@ -44,10 +44,10 @@ from numpy.typing import NDArray
 from scipy.optimize import linprog
 from scipy.sparse import bmat, csr_matrix, diags, hstack, identity, vstack
 
-from mumodel.numeric.envelope import CAP_FACTOR, finite_or_none
+from mumodel.numeric.envelope import finite_or_none
 from mumodel.numeric.envelope_lp import TOLERANCE, Checker, Programmes, extreme
 from mumodel.numeric.errors import InadmissibleError
-from mumodel.numeric.limits import RANGES
+from mumodel.numeric.limits import CAP_FACTOR, RANGES
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.statics import NetworkSystem, network_system
 from mumodel.numeric.pool import MAX_WORKERS, process_pool, result, run
@@ -218,7 +218,7 @@ def _cone_coordinates(sys_: NetworkSystem) -> tuple[csr_matrix, Array]:
     of ``y`` holds every contact's weight on corner ``c``: ``N = sum_c y_c``, ``T = sum_c t_c
     y_c``, ``K = sum_c k_c y_c``, and each cone is exactly the image of ``y >= 0``.  A corner
     that repeats an earlier one (``mu = 0``, ``R = 0``) is fixed at 0.  Returns ``(M,
-    caps)``: the caps ``y_c <= CAP`` (:data:`~mumodel.numeric.envelope.CAP_FACTOR` times the
+    caps)``: the caps ``y_c <= CAP`` (:data:`~mumodel.numeric.limits.CAP_FACTOR` times the
     load) hold every configuration with ``N <= CAP`` and keep every normal force below the
     number of corners times ``CAP``; a point with no ``y`` at its cap is an optimum without
     caps.

@@ -38,9 +38,8 @@ from numpy.typing import NDArray
 from scipy.linalg import null_space, svd
 from scipy.optimize import linprog
 
-from mumodel.numeric.envelope import CAP_FACTOR
 from mumodel.numeric.errors import InadmissibleError, InternalError, ParameterError, shown
-from mumodel.numeric.limits import PARAMETERS
+from mumodel.numeric.limits import CAP_FACTOR, PARAMETERS
 from mumodel.numeric.sampling.rounding import Frame, RoundingError, centred_frame, round_polytope
 
 __all__ = ["Chart", "Polytope", "UnboundedError", "capped_chart", "chart", "recession_ray"]
@@ -276,7 +275,7 @@ def capped_chart(
         No admissible configuration, or none with every force at most the cap.
     ParameterError
         Unbounded without a cap (the flat measure has no normalisation), or a cap that is
-        not a finite number > 0 or is more than :data:`~mumodel.numeric.envelope.CAP_FACTOR`
+        not a finite number > 0 or is more than :data:`~mumodel.numeric.limits.CAP_FACTOR`
         times the ``load`` (g; beyond, HiGHS no longer resolves the balances, as for the
         envelope).
     """

@@ -218,3 +218,18 @@ def test_a_force_cap_below_every_admissible_configuration_names_the_cap(
         "mumodel: error: no admissible configuration has every force at most --force-cap = 0.001 g "
         "(the load is 100.8 g): raise --force-cap"
     )
+
+
+@pytest.mark.parametrize(
+    ("argv", "bound"),
+    [(("sample",), "at most 500000 times the load"),
+     (("network", "sample"), "at most 1e+06 times the packing's load")],
+)  # fmt: skip
+def test_the_force_caps_help_states_the_bound_relative_to_the_load(
+    capsys: pytest.CaptureFixture[str], argv: tuple[str, ...], bound: str
+) -> None:
+    # a cap beyond these is refused (the balances are lost in HiGHS's tolerances): the help
+    # says so, not only the absolute range of every force
+    code, out, _ = run(capsys, *argv, "--help")
+    assert code == 0
+    assert bound in " ".join(out.split())
