@@ -42,7 +42,7 @@ from numpy.typing import NDArray
 from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.limits import PARAMETERS
 from mumodel.numeric.network.envelope import floor_boundary
-from mumodel.numeric.network.statics import NetworkSystem
+from mumodel.numeric.network.statics import NetworkSystem, idle_piston
 from mumodel.numeric.sampling.diagnostics import Summary, summarise
 from mumodel.numeric.sampling.polytope import Chart, Polytope, capped_chart
 from mumodel.numeric.sampling.run import RunSpec, run_chains
@@ -93,6 +93,11 @@ def network_polytope(
     ParameterError
         Unbounded without a cap, or a cap that is not a finite number > 0.
     """
+    idle = idle_piston(sys_.network)
+    if idle:
+        raise InadmissibleError(
+            f"no admissible force configuration holds the packing under its load: {idle}"
+        )
     load = _load(sys_)
     poly, ch, bounded = capped_chart(lambda cap: _polytope(sys_, cap)[0], force_cap, load, names)
     return NetworkPolytope(sys_, poly, ch, load, force_cap, bounded)

@@ -49,7 +49,7 @@ from mumodel.numeric.envelope_lp import TOLERANCE, Checker, Programmes, extreme
 from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.limits import CAP_FACTOR, RANGES
 from mumodel.numeric.network.packing import Boundary, Network
-from mumodel.numeric.network.statics import NetworkSystem, network_system
+from mumodel.numeric.network.statics import NetworkSystem, idle_piston, network_system
 from mumodel.numeric.pool import MAX_WORKERS, process_pool, result, run
 
 __all__ = [
@@ -376,9 +376,14 @@ def _sweep(
             what = f"{'min' if sense > 0 else 'max'} of {q.name}"
             status, y, _ = extreme(lp, col, sense, capped, settle, what)
             if status == "infeasible":
-                g = _first_unheld(net, sys_.torque, sys_.rolling)
+                idle = idle_piston(net)
+                g = None if idle else _first_unheld(net, sys_.torque, sys_.rolling)
                 where = (
-                    "" if g is None else f": grain {int(net.ids[g])} cannot be held by its contacts"
+                    f": {idle}"
+                    if idle
+                    else ""
+                    if g is None
+                    else f": grain {int(net.ids[g])} cannot be held by its contacts"
                 )
                 raise InadmissibleError(
                     f"no admissible force configuration holds the packing under its load{where}"

@@ -48,7 +48,7 @@ from mumodel.numeric.errors import DataError, ParameterError
 from mumodel.numeric.limits import ENVELOPE_LOAD_MAX, ENVELOPE_LOAD_RATIO_MIN, RANGES
 from mumodel.numeric.network.packing import Network
 
-__all__ = ["NetworkSystem", "network_system"]
+__all__ = ["NetworkSystem", "idle_piston", "network_system"]
 
 Array = NDArray[np.float64]
 
@@ -198,3 +198,14 @@ def network_system(
     a_eq, b_eq = _balances(net, torque, r is not None)
     a_ub, b_ub, lower, upper = _cones(net, r)
     return NetworkSystem(net, torque, a_eq, b_eq, a_ub, b_ub, lower, upper, r)
+
+
+def idle_piston(net: Network) -> str | None:
+    """Why no force configuration can hold ``net`` whatever its grains do: a piston that
+    presses with a load but touches no grain (its contacts' normal forces must add up to the
+    load), said in words; None when every loaded piston has a contact."""
+    for b, bd in enumerate(net.boundaries):
+        if bd.load and not net.boundary_contacts(b).size:
+            name = net.boundary_name(b)
+            return f"boundary {name} presses with a load of {bd.load:g} g but touches no grain"
+    return None

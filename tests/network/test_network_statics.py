@@ -9,6 +9,7 @@ import pytest
 
 from mumodel.numeric.envelope import Envelope, StaticProblem, envelope, self_stress
 from mumodel.numeric.errors import DataError, InadmissibleError, ParameterError
+from mumodel.numeric.network.ensemble import network_polytope
 from mumodel.numeric.network.envelope import (
     BLOCKS,
     NetworkEnvelope,
@@ -188,6 +189,19 @@ def test_a_disk_held_by_one_wall_only_is_refused_naming_the_grain() -> None:
     net = Network.build([(0.0, 5.0, 1.0, 1.0)], [wall], [(0, -1)])
     with pytest.raises(InadmissibleError, match="grain 0 cannot be held by its contacts"):
         network_envelope(network_system(net), [contact_normal(net, 0)])
+
+
+def test_a_loaded_piston_that_touches_no_grain_is_named_by_the_envelope_and_the_ensemble() -> None:
+    floor = Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name="floor")
+    walls = [Boundary((0.0, 0.0), (1.0, 0.0), 0.5, name="left"),
+             Boundary((2.0, 0.0), (-1.0, 0.0), 0.5, name="right")]  # fmt: skip
+    lid = Boundary((0.0, 10.0), (0.0, -1.0), 0.0, load=5.0, name="lid")  # far above the disk
+    net = Network.build([(1.0, 1.0, 1.0, 1.0)], [floor, *walls, lid], [(0, -1), (0, -2), (0, -3)])
+    needle = "boundary lid presses with a load of 5 g but touches no grain"
+    with pytest.raises(InadmissibleError, match=needle):
+        network_envelope(network_system(net), [boundary_load(net, 0)])
+    with pytest.raises(InadmissibleError, match=needle):
+        network_polytope(network_system(net))
 
 
 def test_the_sparse_rows_are_the_symbolic_disk_balance_at_random_normals() -> None:
