@@ -347,9 +347,10 @@ def fit_curve(
     w = data.uncertainty if data.uncertainty is not None else np.ones(n)
     inv_w = 1.0 / w
     grains_for(x, setup.mass, names)  # a grain mass too light for the data, named here
-    # the optimiser's tolerances are absolute: without uncertainties it works in a power of two
-    # near the largest apparent mass (an exact scaling), or data in ng would stop it at its start
-    unit = 1.0 if given else float(np.ldexp(1.0, exponent(np.max(np.abs(y), initial=0.0))))
+    # the optimiser's tolerances are absolute: it works in a power of two near the largest
+    # weighted apparent mass (an exact scaling; without uncertainties, the largest apparent
+    # mass), or data in ng, or uncertainties of 1e8 g, would stop it at its start
+    unit = float(np.ldexp(1.0, exponent(np.max(np.abs(y) * inv_w, initial=0.0))))
     best, evaluations = _optimise(model, x, y, inv_w / unit, starts or model.start_values())
     z = best.x
     theta = model.reported_matrix() @ z

@@ -63,13 +63,15 @@ def fit_janssen(z: Array, y: Array, u: Array | None) -> JanssenFit:
     ``lambda > 0``); several start values, the best kept.
 
     The optimiser works in units of powers of two near the largest filled and apparent mass
-    (exact scalings): its tolerances are absolute, so data near 1e-30 g would otherwise stop
-    it at its start.
+    and near the median uncertainty in those units (exact scalings): its tolerances are
+    absolute, so data near 1e-30 g, or uncertainties of 1e8 g, would otherwise stop it at its
+    start.
     """
     zs = float(np.ldexp(1.0, exponent(np.max(np.abs(z), initial=0.0))))
     ys = float(np.ldexp(1.0, exponent(np.max(np.abs(y), initial=0.0))))
     Z, Y = z / zs, y / ys
-    W = np.ones_like(y) if u is None else u / ys
+    ws = 1.0 if u is None else float(np.ldexp(1.0, exponent(np.median(u / ys))))
+    W = np.ones_like(y) if u is None else u / ys / ws
     zpos = Z[Z > 0]
     scale = float(np.median(zpos)) if zpos.size else 1.0
     zmax = float(np.max(Z)) if Z.size else 1.0
@@ -99,7 +101,7 @@ def fit_janssen(z: Array, y: Array, u: Array | None) -> JanssenFit:
     x = best.x * [ys, zs]
     at_bound = [NAMES[j] for j in range(2) if best.active_mask[j] != 0]
     # residuals and Jacobian in the data's units: weighted ones are the same, plain ones in g
-    unit = ys if u is None else 1.0
+    unit = ys if u is None else 1.0 / ws
     stats = summarize(NAMES, x, best.jac * unit / [ys, zs], best.fun * unit, given=u is not None)
     model = janssen_curve(z, x[0], x[1])[0]
     return JanssenFit(float(x[0]), float(x[1]), stats, model, at_bound)

@@ -529,3 +529,20 @@ def test_a_fit_without_uncertainties_does_not_depend_on_the_unit_of_mass(kind: s
     tiny = fit_curve(MeasuredCurve(np.ldexp(x, -30), np.ldexp(y, -30), None), kind, small)
     assert tiny.stats.chi2 == pytest.approx(math.ldexp(grams.stats.chi2, -60), rel=1e-9)
     assert tiny.values == pytest.approx(grams.values, rel=1e-7)
+
+
+@pytest.mark.parametrize("kind", ["homogeneous", "profile"])
+def test_a_common_uncertainty_does_not_move_the_best_fit(kind: str) -> None:
+    """Scaling every uncertainty by one factor scales chi2 and the errors, not the estimates
+    (weighted least squares); at 1e8 g the weighted residuals fell below the optimiser's
+    absolute tolerances and it stopped at its start values, for the Janssen fit too."""
+    setup = FitSetup(mass=10.0, sigma=None if kind == "homogeneous" else 0.25)
+    x = 10.0 * np.arange(1, 11, dtype=np.float64)
+    y = np.array([8.6, 15.1, 22.5, 27.4, 33.9, 37.6, 42.9, 45.8, 50.3, 52.4])
+    fits = [fit_curve(MeasuredCurve(x, y, np.full(x.size, u)), kind, setup) for u in (0.5, 5e7)]
+    assert fits[1].values == pytest.approx(fits[0].values, rel=1e-7)
+    assert fits[1].stats.chi2 == pytest.approx(fits[0].stats.chi2 * 1e-16, rel=1e-7)
+    one, big = (f.janssen for f in fits)
+    assert one is not None
+    assert big is not None
+    assert [big.p_inf, big.decay_length] == pytest.approx([one.p_inf, one.decay_length], rel=1e-7)
