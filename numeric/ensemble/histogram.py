@@ -77,7 +77,10 @@ class Histogram:
     def __init__(
         self, lo: Array, hi: Array, bins: int, center: Array, scale: Array | None = None
     ) -> None:
-        pad = 1e-9 * np.maximum(np.abs(hi), 1.0)
+        # a margin relative to the values, so the bins follow the unit of mass (a floor of
+        # 1e-9 g made every bin of grains of 1e-100 g one bin); the smallest normal number
+        # keeps bounds of 0 apart
+        pad = 1e-9 * np.maximum(np.maximum(np.abs(hi), np.abs(lo)), np.finfo(np.float64).tiny)
         self.lo = lo - pad
         self.hi = hi + pad
         self.bins = int(bins)

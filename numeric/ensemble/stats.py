@@ -59,6 +59,9 @@ CONVENTIONS = ("normal", "vertical")
 SCALE_ABOVE = 1e100
 """Above this bound on the apparent mass the shifted values are also scaled (their squares,
 summed over up to 2^31 configurations, must stay finite)."""
+SCALE_BELOW = 1e-100
+"""Below this bound on the apparent mass the shifted values are scaled too: their squares
+would fall among the subnormal numbers (below 2.2e-308) and lose their digits."""
 
 
 @dataclass(frozen=True)
@@ -207,7 +210,8 @@ def run_ensemble(
     box = (n, spec.mu_range, spec.sigma_range, spec.alpha, spec.mass, spec.overweight, convention)
     lo, hi = histogram_bounds(*box)
     center = box_center(*box)
-    shift = Shift(center, 1.0 / center if float(np.max(hi)) > SCALE_ABOVE else None)
+    top = float(np.max(hi))
+    shift = Shift(center, 1.0 / center if not SCALE_BELOW <= top <= SCALE_ABOVE else None)
     hist = None
     if method == "histogram":
         hist = Histogram(lo, hi, histogram_bins(bins, n), center, shift.inv)

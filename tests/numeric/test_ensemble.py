@@ -202,3 +202,19 @@ def test_bad_input_is_one_line(kwargs: dict[str, object], message: str) -> None:
         ensemble_stats(**args)  # type: ignore[arg-type]
     assert message in str(exc.value)
     assert "\n" not in str(exc.value)
+
+
+@pytest.mark.parametrize("mass", [1e-3, 1e-120, 1e-200])
+def test_std_and_histogram_quantiles_follow_the_unit_of_mass(mass: float) -> None:
+    # without an overweight P is linear in the grain mass: the draws' P at 10 g, times
+    # mass / 10, is the reference (squares of deviations near 1e-200 g underflowed to 0, and
+    # an absolute 1e-9 g margin put every value of light grains in one histogram bin)
+    k, n = 400, 8
+    P = _linear_reference(k, n, seed=6)
+    scale = mass / 10.0  # applied after the statistics: numpy's own std underflows too
+    exact = ensemble_stats(k, n, MU, SG, A45, mass, seed=6)
+    np.testing.assert_allclose(exact.std, P.std(axis=0) * scale, rtol=1e-9)
+    hist = ensemble_stats(k, n, MU, SG, A45, mass, 6, quantiles=(0.5,), quantile_method="histogram")
+    median = np.quantile(P, 0.5, axis=0) * scale
+    assert np.all(np.abs(hist.quantiles[0] - median) <= hist.quantile_resolution)
+    assert np.all(hist.quantile_resolution < 1e-3 * median)
