@@ -390,7 +390,7 @@ def _sweep(
                 )
             x = model.forces(y)
             worst = max(worst, model.check(x))
-            value = float(y[col]) * scale
+            value = float(y[col]) * scale + 0.0  # + 0.0: a zero is shown as 0, not -0
             forces = x * scale
             if sense > 0:
                 lo.append(value)

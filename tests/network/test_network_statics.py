@@ -337,3 +337,14 @@ def test_a_fixed_quantitys_minimum_is_not_above_its_maximum() -> None:
                                      env.witness_max, strict=True):  # fmt: skip
         assert q.cost @ w_lo[: q.cost.size] == pytest.approx(lo, rel=1e-12)
         assert q.cost @ w_hi[: q.cost.size] == pytest.approx(hi, rel=1e-12)
+
+
+def test_a_zero_bound_is_shown_as_0_not_minus_0() -> None:
+    # a disk in a corner with the moment balance: the wall's load is pinned at 0, and a
+    # maximum of -0.0 came out of the programme's sign flip
+    floor = Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name="floor")
+    wall = Boundary((0.0, 0.0), (1.0, 0.0), 0.5, name="left")
+    net = Network.build([(1.0, 1.0, 1.0, 1.0)], [floor, wall], [(0, -1), (0, -2)])
+    env = network_envelope(network_system(net, torque=True), [boundary_load(net, 1)])
+    assert env.upper[0] == 0.0
+    assert math.copysign(1.0, env.upper[0]) == 1.0
