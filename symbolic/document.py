@@ -21,7 +21,7 @@ from pathlib import Path
 import sympy as sp
 
 from mumodel.numeric import scratch
-from mumodel.numeric.io import check_writable, write_bytes
+from mumodel.numeric.io import check_writable, staged_files, write_bytes
 from mumodel.numeric.paper import EQUATION_NUMBERS, FIG4
 from mumodel.numeric.progress import Progress, progress_bar
 from mumodel.symbolic import audit
@@ -562,23 +562,32 @@ def write_document(
     out_dir = Path(out_dir)
     check_writable(out_dir)
     steps = 1 + (4 if pdf else 0)
+    tex = out_dir / TEX_NAME
+    result: CompileResult | None = None
+    missing = ""
     with progress_bar(steps, "derivation", quiet) as bar:
         bar.set_description("derive and verify")
         text = render_document(config, use_audit)
         bar.update()
         stale = _stale_pdf(out_dir, text)
-        tex = out_dir / TEX_NAME
-        write_bytes(tex, text.encode("utf-8"))
-        removed = ""
-        if stale is not None:
-            stale.unlink()
-            removed = f"; removed {stale.name}, which was built from an earlier .tex"
-        if not pdf:
-            return DeriveOutput(tex, None, f"wrote {tex}{removed}")
-        try:
-            result = compile_pdf(tex, progress=bar)
-        except FileNotFoundError as exc:
-            return DeriveOutput(tex, None, f"wrote {tex}{removed}; {exc}")
+        # the .tex and its PDF are staged together and move in only when both are done: a
+        # stop while pdflatex runs leaves the previous pair as it was
+        with staged_files(out_dir) as stage:
+            staged = stage.path(TEX_NAME)
+            staged.write_bytes(text.encode("utf-8"))
+            if pdf:
+                try:
+                    result = compile_pdf(staged, progress=bar)
+                except FileNotFoundError as exc:
+                    missing = f"; {exc}"
+                if result is not None and result.pdf is not None:
+                    stage.path(result.pdf.name)  # built beside the staged .tex
+    removed = ""
+    if stale is not None and (result is None or result.pdf is None):
+        stale.unlink(missing_ok=True)
+        removed = f"; removed {stale.name}, which was built from an earlier .tex"
+    if result is None:
+        return DeriveOutput(tex, None, f"wrote {tex}{removed}{missing}")
     if result.pdf is None:
         return DeriveOutput(
             tex, None, f"wrote {tex}{removed}; pdflatex failed: {'; '.join(result.problems)}"
@@ -588,4 +597,5 @@ def write_document(
         if result.problems
         else ""
     )
-    return DeriveOutput(tex, result.pdf, f"wrote {tex} and {result.pdf}{note}")
+    built = out_dir / result.pdf.name
+    return DeriveOutput(tex, built, f"wrote {tex} and {built}{note}")

@@ -131,8 +131,12 @@ def test_sigterm_during_pdflatex_stops_it_and_leaves_nothing(
     tmp_path: Path, children_of: Callable[[int], list[int]]
 ) -> None:
     """On a terminal ``derive --pdf`` shows pdflatex's runs as progress; a SIGTERM while
-    pdflatex runs kills it and leaves nothing behind."""
+    pdflatex runs kills it and leaves nothing behind: the previous .tex and PDF stay as they
+    were (the new .tex had replaced the old and the PDF was deleted before pdflatex ran)."""
     out = tmp_path / "d"
+    out.mkdir()
+    (out / "mu-model-derivation.tex").write_text("an earlier derivation\n", encoding="utf-8")
+    (out / "mu-model-derivation.pdf").write_bytes(b"%PDF of the earlier derivation")
     master, slave = pty.openpty()
     fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 30, 100, 0, 0))
     proc = subprocess.Popen(
@@ -172,7 +176,15 @@ def test_sigterm_during_pdflatex_stops_it_and_leaves_nothing(
             time.sleep(0.05)
         assert not _alive(pid)
     assert not _scratch(out, "tex")
-    assert not (out / "mu-model-derivation.pdf").exists()
+    assert not _scratch(out, "stage")
+    assert (out / "mu-model-derivation.tex").read_text(
+        encoding="utf-8"
+    ) == "an earlier derivation\n"
+    assert (out / "mu-model-derivation.pdf").read_bytes() == b"%PDF of the earlier derivation"
+    assert sorted(p.name for p in out.iterdir()) == [
+        "mu-model-derivation.pdf",
+        "mu-model-derivation.tex",
+    ]
 
 
 def test_a_finaliser_failing_after_a_stop_prints_nothing(
