@@ -27,7 +27,7 @@ import math
 import os
 import tempfile
 from collections.abc import Iterator, Mapping, Sequence
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 from typing import Any
 
 from mumodel.numeric import scratch
@@ -210,14 +210,23 @@ def write_csv(
     return Path(target)
 
 
+def _inside(rel: str) -> bool:
+    """Whether a marker's line names a path inside the folder: relative, without ``..``,
+    in the normal form :func:`staged_tree` writes (anything else is no file of ours)."""
+    p = PurePosixPath(rel)
+    return bool(rel) and not p.is_absolute() and ".." not in p.parts and str(p) == rel
+
+
 def _listed(folder: Path) -> set[str] | None:
-    """The files ``folder``'s :data:`MARKER` lists (``None`` without a marker)."""
+    """The files ``folder``'s :data:`MARKER` lists (``None`` without a marker); a line that
+    does not name a path inside the folder (``/elsewhere``, ``../beside``) is ignored, so it
+    can never be deleted."""
     try:
         text = (folder / MARKER).read_text("utf-8", errors="replace")
     except OSError:
         return None
     _, found, files = text.partition("\nfiles:\n")
-    return set(files.splitlines()) - {""} if found else set()
+    return {f for f in files.splitlines() if _inside(f)} if found else set()
 
 
 def _foreign(folder: Path) -> list[str]:
@@ -238,9 +247,13 @@ def _foreign(folder: Path) -> list[str]:
 
 def _remove_listed(folder: Path) -> None:
     """Delete the files ``folder``'s marker lists, the marker, then the emptied folders."""
+    real = os.path.realpath(folder)
     for rel in [*sorted(_listed(folder) or ()), MARKER]:
+        path = folder / rel
+        if os.path.commonpath([real, os.path.realpath(path.parent)]) != real:
+            continue  # a listed file behind a linked folder lies elsewhere: never deleted
         with contextlib.suppress(FileNotFoundError, IsADirectoryError, NotADirectoryError):
-            (folder / rel).unlink()
+            path.unlink()
     for root, _, _ in os.walk(folder, topdown=False):
         with contextlib.suppress(OSError):
             os.rmdir(root)

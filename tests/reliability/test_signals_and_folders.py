@@ -579,3 +579,26 @@ def test_a_previous_output_a_killed_run_moved_aside_is_put_back(tmp_path: Path) 
         raise RuntimeError("fail")
     assert (tmp_path / "out" / "a.txt").read_text() == "first"
     assert _hidden(tmp_path) == []
+
+
+def test_a_marker_that_lists_paths_outside_its_folder_deletes_none_of_them(tmp_path: Path) -> None:
+    # the marker is a plain file anyone can edit: a line naming a file elsewhere, by an
+    # absolute path, by '..' or behind a linked folder, is no file of ours
+    out = tmp_path / "out"
+    with staged_tree(out) as stage:
+        (stage / "a.txt").write_text("x")
+    precious = [tmp_path / "elsewhere" / "absolute.txt", tmp_path / "beside.txt",
+                tmp_path / "elsewhere" / "linked.txt"]  # fmt: skip
+    precious[0].parent.mkdir()
+    for path in precious:
+        path.write_text("mine")
+    with (out / MARKER).open("a", encoding="utf-8") as fh:
+        fh.write(f"{precious[0]}\n../beside.txt\n../../beside.txt\nsub/../../beside.txt\n")
+    with staged_tree(out) as stage:
+        (stage / "a.txt").write_text("y")
+    (out / "sub").symlink_to(tmp_path / "elsewhere")  # a link in a previous output: refused
+    with pytest.raises(MuModelError, match="holds files mumodel did not write"), staged_tree(out):
+        pass
+    for path in precious:
+        assert path.read_text() == "mine", path
+    assert (out / "a.txt").read_text() == "y"
