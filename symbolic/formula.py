@@ -320,6 +320,25 @@ def _value(expr: sp.Expr) -> complex:
     return complex(sp.N(expr, 50))
 
 
+CLOSER_DIGITS = (120, 400)
+"""Digits of the evaluations that follow one at 50 whose difference looked like zero: a
+formula that differs from the model by 1e-45, say, is told apart here, before an exact
+simplification (which can take minutes on such a constant) is tried."""
+
+
+def _nonzero_when_closer(at: sp.Expr, scale: float) -> bool:
+    """Whether ``at`` (a number) is clearly not zero at :data:`CLOSER_DIGITS` digits: larger
+    than ``10^(20 - digits)`` times ``scale`` (SymPy's evaluation controls its error, and 20
+    digits of margin absorb what it cannot)."""
+    for digits in CLOSER_DIGITS:
+        size = sp.Abs(sp.N(at, digits))
+        if size.is_Number and bool(
+            size > sp.Float(scale, digits) * sp.Float(10, digits) ** (20 - digits)
+        ):
+            return True
+    return False
+
+
 def _first_difference(
     cand: sp.Expr,
     model: sp.Expr,
@@ -350,6 +369,8 @@ def _first_difference(
             if not (math.isfinite(abs(dv)) and math.isfinite(abs(mv))):
                 raise FormulaError("the formula or the model is not finite at a test point")
             verdict: bool | None = abs(dv) <= 1e-30 * max(1.0, abs(mv))
+            if verdict and _nonzero_when_closer(at, max(1.0, abs(mv))):
+                verdict = False
             if verdict:
                 exact = exact_zero_at(at, {})
                 if exact is None:
@@ -367,7 +388,8 @@ def _first_difference(
                         "equal": False,
                         "method": "evaluation at random points of the admissible domain "
                         f"({method_note})",
-                        "detail": f"at {where}: the formula gives {_fmt(fv)}, the model {_fmt(mv)}",
+                        "detail": f"at {where}: the formula gives {_fmt(fv)}, the model {_fmt(mv)}"
+                        + (f" (formula minus model: {_fmt(dv)})" if _fmt(fv) == _fmt(mv) else ""),
                     },
                     numeric,
                     total,

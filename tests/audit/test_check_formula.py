@@ -186,3 +186,13 @@ def test_sums_and_products_written_out_equal_sympys_doit(cls: type) -> None:
     expr = cls(k * cls(x[k], (k, 0, k)), (k, 1, 2))
     point = {x[j]: sp.Rational(j + 11, 3) for j in range(3)}
     assert _unrolled(expr).xreplace(point) == expr.doit().xreplace(point)
+
+
+@pytest.mark.parametrize("power", [45, 100])
+def test_a_formula_off_by_a_tiny_constant_is_different_not_undecided(power: int) -> None:
+    # to 50 digits the difference looks like zero, and the exact simplification of the
+    # logarithms at a rational point took minutes: closer evaluations tell it apart
+    formula = r"\frac{\zeta}{2\mu_w}(\ln(\eta+\mu_w) - \ln(\eta-\mu_w)) + 10^{-" + f"{power}}}"
+    v = check_formula(formula, "kJ_depth")
+    assert not v.equal
+    assert f"formula minus model: 1e-{power}" in v.detail
