@@ -254,10 +254,11 @@ def _rolling(make: StepMaker) -> Step:
         "Rolling resistance: a couple $rC_{i,i+1}$ at every contact and $rC^{w}_{i}$ at every "
         "wall contact, bounded by $|C_{i,i+1}|\\le RP_{i,i+1}$ and $|C^{w}_{i}|\\le RN_i$ with "
         "$R\\ge0$ dimensionless. $R=0$ is the rigid grain without rolling resistance. The "
-        "admissible set grows with $R$; \\texttt{mumodel envelope} finds that "
-        "$R\\ge\\max(\\mu_{\\max},\\sigma_{\\max})$ gives back the envelope without moment "
-        "balance on every column tried (checked numerically, not proven here), while "
-        "$R\\ge\\mu_{\\max}$ alone does not.",
+        "admissible set grows with $R$ and stays within the one without moment balance, but no "
+        "bound on $R$ in $\\mu_{\\max}$ and $\\sigma_{\\max}$ alone gives that one back: "
+        "\\texttt{mumodel envelope} finds columns where $R=\\mu_{\\max}$, and others where "
+        "even $R=\\max(\\mu_{\\max},\\sigma_{\\max})$, still raise a minimum (checked "
+        "numerically, not proven here; the README gives the columns).",
         tau_i / r,
         S_(st.F[i], -st.F[i - 1], -st.W[i], st.C[i], st.C[i - 1], st.Cw[i]),
         where=[Definition(tau_i, r * t, shown=False)],
