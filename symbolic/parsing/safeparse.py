@@ -224,10 +224,20 @@ def screen(text: object, *, max_chars: int = MAX_CHARS) -> str:
                 f"number literal with {digits} digits is too long (at most {MAX_LITERAL_DIGITS})"
             )
     for j, tok in enumerate(tokens):
+        if tok == "_" and j + 1 < len(tokens):
+            after = group_end(tokens, j + 1)
+            if after < len(tokens) and tokens[after] == "_":
+                raise FormulaError(
+                    "double subscript (as LaTeX says of a_b_c): write a_{bc} or a_{b,c}"
+                )
         if tok != "^":
             continue
         end = group_end(tokens, j + 1)
         exponent = tokens[j + 1 : end]
+        if end < len(tokens) and tokens[end] == "^":
+            raise FormulaError(
+                "double superscript (as LaTeX says of a^b^c): write a^{bc} or {a^b}^c"
+            )
         if "^" in exponent:
             raise FormulaError(
                 "a superscript (an exponent or an upper limit) must not hold a power: "
@@ -367,7 +377,10 @@ class _Converter:
                 bits = max(abs(int(base.p)), int(base.q)).bit_length()
                 if bits * abs(Fraction(int(exponent.p), int(exponent.q))) > 20000:
                     raise FormulaError("a power of numbers is too large")
-            return sp.Pow(base, exponent)
+            out = sp.Pow(base, exponent)
+            if isinstance(out, sp.Pow) and out.base is not sp.E:
+                _bounded_exponent(out.exp)  # {a^b}^c is a^{bc}: the product is bounded too
+            return out
         if isinstance(node, sp.exp):
             return sp.exp(self(node.args[0], d))
         if isinstance(node, sp.log):

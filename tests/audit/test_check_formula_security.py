@@ -106,6 +106,22 @@ def test_a_power_in_a_superscript_is_refused_as_exponent_or_upper_limit(text: st
         check_formula(text, "kJ")
 
 
+@pytest.mark.parametrize(
+    ("text", "needle"),
+    [
+        # LaTeX refuses a^b^c and a_b_c; read as a^{bc} they went round the exponent caps
+        ("m^2^3", "double superscript"),
+        ("m^{100}^{100}^{100}^{100}", "double superscript"),
+        ("m_1_2", "double subscript"),  # the message named an internal placeholder
+        # {a^b}^c is a^{bc}: the product of the exponents is bounded as one exponent is
+        ("{m^{100}}^{100}", r"exponent 10000 is too large \(at most 100\)"),
+    ],
+)
+def test_stacked_scripts_are_refused_at_once(text: str, needle: str) -> None:
+    with pytest.raises(FormulaError, match=needle):
+        check_formula(text, "kJ")
+
+
 @pytest.mark.slow
 def test_time_is_bounded() -> None:
     import time
