@@ -44,13 +44,16 @@ def add_format_argument(p: argparse.ArgumentParser) -> None:
 
 
 def figure_list(text: str) -> list[str]:
-    """The ``--only`` option: figure names (``4`` or ``fig4``, ``kj``, ``envelope``, ``fne``,
-    ``janssen2d-small``, ``janssen2d``), each once."""
+    """The figures of ``figures --only`` and ``reproduce --figures``: names (``4`` or
+    ``fig4``, ``kj``, ``envelope``, ``fne``, ``janssen2d-small``, ``janssen2d``), each once;
+    the messages leave the option's name to argparse."""
     from mumodel.numeric.figures import FIGURES
 
     items = [s.strip().lower() for s in text.split(",")]
     if any(items) and not all(items):
-        raise argparse.ArgumentTypeError(f"only must be names separated by commas (got {text!r})")
+        raise argparse.ArgumentTypeError(
+            f"figure names must be separated by single commas (got {text!r})"
+        )
     out = []
     for s in (s for s in items if s):
         name = s if s.startswith("fig") or s in FIGURES else f"fig{s}"
@@ -60,7 +63,7 @@ def figure_list(text: str) -> list[str]:
             )
         out.append(name)
     if not out:
-        raise argparse.ArgumentTypeError("only must list at least one figure, e.g. 4,6")
+        raise argparse.ArgumentTypeError("list at least one figure, e.g. 4,6")
     return list(dict.fromkeys(out))
 
 

@@ -231,7 +231,10 @@ def test_failing_run_leaves_no_partial_files(
     [
         (["--format", "gif"], "format must be among png, pdf, svg"),
         (["--only", "9"], "figures are 2 to 7"),
-        (["--only", "4,,6"], "only must be names separated by commas (got '4,,6')"),
+        (
+            ["--only", "4,,6"],
+            "argument --only: figure names must be separated by single commas (got '4,,6')",
+        ),
         (["--b-sign", "flipped"], "invalid choice"),
         (["--workers", "0"], "--workers must be an integer >= 1, <= 8 (got 0)"),
     ],

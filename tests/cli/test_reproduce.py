@@ -161,7 +161,12 @@ def test_foreign_folder_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture
         (["--skip", "everything"], "skip must list parts among derivation, audit, figures"),
         (["--skip", "derivation,,audit"], "skip must be names separated by commas"),
         (["--skip", ""], "skip must list at least one of derivation, audit, figures"),
-        (["--figures", "4,,6"], "only must be names separated by commas"),
+        (
+            ["--figures", "4,,6"],
+            "argument --figures: figure names must be separated by single commas",
+        ),
+        # the figure list is shared with figures --only: its message named 'only'
+        (["--figures", ""], "argument --figures: list at least one figure, e.g. 4,6"),
     ],
 )
 def test_bad_skip_or_figures(
