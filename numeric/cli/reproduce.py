@@ -8,7 +8,8 @@ Writes, into one folder (default ``mumodel-output``):
   ``audit.json``, ``audit.tex`` and ``audit.txt`` (``mumodel.symbolic.audit``);
 * ``figures/``: figures 2 to 7, figkj, the envelope, fne and janssen2d-small figures with
   data, parameters and captions (:data:`mumodel.numeric.figures.REPRODUCED`);
-* ``SUMMARY.md``: what matched the paper and what did not.
+* ``SUMMARY.md``: what matched the paper and what did not, and ``summary.json``, the same
+  machine-readable.
 
 The folder is built beside the target and moved into place only when every part succeeded
 (:func:`mumodel.numeric.io.staged_tree`): output is written completely or not at all.
@@ -315,7 +316,7 @@ def register(sub: Any) -> None:
     p = sub.add_parser(
         "reproduce",
         help="the main job: derivation (.tex/.pdf), audit, figures 2-7, kj, envelope, fne and "
-        "janssen2d-small with data, SUMMARY.md",
+        "janssen2d-small with data, SUMMARY.md and summary.json",
         description="Reproduces the paper with its printed parameters built in: writes the "
         "machine-checked derivation (LaTeX, and PDF when pdflatex exists), the audit of the "
         "paper's equations and numbers, figures 2 to 7, figkj, the envelope, fne and "

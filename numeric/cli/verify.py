@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
+import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -28,24 +30,56 @@ def register(sub: Any) -> None:
         "--paper",
         type=Path,
         default=None,
-        help="LaTeX source of the paper (default: the copy shipped with the package); at "
-        f"most {PAPER_MAX_BYTES} bytes",
+        help="LaTeX source of the paper (default: the copy shipped with the package; - reads "
+        f"standard input); at most {PAPER_MAX_BYTES} bytes",
     )
     p.add_argument("--format", default="table", choices=AUDIT_FORMATS)
     add_cache_argument(p)
     p.set_defaults(handler=run)
 
 
-def run(args: argparse.Namespace) -> int:
+def _paper_file(path: Path, holding: contextlib.ExitStack) -> Path:
+    """``path`` when it is a regular file within the size cap; standard input (``-``), a pipe
+    or a device read once, up to the cap, into a temporary file the audit can read again."""
     from mumodel.numeric.errors import ParameterError
 
-    if args.paper is not None and not args.paper.is_file():
-        raise ParameterError(f"paper must be a readable LaTeX file (got {str(args.paper)!r})")
-    if args.paper is not None and args.paper.stat().st_size > PAPER_MAX_BYTES:
+    if path.is_file():
+        if path.stat().st_size > PAPER_MAX_BYTES:
+            raise ParameterError(
+                f"--paper must be at most {PAPER_MAX_BYTES} bytes (got "
+                f"{path.stat().st_size} bytes in {str(path)!r})"
+            )
+        return path
+    try:
+        if str(path) == "-":
+            data = sys.stdin.buffer.read(PAPER_MAX_BYTES + 1)
+        elif path.exists() and not path.is_dir():
+            with path.open("rb") as fh:
+                data = fh.read(PAPER_MAX_BYTES + 1)
+        else:
+            raise ParameterError(f"paper must be a readable LaTeX file (got {str(path)!r})")
+    except OSError as exc:
         raise ParameterError(
-            f"--paper must be at most {PAPER_MAX_BYTES} bytes (got "
-            f"{args.paper.stat().st_size} bytes in {str(args.paper)!r})"
+            f"paper must be a readable LaTeX file (got {str(path)!r}: {exc.strerror or exc})"
+        ) from None
+    if len(data) > PAPER_MAX_BYTES:
+        raise ParameterError(
+            f"--paper must be at most {PAPER_MAX_BYTES} bytes (got more from {str(path)!r})"
         )
+    copy = Path(holding.enter_context(tempfile.TemporaryDirectory(prefix="mumodel-paper-")))
+    (copy / "paper.tex").write_bytes(data)
+    return copy / "paper.tex"
+
+
+def run(args: argparse.Namespace) -> int:
+    with contextlib.ExitStack() as holding:
+        if args.paper is not None:
+            args.paper = _paper_file(args.paper, holding)
+        return _audit(args)
+
+
+def _audit(args: argparse.Namespace) -> int:
+    from mumodel.numeric.errors import ParameterError
     from mumodel.numeric.paper import EQUATION_NUMBERS
     from mumodel.numeric.pool import process_pool, usable_cores
     from mumodel.symbolic.audit import AuditConsistencyError, render, run_audit

@@ -3,11 +3,13 @@ hand computations, and altered copies of the paper that must flip statuses."""
 
 from __future__ import annotations
 
+import io
 import json
 import math
 import re
 import shutil
 import subprocess
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -365,6 +367,18 @@ def test_cli_verify_bad_paper(capsys: pytest.CaptureFixture[str], tmp_path: Path
     err = capsys.readouterr().err
     assert err.startswith("mumodel: error: paper")
     assert err.count("\n") == 1
+
+
+def test_cli_verify_reads_the_paper_from_standard_input(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    # `... | mumodel verify --paper -`: the altered paper's flips show it was the one read
+    data = _altered(tmp_path, EDITS_A).read_bytes()
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(data)))
+    assert main(["verify", "--paper", "-", "--format", "json"]) == 0
+    payload = {p["id"]: p["status"] for p in json.loads(capsys.readouterr().out)}
+    assert payload["eq:kj"] == "differs"
+    assert payload["num:fig6-80.32"] == "agrees"
 
 
 @pytest.mark.tex
