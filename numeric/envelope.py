@@ -70,6 +70,7 @@ from mumodel.numeric.limits import (
     ENVELOPE_GRAINS_MAX,
     ENVELOPE_ROLLING_GRAINS_MAX,
     RANGES,
+    check_flag,
     check_static_problem,
 )
 from mumodel.numeric.packing import Packing
@@ -284,7 +285,7 @@ class StaticProblem:
             grains=int(grains), mu0=mu, sigma=sg, alpha_deg=alpha_deg, mass=mass, P0=P0,
             top_mu=tmu, top_alpha_deg=top_alpha_deg,
         )  # fmt: skip
-        return cls(column, cones, bool(torque), r)
+        return cls(column, cones, check_flag("torque", torque), r)
 
     @property
     def grains(self) -> int:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 
 __all__ = [
     "DataError",
@@ -11,6 +12,7 @@ __all__ = [
     "MuModelError",
     "OutputError",
     "ParameterError",
+    "finite_real",
     "shown",
 ]
 
@@ -48,9 +50,34 @@ def shown(value: object) -> str:
     >>> shown(0.5), shown(0.9999999999999999), shown(1e300), shown("x")
     ('0.5', '0.9999999999999999', '1e+300', "'x'")
     """
+    if isinstance(value, (bool, str, bytes)) or getattr(value, "dtype", None) == "bool":
+        return repr(value)  # not the number float() would make of it
     try:
         number = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError):
         return repr(value)
     text = f"{number:g}"
     return text if math.isnan(number) or float(text) == number else repr(number)
+
+
+def finite_real(name: str, value: object) -> float:
+    """``value`` as a finite float: a real number (a NumPy scalar or 0-d array too), not a
+    bool, a string or an array of several, else a :class:`ParameterError` naming ``name``.
+
+    Examples
+    --------
+    >>> finite_real("b", -0.1)
+    -0.1
+    >>> finite_real("b", "0.1")
+    Traceback (most recent call last):
+    ...
+    mumodel.numeric.errors.ParameterError: b must be a number (got '0.1')
+    """
+    if getattr(value, "ndim", None) == 0 and hasattr(value, "item"):
+        value = value.item()
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ParameterError(f"{name} must be a number (got {value!r:.60})")
+    x = float(value)
+    if not math.isfinite(x):
+        raise ParameterError(f"{name} must be a finite number (got {shown(x)})")
+    return x

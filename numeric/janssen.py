@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import ParameterError, shown
+from mumodel.numeric.errors import ParameterError, finite_real, shown
 from mumodel.numeric.limits import PARAMETERS
 
 __all__ = ["KjCurve", "check_kj_domain", "kj_curve"]
@@ -108,11 +108,19 @@ def kj_curve(
     >>> round(float(c.kJ_paper[0, 0]), 4), round(float(c.kJ_depth[0, 0]), 4)
     (0.6298, 0.5126)
     """
-    try:
-        mu_a = np.atleast_1d(np.asarray(mu, dtype=np.float64))
-        w_a = np.atleast_1d(np.asarray(mu_w, dtype=np.float64))
-    except (TypeError, ValueError):
-        raise ParameterError("mu and mu_w must be numbers") from None
+    arrays = []
+    for name, value in (("mu", mu), ("mu_w", mu_w)):
+        try:
+            raw = np.asarray(value)
+            if raw.dtype.kind not in "iuf" or raw.ndim > 1:
+                raise TypeError
+            arrays.append(np.atleast_1d(np.asarray(raw, dtype=np.float64)))
+        except (TypeError, ValueError):
+            raise ParameterError(
+                f"{name} must be a number or a one-dimensional list of numbers (got {value!r:.60})"
+            ) from None
+    mu_a, w_a = arrays
+    alpha = finite_real("alpha", alpha)
     check_kj_domain(mu_a, w_a, alpha)
     u, w = mu_a[:, None], w_a[None, :]
     return KjCurve(

@@ -86,6 +86,47 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
+SEED_MAX = 2**128 - 1
+"""Largest seed (NumPy's ``SeedSequence`` takes any integer; 128 bits is its entropy pool)."""
+
+
+def check_seed(name: str, value: object) -> int:
+    """``value`` as a seed: an integer from 0 to :data:`SEED_MAX` (not a bool, a float or a
+    string), else a :class:`ParameterError` naming ``name``.
+
+    Examples
+    --------
+    >>> check_seed("seed", 7)
+    7
+    >>> check_seed("seed", 1.5)
+    Traceback (most recent call last):
+    ...
+    mumodel.numeric.errors.ParameterError: seed must be an integer from 0 to 2**128 - 1 (got 1.5)
+    """
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, np.integer))
+        or not (0 <= value <= SEED_MAX)
+    ):
+        raise ParameterError(f"{name} must be an integer from 0 to 2**128 - 1 (got {value!r})")
+    return int(value)
+
+
+def check_flag(name: str, value: object) -> bool:
+    """``value`` as a switch: True or False (a string such as ``"no"`` is not one).
+
+    Examples
+    --------
+    >>> check_flag("torque", "no")
+    Traceback (most recent call last):
+    ...
+    mumodel.numeric.errors.ParameterError: torque must be True or False (got 'no')
+    """
+    if not isinstance(value, (bool, np.bool_)):
+        raise ParameterError(f"{name} must be True or False (got {value!r:.60})")
+    return bool(value)
+
+
 FORCE_MAX = 1e300
 """Largest force (g) any command computes: 1e8 below the largest double, room for sums."""
 CAP_FACTOR = 1e6
@@ -265,8 +306,8 @@ class Interval:
         return f"{text} {self.unit}" if self.unit else text
 
     def __contains__(self, value: object) -> bool:
-        if isinstance(value, bool):
-            return False
+        if isinstance(value, (bool, np.bool_, str, bytes)):
+            return False  # float("10") would take a string for the number it spells
         try:
             x = _as_float(value)
         except (TypeError, ValueError):
@@ -290,7 +331,7 @@ class Interval:
         """``value`` as a float if it lies in the interval, else a :class:`ParameterError`
         naming ``name`` (and ``where``, e.g. the grain)."""
         if value not in self:
-            got = repr(value) if isinstance(value, bool) else shown(value)
+            got = shown(value)
             raise ParameterError(f"{name} must lie in {self} (got {got}{where})")
         return _as_float(value)
 
@@ -468,6 +509,7 @@ def check_static_problem(problem: Any, cones: Sequence[str]) -> None:
     table["alpha"].check("top_alpha", math.degrees(float(problem.top_alpha)), " degrees")
     table["top-mu-max"].check("top_mu_max", problem.top_mu_max)
     table["overweight"].check("P0", problem.P0)
+    check_flag("torque", problem.torque)
     if problem.rolling is not None:
         table["rolling"].check("rolling", problem.rolling)
         if not problem.torque:

@@ -17,7 +17,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mumodel.numeric.errors import ParameterError, shown
+from mumodel.numeric.errors import ParameterError, finite_real, shown
 
 __all__ = ["Packing", "compact", "mu_profile"]
 
@@ -32,9 +32,10 @@ def mu_profile(mu0: float, b: float, c: float, grains: int) -> Array:
     >>> mu_profile(0.65, -0.1, 0.5, 3).round(4).tolist()
     [0.55, 0.5893, 0.6132]
     """
+    mu0, b, c = (finite_real(n, v) for n, v in (("mu0", mu0), ("b", b), ("c", c)))
     i = np.arange(grains, dtype=np.float64)
     if b == 0:
-        return np.full(grains, float(mu0))
+        return np.full(grains, mu0)
     with np.errstate(over="ignore", invalid="ignore"):
         values = np.asarray(mu0 + b * np.exp(-c * i), dtype=np.float64)
     if not np.all(np.isfinite(values)):
@@ -71,12 +72,16 @@ def _broadcast(name: str, value: ArrayLike, shape: tuple[int, ...]) -> Array:
     """``value`` as a finite float64 array of ``shape``: ``(K, N)`` (from a scalar, a row of
     ``N`` or the full array) or ``(K,)`` (from a scalar or ``K`` values)."""
     try:
-        arr = np.asarray(value, dtype=np.float64)
+        raw = np.asarray(value)
+        if raw.dtype.kind not in "iuf":  # numpy would take True for 1 and "0.5" for 0.5
+            raise TypeError
+        arr = np.asarray(raw, dtype=np.float64)
     except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be numeric") from None
+        raise ParameterError(f"{name} must be numeric (got {value!r:.60})") from None
     _finite(name, arr)
     try:
-        return np.ascontiguousarray(np.broadcast_to(arr, shape), dtype=np.float64)
+        # a copy, always: a caller's array edited later must not change a validated packing
+        return np.array(np.broadcast_to(arr, shape), dtype=np.float64, order="C")
     except ValueError:
         row = f", ({shape[1]},) or {shape}" if len(shape) == 2 else f" or {shape}"
         raise ParameterError(f"{name} has shape {arr.shape}; expected a scalar{row}") from None
@@ -261,7 +266,12 @@ class Packing:
         >>> Packing.profile(grains=5).top(2).shape
         (1, 2)
         """
-        k = slice(0, grains)
+        n = _grains(grains)
+        if n > self.shape[1]:
+            raise ParameterError(
+                f"grains must be at most the packing's {self.shape[1]} grains (got {n})"
+            )
+        k = slice(0, n)
         return replace(
             self, mu=self.mu[:, k], sigma=self.sigma[:, k], alpha=self.alpha[:, k], m=self.m[:, k]
         )
@@ -275,7 +285,10 @@ class Packing:
         >>> Packing.homogeneous(grains=2, mu=0.5, sigma=0.2, P0=5.0).scaled(10.0).m.tolist()
         [[1.0, 1.0]]
         """
-        return replace(self, m=self.m / unit, P0=self.P0 / unit)
+        u = finite_real("unit", unit)
+        if u <= 0:
+            raise ParameterError(f"unit must be > 0 (got {shown(u)})")
+        return replace(self, m=self.m / u, P0=self.P0 / u)
 
     def filled_mass(self) -> Array:
         """Cumulative mass above and including grain ``i``, shape ``(K, N)``."""
@@ -302,12 +315,7 @@ class Packing:
 
 
 def _rad(deg: float, name: str = "alpha") -> float:
-    try:
-        value = float(deg)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be numeric degrees (got {deg!r})") from None
-    if not math.isfinite(value):
-        raise ParameterError(f"{name} must be a finite number (got NaN or infinity)")
+    value = finite_real(name, deg)
     if not 0 < value < 90:
         raise ParameterError(f"{name} must lie in (0, 90) degrees (got {shown(value)})")
     return math.radians(value)

@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import InadmissibleError
+from mumodel.numeric.errors import InadmissibleError, ParameterError, finite_real, shown
 from mumodel.numeric.packing import Packing
 
 __all__ = ["APPARENT_MASS_CONVENTIONS", "TORQUE", "WITNESS", "ForceProfile"]
@@ -212,8 +212,11 @@ class ForceProfile:
 
         ``None`` when Coulomb's bound holds through the whole column.
         """
+        bound = finite_real("mu_max", mu_max)
+        if bound < 0:
+            raise ParameterError(f"mu_max must be >= 0 (got {shown(bound)})")
         slack = _TOL * self._scale(0)
-        bad = np.flatnonzero(np.abs(self.F[0]) - mu_max * self.P[0] > slack)
+        bad = np.flatnonzero(np.abs(self.F[0]) - bound * self.P[0] > slack)
         return int(bad[0]) if bad.size else None
 
     def _scale(self, k: int) -> float:

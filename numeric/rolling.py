@@ -32,6 +32,8 @@ import numpy as np
 
 from mumodel.numeric.envelope import StaticProblem, linear_system
 from mumodel.numeric.envelope_lp import Programmes
+from mumodel.numeric.errors import ParameterError, shown
+from mumodel.numeric.limits import RANGES
 
 __all__ = ["flat_state", "r_star", "saturation_threshold"]
 
@@ -43,8 +45,15 @@ def r_star(*, mu: float, sigma: float, alpha_deg: float) -> float:
     """``sigma vartheta / (1 + vartheta)`` with ``vartheta = sin a - mu cos a``: the rolling
     resistance that balances the torque of the mu-model's saturated state (derivation,
     step ``rolling-saturation``)."""
-    a = math.radians(alpha_deg)
+    table = RANGES["solve"]
+    mu, sigma = table["mu"].check("mu", mu), table["sigma"].check("sigma", sigma)
+    a = math.radians(table["alpha"].check("alpha_deg", alpha_deg))
     vt = math.sin(a) - mu * math.cos(a)
+    if not vt > 0:
+        raise ParameterError(
+            f"mu must be below tan(alpha) = {math.tan(a):.6g} (got {shown(mu)}): the mu-model "
+            "saturates only there"
+        )
     return sigma * vt / (1 + vt)
 
 
@@ -105,6 +114,7 @@ def saturation_threshold(
     """The smallest rolling resistance at which a column saturated at ``P_inf`` is
     admissible (:func:`flat_state`), to :data:`THRESHOLD_STEP`; ``inf`` if none up to
     ``r_max`` is."""
+    r_max = RANGES["envelope"]["rolling"].check("r_max", r_max)
     ok = functools.partial(
         flat_state, P_inf, mass=mass, alpha_deg=alpha_deg, mu_max=mu_max, sigma_max=sigma_max,
         cones=cones,

@@ -37,6 +37,8 @@ from typing import Any
 
 import sympy as sp
 
+from mumodel.numeric.errors import ParameterError, finite_real, shown
+from mumodel.numeric.limits import RANGES, check_seed
 from mumodel.numeric.pool import default_stop_signals
 from mumodel.symbolic.derivation import result
 from mumodel.symbolic.derivation.checks import VERIFY_SEED, exact_zero_at, rational_identity
@@ -543,6 +545,10 @@ def _run_bounded(fn: Callable[..., Any], args: tuple[Any, ...], timeout: float) 
     return payload
 
 
+POINTS_MAX = 1000
+"""Most random points of one comparison (each is an evaluation at 50 digits and more)."""
+
+
 def check_formula(
     latex: str,
     against: str,
@@ -585,7 +591,15 @@ def check_formula(
     ['P', 'decay', 'eta']
     """
     if against not in TARGETS:
-        raise FormulaError(f"--against must be one of {', '.join(TARGETS)} (got {against!r})")
+        raise FormulaError(f"against must be one of {', '.join(TARGETS)} (got {against!r})")
+    timeout = RANGES["check-formula"]["timeout"].check("timeout", timeout)
+    simplify_seconds = finite_real("simplify_seconds", simplify_seconds)
+    if not simplify_seconds > 0:
+        raise ParameterError(f"simplify_seconds must be > 0 (got {shown(simplify_seconds)})")
+    simplify_seconds = min(simplify_seconds, timeout)  # within the bound on all the work
+    if type(points) is not int or not 1 <= points <= POINTS_MAX:  # not a bool, a float, ...
+        raise ParameterError(f"points must be an integer from 1 to {POINTS_MAX} (got {points!r})")
+    seed = check_seed("seed", seed)
     screen(latex, max_chars=max_chars)
 
     target = result(against)

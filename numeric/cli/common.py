@@ -25,7 +25,7 @@ import numpy as np
 
 from mumodel.numeric.errors import InternalError, ParameterError
 from mumodel.numeric.formats import TABLE_FORMATS
-from mumodel.numeric.limits import RANGES, Interval
+from mumodel.numeric.limits import RANGES, SEED_MAX, Interval
 from mumodel.numeric.number_rule import (
     FLOAT,
     INT,
@@ -316,10 +316,6 @@ def positive_int(name: str, maximum: int | None = None, minimum: int = 1) -> Any
         return value
 
     return parse
-
-
-SEED_MAX = 2**128 - 1
-"""Largest seed (NumPy's ``SeedSequence`` takes any integer; 128 bits is its entropy pool)."""
 
 
 def seed_int(name: str) -> Any:

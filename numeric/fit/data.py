@@ -95,9 +95,18 @@ class MeasuredCurve:
         n = None
         for name in (*COLUMNS, *OPTIONAL_COLUMNS):
             raw = getattr(self, name)
-            if raw is None:
+            if raw is None and name in OPTIONAL_COLUMNS:
                 continue
-            values = np.asarray(raw, dtype=np.float64)
+            try:
+                kind = np.asarray(raw).dtype.kind
+                if kind not in "iuf":  # numpy would take True for 1 and "0.5" for 0.5
+                    raise TypeError
+                # a copy: a caller's array edited later must not change validated data
+                values = np.array(raw, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise ParameterError(
+                    f"{name} must be numbers, one per point (got {raw!r:.60})"
+                ) from None
             if values.ndim != 1:
                 raise ParameterError(f"{name} must be one-dimensional, one value per point")
             if n is None:

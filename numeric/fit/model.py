@@ -103,15 +103,14 @@ class FitSetup:
 
     def __post_init__(self) -> None:
         table = RANGES["fit"]
-        table["mass"].check("mass", self.mass)
-        table["alpha"].check("alpha_deg", self.alpha_deg)
-        table["overweight"].check("overweight", self.overweight)
-        if self.top_alpha_deg is not None:
-            table["top-alpha"].check("top_alpha_deg", self.top_alpha_deg)
-        if self.top_mu is not None:
-            table["top-mu"].check("top_mu", self.top_mu)
-        if self.sigma is not None:
-            table["sigma"].check("sigma", self.sigma)
+        for attr, key in (("mass", "mass"), ("alpha_deg", "alpha"), ("overweight", "overweight"),
+                          ("top_alpha_deg", "top-alpha"), ("top_mu", "top-mu"),
+                          ("sigma", "sigma")):  # fmt: skip
+            value = getattr(self, attr)
+            if value is not None or attr in ("mass", "alpha_deg", "overweight"):
+                object.__setattr__(self, attr, table[key].check(attr, value))
+        if not isinstance(self.fit_sigma, (bool, np.bool_)):
+            raise ParameterError(f"fit_sigma must be True or False (got {self.fit_sigma!r})")
         if self.apparent not in APPARENT_MASS_CONVENTIONS:
             raise ParameterError(
                 f"apparent must be one of {', '.join(APPARENT_MASS_CONVENTIONS)} "

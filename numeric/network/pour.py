@@ -44,8 +44,7 @@ import numpy as np
 import pymunk
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import ParameterError
-from mumodel.numeric.limits import RANGES
+from mumodel.numeric.limits import RANGES, check_seed
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.settling import (
     CHECK_EVERY,
@@ -96,14 +95,14 @@ class PourSpec:
 
     def __post_init__(self) -> None:
         table = RANGES["pack"]
-        for name, value in (("grains", self.grains), ("width", self.width),
-                            ("polydispersity", self.polydispersity), ("mu", self.mu),
-                            ("max-steps", self.max_steps)):  # fmt: skip
-            table[name].check(name, value)
+        for name, attr in (("grains", "grains"), ("width", "width"),
+                           ("polydispersity", "polydispersity"), ("mu", "mu"),
+                           ("max-steps", "max_steps")):  # fmt: skip
+            value = table[name].check(name, getattr(self, attr))
+            object.__setattr__(self, attr, int(value) if table[name].integer else value)
         if self.load is not None:
-            table["load"].check("load", self.load)
-        if self.seed < 0:
-            raise ParameterError(f"seed must be an integer >= 0 (got {self.seed!r})")
+            object.__setattr__(self, "load", table["load"].check("load", self.load))
+        object.__setattr__(self, "seed", check_seed("seed", self.seed))
 
 
 @dataclass(frozen=True)

@@ -45,7 +45,12 @@ from scipy.sparse import coo_matrix, csr_matrix
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import DataError, ParameterError
-from mumodel.numeric.limits import ENVELOPE_LOAD_MAX, ENVELOPE_LOAD_RATIO_MIN, RANGES
+from mumodel.numeric.limits import (
+    ENVELOPE_LOAD_MAX,
+    ENVELOPE_LOAD_RATIO_MIN,
+    RANGES,
+    check_flag,
+)
 from mumodel.numeric.network.packing import Network
 
 __all__ = ["NetworkSystem", "idle_piston", "network_system"]
@@ -188,10 +193,15 @@ def network_system(
             f"of the pistons' loads ({pistons:.3g} g): the programmes do not resolve a lighter "
             "packing under them"
         )
+    check_flag("torque", torque)
     r: Array | None = None
     if rolling is not None:
         if not torque:
             raise ParameterError("rolling needs the moment balance (torque=True)")
+        if np.asarray(rolling).dtype.kind not in "iuf":  # True is not a rolling resistance
+            raise ParameterError(
+                f"rolling must be a number or one per contact (got {rolling!r:.60})"
+            )
         r = np.broadcast_to(np.asarray(rolling, dtype=np.float64), (net.contacts,)).copy()
         for value in np.unique(r):
             RANGES["network"]["rolling"].check("rolling", float(value))

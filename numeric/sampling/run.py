@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.errors import ParameterError
-from mumodel.numeric.limits import RANGES, SAMPLE_DRAWS_BYTES_MAX
+from mumodel.numeric.limits import RANGES, SAMPLE_DRAWS_BYTES_MAX, check_seed
 from mumodel.numeric.sampling.chains import extend_chains, start_chains
 from mumodel.numeric.sampling.diagnostics import ESS_MIN, RHAT_MAX, Summary, summarise
 from mumodel.numeric.sampling.hitandrun import ChainState
@@ -71,6 +71,15 @@ class RunSpec:
             if value not in interval:
                 why = ": R-hat compares chains" if field == "chains" else ""
                 raise ParameterError(f"{field} must lie in {interval} (got {value}){why}")
+        check_seed("seed", self.seed)
+        for field, least in (("thin", 1), ("warm_up", 0)):
+            value = getattr(self, field)
+            if value is not None and (
+                isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < least
+            ):
+                raise ParameterError(
+                    f"{field} must be None or an integer >= {least} (got {value!r})"
+                )
 
     def budget(self, d: int) -> int:
         """Most steps per chain, warm-up included, for a polytope of dimension ``d``."""

@@ -147,7 +147,8 @@ def test_cli_json(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_unknown_target() -> None:
-    with pytest.raises(FormulaError, match="--against must be one of"):
+    # the library names its parameter; the command line's choices name the option
+    with pytest.raises(FormulaError, match=r"^against must be one of"):
         check_formula("m", "nonsense")
     with pytest.raises(SystemExit) as exc:
         main(["check-formula", "m", "--against", "nonsense"])

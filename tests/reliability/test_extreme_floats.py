@@ -144,7 +144,8 @@ def test_integer_option_types(text: str) -> None:
     """``--seed``, ``--repeat``: the argparse types accept exactly the documented integers."""
     import argparse
 
-    from mumodel.numeric.cli.common import SEED_MAX, positive_int, seed_int
+    from mumodel.numeric.cli.common import positive_int, seed_int
+    from mumodel.numeric.limits import SEED_MAX
 
     cases = ((seed_int("--seed"), 0, SEED_MAX), (positive_int("--repeat", 100), 1, 100))
     for parse, lo, hi in cases:

@@ -1,0 +1,113 @@
+"""Library calls with arguments of the wrong kind: one ParameterError naming the parameter,
+never a traceback from deep inside, a NaN returned or a string taken for the number it spells;
+validated objects do not share the caller's arrays."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+import pytest
+
+from mumodel.numeric.envelope import StaticProblem
+from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.fit import FitSetup, MeasuredCurve
+from mumodel.numeric.janssen import kj_curve
+from mumodel.numeric.network.packing import Boundary, Network
+from mumodel.numeric.network.pour import PourSpec
+from mumodel.numeric.network.statics import network_system
+from mumodel.numeric.packing import Packing
+from mumodel.numeric.rolling import r_star, saturation_threshold
+from mumodel.numeric.sampling.run import RunSpec
+from mumodel.numeric.solvers import solve
+from mumodel.numeric.torque import solve_torque
+from mumodel.symbolic.formula import check_formula
+
+_Y = np.array([1.0, 2.0, 3.0])
+
+
+def _corner() -> Network:
+    floor = Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name="floor")
+    wall = Boundary((0.0, 0.0), (1.0, 0.0), 0.5, name="left")
+    return Network.build([(1.0, 1.0, 1.0, 1.0)], [floor, wall], [(0, -1), (0, -2)])
+
+
+CASES: list[tuple[str, Callable[[], object], str]] = [
+    ("profile b NaN", lambda: Packing.profile(b=math.nan), "b must be a finite number"),
+    ("profile c inf", lambda: Packing.profile(b=0.1, c=math.inf), "c must be a finite number"),
+    ("profile b text", lambda: Packing.profile(b="0.1"), "b must be a number"),  # type: ignore[arg-type]
+    ("profile b array", lambda: Packing.profile(b=np.array([0.1, 0.2])),  # type: ignore[arg-type]
+     "b must be a number"),
+    ("mu True", lambda: Packing.homogeneous(grains=3, mu=True, sigma=0.2), "mu must be numeric"),
+    ("alpha True", lambda: Packing.homogeneous(grains=3, mu=0.5, sigma=0.2, alpha_deg=True),
+     "alpha must be a number"),
+    ("top -1", lambda: Packing.homogeneous(grains=5, mu=0.5, sigma=0.2).top(-1),
+     "grains must be a positive integer"),
+    ("top 2.5", lambda: Packing.homogeneous(grains=5, mu=0.5, sigma=0.2).top(2.5),  # type: ignore[arg-type]
+     "grains must be a positive integer"),
+    ("top beyond", lambda: Packing.homogeneous(grains=5, mu=0.5, sigma=0.2).top(6),
+     "grains must be at most the packing's 5 grains"),
+    ("scaled 0", lambda: Packing.homogeneous(grains=5, mu=0.5, sigma=0.2).scaled(0),
+     "unit must be > 0"),
+    ("truncated -1",
+     lambda: StaticProblem.build(grains=5, mu_max=0.65, sigma_max=0.25).truncated(-1),
+     "grains must be a positive integer"),
+    ("fit mass text", lambda: FitSetup(mass="10", sigma=0.25), "mass must lie in"),  # type: ignore[arg-type]
+    ("fit_sigma text", lambda: FitSetup(fit_sigma="no"), "fit_sigma must be True or False"),  # type: ignore[arg-type]
+    ("curve None", lambda: MeasuredCurve(None, _Y, None), "filled_mass must be numbers"),  # type: ignore[arg-type]
+    ("curve text", lambda: MeasuredCurve(["a"] * 3, _Y, None),  # type: ignore[arg-type]
+     "filled_mass must be numbers"),
+    ("run seed -1", lambda: RunSpec(seed=-1), "seed must be an integer from 0 to 2**128 - 1"),
+    ("run seed 1.5", lambda: RunSpec(seed=1.5), "seed must be an integer"),  # type: ignore[arg-type]
+    ("run thin 0", lambda: RunSpec(thin=0), "thin must be None or an integer >= 1"),
+    ("run warm-up -1", lambda: RunSpec(warm_up=-1), "warm_up must be None or an integer >= 0"),
+    ("pour width text", lambda: PourSpec(grains=10, width="6"), "width must lie in"),  # type: ignore[arg-type]
+    ("pour seed beyond", lambda: PourSpec(grains=10, width=6, seed=2**130),
+     "seed must be an integer from 0 to 2**128 - 1"),
+    ("kj alpha text", lambda: kj_curve([0.65], [0.25], alpha="0.7"), "alpha must be a number"),  # type: ignore[arg-type]
+    ("kj mu 2-D", lambda: kj_curve([[0.65, 0.5]], [0.25]), "mu must be a number or a one-dim"),
+    ("r_max NaN", lambda: saturation_threshold(80.81, mass=10, alpha_deg=45, mu_max=0.65,
+                                               sigma_max=0.25, r_max=math.nan), "r_max must lie"),
+    ("r_star NaN", lambda: r_star(mu=math.nan, sigma=0.25, alpha_deg=45), "mu must lie in"),
+    ("r_star beyond tan", lambda: r_star(mu=2.0, sigma=0.25, alpha_deg=45),
+     "mu must be below tan(alpha)"),
+    ("depth limit NaN", lambda: solve_torque(Packing.homogeneous(grains=30, mu=0.5, sigma=0.2))
+     .depth_limit(math.nan), "mu_max must be a finite number"),
+    ("torque text", lambda: network_system(_corner(), torque="no"),  # type: ignore[arg-type]
+     "torque must be True or False"),
+    ("rolling True", lambda: network_system(_corner(), torque=True, rolling=True),
+     "rolling must be a number"),
+    ("problem torque text", lambda: StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25,
+                                                        torque="no"),  # type: ignore[arg-type]
+     "torque must be True or False"),
+    ("formula timeout NaN", lambda: check_formula("m", "kJ", timeout=math.nan),
+     "timeout must lie in [1, 3600]"),
+    ("formula points 0", lambda: check_formula("m", "kJ", points=0),
+     "points must be an integer from 1 to"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("call", "needle"), [c[1:] for c in CASES], ids=[c[0] for c in CASES])
+def test_a_bad_argument_is_one_parameter_error_naming_it(
+    call: Callable[[], object], needle: str
+) -> None:
+    with pytest.raises(ParameterError) as info:
+        call()
+    assert needle in str(info.value)
+    assert "\n" not in str(info.value)
+
+
+def test_a_packing_keeps_its_own_copy_of_the_arrays_it_was_given() -> None:
+    mu = np.full((1, 3), 0.5)
+    p = Packing.from_arrays(mu=mu, sigma=0.2)
+    mu[0, 0] = -5.0  # an edit after validation must not reach the packing
+    assert p.mu[0, 0] == 0.5
+    assert solve(p).P[0, 0] > 0
+
+
+def test_a_measured_curve_keeps_its_own_copy_of_the_data() -> None:
+    x = np.array([10.0, 20.0, 30.0])
+    curve = MeasuredCurve(x, _Y, None)
+    x[0] = -1.0
+    assert curve.filled_mass.tolist() == [10.0, 20.0, 30.0]
