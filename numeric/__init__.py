@@ -55,3 +55,8 @@ def __getattr__(name: str) -> Any:
 
         return solvers.solve
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    """The lazy names too, for ``dir()`` and a notebook's tab completion."""
+    return sorted({*globals(), *__all__})

@@ -188,6 +188,14 @@ class NetworkRun:
         """R-hat <= 1.01 and both ESS >= 400 for every varying quantity waited for."""
         return self.summary.converged
 
+    def __repr__(self) -> str:  # the draws and the polytope are as large as the packing
+        chains, draws = self.draws.shape[:2]
+        return (
+            f"NetworkRun({self.polytope.system.network!r}, {chains} chains x {draws} draws, "
+            f"waited for {list(self.names)[:3]}{'...' if len(self.names) > 3 else ''}, "
+            f"converged={self.converged}, fixed={list(self.fixed)})"
+        )
+
 
 def sample_network(
     npol: NetworkPolytope,

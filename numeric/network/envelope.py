@@ -73,6 +73,9 @@ class Quantity:
     name: str
     cost: Array
 
+    def __repr__(self) -> str:  # the cost vector is as long as the unknowns
+        return f"Quantity({self.name!r})"
+
 
 def _normals(net: Network, contacts: int | NDArray[np.intp], name: str) -> Quantity:
     """The sum of the normal forces of ``contacts``."""
@@ -125,6 +128,12 @@ class NetworkEnvelope:
     residual: float
     witness_min: Array
     witness_max: Array
+
+    def __repr__(self) -> str:  # a notebook shows a few rows, not every witness
+        rows = [f"{q.name}: [{lo:.6g}, {hi:.6g}]" for q, lo, hi in
+                zip(self.quantities[:4], self.lower, self.upper, strict=False)]  # fmt: skip
+        more = f", ... ({len(self.quantities)} quantities)" if len(self.quantities) > 4 else ""
+        return f"NetworkEnvelope({'; '.join(rows)}{more})"
 
     def as_rows(self) -> list[dict[str, Any]]:
         """One JSON-friendly row per quantity."""

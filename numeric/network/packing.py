@@ -116,6 +116,14 @@ class Network:
     sense: IntArray
     ids: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
 
+    def __repr__(self) -> str:  # the arrays are as long as the packing
+        names = [self.boundary_name(b) for b in range(min(len(self.boundaries), 5))]
+        more = f", ... ({len(self.boundaries)})" if len(self.boundaries) > 5 else ""
+        return (
+            f"Network(grains={self.grains}, contacts={self.contacts}, "
+            f"boundaries=[{', '.join(names)}{more}])"
+        )
+
     def __post_init__(self) -> None:
         if self.ids.shape[0] != self.grains:
             object.__setattr__(self, "ids", np.arange(self.grains, dtype=np.intp))

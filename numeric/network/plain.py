@@ -100,6 +100,12 @@ class Packing2D:
     found_contacts: bool
     rattler_weight: float = 0.0
 
+    def __repr__(self) -> str:  # a large packing's rattlers are many
+        return (
+            f"Packing2D({self.network!r}, rattlers={len(self.rattlers)}, "
+            f"found_contacts={self.found_contacts}, rattler_weight={self.rattler_weight:.6g})"
+        )
+
 
 def read_rows(path: Path, required: tuple[str, ...]) -> list[tuple[int, dict[str, str]]]:
     """The rows of a CSV file as ``(line, {column: cell})``; a row of more or fewer cells

@@ -74,6 +74,12 @@ class NetworkSystem:
     rolling: Array | None = None
     """Every contact's rolling resistance ``R``; None: no couples."""
 
+    def __repr__(self) -> str:  # the matrices are as large as the packing
+        return (
+            f"NetworkSystem({self.network!r}, torque={self.torque}, unknowns={self.size}, "
+            f"balances={self.a_eq.shape[0]}, rolling={self.rolling is not None})"
+        )
+
     @property
     def size(self) -> int:
         """Number of unknowns (two per contact, three with rolling)."""
