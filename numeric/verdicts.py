@@ -296,16 +296,24 @@ def fig4_maximum(f: Fig4Statement) -> Comparison:
 
 
 def fig6_family(
-    f: Fig4Statement, start: float, stop: float, step: float, upper_b: float
+    f: Fig4Statement,
+    start: float,
+    stop: float,
+    step: float,
+    upper_b: float,
+    overweight: float,
+    peak_overweight: float,
 ) -> Comparison:
     """Captions of Figs. 6 and 7: for ``b`` from ``start`` to ``stop`` the apparent mass has a
     maximum depending on ``b``, and the upper curve is ``b = upper_b``.
 
-    ``agrees`` if some ``b != 0`` of the family gives an interior maximum, else ``differs``;
-    the detail says where the curves cross (the upper/bottom order holds only near the top).
+    The family is solved at Fig. 6's ``overweight`` and the maximum per ``b`` (what Fig. 7
+    plots) at Fig. 7's ``peak_overweight``, as the figures draw them.  ``agrees`` if some
+    ``b != 0`` of the family gives an interior maximum, else ``differs``; the detail says where
+    the curves cross (the upper/bottom order holds only near the top).
     """
     bs = [float(b) for b in b_values(replace(FIG6, b_start=start, b_stop=stop, b_step=step))]
-    ow = float(f.overweight)
+    ow = float(overweight)
     interior: list[str] = []
     firsts: dict[float, float] = {}
     at5: dict[float, float] = {}
@@ -317,11 +325,12 @@ def fig6_family(
             interior.append(f"b={sig(b)}")
         firsts[b] = float(P_[0])
         at5[b] = float(P_[5])
-        peak.append(f"{sig(b)}: {fixed(float(P_.max()))} g at contact {int(np.argmax(P_))}")
+        top = solve_statement(f, b=b, P0=float(peak_overweight)).P[0]
+        peak.append(f"{sig(b)}: {fixed(float(top.max()))} g at contact {int(np.argmax(top))}")
     highest_first = max(firsts, key=lambda k: firsts[k])
     lowest_5 = min(at5, key=lambda k: at5[k])
     nonzero = [b for b in bs if abs(b) > 1e-12]
-    mirror = [solve_statement(f, b=-b, P0=ow).P[0] for b in nonzero]
+    mirror = [solve_statement(f, b=-b, P0=float(peak_overweight)).P[0] for b in nonzero]
     mirror_max = [
         f"{sig(-b)}: {fixed(float(p[interior_maxima(list(p))[0]]))} g"
         for b, p in zip(nonzero, mirror, strict=True)
@@ -334,16 +343,18 @@ def fig6_family(
         f"for $b$ from ${sig(start)}$ to ${sig(stop)}$ (step ${sig(step)}$) the apparent "
         "mass has a "
         f"maximum depending on $b$; the upper curve is $b={sig(upper_b)}$",
-        "maximum of $P$ per $b$: " + "; ".join(peak),
+        f"maximum of $P$ per $b$ (Fig. 7, overweight {sig(peak_overweight)} g): " + "; ".join(peak),
         "agrees" if ok else "differs",
         (
-            f"For every $b<0$ of the family the largest apparent mass is at the first contact "
+            f"Fig. 6's family at its overweight of {sig(ow)} g: "
+            f"for every $b<0$ the largest apparent mass is at the first contact "
             f"(one grain below the overweight) and the curve then dips below the overweight; "
             f"interior maxima: {', '.join(interior) if interior else 'none'}. The curve "
             f"$b={sig(highest_first)}$ is the highest at the first contact; at contact 5 the "
             f"lowest is $b={sig(lowest_5)}$ -- the curves cross, so 'upper' and 'bottom' hold "
             f"only near the top. With "
-            f"the mirrored signs the interior maxima are: {'; '.join(mirror_max) or 'none'}."
+            f"the mirrored signs the interior maxima (at Fig. 7's overweight) are: "
+            f"{'; '.join(mirror_max) or 'none'}."
         ),
     )
 
@@ -422,7 +433,15 @@ def findings() -> tuple[Comparison, ...]:
         stated_fig7(f, fig7, fig6),
         fig5_mu_range(f, lo, hi),
         fig4_maximum(f),
-        fig6_family(f, FIG6.b_start, FIG6.b_stop, FIG6.b_step, FIG6.b_start),
+        fig6_family(
+            f,
+            FIG6.b_start,
+            FIG6.b_stop,
+            FIG6.b_step,
+            FIG6.b_start,
+            FIG6.stated_saturation,
+            FIG6.stated_overweight_fig7,
+        ),
         no_overweight_same(f),
         moment_omitted(f),
     )

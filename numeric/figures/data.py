@@ -464,8 +464,8 @@ def fig6(options: FigureOptions) -> FigureData:
         for i in range(FIG4.grains)
     ]
     found = [verdict(stated_number_id("fig6"))]
-    if options.b_sign == "printed":
-        found.append(verdict("claim:fig6-family"))
+    if options.b_sign == "printed" and options.overweight_source == "caption":
+        found.append(verdict("claim:fig6-family"))  # its overweights are the captions' ones
     bs = b_values(FIG6, options.b_sign)
     caption = (
         f"Fig. 6 (model). Rescaled apparent mass against rescaled filled mass (both in units "
@@ -535,8 +535,8 @@ def fig7(options: FigureOptions) -> FigureData:
                 ]
             )
     found = [verdict(stated_number_id("fig7"))]
-    if options.b_sign == "printed":
-        found.append(verdict("claim:fig6-family"))
+    if options.b_sign == "printed" and options.overweight_source == "caption":
+        found.append(verdict("claim:fig6-family"))  # its overweights are the captions' ones
     caption = (
         f"Fig. 7 (model). The largest apparent mass of each curve of the b family of Fig. 6 "
         f"against b, here with {p0:g} g overweight (from the {options.overweight_source}"

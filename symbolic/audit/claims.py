@@ -23,6 +23,7 @@ from mumodel.numeric.verdicts import (
 from mumodel.symbolic.audit.context import AuditContext, solve_checked
 from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry
 from mumodel.symbolic.audit.helpers import find_statement, printed_number
+from mumodel.symbolic.audit.stated_numbers import fig6_fig7_overweights
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model import statics
@@ -130,7 +131,8 @@ def claim_fig6(ctx: AuditContext) -> AuditEntry:
         r"upperonecorrespondsto\$b=(-?[0-9.]+)\$", ctx.caption("fig6"), "the upper curve of Fig. 6"
     )
     upper = printed_number(up.group(1), "the b of the upper curve of Fig. 6", "b")
-    return fig6_family(ctx.fig4, start, stop, step, upper)
+    fig6, fig7 = fig6_fig7_overweights(ctx)
+    return fig6_family(ctx.fig4, start, stop, step, upper, float(fig6), float(fig7))
 
 
 JANSSEN_WALL_FRICTIONS = (0.2, 0.25, 0.3)

@@ -122,18 +122,22 @@ def num_overweight(ctx: AuditContext) -> list[AuditEntry]:
     ]
 
 
-def num_fig6_fig7(ctx: AuditContext) -> list[AuditEntry]:
-    """The saturation of the caption of Fig. 6 and the overweight of Fig. 7, as printed."""
+def fig6_fig7_overweights(ctx: AuditContext) -> tuple[str, str]:
+    """The saturation the caption of Fig. 6 prints (its overweight too) and the overweight of
+    Fig. 7, as printed."""
     m6 = find_statement(
         r"equals\$([0-9.]+)\$g", ctx.caption("fig6"), "the saturation value in Fig. 6"
     )
     m7 = find_statement(r"([0-9.]+)goverweight", ctx.caption("fig7"), "the overweight in Fig. 7")
     printed_number(m6.group(1), "the saturation of Fig. 6", "overweight")
     printed_number(m7.group(1), "the overweight of Fig. 7", "overweight")
-    return [
-        stated_fig6(ctx.fig4, m6.group(1)),
-        stated_fig7(ctx.fig4, m7.group(1), m6.group(1)),
-    ]
+    return m6.group(1), m7.group(1)
+
+
+def num_fig6_fig7(ctx: AuditContext) -> list[AuditEntry]:
+    """The saturation of the caption of Fig. 6 and the overweight of Fig. 7, as printed."""
+    fig6, fig7 = fig6_fig7_overweights(ctx)
+    return [stated_fig6(ctx.fig4, fig6), stated_fig7(ctx.fig4, fig7, fig6)]
 
 
 def num_fig5(ctx: AuditContext) -> AuditEntry:

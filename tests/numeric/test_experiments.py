@@ -130,6 +130,9 @@ def test_findings_state_what_the_model_gives() -> None:
         f["claim:fig4-maximum"].derived
     )
     assert f["claim:fig6-family"].status == "differs"  # no interior maximum for any b < 0
+    # the maxima per b are Fig. 7's, at its overweight of 80.83 g (they were at 80.8 g)
+    top = _mpmath_profile(-0.2, FIG6.stated_overweight_fig7).max()
+    assert f"-0.2: {top:.2f} g at contact 0" in f["claim:fig6-family"].derived
     assert f["claim:moment"].status == "differs"
     assert f["num:fig5-mu-range"].status == "agrees"
     # 'almost the same' without overweight: 1 % or more apart, yet less than half the
