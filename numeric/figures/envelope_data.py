@@ -22,6 +22,7 @@ import numpy as np
 from mumodel.numeric.envelope import Envelope, StaticProblem, envelope, finite_or_none
 from mumodel.numeric.experiments import fig4_curves, saturation
 from mumodel.numeric.figures.data import FigureData, FigureOptions
+from mumodel.numeric.limits import CAP_FACTOR
 from mumodel.numeric.paper import ENVELOPE, FIG4
 from mumodel.numeric.rolling import r_star, saturation_threshold
 
@@ -87,6 +88,10 @@ def envelope_figure(options: FigureOptions) -> FigureData:
         sat, mass=FIG4.mass, alpha_deg=FIG4.alpha_deg, mu_max=ENVELOPE.mu_max,
         sigma_max=ENVELOPE.sigma_max,
     )  # fmt: skip
+    # the contacts from which the rigid minimum is the column bound (the top's own
+    # constraints hold it above B_i before)
+    on_bound = np.isclose(pt.lower, bound, rtol=1e-9, atol=0.0)
+    start = next(i for i in range(FIG4.grains + 1) if on_bound[i:].all())
     beyond = tc.status_max.count("at_least")
     unb = tc.status_max.count("unbounded")
     caption = (
@@ -101,13 +106,15 @@ def envelope_figure(options: FigureOptions) -> FigureData:
         f"(green; mu = {FIG4.mu0:g} and the printed profile) lie inside "
         f"({'checked' if inside else 'NOT all inside'}). Red band: the same senses with the "
         "moment balance of rigid grains without rolling resistance: its minimum is the "
-        f"derivation's column bound B_i (dashed; {bound[-1]:.2f} g at the bottom, attained by "
+        f"derivation's column bound B_i from contact ({start},{start + 1}) down (dashed; above "
+        f"it at the {start} contacts before; {bound[-1]:.2f} g at the bottom, attained by "
         f"the linear programme there: {pt.lower[-1]:.2f} g) and grows linearly with filled "
         f"mass: no saturation within this model (point contacts of circular grains, one wall "
         f"contact and two neighbours per grain, no friction from front and back plates), "
         f"while the mu-model saturates at {sat:.2f} g. Dark red: the minimum with full "
         f"Coulomb cones and the moment balance ({tc.lower[-1]:.2f} g at the bottom; its "
-        f"maximum is finite at every contact, no self-stress ray, but beyond the cap of 1e6 "
+        f"maximum is finite at every contact, no self-stress ray, but beyond the cap of "
+        f"{CAP_FACTOR:g} "
         f"times the load at {beyond} of {FIG4.grains} contacts"
         f"{f', unbounded at {unb}' if unb else ''}). Blue: "
         f"minimum with the paper's senses, the moment balance and rolling resistance R = "

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.colors import to_rgb
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
 from mumodel.numeric.envelope import Envelope
 from mumodel.numeric.figures.data import FigureData
-from mumodel.numeric.paper import ENVELOPE
+from mumodel.numeric.paper import ENVELOPE, FIG4
 
 __all__ = ["draw_envelope"]
 
@@ -27,20 +28,27 @@ def draw_envelope(data: FigureData, size: tuple[float, float]) -> Figure:
         u = np.asarray(env.upper, dtype=np.float64)
         return np.where(np.isfinite(u), np.minimum(u, top * 2), top * 2)
 
-    ax.fill_between(x, paper.lower, paper.upper, color="0.82", lw=0, label="paper senses")
+    grey = 0.82
+    ax.fill_between(x, paper.lower, paper.upper, color=str(grey), lw=0, label="paper senses")
     pt = envs["paper_torque"]
-    ax.fill_between(
-        x, pt.lower, upper(pt), color="C3", alpha=0.22, lw=0, label="paper senses + moment"
-    )
+    # the moment's band lies inside the grey one (more constraints): drawn opaque in the
+    # colour it shows over the grey, so that its legend patch looks the same
+    red = tuple(0.22 * c + 0.78 * grey for c in to_rgb("C3"))
+    ax.fill_between(x, pt.lower, upper(pt), color=red, lw=0, label="paper senses + moment")
     ax.plot(x, data.series["bound"], color="k", ls="--", lw=0.8, label=r"column bound $B_i$")
     tc = envs["coulomb_torque"]
     ax.plot(x, tc.lower, color="darkred", lw=1.0, label="min, Coulomb cones + moment")
     for r, color in zip(ENVELOPE.rolling, ("C0", "C9"), strict=True):
         env = envs[f"rolling_{r:g}"]
         ax.plot(x, env.lower, color=color, lw=1.0, label=f"min, + rolling $R={r:g}$")
-    labels = (r"$\mu=0.65$", r"$\mu$ profile")
-    for c, lab, ls in zip(curves, labels, ("-.", "-"), strict=True):
-        ax.plot(x, c.apparent, color="C2", ls=ls, lw=0.9, label=f"$\\mu$-model: {lab}")
+    # the two curves nearly coincide at this scale: a broad light line under a dark dashed one
+    labels = (f"$\\mu={FIG4.mu0:g}$", r"$\mu$ profile")
+    styles = (
+        {"color": "#8fd18f", "ls": "-", "lw": 2.2},
+        {"color": "darkgreen", "ls": "--", "lw": 0.9},
+    )
+    for c, lab, style in zip(curves, labels, styles, strict=True):
+        ax.plot(x, c.apparent, label=f"$\\mu$-model: {lab}", **style)
     ax.set_xlim(0, float(x[-1]))
     ax.set_ylim(0, top)
     ax.set_xlabel("filled mass (g)")

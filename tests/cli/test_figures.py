@@ -279,3 +279,16 @@ def test_a_figure_failing_in_a_worker_names_the_figure_and_writes_nothing(
         "mumodel: internal error: fig5: RuntimeError: simulated failure in fig5\n"
     )
     assert not out.exists()
+
+
+def test_the_envelope_caption_says_from_which_contact_the_rigid_minimum_is_the_bound(
+    figdir: Path,
+) -> None:
+    # the caption called the minimum B_i everywhere; the top contacts lie above it
+    header, rows = _csv(figdir / "envelope.csv")
+    low, bound = _col(header, rows, "paper_torque_min"), _col(header, rows, "column_bound")
+    above = np.flatnonzero(~np.isclose(low, bound, rtol=1e-6))
+    start = int(above[-1]) + 1 if above.size else 0
+    assert start > 0  # Fig. 4's column: the top's own constraints hold it above B_i there
+    caption = (figdir / "envelope.caption.txt").read_text(encoding="utf-8")
+    assert f"column bound B_i from contact ({start},{start + 1}) down" in caption
