@@ -423,6 +423,10 @@ def build_document(config: LatexConfig = DEFAULT, use_audit: bool = True) -> Lat
         for step in steps:
             doc.raw(render_step(step, config))
     doc.section("Where the derivation and the printed paper differ", "sec:differences")
+    doc.paragraph(
+        "The entries below quote the paper: in them \\emph{eq.~(n)} and \\emph{Fig.~n} are "
+        "the paper's numbers, not this document's."
+    )
     doc.paragraph(differences_section(dv.results, use_audit))
     return doc
 

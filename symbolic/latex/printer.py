@@ -49,6 +49,7 @@ NAMES: dict[str, str] = {
     "k_J_depth": r"k_{J}^{(h)}",
     "tau": r"\tau",
     "tau_i": r"\tau_{i}",
+    "kappa": r"\kappa",
     "P_printed": r"P_{\mathrm{printed}}",
     "h_i": r"h_{i}",
     "F_x": r"F_{x}",

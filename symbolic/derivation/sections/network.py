@@ -32,14 +32,14 @@ INTRO = (
     "every grain of a packing as one sparse system."
 )
 
-theta = sp.Symbol("theta", real=True)
+phi = sp.Symbol("phi", real=True)  # the normal's angle (theta is the paper's contact function)
 Nc, Tc = sp.symbols("N T", real=True)
 fx, fy = sp.symbols("f_x f_y", real=True)
 tau_r = sp.Symbol(r"\tau/r", real=True)
 
 
 def _contact() -> Step:
-    n = sp.Matrix([sp.cos(theta), sp.sin(theta)])
+    n = sp.Matrix([sp.cos(phi), sp.sin(phi)])
     f = contact_force(n, Nc, Tc)
     torque = sp.simplify(contact_torque(n, Nc, Tc))
     if torque != Tc:
@@ -48,7 +48,7 @@ def _contact() -> Step:
     return Step(
         "network-contact",
         "The force and torque of one contact",
-        "With $\\mathbf n=(\\cos\\theta,\\sin\\theta)$: the force on the disk and its torque "
+        "With $\\mathbf n=(\\cos\\phi,\\sin\\phi)$: the force on the disk and its torque "
         "about the centre over the radius; the normal force passes through the centre.",
         tau_r,
         torque,

@@ -63,7 +63,7 @@ B = sp.IndexedBase("B")
 D = sp.IndexedBase("D", positive=True)
 beta = sp.IndexedBase("beta", positive=True)
 J = sp.IndexedBase("J", real=True)
-t_r = sp.IndexedBase("tau", real=True)
+t_r = sp.IndexedBase("kappa", real=True)  # the recursion's factor (tau is the torque)
 u_r = sp.IndexedBase("u", real=True)
 P_inf = sp.Symbol("P_infty", positive=True)
 N_inf = sp.Symbol("N_infty", positive=True)
@@ -543,8 +543,8 @@ def _scalar(make: StepMaker) -> Step:
         "F_{-1,0}(1+\\sin\\alpha_{-1,0})$) leaves a scalar first-order linear recursion (first "
         "line; $u_i$ collects the terms without $P_{i-1,i}$, linear in $m_i$ and $J_{i-1}$); "
         "its solution has the structure of the paper's Eq.~(4) with the factors "
-        "$\\tau_n$ (second line). For a general profile nothing simpler exists: the ordered "
-        "products of $\\tau_n$ are the general solution of a first-order linear recursion "
+        "$\\kappa_n$ (second line). For a general profile nothing simpler exists: the ordered "
+        "products of $\\kappa_n$ are the general solution of a first-order linear recursion "
         "with variable coefficients.",
         P[i],
         S_(M_(t_r[i], P[i - 1]), u_r[i]),
@@ -573,7 +573,7 @@ def _homogeneous(make: StepMaker) -> Step:
         "For constant $\\alpha$ and $\\sigma_i=\\sigma$ the transfer matrix $A$ of "
         "$(P_{i,i+1},F_{i,i+1})$ has the eigenvalue 1 with eigenvector $(1,\\tan\\alpha)$ "
         "(first line; the first integral is its left eigenvector) and the eigenvalue "
-        "$\\tau$ of the second line, $|\\tau|<1$. Deep in the column the forces grow along "
+        "$\\kappa$ of the second line, $|\\kappa|<1$. Deep in the column the forces grow along "
         "that eigenvector, linearly with the filled mass, and the implied friction "
         "$F/P\\to\\tan\\alpha$: every Coulomb bound $\\mu_{\\max}<\\tan\\alpha$ fails at a "
         "finite depth (\\texttt{mumodel solve --torque --mu-max}). With the paper's "
