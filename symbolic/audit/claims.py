@@ -74,7 +74,7 @@ def claim_tan(ctx: AuditContext) -> AuditEntry:
     ok = worst_n < 1e-8 and worst_p < 1e-8
     return AuditEntry(
         "claim:tan-alpha-mu",
-        "Sec. 2.1 ('if tan alpha = mu ... grains do not lean against the wall')",
+        "Sec. 2.1 ('if $\\tan\\alpha=\\mu$ ... grains do not lean against the wall')",
         "at $\\tan\\alpha=\\mu$ the pressure follows the Pascal law, eq. (7)",
         "$N_i=0$, $P_{i,i+1}=(i+1)m g\\cos\\alpha$",
         "agrees" if ok else "differs",
@@ -98,7 +98,8 @@ def claim_flat(ctx: AuditContext) -> AuditEntry:
     flat = dev <= 0.5 * 10.0 ** (-decimals(f.overweight)) and mono == t - 1
     return AuditEntry(
         "claim:flat-overweight",
-        "Sec. 2.2 (middle curve of Fig. 4) and Sec. 3.1 ('no maximum ... when mu = const')",
+        "Sec. 2.2 (middle curve of Fig. 4) and Sec. 3.1 ('no maximum ... when "
+        "$\\mu=\\mathrm{const}$')",
         "with constant $\\mu$ and the saturation as overweight the curve is flat; no maximum",
         f"$P_{{i,i+1}}=P_\\infty+(P_0-P_\\infty)t^{{\\,i+1}}$, monotone: "
         f"$\\Delta P/((P_0-P_\\infty)t^{{\\,i+1}})={paper_latex(mono)}<0$",

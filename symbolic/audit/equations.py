@@ -175,7 +175,7 @@ def eq3(ctx: AuditContext) -> list[AuditEntry]:
             out.append(
                 AuditEntry(
                     "eq:eq3.eta",
-                    "definition of eta after eq. (4)",
+                    "definition of $\\eta$ after eq. (4)",
                     paper_source_tex(text),
                     f"$\\eta_{{i,i+1}}=\\theta_{{i,i+1}}/\\vartheta_{{i,i+1}}="
                     f"{paper_latex(sp.Mul(vert, sp.Pow(horiz, -1), evaluate=False))}$",

@@ -267,7 +267,7 @@ def eq_lambda(ctx: AuditContext) -> list[AuditEntry]:
         detail = f"The printed effective height is the derived one ({how_h}). {limits}"
     else:
         detail = (
-            f"Derived: $\\tilde h={paper_latex(H.s * h)}$ (the factor $s$ of eq:lambda). The "
+            "The derived form is the factor $s$ of eq:lambda. The "
             f"printed $\\tilde h$ is {tex(ratio)} times it ({sig(ratio_val)} at the parameters of "
             "Fig. 4), so with the printed $\\tilde h$ the exponent of eq. (5) is that factor "
             f"times the exact $h/\\lambda_h$. {limits}"
@@ -366,7 +366,7 @@ def eq_ph(ctx: AuditContext) -> list[AuditEntry]:
     out.append(
         AuditEntry(
             "eq:ph.saturation",
-            "eq. (5): the saturation value rho g lambda",
+            "eq. (5): the saturation value $\\rho g\\lambda$",
             "$\\rho g\\lambda$ (the limit of eq. (5), $\\rho=m\\zeta/d$)",
             f"$P_\\infty={paper_latex(P_saturation())}$ (fixed point of the recursion)",
             "agrees" if exact_amp else "differs",

@@ -49,7 +49,14 @@ def _split_math(text: str) -> list[tuple[bool, str]]:
     return [p for p in parts if p[1]]
 
 
-_ID = re.compile(r"\b(?:eq|num|claim):[A-Za-z0-9.\-]+[A-Za-z0-9]")
+_ID = re.compile(
+    r"\b(?:eq|num|claim):[A-Za-z0-9.\-]+[A-Za-z0-9]"  # audit ids
+    r"|\b[a-z][a-z0-9]*(?:_[a-z0-9]+)+\b"  # the package's identifiers (mu_profile)
+)
+_OPENING = re.compile(r"(?:(?<=^)|(?<=[\s(\[]))'(?=\S)")
+"""A quote mark that opens a quotation (LaTeX sets ' as a closing one)."""
+_ABBREVIATION = re.compile(r"\b(eq|Eq|eqs|Fig|Figs|Sec)\. (?=[(\d])")
+"""An abbreviation before its number: a tie, not the space after a sentence."""
 
 
 def _escape(piece: str) -> str:
@@ -63,7 +70,8 @@ def _escape(piece: str) -> str:
         )
         last = m.end()
     out.append(escape_text(piece[last:]))
-    return "".join(out)
+    text = _OPENING.sub("`", "".join(out))
+    return _ABBREVIATION.sub(r"\1.~", text)
 
 
 def _visible(tex: str) -> int:

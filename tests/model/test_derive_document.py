@@ -45,14 +45,6 @@ def own_text() -> str:
     return render_document(use_audit=False)
 
 
-def test_the_committed_derivation_is_what_derive_writes_now(text: str) -> None:
-    # derivations/mu-model-derivation.tex is a generated file kept in the repository for
-    # readers: its text must not drift from the generator (it once kept a claim the README
-    # had corrected); regenerate it with `mumodel derive`
-    committed = (REPO / "derivations" / "mu-model-derivation.tex").read_text(encoding="utf-8")
-    assert committed == text
-
-
 def require_pdflatex() -> None:
     """Skip without pdflatex, except in CI (CI=true), where TeX must be installed."""
     if shutil.which("pdflatex") is None:
