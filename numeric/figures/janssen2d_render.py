@@ -32,6 +32,7 @@ def draw_janssen2d(data: FigureData, size: tuple[float, float]) -> Figure:
         layout="constrained",
     )
     axes = np.atleast_1d(fig.subplots(nrows, ncols, squeeze=False)).ravel()
+    fitted: dict[str, None] = {}  # the fitted curves, in the order first drawn
     for ax, (w, s) in zip(axes, widths.items(), strict=False):
         z = s["filled_mass"]
         cv = s["curves"]
@@ -74,6 +75,7 @@ def draw_janssen2d(data: FigureData, size: tuple[float, float]) -> Figure:
         for key, fit in s["fits"].items():
             if fit is not None:
                 ax.plot(zz, fit.at(zz), color=_STYLE[key][0], ls="--", lw=0.6)
+                fitted.setdefault(key, None)
         ax.set_xlim(0.0, float(z[-1]) * 1.04)
         ax.set_ylim(0.0, top)
         ax.set_title(f"width {w:g} d", fontsize=7)
@@ -81,7 +83,9 @@ def draw_janssen2d(data: FigureData, size: tuple[float, float]) -> Figure:
         ax.set_ylabel("floor load (g)")
     for ax in axes[n:]:
         ax.set_visible(False)
-    axes[0].plot([], [], color="0.3", ls="--", lw=0.6, label="Janssen fits")
+    for key in fitted:  # each fit in the colour of the curve it fits
+        axes[0].plot([], [], color=_STYLE[key][0], ls="--", lw=0.6,
+                     label=f"Janssen fit: {_STYLE[key][1].split(' (')[0]}")  # fmt: skip
     axes[0].plot([], [], color="0.5", ls=":", lw=0.6, label="weight of the grains")
     handles, labels = axes[0].get_legend_handles_labels()
     # one panel is narrower than three legend columns
