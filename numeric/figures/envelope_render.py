@@ -43,12 +43,9 @@ def draw_envelope(data: FigureData, size: tuple[float, float]) -> Figure:
         ax.plot(x, env.lower, color=color, lw=1.0, label=f"min, + rolling $R={r:g}$")
     # the two curves nearly coincide at this scale: a broad light line under a dark dashed one
     labels = (f"$\\mu={FIG4.mu0:g}$", r"$\mu$ profile")
-    styles = (
-        {"color": "#8fd18f", "ls": "-", "lw": 2.2},
-        {"color": "darkgreen", "ls": "--", "lw": 0.9},
-    )
-    for c, lab, style in zip(curves, labels, styles, strict=True):
-        ax.plot(x, c.apparent, label=f"$\\mu$-model: {lab}", **style)
+    styles = (("#8fd18f", "-", 2.2), ("darkgreen", "--", 0.9))
+    for c, lab, (color, ls, lw) in zip(curves, labels, styles, strict=True):
+        ax.plot(x, c.apparent, color=color, ls=ls, lw=lw, label=f"$\\mu$-model: {lab}")
     ax.set_xlim(0, float(x[-1]))
     ax.set_ylim(0, top)
     ax.set_xlabel("filled mass (g)")

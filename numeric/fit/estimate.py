@@ -323,6 +323,9 @@ def fit_curve(
     The messages call the settings ``names[field]`` (default the library's,
     :data:`~mumodel.numeric.fit.model.FIT_PARAMETERS`; the command line passes its options).
     """
+    for name, value, kind_ in (("data", data, MeasuredCurve), ("setup", setup, FitSetup)):
+        if not isinstance(value, kind_):
+            raise ParameterError(f"{name} must be a {kind_.__name__} (got {type(value).__name__})")
     model = make_model(kind, setup, names)
     n, p = data.size, model.size
     given = data.uncertainty is not None

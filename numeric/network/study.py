@@ -141,6 +141,11 @@ class PackingStudy:
         :data:`QUANTITIES`, or quantities) over the admissible forces
         (:func:`~.envelope.network_envelope`)."""
         qs = quantities(self.network, which) if isinstance(which, str) else list(which)
+        if not all(isinstance(q, Quantity) for q in qs):
+            raise ParameterError(
+                f"which must be one of {', '.join(QUANTITIES)} or a list of quantities "
+                "(contact_normal, boundary_load, grain_total)"
+            )
         return network_envelope(self.system(torque, rolling), qs, progress, workers, executor)
 
     def sample(

@@ -42,6 +42,11 @@ def _solver(method: str) -> Callable[[Packing], NDArray[np.float64]]:
 
 def solve_P(packing: Packing, method: str = "iterative") -> NDArray[np.float64]:
     """Normal forces ``P_{i,i+1}`` of shape ``(K, N)`` by ``method``."""
+    if not isinstance(packing, Packing):
+        raise ParameterError(
+            f"packing must be a Packing (Packing.homogeneous, .profile or .from_arrays; got "
+            f"{type(packing).__name__})"
+        )
     return _solver(method)(packing)
 
 

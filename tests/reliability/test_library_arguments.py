@@ -12,7 +12,7 @@ import pytest
 
 from mumodel.numeric.envelope import StaticProblem
 from mumodel.numeric.errors import ParameterError
-from mumodel.numeric.fit import FitSetup, MeasuredCurve
+from mumodel.numeric.fit import FitSetup, MeasuredCurve, fit_curve
 from mumodel.numeric.janssen import kj_curve
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.pour import PourSpec
@@ -85,6 +85,9 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
      "timeout must lie in [1, 3600]"),
     ("formula points 0", lambda: check_formula("m", "kJ", points=0),
      "points must be an integer from 1 to"),
+    ("solve a dict", lambda: solve({}), "packing must be a Packing"),  # type: ignore[arg-type]
+    ("fit without setup", lambda: fit_curve(MeasuredCurve(10 * _Y, _Y, None), "homogeneous",
+                                            None), "setup must be a FitSetup"),  # type: ignore[arg-type]
 ]  # fmt: skip
 
 
