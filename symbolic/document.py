@@ -256,7 +256,9 @@ def _symbols_table(config: LatexConfig) -> str:
         (f"{s(k_J)}, {s(dv.k_Jh)}", "Janssen coefficient: the paper's, depth-based",
          "\\eqref{eq:kJ-paper}, \\eqref{eq:kJ-depth}"),
         (f"{s(dv.tau_i)}, {s(dv.F_x)}, {s(dv.F_y)}", "torque and net force on grain $i$",
-         "\\eqref{eq:moment}"),
+         "\\eqref{eq:balance-horizontal}, \\eqref{eq:balance-vertical}, \\eqref{eq:moment}"),
+        ("$C_{i,i+1}$, $C^{w}_{i}$", "rolling couples (over $r$) at a contact and at the wall",
+         "Sec.~\\ref{step:rolling-moment}"),
     ]  # fmt: skip
     body = [f"{a} & {b} & {c} \\\\" for a, b, c in rows]
     return "\n".join(
