@@ -72,7 +72,7 @@ def register(sub: Any) -> None:
         "--seed",
         type=seed_int("seed"),
         default=FIG2.seed,
-        help=f"root seed, integer >= 0 (default {FIG2.seed}, the Fig. 2 seed of the defaults)",
+        help=f"root seed, 0 to 2**128 - 1 (default {FIG2.seed}, the Fig. 2 seed of the defaults)",
     )
     q = p.add_mutually_exclusive_group()
     q.add_argument(

@@ -37,7 +37,7 @@ def register(sub: Any) -> None:
         help="min and max of every contact force over all admissible force configurations",
         description="For every contact the minimum and the maximum of the normal force "
         "P_{i,i+1} over every force configuration the balances and the friction cones admit "
-        "(linear programmes, scipy.optimize.linprog with HiGHS). --cones paper: 0 <= F <= "
+        "(linear programmes solved with HiGHS through highspy). --cones paper: 0 <= F <= "
         "mu_max P, 0 <= W <= sigma_max N (exactly the mu-model's solutions over all profiles "
         "in the bounds); --cones coulomb: |F| <= mu_max P, |W| <= sigma_max N. --torque adds "
         "the moment balance of every grain, --rolling R rolling resistance (couples up to R r "

@@ -9,6 +9,7 @@ from typing import Any
 from mumodel.numeric.cli.common import FLAGS, add_apparent_argument, add_options
 from mumodel.numeric.formats import FIGURE_FORMATS
 from mumodel.numeric.limits import (
+    DATA_MASS_MIN,
     DATA_MAX_BYTES,
     DATA_MAX_ROWS,
     FIT_GRAINS_MAX,
@@ -39,7 +40,10 @@ def register(sub: Any) -> None:
         "derived sensitivity recursion; covariance absolute with an uncertainty column, else "
         "scaled by the reduced chi2. The classical Janssen fit p = p_inf (1 - exp(-z/lambda)) "
         "is reported beside it. Settings as in `mumodel solve`. Ranges of the data: "
-        + "; ".join(f"{c} in {i}" for c, i in RANGES["data"].items())
+        + "; ".join(
+            f"{c} 0 or in [{DATA_MASS_MIN:g}, {i.hi:g}] {i.unit}" if i.lo == 0 else f"{c} in {i}"
+            for c, i in RANGES["data"].items()
+        )
         + f"; at most {DATA_MAX_ROWS} rows and {DATA_MAX_BYTES // 2**20} MiB (counted in bytes "
         "read, pipes too). Time and memory are linear in the rows (peak about 0.4 GiB at the "
         f"row cap, 0.47 GiB with --plot, which draws at most {FIT_PLOT_POINTS} evenly spaced "

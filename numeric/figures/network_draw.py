@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import os
+import textwrap
 from typing import Any
 
 import matplotlib as mpl
@@ -45,6 +46,9 @@ FORCE_COLOUR = "#5a0f0f"
 
 WIDTH_MAX = 3.0
 """Line width (points) of the largest normal force."""
+
+TITLE_CHARS = 50
+"""Characters per title line at 7 pt on the drawing's 3.4 in width (with a margin)."""
 
 
 def figure_format(path: str | os.PathLike[str], option: str = "--out") -> str:
@@ -93,8 +97,8 @@ def draw_network(net: Network, x: Array, title: str) -> Figure:
     width = box[1] - box[0]
     height = box[3] - box[2]
     fig_w = 3.4
-    # the axes take about 70 % of the width (the legend beside them), the title 0.3 in
-    fig_h = min(max(0.7 * fig_w * height / max(width, 1e-9) + 0.3, 1.6), 9.0)
+    # the axes take the width, the title and the legend below about 0.8 in
+    fig_h = min(max(fig_w * height / max(width, 1e-9) + 0.8, 1.6), 9.0)
     with mpl.rc_context(STYLE):
         fig = Figure(figsize=(fig_w, fig_h), layout="constrained")
         ax = fig.add_subplot()
@@ -124,14 +128,19 @@ def draw_network(net: Network, x: Array, title: str) -> Figure:
             refs = [ref, ref / 2, ref / 5] if ref / 5 > 0.02 * largest else [ref, ref / 2]
             handles = [Line2D([], [], color=FORCE_COLOUR, lw=WIDTH_MAX * v / largest,
                               label=f"N = {v:g} g") for v in refs]  # fmt: skip
-            ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=6,
-                      title="normal force", title_fontsize=6, handlelength=2.2)  # fmt: skip
+            # a figure legend "outside": the constrained layout makes room for it (an axes
+            # legend anchored beyond the axes was cut at the figure's edge)
+            fig.legend(handles=handles, loc="outside lower center", ncols=len(handles),
+                       fontsize=6, title="normal force", title_fontsize=6,
+                       handlelength=2.2)  # fmt: skip
         pad = 0.03 * max(width, height)
         ax.set_xlim(box[0] - pad, box[1] + pad)
         ax.set_ylim(box[2] - pad, box[3] + pad)
         ax.set_aspect("equal")
         ax.set_axis_off()
-        ax.set_title(title, fontsize=7)
+        # wrapped to the figure's width: a long title ran off both edges
+        lines = [textwrap.fill(part, TITLE_CHARS) for part in title.split("\n")]
+        ax.set_title("\n".join(lines), fontsize=7)
         return fig
 
 

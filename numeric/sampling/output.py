@@ -163,7 +163,8 @@ def sample_payload(
             "steps_per_chain": run.steps,
             "thin": run.thin,
             "draws_per_chain": int(run.draws.shape[1]),
-            "ess_target_met": run.target_met,
+            # no target with a fixed --samples: null, not a 'met' the run never aimed at
+            "ess_target_met": run.target_met if spec.samples is None else None,
             "largest_balance_residual": residual,
             "largest_inequality_excess": excess,
         },

@@ -368,7 +368,7 @@ def test_a_tiny_grain_mass_states_the_bound_not_a_huge_count(
 
 
 def test_fit_help_states_every_range_of_the_table(capsys: pytest.CaptureFixture[str]) -> None:
-    from mumodel.numeric.limits import RANGES
+    from mumodel.numeric.limits import DATA_MASS_MIN, RANGES
 
     code, out, _ = run_exit(capsys, "fit", "--help")
     assert code == 0
@@ -377,7 +377,13 @@ def test_fit_help_states_every_range_of_the_table(capsys: pytest.CaptureFixture[
         assert f"--{option}" in text
         assert str(interval) in text, (option, str(interval))
     for column, interval in RANGES["data"].items():
-        assert f"{column} in {interval}" in text, column
+        # a mass column holds 0 or values from DATA_MASS_MIN (between, the reader refuses)
+        shown = (
+            f"{column} 0 or in [{DATA_MASS_MIN:g}, {interval.hi:g}] g"
+            if interval.lo == 0
+            else f"{column} in {interval}"
+        )
+        assert shown in text, column
 
 
 @pytest.mark.parametrize(
