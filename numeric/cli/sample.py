@@ -55,7 +55,7 @@ def add_chain_arguments(p: argparse.ArgumentParser, what: str) -> None:
         {"ess": f"run until {what} reaches it (the default mode, E = 400), within --max-steps"},
     )
     add_options(p, "sample", {"max-steps": DEFAULT_MAX_STEPS, "workers": 1}, {
-        "max-steps": "steps per chain after the warm-up",
+        "max-steps": "steps per chain after the warm-up (at least 4 recorded draws are taken)",
         "workers": "1: one process steps all its chains together, which is faster than a "
         "process pool for short columns",
     })  # fmt: skip
@@ -73,8 +73,14 @@ def add_chain_arguments(p: argparse.ArgumentParser, what: str) -> None:
 
 def spec_from_args(args: argparse.Namespace) -> Any:
     """The :class:`~mumodel.numeric.sampling.run.RunSpec` of the chains' options."""
+    from mumodel.numeric.errors import ParameterError
     from mumodel.numeric.sampling.run import RunSpec
 
+    if args.sampler == "hopsy" and args.workers != 1:  # the library's message names 'workers'
+        raise ParameterError(
+            f"--workers must be 1 with --sampler hopsy (got {args.workers}): hopsy steps its "
+            "chains in one process"
+        )
     return RunSpec(
         chains=args.chains,
         samples=args.samples,

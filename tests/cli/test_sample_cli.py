@@ -233,3 +233,11 @@ def test_the_force_caps_help_states_the_bound_relative_to_the_load(
     code, out, _ = run(capsys, *argv, "--help")
     assert code == 0
     assert bound in " ".join(out.split())
+
+
+def test_hopsy_with_several_workers_is_refused_naming_the_options(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    code, _, err = run(capsys, "sample", "--sampler", "hopsy", "--workers", "2")
+    assert code == 2
+    assert err.startswith("mumodel: error: --workers must be 1 with --sampler hopsy")
