@@ -139,8 +139,8 @@ def draw_network(net: Network, x: Array, title: str) -> Figure:
         ax.set_aspect("equal")
         ax.set_axis_off()
         # wrapped to the figure's width: a long title ran off both edges
-        lines = [textwrap.fill(part, TITLE_CHARS) for part in title.split("\n")]
-        ax.set_title("\n".join(lines), fontsize=7)
+        wrapped = [textwrap.fill(part, TITLE_CHARS) for part in title.split("\n")]
+        ax.set_title("\n".join(wrapped), fontsize=7)
         return fig
 
 
