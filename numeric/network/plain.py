@@ -215,16 +215,12 @@ def _overlap(net: Network, a: int, b: int) -> tuple[float, float, str]:
 
 
 def _check_overlaps(net: Network, names: tuple[str, str], listed: bool) -> None:
-    """Refuse bodies that overlap by more than :data:`OVERLAP_MAX` of the smaller radius,
-    and, for contacts a file lists (``listed``), listed bodies that stand that far apart."""
-    contacts = [(int(a), int(b)) for a, b in net.pair]
-    # with listed contacts, every pair the geometry makes is checked too: grains that
-    # overlap without being listed (two rows for one grain, say) are as wrong as listed ones
-    have = set(contacts) | {(b, a) for a, b in contacts}
-    extra = [] if not listed else [
-        p for p in find_contacts(net.xy, net.radius, net.boundaries, 0.0) if p not in have
-    ]  # fmt: skip
-    for a, b in contacts + extra:
+    """Refuse a contact whose bodies overlap by more than :data:`OVERLAP_MAX` of the smaller
+    radius, or, for contacts a file lists (``listed``), stand that far apart."""
+    # only the contacts: bodies a file does not list in contact may overlap (the zigzag's
+    # grains two apart do at steep angles, and its support and piston lines cut through
+    # grains they do not hold)
+    for a, b in ((int(a), int(b)) for a, b in net.pair):
         overlap, small, other = _overlap(net, a, b)
         if listed and -overlap > OVERLAP_MAX * small:
             raise DataError(
@@ -233,14 +229,10 @@ def _check_overlaps(net: Network, names: tuple[str, str], listed: bool) -> None:
                 f"{small:.3g}): check the geometry in {names[1]}"
             )
         if overlap > OVERLAP_MAX * small:
-            where, why = (
-                (names[0], f"check the geometry in {names[1]}")
-                if (a, b) in have
-                else (names[1], f"{names[0]} does not list them in contact")
-            )
             raise DataError(
-                f"{where}: grain {net.ids[a]} and {other} overlap by {overlap:.3g} (more than "
-                f"{OVERLAP_MAX:g} of the smaller radius, {small:.3g}): {why}"
+                f"{names[0]}: grain {net.ids[a]} and {other} overlap by {overlap:.3g} (more than "
+                f"{OVERLAP_MAX:g} of the smaller radius, {small:.3g}): check the geometry in "
+                f"{names[1]}"
             )
 
 

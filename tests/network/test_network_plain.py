@@ -86,20 +86,6 @@ def test_a_spreadsheets_byte_order_mark_and_ids_written_as_decimals_are_read(
             "grain 0 and grain 1 are listed in contact but stand 0.2 apart",
         ),
         ("id,x,y,r\n0,0,1.5,1\n1,2,1,1\n", "i,j\n0,1\n0,-1\n1,-1\n", "grain 0 and boundary floor"),
-        # with listed contacts the geometry is checked too: two grains on one spot, and a
-        # grain beyond a wall, neither listed in that contact
-        (
-            "id,x,y,r\n0,-1.2,1,1\n1,-1.2,1,1\n",
-            "i,j\n0,-1\n0,-2\n1,-1\n1,-2\n",
-            "grain 0 and grain 1 overlap by 2 (more than 0.1 of the smaller radius, 1): "
-            "contacts.csv does not list them in contact",
-        ),
-        (
-            "id,x,y,r\n0,-1.2,1,1\n1,0.8,1,1\n2,2.8,1,1\n",
-            "i,j\n0,-1\n0,-2\n1,-1\n1,0\n2,-1\n2,1\n",
-            "grain 2 and boundary right overlap by 1.6 (more than 0.1 of the smaller radius, 1): "
-            "contacts.csv does not list them in contact",
-        ),
         ("id,x,y\n0,0,1\n", None, "grains.csv: missing column(s) r"),
         ("id,x,y,r\n0,0,1e999,1\n", None, "grains.csv row 2: y must be a finite number"),
         # the one number rule of the command line, in data cells too
@@ -171,3 +157,16 @@ def test_two_boundaries_of_one_name_are_refused(tmp_path: Path) -> None:
     bounds = _BOUNDS.replace(",left", ",wall").replace(",right", ",wall")
     with pytest.raises(DataError, match="two boundaries are named 'wall'"):
         read_plain(_write(tmp_path / "w", "id,x,y,r\n0,-1.2,1,1\n", bounds))
+
+
+@pytest.mark.parametrize(("alpha", "top_alpha"), [(80.0, None), (60.0, 30.0), (45.0, 85.0)])
+def test_a_steep_zigzag_survives_a_round_trip(
+    tmp_path: Path, alpha: float, top_alpha: float | None
+) -> None:
+    # grains two apart overlap at steep angles and the support and piston lines cut through
+    # grains they do not hold: bodies a file does not list in contact are not checked
+    prob = StaticProblem.build(grains=20, mu_max=0.65, sigma_max=0.25, alpha_deg=alpha,
+                               top_alpha_deg=top_alpha)  # fmt: skip
+    net = zigzag_network(prob)
+    back = read_plain(write_plain(net, tmp_path / "z")).network
+    assert np.array_equal(back.pair, net.pair)
