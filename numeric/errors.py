@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import numbers
+from typing import Any
 
 __all__ = [
     "DataError",
@@ -13,6 +14,7 @@ __all__ = [
     "OutputError",
     "ParameterError",
     "finite_real",
+    "real_array",
     "shown",
 ]
 
@@ -81,3 +83,15 @@ def finite_real(name: str, value: object) -> float:
     if not math.isfinite(x):
         raise ParameterError(f"{name} must be a finite number (got {shown(x)})")
     return x
+
+
+def real_array(raw: Any) -> bool:
+    """Whether the NumPy array ``raw`` holds real numbers: integers or floats, or objects
+    that are all real numbers (Fractions, Decimals), never bools or strings, which NumPy
+    would convert to 1.0 and to the number they spell."""
+    kind = raw.dtype.kind
+    if kind in "iuf":
+        return True
+    return kind == "O" and all(
+        isinstance(v, numbers.Real) and not isinstance(v, bool) for v in raw.flat
+    )

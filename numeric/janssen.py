@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import ParameterError, finite_real, shown
+from mumodel.numeric.errors import ParameterError, finite_real, real_array, shown
 from mumodel.numeric.limits import PARAMETERS
 
 __all__ = ["KjCurve", "check_kj_domain", "kj_curve"]
@@ -112,7 +112,7 @@ def kj_curve(
     for name, value in (("mu", mu), ("mu_w", mu_w)):
         try:
             raw = np.asarray(value)
-            if raw.dtype.kind not in "iuf" or raw.ndim > 1:
+            if not real_array(raw) or raw.ndim > 1:
                 raise TypeError
             arrays.append(np.atleast_1d(np.asarray(raw, dtype=np.float64)))
         except (TypeError, ValueError):

@@ -103,6 +103,8 @@ def check_seed(name: str, value: object) -> int:
     ...
     mumodel.numeric.errors.ParameterError: seed must be an integer from 0 to 2**128 - 1 (got 1.5)
     """
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value.item()  # a 0-d array, as finite_real takes one
     if (
         isinstance(value, bool)
         or not isinstance(value, (int, np.integer))

@@ -17,7 +17,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mumodel.numeric.errors import ParameterError, finite_real, shown
+from mumodel.numeric.errors import ParameterError, finite_real, real_array, shown
 
 __all__ = ["Packing", "compact", "mu_profile"]
 
@@ -73,7 +73,7 @@ def _broadcast(name: str, value: ArrayLike, shape: tuple[int, ...]) -> Array:
     ``N`` or the full array) or ``(K,)`` (from a scalar or ``K`` values)."""
     try:
         raw = np.asarray(value)
-        if raw.dtype.kind not in "iuf":  # numpy would take True for 1 and "0.5" for 0.5
+        if not real_array(raw):
             raise TypeError
         arr = np.asarray(raw, dtype=np.float64)
     except (TypeError, ValueError):

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 import multiprocessing
+import operator
 import random
 import signal
 import warnings
@@ -597,7 +598,11 @@ def check_formula(
     if not simplify_seconds > 0:
         raise ParameterError(f"simplify_seconds must be > 0 (got {shown(simplify_seconds)})")
     simplify_seconds = min(simplify_seconds, timeout)  # within the bound on all the work
-    if type(points) is not int or not 1 <= points <= POINTS_MAX:  # not a bool, a float, ...
+    try:
+        count = None if isinstance(points, bool) else operator.index(points)  # NumPy ints too
+    except TypeError:  # a float, a string
+        count = None
+    if count is None or not 1 <= count <= POINTS_MAX:
         raise ParameterError(f"points must be an integer from 1 to {POINTS_MAX} (got {points!r})")
     seed = check_seed("seed", seed)
     screen(latex, max_chars=max_chars)

@@ -73,12 +73,15 @@ def _paper_file(path: Path, holding: contextlib.ExitStack) -> Path:
 
 def run(args: argparse.Namespace) -> int:
     with contextlib.ExitStack() as holding:
+        shown = args.paper
         if args.paper is not None:
             args.paper = _paper_file(args.paper, holding)
-        return _audit(args)
+        return _audit(args, shown)
 
 
-def _audit(args: argparse.Namespace) -> int:
+def _audit(args: argparse.Namespace, shown: Path | None) -> int:
+    """The audit of ``args.paper`` (a file the audit can read again); messages name the
+    paper as the user gave it, ``shown``."""
     from mumodel.numeric.errors import ParameterError
     from mumodel.numeric.paper import EQUATION_NUMBERS
     from mumodel.numeric.pool import process_pool, usable_cores
@@ -93,7 +96,7 @@ def _audit(args: argparse.Namespace) -> int:
             raise ParameterError(f"paper could not be read: {exc}") from None
         if not labels & set(EQUATION_NUMBERS):
             raise ParameterError(
-                f"paper {str(args.paper)!r} holds none of the mu-model paper's labelled "
+                f"paper {str(shown)!r} holds none of the mu-model paper's labelled "
                 f"equations ({', '.join(EQUATION_NUMBERS)})"
             )
 

@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import DataError, ParameterError, shown
+from mumodel.numeric.errors import DataError, ParameterError, real_array, shown
 from mumodel.numeric.limits import DATA_MASS_MIN, DATA_MAX_BYTES, DATA_MAX_ROWS, RANGES
 from mumodel.numeric.number_rule import NumberRuleError, read_number
 
@@ -98,8 +98,7 @@ class MeasuredCurve:
             if raw is None and name in OPTIONAL_COLUMNS:
                 continue
             try:
-                kind = np.asarray(raw).dtype.kind
-                if kind not in "iuf":  # numpy would take True for 1 and "0.5" for 0.5
+                if not real_array(np.asarray(raw)):  # not True for 1, "0.5" for 0.5
                     raise TypeError
                 # a copy: a caller's array edited later must not change validated data
                 values = np.array(raw, dtype=np.float64)

@@ -217,7 +217,8 @@ def sample_network(
                 for k in range(net.contacts)][: npol.system.size]  # fmt: skip
 
     size, contacts = npol.system.size, net.contacts
-    forces = _moving(npol.chart, np.eye(size))
+    # each force alone: its row of the basis is its gradient along the hull
+    forces = np.asarray(np.linalg.norm(npol.chart.basis, axis=1) > FLAT)
     floor = np.zeros((1, size))
     floor[0, net.boundary_contacts(floor_boundary(net))] = 1.0
     floor_moves = bool(_moving(npol.chart, floor)[0])
@@ -240,7 +241,7 @@ def sample_network(
             return q[keep]
         # the floor load and the f-distribution are fixed by the balances (frictionless
         # walls, say): the run waits for the forces that vary instead
-        return np.moveaxis(x, -1, 0)[forces]
+        return np.asarray(np.moveaxis(x, -1, 0)[forces], dtype=np.float64)
 
     out = run_chains(npol.chart, npol.load, spec, reported, "this packing", progress, executor)
     q, names = observe(out.draws)

@@ -44,7 +44,7 @@ from numpy.typing import NDArray
 from scipy.sparse import coo_matrix, csr_matrix
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import DataError, ParameterError
+from mumodel.numeric.errors import DataError, ParameterError, real_array
 from mumodel.numeric.limits import (
     ENVELOPE_LOAD_MAX,
     ENVELOPE_LOAD_RATIO_MIN,
@@ -204,7 +204,7 @@ def network_system(
     if rolling is not None:
         if not torque:
             raise ParameterError("rolling needs the moment balance (torque=True)")
-        if np.asarray(rolling).dtype.kind not in "iuf":  # True is not a rolling resistance
+        if not real_array(np.asarray(rolling)):  # True is not a rolling resistance
             raise ParameterError(
                 f"rolling must be a number or one per contact (got {rolling!r:.60})"
             )

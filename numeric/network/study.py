@@ -140,8 +140,12 @@ class PackingStudy:
         """The minimum and maximum of the quantities ``which`` (a name of
         :data:`QUANTITIES`, or quantities) over the admissible forces
         (:func:`~.envelope.network_envelope`)."""
-        qs = quantities(self.network, which) if isinstance(which, str) else list(which)
-        if not all(isinstance(q, Quantity) for q in qs):
+        qs: list[Quantity] | None
+        try:
+            qs = quantities(self.network, which) if isinstance(which, str) else list(which)
+        except TypeError:  # None, a number: not a list
+            qs = None
+        if qs is None or not all(isinstance(q, Quantity) for q in qs):
             raise ParameterError(
                 f"which must be one of {', '.join(QUANTITIES)} or a list of quantities "
                 "(contact_normal, boundary_load, grain_total)"

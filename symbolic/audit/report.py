@@ -53,13 +53,15 @@ _ID = re.compile(
     r"\b(?:eq|num|claim):[A-Za-z0-9.\-]+[A-Za-z0-9]"  # audit ids
     r"|\b[a-z][a-z0-9]*(?:_[a-z0-9]+)+\b"  # the package's identifiers (mu_profile)
 )
-_OPENING = re.compile(r"(?:(?<=^)|(?<=[\s(\[]))'(?=\S)")
-"""A quote mark that opens a quotation (LaTeX sets ' as a closing one)."""
+_OPENING = re.compile(r"(?<=[\s(\[])'(?=\S)")
+"""A quote mark that opens a quotation (LaTeX sets ' as a closing one); one at the start of
+the whole text opens too, one right after math closes (``$x$'s``)."""
 _ABBREVIATION = re.compile(r"\b(eq|Eq|eqs|Fig|Figs|Sec)\. (?=[(\d])")
 """An abbreviation before its number: a tie, not the space after a sentence."""
 
 
-def _escape(piece: str) -> str:
+def _escape(piece: str, first: bool = False) -> str:
+    """Prose ``piece`` for LaTeX; ``first``: it begins the text (a quote there opens)."""
     out = []
     last = 0
     for m in _ID.finditer(piece):
@@ -71,6 +73,8 @@ def _escape(piece: str) -> str:
         last = m.end()
     out.append(escape_text(piece[last:]))
     text = _OPENING.sub("`", "".join(out))
+    if first and text.startswith("'") and len(text) > 1 and not text[1].isspace():
+        text = "`" + text[1:]
     return _ABBREVIATION.sub(r"\1.~", text)
 
 
@@ -122,16 +126,18 @@ def tex_prose(text: str, display_over: int = 0) -> str:
     --------
     >>> tex_prose("50 % of $x_1$ & more")
     '50 \\\\% of $x_1$ \\\\& more'
+    >>> tex_prose("'when $x$' and grain $i$'s")
+    "`when $x$' and grain $i$'s"
     """
     out = []
-    for is_math, piece in _split_math(text):
+    for k, (is_math, piece) in enumerate(_split_math(text)):
         if is_math:
             if display_over and _visible(piece) > display_over:
                 out.append(_split_display(piece))
             else:
                 out.append(f"${piece}$")
         else:
-            out.append(_escape(piece))
+            out.append(_escape(piece, first=k == 0))
     return "".join(out)
 
 

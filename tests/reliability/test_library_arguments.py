@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -114,3 +115,25 @@ def test_a_measured_curve_keeps_its_own_copy_of_the_data() -> None:
     curve = MeasuredCurve(x, _Y, None)
     x[0] = -1.0
     assert curve.filled_mass.tolist() == [10.0, 20.0, 30.0]
+
+
+def test_real_numbers_of_other_kinds_are_still_taken() -> None:
+    # the checks refuse bools and strings, not Fractions, NumPy integers or 0-d arrays
+    from fractions import Fraction
+
+    p = Packing.homogeneous(grains=3, mu=Fraction(1, 2), sigma=0.25)  # type: ignore[arg-type]
+    assert p.mu.tolist() == [[0.5, 0.5, 0.5]]
+    assert kj_curve([Fraction(13, 20)], [0.25]).kJ_paper.shape == (1, 1)  # type: ignore[arg-type]
+    assert RunSpec(seed=np.int64(3)).seed == 3  # type: ignore[arg-type]
+    assert PourSpec(grains=10, width=6, seed=np.array(5)).seed == 5  # type: ignore[arg-type]
+    v = check_formula(r"\eta\vartheta", "theta", points=np.int64(3))  # type: ignore[arg-type]
+    assert v.equal
+
+
+def test_a_study_envelope_of_none_names_the_argument(tmp_path: Path) -> None:
+    from mumodel.numeric.network.plain import write_plain
+    from mumodel.numeric.network.study import PackingStudy
+
+    study = PackingStudy.from_folder(write_plain(_corner(), tmp_path / "c"))
+    with pytest.raises(ParameterError, match="which must be one of floor"):
+        study.envelope(None)  # type: ignore[arg-type]

@@ -602,3 +602,20 @@ def test_a_marker_that_lists_paths_outside_its_folder_deletes_none_of_them(tmp_p
     for path in precious:
         assert path.read_text() == "mine", path
     assert (out / "a.txt").read_text() == "y"
+
+
+def test_a_listed_file_behind_a_linked_folder_is_not_deleted(tmp_path: Path) -> None:
+    # the last guard of the deletion: a marker line inside the folder's name space whose
+    # file lies elsewhere, through a link (the runs refuse such a folder before this)
+    from mumodel.numeric.io import _remove_listed
+
+    out, elsewhere = tmp_path / "out", tmp_path / "elsewhere"
+    out.mkdir()
+    elsewhere.mkdir()
+    (elsewhere / "linked.txt").write_text("mine")
+    (out / "sub").symlink_to(elsewhere)
+    (out / "a.txt").write_text("x")
+    (out / MARKER).write_text("written by mumodel\nfiles:\na.txt\nsub/linked.txt\n", "utf-8")
+    _remove_listed(out)
+    assert (elsewhere / "linked.txt").read_text() == "mine"
+    assert not (out / "a.txt").exists()
