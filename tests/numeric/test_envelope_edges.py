@@ -280,14 +280,22 @@ def test_rolling_at_mu_max_alone_is_not_enough() -> None:
     free, roll = _env(**base), _env(**base, torque=True, rolling=0.096)
     assert free.lower[-1] == pytest.approx(13.65, abs=5e-3)
     assert roll.lower[-1] == pytest.approx(25.30, abs=5e-3)
+    deep = _env(**{**base, "grains": 50}, torque=True, rolling=0.096)  # the README's 50 grains
+    assert deep.lower[-1] == pytest.approx(25.76, abs=5e-3)
 
 
 def test_rolling_02_is_not_enough_without_overweight() -> None:
-    """The issue's counterexample: mu = 0.65 without overweight, R = 0.2, 10-18 % off."""
+    """The issue's counterexample: mu = 0.65 without overweight, R = 0.2, 10-18 % off at
+    most; the README says where: 12.5 % and 3.1 % at the top two contacts, none below (and
+    with Fig. 4's overweight none anywhere)."""
     free = _env(grains=50, P0=0.0)
     roll = _env(grains=50, P0=0.0, torque=True, rolling=0.2)
-    gap = np.max(roll.lower / free.lower - 1)
-    assert 0.10 <= gap <= 0.18
+    gap = roll.lower / free.lower - 1
+    assert 0.10 <= np.max(gap) <= 0.18
+    assert gap[:2] == pytest.approx([0.125, 0.031], abs=5e-4)
+    np.testing.assert_allclose(gap[2:], 0.0, atol=1e-8)
+    loaded = _env(grains=50, torque=True, rolling=0.2)
+    np.testing.assert_allclose(loaded.lower, _env(grains=50).lower, rtol=1e-8)
 
 
 # --- the two sweeps in two processes, progress ------------------------------------------
