@@ -385,15 +385,10 @@ def _sweep(
             what = f"{'min' if sense > 0 else 'max'} of {q.name}"
             status, y, _ = extreme(lp, col, sense, capped, settle, what)
             if status == "infeasible":
-                idle = idle_piston(net)
-                g = None if idle else _first_unheld(net, sys_.torque, sys_.rolling)
-                where = (
-                    f": {idle}"
-                    if idle
-                    else ""
-                    if g is None
-                    else f": grain {int(net.ids[g])} cannot be held by its contacts"
-                )
+                why = idle_piston(net)
+                if why is None and (g := _first_unheld(net, sys_.torque, sys_.rolling)) is not None:
+                    why = f"grain {int(net.ids[g])} cannot be held by its contacts"
+                where = "" if why is None else f": {why}"
                 raise InadmissibleError(
                     f"no admissible force configuration holds the packing under its load{where}"
                 )

@@ -144,8 +144,8 @@ class Network:
                 f"{FORCE_MAX:g}] g (got {shown(self.mass[g])})"
             )
         names = [self.boundary_name(b) for b in range(len(self.boundaries))]
-        twice = next((n for b, n in enumerate(names) if n in names[:b]), None)
-        if twice is not None:
+        if len(set(names)) < len(names):  # the zigzag has a boundary per grain: no pair loop
+            twice = next(n for n in names if names.count(n) > 1)
             raise DataError(
                 f"two boundaries are named {twice!r}: a name labels a boundary's contacts and "
                 "its load, so each must have its own"
