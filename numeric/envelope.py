@@ -64,7 +64,7 @@ from mumodel.numeric.envelope_lp import (
     extreme,
     violation,
 )
-from mumodel.numeric.errors import InadmissibleError, ParameterError
+from mumodel.numeric.errors import InadmissibleError, ParameterError, check_int
 from mumodel.numeric.limits import (
     CAP_FACTOR,
     ENVELOPE_GRAINS_MAX,
@@ -263,10 +263,7 @@ class StaticProblem:
         ...
         mumodel.numeric.errors.ParameterError: rolling needs the moment balance (torque=True)
         """
-        if isinstance(grains, bool) or not isinstance(grains, (int, np.integer)):
-            raise ParameterError(f"grains must be an integer in [1, {MAX_GRAINS}] (got {grains!r})")
-        if not 1 <= grains <= MAX_GRAINS:
-            raise ParameterError(f"grains must be an integer in [1, {MAX_GRAINS}] (got {grains})")
+        grains = check_int("grains", grains, 1, MAX_GRAINS)
         table = RANGES["envelope"]
         mu = table["mu-max"].check("mu_max", mu_max)
         sg = table["sigma-max"].check("sigma_max", sigma_max)
@@ -810,10 +807,7 @@ def witness(prob: StaticProblem, contact: int, sense: str = "min") -> ForceProfi
     (True, 20.585)
     """
     n = prob.grains
-    if isinstance(contact, bool) or not isinstance(contact, (int, np.integer)):
-        raise ParameterError(f"witness contact must be an integer in [0, {n - 1}]")
-    if not 0 <= contact < n:
-        raise ParameterError(f"witness contact must be an integer in [0, {n - 1}] (got {contact})")
+    contact = check_int("witness contact", contact, 0, n - 1)
     if sense not in ("min", "max"):
         raise ParameterError(f"sense must be min or max (got {sense!r})")
     if sense == "max" and self_stress(prob)[0][contact]:

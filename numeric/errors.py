@@ -13,6 +13,7 @@ __all__ = [
     "MuModelError",
     "OutputError",
     "ParameterError",
+    "check_int",
     "finite_real",
     "real_array",
     "shown",
@@ -83,6 +84,35 @@ def finite_real(name: str, value: object) -> float:
     if not math.isfinite(x):
         raise ParameterError(f"{name} must be a finite number (got {shown(x)})")
     return x
+
+
+def check_int(
+    name: str, value: object, minimum: int, maximum: int | None = None, top: str = ""
+) -> int:
+    """``value`` as an int from ``minimum`` to ``maximum`` (``top``: how to write it; None: no
+    bound above): a Python or NumPy integer or a 0-d integer array, not a bool, a float or a
+    string, else a :class:`ParameterError` naming ``name``.
+
+    Examples
+    --------
+    >>> check_int("grains", 3, 1), check_int("seed", 2**70, 0, 2**128 - 1, "2**128 - 1")
+    (3, 1180591620717411303424)
+    >>> check_int("grains", 2.0, 1, 200)
+    Traceback (most recent call last):
+    ...
+    mumodel.numeric.errors.ParameterError: grains must be an integer from 1 to 200 (got 2.0)
+    """
+    if getattr(value, "ndim", None) == 0 and hasattr(value, "item"):
+        value = value.item()
+    span = f">= {minimum}" if maximum is None else f"from {minimum} to {top or maximum}"
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, numbers.Integral)
+        or int(value) < minimum
+        or (maximum is not None and int(value) > maximum)
+    ):
+        raise ParameterError(f"{name} must be an integer {span} (got {value!r:.60})")
+    return int(value)
 
 
 def real_array(raw: Any) -> bool:

@@ -44,7 +44,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import ParameterError, shown
+from mumodel.numeric.errors import ParameterError, check_int, shown
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.solvers.iterative import recursion_coefficients
 
@@ -103,15 +103,7 @@ def check_seed(name: str, value: object) -> int:
     ...
     mumodel.numeric.errors.ParameterError: seed must be an integer from 0 to 2**128 - 1 (got 1.5)
     """
-    if isinstance(value, np.ndarray) and value.ndim == 0:
-        value = value.item()  # a 0-d array, as finite_real takes one
-    if (
-        isinstance(value, bool)
-        or not isinstance(value, (int, np.integer))
-        or not (0 <= value <= SEED_MAX)
-    ):
-        raise ParameterError(f"{name} must be an integer from 0 to 2**128 - 1 (got {value!r})")
-    return int(value)
+    return check_int(name, value, 0, SEED_MAX, "2**128 - 1")
 
 
 def check_flag(name: str, value: object) -> bool:

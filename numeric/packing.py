@@ -17,7 +17,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mumodel.numeric.errors import ParameterError, finite_real, real_array, shown
+from mumodel.numeric.errors import ParameterError, check_int, finite_real, real_array, shown
 
 __all__ = ["Packing", "compact", "mu_profile"]
 
@@ -85,14 +85,6 @@ def _broadcast(name: str, value: ArrayLike, shape: tuple[int, ...]) -> Array:
     except ValueError:
         row = f", ({shape[1]},) or {shape}" if len(shape) == 2 else f" or {shape}"
         raise ParameterError(f"{name} has shape {arr.shape}; expected a scalar{row}") from None
-
-
-def _grains(grains: object) -> int:
-    if isinstance(grains, bool) or not isinstance(grains, (int, np.integer)):
-        raise ParameterError(f"grains must be a positive integer (got {grains!r})")
-    if grains < 1:
-        raise ParameterError(f"grains must be a positive integer >= 1 (got {grains})")
-    return int(grains)
 
 
 @dataclass(frozen=True)
@@ -165,11 +157,10 @@ class Packing:
         shapes = [np.shape(v) for v in (mu, sigma, alpha, m)]
         n_guess = max((s[-1] for s in shapes if len(s) >= 1), default=None)
         k_guess = max((s[0] for s in shapes if len(s) == 2), default=None)
-        n = _grains(grains if grains is not None else (n_guess if n_guess is not None else 1))
+        n_given = grains if grains is not None else (n_guess if n_guess is not None else 1)
+        n = check_int("grains", n_given, 1)
         k = configs if configs is not None else (k_guess if k_guess is not None else 1)
-        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1:
-            raise ParameterError(f"configs must be a positive integer (got {k!r})")
-        shape = (int(k), n)
+        shape = (check_int("configs", k, 1), n)
         mu_a = _broadcast("mu", mu, shape)
         sigma_a = _broadcast("sigma", sigma, shape)
         alpha_a = _broadcast("alpha", alpha, shape)
@@ -246,7 +237,7 @@ class Packing:
         >>> float(p.top_mu[0]), round(float(p.mu[0, 0]), 2)
         (0.65, 0.55)
         """
-        n = _grains(grains)
+        n = check_int("grains", grains, 1)
         return cls.from_arrays(
             mu=mu_profile(mu0, b, c, n),
             sigma=sigma,
@@ -266,7 +257,7 @@ class Packing:
         >>> Packing.profile(grains=5).top(2).shape
         (1, 2)
         """
-        n = _grains(grains)
+        n = check_int("grains", grains, 1)
         if n > self.shape[1]:
             raise ParameterError(
                 f"grains must be at most the packing's {self.shape[1]} grains (got {n})"

@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import math
 import multiprocessing
-import operator
 import random
 import signal
 import warnings
@@ -38,7 +37,7 @@ from typing import Any
 
 import sympy as sp
 
-from mumodel.numeric.errors import ParameterError, finite_real, shown
+from mumodel.numeric.errors import ParameterError, check_int, finite_real, shown
 from mumodel.numeric.limits import RANGES, check_seed
 from mumodel.numeric.pool import default_stop_signals
 from mumodel.symbolic.derivation import result
@@ -598,12 +597,7 @@ def check_formula(
     if not simplify_seconds > 0:
         raise ParameterError(f"simplify_seconds must be > 0 (got {shown(simplify_seconds)})")
     simplify_seconds = min(simplify_seconds, timeout)  # within the bound on all the work
-    try:
-        count = None if isinstance(points, bool) else operator.index(points)  # NumPy ints too
-    except TypeError:  # a float, a string
-        count = None
-    if count is None or not 1 <= count <= POINTS_MAX:
-        raise ParameterError(f"points must be an integer from 1 to {POINTS_MAX} (got {points!r})")
+    points = check_int("points", points, 1, POINTS_MAX)
     seed = check_seed("seed", seed)
     screen(latex, max_chars=max_chars)
 

@@ -32,7 +32,9 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.ensemble.spec import EnsembleSpec, check_int, check_range
+from mumodel.numeric.ensemble.spec import EnsembleSpec, check_range
+from mumodel.numeric.errors import check_int
+from mumodel.numeric.limits import check_seed
 
 __all__ = [
     "BLOCK",
@@ -138,7 +140,7 @@ def draw_packings(
             raise TypeError("draw_packings needs a spec or configs, grains, ranges and seed")
         k = check_int("configs", spec_or_configs, 1)
         n = check_int("grains", grains, 1)
-        s = check_int("seed", seed, 0)
+        s = check_seed("seed", seed)
         (mlo, mhi), (slo, shi) = check_range("mu", mu_range), check_range("sigma", sigma_range)
     u = draw_uniform(s, 0, k, n)
     return mlo + (mhi - mlo) * u[:, 0, :], slo + (shi - slo) * u[:, 1, :]

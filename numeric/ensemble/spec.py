@@ -25,8 +25,8 @@ import numpy as np
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.ensemble.bounds import gain_ratio_bound, histogram_bounds
-from mumodel.numeric.errors import ParameterError, shown
-from mumodel.numeric.limits import RANGES
+from mumodel.numeric.errors import ParameterError, check_int, shown
+from mumodel.numeric.limits import RANGES, check_seed
 from mumodel.numeric.paper import FIG2
 
 __all__ = [
@@ -34,7 +34,6 @@ __all__ = [
     "MAX_CONFIGS",
     "MAX_GRAINS",
     "EnsembleSpec",
-    "check_int",
     "check_levels",
     "check_range",
 ]
@@ -49,15 +48,6 @@ MAX_CONFIGS = 2**31 - 1
 FORCE_LIMIT = 1e300
 """Largest apparent mass an ensemble may reach: every bound, sum and square of the statistics
 stays a finite double (the largest is about 1.8e308)."""
-
-
-def check_int(name: str, value: object, minimum: int, maximum: int | None = None) -> int:
-    hi = f" and <= {maximum}" if maximum is not None else ""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise ParameterError(f"{name} must be an integer >= {minimum}{hi} (got {value!r})")
-    if value < minimum or (maximum is not None and value > maximum):
-        raise ParameterError(f"{name} must be an integer >= {minimum}{hi} (got {value})")
-    return int(value)
 
 
 def check_range(name: str, rng: Sequence[float]) -> tuple[float, float]:
@@ -143,7 +133,7 @@ class EnsembleSpec:
         put = object.__setattr__
         put(self, "configs", check_int("configs", self.configs, 1, MAX_CONFIGS))
         put(self, "grains", check_int("grains", self.grains, 1, MAX_GRAINS))
-        put(self, "seed", check_int("seed", self.seed, 0))
+        put(self, "seed", check_seed("seed", self.seed))
         a, m, p0 = (
             _number(n, v)
             for n, v in (

@@ -34,9 +34,9 @@ from mumodel.numeric.ensemble.bounds import box_center, histogram_bounds
 from mumodel.numeric.ensemble.draws import block_configs
 from mumodel.numeric.ensemble.histogram import DEFAULT_BINS, Histogram, histogram_bins
 from mumodel.numeric.ensemble.parallel import sweep_chunks
-from mumodel.numeric.ensemble.spec import EnsembleSpec, check_int, check_levels
+from mumodel.numeric.ensemble.spec import EnsembleSpec, check_levels
 from mumodel.numeric.ensemble.sweep import ChunkPart, Shift, chunk_configs, unit_configs
-from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.errors import ParameterError, check_int
 
 __all__ = [
     "CONVENTIONS",

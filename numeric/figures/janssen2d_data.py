@@ -37,10 +37,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import InadmissibleError, InternalError, ParameterError
+from mumodel.numeric.errors import InadmissibleError, InternalError, ParameterError, check_int
 from mumodel.numeric.figures.data import FigureData, FigureOptions
 from mumodel.numeric.fit.janssen import JanssenFit, fit_janssen
-from mumodel.numeric.limits import RANGES
+from mumodel.numeric.limits import RANGES, check_seed
 from mumodel.numeric.network.ensemble import NetworkRun, network_polytope, sample_network
 from mumodel.numeric.network.envelope import boundary_load, floor_boundary, network_envelope
 from mumodel.numeric.network.pour import Pour, PourSpec, pour
@@ -69,11 +69,6 @@ decay lengths: there the fitted law is within ``exp(-3)`` (5 %) of ``p_inf``."""
 
 MIN_POINTS = 3
 """Fewest points of a curve that a two-parameter fit is tried on (one degree of freedom)."""
-
-
-def _integer(name: str, value: object, least: int) -> None:
-    if isinstance(value, bool) or not isinstance(value, int) or value < least:
-        raise ParameterError(f"{name} must be an integer >= {least} (got {value!r})")
 
 
 @dataclass(frozen=True)
@@ -118,8 +113,8 @@ class Janssen2dSpec:
             raise ParameterError("widths must list at least one width")
         for w in self.widths:
             pack["width"].check("width", w)
-        _integer("levels", self.levels, MIN_POINTS)
-        _integer("layers", self.layers, 1)
+        check_int("levels", self.levels, MIN_POINTS)
+        check_int("layers", self.layers, 1)
         most = self.layers * min(self.widths)
         if self.levels > most:
             raise ParameterError(
@@ -129,8 +124,8 @@ class Janssen2dSpec:
         for w in self.widths:
             pack["grains"].check("grains", self.fill_levels(w)[-1])
             pack["grains"].check("grains", self.fill_levels(w)[0])
-        _integer("fne_max_grains", self.fne_max_grains, 0)
-        _integer("seed", self.seed, 0)
+        check_int("fne_max_grains", self.fne_max_grains, 0)
+        check_seed("seed", self.seed)
         RunSpec(chains=self.chains, ess=self.ess, seed=self.seed)  # checks chains and ess
 
     def fill_levels(self, width: float) -> tuple[int, ...]:

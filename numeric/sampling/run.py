@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.errors import ParameterError, check_int
 from mumodel.numeric.limits import RANGES, SAMPLE_DRAWS_BYTES_MAX, check_seed
 from mumodel.numeric.sampling.chains import extend_chains, start_chains
 from mumodel.numeric.sampling.diagnostics import ESS_MIN, RHAT_MAX, Summary, summarise
@@ -65,21 +65,17 @@ class RunSpec:
             value = getattr(self, field)
             if value is None and field == "samples":
                 continue
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-                raise ParameterError(f"{field} must be an integer (got {value!r})")
             interval = table[field.replace("_", "-")]
-            if value not in interval:
+            try:
+                check_int(field, value, int(interval.lo), int(interval.hi))
+            except ParameterError as exc:
                 why = ": R-hat compares chains" if field == "chains" else ""
-                raise ParameterError(f"{field} must lie in {interval} (got {value}){why}")
+                raise ParameterError(f"{exc}{why}") from None
         check_seed("seed", self.seed)
         for field, least in (("thin", 1), ("warm_up", 0)):
             value = getattr(self, field)
-            if value is not None and (
-                isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < least
-            ):
-                raise ParameterError(
-                    f"{field} must be None or an integer >= {least} (got {value!r})"
-                )
+            if value is not None:
+                check_int(field, value, least)
 
     def budget(self, d: int) -> int:
         """Most steps per chain, warm-up included, for a polytope of dimension ``d``."""

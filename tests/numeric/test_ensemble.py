@@ -171,9 +171,9 @@ def test_degenerate_ranges_give_the_homogeneous_packing() -> None:
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"configs": 0}, "configs must be an integer >= 1"),
-        ({"grains": -1}, "grains must be an integer >= 1"),
-        ({"seed": -1}, "seed must be an integer >= 0"),
+        ({"configs": 0}, "configs must be an integer from 1 to 2147483647"),
+        ({"grains": -1}, "grains must be an integer from 1 to 1000000"),
+        ({"seed": -1}, "seed must be an integer from 0 to 2**128 - 1"),
         ({"mu_range": (0.7, 0.6)}, "mu range needs LO <= HI"),
         ({"mu_range": (-0.1, 0.6)}, "mu range LO must be >= 0"),
         ({"mu_range": (0.5, math.nan)}, "mu range must be finite"),

@@ -121,8 +121,8 @@ def test_cli_json_for_a_huge_overweight(capsys: pytest.CaptureFixture[str]) -> N
     [
         ({"overweight": 1e300}, "overweight must be <= "),
         ({"mass": 1e300}, "mass must be <= "),
-        ({"grains": 10**6 + 1}, "grains must be an integer >= 1 and <= 1000000"),
-        ({"configs": 2**31}, "configs must be an integer >= 1 and <= 2147483647"),
+        ({"grains": 10**6 + 1}, "grains must be an integer from 1 to 1000000"),
+        ({"configs": 2**31}, "configs must be an integer from 1 to 2147483647"),
     ],
 )
 def test_sizes_and_magnitudes_are_refused_up_front(change: dict[str, float], needle: str) -> None:

@@ -179,9 +179,9 @@ def test_dimension_is_unknowns_minus_the_rank_of_the_balances() -> None:
 @pytest.mark.parametrize(
     ("field", "value", "needle"),
     [
-        ("chains", 1, "chains must lie in 2 to 64 (got 1): R-hat compares chains"),
-        ("max_steps", 0, "max_steps must lie in 1 to 1000000000"),
-        ("workers", 9, "workers must lie in 1 to 8"),
+        ("chains", 1, "chains must be an integer from 2 to 64 (got 1): R-hat compares chains"),
+        ("max_steps", 0, "max_steps must be an integer from 1 to 1000000000"),
+        ("workers", 9, "workers must be an integer from 1 to 8"),
         ("ess", 2.5, "ess must be an integer"),
     ],
 )

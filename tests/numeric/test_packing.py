@@ -15,8 +15,8 @@ from mumodel.numeric.solvers import solve
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"mu": 0.5, "sigma": 0.2, "grains": 0}, "grains must be a positive integer"),
-        ({"mu": 0.5, "sigma": 0.2, "grains": 2.5}, "grains must be a positive integer"),
+        ({"mu": 0.5, "sigma": 0.2, "grains": 0}, "grains must be an integer >= 1"),
+        ({"mu": 0.5, "sigma": 0.2, "grains": 2.5}, "grains must be an integer >= 1"),
         ({"mu": -0.1, "sigma": 0.2, "grains": 2}, "mu must be >= 0"),
         ({"mu": 0.5, "sigma": -0.2, "grains": 2}, "sigma must be >= 0"),
         ({"mu": 0.5, "sigma": 0.2, "m": -1, "grains": 2}, "mass must be > 0"),

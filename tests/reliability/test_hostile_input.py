@@ -407,7 +407,7 @@ def test_an_integer_too_large_for_a_float_is_out_of_range_not_an_overflow() -> N
     assert 10**400 not in Interval(0.0, 5.0)
     assert -(10**400) not in Interval(0.0, math.inf)
     assert 10**400 in Interval(0.0, math.inf)
-    with pytest.raises(ParameterError, match="chains must lie in 2 to 64"):
+    with pytest.raises(ParameterError, match="chains must be an integer from 2 to 64"):
         RunSpec(chains=10**400)
 
 

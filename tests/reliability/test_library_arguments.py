@@ -44,16 +44,16 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
     ("alpha True", lambda: Packing.homogeneous(grains=3, mu=0.5, sigma=0.2, alpha_deg=True),
      "alpha must be a number"),
     ("top -1", lambda: Packing.homogeneous(grains=5, mu=0.5, sigma=0.2).top(-1),
-     "grains must be a positive integer"),
+     "grains must be an integer >= 1"),
     ("top 2.5", lambda: Packing.homogeneous(grains=5, mu=0.5, sigma=0.2).top(2.5),  # type: ignore[arg-type]
-     "grains must be a positive integer"),
+     "grains must be an integer >= 1"),
     ("top beyond", lambda: Packing.homogeneous(grains=5, mu=0.5, sigma=0.2).top(6),
      "grains must be at most the packing's 5 grains"),
     ("scaled 0", lambda: Packing.homogeneous(grains=5, mu=0.5, sigma=0.2).scaled(0),
      "unit must be > 0"),
     ("truncated -1",
      lambda: StaticProblem.build(grains=5, mu_max=0.65, sigma_max=0.25).truncated(-1),
-     "grains must be a positive integer"),
+     "grains must be an integer >= 1"),
     ("fit mass text", lambda: FitSetup(mass="10", sigma=0.25), "mass must lie in"),  # type: ignore[arg-type]
     ("fit_sigma text", lambda: FitSetup(fit_sigma="no"), "fit_sigma must be True or False"),  # type: ignore[arg-type]
     ("curve None", lambda: MeasuredCurve(None, _Y, None), "filled_mass must be numbers"),  # type: ignore[arg-type]
@@ -61,8 +61,8 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
      "filled_mass must be numbers"),
     ("run seed -1", lambda: RunSpec(seed=-1), "seed must be an integer from 0 to 2**128 - 1"),
     ("run seed 1.5", lambda: RunSpec(seed=1.5), "seed must be an integer"),  # type: ignore[arg-type]
-    ("run thin 0", lambda: RunSpec(thin=0), "thin must be None or an integer >= 1"),
-    ("run warm-up -1", lambda: RunSpec(warm_up=-1), "warm_up must be None or an integer >= 0"),
+    ("run thin 0", lambda: RunSpec(thin=0), "thin must be an integer >= 1"),
+    ("run warm-up -1", lambda: RunSpec(warm_up=-1), "warm_up must be an integer >= 0"),
     ("pour width text", lambda: PourSpec(grains=10, width="6"), "width must lie in"),  # type: ignore[arg-type]
     ("pour seed beyond", lambda: PourSpec(grains=10, width=6, seed=2**130),
      "seed must be an integer from 0 to 2**128 - 1"),
