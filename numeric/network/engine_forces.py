@@ -32,7 +32,7 @@ from mumodel.numeric.errors import DataError, shown
 from mumodel.numeric.io import write_csv
 from mumodel.numeric.limits import FORCE_MAX
 from mumodel.numeric.network.packing import Network
-from mumodel.numeric.network.plain import read_boundaries, read_cell, read_id, read_rows
+from mumodel.numeric.network.plain import read_cell, read_id, read_rows
 
 __all__ = ["ENGINE_FORCES", "engine_forces", "write_engine_forces"]
 
@@ -40,13 +40,11 @@ ENGINE_FORCES = "engine_forces.csv"
 """The file's name inside a packing's folder."""
 
 
-def _key(net: Network, k: int, bounds: Sequence[int] = ()) -> tuple[int, int]:
-    """Contact ``k`` by its bodies' ids: grains by ``net.ids``, boundary ``b`` by
-    ``bounds[b]`` (default ``-1 - b``, the ids :func:`~.plain.write_plain` gives)."""
+def _key(net: Network, k: int) -> tuple[int, int]:
+    """Contact ``k`` by its bodies' ids (``net.ids``, ``net.boundary_ids``)."""
     i, j = (int(v) for v in net.pair[k])
-    if j >= 0:
-        return int(net.ids[i]), int(net.ids[j])
-    return int(net.ids[i]), (int(bounds[-1 - j]) if bounds else j)
+    other = net.ids[j] if j >= 0 else net.boundary_ids[-1 - j]
+    return int(net.ids[i]), int(other)
 
 
 def write_engine_forces(
@@ -89,12 +87,9 @@ def engine_forces(folder: str | os.PathLike[str], net: Network) -> NDArray[np.fl
         if key in found:
             raise DataError(f"{at}: contact {key[0]},{key[1]} is given twice")
         found[key] = (normal, tangential)
-    bp = Path(folder) / "boundaries.csv"  # the boundaries by the ids the files give them
-    index = read_boundaries(bp)[0] if bp.is_file() else {}
-    bounds = sorted(index, key=index.__getitem__)  # the id of boundary 0, 1, ...
     x = np.zeros(2 * net.contacts)
     for k in range(net.contacts):
-        key = _key(net, k, bounds)
+        key = _key(net, k)
         if key not in found:
             raise DataError(f"{path.name}: no row for contact {key[0]},{key[1]}")
         x[k], x[net.contacts + k] = found[key]

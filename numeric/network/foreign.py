@@ -112,7 +112,7 @@ def read_lammps(
     ap, pp = root / "atoms.dump", root / "pairs.dump"
     if not ap.is_file():
         raise DataError(f"{root}: atoms.dump is missing")
-    _, bounds = read_boundaries(root / "boundaries.csv")
+    bids, bounds = read_boundaries(root / "boundaries.csv")
     cols, rows, step = _last_section(ap, "ATOMS")
     need = [c for c in ("id", "x", "y", "radius") if c not in cols]
     if need:
@@ -173,7 +173,7 @@ def read_lammps(
     pair = sorted(pairs) + walls
     per_mu = [mu if j >= 0 else bounds[-1 - j].mu for _, j in pair]
     return assemble(g, list(ids), bounds, pair, per_mu, [0] * len(pair), found,
-                    (pp.name if not found else "the geometry", ap.name))  # fmt: skip
+                    (pp.name if not found else "the geometry", ap.name), list(bids))  # fmt: skip
 
 
 def read_pegs2(
@@ -187,7 +187,7 @@ def read_pegs2(
     for p in (pos, adj):
         if not p.is_file():
             raise DataError(f"{root}: {p.name} is missing")
-    _, bounds = read_boundaries(root / "boundaries.csv")
+    bids, bounds = read_boundaries(root / "boundaries.csv")
     rows = [(k + 1, ln.replace(",", " ").split()) for k, ln in enumerate(_text(pos)) if ln.strip()]
     if not rows:
         raise DataError(f"{pos.name}: no particles")
@@ -242,4 +242,4 @@ def read_pegs2(
             pair.append(key)
     per_mu = [mu if j >= 0 else bounds[-1 - j].mu for _, j in pair]
     return assemble(g, list(ids), bounds, pair, per_mu, [0] * len(pair), False,
-                    (adj.name, pos.name))  # fmt: skip
+                    (adj.name, pos.name), list(bids))  # fmt: skip

@@ -105,6 +105,9 @@ class Network:
         Friction sense of every contact (``+1``, ``-1`` or ``0``).
     ids : ndarray (G,) of int
         The grains' ids in the input (reports name grains by them).
+    boundary_ids : ndarray (B,) of int
+        The boundaries' ids in the input, negative (default ``-1 - b``, the ids of
+        :func:`~mumodel.numeric.network.plain.write_plain`).
     """
 
     xy: Array
@@ -115,6 +118,7 @@ class Network:
     mu: Array
     sense: IntArray
     ids: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
+    boundary_ids: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
 
     def __repr__(self) -> str:  # the arrays are as long as the packing
         names = [self.boundary_name(b) for b in range(min(len(self.boundaries), 5))]
@@ -127,6 +131,9 @@ class Network:
     def __post_init__(self) -> None:
         if self.ids.shape[0] != self.grains:
             object.__setattr__(self, "ids", np.arange(self.grains, dtype=np.intp))
+        if self.boundary_ids.shape[0] != len(self.boundaries):
+            default = -1 - np.arange(len(self.boundaries), dtype=np.intp)
+            object.__setattr__(self, "boundary_ids", default)
         size = np.maximum(np.abs(self.xy).max(axis=1, initial=0.0), np.abs(self.radius))
         far = np.flatnonzero(~(size <= NETWORK_LENGTH_MAX))
         if far.size:
@@ -204,8 +211,8 @@ class Network:
         return out
 
     def boundary_name(self, b: int) -> str:
-        """Boundary ``b``'s name, or ``-1 - b`` (its id in the plain format) when it has none."""
-        return self.boundaries[b].name or str(-1 - b)
+        """Boundary ``b``'s name, or its id (:attr:`boundary_ids`) when it has none."""
+        return self.boundaries[b].name or str(int(self.boundary_ids[b]))
 
     def contact_name(self, k: int) -> str:
         """Contact ``k`` named by its bodies: grain ids, or a boundary's name (``3-floor``)."""

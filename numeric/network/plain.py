@@ -41,6 +41,7 @@ from __future__ import annotations
 import csv
 import math
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -259,7 +260,7 @@ def _without_rattlers(net: Network) -> tuple[Network, tuple[int, ...]]:
     grain = pair[:, 1] >= 0
     pair[grain, 1] = new[pair[grain, 1]]
     out = Network(net.xy[keep], net.radius[keep], net.mass[keep], net.boundaries, pair,
-                  net.mu[live], net.sense[live], net.ids[keep])  # fmt: skip
+                  net.mu[live], net.sense[live], net.ids[keep], net.boundary_ids)  # fmt: skip
     return out, rattlers
 
 
@@ -297,14 +298,17 @@ def assemble(
     sense: list[int],
     found: bool,
     names: tuple[str, str],
+    boundary_ids: Sequence[int] = (),
 ) -> Packing2D:
     """The packing from rows ``(x, y, r, mass)``, their ids and the contacts (indices; a
     boundary ``b`` as ``-1 - b``): overlaps checked (``names``: where the contacts and the
-    geometry come from, for the message), rattlers set aside."""
+    geometry come from, for the message), rattlers set aside.  ``boundary_ids``: the
+    boundaries' ids in the input (default ``-1 - b``)."""
     net = Network(
         grains[:, :2].copy(), grains[:, 2].copy(), grains[:, 3].copy(), bounds,
         np.asarray(pair, dtype=np.intp).reshape(-1, 2), np.asarray(mu, dtype=np.float64),
         np.asarray(sense, dtype=np.intp), np.asarray(ids, dtype=np.intp),
+        np.asarray(boundary_ids, dtype=np.intp),
     )  # fmt: skip
     _check_overlaps(net, names, not found)
     kept, rattlers = _without_rattlers(net)
@@ -412,7 +416,8 @@ def read_csv_files(
                 raise DataError(f"{at}: sense must be 1, -1 or empty (got {s})")
             sense.append(s)
     source = "the geometry" if contacts_csv is None else Path(contacts_csv).name
-    return assemble(g, list(ids), btuple, pair, per_mu, sense, found, (source, gp.name))
+    return assemble(g, list(ids), btuple, pair, per_mu, sense, found, (source, gp.name),
+                    list(bids))  # fmt: skip
 
 
 def write_plain(net: Network, folder: str | os.PathLike[str]) -> Path:
@@ -424,7 +429,7 @@ def write_plain(net: Network, folder: str | os.PathLike[str]) -> Path:
                float(net.mass[g])] for g in range(net.grains)]  # fmt: skip
     bounds = [
         [
-            -1 - b,
+            int(net.boundary_ids[b]),
             bd.point[0],
             bd.point[1],
             bd.normal[0],
@@ -438,7 +443,7 @@ def write_plain(net: Network, folder: str | os.PathLike[str]) -> Path:
     contacts = []
     for k in range(net.contacts):
         i, j = (int(v) for v in net.pair[k])
-        other = int(net.ids[j]) if j >= 0 else j
+        other = int(net.ids[j]) if j >= 0 else int(net.boundary_ids[-1 - j])
         sense = int(net.sense[k]) or None
         contacts.append([int(net.ids[i]), other, float(net.mu[k]), sense])
     gfile, bfile, cfile = (root / name for name in PLAIN_FILES)

@@ -10,7 +10,7 @@ import pytest
 
 from mumodel.numeric.envelope import StaticProblem
 from mumodel.numeric.errors import DataError
-from mumodel.numeric.network.engine_forces import engine_forces
+from mumodel.numeric.network.engine_forces import engine_forces, write_engine_forces
 from mumodel.numeric.network.plain import read_plain, write_plain
 from mumodel.numeric.network.zigzag import zigzag_network
 
@@ -150,6 +150,21 @@ def test_engine_forces_are_matched_to_boundaries_by_their_ids(tmp_path: Path) ->
     assert x is not None
     on = {net.contact_name(k): float(x[k]) for k in range(net.contacts)}
     assert on == {"0-floor": 1.0, "0-left": 0.0, "0-right": 0.0}
+
+
+def test_the_files_boundary_ids_are_kept_when_written_again(tmp_path: Path) -> None:
+    bounds = "id,x,y,nx,ny,mu\n-7,0,0,0,1,0.5\n-4,-2.2,0,1,0,0\n"
+    d = _write(tmp_path / "a", "id,x,y,r\n3,-1.2,1,1\n", bounds, "i,j\n3,-7\n3,-4\n")
+    net = read_plain(d).network
+    out = write_plain(net, tmp_path / "b")
+    rows = (out / "boundaries.csv").read_text("utf-8").splitlines()[1:]
+    assert [r.split(",")[0] for r in rows] == ["-7", "-4"]
+    contacts = (out / "contacts.csv").read_text("utf-8").splitlines()[1:]
+    assert [r.split(",")[:2] for r in contacts] == [["3", "-7"], ["3", "-4"]]
+    write_engine_forces(net, [2.0, 0.5], [0.0, 0.0], out / "engine_forces.csv")
+    x = engine_forces(out, read_plain(out).network)
+    assert x is not None
+    assert x.tolist() == [2.0, 0.5, 0.0, 0.0]
 
 
 def test_two_boundaries_of_one_name_are_refused(tmp_path: Path) -> None:
