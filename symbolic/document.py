@@ -408,8 +408,9 @@ def build_document(config: LatexConfig = DEFAULT, use_audit: bool = True) -> Lat
         "$\\tan\\alpha=\\mu$, (8) the slab Janssen length, (9) $k_J$, (10)--(12) the $\\mu$ "
         "profile."
     )
+    # the symbols follow the contents without a page break (a contents line that spills
+    # over would otherwise be alone on its page)
     doc.raw("{\\setlength{\\parskip}{0pt}\\tableofcontents}")
-    doc.raw("\\clearpage")
     doc.section("Symbols", "sec:symbols")
     doc.raw(_symbols_table(config))
     doc.section("Conventions and assumptions", "sec:conventions")
