@@ -142,6 +142,9 @@ def run(executor: Executor | None, name: str, target: Callable[..., T], *args: A
         table = getattr(executor, "_processes", None)
         future.workers = dict(table) if table else None  # type: ignore[attr-defined]
         future.manager = getattr(executor, "_executor_manager_thread", None)  # type: ignore[attr-defined]
+        # a stop that lands while submit forks the workers is swallowed in the fork's
+        # callbacks (os.register_at_fork): it is recorded, and raised here
+        raise_if_interrupted()
         return future
     done: Future[T] = Future()
     try:

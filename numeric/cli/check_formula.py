@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import add_options
+from mumodel.numeric.cli.common import add_options, write_out
 
 __all__ = ["register"]
 
@@ -70,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
             "formula": v.formula,
             "model": v.model,
         }
-        sys.stdout.write(json.dumps(payload, indent=2) + "\n")
+        write_out(json.dumps(payload, indent=2) + "\n")
     else:
         verdict = "equal" if v.equal else "different"
         lines = [
@@ -80,5 +79,5 @@ def run(args: argparse.Namespace) -> int:
         if v.detail:
             lines.append(f"where: {v.detail}")
         lines += [f"formula: {v.formula}", f"model:   {v.model}"]
-        sys.stdout.write("\n".join(lines) + "\n")
+        write_out("\n".join(lines) + "\n")
     return 0 if v.equal else 1

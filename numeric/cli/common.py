@@ -25,6 +25,7 @@ import numpy as np
 
 from mumodel.numeric.errors import InternalError, ParameterError
 from mumodel.numeric.formats import TABLE_FORMATS
+from mumodel.numeric.interrupt import raise_if_interrupted
 from mumodel.numeric.limits import RANGES, SEED_MAX, Interval
 from mumodel.numeric.number_rule import (
     FLOAT,
@@ -60,6 +61,7 @@ __all__ = [
     "render_table",
     "require_finite",
     "seed_int",
+    "write_out",
 ]
 
 FORMATS = TABLE_FORMATS
@@ -581,6 +583,13 @@ def write_json_stream(obj: Any, out: TextIO, indent: int = 0) -> None:
     out.write(text.replace("\n", "\n" + " " * indent))  # JSON strings hold no raw newline
 
 
+def write_out(text: str) -> None:
+    """Write ``text`` to standard output, unless a stop Python swallowed is pending (it is
+    raised instead: nothing is printed)."""
+    raise_if_interrupted()
+    sys.stdout.write(text)
+
+
 def emit_columns(
     fmt: str,
     names: Sequence[str],
@@ -599,6 +608,7 @@ def emit_columns(
     stream = sys.stdout if out is None else out
     if fmt not in FORMATS:
         raise ParameterError(f"format must be one of {', '.join(FORMATS)} (got {fmt!r})")
+    raise_if_interrupted()  # a stop Python swallowed: nothing is printed
     if fmt == "json":
         require_finite(payload, "the JSON field")
         write_json_stream(payload, stream)

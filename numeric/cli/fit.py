@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
-from mumodel.numeric.cli.common import FLAGS, add_apparent_argument, add_options
+from mumodel.numeric.cli.common import FLAGS, add_apparent_argument, add_options, write_out
 from mumodel.numeric.formats import FIGURE_FORMATS
 from mumodel.numeric.limits import (
     DATA_MASS_MIN,
@@ -98,7 +97,7 @@ def run(args: argparse.Namespace) -> int:
     before, names, columns, after = text_report(
         res, lambda cols, rows: render_table(cols, rows, digits=6)
     )
-    sys.stdout.write(before)
+    write_out(before)
     emit_columns("table", names, columns, {}, digits=6)  # streamed, one row per point
-    sys.stdout.write(after)
+    write_out(after)
     return 0

@@ -17,6 +17,7 @@ from mumodel.numeric.cli.common import (
     emit,
     ranged,
     seed_int,
+    write_out,
 )
 from mumodel.numeric.cli.envelope import add_column_arguments, problem_from_args
 from mumodel.numeric.limits import CAP_FACTOR, RANGES
@@ -186,7 +187,7 @@ def run(args: argparse.Namespace) -> int:
     if args.format == "table":
         from mumodel.numeric.sampling.output import table_footer
 
-        sys.stdout.write(table_footer(payload))
+        write_out(table_footer(payload))
     verdict = payload["convergence"]
     return convergence_status(verdict["converged"], verdict["message"])
 

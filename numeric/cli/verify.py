@@ -9,7 +9,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from mumodel.numeric.cli.common import add_cache_argument
+from mumodel.numeric.cli.common import add_cache_argument, write_out
 from mumodel.numeric.formats import AUDIT_FORMATS
 from mumodel.numeric.limits import PAPER_MAX_BYTES
 
@@ -109,5 +109,5 @@ def _audit(args: argparse.Namespace, shown: Path | None) -> int:
         return 1
     except (OSError, UnicodeError) as exc:
         raise ParameterError(f"paper could not be read: {exc}") from None
-    sys.stdout.write(render(entries, args.format))
+    write_out(render(entries, args.format))
     return 0

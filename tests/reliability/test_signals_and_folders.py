@@ -251,6 +251,32 @@ def test_a_swallowed_sigint_still_stops_the_run(
     assert _hidden(tmp_path) == []
 
 
+_FORK_STOP = """
+import os, signal, sys
+from mumodel.numeric.cli import main
+# the stop lands in a callback of the fork that starts the pool's workers, where Python
+# swallows the exception its handler raises
+os.register_at_fork(after_in_parent=lambda: os.kill(os.getpid(), signal.SIGINT))
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["ensemble", "--configs", "40000", "--grains", "10", "--workers", "2", "--format", "json"],
+        ["sample", "--grains", "3", "--chains", "4", "--samples", "50", "--workers", "2"],
+    ],
+    ids=["ensemble", "sample"],
+)
+def test_a_stop_swallowed_while_the_workers_fork_prints_nothing(argv: list[str]) -> None:
+    proc = subprocess.run([sys.executable, "-c", _FORK_STOP, *argv], capture_output=True,
+                          text=True, env=ENV, timeout=120)  # fmt: skip
+    assert proc.returncode == 130, proc.stderr
+    assert proc.stdout == ""
+    assert proc.stderr.strip().splitlines() == ["mumodel: interrupted by SIGINT"]
+
+
 def test_a_file_created_during_the_run_is_kept(tmp_path: Path) -> None:
     out = tmp_path / "X"
     proc = _start("reproduce", "--out", str(out), "--skip", "derivation,audit", *SMALL)
