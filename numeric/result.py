@@ -126,14 +126,12 @@ class ForceProfile:
         # a force that is not finite is refused by violations() before any N is read
         with np.errstate(invalid="ignore", over="ignore"):
             raw = np.asarray(kern.wall_force(P_prev, mu_prev, alpha_prev, P, p.mu, p.alpha))
-            err = (
-                4.0
-                * np.finfo(np.float64).eps
-                * (
-                    np.abs(P_prev) * (np.sin(alpha_prev) + np.abs(mu_prev) * np.cos(alpha_prev))
-                    + np.abs(P) * (np.sin(p.alpha) + np.abs(p.mu) * np.cos(p.alpha))
-                )
-            )
+            # eps first: forces near the largest double do not overflow the tolerance (an
+            # infinite one would have set every wall force to zero)
+            eps4 = 4.0 * np.finfo(np.float64).eps
+            err = eps4 * np.abs(P_prev) * (
+                np.sin(alpha_prev) + np.abs(mu_prev) * np.cos(alpha_prev)
+            ) + eps4 * np.abs(P) * (np.sin(p.alpha) + np.abs(p.mu) * np.cos(p.alpha))
             N = np.where(np.abs(raw) <= err, 0.0, raw)
             return cls.of_model(p, P, p.mu * P, N, p.sigma * N, method)
 

@@ -224,3 +224,19 @@ def test_depth_decay_length_matches_the_discrete_solution() -> None:
     t = kern.decay(0.65, 0.25, a)
     grains_per_d = float(kern.zeta(a))  # i = h zeta / d
     assert t ** (grains_per_d * c.lambda_depth[0, 0]) == pytest.approx(math.exp(-1), rel=1e-13)
+
+
+def test_wall_forces_near_the_largest_double_are_not_zeroed() -> None:
+    # the forces are linear in the loads: the column with 1.7e308 g on top of grains of
+    # 1e300 g is 1e300 times the same column with 1.7e8 g on grains of 1 g, wall forces
+    # included (a tolerance that overflowed zeroed them)
+    big = solve(Packing.profile(grains=3, mass=1e300, P0=1.7e308))
+    small = solve(Packing.profile(grains=3, mass=1.0, P0=1.7e8))
+    assert np.all(big.N > 0)
+    np.testing.assert_allclose(big.N, small.N * 1e300, rtol=1e-12)
+
+
+def test_walls_that_pull_near_the_largest_double_are_inadmissible() -> None:
+    # mu = 2 > tan(45 degrees): every wall would pull, at any load
+    res = solve(Packing.homogeneous(grains=3, mu=2.0, sigma=0.25, P0=1e308))
+    assert not bool(np.any(res.admissible))
