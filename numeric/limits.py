@@ -47,6 +47,7 @@ from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError, check_int, shown
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.solvers.iterative import recursion_coefficients
+from mumodel.numeric.torque import solve_torque
 
 __all__ = [
     "CHAIN_LOG_MAX",
@@ -82,6 +83,7 @@ __all__ = [
     "check_kj_range",
     "check_profile",
     "check_static_problem",
+    "check_torque_range",
 ]
 
 Array = NDArray[np.float64]
@@ -428,6 +430,33 @@ PARAMETERS = {k: k for k in ("grains", "mass", "mu", "mu_w", "sigma", "b", "c", 
 PARAMETERS["overweight"] = "P0"
 """The name of each parameter the checks below report, as the library spells it (the command
 line passes its options instead)."""
+
+
+def check_torque_range(p: Packing, names: Mapping[str, str] = PARAMETERS) -> None:
+    """Refuse loads whose torque-consistent forces would exceed :data:`FORCE_MAX`.
+
+    Those forces are linear in the masses and the overweight together (every balance is), so
+    the column is solved in units of its load and the peak scaled back: no overflow on the
+    way.  The message names ``names["mass"]`` and ``names["overweight"]``.
+
+    Examples
+    --------
+    >>> check_torque_range(Packing.homogeneous(grains=50, mu=0.65, sigma=0.25, P0=80.8))
+    >>> check_torque_range(  # doctest: +ELLIPSIS
+    ...     Packing.homogeneous(grains=3, mu=0.65, sigma=0.25, mass=1e300)
+    ... )
+    Traceback (most recent call last):
+    ...
+    mumodel.numeric.errors.ParameterError: mass and P0 must be lowered: ... above 1e+300 g
+    """
+    load = float(np.max(p.filled_mass()[:, -1] + p.P0))  # > 0: every mass is
+    res = solve_torque(p.scaled(load))
+    peak = max(float(np.max(np.abs(v))) for v in (res.P, res.F, res.N, res.W)) * load
+    if not peak <= FORCE_MAX:
+        raise ParameterError(
+            f"{names['mass']} and {names['overweight']} must be lowered: the torque-consistent "
+            f"forces would reach {peak:.3g} g, above {FORCE_MAX:g} g"
+        )
 
 
 def check_envelope_load(

@@ -47,12 +47,19 @@ def add_packing_arguments(p: argparse.ArgumentParser) -> None:
     })  # fmt: skip
 
 
-def packing_from_args(args: argparse.Namespace) -> Any:
+def packing_from_args(args: argparse.Namespace, torque: bool = False) -> Any:
     """The validated :class:`~mumodel.numeric.packing.Packing` described by ``args``.
 
-    The profile and the force range are checked first, with messages naming the options.
+    The profile and the force range are checked first, with messages naming the options:
+    the range of the mu-model's forces, or with ``torque`` of the torque-consistent ones
+    (which do not depend on mu).
     """
-    from mumodel.numeric.limits import ChainRangeError, check_force_range, check_profile
+    from mumodel.numeric.limits import (
+        ChainRangeError,
+        check_force_range,
+        check_profile,
+        check_torque_range,
+    )
     from mumodel.numeric.packing import Packing
 
     check_profile(args.mu, args.mu_b, args.mu_c, args.grains, FLAGS)
@@ -68,6 +75,9 @@ def packing_from_args(args: argparse.Namespace) -> Any:
         top_mu=args.top_mu,
         top_alpha_deg=args.top_alpha,
     )
+    if torque:
+        check_torque_range(packing, FLAGS)
+        return packing
     try:
         check_force_range(packing, FLAGS)
     except ChainRangeError as exc:
@@ -120,7 +130,7 @@ def run(args: argparse.Namespace) -> int:
     if args.method is not None and args.torque:
         raise ParameterError("--method solves the mu-model; --torque has its own recursion")
     method = args.method or "iterative"
-    packing = packing_from_args(args)
+    packing = packing_from_args(args, args.torque)
     if args.torque:
         return _run_torque(args, packing)
     res = solve(packing, method).require_admissible()

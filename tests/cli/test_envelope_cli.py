@@ -84,6 +84,31 @@ def test_solve_reports_the_whole_force_state(capsys: pytest.CaptureFixture[str])
     np.testing.assert_allclose(d["moment_residual"], np.array(d["F"]) - Fp - d["W"], atol=1e-9)
 
 
+def test_solve_torque_does_not_depend_on_mu(capsys: pytest.CaptureFixture[str]) -> None:
+    # at 1 degree mu = 0.65 > tan(alpha): the mu-model's walls would pull and its forces
+    # overflow over 5000 grains, but the torque-consistent column does not use mu
+    args = ("solve", "--torque", "--alpha", "1", "--grains", "5000", "--format", "json")
+    code, out, err = run(capsys, *args)
+    assert code == 0, err
+    d = json.loads(out)
+    code, out0, _ = run(capsys, *args, "--mu", "0")
+    assert code == 0
+    assert json.loads(out0)["P"] == d["P"]
+    # the column's first integral without overweight: P cos(a) + F (1 + sin(a)) = filled mass
+    a = np.radians(1.0)
+    first = np.array(d["P"]) * np.cos(a) + np.array(d["F"]) * (1 + np.sin(a))
+    np.testing.assert_allclose(first, d["filled_mass"], rtol=1e-12)
+
+
+def test_solve_torque_refuses_forces_beyond_the_largest(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    code, _, err = run(capsys, "solve", "--torque", "--grains", "3", "--mass", "1e300")
+    assert code == 2
+    assert "--mass and --overweight must be lowered" in err
+    assert "above 1e+300 g" in err
+
+
 def test_solve_torque_depth_limit(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "solve", "--torque", "--mu-max", "0.65", "--format", "json")
     assert code == 0
