@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import numbers
+from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal
 from typing import Any
 
 __all__ = [
@@ -15,6 +16,7 @@ __all__ = [
     "ParameterError",
     "check_int",
     "finite_real",
+    "limit_text",
     "real_array",
     "shown",
 ]
@@ -61,6 +63,25 @@ def shown(value: object) -> str:
         return repr(value)
     text = f"{number:g}"
     return text if math.isnan(number) or float(text) == number else repr(number)
+
+
+def limit_text(bound: float, up: bool, digits: int = 6) -> str:
+    """``bound`` to ``digits`` significant digits, rounded towards the allowed side (``up``
+    for a lower bound, else down), so that the printed bound is itself allowed.
+
+    Examples
+    --------
+    >>> limit_text(-8.0590556, up=True), limit_text(-8.0590556, up=False)
+    ('-8.05905', '-8.05906')
+    >>> limit_text(10.0001, up=True, digits=3), limit_text(2.5e-290, up=False, digits=3)
+    ('10.1', '2.5e-290')
+    """
+    if bound == 0 or not math.isfinite(bound):
+        return f"{bound:g}"
+    exact = Decimal(bound)
+    step = Decimal(1).scaleb(exact.adjusted() - digits + 1)
+    rounded = exact.quantize(step, rounding=ROUND_CEILING if up else ROUND_FLOOR)
+    return f"{float(rounded):.{digits}g}"
 
 
 def finite_real(name: str, value: object) -> float:

@@ -44,7 +44,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import ParameterError, check_int, shown
+from mumodel.numeric.errors import ParameterError, check_int, limit_text, shown
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.solvers.iterative import recursion_coefficients
 from mumodel.numeric.torque import solve_torque
@@ -570,22 +570,28 @@ def check_profile(
     last = max(grains - 1, 0)
     # exponent -c i over i = 0 .. last; its extremes sit at the ends
     expo_max = max(0.0, -c * last)
-    if math.log(abs(b)) + expo_max > math.log(2 * COEFF_MAX):
-        # only c < 0 gets here (|b| <= COEFF_MAX): bound c so |b| exp(-c last) <= 2 COEFF_MAX
-        bound = (math.log(abs(b)) - math.log(2 * COEFF_MAX)) / max(last, 1)
-        raise ParameterError(
-            f"{nc} must be >= {bound:.6g} for {grains} grains with {nb} = {b:g} (got {shown(c)}): "
-            f"mu = {nm} + {nb} exp(-({nc}) i) must stay below {COEFF_MAX:g}"
-        )
+    # how far mu may move from mu0 in the sense of b before it leaves [0, COEFF_MAX]
+    room = COEFF_MAX - mu0 if b > 0 else mu0
+    if room > 0 and math.log(abs(b)) + expo_max > math.log(room):
+        # only c < 0 gets here when mu0 + b lies in range: exp(-c i) grows with depth; the
+        # exact bound on c, which also keeps exp(-c i) from overflowing below
+        least = limit_text(-math.log(room / abs(b)) / max(last, 1), up=True)
+        side = f"below {COEFF_MAX:g}" if b > 0 else ">= 0"
+        if c < 0 and mu0 + b >= 0 and mu0 + b <= COEFF_MAX:
+            raise ParameterError(
+                f"{nc} must be >= {least} for {grains} grains with {nb} = {b:g} (got "
+                f"{shown(c)}): mu = {nm} + {nb} exp(-({nc}) i) must stay {side}"
+            )
     i = np.arange(grains, dtype=np.float64)
-    values = mu0 + b * np.exp(-c * i)
+    with np.errstate(over="ignore"):  # an infinite mu is refused below, at its contact
+        values = mu0 + b * np.exp(-c * i)
     low = np.flatnonzero(values < 0)
     if low.size:
         k = int(low[0])
-        bound = -mu0 * math.exp(c * (0 if c >= 0 else last))
+        bound = limit_text(-mu0 * math.exp(c * (0 if c >= 0 else last)), up=True)
         raise ParameterError(
             f"{nb} = {b:g} makes mu_{{{k},{k + 1}}} = {nm} + {nb} exp(-({nc}) {k}) = "
-            f"{values[k]:.6g} < 0 at contact ({k},{k + 1}); here {nb} must be >= {bound:.6g}"
+            f"{values[k]:.6g} < 0 at contact ({k},{k + 1}); here {nb} must be >= {bound}"
         )
     high = np.flatnonzero(values > COEFF_MAX)
     if high.size:
@@ -660,10 +666,10 @@ def check_kj_range(
     name ``names["mu"]`` and ``names["mu_w"]``.
 
     Needs ``0 <= mu < tan(alpha)`` with ``vartheta = sin(alpha) - mu cos(alpha) > 0`` after
-    rounding, and ``mu_w >= max(eta/zeta, 1/(vartheta zeta))/(2 FORCE_MAX)`` (and
-    ``mu_w >= 1e-290 eta``), so that both lengths ``d/(2 mu_w k_J)`` stay below
-    ``FORCE_MAX d``: ``k_J,depth >= zeta/eta`` and ``k_J,paper >= vartheta zeta``, because
-    ``atanh(x) >= x``.
+    rounding, and ``mu_w >= max(eta/zeta, 1/(vartheta zeta))/(2 FORCE_MAX)``, so that both
+    lengths ``d/(2 mu_w k_J)`` stay below ``FORCE_MAX d``: ``k_J,depth >= zeta/eta`` and
+    ``k_J,paper >= vartheta zeta``, because ``atanh(x) >= x``.  That bound keeps ``mu_w/eta``
+    above ``1/(2 FORCE_MAX zeta)``, far from the subnormal numbers where k_J would lose digits.
     """
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):  # refused just below
         vt = np.asarray(kern.vartheta(mu, alpha))
@@ -676,12 +682,13 @@ def check_kj_range(
             "sin(alpha) - mu cos(alpha) must be > 0"
         )
     zeta = float(kern.zeta(alpha))
-    low = np.maximum(np.maximum(eta / zeta, 1.0 / (vt * zeta)) / (2 * FORCE_MAX), 1e-290 * eta)
+    low = np.maximum(eta / zeta, 1.0 / (vt * zeta)) / (2 * FORCE_MAX)
     for j in range(mu.size):
         small = mu_w < low[j]
         if np.any(small):
             raise ParameterError(
-                f"{names['mu_w']} must be >= {low[j]:.3g} at mu = {mu[j]:g} (got "
+                f"{names['mu_w']} must be >= {limit_text(low[j], up=True, digits=3)} at mu = "
+                f"{mu[j]:g} (got "
                 f"{float(mu_w[small][0]):g}): the Janssen lengths d/(2 mu_w k_J) must stay "
                 f"below {FORCE_MAX:g} d"
             )

@@ -48,7 +48,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.errors import ParameterError, limit_text, shown
 from mumodel.numeric.fit.sensitivity import apparent_sensitivities, sensitivities
 from mumodel.numeric.limits import COEFF_MAX, FIT_GRAINS_MAX, RANGES
 from mumodel.numeric.packing import Packing
@@ -315,11 +315,12 @@ def grains_for(filled_mass: Array, mass: float, names: Mapping[str, str] = FIT_P
     top = largest / mass  # inf for a subnormal mass: then the difference below is NaN
     needed = top - _WHOLE * max(1.0, top)
     if not needed <= MAX_GRAINS:
-        count = f"{top:.3g}" if math.isfinite(top) else f"more than {MAX_GRAINS}"
+        count = f"{math.ceil(needed)}" if needed < 1e15 else f"more than {MAX_GRAINS}"
+        least = limit_text(largest / MAX_GRAINS, up=True)
         raise ParameterError(
-            f"the grain mass ({names['mass']}) must be at least {largest / MAX_GRAINS:.3g} g "
-            f"for these data (got {mass:g} g): the largest filled mass {largest:g} g needs {count} "
-            f"grains, and the fit builds at most {MAX_GRAINS}"
+            f"the grain mass ({names['mass']}) must be at least {least} g for these data (got "
+            f"{shown(mass)} g): the largest filled mass {largest:g} g needs {count} grains, "
+            f"and the fit builds at most {MAX_GRAINS}"
         )
     return max(1, math.ceil(needed))
 

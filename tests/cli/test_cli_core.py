@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -143,7 +144,9 @@ BAD = [
     (["kj", "--mu", "0.5", "--mu-w", "1:2"], "START:STOP:NUM"),
     (["kj", "--mu", "", "--mu-w", "0.2"], "at least one number"),
     (["kj", "--mu", "0.65,,", "--mu-w", "0.2"], "empty item"),
-    (["solve", "--mu-b", "0.1", "--mu-c", "-1000"], "--mu-c must be >= -0.34"),
+    # 0.65 + 0.1 exp(-c 49) <= 1e6 at the 50th contact: c >= -ln((1e6 - 0.65)/0.1)/49
+    (["solve", "--mu-b", "0.1", "--mu-c", "-1000"], "--mu-c must be >= -0.32894 "),
+    (["solve", "--mu-b", "-0.1", "--mu-c", "-1000"], "--mu-c must be >= -0.0382 "),
     (["solve", "--grains", "20000000"], "<= 2000000"),
     (["solve", "--mu", "0.9999999999", "--method", "closed"], "inaccurate within"),
     (["solve", "--mu", "1", "--method", "mpmath"], "singular at mu = tan(alpha)"),
@@ -257,3 +260,29 @@ def test_a_value_just_outside_a_bound_is_not_shown_rounded_onto_it(
     assert (code, out) == (2, "")
     assert needle in err
     assert err.count("\n") == 1
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["solve", "--grains", "3", "--mu-b", "-0.1", "--mu-c", "-5"],
+        ["kj", "--mu", "0.65", "--mu-w", "1e-302"],
+    ],
+)
+def test_the_bound_an_error_prints_is_itself_allowed(
+    capsys: pytest.CaptureFixture[str], argv: list[str]
+) -> None:
+    code, _, err = run_exit(capsys, *argv)
+    assert code == 2
+    bound = re.search(r"must be >= (\S+)", err)
+    assert bound is not None, err
+    code, out, err = run_exit(capsys, *argv[:-1], bound.group(1).rstrip(":"))
+    assert code == 0, err
+    assert out
+
+
+def test_kj_takes_the_documented_smallest_wall_friction(capsys: pytest.CaptureFixture[str]) -> None:
+    # README: mu_w >= max(eta/zeta, 1/(vartheta zeta))/(2e300), about 9.8e-301 at mu = 0.65
+    code, out, err = run_exit(capsys, "kj", "--mu", "0.65", "--mu-w", "1e-300", "--format", "json")
+    assert code == 0, err
+    assert json.loads(out)["rows"][0]["kJ_paper"] > 0

@@ -518,3 +518,16 @@ def test_a_plot_of_many_points_draws_a_thinned_subset_and_says_so() -> None:
     assert legend is not None
     labels = [t.get_text() for t in legend.get_texts()]
     assert any(f"{PLOT_POINTS} of {n} points drawn" in t for t in labels)
+
+
+def test_a_grain_mass_too_small_names_the_bound_that_works(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    # 1000010 g of 10 g grains is 100001 grains, one more than the fit builds: the bound is
+    # 1000010 / 100000 = 10.0001 g, printed so that it is itself allowed
+    data = tmp_path / "deep.csv"
+    data.write_text("filled_mass,apparent_mass\n10,5\n20,9\n1000010,50\n", encoding="utf-8")
+    code, _, err = run_exit(capsys, "fit", str(data), "--model", "homogeneous")
+    assert code == 2
+    assert "must be at least 10.0001 g for these data (got 10 g)" in err
+    assert "needs 100001 grains" in err
