@@ -31,7 +31,7 @@ def register(sub: Any) -> None:
         "height, compared with d/(2 mu_w k_J)); kJ_depth compares the decay length in real "
         "depth instead. Both need 0 <= mu < tan(alpha) and 0 < mu_w < eta; mu_w must also keep "
         f"both Janssen lengths d/(2 mu_w k_J) below {FORCE_MAX:g} d (the message gives the "
-        f"bound). At most {KJ_POINTS_MAX} (mu, mu_w) pairs (memory cap, about 1 GiB).",
+        f"bound). At most {KJ_POINTS_MAX} (mu, mu_w) pairs (memory cap: a peak of about 0.2 GiB).",
     )
     p.add_argument(
         "--mu",

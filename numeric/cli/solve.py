@@ -12,6 +12,7 @@ import numpy as np
 from mumodel.numeric.cli.common import FLAGS, FORMATS, add_options, emit_columns
 from mumodel.numeric.limits import COEFF_MAX, FORCE_MAX, RANGES
 from mumodel.numeric.paper import FIG4
+from mumodel.numeric.solvers.reference import MAX_NUMBERS as MPMATH_NUMBERS
 
 __all__ = ["register"]
 
@@ -38,7 +39,8 @@ def add_packing_arguments(p: argparse.ArgumentParser) -> None:
     }
     bound = "within the force bound (see Ranges)"
     add_options(p, "solve", defaults, {
-        "grains": "memory cap, about 1 GiB",
+        "grains": "memory cap: a peak of about 0.6 GiB; at most "
+        f"{MPMATH_NUMBERS} with --method mpmath, the slow 50-digit reference",
         "mass": bound,
         "mu": "bulk mu0 of the profile",
         "mu-b": f"mu + b exp(-c i) must lie in {RANGES['solve']['mu']} at every contact",
