@@ -48,6 +48,7 @@ from __future__ import annotations
 import contextlib
 import os
 import signal
+import threading
 from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -143,8 +144,10 @@ def run(executor: Executor | None, name: str, target: Callable[..., T], *args: A
         future.workers = dict(table) if table else None  # type: ignore[attr-defined]
         future.manager = getattr(executor, "_executor_manager_thread", None)  # type: ignore[attr-defined]
         # a stop that lands while submit forks the workers is swallowed in the fork's
-        # callbacks (os.register_at_fork): it is recorded, and raised here
-        raise_if_interrupted()
+        # callbacks (os.register_at_fork): it is recorded, and raised here, in the main
+        # thread (a done callback that submits more runs in the pool's own thread)
+        if threading.current_thread() is threading.main_thread():
+            raise_if_interrupted()
         return future
     done: Future[T] = Future()
     try:
@@ -207,7 +210,6 @@ def process_pool(workers: int) -> Iterator[Executor | None]:
     pool starts its own thread), so a block that submits nothing forks nothing.
     """
     import multiprocessing
-    import threading
     from concurrent.futures import ProcessPoolExecutor
 
     if (
