@@ -75,13 +75,22 @@ def limit_text(bound: float, up: bool, digits: int = 6) -> str:
     ('-8.05905', '-8.05906')
     >>> limit_text(10.0001, up=True, digits=3), limit_text(2.5e-290, up=False, digits=3)
     ('10.1', '2.5e-290')
+    >>> limit_text(-0.0, up=True)
+    '0'
+
     """
     if bound == 0 or not math.isfinite(bound):
-        return f"{bound:g}"
+        return f"{abs(bound) if bound == 0 else bound:g}"  # a bound of 0 is "0", never "-0"
     exact = Decimal(bound)
     step = Decimal(1).scaleb(exact.adjusted() - digits + 1)
     rounded = exact.quantize(step, rounding=ROUND_CEILING if up else ROUND_FLOOR)
-    return f"{float(rounded):.{digits}g}"
+    # the text is read back as the nearest double, which among the subnormal numbers may lie
+    # on the wrong side of the bound: step on until it does not
+    while True:
+        text = f"{float(rounded):.{digits}g}"
+        if (float(text) >= bound) if up else (float(text) <= bound):
+            return text
+        rounded += step if up else -step
 
 
 def finite_real(name: str, value: object) -> float:

@@ -66,6 +66,7 @@ __all__ = [
     "FIT_PLOT_POINTS",
     "FORCE_MAX",
     "KJ_POINTS_MAX",
+    "KJ_RATIO_MIN",
     "PACK_GRAINS_MAX",
     "PACK_LOAD_MAX",
     "PACK_LOAD_MIN",
@@ -436,8 +437,9 @@ def check_torque_range(p: Packing, names: Mapping[str, str] = PARAMETERS) -> Non
     """Refuse loads whose torque-consistent forces would exceed :data:`FORCE_MAX`.
 
     Those forces are linear in the masses and the overweight together (every balance is), so
-    the column is solved in units of its load and the peak scaled back: no overflow on the
-    way.  The message names ``names["mass"]`` and ``names["overweight"]``.
+    the column is solved in units of its largest load and the peak scaled back: no overflow
+    on the way.  The message names ``names["mass"]`` and ``names["overweight"]``.  It costs a
+    torque solve: the command line calls it only when the solve itself went beyond the range.
 
     Examples
     --------
@@ -449,7 +451,7 @@ def check_torque_range(p: Packing, names: Mapping[str, str] = PARAMETERS) -> Non
     ...
     mumodel.numeric.errors.ParameterError: mass and P0 must be lowered: ... above 1e+300 g
     """
-    load = float(np.max(p.filled_mass()[:, -1] + p.P0))  # > 0: every mass is
+    load = max(float(np.max(p.m)), float(np.max(p.P0)))  # > 0: every mass is
     res = solve_torque(p.scaled(load))
     peak = max(float(np.max(np.abs(v))) for v in (res.P, res.F, res.N, res.W)) * load
     if not peak <= FORCE_MAX:
@@ -478,9 +480,9 @@ def check_envelope_load(
     """
     if p0 + grains * mass <= ENVELOPE_LOAD_MAX:
         if p0 > 0 and grains * mass < ENVELOPE_LOAD_RATIO_MIN * p0:
-            least = ENVELOPE_LOAD_RATIO_MIN * p0 / grains
+            least = limit_text(ENVELOPE_LOAD_RATIO_MIN * p0 / grains, up=True, digits=3)
             raise ParameterError(
-                f"{names['mass']} must be at least {least:.3g} g for "
+                f"{names['mass']} must be at least {least} g for "
                 f"{grains} grains with {names['overweight']} {p0:g} (got {shown(mass)}): the "
                 f"grains' weight must be at least {ENVELOPE_LOAD_RATIO_MIN:g} of the overweight"
             )
@@ -488,9 +490,9 @@ def check_envelope_load(
     rule = f"{names['overweight']} + the grains' masses must be at most {ENVELOPE_LOAD_MAX:g} g"
     if p0 > ENVELOPE_LOAD_MAX / 2:
         raise ParameterError(f"{names['overweight']} is {p0:g} g: {rule}")
-    bound = (ENVELOPE_LOAD_MAX - p0) / grains
+    bound = limit_text((ENVELOPE_LOAD_MAX - p0) / grains, up=False, digits=3)
     raise ParameterError(
-        f"{names['mass']} must be at most {bound:.3g} g for {grains} grains with "
+        f"{names['mass']} must be at most {bound} g for {grains} grains with "
         f"{names['overweight']} {p0:g} (got {shown(mass)}): {rule}"
     )
 
@@ -572,16 +574,21 @@ def check_profile(
     expo_max = max(0.0, -c * last)
     # how far mu may move from mu0 in the sense of b before it leaves [0, COEFF_MAX]
     room = COEFF_MAX - mu0 if b > 0 else mu0
-    if room > 0 and math.log(abs(b)) + expo_max > math.log(room):
-        # only c < 0 gets here when mu0 + b lies in range: exp(-c i) grows with depth; the
-        # exact bound on c, which also keeps exp(-c i) from overflowing below
-        least = limit_text(-math.log(room / abs(b)) / max(last, 1), up=True)
+    # c < 0 with mu0 + b in range: exp(-c i) grows with depth; the exact bound on c, which
+    # also keeps exp(-c i) from overflowing below
+    if (
+        room > 0
+        and math.log(abs(b)) + expo_max > math.log(room)
+        and c < 0
+        and 0 <= mu0 + b <= COEFF_MAX
+    ):
+        # logarithms apart: room / |b| underflows for a subnormal mu0
+        least = limit_text((math.log(abs(b)) - math.log(room)) / max(last, 1), up=True)
         side = f"below {COEFF_MAX:g}" if b > 0 else ">= 0"
-        if c < 0 and mu0 + b >= 0 and mu0 + b <= COEFF_MAX:
-            raise ParameterError(
-                f"{nc} must be >= {least} for {grains} grains with {nb} = {b:g} (got "
-                f"{shown(c)}): mu = {nm} + {nb} exp(-({nc}) i) must stay {side}"
-            )
+        raise ParameterError(
+            f"{nc} must be >= {least} for {grains} grains with {nb} = {b:g} (got "
+            f"{shown(c)}): mu = {nm} + {nb} exp(-({nc}) i) must stay {side}"
+        )
     i = np.arange(grains, dtype=np.float64)
     with np.errstate(over="ignore"):  # an infinite mu is refused below, at its contact
         values = mu0 + b * np.exp(-c * i)
@@ -646,17 +653,22 @@ def check_force_range(p: Packing, names: Mapping[str, str] = PARAMETERS) -> None
             max(n_ok, 1),
         )
     if over_part > half:
-        bound = math.exp(half - chain)
+        bound = limit_text(math.exp(half - chain), up=False, digits=3)
         raise ParameterError(
-            f"{names['overweight']} must lie in [0, {bound:.3g}] for these parameters (got "
+            f"{names['overweight']} must lie in [0, {bound}] for these parameters (got "
             f"{p0:g}): every force must stay below {FORCE_MAX:g} g"
         )
     m = float(np.max(p.m))
-    bound = m * math.exp(half - mass_part)
+    bound = limit_text(m * math.exp(half - mass_part), up=False, digits=3)
     raise ParameterError(
-        f"{names['mass']} must lie in (0, {bound:.3g}] for these parameters (got {shown(m)}): "
+        f"{names['mass']} must lie in (0, {bound}] for these parameters (got {shown(m)}): "
         f"every force must stay below {FORCE_MAX:g} g"
     )
+
+
+KJ_RATIO_MIN = 1e-290
+"""Smallest ``mu_w / eta`` of ``kj``: far enough from the subnormal numbers (below 2.2e-308)
+that ``mu_w cos(alpha)`` near 90 degrees stays a normal double."""
 
 
 def check_kj_range(
@@ -668,8 +680,10 @@ def check_kj_range(
     Needs ``0 <= mu < tan(alpha)`` with ``vartheta = sin(alpha) - mu cos(alpha) > 0`` after
     rounding, and ``mu_w >= max(eta/zeta, 1/(vartheta zeta))/(2 FORCE_MAX)``, so that both
     lengths ``d/(2 mu_w k_J)`` stay below ``FORCE_MAX d``: ``k_J,depth >= zeta/eta`` and
-    ``k_J,paper >= vartheta zeta``, because ``atanh(x) >= x``.  That bound keeps ``mu_w/eta``
-    above ``1/(2 FORCE_MAX zeta)``, far from the subnormal numbers where k_J would lose digits.
+    ``k_J,paper >= vartheta zeta``, because ``atanh(x) >= x``; and ``mu_w >=``
+    :data:`KJ_RATIO_MIN` ``eta``: near 90 degrees ``zeta`` is so large that the first bound
+    falls among the subnormal numbers, where k_J loses its digits (at 89.99999999999 degrees
+    the bound 4.4e-314 gave an infinite k_J).
     """
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):  # refused just below
         vt = np.asarray(kern.vartheta(mu, alpha))
@@ -682,13 +696,19 @@ def check_kj_range(
             "sin(alpha) - mu cos(alpha) must be > 0"
         )
     zeta = float(kern.zeta(alpha))
-    low = np.maximum(eta / zeta, 1.0 / (vt * zeta)) / (2 * FORCE_MAX)
+    lengths = np.maximum(eta / zeta, 1.0 / (vt * zeta)) / (2 * FORCE_MAX)
+    digits = KJ_RATIO_MIN * eta
+    low = np.maximum(lengths, digits)
     for j in range(mu.size):
         small = mu_w < low[j]
         if np.any(small):
+            why = (
+                f"the Janssen lengths d/(2 mu_w k_J) must stay below {FORCE_MAX:g} d"
+                if lengths[j] >= digits[j]
+                else f"mu_w/eta must be at least {KJ_RATIO_MIN:g}, or k_J loses its digits to "
+                "subnormal numbers"
+            )
             raise ParameterError(
                 f"{names['mu_w']} must be >= {limit_text(low[j], up=True, digits=3)} at mu = "
-                f"{mu[j]:g} (got "
-                f"{float(mu_w[small][0]):g}): the Janssen lengths d/(2 mu_w k_J) must stay "
-                f"below {FORCE_MAX:g} d"
+                f"{mu[j]:g} (got {float(mu_w[small][0]):g}): {why}"
             )

@@ -18,7 +18,8 @@ __all__ = ["register"]
 
 _RANGE_NOTE = (
     f"Ranges: every force must stay below {FORCE_MAX:g} g, which bounds --overweight and "
-    "--mass for the given chain (checked before solving, the message gives the bound); "
+    "--mass for the given chain (checked before solving, the message gives the bound; with "
+    "--torque checked on the solution, the message gives the peak); "
     f"friction coefficients lie in [0, {COEFF_MAX:g}]."
 )
 
@@ -56,12 +57,7 @@ def packing_from_args(args: argparse.Namespace, torque: bool = False) -> Any:
     the range of the mu-model's forces, or with ``torque`` of the torque-consistent ones
     (which do not depend on mu).
     """
-    from mumodel.numeric.limits import (
-        ChainRangeError,
-        check_force_range,
-        check_profile,
-        check_torque_range,
-    )
+    from mumodel.numeric.limits import ChainRangeError, check_force_range, check_profile
     from mumodel.numeric.packing import Packing
 
     check_profile(args.mu, args.mu_b, args.mu_c, args.grains, FLAGS)
@@ -77,8 +73,7 @@ def packing_from_args(args: argparse.Namespace, torque: bool = False) -> Any:
         top_mu=args.top_mu,
         top_alpha_deg=args.top_alpha,
     )
-    if torque:
-        check_torque_range(packing, FLAGS)
+    if torque:  # its range is checked on its solution (_run_torque)
         return packing
     try:
         check_force_range(packing, FLAGS)
@@ -184,9 +179,21 @@ def _parameters(args: argparse.Namespace, packing: Any, method: str) -> dict[str
 
 
 def _run_torque(args: argparse.Namespace, packing: Any) -> int:
+    from mumodel.numeric.errors import ParameterError
+    from mumodel.numeric.limits import check_torque_range
     from mumodel.numeric.torque import solve_torque
 
-    res = solve_torque(packing).require_admissible()
+    with np.errstate(over="ignore", invalid="ignore"):  # beyond the range: refused below
+        res = solve_torque(packing)
+        peak = max(float(np.max(np.abs(v))) for v in (res.P, res.F, res.N, res.W))
+    if not peak <= FORCE_MAX:
+        check_torque_range(packing, FLAGS)  # names the peak, solved in units of the load
+        # within the range in units of the load: the solve in grams overflowed on the way
+        raise ParameterError(
+            f"--mass and --overweight must be lowered: the solve overflowed (every force must "
+            f"stay below {FORCE_MAX:g} g)"
+        )
+    res.require_admissible()
     P, Ft, N, W, mu = res.P[0], res.F[0], res.N[0], res.W[0], res.implied_mu[0]
     fm = packing.filled_mass()[0]
     moment = res.moment_residual[0]

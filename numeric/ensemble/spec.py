@@ -25,7 +25,7 @@ import numpy as np
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.ensemble.bounds import gain_ratio_bound, histogram_bounds
-from mumodel.numeric.errors import ParameterError, check_int, shown
+from mumodel.numeric.errors import ParameterError, check_int, limit_text, shown
 from mumodel.numeric.limits import RANGES, check_seed
 from mumodel.numeric.paper import FIG2
 
@@ -180,14 +180,16 @@ class EnsembleSpec:
         if not (math.isfinite(unit_hi) and self.mass * unit_hi <= half):
             top = half / unit_hi if math.isfinite(unit_hi) else 0.0
             raise ParameterError(
-                f"mass must be <= {top:.6g} g for {n} grains in these ranges, so that every "
-                f"apparent mass stays below {FORCE_LIMIT:g} g (got {shown(self.mass)})"
+                f"mass must be <= {limit_text(top, up=False)} g for {n} grains in these ranges, "
+                f"so that every apparent mass stays below {FORCE_LIMIT:g} g (got "
+                f"{shown(self.mass)})"
             )
         ratio = gain_ratio_bound(mu, a)
         if self.overweight * ratio > half:
             raise ParameterError(
-                f"overweight must be <= {half / ratio:.6g} g in these ranges, so that every "
-                f"apparent mass stays below {FORCE_LIMIT:g} g (got {shown(self.overweight)})"
+                f"overweight must be <= {limit_text(half / ratio, up=False)} g in these ranges, "
+                f"so that every apparent mass stays below {FORCE_LIMIT:g} g (got "
+                f"{shown(self.overweight)})"
             )
 
     def replace(self, **changes: Any) -> EnsembleSpec:

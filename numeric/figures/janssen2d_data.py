@@ -113,8 +113,9 @@ class Janssen2dSpec:
             raise ParameterError("widths must list at least one width")
         for w in self.widths:
             pack["width"].check("width", w)
-        check_int("levels", self.levels, MIN_POINTS)
-        check_int("layers", self.layers, 1)
+        put = object.__setattr__  # frozen: the checked values are stored as plain ints
+        put(self, "levels", check_int("levels", self.levels, MIN_POINTS))
+        put(self, "layers", check_int("layers", self.layers, 1))
         most = self.layers * min(self.widths)
         if self.levels > most:
             raise ParameterError(
@@ -124,8 +125,8 @@ class Janssen2dSpec:
         for w in self.widths:
             pack["grains"].check("grains", self.fill_levels(w)[-1])
             pack["grains"].check("grains", self.fill_levels(w)[0])
-        check_int("fne_max_grains", self.fne_max_grains, 0)
-        check_seed("seed", self.seed)
+        put(self, "fne_max_grains", check_int("fne_max_grains", self.fne_max_grains, 0))
+        put(self, "seed", check_seed("seed", self.seed))
         RunSpec(chains=self.chains, ess=self.ess, seed=self.seed)  # checks chains and ess
 
     def fill_levels(self, width: float) -> tuple[int, ...]:

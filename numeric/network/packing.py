@@ -129,11 +129,23 @@ class Network:
         )
 
     def __post_init__(self) -> None:
+        put = object.__setattr__  # frozen: the defaults and the checked ids are stored
+        put(self, "ids", np.asarray(self.ids, dtype=np.intp))
         if self.ids.shape[0] != self.grains:
-            object.__setattr__(self, "ids", np.arange(self.grains, dtype=np.intp))
-        if self.boundary_ids.shape[0] != len(self.boundaries):
-            default = -1 - np.arange(len(self.boundaries), dtype=np.intp)
-            object.__setattr__(self, "boundary_ids", default)
+            put(self, "ids", np.arange(self.grains, dtype=np.intp))
+        bids = np.asarray(self.boundary_ids, dtype=np.intp).reshape(-1)
+        if bids.size == 0:
+            bids = -1 - np.arange(len(self.boundaries), dtype=np.intp)
+        if (
+            bids.size != len(self.boundaries)
+            or np.any(bids >= 0)
+            or np.unique(bids).size < bids.size
+        ):
+            raise DataError(
+                f"boundary_ids must be {len(self.boundaries)} distinct negative integers, one "
+                "per boundary (ids >= 0 are grains')"
+            )
+        put(self, "boundary_ids", bids)
         size = np.maximum(np.abs(self.xy).max(axis=1, initial=0.0), np.abs(self.radius))
         far = np.flatnonzero(~(size <= NETWORK_LENGTH_MAX))
         if far.size:

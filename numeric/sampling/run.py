@@ -66,16 +66,18 @@ class RunSpec:
             if value is None and field == "samples":
                 continue
             interval = table[field.replace("_", "-")]
-            try:
-                check_int(field, value, int(interval.lo), int(interval.hi))
+            try:  # frozen: the checked values are stored as plain ints
+                object.__setattr__(
+                    self, field, check_int(field, value, int(interval.lo), int(interval.hi))
+                )
             except ParameterError as exc:
                 why = ": R-hat compares chains" if field == "chains" else ""
                 raise ParameterError(f"{exc}{why}") from None
-        check_seed("seed", self.seed)
+        object.__setattr__(self, "seed", check_seed("seed", self.seed))
         for field, least in (("thin", 1), ("warm_up", 0)):
             value = getattr(self, field)
             if value is not None:
-                check_int(field, value, least)
+                object.__setattr__(self, field, check_int(field, value, least))
 
     def budget(self, d: int) -> int:
         """Most steps per chain, warm-up included, for a polytope of dimension ``d``."""

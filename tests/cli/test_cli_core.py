@@ -266,7 +266,11 @@ def test_a_value_just_outside_a_bound_is_not_shown_rounded_onto_it(
     "argv",
     [
         ["solve", "--grains", "3", "--mu-b", "-0.1", "--mu-c", "-5"],
+        ["solve", "--grains", "3", "--mu", "1e-320", "--mu-b", "-1e6"],  # a subnormal mu0
         ["kj", "--mu", "0.65", "--mu-w", "1e-302"],
+        ["envelope", "--grains", "3", "--overweight", "1", "--mass", "3.33e-13"],
+        ["envelope", "--grains", "6", "--mass", "1.67e293"],
+        ["ensemble", "--configs", "10", "--mass", "1e299"],
     ],
 )
 def test_the_bound_an_error_prints_is_itself_allowed(
@@ -274,7 +278,7 @@ def test_the_bound_an_error_prints_is_itself_allowed(
 ) -> None:
     code, _, err = run_exit(capsys, *argv)
     assert code == 2
-    bound = re.search(r"must be >= (\S+)", err)
+    bound = re.search(r"must be (?:>=|<=|at least|at most) (\S+)", err)
     assert bound is not None, err
     code, out, err = run_exit(capsys, *argv[:-1], bound.group(1).rstrip(":"))
     assert code == 0, err
@@ -282,7 +286,23 @@ def test_the_bound_an_error_prints_is_itself_allowed(
 
 
 def test_kj_takes_the_documented_smallest_wall_friction(capsys: pytest.CaptureFixture[str]) -> None:
-    # README: mu_w >= max(eta/zeta, 1/(vartheta zeta))/(2e300), about 9.8e-301 at mu = 0.65
-    code, out, err = run_exit(capsys, "kj", "--mu", "0.65", "--mu-w", "1e-300", "--format", "json")
+    # README: mu_w >= 1e-290 eta (at mu = 0.65 and 45 degrees eta = 4.714), which here is
+    # larger than the bound of the lengths, max(eta/zeta, 1/(vartheta zeta))/(2e300)
+    eta = (1 + 0.65) / (1 - 0.65)  # (1 + mu tan(alpha)) / (tan(alpha) - mu) at 45 degrees
+    code, out, err = run_exit(capsys, "kj", "--mu", "0.65", "--mu-w", f"{1.0001e-290 * eta!r}")
     assert code == 0, err
-    assert json.loads(out)["rows"][0]["kJ_paper"] > 0
+    assert out
+    code, _, err = run_exit(capsys, "kj", "--mu", "0.65", "--mu-w", f"{0.9999e-290 * eta!r}")
+    assert code == 2
+    assert "k_J loses its digits to subnormal numbers" in err
+
+
+def test_kj_near_90_degrees_refuses_a_subnormal_wall_friction(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # there the bound of the lengths is 4.4e-314, among the subnormal numbers (k_J was inf)
+    argv = ("kj", "--alpha", "89.99999999999", "--mu", "0.65", "--mu-w", "4.37e-314")
+    code, out, err = run_exit(capsys, *argv)
+    assert code == 2
+    assert out == ""
+    assert "mu_w/eta must be at least 1e-290" in err

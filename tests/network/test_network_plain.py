@@ -185,3 +185,17 @@ def test_a_steep_zigzag_survives_a_round_trip(
     net = zigzag_network(prob)
     back = read_plain(write_plain(net, tmp_path / "z")).network
     assert np.array_equal(back.pair, net.pair)
+
+
+@pytest.mark.parametrize("ids", [[2], [-1, -2, -3], [-3, -3]])
+def test_boundary_ids_must_be_negative_distinct_and_one_per_boundary(ids: list[int]) -> None:
+    from mumodel.numeric.network.packing import Boundary, Network
+
+    # two boundaries: [2] is a grain's id, three ids are one too many, [-3, -3] a repeat
+    walls = tuple(Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name=f"w{k}") for k in range(2))
+    if ids == [2]:
+        walls = walls[:1]
+    with pytest.raises(DataError, match="boundary_ids must be"):
+        Network(np.array([[0.0, 1.0]]), np.ones(1), np.ones(1), walls, np.array([[0, -1]]),
+                np.array([0.5]), np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp),
+                np.array(ids))  # fmt: skip

@@ -4,6 +4,7 @@ validated objects do not share the caller's arrays."""
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable
 from pathlib import Path
@@ -137,3 +138,14 @@ def test_a_study_envelope_of_none_names_the_argument(tmp_path: Path) -> None:
     study = PackingStudy.from_folder(write_plain(_corner(), tmp_path / "c"))
     with pytest.raises(ParameterError, match="which must be one of floor"):
         study.envelope(None)  # type: ignore[arg-type]
+
+
+def test_counts_given_as_numpy_integers_are_stored_as_python_ints() -> None:
+    from mumodel.numeric.figures.janssen2d_data import Janssen2dSpec
+
+    run = RunSpec(chains=np.array(4), seed=np.uint64(7), thin=np.int32(2))  # type: ignore[arg-type]
+    assert (type(run.chains), type(run.seed), type(run.thin)) == (int, int, int)
+    assert hash(run) == hash(RunSpec(chains=4, seed=7, thin=2))
+    spec = Janssen2dSpec(widths=(4.0,), layers=4, levels=np.int64(4), fne_max_grains=8)  # type: ignore[arg-type]
+    assert type(spec.levels) is int
+    assert json.loads(json.dumps(spec.as_dict()))["levels"] == 4
