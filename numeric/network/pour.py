@@ -203,7 +203,8 @@ def _piston(space: pymunk.Space, spec: PourSpec, top: float, friction: float) ->
 
 
 def _kinetic(bodies: list[pymunk.Body]) -> float:
-    return float(sum(b.kinetic_energy for b in bodies))
+    # pymunk's (Chipmunk's) kinetic_energy is m v^2 + I w^2, twice the energy
+    return 0.5 * float(sum(b.kinetic_energy for b in bodies))
 
 
 def _state(bodies: list[pymunk.Body]) -> Array:

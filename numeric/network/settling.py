@@ -42,9 +42,9 @@ settling)."""
 COLLISION_SLOP = 1e-4
 """Overlap the engine allows, in d (pymunk's default, 0.1, is a tenth of a grain)."""
 
-KE_MAX = 1e-12
-"""Settling threshold: kinetic energy (translation and rotation, of the grains and the piston)
-per grain, in ``m g d``."""
+KE_MAX = 5e-13
+"""Settling threshold: kinetic energy (translation and rotation, of the grains and the piston:
+``m v^2/2 + I w^2/2``) per grain, in ``m g d``."""
 
 RESIDUAL_MAX = 1e-2
 """Second settling condition: every body's residual force (its change of momentum over the

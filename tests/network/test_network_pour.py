@@ -23,12 +23,12 @@ from mumodel.numeric.network.envelope import boundary_load, floor_boundary, netw
 from mumodel.numeric.network.packing import Network
 from mumodel.numeric.network.plain import read_plain, write_plain
 from mumodel.numeric.network.pour import Pour, PourSpec, pour
-from mumodel.numeric.network.settling import KE_MAX
+from mumodel.numeric.network.settling import DT, KE_MAX
 from mumodel.numeric.network.statics import network_system
 
 SETTLED_RESIDUAL = 1e-4
 """Largest residual force of a settled small packing, in units of the mean grain weight: the
-engine settles 40 grains to about 1e-7 of it (measured, KE per grain below 1e-12 m g d); a
+engine settles 40 grains to about 1e-7 of it (measured, KE per grain below 5e-13 m g d); a
 sign or scale slip in reading the impulses gives residuals of order 1."""
 
 
@@ -170,3 +170,10 @@ def test_a_spec_outside_its_ranges_is_refused(field: str, value: float, needle: 
     with pytest.raises(ParameterError, match=None) as info:
         PourSpec(**kwargs)  # type: ignore[arg-type]
     assert needle in str(info.value)
+
+
+def test_the_kinetic_energy_is_half_m_v_squared() -> None:
+    # one undamped step from rest: v = g dt, so the energy per grain is (g dt)^2 / 2 in
+    # units of m g d (g = d = 1)
+    poured = pour(PourSpec(grains=1, width=2, max_steps=1))
+    assert poured.kinetic_energy == pytest.approx(0.5 * DT**2, rel=1e-9)
