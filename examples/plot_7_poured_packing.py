@@ -22,7 +22,7 @@ from mumodel.numeric.paper import EQUATION_NUMBERS
 # Pour
 # ----
 # 80 grains, radii 20 % polydisperse, in a box 8 mean diameters wide, friction 0.5 at every
-# contact. The engine steps until the kinetic energy per grain is below 1e-12 m g d; the same
+# contact. The engine steps until the kinetic energy per grain is below 5e-13 m g d; the same
 # seed gives the same packing, byte for byte.
 
 poured = pour(PourSpec(grains=80, width=8.0, polydispersity=0.2, mu=0.5, seed=7))
