@@ -23,7 +23,7 @@ from mumodel.numeric.cli.sample import (
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.limits import CAP_FACTOR
 from mumodel.numeric.network import QUANTITIES
-from mumodel.numeric.paper import ENVELOPE
+from mumodel.numeric.network.packing import MU_DEFAULT
 from mumodel.numeric.sampling.measure import ALGORITHM, NETWORK_MEASURE
 
 __all__ = ["register"]
@@ -45,7 +45,7 @@ def _reading(p: argparse.ArgumentParser) -> None:
         "LAMMPS/LIGGGHTS 2D run (atoms.dump [+ pairs.dump] + boundaries.csv) or PeGS2 output "
         "(particle_positions.txt + Adjacency_list.txt + boundaries.csv); see the README",
     )
-    add_options(p, "network", {"mu": ENVELOPE.mu_max, "density": 1.0, "gap": None}, {
+    add_options(p, "network", {"mu": MU_DEFAULT, "density": 1.0, "gap": None}, {
         "mu": "for grain contacts without their own (the paper's bound)"
     })  # fmt: skip
     p.add_argument("--torque", action="store_true", help="impose every grain's moment balance")

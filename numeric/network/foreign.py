@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from mumodel.numeric.errors import DataError, shown
+from mumodel.numeric.network.packing import MU_DEFAULT
 from mumodel.numeric.network.plain import (
     GAP_DEFAULT,
     Packing2D,
@@ -103,7 +104,7 @@ def _last_section(
 
 
 def read_lammps(
-    folder: str | os.PathLike[str], mu: float = 0.5, density: float = 1.0,
+    folder: str | os.PathLike[str], mu: float = MU_DEFAULT, density: float = 1.0,
     gap: float = GAP_DEFAULT,
 ) -> Packing2D:  # fmt: skip
     """The packing of a LAMMPS/LIGGGHTS 2D run (see the module docstring)."""
@@ -177,7 +178,7 @@ def read_lammps(
 
 
 def read_pegs2(
-    folder: str | os.PathLike[str], mu: float = 0.5, density: float = 1.0,
+    folder: str | os.PathLike[str], mu: float = MU_DEFAULT, density: float = 1.0,
     frame: int | None = None,
 ) -> Packing2D:  # fmt: skip
     """One frame of PeGS2 output (see the module docstring)."""

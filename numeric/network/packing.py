@@ -30,11 +30,16 @@ from numpy.typing import NDArray
 
 from mumodel.numeric.errors import DataError, shown
 from mumodel.numeric.limits import FORCE_MAX, NETWORK_LENGTH_MAX, NETWORK_MASS_MIN, RANGES
+from mumodel.numeric.paper import ENVELOPE
 
-__all__ = ["Boundary", "Network"]
+__all__ = ["MU_DEFAULT", "Boundary", "Network"]
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.intp]
+
+MU_DEFAULT = ENVELOPE.mu_max
+"""Friction coefficient of the grain contacts that have none of their own: the paper's bound
+(:data:`mumodel.numeric.paper.ENVELOPE`), as the command line's ``--mu``."""
 
 
 @dataclass(frozen=True)
@@ -185,7 +190,7 @@ class Network:
         grains: Sequence[tuple[float, float, float, float]],
         boundaries: Sequence[Boundary],
         contacts: Sequence[tuple[int, int]],
-        mu: float | Sequence[float] = 0.5,
+        mu: float | Sequence[float] = MU_DEFAULT,
         sense: Sequence[int] | None = None,
     ) -> Network:
         """A network from ``(x, y, r, mass)`` rows and ``(i, j)`` contacts (``j < 0``:

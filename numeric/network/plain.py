@@ -52,11 +52,12 @@ from scipy.spatial import cKDTree
 from mumodel.numeric.errors import DataError, shown
 from mumodel.numeric.io import write_csv
 from mumodel.numeric.limits import FORCE_MAX, NETWORK_MASS_MIN, RANGES
-from mumodel.numeric.network.packing import Boundary, Network
+from mumodel.numeric.network.packing import MU_DEFAULT, Boundary, Network
 from mumodel.numeric.number_rule import NumberRuleError, read_number
 
 __all__ = [
     "GAP_DEFAULT",
+    "MU_DEFAULT",
     "OVERLAP_MAX",
     "PLAIN_FILES",
     "Packing2D",
@@ -320,7 +321,7 @@ def assemble(
 
 def read_plain(
     folder: str | os.PathLike[str],
-    mu: float = 0.5,
+    mu: float = MU_DEFAULT,
     density: float = 1.0,
     gap: float = GAP_DEFAULT,
 ) -> Packing2D:
@@ -343,7 +344,7 @@ def read_csv_files(
     grains_csv: str | os.PathLike[str],
     boundaries_csv: str | os.PathLike[str],
     contacts_csv: str | os.PathLike[str] | None = None,
-    mu: float = 0.5,
+    mu: float = MU_DEFAULT,
     density: float = 1.0,
     gap: float = GAP_DEFAULT,
 ) -> Packing2D:

@@ -47,8 +47,13 @@ from mumodel.numeric.network.envelope import (
     network_envelope,
 )
 from mumodel.numeric.network.foreign import read_lammps, read_pegs2
-from mumodel.numeric.network.packing import Network
-from mumodel.numeric.network.plain import GAP_DEFAULT, Packing2D, read_csv_files, read_plain
+from mumodel.numeric.network.packing import MU_DEFAULT, Network
+from mumodel.numeric.network.plain import (
+    GAP_DEFAULT,
+    Packing2D,
+    read_csv_files,
+    read_plain,
+)
 from mumodel.numeric.network.statics import NetworkSystem, network_system
 from mumodel.numeric.sampling.run import RunSpec
 
@@ -57,7 +62,7 @@ __all__ = ["QUANTITIES", "PackingStudy", "quantities", "read_packing"]
 
 def read_packing(
     folder: str | os.PathLike[str],
-    mu: float = 0.5,
+    mu: float = MU_DEFAULT,
     density: float = 1.0,
     gap: float | None = None,
 ) -> Packing2D:
@@ -97,7 +102,7 @@ class PackingStudy:
     def from_folder(
         cls,
         folder: str | os.PathLike[str],
-        mu: float = 0.5,
+        mu: float = MU_DEFAULT,
         density: float = 1.0,
         gap: float | None = None,
     ) -> PackingStudy:
@@ -110,7 +115,7 @@ class PackingStudy:
         grains: str | os.PathLike[str],
         boundaries: str | os.PathLike[str],
         contacts: str | os.PathLike[str] | None = None,
-        mu: float = 0.5,
+        mu: float = MU_DEFAULT,
         density: float = 1.0,
         gap: float | None = None,
     ) -> PackingStudy:

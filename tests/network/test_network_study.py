@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_run import run_exit
 from hand_packings import write_pyramid
 
 from mumodel.numeric.errors import InadmissibleError, ParameterError
@@ -181,3 +183,27 @@ def test_a_notebook_shows_short_reprs_of_a_large_packings_results(tmp_path: Path
         assert len(repr(shown)) < 400, type(shown).__name__
     assert repr(study.packing.network).startswith("Network(grains=30, contacts=")
     assert f"({net.contacts} quantities)" in repr(env)  # one per contact
+
+
+def test_a_studys_defaults_are_the_commands(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # three disks in a box, contacts from the geometry: the grain contacts take the default
+    # mu, which the library and the command must share (0.5 against 0.65 gave other bounds)
+    d = tmp_path / "three"
+    d.mkdir()
+    (d / "grains.csv").write_text(
+        "id,x,y,r\n0,0.5,0.5,0.5\n1,1.5,0.5,0.5\n2,1,1.3660254037844386,0.5\n", "utf-8"
+    )
+    (d / "boundaries.csv").write_text(
+        "id,x,y,nx,ny,mu,name\n-1,0,0,0,1,0.5,floor\n-2,0,0,1,0,0.5,left\n-3,2,0,-1,0,0.5,right\n",
+        "utf-8",
+    )
+    env = PackingStudy.from_folder(d).envelope("contacts")
+    code, out, err = run_exit(capsys, "network", "envelope", str(d), "--quantity", "contacts",
+                              "--format", "json")  # fmt: skip
+    assert code == 0, err
+    rows = json.loads(out)["envelope"]
+    assert [r["min"] for r in rows] == pytest.approx(env.lower.tolist(), abs=1e-9)
+    upper = [math.nan if r["max"] is None else r["max"] for r in rows]  # nan: unbounded
+    assert upper == pytest.approx(env.upper.tolist(), abs=1e-9, nan_ok=True)
