@@ -46,7 +46,7 @@ from scipy.sparse import bmat, csr_matrix, diags, hstack, identity, vstack
 
 from mumodel.numeric.envelope import finite_or_none
 from mumodel.numeric.envelope_lp import TOLERANCE, Checker, Programmes, extreme
-from mumodel.numeric.errors import InadmissibleError
+from mumodel.numeric.errors import InadmissibleError, ParameterError, real_array
 from mumodel.numeric.limits import CAP_FACTOR, RANGES
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.statics import NetworkSystem, idle_piston, network_system
@@ -155,6 +155,26 @@ class NetworkEnvelope:
                 strict=True,
             )
         ]
+
+
+def _checked(quantities: Sequence[Quantity], sys_: NetworkSystem) -> list[Quantity]:
+    """``quantities`` as a list, each cost a finite vector over the forces ``(N, T)`` (or
+    over all the unknowns, couples included), else a :class:`ParameterError` naming it."""
+    qs = list(quantities)
+    if not qs:
+        raise ParameterError("quantities must list at least one quantity")
+    forces = 2 * sys_.network.contacts
+    for q in qs:
+        cost = np.asarray(q.cost)
+        if cost.ndim != 1 or cost.size not in (forces, sys_.size) or not real_array(cost):
+            couples = f", or {sys_.size} with the couples" if sys_.size > forces else ""
+            raise ParameterError(
+                f"quantity {q.name!r}: cost must be a vector of {forces} real numbers (N and T "
+                f"of every contact{couples}; got shape {cost.shape})"
+            )
+        if not np.all(np.isfinite(cost)):
+            raise ParameterError(f"quantity {q.name!r}: cost must be finite (it holds NaN or inf)")
+    return qs
 
 
 def _padded(cost: Array, sys_: NetworkSystem) -> Array:
@@ -325,7 +345,7 @@ def network_envelope(
         ``workers`` is not an integer from 1 to :data:`~mumodel.numeric.limits.WORKERS_MAX`.
     """
     workers = int(RANGES["sample"]["workers"].check("workers", workers))
-    qs = list(quantities)
+    qs = _checked(quantities, sys_)
     blocks = _split(qs, BLOCKS)
     if len(blocks) <= 1:
         return _sweep(sys_, qs, progress)

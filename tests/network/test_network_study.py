@@ -207,3 +207,22 @@ def test_a_studys_defaults_are_the_commands(
     assert [r["min"] for r in rows] == pytest.approx(env.lower.tolist(), abs=1e-9)
     upper = [math.nan if r["max"] is None else r["max"] for r in rows]  # nan: unbounded
     assert upper == pytest.approx(env.upper.tolist(), abs=1e-9, nan_ok=True)
+
+
+@pytest.mark.parametrize(
+    ("cost", "says"),
+    [
+        (np.ones(3), "cost must be a vector of"),
+        (np.full(12, np.nan), "cost must be finite"),
+        (np.array(["1"] * 12), "cost must be a vector of"),
+    ],
+)
+def test_a_quantity_with_a_bad_cost_is_refused(pyramid: Path, cost: np.ndarray, says: str) -> None:
+    from mumodel.numeric.network.envelope import Quantity
+
+    study = PackingStudy.from_folder(pyramid)
+    assert 2 * study.network.contacts == 12  # the pyramid's six contacts
+    with pytest.raises(ParameterError, match=says):
+        study.envelope([Quantity("q", cost)])
+    with pytest.raises(ParameterError, match="at least one quantity"):
+        study.envelope([])
