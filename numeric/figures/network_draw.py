@@ -97,8 +97,11 @@ def draw_network(net: Network, x: Array, title: str) -> Figure:
     width = box[1] - box[0]
     height = box[3] - box[2]
     fig_w = 3.4
-    # the axes take the width, the title and the legend below about 0.8 in
-    fig_h = min(max(fig_w * height / max(width, 1e-9) + 0.8, 1.6), 9.0)
+    # wrapped to the figure's width: a long title ran off both edges
+    wrapped = "\n".join(textwrap.fill(part, TITLE_CHARS) for part in title.split("\n"))
+    # the axes take the width; each title line about 0.14 in (7 pt), the legend below 0.6 in
+    fig_h = min(max(fig_w * height / max(width, 1e-9) + 0.14 * (wrapped.count("\n") + 1) + 0.6,
+                    1.6), 9.0)  # fmt: skip
     with mpl.rc_context(STYLE):
         fig = Figure(figsize=(fig_w, fig_h), layout="constrained")
         ax = fig.add_subplot()
@@ -138,9 +141,7 @@ def draw_network(net: Network, x: Array, title: str) -> Figure:
         ax.set_ylim(box[2] - pad, box[3] + pad)
         ax.set_aspect("equal")
         ax.set_axis_off()
-        # wrapped to the figure's width: a long title ran off both edges
-        wrapped = [textwrap.fill(part, TITLE_CHARS) for part in title.split("\n")]
-        ax.set_title("\n".join(wrapped), fontsize=7)
+        fig.suptitle(wrapped, fontsize=7)  # the constrained layout keeps room for it
         return fig
 
 

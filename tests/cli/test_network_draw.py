@@ -162,3 +162,25 @@ def test_a_bad_engine_force_is_refused_naming_its_row(
     assert needle in err
     assert err.count("\n") == 1
     assert not (tmp_path / "b.png").exists()
+
+
+def test_a_wide_packings_title_and_legend_stay_inside_the_picture(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import matplotlib.image
+
+    # two grains side by side: twice as wide as tall, with a three-line title
+    d = tmp_path / "two"
+    d.mkdir()
+    (d / "grains.csv").write_text("id,x,y,r\n0,0.5,0.5,0.5\n1,1.5,0.5,0.5\n", "utf-8")
+    (d / "boundaries.csv").write_text(
+        "id,x,y,nx,ny,mu,name\n-1,0,0,0,1,0.5,floor\n-2,0,0,1,0,0.5,left\n-3,2,0,-1,0,0.5,right\n",
+        "utf-8",
+    )
+    (d / "contacts.csv").write_text("i,j,mu\n0,1,0\n0,-1,0.5\n1,-1,0.5\n0,-2,\n1,-3,\n", "utf-8")
+    out = tmp_path / "two.png"
+    code, _, err = run(capsys, "network", "draw", str(d), "--torque", "--out", str(out))
+    assert code == 0, err
+    grey = matplotlib.image.imread(out)[..., :3].mean(axis=2)
+    edges = [grey[0], grey[-1], grey[:, 0], grey[:, -1]]
+    assert all(float(e.min()) > 0.5 for e in edges)  # no ink at any edge: nothing is cut
