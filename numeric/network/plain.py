@@ -216,23 +216,27 @@ def _overlap(net: Network, a: int, b: int) -> tuple[float, float, str]:
     return float(overlap), float(net.radius[a]), f"boundary {bd.name}"
 
 
-def _check_overlaps(net: Network, names: tuple[str, str], listed: bool) -> None:
+def _check_overlaps(
+    net: Network, names: tuple[str, str], listed: bool, rows: Sequence[int] = ()
+) -> None:
     """Refuse a contact whose bodies overlap by more than :data:`OVERLAP_MAX` of the smaller
-    radius, or, for contacts a file lists (``listed``), stand that far apart."""
+    radius, or, for contacts a file lists (``listed``), stand that far apart; ``rows``: the
+    contacts' rows in that file, for the message."""
     # only the contacts: bodies a file does not list in contact may overlap (the zigzag's
     # grains two apart do at steep angles, and its support and piston lines cut through
     # grains they do not hold)
-    for a, b in ((int(a), int(b)) for a, b in net.pair):
+    for k, (a, b) in enumerate((int(a), int(b)) for a, b in net.pair):
         overlap, small, other = _overlap(net, a, b)
+        where = f"{names[0]} row {rows[k]}" if rows else names[0]
         if listed and -overlap > OVERLAP_MAX * small:
             raise DataError(
-                f"{names[0]}: grain {net.ids[a]} and {other} are listed in contact but "
+                f"{where}: grain {net.ids[a]} and {other} are listed in contact but "
                 f"stand {-overlap:.3g} apart (more than {OVERLAP_MAX:g} of the smaller radius, "
                 f"{small:.3g}): check the geometry in {names[1]}"
             )
         if overlap > OVERLAP_MAX * small:
             raise DataError(
-                f"{names[0]}: grain {net.ids[a]} and {other} overlap by {overlap:.3g} (more than "
+                f"{where}: grain {net.ids[a]} and {other} overlap by {overlap:.3g} (more than "
                 f"{OVERLAP_MAX:g} of the smaller radius, {small:.3g}): check the geometry in "
                 f"{names[1]}"
             )
@@ -300,18 +304,20 @@ def assemble(
     found: bool,
     names: tuple[str, str],
     boundary_ids: Sequence[int] = (),
+    rows: Sequence[int] = (),
 ) -> Packing2D:
     """The packing from rows ``(x, y, r, mass)``, their ids and the contacts (indices; a
     boundary ``b`` as ``-1 - b``): overlaps checked (``names``: where the contacts and the
     geometry come from, for the message), rattlers set aside.  ``boundary_ids``: the
-    boundaries' ids in the input (default ``-1 - b``)."""
+    boundaries' ids in the input (default ``-1 - b``); ``rows``: the contacts' rows in their
+    file (messages name them)."""
     net = Network(
         grains[:, :2].copy(), grains[:, 2].copy(), grains[:, 3].copy(), bounds,
         np.asarray(pair, dtype=np.intp).reshape(-1, 2), np.asarray(mu, dtype=np.float64),
         np.asarray(sense, dtype=np.intp), np.asarray(ids, dtype=np.intp),
         np.asarray(boundary_ids, dtype=np.intp),
     )  # fmt: skip
-    _check_overlaps(net, names, not found)
+    _check_overlaps(net, names, not found, rows)
     kept, rattlers = _without_rattlers(net)
     if kept.grains == 0:
         raise DataError(f"{names[1]}: every grain is a rattler (fewer than two contacts)")
@@ -373,8 +379,10 @@ def read_csv_files(
         if rad <= 0:
             raise DataError(f"{at}: r must be > 0 (got {shown(rad)})")
         m = read_cell(at, "mass", r["mass"]) if r.get("mass") else disk_mass(at, density, rad)
-        if m <= 0:
-            raise DataError(f"{at}: mass must be > 0 (got {shown(m)})")
+        if not NETWORK_MASS_MIN <= m <= FORCE_MAX:
+            raise DataError(
+                f"{at}: mass must lie in [{NETWORK_MASS_MIN:g}, {FORCE_MAX:g}] g (got {shown(m)})"
+            )
         ids[gid] = len(grains)
         grains.append((x, y, rad, m))
     if not grains:
@@ -384,6 +392,7 @@ def read_csv_files(
     pair: list[tuple[int, int]] = []
     per_mu: list[float] = []
     sense: list[int] = []
+    rows: list[int] = []
     found = contacts_csv is None
     if contacts_csv is None:
         pair = find_contacts(g[:, :2], g[:, 2], btuple, gap)
@@ -409,16 +418,17 @@ def read_csv_files(
             pair.append((ids[a], j))
             default = mu if b >= 0 else btuple[bids[b]].mu
             m_ = read_cell(at, "mu", r["mu"]) if r.get("mu") else default
-            if m_ < 0:
-                raise DataError(f"{at}: mu must be >= 0 (got {shown(m_)})")
+            if m_ not in RANGES["network"]["mu"]:  # the range of --mu
+                raise DataError(f"{at}: mu must lie in {RANGES['network']['mu']} (got {shown(m_)})")
             per_mu.append(m_)
+            rows.append(row)
             s = read_id(at, "sense", r["sense"]) if r.get("sense") else 0
             if s not in (-1, 0, 1):
                 raise DataError(f"{at}: sense must be 1, -1 or empty (got {s})")
             sense.append(s)
     source = "the geometry" if contacts_csv is None else Path(contacts_csv).name
     return assemble(g, list(ids), btuple, pair, per_mu, sense, found, (source, gp.name),
-                    list(bids))  # fmt: skip
+                    list(bids), rows)  # fmt: skip
 
 
 def write_plain(net: Network, folder: str | os.PathLike[str]) -> Path:

@@ -83,9 +83,14 @@ def test_a_spreadsheets_byte_order_mark_and_ids_written_as_decimals_are_read(
         (
             "id,x,y,r\n0,-1.1,1,1\n1,1.1,1,1\n",
             "i,j\n0,1\n0,-1\n1,-1\n",
-            "grain 0 and grain 1 are listed in contact but stand 0.2 apart",
+            "contacts.csv row 2: grain 0 and grain 1 are listed in contact but stand 0.2 apart",
         ),
-        ("id,x,y,r\n0,0,1.5,1\n1,2,1,1\n", "i,j\n0,1\n0,-1\n1,-1\n", "grain 0 and boundary floor"),
+        (
+            "id,x,y,r\n0,0,1.5,1\n1,2,1,1\n",
+            "i,j\n0,1\n0,-1\n1,-1\n",
+            "contacts.csv row 3: grain 0 and boundary floor",
+        ),
+        ("id,x,y,r,mass\n0,0,1,1,1e-320\n", None, "grains.csv row 2: mass must lie in [1e-300"),
         ("id,x,y\n0,0,1\n", None, "grains.csv: missing column(s) r"),
         ("id,x,y,r\n0,0,1e999,1\n", None, "grains.csv row 2: y must be a finite number"),
         # the one number rule of the command line, in data cells too
@@ -110,7 +115,7 @@ def test_a_spreadsheets_byte_order_mark_and_ids_written_as_decimals_are_read(
         (
             "id,x,y,r\n0,0,1,1\n1,2,1,1\n",
             "i,j,mu\n0,1,1e300\n0,-1,0.5\n1,-1,0.5\n",
-            "the contact of grain 0 and grain 1: mu must lie in [0, 100] (got 1e+300)",
+            "contacts.csv row 2: mu must lie in [0, 100] (got 1e+300)",
         ),
     ],
 )
