@@ -415,7 +415,11 @@ def extreme(
     lo, hi = float(lp.lower[column]), float(lp.upper[column])
     if column in capped and value >= hi * (1 - NEAR_CAP):
         return beyond, x, sol.violation
-    slack = SETTLE * max(abs(value), 1.0)
+    # an optimum at the cap is only as exact as its balances there: an error of `violation`,
+    # relative to forces near the cap, moves the objective by about violation * max|x| (a
+    # minimum 3e-7 below the true one could not be settled within SETTLE alone)
+    error = 4.0 * sol.violation * float(np.max(np.abs(x), initial=0.0))
+    slack = SETTLE * max(abs(value), 1.0) + error
     if sense > 0:
         lp.set_bounds(column, lo, min(value + slack, hi))
     else:

@@ -10,7 +10,7 @@ them.
 Examples
 --------
 >>> engine_settings()["kinetic_energy_per_grain_max"]
-1e-12
+5e-13
 """
 
 from __future__ import annotations

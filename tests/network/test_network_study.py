@@ -12,6 +12,7 @@ from cli_run import run_exit
 from hand_packings import write_pyramid
 
 from mumodel.numeric.errors import InadmissibleError, ParameterError
+from mumodel.numeric.network.plain import Packing2D
 from mumodel.numeric.network.study import PackingStudy
 from mumodel.numeric.sampling.run import RunSpec
 
@@ -226,3 +227,27 @@ def test_a_quantity_with_a_bad_cost_is_refused(pyramid: Path, cost: np.ndarray, 
         study.envelope([Quantity("q", cost)])
     with pytest.raises(ParameterError, match="at least one quantity"):
         study.envelope([])
+
+
+@pytest.mark.slow
+def test_a_minimum_found_at_the_cap_is_settled_to_an_optimum() -> None:
+    # a narrow pour: HiGHS's minimum of N 13-left sat at the force cap, 3e-7 below the true
+    # minimum, and the settle step (within 1e-9 of it) could not leave the cap, so the
+    # sweep said at_most; SciPy's linprog without caps gives the true minimum
+    from scipy.optimize import linprog
+
+    from mumodel.numeric.network.envelope import contact_normal
+    from mumodel.numeric.network.pour import PourSpec, pour
+    from mumodel.numeric.network.statics import network_system
+
+    net = pour(PourSpec(grains=60, width=2.2, seed=1)).network
+    study = PackingStudy(Packing2D(net, (), False))
+    env = study.envelope("contacts")
+    assert "at_most" not in env.status_min
+    sys_ = network_system(net)
+    for k in range(0, net.contacts, 7):
+        bounds = list(zip(sys_.lower, sys_.upper, strict=True))
+        res = linprog(contact_normal(net, k).cost, A_ub=sys_.a_ub, b_ub=sys_.b_ub,
+                      A_eq=sys_.a_eq, b_eq=sys_.b_eq, bounds=bounds, method="highs")  # fmt: skip
+        assert res.status == 0
+        assert env.lower[k] == pytest.approx(res.fun, abs=1e-8 * net.load())
