@@ -1,6 +1,7 @@
 """The one rule for numbers a user writes: on the command line and in data files alike.
 
-A number is an ASCII decimal literal, ``[+-]digits[.digits][e[+-]digits]``, of at most
+A number is an ASCII decimal literal, ``[+-]digits[.[digits]][e[+-]digits]`` or
+``[+-].digits[e[+-]digits]`` (``1.`` and ``.5`` are numbers), of at most
 :data:`MAX_CHARS` characters (surrounding white space is ignored).  Full-width or other
 non-ASCII digits (``５``, ``٥``), the Unicode minus U+2212, digit-group underscores (``1_5``,
 which Python's ``float`` accepts) and hexadecimal are refused, each with a sentence that says

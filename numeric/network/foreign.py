@@ -16,7 +16,8 @@ a ``boundaries.csv`` of the plain format (:mod:`mumodel.numeric.network.plain`) 
 **PeGS2** (a folder with ``particle_positions.txt`` and ``Adjacency_list.txt``):
 
 * ``particle_positions.txt``: rows ``frame, id, x, y, r, edge`` in pixels, image coordinates
-  (``y`` down; read with ``y`` up);
+  (``y`` down; read with ``y`` up, the image's ``y`` negated: ``boundaries.csv`` is in that
+  frame);
 * ``Adjacency_list.txt``: rows ``frame, id1, id2, tangential, normal``; ``id2 = -1`` is a
   wall, taken to be the boundary nearest to the grain (a grain's second wall row, the next
   nearest: PeGS2 does not say which wall).  One frame is read (the first unless
