@@ -16,6 +16,7 @@ __all__ = [
     "ParameterError",
     "check_int",
     "finite_real",
+    "given",
     "limit_text",
     "real_array",
     "shown",
@@ -65,6 +66,22 @@ def shown(value: object) -> str:
     return text if math.isnan(number) or float(text) == number else repr(number)
 
 
+def given(value: object, width: int = 60) -> str:
+    """``repr(value)`` for a message, cut to ``width`` characters with ``...`` (a long string
+    or array keeps the line short).
+
+    Examples
+    --------
+    >>> given("x" * 100)
+    "'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx...'"
+    """
+    text = repr(value)
+    if len(text) <= width:
+        return text
+    quote = text[-1] if text[-1] in "'\"" else ""
+    return text[: width - 3 - len(quote)] + "..." + quote
+
+
 def limit_text(bound: float, up: bool, digits: int = 6) -> str:
     """``bound`` to ``digits`` significant digits, rounded towards the allowed side (``up``
     for a lower bound, else down), so that the printed bound is itself allowed.
@@ -109,7 +126,7 @@ def finite_real(name: str, value: object) -> float:
     if getattr(value, "ndim", None) == 0 and hasattr(value, "item"):
         value = value.item()
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ParameterError(f"{name} must be a number (got {value!r:.60})")
+        raise ParameterError(f"{name} must be a number (got {given(value)})")
     x = float(value)
     if not math.isfinite(x):
         raise ParameterError(f"{name} must be a finite number (got {shown(x)})")
@@ -141,7 +158,7 @@ def check_int(
         or int(value) < minimum
         or (maximum is not None and int(value) > maximum)
     ):
-        raise ParameterError(f"{name} must be an integer {span} (got {value!r:.60})")
+        raise ParameterError(f"{name} must be an integer {span} (got {given(value)})")
     return int(value)
 
 

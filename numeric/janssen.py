@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import ParameterError, finite_real, real_array, shown
+from mumodel.numeric.errors import ParameterError, finite_real, given, real_array, shown
 from mumodel.numeric.limits import PARAMETERS
 
 __all__ = ["KjCurve", "check_kj_domain", "kj_curve"]
@@ -117,7 +117,7 @@ def kj_curve(
             arrays.append(np.atleast_1d(np.asarray(raw, dtype=np.float64)))
         except (TypeError, ValueError):
             raise ParameterError(
-                f"{name} must be a number or a one-dimensional list of numbers (got {value!r:.60})"
+                f"{name} must be a number or a one-dimensional list of numbers (got {given(value)})"
             ) from None
     mu_a, w_a = arrays
     alpha = finite_real("alpha", alpha)

@@ -44,7 +44,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import ParameterError, check_int, limit_text, shown
+from mumodel.numeric.errors import ParameterError, check_int, given, limit_text, shown
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.solvers.iterative import recursion_coefficients
 from mumodel.numeric.torque import solve_torque
@@ -120,7 +120,7 @@ def check_flag(name: str, value: object) -> bool:
     mumodel.numeric.errors.ParameterError: torque must be True or False (got 'no')
     """
     if not isinstance(value, (bool, np.bool_)):
-        raise ParameterError(f"{name} must be True or False (got {value!r:.60})")
+        raise ParameterError(f"{name} must be True or False (got {given(value)})")
     return bool(value)
 
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mumodel.numeric.errors import ParameterError, check_int, finite_real, real_array, shown
+from mumodel.numeric.errors import ParameterError, check_int, finite_real, given, real_array, shown
 
 __all__ = ["Packing", "compact", "mu_profile"]
 
@@ -77,7 +77,7 @@ def _broadcast(name: str, value: ArrayLike, shape: tuple[int, ...]) -> Array:
             raise TypeError
         arr = np.asarray(raw, dtype=np.float64)
     except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be numeric (got {value!r:.60})") from None
+        raise ParameterError(f"{name} must be numeric (got {given(value)})") from None
     _finite(name, arr)
     try:
         # a copy, always: a caller's array edited later must not change a validated packing

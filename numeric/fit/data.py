@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import DataError, ParameterError, real_array, shown
+from mumodel.numeric.errors import DataError, ParameterError, given, real_array, shown
 from mumodel.numeric.limits import DATA_MASS_MIN, DATA_MAX_BYTES, DATA_MAX_ROWS, RANGES
 from mumodel.numeric.number_rule import NumberRuleError, read_number
 
@@ -104,7 +104,7 @@ class MeasuredCurve:
                 values = np.array(raw, dtype=np.float64)
             except (TypeError, ValueError):
                 raise ParameterError(
-                    f"{name} must be numbers, one per point (got {raw!r:.60})"
+                    f"{name} must be numbers, one per point (got {given(raw)})"
                 ) from None
             if values.ndim != 1:
                 raise ParameterError(f"{name} must be one-dimensional, one value per point")

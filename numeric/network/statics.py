@@ -44,7 +44,7 @@ from numpy.typing import NDArray
 from scipy.sparse import coo_matrix, csr_matrix
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import DataError, ParameterError, real_array
+from mumodel.numeric.errors import DataError, ParameterError, given, real_array
 from mumodel.numeric.limits import (
     ENVELOPE_LOAD_MAX,
     ENVELOPE_LOAD_RATIO_MIN,
@@ -206,7 +206,7 @@ def network_system(
             raise ParameterError("rolling needs the moment balance (torque=True)")
         if not real_array(np.asarray(rolling)):  # True is not a rolling resistance
             raise ParameterError(
-                f"rolling must be a number or one per contact (got {rolling!r:.60})"
+                f"rolling must be a number or one per contact (got {given(rolling)})"
             )
         r = np.broadcast_to(np.asarray(rolling, dtype=np.float64), (net.contacts,)).copy()
         for value in np.unique(r):
