@@ -280,6 +280,16 @@ class Programmes(Checker):
             upper if math.isfinite(upper) else inf,
         )
 
+    def set_upper(self, columns: NDArray[np.intp], upper: Array) -> None:
+        """Change the upper bounds of several unknowns at once (kept for the following
+        solves; every one finite)."""
+        self.upper[columns] = upper
+        cols = np.asarray(columns, dtype=np.int32)
+        lower = np.where(np.isfinite(self.lower[columns]), self.lower[columns], -self._hs.kHighsInf)
+        self._highs.changeColsBounds(
+            int(cols.size), cols, lower.astype(np.float64), np.asarray(upper, dtype=np.float64)
+        )
+
     def solve(self, column: int, sense: float) -> Solution:
         """Minimise ``sense * x[column]`` (``sense`` 1 for the minimum, -1 for the maximum)."""
         cost = np.zeros(self.size)
@@ -415,11 +425,7 @@ def extreme(
     lo, hi = float(lp.lower[column]), float(lp.upper[column])
     if column in capped and value >= hi * (1 - NEAR_CAP):
         return beyond, x, sol.violation
-    # an optimum at the cap is only as exact as its balances there: an error of `violation`,
-    # relative to forces near the cap, moves the objective by about violation * max|x| (a
-    # minimum 3e-7 below the true one could not be settled within SETTLE alone)
-    error = 4.0 * sol.violation * float(np.max(np.abs(x), initial=0.0))
-    slack = SETTLE * max(abs(value), 1.0) + error
+    slack = SETTLE * max(abs(value), 1.0)
     if sense > 0:
         lp.set_bounds(column, lo, min(value + slack, hi))
     else:
@@ -429,5 +435,21 @@ def extreme(
     finally:
         lp.set_bounds(column, lo, hi)
     if settled.status == "optimal" and not at_cap(settled.x):
+        return "optimal", x, sol.violation
+    # An optimum at the cap is only as exact as its balances there: an error of `violation`,
+    # relative to forces near the cap, moves the objective by about violation * max|x|, and
+    # an optimum that much below the uncapped one cannot be settled within SETTLE (a poured
+    # packing's minimum sat 3e-7 below it).  Where that error exceeds the slack, ask again
+    # with the caps halved: where the caps do not bind, the optimum stays within the error;
+    # where they do, it moves by as much as the forces' reach.
+    error = 4.0 * sol.violation * float(np.max(np.abs(x), initial=0.0))
+    if error <= slack:
+        return beyond, x, sol.violation
+    lp.set_upper(capped, caps / 2)
+    try:
+        again = lp.solve(column, sense)
+    finally:
+        lp.set_upper(capped, caps)
+    if again.status == "optimal" and abs(float(again.x[column]) - value) <= error + slack:
         return "optimal", x, sol.violation
     return beyond, x, sol.violation

@@ -551,6 +551,10 @@ class ChainRangeError(ParameterError):
         self.grains = grains
 
 
+EXP_MAX = math.log(np.finfo(np.float64).max)
+"""Largest argument of ``exp`` with a finite result (about 709.78)."""
+
+
 def check_profile(
     mu0: float, b: float, c: float, grains: int, names: Mapping[str, str] = PARAMETERS
 ) -> None:
@@ -583,15 +587,27 @@ def check_profile(
         and 0 <= mu0 + b <= COEFF_MAX
     ):
         # logarithms apart: room / |b| underflows for a subnormal mu0
-        least = limit_text((math.log(abs(b)) - math.log(room)) / max(last, 1), up=True)
+        # and exp(-c i) itself must stay a double (for a tiny |b| the tighter bound)
+        in_range = (math.log(abs(b)) - math.log(room)) / max(last, 1)
+        c_bound = max(in_range, -EXP_MAX / max(last, 1))
         side = f"below {COEFF_MAX:g}" if b > 0 else ">= 0"
+        why = (
+            f"mu = {nm} + {nb} exp(-({nc}) i) must stay {side}"
+            if c_bound == in_range
+            else f"exp(-({nc}) i) must stay below the largest double"
+        )
         raise ParameterError(
-            f"{nc} must be >= {least} for {grains} grains with {nb} = {b:g} (got "
-            f"{shown(c)}): mu = {nm} + {nb} exp(-({nc}) i) must stay {side}"
+            f"{nc} must be >= {limit_text(c_bound, up=True)} for {grains} grains with {nb} = "
+            f"{b:g} (got {shown(c)}): {why}"
+        )
+    if expo_max > EXP_MAX:  # a tiny |b|: b exp(-c i) in range, exp(-c i) beyond the doubles
+        least = limit_text(-EXP_MAX / max(last, 1), up=True)
+        raise ParameterError(
+            f"{nc} must be >= {least} for {grains} grains (got {shown(c)}): exp(-({nc}) i) must "
+            "stay below the largest double"
         )
     i = np.arange(grains, dtype=np.float64)
-    with np.errstate(over="ignore"):  # an infinite mu is refused below, at its contact
-        values = mu0 + b * np.exp(-c * i)
+    values = mu0 + b * np.exp(-c * i)
     low = np.flatnonzero(values < 0)
     if low.size:
         k = int(low[0])
@@ -666,9 +682,10 @@ def check_force_range(p: Packing, names: Mapping[str, str] = PARAMETERS) -> None
     )
 
 
-KJ_RATIO_MIN = 1e-290
-"""Smallest ``mu_w / eta`` of ``kj``: far enough from the subnormal numbers (below 2.2e-308)
-that ``mu_w cos(alpha)`` near 90 degrees stays a normal double."""
+KJ_RATIO_MIN = 1e-306
+"""Smallest ``mu_w cos(alpha) / eta`` of ``kj``: the kernels' products of ``mu_w / eta`` with
+``cos(alpha)`` stay normal doubles (above 2.2e-308), so k_J keeps its digits.  It binds only
+near 90 degrees (beyond about 89.999 degrees); elsewhere the bound of the lengths is larger."""
 
 
 def check_kj_range(
@@ -681,9 +698,9 @@ def check_kj_range(
     rounding, and ``mu_w >= max(eta/zeta, 1/(vartheta zeta))/(2 FORCE_MAX)``, so that both
     lengths ``d/(2 mu_w k_J)`` stay below ``FORCE_MAX d``: ``k_J,depth >= zeta/eta`` and
     ``k_J,paper >= vartheta zeta``, because ``atanh(x) >= x``; and ``mu_w >=``
-    :data:`KJ_RATIO_MIN` ``eta``: near 90 degrees ``zeta`` is so large that the first bound
-    falls among the subnormal numbers, where k_J loses its digits (at 89.99999999999 degrees
-    the bound 4.4e-314 gave an infinite k_J).
+    :data:`KJ_RATIO_MIN` ``eta / cos(alpha)``: near 90 degrees ``zeta`` is so large that the
+    first bound falls among the subnormal numbers, where k_J loses its digits (at
+    89.99999999999 degrees the bound 4.4e-314 gave an infinite k_J).
     """
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):  # refused just below
         vt = np.asarray(kern.vartheta(mu, alpha))
@@ -697,7 +714,7 @@ def check_kj_range(
         )
     zeta = float(kern.zeta(alpha))
     lengths = np.maximum(eta / zeta, 1.0 / (vt * zeta)) / (2 * FORCE_MAX)
-    digits = KJ_RATIO_MIN * eta
+    digits = KJ_RATIO_MIN * eta / math.cos(alpha)
     low = np.maximum(lengths, digits)
     for j in range(mu.size):
         small = mu_w < low[j]
@@ -705,8 +722,8 @@ def check_kj_range(
             why = (
                 f"the Janssen lengths d/(2 mu_w k_J) must stay below {FORCE_MAX:g} d"
                 if lengths[j] >= digits[j]
-                else f"mu_w/eta must be at least {KJ_RATIO_MIN:g}, or k_J loses its digits to "
-                "subnormal numbers"
+                else f"{names['mu_w']} cos(alpha)/eta must be at least {KJ_RATIO_MIN:g}, or "
+                "k_J loses its digits to subnormal numbers"
             )
             raise ParameterError(
                 f"{names['mu_w']} must be >= {limit_text(low[j], up=True, digits=3)} at mu = "

@@ -267,6 +267,20 @@ def test_a_value_just_outside_a_bound_is_not_shown_rounded_onto_it(
     [
         ["solve", "--grains", "3", "--mu-b", "-0.1", "--mu-c", "-5"],
         ["solve", "--grains", "3", "--mu", "1e-320", "--mu-b", "-1e6"],  # a subnormal mu0
+        # b exp(-c i) in range, exp(-c i) beyond the doubles
+        [
+            "solve",
+            "--grains",
+            "3",
+            "--alpha",
+            "89.99",
+            "--mu",
+            "0",
+            "--mu-b",
+            "1.2e-305",
+            "--mu-c",
+            "-357.962",
+        ],
         ["kj", "--mu", "0.65", "--mu-w", "1e-302"],
         ["envelope", "--grains", "3", "--overweight", "1", "--mass", "3.33e-13"],
         ["envelope", "--grains", "6", "--mass", "1.67e293"],
@@ -286,15 +300,21 @@ def test_the_bound_an_error_prints_is_itself_allowed(
 
 
 def test_kj_takes_the_documented_smallest_wall_friction(capsys: pytest.CaptureFixture[str]) -> None:
-    # README: mu_w >= 1e-290 eta (at mu = 0.65 and 45 degrees eta = 4.714), which here is
-    # larger than the bound of the lengths, max(eta/zeta, 1/(vartheta zeta))/(2e300)
-    eta = (1 + 0.65) / (1 - 0.65)  # (1 + mu tan(alpha)) / (tan(alpha) - mu) at 45 degrees
-    code, out, err = run_exit(capsys, "kj", "--mu", "0.65", "--mu-w", f"{1.0001e-290 * eta!r}")
+    # README: at 45 degrees the bound of the lengths binds, max(eta/zeta, 1/(vartheta zeta))
+    # / 2e300, with zeta = (1 + sin(a))/cos(a) (the paper's: grains d/zeta apart in depth),
+    # vartheta = sin(a) - mu cos(a) and
+    # eta = (1 + mu tan(a))/(tan(a) - mu)
+    a, mu = math.radians(45.0), 0.65
+    zeta = (1 + math.sin(a)) / math.cos(a)
+    vartheta = math.sin(a) - mu * math.cos(a)
+    eta = (1 + mu * math.tan(a)) / (math.tan(a) - mu)
+    low = max(eta / zeta, 1 / (vartheta * zeta)) / 2e300
+    code, out, err = run_exit(capsys, "kj", "--mu", "0.65", "--mu-w", f"{low * 1.0001!r}")
     assert code == 0, err
     assert out
-    code, _, err = run_exit(capsys, "kj", "--mu", "0.65", "--mu-w", f"{0.9999e-290 * eta!r}")
+    code, _, err = run_exit(capsys, "kj", "--mu", "0.65", "--mu-w", f"{low * 0.9999!r}")
     assert code == 2
-    assert "k_J loses its digits to subnormal numbers" in err
+    assert "the Janssen lengths d/(2 mu_w k_J) must stay below 1e+300 d" in err
 
 
 def test_kj_near_90_degrees_refuses_a_subnormal_wall_friction(
@@ -305,4 +325,4 @@ def test_kj_near_90_degrees_refuses_a_subnormal_wall_friction(
     code, out, err = run_exit(capsys, *argv)
     assert code == 2
     assert out == ""
-    assert "mu_w/eta must be at least 1e-290" in err
+    assert "--mu-w cos(alpha)/eta must be at least 1e-306" in err

@@ -331,3 +331,29 @@ def test_a_minimum_a_hair_below_zero_is_the_bound_zero_not_tension() -> None:
     lower = envelope(prob).lower
     assert lower.tolist() == [0.0, 0.0, 0.0]
     assert not np.any(np.signbit(lower))
+
+
+@pytest.mark.parametrize("k", [1e-7, 1e-6])
+def test_a_minimum_that_needs_the_cap_stays_at_most_whatever_the_solvers_error(
+    monkeypatch: pytest.MonkeyPatch, k: float
+) -> None:
+    # min x0 subject to x0 + k x1 = 10, x1 capped at 1e6: the minimum falls with the cap
+    # (10 - k 1e6), so it is at_most, even when HiGHS's optimum carries an error large
+    # enough (violation 1e-11 of forces near 1e6) that the cap is asked about again
+    from scipy.sparse import csr_matrix
+
+    from mumodel.numeric import envelope_lp
+
+    lp = envelope_lp.Programmes(
+        csr_matrix(np.array([[1.0, k]])), np.array([10.0]), csr_matrix((0, 2)), np.zeros(0),
+        np.array([0.0, 0.0]), np.array([np.inf, 1e6]),
+    )  # fmt: skip
+    solve_cost = envelope_lp.Programmes.solve_cost
+
+    def rough(self: envelope_lp.Programmes, cost: np.ndarray, what: str) -> envelope_lp.Solution:
+        return dataclasses.replace(solve_cost(self, cost, what), violation=1e-11)
+
+    monkeypatch.setattr(envelope_lp.Programmes, "solve_cost", rough)
+    status, x, _ = envelope_lp.extreme(lp, 0, 1.0, np.array([1]), np.array([0.0, 1.0]), "x0")
+    assert status == "at_most"
+    assert x[0] == pytest.approx(10 - k * 1e6)
