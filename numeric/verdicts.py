@@ -34,6 +34,7 @@ from mumodel.numeric.comparison import (
     interior_maxima,
     sig,
 )
+from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.experiments import b_values
 from mumodel.numeric.packing import Packing, mu_profile
 from mumodel.numeric.paper import FIG4, FIG5, FIG6, profile_latex, stated_number_id
@@ -73,9 +74,15 @@ class Fig4Statement:
     b: float
     c: float
     profile_latex: str
-    text_sigma: float
-    text_overweight: str
+    text_sigma: float | None
+    text_overweight: str | None
     text_mass: float
+    """``text_sigma`` and ``text_overweight``: the values of the text of Sec. 2.2, or None where
+    a paper's text does not state them readably (only the verdicts comparing them need them)."""
+
+    def text_value(self) -> str:
+        """The overweight of Sec. 2.2 for a sentence, or what stands in for it."""
+        return f"{self.text_overweight} g" if self.text_overweight is not None else "unreadable"
 
 
 def fig4_statement() -> Fig4Statement:
@@ -134,6 +141,8 @@ def saturation_of(f: Fig4Statement) -> float:
 
 def stated_overweight(f: Fig4Statement) -> Comparison:
     """Sec. 2.2 and Fig. 4: the overweight is the saturation (at the printed precision)."""
+    if f.text_overweight is None:
+        raise ParameterError("the overweight of Sec. 2.2 is not known: nothing to compare")
     sat = saturation_of(f)
     vert = sat * float(kern.theta(f.mu0, math.radians(f.alpha_deg)))
     ok = agrees_at_printed_precision(sat, f.text_overweight) and agrees_at_printed_precision(
@@ -177,7 +186,7 @@ def stated_fig6(f: Fig4Statement, stated: str) -> Comparison:
         "agrees" if ok else "differs",
         (
             f"The saturation of these parameters is {fixed(sat, 3)} g (Sec. 2.2 uses "
-            f"{f.text_overweight} g). "
+            f"{f.text_value()}). "
             f"Without overweight the contact force at the bottom of {f.grains} grains is "
             f"{fixed(at_n, 3)} g; {stated} g is reached at about {nearest} grains "
             f"({fixed(float(prof[nearest - 1]), 3)} g). The source of {stated} g cannot be "
@@ -202,7 +211,7 @@ def stated_fig7(f: Fig4Statement, stated: str, fig6_stated: str) -> Comparison:
             f"{stated} g differs from the saturation {fixed(sat, 3)} g by "
             f"{fixed(abs(float(stated) - sat), 3)} g, more than the printed precision "
             f"({0.5 * 10 ** -decimals(stated):g} g); the same overweight is quoted as "
-            f"{f.text_overweight} g (Sec. 2.2) and {fig6_stated} g (Fig. 6)."
+            f"{f.text_value()} (Sec. 2.2) and {fig6_stated} g (Fig. 6)."
         )
         if not ok
         else f"{stated} g is the saturation {fixed(sat, 3)} g to the printed precision.",

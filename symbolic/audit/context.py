@@ -33,6 +33,7 @@ class AuditContext:
 
     def __init__(self, paper: Paper) -> None:
         self.paper = paper
+        self._unread: list[str] = []  # the text statements of Sec. 2.2 that could not be read
 
     @property
     def results(self) -> dict[str, Any]:
@@ -77,14 +78,17 @@ class AuditContext:
         sigma_match = find_statement(r"\$\\sigma_\{?i\}?=([0-9.]+)\$", cap, "sigma in Fig. 4")
         alp = find_statement(r"\$\\alpha_\{i,i\+1\}=\\pi/(\d+)\$", cap, "alpha in Fig. 4")
         mas = find_statement(r"\$m_\{?i\}?=([0-9.]+)\(?g\)?\$", cap, "the mass in Fig. 4")
-        t_sig = find_statement(r"\$\\sigma_\{?i\}?=([0-9.]+)\$", text, "sigma in Sec. 2.2")
-        t_ow = find_statement(r"\$P_\{?0\}?=([0-9.]+)g\$", text, "the overweight in Sec. 2.2")
+        # the text's own statements: the section holds the caption, which is not the text
+        text = text.replace(cap, "")
+        t_sig = self._text_number(r"\$\\sigma_\{?i\}?=([^$]*)\$", text, "sigma of Sec. 2.2")
+        # the unit inside the math or after it: $P_0=80.8 g$, $P_{0}=80.8$~g
+        overweight = r"\$P_\{?0\}?=([^$]*?)(?:(?:~|\\,)?g)?\$"
+        t_ow = self._text_number(overweight, text, "the overweight of Sec. 2.2", "overweight")
         t_n = find_statement(r"contains(\d+)grains,eachoneofmass([0-9.]+)g", text, "Sec. 2.2 sizes")
         b, cc, mu0 = _profile_parameters(top.group(2))
         if abs(mu0 - printed_number(ow_mid.group(2), "mu of Fig. 4", "coefficient")) > 1e-12:
             raise MissingError("the top and middle curves of Fig. 4 have different bulk mu")
-        for text, what in ((ow_mid.group(1), "Fig. 4"), (t_ow.group(1), "Sec. 2.2")):
-            printed_number(text, f"the overweight of {what}", "overweight")
+        printed_number(ow_mid.group(1), "the overweight of Fig. 4", "overweight")
         statement = Fig4Statement(
             grains=int(printed_number(t_n.group(1), "the grains of Sec. 2.2", "grains")),
             mass=printed_number(mas.group(1), "the mass of Fig. 4", "mass"),
@@ -95,12 +99,32 @@ class AuditContext:
             b=b,
             c=cc,
             profile_latex=top.group(2),
-            text_sigma=printed_number(t_sig.group(1), "sigma of Sec. 2.2", "coefficient"),
-            text_overweight=t_ow.group(1),
+            text_sigma=None if t_sig is None else float(t_sig),
+            text_overweight=t_ow,
             text_mass=printed_number(t_n.group(2), "the mass of Sec. 2.2", "mass"),
         )
         _check_computable(statement)
         return statement
+
+    def _text_number(
+        self, pattern: str, text: str, what: str, kind: str = "coefficient"
+    ) -> str | None:
+        """The number the text states for ``what`` as printed, or None (the reason is kept
+        for :meth:`require_text`) when it is absent or not a number in range."""
+        try:
+            found = find_statement(pattern, text, what).group(1)
+            printed_number(found, what, kind)
+        except MissingError as exc:
+            self._unread.append(str(exc))
+            return None
+        return found
+
+    def require_text(self) -> None:
+        """Raise :class:`MissingError` when the text of Sec. 2.2 did not state its sigma and
+        overweight readably (the entries comparing it with the caption need them)."""
+        self.fig4  # noqa: B018 - reads the statements
+        if self._unread:
+            raise MissingError(self._unread[0])
 
     # numeric solutions (iterative solver, cross-checked against the full linear system)
     def solve(
@@ -155,7 +179,7 @@ def _check_computable(f: Fig4Statement) -> None:
     saturation is finite)."""
     try:
         check_profile(f.mu0, f.b, f.c, f.grains)
-        sigmas = np.array([f.sigma, f.text_sigma])
+        sigmas = np.array([f.sigma] + ([] if f.text_sigma is None else [f.text_sigma]))
         check_kj_domain(np.array([f.mu0]), sigmas, math.radians(f.alpha_deg))
     except ParameterError as exc:
         raise MissingError(

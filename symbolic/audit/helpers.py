@@ -133,7 +133,7 @@ def printed_number(text: str, what: str, kind: str) -> float:
     try:
         value = float(text)
     except ValueError:
-        raise MissingError(f"{what} {text!r} is not a number") from None
+        raise MissingError(f"{what} '{text}' is not a number") from None  # LaTeX as printed
     if value not in PRINTED[kind]:
         raise MissingError(f"{what} must lie in {PRINTED[kind]} for the audit (got {text})")
     return value

@@ -16,7 +16,7 @@ from mumodel.numeric.verdicts import (
     stated_overweight,
 )
 from mumodel.symbolic.audit.context import AuditContext, solve_checked
-from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry
+from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry, MissingError
 from mumodel.symbolic.audit.helpers import find_statement, printed_number
 from mumodel.symbolic.symbols import alpha_s, g, m_s, mu_s, mu_w
 
@@ -93,7 +93,11 @@ def num_overweight(ctx: AuditContext) -> list[AuditEntry]:
     """The overweight of Sec. 2.2 (the verdict of :mod:`mumodel.numeric.verdicts`, after the
     kernel, the solver at 2000 grains and the symbolic saturation are checked equal), and the
     caption of Fig. 4 against the text."""
+    ctx.require_text()
     f = ctx.fig4
+    text_sigma = f.text_sigma
+    if text_sigma is None:  # require_text has raised for it
+        raise MissingError("sigma of Sec. 2.2 was not read")
     a = math.radians(f.alpha_deg)
     sat = saturation_of(f)
     far = float(ctx.solve(P0=0.0, grains=2000).P[0, -1])
@@ -102,20 +106,28 @@ def num_overweight(ctx: AuditContext) -> list[AuditEntry]:
     )
     if not (math.isclose(sat, far, rel_tol=1e-9) and math.isclose(sat, sym, rel_tol=1e-12)):
         raise AuditConsistencyError(f"saturation: kernel {sat}, solver {far}, symbolic {sym}")
-    consistent = (
-        f.text_overweight == f.overweight and f.text_sigma == f.sigma and f.text_mass == f.mass
-    )
+    pairs = (  # compared as printed (the overweights) or as numbers, shown as printed
+        ("the overweight", f.text_overweight, f.overweight, f"{f.text_overweight} g",
+         f"{f.overweight} g"),
+        ("$\\sigma_i$", text_sigma, f.sigma, sig(text_sigma), sig(f.sigma)),
+        ("the grain mass", f.text_mass, f.mass, f"{sig(f.text_mass)} g", f"{sig(f.mass)} g"),
+    )  # fmt: skip
+    unlike = [f"{what} ({shown_text} in the text, {shown_caption} in the caption)"
+              for what, text, caption, shown_text, shown_caption in pairs
+              if text != caption]  # fmt: skip
+    consistent = not unlike
     return [
         stated_overweight(f),
         AuditEntry(
             "num:fig4-parameters",
             "caption of Fig. 4 against Sec. 2.2",
             f"caption: {f.overweight} g, $\\sigma_i={sig(f.sigma)}$, $m_i={sig(f.mass)}$ g; text: "
-            f"{f.text_overweight} g, $\\sigma_i={sig(f.text_sigma)}$, {f.grains} grains of "
+            f"{f.text_overweight} g, $\\sigma_i={sig(text_sigma)}$, {f.grains} grains of "
             f"{sig(f.text_mass)} g",
             "the same parameters" if consistent else "different parameters",
             "agrees" if consistent else "differs",
-            f"Top curve profile as printed: ${f.profile_latex}$, i.e. $\\mu_0={sig(f.mu0)}$, "
+            ("" if consistent else f"They differ in {', '.join(unlike)}. ")
+            + f"Top curve profile as printed: ${f.profile_latex}$, i.e. $\\mu_0={sig(f.mu0)}$, "
             f"$b={sig(f.b)}$, $c={sig(f.c)}$; the top contact $(-1,0)$ carries $P_0$ with the bulk "
             f"$\\mu_0$ (convention).",
         ),

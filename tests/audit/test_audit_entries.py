@@ -20,7 +20,8 @@ from mumodel.numeric.cli import main
 from mumodel.symbolic.audit import STATUSES, AuditEntry, render, run_audit
 from mumodel.symbolic.audit.context import AuditContext
 from mumodel.symbolic.audit.entry import MissingError
-from mumodel.symbolic.audit.stated_numbers import num_ensemble
+from mumodel.symbolic.audit.janssen import eq_lambda
+from mumodel.symbolic.audit.stated_numbers import num_ensemble, num_overweight
 from mumodel.symbolic.parsing.source import default_paper_path, read_paper
 
 # The statuses established for the unchanged paper (see the README):
@@ -288,10 +289,6 @@ def test_altered_paper_b_flips_statuses(tmp_path: Path) -> None:
     ("edit", "reason"),
     [
         (
-            ("$P_{0}=80.8 g$", "$P_{0}=80.8.8 g$"),
-            "the overweight of Sec. 2.2 '80.8.8' is not a number",
-        ),
-        (
             ("contains 50 grains", "contains 0 grains"),
             "the grains of Sec. 2.2 must lie in 1 to 200",
         ),
@@ -317,6 +314,41 @@ def test_printed_parameters_the_audit_cannot_compute_with_are_not_read(
     ctx = AuditContext(read_paper(_altered(tmp_path, [edit])))
     with pytest.raises(MissingError, match=re.escape(reason)):
         _ = ctx.fig4
+
+
+@pytest.mark.parametrize(
+    ("edit", "reason"),
+    [
+        (
+            ("$P_{0}=80.8 g$", "$P_{0}=80.8.8 g$"),
+            "the overweight of Sec. 2.2 '80.8.8' is not a number",
+        ),
+        (("$P_{0}=80.8 g$", "$P_{0}=1e999 g$"), "the overweight of Sec. 2.2 must lie in"),
+        (
+            ("use $\\sigma_{i}=0.25$", "use $\\sigma_{i}=\\frac{1}{3}$"),
+            "sigma of Sec. 2.2 '\\frac{1}{3}' is",
+        ),
+        (("use $\\sigma_{i}=0.25$", "use $\\sigma_{i}=-5$"), "sigma of Sec. 2.2 must lie in"),
+    ],
+)
+def test_an_unreadable_statement_of_the_text_concerns_only_the_entries_comparing_it(
+    tmp_path: Path, edit: tuple[str, str], reason: str
+) -> None:
+    # the text's sigma is its own, not the caption's (the section holds the caption, which
+    # was read in its place), and an unreadable one made every entry ambiguous
+    ctx = AuditContext(read_paper(_altered(tmp_path, [edit])))
+    assert ctx.fig4.sigma == 0.25  # the caption's
+    with pytest.raises(MissingError, match=re.escape(reason)):
+        ctx.require_text()
+    with pytest.raises(MissingError, match=re.escape(reason)):
+        num_overweight(ctx)
+    assert eq_lambda(ctx)[0].status == EXPECTED["eq:lambda.eta"]  # needs the caption only
+
+
+def test_the_overweight_of_the_text_may_carry_its_unit_outside_the_math(tmp_path: Path) -> None:
+    ctx = AuditContext(read_paper(_altered(tmp_path, [("$P_{0}=80.8 g$", "$P_{0}=80.8$~g")])))
+    ctx.require_text()
+    assert (ctx.fig4.text_overweight, ctx.fig4.text_sigma) == ("80.8", 0.25)
 
 
 @pytest.mark.parametrize(
