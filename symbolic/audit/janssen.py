@@ -480,11 +480,13 @@ def eq_kj(ctx: AuditContext, myjanss_length: Relation | None) -> list[AuditEntry
             else "no unique k_J",
             "agrees" if ok else "differs",
             (
-                f"Solving the printed eq. (6) = the printed $\\lambda$ of eq. (8) "
-                f"(with $\\mu\\to\\mu_w$) for $k_J$ gives the printed eq. (9): {how}."
+                f"Solving the printed {eq_ref('lambda')} = the printed $\\lambda$ of "
+                f"{eq_ref('myjanss')} (with $\\mu\\to\\mu_w$) for $k_J$ gives the printed "
+                f"{eq_ref('kj')}: {how}."
             )
             if ok
-            else f"Eq. (9) does not follow from eqs. (6) and (myjanss): {how}.",
+            else f"E{eq_ref('kj')[1:]} does not follow from {eq_ref('lambda')} and "
+            f"{eq_ref('myjanss')}: {how}.",
         )
     ]
     return out

@@ -266,6 +266,8 @@ def test_altered_paper_a_flips_statuses(tmp_path: Path) -> None:
     }
     for key, status in flips.items():
         assert got[key].status == status, (key, got[key].detail)
+    # equations are cited by their printed numbers, never by their labels
+    assert "does not follow from eq. (6) and eq. (8)" in got["eq:kj"].detail
     # untouched entries keep their status
     for key in ("eq:eq2.2", "eq:lambda", "eq:lambda.htilde", "claim:moment", "claim:pascal"):
         assert got[key].status == EXPECTED[key], key
