@@ -105,7 +105,8 @@ def _staged(
     arrived.  Else nothing new appears (a folder made here is removed again)."""
     if final.exists() and not final.is_dir():
         raise error(f"{option} {final} exists and is not a directory")
-    created, ok = not final.exists(), False
+    missing = _missing_folders(final, option, error)  # made here, removed again on failure
+    ok = False
     try:
         with contextlib.ExitStack() as holding:
             with _reported(error, f"{option} {final}"):
@@ -124,9 +125,24 @@ def _staged(
                     os.replace(tmp, final / name)
                 ok = True
     finally:
-        if created and not ok:
-            with contextlib.suppress(OSError):
-                final.rmdir()  # only if still empty
+        if not ok:
+            for folder in missing:  # the deepest first, each only if still empty
+                with contextlib.suppress(OSError):
+                    folder.rmdir()
+
+
+def _missing_folders(final: Path, option: str, error: type[Exception] = OutputError) -> list[Path]:
+    """The folders of ``final`` that do not exist yet, the deepest first; an existing
+    ancestor that is not a folder is refused (``mkdir`` would say only "File exists")."""
+    missing: list[Path] = []
+    folder = final
+    while not folder.exists() and folder != folder.parent:
+        missing.append(folder)
+        folder = folder.parent
+    if not folder.is_dir():
+        where = f"{option} {final}: " if option else ""
+        raise error(f"{where}{folder} is not a folder")
+    return missing
 
 
 def staged_files(out_dir: str | os.PathLike[str]) -> contextlib.AbstractContextManager[StagedFiles]:
@@ -156,13 +172,16 @@ def atomic_path(
 
 
 def check_writable(out_dir: Path) -> None:
-    """Fail at once (``OSError``) unless files can be created in ``out_dir`` (made if missing).
+    """Fail at once (``OSError``) unless files can be created in ``out_dir``, or in the
+    nearest existing folder above it where it is missing (nothing is made: a stop or a
+    failure later leaves no empty folder behind).
 
     Derivation takes seconds; a read-only target is found before that work, by creating and
     removing a probe file.
     """
-    out_dir.mkdir(parents=True, exist_ok=True)
-    fd, probe = tempfile.mkstemp(prefix=f".mumodel-probe-{os.getpid()}-", dir=out_dir)
+    missing = _missing_folders(out_dir, "", NotADirectoryError)
+    where = missing[-1].parent if missing else out_dir
+    fd, probe = tempfile.mkstemp(prefix=f".mumodel-probe-{os.getpid()}-", dir=where)
     os.close(fd)
     os.unlink(probe)
 
@@ -306,6 +325,7 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
             "are never deleted: move them away or choose another directory"
         )
     claimed = not target.exists()
+    parents = _missing_folders(target, "--out", MuModelError)[1:] if claimed else []
     if claimed:
         with _reported(MuModelError, f"--out {target}"):
             target.parent.mkdir(parents=True, exist_ok=True)
@@ -329,6 +349,9 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
         # give the claim back while it holds nothing but its marker (not another run's output)
         if claimed and _listed(target) == set() and not _foreign(target):
             _remove_listed(target)
+            for folder in parents:  # and the folders made for it, each only if empty
+                with contextlib.suppress(OSError):
+                    folder.rmdir()
         raise
 
 

@@ -18,6 +18,7 @@ import termios
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -645,3 +646,38 @@ def test_a_listed_file_behind_a_linked_folder_is_not_deleted(tmp_path: Path) -> 
     _remove_listed(out)
     assert (elsewhere / "linked.txt").read_text() == "mine"
     assert not (out / "a.txt").exists()
+
+
+def test_a_failed_write_leaves_none_of_the_folders_it_made(tmp_path: Path) -> None:
+    from mumodel.numeric.io import check_writable, staged_files
+
+    deep = tmp_path / "a" / "b" / "c"
+    check_writable(deep)  # probes the nearest existing folder, makes nothing
+    assert list(tmp_path.iterdir()) == []
+
+    class WriterError(Exception):
+        pass
+
+    def half_written(stage: Callable[[Path], Any]) -> None:
+        with stage(deep) as staged:
+            target = staged.path("x.txt") if hasattr(staged, "path") else staged / "x.txt"
+            target.write_text("half", "utf-8")
+            raise WriterError
+
+    for stage in (staged_files, staged_tree):
+        with pytest.raises(WriterError):
+            half_written(stage)
+        assert list(tmp_path.iterdir()) == [], stage.__name__
+
+
+def test_an_out_below_a_file_is_refused_naming_the_file(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (tmp_path / "afile").write_text("mine", "utf-8")
+    out = str(tmp_path / "afile" / "sub")
+    for argv in (["derive", "--out", out], ["reproduce", "--out", out],
+                 ["figures", "--only", "5", "--out", out]):  # fmt: skip
+        assert main(argv) != 0
+        err = capsys.readouterr().err
+        assert f"{tmp_path / 'afile'} is not a folder" in err, (argv, err)
+    assert (tmp_path / "afile").read_text("utf-8") == "mine"
