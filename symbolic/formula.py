@@ -424,6 +424,15 @@ def _compare(
         model = target
     if not isinstance(cand, sp.Expr) or cand.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
         raise FormulaError("the formula is not a finite expression")
+    open_ended = [
+        lim for op in cand.atoms(sp.Sum, sp.Product) for lim in op.limits
+        if not all(bound.is_number for bound in lim[1:])
+    ]  # fmt: skip
+    if name != "P" and open_ended:
+        raise FormulaError(
+            f"sums and products (\\sum, \\prod) up to a symbol are compared only against P, "
+            f"the closed form over a column (got one against {name})"
+        )
     out: dict[str, Any] = {"formula": paper_latex(cand), "model": paper_latex(model)}
     if name != "P":
         # a formula that differs shows it at the first point, in a small part of the time a

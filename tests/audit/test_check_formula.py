@@ -197,3 +197,10 @@ def test_a_formula_off_by_a_tiny_constant_is_different_not_undecided(power: int)
     v = check_formula(formula, "kJ_depth")
     assert not v.equal
     assert f"formula minus model: 1e-{power}" in v.detail
+
+
+def test_a_sum_up_to_a_symbol_is_refused_against_a_target_other_than_p() -> None:
+    # it was "the formula could not be evaluated (TypeError)"
+    latex = r"P_{i-1,i} \frac{\theta_{i-1,i}}{\theta_{i,i+1}} + \sum_{k=0}^{i} m_k"
+    with pytest.raises(FormulaError, match=r"up to a symbol are compared only against P"):
+        check_formula(latex, "recursion")
