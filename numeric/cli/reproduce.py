@@ -18,6 +18,7 @@ The folder is built beside the target and moved into place only when every part 
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import shutil
 from collections.abc import Sequence
@@ -245,8 +246,8 @@ def reproduce(
 
             progress.set_description("derivation")
             d = write_document(stage / "derivation", pdf=want_pdf)
-            final = Path(out).absolute()
-            res.derivation_message = d.message.replace(str(stage), str(final))
+            # paths relative to the output folder: SUMMARY.md stays true when it is moved
+            res.derivation_message = d.message.replace(f"{stage}{os.sep}", "")
             res.pdf = d.pdf is not None
             progress.update()
             if want_pdf and not res.pdf:

@@ -59,6 +59,9 @@ def test_full_reproduce(reproduced: Path) -> None:
     # a statement the figures illustrate is the audit's entry, listed once
     assert summary.count("**claim:fig4-maximum**") == 1
     assert ".building-" not in summary  # messages name the final folder, not the stage
+    # and its files relative to it: the summary stays true when the folder is moved
+    assert str(out) not in summary
+    assert "wrote derivation/mu-model-derivation.tex" in summary
     assert _leftovers(out.parent) == []
 
 
