@@ -448,6 +448,8 @@ def extreme(
     lp.set_upper(capped, caps / 2)
     try:
         again = lp.solve(column, sense)
+    except SolverFailureError:  # no answer to the question: the cap may bind, as said
+        return beyond, x, sol.violation
     finally:
         lp.set_upper(capped, caps)
     if again.status == "optimal" and abs(float(again.x[column]) - value) <= error + slack:

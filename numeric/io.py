@@ -135,7 +135,9 @@ def _missing_folders(final: Path, option: str, error: type[Exception] = OutputEr
     """The folders of ``final`` that do not exist yet, the deepest first; an existing
     ancestor that is not a folder is refused (``mkdir`` would say only "File exists")."""
     missing: list[Path] = []
-    folder = final
+    # the absolute, normalised path: in new/../existing/out, "new/.." is the existing folder,
+    # which a walk by name would list as missing and remove again
+    folder = Path(os.path.abspath(final))
     while not folder.exists() and folder != folder.parent:
         missing.append(folder)
         folder = folder.parent

@@ -683,9 +683,10 @@ def check_force_range(p: Packing, names: Mapping[str, str] = PARAMETERS) -> None
 
 
 KJ_RATIO_MIN = 1e-306
-"""Smallest ``mu_w cos(alpha) / eta`` of ``kj``: the kernels' products of ``mu_w / eta`` with
-``cos(alpha)`` stay normal doubles (above 2.2e-308), so k_J keeps its digits.  It binds only
-near 90 degrees (beyond about 89.999 degrees); elsewhere the bound of the lengths is larger."""
+"""Smallest ``mu_w cos(alpha) / max(eta, 1)`` of ``kj``: ``mu_w / eta`` and the kernels'
+products ``mu_w cos(alpha)`` stay normal doubles (above 2.2e-308), so k_J keeps its digits.
+It binds only near 90 degrees (beyond about 89.999 degrees); elsewhere the bound of the
+lengths is larger."""
 
 
 def check_kj_range(
@@ -698,7 +699,8 @@ def check_kj_range(
     rounding, and ``mu_w >= max(eta/zeta, 1/(vartheta zeta))/(2 FORCE_MAX)``, so that both
     lengths ``d/(2 mu_w k_J)`` stay below ``FORCE_MAX d``: ``k_J,depth >= zeta/eta`` and
     ``k_J,paper >= vartheta zeta``, because ``atanh(x) >= x``; and ``mu_w >=``
-    :data:`KJ_RATIO_MIN` ``eta / cos(alpha)``: near 90 degrees ``zeta`` is so large that the
+    :data:`KJ_RATIO_MIN` ``max(eta, 1) / cos(alpha)`` (so that ``mu_w / eta`` and ``mu_w
+    cos(alpha)`` are normal doubles): near 90 degrees ``zeta`` is so large that the
     first bound falls among the subnormal numbers, where k_J loses its digits (at
     89.99999999999 degrees the bound 4.4e-314 gave an infinite k_J).
     """
@@ -714,7 +716,7 @@ def check_kj_range(
         )
     zeta = float(kern.zeta(alpha))
     lengths = np.maximum(eta / zeta, 1.0 / (vt * zeta)) / (2 * FORCE_MAX)
-    digits = KJ_RATIO_MIN * eta / math.cos(alpha)
+    digits = KJ_RATIO_MIN * np.maximum(eta, 1.0) / math.cos(alpha)  # mu_w/eta, mu_w cos(a)
     low = np.maximum(lengths, digits)
     for j in range(mu.size):
         small = mu_w < low[j]
@@ -722,8 +724,8 @@ def check_kj_range(
             why = (
                 f"the Janssen lengths d/(2 mu_w k_J) must stay below {FORCE_MAX:g} d"
                 if lengths[j] >= digits[j]
-                else f"{names['mu_w']} cos(alpha)/eta must be at least {KJ_RATIO_MIN:g}, or "
-                "k_J loses its digits to subnormal numbers"
+                else f"{names['mu_w']} cos(alpha)/max(eta, 1) must be at least "
+                f"{KJ_RATIO_MIN:g}, or k_J loses its digits to subnormal numbers"
             )
             raise ParameterError(
                 f"{names['mu_w']} must be >= {limit_text(low[j], up=True, digits=3)} at mu = "

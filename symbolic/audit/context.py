@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from functools import cached_property
 from typing import Any
 
@@ -79,7 +80,8 @@ class AuditContext:
         alp = find_statement(r"\$\\alpha_\{i,i\+1\}=\\pi/(\d+)\$", cap, "alpha in Fig. 4")
         mas = find_statement(r"\$m_\{?i\}?=([0-9.]+)\(?g\)?\$", cap, "the mass in Fig. 4")
         # the text's own statements: the section holds the caption, which is not the text
-        text = text.replace(cap, "")
+        text = re.sub(r"\\label\{[^}]*\}", "", text).replace(cap, "")  # the caption's labels
+        # are stripped from it, wherever they stand
         t_sig = self._text_number(r"\$\\sigma_\{?i\}?=([^$]*)\$", text, "sigma of Sec. 2.2")
         # the unit inside the math or after it: $P_0=80.8 g$, $P_{0}=80.8$~g
         overweight = r"\$P_\{?0\}?=([^$]*?)(?:(?:~|\\,)?g)?\$"

@@ -347,6 +347,17 @@ def test_an_unreadable_statement_of_the_text_concerns_only_the_entries_comparing
     assert eq_lambda(ctx)[0].status == EXPECTED["eq:lambda.eta"]  # needs the caption only
 
 
+def test_the_texts_sigma_is_not_read_from_the_caption_whatever_its_label(tmp_path: Path) -> None:
+    # a \label inside the caption is stripped from the caption but stood in the section, so
+    # the caption stayed in the text and its sigma was read as the text's
+    edits = [("}\\label{fig4}", "}"), ("Middle curve:", "\\label{fig4}Middle curve:"),
+             ("use $\\sigma_{i}=0.25$", "use $\\sigma$")]  # fmt: skip
+    ctx = AuditContext(read_paper(_altered(tmp_path, edits)))
+    assert ctx.fig4.text_sigma is None
+    with pytest.raises(MissingError, match=r"sigma of Sec\. 2\.2"):
+        ctx.require_text()
+
+
 def test_the_overweight_of_the_text_may_carry_its_unit_outside_the_math(tmp_path: Path) -> None:
     ctx = AuditContext(read_paper(_altered(tmp_path, [("$P_{0}=80.8 g$", "$P_{0}=80.8$~g")])))
     ctx.require_text()

@@ -325,4 +325,22 @@ def test_kj_near_90_degrees_refuses_a_subnormal_wall_friction(
     code, out, err = run_exit(capsys, *argv)
     assert code == 2
     assert out == ""
-    assert "--mu-w cos(alpha)/eta must be at least 1e-306" in err
+    assert "--mu-w cos(alpha)/max(eta, 1) must be at least 1e-306" in err
+
+
+def test_kj_at_its_smallest_wall_friction_keeps_its_digits_near_90_degrees(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # k_J tends to a constant as mu_w -> 0: at the bound it must equal k_J at 1e-100 (with
+    # mu = 0, eta ~ cos(alpha) and mu_w cos(alpha) went subnormal: 0.3 % off)
+    argv = ("kj", "--alpha", "89.99999999999999", "--mu", "0", "--format", "json")
+    code, _, err = run_exit(capsys, *argv, "--mu-w", "1e-320")
+    assert code == 2
+    bound = re.search(r"must be >= (\S+)", err)
+    assert bound is not None, err
+    values = []
+    for mu_w in (bound.group(1), "1e-100"):
+        code, out, err = run_exit(capsys, *argv, "--mu-w", mu_w)
+        assert code == 0, err
+        values.append(json.loads(out)["rows"][0]["kJ_paper"])
+    assert values[0] == pytest.approx(values[1], rel=1e-12)

@@ -681,3 +681,22 @@ def test_an_out_below_a_file_is_refused_naming_the_file(
         err = capsys.readouterr().err
         assert f"{tmp_path / 'afile'} is not a folder" in err, (argv, err)
     assert (tmp_path / "afile").read_text("utf-8") == "mine"
+
+
+def test_a_failed_write_through_dot_dot_keeps_the_existing_folder(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from mumodel.numeric.io import staged_files
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "existing").mkdir()  # empty: rmdir would remove it
+
+    def half_written() -> None:
+        with staged_files("new/../existing/out") as staged:
+            staged.path("a.txt").write_text("x", "utf-8")
+            raise RuntimeError
+
+    with pytest.raises(RuntimeError):
+        half_written()
+    assert (tmp_path / "existing").is_dir()
+    assert list((tmp_path / "existing").iterdir()) == []
