@@ -18,7 +18,7 @@ from mumodel.numeric.packing import Packing
 from mumodel.numeric.verdicts import Fig4Statement, solve_statement
 from mumodel.numeric.verdicts import solve_checked as checked
 from mumodel.symbolic.audit.entry import MissingError
-from mumodel.symbolic.audit.helpers import ETA, VT, eq_ref, find_statement, printed_number
+from mumodel.symbolic.audit.helpers import ETA, UNIT, VT, eq_ref, find_statement, printed_number
 from mumodel.symbolic.derivation import results
 from mumodel.symbolic.derivation.sections.closed_form import build_closed_form
 from mumodel.symbolic.derivation.steps import Step
@@ -71,14 +71,18 @@ class AuditContext:
         cap = self.caption("fig4")
         text = self.section("sec2/2")
         ow_mid = find_statement(
-            r"with([0-9.]+)goverweightfor\$\\mu_\{i,i\+1\}=([0-9.]+)\$", cap, "Fig. 4 (middle)"
+            rf"with\$?([0-9.]+){UNIT}overweightfor\$\\mu_\{{i,i\+1\}}=([0-9.]+)\$",
+            cap,
+            "Fig. 4 (middle)",
         )
         top = find_statement(
-            r"with([0-9.]+)goverweightfor\$\\mu_\{i,i\+1\}=([^$]*e\^[^$]*)\$", cap, "Fig. 4 (top)"
+            rf"with\$?([0-9.]+){UNIT}overweightfor\$\\mu_\{{i,i\+1\}}=([^$]*e\^[^$]*)\$",
+            cap,
+            "Fig. 4 (top)",
         )
         sigma_match = find_statement(r"\$\\sigma_\{?i\}?=([0-9.]+)\$", cap, "sigma in Fig. 4")
         alp = find_statement(r"\$\\alpha_\{i,i\+1\}=\\pi/(\d+)\$", cap, "alpha in Fig. 4")
-        mas = find_statement(r"\$m_\{?i\}?=([0-9.]+)\(?g\)?\$", cap, "the mass in Fig. 4")
+        mas = find_statement(rf"\$m_\{{?i\}}?=([0-9.]+){UNIT}", cap, "the mass in Fig. 4")
         # the text's own statements: the section holds the caption, which is not the text
         text = re.sub(r"\\label\{[^}]*\}", "", text).replace(cap, "")  # the caption's labels
         # are stripped from it, wherever they stand

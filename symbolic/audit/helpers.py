@@ -139,6 +139,12 @@ def printed_number(text: str, what: str, kind: str) -> float:
     return value
 
 
+UNIT = r"(?:\(?g\)?\$|\$\(?g\)?|\(?g\)?)"
+"""The unit gram after a number in squeezed prose (:func:`~mumodel.symbolic.parsing.source.squeeze`
+writes every way of setting it as ``g``): inside the math, after it, or in prose, with or
+without parentheses."""
+
+
 def find_statement(pattern: str, text: str, what: str) -> re.Match[str]:
     m = re.search(pattern, text)
     if m is None:

@@ -17,7 +17,7 @@ from mumodel.numeric.verdicts import (
 )
 from mumodel.symbolic.audit.context import AuditContext, solve_checked
 from mumodel.symbolic.audit.entry import AuditConsistencyError, AuditEntry, MissingError
-from mumodel.symbolic.audit.helpers import find_statement, printed_number
+from mumodel.symbolic.audit.helpers import UNIT, find_statement, printed_number
 from mumodel.symbolic.symbols import alpha_s, g, m_s, mu_s, mu_w
 
 
@@ -29,7 +29,7 @@ def num_ensemble(ctx: AuditContext) -> AuditEntry:
     pat_a = r"\$\\alpha_\{i,i\+1\}=\\pi/(\d+)\$"
     s_t, m_t, a_t = (find_statement(p, text, "the Sec. 2 ranges") for p in (pat_s, pat_m, pat_a))
     s_c, m_c, a_c = (find_statement(p, cap, "the Fig. 2 ranges") for p in (pat_s, pat_m, pat_a))
-    mass_c = find_statement(r"\$m_\{?i\}?=([0-9.]+)\(?g\)?\$", cap, "the mass in Fig. 2")
+    mass_c = find_statement(rf"\$m_\{{?i\}}?=([0-9.]+){UNIT}", cap, "the mass in Fig. 2")
     cfg = find_statement(r"(\d+)configurations", text, "the number of configurations")
     sz = find_statement(r"for(\d+)grains,eachoneofmass([0-9.]+)g", text, "the Sec. 2 sizes")
     sigmas = tuple(
@@ -138,9 +138,11 @@ def fig6_fig7_overweights(ctx: AuditContext) -> tuple[str, str]:
     """The saturation the caption of Fig. 6 prints (its overweight too) and the overweight of
     Fig. 7, as printed."""
     m6 = find_statement(
-        r"equals\$([0-9.]+)\$g", ctx.caption("fig6"), "the saturation value in Fig. 6"
+        rf"equals\$([0-9.]+){UNIT}", ctx.caption("fig6"), "the saturation value in Fig. 6"
     )
-    m7 = find_statement(r"([0-9.]+)goverweight", ctx.caption("fig7"), "the overweight in Fig. 7")
+    m7 = find_statement(
+        rf"([0-9.]+){UNIT}overweight", ctx.caption("fig7"), "the overweight in Fig. 7"
+    )
     printed_number(m6.group(1), "the saturation of Fig. 6", "overweight")
     printed_number(m7.group(1), "the overweight of Fig. 7", "overweight")
     return m6.group(1), m7.group(1)

@@ -59,8 +59,12 @@ def squeeze(text: str) -> str:
     --------
     >>> squeeze(r"$\\sigma_{i}~\\in~ [0.25, 0.27]$ and 100 configurations")
     '$\\\\sigma_{i}\\\\in[0.25,0.27]$and100configurations'
+    >>> squeeze(r"$m_{i} = 10\\,\\mathrm{g}$ and $80.8$~{\\rm g}")
+    '$m_{i}=10g$and$80.8$g'
     """
-    out = re.sub(r"\\[,;:!]|~", "", text)
+    out = re.sub(r"\\[,;:! ]|~", "", text)
+    # the unit gram however it is set: \mathrm{g}, \text{g}, \textrm{g}, {\rm g}
+    out = re.sub(r"\\(?:mathrm|textrm|text|mbox)\{\s*g\s*\}|\{\s*\\rm\s*g\s*\}", "g", out)
     return re.sub(r"\s+", "", out)
 
 

@@ -21,7 +21,11 @@ from mumodel.symbolic.audit import STATUSES, AuditEntry, render, run_audit
 from mumodel.symbolic.audit.context import AuditContext
 from mumodel.symbolic.audit.entry import MissingError
 from mumodel.symbolic.audit.janssen import eq_lambda
-from mumodel.symbolic.audit.stated_numbers import num_ensemble, num_overweight
+from mumodel.symbolic.audit.stated_numbers import (
+    fig6_fig7_overweights,
+    num_ensemble,
+    num_overweight,
+)
 from mumodel.symbolic.parsing.source import default_paper_path, read_paper
 
 # The statuses established for the unchanged paper (see the README):
@@ -356,6 +360,28 @@ def test_the_texts_sigma_is_not_read_from_the_caption_whatever_its_label(tmp_pat
     assert ctx.fig4.text_sigma is None
     with pytest.raises(MissingError, match=r"sigma of Sec\. 2\.2"):
         ctx.require_text()
+
+
+@pytest.mark.parametrize(
+    "edit",
+    [
+        ("$P_{0}=80.8 g$", "$P_{0}=80.8\\,\\mathrm{g}$"),
+        ("$P_{0}=80.8 g$", "$P_{0}=80.8\\ g$"),
+        ("$m_{i} = 10(g)$", "$m_{i} = 10\\mathrm{g}$"),
+        ("$m_{i} = 10(g)$", "$m_{i} = 10$~{\\rm g}"),
+        ("with 80.8 g overweight for\n", "with $80.8\\,\\text{g}$ overweight for\n"),
+        ("$m_{i}=10 g $", "$m_{i}=10\\,\\mathrm{g}$"),
+        ("$80.32$ g", "$80.32\\,\\mathrm{g}$"),
+    ],
+)
+def test_the_unit_gram_may_be_set_any_usual_way(tmp_path: Path, edit: tuple[str, str]) -> None:
+    # \mathrm{g}, \text{g}, {\rm g} and "\ g" were not read: 26 entries became ambiguous
+    base = AuditContext(read_paper(default_paper_path()))
+    ctx = AuditContext(read_paper(_altered(tmp_path, [edit])))
+    assert ctx.fig4 == base.fig4
+    ctx.require_text()
+    assert fig6_fig7_overweights(ctx) == fig6_fig7_overweights(base)
+    assert num_ensemble(ctx).status == num_ensemble(base).status
 
 
 def test_the_overweight_of_the_text_may_carry_its_unit_outside_the_math(tmp_path: Path) -> None:
