@@ -145,9 +145,12 @@ def stated_overweight(f: Fig4Statement) -> Comparison:
         raise ParameterError("the overweight of Sec. 2.2 is not known: nothing to compare")
     sat = saturation_of(f)
     vert = sat * float(kern.theta(f.mu0, math.radians(f.alpha_deg)))
-    ok = agrees_at_printed_precision(sat, f.text_overweight) and agrees_at_printed_precision(
-        sat, f.overweight
-    )
+    off = [
+        f"{value} g ({where})"
+        for value, where in ((f.text_overweight, "Sec. 2.2"), (f.overweight, "caption of Fig. 4"))
+        if not agrees_at_printed_precision(sat, value)
+    ]
+    ok = not off
     return Comparison(
         stated_number_id("overweight"),
         "Sec. 2.2 and caption of Fig. 4",
@@ -165,7 +168,7 @@ def stated_overweight(f: Fig4Statement) -> Comparison:
         )
         if ok
         else (
-            f"The printed overweight {f.text_overweight} g is not the saturation value "
+            f"The printed overweight {' and '.join(off)} is not the saturation value "
             f"{fixed(sat, 3)} g of these parameters."
         ),
     )

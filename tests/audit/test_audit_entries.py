@@ -583,3 +583,16 @@ def test_an_inconsistency_in_the_other_process_is_raised_here(
     monkeypatch.setattr(audit_entries, "eq_janss", broken)
     with pytest.raises(AuditConsistencyError, match="Janssen length disagree"):
         _in_a_pool()
+
+
+def test_an_overweight_that_is_not_the_saturation_is_named_where_it_is_printed(
+    tmp_path: Path,
+) -> None:
+    # the caption's middle curve at 90.8 g, the text still at 80.8 g (the saturation to its
+    # printed precision): the detail blamed the text's value
+    edit = ("with 80.8 g overweight for\n", "with 90.8 g overweight for\n")
+    ctx = AuditContext(read_paper(_altered(tmp_path, [edit])))
+    stated = num_overweight(ctx)[0]
+    assert stated.status == "differs"
+    assert "The printed overweight 90.8 g (caption of Fig. 4) is not" in stated.detail
+    assert "80.8 g" not in stated.detail
