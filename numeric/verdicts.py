@@ -289,6 +289,18 @@ def fig4_maximum(f: Fig4Statement) -> Comparison:
         f"printed profile: {_shape(P_)}",
         status,
         (
+            f"Under the model, with the printed sign ($b={sig(f.b)}$) the apparent mass has "
+            f"a maximum inside the column: {fixed(float(P_[mx[0]]))} g at contact {mx[0]} "
+            f"(filled mass {sig((mx[0] + 1) * f.mass)} g), as the described top curve."
+        )
+        if mx
+        else (
+            f"Under the model, with the printed sign ($b={sig(f.b)}$) the normal force has no "
+            "maximum inside the column; only the vertical load or a top-contact variant "
+            f"({'; '.join(variants)}) has one, so the statement depends on the convention."
+        )
+        if any_interior
+        else (
             f"Under the model, with the printed sign ($b={sig(f.b)}$) the apparent mass jumps "
             f"to {fixed(float(P_[0]))} g at the first grain, then falls below the overweight "
             f"(minimum {fixed(float(np.min(P_)))} g at contact {int(np.argmin(P_))}, filled "

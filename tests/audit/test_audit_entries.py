@@ -596,3 +596,15 @@ def test_an_overweight_that_is_not_the_saturation_is_named_where_it_is_printed(
     assert stated.status == "differs"
     assert "The printed overweight 90.8 g (caption of Fig. 4) is not" in stated.detail
     assert "80.8 g" not in stated.detail
+
+
+def test_a_top_curve_with_a_maximum_is_described_as_having_one(tmp_path: Path) -> None:
+    # the sign of b mirrored in the paper: the entry agrees, and its detail said "no maximum
+    # inside the column" all the same (85.13 g at 60 g filled: an independent 30-digit solver)
+    from mumodel.numeric.verdicts import fig4_maximum
+
+    edit = ("=0.65-0.1 e^{-\\,0.5", "=0.65+0.1 e^{-\\,0.5")
+    verdict = fig4_maximum(AuditContext(read_paper(_altered(tmp_path, [edit]))).fig4)
+    assert verdict.status == "agrees"
+    assert "a maximum inside the column: 85.13 g at contact 5" in verdict.detail
+    assert "no maximum" not in verdict.detail
