@@ -77,8 +77,11 @@ class Fig4Statement:
     text_sigma: float | None
     text_overweight: str | None
     text_mass: float
+    top_overweight: str | None = None
     """``text_sigma`` and ``text_overweight``: the values of the text of Sec. 2.2, or None where
-    a paper's text does not state them readably (only the verdicts comparing them need them)."""
+    a paper's text does not state them readably (only the verdicts comparing them need them);
+    ``top_overweight``: the caption's overweight of the top curve as printed (None: the same as
+    ``overweight``, the middle curve's)."""
 
     def text_value(self) -> str:
         """The overweight of Sec. 2.2 for a sentence, or what stands in for it."""
@@ -261,7 +264,8 @@ def fig4_maximum(f: Fig4Statement) -> Comparison:
     ``ambiguous`` if only the vertical load or a top-contact variant gives one; else
     ``differs``.
     """
-    ow = float(f.overweight)
+    printed = f.top_overweight or f.overweight  # the top curve's own overweight
+    ow = float(printed)
     top = solve_statement(f, b=f.b, P0=ow)
     mirror = solve_statement(f, b=-f.b, P0=ow)
     P_ = top.P[0]
@@ -284,7 +288,7 @@ def fig4_maximum(f: Fig4Statement) -> Comparison:
     return Comparison(
         "claim:fig4-maximum",
         "Sec. 2.2 and caption of Fig. 4 (top curve)",
-        f"with $\\mu_{{i,i+1}}={f.profile_latex}$ and {f.overweight} g overweight the apparent "
+        f"with $\\mu_{{i,i+1}}={f.profile_latex}$ and {printed} g overweight the apparent "
         "mass has a maximum (the top curve)",
         f"printed profile: {_shape(P_)}",
         status,

@@ -102,6 +102,7 @@ class AuditContext:
             sigma=printed_number(sigma_match.group(1), "sigma of Fig. 4", "coefficient"),
             mu0=mu0,
             overweight=ow_mid.group(1),
+            top_overweight=top.group(1),
             b=b,
             c=cc,
             profile_latex=top.group(2),

@@ -115,6 +115,9 @@ def num_overweight(ctx: AuditContext) -> list[AuditEntry]:
     unlike = [f"{what} ({shown_text} in the text, {shown_caption} in the caption)"
               for what, text, caption, shown_text, shown_caption in pairs
               if text != caption]  # fmt: skip
+    if f.top_overweight not in (None, f.overweight):  # the caption against itself
+        unlike.append(f"the caption's overweights ({f.overweight} g for the middle curve, "
+                      f"{f.top_overweight} g for the top curve)")  # fmt: skip
     consistent = not unlike
     return [
         stated_overweight(f),

@@ -608,3 +608,20 @@ def test_a_top_curve_with_a_maximum_is_described_as_having_one(tmp_path: Path) -
     assert verdict.status == "agrees"
     assert "a maximum inside the column: 85.13 g at contact 5" in verdict.detail
     assert "no maximum" not in verdict.detail
+
+
+def test_the_captions_top_curve_overweight_is_read_and_compared(tmp_path: Path) -> None:
+    # the top curve at 90.8 g, the middle one at 80.8 g: the caption disagrees with itself,
+    # which went unnoticed (only the first "g overweight" was read)
+    from mumodel.numeric.verdicts import fig4_maximum
+
+    edit = (
+        "Top curve: force distribution with 80.8 g",
+        "Top curve: force distribution with 90.8 g",
+    )
+    ctx = AuditContext(read_paper(_altered(tmp_path, [edit])))
+    assert (ctx.fig4.overweight, ctx.fig4.top_overweight) == ("80.8", "90.8")
+    parameters = num_overweight(ctx)[1]
+    assert parameters.status == "differs"
+    assert "80.8 g for the middle curve, 90.8 g for the top curve" in parameters.detail
+    assert "90.8 g overweight" in fig4_maximum(ctx.fig4).printed
