@@ -453,7 +453,8 @@ def check_torque_range(p: Packing, names: Mapping[str, str] = PARAMETERS) -> Non
     """
     load = max(float(np.max(p.m)), float(np.max(p.P0)))  # > 0: every mass is
     res = solve_torque(p.scaled(load))
-    peak = max(float(np.max(np.abs(v))) for v in (res.P, res.F, res.N, res.W)) * load
+    # np.max, not max(): a NaN anywhere must fail the check, not be passed over
+    peak = float(np.max([np.max(np.abs(v)) for v in (res.P, res.F, res.N, res.W)])) * load
     if not peak <= FORCE_MAX:
         raise ParameterError(
             f"{names['mass']} and {names['overweight']} must be lowered: the torque-consistent "
@@ -574,38 +575,21 @@ def check_profile(
         return
     nb, nc, nm = names["b"], names["c"], names["mu"]
     last = max(grains - 1, 0)
-    # exponent -c i over i = 0 .. last; its extremes sit at the ends
-    expo_max = max(0.0, -c * last)
-    # how far mu may move from mu0 in the sense of b before it leaves [0, COEFF_MAX]
-    room = COEFF_MAX - mu0 if b > 0 else mu0
-    # c < 0 with mu0 + b in range: exp(-c i) grows with depth; the exact bound on c, which
-    # also keeps exp(-c i) from overflowing below
-    if (
-        room > 0
-        and math.log(abs(b)) + expo_max > math.log(room)
-        and c < 0
-        and 0 <= mu0 + b <= COEFF_MAX
-    ):
-        # logarithms apart: room / |b| underflows for a subnormal mu0
-        # and exp(-c i) itself must stay a double (for a tiny |b| the tighter bound)
-        in_range = (math.log(abs(b)) - math.log(room)) / max(last, 1)
-        c_bound = max(in_range, -EXP_MAX / max(last, 1))
-        side = f"below {COEFF_MAX:g}" if b > 0 else ">= 0"
-        why = (
-            f"mu = {nm} + {nb} exp(-({nc}) i) must stay {side}"
-            if c_bound == in_range
-            else f"exp(-({nc}) i) must stay below the largest double"
-        )
-        raise ParameterError(
-            f"{nc} must be >= {limit_text(c_bound, up=True)} for {grains} grains with {nb} = "
-            f"{b:g} (got {shown(c)}): {why}"
-        )
-    if expo_max > EXP_MAX:  # a tiny |b|: b exp(-c i) in range, exp(-c i) beyond the doubles
-        least = limit_text(-EXP_MAX / max(last, 1), up=True)
-        raise ParameterError(
-            f"{nc} must be >= {least} for {grains} grains (got {shown(c)}): exp(-({nc}) i) must "
-            "stay below the largest double"
-        )
+    if c < 0 and last > 0:  # exp(-c i) grows with depth: the exact lower bounds on c
+        # exp(-c i) itself must stay a double (binding for a tiny |b|)
+        bounds = [(-EXP_MAX / last, f"exp(-({nc}) i) must stay below the largest double")]
+        # how far mu may move from mu0 in the sense of b before it leaves [0, COEFF_MAX]
+        room = COEFF_MAX - mu0 if b > 0 else mu0
+        if room > 0 and 0 <= mu0 + b <= COEFF_MAX:  # logarithms apart: room/|b| underflows
+            side = f"below {COEFF_MAX:g}" if b > 0 else ">= 0"
+            bounds.append(((math.log(abs(b)) - math.log(room)) / last,
+                           f"mu = {nm} + {nb} exp(-({nc}) i) must stay {side}"))  # fmt: skip
+        least, why = max(bounds)
+        if c < least:
+            raise ParameterError(
+                f"{nc} must be >= {limit_text(least, up=True)} for {grains} grains with {nb} = "
+                f"{b:g} (got {shown(c)}): {why}"
+            )
     i = np.arange(grains, dtype=np.float64)
     values = mu0 + b * np.exp(-c * i)
     low = np.flatnonzero(values < 0)

@@ -185,7 +185,8 @@ def _run_torque(args: argparse.Namespace, packing: Any) -> int:
 
     with np.errstate(over="ignore", invalid="ignore"):  # beyond the range: refused below
         res = solve_torque(packing)
-        peak = max(float(np.max(np.abs(v))) for v in (res.P, res.F, res.N, res.W))
+        # np.max, not max(): a NaN anywhere must fail the check, not be passed over
+        peak = float(np.max([np.max(np.abs(v)) for v in (res.P, res.F, res.N, res.W)]))
     if not peak <= FORCE_MAX:
         check_torque_range(packing, FLAGS)  # names the peak, solved in units of the load
         # within the range in units of the load: the solve in grams overflowed on the way
