@@ -220,6 +220,10 @@ def reproduce(
     # while this process audits and derives
     drawn = "figures" in parts
     split = audit and usable_cores() >= 2
+    if drawn:
+        # matplotlib before the workers fork (at the first submit): each would import it
+        # again, and this process needs it to write the figures anyway
+        import mumodel.numeric.figures  # noqa: F401
     with (
         staged_tree(out) as stage,
         progress_bar(len(parts), "reproduce", quiet) as progress,

@@ -352,4 +352,8 @@ def images(data: FigureData, formats: Sequence[str]) -> dict[str, bytes]:
             buffer = io.BytesIO()
             fig.savefig(buffer, format=fmt, dpi=DPI, metadata=METADATA[fmt])
             out[fmt] = buffer.getvalue()
+            # the first format's constrained layout places the axes for all of them: every
+            # format shows the same layout, and it is not computed again (a fifth of a
+            # second per format)
+            fig.set_layout_engine("none")
     return out
