@@ -45,6 +45,7 @@ from mumodel.symbolic.derivation.checks import VERIFY_SEED, exact_zero_at, ratio
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model.continuum import htilde_sym, zeta_paper, zeta_sym
+from mumodel.symbolic.model.finite_sums import written_out
 from mumodel.symbolic.model.homogeneous import eta_h, eta_sym, theta_h, vartheta_h, vartheta_sym
 from mumodel.symbolic.model.recursion import eta, theta, vartheta
 from mumodel.symbolic.parsing.safeparse import (
@@ -269,52 +270,10 @@ def _free_atoms(expr: sp.Expr) -> set[sp.Basic]:
     return {s for s in out if not (isinstance(s, sp.Symbol) and s.is_integer)}
 
 
-def _unrolled(expr: sp.Basic) -> sp.Basic:
-    """``expr`` with every sum and product whose limits are integers written out term by term.
-
-    ``Sum.doit`` and ``Product.doit`` try closed forms and query assumptions on every partial
-    result before they fall back on the terms; for a column of a given size the terms are all
-    that is wanted, and writing them out is 5 to 20 times faster.  Limits follow SymPy's (Karr's)
-    convention, as ``doit`` does: an upper limit one below the lower gives the empty sum (0) or
-    product (1), one further below gives minus the sum (the reciprocal of the product) over the
-    reversed range.  A sum or product whose limits stay symbolic is left to ``doit``.
-
-    Examples
-    --------
-    >>> from mumodel.symbolic.symbols import k
-    >>> x = sp.IndexedBase("x")
-    >>> _unrolled(sp.Sum(x[k], (k, 0, 2)) * sp.Product(x[k], (k, 3, 1)))
-    (x[0] + x[1] + x[2])/x[2]
-    """
-    if isinstance(expr, (sp.Sum, sp.Product)) and len(expr.limits) == 1:
-        ((var, lo, hi),) = expr.limits
-        lo, hi = _unrolled(lo), _unrolled(hi)
-        if lo.is_Integer and hi.is_Integer:
-            first, last = int(lo), int(hi)
-            reversed_range = last < first - 1
-            if reversed_range:
-                first, last = last + 1, first - 1
-            body = expr.function
-            rebinds = any(
-                var in {v for v, *_ in inner.limits} for inner in body.atoms(sp.Sum, sp.Product)
-            )
-            # subs leaves an inner sum's own index alone; xreplace, much faster, would not
-            put = (lambda j: body.subs(var, j)) if rebinds else (lambda j: body.xreplace({var: j}))
-            terms = [_unrolled(put(sp.Integer(j))) for j in range(first, last + 1)]
-            if isinstance(expr, sp.Sum):
-                total = sp.Add(*terms)
-                return -total if reversed_range else total
-            product = sp.Mul(*terms)
-            return 1 / product if reversed_range else product
-    if not expr.args:
-        return expr
-    return expr.func(*(_unrolled(arg) for arg in expr.args))
-
-
 def _written_out(expr: sp.Expr, size: sp.Integer) -> sp.Expr:
     """``expr`` for a column of ``size + 1`` grains (``i = size``), its sums and products
     written out."""
-    out = _unrolled(expr.subs(i, size))
+    out = written_out(expr.subs(i, size))
     return out.doit() if out.has(sp.Sum, sp.Product) else out
 
 

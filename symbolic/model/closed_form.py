@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import sympy as sp
 
+from mumodel.symbolic.model.finite_sums import peel_product, peel_sum
 from mumodel.symbolic.model.recursion import Q, eta, recursion_eta_form, transfer, vartheta
 from mumodel.symbolic.symbols import P0, g, i, k, m, n, sigma
 
@@ -25,8 +26,6 @@ __all__ = [
     "closed_P",
     "closed_Q",
     "induction_residual",
-    "peel_product",
-    "peel_sum",
     "unrolled_agreement",
 ]
 
@@ -46,18 +45,6 @@ def closed_P(idx: sp.Expr = i) -> sp.Expr:
     """The paper's eq. (4) for ``P_{i,i+1}``, with unevaluated sum and products."""
     s = sp.Sum(m[k] * T(k + 1, idx) / (eta[k] + sigma[k]), (k, 0, idx))
     return g / vartheta[idx] * s + P0 * T(0, idx) * vartheta[-1] / vartheta[idx]
-
-
-def peel_sum(expr: sp.Sum) -> sp.Expr:
-    """``Sum(f, (k, a, b)) -> Sum(f, (k, a, b - 1)) + f(b)`` (valid for ``b >= a``)."""
-    f, (var, lo, hi) = expr.function, expr.limits[0]
-    return sp.Sum(f, (var, lo, hi - 1)) + f.subs(var, hi)
-
-
-def peel_product(expr: sp.Product) -> sp.Expr:
-    """``Product(f, (n, a, b)) -> Product(f, (n, a, b - 1)) * f(b)`` (valid for ``b >= a``)."""
-    f, (var, lo, hi) = expr.function, expr.limits[0]
-    return sp.Product(f, (var, lo, hi - 1)) * f.subs(var, hi)
 
 
 def induction_residual() -> sp.Expr:

@@ -168,27 +168,6 @@ def test_a_formula_that_is_0_over_0_is_never_equal(latex: str) -> None:
         check_formula(latex, "saturation")
 
 
-@pytest.mark.parametrize("cls", [sp.Sum, sp.Product])
-def test_sums_and_products_written_out_equal_sympys_doit(cls: type) -> None:
-    """The terms written out for a given column size are what SymPy's ``doit`` gives, for
-    every order of the limits (Karr's convention for reversed ranges) and nested limits."""
-    from mumodel.symbolic.formula import _unrolled
-    from mumodel.symbolic.symbols import k, n
-
-    x = sp.IndexedBase("x")
-    for lo in range(-3, 4):
-        for hi in range(-3, 4):
-            expr = cls(x[k] + cls(x[n], (n, k, hi + 1)), (k, lo, hi))
-            written, done = _unrolled(expr), expr.doit()
-            assert not written.has(sp.Sum, sp.Product), (lo, hi)
-            point = {x[j]: sp.Rational(j + 11, 3) for j in range(-6, 6)}  # distinct, nonzero
-            assert written.xreplace(point) == done.xreplace(point), (lo, hi, written, done)
-    # an inner sum or product that binds the outer index again
-    expr = cls(k * cls(x[k], (k, 0, k)), (k, 1, 2))
-    point = {x[j]: sp.Rational(j + 11, 3) for j in range(3)}
-    assert _unrolled(expr).xreplace(point) == expr.doit().xreplace(point)
-
-
 @pytest.mark.parametrize("power", [45, 100])
 def test_a_formula_off_by_a_tiny_constant_is_different_not_undecided(power: int) -> None:
     # to 50 digits the difference looks like zero, and the exact simplification of the

@@ -22,13 +22,8 @@ from mumodel.symbolic.derivation.display import (
 from mumodel.symbolic.derivation.section import Section
 from mumodel.symbolic.derivation.steps import Definition, Step, expand_definitions
 from mumodel.symbolic.derivation.verify import require_identity, verified_step
-from mumodel.symbolic.model.closed_form import (
-    closed_P,
-    induction_residual,
-    peel_product,
-    peel_sum,
-    unrolled_agreement,
-)
+from mumodel.symbolic.model.closed_form import closed_P, induction_residual, unrolled_agreement
+from mumodel.symbolic.model.finite_sums import peel_product, peel_sum
 from mumodel.symbolic.model.recursion import (
     Q,
     eta,

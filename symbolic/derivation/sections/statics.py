@@ -26,8 +26,8 @@ from mumodel.symbolic.derivation.steps import Definition, Step
 from mumodel.symbolic.derivation.verify import verified_step
 from mumodel.symbolic.latex.nodes import OrderedProduct, OrderedSum, plain
 from mumodel.symbolic.model import statics as st
-from mumodel.symbolic.model.closed_form import peel_product, peel_sum
 from mumodel.symbolic.model.equilibrium import torques_over_radius
+from mumodel.symbolic.model.finite_sums import peel_product, peel_sum
 from mumodel.symbolic.model.recursion import linear_root, theta, vartheta
 from mumodel.symbolic.symbols import P0, N, P, alpha, alpha_s, g, i, k, m, m_s, mu, n, r, sigma
 
