@@ -11,7 +11,9 @@ the model's result (:func:`mumodel.symbolic.derivation.results`, the results ``d
    ``sympy.simplify(formula - model)`` is tried; each under a time bound (``simplify_seconds``);
 3. otherwise (or for the closed form ``P``, which contains sums and products) both sides are
    evaluated at seeded random points of the admissible domain -- exactly in rational
-   arithmetic where SymPy can decide, else at 50 digits -- and the verdict says which.
+   arithmetic where SymPy can decide, else at 50 digits -- and the verdict says which;
+4. for ``P``, whose points are columns of a few sizes, an induction on ``i`` then proves the
+   formula for every size when it can (:func:`_induction`); the verdict says whether it did.
 
 All of the work on the untrusted formula runs in a child process (``multiprocessing``, forked)
 with its address space capped, killed after ``timeout`` seconds, so neither the parser nor
@@ -39,13 +41,14 @@ import sympy as sp
 
 from mumodel.numeric.errors import ParameterError, check_int, finite_real, shown
 from mumodel.numeric.limits import RANGES, check_seed
+from mumodel.numeric.paper import equation_number
 from mumodel.numeric.pool import default_stop_signals
 from mumodel.symbolic.derivation import result
 from mumodel.symbolic.derivation.checks import VERIFY_SEED, exact_zero_at, rational_identity
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model.continuum import htilde_sym, zeta_paper, zeta_sym
-from mumodel.symbolic.model.finite_sums import written_out
+from mumodel.symbolic.model.finite_sums import normal_form, opaque, shifted_down, written_out
 from mumodel.symbolic.model.homogeneous import eta_h, eta_sym, theta_h, vartheta_h, vartheta_sym
 from mumodel.symbolic.model.recursion import eta, theta, vartheta
 from mumodel.symbolic.parsing.safeparse import (
@@ -56,13 +59,14 @@ from mumodel.symbolic.parsing.safeparse import (
     screen,
 )
 from mumodel.symbolic.parsing.tables import LAMBDA, THETA_H, homogeneous_table, indexed_table
-from mumodel.symbolic.symbols import alpha, alpha_s, d, i, m_s, mu, mu_s, mu_w, rho
+from mumodel.symbolic.symbols import P, alpha, alpha_s, d, i, m_s, mu, mu_s, mu_w, rho
 
 __all__ = ["TARGETS", "FormulaError", "FormulaVerdict", "check_formula"]
 
 TARGETS: Mapping[str, str] = {
-    "P": "closed form of the contact force P_{i,i+1} (eq. (4))",
-    "recursion": "P_{i,i+1} in terms of P_{i-1,i} (N_i eliminated from eq. (3))",
+    "P": f"closed form of the contact force P_{{i,i+1}} (eq. ({equation_number('eq3')}))",
+    "recursion": f"P_{{i,i+1}} in terms of P_{{i-1,i}} (N_i eliminated from eq. "
+    f"({equation_number('eq2')}))",
     "eta": "eta = (1 + mu tan alpha)/(tan alpha - mu)",
     "vartheta": "vartheta = sin alpha - mu cos alpha",
     "theta": "theta = cos alpha + mu sin alpha",
@@ -70,9 +74,10 @@ TARGETS: Mapping[str, str] = {
     "saturation": "saturation value of P: m g/(2 mu_w vartheta)",
     "decay": "decay of the gap to saturation per grain: (eta - mu_w)/(eta + mu_w)",
     "htilde": "effective height consistent with the discrete solution: h/(vartheta(eta + mu_w))",
-    "lambda": "the paper's lambda (eq. (6)), a length in the effective height",
+    "lambda": f"the paper's lambda (eq. ({equation_number('lambda')})), a length in the "
+    "effective height",
     "lambda_depth": "decay length in real depth: d/(zeta ln((eta+mu_w)/(eta-mu_w)))",
-    "kJ": "the paper's Janssen coefficient (eq. (9))",
+    "kJ": f"the paper's Janssen coefficient (eq. ({equation_number('kj')}))",
     "kJ_depth": "Janssen coefficient from the decay length in depth",
 }
 """Names accepted by ``--against`` and what they are."""
@@ -438,12 +443,64 @@ def _compare(
         if numeric == 0
         else (f"exact where decidable, 50 digits at {numeric} of them")
     )
+    if name == "P":
+        proof = _within(simplify_seconds, _induction, cand)
+        if proof is not None:
+            return {
+                **out,
+                "equal": True,
+                "method": "identity for every column size (induction on i)",
+                "detail": f"{proof}; and equal at {total} random points of the admissible "
+                f"domain ({how}) for columns of "
+                + ", ".join(str(int(j) + 1) for j in cases if j is not None)
+                + " grains",
+            }
+        method_note = method_note.replace(
+            "is not proven)",
+            f"is not proven: no proof by induction on i was found within {simplify_seconds:g} s)",
+        )
     return {
         **out,
         "equal": True,
         "method": f"equal at {total} random points of the admissible domain ({how}); {method_note}",
         "detail": "",
     }
+
+
+def _induction(cand: sp.Expr) -> str | None:
+    """A proof that ``cand`` (definitions substituted) is the closed form ``P_{i,i+1}`` for
+    every column, or None.
+
+    Base: for one grain (``i = 0``) ``cand`` is the model's ``P_{0,1}`` as an identity of
+    rational functions.  Step: for ``i >= 1`` ``cand`` satisfies the model's recursion
+    (``P_{i,i+1}`` from ``P_{i-1,i}``, eq. (3) with ``N_i`` eliminated, derived by
+    :mod:`mumodel.symbolic.derivation`) with ``cand(i - 1)`` in place of ``P_{i-1,i}``: the last
+    terms of its sums and products are peeled off (:func:`~.finite_sums.shifted_down`), the
+    sums and products put in one form (:func:`~.finite_sums.normal_form`) and the difference
+    shown to vanish with every remaining sum and product an independent variable
+    (:func:`~.finite_sums.opaque`, :func:`~.checks.rational_identity`).  Each rule holds for
+    any limits (Karr's convention), so the returned text is a proof wherever the
+    denominators do not vanish; None means "not shown", never "false".
+    """
+    model = _contact_definitions(result("P"))
+    base = _contact_definitions(written_out(cand.subs(i, 0)))
+    base -= _contact_definitions(written_out(model.subs(i, 0)))
+    if rational_identity(opaque(normal_form(base))[0]) is None:
+        return None
+    peeled = shifted_down(cand, i)
+    if peeled is None:
+        return None
+    previous = _contact_definitions(cand.subs(i, i - 1))
+    step = _contact_definitions(peeled - result("recursion").xreplace({P[i - 1]: previous}))
+    if rational_identity(opaque(normal_form(step))[0]) is None:
+        return None
+    return (
+        "for one grain the formula is the model's P_{0,1}, and for i >= 1 it satisfies the "
+        f"model's recursion from P_{{i-1,i}} (eq. ({equation_number('eq2')}), N_i eliminated), "
+        "both identities of "
+        "rational functions with the sums and products of the column of i grains as "
+        "independent variables"
+    )
 
 
 def _fmt(z: complex) -> str:

@@ -9,9 +9,11 @@ reciprocal).  Under it ``Sum(f, (k, a, b)) = Sum(f, (k, a, b - 1)) + f(b)`` for 
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import sympy as sp
 
-__all__ = ["peel_product", "peel_sum", "written_out"]
+__all__ = ["normal_form", "opaque", "peel_product", "peel_sum", "shifted_down", "written_out"]
 
 
 def peel_sum(expr: sp.Sum) -> sp.Expr:
@@ -69,3 +71,121 @@ def written_out(expr: sp.Basic) -> sp.Basic:
     if not expr.args:
         return expr
     return expr.func(*(written_out(arg) for arg in expr.args))
+
+
+def shifted_down(expr: sp.Expr, index: sp.Symbol) -> sp.Expr | None:
+    """``expr``, a function of ``index``, in terms of the sums and products of
+    ``expr.subs(index, index - 1)``, or None when its limits do not allow it.
+
+    Every sum or product whose upper limit is ``index + c`` (``c`` an integer) and whose lower
+    limit is free of ``index`` loses its last term, ``Sum(f, (k, a, index + c)) ->
+    Sum(f, (k, a, index - 1 + c)) + f(index + c)`` (:func:`peel_sum`, :func:`peel_product`),
+    and the same is done inside its body and its last term; a sum or product with a fixed
+    number of terms is written out (:func:`written_out`).  Any other dependence of a limit on
+    ``index`` (``2 index``, a lower limit ``index``) returns None.  What remains of ``index``
+    outside the sums and products is the new contact's (``eta_{i,i+1}``).
+
+    Examples
+    --------
+    >>> from mumodel.symbolic.symbols import i, k
+    >>> x = sp.IndexedBase("x")
+    >>> shifted_down(sp.Sum(x[k], (k, 0, i)), i)
+    x[i] + Sum(x[k], (k, 0, i - 1))
+    >>> shifted_down(sp.Sum(x[k], (k, 0, 2 * i)), i) is None
+    True
+    """
+    expr = written_out(expr)
+    if isinstance(expr, (sp.Sum, sp.Product)):
+        if len(expr.limits) != 1:
+            return None
+        ((var, lo, hi),) = expr.limits
+        if lo.has(index):
+            return None
+        body = shifted_down(expr.function, index)
+        if body is None:
+            return None
+        if not hi.has(index):
+            return expr.func(body, (var, lo, hi))
+        if not sp.expand(hi - index).is_Integer:
+            return None
+        last = shifted_down(expr.function.subs(var, hi), index)
+        if last is None:
+            return None
+        rest = expr.func(body, (var, lo, hi - 1))
+        return rest + last if isinstance(expr, sp.Sum) else rest * last
+    if not expr.args:
+        return expr
+    args = [shifted_down(arg, index) for arg in expr.args]
+    if any(arg is None for arg in args):
+        return None
+    return expr.func(*args)
+
+
+def _split(factors: sp.Expr, var: sp.Symbol) -> tuple[sp.Expr, sp.Expr]:
+    """``(free, bound)``: the factors of a product that do not contain ``var`` and those that
+    do."""
+    free: list[sp.Expr] = []
+    bound: list[sp.Expr] = []
+    for f in sp.Mul.make_args(factors):
+        (bound if f.has(var) else free).append(f)
+    return sp.Mul(*free), sp.Mul(*bound)
+
+
+def normal_form(expr: sp.Expr) -> sp.Expr:
+    """``expr`` with its sums and products in one form, so that equal ones look alike.
+
+    A sum is split over the terms of its body and a product over the factors of its body;
+    the factors free of the summation variable move out (a sum's as factors, a product's as
+    powers ``c^(b - a + 1)``), as do integer exponents of a product's factors.  These are
+    identities under Karr's convention, so ``normal_form(expr)`` always has the value of
+    ``expr``; a sum multiplied out after a peel (:func:`shifted_down`) looks, after this, like
+    the sum it came from.
+
+    Examples
+    --------
+    >>> from mumodel.symbolic.symbols import i, k
+    >>> x, c = sp.IndexedBase("x"), sp.Symbol("c")
+    >>> normal_form(sp.Sum(c * x[k] + x[k] ** 2, (k, 0, i)))
+    c*Sum(x[k], (k, 0, i)) + Sum(x[k]**2, (k, 0, i))
+    >>> normal_form(sp.Product(c / x[k], (k, 1, i)))
+    c**i/Product(x[k], (k, 1, i))
+    """
+    if not expr.args:
+        return expr
+    if not isinstance(expr, (sp.Sum, sp.Product)) or len(expr.limits) != 1:
+        return expr.func(*(normal_form(arg) for arg in expr.args))
+    ((var, lo, hi),) = expr.limits
+    body = normal_form(expr.function)
+    count = hi - lo + 1
+    if isinstance(expr, sp.Sum):
+        total = sp.Integer(0)
+        for term in sp.Add.make_args(body):
+            free, bound = _split(term, var)
+            total += free * (count if bound == 1 else sp.Sum(bound, (var, lo, hi)))
+        return total
+    product = sp.Integer(1)
+    for factor in sp.Mul.make_args(body):
+        base, exponent = factor.as_base_exp()
+        if not exponent.is_Integer:
+            base, exponent = factor, sp.Integer(1)
+        if not base.has(var):
+            product *= base ** (exponent * count)
+        else:
+            product *= sp.Product(base, (var, lo, hi)) ** exponent
+    return product
+
+
+def opaque(expr: sp.Expr) -> tuple[sp.Expr, Callable[[sp.Expr], sp.Expr]]:
+    """``expr`` with every outermost sum and product replaced by a symbol of its own (equal
+    ones by the same), and the function that puts them back.
+
+    A proof that treats the symbols as independent variables holds for the sums and
+    products too (it is stricter than one that knew what they are).
+    """
+    ops = sorted(
+        {a for a in sp.preorder_traversal(expr) if isinstance(a, (sp.Sum, sp.Product))}, key=str
+    )
+    outer = [a for a in ops if not any(a != b and b.has(a) for b in ops)]
+    names = {a: sp.Dummy(f"S{j}") for j, a in enumerate(outer)}
+    back = {v: k for k, v in names.items()}
+    return expr.xreplace(names), lambda e: e.xreplace(back)

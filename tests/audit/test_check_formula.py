@@ -89,16 +89,92 @@ def test_method_says_which() -> None:
     v = check_formula(r"\frac{m g}{2 \mu_w \vartheta}", "saturation")
     assert v.method == "identity (rational function)"
     assert v.detail == "formula - model = 0 over a common denominator"
-    p = check_formula(EQ3, "P").method
-    assert "random points" in p
-    assert "columns of 1, 2, 3, 4, 5," in p
-    assert "not proven" in p
+    p = check_formula(EQ3, "P")
+    assert p.method == "identity for every column size (induction on i)"
+    assert "columns of 1, 2, 3, 4, 5," in p.detail
 
 
 def test_p_agreeing_only_on_short_columns_is_caught() -> None:
     """A term that vanishes for 1 to 5 grains must not pass: longer columns are tested too."""
     v = check_formula(EQ3 + " + i (i-1) (i-2) (i-3) (i-4)", "P")
     assert not v.equal
+
+
+VANISHING = "".join(f" (i - {j})" for j in range(1, 16))
+"""A factor that vanishes for every column of 2 to 16 grains, so at every size tested."""
+
+
+def test_p_agreeing_on_every_tested_size_is_not_called_proven() -> None:
+    """A term that vanishes on all the sizes the points test passes them, but the induction
+    does not close on it: the answer says that equality for other sizes is not proven."""
+    v = check_formula(EQ3 + " + i" + VANISHING, "P")
+    assert v.equal
+    assert "random points" in v.method
+    assert "columns of 1, 2, 3, 4, 5," in v.method
+    assert "not proven: no proof by induction on i was found" in v.method
+
+
+EQ3_WRITTEN_OTHERWISE = [
+    # the sum over k = 1 .. i + 1
+    r"\frac{g}{\vartheta_{i,i+1}} \sum_{k=1}^{i+1} "
+    r"\frac{m_{k-1} T_{k,i}}{\eta_{k-1,k}+\sigma_{k-1}}"
+    r" + P_0 T_{0,i} \frac{\vartheta_{-1,0}}{\vartheta_{i,i+1}}",
+    # the products written out, vartheta in primitive symbols, one fraction
+    r"\frac{g \sum_{k=0}^{i} \frac{m_k}{\eta_{k,k+1}+\sigma_k} \prod_{n=k+1}^{i} "
+    r"\frac{\eta_{n-1,n}-\sigma_n}{\eta_{n,n+1}+\sigma_n} + P_0 \vartheta_{-1,0} \prod_{n=0}^{i}"
+    r"\frac{\eta_{n-1,n}-\sigma_n}{\eta_{n,n+1}+\sigma_n}}"
+    r"{\sin\alpha_{i,i+1} - \mu_{i,i+1}\cos\alpha_{i,i+1}}",
+    # the top contact's term split off the product
+    r"\frac{g}{\vartheta_{i,i+1}} \sum_{k=0}^{i} \frac{m_k T_{k+1,i}}{\eta_{k,k+1}+\sigma_k}"
+    r" + P_0 \frac{\eta_{-1,0}-\sigma_0}{\eta_{0,1}+\sigma_0} T_{1,i}"
+    r" \frac{\vartheta_{-1,0}}{\vartheta_{i,i+1}}",
+]
+
+
+@pytest.mark.parametrize("latex", EQ3_WRITTEN_OTHERWISE)
+def test_the_closed_form_written_otherwise_is_proven_for_every_column(latex: str) -> None:
+    v = check_formula(latex, "P")
+    assert v.equal
+    assert v.method == "identity for every column size (induction on i)", v.method
+
+
+def _parsed_p(latex: str) -> sp.Expr:
+    from mumodel.symbolic.formula import _contact_definitions, _table
+    from mumodel.symbolic.parsing.safeparse import parse_relation
+
+    return _contact_definitions(parse_relation(latex, _table("P")).rhs)
+
+
+def _at_size(expr: sp.Expr, size: int, seed: int) -> sp.Expr:
+    """``expr`` for a column of ``size + 1`` grains at a seeded random rational point."""
+    from mumodel.symbolic.formula import _contact_definitions, _substitute, _written_out
+
+    rng = random.Random(seed)
+    written = _contact_definitions(_written_out(expr, sp.Integer(size)))
+    values, angles = _point(written.atoms(sp.Indexed) | written.free_symbols, rng)
+    return sp.nsimplify(_substitute(written, values, angles))
+
+
+def test_the_induction_does_not_prove_a_formula_that_differs_for_longer_columns() -> None:
+    from mumodel.symbolic.derivation import result
+    from mumodel.symbolic.formula import _contact_definitions, _induction
+
+    cand = _parsed_p(EQ3 + " + i" + VANISHING)
+    assert _induction(cand) is None
+    # it does differ, for 17 grains (i = 16), evaluated directly
+    model = _contact_definitions(result("P"))
+    assert _at_size(cand - model, 16, seed=3) != 0
+
+
+def test_a_formula_the_induction_proves_agrees_on_a_long_column() -> None:
+    """Evaluated directly for 30 grains at a rational point (not a size the verdict tests)."""
+    from mumodel.symbolic.derivation import result
+    from mumodel.symbolic.formula import _contact_definitions, _induction
+
+    cand = _parsed_p(EQ3_WRITTEN_OTHERWISE[0])
+    assert _induction(cand) is not None
+    model = _contact_definitions(result("P"))
+    assert _at_size(cand - model, 29, seed=4) == 0
 
 
 def test_a_counterexample_is_a_real_difference() -> None:

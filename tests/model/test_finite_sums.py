@@ -43,3 +43,66 @@ def test_a_fixed_number_of_terms_between_symbolic_limits_is_written_out(cls: typ
                 assert written.subs(i, size).xreplace(point) == done, (a, b, size)
     # a number of terms that depends on i is left to doit
     assert written_out(cls(x[k], (k, 0, i))) == cls(x[k], (k, 0, i))
+
+
+def _values_agree(a: sp.Expr, b: sp.Expr, sizes: range) -> bool:
+    x, y = sp.IndexedBase("x"), sp.IndexedBase("y")
+    point = {x[j]: sp.Rational(j + 11, 3) for j in range(-4, 12)}
+    point.update({y[j]: sp.Rational(2 * j - 7, 5) for j in range(-4, 12)})
+    for size in sizes:
+        left = written_out(a.subs(i, size)).xreplace(point)
+        right = written_out(b.subs(i, size)).xreplace(point)
+        if sp.nsimplify(left - right) != 0:
+            return False
+    return True
+
+
+def _column_expressions() -> list[sp.Expr]:
+    """Sums and products over a column as the closed form has them, and nastier ones."""
+    x, y, c = sp.IndexedBase("x"), sp.IndexedBase("y"), sp.Symbol("c")
+    return [
+        sp.Sum(x[k] * sp.Product(y[n], (n, k + 1, i)), (k, 0, i)),
+        sp.Sum(c * x[k] / y[i] + x[k] ** 2, (k, 1, i + 1)),
+        sp.Product(c * x[n] / y[n - 1], (n, 0, i)) * sp.Sum(x[k], (k, 2, i - 1)),
+        sp.Sum(sp.Sum(x[n], (n, k, i)) * y[k], (k, 0, i)),
+    ]
+
+
+@pytest.mark.parametrize("expr", _column_expressions())
+def test_a_peeled_column_has_the_value_of_the_column(expr: sp.Expr) -> None:
+    from mumodel.symbolic.model.finite_sums import shifted_down
+
+    peeled = shifted_down(expr, i)
+    assert peeled is not None
+    assert peeled != expr
+    assert _values_agree(peeled, expr, range(0, 6))
+
+
+@pytest.mark.parametrize("expr", _column_expressions())
+def test_the_normal_form_has_the_value_of_the_expression(expr: sp.Expr) -> None:
+    from mumodel.symbolic.model.finite_sums import normal_form, shifted_down
+
+    assert _values_agree(normal_form(expr), expr, range(0, 6))
+    peeled = shifted_down(expr, i)
+    assert peeled is not None
+    assert _values_agree(normal_form(sp.expand(peeled)), expr, range(0, 6))
+
+
+def test_a_peeled_sum_matches_the_shorter_column_after_the_normal_form() -> None:
+    """What an induction step needs: Sum_{k<=i} x_k T_{k+1,i} peeled is the sum of the column
+    one shorter times y_i, plus the new term."""
+    from mumodel.symbolic.model.finite_sums import normal_form, opaque, shifted_down
+
+    x, y = sp.IndexedBase("x"), sp.IndexedBase("y")
+    expr = sp.Sum(x[k] * sp.Product(y[n], (n, k + 1, i)), (k, 0, i))
+    step = normal_form(sp.expand(shifted_down(expr, i) - (y[i] * expr.subs(i, i - 1) + x[i])))
+    assert opaque(step)[0] == 0
+
+
+def test_limits_an_induction_cannot_peel_are_refused() -> None:
+    from mumodel.symbolic.model.finite_sums import shifted_down
+
+    x = sp.IndexedBase("x")
+    assert shifted_down(sp.Sum(x[k], (k, 0, 2 * i)), i) is None
+    assert shifted_down(sp.Sum(x[k], (k, i, 2 * i)), i) is None
+    assert shifted_down(sp.Sum(x[k], (k, 0, 3)), i) == sp.Sum(x[k], (k, 0, 3)).doit()
