@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from mumodel.symbolic.model.finite_sums import peel_product, peel_sum
+from mumodel.symbolic.model.finite_sums import normal_form, opaque, shifted_down
 from mumodel.symbolic.model.recursion import Q, eta, recursion_eta_form, transfer, vartheta
 from mumodel.symbolic.symbols import P0, g, i, k, m, n, sigma
 
@@ -48,26 +48,21 @@ def closed_P(idx: sp.Expr = i) -> sp.Expr:
 
 
 def induction_residual() -> sp.Expr:
-    """``Q_i - (m_i g/(eta_i+sigma_i) + t_i Q_{i-1})`` with ``Q`` from eq. (4); simplifies to 0.
+    """``Q_i - (m_i g/(eta_i+sigma_i) + t_i Q_{i-1})`` with ``Q`` from eq. (4), over a common
+    denominator: 0.
 
     Valid for ``i >= 0``: the last term of the sum over ``k`` is peeled off (its product
     ``T_{i+1,i}`` is empty) and in the remaining terms (``k <= i-1``) the last factor ``t_i``
-    of ``T_{k+1,i}`` and of ``T_{0,i}`` is peeled off.
+    of ``T_{k+1,i}`` and of ``T_{0,i}`` is peeled off (:func:`~.finite_sums.shifted_down`);
+    with the factors free of ``k`` outside the sum (:func:`~.finite_sums.normal_form`) the
+    sums and products are those of ``Q_{i-1}`` and count as independent variables.
     """
-    qi = closed_Q(i)
-    summ = next(a for a in sp.Add.make_args(qi) if a.has(sp.Sum))
-    top = qi - summ
-    s = summ.atoms(sp.Sum).pop()
-    peeled = peel_sum(s)
-    rest, last = peeled.args if isinstance(peeled.args[0], sp.Sum) else peeled.args[::-1]
-    last = last.doit()  # empty product T_{i+1,i} = 1
-    inner = rest.function.replace(lambda e: isinstance(e, sp.Product), lambda e: peel_product(e))
-    rest = sp.factor_terms(sp.Sum(inner, rest.limits[0]))
-    top = top.replace(lambda e: isinstance(e, sp.Product), lambda e: peel_product(e))
-    qi_peeled = (summ / s) * (rest + last) + top
-    q_prev = closed_Q(i - 1)
-    residual = qi_peeled - recursion_eta_form(i).subs(Q[i - 1], q_prev)
-    return sp.simplify(sp.expand(residual))
+    peeled = shifted_down(closed_Q(i), i)
+    if peeled is None:  # pragma: no cover - the limits of eq. (4) are peeled
+        raise ValueError("the closed form's limits cannot be peeled")
+    residual = peeled - recursion_eta_form(i).subs(Q[i - 1], closed_Q(i - 1))
+    flat, back = opaque(normal_form(residual))
+    return back(sp.cancel(flat))
 
 
 def unrolled_agreement(grains: int) -> sp.Expr:

@@ -23,7 +23,7 @@ from mumodel.symbolic.derivation.section import Section
 from mumodel.symbolic.derivation.steps import Definition, Step, expand_definitions
 from mumodel.symbolic.derivation.verify import require_identity, verified_step
 from mumodel.symbolic.model.closed_form import closed_P, induction_residual, unrolled_agreement
-from mumodel.symbolic.model.finite_sums import peel_product, peel_sum
+from mumodel.symbolic.model.finite_sums import normal_form, opaque, shifted_down
 from mumodel.symbolic.model.recursion import (
     Q,
     eta,
@@ -63,9 +63,10 @@ def build_closed_form() -> Step:
     require_identity("closed-form", rhs, closed_P(i), where)
     chk = Check(
         "induction + unrolled recursion",
-        "induction step for general $i$ reduced to 0 by simplification after peeling the "
-        "last term of the sum and the last factor of the products (Eq.~\\eqref{eq:closed-"
-        "form-induction}); exact agreement with the recursion unrolled for 1 to "
+        "induction step for general $i$ reduced to 0 over a common denominator after "
+        "peeling the last term of the sum and the last factor of the products "
+        "(Eq.~\\eqref{eq:closed-form-induction}); exact agreement with the recursion "
+        "unrolled for 1 to "
         f"{UNROLLED_GRAINS} grains with distinct symbols for every contact "
         "(Eq.~\\eqref{eq:two-grains} shows two); the display with $T$ equals the proven "
         "expression identically",
@@ -115,26 +116,19 @@ def build_induction() -> Step:
     line2 = S_(head, M_(t_c[i], inner))
     line3 = S_(head, M_(t_c[i], Q[i - 1]))
     # line 1 -> line 2: peel the last term of the sum and the last factor of the products
-    first = expand_definitions(line1, where)
-    peeled = first.replace(lambda e: isinstance(e, sp.Sum), lambda e: peel_sum(e))
-    peeled = peeled.replace(  # the empty product T_{i+1,i} of the peeled term
-        lambda e: isinstance(e, sp.Product) and e.limits[0][1] == e.limits[0][2] + 1,
-        lambda e: sp.Integer(1),
-    )
-    peeled = peeled.replace(
-        lambda e: isinstance(e, sp.Product) and e.limits[0][2] == i, lambda e: peel_product(e)
-    )
-    peeled = peeled.replace(lambda e: isinstance(e, sp.Sum), lambda e: sp.factor_terms(e))
+    peeled = shifted_down(expand_definitions(line1, where), i)
     second = expand_definitions(line2, where)
-    residual = sp.simplify(sp.expand(peeled - second))
+    residual = sp.cancel(opaque(normal_form(peeled - second))[0]) if peeled is not None else None
     if residual != 0:
         raise VerificationError(
             f"step 'closed-form-induction' failed verification: peeling leaves {residual}"
         )
     peel_check = Check(
         "identity",
-        "simplify(lhs - rhs) = 0 after peeling the last term of the sum and the last "
-        "factor of each product ($i\\ge 1$)",
+        "lhs - rhs = 0 over a common denominator after peeling the last term of the sum "
+        "and the last factor of each product and moving the factors free of the summation "
+        "variable out of the sums, the sums and products then independent variables "
+        "($i\\ge 1$)",
     )
     return verified_step(
         "closed-form-induction",

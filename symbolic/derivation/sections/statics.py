@@ -27,7 +27,7 @@ from mumodel.symbolic.derivation.verify import verified_step
 from mumodel.symbolic.latex.nodes import OrderedProduct, OrderedSum, plain
 from mumodel.symbolic.model import statics as st
 from mumodel.symbolic.model.equilibrium import torques_over_radius
-from mumodel.symbolic.model.finite_sums import peel_product, peel_sum
+from mumodel.symbolic.model.finite_sums import normal_form, opaque, shifted_down
 from mumodel.symbolic.model.recursion import linear_root, theta, vartheta
 from mumodel.symbolic.symbols import P0, N, P, alpha, alpha_s, g, i, k, m, m_s, mu, n, r, sigma
 
@@ -96,16 +96,6 @@ def _cos(j: sp.Expr) -> sp.Expr:
     return sp.cos(alpha[j])
 
 
-def _peel(expr: sp.Basic) -> sp.Basic:
-    """Peel the last term/factor of every sum and product whose upper limit depends on ``i``."""
-    expr = expr.replace(
-        lambda e: isinstance(e, sp.Sum) and e.limits[0][2].has(i), lambda e: peel_sum(e)
-    )
-    return expr.replace(
-        lambda e: isinstance(e, sp.Product) and e.limits[0][2].has(i), lambda e: peel_product(e)
-    )
-
-
 def _plain(expr: sp.Basic) -> sp.Basic:
     return plain(expr)
 
@@ -114,9 +104,7 @@ def _column_check(closed: sp.Expr, term: sp.Expr, what: str) -> Check:
     """``closed(i) = sum_{k=0}^{i} term(k)``: base case, induction step and written out."""
     closed, term = _plain(closed), _plain(term)
     base = sp.simplify(closed.xreplace({i: 0}).doit() - term.xreplace({k: 0}))
-    step = sp.simplify(
-        sp.expand(_peel(closed) - closed.xreplace({i: i - 1}) - term.xreplace({k: i}))
-    )
+    step = _induction_step(closed, closed.xreplace({i: i - 1}) + term.xreplace({k: i}))
     if base != 0 or step != 0:
         raise VerificationError(f"{what}: induction fails (base {base}, step {step})")
     for top in range(UNROLLED):
@@ -495,19 +483,20 @@ def _scalar_closed(idx: sp.Expr) -> sp.Expr:
     )
 
 
+def _induction_step(closed: sp.Expr, recursion: sp.Expr) -> sp.Expr:
+    """``closed(i) - recursion`` with the last terms of the sums and products of
+    ``closed(i)`` peeled off, over a common denominator with the sums and products as
+    independent variables (0 proves the step)."""
+    peeled = shifted_down(closed, i)
+    if peeled is None:  # pragma: no cover - the limits of these closed forms are peeled
+        raise VerificationError(f"the limits of {closed} cannot be peeled")
+    flat, back = opaque(normal_form(peeled - recursion))
+    return back(sp.cancel(flat))
+
+
 def _scalar_induction() -> sp.Expr:
     """``closed(i) - (tau_i closed(i-1) + u_i)`` after peeling (as for the paper's Eq. 4)."""
-    s = _scalar_closed(i).atoms(sp.Sum).pop()
-    peeled = peel_sum(s)
-    rest, last = peeled.args if isinstance(peeled.args[0], sp.Sum) else peeled.args[::-1]
-    last = last.doit()  # empty product
-    inner = rest.function.replace(lambda e: isinstance(e, sp.Product), lambda e: peel_product(e))
-    rest = sp.factor_terms(sp.Sum(inner, rest.limits[0]))
-    top = (P0 * sp.Product(t_r[n], (n, 0, i))).replace(
-        lambda e: isinstance(e, sp.Product), lambda e: peel_product(e)
-    )
-    residual = rest + last + top - (t_r[i] * _scalar_closed(i - 1) + u_r[i])
-    return sp.simplify(sp.expand(residual))
+    return _induction_step(_scalar_closed(i), t_r[i] * _scalar_closed(i - 1) + u_r[i])
 
 
 def _scalar(make: StepMaker) -> Step:
