@@ -32,7 +32,7 @@ from mumodel.numeric.errors import DataError, shown
 from mumodel.numeric.io import write_csv
 from mumodel.numeric.limits import FORCE_MAX
 from mumodel.numeric.network.packing import Network
-from mumodel.numeric.network.plain import read_cell, read_id, read_rows
+from mumodel.numeric.network.plain import optional_file, read_cell, read_id, read_rows
 
 __all__ = ["ENGINE_FORCES", "engine_forces", "write_engine_forces"]
 
@@ -69,8 +69,8 @@ def engine_forces(folder: str | os.PathLike[str], net: Network) -> NDArray[np.fl
         force in tension or beyond :data:`~mumodel.numeric.limits.FORCE_MAX`), or a contact
         of ``net`` has no row.
     """
-    path = Path(folder) / ENGINE_FORCES
-    if not path.is_file():
+    path = optional_file(Path(folder) / ENGINE_FORCES)
+    if path is None:
         return None
     found: dict[tuple[int, int], tuple[float, float]] = {}
     for row, r in read_rows(path, ("i", "j", "N", "T")):
@@ -88,9 +88,15 @@ def engine_forces(folder: str | os.PathLike[str], net: Network) -> NDArray[np.fl
             raise DataError(f"{at}: contact {key[0]},{key[1]} is given twice")
         found[key] = (normal, tangential)
     x = np.zeros(2 * net.contacts)
-    for k in range(net.contacts):
-        key = _key(net, k)
+    keys = [_key(net, k) for k in range(net.contacts)]
+    for k, key in enumerate(keys):
         if key not in found:
             raise DataError(f"{path.name}: no row for contact {key[0]},{key[1]}")
         x[k], x[net.contacts + k] = found[key]
+    known = set(keys)
+    extra = [key for key in found if key not in known]  # in the file's order
+    if extra:
+        a, b = extra[0]
+        hint = f" (the packing lists it as {b},{a})" if (b, a) in known else ""
+        raise DataError(f"{path.name}: {a},{b} is not a contact of the packing{hint}")
     return x

@@ -43,14 +43,17 @@ from pathlib import Path
 import numpy as np
 
 from mumodel.numeric.errors import DataError, shown
+from mumodel.numeric.limits import NETWORK_LENGTH_MAX
 from mumodel.numeric.network.packing import MU_DEFAULT
 from mumodel.numeric.network.plain import (
     GAP_DEFAULT,
     Packing2D,
     assemble,
+    check_disk,
     check_options,
     disk_mass,
     find_contacts,
+    optional_file,
     read_boundaries,
     read_cell,
     read_id,
@@ -131,8 +134,7 @@ def read_lammps(
         if aid in ids:
             raise DataError(f"{where}: id {aid} is given twice")
         x, y, r = (read_cell(where, c, cells[at[c]]) for c in ("x", "y", "radius"))
-        if r <= 0:
-            raise DataError(f"{where}: radius must be > 0 (got {shown(r)})")
+        check_disk(where, x, y, r, "radius")
         m = (
             read_cell(where, "mass", cells[at["mass"]])
             if "mass" in at
@@ -140,6 +142,9 @@ def read_lammps(
         )
         if "z" in at:
             zs.append(read_cell(where, "z", cells[at["z"]]))
+            if not abs(zs[-1]) <= NETWORK_LENGTH_MAX:
+                raise DataError(f"{where}: z must be at most {NETWORK_LENGTH_MAX:g} in absolute "
+                                f"value (got {shown(zs[-1])})")  # fmt: skip
         ids[aid] = len(grains)
         grains.append((x, y, r, m))
     if not grains:
@@ -149,7 +154,7 @@ def read_lammps(
     if zs and float(np.ptp(zs)) > PLANAR * size:
         raise DataError(f"{ap.name}: the packing is not planar (z spreads by {np.ptp(zs):.3g})")
     walls = [p for p in find_contacts(g[:, :2], g[:, 2], bounds, gap) if p[1] < 0]
-    if pp.is_file():
+    if optional_file(pp) is not None:
         _, prow, pair_step = _last_section(pp, "ENTRIES")
         if None not in (step, pair_step) and step != pair_step:
             raise DataError(f"{pp.name}: its last snapshot is timestep {pair_step}, "
@@ -205,8 +210,9 @@ def read_pegs2(
         x, y, r = (read_cell(where, c, t) for c, t in zip("xyr", cells[2:5], strict=True))
         if f != want:
             continue
-        if pid in ids or r <= 0:
-            raise DataError(f"{where}: id {pid} repeated or radius <= 0")
+        if pid in ids:
+            raise DataError(f"{where}: id {pid} is given twice in frame {want}")
+        check_disk(where, x, y, r)
         ids[pid] = len(grains)
         grains.append((x, -y, r, disk_mass(where, density, r)))  # image y points down
     if not grains:

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import DataError, shown
+from mumodel.numeric.errors import DataError, given, shown
 from mumodel.numeric.limits import FORCE_MAX, NETWORK_LENGTH_MAX, NETWORK_MASS_MIN, RANGES
 from mumodel.numeric.paper import ENVELOPE
 
@@ -67,16 +67,21 @@ class Boundary:
     name: str = ""
 
     def __post_init__(self) -> None:
+        name: object = self.name  # (from Python, anything)
+        if not (isinstance(name, str) and name.isprintable()):
+            raise DataError(
+                f"a boundary's name must be printable text on one line (got {given(self.name)})"
+            )
         nx, ny = (float(v) for v in self.normal)
         norm = math.hypot(nx, ny)
         if not (math.isfinite(norm) and norm > 0):
             raise DataError(f"boundary {self.name or '?'}: the normal must be a nonzero vector")
         object.__setattr__(self, "normal", (nx / norm, ny / norm))
         object.__setattr__(self, "point", tuple(float(v) for v in self.point))
-        if max(abs(v) for v in self.point) > NETWORK_LENGTH_MAX:
+        if not max(abs(v) for v in self.point) <= NETWORK_LENGTH_MAX:  # (NaN too)
             raise DataError(
-                f"boundary {self.name or '?'}: the point must lie within {NETWORK_LENGTH_MAX:g} "
-                "of the origin in each coordinate"
+                f"boundary {self.name or '?'}: the point must be finite and lie within "
+                f"{NETWORK_LENGTH_MAX:g} of the origin in each coordinate"
             )
         mu = RANGES["network"]["mu"]  # the range of --mu
         if mu.first_outside(np.array([self.mu], dtype=np.float64)) is not None:

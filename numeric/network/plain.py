@@ -51,7 +51,7 @@ from scipy.spatial import cKDTree
 
 from mumodel.numeric.errors import DataError, shown
 from mumodel.numeric.io import write_csv
-from mumodel.numeric.limits import FORCE_MAX, NETWORK_MASS_MIN, RANGES
+from mumodel.numeric.limits import FORCE_MAX, NETWORK_LENGTH_MAX, NETWORK_MASS_MIN, RANGES
 from mumodel.numeric.network.packing import MU_DEFAULT, Boundary, Network
 from mumodel.numeric.number_rule import NumberRuleError, read_number
 
@@ -61,9 +61,11 @@ __all__ = [
     "OVERLAP_MAX",
     "PLAIN_FILES",
     "Packing2D",
+    "check_disk",
     "check_options",
     "disk_mass",
     "find_contacts",
+    "optional_file",
     "read_cell",
     "read_csv_files",
     "read_id",
@@ -172,16 +174,43 @@ def check_options(mu: float, density: float, gap: float) -> None:
         table[name].check(name, value)
 
 
+def check_disk(where: str, x: float, y: float, r: float, radius: str = "r") -> None:
+    """Refuse a disk whose radius (the column ``radius``) is not > 0, or whose ``x``, ``y``
+    or radius exceed :data:`~mumodel.numeric.limits.NETWORK_LENGTH_MAX` in absolute value:
+    checked as each row is read, before a distance or an area of them can overflow."""
+    if not r > 0:
+        raise DataError(f"{where}: {radius} must be > 0 (got {shown(r)})")
+    if not max(abs(x), abs(y), r) <= NETWORK_LENGTH_MAX:
+        raise DataError(
+            f"{where}: x, y and {radius} must be at most {NETWORK_LENGTH_MAX:g} in absolute "
+            f"value (got x = {shown(x)}, y = {shown(y)}, {radius} = {shown(r)})"
+        )
+
+
 def disk_mass(where: str, density: float, r: float) -> float:
-    """``density`` times the area of a disk of radius ``r``: a grain's mass where the file
-    gives none, refused naming ``density`` outside the masses a packing takes."""
+    """``density`` times the area of a disk of radius ``r`` (at most
+    :data:`~mumodel.numeric.limits.NETWORK_LENGTH_MAX`, :func:`check_disk`): a grain's mass
+    where the file gives none, refused naming ``density`` outside the masses a packing
+    takes."""
     m = density * math.pi * r**2
     if not NETWORK_MASS_MIN <= m <= FORCE_MAX:
+        got = f"{shown(m)} g" if math.isfinite(m) else f"more than {FORCE_MAX:g} g"
         raise DataError(
-            f"{where}: density times the disk's area, {shown(m)} g, lies outside "
+            f"{where}: density times the disk's area, {got}, lies outside "
             f"[{NETWORK_MASS_MIN:g}, {FORCE_MAX:g}] g: give a mass or change density"
         )
     return m
+
+
+def optional_file(path: Path) -> Path | None:
+    """``path`` when it is a file, None when nothing is there; a folder or a broken link of
+    that name is refused (a contact list the user meant to give is never silently
+    replaced)."""
+    if path.is_file():
+        return path
+    if path.exists() or path.is_symlink():
+        raise DataError(f"{path.parent}: {path.name} is not a file (a folder or a broken link)")
+    return None
 
 
 def find_contacts(
@@ -341,9 +370,8 @@ def read_plain(
     root = Path(folder)
     if not root.is_dir():
         raise DataError(f"{root}: not a folder of grains.csv, boundaries.csv[, contacts.csv]")
-    cp = root / "contacts.csv"
     return read_csv_files(root / "grains.csv", root / "boundaries.csv",
-                          cp if cp.is_file() else None, mu, density, gap)  # fmt: skip
+                          optional_file(root / "contacts.csv"), mu, density, gap)  # fmt: skip
 
 
 def read_csv_files(
@@ -376,8 +404,7 @@ def read_csv_files(
         if gid < 0 or gid in ids:
             raise DataError(f"{at}: id must be a new integer >= 0 (got {gid})")
         x, y, rad = (read_cell(at, c, r[c]) for c in ("x", "y", "r"))
-        if rad <= 0:
-            raise DataError(f"{at}: r must be > 0 (got {shown(rad)})")
+        check_disk(at, x, y, rad)
         m = read_cell(at, "mass", r["mass"]) if r.get("mass") else disk_mass(at, density, rad)
         if not NETWORK_MASS_MIN <= m <= FORCE_MAX:
             raise DataError(

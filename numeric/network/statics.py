@@ -36,6 +36,7 @@ Examples
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -189,9 +190,11 @@ def network_system(
     weight = float(net.mass.sum())
     pistons = net.load() - weight
     if not weight + pistons <= ENVELOPE_LOAD_MAX:
+        total = weight + pistons
+        got = f"{total:.3g} g" if math.isfinite(total) else "a sum beyond the largest float"
         raise DataError(
             f"the grains' weight and the pistons' loads must add up to at most "
-            f"{ENVELOPE_LOAD_MAX:g} g (got {weight + pistons:.3g} g)"
+            f"{ENVELOPE_LOAD_MAX:g} g (got {got})"
         )
     if weight < ENVELOPE_LOAD_RATIO_MIN * pistons:
         raise DataError(

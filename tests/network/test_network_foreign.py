@@ -86,6 +86,27 @@ def test_a_packing_that_is_not_planar_is_refused(tmp_path: Path) -> None:
         read_lammps(_lammps(tmp_path / "lmp", False, z=0.5))
 
 
+@pytest.mark.parametrize(
+    ("z", "x", "needle"),
+    [
+        (1e308, -1.2, "line 24: z must be at most 1e+100 in absolute value (got 1e+308)"),
+        (0.0, 1e200, "line 22: x, y and radius must be at most 1e+100 in absolute value"),
+    ],
+)
+def test_coordinates_beyond_the_length_cap_name_their_line(
+    tmp_path: Path, z: float, x: float, needle: str
+) -> None:
+    """Far beyond it the spread of z and the contact search overflowed: a warning, inf in
+    the message, a traceback from SciPy."""
+    d = _lammps(tmp_path / "lmp", False, z=z)
+    text = (d / "atoms.dump").read_text(encoding="utf-8")
+    (d / "atoms.dump").write_text(text.replace("\n10 1 -1.2 ", f"\n10 1 {x!r} "), "utf-8")
+    with pytest.raises(DataError) as info:
+        read_lammps(d)
+    assert needle in str(info.value)
+    assert "inf" not in str(info.value)
+
+
 def test_an_unknown_atom_in_the_pairs_names_the_line(tmp_path: Path) -> None:
     d = _lammps(tmp_path / "lmp", True)
     (d / "pairs.dump").write_text("ITEM: ENTRIES c_p[1] c_p[2]\n12 99\n", encoding="utf-8")

@@ -12,6 +12,7 @@ from mumodel.numeric.envelope import StaticProblem
 from mumodel.numeric.errors import DataError
 from mumodel.numeric.network.engine_forces import engine_forces, write_engine_forces
 from mumodel.numeric.network.plain import read_plain, write_plain
+from mumodel.numeric.network.statics import network_system
 from mumodel.numeric.network.zigzag import zigzag_network
 
 _BOUNDS = "id,x,y,nx,ny,mu,load,name\n-1,0,0,0,1,0.5,,floor\n-2,-2.2,0,1,0,0,,left\n" \
@@ -110,8 +111,11 @@ def test_a_spreadsheets_byte_order_mark_and_ids_written_as_decimals_are_read(
             "field larger than field limit",
             id="a cell beyond the csv field limit",
         ),
-        # squared distances would overflow (a traceback from the contact search)
-        ("id,x,y,r\n0,1e300,1,1\n", None, "grain 0: x, y and r must be finite and at most 1e+100"),
+        # squared distances would overflow (a traceback from the contact search), and so
+        # would the area of a disk without a mass: refused as the row is read
+        ("id,x,y,r\n0,1e300,1,1\n", None, "grains.csv row 2: x, y and r must be at most 1e+100"),
+        ("id,x,y,r\n0,1e160,1,1\n1,3,1,1\n", None, "row 2: x, y and r must be at most 1e+100"),
+        ("id,x,y,r\n0,1,1,1e160\n1,3,1,1\n", None, "row 2: x, y and r must be at most 1e+100"),
         (
             "id,x,y,r\n0,0,1,1\n1,2,1,1\n",
             "i,j,mu\n0,1,1e300\n0,-1,0.5\n1,-1,0.5\n",
@@ -142,6 +146,63 @@ def test_a_density_that_gives_a_mass_out_of_range_is_named(tmp_path: Path, densi
     with pytest.raises(DataError, match=r"grains.csv row 2: density times the disk's area") as info:
         read_plain(_write(tmp_path / "d", "id,x,y,r\n0,-1.2,1,1\n1,1.2,1,1\n"), density=density)
     assert str(info.value).endswith("give a mass or change density")
+
+
+def test_a_density_whose_mass_overflows_says_so_without_inf(tmp_path: Path) -> None:
+    d = _write(tmp_path / "d", "id,x,y,r\n0,-1.2,1,1e60\n1,1.2,1,1\n")
+    with pytest.raises(DataError) as info:
+        read_plain(d, density=1e200)
+    assert "density times the disk's area, more than 1e+300 g" in str(info.value)
+    assert "inf" not in str(info.value)
+
+
+def test_pistons_whose_loads_overflow_together_are_refused_without_inf(tmp_path: Path) -> None:
+    bounds = _BOUNDS.replace("0,,left", "0,1e308,left").replace("0,,right", "0,1e308,right")
+    net = read_plain(_write(tmp_path / "p", "id,x,y,r\n0,-1.2,1,1\n1,1.2,1,1\n", bounds))
+    with pytest.raises(DataError) as info:
+        network_system(net.network)
+    assert "got a sum beyond the largest float" in str(info.value)
+    assert "inf" not in str(info.value)
+
+
+def test_a_boundary_name_on_two_lines_is_refused(tmp_path: Path) -> None:
+    """A name goes into one-line messages and tables: a line break in it would split them."""
+    bounds = _BOUNDS.replace(",,floor", ',,"fl\noor"')
+    with pytest.raises(DataError) as info:
+        read_plain(_write(tmp_path / "n", "id,x,y,r\n0,-1.2,1,1\n1,1.2,1,1\n", bounds))
+    assert str(info.value) == (
+        "boundaries.csv row 3: a boundary's name must be printable text on one line "
+        "(got 'fl\\noor')"
+    )
+
+
+@pytest.mark.parametrize("kind", ["broken link", "folder"])
+def test_a_contacts_file_that_is_not_a_file_is_refused_not_replaced_by_the_geometry(
+    tmp_path: Path, kind: str
+) -> None:
+    d = _write(tmp_path / "c", "id,x,y,r\n0,-1.2,1,1\n1,1.2,1,1\n")
+    if kind == "folder":
+        (d / "contacts.csv").mkdir()
+    else:
+        (d / "contacts.csv").symlink_to(d / "my_contacts.csv")  # a typo: nothing there
+    with pytest.raises(DataError, match=r"contacts\.csv is not a file \(a folder or a broken"):
+        read_plain(d)
+
+
+def test_engine_forces_of_contacts_the_packing_does_not_have_are_refused(
+    tmp_path: Path,
+) -> None:
+    d = _write(tmp_path / "e", "id,x,y,r,mass\n0,-1,1,1,1\n1,1,1,1,1\n")
+    rows = "i,j,N,T\n0,1,0,0\n0,-1,1,0\n1,-1,1,0\n"
+    net = read_plain(d).network
+    (d / "engine_forces.csv").write_text(rows, "utf-8")
+    assert engine_forces(d, net) is not None
+    (d / "engine_forces.csv").write_text(rows + "99,98,1,1\n", "utf-8")
+    with pytest.raises(DataError, match=r"99,98 is not a contact of the packing$"):
+        engine_forces(d, net)
+    (d / "engine_forces.csv").write_text(rows + "1,0,1,0\n", "utf-8")  # the pair reversed
+    with pytest.raises(DataError, match=r"1,0 is not a contact .*lists it as 0,1\)$"):
+        engine_forces(d, net)
 
 
 def test_engine_forces_are_matched_to_boundaries_by_their_ids(tmp_path: Path) -> None:
