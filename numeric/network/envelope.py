@@ -84,6 +84,17 @@ def _normals(net: Network, contacts: int | NDArray[np.intp], name: str) -> Quant
     return Quantity(name, cost)
 
 
+def _bounds_of(sys_: NetworkSystem, cost: Array) -> tuple[float, float]:
+    """The range of ``cost @ x`` that the bounds on ``x`` alone allow (the balances only
+    narrow it): ``[0, inf)`` for a sum of normal forces."""
+    c = np.zeros(sys_.size)
+    c[: cost.size] = cost
+    on = c != 0
+    low = np.where(c > 0, sys_.lower, sys_.upper)[on] * c[on]  # finite or -inf
+    high = np.where(c > 0, sys_.upper, sys_.lower)[on] * c[on]  # finite or +inf
+    return float(low.sum()), float(high.sum())
+
+
 def contact_normal(net: Network, k: int) -> Quantity:
     """The normal force of contact ``k``."""
     return _normals(net, k, f"N {net.contact_name(k)}")
@@ -414,7 +425,9 @@ def _sweep(
                 )
             x = model.forces(y)
             worst = max(worst, model.check(x))
-            value = float(y[col]) * scale + 0.0  # + 0.0: a zero is shown as 0, not -0
+            # an optimum rounded past the range the bounds on the forces allow (a normal
+            # force of -3e-9) is put back on it; + 0.0: a zero is shown as 0, not -0
+            value = float(np.clip(float(y[col]) * scale, *_bounds_of(sys_, q.cost))) + 0.0
             forces = x * scale
             if sense > 0:
                 lo.append(value)

@@ -177,3 +177,15 @@ def test_the_kinetic_energy_is_half_m_v_squared() -> None:
     # units of m g d (g = d = 1)
     poured = pour(PourSpec(grains=1, width=2, max_steps=1))
     assert poured.kinetic_energy == pytest.approx(0.5 * DT**2, rel=1e-9)
+
+
+def test_no_minimum_normal_force_is_negative() -> None:
+    """A normal force is >= 0 by its bounds; HiGHS's optimum may round a few 1e-9 below 0
+    (this packing gave -2.8e-9 at one wall contact): the envelope puts it back on 0."""
+    from mumodel.numeric.network.envelope import contact_normal
+
+    net = pour(PourSpec(grains=30, width=6.0, seed=1)).network
+    env = network_envelope(
+        network_system(net), [contact_normal(net, k) for k in range(net.contacts)]
+    )
+    assert float(env.lower.min()) >= 0.0
