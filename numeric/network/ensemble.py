@@ -41,7 +41,7 @@ from numpy.typing import NDArray
 
 from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.limits import PARAMETERS
-from mumodel.numeric.network.envelope import floor_boundary
+from mumodel.numeric.network.envelope import floor_boundary, unheld
 from mumodel.numeric.network.statics import NetworkSystem, idle_piston
 from mumodel.numeric.sampling.diagnostics import Summary, summarise
 from mumodel.numeric.sampling.polytope import Chart, Polytope, capped_chart
@@ -93,13 +93,12 @@ def network_polytope(
     ParameterError
         Unbounded without a cap, or a cap that is not a finite number > 0.
     """
-    idle = idle_piston(sys_.network)
-    if idle:
-        raise InadmissibleError(
-            f"no admissible force configuration holds the packing under its load: {idle}"
-        )
+    if idle_piston(sys_.network):
+        raise InadmissibleError(unheld(sys_))
     load = _load(sys_)
-    poly, ch, bounded = capped_chart(lambda cap: _polytope(sys_, cap)[0], force_cap, load, names)
+    poly, ch, bounded = capped_chart(
+        lambda cap: _polytope(sys_, cap)[0], force_cap, load, names, empty=lambda: unheld(sys_)
+    )
     return NetworkPolytope(sys_, poly, ch, load, force_cap, bounded)
 
 

@@ -215,6 +215,18 @@ def _has_ray(sys_: NetworkSystem, cost: Array) -> bool:
     return check(np.asarray(res.x, dtype=np.float64)) <= TOLERANCE
 
 
+def unheld(sys_: NetworkSystem) -> str:
+    """Why no admissible force configuration holds the packing of ``sys_``: an idle piston,
+    else the first grain from the top that its own contacts cannot balance, else no reason
+    (the message of an envelope or a sample of an empty admissible set)."""
+    net = sys_.network
+    why = idle_piston(net)
+    if why is None and (g := _first_unheld(net, sys_.torque, sys_.rolling)) is not None:
+        why = f"grain {int(net.ids[g])} cannot be held by its contacts"
+    where = "" if why is None else f": {why}"
+    return f"no admissible force configuration holds the packing under its load{where}"
+
+
 def _first_unheld(net: Network, torque: bool, rolling: Array | None) -> int | None:
     """The first grain, from the top, whose own contacts cannot balance it (forces on its
     contacts free in their cones, the other bodies ignored), or None."""
@@ -416,13 +428,7 @@ def _sweep(
             what = f"{'min' if sense > 0 else 'max'} of {q.name}"
             status, y, _ = extreme(lp, col, sense, capped, settle, what)
             if status == "infeasible":
-                why = idle_piston(net)
-                if why is None and (g := _first_unheld(net, sys_.torque, sys_.rolling)) is not None:
-                    why = f"grain {int(net.ids[g])} cannot be held by its contacts"
-                where = "" if why is None else f": {why}"
-                raise InadmissibleError(
-                    f"no admissible force configuration holds the packing under its load{where}"
-                )
+                raise InadmissibleError(unheld(sys_))
             x = model.forces(y)
             worst = max(worst, model.check(x))
             # an optimum rounded past the range the bounds on the forces allow (a normal

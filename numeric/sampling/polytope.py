@@ -215,6 +215,16 @@ def _implicit(g: Array, h: Array) -> NDArray[np.intp]:
     return np.asarray(tight, dtype=np.intp)
 
 
+def _nonempty(g: Array, h: Array) -> None:
+    """Raise :class:`InadmissibleError` when no point has ``g z <= h``."""
+    res = linprog(np.zeros(g.shape[1]), A_ub=g, b_ub=h, bounds=[(None, None)] * g.shape[1],
+                  method="highs")  # fmt: skip
+    if res.status == 2:
+        raise InadmissibleError("no admissible configuration: the polytope is empty")
+    if res.status != 0:
+        raise InternalError(f"internal error: feasibility of the polytope: {res.message}")
+
+
 def chart(p: Polytope) -> Chart:
     """The polytope in the coordinates of its affine hull (see the module docstring).
 
@@ -235,6 +245,7 @@ def chart(p: Polytope) -> Chart:
         g, h, kept = _reduce(a, b, origin, basis)
         ray = recession_ray(g)
         if ray is not None:
+            _nonempty(g, h)  # an empty set has rays too: it is reported as empty
             x = basis @ ray
             j = int(np.argmax(np.abs(x)))
             raise UnboundedError(f"the polytope is unbounded (coordinate {j} grows along a ray)")
@@ -264,10 +275,12 @@ def capped_chart(
     force_cap: float | None,
     load: float,
     names: Mapping[str, str] = PARAMETERS,
+    empty: Callable[[], str] | None = None,
 ) -> tuple[Polytope, Chart, bool]:
     """``(polytope, chart, bounded)`` of the admissible forces: ``make(None)`` when it is
     bounded and no cap is given, else ``make(force_cap)`` (every force at most the cap, g).
-    The messages call the cap ``names["force_cap"]``.
+    The messages call the cap ``names["force_cap"]``; ``empty()`` says why there is no
+    admissible configuration (the chart's own words when None).
 
     Raises
     ------
@@ -292,6 +305,8 @@ def capped_chart(
     try:
         ch = chart(poly)
         bounded = True
+    except InadmissibleError as exc:
+        raise InadmissibleError(str(exc) if empty is None else empty()) from None
     except UnboundedError:
         if force_cap is None:
             raise ParameterError(

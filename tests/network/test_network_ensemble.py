@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from mumodel.numeric.envelope import StaticProblem
+from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.network.ensemble import network_polytope, sample_network
 from mumodel.numeric.network.envelope import boundary_load, floor_boundary, network_envelope
 from mumodel.numeric.network.packing import Boundary, Network
@@ -74,3 +76,23 @@ def test_the_ensemble_does_not_depend_on_the_unit_of_mass() -> None:
         assert run.names == ("floor load",)
         assert run.fixed == ()
         np.testing.assert_allclose(run.draws / mass, one.draws, rtol=1e-9, atol=1e-12)
+
+
+@pytest.mark.parametrize("cap", [None, 100.0])
+def test_a_packing_nothing_can_hold_is_inadmissible_not_unbounded(cap: float | None) -> None:
+    """Two grains between frictionless walls, off the floor: no force configuration holds
+    them. The empty set's cones admit rays, which the sampler took for an unbounded set
+    (and asked for a cap that no value could satisfy)."""
+    walls = (
+        Boundary((0.0, 0.0), (0.0, 1.0), 0.0, name="floor"),
+        Boundary((0.0, 0.0), (1.0, 0.0), 0.0, name="left"),
+        Boundary((4.0, 0.0), (-1.0, 0.0), 0.0, name="right"),
+    )
+    net = Network(
+        np.array([[1.0, 5.0], [3.0, 5.0]]), np.ones(2), np.ones(2), walls,
+        np.array([[0, 1], [0, -2], [1, -3]]), np.zeros(3), np.zeros(3, dtype=np.intp),
+    )  # fmt: skip
+    with pytest.raises(InadmissibleError, match="no admissible force configuration holds"):
+        network_polytope(network_system(net), force_cap=cap)
+    with pytest.raises(InadmissibleError, match="no admissible force configuration holds"):
+        network_envelope(network_system(net), [boundary_load(net, 1)])
