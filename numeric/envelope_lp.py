@@ -290,11 +290,14 @@ class Programmes(Checker):
             int(cols.size), cols, lower.astype(np.float64), np.asarray(upper, dtype=np.float64)
         )
 
-    def solve(self, column: int, sense: float) -> Solution:
-        """Minimise ``sense * x[column]`` (``sense`` 1 for the minimum, -1 for the maximum)."""
+    def solve(self, column: int, sense: float, what: str | None = None) -> Solution:
+        """Minimise ``sense * x[column]`` (``sense`` 1 for the minimum, -1 for the maximum);
+        ``what`` names the programme in an error (by default the unknown's index)."""
         cost = np.zeros(self.size)
         cost[column] = sense
-        return self.solve_cost(cost, f"{'min' if sense > 0 else 'max'} of unknown {column}")
+        if what is None:
+            what = f"{'min' if sense > 0 else 'max'} of unknown {column}"
+        return self.solve_cost(cost, what)
 
     def solve_cost(self, cost: Array, what: str) -> Solution:
         """Minimise ``cost @ x``; ``what`` names the programme in an error."""
@@ -409,7 +412,7 @@ def extreme(
     ``settle @ x``: if that moves every capped unknown off its cap, the optimum is the
     uncapped one.
     """
-    sol = lp.solve(column, sense)
+    sol = lp.solve(column, sense, what)
     beyond = "at_most" if sense > 0 else "at_least"
     if sol.status == "infeasible":
         return "infeasible", sol.x, 0.0
@@ -447,7 +450,7 @@ def extreme(
         return beyond, x, sol.violation
     lp.set_upper(capped, caps / 2)
     try:
-        again = lp.solve(column, sense)
+        again = lp.solve(column, sense, f"{what}, caps halved")
     except SolverFailureError:  # no answer to the question: the cap may bind, as said
         return beyond, x, sol.violation
     finally:

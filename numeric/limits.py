@@ -67,6 +67,7 @@ __all__ = [
     "FORCE_MAX",
     "KJ_POINTS_MAX",
     "KJ_RATIO_MIN",
+    "NETWORK_MASS_RATIO_MAX",
     "PACK_GRAINS_MAX",
     "PACK_LOAD_MAX",
     "PACK_LOAD_MIN",
@@ -161,6 +162,13 @@ ENVELOPE_LOAD_RATIO_MIN = 1e-12
 """Smallest weight of the grains, as a fraction of the overweight, the envelope accepts: HiGHS
 fails to resolve columns whose grains weigh 1e-22 of the overweight (80.8 g on grains of
 1e-20 g; measured), and the programmes keep forces to 1e-9 of the column's load."""
+
+NETWORK_MASS_RATIO_MAX = 1e6
+"""Largest ratio of the heaviest grain's mass to the lightest's in a packing the network
+commands take: HiGHS failed to resolve the contact envelopes of 30 poured grains whose masses
+span 1e8 (a programme ended ``unknown``, another 1.4e-8 off its balances; measured with
+seeds 1 to 4); 1e6 was resolved for every seed (disks whose radii differ by a factor 30
+have masses 900 apart)."""
 
 ENVELOPE_COEFF_MAX = 100.0
 """Largest friction bound and rolling resistance of ``mumodel envelope``.  The linear

@@ -45,10 +45,11 @@ from numpy.typing import NDArray
 from scipy.sparse import coo_matrix, csr_matrix
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import DataError, ParameterError, given, real_array
+from mumodel.numeric.errors import DataError, ParameterError, given, real_array, shown
 from mumodel.numeric.limits import (
     ENVELOPE_LOAD_MAX,
     ENVELOPE_LOAD_RATIO_MIN,
+    NETWORK_MASS_RATIO_MAX,
     RANGES,
     check_flag,
 )
@@ -187,6 +188,14 @@ def network_system(
     ParameterError
         ``rolling`` without ``torque``, or outside ``[0, COEFF_MAX]``.
     """
+    light, heavy = int(np.argmin(net.mass)), int(np.argmax(net.mass))
+    if net.mass[heavy] > NETWORK_MASS_RATIO_MAX * net.mass[light]:
+        raise DataError(
+            f"the grains' masses must lie within a factor {NETWORK_MASS_RATIO_MAX:g} of each "
+            f"other (grain {int(net.ids[light])} has {shown(net.mass[light])} g, grain "
+            f"{int(net.ids[heavy])} {shown(net.mass[heavy])} g): the programmes do not resolve "
+            "a light grain beside heavy ones"
+        )
     weight = float(net.mass.sum())
     pistons = net.load() - weight
     if not weight + pistons <= ENVELOPE_LOAD_MAX:

@@ -28,7 +28,7 @@ from mumodel.numeric.network.statics import network_system
 
 SETTLED_RESIDUAL = 1e-4
 """Largest residual force of a settled small packing, in units of the mean grain weight: the
-engine settles 40 grains to about 1e-7 of it (measured, KE per grain below 5e-13 m g d); a
+engine settles 40 grains to about 1.4e-8 of it (measured, KE per grain below 5e-13 m g d); a
 sign or scale slip in reading the impulses gives residuals of order 1."""
 
 

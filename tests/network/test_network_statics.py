@@ -348,3 +348,20 @@ def test_a_zero_bound_is_shown_as_0_not_minus_0() -> None:
     env = network_envelope(network_system(net, torque=True), [boundary_load(net, 1)])
     assert env.upper[0] == 0.0
     assert math.copysign(1.0, env.upper[0]) == 1.0
+
+
+def test_grains_whose_masses_span_more_than_the_programmes_resolve_are_refused() -> None:
+    from mumodel.numeric.errors import DataError
+    from mumodel.numeric.limits import NETWORK_MASS_RATIO_MAX
+    from mumodel.numeric.network.packing import Boundary, Network
+
+    walls = (Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name="floor"),)
+    pair = np.array([[0, -1], [1, -1]])
+
+    def net(heavy: float) -> Network:
+        return Network(np.array([[1.0, 1.0], [3.0, 1.0]]), np.ones(2), np.array([1.0, heavy]),
+                       walls, pair, np.full(2, 0.5), np.zeros(2, dtype=np.intp))  # fmt: skip
+
+    network_system(net(NETWORK_MASS_RATIO_MAX))  # at the bound: taken
+    with pytest.raises(DataError, match=r"masses must lie within a factor 1e\+06 of each other"):
+        network_system(net(2 * NETWORK_MASS_RATIO_MAX))
