@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from mumodel.numeric.errors import ParameterError, check_int, finite_real, given, real_array, shown
+from mumodel.numeric.frozen import freeze_arrays, short_repr
 
 __all__ = ["Packing", "compact", "mu_profile"]
 
@@ -116,6 +117,11 @@ class Packing:
     top_mu: Array
     top_alpha: Array
     P0: Array
+
+    __repr__ = short_repr
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)  # validated once: nothing may change it in place
 
     @property
     def shape(self) -> tuple[int, int]:

@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import InadmissibleError, ParameterError, finite_real, shown
+from mumodel.numeric.frozen import freeze_arrays, short_repr
 from mumodel.numeric.packing import Packing
 
 __all__ = ["APPARENT_MASS_CONVENTIONS", "TORQUE", "WITNESS", "ForceProfile"]
@@ -92,6 +93,11 @@ class ForceProfile:
     residual: float
     method: str = WITNESS
     packing: Packing | None = None
+
+    __repr__ = short_repr
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
     @classmethod
     def of_model(
@@ -226,15 +232,20 @@ class ForceProfile:
         a wall that would pull or a contact in tension, the first of either."""
         torque = self.method == TORQUE
         out = []
-        if not torque and not np.all(np.isfinite(self.P)):
-            k, i = np.argwhere(~np.isfinite(self.P))[0]
-            out.append(f"configuration {k}: the force of contact ({i},{i + 1}) is not finite")
-            return out
+        for name, a in (
+            ("normal force P", self.P),
+            ("friction F", self.F),
+            ("wall force N", self.N),
+        ):
+            if not np.all(np.isfinite(a)):
+                k, i = np.argwhere(~np.isfinite(a))[0]
+                out.append(f"configuration {k}: the {name} at contact {i} is not finite")
+                return out
         for k in range(self.P.shape[0]):
-            if torque:
-                scale = self._scale(k) * _TOL
-            else:
-                scale = max(float(np.abs(self.P[k]).max()), 1.0) * _TOL
+            # relative to the configuration's largest force: a column of light grains is
+            # judged as a heavy one is (an absolute floor of 1 g let walls of 1e-13 g grains
+            # pull)
+            scale = self._scale(k) * _TOL
             bad_n = np.flatnonzero(self.N[k] < -scale)
             bad_p = np.flatnonzero(self.P[k] < -scale)
             # the moment balance fixes F: a contact without normal force that must carry it
@@ -283,6 +294,20 @@ class ForceProfile:
         """Whether every contact and wall force is compressive."""
         return not self.violations()
 
+    def require_finite(self) -> ForceProfile:
+        """Raise :class:`ParameterError` when a force is not finite (the parameters drive it
+        beyond the largest float); else ``self``.  The model's solvers call it: a result is
+        finite or not returned."""
+        for name, a in (("P", self.P), ("F", self.F), ("N", self.N), ("W", self.W)):
+            if not np.all(np.isfinite(a)):
+                k, i = (int(v) for v in np.argwhere(~np.isfinite(a))[0])
+                raise ParameterError(
+                    f"the forces exceed the largest float ({name} of configuration {k} at grain "
+                    f"{i} is not finite): lower the masses or the overweight "
+                    "(mumodel.numeric.limits.check_force_range names the largest)"
+                )
+        return self
+
     def require_admissible(self) -> ForceProfile:
         """Raise :class:`InadmissibleError` (first violation) unless admissible; else ``self``."""
         v = self.violations()
@@ -297,4 +322,6 @@ class ForceProfile:
         for name in _GIVEN:
             value = getattr(self, name)
             out[name] = value.tolist() if isinstance(value, np.ndarray) else value
+        if not math.isfinite(out["residual"]):  # a model's forces: no programme checked them
+            out["residual"] = None
         return out

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.result import TORQUE, ForceProfile
 
@@ -49,24 +50,30 @@ def solve_torque(packing: Packing) -> ForceProfile:
 
     The recursion runs grain by grain from the top, vectorised over configurations.
     """
+    if not isinstance(packing, Packing):
+        raise ParameterError(
+            f"packing must be a Packing (Packing.homogeneous, .profile or .from_arrays; got "
+            f"{type(packing).__name__})"
+        )
     p = packing
     k, n = p.shape
     P = np.empty((k, n))
     F = np.empty((k, n))
     N = np.empty((k, n))
     Pp, Fp, ap = p.P0.copy(), p.top_mu * p.P0, p.top_alpha.copy()
-    for i in range(n):
-        a, s, m = p.alpha[:, i], p.sigma[:, i], p.m[:, i]
-        c, sn, cp, sp = np.cos(a), np.sin(a), np.cos(ap), np.sin(ap)
-        d = c + s * (1 + sn)
-        half = np.cos((ap + a) / 2)
-        N[:, i] = (m * sn + Pp * np.sin(ap + a) - Fp * 2 * half**2) / d
-        F[:, i] = Fp + s * N[:, i]
-        dsin = 2 * half * np.sin((ap - a) / 2)  # sin a' - sin a
-        P[:, i] = (
-            m * (1 + s * c)
-            + Pp * (cp + s * (cp * c - sp * (1 + sn)))
-            + Fp * (dsin + s * (c * (1 + sp) + cp * (1 + sn)))
-        ) / d
-        Pp, Fp, ap = P[:, i], F[:, i], a
-    return ForceProfile.of_model(p, P, F, N, p.sigma * N, TORQUE)
+    with np.errstate(over="ignore", invalid="ignore"):  # beyond the floats: refused below
+        for i in range(n):
+            a, s, m = p.alpha[:, i], p.sigma[:, i], p.m[:, i]
+            c, sn, cp, sp = np.cos(a), np.sin(a), np.cos(ap), np.sin(ap)
+            d = c + s * (1 + sn)
+            half = np.cos((ap + a) / 2)
+            N[:, i] = (m * sn + Pp * np.sin(ap + a) - Fp * 2 * half**2) / d
+            F[:, i] = Fp + s * N[:, i]
+            dsin = 2 * half * np.sin((ap - a) / 2)  # sin a' - sin a
+            P[:, i] = (
+                m * (1 + s * c)
+                + Pp * (cp + s * (cp * c - sp * (1 + sn)))
+                + Fp * (dsin + s * (c * (1 + sp) + cp * (1 + sn)))
+            ) / d
+            Pp, Fp, ap = P[:, i], F[:, i], a
+    return ForceProfile.of_model(p, P, F, N, p.sigma * N, TORQUE).require_finite()

@@ -369,6 +369,8 @@ def float_list(name: str, maximum: int = LIST_MAX) -> Any:
 
 
 def _fmt(value: Any, digits: int = 10) -> str:
+    if value is None:  # no value (an unbounded maximum): as the column envelope writes it
+        return "none"
     if isinstance(value, float):
         text = f"{value:.{digits}g}"
         return "0" if text == "-0" else text
@@ -662,6 +664,12 @@ def emit(
     >>> emit("csv", ["a", "b"], [[1, 0.5]], {})
     a,b
     1,0.5
+
+    A cell without a value (an unbounded maximum) is ``none``, in every table and CSV:
+
+    >>> emit("csv", ["a", "max"], [[1, None]], {})
+    a,max
+    1,none
     """
     if fmt == "json":
         emit_columns(fmt, columns, [], payload, header, out)

@@ -61,4 +61,6 @@ def solve(packing: Packing, method: str = "iterative") -> ForceProfile:
     >>> bool(abs(a - b).max() < 1e-12)
     True
     """
-    return ForceProfile.mu_model(packing, solve_P(packing, method), method)
+    with np.errstate(over="ignore", invalid="ignore"):  # a force beyond the floats: below
+        P = solve_P(packing, method)
+    return ForceProfile.mu_model(packing, P, method).require_finite()

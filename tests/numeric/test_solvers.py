@@ -238,5 +238,34 @@ def test_wall_forces_near_the_largest_double_are_not_zeroed() -> None:
 
 def test_walls_that_pull_near_the_largest_double_are_inadmissible() -> None:
     # mu = 2 > tan(45 degrees): every wall would pull, at any load
-    res = solve(Packing.homogeneous(grains=3, mu=2.0, sigma=0.25, P0=1e308))
+    res = solve(Packing.homogeneous(grains=3, mu=2.0, sigma=0.25, P0=1e307))
     assert not bool(np.any(res.admissible))
+    # at 1e308 the friction 2 P is beyond the floats: no result, an error naming the cause
+    with pytest.raises(ParameterError, match="the forces exceed the largest float"):
+        solve(Packing.homogeneous(grains=3, mu=2.0, sigma=0.25, P0=1e308))
+
+
+@pytest.mark.parametrize("mass", [1e-13, 1e-6, 10.0, 1e13])
+def test_admissibility_does_not_depend_on_the_unit_of_mass(mass: float) -> None:
+    """mu = 2 > tan(45 degrees): the walls pull at any mass (with an absolute floor of 1 g
+    in the tolerance, grains of 1e-13 g were called admissible)."""
+    r = solve(Packing.homogeneous(grains=5, mu=2.0, sigma=0.25, mass=mass))
+    assert not r.admissible
+    assert "the wall at grain 0 would pull" in r.violations()[0]
+    assert solve(Packing.homogeneous(grains=5, mu=0.5, sigma=0.25, mass=mass)).admissible
+
+
+@pytest.mark.parametrize("method", ["iterative", "closed", "linear", "torque"])
+def test_forces_beyond_the_floats_are_an_error_not_a_result(method: str) -> None:
+    from mumodel.numeric.torque import solve_torque
+
+    p = Packing.homogeneous(grains=5, mu=0.5, sigma=0.2, mass=1e308)
+    with pytest.raises(ParameterError, match=r"^the forces exceed the largest float"):
+        solve_torque(p) if method == "torque" else solve(p, method)
+
+
+def test_the_torque_solver_refuses_what_is_not_a_packing() -> None:
+    from mumodel.numeric.torque import solve_torque
+
+    with pytest.raises(ParameterError, match="packing must be a Packing"):
+        solve_torque("x")  # type: ignore[arg-type]
