@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.errors import ParameterError, given, real_array
 
 __all__ = ["SOURCES", "en1991_4_k", "friction_angle_deg", "jaky_k0", "rankine_ka"]
 
@@ -39,29 +39,53 @@ SOURCES = {
 """Column name -> where the ratio comes from (``phi = arctan(mu)``, ``mu`` internal)."""
 
 
-def _sin_phi(mu: ArrayLike) -> Array:
-    m = np.asarray(mu, dtype=np.float64)
-    if not np.all(np.isfinite(m)) or np.any(m < 0):
-        raise ParameterError("mu must be finite numbers >= 0 for the classical ratios")
-    return np.asarray(m / np.sqrt(1.0 + m * m), dtype=np.float64)
+def _friction(mu: ArrayLike) -> Array:
+    """``mu`` as finite floats >= 0 (never bools or strings), or a one-line error."""
+    try:
+        raw = np.asarray(mu)
+        m = np.asarray(raw, dtype=np.float64) if real_array(raw) else None
+    except (TypeError, ValueError, OverflowError):
+        m = None
+    if m is None or not np.all(np.isfinite(m)) or np.any(m < 0):
+        raise ParameterError(
+            f"mu must be finite numbers >= 0 for the classical ratios (got {given(mu)})"
+        )
+    return m
+
+
+def _parts(mu: ArrayLike) -> tuple[Array, Array]:
+    """``(h, h + mu)`` with ``h = sqrt(1 + mu^2)``: ``1 - sin(phi) = 1/(h (h + mu))`` and
+    ``1 + sin(phi) = (h + mu)/h`` without overflow (``hypot``) or cancellation (``1 - mu/h``
+    loses every digit from ``mu`` about 1e8: the ratios came out 0, and 1 beyond 1e154)."""
+    m = _friction(mu)
+    h = np.hypot(1.0, m)
+    return h, h + m
 
 
 def friction_angle_deg(mu: ArrayLike) -> Array:
     """``phi = arctan(mu)`` in degrees."""
-    return np.asarray(np.degrees(np.arctan(np.asarray(mu, dtype=np.float64))), dtype=np.float64)
+    return np.asarray(np.degrees(np.arctan(_friction(mu))), dtype=np.float64)
 
 
 def jaky_k0(mu: ArrayLike) -> Array:
-    """Jaky's at-rest ratio ``1 - sin(arctan mu)``."""
-    return 1.0 - _sin_phi(mu)
+    """Jaky's at-rest ratio ``1 - sin(arctan mu)``.
+
+    Examples
+    --------
+    >>> round(float(jaky_k0(1e10)) * 1e20, 12)  # 1/(2 mu^2): no digit lost to 1 - sin(phi)
+    0.5
+    """
+    h, s = _parts(mu)
+    return np.asarray(1.0 / h / s, dtype=np.float64)  # (h s overflows from mu ~ 1e154)
 
 
 def rankine_ka(mu: ArrayLike) -> Array:
-    """Rankine's active ratio ``(1 - sin phi)/(1 + sin phi)``, ``phi = arctan mu``."""
-    s = _sin_phi(mu)
-    return np.asarray((1.0 - s) / (1.0 + s), dtype=np.float64)
+    """Rankine's active ratio ``(1 - sin phi)/(1 + sin phi) = 1/(h + mu)^2``,
+    ``phi = arctan mu``."""
+    _, s = _parts(mu)
+    return np.asarray(1.0 / s / s, dtype=np.float64)
 
 
 def en1991_4_k(mu: ArrayLike) -> Array:
     """EN 1991-4's ``K = 1.1 (1 - sin phi)``, ``phi = arctan mu``."""
-    return 1.1 * (1.0 - _sin_phi(mu))
+    return np.asarray(1.1 * jaky_k0(mu), dtype=np.float64)

@@ -36,9 +36,20 @@ def test_rankine_is_tan_squared() -> None:
     assert float(lateral.friction_angle_deg(0.65)) == pytest.approx(33.02386756, abs=1e-8)
 
 
-def test_negative_mu_is_refused() -> None:
-    with pytest.raises(ValueError, match="mu must be finite numbers >= 0"):
-        lateral.jaky_k0(-0.1)
+@pytest.mark.parametrize("bad", [-0.1, float("nan"), "0.5", True])
+def test_mu_that_is_not_a_friction_coefficient_is_refused(bad: object) -> None:
+    for f in (lateral.jaky_k0, lateral.rankine_ka, lateral.friction_angle_deg):
+        with pytest.raises(ValueError, match="mu must be finite numbers >= 0"):
+            f(bad)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("mu", [1e8, 1e10, 1e100, 1e200])
+def test_large_mu_keeps_its_digits(mu: float) -> None:
+    """For large mu, 1 - sin(phi) = 1/(2 mu^2) (1 + O(mu^-2)) and Ka = 1/(4 mu^2): written as
+    1 - mu/sqrt(1 + mu^2) they lost every digit (0 from about 1e8, and 1 once mu^2
+    overflowed)."""
+    assert float(lateral.jaky_k0(mu)) == pytest.approx(0.5 / mu**2 if mu < 1e150 else 0.0)
+    assert float(lateral.rankine_ka(mu)) == pytest.approx(0.25 / mu**2 if mu < 1e150 else 0.0)
 
 
 def test_kj_compare_columns_name_their_sources(capsys: pytest.CaptureFixture[str]) -> None:
