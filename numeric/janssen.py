@@ -20,7 +20,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError, finite_real, given, real_array, shown
-from mumodel.numeric.limits import PARAMETERS
+from mumodel.numeric.frozen import freeze_arrays, short_repr
+from mumodel.numeric.limits import KJ_POINTS_MAX, PARAMETERS, check_kj_range
 
 __all__ = ["KjCurve", "check_kj_domain", "kj_curve"]
 
@@ -76,6 +77,11 @@ class KjCurve:
     lambda_depth: Array
     """Decay length in real depth, in units of d."""
 
+    __repr__ = short_repr
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
+
     def rows(self) -> list[dict[str, float]]:
         """Flat records ``{mu, mu_w, kJ_paper, kJ_depth}``."""
         out = []
@@ -114,14 +120,20 @@ def kj_curve(
             raw = np.asarray(value)
             if not real_array(raw) or raw.ndim > 1:
                 raise TypeError
-            arrays.append(np.atleast_1d(np.asarray(raw, dtype=np.float64)))
+            # a copy: the curve keeps its own values whatever the caller does to its array
+            arrays.append(np.atleast_1d(np.array(raw, dtype=np.float64)))
         except (TypeError, ValueError):
             raise ParameterError(
                 f"{name} must be a number or a one-dimensional list of numbers (got {given(value)})"
             ) from None
     mu_a, w_a = arrays
+    if mu_a.size * w_a.size > KJ_POINTS_MAX:
+        raise ParameterError(
+            f"mu and mu_w give {mu_a.size * w_a.size} pairs; at most {KJ_POINTS_MAX} (memory cap)"
+        )
     alpha = finite_real("alpha", alpha)
     check_kj_domain(mu_a, w_a, alpha)
+    check_kj_range(mu_a, w_a, alpha)  # k_J and both lengths finite (none came out infinite)
     u, w = mu_a[:, None], w_a[None, :]
     return KjCurve(
         mu_a,

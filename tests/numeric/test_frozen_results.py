@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -46,3 +47,33 @@ def test_a_models_forces_are_json_without_nan() -> None:
     d = solve(Packing.homogeneous(grains=3, mu=0.5, sigma=0.2)).as_dict()
     assert d["residual"] is None  # no programme checked a model's forces
     json.dumps(d, allow_nan=False)
+
+
+def test_a_kj_curve_keeps_its_own_copy_of_the_inputs() -> None:
+    from mumodel.numeric.janssen import kj_curve
+
+    mu = np.array([0.65])
+    c = kj_curve(mu, [0.25])
+    mu[0] = 0.1
+    assert c.mu.tolist() == [0.65]  # its k_J is the one of 0.65
+    with pytest.raises(ValueError, match="read-only"):
+        c.kJ_paper[0, 0] = 0.0
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (([0.65], [5e-324]), "the Janssen lengths d/(2 mu_w k_J) must stay below 1e+300 d"),
+        ((np.zeros(3000), np.full(1000, 0.1)), "give 3000000 pairs; at most 2000000"),
+    ],
+)
+def test_a_kj_curve_refuses_what_would_be_infinite_or_too_large(
+    args: tuple[object, ...], needle: str
+) -> None:
+    """The command line's checks hold in the library: a length of inf came back, and 3e9
+    pairs asked NumPy for 74 GiB."""
+    from mumodel.numeric.errors import ParameterError
+    from mumodel.numeric.janssen import kj_curve
+
+    with pytest.raises(ParameterError, match=re.escape(needle)):
+        kj_curve(*args)  # type: ignore[arg-type]
