@@ -65,6 +65,7 @@ from mumodel.numeric.envelope_lp import (
     violation,
 )
 from mumodel.numeric.errors import InadmissibleError, ParameterError, check_int
+from mumodel.numeric.frozen import short_repr
 from mumodel.numeric.limits import (
     CAP_FACTOR,
     ENVELOPE_GRAINS_MAX,
@@ -160,6 +161,8 @@ class StaticProblem:
     >>> bool(np.all((env.lower <= P) & (P <= env.upper)))
     True
     """
+
+    __repr__ = short_repr
 
     column: Packing
     cones: str = "paper"
@@ -369,6 +372,8 @@ class LinearSystem:
     """``a_eq x = b_eq``, ``a_ub x <= b_ub``, ``lower <= x <= upper`` (infinite where
     unbounded)."""
 
+    __repr__ = short_repr
+
     a_eq: csr_matrix
     b_eq: Array
     a_ub: csr_matrix
@@ -512,6 +517,8 @@ class Envelope:
         Largest relative constraint violation of the configurations attaining the values
         (each checked against :data:`RESIDUAL_TOLERANCE`).
     """
+
+    __repr__ = short_repr
 
     problem: StaticProblem
     lower: Array

@@ -37,6 +37,7 @@ from mumodel.numeric.ensemble.parallel import sweep_chunks
 from mumodel.numeric.ensemble.spec import EnsembleSpec, check_levels
 from mumodel.numeric.ensemble.sweep import ChunkPart, Shift, chunk_configs, unit_configs
 from mumodel.numeric.errors import ParameterError, check_int
+from mumodel.numeric.frozen import short_repr
 
 __all__ = [
     "CONVENTIONS",
@@ -90,6 +91,8 @@ class EnsembleStats:
     parameters : dict
         The inputs, JSON-friendly.
     """
+
+    __repr__ = short_repr
 
     configs: int
     grains: int

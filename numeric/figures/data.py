@@ -37,6 +37,7 @@ from mumodel.numeric.experiments import (
     saturation,
     signed_b,
 )
+from mumodel.numeric.frozen import short_repr
 from mumodel.numeric.janssen import kj_curve
 from mumodel.numeric.paper import FIG2, FIG4, FIG6, Fig4Parameters, profile_text, stated_number_id
 from mumodel.numeric.verdicts import verdict
@@ -118,6 +119,8 @@ class FigureOptions:
 @dataclass(frozen=True)
 class FigureData:
     """What one figure shows: table, parameters, caption and the arrays to plot."""
+
+    __repr__ = short_repr
 
     name: str
     title: str

@@ -34,6 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.envelope import Layout, StaticProblem, linear_system
+from mumodel.numeric.frozen import short_repr
 from mumodel.numeric.limits import PARAMETERS, RANGES
 from mumodel.numeric.sampling.diagnostics import Summary
 from mumodel.numeric.sampling.measure import MEASURE, SAMPLERS
@@ -67,6 +68,8 @@ def coordinate_names(lay: Layout) -> tuple[str, ...]:
 @dataclass(frozen=True)
 class ForcePolytope:
     """The admissible set of a problem, in units of its ``load``, and its chart."""
+
+    __repr__ = short_repr
 
     problem: StaticProblem
     polytope: Polytope
@@ -142,6 +145,8 @@ class Run:
         Whether ``--ess`` mode stopped at the cap of recorded draws (:func:`most_draws`)
         rather than at ``max_steps``.
     """
+
+    __repr__ = short_repr
 
     polytope: ForcePolytope
     spec: RunSpec

@@ -77,3 +77,20 @@ def test_a_kj_curve_refuses_what_would_be_infinite_or_too_large(
 
     with pytest.raises(ParameterError, match=re.escape(needle)):
         kj_curve(*args)  # type: ignore[arg-type]
+
+
+def test_the_reprs_of_envelopes_samples_and_figures_are_short() -> None:
+    """A notebook cell ending in one shows shapes, not every number (an envelope of 1100
+    grains printed 25 000 characters, a figure's data 92 000)."""
+    from mumodel.numeric.envelope import StaticProblem, envelope
+    from mumodel.numeric.figures import FigureOptions, figure_data
+    from mumodel.numeric.sampling.fne import force_polytope, sample
+    from mumodel.numeric.sampling.run import RunSpec
+
+    env = envelope(StaticProblem.build(grains=50, mu_max=0.65, sigma_max=0.25))
+    assert "status_min=<tuple of 50>" in repr(env)
+    fp = force_polytope(StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25))
+    run = sample(fp, RunSpec(samples=50))
+    fig = figure_data("fig3", FigureOptions())
+    for shown in (env, fp, run, fig):
+        assert len(repr(shown)) < 1000, type(shown).__name__
