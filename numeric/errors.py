@@ -127,7 +127,12 @@ def finite_real(name: str, value: object) -> float:
         value = value.item()
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ParameterError(f"{name} must be a number (got {given(value)})")
-    x = float(value)
+    try:
+        x = float(value)
+    except OverflowError:  # an int or a Fraction beyond the floats
+        raise ParameterError(
+            f"{name} must be a finite number (got {given(value)}, beyond the floats)"
+        ) from None
     if not math.isfinite(x):
         raise ParameterError(f"{name} must be a finite number (got {shown(x)})")
     return x

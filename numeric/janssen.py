@@ -63,7 +63,7 @@ def check_kj_domain(
             )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays: identity, not an ambiguous ==
 class KjCurve:
     """k_J against mu_w for several mu (rows: mu, columns: mu_w)."""
 

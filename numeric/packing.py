@@ -77,7 +77,7 @@ def _broadcast(name: str, value: ArrayLike, shape: tuple[int, ...]) -> Array:
         if not real_array(raw):
             raise TypeError
         arr = np.asarray(raw, dtype=np.float64)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise ParameterError(f"{name} must be numeric (got {given(value)})") from None
     _finite(name, arr)
     try:
@@ -88,7 +88,7 @@ def _broadcast(name: str, value: ArrayLike, shape: tuple[int, ...]) -> Array:
         raise ParameterError(f"{name} has shape {arr.shape}; expected a scalar{row}") from None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays: identity, not an ambiguous ==
 class Packing:
     """Validated packing parameters (angles in radians).
 

@@ -52,7 +52,7 @@ def _above(top: Array, a: Array) -> Array:
     return np.concatenate([top[:, None], a[:, :-1]], axis=1)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays: identity, not an ambiguous ==
 class ForceProfile:
     """Forces of ``K`` configurations of ``N`` grains, in mass units (force / g).
 

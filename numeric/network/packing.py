@@ -28,7 +28,14 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import DataError, given, shown
+from mumodel.numeric.errors import (
+    DataError,
+    ParameterError,
+    finite_real,
+    given,
+    real_array,
+    shown,
+)
 from mumodel.numeric.limits import FORCE_MAX, NETWORK_LENGTH_MAX, NETWORK_MASS_MIN, RANGES
 from mumodel.numeric.paper import ENVELOPE
 
@@ -40,6 +47,15 @@ IntArray = NDArray[np.intp]
 MU_DEFAULT = ENVELOPE.mu_max
 """Friction coefficient of the grain contacts that have none of their own: the paper's bound
 (:data:`mumodel.numeric.paper.ENVELOPE`), as the command line's ``--mu``."""
+
+
+def _number(name: str, value: object) -> float:
+    """:func:`~mumodel.numeric.errors.finite_real`, its error a :class:`DataError` (a
+    packing's data, named as its readers name it)."""
+    try:
+        return finite_real(name, value)
+    except ParameterError as exc:
+        raise DataError(str(exc)) from None
 
 
 @dataclass(frozen=True)
@@ -72,12 +88,26 @@ class Boundary:
             raise DataError(
                 f"a boundary's name must be printable text on one line (got {given(self.name)})"
             )
-        nx, ny = (float(v) for v in self.normal)
+        label = f"boundary {self.name or '?'}"
+        vectors = []
+        for what in ("point", "normal"):
+            value = getattr(self, what)
+            try:
+                pair = tuple(_number(f"{label}: {what}", v) for v in value)
+            except TypeError:
+                pair = ()
+            if len(pair) != 2:
+                raise DataError(f"{label}: {what} must be two numbers (got {given(value)})")
+            vectors.append(pair)
+        object.__setattr__(self, "mu", _number(f"{label}: mu", self.mu))
+        if self.load is not None:
+            object.__setattr__(self, "load", _number(f"{label}: load", self.load))
+        nx, ny = vectors[1]
         norm = math.hypot(nx, ny)
         if not (math.isfinite(norm) and norm > 0):
             raise DataError(f"boundary {self.name or '?'}: the normal must be a nonzero vector")
         object.__setattr__(self, "normal", (nx / norm, ny / norm))
-        object.__setattr__(self, "point", tuple(float(v) for v in self.point))
+        object.__setattr__(self, "point", vectors[0])
         if not max(abs(v) for v in self.point) <= NETWORK_LENGTH_MAX:  # (NaN too)
             raise DataError(
                 f"boundary {self.name or '?'}: the point must be finite and lie within "
@@ -140,6 +170,7 @@ class Network:
 
     def __post_init__(self) -> None:
         put = object.__setattr__  # frozen: the defaults and the checked ids are stored
+        self._check_shapes()
         put(self, "ids", np.asarray(self.ids, dtype=np.intp))
         if self.ids.shape[0] != self.grains:
             put(self, "ids", np.arange(self.grains, dtype=np.intp))
@@ -188,6 +219,47 @@ class Network:
                 f"the contact of grain {int(self.ids[i])} and {other}: mu must lie in {mu} "
                 f"(got {shown(float(self.mu[k]))})"
             )
+
+    def _check_shapes(self) -> None:
+        """Arrays of the documented shapes and kinds, contacts between bodies that exist
+        (a self-contact has no normal; an index past the grains failed deep in a solve)."""
+        put = object.__setattr__
+        for name in ("xy", "radius", "mass", "mu"):
+            raw = np.asarray(getattr(self, name))
+            if not real_array(raw):
+                raise DataError(f"{name} must hold numbers (got {given(getattr(self, name))})")
+            put(self, name, np.asarray(raw, dtype=np.float64))
+        g = self.xy.shape[0] if self.xy.ndim == 2 else -1
+        if self.xy.shape != (g, 2) or self.radius.shape != (g,) or self.mass.shape != (g,):
+            raise DataError(
+                f"xy must be (G, 2), radius and mass (G,) (got {self.xy.shape}, "
+                f"{self.radius.shape}, {self.mass.shape})"
+            )
+        if not np.all(self.radius > 0):
+            k = int(np.flatnonzero(~(self.radius > 0))[0])
+            raise DataError(f"the radius of grain index {k} must be > 0 (got {self.radius[k]!r})")
+        for name in ("pair", "sense"):
+            raw = np.asarray(getattr(self, name))
+            if raw.dtype.kind not in "iu":
+                raise DataError(f"{name} must hold integers (got {given(getattr(self, name))})")
+            put(self, name, np.asarray(raw, dtype=np.intp))
+        c = self.pair.shape[0] if self.pair.ndim == 2 else -1
+        if self.pair.shape != (c, 2) or self.mu.shape != (c,) or self.sense.shape != (c,):
+            raise DataError(
+                f"pair must be (C, 2), mu and sense (C,) (got {self.pair.shape}, "
+                f"{self.mu.shape}, {self.sense.shape})"
+            )
+        i, j = self.pair[:, 0], self.pair[:, 1]
+        bad = (i < 0) | (i >= g) | (j >= g) | (j < -len(self.boundaries)) | (i == j)
+        if np.any(bad):
+            k = int(np.flatnonzero(bad)[0])
+            raise DataError(
+                f"contact {k} = ({int(i[k])}, {int(j[k])}) must join a grain index in [0, {g}) "
+                f"and another grain or a boundary -1 .. -{len(self.boundaries)}"
+            )
+        if not np.all(np.isin(self.sense, (-1, 0, 1))):
+            k = int(np.flatnonzero(~np.isin(self.sense, (-1, 0, 1)))[0])
+            raise DataError(f"sense of contact {k} must be -1, 0 or 1 (got {int(self.sense[k])})")
 
     @classmethod
     def build(

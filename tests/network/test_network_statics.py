@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
@@ -365,3 +366,57 @@ def test_grains_whose_masses_span_more_than_the_programmes_resolve_are_refused()
     network_system(net(NETWORK_MASS_RATIO_MAX))  # at the bound: taken
     with pytest.raises(DataError, match=r"masses must lie within a factor 1e\+06 of each other"):
         network_system(net(2 * NETWORK_MASS_RATIO_MAX))
+
+
+@pytest.mark.parametrize(
+    ("change", "needle"),
+    [
+        ({"pair": np.array([[0, 0]])}, "contact 0 = (0, 0) must join a grain index in [0, 2)"),
+        ({"pair": np.array([[0, 7]])}, "contact 0 = (0, 7) must join"),
+        ({"pair": np.array([[0, -9]])}, "contact 0 = (0, -9) must join"),
+        ({"radius": np.array([1.0, 0.0])}, "the radius of grain index 1 must be > 0"),
+        ({"sense": np.array([5])}, "sense of contact 0 must be -1, 0 or 1 (got 5)"),
+        ({"sense": np.array(["a"])}, "sense must hold integers"),
+        ({"mu": np.array([0.5, 0.5])}, "pair must be (C, 2), mu and sense (C,)"),
+        ({"mass": np.array(["1", "1"])}, "mass must hold numbers"),
+    ],
+)
+def test_a_network_built_in_python_is_checked_like_a_file(
+    change: dict[str, Any], needle: str
+) -> None:
+    """Self-contacts (a NaN normal), indices past the grains or the boundaries (an
+    IndexError deep in an envelope), a zero radius and senses that are not -1, 0, 1 were
+    accepted."""
+    import re
+
+    from mumodel.numeric.errors import DataError
+    from mumodel.numeric.network.packing import Boundary, Network
+
+    fields: dict[str, Any] = {
+        "xy": np.array([[1.0, 1.0], [3.0, 1.0]]), "radius": np.ones(2), "mass": np.ones(2),
+        "boundaries": (Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name="floor"),),
+        "pair": np.array([[0, 1]]), "mu": np.array([0.5]), "sense": np.zeros(1, dtype=np.intp),
+    }  # fmt: skip
+    Network(**fields)  # as given: taken
+    with pytest.raises(DataError, match=re.escape(needle)):
+        Network(**{**fields, **change})
+
+
+@pytest.mark.parametrize(
+    ("change", "needle"),
+    [
+        ({"mu": "0.5"}, "boundary ?: mu must be a number (got '0.5')"),
+        ({"mu": True}, "boundary ?: mu must be a number (got True)"),
+        ({"load": "5"}, "boundary ?: load must be a number (got '5')"),
+        ({"normal": (0, 1, 0)}, "boundary ?: normal must be two numbers (got (0, 1, 0))"),
+        ({"mu": 10**400}, "beyond the floats"),
+    ],
+)
+def test_a_boundary_takes_numbers_only(change: dict[str, Any], needle: str) -> None:
+    import re
+
+    from mumodel.numeric.errors import DataError
+    from mumodel.numeric.network.packing import Boundary
+
+    with pytest.raises(DataError, match=re.escape(needle)):
+        Boundary(**{"point": (0, 0), "normal": (0, 1), "mu": 0.5, **change})

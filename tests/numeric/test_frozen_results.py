@@ -94,3 +94,12 @@ def test_the_reprs_of_envelopes_samples_and_figures_are_short() -> None:
     fig = figure_data("fig3", FigureOptions())
     for shown in (env, fp, run, fig):
         assert len(repr(shown)) < 1000, type(shown).__name__
+
+
+def test_packings_and_results_compare_by_identity_and_hash() -> None:
+    """A field-wise == of arrays raised NumPy's 'truth value is ambiguous' (and hash a
+    TypeError): they are the same object or not; compare their arrays for their values."""
+    p = Packing.homogeneous(grains=3, mu=0.5, sigma=0.2)
+    assert p == p
+    assert p != Packing.homogeneous(grains=3, mu=0.5, sigma=0.2)
+    assert len({p, solve(p)}) == 2
