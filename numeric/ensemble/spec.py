@@ -25,7 +25,7 @@ import numpy as np
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.ensemble.bounds import gain_ratio_bound, histogram_bounds
-from mumodel.numeric.errors import ParameterError, check_int, limit_text, shown
+from mumodel.numeric.errors import ParameterError, check_int, finite_real, given, limit_text, shown
 from mumodel.numeric.limits import RANGES, check_seed
 from mumodel.numeric.paper import FIG2
 
@@ -52,11 +52,12 @@ stays a finite double (the largest is about 1.8e308)."""
 
 def check_range(name: str, rng: Sequence[float]) -> tuple[float, float]:
     try:
-        lo, hi = (float(x) for x in rng)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} range must be two numbers LO HI (got {rng!r})") from None
-    if not (math.isfinite(lo) and math.isfinite(hi)):
-        raise ParameterError(f"{name} range must be finite numbers (got {lo:g} {hi:g})")
+        values = tuple(rng)
+    except TypeError:
+        values = ()
+    if len(values) != 2:
+        raise ParameterError(f"{name} range must be two numbers LO HI (got {given(rng)})")
+    lo, hi = (finite_real(f"{name} range", x) for x in values)  # never strings or bools
     if lo < 0:
         raise ParameterError(f"{name} range LO must be >= 0 (got {shown(lo)})")
     if lo > hi:
@@ -65,10 +66,7 @@ def check_range(name: str, rng: Sequence[float]) -> tuple[float, float]:
 
 
 def _number(name: str, value: object) -> float:
-    try:
-        return float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a number (got {value!r})") from None
+    return finite_real(name, value)  # a number, never a string or a bool float() would take
 
 
 def check_levels(quantiles: Sequence[float]) -> tuple[float, ...]:
@@ -80,8 +78,8 @@ def check_levels(quantiles: Sequence[float]) -> tuple[float, ...]:
     (0.5, 0.95)
     """
     try:
-        levels = tuple(float(q) for q in quantiles)
-    except (TypeError, ValueError):
+        levels = tuple(finite_real("quantiles", q) for q in quantiles)
+    except TypeError:
         raise ParameterError("quantiles must be numbers in [0, 1]") from None
     for q in levels:
         if not (math.isfinite(q) and 0 <= q <= 1):

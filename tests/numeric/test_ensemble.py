@@ -176,7 +176,11 @@ def test_degenerate_ranges_give_the_homogeneous_packing() -> None:
         ({"seed": -1}, "seed must be an integer from 0 to 2**128 - 1"),
         ({"mu_range": (0.7, 0.6)}, "mu range needs LO <= HI"),
         ({"mu_range": (-0.1, 0.6)}, "mu range LO must be >= 0"),
-        ({"mu_range": (0.5, math.nan)}, "mu range must be finite"),
+        ({"mu_range": (0.5, math.nan)}, "mu range must be a finite number (got nan)"),
+        # strings and bools float() would take are not numbers
+        ({"mu_range": ("0.6", "0.7")}, "mu range must be a number (got '0.6')"),
+        ({"mass": "10"}, "mass must be a number (got '10')"),
+        ({"overweight": True}, "overweight must be a number (got True)"),
         ({"mu_range": (0.5, 1.0)}, "mu range HI must be < tan(alpha)"),
         ({"sigma_range": (0.2, 5.0)}, "sigma range HI must be < eta(mu LO)"),
         ({"alpha_rad": math.pi / 2}, "alpha must lie in (0, 90) degrees"),
