@@ -75,10 +75,11 @@ class RunSpec:
                 why = ": R-hat compares chains" if field == "chains" else ""
                 raise ParameterError(f"{exc}{why}") from None
         object.__setattr__(self, "seed", check_seed("seed", self.seed))
+        most = int(table["max-steps"].hi)  # a chain's steps: 2**70 ran without end
         for field, least in (("thin", 1), ("warm_up", 0)):
             value = getattr(self, field)
             if value is not None:
-                object.__setattr__(self, field, check_int(field, value, least))
+                object.__setattr__(self, field, check_int(field, value, least, most))
 
     def budget(self, d: int) -> int:
         """Most steps per chain, warm-up included, for a polytope of dimension ``d``."""

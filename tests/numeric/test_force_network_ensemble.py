@@ -249,3 +249,11 @@ def test_without_the_extra_hopsy_is_one_line_naming_it(monkeypatch: pytest.Monke
 def test_hopsy_runs_in_one_process_and_says_so() -> None:
     with pytest.raises(ParameterError, match="workers must be 1 with the hopsy sampler"):
         RunSpec(sampler="hopsy", workers=2)
+
+
+@pytest.mark.parametrize(("field", "value"), [("thin", 2**70), ("warm_up", 10**12)])
+def test_a_thin_or_warm_up_beyond_the_step_budget_is_refused(field: str, value: int) -> None:
+    """A chain may take at most 10^9 steps (``--max-steps``'s bound): thin = 2**70 ran
+    without end."""
+    with pytest.raises(ParameterError, match=f"{field} must be an integer from "):
+        RunSpec(samples=10, **{field: value})
