@@ -738,6 +738,10 @@ def envelope(
     InadmissibleError
         No configuration exists; names the first contact where none does.
     """
+    if not isinstance(prob, StaticProblem):
+        raise ParameterError(
+            f"prob must be a StaticProblem (StaticProblem.build; got {type(prob).__name__})"
+        )
     n = prob.grains
     unbounded, _ = self_stress(prob)
     jobs_min = [(i, 1.0) for i in reversed(range(n))]

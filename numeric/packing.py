@@ -189,6 +189,8 @@ class Packing:
         if np.any(p0 < 0):
             raise ParameterError(f"overweight must be >= 0 (got {_fmt(p0[p0 < 0].flat[0])})")
         for name, arr, bound in (("mu", mu_a, mu_max), ("sigma", sigma_a, sigma_max)):
+            if bound is not None:
+                bound = finite_real(f"{name}_max", bound)  # (NaN switched the bound off)
             if bound is not None and np.any(arr > bound):
                 raise ParameterError(
                     f"{name} must lie in [0, {bound:g}] (Coulomb bound); got "

@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import InadmissibleError, ParameterError, finite_real, shown
+from mumodel.numeric.errors import InadmissibleError, ParameterError, finite_real, given, shown
 from mumodel.numeric.frozen import freeze_arrays, short_repr
 from mumodel.numeric.packing import Packing
 
@@ -144,7 +144,7 @@ class ForceProfile:
     @property
     def _input(self) -> Packing:
         if self.packing is None:
-            raise ValueError("a witness's forces have no packing (they are one column's)")
+            raise ParameterError("a witness's forces have no packing (they are one column's)")
         return self.packing
 
     @cached_property
@@ -207,8 +207,9 @@ class ForceProfile:
             return self.P
         if convention == "vertical":
             return self.vertical
-        raise ValueError(
-            f"convention must be one of {APPARENT_MASS_CONVENTIONS} (got {convention!r})"
+        raise ParameterError(
+            f"convention must be one of {', '.join(APPARENT_MASS_CONVENTIONS)} (got "
+            f"{given(convention)})"
         )
 
     def depth_limit(self, mu_max: float) -> int | None:

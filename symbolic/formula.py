@@ -615,7 +615,8 @@ def check_formula(
     >>> sorted(TARGETS)[:3]
     ['P', 'decay', 'eta']
     """
-    if against not in TARGETS:
+    name: object = against  # (from Python, anything: a list is unhashable)
+    if not isinstance(name, str) or name not in TARGETS:
         raise FormulaError(f"against must be one of {', '.join(TARGETS)} (got {against!r})")
     timeout = RANGES["check-formula"]["timeout"].check("timeout", timeout)
     simplify_seconds = finite_real("simplify_seconds", simplify_seconds)

@@ -36,7 +36,7 @@ from mumodel.numeric.ensemble.histogram import DEFAULT_BINS, Histogram, histogra
 from mumodel.numeric.ensemble.parallel import sweep_chunks
 from mumodel.numeric.ensemble.spec import EnsembleSpec, check_levels
 from mumodel.numeric.ensemble.sweep import ChunkPart, Shift, chunk_configs, unit_configs
-from mumodel.numeric.errors import ParameterError, check_int
+from mumodel.numeric.errors import ParameterError, check_int, given
 from mumodel.numeric.frozen import short_repr
 
 __all__ = [
@@ -113,7 +113,9 @@ class EnsembleStats:
         for j, q in enumerate(self.levels):
             if math.isclose(q, level, rel_tol=0, abs_tol=1e-12):
                 return np.asarray(self.quantiles[j])
-        raise KeyError(f"level {level} not computed (levels: {self.levels})")
+        raise ParameterError(
+            f"level must be one of the levels computed, {list(self.levels)} (got {given(level)})"
+        )
 
     def to_dict(self) -> dict[str, Any]:
         """JSON payload: ``mean``, ``std``, ... as lists of length N."""
@@ -186,9 +188,11 @@ def run_ensemble(
     >>> st.quantile_method, bool((st.quantile(0.05) <= st.quantile(0.95)).all())
     ('histogram', True)
     """
+    if not isinstance(spec, EnsembleSpec):
+        raise ParameterError(f"spec must be an EnsembleSpec (got {type(spec).__name__})")
     if convention not in CONVENTIONS:
         raise ParameterError(
-            f"convention must be one of {', '.join(CONVENTIONS)} (got {convention!r})"
+            f"convention must be one of {', '.join(CONVENTIONS)} (got {given(convention)})"
         )
     levels = check_levels(quantiles)
     bins = check_int("bins", bins, 2)

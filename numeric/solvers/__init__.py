@@ -35,7 +35,8 @@ _SOLVERS: dict[str, Callable[[Packing], NDArray[np.float64]]] = {
 
 
 def _solver(method: str) -> Callable[[Packing], NDArray[np.float64]]:
-    if method not in _SOLVERS:
+    name: object = method  # (from Python, anything: a list is unhashable)
+    if not isinstance(name, str) or name not in _SOLVERS:
         raise ParameterError(f"method must be one of {', '.join(METHODS)} (got {method!r})")
     return _SOLVERS[method]
 

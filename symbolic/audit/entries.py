@@ -29,7 +29,7 @@ from concurrent.futures import Executor, Future
 from pathlib import Path
 from typing import Any
 
-from mumodel.numeric.errors import InadmissibleError
+from mumodel.numeric.errors import InadmissibleError, ParameterError, given
 from mumodel.numeric.paper import stated_number_id
 from mumodel.numeric.pool import call, result, run
 from mumodel.numeric.verdicts import fig4_maximum, no_overweight_same
@@ -120,6 +120,8 @@ def start_audit(
     A caller that gives the same executor more work submits it after this, so that the
     audit's half does not wait behind it.
     """
+    if not isinstance(cache, bool):
+        raise ParameterError(f"cache must be True or False (got {given(cache)})")
     source = read_paper(paper)
     if source.sha256 not in _RUNS and cache:
         kept = disk.load(source.sha256)

@@ -19,6 +19,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from mumodel.numeric.errors import DataError
 from mumodel.numeric.limits import PAPER_MAX_BYTES
 from mumodel.numeric.paper import VENDORED_PAPER, vendored_paper_path
 
@@ -265,10 +266,13 @@ def read_paper(path: Path | None = None) -> Paper:
     'T_{i_{1},i_{2}} ='
     """
     source = Path(path) if path is not None else default_paper_path()
-    with source.open("rb") as fh:
-        raw = fh.read(PAPER_MAX_BYTES + 1)
+    try:
+        with source.open("rb") as fh:
+            raw = fh.read(PAPER_MAX_BYTES + 1)
+    except OSError as exc:
+        raise DataError(f"cannot read the paper {source}: {exc.strerror or exc}") from None
     if len(raw) > PAPER_MAX_BYTES:
-        raise ValueError(f"the paper is larger than {PAPER_MAX_BYTES} bytes (the limit)")
+        raise DataError(f"the paper is larger than {PAPER_MAX_BYTES} bytes (the limit)")
     text = strip_comments(raw.decode("utf-8", errors="replace"))
     blocks = _blocks(text)
     equations: dict[str, Equation] = {}

@@ -256,4 +256,4 @@ def test_a_thin_or_warm_up_beyond_the_step_budget_is_refused(field: str, value: 
     """A chain may take at most 10^9 steps (``--max-steps``'s bound): thin = 2**70 ran
     without end."""
     with pytest.raises(ParameterError, match=f"{field} must be an integer from "):
-        RunSpec(samples=10, **{field: value})
+        RunSpec(samples=10, **{field: value})  # type: ignore[arg-type]
