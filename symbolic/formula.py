@@ -490,7 +490,7 @@ def _induction(cand: sp.Expr) -> str | None:
     peeled = shifted_down(cand, i)
     if peeled is None:
         return None
-    previous = _contact_definitions(cand.subs(i, i - 1))
+    previous = _contact_definitions(written_out(cand.subs(i, i - 1)))
     step = _contact_definitions(peeled - result("recursion").xreplace({P[i - 1]: previous}))
     if rational_identity(opaque(normal_form(step))[0]) is None:
         return None

@@ -13,19 +13,7 @@ from collections.abc import Callable
 
 import sympy as sp
 
-__all__ = ["normal_form", "opaque", "peel_product", "peel_sum", "shifted_down", "written_out"]
-
-
-def peel_sum(expr: sp.Sum) -> sp.Expr:
-    """``Sum(f, (k, a, b)) -> Sum(f, (k, a, b - 1)) + f(b)`` (Karr's convention: any ``a, b``)."""
-    f, (var, lo, hi) = expr.function, expr.limits[0]
-    return sp.Sum(f, (var, lo, hi - 1)) + f.subs(var, hi)
-
-
-def peel_product(expr: sp.Product) -> sp.Expr:
-    """``Product(f, (n, a, b)) -> Product(f, (n, a, b - 1)) * f(b)`` (Karr's convention)."""
-    f, (var, lo, hi) = expr.function, expr.limits[0]
-    return sp.Product(f, (var, lo, hi - 1)) * f.subs(var, hi)
+__all__ = ["normal_form", "opaque", "shifted_down", "written_out"]
 
 
 def written_out(expr: sp.Basic) -> sp.Basic:
@@ -79,11 +67,14 @@ def shifted_down(expr: sp.Expr, index: sp.Symbol) -> sp.Expr | None:
 
     Every sum or product whose upper limit is ``index + c`` (``c`` an integer) and whose lower
     limit is free of ``index`` loses its last term, ``Sum(f, (k, a, index + c)) ->
-    Sum(f, (k, a, index - 1 + c)) + f(index + c)`` (:func:`peel_sum`, :func:`peel_product`),
-    and the same is done inside its body and its last term; a sum or product with a fixed
-    number of terms is written out (:func:`written_out`).  Any other dependence of a limit on
-    ``index`` (``2 index``, a lower limit ``index``) returns None.  What remains of ``index``
-    outside the sums and products is the new contact's (``eta_{i,i+1}``).
+    Sum(f, (k, a, index - 1 + c)) + f(index + c)`` (a product its last factor), and the same
+    is done inside its body and its last term; a sum or product with a fixed number of terms
+    is written out (:func:`written_out`).  Any other dependence of a limit on ``index``
+    (``2 index``, a lower limit ``index``) returns None, and so does a sum or product that
+    binds ``index`` itself: putting ``k = index + c`` into its body would capture it
+    (``subs`` does not rename bound variables), which made a formula that differs from 17
+    grains on look proven.  What remains of ``index`` outside the sums and products is the
+    new contact's (``eta_{i,i+1}``).
 
     Examples
     --------
@@ -93,7 +84,11 @@ def shifted_down(expr: sp.Expr, index: sp.Symbol) -> sp.Expr | None:
     x[i] + Sum(x[k], (k, 0, i - 1))
     >>> shifted_down(sp.Sum(x[k], (k, 0, 2 * i)), i) is None
     True
+    >>> shifted_down(sp.Sum(sp.Sum(k - i, (i, 0, k)) * 2, (k, 0, i)), i) is None  # binds i
+    True
     """
+    if any(index in {v for v, *_ in op.limits} for op in expr.atoms(sp.Sum, sp.Product)):
+        return None
     expr = written_out(expr)
     if isinstance(expr, (sp.Sum, sp.Product)):
         if len(expr.limits) != 1:

@@ -115,6 +115,9 @@ def test_p_agreeing_on_every_tested_size_is_not_called_proven() -> None:
 
 
 EQ3_WRITTEN_OTHERWISE = [
+    # with an empty sum added (written out at i and at i - 1 alike)
+    r"\frac{g}{\vartheta_{i,i+1}} \sum_{k=0}^{i} \frac{m_k T_{k+1,i}}{\eta_{k,k+1}+\sigma_k}"
+    r" + P_0 T_{0,i} \frac{\vartheta_{-1,0}}{\vartheta_{i,i+1}} + \sum_{k=i+1}^{i} m_k",
     # the sum over k = 1 .. i + 1
     r"\frac{g}{\vartheta_{i,i+1}} \sum_{k=1}^{i+1} "
     r"\frac{m_{k-1} T_{k,i}}{\eta_{k-1,k}+\sigma_{k-1}}"
@@ -171,7 +174,7 @@ def test_a_formula_the_induction_proves_agrees_on_a_long_column() -> None:
     from mumodel.symbolic.derivation import result
     from mumodel.symbolic.formula import _contact_definitions, _induction
 
-    cand = _parsed_p(EQ3_WRITTEN_OTHERWISE[0])
+    cand = _parsed_p(EQ3_WRITTEN_OTHERWISE[1])
     assert _induction(cand) is not None
     model = _contact_definitions(result("P"))
     assert _at_size(cand - model, 29, seed=4) == 0
@@ -259,3 +262,21 @@ def test_a_sum_up_to_a_symbol_is_refused_against_a_target_other_than_p() -> None
     latex = r"P_{i-1,i} \frac{\theta_{i-1,i}}{\theta_{i,i+1}} + \sum_{k=0}^{i} m_k"
     with pytest.raises(FormulaError, match=r"up to a symbol are compared only against P"):
         check_formula(latex, "recursion")
+
+
+CAPTURING = (
+    EQ3.split("=", 1)[1]
+    + r" + T_{0,i} \frac{\vartheta_{-1,0}}{\vartheta_{i,i+1}} \sum_{k=0}^{i} 2 \sum_{i=0}^{k} (k-i)"
+)
+"""Eq. (4) plus a term that is 0 for one grain and not for two: its inner sum binds i."""
+
+
+def test_a_sum_that_binds_i_is_not_proven_by_the_induction() -> None:
+    """Peeling put k = i into the inner sum over i, which captured it (sum_{i=0}^{i} (i - i)
+    = 0): the step closed on an expression that is not the formula, and a formula that
+    differs from 17 grains on was called an identity for every column size."""
+    from mumodel.symbolic.formula import _induction
+
+    assert _induction(_parsed_p(CAPTURING)) is None
+    v = check_formula(CAPTURING, "P")  # it differs for two grains, where the points see it
+    assert not v.equal
