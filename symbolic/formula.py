@@ -467,6 +467,20 @@ def _compare(
     }
 
 
+def _peeled_agrees(peeled: sp.Expr, cand: sp.Expr) -> bool:
+    """Whether the peeled formula has the formula's value for columns of 2 to 4 grains at a
+    seeded rational point: the peeling rules, checked on this formula by another path (a
+    rule that captured a bound variable gave another expression)."""
+    rng = random.Random(VERIFY_SEED)
+    for size in (1, 2, 3):
+        a = _contact_definitions(_written_out(peeled, sp.Integer(size)))
+        b = _contact_definitions(_written_out(cand, sp.Integer(size)))
+        values, angles = _point(_free_atoms(a) | _free_atoms(b), rng)
+        if exact_zero_at(_substitute(a - b, values, angles), {}) is not True:
+            return False
+    return True
+
+
 def _induction(cand: sp.Expr) -> str | None:
     """A proof that ``cand`` (definitions substituted) is the closed form ``P_{i,i+1}`` for
     every column, or None.
@@ -488,7 +502,7 @@ def _induction(cand: sp.Expr) -> str | None:
     if rational_identity(opaque(normal_form(base))[0]) is None:
         return None
     peeled = shifted_down(cand, i)
-    if peeled is None:
+    if peeled is None or not _peeled_agrees(peeled, cand):
         return None
     previous = _contact_definitions(written_out(cand.subs(i, i - 1)))
     step = _contact_definitions(peeled - result("recursion").xreplace({P[i - 1]: previous}))

@@ -280,3 +280,17 @@ def test_a_sum_that_binds_i_is_not_proven_by_the_induction() -> None:
     assert _induction(_parsed_p(CAPTURING)) is None
     v = check_formula(CAPTURING, "P")  # it differs for two grains, where the points see it
     assert not v.equal
+
+
+def test_the_peeling_is_checked_against_the_formula_itself() -> None:
+    """Before the step is proven, the peeled formula is evaluated against the formula for
+    short columns: a peel that lost its last term (as the capture did) is caught there."""
+    from mumodel.symbolic.formula import _peeled_agrees
+    from mumodel.symbolic.model.finite_sums import shifted_down
+    from mumodel.symbolic.symbols import i
+
+    cand = _parsed_p(EQ3)
+    peeled = shifted_down(cand, i)
+    assert peeled is not None
+    assert _peeled_agrees(peeled, cand)
+    assert not _peeled_agrees(cand.subs(i, i - 1), cand)  # the shorter column, no last term
