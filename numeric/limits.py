@@ -47,7 +47,7 @@ from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError, check_int, given, limit_text, shown
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.solvers.iterative import recursion_coefficients
-from mumodel.numeric.torque import solve_torque
+from mumodel.numeric.torque import torque_forces
 
 __all__ = [
     "CHAIN_LOG_MAX",
@@ -460,13 +460,14 @@ def check_torque_range(p: Packing, names: Mapping[str, str] = PARAMETERS) -> Non
     mumodel.numeric.errors.ParameterError: mass and P0 must be lowered: ... above 1e+300 g
     """
     load = max(float(np.max(p.m)), float(np.max(p.P0)))  # > 0: every mass is
-    res = solve_torque(p.scaled(load))
+    res = torque_forces(p.scaled(load))
     # np.max, not max(): a NaN anywhere must fail the check, not be passed over
     peak = float(np.max([np.max(np.abs(v)) for v in (res.P, res.F, res.N, res.W)])) * load
     if not peak <= FORCE_MAX:
+        reach = f"reach {peak:.3g} g" if math.isfinite(peak) else "go beyond the floats"
         raise ParameterError(
             f"{names['mass']} and {names['overweight']} must be lowered: the torque-consistent "
-            f"forces would reach {peak:.3g} g, above {FORCE_MAX:g} g"
+            f"forces would {reach}, above {FORCE_MAX:g} g"
         )
 
 

@@ -302,10 +302,10 @@ class ForceProfile:
         for name, a in (("P", self.P), ("F", self.F), ("N", self.N), ("W", self.W)):
             if not np.all(np.isfinite(a)):
                 k, i = (int(v) for v in np.argwhere(~np.isfinite(a))[0])
+                where = f"the wall at grain {i}" if name in "NW" else f"contact ({i},{i + 1})"
                 raise ParameterError(
-                    f"the forces exceed the largest float ({name} of configuration {k} at grain "
-                    f"{i} is not finite): lower the masses or the overweight "
-                    "(mumodel.numeric.limits.check_force_range names the largest)"
+                    f"the forces exceed the largest float ({name} of {where}, configuration "
+                    f"{k}, is not finite): lower the masses or the overweight"
                 )
         return self
 

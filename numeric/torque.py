@@ -39,7 +39,7 @@ from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.result import TORQUE, ForceProfile
 
-__all__ = ["solve_torque"]
+__all__ = ["solve_torque", "torque_forces"]
 
 
 def solve_torque(packing: Packing) -> ForceProfile:
@@ -49,7 +49,19 @@ def solve_torque(packing: Packing) -> ForceProfile:
     :data:`~mumodel.numeric.result.TORQUE`.
 
     The recursion runs grain by grain from the top, vectorised over configurations.
+
+    Raises
+    ------
+    ParameterError
+        A force beyond the floats (:meth:`~.ForceProfile.require_finite`).
     """
+    return torque_forces(packing).require_finite()
+
+
+def torque_forces(packing: Packing) -> ForceProfile:
+    """:func:`solve_torque` without its check that every force is finite: for callers that
+    name the cause themselves (the command line names ``--mass`` and ``--overweight`` and
+    the peak they would reach)."""
     if not isinstance(packing, Packing):
         raise ParameterError(
             f"packing must be a Packing (Packing.homogeneous, .profile or .from_arrays; got "
@@ -76,4 +88,5 @@ def solve_torque(packing: Packing) -> ForceProfile:
                 + Fp * (dsin + s * (c * (1 + sp) + cp * (1 + sn)))
             ) / d
             Pp, Fp, ap = P[:, i], F[:, i], a
-    return ForceProfile.of_model(p, P, F, N, p.sigma * N, TORQUE).require_finite()
+        W = p.sigma * N
+    return ForceProfile.of_model(p, P, F, N, W, TORQUE)

@@ -327,7 +327,7 @@ def run_draw(args: argparse.Namespace) -> int:
     figure_format(args.out)
     pk = _read(args)
     net = pk.network
-    engine = engine_forces(args.packing, net)
+    engine = engine_forces(args.packing, net, pk.rattlers)
     forces = args.forces or ("engine" if engine is not None else "witness-min-floor")
     if forces == "engine":
         if engine is None:

@@ -181,10 +181,10 @@ def _parameters(args: argparse.Namespace, packing: Any, method: str) -> dict[str
 def _run_torque(args: argparse.Namespace, packing: Any) -> int:
     from mumodel.numeric.errors import ParameterError
     from mumodel.numeric.limits import check_torque_range
-    from mumodel.numeric.torque import solve_torque
+    from mumodel.numeric.torque import torque_forces
 
     with np.errstate(over="ignore", invalid="ignore"):  # beyond the range: refused below
-        res = solve_torque(packing)
+        res = torque_forces(packing)
         # np.max, not max(): a NaN anywhere must fail the check, not be passed over
         peak = float(np.max([np.max(np.abs(v)) for v in (res.P, res.F, res.N, res.W)]))
     if not peak <= FORCE_MAX:

@@ -58,9 +58,12 @@ def write_engine_forces(
     return write_csv(path, ["i", "j", "N", "T"], rows)
 
 
-def engine_forces(folder: str | os.PathLike[str], net: Network) -> NDArray[np.float64] | None:
+def engine_forces(
+    folder: str | os.PathLike[str], net: Network, rattlers: Sequence[int] = ()
+) -> NDArray[np.float64] | None:
     """``x = (N, T)`` of ``net``'s contacts from ``folder``'s :data:`ENGINE_FORCES`, or None
-    when the folder has none.
+    when the folder has none.  Rows of the grains ``rattlers`` (ids the reader set aside,
+    :attr:`~.plain.Packing2D.rattlers`) are skipped: the engine wrote the whole pour.
 
     Raises
     ------
@@ -94,7 +97,8 @@ def engine_forces(folder: str | os.PathLike[str], net: Network) -> NDArray[np.fl
             raise DataError(f"{path.name}: no row for contact {key[0]},{key[1]}")
         x[k], x[net.contacts + k] = found[key]
     known = set(keys)
-    extra = [key for key in found if key not in known]  # in the file's order
+    aside = set(rattlers)
+    extra = [key for key in found if key not in known and not aside & set(key)]  # file order
     if extra:
         a, b = extra[0]
         hint = f" (the packing lists it as {b},{a})" if (b, a) in known else ""

@@ -188,8 +188,8 @@ def network_system(
     ParameterError
         ``rolling`` without ``torque``, or outside ``[0, COEFF_MAX]``.
     """
-    light, heavy = int(np.argmin(net.mass)), int(np.argmax(net.mass))
-    if net.mass[heavy] > NETWORK_MASS_RATIO_MAX * net.mass[light]:
+    light, heavy = (int(np.argmin(net.mass)), int(np.argmax(net.mass))) if net.grains else (0, 0)
+    if net.grains and net.mass[heavy] > NETWORK_MASS_RATIO_MAX * net.mass[light]:
         raise DataError(
             f"the grains' masses must lie within a factor {NETWORK_MASS_RATIO_MAX:g} of each "
             f"other (grain {int(net.ids[light])} has {shown(net.mass[light])} g, grain "

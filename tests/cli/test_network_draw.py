@@ -184,3 +184,16 @@ def test_a_wide_packings_title_and_legend_stay_inside_the_picture(
     grey = matplotlib.image.imread(out)[..., :3].mean(axis=2)
     edges = [grey[0], grey[-1], grey[:, 0], grey[:, -1]]
     assert all(float(e.min()) > 0.5 for e in edges)  # no ink at any edge: nothing is cut
+
+
+def test_a_poured_packing_with_rattlers_is_drawn(tmp_path: Path) -> None:
+    """The engine's forces cover the rattlers the reader sets aside (seed 2 has some):
+    their rows were taken for contacts the packing does not have."""
+    from mumodel.numeric.cli import main
+    from mumodel.numeric.network.plain import read_plain
+
+    folder = tmp_path / "poured"
+    assert main(["pack", "--grains", "60", "--width", "8", "--mu", "0.5", "--seed", "2",
+                 "--out", str(folder)]) == 0  # fmt: skip
+    assert read_plain(folder).rattlers  # the case at hand
+    assert main(["network", "draw", str(folder), "--out", str(tmp_path / "d.png")]) == 0

@@ -203,6 +203,9 @@ def test_engine_forces_of_contacts_the_packing_does_not_have_are_refused(
     (d / "engine_forces.csv").write_text(rows + "1,0,1,0\n", "utf-8")  # the pair reversed
     with pytest.raises(DataError, match=r"1,0 is not a contact .*lists it as 0,1\)$"):
         engine_forces(d, net)
+    # the engine wrote the whole pour: the rows of grains the reader set aside are skipped
+    (d / "engine_forces.csv").write_text(rows + "7,-1,1,0\n", "utf-8")
+    assert engine_forces(d, net, rattlers=(7,)) is not None
 
 
 def test_engine_forces_are_matched_to_boundaries_by_their_ids(tmp_path: Path) -> None:

@@ -62,8 +62,8 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
      "filled_mass must be numbers"),
     ("run seed -1", lambda: RunSpec(seed=-1), "seed must be an integer from 0 to 2**128 - 1"),
     ("run seed 1.5", lambda: RunSpec(seed=1.5), "seed must be an integer"),  # type: ignore[arg-type]
-    ("run thin 0", lambda: RunSpec(thin=0), "thin must be an integer >= 1"),
-    ("run warm-up -1", lambda: RunSpec(warm_up=-1), "warm_up must be an integer >= 0"),
+    ("run thin 0", lambda: RunSpec(thin=0), "thin must be an integer from 1 to 1000000000"),
+    ("run warm-up -1", lambda: RunSpec(warm_up=-1), "warm_up must be an integer from 0 to"),
     ("pour width text", lambda: PourSpec(grains=10, width="6"), "width must lie in"),  # type: ignore[arg-type]
     ("pour seed beyond", lambda: PourSpec(grains=10, width=6, seed=2**130),
      "seed must be an integer from 0 to 2**128 - 1"),
