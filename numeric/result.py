@@ -242,11 +242,15 @@ class ForceProfile:
                 k, i = np.argwhere(~np.isfinite(a))[0]
                 out.append(f"configuration {k}: the {name} at contact {i} is not finite")
                 return out
+        # relative to the forces on each grain (the contacts above and below it): a column of
+        # light grains is judged as a heavy one is (an absolute floor of 1 g let walls of
+        # 1e-13 g grains pull), and the top of a column whose forces grow with depth by its
+        # own forces (the largest of 5000 grains hid a wall pulling with 0.93 g at the top)
+        local = np.maximum.reduce(
+            [np.abs(self.P), np.abs(self.P_prev), np.abs(self.F), np.abs(self.F_prev)]
+        )
         for k in range(self.P.shape[0]):
-            # relative to the configuration's largest force: a column of light grains is
-            # judged as a heavy one is (an absolute floor of 1 g let walls of 1e-13 g grains
-            # pull)
-            scale = self._scale(k) * _TOL
+            scale = local[k] * _TOL
             bad_n = np.flatnonzero(self.N[k] < -scale)
             bad_p = np.flatnonzero(self.P[k] < -scale)
             # the moment balance fixes F: a contact without normal force that must carry it

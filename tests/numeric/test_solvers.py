@@ -269,3 +269,11 @@ def test_the_torque_solver_refuses_what_is_not_a_packing() -> None:
 
     with pytest.raises(ParameterError, match="packing must be a Packing"):
         solve_torque("x")  # type: ignore[arg-type]
+
+
+def test_a_wall_pulling_at_the_top_of_a_growing_column_is_named_first() -> None:
+    """mu0 = 1.2 > tan(45 degrees): every wall pulls and the forces grow with depth; judged
+    against the column's largest force (1e89 g at 5000 grains) the top wall's -0.93 g was
+    rounding, and grain 4424 was named first."""
+    r = solve(Packing.profile(grains=5000, mu0=1.2))
+    assert r.violations()[0].startswith("configuration 0: the wall at grain 0 would pull")
