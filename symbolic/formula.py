@@ -481,39 +481,55 @@ def _peeled_agrees(peeled: sp.Expr, cand: sp.Expr) -> bool:
     return True
 
 
+BASE_CASES_MAX = 5
+"""Most column sizes proven one by one before the induction step (a product whose range is
+empty for the first columns can be peeled only from where it is not)."""
+
+
 def _induction(cand: sp.Expr) -> str | None:
     """A proof that ``cand`` (definitions substituted) is the closed form ``P_{i,i+1}`` for
     every column, or None.
 
-    Base: for one grain (``i = 0``) ``cand`` is the model's ``P_{0,1}`` as an identity of
-    rational functions.  Step: for ``i >= 1`` ``cand`` satisfies the model's recursion
-    (``P_{i,i+1}`` from ``P_{i-1,i}``, eq. (3) with ``N_i`` eliminated, derived by
+    Step: for ``i >= s`` ``cand`` satisfies the model's recursion (``P_{i,i+1}`` from
+    ``P_{i-1,i}``, eq. (3) with ``N_i`` eliminated, derived by
     :mod:`mumodel.symbolic.derivation`) with ``cand(i - 1)`` in place of ``P_{i-1,i}``: the last
-    terms of its sums and products are peeled off (:func:`~.finite_sums.shifted_down`), the
-    sums and products put in one form (:func:`~.finite_sums.normal_form`) and the difference
-    shown to vanish with every remaining sum and product an independent variable
-    (:func:`~.finite_sums.opaque`, :func:`~.checks.rational_identity`).  Each rule holds for
-    any limits (Karr's convention), so the returned text is a proof wherever the
-    denominators do not vanish; None means "not shown", never "false".
+    terms of its sums and products are peeled off (:func:`~.finite_sums.shifted_down`, valid
+    from ``i = s`` on: ``s = 1`` unless a product's range is empty for the first columns),
+    the sums and products put in one form (:func:`~.finite_sums.normal_form`) and the
+    difference shown to vanish with every remaining sum and product an independent variable
+    (:func:`~.finite_sums.opaque`, :func:`~.checks.rational_identity`).  Base: for the ``s``
+    columns of 1 to ``s`` grains ``cand`` is the model's ``P`` as an identity of rational
+    functions.  The returned text is a proof wherever the denominators do not vanish; None
+    means "not shown", never "false".
     """
-    model = _contact_definitions(result("P"))
-    base = _contact_definitions(written_out(cand.subs(i, 0)))
-    base -= _contact_definitions(written_out(model.subs(i, 0)))
-    if rational_identity(opaque(normal_form(base))[0]) is None:
+    start = next(
+        (s for s in range(1, BASE_CASES_MAX + 1) if shifted_down(cand, i, s) is not None), None
+    )
+    if start is None:
         return None
-    peeled = shifted_down(cand, i)
+    peeled = shifted_down(cand, i, start)
     if peeled is None or not _peeled_agrees(peeled, cand):
         return None
+    model = _contact_definitions(result("P"))
+    for size in range(start):
+        base = _contact_definitions(written_out(cand.subs(i, size)))
+        base -= _contact_definitions(written_out(model.subs(i, size)))
+        if rational_identity(opaque(normal_form(base))[0]) is None:
+            return None
     previous = _contact_definitions(written_out(cand.subs(i, i - 1)))
     step = _contact_definitions(peeled - result("recursion").xreplace({P[i - 1]: previous}))
     if rational_identity(opaque(normal_form(step))[0]) is None:
         return None
+    first = (
+        "for one grain the formula is the model's P_{0,1}"
+        if start == 1
+        else f"for columns of 1 to {start} grains the formula is the model's P"
+    )
     return (
-        "for one grain the formula is the model's P_{0,1}, and for i >= 1 it satisfies the "
-        f"model's recursion from P_{{i-1,i}} (eq. ({equation_number('eq2')}), N_i eliminated), "
-        "both identities of "
-        "rational functions with the sums and products of the column of i grains as "
-        "independent variables"
+        f"{first}, and for i >= {start} it satisfies the model's recursion from P_{{i-1,i}} "
+        f"(eq. ({equation_number('eq2')}), N_i eliminated), both identities of rational "
+        "functions with the sums and products of the column of i grains as independent "
+        "variables"
     )
 
 

@@ -61,9 +61,10 @@ def written_out(expr: sp.Basic) -> sp.Basic:
     return expr.func(*(written_out(arg) for arg in expr.args))
 
 
-def shifted_down(expr: sp.Expr, index: sp.Symbol) -> sp.Expr | None:
+def shifted_down(expr: sp.Expr, index: sp.Symbol, start: int = 1) -> sp.Expr | None:
     """``expr``, a function of ``index``, in terms of the sums and products of
-    ``expr.subs(index, index - 1)``, or None when its limits do not allow it.
+    ``expr.subs(index, index - 1)`` for every ``index >= start``, or None when its limits do
+    not allow it.
 
     Every sum or product whose upper limit is ``index + c`` (``c`` an integer) and whose lower
     limit is free of ``index`` loses its last term, ``Sum(f, (k, a, index + c)) ->
@@ -76,9 +77,16 @@ def shifted_down(expr: sp.Expr, index: sp.Symbol) -> sp.Expr | None:
     grains on look proven.  What remains of ``index`` outside the sums and products is the
     new contact's (``eta_{i,i+1}``).
 
+    A sum's peel holds for any limits (Karr's convention), a product's only where its range
+    is not reversed: over an empty range Karr's product is the reciprocal of the factor the
+    peel multiplies back, undefined where that factor is 0.  A product is therefore peeled
+    only when ``index + c`` is at least its lower limit for every ``index >= start`` and every
+    value of the enclosing sums' and products' variables (a lower limit a number, or such a
+    variable plus a number); otherwise None.
+
     Examples
     --------
-    >>> from mumodel.symbolic.symbols import i, k
+    >>> from mumodel.symbolic.symbols import i, k, n
     >>> x = sp.IndexedBase("x")
     >>> shifted_down(sp.Sum(x[k], (k, 0, i)), i)
     x[i] + Sum(x[k], (k, 0, i - 1))
@@ -86,9 +94,36 @@ def shifted_down(expr: sp.Expr, index: sp.Symbol) -> sp.Expr | None:
     True
     >>> shifted_down(sp.Sum(sp.Sum(k - i, (i, 0, k)) * 2, (k, 0, i)), i) is None  # binds i
     True
+    >>> shifted_down(sp.Product(x[n], (n, 3, i)), i) is None  # empty for i = 1, 2
+    True
+    >>> shifted_down(sp.Product(x[n], (n, 3, i)), i, start=3)
+    x[i]*Product(x[n], (n, 3, i - 1))
     """
     if any(index in {v for v, *_ in op.limits} for op in expr.atoms(sp.Sum, sp.Product)):
         return None
+    return _shifted(expr, index, start, {})
+
+
+def _peel_holds(
+    lo: sp.Expr, hi: sp.Expr, index: sp.Symbol, start: int, reach: dict[sp.Symbol, sp.Expr]
+) -> bool:
+    """Whether ``hi >= lo`` for every ``index >= start``, the enclosing variables at their
+    largest values ``reach`` (``lo`` a number, or such a variable plus a number)."""
+    free = lo.free_symbols
+    if free and not (len(free) == 1 and (v := next(iter(free))) in reach
+                     and sp.expand(lo - v).is_Integer):  # fmt: skip
+        return False
+    gap = sp.expand(hi - lo.xreplace(reach))  # (hi - lo) at its smallest
+    slope = gap.coeff(index)
+    rest = sp.expand(gap - slope * index)
+    if not (slope in (0, 1) and rest.is_Integer):
+        return False
+    return bool(slope * start + rest >= 0)
+
+
+def _shifted(
+    expr: sp.Expr, index: sp.Symbol, start: int, reach: dict[sp.Symbol, sp.Expr]
+) -> sp.Expr | None:
     expr = written_out(expr)
     if isinstance(expr, (sp.Sum, sp.Product)):
         if len(expr.limits) != 1:
@@ -96,21 +131,22 @@ def shifted_down(expr: sp.Expr, index: sp.Symbol) -> sp.Expr | None:
         ((var, lo, hi),) = expr.limits
         if lo.has(index):
             return None
-        body = shifted_down(expr.function, index)
-        if body is None:
-            return None
         if not hi.has(index):
-            return expr.func(body, (var, lo, hi))
+            body = _shifted(expr.function, index, start, {**reach, var: hi})
+            return None if body is None else expr.func(body, (var, lo, hi))
         if not sp.expand(hi - index).is_Integer:
             return None
-        last = shifted_down(expr.function.subs(var, hi), index)
-        if last is None:
+        if isinstance(expr, sp.Product) and not _peel_holds(lo, hi, index, start, reach):
+            return None
+        body = _shifted(expr.function, index, start, {**reach, var: hi - 1})
+        last = _shifted(expr.function.subs(var, hi), index, start, reach)
+        if body is None or last is None:
             return None
         rest = expr.func(body, (var, lo, hi - 1))
         return rest + last if isinstance(expr, sp.Sum) else rest * last
     if not expr.args:
         return expr
-    args = [shifted_down(arg, index) for arg in expr.args]
+    args = [_shifted(arg, index, start, reach) for arg in expr.args]
     if any(arg is None for arg in args):
         return None
     return expr.func(*args)

@@ -115,6 +115,11 @@ def test_p_agreeing_on_every_tested_size_is_not_called_proven() -> None:
 
 
 EQ3_WRITTEN_OTHERWISE = [
+    # plus a product that is 1 on every column but empty on the first two: base cases for 1
+    # to 3 grains, the step from i = 3 on
+    r"\frac{g}{\vartheta_{i,i+1}} \sum_{k=0}^{i} \frac{m_k T_{k+1,i}}{\eta_{k,k+1}+\sigma_k}"
+    r" + P_0 T_{0,i} \frac{\vartheta_{-1,0}}{\vartheta_{i,i+1}}"
+    r" + \prod_{n=3}^{i} (1 + m_n - m_n) - 1",
     # with an empty sum added (written out at i and at i - 1 alike)
     r"\frac{g}{\vartheta_{i,i+1}} \sum_{k=0}^{i} \frac{m_k T_{k+1,i}}{\eta_{k,k+1}+\sigma_k}"
     r" + P_0 T_{0,i} \frac{\vartheta_{-1,0}}{\vartheta_{i,i+1}} + \sum_{k=i+1}^{i} m_k",
@@ -174,7 +179,7 @@ def test_a_formula_the_induction_proves_agrees_on_a_long_column() -> None:
     from mumodel.symbolic.derivation import result
     from mumodel.symbolic.formula import _contact_definitions, _induction
 
-    cand = _parsed_p(EQ3_WRITTEN_OTHERWISE[1])
+    cand = _parsed_p(EQ3_WRITTEN_OTHERWISE[2])
     assert _induction(cand) is not None
     model = _contact_definitions(result("P"))
     assert _at_size(cand - model, 29, seed=4) == 0

@@ -106,3 +106,18 @@ def test_limits_an_induction_cannot_peel_are_refused() -> None:
     assert shifted_down(sp.Sum(x[k], (k, 0, 2 * i)), i) is None
     assert shifted_down(sp.Sum(x[k], (k, i, 2 * i)), i) is None
     assert shifted_down(sp.Sum(x[k], (k, 0, 3)), i) == sp.Sum(x[k], (k, 0, 3)).doit()
+
+
+def test_a_product_is_peeled_only_where_its_range_is_not_empty() -> None:
+    """Over an empty range Karr's product is the reciprocal of the factor a peel multiplies
+    back: 0 * (1/0) where that factor vanishes.  prod_{k=2}^{i} sum_{j=1}^{k-1} y_j is 1 for
+    one or two grains, and its peel gave NaN for two; it is peeled from i = 2 on only."""
+    from mumodel.symbolic.model.finite_sums import shifted_down
+
+    y = sp.IndexedBase("y")
+    j = sp.Symbol("j", integer=True)
+    expr = sp.Product(sp.Sum(y[j], (j, 1, k - 1)), (k, 2, i))
+    assert shifted_down(expr, i) is None
+    peeled = shifted_down(expr, i, start=2)
+    assert peeled is not None
+    assert _values_agree(peeled, expr, range(2, 6))
