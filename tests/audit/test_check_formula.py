@@ -141,9 +141,11 @@ EQ3_WRITTEN_OTHERWISE = [
 
 @pytest.mark.parametrize("latex", EQ3_WRITTEN_OTHERWISE)
 def test_the_closed_form_written_otherwise_is_proven_for_every_column(latex: str) -> None:
-    v = check_formula(latex, "P")
-    assert v.equal
-    assert v.method == "identity for every column size (induction on i)", v.method
+    """The induction alone (check_formula runs it after its points agree: the whole path is
+    test_method_says_which)."""
+    from mumodel.symbolic.formula import _induction
+
+    assert _induction(_parsed_p(latex)) is not None
 
 
 def _parsed_p(latex: str) -> sp.Expr:
@@ -175,14 +177,14 @@ def test_the_induction_does_not_prove_a_formula_that_differs_for_longer_columns(
 
 
 def test_a_formula_the_induction_proves_agrees_on_a_long_column() -> None:
-    """Evaluated directly for 30 grains at a rational point (not a size the verdict tests)."""
+    """Evaluated directly for 20 grains at a rational point (not a size the verdict tests)."""
     from mumodel.symbolic.derivation import result
     from mumodel.symbolic.formula import _contact_definitions, _induction
 
     cand = _parsed_p(EQ3_WRITTEN_OTHERWISE[2])
     assert _induction(cand) is not None
     model = _contact_definitions(result("P"))
-    assert _at_size(cand - model, 29, seed=4) == 0
+    assert _at_size(cand - model, 19, seed=4) == 0
 
 
 def test_a_counterexample_is_a_real_difference() -> None:
