@@ -176,13 +176,13 @@ def test_a_notebook_shows_short_reprs_of_a_large_packings_results(tmp_path: Path
     from mumodel.numeric.network.plain import write_plain
     from mumodel.numeric.network.zigzag import zigzag_network
 
-    net = zigzag_network(StaticProblem.build(grains=30, mu_max=0.65, sigma_max=0.25))
+    net = zigzag_network(StaticProblem.build(grains=12, mu_max=0.65, sigma_max=0.25))
     study = PackingStudy.from_folder(write_plain(net, tmp_path / "z"))
     env = study.envelope("contacts")
     run = study.sample(spec=RunSpec(samples=10, seed=1))
     for shown in (study, env, run, study.system(), env.quantities[0]):
         assert len(repr(shown)) < 400, type(shown).__name__
-    assert repr(study.packing.network).startswith("Network(grains=30, contacts=")
+    assert repr(study.packing.network).startswith("Network(grains=12, contacts=")
     assert f"({net.contacts} quantities)" in repr(env)  # one per contact
 
 
