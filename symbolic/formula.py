@@ -502,12 +502,14 @@ def _induction(cand: sp.Expr) -> str | None:
     functions.  The returned text is a proof wherever the denominators do not vanish; None
     means "not shown", never "false".
     """
-    start = next(
-        (s for s in range(1, BASE_CASES_MAX + 1) if shifted_down(cand, i, s) is not None), None
+    start, peeled = next(
+        (
+            (s, peeled)
+            for s in range(1, BASE_CASES_MAX + 1)
+            if (peeled := shifted_down(cand, i, s)) is not None
+        ),
+        (0, None),
     )
-    if start is None:
-        return None
-    peeled = shifted_down(cand, i, start)
     if peeled is None or not _peeled_agrees(peeled, cand):
         return None
     model = _contact_definitions(result("P"))

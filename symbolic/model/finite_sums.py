@@ -9,6 +9,7 @@ reciprocal).  Under it ``Sum(f, (k, a, b)) = Sum(f, (k, a, b - 1)) + f(b)`` for 
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 
 import sympy as sp
@@ -44,13 +45,7 @@ def written_out(expr: sp.Basic) -> sp.Basic:
         if span.is_Integer:
             reversed_range = span < -1
             first, count = (hi + 1, -span - 1) if reversed_range else (lo, span + 1)
-            body = expr.function
-            rebinds = any(
-                var in {v for v, *_ in inner.limits} for inner in body.atoms(sp.Sum, sp.Product)
-            )
-            # subs leaves an inner sum's own index alone; xreplace, much faster, would not
-            put = (lambda j: body.subs(var, j)) if rebinds else (lambda j: body.xreplace({var: j}))
-            terms = [written_out(put(first + j)) for j in range(int(count))]
+            terms = [_term(expr.function, var, first + j) for j in range(int(count))]
             if isinstance(expr, sp.Sum):
                 total = sp.Add(*terms)
                 return -total if reversed_range else total
@@ -59,6 +54,17 @@ def written_out(expr: sp.Basic) -> sp.Basic:
     if not expr.args:
         return expr
     return expr.func(*(written_out(arg) for arg in expr.args))
+
+
+@functools.lru_cache(maxsize=1 << 16)
+def _term(body: sp.Basic, var: sp.Symbol, value: sp.Expr) -> sp.Basic:
+    """The term ``var = value`` of a sum or product with body ``body``, written out.  Kept:
+    the factors of the closed form's nested products recur for every term of its sum, and
+    building their indexed symbols again (SymPy deduces their assumptions) was most of the
+    time of a long column."""
+    rebinds = any(var in {v for v, *_ in inner.limits} for inner in body.atoms(sp.Sum, sp.Product))
+    # subs leaves an inner sum's own index alone; xreplace, much faster, would not
+    return written_out(body.subs(var, value) if rebinds else body.xreplace({var: value}))
 
 
 def shifted_down(expr: sp.Expr, index: sp.Symbol, start: int = 1) -> sp.Expr | None:
@@ -124,8 +130,10 @@ def _peel_holds(
 def _shifted(
     expr: sp.Expr, index: sp.Symbol, start: int, reach: dict[sp.Symbol, sp.Expr]
 ) -> sp.Expr | None:
-    expr = written_out(expr)
     if isinstance(expr, (sp.Sum, sp.Product)):
+        written = written_out(expr)  # a fixed number of terms: no sum left to peel here
+        if written != expr:
+            return _shifted(written, index, start, reach)
         if len(expr.limits) != 1:
             return None
         ((var, lo, hi),) = expr.limits
