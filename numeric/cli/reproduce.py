@@ -220,14 +220,16 @@ def reproduce(
     # while this process audits and derives
     drawn = "figures" in parts
     split = audit and usable_cores() >= 2
-    if drawn:
+    workers = _workers(drawn, split, only)
+    if drawn and workers >= 2:
         # matplotlib before the workers fork (at the first submit): each would import it
-        # again, and this process needs it to write the figures anyway
+        # again, and this process needs it to write the figures anyway (with one worker it
+        # imports it while this process starts its own work)
         import mumodel.numeric.figures  # noqa: F401
     with (
         staged_tree(out) as stage,
         progress_bar(len(parts), "reproduce", quiet) as progress,
-        process_pool(_workers(drawn, split, only)) as pool,
+        process_pool(workers) as pool,
     ):
         finish_audit = None
         if audit:  # its worker's half first, not behind the figures
