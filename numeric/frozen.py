@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["freeze_arrays", "short_repr"]
+__all__ = ["freeze_arrays", "restore_frozen", "short_repr"]
 
 SHOWN_VALUES = 6
 """Arrays and sequences of at most this many elements are shown whole."""
@@ -51,6 +51,13 @@ def freeze_arrays(obj: Any) -> None:
             view = value.view()
             view.setflags(write=False)
             object.__setattr__(obj, f.name, view)
+
+
+def restore_frozen(obj: Any, state: dict[str, Any]) -> None:
+    """``__setstate__`` of a class whose arrays :func:`freeze_arrays` froze: unpickling does
+    not call ``__post_init__``, and pickle protocols before 5 give the arrays back writeable."""
+    obj.__dict__.update(state)
+    freeze_arrays(obj)
 
 
 def _short(value: Any) -> str:

@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError, finite_real, given, real_array, shown
-from mumodel.numeric.frozen import freeze_arrays, short_repr
+from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
 from mumodel.numeric.limits import KJ_POINTS_MAX, PARAMETERS, check_kj_range
 
 __all__ = ["KjCurve", "check_kj_domain", "kj_curve"]
@@ -78,6 +78,7 @@ class KjCurve:
     """Decay length in real depth, in units of d."""
 
     __repr__ = short_repr
+    __setstate__ = restore_frozen
 
     def __post_init__(self) -> None:
         freeze_arrays(self)

@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from mumodel.numeric.errors import ParameterError, check_int, finite_real, given, real_array, shown
-from mumodel.numeric.frozen import freeze_arrays, short_repr
+from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
 
 __all__ = ["Packing", "compact", "mu_profile"]
 
@@ -119,6 +119,7 @@ class Packing:
     P0: Array
 
     __repr__ = short_repr
+    __setstate__ = restore_frozen
 
     def __post_init__(self) -> None:
         freeze_arrays(self)  # validated once: nothing may change it in place

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import InadmissibleError, ParameterError, finite_real, given, shown
-from mumodel.numeric.frozen import freeze_arrays, short_repr
+from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
 from mumodel.numeric.packing import Packing
 
 __all__ = ["APPARENT_MASS_CONVENTIONS", "TORQUE", "WITNESS", "ForceProfile"]
@@ -95,6 +95,7 @@ class ForceProfile:
     packing: Packing | None = None
 
     __repr__ = short_repr
+    __setstate__ = restore_frozen
 
     def __post_init__(self) -> None:
         freeze_arrays(self)

@@ -103,3 +103,18 @@ def test_packings_and_results_compare_by_identity_and_hash() -> None:
     assert p == p
     assert p != Packing.homogeneous(grains=3, mu=0.5, sigma=0.2)
     assert len({p, solve(p)}) == 2
+
+
+@pytest.mark.parametrize("protocol", [4, 5])
+def test_arrays_stay_read_only_through_pickle(protocol: int) -> None:
+    """Workers send results back pickled (protocol 4 by default in multiprocessing, which
+    gave the arrays back writeable; unpickling does not call __post_init__)."""
+    import pickle
+
+    from mumodel.numeric.janssen import kj_curve
+
+    p = Packing.homogeneous(grains=3, mu=0.5, sigma=0.2)
+    for obj, name in ((p, "mu"), (solve(p), "P"), (kj_curve([0.5], [0.2]), "kJ_paper")):
+        back = pickle.loads(pickle.dumps(obj, protocol=protocol))
+        assert not getattr(back, name).flags.writeable, type(obj).__name__
+        assert np.array_equal(getattr(back, name), getattr(obj, name))
