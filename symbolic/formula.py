@@ -48,7 +48,13 @@ from mumodel.symbolic.derivation.checks import VERIFY_SEED, exact_zero_at, ratio
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model.continuum import htilde_sym, zeta_paper, zeta_sym
-from mumodel.symbolic.model.finite_sums import normal_form, opaque, shifted_down, written_out
+from mumodel.symbolic.model.finite_sums import (
+    fresh_bound,
+    normal_form,
+    opaque,
+    shifted_down,
+    written_out,
+)
 from mumodel.symbolic.model.homogeneous import eta_h, eta_sym, theta_h, vartheta_h, vartheta_sym
 from mumodel.symbolic.model.recursion import eta, theta, vartheta
 from mumodel.symbolic.parsing.safeparse import (
@@ -398,6 +404,10 @@ def _compare(
             f"the closed form over a column (got one against {name})"
         )
     out: dict[str, Any] = {"formula": paper_latex(cand), "model": paper_latex(model)}
+    if name == "P":
+        # every sum and product its own variable: a value put into a body never captures one
+        # (a sum over k inside one over n whose limits hold k looked proven, 12 grains on)
+        cand = fresh_bound(cand)
     if name != "P":
         # a formula that differs shows it at the first point, in a small part of the time a
         # simplification takes to give up on it

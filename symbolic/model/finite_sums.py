@@ -14,7 +14,38 @@ from collections.abc import Callable
 
 import sympy as sp
 
-__all__ = ["normal_form", "opaque", "shifted_down", "written_out"]
+__all__ = ["fresh_bound", "normal_form", "opaque", "shifted_down", "written_out"]
+
+
+def fresh_bound(expr: sp.Basic) -> sp.Basic:
+    """``expr`` with every sum and product over one variable (several limits nested, the first
+    innermost, as SymPy reads them), each binding a variable of its own that occurs nowhere
+    else: no substitution into a body can then capture a symbol (``subs`` and ``xreplace``
+    do not rename bound variables; a sum over ``k`` inside one over ``n`` whose limits hold
+    ``k`` made a formula that differs from 12 grains on look proven).
+
+    Examples
+    --------
+    >>> from mumodel.symbolic.symbols import k, n
+    >>> x = sp.IndexedBase("x")
+    >>> e = sp.Sum(2 * sp.Sum(x[n] * k, (k, 0, 1)), (n, k, k))  # = 2 x_k (0 + 1)
+    >>> written_out(e), written_out(fresh_bound(e))  # n = k captured by the inner sum, then not
+    (2*x[1], 2*x[k])
+    """
+    if not isinstance(expr, sp.Basic) or not expr.args:
+        return expr
+    if isinstance(expr, (sp.Sum, sp.Product)):
+        body = fresh_bound(expr.function)
+        limits = [tuple(fresh_bound(a) for a in limit) for limit in expr.limits]
+        for j, (var, _, _) in enumerate(limits):  # the first limit is the innermost
+            new = sp.Dummy(str(var), integer=True)
+            body = body.xreplace({var: new})  # its free occurrences: inner ones are renamed
+            # the limits inside it may hold it (Sum(f, (k, 0, n), (n, 0, i)))
+            limits[:j] = [(v, lo.xreplace({var: new}), hi.xreplace({var: new}))
+                          for v, lo, hi in limits[:j]]  # fmt: skip
+            limits[j] = (new, limits[j][1], limits[j][2])
+        return expr.func(body, *limits)
+    return expr.func(*(fresh_bound(arg) for arg in expr.args))
 
 
 def written_out(expr: sp.Basic) -> sp.Basic:
@@ -38,22 +69,43 @@ def written_out(expr: sp.Basic) -> sp.Basic:
     >>> written_out(sp.Product(x[k], (k, i + 1, i)))
     1
     """
+    if isinstance(expr, (sp.Sum, sp.Product)) and len(expr.limits) > 1:
+        # several limits, the first the innermost (SymPy merges a sum directly inside a
+        # sum): the outermost over the inner ones, or the inner ones written out (SymPy's doit
+        # got a product whose variable is also in its own lower limit wrong here)
+        inner_op = expr.func(expr.function, *expr.limits[:-1])
+        single = _write_limit(expr.func, inner_op, expr.limits[-1])
+        if single is not None:
+            return single
+        inner = written_out(inner_op)
+        return expr if inner == inner_op else expr.func(inner, expr.limits[-1])
     if isinstance(expr, (sp.Sum, sp.Product)) and len(expr.limits) == 1:
-        ((var, lo, hi),) = expr.limits
-        lo, hi = written_out(lo), written_out(hi)
-        span = hi - lo if lo.is_Integer and hi.is_Integer else sp.expand(hi - lo)
-        if span.is_Integer:
-            reversed_range = span < -1
-            first, count = (hi + 1, -span - 1) if reversed_range else (lo, span + 1)
-            terms = [_term(expr.function, var, first + j) for j in range(int(count))]
-            if isinstance(expr, sp.Sum):
-                total = sp.Add(*terms)
-                return -total if reversed_range else total
-            product = sp.Mul(*terms)
-            return 1 / product if reversed_range else product
+        single = _write_limit(expr.func, expr.function, expr.limits[0])
+        if single is not None:
+            return single
     if not expr.args:
         return expr
     return expr.func(*(written_out(arg) for arg in expr.args))
+
+
+def _write_limit(
+    func: type, body: sp.Basic, limit: tuple[sp.Basic, sp.Basic, sp.Basic]
+) -> sp.Basic | None:
+    """The sum (``func`` Sum) or product of ``body`` over ``limit`` written out, or None when
+    its number of terms is not fixed."""
+    var, lo, hi = limit
+    lo, hi = written_out(lo), written_out(hi)
+    span = hi - lo if lo.is_Integer and hi.is_Integer else sp.expand(hi - lo)
+    if not span.is_Integer:
+        return None
+    reversed_range = span < -1
+    first, count = (hi + 1, -span - 1) if reversed_range else (lo, span + 1)
+    terms = [_term(body, var, first + j) for j in range(int(count))]
+    if func is sp.Sum:
+        total = sp.Add(*terms)
+        return -total if reversed_range else total
+    product = sp.Mul(*terms)
+    return 1 / product if reversed_range else product
 
 
 @functools.lru_cache(maxsize=1 << 16)

@@ -301,3 +301,35 @@ def test_the_peeling_is_checked_against_the_formula_itself() -> None:
     assert peeled is not None
     assert _peeled_agrees(peeled, cand)
     assert not _peeled_agrees(cand.subs(i, i - 1), cand)  # the shorter column, no last term
+
+
+EXTRA = r"\sum_{k=0}^{i} 2 \sum_{n=k}^{k} 2 \sum_{k=0}^{0} \frac{g}{4} n (n-1) (n-2) (n-3) (n-4)"
+REBINDING = EQ3.split("=", 1)[1] + " + " + EXTRA
+"""Eq. (4) plus g sum_k k (k-1)...(k-4): 0 up to 5 grains, 5! g for 6 (with factors up to
+k - 10 it passed every size the points test and was called proven). The sum over k inside
+the sum over n (whose limits hold the outer k) captured n = k when it was written out with
+k symbolic, so the induction closed on another formula."""
+
+
+def test_a_sum_that_rebinds_an_outer_index_is_not_proven_by_the_induction() -> None:
+    from mumodel.symbolic.formula import _induction
+    from mumodel.symbolic.model.finite_sums import fresh_bound, written_out
+    from mumodel.symbolic.symbols import g, i
+
+    assert _induction(fresh_bound(_parsed_p(REBINDING))) is None
+    # it does differ, for 6 grains: the extra term written out is 5! g (SymPy's doit too)
+    extra = fresh_bound(_parsed_p(EXTRA))
+    assert written_out(extra.subs(i, 5)) == 120 * g
+    assert written_out(extra.subs(i, 4)) == 0
+
+
+def test_nested_sums_sympy_merges_are_written_out_not_left_to_doit() -> None:
+    """SymPy makes sum_k sum_{n=k}^{k} one sum of two limits; its doit got the product
+    T_{n+1,i} inside (its variable in its own lower limit) wrong, and the formula, equal to
+    the model, was called different."""
+    latex = (
+        r"\frac{g}{\vartheta_{i,i+1}} \sum_{k=0}^{i} \sum_{n=k}^{k} "
+        r"\frac{m_n T_{n+1,i}}{\eta_{n,n+1}+\sigma_n} + P_0 T_{0,i} \frac{\vartheta_{-1,0}}"
+        r"{\vartheta_{i,i+1}}"
+    )
+    assert check_formula(latex, "P").equal
