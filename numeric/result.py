@@ -37,10 +37,11 @@ WITNESS = "witness"
 """``method`` of an envelope's witness."""
 
 _TOL = 1e-12
-"""Relative tolerance below which a negative force counts as rounding, not tension.  The
-torque-consistent model's is in units of the column's largest force: its balances are linear
-and homogeneous in the masses, the overweight and the forces, so a verdict must not change
-when every mass is scaled (an absolute tolerance in g would, below 1e-12 g)."""
+"""Relative tolerance below which a negative force counts as rounding, not tension: in units
+of the forces on the grain (the contacts above and below it; the column's largest for the
+linear solve, whose rounding is the column's).  The balances are linear and homogeneous in
+the masses, the overweight and the forces, so a verdict must not change when every mass is
+scaled (an absolute tolerance in g would, below 1e-12 g)."""
 
 
 _GIVEN = ("P", "F", "N", "W", "F_top", "C", "Cw", "C_top", "residual")
@@ -234,52 +235,58 @@ class ForceProfile:
         a wall that would pull or a contact in tension, the first of either."""
         torque = self.method == TORQUE
         out = []
-        for name, a in (
-            ("normal force P", self.P),
-            ("friction F", self.F),
-            ("wall force N", self.N),
-        ):
+        P, F, N = (np.atleast_2d(a) for a in (self.P, self.F, self.N))  # a witness: one column
+        for name, a in (("P", P), ("F", F), ("N", N)):
             if not np.all(np.isfinite(a)):
-                k, i = np.argwhere(~np.isfinite(a))[0]
-                out.append(f"configuration {k}: the {name} at contact {i} is not finite")
+                k, i = (int(v) for v in np.argwhere(~np.isfinite(a))[0])
+                where = f"the wall at grain {i}" if name == "N" else f"contact ({i},{i + 1})"
+                out.append(f"configuration {k}: {name} of {where} is not finite")
                 return out
         # relative to the forces on each grain (the contacts above and below it): a column of
         # light grains is judged as a heavy one is (an absolute floor of 1 g let walls of
         # 1e-13 g grains pull), and the top of a column whose forces grow with depth by its
         # own forces (the largest of 5000 grains hid a wall pulling with 0.93 g at the top)
-        local = np.maximum.reduce(
-            [np.abs(self.P), np.abs(self.P_prev), np.abs(self.F), np.abs(self.F_prev)]
-        )
-        for k in range(self.P.shape[0]):
+        if self.packing is None:  # a witness: the column's top is its first contact
+            above = [np.c_[np.abs(a[:, :1]), np.abs(a[:, :-1])] for a in (P, F)]
+        else:
+            above = [np.abs(self.P_prev), np.abs(self.F_prev)]
+        local = np.maximum.reduce([np.abs(P), np.abs(F), *above])
+        if self.method == "linear":
+            # the banded solve couples every grain: its rounding is the column's (a 1e-20 g
+            # grain above one of 1e6 g came out at -9e-10 g)
+            local = np.maximum(local, np.max(local, axis=1, keepdims=True))
+        for k in range(P.shape[0]):
             scale = local[k] * _TOL
-            bad_n = np.flatnonzero(self.N[k] < -scale)
-            bad_p = np.flatnonzero(self.P[k] < -scale)
+            bad_n = np.flatnonzero(N[k] < -scale)
+            bad_p = np.flatnonzero(P[k] < -scale)
             # the moment balance fixes F: a contact without normal force that must carry it
             # needs unbounded friction (its implied mu is not a number)
-            free = np.flatnonzero(torque & (self.P[k] <= scale) & (np.abs(self.F[k]) > scale))
+            free = np.flatnonzero(torque & (P[k] <= scale) & (np.abs(F[k]) > scale))
             if free.size and all(free[0] < b[0] for b in (bad_n, bad_p) if b.size):
                 i = int(free[0])
                 out.append(
                     f"configuration {k}: contact ({i},{i + 1}) would carry F = "
-                    f"{self.F[k, i]:.6g} with P = {self.P[k, i]:.3g}, zero to rounding, in the "
+                    f"{F[k, i]:.6g} with P = {P[k, i]:.3g}, zero to rounding, in the "
                     "torque-consistent configuration: it needs unbounded friction"
                 )
             elif bad_n.size and (not bad_p.size or bad_n[0] <= bad_p[0]):
                 i = int(bad_n[0])
                 out.append(
                     f"configuration {k}: the wall at grain {i} would pull "
-                    f"(N_{i} = {self.N[k, i]:.6g} < 0{self._why(k, i, 'wall')})"
+                    f"(N_{i} = {N[k, i]:.6g} < 0{self._why(k, i, 'wall')})"
                 )
             elif bad_p.size:
                 i = int(bad_p[0])
                 out.append(
                     f"configuration {k}: contact ({i},{i + 1}) would be in tension "
-                    f"(P = {self.P[k, i]:.6g} < 0{self._why(k, i, 'contact')})"
+                    f"(P = {P[k, i]:.6g} < 0{self._why(k, i, 'contact')})"
                 )
         return out
 
     def _why(self, k: int, i: int, what: str) -> str:
         """The end of a violation's message: the coefficient that causes it (mu-model)."""
+        if self.method == WITNESS:
+            return " in the witness"
         if self.method == TORQUE:
             return " in the torque-consistent configuration"
         p = self._input

@@ -220,12 +220,8 @@ def reproduce(
     # while this process audits and derives
     drawn = "figures" in parts
     split = audit and usable_cores() >= 2
-    workers = _workers(drawn, split, only)
-    if drawn and workers >= 2:
-        # matplotlib before the workers fork (at the first submit): each would import it
-        # again, and this process needs it to write the figures anyway (with one worker it
-        # imports it while this process starts its own work)
-        import mumodel.numeric.figures  # noqa: F401
+    workers = _workers(drawn, split, only)  # (imports the figures, matplotlib with them,
+    # before the workers fork at the first submit: they do not import it again)
     with (
         staged_tree(out) as stage,
         progress_bar(len(parts), "reproduce", quiet) as progress,

@@ -98,7 +98,11 @@ def engine_forces(
         x[k], x[net.contacts + k] = found[key]
     known = set(keys)
     aside = set(rattlers)
-    extra = [key for key in found if key not in known and not aside & set(key)]  # file order
+    bodies = aside | {int(v) for v in net.ids} | {int(v) for v in net.boundary_ids}
+    # a rattler's row is not used, but both its bodies must exist
+    extra = [
+        key for key in found if key not in known and not (aside & set(key) and set(key) <= bodies)
+    ]  # in the file's order
     if extra:
         a, b = extra[0]
         hint = f" (the packing lists it as {b},{a})" if (b, a) in known else ""

@@ -206,6 +206,9 @@ def test_engine_forces_of_contacts_the_packing_does_not_have_are_refused(
     # the engine wrote the whole pour: the rows of grains the reader set aside are skipped
     (d / "engine_forces.csv").write_text(rows + "7,-1,1,0\n", "utf-8")
     assert engine_forces(d, net, rattlers=(7,)) is not None
+    (d / "engine_forces.csv").write_text(rows + "7,99999,1,0\n", "utf-8")  # no such body
+    with pytest.raises(DataError, match=r"7,99999 is not a contact of the packing"):
+        engine_forces(d, net, rattlers=(7,))
 
 
 def test_engine_forces_are_matched_to_boundaries_by_their_ids(tmp_path: Path) -> None:

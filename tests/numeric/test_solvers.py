@@ -277,3 +277,20 @@ def test_a_wall_pulling_at_the_top_of_a_growing_column_is_named_first() -> None:
     rounding, and grain 4424 was named first."""
     r = solve(Packing.profile(grains=5000, mu0=1.2))
     assert r.violations()[0].startswith("configuration 0: the wall at grain 0 would pull")
+
+
+def test_the_linear_solve_is_judged_by_the_rounding_of_its_column() -> None:
+    """The banded solve couples every grain: a 1e-20 g grain above one of 1e6 g came out at
+    P = -9e-10 g, rounding of the column's forces, not a contact in tension (the other
+    solvers give +5.8e-20)."""
+    p = Packing.from_arrays(mu=0.0, sigma=0.0, alpha=math.radians(80), m=[1e-20, 1e6])
+    assert solve(p, "iterative").admissible
+    assert solve(p, "linear").admissible
+
+
+def test_a_witness_says_whether_it_is_admissible() -> None:
+    from mumodel.numeric.envelope import StaticProblem, witness
+
+    w = witness(StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25, torque=True), 2)
+    assert w.admissible  # it raised: a witness has no packing to read the top contact from
+    assert w.violations() == []
