@@ -191,12 +191,18 @@ def _shifted(
         ((var, lo, hi),) = expr.limits
         if lo.has(index):
             return None
+        # a product inside is peeled only where it holds for every value of ``var``: over a
+        # reversed range Karr's sum runs over hi + 1 .. lo - 1, beyond hi
+        inner = expr.function.has(sp.Product)
         if not hi.has(index):
-            body = _shifted(expr.function, index, start, {**reach, var: hi})
+            if inner and not (lo.is_Integer and hi.is_Integer):
+                return None
+            largest = max(hi, lo - 1) if inner else hi
+            body = _shifted(expr.function, index, start, {**reach, var: largest})
             return None if body is None else expr.func(body, (var, lo, hi))
         if not sp.expand(hi - index).is_Integer:
             return None
-        if isinstance(expr, sp.Product) and not _peel_holds(lo, hi, index, start, reach):
+        if (isinstance(expr, sp.Product) or inner) and not _peel_holds(lo, hi, index, start, reach):
             return None
         body = _shifted(expr.function, index, start, {**reach, var: hi - 1})
         last = _shifted(expr.function.subs(var, hi), index, start, reach)

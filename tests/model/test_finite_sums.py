@@ -121,3 +121,14 @@ def test_a_product_is_peeled_only_where_its_range_is_not_empty() -> None:
     peeled = shifted_down(expr, i, start=2)
     assert peeled is not None
     assert _values_agree(peeled, expr, range(2, 6))
+
+
+def test_a_product_inside_a_sum_that_may_run_backwards_is_not_peeled() -> None:
+    """sum_{k=12}^{i} y_k prod_{n=k}^{i} (n - 7): for i < 11 Karr's sum runs over k = i + 1
+    .. 11, beyond i, where the inner products are empty and their peel undefined; the peel
+    was taken and gave 0 at i = 7 instead of -y_8 - y_9 - y_10/2 - y_11/6."""
+    from mumodel.symbolic.model.finite_sums import shifted_down
+
+    y = sp.IndexedBase("y")
+    expr = sp.Sum(sp.Product(n - 7, (n, k, i)) * y[k], (k, 12, i))
+    assert shifted_down(expr, i) is None
