@@ -406,8 +406,9 @@ def _compare(
     out: dict[str, Any] = {"formula": paper_latex(cand), "model": paper_latex(model)}
     if name == "P":
         # every sum and product its own variable: a value put into a body never captures one
-        # (a sum over k inside one over n whose limits hold k looked proven, 12 grains on)
-        cand = fresh_bound(cand)
+        # (a sum over k inside one over n whose limits hold k looked proven, 12 grains on);
+        # the model's renamed alike, so that their terms written out are shared
+        cand, model = fresh_bound(cand), fresh_bound(model)
     if name != "P":
         # a formula that differs shows it at the first point, in a small part of the time a
         # simplification takes to give up on it
@@ -522,7 +523,7 @@ def _induction(cand: sp.Expr) -> str | None:
     )
     if peeled is None or not _peeled_agrees(peeled, cand):
         return None
-    model = _contact_definitions(result("P"))
+    model = fresh_bound(_contact_definitions(result("P")))
     for size in range(start):
         base = _contact_definitions(written_out(cand.subs(i, size)))
         base -= _contact_definitions(written_out(model.subs(i, size)))

@@ -17,12 +17,14 @@ import sympy as sp
 __all__ = ["fresh_bound", "normal_form", "opaque", "shifted_down", "written_out"]
 
 
-def fresh_bound(expr: sp.Basic) -> sp.Basic:
-    """``expr`` with every sum and product over one variable (several limits nested, the first
-    innermost, as SymPy reads them), each binding a variable of its own that occurs nowhere
-    else: no substitution into a body can then capture a symbol (``subs`` and ``xreplace``
-    do not rename bound variables; a sum over ``k`` inside one over ``n`` whose limits hold
-    ``k`` made a formula that differs from 12 grains on look proven).
+def fresh_bound(expr: sp.Basic, depth: int = 0) -> sp.Basic:
+    """``expr`` with the variable of every sum and product named by its depth, ``_bound0``
+    outermost (names no formula can hold): a variable is then never bound again inside its
+    own body, so no value put into a body captures one (``subs`` and ``xreplace`` do not
+    rename bound variables; a sum over ``k`` inside one over ``n`` whose limits hold ``k``
+    made a formula that differs from 12 grains on look proven).  Equal structures get equal
+    names, so the terms of a formula and of the model written out are shared.  Several limits
+    of one sum count as nested, the first innermost, as SymPy reads them.
 
     Examples
     --------
@@ -34,18 +36,23 @@ def fresh_bound(expr: sp.Basic) -> sp.Basic:
     """
     if not isinstance(expr, sp.Basic) or not expr.args:
         return expr
-    if isinstance(expr, (sp.Sum, sp.Product)):
-        body = fresh_bound(expr.function)
-        limits = [tuple(fresh_bound(a) for a in limit) for limit in expr.limits]
-        for j, (var, _, _) in enumerate(limits):  # the first limit is the innermost
-            new = sp.Dummy(str(var), integer=True)
-            body = body.xreplace({var: new})  # its free occurrences: inner ones are renamed
-            # the limits inside it may hold it (Sum(f, (k, 0, n), (n, 0, i)))
-            limits[:j] = [(v, lo.xreplace({var: new}), hi.xreplace({var: new}))
-                          for v, lo, hi in limits[:j]]  # fmt: skip
-            limits[j] = (new, limits[j][1], limits[j][2])
-        return expr.func(body, *limits)
-    return expr.func(*(fresh_bound(arg) for arg in expr.args))
+    if not isinstance(expr, (sp.Sum, sp.Product)):
+        return expr.func(*(fresh_bound(arg, depth) for arg in expr.args))
+    m = len(expr.limits)
+    names = [sp.Symbol(f"_bound{depth + m - 1 - j}", integer=True) for j in range(m)]
+    # limit j (0 innermost) sits at depth depth + m - 1 - j; its bounds see the outer ones
+    limits = [
+        (v, fresh_bound(lo, depth + m - 1 - j), fresh_bound(hi, depth + m - 1 - j))
+        for j, (v, lo, hi) in enumerate(expr.limits)
+    ]
+    body = fresh_bound(expr.function, depth + m)
+    for j, (var, _, _) in enumerate(limits):  # innermost first: its own occurrences
+        new = names[j]
+        body = body.xreplace({var: new})
+        limits[:j] = [(v, lo.xreplace({var: new}), hi.xreplace({var: new}))
+                      for v, lo, hi in limits[:j]]  # fmt: skip
+        limits[j] = (new, limits[j][1], limits[j][2])
+    return expr.func(body, *limits)
 
 
 def written_out(expr: sp.Basic) -> sp.Basic:
