@@ -513,6 +513,12 @@ def _induction(cand: sp.Expr) -> str | None:
     functions.  The returned text is a proof wherever the denominators do not vanish; None
     means "not shown", never "false".
     """
+    # i itself outside the indices and the limits ((i - 5)^-2, say) could make the formula
+    # undefined at one size, where the identities do not reach: no proof is claimed then
+    flat = opaque(normal_form(cand))[0]
+    flat = flat.xreplace({a: sp.Dummy() for a in flat.atoms(sp.Indexed)})
+    if i in flat.free_symbols:
+        return None
     start, peeled = next(
         (
             (s, peeled)

@@ -333,3 +333,14 @@ def test_nested_sums_sympy_merges_are_written_out_not_left_to_doit() -> None:
         r"{\vartheta_{i,i+1}}"
     )
     assert check_formula(latex, "P").equal
+
+
+def test_a_formula_with_i_outside_its_indices_is_not_proven() -> None:
+    """(i^2 - 10 i + 25)/(i - 5)^2 times eq. (4) is eq. (4) except for 6 grains, where it is
+    0/0: the identities hold wherever the denominators do not vanish, which here is not every
+    column size (found by a third adversarial review)."""
+    from mumodel.symbolic.formula import _induction
+
+    latex = r"\frac{i^2-10i+25}{(i-5)^2} \left(" + EQ3.split("=", 1)[1] + r"\right)"
+    assert _induction(_parsed_p(latex)) is None
+    assert _induction(_parsed_p(EQ3)) is not None
