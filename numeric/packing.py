@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from mumodel.numeric.errors import ParameterError, check_int, finite_real, given, real_array, shown
 from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
 
-__all__ = ["Packing", "compact", "mu_profile"]
+__all__ = ["Packing", "compact", "mu_profile", "require_packing"]
 
 Array = NDArray[np.float64]
 
@@ -86,6 +86,17 @@ def _broadcast(name: str, value: ArrayLike, shape: tuple[int, ...]) -> Array:
     except ValueError:
         row = f", ({shape[1]},) or {shape}" if len(shape) == 2 else f" or {shape}"
         raise ParameterError(f"{name} has shape {arr.shape}; expected a scalar{row}") from None
+
+
+def require_packing(value: object) -> Packing:
+    """``value`` when it is a :class:`Packing`, else a :class:`ParameterError` naming
+    ``packing`` (the solvers' argument)."""
+    if not isinstance(value, Packing):
+        raise ParameterError(
+            f"packing must be a Packing (Packing.homogeneous, .profile or .from_arrays; got "
+            f"{type(value).__name__})"
+        )
+    return value
 
 
 @dataclass(frozen=True, eq=False)  # arrays: identity, not an ambiguous ==

@@ -48,6 +48,11 @@ _GIVEN = ("P", "F", "N", "W", "F_top", "C", "Cw", "C_top", "residual")
 """The fields of :class:`ForceProfile` that hold forces (and a witness's residual)."""
 
 
+def _where(force: str, i: int) -> str:
+    """Where force ``force`` (P, F, N or W) of index ``i`` acts, for a message."""
+    return f"the wall at grain {i}" if force in ("N", "W") else f"contact ({i},{i + 1})"
+
+
 def _above(top: Array, a: Array) -> Array:
     """``a`` of the contact above each grain: ``top`` for grain 0, ``a[:, i-1]`` below."""
     return np.concatenate([top[:, None], a[:, :-1]], axis=1)
@@ -239,8 +244,7 @@ class ForceProfile:
         for name, a in (("P", P), ("F", F), ("N", N)):
             if not np.all(np.isfinite(a)):
                 k, i = (int(v) for v in np.argwhere(~np.isfinite(a))[0])
-                where = f"the wall at grain {i}" if name == "N" else f"contact ({i},{i + 1})"
-                out.append(f"configuration {k}: {name} of {where} is not finite")
+                out.append(f"configuration {k}: {name} of {_where(name, i)} is not finite")
                 return out
         # relative to the forces on each grain (the contacts above and below it): a column of
         # light grains is judged as a heavy one is (an absolute floor of 1 g let walls of
@@ -314,9 +318,9 @@ class ForceProfile:
         for name, a in (("P", self.P), ("F", self.F), ("N", self.N), ("W", self.W)):
             if not np.all(np.isfinite(a)):
                 k, i = (int(v) for v in np.argwhere(~np.isfinite(a))[0])
-                where = f"the wall at grain {i}" if name in "NW" else f"contact ({i},{i + 1})"
                 raise ParameterError(
-                    f"the forces exceed the largest float ({name} of {where}, configuration "
+                    f"the forces exceed the largest float ({name} of {_where(name, i)}, "
+                    f"configuration "
                     f"{k}, is not finite): lower the masses or the overweight"
                 )
         return self

@@ -35,8 +35,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mumodel.numeric.errors import ParameterError
-from mumodel.numeric.packing import Packing
+from mumodel.numeric.packing import Packing, require_packing
 from mumodel.numeric.result import TORQUE, ForceProfile
 
 __all__ = ["solve_torque", "torque_forces"]
@@ -62,12 +61,7 @@ def torque_forces(packing: Packing) -> ForceProfile:
     """:func:`solve_torque` without its check that every force is finite: for callers that
     name the cause themselves (the command line names ``--mass`` and ``--overweight`` and
     the peak they would reach)."""
-    if not isinstance(packing, Packing):
-        raise ParameterError(
-            f"packing must be a Packing (Packing.homogeneous, .profile or .from_arrays; got "
-            f"{type(packing).__name__})"
-        )
-    p = packing
+    p = require_packing(packing)
     k, n = p.shape
     P = np.empty((k, n))
     F = np.empty((k, n))

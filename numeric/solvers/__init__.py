@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.errors import ParameterError
-from mumodel.numeric.packing import Packing
+from mumodel.numeric.packing import Packing, require_packing
 from mumodel.numeric.result import ForceProfile
 from mumodel.numeric.solvers.closed import solve_closed
 from mumodel.numeric.solvers.iterative import solve_iterative
@@ -43,12 +43,7 @@ def _solver(method: str) -> Callable[[Packing], NDArray[np.float64]]:
 
 def solve_P(packing: Packing, method: str = "iterative") -> NDArray[np.float64]:
     """Normal forces ``P_{i,i+1}`` of shape ``(K, N)`` by ``method``."""
-    if not isinstance(packing, Packing):
-        raise ParameterError(
-            f"packing must be a Packing (Packing.homogeneous, .profile or .from_arrays; got "
-            f"{type(packing).__name__})"
-        )
-    return _solver(method)(packing)
+    return _solver(method)(require_packing(packing))
 
 
 def solve(packing: Packing, method: str = "iterative") -> ForceProfile:
