@@ -441,10 +441,10 @@ def _compare(
         # any finite set of sizes; the verdict names the sizes tested)
         sizes = [*range(5), *sorted(rng.sample(range(5, 16), 2))]
         cases = [sp.Integer(j) for j in sizes]
+        columns = ", ".join(str(j + 1) for j in sizes)
         method_note = (
-            "sums and products evaluated for columns of "
-            + ", ".join(str(j + 1) for j in sizes)
-            + " grains (equality for other sizes is not proven)"
+            f"sums and products evaluated for columns of {columns} grains (equality for other "
+            "sizes is not proven)"
         )
     difference, numeric, total = _first_difference(cand, model, cases, points, rng, method_note)
     if difference is not None:
@@ -462,13 +462,12 @@ def _compare(
                 "equal": True,
                 "method": "identity for every column size (induction on i)",
                 "detail": f"{proof}; and equal at {total} random points of the admissible "
-                f"domain ({how}) for columns of "
-                + ", ".join(str(int(j) + 1) for j in cases if j is not None)
-                + " grains",
+                f"domain ({how}) for columns of {columns} grains",
             }
-        method_note = method_note.replace(
-            "is not proven)",
-            f"is not proven: no proof by induction on i was found within {simplify_seconds:g} s)",
+        method_note = (
+            f"sums and products evaluated for columns of {columns} grains (equality for other "
+            f"sizes is not proven: no proof by induction on i was found within "
+            f"{simplify_seconds:g} s)"
         )
     return {
         **out,
