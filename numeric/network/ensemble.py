@@ -42,7 +42,7 @@ from numpy.typing import NDArray
 from mumodel.numeric.errors import InadmissibleError
 from mumodel.numeric.limits import PARAMETERS
 from mumodel.numeric.network.envelope import floor_boundary, unheld
-from mumodel.numeric.network.statics import NetworkSystem, idle_piston
+from mumodel.numeric.network.statics import NetworkSystem, idle_piston, require_resolvable
 from mumodel.numeric.sampling.diagnostics import Summary, summarise
 from mumodel.numeric.sampling.polytope import Chart, Polytope, capped_chart
 from mumodel.numeric.sampling.run import RunSpec, run_chains
@@ -90,9 +90,12 @@ def network_polytope(
 
     Raises
     ------
+    DataError
+        Loads the programmes do not resolve (:func:`~.statics.require_resolvable`).
     ParameterError
         Unbounded without a cap, or a cap that is not a finite number > 0.
     """
+    require_resolvable(sys_.network)
     if idle_piston(sys_.network):
         raise InadmissibleError(unheld(sys_))
     load = _load(sys_)

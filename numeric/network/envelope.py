@@ -49,7 +49,12 @@ from mumodel.numeric.envelope_lp import TOLERANCE, Checker, Programmes, extreme
 from mumodel.numeric.errors import InadmissibleError, ParameterError, real_array
 from mumodel.numeric.limits import CAP_FACTOR, RANGES
 from mumodel.numeric.network.packing import Boundary, Network
-from mumodel.numeric.network.statics import NetworkSystem, idle_piston, network_system
+from mumodel.numeric.network.statics import (
+    NetworkSystem,
+    idle_piston,
+    network_system,
+    require_resolvable,
+)
 from mumodel.numeric.pool import MAX_WORKERS, process_pool, result, run
 
 __all__ = [
@@ -364,10 +369,13 @@ def network_envelope(
     ------
     InadmissibleError
         No force configuration holds the packing under its load.
+    DataError
+        Loads the programmes do not resolve (:func:`~.statics.require_resolvable`).
     ParameterError
         ``workers`` is not an integer from 1 to :data:`~mumodel.numeric.limits.WORKERS_MAX`.
     """
     workers = int(RANGES["sample"]["workers"].check("workers", workers))
+    require_resolvable(sys_.network)
     qs = _checked(quantities, sys_)
     blocks = _split(qs, BLOCKS)
     if len(blocks) <= 1:

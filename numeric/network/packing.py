@@ -203,6 +203,7 @@ class Network:
                 f"grain {int(self.ids[g])}: mass must lie in [{NETWORK_MASS_MIN:g}, "
                 f"{FORCE_MAX:g}] g (got {shown(self.mass[g])})"
             )
+        self.check_load(FORCE_MAX)
         names = [self.boundary_name(b) for b in range(len(self.boundaries))]
         if len(set(names)) < len(names):  # the zigzag has a boundary per grain: no pair loop
             twice = next(n for n in names if names.count(n) > 1)
@@ -326,3 +327,21 @@ class Network:
         """The packing's load: the grains' weight plus the pistons' loads, g."""
         pistons = sum(b.load or 0.0 for b in self.boundaries)
         return float(self.mass.sum()) + float(pistons)
+
+    def check_load(self, bound: float) -> None:
+        """Refuse a load (:meth:`load`) beyond ``bound`` g: every packing's is at most
+        :data:`~mumodel.numeric.limits.FORCE_MAX`, the programmes' at most
+        :data:`~mumodel.numeric.limits.ENVELOPE_LOAD_MAX`.
+
+        Raises
+        ------
+        DataError
+            The load is above ``bound`` or beyond the largest float.
+        """
+        total = self.load()
+        if not total <= bound:
+            got = f"{total:.3g} g" if math.isfinite(total) else "a sum beyond the largest float"
+            raise DataError(
+                f"the grains' weight and the pistons' loads must add up to at most {bound:g} g "
+                f"(got {got})"
+            )

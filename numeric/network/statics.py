@@ -36,7 +36,6 @@ Examples
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -55,7 +54,7 @@ from mumodel.numeric.limits import (
 )
 from mumodel.numeric.network.packing import Network
 
-__all__ = ["NetworkSystem", "idle_piston", "network_system"]
+__all__ = ["NetworkSystem", "idle_piston", "network_system", "require_resolvable"]
 
 Array = NDArray[np.float64]
 
@@ -175,6 +174,39 @@ def _cones(net: Network, rolling: Array | None) -> tuple[csr_matrix, Array, Arra
     return a, np.zeros(a.shape[0]), lower, upper
 
 
+def require_resolvable(net: Network) -> None:
+    """Refuse a packing whose loads the programmes over its balances do not resolve.
+
+    Building the balances (:func:`network_system`) and their rank need no such check; the
+    envelope and the sampler call this before they solve.
+
+    Raises
+    ------
+    DataError
+        Grain masses spanning more than :data:`~mumodel.numeric.limits.NETWORK_MASS_RATIO_MAX`,
+        a total load beyond :data:`~mumodel.numeric.limits.ENVELOPE_LOAD_MAX` g, or grains
+        lighter than :data:`~mumodel.numeric.limits.ENVELOPE_LOAD_RATIO_MIN` of the pistons'
+        loads.
+    """
+    light, heavy = (int(np.argmin(net.mass)), int(np.argmax(net.mass))) if net.grains else (0, 0)
+    if net.grains and net.mass[heavy] > NETWORK_MASS_RATIO_MAX * net.mass[light]:
+        raise DataError(
+            f"the grains' masses must lie within a factor {NETWORK_MASS_RATIO_MAX:g} of each "
+            f"other (grain {int(net.ids[light])} has {shown(net.mass[light])} g, grain "
+            f"{int(net.ids[heavy])} {shown(net.mass[heavy])} g): the programmes do not resolve "
+            "a light grain beside heavy ones"
+        )
+    net.check_load(ENVELOPE_LOAD_MAX)
+    weight = float(net.mass.sum())
+    pistons = net.load() - weight
+    if weight < ENVELOPE_LOAD_RATIO_MIN * pistons:
+        raise DataError(
+            f"the grains' weight ({weight:.3g} g) must be at least {ENVELOPE_LOAD_RATIO_MIN:g} "
+            f"of the pistons' loads ({pistons:.3g} g): the programmes do not resolve a lighter "
+            "packing under them"
+        )
+
+
 def network_system(
     net: Network, torque: bool = False, rolling: float | Sequence[float] | Array | None = None
 ) -> NetworkSystem:
@@ -188,29 +220,6 @@ def network_system(
     ParameterError
         ``rolling`` without ``torque``, or outside ``[0, COEFF_MAX]``.
     """
-    light, heavy = (int(np.argmin(net.mass)), int(np.argmax(net.mass))) if net.grains else (0, 0)
-    if net.grains and net.mass[heavy] > NETWORK_MASS_RATIO_MAX * net.mass[light]:
-        raise DataError(
-            f"the grains' masses must lie within a factor {NETWORK_MASS_RATIO_MAX:g} of each "
-            f"other (grain {int(net.ids[light])} has {shown(net.mass[light])} g, grain "
-            f"{int(net.ids[heavy])} {shown(net.mass[heavy])} g): the programmes do not resolve "
-            "a light grain beside heavy ones"
-        )
-    weight = float(net.mass.sum())
-    pistons = net.load() - weight
-    if not weight + pistons <= ENVELOPE_LOAD_MAX:
-        total = weight + pistons
-        got = f"{total:.3g} g" if math.isfinite(total) else "a sum beyond the largest float"
-        raise DataError(
-            f"the grains' weight and the pistons' loads must add up to at most "
-            f"{ENVELOPE_LOAD_MAX:g} g (got {got})"
-        )
-    if weight < ENVELOPE_LOAD_RATIO_MIN * pistons:
-        raise DataError(
-            f"the grains' weight ({weight:.3g} g) must be at least {ENVELOPE_LOAD_RATIO_MIN:g} "
-            f"of the pistons' loads ({pistons:.3g} g): the programmes do not resolve a lighter "
-            "packing under them"
-        )
     check_flag("torque", torque)
     r: Array | None = None
     if rolling is not None:

@@ -92,6 +92,24 @@ def test_bad_options_are_one_line_and_exit_2(
     assert needle in err.strip().splitlines()[-1]
 
 
+def test_info_reports_a_packing_whose_masses_the_programmes_do_not_resolve(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """``info`` solves no programme, so it reports grain masses 1e7 apart; ``envelope`` and
+    ``sample`` refuse them in one line."""
+    d = write_pyramid(tmp_path)
+    rows = (d / "grains.csv").read_text(encoding="utf-8").splitlines()
+    rows[-1] = rows[-1].rsplit(",", 1)[0] + ",1e7"  # the top grain 1e7 times the others
+    (d / "grains.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
+    code, out, err = run(capsys, "network", "info", str(d), "--torque", "--format", "json")
+    assert code == 0, err
+    assert json.loads(out)["rank"] == 9  # as for equal masses: the rank holds no mass
+    for command in ("envelope", "sample"):
+        code, out, err = run(capsys, "network", command, str(d))
+        assert (code, out) == (2, "")
+        assert "masses must lie within a factor 1e+06" in err.strip().splitlines()[-1]
+
+
 def test_a_missing_folder_is_one_line_and_exit_2(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:

@@ -12,7 +12,6 @@ from mumodel.numeric.envelope import StaticProblem
 from mumodel.numeric.errors import DataError
 from mumodel.numeric.network.engine_forces import engine_forces, write_engine_forces
 from mumodel.numeric.network.plain import read_plain, write_plain
-from mumodel.numeric.network.statics import network_system
 from mumodel.numeric.network.zigzag import zigzag_network
 
 _BOUNDS = "id,x,y,nx,ny,mu,load,name\n-1,0,0,0,1,0.5,,floor\n-2,-2.2,0,1,0,0,,left\n" \
@@ -158,10 +157,11 @@ def test_a_density_whose_mass_overflows_says_so_without_inf(tmp_path: Path) -> N
 
 def test_pistons_whose_loads_overflow_together_are_refused_without_inf(tmp_path: Path) -> None:
     bounds = _BOUNDS.replace("0,,left", "0,1e308,left").replace("0,,right", "0,1e308,right")
-    net = read_plain(_write(tmp_path / "p", "id,x,y,r\n0,-1.2,1,1\n1,1.2,1,1\n", bounds))
-    with pytest.raises(DataError) as info:
-        network_system(net.network)
-    assert "got a sum beyond the largest float" in str(info.value)
+    with pytest.raises(
+        DataError
+    ) as info:  # every packing's load is finite, not only a solved one's
+        read_plain(_write(tmp_path / "p", "id,x,y,r\n0,-1.2,1,1\n1,1.2,1,1\n", bounds))
+    assert "must add up to at most 1e+300 g (got a sum beyond the largest float)" in str(info.value)
     assert "inf" not in str(info.value)
 
 

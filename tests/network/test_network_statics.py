@@ -311,14 +311,28 @@ def _disk_under_a_piston(mass: float, load: float) -> Network:
     return Network.build([(0.0, 1.0, 1.0, mass)], [floor, lid], [(0, -1), (0, -2)])
 
 
-def test_a_packing_too_light_for_its_pistons_is_refused_in_one_line() -> None:
+def _programmes(net: Network) -> None:
+    """Run both programmes over ``net``: its floor load's envelope and its polytope."""
+    from mumodel.numeric.network.ensemble import network_polytope
+
+    sys_ = network_system(net)
+    network_envelope(sys_, [boundary_load(net, 0)])
+    network_polytope(sys_, force_cap=10 * net.load())
+
+
+def test_a_packing_too_light_for_its_pistons_is_refused_by_the_programmes() -> None:
     """The programmes do not resolve a weight below 1e-12 of the loads (as for the column's
-    overweight), nor loads beyond the envelope's range."""
-    network_system(_disk_under_a_piston(1.0, 1e11))  # a weight of 1e-11 of the load is held
-    with pytest.raises(DataError, match=r"must be at least 1e-12 of the pistons' loads"):
-        network_system(_disk_under_a_piston(1.0, 1e13))
-    with pytest.raises(DataError, match=r"must add up to at most 1e\+294 g"):
-        network_system(_disk_under_a_piston(1e290, 1e295))
+    overweight), nor loads beyond the envelope's range; the balances are still built."""
+    _programmes(_disk_under_a_piston(1.0, 1e11))  # a weight of 1e-11 of the load is held
+    for net, needle in (
+        (_disk_under_a_piston(1.0, 1e13), r"must be at least 1e-12 of the pistons' loads"),
+        (_disk_under_a_piston(1e290, 1e295), r"must add up to at most 1e\+294 g"),
+    ):
+        assert network_system(net).rank() == 3  # x: the two T; y: the two N; the lid's N
+        with pytest.raises(DataError, match=needle):
+            network_envelope(network_system(net), [boundary_load(net, 0)])
+        with pytest.raises(DataError, match=needle):
+            _programmes(net)
 
 
 def test_a_grain_lighter_than_the_programmes_resolve_is_refused() -> None:
@@ -351,7 +365,7 @@ def test_a_zero_bound_is_shown_as_0_not_minus_0() -> None:
     assert math.copysign(1.0, env.upper[0]) == 1.0
 
 
-def test_grains_whose_masses_span_more_than_the_programmes_resolve_are_refused() -> None:
+def test_grains_whose_masses_span_more_than_the_programmes_resolve_are_refused_by_them() -> None:
     from mumodel.numeric.errors import DataError
     from mumodel.numeric.limits import NETWORK_MASS_RATIO_MAX
     from mumodel.numeric.network.packing import Boundary, Network
@@ -363,9 +377,11 @@ def test_grains_whose_masses_span_more_than_the_programmes_resolve_are_refused()
         return Network(np.array([[1.0, 1.0], [3.0, 1.0]]), np.ones(2), np.array([1.0, heavy]),
                        walls, pair, np.full(2, 0.5), np.zeros(2, dtype=np.intp))  # fmt: skip
 
-    network_system(net(NETWORK_MASS_RATIO_MAX))  # at the bound: taken
+    _programmes(net(NETWORK_MASS_RATIO_MAX))  # at the bound: taken
+    spread = net(2 * NETWORK_MASS_RATIO_MAX)
+    assert network_system(spread).rank() == 4  # each grain's N and T: no bound needed
     with pytest.raises(DataError, match=r"masses must lie within a factor 1e\+06 of each other"):
-        network_system(net(2 * NETWORK_MASS_RATIO_MAX))
+        _programmes(spread)
 
 
 @pytest.mark.parametrize(
