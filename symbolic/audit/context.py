@@ -76,7 +76,7 @@ class AuditContext:
             "Fig. 4 (middle)",
         )
         top = find_statement(
-            rf"with\$?([0-9.]+){UNIT}overweightfor\$\\mu_\{{i,i\+1\}}=([^$]*e\^[^$]*)\$",
+            rf"with\$?([0-9.]+){UNIT}overweightfor\$\\mu_\{{i,i\+1\}}=([^$]*(?:e\^|\\exp)[^$]*)\$",
             cap,
             "Fig. 4 (top)",
         )

@@ -13,6 +13,8 @@ normalisation                             what it does
 :func:`tg_to_tan`                         the Russian ``tg`` -> ``\\tan``
 :func:`strip_spacing`                     drop ``\\,`` ``\\;`` ``\\:`` ``\\!`` ``\\ `` ``~``
                                           ``\\quad`` ``\\qquad``
+:func:`leading_zero`                      ``.65`` -> ``0.65`` (the grammar needs a digit
+                                          before the point)
 :func:`strip_limits`                      drop ``\\limits`` / ``\\nolimits``
 :func:`strip_left_right`                  ``\\left(`` -> ``(``, ``\\right)`` -> ``)``
 :func:`tilde_names`                       ``\\tilde{h}`` -> the symbol ``htilde``
@@ -51,6 +53,7 @@ __all__ = [
     "explicit_product_before_paren",
     "group_end",
     "index_subscripts",
+    "leading_zero",
     "normalize",
     "strip_left_right",
     "strip_limits",
@@ -221,6 +224,18 @@ def strip_spacing(tokens: Tokens) -> Tokens:
     ['e', '^', '{', '-', '0.5', 'i', '}']
     """
     return [t for t in tokens if t not in _SPACING]
+
+
+def leading_zero(tokens: Tokens) -> Tokens:
+    """Write a number with no digit before its point with a ``0``: SymPy's grammar reads
+    ``0.65`` but not ``.65``.
+
+    Examples
+    --------
+    >>> leading_zero(tokenize(r"-.1 e^{-.5 i} + 2.5"))
+    ['-', '0.1', 'e', '^', '{', '-', '0.5', 'i', '}', '+', '2.5']
+    """
+    return ["0" + tok if tok[0] == "." and tok[1:].isdigit() else tok for tok in tokens]
 
 
 def strip_limits(tokens: Tokens) -> Tokens:
@@ -415,19 +430,20 @@ def explicit_product_before_paren(tokens: Tokens) -> Tokens:
     return out
 
 
-TokenPass = Callable[[Tokens], Tokens]
-
-NORMALISATIONS: tuple[str, ...] = (
-    "expand_f_macro",
-    "tg_to_tan",
-    "strip_spacing",
-    "strip_limits",
-    "strip_left_right",
-    "tilde_names",
-    "index_subscripts",
-    "bare_function_arguments",
-    "explicit_product_before_paren",
+_PASSES: tuple[Callable[..., Tokens], ...] = (
+    expand_f_macro,
+    tg_to_tan,
+    strip_spacing,
+    leading_zero,
+    strip_limits,
+    strip_left_right,
+    tilde_names,
+    index_subscripts,  # also given the slots it fills
+    bare_function_arguments,
+    explicit_product_before_paren,
 )
+
+NORMALISATIONS: tuple[str, ...] = tuple(step.__name__ for step in _PASSES)
 """The normalisations, in the order :func:`normalize` applies them."""
 
 
@@ -443,17 +459,7 @@ def normalize(text: str) -> Normalized:
     '\\\\tan ( \\\\mmslota )'
     """
     tokens = tokenize(text)
-    for step in (
-        expand_f_macro,
-        tg_to_tan,
-        strip_spacing,
-        strip_limits,
-        strip_left_right,
-        tilde_names,
-    ):
-        tokens = step(tokens)
     slots: dict[str, tuple[str, str]] = {}
-    tokens = index_subscripts(tokens, slots)
-    tokens = bare_function_arguments(tokens)
-    tokens = explicit_product_before_paren(tokens)
+    for step in _PASSES:
+        tokens = index_subscripts(tokens, slots) if step is index_subscripts else step(tokens)
     return Normalized(detokenize(tokens), slots)

@@ -62,11 +62,14 @@ def squeeze(text: str) -> str:
     '$\\\\sigma_{i}\\\\in[0.25,0.27]$and100configurations'
     >>> squeeze(r"$m_{i} = 10\\,\\mathrm{g}$ and $80.8$~{\\rm g}")
     '$m_{i}=10g$and$80.8$g'
+    >>> squeeze(r"$0.65 - 0.1 \\cdot e^{-0.5 i}$")
+    '$0.65-0.1\\\\cdot e^{-0.5i}$'
     """
     out = re.sub(r"\\[,;:! ]|~", "", text)
     # the unit gram however it is set: \mathrm{g}, \text{g}, \textrm{g}, {\rm g}
-    out = re.sub(r"\\(?:mathrm|textrm|text|mbox)\{\s*g\s*\}|\{\s*\\rm\s*g\s*\}", "g", out)
-    return re.sub(r"\s+", "", out)
+    out = re.sub(r"\\(?:mathrm|textrm|text|mbox)\s*\{\s*g\s*\}|\{\s*\\rm\s*g\s*\}", "g", out)
+    # one space stays between a command and a letter: \cdot e is not \cdote
+    return re.sub(r"(\\[A-Za-z]+)\s+(?=[A-Za-z])|\s+", lambda m: f"{m[1]} " if m[1] else "", out)
 
 
 BRACE_SPAN_MAX = 20_000

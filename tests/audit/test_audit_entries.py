@@ -351,6 +351,26 @@ def test_an_unreadable_statement_of_the_text_concerns_only_the_entries_comparing
     assert eq_lambda(ctx)[0].status == EXPECTED["eq:lambda.eta"]  # needs the caption only
 
 
+@pytest.mark.parametrize(
+    ("middle", "top"),
+    [
+        ("0.65", r"0.65-0.1 \cdot e^{-0.5 i}"),
+        (".65", r".65-.1 e^{-.5 i}"),
+        ("0.65", r"0.65 - 0.1\exp(-0.5\, i)"),
+        ("0.65", r"0.65-\frac{1}{10} \exp\left(-\frac{i}{2}\right)"),
+    ],
+)
+def test_the_fig4_profile_is_read_however_it_is_written(
+    tmp_path: Path, middle: str, top: str
+) -> None:
+    """The caption's mu0 + b e^(-c i) with a product sign, points without a leading digit or
+    exp: the printed profile's numbers (mu0 = 0.65, b = -0.1, c = 0.5) each time."""
+    edits = [("$\\mu_{i,\\,i+1}=0.65$", f"$\\mu_{{i,\\,i+1}}={middle}$"),
+             ("0.65-0.1 e^{-\\,0.5\\, i}", top)]  # fmt: skip
+    f = AuditContext(read_paper(_altered(tmp_path, edits))).fig4
+    assert (f.mu0, f.b, f.c) == (0.65, -0.1, 0.5)
+
+
 def test_the_texts_sigma_is_not_read_from_the_caption_whatever_its_label(tmp_path: Path) -> None:
     # a \label inside the caption is stripped from the caption but stood in the section, so
     # the caption stayed in the text and its sigma was read as the text's
