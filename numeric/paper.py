@@ -16,6 +16,7 @@ from importlib import resources
 from pathlib import Path
 
 __all__ = [
+    "DISPLAY",
     "ENVELOPE",
     "EQUATION_NUMBERS",
     "FIG2",
@@ -23,12 +24,15 @@ __all__ = [
     "FIG5",
     "FIG6",
     "FIT_BENCH_SEED",
+    "NUMBERED_ENVIRONMENTS",
+    "UNNUMBERED",
     "VENDORED_PAPER",
     "EnvelopeParameters",
     "Fig2Parameters",
     "Fig4Parameters",
     "Fig5Parameters",
     "Fig6Parameters",
+    "display_rows",
     "equation_number",
     "equation_numbers",
     "profile_latex",
@@ -46,27 +50,75 @@ def vendored_paper_path() -> Path:
     return Path(str(resources.files("mumodel.numeric").joinpath(VENDORED_PAPER)))
 
 
-_NUMBERED = re.compile(r"\\begin\{equation\}(.*?)\\end\{equation\}", re.S)
+NUMBERED_ENVIRONMENTS = ("equation", "multline", "align", "flalign", "gather", "eqnarray")
+"""The displays LaTeX numbers (their starred forms are not numbered): ``equation`` and
+``multline`` once, the others once per row."""
+
+DISPLAY = re.compile(r"\\begin\{(" + "|".join(NUMBERED_ENVIRONMENTS) + r")\}(.*?)\\end\{\1\}", re.S)
+"""A numbered display: its environment and its body."""
+
 _LABEL = re.compile(r"\\label\{([^{}]+)\}")
+UNNUMBERED = re.compile(r"\\(?:nonumber|notag)(?![A-Za-z])")
+"""What keeps a row of an ``align`` from its number."""
+
+_ROW_TOKEN = re.compile(r"\\\\(?:\[[^\]]*\])?|\\begin\{[^}]*\}|\\end\{[^}]*\}|\\[{}]|[{}]")
+
+
+def display_rows(environment: str, body: str) -> list[tuple[int, str, bool]]:
+    """``(offset, text, numbered)`` of every row of a display: the whole body for
+    ``equation`` and ``multline``, else each ``\\\\`` outside braces and inner
+    environments (``array``, ``cases``), numbered unless it holds ``\\nonumber`` or
+    ``\\notag``.
+
+    Examples
+    --------
+    >>> body = r"a &= b \\nonumber\\\\ c &= \\begin{cases} d \\\\ e \\end{cases}"
+    >>> rows = display_rows("align", body)
+    >>> [(at, numbered) for at, _, numbered in rows]
+    [(0, False), (18, True)]
+    """
+    if environment in ("equation", "multline"):
+        return [(0, body, True)]
+    rows: list[tuple[int, str]] = []
+    depth = start = 0
+    for m in _ROW_TOKEN.finditer(body):
+        tok = m.group(0)
+        if tok == "{" or tok.startswith("\\begin"):
+            depth += 1
+        elif tok == "}" or tok.startswith("\\end"):
+            depth -= 1
+        elif tok.startswith("\\\\") and depth == 0:
+            rows.append((start, body[start : m.start()]))
+            start = m.end()
+    rows.append((start, body[start:]))
+    return [(at, row, not UNNUMBERED.search(row)) for at, row in rows if row.strip()]
 
 
 def equation_numbers(source: str) -> dict[str, int]:
     """Printed number of each labelled equation of a LaTeX source, by label.
 
-    LaTeX numbers every ``equation`` environment (``equation*`` and ``\\[...\\]`` are not
-    numbered) in the order of the source, labelled or not; comments are left out.
+    LaTeX numbers every ``equation`` environment, and every row of an ``align`` (and the
+    other :data:`NUMBERED_ENVIRONMENTS`) without ``\\nonumber``, in the order of the source,
+    labelled or not (``equation*`` and ``\\[...\\]`` are not numbered); comments are left
+    out.
 
     Examples
     --------
     >>> equation_numbers(r"\\begin{equation}a\\end{equation} \\[c\\] "
     ...                  r"\\begin{equation}\\label{b} b\\end{equation}")
     {'b': 2}
+    >>> equation_numbers(r"\\begin{align} x \\nonumber \\\\ y \\label{y} \\\\ "
+    ...                  r"z \\label{z}\\end{align}")
+    {'y': 1, 'z': 2}
     """
     text = re.sub(r"(?<!\\)%[^\n]*", "", source)
     out: dict[str, int] = {}
-    for number, body in enumerate(_NUMBERED.findall(text), start=1):
-        for label in _LABEL.findall(body):
-            out[label] = number
+    number = 0
+    for m in DISPLAY.finditer(text):
+        for _, row, numbered in display_rows(m.group(1), m.group(2)):
+            number += numbered
+            for label in _LABEL.findall(row):
+                out[label] = number
     return out
 
 

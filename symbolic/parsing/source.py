@@ -4,7 +4,9 @@ The audit reads the *printed* paper, so that a changed paper gives a changed aud
 module only cuts the source into pieces (no parsing of formulas, which is
 :mod:`~mumodel.symbolic.parsing.safeparse`'s job):
 
-* :attr:`Paper.equations` -- every ``equation`` environment with a ``\\label``, split into its
+* :attr:`Paper.equations` -- every ``equation`` environment with a ``\\label`` (and every
+  labelled row of an ``align``, ``eqnarray``, ``gather``, ``multline`` or ``flalign``: the
+  rows LaTeX numbers, :func:`~mumodel.numeric.paper.display_rows`), split into its
   relations (rows of an ``array``, pieces separated by ``\\quad``), together with the
   unlabelled ``\\[...\\]`` displays that follow it (the definitions printed after eq. (4) and
   eq. (6));
@@ -21,7 +23,13 @@ from pathlib import Path
 
 from mumodel.numeric.errors import DataError
 from mumodel.numeric.limits import PAPER_MAX_BYTES
-from mumodel.numeric.paper import VENDORED_PAPER, vendored_paper_path
+from mumodel.numeric.paper import (
+    NUMBERED_ENVIRONMENTS,
+    UNNUMBERED,
+    VENDORED_PAPER,
+    display_rows,
+    vendored_paper_path,
+)
 
 __all__ = [
     "BRACE_SPAN_MAX",
@@ -188,17 +196,20 @@ class Paper:
         m = re.search(r"\\label\{" + re.escape(label) + r"\}", self.text)
         if m is None:
             return ""
-        end = self.text.find("\\begin{equation}", m.end())
-        return self.text[m.end() : end if end >= 0 else len(self.text)]
+        end = _NUMBERED_BEGIN.search(self.text, m.end())
+        return self.text[m.end() : end.start() if end else len(self.text)]
 
 
-_TOKENS = re.compile(r"\\begin\{(equation|figure)\}|\\end\{(equation|figure)\}|\\\[|\\\]")
+_ENVIRONMENTS = "|".join((*NUMBERED_ENVIRONMENTS, "figure"))
+_TOKENS = re.compile(rf"\\begin\{{({_ENVIRONMENTS})\}}|\\end\{{({_ENVIRONMENTS})\}}|\\\[|\\\]")
+_NUMBERED_BEGIN = re.compile(rf"\\begin\{{(?:{'|'.join(NUMBERED_ENVIRONMENTS)})\}}")
 
 
 def _blocks(text: str, figures: bool = False) -> list[tuple[str, int, int, int]]:
     """``(kind, start, body_start, body_end)`` of every display, or every figure, in one pass.
 
-    ``kind`` is ``"equation"`` or ``"display"`` (``\\[...\\]``); with ``figures`` only
+    ``kind`` is the environment (one of :data:`~mumodel.numeric.paper.NUMBERED_ENVIRONMENTS`)
+    or ``"display"`` (``\\[...\\]``); with ``figures`` only
     ``"figure"`` environments are returned.  Linear in the text: every token is seen once,
     so an unclosed environment costs nothing extra (the non-greedy regular expressions this
     replaces rescanned the rest of the text for each one).
@@ -281,21 +292,22 @@ def read_paper(path: Path | None = None) -> Paper:
     equations: dict[str, Equation] = {}
     current: str | None = None
     line, counted = 1, 0
-    for kind, start, body, end in blocks:
-        if kind == "equation":
-            content = text[body:end]
-            label = _LABEL.search(content)
+    for kind, _start, body, end in blocks:
+        if kind == "display":
+            if current is not None:
+                equations[current].following.extend(split_relations(text[body:end]))
+            continue
+        # each numbered row is an equation of its own (an align's rows without their &)
+        for offset, row, _numbered in display_rows(kind, text[body:end]):
+            label = _LABEL.search(row)
             current = None
             if label is None:
                 continue
             current = label.group(1)
-            line += text.count("\n", counted, start)
-            counted = start
-            equations[current] = Equation(
-                current, split_relations(_LABEL.sub("", content)), [], line
-            )
-        elif kind == "display" and current is not None:
-            equations[current].following.extend(split_relations(text[body:end]))
+            line += text.count("\n", counted, body + offset)
+            counted = body + offset
+            content = UNNUMBERED.sub("", _LABEL.sub("", row)).replace("&", " ")
+            equations[current] = Equation(current, split_relations(content), [], line)
     return Paper(
         source,
         hashlib.sha256(raw).hexdigest(),

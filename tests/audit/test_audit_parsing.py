@@ -70,6 +70,43 @@ def test_every_displayed_equation_is_found_with_its_definitions() -> None:
     assert "80.32" in p.captions["fig6"]
 
 
+def test_an_equation_set_in_an_align_is_read_row_by_row_and_numbered_as_latex_does(
+    tmp_path: Path,
+) -> None:
+    """eq. (4) as a row of an ``align`` after an unnumbered row, eq. (9) in an ``eqnarray``
+    (``&=&``) after a numbered one: each labelled row is its equation, without its ``&``,
+    and the numbers are LaTeX's (one per row without ``\\nonumber``)."""
+    from mumodel.numeric.paper import equation_numbers
+
+    text = default_paper_path().read_text(encoding="utf-8")
+    edits = [
+        ("\\begin{equation}\n\\label{eq3} P_{i,i + 1} =",
+         "\\begin{align}\nx &= 1 \\nonumber \\\\\n\\label{eq3} P_{i,i + 1} &="),
+        ("\\,,\n\\end{equation}\nwhere \\[T_{i_{1}", "\\,,\n\\end{align}\nwhere \\[T_{i_{1}"),
+        ("\\begin{equation}\n\\label{kj} k_{J} =",
+         "\\begin{eqnarray}\ny &=& 2 \\\\\n\\label{kj} k_{J} &=&"),
+        ("\\right).\n\\end{equation}", "\\right).\n\\end{eqnarray}"),
+    ]  # fmt: skip
+    for old, new in edits:
+        assert text.count(old) == 1, old
+        text = text.replace(old, new)
+    (tmp_path / "aligned.tex").write_text(text, encoding="utf-8")
+    printed, aligned = read_paper(), read_paper(tmp_path / "aligned.tex")
+    assert set(aligned.equations) == set(printed.equations)
+    for label in ("eq3", "kj"):
+        got, want = aligned.equations[label], printed.equations[label]
+        assert "&" not in got.relations[0]
+        table = indexed_table() if label == "eq3" else homogeneous_table()
+        assert parse_relation(got.relations[0], table, max_chars=5000) == parse_relation(
+            want.relations[0], table, max_chars=5000
+        )
+        assert got.following == want.following
+    numbers, before = equation_numbers(text), equation_numbers(default_paper_path().read_text())
+    assert numbers["eq3"] == before["eq3"]  # the row before it is unnumbered
+    assert numbers["kj"] == before["kj"] + 1  # y = 2 takes a number
+    assert numbers["mui1"] == before["mui1"] + 1
+
+
 def test_split_relations_drops_trailing_punctuation_and_splits_rows() -> None:
     assert split_relations(r"a = b \,\,.") == ["a = b"]
     assert split_relations(r"\begin{array}{l} x = 1 \\ y = 2 \,. \end{array}") == [
