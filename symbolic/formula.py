@@ -27,6 +27,7 @@ rational in (1/20, 19/20)), ``0 < mu < tan(alpha)``, ``0 < mu_w < eta``, and pos
 
 from __future__ import annotations
 
+import itertools
 import math
 import multiprocessing
 import random
@@ -49,6 +50,7 @@ from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model.continuum import htilde_sym, zeta_paper, zeta_sym
 from mumodel.symbolic.model.finite_sums import (
+    BackwardsRangeError,
     fresh_bound,
     normal_form,
     opaque,
@@ -298,6 +300,10 @@ formula that differs from the model by 1e-45, say, is told apart here, before an
 simplification (which can take minutes on such a constant) is tried."""
 
 
+def _grains(count: int) -> str:
+    return f"{count} grain" if count == 1 else f"{count} grains"
+
+
 def _nonzero_when_closer(at: sp.Expr, scale: float) -> bool:
     """Whether ``at`` (a number) is clearly not zero at :data:`CLOSER_DIGITS` digits: larger
     than ``10^(20 - digits)`` times ``scale`` (SymPy's evaluation controls its error, and 20
@@ -354,7 +360,7 @@ def _first_difference(
                 fv = _value(_substitute(c_expr, values, angles))
                 where = _describe_point(values, angles)
                 if case is not None:
-                    where = f"i = {case} ({int(case) + 1} grains), " + where
+                    where = f"i = {case} ({_grains(int(case) + 1)}), " + where
                 return (
                     {
                         "equal": False,
@@ -460,7 +466,8 @@ def _compare(
             return {
                 **out,
                 "equal": True,
-                "method": "identity for every column size (induction on i)",
+                "method": "identity for every column size where the formula is defined "
+                "(induction on i)",
                 "detail": f"{proof}; and equal at {total} random points of the admissible "
                 f"domain ({how}) for columns of {columns} grains",
             }
@@ -477,12 +484,13 @@ def _compare(
     }
 
 
-def _peeled_agrees(peeled: sp.Expr, cand: sp.Expr) -> bool:
-    """Whether the peeled formula has the formula's value for columns of 2 to 4 grains at a
-    seeded rational point: the peeling rules, checked on this formula by another path (a
-    rule that captured a bound variable gave another expression)."""
+def _peeled_agrees(peeled: sp.Expr, cand: sp.Expr, start: int) -> bool:
+    """Whether the peeled formula has the formula's value for the three column sizes from
+    ``i = start`` on, where the peel holds, at a seeded rational point: the peeling rules,
+    checked on this formula by another path (a rule that captured a bound variable gave
+    another expression)."""
     rng = random.Random(VERIFY_SEED)
-    for size in (1, 2, 3):
+    for size in range(start, start + 3):
         a = _contact_definitions(_written_out(peeled, sp.Integer(size)))
         b = _contact_definitions(_written_out(cand, sp.Integer(size)))
         values, angles = _point(_free_atoms(a) | _free_atoms(b), rng)
@@ -494,6 +502,64 @@ def _peeled_agrees(peeled: sp.Expr, cand: sp.Expr) -> bool:
 BASE_CASES_MAX = 5
 """Most column sizes proven one by one before the induction step (a product whose range is
 empty for the first columns can be peeled only from where it is not)."""
+
+MEETING_SIZE_MAX = 20
+"""Largest ``i`` at which two indexed symbols of the formula may meet (``m_i`` and ``m_{20}``)
+for a proof: that size is proven on its own, a larger one is not tried."""
+
+
+def _meeting_sizes(expr: sp.Expr) -> set[int] | None:
+    """The ``i >= 0`` at which two indexed symbols of one base written with different indices
+    become one (``m_i`` and ``m_5`` at 5, ``alpha_{i+1}`` and ``alpha_{2i}`` at 1), or None
+    when an index is not an integer multiple of ``i`` plus an integer.
+
+    An identity of rational functions holds with every symbol a variable of its own; where
+    two merge, the formula can be 0/0 (``(m_i^2 - m_5^2)/((m_i - m_5)(m_i + m_5))`` at
+    ``i = 5``) though the identity holds, so those sizes are proven one by one.
+    """
+    indices: dict[sp.Basic, set[tuple[sp.Expr, ...]]] = {}
+    for atom in expr.atoms(sp.Indexed):
+        indices.setdefault(atom.base, set()).add(tuple(atom.indices))
+    sizes: set[int] = set()
+    for found in indices.values():
+        for u, v in itertools.combinations(sorted(found, key=str), 2):
+            roots: set[int | None] = set()  # None: never the same
+            for a, b in zip(u, v, strict=True):
+                gap = sp.expand(a - b)
+                slope = gap.coeff(i)
+                rest = sp.expand(gap - slope * i)
+                if not (slope.is_Integer and rest.is_Integer):
+                    return None
+                if slope != 0:
+                    root = -rest / slope
+                    roots.add(int(root) if root.is_Integer and root >= 0 else None)
+                elif rest != 0:
+                    roots.add(None)
+            if len(roots) == 1 and (root := roots.pop()) is not None:
+                sizes.add(root)
+    return sizes
+
+
+def _regular(cand: sp.Expr, size: int) -> bool:
+    """Whether no range of ``cand`` runs further backwards than empty for the column of
+    ``size + 1`` grains, where the paper's reading of the limits and Karr's, the algebra of the
+    peeling rules, differ (:mod:`~.finite_sums`).  For a formula the rules can peel, the
+    smallest range over the enclosing sums' values never shrinks as ``i`` grows, so a
+    regular size is followed by regular ones only."""
+    try:
+        written_out(cand.subs(i, size), refuse_backwards=True)
+    except BackwardsRangeError:
+        return False
+    return True
+
+
+def _sum_in_a_denominator(expr: sp.Expr) -> bool:
+    """Whether a sum stands in a denominator of ``expr``: the terms of ``S - m_0 - ... - m_6``
+    cancel at one size, which no pair of indexed symbols shows (:func:`_meeting_sizes`)."""
+    return any(
+        isinstance(a, sp.Pow) and a.exp.is_negative and a.base.has(sp.Sum)
+        for a in sp.preorder_traversal(expr)
+    )
 
 
 def _induction(cand: sp.Expr) -> str | None:
@@ -508,46 +574,63 @@ def _induction(cand: sp.Expr) -> str | None:
     the sums and products put in one form (:func:`~.finite_sums.normal_form`) and the
     difference shown to vanish with every remaining sum and product an independent variable
     (:func:`~.finite_sums.opaque`, :func:`~.checks.rational_identity`).  Base: for the ``s``
-    columns of 1 to ``s`` grains ``cand`` is the model's ``P`` as an identity of rational
-    functions.  The returned text is a proof wherever the denominators do not vanish; None
-    means "not shown", never "false".
+    columns of 1 to ``s`` grains, and for every size at which two of the indexed symbols
+    meet (:func:`_meeting_sizes`), ``cand`` is the model's ``P`` as an identity of rational
+    functions.  The step's algebra is Karr's; from ``i = s - 1`` on no range of ``cand`` runs
+    further backwards than empty (:func:`_regular`), so there it reads the limits as the paper
+    does.  The returned text is a proof wherever the formula's denominators do not vanish;
+    None means "not shown", never "false".
     """
     # i itself outside the indices and the limits ((i - 5)^-2, say) could make the formula
-    # undefined at one size, where the identities do not reach: no proof is claimed then
+    # undefined at one size, where the identities do not reach: no proof is claimed then,
+    # nor with a sum in a denominator
     flat = opaque(normal_form(cand))[0]
-    flat = flat.xreplace({a: sp.Dummy() for a in flat.atoms(sp.Indexed)})
-    if i in flat.free_symbols:
+    if i in flat.xreplace({a: sp.Dummy() for a in flat.atoms(sp.Indexed)}).free_symbols:
+        return None
+    if _sum_in_a_denominator(cand):
         return None
     start, peeled = next(
         (
             (s, peeled)
             for s in range(1, BASE_CASES_MAX + 1)
-            if (peeled := shifted_down(cand, i, s)) is not None
+            if _regular(cand, s - 1) and (peeled := shifted_down(cand, i, s)) is not None
         ),
         (0, None),
     )
-    if peeled is None or not _peeled_agrees(peeled, cand):
+    if peeled is None or not _peeled_agrees(peeled, cand, start):
+        return None
+    previous = _contact_definitions(written_out(cand.subs(i, i - 1)))
+    step = _contact_definitions(peeled - result("recursion").xreplace({P[i - 1]: previous}))
+    flat_step = opaque(normal_form(step))[0]
+    meeting = _meeting_sizes(opaque(normal_form(cand))[0] + flat_step)
+    if meeting is None or any(size > MEETING_SIZE_MAX for size in meeting):
         return None
     model = fresh_bound(_contact_definitions(result("P")))
-    for size in range(start):
+    for size in sorted(set(range(start)) | meeting):
         base = _contact_definitions(written_out(cand.subs(i, size)))
         base -= _contact_definitions(written_out(model.subs(i, size)))
         if rational_identity(opaque(normal_form(base))[0]) is None:
             return None
-    previous = _contact_definitions(written_out(cand.subs(i, i - 1)))
-    step = _contact_definitions(peeled - result("recursion").xreplace({P[i - 1]: previous}))
-    if rational_identity(opaque(normal_form(step))[0]) is None:
+    if rational_identity(flat_step) is None:
         return None
     first = (
         "for one grain the formula is the model's P_{0,1}"
         if start == 1
         else f"for columns of 1 to {start} grains the formula is the model's P"
     )
+    alone = sorted(size for size in meeting if size >= start)
+    counts = [str(size + 1) for size in alone]
+    listed = " and ".join([", ".join(counts[:-1]), counts[-1]] if len(counts) > 1 else counts)
+    also = (
+        f" (and for columns of {listed} grains, where two of its indexed symbols are one)"
+        if alone
+        else ""
+    )
     return (
-        f"{first}, and for i >= {start} it satisfies the model's recursion from P_{{i-1,i}} "
-        f"(eq. ({equation_number('eq2')}), N_i eliminated), both identities of rational "
-        "functions with the sums and products of the column of i grains as independent "
-        "variables"
+        f"{first}{also}, and for i >= {start} it satisfies the model's recursion from "
+        f"P_{{i-1,i}} (eq. ({equation_number('eq2')}), N_i eliminated), both identities of "
+        "rational functions with the sums and products of the column of i grains as "
+        "independent variables, so equal wherever the formula's denominators do not vanish"
     )
 
 

@@ -1,10 +1,14 @@
 """Finite sums and products over the grains of a column: the rules that write them out and
 the rules of a proof by induction.
 
-Limits follow SymPy's (Karr's) convention: ``Sum(f, (k, a, b))`` with ``b = a - 1`` is empty
-(0; a product 1) and with ``b < a - 1`` is minus the sum over ``b + 1 .. a - 1`` (a product the
-reciprocal).  Under it ``Sum(f, (k, a, b)) = Sum(f, (k, a, b - 1)) + f(b)`` for every ``a`` and
-``b``, and likewise for products, so the peeling rules below hold without a side condition.
+Limits follow the paper: a sum or product whose upper limit is below its lower is empty (0;
+a product 1), as its ``T_{i_1,i_2}`` is 1 for ``i_2 < i_1``.  SymPy's ``doit`` follows Karr's
+convention instead, which agrees for ``b = a - 1`` but makes a range reversed further
+(``b < a - 1``) minus the sum over ``b + 1 .. a - 1`` (a product the reciprocal).  The algebra
+of the peeling rules is Karr's, under which ``Sum(f, (k, a, b)) = Sum(f, (k, a, b - 1)) + f(b)``
+for every ``a`` and ``b`` (likewise for products); a proof built on it holds for the paper's
+reading at the sizes where no range runs backwards further than empty, which
+``written_out(..., refuse_backwards=True)`` tells (:class:`BackwardsRangeError`).
 """
 
 from __future__ import annotations
@@ -14,7 +18,24 @@ from collections.abc import Callable
 
 import sympy as sp
 
-__all__ = ["fresh_bound", "normal_form", "opaque", "shifted_down", "written_out"]
+__all__ = [
+    "BackwardsRangeError",
+    "fresh_bound",
+    "normal_form",
+    "opaque",
+    "shifted_down",
+    "written_out",
+]
+
+
+class BackwardsRangeError(ValueError):
+    """A sum or product written out over a range whose upper limit is more than one below its
+    lower, where the paper's convention and Karr's differ (see the module docstring)."""
+
+    def __init__(self, func: type, lo: sp.Expr, hi: sp.Expr) -> None:
+        self.kind = "sum" if func is sp.Sum else "product"
+        self.lo, self.hi = lo, hi
+        super().__init__(f"a {self.kind} from {lo} to {hi} runs backwards")
 
 
 def fresh_bound(expr: sp.Basic, depth: int = 0) -> sp.Basic:
@@ -55,75 +76,78 @@ def fresh_bound(expr: sp.Basic, depth: int = 0) -> sp.Basic:
     return expr.func(body, *limits)
 
 
-def written_out(expr: sp.Basic) -> sp.Basic:
+def written_out(expr: sp.Basic, refuse_backwards: bool = False) -> sp.Basic:
     """``expr`` with every sum and product whose number of terms is fixed (its limits differ
     by an integer, e.g. ``0 .. 2`` or ``i + 1 .. i``) written out term by term.
 
     ``Sum.doit`` and ``Product.doit`` try closed forms and query assumptions on every partial
     result before they fall back on the terms; for a column of a given size the terms are all
-    that is wanted, and writing them out is 5 to 20 times faster.  Limits follow Karr's
-    convention, as ``doit`` does: an upper limit one below the lower gives the empty sum (0) or
-    product (1), one further below gives minus the sum (the reciprocal of the product) over the
-    reversed range.  A sum or product whose number of terms depends on a symbol is left as it
-    is (its body written out).
+    that is wanted, and writing them out is 5 to 20 times faster.  An upper limit below the
+    lower gives the empty sum (0) or product (1), the paper's convention; with
+    ``refuse_backwards`` one more than one below raises :class:`BackwardsRangeError` (where
+    Karr's convention, ``doit``'s, differs).  A sum or product whose number of terms depends on
+    a symbol is left as it is (its body written out).
 
     Examples
     --------
     >>> from mumodel.symbolic.symbols import i, k
     >>> x = sp.IndexedBase("x")
-    >>> written_out(sp.Sum(x[k], (k, 0, 2)) * sp.Product(x[k], (k, 3, 1)))
-    (x[0] + x[1] + x[2])/x[2]
+    >>> written_out(sp.Sum(x[k], (k, 0, 2)) * sp.Product(x[k], (k, 1, 2)))
+    (x[0] + x[1] + x[2])*x[1]*x[2]
     >>> written_out(sp.Product(x[k], (k, i + 1, i)))
     1
+    >>> written_out(sp.Product(x[k], (k, 3, 1)))  # Karr's: 1/x[2]
+    1
+    >>> try:
+    ...     written_out(sp.Product(x[k], (k, 3, 1)), refuse_backwards=True)
+    ... except BackwardsRangeError as exc:
+    ...     print(exc)
+    a product from 3 to 1 runs backwards
     """
     if isinstance(expr, (sp.Sum, sp.Product)) and len(expr.limits) > 1:
         # several limits, the first the innermost (SymPy merges a sum directly inside a
         # sum): the outermost over the inner ones, or the inner ones written out (SymPy's doit
         # got a product whose variable is also in its own lower limit wrong here)
         inner_op = expr.func(expr.function, *expr.limits[:-1])
-        single = _write_limit(expr.func, inner_op, expr.limits[-1])
+        single = _write_limit(expr.func, inner_op, expr.limits[-1], refuse_backwards)
         if single is not None:
             return single
-        inner = written_out(inner_op)
+        inner = written_out(inner_op, refuse_backwards)
         return expr if inner == inner_op else expr.func(inner, expr.limits[-1])
     if isinstance(expr, (sp.Sum, sp.Product)) and len(expr.limits) == 1:
-        single = _write_limit(expr.func, expr.function, expr.limits[0])
+        single = _write_limit(expr.func, expr.function, expr.limits[0], refuse_backwards)
         if single is not None:
             return single
     if not expr.args:
         return expr
-    return expr.func(*(written_out(arg) for arg in expr.args))
+    return expr.func(*(written_out(arg, refuse_backwards) for arg in expr.args))
 
 
 def _write_limit(
-    func: type, body: sp.Basic, limit: tuple[sp.Basic, sp.Basic, sp.Basic]
+    func: type, body: sp.Basic, limit: tuple[sp.Basic, sp.Basic, sp.Basic], refuse: bool
 ) -> sp.Basic | None:
     """The sum (``func`` Sum) or product of ``body`` over ``limit`` written out, or None when
     its number of terms is not fixed."""
     var, lo, hi = limit
-    lo, hi = written_out(lo), written_out(hi)
+    lo, hi = written_out(lo, refuse), written_out(hi, refuse)
     span = hi - lo if lo.is_Integer and hi.is_Integer else sp.expand(hi - lo)
     if not span.is_Integer:
         return None
-    reversed_range = span < -1
-    first, count = (hi + 1, -span - 1) if reversed_range else (lo, span + 1)
-    terms = [_term(body, var, first + j) for j in range(int(count))]
-    if func is sp.Sum:
-        total = sp.Add(*terms)
-        return -total if reversed_range else total
-    product = sp.Mul(*terms)
-    return 1 / product if reversed_range else product
+    if refuse and span < -1:
+        raise BackwardsRangeError(func, lo, hi)
+    terms = [_term(body, var, lo + j, refuse) for j in range(max(int(span) + 1, 0))]
+    return sp.Add(*terms) if func is sp.Sum else sp.Mul(*terms)
 
 
 @functools.lru_cache(maxsize=1 << 16)
-def _term(body: sp.Basic, var: sp.Symbol, value: sp.Expr) -> sp.Basic:
+def _term(body: sp.Basic, var: sp.Symbol, value: sp.Expr, refuse: bool) -> sp.Basic:
     """The term ``var = value`` of a sum or product with body ``body``, written out.  Kept:
     the factors of the closed form's nested products recur for every term of its sum, and
     building their indexed symbols again (SymPy deduces their assumptions) was most of the
     time of a long column."""
     rebinds = any(var in {v for v, *_ in inner.limits} for inner in body.atoms(sp.Sum, sp.Product))
     # subs leaves an inner sum's own index alone; xreplace, much faster, would not
-    return written_out(body.subs(var, value) if rebinds else body.xreplace({var: value}))
+    return written_out(body.subs(var, value) if rebinds else body.xreplace({var: value}), refuse)
 
 
 def shifted_down(expr: sp.Expr, index: sp.Symbol, start: int = 1) -> sp.Expr | None:
@@ -142,12 +166,13 @@ def shifted_down(expr: sp.Expr, index: sp.Symbol, start: int = 1) -> sp.Expr | N
     grains on look proven.  What remains of ``index`` outside the sums and products is the
     new contact's (``eta_{i,i+1}``).
 
-    A sum's peel holds for any limits (Karr's convention), a product's only where its range
-    is not reversed: over an empty range Karr's product is the reciprocal of the factor the
-    peel multiplies back, undefined where that factor is 0.  A product is therefore peeled
-    only when ``index + c`` is at least its lower limit for every ``index >= start`` and every
-    value of the enclosing sums' and products' variables (a lower limit a number, or such a
-    variable plus a number); otherwise None.
+    A sum or product is peeled only where its range is not empty: over an empty range the
+    peel leaves one reversed further, where the paper's convention and Karr's differ, and
+    Karr's product there is the reciprocal of the factor the peel multiplies back, undefined
+    where that factor is 0.  It is therefore peeled only when ``index + c`` is at least its
+    lower limit for every ``index >= start`` and every value of the enclosing sums' and
+    products' variables (a lower limit a number, or such a variable plus a number); otherwise
+    None.
 
     Examples
     --------
@@ -209,7 +234,7 @@ def _shifted(
             return None if body is None else expr.func(body, (var, lo, hi))
         if not sp.expand(hi - index).is_Integer:
             return None
-        if (isinstance(expr, sp.Product) or inner) and not _peel_holds(lo, hi, index, start, reach):
+        if not _peel_holds(lo, hi, index, start, reach):
             return None
         body = _shifted(expr.function, index, start, {**reach, var: hi - 1})
         last = _shifted(expr.function.subs(var, hi), index, start, reach)

@@ -90,7 +90,9 @@ def test_method_says_which() -> None:
     assert v.method == "identity (rational function)"
     assert v.detail == "formula - model = 0 over a common denominator"
     p = check_formula(EQ3, "P")
-    assert p.method == "identity for every column size (induction on i)"
+    assert (
+        p.method == "identity for every column size where the formula is defined (induction on i)"
+    )
     assert "columns of 1, 2, 3, 4, 5," in p.detail
 
 
@@ -299,8 +301,8 @@ def test_the_peeling_is_checked_against_the_formula_itself() -> None:
     cand = _parsed_p(EQ3)
     peeled = shifted_down(cand, i)
     assert peeled is not None
-    assert _peeled_agrees(peeled, cand)
-    assert not _peeled_agrees(cand.subs(i, i - 1), cand)  # the shorter column, no last term
+    assert _peeled_agrees(peeled, cand, 1)
+    assert not _peeled_agrees(cand.subs(i, i - 1), cand, 1)  # the shorter column, no last term
 
 
 EXTRA = r"\sum_{k=0}^{i} 2 \sum_{n=k}^{k} 2 \sum_{k=0}^{0} \frac{g}{4} n (n-1) (n-2) (n-3) (n-4)"
@@ -344,3 +346,67 @@ def test_a_formula_with_i_outside_its_indices_is_not_proven() -> None:
     latex = r"\frac{i^2-10i+25}{(i-5)^2} \left(" + EQ3.split("=", 1)[1] + r"\right)"
     assert _induction(_parsed_p(latex)) is None
     assert _induction(_parsed_p(EQ3)) is not None
+
+
+MEET = r"\frac{m_i^2 - m_{%d}^2}{(m_i - m_{%d})(m_i + m_{%d})}"
+"""1 wherever defined, 0/0 at ``i = %d``, where ``m_i`` and ``m_{%d}`` are one symbol."""
+
+
+@pytest.mark.parametrize("at", [5, 40])
+def test_a_formula_undefined_where_two_indexed_symbols_meet_is_not_proven(at: int) -> None:
+    """Eq. (4) times a factor that is 0/0 at one size only, a size the points need not test:
+    an identity of rational functions, but no proof for every size (it was claimed)."""
+    from mumodel.symbolic.formula import _induction
+    from mumodel.symbolic.symbols import i
+
+    factor = _parsed_p(MEET % (at, at, at))
+    assert factor.subs(i, at) is sp.nan  # where the two masses are one symbol
+    assert sp.cancel(factor) == 1  # elsewhere
+    cand = _parsed_p(EQ3.split("=", 1)[1] + r" \cdot " + MEET % (at, at, at))
+    assert _induction(cand) is None
+
+
+def test_the_sizes_where_two_indexed_symbols_meet_are_proven_one_by_one() -> None:
+    """m_i^2 - m_2^2 - (m_i - m_2)(m_i + m_2) is 0, at i = 2 too: proven, naming that size
+    and the next, whose step holds m_{i-1} = m_2."""
+    from mumodel.symbolic.formula import _induction
+
+    proof = _induction(_parsed_p(EQ3 + r" + m_i^2 - m_2^2 - (m_i - m_2)(m_i + m_2)"))
+    assert proof is not None
+    assert "(and for columns of 3 and 4 grains, where two of its indexed symbols are one)" in proof
+
+
+def test_a_sum_in_a_denominator_is_not_proven() -> None:
+    """D = sum_{k<=i} m_k - m_0 - ... - m_6 is m_7 at i = 7, where the factor is 0/0: no pair
+    of indexed symbols shows that size."""
+    from mumodel.symbolic.formula import _induction
+    from mumodel.symbolic.model.finite_sums import written_out
+    from mumodel.symbolic.symbols import i
+
+    d = r"(\sum_{k=0}^{i} m_k - m_0 - m_1 - m_2 - m_3 - m_4 - m_5 - m_6)"
+    factor = rf"\frac{{{d}^2 - m_7^2}}{{({d} - m_7)({d} + m_7)}}"
+    assert written_out(_parsed_p(factor).subs(i, 7)) is sp.nan
+    assert _induction(_parsed_p(EQ3.split("=", 1)[1] + r" \cdot " + factor)) is None
+
+
+def test_limits_are_read_as_the_paper_reads_them() -> None:
+    """An upper limit below the lower is an empty range, as the paper's T_{i1,i2} = 1 for
+    i2 < i1; SymPy's doit (Karr's convention) makes T_{i+2,i} 1/t_{i+1} and a sum over 3..0
+    minus the terms 1..2, which called the first formula different and the second equal."""
+    rhs = EQ3.split("=", 1)[1]
+    empty = check_formula(rhs + r" + T_{i+2,i} - 1", "P")
+    assert empty.equal, empty.detail
+    # 1 + sum_{k=3}^{i} m_k - sum_{k=0}^{i} m_k + m_0 + m_1 + m_2 is 1 + m_1 + m_2 for one grain
+    factor = r"(1 + \sum_{k=3}^{i} m_k - \sum_{k=0}^{i} m_k + m_0 + m_1 + m_2)"
+    split = check_formula(rf"\left({rhs}\right) {factor}", "P")
+    assert not split.equal
+    assert split.detail.startswith("at i = 0 (1 grain), ")
+
+
+def test_the_step_starts_where_no_range_runs_further_backwards_than_empty() -> None:
+    from mumodel.symbolic.formula import _regular
+    from mumodel.symbolic.symbols import i
+
+    cand = _parsed_p(r"\prod_{n=3}^{i} m_n")  # 3 .. i: backwards by 3 and 2 for i = 0, 1
+    assert [_regular(cand, size) for size in range(4)] == [False, False, True, True]
+    assert _parsed_p(r"T_{i+2,i}").subs(i, 7).doit() != 1  # Karr's reading

@@ -5,18 +5,26 @@ from __future__ import annotations
 import pytest
 import sympy as sp
 
-from mumodel.symbolic.model.finite_sums import written_out
+from mumodel.symbolic.model.finite_sums import BackwardsRangeError, written_out
 from mumodel.symbolic.symbols import i, k, n
 
 
 @pytest.mark.parametrize("cls", [sp.Sum, sp.Product])
 def test_sums_and_products_written_out_equal_sympys_doit(cls: type) -> None:
     """The terms written out for a given column size are what SymPy's ``doit`` gives, for
-    every order of the limits (Karr's convention for reversed ranges) and nested limits."""
+    ranges that hold terms or none and nested limits; a range running further backwards is
+    empty, as the paper reads it (``doit`` follows Karr's convention there), or refused on
+    request."""
     x = sp.IndexedBase("x")
+    empty = sp.Integer(0 if cls is sp.Sum else 1)
     for lo in range(-3, 4):
         for hi in range(-3, 4):
             expr = cls(x[k] + cls(x[n], (n, k, hi + 1)), (k, lo, hi))
+            if hi < lo - 1:
+                assert written_out(expr) == empty
+                with pytest.raises(BackwardsRangeError, match=f"from {lo} to {hi} runs backwards"):
+                    written_out(expr, refuse_backwards=True)
+                continue
             written, done = written_out(expr), expr.doit()
             assert not written.has(sp.Sum, sp.Product), (lo, hi)
             point = {x[j]: sp.Rational(j + 11, 3) for j in range(-6, 6)}  # distinct, nonzero
@@ -29,12 +37,17 @@ def test_sums_and_products_written_out_equal_sympys_doit(cls: type) -> None:
 
 @pytest.mark.parametrize("cls", [sp.Sum, sp.Product])
 def test_a_fixed_number_of_terms_between_symbolic_limits_is_written_out(cls: type) -> None:
-    """Limits ``i + a .. i + b`` hold ``b - a + 1`` terms (Karr's convention when fewer than
-    none): written out they agree with ``doit`` for every column size ``i``."""
+    """Limits ``i + a .. i + b`` hold ``b - a + 1`` terms (none when fewer, refused on
+    request): written out they agree with ``doit`` for every column size ``i``."""
     x = sp.IndexedBase("x")
     for a in range(-2, 3):
         for b in range(-3, 3):
             expr = cls(x[k], (k, i + a, i + b))
+            if b < a - 1:
+                assert written_out(expr) == (0 if cls is sp.Sum else 1)
+                with pytest.raises(BackwardsRangeError):
+                    written_out(expr, refuse_backwards=True)
+                continue
             written = written_out(expr)
             assert not written.has(sp.Sum, sp.Product), (a, b)
             for size in range(4):
@@ -46,44 +59,48 @@ def test_a_fixed_number_of_terms_between_symbolic_limits_is_written_out(cls: typ
 
 
 def _values_agree(a: sp.Expr, b: sp.Expr, sizes: range) -> bool:
+    """Whether ``a`` and ``b`` agree at a rational point for every size, evaluated by SymPy's
+    ``doit`` (Karr's convention, the peeling rules' algebra, for ranges running backwards)."""
     x, y = sp.IndexedBase("x"), sp.IndexedBase("y")
     point = {x[j]: sp.Rational(j + 11, 3) for j in range(-4, 12)}
     point.update({y[j]: sp.Rational(2 * j - 7, 5) for j in range(-4, 12)})
     for size in sizes:
-        left = written_out(a.subs(i, size)).xreplace(point)
-        right = written_out(b.subs(i, size)).xreplace(point)
+        left = a.subs(i, size).doit().xreplace(point)
+        right = b.subs(i, size).doit().xreplace(point)
         if sp.nsimplify(left - right) != 0:
             return False
     return True
 
 
-def _column_expressions() -> list[sp.Expr]:
-    """Sums and products over a column as the closed form has them, and nastier ones."""
+def _column_expressions() -> list[tuple[sp.Expr, int]]:
+    """Sums and products over a column as the closed form has them, and nastier ones, each
+    with the first ``i`` from which its ranges are not empty (where it can be peeled)."""
     x, y, c = sp.IndexedBase("x"), sp.IndexedBase("y"), sp.Symbol("c")
     return [
-        sp.Sum(x[k] * sp.Product(y[n], (n, k + 1, i)), (k, 0, i)),
-        sp.Sum(c * x[k] / y[i] + x[k] ** 2, (k, 1, i + 1)),
-        sp.Product(c * x[n] / y[n - 1], (n, 0, i)) * sp.Sum(x[k], (k, 2, i - 1)),
-        sp.Sum(sp.Sum(x[n], (n, k, i)) * y[k], (k, 0, i)),
+        (sp.Sum(x[k] * sp.Product(y[n], (n, k + 1, i)), (k, 0, i)), 1),
+        (sp.Sum(c * x[k] / y[i] + x[k] ** 2, (k, 1, i + 1)), 1),
+        (sp.Product(c * x[n] / y[n - 1], (n, 0, i)) * sp.Sum(x[k], (k, 2, i - 1)), 3),
+        (sp.Sum(sp.Sum(x[n], (n, k, i)) * y[k], (k, 0, i)), 1),
     ]
 
 
-@pytest.mark.parametrize("expr", _column_expressions())
-def test_a_peeled_column_has_the_value_of_the_column(expr: sp.Expr) -> None:
+@pytest.mark.parametrize(("expr", "start"), _column_expressions())
+def test_a_peeled_column_has_the_value_of_the_column(expr: sp.Expr, start: int) -> None:
     from mumodel.symbolic.model.finite_sums import shifted_down
 
-    peeled = shifted_down(expr, i)
+    assert start == 1 or shifted_down(expr, i, start - 1) is None  # empty ranges: not peeled
+    peeled = shifted_down(expr, i, start)
     assert peeled is not None
     assert peeled != expr
     assert _values_agree(peeled, expr, range(0, 6))
 
 
-@pytest.mark.parametrize("expr", _column_expressions())
-def test_the_normal_form_has_the_value_of_the_expression(expr: sp.Expr) -> None:
+@pytest.mark.parametrize(("expr", "start"), _column_expressions())
+def test_the_normal_form_has_the_value_of_the_expression(expr: sp.Expr, start: int) -> None:
     from mumodel.symbolic.model.finite_sums import normal_form, shifted_down
 
     assert _values_agree(normal_form(expr), expr, range(0, 6))
-    peeled = shifted_down(expr, i)
+    peeled = shifted_down(expr, i, start)
     assert peeled is not None
     assert _values_agree(normal_form(sp.expand(peeled)), expr, range(0, 6))
 
