@@ -400,6 +400,13 @@ def _compare(
         model = target
     if not isinstance(cand, sp.Expr) or cand.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
         raise FormulaError("the formula is not a finite expression")
+    unbound = sorted(str(v) for v in cand.free_symbols if v.is_integer and v != i)
+    if unbound:
+        raise FormulaError(
+            f"the index {unbound[0]} is not the variable of a sum or product around it (a "
+            "formula may hold i, and k, n, i_1, i_2 only as the variables of its sums and "
+            "products)"
+        )
     open_ended = [
         lim for op in cand.atoms(sp.Sum, sp.Product) for lim in op.limits
         if not all(bound.is_number for bound in lim[1:])

@@ -410,3 +410,10 @@ def test_the_step_starts_where_no_range_runs_further_backwards_than_empty() -> N
     cand = _parsed_p(r"\prod_{n=3}^{i} m_n")  # 3 .. i: backwards by 3 and 2 for i = 0, 1
     assert [_regular(cand, size) for size in range(4)] == [False, False, True, True]
     assert _parsed_p(r"T_{i+2,i}").subs(i, 7).doit() != 1  # Karr's reading
+
+
+@pytest.mark.parametrize(("latex", "index"), [(r"\sum_{k=0}^{n} m_k", "n"), ("T_{k,i_2}", "i_2")])
+def test_an_index_no_sum_binds_is_named(latex: str, index: str) -> None:
+    """It was "the formula could not be evaluated (TypeError)"."""
+    with pytest.raises(FormulaError, match=f"the index {index} is not the variable of a sum"):
+        check_formula(latex, "P")
