@@ -239,8 +239,12 @@ def eq_lambda(ctx: AuditContext) -> list[AuditEntry]:
     )
     # effective height
     ht = defs["htilde"]
-    vals = homogeneous_numbers(ctx)
     ratio = sp.simplify(ht.rhs / (H.s * h))
+    try:  # a value at the parameters of Fig. 4: the identities above do not need the caption
+        vals = homogeneous_numbers(ctx)
+        at_fig4 = f"{sig(float(ratio.subs(vals)))} at the parameters of Fig. 4"
+    except MissingError as exc:
+        at_fig4 = f"not evaluated at the parameters of Fig. 4: {exc}"
     ok_h, how_h = equal_or_reason(ht.rhs, H.s * h, domain={**HOM_DOMAIN, VT: (1, 3)})
     # at tan(alpha) = mu: vartheta -> 0 with theta = eta vartheta fixed.  1/lambda -> 0, so
     # eq. (5) tends to rho g htilde (1 - e^{-x/lambda} ~ x/lambda): the limit is rho g htilde(0).
@@ -256,7 +260,6 @@ def eq_lambda(ctx: AuditContext) -> list[AuditEntry]:
     theta_tan = sp.simplify(c.theta_of(sp.tan(alpha_s), alpha_s))
     lim_pr_a, lim_co_a = lim_pr.subs(th, theta_tan), lim_co.subs(th, theta_tan)
     ph1 = _printed(ctx, "ph1").rhs
-    ratio_val = float(ratio.subs(vals)) if ratio.free_symbols <= set(vals) else float("nan")
     limits = (
         f"At $\\tan\\alpha=\\mu$ ($\\vartheta\\to0$ with $\\eta\\vartheta=\\theta="
         f"{paper_latex(theta_tan)}$, $\\lambda\\to\\infty$) eq. (5) tends to "
@@ -268,9 +271,9 @@ def eq_lambda(ctx: AuditContext) -> list[AuditEntry]:
     else:
         detail = (
             "The derived form is the factor $s$ of eq:lambda. The "
-            f"printed $\\tilde h$ is {tex(ratio)} times it ({sig(ratio_val)} at the parameters of "
-            "Fig. 4), so with the printed $\\tilde h$ the exponent of eq. (5) is that factor "
-            f"times the exact $h/\\lambda_h$. {limits}"
+            f"printed $\\tilde h$ is {tex(ratio)} times it ({at_fig4}), so with the printed "
+            f"$\\tilde h$ the exponent of eq. (5) is that factor times the exact "
+            f"$h/\\lambda_h$. {limits}"
         )
         if sp.simplify(lim_pr_a - ph1) != 0 and sp.simplify(lim_co_a - ph1) == 0:
             detail += " Only the derived effective height is consistent with eq. (7)."

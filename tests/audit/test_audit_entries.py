@@ -371,6 +371,22 @@ def test_the_fig4_profile_is_read_however_it_is_written(
     assert (f.mu0, f.b, f.c) == (0.65, -0.1, 0.5)
 
 
+def test_the_identities_after_eq6_are_decided_without_a_readable_fig4_caption(
+    tmp_path: Path,
+) -> None:
+    """The definitions of eta, vartheta, zeta and lambda are identities: an unreadable alpha
+    in the caption of Fig. 4 made them ambiguous; only the number quoted at its parameters
+    is left out."""
+    edit = (r"\,$\alpha _{i,i + 1} = \pi / 4$,", r"\,$\alpha _{i,i + 1} = $,")
+    ctx = AuditContext(read_paper(_altered(tmp_path, [edit])))
+    with pytest.raises(MissingError, match=r"alpha in Fig\. 4"):
+        ctx.fig4  # noqa: B018 - the caption is unreadable
+    got = {e.id: e for e in eq_lambda(ctx)}
+    for key, entry in got.items():
+        assert entry.status == EXPECTED[key], key
+    assert "not evaluated at the parameters of Fig. 4" in got["eq:lambda.htilde"].detail
+
+
 def test_the_texts_sigma_is_not_read_from_the_caption_whatever_its_label(tmp_path: Path) -> None:
     # a \label inside the caption is stripped from the caption but stood in the section, so
     # the caption stayed in the text and its sigma was read as the text's
