@@ -50,7 +50,6 @@ from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model.continuum import htilde_sym, zeta_paper, zeta_sym
 from mumodel.symbolic.model.finite_sums import (
-    BackwardsRangeError,
     fresh_bound,
     normal_form,
     opaque,
@@ -547,19 +546,6 @@ def _meeting_sizes(expr: sp.Expr) -> set[int] | None:
     return sizes
 
 
-def _regular(cand: sp.Expr, size: int) -> bool:
-    """Whether no range of ``cand`` runs further backwards than empty for the column of
-    ``size + 1`` grains, where the paper's reading of the limits and Karr's, the algebra of the
-    peeling rules, differ (:mod:`~.finite_sums`).  For a formula the rules can peel, the
-    smallest range over the enclosing sums' values never shrinks as ``i`` grows, so a
-    regular size is followed by regular ones only."""
-    try:
-        written_out(cand.subs(i, size), refuse_backwards=True)
-    except BackwardsRangeError:
-        return False
-    return True
-
-
 def _sum_in_a_denominator(expr: sp.Expr) -> bool:
     """Whether a sum stands in a denominator of ``expr``: the terms of ``S - m_0 - ... - m_6``
     cancel at one size, which no pair of indexed symbols shows (:func:`_meeting_sizes`)."""
@@ -583,15 +569,14 @@ def _induction(cand: sp.Expr) -> str | None:
     (:func:`~.finite_sums.opaque`, :func:`~.checks.rational_identity`).  Base: for the ``s``
     columns of 1 to ``s`` grains, and for every size at which two of the indexed symbols
     meet (:func:`_meeting_sizes`), ``cand`` is the model's ``P`` as an identity of rational
-    functions.  The step's algebra is Karr's; from ``i = s - 1`` on no range of ``cand`` runs
-    further backwards than empty (:func:`_regular`), so there it reads the limits as the paper
-    does.  The returned text is a proof wherever the formula's denominators do not vanish;
-    None means "not shown", never "false".
+    functions.  Every rule holds as the paper reads limits (an upper limit below the lower is
+    an empty range).  The returned text is a proof wherever the formula's denominators do not
+    vanish; None means "not shown", never "false".
     """
     # i itself outside the indices and the limits ((i - 5)^-2, say) could make the formula
     # undefined at one size, where the identities do not reach: no proof is claimed then,
     # nor with a sum in a denominator
-    flat = opaque(normal_form(cand))[0]
+    flat = opaque(normal_form(cand, i))[0]
     if i in flat.xreplace({a: sp.Dummy() for a in flat.atoms(sp.Indexed)}).free_symbols:
         return None
     if _sum_in_a_denominator(cand):
@@ -600,7 +585,7 @@ def _induction(cand: sp.Expr) -> str | None:
         (
             (s, peeled)
             for s in range(1, BASE_CASES_MAX + 1)
-            if _regular(cand, s - 1) and (peeled := shifted_down(cand, i, s)) is not None
+            if (peeled := shifted_down(cand, i, s)) is not None
         ),
         (0, None),
     )
@@ -608,15 +593,15 @@ def _induction(cand: sp.Expr) -> str | None:
         return None
     previous = _contact_definitions(written_out(cand.subs(i, i - 1)))
     step = _contact_definitions(peeled - result("recursion").xreplace({P[i - 1]: previous}))
-    flat_step = opaque(normal_form(step))[0]
-    meeting = _meeting_sizes(opaque(normal_form(cand))[0] + flat_step)
+    flat_step = opaque(normal_form(step, i))[0]
+    meeting = _meeting_sizes(opaque(normal_form(cand, i))[0] + flat_step)
     if meeting is None or any(size > MEETING_SIZE_MAX for size in meeting):
         return None
     model = fresh_bound(_contact_definitions(result("P")))
     for size in sorted(set(range(start)) | meeting):
         base = _contact_definitions(written_out(cand.subs(i, size)))
         base -= _contact_definitions(written_out(model.subs(i, size)))
-        if rational_identity(opaque(normal_form(base))[0]) is None:
+        if rational_identity(opaque(normal_form(base, i))[0]) is None:
             return None
     if rational_identity(flat_step) is None:
         return None

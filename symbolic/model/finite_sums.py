@@ -4,11 +4,10 @@ the rules of a proof by induction.
 Limits follow the paper: a sum or product whose upper limit is below its lower is empty (0;
 a product 1), as its ``T_{i_1,i_2}`` is 1 for ``i_2 < i_1``.  SymPy's ``doit`` follows Karr's
 convention instead, which agrees for ``b = a - 1`` but makes a range reversed further
-(``b < a - 1``) minus the sum over ``b + 1 .. a - 1`` (a product the reciprocal).  The algebra
-of the peeling rules is Karr's, under which ``Sum(f, (k, a, b)) = Sum(f, (k, a, b - 1)) + f(b)``
-for every ``a`` and ``b`` (likewise for products); a proof built on it holds for the paper's
-reading at the sizes where no range runs backwards further than empty, which
-``written_out(..., refuse_backwards=True)`` tells (:class:`BackwardsRangeError`).
+(``b < a - 1``) minus the sum over ``b + 1 .. a - 1`` (a product the reciprocal).  Every rule
+here holds as the paper reads limits: a last term is peeled only where the range holds it
+(:func:`shifted_down`), and a number of terms is used only where it cannot be negative
+(:func:`normal_form`).
 """
 
 from __future__ import annotations
@@ -19,23 +18,12 @@ from collections.abc import Callable
 import sympy as sp
 
 __all__ = [
-    "BackwardsRangeError",
     "fresh_bound",
     "normal_form",
     "opaque",
     "shifted_down",
     "written_out",
 ]
-
-
-class BackwardsRangeError(ValueError):
-    """A sum or product written out over a range whose upper limit is more than one below its
-    lower, where the paper's convention and Karr's differ (see the module docstring)."""
-
-    def __init__(self, func: type, lo: sp.Expr, hi: sp.Expr) -> None:
-        self.kind = "sum" if func is sp.Sum else "product"
-        self.lo, self.hi = lo, hi
-        super().__init__(f"a {self.kind} from {lo} to {hi} runs backwards")
 
 
 def fresh_bound(expr: sp.Basic, depth: int = 0) -> sp.Basic:
@@ -76,17 +64,16 @@ def fresh_bound(expr: sp.Basic, depth: int = 0) -> sp.Basic:
     return expr.func(body, *limits)
 
 
-def written_out(expr: sp.Basic, refuse_backwards: bool = False) -> sp.Basic:
+def written_out(expr: sp.Basic) -> sp.Basic:
     """``expr`` with every sum and product whose number of terms is fixed (its limits differ
     by an integer, e.g. ``0 .. 2`` or ``i + 1 .. i``) written out term by term.
 
     ``Sum.doit`` and ``Product.doit`` try closed forms and query assumptions on every partial
     result before they fall back on the terms; for a column of a given size the terms are all
     that is wanted, and writing them out is 5 to 20 times faster.  An upper limit below the
-    lower gives the empty sum (0) or product (1), the paper's convention; with
-    ``refuse_backwards`` one more than one below raises :class:`BackwardsRangeError` (where
-    Karr's convention, ``doit``'s, differs).  A sum or product whose number of terms depends on
-    a symbol is left as it is (its body written out).
+    lower gives the empty sum (0) or product (1), as the paper reads it (``doit``, following
+    Karr's convention, differs where it is more than one below).  A sum or product whose
+    number of terms depends on a symbol is left as it is (its body written out).
 
     Examples
     --------
@@ -98,56 +85,49 @@ def written_out(expr: sp.Basic, refuse_backwards: bool = False) -> sp.Basic:
     1
     >>> written_out(sp.Product(x[k], (k, 3, 1)))  # Karr's: 1/x[2]
     1
-    >>> try:
-    ...     written_out(sp.Product(x[k], (k, 3, 1)), refuse_backwards=True)
-    ... except BackwardsRangeError as exc:
-    ...     print(exc)
-    a product from 3 to 1 runs backwards
     """
     if isinstance(expr, (sp.Sum, sp.Product)) and len(expr.limits) > 1:
         # several limits, the first the innermost (SymPy merges a sum directly inside a
         # sum): the outermost over the inner ones, or the inner ones written out (SymPy's doit
         # got a product whose variable is also in its own lower limit wrong here)
         inner_op = expr.func(expr.function, *expr.limits[:-1])
-        single = _write_limit(expr.func, inner_op, expr.limits[-1], refuse_backwards)
+        single = _write_limit(expr.func, inner_op, expr.limits[-1])
         if single is not None:
             return single
-        inner = written_out(inner_op, refuse_backwards)
+        inner = written_out(inner_op)
         return expr if inner == inner_op else expr.func(inner, expr.limits[-1])
     if isinstance(expr, (sp.Sum, sp.Product)) and len(expr.limits) == 1:
-        single = _write_limit(expr.func, expr.function, expr.limits[0], refuse_backwards)
+        single = _write_limit(expr.func, expr.function, expr.limits[0])
         if single is not None:
             return single
     if not expr.args:
         return expr
-    return expr.func(*(written_out(arg, refuse_backwards) for arg in expr.args))
+    return expr.func(*(written_out(arg) for arg in expr.args))
 
 
 def _write_limit(
-    func: type, body: sp.Basic, limit: tuple[sp.Basic, sp.Basic, sp.Basic], refuse: bool
+    func: type, body: sp.Basic, limit: tuple[sp.Basic, sp.Basic, sp.Basic]
 ) -> sp.Basic | None:
     """The sum (``func`` Sum) or product of ``body`` over ``limit`` written out, or None when
     its number of terms is not fixed."""
     var, lo, hi = limit
-    lo, hi = written_out(lo, refuse), written_out(hi, refuse)
+    lo, hi = written_out(lo), written_out(hi)
     span = hi - lo if lo.is_Integer and hi.is_Integer else sp.expand(hi - lo)
     if not span.is_Integer:
         return None
-    if refuse and span < -1:
-        raise BackwardsRangeError(func, lo, hi)
-    terms = [_term(body, var, lo + j, refuse) for j in range(max(int(span) + 1, 0))]
+    terms = [_term(body, var, lo + j) for j in range(max(int(span) + 1, 0))]
     return sp.Add(*terms) if func is sp.Sum else sp.Mul(*terms)
 
 
 @functools.lru_cache(maxsize=1 << 16)
-def _term(body: sp.Basic, var: sp.Symbol, value: sp.Expr, refuse: bool) -> sp.Basic:
+def _term(body: sp.Basic, var: sp.Symbol, value: sp.Expr) -> sp.Basic:
     """The term ``var = value`` of a sum or product with body ``body``, written out.  Kept:
     the factors of the closed form's nested products recur for every term of its sum, and
     building their indexed symbols again (SymPy deduces their assumptions) was most of the
     time of a long column."""
     rebinds = any(var in {v for v, *_ in inner.limits} for inner in body.atoms(sp.Sum, sp.Product))
     # subs leaves an inner sum's own index alone; xreplace, much faster, would not
-    return written_out(body.subs(var, value) if rebinds else body.xreplace({var: value}), refuse)
+    return written_out(body.subs(var, value) if rebinds else body.xreplace({var: value}))
 
 
 def shifted_down(expr: sp.Expr, index: sp.Symbol, start: int = 1) -> sp.Expr | None:
@@ -260,15 +240,29 @@ def _split(factors: sp.Expr, var: sp.Symbol) -> tuple[sp.Expr, sp.Expr]:
     return sp.Mul(*free), sp.Mul(*bound)
 
 
-def normal_form(expr: sp.Expr) -> sp.Expr:
+def _count(lo: sp.Expr, hi: sp.Expr, index: sp.Symbol | None) -> sp.Expr | None:
+    """The number of terms from ``lo`` to ``hi`` where it cannot be negative, else None."""
+    count = sp.expand(hi - lo + 1)
+    if count.is_Integer:
+        return sp.Max(count, 0)
+    if index is not None and (rest := sp.expand(count - index)).is_Integer and rest >= 0:
+        return count
+    return None
+
+
+def normal_form(expr: sp.Expr, index: sp.Symbol | None = None) -> sp.Expr:
     """``expr`` with its sums and products in one form, so that equal ones look alike.
 
     A sum is split over the terms of its body and a product over the factors of its body;
-    the factors free of the summation variable move out (a sum's as factors, a product's as
-    powers ``c^(b - a + 1)``), as do integer exponents of a product's factors.  These are
-    identities under Karr's convention, so ``normal_form(expr)`` always has the value of
-    ``expr``; a sum multiplied out after a peel (:func:`shifted_down`) looks, after this, like
-    the sum it came from.
+    the factors free of the summation variable move out (a sum's as factors), as do integer
+    exponents of a product's factors, and a sum of a free term or a product of a free factor
+    is written with the number of terms ``b - a + 1`` (``c (b - a + 1)``, ``c^(b - a + 1)``)
+    where that number cannot be negative: an integer (an empty range counts none, as the
+    paper reads it; Karr's convention would count ``b - a + 1 < 0``), or ``index`` plus a
+    natural number, ``index`` being a column's ``i >= 0``.  Otherwise the sum or product of
+    the free part stays (``sum_{n=k}^{20} 1`` is ``21 - k`` only for ``k <= 21``).  So
+    ``normal_form(expr)`` always has the value of ``expr``; a sum multiplied out after a peel
+    (:func:`shifted_down`) looks, after this, like the sum it came from.
 
     Examples
     --------
@@ -276,28 +270,35 @@ def normal_form(expr: sp.Expr) -> sp.Expr:
     >>> x, c = sp.IndexedBase("x"), sp.Symbol("c")
     >>> normal_form(sp.Sum(c * x[k] + x[k] ** 2, (k, 0, i)))
     c*Sum(x[k], (k, 0, i)) + Sum(x[k]**2, (k, 0, i))
-    >>> normal_form(sp.Product(c / x[k], (k, 1, i)))
+    >>> normal_form(sp.Product(c / x[k], (k, 1, i)), i)
     c**i/Product(x[k], (k, 1, i))
+    >>> normal_form(sp.Sum(c, (k, i, 20)), i)  # 21 - i terms only for i <= 21
+    c*Sum(1, (k, i, 20))
     """
     if not expr.args:
         return expr
     if not isinstance(expr, (sp.Sum, sp.Product)) or len(expr.limits) != 1:
-        return expr.func(*(normal_form(arg) for arg in expr.args))
+        return expr.func(*(normal_form(arg, index) for arg in expr.args))
     ((var, lo, hi),) = expr.limits
-    body = normal_form(expr.function)
-    count = hi - lo + 1
+    body = normal_form(expr.function, index)
+    count = _count(lo, hi, index)
     if isinstance(expr, sp.Sum):
         total = sp.Integer(0)
         for term in sp.Add.make_args(body):
             free, bound = _split(term, var)
-            total += free * (count if bound == 1 else sp.Sum(bound, (var, lo, hi)))
+            if bound == 1 and count is not None:
+                total += free * count
+            else:
+                total += free * sp.Sum(bound, (var, lo, hi))
         return total
     product = sp.Integer(1)
     for factor in sp.Mul.make_args(body):
         base, exponent = factor.as_base_exp()
         if not exponent.is_Integer:
             base, exponent = factor, sp.Integer(1)
-        if not base.has(var):
+        if base == 1:  # a factor 1, however many terms
+            continue
+        if not base.has(var) and count is not None:
             product *= base ** (exponent * count)
         else:
             product *= sp.Product(base, (var, lo, hi)) ** exponent

@@ -403,13 +403,25 @@ def test_limits_are_read_as_the_paper_reads_them() -> None:
     assert split.detail.startswith("at i = 0 (1 grain), ")
 
 
-def test_the_step_starts_where_no_range_runs_further_backwards_than_empty() -> None:
-    from mumodel.symbolic.formula import _regular
-    from mumodel.symbolic.symbols import i
+@pytest.mark.parametrize(
+    "extra",
+    [
+        r"\sum_{k=0}^{i} (m_k - m_i) \left(\sum_{n=k}^{20} 1 + k - 21\right)",
+        r"\sum_{k=0}^{i} (m_k - m_i) \left(\prod_{n=k}^{20} 2 - 2^{21-k}\right)",
+    ],
+)
+def test_a_formula_that_differs_from_24_grains_on_is_not_proven(extra: str) -> None:
+    """The inner sum (product) over k .. 20 is empty for k > 21, as the paper reads limits, so
+    the added term is 0 up to 23 grains and not beyond; Karr's count 21 - k made it vanish
+    from the step, and every size was called proven."""
+    from mumodel.symbolic.derivation import result
+    from mumodel.symbolic.formula import _contact_definitions, _induction
 
-    cand = _parsed_p(r"\prod_{n=3}^{i} m_n")  # 3 .. i: backwards by 3 and 2 for i = 0, 1
-    assert [_regular(cand, size) for size in range(4)] == [False, False, True, True]
-    assert _parsed_p(r"T_{i+2,i}").subs(i, 7).doit() != 1  # Karr's reading
+    cand = _parsed_p(EQ3.split("=", 1)[1] + " + " + extra)
+    assert _induction(cand) is None
+    model = _contact_definitions(result("P"))
+    assert _at_size(cand - model, 22, seed=3) == 0  # 23 grains
+    assert _at_size(cand - model, 23, seed=3) != 0  # 24 grains
 
 
 @pytest.mark.parametrize(("latex", "index"), [(r"\sum_{k=0}^{n} m_k", "n"), ("T_{k,i_2}", "i_2")])

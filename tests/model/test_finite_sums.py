@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 import sympy as sp
 
-from mumodel.symbolic.model.finite_sums import BackwardsRangeError, written_out
+from mumodel.symbolic.model.finite_sums import written_out
 from mumodel.symbolic.symbols import i, k, n
 
 
@@ -13,8 +13,7 @@ from mumodel.symbolic.symbols import i, k, n
 def test_sums_and_products_written_out_equal_sympys_doit(cls: type) -> None:
     """The terms written out for a given column size are what SymPy's ``doit`` gives, for
     ranges that hold terms or none and nested limits; a range running further backwards is
-    empty, as the paper reads it (``doit`` follows Karr's convention there), or refused on
-    request."""
+    empty, as the paper reads it (``doit`` follows Karr's convention there)."""
     x = sp.IndexedBase("x")
     empty = sp.Integer(0 if cls is sp.Sum else 1)
     for lo in range(-3, 4):
@@ -22,8 +21,6 @@ def test_sums_and_products_written_out_equal_sympys_doit(cls: type) -> None:
             expr = cls(x[k] + cls(x[n], (n, k, hi + 1)), (k, lo, hi))
             if hi < lo - 1:
                 assert written_out(expr) == empty
-                with pytest.raises(BackwardsRangeError, match=f"from {lo} to {hi} runs backwards"):
-                    written_out(expr, refuse_backwards=True)
                 continue
             written, done = written_out(expr), expr.doit()
             assert not written.has(sp.Sum, sp.Product), (lo, hi)
@@ -37,16 +34,14 @@ def test_sums_and_products_written_out_equal_sympys_doit(cls: type) -> None:
 
 @pytest.mark.parametrize("cls", [sp.Sum, sp.Product])
 def test_a_fixed_number_of_terms_between_symbolic_limits_is_written_out(cls: type) -> None:
-    """Limits ``i + a .. i + b`` hold ``b - a + 1`` terms (none when fewer, refused on
-    request): written out they agree with ``doit`` for every column size ``i``."""
+    """Limits ``i + a .. i + b`` hold ``b - a + 1`` terms (none when fewer): written out they
+    agree with ``doit`` for every column size ``i``."""
     x = sp.IndexedBase("x")
     for a in range(-2, 3):
         for b in range(-3, 3):
             expr = cls(x[k], (k, i + a, i + b))
             if b < a - 1:
                 assert written_out(expr) == (0 if cls is sp.Sum else 1)
-                with pytest.raises(BackwardsRangeError):
-                    written_out(expr, refuse_backwards=True)
                 continue
             written = written_out(expr)
             assert not written.has(sp.Sum, sp.Product), (a, b)
@@ -59,14 +54,14 @@ def test_a_fixed_number_of_terms_between_symbolic_limits_is_written_out(cls: typ
 
 
 def _values_agree(a: sp.Expr, b: sp.Expr, sizes: range) -> bool:
-    """Whether ``a`` and ``b`` agree at a rational point for every size, evaluated by SymPy's
-    ``doit`` (Karr's convention, the peeling rules' algebra, for ranges running backwards)."""
+    """Whether ``a`` and ``b`` agree at a rational point for every size, their terms written
+    out (empty ranges as the paper reads them)."""
     x, y = sp.IndexedBase("x"), sp.IndexedBase("y")
     point = {x[j]: sp.Rational(j + 11, 3) for j in range(-4, 12)}
     point.update({y[j]: sp.Rational(2 * j - 7, 5) for j in range(-4, 12)})
     for size in sizes:
-        left = a.subs(i, size).doit().xreplace(point)
-        right = b.subs(i, size).doit().xreplace(point)
+        left = written_out(a.subs(i, size)).xreplace(point)
+        right = written_out(b.subs(i, size)).xreplace(point)
         if sp.nsimplify(left - right) != 0:
             return False
     return True
@@ -92,17 +87,29 @@ def test_a_peeled_column_has_the_value_of_the_column(expr: sp.Expr, start: int) 
     peeled = shifted_down(expr, i, start)
     assert peeled is not None
     assert peeled != expr
-    assert _values_agree(peeled, expr, range(0, 6))
+    assert _values_agree(peeled, expr, range(start, 8))
 
 
 @pytest.mark.parametrize(("expr", "start"), _column_expressions())
 def test_the_normal_form_has_the_value_of_the_expression(expr: sp.Expr, start: int) -> None:
     from mumodel.symbolic.model.finite_sums import normal_form, shifted_down
 
-    assert _values_agree(normal_form(expr), expr, range(0, 6))
+    assert _values_agree(normal_form(expr, i), expr, range(0, 6))
     peeled = shifted_down(expr, i, start)
     assert peeled is not None
-    assert _values_agree(normal_form(sp.expand(peeled)), expr, range(0, 6))
+    assert _values_agree(normal_form(sp.expand(peeled), i), expr, range(start, 8))
+
+
+def test_the_normal_form_counts_terms_only_where_the_count_cannot_be_negative() -> None:
+    """sum_{n=k}^{20} 1 is 21 - k for k <= 21 but 0 beyond, as the paper reads limits; taken as
+    21 - k (Karr's count), a formula differing from P from 24 grains on was proven."""
+    from mumodel.symbolic.model.finite_sums import normal_form
+
+    x = sp.IndexedBase("x")
+    expr = sp.Sum(x[k] * (sp.Sum(1, (n, k, 20)) + k - 21), (k, 0, i))
+    assert _values_agree(normal_form(expr, i), expr, range(0, 30))
+    assert written_out(expr.subs(i, 23)) != 0  # k = 22, 23 count no terms: -x_22 - 2 x_23
+    assert normal_form(sp.Sum(1, (k, 0, i)), i) == i + 1
 
 
 def test_a_peeled_sum_matches_the_shorter_column_after_the_normal_form() -> None:
