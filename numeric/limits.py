@@ -346,10 +346,12 @@ _ALPHA_PROGRAMMES = Interval(1e-6, 90.0, hi_open=True, unit="degrees")
 """Contact angles of the envelope's programmes and of the fit's optimiser: within a millionth of
 a degree of 0 the balances are singular in double precision (HiGHS's optimum broke a
 cone by 66 % at 3e-278 degrees; the fit divided by zero at 5e-324; 1e-9 degrees still ran)."""
-_ALPHA_SAMPLING = Interval(1e-3, 90.0, hi_open=True, unit="degrees")
+_ALPHA_SAMPLING = Interval(1e-3, 90.0 - 1e-3, unit="degrees")
 """Contact angles the force network ensemble is sampled at: below about 1e-4 degrees the
 admissible set is so elongated that PolyRound's rounding does not converge (measured with 2
-to 50 grains; 1e-3 degrees rounds)."""
+to 50 grains; 1e-3 degrees rounds); at 89.99999 degrees the draws broke the balances by
+3e-9, beyond their tolerance, and 89.9999 sampled (1 to 50 grains, with and without the
+moment balance)."""
 _COEFF = Interval(0.0, COEFF_MAX)
 _ENVELOPE_COEFF = Interval(0.0, ENVELOPE_COEFF_MAX)
 _MASS = Interval(1 / FORCE_MAX, FORCE_MAX, unit="g")

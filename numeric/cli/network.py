@@ -242,11 +242,14 @@ def run_sample(args: argparse.Namespace) -> int:
     from mumodel.numeric.progress import progress_bar
     from mumodel.numeric.sampling.diagnostics import ESS_MIN, RHAT_MAX
     from mumodel.numeric.sampling.measure import NETWORK_MEASURE
+    from mumodel.numeric.sampling.run import check_draws
 
     pk = _read(args)
     spec = spec_from_args(args)
     net = pk.network
-    npol = network_polytope(network_system(net, args.torque, args.rolling), args.force_cap, FLAGS)
+    sys_ = network_system(net, args.torque, args.rolling)
+    check_draws(spec, sys_.size, "this packing", "--samples")  # before the chart
+    npol = network_polytope(sys_, args.force_cap, FLAGS)
     budget = spec.budget(npol.chart.dimension)
     with progress_bar(budget, "network sample", args.quiet) as bar:
         run = sample_network(npol, spec, progress=bar.update)

@@ -139,8 +139,9 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.errors import ParameterError, shown
     from mumodel.numeric.progress import progress_bar
-    from mumodel.numeric.sampling.fne import force_polytope, sample
+    from mumodel.numeric.sampling.fne import force_polytope, sample, unknowns
     from mumodel.numeric.sampling.output import sample_payload, save_samples, table_rows
+    from mumodel.numeric.sampling.run import check_draws
 
     if args.save_samples is not None and not str(args.save_samples).endswith(".npz"):
         raise ParameterError(f"--save-samples must name a .npz file (got {args.save_samples!r})")
@@ -166,6 +167,7 @@ def run(args: argparse.Namespace) -> int:
             f"repeated at twice the cap, and beyond {CAP_FACTOR:g} times the load HiGHS no "
             "longer resolves the balances"
         )
+    check_draws(spec, unknowns(prob), "this column", "--samples")  # before the chart
     fp = force_polytope(prob, args.force_cap, FLAGS)
     runs = 1 if args.force_cap is None else 2
     with progress_bar(runs * spec.budget(fp.chart.dimension), "sample", args.quiet) as bar:

@@ -51,6 +51,7 @@ __all__ = [
     "coordinate_names",
     "force_polytope",
     "sample",
+    "unknowns",
 ]
 
 Array = NDArray[np.float64]
@@ -101,6 +102,12 @@ def _polytope(prob: StaticProblem, cap: float | None) -> tuple[Polytope, float, 
         np.asarray(sys_.a_ub.toarray(), dtype=np.float64), sys_.b_ub, lo, hi,
     )  # fmt: skip
     return poly, load, sys_.layout
+
+
+def unknowns(prob: StaticProblem) -> int:
+    """The number of unknowns of the admissible set of ``prob`` (its draws' coordinates),
+    without building the set's chart."""
+    return _polytope(prob, None)[0].size
 
 
 def force_polytope(

@@ -28,7 +28,7 @@ from mumodel.numeric.sampling.hopsy_chains import HopsyChains
 from mumodel.numeric.sampling.measure import SAMPLERS
 from mumodel.numeric.sampling.polytope import Chart
 
-__all__ = ["ChainRun", "RunSpec", "most_draws", "run_chains"]
+__all__ = ["ChainRun", "RunSpec", "check_draws", "most_draws", "run_chains"]
 
 Array = NDArray[np.float64]
 
@@ -117,6 +117,25 @@ def most_draws(size: int, chains: int) -> int:
     return max(4, SAMPLE_DRAWS_BYTES_MAX // (chains * max(size, 1) * 8))
 
 
+def check_draws(spec: RunSpec, size: int, what: str, name: str = "samples") -> None:
+    """Refuse ``spec.samples`` beyond :func:`most_draws` of ``size`` coordinates (the
+    polytope's unknowns, known before its chart is built); ``name`` is the parameter's name in
+    the message.
+
+    Raises
+    ------
+    ParameterError
+        More draws per chain than the cap allows for ``what``.
+    """
+    most = most_draws(size, spec.chains)
+    if spec.samples is not None and spec.samples > most:
+        raise ParameterError(
+            f"{name} must be at most {most} with {spec.chains} chains of {what} "
+            f"({size} coordinates; the recorded draws are capped at "
+            f"{SAMPLE_DRAWS_BYTES_MAX >> 20} MiB)"
+        )
+
+
 def _met(s: Summary, target: int) -> bool:
     if s.rhat.size == 0:  # nothing reported varies: nothing to wait for
         return True
@@ -166,13 +185,8 @@ def run_chains(
     d = ch.dimension
     size = int(ch.origin.shape[0])
     thin, warm = spec.steps(d)
+    check_draws(spec, size, what)
     most = most_draws(size, spec.chains)
-    if spec.samples is not None and spec.samples > most:
-        raise ParameterError(
-            f"samples must be at most {most} with {spec.chains} chains of {what} "
-            f"({size} coordinates; the recorded draws are capped at "
-            f"{SAMPLE_DRAWS_BYTES_MAX >> 20} MiB)"
-        )
     tick = progress if progress is not None else (lambda k: None)
     extend = _chains(ch, spec, warm, thin, executor)
     tick(warm)

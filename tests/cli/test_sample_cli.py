@@ -59,8 +59,9 @@ def test_a_short_run_is_flagged_not_converged_with_exit_1(
         (["--force-cap", "0"], "--force-cap must lie in (0, "),
         (["--grains", "201"], "grains must be an integer >= 1, <= 200"),
         (["--workers", "0"], "workers must be an integer >= 1"),
-        (["--alpha", "90"], "--alpha must lie in [0.001, 90) degrees"),
-        (["--alpha", "1e-4"], "--alpha must lie in [0.001, 90) degrees (got 1e-4)"),
+        (["--alpha", "90"], "--alpha must lie in [0.001, 89.999] degrees"),
+        (["--alpha", "89.99999"], "--alpha must lie in [0.001, 89.999] degrees (got 89.99999)"),
+        (["--alpha", "1e-4"], "--alpha must lie in [0.001, 89.999] degrees (got 1e-4)"),
         (  # 6e7 g is within the programmes' reach, its double for the repeated run is not
             ["--cones", "coulomb", "--force-cap", "6e7"],
             "--force-cap must be at most 500000 times the load of 100.8 g, 5.04e+07 g (got 6e+07)",
@@ -241,3 +242,25 @@ def test_hopsy_with_several_workers_is_refused_naming_the_options(
     code, _, err = run(capsys, "sample", "--sampler", "hopsy", "--workers", "2")
     assert code == 2
     assert err.startswith("mumodel: error: --workers must be 1 with --sampler hopsy")
+
+
+def test_too_many_samples_are_refused_before_the_chart_is_built(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The cap on recorded draws needs only the number of unknowns: at 200 grains the chart
+    took 89 s before the refusal."""
+    import mumodel.numeric.sampling.fne as fne
+
+    def no_chart(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the chart was built")
+
+    monkeypatch.setattr(fne, "force_polytope", no_chart)
+    code, out, err = run(capsys, "sample", "--quiet", "--grains", "200", "--samples", "1000000",
+                         "--chains", "64")  # fmt: skip
+    assert (code, out) == (2, "")
+    # 4N + 1 = 801 unknowns (P, F, N, W of every grain, the top contact's F); 8-byte doubles
+    most = 256 * 2**20 // (64 * 801 * 8)
+    assert err.strip().splitlines()[-1] == (
+        f"mumodel: error: --samples must be at most {most} with 64 chains of this column (801 "
+        "coordinates; the recorded draws are capped at 256 MiB)"
+    )
