@@ -34,11 +34,11 @@ class Interval:
     >>> from mumodel.numeric.limits import RANGES
     >>> alpha = RANGES["solve"]["alpha"]
     >>> str(alpha), 45.0 in alpha, 90.0 in alpha
-    ('(0, 90) degrees', True, False)
+    ('[1e-300, 90) degrees', True, False)
     >>> alpha.check("alpha_deg", 95)
     Traceback (most recent call last):
     ...
-    mumodel.numeric.errors.ParameterError: alpha_deg must lie in (0, 90) degrees (got 95)
+    mumodel.numeric.errors.ParameterError: alpha_deg must lie in [1e-300, 90) degrees (got 95)
     """
 
     lo: float

@@ -22,6 +22,7 @@ from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError, finite_real, given, real_array, shown
 from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
 from mumodel.numeric.limits import KJ_POINTS_MAX, PARAMETERS, check_kj_range
+from mumodel.numeric.packing import check_angles
 
 __all__ = ["KjCurve", "check_kj_domain", "kj_curve"]
 
@@ -34,10 +35,7 @@ def check_kj_domain(
     """Raise :class:`ParameterError` where k_J is undefined; the messages name ``names["mu"]``
     and ``names["mu_w"]`` (the parameters by default, the options on the command line)."""
     nm, nw = names["mu"], names["mu_w"]
-    if not 0 < alpha < math.pi / 2:
-        raise ParameterError(
-            f"alpha must lie in (0, 90) degrees (got {shown(math.degrees(alpha))})"
-        )
+    check_angles("alpha", alpha)
     for name, arr in ((nm, mu), (nw, mu_w)):
         if not np.all(np.isfinite(arr)):
             raise ParameterError(f"{name} must be finite numbers (got NaN or infinity)")

@@ -46,7 +46,7 @@ from numpy.typing import NDArray
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError, check_int, given, limit_text, shown
 from mumodel.numeric.interval import Interval
-from mumodel.numeric.packing import Packing
+from mumodel.numeric.packing import ALPHA, Packing
 from mumodel.numeric.solvers.iterative import recursion_coefficients
 from mumodel.numeric.torque import torque_forces
 
@@ -271,7 +271,6 @@ DATA_MAX_ROWS = 10**6
 and parameter) and time stay linear and bounded."""
 
 
-_ALPHA = Interval(0.0, 90.0, lo_open=True, hi_open=True, unit="degrees")
 _ALPHA_PROGRAMMES = Interval(1e-6, 90.0, hi_open=True, unit="degrees")
 """Contact angles of the envelope's programmes and of the fit's optimiser: within a millionth of
 a degree of 0 the balances are singular in double precision (HiGHS's optimum broke a
@@ -294,14 +293,14 @@ RANGES: dict[str, dict[str, Interval]] = {
     "solve": {
         "grains": Interval(1, SOLVE_GRAINS_MAX, integer=True),
         "mass": _MASS,
-        "alpha": _ALPHA,
+        "alpha": ALPHA,
         "mu": _COEFF,
         "mu-b": Interval(-COEFF_MAX, COEFF_MAX),
         "mu-c": Interval(-1e6, 1e6),
         "sigma": _COEFF,
         "overweight": _OVERWEIGHT,
         "top-mu": _COEFF,
-        "top-alpha": _ALPHA,
+        "top-alpha": ALPHA,
         "mu-max": _COEFF,
     },
     "envelope": {
@@ -327,11 +326,11 @@ RANGES: dict[str, dict[str, Interval]] = {
         "apparent_mass": Interval(0.0, DATA_MASS_MAX, unit="g"),
         "uncertainty": Interval(1.0 / DATA_MASS_MAX, DATA_MASS_MAX, unit="g"),
     },
-    "kj": {"alpha": _ALPHA},
+    "kj": {"alpha": ALPHA},
     "ensemble": {
         "configs": Interval(1, ENSEMBLE_CONFIGS_MAX, integer=True),
         "grains": Interval(1, ENSEMBLE_GRAINS_MAX, integer=True),
-        "alpha": _ALPHA,
+        "alpha": ALPHA,
         "mass": _MASS,
         "bins": Interval(2, 10**6, integer=True),
         "chunk": Interval(1, 10**9, integer=True),

@@ -19,10 +19,31 @@ from numpy.typing import ArrayLike, NDArray
 
 from mumodel.numeric.errors import ParameterError, check_int, finite_real, given, real_array, shown
 from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
+from mumodel.numeric.interval import Interval
 
-__all__ = ["Packing", "compact", "mu_profile", "require_packing"]
+__all__ = ["ALPHA", "Packing", "check_angles", "compact", "mu_profile", "require_packing"]
 
 Array = NDArray[np.float64]
+
+
+ALPHA = Interval(1e-300, 90.0, hi_open=True, unit="degrees")
+"""The contact angles a packing takes, in degrees (the range of ``--alpha``): below 1e-300
+degrees the angle in radians is no longer a normal number (5e-324 degrees is 0 radians; at
+1e-320 degrees eta = 1/tan(alpha) overflowed)."""
+
+
+def check_angles(name: str, radians: object) -> None:
+    """Refuse a contact angle ``radians`` (one or an array) outside :data:`ALPHA`.
+
+    Raises
+    ------
+    ParameterError
+        The first angle outside, NaN included, named ``name``.
+    """
+    degrees = np.degrees(np.asarray(radians, dtype=np.float64)).reshape(-1)
+    k = ALPHA.first_outside(degrees)
+    if k is not None:
+        ALPHA.check(name, float(degrees[k]))
 
 
 def mu_profile(mu0: float, b: float, c: float, grains: int) -> Array:
@@ -192,10 +213,7 @@ class Packing:
             if np.any(arr < 0):
                 raise ParameterError(f"{name} must be >= 0 (got {_fmt(arr[arr < 0].flat[0])})")
         for name, arr in (("alpha", alpha_a), ("top_alpha", talpha)):
-            bad = (arr <= 0) | (arr >= math.pi / 2)
-            if np.any(bad):
-                deg = math.degrees(float(arr[bad].flat[0]))
-                raise ParameterError(f"{name} must lie in (0, 90) degrees (got {shown(deg)})")
+            check_angles(name, arr)
         if np.any(m_a <= 0):
             raise ParameterError(f"mass must be > 0 (got {_fmt(m_a[m_a <= 0].flat[0])})")
         if np.any(p0 < 0):
@@ -326,10 +344,7 @@ class Packing:
 
 
 def _rad(deg: float, name: str = "alpha") -> float:
-    value = finite_real(name, deg)
-    if not 0 < value < 90:
-        raise ParameterError(f"{name} must lie in (0, 90) degrees (got {shown(value)})")
-    return math.radians(value)
+    return math.radians(ALPHA.check(name, finite_real(name, deg)))
 
 
 def _fmt(x: float) -> str:

@@ -278,7 +278,7 @@ def add_options(
     >>> p = argparse.ArgumentParser()
     >>> add_options(p, "kj", {"alpha": 45.0})
     >>> p.parse_args(["--alpha", "30"]).alpha, p._actions[-1].help
-    (30.0, 'contact angle, in (0, 90) degrees (default 45)')
+    (30.0, 'contact angle, in [1e-300, 90) degrees (default 45)')
     """
     for name, default in defaults.items():
         interval = RANGES[command][name]

@@ -27,6 +27,7 @@ from mumodel.numeric import _kernels as kern
 from mumodel.numeric.ensemble.bounds import gain_ratio_bound, histogram_bounds
 from mumodel.numeric.errors import ParameterError, check_int, finite_real, given, limit_text, shown
 from mumodel.numeric.limits import RANGES, check_seed
+from mumodel.numeric.packing import check_angles
 from mumodel.numeric.paper import FIG2
 
 __all__ = [
@@ -140,10 +141,7 @@ class EnsembleSpec:
                 ("overweight", self.overweight),
             )
         )
-        if not (math.isfinite(a) and 0 < a < math.pi / 2):
-            raise ParameterError(
-                f"alpha must lie in (0, 90) degrees (got {shown(math.degrees(a))})"
-            )
+        check_angles("alpha", a)
         RANGES["ensemble"]["mass"].check("mass", m)
         if not (math.isfinite(p0) and p0 >= 0):
             raise ParameterError(f"overweight must be a finite number >= 0 (got {shown(p0)})")

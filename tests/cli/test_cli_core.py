@@ -117,10 +117,10 @@ BAD = [
     (["solve", "--mass", "nan"], "mass must be a finite number"),
     (["solve", "--mu", "nan"], "mu must be a finite number"),
     (["solve", "--mu", "x"], "mu must be a number"),
-    (["solve", "--alpha", "0"], "alpha must lie in (0, 90)"),
-    (["solve", "--alpha", "90"], "alpha must lie in (0, 90)"),
-    (["solve", "--alpha", "120"], "alpha must lie in (0, 90)"),
-    (["solve", "--top-alpha", "95"], "--top-alpha must lie in (0, 90)"),
+    (["solve", "--alpha", "0"], "alpha must lie in [1e-300, 90)"),
+    (["solve", "--alpha", "90"], "alpha must lie in [1e-300, 90)"),
+    (["solve", "--alpha", "120"], "alpha must lie in [1e-300, 90)"),
+    (["solve", "--top-alpha", "95"], "--top-alpha must lie in [1e-300, 90)"),
     (["solve", "--mu", "-0.2"], "--mu must lie in [0, 1e+06]"),
     (["solve", "--sigma", "-0.1"], "--sigma must lie in [0, 1e+06]"),
     (["solve", "--top-mu", "-1"], "--top-mu must lie in [0, 1e+06]"),
@@ -140,7 +140,17 @@ BAD = [
     # eta(0.5, 45 degrees) is 3 exactly and 3.0000000000000004 in doubles: k_J is infinite there
     (["kj", "--mu", "0.5", "--mu-w", "3"], "below eta by more than its rounding (got 3)"),
     (["kj", "--mu", "1.2", "--mu-w", "0.2"], "error: --mu must lie in [0, tan(alpha))"),
-    (["kj", "--mu", "0.5", "--mu-w", "0.2", "--alpha", "90"], "alpha must lie in (0, 90)"),
+    (["kj", "--mu", "0.5", "--mu-w", "0.2", "--alpha", "90"], "alpha must lie in [1e-300, 90)"),
+    # 5e-324 degrees is 0 radians: the library said "alpha ... (got 0)", naming no option
+    (
+        ["kj", "--mu", "0", "--mu-w", "0.1", "--alpha", "5e-324"],
+        "--alpha must lie in [1e-300, 90) degrees (got 5e-324)",
+    ),
+    (["solve", "--top-alpha", "5e-324"], "--top-alpha must lie in [1e-300, 90) degrees"),
+    (
+        ["ensemble", "--alpha", "1e-320", "--mu-range", "0", "0", "--sigma-range", "0", "0"],
+        "--alpha must lie in [1e-300, 90) degrees (got 1e-320)",
+    ),
     (["kj", "--mu", "0.5", "--mu-w", "1:2"], "START:STOP:NUM"),
     (["kj", "--mu", "", "--mu-w", "0.2"], "at least one number"),
     (["kj", "--mu", "0.65,,", "--mu-w", "0.2"], "empty item"),

@@ -83,7 +83,7 @@ def test_progress_auto_is_silent_off_a_terminal(capsys: pytest.CaptureFixture[st
         (["--sigma-range", "-0.1", "0.2"], "sigma range LO must be >= 0"),
         (["--configs", "0"], "configs must be an integer >= 1"),
         (["--grains", "0"], "grains must be an integer >= 1"),
-        (["--alpha", "90"], "alpha must lie in (0, 90) degrees"),
+        (["--alpha", "90"], "alpha must lie in [1e-300, 90) degrees"),
         (["--mass", "-2"], "--mass must lie in [1e-300, 1e+300] g (got -2)"),
         (["--seed", "-1"], "seed must be an integer >= 0"),
         (["--quantiles", "2"], "quantiles must lie in [0, 1]"),

@@ -183,7 +183,7 @@ def test_degenerate_ranges_give_the_homogeneous_packing() -> None:
         ({"overweight": True}, "overweight must be a number (got True)"),
         ({"mu_range": (0.5, 1.0)}, "mu range HI must be < tan(alpha)"),
         ({"sigma_range": (0.2, 5.0)}, "sigma range HI must be < eta(mu LO)"),
-        ({"alpha_rad": math.pi / 2}, "alpha must lie in (0, 90) degrees"),
+        ({"alpha_rad": math.pi / 2}, "alpha must lie in [1e-300, 90) degrees"),
         ({"mass": 0.0}, "mass must lie in [1e-300, 1e+300] g (got 0)"),
         ({"quantiles": (1.5,)}, "quantiles must lie in [0, 1]"),
         ({"convention": "x"}, "convention must be one of"),
