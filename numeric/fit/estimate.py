@@ -167,7 +167,11 @@ def derived_quantities(
     out["decay_factor"] = with_err(lambda u, w: kern.decay(u, w, a)) | {
         "meaning": "t = (eta - sigma)/(eta + sigma) per grain"
     }
-    out["decay_length"] = with_err(lambda u, w: m / -np.log(kern.decay(u, w, a))) | {
+    # -ln t = 2 atanh(sigma/eta) = 1/(zeta lambda_h(d = 1)): ln t lost every digit once t
+    # rounded to 1 (mu near 0), and the finite length came out as none
+    out["decay_length"] = with_err(
+        lambda u, w: m * kern.lambda_depth(u, w, a, 1.0) * kern.zeta(a)
+    ) | {
         "unit": "g of filled mass",
         "meaning": "m / (-ln t): the 1/e length of P - P_inf in filled mass",
     }

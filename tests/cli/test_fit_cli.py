@@ -88,6 +88,26 @@ def test_json_has_the_documented_keys(
     assert len(doc["residuals"]["residual"]) == 40
 
 
+def test_a_decay_length_is_given_where_the_decay_factor_rounds_to_1(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """Apparent mass 5 x the filled mass fits mu near 0, where t rounds to 1: -ln t lost every
+    digit and the finite decay length came out as none. It is m zeta lambda_h / d, the grains
+    per e-fold in depth times the grain mass (zeta = (1 + sin 45)/cos 45 grains per d)."""
+    data = tmp_path / "linear.csv"
+    rows = "".join(f"{10 * j},{50 * j},1\n" for j in range(1, 11))
+    data.write_text("filled_mass,apparent_mass,uncertainty\n" + rows, encoding="utf-8")
+    code, out, err = run_exit(capsys, "fit", str(data), "--model", "homogeneous",
+                              "--format", "json")  # fmt: skip
+    assert code == 0, err
+    derived = json.loads(out)["derived"]
+    assert derived["decay_factor"]["value"] == 1.0
+    zeta = (1 + math.sin(math.pi / 4)) / math.cos(math.pi / 4)
+    assert derived["decay_length"]["value"] == pytest.approx(
+        10.0 * zeta * derived["decay_length_depth"]["value"], rel=1e-12
+    )
+
+
 def test_table_says_estimated_and_interpolated(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
