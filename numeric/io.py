@@ -37,6 +37,7 @@ from mumodel.numeric.interrupt import deferred, raise_if_interrupted
 __all__ = [
     "MARKER",
     "atomic_path",
+    "check_target",
     "check_writable",
     "staged_files",
     "staged_tree",
@@ -69,6 +70,26 @@ def _refuse_link(path: Path, option: str = "--out") -> None:
         )
 
 
+def _refuse_folder(path: Path, option: str) -> None:
+    if path.is_dir():
+        raise OutputError(f"{option}: {path} is a folder; give the name of a file to write")
+
+
+def check_target(target: str | os.PathLike[str], option: str) -> None:
+    """Fail at once (:class:`~mumodel.numeric.errors.OutputError`, naming ``option``) where
+    :func:`atomic_path` would fail on writing ``target`` after the work: a link, a folder, a
+    path under a file, or a folder in which no file can be created."""
+    path = Path(target)
+    _refuse_link(path, option)
+    _refuse_folder(path, option)
+    try:
+        check_writable(path.parent)
+    except OSError as exc:
+        raise OutputError(
+            f"{option} {target}: cannot write to {path.parent} ({exc.strerror or exc})"
+        ) from None
+
+
 class StagedFiles:
     """Files staged in a scratch folder; see :func:`staged_files`."""
 
@@ -88,10 +109,7 @@ class StagedFiles:
             raise ValueError(f"a staged file name must be a plain file name (got {name!r})")
         target = self.final / name
         _refuse_link(target, self.option)
-        if target.is_dir():
-            raise OutputError(
-                f"{self.option}: {target} is a folder; give the name of a file to write"
-            )
+        _refuse_folder(target, self.option)
         tmp = name if name.endswith(suffix) else name + suffix
         return self.staged.setdefault(name, self.stage / tmp)
 

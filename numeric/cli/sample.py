@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 from mumodel.numeric.cli.common import (
@@ -145,18 +144,10 @@ def run(args: argparse.Namespace) -> int:
 
     if args.save_samples is not None and not str(args.save_samples).endswith(".npz"):
         raise ParameterError(f"--save-samples must name a .npz file (got {args.save_samples!r})")
-    if args.save_samples is not None and Path(args.save_samples).parent.is_dir():
-        from mumodel.numeric.errors import OutputError
-        from mumodel.numeric.io import check_writable
+    if args.save_samples is not None:
+        from mumodel.numeric.io import check_target
 
-        folder = Path(args.save_samples).parent
-        try:  # before the sampling: can a file be created there at all?
-            check_writable(folder)
-        except OSError as exc:
-            raise OutputError(
-                f"--save-samples {args.save_samples}: cannot write to {folder} "
-                f"({exc.strerror or exc})"
-            ) from None
+        check_target(args.save_samples, "--save-samples")  # before the sampling
     prob = problem_from_args(args)
     spec = spec_from_args(args)
     if args.force_cap is not None and 2 * args.force_cap > CAP_FACTOR * prob.load:

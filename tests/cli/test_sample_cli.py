@@ -207,6 +207,29 @@ def test_a_samples_file_in_a_folder_that_takes_no_files_is_refused_before_sampli
     assert err.count("\n") == 1
 
 
+@pytest.mark.parametrize("kind", ["under a file", "a folder"])
+def test_a_samples_path_that_cannot_be_a_file_is_refused_before_sampling(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
+    kind: str,
+) -> None:  # fmt: skip
+    """A path under a file, or an existing folder named like the file: refused at once (it
+    was after about 7 s of sampling)."""
+    import mumodel.numeric.sampling.fne as fne
+
+    def no_sampling(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the chains ran")
+
+    monkeypatch.setattr(fne, "sample", no_sampling)
+    (tmp_path / "data.csv").write_text("x\n", encoding="utf-8")
+    (tmp_path / "draws.npz").mkdir()
+    target = tmp_path / ("data.csv/x.npz" if kind == "under a file" else "draws.npz")
+    code, out, err = run(capsys, "sample", "--grains", "3", "--quiet",
+                         "--save-samples", str(target))  # fmt: skip
+    assert (code, out) == (74, "")
+    assert err.startswith("mumodel: error: --save-samples")
+    assert err.count("\n") == 1
+
+
 def test_a_force_cap_below_every_admissible_configuration_names_the_cap(
     capsys: pytest.CaptureFixture[str],
 ) -> None:

@@ -416,7 +416,8 @@ def test_kj_at_an_angle_whose_tangent_is_subnormal_is_one_error_without_warnings
     capsys: pytest.CaptureFixture[str], alpha: str
 ) -> None:
     """eta = 1/tan(alpha) overflows there: numpy's RuntimeWarning printed a line before the
-    error (the suite turns warnings into errors, so the check runs with them on)."""
+    error (the suite turns warnings into errors, so the check runs with them on); such angles
+    now lie below the range of --alpha."""
     code, out, err = run(capsys, "kj", "--mu", "0", "--mu-w", "0.5", "--alpha", alpha)
     assert (code, out) == (2, "")
-    assert "tan(alpha)" in one_error_line(err)
+    assert f"--alpha must lie in [1e-300, 90) degrees (got {alpha})" in one_error_line(err)
