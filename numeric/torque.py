@@ -35,10 +35,42 @@ from __future__ import annotations
 
 import numpy as np
 
+from mumodel.numeric.errors import ParameterError, shown
 from mumodel.numeric.packing import Packing, require_packing
 from mumodel.numeric.result import TORQUE, ForceProfile
 
-__all__ = ["solve_torque", "torque_forces"]
+__all__ = ["TORQUE_LOAD_RATIO_MIN", "check_torque_load", "solve_torque", "torque_forces"]
+
+TORQUE_LOAD_RATIO_MIN = 1e-12
+"""Smallest weight of the grains, as a fraction of the overweight, that the torque-consistent
+solve resolves: the moment balance fixes the friction so that P hardly changes down the
+column, and a wall's normal force, set by the grains' weight, is a difference of forces of the
+size of the overweight.  Under 1e100 g on 50 grains of 10 g, N came out -1.7e84 g, rounding
+noise with its sign; at 1e-12 (5e14 g on 500 g) N was within 0.5 % (measured)."""
+
+
+def check_torque_load(packing: Packing, name: str = "P0") -> None:
+    """Refuse an overweight beyond the grains' weight over :data:`TORQUE_LOAD_RATIO_MIN`; the
+    message calls it ``name``.
+
+    Raises
+    ------
+    ParameterError
+        The first configuration whose overweight is too large.
+    """
+    p = require_packing(packing)
+    with np.errstate(over="ignore"):  # a weight beyond the floats passes: refused later
+        weight = p.m.sum(axis=1)
+    bad = np.flatnonzero(~(weight >= p.P0 * TORQUE_LOAD_RATIO_MIN))
+    if bad.size:
+        k = int(bad[0])
+        where = f" (configuration {k})" if p.shape[0] > 1 else ""
+        raise ParameterError(
+            f"{name} must be at most {1 / TORQUE_LOAD_RATIO_MIN:g} times the grains' weight "
+            f"with the moment balance, {weight[k] / TORQUE_LOAD_RATIO_MIN:.6g} g{where} (got "
+            f"{shown(float(p.P0[k]))}): a wall's normal force, set by the grains' weight, is "
+            "lost in the rounding of forces the size of the overweight"
+        )
 
 
 def solve_torque(packing: Packing) -> ForceProfile:
@@ -52,8 +84,10 @@ def solve_torque(packing: Packing) -> ForceProfile:
     Raises
     ------
     ParameterError
-        A force beyond the floats (:meth:`~.ForceProfile.require_finite`).
+        An overweight the solve does not resolve (:func:`check_torque_load`), or a force beyond
+        the floats (:meth:`~.ForceProfile.require_finite`).
     """
+    check_torque_load(packing)
     return torque_forces(packing).require_finite()
 
 

@@ -181,8 +181,9 @@ def _parameters(args: argparse.Namespace, packing: Any, method: str) -> dict[str
 def _run_torque(args: argparse.Namespace, packing: Any) -> int:
     from mumodel.numeric.errors import ParameterError
     from mumodel.numeric.limits import check_torque_range
-    from mumodel.numeric.torque import torque_forces
+    from mumodel.numeric.torque import check_torque_load, torque_forces
 
+    check_torque_load(packing, "--overweight")
     with np.errstate(over="ignore", invalid="ignore"):  # beyond the range: refused below
         res = torque_forces(packing)
         # np.max, not max(): a NaN anywhere must fail the check, not be passed over

@@ -148,6 +148,11 @@ BAD = [
     ),
     (["solve", "--top-alpha", "5e-324"], "--top-alpha must lie in [1e-300, 90) degrees"),
     (
+        ["solve", "--torque", "--overweight", "1e100"],
+        "--overweight must be at most 1e+12 times the grains' weight with the moment balance, "
+        "5e+14 g (got 1e+100)",
+    ),
+    (
         ["ensemble", "--alpha", "1e-320", "--mu-range", "0", "0", "--sigma-range", "0", "0"],
         "--alpha must lie in [1e-300, 90) degrees (got 1e-320)",
     ),

@@ -294,3 +294,15 @@ def test_a_witness_says_whether_it_is_admissible() -> None:
     w = witness(StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25, torque=True), 2)
     assert w.admissible  # it raised: a witness has no packing to read the top contact from
     assert w.violations() == []
+
+
+def test_an_overweight_beyond_the_torque_solves_resolution_is_refused() -> None:
+    """Under 1e100 g on 50 grains of 10 g the walls' N came out -1.7e84 g (rounding noise)
+    and the configuration was called admissible; 1e12 times the weight, 5e14 g, is held."""
+    from mumodel.numeric.torque import solve_torque
+
+    held = solve_torque(Packing.homogeneous(grains=50, mu=0.65, sigma=0.25, P0=5e14))
+    assert held.admissible
+    assert float(held.N.min()) > 0
+    with pytest.raises(ParameterError, match=r"^P0 must be at most 1e\+12 times the grains'"):
+        solve_torque(Packing.homogeneous(grains=50, mu=0.65, sigma=0.25, P0=1e100))
