@@ -111,6 +111,7 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.ensemble import DEFAULT_QUANTILES, EnsembleSpec, run_ensemble
+    from mumodel.numeric.ensemble.spec import NAMES
     from mumodel.numeric.pool import default_workers, process_pool
 
     levels: tuple[float, ...] = (
@@ -125,6 +126,7 @@ def run(args: argparse.Namespace) -> int:
         mass=args.mass,
         seed=args.seed,
         overweight=args.overweight,
+        names={k: "--" + k.replace("_", "-") for k in NAMES},  # the options, in the messages
     )
     mode = "never" if args.quiet else args.progress
     workers = default_workers() if args.workers is None else args.workers

@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import InitVar, dataclass
 from typing import Any
 
 import numpy as np
@@ -34,6 +34,7 @@ __all__ = [
     "FORCE_LIMIT",
     "MAX_CONFIGS",
     "MAX_GRAINS",
+    "NAMES",
     "EnsembleSpec",
     "check_levels",
     "check_range",
@@ -51,18 +52,28 @@ FORCE_LIMIT = 1e300
 stays a finite double (the largest is about 1.8e308)."""
 
 
+NAMES: Mapping[str, str] = {
+    "mu_range": "mu range",
+    "sigma_range": "sigma range",
+    "mass": "mass",
+    "overweight": "overweight",
+}
+"""What the messages of :class:`EnsembleSpec` call its parameters (the command line gives its
+options instead)."""
+
+
 def check_range(name: str, rng: Sequence[float]) -> tuple[float, float]:
     try:
         values = tuple(rng)
     except TypeError:
         values = ()
     if len(values) != 2:
-        raise ParameterError(f"{name} range must be two numbers LO HI (got {given(rng)})")
-    lo, hi = (finite_real(f"{name} range", x) for x in values)  # never strings or bools
+        raise ParameterError(f"{name} must be two numbers LO HI (got {given(rng)})")
+    lo, hi = (finite_real(name, x) for x in values)  # never strings or bools
     if lo < 0:
-        raise ParameterError(f"{name} range LO must be >= 0 (got {shown(lo)})")
+        raise ParameterError(f"{name} LO must be >= 0 (got {shown(lo)})")
     if lo > hi:
-        raise ParameterError(f"{name} range needs LO <= HI (got {lo:g} > {hi:g})")
+        raise ParameterError(f"{name} needs LO <= HI (got {lo:g} > {hi:g})")
     return lo, hi
 
 
@@ -127,8 +138,12 @@ class EnsembleSpec:
     mass: float = FIG2.mass
     seed: int = FIG2.seed
     overweight: float = 0.0
+    names: InitVar[Mapping[str, str] | None] = None
+    """What the messages call the parameters (:data:`NAMES`, the keys replaced as given); not
+    stored."""
 
-    def __post_init__(self) -> None:
+    def __post_init__(self, names: Mapping[str, str] | None) -> None:
+        nm = {**NAMES, **(names or {})}
         put = object.__setattr__
         put(self, "configs", check_int("configs", self.configs, 1, MAX_CONFIGS))
         put(self, "grains", check_int("grains", self.grains, 1, MAX_GRAINS))
@@ -142,30 +157,32 @@ class EnsembleSpec:
             )
         )
         check_angles("alpha", a)
-        RANGES["ensemble"]["mass"].check("mass", m)
+        RANGES["ensemble"]["mass"].check(nm["mass"], m)
         if not (math.isfinite(p0) and p0 >= 0):
-            raise ParameterError(f"overweight must be a finite number >= 0 (got {shown(p0)})")
-        mu = check_range("mu", self.mu_range)
-        sg = check_range("sigma", self.sigma_range)
+            raise ParameterError(
+                f"{nm['overweight']} must be a finite number >= 0 (got {shown(p0)})"
+            )
+        mu = check_range(nm["mu_range"], self.mu_range)
+        sg = check_range(nm["sigma_range"], self.sigma_range)
         tan_a = math.tan(a)
         if mu[1] >= tan_a:
             raise ParameterError(
-                f"mu range HI must be < tan(alpha) = {tan_a:.6g} (got {shown(mu[1])})"
+                f"{nm['mu_range']} HI must be < tan(alpha) = {tan_a:.6g} (got {shown(mu[1])})"
             )
         eta_lo = float(kern.eta(mu[0], a))
         if sg[1] >= eta_lo:
             raise ParameterError(
-                f"sigma range HI must be < eta(mu LO) = {eta_lo:.6g} so that every transfer "
-                f"factor of eq. (4) is positive (got {shown(sg[1])})"
+                f"{nm['sigma_range']} HI must be < eta(mu LO) = {eta_lo:.6g} so that every "
+                f"transfer factor of eq. (4) is positive (got {shown(sg[1])})"
             )
         put(self, "alpha", a)
         put(self, "mass", m)
         put(self, "overweight", p0)
         put(self, "mu_range", mu)
         put(self, "sigma_range", sg)
-        self._check_finite()
+        self._check_finite(nm)
 
-    def _check_finite(self) -> None:
+    def _check_finite(self, nm: Mapping[str, str]) -> None:
         """Refuse a mass or overweight for which some packing could exceed FORCE_LIMIT.
 
         ``P_i <= m Hi_i(m = 1, P0 = 0) + R P0`` (:mod:`.bounds`); each term gets half the limit.
@@ -176,14 +193,16 @@ class EnsembleSpec:
         if not (math.isfinite(unit_hi) and self.mass * unit_hi <= half):
             top = half / unit_hi if math.isfinite(unit_hi) else 0.0
             raise ParameterError(
-                f"mass must be <= {limit_text(top, up=False)} g for {n} grains in these ranges, "
+                f"{nm['mass']} must be <= {limit_text(top, up=False)} g for {n} grains in these "
+                "ranges, "
                 f"so that every apparent mass stays below {FORCE_LIMIT:g} g (got "
                 f"{shown(self.mass)})"
             )
         ratio = gain_ratio_bound(mu, a)
         if self.overweight * ratio > half:
             raise ParameterError(
-                f"overweight must be <= {limit_text(half / ratio, up=False)} g in these ranges, "
+                f"{nm['overweight']} must be <= {limit_text(half / ratio, up=False)} g in these "
+                "ranges, "
                 f"so that every apparent mass stays below {FORCE_LIMIT:g} g (got "
                 f"{shown(self.overweight)})"
             )
