@@ -43,7 +43,7 @@ def check_kj_domain(
     if np.any(mu < 0) or np.any(mu >= tan_a):
         bad = float(mu[(mu < 0) | (mu >= tan_a)][0])
         raise ParameterError(
-            f"{nm} must lie in [0, tan(alpha)) = [0, {tan_a:.6g}) for k_J (got {shown(bad)})"
+            f"{nm} must lie in [0, tan(alpha)) = [0, {shown(tan_a)}) for k_J (got {shown(bad)})"
         )
     if np.any(mu_w <= 0):
         raise ParameterError(f"{nw} must be > 0 for k_J (got {shown(float(mu_w[mu_w <= 0][0]))})")

@@ -528,7 +528,7 @@ def check_profile(
         if c < least:
             raise ParameterError(
                 f"{nc} must be >= {limit_text(least, up=True)} for {grains} grains with {nb} = "
-                f"{b:g} (got {shown(c)}): {why}"
+                f"{shown(b)} (got {shown(c)}): {why}"
             )
     i = np.arange(grains, dtype=np.float64)
     values = mu0 + b * np.exp(-c * i)
@@ -537,14 +537,14 @@ def check_profile(
         k = int(low[0])
         bound = limit_text(-mu0 * math.exp(c * (0 if c >= 0 else last)), up=True)
         raise ParameterError(
-            f"{nb} = {b:g} makes mu_{{{k},{k + 1}}} = {nm} + {nb} exp(-({nc}) {k}) = "
+            f"{nb} = {shown(b)} makes mu_{{{k},{k + 1}}} = {nm} + {nb} exp(-({nc}) {k}) = "
             f"{values[k]:.6g} < 0 at contact ({k},{k + 1}); here {nb} must be >= {bound}"
         )
     high = np.flatnonzero(values > COEFF_MAX)
     if high.size:
         k = int(high[0])
         raise ParameterError(
-            f"{nb} = {b:g} makes mu_{{{k},{k + 1}}} = {values[k]:.6g} > {COEFF_MAX:g} at "
+            f"{nb} = {shown(b)} makes mu_{{{k},{k + 1}}} = {shown(values[k])} > {COEFF_MAX:g} at "
             f"contact ({k},{k + 1})"
         )
 

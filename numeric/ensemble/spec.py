@@ -10,7 +10,7 @@ Examples
 >>> EnsembleSpec(mu_range=(0.6, 1.2))
 Traceback (most recent call last):
 ...
-mumodel.numeric.errors.ParameterError: mu range HI must be < tan(alpha) = 1 (got 1.2)
+mumodel.numeric.errors.ParameterError: mu range HI must be < tan(alpha) = 0.9999999999999999 (got 1.2)
 """
 
 from __future__ import annotations
@@ -167,7 +167,7 @@ class EnsembleSpec:
         tan_a = math.tan(a)
         if mu[1] >= tan_a:
             raise ParameterError(
-                f"{nm['mu_range']} HI must be < tan(alpha) = {tan_a:.6g} (got {shown(mu[1])})"
+                f"{nm['mu_range']} HI must be < tan(alpha) = {shown(tan_a)} (got {shown(mu[1])})"
             )
         eta_lo = float(kern.eta(mu[0], a))
         if sg[1] >= eta_lo:

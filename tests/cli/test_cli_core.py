@@ -147,6 +147,16 @@ BAD = [
         "--alpha must lie in [1e-300, 90) degrees (got 5e-324)",
     ),
     (["solve", "--top-alpha", "5e-324"], "--top-alpha must lie in [1e-300, 90) degrees"),
+    # the bound and the value in full where %g would print them alike ("-0.1 ... >= -0.1")
+    (
+        ["solve", "--mu", "0.1", "--mu-b", "-0.1000000000000001", "--mu-c", "0"],
+        "--mu-b = -0.1000000000000001 makes mu_{0,1}",
+    ),
+    (["solve", "--mu", "0.5", "--mu-b", "1e6"], "mu_{0,1} = 1000000.5 > 1e+06"),
+    (
+        ["kj", "--mu", "0.9999999999999999", "--mu-w", "0.1"],
+        "[0, tan(alpha)) = [0, 0.9999999999999999) for k_J (got 0.9999999999999999)",
+    ),
     (
         ["solve", "--torque", "--overweight", "1e100"],
         "--overweight must be at most 1e+12 times the grains' weight with the moment balance, "
