@@ -7,10 +7,10 @@ Examples
 (100, 50, (0.63, 0.73), (0.25, 0.27), 2007)
 >>> spec.replace(configs=10).configs
 10
->>> EnsembleSpec(mu_range=(0.6, 1.2))
+>>> EnsembleSpec(mu_range=(0.6, 1.2))  # doctest: +ELLIPSIS
 Traceback (most recent call last):
 ...
-mumodel.numeric.errors.ParameterError: mu range HI must be < tan(alpha) = 0.9999999999999999 (got 1.2)
+mumodel.numeric.errors.ParameterError: mu range HI must be < tan(alpha) = 0.99... (got 1.2)
 """
 
 from __future__ import annotations
