@@ -448,6 +448,10 @@ def render_document(config: LatexConfig = DEFAULT, use_audit: bool = True) -> st
     return build_document(config, use_audit).render()
 
 
+PDFLATEX_SECONDS = 300
+"""Longest pdflatex run (the derivation compiles in about 2 s); a longer one is stopped and
+there is no PDF."""
+
 _RERUN = re.compile(r"Rerun to get|Label\(s\) may have changed")
 _OVERFULL = re.compile(r"Overfull \\hbox \(([\d.]+)pt too wide\)[^\n]*lines? (\d+)")
 
@@ -511,17 +515,22 @@ def compile_pdf(
                 progress.set_description(f"pdflatex run {attempt + 1}")
             # subprocess.run kills the child on a timeout, a stop (Interrupted) or any other
             # exception, and reaps it before the exception goes on
-            run = subprocess.run(
-                [exe, "-interaction=nonstopmode", "-halt-on-error", tex.name],
-                cwd=work,
-                stdin=subprocess.DEVNULL,
-                stdout=subprocess.PIPE,
-                stderr=subprocess.STDOUT,
-                text=True,
-                errors="replace",
-                timeout=300,
-                check=False,
-            )
+            try:
+                run = subprocess.run(
+                    [exe, "-interaction=nonstopmode", "-halt-on-error", tex.name],
+                    cwd=work,
+                    stdin=subprocess.DEVNULL,
+                    stdout=subprocess.PIPE,
+                    stderr=subprocess.STDOUT,
+                    text=True,
+                    errors="replace",
+                    timeout=PDFLATEX_SECONDS,
+                    check=False,
+                )
+            except subprocess.TimeoutExpired:  # killed and reaped by subprocess.run
+                return CompileResult(
+                    None, log, (f"pdflatex ran longer than {PDFLATEX_SECONDS} s and was stopped",)
+                )
             if progress is not None:
                 progress.update()
             log_file = Path(work) / (tex.stem + ".log")

@@ -229,6 +229,12 @@ def _failure(exc: BaseException) -> _Outcome | None:
         return _stopped(Interrupted(signum))
     if isinstance(exc, OSError):  # a full disk, an unwritable file, a closed pipe: one line
         return _io_error(exc)
+    if isinstance(exc, UnicodeEncodeError):  # a name standard output's encoding cannot hold
+        return _Outcome(
+            EXIT_IO,
+            f"mumodel: error: cannot write output: standard output ({exc.encoding}) cannot "
+            f"hold the text {exc.object[exc.start : exc.end]!r}",
+        )
     return None
 
 

@@ -288,3 +288,24 @@ def test_write_document_pdf(tmp_path: Path) -> None:
     assert out.pdf.read_bytes().startswith(b"%PDF")
     assert out.tex.exists()
     assert "wrote" in out.message
+
+
+def test_a_pdflatex_that_runs_too_long_gives_no_pdf_and_says_why(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """subprocess.run's TimeoutExpired went up as a traceback; the run is stopped, there is
+    no PDF, and the problem names the time."""
+    import mumodel.symbolic.document as document
+
+    slow = tmp_path / "bin" / "slowtex"
+    slow.parent.mkdir()
+    slow.write_text("#!/bin/sh\nsleep 30\n", encoding="utf-8")
+    slow.chmod(0o755)
+    monkeypatch.setenv("PATH", f"{slow.parent}:{os.environ['PATH']}")
+    monkeypatch.setattr(document, "PDFLATEX_SECONDS", 0.5)
+    tex = tmp_path / "doc.tex"
+    tex.write_text("\\documentclass{article}\\begin{document}x\\end{document}\n", encoding="utf-8")
+    result = document.compile_pdf(tex, engine="slowtex")
+    assert result.pdf is None
+    assert result.problems == ("pdflatex ran longer than 0.5 s and was stopped",)
+    assert not (tmp_path / "doc.pdf").exists()

@@ -421,3 +421,19 @@ def test_kj_at_an_angle_whose_tangent_is_subnormal_is_one_error_without_warnings
     code, out, err = run(capsys, "kj", "--mu", "0", "--mu-w", "0.5", "--alpha", alpha)
     assert (code, out) == (2, "")
     assert f"--alpha must lie in [1e-300, 90) degrees (got {alpha})" in one_error_line(err)
+
+
+def test_a_name_standard_output_cannot_encode_is_one_line_and_74(tmp_path: Path) -> None:
+    """The folder name holds the byte 0xff (not UTF-8): printing it to a strict UTF-8 standard
+    output raised UnicodeEncodeError, a traceback after the files were written."""
+    out = os.fsdecode(b"bad\xff")
+    env = {**os.environ, "PYTHONIOENCODING": "utf-8"}
+    run = subprocess.run(
+        [sys.executable, "-m", "mumodel.numeric.cli", "figures", "--only", "4", "--format",
+         "png", "--out", out],
+        cwd=tmp_path, env=env, capture_output=True, text=True, errors="replace", timeout=120,
+    )  # fmt: skip
+    assert run.returncode == 74
+    assert "Traceback" not in run.stderr
+    assert run.stderr.count("\n") == 1
+    assert run.stderr.startswith("mumodel: error: cannot write output: standard output (utf-8)")
