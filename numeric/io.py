@@ -315,7 +315,9 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
     kept file, else the new folder is renamed in and only the listed files are deleted.  A
     previous output that a killed run left aside is put back first.
     """
-    target = Path(target).absolute()
+    # normalised: in t1/sub/.. the build folder went inside the target itself, and a missing
+    # sub was made and left behind (as _missing_folders reads the path)
+    target = Path(os.path.abspath(target))
     if target.is_symlink():
         raise MuModelError(
             f"--out {target} is a symbolic link; reproduce replaces the folder as a whole and "

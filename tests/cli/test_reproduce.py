@@ -28,6 +28,20 @@ def _leftovers(parent: Path) -> list[str]:
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("via", ["figures", "sub"])
+def test_an_out_path_through_dot_dot_is_the_folder_it_names(tmp_path: Path, via: str) -> None:
+    """out/figures/.. is out: the build folder went inside the target and the swap failed
+    after the work (74, "Device or resource busy"); out/sub/.. made sub and then refused."""
+    out = tmp_path / "out"
+    argv = ["reproduce", "--skip", "derivation,audit", "--figures", "4", "--format", "png",
+            "--quiet"]  # fmt: skip
+    assert main([*argv, "--out", str(out)]) == 0
+    assert main([*argv, "--out", str(out / via / "..")]) == 0
+    assert sorted(p.name for p in out.iterdir()) == [MARKER, "SUMMARY.md", "figures",
+                                                    "summary.json"]  # fmt: skip
+    assert _leftovers(tmp_path) == []
+
+
 def test_figures_only_run_writes_summary(tmp_path: Path) -> None:
     out = tmp_path / "out"
     argv = ["reproduce", "--out", str(out), "--skip", "derivation,audit", "--figures", "4,kj"]
