@@ -37,6 +37,7 @@ from mumodel.numeric.interrupt import deferred, raise_if_interrupted
 __all__ = [
     "MARKER",
     "atomic_path",
+    "check_folder",
     "check_target",
     "check_writable",
     "staged_files",
@@ -88,6 +89,18 @@ def check_target(target: str | os.PathLike[str], option: str) -> None:
         raise OutputError(
             f"{option} {target}: cannot write to {path.parent} ({exc.strerror or exc})"
         ) from None
+
+
+def check_folder(out_dir: str | os.PathLike[str], option: str = "--out") -> None:
+    """Fail at once where :func:`staged_files` would fail on ``out_dir`` after the work: an
+    existing file, or a folder (or the nearest existing one above it) that takes no file."""
+    final = Path(out_dir)
+    if final.exists() and not final.is_dir():
+        raise MuModelError(f"{option} {final} exists and is not a directory")
+    try:
+        check_writable(final)
+    except OSError as exc:
+        raise MuModelError(f"{option} {final} cannot be written: {exc.strerror or exc}") from None
 
 
 class StagedFiles:

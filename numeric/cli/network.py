@@ -323,11 +323,13 @@ def run_sample(args: argparse.Namespace) -> int:
 def run_draw(args: argparse.Namespace) -> int:
     from mumodel.numeric.errors import DataError, InadmissibleError
     from mumodel.numeric.figures.network_draw import figure_format, save_network_drawing
+    from mumodel.numeric.io import check_target
     from mumodel.numeric.network.engine_forces import ENGINE_FORCES, engine_forces
     from mumodel.numeric.network.envelope import boundary_load, floor_boundary, network_envelope
     from mumodel.numeric.network.statics import network_system
 
     figure_format(args.out)
+    check_target(args.out, "--out")  # before the programmes or the sampling
     pk = _read(args)
     net = pk.network
     engine = engine_forces(args.packing, net, pk.rattlers)

@@ -57,7 +57,7 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from mumodel.numeric.cli.common import require_finite
-    from mumodel.numeric.io import staged_files, write_json
+    from mumodel.numeric.io import check_folder, staged_files, write_json
     from mumodel.numeric.network.engine_forces import ENGINE_FORCES, write_engine_forces
     from mumodel.numeric.network.plain import PLAIN_FILES, write_plain
     from mumodel.numeric.network.pour import PourSpec, pour
@@ -67,6 +67,7 @@ def run(args: argparse.Namespace) -> int:
         grains=args.grains, width=args.width, polydispersity=args.polydispersity, mu=args.mu,
         seed=args.seed, load=args.load, max_steps=args.max_steps,
     )  # fmt: skip
+    check_folder(args.out)  # before the pour, which takes seconds to minutes
     result = pour(spec)
     if not result.settled:
         sys.stderr.write(

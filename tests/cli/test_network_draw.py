@@ -197,3 +197,23 @@ def test_a_poured_packing_with_rattlers_is_drawn(tmp_path: Path) -> None:
                  "--out", str(folder)]) == 0  # fmt: skip
     assert read_plain(folder).rattlers  # the case at hand
     assert main(["network", "draw", str(folder), "--out", str(tmp_path / "d.png")]) == 0
+
+
+def test_an_out_that_is_a_link_is_refused_before_the_sampling(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """--forces fne-sample refused a linked --out only after its sampling (174 s)."""
+    import mumodel.numeric.network.ensemble as ensemble
+
+    def no_sampling(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the sampling ran")
+
+    monkeypatch.setattr(ensemble, "sample_network", no_sampling)
+    (tmp_path / "victim").write_text("mine\n", encoding="utf-8")
+    link = tmp_path / "chains.png"
+    link.symlink_to(tmp_path / "victim")
+    code, out, err = run(capsys, "network", "draw", str(tmp_path / "nowhere"), "--forces",
+                         "fne-sample", "--out", str(link))  # fmt: skip
+    assert (code, out) == (74, "")
+    assert err.startswith(f"mumodel: error: --out: {link} is a symbolic link")
+    assert (tmp_path / "victim").read_text(encoding="utf-8") == "mine\n"

@@ -129,3 +129,21 @@ def test_two_processes_write_the_same_bytes(tmp_path: Path) -> None:
         assert proc.returncode == 0, proc.stderr
     for f in FILES:
         assert (tmp_path / "a" / f).read_bytes() == (tmp_path / "b" / f).read_bytes(), f
+
+
+def test_an_out_that_is_a_file_is_refused_before_the_pour(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """It was refused after the pour, 7 s at 1000 grains and up to 330 s at the cap."""
+    import mumodel.numeric.network.pour as pour_module
+
+    def no_pour(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the pour ran")
+
+    monkeypatch.setattr(pour_module, "pour", no_pour)
+    out = tmp_path / "taken"
+    out.write_text("mine\n", encoding="utf-8")
+    code, stdout, err = run(capsys, "pack", "--grains", "1000", "--width", "20", "--out", str(out))
+    assert (code, stdout) == (2, "")
+    assert err.strip() == f"mumodel: error: --out {out} exists and is not a directory"
+    assert out.read_text(encoding="utf-8") == "mine\n"
