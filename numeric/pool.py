@@ -12,6 +12,8 @@ The error policy is the same in a worker as in this process:
 
 * a :class:`~mumodel.numeric.errors.MuModelError` keeps its class and its message, on one
   line (exit status 2, 70, ... on the command line, as in process);
+* an :class:`OSError` (a full disk, an unwritable file) becomes an
+  :class:`~mumodel.numeric.errors.OutputError` (exit status 74) naming the task;
 * any other exception becomes an :class:`~mumodel.numeric.errors.InternalError` naming the
   task, the exception's type and its message, on one line (:func:`call`);
 * a worker that dies gives an ``InternalError`` naming its exit code or its signal
@@ -52,7 +54,7 @@ import threading
 from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any, TypeVar
 
-from mumodel.numeric.errors import InternalError, MuModelError
+from mumodel.numeric.errors import InternalError, MuModelError, OutputError
 from mumodel.numeric.interrupt import SIGNALS, raise_if_interrupted
 from mumodel.numeric.limits import WORKERS_MAX
 
@@ -123,6 +125,9 @@ def call(name: str, target: Callable[..., T], *args: Any) -> T:
         return target(*args)
     except MuModelError as exc:
         raise _rebuilt(type(exc), _one_line(exc)) from None
+    except OSError as exc:  # a full disk, an unwritable file: an output error (74), not ours
+        where = f" ({exc.filename})" if exc.filename else ""
+        raise OutputError(f"{name}: cannot write output{where}: {exc.strerror or exc}") from None
     except Exception as exc:
         raise _internal(name, exc) from None
 

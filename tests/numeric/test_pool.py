@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from mumodel.numeric.errors import InadmissibleError, InternalError, MuModelError
+from mumodel.numeric.errors import InadmissibleError, InternalError, MuModelError, OutputError
 from mumodel.numeric.interrupt import stop_on_signals
 from mumodel.numeric.pool import children_started, process_pool, result, run, usable_cores
 
@@ -26,6 +26,8 @@ def _fails_with(kind: str) -> None:
         raise InadmissibleError("contact (2,3)\nis not compressive")
     if kind == "bug":
         raise KeyError("a bug")
+    if kind == "disk":
+        raise OSError(28, "No space left on device", "/out/fig4.png")
     if kind == "kill":
         os.kill(os.getpid(), signal.SIGKILL)
     if kind == "term":
@@ -46,11 +48,11 @@ def test_the_result_comes_back_from_a_worker() -> None:
     assert pid != os.getpid()
 
 
-@pytest.mark.parametrize("kind", ["model", "bug"])
+@pytest.mark.parametrize("kind", ["model", "bug", "disk"])
 def test_a_worker_reports_an_error_as_this_process_would(kind: str) -> None:
     """In process (no executor) and in a worker the same failure is the same error: a model
     error keeps its class and its message on one line, a bug is an internal error naming
-    the task."""
+    the task, and a full disk an output error (it was an internal one, 70 instead of 74)."""
     with pytest.raises(MuModelError) as here:
         result(run(None, "work", _fails_with, kind), "work")
     with process_pool(1) as pool, pytest.raises(MuModelError) as there:
@@ -60,6 +62,11 @@ def test_a_worker_reports_an_error_as_this_process_would(kind: str) -> None:
     if kind == "model":
         assert type(here.value) is InadmissibleError
         assert str(here.value) == "contact (2,3) is not compressive"
+    elif kind == "disk":
+        assert type(here.value) is OutputError
+        assert str(here.value) == (
+            "work: cannot write output (/out/fig4.png): No space left on device"
+        )
     else:
         assert type(here.value) is InternalError
         assert str(here.value) == "internal error: work: KeyError: 'a bug'"
