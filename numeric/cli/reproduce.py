@@ -109,7 +109,8 @@ def summary_markdown(res: ReproduceResult) -> str:
             if "figures" in res.skipped
             else f"the figures show {len(res.findings)} of the verdicts"
         )
-        + "). Details: `audit/audit.md` and `figures/*.json`.",
+        + ")."
+        + _details(res.skipped),
     ]
     lines += ["", "## Did not match", ""]
     lines += [_bullet(*t) for t in by["differs"]] or ["Nothing."]
@@ -303,6 +304,13 @@ def _entry_dict(e: Any) -> dict[str, str]:
     return {k: str(getattr(e, k, "")) for k in ENTRY_FIELDS}
 
 
+def _details(skipped: Sequence[str]) -> str:
+    """Where the verdicts are detailed: the files of the parts that ran."""
+    files = [f for part, f in (("audit", "`audit/audit.md`"), ("figures", "`figures/*.json`"))
+             if part not in skipped]  # fmt: skip
+    return f" Details: {' and '.join(files)}." if files else ""
+
+
 def _skip_list(text: str) -> list[str]:
     items = [s.strip() for s in text.split(",")]
     if not any(items):
@@ -312,7 +320,7 @@ def _skip_list(text: str) -> list[str]:
     for s in items:
         if s not in PARTS:
             raise argparse.ArgumentTypeError(f"skip must list parts among {', '.join(PARTS)}")
-    return items
+    return list(dict.fromkeys(items))  # each part once, as --figures and --format
 
 
 def register(sub: Any) -> None:

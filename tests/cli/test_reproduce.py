@@ -42,6 +42,22 @@ def test_an_out_path_through_dot_dot_is_the_folder_it_names(tmp_path: Path, via:
     assert _leftovers(tmp_path) == []
 
 
+def test_a_part_skipped_twice_is_listed_once_and_no_details_point_to_skipped_files(
+    tmp_path: Path,
+) -> None:
+    """--skip audit,audit was kept as written in summary.json, and with every part skipped
+    SUMMARY.md still pointed to audit/audit.md and figures/*.json."""
+    out = tmp_path / "out"
+    argv = ["reproduce", "--out", str(out), "--skip", "derivation,audit,audit,figures", "--quiet"]
+    assert main(argv) == 0
+    assert json.loads((out / "summary.json").read_text())["skipped"] == [
+        "derivation", "audit", "figures"
+    ]  # fmt: skip
+    summary = (out / "SUMMARY.md").read_text()
+    assert "(audit skipped, figures skipped)." in summary
+    assert "Details:" not in summary
+
+
 def test_figures_only_run_writes_summary(tmp_path: Path) -> None:
     out = tmp_path / "out"
     argv = ["reproduce", "--out", str(out), "--skip", "derivation,audit", "--figures", "4,kj"]
