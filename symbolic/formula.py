@@ -594,7 +594,7 @@ def _induction(cand: sp.Expr) -> str | None:
     previous = _contact_definitions(written_out(cand.subs(i, i - 1)))
     step = _contact_definitions(peeled - result("recursion").xreplace({P[i - 1]: previous}))
     flat_step = opaque(normal_form(step, i))[0]
-    meeting = _meeting_sizes(opaque(normal_form(cand, i))[0] + flat_step)
+    meeting = _meeting_sizes(flat + flat_step)
     if meeting is None or any(size > MEETING_SIZE_MAX for size in meeting):
         return None
     model = fresh_bound(_contact_definitions(result("P")))
