@@ -55,12 +55,13 @@ _CLAIMED = "claimed by a running mumodel (pid {pid}); it lists no files yet\nfil
 
 
 @contextlib.contextmanager
-def _reported(error: type[MuModelError], what: str) -> Iterator[None]:
-    """An :class:`OSError` in the block becomes one line: ``what cannot be written: why``."""
+def _reported(what: str) -> Iterator[None]:
+    """An :class:`OSError` in the block (a folder that takes no file, a full disk) becomes an
+    output error (status 74) of one line: ``what cannot be written: why``."""
     try:
         yield
     except OSError as exc:
-        raise error(f"{what} cannot be written: {exc.strerror or exc}") from None
+        raise OutputError(f"{what} cannot be written: {exc.strerror or exc}") from None
 
 
 def _refuse_link(path: Path, option: str = "--out") -> None:
@@ -100,7 +101,7 @@ def check_folder(out_dir: str | os.PathLike[str], option: str = "--out") -> None
     try:
         check_writable(final)
     except OSError as exc:
-        raise MuModelError(f"{option} {final} cannot be written: {exc.strerror or exc}") from None
+        raise OutputError(f"{option} {final} cannot be written: {exc.strerror or exc}") from None
 
 
 class StagedFiles:
@@ -140,7 +141,7 @@ def _staged(
     ok = False
     try:
         with contextlib.ExitStack() as holding:
-            with _reported(error, f"{option} {final}"):
+            with _reported(f"{option} {final}"):
                 final.mkdir(parents=True, exist_ok=True)
                 holder = holding.enter_context(scratch.held(final, role, target))
             staged = StagedFiles(holder / "files", final, option)
@@ -151,7 +152,7 @@ def _staged(
                 _refuse_link(final / name, option)
                 if not tmp.is_file():
                     raise InternalError(f"internal error: {name} was staged but never written")
-            with deferred(), _reported(OutputError, f"{option} {final}"):
+            with deferred(), _reported(f"{option} {final}"):
                 for name, tmp in staged.staged.items():  # all move in, or (before the first) none
                     os.replace(tmp, final / name)
                 ok = True
@@ -362,7 +363,7 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
     claimed = not target.exists()
     parents = _missing_folders(target, "--out", MuModelError)[1:] if claimed else []
     if claimed:
-        with _reported(MuModelError, f"--out {target}"):
+        with _reported(f"--out {target}"):
             target.parent.mkdir(parents=True, exist_ok=True)
             try:
                 target.mkdir()
@@ -371,7 +372,7 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
             (target / MARKER).write_text(_CLAIMED.format(pid=os.getpid()), "utf-8")
     try:
         with contextlib.ExitStack() as holding:
-            with _reported(MuModelError, f"--out {target}"):
+            with _reported(f"--out {target}"):
                 build = holding.enter_context(scratch.held(target.parent, "build", target.name))
                 (stage := build / "tree").mkdir()
             yield stage

@@ -38,8 +38,8 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mumodel.numeric.errors import ParameterError
-    from mumodel.numeric.io import check_writable
+    from mumodel.numeric.errors import OutputError, ParameterError
+    from mumodel.numeric.io import check_folder
     from mumodel.numeric.pool import process_pool, usable_cores
     from mumodel.symbolic.audit import run_audit
     from mumodel.symbolic.derivation.checks import VerificationError
@@ -47,12 +47,7 @@ def run(args: argparse.Namespace) -> int:
     from mumodel.symbolic.latex.config import LatexConfig
 
     out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise ParameterError(f"--out must be a folder (got the file {out})")
-    try:  # before the seconds of derivation: can files be created there at all?
-        check_writable(out)
-    except OSError as exc:
-        raise ParameterError(f"--out: cannot write to {out} ({one_line(str(exc))})") from None
+    check_folder(out)  # before the seconds of derivation: can files be created there at all?
     for name in (TEX_NAME, Path(TEX_NAME).stem + ".pdf"):
         if (out / name).is_dir():
             raise ParameterError(f"--out: {out / name} is a folder, where derive writes a file")
@@ -68,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"mumodel: error: {one_line(str(exc))}", file=sys.stderr)
         return 1
     except OSError as exc:
-        raise ParameterError(f"--out: cannot write to {out} ({one_line(str(exc))})") from exc
+        raise OutputError(f"--out {out} cannot be written: {exc.strerror or exc}") from None
     if args.pdf and result.pdf is None:
         print(f"mumodel: error: {one_line(result.message)}", file=sys.stderr)
         return 1

@@ -45,7 +45,14 @@ from mumodel.numeric.figures import classical, data
 from mumodel.numeric.figures.data import FigureData, FigureOptions
 from mumodel.numeric.figures.render import images
 from mumodel.numeric.formats import FIGURE_FORMATS
-from mumodel.numeric.io import staged_files, write_bytes, write_csv, write_json, write_text
+from mumodel.numeric.io import (
+    check_folder,
+    staged_files,
+    write_bytes,
+    write_csv,
+    write_json,
+    write_text,
+)
 from mumodel.numeric.pool import result, run
 from mumodel.numeric.progress import progress_bar
 
@@ -190,4 +197,5 @@ def make_figures(
     """
     opts = options or FigureOptions()
     names = list(REPRODUCED if only is None else only)
+    check_folder(out_dir)  # before the workers start on the figures
     return write_figures(out_dir, names, figure_tasks(executor, names, opts, formats), quiet)

@@ -231,7 +231,7 @@ def test_cli_out_must_be_a_folder(tmp_path: Path, capsys: pytest.CaptureFixture[
     target.write_text("x")
     assert main(["derive", "--out", str(target)]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("mumodel: error: --out must be a folder")
+    assert err == f"mumodel: error: --out {target} exists and is not a directory\n"
     assert err.count("\n") == 1
 
 

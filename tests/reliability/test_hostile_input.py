@@ -340,27 +340,38 @@ def test_one_atomic_writer() -> None:
     assert "from mumodel.numeric.io import" in doc
 
 
-def test_derive_checks_a_read_only_out_before_any_work(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ("derive",),
+        ("figures", "--only", "4", "--format", "png"),
+        ("figures", "--only", "4,5", "--format", "png", "--workers", "2"),
+        ("pack", "--grains", "3"),
+        ("reproduce", "--skip", "derivation,audit", "--figures", "4", "--format", "png"),
+    ],
+    ids=lambda argv: argv[0],
+)
+def test_an_out_folder_that_takes_no_file_is_an_output_error_before_any_work(
+    argv: tuple[str, ...],
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
 ) -> None:
+    """A folder in which no file can be created is an output error (status 74, README "Exit
+    statuses"), found before the work: /proc takes no new folder, even from root."""
+    from mumodel.numeric import figures
+    from mumodel.numeric.network import pour
     from mumodel.symbolic import document
 
     def never(*a: object, **k: object) -> str:
-        raise AssertionError("the derivation ran before the target was checked")
+        raise AssertionError("the work ran before the target was checked")
 
-    monkeypatch.setattr(document, "render_document", never)
-    if os.geteuid() == 0:  # root writes anywhere a mode allows: use a read-only file system
-        target = Path("/sys/kernel/mumodel-derive-test")
-        if not Path("/sys/kernel").is_dir():
-            pytest.skip("no read-only file system to write to as root")
-    else:
-        ro = tmp_path / "ro"
-        ro.mkdir()
-        ro.chmod(0o555)
-        target = ro / "d"
-    code, out, err = run(capsys, "derive", "--out", str(target))
-    assert (code, out) == (2, "")
-    assert one_error_line(err).startswith(f"mumodel: error: --out: cannot write to {target}")
+    for module, name in ((document, "render_document"), (figures, "figure_data"), (pour, "pour")):
+        monkeypatch.setattr(module, name, never)
+    target = "/proc/mumodel-no-folder-here/out"
+    code, out, err = run(capsys, *argv, "--out", target)
+    assert (code, out) == (EXIT_IO, "")
+    assert one_error_line(err).startswith(f"mumodel: error: --out {target} cannot be written")
 
 
 def test_derive_refuses_a_folder_where_its_file_goes_before_any_work(
