@@ -28,6 +28,7 @@ from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import contact as c
 from mumodel.symbolic.model.closed_form import closed_P
 from mumodel.symbolic.model.equilibrium import force_balance
+from mumodel.symbolic.model.finite_sums import written_out
 from mumodel.symbolic.model.homogeneous import decay_per_grain
 from mumodel.symbolic.model.recursion import transfer
 from mumodel.symbolic.parsing.safeparse import INDEX_TABLE, Relation
@@ -197,8 +198,8 @@ def eq3(ctx: AuditContext) -> list[AuditEntry]:
     else:
         for grains in range(1, 6):
             j = sp.Integer(grains - 1)
-            lhs = rel.rhs.subs(i, j).doit()
-            rhs = derived.subs(i, j).doit()
+            lhs = written_out(rel.rhs.subs(i, j))
+            rhs = written_out(derived.subs(i, j))
             if sp.cancel(sp.together(lhs - rhs)) != 0:
                 bad.append(grains)
     chk = ctx.closed_form_step.check

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from mumodel.symbolic.model.finite_sums import normal_form, opaque, shifted_down
+from mumodel.symbolic.model.finite_sums import normal_form, opaque, shifted_down, written_out
 from mumodel.symbolic.model.recursion import Q, eta, recursion_eta_form, transfer, vartheta
 from mumodel.symbolic.symbols import P0, g, i, k, m, n, sigma
 
@@ -78,6 +78,6 @@ def unrolled_agreement(grains: int) -> sp.Expr:
     q = vartheta[-1] * P0
     for j in range(grains):
         q = recursion_eta_form(sp.Integer(j)).subs(Q[j - 1], q)
-    closed = closed_Q(sp.Integer(grains - 1)).doit()
+    closed = written_out(closed_Q(sp.Integer(grains - 1)))
     num, den = sp.fraction(sp.together(q - closed))
     return sp.expand(num) / den

@@ -16,6 +16,8 @@ Two readings of the continuum limit are kept, clearly named:
 
 from __future__ import annotations
 
+from functools import cache
+
 import sympy as sp
 
 from mumodel.symbolic.model.homogeneous import eta_sym, vartheta_sym
@@ -86,6 +88,7 @@ def P_continuum_paper(htilde: sp.Expr = htilde_sym, lam: sp.Expr | None = None) 
     return rho * g * lam * (1 - sp.exp(-htilde / lam))
 
 
+@cache
 def kJ_paper(
     eta: sp.Expr = eta_sym, vartheta: sp.Expr = vartheta_sym, zeta: sp.Expr = zeta_sym
 ) -> sp.Expr:
@@ -94,6 +97,7 @@ def kJ_paper(
     return sol
 
 
+@cache
 def kJ_depth(eta: sp.Expr = eta_sym, zeta: sp.Expr = zeta_sym) -> sp.Expr:
     """k_J from ``lambda_depth = d / (2 mu_w k_J)``: ``zeta ln((eta+mu_w)/(eta-mu_w))/(2 mu_w)``."""
     (sol,) = sp.solve(sp.Eq(lambda_depth(eta, zeta), d / (2 * mu_w * k_J)), k_J)
