@@ -58,6 +58,10 @@ BLOCK = 512
 """Steps whose random numbers are drawn at once (fixed: part of a chain's definition)."""
 
 
+_CHUNK = 64
+"""Steps whose rows of ``g_z`` are gathered at once (``3 * _CHUNK`` rows per chain in memory;
+the draws do not depend on it)."""
+
 _OUTSIDE = 1e-9
 """Largest slack below zero (relative to the largest right side) that counts as rounding."""
 
@@ -135,10 +139,12 @@ def _run(
     gt, inv_hi, inv_lo = _columns(ch)
     z = np.stack([st.z for st in states])
     s = np.stack([st.slack for st in states])
-    rows = np.arange(c)
+    flat_z = z.reshape(-1)  # a view: chain i's coordinate k is flat_z[i * d + k]
+    offsets = np.arange(c) * d
     k, n = 0, n0
     fmin, fmax = np.fmin.reduce, np.fmax.reduce
     scale = max(1.0, float(np.abs(fr.h).max(initial=0.0)))
+    prod = np.empty_like(s)
     while n < n0 + steps:
         if n % BLOCK == 0:
             s = np.stack([fr.h - fr.g @ z[i] for i in range(c)])  # per chain: see below
@@ -148,20 +154,25 @@ def _run(
         m = min(BLOCK - n % BLOCK, n0 + steps - n)
         u = np.stack([rngs[i].random((m, 2)) for i in range(c)], axis=1)  # (m, c, 2)
         ks = np.minimum((u[..., 0] * d).astype(np.intp), d - 1)
-        for j in range(m):
-            kj = ks[j]
-            # the chord's ends: the smallest s/g over the rows the step approaches (g > 0)
-            # and the largest over the others; NaN marks the rows left out, which fmin and
-            # fmax skip
-            t_hi = fmin(s * inv_hi[kj], axis=1)
-            t_lo = fmax(s * inv_lo[kj], axis=1)
-            t = t_lo + (t_hi - t_lo) * u[j, :, 1]
-            z[rows, kj] += t
-            s -= t[:, None] * gt[kj]
-            if (n + j + 1) % thin == 0:
-                for i in range(c):
-                    out[i, k] = fr.point(z[i])
-                k += 1
+        where = u[..., 1]  # (m, c): the point on each step's chord
+        for j0 in range(0, m, _CHUNK):
+            # the rows every step of the chunk reads, gathered at once (steps, c, r): the same
+            # numbers as gathered step by step, fewer NumPy calls per step
+            part = ks[j0 : j0 + _CHUNK]
+            his, los, cols, at = inv_hi[part], inv_lo[part], gt[part], part + offsets
+            for j in range(part.shape[0]):
+                # the chord's ends: the smallest s/g over the rows the step approaches
+                # (g > 0) and the largest over the others; NaN marks the rows left out,
+                # which fmin and fmax skip
+                t_hi = fmin(np.multiply(s, his[j], out=prod), axis=1)
+                t_lo = fmax(np.multiply(s, los[j], out=prod), axis=1)
+                t = t_lo + (t_hi - t_lo) * where[j0 + j]
+                flat_z[at[j]] += t
+                s -= np.multiply(t[:, None], cols[j], out=prod)
+                if (n + j0 + j + 1) % thin == 0:
+                    for i in range(c):
+                        out[i, k] = fr.point(z[i])
+                    k += 1
         n += m
     if k != recorded:  # pragma: no cover - the count above is exact
         raise InternalError("internal error: hit-and-run recorded a wrong number of states")
