@@ -91,6 +91,9 @@ def _last_section(
                         f"'ITEM: {item}' rows (cut short?)")  # fmt: skip
     step = lines[steps[-1] + 1].strip() if steps and steps[-1] + 1 < k else None
     cols = lines[k].split()[2:]
+    twice = sorted({c for c in cols if cols.count(c) > 1})
+    if twice:  # which of the two would be read is a guess
+        raise DataError(f"{path.name}: the {item} column {twice[0]} is given twice")
     rows = []
     for j in range(k + 1, len(lines)):
         if lines[j].startswith("ITEM:"):

@@ -111,10 +111,13 @@ class Packing2D:
         )
 
 
-def read_rows(path: Path, required: tuple[str, ...]) -> list[tuple[int, dict[str, str]]]:
+def read_rows(
+    path: Path, required: tuple[str, ...], optional: tuple[str, ...] = ()
+) -> list[tuple[int, dict[str, str]]]:
     """The rows of a CSV file as ``(line, {column: cell})``; a row of more or fewer cells
-    than the header, a repeated column and a cell beyond :mod:`csv`'s field limit are
-    refused naming the line."""
+    than the header, a repeated column, a column neither ``required`` nor ``optional`` (a
+    misspelt ``mass`` or ``load`` would silently fall back to its default) and a cell beyond
+    :mod:`csv`'s field limit are refused naming the line."""
     out = []
     try:
         with path.open(encoding="utf-8-sig", newline="") as fh:  # -sig: a leading BOM is not a cell
@@ -126,6 +129,12 @@ def read_rows(path: Path, required: tuple[str, ...]) -> list[tuple[int, dict[str
             missing = [c for c in required if c not in header]
             if missing:
                 raise DataError(f"{path.name}: missing column(s) {', '.join(missing)}")
+            unknown = [c for c in header if c not in required + optional]
+            if unknown:
+                raise DataError(
+                    f"{path.name}: unknown column {unknown[0]!r} (the columns are "
+                    f"{', '.join(required + optional)})"
+                )
             for cells in reader:
                 if not cells:
                     continue
@@ -304,7 +313,7 @@ def read_boundaries(bp: Path) -> tuple[dict[int, int], tuple[Boundary, ...]]:
         raise DataError(f"{bp.parent}: {bp.name} is missing")
     bids: dict[int, int] = {}
     bounds: list[Boundary] = []
-    for row, r in read_rows(bp, ("id", "x", "y", "nx", "ny", "mu")):
+    for row, r in read_rows(bp, ("id", "x", "y", "nx", "ny", "mu"), ("load", "name")):
         at = f"{bp.name} row {row}"
         bid = read_id(at, "id", r["id"])
         if bid >= 0 or bid in bids:
@@ -398,7 +407,7 @@ def read_csv_files(
             raise DataError(f"{given.parent}: {given.name} {what}")
     ids: dict[int, int] = {}
     grains: list[tuple[float, float, float, float]] = []
-    for row, r in read_rows(gp, ("id", "x", "y", "r")):
+    for row, r in read_rows(gp, ("id", "x", "y", "r"), ("mass",)):
         at = f"{gp.name} row {row}"
         gid = read_id(at, "id", r["id"])
         if gid < 0 or gid in ids:
@@ -428,7 +437,7 @@ def read_csv_files(
     else:
         cp = Path(contacts_csv)
         seen: set[tuple[int, int]] = set()
-        for row, r in read_rows(cp, ("i", "j")):
+        for row, r in read_rows(cp, ("i", "j"), ("mu", "sense")):
             at = f"{cp.name} row {row}"
             a, b = read_id(at, "i", r["i"]), read_id(at, "j", r["j"])
             if a not in ids:

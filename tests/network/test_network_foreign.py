@@ -107,6 +107,16 @@ def test_coordinates_beyond_the_length_cap_name_their_line(
     assert "inf" not in str(info.value)
 
 
+def test_a_column_given_twice_in_a_dump_is_refused_not_read_from_its_first(
+    tmp_path: Path,
+) -> None:
+    d = _lammps(tmp_path / "lmp", False)
+    dump = d / "atoms.dump"
+    dump.write_text(dump.read_text().replace("z radius", "radius radius"))
+    with pytest.raises(DataError, match=r"^atoms\.dump: the ATOMS column radius is given twice$"):
+        read_lammps(d)
+
+
 def test_an_unknown_atom_in_the_pairs_names_the_line(tmp_path: Path) -> None:
     d = _lammps(tmp_path / "lmp", True)
     (d / "pairs.dump").write_text("ITEM: ENTRIES c_p[1] c_p[2]\n12 99\n", encoding="utf-8")

@@ -102,6 +102,13 @@ def test_a_spreadsheets_byte_order_mark_and_ids_written_as_decimals_are_read(
         ("id,x,y,r\n0,0,1,1,7\n", None, "grains.csv row 2: 5 cells for 4 columns"),
         ("id,x,y,r\n0,0,1\n", None, "grains.csv row 2: 3 cells for 4 columns"),
         ("id,x,x,r\n0,0,1,1\n", None, "grains.csv: column x is given twice"),
+        # a misspelt optional column would fall back to its default (here density x area)
+        ("id,x,y,r,mass_g\n0,0,1,1,5\n", None, "grains.csv: unknown column 'mass_g'"),
+        (
+            "id,x,y,r\n0,0,1,1\n1,2,1,1\n",
+            "i,j,friction\n0,1,0.3\n",
+            "contacts.csv: unknown column 'friction' (the columns are i, j, mu, sense)",
+        ),
         # rows are numbered by the file's lines, blank lines counted
         ("id,x,y,r\n\n0,0,1,1\n0,2,1,1\n", None, "grains.csv row 4: id must be a new integer"),
         pytest.param(
@@ -129,6 +136,13 @@ def test_a_bad_row_is_one_line_naming_it(
         read_plain(_write(tmp_path / "b", grains, contacts=contacts))
     assert needle in str(info.value)
     assert "\n" not in str(info.value)
+
+
+def test_a_misspelt_load_column_is_refused_not_read_as_a_fixed_wall(tmp_path: Path) -> None:
+    """Without its ``load`` column a piston would be a fixed wall: another packing."""
+    bounds = _BOUNDS.replace("load", "Load")
+    with pytest.raises(DataError, match=r"^boundaries\.csv: unknown column 'Load' \(the col"):
+        read_plain(_write(tmp_path / "b", "id,x,y,r\n0,0,1,1\n", bounds))
 
 
 def test_a_boundarys_friction_beyond_the_range_of_mu_names_its_row(tmp_path: Path) -> None:
