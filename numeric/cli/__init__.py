@@ -229,6 +229,12 @@ def _failure(exc: BaseException) -> _Outcome | None:
         return _stopped(Interrupted(signum))
     if isinstance(exc, OSError):  # a full disk, an unwritable file, a closed pipe: one line
         return _io_error(exc)
+    if isinstance(exc, MemoryError):  # an input too large for the memory this process may use
+        return _Outcome(
+            EXIT_INTERNAL,
+            "mumodel: error: out of memory: the input is too large for the memory this "
+            "process may use",
+        )
     if isinstance(exc, UnicodeEncodeError):  # a name standard output's encoding cannot hold
         return _Outcome(
             EXIT_IO,

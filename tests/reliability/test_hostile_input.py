@@ -285,6 +285,27 @@ def test_internal_error_status(
     assert err.count("\n") == 1
 
 
+def test_memory_exhausted_by_an_input_is_one_line_and_the_internal_status(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A packing too large for the memory the process may use (the csv reader's MemoryError
+    on a 3 million row grains.csv under a 1.5 GB address space) ended in a traceback."""
+    from mumodel.numeric.network import plain
+
+    def exhausted(*a: object, **k: object) -> None:
+        raise MemoryError
+
+    (tmp_path / "grains.csv").write_text("id,x,y,r\n0,0,1,1\n", encoding="utf-8")
+    (tmp_path / "boundaries.csv").write_text("id,x,y,nx,ny,mu\n-1,0,0,0,1,0.5\n", "utf-8")
+    monkeypatch.setattr(plain, "read_rows", exhausted)
+    code, out, err = run(capsys, "network", "info", str(tmp_path))
+    assert (code, out) == (EXIT_INTERNAL, "")
+    assert err == (
+        "mumodel: error: out of memory: the input is too large for the memory this process "
+        "may use\n"
+    )
+
+
 def test_help_states_the_caps(capsys: pytest.CaptureFixture[str]) -> None:
     for argv, needle in (
         (["solve", "--help"], "1 to 2000000"),
