@@ -43,6 +43,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.errors import InternalError
+from mumodel.numeric.interrupt import Interrupted, raise_if_interrupted, received
 from mumodel.numeric.paper import ENVELOPE
 
 if TYPE_CHECKING:
@@ -91,6 +92,21 @@ _LAST_RESORT = {"solver": "ipm", "run_crossover": "on"}
 """The interior point with crossover, from scratch: where both simplex runs end without an
 answer (a warm primal simplex called a capped, so bounded, column programme unbounded and
 the dual one ended ``unknown``; HiGHS 1.16, mu 0.18, sigma 0.55, alpha 48.5 deg, rolling 0.5)."""
+
+
+def _stop_when_signalled(event: Any) -> None:
+    """HiGHS's interrupt callback: end the programme when a stopping signal has arrived.
+
+    Entering this Python function runs the handlers of the signals that arrived meanwhile
+    (the stop policy's handler raises :class:`~mumodel.numeric.interrupt.Interrupted` and
+    records the signal); the programme ends, and :meth:`Programmes._run` raises the stop.
+    """
+    try:
+        if received() is None:
+            return
+    except Interrupted:
+        pass
+    event.interrupt()
 
 
 class SolverFailureError(InternalError):
@@ -261,6 +277,11 @@ class Programmes(Checker):
         """A HiGHS instance holding the model with the current bounds and objective."""
         h = self._hs.Highs()
         h.setOptionValue("output_flag", False)
+        # HiGHS holds the main thread for as long as a programme takes (minutes for a large
+        # packing), so Python's signal handlers would wait for it: its interrupt callbacks
+        # call back into Python, which runs them there, and a stop ends the programme
+        h.cbSimplexInterrupt += _stop_when_signalled
+        h.cbIpmInterrupt += _stop_when_signalled
         for key, value in {**self._options, **(extra or {})}.items():
             h.setOptionValue(key, value)
         inf = self._hs.kHighsInf
@@ -349,6 +370,7 @@ class Programmes(Checker):
             self._cold = False
         else:
             h.run()
+        raise_if_interrupted()  # a stop that ended the programme (_stop_when_signalled)
         info = h.getInfo()
         self.iterations += max(int(info.simplex_iteration_count), 0)
         st = h.getModelStatus()

@@ -392,6 +392,27 @@ def test_sigint_late_in_the_run_never_exits_0_half_done(tmp_path: Path) -> None:
         assert _hidden(tmp_path) == [], seen
 
 
+def test_sigterm_while_highs_solves_a_long_programme_stops_the_command(tmp_path: Path) -> None:
+    """HiGHS holds the main thread for a whole programme (minutes for the floor load of a
+    2500-grain lattice): without its interrupt callback the SIGTERM waited for it."""
+    width, grains = 50, 2500
+    rows = "".join(f"{k},{k % width + 0.5},{k // width + 0.5},0.5\n" for k in range(grains))
+    (tmp_path / "grains.csv").write_text("id,x,y,r\n" + rows, encoding="utf-8")
+    (tmp_path / "boundaries.csv").write_text(
+        f"id,x,y,nx,ny,mu\n-1,0,0,0,1,0.5\n-2,0,0,1,0,0.5\n-3,{width},0,-1,0,0.5\n", "utf-8"
+    )
+    proc = _start("network", "envelope", str(tmp_path), "--torque", "--quiet")
+    try:
+        time.sleep(4.0)  # the packing is read and its programme passed to HiGHS within 2 s
+        assert proc.poll() is None, proc.communicate()
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=30)
+    finally:
+        proc.kill()  # (a no-op once it ended)
+        proc.wait()
+    assert (proc.returncode, err) == (128 + signal.SIGTERM, "mumodel: interrupted by SIGTERM\n")
+
+
 def test_a_library_failing_while_the_stop_unwinds_it_is_reported_as_the_stop(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
