@@ -28,8 +28,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.special import chdtrc  # the chi-square survival function
 
-__all__ = ["CONDITION_LIMIT", "CORRELATION_LIMIT", "LSQ_OPTIONS", "Uncertainty", "summarize"]
+__all__ = [
+    "CHI2_PROBABILITY_MIN",
+    "CONDITION_LIMIT",
+    "CORRELATION_LIMIT",
+    "LSQ_OPTIONS",
+    "Uncertainty",
+    "summarize",
+]
 
 Array = NDArray[np.float64]
 
@@ -52,6 +60,12 @@ bounded trust-region reflective, scaled by the Jacobian, tight tolerances."""
 CORRELATION_LIMIT = 0.99
 """Absolute correlation above which a note says that two parameters are strongly correlated (their
 standard errors are then mostly those of one combination)."""
+
+CHI2_PROBABILITY_MIN = 1e-6
+"""With an uncertainty column: the probability of a chi-square at least as large as the fit's
+(for its degrees of freedom, were the model right and the uncertainties Gaussian) below which
+a warning says that the model does not describe the data within their uncertainties (the
+standard errors, from the curvature at the best fit, then say nothing about the model)."""
 
 KINDS = {True: "given", False: "estimated from residuals"}
 
@@ -134,6 +148,15 @@ def summarize(
             "errors scaled by the residual variance are 0 -- give an uncertainty column for "
             "errors from the measurement"
         )
+    if given and dof > 0:
+        probability = float(chdtrc(dof, chi2))
+        if probability < CHI2_PROBABILITY_MIN:
+            warnings.append(
+                f"the model does not describe these data within their uncertainties: chi2 "
+                f"{chi2:.6g} for {dof} degrees of freedom (reduced {chi2 / dof:.6g}; a larger "
+                f"chi2 has probability {probability:.3g} under the model, limit "
+                f"{CHI2_PROBABILITY_MIN:g}): the standard errors say nothing about the model"
+            )
     zero = [names[j] for j in range(p) if norms[j] == 0]
     for name in zero:
         warnings.append(

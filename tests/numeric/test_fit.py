@@ -19,7 +19,7 @@ from mumodel.numeric.errors import DataError, ParameterError
 from mumodel.numeric.fit import FitSetup, MeasuredCurve, fit_curve, make_model
 from mumodel.numeric.fit.janssen import fit_janssen
 from mumodel.numeric.fit.model import interpolation, off_grid
-from mumodel.numeric.fit.statistics import summarize
+from mumodel.numeric.fit.statistics import CHI2_PROBABILITY_MIN, summarize
 from mumodel.numeric.packing import Packing, mu_profile
 from mumodel.numeric.solvers import solve
 
@@ -142,6 +142,29 @@ def test_exact_data_recover_the_paper_saturation() -> None:
     assert round(res.derived["P_inf"]["value"], 3) == 80.812
     assert res.derived["kJ_paper"]["value"] == pytest.approx(0.6298, abs=5e-5)  # README
     assert res.derived["kJ_depth"]["value"] == pytest.approx(0.5126, abs=5e-5)
+
+
+def test_a_chi2_the_model_makes_improbable_is_a_warning_at_the_stated_probability() -> None:
+    """For 2 degrees of freedom a chi-square above x has probability exp(-x/2) (closed form,
+    not SciPy's function): the limit 1e-6 lies at x = 12 ln 10 = 27.63."""
+    jac = np.array([[1.0], [1.0], [1.0]])  # 3 points, 1 parameter: 2 degrees of freedom
+    for chi2 in (27.0, 28.5):
+        res = np.array([math.sqrt(chi2), 0.0, 0.0])
+        warned = [w for w in summarize(["a"], np.zeros(1), jac, res, given=True).warnings if
+                  "does not describe these data" in w]  # fmt: skip
+        assert bool(warned) == (math.exp(-chi2 / 2) < CHI2_PROBABILITY_MIN), chi2
+        # without uncertainties chi2 is in g^2: no probability, no such warning
+        assert not any("describe" in w for w in summarize(
+            ["a"], np.zeros(1), jac, res, given=False).warnings)  # fmt: skip
+
+
+def test_data_far_beyond_their_uncertainties_are_not_reported_as_a_good_fit() -> None:
+    """Apparent masses of 1e30 g with uncertainties of 1e-30 g: the optimiser could not move
+    from its start, whose standard errors (1e-31) were printed without a word."""
+    x = np.array([10.0, 20.0, 30.0, 40.0])
+    data = MeasuredCurve(x, np.array([1e30, 0.0, 1e30, 0.0]), np.array([1e-30] * 3 + [1e30]))
+    res = fit_curve(data, "homogeneous", FitSetup())
+    assert any(w.startswith("the model does not describe these data") for w in res.warnings)
 
 
 # ---------------------------------------------------------------- round trip and coverage
