@@ -31,6 +31,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 from numpy.typing import NDArray
 
+from mumodel.numeric.binary_scale import exponent
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.figures.render import DPI, METADATA, STYLE
 from mumodel.numeric.formats import FIGURE_FORMATS
@@ -40,6 +41,11 @@ from mumodel.numeric.network.packing import Network
 __all__ = ["FORCE_COLOUR", "WIDTH_MAX", "draw_network", "figure_format", "save_network_drawing"]
 
 Array = NDArray[np.float64]
+
+SMALLEST_DRAWN = 1e-250
+"""Largest coordinate below which a packing is drawn in another unit: matplotlib takes axis
+limits below about 2e-287 for a singular range (``transforms.nonsingular``) and draws
+nothing (a packing of 1e-300 came out blank)."""
 
 FORCE_COLOUR = "#5a0f0f"
 """The force segments' colour (a dark red, distinct from the black outlines)."""
@@ -69,21 +75,21 @@ def _nice(value: float) -> float:
     return 10.0**exp
 
 
-def _box(net: Network) -> tuple[float, float, float, float]:
-    lo = (net.xy - net.radius[:, None]).min(axis=0)
-    hi = (net.xy + net.radius[:, None]).max(axis=0)
+def _box(xy: Array, radius: Array) -> tuple[float, float, float, float]:
+    lo = (xy - radius[:, None]).min(axis=0)
+    hi = (xy + radius[:, None]).max(axis=0)
     return float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1])
 
 
-def _boundary_segments(net: Network) -> list[Any]:
+def _boundary_segments(net: Network, xy: Array, radius: Array, unit: int) -> list[Any]:
     """Each boundary line as a segment across the packing's extent along it (so that a floor
-    ends at the walls the grains touch)."""
+    ends at the walls the grains touch), in the drawing's unit ``2**unit``."""
     out = []
     for bd in net.boundaries:
-        (px, py), (nx, ny) = bd.point, bd.normal
+        (px, py), (nx, ny) = (math.ldexp(c, -unit) for c in bd.point), bd.normal
         tx, ty = -ny, nx
         # the extent of the packing along the line's direction, around the foot of the centre
-        ends = np.r_[net.xy - net.radius[:, None], net.xy + net.radius[:, None]]
+        ends = np.r_[xy - radius[:, None], xy + radius[:, None]]
         proj = (ends - np.array([px, py])) @ np.array([tx, ty])
         a, b = float(proj.min()), float(proj.max())
         out.append(((px + a * tx, py + a * ty), (px + b * tx, py + b * ty)))
@@ -93,7 +99,12 @@ def _boundary_segments(net: Network) -> list[Any]:
 def draw_network(net: Network, x: Array, title: str) -> Figure:
     """The packing ``net`` with the normal forces ``x[:C]`` (g) as force chains."""
     n_forces = np.asarray(x[: net.contacts], dtype=np.float64)
-    box = _box(net)
+    # a packing smaller than SMALLEST_DRAWN is drawn in a power of two near its size (exact:
+    # the same picture); others in their own unit, so the axes' data are the packing's
+    size = float(np.max(np.abs(net.xy) + net.radius[:, None]))
+    unit = int(exponent(size)) if size < SMALLEST_DRAWN else 0
+    xy, radius = np.ldexp(net.xy, -unit), np.ldexp(net.radius, -unit)
+    box = _box(xy, radius)
     width = box[1] - box[0]
     height = box[3] - box[2]
     fig_w = 3.4
@@ -106,22 +117,21 @@ def draw_network(net: Network, x: Array, title: str) -> Figure:
         fig = Figure(figsize=(fig_w, fig_h), layout="constrained")
         ax = fig.add_subplot()
         disks = PatchCollection(
-            [Circle((float(cx), float(cy)), float(r)) for (cx, cy), r in zip(net.xy, net.radius,
+            [Circle((float(cx), float(cy)), float(r)) for (cx, cy), r in zip(xy, radius,
                                                                             strict=True)],
             facecolor="0.93", edgecolor="0.25", linewidth=0.3, zorder=1,
         )  # fmt: skip
         ax.add_collection(disks)
-        for (a, b), bd in zip(_boundary_segments(net), net.boundaries, strict=True):
+        for (a, b), bd in zip(_boundary_segments(net, xy, radius, unit), net.boundaries,
+                              strict=True):  # fmt: skip
             ax.plot([a[0], b[0]], [a[1], b[1]], color="0.1", lw=1.0, zorder=3,
                     ls="--" if bd.load is not None else "-", solid_capstyle="butt")  # fmt: skip
         largest = float(np.max(n_forces, initial=0.0))
         if largest > 0:
             n = net.normals()
             i, j = net.pair[:, 0], net.pair[:, 1]
-            start = net.xy[i]
-            end = np.where(
-                (j >= 0)[:, None], net.xy[np.maximum(j, 0)], start + net.radius[i, None] * n
-            )
+            start = xy[i]
+            end = np.where((j >= 0)[:, None], xy[np.maximum(j, 0)], start + radius[i, None] * n)
             show = n_forces > 0
             segs = np.stack([start[show], end[show]], axis=1)
             lines = LineCollection(list(segs), linewidths=WIDTH_MAX * n_forces[show] / largest,

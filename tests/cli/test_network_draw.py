@@ -38,6 +38,33 @@ def test_draw_writes_the_picture_in_the_suffixs_format(
     assert out.read_bytes().startswith(MAGIC[fmt])
 
 
+def test_a_packing_of_1e_minus_300_is_drawn_as_the_same_picture_at_its_own_scale(
+    packing: Path,
+) -> None:
+    """Lengths scaled by 2**-1000 (about 1e-301, exact) and the same forces give the same
+    pixels: matplotlib took such axis limits for a singular range and drew a blank picture."""
+    import dataclasses
+    import io
+
+    net = read_plain(packing).network
+    tiny = dataclasses.replace(
+        net,
+        xy=np.ldexp(net.xy, -1000),
+        radius=np.ldexp(net.radius, -1000),
+        boundaries=tuple(
+            dataclasses.replace(b, point=tuple(np.ldexp(b.point, -1000).tolist()))
+            for b in net.boundaries
+        ),
+    )
+    forces = np.linspace(1.0, 2.0, net.contacts)
+    pictures = []
+    for n in (net, tiny):
+        buf = io.BytesIO()
+        draw_network(n, forces, "test").savefig(buf, format="png", dpi=100)
+        pictures.append(buf.getvalue())
+    assert pictures[0] == pictures[1]
+
+
 def test_the_segments_widths_are_the_engines_normal_forces(packing: Path) -> None:
     net = read_plain(packing).network
     with (packing / "engine_forces.csv").open(encoding="utf-8") as fh:
