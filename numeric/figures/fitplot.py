@@ -139,5 +139,6 @@ def save_fit_plot(res: FitResult, path: str | os.PathLike[str]) -> None:
             f"plot must end in .{', .'.join(PLOT_FORMATS)} (got {os.fspath(path)!r})"
         )
     fig = draw_fit(res)
-    with atomic_path(path, suffix=f".{fmt}", option="--plot") as tmp:
+    # in the style: svg.hashsalt, read as the file is written, fixes the SVG's ids
+    with atomic_path(path, suffix=f".{fmt}", option="--plot") as tmp, mpl.rc_context(STYLE):
         fig.savefig(tmp, format=fmt, dpi=DPI, metadata=METADATA[fmt])

@@ -161,5 +161,6 @@ def save_network_drawing(
     """Draw and save atomically; the format comes from the suffix (png, pdf or svg)."""
     fmt = figure_format(path, option)
     fig = draw_network(net, x, title)
-    with atomic_path(path, suffix=f".{fmt}", option=option) as tmp:
+    # in the style: svg.hashsalt, read as the file is written, fixes the SVG's ids
+    with atomic_path(path, suffix=f".{fmt}", option=option) as tmp, mpl.rc_context(STYLE):
         fig.savefig(tmp, format=fmt, dpi=DPI, metadata=METADATA[fmt])

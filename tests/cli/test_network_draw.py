@@ -65,6 +65,19 @@ def test_a_packing_of_1e_minus_300_is_drawn_as_the_same_picture_at_its_own_scale
     assert pictures[0] == pictures[1]
 
 
+def test_an_svg_drawing_is_the_same_bytes_every_time(
+    capsys: pytest.CaptureFixture[str], packing: Path, tmp_path: Path
+) -> None:
+    """Its ids come from the style's fixed salt (svg.hashsalt), which the drawing read only
+    while drawn, not while written: two runs differed in their clip-path ids."""
+    for k in (1, 2):
+        code, _, err = run(
+            capsys, "network", "draw", str(packing), "--out", str(tmp_path / f"{k}.svg")
+        )
+        assert code == 0, err
+    assert (tmp_path / "1.svg").read_bytes() == (tmp_path / "2.svg").read_bytes()
+
+
 def test_the_segments_widths_are_the_engines_normal_forces(packing: Path) -> None:
     net = read_plain(packing).network
     with (packing / "engine_forces.csv").open(encoding="utf-8") as fh:
