@@ -218,7 +218,9 @@ def optional_file(path: Path) -> Path | None:
     if path.is_file():
         return path
     if path.exists() or path.is_symlink():
-        raise DataError(f"{path.parent}: {path.name} is not a file (a folder or a broken link)")
+        what = ("a broken link" if not path.exists() else "a folder" if path.is_dir()
+                else "a device, a pipe or a socket")  # fmt: skip
+        raise DataError(f"{path.parent}: {path.name} is not a regular file ({what})")
     return None
 
 

@@ -190,16 +190,18 @@ def test_a_boundary_name_on_two_lines_is_refused(tmp_path: Path) -> None:
     )
 
 
-@pytest.mark.parametrize("kind", ["broken link", "folder"])
+@pytest.mark.parametrize("kind", ["a broken link", "a folder", "a device, a pipe or a socket"])
 def test_a_contacts_file_that_is_not_a_file_is_refused_not_replaced_by_the_geometry(
     tmp_path: Path, kind: str
 ) -> None:
     d = _write(tmp_path / "c", "id,x,y,r\n0,-1.2,1,1\n1,1.2,1,1\n")
-    if kind == "folder":
+    if kind == "a folder":
         (d / "contacts.csv").mkdir()
-    else:
+    elif kind == "a broken link":
         (d / "contacts.csv").symlink_to(d / "my_contacts.csv")  # a typo: nothing there
-    with pytest.raises(DataError, match=r"contacts\.csv is not a file \(a folder or a broken"):
+    else:  # it was called "a folder or a broken link"
+        (d / "contacts.csv").symlink_to("/dev/zero")
+    with pytest.raises(DataError, match=rf"contacts\.csv is not a regular file \({kind}\)$"):
         read_plain(d)
 
 
