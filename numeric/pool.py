@@ -21,9 +21,10 @@ The error policy is the same in a worker as in this process:
   (:mod:`.interrupt`), which is then raised instead.
 
 The pool's workers take the default action for SIGINT, SIGTERM and SIGHUP (a stop sent to
-the process group ends them at once), and leaving the ``with`` block of :func:`process_pool`
-through an exception (a stop, an error) kills the workers that still run, so none outlives
-the command.
+the process group ends them at once), leaving the ``with`` block of :func:`process_pool`
+through an exception (a stop, an error) kills the workers that still run, and a worker
+whose parent ends without clean-up (SIGKILL) is killed by the system (:func:`die_with`),
+so none outlives the command.
 
 Examples
 --------
@@ -50,6 +51,7 @@ from __future__ import annotations
 import contextlib
 import os
 import signal
+import sys
 import threading
 from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any, TypeVar
@@ -67,6 +69,7 @@ __all__ = [
     "children_started",
     "default_stop_signals",
     "default_workers",
+    "die_with",
     "process_pool",
     "result",
     "run",
@@ -186,6 +189,38 @@ def default_stop_signals() -> None:
     signal.pthread_sigmask(signal.SIG_UNBLOCK, SIGNALS)
 
 
+_PR_SET_PDEATHSIG = 1
+"""``prctl`` option of Linux: the signal a process receives when its parent ends."""
+
+
+def die_with(parent: int) -> None:
+    """In a worker process: end it (SIGKILL) when ``parent`` ends, however it ends.
+
+    A parent killed by SIGKILL (the out-of-memory killer, a notebook kernel restarted) runs
+    no clean-up, and a worker blocked on the pool's queue would wait for tasks for ever.
+    Linux's ``prctl(PR_SET_PDEATHSIG)`` has no wrapper in the standard library, hence
+    :mod:`ctypes`; elsewhere this does nothing.  A parent that ended before the call is
+    seen by the worker's parent pid having changed.
+    """
+    if not sys.platform.startswith("linux"):  # pragma: no cover - Linux only
+        return
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    except (OSError, AttributeError):  # pragma: no cover - a libc without prctl
+        return
+    if os.getppid() != parent:
+        os._exit(128 + signal.SIGKILL)
+
+
+def _worker_start(parent: int) -> None:
+    """The pool's initializer: the default stop actions, and no life beyond ``parent``."""
+    default_stop_signals()
+    die_with(parent)
+
+
 def _how(future: Any) -> str:
     """The exit code or signal of a worker that died (the one not stopped by the pool)."""
     manager = getattr(future, "manager", None)
@@ -227,7 +262,8 @@ def process_pool(workers: int) -> Iterator[Executor | None]:
     pool = ProcessPoolExecutor(
         max_workers=workers,
         mp_context=multiprocessing.get_context("fork"),
-        initializer=default_stop_signals,
+        initializer=_worker_start,
+        initargs=(os.getpid(),),
     )
     try:
         yield pool

@@ -30,6 +30,7 @@ from __future__ import annotations
 import itertools
 import math
 import multiprocessing
+import os
 import random
 import signal
 import warnings
@@ -43,7 +44,7 @@ import sympy as sp
 from mumodel.numeric.errors import ParameterError, check_int, finite_real, shown
 from mumodel.numeric.limits import RANGES, check_seed
 from mumodel.numeric.paper import equation_number
-from mumodel.numeric.pool import default_stop_signals
+from mumodel.numeric.pool import default_stop_signals, die_with
 from mumodel.symbolic.derivation import result
 from mumodel.symbolic.derivation.checks import VERIFY_SEED, exact_zero_at, rational_identity
 from mumodel.symbolic.latex.printer import paper_latex
@@ -648,8 +649,9 @@ def _limit_memory(extra_bytes: int) -> None:
         pass
 
 
-def _child(conn: Any, fn: Callable[..., Any], args: tuple[Any, ...]) -> None:
+def _child(conn: Any, parent: int, fn: Callable[..., Any], args: tuple[Any, ...]) -> None:
     default_stop_signals()
+    die_with(parent)
     _limit_memory(2 * 1024**3)
     try:
         conn.send(("ok", fn(*args)))
@@ -666,7 +668,7 @@ def _child(conn: Any, fn: Callable[..., Any], args: tuple[Any, ...]) -> None:
 def _run_bounded(fn: Callable[..., Any], args: tuple[Any, ...], timeout: float) -> Any:
     ctx = multiprocessing.get_context("fork")
     receive, send = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=_child, args=(send, fn, args), daemon=True)
+    proc = ctx.Process(target=_child, args=(send, os.getpid(), fn, args), daemon=True)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)
         proc.start()

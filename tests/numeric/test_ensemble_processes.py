@@ -3,6 +3,7 @@ order, exact quantiles from the workers' values, no child left behind."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -222,6 +223,46 @@ def test_a_stopped_run_leaves_no_worker_behind(
     assert err.strip().splitlines() == [f"mumodel: interrupted by {signal.Signals(sig).name}"]
     for pid in workers:
         assert not Path(f"/proc/{pid}").exists(), f"worker {pid} outlived the run"
+
+
+def _alive(pid: int) -> bool:
+    """``pid`` runs (a zombie has ended: whoever adopted it may not reap it at once)."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return False
+    return stat.rsplit(")", 1)[1].split()[0] != "Z"
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="prctl is Linux's")
+def test_a_command_killed_by_sigkill_leaves_no_worker_behind(
+    children_of: Callable[[int], list[int]],
+) -> None:
+    """SIGKILL runs no clean-up in the command, so the system must end its workers (without,
+    they waited on the pool's queue for ever)."""
+    argv = [sys.executable, "-m", "mumodel.numeric.cli", "ensemble", "--configs", "10000000"]
+    argv += ["--grains", "1000", "--workers", "3", "--no-quantiles", "--format", "json"]
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    workers: list[int] = []
+    try:
+        end = time.monotonic() + 120
+        while len(workers) < 2:  # this process sweeps too: two forked workers
+            assert proc.poll() is None, "the run ended before it forked its workers"
+            assert time.monotonic() < end, "the run never forked its workers"
+            workers = children_of(proc.pid)
+            time.sleep(0.05)
+        time.sleep(0.3)  # inside the sweep
+        proc.kill()
+        proc.wait(timeout=60)
+        end = time.monotonic() + 30
+        while any(_alive(pid) for pid in workers) and time.monotonic() < end:
+            time.sleep(0.05)
+        left = [pid for pid in workers if _alive(pid)]
+    finally:
+        for pid in workers:  # a failing run must not leave its workers spinning
+            with contextlib.suppress(OSError):
+                os.kill(pid, signal.SIGKILL)
+    assert left == [], f"workers {left} outlived the command"
 
 
 def test_the_benchmark_peak_counts_the_pool_workers() -> None:
