@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["freeze_arrays", "restore_frozen", "short_repr"]
+__all__ = ["freeze_arrays", "read_only", "restore_frozen", "short_repr"]
 
 SHOWN_VALUES = 6
 """Arrays and sequences of at most this many elements are shown whole."""
@@ -48,9 +48,18 @@ def freeze_arrays(obj: Any) -> None:
     for f in dataclasses.fields(obj):
         value = getattr(obj, f.name)
         if isinstance(value, np.ndarray) and value.flags.writeable:
-            view = value.view()
-            view.setflags(write=False)
-            object.__setattr__(obj, f.name, view)
+            object.__setattr__(obj, f.name, read_only(value))
+
+
+def read_only(value: Any) -> Any:
+    """``value`` with every NumPy array in it (itself, or the items of a tuple) as a read-only
+    view: for a result's derived arrays, cached as its fields are kept."""
+    if isinstance(value, tuple):
+        return tuple(read_only(v) for v in value)
+    if isinstance(value, np.ndarray) and value.flags.writeable:
+        value = value.view()
+        value.setflags(write=False)
+    return value
 
 
 def restore_frozen(obj: Any, state: dict[str, Any]) -> None:

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import InadmissibleError, ParameterError, finite_real, given, shown
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
+from mumodel.numeric.frozen import freeze_arrays, read_only, restore_frozen, short_repr
 from mumodel.numeric.packing import Packing
 
 __all__ = ["APPARENT_MASS_CONVENTIONS", "TORQUE", "WITNESS", "ForceProfile"]
@@ -29,7 +29,8 @@ Array = NDArray[np.float64]
 
 APPARENT_MASS_CONVENTIONS = ("normal", "vertical")
 """``normal``: the normal force ``P_{i,i+1}`` (reproduces the paper's 80.8 g saturation);
-``vertical``: the vertical load ``theta_{i,i+1} P_{i,i+1}`` passed through contact ``i``."""
+``vertical``: the vertical load ``cos(alpha) P_{i,i+1} + sin(alpha) F_{i,i+1}`` passed through
+contact ``i`` (the mu-model's ``theta_{i,i+1} P_{i,i+1}``)."""
 
 TORQUE = "torque"
 """``method`` of the torque-consistent model's forces."""
@@ -157,28 +158,33 @@ class ForceProfile:
     @cached_property
     def P_prev(self) -> Array:
         """``P_{i-1,i}``: the normal force of the contact above grain ``i`` (``P0`` for grain 0)."""
-        return _above(self._input.P0, self.P)
+        return read_only(_above(self._input.P0, self.P))
 
     @cached_property
     def F_prev(self) -> Array:
         """The tangential force of the contact above grain ``i`` (``F_top`` for grain 0)."""
-        return _above(np.asarray(self.F_top), self.F)
+        return read_only(_above(np.asarray(self.F_top), self.F))
 
     @cached_property
     def vertical(self) -> Array:
-        """Vertical load ``theta_{i,i+1} P_{i,i+1}`` that contact ``i`` passes downwards."""
-        return np.asarray(kern.theta(self._input.mu, self._input.alpha) * self.P)
+        """Vertical load ``cos(alpha) P_{i,i+1} + sin(alpha) F_{i,i+1}`` that contact ``i``
+        passes downwards (the mu-model's ``theta_{i,i+1} P_{i,i+1}``, as ``F = mu P``; the
+        torque-consistent model's ``F`` is its own, whatever ``mu`` the packing holds)."""
+        a = self._input.alpha
+        return read_only(np.cos(a) * self.P + np.sin(a) * self.F)
 
     @cached_property
     def filled_mass(self) -> Array:
         """Mass of grains ``0..i`` (the filled mass when contact ``i`` is the bottom)."""
-        return self._input.filled_mass()
+        return read_only(self._input.filled_mass())
 
     @cached_property
     def implied_mu(self) -> Array:
         """``mu_i = F_i / P_i`` (``nan`` where ``P_i = 0``)."""
         with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(self.P > 0, self.F / np.where(self.P > 0, self.P, 1.0), np.nan)
+            return read_only(
+                np.where(self.P > 0, self.F / np.where(self.P > 0, self.P, 1.0), np.nan)
+            )
 
     @cached_property
     def residuals(self) -> tuple[Array, Array, Array]:
@@ -189,7 +195,7 @@ class ForceProfile:
         h = self.N - np.sin(ap) * Pp + np.cos(ap) * Fp - np.sin(a) * self.P + np.cos(a) * self.F
         v = self.W - np.cos(ap) * Pp - np.sin(ap) * Fp + np.cos(a) * self.P + np.sin(a) * self.F
         m = self.F - Fp - self.W
-        return h, np.asarray(v - p.m), m
+        return read_only((h, np.asarray(v - p.m), m))
 
     @cached_property
     def moment_residual(self) -> Array:
@@ -198,8 +204,12 @@ class ForceProfile:
         if self.method == TORQUE:
             return self.residuals[2]
         p = self._input
-        return np.asarray(
-            kern.moment_residual(self.P_prev, _above(p.top_mu, p.mu), self.P, p.mu, p.sigma, self.N)
+        return read_only(
+            np.asarray(
+                kern.moment_residual(
+                    self.P_prev, _above(p.top_mu, p.mu), self.P, p.mu, p.sigma, self.N
+                )
+            )
         )
 
     def apparent_mass(self, convention: str = "normal") -> Array:
@@ -220,20 +230,18 @@ class ForceProfile:
         )
 
     def depth_limit(self, mu_max: float) -> int | None:
-        """First grain ``i`` whose contact below violates ``|F_i| <= mu_max P_i`` (config 0).
+        """First grain ``i`` whose contact below violates ``|F_i| <= mu_max P_i``
+        (configuration 0; a witness's one column).
 
         ``None`` when Coulomb's bound holds through the whole column.
         """
         bound = finite_real("mu_max", mu_max)
         if bound < 0:
             raise ParameterError(f"mu_max must be >= 0 (got {shown(bound)})")
-        slack = _TOL * self._scale(0)
-        bad = np.flatnonzero(np.abs(self.F[0]) - bound * self.P[0] > slack)
+        P, F, N = (np.atleast_2d(a)[0] for a in (self.P, self.F, self.N))
+        slack = _TOL * max(float(np.max(np.abs(a))) for a in (P, F, N))
+        bad = np.flatnonzero(np.abs(F) - bound * P > slack)
         return int(bad[0]) if bad.size else None
-
-    def _scale(self, k: int) -> float:
-        """The largest force of configuration ``k`` (P, F, N): the unit of the tolerances."""
-        return max(float(np.max(np.abs(a[k]))) for a in (self.P, self.F, self.N))
 
     def violations(self) -> list[str]:
         """One message per configuration that the model cannot hold (empty if admissible):

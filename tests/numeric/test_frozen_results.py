@@ -35,6 +35,25 @@ def test_a_result_does_not_change_when_its_packing_or_its_arrays_are_written() -
 
 
 @pytest.mark.parametrize("make", [solve, solve_torque])
+def test_a_results_derived_arrays_cannot_be_changed_in_place(make: object) -> None:
+    """They are computed once and kept: an edit of one stuck for every later read."""
+    r = make(Packing.homogeneous(grains=5, mu=0.5, sigma=0.2, P0=3.0))  # type: ignore[operator]
+    derived = {
+        "vertical": r.apparent_mass("vertical"),
+        "P_prev": r.P_prev,
+        "F_prev": r.F_prev,
+        "filled_mass": r.filled_mass,
+        "implied_mu": r.implied_mu,
+        "moment_residual": r.moment_residual,
+        **{f"residuals[{k}]": a for k, a in enumerate(r.residuals)},
+    }
+    for name, a in derived.items():
+        with pytest.raises(ValueError, match="read-only"):
+            a[0, 0] = 1e9
+        assert np.all(a != 1e9), name
+
+
+@pytest.mark.parametrize("make", [solve, solve_torque])
 def test_the_repr_of_a_long_column_is_short(make: object) -> None:
     p = Packing.homogeneous(grains=10_000, mu=0.5, sigma=0.2)
     r = make(p)  # type: ignore[operator]

@@ -306,3 +306,35 @@ def test_an_overweight_beyond_the_torque_solves_resolution_is_refused() -> None:
     assert float(held.N.min()) > 0
     with pytest.raises(ParameterError, match=r"^P0 must be at most 1e\+12 times the grains'"):
         solve_torque(Packing.homogeneous(grains=50, mu=0.65, sigma=0.25, P0=1e100))
+
+
+def test_the_torque_models_vertical_load_is_its_own_and_balances_the_column() -> None:
+    """The moment balance fixes F, so the packing's mu is not the model's: the vertical load
+    through contact i must be the weight above it (with the overweight's push) less the walls'
+    friction, as the summed vertical balances of grains 0..i give, whatever mu is held (it
+    followed mu: 152 g at mu = 0, 289 g at 0.9, for 296 g)."""
+    from mumodel.numeric.torque import solve_torque
+
+    loads = []
+    for mu, P0 in itertools.product((0.0, 0.65, 0.9), (0.0, 20.0)):
+        p = Packing.homogeneous(grains=50, mu=mu, sigma=0.25, P0=P0)
+        r = solve_torque(p)  # the top contact's friction top_mu P0 is the packing's
+        top = np.cos(p.top_alpha) * p.P0 + np.sin(p.top_alpha) * r.F_top
+        weight_above = np.cumsum(p.m, axis=1) + top[:, None]
+        np.testing.assert_allclose(
+            r.apparent_mass("vertical"), weight_above - np.cumsum(r.W, axis=1), rtol=1e-12
+        )
+        if P0 == 0.0:
+            loads.append(r.vertical)
+    np.testing.assert_array_equal(loads[0], loads[2])  # no overweight: mu is not used
+
+
+def test_the_depth_limit_of_a_witness_reads_its_column_not_its_first_contact() -> None:
+    from mumodel.numeric.envelope import StaticProblem, witness
+
+    w = witness(StaticProblem.build(grains=4, mu_max=0.65, sigma_max=0.25), 3, "max")
+    ratio = np.abs(w.F) / w.P  # by the rows of the witness itself
+    first = int(np.flatnonzero(ratio > 0.5 + 1e-9)[0])
+    assert w.depth_limit(0.5) == first
+    assert w.depth_limit(0.0) == int(np.flatnonzero(np.abs(w.F) > 1e-9 * w.P.max())[0])
+    assert w.depth_limit(0.65) is None  # the programme's own bound
