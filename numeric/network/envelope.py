@@ -46,7 +46,7 @@ from scipy.sparse import bmat, csr_matrix, diags, hstack, identity, vstack
 
 from mumodel.numeric.envelope import finite_or_none
 from mumodel.numeric.envelope_lp import TOLERANCE, Checker, Programmes, extreme
-from mumodel.numeric.errors import InadmissibleError, ParameterError, real_array
+from mumodel.numeric.errors import InadmissibleError, ParameterError, check_int, real_array
 from mumodel.numeric.limits import CAP_FACTOR, RANGES
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.statics import (
@@ -101,13 +101,15 @@ def _bounds_of(sys_: NetworkSystem, cost: Array) -> tuple[float, float]:
 
 
 def contact_normal(net: Network, k: int) -> Quantity:
-    """The normal force of contact ``k``."""
+    """The normal force of contact ``k`` (an index in ``[0, net.contacts)``)."""
+    k = check_int("k", k, 0, net.contacts - 1)
     return _normals(net, k, f"N {net.contact_name(k)}")
 
 
 def boundary_load(net: Network, b: int) -> Quantity:
     """The load on boundary ``b``: the sum of its contacts' normal forces (for a floor, the
-    apparent mass)."""
+    apparent mass); ``b`` an index in ``[0, len(net.boundaries))``."""
+    b = check_int("b", b, 0, len(net.boundaries) - 1)
     return _normals(net, net.boundary_contacts(b), f"load on {net.boundary_name(b)}")
 
 
@@ -116,6 +118,7 @@ def grain_total(net: Network, g: int) -> Quantity:
     forces.  It is linear in the forces, unlike the magnitudes of the contact forces, and
     ``radius / area`` times it is the trace of the grain's mean (Love-Weber) stress, because a
     disk's tangential forces are perpendicular to its branch vectors."""
+    g = check_int("g", g, 0, net.grains - 1)
     return _normals(net, net.grain_contacts(g), f"total N on grain {int(net.ids[g])}")
 
 

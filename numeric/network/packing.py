@@ -36,6 +36,7 @@ from mumodel.numeric.errors import (
     real_array,
     shown,
 )
+from mumodel.numeric.frozen import freeze_arrays
 from mumodel.numeric.limits import FORCE_MAX, NETWORK_LENGTH_MAX, NETWORK_MASS_MIN, RANGES
 from mumodel.numeric.paper import ENVELOPE
 
@@ -124,6 +125,18 @@ class Boundary:
     def distance(self, xy: Array) -> Array:
         """Signed distance of points (rows of ``xy``) from the line, positive inside."""
         return np.asarray((xy - np.asarray(self.point)) @ np.asarray(self.normal))
+
+
+_INDEX_MAX = 2**62
+"""Largest index or sense held (NumPy's ``intp``; an integer beyond it wrapped around)."""
+
+
+def _array(name: str, value: object) -> np.ndarray:
+    """``value`` as a NumPy array, or a :class:`DataError` naming ``name`` (ragged rows)."""
+    try:
+        return np.asarray(value)
+    except (ValueError, TypeError, OverflowError):
+        raise DataError(f"{name} must be an array of numbers (got {given(value)})") from None
 
 
 @dataclass(frozen=True)
@@ -220,16 +233,18 @@ class Network:
                 f"the contact of grain {int(self.ids[i])} and {other}: mu must lie in {mu} "
                 f"(got {shown(float(self.mu[k]))})"
             )
+        freeze_arrays(self)  # checked: no later edit in place may bypass the checks
 
     def _check_shapes(self) -> None:
         """Arrays of the documented shapes and kinds, contacts between bodies that exist
-        (a self-contact has no normal; an index past the grains failed deep in a solve)."""
+        (a self-contact has no normal; an index past the grains failed deep in a solve).
+        Each is a copy: a caller's array edited later must not change a checked network."""
         put = object.__setattr__
         for name in ("xy", "radius", "mass", "mu"):
-            raw = np.asarray(getattr(self, name))
+            raw = _array(name, getattr(self, name))
             if not real_array(raw):
                 raise DataError(f"{name} must hold numbers (got {given(getattr(self, name))})")
-            put(self, name, np.asarray(raw, dtype=np.float64))
+            put(self, name, np.array(raw, dtype=np.float64))
         g = self.xy.shape[0] if self.xy.ndim == 2 else -1
         if self.xy.shape != (g, 2) or self.radius.shape != (g,) or self.mass.shape != (g,):
             raise DataError(
@@ -240,10 +255,10 @@ class Network:
             k = int(np.flatnonzero(~(self.radius > 0))[0])
             raise DataError(f"the radius of grain index {k} must be > 0 (got {self.radius[k]!r})")
         for name in ("pair", "sense"):
-            raw = np.asarray(getattr(self, name))
-            if raw.dtype.kind not in "iu":
+            raw = _array(name, getattr(self, name))
+            if raw.dtype.kind not in "iu" or (raw.size and np.abs(raw).max() > _INDEX_MAX):
                 raise DataError(f"{name} must hold integers (got {given(getattr(self, name))})")
-            put(self, name, np.asarray(raw, dtype=np.intp))
+            put(self, name, np.array(raw, dtype=np.intp))
         c = self.pair.shape[0] if self.pair.ndim == 2 else -1
         if self.pair.shape != (c, 2) or self.mu.shape != (c,) or self.sense.shape != (c,):
             raise DataError(
@@ -274,15 +289,29 @@ class Network:
         """A network from ``(x, y, r, mass)`` rows and ``(i, j)`` contacts (``j < 0``:
         boundary ``-1 - j``).  A boundary contact takes its boundary's friction coefficient;
         a grain contact ``mu`` (one value, or one per contact)."""
-        g = np.asarray(grains, dtype=np.float64).reshape(-1, 4)
-        pair = np.asarray(contacts, dtype=np.intp).reshape(-1, 2)
-        per = np.broadcast_to(np.asarray(mu, dtype=np.float64), (pair.shape[0],)).copy()
+        g = _array("grains", grains)
+        if g.ndim != 2 or g.shape[1] != 4 or not real_array(g):
+            raise DataError(f"grains must be rows (x, y, r, mass) of numbers (got {given(grains)})")
+        pair = _array("contacts", contacts)
+        if pair.size == 0:
+            pair = np.zeros((0, 2), dtype=np.intp)
+        if pair.ndim != 2 or pair.shape[1] != 2 or pair.dtype.kind not in "iu":
+            raise DataError(f"contacts must be pairs (i, j) of integers (got {given(contacts)})")
+        mus = _array("mu", mu)
+        if not real_array(mus) or mus.ndim > 1 or mus.size not in (1, pair.shape[0]):
+            raise DataError(
+                f"mu must be one number or one per contact ({pair.shape[0]}; got {given(mu)})"
+            )
+        per = np.broadcast_to(mus.astype(np.float64), (pair.shape[0],)).copy()
         bounds = tuple(boundaries)
-        for k, (_, j) in enumerate(pair):
-            if j < 0:
-                per[k] = bounds[-1 - j].mu
-        sn = np.zeros(pair.shape[0], dtype=np.intp) if sense is None else np.asarray(sense)
-        return cls(g[:, :2].copy(), g[:, 2].copy(), g[:, 3].copy(), bounds, pair, per, sn)
+        if not all(isinstance(b, Boundary) for b in bounds):
+            raise DataError("boundaries must be Boundary objects")
+        inside = (pair[:, 1] < 0) & (pair[:, 1] >= -len(bounds))  # others: refused in __init__
+        for k in np.flatnonzero(inside):
+            per[k] = bounds[-1 - int(pair[k, 1])].mu
+        sn = np.zeros(pair.shape[0], dtype=np.intp) if sense is None else sense
+        g = g.astype(np.float64)
+        return cls(g[:, :2], g[:, 2], g[:, 3], bounds, pair, per, sn)  # type: ignore[arg-type]
 
     @property
     def grains(self) -> int:

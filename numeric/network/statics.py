@@ -44,7 +44,14 @@ from numpy.typing import NDArray
 from scipy.sparse import coo_matrix, csr_matrix
 
 from mumodel.numeric import _kernels as kern
-from mumodel.numeric.errors import DataError, ParameterError, given, real_array, shown
+from mumodel.numeric.errors import (
+    DataError,
+    InadmissibleError,
+    ParameterError,
+    given,
+    real_array,
+    shown,
+)
 from mumodel.numeric.limits import (
     ENVELOPE_LOAD_MAX,
     ENVELOPE_LOAD_RATIO_MIN,
@@ -218,9 +225,18 @@ def network_system(
     Raises
     ------
     ParameterError
-        ``rolling`` without ``torque``, or outside ``[0, COEFF_MAX]``.
+        ``rolling`` without ``torque``, or outside ``[0, COEFF_MAX]``; a network without
+        grains (nothing to balance).
+    InadmissibleError
+        A network without contacts (its grains cannot be held).
     """
     check_flag("torque", torque)
+    if not isinstance(net, Network):
+        raise ParameterError(f"net must be a Network (got {given(net)})")
+    if net.grains == 0:
+        raise ParameterError("net has no grains: nothing to balance")
+    if net.contacts == 0:  # no force can hold a weight (and a programme needs unknowns)
+        raise InadmissibleError(f"the packing has no contacts: grain {net.ids[0]} cannot be held")
     r: Array | None = None
     if rolling is not None:
         if not torque:

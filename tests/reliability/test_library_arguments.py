@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from mumodel.numeric.envelope import StaticProblem
-from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.errors import DataError, ParameterError
 from mumodel.numeric.fit import FitSetup, MeasuredCurve, fit_curve
 from mumodel.numeric.janssen import kj_curve
 from mumodel.numeric.network.packing import Boundary, Network
@@ -101,6 +101,84 @@ def test_a_bad_argument_is_one_parameter_error_naming_it(
         call()
     assert needle in str(info.value)
     assert "\n" not in str(info.value)
+
+
+def _built(**change: object) -> Network:
+    args: dict[str, object] = {
+        "grains": [(1.0, 1.0, 1.0, 1.0)],
+        "boundaries": _corner().boundaries,
+        "contacts": [(0, -1), (0, -2)],
+    }
+    return Network.build(**{**args, **change})  # type: ignore[arg-type]
+
+
+NETWORK_CASES: list[tuple[str, Callable[[], object], str]] = [
+    # each was a silent truncation, a wrong reshape or numpy's own error
+    ("contact 0.5", lambda: _built(contacts=[(0.5, -1)]), "contacts must be pairs (i, j) of"),
+    ("grains of 3 columns", lambda: _built(grains=[(1.0, 1.0, 1.0)] * 4),
+     "grains must be rows (x, y, r, mass)"),
+    ("grains ragged", lambda: _built(grains=[(1.0, 1.0, 1.0, 1.0), (1.0,)]),
+     "grains must be an array of numbers"),
+    ("grain text", lambda: _built(grains=[(1.0, 1.0, 1.0, "a")]), "grains must be rows"),
+    ("contact of 3", lambda: _built(contacts=[(0, -1, 3)]), "contacts must be pairs"),
+    ("contact 2**70", lambda: _built(contacts=[(2**70, -1)]), "contacts must be pairs"),
+    ("mu text", lambda: _built(mu="x"), "mu must be one number or one per contact"),
+    ("mu of 3 for 2", lambda: _built(mu=[0.1, 0.2, 0.3]), "mu must be one number or one per"),
+    ("boundary a tuple", lambda: _built(boundaries=[((0.0, 0.0), (0.0, 1.0), 0.5)]),
+     "boundaries must be Boundary objects"),
+    ("pair ragged", lambda: Network(np.zeros((1, 2)), np.ones(1), np.ones(1), (),
+                                    [[0, -1], [0]], np.zeros(2), np.zeros(2, int)),  # type: ignore[arg-type]
+     "pair must be an array of numbers"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("call", "needle"), [c[1:] for c in NETWORK_CASES], ids=[c[0] for c in NETWORK_CASES]
+)
+def test_a_bad_network_is_one_data_error_naming_what(
+    call: Callable[[], object], needle: str
+) -> None:
+    with pytest.raises(DataError) as info:
+        call()
+    assert needle in str(info.value)
+    assert "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("quantity", "index"),
+    [("contact_normal", -1), ("contact_normal", 2), ("boundary_load", -1),
+     ("boundary_load", 2), ("grain_total", 1), ("grain_total", 0.0)],
+)  # fmt: skip
+def test_an_index_outside_the_network_is_refused_not_counted_from_the_end(
+    quantity: str, index: object
+) -> None:
+    from mumodel.numeric.network import envelope
+
+    with pytest.raises(ParameterError, match=r"must be an integer from 0 to"):
+        getattr(envelope, quantity)(_corner(), index)
+
+
+def test_a_network_keeps_its_own_read_only_copy_of_the_arrays_it_was_given() -> None:
+    """An edit after the checks reached the envelope (a mass of 2 g edited to 1e9 g gave a
+    floor load of 1e9 g), and one in place bypassed them (a negative mass)."""
+    from mumodel.numeric.network.envelope import boundary_load, network_envelope
+
+    net = _corner()
+    mass = np.array([2.0])
+    own = Network(net.xy, net.radius, mass, net.boundaries, net.pair, net.mu, net.sense)
+    mass[0] = 1e9
+    env = network_envelope(network_system(own, torque=True), [boundary_load(own, 0)])
+    assert env.upper[0] <= 2.0 * (1 + 1e-9)
+    for name in ("xy", "radius", "mass", "pair", "mu", "sense", "ids", "boundary_ids"):
+        with pytest.raises(ValueError, match="read-only"):
+            getattr(own, name).flat[0] = -5
+
+
+def test_a_network_without_contacts_is_inadmissible_not_a_solver_error() -> None:
+    from mumodel.numeric.errors import InadmissibleError
+
+    with pytest.raises(InadmissibleError, match="no contacts: grain 0 cannot be held"):
+        network_system(_built(contacts=[]), torque=True)
 
 
 def test_a_packing_keeps_its_own_copy_of_the_arrays_it_was_given() -> None:
