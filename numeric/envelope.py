@@ -65,7 +65,7 @@ from mumodel.numeric.envelope_lp import (
     violation,
 )
 from mumodel.numeric.errors import InadmissibleError, ParameterError, check_int
-from mumodel.numeric.frozen import short_repr
+from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
 from mumodel.numeric.limits import (
     CAP_FACTOR,
     ENVELOPE_GRAINS_MAX,
@@ -97,6 +97,7 @@ __all__ = [
     "finite_or_none",
     "grain_rows",
     "linear_system",
+    "require_problem",
     "self_stress",
     "witness",
 ]
@@ -518,6 +519,11 @@ class Envelope:
         (each checked against :data:`RESIDUAL_TOLERANCE`).
     """
 
+    __setstate__ = restore_frozen
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)  # a result read in a notebook is not edited in place
+
     __repr__ = short_repr
 
     problem: StaticProblem
@@ -661,6 +667,16 @@ def _window_ray(prob: StaticProblem, i: int) -> tuple[bool, float]:
     return bool(sol.x[i - lo] >= RAY_THRESHOLD), sol.violation
 
 
+def require_problem(prob: object) -> StaticProblem:
+    """``prob`` when it is a :class:`StaticProblem`, else a :class:`ParameterError` naming
+    ``prob`` (the argument of every programme on the column)."""
+    if not isinstance(prob, StaticProblem):
+        raise ParameterError(
+            f"prob must be a StaticProblem (StaticProblem.build; got {type(prob).__name__})"
+        )
+    return prob
+
+
 def self_stress(prob: StaticProblem) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
     """Which maxima are unbounded, and which are proven finite, on the recession cone.
 
@@ -691,7 +707,7 @@ def self_stress(prob: StaticProblem) -> tuple[NDArray[np.bool_], NDArray[np.bool
     >>> [m.tolist() for m in self_stress(dataclasses.replace(prob, torque=True))]
     [[False, False, False], [True, True, True]]
     """
-    n = prob.grains
+    n = require_problem(prob).grains
     starts = np.array([_can_start(prob, k) for k in range(n)])
     finite = ~np.logical_or.accumulate(starts)
     unbounded = np.zeros(n, dtype=bool)
@@ -738,11 +754,7 @@ def envelope(
     InadmissibleError
         No configuration exists; names the first contact where none does.
     """
-    if not isinstance(prob, StaticProblem):
-        raise ParameterError(
-            f"prob must be a StaticProblem (StaticProblem.build; got {type(prob).__name__})"
-        )
-    n = prob.grains
+    n = require_problem(prob).grains
     unbounded, _ = self_stress(prob)
     jobs_min = [(i, 1.0) for i in reversed(range(n))]
     jobs_max = [(i, -1.0) for i in reversed(range(n)) if not unbounded[i]]
@@ -817,7 +829,7 @@ def witness(prob: StaticProblem, contact: int, sense: str = "min") -> ForceProfi
     >>> bool(w.residual < 1e-9), round(float(w.P[2]), 3)
     (True, 20.585)
     """
-    n = prob.grains
+    n = require_problem(prob).grains
     contact = check_int("witness contact", contact, 0, n - 1)
     if sense not in ("min", "max"):
         raise ParameterError(f"sense must be min or max (got {sense!r})")

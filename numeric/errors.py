@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import decimal
 import math
 import numbers
 from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal
@@ -110,6 +111,11 @@ def limit_text(bound: float, up: bool, digits: int = 6) -> str:
         rounded += step if up else -step
 
 
+_REAL = (numbers.Real, decimal.Decimal)
+"""Real numbers: a :class:`~decimal.Decimal` is none of :mod:`numbers`' (it does not mix with
+floats) but converts to the nearest float, as a Fraction does."""
+
+
 def finite_real(name: str, value: object) -> float:
     """``value`` as a finite float: a real number (a NumPy scalar or 0-d array too), not a
     bool, a string or an array of several, else a :class:`ParameterError` naming ``name``.
@@ -125,7 +131,7 @@ def finite_real(name: str, value: object) -> float:
     """
     if getattr(value, "ndim", None) == 0 and hasattr(value, "item"):
         value = value.item()
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+    if isinstance(value, bool) or not isinstance(value, _REAL):
         raise ParameterError(f"{name} must be a number (got {given(value)})")
     try:
         x = float(value)
@@ -174,6 +180,4 @@ def real_array(raw: Any) -> bool:
     kind = raw.dtype.kind
     if kind in "iuf":
         return True
-    return kind == "O" and all(
-        isinstance(v, numbers.Real) and not isinstance(v, bool) for v in raw.flat
-    )
+    return kind == "O" and all(isinstance(v, _REAL) and not isinstance(v, bool) for v in raw.flat)

@@ -32,7 +32,8 @@ from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.comparison import interior_maxima
-from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.errors import ParameterError, finite_real
+from mumodel.numeric.frozen import freeze_arrays, restore_frozen
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import (
     FIG4,
@@ -70,6 +71,11 @@ Sec. 2.2 / Fig. 4, or the model's saturation ``m / (2 sigma vartheta)``."""
 @dataclass(frozen=True)
 class Curve:
     """Apparent mass against filled mass for one packing (mass units, g)."""
+
+    __setstate__ = restore_frozen
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     label: str
     filled_mass: Array
@@ -122,10 +128,36 @@ def saturation(params: Fig4Parameters = FIG4) -> float:
     --------
     >>> round(saturation(), 3)
     80.812
+
+    Raises
+    ------
+    ParameterError
+        A parameter outside a packing's range, or a column that does not saturate: it
+        saturates only when the walls carry weight (``sigma > 0``) and push
+        (``mu0 < tan(alpha)``, where ``vartheta > 0``).
     """
-    return float(
-        kern.saturation(params.mass, 1.0, params.mu0, params.sigma, math.radians(params.alpha_deg))
-    )
+    named = {n: finite_real(n, getattr(params, n)) for n in ("mu0", "sigma", "alpha_deg", "mass")}
+    p = Packing.homogeneous(
+        grains=1,
+        mu=named["mu0"],
+        sigma=named["sigma"],
+        alpha_deg=named["alpha_deg"],
+        mass=named["mass"],
+    )  # the ranges of a packing
+    mu0, sigma, alpha = float(p.mu[0, 0]), float(p.sigma[0, 0]), float(p.alpha[0, 0])
+    if not (sigma > 0 and mu0 < math.tan(alpha)):
+        raise ParameterError(
+            f"the column saturates only for sigma > 0 and mu0 < tan(alpha) = "
+            f"{math.tan(alpha):.6g} (got sigma = {sigma:g}, mu0 = {mu0:g})"
+        )
+    with np.errstate(over="ignore"):
+        value = float(kern.saturation(float(p.m[0, 0]), 1.0, mu0, sigma, alpha))
+    if not math.isfinite(value):  # sigma vartheta below the floats' resolution of the mass
+        raise ParameterError(
+            f"the saturation m / (2 sigma vartheta) exceeds the largest float (sigma = "
+            f"{sigma:g}, mu0 = {mu0:g}, alpha = {params.alpha_deg:g} degrees)"
+        )
+    return value
 
 
 def profile_curve(

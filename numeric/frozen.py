@@ -29,11 +29,13 @@ Demo(a=[0.0, 1.0, 2.0], name='x')
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
 __all__ = ["freeze_arrays", "read_only", "restore_frozen", "short_repr"]
+
+T = TypeVar("T")
 
 SHOWN_VALUES = 6
 """Arrays and sequences of at most this many elements are shown whole."""
@@ -51,14 +53,15 @@ def freeze_arrays(obj: Any) -> None:
             object.__setattr__(obj, f.name, read_only(value))
 
 
-def read_only(value: Any) -> Any:
+def read_only(value: T) -> T:
     """``value`` with every NumPy array in it (itself, or the items of a tuple) as a read-only
     view: for a result's derived arrays, cached as its fields are kept."""
     if isinstance(value, tuple):
-        return tuple(read_only(v) for v in value)
+        return tuple(read_only(v) for v in value)  # type: ignore[return-value]
     if isinstance(value, np.ndarray) and value.flags.writeable:
-        value = value.view()
-        value.setflags(write=False)
+        view = value.view()
+        view.setflags(write=False)
+        return view
     return value
 
 

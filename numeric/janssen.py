@@ -121,7 +121,7 @@ def kj_curve(
                 raise TypeError
             # a copy: the curve keeps its own values whatever the caller does to its array
             arrays.append(np.atleast_1d(np.array(raw, dtype=np.float64)))
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise ParameterError(
                 f"{name} must be a number or a one-dimensional list of numbers (got {given(value)})"
             ) from None

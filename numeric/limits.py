@@ -26,7 +26,7 @@ Examples
 >>> from mumodel.numeric.packing import Packing
 >>> check_force_range(Packing.homogeneous(grains=50, mu=0.65, sigma=0.25, P0=80.8))
 >>> check_force_range(  # doctest: +ELLIPSIS
-...     Packing.homogeneous(grains=50, mu=0.65, sigma=0.25, P0=1.7e308)
+...     Packing.homogeneous(grains=50, mu=0.65, sigma=0.25, P0=1e300)
 ... )
 Traceback (most recent call last):
 ...
@@ -46,7 +46,10 @@ from numpy.typing import NDArray
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError, check_int, given, limit_text, shown
 from mumodel.numeric.interval import Interval
-from mumodel.numeric.packing import ALPHA, Packing
+from mumodel.numeric.packing import ALPHA, COEFF_MAX, FORCE_MAX, Packing
+from mumodel.numeric.packing import COEFFICIENT as _COEFF
+from mumodel.numeric.packing import MASS as _MASS
+from mumodel.numeric.packing import OVERWEIGHT as _OVERWEIGHT
 from mumodel.numeric.solvers.iterative import recursion_coefficients
 from mumodel.numeric.torque import torque_forces
 
@@ -126,8 +129,6 @@ def check_flag(name: str, value: object) -> bool:
     return bool(value)
 
 
-FORCE_MAX = 1e300
-"""Largest force (g) any command computes: 1e8 below the largest double, room for sums."""
 CAP_FACTOR = 1e6
 """Cap of every contact force, in units of the load (the column's overweight + weight, a
 packing's weight + piston loads): beyond a million times the load HiGHS no longer resolves the
@@ -135,9 +136,6 @@ balances in double precision.  A maximum that needs a force at the cap is report
 ``at_least`` (finite, at least the value shown); only a self-stress ray makes it
 ``unbounded``."""
 
-
-COEFF_MAX = 1e6
-"""Largest friction coefficient (mu, sigma, top mu, and every mu of a profile)."""
 
 SOLVE_GRAINS_MAX = 2_000_000
 """Most grains of ``mumodel solve`` (peak memory 0.6 GiB at the cap, linear method)."""
@@ -281,13 +279,8 @@ admissible set is so elongated that PolyRound's rounding does not converge (meas
 to 50 grains; 1e-3 degrees rounds); at 89.99999 degrees the draws broke the balances by
 3e-9, beyond their tolerance, and 89.9999 sampled (1 to 50 grains, with and without the
 moment balance)."""
-_COEFF = Interval(0.0, COEFF_MAX)
 _ENVELOPE_COEFF = Interval(0.0, ENVELOPE_COEFF_MAX)
-_MASS = Interval(1 / FORCE_MAX, FORCE_MAX, unit="g")
-"""Grain masses of the column: lighter ones are subnormal or nearly so (at 5e-324 g the
-friction force F = mu P came out equal to P)."""
 _WORKERS = Interval(1, WORKERS_MAX, integer=True)
-_OVERWEIGHT = Interval(0.0, FORCE_MAX, unit="g")
 
 RANGES: dict[str, dict[str, Interval]] = {
     "solve": {
@@ -446,6 +439,11 @@ def check_static_problem(problem: Any, cones: Sequence[str]) -> None:
     message (``mu_max`` for ``column.mu``, ``P0`` for ``column.P0``, ...).
     """
     table = RANGES["envelope"]
+    if not isinstance(problem.column, Packing):
+        raise ParameterError(
+            f"column must be a Packing (or use StaticProblem.build; got "
+            f"{type(problem.column).__name__})"
+        )
     configs = {np.shape(getattr(problem.column, f.name))[:1] for f in fields(problem.column)}
     if configs != {(1,)}:
         raise ParameterError("column must hold one configuration (arrays of shape (1, N))")

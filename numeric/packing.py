@@ -12,7 +12,8 @@ for the top contact and the overweight.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -21,10 +22,40 @@ from mumodel.numeric.errors import ParameterError, check_int, finite_real, given
 from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
 from mumodel.numeric.interval import Interval
 
-__all__ = ["ALPHA", "Packing", "check_angles", "compact", "mu_profile", "require_packing"]
+__all__ = [
+    "ALPHA",
+    "COEFFICIENT",
+    "COEFF_MAX",
+    "FORCE_MAX",
+    "MASS",
+    "OVERWEIGHT",
+    "Packing",
+    "check_angles",
+    "compact",
+    "mu_profile",
+    "require_packing",
+]
 
 Array = NDArray[np.float64]
 
+
+FORCE_MAX = 1e300
+"""Largest force (g) any command computes: 1e8 below the largest double, room for sums."""
+
+COEFF_MAX = 1e6
+"""Largest friction coefficient (mu, sigma, top mu, and every mu of a profile)."""
+
+COEFFICIENT = Interval(0.0, COEFF_MAX)
+"""The friction coefficients a packing takes (``mu``, ``sigma``, ``top_mu``; the range of
+``--mu``, ``--sigma`` and ``--top-mu``): products of two coefficients with a force stay
+finite (at sigma = 1e200 the solves gave P = -0 and left the weight unbalanced)."""
+
+MASS = Interval(1 / FORCE_MAX, FORCE_MAX, unit="g")
+"""Grain masses of the column: lighter ones are subnormal or nearly so (at 5e-324 g the
+friction force F = mu P came out equal to P)."""
+
+OVERWEIGHT = Interval(0.0, FORCE_MAX, unit="g")
+"""The overweight ``P0`` a packing takes."""
 
 ALPHA = Interval(1e-300, 90.0, hi_open=True, unit="degrees")
 """The contact angles a packing takes, in degrees (the range of ``--alpha``): below 1e-300
@@ -40,10 +71,18 @@ def check_angles(name: str, radians: object) -> None:
     ParameterError
         The first angle outside, NaN included, named ``name``.
     """
-    degrees = np.degrees(np.asarray(radians, dtype=np.float64)).reshape(-1)
+    given_rad = np.asarray(radians, dtype=np.float64).reshape(-1)
+    degrees = np.degrees(given_rad)
     k = ALPHA.first_outside(degrees)
-    if k is not None:
-        ALPHA.check(name, float(degrees[k]))
+    if k is None:
+        return
+    value = float(given_rad[k])
+    if 2.0 <= value < 90.0:  # most likely degrees given for radians (2 rad is 115 degrees)
+        raise ParameterError(
+            f"{name} is in radians and must lie in (0, pi/2) (got {value:g}; for {value:g} "
+            f"degrees pass math.radians({value:g}) = {math.radians(value):.6g})"
+        )
+    ALPHA.check(name, float(degrees[k]))
 
 
 def mu_profile(mu0: float, b: float, c: float, grains: int) -> Array:
@@ -90,9 +129,22 @@ def _finite(name: str, value: Array) -> None:
         raise ParameterError(f"{name} must be a finite number (got NaN or infinity)")
 
 
+def _shape(name: str, value: Any) -> tuple[int, ...]:
+    """The shape of ``value``, or a :class:`ParameterError` naming ``name`` (ragged rows)."""
+    try:
+        return tuple(int(n) for n in np.shape(value))
+    except ValueError:
+        raise ParameterError(
+            f"{name} must be a number, a row of numbers or configurations x grains (got "
+            f"{given(value)}: rows of different lengths)"
+        ) from None
+
+
 def _broadcast(name: str, value: ArrayLike, shape: tuple[int, ...]) -> Array:
     """``value`` as a finite float64 array of ``shape``: ``(K, N)`` (from a scalar, a row of
     ``N`` or the full array) or ``(K,)`` (from a scalar or ``K`` values)."""
+    if np.ma.isMaskedArray(value) and np.ma.is_masked(value):  # asarray would drop the mask
+        raise ParameterError(f"{name} must have no masked values (fill them, or drop them)")
     try:
         raw = np.asarray(value)
         if not real_array(raw):
@@ -105,8 +157,19 @@ def _broadcast(name: str, value: ArrayLike, shape: tuple[int, ...]) -> Array:
         # a copy, always: a caller's array edited later must not change a validated packing
         return np.array(np.broadcast_to(arr, shape), dtype=np.float64, order="C")
     except ValueError:
-        row = f", ({shape[1]},) or {shape}" if len(shape) == 2 else f" or {shape}"
+        row = (
+            f", ({shape[1]},) or {shape}"
+            if len(shape) == 2
+            else f" or {shape}, one per configuration (configs = {shape[0]})"
+        )
         raise ParameterError(f"{name} has shape {arr.shape}; expected a scalar{row}") from None
+
+
+def _inside(interval: Interval, name: str, values: Array) -> None:
+    """Refuse the first of ``values`` outside ``interval``, naming ``name``."""
+    k = interval.first_outside(values.reshape(-1))
+    if k is not None:
+        interval.check(name, float(values.flat[k]))
 
 
 def require_packing(value: object) -> Packing:
@@ -154,6 +217,19 @@ class Packing:
     __setstate__ = restore_frozen
 
     def __post_init__(self) -> None:
+        # the classmethods validate the values and the shapes (a problem's check names its
+        # own properties); here only the kind every computation relies on (lists failed
+        # deep inside a solve, a 1-D mu in the shape)
+        for f in fields(self):
+            a = getattr(self, f.name)
+            if not (isinstance(a, np.ndarray) and a.dtype == np.float64) or (
+                f.name == "mu" and a.ndim != 2
+            ):
+                shape = "(K, N)" if f.name in ("mu", "sigma", "alpha", "m") else "(K,)"
+                raise ParameterError(
+                    f"{f.name} must be a float64 array of shape {shape}; build a packing with "
+                    "Packing.homogeneous, .profile or .from_arrays"
+                )
         freeze_arrays(self)  # validated once: nothing may change it in place
 
     @property
@@ -193,7 +269,9 @@ class Packing:
         ...
         mumodel.numeric.errors.ParameterError: sigma must be >= 0 (got -1)
         """
-        shapes = [np.shape(v) for v in (mu, sigma, alpha, m)]
+        shapes = [
+            _shape(n, v) for n, v in (("mu", mu), ("sigma", sigma), ("alpha", alpha), ("mass", m))
+        ]
         n_guess = max((s[-1] for s in shapes if len(s) >= 1), default=None)
         k_guess = max((s[0] for s in shapes if len(s) == 2), default=None)
         n_given = grains if grains is not None else (n_guess if n_guess is not None else 1)
@@ -212,12 +290,15 @@ class Packing:
         for name, arr in (("mu", mu_a), ("sigma", sigma_a), ("top_mu", tmu)):
             if np.any(arr < 0):
                 raise ParameterError(f"{name} must be >= 0 (got {_fmt(arr[arr < 0].flat[0])})")
+            _inside(COEFFICIENT, name, arr)
         for name, arr in (("alpha", alpha_a), ("top_alpha", talpha)):
             check_angles(name, arr)
         if np.any(m_a <= 0):
             raise ParameterError(f"mass must be > 0 (got {_fmt(m_a[m_a <= 0].flat[0])})")
+        _inside(MASS, "mass", m_a)
         if np.any(p0 < 0):
             raise ParameterError(f"overweight must be >= 0 (got {_fmt(p0[p0 < 0].flat[0])})")
+        _inside(OVERWEIGHT, "overweight", p0)
         for name, arr, bound in (("mu", mu_a, mu_max), ("sigma", sigma_a, sigma_max)):
             if bound is not None:
                 bound = finite_real(f"{name}_max", bound)  # (NaN switched the bound off)

@@ -32,7 +32,7 @@ import numpy as np
 
 from mumodel.numeric.envelope import StaticProblem, linear_system
 from mumodel.numeric.envelope_lp import Programmes
-from mumodel.numeric.errors import ParameterError, shown
+from mumodel.numeric.errors import ParameterError, finite_real, shown
 from mumodel.numeric.limits import RANGES
 
 __all__ = ["flat_state", "r_star", "saturation_threshold"]
@@ -74,6 +74,9 @@ def flat_state(
     whose top friction and couple are bounded by the cones of ``P_inf``) and its lower
     contact held equal: ``P_0 = P_inf``, ``F_0 = F_{-1}``, ``C_0 = C_{-1}``.
     """
+    P_inf = finite_real("P_inf", P_inf)
+    if P_inf < 0:  # the programme would name it the overweight it is held as
+        raise ParameterError(f"P_inf must be >= 0 (got {shown(P_inf)})")
     prob = StaticProblem.build(
         grains=1, mu_max=mu_max, sigma_max=sigma_max, mass=mass, alpha_deg=alpha_deg,
         P0=P_inf, cones=cones, torque=True, rolling=rolling,

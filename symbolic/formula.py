@@ -750,6 +750,7 @@ def check_formula(
     simplify_seconds = min(simplify_seconds, timeout)  # within the bound on all the work
     points = check_int("points", points, 1, POINTS_MAX)
     seed = check_seed("seed", seed)
+    max_chars = check_int("max_chars", max_chars, 1)  # the timeout bounds the work
     screen(latex, max_chars=max_chars)
 
     target = result(against)

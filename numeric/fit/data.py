@@ -41,6 +41,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.errors import DataError, ParameterError, given, real_array, shown
+from mumodel.numeric.frozen import freeze_arrays, restore_frozen
 from mumodel.numeric.limits import DATA_MASS_MIN, DATA_MAX_BYTES, DATA_MAX_ROWS, RANGES
 from mumodel.numeric.number_rule import NumberRuleError, read_number
 
@@ -91,6 +92,8 @@ class MeasuredCurve:
     uncertainty: Array | None
     source: str = ""
 
+    __setstate__ = restore_frozen
+
     def __post_init__(self) -> None:
         n = None
         for name in (*COLUMNS, *OPTIONAL_COLUMNS):
@@ -121,6 +124,7 @@ class MeasuredCurve:
                 k = int(tiny[0])
                 raise ParameterError(_too_small(name, float(values[k]), f" at point {k}"))
             object.__setattr__(self, name, values)
+        freeze_arrays(self)  # validated: no edit in place may bypass the checks
 
     @property
     def size(self) -> int:

@@ -36,7 +36,7 @@ from scipy.optimize import least_squares
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.binary_scale import exponent
-from mumodel.numeric.errors import DataError, InadmissibleError, ParameterError
+from mumodel.numeric.errors import DataError, InadmissibleError, ParameterError, given, real_array
 from mumodel.numeric.fit.compress import reduce_points
 from mumodel.numeric.fit.data import MeasuredCurve
 from mumodel.numeric.fit.janssen import JanssenFit, fit_janssen
@@ -50,7 +50,7 @@ from mumodel.numeric.fit.model import (
     off_grid,
 )
 from mumodel.numeric.fit.statistics import LSQ_OPTIONS, Uncertainty, summarize
-from mumodel.numeric.frozen import short_repr
+from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
 from mumodel.numeric.solvers import solve
 
 __all__ = ["FitResult", "derived_quantities", "fit_curve"]
@@ -64,6 +64,11 @@ BOUND_TOL = 1e-6
 @dataclass(frozen=True)
 class FitResult:
     """A fitted mu-model with its statistics, derived quantities and the Janssen fit."""
+
+    __setstate__ = restore_frozen
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     __repr__ = short_repr
 
@@ -289,9 +294,20 @@ def _optimise(
     return best, count[0]
 
 
-def _check_starts(model: FitModel, starts: Sequence[Array]) -> list[Array]:
+def _check_starts(model: FitModel, starts: Any) -> list[Array]:
     """The start points as arrays, each inside the admissible box (:class:`ParameterError`)."""
-    points = [np.asarray(s, dtype=np.float64) for s in starts]
+    try:
+        if isinstance(starts, (str, bytes)):
+            raise TypeError
+        points = [np.asarray(s) for s in starts]
+        if not all(real_array(z) for z in points):
+            raise TypeError
+        points = [z.astype(np.float64) for z in points]
+    except (TypeError, ValueError, OverflowError):
+        raise ParameterError(
+            f"starts must be a list of start points, each {model.size} numbers (got "
+            f"{given(starts)})"
+        ) from None
     if not points:
         raise ParameterError(
             "starts must hold at least one start point (or be None for the model's own)"

@@ -69,7 +69,7 @@ def engine_forces(
     ------
     DataError
         A row is bad (the message names it: a number against the number rule, a normal
-        force in tension or beyond :data:`~mumodel.numeric.limits.FORCE_MAX`), or a contact
+        force in tension or beyond :data:`~mumodel.numeric.packing.FORCE_MAX`), or a contact
         of ``net`` has no row.
     """
     path = optional_file(Path(folder) / ENGINE_FORCES)

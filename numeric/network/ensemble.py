@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import InadmissibleError
+from mumodel.numeric.errors import InadmissibleError, ParameterError
 from mumodel.numeric.limits import PARAMETERS
 from mumodel.numeric.network.envelope import floor_boundary, unheld
 from mumodel.numeric.network.statics import NetworkSystem, idle_piston, require_resolvable
@@ -201,13 +201,18 @@ class NetworkRun:
 
 def sample_network(
     npol: NetworkPolytope,
-    spec: RunSpec,
+    spec: RunSpec | None = None,
     progress: Callable[[int], object] | None = None,
     executor: Executor | None = None,
 ) -> NetworkRun:
     """Sample the flat measure on ``npol`` until its floor load and its f-distribution
-    converge (``progress`` and ``executor`` as in
-    :func:`~mumodel.numeric.sampling.run.run_chains`)."""
+    converge (``spec``, default :class:`~mumodel.numeric.sampling.run.RunSpec`,
+    ``progress`` and ``executor`` as in :func:`~mumodel.numeric.sampling.run.run_chains`)."""
+    if not isinstance(npol, NetworkPolytope):
+        raise ParameterError(
+            f"npol must be a NetworkPolytope (network_polytope; got {type(npol).__name__})"
+        )
+    spec = RunSpec() if spec is None else spec
     if npol.chart.dimension == 0:
         raise InadmissibleError(
             "the balances and cones admit exactly one force configuration (the packing is "

@@ -359,7 +359,7 @@ class Network:
 
     def check_load(self, bound: float) -> None:
         """Refuse a load (:meth:`load`) beyond ``bound`` g: every packing's is at most
-        :data:`~mumodel.numeric.limits.FORCE_MAX`, the programmes' at most
+        :data:`~mumodel.numeric.packing.FORCE_MAX`, the programmes' at most
         :data:`~mumodel.numeric.limits.ENVELOPE_LOAD_MAX`.
 
         Raises

@@ -70,6 +70,8 @@ def read_packing(
     output when it holds ``particle_positions.txt``, else the plain format (``mu``: grain
     contacts without their own; ``density``: grains without a mass; ``gap``: contacts found
     from the geometry, in mean radii, default :data:`~.plain.GAP_DEFAULT`)."""
+    if not isinstance(folder, (str, os.PathLike)):
+        raise ParameterError(f"folder must be a path (got {type(folder).__name__})")
     root = Path(folder)
     g = GAP_DEFAULT if gap is None else gap
     if (root / "atoms.dump").is_file():

@@ -33,7 +33,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.envelope import Layout, StaticProblem, linear_system
+from mumodel.numeric.envelope import Layout, StaticProblem, linear_system, require_problem
+from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.frozen import short_repr
 from mumodel.numeric.limits import PARAMETERS, RANGES
 from mumodel.numeric.sampling.diagnostics import Summary
@@ -122,7 +123,10 @@ def force_polytope(
         The polytope is unbounded and no ``force_cap`` is given, or the cap is not > 0.
     """
     angles = RANGES["sample"]["alpha"]
-    for name, values in (("alpha", prob.alpha), ("top_alpha", np.array([prob.top_alpha]))):
+    for name, values in (
+        ("alpha", require_problem(prob).alpha),
+        ("top_alpha", np.array([prob.top_alpha])),
+    ):
         degrees = np.degrees(np.asarray(values, dtype=np.float64))
         k = angles.first_outside(degrees)
         if k is not None:
@@ -184,12 +188,18 @@ def most_draws(fp: ForcePolytope, chains: int) -> int:
 
 def sample(
     fp: ForcePolytope,
-    spec: RunSpec,
+    spec: RunSpec | None = None,
     progress: Callable[[int], object] | None = None,
     executor: Executor | None = None,
 ) -> Run:
     """Sample the flat measure on ``fp`` until every contact's ``P`` converges
-    (:func:`.run.run_chains`; ``progress`` and ``executor`` as there)."""
+    (:func:`.run.run_chains`; ``spec``, default :class:`RunSpec`, ``progress`` and
+    ``executor`` as there)."""
+    if not isinstance(fp, ForcePolytope):
+        raise ParameterError(
+            f"fp must be a ForcePolytope (force_polytope; got {type(fp).__name__})"
+        )
+    spec = RunSpec() if spec is None else spec
     n = fp.problem.grains
     out = run_chains(
         fp.chart, fp.load, spec, lambda x: np.moveaxis(x[..., :n], -1, 0), "this column",

@@ -167,7 +167,7 @@ def _chains(
 def run_chains(
     ch: Chart,
     scale: float,
-    spec: RunSpec,
+    spec: RunSpec | None,
     reported: Callable[[Array], Array],
     what: str,
     progress: Callable[[int], object] | None = None,
@@ -180,8 +180,12 @@ def run_chains(
     ``progress(k)`` is called with the steps per chain done since its last call (warm-up
     included); :meth:`RunSpec.budget` is their most.  The chains run in ``spec.workers``
     groups, on ``executor`` when one is given (a process pool, a dask client's executor):
-    the draws are the same for any.
+    the draws are the same for any.  ``spec`` None is the default :class:`RunSpec`.
     """
+    if spec is None:
+        spec = RunSpec()
+    elif not isinstance(spec, RunSpec):
+        raise ParameterError(f"spec must be a RunSpec or None (got {type(spec).__name__})")
     d = ch.dimension
     size = int(ch.origin.shape[0])
     thin, warm = spec.steps(d)

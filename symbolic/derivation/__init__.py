@@ -105,7 +105,7 @@ class Derivation:
         for s in self.steps:
             if s.key == key:
                 return s
-        raise KeyError(key)
+        raise KeyError(f"no step {key!r}; the steps: {', '.join(s.key for s in self.steps)}")
 
     def latex(self, name: str) -> str:
         """LaTeX of the result ``name`` in the paper's notation.
@@ -115,7 +115,15 @@ class Derivation:
         >>> derive().latex("zeta")
         '\\\\frac{\\\\sin {\\\\alpha} + 1}{\\\\cos {\\\\alpha}}'
         """
-        return paper_latex(self.results[name])
+        results = self.results
+        if name not in results:
+            raise KeyError(f"no result {name!r}; the results: {', '.join(results)}")
+        return paper_latex(results[name])
+
+    def __repr__(self) -> str:
+        if self._steps is None:
+            return f"Derivation(not formed: {len(self._plan)} sections)"
+        return f"Derivation({len(self._steps)} verified steps, {len(self._results or {})} results)"
 
     def _repr_latex_(self) -> str:
         if self._steps is None:

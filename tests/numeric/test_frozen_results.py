@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import re
+from typing import Any
 
 import numpy as np
 import pytest
@@ -137,3 +138,50 @@ def test_arrays_stay_read_only_through_pickle(protocol: int) -> None:
         back = pickle.loads(pickle.dumps(obj, protocol=protocol))
         assert not getattr(back, name).flags.writeable, type(obj).__name__
         assert np.array_equal(getattr(back, name), getattr(obj, name))
+
+
+def test_envelopes_ensembles_curves_and_fits_hold_read_only_arrays() -> None:
+    """Each was writeable, so a notebook's edit of one changed what later cells read."""
+    import dataclasses
+
+    from mumodel.numeric.ensemble import EnsembleSpec, run_ensemble
+    from mumodel.numeric.envelope import StaticProblem, envelope
+    from mumodel.numeric.experiments import profile_curve
+    from mumodel.numeric.fit import FitSetup, MeasuredCurve, fit_curve
+    from mumodel.numeric.network.envelope import boundary_load, network_envelope
+    from mumodel.numeric.network.packing import Boundary, Network
+    from mumodel.numeric.network.statics import network_system
+
+    floor = Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name="floor")
+    wall = Boundary((0.0, 0.0), (1.0, 0.0), 0.5, name="left")
+    net = Network.build([(1.0, 1.0, 1.0, 1.0)], [floor, wall], [(0, -1), (0, -2)])
+    curve = profile_curve(b=-0.1, c=0.5, overweight=80.8)
+    data = MeasuredCurve(curve.filled_mass, curve.apparent, None)
+    results: list[Any] = [
+        envelope(StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25)),
+        network_envelope(network_system(net, torque=True), [boundary_load(net, 0)]),
+        run_ensemble(EnsembleSpec(configs=20, grains=5, seed=1)),
+        curve,
+        data,
+        fit_curve(data, "homogeneous", FitSetup()),
+    ]
+    for result in results:
+        arrays = [
+            f.name
+            for f in dataclasses.fields(result)
+            if isinstance(getattr(result, f.name), np.ndarray) and getattr(result, f.name).size
+        ]
+        assert arrays, type(result).__name__
+        for name in arrays:
+            assert not getattr(result, name).flags.writeable, f"{type(result).__name__}.{name}"
+
+
+def test_a_derivation_names_its_steps_and_results_when_a_key_is_unknown() -> None:
+    from mumodel.symbolic import derive
+
+    d = derive()
+    assert re.fullmatch(r"Derivation\(\d+ verified steps, \d+ results\)", repr(d))
+    with pytest.raises(KeyError, match="no step 'nope'; the steps: third-law, "):
+        d.step("nope")
+    with pytest.raises(KeyError, match="no result 'nope'; the results: vartheta, "):
+        d.latex("nope")

@@ -227,22 +227,26 @@ def test_depth_decay_length_matches_the_discrete_solution() -> None:
 
 
 def test_wall_forces_near_the_largest_double_are_not_zeroed() -> None:
-    # the forces are linear in the loads: the column with 1.7e308 g on top of grains of
-    # 1e300 g is 1e300 times the same column with 1.7e8 g on grains of 1 g, wall forces
-    # included (a tolerance that overflowed zeroed them)
-    big = solve(Packing.profile(grains=3, mass=1e300, P0=1.7e308))
-    small = solve(Packing.profile(grains=3, mass=1.0, P0=1.7e8))
+    # the forces are linear in the loads: the column with 1e300 g on top of grains of
+    # 1e300 g is 1e300 times the same column with 1 g on grains of 1 g, wall forces included
+    # (a tolerance that overflowed zeroed them); near 90 degrees P = weight / cos(alpha)
+    # comes within a factor 20 of the largest double
+    kw = {"grains": 3, "mu0": 0.0, "sigma": 0.0, "alpha_deg": 89.99998}
+    big = solve(Packing.profile(mass=1e300, P0=1e300, **kw))  # type: ignore[arg-type]
+    small = solve(Packing.profile(mass=1.0, P0=1.0, **kw))  # type: ignore[arg-type]
+    assert big.P.max() > 8e306
     assert np.all(big.N > 0)
     np.testing.assert_allclose(big.N, small.N * 1e300, rtol=1e-12)
 
 
 def test_walls_that_pull_near_the_largest_double_are_inadmissible() -> None:
     # mu = 2 > tan(45 degrees): every wall would pull, at any load
-    res = solve(Packing.homogeneous(grains=3, mu=2.0, sigma=0.25, P0=1e307))
+    res = solve(Packing.homogeneous(grains=3, mu=2.0, sigma=0.25, P0=1e300, mass=1e300))
     assert not bool(np.any(res.admissible))
-    # at 1e308 the friction 2 P is beyond the floats: no result, an error naming the cause
+    # near 90 degrees P = weight / cos(alpha) is beyond the floats: no result, an error
+    # naming the cause
     with pytest.raises(ParameterError, match="the forces exceed the largest float"):
-        solve(Packing.homogeneous(grains=3, mu=2.0, sigma=0.25, P0=1e308))
+        solve(Packing.homogeneous(grains=3, mu=0.0, sigma=0.0, mass=1e300, alpha_deg=89.9999999999))
 
 
 @pytest.mark.parametrize("mass", [1e-13, 1e-6, 10.0, 1e13])
@@ -259,7 +263,8 @@ def test_admissibility_does_not_depend_on_the_unit_of_mass(mass: float) -> None:
 def test_forces_beyond_the_floats_are_an_error_not_a_result(method: str) -> None:
     from mumodel.numeric.torque import solve_torque
 
-    p = Packing.homogeneous(grains=5, mu=0.5, sigma=0.2, mass=1e308)
+    # P = weight / cos(alpha) without friction: 1e300 g over cos(89.9999999999 deg) = 1.7e-12
+    p = Packing.homogeneous(grains=5, mu=0.0, sigma=0.0, mass=1e300, alpha_deg=89.9999999999)
     with pytest.raises(ParameterError, match=r"^the forces exceed the largest float"):
         solve_torque(p) if method == "torque" else solve(p, method)
 

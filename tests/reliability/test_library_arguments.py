@@ -12,15 +12,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mumodel.numeric.envelope import StaticProblem
+from mumodel.numeric.envelope import StaticProblem, self_stress, witness
 from mumodel.numeric.errors import DataError, ParameterError
 from mumodel.numeric.fit import FitSetup, MeasuredCurve, fit_curve
 from mumodel.numeric.janssen import kj_curve
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.pour import PourSpec
 from mumodel.numeric.network.statics import network_system
+from mumodel.numeric.network.study import PackingStudy
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.rolling import r_star, saturation_threshold
+from mumodel.numeric.sampling.fne import force_polytope
+from mumodel.numeric.sampling.fne import sample as fne_sample
 from mumodel.numeric.sampling.run import RunSpec
 from mumodel.numeric.solvers import solve
 from mumodel.numeric.torque import solve_torque
@@ -90,7 +93,63 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
     ("solve a dict", lambda: solve({}), "packing must be a Packing"),  # type: ignore[arg-type]
     ("fit without setup", lambda: fit_curve(MeasuredCurve(10 * _Y, _Y, None), "homogeneous",
                                             None), "setup must be a FitSetup"),  # type: ignore[arg-type]
+    # outside a packing's ranges the solves answered wrongly and called it admissible (at
+    # sigma = 1e200, P = -0 with the weight unbalanced; at 5e-324 g, F/P = 1 for mu = 0.65)
+    ("sigma 1e200", lambda: Packing.from_arrays(mu=0.5, sigma=1e200, grains=3),
+     "sigma must lie in [0, 1e+06]"),
+    ("top_mu 2e6", lambda: Packing.from_arrays(mu=0.5, sigma=0.2, top_mu=2e6, grains=3),
+     "top_mu must lie in [0, 1e+06]"),
+    ("mass subnormal", lambda: Packing.homogeneous(grains=3, mu=0.5, sigma=0.2, mass=5e-324),
+     "mass must lie in [1e-300, 1e+300] g"),
+    ("overweight 1e301", lambda: Packing.homogeneous(grains=3, mu=0.5, sigma=0.2, P0=1e301),
+     "overweight must lie in [0, 1e+300] g"),
+    ("mu ragged", lambda: Packing.from_arrays(mu=[[0.5], [0.5, 0.6]], sigma=0.25),
+     "mu must be a number, a row of numbers or configurations x grains"),
+    ("mu masked", lambda: Packing.from_arrays(mu=np.ma.array([0.5, 0.6], mask=[False, True]),
+                                              sigma=0.25), "mu must have no masked values"),
+    ("overweight of 2 for 1", lambda: Packing.from_arrays(mu=0.5, sigma=0.25, grains=3,
+                                                          P0=[0.0, 80.8]),
+     "one per configuration (configs = 1)"),
+    ("packing of lists", lambda: Packing(*([[0.5]],) * 4, *([0.5],) * 3),  # type: ignore[arg-type]
+     "mu must be a float64 array of shape (K, N)"),
+    ("packing 1-D", lambda: Packing(*(np.zeros(3),) * 7), "mu must be a float64 array"),
+    ("alpha in degrees", lambda: kj_curve([0.65], [0.25], alpha=45),
+     "alpha is in radians and must lie in (0, pi/2) (got 45; for 45 degrees pass math.radians"),
+    ("kj mu 10**400", lambda: kj_curve([10**400], [0.25]), "mu must be a number or a one-dim"),
+    ("saturation mu0 beyond tan", lambda: _saturation(mu0=1.5),
+     "the column saturates only for sigma > 0 and mu0 < tan(alpha)"),
+    ("saturation sigma 0", lambda: _saturation(sigma=0.0), "saturates only for sigma > 0"),
+    ("saturation mu0 NaN", lambda: _saturation(mu0=math.nan), "mu0 must be a finite number"),
+    ("saturation sigma tiny", lambda: _saturation(sigma=1e-320),
+     "the saturation m / (2 sigma vartheta) exceeds the largest float"),
+    ("problem of text", lambda: StaticProblem("x"), "column must be a Packing"),  # type: ignore[arg-type]
+    ("witness of a dict", lambda: witness({}, 0), "prob must be a StaticProblem"),  # type: ignore[arg-type]
+    ("self-stress of a packing", lambda: self_stress(Packing.homogeneous(grains=3, mu=0.5,
+                                                                         sigma=0.2)),  # type: ignore[arg-type]
+     "prob must be a StaticProblem"),
+    ("polytope of text", lambda: force_polytope("x"), "prob must be a StaticProblem"),  # type: ignore[arg-type]
+    ("sample of text", lambda: fne_sample("x"), "fp must be a ForcePolytope"),  # type: ignore[arg-type]
+    ("fit starts text", lambda: fit_curve(MeasuredCurve(10 * _Y, 8 * _Y, None), "homogeneous",
+                                          FitSetup(), starts="ab"),  # type: ignore[arg-type]
+     "starts must be a list of start points"),
+    ("formula max_chars text", lambda: check_formula("m", "kJ", max_chars="10"),  # type: ignore[arg-type]
+     "max_chars must be an integer >= 1"),
+    ("formula max_chars -1", lambda: check_formula("m", "kJ", max_chars=-1),
+     "max_chars must be an integer >= 1"),
+    ("study of None", lambda: PackingStudy.from_folder(None), "folder must be a path"),  # type: ignore[arg-type]
+    ("threshold P_inf < 0", lambda: saturation_threshold(-80.8, mass=10, alpha_deg=45,
+                                                         mu_max=0.65, sigma_max=0.25,
+                                                         r_max=0.1), "P_inf must be >= 0"),
 ]  # fmt: skip
+
+
+def _saturation(**change: float) -> float:
+    from dataclasses import replace
+
+    from mumodel.numeric.experiments import saturation
+    from mumodel.numeric.paper import FIG4
+
+    return saturation(replace(FIG4, **change))  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize(("call", "needle"), [c[1:] for c in CASES], ids=[c[0] for c in CASES])
@@ -198,10 +257,13 @@ def test_a_measured_curve_keeps_its_own_copy_of_the_data() -> None:
 
 def test_real_numbers_of_other_kinds_are_still_taken() -> None:
     # the checks refuse bools and strings, not Fractions, NumPy integers or 0-d arrays
+    from decimal import Decimal
     from fractions import Fraction
 
     p = Packing.homogeneous(grains=3, mu=Fraction(1, 2), sigma=0.25)  # type: ignore[arg-type]
     assert p.mu.tolist() == [[0.5, 0.5, 0.5]]
+    d = Packing.homogeneous(grains=3, mu=Decimal("0.5"), sigma=0.25)  # type: ignore[arg-type]
+    assert d.mu.tolist() == [[0.5, 0.5, 0.5]]  # a Decimal is no numbers.Real, but a number
     assert kj_curve([Fraction(13, 20)], [0.25]).kJ_paper.shape == (1, 1)  # type: ignore[arg-type]
     assert RunSpec(seed=np.int64(3)).seed == 3  # type: ignore[arg-type]
     assert PourSpec(grains=10, width=6, seed=np.array(5)).seed == 5  # type: ignore[arg-type]
