@@ -72,6 +72,7 @@ __all__ = [
     "KJ_POINTS_MAX",
     "KJ_RATIO_MIN",
     "NETWORK_MASS_RATIO_MAX",
+    "NETWORK_MAX_BYTES",
     "PACK_GRAINS_MAX",
     "PACK_LOAD_MAX",
     "PACK_LOAD_MIN",
@@ -263,6 +264,13 @@ ENSEMBLE_CONFIGS_MAX = 10**9
 DATA_MAX_BYTES = 64 * 2**20
 """Largest data file of ``mumodel fit`` (64 MiB), counted in the bytes actually read, so
 pipes and devices are capped like files."""
+
+NETWORK_MAX_BYTES = 32 * 2**20
+"""Largest file of a packing (32 MiB, counted in bytes read, so a pipe or a device is capped
+like a file): a plain ``grains.csv`` of about a million disks (``network info`` on a lattice
+of 1.1 million took 39 s and 1.5 GB, measured), or a LAMMPS dump of a few snapshots (its
+last is read).  At 130 MiB the rows alone took 2.7 GB; a file of any size used to be read
+whole."""
 
 DATA_MAX_ROWS = 10**6
 """Most data rows of ``mumodel fit``: memory (the model's Jacobian holds a few doubles per row

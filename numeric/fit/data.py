@@ -30,10 +30,7 @@ mumodel.numeric.errors.DataError: ... row 1 (line 2): apparent_mass must be a fi
 
 from __future__ import annotations
 
-import csv
-import io
 import os
-from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -44,6 +41,8 @@ from mumodel.numeric.errors import DataError, ParameterError, given, real_array,
 from mumodel.numeric.frozen import freeze_arrays, restore_frozen
 from mumodel.numeric.limits import DATA_MASS_MIN, DATA_MAX_BYTES, DATA_MAX_ROWS, RANGES
 from mumodel.numeric.number_rule import NumberRuleError, read_number
+from mumodel.numeric.text_files import read_text
+from mumodel.numeric.text_files import records as csv_records
 
 __all__ = [
     "COLUMNS",
@@ -132,75 +131,6 @@ class MeasuredCurve:
         return int(self.filled_mass.shape[0])
 
 
-def _bytes(path: Path, where: str) -> bytes:
-    """At most :data:`MAX_BYTES` bytes of ``path``, read once (a pipe or device too)."""
-    try:
-        with path.open("rb") as stream:
-            raw = stream.read(MAX_BYTES + 1)
-    except FileNotFoundError:
-        raise DataError(f"{where} does not exist") from None
-    except IsADirectoryError:
-        raise DataError(f"{where} is a directory, not a CSV file") from None
-    except PermissionError:
-        raise DataError(f"{where} cannot be read (permission denied)") from None
-    except OSError as exc:
-        raise DataError(f"{where} cannot be read: {exc.strerror or exc}") from None
-    if len(raw) > MAX_BYTES:
-        raise DataError(f"{where} is larger than {MAX_BYTES // 2**20} MiB")
-    return raw
-
-
-def _text(path: Path, where: str) -> str:
-    raw = _bytes(path, where)
-    if b"\x00" in raw:
-        raise DataError(f"{where} is a binary file, not a CSV text file")
-    try:
-        return raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise DataError(f"{where} is not UTF-8 text (a binary file?), not a CSV file") from None
-
-
-class _Lines:
-    """The file's lines without comments and blank lines, remembering where a record began."""
-
-    def __init__(self, text: str) -> None:
-        self.text = text
-        self.first = 0
-        self.fresh = True
-
-    def __iter__(self) -> Iterator[str]:
-        for no, line in enumerate(io.StringIO(self.text, newline=""), start=1):
-            if not line.strip() or line.lstrip().startswith("#"):
-                continue
-            if self.fresh:
-                self.first, self.fresh = no, False
-            yield line
-
-
-def _records(text: str, where: str) -> Iterator[tuple[int, list[str]]]:
-    """``(line, cells)`` of every CSV record; a broken record is a one-line error."""
-    lines = _Lines(text)
-    reader = csv.reader(lines, strict=True)
-    count = 0
-    while True:
-        try:
-            cells = next(reader)
-        except StopIteration:
-            return
-        except csv.Error as exc:
-            at = f"row {count} (line {lines.first})" if count else f"line {lines.first}"
-            reason = str(exc)
-            if "field larger than field limit" in reason:
-                reason = (
-                    f"a cell is longer than {csv.field_size_limit()} characters (a number has "
-                    "at most 100)"
-                )
-            raise DataError(f"{where} {at}: not valid CSV: {reason}") from None
-        yield lines.first, cells
-        lines.fresh = True
-        count += 1
-
-
 def _number(at: str, name: str, cell: str) -> float:
     try:
         value = float(read_number(cell))
@@ -244,7 +174,9 @@ def read_curve(path: str | os.PathLike[str]) -> MeasuredCurve:
     """Read and validate a measured curve (see the module docstring for the format)."""
     p = Path(path)
     where = f"DATA {p}"
-    records = _records(_text(p, where), where)
+    if str(path) == "-" and not p.exists():  # the convention of many programs, not a file
+        raise DataError(f"{where}: to read standard input, give /dev/stdin")
+    records = csv_records(read_text(p, where, MAX_BYTES), where)
     first = next(records, None)
     if first is None:
         raise DataError(

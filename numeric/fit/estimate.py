@@ -361,8 +361,8 @@ def fit_curve(
         )
     if n < p:
         raise DataError(
-            f"DATA {data.source} has {n} points; the {kind} model has {p} parameters "
-            f"({', '.join(model.names)}): at least {p} points are needed"
+            f"DATA {data.source} has {n} point{'s' if n != 1 else ''}; the {kind} model has "
+            f"{p} parameters ({', '.join(model.names)}): at least {p} points are needed"
         )
     if not given and n == p:
         raise DataError(

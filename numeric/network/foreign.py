@@ -43,7 +43,7 @@ from pathlib import Path
 import numpy as np
 
 from mumodel.numeric.errors import DataError, shown
-from mumodel.numeric.limits import NETWORK_LENGTH_MAX
+from mumodel.numeric.limits import NETWORK_LENGTH_MAX, NETWORK_MAX_BYTES
 from mumodel.numeric.network.packing import MU_DEFAULT
 from mumodel.numeric.network.plain import (
     GAP_DEFAULT,
@@ -58,6 +58,7 @@ from mumodel.numeric.network.plain import (
     read_cell,
     read_id,
 )
+from mumodel.numeric.text_files import read_text
 
 __all__ = ["read_lammps", "read_pegs2"]
 
@@ -66,10 +67,7 @@ PLANAR = 1e-9
 
 
 def _text(path: Path) -> list[str]:
-    try:
-        return path.read_text(encoding="utf-8").splitlines()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DataError(f"{path}: cannot be read ({exc.__class__.__name__})") from None
+    return read_text(path, path.name, NETWORK_MAX_BYTES, "a text file").splitlines()
 
 
 def _last_section(

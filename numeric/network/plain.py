@@ -38,7 +38,6 @@ Examples
 
 from __future__ import annotations
 
-import csv
 import math
 import os
 from collections.abc import Sequence
@@ -51,9 +50,16 @@ from scipy.spatial import cKDTree
 
 from mumodel.numeric.errors import DataError, shown
 from mumodel.numeric.io import write_csv
-from mumodel.numeric.limits import FORCE_MAX, NETWORK_LENGTH_MAX, NETWORK_MASS_MIN, RANGES
+from mumodel.numeric.limits import (
+    FORCE_MAX,
+    NETWORK_LENGTH_MAX,
+    NETWORK_MASS_MIN,
+    NETWORK_MAX_BYTES,
+    RANGES,
+)
 from mumodel.numeric.network.packing import MU_DEFAULT, Boundary, Network
 from mumodel.numeric.number_rule import NumberRuleError, read_number
+from mumodel.numeric.text_files import not_a_regular_file, read_text, records
 
 __all__ = [
     "GAP_DEFAULT",
@@ -114,38 +120,32 @@ class Packing2D:
 def read_rows(
     path: Path, required: tuple[str, ...], optional: tuple[str, ...] = ()
 ) -> list[tuple[int, dict[str, str]]]:
-    """The rows of a CSV file as ``(line, {column: cell})``; a row of more or fewer cells
-    than the header, a repeated column, a column neither ``required`` nor ``optional`` (a
-    misspelt ``mass`` or ``load`` would silently fall back to its default) and a cell beyond
-    :mod:`csv`'s field limit are refused naming the line."""
+    """The rows of a CSV file as ``(line, {column: cell})``, read through
+    :func:`~mumodel.numeric.text_files.read_text` (at most
+    :data:`~mumodel.numeric.limits.NETWORK_MAX_BYTES`; ``#`` lines are comments); a row of
+    more or fewer cells than the header, a repeated column, a column neither ``required``
+    nor ``optional`` (a misspelt ``mass`` or ``load`` would silently fall back to its
+    default) and a cell beyond :mod:`csv`'s field limit are refused naming the line."""
+    rows = records(read_text(path, path.name, NETWORK_MAX_BYTES), path.name)
+    header = [f.strip() for f in next(rows, (0, []))[1]]
+    twice = sorted({f for f in header if header.count(f) > 1})
+    if twice:
+        raise DataError(f"{path.name}: column {twice[0]} is given twice")
+    missing = [c for c in required if c not in header]
+    if missing:
+        raise DataError(f"{path.name}: missing column(s) {', '.join(missing)}")
+    unknown = [c for c in header if c not in required + optional]
+    if unknown:
+        raise DataError(
+            f"{path.name}: unknown column {unknown[0]!r} (the columns are "
+            f"{', '.join(required + optional)})"
+        )
     out = []
-    try:
-        with path.open(encoding="utf-8-sig", newline="") as fh:  # -sig: a leading BOM is not a cell
-            reader = csv.reader(fh)
-            header = [f.strip() for f in next(reader, [])]
-            twice = sorted({f for f in header if header.count(f) > 1})
-            if twice:
-                raise DataError(f"{path.name}: column {twice[0]} is given twice")
-            missing = [c for c in required if c not in header]
-            if missing:
-                raise DataError(f"{path.name}: missing column(s) {', '.join(missing)}")
-            unknown = [c for c in header if c not in required + optional]
-            if unknown:
-                raise DataError(
-                    f"{path.name}: unknown column {unknown[0]!r} (the columns are "
-                    f"{', '.join(required + optional)})"
-                )
-            for cells in reader:
-                if not cells:
-                    continue
-                if len(cells) != len(header):
-                    raise DataError(f"{path.name} row {reader.line_num}: {len(cells)} cells "
-                                    f"for {len(header)} columns")  # fmt: skip
-                out.append(
-                    (reader.line_num, dict(zip(header, (c.strip() for c in cells), strict=True)))
-                )
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise DataError(f"{path}: cannot be read ({exc.__class__.__name__}: {exc})") from None
+    for line, cells in rows:
+        if len(cells) != len(header):
+            raise DataError(f"{path.name} row {line}: {len(cells)} cells "
+                            f"for {len(header)} columns")  # fmt: skip
+        out.append((line, dict(zip(header, (c.strip() for c in cells), strict=True))))
     return out
 
 
@@ -215,13 +215,12 @@ def optional_file(path: Path) -> Path | None:
     """``path`` when it is a file, None when nothing is there; a folder or a broken link of
     that name is refused (a contact list the user meant to give is never silently
     replaced)."""
-    if path.is_file():
-        return path
-    if path.exists() or path.is_symlink():
-        what = ("a broken link" if not path.exists() else "a folder" if path.is_dir()
-                else "a device, a pipe or a socket")  # fmt: skip
+    what = not_a_regular_file(path)
+    if what == "missing":
+        return None
+    if what is not None:
         raise DataError(f"{path.parent}: {path.name} is not a regular file ({what})")
-    return None
+    return path
 
 
 def find_contacts(
@@ -404,9 +403,11 @@ def read_csv_files(
     check_options(mu, density, gap)
     gp, bp = Path(grains_csv), Path(boundaries_csv)
     for given in (gp, bp, None if contacts_csv is None else Path(contacts_csv)):
-        if given is not None and not given.is_file():
-            what = "is not a file" if given.exists() else "is missing"
-            raise DataError(f"{given.parent}: {given.name} {what}")
+        what = None if given is None else not_a_regular_file(given)
+        if given is not None and what == "missing":
+            raise DataError(f"{given.parent}: {given.name} is missing")
+        if given is not None and what is not None:
+            raise DataError(f"{given.parent}: {given.name} is not a regular file ({what})")
     ids: dict[int, int] = {}
     grains: list[tuple[float, float, float, float]] = []
     for row, r in read_rows(gp, ("id", "x", "y", "r"), ("mass",)):

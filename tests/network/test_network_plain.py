@@ -111,10 +111,17 @@ def test_a_spreadsheets_byte_order_mark_and_ids_written_as_decimals_are_read(
         ),
         # rows are numbered by the file's lines, blank lines counted
         ("id,x,y,r\n\n0,0,1,1\n0,2,1,1\n", None, "grains.csv row 4: id must be a new integer"),
+        # and comment lines: a comment before the header is no header (it was "missing
+        # column(s) id, x, y, r")
+        (
+            "# from a DEM run\nid,x,y,r\n# grains\n0,0,1,1\n0,2,1,1\n",
+            None,
+            "grains.csv row 5: id must be a new integer",
+        ),
         pytest.param(
             "id,x,y,r\n0," + "1" * 200_000 + ",1,1\n",
             None,
-            "field larger than field limit",
+            "grains.csv row 1 (line 2): not valid CSV: a cell is longer than 131072 characters",
             id="a cell beyond the csv field limit",
         ),
         # squared distances would overflow (a traceback from the contact search), and so
@@ -185,24 +192,44 @@ def test_a_boundary_name_on_two_lines_is_refused(tmp_path: Path) -> None:
     with pytest.raises(DataError) as info:
         read_plain(_write(tmp_path / "n", "id,x,y,r\n0,-1.2,1,1\n1,1.2,1,1\n", bounds))
     assert str(info.value) == (
-        "boundaries.csv row 3: a boundary's name must be printable text on one line "
+        "boundaries.csv row 2: a boundary's name must be printable text on one line "
         "(got 'fl\\noor')"
     )
 
 
+@pytest.mark.parametrize("name", ["contacts.csv", "grains.csv", "boundaries.csv"])
 @pytest.mark.parametrize("kind", ["a broken link", "a folder", "a device, a pipe or a socket"])
-def test_a_contacts_file_that_is_not_a_file_is_refused_not_replaced_by_the_geometry(
-    tmp_path: Path, kind: str
+def test_a_packing_file_that_is_not_a_file_is_refused_naming_what_it_is(
+    tmp_path: Path, kind: str, name: str
 ) -> None:
+    """A contacts file is never replaced by the geometry; grains.csv and boundaries.csv
+    were only "not a file"."""
     d = _write(tmp_path / "c", "id,x,y,r\n0,-1.2,1,1\n1,1.2,1,1\n")
+    (d / name).unlink(missing_ok=True)
     if kind == "a folder":
-        (d / "contacts.csv").mkdir()
+        (d / name).mkdir()
     elif kind == "a broken link":
-        (d / "contacts.csv").symlink_to(d / "my_contacts.csv")  # a typo: nothing there
+        (d / name).symlink_to(d / "my_contacts.csv")  # a typo: nothing there
     else:  # it was called "a folder or a broken link"
-        (d / "contacts.csv").symlink_to("/dev/zero")
-    with pytest.raises(DataError, match=rf"contacts\.csv is not a regular file \({kind}\)$"):
+        (d / name).symlink_to("/dev/zero")
+    with pytest.raises(DataError, match=rf"{name} is not a regular file \({kind}\)$"):
         read_plain(d)
+
+
+def test_a_packing_file_beyond_the_readers_cap_is_refused_before_it_is_parsed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A file of any size was read whole: 130 MiB of grains took 2.7 GB before the first
+    check."""
+    from mumodel.numeric.network import plain
+
+    d = _write(tmp_path / "big", "id,x,y,r\n0,-1.2,1,1\n1,1.2,1,1\n")
+    largest = max(len(f.read_bytes()) for f in d.iterdir())  # boundaries.csv
+    monkeypatch.setattr(plain, "NETWORK_MAX_BYTES", largest - 1)
+    with pytest.raises(DataError, match=r"^boundaries\.csv is larger than 0 MiB"):
+        read_plain(d)
+    monkeypatch.setattr(plain, "NETWORK_MAX_BYTES", largest)
+    assert read_plain(d).network.grains == 2
 
 
 def test_engine_forces_of_contacts_the_packing_does_not_have_are_refused(

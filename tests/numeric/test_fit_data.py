@@ -188,3 +188,23 @@ def test_a_header_of_many_unknown_columns_is_quoted_short(tmp_path: Path) -> Non
         read_curve(path)
     assert len(str(exc.value)) < 500  # was the whole header, 600 kB
     assert "(100000 columns)" in str(exc.value)
+
+
+def test_a_dash_for_standard_input_says_to_give_dev_stdin(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """It said "DATA - does not exist"; a file named - is still read."""
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(DataError, match=r"^DATA -: to read standard input, give /dev/stdin$"):
+        read_curve("-")
+    Path("-").write_text("filled_mass,apparent_mass\n10,9\n20,17\n", "utf-8")
+    assert read_curve("-").size == 2
+
+
+def test_too_few_points_are_counted_in_words_that_agree(tmp_path: Path) -> None:
+    from mumodel.numeric.fit import FitSetup, fit_curve
+
+    path = tmp_path / "one.csv"
+    path.write_text("filled_mass,apparent_mass\n10,9\n", "utf-8")
+    with pytest.raises(DataError, match=r"has 1 point; the homogeneous model has 2 parameters"):
+        fit_curve(read_curve(path), "homogeneous", FitSetup())
