@@ -56,9 +56,11 @@ _received: list[int] = []
 class Interrupted(BaseException):
     """The run was stopped by ``signum``; :attr:`status` is the exit status ``128 + signum``."""
 
-    def __init__(self, signum: int) -> None:
+    def __init__(self, signum: int, written: str = "") -> None:
         super().__init__(signum)
         self.signum = int(signum)
+        self.written = written
+        """What was written in full while the stop waited (:func:`deferred`), or ``""``."""
 
     @property
     def status(self) -> int:
@@ -109,20 +111,22 @@ def settle() -> None:
 
 
 @contextlib.contextmanager
-def deferred() -> Iterator[None]:
+def deferred(written: str = "") -> Iterator[None]:
     """Hold stopping signals back while the block runs (moving finished output into place).
 
     A few renames must happen all or none; a signal that arrives meanwhile is recorded and
     raised as :class:`Interrupted` when the block ends, so the output is either still staged
-    or completely in place, never half moved.
+    or completely in place, never half moved.  ``written`` names that output: a stop that
+    waited for the block says it was written in full (:attr:`Interrupted.written`).
     """
+    before = bool(_received)
     _deferring.append(1)
     try:
         yield
     finally:
         _deferring.pop()
-    if not _deferring:
-        raise_if_interrupted()
+    if not _deferring and _received:
+        raise Interrupted(_received[0], "" if before else written)
 
 
 @contextlib.contextmanager

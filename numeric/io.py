@@ -152,7 +152,11 @@ def _staged(
                 _refuse_link(final / name, option)
                 if not tmp.is_file():
                     raise InternalError(f"internal error: {name} was staged but never written")
-            with deferred(), _reported(f"{option} {final}"):
+            names = list(staged.staged)
+            whole = f"{final / names[0]}" if len(names) == 1 else f"{final}/ ({len(names)} files)"
+            # a file staged for a larger output is not the output (a stop discards its stage)
+            staging = any(part.startswith(scratch.PREFIX) for part in final.parts)
+            with deferred("" if staging else whole), _reported(f"{option} {final}"):
                 for name, tmp in staged.staged.items():  # all move in, or (before the first) none
                     os.replace(tmp, final / name)
                 ok = True
@@ -379,7 +383,7 @@ def staged_tree(target: str | os.PathLike[str]) -> Iterator[Path]:
             raise_if_interrupted()
             files = sorted(str(p.relative_to(stage)) for p in stage.rglob("*") if p.is_file())
             (stage / MARKER).write_text(_LISTED + "".join(f + "\n" for f in files), "utf-8")
-            with deferred():
+            with deferred(f"{target}/"):
                 _swap(stage, target)
     except BaseException:
         # give the claim back while it holds nothing but its marker (not another run's output)

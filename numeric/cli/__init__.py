@@ -245,7 +245,8 @@ def _failure(exc: BaseException) -> _Outcome | None:
 
 
 def _stopped(exc: Interrupted) -> _Outcome:
-    return _Outcome(exc.status, f"mumodel: interrupted by {exc.name}")
+    after = f" after {exc.written} was written in full" if exc.written else ""
+    return _Outcome(exc.status, f"mumodel: interrupted by {exc.name}{after}")
 
 
 if __name__ == "__main__":

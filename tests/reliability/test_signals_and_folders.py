@@ -721,3 +721,67 @@ def test_a_failed_write_through_dot_dot_keeps_the_existing_folder(
         half_written()
     assert (tmp_path / "existing").is_dir()
     assert list((tmp_path / "existing").iterdir()) == []
+
+
+def _stop_at_the_first_rename(monkeypatch: pytest.MonkeyPatch, into: Path) -> None:
+    """SIGTERM to this process at the first rename of a file into the folder ``into`` (one
+    into a staging folder is not the output's)."""
+    real = os.replace
+    sent: list[int] = []
+
+    def replace_and_stop(src: Any, dst: Any) -> None:
+        if not sent and Path(dst).parent == into:
+            sent.append(1)
+            os.kill(os.getpid(), signal.SIGTERM)
+        real(src, dst)
+
+    monkeypatch.setattr(os, "replace", replace_and_stop)
+
+
+def test_a_stop_that_waited_for_the_final_renames_says_the_output_is_complete(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Its status is still 128 + n, but "interrupted by SIGTERM" alone left a user to guess
+    whether the output was the new one or none."""
+    target = tmp_path / "a.txt"
+    _stop_at_the_first_rename(monkeypatch, tmp_path)
+    with pytest.raises(Interrupted) as info, stop_on_signals():
+        write_text(target, "new")
+    assert (info.value.status, info.value.written) == (143, str(target))
+    assert target.read_text() == "new"
+
+
+def test_the_command_line_names_the_output_a_waiting_stop_let_finish(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "figs"
+    _stop_at_the_first_rename(monkeypatch, out)
+    status = main(["figures", "--out", str(out), "--only", "kj", "--format", "png", "--quiet"])
+    written = sorted(p.name for p in out.iterdir() if not p.name.startswith("."))
+    assert status == 143
+    assert capsys.readouterr().err == (
+        f"mumodel: interrupted by SIGTERM after {out}/ ({len(written)} files) was written in full\n"
+    )
+    assert "figkj.png" in written
+
+
+def test_a_stop_while_a_file_is_staged_for_a_larger_output_claims_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A figure's file renamed into the staging folder is not the output: the stop discards
+    the stage, so the message must not say the file was written."""
+    out = tmp_path / "figs"
+    real = os.replace
+    sent: list[int] = []
+
+    def replace_and_stop(src: Any, dst: Any) -> None:
+        if not sent and scratch.PREFIX in str(Path(dst).parent):
+            sent.append(1)
+            os.kill(os.getpid(), signal.SIGTERM)
+        real(src, dst)
+
+    monkeypatch.setattr(os, "replace", replace_and_stop)
+    status = main(["figures", "--out", str(out), "--only", "kj", "--format", "png", "--quiet"])
+    assert (status, capsys.readouterr().err) == (143, "mumodel: interrupted by SIGTERM\n")
+    assert sent
+    assert not out.exists()
