@@ -139,6 +139,12 @@ def finite_real(name: str, value: object) -> float:
         raise ParameterError(
             f"{name} must be a finite number (got {given(value)}, beyond the floats)"
         ) from None
+    except ValueError:  # a signalling Decimal NaN
+        raise ParameterError(f"{name} must be a finite number (got {given(value)})") from None
+    if isinstance(value, decimal.Decimal) and value.is_finite() and not math.isfinite(x):
+        raise ParameterError(  # a finite Decimal beyond the floats converts to infinity
+            f"{name} must be a finite number (got {given(value)}, beyond the floats)"
+        )
     if not math.isfinite(x):
         raise ParameterError(f"{name} must be a finite number (got {shown(x)})")
     return x

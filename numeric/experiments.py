@@ -155,7 +155,7 @@ def saturation(params: Fig4Parameters = FIG4) -> float:
     if not math.isfinite(value):  # sigma vartheta below the floats' resolution of the mass
         raise ParameterError(
             f"the saturation m / (2 sigma vartheta) exceeds the largest float (sigma = "
-            f"{sigma:g}, mu0 = {mu0:g}, alpha = {params.alpha_deg:g} degrees)"
+            f"{sigma:g}, mu0 = {mu0:g}, alpha = {named['alpha_deg']:g} degrees)"
         )
     return value
 

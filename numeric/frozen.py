@@ -68,7 +68,7 @@ def read_only(value: T) -> T:
 def restore_frozen(obj: Any, state: dict[str, Any]) -> None:
     """``__setstate__`` of a class whose arrays :func:`freeze_arrays` froze: unpickling does
     not call ``__post_init__``, and pickle protocols before 5 give the arrays back writeable."""
-    obj.__dict__.update(state)
+    obj.__dict__.update({k: read_only(v) for k, v in state.items()})  # derived ones too
     freeze_arrays(obj)
 
 

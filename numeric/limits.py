@@ -71,6 +71,7 @@ __all__ = [
     "FORCE_MAX",
     "KJ_POINTS_MAX",
     "KJ_RATIO_MIN",
+    "NETWORK_DUMP_MAX_BYTES",
     "NETWORK_MASS_RATIO_MAX",
     "NETWORK_MAX_BYTES",
     "PACK_GRAINS_MAX",
@@ -266,11 +267,15 @@ DATA_MAX_BYTES = 64 * 2**20
 pipes and devices are capped like files."""
 
 NETWORK_MAX_BYTES = 32 * 2**20
-"""Largest file of a packing (32 MiB, counted in bytes read, so a pipe or a device is capped
-like a file): a plain ``grains.csv`` of about a million disks (``network info`` on a lattice
-of 1.1 million took 39 s and 1.5 GB, measured), or a LAMMPS dump of a few snapshots (its
-last is read).  At 130 MiB the rows alone took 2.7 GB; a file of any size used to be read
-whole."""
+"""Largest file of a packing in the plain format (32 MiB, counted in bytes read, so a pipe
+or a device is capped like a file): a ``grains.csv`` of about a million disks (``network
+info`` on a lattice of 1.1 million took 39 s and 1.5 GB, measured).  At 130 MiB the rows
+alone took 2.7 GB; a file of any size used to be read whole."""
+
+NETWORK_DUMP_MAX_BYTES = 256 * 2**20
+"""Largest LAMMPS dump or PeGS2 file (256 MiB, counted in bytes read): such files hold many
+snapshots or frames of which one is read, so their cap is larger than a plain file's; the
+text and its lines are held at once, about 1 GB at the cap."""
 
 DATA_MAX_ROWS = 10**6
 """Most data rows of ``mumodel fit``: memory (the model's Jacobian holds a few doubles per row

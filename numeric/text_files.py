@@ -1,7 +1,7 @@
 """Users' text files, read one way: capped in bytes, UTF-8, and CSV records with comments.
 
-Every reader of a file a user gives (``fit``'s data, the plain format's CSV files, LAMMPS
-dumps, PeGS2 output) reads it with :func:`read_text`: at most ``max_bytes`` bytes *actually
+Every reader of a user's data or packing (``fit``'s data, the plain format's CSV files,
+LAMMPS dumps, PeGS2 output) reads it with :func:`read_text`: at most ``max_bytes`` bytes *actually
 read*, so a pipe or a device is capped like a file (a file of a million rows beyond every
 command's cap used to take minutes to run out of memory); no NUL byte; UTF-8, a leading
 byte-order mark dropped.  A CSV file's records come from :func:`records`: blank lines and
@@ -28,24 +28,29 @@ from pathlib import Path
 
 from mumodel.numeric.errors import DataError
 
-__all__ = ["not_a_regular_file", "read_text", "records"]
+__all__ = ["present", "read_text", "records", "require_file"]
 
 
-def not_a_regular_file(path: Path) -> str | None:
-    """What ``path`` is when it is not a regular file (``a broken link``, ``a folder``, ``a
-    device, a pipe or a socket``, ``missing``), or None when it is one."""
+def present(path: Path) -> bool:
+    """Whether something is at ``path`` (a broken link counts: it is not nothing)."""
+    return path.exists() or path.is_symlink()
+
+
+def require_file(path: Path) -> Path:
+    """``path`` when it is a regular file (or a link to one); else a one-line
+    :class:`DataError` naming its folder, its name and what it is: missing, a broken link,
+    a folder, or a device, a pipe or a socket (this reader reads a file whole, a pipe could
+    not be told from a file cut short)."""
     if path.is_file():
-        return None
-    if path.is_symlink() and not path.exists():
-        return "a broken link"
-    if not path.exists():
-        return "missing"
-    if path.is_dir():
-        return "a folder"
-    return "a device, a pipe or a socket"
+        return path
+    if not present(path):
+        raise DataError(f"{path.parent}: {path.name} is missing")
+    what = ("a broken link" if not path.exists() else "a folder" if path.is_dir()
+            else "a device, a pipe or a socket")  # fmt: skip
+    raise DataError(f"{path.parent}: {path.name} is not a regular file ({what})")
 
 
-def _read(path: Path, where: str, max_bytes: int, kind: str) -> bytes:
+def _read(path: Path, where: str, max_bytes: int, kind: str, hint: str) -> bytes:
     try:
         with path.open("rb") as stream:
             raw = stream.read(max_bytes + 1)
@@ -58,13 +63,18 @@ def _read(path: Path, where: str, max_bytes: int, kind: str) -> bytes:
     except OSError as exc:
         raise DataError(f"{where} cannot be read: {exc.strerror or exc}") from None
     if len(raw) > max_bytes:
-        raise DataError(f"{where} is larger than {max_bytes // 2**20} MiB (the cap of its reader)")
+        raise DataError(
+            f"{where} is larger than {max_bytes // 2**20} MiB (the cap of its reader){hint}"
+        )
     return raw
 
 
-def read_text(path: Path, where: str, max_bytes: int, kind: str = "a CSV file") -> str:
-    """The text of ``path``, read once; ``where`` names it in the messages and ``kind`` says
-    what it should be (``a CSV file``).
+def read_text(
+    path: Path, where: str, max_bytes: int, kind: str = "a CSV file", hint: str = ""
+) -> str:
+    """The text of ``path``, read once; ``where`` names it in the messages, ``kind`` says
+    what it should be (``a CSV file``) and ``hint`` (``: keep ...``) ends the message of a
+    file beyond the cap.
 
     Raises
     ------
@@ -72,7 +82,7 @@ def read_text(path: Path, where: str, max_bytes: int, kind: str = "a CSV file") 
         The file is missing, a folder, unreadable, larger than ``max_bytes``, binary or not
         UTF-8.
     """
-    raw = _read(path, where, max_bytes, kind)
+    raw = _read(path, where, max_bytes, kind, hint)
     if b"\x00" in raw:
         raise DataError(f"{where} is a binary file, not {kind}")
     try:
@@ -98,9 +108,11 @@ class _Lines:
             yield line
 
 
-def records(text: str, where: str) -> Iterator[tuple[int, list[str]]]:
+def records(text: str, where: str, by_line: bool = False) -> Iterator[tuple[int, list[str]]]:
     """``(line, cells)`` of every CSV record of ``text``, the header included; a broken
-    record is a one-line :class:`DataError` naming ``where``."""
+    record is a one-line :class:`DataError` naming ``where`` and the record: ``row k (line
+    L)`` (data rows counted from 1), or ``row L`` with ``by_line`` (the plain format numbers
+    its rows by their lines)."""
     lines = _Lines(text)
     reader = csv.reader(lines, strict=True)
     count = 0
@@ -110,7 +122,10 @@ def records(text: str, where: str) -> Iterator[tuple[int, list[str]]]:
         except StopIteration:
             return
         except csv.Error as exc:
-            at = f"row {count} (line {lines.first})" if count else f"line {lines.first}"
+            if by_line:
+                at = f"row {lines.first}"
+            else:
+                at = f"row {count} (line {lines.first})" if count else f"line {lines.first}"
             reason = str(exc)
             if "field larger than field limit" in reason:
                 reason = (

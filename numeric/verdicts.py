@@ -398,21 +398,24 @@ def no_overweight_same(f: Fig4Statement) -> Comparison:
     w0, w1 = solve_statement(f, P0=ow).P[0], solve_statement(f, b=f.b, P0=ow).P[0]
     d_abs, d_rel = float(np.abs(a1 - a0).max()), float((np.abs(a1 - a0) / a0).max())
     j_rel = int(np.argmax(np.abs(a1 - a0) / a0))
+    j_abs = int(np.argmax(np.abs(a1 - a0)))
     o_abs, o_rel = float(np.abs(w1 - w0).max()), float((np.abs(w1 - w0) / w0).max())
     status = "agrees" if d_rel < 0.01 else ("differs" if d_abs >= o_abs / 2 else "ambiguous")
     return Comparison(
         "claim:no-overweight-same",
         "Sec. 3.1 ('When there is no overweight ... almost the same')",
         "without overweight the curves for constant and changing $\\mu$ are almost the same",
-        f"without overweight: largest difference {fixed(d_abs)} g "
-        f"({fixed(100 * d_rel, 1)} %); with "
-        f"{f.overweight} g: {fixed(o_abs)} g ({fixed(100 * o_rel, 1)} %)",
+        f"without overweight: differences up to {fixed(d_abs)} g and up to "
+        f"{fixed(100 * d_rel, 1)} %; with "
+        f"{f.overweight} g: up to {fixed(o_abs)} g and up to {fixed(100 * o_rel, 1)} %",
         status,
         f"Profile $\\mu_{{i,i+1}}={f.profile_latex}$ against $\\mu={sig(f.mu0)}$, {f.grains} "
-        f"grains. In grams the difference without overweight is {sig(o_abs / d_abs, 2)} times "
-        f"smaller than with it, which supports the statement; relative to the load it is "
-        f"{fixed(100 * d_rel, 1)} % at contact {j_rel} against {fixed(100 * o_rel, 1)} % with "
-        "overweight -- comparable. 'Almost the same' holds in absolute, not in relative terms "
+        f"grains. In grams the largest difference without overweight (at contact {j_abs}) is "
+        f"{sig(o_abs / d_abs, 2)} times "
+        f"smaller than with it, which supports the statement; relative to the constant-$\\mu$ "
+        f"normal force the largest is {fixed(100 * d_rel, 1)} % (at contact {j_rel}) against "
+        f"{fixed(100 * o_rel, 1)} % with overweight -- comparable. 'Almost the same' holds "
+        "in absolute, not in relative terms "
         "(rule: agrees below 1 % without overweight, differs if the difference without "
         "overweight is at least half of that with it, ambiguous in between).",
     )

@@ -27,7 +27,7 @@ from mumodel.numeric import _kernels as kern
 from mumodel.numeric.ensemble.bounds import gain_ratio_bound, histogram_bounds
 from mumodel.numeric.errors import ParameterError, check_int, finite_real, given, limit_text, shown
 from mumodel.numeric.limits import RANGES, check_seed
-from mumodel.numeric.packing import check_angles
+from mumodel.numeric.packing import COEFFICIENT, check_angles
 from mumodel.numeric.paper import FIG2
 
 __all__ = [
@@ -164,6 +164,9 @@ class EnsembleSpec:
             )
         mu = check_range(nm["mu_range"], self.mu_range)
         sg = check_range(nm["sigma_range"], self.sigma_range)
+        for name, (_lo, hi) in (("mu_range", mu), ("sigma_range", sg)):  # a packing's range
+            if hi > COEFFICIENT.hi:
+                raise ParameterError(f"{nm[name]} HI must lie in {COEFFICIENT} (got {shown(hi)})")
         tan_a = math.tan(a)
         if mu[1] >= tan_a:
             raise ParameterError(

@@ -50,7 +50,7 @@ from mumodel.numeric.fit.model import (
     off_grid,
 )
 from mumodel.numeric.fit.statistics import LSQ_OPTIONS, Uncertainty, summarize
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
+from mumodel.numeric.frozen import freeze_arrays, read_only, restore_frozen, short_repr
 from mumodel.numeric.solvers import solve
 
 __all__ = ["FitResult", "derived_quantities", "fit_curve"]
@@ -91,7 +91,7 @@ class FitResult:
     @cached_property
     def residuals(self) -> Array:
         """Data minus model (g), computed once (the report reads it per row)."""
-        return np.asarray(self.data.apparent_mass - self.fitted, dtype=np.float64)
+        return read_only(np.asarray(self.data.apparent_mass - self.fitted, dtype=np.float64))
 
 
 def _complex_grad(f: Callable[[complex, complex], Any], mu: float, sigma: float) -> Array:

@@ -25,6 +25,7 @@ from scipy.optimize import least_squares
 
 from mumodel.numeric.binary_scale import exponent
 from mumodel.numeric.fit.statistics import LSQ_OPTIONS, Uncertainty, summarize
+from mumodel.numeric.frozen import freeze_arrays, restore_frozen
 
 __all__ = ["JanssenFit", "fit_janssen", "janssen_curve"]
 
@@ -45,6 +46,11 @@ def janssen_curve(z: Array, p_inf: float, lam: float) -> tuple[Array, Array]:
 @dataclass(frozen=True)
 class JanssenFit:
     """Result of :func:`fit_janssen`."""
+
+    __setstate__ = restore_frozen
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)  # a fit read in a notebook is not edited in place
 
     p_inf: float
     decay_length: float

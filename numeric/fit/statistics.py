@@ -30,6 +30,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.special import chdtrc  # the chi-square survival function
 
+from mumodel.numeric.frozen import freeze_arrays, restore_frozen
+
 __all__ = [
     "CHI2_PROBABILITY_MIN",
     "CONDITION_LIMIT",
@@ -99,6 +101,11 @@ class Uncertainty:
     notes : list of str
         Strong correlations (not a warning: correlated parameters may still be determined).
     """
+
+    __setstate__ = restore_frozen
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)  # a fit read in a notebook is not edited in place
 
     names: tuple[str, ...]
     values: Array
@@ -193,7 +200,7 @@ def summarize(
     ]
     return Uncertainty(
         tuple(names),
-        np.asarray(values, dtype=np.float64),
+        np.array(values, dtype=np.float64),  # a copy: the fit's values are read-only
         cov,
         stderr,
         corr,

@@ -101,16 +101,24 @@ def _bounds_of(sys_: NetworkSystem, cost: Array) -> tuple[float, float]:
     return float(low.sum()), float(high.sum())
 
 
+def _index(name: str, value: object, size: int, what: str) -> int:
+    """``value`` as an index in ``[0, size)`` (not counted from the end), else a
+    :class:`ParameterError` naming ``name``."""
+    if size == 0:
+        raise ParameterError(f"{name}: the network has no {what}")
+    return check_int(name, value, 0, size - 1)
+
+
 def contact_normal(net: Network, k: int) -> Quantity:
     """The normal force of contact ``k`` (an index in ``[0, net.contacts)``)."""
-    k = check_int("k", k, 0, net.contacts - 1)
+    k = _index("k", k, net.contacts, "contacts")
     return _normals(net, k, f"N {net.contact_name(k)}")
 
 
 def boundary_load(net: Network, b: int) -> Quantity:
     """The load on boundary ``b``: the sum of its contacts' normal forces (for a floor, the
     apparent mass); ``b`` an index in ``[0, len(net.boundaries))``."""
-    b = check_int("b", b, 0, len(net.boundaries) - 1)
+    b = _index("b", b, len(net.boundaries), "boundaries")
     return _normals(net, net.boundary_contacts(b), f"load on {net.boundary_name(b)}")
 
 
@@ -119,7 +127,7 @@ def grain_total(net: Network, g: int) -> Quantity:
     forces.  It is linear in the forces, unlike the magnitudes of the contact forces, and
     ``radius / area`` times it is the trace of the grain's mean (Love-Weber) stress, because a
     disk's tangential forces are perpendicular to its branch vectors."""
-    g = check_int("g", g, 0, net.grains - 1)
+    g = _index("g", g, net.grains, "grains")
     return _normals(net, net.grain_contacts(g), f"total N on grain {int(net.ids[g])}")
 
 
@@ -246,6 +254,8 @@ def _first_unheld(net: Network, torque: bool, rolling: Array | None) -> int | No
     contacts free in their cones, the other bodies ignored), or None."""
     for g in np.argsort(-net.xy[:, 1], kind="stable"):
         ks = np.flatnonzero((net.pair[:, 0] == g) | (net.pair[:, 1] == g))
+        if ks.size == 0:  # nothing holds its weight
+            return int(g)
         pair = net.pair[ks].copy()
         other = np.where(pair[:, 0] == g, pair[:, 1], pair[:, 0])
         # each contact seen from g, the other body as a fixed boundary along the same normal
@@ -258,7 +268,7 @@ def _first_unheld(net: Network, torque: bool, rolling: Array | None) -> int | No
             bounds.append(Boundary((0.0, 0.0), tuple(-n), float(net.mu[ks[k]]), load))
         one = Network(net.xy[[g]], net.radius[[g]], net.mass[[g]], tuple(bounds),
                       np.c_[np.zeros(ks.size, dtype=np.intp), -1 - np.arange(ks.size)],
-                      net.mu[ks], sense)  # fmt: skip
+                      net.mu[ks], sense, net.ids[[g]])  # fmt: skip
         s = network_system(one, torque, None if rolling is None else rolling[ks])
         res = linprog(np.zeros(s.size), A_ub=s.a_ub, b_ub=s.b_ub, A_eq=s.a_eq, b_eq=s.b_eq,
                       bounds=list(zip(s.lower, s.upper, strict=True)), method="highs")  # fmt: skip

@@ -43,7 +43,7 @@ from pathlib import Path
 import numpy as np
 
 from mumodel.numeric.errors import DataError, shown
-from mumodel.numeric.limits import NETWORK_LENGTH_MAX, NETWORK_MAX_BYTES
+from mumodel.numeric.limits import NETWORK_DUMP_MAX_BYTES, NETWORK_LENGTH_MAX
 from mumodel.numeric.network.packing import MU_DEFAULT
 from mumodel.numeric.network.plain import (
     GAP_DEFAULT,
@@ -58,7 +58,7 @@ from mumodel.numeric.network.plain import (
     read_cell,
     read_id,
 )
-from mumodel.numeric.text_files import read_text
+from mumodel.numeric.text_files import read_text, require_file
 
 __all__ = ["read_lammps", "read_pegs2"]
 
@@ -67,7 +67,8 @@ PLANAR = 1e-9
 
 
 def _text(path: Path) -> list[str]:
-    return read_text(path, path.name, NETWORK_MAX_BYTES, "a text file").splitlines()
+    hint = "; keep the snapshot or the frame that is read (e.g. the dump's last, with tail)"
+    return read_text(path, path.name, NETWORK_DUMP_MAX_BYTES, "a text file", hint).splitlines()
 
 
 def _last_section(
@@ -116,8 +117,7 @@ def read_lammps(
     check_options(mu, density, gap)
     root = Path(folder)
     ap, pp = root / "atoms.dump", root / "pairs.dump"
-    if not ap.is_file():
-        raise DataError(f"{root}: atoms.dump is missing")
+    require_file(ap)
     bids, bounds = read_boundaries(root / "boundaries.csv")
     cols, rows, step = _last_section(ap, "ATOMS")
     need = [c for c in ("id", "x", "y", "radius") if c not in cols]
@@ -193,8 +193,7 @@ def read_pegs2(
     root = Path(folder)
     pos, adj = root / "particle_positions.txt", root / "Adjacency_list.txt"
     for p in (pos, adj):
-        if not p.is_file():
-            raise DataError(f"{root}: {p.name} is missing")
+        require_file(p)
     bids, bounds = read_boundaries(root / "boundaries.csv")
     rows = [(k + 1, ln.replace(",", " ").split()) for k, ln in enumerate(_text(pos)) if ln.strip()]
     if not rows:

@@ -36,7 +36,7 @@ from mumodel.numeric.errors import (
     real_array,
     shown,
 )
-from mumodel.numeric.frozen import freeze_arrays
+from mumodel.numeric.frozen import freeze_arrays, restore_frozen
 from mumodel.numeric.limits import FORCE_MAX, NETWORK_LENGTH_MAX, NETWORK_MASS_MIN, RANGES
 from mumodel.numeric.paper import ENVELOPE
 
@@ -139,6 +139,17 @@ def _array(name: str, value: object) -> np.ndarray:
         raise DataError(f"{name} must be an array of numbers (got {given(value)})") from None
 
 
+def _integers(name: str, value: object) -> IntArray:
+    """``value`` as a copy of integers (``intp``), or a :class:`DataError` naming ``name``
+    (a float was truncated: contact 0.5 became 0)."""
+    raw = _array(name, value)
+    if raw.size == 0:
+        return np.zeros(raw.shape, dtype=np.intp)
+    if raw.dtype.kind not in "iu" or np.abs(raw).max() > _INDEX_MAX:
+        raise DataError(f"{name} must hold integers (got {given(value)})")
+    return np.array(raw, dtype=np.intp)
+
+
 @dataclass(frozen=True)
 class Network:
     """Grains, boundaries and the contacts between them (see the module docstring).
@@ -173,6 +184,8 @@ class Network:
     ids: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
     boundary_ids: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
 
+    __setstate__ = restore_frozen  # a network sent to a worker keeps its arrays read-only
+
     def __repr__(self) -> str:  # the arrays are as long as the packing
         names = [self.boundary_name(b) for b in range(min(len(self.boundaries), 5))]
         more = f", ... ({len(self.boundaries)})" if len(self.boundaries) > 5 else ""
@@ -184,10 +197,13 @@ class Network:
     def __post_init__(self) -> None:
         put = object.__setattr__  # frozen: the defaults and the checked ids are stored
         self._check_shapes()
-        put(self, "ids", np.asarray(self.ids, dtype=np.intp))
-        if self.ids.shape[0] != self.grains:
-            put(self, "ids", np.arange(self.grains, dtype=np.intp))
-        bids = np.asarray(self.boundary_ids, dtype=np.intp).reshape(-1)
+        ids = _integers("ids", self.ids)
+        if ids.size == 0:  # the default: the grains' indices
+            ids = np.arange(self.grains, dtype=np.intp)
+        if ids.shape != (self.grains,) or np.unique(ids).size < ids.size:
+            raise DataError(f"ids must be {self.grains} distinct integers, one per grain")
+        put(self, "ids", ids)
+        bids = _integers("boundary_ids", self.boundary_ids).reshape(-1)
         if bids.size == 0:
             bids = -1 - np.arange(len(self.boundaries), dtype=np.intp)
         if (
@@ -255,10 +271,7 @@ class Network:
             k = int(np.flatnonzero(~(self.radius > 0))[0])
             raise DataError(f"the radius of grain index {k} must be > 0 (got {self.radius[k]!r})")
         for name in ("pair", "sense"):
-            raw = _array(name, getattr(self, name))
-            if raw.dtype.kind not in "iu" or (raw.size and np.abs(raw).max() > _INDEX_MAX):
-                raise DataError(f"{name} must hold integers (got {given(getattr(self, name))})")
-            put(self, name, np.array(raw, dtype=np.intp))
+            put(self, name, _integers(name, getattr(self, name)))
         c = self.pair.shape[0] if self.pair.ndim == 2 else -1
         if self.pair.shape != (c, 2) or self.mu.shape != (c,) or self.sense.shape != (c,):
             raise DataError(
@@ -309,9 +322,9 @@ class Network:
         inside = (pair[:, 1] < 0) & (pair[:, 1] >= -len(bounds))  # others: refused in __init__
         for k in np.flatnonzero(inside):
             per[k] = bounds[-1 - int(pair[k, 1])].mu
-        sn = np.zeros(pair.shape[0], dtype=np.intp) if sense is None else sense
+        sn = np.zeros(pair.shape[0], dtype=np.intp) if sense is None else _integers("sense", sense)
         g = g.astype(np.float64)
-        return cls(g[:, :2], g[:, 2], g[:, 3], bounds, pair, per, sn)  # type: ignore[arg-type]
+        return cls(g[:, :2], g[:, 2], g[:, 3], bounds, pair, per, sn)
 
     @property
     def grains(self) -> int:

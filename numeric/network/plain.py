@@ -59,7 +59,7 @@ from mumodel.numeric.limits import (
 )
 from mumodel.numeric.network.packing import MU_DEFAULT, Boundary, Network
 from mumodel.numeric.number_rule import NumberRuleError, read_number
-from mumodel.numeric.text_files import not_a_regular_file, read_text, records
+from mumodel.numeric.text_files import present, read_text, records, require_file
 
 __all__ = [
     "GAP_DEFAULT",
@@ -126,12 +126,22 @@ def read_rows(
     more or fewer cells than the header, a repeated column, a column neither ``required``
     nor ``optional`` (a misspelt ``mass`` or ``load`` would silently fall back to its
     default) and a cell beyond :mod:`csv`'s field limit are refused naming the line."""
-    rows = records(read_text(path, path.name, NETWORK_MAX_BYTES), path.name)
+    text = read_text(path, path.name, NETWORK_MAX_BYTES)
+    rows = records(text, path.name, by_line=True)
     header = [f.strip() for f in next(rows, (0, []))[1]]
+    missing = [c for c in required if c not in header]
+    if missing and any(
+        set(required) <= {c.strip() for c in line.lstrip().lstrip("#").split(",")}
+        for line in text.splitlines()
+        if line.lstrip().startswith("#")
+    ):
+        raise DataError(
+            f"{path.name}: missing column(s) {', '.join(missing)} (the header is commented "
+            "out: a line that starts with # is a comment)"
+        )
     twice = sorted({f for f in header if header.count(f) > 1})
     if twice:
         raise DataError(f"{path.name}: column {twice[0]} is given twice")
-    missing = [c for c in required if c not in header]
     if missing:
         raise DataError(f"{path.name}: missing column(s) {', '.join(missing)}")
     unknown = [c for c in header if c not in required + optional]
@@ -215,12 +225,7 @@ def optional_file(path: Path) -> Path | None:
     """``path`` when it is a file, None when nothing is there; a folder or a broken link of
     that name is refused (a contact list the user meant to give is never silently
     replaced)."""
-    what = not_a_regular_file(path)
-    if what == "missing":
-        return None
-    if what is not None:
-        raise DataError(f"{path.parent}: {path.name} is not a regular file ({what})")
-    return path
+    return require_file(path) if present(path) else None
 
 
 def find_contacts(
@@ -310,8 +315,7 @@ def _without_rattlers(net: Network) -> tuple[Network, tuple[int, ...]]:
 
 def read_boundaries(bp: Path) -> tuple[dict[int, int], tuple[Boundary, ...]]:
     """``boundaries.csv``: ``(id -> index, boundaries)``; ids are negative."""
-    if not bp.is_file():
-        raise DataError(f"{bp.parent}: {bp.name} is missing")
+    require_file(bp)
     bids: dict[int, int] = {}
     bounds: list[Boundary] = []
     for row, r in read_rows(bp, ("id", "x", "y", "nx", "ny", "mu"), ("load", "name")):
@@ -403,11 +407,8 @@ def read_csv_files(
     check_options(mu, density, gap)
     gp, bp = Path(grains_csv), Path(boundaries_csv)
     for given in (gp, bp, None if contacts_csv is None else Path(contacts_csv)):
-        what = None if given is None else not_a_regular_file(given)
-        if given is not None and what == "missing":
-            raise DataError(f"{given.parent}: {given.name} is missing")
-        if given is not None and what is not None:
-            raise DataError(f"{given.parent}: {given.name} is not a regular file ({what})")
+        if given is not None:
+            require_file(given)
     ids: dict[int, int] = {}
     grains: list[tuple[float, float, float, float]] = []
     for row, r in read_rows(gp, ("id", "x", "y", "r"), ("mass",)):

@@ -56,6 +56,7 @@ from mumodel.numeric.network.plain import (
 )
 from mumodel.numeric.network.statics import NetworkSystem, network_system
 from mumodel.numeric.sampling.run import RunSpec
+from mumodel.numeric.text_files import present
 
 __all__ = ["QUANTITIES", "PackingStudy", "quantities", "read_packing"]
 
@@ -74,9 +75,9 @@ def read_packing(
         raise ParameterError(f"folder must be a path (got {type(folder).__name__})")
     root = Path(folder)
     g = GAP_DEFAULT if gap is None else gap
-    if (root / "atoms.dump").is_file():
+    if present(root / "atoms.dump"):  # a folder or a broken link of that name is refused
         return read_lammps(root, mu=mu, density=density, gap=g)
-    if (root / "particle_positions.txt").is_file():
+    if present(root / "particle_positions.txt"):
         return read_pegs2(root, mu=mu, density=density)
     return read_plain(root, mu=mu, density=density, gap=g)
 

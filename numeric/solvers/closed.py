@@ -107,9 +107,14 @@ def solve_closed(p: Packing, g: float = 1.0, block: int = BLOCK) -> Array:
             t = np.asarray(kern.transfer(eta_prev, eta, sigma))
             if np.any(t <= 0):
                 k, n = np.argwhere(t <= 0)[0]
+                if eta[k, n] + sigma[k, n] <= 0:  # the denominator: mu beyond tan(alpha)
+                    need = f"eta_{{{s0 + n},{s0 + n + 1}}} + sigma_{s0 + n} > 0"
+                    got = f"eta = {eta[k, n]:g}"
+                else:
+                    need = f"eta_{{{s0 + n - 1},{s0 + n}}} > sigma_{s0 + n}"
+                    got = f"eta = {eta_prev[k, n]:g}"
                 raise ParameterError(
-                    f"method closed: needs eta_{{{s0 + n - 1},{s0 + n}}} > sigma_{s0 + n} "
-                    f"(configuration {r0 + k}: eta = {eta_prev[k, n]:g}, sigma = "
+                    f"method closed: needs {need} (configuration {r0 + k}: {got}, sigma = "
                     f"{sigma[k, n]:g}); use method iterative"
                 )
             a = np.broadcast_to(

@@ -179,3 +179,32 @@ def test_a_bad_pegs2_contact_names_its_line(tmp_path: Path, row: str, needle: st
     with pytest.raises(DataError) as info:
         read_pegs2(d)
     assert needle in str(info.value)
+
+
+@pytest.mark.parametrize("name", ["atoms.dump", "boundaries.csv"])
+def test_a_lammps_file_that_is_not_a_file_is_named_for_what_it_is(
+    tmp_path: Path, name: str
+) -> None:
+    """A boundaries.csv that was a folder read "is missing"; an atoms.dump that was one sent
+    the folder to the plain reader ("grains.csv is missing")."""
+    from mumodel.numeric.network.study import read_packing
+
+    d = _lammps(tmp_path / "l", pairs=False)
+    (d / name).unlink()
+    (d / name).mkdir()
+    with pytest.raises(DataError, match=rf"{name} is not a regular file \(a folder\)$"):
+        read_packing(d)
+
+
+def test_a_dump_beyond_its_readers_cap_says_to_keep_the_snapshot_that_is_read(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from mumodel.numeric.network import foreign
+
+    d = _lammps(tmp_path / "l", pairs=False)
+    size = len((d / "atoms.dump").read_bytes())
+    monkeypatch.setattr(foreign, "NETWORK_DUMP_MAX_BYTES", size - 1)
+    with pytest.raises(DataError, match=r"^atoms\.dump is larger than .*; keep the snapshot"):
+        read_lammps(d)
+    monkeypatch.setattr(foreign, "NETWORK_DUMP_MAX_BYTES", size)
+    assert read_lammps(d).network.grains == 3

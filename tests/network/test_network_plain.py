@@ -118,10 +118,17 @@ def test_a_spreadsheets_byte_order_mark_and_ids_written_as_decimals_are_read(
             None,
             "grains.csv row 5: id must be a new integer",
         ),
+        # numpy's savetxt writes its header as a comment: the first row read as the header
+        # said "column 0 is given twice"
+        (
+            "# id,x,y,r\n0,0,1,1\n1,2,1,1\n",
+            None,
+            "grains.csv: missing column(s) id, x, y, r (the header is commented out",
+        ),
         pytest.param(
             "id,x,y,r\n0," + "1" * 200_000 + ",1,1\n",
             None,
-            "grains.csv row 1 (line 2): not valid CSV: a cell is longer than 131072 characters",
+            "grains.csv row 2: not valid CSV: a cell is longer than 131072 characters",
             id="a cell beyond the csv field limit",
         ),
         # squared distances would overflow (a traceback from the contact search), and so

@@ -131,13 +131,24 @@ def test_arrays_stay_read_only_through_pickle(protocol: int) -> None:
     gave the arrays back writeable; unpickling does not call __post_init__)."""
     import pickle
 
+    from mumodel.numeric.envelope import StaticProblem, envelope
     from mumodel.numeric.janssen import kj_curve
+    from mumodel.numeric.network.packing import Boundary, Network
 
     p = Packing.homogeneous(grains=3, mu=0.5, sigma=0.2)
-    for obj, name in ((p, "mu"), (solve(p), "P"), (kj_curve([0.5], [0.2]), "kJ_paper")):
+    net = Network.build([(1.0, 1.0, 1.0, 1.0)], [Boundary((0.0, 0.0), (0.0, 1.0), 0.5)],
+                        [(0, -1)])  # fmt: skip
+    profile = solve(p)
+    _ = profile.vertical, profile.residuals  # derived arrays, kept with the result
+    env = envelope(StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25))
+    cases = [(p, "mu"), (profile, "P"), (profile, "vertical"), (kj_curve([0.5], [0.2]),
+             "kJ_paper"), (net, "xy"), (net, "pair"), (env, "lower")]  # fmt: skip
+    for obj, name in cases:
         back = pickle.loads(pickle.dumps(obj, protocol=protocol))
-        assert not getattr(back, name).flags.writeable, type(obj).__name__
+        assert not getattr(back, name).flags.writeable, f"{type(obj).__name__}.{name}"
         assert np.array_equal(getattr(back, name), getattr(obj, name))
+    back = pickle.loads(pickle.dumps(profile, protocol=protocol))
+    assert not any(a.flags.writeable for a in back.residuals)
 
 
 def test_envelopes_ensembles_curves_and_fits_hold_read_only_arrays() -> None:

@@ -343,3 +343,13 @@ def test_the_depth_limit_of_a_witness_reads_its_column_not_its_first_contact() -
     assert w.depth_limit(0.5) == first
     assert w.depth_limit(0.0) == int(np.flatnonzero(np.abs(w.F) > 1e-9 * w.P.max())[0])
     assert w.depth_limit(0.65) is None  # the programme's own bound
+
+
+def test_the_closed_form_names_the_condition_that_fails() -> None:
+    """mu_{10,11} = 0.1 + 0.3 e^{0.5} > tan(30 deg) makes eta_{10,11} + sigma_10 negative:
+    it blamed eta_{9,10} > sigma_10, which held (193.9 > 0.9)."""
+    p = Packing.profile(grains=30, mu0=0.1, b=0.3, c=-0.05, sigma=0.9, alpha_deg=30, P0=100)
+    with pytest.raises(ParameterError, match=r"needs eta_\{10,11\} \+ sigma_10 > 0 .*eta = -77"):
+        solve(p, "closed")
+    with pytest.raises(ParameterError, match=r"needs eta_\{-1,0\} > sigma_0 "):
+        solve(Packing.homogeneous(grains=3, mu=0.65, sigma=5.0), "closed")

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from collections.abc import Callable
 from pathlib import Path
 
@@ -162,6 +163,14 @@ def test_a_bad_argument_is_one_parameter_error_naming_it(
     assert "\n" not in str(info.value)
 
 
+def _unconnected(ids: object, grains: int = 1) -> Network:
+    """``grains`` disks without contacts or boundaries, with ``ids``."""
+    xy = np.c_[np.arange(grains) * 3.0, np.ones(grains)]
+    no = np.zeros((0, 2), dtype=np.intp)
+    return Network(xy, np.ones(grains), np.ones(grains), (), no, np.zeros(0),
+                   np.zeros(0, dtype=np.intp), ids)  # type: ignore[arg-type]  # fmt: skip
+
+
 def _built(**change: object) -> Network:
     args: dict[str, object] = {
         "grains": [(1.0, 1.0, 1.0, 1.0)],
@@ -185,6 +194,10 @@ NETWORK_CASES: list[tuple[str, Callable[[], object], str]] = [
     ("mu of 3 for 2", lambda: _built(mu=[0.1, 0.2, 0.3]), "mu must be one number or one per"),
     ("boundary a tuple", lambda: _built(boundaries=[((0.0, 0.0), (0.0, 1.0), 0.5)]),
      "boundaries must be Boundary objects"),
+    ("ids 0.5", lambda: _unconnected(np.array([0.5])),
+     "ids must hold integers"),
+    ("ids twice", lambda: _unconnected(np.array([3, 3]), 2),
+     "ids must be 2 distinct integers, one per grain"),
     ("pair ragged", lambda: Network(np.zeros((1, 2)), np.ones(1), np.ones(1), (),
                                     [[0, -1], [0]], np.zeros(2), np.zeros(2, int)),  # type: ignore[arg-type]
      "pair must be an array of numbers"),
@@ -231,6 +244,46 @@ def test_a_network_keeps_its_own_read_only_copy_of_the_arrays_it_was_given() -> 
     for name in ("xy", "radius", "mass", "pair", "mu", "sense", "ids", "boundary_ids"):
         with pytest.raises(ValueError, match="read-only"):
             getattr(own, name).flat[0] = -5
+
+
+def test_a_network_keeps_its_own_copy_of_its_ids() -> None:
+    ids = np.array([7])
+    net = _unconnected(ids)
+    ids[0] = 99
+    assert net.ids.tolist() == [7]
+
+
+def test_a_grain_without_contacts_is_named_by_its_id_when_nothing_holds_it() -> None:
+    """The search for the grain that cannot be held built a one-grain network of no contacts,
+    whose own check named it grain 0."""
+    from mumodel.numeric.errors import InadmissibleError
+    from mumodel.numeric.network.envelope import boundary_load, network_envelope
+
+    corner = _corner()
+    net = Network(np.array([[1.0, 1.0], [5.0, 5.0]]), np.ones(2), np.ones(2), corner.boundaries,
+                  corner.pair, corner.mu, corner.sense, np.array([3, 11]))  # fmt: skip
+    with pytest.raises(InadmissibleError, match=r"grain 11 cannot be held by its contacts$"):
+        network_envelope(network_system(net, torque=True), [boundary_load(net, 0)])
+
+
+def test_an_ensembles_coefficients_stay_in_a_packings_range() -> None:
+    """Near 90 degrees tan(alpha) allowed mu up to 2e6, which its packings then refused,
+    naming an argument the caller never passed."""
+    from mumodel.numeric.ensemble import EnsembleSpec
+
+    with pytest.raises(ParameterError, match=r"^mu range HI must lie in \[0, 1e\+06\]"):
+        EnsembleSpec(configs=10, grains=3, alpha=math.radians(89.99999), mu_range=(0, 2e6))
+
+
+@pytest.mark.parametrize(
+    ("value", "needle"),
+    [("sNaN", "got Decimal('sNaN')"), ("1e400", "got Decimal('1E+400'), beyond the floats")],
+)
+def test_a_decimal_that_is_no_float_is_one_error(value: str, needle: str) -> None:
+    from decimal import Decimal
+
+    with pytest.raises(ParameterError, match=re.escape(f"mu0 must be a finite number ({needle})")):
+        Packing.profile(mu0=Decimal(value))  # type: ignore[arg-type]
 
 
 def test_a_network_without_contacts_is_inadmissible_not_a_solver_error() -> None:
