@@ -131,7 +131,10 @@ def mu_model_ensemble(prob: StaticProblem, configs: int, seed: int) -> tuple[Arr
     )
     P = np.asarray(solve(ensemble_packing(spec), method="closed").P, dtype=np.float64).T
     stats = {
-        "draws": "mu_i ~ U[0, mu_max], sigma_i ~ U[0, sigma_max] per contact, independent",
+        "draws": (
+            "mu_i ~ U[0, mu_max], sigma_i ~ U[0, sigma_max] per contact, independent; the "
+            "top contact takes the mu of contact 0 (the ensemble's convention)"
+        ),
         "configs": configs,
         "seed": seed,
         "mean": P.mean(axis=1).tolist(),
