@@ -24,9 +24,10 @@ Examples
 from __future__ import annotations
 
 import contextlib
+import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import Executor
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,6 +40,7 @@ from mumodel.numeric.sampling.polytope import Chart
 __all__ = ["extend_chains", "start_chains"]
 
 Array = NDArray[np.float64]
+T = TypeVar("T")
 
 
 def _spread(
@@ -53,10 +55,16 @@ def _spread(
     not depend on ``workers`` or ``executor``."""
     w = max(1, min(int(workers), len(jobs)))
     groups = [jobs[k::w] for k in range(w)]
+    here = os.getpid()
     with contextlib.ExitStack() as stack:
+        # BLAS on one thread for the whole call, set once here: threads of this process (a
+        # ThreadPoolExecutor) share the setting, and limits they set and restored each in
+        # turn left this process's BLAS on one thread after the call
+        stack.enter_context(threadpool_limits(1, user_api="blas"))
         if executor is None and w > 1:
             executor = stack.enter_context(process_pool(w - 1))
-        tasks = [run(executor, "sampling chains", work, *args(g)) for g in groups[1:]]
+        tasks = [run(executor, "sampling chains", _one_blas_thread, here, work, *args(g))
+                 for g in groups[1:]]  # fmt: skip
         tasks.insert(0, run(None, "sampling chains", work, *args(groups[0])))  # here
         out: dict[int, Any] = {}
         for group, task in zip(groups, tasks, strict=True):
@@ -65,16 +73,23 @@ def _spread(
     return out
 
 
-def _warm_up(ch: Chart, seed: int, group: Sequence[int], steps: int) -> list[ChainState]:
+def _one_blas_thread(caller: int, work: Callable[..., T], *args: Any) -> T:
+    """``work(*args)`` with BLAS on one thread: in another process (a worker) it is limited
+    here; in the caller's own process (a thread) the caller's limit already holds."""
+    if os.getpid() == caller:
+        return work(*args)
     with threadpool_limits(1, user_api="blas"):
-        return list(warm_up(ch, [start(ch, seed, j) for j in group], steps))
+        return work(*args)
+
+
+def _warm_up(ch: Chart, seed: int, group: Sequence[int], steps: int) -> list[ChainState]:
+    return list(warm_up(ch, [start(ch, seed, j) for j in group], steps))
 
 
 def _advance(
     ch: Chart, states: Sequence[ChainState], draws: int, thin: int
 ) -> list[tuple[ChainState, Array]]:
-    with threadpool_limits(1, user_api="blas"):
-        new, ys = advance(ch, list(states), draws, thin)
+    new, ys = advance(ch, list(states), draws, thin)
     return list(zip(new, ys, strict=True))
 
 

@@ -257,3 +257,27 @@ def test_a_thin_or_warm_up_beyond_the_step_budget_is_refused(field: str, value: 
     without end."""
     with pytest.raises(ParameterError, match=f"{field} must be an integer from "):
         RunSpec(samples=10, **{field: value})  # type: ignore[arg-type]
+
+
+def test_a_thread_executor_leaves_this_processs_blas_threads_as_they_were() -> None:
+    """Each thread limited BLAS to one thread and restored what it had found: overlapping,
+    the last to leave restored another's limit, and BLAS stayed on one thread after the run."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from threadpoolctl import threadpool_info
+
+    fp = force_polytope(StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25, P0=10.0))
+    spec = RunSpec(chains=4, samples=50, seed=0, workers=2)
+    alone = sample(fp, spec)  # BLAS is loaded by now
+
+    def blas_threads() -> list[int]:
+        return [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
+
+    before = blas_threads()
+    if not before or max(before) < 2:
+        pytest.skip("BLAS runs on one thread here: nothing to restore")
+    for _ in range(3):
+        with ThreadPoolExecutor(2) as ex:
+            threads = sample(fp, spec, executor=ex)
+        assert blas_threads() == before
+    np.testing.assert_array_equal(threads.draws, alone.draws)  # the same bits
