@@ -56,7 +56,7 @@ import threading
 from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any, TypeVar
 
-from mumodel.numeric.errors import InternalError, MuModelError, OutputError
+from mumodel.numeric.errors import InternalError, MuModelError, OutputError, ParameterError
 from mumodel.numeric.interrupt import SIGNALS, raise_if_interrupted
 from mumodel.numeric.limits import WORKERS_MAX
 
@@ -141,10 +141,17 @@ def run(executor: Executor | None, name: str, target: Callable[..., T], *args: A
     from concurrent.futures import Future
 
     if executor is not None:
+        if not callable(getattr(executor, "submit", None)):
+            raise ParameterError(
+                f"executor must be a concurrent.futures.Executor or None (got "
+                f"{type(executor).__name__})"
+            )
         try:
             future = executor.submit(call, name, target, *args)
-        except Exception as exc:  # a broken pool refuses tasks: the future holds why
+        except Exception as exc:  # a broken or shut-down pool refuses tasks: the future holds why
             future = Future()
+            if isinstance(exc, RuntimeError) and "shutdown" in str(exc):
+                exc = ParameterError(f"executor takes no more tasks: {_one_line(exc)}")
             future.set_exception(exc)
         # for a dead worker's end: a copy of the process pool's table of its workers (pid ->
         # Process; the pool empties its own as it shuts down) and the pool's thread

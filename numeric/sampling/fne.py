@@ -120,8 +120,11 @@ def force_polytope(
     Raises
     ------
     ParameterError
-        The polytope is unbounded and no ``force_cap`` is given, or the cap is not > 0.
+        The polytope is unbounded and no ``force_cap`` is given, or the cap is not > 0; more
+        grains than :data:`~mumodel.numeric.limits.SAMPLE_GRAINS_MAX` (150 grains took 52 s
+        to set up, 300 did not finish in 120 s).
     """
+    RANGES["sample"]["grains"].check("grains", require_problem(prob).grains)  # as the CLI
     angles = RANGES["sample"]["alpha"]
     for name, values in (
         ("alpha", require_problem(prob).alpha),

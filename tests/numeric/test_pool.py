@@ -137,3 +137,17 @@ def test_usable_cores_counts_the_affinity() -> None:
     assert usable_cores() >= 1
     if expected is not None:
         assert usable_cores() == expected
+
+
+def test_an_executor_that_is_none_or_takes_no_tasks_is_a_parameter_error() -> None:
+    """Both read as a bug of the package ("internal error: ... AttributeError")."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from mumodel.numeric.errors import ParameterError
+
+    with pytest.raises(ParameterError, match=r"^executor must be a concurrent\.futures\.Exec"):
+        run("pool", "square", pow, 7, 2)  # type: ignore[arg-type]
+    closed = ThreadPoolExecutor(1)
+    closed.shutdown()
+    with pytest.raises(ParameterError, match=r"^executor takes no more tasks: cannot schedule"):
+        result(run(closed, "square", pow, 7, 2), "square")

@@ -129,6 +129,9 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
                                                                          sigma=0.2)),  # type: ignore[arg-type]
      "prob must be a StaticProblem"),
     ("polytope of text", lambda: force_polytope("x"), "prob must be a StaticProblem"),  # type: ignore[arg-type]
+    # the command line's cap: 150 grains took 52 s to set up, 300 did not finish in 120 s
+    ("polytope of 201 grains", lambda: force_polytope(StaticProblem.build(
+        grains=201, mu_max=0.65, sigma_max=0.25)), "grains must lie in 1 to 200 (got 201)"),
     ("sample of text", lambda: fne_sample("x"), "fp must be a ForcePolytope"),  # type: ignore[arg-type]
     ("fit starts text", lambda: fit_curve(MeasuredCurve(10 * _Y, 8 * _Y, None), "homogeneous",
                                           FitSetup(), starts="ab"),  # type: ignore[arg-type]
