@@ -116,7 +116,10 @@ def register(sub: Any) -> None:
         "the model's saturation",
     )
     p.add_argument(
-        "--seed", type=seed_int("seed"), default=None, help="seed of the Fig. 2 ensemble"
+        "--seed",
+        type=seed_int("seed"),
+        default=None,
+        help="seed of the Fig. 2 ensemble, 0 to 2^128 - 1 (default: the Fig. 2 seed)",
     )
     add_options(p, "figures", {"workers": None}, {
         "workers": "each draws whole figures; the files do not depend on it",

@@ -37,7 +37,7 @@ def register(sub: Any) -> None:
         "--mu",
         type=float_list("--mu"),
         required=True,
-        help=f"LIST, e.g. 0.5,0.65 (at most {LIST_MAX} values)",
+        help=f"LIST, e.g. 0.5,0.65, each in [0, tan(alpha)) (at most {LIST_MAX} values)",
     )
     p.add_argument(
         "--mu-w",
