@@ -127,8 +127,8 @@ class Boundary:
         return np.asarray((xy - np.asarray(self.point)) @ np.asarray(self.normal))
 
 
-_INDEX_MAX = 2**62
-"""Largest index or sense held (NumPy's ``intp``; an integer beyond it wrapped around)."""
+_INTP = np.iinfo(np.intp)
+"""The integers an index, an id or a sense may be (NumPy's ``intp``; one beyond wrapped)."""
 
 
 def _array(name: str, value: object) -> np.ndarray:
@@ -145,7 +145,7 @@ def _integers(name: str, value: object) -> IntArray:
     raw = _array(name, value)
     if raw.size == 0:
         return np.zeros(raw.shape, dtype=np.intp)
-    if raw.dtype.kind not in "iu" or np.abs(raw).max() > _INDEX_MAX:
+    if raw.dtype.kind not in "iu" or raw.max() > _INTP.max or raw.min() < _INTP.min:
         raise DataError(f"{name} must hold integers (got {given(value)})")
     return np.array(raw, dtype=np.intp)
 

@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.binary_scale import exponent
+from mumodel.numeric.frozen import freeze_arrays, restore_frozen
 
 __all__ = ["ESS_MIN", "LEVELS", "RHAT_MAX", "Summary", "summarise"]
 
@@ -41,6 +42,11 @@ LEVELS = (0.05, 0.5, 0.95)
 @dataclass(frozen=True)
 class Summary:
     """Statistics of every quantity (arrays over the quantities; quantiles ``(levels, q)``)."""
+
+    __setstate__ = restore_frozen
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     mean: Array
     mean_mcse: Array
@@ -108,7 +114,7 @@ def summarise(draws: Array) -> Summary:
     unit = np.ldexp(draws, -power[:, None, None])
     flat = unit.reshape(unit.shape[0], -1)
     with np.errstate(divide="ignore", invalid="ignore"):  # constant quantities: set below
-        s = Summary(
+        parts = dict(
             mean=np.ldexp(flat.mean(axis=1), power),
             mean_mcse=np.ldexp(_arr(st.mcse(unit, method="mean")), power),
             std=np.ldexp(flat.std(axis=1, ddof=1), power),
@@ -124,8 +130,8 @@ def summarise(draws: Array) -> Summary:
         )
     fixed = np.ptp(pooled, axis=1) == 0
     if np.any(fixed):
-        s.mean_mcse[fixed] = s.std_mcse[fixed] = 0.0
-        s.quantiles_mcse[:, fixed] = 0.0
-        s.rhat[fixed] = 1.0
-        s.ess_bulk[fixed] = s.ess_tail[fixed] = float(pooled.shape[1])
-    return s
+        parts["mean_mcse"][fixed] = parts["std_mcse"][fixed] = 0.0
+        parts["quantiles_mcse"][:, fixed] = 0.0
+        parts["rhat"][fixed] = 1.0
+        parts["ess_bulk"][fixed] = parts["ess_tail"][fixed] = float(pooled.shape[1])
+    return Summary(**parts)

@@ -196,3 +196,19 @@ def test_a_derivation_names_its_steps_and_results_when_a_key_is_unknown() -> Non
         d.step("nope")
     with pytest.raises(KeyError, match="no result 'nope'; the results: vartheta, "):
         d.latex("nope")
+
+
+def test_sampling_results_and_their_polytopes_hold_read_only_arrays() -> None:
+    """An edit of a polytope's chart moved every later draw by the whole load (30 g), with
+    no error; a run's draws and summary could be edited in place."""
+    from mumodel.numeric.envelope import StaticProblem
+    from mumodel.numeric.sampling.fne import force_polytope, sample
+    from mumodel.numeric.sampling.run import RunSpec
+
+    fp = force_polytope(StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25, P0=10.0))
+    run = sample(fp, RunSpec(chains=2, samples=20, seed=0))
+    with pytest.raises(ValueError, match="read-only"):
+        fp.chart.origin[:] += 1.0
+    for name, a in [("draws", run.draws), ("summary.mean", run.summary.mean),
+                    ("summary.rhat", run.summary.rhat), ("chart.basis", fp.chart.basis)]:  # fmt: skip
+        assert not a.flags.writeable, name

@@ -254,6 +254,8 @@ def test_a_network_keeps_its_own_copy_of_its_ids() -> None:
     net = _unconnected(ids)
     ids[0] = 99
     assert net.ids.tolist() == [7]
+    # the file readers take ids up to 2**63 - 1 (a cap of 2**62 refused them)
+    assert _unconnected(np.array([2**63 - 1])).ids.tolist() == [2**63 - 1]
 
 
 def test_a_grain_without_contacts_is_named_by_its_id_when_nothing_holds_it() -> None:
