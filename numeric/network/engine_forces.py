@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric.errors import DataError, shown
+from mumodel.numeric.errors import DataError, ParameterError, given, real_array, shown
 from mumodel.numeric.io import write_csv
 from mumodel.numeric.limits import FORCE_MAX
 from mumodel.numeric.network.packing import Network
@@ -53,8 +53,35 @@ def write_engine_forces(
     tangential: Sequence[float] | NDArray[np.float64],
     path: str | os.PathLike[str],
 ) -> Path:
-    """Write one row per contact of ``net`` (atomically; floats exact)."""
-    rows = [[*_key(net, k), float(normal[k]), float(tangential[k])] for k in range(net.contacts)]
+    """Write one row per contact of ``net`` (atomically; floats exact).
+
+    Raises
+    ------
+    ParameterError
+        ``normal`` or ``tangential`` is not one finite number per contact, or a normal force
+        is negative (the reader refuses tension: the file would not read back).
+    """
+    arrays = []
+    for name, values in (("normal", normal), ("tangential", tangential)):
+        try:
+            raw = np.asarray(values)
+            ok = real_array(raw) and raw.shape == (net.contacts,)
+            a = np.asarray(raw, dtype=np.float64) if ok else None
+        except (TypeError, ValueError, OverflowError):
+            a = None
+        if a is None or not np.all(np.isfinite(a)):
+            raise ParameterError(
+                f"{name} must be {net.contacts} finite numbers, one per contact (got "
+                f"{given(values)})"
+            )
+        arrays.append(a)
+    if np.any(arrays[0] < 0):
+        k = int(np.flatnonzero(arrays[0] < 0)[0])
+        raise ParameterError(
+            f"normal must be >= 0: contact {net.contact_name(k)} is in tension "
+            f"(got {shown(float(arrays[0][k]))})"
+        )
+    rows = [[*_key(net, k), float(arrays[0][k]), float(arrays[1][k])] for k in range(net.contacts)]
     return write_csv(path, ["i", "j", "N", "T"], rows)
 
 

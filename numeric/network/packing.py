@@ -68,7 +68,8 @@ class Boundary:
     point : (float, float)
         A point of the line.
     normal : (float, float)
-        Unit normal pointing into the packing (normalised on construction).
+        Unit normal pointing into the packing (normalised on construction, unless it is a
+        unit vector to rounding already).
     mu : float
         Friction coefficient of its contacts.
     load : float or None
@@ -89,6 +90,10 @@ class Boundary:
             raise DataError(
                 f"a boundary's name must be printable text on one line (got {given(self.name)})"
             )
+        if name != name.strip():  # a file's cells are read stripped: it would come back changed
+            raise DataError(
+                f"a boundary's name must not begin or end with a space (got {given(self.name)})"
+            )
         label = f"boundary {self.name or '?'}"
         vectors = []
         for what in ("point", "normal"):
@@ -107,7 +112,9 @@ class Boundary:
         norm = math.hypot(nx, ny)
         if not (math.isfinite(norm) and norm > 0):
             raise DataError(f"boundary {self.name or '?'}: the normal must be a nonzero vector")
-        object.__setattr__(self, "normal", (nx / norm, ny / norm))
+        if abs(norm - 1.0) > 2 * np.finfo(np.float64).eps:  # a unit normal is kept as given:
+            nx, ny = nx / norm, ny / norm  # normalised twice, a written one changed its bits
+        object.__setattr__(self, "normal", (nx, ny))
         object.__setattr__(self, "point", vectors[0])
         if not max(abs(v) for v in self.point) <= NETWORK_LENGTH_MAX:  # (NaN too)
             raise DataError(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -321,3 +322,46 @@ def test_boundary_ids_must_be_negative_distinct_and_one_per_boundary(ids: list[i
         Network(np.array([[0.0, 1.0]]), np.ones(1), np.ones(1), walls, np.array([[0, -1]]),
                 np.array([0.5]), np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp),
                 np.array(ids))  # fmt: skip
+
+
+def test_a_written_packing_reads_back_with_the_same_bits(tmp_path: Path) -> None:
+    """A normal normalised again on reading changed its last bits, though the files are
+    written with floats exact."""
+    from mumodel.numeric.network.packing import Boundary, Network
+
+    slant = Boundary((0.0, 0.0), (0.1, 1.0), 0.5, name="slant")  # normalised once, here
+    wall = Boundary((-1.0, 0.0), (1.0, 0.0), 0.3, name="left")
+    net = Network.build([(0.0, 1.0, 1.0, 2.0)], [slant, wall], [(0, -1), (0, -2)])
+    back = read_plain(write_plain(net, tmp_path / "p")).network
+    assert [b.normal for b in back.boundaries] == [b.normal for b in net.boundaries]
+    assert [b.name for b in back.boundaries] == ["slant", "left"]
+
+
+@pytest.mark.parametrize("name", [" floor", "floor ", "   "])
+def test_a_boundary_name_with_spaces_at_its_ends_is_refused(name: str) -> None:
+    """The reader strips cells: ' floor ' came back as 'floor', and 'floor' beside 'floor '
+    was written but could not be read ("two boundaries are named 'floor'")."""
+    from mumodel.numeric.network.packing import Boundary
+
+    with pytest.raises(DataError, match="must not begin or end with a space"):
+        Boundary((0.0, 0.0), (0.0, 1.0), 0.5, name=name)
+
+
+@pytest.mark.parametrize(
+    ("normal", "needle"),
+    [([2.0, 5.0, 1.0], "normal must be 2 finite numbers"), ([float("nan"), 1.0], "finite"),
+     (2.0, "normal must be 2 finite"), (["2", "1"], "normal must be 2 finite"),
+     ([-1.0, 1.0], "normal must be >= 0: contact 0-1 is in tension")],
+)  # fmt: skip
+def test_engine_forces_are_checked_before_they_are_written(
+    tmp_path: Path, normal: object, needle: str
+) -> None:
+    """Each was written (truncated, an empty cell, in tension) into a file the reader refused."""
+    from mumodel.numeric.errors import ParameterError
+
+    net = read_plain(_write(tmp_path / "e", "id,x,y,r,mass\n0,-1,1,1,1\n1,1,1,1,1\n")).network
+    net = type(net)(net.xy, net.radius, net.mass, net.boundaries, net.pair[:2], net.mu[:2],
+                    net.sense[:2], net.ids, net.boundary_ids)  # fmt: skip
+    with pytest.raises(ParameterError, match=re.escape(needle)):
+        write_engine_forces(net, normal, [0.0, 0.0], tmp_path / "f.csv")  # type: ignore[arg-type]
+    assert not (tmp_path / "f.csv").exists()

@@ -209,6 +209,7 @@ def test_sampling_results_and_their_polytopes_hold_read_only_arrays() -> None:
     run = sample(fp, RunSpec(chains=2, samples=20, seed=0))
     with pytest.raises(ValueError, match="read-only"):
         fp.chart.origin[:] += 1.0
-    for name, a in [("draws", run.draws), ("summary.mean", run.summary.mean),
-                    ("summary.rhat", run.summary.rhat), ("chart.basis", fp.chart.basis)]:  # fmt: skip
+    arrays = {"draws": run.draws, "summary.mean": run.summary.mean,
+              "summary.rhat": run.summary.rhat, "chart.basis": fp.chart.basis}  # fmt: skip
+    for name, a in arrays.items():
         assert not a.flags.writeable, name
