@@ -24,6 +24,8 @@ from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
 from mumodel.numeric.binary_scale import exponent
+from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.fit.data import MeasuredCurve
 from mumodel.numeric.fit.statistics import LSQ_OPTIONS, Uncertainty, summarize
 from mumodel.numeric.frozen import freeze_arrays, restore_frozen
 
@@ -72,7 +74,17 @@ def fit_janssen(z: Array, y: Array, u: Array | None) -> JanssenFit:
     and near the median uncertainty in those units (exact scalings): its tolerances are
     absolute, so data near 1e-30 g, or uncertainties of 1e8 g, would otherwise stop it at its
     start.
+
+    Raises
+    ------
+    ParameterError
+        ``z`` (the filled mass), ``y`` (the apparent mass) or ``u`` (their uncertainties) is
+        not as a :class:`~.data.MeasuredCurve` holds them, or there are fewer than 2 points.
     """
+    curve = MeasuredCurve(z, y, u)  # one-dimensional, equal lengths, in the data's ranges
+    if curve.size < 2:
+        raise ParameterError(f"the Janssen fit needs at least 2 points (got {curve.size})")
+    z, y, u = curve.filled_mass, curve.apparent_mass, curve.uncertainty
     zs = float(np.ldexp(1.0, exponent(np.max(np.abs(z), initial=0.0))))
     ys = float(np.ldexp(1.0, exponent(np.max(np.abs(y), initial=0.0))))
     Z, Y = z / zs, y / ys

@@ -16,6 +16,7 @@ import pytest
 from mumodel.numeric.envelope import StaticProblem, self_stress, witness
 from mumodel.numeric.errors import DataError, ParameterError
 from mumodel.numeric.fit import FitSetup, MeasuredCurve, fit_curve
+from mumodel.numeric.fit.janssen import fit_janssen
 from mumodel.numeric.janssen import kj_curve
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.pour import PourSpec
@@ -141,6 +142,13 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
     ("formula max_chars -1", lambda: check_formula("m", "kJ", max_chars=-1),
      "max_chars must be an integer >= 1"),
     ("study of None", lambda: PackingStudy.from_folder(None), "folder must be a path"),  # type: ignore[arg-type]
+    # numpy's and scipy's own errors, or a TypeError for lists
+    ("janssen of NaN", lambda: fit_janssen(10 * _Y, _Y * math.nan, None),
+     "apparent_mass must lie in [0, 1e+30] g (got nan at point 0)"),
+    ("janssen of none", lambda: fit_janssen(np.zeros(0), np.zeros(0), None),
+     "the Janssen fit needs at least 2 points (got 0)"),
+    ("janssen of 3 for 2", lambda: fit_janssen(10 * _Y, _Y[:2], None),
+     "apparent_mass has 2 values; filled_mass has 3"),
     ("threshold P_inf < 0", lambda: saturation_threshold(-80.8, mass=10, alpha_deg=45,
                                                          mu_max=0.65, sigma_max=0.25,
                                                          r_max=0.1), "P_inf must be >= 0"),
