@@ -89,6 +89,8 @@ def check_levels(quantiles: Sequence[float]) -> tuple[float, ...]:
     >>> check_levels([0.5, 0.95])
     (0.5, 0.95)
     """
+    if isinstance(quantiles, (str, bytes)):  # iterated, its characters were the levels
+        raise ParameterError(f"quantiles must be a list of numbers in [0, 1] (got {quantiles!r})")
     try:
         levels = tuple(finite_real("quantiles", q) for q in quantiles)
     except TypeError:

@@ -40,7 +40,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.errors import ParameterError, given
 from mumodel.numeric.figures import classical, data
 from mumodel.numeric.figures.data import FigureData, FigureOptions
 from mumodel.numeric.figures.render import images
@@ -93,7 +93,10 @@ def figure_data(name: str, options: FigureOptions | None = None) -> FigureData:
     """The data of figure ``name`` (one of :data:`FIGURES`)."""
     if name not in FIGURES:
         raise ParameterError(f"figure must be one of {', '.join(FIGURES)} (got {name!r})")
-    return _builder(name)(options or FigureOptions())
+    opts = FigureOptions() if options is None else options
+    if not isinstance(opts, FigureOptions):
+        raise ParameterError(f"options must be a FigureOptions (got {given(opts)})")
+    return _builder(name)(opts)
 
 
 def _builder(name: str) -> Callable[[FigureOptions], FigureData]:
@@ -144,6 +147,13 @@ def figure_tasks(
     is what the error policy of :mod:`mumodel.numeric.pool` makes of it); without one a call
     computes its figure when it is made.
     """
+    if not isinstance(options, FigureOptions):
+        raise ParameterError(f"options must be a FigureOptions (got {given(options)})")
+    for what, values in (("names", names), ("formats", formats)):
+        if isinstance(values, str):  # a string is a sequence of its letters
+            raise ParameterError(
+                f"{what} must be a list of names (got {values!r}: write [{values!r}])"
+            )
     for n in names:
         if n not in FIGURES:
             raise ParameterError(f"figure must be one of {', '.join(FIGURES)} (got {n!r})")
@@ -195,7 +205,11 @@ def make_figures(
     ``quiet=False`` shows a progress bar on standard error when it is a terminal; with an
     ``executor`` its workers compute and draw the figures.
     """
-    opts = options or FigureOptions()
+    opts = FigureOptions() if options is None else options
+    if isinstance(only, str):  # a string is a sequence of its letters
+        raise ParameterError(
+            f"only must be a list of figure names (got {only!r}: write [{only!r}])"
+        )
     names = list(REPRODUCED if only is None else only)
     check_folder(out_dir)  # before the workers start on the figures
     return write_figures(out_dir, names, figure_tasks(executor, names, opts, formats), quiet)

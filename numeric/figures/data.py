@@ -39,6 +39,7 @@ from mumodel.numeric.experiments import (
 )
 from mumodel.numeric.frozen import short_repr
 from mumodel.numeric.janssen import kj_curve
+from mumodel.numeric.limits import check_seed
 from mumodel.numeric.paper import FIG2, FIG4, FIG6, Fig4Parameters, profile_text, stated_number_id
 from mumodel.numeric.verdicts import verdict
 
@@ -105,6 +106,8 @@ class FigureOptions:
                 f"overweight source must be one of {', '.join(OVERWEIGHT_SOURCES)} (got "
                 f"{self.overweight_source!r})"
             )
+        # checked here, not when Fig. 2 is computed after the other figures' work
+        object.__setattr__(self, "seed", check_seed("seed", self.seed))
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-friendly."""

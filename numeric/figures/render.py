@@ -15,6 +15,7 @@ import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
 
+from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.experiments import peak
 from mumodel.numeric.figures.data import FigureData
 from mumodel.numeric.figures.envelope_render import draw_envelope
@@ -344,7 +345,16 @@ METADATA: dict[str, dict[str, Any]] = {
 
 def images(data: FigureData, formats: Sequence[str]) -> dict[str, bytes]:
     """Draw ``data`` once and return its image in each of ``formats`` (format -> the bytes
-    of the file)."""
+    of the file).
+
+    Raises
+    ------
+    ParameterError
+        A format none of ``png``, ``pdf``, ``svg`` (as a list, not one string).
+    """
+    bad = [f for f in ([formats] if isinstance(formats, str) else formats) if f not in METADATA]
+    if isinstance(formats, str) or bad:
+        raise ParameterError(f"formats must be a list of {', '.join(METADATA)} (got {formats!r})")
     out = {}
     with mpl.rc_context(STYLE):
         fig = _DRAW[data.name](data)

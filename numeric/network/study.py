@@ -124,6 +124,11 @@ class PackingStudy:
     ) -> PackingStudy:
         """Read the plain format's CSV files, under any names
         (:func:`~.plain.read_csv_files`; ``contacts`` None: found from the geometry)."""
+        for name, value in (("grains", grains), ("boundaries", boundaries), ("contacts", contacts)):
+            if not (
+                isinstance(value, (str, os.PathLike)) or (name == "contacts" and value is None)
+            ):
+                raise ParameterError(f"{name} must be a path (got {type(value).__name__})")
         g = GAP_DEFAULT if gap is None else gap
         return cls(read_csv_files(grains, boundaries, contacts, mu, density, g))
 

@@ -9,6 +9,7 @@ import math
 import re
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -149,10 +150,52 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
      "the Janssen fit needs at least 2 points (got 0)"),
     ("janssen of 3 for 2", lambda: fit_janssen(10 * _Y, _Y[:2], None),
      "apparent_mass has 2 values; filled_mass has 3"),
+    # a string taken letter by letter: "(got 'p')", "(got 'f')", "must be a number (got '0')"
+    ("figure formats 'png'", lambda: _figures(formats="png"),
+     "formats must be a list of names (got 'png': write ['png'])"),
+    ("figures only 'fig5'", lambda: _figures(only="fig5"), "only must be a list of figure"),
+    ("ensemble quantiles '0.5'", lambda: _ensemble(quantiles="0.5"),
+     "quantiles must be a list of numbers in [0, 1] (got '0.5')"),
+    ("figure options text", lambda: _figure_data(options="x"),
+     "options must be a FigureOptions (got 'x')"),
+    ("figure seed text", lambda: _figure_options(seed="x"), "seed must be an integer from 0"),
+    ("image format jpg", lambda: _images(["jpg"]), "formats must be a list of png, pdf, svg"),
+    ("study of csv 5", lambda: PackingStudy.from_csv(5, "b.csv"), "grains must be a path"),  # type: ignore[arg-type]
     ("threshold P_inf < 0", lambda: saturation_threshold(-80.8, mass=10, alpha_deg=45,
                                                          mu_max=0.65, sigma_max=0.25,
                                                          r_max=0.1), "P_inf must be >= 0"),
 ]  # fmt: skip
+
+
+def _figures(**kwargs: Any) -> object:
+    from mumodel.numeric.figures import make_figures
+
+    return make_figures("/nonexistent/figures", **kwargs)
+
+
+def _figure_data(**kwargs: Any) -> object:
+    from mumodel.numeric.figures import figure_data
+
+    return figure_data("fig5", **kwargs)
+
+
+def _figure_options(**kwargs: Any) -> object:
+    from mumodel.numeric.figures import FigureOptions
+
+    return FigureOptions(**kwargs)
+
+
+def _images(formats: Any) -> object:
+    from mumodel.numeric.figures import figure_data
+    from mumodel.numeric.figures.render import images
+
+    return images(figure_data("fig3"), formats)
+
+
+def _ensemble(**kwargs: Any) -> object:
+    from mumodel.numeric.ensemble import EnsembleSpec, run_ensemble
+
+    return run_ensemble(EnsembleSpec(configs=10, grains=3), **kwargs)
 
 
 def _saturation(**change: float) -> float:
