@@ -94,6 +94,19 @@ class FitResult:
         return read_only(np.asarray(self.data.apparent_mass - self.fitted, dtype=np.float64))
 
 
+def _janssen_undefined(janssen: JanssenFit, x: Array) -> str:
+    """Why the Janssen fit has no uncertainties (its covariance is singular at the optimum)."""
+    text = "the Janssen fit's uncertainties are undefined (its covariance is singular)"
+    first = float(np.min(x[x > 0], initial=np.inf))
+    if janssen.decay_length < 0.01 * first:  # its curve is p_inf at every point of the data
+        text += (
+            f": its decay length {janssen.decay_length:.3g} g is far below the smallest filled "
+            f"mass, {first:g} g, so its curve is flat at p_inf over the data (the Janssen form "
+            "starts at 0 and cannot follow a curve that starts above it, as an overweight's)"
+        )
+    return text
+
+
 def _complex_grad(f: Callable[[complex, complex], Any], mu: float, sigma: float) -> Array:
     """``(df/dmu, df/dsigma)`` by the complex step (exact to rounding for analytic ``f``)."""
     h = 1e-30
@@ -413,6 +426,8 @@ def fit_curve(
     janssen = fit_janssen(x, y, data.uncertainty) if n >= 2 and not (n == 2 and not given) else None
     if janssen is None:
         notes.append("the classical Janssen fit needs at least 2 points (3 without uncertainties)")
+    elif any(e is None for e in janssen.stats.stderr):
+        notes.append(_janssen_undefined(janssen, x))
     return FitResult(
         model, data, theta, stats, fitted, cx, cy, derived, janssen, warnings, notes, evaluations
     )

@@ -569,3 +569,19 @@ def test_a_common_uncertainty_does_not_move_the_best_fit(kind: str) -> None:
     assert one is not None
     assert big is not None
     assert [big.p_inf, big.decay_length] == pytest.approx([one.p_inf, one.decay_length], rel=1e-7)
+
+
+def test_a_janssen_fit_without_uncertainties_says_why() -> None:
+    """Under an overweight the curve starts above 0, which the Janssen form cannot follow:
+    its decay length collapsed to 0.004 g and its errors printed as "(undefined)" unexplained."""
+    from mumodel.numeric.experiments import profile_curve
+
+    curve = profile_curve(b=-0.1, c=0.5, overweight=80.8)
+    rng = np.random.default_rng(3)
+    noisy = curve.apparent + rng.normal(0.0, 0.3, curve.apparent.size)
+    data = MeasuredCurve(curve.filled_mass, noisy, np.full(noisy.size, 0.3))
+    res = fit_curve(data, "profile", FitSetup(overweight=80.8, sigma=0.25))
+    assert res.janssen is not None
+    assert None in res.janssen.stats.stderr  # (seeded: the collapse this note explains)
+    assert any(n.startswith("the Janssen fit's uncertainties are undefined") for n in res.notes)
+    assert any("cannot follow a curve that starts above it" for n in res.notes)
