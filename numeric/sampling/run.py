@@ -191,6 +191,8 @@ def run_chains(
         spec = RunSpec()
     elif not isinstance(spec, RunSpec):
         raise ParameterError(f"spec must be a RunSpec or None (got {type(spec).__name__})")
+    if progress is not None and not callable(progress):  # found only after the warm-up
+        raise ParameterError(f"progress must be callable or None (got {type(progress).__name__})")
     d = ch.dimension
     size = int(ch.origin.shape[0])
     thin, warm = spec.steps(d)

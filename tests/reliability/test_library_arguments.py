@@ -135,6 +135,9 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
     ("polytope of 201 grains", lambda: force_polytope(StaticProblem.build(
         grains=201, mu_max=0.65, sigma_max=0.25)), "grains must lie in 1 to 200 (got 201)"),
     ("sample of text", lambda: fne_sample("x"), "fp must be a ForcePolytope"),  # type: ignore[arg-type]
+    ("sample progress text", lambda: fne_sample(force_polytope(StaticProblem.build(
+        grains=2, mu_max=0.65, sigma_max=0.25)), None, "x"),  # type: ignore[arg-type]
+     "progress must be callable or None (got str)"),
     ("fit starts text", lambda: fit_curve(MeasuredCurve(10 * _Y, 8 * _Y, None), "homogeneous",
                                           FitSetup(), starts="ab"),  # type: ignore[arg-type]
      "starts must be a list of start points"),
