@@ -159,6 +159,20 @@ def _strip_math_delimiters(text: str) -> str:
     return s
 
 
+_UPRIGHT = r"\\(?:mathrm|text|textrm|textnormal|mathit|mathsf)\{([A-Za-z]+)\}"
+r"""An upright or text-mode name of plain letters (``\mathrm{w}``, ``\text{w}``)."""
+
+
+def _upright_letters(s: str) -> str:
+    r"""``\mathrm{w}`` as ``w`` (one letter: the same symbol set upright), and in a subscript
+    any name of letters, ``\mu_{\mathrm{max}}`` as ``\mu_{max}``; anything else is left
+    to the command check (a name of several letters outside a subscript would be read as
+    their product, so it stays refused)."""
+    s = re.sub(r"_\{\s*" + _UPRIGHT + r"\s*\}", r"_{\1}", s)
+    s = re.sub(r"_" + _UPRIGHT, r"_{\1}", s)
+    return re.sub(_UPRIGHT, lambda m: m.group(1) if len(m.group(1)) == 1 else m.group(0), s)
+
+
 def screen(text: object, *, max_chars: int = MAX_CHARS) -> str:
     """Check that ``text`` is a plain formula; return it with Unicode letters mapped.
 
@@ -183,7 +197,7 @@ def screen(text: object, *, max_chars: int = MAX_CHARS) -> str:
     bad = next((c for c in text if (ord(c) < 32 and c not in "\t\n\r") or ord(c) == 127), None)
     if bad is not None:
         raise FormulaError(f"control character U+{ord(bad):04X} is not allowed in a formula")
-    s = _strip_math_delimiters(unicode_to_commands(text))
+    s = _upright_letters(_strip_math_delimiters(unicode_to_commands(text)))
     if not s:
         raise FormulaError("the formula is empty")
     nonascii = next((c for c in s if ord(c) > 126), None)

@@ -429,3 +429,19 @@ def test_an_index_no_sum_binds_is_named(latex: str, index: str) -> None:
     """It was "the formula could not be evaluated (TypeError)"."""
     with pytest.raises(FormulaError, match=f"the index {index} is not the variable of a sum"):
         check_formula(latex, "P")
+
+
+@pytest.mark.parametrize(
+    "latex",
+    [r"\frac{m g}{2 \mu_{\mathrm{w}} \vartheta}", r"\frac{m g}{2 \mu_\text{w} \vartheta}",
+     r"\frac{\mathrm{m} g}{2 \mu_{w} \vartheta}"],
+)  # fmt: skip
+def test_an_upright_letter_is_the_letter(latex: str) -> None:
+    """mu_{\\mathrm{w}}, as papers write the wall friction, was refused as an unknown command."""
+    assert check_formula(latex, "saturation").equal
+
+
+def test_an_upright_name_of_several_letters_stays_refused_outside_a_subscript() -> None:
+    """\\mathrm{max} would be read as the product m a x."""
+    with pytest.raises(FormulaError, match=r"unknown LaTeX command \\mathrm"):
+        check_formula(r"\mathrm{max} g", "saturation")
