@@ -365,21 +365,22 @@ def fit_curve(
     model = make_model(kind, setup, names)
     n, p = data.size, model.size
     given = data.uncertainty is not None
+    where = f"DATA {data.source}" if data.source else "the data"  # (built in Python: no file)
     if starts is not None:
         starts = _check_starts(model, starts)
     if n and not np.any(data.filled_mass > 0):
         raise DataError(
-            f"DATA {data.source}: every point is at filled mass 0, where the apparent mass is "
+            f"{where}: every point is at filled mass 0, where the apparent mass is "
             "the overweight whatever the friction: the data cannot determine the model"
         )
     if n < p:
         raise DataError(
-            f"DATA {data.source} has {n} point{'s' if n != 1 else ''}; the {kind} model has "
+            f"{where} has {n} point{'s' if n != 1 else ''}; the {kind} model has "
             f"{p} parameters ({', '.join(model.names)}): at least {p} points are needed"
         )
     if not given and n == p:
         raise DataError(
-            f"DATA {data.source} has {n} points for {p} parameters and no uncertainty column: "
+            f"{where} has {n} points for {p} parameters and no uncertainty column: "
             f"at least {p + 1} points are needed to estimate the errors from the residuals"
         )
     x, y = data.filled_mass, data.apparent_mass

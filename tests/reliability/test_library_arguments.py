@@ -360,6 +360,14 @@ def test_a_packing_keeps_its_own_copy_of_the_arrays_it_was_given() -> None:
     assert solve(p).P[0, 0] > 0
 
 
+def test_data_built_in_python_is_called_the_data_not_a_file() -> None:
+    """Without a source the messages read 'DATA : every point ...'."""
+    from mumodel.numeric.errors import DataError
+
+    with pytest.raises(DataError, match=r"^the data: every point is at filled mass 0"):
+        fit_curve(MeasuredCurve(np.zeros(3), _Y, None), "homogeneous", FitSetup())
+
+
 def test_a_measured_curve_keeps_its_own_copy_of_the_data() -> None:
     x = np.array([10.0, 20.0, 30.0])
     curve = MeasuredCurve(x, _Y, None)
