@@ -76,7 +76,7 @@ from mumodel.numeric.limits import (
 )
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import ENVELOPE, FIG4
-from mumodel.numeric.pool import result, run
+from mumodel.numeric.pool import check_executor, result, run
 from mumodel.numeric.result import ForceProfile
 
 __all__ = [
@@ -754,6 +754,7 @@ def envelope(
     InadmissibleError
         No configuration exists; names the first contact where none does.
     """
+    check_executor(executor)
     n = require_problem(prob).grains
     unbounded, _ = self_stress(prob)
     jobs_min = [(i, 1.0) for i in reversed(range(n))]

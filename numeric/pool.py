@@ -66,6 +66,7 @@ if TYPE_CHECKING:  # concurrent.futures and multiprocessing load when a computat
 __all__ = [
     "MAX_WORKERS",
     "call",
+    "check_executor",
     "children_started",
     "default_stop_signals",
     "default_workers",
@@ -135,17 +136,24 @@ def call(name: str, target: Callable[..., T], *args: Any) -> T:
         raise _internal(name, exc) from None
 
 
+def check_executor(executor: object) -> None:
+    """Refuse an ``executor`` that is neither None nor has ``submit`` (a
+    :class:`ParameterError` naming it); every computation that takes one checks it first, so
+    a wrong one is refused even where no task would be submitted."""
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise ParameterError(
+            f"executor must be a concurrent.futures.Executor or None (got "
+            f"{type(executor).__name__})"
+        )
+
+
 def run(executor: Executor | None, name: str, target: Callable[..., T], *args: Any) -> Future[T]:
     """``target(*args)`` submitted to ``executor`` through :func:`call`, or run here at once
     when there is none (a finished future holds its result or its error)."""
     from concurrent.futures import Future
 
     if executor is not None:
-        if not callable(getattr(executor, "submit", None)):
-            raise ParameterError(
-                f"executor must be a concurrent.futures.Executor or None (got "
-                f"{type(executor).__name__})"
-            )
+        check_executor(executor)
         try:
             future = executor.submit(call, name, target, *args)
         except Exception as exc:  # a broken or shut-down pool refuses tasks: the future holds why

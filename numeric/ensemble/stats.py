@@ -38,6 +38,7 @@ from mumodel.numeric.ensemble.spec import EnsembleSpec, check_levels
 from mumodel.numeric.ensemble.sweep import ChunkPart, Shift, chunk_configs, unit_configs
 from mumodel.numeric.errors import ParameterError, check_int, given
 from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
+from mumodel.numeric.pool import check_executor
 
 __all__ = [
     "CONVENTIONS",
@@ -193,6 +194,7 @@ def run_ensemble(
     >>> st.quantile_method, bool((st.quantile(0.05) <= st.quantile(0.95)).all())
     ('histogram', True)
     """
+    check_executor(executor)
     if not isinstance(spec, EnsembleSpec):
         raise ParameterError(f"spec must be an EnsembleSpec (got {type(spec).__name__})")
     if convention not in CONVENTIONS:

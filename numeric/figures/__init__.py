@@ -53,7 +53,7 @@ from mumodel.numeric.io import (
     write_json,
     write_text,
 )
-from mumodel.numeric.pool import result, run
+from mumodel.numeric.pool import check_executor, result, run
 from mumodel.numeric.progress import progress_bar
 
 if TYPE_CHECKING:
@@ -147,6 +147,7 @@ def figure_tasks(
     is what the error policy of :mod:`mumodel.numeric.pool` makes of it); without one a call
     computes its figure when it is made.
     """
+    check_executor(executor)
     if not isinstance(options, FigureOptions):
         raise ParameterError(f"options must be a FigureOptions (got {given(options)})")
     for what, values in (("names", names), ("formats", formats)):

@@ -352,13 +352,13 @@ def images(data: FigureData, formats: Sequence[str]) -> dict[str, bytes]:
     ParameterError
         A format none of ``png``, ``pdf``, ``svg`` (as a list, not one string).
     """
-    bad = [f for f in ([formats] if isinstance(formats, str) else formats) if f not in METADATA]
-    if isinstance(formats, str) or bad:
+    listed = None if isinstance(formats, str) else list(formats)  # an iterator is read once
+    if listed is None or any(f not in METADATA for f in listed):
         raise ParameterError(f"formats must be a list of {', '.join(METADATA)} (got {formats!r})")
     out = {}
     with mpl.rc_context(STYLE):
         fig = _DRAW[data.name](data)
-        for fmt in formats:
+        for fmt in listed:
             buffer = io.BytesIO()
             fig.savefig(buffer, format=fmt, dpi=DPI, metadata=METADATA[fmt])
             out[fmt] = buffer.getvalue()

@@ -69,10 +69,10 @@ def write_engine_forces(
             a = np.asarray(raw, dtype=np.float64) if ok else None
         except (TypeError, ValueError, OverflowError):
             a = None
-        if a is None or not np.all(np.isfinite(a)):
+        if a is None or not np.all(np.abs(a) <= FORCE_MAX):  # (NaN too)
             raise ParameterError(
-                f"{name} must be {net.contacts} finite numbers, one per contact (got "
-                f"{given(values)})"
+                f"{name} must be {net.contacts} numbers of at most {FORCE_MAX:g} g, one per "
+                f"contact (got {given(values)})"
             )
         arrays.append(a)
     if np.any(arrays[0] < 0):

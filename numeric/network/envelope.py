@@ -56,7 +56,7 @@ from mumodel.numeric.network.statics import (
     network_system,
     require_resolvable,
 )
-from mumodel.numeric.pool import MAX_WORKERS, process_pool, result, run
+from mumodel.numeric.pool import MAX_WORKERS, check_executor, process_pool, result, run
 
 __all__ = [
     "NetworkEnvelope",
@@ -393,6 +393,7 @@ def network_envelope(
     ParameterError
         ``workers`` is not an integer from 1 to :data:`~mumodel.numeric.limits.WORKERS_MAX`.
     """
+    check_executor(executor)
     workers = int(RANGES["sample"]["workers"].check("workers", workers))
     require_resolvable(sys_.network)
     qs = _checked(quantities, sys_)

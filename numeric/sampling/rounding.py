@@ -33,6 +33,7 @@ from numpy.typing import NDArray
 from threadpoolctl import threadpool_limits
 
 from mumodel.numeric.errors import InternalError
+from mumodel.numeric.frozen import freeze_arrays, restore_frozen
 
 __all__ = ["Frame", "RoundingError", "centred_frame", "round_polytope"]
 
@@ -54,6 +55,11 @@ class Frame:
         Whether the frame is PolyRound's (else the chart's own axes at an interior point,
         :func:`centred_frame`).
     """
+
+    __setstate__ = restore_frozen
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)  # what the sampler reads is not edited in place
 
     transform: Array
     shift: Array

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from mumodel.numeric.errors import ParameterError, check_int
 from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
 from mumodel.numeric.limits import RANGES, SAMPLE_DRAWS_BYTES_MAX, check_seed
+from mumodel.numeric.pool import check_executor
 from mumodel.numeric.sampling.chains import extend_chains, start_chains
 from mumodel.numeric.sampling.diagnostics import ESS_MIN, RHAT_MAX, Summary, summarise
 from mumodel.numeric.sampling.hitandrun import ChainState
@@ -187,6 +188,7 @@ def run_chains(
     groups, on ``executor`` when one is given (a process pool, a dask client's executor):
     the draws are the same for any.  ``spec`` None is the default :class:`RunSpec`.
     """
+    check_executor(executor)
     if spec is None:
         spec = RunSpec()
     elif not isinstance(spec, RunSpec):

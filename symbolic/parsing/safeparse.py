@@ -164,13 +164,17 @@ r"""An upright or text-mode name of plain letters (``\mathrm{w}``, ``\text{w}``)
 
 
 def _upright_letters(s: str) -> str:
-    r"""``\mathrm{w}`` as ``w`` (one letter: the same symbol set upright), and in a subscript
+    r"""``\mathrm{w}`` as ``{w}`` (one letter: the same symbol set upright), and in a subscript
     any name of letters, ``\mu_{\mathrm{max}}`` as ``\mu_{max}``; anything else is left
     to the command check (a name of several letters outside a subscript would be read as
     their product, so it stays refused)."""
-    s = re.sub(r"_\{\s*" + _UPRIGHT + r"\s*\}", r"_{\1}", s)
+    s = re.sub(r"_\{[ \t\r\n]*" + _UPRIGHT + r"[ \t\r\n]*\}", r"_{\1}", s)
     s = re.sub(r"_" + _UPRIGHT, r"_{\1}", s)
-    return re.sub(_UPRIGHT, lambda m: m.group(1) if len(m.group(1)) == 1 else m.group(0), s)
+    # braced: a letter spliced in bare would join a backslash or a command before it
+    # (\\mathrm{p}\mathrm{i} made \pi, \cdot\mathrm{g} made \cdotg)
+    return re.sub(
+        _UPRIGHT, lambda m: f"{{{m.group(1)}}}" if len(m.group(1)) == 1 else m.group(0), s
+    )
 
 
 def screen(text: object, *, max_chars: int = MAX_CHARS) -> str:
@@ -197,7 +201,7 @@ def screen(text: object, *, max_chars: int = MAX_CHARS) -> str:
     bad = next((c for c in text if (ord(c) < 32 and c not in "\t\n\r") or ord(c) == 127), None)
     if bad is not None:
         raise FormulaError(f"control character U+{ord(bad):04X} is not allowed in a formula")
-    s = _upright_letters(_strip_math_delimiters(unicode_to_commands(text)))
+    s = _strip_math_delimiters(unicode_to_commands(text))
     if not s:
         raise FormulaError("the formula is empty")
     nonascii = next((c for c in s if ord(c) > 126), None)
@@ -206,6 +210,7 @@ def screen(text: object, *, max_chars: int = MAX_CHARS) -> str:
     if not _ALLOWED_CHARS.fullmatch(s):
         ch = next(c for c in s if not _ALLOWED_CHARS.fullmatch(c))
         raise FormulaError(f"character {ch!r} is not allowed in a formula")
+    s = _upright_letters(s)  # on checked characters; the commands are checked after it
     for cmd in re.findall(r"\\[A-Za-z]+|\\.", s, flags=re.DOTALL):
         if cmd[1:].isalpha():
             if cmd[1:] not in ALLOWED_COMMANDS:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import random
+import re
 
 import pytest
 import sympy as sp
@@ -445,3 +446,22 @@ def test_an_upright_name_of_several_letters_stays_refused_outside_a_subscript() 
     """\\mathrm{max} would be read as the product m a x."""
     with pytest.raises(FormulaError, match=r"unknown LaTeX command \\mathrm"):
         check_formula(r"\mathrm{max} g", "saturation")
+
+
+@pytest.mark.parametrize(
+    ("latex", "needle"),
+    [(r"\frac{m g}{2 \mu_w \vartheta} + \\mathrm{p}\mathrm{i} - \pi", "control symbol '\\\\{'"),
+     ("\\mu_{\u2028\\mathrm{w}}", "U+2028"), ("\\mu_{\\mathrm{w}\x85}", "U+0085")],
+)  # fmt: skip
+def test_an_upright_letter_never_builds_a_command_or_hides_a_character(
+    latex: str, needle: str
+) -> None:
+    """Spliced in bare, \\\\mathrm{p}\\mathrm{i} became \\pi (accepted as equal), and the
+    rewrite's whitespace swallowed refused characters."""
+    with pytest.raises(FormulaError, match=re.escape(needle)):
+        check_formula(latex, "saturation")
+
+
+def test_an_upright_letter_after_a_command_stays_a_letter() -> None:
+    """m\\cdot\\mathrm{g} became \\cdotg, an unknown command the user never typed."""
+    assert check_formula(r"\frac{m\cdot\mathrm{g}}{2 \mu_w \vartheta}", "saturation").equal

@@ -349,8 +349,9 @@ def test_a_boundary_name_with_spaces_at_its_ends_is_refused(name: str) -> None:
 
 @pytest.mark.parametrize(
     ("normal", "needle"),
-    [([2.0, 5.0, 1.0], "normal must be 2 finite numbers"), ([float("nan"), 1.0], "finite"),
-     (2.0, "normal must be 2 finite"), (["2", "1"], "normal must be 2 finite"),
+    [([2.0, 5.0, 1.0], "normal must be 2 numbers of at most 1e+300 g"),
+     ([float("nan"), 1.0], "normal must be 2 numbers"), (2.0, "normal must be 2 numbers"),
+     (["2", "1"], "normal must be 2 numbers"), ([1e305, 1.0], "of at most 1e+300 g"),
      ([-1.0, 1.0], "normal must be >= 0: contact 0-1 is in tension")],
 )  # fmt: skip
 def test_engine_forces_are_checked_before_they_are_written(

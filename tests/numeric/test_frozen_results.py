@@ -210,6 +210,7 @@ def test_sampling_results_and_their_polytopes_hold_read_only_arrays() -> None:
     with pytest.raises(ValueError, match="read-only"):
         fp.chart.origin[:] += 1.0
     arrays = {"draws": run.draws, "summary.mean": run.summary.mean,
-              "summary.rhat": run.summary.rhat, "chart.basis": fp.chart.basis}  # fmt: skip
+              "summary.rhat": run.summary.rhat, "chart.basis": fp.chart.basis,
+              "chart.frame.g": fp.chart.frame.g, "chart.frame.h": fp.chart.frame.h}  # fmt: skip
     for name, a in arrays.items():
         assert not a.flags.writeable, name

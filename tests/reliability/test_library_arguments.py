@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from mumodel.numeric.envelope import StaticProblem, self_stress, witness
+from mumodel.numeric.envelope import StaticProblem, envelope, self_stress, witness
 from mumodel.numeric.errors import DataError, ParameterError
 from mumodel.numeric.fit import FitSetup, MeasuredCurve, fit_curve
 from mumodel.numeric.fit.janssen import fit_janssen
@@ -135,6 +135,11 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
     ("polytope of 201 grains", lambda: force_polytope(StaticProblem.build(
         grains=201, mu_max=0.65, sigma_max=0.25)), "grains must lie in 1 to 200 (got 201)"),
     ("sample of text", lambda: fne_sample("x"), "fp must be a ForcePolytope"),  # type: ignore[arg-type]
+    # with one worker no task was submitted, so a wrong executor went unnoticed
+    ("ensemble executor text", lambda: _ensemble(executor="pool"),
+     "executor must be a concurrent.futures.Executor or None (got str)"),
+    ("envelope executor text", lambda: envelope(StaticProblem.build(
+        grains=2, mu_max=0.65, sigma_max=0.25), executor=1), "executor must be a concurrent"),  # type: ignore[arg-type]
     ("sample progress text", lambda: fne_sample(force_polytope(StaticProblem.build(
         grains=2, mu_max=0.65, sigma_max=0.25)), None, "x"),  # type: ignore[arg-type]
      "progress must be callable or None (got str)"),
@@ -409,3 +414,8 @@ def test_counts_given_as_numpy_integers_are_stored_as_python_ints() -> None:
     spec = Janssen2dSpec(widths=(4.0,), layers=4, levels=np.int64(4), fne_max_grains=8)  # type: ignore[arg-type]
     assert type(spec.levels) is int
     assert json.loads(json.dumps(spec.as_dict()))["levels"] == 4
+
+
+def test_images_take_their_formats_from_an_iterator_once() -> None:
+    """The formats' check read an iterator to its end and the drawing got none ({})."""
+    assert set(_images(iter(["png", "svg"]))) == {"png", "svg"}  # type: ignore[call-overload]
