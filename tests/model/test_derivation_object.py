@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import pytest
 import sympy as sp
@@ -95,3 +96,13 @@ def test_closed_form_step_alone_is_the_formed_step() -> None:
     alone, formed = build_closed_form(), derive().step("closed-form")
     assert alone.check == formed.check
     assert sp.simplify(alone.rhs - formed.rhs) == 0
+
+
+def test_a_derivation_names_its_steps_and_results_when_a_key_is_unknown(
+    derivation: Derivation,
+) -> None:
+    assert re.fullmatch(r"Derivation\(\d+ verified steps, \d+ results\)", repr(derivation))
+    with pytest.raises(KeyError, match="no step 'nope'; the steps: third-law, "):
+        derivation.step("nope")
+    with pytest.raises(KeyError, match="no result 'nope'; the results: vartheta, "):
+        derivation.latex("nope")

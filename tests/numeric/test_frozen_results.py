@@ -187,17 +187,6 @@ def test_envelopes_ensembles_curves_and_fits_hold_read_only_arrays() -> None:
             assert not getattr(result, name).flags.writeable, f"{type(result).__name__}.{name}"
 
 
-def test_a_derivation_names_its_steps_and_results_when_a_key_is_unknown() -> None:
-    from mumodel.symbolic import derive
-
-    d = derive()
-    assert re.fullmatch(r"Derivation\(\d+ verified steps, \d+ results\)", repr(d))
-    with pytest.raises(KeyError, match="no step 'nope'; the steps: third-law, "):
-        d.step("nope")
-    with pytest.raises(KeyError, match="no result 'nope'; the results: vartheta, "):
-        d.latex("nope")
-
-
 def test_sampling_results_and_their_polytopes_hold_read_only_arrays() -> None:
     """An edit of a polytope's chart moved every later draw by the whole load (30 g), with
     no error; a run's draws and summary could be edited in place."""
