@@ -8,6 +8,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import matplotlib
+import processes
 import pytest
 from hypothesis import HealthCheck, settings
 
@@ -92,20 +93,7 @@ def reproduced(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
-def _children_of(pid: int) -> list[int]:
-    out = []
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                stat = (entry / "stat").read_text()
-            except OSError:
-                continue
-            if int(stat.rsplit(")", 1)[1].split()[1]) == pid:
-                out.append(int(entry.name))
-    return out
-
-
 @pytest.fixture
 def children_of() -> Callable[[int], list[int]]:
     """Processes whose parent is the given pid, from /proc (zombies included: not reaped)."""
-    return _children_of
+    return processes.children_of

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from bench_cases import _WRAPPER, _peak
+from processes import alive
 
 from mumodel.numeric.cli import main
 from mumodel.numeric.ensemble import BLOCK, EnsembleSpec, run_ensemble
@@ -225,15 +226,6 @@ def test_a_stopped_run_leaves_no_worker_behind(
         assert not Path(f"/proc/{pid}").exists(), f"worker {pid} outlived the run"
 
 
-def _alive(pid: int) -> bool:
-    """``pid`` runs (a zombie has ended: whoever adopted it may not reap it at once)."""
-    try:
-        stat = Path(f"/proc/{pid}/stat").read_text()
-    except OSError:
-        return False
-    return stat.rsplit(")", 1)[1].split()[0] != "Z"
-
-
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="prctl is Linux's")
 def test_a_command_killed_by_sigkill_leaves_no_worker_behind(
     children_of: Callable[[int], list[int]],
@@ -255,9 +247,9 @@ def test_a_command_killed_by_sigkill_leaves_no_worker_behind(
         proc.kill()
         proc.wait(timeout=60)
         end = time.monotonic() + 30
-        while any(_alive(pid) for pid in workers) and time.monotonic() < end:
+        while any(alive(pid) for pid in workers) and time.monotonic() < end:
             time.sleep(0.05)
-        left = [pid for pid in workers if _alive(pid)]
+        left = [pid for pid in workers if alive(pid)]
     finally:
         for pid in workers:  # a failing run must not leave its workers spinning
             with contextlib.suppress(OSError):

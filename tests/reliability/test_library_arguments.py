@@ -219,7 +219,12 @@ def _saturation(**change: float) -> float:
 def test_a_bad_argument_is_one_parameter_error_naming_it(
     call: Callable[[], object], needle: str
 ) -> None:
-    with pytest.raises(ParameterError) as info:
+    _one_line(ParameterError, call, needle)
+
+
+def _one_line(error: type[Exception], call: Callable[[], object], needle: str) -> None:
+    """``call()`` raises ``error`` in one line that holds ``needle``."""
+    with pytest.raises(error) as info:
         call()
     assert needle in str(info.value)
     assert "\n" not in str(info.value)
@@ -272,10 +277,7 @@ NETWORK_CASES: list[tuple[str, Callable[[], object], str]] = [
 def test_a_bad_network_is_one_data_error_naming_what(
     call: Callable[[], object], needle: str
 ) -> None:
-    with pytest.raises(DataError) as info:
-        call()
-    assert needle in str(info.value)
-    assert "\n" not in str(info.value)
+    _one_line(DataError, call, needle)
 
 
 @pytest.mark.parametrize(

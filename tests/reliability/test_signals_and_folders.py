@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from processes import alive
 
 from mumodel.numeric import scratch
 from mumodel.numeric.cli import EXIT_IO, main
@@ -100,15 +101,6 @@ def test_sighup_to_figures_removes_its_staging(tmp_path: Path) -> None:
     assert not out.exists()  # made by the run, empty again, removed
 
 
-def _alive(pid: int) -> bool:
-    """The process exists and is not a zombie waiting to be reaped."""
-    try:
-        stat = Path(f"/proc/{pid}/stat").read_text()
-    except OSError:
-        return False
-    return stat.rsplit(")", 1)[1].split()[0] != "Z"
-
-
 # A document whose pdflatex run lasts about 2 s (a TeX loop): the command line with the
 # derivation's text replaced by it, and no audit, reaches pdflatex at once instead of after
 # the audit and the derivation
@@ -173,9 +165,9 @@ def test_sigterm_during_pdflatex_stops_it_and_leaves_nothing(
     assert "Traceback" not in shown.decode(errors="replace")
     for pid in seen:  # killed and reaped
         deadline = time.monotonic() + 10
-        while _alive(pid) and time.monotonic() < deadline:
+        while alive(pid) and time.monotonic() < deadline:
             time.sleep(0.05)
-        assert not _alive(pid)
+        assert not alive(pid)
     assert not _scratch(out, "tex")
     assert not _scratch(out, "stage")
     assert (out / "mu-model-derivation.tex").read_text(
