@@ -65,7 +65,7 @@ from mumodel.numeric.envelope_lp import (
     violation,
 )
 from mumodel.numeric.errors import InadmissibleError, ParameterError, check_int
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
+from mumodel.numeric.frozen import FrozenArrays, short_repr
 from mumodel.numeric.limits import (
     CAP_FACTOR,
     ENVELOPE_GRAINS_MAX,
@@ -504,7 +504,7 @@ attains it); ``unbounded``: a self-stress ray raises the contact force without l
 
 
 @dataclass(frozen=True)
-class Envelope:
+class Envelope(FrozenArrays):
     """Minimum and maximum of every contact force ``P_{i,i+1}`` over the admissible set.
 
     Attributes
@@ -518,11 +518,6 @@ class Envelope:
         Largest relative constraint violation of the configurations attaining the values
         (each checked against :data:`RESIDUAL_TOLERANCE`).
     """
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     __repr__ = short_repr
 

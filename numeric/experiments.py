@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.comparison import interior_maxima
 from mumodel.numeric.errors import ParameterError, finite_real
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen
+from mumodel.numeric.frozen import FrozenArrays
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import (
     FIG4,
@@ -69,13 +69,8 @@ Sec. 2.2 / Fig. 4, or the model's saturation ``m / (2 sigma vartheta)``."""
 
 
 @dataclass(frozen=True)
-class Curve:
+class Curve(FrozenArrays):
     """Apparent mass against filled mass for one packing (mass units, g)."""
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     label: str
     filled_mass: Array

@@ -33,7 +33,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-__all__ = ["freeze_arrays", "read_only", "restore_frozen", "short_repr"]
+__all__ = ["FrozenArrays", "freeze_arrays", "read_only", "restore_frozen", "short_repr"]
 
 T = TypeVar("T")
 
@@ -70,6 +70,17 @@ def restore_frozen(obj: Any, state: dict[str, Any]) -> None:
     not call ``__post_init__``, and pickle protocols before 5 give the arrays back writeable."""
     obj.__dict__.update({k: read_only(v) for k, v in state.items()})  # derived ones too
     freeze_arrays(obj)
+
+
+class FrozenArrays:
+    """Base of a frozen dataclass whose array fields are read-only views of its own, also
+    after unpickling (a result read in a notebook, or sent to a worker, is not edited in
+    place).  A subclass with a ``__post_init__`` of its own calls :func:`freeze_arrays`."""
+
+    __setstate__ = restore_frozen
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
 
 def _short(value: Any) -> str:

@@ -37,7 +37,7 @@ from mumodel.numeric.ensemble.parallel import sweep_chunks
 from mumodel.numeric.ensemble.spec import EnsembleSpec, check_levels
 from mumodel.numeric.ensemble.sweep import ChunkPart, Shift, chunk_configs, unit_configs
 from mumodel.numeric.errors import ParameterError, check_int, given
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
+from mumodel.numeric.frozen import FrozenArrays, short_repr
 from mumodel.numeric.pool import check_executor
 
 __all__ = [
@@ -67,7 +67,7 @@ would fall among the subnormal numbers (below 2.2e-308) and lose their digits.""
 
 
 @dataclass(frozen=True)
-class EnsembleStats:
+class EnsembleStats(FrozenArrays):
     """Per-depth statistics of the apparent mass over ``configs`` random packings.
 
     Attributes
@@ -92,11 +92,6 @@ class EnsembleStats:
     parameters : dict
         The inputs, JSON-friendly.
     """
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     __repr__ = short_repr
 

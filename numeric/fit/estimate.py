@@ -50,7 +50,7 @@ from mumodel.numeric.fit.model import (
     off_grid,
 )
 from mumodel.numeric.fit.statistics import LSQ_OPTIONS, Uncertainty, summarize
-from mumodel.numeric.frozen import freeze_arrays, read_only, restore_frozen, short_repr
+from mumodel.numeric.frozen import FrozenArrays, read_only, short_repr
 from mumodel.numeric.solvers import solve
 
 __all__ = ["FitResult", "derived_quantities", "fit_curve"]
@@ -62,13 +62,8 @@ BOUND_TOL = 1e-6
 
 
 @dataclass(frozen=True)
-class FitResult:
+class FitResult(FrozenArrays):
     """A fitted mu-model with its statistics, derived quantities and the Janssen fit."""
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     __repr__ = short_repr
 

@@ -27,7 +27,7 @@ from mumodel.numeric.binary_scale import exponent
 from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.fit.data import MeasuredCurve
 from mumodel.numeric.fit.statistics import LSQ_OPTIONS, Uncertainty, summarize
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen
+from mumodel.numeric.frozen import FrozenArrays
 
 __all__ = ["JanssenFit", "fit_janssen", "janssen_curve"]
 
@@ -46,13 +46,8 @@ def janssen_curve(z: Array, p_inf: float, lam: float) -> tuple[Array, Array]:
 
 
 @dataclass(frozen=True)
-class JanssenFit:
+class JanssenFit(FrozenArrays):
     """Result of :func:`fit_janssen`."""
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a fit read in a notebook is not edited in place
 
     p_inf: float
     decay_length: float

@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.special import chdtrc  # the chi-square survival function
 
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen
+from mumodel.numeric.frozen import FrozenArrays
 
 __all__ = [
     "CHI2_PROBABILITY_MIN",
@@ -73,7 +73,7 @@ KINDS = {True: "given", False: "estimated from residuals"}
 
 
 @dataclass(frozen=True)
-class Uncertainty:
+class Uncertainty(FrozenArrays):
     """Statistics of a fit.
 
     Attributes
@@ -101,11 +101,6 @@ class Uncertainty:
     notes : list of str
         Strong correlations (not a warning: correlated parameters may still be determined).
     """
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a fit read in a notebook is not edited in place
 
     names: tuple[str, ...]
     values: Array

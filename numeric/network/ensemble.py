@@ -40,7 +40,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.errors import InadmissibleError, ParameterError
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen
+from mumodel.numeric.frozen import FrozenArrays
 from mumodel.numeric.limits import PARAMETERS
 from mumodel.numeric.network.envelope import floor_boundary, unheld
 from mumodel.numeric.network.statics import NetworkSystem, idle_piston, require_resolvable
@@ -57,13 +57,8 @@ F_BINS = np.array([0.0, 0.5, 1.0, 1.5, np.inf])
 
 
 @dataclass(frozen=True)
-class NetworkPolytope:
+class NetworkPolytope(FrozenArrays):
     """The admissible forces of a network in units of its load, and their chart."""
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     system: NetworkSystem
     polytope: Polytope
@@ -154,7 +149,7 @@ def _varying(q: Array) -> NDArray[np.bool_]:
 
 
 @dataclass(frozen=True)
-class NetworkRun:
+class NetworkRun(FrozenArrays):
     """Draws of a network's force ensemble and their diagnostics.
 
     Attributes
@@ -176,11 +171,6 @@ class NetworkRun:
     thin, warm_up, steps, target_met, memory_capped
         As for the column's run.
     """
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     polytope: NetworkPolytope
     spec: RunSpec

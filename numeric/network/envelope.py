@@ -47,7 +47,7 @@ from scipy.sparse import bmat, csr_matrix, diags, hstack, identity, vstack
 from mumodel.numeric.envelope import finite_or_none
 from mumodel.numeric.envelope_lp import TOLERANCE, Checker, Programmes, extreme
 from mumodel.numeric.errors import InadmissibleError, ParameterError, check_int, real_array
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen
+from mumodel.numeric.frozen import FrozenArrays
 from mumodel.numeric.limits import CAP_FACTOR, RANGES
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.statics import (
@@ -140,18 +140,13 @@ def floor_boundary(net: Network) -> int:
 
 
 @dataclass(frozen=True)
-class NetworkEnvelope:
+class NetworkEnvelope(FrozenArrays):
     """Minimum and maximum of every quantity (g; NaN where unbounded) and their statuses.
 
     ``witness_min[q]`` and ``witness_max[q]`` are force configurations ``x = (N, T)`` (g)
     attaining quantity ``q``'s minimum and maximum (each checked against every constraint);
     a row of NaN where the maximum is unbounded.
     """
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     quantities: tuple[Quantity, ...]
     lower: Array

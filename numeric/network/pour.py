@@ -44,7 +44,7 @@ import numpy as np
 import pymunk
 from numpy.typing import NDArray
 
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen
+from mumodel.numeric.frozen import FrozenArrays
 from mumodel.numeric.limits import RANGES, check_seed
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.settling import (
@@ -107,7 +107,7 @@ class PourSpec:
 
 
 @dataclass(frozen=True)
-class Pour:
+class Pour(FrozenArrays):
     """A poured packing and the engine's forces on its contacts.
 
     Attributes
@@ -129,11 +129,6 @@ class Pour:
     kinetic_energy : float
         Per grain after the last step, in ``m g d``.
     """
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     network: Network
     normal: Array

@@ -52,7 +52,7 @@ from mumodel.numeric.errors import (
     real_array,
     shown,
 )
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen
+from mumodel.numeric.frozen import FrozenArrays
 from mumodel.numeric.limits import (
     ENVELOPE_LOAD_MAX,
     ENVELOPE_LOAD_RATIO_MIN,
@@ -68,14 +68,9 @@ Array = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class NetworkSystem:
+class NetworkSystem(FrozenArrays):
     """``a_eq x = b_eq``, ``a_ub x <= b_ub``, ``lower <= x <= upper`` over ``x = (N, T)``
     (``(N, T, K)`` with rolling)."""
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # what the sampler reads is not edited in place
 
     network: Network
     torque: bool

@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.binary_scale import exponent
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen
+from mumodel.numeric.frozen import FrozenArrays
 
 __all__ = ["ESS_MIN", "LEVELS", "RHAT_MAX", "Summary", "summarise"]
 
@@ -40,13 +40,8 @@ LEVELS = (0.05, 0.5, 0.95)
 
 
 @dataclass(frozen=True)
-class Summary:
+class Summary(FrozenArrays):
     """Statistics of every quantity (arrays over the quantities; quantiles ``(levels, q)``)."""
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     mean: Array
     mean_mcse: Array

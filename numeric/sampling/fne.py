@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 
 from mumodel.numeric.envelope import Layout, StaticProblem, linear_system, require_problem
 from mumodel.numeric.errors import ParameterError
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
+from mumodel.numeric.frozen import FrozenArrays, short_repr
 from mumodel.numeric.limits import PARAMETERS, RANGES
 from mumodel.numeric.sampling.diagnostics import Summary
 from mumodel.numeric.sampling.measure import MEASURE, SAMPLERS
@@ -68,13 +68,8 @@ def coordinate_names(lay: Layout) -> tuple[str, ...]:
 
 
 @dataclass(frozen=True)
-class ForcePolytope:
+class ForcePolytope(FrozenArrays):
     """The admissible set of a problem, in units of its ``load``, and its chart."""
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     __repr__ = short_repr
 
@@ -146,7 +141,7 @@ def force_polytope(
 
 
 @dataclass(frozen=True)
-class Run:
+class Run(FrozenArrays):
     """Draws of the force network ensemble and their diagnostics.
 
     Attributes
@@ -164,11 +159,6 @@ class Run:
         Whether ``--ess`` mode stopped at the cap of recorded draws (:func:`most_draws`)
         rather than at ``max_steps``.
     """
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     __repr__ = short_repr
 

@@ -39,7 +39,7 @@ from scipy.linalg import null_space, svd
 from scipy.optimize import linprog
 
 from mumodel.numeric.errors import InadmissibleError, InternalError, ParameterError, shown
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen
+from mumodel.numeric.frozen import FrozenArrays
 from mumodel.numeric.limits import CAP_FACTOR, PARAMETERS
 from mumodel.numeric.sampling.rounding import Frame, RoundingError, centred_frame, round_polytope
 
@@ -56,14 +56,9 @@ class UnboundedError(ParameterError):
 
 
 @dataclass(frozen=True)
-class Polytope:
+class Polytope(FrozenArrays):
     """``{x : a_eq x = b_eq, a_ub x <= b_ub, lower <= x <= upper}`` (dense arrays; infinite
     bounds where there is none)."""
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     a_eq: Array
     b_eq: Array
@@ -89,7 +84,7 @@ class Polytope:
 
 
 @dataclass(frozen=True)
-class Chart:
+class Chart(FrozenArrays):
     """The polytope as ``{origin + basis @ y : g @ y <= h}``.
 
     Attributes
@@ -108,11 +103,6 @@ class Chart:
         The rounding: ``y = frame.shift + frame.transform @ z`` maps the unit ball onto the
         polytope's maximum-volume inscribed ellipsoid (:mod:`.rounding`).
     """
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # a result read in a notebook is not edited in place
 
     origin: Array
     basis: Array

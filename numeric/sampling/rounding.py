@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 from threadpoolctl import threadpool_limits
 
 from mumodel.numeric.errors import InternalError
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen
+from mumodel.numeric.frozen import FrozenArrays
 
 __all__ = ["Frame", "RoundingError", "centred_frame", "round_polytope"]
 
@@ -41,7 +41,7 @@ Array = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class Frame:
+class Frame(FrozenArrays):
     """``y = shift + transform @ z``; the polytope is ``{z : g z <= h}`` in the frame.
 
     Attributes
@@ -55,11 +55,6 @@ class Frame:
         Whether the frame is PolyRound's (else the chart's own axes at an interior point,
         :func:`centred_frame`).
     """
-
-    __setstate__ = restore_frozen
-
-    def __post_init__(self) -> None:
-        freeze_arrays(self)  # what the sampler reads is not edited in place
 
     transform: Array
     shift: Array
