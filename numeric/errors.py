@@ -19,6 +19,7 @@ __all__ = [
     "finite_real",
     "given",
     "limit_text",
+    "listed",
     "real_array",
     "shown",
 ]
@@ -177,6 +178,29 @@ def check_int(
     ):
         raise ParameterError(f"{name} must be an integer {span} (got {given(value)})")
     return int(value)
+
+
+def listed(name: str, value: object, what: str, hint: bool = True) -> list[Any]:
+    """``value`` as a list of ``what`` (read once: an iterator too); one string is refused,
+    naming ``name``: iterated, its letters would be the items (``hint``: the message shows
+    it written as a list, for names).
+
+    Examples
+    --------
+    >>> listed("formats", ("png",), "names")
+    ['png']
+    >>> listed("formats", "png", "names")
+    Traceback (most recent call last):
+    ...
+    mumodel.numeric.errors.ParameterError: formats must be a list of names (got 'png': ...)
+    """
+    if isinstance(value, (str, bytes)):
+        write = f": write [{value!r}]" if hint else ""
+        raise ParameterError(f"{name} must be a list of {what} (got {value!r}{write})")
+    try:
+        return list(value)  # type: ignore[call-overload, no-any-return]
+    except TypeError:
+        raise ParameterError(f"{name} must be a list of {what} (got {given(value)})") from None
 
 
 def real_array(raw: Any) -> bool:

@@ -25,7 +25,15 @@ import numpy as np
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.ensemble.bounds import gain_ratio_bound, histogram_bounds
-from mumodel.numeric.errors import ParameterError, check_int, finite_real, given, limit_text, shown
+from mumodel.numeric.errors import (
+    ParameterError,
+    check_int,
+    finite_real,
+    given,
+    limit_text,
+    listed,
+    shown,
+)
 from mumodel.numeric.limits import RANGES, check_seed
 from mumodel.numeric.packing import COEFFICIENT, check_angles
 from mumodel.numeric.paper import FIG2
@@ -89,10 +97,9 @@ def check_levels(quantiles: Sequence[float]) -> tuple[float, ...]:
     >>> check_levels([0.5, 0.95])
     (0.5, 0.95)
     """
-    if isinstance(quantiles, (str, bytes)):  # iterated, its characters were the levels
-        raise ParameterError(f"quantiles must be a list of numbers in [0, 1] (got {quantiles!r})")
+    items = listed("quantiles", quantiles, "numbers in [0, 1]", hint=False)
     try:
-        levels = tuple(finite_real("quantiles", q) for q in quantiles)
+        levels = tuple(finite_real("quantiles", q) for q in items)
     except TypeError:
         raise ParameterError("quantiles must be numbers in [0, 1]") from None
     for q in levels:

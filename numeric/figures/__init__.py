@@ -40,7 +40,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from mumodel.numeric.errors import ParameterError, given
+from mumodel.numeric.errors import ParameterError, given, listed
 from mumodel.numeric.figures import classical, data
 from mumodel.numeric.figures.data import FigureData, FigureOptions
 from mumodel.numeric.figures.render import images
@@ -150,11 +150,7 @@ def figure_tasks(
     check_executor(executor)
     if not isinstance(options, FigureOptions):
         raise ParameterError(f"options must be a FigureOptions (got {given(options)})")
-    for what, values in (("names", names), ("formats", formats)):
-        if isinstance(values, str):  # a string is a sequence of its letters
-            raise ParameterError(
-                f"{what} must be a list of names (got {values!r}: write [{values!r}])"
-            )
+    names, formats = listed("names", names, "names"), listed("formats", formats, "names")
     for n in names:
         if n not in FIGURES:
             raise ParameterError(f"figure must be one of {', '.join(FIGURES)} (got {n!r})")
@@ -207,10 +203,6 @@ def make_figures(
     ``executor`` its workers compute and draw the figures.
     """
     opts = FigureOptions() if options is None else options
-    if isinstance(only, str):  # a string is a sequence of its letters
-        raise ParameterError(
-            f"only must be a list of figure names (got {only!r}: write [{only!r}])"
-        )
-    names = list(REPRODUCED if only is None else only)
+    names = list(REPRODUCED) if only is None else listed("only", only, "figure names")
     check_folder(out_dir)  # before the workers start on the figures
     return write_figures(out_dir, names, figure_tasks(executor, names, opts, formats), quiet)

@@ -15,7 +15,7 @@ import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
 
-from mumodel.numeric.errors import ParameterError
+from mumodel.numeric.errors import ParameterError, listed
 from mumodel.numeric.experiments import peak
 from mumodel.numeric.figures.data import FigureData
 from mumodel.numeric.figures.envelope_render import draw_envelope
@@ -352,13 +352,13 @@ def images(data: FigureData, formats: Sequence[str]) -> dict[str, bytes]:
     ParameterError
         A format none of ``png``, ``pdf``, ``svg`` (as a list, not one string).
     """
-    listed = None if isinstance(formats, str) else list(formats)  # an iterator is read once
-    if listed is None or any(f not in METADATA for f in listed):
+    names = listed("formats", formats, ", ".join(METADATA))
+    if any(f not in METADATA for f in names):
         raise ParameterError(f"formats must be a list of {', '.join(METADATA)} (got {formats!r})")
     out = {}
     with mpl.rc_context(STYLE):
         fig = _DRAW[data.name](data)
-        for fmt in listed:
+        for fmt in names:
             buffer = io.BytesIO()
             fig.savefig(buffer, format=fmt, dpi=DPI, metadata=METADATA[fmt])
             out[fmt] = buffer.getvalue()
