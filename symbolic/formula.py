@@ -63,6 +63,7 @@ from mumodel.symbolic.parsing.safeparse import (
     MAX_CHARS,
     FormulaError,
     SymbolTable,
+    load_parser,
     parse_relation,
     screen,
 )
@@ -755,6 +756,8 @@ def check_formula(
 
     target = result(against)
     defs = _homogeneous_definitions()
+    # the child inherits the parser: a second call in this process does not load it again
+    load_parser()
     out = _run_bounded(
         _compare, (latex, against, target, defs, simplify_seconds, points, seed), timeout
     )
