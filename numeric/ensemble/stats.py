@@ -39,9 +39,9 @@ from mumodel.numeric.ensemble.sweep import ChunkPart, Shift, chunk_configs, unit
 from mumodel.numeric.errors import ParameterError, check_int, given
 from mumodel.numeric.frozen import FrozenArrays, short_repr
 from mumodel.numeric.pool import check_executor
+from mumodel.numeric.result import APPARENT_MASS_CONVENTIONS as CONVENTIONS
 
 __all__ = [
-    "CONVENTIONS",
     "DEFAULT_QUANTILES",
     "QUANTILE_BUDGET",
     "EnsembleStats",
@@ -55,8 +55,6 @@ DEFAULT_QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
 
 QUANTILE_BUDGET = 64 * 2**20
 """Bytes of stored values up to which quantiles are exact (else the histogram method)."""
-
-CONVENTIONS = ("normal", "vertical")
 
 SCALE_ABOVE = 1e100
 """Above this bound on the apparent mass the shifted values are also scaled (their squares,
