@@ -32,12 +32,37 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
+from mumodel.numeric.errors import ParameterError, finite_real, given, real_array
 from mumodel.numeric.packing import Packing
+from mumodel.numeric.result import APPARENT_MASS_CONVENTIONS
 from mumodel.numeric.solvers.iterative import run_recursion
 
 __all__ = ["apparent_sensitivities", "sensitivities"]
 
 Array = NDArray[np.float64]
+
+
+def _rows(name: str, value: object, shape: tuple[int | None, ...]) -> Array:
+    """``value`` as finite floats of ``shape`` (None: any length), or a
+    :class:`ParameterError` naming ``name`` (numpy broadcast a row of the wrong length, or
+    named no parameter)."""
+    try:
+        raw = np.asarray(value)
+    except (ValueError, TypeError, OverflowError):
+        raw = np.zeros(0, dtype=object)
+    sizes = ["Q" if k is None else str(k) for k in shape]
+    want = "(" + ", ".join(sizes) + ("," if len(shape) == 1 else "") + ")"
+    fits = raw.ndim == len(shape) and all(
+        k in (None, j) for k, j in zip(shape, raw.shape, strict=True)
+    )
+    if not fits or not real_array(raw):
+        raise ParameterError(
+            f"{name} must be an array of real numbers of shape {want} (got {given(value)})"
+        )
+    out = np.asarray(raw, dtype=np.float64)
+    if not np.isfinite(out).all():
+        raise ParameterError(f"{name} must hold finite numbers (got {given(value)})")
+    return out
 
 
 def _prev(top: float, row: Array) -> Array:
@@ -56,12 +81,21 @@ def sensitivities(
     P : ndarray (N,)
         Its normal forces (from any solver).
     dmu, dsigma : ndarray (Q, N)
-        ``d mu_{i,i+1}/dq`` and ``d sigma_i/dq`` for each of ``Q`` parameters.
+        ``d mu_{i,i+1}/dq`` and ``d sigma_i/dq`` for each of ``Q`` parameters (finite).
     dtop_mu : ndarray (Q,)
         ``d mu_{-1,0}/dq`` (the top contact's friction).
     g : float
         Gravity in the units of ``P`` (1: mass units).
     """
+    if not isinstance(packing, Packing):
+        raise ParameterError(f"packing must be a Packing (got {given(packing)})")
+    n = packing.shape[1]
+    P = _rows("P", P, (n,))
+    dmu = _rows("dmu", dmu, (None, n))
+    q = dmu.shape[0]
+    dsigma = _rows("dsigma", dsigma, (q, n))
+    dtop_mu = _rows("dtop_mu", dtop_mu, (q,))
+    g = finite_real("g", g)
     mu, sigma, alpha, m = packing.mu[0], packing.sigma[0], packing.alpha[0], packing.m[0]
     mu_prev = _prev(float(packing.top_mu[0]), mu)
     alpha_prev = _prev(float(packing.top_alpha[0]), alpha)
@@ -70,10 +104,8 @@ def sensitivities(
     d_mu_prev = kern.recursion_dmu_prev(p_prev, sigma, mu_prev, alpha_prev, mu, alpha)
     d_sigma = kern.recursion_dsigma(p_prev, m, g, sigma, mu_prev, alpha_prev, mu, alpha)
     gain = np.asarray(kern.recursion_gain(sigma, mu_prev, alpha_prev, mu, alpha), dtype=np.float64)
-    dmu = np.asarray(dmu, dtype=np.float64)
-    dmu_prev = np.concatenate([np.asarray(dtop_mu, dtype=np.float64)[:, None], dmu[:, :-1]], axis=1)
-    forcing = d_mu * dmu + d_mu_prev * dmu_prev + d_sigma * np.asarray(dsigma, dtype=np.float64)
-    q = forcing.shape[0]
+    dmu_prev = np.concatenate([dtop_mu[:, None], dmu[:, :-1]], axis=1)
+    forcing = d_mu * dmu + d_mu_prev * dmu_prev + d_sigma * dsigma
     return run_recursion(
         np.ascontiguousarray(forcing, dtype=np.float64),
         np.ascontiguousarray(np.broadcast_to(gain, forcing.shape)),
@@ -88,6 +120,11 @@ def apparent_sensitivities(
 
     For ``vertical``, ``d(theta_i P_i)/dq = dtheta/dmu_i mu_i' P_i + theta_i S_i``.
     """
+    if convention not in APPARENT_MASS_CONVENTIONS:
+        raise ParameterError(
+            f"convention must be one of {', '.join(APPARENT_MASS_CONVENTIONS)} "
+            f"(got {given(convention)})"
+        )
     if convention == "normal":
         return S
     mu, alpha = packing.mu[0], packing.alpha[0]

@@ -18,6 +18,7 @@ from mumodel.numeric.envelope import StaticProblem, envelope, self_stress, witne
 from mumodel.numeric.errors import DataError, ParameterError
 from mumodel.numeric.fit import FitSetup, MeasuredCurve, fit_curve
 from mumodel.numeric.fit.janssen import fit_janssen
+from mumodel.numeric.fit.sensitivity import apparent_sensitivities, sensitivities
 from mumodel.numeric.janssen import kj_curve
 from mumodel.numeric.network.packing import Boundary, Network
 from mumodel.numeric.network.pour import PourSpec
@@ -172,7 +173,26 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
     ("threshold P_inf < 0", lambda: saturation_threshold(-80.8, mass=10, alpha_deg=45,
                                                          mu_max=0.65, sigma_max=0.25,
                                                          r_max=0.1), "P_inf must be >= 0"),
+    # numpy broadcast a row of one parameter against three, or raised its own error
+    ("sensitivities dmu of 2", lambda: _sensitivities(dmu=np.ones((1, 2))),
+     "dmu must be an array of real numbers of shape (Q, 3)"),
+    ("sensitivities dtop_mu of 2", lambda: _sensitivities(dtop_mu=np.ones(2)),
+     "dtop_mu must be an array of real numbers of shape (1,)"),
+    ("sensitivities dsigma NaN", lambda: _sensitivities(dsigma=np.full((1, 3), math.nan)),
+     "dsigma must hold finite numbers"),
+    ("sensitivities P text", lambda: _sensitivities(P=["a"] * 3),
+     "P must be an array of real numbers of shape (3,)"),
+    ("apparent convention typo", lambda: apparent_sensitivities(
+        Packing.homogeneous(grains=3, mu=0.6, sigma=0.25), np.ones(3), np.ones((1, 3)),
+        np.ones((1, 3)), "verticle"), "convention must be one of normal, vertical"),
 ]  # fmt: skip
+
+
+def _sensitivities(**kwargs: Any) -> object:
+    packing = Packing.homogeneous(grains=3, mu=0.6, sigma=0.25)
+    args: dict[str, Any] = {"dmu": np.ones((1, 3)), "dtop_mu": np.ones(1)}
+    args |= {"dsigma": np.zeros((1, 3)), "P": np.ones(3)} | kwargs
+    return sensitivities(packing, args.pop("P"), **args)
 
 
 def _figures(**kwargs: Any) -> object:
