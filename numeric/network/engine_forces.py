@@ -32,12 +32,15 @@ from mumodel.numeric.errors import DataError, ParameterError, given, real_array,
 from mumodel.numeric.io import write_csv
 from mumodel.numeric.limits import FORCE_MAX
 from mumodel.numeric.network.packing import Network
-from mumodel.numeric.network.plain import optional_file, read_cell, read_id, read_rows
+from mumodel.numeric.network.plain import (
+    ENGINE_FORCES,
+    optional_file,
+    read_cell,
+    read_id,
+    read_rows,
+)
 
 __all__ = ["ENGINE_FORCES", "engine_forces", "write_engine_forces"]
-
-ENGINE_FORCES = "engine_forces.csv"
-"""The file's name inside a packing's folder."""
 
 
 def _key(net: Network, k: int) -> tuple[int, int]:

@@ -48,8 +48,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from mumodel.numeric.errors import DataError, shown
-from mumodel.numeric.io import write_csv
+from mumodel.numeric.errors import DataError, MuModelError, shown
+from mumodel.numeric.io import staged_files, write_csv
 from mumodel.numeric.limits import (
     FORCE_MAX,
     NETWORK_LENGTH_MAX,
@@ -62,6 +62,7 @@ from mumodel.numeric.number_rule import NumberRuleError, read_number
 from mumodel.numeric.text_files import present, read_text, records, require_file
 
 __all__ = [
+    "ENGINE_FORCES",
     "GAP_DEFAULT",
     "MU_DEFAULT",
     "OVERLAP_MAX",
@@ -87,6 +88,10 @@ ID_MAX = 2**63 - 1
 
 PLAIN_FILES = ("grains.csv", "boundaries.csv", "contacts.csv")
 """The files :func:`write_plain` writes."""
+
+ENGINE_FORCES = "engine_forces.csv"
+"""The engine's contact forces beside a packing (:mod:`~mumodel.numeric.network.engine_forces`),
+read with the packing when its folder holds them."""
 
 GAP_DEFAULT = 1e-3
 """Default contact gap, in mean radii: geometry written to a few digits leaves such gaps."""
@@ -472,10 +477,23 @@ def read_csv_files(
 
 
 def write_plain(net: Network, folder: str | os.PathLike[str]) -> Path:
-    """Write ``net`` in the plain format (every file atomically; floats exact), contacts
-    included; returns the folder."""
+    """Write ``net`` in the plain format (floats exact), contacts included; returns the
+    folder.  The three files move in together, or none does.
+
+    Raises
+    ------
+    MuModelError
+        The folder holds :data:`ENGINE_FORCES`: the forces of an earlier packing, which would
+        be read with this one wherever the contacts match.  Remove the file or choose another
+        folder, and write this packing's forces after it
+        (:func:`~mumodel.numeric.network.engine_forces.write_engine_forces`).
+    """
     root = Path(folder)
-    root.mkdir(parents=True, exist_ok=True)
+    if os.path.lexists(root / ENGINE_FORCES):
+        raise MuModelError(
+            f"{root} holds {ENGINE_FORCES}, the forces of an earlier packing, which would be "
+            "read with this one: remove it or choose another folder"
+        )
     grains = [[int(net.ids[g]), float(net.xy[g, 0]), float(net.xy[g, 1]), float(net.radius[g]),
                float(net.mass[g])] for g in range(net.grains)]  # fmt: skip
     bounds = [
@@ -497,8 +515,9 @@ def write_plain(net: Network, folder: str | os.PathLike[str]) -> Path:
         other = int(net.ids[j]) if j >= 0 else int(net.boundary_ids[-1 - j])
         sense = int(net.sense[k]) or None
         contacts.append([int(net.ids[i]), other, float(net.mu[k]), sense])
-    gfile, bfile, cfile = (root / name for name in PLAIN_FILES)
-    write_csv(gfile, ["id", "x", "y", "r", "mass"], grains)
-    write_csv(bfile, ["id", "x", "y", "nx", "ny", "mu", "load", "name"], bounds)
-    write_csv(cfile, ["i", "j", "mu", "sense"], contacts)
+    with staged_files(root) as stage:
+        gfile, bfile, cfile = (stage.path(name) for name in PLAIN_FILES)
+        write_csv(gfile, ["id", "x", "y", "r", "mass"], grains)
+        write_csv(bfile, ["id", "x", "y", "nx", "ny", "mu", "load", "name"], bounds)
+        write_csv(cfile, ["i", "j", "mu", "sense"], contacts)
     return root

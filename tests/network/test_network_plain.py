@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from mumodel.numeric.envelope import StaticProblem
-from mumodel.numeric.errors import DataError
+from mumodel.numeric.errors import DataError, MuModelError
 from mumodel.numeric.network.engine_forces import engine_forces, write_engine_forces
 from mumodel.numeric.network.plain import read_plain, write_plain
 from mumodel.numeric.network.zigzag import zigzag_network
@@ -288,6 +288,37 @@ def test_the_files_boundary_ids_are_kept_when_written_again(tmp_path: Path) -> N
     x = engine_forces(out, read_plain(out).network)
     assert x is not None
     assert x.tolist() == [2.0, 0.5, 0.0, 0.0]
+
+
+def test_a_packing_is_not_written_beside_the_forces_of_another(tmp_path: Path) -> None:
+    """An earlier packing's engine_forces.csv was read with the new one wherever the
+    contacts matched (the same grains with other masses: the forces of the old weights)."""
+    net = zigzag_network(StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25))
+    out = write_plain(net, tmp_path / "z")
+    forces = np.ones(net.contacts)
+    write_engine_forces(net, forces, 0 * forces, out / "engine_forces.csv")
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    with pytest.raises(MuModelError, match=r"holds engine_forces\.csv, the forces of an earlier"):
+        write_plain(net, out)
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_the_three_files_move_in_together_or_not_at_all(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from mumodel.numeric.io import write_csv as real
+
+    net = zigzag_network(StaticProblem.build(grains=3, mu_max=0.65, sigma_max=0.25))
+
+    def full_disk(target: Path, columns: list[str], rows: list[list[object]]) -> Path:
+        if Path(target).name == "contacts.csv":
+            raise OSError(28, "No space left on device")
+        return real(target, columns, rows)
+
+    monkeypatch.setattr("mumodel.numeric.network.plain.write_csv", full_disk)
+    with pytest.raises(OSError, match="No space left"):
+        write_plain(net, tmp_path / "z")
+    assert list(tmp_path.iterdir()) == []  # the folder made for it is gone too
 
 
 def test_two_boundaries_of_one_name_are_refused(tmp_path: Path) -> None:
