@@ -16,6 +16,8 @@ normalisation                             what it does
 :func:`leading_zero`                      ``.65`` -> ``0.65`` (the grammar needs a digit
                                           before the point)
 :func:`strip_limits`                      drop ``\\limits`` / ``\\nolimits``
+:func:`brace_delimiters`                  ``\\{`` -> ``(``, ``\\}`` -> ``)``: braces as
+                                          delimiters (SymPy reads ``\\left\\{`` not at all)
 :func:`strip_left_right`                  ``\\left(`` -> ``(``, ``\\right)`` -> ``)``
 :func:`tilde_names`                       ``\\tilde{h}`` -> the symbol ``htilde``
 :func:`index_subscripts`                  ``\\mu_{i,i+1}``, ``\\sigma_k``, ``\\mu_w`` -> one
@@ -48,6 +50,7 @@ __all__ = [
     "SLOT_PREFIX",
     "Normalized",
     "bare_function_arguments",
+    "brace_delimiters",
     "detokenize",
     "expand_f_macro",
     "explicit_product_before_paren",
@@ -66,7 +69,9 @@ __all__ = [
 
 Tokens = list[str]
 
-FUNCTION_COMMANDS = frozenset({"\\sin", "\\cos", "\\tan", "\\exp", "\\ln", "\\log"})
+FUNCTION_COMMANDS = frozenset(
+    {"\\sin", "\\cos", "\\tan", "\\sec", "\\csc", "\\cot", "\\exp", "\\ln", "\\log"}
+)
 """Functions that may be written without parentheses (``\\sin\\alpha``)."""
 
 STRUCTURAL_COMMANDS = frozenset(
@@ -247,6 +252,17 @@ def strip_limits(tokens: Tokens) -> Tokens:
     ['\\\\sum', '_', '{', 'k', '=', '0', '}', '^', '{', 'i', '}']
     """
     return [t for t in tokens if t not in ("\\limits", "\\nolimits")]
+
+
+def brace_delimiters(tokens: Tokens) -> Tokens:
+    """The delimiters ``\\{`` and ``\\}`` -> ``(`` and ``)``.
+
+    Examples
+    --------
+    >>> brace_delimiters(tokenize(r"\\left\\{ a + b \\right\\} c"))
+    ['\\\\left', '(', 'a', '+', 'b', '\\\\right', ')', 'c']
+    """
+    return [{"\\{": "(", "\\}": ")"}.get(tok, tok) for tok in tokens]
 
 
 def strip_left_right(tokens: Tokens) -> Tokens:
@@ -436,6 +452,7 @@ _PASSES: tuple[Callable[..., Tokens], ...] = (
     strip_spacing,
     leading_zero,
     strip_limits,
+    brace_delimiters,
     strip_left_right,
     tilde_names,
     index_subscripts,  # also given the slots it fills

@@ -78,6 +78,9 @@ ALLOWED_COMMANDS = frozenset(
         "sin",
         "cos",
         "tan",
+        "sec",
+        "csc",
+        "cot",
         "exp",
         "ln",
         "log",
@@ -100,7 +103,7 @@ ALLOWED_COMMANDS = frozenset(
 )
 """LaTeX commands a formula may use (anything else is rejected before parsing)."""
 
-_CONTROL_SYMBOLS = frozenset({"\\,", "\\;", "\\:", "\\!", "\\ "})
+_CONTROL_SYMBOLS = frozenset({"\\,", "\\;", "\\:", "\\!", "\\ ", "\\{", "\\}"})
 _ALLOWED_CHARS = re.compile(r"[A-Za-z0-9\s\\{}()\[\]+\-*/^_=,.!;:~]*")
 
 
@@ -159,8 +162,10 @@ def _strip_math_delimiters(text: str) -> str:
     return s
 
 
-_UPRIGHT = r"\\(?:mathrm|text|textrm|textnormal|mathit|mathsf)\{([A-Za-z]+)\}"
-r"""An upright or text-mode name of plain letters (``\mathrm{w}``, ``\text{w}``)."""
+_UPRIGHT = r"(?<!\\)\\(?:mathrm|text|textrm|textnormal|mathit|mathsf)\{([A-Za-z]+)\}"
+r"""An upright or text-mode name of plain letters (``\mathrm{w}``, ``\text{w}``), not after a
+backslash: ``\\mathrm{p}`` rewritten would be the control symbol ``\{`` the user never typed,
+and left alone it is refused for its ``\\``."""
 
 
 def _upright_letters(s: str) -> str:
@@ -409,6 +414,11 @@ class _Converter:
             return sp.log(arg) / sp.log(self(node.args[1], d))
         if isinstance(node, (sp.sin, sp.cos, sp.tan)):
             return type(node)(self(node.args[0], d))
+        if isinstance(node, (sp.sec, sp.csc, sp.cot)):  # as the model writes them
+            arg = self(node.args[0], d)
+            return {sp.sec: 1 / sp.cos(arg), sp.csc: 1 / sp.sin(arg), sp.cot: 1 / sp.tan(arg)}[
+                type(node)
+            ]
         if isinstance(node, (sp.Sum, sp.Product)):
             return self.sum_or_product(node, d)
         if isinstance(node, sp.core.function.AppliedUndef):

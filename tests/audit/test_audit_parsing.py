@@ -128,6 +128,7 @@ def test_split_relations_drops_trailing_punctuation_and_splits_rows() -> None:
         (nz.strip_spacing, r"a\,b\;c\!d\quad e~f", "a b c d e f"),
         (nz.leading_zero, r"-.5x + 2.25 - .0", r"- 0.5 x + 2.25 - 0.0"),
         (nz.strip_limits, r"\sum\limits_{k}", r"\sum _ { k }"),
+        (nz.brace_delimiters, r"\{ x \} {y}", "( x ) { y }"),
         (nz.strip_left_right, r"\left( x \right)", "( x )"),
         (nz.tilde_names, r"\tilde {h}", r"\htilde"),
         (nz.bare_function_arguments, r"\tan\alpha\mu", r"\tan ( \alpha ) \mu"),

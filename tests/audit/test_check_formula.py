@@ -41,6 +41,10 @@ def test_names_of_the_cli_are_the_targets() -> None:
         (r"\sin\alpha - \mu\cos\alpha", "vartheta"),
         (r"\eta\vartheta", "theta"),
         (r"\tan\alpha + \frac{1}{\cos\alpha}", "zeta"),
+        (r"\tan\alpha + \sec\alpha", "zeta"),  # sec, csc and cot as 1/cos, 1/sin, 1/tan
+        (r"\frac{\cot\alpha + \mu}{1 - \mu\cot\alpha}", "eta"),
+        (r"\frac{m g \csc\alpha}{2 \mu_w (1 - \mu\cot\alpha)}", "saturation"),
+        (r"\frac{m g}{2 \mu_w \left\{\sin\alpha - \mu\cos\alpha\right\}}", "saturation"),
         (r"\frac{h}{\vartheta(\mu_w + \eta)}", "htilde"),
         (r"\frac{d}{\vartheta(\eta+\mu_w)\zeta\ln\frac{\eta+\mu_w}{\eta-\mu_w}}", "lambda"),
         (r"\frac{d}{\zeta\ln\frac{\eta+\mu_w}{\eta-\mu_w}}", "lambda_depth"),
@@ -450,7 +454,7 @@ def test_an_upright_name_of_several_letters_stays_refused_outside_a_subscript() 
 
 @pytest.mark.parametrize(
     ("latex", "needle"),
-    [(r"\frac{m g}{2 \mu_w \vartheta} + \\mathrm{p}\mathrm{i} - \pi", "control symbol '\\\\{'"),
+    [(r"\frac{m g}{2 \mu_w \vartheta} + \\mathrm{p}\mathrm{i} - \pi", "control symbol '\\\\\\\\'"),
      ("\\mu_{\u2028\\mathrm{w}}", "U+2028"), ("\\mu_{\\mathrm{w}\x85}", "U+0085")],
 )  # fmt: skip
 def test_an_upright_letter_never_builds_a_command_or_hides_a_character(
