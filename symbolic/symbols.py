@@ -27,9 +27,11 @@ __all__ = [
     "alpha",
     "alpha_s",
     "d",
+    "ell",
     "g",
     "h",
     "i",
+    "j",
     "k",
     "k_J",
     "lam",
@@ -46,7 +48,8 @@ __all__ = [
 ]
 
 # indices (integers)
-i, k, n = sp.symbols("i k n", integer=True)
+i, j, k, n = sp.symbols("i j k n", integer=True)
+ell = sp.Symbol("l", integer=True)  # (l: E741, a name read as 1 or I)
 
 # per-contact / per-grain quantities
 P = sp.IndexedBase("P", real=True)

@@ -32,7 +32,7 @@ from mumodel.symbolic.parsing.normalize import (
     unicode_to_commands,
 )
 
-I_SYM, K_SYM, N_SYM = _symbols.i, _symbols.k, _symbols.n
+I_SYM = _symbols.i
 
 __all__ = [
     "ALLOWED_COMMANDS",
@@ -145,8 +145,21 @@ class SymbolTable:
 
 I1 = sp.Symbol("i_1", integer=True)
 I2 = sp.Symbol("i_2", integer=True)
-INDEX_TABLE = SymbolTable({"i": I_SYM, "k": K_SYM, "n": N_SYM, "i_1": I1, "i_2": I2})
+INDEX_TABLE = SymbolTable(
+    {
+        "i": I_SYM,
+        "j": _symbols.j,
+        "k": _symbols.k,
+        "l": _symbols.ell,
+        "n": _symbols.n,
+        "i_1": I1,
+        "i_2": I2,
+    }
+)
 """Names allowed inside subscripts: the integer index variables."""
+
+_INDICES = frozenset(INDEX_TABLE.scalars.values())
+"""The index variables, which alone may run over a sum or product and bound it."""
 
 _STANDARD = {"e": sp.E, "pi": sp.pi}
 
@@ -444,13 +457,16 @@ class _Converter:
         limits = []
         for var, lo, hi in node.limits:
             v = self(var, d)
-            if v not in (I_SYM, K_SYM, N_SYM, I1, I2):
-                raise FormulaError(f"the summation/product variable must be i, k or n (got {var})")
+            if v not in _INDICES:
+                raise FormulaError(
+                    "the summation/product variable must be one of "
+                    f"{', '.join(sorted(INDEX_TABLE.scalars))} (got {var})"
+                )
             bounds = []
             for b in (lo, hi):
                 e = self(b, d)
                 free = e.free_symbols
-                if not free <= {I_SYM, K_SYM, N_SYM, I1, I2} or not e.is_integer:
+                if not free <= _INDICES or not e.is_integer:
                     raise FormulaError(f"the limit {b} of a sum/product is not an integer index")
                 const = e.subs({s: 0 for s in free})
                 if abs(int(const)) > 1000:

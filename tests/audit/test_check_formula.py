@@ -143,6 +143,10 @@ EQ3_WRITTEN_OTHERWISE = [
     r"\frac{g}{\vartheta_{i,i+1}} \sum_{k=0}^{i} \frac{m_k T_{k+1,i}}{\eta_{k,k+1}+\sigma_k}"
     r" + P_0 \frac{\eta_{-1,0}-\sigma_0}{\eta_{0,1}+\sigma_0} T_{1,i}"
     r" \frac{\vartheta_{-1,0}}{\vartheta_{i,i+1}}",
+    # the indices named j and l
+    r"\frac{g}{\vartheta_{i,i+1}} \sum_{j=0}^{i} \frac{m_j}{\eta_{j,j+1}+\sigma_j}"
+    r" \prod_{l=j+1}^{i} \frac{\eta_{l-1,l}-\sigma_l}{\eta_{l,l+1}+\sigma_l}"
+    r" + P_0 T_{0,i} \frac{\vartheta_{-1,0}}{\vartheta_{i,i+1}}",
 ]
 
 
@@ -153,6 +157,11 @@ def test_the_closed_form_written_otherwise_is_proven_for_every_column(latex: str
     from mumodel.symbolic.formula import _induction
 
     assert _induction(_parsed_p(latex)) is not None
+
+
+def test_a_sum_over_an_index_of_another_name_is_refused_naming_those_allowed() -> None:
+    with pytest.raises(FormulaError, match=r"unknown symbol q \(allowed: .*i_2, j, k, l, n,"):
+        check_formula(r"\sum_{q=0}^{i} m_q", "P")
 
 
 def _parsed_p(latex: str) -> sp.Expr:
