@@ -3,7 +3,12 @@
 All three take a friction angle ``phi = arctan(mu)``, where ``mu`` is the grain-grain
 (internal) friction coefficient -- in the mu-model, the bulk contact friction ``mu`` (``mu0``
 of a profile).  None depends on the wall friction ``mu_w`` or on the packing angle
-``alpha``; the mu-model's k_J depends on both.  With ``sin(arctan mu) = mu/sqrt(1 + mu^2)``:
+``alpha``; the mu-model's k_J depends on both.  The condition of the comparison: the
+classical formulas take the macroscopic angle of internal friction of the bulk material
+(from shear tests), in general not arctan of a contact's coefficient, and the mu-model's
+``mu`` is a mobilised value within Coulomb's bound; the forms are set side by side at
+``phi = arctan(mu)``, the angles are not identified.  With
+``sin(arctan mu) = mu/sqrt(1 + mu^2)``:
 
 * :func:`jaky_k0`: at-rest ratio ``K0 = 1 - sin(phi)`` (J. Jaky, "The coefficient of earth
   pressure at rest", J. Soc. Hungarian Architects and Engineers 78, 355, 1944);

@@ -162,11 +162,13 @@ def stated_overweight(f: Fig4Statement) -> Comparison:
         f"$P_\\infty=m g/(2\\sigma\\vartheta)={fixed(sat, 3)}$ g",
         "agrees" if ok else "differs",
         (
-            f"The overweight is the saturation value of the normal contact force "
-            f"({fixed(sat, 3)} g: kernel, solver at 2000 grains and the symbolic "
-            "result agree), "
-            "as Sec. 3.1 requires ('another silo ... in which the pressure has reached its "
-            "saturated value'). This fixes the apparent-mass convention: the vertical load "
+            "Sec. 2.2 takes the overweight from Ref. [clement]; it is the saturation value of "
+            f"the normal contact force to the printed precision ({fixed(sat, 3)} g: kernel, "
+            "solver at 2000 grains and the symbolic result agree). That an overweight is a "
+            "saturated pressure is Sec. 3.1's premise ('another silo ... in which the pressure "
+            "has reached its saturated value') and Fig. 6's caption ('Overweight and saturated "
+            f"pressure equals ...'); reading {f.text_value()} as this saturation is the audit's "
+            "inference from them. It fixes the apparent-mass convention: the vertical load "
             f"$\\theta P$ saturates at {fixed(vert, 1)} g instead."
         )
         if ok
@@ -214,10 +216,13 @@ def stated_fig7(f: Fig4Statement, stated: str, fig6_stated: str) -> Comparison:
         f"$P_\\infty={fixed(sat, 3)}$ g",
         "agrees" if ok else "differs",
         (
-            f"{stated} g differs from the saturation {fixed(sat, 3)} g by "
+            "The caption does not call it a saturation; but an overweight is a column at its "
+            "saturated pressure by Sec. 3.1 (Fig. 6's caption says so of its value), and for "
+            f"these parameters that is {fixed(sat, 3)} g: {stated} g differs from it by "
             f"{fixed(abs(float(stated) - sat), 3)} g, more than the printed precision "
-            f"({0.5 * 10 ** -decimals(stated):g} g); the same overweight is quoted as "
-            f"{f.text_value()} (Sec. 2.2) and {fig6_stated} g (Fig. 6)."
+            f"({0.5 * 10 ** -decimals(stated):g} g). The captions quote the overweight of "
+            f"the one family as {f.text_value()} (Sec. 2.2), {fig6_stated} g (Fig. 6) and "
+            f"{stated} g (Fig. 7)."
         )
         if not ok
         else f"{stated} g is the saturation {fixed(sat, 3)} g to the printed precision.",
@@ -270,7 +275,7 @@ def fig4_maximum(f: Fig4Statement) -> Comparison:
     mirror = solve_statement(f, b=-f.b, P0=ow)
     P_ = top.P[0]
     mx = interior_maxima(list(P_))
-    variants = []
+    variants, shapes = [], []
     any_interior = bool(mx)
     for name, tm in (
         ("$\\mu_{-1,0}=\\mu_{0,1}$", f.mu0 + f.b),
@@ -281,6 +286,7 @@ def fig4_maximum(f: Fig4Statement) -> Comparison:
             v = r.apparent_mass(conv)[0]
             any_interior = any_interior or bool(interior_maxima(list(v)))
         variants.append(name)
+        shapes.append(f"{name} ({sig(tm)}): {_shape(r.P[0])}")
     vert = top.apparent_mass("vertical")[0]
     any_interior = any_interior or bool(interior_maxima(list(vert)))
     mm = interior_maxima(list(mirror.P[0]))
@@ -310,8 +316,11 @@ def fig4_maximum(f: Fig4Statement) -> Comparison:
             f"(minimum {fixed(float(np.min(P_)))} g at contact {int(np.argmin(P_))}, filled "
             f"mass {sig((int(np.argmin(P_)) + 1) * f.mass)} g) and approaches "
             f"{fixed(float(P_[-1]))} g from below: no maximum inside the column, unlike the "
-            "described top curve. The same holds for the vertical load and for the top-contact "
-            f"variants ({'; '.join(variants)}). With the mirrored sign $b={sig(-f.b)}$: "
+            "described top curve. The jump comes from the top contact's friction "
+            f"$\\mu_{{-1,0}}=\\mu_0={sig(f.mu0)}$ above $\\mu_{{0,1}}={sig(f.mu0 + f.b)}$ (the "
+            "convention, README); the absence of an interior maximum does not depend on it. "
+            "The vertical load has none either, nor have the top-contact variants, whose "
+            f"shapes differ: {'; '.join(shapes)}. With the mirrored sign $b={sig(-f.b)}$: "
             f"{_shape(mirror.P[0])}"
             + (
                 f" -- the described shape (filled mass {sig((mm[0] + 1) * f.mass)} g)."

@@ -66,7 +66,7 @@ def register(sub: Any) -> None:
         type=positive_float("overweight", zero=True),
         default=0.0,
         help="P0 on the top contact, g, >= 0 (default 0; bounded so that no apparent mass "
-        "exceeds 1e300 g)",
+        "exceeds 1e300 g); the top contact has the drawn friction of contact 0",
     )
     p.add_argument(
         "--seed",

@@ -50,7 +50,8 @@ def register(sub: Any) -> None:
         "--compare",
         action="store_true",
         help="add the classical ratios at phi = arctan(mu): Jaky K0 = 1 - sin phi, Rankine "
-        "Ka = (1 - sin phi)/(1 + sin phi), EN 1991-4 K = 1.1 (1 - sin phi)",
+        "Ka = (1 - sin phi)/(1 + sin phi), EN 1991-4 K = 1.1 (1 - sin phi); they take the "
+        "bulk's macroscopic friction angle, in general not arctan of the contact friction mu",
     )
     p.add_argument("--format", default="table", choices=FORMATS)
     p.set_defaults(handler=run)

@@ -94,7 +94,8 @@ def summary_markdown(res: ReproduceResult) -> str:
         "",
         "Paper: K. S. Glavatskiy and V. L. Kulinskii, *mu-model for the statics of dry granular "
         "medium*. Written by `mumodel reproduce` with the paper's printed parameters built in; "
-        "no parameter or convention was tuned to match the paper.",
+        "no parameter was tuned to match the paper, and each convention is chosen on the "
+        "paper's own evidence, stated under Conventions, with the alternatives as options.",
         "",
         f"**{len(by['differs'])} differ, {len(by['agrees'])} agree, {len(by['ambiguous'])} "
         "cannot be decided** ("
@@ -180,7 +181,9 @@ def summary_markdown(res: ReproduceResult) -> str:
         "is the bulk mu0 and its angle alpha.",
         "- Forces in mass units (force / g, grams). Apparent mass = the normal force P_{i,i+1} "
         "of the bottom contact of a column of i+1 grains (evidence: the paper's "
-        f"{FIG4.overweight:g} g is the saturation of the normal force, m/(2 sigma vartheta)).",
+        f"{FIG4.overweight:g} g equals the saturation of the normal force, m/(2 sigma vartheta), "
+        "to its printed precision; `mumodel figures --apparent vertical` draws the vertical "
+        "load instead).",
         "",
     ]
     return "\n".join(lines)

@@ -76,6 +76,8 @@ def figkj(options: FigureOptions) -> FigureData:
         "(1 - sin(phi))/(1 + sin(phi)) (1857) and the EN 1991-4 silo estimate "
         "K = 1.1 (1 - sin(phi)). Top: eq. (9) of the paper; bottom: the depth-based k_J. "
         "The classical ratios depend on mu only, the mu-model's k_J also on mu_w and alpha; "
+        "they take the bulk's macroscopic angle of internal friction, here set to arctan of "
+        "the contact friction for comparison, which in general is not that angle; "
         "both k_J vanish as mu -> tan(alpha), where the grains stop leaning on the wall. At "
         f"mu = {mu[j65]:.3g}, mu_w = {FIG4.sigma:g}: kJ_paper = "
         f"{curve.kJ_paper[j65, q25]:.3f}, kJ_depth = "
