@@ -19,7 +19,8 @@ every packing:
 
 Each curve of each width is fitted with the classical Janssen law ``p(z) = p_inf (1 -
 exp(-z/lambda))`` (:func:`mumodel.numeric.fit.janssen.fit_janssen`, the Janssen fit of ``mumodel
-fit``), and :func:`saturation_verdict` says whether it saturates within the data.
+fit``), and :func:`saturation_verdict` says whether it saturates within the data (and
+whether the points show a bend at all: a straight line may fit them as well).
 
 Examples
 --------
@@ -151,8 +152,10 @@ class Janssen2dSpec:
 
 SMALL = Janssen2dSpec(widths=(4.0,), layers=40, levels=5, fne_max_grains=40)
 """The small instance of the ``janssen2d-small`` figure, which ``reproduce`` draws: one box 4 d
-wide filled with 32 to 160 grains, deep enough for its minimum to saturate (about 4 s); the
-ensemble only for the smallest fill."""
+wide filled with 32 to 160 grains (about 4 s), the ensemble only for the smallest fill.  It
+shows the figure's workings; its five minima scatter, and a straight line fits them as well as
+Janssen's law (the default :class:`Janssen2dSpec`, six levels to 240 grains at this width,
+shows the minimum saturating)."""
 
 
 @dataclass(frozen=True)
@@ -217,27 +220,46 @@ def _level(spec: Janssen2dSpec, width: float, grains: int) -> _Level:
     )  # fmt: skip
 
 
-def saturation_verdict(fit: JanssenFit | None, z_max: float) -> str:
-    """``saturates``, ``saturation beyond the data`` or ``fit rejected``.
+def saturation_verdict(fit: JanssenFit | None, z: Array, y: Array) -> str:
+    """``saturates``, ``saturation beyond the data``, ``not told from a straight line`` or
+    ``fit rejected``, for the fit ``fit`` of the points ``(z, y)`` (NaN: no point).
 
     Rejected: no fit (too few points), a parameter at a bound of the fit's box, an
-    identifiability warning, or an undefined standard error.  Beyond the data: the largest
-    filled mass ``z_max`` is less than :data:`SATURATION_SPAN` fitted decay lengths.
+    identifiability warning, or an undefined standard error.  Not told from a straight line:
+    a line ``a + b z``, with as many parameters, fits the points as well (a sum of squared
+    residuals no larger than the Janssen law's), so they show no bend.  Beyond the data: the
+    largest filled mass is less than :data:`SATURATION_SPAN` decay lengths, the decay length
+    taken one standard error above its estimate (a loosely determined one does not pass).
 
     Examples
     --------
     >>> z = np.array([10.0, 20.0, 40.0, 80.0])
     >>> noise = np.array([0.0, 0.1, -0.1, 0.0])
-    >>> saturation_verdict(fit_janssen(z, 30 * (1 - np.exp(-z / 15)) + noise, None), 80.0)
+    >>> y = 30 * (1 - np.exp(-z / 15)) + noise
+    >>> saturation_verdict(fit_janssen(z, y, None), z, y)
     'saturates'
-    >>> saturation_verdict(fit_janssen(z, 90 * (1 - np.exp(-z / 60)) + noise, None), 80.0)
+    >>> y = 90 * (1 - np.exp(-z / 60)) + noise
+    >>> saturation_verdict(fit_janssen(z, y, None), z, y)
     'saturation beyond the data'
-    >>> saturation_verdict(fit_janssen(z, 0.9 * z + noise, None), 80.0)  # a straight line
+    >>> y = 0.9 * z + noise  # a straight line
+    >>> saturation_verdict(fit_janssen(z, y, None), z, y)
     'fit rejected'
+    >>> y = np.array([19.0, 29.5, 25.1, 22.0, 38.4])  # scattered: no bend
+    >>> z = np.array([25.0, 50.0, 75.0, 100.0, 125.0])
+    >>> saturation_verdict(fit_janssen(z, y, None), z, y)
+    'not told from a straight line'
     """
     if fit is None or _rejection(fit) is not None:
         return "fit rejected"
-    if z_max < SATURATION_SPAN * fit.decay_length:
+    ok = np.isfinite(y)
+    zs, ys = np.asarray(z, dtype=np.float64)[ok], np.asarray(y, dtype=np.float64)[ok]
+    line = np.polynomial.Polynomial.fit(zs, ys, 1)  # least squares, as the Janssen fit
+    if float(np.sum((ys - line(zs)) ** 2)) <= float(np.sum((ys - fit.at(zs)) ** 2)):
+        return "not told from a straight line"
+    stderr = fit.stats.stderr[1]
+    if stderr is None:  # (refused by _rejection already)
+        return "fit rejected"
+    if float(zs.max()) < SATURATION_SPAN * (fit.decay_length + stderr):
         return "saturation beyond the data"
     return "saturates"
 
@@ -264,7 +286,7 @@ def _fit_record(fit: JanssenFit | None, z: Array, y: Array, per_height: float) -
     ok = np.isfinite(y)
     z_max = float(z[ok].max()) if ok.any() else 0.0
     rec: dict[str, Any] = {"points": int(np.count_nonzero(ok)), "z_max": z_max}
-    rec["verdict"] = saturation_verdict(fit, z_max)
+    rec["verdict"] = saturation_verdict(fit, z, y)
     rec["rejected_because"] = _rejection(fit)
     if fit is None:
         return rec
@@ -505,6 +527,7 @@ def _caption(
         + ", ".join(f"{w} d" for w in sat_min)
         + "."
         if sat_min
-        else "The minimum admissible floor load does not saturate within the data at any width."
+        else "The minimum admissible floor load is not shown to saturate within the data at "
+        "any width."
     )
     return " ".join(parts)

@@ -16,7 +16,6 @@ from mumodel.numeric.cli import main
 from mumodel.numeric.ensemble import draw_packings
 from mumodel.numeric.figures import REPRODUCED, figure_data, make_figures
 from mumodel.numeric.figures.data import FIG2_SEED, FIG3_CHOICES, FigureOptions
-from mumodel.numeric.figures.janssen2d_data import SATURATION_SPAN
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import FIG2
 from mumodel.numeric.solvers import solve
@@ -47,12 +46,21 @@ def test_all_files_written(figdir: Path) -> None:
     assert sorted(p.name for p in figdir.iterdir() if p.name.startswith(".")) == []
 
 
-def test_the_small_janssen2d_instance_saturates_as_its_docstring_says(figdir: Path) -> None:
+def test_the_small_janssen2d_instance_is_not_told_from_a_line_as_its_docstring_says(
+    figdir: Path,
+) -> None:
+    """Its five minima scatter (README): a straight line fits them as well as the Janssen
+    law, here by numpy's least squares on the CSV against the law at the JSON's parameters."""
     meta = json.loads((figdir / "janssen2d-small.json").read_text(encoding="utf-8"))
     assert meta["parameters"]["spec"]["widths"] == [4.0]
     rec = meta["parameters"]["fits"]["4"]["envelope_min"]
-    assert rec["verdict"] == "saturates"
-    assert rec["z_max"] >= SATURATION_SPAN * rec["decay_length"]
+    assert rec["verdict"] == "not told from a straight line"
+    header, rows = _csv(figdir / "janssen2d-small.csv")
+    z, y = _col(header, rows, "filled_mass"), _col(header, rows, "envelope_min")
+    law = rec["p_inf"] * (1 - np.exp(-z / rec["decay_length"]))
+    design = np.stack([np.ones_like(z), z], axis=1)
+    line = design @ np.linalg.lstsq(design, y, rcond=None)[0]
+    assert np.sum((y - line) ** 2) <= np.sum((y - law) ** 2)
 
 
 def test_png_size_fits_a_paper_column(figdir: Path) -> None:

@@ -126,7 +126,7 @@ def test_the_fits_are_recomputed_from_the_plotted_data(tiny: tuple[Path, Any]) -
         assert rec["z_max"] == pytest.approx(float(z[ok].max()))
         if rec["verdict"] == "fit rejected":
             continue
-        (p_inf, lam), _ = curve_fit(
+        (p_inf, lam), cov = curve_fit(
             _law,
             z[ok],
             y[ok],
@@ -143,8 +143,15 @@ def test_the_fits_are_recomputed_from_the_plotted_data(tiny: tuple[Path, Any]) -
         assert lam == pytest.approx(rec["decay_length"], rel=1e-5)
         per_height = meta["parameters"]["fits"]["4"]["mass_per_height"]
         assert rec["decay_depth"] == pytest.approx(lam / per_height, rel=1e-5)
-        saturates = float(z[ok].max()) >= SATURATION_SPAN * lam
-        assert (rec["verdict"] == "saturates") == saturates
+        # the verdict's rule on this path: a bend a line does not fit as well, and the data
+        # spanning 3 decay lengths taken one standard error (curve_fit's, scaled by the
+        # residual variance as the package's) above the estimate
+        design = np.stack([np.ones(int(ok.sum())), z[ok]], axis=1)
+        line = design @ np.linalg.lstsq(design, y[ok], rcond=None)[0]
+        bend = np.sum((y[ok] - line) ** 2) > np.sum((y[ok] - _law(z[ok], p_inf, lam)) ** 2)
+        spans = float(z[ok].max()) >= SATURATION_SPAN * (lam + math.sqrt(cov[1, 1]))
+        assert (rec["verdict"] == "saturates") == (bend and spans)
+        assert (rec["verdict"] == "not told from a straight line") == (not bend)
         checked += 1
     assert checked >= 1  # the engine's curve is fitted at least
 
@@ -187,7 +194,7 @@ def test_the_caption_prints_the_numbers_of_the_data(tiny: tuple[Path, Any]) -> N
     assert f"Contacts per grain: {per.min():.2f} to {per.max():.2f}" in caption
     saturating = [w for w, r in meta["parameters"]["fits"].items()
                   if r["envelope_min"]["verdict"] == "saturates"]  # fmt: skip
-    assert ("does not saturate within the data at any width" in caption) == (not saturating)
+    assert ("is not shown to saturate within the data at any width" in caption) == (not saturating)
 
 
 def test_registry_and_command_line_list_it_and_reproduce_draws_only_the_small_one(
