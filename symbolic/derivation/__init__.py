@@ -36,7 +36,7 @@ import sympy as sp
 from mumodel.symbolic.derivation.display import homogeneous_defs
 from mumodel.symbolic.derivation.section import Section
 from mumodel.symbolic.derivation.sections import SECTIONS
-from mumodel.symbolic.derivation.steps import Step
+from mumodel.symbolic.derivation.steps import Step, Steps
 from mumodel.symbolic.latex.printer import paper_latex
 from mumodel.symbolic.model import continuum as cont
 from mumodel.symbolic.model import homogeneous as hom
@@ -74,8 +74,9 @@ class Derivation:
 
     Attributes
     ----------
-    steps : list of Step
-        The steps in document order (after :meth:`form`).
+    steps : Steps
+        The steps in document order (after :meth:`form`): a list of :class:`Step` that a
+        notebook shows as LaTeX.
     results : dict
         Named results as SymPy expressions over the documented symbols of
         :mod:`mumodel.symbolic.symbols` (after :meth:`form`).
@@ -89,10 +90,10 @@ class Derivation:
 
     # -- read-only results -------------------------------------------------------------
     @property
-    def steps(self) -> list[Step]:
+    def steps(self) -> Steps:
         if self._steps is None:
             raise NotFormedError("call Derivation.form() first")
-        return list(self._steps)
+        return Steps(self._steps)
 
     @property
     def results(self) -> dict[str, sp.Expr]:
@@ -128,14 +129,14 @@ class Derivation:
     def _repr_latex_(self) -> str:
         if self._steps is None:
             return r"$\text{Derivation (not formed)}$"
-        return "\n".join(s._repr_latex_() for s in self._steps)
+        return Steps(self._steps)._repr_latex_()
 
     @property
-    def sections(self) -> list[tuple[Section, list[Step]]]:
+    def sections(self) -> list[tuple[Section, Steps]]:
         """Each section (title, introduction) with its verified steps, in document order."""
         if self._sections is None:
             raise NotFormedError("call Derivation.form() first")
-        return [(sec, list(steps)) for sec, steps in self._sections]
+        return [(sec, Steps(steps)) for sec, steps in self._sections]
 
     # -- forming -------------------------------------------------------------------------
     def form(self) -> Derivation:

@@ -20,7 +20,7 @@ from mumodel.symbolic.derivation.checks import Check
 from mumodel.symbolic.latex.nodes import plain
 from mumodel.symbolic.latex.printer import paper_latex
 
-__all__ = ["Definition", "Line", "Step", "expand_definitions"]
+__all__ = ["Definition", "Line", "Step", "Steps", "expand_definitions"]
 
 
 @dataclass(frozen=True)
@@ -112,6 +112,17 @@ class Line:
     check: Check
 
 
+class Steps(list["Step"]):
+    """Steps of a derivation, in order: a list that a notebook shows as their LaTeX and a
+    terminal as their keys (each step's ``repr`` is short too)."""
+
+    def __repr__(self) -> str:
+        return f"Steps({len(self)}: {', '.join(s.key for s in self)})"
+
+    def _repr_latex_(self) -> str:
+        return "\n".join(s._repr_latex_() for s in self)
+
+
 @dataclass(frozen=True)
 class Step:
     """One verified step of a derivation.
@@ -157,6 +168,12 @@ class Step:
     def __post_init__(self) -> None:
         if self.extra_checks and len(self.extra_checks) != len(self.extra):
             raise ValueError(f"step {self.key!r}: one check per extra line is needed")
+
+    def __repr__(self) -> str:
+        """The key, the line count and how the first line was verified (the expressions are
+        its LaTeX, ``_repr_latex_``, and its fields)."""
+        lines = 1 + len(self.extra)
+        return f"Step({self.key!r}, {lines} line{'s' * (lines > 1)}, {self.check.method})"
 
     @property
     def equation(self) -> sp.Eq:

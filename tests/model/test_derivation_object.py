@@ -72,6 +72,25 @@ def test_step_renders_latex(derivation: Derivation) -> None:
     assert "P_{i,i + 1}" in text
 
 
+def test_the_list_of_steps_shows_as_latex_in_a_notebook_and_briefly_in_a_terminal(
+    derivation: Derivation,
+) -> None:
+    """A plain list of 48 steps printed 60 000 characters of dataclass fields, and a notebook
+    had no LaTeX of it to show."""
+    steps = derivation.steps
+    assert isinstance(steps, list)
+    text = steps._repr_latex_()
+    assert text.startswith(steps[0]._repr_latex_())
+    assert all(s._repr_latex_() in text for s in steps)
+    assert repr(steps).startswith(f"Steps({len(steps)}: third-law, ")
+    assert len(repr(steps)) < 20 * len(steps)
+    assert repr(derivation.step("closed-form")) == (
+        "Step('closed-form', 1 line, induction + unrolled recursion)"
+    )
+    for _, section_steps in derivation.sections:
+        assert section_steps._repr_latex_()
+
+
 def test_unknown_step_key(derivation: Derivation) -> None:
     with pytest.raises(KeyError):
         derivation.step("no-such-step")
