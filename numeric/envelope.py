@@ -519,8 +519,6 @@ class Envelope(FrozenArrays):
         (each checked against :data:`RESIDUAL_TOLERANCE`).
     """
 
-    __repr__ = short_repr
-
     problem: StaticProblem
     lower: Array
     upper: Array

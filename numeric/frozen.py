@@ -75,9 +75,17 @@ def restore_frozen(obj: Any, state: dict[str, Any]) -> None:
 class FrozenArrays:
     """Base of a frozen dataclass whose array fields are read-only views of its own, also
     after unpickling (a result read in a notebook, or sent to a worker, is not edited in
-    place).  A subclass with a ``__post_init__`` of its own calls :func:`freeze_arrays`."""
+    place), and whose repr is :func:`short_repr`.  A subclass with a ``__post_init__`` of its
+    own calls :func:`freeze_arrays`."""
 
     __setstate__ = restore_frozen
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        # set on the class before @dataclass sees it, which then keeps a __repr__ the class
+        # defines instead of writing one that prints every number of every array
+        if "__repr__" not in cls.__dict__:
+            cls.__repr__ = short_repr  # type: ignore[method-assign]
 
     def __post_init__(self) -> None:
         freeze_arrays(self)

@@ -37,7 +37,7 @@ from mumodel.numeric.ensemble.parallel import sweep_chunks
 from mumodel.numeric.ensemble.spec import EnsembleSpec, check_levels
 from mumodel.numeric.ensemble.sweep import ChunkPart, Shift, chunk_configs, unit_configs
 from mumodel.numeric.errors import ParameterError, check_int, given
-from mumodel.numeric.frozen import FrozenArrays, short_repr
+from mumodel.numeric.frozen import FrozenArrays
 from mumodel.numeric.pool import check_executor
 from mumodel.numeric.result import APPARENT_MASS_CONVENTIONS as CONVENTIONS
 
@@ -90,8 +90,6 @@ class EnsembleStats(FrozenArrays):
     parameters : dict
         The inputs, JSON-friendly.
     """
-
-    __repr__ = short_repr
 
     configs: int
     grains: int

@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.errors import DataError, ParameterError, given, real_array, shown
-from mumodel.numeric.frozen import freeze_arrays, restore_frozen
+from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
 from mumodel.numeric.limits import DATA_MASS_MIN, DATA_MAX_BYTES, DATA_MAX_ROWS, RANGES
 from mumodel.numeric.number_rule import NumberRuleError, read_number
 from mumodel.numeric.text_files import read_text
@@ -92,6 +92,7 @@ class MeasuredCurve:
     source: str = ""
 
     __setstate__ = restore_frozen
+    __repr__ = short_repr
 
     def __post_init__(self) -> None:
         n = None

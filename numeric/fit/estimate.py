@@ -50,7 +50,7 @@ from mumodel.numeric.fit.model import (
     off_grid,
 )
 from mumodel.numeric.fit.statistics import LSQ_OPTIONS, Uncertainty, summarize
-from mumodel.numeric.frozen import FrozenArrays, read_only, short_repr
+from mumodel.numeric.frozen import FrozenArrays, read_only
 from mumodel.numeric.solvers import solve
 
 __all__ = ["FitResult", "derived_quantities", "fit_curve"]
@@ -64,8 +64,6 @@ BOUND_TOL = 1e-6
 @dataclass(frozen=True)
 class FitResult(FrozenArrays):
     """A fitted mu-model with its statistics, derived quantities and the Janssen fit."""
-
-    __repr__ = short_repr
 
     model: FitModel
     data: MeasuredCurve

@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 
 from mumodel.numeric.envelope import Layout, StaticProblem, linear_system, require_problem
 from mumodel.numeric.errors import ParameterError
-from mumodel.numeric.frozen import FrozenArrays, short_repr
+from mumodel.numeric.frozen import FrozenArrays
 from mumodel.numeric.limits import PARAMETERS, RANGES
 from mumodel.numeric.sampling.diagnostics import Summary
 from mumodel.numeric.sampling.measure import MEASURE, SAMPLERS
@@ -70,8 +70,6 @@ def coordinate_names(lay: Layout) -> tuple[str, ...]:
 @dataclass(frozen=True)
 class ForcePolytope(FrozenArrays):
     """The admissible set of a problem, in units of its ``load``, and its chart."""
-
-    __repr__ = short_repr
 
     problem: StaticProblem
     polytope: Polytope
@@ -159,8 +157,6 @@ class Run(FrozenArrays):
         Whether ``--ess`` mode stopped at the cap of recorded draws (:func:`most_draws`)
         rather than at ``max_steps``.
     """
-
-    __repr__ = short_repr
 
     polytope: ForcePolytope
     spec: RunSpec

@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric.errors import ParameterError, check_int
-from mumodel.numeric.frozen import FrozenArrays, short_repr
+from mumodel.numeric.frozen import FrozenArrays
 from mumodel.numeric.limits import RANGES, SAMPLE_DRAWS_BYTES_MAX, check_seed
 from mumodel.numeric.pool import check_executor
 from mumodel.numeric.sampling.chains import extend_chains, start_chains
@@ -100,8 +100,6 @@ class RunSpec:
 class ChainRun(FrozenArrays):
     """Recorded draws (``(chains, draws, unknowns)``, in the load's units), the summary of the
     reported quantities, steps per chain, and how the run ended."""
-
-    __repr__ = short_repr
 
     draws: Array
     summary: Summary

@@ -116,6 +116,34 @@ def test_the_reprs_of_envelopes_samples_and_figures_are_short() -> None:
         assert len(repr(shown)) < 1000, type(shown).__name__
 
 
+def test_the_reprs_of_pours_curves_fits_and_summaries_are_short() -> None:
+    """Every result class on the read-only base gets the short repr: a pour of 300 grains
+    printed 36 000 characters, a measured curve of 900 points 20 000, its Janssen fit 13 000."""
+    from mumodel.numeric.experiments import fig4_curves
+    from mumodel.numeric.fit import MeasuredCurve
+    from mumodel.numeric.fit.janssen import fit_janssen
+    from mumodel.numeric.frozen import FrozenArrays
+    from mumodel.numeric.network.pour import PourSpec, pour
+
+    z = np.linspace(1.0, 900.0, 900)
+    y = 30 * (1 - np.exp(-z / 100))
+    shown = [
+        pour(PourSpec(grains=40, width=6.0, seed=3)),
+        MeasuredCurve(z, y, None, "data.csv"),
+        fit_janssen(z, y, None),
+        *fig4_curves(),
+    ]
+    for result in shown:
+        assert len(repr(result)) < 600, (type(result).__name__, len(repr(result)))
+    assert "<array 900 float64>" in repr(shown[1])
+
+    class Plain(FrozenArrays):  # (a subclass's own repr stays its own)
+        def __repr__(self) -> str:
+            return "mine"
+
+    assert repr(Plain()) == "mine"
+
+
 def test_packings_and_results_compare_by_identity_and_hash() -> None:
     """A field-wise == of arrays raised NumPy's 'truth value is ambiguous' (and hash a
     TypeError): they are the same object or not; compare their arrays for their values."""
