@@ -58,6 +58,9 @@ def _reading(p: argparse.ArgumentParser) -> None:
 FNE_SAMPLE_ESS = 100
 """The ESS the ensemble's chains run to before ``draw --forces fne-sample`` draws one."""
 
+FNE_SAMPLE_SEED = 0
+"""The seed of the chains of ``draw --forces fne-sample``."""
+
 
 def _force_cap(p: argparse.ArgumentParser) -> None:
     add_options(p, "sample", {"force-cap": None}, {"force-cap": f"at most {CAP_FACTOR:g} times "
@@ -135,8 +138,8 @@ def register(sub: Any) -> None:
         "admissible configuration found at the minimum or maximum of the floor load (one of "
         "many that attain it; a maximum that is unbounded has none: try --torque); "
         "fne-sample: one configuration of the force network ensemble (the last draw of the "
-        f"first of four chains, seed 0, run to ESS {FNE_SAMPLE_ESS} of the floor load and the "
-        "f-bins).",
+        f"first of four chains, seed {FNE_SAMPLE_SEED}, run to ESS {FNE_SAMPLE_ESS} of the floor "
+        "load and the f-bins).",
     )
     _reading(draw)
     draw.add_argument("--forces", choices=DRAWN_FORCES, default=None)
@@ -344,7 +347,7 @@ def run_draw(args: argparse.Namespace) -> int:
 
         sys_ = network_system(net, args.torque, args.rolling)
         npol = network_polytope(sys_, args.force_cap, FLAGS)
-        run = sample_network(npol, RunSpec(ess=FNE_SAMPLE_ESS))
+        run = sample_network(npol, RunSpec(ess=FNE_SAMPLE_ESS, seed=FNE_SAMPLE_SEED))
         x = run.draws[0, -1]
         title = "one draw of the force network ensemble"
         title += "\n(with the moment balance)" if args.torque else ""

@@ -25,13 +25,12 @@ from mumodel.numeric.sampling.measure import (
     DEFAULT_GRAINS,
     DEFAULT_SEED,
     ENSEMBLE_CONFIGS,
+    MAX_STEPS_DEFAULT,
     MEASURE,
     SAMPLERS,
 )
 
 __all__ = ["add_chain_arguments", "convergence_status", "register", "spec_from_args"]
-
-DEFAULT_MAX_STEPS = 5_000_000
 
 
 def _chains(text: str) -> int:
@@ -54,7 +53,7 @@ def add_chain_arguments(p: argparse.ArgumentParser, what: str) -> None:
         {"samples": None, "ess": None},
         {"ess": f"run until {what} reaches it (the default mode, E = 400), within --max-steps"},
     )
-    add_options(p, "sample", {"max-steps": DEFAULT_MAX_STEPS, "workers": 1}, {
+    add_options(p, "sample", {"max-steps": MAX_STEPS_DEFAULT, "workers": 1}, {
         "max-steps": "steps per chain after the warm-up (at least 4 recorded draws are taken)",
         "workers": "1: one process steps all its chains together, which is faster than a "
         "process pool for short columns",

@@ -10,6 +10,7 @@ __all__ = [
     "DEFAULT_SEED",
     "ENSEMBLE_CONFIGS",
     "FIGURE_CHAINS",
+    "MAX_STEPS_DEFAULT",
     "MEASURE",
     "NETWORK_MEASURE",
     "SAMPLERS",
@@ -53,6 +54,10 @@ DEFAULT_GRAINS = 10
 
 DEFAULT_SEED = 2004
 """Default root seed (our choice; the year of the force network ensemble's paper)."""
+
+MAX_STEPS_DEFAULT = 5_000_000
+"""Steps per chain after the warm-up at most, by default (``RunSpec`` and ``sample
+--max-steps``): 50 grains, dimension 101, converge within about a million."""
 
 FIGURE_CHAINS = 4
 """Chains of the ``fne`` figure; they run until every contact converges, as ``sample`` does

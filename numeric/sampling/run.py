@@ -26,7 +26,7 @@ from mumodel.numeric.sampling.chains import extend_chains, start_chains
 from mumodel.numeric.sampling.diagnostics import ESS_MIN, RHAT_MAX, Summary, summarise
 from mumodel.numeric.sampling.hitandrun import ChainState
 from mumodel.numeric.sampling.hopsy_chains import HopsyChains
-from mumodel.numeric.sampling.measure import SAMPLERS
+from mumodel.numeric.sampling.measure import DEFAULT_SEED, MAX_STEPS_DEFAULT, SAMPLERS
 from mumodel.numeric.sampling.polytope import Chart
 
 __all__ = ["ChainRun", "RunSpec", "check_draws", "most_draws", "run_chains"]
@@ -45,8 +45,8 @@ class RunSpec:
     chains: int = 4
     samples: int | None = None
     ess: int = ESS_MIN
-    max_steps: int = 2_000_000
-    seed: int = 0
+    max_steps: int = MAX_STEPS_DEFAULT
+    seed: int = DEFAULT_SEED
     workers: int = 1
     thin: int | None = None
     warm_up: int | None = None

@@ -36,6 +36,24 @@ def test_json_echoes_the_inputs_and_states_the_measure(capsys: pytest.CaptureFix
     assert sum(band["counts"]) == band["draws"]
 
 
+def test_a_script_with_the_default_run_spec_draws_what_the_command_draws(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """RunSpec() had seed 0 and 2 million steps against the command's 2004 and 5 million."""
+    from mumodel.numeric.envelope import StaticProblem
+    from mumodel.numeric.sampling.fne import force_polytope, sample
+    from mumodel.numeric.sampling.run import RunSpec
+
+    code, out, err = run(capsys, "sample", "--grains", "2", "--format", "json")
+    assert code == 0, err
+    data = json.loads(out)
+    assert data["parameters"]["seed"] == RunSpec().seed
+    assert data["parameters"]["max_steps"] == RunSpec().max_steps
+    prob = StaticProblem.build(grains=2, mu_max=0.65, sigma_max=0.25, P0=80.8)  # its defaults
+    here = sample(force_polytope(prob))
+    assert [r["mean"] for r in data["contacts"]] == pytest.approx(here.summary.mean, rel=1e-12)
+
+
 def test_a_short_run_is_flagged_not_converged_with_exit_1(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
