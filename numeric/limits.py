@@ -89,7 +89,6 @@ __all__ = [
     "check_envelope_load",
     "check_force_range",
     "check_kj_range",
-    "check_profile",
     "check_static_problem",
     "check_torque_range",
 ]
@@ -501,63 +500,6 @@ class ChainRangeError(ParameterError):
     def __init__(self, message: str, grains: int) -> None:
         super().__init__(message)
         self.grains = grains
-
-
-EXP_MAX = math.log(np.finfo(np.float64).max)
-"""Largest argument of ``exp`` with a finite result (about 709.78)."""
-
-
-def check_profile(
-    mu0: float, b: float, c: float, grains: int, names: Mapping[str, str] = PARAMETERS
-) -> None:
-    """Refuse a profile ``mu0 + b exp(-c i)`` that leaves ``[0, COEFF_MAX]`` at some contact.
-
-    The message names the option (``names["b"]``, ``names["c"]``) and the contact.
-
-    Examples
-    --------
-    >>> names = {"b": "--mu-b", "c": "--mu-c", "mu": "--mu"}
-    >>> check_profile(0.65, -1.0, 0.0, 50, names)  # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    ...
-    mumodel.numeric.errors.ParameterError: --mu-b = -1 makes mu_{0,1} = ... = -0.35 < 0 at ...
-    """
-    if b == 0:
-        return
-    nb, nc, nm = names["b"], names["c"], names["mu"]
-    last = max(grains - 1, 0)
-    if c < 0 and last > 0:  # exp(-c i) grows with depth: the exact lower bounds on c
-        # exp(-c i) itself must stay a double (binding for a tiny |b|)
-        bounds = [(-EXP_MAX / last, f"exp(-({nc}) i) must stay below the largest double")]
-        # how far mu may move from mu0 in the sense of b before it leaves [0, COEFF_MAX]
-        room = COEFF_MAX - mu0 if b > 0 else mu0
-        if room > 0 and 0 <= mu0 + b <= COEFF_MAX:  # logarithms apart: room/|b| underflows
-            side = f"below {COEFF_MAX:g}" if b > 0 else ">= 0"
-            bounds.append(((math.log(abs(b)) - math.log(room)) / last,
-                           f"mu = {nm} + {nb} exp(-({nc}) i) must stay {side}"))  # fmt: skip
-        least, why = max(bounds)
-        if c < least:
-            raise ParameterError(
-                f"{nc} must be >= {limit_text(least, up=True)} for {grains} grains with {nb} = "
-                f"{shown(b)} (got {shown(c)}): {why}"
-            )
-    i = np.arange(grains, dtype=np.float64)
-    values = mu0 + b * np.exp(-c * i)
-    low = np.flatnonzero(values < 0)
-    if low.size:
-        k = int(low[0])
-        bound = limit_text(-mu0 * math.exp(c * (0 if c >= 0 else last)), up=True)
-        raise ParameterError(
-            f"{nb} = {shown(b)} makes mu_{{{k},{k + 1}}} = {nm} + {nb} exp(-({nc}) {k}) = "
-            f"{values[k]:.6g} < 0 at contact ({k},{k + 1}); here {nb} must be >= {bound}"
-        )
-    high = np.flatnonzero(values > COEFF_MAX)
-    if high.size:
-        k = int(high[0])
-        raise ParameterError(
-            f"{nb} = {shown(b)} makes mu_{{{k},{k + 1}}} = {shown(values[k])} > {COEFF_MAX:g} at "
-            f"contact ({k},{k + 1})"
-        )
 
 
 def _log_abs(x: Array, floor: float = 1e-300) -> Array:

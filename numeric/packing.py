@@ -12,13 +12,22 @@ for the top contact and the overweight.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mumodel.numeric.errors import ParameterError, check_int, finite_real, given, real_array, shown
+from mumodel.numeric.errors import (
+    ParameterError,
+    check_int,
+    finite_real,
+    given,
+    limit_text,
+    real_array,
+    shown,
+)
 from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
 from mumodel.numeric.interval import Interval
 
@@ -26,11 +35,14 @@ __all__ = [
     "ALPHA",
     "COEFFICIENT",
     "COEFF_MAX",
+    "EXP_MAX",
     "FORCE_MAX",
     "MASS",
     "OVERWEIGHT",
+    "PROFILE_NAMES",
     "Packing",
     "check_angles",
+    "check_profile",
     "compact",
     "mu_profile",
     "require_packing",
@@ -106,6 +118,68 @@ def mu_profile(mu0: float, b: float, c: float, grains: int) -> Array:
             f"{grains} grains (got {shown(c)})"
         )
     return values
+
+
+EXP_MAX = math.log(np.finfo(np.float64).max)
+"""Largest argument of ``exp`` with a finite result (about 709.78)."""
+
+
+PROFILE_NAMES = {"b": "b", "c": "c", "mu": "mu0"}
+"""The names :func:`check_profile` reports by default, as :meth:`Packing.profile` spells them
+(the command line passes its options instead)."""
+
+
+def check_profile(
+    mu0: float, b: float, c: float, grains: int, names: Mapping[str, str] = PROFILE_NAMES
+) -> None:
+    """Refuse a profile ``mu0 + b exp(-c i)`` that leaves ``[0, COEFF_MAX]`` at some contact.
+
+    The message names the option (``names["b"]``, ``names["c"]``) and the contact.
+
+    Examples
+    --------
+    >>> names = {"b": "--mu-b", "c": "--mu-c", "mu": "--mu"}
+    >>> check_profile(0.65, -1.0, 0.0, 50, names)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    mumodel.numeric.errors.ParameterError: --mu-b = -1 makes mu_{0,1} = ... = -0.35 < 0 at ...
+    """
+    if b == 0:
+        return
+    nb, nc, nm = names["b"], names["c"], names["mu"]
+    last = max(grains - 1, 0)
+    if c < 0 and last > 0:  # exp(-c i) grows with depth: the exact lower bounds on c
+        # exp(-c i) itself must stay a double (binding for a tiny |b|)
+        bounds = [(-EXP_MAX / last, f"exp(-({nc}) i) must stay below the largest double")]
+        # how far mu may move from mu0 in the sense of b before it leaves [0, COEFF_MAX]
+        room = COEFF_MAX - mu0 if b > 0 else mu0
+        if room > 0 and 0 <= mu0 + b <= COEFF_MAX:  # logarithms apart: room/|b| underflows
+            side = f"below {COEFF_MAX:g}" if b > 0 else ">= 0"
+            bounds.append(((math.log(abs(b)) - math.log(room)) / last,
+                           f"mu = {nm} + {nb} exp(-({nc}) i) must stay {side}"))  # fmt: skip
+        least, why = max(bounds)
+        if c < least:
+            raise ParameterError(
+                f"{nc} must be >= {limit_text(least, up=True)} for {grains} grains with {nb} = "
+                f"{shown(b)} (got {shown(c)}): {why}"
+            )
+    i = np.arange(grains, dtype=np.float64)
+    values = mu0 + b * np.exp(-c * i)
+    low = np.flatnonzero(values < 0)
+    if low.size:
+        k = int(low[0])
+        bound = limit_text(-mu0 * math.exp(c * (0 if c >= 0 else last)), up=True)
+        raise ParameterError(
+            f"{nb} = {shown(b)} makes mu_{{{k},{k + 1}}} = {nm} + {nb} exp(-({nc}) {k}) = "
+            f"{values[k]:.6g} < 0 at contact ({k},{k + 1}); here {nb} must be >= {bound}"
+        )
+    high = np.flatnonzero(values > COEFF_MAX)
+    if high.size:
+        k = int(high[0])
+        raise ParameterError(
+            f"{nb} = {shown(b)} makes mu_{{{k},{k + 1}}} = {shown(values[k])} > {COEFF_MAX:g} at "
+            f"contact ({k},{k + 1})"
+        )
 
 
 def compact(a: Array) -> Array | float:

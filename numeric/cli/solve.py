@@ -57,8 +57,8 @@ def packing_from_args(args: argparse.Namespace, torque: bool = False) -> Any:
     the range of the mu-model's forces, or with ``torque`` of the torque-consistent ones
     (which do not depend on mu).
     """
-    from mumodel.numeric.limits import ChainRangeError, check_force_range, check_profile
-    from mumodel.numeric.packing import Packing
+    from mumodel.numeric.limits import ChainRangeError, check_force_range
+    from mumodel.numeric.packing import Packing, check_profile
 
     check_profile(args.mu, args.mu_b, args.mu_c, args.grains, FLAGS)
     packing = Packing.profile(

@@ -13,8 +13,7 @@ import sympy as sp
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import InadmissibleError, ParameterError
 from mumodel.numeric.janssen import check_kj_domain
-from mumodel.numeric.limits import check_profile
-from mumodel.numeric.packing import Packing
+from mumodel.numeric.packing import Packing, check_profile
 from mumodel.numeric.verdicts import Fig4Statement, solve_statement
 from mumodel.numeric.verdicts import solve_checked as checked
 from mumodel.symbolic.audit.entry import MissingError
