@@ -360,10 +360,11 @@ class Packing:
         talpha = _broadcast(
             "top_alpha", alpha_a[:, 0] if top_alpha is None else top_alpha, shape[:1]
         )
-        p0 = _broadcast("overweight", P0, shape[:1])
+        p0 = _broadcast("P0", P0, shape[:1])
         for name, arr in (("mu", mu_a), ("sigma", sigma_a), ("top_mu", tmu)):
             if np.any(arr < 0):
-                raise ParameterError(f"{name} must be >= 0 (got {_fmt(arr[arr < 0].flat[0])})")
+                raise ParameterError(f"{name} must be >= 0 (got {_fmt(arr[arr < 0].flat[0])}"
+                                     f"{_where(arr < 0, name)})")  # fmt: skip
             _inside(COEFFICIENT, name, arr)
         for name, arr in (("alpha", alpha_a), ("top_alpha", talpha)):
             check_angles(name, arr)
@@ -371,8 +372,10 @@ class Packing:
             raise ParameterError(f"mass must be > 0 (got {_fmt(m_a[m_a <= 0].flat[0])})")
         _inside(MASS, "mass", m_a)
         if np.any(p0 < 0):
-            raise ParameterError(f"overweight must be >= 0 (got {_fmt(p0[p0 < 0].flat[0])})")
-        _inside(OVERWEIGHT, "overweight", p0)
+            raise ParameterError(
+                f"P0 (the overweight) must be >= 0 (got {_fmt(p0[p0 < 0].flat[0])})"
+            )
+        _inside(OVERWEIGHT, "P0 (the overweight)", p0)
         for name, arr, bound in (("mu", mu_a, mu_max), ("sigma", sigma_a, sigma_max)):
             if bound is not None:
                 bound = finite_real(f"{name}_max", bound)  # (NaN switched the bound off)
@@ -431,6 +434,8 @@ class Packing:
         (0.65, 0.55)
         """
         n = check_int("grains", grains, 1)
+        mu0, b, c = (finite_real(k, v) for k, v in (("mu0", mu0), ("b", b), ("c", c)))
+        check_profile(mu0, b, c, n)  # names b and the contact, not the mu it made
         return cls.from_arrays(
             mu=mu_profile(mu0, b, c, n),
             sigma=sigma,
@@ -504,3 +509,15 @@ def _rad(deg: float, name: str = "alpha") -> float:
 
 def _fmt(x: float) -> str:
     return f"{float(x):g}"
+
+
+def _where(mask: Array, name: str) -> str:
+    """Where the first ``True`` of ``mask`` (configurations x grains, or per configuration)
+    lies, for a message: ``mu`` of a contact, ``sigma`` of a grain."""
+    first = np.argwhere(mask)[0]
+    config = f" of configuration {int(first[0])}" if mask.shape[0] > 1 else ""
+    if mask.ndim == 1:
+        return config
+    k = int(first[1])
+    at = f"contact ({k},{k + 1})" if name == "mu" else f"grain {k}"
+    return f" at {at}{config}"
