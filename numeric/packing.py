@@ -364,7 +364,7 @@ class Packing:
         for name, arr in (("mu", mu_a), ("sigma", sigma_a), ("top_mu", tmu)):
             if np.any(arr < 0):
                 raise ParameterError(f"{name} must be >= 0 (got {_fmt(arr[arr < 0].flat[0])}"
-                                     f"{_where(arr < 0, name)})")  # fmt: skip
+                                     f"{_where(arr, arr < 0, name)})")  # fmt: skip
             _inside(COEFFICIENT, name, arr)
         for name, arr in (("alpha", alpha_a), ("top_alpha", talpha)):
             check_angles(name, arr)
@@ -511,9 +511,12 @@ def _fmt(x: float) -> str:
     return f"{float(x):g}"
 
 
-def _where(mask: Array, name: str) -> str:
+def _where(values: Array, mask: NDArray[np.bool_], name: str) -> str:
     """Where the first ``True`` of ``mask`` (configurations x grains, or per configuration)
-    lies, for a message: ``mu`` of a contact, ``sigma`` of a grain."""
+    lies, for a message: ``mu`` of a contact, ``sigma`` of a grain; nothing when every one of
+    ``values`` is the same (a number given for all)."""
+    if np.all(values == values.flat[0]):
+        return ""
     first = np.argwhere(mask)[0]
     config = f" of configuration {int(first[0])}" if mask.shape[0] > 1 else ""
     if mask.ndim == 1:
