@@ -339,6 +339,7 @@ RANGES: dict[str, dict[str, Interval]] = {
         "mass": _MASS,
         "bins": Interval(2, 10**6, integer=True),
         "chunk": Interval(1, 10**9, integer=True),
+        "quantiles": Interval(0.0, 1.0),
     },
     "check-formula": {"timeout": Interval(1.0, 3600.0)},
 }

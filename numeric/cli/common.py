@@ -329,9 +329,10 @@ LIST_MAX = 1_000_000
 """Most values one list option (``a,b,c`` or ``START:STOP:NUM``) may hold."""
 
 
-def float_list(name: str, maximum: int = LIST_MAX) -> Any:
-    """argparse type: ``a,b,c`` or ``START:STOP:NUM`` (NUM points, both ends included)."""
-    base = finite_float(name)
+def float_list(name: str, maximum: int = LIST_MAX, interval: Interval | None = None) -> Any:
+    """argparse type: ``a,b,c`` or ``START:STOP:NUM`` (NUM points, both ends included), each
+    in ``interval`` when one is given."""
+    base = finite_float(name) if interval is None else interval_float(name, interval)
 
     def parse(text: str) -> list[float]:
         if ":" in text:

@@ -19,6 +19,7 @@ from mumodel.numeric.cli.common import (
     positive_int,
     seed_int,
 )
+from mumodel.numeric.limits import RANGES
 from mumodel.numeric.paper import FIG2
 from mumodel.numeric.pool import MAX_WORKERS
 from mumodel.numeric.progress import progress_bar
@@ -77,9 +78,9 @@ def register(sub: Any) -> None:
     q = p.add_mutually_exclusive_group()
     q.add_argument(
         "--quantiles",
-        type=float_list("quantiles"),
+        type=float_list("--quantiles", interval=RANGES["ensemble"]["quantiles"]),
         default=None,
-        help=f"levels in [0, 1] (default {_DEFAULT_LEVELS})",
+        help=f"levels in {RANGES['ensemble']['quantiles']} (default {_DEFAULT_LEVELS})",
     )
     q.add_argument(
         "--no-quantiles", action="store_true", help="skip the quantiles (mean, std, min, max)"

@@ -84,8 +84,8 @@ def register(sub: Any) -> None:
         "info",
         help="grains, contacts, rattlers, unknowns, rank and degree of indeterminacy",
         description="What the packing is: grains, contacts (between grains and with each "
-        "boundary), rattlers set aside, unknowns (two per contact), the rank of the balances "
-        "and the degree of indeterminacy (unknowns minus rank).",
+        "boundary), rattlers set aside, unknowns (two per contact, three with --rolling), the "
+        "rank of the balances and the degree of indeterminacy (unknowns minus rank).",
     )
     _common(info)
     info.set_defaults(handler=run_info)

@@ -99,12 +99,11 @@ def check_levels(quantiles: Sequence[float]) -> tuple[float, ...]:
     """
     items = listed("quantiles", quantiles, "numbers in [0, 1]", hint=False)
     try:
-        levels = tuple(finite_real("quantiles", q) for q in items)
+        levels = tuple(finite_real("quantiles", q) + 0.0 for q in items)  # (-0 is 0)
     except TypeError:
         raise ParameterError("quantiles must be numbers in [0, 1]") from None
     for q in levels:
-        if not (math.isfinite(q) and 0 <= q <= 1):
-            raise ParameterError(f"quantiles must lie in [0, 1] (got {shown(q)})")
+        RANGES["ensemble"]["quantiles"].check("quantiles", q)
     return levels
 
 

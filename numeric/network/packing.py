@@ -276,7 +276,8 @@ class Network:
             )
         if not np.all(self.radius > 0):
             k = int(np.flatnonzero(~(self.radius > 0))[0])
-            raise DataError(f"the radius of grain index {k} must be > 0 (got {self.radius[k]!r})")
+            got = shown(float(self.radius[k]))
+            raise DataError(f"the radius of grain index {k} must be > 0 (got {got})")
         for name in ("pair", "sense"):
             put(self, name, _integers(name, getattr(self, name)))
         c = self.pair.shape[0] if self.pair.ndim == 2 else -1

@@ -175,7 +175,8 @@ def _strip_math_delimiters(text: str) -> str:
     return s
 
 
-_UPRIGHT = r"(?<!\\)\\(?:mathrm|text|textrm|textnormal|mathit|mathsf)\{([A-Za-z]+)\}"
+_UPRIGHT_COMMANDS = ("mathrm", "text", "textrm", "textnormal", "mathit", "mathsf")
+_UPRIGHT = r"(?<!\\)\\(?:" + "|".join(_UPRIGHT_COMMANDS) + r")\{([A-Za-z]+)\}"
 r"""An upright or text-mode name of plain letters (``\mathrm{w}``, ``\text{w}``), not after a
 backslash: ``\\mathrm{p}`` rewritten would be the control symbol ``\{`` the user never typed,
 and left alone it is refused for its ``\\``."""
@@ -230,6 +231,12 @@ def screen(text: object, *, max_chars: int = MAX_CHARS) -> str:
         raise FormulaError(f"character {ch!r} is not allowed in a formula")
     s = _upright_letters(s)  # on checked characters; the commands are checked after it
     for cmd in re.findall(r"\\[A-Za-z]+|\\.", s, flags=re.DOTALL):
+        if cmd[1:] in _UPRIGHT_COMMANDS:  # left by _upright_letters: a name of letters
+            raise FormulaError(
+                f"{cmd} is taken around one letter ({cmd}{{w}}) or a name in a subscript "
+                f"(\\mu_{{{cmd}{{max}}}}) only: a name of several letters outside one would "
+                "read as the product of its letters"
+            )
         if cmd[1:].isalpha():
             if cmd[1:] not in ALLOWED_COMMANDS:
                 raise FormulaError(

@@ -457,7 +457,7 @@ def test_an_upright_letter_is_the_letter(latex: str) -> None:
 
 def test_an_upright_name_of_several_letters_stays_refused_outside_a_subscript() -> None:
     """\\mathrm{max} would be read as the product m a x."""
-    with pytest.raises(FormulaError, match=r"unknown LaTeX command \\mathrm"):
+    with pytest.raises(FormulaError, match=r"outside one would read as the product of its"):
         check_formula(r"\mathrm{max} g", "saturation")
 
 
