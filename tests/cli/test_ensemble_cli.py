@@ -86,7 +86,7 @@ def test_progress_auto_is_silent_off_a_terminal(capsys: pytest.CaptureFixture[st
         (["--alpha", "90"], "alpha must lie in [1e-300, 90) degrees"),
         (["--mass", "-2"], "--mass must lie in [1e-300, 1e+300] g (got -2)"),
         (["--seed", "-1"], "seed must be an integer >= 0"),
-        (["--quantiles", "2"], "quantiles must lie in [0, 1]"),
+        (["--quantiles", "2"], "mumodel: error: --quantiles must lie in [0, 1] (got 2)"),
         (["--quantiles", "0.5", "--no-quantiles"], "not allowed with argument"),
         (["--quiet", "--progress", "always"], "not allowed with argument"),
         (["--grains", "100001"], "grains must be an integer >= 1, <= 100000"),

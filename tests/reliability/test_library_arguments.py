@@ -277,6 +277,8 @@ def _built(**change: object) -> Network:
 
 NETWORK_CASES: list[tuple[str, Callable[[], object], str]] = [
     # each was a silent truncation, a wrong reshape or numpy's own error
+    ("radius negative", lambda: _built(grains=[(1.0, 1.0, -1.0, 2.0)]),
+     "the radius of grain index 0 must be > 0 (got -1)"),
     ("contact 0.5", lambda: _built(contacts=[(0.5, -1)]), "contacts must be pairs (i, j) of"),
     ("grains of 3 columns", lambda: _built(grains=[(1.0, 1.0, 1.0)] * 4),
      "grains must be rows (x, y, r, mass)"),
