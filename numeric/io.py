@@ -183,14 +183,17 @@ def _missing_folders(final: Path, option: str, error: type[Exception] = OutputEr
     return missing
 
 
-def staged_files(out_dir: str | os.PathLike[str]) -> contextlib.AbstractContextManager[StagedFiles]:
+def staged_files(
+    out_dir: str | os.PathLike[str], option: str = "--out"
+) -> contextlib.AbstractContextManager[StagedFiles]:
     """Stage files for ``out_dir``; move them all in only if the body succeeds.
 
     Other files in ``out_dir`` are left alone and files of the same names replaced; an
     output *file* that is a symbolic link is refused, while ``out_dir`` itself may be a link
-    to a folder (files are written through it).
+    to a folder (files are written through it).  Errors name ``out_dir`` as ``option`` (the
+    command's flag, or a library function's parameter).
     """
-    return _staged(Path(out_dir), "stage", "--out", MuModelError)
+    return _staged(Path(out_dir), "stage", option, MuModelError)
 
 
 @contextlib.contextmanager

@@ -21,7 +21,7 @@ from pathlib import Path
 import sympy as sp
 
 from mumodel.numeric import scratch
-from mumodel.numeric.io import check_writable, staged_files, write_bytes
+from mumodel.numeric.io import check_folder, staged_files, write_bytes
 from mumodel.numeric.paper import EQUATION_NUMBERS, FIG4
 from mumodel.numeric.progress import Progress, progress_bar
 from mumodel.symbolic import audit
@@ -566,6 +566,7 @@ def write_document(
     config: LatexConfig = DEFAULT,
     use_audit: bool = True,
     quiet: bool = True,
+    option: str = "out_dir",
 ) -> DeriveOutput:
     """Write ``mu-model-derivation.tex`` to ``out_dir`` (and compile it when ``pdf``).
 
@@ -573,10 +574,10 @@ def write_document(
     ``pdf`` is ``None`` and ``message`` says why.  A PDF of that name left from another
     ``.tex`` is removed whenever no new PDF replaces it, so the folder never holds a PDF that
     does not match its ``.tex``.  ``quiet=False`` shows progress on standard error when it
-    is a terminal.
+    is a terminal.  Errors name the folder ``option`` (the command line passes its flag).
     """
     out_dir = Path(out_dir)
-    check_writable(out_dir)
+    check_folder(out_dir, option)
     steps = 1 + (4 if pdf else 0)
     tex = out_dir / TEX_NAME
     result: CompileResult | None = None
@@ -588,7 +589,7 @@ def write_document(
         stale = _stale_pdf(out_dir, text)
         # the .tex and its PDF are staged together and move in only when both are done: a
         # stop while pdflatex runs leaves the previous pair as it was
-        with staged_files(out_dir) as stage:
+        with staged_files(out_dir, option) as stage:
             staged = stage.path(TEX_NAME)
             staged.write_bytes(text.encode("utf-8"))
             if pdf:

@@ -57,7 +57,11 @@ def run(args: argparse.Namespace) -> int:
         with process_pool(1 if usable_cores() >= 2 else 0) as pool:
             run_audit(executor=pool, cache=not args.no_cache)
         result = write_document(
-            out, pdf=args.pdf, config=LatexConfig(mul_symbol=args.mul), quiet=args.quiet
+            out,
+            pdf=args.pdf,
+            config=LatexConfig(mul_symbol=args.mul),
+            quiet=args.quiet,
+            option="--out",
         )
     except VerificationError as exc:
         print(f"mumodel: error: {one_line(str(exc))}", file=sys.stderr)

@@ -142,7 +142,9 @@ def run(args: argparse.Namespace) -> int:
     workers = default_workers() if args.workers is None else args.workers
     workers = min(workers, len(REPRODUCED if args.only is None else args.only))
     with process_pool(workers if workers > 1 else 0) as pool:  # one: drawn here
-        paths = make_figures(args.out, args.format, options, args.only, args.quiet, pool)
+        paths = make_figures(
+            args.out, args.format, options, args.only, args.quiet, pool, option="--out"
+        )
     for path in paths:
         print(path)
     return 0

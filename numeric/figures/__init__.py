@@ -170,11 +170,12 @@ def write_figures(
     names: Sequence[str],
     tasks: Sequence[Callable[[], Drawn]],
     quiet: bool = True,
+    option: str = "--out",
 ) -> list[Path]:
     """Write the figures ``names`` that ``tasks`` return (:func:`figure_tasks`) to ``out_dir``;
-    returns the written paths (complete or none)."""
+    returns the written paths (complete or none).  Errors name the folder ``option``."""
     written: list[Path] = []
-    with staged_files(out_dir) as stage, progress_bar(len(names), "figures", quiet) as bar:
+    with staged_files(out_dir, option) as stage, progress_bar(len(names), "figures", quiet) as bar:
         for n, task in zip(names, tasks, strict=True):
             bar.set_description(n)
             d, drawn = task()
@@ -195,14 +196,18 @@ def make_figures(
     only: Sequence[str] | None = None,
     quiet: bool = True,
     executor: Executor | None = None,
+    *,
+    option: str = "out_dir",
 ) -> list[Path]:
     """Write the figures ``only`` (default :data:`REPRODUCED`) to ``out_dir``; returns the
     written paths (complete or none).
 
     ``quiet=False`` shows a progress bar on standard error when it is a terminal; with an
-    ``executor`` its workers compute and draw the figures.
+    ``executor`` its workers compute and draw the figures.  Errors name the folder
+    ``option`` (the command line passes its flag).
     """
     opts = FigureOptions() if options is None else options
     names = list(REPRODUCED) if only is None else listed("only", only, "figure names")
-    check_folder(out_dir)  # before the workers start on the figures
-    return write_figures(out_dir, names, figure_tasks(executor, names, opts, formats), quiet)
+    check_folder(out_dir, option)  # before the workers start on the figures
+    tasks = figure_tasks(executor, names, opts, formats)
+    return write_figures(out_dir, names, tasks, quiet, option)

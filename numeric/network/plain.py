@@ -515,7 +515,7 @@ def write_plain(net: Network, folder: str | os.PathLike[str]) -> Path:
         other = int(net.ids[j]) if j >= 0 else int(net.boundary_ids[-1 - j])
         sense = int(net.sense[k]) or None
         contacts.append([int(net.ids[i]), other, float(net.mu[k]), sense])
-    with staged_files(root) as stage:
+    with staged_files(root, "folder") as stage:
         gfile, bfile, cfile = (stage.path(name) for name in PLAIN_FILES)
         write_csv(gfile, ["id", "x", "y", "r", "mass"], grains)
         write_csv(bfile, ["id", "x", "y", "nx", "ny", "mu", "load", "name"], bounds)

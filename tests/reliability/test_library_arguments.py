@@ -451,3 +451,24 @@ def test_counts_given_as_numpy_integers_are_stored_as_python_ints() -> None:
 def test_images_take_their_formats_from_an_iterator_once() -> None:
     """The formats' check read an iterator to its end and the drawing got none ({})."""
     assert set(_images(iter(["png", "svg"]))) == {"png", "svg"}  # type: ignore[call-overload]
+
+
+@pytest.mark.parametrize("writer", ["make_figures", "write_document", "write_plain"])
+def test_a_library_writer_names_its_folder_by_its_parameter_not_the_commands_flag(
+    writer: str, tmp_path: Path
+) -> None:
+    """They said '--out', which a script never passed."""
+    from mumodel.numeric.errors import MuModelError
+    from mumodel.numeric.figures import make_figures
+    from mumodel.numeric.network.plain import write_plain
+    from mumodel.symbolic.document import write_document
+
+    a_file = tmp_path / "a-file"
+    a_file.write_text("x", encoding="utf-8")
+    calls: dict[str, tuple[Callable[[], object], str]] = {
+        "make_figures": (lambda: make_figures(a_file, ("png",), only=["fig3"]), "out_dir"),
+        "write_document": (lambda: write_document(a_file), "out_dir"),
+        "write_plain": (lambda: write_plain(_corner(), a_file), "folder"),
+    }
+    call, name = calls[writer]
+    _one_line(MuModelError, call, f"{name} {a_file} exists and is not a directory")
