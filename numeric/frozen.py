@@ -106,6 +106,9 @@ def _short(value: Any) -> str:
 
 def short_repr(obj: Any) -> str:
     """``Name(field=value, ...)`` of the dataclass ``obj`` with its fields that have
-    ``repr=True``: small arrays and sequences whole, larger ones by their shape or length."""
+    ``repr=True``: small arrays and sequences whole, larger ones by their shape or length
+    (an object that is no dataclass: ``object.__repr__``)."""
+    if not dataclasses.is_dataclass(obj):
+        return object.__repr__(obj)
     parts = [f"{f.name}={_short(getattr(obj, f.name))}" for f in dataclasses.fields(obj) if f.repr]
     return f"{type(obj).__name__}({', '.join(parts)})"

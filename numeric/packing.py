@@ -435,6 +435,7 @@ class Packing:
         """
         n = check_int("grains", grains, 1)
         mu0, b, c = (finite_real(k, v) for k, v in (("mu0", mu0), ("b", b), ("c", c)))
+        COEFFICIENT.check("mu0", mu0)  # (not the top_mu or mu it makes)
         check_profile(mu0, b, c, n)  # names b and the contact, not the mu it made
         return cls.from_arrays(
             mu=mu_profile(mu0, b, c, n),
@@ -518,7 +519,8 @@ def _where(values: Array, mask: NDArray[np.bool_], name: str) -> str:
     if np.all(values == values.flat[0]):
         return ""
     first = np.argwhere(mask)[0]
-    config = f" of configuration {int(first[0])}" if mask.shape[0] > 1 else ""
+    alike = bool(np.all(values == values[:1]))  # one row given for every configuration
+    config = f" of configuration {int(first[0])}" if mask.shape[0] > 1 and not alike else ""
     if mask.ndim == 1:
         return config
     k = int(first[1])

@@ -23,7 +23,7 @@ from mumodel.numeric.errors import InadmissibleError, ParameterError, finite_rea
 from mumodel.numeric.frozen import freeze_arrays, read_only, restore_frozen, short_repr
 from mumodel.numeric.packing import Packing
 
-__all__ = ["APPARENT_MASS_CONVENTIONS", "TORQUE", "WITNESS", "ForceProfile"]
+__all__ = ["APPARENT_MASS_CONVENTIONS", "TORQUE", "WITNESS", "ForceProfile", "check_convention"]
 
 Array = NDArray[np.float64]
 
@@ -31,6 +31,23 @@ APPARENT_MASS_CONVENTIONS = ("normal", "vertical")
 """``normal``: the normal force ``P_{i,i+1}`` (reproduces the paper's 80.8 g saturation);
 ``vertical``: the vertical load ``cos(alpha) P_{i,i+1} + sin(alpha) F_{i,i+1}`` passed through
 contact ``i`` (the mu-model's ``theta_{i,i+1} P_{i,i+1}``)."""
+
+
+def check_convention(name: str, value: object) -> str:
+    """``value`` when it is one of :data:`APPARENT_MASS_CONVENTIONS`, else a
+    :class:`ParameterError` naming ``name``.
+
+    Examples
+    --------
+    >>> check_convention("apparent", "vertical")
+    'vertical'
+    """
+    if not isinstance(value, str) or value not in APPARENT_MASS_CONVENTIONS:
+        raise ParameterError(
+            f"{name} must be one of {', '.join(APPARENT_MASS_CONVENTIONS)} (got {given(value)})"
+        )
+    return value
+
 
 TORQUE = "torque"
 """``method`` of the torque-consistent model's forces."""
@@ -220,14 +237,9 @@ class ForceProfile:
         convention : {"normal", "vertical"}
             See :data:`APPARENT_MASS_CONVENTIONS`.
         """
-        if convention == "normal":
+        if check_convention("convention", convention) == "normal":
             return self.P
-        if convention == "vertical":
-            return self.vertical
-        raise ParameterError(
-            f"convention must be one of {', '.join(APPARENT_MASS_CONVENTIONS)} (got "
-            f"{given(convention)})"
-        )
+        return self.vertical
 
     def depth_limit(self, mu_max: float) -> int | None:
         """First grain ``i`` whose contact below violates ``|F_i| <= mu_max P_i``

@@ -220,7 +220,7 @@ def stated_fig7(f: Fig4Statement, stated: str, fig6_stated: str) -> Comparison:
             "saturated pressure by Sec. 3.1 (Fig. 6's caption says so of its value), and for "
             f"these parameters that is {fixed(sat, 3)} g: {stated} g differs from it by "
             f"{fixed(abs(float(stated) - sat), 3)} g, more than the printed precision "
-            f"({0.5 * 10 ** -decimals(stated):g} g). The captions quote the overweight of "
+            f"({0.5 * 10 ** -decimals(stated):g} g). The paper quotes the overweight of "
             f"the one family as {f.text_value()} (Sec. 2.2), {fig6_stated} g (Fig. 6) and "
             f"{stated} g (Fig. 7)."
         )
@@ -316,11 +316,18 @@ def fig4_maximum(f: Fig4Statement) -> Comparison:
             f"(minimum {fixed(float(np.min(P_)))} g at contact {int(np.argmin(P_))}, filled "
             f"mass {sig((int(np.argmin(P_)) + 1) * f.mass)} g) and approaches "
             f"{fixed(float(P_[-1]))} g from below: no maximum inside the column, unlike the "
-            "described top curve. The jump comes from the top contact's friction "
-            f"$\\mu_{{-1,0}}=\\mu_0={sig(f.mu0)}$ above $\\mu_{{0,1}}={sig(f.mu0 + f.b)}$ (the "
-            "convention, README); the absence of an interior maximum does not depend on it. "
-            "The vertical load has none either, nor have the top-contact variants, whose "
-            f"shapes differ: {'; '.join(shapes)}. With the mirrored sign $b={sig(-f.b)}$: "
+            "described top curve. "
+            + (
+                "The jump comes from the top contact's friction "
+                f"$\\mu_{{-1,0}}=\\mu_0={sig(f.mu0)}$ above $\\mu_{{0,1}}={sig(f.mu0 + f.b)}$ "
+                "(the convention, README); the absence of an interior maximum does not depend "
+                "on it. "
+                if f.b < 0
+                else ""
+            )
+            + "The vertical load has no interior maximum either, nor have the top-contact "
+            f"variants, whose shapes differ: {'; '.join(shapes)}. With the mirrored sign "
+            f"$b={sig(-f.b)}$: "
             f"{_shape(mirror.P[0])}"
             + (
                 f" -- the described shape (filled mass {sig((mm[0] + 1) * f.mass)} g)."

@@ -20,8 +20,10 @@ from mumodel.numeric.cli.common import (
 )
 from mumodel.numeric.cli.envelope import add_column_arguments, problem_from_args
 from mumodel.numeric.limits import CAP_FACTOR, RANGES
+from mumodel.numeric.sampling.diagnostics import ESS_MIN
 from mumodel.numeric.sampling.measure import (
     ALGORITHM,
+    CHAINS_DEFAULT,
     DEFAULT_GRAINS,
     DEFAULT_SEED,
     ENSEMBLE_CONFIGS,
@@ -44,14 +46,17 @@ def add_chain_arguments(p: argparse.ArgumentParser, what: str) -> None:
     """The chains' options (shared by ``sample`` and ``network sample``); ``what`` names the
     quantities ``--ess`` waits for."""
     chains = RANGES["sample"]["chains"]
-    p.add_argument("--chains", type=_chains, default=4,
-                   help=f"{OPTIONS['chains']}, {chains} (default 4)")  # fmt: skip
+    p.add_argument("--chains", type=_chains, default=CHAINS_DEFAULT,
+                   help=f"{OPTIONS['chains']}, {chains} (default {CHAINS_DEFAULT})")  # fmt: skip
     q = p.add_mutually_exclusive_group()
     add_options(
         q,
         "sample",
         {"samples": None, "ess": None},
-        {"ess": f"run until {what} reaches it (the default mode, E = 400), within --max-steps"},
+        {
+            "ess": f"run until {what} reaches it (the default mode, E = {ESS_MIN}), within "
+            "--max-steps"
+        },
     )
     add_options(p, "sample", {"max-steps": MAX_STEPS_DEFAULT, "workers": 1}, {
         "max-steps": "steps per chain after the warm-up (at least 4 recorded draws are taken)",
@@ -83,7 +88,7 @@ def spec_from_args(args: argparse.Namespace) -> Any:
     return RunSpec(
         chains=args.chains,
         samples=args.samples,
-        ess=400 if args.ess is None else args.ess,
+        ess=ESS_MIN if args.ess is None else args.ess,
         max_steps=args.max_steps,
         seed=args.seed,
         workers=args.workers,

@@ -97,13 +97,14 @@ def check_levels(quantiles: Sequence[float]) -> tuple[float, ...]:
     >>> check_levels([0.5, 0.95])
     (0.5, 0.95)
     """
-    items = listed("quantiles", quantiles, "numbers in [0, 1]", hint=False)
+    span = RANGES["ensemble"]["quantiles"]
+    items = listed("quantiles", quantiles, f"numbers in {span}", hint=False)
     try:
         levels = tuple(finite_real("quantiles", q) + 0.0 for q in items)  # (-0 is 0)
     except TypeError:
-        raise ParameterError("quantiles must be numbers in [0, 1]") from None
+        raise ParameterError(f"quantiles must be numbers in {span}") from None
     for q in levels:
-        RANGES["ensemble"]["quantiles"].check("quantiles", q)
+        span.check("quantiles", q)
     return levels
 
 

@@ -39,7 +39,7 @@ from mumodel.numeric.ensemble.sweep import ChunkPart, Shift, chunk_configs, unit
 from mumodel.numeric.errors import ParameterError, check_int, given
 from mumodel.numeric.frozen import FrozenArrays
 from mumodel.numeric.pool import check_executor
-from mumodel.numeric.result import APPARENT_MASS_CONVENTIONS as CONVENTIONS
+from mumodel.numeric.result import check_convention
 
 __all__ = [
     "DEFAULT_QUANTILES",
@@ -188,10 +188,7 @@ def run_ensemble(
     check_executor(executor)
     if not isinstance(spec, EnsembleSpec):
         raise ParameterError(f"spec must be an EnsembleSpec (got {type(spec).__name__})")
-    if convention not in CONVENTIONS:
-        raise ParameterError(
-            f"convention must be one of {', '.join(CONVENTIONS)} (got {given(convention)})"
-        )
+    check_convention("convention", convention)
     levels = check_levels(quantiles)
     bins = check_int("bins", bins, 2)
     if quantile_method not in ("auto", "exact", "histogram"):

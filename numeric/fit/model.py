@@ -53,7 +53,7 @@ from mumodel.numeric.fit.sensitivity import apparent_sensitivities, sensitivitie
 from mumodel.numeric.limits import COEFF_MAX, FIT_GRAINS_MAX, RANGES
 from mumodel.numeric.packing import Packing
 from mumodel.numeric.paper import FIG4
-from mumodel.numeric.result import APPARENT_MASS_CONVENTIONS
+from mumodel.numeric.result import check_convention
 from mumodel.numeric.solvers import solve_P
 
 __all__ = ["C_MAX", "FIT_PARAMETERS", "MAX_GRAINS", "MODELS", "FitModel", "FitSetup", "make_model"]
@@ -111,11 +111,7 @@ class FitSetup:
                 object.__setattr__(self, attr, table[key].check(attr, value))
         if not isinstance(self.fit_sigma, (bool, np.bool_)):
             raise ParameterError(f"fit_sigma must be True or False (got {self.fit_sigma!r})")
-        if self.apparent not in APPARENT_MASS_CONVENTIONS:
-            raise ParameterError(
-                f"apparent must be one of {', '.join(APPARENT_MASS_CONVENTIONS)} "
-                f"(got {self.apparent!r})"
-            )
+        check_convention("apparent", self.apparent)
 
     @property
     def alpha(self) -> float:

@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError, finite_real, given, real_array
 from mumodel.numeric.packing import Packing
-from mumodel.numeric.result import APPARENT_MASS_CONVENTIONS
+from mumodel.numeric.result import check_convention
 from mumodel.numeric.solvers.iterative import run_recursion
 
 __all__ = ["apparent_sensitivities", "sensitivities"]
@@ -46,6 +46,8 @@ def _rows(name: str, value: object, shape: tuple[int | None, ...]) -> Array:
     """``value`` as finite floats of ``shape`` (None: any length), or a
     :class:`ParameterError` naming ``name`` (numpy broadcast a row of the wrong length, or
     named no parameter)."""
+    if np.ma.isMaskedArray(value) and np.ma.is_masked(value):  # asarray would drop the mask
+        raise ParameterError(f"{name} must have no masked values (fill them, or drop them)")
     try:
         raw = np.asarray(value)
     except (ValueError, TypeError, OverflowError):
@@ -120,11 +122,13 @@ def apparent_sensitivities(
 
     For ``vertical``, ``d(theta_i P_i)/dq = dtheta/dmu_i mu_i' P_i + theta_i S_i``.
     """
-    if convention not in APPARENT_MASS_CONVENTIONS:
-        raise ParameterError(
-            f"convention must be one of {', '.join(APPARENT_MASS_CONVENTIONS)} "
-            f"(got {given(convention)})"
-        )
+    convention = check_convention("convention", convention)
+    if not isinstance(packing, Packing):
+        raise ParameterError(f"packing must be a Packing (got {given(packing)})")
+    n = packing.shape[1]
+    P = _rows("P", P, (n,))
+    S = _rows("S", S, (None, n))
+    dmu = _rows("dmu", dmu, (S.shape[0], n))
     if convention == "normal":
         return S
     mu, alpha = packing.mu[0], packing.alpha[0]

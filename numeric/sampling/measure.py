@@ -6,6 +6,7 @@ from __future__ import annotations
 
 __all__ = [
     "ALGORITHM",
+    "CHAINS_DEFAULT",
     "DEFAULT_GRAINS",
     "DEFAULT_SEED",
     "ENSEMBLE_CONFIGS",
@@ -54,6 +55,9 @@ DEFAULT_GRAINS = 10
 
 DEFAULT_SEED = 2004
 """Default root seed (our choice; the year of the force network ensemble's paper)."""
+
+CHAINS_DEFAULT = 4
+"""Chains by default (``RunSpec`` and ``sample --chains``): R-hat compares them."""
 
 MAX_STEPS_DEFAULT = 5_000_000
 """Steps per chain after the warm-up at most, by default (``RunSpec`` and ``sample

@@ -26,7 +26,12 @@ from mumodel.numeric.sampling.chains import extend_chains, start_chains
 from mumodel.numeric.sampling.diagnostics import ESS_MIN, RHAT_MAX, Summary, summarise
 from mumodel.numeric.sampling.hitandrun import ChainState
 from mumodel.numeric.sampling.hopsy_chains import HopsyChains
-from mumodel.numeric.sampling.measure import DEFAULT_SEED, MAX_STEPS_DEFAULT, SAMPLERS
+from mumodel.numeric.sampling.measure import (
+    CHAINS_DEFAULT,
+    DEFAULT_SEED,
+    MAX_STEPS_DEFAULT,
+    SAMPLERS,
+)
 from mumodel.numeric.sampling.polytope import Chart
 
 __all__ = ["ChainRun", "RunSpec", "check_draws", "most_draws", "run_chains"]
@@ -42,7 +47,7 @@ class RunSpec:
     dimension d gives them (``d``: one step per coordinate on average, and ``20 d^2``, at
     least 5000).  ``sampler``: one of :data:`SAMPLERS`."""
 
-    chains: int = 4
+    chains: int = CHAINS_DEFAULT
     samples: int | None = None
     ess: int = ESS_MIN
     max_steps: int = MAX_STEPS_DEFAULT

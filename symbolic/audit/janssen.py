@@ -380,10 +380,11 @@ def eq_ph(ctx: AuditContext) -> list[AuditEntry]:
                 f"approximation the paper does not state). At the parameters of Fig. 4: "
                 f"$\\rho g\\lambda={fixed(amp_v)}$ g against the exact "
                 f"$P_\\infty={fixed(sat_v)}$ g, {fixed(100 * (1 - amp_v / sat_v), 1)} % "
-                f"below it. The paper's overweight {f.overweight} g (Sec. 2.2) is the exact "
-                "$P_\\infty$, not $\\rho g\\lambda$, and by Sec. 3.1 an overweight is a column "
-                "at its saturated pressure: the continuum formula's saturation is an "
-                "approximation of first order in $\\mu_w/\\eta$, not an error of the algebra."
+                f"below it. The paper's overweight {f.text_value()} (Sec. 2.2) equals the exact "
+                "$P_\\infty$ to its printed precision, not $\\rho g\\lambda$, and by Sec. 3.1 an "
+                "overweight is a column at its saturated pressure: the continuum formula's "
+                "saturation has a relative error of first order in $\\mu_w/\\eta$, which the "
+                "continuum limit makes, not an error of the algebra."
             ),
         )
     )

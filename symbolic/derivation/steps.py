@@ -117,7 +117,7 @@ class Steps(list["Step"]):
     terminal as their keys (each step's ``repr`` is short too)."""
 
     def __repr__(self) -> str:
-        return f"Steps({len(self)}: {', '.join(s.key for s in self)})"
+        return f"Steps({len(self)}: {', '.join(s.key for s in self)})" if self else "Steps(0)"
 
     def _repr_latex_(self) -> str:
         return "\n".join(s._repr_latex_() for s in self)

@@ -233,9 +233,9 @@ def screen(text: object, *, max_chars: int = MAX_CHARS) -> str:
     for cmd in re.findall(r"\\[A-Za-z]+|\\.", s, flags=re.DOTALL):
         if cmd[1:] in _UPRIGHT_COMMANDS:  # left by _upright_letters: a name of letters
             raise FormulaError(
-                f"{cmd} is taken around one letter ({cmd}{{w}}) or a name in a subscript "
-                f"(\\mu_{{{cmd}{{max}}}}) only: a name of several letters outside one would "
-                "read as the product of its letters"
+                f"{cmd} is taken only around one letter ({cmd}{{w}}) or around a name of "
+                f"letters in a subscript (\\mu_{{{cmd}{{max}}}}); outside a subscript a name of "
+                "several letters would read as the product of its letters"
             )
         if cmd[1:].isalpha():
             if cmd[1:] not in ALLOWED_COMMANDS:

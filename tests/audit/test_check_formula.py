@@ -457,7 +457,7 @@ def test_an_upright_letter_is_the_letter(latex: str) -> None:
 
 def test_an_upright_name_of_several_letters_stays_refused_outside_a_subscript() -> None:
     """\\mathrm{max} would be read as the product m a x."""
-    with pytest.raises(FormulaError, match=r"outside one would read as the product of its"):
+    with pytest.raises(FormulaError, match=r"a name of several letters would read as the prod"):
         check_formula(r"\mathrm{max} g", "saturation")
 
 

@@ -143,6 +143,11 @@ def test_the_reprs_of_pours_curves_fits_and_summaries_are_short() -> None:
 
     assert repr(Plain()) == "mine"
 
+    class Undecorated(FrozenArrays):  # (no dataclass: the default repr, not a TypeError)
+        pass
+
+    assert repr(Undecorated()).startswith("<")
+
 
 def test_packings_and_results_compare_by_identity_and_hash() -> None:
     """A field-wise == of arrays raised NumPy's 'truth value is ambiguous' (and hash a

@@ -24,7 +24,7 @@ from mumodel.numeric.solvers import solve
         ({"mu": float("nan"), "sigma": 0.2, "grains": 2}, "mu must be a finite number"),
         ({"mu": 0.5, "sigma": 0.2, "alpha": 0.0, "grains": 2}, r"alpha must lie in \[1e-300, 90\)"),
         ({"mu": 0.5, "sigma": 0.2, "alpha": math.pi / 2, "grains": 2}, "alpha must lie"),
-        ({"mu": 0.5, "sigma": 0.2, "P0": -3, "grains": 2}, "overweight must be >= 0"),
+        ({"mu": 0.5, "sigma": 0.2, "P0": -3, "grains": 2}, r"P0 \(the overweight\) must be >= 0"),
         ({"mu": [0.5, 0.4, 0.3], "sigma": [0.2, 0.1], "grains": 3}, "sigma has shape"),
         ({"mu": "abc", "sigma": 0.2, "grains": 2}, "mu must be numeric"),
         ({"mu": 0.8, "sigma": 0.2, "grains": 2, "mu_max": 0.7}, r"Coulomb bound"),

@@ -112,6 +112,11 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
      "P0 (the overweight) must be >= 0 (got -1)"),
     ("profile b too low", lambda: Packing.profile(grains=5, b=-1.0, c=0.5),
      "b = -1 makes mu_{0,1} = mu0 + b exp(-(c) 0) = -0.35 < 0 at contact (0,1); here b must be"),
+    ("profile mu0 negative", lambda: Packing.profile(mu0=-0.1, b=0.5),
+     "mu0 must lie in [0, 1e+06] (got -0.1)"),
+    ("one row for every configuration", lambda: Packing.from_arrays(mu=[-0.1, 0.5], sigma=0.25,
+                                                                    configs=3),
+     "mu must be >= 0 (got -0.1 at contact (0,1))"),
     ("mu negative at a contact", lambda: Packing.from_arrays(mu=[[0.5, 0.1], [0.5, -0.1]],
                                                              sigma=0.25),
      "mu must be >= 0 (got -0.1 at contact (1,2) of configuration 1)"),
@@ -190,6 +195,12 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
      "dsigma must hold finite numbers"),
     ("sensitivities P text", lambda: _sensitivities(P=["a"] * 3),
      "P must be an array of real numbers of shape (3,)"),
+    ("sensitivities dmu masked", lambda: _sensitivities(
+        dmu=np.ma.array(np.ones((1, 3)), mask=[[False, True, False]])),
+     "dmu must have no masked values"),
+    ("apparent dmu of 4", lambda: apparent_sensitivities(
+        Packing.homogeneous(grains=3, mu=0.6, sigma=0.25), np.ones(3), np.ones((1, 3)),
+        np.ones((1, 4)), "vertical"), "dmu must be an array of real numbers of shape (1, 3)"),
     ("apparent convention typo", lambda: apparent_sensitivities(
         Packing.homogeneous(grains=3, mu=0.6, sigma=0.25), np.ones(3), np.ones((1, 3)),
         np.ones((1, 3)), "verticle"), "convention must be one of normal, vertical"),
