@@ -105,7 +105,9 @@ class FormulaVerdict:
     equal : bool
         Whether the formula equals it.
     method : str
-        How: ``"identity (simplification)"``, or evaluation at random points (exact or 50 digits).
+        How: an identity (``"identity (rational function)"``, ``"identity (simplification)"``,
+        ``"identity for every column size ..."``), or evaluation at random points (exact or 50
+        digits).
     detail : str
         For a difference: the point and both values; else a short confirmation.
     formula : str
@@ -120,6 +122,11 @@ class FormulaVerdict:
     detail: str
     formula: str
     model: str
+
+    @property
+    def proven(self) -> bool:
+        """Whether equality is proven (an identity), not only seen at the tested points."""
+        return self.equal and self.method.startswith("identity")
 
 
 # -- definitions and tables --------------------------------------------------------------------

@@ -64,6 +64,7 @@ def run(args: argparse.Namespace) -> int:
         payload = {
             "against": v.name,
             "equal": v.equal,
+            "proven": v.proven,
             "method": v.method,
             "detail": v.detail,
             "formula": v.formula,
@@ -71,11 +72,13 @@ def run(args: argparse.Namespace) -> int:
         }
         write_out(json.dumps(payload, indent=2) + "\n")
     else:
-        verdict = "equal" if v.equal else "different"
-        lines = [
-            f"{verdict}: the formula {'equals' if v.equal else 'is not'} the model's {v.name}",
-            f"method: {v.method}",
-        ]
+        if not v.equal:
+            head = f"different: the formula is not the model's {v.name}"
+        elif v.proven:
+            head = f"equal: the formula equals the model's {v.name}"
+        else:
+            head = f"equal, not proven: the formula agrees with the model's {v.name} where tested"
+        lines = [head, f"method: {v.method}"]
         if v.detail:
             lines.append(f"where: {v.detail}")
         lines += [f"formula: {v.formula}", f"model:   {v.model}"]

@@ -15,7 +15,7 @@ no ``sympify``, ``eval`` or ``parse_expr``.  The path is
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from functools import lru_cache
@@ -25,6 +25,7 @@ import sympy as sp
 from mumodel.numeric.errors import MuModelError
 from mumodel.symbolic import symbols as _symbols
 from mumodel.symbolic.parsing.normalize import (
+    FUNCTION_COMMANDS,
     Normalized,
     group_end,
     normalize,
@@ -293,7 +294,37 @@ def screen(text: object, *, max_chars: int = MAX_CHARS) -> str:
                 f"superscript {inner[-1]} (an exponent or an upper limit) is too large "
                 f"(at most {MAX_EXPONENT})"
             )
+    _one_argument(tokens)
     return s
+
+
+def _one_argument(tokens: Sequence[str]) -> None:
+    """Refuse a function with a subscript (but ``\\log``'s base) or with a comma at the top
+    of its parentheses: SymPy's parser keeps the first argument and drops the rest without a
+    word (``\\cot(\\alpha, 3)`` is read as ``\\cot\\alpha``, ``\\sec_{2}`` as ``\\sec``)."""
+    for j, tok in enumerate(tokens):
+        if tok not in FUNCTION_COMMANDS:
+            continue
+        k = j + 1
+        if k < len(tokens) and tokens[k] == "_" and tok != "\\log":
+            raise FormulaError(f"{tok} takes no subscript (only \\log has a base, \\log_{{2}})")
+        while k < len(tokens) and tokens[k] in ("^", "_"):  # a power, or log's base
+            k = group_end(tokens, k + 1)
+        if k < len(tokens) and tokens[k] == "\\left":
+            k += 1
+        if k >= len(tokens) or tokens[k] != "(":
+            continue
+        depth = 0
+        for t in tokens[k:]:
+            depth += t in "({[" or t == "\\{"
+            depth -= t in ")}]" or t == "\\}"
+            if depth == 0:
+                break
+            if depth == 1 and t == ",":
+                raise FormulaError(
+                    f"{tok} takes one argument (got a comma in its parentheses: SymPy would "
+                    "keep the first and drop the rest)"
+                )
 
 
 # -- conversion --------------------------------------------------------------------------------

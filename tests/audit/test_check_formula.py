@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 import random
 import re
@@ -116,9 +117,41 @@ def test_p_agreeing_on_every_tested_size_is_not_called_proven() -> None:
     does not close on it: the answer says that equality for other sizes is not proven."""
     v = check_formula(EQ3 + " + i" + VANISHING, "P")
     assert v.equal
+    assert not v.proven
     assert "random points" in v.method
     assert "columns of 1, 2, 3, 4, 5," in v.method
     assert "not proven: no proof by induction on i was found" in v.method
+    assert check_formula(EQ3, "P").proven
+
+
+def test_the_command_line_heads_an_unproven_equality_as_such(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """The headline said 'equal: the formula equals the model's P' for a formula differing
+    from 18 grains on; only the method line said that other sizes are not proven."""
+    assert main(["check-formula", EQ3 + " + \\sum_{l=17}^{i} m_l", "--against", "P"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("equal, not proven: the formula agrees with the model's P where tested")
+    assert main(["check-formula", EQ3, "--against", "P", "--format", "json"]) == 0
+    assert json.loads(capsys.readouterr().out)["proven"] is True
+
+
+@pytest.mark.parametrize(
+    ("latex", "needle"),
+    [
+        (r"\sin\alpha \{\cot(\alpha, 3) + \mu\}", r"\cot takes one argument"),
+        (r"\cos\left(\alpha, 2\right) + \mu\sin\alpha", r"\cos takes one argument"),
+        (r"\frac{\tan\alpha-\mu}{\sec_{\mu}\alpha}", r"\sec takes no subscript"),
+        (r"\cos\alpha + \mu\sin\alpha \exp_{2}(0)", r"\exp takes no subscript"),
+    ],
+)
+def test_a_function_given_a_second_argument_or_a_subscript_is_refused(
+    latex: str, needle: str
+) -> None:
+    """SymPy's parser kept the first argument and dropped the rest without a word, and the
+    formula was then found equal to theta (or vartheta)."""
+    with pytest.raises(FormulaError, match=re.escape(needle)):
+        check_formula(latex, "theta")
 
 
 EQ3_WRITTEN_OTHERWISE = [
