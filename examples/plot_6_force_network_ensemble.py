@@ -33,15 +33,16 @@ GRAINS = 6
 # ---------------------------
 # :func:`~mumodel.numeric.sampling.fne.force_polytope` builds the admissible set of a
 # :class:`~mumodel.numeric.envelope.StaticProblem` (the paper's cones, its force balances,
-# and the moment balance when ``torque=True``). With ``RunSpec()`` the chains run until every
-# contact has R-hat and bulk and tail ESS within the limits.
+# and the moment balance when ``torque=True``). With ``RunSpec()``, the defaults of ``mumodel
+# sample``, the chains run until every contact has R-hat and bulk and tail ESS within the
+# limits.
 
 print(textwrap.fill(f"measure: {MEASURE}", 88))
 print(f"balances: the paper's force balances, eq. ({EQUATION_NUMBERS['eq2']}) (and moments)")
 runs = {}
 for torque in (False, True):
     problem = StaticProblem.fig4(grains=GRAINS, torque=torque)
-    run = sample(force_polytope(problem), RunSpec(seed=DEFAULT_SEED))
+    run = sample(force_polytope(problem), RunSpec())
     runs[torque] = run
     s = run.summary
     print(
