@@ -433,9 +433,15 @@ def _curve_order(fam: list[Curve]) -> str:
     return (
         f"the b = {bmin.b:g} curve is above the b = 0 curve only down to filled mass "
         f"{bmin.filled_mass[below[0] - 1]:g} g and below it from {bmin.filled_mass[below[0]]:g} g "
-        f"on (minimum {bmin.apparent.min():.2f} g vs "
-        f"{b0.apparent[int(np.argmin(bmin.apparent))]:.2f} g)"
+        f"on (its minimum {bmin.apparent.min():.2f} g, at filled mass "
+        f"{bmin.filled_mass[int(np.argmin(bmin.apparent))]:g} g, against "
+        f"{b0.apparent[int(np.argmin(bmin.apparent))]:.2f} g for b = 0 there)"
     )
+
+
+def _at_bottom(fam: list[Curve]) -> bool:
+    """Whether the largest apparent mass of some curve sits at the bottom contact (a cross)."""
+    return any(peak(cv).location == "bottom" for cv in fam)
 
 
 def _maxima(fam: list[Curve]) -> str:
@@ -548,7 +554,9 @@ def fig7(options: FigureOptions) -> FigureData:
         f"against b, here with {p0:g} g overweight (from the {options.overweight_source}"
         f"{' of Fig. 7' if options.overweight_source == 'caption' else ''}). Filled circles: an "
         f"interior maximum; open circles: the largest value sits at the first contact (a "
-        f"boundary maximum, not a maximum inside the silo); crosses: at the bottom. Solid: b "
+        f"boundary maximum, not a maximum inside the silo)"
+        + ("; crosses: at the bottom" if _at_bottom(fam) or _at_bottom(ofam) else "")
+        + ". Solid: b "
         f"{'as printed' if options.b_sign == 'printed' else 'mirrored'}; grey dashed: the "
         f"{other_sign} sign for comparison"
         + (" (not the paper's values)." if other_sign == "mirrored" else ".")

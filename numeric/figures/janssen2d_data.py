@@ -468,8 +468,8 @@ def _caption(
         f"up to {spec.layers} grains per d of width, one pour per level with seed {spec.seed}. "
         "Grey band: the minimum and maximum over every admissible force configuration (force "
         "and moment balance of every grain, Coulomb cones); black: the engine's floor load; "
-        f"blue: the mean and {LEVELS[0]:.0%}-{LEVELS[-1]:.0%} band of the force network "
-        f"ensemble ("
+        f"blue: the mean and, as error bars, the {LEVELS[0]:.0%}-{LEVELS[-1]:.0%} range of the "
+        f"force network ensemble ("
         + (f"packings up to {spec.fne_max_grains} grains" if diag else "no packing sampled")
         + "); dashed: the Janssen fits "
         "p = p_inf (1 - exp(-z/lambda)) that are not rejected, z the filled mass; dotted: the "

@@ -20,6 +20,23 @@ _STYLE = {
 }
 
 
+def _short_mass(v: float) -> str:
+    """Three significant digits, at most five digits wide, so that neighbouring labels stay
+    apart: ``693``, ``42400``, and from 10^5 on a power of ten (``1.25 x 10^6`` in mathtext).
+
+    Examples
+    --------
+    >>> [_short_mass(v) for v in (12.345, 693.2, 42412.0, 1249000.0)]
+    ['12.3', '693', '42400', '$1.25\\\\times10^{6}$']
+    """
+    if v < 100:
+        return f"{v:.3g}"
+    if v < 1e5:
+        return f"{float(f'{v:.3g}'):.0f}"
+    mantissa, exponent = f"{v:.2e}".split("e")
+    return f"${mantissa}\\times10^{{{int(exponent)}}}$"
+
+
 def draw_janssen2d(data: FigureData, size: tuple[float, float]) -> Figure:
     """One panel per width: the envelope band, the engine's floor load, the FNE mean with its
     band, and each curve's Janssen fit (dashed)."""
@@ -46,19 +63,21 @@ def draw_janssen2d(data: FigureData, size: tuple[float, float]) -> Figure:
             z, cv["envelope_min"], np.where(finite, np.minimum(hi, top), top), color="0.85",
             lw=0, label="admissible floor load",
         )  # fmt: skip
+        labels = 0  # drawn so far: labels step down over three heights, not to overlap
         for k, (x, v, status) in enumerate(zip(z, hi, s["status_max"], strict=True)):
             if status in ("unbounded", "at_least"):
                 text = "max\nunbounded" if status == "unbounded" else "max\nbeyond cap"
             elif status == "optimal" and v > top:
-                # three digits, no exponent: neighbouring labels stay apart
-                text = f"max\n{float(f'{v:.3g}'):.0f} g" if v >= 100 else f"max\n{v:.3g} g"
+                text = f"max\n{_short_mass(v)} g"
             else:
                 continue
             last = k == len(z) - 1  # the last label ends at its point, inside the axes
-            ax.annotate(text, (x, top), xytext=(2 if last else 0, -4), textcoords="offset points",
-                        ha="right" if last else "center", va="top", fontsize=4.5,
-                        color="0.35")  # fmt: skip
-            ax.plot([x], [top], marker="^", color="0.35", ms=3, clip_on=False)
+            ax.annotate(text, (x, top), xytext=(2 if last else 0, -4 - 13 * (labels % 3)),
+                        textcoords="offset points", ha="right" if last else "center", va="top",
+                        fontsize=5.5, color="0.35")  # fmt: skip
+            labels += 1
+            # inside the frame: half of a marker on the top line was drawn outside the axes
+            ax.plot([x], [0.985 * top], marker="^", color="0.35", ms=3)
         ax.plot(z, cv["envelope_min"], color=_STYLE["envelope_min"][0], lw=0.8, marker=".",
                 ms=3, label=_STYLE["envelope_min"][1])  # fmt: skip
         ax.plot(z, cv["engine"], color="k", lw=0.9, marker="o", ms=2.5, label=_STYLE["engine"][1])

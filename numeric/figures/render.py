@@ -256,9 +256,9 @@ def _fig7(data: FigureData) -> Figure:
             ls="-" if style == "main" else "--",
             lw=0.9,
             label=(
-                "b as printed"
+                "$b$ as printed"
                 if (style == "main") == (data.series["other_sign"] == "mirrored")
-                else "sign of b mirrored"
+                else "sign of $b$ mirrored"
             ),
         )
         for b, p in zip(bs, pks, strict=True):
