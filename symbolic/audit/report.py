@@ -60,18 +60,34 @@ _ABBREVIATION = re.compile(r"\b(eq|Eq|eqs|Fig|Figs|Sec)\. (?=[(\d])")
 """An abbreviation before its number: a tie, not the space after a sentence."""
 
 
+_NEGATIVE = re.compile(r"(?<![\w.\-])-(?=\d)")
+"""A hyphen that is the sign of a number in prose (not one inside a word, a range such as
+1-5, or an exponent such as 2.8e-13)."""
+
+
+def _minus(text: str) -> str:
+    """The sign of a negative number in prose set as a minus, not a hyphen.
+
+    Examples
+    --------
+    >>> _minus("b from -0.2 to 0, [-0.2, 0], grains 1-5, 2.8e-13 g")
+    'b from $-$0.2 to 0, [$-$0.2, 0], grains 1-5, 2.8e-13 g'
+    """
+    return _NEGATIVE.sub("$-$", text)
+
+
 def _escape(piece: str, first: bool = False) -> str:
     """Prose ``piece`` for LaTeX; ``first``: it begins the text (a quote there opens)."""
     out = []
     last = 0
     for m in _ID.finditer(piece):
-        out.append(escape_text(piece[last : m.start()]))
+        out.append(_minus(escape_text(piece[last : m.start()])))
         ident = escape_text(m.group(0))
         out.append(
             "\\texttt{" + ident.replace(":", ":\\allowbreak ").replace(".", ".\\allowbreak ") + "}"
         )
         last = m.end()
-    out.append(escape_text(piece[last:]))
+    out.append(_minus(escape_text(piece[last:])))
     text = _OPENING.sub("`", "".join(out))
     if first and text.startswith("'") and len(text) > 1 and not text[1].isspace():
         text = "`" + text[1:]
