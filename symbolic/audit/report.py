@@ -136,7 +136,8 @@ def _split_display(body: str, width: int = 60) -> str:
 def tex_prose(text: str, display_over: int = 0) -> str:
     """Prose with inline math for LaTeX: escape the prose, keep ``$...$`` as math.
 
-    Math longer than ``display_over`` characters (when > 0) becomes a display.
+    Math longer than ``display_over`` characters (when > 0) becomes a display, and so does
+    math with a fraction inside a fraction, which inline would spread the lines apart.
 
     Examples
     --------
@@ -144,16 +145,23 @@ def tex_prose(text: str, display_over: int = 0) -> str:
     '50 \\\\% of $x_1$ \\\\& more'
     >>> tex_prose("'when $x$' and grain $i$'s")
     "`when $x$' and grain $i$'s"
+    >>> tex_prose("so $a = \\\\frac{1}{\\\\frac{b}{c}}$. Then", display_over=60)  # (the period)
+    'so \\\\[ a = \\\\frac{1}{\\\\frac{b}{c}}. \\\\] Then'
     """
     out = []
-    for k, (is_math, piece) in enumerate(_split_math(text)):
+    pieces = _split_math(text)
+    carried = False  # the previous display took this piece's leading punctuation
+    for k, (is_math, piece) in enumerate(pieces):
         if is_math:
-            if display_over and _visible(piece) > display_over:
-                out.append(_split_display(piece))
+            if display_over and (_visible(piece) > display_over or piece.count("\\frac") > 1):
+                after = pieces[k + 1][1] if k + 1 < len(pieces) else ""
+                carried = after[:1] in (".", ",", ";", ":")  # inside the display, not below it
+                out.append(_split_display(piece + after[:1] if carried else piece))
             else:
                 out.append(f"${piece}$")
         else:
-            out.append(_escape(piece, first=k == 0))
+            out.append(_escape(piece[1:] if carried else piece, first=k == 0))
+            carried = False
     return "".join(out)
 
 
