@@ -206,26 +206,38 @@ def stated_fig6(f: Fig4Statement, stated: str) -> Comparison:
 
 
 def stated_fig7(f: Fig4Statement, stated: str, fig6_stated: str) -> Comparison:
-    """Caption of Fig. 7: '``stated`` g overweight' (``fig6_stated``: Fig. 6's value)."""
+    """Caption of Fig. 7: '``stated`` g overweight' (``fig6_stated``: Fig. 6's value).
+
+    ``agrees`` if it is the saturation to its printed precision; ``ambiguous`` if it is not,
+    but is the overweight of Sec. 2.2 to that one's precision (the caption does not say that
+    it means the saturation); else ``differs``.
+    """
     sat = saturation_of(f)
     ok = agrees_at_printed_precision(sat, stated)
+    text = f.text_overweight
+    as_text = text is not None and agrees_at_printed_precision(float(stated), text)
+    off = (
+        f"{stated} g is not the saturation {fixed(sat, 3)} g of these parameters to its own "
+        f"precision (it is {fixed(abs(float(stated) - sat), 3)} g off, more than "
+        f"{0.5 * 10 ** -decimals(stated):g} g)"
+    )
     return Comparison(
         stated_number_id("fig7"),
         "caption of Fig. 7",
         f"'{stated} g overweight'",
         f"$P_\\infty={fixed(sat, 3)}$ g",
-        "agrees" if ok else "differs",
-        (
-            "The caption does not call it a saturation; but an overweight is a column at its "
-            "saturated pressure by Sec. 3.1 (Fig. 6's caption says so of its value), and for "
-            f"these parameters that is {fixed(sat, 3)} g: {stated} g differs from it by "
-            f"{fixed(abs(float(stated) - sat), 3)} g, more than the printed precision "
-            f"({0.5 * 10 ** -decimals(stated):g} g). The paper quotes the overweight of "
-            f"the one family as {f.text_value()} (Sec. 2.2), {fig6_stated} g (Fig. 6) and "
-            f"{stated} g (Fig. 7)."
-        )
-        if not ok
-        else f"{stated} g is the saturation {fixed(sat, 3)} g to the printed precision.",
+        "agrees" if ok else ("ambiguous" if as_text else "differs"),
+        f"{stated} g is the saturation {fixed(sat, 3)} g to the printed precision."
+        if ok
+        else (
+            f"{off}, but it is the overweight {f.text_value()} of Sec. 2.2 to that one's "
+            "precision. The caption does not call it a saturation; only Sec. 3.1's premise "
+            "(an overweight is a column at its saturated pressure) would make it one. The "
+            f"paper quotes the overweight of the one family as {f.text_value()} (Sec. 2.2), "
+            f"{fig6_stated} g (Fig. 6) and {stated} g (Fig. 7)."
+            if as_text
+            else f"{off}, nor the overweight {f.text_value()} of Sec. 2.2."
+        ),
     )
 
 
@@ -330,7 +342,11 @@ def fig4_maximum(f: Fig4Statement) -> Comparison:
             f"$b={sig(-f.b)}$: "
             f"{_shape(mirror.P[0])}"
             + (
-                f" -- the described shape (filled mass {sig((mm[0] + 1) * f.mass)} g)."
+                f" -- the described shape (filled mass {sig((mm[0] + 1) * f.mass)} g), but with "
+                f"$\\mu$ falling from {sig(f.mu0 - f.b)} to {sig(f.mu0)} with depth, against "
+                f"Sec. 3.1 and Fig. 5, where $\\mu$ rises from $\\mu_0+b={sig(f.mu0 + f.b)}$ to "
+                f"{sig(f.mu0)} (num:fig5-mu-range), and the negative $b$ of Fig. 6: the paper "
+                "contradicts itself here, not only in one sign."
                 if mm
                 else "."
             )
@@ -406,8 +422,8 @@ def fig6_family(
 def no_overweight_same(f: Fig4Statement) -> Comparison:
     """Sec. 3.1: without overweight constant and changing mu give almost the same curves.
 
-    Rule: ``agrees`` below 1 % without overweight; ``differs`` if the difference without
-    overweight is at least half of that with it; ``ambiguous`` in between.
+    Rule: ``agrees`` below 1 % without overweight; ``differs`` if the largest difference in
+    grams without overweight is at least half of that with it; ``ambiguous`` in between.
     """
     ow = float(f.overweight)
     a0, a1 = solve_statement(f).P[0], solve_statement(f, b=f.b).P[0]
@@ -432,8 +448,8 @@ def no_overweight_same(f: Fig4Statement) -> Comparison:
         f"normal force the largest is {fixed(100 * d_rel, 1)} % (at contact {j_rel}) against "
         f"{fixed(100 * o_rel, 1)} % with overweight -- comparable. 'Almost the same' holds "
         "in absolute, not in relative terms "
-        "(rule: agrees below 1 % without overweight, differs if the difference without "
-        "overweight is at least half of that with it, ambiguous in between).",
+        "(rule: agrees below 1 % without overweight, differs if the largest difference in "
+        "grams without overweight is at least half of that with it, ambiguous in between).",
     )
 
 

@@ -28,7 +28,7 @@ from typing import Any
 
 from mumodel.numeric.cli.common import add_cache_argument, add_quiet_argument, one_line, out_path
 from mumodel.numeric.cli.figures import add_format_argument, figure_list
-from mumodel.numeric.paper import FIG4
+from mumodel.numeric.paper import FIG4, equation_number
 
 __all__ = ["PARTS", "ReproduceResult", "register", "reproduce", "summary_markdown"]
 
@@ -65,7 +65,7 @@ def _bullet(origin: str, e: Any) -> str:
 _SENTENCE_END = re.compile(r"(?<!\beq)(?<!\bSec)(?<!\bFig)(?<!\bRef)(?<!\bvs)\.\s")
 
 
-def _first_sentence(text: str, limit: int = 220) -> str:
+def _first_sentence(text: str, limit: int = 320) -> str:
     text = one_line(text)
     m = _SENTENCE_END.search(text)
     if m is not None and m.start() < limit:
@@ -98,29 +98,31 @@ def summary_markdown(res: ReproduceResult) -> str:
         "paper's own evidence, stated under Conventions, with the alternatives as options.",
         "",
         f"**{len(by['differs'])} differ, {len(by['agrees'])} agree, {len(by['ambiguous'])} "
-        "cannot be decided** ("
+        "cannot be decided** (status `ambiguous`; "
         + (
             "audit skipped"
             if "audit" in res.skipped
-            else f"{len(res.audit)} audit entries of the printed equations and numbers"
+            else f"{len(res.audit)} audit entries, one per printed equation, number or claim, "
+            "so that one cause can show in several"
         )
-        + ", "
+        + "; "
         + (
             "figures skipped"
             if "figures" in res.skipped
-            else f"the figures show {len(res.findings)} of the verdicts"
+            else f"the figures' captions repeat {len(res.findings)} of these verdicts"
         )
         + ")."
         + _details(res.skipped),
     ]
     lines += ["", "## Did not match", ""]
     lines += [_bullet(*t) for t in by["differs"]] or ["Nothing."]
-    for status, title in (("agrees", "Matched"), ("ambiguous", "Cannot be decided from the paper")):
-        lines += ["", f"## {title}", ""]
-        lines += [
-            f"- **{one_line(e.id)}** ({one_line(e.source)}): {_first_sentence(e.derived)}"
-            for _, e in by[status]
-        ] or ["Nothing."]
+    lines += ["", "## Matched", ""]
+    lines += [
+        f"- **{one_line(e.id)}** ({one_line(e.source)}): {_first_sentence(e.derived)}"
+        for _, e in by["agrees"]
+    ] or ["Nothing."]
+    lines += ["", "## Cannot be decided from the paper", ""]  # with the reason: the detail
+    lines += [_bullet(*t) for t in by["ambiguous"]] or ["Nothing."]
     lines += ["", "## The full static problem (moment balance)", ""]
     lines += [
         "With an independent tangential force at every contact and the moment balance of every "
@@ -147,8 +149,13 @@ def summary_markdown(res: ReproduceResult) -> str:
         lines.append(
             "- `derivation/`: "
             + ", ".join(f"`{Path(f).name}`" for f in der)
-            + (f". {one_line(res.derivation_message)}" if res.derivation_message else "")
-            + ("" if res.pdf else ". No PDF: no TeX engine (pdflatex) was found or --no-pdf.")
+            + (
+                ""
+                if res.pdf
+                else ". No PDF: no TeX engine (pdflatex) was found or --no-pdf"
+                + (f" ({one_line(res.derivation_message)})" if res.derivation_message else "")
+                + "."
+            )
         )
     if "audit" in res.skipped:
         lines.append("- `audit/`: skipped (`--skip audit`).")
@@ -184,6 +191,17 @@ def summary_markdown(res: ReproduceResult) -> str:
         f"{FIG4.overweight:g} g equals the saturation of the normal force, m/(2 sigma vartheta), "
         "to its printed precision; `mumodel figures --apparent vertical` draws the vertical "
         "load instead).",
+        "- Audit ids keep the paper's LaTeX labels (`eq:eq3` is the printed eq. "
+        f"({equation_number('eq3')})); `mumodel verify --format table` lists every entry in "
+        "full.",
+        "",
+        "## Next",
+        "",
+        "- `derivation/mu-model-derivation.pdf` derives every result the audit compares with, "
+        "each step checked by SymPy, and ends with the audit itself.",
+        "- `mumodel check-formula 'LATEX' --against NAME` checks a formula of yours against the "
+        "model's; `mumodel solve`, `envelope`, `sample` and `network` compute beyond the paper "
+        "(README); `examples/` shows the library from a script or a notebook.",
         "",
     ]
     return "\n".join(lines)

@@ -58,7 +58,7 @@ EXPECTED = {
     "num:overweight-80.8": "agrees",
     "num:fig4-parameters": "agrees",
     "num:fig6-80.32": "differs",
-    "num:fig7-80.83": "differs",
+    "num:fig7-80.83": "ambiguous",  # not the saturation at its precision, but Sec. 2.2's 80.8
     "num:fig5-mu-range": "agrees",
     "claim:pascal": "agrees",
     "claim:tan-alpha-mu": "agrees",

@@ -54,7 +54,7 @@ def test_a_part_skipped_twice_is_listed_once_and_no_details_point_to_skipped_fil
         "derivation", "audit", "figures"
     ]  # fmt: skip
     summary = (out / "SUMMARY.md").read_text()
-    assert "(audit skipped, figures skipped)." in summary
+    assert "(status `ambiguous`; audit skipped; figures skipped)." in summary
     assert "Details:" not in summary
 
 
@@ -91,7 +91,7 @@ def test_full_reproduce(reproduced: Path) -> None:
     assert ".building-" not in summary  # messages name the final folder, not the stage
     # and its files relative to it: the summary stays true when the folder is moved
     assert str(out) not in summary
-    assert "wrote derivation/mu-model-derivation.tex" in summary
+    assert "- `derivation/`: `mu-model-derivation.pdf`, `mu-model-derivation.tex`\n" in summary
     assert _leftovers(out.parent) == []
 
 

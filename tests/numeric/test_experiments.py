@@ -120,10 +120,11 @@ def test_vertical_convention_is_theta_times_p() -> None:
 def test_findings_state_what_the_model_gives() -> None:
     f = {x.id: x for x in findings()}
     assert {x.status for x in f.values()} <= {"agrees", "differs", "ambiguous"}
-    # 80.8 g (Sec. 2.2) is the saturation 80.812 g at one decimal; 80.32 and 80.83 are not
+    # 80.8 g (Sec. 2.2) is the saturation 80.812 g at one decimal; 80.32 is not; 80.83 is
+    # not at two decimals (|80.83 - 80.812| > 0.005), but is Sec. 2.2's 80.8 at one
     assert f["num:overweight-80.8"].status == "agrees"
     assert f["num:fig6-80.32"].status == "differs"
-    assert f["num:fig7-80.83"].status == "differs"
+    assert f["num:fig7-80.83"].status == "ambiguous"
     # the printed b gives no interior maximum (shown above against mpmath)
     assert f["claim:fig4-maximum"].status == "differs"
     assert f"first contact {_mpmath_profile(-0.1, 80.8)[0]:.2f} g" in (
