@@ -430,10 +430,16 @@ def _curve_order(fam: list[Curve]) -> str:
     below = np.flatnonzero(bmin.apparent < b0.apparent)
     if below.size == 0:
         return f"the b = {bmin.b:g} curve lies above the b = 0 curve everywhere"
+    if below[0] == 0:
+        where = f"the b = {bmin.b:g} curve starts below the b = 0 curve"
+    else:
+        where = (
+            f"the b = {bmin.b:g} curve is above the b = 0 curve only down to filled mass "
+            f"{bmin.filled_mass[below[0] - 1]:g} g and below it from "
+            f"{bmin.filled_mass[below[0]]:g} g on"
+        )
     return (
-        f"the b = {bmin.b:g} curve is above the b = 0 curve only down to filled mass "
-        f"{bmin.filled_mass[below[0] - 1]:g} g and below it from {bmin.filled_mass[below[0]]:g} g "
-        f"on (its minimum {bmin.apparent.min():.2f} g, at filled mass "
+        f"{where} (its minimum {bmin.apparent.min():.2f} g, at filled mass "
         f"{bmin.filled_mass[int(np.argmin(bmin.apparent))]:g} g, against "
         f"{b0.apparent[int(np.argmin(bmin.apparent))]:.2f} g for b = 0 there)"
     )

@@ -9,6 +9,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from mumodel.numeric.figures.data import FigureData
+from mumodel.numeric.sampling.diagnostics import LEVELS
 
 __all__ = ["draw_janssen2d"]
 
@@ -16,7 +17,7 @@ _STYLE = {
     "envelope_min": ("0.35", "envelope min"),
     "envelope_max": ("0.6", "envelope max"),
     "engine": ("k", "engine (pymunk)"),
-    "fne_mean": ("C0", "FNE mean, 5-95 %"),
+    "fne_mean": ("C0", f"FNE mean, {LEVELS[0]:.0%}-{LEVELS[-1]:.0%}"),
 }
 
 
@@ -26,20 +27,21 @@ def _short_mass(v: float) -> str:
 
     Examples
     --------
-    >>> [_short_mass(v) for v in (12.345, 693.2, 42412.0, 1249000.0)]
-    ['12.3', '693', '42400', '$1.25\\\\times10^{6}$']
+    >>> [_short_mass(v) for v in (12.345, 99.96, 693.2, 42412.0, 99950.0, 1249000.0)]
+    ['12.3', '100', '693', '42400', '$1.00\\\\times10^{5}$', '$1.25\\\\times10^{6}$']
     """
-    if v < 100:
+    rounded = float(f"{v:.3g}")  # (99950 rounds to 100000, which is six digits)
+    if rounded < 100:
         return f"{v:.3g}"
-    if v < 1e5:
-        return f"{float(f'{v:.3g}'):.0f}"
+    if rounded < 1e5:
+        return f"{rounded:.0f}"
     mantissa, exponent = f"{v:.2e}".split("e")
     return f"${mantissa}\\times10^{{{int(exponent)}}}$"
 
 
 def draw_janssen2d(data: FigureData, size: tuple[float, float]) -> Figure:
     """One panel per width: the envelope band, the engine's floor load, the FNE mean with its
-    band, and each curve's Janssen fit (dashed)."""
+    quantile range as error bars, and each curve's Janssen fit (dashed)."""
     widths = data.series["widths"]
     n = len(widths)
     ncols = min(n, 3)

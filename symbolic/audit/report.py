@@ -94,6 +94,40 @@ def _escape(piece: str, first: bool = False) -> str:
     return _ABBREVIATION.sub(r"\1.~", text)
 
 
+_MARKS = (".", ",", ";", ":")
+"""Punctuation a display takes from the prose after it."""
+
+_FRACTION = re.compile(r"\\[dt]?frac(?![A-Za-z])")
+
+
+def _nested_fraction(tex: str) -> bool:
+    """Whether a fraction of ``tex`` holds another in its numerator or denominator.
+
+    Examples
+    --------
+    >>> _nested_fraction(r"\\frac{1}{\\ln\\frac{a}{b}}")
+    True
+    >>> _nested_fraction(r"\\frac{a}{b} + \\frac{c}{d}")  # side by side
+    False
+    """
+    for m in _FRACTION.finditer(tex):
+        j = m.end()
+        for _ in range(2):  # the two argument groups
+            while j < len(tex) and tex[j].isspace():
+                j += 1
+            if j >= len(tex) or tex[j] != "{":
+                break
+            depth, start = 0, j
+            while j < len(tex):
+                depth += (tex[j] == "{") - (tex[j] == "}")
+                j += 1
+                if depth == 0:
+                    break
+            if _FRACTION.search(tex, start, j):
+                return True
+    return False
+
+
 def _visible(tex: str) -> int:
     """Rough printed width of math: commands count as one glyph, braces and spaces as none."""
     return len(re.sub(r"\\(?:left|right)|[{}\s^_]", "", re.sub(r"\\[A-Za-z]+", "x", tex)))
@@ -153,9 +187,11 @@ def tex_prose(text: str, display_over: int = 0) -> str:
     carried = False  # the previous display took this piece's leading punctuation
     for k, (is_math, piece) in enumerate(pieces):
         if is_math:
-            if display_over and (_visible(piece) > display_over or piece.count("\\frac") > 1):
-                after = pieces[k + 1][1] if k + 1 < len(pieces) else ""
-                carried = after[:1] in (".", ",", ";", ":")  # inside the display, not below it
+            if display_over and (_visible(piece) > display_over or _nested_fraction(piece)):
+                follows = pieces[k + 1] if k + 1 < len(pieces) else (True, "")
+                after = "" if follows[0] else follows[1]  # prose only
+                # one mark inside the display, not below it (an ellipsis stays outside)
+                carried = after[:1] in _MARKS and after[1:2] not in _MARKS
                 out.append(_split_display(piece + after[:1] if carried else piece))
             else:
                 out.append(f"${piece}$")

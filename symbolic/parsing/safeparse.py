@@ -294,30 +294,32 @@ def screen(text: object, *, max_chars: int = MAX_CHARS) -> str:
                 f"superscript {inner[-1]} (an exponent or an upper limit) is too large "
                 f"(at most {MAX_EXPONENT})"
             )
-    _one_argument(tokens)
     return s
 
 
 def _one_argument(tokens: Sequence[str]) -> None:
     """Refuse a function with a subscript (but ``\\log``'s base) or with a comma at the top
     of its parentheses: SymPy's parser keeps the first argument and drops the rest without a
-    word (``\\cot(\\alpha, 3)`` is read as ``\\cot\\alpha``, ``\\sec_{2}`` as ``\\sec``)."""
+    word (``\\cot(\\alpha, 3)`` is read as ``\\cot\\alpha``, ``\\sec_{2}`` as ``\\sec``).
+
+    ``tokens`` are the normalised ones (:func:`~.normalize.normalize`): spacing, ``\\limits``
+    and ``\\left`` are gone, ``\\{`` is ``(``, ``tg`` is ``\\tan`` and a bare argument is
+    parenthesised, so none of them can stand between a function and what it takes.
+    """
     for j, tok in enumerate(tokens):
         if tok not in FUNCTION_COMMANDS:
             continue
         k = j + 1
-        if k < len(tokens) and tokens[k] == "_" and tok != "\\log":
-            raise FormulaError(f"{tok} takes no subscript (only \\log has a base, \\log_{{2}})")
         while k < len(tokens) and tokens[k] in ("^", "_"):  # a power, or log's base
+            if tokens[k] == "_" and tok != "\\log":
+                raise FormulaError(f"{tok} takes no subscript (only \\log has a base, \\log_{{2}})")
             k = group_end(tokens, k + 1)
-        if k < len(tokens) and tokens[k] == "\\left":
-            k += 1
         if k >= len(tokens) or tokens[k] != "(":
             continue
         depth = 0
         for t in tokens[k:]:
-            depth += t in "({[" or t == "\\{"
-            depth -= t in ")}]" or t == "\\}"
+            depth += t in ("(", "{", "[")
+            depth -= t in (")", "}", "]")
             if depth == 0:
                 break
             if depth == 1 and t == ",":
@@ -576,6 +578,7 @@ def parse_expression(text: str, table: SymbolTable, *, max_chars: int = MAX_CHAR
     if split_relation(s) is not None:
         raise FormulaError("'=' is only allowed once, as 'NAME = formula'")
     normalized = normalize(s)
+    _one_argument(tokenize(normalized.text))
     return convert(_parse(normalized, s), table, normalized.slots)
 
 

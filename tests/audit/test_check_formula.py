@@ -143,6 +143,14 @@ def test_the_command_line_heads_an_unproven_equality_as_such(
         (r"\cos\left(\alpha, 2\right) + \mu\sin\alpha", r"\cos takes one argument"),
         (r"\frac{\tan\alpha-\mu}{\sec_{\mu}\alpha}", r"\sec takes no subscript"),
         (r"\cos\alpha + \mu\sin\alpha \exp_{2}(0)", r"\exp takes no subscript"),
+        # what normalisation removes or rewrites stood between the function and its argument
+        (r"\sin\alpha \{\cot\,(\alpha, 3) + \mu\}", r"\cot takes one argument"),
+        (r"\sin\alpha \{\cot\{\alpha, 3\} + \mu\}", r"\cot takes one argument"),
+        (r"\sin\alpha \{\cot{\alpha, 3} + \mu\}", r"\cot takes one argument"),
+        (r"\sin\alpha (tg(\alpha, 3)^{-1} + \mu)", r"\tan takes one argument"),
+        (r"\sin\alpha(\cot^{1}_{3}\alpha + \mu)", r"\cot takes no subscript"),
+        (r"\sin\alpha(\cot\limits_{3}\alpha + \mu)", r"\cot takes no subscript"),
+        (r"\cos\alpha + \mu\sin\alpha \exp\,_{2}(0)", r"\exp takes no subscript"),
     ],
 )
 def test_a_function_given_a_second_argument_or_a_subscript_is_refused(
