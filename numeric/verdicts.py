@@ -473,8 +473,10 @@ def moment_omitted(f: Fig4Statement) -> Comparison:
         "forces. The forces of eq. (4) do not satisfy it: for the top curve of Fig. 4 the "
         f"residual is {sig(float(r[0]))} g at grain 0 and its largest magnitude is "
         f"{sig(float(np.abs(r).max()))} g; without overweight and with constant $\\mu$ it is "
-        f"{sig(float(hom[0]))} g at grain 0. The paper's force configuration is not a full "
-        "static equilibrium of rigid grains.",
+        f"{sig(float(hom[0]))} g at grain 0 and {sig(float(hom[-1]))} g at grain {hom.size - 1}: "
+        "where the column saturates the contact frictions cancel, and what is left is the "
+        f"wall's friction, which carries each grain's weight $m g$ = {sig(f.mass)} g. The "
+        "paper's force configuration is not a full static equilibrium of rigid grains.",
     )
 
 

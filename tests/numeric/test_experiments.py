@@ -139,3 +139,17 @@ def test_findings_state_what_the_model_gives() -> None:
     # 'almost the same' without overweight: 1 % or more apart, yet less than half the
     # difference with overweight
     assert f["claim:no-overweight-same"].status == "ambiguous"
+
+
+def test_the_moment_residual_of_a_saturated_column_is_the_wall_friction_carrying_the_weight() -> (
+    None
+):
+    """claim:moment says so of the bottom grain of the homogeneous Fig. 4 column: there the
+    contact frictions cancel (mu P - mu P') and the residual is -sigma N, which carries m g."""
+    p = Packing.homogeneous(grains=50, mu=0.65, sigma=0.25)
+    res = solve(p)
+    wall = 0.25 * res.N[0, -1]
+    assert res.moment_residual[0, -1] == pytest.approx(-wall, abs=0.01 * 10.0)
+    assert wall == pytest.approx(10.0, rel=0.01)
+    claim = {x.id: x for x in findings()}["claim:moment"]
+    assert f"{res.moment_residual[0, -1]:.4g} g at grain 49" in claim.detail
