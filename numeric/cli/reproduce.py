@@ -191,6 +191,13 @@ def summary_markdown(res: ReproduceResult) -> str:
         f"{FIG4.overweight:g} g equals the saturation of the normal force, m/(2 sigma vartheta), "
         "to its printed precision; `mumodel figures --apparent vertical` draws the vertical "
         "load instead).",
+        "- Symbols beyond the paper's: $P_\\infty = m g/(2\\mu_w\\vartheta)$ the saturation of "
+        "the normal force (the recursion's fixed point); $\\lambda_h$ its decay length in "
+        "depth and $h$ the depth of a contact; $s$ the factor between the paper's $\\lambda$ "
+        "and $\\lambda_h$; $B_i$ the least normal force the moment balance allows at contact "
+        f"i; R the rolling resistance (not the silo width $R$ of the paper's eq. "
+        f"({equation_number('janss')})); R-hat and "
+        "ESS the chains' convergence and effective sample size (`mumodel sample`).",
         "- Audit ids keep the paper's LaTeX labels (`eq:eq3` is the printed eq. "
         f"({equation_number('eq3')})); `mumodel verify --format table` lists every entry in "
         "full.",
