@@ -45,6 +45,7 @@ __all__ = [
     "check_profile",
     "compact",
     "mu_profile",
+    "refuse_masked",
     "require_packing",
 ]
 
@@ -214,11 +215,17 @@ def _shape(name: str, value: Any) -> tuple[int, ...]:
         ) from None
 
 
+def refuse_masked(name: str, value: object) -> None:
+    """A :class:`ParameterError` naming ``name`` when ``value`` is a masked array with masked
+    values: ``np.asarray`` would drop the mask and use the hidden numbers."""
+    if np.ma.isMaskedArray(value) and np.ma.is_masked(value):
+        raise ParameterError(f"{name} must have no masked values (fill them, or drop them)")
+
+
 def _broadcast(name: str, value: ArrayLike, shape: tuple[int, ...]) -> Array:
     """``value`` as a finite float64 array of ``shape``: ``(K, N)`` (from a scalar, a row of
     ``N`` or the full array) or ``(K,)`` (from a scalar or ``K`` values)."""
-    if np.ma.isMaskedArray(value) and np.ma.is_masked(value):  # asarray would drop the mask
-        raise ParameterError(f"{name} must have no masked values (fill them, or drop them)")
+    refuse_masked(name, value)
     try:
         raw = np.asarray(value)
         if not real_array(raw):

@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError, finite_real, given, real_array
-from mumodel.numeric.packing import Packing
+from mumodel.numeric.packing import Packing, refuse_masked
 from mumodel.numeric.result import check_convention
 from mumodel.numeric.solvers.iterative import run_recursion
 
@@ -46,8 +46,7 @@ def _rows(name: str, value: object, shape: tuple[int | None, ...]) -> Array:
     """``value`` as finite floats of ``shape`` (None: any length), or a
     :class:`ParameterError` naming ``name`` (numpy broadcast a row of the wrong length, or
     named no parameter)."""
-    if np.ma.isMaskedArray(value) and np.ma.is_masked(value):  # asarray would drop the mask
-        raise ParameterError(f"{name} must have no masked values (fill them, or drop them)")
+    refuse_masked(name, value)
     try:
         raw = np.asarray(value)
     except (ValueError, TypeError, OverflowError):
