@@ -98,6 +98,10 @@ def check_angles(name: str, radians: object) -> None:
     ALPHA.check(name, float(degrees[k]))
 
 
+EXP_MAX = math.log(np.finfo(np.float64).max)
+"""Largest argument of ``exp`` with a finite result (about 709.78)."""
+
+
 def mu_profile(mu0: float, b: float, c: float, grains: int) -> Array:
     """The paper's profile ``mu_{i,i+1} = mu0 + b exp(-c i)`` for ``i = 0 .. grains-1``.
 
@@ -113,16 +117,12 @@ def mu_profile(mu0: float, b: float, c: float, grains: int) -> Array:
     with np.errstate(over="ignore", invalid="ignore"):
         values = np.asarray(mu0 + b * np.exp(-c * i), dtype=np.float64)
     if not np.all(np.isfinite(values)):
-        bound = -709.0 / max(grains - 1, 1)
+        bound = -EXP_MAX / max(grains - 1, 1)
         raise ParameterError(
             f"mu profile mu0 + b exp(-c i) overflows: c must be > {bound:.6g} for "
             f"{grains} grains (got {shown(c)})"
         )
     return values
-
-
-EXP_MAX = math.log(np.finfo(np.float64).max)
-"""Largest argument of ``exp`` with a finite result (about 709.78)."""
 
 
 PROFILE_NAMES = {"b": "b", "c": "c", "mu": "mu0"}
