@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError, finite_real, given, real_array
-from mumodel.numeric.packing import Packing, refuse_masked
+from mumodel.numeric.packing import Packing, refuse_masked, require_packing
 from mumodel.numeric.result import check_convention
 from mumodel.numeric.solvers.iterative import run_recursion
 
@@ -88,8 +88,7 @@ def sensitivities(
     g : float
         Gravity in the units of ``P`` (1: mass units).
     """
-    if not isinstance(packing, Packing):
-        raise ParameterError(f"packing must be a Packing (got {given(packing)})")
+    require_packing(packing)
     n = packing.shape[1]
     P = _rows("P", P, (n,))
     dmu = _rows("dmu", dmu, (None, n))
@@ -122,8 +121,7 @@ def apparent_sensitivities(
     For ``vertical``, ``d(theta_i P_i)/dq = dtheta/dmu_i mu_i' P_i + theta_i S_i``.
     """
     convention = check_convention("convention", convention)
-    if not isinstance(packing, Packing):
-        raise ParameterError(f"packing must be a Packing (got {given(packing)})")
+    require_packing(packing)
     n = packing.shape[1]
     P = _rows("P", P, (n,))
     S = _rows("S", S, (None, n))
