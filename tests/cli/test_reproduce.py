@@ -88,6 +88,9 @@ def test_full_reproduce(reproduced: Path) -> None:
     summary = (out / "SUMMARY.md").read_text()
     # a statement the figures illustrate is the audit's entry, listed once
     assert summary.count("**claim:fig4-maximum**") == 1
+    # the poured packings' verdict is in the summary, read from their caption
+    caption = (out / "figures" / "janssen2d-small.caption.txt").read_text().strip()
+    assert "## Poured 2D packings" in summary and caption in summary
     assert ".building-" not in summary  # messages name the final folder, not the stage
     # and its files relative to it: the summary stays true when the folder is moved
     assert str(out) not in summary
