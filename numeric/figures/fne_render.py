@@ -25,7 +25,10 @@ def draw_fne(data: FigureData, size: tuple[float, float]) -> Figure:
     ax.fill_between(x, env.lower, env.upper, color="0.88", lw=0, label="envelope, paper cones")
     for key, (mean, lo, hi) in data.series["stats"].items():
         color, label = _STYLE[key]
-        ax.fill_between(x, lo, hi, color=color, alpha=0.2, lw=0)
+        # a faint fill and dashed edges: where two bands overlap their fills mix, and the
+        # edges still show where each one ends
+        ax.fill_between(x, lo, hi, color=color, alpha=0.1, lw=0)
+        ax.plot(x, lo, x, hi, color=color, lw=0.6, ls="--")
         ax.plot(x, mean, color=color, lw=1.0, label=label)
     ax.set_xlim(float(x[0]), float(x[-1]))
     ax.set_ylim(0, float(np.max(env.upper)) * 1.05)

@@ -90,7 +90,8 @@ def test_full_reproduce(reproduced: Path) -> None:
     assert summary.count("**claim:fig4-maximum**") == 1
     # the poured packings' verdict is in the summary, read from their caption
     caption = (out / "figures" / "janssen2d-small.caption.txt").read_text().strip()
-    assert "## Poured 2D packings" in summary and caption in summary
+    assert "## Poured 2D packings" in summary
+    assert caption in summary
     assert ".building-" not in summary  # messages name the final folder, not the stage
     # and its files relative to it: the summary stays true when the folder is moved
     assert str(out) not in summary
