@@ -246,6 +246,12 @@ def screen(text: object, *, max_chars: int = MAX_CHARS) -> str:
                 )
         elif cmd not in _CONTROL_SYMBOLS:
             raise FormulaError(f"LaTeX control symbol {cmd!r} is not allowed")
+    # \left\{ ... \right. (a case distinction) leaves one delimiter without its partner
+    hint = (
+        ": a one-sided delimiter (\\left. or \\right.) is not read; write both sides"
+        if re.search(r"\\(?:left|right)\s*\.", s) is not None
+        else ""
+    )
     depth = 0
     pairs = {"}": "{", ")": "(", "]": "["}
     stack: list[str] = []
@@ -254,9 +260,9 @@ def screen(text: object, *, max_chars: int = MAX_CHARS) -> str:
             stack.append(c)
             depth = max(depth, len(stack))
         elif c in "})]" and (not stack or stack.pop() != pairs[c]):
-            raise FormulaError(f"unbalanced {c!r} in the formula")
+            raise FormulaError(f"unbalanced {c!r} in the formula{hint}")
     if stack:
-        raise FormulaError(f"unclosed {stack[-1]!r} in the formula")
+        raise FormulaError(f"unclosed {stack[-1]!r} in the formula{hint}")
     if depth > MAX_NESTING:
         raise FormulaError(
             f"the formula is nested too deeply ({depth} levels; at most {MAX_NESTING})"

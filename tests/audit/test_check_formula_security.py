@@ -100,6 +100,19 @@ def test_a_left_side_that_is_not_a_name_is_refused_not_dropped(text: str) -> Non
         check_formula(text, "saturation")
 
 
+@pytest.mark.parametrize(
+    ("text", "needle"),
+    [
+        (r"\left\{ m g \right.", r"^unclosed '\{' in the formula: a one-sided delimiter"),
+        (r"\left. m g \right)", r"^unbalanced '\)' in the formula: a one-sided delimiter"),
+        (r"( m g", r"^unclosed '\(' in the formula$"),  # no hint without \left. or \right.
+    ],
+)
+def test_a_one_sided_delimiter_is_named_in_the_message(text: str, needle: str) -> None:
+    with pytest.raises(FormulaError, match=needle):
+        check_formula(text, "saturation")
+
+
 @pytest.mark.parametrize("text", ["2^{2^{2}}", r"\sum_{k=1}^{10^{9}} k"])
 def test_a_power_in_a_superscript_is_refused_as_exponent_or_upper_limit(text: str) -> None:
     with pytest.raises(FormulaError, match=r"^a superscript \(an exponent or an upper limit\)"):
