@@ -274,11 +274,8 @@ class ForceProfile:
             above = [np.c_[np.abs(a[:, :1]), np.abs(a[:, :-1])] for a in (P, F)]
         else:
             above = [np.abs(self.P_prev), np.abs(self.F_prev)]
+        # (every method is accurate at each grain's own scale: the banded solve is refined)
         local = np.maximum.reduce([np.abs(P), np.abs(F), *above])
-        if self.method == "linear":
-            # the banded solve couples every grain: its rounding is the column's (a 1e-20 g
-            # grain above one of 1e6 g came out at -9e-10 g)
-            local = np.maximum(local, np.max(local, axis=1, keepdims=True))
         for k in range(P.shape[0]):
             scale = local[k] * _TOL
             bad_n = np.flatnonzero(N[k] < -scale)

@@ -55,6 +55,51 @@ def banded_system(p: Packing, k: int, g: float = 1.0) -> tuple[Array, Array]:
     return ab, rhs
 
 
+def _times(ab: Array, x: Array) -> Array:
+    """``A x`` for the banded ``A`` of :func:`banded_system` (``ab[1 + i - j, j] = A[i, j]``)."""
+    y = ab[1] * x
+    y[:-1] += ab[0, 1:] * x[1:]
+    y[1:] += ab[2, :-1] * x[:-1]
+    y[2:] += ab[3, :-2] * x[:-2]
+    return y
+
+
+REFINEMENTS = 4
+"""Most steps of iterative refinement of one banded solve."""
+
+REFINED = 1e-14
+"""A refinement stops once no unknown changes by more than this fraction of itself: a
+few ulps, far below the 1e-12 to which admissibility is judged."""
+
+
+def _refined(ab: Array, rhs: Array) -> Array:
+    """The banded solve with iterative refinement, each unknown to its own precision.
+
+    A banded LU solve is accurate relative to the column's largest force, so a light grain
+    under a heavy one came out with the wrong sign (relative errors up to 11 in a fuzz of
+    columns whose masses span 35 decades, against 50-digit mpmath).  Each step solves for
+    the residual, which is formed row by row at each row's own magnitude, with the same
+    factors; three steps bring those errors to 4e-14.  SciPy exposes LAPACK's banded
+    factorisation (``gbtrf``/``gbtrs``) but not its refinement (``gbrfs``), hence this loop.
+    """
+    # scipy.linalg takes about 0.3 s to import; only this method needs it, so a numeric
+    # command that solves by another method does not pay for it at start-up
+    from scipy.linalg.lapack import dgbtrf, dgbtrs
+
+    work = np.zeros((6, rhs.size), order="F")  # gbtrf's layout: two more rows for fill-in
+    work[2:] = ab
+    lu, piv, info = dgbtrf(work, 2, 1, overwrite_ab=1)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"singular matrix (pivot {info})")
+    x, _ = dgbtrs(lu, 2, 1, rhs, piv)
+    for _ in range(REFINEMENTS):
+        step, _ = dgbtrs(lu, 2, 1, rhs - _times(ab, x), piv)
+        x = x + step
+        if np.all(np.abs(step) <= REFINED * np.abs(x)):  # changes at rounding level only
+            break
+    return np.asarray(x, dtype=np.float64)
+
+
 def solve_linear(p: Packing, g: float = 1.0) -> Array:
     """Normal forces ``P_{i,i+1}`` (mass units) from the full 2N system.
 
@@ -65,14 +110,8 @@ def solve_linear(p: Packing, g: float = 1.0) -> Array:
     >>> P.round(6).tolist()
     [[20.0, 40.0]]
     """
-    # scipy.linalg takes about 0.3 s to import; only this method needs it, so a numeric
-    # command that solves by another method does not pay for it at start-up
-    from scipy.linalg import solve_banded
-
     kk, n = p.shape
     out = np.empty((kk, n))
     for k in range(kk):
-        ab, rhs = banded_system(p, k, g)
-        x = solve_banded((2, 1), ab, rhs)
-        out[k] = x[1::2]
+        out[k] = _refined(*banded_system(p, k, g))[1::2]
     return out
