@@ -42,9 +42,12 @@ def _block_log(t: Array, a: Array, q_start: Array, g: float) -> Array:
 def _block(t: Array, a: Array, q_start: Array, g: float) -> Array:
     with np.errstate(under="ignore", over="ignore", divide="ignore", invalid="ignore"):
         c = np.cumprod(t, axis=1)
-        ok = bool(np.all((c > 1e-280) & (c < 1e280)))
-        if ok:
-            return np.asarray(c * (q_start[:, None] + g * np.cumsum(a / c, axis=1)))
+        if bool(np.all((c > 1e-280) & (c < 1e280))):
+            q = c * (q_start[:, None] + g * np.cumsum(a / c, axis=1))
+            # a heavy grain over a small product overflows a / c though q is finite (1e30 g
+            # grains at t = 0.08: a / c reached 1e309 at the 256th contact, q is 5e29 g)
+            if bool(np.all(np.isfinite(q))):
+                return np.asarray(q)
     return _block_log(t, a, q_start, g)
 
 

@@ -284,13 +284,43 @@ def test_a_wall_pulling_at_the_top_of_a_growing_column_is_named_first() -> None:
     assert r.violations()[0].startswith("configuration 0: the wall at grain 0 would pull")
 
 
-def test_the_linear_solve_is_judged_by_the_rounding_of_its_column() -> None:
-    """The banded solve couples every grain: a 1e-20 g grain above one of 1e6 g came out at
-    P = -9e-10 g, rounding of the column's forces, not a contact in tension (the other
-    solvers give +5.8e-20)."""
-    p = Packing.from_arrays(mu=0.0, sigma=0.0, alpha=math.radians(80), m=[1e-20, 1e6])
-    assert solve(p, "iterative").admissible
-    assert solve(p, "linear").admissible
+def test_the_linear_solve_is_accurate_at_each_grains_own_scale() -> None:
+    """Columns whose masses span 35 decades, against 50-digit mpmath contact by contact:
+    the banded solve alone was accurate only to the column's largest force (relative
+    errors up to 11 at a light grain under a heavy one); refined, to 1e-12 everywhere."""
+    rng = np.random.default_rng(1)
+    checked = 0
+    while checked < 100:
+        n = int(rng.integers(2, 8))
+        p = Packing.from_arrays(
+            mu=rng.uniform(0, 0.9, n),
+            sigma=rng.uniform(0, 0.5, n),
+            alpha=float(rng.uniform(0.95, 1.3)),  # above 43.5 degrees: tan(alpha) > 0.95 > mu
+            m=10.0 ** rng.uniform(-25, 10, n),
+            P0=float(10.0 ** rng.uniform(-25, 5)),
+        )
+        assert _rel(solve_P(p, "linear"), solve_P(p, "mpmath")) < 1e-12
+        checked += 1
+
+
+def test_the_closed_form_solves_heavy_grains_whose_prefix_product_is_small() -> None:
+    """Grains of 1e30 g at sigma = 4.01 (t = 0.08): the product of 256 contacts is 1.6e-280,
+    in range, but a / c overflowed and the method said the forces exceed the floats (they
+    are 5e29 g)."""
+    p = Packing.homogeneous(grains=300, mu=0.65, sigma=4.01, mass=1e30)
+    assert _rel(solve_P(p, "closed"), solve_P(p, "mpmath")) < 1e-11
+
+
+def test_the_linear_solve_reports_a_wall_that_pulls_above_a_heavy_grain() -> None:
+    """The top wall pulls with -5.7e-4 g (mpmath), under 1e-12 of the 1e9 g grain below:
+    judged by its column's rounding the linear solve had called the packing admissible."""
+    p = Packing.from_arrays(
+        mu=0.65, sigma=0.25, alpha=math.pi / 4, m=[1e-3, 1e9], P0=1e-3, top_mu=3.0
+    )
+    assert float(solve(p, "mpmath").N[0, 0]) < -5e-4
+    for method in ("iterative", "linear"):
+        first = solve(p, method).violations()[0]
+        assert first.startswith("configuration 0: the wall at grain 0 would pull"), method
 
 
 def test_a_witness_says_whether_it_is_admissible() -> None:
