@@ -22,7 +22,7 @@ from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError, finite_real, given, real_array, shown
 from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
 from mumodel.numeric.limits import KJ_POINTS_MAX, PARAMETERS, check_kj_range
-from mumodel.numeric.packing import check_angles
+from mumodel.numeric.packing import NEAR_SINGULAR, check_angles
 
 __all__ = ["KjCurve", "check_kj_domain", "kj_curve"]
 
@@ -45,19 +45,30 @@ def check_kj_domain(
         raise ParameterError(
             f"{nm} must lie in [0, tan(alpha)) = [0, {shown(tan_a)}) for k_J (got {shown(bad)})"
         )
+    vt = np.asarray(kern.vartheta(mu, alpha))
+    if np.any(vt < NEAR_SINGULAR):
+        j = int(np.argmax(vt < NEAR_SINGULAR))
+        top = (math.sin(alpha) - NEAR_SINGULAR) / math.cos(alpha)
+        raise ParameterError(
+            f"{nm} must lie in [0, {shown(top)}] for k_J, vartheta = sin(alpha) - mu cos(alpha) "
+            f">= {NEAR_SINGULAR:g} (got {shown(float(mu[j]))}, vartheta = {vt[j]:.3g}: nearer "
+            f"tan(alpha) = {shown(tan_a)} rounding would cost k_J more than 1e-10 of its value)"
+        )
     if np.any(mu_w <= 0):
         raise ParameterError(f"{nw} must be > 0 for k_J (got {shown(float(mu_w[mu_w <= 0][0]))})")
     with np.errstate(over="ignore", divide="ignore"):  # eta = inf for alpha ~ 1e-322 rad:
         eta = np.asarray(kern.eta(mu, alpha))  # check_kj_range names that case
     # eta carries rounding error (tan 45 degrees is 0.9999999999999999): a mu_w within a few
-    # units in the last place of it may be eta itself, where k_J is infinite
-    reach = 1 - 8 * np.finfo(np.float64).eps
+    # units in the last place of it may be eta itself, where k_J is infinite, and nearer than
+    # NEAR_SINGULAR the logarithm magnifies that rounding by 1/(1 - mu_w/eta)
+    reach = 1 - NEAR_SINGULAR
     for j, e in enumerate(eta):
         if np.any(mu_w >= e * reach):
             raise ParameterError(
                 f"{nw} must lie in (0, eta) = (0, {e:.6g}) for mu = {mu[j]:g}, below eta by more "
-                f"than its rounding (got {shown(float(mu_w[mu_w >= e * reach][0]))}): k_J needs "
-                "ln((eta+mu_w)/(eta-mu_w)) finite"
+                f"than {NEAR_SINGULAR:g} of it (got {shown(float(mu_w[mu_w >= e * reach][0]))}): "
+                "k_J takes ln((eta+mu_w)/(eta-mu_w)), whose rounding error nearer eta would "
+                "exceed 1e-10 of it"
             )
 
 

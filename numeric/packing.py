@@ -38,6 +38,7 @@ __all__ = [
     "EXP_MAX",
     "FORCE_MAX",
     "MASS",
+    "NEAR_SINGULAR",
     "OVERWEIGHT",
     "PROFILE_NAMES",
     "Packing",
@@ -100,6 +101,12 @@ def check_angles(name: str, radians: object) -> None:
 
 EXP_MAX = math.log(np.finfo(np.float64).max)
 """Largest argument of ``exp`` with a finite result (about 709.78)."""
+
+NEAR_SINGULAR = 1e-6
+"""How near a singularity a double result is still given: a quantity that divides by
+``vartheta`` (eq. (4), k_J) or takes ``atanh(mu_w/eta)`` (k_J) magnifies the inputs'
+rounding by about ``1/|vartheta|`` or ``1/(1 - mu_w/eta)``; within this of the singularity
+the relative error would exceed about 1e-10, so those results are refused."""
 
 
 def mu_profile(mu0: float, b: float, c: float, grains: int) -> Array:

@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
 from mumodel.numeric.errors import ParameterError
-from mumodel.numeric.packing import Packing, compact
+from mumodel.numeric.packing import NEAR_SINGULAR, Packing, compact
 
 __all__ = ["BLOCK", "solve_closed"]
 
@@ -51,9 +51,9 @@ def _block(t: Array, a: Array, q_start: Array, g: float) -> Array:
     return _block_log(t, a, q_start, g)
 
 
-NEAR_SINGULAR = 1e-6
-"""Below this ``|vartheta|`` eq. (4) divides rounding errors by almost nothing (relative error
-about 1e-16/|vartheta|), so the closed method refuses; the recursion has no such division."""
+# within NEAR_SINGULAR of |vartheta| = 0 eq. (4) divides rounding errors by almost nothing
+# (relative error about 1e-16/|vartheta|), so the closed method refuses; the recursion has no
+# such division
 
 
 def _singular(where: str, k: int, i: int) -> ParameterError:
