@@ -242,3 +242,29 @@ def test_pack_options(
         assert not out.exists()
         return
     _check(code, stdout, err, argv)
+
+
+@pytest.mark.parametrize(
+    ("mu", "mu_w"),
+    [
+        ((math.sin(math.pi / 4) - 2e-6) / math.cos(math.pi / 4), 0.25),  # vartheta = 2e-6
+        (0.5, 3.0 * (1 - 2e-6)),  # mu_w two millionths below eta = 3
+        (0.65, 0.25),  # the paper's values
+    ],
+)
+def test_kj_keeps_ten_digits_at_the_edges_of_its_range(mu: float, mu_w: float) -> None:
+    """k_J against eq. (9) as SymPy derives it (its logarithm form, not the kernels' atanh)
+    at 60 digits, on the same doubles: within the accepted band rounding costs at most about
+    1e-10 of the value (at mu = 1 - 1e-14 it had cost 0.4 %, now refused)."""
+    import sympy as sp
+
+    from mumodel.numeric.janssen import kj_curve
+    from mumodel.symbolic.derivation import result
+    from mumodel.symbolic.symbols import alpha_s, mu_s
+    from mumodel.symbolic.symbols import mu_w as w
+
+    got = float(kj_curve([mu], [mu_w]).kJ_paper[0, 0])
+    exact = result("kJ").subs(
+        {mu_s: sp.Float(mu, 60), w: sp.Float(mu_w, 60), alpha_s: sp.Float(math.pi / 4, 60)}
+    )
+    assert abs(got / float(sp.N(exact, 60)) - 1) < 1e-9
