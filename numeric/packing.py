@@ -268,6 +268,20 @@ def require_packing(value: object) -> Packing:
             f"packing must be a Packing (Packing.homogeneous, .profile or .from_arrays; got "
             f"{type(value).__name__})"
         )
+    # the signs every solver relies on (a packing built directly had NaN mu reported as an
+    # overflow, and a negative sigma or mass solved); the ranges are the classmethods', and a
+    # problem's column of bounds, a Packing too, is checked by the problem under its names
+    for name in ("mu", "sigma", "top_mu", "P0", "m"):
+        a = getattr(value, name)
+        ok = np.isfinite(a) & ((a > 0) if name == "m" else (a >= 0))
+        if not np.all(ok):
+            sign = "> 0" if name == "m" else ">= 0"
+            raise ParameterError(
+                f"{name} must be finite and {sign} (got {_fmt(a[~ok].flat[0])}"
+                f"{_where(a, ~ok, name)})"
+            )
+    check_angles("alpha", value.alpha)
+    check_angles("top_alpha", value.top_alpha)
     return value
 
 
@@ -393,6 +407,8 @@ class Packing:
         for name, arr, bound in (("mu", mu_a, mu_max), ("sigma", sigma_a, sigma_max)):
             if bound is not None:
                 bound = finite_real(f"{name}_max", bound)  # (NaN switched the bound off)
+                if bound < 0:  # (the message said "must lie in [0, -1]")
+                    raise ParameterError(f"{name}_max must be >= 0 (got {shown(bound)})")
             if bound is not None and np.any(arr > bound):
                 raise ParameterError(
                     f"{name} must lie in [0, {bound:g}] (Coulomb bound); got "
@@ -492,7 +508,15 @@ class Packing:
         u = finite_real("unit", unit)
         if u <= 0:
             raise ParameterError(f"unit must be > 0 (got {shown(u)})")
-        return replace(self, m=self.m / u, P0=self.P0 / u)
+        with np.errstate(over="ignore", under="ignore"):
+            m, p0 = self.m / u, self.P0 / u
+        normal = np.finfo(np.float64).tiny  # below it a mass keeps fewer digits
+        if not (np.all(np.isfinite(m) & (m >= normal)) and np.all(np.isfinite(p0))):
+            raise ParameterError(
+                f"unit = {shown(u)} takes the masses or the overweight out of the normal floats "
+                f"(masses {_fmt(self.m.min())} to {_fmt(self.m.max())} g)"
+            )
+        return replace(self, m=m, P0=p0)
 
     def filled_mass(self) -> Array:
         """Cumulative mass above and including grain ``i``, shape ``(K, N)``."""

@@ -42,6 +42,20 @@ def _corner() -> Network:
     return Network.build([(1.0, 1.0, 1.0, 1.0)], [floor, wall], [(0, -1), (0, -2)])
 
 
+def _direct(**change: np.ndarray) -> Packing:
+    """A packing of two grains built with the constructor, not a classmethod."""
+    fields = {
+        "mu": np.array([[0.65, 0.65]]),
+        "sigma": np.array([[0.25, 0.25]]),
+        "alpha": np.full((1, 2), math.pi / 4),
+        "m": np.full((1, 2), 10.0),
+        "top_mu": np.array([0.65]),
+        "top_alpha": np.array([math.pi / 4]),
+        "P0": np.array([0.0]),
+    }
+    return Packing(**{**fields, **change})
+
+
 CASES: list[tuple[str, Callable[[], object], str]] = [
     ("profile b NaN", lambda: Packing.profile(b=math.nan), "b must be a finite number"),
     ("profile c inf", lambda: Packing.profile(b=0.1, c=math.inf), "c must be a finite number"),
@@ -57,6 +71,23 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
      "grains must be an integer >= 1"),
     ("top beyond", lambda: Packing.homogeneous(grains=5, mu=0.5, sigma=0.2).top(6),
      "grains must be at most the packing's 5 grains"),
+    # a unit that takes the masses out of the normal floats (they came out inf, or subnormal)
+    ("scaled 1e-310", lambda: Packing.profile(grains=3).scaled(1e-310),
+     "unit = 1e-310 takes the masses or the overweight out of the normal floats"),
+    ("scaled 1e308", lambda: Packing.profile(grains=3, mass=1.0).scaled(1e308),
+     "unit = 1e+308 takes the masses or the overweight out of the normal floats"),
+    ("mu_max -1", lambda: Packing.from_arrays(mu=0.5, sigma=0.2, mu_max=-1),
+     "mu_max must be >= 0 (got -1)"),  # it said "mu must lie in [0, -1]"
+    # a packing built directly reaches a solver: the signs are checked there (NaN mu was
+    # called an overflow; a negative sigma or mass was solved)
+    ("direct NaN mu", lambda: solve(_direct(mu=np.array([[math.nan, 0.65]]))),
+     "mu must be finite and >= 0 (got nan at contact (0,1))"),
+    ("direct sigma < 0", lambda: solve(_direct(sigma=np.array([[0.25, -0.1]]))),
+     "sigma must be finite and >= 0 (got -0.1 at grain 1)"),
+    ("direct mass < 0", lambda: solve_torque(_direct(m=np.array([[10.0, -1.0]]))),
+     "m must be finite and > 0 (got -1 at grain 1)"),
+    ("direct P0 inf", lambda: solve(_direct(P0=np.array([math.inf]))),
+     "P0 must be finite and >= 0 (got inf)"),
     ("scaled 0", lambda: Packing.homogeneous(grains=5, mu=0.5, sigma=0.2).scaled(0),
      "unit must be > 0"),
     ("truncated -1",
