@@ -57,7 +57,7 @@ def banded_system(p: Packing, k: int, g: float = 1.0) -> tuple[Array, Array]:
 
 def _times(ab: Array, x: Array) -> Array:
     """``A x`` for the banded ``A`` of :func:`banded_system` (``ab[1 + i - j, j] = A[i, j]``)."""
-    y = ab[1] * x
+    y: Array = ab[1] * x
     y[:-1] += ab[0, 1:] * x[1:]
     y[1:] += ab[2, :-1] * x[:-1]
     y[2:] += ab[3, :-2] * x[:-2]
