@@ -78,10 +78,10 @@ for i in range(GRAINS):
 # %%
 # The plot
 # --------
-# Mean (line) and 5-95 % band of every contact force against filled mass, inside the envelope
-# (dashed). The measures differ: under the flat measure the mean contact force is about
-# 100 g, well above the overweight, while the μ-model ensemble's mean stays close to the
-# overweight, as the solutions of Fig. 4 do. The moment balance shrinks the
+# Mean (line) and 5-95 % band (dashed edges) of every contact force against filled mass,
+# inside the envelope (black, dashed). The measures differ: under the flat measure the mean
+# contact force is about 100 g, well above the overweight, while the μ-model ensemble's mean
+# stays close to the overweight, as the solutions of Fig. 4 do. The moment balance shrinks the
 # admissible set (a polytope of lower dimension) and, in these top grains, moves the flat
 # measure's mean down towards the μ-model's; deeper in the column its lower bound grows with
 # the filled mass (the previous example).
@@ -97,9 +97,10 @@ bands = {
     "mu-model ensemble": (ensemble, "C2"),
 }
 for label, (P, color) in bands.items():
-    ax.fill_between(
-        filled, np.quantile(P, lo, axis=1), np.quantile(P, hi, axis=1), color=color, alpha=0.25
-    )
+    low, high = np.quantile(P, lo, axis=1), np.quantile(P, hi, axis=1)
+    # faint fills with dashed edges: where bands overlap, each one's extent still shows
+    ax.fill_between(filled, low, high, color=color, alpha=0.1)
+    ax.plot(filled, low, filled, high, color=color, lw=0.6, ls="--")
     ax.plot(filled, P.mean(axis=1), color=color, label=label)
 ax.set_xlabel("filled mass (g)")
 ax.set_ylabel("contact force P_(i,i+1) (g)")
