@@ -266,7 +266,9 @@ def verify_equal(
             undecided += 1
             with mpmath.workdps(50):
                 value = sp.N(diff.xreplace(point), 50)
-                if value.is_number and abs(complex(value)) > 1e-40:
+                # not a number (a symbol left, an undefined function) or NaN decides nothing:
+                # it had passed as zero
+                if not value.is_number or not abs(complex(value)) <= 1e-40:
                     raise VerificationError(f"lhs - rhs = {value} at {point}")
     if undecided:
         return Check(NUMERIC, f"zero to 40 digits at {points} seeded random points")

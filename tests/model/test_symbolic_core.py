@@ -156,6 +156,20 @@ def test_rational_identity_never_claims_a_non_identity(expr: sp.Expr) -> None:
     assert rational_identity(expr) is None
 
 
+@pytest.mark.parametrize(
+    "expr",
+    [
+        sp.Function("f")(sp.Symbol("x", positive=True)),  # no value at any point
+        sp.zoo * sp.Symbol("x", positive=True),  # complex infinity at every point
+    ],
+)
+def test_verify_equal_refuses_a_difference_it_cannot_evaluate(expr: sp.Expr) -> None:
+    """A difference that is no number at the points (an undefined function, NaN, complex
+    infinity) decides nothing: it had passed as 'numeric (50 digits)'."""
+    with pytest.raises(VerificationError):
+        verify_equal(expr, sp.Integer(0), try_identity=False)
+
+
 def test_verify_equal_rational_points_fallback_catches_error() -> None:
     x, y = sp.symbols("x y", positive=True)
     # a false identity that simplify cannot reduce to a number: must fail at rational points
