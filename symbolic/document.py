@@ -81,6 +81,7 @@ _METHODS = {
     "induction + unrolled recursion": "induction and unrolled recursion",
     "limit": "limit",
     "series": "series",
+    "piecewise linear": "piecewise linear, exact at the ends and middle",
 }
 
 
@@ -397,7 +398,9 @@ def build_document(config: LatexConfig = DEFAULT, use_audit: bool = True) -> Lat
         "rational points} (the difference is exactly zero at seeded random rational points of "
         "the admissible domain, angles through $\\alpha=2\\arctan t$ with rational $t$), "
         "\\textbf{numeric} (zero to 40 of 50 digits at such points), \\textbf{limit} and "
-        "\\textbf{series} (computed by SymPy), \\textbf{induction and unrolled recursion}. "
+        "\\textbf{series} (computed by SymPy), \\textbf{induction and unrolled recursion}, "
+        "\\textbf{piecewise linear} (a linear piece exactly equal to a concave function at "
+        "both ends and the middle of its interval, so on all of it). "
         "Symbols after ``where'' are definitions; they, and the results of earlier steps, were "
         "substituted before the check. A chain $a=b=c$ is checked link by link."
     )

@@ -37,6 +37,9 @@ Domain = Mapping[sp.Symbol, tuple[Fraction, Fraction]]
 IDENTITY = "identity"
 RATIONAL = "rational points"
 NUMERIC = "numeric (50 digits)"
+PIECEWISE_LINEAR = "piecewise linear"
+"""A linear piece shown equal, exactly, to a concave function at both ends and the middle of
+its interval, hence on all of it."""
 
 
 _TRIG = (sp.sin, sp.cos, sp.tan, sp.cot, sp.sec, sp.csc)

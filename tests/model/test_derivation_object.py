@@ -27,6 +27,7 @@ def test_every_step_records_how_it_was_verified(derivation: Derivation) -> None:
             "induction + unrolled recursion",
             "limit",
             "series",
+            "piecewise linear",
         }, step.key
         assert step.check.detail
 

@@ -177,6 +177,30 @@ def test_a_wrong_link_of_a_chain_is_caught_with_its_line() -> None:
         verified_step("c", "t", "", 2 * x, x + x, extra=((None, 2 * x), (None, 3 * x)))
 
 
+def test_the_fne_density_pieces_are_checked_against_the_section_length(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The pieces were only shown to integrate to 1; now each is compared with the section
+    length computed anew, so a section one part in 1000 longer is caught."""
+    from mumodel.symbolic.derivation.sections import fne
+
+    true_section = fne._section
+    monkeypatch.setattr(fne, "_section", lambda *a: true_section(*a) * sp.Rational(1001, 1000))
+    with pytest.raises(VerificationError, match="fne-density: piece 1 is off"):
+        fne.build_fne()
+
+
+def test_a_contacts_printed_force_components_are_checked(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The components f_x, f_y had a hand-set label; now they are compared with -n N + t T
+    written out, so a force with its tangential part reversed is caught."""
+    from mumodel.symbolic.derivation.sections import network
+    from mumodel.symbolic.model.disk import contact_force as true_force
+
+    monkeypatch.setattr(network, "contact_force", lambda n, nn, tt: true_force(n, nn, -tt))
+    with pytest.raises(VerificationError):
+        network.build_network()
+
+
 def test_expand_definitions_rejects_circular_definitions() -> None:
     x, y = sp.symbols("x y")
     with pytest.raises(ValueError, match="terminate"):

@@ -10,7 +10,7 @@ from __future__ import annotations
 import sympy as sp
 
 from mumodel.numeric.paper import ENVELOPE, FIG4
-from mumodel.symbolic.derivation.checks import Check, VerificationError
+from mumodel.symbolic.derivation.checks import PIECEWISE_LINEAR, Check, VerificationError
 from mumodel.symbolic.derivation.section import Section
 from mumodel.symbolic.derivation.steps import Step
 from mumodel.symbolic.model.fne import one_grain_density
@@ -71,9 +71,35 @@ def _walls() -> Step:
     )
 
 
+def _section(p0: sp.Expr, mu_: sp.Expr, sg: sp.Expr) -> sp.Expr:
+    """The length of the admissible set of ``F_{0,1}`` at ``P_{0,1} = p0``, computed anew from
+    grain 0's balances and cones with SymPy's inequality solver (not from the polygon's rows
+    that :func:`one_grain_density` integrates)."""
+    f = sp.Symbol("F", real=True)
+    a = sp.pi * sp.nsimplify(FIG4.alpha_deg) / 180
+    sub = {P[-1]: 0, F[-1]: 0, alpha[-1]: a, alpha[0]: a, m[0]: sp.nsimplify(FIG4.mass), g: 1}
+    sub.update({P[0]: p0, F[0]: f})
+    horizontal, vertical, _ = (e.subs(sub) for e in balance_of_grain(sp.Integer(0)))
+    walls = sp.solve([horizontal, vertical], [N[0], W[0]], dict=True)[0]
+    n0, w0 = walls[N[0]], walls[W[0]]
+    cones = [f >= 0, f <= mu_ * p0, n0 >= 0, w0 >= 0, w0 <= sg * n0]
+    sets = [sp.solve_univariate_inequality(c, f, relational=False) for c in cones]
+    return sp.Intersection(*sets).measure
+
+
 def _density() -> tuple[Step, Step]:
     mu_, sg = sp.nsimplify(ENVELOPE.mu_max), sp.nsimplify(ENVELOPE.sigma_max)
     d = one_grain_density(mu_, sg, FIG4.alpha_deg, FIG4.mass)
+    # each piece against the section length over the area at both ends and the middle of its
+    # interval: the section of a convex polygon has concave length, and a concave function
+    # equal to a linear one at three such points equals it on the whole interval
+    for k, ((piece, _), x0, x1) in enumerate(
+        zip(d.density.args[:-1], d.breaks[:-1], d.breaks[1:], strict=True)
+    ):
+        for x in (x0, (x0 + x1) / 2, x1):
+            gap = sp.simplify(sp.radsimp(piece.subs(d.P, x) - _section(x, mu_, sg) / d.area))
+            if gap != 0:
+                raise VerificationError(f"fne-density: piece {k + 1} is off by {gap} at P = {x}")
     total = sp.nsimplify(sp.radsimp(sp.integrate(d.density, (d.P, *d.support))))
     if total != 1:
         raise VerificationError(f"fne-density: the density integrates to {total}")
@@ -89,7 +115,10 @@ def _density() -> tuple[Step, Step]:
     )
     names = [sp.Function(f"p_{k + 1}") for k in range(len(pieces))]
     check = Check(
-        "identity", "SymPy computes the pieces from the polygon; together they integrate to 1"
+        PIECEWISE_LINEAR,
+        "each piece equals the polygon's section length over its area at both ends and the "
+        "middle of its interval, the section computed from the balances and cones by SymPy's "
+        "inequality solver; together the pieces integrate to 1",
     )
     dens_step = Step(
         "fne-density",
@@ -109,13 +138,13 @@ def _density() -> tuple[Step, Step]:
     mean_step = Step(
         "fne-mean",
         "One grain: the mean contact force",
-        "Its first moment, exact; \\texttt{mumodel sample} reproduces it within its Monte "
-        "Carlo error (a test).",
+        # the decimal in prose: a displayed "= 11.0067939275" would be a rounding, not an
+        # equality
+        f"Its first moment, exact (about {float(sp.N(mean, 20)):.6g}\\,g); \\texttt{{mumodel "
+        "sample} reproduces it within its Monte Carlo error (a test).",
         mean_P,
         _shown(mean),
         Check("identity", "SymPy integrates P times the exact density over its support"),
-        extra=((None, sp.Float(sp.N(mean, 12), 12)),),
-        extra_checks=(Check("numeric (50 digits)", "the exact value rounded to 12 digits"),),
     )
     return dens_step, mean_step
 

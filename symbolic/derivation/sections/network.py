@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from mumodel.symbolic.derivation.checks import Check, VerificationError
+from mumodel.symbolic.derivation.checks import Check, VerificationError, verify_equal
 from mumodel.symbolic.derivation.section import Section
 from mumodel.symbolic.derivation.steps import Step
 from mumodel.symbolic.model.disk import contact_force, contact_torque, zigzag_case
@@ -45,6 +45,10 @@ def _contact() -> Step:
     if torque != Tc:
         raise VerificationError(f"network-contact: the torque over the radius is {torque}")
     check = Check("identity", "SymPy's cross product of the contact point and the force")
+    # the printed components against the force written out here, -n N + t T with
+    # t = (-n_y, n_x), not read back from contact_force
+    written = -n * Nc + sp.Matrix([-n[1], n[0]]) * Tc
+    components = tuple(verify_equal(f[k], written[k]) for k in range(2))
     return Step(
         "network-contact",
         "The force and torque of one contact",
@@ -54,7 +58,10 @@ def _contact() -> Step:
         torque,
         check,
         extra=((fx, f[0]), (fy, f[1])),
-        extra_checks=(Check("identity", "the components of -n N + t T"),) * 2,
+        extra_checks=tuple(
+            Check(c.method, f"{c.detail}, against $-\\mathbf nN+\\mathbf tT$ written out")
+            for c in components
+        ),
     )
 
 

@@ -390,6 +390,12 @@ def _flat_thresholds() -> dict[str, float]:
 
 def _rolling_saturation(make: StepMaker) -> Step:
     flat = _flat_thresholds()
+    a = sp.pi * sp.nsimplify(FIG4.alpha_deg) / 180
+    at_fig4 = {
+        sigma_s: sp.nsimplify(FIG4.sigma),
+        vt_s: sp.sin(a) - sp.nsimplify(FIG4.mu0) * sp.cos(a),
+    }
+    r_fig4 = float(sp.N((sigma_s * vt_s / (1 + vt_s)).xreplace(at_fig4), 20))
     uniform = {
         P[i - 1]: P[i], st.F[i - 1]: st.F[i], alpha[i - 1]: alpha[i], st.C[i - 1]: st.C[i],
     }  # fmt: skip
@@ -406,8 +412,9 @@ def _rolling_saturation(make: StepMaker) -> Step:
         "$|C|\\le RP_\\infty$, $|C^{w}|\\le RN_\\infty$ the couples of a given state suffice "
         "when $R\\ge m g/(2P_\\infty+N_\\infty)$. For the $\\mu$-model's own saturated state "
         "($F=\\mu P$, $W=\\sigma N$: $P_\\infty=mg/(2\\sigma\\vartheta)$, $N_\\infty=mg/\\sigma$) "
-        "this is $R^*$ of the third line, 0.0496 for Fig.~4's packing ($\\sigma=0.25$, "
-        "$\\mu=0.65$, $\\alpha=45^\\circ$). $R^*$ is what that particular state needs, not what "
+        f"this is $R^*$ of the third line, {r_fig4:.4f} for Fig.~4's packing ($\\sigma="
+        f"{FIG4.sigma:g}$, $\\mu={FIG4.mu0:g}$, $\\alpha={FIG4.alpha_deg:g}^\\circ$). "
+        "$R^*$ is what that particular state needs, not what "
         "saturation needs: with $F$ and $W$ free in their cones a column flat at the same "
         f"$P_\\infty$ is admissible from a smaller $R$ ({flat['paper']:.4f} with the paper's "
         f"senses, {flat['coulomb']:.4f} with full cones; "
