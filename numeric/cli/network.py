@@ -158,7 +158,11 @@ def _read(args: argparse.Namespace) -> Any:
     return read_packing(args.packing, mu=args.mu, density=args.density, gap=args.gap)
 
 
-def _summary(pk: Any, torque: bool, rolling: float | None) -> dict[str, Any]:
+def _summary(
+    pk: Any, torque: bool, rolling: float | None, with_rank: bool = True
+) -> dict[str, Any]:
+    """The packing's properties; ``with_rank`` computes the rank of its balances (a dense
+    SVD: 8 s of an 18 s envelope at 1000 grains), which only ``info`` and JSON report."""
     from mumodel.numeric.limits import NETWORK_RANK_UNKNOWNS_MAX
     from mumodel.numeric.network.statics import network_system
 
@@ -167,7 +171,7 @@ def _summary(pk: Any, torque: bool, rolling: float | None) -> dict[str, Any]:
     per_boundary = {
         net.boundary_name(b): int(net.boundary_contacts(b).size) for b in range(len(net.boundaries))
     }
-    rank = sys_.rank() if sys_.size <= NETWORK_RANK_UNKNOWNS_MAX else None
+    rank = sys_.rank() if with_rank and sys_.size <= NETWORK_RANK_UNKNOWNS_MAX else None
     return {
         "grains": net.grains,
         "contacts": net.contacts,
@@ -212,7 +216,8 @@ def run_envelope(args: argparse.Namespace) -> int:
     with progress_bar(len(qs), "envelope", quiet=args.quiet) as bar:
         env = network_envelope(sys_, qs, progress=bar.update, workers=args.workers)
     out = env.as_rows()
-    payload = {"packing": _summary(pk, args.torque, args.rolling), "envelope": out,
+    summary = _summary(pk, args.torque, args.rolling, with_rank=args.format == "json")
+    payload = {"packing": summary, "envelope": out,
                "largest_relative_violation": env.residual}  # fmt: skip
     cols = ["quantity", "min", "max", "status_min", "status_max"]
     rows = [[r["quantity"], r["min"], r["max"], r["status_min"], r["status_max"]] for r in out]
@@ -282,7 +287,7 @@ def run_sample(args: argparse.Namespace) -> int:
         "not_converged": bad,
     }
     payload = {
-        "packing": _summary(pk, args.torque, args.rolling),
+        "packing": _summary(pk, args.torque, args.rolling, with_rank=args.format == "json"),
         "measure": {
             "description": NETWORK_MEASURE,
             "dimension": npol.chart.dimension,

@@ -73,6 +73,31 @@ def test_the_floor_load_is_the_default_quantity(
     assert float(hi) == pytest.approx(3.0, abs=1e-12)
 
 
+def test_an_envelope_as_a_table_does_not_compute_the_rank_its_json_reports(
+    capsys: pytest.CaptureFixture[str], pyramid: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The rank is a dense SVD (8 s of an 18 s envelope of 1000 grains) that only the JSON
+    shows: a table or CSV run had computed it too."""
+    from mumodel.numeric.network.statics import NetworkSystem
+
+    calls: list[int] = []
+    true_rank = NetworkSystem.rank
+
+    def counted(self: NetworkSystem) -> int:
+        calls.append(1)
+        return true_rank(self)
+
+    monkeypatch.setattr(NetworkSystem, "rank", counted)
+    code, _, err = run(capsys, "network", "envelope", str(pyramid), "--torque", "--format", "csv")
+    assert (code, calls) == (0, []), err
+    code, out, err = run(
+        capsys, "network", "envelope", str(pyramid), "--torque", "--format", "json"
+    )
+    assert code == 0, err
+    assert json.loads(out)["packing"]["rank"] == 9  # as info reports it
+    assert calls == [1]
+
+
 @pytest.mark.parametrize(
     ("argv", "needle"),
     [
