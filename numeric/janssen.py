@@ -24,9 +24,15 @@ from mumodel.numeric.frozen import freeze_arrays, restore_frozen, short_repr
 from mumodel.numeric.limits import KJ_POINTS_MAX, PARAMETERS, check_kj_range
 from mumodel.numeric.packing import NEAR_SINGULAR, check_angles
 
-__all__ = ["KjCurve", "check_kj_domain", "kj_curve"]
+__all__ = ["KJ_ROUNDING", "KjCurve", "check_kj_domain", "kj_curve"]
 
 Array = NDArray[np.float64]
+
+
+KJ_ROUNDING = 3e-10
+"""The relative rounding error of k_J at the edges of the accepted band (measured against
+60-digit mpmath: 2.6e-10 at mu_w = eta (1 - NEAR_SINGULAR), 1e-10 at vartheta =
+NEAR_SINGULAR sin(alpha)); inside, it is smaller."""
 
 
 def check_kj_domain(
@@ -45,14 +51,17 @@ def check_kj_domain(
         raise ParameterError(
             f"{nm} must lie in [0, tan(alpha)) = [0, {shown(tan_a)}) for k_J (got {shown(bad)})"
         )
-    vt = np.asarray(kern.vartheta(mu, alpha))
-    if np.any(vt < NEAR_SINGULAR):
-        j = int(np.argmax(vt < NEAR_SINGULAR))
-        top = (math.sin(alpha) - NEAR_SINGULAR) / math.cos(alpha)
+    # vartheta = sin(alpha) - mu cos(alpha) = cos(alpha) (tan(alpha) - mu) carries a rounding
+    # error of about eps sin(alpha): relative to sin(alpha) it must stay above NEAR_SINGULAR,
+    # i.e. mu <= tan(alpha) (1 - NEAR_SINGULAR) (a small angle alone costs no digits)
+    near = mu > tan_a * (1 - NEAR_SINGULAR)
+    if np.any(near):
+        j = int(np.argmax(near))
         raise ParameterError(
-            f"{nm} must lie in [0, {shown(top)}] for k_J, vartheta = sin(alpha) - mu cos(alpha) "
-            f">= {NEAR_SINGULAR:g} (got {shown(float(mu[j]))}, vartheta = {vt[j]:.3g}: nearer "
-            f"tan(alpha) = {shown(tan_a)} rounding would cost k_J more than 1e-10 of its value)"
+            f"{nm} must lie in [0, tan(alpha) (1 - {NEAR_SINGULAR:g})] = [0, "
+            f"{shown(tan_a * (1 - NEAR_SINGULAR))}] for k_J (got {shown(float(mu[j]))}): nearer "
+            f"tan(alpha) vartheta = sin(alpha) - mu cos(alpha) is so small that rounding would "
+            f"cost k_J more than {KJ_ROUNDING:g} of its value"
         )
     if np.any(mu_w <= 0):
         raise ParameterError(f"{nw} must be > 0 for k_J (got {shown(float(mu_w[mu_w <= 0][0]))})")
@@ -64,11 +73,12 @@ def check_kj_domain(
     reach = 1 - NEAR_SINGULAR
     for j, e in enumerate(eta):
         if np.any(mu_w >= e * reach):
+            bound = shown(float(e * reach))
             raise ParameterError(
-                f"{nw} must lie in (0, eta) = (0, {e:.6g}) for mu = {mu[j]:g}, below eta by more "
-                f"than {NEAR_SINGULAR:g} of it (got {shown(float(mu_w[mu_w >= e * reach][0]))}): "
-                "k_J takes ln((eta+mu_w)/(eta-mu_w)), whose rounding error nearer eta would "
-                "exceed 1e-10 of it"
+                f"{nw} must lie in (0, eta (1 - {NEAR_SINGULAR:g})) = (0, {bound}) for mu "
+                f"= {mu[j]:g} (got {shown(float(mu_w[mu_w >= e * reach][0]))}): k_J takes "
+                "ln((eta+mu_w)/(eta-mu_w)), whose rounding nearer eta would cost more than "
+                f"{KJ_ROUNDING:g} of it"
             )
 
 

@@ -105,8 +105,9 @@ EXP_MAX = math.log(np.finfo(np.float64).max)
 NEAR_SINGULAR = 1e-6
 """How near a singularity a double result is still given: a quantity that divides by
 ``vartheta`` (eq. (4), k_J) or takes ``atanh(mu_w/eta)`` (k_J) magnifies the inputs'
-rounding by about ``1/|vartheta|`` or ``1/(1 - mu_w/eta)``; within this of the singularity
-the relative error would exceed about 1e-10, so those results are refused."""
+rounding by about ``1/|vartheta|`` or ``1/(1 - mu_w/eta)``, each relative to its scale;
+within this fraction of the singularity the relative error would exceed about 1e-10 (3e-10
+for k_J's logarithm), so those results are refused."""
 
 
 def mu_profile(mu0: float, b: float, c: float, grains: int) -> Array:

@@ -136,13 +136,16 @@ BAD = [
     (["solve", "--sigma", "6", "--overweight", "500", "--grains", "5"], "in tension"),
     (["solve", "--mu", "1", "--method", "closed"], "singular at mu = tan(alpha)"),
     (["kj", "--mu", "0.65", "--mu-w", "0"], "error: --mu-w must be > 0"),
-    (["kj", "--mu", "0.65", "--mu-w", "5"], "error: --mu-w must lie in (0, eta)"),
+    (["kj", "--mu", "0.65", "--mu-w", "5"], "error: --mu-w must lie in (0, eta (1 - 1e-06))"),
     # eta(0.5, 45 degrees) is 3 exactly and 3.0000000000000004 in doubles: k_J is infinite there
-    (["kj", "--mu", "0.5", "--mu-w", "3"], "below eta by more than 1e-06 of it (got 3)"),
+    (
+        ["kj", "--mu", "0.5", "--mu-w", "3"],
+        "(0, eta (1 - 1e-06)) = (0, 2.999997000000001) for mu = 0.5",
+    ),
     # nearer than that the logarithm, and nearer tan(alpha) the division by vartheta, cost
     # k_J digits: at mu = 1 - 1e-14 it came out 0.4 % off 60-digit mpmath, without a word
-    (["kj", "--mu", "0.5", "--mu-w", "2.999999"], "below eta by more than 1e-06 of it"),
-    (["kj", "--mu", "0.99999999999999", "--mu-w", "0.25"], "vartheta = 6.99e-15: nearer"),
+    (["kj", "--mu", "0.5", "--mu-w", "2.999999"], "(0, eta (1 - 1e-06))"),
+    (["kj", "--mu", "0.99999999999999", "--mu-w", "0.25"], "[0, tan(alpha) (1 - 1e-06)]"),
     (["kj", "--mu", "1.2", "--mu-w", "0.2"], "error: --mu must lie in [0, tan(alpha))"),
     (["kj", "--mu", "0.5", "--mu-w", "0.2", "--alpha", "90"], "alpha must lie in [1e-300, 90)"),
     # 5e-324 degrees is 0 radians: the library said "alpha ... (got 0)", naming no option

@@ -245,26 +245,29 @@ def test_pack_options(
 
 
 @pytest.mark.parametrize(
-    ("mu", "mu_w"),
+    ("mu", "mu_w", "alpha"),
     [
-        ((math.sin(math.pi / 4) - 2e-6) / math.cos(math.pi / 4), 0.25),  # vartheta = 2e-6
-        (0.5, 3.0 * (1 - 2e-6)),  # mu_w two millionths below eta = 3
-        (0.65, 0.25),  # the paper's values
+        (math.tan(math.pi / 4) * (1 - 1e-6), 0.25, math.pi / 4),  # the edge of mu
+        (0.5, 3.0 * (1 - 1e-6), math.pi / 4),  # the edge of mu_w: eta (1 - 1e-6), eta = 3
+        (0.0, 0.1, 1.745329251994e-7),  # a small angle: vartheta is small and exact
+        (0.65, 0.25, math.pi / 4),  # the paper's values
     ],
 )
-def test_kj_keeps_ten_digits_at_the_edges_of_its_range(mu: float, mu_w: float) -> None:
+def test_kj_keeps_its_digits_at_the_edges_of_its_range(
+    mu: float, mu_w: float, alpha: float
+) -> None:
     """k_J against eq. (9) as SymPy derives it (its logarithm form, not the kernels' atanh)
-    at 60 digits, on the same doubles: within the accepted band rounding costs at most about
-    1e-10 of the value (at mu = 1 - 1e-14 it had cost 0.4 %, now refused)."""
+    at 60 digits, on the same doubles: at the edges of the accepted band rounding costs at
+    most KJ_ROUNDING of the value (at mu = 1 - 1e-14 it had cost 0.4 %, now refused)."""
     import sympy as sp
 
-    from mumodel.numeric.janssen import kj_curve
+    from mumodel.numeric.janssen import KJ_ROUNDING, kj_curve
     from mumodel.symbolic.derivation import result
     from mumodel.symbolic.symbols import alpha_s, mu_s
     from mumodel.symbolic.symbols import mu_w as w
 
-    got = float(kj_curve([mu], [mu_w]).kJ_paper[0, 0])
+    got = float(kj_curve([mu], [mu_w], alpha).kJ_paper[0, 0])
     exact = result("kJ").subs(
-        {mu_s: sp.Float(mu, 60), w: sp.Float(mu_w, 60), alpha_s: sp.Float(math.pi / 4, 60)}
+        {mu_s: sp.Float(mu, 60), w: sp.Float(mu_w, 60), alpha_s: sp.Float(alpha, 60)}
     )
-    assert abs(got / float(sp.N(exact, 60)) - 1) < 1e-9
+    assert abs(got / float(sp.N(exact, 60)) - 1) < KJ_ROUNDING
