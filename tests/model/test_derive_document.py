@@ -190,6 +190,26 @@ def test_the_fne_density_pieces_are_checked_against_the_section_length(
         fne.build_fne()
 
 
+def test_an_fne_density_piece_that_is_not_linear_is_refused(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The three points prove a linear piece only: a cubic term that vanishes at them (and
+    integrates to 0) had passed as 'piecewise linear'."""
+    from mumodel.symbolic.derivation.sections import fne
+    from mumodel.symbolic.model.fne import one_grain_density
+
+    def bent(*args: sp.Expr) -> object:
+        d = one_grain_density(*args)
+        (p1, c1), *rest = d.density.args
+        x0, x1 = d.breaks[0], d.breaks[1]
+        cubic = (d.P - x0) * (d.P - (x0 + x1) / 2) * (d.P - x1) / 10
+        return replace(d, density=sp.Piecewise((p1 + cubic, c1), *rest))
+
+    monkeypatch.setattr(fne, "one_grain_density", bent)
+    with pytest.raises(VerificationError, match="piece 1 is not linear in P"):
+        fne.build_fne()
+
+
 def test_a_contacts_printed_force_components_are_checked(monkeypatch: pytest.MonkeyPatch) -> None:
     """The components f_x, f_y had a hand-set label; now they are compared with -n N + t T
     written out, so a force with its tangential part reversed is caught."""

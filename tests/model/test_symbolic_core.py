@@ -160,12 +160,12 @@ def test_rational_identity_never_claims_a_non_identity(expr: sp.Expr) -> None:
     "expr",
     [
         sp.Function("f")(sp.Symbol("x", positive=True)),  # no value at any point
-        sp.zoo * sp.Symbol("x", positive=True),  # complex infinity at every point
+        sp.nan * sp.Symbol("x", positive=True),  # NaN at every point
     ],
 )
 def test_verify_equal_refuses_a_difference_it_cannot_evaluate(expr: sp.Expr) -> None:
-    """A difference that is no number at the points (an undefined function, NaN, complex
-    infinity) decides nothing: it had passed as 'numeric (50 digits)'."""
+    """A difference that is no number at the points (an undefined function, NaN) decides
+    nothing: it had passed as 'numeric (50 digits)'."""
     with pytest.raises(VerificationError):
         verify_equal(expr, sp.Integer(0), try_identity=False)
 

@@ -96,6 +96,8 @@ def _density() -> tuple[Step, Step]:
     for k, ((piece, _), x0, x1) in enumerate(
         zip(d.density.args[:-1], d.breaks[:-1], d.breaks[1:], strict=True)
     ):
+        if sp.degree(piece, d.P) > 1:  # the three points prove a linear piece only
+            raise VerificationError(f"fne-density: piece {k + 1} is not linear in P")
         for x in (x0, (x0 + x1) / 2, x1):
             gap = sp.simplify(sp.radsimp(piece.subs(d.P, x) - _section(x, mu_, sg) / d.area))
             if gap != 0:
