@@ -269,18 +269,23 @@ def require_packing(value: object) -> Packing:
             f"packing must be a Packing (Packing.homogeneous, .profile or .from_arrays; got "
             f"{type(value).__name__})"
         )
-    # the signs every solver relies on (a packing built directly had NaN mu reported as an
-    # overflow, and a negative sigma or mass solved); the ranges are the classmethods', and a
+    # what every solver relies on (a packing built directly had NaN mu reported as an
+    # overflow, a negative sigma or mass solved, and 5e-324 g grains given F = P): finite,
+    # signed values, normal masses and COEFFICIENT's bound; the masses' and the overweight's
+    # ranges are the classmethods' (a packing in other units, scaled, may leave them), and a
     # problem's column of bounds, a Packing too, is checked by the problem under its names
+    normal = np.finfo(np.float64).tiny
     for name in ("mu", "sigma", "top_mu", "P0", "m"):
         a = getattr(value, name)
-        ok = np.isfinite(a) & ((a > 0) if name == "m" else (a >= 0))
+        ok = np.isfinite(a) & ((a >= normal) if name == "m" else (a >= 0))
         if not np.all(ok):
-            sign = "> 0" if name == "m" else ">= 0"
+            sign = f">= {normal:.3g} (a normal float)" if name == "m" else ">= 0"
             raise ParameterError(
                 f"{name} must be finite and {sign} (got {_fmt(a[~ok].flat[0])}"
                 f"{_where(a, ~ok, name)})"
             )
+        if name in ("mu", "sigma", "top_mu"):
+            _inside(COEFFICIENT, name, a)
     check_angles("alpha", value.alpha)
     check_angles("top_alpha", value.top_alpha)
     return value
@@ -512,7 +517,8 @@ class Packing:
         with np.errstate(over="ignore", under="ignore"):
             m, p0 = self.m / u, self.P0 / u
         normal = np.finfo(np.float64).tiny  # below it a mass keeps fewer digits
-        if not (np.all(np.isfinite(m) & (m >= normal)) and np.all(np.isfinite(p0))):
+        lost = (p0 < normal) & (self.P0 != 0)  # an overweight that underflowed
+        if not (np.all(np.isfinite(m) & (m >= normal)) and np.all(np.isfinite(p0) & ~lost)):
             raise ParameterError(
                 f"unit = {shown(u)} takes the masses or the overweight out of the normal floats "
                 f"(masses {_fmt(self.m.min())} to {_fmt(self.m.max())} g)"

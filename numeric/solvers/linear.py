@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from mumodel.numeric import _kernels as kern
+from mumodel.numeric.errors import ParameterError
 from mumodel.numeric.packing import Packing
 
 __all__ = ["banded_system", "solve_linear"]
@@ -68,8 +69,8 @@ REFINEMENTS = 4
 """Most steps of iterative refinement of one banded solve."""
 
 REFINED = 1e-14
-"""A refinement stops once no unknown changes by more than this fraction of itself: a
-few ulps, far below the 1e-12 to which admissibility is judged."""
+"""A refinement stops once no unknown changes by more than this fraction of itself: about
+50 ulps, far below the 1e-12 to which admissibility is judged."""
 
 
 def _refined(ab: Array, rhs: Array) -> Array:
@@ -90,7 +91,7 @@ def _refined(ab: Array, rhs: Array) -> Array:
     work[2:] = ab
     lu, piv, info = dgbtrf(work, 2, 1, overwrite_ab=1)
     if info != 0:
-        raise np.linalg.LinAlgError(f"singular matrix (pivot {info})")
+        raise np.linalg.LinAlgError(f"singular matrix (pivot {info})")  # named by the caller
     x, _ = dgbtrs(lu, 2, 1, rhs, piv)
     for _ in range(REFINEMENTS):
         step, _ = dgbtrs(lu, 2, 1, rhs - _times(ab, x), piv)
@@ -113,5 +114,22 @@ def solve_linear(p: Packing, g: float = 1.0) -> Array:
     kk, n = p.shape
     out = np.empty((kk, n))
     for k in range(kk):
-        out[k] = _refined(*banded_system(p, k, g))[1::2]
+        try:
+            out[k] = _refined(*banded_system(p, k, g))[1::2]
+        except np.linalg.LinAlgError:
+            raise _singular(p, k) from None
     return out
+
+
+def _singular(p: Packing, k: int) -> ParameterError:
+    """The grain whose balances cannot be solved: the system is block triangular with
+    grain i's block ``[[1, -vartheta], [sigma, theta]]``, singular where ``theta + sigma
+    vartheta = vartheta (eta + sigma) = 0`` (mu beyond tan(alpha) and sigma = -eta)."""
+    vt = np.asarray(kern.vartheta(p.mu[k], p.alpha[k]))
+    th = np.asarray(kern.theta(p.mu[k], p.alpha[k]))
+    i = int(np.argmin(np.abs(th + p.sigma[k] * vt) / th))
+    return ParameterError(
+        f"method linear: the balances of grain {i} (configuration {k}) are singular, eta + "
+        f"sigma = 0 there (mu_{{{i},{i + 1}}} = {p.mu[k, i]:g} beyond tan(alpha) and sigma_{i} "
+        f"= {p.sigma[k, i]:.17g} = -eta): no force holds the grain"
+    )

@@ -311,6 +311,14 @@ def test_the_closed_form_solves_heavy_grains_whose_prefix_product_is_small() -> 
     assert _rel(solve_P(p, "closed"), solve_P(p, "mpmath")) < 1e-11
 
 
+def test_a_singular_linear_system_names_the_grain() -> None:
+    """mu = 1.5 > tan(45 degrees) with sigma = -eta: grain 0's balances are singular; the
+    banded factorisation raised a bare LinAlgError with LAPACK's pivot index."""
+    p = Packing.from_arrays(mu=1.5, sigma=4.999999999999997, alpha=math.pi / 4, m=[1.0, 1.0])
+    with pytest.raises(ParameterError, match=r"balances of grain 0 \(configuration 0\) are "):
+        solve(p, "linear")
+
+
 def test_the_linear_solve_reports_a_wall_that_pulls_above_a_heavy_grain() -> None:
     """The top wall pulls with -5.7e-4 g (mpmath), under 1e-12 of the 1e9 g grain below:
     judged by its column's rounding the linear solve had called the packing admissible."""

@@ -26,6 +26,7 @@ from mumodel.symbolic.derivation.steps import Definition, Step
 from mumodel.symbolic.derivation.verify import verified_step
 from mumodel.symbolic.latex.nodes import OrderedProduct, OrderedSum, plain
 from mumodel.symbolic.model import statics as st
+from mumodel.symbolic.model.contact import vartheta_of
 from mumodel.symbolic.model.equilibrium import torques_over_radius
 from mumodel.symbolic.model.finite_sums import normal_form, opaque, shifted_down
 from mumodel.symbolic.model.recursion import linear_root, theta, vartheta
@@ -393,9 +394,10 @@ def _rolling_saturation(make: StepMaker) -> Step:
     a = sp.pi * sp.nsimplify(FIG4.alpha_deg) / 180
     at_fig4 = {
         sigma_s: sp.nsimplify(FIG4.sigma),
-        vt_s: sp.sin(a) - sp.nsimplify(FIG4.mu0) * sp.cos(a),
+        vt_s: vartheta_of(sp.nsimplify(FIG4.mu0), a),
     }
-    r_fig4 = float(sp.N((sigma_s * vt_s / (1 + vt_s)).xreplace(at_fig4), 20))
+    r_star = sigma_s * vt_s / S_(1, vt_s)  # the third line, evaluated for the prose
+    r_fig4 = float(sp.N(plain(r_star).xreplace(at_fig4), 20))
     uniform = {
         P[i - 1]: P[i], st.F[i - 1]: st.F[i], alpha[i - 1]: alpha[i], st.C[i - 1]: st.C[i],
     }  # fmt: skip
@@ -424,7 +426,7 @@ def _rolling_saturation(make: StepMaker) -> Step:
         m[i] * g,
         extra=(
             (S_(2 * st.C[i], st.Cw[i]), m[i] * g),
-            (R_star, sigma_s * vt_s / S_(1, vt_s)),
+            (R_star, r_star),
         ),
         where=[
             Definition(st.W[i], w_i, shown=False),
