@@ -74,6 +74,7 @@ __all__ = [
     "NETWORK_DUMP_MAX_BYTES",
     "NETWORK_MASS_RATIO_MAX",
     "NETWORK_MAX_BYTES",
+    "NETWORK_SAMPLE_UNKNOWNS_MAX",
     "PACK_GRAINS_MAX",
     "PACK_LOAD_MAX",
     "PACK_LOAD_MIN",
@@ -191,6 +192,13 @@ unit): squared distances stay far inside the double range (they overflow from ab
 NETWORK_MASS_MIN = 1e-300
 """Lightest grain of a 2D packing (g): lighter masses are subnormal or nearly so, too few
 digits for the programmes (an optimum broke a constraint by 40 % at masses of 1e-320 g)."""
+
+NETWORK_SAMPLE_UNKNOWNS_MAX = 1500
+"""Largest network (unknowns of its balances) whose force network ensemble ``network sample``
+draws: setting the polytope up (its null space, implicit equalities and rounding) holds
+dense matrices of the inequalities, measured before the first step at 996 unknowns (300
+poured grains with the moment balance) 50 s and 0.43 GB, at 1980 unknowns 271 s and
+1.2 GB, at 3308 more than 600 s and 2.6 GB."""
 
 NETWORK_RANK_UNKNOWNS_MAX = 6000
 """Largest network (unknowns, two per contact) whose rank ``mumodel network info`` computes:

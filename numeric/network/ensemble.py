@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from mumodel.numeric import limits
 from mumodel.numeric.errors import InadmissibleError, ParameterError
 from mumodel.numeric.frozen import FrozenArrays
 from mumodel.numeric.limits import PARAMETERS
@@ -94,8 +95,16 @@ def network_polytope(
     DataError
         Loads the programmes do not resolve (:func:`~.statics.require_resolvable`).
     ParameterError
-        Unbounded without a cap, or a cap that is not a finite number > 0.
+        Unbounded without a cap, a cap that is not a finite number > 0, or more unknowns
+        than :data:`~mumodel.numeric.limits.NETWORK_SAMPLE_UNKNOWNS_MAX`.
     """
+    if sys_.size > limits.NETWORK_SAMPLE_UNKNOWNS_MAX:
+        raise ParameterError(
+            f"the packing's balances have {sys_.size} unknowns; the force network ensemble "
+            f"is drawn for at most {limits.NETWORK_SAMPLE_UNKNOWNS_MAX} (setting its polytope "
+            "up holds dense matrices: minutes and more than a GB beyond); sample a smaller "
+            "packing"
+        )
     require_resolvable(sys_.network)
     if idle_piston(sys_.network):
         raise InadmissibleError(unheld(sys_))

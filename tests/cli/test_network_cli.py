@@ -158,6 +158,23 @@ def test_sample_converges_on_the_floor_load_and_names_what_is_fixed(
     assert data["measure"]["dimension"] > 0
 
 
+def test_sampling_a_packing_beyond_the_cap_is_refused_before_the_set_up(
+    capsys: pytest.CaptureFixture[str], pyramid: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A packing of 1980 unknowns spent 271 s and 1.2 GB before the first step, one of 3308
+    more than 600 s; the cap refuses at once (lowered here to below the pyramid's 12)."""
+    from mumodel.numeric import limits
+
+    monkeypatch.setattr(limits, "NETWORK_SAMPLE_UNKNOWNS_MAX", 11)
+    code, _, err = run(capsys, "network", "sample", str(pyramid), "--torque")
+    assert code == 2
+    assert err.strip() == (
+        "mumodel: error: the packing's balances have 12 unknowns; the force network ensemble "
+        "is drawn for at most 11 (setting its polytope up holds dense matrices: minutes and "
+        "more than a GB beyond); sample a smaller packing"
+    )
+
+
 @pytest.mark.parametrize(
     ("argv", "needle"),
     [
