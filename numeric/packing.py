@@ -517,8 +517,9 @@ class Packing:
         with np.errstate(over="ignore", under="ignore"):
             m, p0 = self.m / u, self.P0 / u
         normal = np.finfo(np.float64).tiny  # below it a mass keeps fewer digits
-        lost = (p0 < normal) & (self.P0 != 0)  # an overweight that underflowed
-        if not (np.all(np.isfinite(m) & (m >= normal)) and np.all(np.isfinite(p0) & ~lost)):
+        # (an overweight may underflow: beside normal masses it is negligible, and a problem
+        # in units of its load divides a subnormal one further)
+        if not (np.all(np.isfinite(m) & (m >= normal)) and np.all(np.isfinite(p0))):
             raise ParameterError(
                 f"unit = {shown(u)} takes the masses or the overweight out of the normal floats "
                 f"(masses {_fmt(self.m.min())} to {_fmt(self.m.max())} g)"

@@ -249,6 +249,8 @@ def _inside(inner: Envelope, outer: Envelope) -> None:
 # hypothesis found it: both simplex runs of one programme (Coulomb cones, rolling) ended without
 # an answer under HiGHS 1.16, and the envelope raised; the interior point answers it
 @example(mu=0.18359375, sigma=0.546875, alpha=48.5, P0=0.0, rolling=0.5)
+# hypothesis found it: a subnormal overweight, divided by the load, was refused as out of range
+@example(mu=1.0, sigma=0.5, alpha=25.0, P0=2.225073858507203e-309, rolling=0.5)
 def test_more_constraints_never_widen_the_envelope(
     mu: float, sigma: float, alpha: float, P0: float, rolling: float
 ) -> None:

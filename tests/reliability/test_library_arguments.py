@@ -90,9 +90,6 @@ CASES: list[tuple[str, Callable[[], object], str]] = [
      "m must be finite and >= 2.23e-308 (a normal float) (got 4.94066e-324 at grain 0)"),
     ("direct mu 1e300", lambda: solve(_direct(mu=np.array([[1e300, 0.65]]))),
      "mu must lie in [0, 1e+06] (got 1e+300)"),
-    # an overweight divided into the subnormal numbers, or to zero
-    ("scaled P0 lost", lambda: Packing.profile(grains=2, mass=1e-280, P0=1e-300).scaled(1e27),
-     "takes the masses or the overweight out of the normal floats"),
     ("direct P0 inf", lambda: solve(_direct(P0=np.array([math.inf]))),
      "P0 must be finite and >= 0 (got inf)"),
     ("scaled 0", lambda: Packing.homogeneous(grains=5, mu=0.5, sigma=0.2).scaled(0),
