@@ -73,8 +73,8 @@ def _walls() -> Step:
 
 def _section(p0: sp.Expr, mu_: sp.Expr, sg: sp.Expr) -> sp.Expr:
     """The length of the admissible set of ``F_{0,1}`` at ``P_{0,1} = p0``, computed anew from
-    grain 0's balances and cones with SymPy's inequality solver (not from the polygon's rows
-    that :func:`one_grain_density` integrates)."""
+    grain 0's balances and cones at that ``P`` (not from the polygon's rows and bounding lines
+    that :func:`one_grain_density` integrates): each cone is linear in ``F``, a bound on it."""
     f = sp.Symbol("F", real=True)
     a = sp.pi * sp.nsimplify(FIG4.alpha_deg) / 180
     sub = {P[-1]: 0, F[-1]: 0, alpha[-1]: a, alpha[0]: a, m[0]: sp.nsimplify(FIG4.mass), g: 1}
@@ -82,9 +82,16 @@ def _section(p0: sp.Expr, mu_: sp.Expr, sg: sp.Expr) -> sp.Expr:
     horizontal, vertical, _ = (e.subs(sub) for e in balance_of_grain(sp.Integer(0)))
     walls = sp.solve([horizontal, vertical], [N[0], W[0]], dict=True)[0]
     n0, w0 = walls[N[0]], walls[W[0]]
-    cones = [f >= 0, f <= mu_ * p0, n0 >= 0, w0 >= 0, w0 <= sg * n0]
-    sets = [sp.solve_univariate_inequality(c, f, relational=False) for c in cones]
-    return sp.Intersection(*sets).measure
+    lower: list[sp.Expr] = []
+    upper: list[sp.Expr] = []
+    for e in (f, mu_ * p0 - f, n0, w0, sg * n0 - w0):  # each >= 0
+        slope, rest = sp.radsimp(e.diff(f)), sp.radsimp(e.subs(f, 0))
+        if slope.is_zero:
+            if rest.is_negative:
+                return sp.Integer(0)
+            continue
+        (lower if slope.is_positive else upper).append(-rest / slope)
+    return sp.Max(0, sp.Min(*upper) - sp.Max(*lower))
 
 
 def _density() -> tuple[Step, Step]:
@@ -119,8 +126,8 @@ def _density() -> tuple[Step, Step]:
     check = Check(
         PIECEWISE_LINEAR,
         "each piece equals the polygon's section length over its area at both ends and the "
-        "middle of its interval, the section computed from the balances and cones by SymPy's "
-        "inequality solver; together the pieces integrate to 1",
+        "middle of its interval, the section computed anew from the balances and cones at "
+        "each of these P; together the pieces integrate to 1",
     )
     dens_step = Step(
         "fne-density",
