@@ -143,7 +143,7 @@ def summary_markdown(res: ReproduceResult) -> str:
         lines += ["", "Force network ensemble (`figures/fne.*`): " + res.captions["fne"]]
     if "janssen2d-small" in res.captions:
         lines += ["", "## Poured 2D packings", ""]
-        lines += ["Floor load (`figures/janssen2d-small.*`): " + res.captions["janssen2d-small"]]
+        lines += ["`figures/janssen2d-small.*`: " + res.captions["janssen2d-small"]]
     lines += ["", "## Outputs", ""]
     if "derivation" in res.skipped:
         lines.append("- `derivation/`: skipped (`--skip derivation`).")
