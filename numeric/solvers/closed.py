@@ -51,17 +51,23 @@ def _block(t: Array, a: Array, q_start: Array, g: float) -> Array:
     return _block_log(t, a, q_start, g)
 
 
-# within NEAR_SINGULAR of |vartheta| = 0 eq. (4) divides rounding errors by almost nothing
-# (relative error about 1e-16/|vartheta|), so the closed method refuses; the recursion has no
-# such division
+# within NEAR_SINGULAR of vartheta = 0, relative to its terms, eq. (4) divides their rounding
+# by almost nothing, so the closed method refuses; the recursion has no such division
+
+
+def _near_singular(vt: Array, mu: Array, alpha: Array | float) -> Array:
+    """Where ``vartheta = sin(alpha) - mu cos(alpha)`` is within :data:`NEAR_SINGULAR` of 0
+    relative to its terms, whose rounding it carries (a small angle alone is exact)."""
+    scale = np.maximum(np.sin(alpha), mu * np.cos(alpha))
+    return np.asarray(np.abs(vt) < NEAR_SINGULAR * scale)
 
 
 def _singular(where: str, k: int, i: int) -> ParameterError:
     label = f"({i},{i + 1})" if where == "contact" else "(-1,0)"
     return ParameterError(
-        f"method closed: eq. (4) is singular at mu = tan(alpha) and inaccurate within "
-        f"|vartheta| < {NEAR_SINGULAR:g} of it ({where} {label}, configuration {k}); use "
-        "method iterative or linear"
+        f"method closed: eq. (4) is singular at mu = tan(alpha) and inaccurate where "
+        f"|vartheta| < {NEAR_SINGULAR:g} max(sin(alpha), mu cos(alpha)) ({where} {label}, "
+        f"configuration {k}); use method iterative or linear"
     )
 
 
@@ -85,7 +91,7 @@ def solve_closed(p: Packing, g: float = 1.0, block: int = BLOCK) -> Array:
     kk, n_total = p.shape
     alpha, mass = compact(p.alpha), compact(p.m)
     vt_top = np.asarray(kern.vartheta(p.top_mu, p.top_alpha))
-    bad_top = np.abs(vt_top) < NEAR_SINGULAR
+    bad_top = _near_singular(vt_top, p.top_mu, p.top_alpha)
     if np.any(bad_top):
         raise _singular("top contact", int(np.argmax(bad_top)), -1)
     eta_top = np.asarray(kern.eta(p.top_mu, p.top_alpha))
@@ -100,7 +106,7 @@ def solve_closed(p: Packing, g: float = 1.0, block: int = BLOCK) -> Array:
             mu = p.mu[r0:r1, s0:e0]
             al = _sub(alpha, r0, r1, s0, e0)
             vt = np.asarray(kern.vartheta(mu, al))
-            bad = np.abs(vt) < NEAR_SINGULAR
+            bad = _near_singular(vt, mu, al)
             if np.any(bad):
                 k, i = np.argwhere(bad)[0]
                 raise _singular("contact", int(r0 + k), int(s0 + i))

@@ -180,7 +180,10 @@ BAD = [
     (["solve", "--mu-b", "0.1", "--mu-c", "-1000"], "--mu-c must be >= -0.32894 "),
     (["solve", "--mu-b", "-0.1", "--mu-c", "-1000"], "--mu-c must be >= -0.0382 "),
     (["solve", "--grains", "20000000"], "<= 2000000"),
-    (["solve", "--mu", "0.9999999999", "--method", "closed"], "inaccurate within"),
+    (
+        ["solve", "--mu", "0.9999999999", "--method", "closed"],
+        "inaccurate where |vartheta| < 1e-06 max(sin(alpha), mu cos(alpha))",
+    ),
     (["solve", "--mu", "1", "--method", "mpmath"], "singular at mu = tan(alpha)"),
     (["solve", "--grains", "300000", "--method", "mpmath"], "at most 200000"),
     (["ensemble", "--bins", "1"], "bins must be an integer >= 2"),

@@ -311,6 +311,18 @@ def test_the_closed_form_solves_heavy_grains_whose_prefix_product_is_small() -> 
     assert _rel(solve_P(p, "closed"), solve_P(p, "mpmath")) < 1e-11
 
 
+def test_the_closed_form_takes_small_angles_and_refuses_only_near_tan_alpha() -> None:
+    """At 1e-5 degrees vartheta is 1.7e-7 and exact: an absolute band |vartheta| < 1e-6
+    refused every mu there; relative to sin(alpha) and mu cos(alpha), only mu near
+    tan(alpha) is refused."""
+    p = Packing.homogeneous(grains=3, mu=0.0, sigma=0.25, alpha_deg=1e-5)
+    assert _rel(solve_P(p, "closed"), solve_P(p, "mpmath")) < 1e-13
+    near = Packing.homogeneous(grains=3, mu=math.tan(math.radians(1e-5)) * (1 - 1e-7),
+                               sigma=0.25, alpha_deg=1e-5)  # fmt: skip
+    with pytest.raises(ParameterError, match="singular at mu = tan"):
+        solve_P(near, "closed")
+
+
 def test_a_singular_linear_system_names_the_grain() -> None:
     """mu = 1.5 > tan(45 degrees) with sigma = -eta: grain 0's balances are singular; the
     banded factorisation raised a bare LinAlgError with LAPACK's pivot index."""
