@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from mumodel.numeric import limits
+from mumodel.numeric import limits  # the cap read at call time, from its one module
 from mumodel.numeric.errors import InadmissibleError, ParameterError
 from mumodel.numeric.frozen import FrozenArrays
 from mumodel.numeric.limits import PARAMETERS
