@@ -30,9 +30,9 @@ Array = NDArray[np.float64]
 
 
 KJ_ROUNDING = 3e-10
-"""The relative rounding error of k_J at the edges of the accepted band (measured against
-60-digit mpmath: 2.6e-10 at mu_w = eta (1 - NEAR_SINGULAR), 1e-10 at vartheta =
-NEAR_SINGULAR sin(alpha)); inside, it is smaller."""
+"""The relative rounding error of k_J at the edges of the accepted band (the largest over
+random angles and mu_w against 60-digit SymPy: 2.6e-10 at mu_w = eta (1 - NEAR_SINGULAR),
+1.6e-10 at mu = tan(alpha) (1 - NEAR_SINGULAR)); inside, it is smaller."""
 
 
 def check_kj_domain(
