@@ -56,15 +56,6 @@ def banded_system(p: Packing, k: int, g: float = 1.0) -> tuple[Array, Array]:
     return ab, rhs
 
 
-def _times(ab: Array, x: Array) -> Array:
-    """``A x`` for the banded ``A`` of :func:`banded_system` (``ab[1 + i - j, j] = A[i, j]``)."""
-    y: Array = ab[1] * x
-    y[:-1] += ab[0, 1:] * x[1:]
-    y[1:] += ab[2, :-1] * x[:-1]
-    y[2:] += ab[3, :-2] * x[:-2]
-    return y
-
-
 REFINEMENTS = 4
 """Most steps of iterative refinement of one banded solve."""
 
@@ -86,6 +77,7 @@ def _refined(ab: Array, rhs: Array) -> Array:
     # scipy.linalg takes about 0.3 s to import; only this method needs it, so a numeric
     # command that solves by another method does not pay for it at start-up
     from scipy.linalg.lapack import dgbtrf, dgbtrs
+    from scipy.sparse import dia_array
 
     work = np.zeros((6, rhs.size), order="F")  # gbtrf's layout: two more rows for fill-in
     work[2:] = ab
@@ -93,8 +85,11 @@ def _refined(ab: Array, rhs: Array) -> Array:
     if info != 0:
         raise np.linalg.LinAlgError(f"singular matrix (pivot {info})")  # named by the caller
     x, _ = dgbtrs(lu, 2, 1, rhs, piv)
+    # the same band as a sparse matrix for the residual (dia's data rows are ab's: offsets
+    # 1, 0, -1, -2)
+    matrix = dia_array((ab, [1, 0, -1, -2]), shape=(rhs.size, rhs.size))
     for _ in range(REFINEMENTS):
-        step, _ = dgbtrs(lu, 2, 1, rhs - _times(ab, x), piv)
+        step, _ = dgbtrs(lu, 2, 1, rhs - matrix @ x, piv)
         x = x + step
         if np.all(np.abs(step) <= REFINED * np.abs(x)):  # changes at rounding level only
             break
